@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(intent VERSION 0.1.0 DESCRIPTION "Infer what a person wants from little evidence, and plan with it" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INTENT_NATIVE "Tune for this machine's CPU (-march=native); everything is built where it runs" ON)
+option(INTENT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(INTENT_BUILD_BENCH "Build the benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(INTENT_NATIVE)
+  add_compile_options(-march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false 'maybe-uninitialized' positives inside its own
+    # AVX-512 intrinsics whenever Eigen's packet math is inlined.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# Headers sit next to their sources and are included from the repository root:
+# #include "irl/soft_bellman.hpp".
+set(INTENT_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
+
+add_subdirectory(common)
+add_subdirectory(worlds)
+add_subdirectory(irl)
+add_subdirectory(goals)
+add_subdirectory(planning)
+add_subdirectory(cli)
+
+if(INTENT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(INTENT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

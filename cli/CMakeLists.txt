@@ -1,0 +1,9 @@
+add_executable(intent
+  main.cpp
+  task_input.cpp
+  verb_world.cpp
+  verb_demos.cpp
+  verb_infer.cpp
+  verb_score.cpp
+  verb_bench.cpp)
+target_link_libraries(intent PRIVATE intent_planning intent_irl intent_worlds CLI11::CLI11)

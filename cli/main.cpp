@@ -1,0 +1,44 @@
+// intent: infer what a person wants from a few demonstrations or images, and plan with it.
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "common/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"intent: infer what a person wants from very little evidence, and plan with it.\n"
+               "Run `intent <verb> --help` for the options of each verb."};
+  app.set_version_flag("--version", std::string("intent ") + intent::kVersion);
+  app.require_subcommand(1);
+  app.fallthrough();
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "No progress output");
+  intent::cli::add_world_verb(app);
+  intent::cli::add_demos_verb(app);
+  intent::cli::add_infer_verb(app);
+  intent::cli::add_score_verb(app);
+  intent::cli::add_bench_verb(app);
+  app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const intent::Error& e) {
+    std::fprintf(stderr, "intent: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "intent: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "intent: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

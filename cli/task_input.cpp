@@ -1,0 +1,35 @@
+#include "cli/task_input.hpp"
+
+#include <filesystem>
+
+#include "common/error.hpp"
+#include "worlds/mdp_io.hpp"
+#include "worlds/world_io.hpp"
+
+namespace intent::cli {
+
+void TaskInput::add_options(CLI::App& verb) {
+  auto* world = verb.add_option("--world", world_path, "World file (intent.world)");
+  auto* mdp_opt = verb.add_option("--mdp", mdp_path, "Tabular MDP file (intent.mdp)");
+  world->excludes(mdp_opt);
+  mdp_opt->excludes(world);
+}
+
+void TaskInput::load() {
+  if (world_path.empty() && mdp_path.empty()) throw Error("", "--world", "give a world (--world) or an MDP (--mdp)");
+  if (!world_path.empty()) {
+    scene = worlds::read_world(world_path);
+    mdp = worlds::grid_mdp(*scene);
+  } else {
+    mdp = worlds::read_mdp(mdp_path);
+  }
+}
+
+void check_output_path(const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw Error("", option, "the directory " + parent.string() + " does not exist");
+}
+
+}  // namespace intent::cli

@@ -1,0 +1,34 @@
+#pragma once
+// The task a verb works on: a world (whose MDP is built from the scene) or a
+// user-supplied tabular MDP.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "worlds/grid_world.hpp"
+#include "worlds/mdp.hpp"
+
+namespace intent::cli {
+
+struct TaskInput {
+  std::string world_path;
+  std::string mdp_path;
+
+  /// Adds --world and --mdp (exactly one required) to `verb`.
+  void add_options(CLI::App& verb);
+  /// Reads and validates the chosen file. Throws intent::Error naming it.
+  void load();
+  /// The file the task came from, for messages.
+  const std::string& source() const { return world_path.empty() ? mdp_path : world_path; }
+
+  worlds::TabularMdp mdp;
+  std::optional<worlds::GridScene> scene;  // when given a world
+};
+
+/// Throws intent::Error for `option` unless its parent directory exists, so a
+/// long job fails before it starts rather than when it writes.
+void check_output_path(const std::string& path, const std::string& option);
+
+}  // namespace intent::cli

@@ -1,0 +1,166 @@
+// intent bench: benchmark tables (DESIGN §9). Figures are measured in the same
+// run; each size runs in its own child process so that its peak memory is its own.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/dense_soft_bellman.hpp"
+#include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "irl/maxent.hpp"
+#include "worlds/reference_grid.hpp"
+
+namespace intent::cli {
+namespace {
+
+struct SolverRow {
+  int n = 0;
+  long states = 0;
+  double grad_ms = 0, hvp_ms = 0, dense_ms = -1, updates_per_s = 0, peak_mb = 0;
+};
+
+double peak_rss_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+// Median wall time of `f` in ms over `repeat` runs (or enough to fill ~0.5 s, at least 3, when repeat == 0).
+double median_ms(const std::function<void()>& f, int repeat) {
+  std::vector<double> times;
+  double total = 0.0;
+  while (repeat > 0 ? static_cast<int>(times.size()) < repeat : (times.size() < 3 || (total < 500.0 && times.size() < 50))) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    times.push_back(ms);
+    total += ms;
+  }
+  std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+  return times[times.size() / 2];
+}
+
+SolverRow measure_solver(int n, int horizon, int repeat, int threads) {
+  const worlds::TabularMdp mdp = worlds::reference_gridworld(n, horizon, 0);
+  irl::DemoStatistics demos;  // μ_D = 0: the gradient costs the same for any demonstrations
+  demos.start = mdp.start;
+  demos.visitation = Eigen::VectorXd::Zero(mdp.n_states);
+  irl::SolverOptions options;
+  options.threads = threads;
+  irl::MaxEntObjective objective(mdp, {demos}, options);
+  Eigen::VectorXd gradient(mdp.n_states);
+  Rng rng(1);
+  Eigen::VectorXd tangent(mdp.n_states);
+  for (int s = 0; s < mdp.n_states; ++s) tangent[s] = rng.normal();
+
+  SolverRow row;
+  row.n = n;
+  row.states = mdp.n_states;
+  objective.evaluate(mdp.reward, &gradient);  // warm-up: first touch of every array
+  row.grad_ms = median_ms([&] { objective.evaluate(mdp.reward, &gradient); }, repeat);
+  objective.hvp(tangent);
+  row.hvp_ms = median_ms([&] { objective.hvp(tangent); }, repeat);
+  row.updates_per_s = static_cast<double>(mdp.n_states) * mdp.n_actions * mdp.horizon / (row.grad_ms * 1e-3);
+  if (mdp.n_states <= 1024) {  // dense matrices beyond this take gigabytes
+    const bench::DenseSoftBellman dense(mdp);
+    row.dense_ms = median_ms([&] { dense.visitation(mdp.reward, mdp.start); }, std::min(repeat > 0 ? repeat : 3, 3));
+  }
+  row.peak_mb = peak_rss_mb();
+  return row;
+}
+
+// Runs measure_solver in a child so that peak memory is per size; inline if fork fails.
+SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
+  int fds[2];
+  if (::pipe(fds) != 0) return measure_solver(n, horizon, repeat, threads);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    return measure_solver(n, horizon, repeat, threads);
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    const SolverRow r = measure_solver(n, horizon, repeat, threads);
+    char buf[256];
+    const int len = std::snprintf(buf, sizeof buf, "%d %ld %.17g %.17g %.17g %.17g %.17g\n", r.n, r.states, r.grad_ms,
+                                  r.hvp_ms, r.dense_ms, r.updates_per_s, r.peak_mb);
+    if (::write(fds[1], buf, static_cast<std::size_t>(len)) != len) ::_exit(1);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string text;
+  char buf[256];
+  ssize_t got;
+  while ((got = ::read(fds[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(got));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  SolverRow r;
+  std::istringstream in(text);
+  if (!(in >> r.n >> r.states >> r.grad_ms >> r.hvp_ms >> r.dense_ms >> r.updates_per_s >> r.peak_mb))
+    throw Error("", "bench", "the measurement for N=" + std::to_string(n) + " failed (out of memory?)");
+  return r;
+}
+
+void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, int threads) {
+  std::printf("Soft value iteration + visitation (one MaxEnt gradient) and its exact HVP\n");
+  std::printf("reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
+              "%d thread%s\n\n", horizon, threads, threads == 1 ? "" : "s");
+  std::printf("| %5s | %8s | %10s | %10s | %8s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms", "HVP ms",
+              "HVP/grad", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
+  std::printf("|------:|---------:|-----------:|-----------:|---------:|-------------:|-----------:|---------------:|---------:|\n");
+  for (int n : sizes) {
+    const SolverRow r = measure_in_child(n, horizon, repeat, threads);
+    char dense[32] = "-", ratio[32] = "-";
+    if (r.dense_ms >= 0) {
+      std::snprintf(dense, sizeof dense, "%.2f", r.dense_ms);
+      std::snprintf(ratio, sizeof ratio, "%.0fx", r.dense_ms / r.grad_ms);
+    }
+    std::printf("| %5d | %8ld | %10.3f | %10.3f | %7.2fx | %12s | %10s | %14.3g | %8.1f |\n", r.n, r.states, r.grad_ms,
+                r.hvp_ms, r.hvp_ms / r.grad_ms, dense, ratio, r.updates_per_s, r.peak_mb);
+    std::fflush(stdout);
+  }
+  std::printf("\ndense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
+              "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
+}
+
+}  // namespace
+
+void add_bench_verb(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print comparison tables");
+  bench->require_subcommand(1);
+  struct SolverArgs {
+    std::vector<int> sizes{16, 32, 64, 128, 256, 512};
+    int horizon = 64;
+    int repeat = 0;
+    int threads = 1;
+  };
+  auto args = std::make_shared<SolverArgs>();
+  CLI::App* solver = bench->add_subcommand("solver", "Soft-Bellman solver: ms per gradient and per HVP, memory");
+  solver->add_option("--sizes", args->sizes, "Grid sizes N, comma-separated")->delimiter(',')->capture_default_str();
+  solver->add_option("--horizon", args->horizon, "Horizon")->check(CLI::Range(1, 100000))->capture_default_str();
+  solver->add_option("--repeat", args->repeat, "Timed runs per figure (0: enough for ~0.5 s, at least 3)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  solver->add_option("--threads", args->threads, "Solver threads")->check(CLI::Range(1, 256))->capture_default_str();
+  solver->callback([args] {
+    for (int n : args->sizes)
+      if (n < 2 || n > 8192) throw Error("", "--sizes", "expected grid sizes in [2, 8192], got " + std::to_string(n));
+    run_solver_bench(args->sizes, args->horizon, args->repeat, args->threads);
+  });
+}
+
+}  // namespace intent::cli

@@ -1,0 +1,40 @@
+// intent world: make a world (scene, task, true reward) from a seed.
+
+#include <memory>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "worlds/grid_world.hpp"
+#include "worlds/png.hpp"
+#include "worlds/render_grid.hpp"
+#include "worlds/world_io.hpp"
+
+namespace intent::cli {
+
+void add_world_verb(CLI::App& app) {
+  struct Args {
+    std::string family = "grid";
+    worlds::GridWorldConfig config;
+    std::string out, png;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = app.add_subcommand("world", "Make a world: a scene with a task and its true reward");
+  verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid"}))->capture_default_str();
+  verb->add_option("--size", args->config.size, "Grid size N (N x N cells)")->capture_default_str();
+  verb->add_option("--seed", args->config.seed, "Random seed: same seed, same world")->capture_default_str();
+  verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")->capture_default_str();
+  verb->add_option("--horizon", args->config.horizon, "Horizon T (0: 2N)")->capture_default_str();
+  verb->add_option("--discount", args->config.discount, "Discount in (0, 1]")->capture_default_str();
+  verb->add_option("--object-types", args->config.n_object_types, "Number of object types")->capture_default_str();
+  verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
+  verb->add_option("--png", args->png, "Also write a picture of the world");
+  verb->callback([args] {
+    check_output_path(args->out, "--out");
+    check_output_path(args->png, "--png");
+    const worlds::GridScene scene = worlds::generate_grid_world(args->config);
+    worlds::write_world(args->out, scene);
+    if (!args->png.empty()) worlds::write_png(args->png, worlds::render_scene(scene));
+  });
+}
+
+}  // namespace intent::cli

@@ -1,0 +1,15 @@
+#pragma once
+// Each verb of `intent` registers itself on the app; its callback throws
+// intent::Error for bad input, which main() turns into one line and exit 2.
+
+#include <CLI/CLI.hpp>
+
+namespace intent::cli {
+
+void add_world_verb(CLI::App& app);
+void add_demos_verb(CLI::App& app);
+void add_infer_verb(CLI::App& app);
+void add_score_verb(CLI::App& app);
+void add_bench_verb(CLI::App& app);
+
+}  // namespace intent::cli

@@ -1,0 +1,22 @@
+#include "common/error.hpp"
+
+#include <utility>
+
+namespace intent {
+namespace {
+
+std::string compose(const std::string& file, const std::string& field, const std::string& message) {
+  std::string out;
+  if (!file.empty()) out += file + ": ";
+  if (!field.empty()) out += "field '" + field + "': ";
+  return out + message;
+}
+
+}  // namespace
+
+Error::Error(const std::string& message) : std::runtime_error(message) {}
+
+Error::Error(std::string file, std::string field, const std::string& message)
+    : std::runtime_error(compose(file, field, message)), file_(std::move(file)), field_(std::move(field)) {}
+
+}  // namespace intent

@@ -1,0 +1,10 @@
+add_library(intent_irl
+  sweep_kernels.cpp
+  soft_bellman.cpp
+  maxent.cpp
+  hard_bellman.cpp
+  metrics.cpp
+  experts.cpp
+  lbfgs.cpp
+  maxent_irl.cpp)
+target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX)

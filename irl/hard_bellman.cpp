@@ -1,0 +1,61 @@
+#include "irl/hard_bellman.hpp"
+
+#include <limits>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace intent::irl {
+namespace {
+
+void check_reward(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward) {
+  if (reward.size() != mdp.n_states)
+    throw Error("", "reward", "expected " + std::to_string(mdp.n_states) + " values, got " + std::to_string(reward.size()));
+  if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
+}
+
+double expected_next(const worlds::SparseRows& P, int row, const double* v) {
+  double sum = 0.0;
+  for (std::int64_t k = P.row_ptr[row]; k < P.row_ptr[row + 1]; ++k) sum += P.value[k] * v[P.col[k]];
+  return sum;
+}
+
+}  // namespace
+
+GreedyPolicy optimal_policy(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward) {
+  check_reward(mdp, reward);
+  const int S = mdp.n_states, A = mdp.n_actions, T = mdp.horizon;
+  GreedyPolicy policy{T, S, std::vector<int>(static_cast<std::size_t>(T) * S)};
+  Eigen::VectorXd next = Eigen::VectorXd::Zero(S), current(S);
+  for (int t = T - 1; t >= 0; --t) {
+    for (int s = 0; s < S; ++s) {
+      int best_a = 0;
+      double best = -std::numeric_limits<double>::infinity();
+      for (int a = 0; a < A; ++a) {
+        const double q = expected_next(mdp.transitions, mdp.row(s, a), next.data());
+        if (q > best) best = q, best_a = a;
+      }
+      current[s] = reward[s] + mdp.discount * best;
+      policy.actions[static_cast<std::size_t>(t) * S + s] = best_a;
+    }
+    std::swap(next, current);
+  }
+  return policy;
+}
+
+Eigen::MatrixXd policy_values(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& reward) {
+  check_reward(mdp, reward);
+  const int S = mdp.n_states, T = mdp.horizon;
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(S, T + 1);
+  for (int t = T - 1; t >= 0; --t)
+    for (int s = 0; s < S; ++s)
+      V(s, t) = reward[s] + mdp.discount * expected_next(mdp.transitions, mdp.row(s, policy.action(t, s)), V.col(t + 1).data());
+  return V;
+}
+
+double policy_return(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& reward,
+                     const Eigen::VectorXd& p0) {
+  return policy_values(mdp, policy, reward).col(0).dot(p0);
+}
+
+}  // namespace intent::irl

@@ -1,0 +1,40 @@
+#pragma once
+// A small deterministic L-BFGS minimiser for the smooth convex IRL objectives.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace intent::irl {
+
+struct LbfgsOptions {
+  int max_iterations = 200;
+  int memory = 10;                    // correction pairs kept
+  double gradient_tolerance = 1e-6;   // stop when ||∇f||_∞ <= this
+  double loss_tolerance = 1e-12;      // stop when |Δf| <= this · max(1, |f|)
+  int max_line_search_steps = 40;
+};
+
+struct LbfgsResult {
+  Eigen::VectorXd x;
+  double loss = 0.0;
+  Eigen::VectorXd gradient;
+  int iterations = 0;
+  int evaluations = 0;
+  bool converged = false;   // a tolerance was met (not the iteration limit or a failed line search)
+  std::string stop_reason;
+  std::vector<double> loss_curve;  // f at the start and after each iteration
+};
+
+/// f(x, gradient) returns f(x) and writes ∇f(x) into *gradient.
+using SmoothObjective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)>;
+
+/// Minimises `f` from `x0` with L-BFGS and a backtracking (Armijo) line search.
+/// `on_iteration(iteration, loss)` is called after each iteration when given.
+/// Stopping on the iteration limit is an outcome reported in the result, not an error.
+LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
+                           const std::function<void(int, double)>& on_iteration = {});
+
+}  // namespace intent::irl

@@ -1,0 +1,310 @@
+#include "irl/soft_bellman.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "common/error.hpp"
+#include "irl/sweep_kernels.hpp"
+
+namespace intent::irl {
+namespace {
+
+// Values per tile: [A × tile] scratch stays in L1/L2 for the usual action counts.
+constexpr int kTileElements = 512;
+constexpr int kPropagateRows = 256;
+
+template <class Vec>
+void to_batch_innermost(const BatchMatrix& m, Vec& out) {
+  const Eigen::Index B = m.rows(), n = m.cols();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index b = 0; b < B; ++b) out[static_cast<std::size_t>(i * B + b)] = m(b, i);
+}
+
+template <class Vec>
+void from_batch_innermost(const Vec& in, BatchMatrix& m) {
+  const Eigen::Index B = m.rows(), n = m.cols();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index b = 0; b < B; ++b) m(b, i) = in[static_cast<std::size_t>(i * B + b)];
+}
+
+void check_shape(const BatchMatrix& m, int rows, int cols, const char* what) {
+  if (m.rows() != rows || m.cols() != cols)
+    throw Error("", what, "expected a " + std::to_string(rows) + " x " + std::to_string(cols) + " matrix, got " +
+                              std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
+}
+
+int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+}  // namespace
+
+SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const SolverOptions& options)
+    : mdp_(mdp),
+      P_(mdp.transitions),
+      PT_(mdp.transitions.transposed()),
+      S_(mdp.n_states),
+      A_(mdp.n_actions),
+      T_(mdp.horizon),
+      B_(options.batch),
+      R_(options.reward == RewardKind::State ? mdp.n_states : mdp.n_states * mdp.n_actions),
+      threads_(options.threads),
+      gamma_(mdp.discount) {
+  if (B_ < 1) throw std::invalid_argument("SoftBellmanSolver: batch must be >= 1");
+  if (threads_ < 1) throw std::invalid_argument("SoftBellmanSolver: threads must be >= 1");
+  tile_states_ = std::max(1, kTileElements / B_);
+  n_tiles_ = (S_ + tile_states_ - 1) / tile_states_;
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t ASB = SB * A_;
+  cache_policy_ = static_cast<double>(T_) * ASB * sizeof(double) <= static_cast<double>(options.policy_cache_bytes);
+  const std::size_t tile = static_cast<std::size_t>(A_) * tile_states_ * B_;
+  scratch_.resize(threads_);
+  for (TileScratch& s : scratch_) {
+    s.q.resize(tile);
+    s.pi.resize(tile);
+  }
+  r_.resize(static_cast<std::size_t>(R_) * B_);
+  start_.resize(SB);
+  V_.resize((static_cast<std::size_t>(T_) + 1) * SB);
+  if (cache_policy_) pi_.resize(static_cast<std::size_t>(T_) * ASB);
+  d_.resize(SB);
+  d_next_.resize(SB);
+  w_.resize(ASB);
+  mu_.resize(static_cast<std::size_t>(R_) * B_);
+  start_value_.resize(B_);
+  visitation_.resize(B_, R_);
+}
+
+template <class F>
+void SoftBellmanSolver::for_each_tile(F&& f) {
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (int tile = 0; tile < n_tiles_; ++tile) {
+    const int s0 = tile * tile_states_;
+    f(s0, std::min(S_, s0 + tile_states_), scratch_[thread_id()]);
+  }
+}
+
+void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
+  const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+  // Row a·S + s takes its reward from row s (state rewards) or a·S + s (state-action): base row = row mod R.
+  for (int a = 0; a < A_; ++a)
+    P_.gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
+}
+
+const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  if (cache_policy_) {
+    *stride = SB;
+    return pi_.data() + t * SB * A_ + static_cast<std::size_t>(s0) * B_;
+  }
+  const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+  tile_action_values(r_.data(), V_.data() + (t + 1) * SB, s0, s1, scratch.q.data());
+  detail::policy_from_values(scratch.q.data(), V_.data() + t * SB + static_cast<std::size_t>(s0) * B_, A_, len,
+                             scratch.pi.data());
+  *stride = len;
+  return scratch.pi.data();
+}
+
+void SoftBellmanSolver::propagate(const double* w, int width, double* d_next) const {
+  const int blocks = (S_ + kPropagateRows - 1) / kPropagateRows;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (int block = 0; block < blocks; ++block) {
+    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+    PT_.gather(w, width, 1.0, nullptr, 1, begin, end, d_next + static_cast<std::size_t>(begin) * width);
+  }
+}
+
+void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& start) {
+  check_shape(rewards, B_, R_, "reward");
+  check_shape(start, B_, S_, "start");
+  if (!rewards.allFinite()) {
+    for (int b = 0; b < B_; ++b)
+      for (int i = 0; i < R_; ++i)
+        if (!std::isfinite(rewards(b, i)))
+          throw Error("", "reward", "value " + std::to_string(i) + (B_ > 1 ? " of batch item " + std::to_string(b) : "") +
+                                        " is not finite");
+  }
+  to_batch_innermost(rewards, r_);
+  to_batch_innermost(start, start_);
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t ASB = SB * A_;
+
+  // Backward: soft value iteration from V_T = 0, a tile of states at a time.
+  std::fill(V_.begin() + T_ * SB, V_.end(), 0.0);
+  for (int t = T_ - 1; t >= 0; --t) {
+    for_each_tile([&](int s0, int s1, TileScratch& scratch) {
+      const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+      const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+      tile_action_values(r_.data(), V_.data() + (t + 1) * SB, s0, s1, scratch.q.data());
+      double* pi = cache_policy_ ? pi_.data() + t * ASB + offset : scratch.pi.data();
+      detail::softmax_over_actions(scratch.q.data(), len, A_, len, V_.data() + t * SB + offset, pi,
+                                   cache_policy_ ? SB : len);
+    });
+  }
+  for (int b = 0; b < B_; ++b) {
+    double v = 0.0;
+    for (int s = 0; s < S_; ++s) v += start_[s * B_ + b] * V_[s * B_ + b];
+    start_value_[b] = v;
+  }
+
+  // Forward: W_t = D_t ⊙ π_t per tile, then D_{t+1} = P^T W_t; μ accumulates on the way.
+  std::copy(start_.begin(), start_.end(), d_.begin());
+  std::fill(mu_.begin(), mu_.end(), 0.0);
+  const bool state_reward = R_ == S_;
+  double discount = 1.0;
+  for (int t = 0; t < T_; ++t) {
+    for_each_tile([&](int s0, int s1, TileScratch& scratch) {
+      std::size_t stride;
+      const double* pi = tile_policy(t, s0, s1, scratch, &stride);
+      const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+      const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+      const double* d = d_.data() + offset;
+      for (int a = 0; a < A_; ++a) {
+        double* w = w_.data() + a * SB + offset;
+        for (std::size_t i = 0; i < len; ++i) w[i] = d[i] * pi[a * stride + i];
+        if (!state_reward)
+          for (std::size_t i = 0; i < len; ++i) mu_[a * SB + offset + i] += discount * w[i];
+      }
+      if (state_reward)
+        for (std::size_t i = 0; i < len; ++i) mu_[offset + i] += discount * d[i];
+    });
+    if (t + 1 < T_) {
+      propagate(w_.data(), B_, d_next_.data());
+      std::swap(d_, d_next_);
+    }
+    discount *= gamma_;
+  }
+  from_batch_innermost(mu_, visitation_);
+  solved_ = true;
+}
+
+double SoftBellmanSolver::log_policy(int b, int t, int s, int a) const {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const int row = mdp_.row(s, a);
+  const double* v_next = V_.data() + (t + 1) * SB;
+  double future = 0.0;
+  for (std::int64_t k = mdp_.transitions.row_ptr[row]; k < mdp_.transitions.row_ptr[row + 1]; ++k)
+    future += mdp_.transitions.value[k] * v_next[static_cast<std::size_t>(mdp_.transitions.col[k]) * B_ + b];
+  const double q = r_[static_cast<std::size_t>(R_ == S_ ? s : row) * B_ + b] + gamma_ * future;
+  return q - V_[t * SB + static_cast<std::size_t>(s) * B_ + b];
+}
+
+Eigen::MatrixXd SoftBellmanSolver::policy(int b, int t) const {
+  Eigen::MatrixXd pi(A_, S_);
+  for (int a = 0; a < A_; ++a)
+    for (int s = 0; s < S_; ++s) pi(a, s) = std::exp(log_policy(b, t, s, a));
+  return pi;
+}
+
+void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
+  if (!solved_) throw std::logic_error("SoftBellmanSolver::hvp called before solve");
+  check_shape(tangents, B_, R_, "tangent");
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t ASB = SB * A_;
+  if (v_.empty()) {
+    const std::size_t tile = static_cast<std::size_t>(A_) * tile_states_ * B_;
+    for (TileScratch& s : scratch_) {
+      s.dq.resize(tile);
+      s.dpi.resize(tile);
+    }
+    v_.resize(static_cast<std::size_t>(R_) * B_);
+    dV_.resize((static_cast<std::size_t>(T_) + 1) * SB);
+    if (cache_policy_) dpi_.resize(static_cast<std::size_t>(T_) * ASB);
+    dd2_.resize(2 * SB);
+    dd2_next_.resize(2 * SB);
+    w2_.resize(2 * ASB);
+    dmu_.resize(static_cast<std::size_t>(R_) * B_);
+  }
+  to_batch_innermost(tangents, v_);
+
+  // Backward tangent: dQ_t = v + γ P dV_{t+1},  dV_t = Σ_a π_t dQ_t,  dπ_t = π_t (dQ_t - dV_t).
+  std::fill(dV_.begin() + T_ * SB, dV_.end(), 0.0);
+  for (int t = T_ - 1; t >= 0; --t) {
+    for_each_tile([&](int s0, int s1, TileScratch& scratch) {
+      std::size_t stride;
+      const double* pi = tile_policy(t, s0, s1, scratch, &stride);
+      const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+      const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+      double* dq = scratch.dq.data();
+      tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
+      double* dv = dV_.data() + t * SB + offset;
+      std::fill(dv, dv + len, 0.0);
+      for (int a = 0; a < A_; ++a)
+        for (std::size_t i = 0; i < len; ++i) dv[i] += pi[a * stride + i] * dq[a * len + i];
+      if (cache_policy_) {
+        for (int a = 0; a < A_; ++a) {
+          double* dpi = dpi_.data() + t * ASB + a * SB + offset;
+          for (std::size_t i = 0; i < len; ++i) dpi[i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
+        }
+      }
+    });
+  }
+
+  // Forward: (D, dD) together, interleaved per state so one gather moves both:
+  // dD_{t+1} = P^T (dD_t ⊙ π_t + D_t ⊙ dπ_t).
+  const int B2 = 2 * B_;
+  for (int s = 0; s < S_; ++s)
+    for (int b = 0; b < B_; ++b) {
+      dd2_[s * B2 + b] = start_[s * B_ + b];
+      dd2_[s * B2 + B_ + b] = 0.0;
+    }
+  std::fill(dmu_.begin(), dmu_.end(), 0.0);
+  const bool state_reward = R_ == S_;
+  double discount = 1.0;
+  for (int t = 0; t < T_; ++t) {
+    for_each_tile([&](int s0, int s1, TileScratch& scratch) {
+      std::size_t stride, dstride;
+      const double* pi = tile_policy(t, s0, s1, scratch, &stride);
+      const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+      const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+      const double* dpi;
+      if (cache_policy_) {
+        dpi = dpi_.data() + t * ASB + offset;
+        dstride = SB;
+      } else {
+        double* dq = scratch.dq.data();
+        tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
+        const double* dv = dV_.data() + t * SB + offset;
+        for (int a = 0; a < A_; ++a)
+          for (std::size_t i = 0; i < len; ++i) scratch.dpi[a * len + i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
+        dpi = scratch.dpi.data();
+        dstride = len;
+      }
+      for (int a = 0; a < A_; ++a) {
+        for (int s = s0; s < s1; ++s) {
+          const std::size_t local = static_cast<std::size_t>(s - s0) * B_;
+          const double* dd = dd2_.data() + static_cast<std::size_t>(s) * B2;
+          double* w2 = w2_.data() + (static_cast<std::size_t>(a) * S_ + s) * B2;
+          for (int b = 0; b < B_; ++b) {
+            const double p = pi[a * stride + local + b];
+            w2[b] = dd[b] * p;
+            w2[B_ + b] = dd[B_ + b] * p + dd[b] * dpi[a * dstride + local + b];
+            if (!state_reward) dmu_[(static_cast<std::size_t>(a) * S_ + s) * B_ + b] += discount * w2[B_ + b];
+          }
+        }
+      }
+      if (state_reward)
+        for (int s = s0; s < s1; ++s)
+          for (int b = 0; b < B_; ++b) dmu_[s * B_ + b] += discount * dd2_[s * B2 + B_ + b];
+    });
+    if (t + 1 < T_) {
+      propagate(w2_.data(), B2, dd2_next_.data());
+      std::swap(dd2_, dd2_next_);
+    }
+    discount *= gamma_;
+  }
+  out->resize(B_, R_);
+  from_batch_innermost(dmu_, *out);
+}
+
+}  // namespace intent::irl

@@ -1,0 +1,127 @@
+#pragma once
+// Finite-horizon discounted soft value iteration, expected visitation, and the
+// exact Hessian-vector product of the MaxEnt IRL loss (DESIGN §2).
+//
+//   V_T = 0,  Q_t(s,a) = r(s[,a]) + γ Σ_s' P(s'|s,a) V_{t+1}(s'),  V_t = logsumexp_a Q_t
+//   π_t(a|s) = exp(Q_t(s,a) - V_t(s))
+//   D_0 = p0,  D_{t+1}(s') = Σ_{s,a} D_t(s) π_t(a|s) P(s'|s,a),  μ = Σ_{t<T} γ^t D_t
+//
+// Everything is computed in log space (rewards are never exponentiated), so
+// any finite reward gives finite values, policies and visitations.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/StdVector>
+
+#include "irl/sweep_kernels.hpp"
+#include "worlds/mdp.hpp"
+
+namespace intent::irl {
+
+/// Rewards on states, r ∈ R^S, or on state-action pairs, r ∈ R^{A·S} (index a·S + s).
+enum class RewardKind { State, StateAction };
+
+struct SolverOptions {
+  RewardKind reward = RewardKind::State;
+  /// B >= 1 rewards solved together in one sweep over the shared transitions.
+  int batch = 1;
+  /// OpenMP threads for the sweeps (>= 1). Results are bit-identical for any count.
+  int threads = 1;
+  /// The time-indexed policy π_t (T·A·S·B doubles) is stored when it fits in
+  /// this many bytes, and otherwise recomputed from the stored V on the forward
+  /// pass (one more sparse sweep, far less memory).
+  std::size_t policy_cache_bytes = std::size_t{256} << 20;
+};
+
+/// One row per batch item: [B × n], row-major.
+using BatchMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// The soft-Bellman solver for one MDP. Construction allocates every array the
+/// sweeps use; solve() and hvp() allocate nothing (hvp's tangent arrays are
+/// allocated on its first call). Not thread-safe: one solver per thread.
+class SoftBellmanSolver {
+ public:
+  /// Keeps a reference to `mdp` (which must be valid, see worlds::validate_mdp,
+  /// and outlive the solver). Throws std::invalid_argument for batch < 1 or threads < 1.
+  explicit SoftBellmanSolver(const worlds::TabularMdp& mdp, const SolverOptions& options = {});
+
+  int batch() const { return B_; }
+  int n_states() const { return S_; }
+  int n_actions() const { return A_; }
+  int horizon() const { return T_; }
+  /// S for state rewards, A·S for state-action rewards.
+  int reward_size() const { return R_; }
+  const worlds::TabularMdp& mdp() const { return mdp_; }
+
+  /// Runs the backward and forward passes for `rewards` [B × R] from start
+  /// distributions `start` [B × S] (each row non-negative, summing to 1).
+  /// Throws intent::Error when a shape is wrong or a reward is NaN or infinite.
+  void solve(const BatchMatrix& rewards, const BatchMatrix& start);
+
+  /// [B]: Σ_s start(s) V_0(s), the log-partition term of the MaxEnt loss.
+  const Eigen::VectorXd& start_value() const { return start_value_; }
+  /// [B × R]: μ, the discounted expected visitation of states (or state-action pairs).
+  const BatchMatrix& visitation() const { return visitation_; }
+  /// V_t(s) of batch item b, t in [0, T].
+  double value(int b, int t, int s) const { return V_[(static_cast<std::size_t>(t) * S_ + s) * B_ + b]; }
+  /// log π_t(a|s) of batch item b, t in [0, T), computed exactly as Q_t - V_t
+  /// (so it stays finite where π_t underflows to 0).
+  double log_policy(int b, int t, int s, int a) const;
+  /// π_t(a|s) of batch item b for all states and actions: [A × S], (a, s).
+  Eigen::MatrixXd policy(int b, int t) const;
+
+  /// H·v = d/dε μ(r + ε v), exactly (forward-mode through both passes), for
+  /// each batch item at the rewards and starts of the last solve():
+  /// `tangents` [B × R] → `out` [B × R]. Throws std::logic_error before any solve().
+  void hvp(const BatchMatrix& tangents, BatchMatrix* out);
+
+ private:
+  using Buffer = std::vector<double, Eigen::aligned_allocator<double>>;
+  // Per-thread tile scratch, [A × tile] each.
+  struct TileScratch {
+    Buffer q, pi, dq, dpi;
+  };
+  // Runs f(s0, s1, scratch) for every tile [s0, s1) of states, over the threads.
+  // Tiles do not depend on the thread count, so neither do the results.
+  template <class F>
+  void for_each_tile(F&& f);
+  // Q_t (or dQ_t, given tangents and dV) on states [s0, s1), all actions: [A × len].
+  void tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const;
+  // π_t on a tile: the stored one (stride S·B) or recomputed into scratch (stride len).
+  const double* tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const;
+  // D_{t+1} = P^T w, for `width` interleaved columns.
+  void propagate(const double* w, int width, double* d_next) const;
+
+  const worlds::TabularMdp& mdp_;
+  detail::SweepMatrix P_;   // P: row a·S + s lists (s', P(s'|s,a))
+  detail::SweepMatrix PT_;  // P^T: row s' lists (a·S + s, P(s'|s,a))
+  int S_, A_, T_, B_, R_, threads_;
+  double gamma_;
+  int tile_states_;
+  int n_tiles_;
+  bool cache_policy_;
+  bool solved_ = false;
+  std::vector<TileScratch> scratch_;  // one per thread
+
+  Buffer r_;        // [R × B]
+  Buffer start_;    // [S × B]
+  Buffer V_;        // [(T+1) × S × B]
+  Buffer pi_;       // [T × A × S × B] when cached
+  Buffer d_, d_next_;  // [S × B]
+  Buffer w_;        // [A × S × B]: D_t(s) π_t(a|s)
+  Buffer mu_;       // [R × B]
+  Eigen::VectorXd start_value_;
+  BatchMatrix visitation_;
+
+  // Tangent arrays for hvp(), allocated on first use.
+  Buffer v_;        // [R × B]
+  Buffer dV_;       // [(T+1) × S × B]
+  Buffer dpi_;      // [T × A × S × B] when cached
+  Buffer dd2_, dd2_next_;  // [S × 2B]: (D_t, dD_t) interleaved per state
+  Buffer w2_;       // [A × S × 2B]: (W_t, dW_t)
+  Buffer dmu_;      // [R × B]
+};
+
+}  // namespace intent::irl

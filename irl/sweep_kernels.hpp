@@ -1,0 +1,55 @@
+#pragma once
+// The kernels every sweep of the soft-Bellman solver is made of: a batched
+// sparse gather over a range of rows, and a numerically stable softmax over
+// actions. Internal to irl/; single-threaded (the solver threads over tiles).
+//
+// Arrays are "batch-innermost": element (row, j) of a [rows × width] block is at
+// row * width + j, so a gather loads `width` contiguous values per nonzero and
+// a batch of rewards costs one pass over the sparse structure.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "worlds/mdp.hpp"
+
+namespace intent::irl::detail {
+
+/// A sparse matrix laid out for gathers. When the matrix is too large for the
+/// caches and has at most 256 distinct values (typical: a gridworld's
+/// transitions take a handful), each value is stored as a one-byte index into
+/// a table of them, which cuts the bytes read per nonzero from 12 to 5: large
+/// sweeps are bound by those reads.
+/// The values themselves are unchanged, so results are bit-identical either way.
+class SweepMatrix {
+ public:
+  explicit SweepMatrix(const worlds::SparseRows& m);
+
+  /// For rows i in [begin, end) and j < width:
+  ///   y[(i - begin) · width + j] = base(i mod base_rows, j) + scale · Σ_k value_k · x(col_k, j)
+  /// base may be null (then 0). Entries are summed in column order starting from 0.
+  void gather(const double* x, int width, double scale, const double* base, int base_rows, int begin, int end,
+              double* y) const;
+
+  int n_rows() const { return n_rows_; }
+  bool uses_value_table() const { return !index_.empty(); }
+
+ private:
+  int n_rows_;
+  std::vector<std::int64_t> row_ptr_;
+  std::vector<std::int32_t> col_;
+  std::vector<double> value_;         // when not tabled
+  std::vector<std::uint8_t> index_;   // when tabled
+  std::vector<double> table_;         // distinct values, when tabled
+};
+
+/// For n columns i of the A rows q[a·q_stride + i]:
+///   v[i] = log Σ_a exp(q[a·q_stride + i]),  pi[a·pi_stride + i] = exp(q[a·q_stride + i] - v[i]),
+/// without overflow for any finite q. pi may alias q when the strides agree.
+void softmax_over_actions(const double* q, std::size_t q_stride, int A, std::size_t n, double* v, double* pi,
+                          std::size_t pi_stride);
+
+/// pi[a·n + i] = exp(q[a·n + i] - v[i]): the policy from stored values.
+void policy_from_values(const double* q, const double* v, int A, std::size_t n, double* pi);
+
+}  // namespace intent::irl::detail

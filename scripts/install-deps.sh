@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs the Debian packages intent builds against, and only those that are
+# missing. Safe to run any number of times; a no-op once everything is there.
+#
+#   scripts/install-deps.sh          install what is missing
+#   scripts/install-deps.sh --check  exit 1 (listing them) if any are missing
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build ccache pkg-config
+  # numerics, images, formats, CLI, logging
+  libeigen3-dev libopencv-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  # collision checking and sampling-based planning (OMPL 1.5.2 needs boost + ode)
+  libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev
+  libboost-system-dev libboost-program-options-dev libode-dev
+  # trajectory optimisation
+  coinor-libipopt-dev
+  # learned models (LibTorch C++ API, CPU)
+  libtorch-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+if [[ "${1:-}" == "--check" ]]; then
+  echo "missing packages: ${missing[*]}" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

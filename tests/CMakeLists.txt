@@ -1,0 +1,11 @@
+include(GoogleTest)
+# One test binary per module.
+function(intent_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(worlds)
+add_subdirectory(irl)
+add_subdirectory(cli)

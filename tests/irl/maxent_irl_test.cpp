@@ -1,0 +1,130 @@
+// MaxEnt IRL that works: rewards inferred from demonstrations put the goal
+// where the demonstrations went, and the optimiser underneath converges.
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+
+#include "irl/experts.hpp"
+#include "irl/lbfgs.hpp"
+#include "irl/maxent_irl.hpp"
+#include "irl/metrics.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::irl {
+namespace {
+
+struct GridTaskFixture {
+  explicit GridTaskFixture(std::uint64_t seed, int demos = 16) {
+    worlds::GridWorldConfig config;
+    config.size = 8;
+    config.seed = seed;
+    scene = worlds::generate_grid_world(config);
+    mdp = worlds::grid_mdp(scene);
+    goals = worlds::goal_cells(scene);
+    obstacles = worlds::obstacle_cells(scene);
+    std::vector<char> excluded(mdp.n_states, 0);
+    for (int c : goals) excluded[c] = 1;
+    for (int c : obstacles) excluded[c] = 1;
+    for (int s = 0; s < mdp.n_states; ++s)
+      if (!excluded[s]) starts.push_back(s);
+    Rng rng(seed + 1000);
+    this->demos = sample_demonstrations(mdp, mdp.reward, ExpertKind::Optimal, demos, starts, rng);
+  }
+  worlds::GridScene scene;
+  worlds::TabularMdp mdp;
+  std::vector<int> goals, obstacles, starts;
+  worlds::Demonstrations demos;
+};
+
+class TabularIrlOnGrids : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(TabularIrlOnGrids, SixteenOptimalDemosRecoverTheTask) {
+  const GridTaskFixture task(GetParam());
+  IrlOptions options;
+  const IrlResult fit = maxent_irl(task.mdp, task.demos, options);
+  ASSERT_TRUE(fit.reward.allFinite());
+  const double evd = expected_value_difference(task.mdp, task.mdp.reward, fit.reward);
+  const double evd_zero = expected_value_difference(task.mdp, task.mdp.reward, Eigen::VectorXd::Zero(task.mdp.n_states));
+  EXPECT_GT(evd_zero, 0.0);
+  EXPECT_LT(evd, 0.1 * evd_zero) << "EVD " << evd << " vs zero reward " << evd_zero;
+  EXPECT_GE(success_rate(task.mdp, fit.reward, task.goals, task.obstacles), 0.9);
+  // The loss went down and the reward is highest where the demonstrations end.
+  EXPECT_LT(fit.loss_curve.back(), fit.loss_curve.front());
+  Eigen::Index best;
+  fit.reward.maxCoeff(&best);
+  EXPECT_EQ(static_cast<int>(best), task.goals[0]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, TabularIrlOnGrids, ::testing::Values(1, 2, 3));
+
+TEST(LinearIrl, RecoversTheSignPatternOfTheTrueWeights) {
+  const GridTaskFixture task(4, 32);
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  const IrlResult fit = maxent_irl(task.mdp, task.demos, options);
+  const worlds::GridTask& truth = *task.scene.task;
+  const int n_terrain = task.scene.n_terrain_types();
+  const Eigen::VectorXd& w = fit.parameters;
+  ASSERT_EQ(w.size(), n_terrain + task.scene.n_object_types);
+  // Objects are measured against an empty cell: the goal attracts, obstacles repel.
+  EXPECT_GT(w[n_terrain + truth.goal_type], 0.0);
+  EXPECT_LT(w[n_terrain + truth.obstacle_types[0]], 0.0);
+  EXPECT_LT(w[n_terrain + truth.obstacle_types[1]], 0.0);
+  for (int o = 0; o < task.scene.n_object_types; ++o) {
+    if (o != truth.goal_type) {
+      EXPECT_GT(w[n_terrain + truth.goal_type], w[n_terrain + o]);
+    }
+  }
+  // Terrain weights are identified only up to a constant: compare them with each other.
+  for (int t = 0; t < n_terrain; ++t) {
+    if (t != truth.preferred_terrain) {
+      EXPECT_GT(w[truth.preferred_terrain], w[t]) << "terrain " << t;
+    }
+  }
+}
+
+TEST(MaxEntIrl, RejectsLinearModelWithoutFeatures) {
+  GridTaskFixture task(5, 2);
+  task.mdp.features.resize(0, 0);
+  task.mdp.feature_names.clear();
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  EXPECT_THROW(maxent_irl(task.mdp, task.demos, options), Error);
+}
+
+TEST(Lbfgs, MinimisesRosenbrock) {
+  const SmoothObjective f = [](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    const double a = 1 - x[0], b = x[1] - x[0] * x[0];
+    g->resize(2);
+    (*g)[0] = -2 * a - 400 * x[0] * b;
+    (*g)[1] = 200 * b;
+    return a * a + 100 * b * b;
+  };
+  LbfgsOptions options;
+  options.max_iterations = 500;
+  options.gradient_tolerance = 1e-9;
+  options.loss_tolerance = 0;
+  const LbfgsResult result = minimize_lbfgs(f, Eigen::Vector2d(-1.2, 1.0), options);
+  EXPECT_TRUE(result.converged) << result.stop_reason;
+  EXPECT_NEAR(result.x[0], 1.0, 1e-6);
+  EXPECT_NEAR(result.x[1], 1.0, 1e-6);
+  EXPECT_TRUE(std::is_sorted(result.loss_curve.rbegin(), result.loss_curve.rend()));
+}
+
+TEST(Lbfgs, ReportsTheIterationLimitAsAnOutcome) {
+  const SmoothObjective f = [](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    *g = 2 * x;
+    return x.squaredNorm();
+  };
+  LbfgsOptions options;
+  options.max_iterations = 0;
+  const LbfgsResult result = minimize_lbfgs(f, Eigen::Vector3d(1, 2, 3), options);
+  EXPECT_FALSE(result.converged);
+  EXPECT_EQ(result.stop_reason, "iteration limit");
+}
+
+}  // namespace
+}  // namespace intent::irl

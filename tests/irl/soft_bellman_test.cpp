@@ -1,0 +1,305 @@
+// The soft-Bellman solver: hand-solved values, the exact gradient and HVP
+// against central finite differences (double), symmetry and PSD-ness of the
+// Hessian, batching, threading, the recompute path, and numerical safety.
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+
+#include "bench/dense_soft_bellman.hpp"
+#include "irl/maxent.hpp"
+#include "irl/soft_bellman.hpp"
+#include "tests/support/random_mdp.hpp"
+#include "worlds/reference_grid.hpp"
+
+namespace intent::irl {
+namespace {
+
+using testing::random_mdp;
+using testing::random_vector;
+
+// μ for one reward from the MDP's own start distribution.
+Eigen::VectorXd visitation(const worlds::TabularMdp& mdp, const Eigen::VectorXd& r, SolverOptions options = {}) {
+  SoftBellmanSolver solver(mdp, options);
+  solver.solve(r.transpose(), mdp.start.transpose());
+  return solver.visitation().row(0).transpose();
+}
+
+DemoStatistics some_demo_statistics(const worlds::TabularMdp& mdp, int R, std::uint64_t seed) {
+  DemoStatistics d;
+  d.start = mdp.start;
+  d.visitation = random_vector(R, seed).cwiseAbs();
+  d.count = 1;
+  return d;
+}
+
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / std::max(1e-12, std::max(a.norm(), b.norm()));
+}
+
+TEST(SoftBellman, TwoStateMdpSolvedByHand) {
+  // Action 0 stays, action 1 switches; T = 2, γ = 1, r = (0, 1), start in state 0.
+  worlds::TabularMdp mdp;
+  mdp.n_states = 2;
+  mdp.n_actions = 2;
+  mdp.horizon = 2;
+  mdp.discount = 1.0;
+  worlds::SparseRowsBuilder b(4, 2);
+  b.add(0, 1.0), b.end_row();  // (s0, stay)
+  b.add(1, 1.0), b.end_row();  // (s1, stay)
+  b.add(1, 1.0), b.end_row();  // (s0, switch)
+  b.add(0, 1.0), b.end_row();  // (s1, switch)
+  mdp.transitions = b.finish();
+  mdp.start = Eigen::Vector2d(1.0, 0.0);
+  worlds::validate_mdp(mdp, "test");
+
+  SoftBellmanSolver solver(mdp);
+  solver.solve(Eigen::RowVector2d(0.0, 1.0), mdp.start.transpose());
+  const double e = std::exp(1.0);
+  // V_1(s) = r(s) + log 2;  V_0(0) = log(e^{V_1(0)} + e^{V_1(1)}) = log 2 + log(1 + e).
+  EXPECT_NEAR(solver.value(0, 1, 0), std::log(2.0), 1e-14);
+  EXPECT_NEAR(solver.value(0, 1, 1), 1.0 + std::log(2.0), 1e-14);
+  EXPECT_NEAR(solver.value(0, 0, 0), std::log(2.0) + std::log(1.0 + e), 1e-14);
+  EXPECT_NEAR(solver.start_value()[0], std::log(2.0) + std::log(1.0 + e), 1e-14);
+  EXPECT_NEAR(std::exp(solver.log_policy(0, 0, 0, 1)), e / (1.0 + e), 1e-14);
+  EXPECT_NEAR(std::exp(solver.log_policy(0, 1, 0, 1)), 0.5, 1e-14);
+  // μ = D_0 + D_1 = (1, 0) + (1/(1+e), e/(1+e)).
+  EXPECT_NEAR(solver.visitation()(0, 0), 1.0 + 1.0 / (1.0 + e), 1e-14);
+  EXPECT_NEAR(solver.visitation()(0, 1), e / (1.0 + e), 1e-14);
+}
+
+class SoftBellmanDerivatives : public ::testing::TestWithParam<double> {};
+
+TEST_P(SoftBellmanDerivatives, VisitationSumsToDiscountedHorizon) {
+  const double gamma = GetParam();
+  const auto mdp = random_mdp(12, 3, 3, 9, gamma, 1);
+  const Eigen::VectorXd mu = visitation(mdp, random_vector(12, 2));
+  double expected = 0.0;
+  for (int t = 0; t < mdp.horizon; ++t) expected += std::pow(gamma, t);
+  EXPECT_NEAR(mu.sum(), expected, 1e-12);
+  EXPECT_TRUE((mu.array() >= 0).all());
+}
+
+TEST_P(SoftBellmanDerivatives, GradientMatchesCentralDifferences) {
+  const auto mdp = random_mdp(10, 3, 3, 8, GetParam(), 3);
+  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, 10, 4)});
+  const Eigen::VectorXd r = random_vector(10, 5);
+  Eigen::VectorXd gradient;
+  objective.evaluate(r, &gradient);
+  Eigen::VectorXd numeric(10);
+  const double h = 1e-5;
+  for (int i = 0; i < 10; ++i) {
+    Eigen::VectorXd up = r, down = r;
+    up[i] += h, down[i] -= h;
+    numeric[i] = (objective.evaluate(up, nullptr) - objective.evaluate(down, nullptr)) / (2 * h);
+  }
+  EXPECT_LT(relative_error(gradient, numeric), 1e-8) << gradient.transpose() << "\n" << numeric.transpose();
+}
+
+TEST_P(SoftBellmanDerivatives, HvpMatchesCentralDifferencesOfVisitation) {
+  const auto mdp = random_mdp(10, 3, 3, 8, GetParam(), 6);
+  const Eigen::VectorXd r = random_vector(10, 7), v = random_vector(10, 8);
+  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, 10, 9)});
+  objective.evaluate(r, nullptr);
+  const Eigen::VectorXd hv = objective.hvp(v);
+  const double h = 1e-5;
+  // μ from the demonstrations' start distribution, which is what the objective uses.
+  auto mu = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd g;
+    objective.evaluate(x, &g);
+    return Eigen::VectorXd(g + objective.demos()[0].visitation);
+  };
+  const Eigen::VectorXd numeric = (mu(r + h * v) - mu(r - h * v)) / (2 * h);
+  EXPECT_LT(relative_error(hv, numeric), 1e-8) << hv.transpose() << "\n" << numeric.transpose();
+}
+
+TEST_P(SoftBellmanDerivatives, HessianIsSymmetricPositiveSemiDefinite) {
+  const int S = 9;
+  const auto mdp = random_mdp(S, 4, 2, 7, GetParam(), 10);
+  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, S, 11)});
+  objective.evaluate(random_vector(S, 12, 2.0), nullptr);
+  Eigen::MatrixXd H(S, S);
+  for (int i = 0; i < S; ++i) H.col(i) = objective.hvp(Eigen::VectorXd::Unit(S, i));
+  EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));
+  EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-12);
+  // Adding a constant to every state's reward changes nothing: H·1 = 0.
+  EXPECT_LT((H * Eigen::VectorXd::Ones(S)).norm(), 1e-12);
+}
+
+TEST_P(SoftBellmanDerivatives, StateActionGradientAndHvpMatchCentralDifferences) {
+  const auto mdp = random_mdp(7, 3, 3, 6, GetParam(), 13);
+  const int R = 7 * 3;
+  SolverOptions options;
+  options.reward = RewardKind::StateAction;
+  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, R, 14)}, options);
+  const Eigen::VectorXd r = random_vector(R, 15), v = random_vector(R, 16);
+  Eigen::VectorXd gradient;
+  objective.evaluate(r, &gradient);
+  const Eigen::VectorXd hv = objective.hvp(v);
+  const double h = 1e-5;
+  Eigen::VectorXd numeric(R);
+  for (int i = 0; i < R; ++i) {
+    Eigen::VectorXd up = r, down = r;
+    up[i] += h, down[i] -= h;
+    numeric[i] = (objective.evaluate(up, nullptr) - objective.evaluate(down, nullptr)) / (2 * h);
+  }
+  EXPECT_LT(relative_error(gradient, numeric), 1e-8);
+  Eigen::VectorXd g_up, g_down;
+  objective.evaluate(r + h * v, &g_up);
+  objective.evaluate(r - h * v, &g_down);
+  EXPECT_LT(relative_error(hv, (g_up - g_down) / (2 * h)), 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Discounts, SoftBellmanDerivatives, ::testing::Values(0.9, 1.0));
+
+TEST(SoftBellman, BatchedEqualsUnbatched) {
+  const auto mdp = random_mdp(15, 4, 3, 10, 0.95, 17);
+  const int B = 3;
+  BatchMatrix rewards(B, 15), starts(B, 15), tangents(B, 15);
+  for (int b = 0; b < B; ++b) {
+    rewards.row(b) = random_vector(15, 20 + b).transpose();
+    tangents.row(b) = random_vector(15, 30 + b).transpose();
+    Eigen::VectorXd p = random_vector(15, 40 + b).cwiseAbs();
+    starts.row(b) = (p / p.sum()).transpose();
+  }
+  SolverOptions options;
+  options.batch = B;
+  SoftBellmanSolver batched(mdp, options);
+  batched.solve(rewards, starts);
+  BatchMatrix hv;
+  batched.hvp(tangents, &hv);
+  for (int b = 0; b < B; ++b) {
+    SoftBellmanSolver single(mdp);
+    single.solve(rewards.row(b), starts.row(b));
+    BatchMatrix hv1;
+    single.hvp(tangents.row(b), &hv1);
+    EXPECT_NEAR(batched.start_value()[b], single.start_value()[0], 1e-12);
+    EXPECT_LT(relative_error(batched.visitation().row(b).transpose(), single.visitation().row(0).transpose()), 1e-13);
+    EXPECT_LT(relative_error(hv.row(b).transpose(), hv1.row(0).transpose()), 1e-13);
+    EXPECT_NEAR(batched.log_policy(b, 3, 4, 2), single.log_policy(0, 3, 4, 2), 1e-12);
+  }
+}
+
+TEST(SoftBellman, ThreadCountDoesNotChangeResults) {
+  const auto mdp = worlds::reference_gridworld(24, 20);
+  const Eigen::VectorXd v = random_vector(mdp.n_states, 1);
+  SolverOptions one, two;
+  two.threads = 2;
+  SoftBellmanSolver a(mdp, one), b(mdp, two);
+  a.solve(mdp.reward.transpose(), mdp.start.transpose());
+  b.solve(mdp.reward.transpose(), mdp.start.transpose());
+  EXPECT_EQ(a.start_value()[0], b.start_value()[0]);
+  EXPECT_TRUE(a.visitation() == b.visitation());
+  BatchMatrix ha, hb;
+  a.hvp(v.transpose(), &ha);
+  b.hvp(v.transpose(), &hb);
+  EXPECT_TRUE(ha == hb);
+}
+
+TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
+  const auto mdp = random_mdp(20, 5, 4, 12, 0.97, 18);
+  const Eigen::VectorXd r = random_vector(20, 19), v = random_vector(20, 20);
+  SolverOptions stored, recomputed;
+  recomputed.policy_cache_bytes = 0;
+  SoftBellmanSolver a(mdp, stored), b(mdp, recomputed);
+  a.solve(r.transpose(), mdp.start.transpose());
+  b.solve(r.transpose(), mdp.start.transpose());
+  EXPECT_LT(relative_error(a.visitation().row(0).transpose(), b.visitation().row(0).transpose()), 1e-14);
+  BatchMatrix ha, hb;
+  a.hvp(v.transpose(), &ha);
+  b.hvp(v.transpose(), &hb);
+  EXPECT_LT(relative_error(ha.row(0).transpose(), hb.row(0).transpose()), 1e-13);
+}
+
+TEST(SoftBellman, AgreesWithDenseImplementation) {
+  const auto mdp = random_mdp(25, 4, 5, 15, 0.9, 21);
+  const Eigen::VectorXd r = random_vector(25, 22, 3.0);
+  const bench::DenseSoftBellman dense(mdp);
+  Eigen::VectorXd v0;
+  const Eigen::VectorXd mu_dense = dense.visitation(r, mdp.start, &v0);
+  SoftBellmanSolver solver(mdp);
+  solver.solve(r.transpose(), mdp.start.transpose());
+  EXPECT_LT(relative_error(solver.visitation().row(0).transpose(), mu_dense), 1e-12);
+  for (int s = 0; s < 25; ++s) EXPECT_NEAR(solver.value(0, 0, s), v0[s], 1e-11 * std::abs(v0[s]) + 1e-12);
+}
+
+TEST(SoftBellman, ExtremeRewardsStayFinite) {
+  // ±1e3 on a 32 x 32 grid with discount 1 and horizon 64: exponentiating
+  // rewards would overflow (e^1000); log space must not.
+  auto mdp = worlds::reference_gridworld(32, 64);
+  Eigen::VectorXd r(mdp.n_states);
+  for (int s = 0; s < mdp.n_states; ++s) r[s] = (s % 3 == 0) ? 1e3 : -1e3;
+  SoftBellmanSolver solver(mdp);
+  solver.solve(r.transpose(), mdp.start.transpose());
+  EXPECT_TRUE(std::isfinite(solver.start_value()[0]));
+  EXPECT_TRUE(solver.visitation().allFinite());
+  EXPECT_NEAR(solver.visitation().sum(), 64.0, 1e-9);
+  EXPECT_TRUE(std::isfinite(solver.log_policy(0, 0, 1, 2)));
+  BatchMatrix hv;
+  solver.hvp(random_vector(mdp.n_states, 3).transpose(), &hv);
+  EXPECT_TRUE(hv.allFinite());
+}
+
+TEST(SoftBellman, RejectsNonFiniteRewards) {
+  const auto mdp = random_mdp(5, 2, 2, 3, 1.0, 23);
+  SoftBellmanSolver solver(mdp);
+  Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(5);
+  r[2] = std::nan("");
+  EXPECT_THROW(solver.solve(r, mdp.start.transpose()), Error);
+  r[2] = INFINITY;
+  EXPECT_THROW(solver.solve(r, mdp.start.transpose()), Error);
+}
+
+TEST(SoftBellman, LossEqualsActionNllUnderDeterministicDynamics) {
+  // Deterministic random MDP (branching 1); demos of full length with every action.
+  const auto mdp = random_mdp(8, 3, 1, 6, 0.9, 24);
+  worlds::Demonstrations demos;
+  demos.n_states = 8;
+  demos.n_actions = 3;
+  Rng rng(25);
+  for (int k = 0; k < 4; ++k) {
+    worlds::Trajectory t;
+    int s = static_cast<int>(rng.below(8));
+    for (int i = 0; i < mdp.horizon; ++i) {
+      const int a = static_cast<int>(rng.below(3));
+      t.states.push_back(s);
+      t.actions.push_back(a);
+      s = mdp.transitions.col[mdp.transitions.row_ptr[mdp.row(s, a)]];
+    }
+    demos.trajectories.push_back(t);
+  }
+  MaxEntObjective objective(mdp, {demo_statistics(mdp, demos)});
+  const double loss = objective.evaluate(random_vector(8, 26), nullptr);
+  EXPECT_NEAR(loss, action_nll(objective.solver(), demos), 1e-11);
+}
+
+}  // namespace
+}  // namespace intent::irl
+
+namespace intent::irl {
+namespace {
+
+TEST(SweepMatrix, ValueTableGivesTheSameSumsAsPlainValues) {
+  // Large enough for the one-byte value table (a 256 x 256 grid's transitions).
+  const auto mdp = worlds::reference_gridworld(256, 2);
+  const detail::SweepMatrix P(mdp.transitions);
+  ASSERT_TRUE(P.uses_value_table());
+  const Eigen::VectorXd x = testing::random_vector(mdp.n_states, 1);
+  const int begin = 1000, end = 1200;
+  std::vector<double> y(end - begin);
+  P.gather(x.data(), 1, 0.5, nullptr, 1, begin, end, y.data());
+  const auto& m = mdp.transitions;
+  for (int i = begin; i < end; ++i) {
+    double acc = 0.0;
+    for (std::int64_t k = m.row_ptr[i]; k < m.row_ptr[i + 1]; ++k) acc += m.value[k] * x[m.col[k]];
+    EXPECT_EQ(y[i - begin], 0.5 * acc);
+  }
+  EXPECT_FALSE(detail::SweepMatrix(worlds::reference_gridworld(8, 2).transitions).uses_value_table());
+}
+
+}  // namespace
+}  // namespace intent::irl

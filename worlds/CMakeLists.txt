@@ -1,0 +1,12 @@
+add_library(intent_worlds
+  mdp.cpp
+  mdp_io.cpp
+  grid_world.cpp
+  world_io.cpp
+  demonstrations.cpp
+  reward_io.cpp
+  reference_grid.cpp
+  render_grid.cpp
+  png.cpp)
+target_link_libraries(intent_worlds PUBLIC intent_common Eigen3::Eigen ${OpenCV_LIBS})
+target_include_directories(intent_worlds PUBLIC ${OpenCV_INCLUDE_DIRS})

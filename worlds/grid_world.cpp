@@ -1,0 +1,223 @@
+#include "worlds/grid_world.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+
+namespace intent::worlds {
+
+const std::array<std::array<int, 2>, kGridActions>& grid_moves() {
+  static const std::array<std::array<int, 2>, kGridActions> moves{
+      {{0, 0}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}}};
+  return moves;
+}
+
+const std::vector<std::string>& grid_action_names() {
+  static const std::vector<std::string> names{"stay", "n", "ne", "e", "se", "s", "sw", "w", "nw"};
+  return names;
+}
+
+namespace {
+
+const char* const kTerrainNames[] = {"grass", "dirt", "sand", "gravel"};
+
+// Voronoi patches: each cell takes the terrain of its nearest seed point, which
+// gives contiguous regions rather than salt-and-pepper noise.
+std::vector<int> patchy_terrain(int n, int n_types, Rng& rng) {
+  const int n_seeds = std::max(3, n * n / 12);
+  std::vector<std::array<int, 3>> seeds(n_seeds);
+  for (int i = 0; i < n_seeds; ++i)
+    seeds[i] = {static_cast<int>(rng.below(n)), static_cast<int>(rng.below(n)),
+                i < n_types ? i : static_cast<int>(rng.below(n_types))};
+  std::vector<int> terrain(static_cast<std::size_t>(n) * n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      int best = 0;
+      int best_d = INT32_MAX;
+      for (int i = 0; i < n_seeds; ++i) {
+        const int d = (seeds[i][0] - r) * (seeds[i][0] - r) + (seeds[i][1] - c) * (seeds[i][1] - c);
+        if (d < best_d) best_d = d, best = i;
+      }
+      terrain[r * n + c] = seeds[best][2];
+    }
+  }
+  return terrain;
+}
+
+std::vector<int> cells_where(const GridScene& scene, bool (*pred)(const GridTask&, int)) {
+  std::vector<int> out;
+  if (!scene.task) return out;
+  for (int c = 0; c < scene.cells(); ++c)
+    if (scene.object[c] >= 0 && pred(*scene.task, scene.object[c])) out.push_back(c);
+  return out;
+}
+
+}  // namespace
+
+GridScene generate_grid_world(const GridWorldConfig& config) {
+  const int n = config.size;
+  if (n < 2 || n > 4096) throw Error("", "--size", "expected an integer in [2, 4096], got " + std::to_string(n));
+  if (config.n_terrain_types < 1 || config.n_terrain_types > 4)
+    throw Error("", "terrain types", "expected 1..4, got " + std::to_string(config.n_terrain_types));
+  if (config.n_object_types < 3)
+    throw Error("", "object types", "expected at least 3 (goal + two obstacles), got " + std::to_string(config.n_object_types));
+  if (!(config.slip >= 0.0 && config.slip < 1.0))
+    throw Error("", "--slip", "expected a number in [0, 1), got " + std::to_string(config.slip));
+  if (!(config.discount > 0.0 && config.discount <= 1.0))
+    throw Error("", "--discount", "expected a number in (0, 1], got " + std::to_string(config.discount));
+  if (config.horizon < 0) throw Error("", "--horizon", "expected an integer >= 1 (0 for 2N)");
+  const int per_type = config.obstacles_per_type > 0 ? config.obstacles_per_type : std::max(1, n * n / 20);
+  const int distractors =
+      config.distractors > 0 ? config.distractors : (config.n_object_types > 3 ? std::max(1, n * n / 32) : 0);
+  if (1 + 2 * per_type + distractors > n * n)
+    throw Error("", "--size", "a " + std::to_string(n) + "x" + std::to_string(n) + " grid cannot hold " +
+                                  std::to_string(1 + 2 * per_type + distractors) + " objects");
+
+  Rng rng(config.seed);
+  GridScene scene;
+  scene.family = "grid";
+  scene.seed = config.seed;
+  scene.size = n;
+  scene.terrain_names.assign(kTerrainNames, kTerrainNames + config.n_terrain_types);
+  scene.n_object_types = config.n_object_types;
+  scene.slip = config.slip;
+  scene.horizon = config.horizon > 0 ? config.horizon : 2 * n;
+  scene.discount = config.discount;
+
+  GridTask task;
+  std::vector<int> types(config.n_object_types);
+  std::iota(types.begin(), types.end(), 0);
+  rng.shuffle(types);
+  task.goal_type = types[0];
+  task.obstacle_types = {types[1], types[2]};
+  task.preferred_terrain = static_cast<int>(rng.below(config.n_terrain_types));
+  task.terrain_reward.assign(config.n_terrain_types, 0.0);
+  for (int t = 0, rank = 0; t < config.n_terrain_types; ++t)
+    if (t != task.preferred_terrain) task.terrain_reward[t] = -0.1 * ++rank;
+
+  scene.terrain = patchy_terrain(n, config.n_terrain_types, rng);
+  scene.object.assign(scene.cells(), -1);
+  std::vector<int> cells(scene.cells());
+  std::iota(cells.begin(), cells.end(), 0);
+  rng.shuffle(cells);
+  std::size_t next = 0;
+  scene.object[cells[next++]] = task.goal_type;
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < per_type; ++i) scene.object[cells[next++]] = task.obstacle_types[k];
+  for (int i = 0; i < distractors; ++i)
+    scene.object[cells[next++]] = types[3 + rng.below(config.n_object_types - 3)];
+  scene.task = task;
+  return scene;
+}
+
+std::vector<int> goal_cells(const GridScene& scene) {
+  return cells_where(scene, [](const GridTask& t, int type) { return type == t.goal_type; });
+}
+
+std::vector<int> obstacle_cells(const GridScene& scene) {
+  return cells_where(scene, [](const GridTask& t, int type) {
+    return type == t.obstacle_types[0] || type == t.obstacle_types[1];
+  });
+}
+
+Eigen::VectorXd true_reward(const GridScene& scene) {
+  if (!scene.task) throw Error("", "task", "the scene has no task, so it has no true reward");
+  const GridTask& task = *scene.task;
+  Eigen::VectorXd r(scene.cells());
+  for (int c = 0; c < scene.cells(); ++c) {
+    const int o = scene.object[c];
+    if (o == task.goal_type)
+      r[c] = task.goal_reward;
+    else if (o == task.obstacle_types[0] || o == task.obstacle_types[1])
+      r[c] = task.obstacle_reward;
+    else
+      r[c] = task.terrain_reward[scene.terrain[c]];
+  }
+  return r;
+}
+
+Eigen::MatrixXd cell_features(const GridScene& scene, std::vector<std::string>* names) {
+  const int T = scene.n_terrain_types();
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(scene.cells(), T + scene.n_object_types);
+  for (int c = 0; c < scene.cells(); ++c) {
+    f(c, scene.terrain[c]) = 1.0;
+    if (scene.object[c] >= 0) f(c, T + scene.object[c]) = 1.0;
+  }
+  if (names) {
+    names->clear();
+    for (const auto& t : scene.terrain_names) names->push_back("terrain:" + t);
+    for (int o = 0; o < scene.n_object_types; ++o) names->push_back("object:" + std::to_string(o));
+  }
+  return f;
+}
+
+TabularMdp grid_mdp(const GridScene& scene) {
+  const int n = scene.size;
+  const int S = scene.cells();
+  TabularMdp mdp;
+  mdp.n_states = S;
+  mdp.n_actions = kGridActions;
+  mdp.horizon = scene.horizon;
+  mdp.discount = scene.discount;
+  mdp.start = Eigen::VectorXd::Constant(S, 1.0 / S);
+  mdp.grid_rows = n;
+  mdp.grid_cols = n;
+  mdp.action_names = grid_action_names();
+  mdp.features = cell_features(scene, &mdp.feature_names);
+  if (scene.task) mdp.reward = true_reward(scene);
+
+  const auto& moves = grid_moves();
+  auto destination = [&](int s, int a) {
+    const int r = s / n + moves[a][0];
+    const int c = s % n + moves[a][1];
+    return (r < 0 || r >= n || c < 0 || c >= n) ? s : r * n + c;
+  };
+  const double p_other = scene.slip / (kGridActions - 1);
+  SparseRowsBuilder builder(S * kGridActions, S, static_cast<std::int64_t>(S) * kGridActions * (scene.slip > 0 ? 9 : 1));
+  for (int a = 0; a < kGridActions; ++a) {
+    for (int s = 0; s < S; ++s) {
+      for (int b = 0; b < kGridActions; ++b) {
+        const double p = (b == a) ? 1.0 - scene.slip : p_other;
+        if (p > 0.0) builder.add(destination(s, b), p);
+      }
+      builder.end_row();
+    }
+  }
+  mdp.transitions = builder.finish();
+  return mdp;
+}
+
+void validate_scene(const GridScene& scene, const std::string& file) {
+  const int n = scene.size;
+  if (n < 2 || n > 4096) throw Error(file, "size", "expected an integer in [2, 4096], got " + std::to_string(n));
+  if (scene.terrain_names.empty()) throw Error(file, "terrain_types", "expected at least one terrain type");
+  if (scene.terrain.size() != static_cast<std::size_t>(n) * n) throw Error(file, "terrain", "expected N*N cells");
+  for (int t : scene.terrain)
+    if (t < 0 || t >= scene.n_terrain_types()) throw Error(file, "terrain", "terrain type " + std::to_string(t) + " does not exist");
+  if (scene.object.size() != static_cast<std::size_t>(n) * n) throw Error(file, "objects", "expected N*N cells");
+  if (!(scene.slip >= 0.0 && scene.slip < 1.0)) throw Error(file, "slip", "expected a number in [0, 1)");
+  if (scene.horizon < 1) throw Error(file, "horizon", "expected an integer >= 1");
+  if (!(scene.discount > 0.0 && scene.discount <= 1.0)) throw Error(file, "discount", "expected a number in (0, 1]");
+  if (!scene.task) return;
+  const GridTask& task = *scene.task;
+  auto check_type = [&](int type, const std::string& field) {
+    if (type < 0 || type >= scene.n_object_types)
+      throw Error(file, field, "expected an object type in [0, " + std::to_string(scene.n_object_types - 1) + "], got " +
+                                   std::to_string(type));
+  };
+  check_type(task.goal_type, "task.goal");
+  check_type(task.obstacle_types[0], "task.obstacles[0]");
+  check_type(task.obstacle_types[1], "task.obstacles[1]");
+  if (task.goal_type == task.obstacle_types[0] || task.goal_type == task.obstacle_types[1])
+    throw Error(file, "task.obstacles", "the goal type cannot also be an obstacle");
+  if (task.terrain_reward.size() != scene.terrain_names.size())
+    throw Error(file, "task.terrain_reward", "expected one value per terrain type");
+  if (task.preferred_terrain < 0 || task.preferred_terrain >= scene.n_terrain_types())
+    throw Error(file, "task.preferred_terrain", "terrain type does not exist");
+  if (goal_cells(scene).empty())
+    throw Error(file, "task.goal", "no object of the goal type " + std::to_string(task.goal_type) + " is placed in the scene");
+}
+
+}  // namespace intent::worlds

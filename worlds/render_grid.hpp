@@ -1,0 +1,30 @@
+#pragma once
+// Pictures of grid scenes for people: the world, demonstrations drawn on it,
+// and reward maps. 8-bit BGR images, `cell_px` pixels per cell.
+
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "worlds/demonstrations.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::worlds {
+
+/// The scene: terrain colours, objects as numbered shapes, the goal ringed in
+/// gold and obstacles in red when the task is known, and a caption below.
+cv::Mat render_scene(const GridScene& scene, int cell_px = 48);
+
+/// Draws each trajectory of `demos` (states of a grid with `grid_cols`
+/// columns) as a coloured polyline through cell centres of an image made by
+/// render_scene or render_reward with the same `cell_px`: start dot, end ring.
+void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int grid_cols, int cell_px = 48);
+
+/// A heat map of `values` laid out as rows × cols cells (viridis, with a colour
+/// bar and its range), the scene's goal and obstacle cells outlined when
+/// `scene` is given, and `title` above. Throws intent::Error if the sizes disagree.
+cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const GridScene* scene,
+                      const std::string& title, int cell_px = 48);
+
+}  // namespace intent::worlds

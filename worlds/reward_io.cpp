@@ -1,0 +1,58 @@
+#include "worlds/reward_io.hpp"
+
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+
+namespace intent::worlds {
+
+RewardFile reward_from_json(const nlohmann::json& document, const std::string& file) {
+  const JsonField root(document, file, "");
+  root.expect_format("intent.reward", 1);
+  RewardFile reward;
+  reward.model = root.at("model").string();
+  const int S = static_cast<int>(root.at("n_states").integer(1, INT32_MAX));
+  const std::vector<double> values = root.at("values").numbers(S);
+  reward.values = Eigen::Map<const Eigen::VectorXd>(values.data(), S);
+  if (root.has("grid")) {
+    const auto grid = root.at("grid").integers(1, INT32_MAX, 2);
+    if (grid[0] * grid[1] != S) root.at("grid").fail("[rows, cols] with rows * cols == n_states (" + std::to_string(S) + ")");
+    reward.grid_rows = static_cast<int>(grid[0]);
+    reward.grid_cols = static_cast<int>(grid[1]);
+  }
+  if (root.has("weights")) {
+    const std::vector<double> w = root.at("weights").numbers();
+    reward.weights = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
+    if (root.has("feature_names")) {
+      const JsonField names = root.at("feature_names");
+      names.expect_array_size(w.size());
+      for (std::size_t i = 0; i < w.size(); ++i) reward.feature_names.push_back(names.at(i).string());
+    }
+  }
+  if (root.has("info")) {
+    if (!root.at("info").json().is_object()) root.at("info").fail("an object");
+    reward.info = root.at("info").json();
+  }
+  return reward;
+}
+
+RewardFile read_reward(const std::string& path) { return reward_from_json(read_json_file(path), path); }
+
+nlohmann::json reward_to_json(const RewardFile& reward) {
+  nlohmann::json j;
+  j["format"] = "intent.reward";
+  j["version"] = 1;
+  j["model"] = reward.model;
+  j["n_states"] = reward.values.size();
+  j["values"] = std::vector<double>(reward.values.data(), reward.values.data() + reward.values.size());
+  if (reward.grid_rows > 0) j["grid"] = {reward.grid_rows, reward.grid_cols};
+  if (reward.weights.size() > 0) {
+    j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());
+    if (!reward.feature_names.empty()) j["feature_names"] = reward.feature_names;
+  }
+  j["info"] = reward.info;
+  return j;
+}
+
+void write_reward(const std::string& path, const RewardFile& reward) { write_json_file(path, reward_to_json(reward)); }
+
+}  // namespace intent::worlds
