@@ -59,10 +59,8 @@ void add_demos_verb(CLI::App& app) {
       worlds::draw_trajectories(img, demos, task.scene->size);
       worlds::write_png(args->png, img);
     } else if (task.mdp.grid_rows > 0) {
-      cv::Mat img = worlds::render_reward(task.mdp.reward, task.mdp.grid_rows, task.mdp.grid_cols, nullptr,
-                                          "true reward and demonstrations");
-      worlds::draw_trajectories(img, demos, task.mdp.grid_cols);
-      worlds::write_png(args->png, img);
+      worlds::write_png(args->png, worlds::render_reward(task.mdp.reward, task.mdp.grid_rows, task.mdp.grid_cols, nullptr,
+                                                         "true reward and demonstrations", &demos));
     } else {
       std::fprintf(stderr, "intent: notice: %s has no grid layout, so no picture is drawn (--png skipped)\n",
                    task.source().c_str());

@@ -67,10 +67,8 @@ void add_infer_verb(CLI::App& app) {
     if (task.mdp.grid_rows > 0) {
       const std::string title = "inferred reward (" + args->model + ", " + std::to_string(demos.trajectories.size()) +
                                 " demos, " + std::to_string(fit.iterations) + " iterations)";
-      cv::Mat img = worlds::render_reward(fit.reward, task.mdp.grid_rows, task.mdp.grid_cols,
-                                          task.scene ? &*task.scene : nullptr, title);
-      worlds::draw_trajectories(img, demos, task.mdp.grid_cols);
-      worlds::write_png(args->png, img);
+      worlds::write_png(args->png, worlds::render_reward(fit.reward, task.mdp.grid_rows, task.mdp.grid_cols,
+                                                         task.scene ? &*task.scene : nullptr, title, &demos));
     } else {
       std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n",
                    task.source().c_str());

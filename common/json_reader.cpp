@@ -139,8 +139,9 @@ nlohmann::json read_json_file(const std::string& path) {
   const std::string text = read_file(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    // or "[json.exception.out_of_range.406] number overflow parsing '1e999'".
     std::string what = e.what();
     const auto pos = what.find("] ");
     throw Error(path, "", "malformed JSON (" + (pos == std::string::npos ? what : what.substr(pos + 2)) + ")");

@@ -11,72 +11,106 @@ using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
 using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
 constexpr std::size_t kChunk = 512;
 
-// Fixed width W keeps the accumulators in registers; W == 0 is the general
-// case. `value(k)` reads the k-th stored value. The base row wraps with a
-// counter: a modulo per row would cost more than the row's arithmetic.
+// One slice: rows r0 .. r0+7 with K entries each, entry (k, lane) at off + k·8 + lane.
+// Lanes [l0, l1) are wanted; their outputs go to out + (lane - l0)·width.
+// W > 0 fixes the width at compile time (W == 0: runtime `width`).
 template <int W, class Value>
-void gather_impl(const std::int64_t* row_ptr, const std::int32_t* col, Value value, const double* x, int width,
-                 double scale, const double* base, int base_rows, int begin, int end, double* y) {
-  int base_row = begin % base_rows;
-  for (int i = begin; i < end; ++i) {
-    double* out = y + static_cast<std::size_t>(i - begin) * width;
-    const double* b = base ? base + static_cast<std::size_t>(base_row) * width : nullptr;
-    if (++base_row == base_rows) base_row = 0;
-    if constexpr (W > 0) {
-      double acc[W] = {};
-      for (std::int64_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
-        const double p = value(k);
-        const double* xc = x + static_cast<std::size_t>(col[k]) * W;
-        for (int j = 0; j < W; ++j) acc[j] += p * xc[j];
+inline void gather_slice(Value value, const std::int32_t* col, std::int64_t off, int K, const double* x, int width,
+                         double scale, const double* base, int base_rows, int r0, int l0, int l1, double* out) {
+  constexpr int L = SweepMatrix::kSlice;
+  if constexpr (W == 1) {
+    double acc[L] = {};
+    for (int k = 0; k < K; ++k)
+      for (int l = 0; l < L; ++l) acc[l] += value(off + k * L + l) * x[col[off + k * L + l]];
+    int base_row = (r0 + l0) % base_rows;
+    for (int l = l0; l < l1; ++l) {
+      out[l - l0] = (base ? base[base_row] : 0.0) + scale * acc[l];
+      if (++base_row == base_rows) base_row = 0;
+    }
+  } else {
+    const int w = W > 0 ? W : width;
+    int base_row = (r0 + l0) % base_rows;
+    for (int l = l0; l < l1; ++l) {
+      double* o = out + static_cast<std::size_t>(l - l0) * w;
+      std::fill(o, o + w, 0.0);
+      for (int k = 0; k < K; ++k) {
+        const std::int64_t e = off + k * L + l;
+        const double p = value(e);
+        const double* xc = x + static_cast<std::size_t>(col[e]) * w;
+        for (int j = 0; j < w; ++j) o[j] += p * xc[j];
       }
-      for (int j = 0; j < W; ++j) out[j] = (b ? b[j] : 0.0) + scale * acc[j];
-    } else {
-      std::fill(out, out + width, 0.0);
-      for (std::int64_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
-        const double p = value(k);
-        const double* xc = x + static_cast<std::size_t>(col[k]) * width;
-        for (int j = 0; j < width; ++j) out[j] += p * xc[j];
-      }
-      for (int j = 0; j < width; ++j) out[j] = (b ? b[j] : 0.0) + scale * out[j];
+      const double* b = base ? base + static_cast<std::size_t>(base_row) * w : nullptr;
+      for (int j = 0; j < w; ++j) o[j] = (b ? b[j] : 0.0) + scale * o[j];
+      if (++base_row == base_rows) base_row = 0;
     }
   }
 }
 
-template <class Value>
-void gather_width(const std::int64_t* row_ptr, const std::int32_t* col, Value value, const double* x, int width,
-                  double scale, const double* base, int base_rows, int begin, int end, double* y) {
-  switch (width) {
-    case 1: return gather_impl<1>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
-    case 2: return gather_impl<2>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
-    case 4: return gather_impl<4>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
-    case 8: return gather_impl<8>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
-    case 16: return gather_impl<16>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
-    default: return gather_impl<0>(row_ptr, col, value, x, width, scale, base, base_rows, begin, end, y);
+template <int W, class Value>
+void gather_slices(Value value, const std::int64_t* slice_ptr, const std::int32_t* col, const double* x, int width,
+                   double scale, const double* base, int base_rows, int begin, int end, double* y) {
+  constexpr int L = SweepMatrix::kSlice;
+  for (int s = begin / L; s * L < end; ++s) {
+    const int r0 = s * L;
+    const int l0 = std::max(begin, r0) - r0, l1 = std::min(end, r0 + L) - r0;
+    const int K = static_cast<int>((slice_ptr[s + 1] - slice_ptr[s]) / L);
+    gather_slice<W>(value, col, slice_ptr[s], K, x, width, scale, base, base_rows, r0, l0, l1,
+                    y + static_cast<std::size_t>(r0 + l0 - begin) * width);
   }
 }
 
 }  // namespace
 
-SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows), row_ptr_(m.row_ptr), col_(m.col) {
+SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
+  constexpr int L = kSlice;
+  const int n_slices = (n_rows_ + L - 1) / L;
+  slice_ptr_.assign(static_cast<std::size_t>(n_slices) + 1, 0);
+  for (int s = 0; s < n_slices; ++s) {
+    std::int64_t longest = 0;
+    for (int r = s * L; r < std::min(n_rows_, (s + 1) * L); ++r) longest = std::max(longest, m.row_ptr[r + 1] - m.row_ptr[r]);
+    slice_ptr_[s + 1] = slice_ptr_[s] + longest * L;
+  }
+  col_.assign(slice_ptr_.back(), 0);
+  std::vector<double> values(slice_ptr_.back(), 0.0);
+  for (int r = 0; r < n_rows_; ++r) {
+    const int s = r / L, lane = r % L;
+    for (std::int64_t k = 0; k < m.row_ptr[r + 1] - m.row_ptr[r]; ++k) {
+      col_[slice_ptr_[s] + k * L + lane] = m.col[m.row_ptr[r] + k];
+      values[slice_ptr_[s] + k * L + lane] = m.value[m.row_ptr[r] + k];
+    }
+  }
   // Measured on the reference gridworld: the table wins ~20% once the matrix
   // is far larger than the caches (N = 512) and loses ~25% while it fits (N = 32),
   // where the extra dependent load is what costs.
   constexpr std::size_t kTableAboveBytes = std::size_t{8} << 20;
-  if (m.value.size() * (sizeof(double) + sizeof(std::int32_t)) <= kTableAboveBytes) {
-    value_ = m.value;
-    return;
+  std::vector<double> distinct;
+  if (values.size() * (sizeof(double) + sizeof(std::int32_t)) > kTableAboveBytes) {
+    distinct = values;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   }
-  std::vector<double> distinct(m.value);
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  if (distinct.size() > 256) {
-    value_ = m.value;
+  if (distinct.empty() || distinct.size() > 256) {
+    value_ = std::move(values);
     return;
   }
   table_ = std::move(distinct);
-  index_.resize(m.value.size());
-  for (std::size_t k = 0; k < m.value.size(); ++k)
-    index_[k] = static_cast<std::uint8_t>(std::lower_bound(table_.begin(), table_.end(), m.value[k]) - table_.begin());
+  index_.resize(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k)
+    index_[k] = static_cast<std::uint8_t>(std::lower_bound(table_.begin(), table_.end(), values[k]) - table_.begin());
+}
+
+template <class Value>
+void SweepMatrix::gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows,
+                              int begin, int end, double* y) const {
+  const std::int64_t* sp = slice_ptr_.data();
+  const std::int32_t* col = col_.data();
+  switch (width) {
+    case 1: return gather_slices<1>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 2: return gather_slices<2>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 4: return gather_slices<4>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 8: return gather_slices<8>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    default: return gather_slices<0>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+  }
 }
 
 void SweepMatrix::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,
@@ -84,12 +118,10 @@ void SweepMatrix::gather(const double* x, int width, double scale, const double*
   if (!index_.empty()) {
     const std::uint8_t* index = index_.data();
     const double* table = table_.data();
-    gather_width(row_ptr_.data(), col_.data(), [=](std::int64_t k) { return table[index[k]]; }, x, width, scale, base,
-                 base_rows, begin, end, y);
+    gather_with([=](std::int64_t k) { return table[index[k]]; }, x, width, scale, base, base_rows, begin, end, y);
   } else {
     const double* value = value_.data();
-    gather_width(row_ptr_.data(), col_.data(), [=](std::int64_t k) { return value[k]; }, x, width, scale, base,
-                 base_rows, begin, end, y);
+    gather_with([=](std::int64_t k) { return value[k]; }, x, width, scale, base, base_rows, begin, end, y);
   }
 }
 

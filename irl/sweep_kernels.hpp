@@ -15,19 +15,28 @@
 
 namespace intent::irl::detail {
 
-/// A sparse matrix laid out for gathers. When the matrix is too large for the
-/// caches and has at most 256 distinct values (typical: a gridworld's
-/// transitions take a handful), each value is stored as a one-byte index into
-/// a table of them, which cuts the bytes read per nonzero from 12 to 5: large
-/// sweeps are bound by those reads.
-/// The values themselves are unchanged, so results are bit-identical either way.
+/// A sparse matrix laid out for gathers, in sliced ELLPACK form: rows in
+/// slices of 8, each slice padded to its longest row and stored column-major
+/// (entry k of all 8 rows together). A slice's rows then run in lock-step with
+/// a fixed trip count, which vectorises across rows (AVX gathers) and removes
+/// the branch mispredictions of rows of varying length. Padding entries are
+/// (column 0, value 0) and add exactly +0, so every row sums its entries in
+/// column order starting from 0, as a plain CSR loop would.
+///
+/// When the matrix is far larger than the caches and has at most 256 distinct
+/// values (typical: a gridworld's transitions take a handful), each value is
+/// stored as a one-byte index into a table of them, cutting the bytes read per
+/// entry from 12 to 5: large sweeps are bound by those reads. The values are
+/// unchanged, so results are bit-identical either way.
 class SweepMatrix {
  public:
+  static constexpr int kSlice = 8;
+
   explicit SweepMatrix(const worlds::SparseRows& m);
 
   /// For rows i in [begin, end) and j < width:
   ///   y[(i - begin) · width + j] = base(i mod base_rows, j) + scale · Σ_k value_k · x(col_k, j)
-  /// base may be null (then 0). Entries are summed in column order starting from 0.
+  /// base may be null (then 0).
   void gather(const double* x, int width, double scale, const double* base, int base_rows, int begin, int end,
               double* y) const;
 
@@ -35,12 +44,16 @@ class SweepMatrix {
   bool uses_value_table() const { return !index_.empty(); }
 
  private:
+  template <class Value>
+  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows,
+                   int begin, int end, double* y) const;
+
   int n_rows_;
-  std::vector<std::int64_t> row_ptr_;
+  std::vector<std::int64_t> slice_ptr_;  // first entry of each slice; slice s holds (ptr[s+1] - ptr[s]) / 8 per row
   std::vector<std::int32_t> col_;
-  std::vector<double> value_;         // when not tabled
-  std::vector<std::uint8_t> index_;   // when tabled
-  std::vector<double> table_;         // distinct values, when tabled
+  std::vector<double> value_;            // when not tabled
+  std::vector<std::uint8_t> index_;      // when tabled
+  std::vector<double> table_;            // distinct values, when tabled
 };
 
 /// For n columns i of the A rows q[a·q_stride + i]:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -17,7 +18,6 @@ const cv::Scalar kGold{0, 200, 255};
 const cv::Scalar kRed{30, 30, 230};
 const cv::Scalar kWhite{255, 255, 255};
 const cv::Scalar kInk{40, 40, 40};
-constexpr int kCaption = 28;
 
 cv::Point centre(int cell, int cols, int px) { return {(cell % cols) * px + px / 2, (cell / cols) * px + px / 2}; }
 
@@ -54,10 +54,26 @@ void outline_task_cells(cv::Mat& img, const GridScene& scene, int px) {
   }
 }
 
+// Appends `text` below `body`, wrapped at spaces so that no line is wider than the image.
 cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
-  cv::Mat out(body.rows + kCaption, body.cols, CV_8UC3, kWhite);
+  constexpr double kScale = 0.45;
+  constexpr int kLine = 18;
+  std::vector<std::string> lines{""};
+  std::istringstream words(text);
+  std::string word;
+  while (words >> word) {
+    const std::string joined = lines.back().empty() ? word : lines.back() + " " + word;
+    int base = 0;
+    if (!lines.back().empty() && cv::getTextSize(joined, cv::FONT_HERSHEY_SIMPLEX, kScale, 1, &base).width > body.cols - 12)
+      lines.push_back(word);
+    else
+      lines.back() = joined;
+  }
+  cv::Mat out(body.rows + 10 + kLine * static_cast<int>(lines.size()), body.cols, CV_8UC3, kWhite);
   body.copyTo(out(cv::Rect(0, 0, body.cols, body.rows)));
-  cv::putText(out, text, {6, body.rows + 19}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1, cv::LINE_AA);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    cv::putText(out, lines[i], {6, body.rows + 18 + kLine * static_cast<int>(i)}, cv::FONT_HERSHEY_SIMPLEX, kScale, kInk, 1,
+                cv::LINE_AA);
   return out;
 }
 
@@ -104,10 +120,11 @@ void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int cols, in
 }
 
 cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const GridScene* scene, const std::string& title,
-                      int px) {
+                      const Demonstrations* demos, int px) {
   if (rows < 1 || cols < 1 || static_cast<Eigen::Index>(rows) * cols != values.size())
     throw Error("", "reward", "cannot lay " + std::to_string(values.size()) + " values out as " + std::to_string(rows) +
                                   "x" + std::to_string(cols) + " cells");
+  px = std::max(px, 160 / rows);  // thin layouts (a corridor) still get a readable colour bar
   const double lo = values.minCoeff(), hi = values.maxCoeff();
   const double span = hi > lo ? hi - lo : 1.0;
   cv::Mat level(rows, cols, CV_8UC1);
@@ -116,6 +133,7 @@ cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const G
   cv::applyColorMap(level, small, cv::COLORMAP_VIRIDIS);
   cv::resize(small, heat, cv::Size(cols * px, rows * px), 0, 0, cv::INTER_NEAREST);
   if (scene && scene->size == cols && scene->size == rows && scene->task) outline_task_cells(heat, *scene, px);
+  if (demos) draw_trajectories(heat, *demos, cols, px);
 
   constexpr int kBar = 70;
   cv::Mat out(heat.rows, heat.cols + kBar, CV_8UC3, kWhite);

@@ -18,13 +18,15 @@ cv::Mat render_scene(const GridScene& scene, int cell_px = 48);
 
 /// Draws each trajectory of `demos` (states of a grid with `grid_cols`
 /// columns) as a coloured polyline through cell centres of an image made by
-/// render_scene or render_reward with the same `cell_px`: start dot, end ring.
+/// render_scene with the same `cell_px`: start dot, end ring.
 void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int grid_cols, int cell_px = 48);
 
 /// A heat map of `values` laid out as rows × cols cells (viridis, with a colour
 /// bar and its range), the scene's goal and obstacle cells outlined when
-/// `scene` is given, and `title` above. Throws intent::Error if the sizes disagree.
+/// `scene` is given, the trajectories of `demos` when given, and `title` below.
+/// Cells are at least `cell_px` and tall enough for a readable colour bar.
+/// Throws intent::Error if the sizes disagree.
 cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const GridScene* scene,
-                      const std::string& title, int cell_px = 48);
+                      const std::string& title, const Demonstrations* demos = nullptr, int cell_px = 48);
 
 }  // namespace intent::worlds

@@ -1,0 +1,203 @@
+// The `intent` executable end to end: the grid pipeline, a hand-written MDP,
+// determinism, and bad input (exit 2, a message naming the field, no output).
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/temp_dir.hpp"
+
+namespace intent {
+namespace {
+
+using testing::exists;
+using testing::TempDir;
+
+struct Outcome {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Outcome intent(const std::string& args) {
+  const std::string command = std::string(INTENT_BINARY) + " " + args + " 2>&1 </dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) output.append(buf, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool is_png(const std::string& path) { return slurp(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+
+TEST(Cli, VersionAndHelp) {
+  EXPECT_EQ(intent("--version").code, 0);
+  const Outcome help = intent("--help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* verb : {"world", "demos", "infer", "score", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
+  const Outcome infer_help = intent("infer --help");
+  EXPECT_EQ(infer_help.code, 0);
+  EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
+  EXPECT_NE(infer_help.output.find("0.01"), std::string::npos);  // defaults are shown
+  EXPECT_EQ(intent("").code, 2);  // a verb is required
+}
+
+TEST(Cli, GridPipelineInfersAUsefulReward) {
+  TempDir dir;
+  const std::string w = dir.file("w.json"), d = dir.file("d.json"), h = dir.file("h.json"), r = dir.file("r.json");
+  ASSERT_EQ(intent("world --family grid --size 8 --seed 7 --out " + w + " --png " + dir.file("w.png")).code, 0);
+  ASSERT_EQ(intent("demos --world " + w + " --count 16 --seed 1 --out " + d + " --png " + dir.file("d.png")).code, 0);
+  ASSERT_EQ(intent("demos --world " + w + " --count 8 --seed 2 --policy soft --out " + h).code, 0);
+  const Outcome infer = intent("infer --world " + w + " --demos " + d + " --out " + r + " --png " + dir.file("r.png"));
+  ASSERT_EQ(infer.code, 0) << infer.output;
+  const Outcome score = intent("score --world " + w + " --reward " + r + " --demos " + h);
+  ASSERT_EQ(score.code, 0) << score.output;
+  const nlohmann::json j = nlohmann::json::parse(score.output);
+  EXPECT_GE(j.at("evd").get<double>(), 0.0);
+  EXPECT_GE(j.at("success").get<double>(), 0.8);
+  EXPECT_GT(j.at("nll").get<double>(), 0.0);
+  for (const char* png : {"w.png", "d.png", "r.png"}) EXPECT_TRUE(is_png(dir.file(png))) << png;
+}
+
+TEST(Cli, SameSeedGivesByteIdenticalOutputs) {
+  TempDir dir;
+  for (const char* k : {"a", "b"}) {
+    const std::string p = dir.file(k);
+    ASSERT_EQ(intent("world --size 6 --seed 3 --slip 0.1 --out " + p + ".json --png " + p + ".png").code, 0);
+    ASSERT_EQ(intent("demos --world " + p + ".json --count 5 --policy soft --seed 4 --out " + p + "-d.json").code, 0);
+  }
+  EXPECT_EQ(slurp(dir.file("a.json")), slurp(dir.file("b.json")));
+  EXPECT_EQ(slurp(dir.file("a.png")), slurp(dir.file("b.png")));
+  // The demos name their world file, which differs; the trajectories must not.
+  auto trajectories = [&](const char* k) { return nlohmann::json::parse(slurp(dir.file(k))).at("trajectories"); };
+  EXPECT_EQ(trajectories("a-d.json"), trajectories("b-d.json"));
+}
+
+// A 3 x 1 corridor written by hand: reward at the right end, two features.
+const char* kCorridorMdp = R"({
+  "format": "intent.mdp", "version": 1, "n_states": 3, "n_actions": 2,
+  "transitions": [[0,0,0,1], [0,1,1,1], [1,0,0,1], [1,1,2,1], [2,0,1,1], [2,1,2,0.8], [2,1,1,0.2]],
+  "start": [1, 0, 0], "horizon": 6, "discount": 0.95,
+  "features": [[1, 0], [1, 0], [0, 1]], "feature_names": ["floor", "goal"],
+  "reward": [0, 0, 1], "grid": [1, 3]
+})";
+
+TEST(Cli, HandWrittenMdpGoesThroughInferAndScore) {
+  TempDir dir;
+  const std::string m = dir.write("m.json", kCorridorMdp), d = dir.file("d.json"), r = dir.file("r.json");
+  ASSERT_EQ(intent("demos --mdp " + m + " --count 6 --seed 1 --out " + d).code, 0);
+  for (const char* model : {"tabular", "linear"}) {
+    const Outcome infer = intent("infer --mdp " + m + " --demos " + d + " --model " + model + " --out " + r + " --png " +
+                             dir.file("r.png"));
+    ASSERT_EQ(infer.code, 0) << infer.output;
+    const Outcome score = intent("score --mdp " + m + " --reward " + r + " --demos " + d);
+    ASSERT_EQ(score.code, 0) << score.output;
+    const nlohmann::json j = nlohmann::json::parse(score.output);
+    EXPECT_NEAR(j.at("evd").get<double>(), 0.0, 1e-9) << model;
+    EXPECT_FALSE(j.contains("success"));  // an MDP defines no goal cells
+  }
+  const nlohmann::json reward = nlohmann::json::parse(slurp(r));
+  EXPECT_GT(reward.at("weights")[1].get<double>(), reward.at("weights")[0].get<double>());
+}
+
+// Bad input: exit 2, one line naming the file and field, and no output file.
+struct BadInput {
+  const char* name;
+  const char* contents;  // the file given as --mdp
+  const char* field;     // must appear in the message
+};
+
+class CliBadMdp : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadMdp, ExitsTwoNamingTheFieldAndWritesNothing) {
+  TempDir dir;
+  const BadInput& bad = GetParam();
+  const std::string m = dir.write("bad.json", bad.contents), good = dir.write("good.json", kCorridorMdp);
+  ASSERT_EQ(intent("demos --mdp " + good + " --count 2 --out " + dir.file("d.json")).code, 0);
+  const std::string out = dir.file("r.json");
+  const Outcome run = intent("infer --mdp " + m + " --demos " + dir.file("d.json") + " --out " + out);
+  EXPECT_EQ(run.code, 2) << run.output;
+  EXPECT_NE(run.output.find("bad.json"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(bad.field), std::string::npos) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_FALSE(exists(out));
+}
+
+const std::string kHead = R"({"format":"intent.mdp","version":1,"n_states":3,"n_actions":2,)";
+const std::string kRows = R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,2,1],[2,0,1,1],[2,1,2,1]],)";
+const std::string kTail = R"("start":[1,0,0],"horizon":6,"discount":0.95})";
+const std::string kCases[] = {
+    "{\"format\": \"intent.mdp\"",                                                   // malformed
+    R"({"format":"intent.demos","version":1})",                                      // wrong format
+    R"({"format":"intent.mdp","version":2})",                                        // wrong version
+    kHead + kRows + R"("start":[1,0],"horizon":6,"discount":0.95})",                 // sizes disagree
+    kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,2,1],[2,0,1,1],[2,1,2,0.9]],)" + kTail,  // row sum
+    kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,3,1],[2,0,1,1],[2,1,2,1]],)" + kTail,    // state
+    kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,2,2,1],[2,0,1,1],[2,1,2,1]],)" + kTail,    // action
+    kHead + kRows + R"("start":[1,0,0],"horizon":0,"discount":0.95})",               // horizon
+    kHead + kRows + R"("start":[1,0,0],"horizon":-3,"discount":0.95})",              // negative horizon
+    kHead + kRows + R"("start":[1,0,0],"horizon":6,"discount":1.01})",               // discount
+    kHead + kRows + R"("start":[1,0,0],"horizon":6,"discount":0.95,"reward":[0,1e400,0]})",  // inf
+};
+INSTANTIATE_TEST_SUITE_P(Files, CliBadMdp,
+                         ::testing::Values(BadInput{"malformed", kCases[0].c_str(), "malformed JSON"},
+                                           BadInput{"format", kCases[1].c_str(), "format"},
+                                           BadInput{"version", kCases[2].c_str(), "version"},
+                                           BadInput{"sizes", kCases[3].c_str(), "start"},
+                                           BadInput{"row_sum", kCases[4].c_str(), "sum to 0.9"},
+                                           BadInput{"state", kCases[5].c_str(), "transitions[3][2]"},
+                                           BadInput{"action", kCases[6].c_str(), "transitions[3][1]"},
+                                           BadInput{"horizon", kCases[7].c_str(), "horizon"},
+                                           BadInput{"negative_horizon", kCases[8].c_str(), "horizon"},
+                                           BadInput{"discount", kCases[9].c_str(), "discount"},
+                                           BadInput{"infinite", kCases[10].c_str(), "number overflow"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Cli, BadDemosRewardsAndArgumentsExitTwo) {
+  TempDir dir;
+  const std::string m = dir.write("m.json", kCorridorMdp), out = dir.file("out.json");
+  const std::string head = R"({"format":"intent.demos","version":1,"n_states":3,"n_actions":2,"trajectories":)";
+  struct Case {
+    std::string args, field;
+  };
+  const std::vector<Case> cases = {
+      {"infer --mdp " + m + " --demos " + dir.write("d1.json", head + R"([{"states":[0,5],"actions":[1]}]})"),
+       "trajectories[0].states[1]"},
+      {"infer --mdp " + m + " --demos " + dir.write("d2.json", head + R"([{"states":[0,2],"actions":[1]}]})"),
+       "probability 0"},
+      {"infer --mdp " + m + " --demos " + dir.write("d3.json", head + "[]}"), "trajectories"},
+      {"score --mdp " + m + " --reward " +
+           dir.write("r.json", R"({"format":"intent.reward","version":1,"model":"x","n_states":4,"values":[1,2,3,4]})"),
+       "n_states"},
+      {"world --size 1", "--size"},
+      {"world --size 8 --seed 1 --out /no/such/dir/w.json", "does not exist"},
+      {"demos --mdp " + m + " --count 0", "--count"},
+      {"infer --mdp " + m + " --demos " + dir.file("missing.json"), "cannot open"},
+      {"infer --mdp " + m + " --world " + m, "excludes"},
+      {"world --bogus", "bogus"},
+  };
+  for (const Case& c : cases) {
+    // Every verb but score writes a file; give it one that must not appear.
+    const bool writes = c.args.rfind("score", 0) != 0 && c.args.find("--out") == std::string::npos;
+    const Outcome run = intent(c.args + (writes ? " --out " + out : ""));
+    EXPECT_EQ(run.code, 2) << c.args << "\n" << run.output;
+    EXPECT_NE(run.output.find(c.field), std::string::npos) << c.args << "\n" << run.output;
+    EXPECT_FALSE(exists(out)) << c.args;
+  }
+}
+
+}  // namespace
+}  // namespace intent

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The end-to-end demo: infer a reward from the shipped demonstrations of an
+# 8x8 grid task, score it against the true reward, and draw everything.
+#   scripts/demo.sh [path/to/intent] [output dir]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+intent=${1:-build/release/cli/intent}
+out=${2:-out}
+mkdir -p "$out"
+ex=data/examples
+
+echo "== the task: $ex/grid8-world.json (picture: $out/world.png)"
+"$intent" world --family grid --size 8 --seed 3 --out "$out/world.json" --png "$out/world.png"
+cmp -s "$out/world.json" "$ex/grid8-world.json" || echo "note: regenerated world differs from the shipped one"
+
+echo "== 16 expert demonstrations ($out/demos.png)"
+"$intent" demos --world "$ex/grid8-world.json" --count 16 --seed 1 --out "$out/demos.json" --png "$out/demos.png"
+
+echo "== MaxEnt IRL: tabular and linear rewards ($out/reward-tabular.png, $out/reward-linear.png)"
+"$intent" infer --world "$ex/grid8-world.json" --demos "$ex/grid8-demos.json" --model tabular \
+  --out "$out/reward-tabular.json" --png "$out/reward-tabular.png"
+"$intent" infer --world "$ex/grid8-world.json" --demos "$ex/grid8-demos.json" --model linear \
+  --out "$out/reward-linear.json" --png "$out/reward-linear.png"
+
+echo "== scores under the true reward, NLL on held-out soft-expert demonstrations"
+for model in tabular linear; do
+  printf '%-8s ' "$model"
+  "$intent" score --world "$ex/grid8-world.json" --reward "$out/reward-$model.json" --demos "$ex/grid8-heldout.json" \
+    | tee "$out/score-$model.json"
+done
+
+echo "== a tabular MDP written by hand ($ex/corridor.mdp.json)"
+"$intent" infer --mdp "$ex/corridor.mdp.json" --demos "$ex/corridor-demos.json" --out "$out/corridor-reward.json" \
+  --png "$out/corridor-reward.png"
+"$intent" score --mdp "$ex/corridor.mdp.json" --reward "$out/corridor-reward.json" --demos "$ex/corridor-demos.json"
+echo "== done: pictures and files in $out/"
