@@ -135,6 +135,13 @@ void JsonField::expect_format(const std::string& format, int version) const {
                 "expected " + std::to_string(version) + " (the version this build reads), got " + std::to_string(v));
 }
 
+nlohmann::json new_document(const std::string& format, int version) {
+  nlohmann::json j;
+  j["format"] = format;
+  j["version"] = version;
+  return j;
+}
+
 nlohmann::json read_json_file(const std::string& path) {
   const std::string text = read_file(path);
   try {

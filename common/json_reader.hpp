@@ -60,6 +60,9 @@ class JsonField {
   std::string path_;
 };
 
+/// A new document: {"format": format, "version": version}, for writers to fill.
+nlohmann::json new_document(const std::string& format, int version);
+
 /// Reads and parses the JSON file at `path`. Throws intent::Error naming the file
 /// when it cannot be read or is not valid JSON (with the parser's position).
 nlohmann::json read_json_file(const std::string& path);

@@ -32,9 +32,7 @@ Demonstrations demos_from_json(const nlohmann::json& document, const std::string
 Demonstrations read_demos(const std::string& path) { return demos_from_json(read_json_file(path), path); }
 
 nlohmann::json demos_to_json(const Demonstrations& demos) {
-  nlohmann::json j;
-  j["format"] = "intent.demos";
-  j["version"] = 1;
+  nlohmann::json j = new_document("intent.demos", 1);
   j["world"] = demos.world;
   j["n_states"] = demos.n_states;
   j["n_actions"] = demos.n_actions;

@@ -94,9 +94,7 @@ TabularMdp mdp_from_json(const nlohmann::json& document, const std::string& file
 TabularMdp read_mdp(const std::string& path) { return mdp_from_json(read_json_file(path), path); }
 
 nlohmann::json mdp_to_json(const TabularMdp& mdp) {
-  nlohmann::json j;
-  j["format"] = "intent.mdp";
-  j["version"] = 1;
+  nlohmann::json j = new_document("intent.mdp", 1);
   j["n_states"] = mdp.n_states;
   j["n_actions"] = mdp.n_actions;
   nlohmann::json transitions = nlohmann::json::array();

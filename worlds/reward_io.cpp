@@ -38,9 +38,7 @@ RewardFile reward_from_json(const nlohmann::json& document, const std::string& f
 RewardFile read_reward(const std::string& path) { return reward_from_json(read_json_file(path), path); }
 
 nlohmann::json reward_to_json(const RewardFile& reward) {
-  nlohmann::json j;
-  j["format"] = "intent.reward";
-  j["version"] = 1;
+  nlohmann::json j = new_document("intent.reward", 1);
   j["model"] = reward.model;
   j["n_states"] = reward.values.size();
   j["values"] = std::vector<double>(reward.values.data(), reward.values.data() + reward.values.size());

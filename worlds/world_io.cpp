@@ -6,9 +6,7 @@
 namespace intent::worlds {
 
 nlohmann::json world_to_json(const GridScene& scene) {
-  nlohmann::json j;
-  j["format"] = "intent.world";
-  j["version"] = 1;
+  nlohmann::json j = new_document("intent.world", 1);
   j["family"] = scene.family;
   j["seed"] = scene.seed;
   j["size"] = scene.size;

@@ -120,6 +120,8 @@ struct BadInput {
   const char* field;     // must appear in the message
 };
 
+void PrintTo(const BadInput& bad, std::ostream* os) { *os << bad.name; }
+
 class CliBadMdp : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(CliBadMdp, ExitsTwoNamingTheFieldAndWritesNothing) {
