@@ -23,9 +23,19 @@ namespace {
 
 const char* const kTerrainNames[] = {"grass", "dirt", "sand", "gravel"};
 
+std::vector<int> cells_where(const GridScene& scene, bool (*pred)(const GridTask&, int)) {
+  std::vector<int> out;
+  if (!scene.task) return out;
+  for (int c = 0; c < scene.cells(); ++c)
+    if (scene.object[c] >= 0 && pred(*scene.task, scene.object[c])) out.push_back(c);
+  return out;
+}
+
+}  // namespace
+
 // Voronoi patches: each cell takes the terrain of its nearest seed point, which
 // gives contiguous regions rather than salt-and-pepper noise.
-std::vector<int> patchy_terrain(int n, int n_types, Rng& rng) {
+std::vector<int> random_terrain(int n, int n_types, Rng& rng) {
   const int n_seeds = std::max(3, n * n / 12);
   std::vector<std::array<int, 3>> seeds(n_seeds);
   for (int i = 0; i < n_seeds; ++i)
@@ -46,15 +56,30 @@ std::vector<int> patchy_terrain(int n, int n_types, Rng& rng) {
   return terrain;
 }
 
-std::vector<int> cells_where(const GridScene& scene, bool (*pred)(const GridTask&, int)) {
-  std::vector<int> out;
-  if (!scene.task) return out;
-  for (int c = 0; c < scene.cells(); ++c)
-    if (scene.object[c] >= 0 && pred(*scene.task, scene.object[c])) out.push_back(c);
-  return out;
+std::vector<double> terrain_rewards(int n_types, int preferred) {
+  std::vector<double> w(n_types, 0.0);
+  for (int t = 0, rank = 0; t < n_types; ++t)
+    if (t != preferred) w[t] = -0.1 * ++rank;
+  return w;
 }
 
-}  // namespace
+std::vector<int> task_objects(const GridTask& task, int per_obstacle, const std::vector<int>& distractors) {
+  std::vector<int> objects{task.goal_type};
+  for (int k = 0; k < 2; ++k) objects.insert(objects.end(), per_obstacle, task.obstacle_types[k]);
+  objects.insert(objects.end(), distractors.begin(), distractors.end());
+  return objects;
+}
+
+void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng) {
+  if (objects.size() > static_cast<std::size_t>(scene.cells()))
+    throw Error("", "--size", "a " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " grid cannot hold " +
+                                  std::to_string(objects.size()) + " objects");
+  scene.object.assign(scene.cells(), -1);
+  std::vector<int> cells(scene.cells());
+  std::iota(cells.begin(), cells.end(), 0);
+  rng.shuffle(cells);
+  for (std::size_t i = 0; i < objects.size(); ++i) scene.object[cells[i]] = objects[i];
+}
 
 GridScene generate_grid_world(const GridWorldConfig& config) {
   const int n = config.size;
@@ -71,9 +96,6 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   const int per_type = config.obstacles_per_type > 0 ? config.obstacles_per_type : std::max(1, n * n / 20);
   const int distractors =
       config.distractors > 0 ? config.distractors : (config.n_object_types > 3 ? std::max(1, n * n / 32) : 0);
-  if (1 + 2 * per_type + distractors > n * n)
-    throw Error("", "--size", "a " + std::to_string(n) + "x" + std::to_string(n) + " grid cannot hold " +
-                                  std::to_string(1 + 2 * per_type + distractors) + " objects");
 
   Rng rng(config.seed);
   GridScene scene;
@@ -93,21 +115,12 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   task.goal_type = types[0];
   task.obstacle_types = {types[1], types[2]};
   task.preferred_terrain = static_cast<int>(rng.below(config.n_terrain_types));
-  task.terrain_reward.assign(config.n_terrain_types, 0.0);
-  for (int t = 0, rank = 0; t < config.n_terrain_types; ++t)
-    if (t != task.preferred_terrain) task.terrain_reward[t] = -0.1 * ++rank;
+  task.terrain_reward = terrain_rewards(config.n_terrain_types, task.preferred_terrain);
 
-  scene.terrain = patchy_terrain(n, config.n_terrain_types, rng);
-  scene.object.assign(scene.cells(), -1);
-  std::vector<int> cells(scene.cells());
-  std::iota(cells.begin(), cells.end(), 0);
-  rng.shuffle(cells);
-  std::size_t next = 0;
-  scene.object[cells[next++]] = task.goal_type;
-  for (int k = 0; k < 2; ++k)
-    for (int i = 0; i < per_type; ++i) scene.object[cells[next++]] = task.obstacle_types[k];
-  for (int i = 0; i < distractors; ++i)
-    scene.object[cells[next++]] = types[3 + rng.below(config.n_object_types - 3)];
+  scene.terrain = random_terrain(n, config.n_terrain_types, rng);
+  std::vector<int> distractor_types(distractors);
+  for (int& d : distractor_types) d = types[3 + rng.below(config.n_object_types - 3)];
+  place_objects(scene, task_objects(task, per_type, distractor_types), rng);
   scene.task = task;
   return scene;
 }

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "common/rng.hpp"
 #include "worlds/mdp.hpp"
 
 namespace intent::worlds {
@@ -77,6 +78,18 @@ struct GridWorldConfig {
 /// A random `grid` scene with a random task, fully determined by `config`.
 /// Throws intent::Error for out-of-range configuration (too many objects for the grid).
 GridScene generate_grid_world(const GridWorldConfig& config);
+
+/// Scene-building pieces shared by the families that use this scene model.
+/// [N²] contiguous terrain patches: each cell takes the type of its nearest of
+/// max(3, N²/12) random seed points (the first n_types seeds cover every type).
+std::vector<int> random_terrain(int n, int n_types, Rng& rng);
+/// Terrain rewards of a task: 0 for `preferred`, then -0.1, -0.2, ... for the others in index order.
+std::vector<double> terrain_rewards(int n_types, int preferred);
+/// The objects of a task's scene: the goal once, each obstacle `per_obstacle` times, then `distractors`.
+std::vector<int> task_objects(const GridTask& task, int per_obstacle, const std::vector<int>& distractors);
+/// Clears the scene's objects and puts `objects` (types) on distinct random cells.
+/// Throws intent::Error if they do not fit.
+void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng);
 
 /// Cells holding the goal object, and cells holding either obstacle object.
 /// Both empty when the scene has no task.
