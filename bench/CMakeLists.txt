@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(solver_bench solver_bench.cpp)
 target_link_libraries(solver_bench PRIVATE intent_irl benchmark::benchmark)
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE intent_worlds benchmark::benchmark)

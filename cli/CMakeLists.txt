@@ -5,5 +5,7 @@ add_executable(intent
   verb_demos.cpp
   verb_infer.cpp
   verb_score.cpp
+  verb_sprites.cpp
+  verb_tasks.cpp
   verb_bench.cpp)
 target_link_libraries(intent PRIVATE intent_planning intent_irl intent_worlds CLI11::CLI11)

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   intent::cli::add_demos_verb(app);
   intent::cli::add_infer_verb(app);
   intent::cli::add_score_verb(app);
+  intent::cli::add_sprites_verb(app);
+  intent::cli::add_tasks_verb(app);
   intent::cli::add_bench_verb(app);
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
 

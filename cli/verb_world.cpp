@@ -1,12 +1,15 @@
-// intent world: make a world (scene, task, true reward) from a seed.
+// intent world: make a world (scene, task, true reward) from a seed, or
+// rearrange an existing one.
 
 #include <memory>
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
+#include "common/error.hpp"
 #include "worlds/grid_world.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
+#include "worlds/sprite_tasks.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::cli {
@@ -14,24 +17,48 @@ namespace intent::cli {
 void add_world_verb(CLI::App& app) {
   struct Args {
     std::string family = "grid";
+    std::string split = "train";
+    std::string rearrange;
     worlds::GridWorldConfig config;
     std::string out, png;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* verb = app.add_subcommand("world", "Make a world: a scene with a task and its true reward");
-  verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid"}))->capture_default_str();
+  CLI::App* verb = app.add_subcommand(
+      "world",
+      "Make a world: a scene with a task and its true reward.\n"
+      "  grid:   terrain and numbered objects; features are one-hot terrain and object type.\n"
+      "  sprite: the same scene model drawn with 100 sprites over textured terrain (what a reward CNN sees);\n"
+      "          --split picks training sprites, unseen combinations of them, or held-out sprites.\n"
+      "With --rearrange, the same task with its objects moved and its terrain re-tiled.");
+  auto* family = verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid", "sprite"}))->capture_default_str();
   verb->add_option("--size", args->config.size, "Grid size N (N x N cells)")->capture_default_str();
   verb->add_option("--seed", args->config.seed, "Random seed: same seed, same world")->capture_default_str();
+  verb->add_option("--split", args->split, "Sprite tasks: train, test-seen or test-unseen")
+      ->check(CLI::IsMember({"train", "test-seen", "test-unseen"}))
+      ->capture_default_str();
+  verb->add_option("--rearrange", args->rearrange, "A world file to rearrange (same task, new layout)")->excludes(family);
   verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")->capture_default_str();
   verb->add_option("--horizon", args->config.horizon, "Horizon T (0: 2N)")->capture_default_str();
   verb->add_option("--discount", args->config.discount, "Discount in (0, 1]")->capture_default_str();
-  verb->add_option("--object-types", args->config.n_object_types, "Number of object types")->capture_default_str();
+  verb->add_option("--object-types", args->config.n_object_types, "Grid worlds: number of object types")->capture_default_str();
   verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the world");
   verb->callback([args] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
-    const worlds::GridScene scene = worlds::generate_grid_world(args->config);
+    worlds::GridScene scene;
+    if (!args->rearrange.empty()) {
+      scene = worlds::rearrange(worlds::read_world(args->rearrange), args->config.seed);
+    } else if (args->family == "sprite") {
+      worlds::SpriteWorldConfig config;
+      config.size = args->config.size;
+      config.slip = args->config.slip;
+      config.horizon = args->config.horizon;
+      config.discount = args->config.discount;
+      scene = worlds::generate_sprite_world(worlds::parse_split(args->split), config, args->config.seed);
+    } else {
+      scene = worlds::generate_grid_world(args->config);
+    }
     worlds::write_world(args->out, scene);
     if (!args->png.empty()) worlds::write_png(args->png, worlds::render_scene(scene));
   });

@@ -11,5 +11,7 @@ void add_demos_verb(CLI::App& app);
 void add_infer_verb(CLI::App& app);
 void add_score_verb(CLI::App& app);
 void add_bench_verb(CLI::App& app);
+void add_sprites_verb(CLI::App& app);
+void add_tasks_verb(CLI::App& app);
 
 }  // namespace intent::cli

@@ -6,6 +6,8 @@ add_library(intent_worlds
   demonstrations.cpp
   reward_io.cpp
   reference_grid.cpp
+  sprites.cpp
+  sprite_tasks.cpp
   render_grid.cpp
   png.cpp)
 target_link_libraries(intent_worlds PUBLIC intent_common Eigen3::Eigen ${OpenCV_LIBS})

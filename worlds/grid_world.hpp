@@ -47,6 +47,7 @@ struct Solid {
 
 struct GridScene {
   std::string family = "grid";
+  std::string split;                        // sprite scenes: "train", "test-seen" or "test-unseen"
   std::uint64_t seed = 0;
   int size = 8;                             // N: cells (row, col), state = row * N + col
   std::vector<std::string> terrain_names;   // one per terrain type

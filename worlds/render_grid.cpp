@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.hpp"
+#include "worlds/sprites.hpp"
 
 namespace intent::worlds {
 namespace {
@@ -77,9 +78,28 @@ cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
   return out;
 }
 
+std::string task_caption(const GridScene& scene) {
+  std::string caption = scene.family + (scene.split.empty() ? "" : " (" + scene.split + ")") + " " +
+                        std::to_string(scene.size) + "x" + std::to_string(scene.size) + " seed " + std::to_string(scene.seed);
+  if (!scene.task) return caption;
+  const GridTask& t = *scene.task;
+  auto name = [&](int type) { return scene.family == "sprite" ? describe_sprite(type) + " (" + std::to_string(type) + ")" : std::to_string(type); };
+  return caption + "  goal " + name(t.goal_type) + "  obstacles " + name(t.obstacle_types[0]) + ", " +
+         name(t.obstacle_types[1]) + "  prefers " + scene.terrain_names[t.preferred_terrain];
+}
+
+cv::Mat render_sprite_scene(const GridScene& scene, int px) {
+  static const SpriteRenderer renderer(10);
+  const int zoom = std::max(1, px / renderer.cell_px());
+  cv::Mat big;
+  cv::resize(renderer.render(scene), big, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
+  return with_caption(big, task_caption(scene));
+}
+
 }  // namespace
 
 cv::Mat render_scene(const GridScene& scene, int px) {
+  if (scene.family == "sprite") return render_sprite_scene(scene, px);
   const int n = scene.size;
   cv::Mat img(n * px, n * px, CV_8UC3);
   for (int c = 0; c < scene.cells(); ++c) {
@@ -92,17 +112,12 @@ cv::Mat render_scene(const GridScene& scene, int px) {
   }
   for (int c = 0; c < scene.cells(); ++c)
     if (scene.object[c] >= 0) draw_object(img, centre(c, n, px), scene.object[c], px);
-  std::string caption = scene.family + " " + std::to_string(n) + "x" + std::to_string(n) + " seed " + std::to_string(scene.seed);
-  if (scene.task) {
-    const GridTask& t = *scene.task;
-    outline_task_cells(img, scene, px);
-    caption += "  goal " + std::to_string(t.goal_type) + "  obstacles " + std::to_string(t.obstacle_types[0]) + "," +
-               std::to_string(t.obstacle_types[1]) + "  prefers " + scene.terrain_names[t.preferred_terrain];
-  }
-  return with_caption(img, caption);
+  if (scene.task) outline_task_cells(img, scene, px);
+  return with_caption(img, task_caption(scene));
 }
 
-void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int cols, int px) {
+void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int cols) {
+  const int px = image.cols / cols;
   const int K = static_cast<int>(demos.trajectories.size());
   for (int k = 0; k < K; ++k) {
     cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>((k * 47) % 180), 230, 255)), bgr;
@@ -133,7 +148,7 @@ cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const G
   cv::applyColorMap(level, small, cv::COLORMAP_VIRIDIS);
   cv::resize(small, heat, cv::Size(cols * px, rows * px), 0, 0, cv::INTER_NEAREST);
   if (scene && scene->size == cols && scene->size == rows && scene->task) outline_task_cells(heat, *scene, px);
-  if (demos) draw_trajectories(heat, *demos, cols, px);
+  if (demos) draw_trajectories(heat, *demos, cols);
 
   constexpr int kBar = 70;
   cv::Mat out(heat.rows, heat.cols + kBar, CV_8UC3, kWhite);

@@ -12,14 +12,16 @@
 
 namespace intent::worlds {
 
-/// The scene: terrain colours, objects as numbered shapes, the goal ringed in
-/// gold and obstacles in red when the task is known, and a caption below.
+/// The scene for people, with a caption below. Grid scenes: terrain colours,
+/// objects as numbered shapes, the goal ringed in gold and obstacles boxed in
+/// red. Sprite scenes: exactly the pixels the reward model sees (10 px cells),
+/// magnified by the largest whole factor that keeps cells within `cell_px`.
 cv::Mat render_scene(const GridScene& scene, int cell_px = 48);
 
 /// Draws each trajectory of `demos` (states of a grid with `grid_cols`
-/// columns) as a coloured polyline through cell centres of an image made by
-/// render_scene with the same `cell_px`: start dot, end ring.
-void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int grid_cols, int cell_px = 48);
+/// columns) as a coloured polyline through cell centres: start dot, end ring.
+/// The cell size is image.cols / grid_cols, which holds for render_scene's pictures.
+void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int grid_cols);
 
 /// A heat map of `values` laid out as rows × cols cells (viridis, with a colour
 /// bar and its range), the scene's goal and obstacle cells outlined when

@@ -8,6 +8,7 @@ namespace intent::worlds {
 nlohmann::json world_to_json(const GridScene& scene) {
   nlohmann::json j = new_document("intent.world", 1);
   j["family"] = scene.family;
+  if (!scene.split.empty()) j["split"] = scene.split;
   j["seed"] = scene.seed;
   j["size"] = scene.size;
   j["slip"] = scene.slip;
@@ -50,6 +51,11 @@ GridScene world_from_json(const nlohmann::json& document, const std::string& fil
   scene.family = root.at("family").string();
   if (scene.family != "grid" && scene.family != "sprite" && scene.family != "nav2d")
     root.at("family").fail("one of \"grid\", \"sprite\", \"nav2d\"");
+  if (root.has("split")) {
+    scene.split = root.at("split").string();
+    if (scene.split != "train" && scene.split != "test-seen" && scene.split != "test-unseen")
+      root.at("split").fail("one of \"train\", \"test-seen\", \"test-unseen\"");
+  }
   scene.seed = root.has("seed") ? static_cast<std::uint64_t>(root.at("seed").integer(0, INT64_MAX)) : 0;
   scene.size = static_cast<int>(root.at("size").integer(2, 4096));
   const int n = scene.size;

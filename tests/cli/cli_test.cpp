@@ -47,7 +47,7 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(intent("--version").code, 0);
   const Outcome help = intent("--help");
   EXPECT_EQ(help.code, 0);
-  for (const char* verb : {"world", "demos", "infer", "score", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
+  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
   const Outcome infer_help = intent("infer --help");
   EXPECT_EQ(infer_help.code, 0);
   EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
@@ -84,6 +84,37 @@ TEST(Cli, SameSeedGivesByteIdenticalOutputs) {
   // The demos name their world file, which differs; the trajectories must not.
   auto trajectories = [&](const char* k) { return nlohmann::json::parse(slurp(dir.file(k))).at("trajectories"); };
   EXPECT_EQ(trajectories("a-d.json"), trajectories("b-d.json"));
+}
+
+TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
+  TempDir dir;
+  for (const char* k : {"a", "b"}) {
+    const std::string p = dir.file(k);
+    ASSERT_EQ(intent("world --family sprite --split test-unseen --seed 5 --out " + p + ".json --png " + p + ".png").code, 0);
+  }
+  EXPECT_EQ(slurp(dir.file("a.json")), slurp(dir.file("b.json")));
+  EXPECT_EQ(slurp(dir.file("a.png")), slurp(dir.file("b.png")));
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir.file("a.json")));
+  EXPECT_EQ(a.at("family"), "sprite");
+  EXPECT_EQ(a.at("split"), "test-unseen");
+  EXPECT_GE(a.at("task").at("goal").get<int>(), 80);
+
+  const std::string b = dir.file("r.json");
+  ASSERT_EQ(intent("world --rearrange " + dir.file("a.json") + " --seed 9 --out " + b + " --png " + dir.file("r.png")).code, 0);
+  const nlohmann::json r = nlohmann::json::parse(slurp(b));
+  EXPECT_EQ(r.at("task"), a.at("task"));
+  EXPECT_NE(r.at("objects"), a.at("objects"));
+  ASSERT_EQ(intent("demos --world " + b + " --count 4 --out " + dir.file("d.json") + " --png " + dir.file("d.png")).code, 0);
+  ASSERT_EQ(intent("infer --world " + b + " --demos " + dir.file("d.json") + " --out " + dir.file("rw.json")).code, 0);
+
+  ASSERT_EQ(intent("sprites --png " + dir.file("sheet.png")).code, 0);
+  ASSERT_EQ(intent("tasks --split train --count 2 --seed 1 --out-dir " + dir.file("tasks")).code, 0);
+  for (const char* png : {"a.png", "r.png", "d.png", "sheet.png", "tasks/sheet.png", "tasks/task-001-b.png"})
+    EXPECT_TRUE(is_png(dir.file(png))) << png;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("tasks/tasks.json"))).at("tasks").size(), 2u);
+  const Outcome bad = intent("world --family sprite --split validation --out " + dir.file("x.json"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--split"), std::string::npos);
 }
 
 // A 3 x 1 corridor written by hand: reward at the right end, two features.
