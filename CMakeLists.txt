@@ -34,6 +34,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
 
 # Headers sit next to their sources and are included from the repository root:
 # #include "irl/soft_bellman.hpp".

@@ -8,3 +8,12 @@ add_library(intent_irl
   lbfgs.cpp
   maxent_irl.cpp)
 target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX)
+
+# MandRIL: the LibTorch part of irl/, in its own target so that only what needs
+# torch compiles against it (each torch TU costs ~25 s; the PCH pays that once).
+
+add_library(intent_mandril
+  mandril/reward_model.cpp
+  mandril/maxent_bridge.cpp)
+target_link_libraries(intent_mandril PUBLIC intent_irl ${TORCH_LIBRARIES})
+target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

@@ -37,13 +37,21 @@ SolverOptions with_batch(SolverOptions options, std::size_t batch) {
 }  // namespace
 
 MaxEntObjective::MaxEntObjective(const worlds::TabularMdp& mdp, std::vector<DemoStatistics> demos, SolverOptions options)
-    : solver_(mdp, with_batch(options, demos.size())), demos_(std::move(demos)) {
+    : solver_(mdp, with_batch(options, demos.size())) {
+  set_demos(std::move(demos));
+}
+
+void MaxEntObjective::set_demos(std::vector<DemoStatistics> demos) {
+  if (static_cast<int>(demos.size()) != solver_.batch())
+    throw std::invalid_argument("MaxEntObjective: " + std::to_string(demos.size()) + " demo sets for a batch of " +
+                                std::to_string(solver_.batch()));
   start_.resize(solver_.batch(), solver_.n_states());
   for (int b = 0; b < solver_.batch(); ++b) {
-    if (demos_[b].visitation.size() != solver_.reward_size())
-      throw std::invalid_argument("MaxEntObjective: demo statistics of the wrong reward kind");
-    start_.row(b) = demos_[b].start.transpose();
+    if (demos[b].visitation.size() != solver_.reward_size() || demos[b].start.size() != solver_.n_states())
+      throw std::invalid_argument("MaxEntObjective: demo statistics of the wrong size or reward kind");
+    start_.row(b) = demos[b].start.transpose();
   }
+  demos_ = std::move(demos);
 }
 
 void MaxEntObjective::evaluate(const BatchMatrix& rewards, Eigen::VectorXd* loss, BatchMatrix* gradient) {

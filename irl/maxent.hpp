@@ -44,7 +44,13 @@ class MaxEntObjective {
   double evaluate(const Eigen::VectorXd& reward, Eigen::VectorXd* gradient);
   Eigen::VectorXd hvp(const Eigen::VectorXd& tangent);
 
+  /// Replaces the demonstrations (one per batch item, of this objective's
+  /// reward kind): lets one objective, and its allocations, serve many tasks.
+  /// Throws std::invalid_argument on a count or size mismatch.
+  void set_demos(std::vector<DemoStatistics> demos);
+
   SoftBellmanSolver& solver() { return solver_; }
+  const SoftBellmanSolver& solver() const { return solver_; }
   const std::vector<DemoStatistics>& demos() const { return demos_; }
 
  private:

@@ -8,4 +8,5 @@ endfunction()
 
 add_subdirectory(worlds)
 add_subdirectory(irl)
+add_subdirectory(mandril)
 add_subdirectory(cli)

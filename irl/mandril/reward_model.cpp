@@ -1,0 +1,212 @@
+#include "irl/mandril/reward_model.hpp"
+
+#include <sstream>
+
+#include <torch/torch.h>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "worlds/sprites.hpp"
+
+namespace intent::irl::mandril {
+namespace {
+
+constexpr int kCellEmbedding = 16;
+const auto kDouble = torch::TensorOptions().dtype(torch::kFloat64);
+
+struct ParamShape {
+  std::string name;
+  std::vector<std::int64_t> shape;
+  std::int64_t fan_in;
+};
+
+std::vector<ParamShape> shapes_of(const ModelSpec& s) {
+  const std::int64_t F = s.n_features, H = s.hidden, E = kCellEmbedding, k = s.cell_px;
+  switch (s.architecture) {
+    case Architecture::Linear: return {{"w", {F}, F}, {"b", {1}, F}};
+    case Architecture::Mlp: return {{"w1", {F, H}, F}, {"b1", {H}, F}, {"w2", {H}, H}, {"b2", {1}, H}};
+    default:
+      return {{"conv1.w", {E, 3, k, k}, 3 * k * k}, {"conv1.b", {E}, 3 * k * k}, {"conv2.w", {H, E, 3, 3}, E * 9},
+              {"conv2.b", {H}, E * 9},           {"conv3.w", {H, H, 3, 3}, H * 9}, {"conv3.b", {H}, H * 9},
+              {"head.w", {1, H, 1, 1}, H},       {"head.b", {1}, H}};
+  }
+}
+
+void check_spec(const ModelSpec& s) {
+  if (s.architecture != Architecture::Cnn && s.n_features < 1)
+    throw Error("", "--model", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
+  if (s.architecture == Architecture::Cnn && (s.grid < 1 || s.cell_px < 1))
+    throw Error("", "grid", "a CNN reward needs a grid size and a cell size");
+}
+
+}  // namespace
+
+std::string architecture_name(Architecture a) {
+  switch (a) {
+    case Architecture::Linear: return "linear";
+    case Architecture::Mlp: return "mlp";
+    default: return "cnn";
+  }
+}
+
+Architecture parse_architecture(const std::string& name, const std::string& field) {
+  if (name == "linear") return Architecture::Linear;
+  if (name == "mlp") return Architecture::Mlp;
+  if (name == "cnn") return Architecture::Cnn;
+  throw Error("", field, "expected linear, mlp or cnn, got \"" + name + "\"");
+}
+
+Observation observe(const worlds::GridScene& scene) {
+  Observation obs;
+  const Eigen::MatrixXd f = worlds::cell_features(scene);  // column-major [S × F]
+  obs.features = torch::empty({f.rows(), f.cols()}, kDouble);
+  auto acc = obs.features.accessor<double, 2>();
+  for (Eigen::Index s = 0; s < f.rows(); ++s)
+    for (Eigen::Index j = 0; j < f.cols(); ++j) acc[s][j] = f(s, j);
+  if (scene.family == "sprite") {
+    static const worlds::SpriteRenderer renderer(10);
+    const cv::Mat img = renderer.render(scene);
+    const std::vector<float> chw = worlds::to_chw_rgb(img);
+    obs.image = torch::from_blob(const_cast<float*>(chw.data()), {3, img.rows, img.cols}, torch::kFloat32).to(torch::kFloat64);
+  }
+  return obs;
+}
+
+RewardModel::RewardModel(const ModelSpec& spec, std::uint64_t seed) : spec_(spec) {
+  check_spec(spec);
+  torch::NoGradGuard no_grad;
+  auto generator = at::detail::createCPUGenerator(seed);
+  for (const ParamShape& p : shapes_of(spec)) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(std::max<std::int64_t>(1, p.fan_in)));
+    params_.push_back(at::empty(p.shape, kDouble).uniform_(-bound, bound, generator).requires_grad_(true));
+  }
+}
+
+RewardModel::RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> params) : spec_(spec), params_(std::move(params)) {
+  check_spec(spec);
+  const std::vector<ParamShape> shapes = shapes_of(spec);
+  if (shapes.size() != params_.size())
+    throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors for a " +
+                                      architecture_name(spec.architecture) + " model, got " + std::to_string(params_.size()));
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != torch::kFloat64)
+      throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");
+}
+
+std::vector<std::string> RewardModel::parameter_names() const {
+  std::vector<std::string> names;
+  for (const ParamShape& p : shapes_of(spec_)) names.push_back(p.name);
+  return names;
+}
+
+std::int64_t RewardModel::parameter_count() const {
+  std::int64_t n = 0;
+  for (const auto& p : params_) n += p.numel();
+  return n;
+}
+
+nlohmann::json RewardModel::describe() const {
+  nlohmann::json j{{"architecture", architecture_name(spec_.architecture)},
+                   {"n_features", spec_.n_features},
+                   {"grid", spec_.grid},
+                   {"cell_px", spec_.cell_px},
+                   {"hidden", spec_.hidden},
+                   {"parameters", parameter_count()}};
+  nlohmann::json tensors = nlohmann::json::array();
+  for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
+  j["tensors"] = tensors;
+  return j;
+}
+
+torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Observation& obs) const {
+  switch (spec_.architecture) {
+    case Architecture::Linear:
+      if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
+        throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
+      return torch::mv(obs.features, p[0]) + p[1];
+    case Architecture::Mlp:
+      if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
+        throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
+      return torch::mv(torch::relu(torch::mm(obs.features, p[0]) + p[1]), p[2]) + p[3];
+    default: {
+      const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
+      if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
+        throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
+      torch::Tensor x = obs.image.unsqueeze(0);
+      x = torch::relu(torch::conv2d(x, p[0], p[1], spec_.cell_px));
+      x = torch::relu(torch::conv2d(x, p[2], p[3], 1, 1));
+      x = torch::relu(torch::conv2d(x, p[4], p[5], 1, 1));
+      x = torch::conv2d(x, p[6], p[7]);
+      return x.reshape({-1});  // [N·N], row-major cells = states
+    }
+  }
+}
+
+void save_model(const std::string& path, const RewardModel& model, const nlohmann::json& metadata,
+                const std::vector<std::pair<std::string, torch::Tensor>>& extra) {
+  torch::serialize::OutputArchive archive;
+  nlohmann::json meta = metadata;
+  meta["format"] = "intent.model";
+  meta["version"] = 1;
+  meta["model"] = model.describe();
+  archive.write("metadata", c10::IValue(meta.dump()));
+  const auto names = model.parameter_names();
+  for (std::size_t i = 0; i < names.size(); ++i) archive.write("param." + names[i], model.parameters()[i].detach());
+  for (const auto& [name, tensor] : extra) archive.write("extra." + name, tensor.detach());
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomic(path, bytes.str());
+}
+
+LoadedModel load_model(const std::string& path, const std::vector<std::string>& extra_names) {
+  const std::string bytes = read_file(path);
+  torch::serialize::InputArchive archive;
+  nlohmann::json meta;
+  try {
+    std::istringstream in(bytes);
+    archive.load_from(in);
+    c10::IValue text;
+    if (!archive.try_read("metadata", text) || !text.isString())
+      throw Error(path, "metadata", "missing: this is not a model written by intent");
+    meta = nlohmann::json::parse(text.toStringRef());
+  } catch (const c10::Error& e) {
+    throw Error(path, "", "not a readable LibTorch archive (truncated or corrupted?)");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, "metadata", "malformed JSON");
+  }
+  try {
+    if (meta.value("format", "") != "intent.model") throw Error(path, "metadata.format", "expected \"intent.model\"");
+    if (meta.value("version", 0) != 1) throw Error(path, "metadata.version", "expected 1");
+    const nlohmann::json& m = meta.at("model");
+    ModelSpec spec;
+    spec.architecture = parse_architecture(m.at("architecture").get<std::string>(), "metadata.model.architecture");
+    spec.n_features = m.at("n_features").get<int>();
+    spec.grid = m.at("grid").get<int>();
+    spec.cell_px = m.at("cell_px").get<int>();
+    spec.hidden = m.at("hidden").get<int>();
+    std::vector<torch::Tensor> params;
+    for (const ParamShape& p : shapes_of(spec)) {
+      torch::Tensor t;
+      if (!archive.try_read("param." + p.name, t))
+        throw Error(path, "param." + p.name, "missing from the archive");
+      params.push_back(t.to(torch::kFloat64).set_requires_grad(true));
+    }
+    LoadedModel loaded{RewardModel(spec, std::move(params)), meta, {}};
+    for (const std::string& name : extra_names) {
+      torch::Tensor t;
+      if (!archive.try_read("extra." + name, t)) throw Error(path, name, "missing from the archive");
+      loaded.extra.emplace_back(name, t);
+    }
+    return loaded;
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    throw Error(path, e.field(), "does not match the architecture recorded in the metadata");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, "metadata.model", "incomplete architecture record");
+  } catch (const c10::Error& e) {
+    throw Error(path, "", "a tensor in the archive cannot be read");
+  }
+}
+
+}  // namespace intent::irl::mandril

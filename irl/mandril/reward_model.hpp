@@ -1,0 +1,91 @@
+#pragma once
+// Reward models for MandRIL (DESIGN §3): a task observation -> one reward per
+// state. Written functionally, r = f(params, observation), so that MAML can
+// evaluate them at adapted parameters φ = θ - α∇L without copying modules.
+//
+// Includes LibTorch: include this only from the torch translation units.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/types.h>
+
+#include "worlds/grid_world.hpp"
+
+namespace intent::irl::mandril {
+
+enum class Architecture {
+  Linear,  // r = features · w + b
+  Mlp,     // r = relu(features · W1 + b1) · w2 + b2
+  Cnn      // fully convolutional over the rendered image, one output per cell
+};
+std::string architecture_name(Architecture a);
+/// Throws intent::Error naming `field` unless `name` is linear, mlp or cnn.
+Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
+
+/// What a model sees of one environment.
+struct Observation {
+  torch::Tensor features;  // [S × F] double: one-hot terrain and object type
+  torch::Tensor image;     // [3 × H × W] double in [0, 1], RGB: sprite scenes only
+};
+/// The observation of `scene`: features always, the 10-px rendering for sprite scenes.
+Observation observe(const worlds::GridScene& scene);
+
+struct ModelSpec {
+  Architecture architecture = Architecture::Cnn;
+  int n_features = 0;  // F, for linear and MLP
+  int grid = 8;        // N, for the CNN
+  int cell_px = 10;    // pixels per cell, for the CNN
+  int hidden = 32;     // MLP width; CNN channels
+};
+
+/// A reward model's architecture and parameters θ (double, requiring grad).
+///
+/// CNN: conv k=cell_px stride=cell_px (one 16-d embedding per cell), ReLU,
+/// conv 3×3 (hidden), ReLU, conv 3×3 (hidden), ReLU, conv 1×1 -> 1: receptive
+/// field 5×5 cells, output N×N.
+class RewardModel {
+ public:
+  /// Parameters initialised from `seed` (PyTorch's default init: uniform in
+  /// ±1/sqrt(fan_in)). Throws intent::Error for an inconsistent spec.
+  RewardModel(const ModelSpec& spec, std::uint64_t seed);
+  /// A model with the given parameters (shapes checked against the spec).
+  RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> params);
+
+  const ModelSpec& spec() const { return spec_; }
+  std::vector<torch::Tensor>& parameters() { return params_; }
+  const std::vector<torch::Tensor>& parameters() const { return params_; }
+  std::vector<std::string> parameter_names() const;
+  std::int64_t parameter_count() const;
+  /// Architecture and parameter counts, recorded in saved models.
+  nlohmann::json describe() const;
+
+  /// [S] rewards at parameters `params` (θ or an adapted φ, same shapes).
+  /// Throws intent::Error when the observation does not fit the spec.
+  torch::Tensor forward(const std::vector<torch::Tensor>& params, const Observation& obs) const;
+  torch::Tensor forward(const Observation& obs) const { return forward(params_, obs); }
+
+ private:
+  ModelSpec spec_;
+  std::vector<torch::Tensor> params_;
+};
+
+/// Writes a LibTorch archive holding the parameters, a JSON "metadata" entry
+/// (the architecture, plus `metadata`), and any extra named tensors;
+/// atomically (temp file + rename). Throws intent::Error on I/O failure.
+void save_model(const std::string& path, const RewardModel& model, const nlohmann::json& metadata,
+                const std::vector<std::pair<std::string, torch::Tensor>>& extra = {});
+
+struct LoadedModel {
+  RewardModel model;
+  nlohmann::json metadata;
+  std::vector<std::pair<std::string, torch::Tensor>> extra;
+};
+/// Reads what save_model wrote. Throws intent::Error naming the file for a
+/// missing, truncated or corrupted archive, a wrong kind of archive, or
+/// parameters that do not match the recorded architecture.
+LoadedModel load_model(const std::string& path, const std::vector<std::string>& extra_names = {});
+
+}  // namespace intent::irl::mandril
