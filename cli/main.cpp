@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
   intent::cli::add_score_verb(app);
   intent::cli::add_sprites_verb(app);
   intent::cli::add_tasks_verb(app);
+  std::string command_line = "intent";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  intent::cli::add_meta_train_verb(app, command_line);
+  intent::cli::add_eval_verb(app);
   intent::cli::add_bench_verb(app);
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
 

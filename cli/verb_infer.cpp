@@ -5,6 +5,8 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "irl/mandril/mandril.hpp"
 #include "irl/maxent_irl.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/png.hpp"
@@ -19,15 +21,24 @@ void add_infer_verb(CLI::App& app) {
     std::string demos;
     std::string model = "tabular";
     irl::IrlOptions options;
+    std::string prior;
+    std::string model_out;
+    int prior_steps = -1;
     std::string out, png;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* verb = app.add_subcommand("infer", "Infer a reward from demonstrations (MaxEnt IRL)");
+  CLI::App* verb = app.add_subcommand(
+      "infer",
+      "Infer a reward from demonstrations (MaxEnt IRL), from scratch or from a meta-learned prior.\n"
+      "  --model tabular|linear   fit a value per state, or weights on the per-state features;\n"
+      "  --prior prior.pt         adapt a MandRIL prior to the demonstrations (--model-out keeps the result);\n"
+      "  --model adapted.pt       apply a saved (adapted) model to this world, without demonstrations.");
   args->task.add_options(*verb);
-  verb->add_option("--demos", args->demos, "Demonstrations (intent.demos)")->required();
-  verb->add_option("--model", args->model, "tabular: a value per state; linear: weights on the per-state features")
-      ->check(CLI::IsMember({"tabular", "linear"}))
-      ->capture_default_str();
+  verb->add_option("--demos", args->demos, "Demonstrations (intent.demos)");
+  verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
+  verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
+  verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
+  verb->add_option("--prior-steps", args->prior_steps, "With --prior: adaptation steps (default: as in meta-training)");
   verb->add_option("--steps", args->options.max_iterations, "Maximum L-BFGS iterations")->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
   verb->add_option("--threads", args->options.threads, "Solver threads")->check(CLI::Range(1, 256))->capture_default_str();
@@ -36,39 +47,70 @@ void add_infer_verb(CLI::App& app) {
   verb->callback([args] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
+    check_output_path(args->model_out, "--model-out");
     TaskInput& task = args->task;
+    const bool model_file = args->model != "tabular" && args->model != "linear";
+    if (!args->prior.empty() && model_file) throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
+    if ((!args->prior.empty() || model_file) && task.world_path.empty())
+      throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
+    if (model_file && !args->demos.empty())
+      throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
+    if (!model_file && args->demos.empty()) throw Error("", "--demos", "required (the demonstrations to learn from)");
     task.load();
-    const worlds::Demonstrations demos = worlds::read_demos(args->demos);
-    args->options.model = args->model == "linear" ? irl::RewardModelKind::Linear : irl::RewardModelKind::Tabular;
-    args->options.show_progress = true;
-    const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args->options, args->demos);
+    worlds::Demonstrations demos;
+    if (!args->demos.empty()) demos = worlds::read_demos(args->demos);
 
     worlds::RewardFile reward;
-    reward.model = args->model;
-    reward.values = fit.reward;
     reward.grid_rows = task.mdp.grid_rows;
     reward.grid_cols = task.mdp.grid_cols;
-    if (args->model == "linear") {
-      reward.weights = fit.parameters;
-      reward.feature_names = task.mdp.feature_names;
+    std::string title;
+    if (!args->prior.empty() || model_file) {
+      const auto loaded = irl::mandril::RewardPrior::load(model_file ? args->model : args->prior);
+      auto applied = loaded;
+      int steps = 0;
+      if (!args->prior.empty()) {
+        worlds::check_demos_fit(demos, task.mdp, args->demos);
+        steps = args->prior_steps >= 0 ? args->prior_steps
+                                       : loaded.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+        applied = loaded.adapted(*task.scene, demos, steps);
+        if (!args->model_out.empty()) applied.save(args->model_out, {{"adapted_on", task.source()}, {"demos", args->demos}});
+      }
+      reward.model = model_file ? "model:" + args->model : "mandril";
+      reward.values = applied.reward(*task.scene);
+      reward.info = {{"source", task.source()}, {"model", model_file ? args->model : args->prior}, {"steps", steps},
+                     {"demonstrations", demos.trajectories.size()}};
+      title = model_file ? "reward of " + args->model
+                         : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " +
+                               std::to_string(steps) + " steps)";
+    } else {
+      args->options.model = args->model == "linear" ? irl::RewardModelKind::Linear : irl::RewardModelKind::Tabular;
+      args->options.show_progress = true;
+      const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args->options, args->demos);
+      reward.model = args->model;
+      reward.values = fit.reward;
+      if (args->model == "linear") {
+        reward.weights = fit.parameters;
+        reward.feature_names = task.mdp.feature_names;
+      }
+      reward.info = {{"source", task.source()},
+                     {"demos", args->demos},
+                     {"demonstrations", demos.trajectories.size()},
+                     {"l2", args->options.l2},
+                     {"iterations", fit.iterations},
+                     {"converged", fit.converged},
+                     {"stop_reason", fit.stop_reason},
+                     {"loss", fit.loss_curve.back()},
+                     {"loss_curve", fit.loss_curve},
+                     {"visitation_gap", fit.visitation_gap}};
+      title = "inferred reward (" + args->model + ", " + std::to_string(demos.trajectories.size()) + " demos, " +
+              std::to_string(fit.iterations) + " iterations)";
     }
-    reward.info = {{"source", task.source()},
-                   {"demos", args->demos},
-                   {"demonstrations", demos.trajectories.size()},
-                   {"l2", args->options.l2},
-                   {"iterations", fit.iterations},
-                   {"converged", fit.converged},
-                   {"stop_reason", fit.stop_reason},
-                   {"loss", fit.loss_curve.back()},
-                   {"loss_curve", fit.loss_curve},
-                   {"visitation_gap", fit.visitation_gap}};
     worlds::write_reward(args->out, reward);
     if (args->png.empty()) return;
     if (task.mdp.grid_rows > 0) {
-      const std::string title = "inferred reward (" + args->model + ", " + std::to_string(demos.trajectories.size()) +
-                                " demos, " + std::to_string(fit.iterations) + " iterations)";
-      worlds::write_png(args->png, worlds::render_reward(fit.reward, task.mdp.grid_rows, task.mdp.grid_cols,
-                                                         task.scene ? &*task.scene : nullptr, title, &demos));
+      worlds::write_png(args->png, worlds::render_reward(reward.values, task.mdp.grid_rows, task.mdp.grid_cols,
+                                                         task.scene ? &*task.scene : nullptr, title,
+                                                         demos.trajectories.empty() ? nullptr : &demos));
     } else {
       std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n",
                    task.source().c_str());

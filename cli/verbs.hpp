@@ -2,6 +2,8 @@
 // Each verb of `intent` registers itself on the app; its callback throws
 // intent::Error for bad input, which main() turns into one line and exit 2.
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace intent::cli {
@@ -13,5 +15,8 @@ void add_score_verb(CLI::App& app);
 void add_bench_verb(CLI::App& app);
 void add_sprites_verb(CLI::App& app);
 void add_tasks_verb(CLI::App& app);
+/// `command_line` is recorded in the prior it writes.
+void add_meta_train_verb(CLI::App& app, const std::string& command_line);
+void add_eval_verb(CLI::App& app);
 
 }  // namespace intent::cli

@@ -14,6 +14,8 @@ target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX
 
 add_library(intent_mandril
   mandril/reward_model.cpp
-  mandril/maxent_bridge.cpp)
+  mandril/maxent_bridge.cpp
+  mandril/mandril.cpp
+  mandril/evaluate.cpp)
 target_link_libraries(intent_mandril PUBLIC intent_irl ${TORCH_LIBRARIES})
 target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

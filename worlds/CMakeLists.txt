@@ -9,6 +9,7 @@ add_library(intent_worlds
   sprites.cpp
   sprite_tasks.cpp
   render_grid.cpp
-  png.cpp)
+  png.cpp
+  plot.cpp)
 target_link_libraries(intent_worlds PUBLIC intent_common Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(intent_worlds PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -43,7 +43,7 @@ struct ModelSpec {
 
 /// A reward model's architecture and parameters θ (double, requiring grad).
 ///
-/// CNN: conv k=cell_px stride=cell_px (one 16-d embedding per cell), ReLU,
+/// CNN: on pixels - 0.5, conv k=cell_px stride=cell_px (one 32-d embedding per cell), ReLU,
 /// conv 3×3 (hidden), ReLU, conv 3×3 (hidden), ReLU, conv 1×1 -> 1: receptive
 /// field 5×5 cells, output N×N.
 class RewardModel {

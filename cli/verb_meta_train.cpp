@@ -1,0 +1,60 @@
+// intent meta-train: MandRIL, a reward prior meta-learned over a task family.
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "irl/mandril/mandril.hpp"
+
+namespace intent::cli {
+
+void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
+  struct Args {
+    irl::mandril::MetaTrainConfig config;
+    std::string out;
+    bool resume = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto& c = args->config;
+  CLI::App* verb = app.add_subcommand(
+      "meta-train",
+      "Meta-learn a reward prior (MandRIL: MaxEnt IRL inside MAML). Each meta-iteration draws a batch of tasks,\n"
+      "adapts to K demonstrations in environment A and scores the adapted reward on demonstrations in the\n"
+      "rearranged environment B. Writes the prior, a checkpoint (OUT.ckpt) every few minutes, and training\n"
+      "curves (OUT.curves.csv, OUT.curves.png); --resume continues from the checkpoint.");
+  verb->add_option("--family", c.family, "Task family: sprite (CNN on pixels) or grid (per-cell features)")
+      ->check(CLI::IsMember({"sprite", "grid"}))
+      ->capture_default_str();
+  verb->add_option("--model", c.architecture, "cnn, mlp or linear (default: cnn for sprite, mlp for grid)");
+  verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
+  verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
+  verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")->capture_default_str();
+  verb->add_option("--inner-lr", c.inner_lr, "Inner step size alpha (initial value with --learn-alpha)")->capture_default_str();
+  verb->add_flag("--learn-alpha", c.learn_alpha, "Learn one inner step size per parameter tensor");
+  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")->check(CLI::IsMember({1, 2}))->capture_default_str();
+  verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
+  verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
+  verb->add_option("--support-demos", c.support_demos, "Demonstrations in A per task")->capture_default_str();
+  verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();
+  verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
+  verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
+  verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();
+  verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")->capture_default_str();
+  verb->add_option("--validation-tasks", c.validation_tasks, "Validation tasks")->capture_default_str();
+  verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
+  verb->add_option("--threads", c.threads, "Solver threads")->capture_default_str();
+  verb->add_flag("--pretrain-all", c.pretrain_all,
+                 "Train the pretrain-all baseline instead: one model on all tasks' demonstrations, no inner loop");
+  verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
+  verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
+  verb->callback([args, command_line] {
+    check_output_path(args->out, "--out");
+    args->config.provenance = {{"command", command_line}};
+    const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
+    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g}\n",
+                summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success);
+  });
+}
+
+}  // namespace intent::cli

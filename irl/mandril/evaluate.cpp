@@ -1,0 +1,176 @@
+#include "irl/mandril/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "irl/experts.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "irl/maxent_irl.hpp"
+#include "irl/metrics.hpp"
+#include "worlds/sprite_tasks.hpp"
+
+namespace intent::irl::mandril {
+namespace {
+
+constexpr int kMaxShots = 16;
+const std::vector<std::string> kMethods{"mandril", "scratch", "pretrain-all", "linear"};
+
+std::vector<int> start_cells(const worlds::GridScene& scene) {
+  std::vector<char> excluded(scene.cells(), 0);
+  for (int c : worlds::goal_cells(scene)) excluded[c] = 1;
+  for (int c : worlds::obstacle_cells(scene)) excluded[c] = 1;
+  std::vector<int> starts;
+  for (int c = 0; c < scene.cells(); ++c)
+    if (!excluded[c]) starts.push_back(c);
+  return starts;
+}
+
+// A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
+struct TestTask {
+  worlds::MetaTask envs;
+  worlds::Demonstrations demos;
+};
+
+TestTask test_task(const worlds::SpriteTaskStream& stream, std::uint64_t seed, int j) {
+  TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
+  const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
+  Rng rng = Rng(seed).split(0xde305).split(j);
+  t.demos = sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, start_cells(t.envs.support), rng);
+  return t;
+}
+
+worlds::Demonstrations first(const worlds::Demonstrations& demos, int k) {
+  worlds::Demonstrations out = demos;
+  out.trajectories.resize(k);
+  return out;
+}
+
+struct Score {
+  double evd, success;
+};
+
+Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward) {
+  const worlds::TabularMdp mdp = worlds::grid_mdp(b);
+  return {expected_value_difference(mdp, mdp.reward, reward),
+          success_rate(mdp, reward, worlds::goal_cells(b), worlds::obstacle_cells(b))};
+}
+
+// Linear MaxEnt IRL on A's features; the weights carry over to B's features.
+Eigen::VectorXd linear_reward(const TestTask& t, int k) {
+  const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support), b = worlds::grid_mdp(t.envs.query);
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  const IrlResult fit = maxent_irl(a, first(t.demos, k), options);
+  return b.features * fit.parameters;
+}
+
+struct Tuned {
+  double lr;
+  int steps;
+};
+
+// The step size and step count with the lowest mean EVD at K = 4 on training-split validation tasks.
+Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init, const std::vector<TestTask>& tasks) {
+  Tuned best{0.0, 0};
+  double best_evd = INFINITY;
+  for (double lr : {0.03, 0.1, 0.3, 1.0, 3.0}) {
+    for (int steps : {1, 5, 20}) {
+      double total = 0.0;
+      for (std::size_t j = 0; j < tasks.size(); ++j) {
+        const RewardPrior model = init(tasks[j].envs.support, static_cast<int>(j)).adapted(tasks[j].envs.support, first(tasks[j].demos, 4), steps, lr);
+        total += score_on_b(tasks[j].envs.query, model.reward(tasks[j].envs.query)).evd;
+      }
+      if (total < best_evd) best_evd = total, best = {lr, steps};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void EvalConfig::validate() const {
+  if (family != "sprite") throw Error("", "--family", "the evaluation protocol is defined for sprite tasks");
+  worlds::parse_split(setting, "--setting");
+  if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
+  for (const std::string& m : methods) {
+    if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
+      throw Error("", "--methods", "unknown method \"" + m + "\" (mandril, scratch, pretrain-all, linear)");
+    if (m == "mandril" && prior.empty()) throw Error("", "--prior", "the mandril method needs --prior");
+    if (m == "pretrain-all" && pretrained.empty()) throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
+  }
+  for (int k : shots)
+    if (k < 1 || k > kMaxShots) throw Error("", "--shots", "expected shots in 1..16, got " + std::to_string(k));
+  if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
+}
+
+std::pair<double, double> mean_ci(const std::vector<double>& v) {
+  if (v.empty()) return {NAN, NAN};
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= v.size();
+  double var = 0.0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0;
+  return {mean, 1.96 * sd / std::sqrt(static_cast<double>(v.size()))};
+}
+
+EvalReport evaluate_irl(const EvalConfig& config) {
+  config.validate();
+  worlds::SpriteWorldConfig world;
+  world.size = config.grid;
+  const worlds::SpriteTaskStream stream(config.seed, worlds::parse_split(config.setting), world);
+  const worlds::SpriteTaskStream tuning_stream(config.seed ^ 0x70e1ULL, worlds::SpriteSplit::Train, world);
+  auto uses = [&](const char* m) { return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end(); };
+
+  EvalReport report;
+  std::vector<TestTask> tuning;
+  if (uses("scratch") || uses("pretrain-all"))
+    for (int j = 0; j < config.tuning_tasks; ++j) tuning.push_back(test_task(tuning_stream, config.seed ^ 0x70e1ULL, j));
+
+  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int, int)>> adapt;  // (A, task, K) -> model
+  std::vector<TestTask> tasks;
+  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(stream, config.seed, j));
+  auto demos_of = [&](int j, int k) { return first(tasks[j].demos, k); };
+
+  std::optional<RewardPrior> prior, pretrained;
+  if (uses("mandril")) {
+    prior = RewardPrior::load(config.prior);
+    const int steps = config.prior_steps >= 0 ? config.prior_steps
+                                              : prior->metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+    report.tuning["mandril"] = {{"steps", steps}, {"lr", "meta-learned"}};
+    adapt["mandril"] = [&, steps](const worlds::GridScene& a, int j, int k) { return prior->adapted(a, demos_of(j, k), steps); };
+  }
+  const std::string arch = prior ? prior->metadata().at("model").value("architecture", "cnn") : "cnn";
+  if (uses("scratch")) {
+    auto init = [&](const worlds::GridScene& a, int j) { return RewardPrior::random(arch, a, 1000 + j, 0.1); };
+    const Tuned t = tune(init, tuning);
+    report.tuning["scratch"] = {{"lr", t.lr}, {"steps", t.steps}, {"architecture", arch}};
+    adapt["scratch"] = [=](const worlds::GridScene& a, int j, int k) { return init(a, j).adapted(a, demos_of(j, k), t.steps, t.lr); };
+  }
+  if (uses("pretrain-all")) {
+    pretrained = RewardPrior::load(config.pretrained);
+    const Tuned t = tune([&](const worlds::GridScene&, int) { return *pretrained; }, tuning);
+    report.tuning["pretrain-all"] = {{"lr", t.lr}, {"steps", t.steps}};
+    adapt["pretrain-all"] = [&, t](const worlds::GridScene& a, int j, int k) { return pretrained->adapted(a, demos_of(j, k), t.steps, t.lr); };
+  }
+
+  Progress progress("eval", static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size(), "run");
+  std::int64_t done = 0;
+  for (const std::string& method : config.methods)
+    for (int k : config.shots)
+      for (int j = 0; j < config.tasks; ++j) {
+        const worlds::GridScene& b = tasks[j].envs.query;
+        const Eigen::VectorXd reward = method == "linear" ? linear_reward(tasks[j], k)
+                                                          : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
+        const Score s = score_on_b(b, reward);
+        report.rows.push_back({method, k, j, s.evd, s.success});
+        progress.update(++done, method + " K=" + std::to_string(k));
+      }
+  progress.finish();
+  return report;
+}
+
+}  // namespace intent::irl::mandril

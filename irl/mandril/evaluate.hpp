@@ -1,0 +1,52 @@
+#pragma once
+// The MandRIL meta-test protocol (DESIGN §4): for each held-out task, K
+// demonstrations in environment A; adapt; apply the adapted reward to the
+// rearranged environment B; score EVD and success there under B's true reward.
+// This header does not include LibTorch.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace intent::irl::mandril {
+
+struct EvalConfig {
+  std::string family = "sprite";
+  std::string setting = "test-seen";  // test-seen | test-unseen
+  std::vector<int> shots{1, 2, 4, 8, 16};
+  int tasks = 32;
+  std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
+  std::string prior;       // for mandril
+  std::string pretrained;  // for pretrain-all
+  int prior_steps = -1;    // mandril adaptation steps; -1: as in meta-training
+  int tuning_tasks = 8;    // validation tasks (training split) that pick lr and steps for scratch / pretrain-all
+  int grid = 8;
+  std::uint64_t seed = 1;
+
+  /// Throws intent::Error naming the option when inconsistent (unknown
+  /// method, a method without its model file, shots outside 1..16).
+  void validate() const;
+};
+
+struct EvalRow {
+  std::string method;
+  int shots = 0;
+  int task = 0;
+  double evd = 0.0;
+  double success = 0.0;
+};
+
+struct EvalReport {
+  std::vector<EvalRow> rows;
+  nlohmann::json tuning = nlohmann::json::object();  // lr and steps chosen per baseline
+};
+
+/// Runs the protocol; shows progress on stderr.
+EvalReport evaluate_irl(const EvalConfig& config);
+
+/// Mean and 95% CI half-width (1.96 · sd / sqrt(n)) of `values`.
+std::pair<double, double> mean_ci(const std::vector<double>& values);
+
+}  // namespace intent::irl::mandril

@@ -1,0 +1,514 @@
+#include "irl/mandril/mandril.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <torch/torch.h>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "irl/experts.hpp"
+#include "irl/mandril/maxent_bridge.hpp"
+#include "irl/mandril/reward_model.hpp"
+#include "irl/metrics.hpp"
+#include "worlds/plot.hpp"
+#include "worlds/png.hpp"
+#include "worlds/sprite_tasks.hpp"
+
+namespace intent::irl::mandril {
+
+using torch::Tensor;
+
+// ---------------------------------------------------------------------------
+// Tasks and their data
+// ---------------------------------------------------------------------------
+namespace {
+
+std::vector<int> start_cells(const worlds::GridScene& scene) {
+  std::vector<char> excluded(scene.cells(), 0);
+  for (int c : worlds::goal_cells(scene)) excluded[c] = 1;
+  for (int c : worlds::obstacle_cells(scene)) excluded[c] = 1;
+  std::vector<int> starts;
+  for (int c = 0; c < scene.cells(); ++c)
+    if (!excluded[c]) starts.push_back(c);
+  return starts;
+}
+
+// Task i of batch t of a family's meta-training stream.
+worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
+  if (c.family == "sprite") {
+    worlds::SpriteWorldConfig config;
+    config.size = c.grid;
+    return worlds::SpriteTaskStream(stream_seed, worlds::SpriteSplit::Train, config).task(t, i);
+  }
+  Rng rng = Rng(stream_seed).split(t).split(i);
+  worlds::GridWorldConfig config;
+  config.size = c.grid;
+  config.seed = rng.next_u64();
+  worlds::MetaTask task;
+  task.support = worlds::generate_grid_world(config);
+  task.query = worlds::rearrange(task.support, rng.next_u64());
+  return task;
+}
+
+// One task as the learner sees it: observations and demonstration statistics
+// in A (support) and B (query), and B's MDP for scoring.
+struct TaskData {
+  Observation support_obs, query_obs;
+  DemoStatistics support_demos, query_demos;
+  worlds::GridScene query_scene;
+};
+
+TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng) {
+  TaskData d;
+  const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
+  d.support_demos = demo_statistics(a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, start_cells(task.support), rng));
+  if (query_k > 0)
+    d.query_demos = demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, start_cells(task.query), rng));
+  d.support_obs = observe(task.support);
+  d.query_obs = observe(task.query);
+  d.query_scene = task.query;
+  return d;
+}
+
+Eigen::VectorXd to_eigen(const Tensor& t) {
+  const Tensor c = t.detach().to(torch::kFloat64).contiguous();
+  return Eigen::Map<const Eigen::VectorXd>(c.data_ptr<double>(), c.numel());
+}
+
+// φ = θ - α ∇L after `steps` steps on the support demonstrations of each task
+// (one batched solve per step). With create_graph the steps stay differentiable
+// (second-order MAML); otherwise φ is detached from the inner gradients.
+std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std::vector<Tensor>& theta,
+                                             const std::vector<Tensor>& alphas, const std::vector<const Observation*>& obs,
+                                             std::vector<MaxEntSlot>& slots, int steps, bool create_graph,
+                                             Tensor* first_loss = nullptr) {
+  const std::size_t B = obs.size(), P = theta.size();
+  std::vector<std::vector<Tensor>> phi(B);
+  for (auto& p : phi)
+    for (const Tensor& t : theta) p.push_back(t.clone());  // distinct nodes: per-task gradients
+  for (int step = 0; step < steps; ++step) {
+    std::vector<Tensor> rewards;
+    for (std::size_t i = 0; i < B; ++i) rewards.push_back(model.forward(phi[i], *obs[i]));
+    const Tensor losses = maxent_loss(torch::stack(rewards), slots[step]);
+    if (step == 0 && first_loss) *first_loss = losses.mean().detach();
+    std::vector<Tensor> flat;
+    for (const auto& p : phi) flat.insert(flat.end(), p.begin(), p.end());
+    const auto grads = torch::autograd::grad({losses.sum()}, flat, {}, true, create_graph);
+    for (std::size_t i = 0; i < B; ++i)
+      for (std::size_t j = 0; j < P; ++j) {
+        const Tensor g = create_graph ? grads[i * P + j] : grads[i * P + j].detach();
+        phi[i][j] = phi[i][j] - alphas[j] * g;
+      }
+  }
+  return phi;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Configuration
+// ---------------------------------------------------------------------------
+void MetaTrainConfig::validate() const {
+  if (family != "sprite" && family != "grid") throw Error("", "--family", "expected sprite or grid, got " + family);
+  if (!architecture.empty()) parse_architecture(architecture);
+  if (family == "grid" && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
+  auto positive = [](int v, const char* name) {
+    if (v < 1) throw Error("", name, "expected an integer >= 1, got " + std::to_string(v));
+  };
+  positive(iterations, "--iterations");
+  positive(meta_batch, "--meta-batch");
+  positive(support_demos, "--support-demos");
+  positive(query_demos, "--query-demos");
+  positive(hidden, "--hidden");
+  positive(threads, "--threads");
+  if (inner_steps < 1 || inner_steps > 20) throw Error("", "--inner-steps", "expected 1..20");
+  if (order != 1 && order != 2) throw Error("", "--order", "expected 1 or 2");
+  if (!(inner_lr > 0)) throw Error("", "--inner-lr", "expected a positive number");
+  if (!(outer_lr > 0)) throw Error("", "--outer-lr", "expected a positive number");
+  if (grid < 3 || grid > 64) throw Error("", "--size", "expected a grid size in [3, 64]");
+}
+
+nlohmann::json MetaTrainConfig::to_json() const {
+  return {{"family", family},           {"architecture", architecture}, {"iterations", iterations},
+          {"meta_batch", meta_batch},   {"inner_steps", inner_steps},   {"inner_lr", inner_lr},
+          {"learn_alpha", learn_alpha}, {"order", order},               {"outer_lr", outer_lr},
+          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos},
+          {"grid", grid},               {"hidden", hidden},             {"seed", seed},
+          {"validation_every", validation_every}, {"validation_tasks", validation_tasks},
+          {"pretrain_all", pretrain_all}};
+}
+
+// ---------------------------------------------------------------------------
+// Meta-training
+// ---------------------------------------------------------------------------
+namespace {
+
+struct Curves {
+  std::vector<double> iteration, meta_loss, support_loss, val_iteration, val_evd, val_success;
+};
+
+Tensor vec_tensor(const std::vector<double>& v) { return torch::tensor(v, torch::kFloat64); }
+std::vector<double> tensor_vec(const Tensor& t) {
+  const Tensor c = t.to(torch::kFloat64).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+}
+
+void write_curves(const std::string& out, const Curves& c) {
+  std::ostringstream csv;
+  csv << "iteration,meta_loss,support_loss_before,validation_evd,validation_success\n";
+  std::size_t v = 0;
+  for (std::size_t i = 0; i < c.iteration.size(); ++i) {
+    csv << c.iteration[i] << "," << c.meta_loss[i] << "," << c.support_loss[i];
+    if (v < c.val_iteration.size() && c.val_iteration[v] == c.iteration[i])
+      csv << "," << c.val_evd[v] << "," << c.val_success[v], ++v;
+    else
+      csv << ",,";
+    csv << "\n";
+  }
+  write_file_atomic(out + ".curves.csv", csv.str());
+  // Smoothed losses: a moving average over 1% of the run keeps the trend readable.
+  auto smooth = [](const std::vector<double>& y) {
+    const std::size_t w = std::max<std::size_t>(1, y.size() / 100);
+    std::vector<double> s(y.size());
+    double acc = 0;
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      acc += y[i];
+      if (i >= w) acc -= y[i - w];
+      s[i] = acc / static_cast<double>(std::min(i + 1, w));
+    }
+    return s;
+  };
+  const cv::Mat loss = worlds::line_chart({{"query loss after adaptation", c.iteration, smooth(c.meta_loss), {}, {}},
+                                           {"support loss before", c.iteration, smooth(c.support_loss), {}, {}}},
+                                          "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
+  cv::Mat chart = loss;
+  if (!c.val_iteration.empty()) {
+    const cv::Mat evd = worlds::line_chart({{"validation EVD", c.val_iteration, c.val_evd, {}, {}}},
+                                           "validation tasks (rearranged environment B)", "meta-iteration", "EVD");
+    cv::vconcat(loss, evd, chart);
+  }
+  worlds::write_png(out + ".curves.png", chart);
+}
+
+// Adam's moments, saved per trained tensor by position: LibTorch keys its
+// optimizer state by tensor address, which does not survive a restart.
+std::string state_key(const Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
+
+void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<Tensor>& trained) {
+  for (std::size_t j = 0; j < trained.size(); ++j) {
+    const auto it = adam.state().find(state_key(trained[j]));
+    if (it == adam.state().end()) continue;
+    const auto& st = static_cast<const torch::optim::AdamParamState&>(*it->second);
+    const std::string k = "adam." + std::to_string(j) + ".";
+    archive.write(k + "step", torch::tensor(st.step()));
+    archive.write(k + "exp_avg", st.exp_avg());
+    archive.write(k + "exp_avg_sq", st.exp_avg_sq());
+  }
+}
+
+void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<Tensor>& trained) {
+  for (std::size_t j = 0; j < trained.size(); ++j) {
+    const std::string k = "adam." + std::to_string(j) + ".";
+    Tensor step, m, v;
+    if (!archive.try_read(k + "step", step)) continue;
+    archive.read(k + "exp_avg", m);
+    archive.read(k + "exp_avg_sq", v);
+    auto st = std::make_unique<torch::optim::AdamParamState>();
+    st->step(step.item<std::int64_t>());
+    st->exp_avg(m.clone());
+    st->exp_avg_sq(v.clone());
+    adam.state()[state_key(trained[j])] = std::move(st);
+  }
+}
+
+}  // namespace
+
+MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& out, bool resume) {
+  config.validate();
+  torch::set_num_threads(1);  // determinism; the 2 cores go to the solver threads and the batch
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::string arch_name = config.architecture.empty() ? (config.family == "sprite" ? "cnn" : "mlp") : config.architecture;
+  const int B = config.meta_batch;
+
+  const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
+  const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
+  ModelSpec spec;
+  spec.architecture = parse_architecture(arch_name);
+  spec.n_features = static_cast<int>(mdp.features.cols());
+  spec.grid = config.grid;
+  spec.hidden = config.hidden;
+  RewardModel model(spec, config.seed);
+  std::vector<Tensor> alphas;
+  for (std::size_t j = 0; j < model.parameters().size(); ++j)
+    alphas.push_back(torch::full({}, config.inner_lr, torch::kFloat64).set_requires_grad(config.learn_alpha));
+  std::vector<Tensor> trained = model.parameters();
+  if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
+  torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
+
+  SolverOptions solver_options;
+  solver_options.threads = config.threads;
+  std::vector<MaxEntSlot> support_slots;
+  for (int k = 0; k < config.inner_steps; ++k) support_slots.emplace_back(mdp, B, solver_options);
+  MaxEntSlot query_slot(mdp, B, solver_options);
+
+  // Validation: fixed tasks from a stream of their own, K = support_demos in A, scored in B.
+  std::vector<TaskData> validation;
+  const std::uint64_t validation_seed = config.seed ^ 0x7a11da7e5eedULL;
+  for (int i = 0; i < (config.validation_every > 0 ? config.validation_tasks : 0); ++i) {
+    Rng rng = Rng(validation_seed).split(1u << 20).split(i);
+    validation.push_back(task_data(family_task(config, validation_seed, 0, i), config.support_demos, 0, rng));
+  }
+  std::vector<MaxEntSlot> validation_slots;
+  for (int k = 0; k < config.inner_steps; ++k) validation_slots.emplace_back(mdp, 1, solver_options);
+
+  Curves curves;
+  int start = 0;
+  double seconds_before = 0.0;
+  const std::string checkpoint = out + ".ckpt";
+  const nlohmann::json config_json = config.to_json();
+  // A checkpoint may be continued to a larger iteration count: everything but that must match.
+  nlohmann::json resumable = config_json;
+  resumable.erase("iterations");
+  if (resume && std::filesystem::exists(checkpoint)) {
+    torch::serialize::InputArchive archive;
+    try {
+      std::istringstream in(read_file(checkpoint));
+      archive.load_from(in);
+    } catch (const c10::Error&) {
+      throw Error(checkpoint, "", "not a readable checkpoint (truncated or corrupted?)");
+    }
+    c10::IValue saved_config;
+    archive.read("config", saved_config);
+    if (saved_config.toStringRef() != resumable.dump())
+      throw Error(checkpoint, "config", "was written by a run with other settings; resume with the same options");
+    // A fresh tensor per read: InputArchive::read into a defined tensor calls
+    // set_() on it, which reinterprets storage of another dtype.
+    auto read = [&](const std::string& key) {
+      Tensor t;
+      archive.read(key, t);
+      return t;
+    };
+    start = static_cast<int>(read("iteration").item<std::int64_t>());
+    seconds_before = read("seconds").item<double>();
+    {
+      torch::NoGradGuard no_grad;
+      for (std::size_t j = 0; j < model.parameters().size(); ++j) {
+        model.parameters()[j].copy_(read("theta." + std::to_string(j)));
+        alphas[j].copy_(read("alpha." + std::to_string(j)));
+      }
+    }
+    restore_adam(archive, adam, trained);
+    auto read_curve = [&](const char* name, std::vector<double>& v) { v = tensor_vec(read(std::string("curve.") + name)); };
+    read_curve("iteration", curves.iteration), read_curve("meta_loss", curves.meta_loss),
+        read_curve("support_loss", curves.support_loss), read_curve("val_iteration", curves.val_iteration),
+        read_curve("val_evd", curves.val_evd), read_curve("val_success", curves.val_success);
+    std::fprintf(stderr, "meta-train: resuming from %s at iteration %d\n", checkpoint.c_str(), start);
+  }
+
+  auto elapsed = [&] {
+    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  auto save_checkpoint = [&](int iteration) {
+    torch::serialize::OutputArchive archive;
+    archive.write("config", c10::IValue(resumable.dump()));
+    archive.write("iteration", torch::tensor(static_cast<std::int64_t>(iteration)));
+    archive.write("seconds", torch::tensor(elapsed(), torch::kFloat64));
+    for (std::size_t j = 0; j < model.parameters().size(); ++j) {
+      archive.write("theta." + std::to_string(j), model.parameters()[j].detach());
+      archive.write("alpha." + std::to_string(j), alphas[j].detach());
+    }
+    save_adam(archive, adam, trained);
+    archive.write("curve.iteration", vec_tensor(curves.iteration));
+    archive.write("curve.meta_loss", vec_tensor(curves.meta_loss));
+    archive.write("curve.support_loss", vec_tensor(curves.support_loss));
+    archive.write("curve.val_iteration", vec_tensor(curves.val_iteration));
+    archive.write("curve.val_evd", vec_tensor(curves.val_evd));
+    archive.write("curve.val_success", vec_tensor(curves.val_success));
+    std::ostringstream bytes;
+    archive.save_to(bytes);
+    write_file_atomic(checkpoint, bytes.str());
+    write_curves(out, curves);
+  };
+  auto validate = [&](int iteration) {
+    double evd = 0.0, success = 0.0;
+    for (const TaskData& task : validation) {
+      for (auto& s : validation_slots) s.set_demos({task.support_demos});
+      const auto phi = adapt_batch(model, model.parameters(), alphas, {&task.support_obs}, validation_slots,
+                                   config.inner_steps, false);
+      const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
+      const Eigen::VectorXd r = to_eigen(model.forward(phi[0], task.query_obs));
+      evd += expected_value_difference(b, b.reward, r);
+      success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+    }
+    curves.val_iteration.push_back(iteration);
+    curves.val_evd.push_back(evd / validation.size());
+    curves.val_success.push_back(success / validation.size());
+  };
+
+  Progress progress("meta-train", config.iterations, "it");
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  for (int t = start; t < config.iterations; ++t) {
+    if (config.pretrain_all) adam.zero_grad();
+    std::vector<TaskData> batch;
+    std::vector<DemoStatistics> support, query;
+    for (int i = 0; i < B; ++i) {
+      Rng rng = Rng(config.seed).split(t).split(i).split(7);
+      batch.push_back(task_data(family_task(config, config.seed, t, i), config.support_demos, config.query_demos, rng));
+      support.push_back(batch.back().support_demos);
+      query.push_back(batch.back().query_demos);
+    }
+    for (auto& s : support_slots) s.set_demos(support);
+    query_slot.set_demos(query);
+    std::vector<const Observation*> support_obs;
+    for (const TaskData& d : batch) support_obs.push_back(&d.support_obs);
+
+    Tensor support_loss, meta_loss;
+    if (config.pretrain_all) {
+      std::vector<Tensor> in_a, in_b;
+      for (int i = 0; i < B; ++i) {
+        in_a.push_back(model.forward(batch[i].support_obs));
+        in_b.push_back(model.forward(batch[i].query_obs));
+      }
+      support_loss = maxent_loss(torch::stack(in_a), support_slots[0]).mean();
+      meta_loss = maxent_loss(torch::stack(in_b), query_slot).mean();
+      (0.5 * (support_loss + meta_loss)).backward();
+      support_loss = support_loss.detach();
+    } else {
+      const auto phi = adapt_batch(model, model.parameters(), alphas, support_obs, support_slots, config.inner_steps,
+                                   config.order == 2, &support_loss);
+      std::vector<Tensor> rewards;
+      for (int i = 0; i < B; ++i) rewards.push_back(model.forward(phi[i], batch[i].query_obs));
+      meta_loss = maxent_loss(torch::stack(rewards), query_slot).mean();
+    }
+    if (!config.pretrain_all) {
+      adam.zero_grad();
+      meta_loss.backward();
+    }
+    if (config.clip > 0) torch::nn::utils::clip_grad_norm_(trained, config.clip);
+    adam.step();
+    if (config.learn_alpha) {
+      torch::NoGradGuard no_grad;
+      for (Tensor& a : alphas) a.clamp_min_(0.0);  // a negative step size would ascend the loss
+    }
+
+    curves.iteration.push_back(t + 1);
+    curves.meta_loss.push_back(meta_loss.item<double>());
+    curves.support_loss.push_back(support_loss.item<double>());
+    const bool last = t + 1 == config.iterations;
+    if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) validate(t + 1);
+    char status[128];
+    std::snprintf(status, sizeof status, "loss %.3f%s", curves.meta_loss.back(),
+                  curves.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves.val_evd.back()).substr(0, 6)).c_str());
+    progress.update(t + 1, status);
+    const auto now = std::chrono::steady_clock::now();
+    if (last || std::chrono::duration<double>(now - last_checkpoint).count() >= config.checkpoint_every_s) {
+      save_checkpoint(t + 1);
+      last_checkpoint = now;
+    }
+  }
+  progress.finish();
+
+  MetaTrainSummary summary;
+  summary.iterations = config.iterations;
+  summary.seconds = elapsed();
+  if (!curves.val_evd.empty()) summary.validation_evd = curves.val_evd.back(), summary.validation_success = curves.val_success.back();
+  nlohmann::json meta = config.provenance;
+  meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";
+  meta["family"] = config.family;
+  meta["training"] = config_json;
+  meta["training"]["seconds"] = summary.seconds;
+  meta["training"]["validation_evd"] = summary.validation_evd;
+  meta["training"]["validation_success"] = summary.validation_success;
+  std::vector<std::pair<std::string, Tensor>> extra;
+  for (std::size_t j = 0; j < alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), alphas[j]);
+  save_model(out, model, meta, extra);
+  return summary;
+}
+
+// ---------------------------------------------------------------------------
+// RewardPrior
+// ---------------------------------------------------------------------------
+struct RewardPrior::Impl {
+  RewardModel model;
+  std::vector<Tensor> alphas;
+  nlohmann::json metadata;
+};
+
+namespace {
+
+std::vector<std::string> alpha_names(std::size_t n) {
+  std::vector<std::string> names;
+  for (std::size_t j = 0; j < n; ++j) names.push_back("alpha." + std::to_string(j));
+  return names;
+}
+
+}  // namespace
+
+RewardPrior RewardPrior::load(const std::string& path) {
+  LoadedModel probe = load_model(path);
+  LoadedModel loaded = load_model(path, alpha_names(probe.model.parameters().size()));
+  std::vector<Tensor> alphas;
+  for (auto& [name, t] : loaded.extra) alphas.push_back(t.to(torch::kFloat64));
+  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata}));
+}
+
+RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
+                                double inner_lr, int hidden) {
+  ModelSpec spec;
+  spec.architecture = parse_architecture(architecture);
+  spec.n_features = scene.n_terrain_types() + scene.n_object_types;
+  spec.grid = scene.size;
+  spec.hidden = hidden;
+  RewardModel model(spec, seed);
+  std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
+  nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
+  return RewardPrior(std::make_shared<const Impl>(Impl{model, alphas, meta}));
+}
+
+Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
+  torch::NoGradGuard no_grad;
+  const Tensor r = impl_->model.forward(observe(scene));
+  if (r.numel() != scene.cells())
+    throw Error("", "model", "the model gives " + std::to_string(r.numel()) + " rewards, the scene has " +
+                                 std::to_string(scene.cells()) + " cells");
+  return to_eigen(r);
+}
+
+RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos, int steps,
+                                 double lr) const {
+  if (steps < 0) throw Error("", "--steps", "expected an integer >= 0");
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  const Observation obs = observe(scene);
+  std::vector<MaxEntSlot> slots;
+  for (int k = 0; k < steps; ++k) slots.emplace_back(mdp, 1);
+  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
+  for (auto& s : slots) s.set_demos({stats});
+  std::vector<Tensor> alphas = impl_->alphas;
+  if (lr > 0)
+    for (Tensor& a : alphas) a = torch::full({}, lr, torch::kFloat64);
+  const auto phi = adapt_batch(impl_->model, impl_->model.parameters(), alphas, {&obs}, slots, steps, false);
+  std::vector<Tensor> params;
+  for (const Tensor& p : phi[0]) params.push_back(p.detach().clone().set_requires_grad(true));
+  nlohmann::json meta = impl_->metadata;
+  meta["kind"] = "adapted";
+  meta["adaptation"] = {{"steps", steps}, {"demonstrations", demos.trajectories.size()}, {"lr", lr}};
+  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta}));
+}
+
+void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {
+  nlohmann::json meta = impl_->metadata;
+  meta.update(info);
+  std::vector<std::pair<std::string, Tensor>> extra;
+  for (std::size_t j = 0; j < impl_->alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);
+  save_model(path, impl_->model, meta, extra);
+}
+
+const nlohmann::json& RewardPrior::metadata() const { return impl_->metadata; }
+
+std::string RewardPrior::family() const { return impl_->metadata.value("family", ""); }
+
+}  // namespace intent::irl::mandril

@@ -1,0 +1,94 @@
+#pragma once
+// MandRIL (DESIGN §4): a reward prior meta-learned with MAML over many
+// navigation tasks, so that a few demonstrations of a new task suffice.
+// This header does not include LibTorch.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "worlds/demonstrations.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::irl::mandril {
+
+struct MetaTrainConfig {
+  std::string family = "sprite";   // sprite (CNN on pixels) | grid (on per-cell features)
+  std::string architecture;        // cnn | mlp | linear; empty: cnn for sprite, mlp for grid
+  int iterations = 2000;
+  int meta_batch = 8;              // tasks per meta-iteration, solved in one batched call
+  int inner_steps = 1;             // gradient steps on the support demonstrations
+  double inner_lr = 0.1;           // α (initial value when learned)
+  bool learn_alpha = false;        // one learned α per parameter tensor
+  int order = 2;                   // 2: exact second-order MAML; 1: first-order
+  double outer_lr = 1e-3;          // Adam step size
+  double clip = 10.0;              // meta-gradient norm clip (0: none)
+  int support_demos = 4;           // K during meta-training, in environment A
+  int query_demos = 16;            // in the rearranged environment B
+  int grid = 8;
+  int hidden = 32;
+  std::uint64_t seed = 0;
+  int validation_every = 100;      // iterations between validation EVDs (0: never)
+  int validation_tasks = 16;
+  double checkpoint_every_s = 120;
+  int threads = 1;                 // solver threads
+  /// The pretrain-all baseline instead of MAML: one model fit to every task's
+  /// demonstrations (support in A and query in B) jointly, with no inner loop.
+  bool pretrain_all = false;
+  nlohmann::json provenance = nlohmann::json::object();  // recorded in the prior (e.g. the command line)
+
+  /// Throws intent::Error naming the option for values out of range.
+  void validate() const;
+  nlohmann::json to_json() const;
+};
+
+struct MetaTrainSummary {
+  int iterations = 0;
+  double seconds = 0.0;
+  double validation_evd = -1.0;      // of the last validation, -1 if none
+  double validation_success = -1.0;
+};
+
+/// Meta-trains and writes `out` (the prior), `out`.ckpt (checkpoints, atomic,
+/// every checkpoint_every_s and at the end), `out`.curves.csv and
+/// `out`.curves.png. With `resume`, continues from `out`.ckpt when it exists
+/// and matches the configuration (the iteration count may be larger); the
+/// parameters are bit-identical to an uninterrupted run's. Shows progress on
+/// stderr. Throws intent::Error for a bad configuration, an unreadable or
+/// mismatched checkpoint, or I/O failure.
+MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& out, bool resume);
+
+/// A reward model as a user holds it: a meta-learned prior, a model adapted
+/// to a task, or a fresh random one. Immutable; copies share the parameters.
+class RewardPrior {
+ public:
+  /// Throws intent::Error naming the file for missing, truncated, corrupted
+  /// or foreign archives.
+  static RewardPrior load(const std::string& path);
+  /// A randomly initialised model for scenes like `scene`, adapting with step `inner_lr`.
+  static RewardPrior random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
+                            double inner_lr, int hidden = 32);
+
+  /// [N²] reward of `scene`. Throws intent::Error if the scene does not fit the model.
+  Eigen::VectorXd reward(const worlds::GridScene& scene) const;
+  /// This model after `steps` gradient steps on the MaxEnt loss of `demos` in
+  /// `scene`, with its own inner step sizes, or with `lr` when lr > 0.
+  RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos, int steps,
+                      double lr = 0.0) const;
+  /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
+  void save(const std::string& path, const nlohmann::json& info) const;
+  const nlohmann::json& metadata() const;
+  std::string family() const;
+
+  struct Impl;
+
+ private:
+  explicit RewardPrior(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace intent::irl::mandril

@@ -1,0 +1,120 @@
+// Meta-training: it learns, it resumes bit for bit, and its files are checked.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "common/error.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "irl/mandril/reward_model.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::irl::mandril {
+namespace {
+
+MetaTrainConfig small_linear_grid(int iterations) {
+  MetaTrainConfig c;
+  c.family = "grid";
+  c.architecture = "linear";
+  c.iterations = iterations;
+  c.meta_batch = 4;
+  c.inner_lr = 0.5;
+  c.validation_every = 0;
+  c.seed = 3;
+  return c;
+}
+
+std::vector<torch::Tensor> parameters_of(const std::string& path) { return load_model(path).model.parameters(); }
+
+TEST(MetaTrain, LowersTheValidationEvdOfAdaptedRewards) {
+  // An MLP on grid features: one inner step from a random init barely helps
+  // (validation EVD ~19); from the meta-learned init it finds the goal (~1.6).
+  testing::TempDir dir;
+  MetaTrainConfig c = small_linear_grid(150);
+  c.architecture = "mlp";
+  c.hidden = 16;
+  c.validation_every = 150;
+  c.validation_tasks = 16;
+  MetaTrainConfig untrained = c;
+  untrained.outer_lr = 1e-12;  // one step that changes nothing measurable
+  untrained.iterations = 1;
+  untrained.validation_every = 1;
+  const MetaTrainSummary before = meta_train(untrained, dir.file("before.pt"), false);
+  const MetaTrainSummary after = meta_train(c, dir.file("after.pt"), false);
+  EXPECT_LT(after.validation_evd, 0.25 * before.validation_evd)
+      << "validation EVD " << before.validation_evd << " -> " << after.validation_evd;
+  EXPECT_GT(after.validation_success, before.validation_success);
+  for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"}) EXPECT_TRUE(testing::exists(dir.file("after.pt") + suffix));
+}
+
+TEST(MetaTrain, ResumingFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
+  testing::TempDir dir;
+  for (int order : {1, 2}) {
+    MetaTrainConfig c = small_linear_grid(12);
+    c.architecture = "mlp";
+    c.hidden = 8;
+    c.order = order;
+    c.learn_alpha = true;
+    c.inner_steps = 2;
+    const std::string whole = dir.file("whole.pt"), parts = dir.file("parts.pt");
+    meta_train(c, whole, false);
+    MetaTrainConfig first_half = c;
+    first_half.iterations = 5;
+    meta_train(first_half, parts, false);
+    meta_train(c, parts, true);
+    const auto a = parameters_of(whole), b = parameters_of(parts);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
+    std::filesystem::remove(whole + ".ckpt");
+    std::filesystem::remove(parts + ".ckpt");
+  }
+}
+
+TEST(MetaTrain, RefusesACheckpointOfOtherSettings) {
+  testing::TempDir dir;
+  const std::string out = dir.file("p.pt");
+  meta_train(small_linear_grid(2), out, false);
+  MetaTrainConfig other = small_linear_grid(4);
+  other.inner_lr = 0.25;
+  EXPECT_THROW(meta_train(other, out, true), Error);
+}
+
+TEST(RewardPrior, RoundTripsAndRejectsDamagedFiles) {
+  testing::TempDir dir;
+  const std::string out = dir.file("p.pt");
+  meta_train(small_linear_grid(2), out, false);
+  const RewardPrior prior = RewardPrior::load(out);
+  worlds::GridWorldConfig world;
+  world.seed = 5;
+  const worlds::GridScene scene = worlds::generate_grid_world(world);
+  const std::string copy = dir.file("copy.pt");
+  prior.save(copy, {{"note", "copy"}});
+  EXPECT_EQ(RewardPrior::load(copy).reward(scene), prior.reward(scene));
+  EXPECT_EQ(RewardPrior::load(copy).metadata().at("note"), "copy");
+
+  std::string bytes;
+  {
+    std::ifstream in(out, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(dir.file("truncated.pt"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::ofstream(dir.file("text.pt")) << "not a model";
+  for (const char* bad : {"truncated.pt", "text.pt", "missing.pt"}) {
+    try {
+      RewardPrior::load(dir.file(bad));
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  // A grid-feature model cannot score a sprite scene's 102 features.
+  worlds::GridWorldConfig bigger;
+  bigger.n_object_types = 12;
+  EXPECT_THROW(prior.reward(worlds::generate_grid_world(bigger)), Error);
+}
+
+}  // namespace
+}  // namespace intent::irl::mandril
