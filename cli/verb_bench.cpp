@@ -19,6 +19,10 @@
 #include "common/error.hpp"
 #include "common/rng.hpp"
 #include "irl/maxent.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "common/progress.hpp"
+#include "worlds/grid_world.hpp"
+#include <filesystem>
 #include "worlds/reference_grid.hpp"
 
 namespace intent::cli {
@@ -137,6 +141,53 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
               "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }
 
+// The IRL part of one second-order meta-iteration for a batch of B tasks:
+// a batched support solve, a batched query solve and a batched HVP.
+double irl_part_ms(int grid, int horizon, int batch, int repeat) {
+  worlds::GridWorldConfig config;
+  config.size = grid;
+  config.horizon = horizon;
+  const worlds::TabularMdp mdp = worlds::grid_mdp(worlds::generate_grid_world(config));
+  std::vector<irl::DemoStatistics> demos(batch);
+  for (auto& d : demos) d.start = mdp.start, d.visitation = Eigen::VectorXd::Zero(mdp.n_states);
+  irl::MaxEntObjective support(mdp, demos), query(mdp, demos);
+  Rng rng(3);
+  irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
+  for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
+  Eigen::VectorXd loss;
+  return median_ms(
+      [&] {
+        support.evaluate(r, &loss, &gap);
+        query.evaluate(r, &loss, &gap);
+        support.hvp(v, &out);
+      },
+      repeat);
+}
+
+void run_meta_bench(int iterations) {
+  std::printf("IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), 1 thread\n\n");
+  std::printf("| grid | horizon | states | IRL part ms |\n|---:|---:|---:|---:|\n");
+  for (auto [n, t] : {std::pair{8, 16}, std::pair{32, 64}})
+    std::printf("| %d | %d | %d | %.3f |\n", n, t, n * n, irl_part_ms(n, t, 8, 0));
+  char dir[] = "/tmp/intent-bench-XXXXXX";
+  if (!::mkdtemp(dir)) throw Error("", "bench", "cannot create a temporary directory");
+  for (int order : {2, 1}) {
+    irl::mandril::MetaTrainConfig config;  // the default sprite configuration: CNN on pixels, batch 8
+    config.iterations = iterations;
+    config.order = order;
+    config.validation_every = 0;
+    Progress::set_quiet(true);
+    const auto s = irl::mandril::meta_train(config, std::string(dir) + "/bench.pt", false);
+    Progress::set_quiet(false);
+    const double per = 1e3 * s.seconds / s.iterations, irl = 1e3 * s.irl_seconds / s.iterations;
+    if (order == 2) std::printf("\nWhole meta-iterations, default sprite configuration (CNN, batch 8, 1 inner step)\n\n"
+                                "| order | ms / meta-iteration | meta-iterations / s | IRL part ms | IRL share |\n|---:|---:|---:|---:|---:|\n");
+    std::printf("| %d | %.1f | %.2f | %.2f | %.0f%% |\n", order, per, 1e3 / per, irl, 100.0 * irl / per);
+  }
+  std::filesystem::remove_all(dir);
+  std::printf("\nThe rest of a meta-iteration is the CNN (forward, first and second backward), task sampling and rendering.\n");
+}
+
 }  // namespace
 
 void add_bench_verb(CLI::App& app) {
@@ -161,6 +212,10 @@ void add_bench_verb(CLI::App& app) {
       if (n < 2 || n > 8192) throw Error("", "--sizes", "expected grid sizes in [2, 8192], got " + std::to_string(n));
     run_solver_bench(args->sizes, args->horizon, args->repeat, args->threads);
   });
+  auto meta_iterations = std::make_shared<int>(50);
+  CLI::App* meta = bench->add_subcommand("meta", "MandRIL: the IRL part of a meta-iteration, and whole meta-iterations");
+  meta->add_option("--iterations", *meta_iterations, "Meta-iterations timed per order")->check(CLI::Range(1, 100000))->capture_default_str();
+  meta->callback([meta_iterations] { run_meta_bench(*meta_iterations); });
 }
 
 }  // namespace intent::cli

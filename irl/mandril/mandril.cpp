@@ -333,7 +333,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     write_file_atomic(checkpoint, bytes.str());
     write_curves(out, curves);
   };
+  double validation_seconds = 0.0;
   auto validate = [&](int iteration) {
+    const auto t0 = std::chrono::steady_clock::now();
     double evd = 0.0, success = 0.0;
     for (const TaskData& task : validation) {
       for (auto& s : validation_slots) s.set_demos({task.support_demos});
@@ -347,6 +349,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     curves.val_iteration.push_back(iteration);
     curves.val_evd.push_back(evd / validation.size());
     curves.val_success.push_back(success / validation.size());
+    validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
 
   Progress progress("meta-train", config.iterations, "it");
@@ -415,6 +418,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
   summary.seconds = elapsed();
+  summary.validation_seconds = validation_seconds;
+  summary.irl_seconds = query_slot.seconds();
+  for (const MaxEntSlot& s : support_slots) summary.irl_seconds += s.seconds();
   if (!curves.val_evd.empty()) summary.validation_evd = curves.val_evd.back(), summary.validation_success = curves.val_success.back();
   nlohmann::json meta = config.provenance;
   meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";

@@ -49,6 +49,8 @@ struct MetaTrainConfig {
 struct MetaTrainSummary {
   int iterations = 0;
   double seconds = 0.0;
+  double irl_seconds = 0.0;          // of this process's training: solver and bridge (solves, HVPs)
+  double validation_seconds = 0.0;   // of this process's training
   double validation_evd = -1.0;      // of the last validation, -1 if none
   double validation_success = -1.0;
 };

@@ -1,5 +1,6 @@
 #include "irl/mandril/maxent_bridge.hpp"
 
+#include <chrono>
 #include <stdexcept>
 
 #include <torch/torch.h>
@@ -74,19 +75,23 @@ MaxEntSlot::MaxEntSlot(const worlds::TabularMdp& mdp, int batch, SolverOptions o
     : objective_(mdp, no_demos(mdp, batch, options.reward), options) {}
 
 torch::Tensor MaxEntSlot::solve(const torch::Tensor& rewards) {
+  const auto t0 = std::chrono::steady_clock::now();
   ++generation_;
   Eigen::VectorXd losses;
   BatchMatrix gap;
   objective_.evaluate(to_matrix(rewards), &losses, &gap);
   gap_ = to_tensor(gap);
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return torch::from_blob(losses.data(), {losses.size()}, torch::kFloat64).clone();
 }
 
 torch::Tensor MaxEntSlot::hvp(const torch::Tensor& tangents, std::uint64_t generation) {
   if (generation != generation_)
     throw std::logic_error("MaxEntSlot: a backward pass needs a solve that this slot has since replaced");
+  const auto t0 = std::chrono::steady_clock::now();
   BatchMatrix out;
   objective_.hvp(to_matrix(tangents), &out);
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return to_tensor(out);
 }
 

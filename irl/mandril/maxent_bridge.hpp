@@ -34,6 +34,8 @@ class MaxEntSlot {
   /// Solves at `rewards` [B × R] (double); returns the losses [B] and keeps μ - μ_D.
   torch::Tensor solve(const torch::Tensor& rewards);
   const torch::Tensor& gap() const { return gap_; }
+  /// Wall time spent in this slot's solves and HVPs: the IRL share of training.
+  double seconds() const { return seconds_; }
   /// H·v at the last solve, for tangents [B × R].
   torch::Tensor hvp(const torch::Tensor& tangents, std::uint64_t generation);
 
@@ -41,6 +43,7 @@ class MaxEntSlot {
   MaxEntObjective objective_;
   std::uint64_t generation_ = 0;
   torch::Tensor gap_;
+  double seconds_ = 0.0;
 };
 
 /// The MaxEnt losses [B] of `rewards` [B × R] (double, contiguous) against the

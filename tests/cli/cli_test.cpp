@@ -47,7 +47,7 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(intent("--version").code, 0);
   const Outcome help = intent("--help");
   EXPECT_EQ(help.code, 0);
-  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
+  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "meta-train", "eval", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
   const Outcome infer_help = intent("infer --help");
   EXPECT_EQ(infer_help.code, 0);
   EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
@@ -115,6 +115,46 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
   const Outcome bad = intent("world --family sprite --split validation --out " + dir.file("x.json"));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("--split"), std::string::npos);
+}
+
+TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
+  TempDir dir;
+  const std::string prior = dir.file("prior.pt");
+  const Outcome train = intent("meta-train --family sprite --model linear --iterations 3 --meta-batch 2 --inner-lr 0.5 "
+                               "--validate-every 3 --validation-tasks 2 --out " + prior);
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("\"validation_evd\""), std::string::npos);
+  for (const char* f : {"prior.pt", "prior.pt.ckpt", "prior.pt.curves.csv", "prior.pt.curves.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
+
+  const std::string a = dir.file("a.json"), b = dir.file("b.json"), d = dir.file("d.json");
+  ASSERT_EQ(intent("world --family sprite --split test-unseen --seed 4 --out " + a).code, 0);
+  ASSERT_EQ(intent("world --rearrange " + a + " --seed 5 --out " + b).code, 0);
+  ASSERT_EQ(intent("demos --world " + a + " --count 2 --out " + d).code, 0);
+  const Outcome infer = intent("infer --world " + a + " --demos " + d + " --prior " + prior + " --model-out " +
+                               dir.file("adapted.pt") + " --out " + dir.file("ra.json") + " --png " + dir.file("ra.png"));
+  ASSERT_EQ(infer.code, 0) << infer.output;
+  ASSERT_EQ(intent("infer --world " + b + " --model " + dir.file("adapted.pt") + " --out " + dir.file("rb.json")).code, 0);
+  const Outcome score = intent("score --world " + b + " --reward " + dir.file("rb.json"));
+  ASSERT_EQ(score.code, 0) << score.output;
+  EXPECT_TRUE(nlohmann::json::parse(score.output).contains("evd"));
+
+  const Outcome eval = intent("eval irl --prior " + prior + " --setting test-unseen --shots 1,2 --tasks 2 --methods mandril,linear "
+                              "--out " + dir.file("results"));
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  for (const char* f : {"results/results.csv", "results/summary.md", "results/evd.png", "results/success.png"})
+    EXPECT_TRUE(exists(dir.file(f))) << f;
+  const std::string csv = slurp(dir.file("results/results.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 2);  // header + methods x shots x tasks
+
+  // Bad model files and mismatched uses exit 2 naming what is wrong.
+  std::ofstream(dir.file("broken.pt")) << "not an archive";
+  const Outcome broken = intent("infer --world " + a + " --demos " + d + " --prior " + dir.file("broken.pt") + " --out " + dir.file("x.json"));
+  EXPECT_EQ(broken.code, 2);
+  EXPECT_NE(broken.output.find("broken.pt"), std::string::npos) << broken.output;
+  const Outcome no_world = intent("infer --mdp " + a + " --demos " + d + " --prior " + prior + " --out " + dir.file("x.json"));
+  EXPECT_EQ(no_world.code, 2);
+  EXPECT_NE(intent("eval irl --setting test-seen --methods mandril --out " + dir.file("r2")).output.find("--prior"), std::string::npos);
+  EXPECT_FALSE(exists(dir.file("x.json")));
 }
 
 // A 3 x 1 corridor written by hand: reward at the right end, two features.
