@@ -33,4 +33,17 @@ echo "== a tabular MDP written by hand ($ex/corridor.mdp.json)"
 "$intent" infer --mdp "$ex/corridor.mdp.json" --demos "$ex/corridor-demos.json" --out "$out/corridor-reward.json" \
   --png "$out/corridor-reward.png"
 "$intent" score --mdp "$ex/corridor.mdp.json" --reward "$out/corridor-reward.json" --demos "$ex/corridor-demos.json"
+
+prior=data/priors/sprite.pt
+if [ -f "$prior" ]; then
+  echo "== MandRIL: a reward for a held-out SpriteWorld task from 2 demonstrations, with the shipped prior"
+  "$intent" world --rearrange "$ex/sprite-unseen-a.json" --seed 8 --out "$out/sprite-b.json" --png "$out/sprite-b.png"
+  "$intent" infer --world "$ex/sprite-unseen-a.json" --demos "$ex/sprite-unseen-demos.json" --prior "$prior" \
+    --model-out "$out/sprite-adapted.pt" --out "$out/sprite-reward-a.json" --png "$out/sprite-reward-a.png"
+  echo "   ... applied to the rearranged environment B ($out/sprite-reward-b.png)"
+  "$intent" infer --world "$ex/sprite-unseen-b.json" --model "$out/sprite-adapted.pt" --out "$out/sprite-reward-b.json" \
+    --png "$out/sprite-reward-b.png"
+  printf 'mandril  '
+  "$intent" score --world "$ex/sprite-unseen-b.json" --reward "$out/sprite-reward-b.json" | tee "$out/score-mandril.json"
+fi
 echo "== done: pictures and files in $out/"
