@@ -39,14 +39,8 @@ void add_demos_verb(CLI::App& app) {
     task.load();
     if (task.mdp.reward.size() == 0)
       throw Error(task.source(), "reward", "demonstrations need the true reward, and this MDP has none");
-    std::vector<int> starts;  // worlds: any cell but goals and obstacles; MDPs: drawn from "start"
-    if (task.scene) {
-      std::vector<char> excluded(task.mdp.n_states, 0);
-      for (int c : worlds::goal_cells(*task.scene)) excluded[c] = 1;
-      for (int c : worlds::obstacle_cells(*task.scene)) excluded[c] = 1;
-      for (int s = 0; s < task.mdp.n_states; ++s)
-        if (!excluded[s]) starts.push_back(s);
-    }
+    // Worlds: any cell but goals and obstacles; MDPs: drawn from "start".
+    const std::vector<int> starts = task.scene ? worlds::start_cells(*task.scene) : std::vector<int>{};
     Rng rng(args->seed);
     worlds::Demonstrations demos = irl::sample_demonstrations(
         task.mdp, task.mdp.reward, args->policy == "soft" ? irl::ExpertKind::Soft : irl::ExpertKind::Optimal, args->count,

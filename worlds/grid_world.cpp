@@ -135,6 +135,16 @@ std::vector<int> obstacle_cells(const GridScene& scene) {
   });
 }
 
+std::vector<int> start_cells(const GridScene& scene) {
+  std::vector<char> excluded(scene.cells(), 0);
+  for (int c : goal_cells(scene)) excluded[c] = 1;
+  for (int c : obstacle_cells(scene)) excluded[c] = 1;
+  std::vector<int> starts;
+  for (int c = 0; c < scene.cells(); ++c)
+    if (!excluded[c]) starts.push_back(c);
+  return starts;
+}
+
 Eigen::VectorXd true_reward(const GridScene& scene) {
   if (!scene.task) throw Error("", "task", "the scene has no task, so it has no true reward");
   const GridTask& task = *scene.task;

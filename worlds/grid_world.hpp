@@ -97,6 +97,10 @@ void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng);
 std::vector<int> goal_cells(const GridScene& scene);
 std::vector<int> obstacle_cells(const GridScene& scene);
 
+/// Cells holding neither a goal nor an obstacle: where demonstrations and
+/// success rates start. All cells when the scene has no task.
+std::vector<int> start_cells(const GridScene& scene);
+
 /// [N²] true reward of the scene's task (DESIGN §6). Throws intent::Error if the scene has no task.
 Eigen::VectorXd true_reward(const GridScene& scene);
 

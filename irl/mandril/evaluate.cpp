@@ -18,16 +18,6 @@ namespace {
 constexpr int kMaxShots = 16;
 const std::vector<std::string> kMethods{"mandril", "scratch", "pretrain-all", "linear"};
 
-std::vector<int> start_cells(const worlds::GridScene& scene) {
-  std::vector<char> excluded(scene.cells(), 0);
-  for (int c : worlds::goal_cells(scene)) excluded[c] = 1;
-  for (int c : worlds::obstacle_cells(scene)) excluded[c] = 1;
-  std::vector<int> starts;
-  for (int c = 0; c < scene.cells(); ++c)
-    if (!excluded[c]) starts.push_back(c);
-  return starts;
-}
-
 // A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
 struct TestTask {
   worlds::MetaTask envs;
@@ -38,7 +28,7 @@ TestTask test_task(const worlds::SpriteTaskStream& stream, std::uint64_t seed, i
   TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
   Rng rng = Rng(seed).split(0xde305).split(j);
-  t.demos = sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, start_cells(t.envs.support), rng);
+  t.demos = sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, worlds::start_cells(t.envs.support), rng);
   return t;
 }
 

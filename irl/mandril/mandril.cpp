@@ -27,16 +27,6 @@ using torch::Tensor;
 // ---------------------------------------------------------------------------
 namespace {
 
-std::vector<int> start_cells(const worlds::GridScene& scene) {
-  std::vector<char> excluded(scene.cells(), 0);
-  for (int c : worlds::goal_cells(scene)) excluded[c] = 1;
-  for (int c : worlds::obstacle_cells(scene)) excluded[c] = 1;
-  std::vector<int> starts;
-  for (int c = 0; c < scene.cells(); ++c)
-    if (!excluded[c]) starts.push_back(c);
-  return starts;
-}
-
 // Task i of batch t of a family's meta-training stream.
 worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
   if (c.family == "sprite") {
@@ -65,9 +55,9 @@ struct TaskData {
 TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng) {
   TaskData d;
   const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
-  d.support_demos = demo_statistics(a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, start_cells(task.support), rng));
+  d.support_demos = demo_statistics(a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, worlds::start_cells(task.support), rng));
   if (query_k > 0)
-    d.query_demos = demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, start_cells(task.query), rng));
+    d.query_demos = demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
   d.support_obs = observe(task.support);
   d.query_obs = observe(task.query);
   d.query_scene = task.query;

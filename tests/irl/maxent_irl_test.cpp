@@ -25,11 +25,7 @@ struct GridTaskFixture {
     mdp = worlds::grid_mdp(scene);
     goals = worlds::goal_cells(scene);
     obstacles = worlds::obstacle_cells(scene);
-    std::vector<char> excluded(mdp.n_states, 0);
-    for (int c : goals) excluded[c] = 1;
-    for (int c : obstacles) excluded[c] = 1;
-    for (int s = 0; s < mdp.n_states; ++s)
-      if (!excluded[s]) starts.push_back(s);
+    starts = worlds::start_cells(scene);
     Rng rng(seed + 1000);
     this->demos = sample_demonstrations(mdp, mdp.reward, ExpertKind::Optimal, demos, starts, rng);
   }

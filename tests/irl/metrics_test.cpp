@@ -64,11 +64,7 @@ TEST(Experts, OptimalDemonstrationsReachTheGoalAndAvoidObstacles) {
   const auto mdp = worlds::grid_mdp(scene);
   const auto goals = worlds::goal_cells(scene);
   const auto obstacles = worlds::obstacle_cells(scene);
-  std::vector<int> starts;
-  for (int s = 0; s < mdp.n_states; ++s)
-    if (std::find(goals.begin(), goals.end(), s) == goals.end() &&
-        std::find(obstacles.begin(), obstacles.end(), s) == obstacles.end())
-      starts.push_back(s);
+  const std::vector<int> starts = worlds::start_cells(scene);
   Rng rng(12);
   const auto demos = sample_demonstrations(mdp, mdp.reward, ExpertKind::Optimal, 20, starts, rng);
   ASSERT_EQ(demos.trajectories.size(), 20u);

@@ -15,14 +15,7 @@
 namespace intent::irl {
 namespace {
 
-std::vector<int> start_cells(const worlds::GridScene& scene) {
-  const auto goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
-  std::vector<int> starts;
-  for (int c = 0; c < scene.cells(); ++c)
-    if (std::count(goals.begin(), goals.end(), c) + std::count(obstacles.begin(), obstacles.end(), c) == 0)
-      starts.push_back(c);
-  return starts;
-}
+using worlds::start_cells;
 
 TEST(SpriteEnvironments, OptimalExpertsReachTheGoalFromEveryStartAvoidingObstacles) {
   const worlds::SpriteTaskStream stream(3, worlds::SpriteSplit::Train);
