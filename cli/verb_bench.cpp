@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -17,12 +18,11 @@
 #include "bench/dense_soft_bellman.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/maxent.hpp"
-#include "irl/mandril/mandril.hpp"
 #include "common/progress.hpp"
+#include "common/rng.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "irl/maxent.hpp"
 #include "worlds/grid_world.hpp"
-#include <filesystem>
 #include "worlds/reference_grid.hpp"
 
 namespace intent::cli {

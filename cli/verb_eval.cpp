@@ -9,7 +9,6 @@
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "common/json_reader.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"

@@ -77,6 +77,8 @@ void add_infer_verb(CLI::App& app) {
       }
       reward.model = model_file ? "model:" + args->model : "mandril";
       reward.values = applied.reward(*task.scene);
+      if (!reward.values.allFinite())
+        throw Error("", "--prior-steps", "adaptation diverged (non-finite rewards); use fewer steps");
       reward.info = {{"source", task.source()}, {"model", model_file ? args->model : args->prior}, {"steps", steps},
                      {"demonstrations", demos.trajectories.size()}};
       title = model_file ? "reward of " + args->model

@@ -34,6 +34,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_flag("--learn-alpha", c.learn_alpha, "Learn one inner step size per parameter tensor");
   verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")->check(CLI::IsMember({1, 2}))->capture_default_str();
   verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
+  verb->add_flag("--cosine-decay", c.cosine_decay, "Decay the Adam step size to 10% along a cosine over the run");
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
   verb->add_option("--support-demos", c.support_demos, "Demonstrations in A per task")->capture_default_str();
   verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <optional>
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
@@ -42,10 +44,14 @@ struct Score {
   double evd, success;
 };
 
-Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward) {
+// A diverged adaptation (non-finite rewards, e.g. too large a step) is scored
+// as the uninformed zero reward: it knows nothing of the task.
+Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int* diverged = nullptr) {
   const worlds::TabularMdp mdp = worlds::grid_mdp(b);
-  return {expected_value_difference(mdp, mdp.reward, reward),
-          success_rate(mdp, reward, worlds::goal_cells(b), worlds::obstacle_cells(b))};
+  const bool finite = reward.allFinite();
+  if (!finite && diverged) ++*diverged;
+  const Eigen::VectorXd r = finite ? reward : Eigen::VectorXd::Zero(reward.size());
+  return {expected_value_difference(mdp, mdp.reward, r), success_rate(mdp, r, worlds::goal_cells(b), worlds::obstacle_cells(b))};
 }
 
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
@@ -71,7 +77,7 @@ Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init
       double total = 0.0;
       for (std::size_t j = 0; j < tasks.size(); ++j) {
         const RewardPrior model = init(tasks[j].envs.support, static_cast<int>(j)).adapted(tasks[j].envs.support, first(tasks[j].demos, 4), steps, lr);
-        total += score_on_b(tasks[j].envs.query, model.reward(tasks[j].envs.query)).evd;
+        total += score_on_b(tasks[j].envs.query, model.reward(tasks[j].envs.query)).evd;  // diverged: zero reward
       }
       if (total < best_evd) best_evd = total, best = {lr, steps};
     }
@@ -155,8 +161,14 @@ EvalReport evaluate_irl(const EvalConfig& config) {
         const worlds::GridScene& b = tasks[j].envs.query;
         const Eigen::VectorXd reward = method == "linear" ? linear_reward(tasks[j], k)
                                                           : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
-        const Score s = score_on_b(b, reward);
+        int diverged = 0;
+        const Score s = score_on_b(b, reward, &diverged);
         report.rows.push_back({method, k, j, s.evd, s.success});
+        if (diverged) {
+          nlohmann::json& count = report.tuning["diverged"];
+          if (!count.is_object()) count = nlohmann::json::object();
+          count[method] = count.value(method, 0) + 1;
+        }
         progress.update(++done, method + " K=" + std::to_string(k));
       }
   progress.finish();

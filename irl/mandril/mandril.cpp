@@ -129,7 +129,7 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos},
           {"grid", grid},               {"hidden", hidden},             {"seed", seed},
           {"validation_every", validation_every}, {"validation_tasks", validation_tasks},
-          {"pretrain_all", pretrain_all}};
+          {"pretrain_all", pretrain_all}, {"cosine_decay", cosine_decay}};
 }
 
 // ---------------------------------------------------------------------------
@@ -324,6 +324,11 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     write_curves(out, curves);
   };
   double validation_seconds = 0.0;
+  // The prior written is the one with the lowest validation EVD so far
+  // (early stopping on validation tasks): meta-training is not monotone.
+  double best_evd = INFINITY;
+  int best_iteration = 0;
+  std::vector<Tensor> best_theta, best_alphas;
   auto validate = [&](int iteration) {
     const auto t0 = std::chrono::steady_clock::now();
     double evd = 0.0, success = 0.0;
@@ -339,12 +344,23 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     curves.val_iteration.push_back(iteration);
     curves.val_evd.push_back(evd / validation.size());
     curves.val_success.push_back(success / validation.size());
+    if (curves.val_evd.back() < best_evd) {
+      best_evd = curves.val_evd.back();
+      best_iteration = iteration;
+      best_theta.clear(), best_alphas.clear();
+      for (const Tensor& p : model.parameters()) best_theta.push_back(p.detach().clone());
+      for (const Tensor& a : alphas) best_alphas.push_back(a.detach().clone());
+    }
     validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
 
   Progress progress("meta-train", config.iterations, "it");
   auto last_checkpoint = std::chrono::steady_clock::now();
   for (int t = start; t < config.iterations; ++t) {
+    if (config.cosine_decay) {
+      const double lr = config.outer_lr * (0.1 + 0.45 * (1.0 + std::cos(M_PI * t / config.iterations)));
+      for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
     if (config.pretrain_all) adam.zero_grad();
     std::vector<TaskData> batch;
     std::vector<DemoStatistics> support, query;
@@ -412,6 +428,13 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   summary.irl_seconds = query_slot.seconds();
   for (const MaxEntSlot& s : support_slots) summary.irl_seconds += s.seconds();
   if (!curves.val_evd.empty()) summary.validation_evd = curves.val_evd.back(), summary.validation_success = curves.val_success.back();
+  if (!best_theta.empty()) {  // this process saw a validation: ship its best
+    torch::NoGradGuard no_grad;
+    for (std::size_t j = 0; j < best_theta.size(); ++j) model.parameters()[j].copy_(best_theta[j]), alphas[j].copy_(best_alphas[j]);
+    for (std::size_t k = 0; k < curves.val_iteration.size(); ++k)
+      if (curves.val_iteration[k] == best_iteration)
+        summary.validation_evd = curves.val_evd[k], summary.validation_success = curves.val_success[k];
+  }
   nlohmann::json meta = config.provenance;
   meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";
   meta["family"] = config.family;
@@ -419,6 +442,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   meta["training"]["seconds"] = summary.seconds;
   meta["training"]["validation_evd"] = summary.validation_evd;
   meta["training"]["validation_success"] = summary.validation_success;
+  meta["training"]["best_iteration"] = best_theta.empty() ? config.iterations : best_iteration;
+  meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"evd", curves.val_evd}};
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), alphas[j]);
   save_model(out, model, meta, extra);
@@ -466,7 +491,7 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
-  torch::NoGradGuard no_grad;
+  torch::NoGradGuard no_grad;  // non-finite values (a diverged adaptation) are returned as they are
   const Tensor r = impl_->model.forward(observe(scene));
   if (r.numel() != scene.cells())
     throw Error("", "model", "the model gives " + std::to_string(r.numel()) + " rewards, the scene has " +
@@ -480,13 +505,20 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const Observation obs = observe(scene);
   std::vector<MaxEntSlot> slots;
-  for (int k = 0; k < steps; ++k) slots.emplace_back(mdp, 1);
-  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
-  for (auto& s : slots) s.set_demos({stats});
+  slots.emplace_back(mdp, 1);
+  slots[0].set_demos({demo_statistics(mdp, demos, RewardKind::State, "demos")});
   std::vector<Tensor> alphas = impl_->alphas;
   if (lr > 0)
     for (Tensor& a : alphas) a = torch::full({}, lr, torch::kFloat64);
-  const auto phi = adapt_batch(impl_->model, impl_->model.parameters(), alphas, {&obs}, slots, steps, false);
+  // One step at a time, stopping if a step diverges: the rewards of a
+  // diverged model are non-finite and are returned as they are.
+  std::vector<std::vector<Tensor>> phi{impl_->model.parameters()};
+  for (int k = 0; k < steps; ++k) {
+    bool finite = true;
+    for (const Tensor& p : phi[0]) finite = finite && torch::isfinite(p).all().item<bool>();
+    if (!finite || !torch::isfinite(impl_->model.forward(phi[0], obs)).all().item<bool>()) break;
+    phi = adapt_batch(impl_->model, phi[0], alphas, {&obs}, slots, 1, false);
+  }
   std::vector<Tensor> params;
   for (const Tensor& p : phi[0]) params.push_back(p.detach().clone().set_requires_grad(true));
   nlohmann::json meta = impl_->metadata;

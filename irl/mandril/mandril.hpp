@@ -26,6 +26,7 @@ struct MetaTrainConfig {
   bool learn_alpha = false;        // one learned α per parameter tensor
   int order = 2;                   // 2: exact second-order MAML; 1: first-order
   double outer_lr = 1e-3;          // Adam step size
+  bool cosine_decay = false;       // decay the Adam step size to 10% along a cosine over the run
   double clip = 10.0;              // meta-gradient norm clip (0: none)
   int support_demos = 4;           // K during meta-training, in environment A
   int query_demos = 16;            // in the rearranged environment B
@@ -51,11 +52,13 @@ struct MetaTrainSummary {
   double seconds = 0.0;
   double irl_seconds = 0.0;          // of this process's training: solver and bridge (solves, HVPs)
   double validation_seconds = 0.0;   // of this process's training
-  double validation_evd = -1.0;      // of the last validation, -1 if none
+  double validation_evd = -1.0;      // of the prior written (the best validation), -1 if none
   double validation_success = -1.0;
 };
 
-/// Meta-trains and writes `out` (the prior), `out`.ckpt (checkpoints, atomic,
+/// Meta-trains and writes `out` (the prior: the parameters with the lowest
+/// validation EVD seen by this process, or the last ones without validation;
+/// the metadata records which iteration), `out`.ckpt (checkpoints, atomic,
 /// every checkpoint_every_s and at the end), `out`.curves.csv and
 /// `out`.curves.png. With `resume`, continues from `out`.ckpt when it exists
 /// and matches the configuration (the iteration count may be larger); the
