@@ -22,9 +22,9 @@ add_compile_options(-Wall -Wextra)
 if(INTENT_NATIVE)
   add_compile_options(-march=native)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    # GCC 12 reports false 'maybe-uninitialized' positives inside its own
-    # AVX-512 intrinsics whenever Eigen's packet math is inlined.
-    add_compile_options(-Wno-maybe-uninitialized)
+    # GCC 12 reports false 'maybe-uninitialized' and 'array-bounds' positives
+    # inside its own AVX-512 intrinsics whenever Eigen's packet math is inlined.
+    add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
   endif()
 endif()
 

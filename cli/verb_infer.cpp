@@ -23,7 +23,6 @@ void add_infer_verb(CLI::App& app) {
     irl::IrlOptions options;
     std::string prior;
     std::string model_out;
-    int prior_steps = -1;
     std::string out, png;
   };
   auto args = std::make_shared<Args>();
@@ -38,13 +37,15 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
-  verb->add_option("--prior-steps", args->prior_steps, "With --prior: adaptation steps (default: as in meta-training)");
-  verb->add_option("--steps", args->options.max_iterations, "Maximum L-BFGS iterations")->capture_default_str();
+
+  auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
+                                        "Maximum L-BFGS iterations; with --prior, adaptation steps (default: as in meta-training)")
+                           ->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
   verb->add_option("--threads", args->options.threads, "Solver threads")->check(CLI::Range(1, 256))->capture_default_str();
   verb->add_option("--out", args->out, "Output reward (intent.reward)")->required();
   verb->add_option("--png", args->png, "Also write the reward as a heat map (grid tasks)");
-  verb->callback([args] {
+  verb->callback([args, steps_option] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
     check_output_path(args->model_out, "--model-out");
@@ -70,15 +71,16 @@ void add_infer_verb(CLI::App& app) {
       int steps = 0;
       if (!args->prior.empty()) {
         worlds::check_demos_fit(demos, task.mdp, args->demos);
-        steps = args->prior_steps >= 0 ? args->prior_steps
-                                       : loaded.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+        steps = steps_option->count() > 0
+                    ? args->options.max_iterations
+                    : loaded.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
         applied = loaded.adapted(*task.scene, demos, steps);
         if (!args->model_out.empty()) applied.save(args->model_out, {{"adapted_on", task.source()}, {"demos", args->demos}});
       }
       reward.model = model_file ? "model:" + args->model : "mandril";
       reward.values = applied.reward(*task.scene);
       if (!reward.values.allFinite())
-        throw Error("", "--prior-steps", "adaptation diverged (non-finite rewards); use fewer steps");
+        throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
       reward.info = {{"source", task.source()}, {"model", model_file ? args->model : args->prior}, {"steps", steps},
                      {"demonstrations", demos.trajectories.size()}};
       title = model_file ? "reward of " + args->model

@@ -40,7 +40,6 @@ class SweepMatrix {
   void gather(const double* x, int width, double scale, const double* base, int base_rows, int begin, int end,
               double* y) const;
 
-  int n_rows() const { return n_rows_; }
   bool uses_value_table() const { return !index_.empty(); }
 
  private:

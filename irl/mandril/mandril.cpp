@@ -537,6 +537,4 @@ void RewardPrior::save(const std::string& path, const nlohmann::json& info) cons
 
 const nlohmann::json& RewardPrior::metadata() const { return impl_->metadata; }
 
-std::string RewardPrior::family() const { return impl_->metadata.value("family", ""); }
-
 }  // namespace intent::irl::mandril

@@ -87,7 +87,6 @@ class RewardPrior {
   /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
-  std::string family() const;
 
   struct Impl;
 

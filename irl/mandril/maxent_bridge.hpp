@@ -27,7 +27,6 @@ class MaxEntSlot {
   MaxEntSlot(const worlds::TabularMdp& mdp, int batch, SolverOptions options = {});
   /// The demonstrations of the next solves, one per batch item.
   void set_demos(std::vector<DemoStatistics> demos) { objective_.set_demos(std::move(demos)); }
-  int batch() const { return objective_.solver().batch(); }
   MaxEntObjective& objective() { return objective_; }
   std::uint64_t generation() const { return generation_; }
 

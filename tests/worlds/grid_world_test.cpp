@@ -51,7 +51,9 @@ TEST(GridWorld, TaskRewardAndFeaturesAgreeWithTheScene) {
     EXPECT_EQ(f.row(c).head(scene.n_terrain_types()).sum(), 1.0);
     EXPECT_EQ(f(c, scene.terrain[c]), 1.0);
     EXPECT_EQ(f.row(c).tail(scene.n_object_types).sum(), scene.object[c] >= 0 ? 1.0 : 0.0);
-    if (scene.object[c] < 0) EXPECT_EQ(r[c], task.terrain_reward[scene.terrain[c]]);
+    if (scene.object[c] < 0) {
+      EXPECT_EQ(r[c], task.terrain_reward[scene.terrain[c]]);
+    }
   }
 }
 
