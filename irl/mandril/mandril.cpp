@@ -459,21 +459,17 @@ struct RewardPrior::Impl {
   nlohmann::json metadata;
 };
 
-namespace {
-
-std::vector<std::string> alpha_names(std::size_t n) {
-  std::vector<std::string> names;
-  for (std::size_t j = 0; j < n; ++j) names.push_back("alpha." + std::to_string(j));
-  return names;
-}
-
-}  // namespace
-
 RewardPrior RewardPrior::load(const std::string& path) {
-  LoadedModel probe = load_model(path);
-  LoadedModel loaded = load_model(path, alpha_names(probe.model.parameters().size()));
-  std::vector<Tensor> alphas;
-  for (auto& [name, t] : loaded.extra) alphas.push_back(t.to(torch::kFloat64));
+  LoadedModel loaded = load_model(path);
+  const std::size_t n = loaded.model.parameters().size();
+  std::vector<Tensor> alphas(n);
+  for (auto& [name, t] : loaded.extra) {
+    if (name.rfind("alpha.", 0) != 0) continue;
+    const std::size_t j = std::stoul(name.substr(6));
+    if (j < n) alphas[j] = t.to(torch::kFloat64);
+  }
+  for (const Tensor& a : alphas)
+    if (!a.defined()) throw Error(path, "alpha", "the model's inner step sizes are missing from the archive");
   return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata}));
 }
 

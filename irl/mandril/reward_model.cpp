@@ -1,5 +1,6 @@
 #include "irl/mandril/reward_model.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include <torch/torch.h>
@@ -159,7 +160,7 @@ void save_model(const std::string& path, const RewardModel& model, const nlohman
   write_file_atomic(path, bytes.str());
 }
 
-LoadedModel load_model(const std::string& path, const std::vector<std::string>& extra_names) {
+LoadedModel load_model(const std::string& path) {
   const std::string bytes = read_file(path);
   torch::serialize::InputArchive archive;
   nlohmann::json meta;
@@ -193,10 +194,13 @@ LoadedModel load_model(const std::string& path, const std::vector<std::string>& 
       params.push_back(t.to(torch::kFloat64).set_requires_grad(true));
     }
     LoadedModel loaded{RewardModel(spec, std::move(params)), meta, {}};
-    for (const std::string& name : extra_names) {
+    std::vector<std::string> keys = archive.keys();
+    std::sort(keys.begin(), keys.end());
+    for (const std::string& key : keys) {
+      if (key.rfind("extra.", 0) != 0) continue;
       torch::Tensor t;
-      if (!archive.try_read("extra." + name, t)) throw Error(path, name, "missing from the archive");
-      loaded.extra.emplace_back(name, t);
+      archive.read(key, t);
+      loaded.extra.emplace_back(key.substr(6), t);
     }
     return loaded;
   } catch (const Error& e) {

@@ -83,9 +83,10 @@ struct LoadedModel {
   nlohmann::json metadata;
   std::vector<std::pair<std::string, torch::Tensor>> extra;
 };
-/// Reads what save_model wrote. Throws intent::Error naming the file for a
-/// missing, truncated or corrupted archive, a wrong kind of archive, or
-/// parameters that do not match the recorded architecture.
-LoadedModel load_model(const std::string& path, const std::vector<std::string>& extra_names = {});
+/// Reads what save_model wrote, extra tensors included (sorted by name).
+/// Throws intent::Error naming the file for a missing, truncated or corrupted
+/// archive, a wrong kind of archive, or parameters that do not match the
+/// recorded architecture.
+LoadedModel load_model(const std::string& path);
 
 }  // namespace intent::irl::mandril
