@@ -104,11 +104,6 @@ std::string JsonField::string() const {
   return value_.get<std::string>();
 }
 
-bool JsonField::boolean() const {
-  if (!value_.is_boolean()) fail("true or false");
-  return value_.get<bool>();
-}
-
 std::vector<double> JsonField::numbers(long n) const {
   if (!value_.is_array() || (n >= 0 && value_.size() != static_cast<std::size_t>(n)))
     fail(n >= 0 ? "an array of " + std::to_string(n) + " numbers" : "an array of numbers");

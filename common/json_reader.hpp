@@ -38,7 +38,6 @@ class JsonField {
   /// An integer in [lo, hi].
   std::int64_t integer(std::int64_t lo, std::int64_t hi) const;
   std::string string() const;
-  bool boolean() const;
   /// An array of finite numbers; of exactly `n` when n >= 0.
   std::vector<double> numbers(long n = -1) const;
   /// An array of integers in [lo, hi]; of exactly `n` when n >= 0.
