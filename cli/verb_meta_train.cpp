@@ -38,6 +38,10 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
   verb->add_option("--support-demos", c.support_demos, "Demonstrations in A per task")->capture_default_str();
   verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();
+  verb->add_option("--query", c.query,
+                   "Query loss: demos (sampled in B) or expected (the expert's exact expected visitation in B)")
+      ->check(CLI::IsMember({"demos", "expected"}))
+      ->capture_default_str();
   verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();

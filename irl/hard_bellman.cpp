@@ -58,4 +58,24 @@ double policy_return(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, 
   return policy_values(mdp, policy, reward).col(0).dot(p0);
 }
 
+Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& p0) {
+  const int S = mdp.n_states;
+  if (p0.size() != S)
+    throw Error("", "start", "expected a distribution over " + std::to_string(S) + " states, got " + std::to_string(p0.size()));
+  const worlds::SparseRows& P = mdp.transitions;
+  Eigen::VectorXd d = p0, next(S), mu = Eigen::VectorXd::Zero(S);
+  double discount = 1.0;
+  for (int t = 0; t < mdp.horizon; ++t, discount *= mdp.discount) {
+    mu += discount * d;
+    next.setZero();
+    for (int s = 0; s < S; ++s) {
+      if (d[s] == 0.0) continue;
+      const int row = mdp.row(s, policy.action(t, s));
+      for (std::int64_t e = P.row_ptr[row]; e < P.row_ptr[row + 1]; ++e) next[P.col[e]] += d[s] * P.value[e];
+    }
+    d.swap(next);
+  }
+  return mu;
+}
+
 }  // namespace intent::irl

@@ -31,4 +31,10 @@ Eigen::MatrixXd policy_values(const worlds::TabularMdp& mdp, const GreedyPolicy&
 double policy_return(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& reward,
                      const Eigen::VectorXd& p0);
 
+/// Σ_{t<T} γ^t d_t, the exact expected discounted state visitation of `policy`
+/// from `p0` [S] (d_0 = p0, d_{t+1} = d_t P_π_t): what infinitely many of its
+/// demonstrations would average to, in the convention of DemoStatistics.
+/// Throws intent::Error if `p0` has the wrong size.
+Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& p0);
+
 }  // namespace intent::irl

@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "irl/experts.hpp"
+#include "irl/hard_bellman.hpp"
 #include "irl/mandril/maxent_bridge.hpp"
 #include "irl/mandril/reward_model.hpp"
 #include "irl/metrics.hpp"
@@ -52,12 +53,26 @@ struct TaskData {
   worlds::GridScene query_scene;
 };
 
+// The optimal expert's exact expected statistics in `mdp`, from a start drawn
+// uniformly from `starts`: the limit of demo_statistics over many demonstrations.
+DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vector<int>& starts) {
+  DemoStatistics stats;
+  stats.start = Eigen::VectorXd::Zero(mdp.n_states);
+  for (int s : starts) stats.start[s] += 1.0 / static_cast<double>(starts.size());
+  stats.visitation = expected_visitation(mdp, optimal_policy(mdp, mdp.reward), stats.start);
+  stats.count = 0;
+  return stats;
+}
+
+// query_k = 0: no query set; < 0: the expected statistics instead of demonstrations.
 TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng) {
   TaskData d;
   const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
   d.support_demos = demo_statistics(a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, worlds::start_cells(task.support), rng));
   if (query_k > 0)
     d.query_demos = demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
+  else if (query_k < 0)
+    d.query_demos = expected_statistics(b, worlds::start_cells(task.query));
   d.support_obs = observe(task.support);
   d.query_obs = observe(task.query);
   d.query_scene = task.query;
@@ -120,13 +135,14 @@ void MetaTrainConfig::validate() const {
   if (!(inner_lr > 0)) throw Error("", "--inner-lr", "expected a positive number");
   if (!(outer_lr > 0)) throw Error("", "--outer-lr", "expected a positive number");
   if (grid < 3 || grid > 64) throw Error("", "--size", "expected a grid size in [3, 64]");
+  if (query != "demos" && query != "expected") throw Error("", "--query", "expected demos or expected, got " + query);
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
   return {{"family", family},           {"architecture", architecture}, {"iterations", iterations},
           {"meta_batch", meta_batch},   {"inner_steps", inner_steps},   {"inner_lr", inner_lr},
           {"learn_alpha", learn_alpha}, {"order", order},               {"outer_lr", outer_lr},
-          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos},
+          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos}, {"query", query},
           {"grid", grid},               {"hidden", hidden},             {"seed", seed},
           {"validation_every", validation_every}, {"validation_tasks", validation_tasks},
           {"pretrain_all", pretrain_all}, {"cosine_decay", cosine_decay}};
@@ -366,7 +382,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     std::vector<DemoStatistics> support, query;
     for (int i = 0; i < B; ++i) {
       Rng rng = Rng(config.seed).split(t).split(i).split(7);
-      batch.push_back(task_data(family_task(config, config.seed, t, i), config.support_demos, config.query_demos, rng));
+      batch.push_back(task_data(family_task(config, config.seed, t, i), config.support_demos,
+                                config.query == "expected" ? -1 : config.query_demos, rng));
       support.push_back(batch.back().support_demos);
       query.push_back(batch.back().query_demos);
     }

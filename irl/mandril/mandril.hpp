@@ -30,6 +30,9 @@ struct MetaTrainConfig {
   double clip = 10.0;              // meta-gradient norm clip (0: none)
   int support_demos = 4;           // K during meta-training, in environment A
   int query_demos = 16;            // in the rearranged environment B
+  /// demos: the query loss uses query_demos sampled demonstrations; expected:
+  /// the optimal expert's exact expected visitation in B (no sampling noise).
+  std::string query = "demos";
   int grid = 8;
   int hidden = 32;
   std::uint64_t seed = 0;

@@ -1,7 +1,9 @@
 // The `intent` executable end to end: the grid pipeline, a hand-written MDP,
 // determinism, and bad input (exit 2, a message naming the field, no output).
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -155,6 +157,40 @@ TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
   EXPECT_EQ(no_world.code, 2);
   EXPECT_NE(intent("eval irl --setting test-seen --methods mandril --out " + dir.file("r2")).output.find("--prior"), std::string::npos);
   EXPECT_FALSE(exists(dir.file("x.json")));
+}
+
+TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
+  TempDir dir;
+  const std::string train = "meta-train --family grid --model mlp --hidden 16 --iterations 800 --meta-batch 4 "
+                            "--inner-lr 0.5 --validate-every 0 --seed 2 --checkpoint-every 0.2 --out ";
+  const std::string whole = dir.file("whole.pt"), killed = dir.file("killed.pt");
+  ASSERT_EQ(intent(train + whole).code, 0);
+
+  // Killed as soon as its first checkpoint exists (mid-way: a checkpoint every 0.2 s of a run of seconds).
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + std::string(INTENT_BINARY) + " -q " + train + killed + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 6000 && !exists(killed + ".ckpt"); ++i) ::usleep(10000);
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed; make it longer";
+  EXPECT_FALSE(exists(killed)) << "a killed run must not leave a prior";
+
+  const Outcome resumed = intent(train + killed + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
+  EXPECT_EQ(slurp(whole + ".curves.csv"), slurp(killed + ".curves.csv"));
+  // The priors give bit-identical rewards.
+  const std::string w = dir.file("w.json");
+  ASSERT_EQ(intent("world --family grid --seed 7 --out " + w).code, 0);
+  for (const std::string& prior : {whole, killed})
+    ASSERT_EQ(intent("infer --world " + w + " --model " + prior + " --out " + prior + ".reward.json").code, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(whole + ".reward.json")).at("values"),
+            nlohmann::json::parse(slurp(killed + ".reward.json")).at("values"));
 }
 
 // A 3 x 1 corridor written by hand: reward at the right end, two features.

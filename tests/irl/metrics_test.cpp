@@ -1,11 +1,14 @@
 // Metrics and experts: EVD, success rate, action NLL and demonstrations.
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
 
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
+#include "irl/maxent.hpp"
 #include "irl/metrics.hpp"
 #include "tests/support/random_mdp.hpp"
 #include "worlds/grid_world.hpp"
@@ -88,6 +91,26 @@ TEST(Experts, SameSeedSameDemonstrations) {
     EXPECT_EQ(da.trajectories[k].actions, db.trajectories[k].actions);
   }
   worlds::check_demos_fit(da, mdp, "demos");
+}
+
+TEST(Experts, ExpectedVisitationIsTheLimitOfManyDemonstrations) {
+  // Stochastic dynamics: the mean statistics of 20k optimal rollouts approach
+  // the exact expected visitation (standard error ~ 1/sqrt(20k)).
+  const auto mdp = testing::random_mdp(10, 3, 3, 6, 0.9, 21);
+  const Eigen::VectorXd r = testing::random_vector(10, 22);
+  const GreedyPolicy policy = optimal_policy(mdp, r);
+  Rng rng(23);
+  const auto demos = sample_demonstrations(mdp, r, ExpertKind::Optimal, 20000, {}, rng);
+  const DemoStatistics sampled = demo_statistics(mdp, demos);
+  const Eigen::VectorXd exact = expected_visitation(mdp, policy, mdp.start);
+  EXPECT_NEAR(exact.sum(), (1 - std::pow(0.9, 6)) / (1 - 0.9), 1e-12);  // Σ_t γ^t over T = 6 steps
+  EXPECT_LT((exact - sampled.visitation).cwiseAbs().maxCoeff(), 0.05) << exact.transpose() << "\n" << sampled.visitation.transpose();
+  // Deterministic corridor from cell 0 towards a goal at 3: 0, 1, 2, 3, 3.
+  const auto c = corridor(4, 5);
+  Eigen::VectorXd goal = Eigen::VectorXd::Zero(4), p0 = Eigen::VectorXd::Zero(4);
+  goal[3] = 1, p0[0] = 1;
+  EXPECT_TRUE(expected_visitation(c, optimal_policy(c, goal), p0).isApprox(Eigen::Vector4d(1, 1, 1, 2)));
+  EXPECT_THROW(expected_visitation(c, optimal_policy(c, goal), Eigen::VectorXd::Zero(3)), Error);
 }
 
 TEST(Metrics, ActionNllIsLowerForTheRewardThatProducedTheDemonstrations) {

@@ -29,15 +29,19 @@ MetaTrainConfig small_linear_grid(int iterations) {
 
 std::vector<torch::Tensor> parameters_of(const std::string& path) { return load_model(path).model.parameters(); }
 
-TEST(MetaTrain, LowersTheValidationEvdOfAdaptedRewards) {
+class MetaTrainQuery : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MetaTrainQuery, LowersTheValidationEvdOfAdaptedRewards) {
   // An MLP on grid features: one inner step from a random init barely helps
-  // (validation EVD ~19); from the meta-learned init it finds the goal (~1.6).
+  // (validation EVD ~19); from the meta-learned init it finds the goal (~1.6),
+  // with sampled query demonstrations or the expert's expected visitation.
   testing::TempDir dir;
   MetaTrainConfig c = small_linear_grid(150);
   c.architecture = "mlp";
   c.hidden = 16;
   c.validation_every = 150;
   c.validation_tasks = 16;
+  c.query = GetParam();
   MetaTrainConfig untrained = c;
   untrained.outer_lr = 1e-12;  // one step that changes nothing measurable
   untrained.iterations = 1;
@@ -49,6 +53,8 @@ TEST(MetaTrain, LowersTheValidationEvdOfAdaptedRewards) {
   EXPECT_GT(after.validation_success, before.validation_success);
   for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"}) EXPECT_TRUE(testing::exists(dir.file("after.pt") + suffix));
 }
+
+INSTANTIATE_TEST_SUITE_P(QueryLoss, MetaTrainQuery, ::testing::Values("demos", "expected"));
 
 TEST(MetaTrain, ResumingFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
   testing::TempDir dir;
@@ -79,6 +85,9 @@ TEST(MetaTrain, RefusesACheckpointOfOtherSettings) {
   meta_train(small_linear_grid(2), out, false);
   MetaTrainConfig other = small_linear_grid(4);
   other.inner_lr = 0.25;
+  EXPECT_THROW(meta_train(other, out, true), Error);
+  other = small_linear_grid(4);
+  other.query = "expected";
   EXPECT_THROW(meta_train(other, out, true), Error);
 }
 
