@@ -7,6 +7,7 @@ add_executable(intent
   verb_score.cpp
   verb_sprites.cpp
   verb_tasks.cpp
+  verb_scenes.cpp
   verb_meta_train.cpp
   verb_eval.cpp
   verb_bench.cpp)

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   intent::cli::add_score_verb(app);
   intent::cli::add_sprites_verb(app);
   intent::cli::add_tasks_verb(app);
+  intent::cli::add_scenes_verb(app);
   std::string command_line = "intent";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   intent::cli::add_meta_train_verb(app, command_line);

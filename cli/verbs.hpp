@@ -15,6 +15,7 @@ void add_score_verb(CLI::App& app);
 void add_bench_verb(CLI::App& app);
 void add_sprites_verb(CLI::App& app);
 void add_tasks_verb(CLI::App& app);
+void add_scenes_verb(CLI::App& app);
 /// `command_line` is recorded in the prior it writes.
 void add_meta_train_verb(CLI::App& app, const std::string& command_line);
 void add_eval_verb(CLI::App& app);

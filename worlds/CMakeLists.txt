@@ -8,6 +8,7 @@ add_library(intent_worlds
   reference_grid.cpp
   sprites.cpp
   sprite_tasks.cpp
+  tabletop.cpp
   render_grid.cpp
   png.cpp
   plot.cpp)

@@ -1,2 +1,2 @@
-intent_test(worlds_tests formats_test.cpp grid_world_test.cpp sprite_world_test.cpp)
+intent_test(worlds_tests formats_test.cpp grid_world_test.cpp sprite_world_test.cpp tabletop_test.cpp)
 target_link_libraries(worlds_tests PRIVATE intent_worlds)

@@ -1,0 +1,110 @@
+// intent scenes: tabletop pictures of a goal concept, positives and negatives,
+// so that a goal classifier can be tried without a camera.
+
+#include <filesystem>
+#include <memory>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+#include "worlds/png.hpp"
+#include "worlds/tabletop.hpp"
+
+namespace intent::cli {
+
+void add_scenes_verb(CLI::App& app) {
+  struct Args {
+    std::string family = "tabletop";
+    std::string concept_arg = "0";
+    std::string concept_family = "present";
+    std::string split = "test";
+    int positives = 5;
+    int negatives = 5;
+    std::uint64_t seed = 0;
+    std::string out_dir;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = app.add_subcommand(
+      "scenes",
+      "Render tabletop scenes of a goal concept: positive-NNN.png (the concept holds) and negative-NNN.png\n"
+      "(alternately hard negatives, with the concept's objects and the relation violated, and random scenes),\n"
+      "each with its intent.scene JSON, plus concept.json and sheet.png.\n"
+      "Concepts: present(A), zone(A,Z), near(A,B,d), offset(A,B,dx,dy,tol) with object types A, B in 0..63\n"
+      "(type = shape*8 + colour), zone colours Z in 0..3 and lengths in px of the 64x64 picture.");
+  verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
+  verb->add_option("--concept", args->concept_arg,
+                   "A concept spec, e.g. near(3,17,14), or an index N: the N-th random concept of --concept-family "
+                   "in --split")
+      ->capture_default_str();
+  verb->add_option("--concept-family", args->concept_family, "present, zone, near or offset (with an index --concept)")
+      ->capture_default_str();
+  verb->add_option("--split", args->split, "train or test: which object types and offsets scenes (and concepts) use")
+      ->capture_default_str();
+  verb->add_option("--positives", args->positives, "Positive scenes")->check(CLI::Range(0, 10000))->capture_default_str();
+  verb->add_option("--negatives", args->negatives, "Negative scenes")->check(CLI::Range(0, 10000))->capture_default_str();
+  verb->add_option("--seed", args->seed, "Seed of the scenes (and of an index concept)")->capture_default_str();
+  verb->add_option("--out", args->out_dir, "Output directory (created if missing)")->required();
+  verb->callback([args] {
+    const worlds::ConceptSplit split = worlds::parse_concept_split(args->split);
+    worlds::Concept concept;
+    if (!args->concept_arg.empty() && args->concept_arg.find_first_not_of("0123456789") == std::string::npos) {
+      Rng rng = Rng(args->seed).split(std::stoull(args->concept_arg));
+      concept = worlds::sample_concept(worlds::parse_family(args->concept_family, "--concept-family"), split, rng);
+    } else {
+      concept = worlds::parse_concept(args->concept_arg);
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(args->out_dir, ec);
+    if (ec) throw Error(args->out_dir, "", "cannot create the directory: " + ec.message());
+
+    Rng rng = Rng(args->seed).split(0x5ce4e5);
+    nlohmann::json index = new_document("intent.concept", 1);
+    index["spec"] = concept.spec();
+    index["description"] = concept.describe();
+    index["split"] = args->split;
+    index["seed"] = args->seed;
+    index["scenes"] = nlohmann::json::array();
+    std::vector<cv::Mat> row[2];
+    for (int label = 1; label >= 0; --label) {
+      const int count = label ? args->positives : args->negatives;
+      for (int i = 0; i < count; ++i) {
+        const bool hard = !label && i % 2 == 0;
+        worlds::TabletopScene scene;
+        if (label) {
+          scene = worlds::sample_positive(concept, split, rng);
+        } else if (hard) {
+          scene = worlds::sample_hard_negative(concept, split, rng);
+        } else {
+          do scene = worlds::sample_random_scene(split, rng);
+          while (worlds::concept_holds(concept, scene));
+        }
+        char stem[32];
+        std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
+        const std::string base = args->out_dir + "/" + stem;
+        nlohmann::json doc = worlds::scene_to_json(scene);
+        doc["label"] = label;
+        doc["kind"] = label ? "positive" : (hard ? "hard negative" : "random negative");
+        doc["concept"] = concept.spec();
+        write_json_file(base + ".json", doc);
+        const cv::Mat image = worlds::render_tabletop(scene);
+        worlds::write_png(base + ".png", image);
+        index["scenes"].push_back({{"image", std::string(stem) + ".png"}, {"label", label}, {"kind", doc["kind"]}});
+        if (i < 10) row[label].push_back(image);
+      }
+    }
+    write_json_file(args->out_dir + "/concept.json", index);
+    // A sheet: positives on top, negatives below, magnified 3x without smoothing.
+    const int px = worlds::kTabletopPx, gap = 4;
+    const std::size_t columns = std::max<std::size_t>({row[0].size(), row[1].size(), 1});
+    cv::Mat sheet((px + gap) * 2, static_cast<int>(columns) * (px + gap), CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int r = 0; r < 2; ++r)
+      for (std::size_t c = 0; c < row[1 - r].size(); ++c)
+        row[1 - r][c].copyTo(sheet(cv::Rect(static_cast<int>(c) * (px + gap), r * (px + gap), px, px)));
+    cv::resize(sheet, sheet, cv::Size(), 3, 3, cv::INTER_NEAREST);
+    worlds::write_png(args->out_dir + "/sheet.png", sheet);
+  });
+}
+
+}  // namespace intent::cli

@@ -1,0 +1,120 @@
+// Tabletop scenes and goal concepts: the samplers produce what the oracle
+// says, the splits keep held-out object types out of training, and the
+// formats round-trip and reject bad input.
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "worlds/tabletop.hpp"
+
+namespace intent::worlds {
+namespace {
+
+TEST(Tabletop, HeldOutTypesCoverEveryShapeAndColourOnce) {
+  std::set<int> shapes, colours;
+  int count = 0;
+  for (int t = 0; t < kTabletopTypes; ++t)
+    if (is_held_out_type(t)) ++count, shapes.insert(t / kTabletopColours), colours.insert(t % kTabletopColours);
+  EXPECT_EQ(count, 8);
+  EXPECT_EQ(shapes.size(), 8u);
+  EXPECT_EQ(colours.size(), 8u);
+}
+
+TEST(Tabletop, PositivesSatisfyTheConceptAndNegativesDoNot) {
+  for (ConceptFamily family : kConceptFamilies)
+    for (ConceptSplit split : {ConceptSplit::Train, ConceptSplit::Test})
+      for (int k = 0; k < 10; ++k) {
+        Rng rng = Rng(1).split(static_cast<int>(family)).split(static_cast<int>(split)).split(k);
+        const Concept c = sample_concept(family, split, rng);
+        EXPECT_EQ(is_held_out_type(c.a), split == ConceptSplit::Test) << c.spec();
+        for (int i = 0; i < 5; ++i) {
+          const TabletopScene pos = sample_positive(c, split, rng), hard = sample_hard_negative(c, split, rng);
+          const TabletopScene neg = sample_negative(c, split, rng);
+          EXPECT_TRUE(concept_holds(c, pos)) << c.spec();
+          EXPECT_FALSE(concept_holds(c, hard)) << c.spec();
+          EXPECT_FALSE(concept_holds(c, neg)) << c.spec();
+          for (const TabletopScene* s : {&pos, &hard, &neg}) {
+            EXPECT_GE(s->objects.size(), 2u);
+            EXPECT_LE(s->objects.size(), 4u);
+            for (const TableObject& o : s->objects)
+              if (split == ConceptSplit::Train) EXPECT_FALSE(is_held_out_type(o.type)) << c.spec();
+          }
+          // Hard negatives keep the concept's objects (present: a look-alike instead of A).
+          if (family == ConceptFamily::Present) {
+            EXPECT_EQ(hard.find(c.a), nullptr);
+          } else {
+            EXPECT_NE(hard.find(c.a), nullptr) << c.spec();
+            if (c.b >= 0) EXPECT_NE(hard.find(c.b), nullptr) << c.spec();
+          }
+        }
+      }
+}
+
+TEST(Tabletop, OffsetPositivesDifferInAbsolutePosition) {
+  Rng rng(4);
+  const Concept c = parse_concept("offset(3,17,16,0,4)");
+  double lo = 64, hi = 0;
+  for (int i = 0; i < 30; ++i) {
+    const TabletopScene s = sample_positive(c, ConceptSplit::Train, rng);
+    lo = std::min(lo, s.find(3)->x), hi = std::max(hi, s.find(3)->x);
+  }
+  EXPECT_GT(hi - lo, 25.0);
+}
+
+TEST(Tabletop, RenderingIsDeterministicAndShowsTheObjects) {
+  Rng rng(5);
+  const TabletopScene s = sample_random_scene(ConceptSplit::Train, rng);
+  const cv::Mat a = render_tabletop(s), b = render_tabletop(s);
+  ASSERT_EQ(a.rows, kTabletopPx);
+  ASSERT_EQ(a.cols, kTabletopPx);
+  ASSERT_EQ(a.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  TabletopScene bare = s;
+  bare.objects.clear();
+  const cv::Mat table = render_tabletop(bare);
+  for (const TableObject& o : s.objects) {  // each object changes the pixel at its centre
+    const cv::Vec3b p = a.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x)), q = table.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x));
+    EXPECT_GT(cv::norm(cv::Vec3d(p[0], p[1], p[2]) - cv::Vec3d(q[0], q[1], q[2])), 20.0) << describe_object_type(o.type);
+  }
+}
+
+TEST(Tabletop, ConceptSpecsRoundTripAndBadSpecsNameTheProblem) {
+  for (ConceptFamily family : kConceptFamilies) {
+    Rng rng(6);
+    const Concept c = sample_concept(family, ConceptSplit::Test, rng);
+    EXPECT_EQ(parse_concept(c.spec()).spec(), c.spec());
+    EXPECT_FALSE(c.describe().empty());
+  }
+  for (const char* bad : {"present", "present(64)", "zone(3)", "zone(3,9)", "near(3,3,14)", "near(3,4,200)",
+                          "offset(3,4,1,1,4)", "offset(3,4,16,0,0)", "nearby(1,2,3)", "present(x)", "present(1.5)"}) {
+    try {
+      parse_concept(bad);
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--concept"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Tabletop, SceneJsonRoundTripsAndRejectsBadFields) {
+  Rng rng(7);
+  const TabletopScene s = sample_positive(parse_concept("zone(3,1)"), ConceptSplit::Train, rng);
+  const TabletopScene t = scene_from_json(scene_to_json(s), "s.json");
+  EXPECT_EQ(cv::norm(render_tabletop(s), render_tabletop(t), cv::NORM_INF), 0.0);
+  nlohmann::json bad = scene_to_json(s);
+  bad["objects"][0]["type"] = 99;
+  try {
+    scene_from_json(bad, "s.json");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("objects[0].type"), std::string::npos) << e.what();
+  }
+  bad = scene_to_json(s);
+  bad["brightness"] = 7;
+  EXPECT_THROW(scene_from_json(bad, "s.json"), Error);
+}
+
+}  // namespace
+}  // namespace intent::worlds
