@@ -6,3 +6,4 @@ add_library(intent_common
   rng.cpp)
 target_include_directories(intent_common PUBLIC ${INTENT_ROOT} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intent_common PUBLIC nlohmann_json::nlohmann_json)
+add_subdirectory(torch)

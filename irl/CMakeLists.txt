@@ -17,5 +17,5 @@ add_library(intent_mandril
   mandril/maxent_bridge.cpp
   mandril/mandril.cpp
   mandril/evaluate.cpp)
-target_link_libraries(intent_mandril PUBLIC intent_irl ${TORCH_LIBRARIES})
+target_link_libraries(intent_mandril PUBLIC intent_irl intent_torch_common)
 target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

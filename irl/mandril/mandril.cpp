@@ -157,11 +157,6 @@ struct Curves {
   std::vector<double> iteration, meta_loss, support_loss, val_iteration, val_evd, val_success;
 };
 
-Tensor vec_tensor(const std::vector<double>& v) { return torch::tensor(v, torch::kFloat64); }
-std::vector<double> tensor_vec(const Tensor& t) {
-  const Tensor c = t.to(torch::kFloat64).contiguous();
-  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
-}
 
 void write_curves(const std::string& out, const Curves& c) {
   std::ostringstream csv;
@@ -198,37 +193,6 @@ void write_curves(const std::string& out, const Curves& c) {
     cv::vconcat(loss, evd, chart);
   }
   worlds::write_png(out + ".curves.png", chart);
-}
-
-// Adam's moments, saved per trained tensor by position: LibTorch keys its
-// optimizer state by tensor address, which does not survive a restart.
-std::string state_key(const Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
-
-void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<Tensor>& trained) {
-  for (std::size_t j = 0; j < trained.size(); ++j) {
-    const auto it = adam.state().find(state_key(trained[j]));
-    if (it == adam.state().end()) continue;
-    const auto& st = static_cast<const torch::optim::AdamParamState&>(*it->second);
-    const std::string k = "adam." + std::to_string(j) + ".";
-    archive.write(k + "step", torch::tensor(st.step()));
-    archive.write(k + "exp_avg", st.exp_avg());
-    archive.write(k + "exp_avg_sq", st.exp_avg_sq());
-  }
-}
-
-void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<Tensor>& trained) {
-  for (std::size_t j = 0; j < trained.size(); ++j) {
-    const std::string k = "adam." + std::to_string(j) + ".";
-    Tensor step, m, v;
-    if (!archive.try_read(k + "step", step)) continue;
-    archive.read(k + "exp_avg", m);
-    archive.read(k + "exp_avg_sq", v);
-    auto st = std::make_unique<torch::optim::AdamParamState>();
-    st->step(step.item<std::int64_t>());
-    st->exp_avg(m.clone());
-    st->exp_avg_sq(v.clone());
-    adam.state()[state_key(trained[j])] = std::move(st);
-  }
 }
 
 }  // namespace
@@ -281,25 +245,10 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   resumable.erase("iterations");
   if (resume && std::filesystem::exists(checkpoint)) {
     torch::serialize::InputArchive archive;
-    try {
-      std::istringstream in(read_file(checkpoint));
-      archive.load_from(in);
-    } catch (const c10::Error&) {
-      throw Error(checkpoint, "", "not a readable checkpoint (truncated or corrupted?)");
-    }
-    c10::IValue saved_config;
-    archive.read("config", saved_config);
-    if (saved_config.toStringRef() != resumable.dump())
-      throw Error(checkpoint, "config", "was written by a run with other settings; resume with the same options");
-    // A fresh tensor per read: InputArchive::read into a defined tensor calls
-    // set_() on it, which reinterprets storage of another dtype.
-    auto read = [&](const std::string& key) {
-      Tensor t;
-      archive.read(key, t);
-      return t;
-    };
-    start = static_cast<int>(read("iteration").item<std::int64_t>());
-    seconds_before = read("seconds").item<double>();
+    const CheckpointHeader header = read_checkpoint(checkpoint, resumable.dump(), archive);
+    auto read = [&](const std::string& key) { return read_tensor(archive, key, checkpoint); };
+    start = header.iteration;
+    seconds_before = header.seconds;
     {
       torch::NoGradGuard no_grad;
       for (std::size_t j = 0; j < model.parameters().size(); ++j) {
@@ -308,7 +257,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
       }
     }
     restore_adam(archive, adam, trained);
-    auto read_curve = [&](const char* name, std::vector<double>& v) { v = tensor_vec(read(std::string("curve.") + name)); };
+    auto read_curve = [&](const char* name, std::vector<double>& v) { v = tensor_vector(read(std::string("curve.") + name)); };
     read_curve("iteration", curves.iteration), read_curve("meta_loss", curves.meta_loss),
         read_curve("support_loss", curves.support_loss), read_curve("val_iteration", curves.val_iteration),
         read_curve("val_evd", curves.val_evd), read_curve("val_success", curves.val_success);
@@ -320,23 +269,19 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   };
   auto save_checkpoint = [&](int iteration) {
     torch::serialize::OutputArchive archive;
-    archive.write("config", c10::IValue(resumable.dump()));
-    archive.write("iteration", torch::tensor(static_cast<std::int64_t>(iteration)));
-    archive.write("seconds", torch::tensor(elapsed(), torch::kFloat64));
+    write_checkpoint_header(archive, resumable.dump(), iteration, elapsed());
     for (std::size_t j = 0; j < model.parameters().size(); ++j) {
       archive.write("theta." + std::to_string(j), model.parameters()[j].detach());
       archive.write("alpha." + std::to_string(j), alphas[j].detach());
     }
     save_adam(archive, adam, trained);
-    archive.write("curve.iteration", vec_tensor(curves.iteration));
-    archive.write("curve.meta_loss", vec_tensor(curves.meta_loss));
-    archive.write("curve.support_loss", vec_tensor(curves.support_loss));
-    archive.write("curve.val_iteration", vec_tensor(curves.val_iteration));
-    archive.write("curve.val_evd", vec_tensor(curves.val_evd));
-    archive.write("curve.val_success", vec_tensor(curves.val_success));
-    std::ostringstream bytes;
-    archive.save_to(bytes);
-    write_file_atomic(checkpoint, bytes.str());
+    archive.write("curve.iteration", vector_tensor(curves.iteration));
+    archive.write("curve.meta_loss", vector_tensor(curves.meta_loss));
+    archive.write("curve.support_loss", vector_tensor(curves.support_loss));
+    archive.write("curve.val_iteration", vector_tensor(curves.val_iteration));
+    archive.write("curve.val_evd", vector_tensor(curves.val_evd));
+    archive.write("curve.val_success", vector_tensor(curves.val_success));
+    write_archive(checkpoint, archive);
     write_curves(out, curves);
   };
   double validation_seconds = 0.0;

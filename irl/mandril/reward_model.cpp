@@ -5,7 +5,6 @@
 
 #include <torch/torch.h>
 
-#include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "worlds/sprites.hpp"
 
@@ -145,41 +144,19 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
 }
 
 void save_model(const std::string& path, const RewardModel& model, const nlohmann::json& metadata,
-                const std::vector<std::pair<std::string, torch::Tensor>>& extra) {
-  torch::serialize::OutputArchive archive;
+                const NamedTensors& extra) {
   nlohmann::json meta = metadata;
-  meta["format"] = "intent.model";
-  meta["version"] = 1;
   meta["model"] = model.describe();
-  archive.write("metadata", c10::IValue(meta.dump()));
+  NamedTensors params;
   const auto names = model.parameter_names();
-  for (std::size_t i = 0; i < names.size(); ++i) archive.write("param." + names[i], model.parameters()[i].detach());
-  for (const auto& [name, tensor] : extra) archive.write("extra." + name, tensor.detach());
-  std::ostringstream bytes;
-  archive.save_to(bytes);
-  write_file_atomic(path, bytes.str());
+  for (std::size_t i = 0; i < names.size(); ++i) params.emplace_back(names[i], model.parameters()[i]);
+  save_model_file(path, meta, params, extra);
 }
 
 LoadedModel load_model(const std::string& path) {
-  const std::string bytes = read_file(path);
-  torch::serialize::InputArchive archive;
-  nlohmann::json meta;
+  ModelFile file = load_model_file(path, "reward");
   try {
-    std::istringstream in(bytes);
-    archive.load_from(in);
-    c10::IValue text;
-    if (!archive.try_read("metadata", text) || !text.isString())
-      throw Error(path, "metadata", "missing: this is not a model written by intent");
-    meta = nlohmann::json::parse(text.toStringRef());
-  } catch (const c10::Error& e) {
-    throw Error(path, "", "not a readable LibTorch archive (truncated or corrupted?)");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path, "metadata", "malformed JSON");
-  }
-  try {
-    if (meta.value("format", "") != "intent.model") throw Error(path, "metadata.format", "expected \"intent.model\"");
-    if (meta.value("version", 0) != 1) throw Error(path, "metadata.version", "expected 1");
-    const nlohmann::json& m = meta.at("model");
+    const nlohmann::json& m = file.metadata.at("model");
     ModelSpec spec;
     spec.architecture = parse_architecture(m.at("architecture").get<std::string>(), "metadata.model.architecture");
     spec.n_features = m.at("n_features").get<int>();
@@ -187,29 +164,14 @@ LoadedModel load_model(const std::string& path) {
     spec.cell_px = m.at("cell_px").get<int>();
     spec.hidden = m.at("hidden").get<int>();
     std::vector<torch::Tensor> params;
-    for (const ParamShape& p : shapes_of(spec)) {
-      torch::Tensor t;
-      if (!archive.try_read("param." + p.name, t))
-        throw Error(path, "param." + p.name, "missing from the archive");
-      params.push_back(t.to(torch::kFloat64).set_requires_grad(true));
-    }
-    LoadedModel loaded{RewardModel(spec, std::move(params)), meta, {}};
-    std::vector<std::string> keys = archive.keys();
-    std::sort(keys.begin(), keys.end());
-    for (const std::string& key : keys) {
-      if (key.rfind("extra.", 0) != 0) continue;
-      torch::Tensor t;
-      archive.read(key, t);
-      loaded.extra.emplace_back(key.substr(6), t);
-    }
-    return loaded;
+    for (const ParamShape& p : shapes_of(spec))
+      params.push_back(read_tensor(file.archive, "param." + p.name, path).to(torch::kFloat64).set_requires_grad(true));
+    return LoadedModel{RewardModel(spec, std::move(params)), file.metadata, std::move(file.extra)};
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
     throw Error(path, e.field(), "does not match the architecture recorded in the metadata");
   } catch (const nlohmann::json::exception& e) {
     throw Error(path, "metadata.model", "incomplete architecture record");
-  } catch (const c10::Error& e) {
-    throw Error(path, "", "a tensor in the archive cannot be read");
   }
 }
 

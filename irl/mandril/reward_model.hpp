@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <torch/types.h>
 
+#include "common/torch/model_archive.hpp"
+
 #include "worlds/grid_world.hpp"
 
 namespace intent::irl::mandril {
@@ -76,12 +78,12 @@ class RewardModel {
 /// (the architecture, plus `metadata`), and any extra named tensors;
 /// atomically (temp file + rename). Throws intent::Error on I/O failure.
 void save_model(const std::string& path, const RewardModel& model, const nlohmann::json& metadata,
-                const std::vector<std::pair<std::string, torch::Tensor>>& extra = {});
+                const NamedTensors& extra = {});
 
 struct LoadedModel {
   RewardModel model;
   nlohmann::json metadata;
-  std::vector<std::pair<std::string, torch::Tensor>> extra;
+  NamedTensors extra;
 };
 /// Reads what save_model wrote, extra tensors included (sorted by name).
 /// Throws intent::Error naming the file for a missing, truncated or corrupted

@@ -1,0 +1,135 @@
+#include "common/torch/model_archive.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+
+namespace intent {
+
+void write_archive(const std::string& path, torch::serialize::OutputArchive& archive) {
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomic(path, bytes.str());
+}
+
+void read_archive(const std::string& path, torch::serialize::InputArchive& archive) {
+  const std::string bytes = read_file(path);
+  try {
+    std::istringstream in(bytes);
+    archive.load_from(in);
+  } catch (const c10::Error&) {
+    throw Error(path, "", "not a readable LibTorch archive (truncated or corrupted?)");
+  }
+}
+
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
+  torch::Tensor t;
+  bool found = false;
+  try {
+    found = archive.try_read(key, t);
+  } catch (const c10::Error&) {
+    throw Error(path, key, "cannot be read from the archive");
+  }
+  if (!found) throw Error(path, key, "missing from the archive");
+  return t;
+}
+
+void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra) {
+  metadata["format"] = "intent.model";
+  metadata["version"] = 1;
+  torch::serialize::OutputArchive archive;
+  archive.write("metadata", c10::IValue(metadata.dump()));
+  for (const auto& [name, tensor] : params) archive.write("param." + name, tensor.detach());
+  for (const auto& [name, tensor] : extra) archive.write("extra." + name, tensor.detach());
+  write_archive(path, archive);
+}
+
+ModelFile load_model_file(const std::string& path, const std::string& kind) {
+  ModelFile file;
+  read_archive(path, file.archive);
+  try {
+    c10::IValue text;
+    if (!file.archive.try_read("metadata", text) || !text.isString())
+      throw Error(path, "metadata", "missing: this is not a model written by intent");
+    file.metadata = nlohmann::json::parse(text.toStringRef());
+  } catch (const c10::Error&) {
+    throw Error(path, "metadata", "cannot be read from the archive");
+  } catch (const nlohmann::json::exception&) {
+    throw Error(path, "metadata", "malformed JSON");
+  }
+  if (!file.metadata.is_object() || file.metadata.value("format", "") != "intent.model")
+    throw Error(path, "metadata.format", "expected \"intent.model\"");
+  if (file.metadata.value("version", 0) != 1) throw Error(path, "metadata.version", "expected 1");
+  if (!kind.empty()) {
+    const std::string got = file.metadata.contains("model") && file.metadata["model"].is_object()
+                                ? file.metadata["model"].value("kind", "reward")
+                                : "";
+    if (got != kind) throw Error(path, "metadata.model.kind", "expected a " + kind + " model, got '" + got + "'");
+  }
+  std::vector<std::string> keys = file.archive.keys();
+  std::sort(keys.begin(), keys.end());
+  for (const std::string& key : keys)
+    if (key.rfind("extra.", 0) == 0) file.extra.emplace_back(key.substr(6), read_tensor(file.archive, key, path));
+  return file;
+}
+
+void write_checkpoint_header(torch::serialize::OutputArchive& archive, const std::string& config, int iteration,
+                             double seconds) {
+  archive.write("config", c10::IValue(config));
+  archive.write("iteration", torch::tensor(static_cast<std::int64_t>(iteration)));
+  archive.write("seconds", torch::tensor(seconds, torch::kFloat64));
+}
+
+CheckpointHeader read_checkpoint(const std::string& path, const std::string& config, torch::serialize::InputArchive& archive) {
+  read_archive(path, archive);
+  c10::IValue saved;
+  if (!archive.try_read("config", saved) || !saved.isString()) throw Error(path, "config", "missing: not a checkpoint");
+  if (saved.toStringRef() != config)
+    throw Error(path, "config", "was written by a run with other settings; resume with the same options");
+  CheckpointHeader header;
+  header.iteration = static_cast<int>(read_tensor(archive, "iteration", path).item<std::int64_t>());
+  header.seconds = read_tensor(archive, "seconds", path).item<double>();
+  return header;
+}
+
+namespace {
+std::string state_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
+}  // namespace
+
+void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained) {
+  for (std::size_t j = 0; j < trained.size(); ++j) {
+    const auto it = adam.state().find(state_key(trained[j]));
+    if (it == adam.state().end()) continue;
+    const auto& st = static_cast<const torch::optim::AdamParamState&>(*it->second);
+    const std::string k = "adam." + std::to_string(j) + ".";
+    archive.write(k + "step", torch::tensor(st.step()));
+    archive.write(k + "exp_avg", st.exp_avg());
+    archive.write(k + "exp_avg_sq", st.exp_avg_sq());
+  }
+}
+
+void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained) {
+  for (std::size_t j = 0; j < trained.size(); ++j) {
+    const std::string k = "adam." + std::to_string(j) + ".";
+    torch::Tensor step, m, v;
+    if (!archive.try_read(k + "step", step)) continue;
+    archive.read(k + "exp_avg", m);
+    archive.read(k + "exp_avg_sq", v);
+    auto st = std::make_unique<torch::optim::AdamParamState>();
+    st->step(step.item<std::int64_t>());
+    st->exp_avg(m.clone());
+    st->exp_avg_sq(v.clone());
+    adam.state()[state_key(trained[j])] = std::move(st);
+  }
+}
+
+torch::Tensor vector_tensor(const std::vector<double>& v) { return torch::tensor(v, torch::kFloat64); }
+
+std::vector<double> tensor_vector(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kFloat64).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+}
+
+}  // namespace intent

@@ -1,0 +1,64 @@
+#pragma once
+// The project's model files (DESIGN §8): LibTorch archives with a JSON
+// "metadata" entry ({"format": "intent.model", "version": 1, ...}), the
+// parameters as "param.<name>" and any extra tensors as "extra.<name>"; and
+// the training-state helpers that checkpoints of every trainer share.
+//
+// Includes LibTorch: include this only from the torch translation units.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+namespace intent {
+
+using NamedTensors = std::vector<std::pair<std::string, torch::Tensor>>;
+
+/// Writes an archive atomically (temp file + rename). Throws intent::Error on I/O failure.
+void write_archive(const std::string& path, torch::serialize::OutputArchive& archive);
+/// Reads the archive at `path`. Throws intent::Error naming the file when it
+/// is missing, truncated or not a LibTorch archive.
+void read_archive(const std::string& path, torch::serialize::InputArchive& archive);
+/// The tensor stored under `key`, read into a fresh tensor (reading into a
+/// defined one calls set_() on it, which reinterprets storage of another
+/// dtype). Throws intent::Error naming `path` and `key` when it is missing.
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path);
+
+/// Writes a model file: `metadata` plus format and version, `params`, `extra`.
+void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra);
+
+struct ModelFile {
+  nlohmann::json metadata;
+  torch::serialize::InputArchive archive;  // for the caller's "param.<name>" reads
+  NamedTensors extra;                      // sorted by name
+};
+/// Reads a model file and checks format and version; the caller checks
+/// `kind` (e.g. "reward" or "goal") when not empty. Throws intent::Error
+/// naming the file and field.
+ModelFile load_model_file(const std::string& path, const std::string& kind = "");
+
+/// Checkpoints of a training run: the resumable configuration (a JSON dump
+/// that must match on resume), the iterations done and the seconds spent,
+/// then whatever tensors the trainer adds.
+void write_checkpoint_header(torch::serialize::OutputArchive& archive, const std::string& config, int iteration,
+                             double seconds);
+struct CheckpointHeader {
+  int iteration = 0;
+  double seconds = 0.0;
+};
+/// Reads the checkpoint at `path` into `archive`. Throws intent::Error naming
+/// the file when it is unreadable or was written with another configuration.
+CheckpointHeader read_checkpoint(const std::string& path, const std::string& config, torch::serialize::InputArchive& archive);
+
+/// Adam's moments per trained tensor, saved by position: LibTorch keys its
+/// optimizer state by tensor address, which does not survive a restart.
+void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained);
+void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained);
+
+torch::Tensor vector_tensor(const std::vector<double>& v);
+std::vector<double> tensor_vector(const torch::Tensor& t);
+
+}  // namespace intent
