@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   intent::cli::add_meta_train_verb(app, command_line);
   intent::cli::add_eval_verb(app);
+  intent::cli::add_goal_verb(app, command_line);
   intent::cli::add_bench_verb(app);
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
 

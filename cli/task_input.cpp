@@ -32,4 +32,10 @@ void check_output_path(const std::string& path, const std::string& option) {
     throw Error("", option, "the directory " + parent.string() + " does not exist");
 }
 
+void create_output_directory(const std::string& dir, const std::string& option) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir, option, "cannot create the directory: " + ec.message());
+}
+
 }  // namespace intent::cli

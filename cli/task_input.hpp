@@ -31,4 +31,8 @@ struct TaskInput {
 /// long job fails before it starts rather than when it writes.
 void check_output_path(const std::string& path, const std::string& option);
 
+/// Creates directory `dir` (and its parents) if missing. Throws intent::Error
+/// naming it when that fails.
+void create_output_directory(const std::string& dir, const std::string& option);
+
 }  // namespace intent::cli

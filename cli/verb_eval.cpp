@@ -7,6 +7,7 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
+#include "common/statistics.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "irl/mandril/evaluate.hpp"
@@ -36,8 +37,8 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
     worlds::Series e{m, {}, {}, {}, {}}, s{m, {}, {}, {}, {}};
     for (int k : config.shots) {
       const auto& g = groups[{m, k}];
-      const auto [em, eci] = irl::mandril::mean_ci(g.first);
-      const auto [sm, sci] = irl::mandril::mean_ci(g.second);
+      const auto [em, eci] = mean_ci(g.first);
+      const auto [sm, sci] = mean_ci(g.second);
       char line[160];
       std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f ± %.3f |\n", m.c_str(), k, em, eci, sm, sci);
       md << line;
@@ -83,9 +84,7 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->callback([args] {
     args->config.validate();
-    std::error_code ec;
-    std::filesystem::create_directories(args->out, ec);
-    if (ec) throw Error(args->out, "", "cannot create the directory: " + ec.message());
+    create_output_directory(args->out, "--out");
     write_results(args->config, irl::mandril::evaluate_irl(args->config), args->out);
   });
 }

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
@@ -55,9 +56,7 @@ void add_scenes_verb(CLI::App& app) {
     } else {
       concept = worlds::parse_concept(args->concept_arg);
     }
-    std::error_code ec;
-    std::filesystem::create_directories(args->out_dir, ec);
-    if (ec) throw Error(args->out_dir, "", "cannot create the directory: " + ec.message());
+    create_output_directory(args->out_dir, "--out");
 
     Rng rng = Rng(args->seed).split(0x5ce4e5);
     nlohmann::json index = new_document("intent.concept", 1);

@@ -41,9 +41,7 @@ void add_tasks_verb(CLI::App& app) {
   verb->add_option("--size", args->size, "Grid size N")->capture_default_str();
   verb->add_option("--out-dir", args->out_dir, "Output directory (created if missing)")->required();
   verb->callback([args] {
-    std::error_code ec;
-    std::filesystem::create_directories(args->out_dir, ec);
-    if (ec) throw Error(args->out_dir, "", "cannot create the directory: " + ec.message());
+    create_output_directory(args->out_dir, "--out-dir");
     worlds::SpriteWorldConfig config;
     config.size = args->size;
     const worlds::SpriteTaskStream stream(args->seed, worlds::parse_split(args->split), config);

@@ -19,5 +19,9 @@ void add_scenes_verb(CLI::App& app);
 /// `command_line` is recorded in the prior it writes.
 void add_meta_train_verb(CLI::App& app, const std::string& command_line);
 void add_eval_verb(CLI::App& app);
+/// `command_line` is recorded in the goal prior that `goal meta-train` writes.
+void add_goal_verb(CLI::App& app, const std::string& command_line);
+/// `goal eval`, registered by add_goal_verb.
+void add_goal_eval(CLI::App& goal);
 
 }  // namespace intent::cli

@@ -1,4 +1,13 @@
-# FLO goal classifiers (DESIGN §5) arrive with their issue; the target exists now
-# so that the dependency graph worlds <- goals <- planning is fixed from the start.
-add_library(intent_goals INTERFACE)
-target_link_libraries(intent_goals INTERFACE intent_worlds)
+# FLO goal classifiers (DESIGN §5). The torch-free parts (concept tasks, image
+# input, metrics) and the LibTorch parts share one target; the PCH pays for
+# <torch/torch.h> once.
+add_library(intent_goals
+  concept_tasks.cpp
+  images.cpp
+  metrics.cpp
+  goal_net.cpp
+  flo.cpp
+  baselines.cpp
+  evaluate.cpp)
+target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common)
+target_precompile_headers(intent_goals PRIVATE <torch/torch.h>)

@@ -102,17 +102,6 @@ void EvalConfig::validate() const {
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
 }
 
-std::pair<double, double> mean_ci(const std::vector<double>& v) {
-  if (v.empty()) return {NAN, NAN};
-  double mean = 0.0;
-  for (double x : v) mean += x;
-  mean /= v.size();
-  double var = 0.0;
-  for (double x : v) var += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0;
-  return {mean, 1.96 * sd / std::sqrt(static_cast<double>(v.size()))};
-}
-
 EvalReport evaluate_irl(const EvalConfig& config) {
   config.validate();
   worlds::SpriteWorldConfig world;

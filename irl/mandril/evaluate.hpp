@@ -46,7 +46,4 @@ struct EvalReport {
 /// Runs the protocol; shows progress on stderr.
 EvalReport evaluate_irl(const EvalConfig& config);
 
-/// Mean and 95% CI half-width (1.96 · sd / sqrt(n)) of `values`.
-std::pair<double, double> mean_ci(const std::vector<double>& values);
-
 }  // namespace intent::irl::mandril

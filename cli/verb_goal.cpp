@@ -1,0 +1,198 @@
+// intent goal: FLO goal classifiers — meta-train a prior, learn a concept from
+// a few positive images, score images, evaluate against baselines.
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+#include "goals/flo.hpp"
+#include "goals/baselines.hpp"
+#include "goals/images.hpp"
+#include "worlds/png.hpp"
+#include "worlds/tabletop.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace intent::cli {
+namespace {
+
+// The images named on the command line or found in a directory, converted to
+// the model's input with one notice per converted file.
+std::vector<cv::Mat> read_images(const std::vector<std::string>& files, const std::string& dir, int px,
+                                 const std::string& option, std::vector<std::string>* names = nullptr) {
+  if (files.empty() == dir.empty()) throw Error("", option, "give image files or " + option + "-dir, one of the two");
+  const std::vector<std::string> paths = dir.empty() ? files : goals::image_files(dir);
+  std::vector<cv::Mat> images;
+  for (const std::string& path : paths) {
+    std::string notice;
+    images.push_back(goals::read_model_image(path, px, &notice));
+    if (!notice.empty()) std::fprintf(stderr, "intent: note: %s\n", notice.c_str());
+  }
+  if (names) *names = paths;
+  return images;
+}
+
+void add_meta_train(CLI::App& goal, const std::string& command_line) {
+  struct Args {
+    goals::FloConfig config;
+    std::string families = "present,zone,near,offset";
+    std::string out;
+    bool resume = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto& c = args->config;
+  CLI::App* verb = goal.add_subcommand(
+      "meta-train",
+      "Meta-learn a goal-classifier prior (FLO: MAML with the inner loop on positives only). Each meta-iteration\n"
+      "draws a batch of concepts, adapts to K positives and scores the adapted classifier on a balanced query set.\n"
+      "Writes the prior, a checkpoint (OUT.ckpt) every few minutes and curves (OUT.curves.csv/png); --resume\n"
+      "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
+  std::string family = "tabletop";
+  verb->add_option("--family", family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
+  verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
+  verb->add_option("--curriculum", c.curriculum, "none, or ladder (present first, then zone, near, offset)")->capture_default_str();
+  verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
+  verb->add_option("--meta-batch", c.meta_batch, "Concepts per meta-iteration")->capture_default_str();
+  verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
+  verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
+  verb->add_option("--inner-steps", c.inner_steps, "Steps on the positives in training")->capture_default_str();
+  verb->add_option("--inner-lr", c.inner_lr, "Inner step size (initial value when learned)")->capture_default_str();
+  verb->add_option("--learn-alpha", c.learn_alpha, "Learn a step size per parameter entry (Meta-SGD): true|false")
+      ->capture_default_str();
+  verb->add_flag("--head-only", c.head_only, "Adapt only the fully connected head in the inner loop");
+  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")->check(CLI::IsMember({1, 2}))->capture_default_str();
+  verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
+  verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
+  verb->add_option("--augment", c.augment, "Brightness and +-8 px shift augmentation: true|false")->capture_default_str();
+  verb->add_flag("--coords", c.coords, "Append coordinate channels to the input");
+  verb->add_option("--pretrain-trunk", c.pretrain_trunk,
+                   "Iterations of supervised trunk pretraining first (what shapes, colours, zones are where)")
+      ->capture_default_str();
+  verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
+  verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
+  verb->add_option("--seed", c.seed, "Seed of the initialisation and the concept stream")->capture_default_str();
+  verb->add_option("--validate-every", c.validation_every, "Iterations between validations (0: never)")->capture_default_str();
+  verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
+  verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
+  verb->add_option("--threads", c.threads, "LibTorch threads")->capture_default_str();
+  verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
+  verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
+  verb->callback([args, command_line] {
+    check_output_path(args->out, "--out");
+    args->config.families.clear();
+    std::stringstream list(args->families);
+    for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(f);
+    args->config.provenance = {{"command", command_line}};
+    const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
+    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_auc\": %.4f, \"validation_accuracy\": %.4f, "
+                "\"test_steps\": %d, \"collapse_warnings\": %d}\n",
+                s.iterations, s.seconds, s.validation_auc, s.validation_accuracy, s.test_steps, s.collapse_warnings);
+  });
+}
+
+void add_learn(CLI::App& goal) {
+  struct Args {
+    std::string prior, dir, out;
+    std::vector<std::string> positives;
+    int steps = -1;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = goal.add_subcommand(
+      "learn", "Adapt a FLO prior to a goal concept from a few images of success (positives only).");
+  verb->add_option("--prior", args->prior, "Meta-learned prior (goal meta-train)")->required();
+  verb->add_option("--positives", args->positives, "Images of the goal reached (any size; converted to the model's input)");
+  verb->add_option("--positives-dir", args->dir, "A directory of such images, instead");
+  verb->add_option("--steps", args->steps, "Adaptation steps (default: as chosen on validation concepts in training)");
+  verb->add_option("--out", args->out, "Output classifier (LibTorch archive)")->required();
+  verb->callback([args] {
+    check_output_path(args->out, "--out");
+    if (args->steps < -1 || args->steps > 100) throw Error("", "--steps", "expected 0..100");
+    const goals::GoalClassifier prior = goals::GoalClassifier::load(args->prior);
+    std::vector<std::string> names;
+    const std::vector<cv::Mat> images = read_images(args->positives, args->dir, prior.image_px(), "--positives", &names);
+    const goals::GoalClassifier model = prior.adapted(images, args->steps);
+    model.save(args->out, {{"prior", args->prior}, {"positive_files", names}});
+    const std::vector<double> p = model.probabilities(images);
+    double mean = 0;
+    for (double v : p) mean += v / static_cast<double>(p.size());
+    std::printf("{\"positives\": %zu, \"steps\": %d, \"mean_p_on_positives\": %.4f}\n", images.size(),
+                model.metadata().at("adapted").at("steps").get<int>(), mean);
+  });
+}
+
+void add_score(CLI::App& goal) {
+  struct Args {
+    std::string model, dir;
+    std::vector<std::string> images;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = goal.add_subcommand("score", "Success probability of each image under a goal classifier, as JSON.");
+  verb->add_option("--model", args->model, "Goal classifier (goal learn) or prior")->required();
+  verb->add_option("images", args->images, "Image files");
+  verb->add_option("--images-dir", args->dir, "A directory of images, instead");
+  verb->callback([args] {
+    const goals::GoalClassifier model = goals::GoalClassifier::load(args->model);
+    std::vector<std::string> names;
+    const std::vector<cv::Mat> images = read_images(args->images, args->dir, model.image_px(), "--images", &names);
+    const std::vector<double> p = model.probabilities(images);
+    nlohmann::json out = new_document("intent.goal-scores", 1);
+    out["model"] = args->model;
+    out["scores"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < p.size(); ++i) out["scores"].push_back({{"image", names[i]}, {"p_success", p[i]}});
+    std::printf("%s\n", out.dump(1).c_str());
+  });
+}
+
+void add_autoencoder(CLI::App& goal) {
+  struct Args {
+    goals::AutoencoderConfig config;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  auto& c = args->config;
+  CLI::App* verb = goal.add_subcommand(
+      "autoencoder",
+      "Train the convolutional autoencoder of tabletop scenes whose latent space the embedding baseline uses.\n"
+      "Writes the model, OUT.curves.png and OUT.recon.png (scenes above, reconstructions below).");
+  verb->add_option("--iterations", c.iterations, "Adam steps")->capture_default_str();
+  verb->add_option("--batch", c.batch, "Random training scenes per step")->capture_default_str();
+  verb->add_option("--latent", c.latent, "Code width")->capture_default_str();
+  verb->add_option("--lr", c.lr, "Adam step size")->capture_default_str();
+  verb->add_option("--seed", c.seed, "Seed of the initialisation and the scenes")->capture_default_str();
+  verb->add_option("--threads", c.threads, "LibTorch threads")->capture_default_str();
+  verb->add_option("--out", args->out, "Output model (LibTorch archive)")->required();
+  verb->callback([args] {
+    check_output_path(args->out, "--out");
+    const goals::Autoencoder ae = goals::Autoencoder::train(args->config, args->out);
+    Rng rng(args->config.seed ^ 0x5eeULL);
+    std::vector<cv::Mat> scenes;
+    for (int i = 0; i < 8; ++i) scenes.push_back(worlds::render_tabletop(worlds::sample_random_scene(worlds::ConceptSplit::Test, rng)));
+    const std::vector<cv::Mat> recon = ae.reconstruct(scenes);
+    cv::Mat top, bottom, sheet;
+    cv::hconcat(scenes, top);
+    cv::hconcat(recon, bottom);
+    cv::vconcat(top, bottom, sheet);
+    cv::resize(sheet, sheet, cv::Size(), 3, 3, cv::INTER_NEAREST);
+    worlds::write_png(args->out + ".recon.png", sheet);
+    std::printf("{\"iterations\": %d, \"final_mse\": %.6f}\n", args->config.iterations,
+                ae.metadata().at("training").at("final_mse").get<double>());
+  });
+}
+
+}  // namespace
+
+void add_goal_verb(CLI::App& app, const std::string& command_line) {
+  CLI::App* goal = app.add_subcommand("goal", "FLO goal classifiers: meta-train, learn, score, eval");
+  goal->require_subcommand(1);
+  add_meta_train(*goal, command_line);
+  add_learn(*goal);
+  add_score(*goal);
+  add_autoencoder(*goal);
+  add_goal_eval(*goal);
+}
+
+}  // namespace intent::cli

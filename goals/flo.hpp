@@ -1,0 +1,100 @@
+#pragma once
+// FLO (DESIGN §5): a goal classifier meta-learned with MAML so that a few
+// gradient steps on K *positive* images alone turn it into a detector of a
+// new goal concept. This header does not include LibTorch.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+namespace intent::goals {
+
+struct FloConfig {
+  std::vector<std::string> families{"present", "zone", "near", "offset"};
+  /// none: every batch mixes all families evenly; ladder: present alone for the
+  /// first eighth of the run, then zone, then near join, all from the half-way point.
+  std::string curriculum = "none";
+  int iterations = 4000;
+  int meta_batch = 8;         // concepts per meta-iteration
+  int shots = 5;              // K support positives
+  int query = 8;              // query positives and as many negatives per concept
+  int inner_steps = 1;        // steps on the positives during meta-training
+  double inner_lr = 0.1;      // α (initial value when learned)
+  /// A learned step size per parameter entry (Meta-SGD), initialised to
+  /// inner_lr and free in sign, so the step on positives need not raise
+  /// p(success) everywhere.
+  bool learn_alpha = true;
+  bool head_only = false;     // the inner loop adapts only the fully connected head
+  int order = 2;              // 2: exact second-order MAML; 1: first-order
+  double outer_lr = 1e-3;     // Adam
+  double clip = 10.0;         // meta-gradient norm clip (0: none)
+  bool augment = true;        // brightness ×[0.8, 1.2] and ±8 px shifts of every training image
+  bool coords = false;        // coordinate channels on the input
+  /// Iterations of supervised trunk pretraining before meta-training: from
+  /// the soft-argmax keypoints, a linear read-out of which shapes, colours
+  /// and zone colours a random training scene holds and where (0: none).
+  int pretrain_trunk = 0;
+  int channels = 32;
+  int hidden = 40;
+  std::uint64_t seed = 0;
+  int validation_every = 250;  // iterations between validations (0: never)
+  int validation_concepts = 32;
+  double checkpoint_every_s = 120;
+  int threads = 1;             // LibTorch intra-op threads (recorded: results depend on it)
+  nlohmann::json provenance = nlohmann::json::object();
+
+  /// Throws intent::Error naming the option for values out of range.
+  void validate() const;
+  nlohmann::json to_json() const;
+};
+
+struct FloSummary {
+  int iterations = 0;
+  double seconds = 0.0;
+  double validation_auc = -1.0;       // of the model written (the best validation), -1 if none
+  double validation_accuracy = -1.0;
+  int test_steps = 1;                 // adaptation steps chosen on the validation concepts
+  int collapse_warnings = 0;          // times the query loss sat at ln 2
+};
+
+/// Meta-trains and writes `out` (the parameters with the best validation
+/// ROC-AUC seen by this process), `out`.ckpt (atomic checkpoints every
+/// checkpoint_every_s and at the end), `out`.curves.csv and `out`.curves.png.
+/// With `resume`, continues from `out`.ckpt when it exists and matches the
+/// configuration (the iteration count may grow), bit for bit. Warns on stderr
+/// when the query loss sits at ln 2 (the collapse to a constant 0.5). Throws
+/// intent::Error for a bad configuration, a mismatched checkpoint, or I/O failure.
+FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume);
+
+/// A goal classifier as a user holds it: a meta-learned prior or a model
+/// adapted to one concept. Immutable; copies share the parameters.
+class GoalClassifier {
+ public:
+  /// Throws intent::Error naming the file for missing, damaged or foreign archives.
+  static GoalClassifier load(const std::string& path);
+
+  /// The side of the square images it takes (8-bit BGR).
+  int image_px() const;
+  /// This model after `steps` gradient steps (-1: the number chosen on
+  /// validation concepts in training) on the cross-entropy of `positives`
+  /// labelled "success". Throws intent::Error for no positives or images of
+  /// the wrong size.
+  GoalClassifier adapted(const std::vector<cv::Mat>& positives, int steps = -1) const;
+  /// p(success) of each image, batched. Throws intent::Error for images of the wrong size.
+  std::vector<double> probabilities(const std::vector<cv::Mat>& images) const;
+  /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
+  void save(const std::string& path, const nlohmann::json& info) const;
+  const nlohmann::json& metadata() const;
+
+  struct Impl;
+
+ private:
+  explicit GoalClassifier(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace intent::goals

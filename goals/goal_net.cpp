@@ -1,0 +1,151 @@
+#include "goals/goal_net.hpp"
+
+#include <cmath>
+
+#include <torch/torch.h>
+
+#include "common/error.hpp"
+
+namespace intent::goals {
+namespace {
+
+struct ParamShape {
+  std::string name;
+  std::vector<std::int64_t> shape;
+  std::int64_t fan_in;  // 0: a layer-norm scale (init 1) or shift (init 0)
+  double fill = 0.0;
+};
+
+std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
+  const std::int64_t C = s.channels, H = s.hidden, in = s.coords ? 5 : 3;
+  std::vector<ParamShape> p;
+  for (int layer = 0; layer < 3; ++layer) {
+    const std::int64_t cin = layer == 0 ? in : C;
+    const std::string k = "conv" + std::to_string(layer + 1);
+    p.push_back({k + ".w", {C, cin, 3, 3}, cin * 9});
+    p.push_back({k + ".b", {C}, cin * 9});
+    p.push_back({k + ".ln_scale", {C}, 0, 1.0});
+    p.push_back({k + ".ln_shift", {C}, 0, 0.0});
+  }
+  p.push_back({"fc1.w", {H, 2 * C}, 2 * C});
+  p.push_back({"fc1.b", {H}, 2 * C});
+  p.push_back({"fc2.w", {H, H}, H});
+  p.push_back({"fc2.b", {H}, H});
+  p.push_back({"out.w", {2, H}, H});
+  p.push_back({"out.b", {2}, H});
+  return p;
+}
+constexpr std::size_t kHeadBegin = 12;
+
+void check_spec(const GoalNetSpec& s) {
+  if (s.image_px < 16 || s.image_px > 512) throw Error("", "image_px", "expected an image side in [16, 512]");
+  if (s.channels < 1 || s.channels > 1024) throw Error("", "channels", "expected [1, 1024] filters");
+  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
+}
+
+}  // namespace
+
+GoalNet::GoalNet(const GoalNetSpec& spec, std::uint64_t seed) : spec_(spec) {
+  check_spec(spec);
+  torch::NoGradGuard no_grad;
+  auto generator = at::detail::createCPUGenerator(seed);
+  for (const ParamShape& p : shapes_of(spec)) {
+    torch::Tensor t = torch::empty(p.shape, torch::kFloat32);
+    if (p.fan_in == 0) {
+      t.fill_(p.fill);
+    } else {
+      const double bound = 1.0 / std::sqrt(static_cast<double>(p.fan_in));
+      t.uniform_(-bound, bound, generator);
+    }
+    params_.push_back(t.requires_grad_(true));
+  }
+}
+
+GoalNet::GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params) : spec_(spec), params_(std::move(params)) {
+  check_spec(spec);
+  const std::vector<ParamShape> shapes = shapes_of(spec);
+  if (shapes.size() != params_.size())
+    throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors, got " + std::to_string(params_.size()));
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != torch::kFloat32)
+      throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");
+}
+
+std::vector<std::string> GoalNet::parameter_names() const {
+  std::vector<std::string> names;
+  for (const ParamShape& p : shapes_of(spec_)) names.push_back(p.name);
+  return names;
+}
+
+std::size_t GoalNet::head_begin() const { return kHeadBegin; }
+
+std::int64_t GoalNet::parameter_count() const {
+  std::int64_t n = 0;
+  for (const auto& p : params_) n += p.numel();
+  return n;
+}
+
+nlohmann::json GoalNet::describe() const {
+  nlohmann::json j{{"kind", "goal"},
+                   {"architecture", "flo-convnet"},
+                   {"image_px", spec_.image_px},
+                   {"channels", spec_.channels},
+                   {"hidden", spec_.hidden},
+                   {"coords", spec_.coords},
+                   {"parameters", parameter_count()}};
+  nlohmann::json tensors = nlohmann::json::array();
+  for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
+  j["tensors"] = tensors;
+  return j;
+}
+
+torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  if (images.dim() != 4 || images.size(1) != 3 || images.size(2) != spec_.image_px || images.size(3) != spec_.image_px)
+    throw Error("", "images", "expected a batch N x 3 x " + std::to_string(spec_.image_px) + " x " + std::to_string(spec_.image_px));
+  torch::Tensor x = images - 0.5;  // centred pixels
+  if (spec_.coords) {
+    const std::int64_t n = x.size(0), px = spec_.image_px;
+    const torch::Tensor r = torch::linspace(-1, 1, px, torch::kFloat32);
+    x = torch::cat({x, r.view({1, 1, 1, px}).expand({n, 1, px, px}), r.view({1, 1, px, 1}).expand({n, 1, px, px})}, 1);
+  }
+  for (int layer = 0; layer < 3; ++layer) {
+    const std::size_t k = 4 * layer;
+    x = torch::conv2d(x, p[k], p[k + 1], 2, 1);
+    const torch::Tensor mean = x.mean({1, 2, 3}, true);
+    const torch::Tensor var = (x - mean).pow(2).mean({1, 2, 3}, true);
+    x = (x - mean) * torch::rsqrt(var + 1e-5) * p[k + 2].view({1, -1, 1, 1}) + p[k + 3].view({1, -1, 1, 1});
+    x = torch::relu(x);
+  }
+  // Spatial soft-argmax: each channel's expected position under a softmax over its map.
+  const std::int64_t n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3);
+  const torch::Tensor attention = torch::softmax(x.reshape({n, c, h * w}), 2).reshape({n, c, h, w});
+  const torch::Tensor xs = torch::linspace(-1, 1, w, torch::kFloat32), ys = torch::linspace(-1, 1, h, torch::kFloat32);
+  const torch::Tensor ex = (attention.sum(2) * xs).sum(2), ey = (attention.sum(3) * ys).sum(2);
+  return torch::cat({ex, ey}, 1);  // [N × 2C]
+}
+
+torch::Tensor GoalNet::forward(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  torch::Tensor h = features(p, images);
+  h = torch::relu(torch::addmm(p[13], h, p[12].t()));
+  h = torch::relu(torch::addmm(p[15], h, p[14].t()));
+  return torch::addmm(p[17], h, p[16].t());
+}
+
+torch::Tensor image_batch(const std::vector<cv::Mat>& images) {
+  if (images.empty()) return torch::empty({0, 3, 0, 0}, torch::kFloat32);
+  const int h = images[0].rows, w = images[0].cols;
+  torch::Tensor batch = torch::empty({static_cast<std::int64_t>(images.size()), 3, h, w}, torch::kFloat32);
+  auto a = batch.accessor<float, 4>();
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const cv::Mat& m = images[i];
+    if (m.rows != h || m.cols != w || m.type() != CV_8UC3) throw Error("", "images", "expected 8-bit BGR images of one size");
+    for (int y = 0; y < h; ++y) {
+      const cv::Vec3b* row = m.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < w; ++x)
+        for (int ch = 0; ch < 3; ++ch) a[i][ch][y][x] = row[x][2 - ch] / 255.0f;  // BGR -> RGB
+    }
+  }
+  return batch;
+}
+
+}  // namespace intent::goals

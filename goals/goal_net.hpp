@@ -1,0 +1,61 @@
+#pragma once
+// FLO's goal classifier (DESIGN §5), written functionally, logits =
+// f(params, images), so that MAML evaluates it at adapted parameters φ without
+// copying modules.
+//
+// Includes LibTorch: include this only from the torch translation units.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <torch/types.h>
+
+namespace intent::goals {
+
+struct GoalNetSpec {
+  int image_px = 64;    // input side; images are converted to it
+  int channels = 32;    // filters of each of the 3 convolutions
+  int hidden = 40;      // width of the 2 fully connected layers
+  bool coords = false;  // append x, y coordinate channels to the input (CoordConv)
+};
+
+/// The reference architecture: 3 × (conv 3×3 stride 2, `channels` filters,
+/// layer norm over C×H×W with a per-channel scale and shift, ReLU); spatial
+/// soft-argmax (the expected x, y of each channel's softmax over positions,
+/// in [-1, 1]); FC `hidden`, ReLU, FC `hidden`, ReLU, FC 2. Logit 1 is
+/// "success". Parameters are float32.
+class GoalNet {
+ public:
+  /// Parameters from `seed` (PyTorch's default init; layer-norm scales 1,
+  /// shifts 0). Throws intent::Error for an inconsistent spec.
+  GoalNet(const GoalNetSpec& spec, std::uint64_t seed);
+  /// A net with the given parameters (shapes checked against the spec).
+  GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params);
+
+  const GoalNetSpec& spec() const { return spec_; }
+  std::vector<torch::Tensor>& parameters() { return params_; }
+  const std::vector<torch::Tensor>& parameters() const { return params_; }
+  std::vector<std::string> parameter_names() const;
+  /// Index of the first parameter of the fully connected head (for head-only adaptation).
+  std::size_t head_begin() const;
+  std::int64_t parameter_count() const;
+  nlohmann::json describe() const;
+
+  /// Logits [N × 2] of `images` [N × 3 × px × px] (RGB in [0, 1]) at `params`.
+  torch::Tensor forward(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+  torch::Tensor forward(const torch::Tensor& images) const { return forward(params_, images); }
+  /// The trunk's features [N × 2·channels] (the soft-argmax keypoints).
+  torch::Tensor features(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+
+ private:
+  GoalNetSpec spec_;
+  std::vector<torch::Tensor> params_;
+};
+
+/// `images` (8-bit BGR, image_px × image_px) as a float [N × 3 × px × px] RGB batch in [0, 1].
+torch::Tensor image_batch(const std::vector<cv::Mat>& images);
+
+}  // namespace intent::goals
