@@ -20,10 +20,14 @@
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "common/rng.hpp"
+#include "goals/concept_tasks.hpp"
+#include "goals/flo.hpp"
+#include "irl/experts.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/maxent.hpp"
 #include "worlds/grid_world.hpp"
 #include "worlds/reference_grid.hpp"
+#include "worlds/sprite_tasks.hpp"
 
 namespace intent::cli {
 namespace {
@@ -188,6 +192,46 @@ void run_meta_bench(int iterations) {
   std::printf("\nThe rest of a meta-iteration is the CNN (forward, first and second backward), task sampling and rendering.\n");
 }
 
+struct AdaptArgs {
+  std::string reward_prior = "data/priors/sprite.pt";
+  std::string goal_prior = "data/goals/flo.pt";
+  int images = 1024;
+};
+
+void run_adapt_bench(const AdaptArgs& args) {
+  // MandRIL: a reward from K = 4 demonstrations of a held-out task, 20 inner steps.
+  goals::set_compute_threads(1);
+  const irl::mandril::RewardPrior prior = irl::mandril::RewardPrior::load(args.reward_prior);
+  worlds::SpriteWorldConfig config;
+  const worlds::MetaTask task = worlds::SpriteTaskStream(1, worlds::SpriteSplit::TestSeen, config).task(0, 0);
+  const worlds::TabularMdp mdp = worlds::grid_mdp(task.support);
+  Rng rng(2);
+  const worlds::Demonstrations demos =
+      irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Optimal, 4, worlds::start_cells(task.support), rng);
+  const double reward_ms = median_ms([&] { prior.adapted(task.support, demos, 20); }, 0);
+
+  // FLO: a goal classifier from 5 positives of a held-out concept; then scoring.
+  const goals::GoalClassifier flo = goals::GoalClassifier::load(args.goal_prior);
+  const goals::ConceptTask concept =
+      goals::concept_task(3, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Present}, 5, args.images / 2, 0, 0);
+  const int steps = flo.metadata().at("adaptation").at("test_steps").get<int>();
+  const double goal_ms = median_ms([&] { flo.adapted(concept.support); }, 0);
+  const double goal_one_ms = median_ms([&] { flo.adapted(concept.support, 1); }, 0);
+  const goals::GoalClassifier adapted = flo.adapted(concept.support);
+  double per_s[2] = {0, 0};
+  for (int threads : {1, 2}) {
+    goals::set_compute_threads(threads);
+    per_s[threads - 1] = args.images / (1e-3 * median_ms([&] { adapted.probabilities(concept.query); }, 3));
+  }
+  goals::set_compute_threads(1);
+  std::printf("| what | figure | target |\n|---|---:|---:|\n");
+  std::printf("| reward from K=4 demos with the prior (20 inner steps, 1 thread) | %.1f ms | <= 100 ms |\n", reward_ms);
+  std::printf("| goal classifier from 5 positives (%d step%s, 1 thread) | %.1f ms | <= 50 ms |\n", steps, steps == 1 ? "" : "s", goal_ms);
+  std::printf("| goal classifier from 5 positives (1 step, 1 thread) | %.1f ms | |\n", goal_one_ms);
+  std::printf("| classifier scoring, batched, 1 thread | %.0f images/s | |\n", per_s[0]);
+  std::printf("| classifier scoring, batched, 2 threads | %.0f images/s (%.2fx) | >= 2000 images/s |\n", per_s[1], per_s[1] / per_s[0]);
+}
+
 }  // namespace
 
 void add_bench_verb(CLI::App& app) {
@@ -216,6 +260,13 @@ void add_bench_verb(CLI::App& app) {
   CLI::App* meta = bench->add_subcommand("meta", "MandRIL: the IRL part of a meta-iteration, and whole meta-iterations");
   meta->add_option("--iterations", *meta_iterations, "Meta-iterations timed per order")->check(CLI::Range(1, 100000))->capture_default_str();
   meta->callback([meta_iterations] { run_meta_bench(*meta_iterations); });
+  auto adapt_args = std::make_shared<AdaptArgs>();
+  CLI::App* adapt = bench->add_subcommand(
+      "adapt", "Inference from little evidence: a reward from 4 demos, a goal classifier from 5 positives, scoring rate");
+  adapt->add_option("--prior", adapt_args->reward_prior, "MandRIL prior")->capture_default_str();
+  adapt->add_option("--goal-prior", adapt_args->goal_prior, "FLO prior")->capture_default_str();
+  adapt->add_option("--images", adapt_args->images, "Images scored per timing")->check(CLI::Range(2, 1000000))->capture_default_str();
+  adapt->callback([adapt_args] { run_adapt_bench(*adapt_args); });
 }
 
 }  // namespace intent::cli

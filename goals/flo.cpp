@@ -24,33 +24,7 @@ namespace intent::goals {
 using torch::Tensor;
 namespace F = torch::nn::functional;
 
-// ---------------------------------------------------------------------------
-// The inner loop, shared by meta-training and by GoalClassifier::adapted
-// ---------------------------------------------------------------------------
 namespace {
-
-Tensor success_labels(std::int64_t n) { return torch::ones({n}, torch::kInt64); }
-
-// φ after `steps` steps of φ_j ← φ_j − α_j ⊙ ∇_j CE(f_φ(positives), success)
-// on the adapted tensors (all, or the head's from `first_adapted`). With
-// create_graph the steps stay differentiable (second-order MAML).
-std::vector<Tensor> adapt(const GoalNet& net, const std::vector<Tensor>& theta, const std::vector<Tensor>& alphas,
-                          const Tensor& positives, int steps, std::size_t first_adapted, bool create_graph,
-                          Tensor* loss_before = nullptr) {
-  std::vector<Tensor> phi(theta.begin(), theta.end());
-  const Tensor labels = success_labels(positives.size(0));
-  for (int step = 0; step < steps; ++step) {
-    const Tensor loss = F::cross_entropy(net.forward(phi, positives), labels);
-    if (step == 0 && loss_before) *loss_before = loss.detach();
-    const std::vector<Tensor> adapted(phi.begin() + static_cast<std::ptrdiff_t>(first_adapted), phi.end());
-    const auto grads = torch::autograd::grad({loss}, adapted, {}, true, create_graph);
-    for (std::size_t j = first_adapted; j < phi.size(); ++j) {
-      const Tensor g = create_graph ? grads[j - first_adapted] : grads[j - first_adapted].detach();
-      phi[j] = phi[j] - alphas[j] * g;
-    }
-  }
-  return phi;
-}
 
 // Brightness ×[0.8, 1.2] and a shift of up to ±8 px (edges replicated), per image.
 Tensor augment(const Tensor& images, Rng& rng) {
@@ -183,7 +157,7 @@ Validation validate(const GoalNet& net, const std::vector<Tensor>& theta, const 
                     const std::vector<ValidationTask>& tasks, int steps, std::size_t first_adapted) {
   Validation v;
   for (const ValidationTask& task : tasks) {
-    const std::vector<Tensor> phi = adapt(net, theta, alphas, task.support, steps, first_adapted, false);
+    const std::vector<Tensor> phi = adapt_to_positives(net, theta, alphas, task.support, steps, first_adapted, false);
     torch::NoGradGuard no_grad;
     const std::vector<double> p = to_vector(probabilities_of(net, phi, task.query));
     v.auc += roc_auc(p, task.labels);
@@ -391,7 +365,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
       }
       Tensor before;
       const std::vector<Tensor> phi =
-          adapt(net, net.parameters(), alphas, support, config.inner_steps, first_adapted, config.order == 2, &before);
+          adapt_to_positives(net, net.parameters(), alphas, support, config.inner_steps, first_adapted, config.order == 2, &before);
       const Tensor logits = net.forward(phi, query);
       const Tensor labels = torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
       query_loss = query_loss + F::cross_entropy(logits, labels) / config.meta_batch;
@@ -474,6 +448,8 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
 // ---------------------------------------------------------------------------
 // GoalClassifier
 // ---------------------------------------------------------------------------
+void set_compute_threads(int threads) { torch::set_num_threads(std::max(1, threads)); }
+
 struct GoalClassifier::Impl {
   GoalNet net;
   std::vector<Tensor> alphas;
@@ -513,7 +489,7 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   const nlohmann::json& a = impl_->metadata.at("adaptation");
   if (steps < 0) steps = a.at("test_steps").get<int>();
   const std::size_t first = a.at("head_only").get<bool>() ? impl_->net.head_begin() : 0;
-  const std::vector<Tensor> phi = adapt(impl_->net, impl_->net.parameters(), impl_->alphas, image_batch(positives), steps, first, false);
+  const std::vector<Tensor> phi = adapt_to_positives(impl_->net, impl_->net.parameters(), impl_->alphas, image_batch(positives), steps, first, false);
   std::vector<Tensor> params;
   for (const Tensor& p : phi) params.push_back(p.detach().clone().set_requires_grad(true));
   nlohmann::json meta = impl_->metadata;

@@ -70,6 +70,9 @@ struct FloSummary {
 /// intent::Error for a bad configuration, a mismatched checkpoint, or I/O failure.
 FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume);
 
+/// LibTorch's intra-op threads for what follows (scoring, adaptation).
+void set_compute_threads(int threads);
+
 /// A goal classifier as a user holds it: a meta-learned prior or a model
 /// adapted to one concept. Immutable; copies share the parameters.
 class GoalClassifier {

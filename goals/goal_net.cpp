@@ -67,7 +67,7 @@ GoalNet::GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params) : s
   if (shapes.size() != params_.size())
     throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors, got " + std::to_string(params_.size()));
   for (std::size_t i = 0; i < shapes.size(); ++i)
-    if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != torch::kFloat32)
+    if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != params_[0].scalar_type())
       throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");
 }
 
@@ -105,7 +105,7 @@ torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch
   torch::Tensor x = images - 0.5;  // centred pixels
   if (spec_.coords) {
     const std::int64_t n = x.size(0), px = spec_.image_px;
-    const torch::Tensor r = torch::linspace(-1, 1, px, torch::kFloat32);
+    const torch::Tensor r = torch::linspace(-1, 1, px, x.options());
     x = torch::cat({x, r.view({1, 1, 1, px}).expand({n, 1, px, px}), r.view({1, 1, px, 1}).expand({n, 1, px, px})}, 1);
   }
   for (int layer = 0; layer < 3; ++layer) {
@@ -119,7 +119,7 @@ torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch
   // Spatial soft-argmax: each channel's expected position under a softmax over its map.
   const std::int64_t n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3);
   const torch::Tensor attention = torch::softmax(x.reshape({n, c, h * w}), 2).reshape({n, c, h, w});
-  const torch::Tensor xs = torch::linspace(-1, 1, w, torch::kFloat32), ys = torch::linspace(-1, 1, h, torch::kFloat32);
+  const torch::Tensor xs = torch::linspace(-1, 1, w, x.options()), ys = torch::linspace(-1, 1, h, x.options());
   const torch::Tensor ex = (attention.sum(2) * xs).sum(2), ey = (attention.sum(3) * ys).sum(2);
   return torch::cat({ex, ey}, 1);  // [N × 2C]
 }
@@ -129,6 +129,25 @@ torch::Tensor GoalNet::forward(const std::vector<torch::Tensor>& p, const torch:
   h = torch::relu(torch::addmm(p[13], h, p[12].t()));
   h = torch::relu(torch::addmm(p[15], h, p[14].t()));
   return torch::addmm(p[17], h, p[16].t());
+}
+
+std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vector<torch::Tensor>& theta,
+                                              const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives,
+                                              int steps, std::size_t first_adapted, bool create_graph,
+                                              torch::Tensor* loss_before) {
+  std::vector<torch::Tensor> phi(theta.begin(), theta.end());
+  const torch::Tensor labels = torch::ones({positives.size(0)}, torch::kInt64);
+  for (int step = 0; step < steps; ++step) {
+    const torch::Tensor loss = torch::nn::functional::cross_entropy(net.forward(phi, positives), labels);
+    if (step == 0 && loss_before) *loss_before = loss.detach();
+    const std::vector<torch::Tensor> adapted(phi.begin() + static_cast<std::ptrdiff_t>(first_adapted), phi.end());
+    const auto grads = torch::autograd::grad({loss}, adapted, {}, true, create_graph);
+    for (std::size_t j = first_adapted; j < phi.size(); ++j) {
+      const torch::Tensor g = create_graph ? grads[j - first_adapted] : grads[j - first_adapted].detach();
+      phi[j] = phi[j] - alphas[j] * g;
+    }
+  }
+  return phi;
 }
 
 torch::Tensor image_batch(const std::vector<cv::Mat>& images) {

@@ -26,7 +26,8 @@ struct GoalNetSpec {
 /// layer norm over C×H×W with a per-channel scale and shift, ReLU); spatial
 /// soft-argmax (the expected x, y of each channel's softmax over positions,
 /// in [-1, 1]); FC `hidden`, ReLU, FC `hidden`, ReLU, FC 2. Logit 1 is
-/// "success". Parameters are float32.
+/// "success". Parameters are float32 (a net built from double parameters runs
+/// in double, for derivative checks).
 class GoalNet {
  public:
   /// Parameters from `seed` (PyTorch's default init; layer-norm scales 1,
@@ -54,6 +55,17 @@ class GoalNet {
   GoalNetSpec spec_;
   std::vector<torch::Tensor> params_;
 };
+
+/// FLO's inner loop: φ after `steps` steps of φ_j ← φ_j − α_j ⊙ ∇_j CE(f_φ(positives), success)
+/// on the tensors j >= first_adapted (0: all; GoalNet::head_begin(): the head).
+/// `alphas` match `theta` in count; each is a scalar or of its tensor's shape.
+/// With create_graph the steps stay differentiable in θ and α (second-order
+/// MAML); otherwise the gradients are constants. `loss_before`, when not null,
+/// receives the loss at θ.
+std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vector<torch::Tensor>& theta,
+                                              const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives,
+                                              int steps, std::size_t first_adapted, bool create_graph,
+                                              torch::Tensor* loss_before = nullptr);
 
 /// `images` (8-bit BGR, image_px × image_px) as a float [N × 3 × px × px] RGB batch in [0, 1].
 torch::Tensor image_batch(const std::vector<cv::Mat>& images);

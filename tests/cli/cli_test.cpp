@@ -6,11 +6,14 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "tests/support/temp_dir.hpp"
 
@@ -49,7 +52,7 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(intent("--version").code, 0);
   const Outcome help = intent("--help");
   EXPECT_EQ(help.code, 0);
-  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "meta-train", "eval", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
+  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "scenes", "meta-train", "eval", "goal", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
   const Outcome infer_help = intent("infer --help");
   EXPECT_EQ(infer_help.code, 0);
   EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
@@ -191,6 +194,61 @@ TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
     ASSERT_EQ(intent("infer --world " + w + " --model " + prior + " --out " + prior + ".reward.json").code, 0);
   EXPECT_EQ(nlohmann::json::parse(slurp(whole + ".reward.json")).at("values"),
             nlohmann::json::parse(slurp(killed + ".reward.json")).at("values"));
+}
+
+TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt";
+  // A held-out concept: support positives, and fresh positives and negatives to score.
+  ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code, 0);
+  ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code, 0);
+  EXPECT_TRUE(is_png(dir.file("support/sheet.png")));
+  const nlohmann::json scene = nlohmann::json::parse(slurp(dir.file("fresh/negative-000.json")));
+  EXPECT_EQ(scene.at("kind"), "hard negative");
+  const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support") + " --out " + dir.file("g.pt"));
+  ASSERT_EQ(learn.code, 0) << learn.output;
+  const Outcome score = intent("goal score --model " + dir.file("g.pt") + " --images-dir " + dir.file("fresh"));
+  ASSERT_EQ(score.code, 0) << score.output;
+  double positive = 0, negative = 0;
+  for (const auto& s : nlohmann::json::parse(score.output).at("scores")) {
+    const bool is_positive = s.at("image").get<std::string>().find("positive-") != std::string::npos;
+    (is_positive ? positive : negative) += s.at("p_success").get<double>() / 10;
+  }
+  EXPECT_GT(positive, negative + 0.2) << "mean p on positives " << positive << ", on negatives " << negative;
+
+  // Odd images: converted with a notice, or exit 2 naming the file.
+  const std::string odd = dir.file("odd");
+  std::filesystem::create_directories(odd);
+  cv::Mat grey = cv::imread(dir.file("support/positive-000.png"), cv::IMREAD_GRAYSCALE), big;
+  cv::imwrite(odd + "/grey.png", grey);
+  cv::resize(cv::imread(dir.file("support/positive-001.png")), big, cv::Size(200, 150));
+  cv::imwrite(odd + "/big.jpg", big);
+  const Outcome converted = intent("goal score --model " + dir.file("g.pt") + " " + odd + "/grey.png " + odd + "/big.jpg");
+  ASSERT_EQ(converted.code, 0) << converted.output;
+  EXPECT_NE(converted.output.find("grey to 3 channels"), std::string::npos) << converted.output;
+  EXPECT_NE(converted.output.find("centre-cropped"), std::string::npos) << converted.output;
+  const std::string png = slurp(dir.file("support/positive-002.png"));
+  std::ofstream(odd + "/cut.png", std::ios::binary) << png.substr(0, png.size() / 3);
+  const Outcome truncated = intent("goal learn --prior " + prior + " --positives " + odd + "/cut.png --out " + dir.file("x.pt"));
+  EXPECT_EQ(truncated.code, 2);
+  EXPECT_NE(truncated.output.find("cut.png"), std::string::npos) << truncated.output;
+  EXPECT_FALSE(exists(dir.file("x.pt")));
+  EXPECT_EQ(intent("goal learn --prior " + prior + " --out " + dir.file("x.pt")).code, 2);  // no positives
+  EXPECT_EQ(intent("scenes --concept 'near(1,1,14)' --out " + dir.file("bad")).code, 2);
+}
+
+TEST(Cli, GoalEvalWritesTablesAndPlots) {
+  TempDir dir;
+  const Outcome eval = intent("goal eval --prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt --concepts 2 "
+                              "--shots 1,5 --query 4 --methods flo,pixel,oracle --out " + dir.file("r"));
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  for (const char* f : {"r/results.csv", "r/summary.md", "r/accuracy.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
+  const std::string csv = slurp(dir.file("r/results.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 4 * 2 * 2);  // header + methods x families x shots x concepts
+  EXPECT_NE(slurp(dir.file("r/summary.md")).find("| all | oracle | 5 | 1.000"), std::string::npos);
+  const Outcome no_prior = intent("goal eval --methods flo --out " + dir.file("r2"));
+  EXPECT_EQ(no_prior.code, 2);
+  EXPECT_NE(no_prior.output.find("--prior"), std::string::npos);
 }
 
 // A 3 x 1 corridor written by hand: reward at the right end, two features.

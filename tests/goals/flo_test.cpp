@@ -1,0 +1,114 @@
+// FLO meta-training runs, resumes bit for bit and checks its files; the
+// shipped prior learns a held-out concept from 5 positives.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/torch/model_archive.hpp"
+#include "goals/concept_tasks.hpp"
+#include "goals/flo.hpp"
+#include "goals/metrics.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace intent::goals {
+namespace {
+
+FloConfig tiny(int iterations) {
+  FloConfig c;
+  c.iterations = iterations;
+  c.meta_batch = 2;
+  c.shots = 2;
+  c.query = 2;
+  c.channels = 4;
+  c.hidden = 6;
+  c.validation_every = 0;
+  c.seed = 5;
+  return c;
+}
+
+std::vector<torch::Tensor> parameters_of(const std::string& path) {
+  ModelFile f = load_model_file(path, "goal");
+  std::vector<torch::Tensor> out;
+  for (const std::string& key : f.archive.keys())
+    if (key.rfind("param.", 0) == 0 || key.rfind("extra.", 0) == 0) out.push_back(read_tensor(f.archive, key, path));
+  return out;
+}
+
+TEST(FloMetaTrain, ResumingIsBitIdenticalToAnUninterruptedRun) {
+  testing::TempDir dir;
+  for (int order : {1, 2}) {
+    FloConfig c = tiny(6);
+    c.order = order;
+    c.pretrain_trunk = 2;
+    const std::string whole = dir.file("whole.pt"), parts = dir.file("parts.pt");
+    flo_meta_train(c, whole, false);
+    FloConfig first = c;
+    first.iterations = 3;
+    flo_meta_train(first, parts, false);
+    flo_meta_train(c, parts, true);
+    const auto a = parameters_of(whole), b = parameters_of(parts);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
+    for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"}) EXPECT_TRUE(testing::exists(whole + suffix));
+    std::filesystem::remove(whole + ".ckpt");
+    std::filesystem::remove(parts + ".ckpt");
+  }
+  FloConfig other = tiny(8);
+  flo_meta_train(tiny(2), dir.file("p.pt"), false);
+  other.inner_lr = 0.3;
+  EXPECT_THROW(flo_meta_train(other, dir.file("p.pt"), true), Error);
+}
+
+TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
+  testing::TempDir dir;
+  FloConfig c = tiny(2);
+  c.validation_every = 1;
+  c.validation_concepts = 2;
+  const FloSummary s = flo_meta_train(c, dir.file("p.pt"), false);
+  EXPECT_GE(s.validation_auc, 0.0);
+  const GoalClassifier prior = GoalClassifier::load(dir.file("p.pt"));
+  Rng rng(1);
+  const ConceptTask task = concept_task(worlds::parse_concept("present(3)"), worlds::ConceptSplit::Train, 3, 4, rng);
+  const GoalClassifier adapted = prior.adapted(task.support, 2);
+  adapted.save(dir.file("a.pt"), {{"note", "x"}});
+  const GoalClassifier again = GoalClassifier::load(dir.file("a.pt"));
+  EXPECT_EQ(again.probabilities(task.query), adapted.probabilities(task.query));
+  EXPECT_EQ(again.metadata().at("note"), "x");
+  EXPECT_THROW(prior.adapted({}), Error);
+  EXPECT_THROW(prior.probabilities({cv::Mat(32, 32, CV_8UC3)}), Error);
+
+  std::string bytes;
+  {
+    std::ifstream in(dir.file("p.pt"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(dir.file("truncated.pt"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::ofstream(dir.file("text.pt")) << "not a model";
+  for (const char* bad : {"truncated.pt", "text.pt", "missing.pt"}) {
+    try {
+      GoalClassifier::load(dir.file(bad));
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  // A reward prior is not a goal classifier.
+  EXPECT_THROW(GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt"), Error);
+}
+
+TEST(ShippedFloPrior, LearnsHeldOutPresentConceptsFromFivePositives) {
+  const GoalClassifier prior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
+  double auc = 0.0;
+  const int concepts = 8;
+  for (int i = 0; i < concepts; ++i) {
+    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Present}, 5, 20, 0, i);
+    auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
+  }
+  EXPECT_GT(auc, 0.8);
+}
+
+}  // namespace
+}  // namespace intent::goals
