@@ -29,9 +29,9 @@ void add_scenes_verb(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* verb = app.add_subcommand(
       "scenes",
-      "Render tabletop scenes of a goal concept: positive-NNN.png (the concept holds) and negative-NNN.png\n"
-      "(alternately hard negatives, with the concept's objects and the relation violated, and random scenes),\n"
-      "each with its intent.scene JSON, plus concept.json and sheet.png.\n"
+      "Render tabletop scenes of a goal concept: positives/positive-NNN.png (the concept holds) and\n"
+      "negatives/negative-NNN.png (alternately hard negatives, with the concept's objects and the relation\n"
+      "violated, and random scenes), each with its intent.scene JSON, plus concept.json and sheet.png.\n"
       "Concepts: present(A), zone(A,Z), near(A,B,d), offset(A,B,dx,dy,tol) with object types A, B in 0..63\n"
       "(type = shape*8 + colour), zone colours Z in 0..3 and lengths in px of the 64x64 picture.");
   verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
@@ -56,7 +56,7 @@ void add_scenes_verb(CLI::App& app) {
     } else {
       concept = worlds::parse_concept(args->concept_arg);
     }
-    create_output_directory(args->out_dir, "--out");
+    for (const char* sub : {"", "/positives", "/negatives"}) create_output_directory(args->out_dir + sub, "--out");
 
     Rng rng = Rng(args->seed).split(0x5ce4e5);
     nlohmann::json index = new_document("intent.concept", 1);
@@ -81,7 +81,8 @@ void add_scenes_verb(CLI::App& app) {
         }
         char stem[32];
         std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
-        const std::string base = args->out_dir + "/" + stem;
+        const std::string rel = std::string(label ? "positives/" : "negatives/") + stem;
+        const std::string base = args->out_dir + "/" + rel;
         nlohmann::json doc = worlds::scene_to_json(scene);
         doc["label"] = label;
         doc["kind"] = label ? "positive" : (hard ? "hard negative" : "random negative");
@@ -89,7 +90,7 @@ void add_scenes_verb(CLI::App& app) {
         write_json_file(base + ".json", doc);
         const cv::Mat image = worlds::render_tabletop(scene);
         worlds::write_png(base + ".png", image);
-        index["scenes"].push_back({{"image", std::string(stem) + ".png"}, {"label", label}, {"kind", doc["kind"]}});
+        index["scenes"].push_back({{"image", rel + ".png"}, {"label", label}, {"kind", doc["kind"]}});
         if (i < 10) row[label].push_back(image);
       }
     }

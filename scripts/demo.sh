@@ -46,4 +46,18 @@ if [ -f "$prior" ]; then
   printf 'mandril  '
   "$intent" score --world "$ex/sprite-unseen-b.json" --reward "$out/sprite-reward-b.json" | tee "$out/score-mandril.json"
 fi
+goal=data/goals/flo.pt
+if [ -f "$goal" ]; then
+  concept=data/goals/examples/near
+  echo "== FLO: a goal classifier for a held-out concept from 5 positive images ($concept/sheet.png)"
+  "$intent" goal learn --prior "$goal" --positives-dir "$concept/positives" --out "$out/goal-near.pt"
+  echo "   ... scored on fresh scenes of the same concept ($out/goal-scenes/sheet.png)"
+  "$intent" -q scenes --concept "$(sed -n 's/.*"spec": "\(.*\)".*/\1/p' "$concept/concept.json")" --split test \
+    --positives 5 --negatives 5 --seed 12 --out "$out/goal-scenes"
+  for kind in positives negatives; do
+    "$intent" goal score --model "$out/goal-near.pt" --images-dir "$out/goal-scenes/$kind" > "$out/goal-scores-$kind.json"
+    printf '%-9s p(success): %s\n' "$kind" "$(grep -o '"p_success": [0-9.e-]*' "$out/goal-scores-$kind.json" | cut -d' ' -f2 | \
+      awk '{printf "%.2f ", $1}')"
+  done
+fi
 echo "== done: pictures and files in $out/"

@@ -203,31 +203,32 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code, 0);
   ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code, 0);
   EXPECT_TRUE(is_png(dir.file("support/sheet.png")));
-  const nlohmann::json scene = nlohmann::json::parse(slurp(dir.file("fresh/negative-000.json")));
+  const nlohmann::json scene = nlohmann::json::parse(slurp(dir.file("fresh/negatives/negative-000.json")));
   EXPECT_EQ(scene.at("kind"), "hard negative");
-  const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support") + " --out " + dir.file("g.pt"));
+  const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support/positives") + " --out " + dir.file("g.pt"));
   ASSERT_EQ(learn.code, 0) << learn.output;
-  const Outcome score = intent("goal score --model " + dir.file("g.pt") + " --images-dir " + dir.file("fresh"));
-  ASSERT_EQ(score.code, 0) << score.output;
-  double positive = 0, negative = 0;
-  for (const auto& s : nlohmann::json::parse(score.output).at("scores")) {
-    const bool is_positive = s.at("image").get<std::string>().find("positive-") != std::string::npos;
-    (is_positive ? positive : negative) += s.at("p_success").get<double>() / 10;
+  double mean_p[2] = {0, 0};  // negatives, positives
+  for (int label : {0, 1}) {
+    const Outcome score = intent("goal score --model " + dir.file("g.pt") + " --images-dir " +
+                                 dir.file(label ? "fresh/positives" : "fresh/negatives"));
+    ASSERT_EQ(score.code, 0) << score.output;
+    for (const auto& s : nlohmann::json::parse(score.output).at("scores")) mean_p[label] += s.at("p_success").get<double>() / 10;
   }
+  const double positive = mean_p[1], negative = mean_p[0];
   EXPECT_GT(positive, negative + 0.2) << "mean p on positives " << positive << ", on negatives " << negative;
 
   // Odd images: converted with a notice, or exit 2 naming the file.
   const std::string odd = dir.file("odd");
   std::filesystem::create_directories(odd);
-  cv::Mat grey = cv::imread(dir.file("support/positive-000.png"), cv::IMREAD_GRAYSCALE), big;
+  cv::Mat grey = cv::imread(dir.file("support/positives/positive-000.png"), cv::IMREAD_GRAYSCALE), big;
   cv::imwrite(odd + "/grey.png", grey);
-  cv::resize(cv::imread(dir.file("support/positive-001.png")), big, cv::Size(200, 150));
+  cv::resize(cv::imread(dir.file("support/positives/positive-001.png")), big, cv::Size(200, 150));
   cv::imwrite(odd + "/big.jpg", big);
   const Outcome converted = intent("goal score --model " + dir.file("g.pt") + " " + odd + "/grey.png " + odd + "/big.jpg");
   ASSERT_EQ(converted.code, 0) << converted.output;
   EXPECT_NE(converted.output.find("grey to 3 channels"), std::string::npos) << converted.output;
   EXPECT_NE(converted.output.find("centre-cropped"), std::string::npos) << converted.output;
-  const std::string png = slurp(dir.file("support/positive-002.png"));
+  const std::string png = slurp(dir.file("support/positives/positive-002.png"));
   std::ofstream(odd + "/cut.png", std::ios::binary) << png.substr(0, png.size() / 3);
   const Outcome truncated = intent("goal learn --prior " + prior + " --positives " + odd + "/cut.png --out " + dir.file("x.pt"));
   EXPECT_EQ(truncated.code, 2);
