@@ -98,24 +98,13 @@ namespace {
 
 struct Curves {
   std::vector<double> iteration, query_loss, support_loss, query_accuracy, val_iteration, val_auc, val_accuracy;
+  std::vector<double> collapse_warnings;  // the iterations at which the collapse warning was given
   std::vector<std::pair<std::string, std::vector<double>*>> all() {
     return {{"iteration", &iteration},     {"query_loss", &query_loss}, {"support_loss", &support_loss},
             {"query_accuracy", &query_accuracy}, {"val_iteration", &val_iteration}, {"val_auc", &val_auc},
-            {"val_accuracy", &val_accuracy}};
+            {"val_accuracy", &val_accuracy}, {"collapse_warnings", &collapse_warnings}};
   }
 };
-
-std::vector<double> moving_average(const std::vector<double>& y) {
-  const std::size_t w = std::max<std::size_t>(1, y.size() / 100);
-  std::vector<double> s(y.size());
-  double acc = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    acc += y[i];
-    if (i >= w) acc -= y[i - w];
-    s[i] = acc / static_cast<double>(std::min(i + 1, w));
-  }
-  return s;
-}
 
 void write_curves(const std::string& out, Curves& c) {
   std::ostringstream csv;
@@ -131,8 +120,8 @@ void write_curves(const std::string& out, Curves& c) {
   }
   write_file_atomic(out + ".curves.csv", csv.str());
   const std::vector<double> ln2(c.iteration.size(), std::log(2.0));
-  cv::Mat chart = worlds::line_chart({{"query loss after adaptation", c.iteration, moving_average(c.query_loss), {}, {}},
-                                      {"support loss before", c.iteration, moving_average(c.support_loss), {}, {}},
+  cv::Mat chart = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.query_loss), {}, {}},
+                                      {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}},
                                       {"ln 2 (constant 0.5: collapse)", c.iteration, ln2, {}, {}}},
                                      "FLO meta-training", "meta-iteration", "cross-entropy");
   if (!c.val_iteration.empty()) {
@@ -280,28 +269,18 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   }
 
   Curves curves;
-  int start = 0, collapse_warnings = 0;
+  int start = 0;
   double seconds_before = 0.0;
   const std::string checkpoint = out + ".ckpt";
   const nlohmann::json config_json = config.to_json();
   nlohmann::json resumable = config_json;
   resumable.erase("iterations");
+  TrainingState state{net.parameters(), trained, &adam, curves.all()};
+  state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
   if (resume && std::filesystem::exists(checkpoint)) {
-    torch::serialize::InputArchive archive;
-    const CheckpointHeader header = read_checkpoint(checkpoint, resumable.dump(), archive);
-    auto read = [&](const std::string& key) { return read_tensor(archive, key, checkpoint); };
+    const CheckpointHeader header = restore_training_state(checkpoint, resumable.dump(), state);
     start = header.iteration;
     seconds_before = header.seconds;
-    {
-      torch::NoGradGuard no_grad;
-      for (std::size_t j = 0; j < net.parameters().size(); ++j) {
-        net.parameters()[j].copy_(read("theta." + std::to_string(j)));
-        alphas[j].copy_(read("alpha." + std::to_string(j)));
-      }
-    }
-    restore_adam(archive, adam, trained);
-    for (auto& [name, v] : curves.all()) *v = tensor_vector(read("curve." + name));
-    collapse_warnings = static_cast<int>(read("collapse_warnings").item<std::int64_t>());
     std::fprintf(stderr, "goal meta-train: resuming from %s at iteration %d\n", checkpoint.c_str(), start);
   } else if (config.pretrain_trunk > 0) {
     pretrain_trunk(net, config);
@@ -310,16 +289,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
     return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
   auto save_checkpoint = [&](int iteration) {
-    torch::serialize::OutputArchive archive;
-    write_checkpoint_header(archive, resumable.dump(), iteration, elapsed());
-    for (std::size_t j = 0; j < net.parameters().size(); ++j) {
-      archive.write("theta." + std::to_string(j), net.parameters()[j].detach());
-      archive.write("alpha." + std::to_string(j), alphas[j].detach());
-    }
-    save_adam(archive, adam, trained);
-    for (auto& [name, v] : curves.all()) archive.write("curve." + name, vector_tensor(*v));
-    archive.write("collapse_warnings", torch::tensor(static_cast<std::int64_t>(collapse_warnings)));
-    write_archive(checkpoint, archive);
+    save_training_state(checkpoint, resumable.dump(), iteration, elapsed(), state);
     write_curves(out, curves);
   };
 
@@ -342,8 +312,9 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
 
   // The collapse: adapted outputs 0.5 on every query image, query loss ln 2.
   constexpr int kCollapseWindow = 100;
-  std::deque<double> recent;
-  int last_warning = -1000000;
+  std::deque<double> recent(curves.query_loss.end() - std::min<std::ptrdiff_t>(kCollapseWindow, curves.query_loss.size()),
+                            curves.query_loss.end());
+  int last_warning = curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1;
 
   Progress progress("goal meta-train", config.iterations, "it");
   auto last_checkpoint = std::chrono::steady_clock::now();
@@ -387,7 +358,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
     const double recent_mean = std::accumulate(recent.begin(), recent.end(), 0.0) / static_cast<double>(recent.size());
     if (static_cast<int>(recent.size()) == kCollapseWindow && std::abs(recent_mean - std::log(2.0)) < 0.01 &&
         t - last_warning >= 500) {
-      ++collapse_warnings;
+      curves.collapse_warnings.push_back(t + 1);
       last_warning = t;
       std::fprintf(stderr,
                    "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
@@ -398,7 +369,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
     const bool last = t + 1 == config.iterations;
     if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) run_validation(t + 1);
     char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", moving_average(curves.query_loss).back(),
+    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", worlds::moving_average(curves.query_loss).back(),
                   curves.query_accuracy.back(),
                   curves.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves.val_auc.back()).substr(0, 5)).c_str());
     progress.update(t + 1, status);
@@ -412,7 +383,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
 
   FloSummary summary;
   summary.iterations = config.iterations;
-  summary.collapse_warnings = collapse_warnings;
+  summary.collapse_warnings = static_cast<int>(curves.collapse_warnings.size());
   if (!best_theta.empty()) {  // this process saw a validation: ship its best
     torch::NoGradGuard no_grad;
     for (std::size_t j = 0; j < best_theta.size(); ++j) net.parameters()[j].copy_(best_theta[j]), alphas[j].copy_(best_alphas[j]);
@@ -440,7 +411,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   meta["training"]["validation_auc"] = summary.validation_auc;
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["validation_by_steps"] = step_choice;
-  meta["training"]["collapse_warnings"] = collapse_warnings;
+  meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   save_model_file(out, meta, named(net, net.parameters()), alpha_entries(net, alphas));
   return summary;
 }

@@ -91,4 +91,16 @@ cv::Mat line_chart(const std::vector<Series>& series, const std::string& title, 
   return img;
 }
 
+std::vector<double> moving_average(const std::vector<double>& y) {
+  const std::size_t w = std::max<std::size_t>(1, y.size() / 100);
+  std::vector<double> s(y.size());
+  double acc = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    acc += y[i];
+    if (i >= w) acc -= y[i - w];
+    s[i] = acc / static_cast<double>(std::min(i + 1, w));
+  }
+  return s;
+}
+
 }  // namespace intent::worlds

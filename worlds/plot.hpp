@@ -20,4 +20,8 @@ struct Series {
 cv::Mat line_chart(const std::vector<Series>& series, const std::string& title, const std::string& x_label,
                    const std::string& y_label, bool log_x = false, int width = 720, int height = 440);
 
+/// A trailing moving average over 1% of the points (at least 1): keeps the
+/// trend of a noisy training curve readable.
+std::vector<double> moving_average(const std::vector<double>& y);
+
 }  // namespace intent::worlds

@@ -94,6 +94,33 @@ CheckpointHeader read_checkpoint(const std::string& path, const std::string& con
   return header;
 }
 
+void save_training_state(const std::string& path, const std::string& config, int iteration, double seconds,
+                         const TrainingState& state) {
+  torch::serialize::OutputArchive archive;
+  write_checkpoint_header(archive, config, iteration, seconds);
+  for (std::size_t j = 0; j < state.tensors.size(); ++j) archive.write("tensor." + std::to_string(j), state.tensors[j].detach());
+  if (state.adam) save_adam(archive, *state.adam, state.trained);
+  for (const auto& [name, values] : state.curves) archive.write("curve." + name, vector_tensor(*values));
+  write_archive(path, archive);
+}
+
+CheckpointHeader restore_training_state(const std::string& path, const std::string& config, TrainingState& state) {
+  torch::serialize::InputArchive archive;
+  const CheckpointHeader header = read_checkpoint(path, config, archive);
+  {
+    torch::NoGradGuard no_grad;
+    for (std::size_t j = 0; j < state.tensors.size(); ++j) {
+      const std::string key = "tensor." + std::to_string(j);
+      const torch::Tensor t = read_tensor(archive, key, path);
+      if (t.sizes() != state.tensors[j].sizes()) throw Error(path, key, "has the wrong shape for this configuration");
+      state.tensors[j].copy_(t);
+    }
+  }
+  if (state.adam) restore_adam(archive, *state.adam, state.trained);
+  for (auto& [name, values] : state.curves) *values = tensor_vector(read_tensor(archive, "curve." + name, path));
+  return header;
+}
+
 namespace {
 std::string state_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
 }  // namespace

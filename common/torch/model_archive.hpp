@@ -53,6 +53,20 @@ struct CheckpointHeader {
 /// the file when it is unreadable or was written with another configuration.
 CheckpointHeader read_checkpoint(const std::string& path, const std::string& config, torch::serialize::InputArchive& archive);
 
+/// Everything a trainer's checkpoint holds beyond the header.
+struct TrainingState {
+  std::vector<torch::Tensor> tensors;  // parameters, step sizes, ...: by position, restored in place
+  std::vector<torch::Tensor> trained;  // the optimizer's parameters, in its order
+  torch::optim::Adam* adam = nullptr;
+  std::vector<std::pair<std::string, std::vector<double>*>> curves;  // restored by name
+};
+/// Writes a checkpoint (atomic): header, tensors, Adam's moments, curves.
+void save_training_state(const std::string& path, const std::string& config, int iteration, double seconds,
+                         const TrainingState& state);
+/// Restores `state` from the checkpoint at `path`. Throws intent::Error naming
+/// the file when it is unreadable, of another configuration, or incomplete.
+CheckpointHeader restore_training_state(const std::string& path, const std::string& config, TrainingState& state);
+
 /// Adam's moments per trained tensor, saved by position: LibTorch keys its
 /// optimizer state by tensor address, which does not survive a restart.
 void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained);

@@ -155,6 +155,10 @@ namespace {
 
 struct Curves {
   std::vector<double> iteration, meta_loss, support_loss, val_iteration, val_evd, val_success;
+  std::vector<std::pair<std::string, std::vector<double>*>> all() {
+    return {{"iteration", &iteration},         {"meta_loss", &meta_loss}, {"support_loss", &support_loss},
+            {"val_iteration", &val_iteration}, {"val_evd", &val_evd},     {"val_success", &val_success}};
+  }
 };
 
 
@@ -171,20 +175,8 @@ void write_curves(const std::string& out, const Curves& c) {
     csv << "\n";
   }
   write_file_atomic(out + ".curves.csv", csv.str());
-  // Smoothed losses: a moving average over 1% of the run keeps the trend readable.
-  auto smooth = [](const std::vector<double>& y) {
-    const std::size_t w = std::max<std::size_t>(1, y.size() / 100);
-    std::vector<double> s(y.size());
-    double acc = 0;
-    for (std::size_t i = 0; i < y.size(); ++i) {
-      acc += y[i];
-      if (i >= w) acc -= y[i - w];
-      s[i] = acc / static_cast<double>(std::min(i + 1, w));
-    }
-    return s;
-  };
-  const cv::Mat loss = worlds::line_chart({{"query loss after adaptation", c.iteration, smooth(c.meta_loss), {}, {}},
-                                           {"support loss before", c.iteration, smooth(c.support_loss), {}, {}}},
+  const cv::Mat loss = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.meta_loss), {}, {}},
+                                           {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}}},
                                           "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
   cv::Mat chart = loss;
   if (!c.val_iteration.empty()) {
@@ -243,24 +235,12 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   // A checkpoint may be continued to a larger iteration count: everything but that must match.
   nlohmann::json resumable = config_json;
   resumable.erase("iterations");
+  TrainingState state{model.parameters(), trained, &adam, curves.all()};
+  state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
   if (resume && std::filesystem::exists(checkpoint)) {
-    torch::serialize::InputArchive archive;
-    const CheckpointHeader header = read_checkpoint(checkpoint, resumable.dump(), archive);
-    auto read = [&](const std::string& key) { return read_tensor(archive, key, checkpoint); };
+    const CheckpointHeader header = restore_training_state(checkpoint, resumable.dump(), state);
     start = header.iteration;
     seconds_before = header.seconds;
-    {
-      torch::NoGradGuard no_grad;
-      for (std::size_t j = 0; j < model.parameters().size(); ++j) {
-        model.parameters()[j].copy_(read("theta." + std::to_string(j)));
-        alphas[j].copy_(read("alpha." + std::to_string(j)));
-      }
-    }
-    restore_adam(archive, adam, trained);
-    auto read_curve = [&](const char* name, std::vector<double>& v) { v = tensor_vector(read(std::string("curve.") + name)); };
-    read_curve("iteration", curves.iteration), read_curve("meta_loss", curves.meta_loss),
-        read_curve("support_loss", curves.support_loss), read_curve("val_iteration", curves.val_iteration),
-        read_curve("val_evd", curves.val_evd), read_curve("val_success", curves.val_success);
     std::fprintf(stderr, "meta-train: resuming from %s at iteration %d\n", checkpoint.c_str(), start);
   }
 
@@ -268,20 +248,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
   auto save_checkpoint = [&](int iteration) {
-    torch::serialize::OutputArchive archive;
-    write_checkpoint_header(archive, resumable.dump(), iteration, elapsed());
-    for (std::size_t j = 0; j < model.parameters().size(); ++j) {
-      archive.write("theta." + std::to_string(j), model.parameters()[j].detach());
-      archive.write("alpha." + std::to_string(j), alphas[j].detach());
-    }
-    save_adam(archive, adam, trained);
-    archive.write("curve.iteration", vector_tensor(curves.iteration));
-    archive.write("curve.meta_loss", vector_tensor(curves.meta_loss));
-    archive.write("curve.support_loss", vector_tensor(curves.support_loss));
-    archive.write("curve.val_iteration", vector_tensor(curves.val_iteration));
-    archive.write("curve.val_evd", vector_tensor(curves.val_evd));
-    archive.write("curve.val_success", vector_tensor(curves.val_success));
-    write_archive(checkpoint, archive);
+    save_training_state(checkpoint, resumable.dump(), iteration, elapsed(), state);
     write_curves(out, curves);
   };
   double validation_seconds = 0.0;
