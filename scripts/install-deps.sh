@@ -16,8 +16,9 @@ packages=(
   libboost-system-dev libboost-program-options-dev libode-dev
   # trajectory optimisation
   coinor-libipopt-dev
-  # learned models (LibTorch C++ API, CPU)
-  libtorch-dev
+  # learned models (LibTorch C++ API, CPU); an optimised BLAS for its matrix
+  # products (Debian's default is the netlib reference implementation)
+  libtorch-dev libopenblas0-openmp
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )
