@@ -4,7 +4,8 @@ add_library(intent_common
   atomic_file.cpp
   progress.cpp
   rng.cpp
-  statistics.cpp)
+  statistics.cpp
+  option_checks.cpp)
 target_include_directories(intent_common PUBLIC ${INTENT_ROOT} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intent_common PUBLIC nlohmann_json::nlohmann_json)
 add_subdirectory(torch)

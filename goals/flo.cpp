@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/concept_tasks.hpp"
@@ -61,23 +62,16 @@ void FloConfig::validate() const {
   if (families.empty()) throw Error("", "--families", "expected at least one of present, zone, near, offset");
   parse_families(families);
   if (curriculum != "none" && curriculum != "ladder") throw Error("", "--curriculum", "expected none or ladder, got " + curriculum);
-  auto positive = [](int v, const char* name) {
-    if (v < 1) throw Error("", name, "expected an integer >= 1, got " + std::to_string(v));
-  };
-  positive(iterations, "--iterations");
-  positive(meta_batch, "--meta-batch");
-  positive(shots, "--shots");
-  positive(query, "--query");
-  positive(channels, "--channels");
-  positive(hidden, "--hidden");
-  positive(threads, "--threads");
-  positive(validation_concepts, "--validation-concepts");
-  if (inner_steps < 1 || inner_steps > 10) throw Error("", "--inner-steps", "expected 1..10");
-  if (order != 1 && order != 2) throw Error("", "--order", "expected 1 or 2");
-  if (!(inner_lr > 0)) throw Error("", "--inner-lr", "expected a positive number");
-  if (!(outer_lr > 0)) throw Error("", "--outer-lr", "expected a positive number");
-  if (validation_every < 0) throw Error("", "--validate-every", "expected an integer >= 0");
-  if (pretrain_trunk < 0) throw Error("", "--pretrain-trunk", "expected an integer >= 0");
+  for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"}, {shots, "--shots"},
+                                      {query, "--query"}, {channels, "--channels"}, {hidden, "--hidden"},
+                                      {threads, "--threads"}, {validation_concepts, "--validation-concepts"}})
+    require_at_least(value, 1, option);
+  require_in_range(inner_steps, 1, 10, "--inner-steps");
+  require_in_range(order, 1, 2, "--order");
+  require_positive(inner_lr, "--inner-lr");
+  require_positive(outer_lr, "--outer-lr");
+  require_at_least(validation_every, 0, "--validate-every");
+  require_at_least(pretrain_trunk, 0, "--pretrain-trunk");
 }
 
 nlohmann::json FloConfig::to_json() const {

@@ -9,6 +9,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
@@ -121,20 +122,15 @@ void MetaTrainConfig::validate() const {
   if (family != "sprite" && family != "grid") throw Error("", "--family", "expected sprite or grid, got " + family);
   if (!architecture.empty()) parse_architecture(architecture);
   if (family == "grid" && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
-  auto positive = [](int v, const char* name) {
-    if (v < 1) throw Error("", name, "expected an integer >= 1, got " + std::to_string(v));
-  };
-  positive(iterations, "--iterations");
-  positive(meta_batch, "--meta-batch");
-  positive(support_demos, "--support-demos");
-  positive(query_demos, "--query-demos");
-  positive(hidden, "--hidden");
-  positive(threads, "--threads");
-  if (inner_steps < 1 || inner_steps > 20) throw Error("", "--inner-steps", "expected 1..20");
-  if (order != 1 && order != 2) throw Error("", "--order", "expected 1 or 2");
-  if (!(inner_lr > 0)) throw Error("", "--inner-lr", "expected a positive number");
-  if (!(outer_lr > 0)) throw Error("", "--outer-lr", "expected a positive number");
-  if (grid < 3 || grid > 64) throw Error("", "--size", "expected a grid size in [3, 64]");
+  for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"},
+                                      {support_demos, "--support-demos"}, {query_demos, "--query-demos"},
+                                      {hidden, "--hidden"}, {threads, "--threads"}})
+    require_at_least(value, 1, option);
+  require_in_range(inner_steps, 1, 20, "--inner-steps");
+  require_in_range(order, 1, 2, "--order");
+  require_positive(inner_lr, "--inner-lr");
+  require_positive(outer_lr, "--outer-lr");
+  require_in_range(grid, 3, 64, "--size");
   if (query != "demos" && query != "expected") throw Error("", "--query", "expected demos or expected, got " + query);
 }
 
