@@ -1,5 +1,7 @@
 // intent: infer what a person wants from a few demonstrations or images, and plan with it.
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 
@@ -9,6 +11,12 @@
 #include "common/version.hpp"
 
 int main(int argc, char** argv) {
+  // LibTorch allocates and frees many tensors of a few hundred KB per step;
+  // glibc serves those with mmap and returns them at once, so every step
+  // page-faults its working set back in (measured: 4x the wall time of a
+  // goal-classifier fit). Keep them on the heap and keep the heap.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"intent: infer what a person wants from very little evidence, and plan with it.\n"
                "Run `intent <verb> --help` for the options of each verb."};
   app.set_version_flag("--version", std::string("intent ") + intent::kVersion);

@@ -25,12 +25,14 @@ std::string format_duration(double seconds) {
 
 void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
 
-Progress::Progress(std::string label, std::int64_t total, std::string unit, double log_every_s)
+Progress::Progress(std::string label, std::int64_t total, std::string unit, double log_every_s, std::int64_t first)
     : label_(std::move(label)),
       unit_(std::move(unit)),
       total_(std::max<std::int64_t>(total, 1)),
       log_every_s_(log_every_s),
       terminal_(::isatty(STDERR_FILENO) == 1),
+      first_(first),
+      last_done_(first),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
@@ -56,7 +58,7 @@ void Progress::finish(const std::string& status) {
 
 void Progress::draw(std::int64_t done, const std::string& status, bool final) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done - first_) / elapsed : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : -1.0;
   const double fraction = std::clamp(static_cast<double>(done) / static_cast<double>(total_), 0.0, 1.0);
   char rate_text[64];

@@ -12,8 +12,11 @@ class Progress {
  public:
   /// Reports on stderr. `total` is the planned number of steps (> 0); `unit`
   /// names one step ("it", "task"). A bar is drawn when stderr is a terminal;
-  /// otherwise a line is logged at most every `log_every_s` seconds.
-  Progress(std::string label, std::int64_t total, std::string unit = "it", double log_every_s = 10.0);
+  /// otherwise a line is logged at most every `log_every_s` seconds. `first`
+  /// steps were done before this process began (a resumed run): the rate and
+  /// the ETA count only this process's steps.
+  Progress(std::string label, std::int64_t total, std::string unit = "it", double log_every_s = 10.0,
+           std::int64_t first = 0);
   ~Progress();
 
   /// Process-wide switch, set by the CLI's --quiet.
@@ -33,6 +36,7 @@ class Progress {
   double log_every_s_;
   bool terminal_;
   bool finished_ = false;
+  std::int64_t first_ = 0;
   std::int64_t last_done_ = 0;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;

@@ -310,7 +310,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
                             curves.query_loss.end());
   int last_warning = curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1;
 
-  Progress progress("goal meta-train", config.iterations, "it");
+  Progress progress("goal meta-train", config.iterations, "it", 10.0, start);
   auto last_checkpoint = std::chrono::steady_clock::now();
   for (int t = start; t < config.iterations; ++t) {
     std::vector<worlds::ConceptFamily> active = families;

@@ -278,7 +278,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
 
-  Progress progress("meta-train", config.iterations, "it");
+  Progress progress("meta-train", config.iterations, "it", 10.0, start);
   auto last_checkpoint = std::chrono::steady_clock::now();
   for (int t = start; t < config.iterations; ++t) {
     if (config.cosine_decay) {
