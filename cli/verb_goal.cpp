@@ -39,6 +39,7 @@ std::vector<cv::Mat> read_images(const std::vector<std::string>& files, const st
 void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
+    std::string family = "tabletop";
     std::string families = "present,zone,near,offset";
     std::string out;
     bool resume = false;
@@ -51,8 +52,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       "draws a batch of concepts, adapts to K positives and scores the adapted classifier on a balanced query set.\n"
       "Writes the prior, a checkpoint (OUT.ckpt) every few minutes and curves (OUT.curves.csv/png); --resume\n"
       "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
-  std::string family = "tabletop";
-  verb->add_option("--family", family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
+  verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
   verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
   verb->add_option("--curriculum", c.curriculum, "none, or ladder (present first, then zone, near, offset)")->capture_default_str();
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();

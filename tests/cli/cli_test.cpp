@@ -238,6 +238,18 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   EXPECT_EQ(intent("scenes --concept 'near(1,1,14)' --out " + dir.file("bad")).code, 2);
 }
 
+TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {
+  TempDir dir;
+  const Outcome train = intent("goal meta-train --family tabletop --iterations 2 --meta-batch 1 --shots 1 --query 1 "
+                               "--channels 4 --hidden 4 --validate-every 2 --validation-concepts 1 --out " + dir.file("g.pt"));
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("\"validation_auc\""), std::string::npos);
+  for (const char* f : {"g.pt", "g.pt.ckpt", "g.pt.curves.csv", "g.pt.curves.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
+  const Outcome bad = intent("goal meta-train --families present,nearby --out " + dir.file("h.pt"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("nearby"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, GoalEvalWritesTablesAndPlots) {
   TempDir dir;
   const Outcome eval = intent("goal eval --prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt --concepts 2 "
