@@ -199,9 +199,10 @@ TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
 TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   TempDir dir;
   const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt";
-  // A held-out concept: support positives, and fresh positives and negatives to score.
-  ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code, 0);
-  ASSERT_EQ(intent("scenes --concept 'present(7)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code, 0);
+  // A held-out concept (blue square, a held-out type, in the pale yellow zone):
+  // support positives, and fresh positives and negatives to score.
+  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code, 0);
+  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code, 0);
   EXPECT_TRUE(is_png(dir.file("support/sheet.png")));
   const nlohmann::json scene = nlohmann::json::parse(slurp(dir.file("fresh/negatives/negative-000.json")));
   EXPECT_EQ(scene.at("kind"), "hard negative");
@@ -212,7 +213,8 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
     const Outcome score = intent("goal score --model " + dir.file("g.pt") + " --images-dir " +
                                  dir.file(label ? "fresh/positives" : "fresh/negatives"));
     ASSERT_EQ(score.code, 0) << score.output;
-    for (const auto& s : nlohmann::json::parse(score.output).at("scores")) mean_p[label] += s.at("p_success").get<double>() / 10;
+    const nlohmann::json scores = nlohmann::json::parse(score.output);  // outlives the loop over its array
+    for (const auto& s : scores.at("scores")) mean_p[label] += s.at("p_success").get<double>() / 10;
   }
   const double positive = mean_p[1], negative = mean_p[0];
   EXPECT_GT(positive, negative + 0.2) << "mean p on positives " << positive << ", on negatives " << negative;
