@@ -237,7 +237,6 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
 FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume) {
   config.validate();
   torch::set_num_threads(config.threads);
-  const auto wall_start = std::chrono::steady_clock::now();
   const std::vector<worlds::ConceptFamily> families = parse_families(config.families);
 
   GoalNetSpec spec;
@@ -263,27 +262,14 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   }
 
   Curves curves;
-  int start = 0;
-  double seconds_before = 0.0;
-  const std::string checkpoint = out + ".ckpt";
   const nlohmann::json config_json = config.to_json();
-  nlohmann::json resumable = config_json;
-  resumable.erase("iterations");
   TrainingState state{net.parameters(), trained, &adam, curves.all()};
   state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
-  if (resume && std::filesystem::exists(checkpoint)) {
-    const CheckpointHeader header = restore_training_state(checkpoint, resumable.dump(), state);
-    start = header.iteration;
-    seconds_before = header.seconds;
-    std::fprintf(stderr, "goal meta-train: resuming from %s at iteration %d\n", checkpoint.c_str(), start);
-  } else if (config.pretrain_trunk > 0) {
-    pretrain_trunk(net, config);
-  }
-  auto elapsed = [&] {
-    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
+  TrainingRun run(out + ".ckpt", config_json, state);
+  if (!run.restore(resume, "goal meta-train") && config.pretrain_trunk > 0) pretrain_trunk(net, config);
+  const int start = run.start();
   auto save_checkpoint = [&](int iteration) {
-    save_training_state(checkpoint, resumable.dump(), iteration, elapsed(), state);
+    run.save(iteration);
     write_curves(out, curves);
   };
 
@@ -394,7 +380,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   } else {
     summary.test_steps = config.inner_steps;
   }
-  summary.seconds = elapsed();
+  summary.seconds = run.elapsed();
   nlohmann::json meta = config.provenance;
   meta.update(model_metadata(net, config.inner_steps, summary.test_steps, config.head_only));
   meta["kind"] = "goal-prior";

@@ -1,6 +1,8 @@
 #include "common/torch/model_archive.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
@@ -120,6 +122,28 @@ CheckpointHeader restore_training_state(const std::string& path, const std::stri
   for (auto& [name, values] : state.curves) *values = tensor_vector(read_tensor(archive, "curve." + name, path));
   return header;
 }
+
+TrainingRun::TrainingRun(std::string checkpoint, const nlohmann::json& config, TrainingState state)
+    : checkpoint_(std::move(checkpoint)), state_(std::move(state)), began_(std::chrono::steady_clock::now()) {
+  nlohmann::json resumable = config;
+  resumable.erase("iterations");
+  config_ = resumable.dump();
+}
+
+bool TrainingRun::restore(bool resume, const std::string& who) {
+  if (!resume || !std::filesystem::exists(checkpoint_)) return false;
+  const CheckpointHeader header = restore_training_state(checkpoint_, config_, state_);
+  start_ = header.iteration;
+  seconds_before_ = header.seconds;
+  std::fprintf(stderr, "%s: resuming from %s at iteration %d\n", who.c_str(), checkpoint_.c_str(), start_);
+  return true;
+}
+
+double TrainingRun::elapsed() const {
+  return seconds_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - began_).count();
+}
+
+void TrainingRun::save(int iteration) const { save_training_state(checkpoint_, config_, iteration, elapsed(), state_); }
 
 namespace {
 std::string state_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }

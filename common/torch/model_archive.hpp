@@ -6,6 +6,7 @@
 //
 // Includes LibTorch: include this only from the torch translation units.
 
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,32 @@ void save_training_state(const std::string& path, const std::string& config, int
 /// Restores `state` from the checkpoint at `path`. Throws intent::Error naming
 /// the file when it is unreadable, of another configuration, or incomplete.
 CheckpointHeader restore_training_state(const std::string& path, const std::string& config, TrainingState& state);
+
+/// The bookkeeping of a resumable training run: its checkpoint file, the
+/// configuration a resume must match (all of `config` but "iterations", so a
+/// run may be continued to more iterations), the iteration it starts at and
+/// the seconds spent before this process.
+class TrainingRun {
+ public:
+  TrainingRun(std::string checkpoint, const nlohmann::json& config, TrainingState state);
+  /// With `resume` and an existing checkpoint, restores the state from it and
+  /// says so on stderr as `who`; returns whether it did. Throws intent::Error
+  /// as restore_training_state does.
+  bool restore(bool resume, const std::string& who);
+  int start() const { return start_; }
+  /// Seconds of training so far, earlier processes included.
+  double elapsed() const;
+  /// Checkpoints the state after `iteration` iterations.
+  void save(int iteration) const;
+
+ private:
+  std::string checkpoint_;
+  std::string config_;
+  TrainingState state_;
+  int start_ = 0;
+  double seconds_before_ = 0.0;
+  std::chrono::steady_clock::time_point began_;
+};
 
 /// Adam's moments per trained tensor, saved by position: LibTorch keys its
 /// optimizer state by tensor address, which does not survive a restart.

@@ -188,7 +188,6 @@ void write_curves(const std::string& out, const Curves& c) {
 MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& out, bool resume) {
   config.validate();
   torch::set_num_threads(1);  // determinism; the 2 cores go to the solver threads and the batch
-  const auto wall_start = std::chrono::steady_clock::now();
   const std::string arch_name = config.architecture.empty() ? (config.family == "sprite" ? "cnn" : "mlp") : config.architecture;
   const int B = config.meta_batch;
 
@@ -224,27 +223,14 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   for (int k = 0; k < config.inner_steps; ++k) validation_slots.emplace_back(mdp, 1, solver_options);
 
   Curves curves;
-  int start = 0;
-  double seconds_before = 0.0;
-  const std::string checkpoint = out + ".ckpt";
   const nlohmann::json config_json = config.to_json();
-  // A checkpoint may be continued to a larger iteration count: everything but that must match.
-  nlohmann::json resumable = config_json;
-  resumable.erase("iterations");
   TrainingState state{model.parameters(), trained, &adam, curves.all()};
   state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
-  if (resume && std::filesystem::exists(checkpoint)) {
-    const CheckpointHeader header = restore_training_state(checkpoint, resumable.dump(), state);
-    start = header.iteration;
-    seconds_before = header.seconds;
-    std::fprintf(stderr, "meta-train: resuming from %s at iteration %d\n", checkpoint.c_str(), start);
-  }
-
-  auto elapsed = [&] {
-    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
+  TrainingRun run(out + ".ckpt", config_json, state);
+  run.restore(resume, "meta-train");
+  const int start = run.start();
   auto save_checkpoint = [&](int iteration) {
-    save_training_state(checkpoint, resumable.dump(), iteration, elapsed(), state);
+    run.save(iteration);
     write_curves(out, curves);
   };
   double validation_seconds = 0.0;
@@ -348,7 +334,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
-  summary.seconds = elapsed();
+  summary.seconds = run.elapsed();
   summary.validation_seconds = validation_seconds;
   summary.irl_seconds = query_slot.seconds();
   for (const MaxEntSlot& s : support_slots) summary.irl_seconds += s.seconds();
