@@ -1,4 +1,4 @@
-# Planners (DESIGN §7) arrive with their issue; grid policies already live in
-# irl/hard_bellman.hpp. The target fixes the dependency direction now.
-add_library(intent_planning INTERFACE)
-target_link_libraries(intent_planning INTERFACE intent_irl intent_goals)
+# Planning with an inferred objective (DESIGN §7). So far: the continuous cost
+# field the planners minimise; OMPL/FCL/Ipopt planners arrive with their issue.
+add_library(intent_planning cost_field.cpp)
+target_link_libraries(intent_planning PUBLIC intent_irl intent_goals)

@@ -1,0 +1,74 @@
+#include "planning/cost_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace intent::planning {
+namespace {
+
+// Keys' cubic convolution kernel (a = −½) and its derivative, for the four
+// samples at offsets −1, 0, 1, 2 from the cell left of the point, t in [0, 1).
+void keys_weights(double t, double w[4], double dw[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  w[0] = -0.5 * t3 + t2 - 0.5 * t;
+  w[1] = 1.5 * t3 - 2.5 * t2 + 1.0;
+  w[2] = -1.5 * t3 + 2.0 * t2 + 0.5 * t;
+  w[3] = 0.5 * t3 - 0.5 * t2;
+  dw[0] = -1.5 * t2 + 2.0 * t - 0.5;
+  dw[1] = 4.5 * t2 - 5.0 * t;
+  dw[2] = -4.5 * t2 + 4.0 * t + 0.5;
+  dw[3] = 1.5 * t2 - t;
+}
+
+}  // namespace
+
+double softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
+
+CostField::CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon)
+    : values_(reward), rows_(rows), cols_(cols), epsilon_(epsilon) {
+  if (rows < 1 || cols < 1) throw Error("", "grid", "expected at least one row and one column");
+  if (reward.size() != static_cast<Eigen::Index>(rows) * cols)
+    throw Error("", "reward", "expected " + std::to_string(rows * cols) + " cell values, got " + std::to_string(reward.size()));
+  if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
+  if (!(epsilon > 0)) throw Error("", "epsilon", "expected a positive number");
+  r_max_ = reward.maxCoeff();
+}
+
+double CostField::reward(double x, double y, Eigen::Vector2d* gradient) const {
+  // Sample coordinates: centres at integers. Outside the plane, clamp (and the
+  // derivative across the border is zero).
+  const double u_raw = x - 0.5, v_raw = y - 0.5;
+  const double u = std::clamp(u_raw, -0.5, cols_ - 0.5), v = std::clamp(v_raw, -0.5, rows_ - 0.5);
+  const double fu = std::floor(u), fv = std::floor(v);
+  const int i = static_cast<int>(fu), j = static_cast<int>(fv);
+  double wx[4], dwx[4], wy[4], dwy[4];
+  keys_weights(u - fu, wx, dwx);
+  keys_weights(v - fv, wy, dwy);
+  double value = 0.0, dx = 0.0, dy = 0.0;
+  for (int b = 0; b < 4; ++b) {
+    const int row = std::clamp(j - 1 + b, 0, rows_ - 1);
+    double along = 0.0, along_dx = 0.0;
+    for (int a = 0; a < 4; ++a) {
+      const double r = values_[static_cast<Eigen::Index>(row) * cols_ + std::clamp(i - 1 + a, 0, cols_ - 1)];
+      along += wx[a] * r;
+      along_dx += dwx[a] * r;
+    }
+    value += wy[b] * along;
+    dx += wy[b] * along_dx;
+    dy += dwy[b] * along;
+  }
+  if (gradient) *gradient = Eigen::Vector2d(u == u_raw ? dx : 0.0, v == v_raw ? dy : 0.0);
+  return value;
+}
+
+double CostField::cost(double x, double y, Eigen::Vector2d* gradient) const {
+  Eigen::Vector2d dr;
+  const double z = r_max_ - reward(x, y, gradient ? &dr : nullptr);
+  if (gradient) *gradient = -dr / (1.0 + std::exp(-z));  // softplus' = sigmoid
+  return softplus(z) + epsilon_;
+}
+
+}  // namespace intent::planning

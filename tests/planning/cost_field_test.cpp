@@ -1,0 +1,101 @@
+// The cost field: exact at cell centres, C¹, gradients against central
+// differences, lowest where the reward is highest, bad input refused.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "planning/cost_field.hpp"
+
+namespace intent::planning {
+namespace {
+
+Eigen::VectorXd random_reward(int rows, int cols, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::VectorXd r(rows * cols);
+  for (Eigen::Index k = 0; k < r.size(); ++k) r[k] = rng.normal();
+  return r;
+}
+
+TEST(CostField, InterpolatesThroughTheCellCentres) {
+  const int rows = 5, cols = 7;
+  const Eigen::VectorXd r = random_reward(rows, cols, 1);
+  const CostField field(r, rows, cols);
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col) EXPECT_NEAR(field.reward(col + 0.5, row + 0.5), r[row * cols + col], 1e-12);
+  // A linear ramp is reproduced exactly between interior centres (cubic convolution is exact on linear data).
+  Eigen::VectorXd ramp(rows * cols);
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col) ramp[row * cols + col] = 0.3 * col - 0.2 * row;
+  const CostField linear(ramp, rows, cols);
+  EXPECT_NEAR(linear.reward(3.3, 2.7), 0.3 * 2.8 - 0.2 * 2.2, 1e-12);
+}
+
+TEST(CostField, GradientsMatchCentralDifferences) {
+  const int rows = 6, cols = 6;
+  const CostField field(random_reward(rows, cols, 2), rows, cols);
+  Rng rng(3);
+  const double h = 1e-6;
+  for (int k = 0; k < 200; ++k) {
+    const double x = 0.05 + 5.9 * rng.uniform(), y = 0.05 + 5.9 * rng.uniform();
+    Eigen::Vector2d dr, dc;
+    field.reward(x, y, &dr);
+    field.cost(x, y, &dc);
+    const double fx = (field.reward(x + h, y) - field.reward(x - h, y)) / (2 * h);
+    const double fy = (field.reward(x, y + h) - field.reward(x, y - h)) / (2 * h);
+    const double cx = (field.cost(x + h, y) - field.cost(x - h, y)) / (2 * h);
+    const double cy = (field.cost(x, y + h) - field.cost(x, y - h)) / (2 * h);
+    EXPECT_NEAR(dr.x(), fx, 1e-6 * std::max(1.0, std::abs(fx))) << x << ", " << y;
+    EXPECT_NEAR(dr.y(), fy, 1e-6 * std::max(1.0, std::abs(fy))) << x << ", " << y;
+    EXPECT_NEAR(dc.x(), cx, 1e-6 * std::max(1.0, std::abs(cx))) << x << ", " << y;
+    EXPECT_NEAR(dc.y(), cy, 1e-6 * std::max(1.0, std::abs(cy))) << x << ", " << y;
+  }
+}
+
+TEST(CostField, IsContinuouslyDifferentiableAcrossCellBoundaries) {
+  const CostField field(random_reward(4, 4, 4), 4, 4);
+  for (double y : {1.3, 2.0, 2.9}) {
+    Eigen::Vector2d left, right;
+    // x = 2: a cell boundary, inside one cubic piece; x = 1.5: a cell centre, where two pieces meet.
+    const double a = field.reward(2.0 - 1e-9, y, &left), b = field.reward(2.0 + 1e-9, y, &right);
+    EXPECT_NEAR(a, b, 1e-7);
+    EXPECT_NEAR(left.x(), right.x(), 1e-6);
+    const double c = field.reward(1.5 - 1e-9, y, &left), d = field.reward(1.5 + 1e-9, y, &right);
+    EXPECT_NEAR(c, d, 1e-7);
+    EXPECT_NEAR(left.x(), right.x(), 1e-6);
+  }
+}
+
+TEST(CostField, IsPositiveAndLowestAtTheBestCell) {
+  Eigen::VectorXd r = Eigen::VectorXd::Constant(16, -0.1);
+  r[2 * 4 + 3] = 1.0;  // row 2, col 3
+  const CostField field(r, 4, 4, 1e-3);
+  double lowest = INFINITY, at_x = 0, at_y = 0;
+  for (double x = 0.05; x < 4; x += 0.1)
+    for (double y = 0.05; y < 4; y += 0.1) {
+      const double c = field.cost(x, y);
+      EXPECT_GT(c, 0.0);
+      if (c < lowest) lowest = c, at_x = x, at_y = y;
+    }
+  // Inside the best cell (not exactly at its centre: cubic interpolation
+  // overshoots a little next to a peak at the border).
+  EXPECT_TRUE(at_x >= 3.0 && at_x < 4.0) << at_x;
+  EXPECT_TRUE(at_y >= 2.0 && at_y < 3.0) << at_y;
+  EXPECT_NEAR(field.cost(3.5, 2.5), std::log(2.0) + 1e-3, 1e-12);  // softplus(0) + ε
+  EXPECT_NEAR(softplus(800.0), 800.0, 1e-12);
+  EXPECT_NEAR(softplus(-800.0), 0.0, 1e-12);
+}
+
+TEST(CostField, RefusesBadInput) {
+  EXPECT_THROW(CostField(Eigen::VectorXd::Zero(5), 2, 3), Error);
+  EXPECT_THROW(CostField(Eigen::VectorXd::Zero(0), 0, 0), Error);
+  Eigen::VectorXd nan = Eigen::VectorXd::Zero(4);
+  nan[1] = NAN;
+  EXPECT_THROW(CostField(nan, 2, 2), Error);
+  EXPECT_THROW(CostField(Eigen::VectorXd::Zero(4), 2, 2, 0.0), Error);
+}
+
+}  // namespace
+}  // namespace intent::planning
