@@ -1,0 +1,128 @@
+#include "planning/collision.hpp"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "common/error.hpp"
+
+namespace intent::planning {
+namespace {
+
+// Planar shapes as prisms of this height around z = 0: every query is in z = 0.
+constexpr double kThickness = 1.0;
+
+std::shared_ptr<fcl::CollisionGeometryd> prism(const Footprint& f) {
+  if (f.shape == Footprint::Shape::Disc) return std::make_shared<fcl::Cylinderd>(f.radius, kThickness);
+  return std::make_shared<fcl::Boxd>(f.width, f.height, kThickness);
+}
+
+fcl::Transform3d planar(double x, double y, double theta) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.translation() = fcl::Vector3d(x, y, 0.0);
+  t.linear() = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+}  // namespace
+
+Footprint Footprint::parse(const std::string& text, const std::string& option) {
+  Footprint f;
+  try {
+    std::size_t used = 0;
+    if (text.rfind("disc:", 0) == 0) {
+      f.shape = Shape::Disc;
+      f.radius = std::stod(text.substr(5), &used);
+      if (5 + used == text.size() && f.radius > 0 && f.radius < 10) return f;
+    } else if (text.rfind("box:", 0) == 0) {
+      const std::string dims = text.substr(4);
+      const auto cross = dims.find('x');
+      if (cross != std::string::npos) {
+        f.shape = Shape::Box;
+        f.width = std::stod(dims.substr(0, cross), &used);
+        std::size_t used_h = 0;
+        f.height = std::stod(dims.substr(cross + 1), &used_h);
+        if (used == cross && cross + 1 + used_h == dims.size() && f.width > 0 && f.height > 0 && f.width < 10 && f.height < 10)
+          return f;
+      }
+    }
+  } catch (const std::exception&) {
+  }
+  throw Error("", option, "expected disc:R or box:WxH with sizes in (0, 10) cells, got '" + text + "'");
+}
+
+struct CollisionWorld::Impl {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
+  std::shared_ptr<fcl::CollisionGeometryd> robot;
+};
+
+CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& robot)
+    : impl_(std::make_unique<Impl>()), robot_(robot), size_(scene.size) {
+  if ((robot.shape == Footprint::Shape::Disc && !(robot.radius > 0)) ||
+      (robot.shape == Footprint::Shape::Box && !(robot.width > 0 && robot.height > 0)))
+    throw Error("", "--robot", "expected a footprint of positive size");
+  impl_->robot = prism(robot);
+  auto add = [&](std::shared_ptr<fcl::CollisionGeometryd> shape, double x, double y, double theta) {
+    impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(shape, planar(x, y, theta)));
+  };
+  for (const worlds::Solid& s : scene.solids) {
+    if (s.shape == worlds::Solid::Shape::Box)
+      add(std::make_shared<fcl::Boxd>(s.width, s.height, kThickness), s.x, s.y, s.angle);
+    else
+      add(std::make_shared<fcl::Cylinderd>(s.radius, kThickness), s.x, s.y, 0.0);
+  }
+  // The borders: walls 1 cell thick just outside [0, N] × [0, N].
+  const double n = scene.size;
+  add(std::make_shared<fcl::Boxd>(n + 2, 1.0, kThickness), n / 2, -0.5, 0.0);
+  add(std::make_shared<fcl::Boxd>(n + 2, 1.0, kThickness), n / 2, n + 0.5, 0.0);
+  add(std::make_shared<fcl::Boxd>(1.0, n + 2, kThickness), -0.5, n / 2, 0.0);
+  add(std::make_shared<fcl::Boxd>(1.0, n + 2, kThickness), n + 0.5, n / 2, 0.0);
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+bool CollisionWorld::valid(const Pose& q) const {
+  const fcl::CollisionObjectd robot(impl_->robot, planar(q.x, q.y, q.theta));
+  fcl::CollisionRequestd request;
+  for (const auto& o : impl_->obstacles) {
+    fcl::CollisionResultd result;
+    if (fcl::collide(&robot, o.get(), request, result) > 0) return false;
+  }
+  return true;
+}
+
+double CollisionWorld::distance(const Pose& q, Eigen::Vector2d* gradient) const {
+  const fcl::CollisionObjectd robot(impl_->robot, planar(q.x, q.y, q.theta));
+  fcl::DistanceRequestd request(true, true);  // nearest points, signed distance (exact for primitives)
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+  for (const auto& o : impl_->obstacles) {
+    fcl::DistanceResultd result;
+    fcl::distance(&robot, o.get(), request, result);
+    if (result.min_distance < best) {
+      best = result.min_distance;
+      // From the obstacle's nearest point to the robot's; reversed when penetrating.
+      const Eigen::Vector3d d = result.nearest_points[0] - result.nearest_points[1];
+      const Eigen::Vector2d planar_d(d.x(), d.y());
+      normal = planar_d.norm() > 1e-12 ? Eigen::Vector2d(planar_d.normalized() * (best < 0 ? -1.0 : 1.0)) : Eigen::Vector2d::Zero();
+    }
+  }
+  if (gradient) *gradient = normal;
+  return best;
+}
+
+bool CollisionWorld::motion_valid(const Pose& a, const Pose& b, double step) const {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  double turn = std::remainder(b.theta - a.theta, 2 * M_PI);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(length, std::abs(turn) * 0.5) / std::max(step, 1e-6))));
+  for (int k = 0; k <= n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    if (!valid({a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.theta + s * turn})) return false;
+  }
+  return true;
+}
+
+}  // namespace intent::planning
