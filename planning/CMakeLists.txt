@@ -1,6 +1,8 @@
 # Planning with an inferred objective (DESIGN §7). So far: the continuous cost
-# field the planners minimise and FCL collision checking of nav2d worlds; the
-# OMPL planners and Ipopt refinement arrive with their issue.
+# field, FCL collision checking of nav2d worlds, the fine-grid reference and
+# the OMPL planners; Ipopt refinement arrives with its issue.
 find_package(fcl REQUIRED)
-add_library(intent_planning cost_field.cpp collision.cpp fine_grid.cpp)
-target_link_libraries(intent_planning PUBLIC intent_irl intent_goals PRIVATE fcl)
+find_package(ompl REQUIRED)  # OMPL 1.5.2 has no imported target: OMPL_INCLUDE_DIRS / OMPL_LIBRARIES
+add_library(intent_planning cost_field.cpp collision.cpp fine_grid.cpp ompl_planner.cpp)
+target_include_directories(intent_planning PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(intent_planning PUBLIC intent_irl intent_goals PRIVATE fcl ${OMPL_LIBRARIES})

@@ -1,0 +1,47 @@
+#pragma once
+// Asymptotically optimal sampling-based planning (DESIGN §7) with OMPL over
+// the cost field: the objective integrates c(x) along the path, FCL decides
+// state and motion validity, the goal is a disc around the goal position.
+// Translation only for now (θ = 0 throughout), which is exact for disc robots.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planning/collision.hpp"
+#include "planning/cost_field.hpp"
+
+namespace intent::planning {
+
+struct PlanRequest {
+  Eigen::Vector2d start{0.5, 0.5};
+  Eigen::Vector2d goal{0.5, 0.5};
+  double goal_tolerance = 0.25;  // cells
+  std::string planner = "bitstar";  // rrtstar | informedrrtstar | bitstar | prmstar | fmt
+  double time_s = 1.0;
+  /// OMPL's random seed. OMPL seeds its generator once per process: only the
+  /// first request of a process can set it; later ones report it unchanged.
+  std::uint64_t seed = 0;
+};
+
+struct PlanResult {
+  bool solved = false;                     // an exact solution (reaches the goal region) was found
+  std::vector<Eigen::Vector2d> path;       // start ... goal, cells; empty when not solved
+  double cost = 0.0;                       // path_cost of `path`
+  double first_solution_s = -1.0;          // when the first solution was reported (-1: none)
+  double seconds = 0.0;
+  std::string planner;
+  std::string message;                     // why not solved, for the user
+};
+
+/// Throws intent::Error for an unknown planner, a non-positive time, or a
+/// start/goal outside the plane. An invalid start or goal, or no solution in
+/// the time, is a result with solved = false and a message.
+PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request);
+
+/// The planner names plan_path accepts.
+const std::vector<std::string>& planner_names();
+
+}  // namespace intent::planning
