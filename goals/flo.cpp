@@ -297,7 +297,6 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   int last_warning = curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1;
 
   Progress progress("goal meta-train", config.iterations, "it", 10.0, start);
-  auto last_checkpoint = std::chrono::steady_clock::now();
   for (int t = start; t < config.iterations; ++t) {
     std::vector<worlds::ConceptFamily> active = families;
     if (config.curriculum == "ladder") {
@@ -349,15 +348,11 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
     const bool last = t + 1 == config.iterations;
     if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) run_validation(t + 1);
     char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", worlds::moving_average(curves.query_loss).back(),
+    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", recent_mean,
                   curves.query_accuracy.back(),
                   curves.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves.val_auc.back()).substr(0, 5)).c_str());
     progress.update(t + 1, status);
-    const auto now = std::chrono::steady_clock::now();
-    if (last || std::chrono::duration<double>(now - last_checkpoint).count() >= config.checkpoint_every_s) {
-      save_checkpoint(t + 1);
-      last_checkpoint = now;
-    }
+    if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
   }
   progress.finish();
 
@@ -418,9 +413,8 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
     spec.coords = m.at("coords").get<bool>();
     file.metadata.at("adaptation").at("test_steps").get<int>();
     file.metadata.at("adaptation").at("head_only").get<bool>();
-    const GoalNet shape(spec, 0);
     std::vector<Tensor> params, alphas;
-    for (const std::string& name : shape.parameter_names()) {
+    for (const std::string& name : GoalNet::parameter_names(spec)) {
       params.push_back(read_tensor(file.archive, "param." + name, path).to(torch::kFloat32).set_requires_grad(true));
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }

@@ -71,9 +71,9 @@ GoalNet::GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params) : s
       throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");
 }
 
-std::vector<std::string> GoalNet::parameter_names() const {
+std::vector<std::string> GoalNet::parameter_names(const GoalNetSpec& spec) {
   std::vector<std::string> names;
-  for (const ParamShape& p : shapes_of(spec_)) names.push_back(p.name);
+  for (const ParamShape& p : shapes_of(spec)) names.push_back(p.name);
   return names;
 }
 

@@ -39,7 +39,9 @@ class GoalNet {
   const GoalNetSpec& spec() const { return spec_; }
   std::vector<torch::Tensor>& parameters() { return params_; }
   const std::vector<torch::Tensor>& parameters() const { return params_; }
-  std::vector<std::string> parameter_names() const;
+  std::vector<std::string> parameter_names() const { return parameter_names(spec_); }
+  /// The tensors' names, in order, for a net of `spec`.
+  static std::vector<std::string> parameter_names(const GoalNetSpec& spec);
   /// Index of the first parameter of the fully connected head (for head-only adaptation).
   std::size_t head_begin() const;
   std::int64_t parameter_count() const;

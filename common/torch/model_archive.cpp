@@ -124,7 +124,10 @@ CheckpointHeader restore_training_state(const std::string& path, const std::stri
 }
 
 TrainingRun::TrainingRun(std::string checkpoint, const nlohmann::json& config, TrainingState state)
-    : checkpoint_(std::move(checkpoint)), state_(std::move(state)), began_(std::chrono::steady_clock::now()) {
+    : checkpoint_(std::move(checkpoint)),
+      state_(std::move(state)),
+      began_(std::chrono::steady_clock::now()),
+      last_save_(began_) {
   nlohmann::json resumable = config;
   resumable.erase("iterations");
   config_ = resumable.dump();
@@ -143,7 +146,14 @@ double TrainingRun::elapsed() const {
   return seconds_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - began_).count();
 }
 
-void TrainingRun::save(int iteration) const { save_training_state(checkpoint_, config_, iteration, elapsed(), state_); }
+void TrainingRun::save(int iteration) {
+  save_training_state(checkpoint_, config_, iteration, elapsed(), state_);
+  last_save_ = std::chrono::steady_clock::now();
+}
+
+bool TrainingRun::checkpoint_due(double every_s, bool force) const {
+  return force || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_save_).count() >= every_s;
+}
 
 namespace {
 std::string state_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }

@@ -83,7 +83,10 @@ class TrainingRun {
   /// Seconds of training so far, earlier processes included.
   double elapsed() const;
   /// Checkpoints the state after `iteration` iterations.
-  void save(int iteration) const;
+  void save(int iteration);
+  /// Whether a checkpoint is due: `every_s` seconds since the last save (or
+  /// since this process began), or `force`.
+  bool checkpoint_due(double every_s, bool force) const;
 
  private:
   std::string checkpoint_;
@@ -92,6 +95,7 @@ class TrainingRun {
   int start_ = 0;
   double seconds_before_ = 0.0;
   std::chrono::steady_clock::time_point began_;
+  std::chrono::steady_clock::time_point last_save_;
 };
 
 /// Adam's moments per trained tensor, saved by position: LibTorch keys its

@@ -265,7 +265,6 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   };
 
   Progress progress("meta-train", config.iterations, "it", 10.0, start);
-  auto last_checkpoint = std::chrono::steady_clock::now();
   for (int t = start; t < config.iterations; ++t) {
     if (config.cosine_decay) {
       const double lr = config.outer_lr * (0.1 + 0.45 * (1.0 + std::cos(M_PI * t / config.iterations)));
@@ -324,11 +323,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     std::snprintf(status, sizeof status, "loss %.3f%s", curves.meta_loss.back(),
                   curves.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves.val_evd.back()).substr(0, 6)).c_str());
     progress.update(t + 1, status);
-    const auto now = std::chrono::steady_clock::now();
-    if (last || std::chrono::duration<double>(now - last_checkpoint).count() >= config.checkpoint_every_s) {
-      save_checkpoint(t + 1);
-      last_checkpoint = now;
-    }
+    if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
   }
   progress.finish();
 
