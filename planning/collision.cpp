@@ -94,23 +94,36 @@ bool CollisionWorld::valid(const Pose& q) const {
   return true;
 }
 
-double CollisionWorld::distance(const Pose& q, Eigen::Vector2d* gradient) const {
+int CollisionWorld::obstacle_count() const { return static_cast<int>(impl_->obstacles.size()); }
+
+double CollisionWorld::distance_to(int k, const Pose& q, Eigen::Vector2d* gradient) const {
   const fcl::CollisionObjectd robot(impl_->robot, planar(q.x, q.y, q.theta));
-  fcl::DistanceRequestd request(true, true);  // nearest points, signed distance (exact for primitives)
+  // Nearest points and signed distance; a GJK tolerance far below FCL's 1e-6
+  // default so that the normal taken from the nearest points is a gradient
+  // accurate enough for Ipopt and for finite-difference checks.
+  fcl::DistanceRequestd request(true, true, 0.0, 0.0, 1e-10, fcl::GST_LIBCCD);
+  fcl::DistanceResultd result;
+  fcl::distance(&robot, impl_->obstacles.at(k).get(), request, result);
+  if (gradient) {
+    // From the obstacle's nearest point to the robot's; reversed when penetrating.
+    const Eigen::Vector3d d = result.nearest_points[0] - result.nearest_points[1];
+    const Eigen::Vector2d planar_d(d.x(), d.y());
+    *gradient = planar_d.norm() > 1e-12 ? Eigen::Vector2d(planar_d.normalized() * (result.min_distance < 0 ? -1.0 : 1.0))
+                                        : Eigen::Vector2d::Zero();
+  }
+  return result.min_distance;
+}
+
+double CollisionWorld::distance(const Pose& q, Eigen::Vector2d* gradient) const {
   double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
-  for (const auto& o : impl_->obstacles) {
-    fcl::DistanceResultd result;
-    fcl::distance(&robot, o.get(), request, result);
-    if (result.min_distance < best) {
-      best = result.min_distance;
-      // From the obstacle's nearest point to the robot's; reversed when penetrating.
-      const Eigen::Vector3d d = result.nearest_points[0] - result.nearest_points[1];
-      const Eigen::Vector2d planar_d(d.x(), d.y());
-      normal = planar_d.norm() > 1e-12 ? Eigen::Vector2d(planar_d.normalized() * (best < 0 ? -1.0 : 1.0)) : Eigen::Vector2d::Zero();
+  for (int k = 0; k < obstacle_count(); ++k) {
+    Eigen::Vector2d g;
+    const double d = distance_to(k, q, gradient ? &g : nullptr);
+    if (d < best) {
+      best = d;
+      if (gradient) *gradient = g;
     }
   }
-  if (gradient) *gradient = normal;
   return best;
 }
 

@@ -39,6 +39,12 @@ class CollisionWorld {
   /// penetration depth), and when not null its gradient in (x, y): the unit
   /// normal from the obstacle's nearest point to the robot's.
   double distance(const Pose& q, Eigen::Vector2d* gradient = nullptr) const;
+  /// The obstacles (the scene's solids, then the 4 borders) and the signed
+  /// distance from the robot at `q` to obstacle `k` in [0, obstacle_count()),
+  /// with its (x, y) gradient as above: C¹ in the translation away from
+  /// contact, unlike the minimum over all obstacles.
+  int obstacle_count() const;
+  double distance_to(int k, const Pose& q, Eigen::Vector2d* gradient = nullptr) const;
   /// True when every pose on the straight segment a → b, checked at most
   /// `step` apart (θ interpolated the short way), is valid.
   bool motion_valid(const Pose& a, const Pose& b, double step = 0.05) const;

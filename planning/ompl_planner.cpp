@@ -86,7 +86,7 @@ class FclMotionValidator : public ob::MotionValidator {
 ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "rrtstar") return std::make_shared<og::RRTstar>(si);
   if (name == "informedrrtstar") return std::make_shared<og::InformedRRTstar>(si);
-  if (name == "bitstar") return std::make_shared<og::BITstar>(si);
+  if (name == "bitstar") return std::make_shared<og::BITstar>(si, "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
   if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
   if (name == "fmt") {
     // FMT* samples a fixed batch, then extends; a radius above the default
