@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
-#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/objectives/StateCostIntegralObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
@@ -19,56 +21,109 @@
 
 #include "common/error.hpp"
 #include "planning/fine_grid.hpp"
+#include "planning/refine.hpp"
 
 namespace intent::planning {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace {
 
-Eigen::Vector2d point(const ob::State* s) {
+// States are (x, y) for a disc robot (rotation changes nothing) and SE(2)
+// poses for a box; `se2` says which.
+Pose pose(const ob::State* s, bool se2) {
+  if (se2) {
+    const auto* q = s->as<ob::SE2StateSpace::StateType>();
+    return {q->getX(), q->getY(), q->getYaw()};
+  }
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-  return {v->values[0], v->values[1]};
+  return {v->values[0], v->values[1], 0.0};
 }
 
-// The integral of c along a motion (trapezoid rule at the validity resolution),
-// with ε · length as the admissible heuristic: c >= ε everywhere.
+// A disc of `tolerance` around the goal position, any heading; sampleable, as
+// BIT* and the informed samplers require.
+class PositionGoal : public ob::GoalSampleableRegion {
+ public:
+  PositionGoal(const ob::SpaceInformationPtr& si, const Eigen::Vector2d& goal, double tolerance, bool se2)
+      : ob::GoalSampleableRegion(si), goal_(goal), se2_(se2) {
+    setThreshold(tolerance);
+  }
+  double distanceGoal(const ob::State* s) const override {
+    const Pose q = pose(s, se2_);
+    return std::hypot(q.x - goal_.x(), q.y - goal_.y());
+  }
+  // Uniform over the disc and the headings; invalid samples are the planner's to reject.
+  void sampleGoal(ob::State* s) const override {
+    const double r = getThreshold() * std::sqrt(rng_.uniform01()), a = rng_.uniformReal(-M_PI, M_PI);
+    const double x = goal_.x() + r * std::cos(a), y = goal_.y() + r * std::sin(a);
+    if (se2_) {
+      auto* q = s->as<ob::SE2StateSpace::StateType>();
+      q->setXY(x, y), q->setYaw(rng_.uniformReal(-M_PI, M_PI));
+    } else {
+      auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+      v->values[0] = x, v->values[1] = y;
+    }
+    si_->enforceBounds(s);
+  }
+  // BIT* and PRM* add every goal sample up to this count to their graphs.
+  unsigned int maxSampleCount() const override { return 32; }
+
+ private:
+  Eigen::Vector2d goal_;
+  bool se2_;
+  mutable ompl::RNG rng_;
+};
+
+// The integral of c along a motion: path_cost's trapezoid rule over the
+// translation, plus ε/10 per radian turned (SE(2)) so that no motion is free
+// (OMPL's heuristics and pruning need strictly positive costs). ε · distance
+// is the admissible heuristic: c >= ε everywhere.
 class CostFieldObjective : public ob::StateCostIntegralObjective {
  public:
-  CostFieldObjective(const ob::SpaceInformationPtr& si, const CostField& field)
-      : ob::StateCostIntegralObjective(si, true), field_(field) {
+  CostFieldObjective(const ob::SpaceInformationPtr& si, const CostField& field, bool se2)
+      : ob::StateCostIntegralObjective(si, true), field_(field), se2_(se2) {
     const double epsilon = field.epsilon();
     setCostToGoHeuristic([epsilon](const ob::State* s, const ob::Goal* goal) {
-      return ob::Cost(epsilon * goal->as<ob::GoalRegion>()->distanceGoal(s));
+      const auto* region = goal->as<ob::GoalRegion>();
+      return ob::Cost(epsilon * std::max(0.0, region->distanceGoal(s) - region->getThreshold()));
     });
   }
   ob::Cost stateCost(const ob::State* s) const override {
-    const Eigen::Vector2d p = point(s);
-    return ob::Cost(field_.cost(p.x(), p.y()));
+    const Pose q = pose(s, se2_);
+    return ob::Cost(field_.cost(q.x, q.y));
+  }
+  ob::Cost motionCost(const ob::State* a, const ob::State* b) const override {
+    const Pose p = pose(a, se2_), q = pose(b, se2_);
+    const double turn = std::abs(std::remainder(q.theta - p.theta, 2 * M_PI));
+    return ob::Cost(path_cost(field_, {{p.x, p.y}, {q.x, q.y}}) + 0.1 * field_.epsilon() * turn);
   }
   ob::Cost motionCostHeuristic(const ob::State* a, const ob::State* b) const override {
-    return ob::Cost(field_.epsilon() * si_->distance(a, b));
+    const Pose p = pose(a, se2_), q = pose(b, se2_);
+    return ob::Cost(field_.epsilon() * std::hypot(q.x - p.x, q.y - p.y));
   }
 
  private:
   const CostField& field_;
+  bool se2_;
 };
 
 // FCL decides motions too, with poses at most 1/50 cell apart.
 class FclMotionValidator : public ob::MotionValidator {
  public:
-  FclMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld& world) : ob::MotionValidator(si), world_(world) {}
+  FclMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld& world, bool se2)
+      : ob::MotionValidator(si), world_(world), se2_(se2) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    const Eigen::Vector2d p = point(a), q = point(b);
-    const bool ok = world_.motion_valid({p.x(), p.y(), 0}, {q.x(), q.y(), 0}, 0.02);
+    const bool ok = world_.motion_valid(pose(a, se2_), pose(b, se2_), kStep);
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
   bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
-    const Eigen::Vector2d p = point(a), q = point(b);
-    const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / 0.02)));
+    const Pose p = pose(a, se2_), q = pose(b, se2_);
+    const double turn = std::remainder(q.theta - p.theta, 2 * M_PI);
+    const double extent = std::max(std::hypot(q.x - p.x, q.y - p.y), std::abs(turn) * 0.5);
+    const int n = std::max(1, static_cast<int>(std::ceil(extent / kStep)));
     for (int k = 1; k <= n; ++k) {
-      const Eigen::Vector2d r = p + (q - p) * (static_cast<double>(k) / n);
-      if (!world_.valid({r.x(), r.y(), 0})) {
+      const double t = static_cast<double>(k) / n;
+      if (!world_.valid({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.theta + t * turn})) {
         last_valid.second = static_cast<double>(k - 1) / n;
         if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
         ++invalid_;
@@ -80,7 +135,9 @@ class FclMotionValidator : public ob::MotionValidator {
   }
 
  private:
+  static constexpr double kStep = 0.02;
   const CollisionWorld& world_;
+  bool se2_;
 };
 
 ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -126,25 +183,43 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   result.planner = request.planner;
   if (std::find(planner_names().begin(), planner_names().end(), request.planner) == planner_names().end())
     make_planner(request.planner, nullptr);  // throws, naming the known planners
-  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-  space->setBounds(0.0, n);
+  const bool se2 = world.robot().shape == Footprint::Shape::Box;
+  ob::StateSpacePtr space;
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0.0), bounds.setHigh(n);
+  if (se2) {
+    auto plane = std::make_shared<ob::SE2StateSpace>();
+    plane->setBounds(bounds);
+    space = plane;
+  } else {
+    auto plane = std::make_shared<ob::RealVectorStateSpace>(2);
+    plane->setBounds(bounds);
+    space = plane;
+  }
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&world](const ob::State* s) {
-    const Eigen::Vector2d p = point(s);
-    return world.valid({p.x(), p.y(), 0});
-  });
-  si->setMotionValidator(std::make_shared<FclMotionValidator>(si, world));
-  si->setStateValidityCheckingResolution(0.02 / si->getMaximumExtent());  // for the objective's interpolation
+  si->setStateValidityChecker([&world, se2](const ob::State* s) { return world.valid(pose(s, se2)); });
+  si->setMotionValidator(std::make_shared<FclMotionValidator>(si, world, se2));
+  si->setStateValidityCheckingResolution(0.02 / si->getMaximumExtent());
   si->setup();
 
-  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
-  start[0] = request.start.x(), start[1] = request.start.y();
-  goal[0] = request.goal.x(), goal[1] = request.goal.y();
-  if (!si->isValid(start.get())) return result.message = "the start is inside an obstacle", result;
-  if (!si->isValid(goal.get())) return result.message = "the goal is inside an obstacle", result;
+  // The start's heading: 0, or for a box the first of 8 headings that fits.
+  ob::ScopedState<> start(space);
+  Pose start_pose{request.start.x(), request.start.y(), 0.0};
+  for (int k = 0; se2 && k < 8 && !world.valid(start_pose); ++k) start_pose.theta = k * M_PI / 8;
+  if (se2) {
+    auto* q = start->as<ob::SE2StateSpace::StateType>();
+    q->setXY(start_pose.x, start_pose.y), q->setYaw(start_pose.theta);
+  } else {
+    start[0] = start_pose.x, start[1] = start_pose.y;
+  }
+  if (!world.valid(start_pose)) return result.message = "the start is inside an obstacle", result;
+  bool goal_fits = false;
+  for (int k = 0; k < (se2 ? 8 : 1) && !goal_fits; ++k) goal_fits = world.valid({request.goal.x(), request.goal.y(), k * M_PI / 8});
+  if (!goal_fits) return result.message = "the goal is inside an obstacle", result;
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(start, goal, request.goal_tolerance);
-  auto objective = std::make_shared<CostFieldObjective>(si, field);
+  pdef->addStartState(start);
+  pdef->setGoal(std::make_shared<PositionGoal>(si, request.goal, request.goal_tolerance, se2));
+  auto objective = std::make_shared<CostFieldObjective>(si, field, se2);
   pdef->setOptimizationObjective(objective);
   const auto t0 = std::chrono::steady_clock::now();
   pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
@@ -164,15 +239,16 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   // Simplify by the objective, not by length (OMPL 1.5.2's SimpleSetup would use length); keep the cheaper.
   og::PathGeometric simplified(*path);
   og::PathSimplifier(si, pdef->getGoal(), objective).shortcutPath(simplified);
-  auto points = [](const og::PathGeometric& p) {
-    std::vector<Eigen::Vector2d> out;
-    for (std::size_t k = 0; k < p.getStateCount(); ++k) out.push_back(point(p.getState(k)));
+  auto poses = [se2](const og::PathGeometric& p) {
+    std::vector<Pose> out;
+    for (std::size_t k = 0; k < p.getStateCount(); ++k) out.push_back(pose(p.getState(k), se2));
     return out;
   };
-  result.path = points(*path);
-  const std::vector<Eigen::Vector2d> shorter = points(simplified);
-  result.cost = path_cost(field, result.path);
-  if (simplified.check() && path_cost(field, shorter) < result.cost) result.path = shorter, result.cost = path_cost(field, shorter);
+  result.path = poses(*path);
+  result.cost = path_cost(field, positions(result.path));
+  const std::vector<Pose> shorter = poses(simplified);
+  const double shorter_cost = path_cost(field, positions(shorter));
+  if (simplified.check() && shorter_cost < result.cost) result.path = shorter, result.cost = shorter_cost;
   result.solved = true;
   return result;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Asymptotically optimal sampling-based planning (DESIGN §7) with OMPL over
 // the cost field: the objective integrates c(x) along the path, FCL decides
-// state and motion validity, the goal is a disc around the goal position.
-// Translation only for now (θ = 0 throughout), which is exact for disc robots.
+// state and motion validity, the goal is a disc around the goal position (any
+// heading). A disc robot plans over R² (its heading changes nothing), a box
+// robot over SE(2).
 
 #include <cstdint>
 #include <string>
@@ -28,17 +29,18 @@ struct PlanRequest {
 
 struct PlanResult {
   bool solved = false;                     // an exact solution (reaches the goal region) was found
-  std::vector<Eigen::Vector2d> path;       // start ... goal, cells; empty when not solved
-  double cost = 0.0;                       // path_cost of `path`
+  std::vector<Pose> path;                  // start ... goal, cells and radians (θ = 0 for a disc); empty when not solved
+  double cost = 0.0;                       // path_cost of the path's positions
   double first_solution_s = -1.0;          // when the first solution was reported (-1: none)
   double seconds = 0.0;
   std::string planner;
   std::string message;                     // why not solved, for the user
 };
 
+/// A box robot starts at the first heading in {0, π/8, ..., 7π/8} that fits.
 /// Throws intent::Error for an unknown planner, a non-positive time, or a
-/// start/goal outside the plane. An invalid start or goal, or no solution in
-/// the time, is a result with solved = false and a message.
+/// start/goal outside the plane. A start or goal where the robot cannot fit,
+/// or no solution in the time, is a result with solved = false and a message.
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request);
 
 /// The planner names plan_path accepts.

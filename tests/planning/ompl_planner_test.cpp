@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "planning/fine_grid.hpp"
 #include "planning/ompl_planner.hpp"
+#include "planning/refine.hpp"
 
 namespace intent::planning {
 namespace {
@@ -35,14 +36,42 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
     const PlanResult r = plan_path(field, world, request);
     EXPECT_TRUE(r.solved) << name << ": " << r.message;
     if (!r.solved) continue;
-    EXPECT_NEAR((r.path.front() - start).norm(), 0.0, 1e-9) << name;
-    EXPECT_LE((r.path.back() - goal).norm(), 0.1 + 1e-9) << name;
-    for (std::size_t k = 1; k < r.path.size(); ++k)  // dense FCL check at 1/20 cell
-      EXPECT_TRUE(world.motion_valid({r.path[k - 1].x(), r.path[k - 1].y(), 0}, {r.path[k].x(), r.path[k].y(), 0}, 0.05)) << name;
-    EXPECT_NEAR(r.cost, path_cost(field, r.path), 1e-9) << name;
+    const std::vector<Eigen::Vector2d> points = positions(r.path);
+    EXPECT_NEAR((points.front() - start).norm(), 0.0, 1e-9) << name;
+    EXPECT_LE((points.back() - goal).norm(), 0.1 + 1e-9) << name;
+    EXPECT_TRUE(path_valid(world, r.path, 0.05)) << name;  // dense FCL check at 1/20 cell
+    EXPECT_NEAR(r.cost, path_cost(field, points), 1e-9) << name;
     EXPECT_LT(r.cost, 1.5 * optimum.cost) << name << " cost " << r.cost << " vs optimum " << optimum.cost;
     EXPECT_GE(r.first_solution_s, 0.0) << name;
   }
+}
+
+TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
+  // A wall across the plane with a 0.7-cell gap: a 1.2 × 0.3 box passes it only
+  // turned lengthwise, so the path must rotate (SE(2) planning).
+  worlds::GridScene scene;
+  scene.size = 8;
+  for (double y : {1.825, 6.175}) {
+    worlds::Solid wall;
+    wall.x = 4, wall.y = y, wall.width = 0.4, wall.height = 3.65;
+    scene.solids.push_back(wall);
+  }
+  const CostField field(Eigen::VectorXd::Zero(64), 8, 8);
+  const CollisionWorld world(scene, Footprint::parse("box:1.2x0.3"));
+  ASSERT_FALSE(world.valid({4, 4, M_PI / 2}));  // the gap is narrower than the box is long...
+  ASSERT_TRUE(world.valid({4, 4, 0}));          // ...but wider than it is thick
+  PlanRequest request;
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = 1.0, request.planner = "bitstar";
+  PlanResult r = plan_path(field, world, request);
+  ASSERT_TRUE(r.solved) << r.message;
+  EXPECT_TRUE(path_valid(world, r.path, 0.05));
+  // Starting across the gap's axis the box has to turn on the way.
+  request.start = {1.5, 2.0}, request.goal = {6.5, 6.0};
+  r = plan_path(field, world, request);
+  ASSERT_TRUE(r.solved) << r.message;
+  EXPECT_TRUE(path_valid(world, r.path, 0.05));
+  const CollisionWorld disc_world(scene, Footprint::parse("disc:0.6"));  // a disc as wide as the box is long cannot pass
+  EXPECT_FALSE(plan_path(field, disc_world, request).solved);
 }
 
 TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
