@@ -12,5 +12,6 @@ add_executable(intent
   verb_eval.cpp
   verb_goal.cpp
   verb_goal_eval.cpp
+  verb_plan.cpp
   verb_bench.cpp)
 target_link_libraries(intent PRIVATE intent_planning intent_goals intent_mandril intent_irl intent_worlds CLI11::CLI11)

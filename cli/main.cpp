@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   intent::cli::add_meta_train_verb(app, command_line);
   intent::cli::add_eval_verb(app);
   intent::cli::add_goal_verb(app, command_line);
+  intent::cli::add_plan_verb(app);
   intent::cli::add_bench_verb(app);
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
 
@@ -56,5 +57,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "intent: internal error: %s\n", e.what());
     return 1;
   }
-  return 0;
+  return intent::cli::exit_status();
 }

@@ -7,6 +7,7 @@
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "worlds/grid_world.hpp"
+#include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
 #include "worlds/sprite_tasks.hpp"
@@ -18,7 +19,8 @@ void add_world_verb(CLI::App& app) {
   struct Args {
     std::string family = "grid";
     std::string split = "train";
-    std::string rearrange;
+    std::string rearrange, from;
+    int walls = 3;
     worlds::GridWorldConfig config;
     std::string out, png;
   };
@@ -29,8 +31,12 @@ void add_world_verb(CLI::App& app) {
       "  grid:   terrain and numbered objects; features are one-hot terrain and object type.\n"
       "  sprite: the same scene model drawn with 100 sprites over textured terrain (what a reward CNN sees);\n"
       "          --split picks training sprites, unseen combinations of them, or held-out sprites.\n"
+      "  nav2d:  an existing world (--from) with --walls solid walls added, the goal kept reachable from\n"
+      "          every start cell; the scene keeps its family, the walls are for the planner (intent plan).\n"
       "With --rearrange, the same task with its objects moved and its terrain re-tiled.");
-  auto* family = verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid", "sprite"}))->capture_default_str();
+  auto* family = verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid", "sprite", "nav2d"}))->capture_default_str();
+  verb->add_option("--from", args->from, "nav2d: the world file to add walls to");
+  verb->add_option("--walls", args->walls, "nav2d: number of walls to add")->check(CLI::Range(0, 64))->capture_default_str();
   verb->add_option("--size", args->config.size, "Grid size N (N x N cells)")->capture_default_str();
   verb->add_option("--seed", args->config.seed, "Random seed: same seed, same world")->capture_default_str();
   verb->add_option("--split", args->split, "Sprite tasks: train, test-seen or test-unseen")
@@ -47,7 +53,11 @@ void add_world_verb(CLI::App& app) {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
     worlds::GridScene scene;
-    if (!args->rearrange.empty()) {
+    if (args->family == "nav2d") {
+      if (args->from.empty()) throw Error("", "--from", "--family nav2d adds walls to an existing world: give --from world.json");
+      scene = worlds::read_world(args->from);
+      worlds::add_walls(scene, args->walls, args->config.seed);
+    } else if (!args->rearrange.empty()) {
       scene = worlds::rearrange(worlds::read_world(args->rearrange), args->config.seed);
     } else if (args->family == "sprite") {
       worlds::SpriteWorldConfig config;

@@ -19,6 +19,11 @@ void add_scenes_verb(CLI::App& app);
 /// `command_line` is recorded in the prior it writes.
 void add_meta_train_verb(CLI::App& app, const std::string& command_line);
 void add_eval_verb(CLI::App& app);
+void add_plan_verb(CLI::App& app);
+
+/// The exit status main() returns after a verb that completed without an
+/// error: 0 unless the verb set an expected failure (1: no path found).
+int& exit_status();
 /// `command_line` is recorded in the goal prior that `goal meta-train` writes.
 void add_goal_verb(CLI::App& app, const std::string& command_line);
 /// `goal eval`, registered by add_goal_verb.

@@ -51,8 +51,17 @@ class PositionGoal : public ob::GoalSampleableRegion {
     const Pose q = pose(s, se2_);
     return std::hypot(q.x - goal_.x(), q.y - goal_.y());
   }
-  // Uniform over the disc and the headings; invalid samples are the planner's to reject.
+  // Uniform over the disc and the headings, redrawn (up to 100 times) until the robot fits.
   void sampleGoal(ob::State* s) const override {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      draw(s);
+      if (si_->isValid(s)) return;
+    }
+  }
+  unsigned int maxSampleCount() const override { return 32; }  // BIT* and PRM* add every goal sample to their graphs
+
+ private:
+  void draw(ob::State* s) const {
     const double r = getThreshold() * std::sqrt(rng_.uniform01()), a = rng_.uniformReal(-M_PI, M_PI);
     const double x = goal_.x() + r * std::cos(a), y = goal_.y() + r * std::sin(a);
     if (se2_) {
@@ -64,10 +73,6 @@ class PositionGoal : public ob::GoalSampleableRegion {
     }
     si_->enforceBounds(s);
   }
-  // BIT* and PRM* add every goal sample up to this count to their graphs.
-  unsigned int maxSampleCount() const override { return 32; }
-
- private:
   Eigen::Vector2d goal_;
   bool se2_;
   mutable ompl::RNG rng_;

@@ -18,7 +18,7 @@ struct RefineOptions {
   double spacing = 0.25;      // cells between the resampled waypoints (at most; at most max_waypoints of them)
   int max_waypoints = 240;    // start and goal included
   double margin = 0.05;       // cells: every interior waypoint keeps d(x_i) >= margin (doubled on each of 2 retries)
-  double max_segment = 1.5;   // × the resampled spacing: the longest segment allowed
+  double max_segment = 1.25;  // × the resampled spacing: the longest segment allowed
   double trust_radius = 1.0;  // cells each waypoint may move, per axis
   double smoothness = 0.05;   // λ of the second-difference term
   int max_iterations = 60;    // Ipopt iterations per attempt; the last iterate is still a candidate

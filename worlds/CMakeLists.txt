@@ -9,6 +9,7 @@ add_library(intent_worlds
   sprites.cpp
   sprite_tasks.cpp
   tabletop.cpp
+  nav2d.cpp
   render_grid.cpp
   png.cpp
   plot.cpp)

@@ -47,6 +47,27 @@ void draw_object(cv::Mat& img, cv::Point c, int type, int px) {
               luminance > 140 ? kInk : kWhite, 1, cv::LINE_AA);
 }
 
+std::string task_caption(const GridScene& scene) {
+  std::string caption = scene.family + (scene.split.empty() ? "" : " (" + scene.split + ")") + " " +
+                        std::to_string(scene.size) + "x" + std::to_string(scene.size) + " seed " + std::to_string(scene.seed);
+  if (!scene.task) return caption;
+  const GridTask& t = *scene.task;
+  auto name = [&](int type) { return scene.family == "sprite" ? describe_sprite(type) + " (" + std::to_string(type) + ")" : std::to_string(type); };
+  return caption + "  goal " + name(t.goal_type) + "  obstacles " + name(t.obstacle_types[0]) + ", " +
+         name(t.obstacle_types[1]) + "  prefers " + scene.terrain_names[t.preferred_terrain];
+}
+
+cv::Mat render_sprite_scene(const GridScene& scene, int px) {
+  static const SpriteRenderer renderer(10);
+  const int zoom = std::max(1, px / renderer.cell_px());
+  cv::Mat big;
+  cv::resize(renderer.render(scene), big, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
+  draw_solids(big, scene, renderer.cell_px() * zoom);  // for people only: the model's view has no solids
+  return with_caption(big, task_caption(scene));
+}
+
+}  // namespace
+
 void outline_task_cells(cv::Mat& img, const GridScene& scene, int px) {
   for (int c : goal_cells(scene)) cv::circle(img, centre(c, scene.size, px), px * 9 / 20, kGold, std::max(2, px / 16), cv::LINE_AA);
   for (int c : obstacle_cells(scene)) {
@@ -55,7 +76,6 @@ void outline_task_cells(cv::Mat& img, const GridScene& scene, int px) {
   }
 }
 
-// Appends `text` below `body`, wrapped at spaces so that no line is wider than the image.
 cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
   constexpr double kScale = 0.45;
   constexpr int kLine = 18;
@@ -78,26 +98,6 @@ cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
   return out;
 }
 
-std::string task_caption(const GridScene& scene) {
-  std::string caption = scene.family + (scene.split.empty() ? "" : " (" + scene.split + ")") + " " +
-                        std::to_string(scene.size) + "x" + std::to_string(scene.size) + " seed " + std::to_string(scene.seed);
-  if (!scene.task) return caption;
-  const GridTask& t = *scene.task;
-  auto name = [&](int type) { return scene.family == "sprite" ? describe_sprite(type) + " (" + std::to_string(type) + ")" : std::to_string(type); };
-  return caption + "  goal " + name(t.goal_type) + "  obstacles " + name(t.obstacle_types[0]) + ", " +
-         name(t.obstacle_types[1]) + "  prefers " + scene.terrain_names[t.preferred_terrain];
-}
-
-cv::Mat render_sprite_scene(const GridScene& scene, int px) {
-  static const SpriteRenderer renderer(10);
-  const int zoom = std::max(1, px / renderer.cell_px());
-  cv::Mat big;
-  cv::resize(renderer.render(scene), big, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
-  return with_caption(big, task_caption(scene));
-}
-
-}  // namespace
-
 cv::Mat render_scene(const GridScene& scene, int px) {
   if (scene.family == "sprite") return render_sprite_scene(scene, px);
   const int n = scene.size;
@@ -113,7 +113,25 @@ cv::Mat render_scene(const GridScene& scene, int px) {
   for (int c = 0; c < scene.cells(); ++c)
     if (scene.object[c] >= 0) draw_object(img, centre(c, n, px), scene.object[c], px);
   if (scene.task) outline_task_cells(img, scene, px);
+  draw_solids(img, scene, px);
   return with_caption(img, task_caption(scene));
+}
+
+void draw_solids(cv::Mat& image, const GridScene& scene, int px) {
+  const cv::Scalar charcoal(45, 45, 50);
+  for (const Solid& s : scene.solids) {
+    const cv::Point2f centre(static_cast<float>(s.x * px), static_cast<float>(s.y * px));
+    if (s.shape == Solid::Shape::Disc) {
+      cv::circle(image, centre, static_cast<int>(std::lround(s.radius * px)), charcoal, cv::FILLED, cv::LINE_AA);
+      continue;
+    }
+    const cv::RotatedRect box(centre, cv::Size2f(static_cast<float>(s.width * px), static_cast<float>(s.height * px)),
+                              static_cast<float>(s.angle * 180.0 / M_PI));
+    cv::Point2f corners[4];
+    box.points(corners);
+    std::vector<cv::Point> polygon(corners, corners + 4);
+    cv::fillConvexPoly(image, polygon, charcoal, cv::LINE_AA);
+  }
 }
 
 void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int cols) {
@@ -147,7 +165,10 @@ cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const G
   cv::Mat small, heat;
   cv::applyColorMap(level, small, cv::COLORMAP_VIRIDIS);
   cv::resize(small, heat, cv::Size(cols * px, rows * px), 0, 0, cv::INTER_NEAREST);
-  if (scene && scene->size == cols && scene->size == rows && scene->task) outline_task_cells(heat, *scene, px);
+  if (scene && scene->size == cols && scene->size == rows) {
+    if (scene->task) outline_task_cells(heat, *scene, px);
+    draw_solids(heat, *scene, px);
+  }
   if (demos) draw_trajectories(heat, *demos, cols);
 
   constexpr int kBar = 70;

@@ -1,0 +1,173 @@
+// intent plan: plan with an inferred objective. Either in a world, over the
+// cost field of a reward (inferred or true), with OMPL and Ipopt; or in a
+// tabletop scene, moving one object to where a goal classifier says success is.
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+#include "goals/flo.hpp"
+#include "planning/goal_search.hpp"
+#include "planning/path_io.hpp"
+#include "planning/render_plan.hpp"
+#include "worlds/png.hpp"
+#include "worlds/render_grid.hpp"
+#include "worlds/reward_io.hpp"
+#include "worlds/world_io.hpp"
+
+namespace intent::cli {
+namespace {
+
+Eigen::Vector2d parse_point(const std::string& text, const std::string& option) {
+  std::istringstream in(text);
+  double x = 0, y = 0;
+  char comma = 0;
+  if (!(in >> x >> comma >> y) || comma != ',' || !in.eof() || !std::isfinite(x) || !std::isfinite(y))
+    throw Error("", option, "expected x,y (cells), got '" + text + "'");
+  return {x, y};
+}
+
+std::string format_cost(double c) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", c);
+  return text;
+}
+
+// What both modes report: the path file, the picture, one summary line, and exit 1 when no path was found.
+void finish(const planning::WorldPlan& plan, const std::string& robot, double tolerance, nlohmann::json extra,
+            const std::string& out, const std::string& png, const cv::Mat& picture) {
+  nlohmann::json document = planning::path_to_json(plan, robot, tolerance);
+  for (auto& [key, value] : extra.items()) document[key] = value;
+  planning::write_path(out, document);
+  if (!png.empty()) worlds::write_png(png, picture);
+  if (!plan.plan.solved) {
+    std::fprintf(stderr, "intent: no path: %s\n", plan.plan.message.c_str());
+    exit_status() = 1;
+    return;
+  }
+  std::string line = plan.plan.planner + ": cost " + format_cost(plan.plan.cost);
+  if (plan.refined) line += plan.refined->refined ? ", refined " + format_cost(plan.refined->cost) : ", not refined (" + plan.refined->message + ")";
+  std::printf("%s, %zu waypoints\n", line.c_str(), plan.path().size());
+}
+
+}  // namespace
+
+int& exit_status() {
+  static int status = 0;
+  return status;
+}
+
+void add_plan_verb(CLI::App& app) {
+  struct Args {
+    std::string world, reward, scene, goal_model, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
+    std::string start, goal, out, png;
+    bool true_reward = false;
+    double time_s = 1.0, tolerance = 0.25;
+    std::uint64_t seed = 0;
+    int movable = 0, movable_type = -1;
+    planning::GoalSearchOptions search;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = app.add_subcommand(
+      "plan",
+      "Plan with an inferred objective.\n"
+      "  --world w.json (--reward r.json | --true-reward): a path for the robot from --start to the goal (the\n"
+      "    highest-reward cell unless --goal), minimising the integral of c(x) = softplus(r_max - r(x)) + eps over the\n"
+      "    bicubic interpolation of the per-cell reward, touching no solid of the world; OMPL, then Ipopt refinement.\n"
+      "  --scene s.json --goal-model goal.pt: moves one object of a tabletop scene to where the goal classifier\n"
+      "    (intent goal learn) scores success highest (cross-entropy method over its position), along a path\n"
+      "    that touches no other object.\n"
+      "Writes an intent.path file and, with --png, a picture. Exit 1 when no path is found (the file says why).");
+  auto* world = verb->add_option("--world", args->world, "World file (intent.world), e.g. from intent world --family nav2d");
+  auto* reward = verb->add_option("--reward", args->reward, "Reward to plan with (intent.reward), e.g. from intent infer");
+  auto* true_reward = verb->add_flag("--true-reward", args->true_reward, "Plan with the world's true reward");
+  auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
+  auto* goal_model = verb->add_option("--goal-model", args->goal_model, "Adapted goal classifier (from intent goal learn)");
+  world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world), goal_model->needs(scene);
+  verb->add_option("--planner", args->planner, "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
+      ->capture_default_str();
+  verb->add_option("--time", args->time_s, "Planning time budget, seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  verb->add_option("--refine", args->refine, "Trajectory refinement")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
+  verb->add_option("--robot", args->robot, "World robot footprint: disc:R or box:WxH (cells; a box plans in SE(2))")->capture_default_str();
+  verb->add_option("--start", args->start, "World start x,y in cells (default: the start cell farthest from the goal)");
+  verb->add_option("--goal", args->goal, "World goal x,y in cells (default: the centre of the highest-reward cell)");
+  verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->check(CLI::PositiveNumber)->capture_default_str();
+  auto* movable = verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
+  verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")->excludes(movable);
+  verb->add_option("--population", args->search.population, "Scene: CEM candidates per iteration")->check(CLI::Range(2, 4096))->capture_default_str();
+  verb->add_option("--elites", args->search.elites, "Scene: CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
+  verb->add_option("--iterations", args->search.iterations, "Scene: CEM iterations")->check(CLI::Range(1, 1000))->capture_default_str();
+  verb->add_option("--seed", args->seed, "Random seed (OMPL, the grid-soft rollout, CEM)")->capture_default_str();
+  verb->add_option("--out", args->out, "Output path file (intent.path)")->required();
+  verb->add_option("--png", args->png, "Also write a picture of the plan");
+  verb->callback([args] {
+    check_output_path(args->out, "--out");
+    check_output_path(args->png, "--png");
+    if (args->world.empty() == args->scene.empty()) throw Error("", "--world", "give --world (with --reward or --true-reward) or --scene (with --goal-model)");
+    if (!args->world.empty()) {
+      if (args->reward.empty() && !args->true_reward) throw Error("", "--reward", "give --reward r.json or --true-reward");
+      const worlds::GridScene scene = worlds::read_world(args->world);
+      Eigen::VectorXd values;
+      if (args->true_reward) {
+        if (!scene.task) throw Error(args->world, "task", "--true-reward needs a world with a task");
+        values = worlds::true_reward(scene);
+      } else {
+        const worlds::RewardFile file = worlds::read_reward(args->reward);
+        if (file.values.size() != scene.cells())
+          throw Error(args->reward, "n_states", "the reward has " + std::to_string(file.values.size()) + " states, the " +
+                                                    std::to_string(scene.size) + "x" + std::to_string(scene.size) + " world " +
+                                                    std::to_string(scene.cells()));
+        values = file.values;
+      }
+      planning::WorldPlanOptions options;
+      options.planner = args->planner, options.time_s = args->time_s, options.seed = args->seed;
+      options.goal_tolerance = args->tolerance, options.refine = args->refine == "ipopt";
+      options.robot = planning::Footprint::parse(args->robot);
+      if (!args->start.empty()) options.start = parse_point(args->start, "--start");
+      if (!args->goal.empty()) options.goal = parse_point(args->goal, "--goal");
+      const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
+      const planning::CostField field(values, scene.size, scene.size);
+      const std::string title = std::string(plan.plan.solved ? "" : "NO PATH: " + plan.plan.message + "  ") + plan.plan.planner +
+                                "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
+                                "  white: planner, orange: refined";
+      nlohmann::json extra = {{"world", args->world}, {"reward", args->true_reward ? "true" : args->reward}};
+      finish(plan, args->robot, args->tolerance, extra, args->out, args->png,
+             args->png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
+      return;
+    }
+    if (args->goal_model.empty()) throw Error("", "--goal-model", "--scene needs a goal classifier (--goal-model goal.pt)");
+    const nlohmann::json document = read_json_file(args->scene);
+    const worlds::TabletopScene table = worlds::scene_from_json(document, args->scene);
+    int index = args->movable;
+    if (args->movable_type >= 0) {
+      index = -1;
+      for (int k = 0; k < static_cast<int>(table.objects.size()) && index < 0; ++k)
+        if (table.objects[k].type == args->movable_type) index = k;
+      if (index < 0) throw Error(args->scene, "objects", "no object of type " + std::to_string(args->movable_type) + " (--movable-type)");
+    }
+    const goals::GoalClassifier classifier = goals::GoalClassifier::load(args->goal_model);
+    args->search.seed = args->seed, args->search.planner = args->planner, args->search.time_s = args->time_s;
+    args->search.refine = args->refine == "ipopt";
+    const planning::GoalSearchResult found = planning::search_goal(
+        table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, args->search);
+    nlohmann::json extra = {{"scene", args->scene},
+                            {"goal_model", args->goal_model},
+                            {"movable", index},
+                            {"goal_score", found.score},
+                            {"candidates_scored", found.candidates_scored},
+                            {"units", "tabletop px / 8"},
+                            {"goal_scene", worlds::scene_to_json(found.goal_scene)}};
+    const cv::Mat picture = args->png.empty() ? cv::Mat() : planning::render_goal_search(table, found);
+    std::printf("goal p(success) %.3f after %d candidates\n", found.score, found.candidates_scored);
+    finish(found.plan, "disc:" + format_cost(worlds::kObjectRadius / planning::kTablePxPerUnit), 0.05, extra, args->out,
+           args->png, picture);
+  });
+}
+
+}  // namespace intent::cli

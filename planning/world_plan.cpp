@@ -1,0 +1,131 @@
+#include "planning/world_plan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "irl/experts.hpp"
+#include "planning/fine_grid.hpp"
+
+namespace intent::planning {
+namespace {
+
+Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
+
+int cell_of(const Eigen::Vector2d& p, int size) {
+  const int col = std::clamp(static_cast<int>(std::floor(p.x())), 0, size - 1);
+  const int row = std::clamp(static_cast<int>(std::floor(p.y())), 0, size - 1);
+  return row * size + col;
+}
+
+// A rollout of the grid policy from the start's cell, as a path through cell
+// centres (from the start itself), stopping once it reaches the goal's cell.
+PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const CollisionWorld& world,
+                        const CostField& field, const WorldPlan& plan, const WorldPlanOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult result;
+  result.planner = options.planner;
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  Rng rng(options.seed);
+  const irl::ExpertKind kind = options.planner == "grid-optimal" ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
+  const worlds::Demonstrations rollout =
+      irl::sample_demonstrations(mdp, reward, kind, 1, {cell_of(plan.start, scene.size)}, rng);
+  const int goal_cell = cell_of(plan.goal, scene.size);
+  result.path.push_back({plan.start.x(), plan.start.y(), 0.0});
+  for (int s : rollout.trajectories.front().states) {
+    const Eigen::Vector2d p = s == goal_cell ? plan.goal : cell_centre(s, scene.size);
+    if (std::hypot(p.x() - result.path.back().x, p.y() - result.path.back().y) > 1e-12) result.path.push_back({p.x(), p.y(), 0.0});
+    if (s == goal_cell) break;
+  }
+  result.seconds = result.first_solution_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.cost = path_cost(field, positions(result.path));
+  const Pose& end = result.path.back();
+  if (std::hypot(end.x - plan.goal.x(), end.y - plan.goal.y()) > options.goal_tolerance)
+    result.message = "the grid policy does not reach the goal within the horizon (" + std::to_string(mdp.horizon) + " steps)";
+  else if (!path_valid(world, result.path))
+    result.message = "the grid rollout crosses a solid obstacle (the tabular MDP does not model solids); use an OMPL planner";
+  else
+    result.solved = true;
+  if (!result.solved) result.path.clear();
+  return result;
+}
+
+}  // namespace
+
+std::vector<std::string> world_planner_names() {
+  std::vector<std::string> names = planner_names();
+  names.insert(names.end(), {"grid-optimal", "grid-soft"});
+  return names;
+}
+
+Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
+  Eigen::Index best = 0;
+  reward.maxCoeff(&best);
+  return cell_centre(static_cast<int>(best), size);
+}
+
+Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWorld& world, const Eigen::Vector2d& goal) {
+  double farthest = -1;
+  Eigen::Vector2d start;
+  for (int c : worlds::start_cells(scene)) {
+    const Eigen::Vector2d p = cell_centre(c, scene.size);
+    const double d = (p - goal).norm();
+    if (d > farthest && world.valid({p.x(), p.y(), 0.0})) farthest = d, start = p;
+  }
+  if (farthest < 0) throw Error("", "--start", "the robot fits at no start cell of the world; give --start x,y");
+  return start;
+}
+
+WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const WorldPlanOptions& options) {
+  if (reward.size() != scene.cells())
+    throw Error("", "reward", "expected " + std::to_string(scene.cells()) + " cell values for the " + std::to_string(scene.size) +
+                                  "x" + std::to_string(scene.size) + " world, got " + std::to_string(reward.size()));
+  const std::vector<std::string> names = world_planner_names();
+  if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw Error("", "--planner", "expected one of " + known + ", got '" + options.planner + "'");
+  }
+  const CostField field(reward, scene.size, scene.size);
+  const CollisionWorld world(scene, options.robot);
+  WorldPlan plan;
+  plan.goal = options.goal ? *options.goal : reward_goal(reward, scene.size);
+  plan.start = options.start ? *options.start : default_start(scene, world, plan.goal);
+  for (const Eigen::Vector2d* p : {&plan.start, &plan.goal})
+    if (!(p->x() >= 0 && p->x() <= scene.size && p->y() >= 0 && p->y() <= scene.size))
+      throw Error("", p == &plan.start ? "--start" : "--goal", "outside the " + std::to_string(scene.size) + "x" +
+                                                                   std::to_string(scene.size) + " plane");
+  if (options.planner.rfind("grid-", 0) == 0) {
+    plan.plan = grid_rollout(scene, reward, world, field, plan, options);
+    return plan;
+  }
+  PlanRequest request;
+  request.start = plan.start, request.goal = plan.goal, request.goal_tolerance = options.goal_tolerance;
+  request.planner = options.planner, request.time_s = options.time_s, request.seed = options.seed;
+  plan.plan = plan_path(field, world, request);
+  if (plan.plan.solved && options.refine) plan.refined = refine_path(field, world, plan.plan.path, options.refine_options);
+  return plan;
+}
+
+std::vector<int> cells_visited(const std::vector<Pose>& path, int size) {
+  std::vector<int> cells;
+  auto visit = [&](double x, double y) {
+    const int c = cell_of({x, y}, size);
+    if (cells.empty() || cells.back() != c) cells.push_back(c);
+  };
+  if (!path.empty()) visit(path.front().x, path.front().y);
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Pose& a = path[k - 1];
+    const Pose& b = path[k];
+    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.05)));
+    for (int j = 1; j <= n; ++j) visit(a.x + (b.x - a.x) * j / n, a.y + (b.y - a.y) * j / n);
+  }
+  std::vector<int> unique;
+  for (int c : cells)
+    if (std::find(unique.begin(), unique.end(), c) == unique.end()) unique.push_back(c);
+  return unique;
+}
+
+}  // namespace intent::planning

@@ -1,0 +1,100 @@
+#include "worlds/nav2d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace intent::worlds {
+
+bool near_solid(const Solid& s, double x, double y, double inflate) {
+  const double dx = x - s.x, dy = y - s.y;
+  if (s.shape == Solid::Shape::Disc) return std::hypot(dx, dy) <= s.radius + inflate;
+  // Into the box's frame, then the distance to the box.
+  const double c = std::cos(s.angle), sn = std::sin(s.angle);
+  const double u = std::abs(c * dx + sn * dy) - s.width / 2, v = std::abs(-sn * dx + c * dy) - s.height / 2;
+  return std::hypot(std::max(u, 0.0), std::max(v, 0.0)) + std::min(std::max(u, v), 0.0) <= inflate;
+}
+
+namespace {
+
+// Whether the straight move between the centres of cells a and b keeps clear of every solid.
+bool passage_open(const GridScene& scene, int a, int b) {
+  const int n = scene.size;
+  const double ax = a % n + 0.5, ay = a / n + 0.5, bx = b % n + 0.5, by = b / n + 0.5;
+  constexpr int kSamples = 20;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double t = static_cast<double>(k) / kSamples;
+    for (const Solid& s : scene.solids)
+      if (near_solid(s, ax + t * (bx - ax), ay + t * (by - ay), kPassageClearance)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool goal_reachable_around_solids(const GridScene& scene) {
+  const int n = scene.size;
+  std::vector<char> blocked(scene.cells(), 0);
+  for (int c : obstacle_cells(scene)) blocked[c] = 1;
+  std::vector<char> reached(scene.cells(), 0);
+  std::deque<int> frontier;
+  for (int c : goal_cells(scene)) reached[c] = 1, frontier.push_back(c);
+  if (frontier.empty()) return false;
+  static constexpr int kSteps[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+  while (!frontier.empty()) {
+    const int c = frontier.front();
+    frontier.pop_front();
+    for (const auto& step : kSteps) {
+      const int r = c / n + step[0], col = c % n + step[1];
+      if (r < 0 || r >= n || col < 0 || col >= n) continue;
+      const int next = r * n + col;
+      if (blocked[next] || reached[next] || !passage_open(scene, c, next)) continue;
+      reached[next] = 1;
+      frontier.push_back(next);
+    }
+  }
+  for (int c : start_cells(scene))
+    if (!reached[c]) return false;
+  return true;
+}
+
+void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness) {
+  if (walls < 0) throw Error("", "--walls", "expected a non-negative number of walls");
+  if (!(thickness > 0 && thickness < 0.5)) throw Error("", "thickness", "expected a wall thickness in (0, 0.5) cells");
+  if (!scene.task) throw Error("", "task", "walls keep the goal reachable, so the world needs a task");
+  if (walls > 0 && !goal_reachable_around_solids(scene))
+    throw Error("", "solids", "the goal is already unreachable from some start cell");
+  const int n = scene.size;
+  if (n < 3 && walls > 0) throw Error("", "size", "walls need a grid of at least 3 x 3 cells");
+  Rng rng(seed ^ 0x3a11'5eedULL);
+  const int longest = std::max(1, n / 2);
+  constexpr int kDraws = 200;
+  for (int w = 0; w < walls; ++w) {
+    bool placed = false;
+    for (int draw = 0; draw < kDraws && !placed; ++draw) {
+      // Along an interior grid line: horizontal at y = line, x from start to start + length (or transposed).
+      const bool horizontal = rng.uniform() < 0.5;
+      const int length = 1 + static_cast<int>(rng.below(longest));
+      const int line = 1 + static_cast<int>(rng.below(n - 1));
+      const int start = static_cast<int>(rng.below(n - length + 1));
+      Solid wall;
+      wall.shape = Solid::Shape::Box;
+      const double middle = start + length / 2.0;
+      wall.x = horizontal ? middle : line;
+      wall.y = horizontal ? line : middle;
+      wall.width = horizontal ? length + thickness : thickness;
+      wall.height = horizontal ? thickness : length + thickness;
+      scene.solids.push_back(wall);
+      placed = goal_reachable_around_solids(scene);
+      if (!placed) scene.solids.pop_back();
+    }
+    if (!placed)
+      throw Error("", "--walls", "could not place wall " + std::to_string(w + 1) + " of " + std::to_string(walls) +
+                                      " in " + std::to_string(kDraws) + " draws while keeping the goal reachable; ask for fewer");
+  }
+}
+
+}  // namespace intent::worlds

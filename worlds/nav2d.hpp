@@ -1,0 +1,34 @@
+#pragma once
+// The nav2d family (DESIGN §6): a grid or sprite scene seen as a continuous
+// plane (world units = cells, x = column, y = row) with solid obstacles that a
+// robot may never touch. The reward model never sees the solids; the planner does.
+
+#include <cstdint>
+
+#include "worlds/grid_world.hpp"
+
+namespace intent::worlds {
+
+/// Robot clearance (cells) assumed when judging whether a passage is open:
+/// a disc of radius up to 0.3 fits any passage this check calls open.
+inline constexpr double kPassageClearance = 0.3;
+
+/// True when point (x, y) lies within `inflate` cells of solid `s`.
+bool near_solid(const Solid& s, double x, double y, double inflate = 0.0);
+
+/// True when every start cell (start_cells) can reach a goal cell through
+/// moves between edge-adjacent cells that enter no obstacle cell and whose
+/// centre-to-centre segment stays kPassageClearance away from every solid.
+/// False when the scene has no task or no goal cell.
+bool goal_reachable_around_solids(const GridScene& scene);
+
+/// Adds `walls` straight walls (boxes `thickness` cells thick along interior
+/// grid lines, 1 to max(1, N/2) cells long, never over a cell centre) to the
+/// scene's solids, one at a time, each drawn until the goal stays reachable
+/// (goal_reachable_around_solids). The scene keeps its family (grid or
+/// sprite: what a reward model sees); the solids are what makes it nav2d.
+/// Deterministic in `seed`. Throws intent::Error when walls < 0, the scene has no task, its
+/// goal is already unreachable, or a wall cannot be placed in 200 draws.
+void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness = 0.2);
+
+}  // namespace intent::worlds
