@@ -267,6 +267,7 @@ void add_bench_verb(CLI::App& app) {
   adapt->add_option("--goal-prior", adapt_args->goal_prior, "FLO prior")->capture_default_str();
   adapt->add_option("--images", adapt_args->images, "Images scored per timing")->check(CLI::Range(2, 1000000))->capture_default_str();
   adapt->callback([adapt_args] { run_adapt_bench(*adapt_args); });
+  add_plan_bench(*bench);
 }
 
 }  // namespace intent::cli

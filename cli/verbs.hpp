@@ -20,6 +20,8 @@ void add_scenes_verb(CLI::App& app);
 void add_meta_train_verb(CLI::App& app, const std::string& command_line);
 void add_eval_verb(CLI::App& app);
 void add_plan_verb(CLI::App& app);
+/// `bench plan`, registered by add_bench_verb.
+void add_plan_bench(CLI::App& bench);
 
 /// The exit status main() returns after a verb that completed without an
 /// error: 0 unless the verb set an expected failure (1: no path found).

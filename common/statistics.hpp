@@ -10,4 +10,8 @@ namespace intent {
 /// NaN, NaN when empty; half-width 0 for one value.
 std::pair<double, double> mean_ci(const std::vector<double>& values);
 
+/// The q-quantile (q in [0, 1]) of `values` by linear interpolation between
+/// order statistics; NaN when empty.
+double quantile(std::vector<double> values, double q);
+
 }  // namespace intent
