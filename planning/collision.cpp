@@ -15,9 +15,14 @@ namespace {
 // Planar shapes as prisms of this height around z = 0: every query is in z = 0.
 constexpr double kThickness = 1.0;
 
-std::shared_ptr<fcl::CollisionGeometryd> prism(const Footprint& f) {
-  if (f.shape == Footprint::Shape::Disc) return std::make_shared<fcl::Cylinderd>(f.radius, kThickness);
-  return std::make_shared<fcl::Boxd>(f.width, f.height, kThickness);
+// Motions are checked with the footprint grown by this much at poses close
+// enough that the grown footprints cover everything the robot sweeps between
+// them: a certificate for the continuous motion, not just for its samples.
+constexpr double kSweepMargin = 0.01;
+
+std::shared_ptr<fcl::CollisionGeometryd> prism(const Footprint& f, double grow = 0.0) {
+  if (f.shape == Footprint::Shape::Disc) return std::make_shared<fcl::Cylinderd>(f.radius + grow, kThickness);
+  return std::make_shared<fcl::Boxd>(f.width + 2 * grow, f.height + 2 * grow, kThickness);
 }
 
 fcl::Transform3d planar(double x, double y, double theta) {
@@ -56,8 +61,26 @@ Footprint Footprint::parse(const std::string& text, const std::string& option) {
 
 struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
-  std::shared_ptr<fcl::CollisionGeometryd> robot;
+  std::shared_ptr<fcl::CollisionGeometryd> robot, swept;  // the footprint, and grown by kSweepMargin
+  double circumradius = 0.0;                               // how far a footprint point is from the centre, at most
+  bool collides(const std::shared_ptr<fcl::CollisionGeometryd>& shape, const Pose& q) const;
 };
+
+bool CollisionWorld::Impl::collides(const std::shared_ptr<fcl::CollisionGeometryd>& shape, const Pose& q) const {
+  const fcl::CollisionObjectd robot_object(shape, planar(q.x, q.y, q.theta));
+  fcl::CollisionRequestd request;
+  // Only obstacles whose bounding box meets the robot's bounding square need
+  // FCL's narrow phase: a wall across the plane is far from most poses.
+  const double reach = circumradius + 0.05;
+  for (const auto& o : obstacles) {
+    const fcl::AABBd& box = o->getAABB();
+    if (q.x + reach < box.min_.x() || q.x - reach > box.max_.x() || q.y + reach < box.min_.y() || q.y - reach > box.max_.y())
+      continue;
+    fcl::CollisionResultd result;
+    if (fcl::collide(&robot_object, o.get(), request, result) > 0) return true;
+  }
+  return false;
+}
 
 CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& robot)
     : impl_(std::make_unique<Impl>()), robot_(robot), size_(scene.size) {
@@ -65,8 +88,11 @@ CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& 
       (robot.shape == Footprint::Shape::Box && !(robot.width > 0 && robot.height > 0)))
     throw Error("", "--robot", "expected a footprint of positive size");
   impl_->robot = prism(robot);
+  impl_->swept = prism(robot, kSweepMargin);
+  impl_->circumradius = robot.shape == Footprint::Shape::Disc ? robot.radius : 0.5 * std::hypot(robot.width, robot.height);
   auto add = [&](std::shared_ptr<fcl::CollisionGeometryd> shape, double x, double y, double theta) {
     impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(shape, planar(x, y, theta)));
+    impl_->obstacles.back()->computeAABB();
   };
   for (const worlds::Solid& s : scene.solids) {
     if (s.shape == worlds::Solid::Shape::Box)
@@ -84,15 +110,7 @@ CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& 
 
 CollisionWorld::~CollisionWorld() = default;
 
-bool CollisionWorld::valid(const Pose& q) const {
-  const fcl::CollisionObjectd robot(impl_->robot, planar(q.x, q.y, q.theta));
-  fcl::CollisionRequestd request;
-  for (const auto& o : impl_->obstacles) {
-    fcl::CollisionResultd result;
-    if (fcl::collide(&robot, o.get(), request, result) > 0) return false;
-  }
-  return true;
-}
+bool CollisionWorld::valid(const Pose& q) const { return !impl_->collides(impl_->robot, q); }
 
 int CollisionWorld::obstacle_count() const { return static_cast<int>(impl_->obstacles.size()); }
 
@@ -128,12 +146,18 @@ double CollisionWorld::distance(const Pose& q, Eigen::Vector2d* gradient) const 
 }
 
 bool CollisionWorld::motion_valid(const Pose& a, const Pose& b, double step) const {
+  if (!valid(a) || !valid(b)) return false;
+  // Between consecutive poses no footprint point moves more than 2 · kSweepMargin
+  // (translation plus rotation about the centre, for a box), so the grown
+  // footprints at the poses cover the swept area. `step` can only make it finer.
   const double length = std::hypot(b.x - a.x, b.y - a.y);
-  double turn = std::remainder(b.theta - a.theta, 2 * M_PI);
-  const int n = std::max(1, static_cast<int>(std::ceil(std::max(length, std::abs(turn) * 0.5) / std::max(step, 1e-6))));
+  const double turn = robot_.shape == Footprint::Shape::Disc ? 0.0 : std::remainder(b.theta - a.theta, 2 * M_PI);
+  const double travel = length + std::abs(turn) * impl_->circumradius;
+  const double spacing = std::min(std::max(step, 1e-6), 2 * kSweepMargin);
+  const int n = std::max(1, static_cast<int>(std::ceil(travel / spacing)));
   for (int k = 0; k <= n; ++k) {
     const double s = static_cast<double>(k) / n;
-    if (!valid({a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.theta + s * turn})) return false;
+    if (impl_->collides(impl_->swept, {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.theta + s * turn})) return false;
   }
   return true;
 }

@@ -45,8 +45,11 @@ class CollisionWorld {
   /// contact, unlike the minimum over all obstacles.
   int obstacle_count() const;
   double distance_to(int k, const Pose& q, Eigen::Vector2d* gradient = nullptr) const;
-  /// True when every pose on the straight segment a → b, checked at most
-  /// `step` apart (θ interpolated the short way), is valid.
+  /// True when the robot touches nothing anywhere along the straight motion
+  /// a → b (θ interpolated the short way): a and b are valid, and the footprint
+  /// grown by 0.01 cells touches nothing at poses close enough (at most `step`,
+  /// and at most 0.02 cells of travel of any footprint point, apart) that the
+  /// grown footprints cover the whole swept area. Conservative by 0.01 cells.
   bool motion_valid(const Pose& a, const Pose& b, double step = 0.05) const;
 
   const Footprint& robot() const { return robot_; }

@@ -123,20 +123,20 @@ class FclMotionValidator : public ob::MotionValidator {
   }
   bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
     const Pose p = pose(a, se2_), q = pose(b, se2_);
+    if (world_.motion_valid(p, q, kStep)) return ++valid_, true;
+    // The last valid point: the end of the longest valid prefix of kStep pieces.
     const double turn = std::remainder(q.theta - p.theta, 2 * M_PI);
-    const double extent = std::max(std::hypot(q.x - p.x, q.y - p.y), std::abs(turn) * 0.5);
-    const int n = std::max(1, static_cast<int>(std::ceil(extent / kStep)));
-    for (int k = 1; k <= n; ++k) {
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(std::hypot(q.x - p.x, q.y - p.y), std::abs(turn) * 0.5) / kStep)));
+    auto at = [&](int k) {
       const double t = static_cast<double>(k) / n;
-      if (!world_.valid({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.theta + t * turn})) {
-        last_valid.second = static_cast<double>(k - 1) / n;
-        if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
-        ++invalid_;
-        return false;
-      }
-    }
-    ++valid_;
-    return true;
+      return Pose{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.theta + t * turn};
+    };
+    int k = 0;
+    while (k < n && world_.motion_valid(at(k), at(k + 1), kStep)) ++k;
+    last_valid.second = static_cast<double>(k) / n;
+    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
+    ++invalid_;
+    return false;
   }
 
  private:
@@ -145,16 +145,28 @@ class FclMotionValidator : public ob::MotionValidator {
   bool se2_;
 };
 
-ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
-  if (name == "rrtstar") return std::make_shared<og::RRTstar>(si);
-  if (name == "informedrrtstar") return std::make_shared<og::InformedRRTstar>(si);
+ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si, double time_s) {
+  // RRT*'s default range (a fifth of the plane's extent, 2.3 cells on 8 × 8)
+  // steers into walls and rarely threads a one-cell corridor; 0.75 cells does.
+  if (name == "rrtstar") {
+    auto rrt = std::make_shared<og::RRTstar>(si);
+    rrt->setRange(0.75);
+    return rrt;
+  }
+  if (name == "informedrrtstar") {
+    auto rrt = std::make_shared<og::InformedRRTstar>(si);
+    rrt->setRange(0.75);
+    return rrt;
+  }
   if (name == "bitstar") return std::make_shared<og::BITstar>(si, "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
   if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
   if (name == "fmt") {
-    // FMT* samples a fixed batch, then extends; a radius above the default
-    // (1.1) connects a narrow passage from the first batch.
+    // FMT* plans over one batch of samples fixed in advance, so the batch is
+    // sized to what the budget can connect here (~1,000 FCL-checked samples a
+    // second); a radius above the default (1.1) connects narrow passages.
     auto fmt = std::make_shared<og::FMT>(si);
-    fmt->setNumSamples(2000);
+    const double per_second = si->getStateDimension() > 2 ? 1400.0 : 700.0;  // SE(2) needs a denser batch
+    fmt->setNumSamples(static_cast<unsigned>(std::clamp(per_second * time_s, 200.0, 20000.0)));
     fmt->setRadiusMultiplier(1.5);
     fmt->setHeuristics(true);
     return fmt;
@@ -187,7 +199,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   PlanResult result;
   result.planner = request.planner;
   if (std::find(planner_names().begin(), planner_names().end(), request.planner) == planner_names().end())
-    make_planner(request.planner, nullptr);  // throws, naming the known planners
+    make_planner(request.planner, nullptr, request.time_s);  // throws, naming the known planners
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
   ob::StateSpacePtr space;
   ob::RealVectorBounds bounds(2);
@@ -230,7 +242,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
     if (result.first_solution_s < 0) result.first_solution_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
-  ob::PlannerPtr planner = make_planner(request.planner, si);
+  ob::PlannerPtr planner = make_planner(request.planner, si, request.time_s);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerStatus status = planner->solve(request.time_s);

@@ -45,6 +45,12 @@ if [ -f "$prior" ]; then
     --png "$out/sprite-reward-b.png"
   printf 'mandril  '
   "$intent" score --world "$ex/sprite-unseen-b.json" --reward "$out/sprite-reward-b.json" | tee "$out/score-mandril.json"
+  echo "== planning with the inferred reward: B with 4 solid walls, BIT* + Ipopt ($out/plan-b.png)"
+  "$intent" world --family nav2d --from "$ex/sprite-unseen-b.json" --walls 4 --seed 2 --out "$out/nav-b.json" --png "$out/nav-b.png"
+  "$intent" plan --world "$out/nav-b.json" --reward "$out/sprite-reward-b.json" --planner bitstar --time 1 --refine ipopt \
+    --out "$out/plan-b.json" --png "$out/plan-b.png"
+  echo "   ... the same with the true reward, for comparison ($out/plan-b-true.png)"
+  "$intent" plan --world "$out/nav-b.json" --true-reward --planner bitstar --time 1 --out "$out/plan-b-true.json" --png "$out/plan-b-true.png"
 fi
 goal=data/goals/flo.pt
 if [ -f "$goal" ]; then
@@ -59,5 +65,10 @@ if [ -f "$goal" ]; then
     printf '%-9s p(success): %s\n' "$kind" "$(grep -o '"p_success": [0-9.e-]*' "$out/goal-scores-$kind.json" | cut -d' ' -f2 | \
       awk '{printf "%.2f ", $1}')"
   done
+  scene=$(grep -l '"hard negative"' "$out"/goal-scenes/negatives/*.json | head -n 1)
+  a=$(sed -n 's/.*"spec": "[a-z]*(\([0-9]*\).*/\1/p' "$concept/concept.json")
+  echo "== a classifier-driven goal: move object $a of $scene to where the classifier sees success ($out/plan-goal.png)"
+  "$intent" plan --scene "$scene" --goal-model "$out/goal-near.pt" --movable-type "$a" --time 0.5 \
+    --out "$out/plan-goal.json" --png "$out/plan-goal.png"
 fi
 echo "== done: pictures and files in $out/"

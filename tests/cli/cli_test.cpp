@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tests/support/temp_dir.hpp"
+#include "worlds/tabletop.hpp"
 
 namespace intent {
 namespace {
@@ -238,6 +239,83 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   EXPECT_FALSE(exists(dir.file("x.pt")));
   EXPECT_EQ(intent("goal learn --prior " + prior + " --out " + dir.file("x.pt")).code, 2);  // no positives
   EXPECT_EQ(intent("scenes --concept 'near(1,1,14)' --out " + dir.file("bad")).code, 2);
+}
+
+TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
+  TempDir dir;
+  ASSERT_EQ(intent("world --family sprite --split test-seen --seed 3 --out " + dir.file("w.json")).code, 0);
+  const Outcome walls = intent("world --family nav2d --from " + dir.file("w.json") + " --walls 4 --seed 1 --out " + dir.file("n.json") +
+                               " --png " + dir.file("n.png"));
+  ASSERT_EQ(walls.code, 0) << walls.output;
+  nlohmann::json world = nlohmann::json::parse(slurp(dir.file("n.json")));
+  ASSERT_EQ(world.at("solids").size(), 4u);
+  const Outcome plan = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.5 --out " + dir.file("p.json") +
+                              " --png " + dir.file("p.png"));
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  EXPECT_TRUE(is_png(dir.file("p.png")));
+  const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
+  EXPECT_EQ(path.at("format"), "intent.path");
+  EXPECT_TRUE(path.at("solved").get<bool>());
+  EXPECT_GE(path.at("waypoints").size(), 2u);
+  EXPECT_LE(path.at("cost").get<double>(), path.at("refine").at("refined").get<bool>() ? path.at("unrefined").at("cost").get<double>() : 1e300);
+  // The same plan for a box robot (SE(2)), and with a grid policy rollout.
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3 --time 0.5 --out " + dir.file("b.json")).code, 0);
+
+  // A goal inside a wall, a start inside a wall, a goal walled in: exit 1, a message, a path file that says so.
+  const auto& wall = world.at("solids").at(0).at("center");
+  const std::string inside = std::to_string(wall.at(0).get<double>()) + "," + std::to_string(wall.at(1).get<double>());
+  Outcome none = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.2 --goal " + inside + " --out " + dir.file("x.json"));
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.output.find("goal is inside an obstacle"), std::string::npos) << none.output;
+  EXPECT_FALSE(nlohmann::json::parse(slurp(dir.file("x.json"))).at("solved").get<bool>());
+  none = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.2 --start " + inside + " --out " + dir.file("x.json"));
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.output.find("start is inside an obstacle"), std::string::npos) << none.output;
+  const std::vector<double> goal = path.at("goal").get<std::vector<double>>();
+  for (int side = 0; side < 4; ++side) {
+    const bool horizontal = side < 2;
+    const double x = goal[0] + (horizontal ? 0 : side == 2 ? -0.5 : 0.5), y = goal[1] + (horizontal ? (side == 0 ? -0.5 : 0.5) : 0);
+    world["solids"].push_back({{"shape", "box"}, {"center", {x, y}}, {"size", {horizontal ? 1.2 : 0.2, horizontal ? 0.2 : 1.2}}, {"angle", 0}});
+  }
+  std::ofstream(dir.file("closed.json")) << world.dump();
+  none = intent("plan --world " + dir.file("closed.json") + " --true-reward --time 0.3 --out " + dir.file("x.json") + " --png " + dir.file("x.png"));
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.output.find("no path"), std::string::npos) << none.output;
+  EXPECT_TRUE(is_png(dir.file("x.png")));
+  // Bad input: exit 2.
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot disc:-1 --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start 1;2 --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start 9,2 --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --planner astar --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --out " + dir.file("y.json")).code, 2);  // no reward
+  EXPECT_FALSE(exists(dir.file("y.json")));
+  EXPECT_EQ(intent("world --family nav2d --walls 3 --out " + dir.file("y.json")).code, 2);  // no --from
+}
+
+TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt";
+  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 4 --seed 1 --out " + dir.file("s")).code, 0);
+  ASSERT_EQ(intent("goal learn --prior " + prior + " --positives-dir " + dir.file("s/positives") + " --out " + dir.file("g.pt")).code, 0);
+  const worlds::Concept concept = worlds::parse_concept("zone(18,3)");
+  int moved = 0;
+  for (int k = 0; k < 4; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "s/negatives/negative-%03d.json", k);
+    const nlohmann::json before = nlohmann::json::parse(slurp(dir.file(name)));
+    if (before.at("kind") != "hard negative") continue;
+    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal-model " + dir.file("g.pt") + " --movable-type 18 --time 0.3 --out " +
+                                dir.file("p.json") + " --png " + dir.file("p.png"));
+    ASSERT_EQ(plan.code, 0) << plan.output;
+    const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
+    EXPECT_TRUE(path.at("solved").get<bool>());
+    EXPECT_FALSE(worlds::concept_holds(concept, worlds::scene_from_json(before, name)));
+    EXPECT_TRUE(worlds::concept_holds(concept, worlds::scene_from_json(path.at("goal_scene"), "goal_scene"))) << "after " << plan.output;
+    EXPECT_TRUE(is_png(dir.file("p.png")));
+    ++moved;
+  }
+  EXPECT_GE(moved, 1);
+  EXPECT_EQ(intent("plan --scene " + dir.file("s/negatives/negative-000.json") + " --out " + dir.file("y.json")).code, 2);  // no model
 }
 
 TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {

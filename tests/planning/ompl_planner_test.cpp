@@ -32,7 +32,7 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
   ASSERT_TRUE(optimum.found);
   for (const std::string& name : planner_names()) {
     PlanRequest request;
-    request.start = start, request.goal = goal, request.planner = name, request.time_s = name == "fmt" ? 3.0 : 0.5, request.goal_tolerance = 0.1;
+    request.start = start, request.goal = goal, request.planner = name, request.time_s = 0.5, request.goal_tolerance = 0.1;
     const PlanResult r = plan_path(field, world, request);
     EXPECT_TRUE(r.solved) << name << ": " << r.message;
     if (!r.solved) continue;

@@ -1,0 +1,90 @@
+// Every planner on 200 random nav2d worlds: each returned path is collision-
+// free under dense FCL checks (1/20 cell), refinement never raises the cost,
+// the goal is reached wherever the fine-grid reference can reach it, and a
+// walled-in goal is a clean failure.
+
+#include <gtest/gtest.h>
+
+#include "planning/fine_grid.hpp"
+#include "planning/world_plan.hpp"
+#include "worlds/nav2d.hpp"
+
+namespace intent::planning {
+namespace {
+
+// Four walls around cell (row, col): nothing can reach its centre.
+void wall_in(worlds::GridScene& scene, int cell) {
+  const double x = cell % scene.size + 0.5, y = cell / scene.size + 0.5;
+  for (int side = 0; side < 4; ++side) {
+    worlds::Solid wall;
+    const bool horizontal = side < 2;
+    wall.x = horizontal ? x : x + (side == 2 ? -0.5 : 0.5);
+    wall.y = horizontal ? y + (side == 0 ? -0.5 : 0.5) : y;
+    wall.width = horizontal ? 1.2 : 0.2;
+    wall.height = horizontal ? 0.2 : 1.2;
+    scene.solids.push_back(wall);
+  }
+}
+
+TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
+  const std::vector<std::string> planners = world_planner_names();
+  int reachable = 0, solved = 0, refined = 0, walled = 0, retried = 0;
+  std::uint64_t seed = 0;
+  for (int w = 0; w < 200; ++w) {
+    worlds::GridWorldConfig config;
+    config.size = 8;
+    worlds::GridScene scene;
+    do {
+      config.seed = 7000 + seed++;
+      scene = worlds::generate_grid_world(config);
+    } while (!worlds::goal_reachable_around_solids(scene));
+    worlds::add_walls(scene, 1 + w % 4, config.seed);
+    const Eigen::VectorXd reward = worlds::true_reward(scene);
+    const bool wall_goal = w % 10 == 9;
+    if (wall_goal) wall_in(scene, worlds::goal_cells(scene).front()), ++walled;
+
+    WorldPlanOptions options;
+    const bool box = w % 3 == 2;
+    // The five OMPL planners in turn; BIT* for box robots in FMT*'s turn: FMT*'s
+    // one batch of samples does not cover SE(2) in a second on this hardware.
+    options.planner = box && planners[w % 5] == "fmt" ? "bitstar" : planners[w % 5];
+    options.time_s = options.planner == "fmt" ? 1.0 : 0.3;
+    options.seed = static_cast<std::uint64_t>(w);
+    options.robot = Footprint::parse(box ? "box:0.4x0.25" : "disc:0.25");
+    options.refine = w % 4 == 0;
+    WorldPlan plan = plan_in_world(scene, reward, options);
+    if (!plan.plan.solved && !wall_goal) {  // anytime planners: a narrow corridor may need more than the first budget
+      ++retried;
+      options.time_s = 2.5;
+      plan = plan_in_world(scene, reward, options);
+    }
+    const CostField field(reward, 8, 8);
+    const CollisionWorld world(scene, options.robot);
+    const ReferencePath optimum = fine_grid_optimum(field, world, plan.start, plan.goal);
+    reachable += optimum.found;
+    SCOPED_TRACE("world " + std::to_string(w) + " " + options.planner + " " + (box ? "box" : "disc"));
+    if (!optimum.found) {
+      EXPECT_FALSE(plan.plan.solved);
+      EXPECT_FALSE(plan.plan.message.empty());
+      continue;
+    }
+    EXPECT_FALSE(wall_goal);
+    EXPECT_TRUE(plan.plan.solved) << plan.plan.message;
+    if (!plan.plan.solved) continue;
+    ++solved;
+    EXPECT_TRUE(path_valid(world, plan.plan.path, 0.05));
+    EXPECT_LE(std::hypot(plan.plan.path.back().x - plan.goal.x(), plan.plan.path.back().y - plan.goal.y()), options.goal_tolerance + 1e-9);
+    if (plan.refined) {
+      refined += plan.refined->refined;
+      EXPECT_TRUE(path_valid(world, plan.refined->path, 0.05));
+      EXPECT_LE(plan.refined->cost, plan.plan.cost + 1e-12);
+    }
+  }
+  EXPECT_EQ(walled, 20);
+  EXPECT_LE(retried, 20) << "more than a tenth of the runs needed the second budget";
+  EXPECT_GE(reachable, 170);
+  EXPECT_GE(refined, solved / 8);  // refinement is accepted for most of the refined quarter
+}
+
+}  // namespace
+}  // namespace intent::planning
