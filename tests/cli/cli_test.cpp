@@ -284,7 +284,7 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   EXPECT_TRUE(is_png(dir.file("x.png")));
   // Bad input: exit 2.
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot disc:-1 --out " + dir.file("y.json")).code, 2);
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start 1;2 --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start '1;2' --out " + dir.file("y.json")).code, 2);
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start 9,2 --out " + dir.file("y.json")).code, 2);
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --planner astar --out " + dir.file("y.json")).code, 2);
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --out " + dir.file("y.json")).code, 2);  // no reward
