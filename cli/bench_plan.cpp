@@ -116,7 +116,7 @@ void run_plan_bench(const PlanBenchArgs& args) {
     } while (!worlds::goal_reachable_around_solids(scene));
     worlds::add_walls(scene, args.walls, config.seed);
     const Eigen::VectorXd reward = worlds::true_reward(scene);
-    const planning::CostField field(reward, scene.size, scene.size);
+    const planning::CostField field = planning::world_cost_field(reward, scene.size);
     const planning::CollisionWorld world(scene, robot);
     const Eigen::Vector2d goal = planning::reward_goal(reward, scene.size);
     const Eigen::Vector2d start = planning::default_start(scene, world, goal);

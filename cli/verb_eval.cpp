@@ -87,6 +87,7 @@ void add_eval_verb(CLI::App& app) {
     create_output_directory(args->out, "--out");
     write_results(args->config, irl::mandril::evaluate_irl(args->config), args->out);
   });
+  add_plan_evals(*eval);
 }
 
 }  // namespace intent::cli

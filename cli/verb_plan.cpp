@@ -132,7 +132,7 @@ void add_plan_verb(CLI::App& app) {
       if (!args->start.empty()) options.start = parse_point(args->start, "--start");
       if (!args->goal.empty()) options.goal = parse_point(args->goal, "--goal");
       const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
-      const planning::CostField field(values, scene.size, scene.size);
+      const planning::CostField field = planning::world_cost_field(values, scene.size);
       const std::string title = std::string(plan.plan.solved ? "" : "NO PATH: " + plan.plan.message + "  ") + plan.plan.planner +
                                 "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
                                 "  white: planner, orange: refined";

@@ -25,16 +25,28 @@ void keys_weights(double t, double w[4], double dw[4]) {
 
 }  // namespace
 
+double reward_reference(const Eigen::VectorXd& reward) {
+  if (reward.size() < 2) return reward.size() ? reward[0] : 0.0;
+  Eigen::Index best = 0;
+  reward.maxCoeff(&best);
+  double second = -INFINITY;
+  for (Eigen::Index i = 0; i < reward.size(); ++i)
+    if (i != best) second = std::max(second, reward[i]);
+  return second;
+}
+
 double softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
 
-CostField::CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon)
-    : values_(reward), rows_(rows), cols_(cols), epsilon_(epsilon) {
+CostField::CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon, double reference, double scale)
+    : values_(reward), rows_(rows), cols_(cols), epsilon_(epsilon), scale_(scale) {
+  if (!(scale > 0 && std::isfinite(scale))) throw Error("", "scale", "expected a positive finite scale");
   if (rows < 1 || cols < 1) throw Error("", "grid", "expected at least one row and one column");
   if (reward.size() != static_cast<Eigen::Index>(rows) * cols)
     throw Error("", "reward", "expected " + std::to_string(rows * cols) + " cell values, got " + std::to_string(reward.size()));
   if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
   if (!(epsilon > 0)) throw Error("", "epsilon", "expected a positive number");
-  r_max_ = reward.maxCoeff();
+  if (!std::isnan(reference) && !std::isfinite(reference)) throw Error("", "reference", "expected a finite reference reward");
+  r_max_ = std::isnan(reference) ? reward.maxCoeff() : reference;
 }
 
 double CostField::reward(double x, double y, Eigen::Vector2d* gradient) const {
@@ -66,8 +78,8 @@ double CostField::reward(double x, double y, Eigen::Vector2d* gradient) const {
 
 double CostField::cost(double x, double y, Eigen::Vector2d* gradient) const {
   Eigen::Vector2d dr;
-  const double z = r_max_ - reward(x, y, gradient ? &dr : nullptr);
-  if (gradient) *gradient = -dr / (1.0 + std::exp(-z));  // softplus' = sigmoid
+  const double z = scale_ * (r_max_ - reward(x, y, gradient ? &dr : nullptr));
+  if (gradient) *gradient = -scale_ * dr / (1.0 + std::exp(-z));  // softplus' = sigmoid
   return softplus(z) + epsilon_;
 }
 

@@ -60,6 +60,10 @@ std::vector<std::string> world_planner_names() {
   return names;
 }
 
+CostField world_cost_field(const Eigen::VectorXd& reward, int size) {
+  return CostField(reward, size, size, 1e-3, reward_reference(reward));
+}
+
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
   Eigen::Index best = 0;
   reward.maxCoeff(&best);
@@ -88,7 +92,7 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
     for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
     throw Error("", "--planner", "expected one of " + known + ", got '" + options.planner + "'");
   }
-  const CostField field(reward, scene.size, scene.size);
+  const CostField field = world_cost_field(reward, scene.size);
   const CollisionWorld world(scene, options.robot);
   WorldPlan plan;
   plan.goal = options.goal ? *options.goal : reward_goal(reward, scene.size);

@@ -42,6 +42,10 @@ struct WorldPlan {
   double cost() const { return refined && refined->refined ? refined->cost : plan.cost; }
 };
 
+/// The cost field plan_in_world plans over: `reward` ([size²], per cell) with
+/// r_max = reward_reference(reward).
+CostField world_cost_field(const Eigen::VectorXd& reward, int size);
+
 /// The centre of the highest-reward cell (the inferred goal); ties to the lowest index.
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size);
 

@@ -102,6 +102,24 @@ void EvalConfig::validate() const {
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
 }
 
+std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
+  EvalConfig mandril = config;
+  mandril.methods = {"mandril"}, mandril.shots = {shots};
+  mandril.validate();
+  worlds::SpriteWorldConfig world;
+  world.size = config.grid;
+  const worlds::SpriteTaskStream stream(config.seed, worlds::parse_split(config.setting), world);
+  const RewardPrior prior = RewardPrior::load(config.prior);
+  const int steps = config.prior_steps >= 0 ? config.prior_steps
+                                            : prior.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+  std::vector<AdaptedTask> out;
+  for (int j = 0; j < config.tasks; ++j) {
+    const TestTask t = test_task(stream, config.seed, j);
+    out.push_back({t.envs.query, prior.adapted(t.envs.support, first(t.demos, shots), steps).reward(t.envs.query)});
+  }
+  return out;
+}
+
 EvalReport evaluate_irl(const EvalConfig& config) {
   config.validate();
   worlds::SpriteWorldConfig world;

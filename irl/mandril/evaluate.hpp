@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+
+#include "worlds/grid_world.hpp"
 
 namespace intent::irl::mandril {
 
@@ -45,5 +48,18 @@ struct EvalReport {
 
 /// Runs the protocol; shows progress on stderr.
 EvalReport evaluate_irl(const EvalConfig& config);
+
+/// A held-out task after adaptation: the rearranged environment B and the
+/// reward the adapted model assigns to B's cells.
+struct AdaptedTask {
+  worlds::GridScene query;
+  Eigen::VectorXd reward;  // [N²]
+};
+
+/// The same held-out tasks evaluate_irl uses (config.setting, config.seed,
+/// config.tasks), adapted by the prior (config.prior) from the first `shots`
+/// demonstrations in A, and the adapted rewards of B. Throws intent::Error as
+/// EvalConfig::validate does.
+std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots);
 
 }  // namespace intent::irl::mandril

@@ -58,7 +58,7 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
       options.time_s = 2.5;
       plan = plan_in_world(scene, reward, options);
     }
-    const CostField field(reward, 8, 8);
+    const CostField field = world_cost_field(reward, 8);
     const CollisionWorld world(scene, options.robot);
     const ReferencePath optimum = fine_grid_optimum(field, world, plan.start, plan.goal);
     reachable += optimum.found;

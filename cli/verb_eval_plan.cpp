@@ -1,0 +1,207 @@
+// intent eval plan | goal-plan: the end-to-end figures of planning with an
+// inferred objective. `plan`: rewards adapted by the MandRIL prior from K
+// demonstrations of held-out tasks, applied to the rearranged worlds with
+// walls added, planned with OMPL + Ipopt; success = the path ends in the true
+// goal cell and passes through no obstacle cell. `goal-plan`: goal classifiers
+// adapted from K positives of held-out concepts move an object in a scene
+// where the concept does not hold; success = the oracle says it holds after.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "common/atomic_file.hpp"
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "common/statistics.hpp"
+#include "goals/flo.hpp"
+#include "irl/mandril/evaluate.hpp"
+#include "planning/goal_search.hpp"
+#include "planning/render_plan.hpp"
+#include "worlds/nav2d.hpp"
+#include "worlds/png.hpp"
+
+namespace intent::cli {
+namespace {
+
+constexpr int kPictures = 4;  // tasks / concepts drawn as PNGs
+
+std::string percent(int k, int n) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%d/%d (%.0f%%)", k, n, n ? 100.0 * k / n : 0.0);
+  return text;
+}
+
+struct PlanEvalArgs {
+  irl::mandril::EvalConfig config;
+  int shots = 4, walls = 4;
+  planning::WorldPlanOptions plan;
+  std::string robot = "disc:0.25", refine = "ipopt", out;
+};
+
+void run_plan_eval(PlanEvalArgs& args) {
+  create_output_directory(args.out, "--out");
+  args.plan.robot = planning::Footprint::parse(args.robot);
+  args.plan.refine = args.refine == "ipopt";
+  std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks, args.shots);
+  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots);
+  std::ostringstream csv;
+  csv << "task,reward,solved,reached_goal,touched_obstacle_cell,collision_free,success,cost\n";
+  std::map<std::string, int> successes, solved;
+  int evaluated = 0;
+  Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
+  for (std::size_t j = 0; j < tasks.size(); ++j) {
+    worlds::GridScene scene = tasks[j].query;
+    worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
+    const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
+    const planning::CollisionWorld world(scene, args.plan.robot);
+    const Eigen::Vector2d true_goal(goals.front() % scene.size + 0.5, goals.front() / scene.size + 0.5);
+    planning::WorldPlanOptions options = args.plan;
+    options.start = planning::default_start(scene, world, true_goal);
+    ++evaluated;
+    for (const std::string which : {"inferred", "true"}) {
+      const Eigen::VectorXd reward = which == std::string("true") ? worlds::true_reward(scene) : tasks[j].reward;
+      const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
+      bool reached = false, touched = false, clean = false;
+      if (plan.plan.solved) {
+        const std::vector<int> cells = planning::cells_visited(plan.path(), scene.size);
+        reached = std::find(goals.begin(), goals.end(), cells.back()) != goals.end();
+        for (int c : cells) touched |= std::find(obstacles.begin(), obstacles.end(), c) != obstacles.end();
+        clean = planning::path_valid(world, plan.path());
+      }
+      const bool success = plan.plan.solved && reached && !touched && clean;
+      solved[which] += plan.plan.solved;
+      successes[which] += success;
+      csv << j << "," << which << "," << plan.plan.solved << "," << reached << "," << touched << "," << clean << "," << success << ","
+          << plan.cost() << "\n";
+      if (static_cast<int>(j) < kPictures) {
+        const planning::CostField field = planning::world_cost_field(reward, scene.size);
+        const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + (success ? "success" : "failure") +
+                                  (plan.plan.solved ? "" : " (" + plan.plan.message + ")");
+        worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
+                          planning::render_plan(field, scene, plan, args.plan.robot, title));
+      }
+    }
+    progress.update(static_cast<std::int64_t>(j + 1), "success " + std::to_string(successes["inferred"]));
+  }
+  progress.finish();
+  write_file_atomic(args.out + "/results.csv", csv.str());
+  std::ostringstream md;
+  md << "# Planning with MandRIL-inferred rewards\n\n"
+     << "Held-out " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `" << args.config.prior
+     << "` adapted, applied to the rearranged B with " << args.walls << " walls; " << args.plan.planner << " for " << args.plan.time_s
+     << " s, refine " << args.refine << ", robot " << args.robot << ", from the start cell farthest from the true goal to the "
+     << "argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, and touches no wall.\n\n"
+     << "| reward | solved | success |\n|---|---:|---:|\n";
+  for (const std::string which : {"inferred", "true"})
+    md << "| " << which << " | " << percent(solved[which], evaluated) << " | " << percent(successes[which], evaluated) << " |\n";
+  write_file_atomic(args.out + "/summary.md", md.str());
+  std::printf("%s", md.str().c_str());
+}
+
+struct GoalPlanEvalArgs {
+  std::string prior = "data/goals/flo.pt", split = "test", out;
+  std::vector<std::string> families{"zone", "near", "offset"};
+  int concepts = 32, shots = 5;
+  std::uint64_t seed = 1;
+  planning::GoalSearchOptions search;
+};
+
+void run_goal_plan_eval(GoalPlanEvalArgs& args) {
+  create_output_directory(args.out, "--out");
+  std::vector<worlds::ConceptFamily> families;
+  for (const std::string& f : args.families) families.push_back(worlds::parse_family(f));
+  const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
+  const goals::GoalClassifier prior = goals::GoalClassifier::load(args.prior);
+  std::ostringstream csv;
+  csv << "concept,spec,score,oracle_after,solved,success\n";
+  std::map<std::string, std::pair<int, int>> by_family;  // successes, concepts
+  int successes = 0;
+  Progress progress("eval goal-plan", args.concepts, "concept");
+  for (int j = 0; j < args.concepts; ++j) {
+    Rng rng = Rng(args.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
+    const worlds::Concept concept = worlds::sample_concept(families[j % families.size()], split, rng);
+    std::vector<cv::Mat> positives;
+    for (int k = 0; k < args.shots; ++k) positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
+    const goals::GoalClassifier classifier = prior.adapted(positives);
+    const worlds::TabletopScene scene = worlds::sample_hard_negative(concept, split, rng);
+    int movable = 0;
+    while (scene.objects[movable].type != concept.a) ++movable;  // hard negatives hold the concept's objects
+    planning::GoalSearchOptions search = args.search;
+    search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
+    const planning::GoalSearchResult found =
+        planning::search_goal(scene, movable, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search);
+    const bool holds = worlds::concept_holds(concept, found.goal_scene), success = holds && found.solved();
+    successes += success;
+    auto& family = by_family[worlds::family_name(concept.family)];
+    family.first += success, ++family.second;
+    csv << j << ",\"" << concept.spec() << "\"," << found.score << "," << holds << "," << found.solved() << "," << success << "\n";
+    if (j < kPictures)
+      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png", planning::render_goal_search(scene, found));
+    progress.update(j + 1, "success " + std::to_string(successes));
+  }
+  progress.finish();
+  write_file_atomic(args.out + "/results.csv", csv.str());
+  std::ostringstream md;
+  md << "# Classifier-driven goals\n\n"
+     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from " << args.shots
+     << " positives; in a hard negative of each concept, CEM (" << args.search.population << " candidates, " << args.search.elites
+     << " elites, " << args.search.iterations << " iterations) moves the concept's object, " << args.search.planner << " for "
+     << args.search.time_s << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
+     << "| family | success |\n|---|---:|\n";
+  for (const auto& [name, count] : by_family) md << "| " << name << " | " << percent(count.first, count.second) << " |\n";
+  md << "| all | " << percent(successes, args.concepts) << " |\n";
+  write_file_atomic(args.out + "/summary.md", md.str());
+  std::printf("%s", md.str().c_str());
+}
+
+}  // namespace
+
+void add_plan_evals(CLI::App& eval) {
+  auto args = std::make_shared<PlanEvalArgs>();
+  auto& c = args->config;
+  c.prior = "data/priors/sprite.pt";
+  CLI::App* plan = eval.add_subcommand(
+      "plan",
+      "Plan with rewards inferred from K demonstrations of held-out tasks (MandRIL prior) in the rearranged worlds\n"
+      "with walls; success = reaching the true goal cell through no obstacle cell. Writes results.csv, summary.md\n"
+      "and pictures of the first tasks into --out.");
+  plan->add_option("--prior", c.prior, "The MandRIL prior")->capture_default_str();
+  plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
+  plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
+  plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
+  plan->add_option("--walls", args->walls, "Walls added to each rearranged world")->check(CLI::Range(0, 64))->capture_default_str();
+  plan->add_option("--planner", args->plan.planner, "Planner")->capture_default_str();
+  plan->add_option("--time", args->plan.time_s, "Planning time, seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  plan->add_option("--refine", args->refine, "ipopt or none")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
+  plan->add_option("--robot", args->robot, "Robot footprint")->capture_default_str();
+  plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
+  plan->add_option("--out", args->out, "Output directory")->required();
+  plan->callback([args] { run_plan_eval(*args); });
+
+  auto goal = std::make_shared<GoalPlanEvalArgs>();
+  CLI::App* goal_plan = eval.add_subcommand(
+      "goal-plan",
+      "Classifier-driven goals on held-out concepts: adapt the FLO prior from K positives, move the concept's object\n"
+      "in a scene where the concept does not hold (CEM + planning), judge by the oracle. Writes results.csv,\n"
+      "summary.md and pictures of the first concepts into --out.");
+  goal_plan->add_option("--prior", goal->prior, "The FLO prior")->capture_default_str();
+  goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")->check(CLI::Range(1, 10000))->capture_default_str();
+  goal_plan->add_option("--shots", goal->shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
+  goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")->delimiter(',')->capture_default_str();
+  goal_plan->add_option("--split", goal->split, "Concept split")->capture_default_str();
+  goal_plan->add_option("--population", goal->search.population, "CEM candidates per iteration")->check(CLI::Range(2, 4096))->capture_default_str();
+  goal_plan->add_option("--elites", goal->search.elites, "CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
+  goal_plan->add_option("--iterations", goal->search.iterations, "CEM iterations")->check(CLI::Range(1, 1000))->capture_default_str();
+  goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  goal_plan->add_option("--seed", goal->seed, "Seed")->capture_default_str();
+  goal_plan->add_option("--out", goal->out, "Output directory")->required();
+  goal_plan->callback([goal] { run_goal_plan_eval(*goal); });
+}
+
+}  // namespace intent::cli
