@@ -51,7 +51,7 @@ void run_plan_eval(PlanEvalArgs& args) {
   std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks, args.shots);
   const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots);
   std::ostringstream csv;
-  csv << "task,reward,solved,reached_goal,touched_obstacle_cell,collision_free,success,cost\n";
+  csv << "task,reward,solved,reached_goal,touched_obstacle_cell,collision_free,success,cost,message\n";
   std::map<std::string, int> successes, solved;
   int evaluated = 0;
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
@@ -78,7 +78,7 @@ void run_plan_eval(PlanEvalArgs& args) {
       solved[which] += plan.plan.solved;
       successes[which] += success;
       csv << j << "," << which << "," << plan.plan.solved << "," << reached << "," << touched << "," << clean << "," << success << ","
-          << plan.cost() << "\n";
+          << plan.cost() << ",\"" << plan.plan.message << "\"\n";
       if (static_cast<int>(j) < kPictures) {
         const planning::CostField field = planning::world_cost_field(reward, scene.size);
         const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + (success ? "success" : "failure") +
@@ -129,9 +129,21 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     std::vector<cv::Mat> positives;
     for (int k = 0; k < args.shots; ++k) positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
     const goals::GoalClassifier classifier = prior.adapted(positives);
-    const worlds::TabletopScene scene = worlds::sample_hard_negative(concept, split, rng);
+    // A scene where the goal is reachable by moving A: a positive, with A moved
+    // to a random free place where the concept does not hold.
+    worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
     int movable = 0;
-    while (scene.objects[movable].type != concept.a) ++movable;  // hard negatives hold the concept's objects
+    while (scene.objects[movable].type != concept.a) ++movable;
+    for (int attempt = 0; attempt < 1000 && worlds::concept_holds(concept, scene); ++attempt) {
+      worlds::TabletopScene moved = scene;
+      const double lo = worlds::kObjectRadius + 1, hi = worlds::kTabletopPx - worlds::kObjectRadius - 1;
+      moved.objects[movable].x = lo + (hi - lo) * rng.uniform(), moved.objects[movable].y = lo + (hi - lo) * rng.uniform();
+      bool apart = true;
+      for (int k = 0; k < static_cast<int>(moved.objects.size()); ++k)
+        if (k != movable && std::hypot(moved.objects[k].x - moved.objects[movable].x, moved.objects[k].y - moved.objects[movable].y) < 2 * worlds::kObjectRadius + 1)
+          apart = false;
+      if (apart && !worlds::concept_holds(concept, moved)) scene = moved;
+    }
     planning::GoalSearchOptions search = args.search;
     search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
     const planning::GoalSearchResult found =
@@ -150,7 +162,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   std::ostringstream md;
   md << "# Classifier-driven goals\n\n"
      << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from " << args.shots
-     << " positives; in a hard negative of each concept, CEM (" << args.search.population << " candidates, " << args.search.elites
+     << " positives; in a positive scene of each concept with the concept's object moved to a random free place where the concept no longer holds, CEM (" << args.search.population << " candidates, " << args.search.elites
      << " elites, " << args.search.iterations << " iterations) moves the concept's object, " << args.search.planner << " for "
      << args.search.time_s << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
      << "| family | success |\n|---|---:|\n";

@@ -17,7 +17,8 @@ namespace intent::planning {
 struct RefineOptions {
   double spacing = 0.25;      // cells between the resampled waypoints (at most; at most max_waypoints of them)
   int max_waypoints = 240;    // start and goal included
-  double margin = 0.05;       // cells: every interior waypoint keeps d(x_i) >= margin (doubled on each of 2 retries)
+  double margin = 0.06;       // cells: every interior waypoint keeps d(x_i) >= margin (doubled on each of 2 retries);
+                              // with max_segment 1.25 a disc of radius >= 0.2 cannot clip a corner between waypoints
   double max_segment = 1.25;  // × the resampled spacing: the longest segment allowed
   double trust_radius = 1.0;  // cells each waypoint may move, per axis
   double smoothness = 0.05;   // λ of the second-difference term
