@@ -65,7 +65,7 @@ int& exit_status() {
 
 void add_plan_verb(CLI::App& app) {
   struct Args {
-    std::string world, reward, scene, goal_model, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
+    std::string world, reward, scene, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
     std::string start, goal, out, png;
     bool true_reward = false;
     double time_s = 1.0, tolerance = 0.25;
@@ -80,7 +80,7 @@ void add_plan_verb(CLI::App& app) {
       "  --world w.json (--reward r.json | --true-reward): a path for the robot from --start to the goal (the\n"
       "    highest-reward cell unless --goal), minimising the integral of c(x) = softplus(r_max - r(x)) + eps over the\n"
       "    bicubic interpolation of the per-cell reward, touching no solid of the world; OMPL, then Ipopt refinement.\n"
-      "  --scene s.json --goal-model goal.pt: moves one object of a tabletop scene to where the goal classifier\n"
+      "  --scene s.json --goal goal.pt: moves one object of a tabletop scene to where the goal classifier\n"
       "    (intent goal learn) scores success highest (cross-entropy method over its position), along a path\n"
       "    that touches no other object.\n"
       "Writes an intent.path file and, with --png, a picture. Exit 1 when no path is found (the file says why).");
@@ -88,15 +88,16 @@ void add_plan_verb(CLI::App& app) {
   auto* reward = verb->add_option("--reward", args->reward, "Reward to plan with (intent.reward), e.g. from intent infer");
   auto* true_reward = verb->add_flag("--true-reward", args->true_reward, "Plan with the world's true reward");
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
-  auto* goal_model = verb->add_option("--goal-model", args->goal_model, "Adapted goal classifier (from intent goal learn)");
-  world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world), goal_model->needs(scene);
+  world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
   verb->add_option("--planner", args->planner, "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
       ->capture_default_str();
   verb->add_option("--time", args->time_s, "Planning time budget, seconds")->check(CLI::PositiveNumber)->capture_default_str();
   verb->add_option("--refine", args->refine, "Trajectory refinement")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
   verb->add_option("--robot", args->robot, "World robot footprint: disc:R or box:WxH (cells; a box plans in SE(2))")->capture_default_str();
   verb->add_option("--start", args->start, "World start x,y in cells (default: the start cell farthest from the goal)");
-  verb->add_option("--goal", args->goal, "World goal x,y in cells (default: the centre of the highest-reward cell)");
+  verb->add_option("--goal", args->goal,
+                   "World: the goal x,y in cells (default: the centre of the highest-reward cell).\n"
+                   "Scene: the adapted goal classifier (from intent goal learn), required");
   verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->check(CLI::PositiveNumber)->capture_default_str();
   auto* movable = verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")->excludes(movable);
@@ -109,7 +110,7 @@ void add_plan_verb(CLI::App& app) {
   verb->callback([args] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
-    if (args->world.empty() == args->scene.empty()) throw Error("", "--world", "give --world (with --reward or --true-reward) or --scene (with --goal-model)");
+    if (args->world.empty() == args->scene.empty()) throw Error("", "--world", "give --world (with --reward or --true-reward) or --scene (with --goal goal.pt)");
     if (!args->world.empty()) {
       if (args->reward.empty() && !args->true_reward) throw Error("", "--reward", "give --reward r.json or --true-reward");
       const worlds::GridScene scene = worlds::read_world(args->world);
@@ -141,7 +142,7 @@ void add_plan_verb(CLI::App& app) {
              args->png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
       return;
     }
-    if (args->goal_model.empty()) throw Error("", "--goal-model", "--scene needs a goal classifier (--goal-model goal.pt)");
+    if (args->goal.empty()) throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
     const nlohmann::json document = read_json_file(args->scene);
     const worlds::TabletopScene table = worlds::scene_from_json(document, args->scene);
     int index = args->movable;
@@ -151,13 +152,13 @@ void add_plan_verb(CLI::App& app) {
         if (table.objects[k].type == args->movable_type) index = k;
       if (index < 0) throw Error(args->scene, "objects", "no object of type " + std::to_string(args->movable_type) + " (--movable-type)");
     }
-    const goals::GoalClassifier classifier = goals::GoalClassifier::load(args->goal_model);
+    const goals::GoalClassifier classifier = goals::GoalClassifier::load(args->goal);
     args->search.seed = args->seed, args->search.planner = args->planner, args->search.time_s = args->time_s;
     args->search.refine = args->refine == "ipopt";
     const planning::GoalSearchResult found = planning::search_goal(
         table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, args->search);
     nlohmann::json extra = {{"scene", args->scene},
-                            {"goal_model", args->goal_model},
+                            {"goal_model", args->goal},
                             {"movable", index},
                             {"goal_score", found.score},
                             {"candidates_scored", found.candidates_scored},

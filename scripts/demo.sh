@@ -68,7 +68,7 @@ if [ -f "$goal" ]; then
   scene=$(grep -l '"hard negative"' "$out"/goal-scenes/negatives/*.json | head -n 1)
   a=$(sed -n 's/.*"spec": "[a-z]*(\([0-9]*\).*/\1/p' "$concept/concept.json")
   echo "== a classifier-driven goal: move object $a of $scene to where the classifier sees success ($out/plan-goal.png)"
-  "$intent" plan --scene "$scene" --goal-model "$out/goal-near.pt" --movable-type "$a" --time 0.5 \
+  "$intent" plan --scene "$scene" --goal "$out/goal-near.pt" --movable-type "$a" --time 0.5 \
     --out "$out/plan-goal.json" --png "$out/plan-goal.png"
 fi
 echo "== done: pictures and files in $out/"

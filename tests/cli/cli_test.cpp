@@ -304,7 +304,7 @@ TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
     std::snprintf(name, sizeof name, "s/negatives/negative-%03d.json", k);
     const nlohmann::json before = nlohmann::json::parse(slurp(dir.file(name)));
     if (before.at("kind") != "hard negative") continue;
-    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal-model " + dir.file("g.pt") + " --movable-type 18 --time 0.3 --out " +
+    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal " + dir.file("g.pt") + " --movable-type 18 --time 0.3 --out " +
                                 dir.file("p.json") + " --png " + dir.file("p.png"));
     ASSERT_EQ(plan.code, 0) << plan.output;
     const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
