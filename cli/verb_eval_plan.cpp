@@ -70,7 +70,9 @@ void run_plan_eval(PlanEvalArgs& args) {
       bool reached = false, touched = false, clean = false;
       if (plan.plan.solved) {
         const std::vector<int> cells = planning::cells_visited(plan.path(), scene.size);
-        reached = std::find(goals.begin(), goals.end(), cells.back()) != goals.end();
+        const planning::Pose& end = plan.path().back();
+        const int end_cell = std::min(scene.size - 1, static_cast<int>(end.y)) * scene.size + std::min(scene.size - 1, static_cast<int>(end.x));
+        reached = std::find(goals.begin(), goals.end(), end_cell) != goals.end();
         for (int c : cells) touched |= std::find(obstacles.begin(), obstacles.end(), c) != obstacles.end();
         clean = planning::path_valid(world, plan.path());
       }

@@ -25,8 +25,18 @@ double path_cost(const CostField& field, const std::vector<Eigen::Vector2d>& way
   return total;
 }
 
+namespace {
+
+// The 8 neighbours and the 8 knight moves (16-connected: headings every ~26.6°
+// instead of 45°, so a lattice path costs at most ~2.7% more than the straight
+// line rather than ~8.2%).
+constexpr std::pair<int, int> kMoves[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1}, {1, 1},   {1, -1}, {-1, 1}, {-1, -1},
+                                          {1, 2},  {2, 1},  {-1, 2}, {-2, 1}, {1, -2},  {2, -1}, {-1, -2}, {-2, -1}};
+
+}  // namespace
+
 ReferencePath fine_grid_optimum(const CostField& field, const CollisionWorld& world, const Eigen::Vector2d& start,
-                                const Eigen::Vector2d& goal, int resolution) {
+                                const Eigen::Vector2d& goal, int resolution, bool knight_moves) {
   if (resolution < 1 || resolution > 64) throw Error("", "resolution", "expected 1..64 lattice nodes per cell");
   const double n = world.size();
   for (const Eigen::Vector2d* p : {&start, &goal})
@@ -65,22 +75,29 @@ ReferencePath fine_grid_optimum(const CostField& field, const CollisionWorld& wo
     if (u == target) break;
     const Eigen::Vector2d pu = position(u);
     const double cu = field.cost(pu.x(), pu.y());
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy) continue;
-        const int x = u % side + dx, y = u / side + dy;
-        if (x < 0 || y < 0 || x >= side || y >= side) continue;
-        const int v = y * side + x;
-        if (!is_free(v)) continue;
-        const Eigen::Vector2d pv = position(v), mid = 0.5 * (pu + pv);
-        if (dx && dy && !world.valid({mid.x(), mid.y(), 0.0})) continue;  // diagonal corner cutting
-        const double w = 0.5 * (cu + field.cost(pv.x(), pv.y())) * (pv - pu).norm();
-        if (dist[u] + w < dist[v]) {
-          dist[v] = dist[u] + w;
-          parent[v] = u;
-          open.push({dist[v], v});
-        }
+    for (const auto& [dx, dy] : kMoves) {
+      const bool knight = std::abs(dx) + std::abs(dy) == 3;
+      if (knight && !knight_moves) continue;
+      const int x = u % side + dx, y = u / side + dy;
+      if (x < 0 || y < 0 || x >= side || y >= side) continue;
+      const int v = y * side + x;
+      if (!is_free(v)) continue;
+      const Eigen::Vector2d pv = position(v), mid = 0.5 * (pu + pv);
+      if (knight) {
+        // It passes between two lattice nodes, at the midpoint of theirs: both free, and the midpoint.
+        const int sx = std::abs(dx) == 2 ? dx / 2 : 0, sy = std::abs(dy) == 2 ? dy / 2 : 0;
+        if (!is_free((u / side + sy) * side + u % side + sx) || !is_free((y - sy) * side + x - sx)) continue;
       }
+      if ((dx && dy) && !world.valid({mid.x(), mid.y(), 0.0})) continue;  // no corner cutting
+      // Trapezoid through the midpoint for the longer knight edges.
+      const double w = knight ? (0.25 * (cu + field.cost(pv.x(), pv.y())) + 0.5 * field.cost(mid.x(), mid.y())) * (pv - pu).norm()
+                              : 0.5 * (cu + field.cost(pv.x(), pv.y())) * (pv - pu).norm();
+      if (dist[u] + w < dist[v]) {
+        dist[v] = dist[u] + w;
+        parent[v] = u;
+        open.push({dist[v], v});
+      }
+    }
   }
   if (!std::isfinite(dist[target])) return path;
   std::vector<Eigen::Vector2d> reversed{goal};
