@@ -9,6 +9,7 @@
 #include <ctime>
 #include <algorithm>
 #include <map>
+#include <set>
 #include <memory>
 #include <sstream>
 
@@ -73,8 +74,10 @@ std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string,
       << runs.size() << " planners\n";
   for (const auto& [planner, list] : runs) {
     out << "geometric_" << planner << "\n0 common properties\n";
-    std::vector<std::string> names;
-    for (const auto& [name, value] : list.front()) names.push_back(name);
+    std::set<std::string> union_of_names;  // unsolved runs lack the cost properties
+    for (const Run& run : list)
+      for (const auto& [name, value] : run) union_of_names.insert(name);
+    const std::vector<std::string> names(union_of_names.begin(), union_of_names.end());
     out << names.size() << " properties for each run\n";
     for (const std::string& name : names) out << name << "\n";
     out << list.size() << " runs\n";
