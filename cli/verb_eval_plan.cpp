@@ -109,7 +109,7 @@ void run_plan_eval(PlanEvalArgs& args) {
 struct GoalPlanEvalArgs {
   std::string prior = "data/goals/flo.pt", split = "test", out;
   std::vector<std::string> families{"zone", "near", "offset"};
-  int concepts = 32, shots = 5;
+  int concepts = 32, shots = 5, steps = -1;
   std::uint64_t seed = 1;
   planning::GoalSearchOptions search;
 };
@@ -130,7 +130,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     const worlds::Concept concept = worlds::sample_concept(families[j % families.size()], split, rng);
     std::vector<cv::Mat> positives;
     for (int k = 0; k < args.shots; ++k) positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
-    const goals::GoalClassifier classifier = prior.adapted(positives);
+    const goals::GoalClassifier classifier = prior.adapted(positives, args.steps);
     // A scene where the goal is reachable by moving A: a positive, with A moved
     // to a random free place where the concept does not hold.
     worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
@@ -209,6 +209,9 @@ void add_plan_evals(CLI::App& eval) {
   goal_plan->add_option("--shots", goal->shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
   goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")->delimiter(',')->capture_default_str();
   goal_plan->add_option("--split", goal->split, "Concept split")->capture_default_str();
+  goal_plan->add_option("--steps", goal->steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
+      ->check(CLI::Range(-1, 1000))
+      ->capture_default_str();
   goal_plan->add_option("--population", goal->search.population, "CEM candidates per iteration")->check(CLI::Range(2, 4096))->capture_default_str();
   goal_plan->add_option("--elites", goal->search.elites, "CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
   goal_plan->add_option("--iterations", goal->search.iterations, "CEM iterations")->check(CLI::Range(1, 1000))->capture_default_str();
