@@ -109,15 +109,7 @@ void run_plan_bench(const PlanBenchArgs& args) {
   std::int64_t done = 0;
   std::uint64_t next_seed = args.seed * 1000003;
   for (int w = 0; w < args.worlds; ++w) {
-    // The next grid world whose goal every start cell can reach around the obstacle cells, then walls.
-    worlds::GridWorldConfig config;
-    config.size = args.size;
-    worlds::GridScene scene;
-    do {
-      config.seed = next_seed++;
-      scene = worlds::generate_grid_world(config);
-    } while (!worlds::goal_reachable_around_solids(scene));
-    worlds::add_walls(scene, args.walls, config.seed);
+    const worlds::GridScene scene = worlds::random_nav2d_world(args.size, args.walls, next_seed);
     const Eigen::VectorXd reward = worlds::true_reward(scene);
     const planning::CostField field = planning::world_cost_field(reward, scene.size);
     const planning::CollisionWorld world(scene, robot);

@@ -60,7 +60,7 @@ void run_plan_eval(PlanEvalArgs& args) {
     worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
     const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
     const planning::CollisionWorld world(scene, args.plan.robot);
-    const Eigen::Vector2d true_goal(goals.front() % scene.size + 0.5, goals.front() / scene.size + 0.5);
+    const Eigen::Vector2d true_goal = planning::cell_centre(goals.front(), scene.size);
     planning::WorldPlanOptions options = args.plan;
     options.start = planning::default_start(scene, world, true_goal);
     ++evaluated;
@@ -71,8 +71,7 @@ void run_plan_eval(PlanEvalArgs& args) {
       if (plan.plan.solved) {
         const std::vector<int> cells = planning::cells_visited(plan.path(), scene.size);
         const planning::Pose& end = plan.path().back();
-        const int end_cell = std::min(scene.size - 1, static_cast<int>(end.y)) * scene.size + std::min(scene.size - 1, static_cast<int>(end.x));
-        reached = std::find(goals.begin(), goals.end(), end_cell) != goals.end();
+        reached = std::find(goals.begin(), goals.end(), planning::cell_at({end.x, end.y}, scene.size)) != goals.end();
         for (int c : cells) touched |= std::find(obstacles.begin(), obstacles.end(), c) != obstacles.end();
         clean = planning::path_valid(world, plan.path());
       }

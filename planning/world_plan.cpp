@@ -12,14 +12,6 @@
 namespace intent::planning {
 namespace {
 
-Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
-
-int cell_of(const Eigen::Vector2d& p, int size) {
-  const int col = std::clamp(static_cast<int>(std::floor(p.x())), 0, size - 1);
-  const int row = std::clamp(static_cast<int>(std::floor(p.y())), 0, size - 1);
-  return row * size + col;
-}
-
 // A rollout of the grid policy from the start's cell, as a path through cell
 // centres (from the start itself), stopping once it reaches the goal's cell.
 PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const CollisionWorld& world,
@@ -31,8 +23,8 @@ PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& r
   Rng rng(options.seed);
   const irl::ExpertKind kind = options.planner == "grid-optimal" ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
   const worlds::Demonstrations rollout =
-      irl::sample_demonstrations(mdp, reward, kind, 1, {cell_of(plan.start, scene.size)}, rng);
-  const int goal_cell = cell_of(plan.goal, scene.size);
+      irl::sample_demonstrations(mdp, reward, kind, 1, {cell_at(plan.start, scene.size)}, rng);
+  const int goal_cell = cell_at(plan.goal, scene.size);
   result.path.push_back({plan.start.x(), plan.start.y(), 0.0});
   for (int s : rollout.trajectories.front().states) {
     const Eigen::Vector2d p = s == goal_cell ? plan.goal : cell_centre(s, scene.size);
@@ -53,6 +45,14 @@ PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& r
 }
 
 }  // namespace
+
+int cell_at(const Eigen::Vector2d& p, int size) {
+  const int col = std::clamp(static_cast<int>(std::floor(p.x())), 0, size - 1);
+  const int row = std::clamp(static_cast<int>(std::floor(p.y())), 0, size - 1);
+  return row * size + col;
+}
+
+Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
 
 std::vector<std::string> world_planner_names() {
   std::vector<std::string> names = planner_names();
@@ -116,7 +116,7 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
 std::vector<int> cells_visited(const std::vector<Pose>& path, int size) {
   std::vector<int> cells;
   auto visit = [&](double x, double y) {
-    const int c = cell_of({x, y}, size);
+    const int c = cell_at({x, y}, size);
     if (cells.empty() || cells.back() != c) cells.push_back(c);
   };
   if (!path.empty()) visit(path.front().x, path.front().y);

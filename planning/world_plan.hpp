@@ -46,6 +46,11 @@ struct WorldPlan {
 /// r_max = reward_reference(reward).
 CostField world_cost_field(const Eigen::VectorXd& reward, int size);
 
+/// The cell (row · size + col) holding point p (cells), clamped onto the grid,
+/// and the centre of a cell.
+int cell_at(const Eigen::Vector2d& p, int size);
+Eigen::Vector2d cell_centre(int cell, int size);
+
 /// The centre of the highest-reward cell (the inferred goal); ties to the lowest index.
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size);
 

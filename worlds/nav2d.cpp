@@ -97,4 +97,16 @@ void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness
   }
 }
 
+GridScene random_nav2d_world(int size, int walls, std::uint64_t& next_seed) {
+  GridWorldConfig config;
+  config.size = size;
+  GridScene scene;
+  do {
+    config.seed = next_seed++;
+    scene = generate_grid_world(config);
+  } while (!goal_reachable_around_solids(scene));
+  add_walls(scene, walls, config.seed);
+  return scene;
+}
+
 }  // namespace intent::worlds

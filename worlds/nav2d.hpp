@@ -31,4 +31,11 @@ bool goal_reachable_around_solids(const GridScene& scene);
 /// goal is already unreachable, or a wall cannot be placed in 200 draws.
 void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness = 0.2);
 
+/// A random nav2d world for benchmarks and tests: the grid world
+/// (generate_grid_world, `size` × `size`) of the first seed from `next_seed`
+/// on whose goal every start cell reaches around the obstacle cells, with
+/// `walls` walls added (add_walls, seeded by that world's seed). Advances
+/// `next_seed` past the seed used.
+GridScene random_nav2d_world(int size, int walls, std::uint64_t& next_seed);
+
 }  // namespace intent::worlds

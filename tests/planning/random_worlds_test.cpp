@@ -29,16 +29,9 @@ void wall_in(worlds::GridScene& scene, int cell) {
 TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
   const std::vector<std::string> planners = world_planner_names();
   int reachable = 0, solved = 0, refined = 0, walled = 0, retried = 0;
-  std::uint64_t seed = 0;
+  std::uint64_t next_seed = 7000;
   for (int w = 0; w < 200; ++w) {
-    worlds::GridWorldConfig config;
-    config.size = 8;
-    worlds::GridScene scene;
-    do {
-      config.seed = 7000 + seed++;
-      scene = worlds::generate_grid_world(config);
-    } while (!worlds::goal_reachable_around_solids(scene));
-    worlds::add_walls(scene, 1 + w % 4, config.seed);
+    worlds::GridScene scene = worlds::random_nav2d_world(8, 1 + w % 4, next_seed);
     const Eigen::VectorXd reward = worlds::true_reward(scene);
     const bool wall_goal = w % 10 == 9;
     if (wall_goal) wall_in(scene, worlds::goal_cells(scene).front()), ++walled;
