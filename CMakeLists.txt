@@ -12,6 +12,8 @@ endif()
 option(INTENT_NATIVE "Tune for this machine's CPU (-march=native); everything is built where it runs" ON)
 option(INTENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(INTENT_BUILD_BENCH "Build the benchmark programs" ON)
+option(INTENT_SANITIZE "Instrument everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(INTENT_FUZZ "Build only the libFuzzer targets of the readers (clang; no LibTorch, FCL, OMPL or Ipopt)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -19,6 +21,12 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(INTENT_SANITIZE OR INTENT_FUZZ)
+  # Every undefined behaviour is an error that stops the run, not a warning.
+  set(INTENT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${INTENT_SANITIZER_FLAGS})
+  add_link_options(${INTENT_SANITIZER_FLAGS})
+endif()
 if(INTENT_NATIVE)
   add_compile_options(-march=native)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -32,14 +40,27 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(OpenMP REQUIRED)
-find_package(Threads REQUIRED)
-find_package(Torch REQUIRED)
 
 # Headers sit next to their sources and are included from the repository root:
 # #include "irl/soft_bellman.hpp".
 set(INTENT_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
+
+if(INTENT_FUZZ)
+  # The readers alone, with coverage instrumentation for libFuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INTENT_FUZZ needs clang for libFuzzer: configure with the fuzz preset (clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_subdirectory(common)
+  add_subdirectory(worlds)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(worlds)

@@ -7,7 +7,9 @@ BUILD   := build/$(PRESET)
 INTENT  := $(BUILD)/cli/intent
 JOBS    ?= $(shell nproc)
 
-.PHONY: all deps build test demo bench clean
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps build test test-sanitize fuzz demo bench clean
 
 all: build
 
@@ -20,6 +22,19 @@ build: deps
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The whole suite again, built with ASan + UBSan in build/sanitize.
+test-sanitize: deps
+	@cmake --preset sanitize >/dev/null
+	@cmake --build --preset sanitize -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	ctest --test-dir build/sanitize --output-on-failure -j $(JOBS) --timeout 1500
+
+# Every reader's libFuzzer target for FUZZ_SECONDS each (clang 14).
+fuzz: deps
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 demo: build
 	@scripts/demo.sh $(INTENT) out

@@ -82,10 +82,15 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--tuning-tasks", c.tuning_tasks, "Validation tasks for the baselines' lr and steps")->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
+  irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
   irl->callback([args] {
     args->config.validate();
     create_output_directory(args->out, "--out");
+    // Every run keeps its rows in the checkpoint until the results are written.
+    args->config.checkpoint = args->out + "/eval.ckpt.json";
     write_results(args->config, irl::mandril::evaluate_irl(args->config), args->out);
+    std::error_code ignored;
+    std::filesystem::remove(args->config.checkpoint, ignored);
   });
   add_plan_evals(*eval);
 }

@@ -73,7 +73,7 @@ void add_infer_verb(CLI::App& app) {
         worlds::check_demos_fit(demos, task.mdp, args->demos);
         steps = steps_option->count() > 0
                     ? args->options.max_iterations
-                    : loaded.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+                    : loaded.inner_steps();
         applied = loaded.adapted(*task.scene, demos, steps);
         if (!args->model_out.empty()) applied.save(args->model_out, {{"adapted_on", task.source()}, {"demos", args->demos}});
       }

@@ -5,7 +5,10 @@ add_library(intent_common
   progress.cpp
   rng.cpp
   statistics.cpp
-  option_checks.cpp)
+  option_checks.cpp
+  model_metadata.cpp)
 target_include_directories(intent_common PUBLIC ${INTENT_ROOT} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intent_common PUBLIC nlohmann_json::nlohmann_json)
-add_subdirectory(torch)
+if(NOT INTENT_FUZZ)
+  add_subdirectory(torch)
+endif()

@@ -21,10 +21,13 @@ class Error : public std::runtime_error {
 
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  /// What was found and expected, without the file and field.
+  const std::string& message() const { return message_; }
 
  private:
   std::string file_;
   std::string field_;
+  std::string message_;
 };
 
 }  // namespace intent

@@ -104,6 +104,11 @@ std::string JsonField::string() const {
   return value_.get<std::string>();
 }
 
+bool JsonField::boolean() const {
+  if (!value_.is_boolean()) fail("true or false");
+  return value_.get<bool>();
+}
+
 std::vector<double> JsonField::numbers(long n) const {
   if (!value_.is_array() || (n >= 0 && value_.size() != static_cast<std::size_t>(n)))
     fail(n >= 0 ? "an array of " + std::to_string(n) + " numbers" : "an array of numbers");
@@ -137,8 +142,9 @@ nlohmann::json new_document(const std::string& format, int version) {
   return j;
 }
 
-nlohmann::json read_json_file(const std::string& path) {
-  const std::string text = read_file(path);
+nlohmann::json read_json_file(const std::string& path) { return parse_json_text(read_file(path), path); }
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& path) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {

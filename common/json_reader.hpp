@@ -38,6 +38,7 @@ class JsonField {
   /// An integer in [lo, hi].
   std::int64_t integer(std::int64_t lo, std::int64_t hi) const;
   std::string string() const;
+  bool boolean() const;
   /// An array of finite numbers; of exactly `n` when n >= 0.
   std::vector<double> numbers(long n = -1) const;
   /// An array of integers in [lo, hi]; of exactly `n` when n >= 0.
@@ -65,6 +66,9 @@ nlohmann::json new_document(const std::string& format, int version);
 /// Reads and parses the JSON file at `path`. Throws intent::Error naming the file
 /// when it cannot be read or is not valid JSON (with the parser's position).
 nlohmann::json read_json_file(const std::string& path);
+/// Parses `text`, the contents of `path`. Throws intent::Error naming `path`
+/// when it is not valid JSON (with the parser's position).
+nlohmann::json parse_json_text(const std::string& text, const std::string& path);
 
 /// Writes `document` to `path` atomically (see write_file_atomic), pretty-printed.
 void write_json_file(const std::string& path, const nlohmann::json& document);

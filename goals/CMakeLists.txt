@@ -5,6 +5,7 @@ add_library(intent_goals
   concept_tasks.cpp
   images.cpp
   metrics.cpp
+  goal_net_spec.cpp
   goal_net.cpp
   flo.cpp
   baselines.cpp

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include "common/error.hpp"
+#include "common/json_reader.hpp"
 #include "common/progress.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/goal_net.hpp"
@@ -116,13 +117,7 @@ Autoencoder Autoencoder::train(const AutoencoderConfig& config, const std::strin
 
 Autoencoder Autoencoder::load(const std::string& path) {
   ModelFile file = load_model_file(path, "autoencoder");
-  int latent = 0;
-  try {
-    latent = file.metadata.at("model").at("latent").get<int>();
-  } catch (const nlohmann::json::exception&) {
-    throw Error(path, "metadata.model.latent", "missing");
-  }
-  if (latent < 1 || latent > 4096) throw Error(path, "metadata.model.latent", "expected a width in [1, 4096]");
+  const int latent = static_cast<int>(JsonField(file.metadata, path, "metadata").at("model").at("latent").integer(1, 4096));
   auto impl = std::make_shared<Impl>(latent);
   torch::NoGradGuard no_grad;
   for (auto& [name, p] : impl->parameters()) {

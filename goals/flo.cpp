@@ -400,30 +400,23 @@ struct GoalClassifier::Impl {
   GoalNet net;
   std::vector<Tensor> alphas;
   nlohmann::json metadata;
+  GoalAdaptation adaptation;
 };
 
 GoalClassifier GoalClassifier::load(const std::string& path) {
   ModelFile file = load_model_file(path, "goal");
+  const GoalModelRecord record = goal_model_record(file.metadata, path);
   try {
-    const nlohmann::json& m = file.metadata.at("model");
-    GoalNetSpec spec;
-    spec.image_px = m.at("image_px").get<int>();
-    spec.channels = m.at("channels").get<int>();
-    spec.hidden = m.at("hidden").get<int>();
-    spec.coords = m.at("coords").get<bool>();
-    file.metadata.at("adaptation").at("test_steps").get<int>();
-    file.metadata.at("adaptation").at("head_only").get<bool>();
     std::vector<Tensor> params, alphas;
-    for (const std::string& name : GoalNet::parameter_names(spec)) {
+    for (const std::string& name : GoalNet::parameter_names(record.spec)) {
       params.push_back(read_tensor(file.archive, "param." + name, path).to(torch::kFloat32).set_requires_grad(true));
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }
-    return GoalClassifier(std::make_shared<const Impl>(Impl{GoalNet(spec, std::move(params)), alphas, file.metadata}));
+    return GoalClassifier(std::make_shared<const Impl>(
+        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation}));
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
     throw Error(path, e.field(), "does not match the architecture recorded in the metadata");
-  } catch (const nlohmann::json::exception&) {
-    throw Error(path, "metadata", "incomplete goal-model record (model, adaptation)");
   }
 }
 
@@ -431,16 +424,15 @@ int GoalClassifier::image_px() const { return impl_->net.spec().image_px; }
 
 GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, int steps) const {
   if (positives.empty()) throw Error("", "--positives", "expected at least one positive image");
-  const nlohmann::json& a = impl_->metadata.at("adaptation");
-  if (steps < 0) steps = a.at("test_steps").get<int>();
-  const std::size_t first = a.at("head_only").get<bool>() ? impl_->net.head_begin() : 0;
+  if (steps < 0) steps = impl_->adaptation.test_steps;
+  const std::size_t first = impl_->adaptation.head_only ? impl_->net.head_begin() : 0;
   const std::vector<Tensor> phi = adapt_to_positives(impl_->net, impl_->net.parameters(), impl_->alphas, image_batch(positives), steps, first, false);
   std::vector<Tensor> params;
   for (const Tensor& p : phi) params.push_back(p.detach().clone().set_requires_grad(true));
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
-  return GoalClassifier(std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta}));
+  return GoalClassifier(std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
 }
 
 std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {

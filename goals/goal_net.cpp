@@ -37,16 +37,10 @@ std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
 }
 constexpr std::size_t kHeadBegin = 12;
 
-void check_spec(const GoalNetSpec& s) {
-  if (s.image_px < 16 || s.image_px > 512) throw Error("", "image_px", "expected an image side in [16, 512]");
-  if (s.channels < 1 || s.channels > 1024) throw Error("", "channels", "expected [1, 1024] filters");
-  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
-}
-
 }  // namespace
 
 GoalNet::GoalNet(const GoalNetSpec& spec, std::uint64_t seed) : spec_(spec) {
-  check_spec(spec);
+  check_goal_net_spec(spec);
   torch::NoGradGuard no_grad;
   auto generator = at::detail::createCPUGenerator(seed);
   for (const ParamShape& p : shapes_of(spec)) {
@@ -62,7 +56,7 @@ GoalNet::GoalNet(const GoalNetSpec& spec, std::uint64_t seed) : spec_(spec) {
 }
 
 GoalNet::GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params) : spec_(spec), params_(std::move(params)) {
-  check_spec(spec);
+  check_goal_net_spec(spec);
   const std::vector<ParamShape> shapes = shapes_of(spec);
   if (shapes.size() != params_.size())
     throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors, got " + std::to_string(params_.size()));

@@ -13,14 +13,9 @@
 #include <opencv2/core.hpp>
 #include <torch/types.h>
 
-namespace intent::goals {
+#include "goals/goal_net_spec.hpp"
 
-struct GoalNetSpec {
-  int image_px = 64;    // input side; images are converted to it
-  int channels = 32;    // filters of each of the 3 convolutions
-  int hidden = 40;      // width of the 2 fully connected layers
-  bool coords = false;  // append x, y coordinate channels to the input (CoordConv)
-};
+namespace intent::goals {
 
 /// The reference architecture: 3 × (conv 3×3 stride 2, `channels` filters,
 /// layer norm over C×H×W with a per-channel scale and shift, ReLU); spatial

@@ -18,13 +18,25 @@ namespace intent::goals {
 /// Throws intent::Error naming `name` for an empty image or >4 channels.
 cv::Mat to_model_input(const cv::Mat& image, int px, const std::string& name, std::string* notice);
 
-/// Reads `path` (PNG, JPEG, or any format OpenCV decodes) and converts it as
-/// above. Throws intent::Error naming the file when it is missing, empty,
-/// truncated or not an image.
+/// Images are at most this many pixels a side and in all (a 16-bit RGBA
+/// image this size decodes to 256 MB): larger headers are refused before
+/// decoding, so that a small file cannot claim gigabytes.
+constexpr int kMaxImageSide = 16384;
+constexpr long long kMaxImagePixels = 1LL << 25;
+
+/// Decodes `bytes`, the contents of the PNG, JPEG or BMP file `name`, and
+/// converts it as to_model_input does. Throws intent::Error naming `name`
+/// when the bytes are empty, of another format, truncated or corrupted, or
+/// when the header declares an image larger than the limits above.
+cv::Mat decode_model_image(const std::string& bytes, int px, const std::string& name, std::string* notice);
+
+/// Reads `path` and decodes it as decode_model_image does. Throws
+/// intent::Error naming the file when it is missing or unreadable, or as
+/// decode_model_image does.
 cv::Mat read_model_image(const std::string& path, int px, std::string* notice);
 
-/// The image files of `dir` (by extension: png, jpg, jpeg, bmp, tif, tiff,
-/// webp; any case), sorted by name. Throws intent::Error when `dir` is not a
+/// The image files of `dir` (by extension: png, jpg, jpeg, bmp; any case),
+/// sorted by name. Throws intent::Error when `dir` is not a
 /// directory or holds none.
 std::vector<std::string> image_files(const std::string& dir);
 

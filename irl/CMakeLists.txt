@@ -6,7 +6,8 @@ add_library(intent_irl
   metrics.cpp
   experts.cpp
   lbfgs.cpp
-  maxent_irl.cpp)
+  maxent_irl.cpp
+  mandril/model_spec.cpp)
 target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX)
 
 # MandRIL: the LibTorch part of irl/, in its own target so that only what needs

@@ -7,6 +7,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/model_metadata.hpp"
 
 namespace intent {
 
@@ -51,25 +52,16 @@ void save_model_file(const std::string& path, nlohmann::json metadata, const Nam
 ModelFile load_model_file(const std::string& path, const std::string& kind) {
   ModelFile file;
   read_archive(path, file.archive);
+  std::string text;
   try {
-    c10::IValue text;
-    if (!file.archive.try_read("metadata", text) || !text.isString())
+    c10::IValue stored;
+    if (!file.archive.try_read("metadata", stored) || !stored.isString())
       throw Error(path, "metadata", "missing: this is not a model written by intent");
-    file.metadata = nlohmann::json::parse(text.toStringRef());
+    text = stored.toStringRef();
   } catch (const c10::Error&) {
     throw Error(path, "metadata", "cannot be read from the archive");
-  } catch (const nlohmann::json::exception&) {
-    throw Error(path, "metadata", "malformed JSON");
   }
-  if (!file.metadata.is_object() || file.metadata.value("format", "") != "intent.model")
-    throw Error(path, "metadata.format", "expected \"intent.model\"");
-  if (file.metadata.value("version", 0) != 1) throw Error(path, "metadata.version", "expected 1");
-  if (!kind.empty()) {
-    const std::string got = file.metadata.contains("model") && file.metadata["model"].is_object()
-                                ? file.metadata["model"].value("kind", "reward")
-                                : "";
-    if (got != kind) throw Error(path, "metadata.model.kind", "expected a " + kind + " model, got '" + got + "'");
-  }
+  file.metadata = parse_model_metadata(text, path, kind);
   std::vector<std::string> keys = file.archive.keys();
   std::sort(keys.begin(), keys.end());
   for (const std::string& key : keys)

@@ -1,12 +1,16 @@
 #include "irl/mandril/evaluate.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
 
 #include "common/error.hpp"
+#include "common/json_reader.hpp"
 #include "common/progress.hpp"
 #include "irl/experts.hpp"
 #include "irl/mandril/mandril.hpp"
@@ -87,6 +91,64 @@ Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init
 
 }  // namespace
 
+nlohmann::json EvalConfig::settings() const {
+  return {{"family", family}, {"setting", setting}, {"shots", shots}, {"tasks", tasks}, {"methods", methods},
+          {"prior", prior}, {"pretrained", pretrained}, {"prior_steps", prior_steps}, {"tuning_tasks", tuning_tasks},
+          {"grid", grid}, {"seed", seed}};
+}
+
+namespace {
+
+// The rows of an evaluation so far and the settings they were computed with.
+class EvalCheckpoint {
+ public:
+  explicit EvalCheckpoint(const EvalConfig& config) : path_(config.checkpoint), settings_(config.settings()) {}
+
+  // The report of the checkpoint at `path_` (rows and divergence counts), or
+  // an empty report when there is none to resume.
+  EvalReport restore(bool resume) const {
+    EvalReport report;
+    if (!resume || path_.empty() || !std::filesystem::exists(path_)) return report;
+    const nlohmann::json doc = read_json_file(path_);
+    const JsonField root(doc, path_);
+    root.expect_format("intent.eval-checkpoint", 1);
+    if (root.at("settings").json() != settings_)
+      throw Error(path_, "settings", "was written by a run with other settings; resume with the same options");
+    const JsonField rows = root.at("rows");
+    for (std::size_t i = 0; i < rows.array_size(); ++i) {
+      const JsonField r = rows.at(i);
+      report.rows.push_back({r.at("method").string(), static_cast<int>(r.at("shots").integer(1, kMaxShots)),
+                             static_cast<int>(r.at("task").integer(0, INT32_MAX)), r.at("evd").number(), r.at("success").number()});
+    }
+    if (root.has("diverged")) report.tuning["diverged"] = root.at("diverged").json();
+    std::fprintf(stderr, "eval: resuming from %s after %zu runs\n", path_.c_str(), report.rows.size());
+    return report;
+  }
+
+  // Writes `report` when a second has passed since the last write, or `force`.
+  void save(const EvalReport& report, bool force) {
+    if (path_.empty()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_ < std::chrono::seconds(1)) return;
+    nlohmann::json doc = new_document("intent.eval-checkpoint", 1);
+    doc["settings"] = settings_;
+    nlohmann::json rows = nlohmann::json::array();
+    for (const EvalRow& r : report.rows)
+      rows.push_back({{"method", r.method}, {"shots", r.shots}, {"task", r.task}, {"evd", r.evd}, {"success", r.success}});
+    doc["rows"] = rows;
+    if (report.tuning.contains("diverged")) doc["diverged"] = report.tuning["diverged"];
+    write_json_file(path_, doc);
+    last_ = now;
+  }
+
+ private:
+  std::string path_;
+  nlohmann::json settings_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
 void EvalConfig::validate() const {
   if (family != "sprite") throw Error("", "--family", "the evaluation protocol is defined for sprite tasks");
   worlds::parse_split(setting, "--setting");
@@ -111,7 +173,7 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
   const worlds::SpriteTaskStream stream(config.seed, worlds::parse_split(config.setting), world);
   const RewardPrior prior = RewardPrior::load(config.prior);
   const int steps = config.prior_steps >= 0 ? config.prior_steps
-                                            : prior.metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+                                            : prior.inner_steps();
   std::vector<AdaptedTask> out;
   for (int j = 0; j < config.tasks; ++j) {
     const TestTask t = test_task(stream, config.seed, j);
@@ -128,7 +190,9 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   const worlds::SpriteTaskStream tuning_stream(config.seed ^ 0x70e1ULL, worlds::SpriteSplit::Train, world);
   auto uses = [&](const char* m) { return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end(); };
 
-  EvalReport report;
+  EvalCheckpoint checkpoint(config);
+  EvalReport report = checkpoint.restore(config.resume);
+  const std::size_t resumed = report.rows.size();
   std::vector<TestTask> tuning;
   if (uses("scratch") || uses("pretrain-all"))
     for (int j = 0; j < config.tuning_tasks; ++j) tuning.push_back(test_task(tuning_stream, config.seed ^ 0x70e1ULL, j));
@@ -142,7 +206,7 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   if (uses("mandril")) {
     prior = RewardPrior::load(config.prior);
     const int steps = config.prior_steps >= 0 ? config.prior_steps
-                                              : prior->metadata().value("training", nlohmann::json::object()).value("inner_steps", 1);
+                                              : prior->inner_steps();
     report.tuning["mandril"] = {{"steps", steps}, {"lr", "meta-learned"}};
     adapt["mandril"] = [&, steps](const worlds::GridScene& a, int j, int k) { return prior->adapted(a, demos_of(j, k), steps); };
   }
@@ -160,11 +224,18 @@ EvalReport evaluate_irl(const EvalConfig& config) {
     adapt["pretrain-all"] = [&, t](const worlds::GridScene& a, int j, int k) { return pretrained->adapted(a, demos_of(j, k), t.steps, t.lr); };
   }
 
-  Progress progress("eval", static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size(), "run");
+  const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
+  if (resumed > static_cast<std::size_t>(total))
+    throw Error(config.checkpoint, "rows", "holds more runs than these settings make");
+  Progress progress("eval", total, "run");
   std::int64_t done = 0;
   for (const std::string& method : config.methods)
     for (int k : config.shots)
       for (int j = 0; j < config.tasks; ++j) {
+        if (static_cast<std::size_t>(done) < resumed) {  // the checkpoint's rows are these, in this order
+          progress.update(++done, "resumed");
+          continue;
+        }
         const worlds::GridScene& b = tasks[j].envs.query;
         const Eigen::VectorXd reward = method == "linear" ? linear_reward(tasks[j], k)
                                                           : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
@@ -177,7 +248,9 @@ EvalReport evaluate_irl(const EvalConfig& config) {
           count[method] = count.value(method, 0) + 1;
         }
         progress.update(++done, method + " K=" + std::to_string(k));
+        checkpoint.save(report, false);
       }
+  checkpoint.save(report, true);
   progress.finish();
   return report;
 }

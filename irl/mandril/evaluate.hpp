@@ -27,7 +27,15 @@ struct EvalConfig {
   int tuning_tasks = 8;    // validation tasks (training split) that pick lr and steps for scratch / pretrain-all
   int grid = 8;
   std::uint64_t seed = 1;
+  /// Where the rows done so far are kept (JSON, written atomically about once
+  /// a second), so that a killed run can continue; empty: nowhere.
+  std::string checkpoint;
+  /// Continue from `checkpoint` when it exists (it must have been written
+  /// with the same settings).
+  bool resume = false;
 
+  /// The settings that determine the results (all but checkpoint and resume).
+  nlohmann::json settings() const;
   /// Throws intent::Error naming the option when inconsistent (unknown
   /// method, a method without its model file, shots outside 1..16).
   void validate() const;
@@ -46,7 +54,10 @@ struct EvalReport {
   nlohmann::json tuning = nlohmann::json::object();  // lr and steps chosen per baseline
 };
 
-/// Runs the protocol; shows progress on stderr.
+/// Runs the protocol; shows progress on stderr. With config.resume, the rows
+/// of config.checkpoint are kept and the run goes on after them, so the report
+/// equals that of an uninterrupted run. Throws intent::Error naming the
+/// checkpoint when it is unreadable or was written with other settings.
 EvalReport evaluate_irl(const EvalConfig& config);
 
 /// A held-out task after adaptation: the rearranged environment B and the

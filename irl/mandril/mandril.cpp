@@ -9,6 +9,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/json_reader.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "irl/experts.hpp"
@@ -363,20 +364,24 @@ struct RewardPrior::Impl {
   RewardModel model;
   std::vector<Tensor> alphas;
   nlohmann::json metadata;
+  int inner_steps = 1;
 };
 
 RewardPrior RewardPrior::load(const std::string& path) {
   LoadedModel loaded = load_model(path);
   const std::size_t n = loaded.model.parameters().size();
   std::vector<Tensor> alphas(n);
-  for (auto& [name, t] : loaded.extra) {
-    if (name.rfind("alpha.", 0) != 0) continue;
-    const std::size_t j = std::stoul(name.substr(6));
-    if (j < n) alphas[j] = t.to(torch::kFloat64);
-  }
-  for (const Tensor& a : alphas)
-    if (!a.defined()) throw Error(path, "alpha", "the model's inner step sizes are missing from the archive");
-  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata}));
+  for (std::size_t j = 0; j < n; ++j)
+    for (auto& [name, t] : loaded.extra)
+      if (name == "alpha." + std::to_string(j)) alphas[j] = t.to(torch::kFloat64);
+  for (std::size_t j = 0; j < n; ++j)
+    if (!alphas[j].defined() || alphas[j].sizes() != loaded.model.parameters()[j].sizes())
+      throw Error(path, "extra.alpha." + std::to_string(j), "the model's inner step sizes are missing or of the wrong shape");
+  const JsonField metadata(loaded.metadata, path, "metadata");
+  int inner_steps = 1;
+  if (metadata.has("training") && metadata.at("training").has("inner_steps"))
+    inner_steps = static_cast<int>(metadata.at("training").at("inner_steps").integer(0, 100));
+  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps}));
 }
 
 RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
@@ -426,7 +431,7 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "adapted";
   meta["adaptation"] = {{"steps", steps}, {"demonstrations", demos.trajectories.size()}, {"lr", lr}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta}));
+  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps}));
 }
 
 void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {
@@ -438,5 +443,6 @@ void RewardPrior::save(const std::string& path, const nlohmann::json& info) cons
 }
 
 const nlohmann::json& RewardPrior::metadata() const { return impl_->metadata; }
+int RewardPrior::inner_steps() const { return impl_->inner_steps; }
 
 }  // namespace intent::irl::mandril

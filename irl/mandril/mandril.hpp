@@ -90,6 +90,9 @@ class RewardPrior {
   /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
+  /// The adaptation steps the prior was meta-trained with (metadata
+  /// "training.inner_steps"; 1 when not recorded): the default at test time.
+  int inner_steps() const;
 
   struct Impl;
 

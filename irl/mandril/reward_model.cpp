@@ -32,30 +32,7 @@ std::vector<ParamShape> shapes_of(const ModelSpec& s) {
   }
 }
 
-void check_spec(const ModelSpec& s) {
-  if (s.architecture != Architecture::Cnn && s.n_features < 1)
-    throw Error("", "--model", "a " + architecture_name(s.architecture) + " reward needs per-state features");
-  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
-  if (s.architecture == Architecture::Cnn && (s.grid < 1 || s.cell_px < 1))
-    throw Error("", "grid", "a CNN reward needs a grid size and a cell size");
-}
-
 }  // namespace
-
-std::string architecture_name(Architecture a) {
-  switch (a) {
-    case Architecture::Linear: return "linear";
-    case Architecture::Mlp: return "mlp";
-    default: return "cnn";
-  }
-}
-
-Architecture parse_architecture(const std::string& name, const std::string& field) {
-  if (name == "linear") return Architecture::Linear;
-  if (name == "mlp") return Architecture::Mlp;
-  if (name == "cnn") return Architecture::Cnn;
-  throw Error("", field, "expected linear, mlp or cnn, got \"" + name + "\"");
-}
 
 Observation observe(const worlds::GridScene& scene) {
   Observation obs;
@@ -74,7 +51,7 @@ Observation observe(const worlds::GridScene& scene) {
 }
 
 RewardModel::RewardModel(const ModelSpec& spec, std::uint64_t seed) : spec_(spec) {
-  check_spec(spec);
+  check_model_spec(spec);
   torch::NoGradGuard no_grad;
   auto generator = at::detail::createCPUGenerator(seed);
   for (const ParamShape& p : shapes_of(spec)) {
@@ -84,7 +61,7 @@ RewardModel::RewardModel(const ModelSpec& spec, std::uint64_t seed) : spec_(spec
 }
 
 RewardModel::RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> params) : spec_(spec), params_(std::move(params)) {
-  check_spec(spec);
+  check_model_spec(spec);
   const std::vector<ParamShape> shapes = shapes_of(spec);
   if (shapes.size() != params_.size())
     throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors for a " +
@@ -155,14 +132,8 @@ void save_model(const std::string& path, const RewardModel& model, const nlohman
 
 LoadedModel load_model(const std::string& path) {
   ModelFile file = load_model_file(path, "reward");
+  const ModelSpec spec = model_spec_from_metadata(file.metadata, path);
   try {
-    const nlohmann::json& m = file.metadata.at("model");
-    ModelSpec spec;
-    spec.architecture = parse_architecture(m.at("architecture").get<std::string>(), "metadata.model.architecture");
-    spec.n_features = m.at("n_features").get<int>();
-    spec.grid = m.at("grid").get<int>();
-    spec.cell_px = m.at("cell_px").get<int>();
-    spec.hidden = m.at("hidden").get<int>();
     std::vector<torch::Tensor> params;
     for (const ParamShape& p : shapes_of(spec))
       params.push_back(read_tensor(file.archive, "param." + p.name, path).to(torch::kFloat64).set_requires_grad(true));
@@ -170,8 +141,6 @@ LoadedModel load_model(const std::string& path) {
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
     throw Error(path, e.field(), "does not match the architecture recorded in the metadata");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path, "metadata.model", "incomplete architecture record");
   }
 }
 

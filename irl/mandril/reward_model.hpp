@@ -13,19 +13,11 @@
 #include <torch/types.h>
 
 #include "common/torch/model_archive.hpp"
+#include "irl/mandril/model_spec.hpp"
 
 #include "worlds/grid_world.hpp"
 
 namespace intent::irl::mandril {
-
-enum class Architecture {
-  Linear,  // r = features · w + b
-  Mlp,     // r = relu(features · W1 + b1) · w2 + b2
-  Cnn      // fully convolutional over the rendered image, one output per cell
-};
-std::string architecture_name(Architecture a);
-/// Throws intent::Error naming `field` unless `name` is linear, mlp or cnn.
-Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
 
 /// What a model sees of one environment.
 struct Observation {
@@ -34,14 +26,6 @@ struct Observation {
 };
 /// The observation of `scene`: features always, the 10-px rendering for sprite scenes.
 Observation observe(const worlds::GridScene& scene);
-
-struct ModelSpec {
-  Architecture architecture = Architecture::Cnn;
-  int n_features = 0;  // F, for linear and MLP
-  int grid = 8;        // N, for the CNN
-  int cell_px = 10;    // pixels per cell, for the CNN
-  int hidden = 32;     // MLP width; CNN channels
-};
 
 /// A reward model's architecture and parameters θ (double, requiring grad).
 ///

@@ -1,0 +1,17 @@
+// Model metadata (the JSON entry of every .pt file intent writes): the format
+// check, then the reward-model and goal-model records the loaders build their
+// networks from, before any tensor is read.
+#include "common/model_metadata.hpp"
+#include "fuzz/fuzz_reader.hpp"
+#include "goals/goal_net_spec.hpp"
+#include "irl/mandril/model_spec.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace intent;
+  fuzz::read_text(data, size, [](const std::string& text) {
+    irl::mandril::model_spec_from_metadata(parse_model_metadata(text, fuzz::kFileName, "reward"), fuzz::kFileName);
+  });
+  return fuzz::read_text(data, size, [](const std::string& text) {
+    goals::goal_model_record(parse_model_metadata(text, fuzz::kFileName, "goal"), fuzz::kFileName);
+  });
+}

@@ -1,0 +1,28 @@
+#include "goals/goal_net_spec.hpp"
+
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+
+namespace intent::goals {
+
+void check_goal_net_spec(const GoalNetSpec& s) {
+  if (s.image_px < 16 || s.image_px > 512) throw Error("", "image_px", "expected an image side in [16, 512]");
+  if (s.channels < 1 || s.channels > 1024) throw Error("", "channels", "expected [1, 1024] filters");
+  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
+}
+
+GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::string& path) {
+  const JsonField root(metadata, path, "metadata");
+  const JsonField m = root.at("model");
+  GoalModelRecord record;
+  record.spec.image_px = static_cast<int>(m.at("image_px").integer(16, 512));
+  record.spec.channels = static_cast<int>(m.at("channels").integer(1, 1024));
+  record.spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
+  record.spec.coords = m.at("coords").boolean();
+  const JsonField a = root.at("adaptation");
+  record.adaptation.test_steps = static_cast<int>(a.at("test_steps").integer(0, 100));
+  record.adaptation.head_only = a.at("head_only").boolean();
+  return record;
+}
+
+}  // namespace intent::goals

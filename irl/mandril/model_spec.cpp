@@ -1,0 +1,48 @@
+#include "irl/mandril/model_spec.hpp"
+
+#include "common/error.hpp"
+#include "common/json_reader.hpp"
+
+namespace intent::irl::mandril {
+
+std::string architecture_name(Architecture a) {
+  switch (a) {
+    case Architecture::Linear: return "linear";
+    case Architecture::Mlp: return "mlp";
+    default: return "cnn";
+  }
+}
+
+Architecture parse_architecture(const std::string& name, const std::string& field) {
+  if (name == "linear") return Architecture::Linear;
+  if (name == "mlp") return Architecture::Mlp;
+  if (name == "cnn") return Architecture::Cnn;
+  throw Error("", field, "expected linear, mlp or cnn, got \"" + name + "\"");
+}
+
+void check_model_spec(const ModelSpec& s) {
+  if (s.architecture != Architecture::Cnn && s.n_features < 1)
+    throw Error("", "--model", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+  if (s.n_features < 0 || s.n_features > 4096) throw Error("", "n_features", "expected a feature count in [0, 4096]");
+  if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
+  if (s.architecture == Architecture::Cnn && (s.grid < 1 || s.grid > 256 || s.cell_px < 1 || s.cell_px > 64))
+    throw Error("", "grid", "a CNN reward needs a grid size in [1, 256] and a cell size in [1, 64]");
+}
+
+ModelSpec model_spec_from_metadata(const nlohmann::json& metadata, const std::string& path) {
+  const JsonField m = JsonField(metadata, path, "metadata").at("model");
+  ModelSpec spec;
+  spec.architecture = parse_architecture(m.at("architecture").string(), "metadata.model.architecture");
+  spec.n_features = static_cast<int>(m.at("n_features").integer(0, 4096));
+  spec.grid = static_cast<int>(m.at("grid").integer(0, 256));
+  spec.cell_px = static_cast<int>(m.at("cell_px").integer(0, 64));
+  spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
+  try {
+    check_model_spec(spec);
+  } catch (const Error& e) {
+    throw Error(path, "metadata.model." + e.field(), e.message());
+  }
+  return spec;
+}
+
+}  // namespace intent::irl::mandril

@@ -1,0 +1,40 @@
+#pragma once
+// A reward model's architecture record (DESIGN §3): what meta-train writes
+// into a model file's metadata and every loader checks before it reads a
+// tensor. Torch-free, so that the check can be fuzzed.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace intent::irl::mandril {
+
+enum class Architecture {
+  Linear,  // r = features · w + b
+  Mlp,     // r = relu(features · W1 + b1) · w2 + b2
+  Cnn      // fully convolutional over the rendered image, one output per cell
+};
+std::string architecture_name(Architecture a);
+/// Throws intent::Error naming `field` unless `name` is linear, mlp or cnn.
+Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
+
+struct ModelSpec {
+  Architecture architecture = Architecture::Cnn;
+  int n_features = 0;  // F, for linear and MLP
+  int grid = 8;        // N, for the CNN
+  int cell_px = 10;    // pixels per cell, for the CNN
+  int hidden = 32;     // MLP width; CNN channels
+};
+
+/// Throws intent::Error (no file) naming the field when `spec` cannot be
+/// built: linear/MLP without features, widths outside [1, 4096], a CNN
+/// without a grid in [1, 256] and a cell size in [1, 64].
+void check_model_spec(const ModelSpec& spec);
+
+/// The spec recorded under "model" in the (already format-checked) metadata
+/// of the model file `path`, range-checked as above. Throws intent::Error
+/// naming `path` and the field when it is missing, of the wrong type or out
+/// of range.
+ModelSpec model_spec_from_metadata(const nlohmann::json& metadata, const std::string& path);
+
+}  // namespace intent::irl::mandril
