@@ -14,6 +14,7 @@ add_executable(intent
   verb_goal_eval.cpp
   verb_plan.cpp
   verb_eval_plan.cpp
+  verb_model.cpp
   verb_bench.cpp
   bench_plan.cpp)
-target_link_libraries(intent PRIVATE intent_planning intent_goals intent_mandril intent_irl intent_worlds CLI11::CLI11)
+target_link_libraries(intent PRIVATE intent_torch_common intent_planning intent_goals intent_mandril intent_irl intent_worlds CLI11::CLI11)

@@ -4,6 +4,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
+
+#include <c10/util/Exception.h>  // LibTorch's error type alone, not <torch/torch.h>
 
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
@@ -37,6 +40,7 @@ int main(int argc, char** argv) {
   intent::cli::add_eval_verb(app);
   intent::cli::add_goal_verb(app, command_line);
   intent::cli::add_plan_verb(app);
+  intent::cli::add_model_verb(app);
   intent::cli::add_bench_verb(app);
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
 
@@ -49,6 +53,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const intent::Error& e) {
     std::fprintf(stderr, "intent: error: %s\n", e.what());
+    return 2;
+  } catch (const c10::Error& e) {
+    // Loaders name the file of any archive they cannot read; this is the net
+    // under them, so that a damaged model is still bad input, not a crash.
+    const std::string what = e.what_without_backtrace();
+    std::fprintf(stderr, "intent: error: a model or checkpoint could not be used: %s\n", what.substr(0, what.find('\n')).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "intent: error: out of memory\n");

@@ -19,6 +19,7 @@ void add_scenes_verb(CLI::App& app);
 /// `command_line` is recorded in the prior it writes.
 void add_meta_train_verb(CLI::App& app, const std::string& command_line);
 void add_eval_verb(CLI::App& app);
+void add_model_verb(CLI::App& app);
 void add_plan_verb(CLI::App& app);
 /// `eval plan` and `eval goal-plan`, registered by add_eval_verb.
 void add_plan_evals(CLI::App& eval);

@@ -10,7 +10,8 @@ namespace intent {
 /// Writes `bytes` to `path`: to a temporary file in the same directory, flushed
 /// to disk, then renamed over `path`. On any failure (directory missing or
 /// read-only, disk full) the temporary file is removed, `path` is untouched, and
-/// intent::Error is thrown naming `path` and the system's reason.
+/// intent::Error is thrown naming `path` and the system's reason. Temporary
+/// files of `path` left by processes that were killed mid-write are removed.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
 /// Reads the whole file at `path`; throws intent::Error naming it on failure.

@@ -110,7 +110,7 @@ class EvalCheckpoint {
     EvalReport report;
     if (!resume || path_.empty() || !std::filesystem::exists(path_)) return report;
     const nlohmann::json doc = read_json_file(path_);
-    const JsonField root(doc, path_);
+    const JsonField root(doc, path_, "");
     root.expect_format("intent.eval-checkpoint", 1);
     if (root.at("settings").json() != settings_)
       throw Error(path_, "settings", "was written by a run with other settings; resume with the same options");

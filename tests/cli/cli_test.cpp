@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -456,6 +457,70 @@ TEST(Cli, BadDemosRewardsAndArgumentsExitTwo) {
     EXPECT_EQ(run.code, 2) << c.args << "\n" << run.output;
     EXPECT_NE(run.output.find(c.field), std::string::npos) << c.args << "\n" << run.output;
     EXPECT_FALSE(exists(out)) << c.args;
+  }
+}
+
+
+TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
+  TempDir dir;
+  const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
+  const std::string prior = data + "priors/sprite.pt", goal = data + "goals/flo.pt";
+  const std::string bytes = slurp(prior);
+  std::string corrupted = bytes;
+  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i) corrupted[i] = static_cast<char>(corrupted[i] ^ 0x5a);
+  const std::string truncated = dir.write("truncated.pt", bytes.substr(0, bytes.size() / 2));
+  const std::string flipped = dir.write("corrupted.pt", corrupted);
+  const std::string empty = dir.write("empty.pt", "");
+  const std::string text = dir.write("text.pt", "{\"format\": \"intent.model\"}");
+  const std::string w = dir.file("w.json"), d = dir.file("d.json"), grid_w = dir.file("g.json");
+  ASSERT_EQ(intent("world --family sprite --seed 3 --out " + w).code, 0);
+  ASSERT_EQ(intent("demos --world " + w + " --count 2 --out " + d).code, 0);
+  ASSERT_EQ(intent("world --family grid --seed 3 --out " + grid_w).code, 0);
+  const std::string positives = data + "goals/examples";
+  struct Case {
+    std::string args, file, says;
+  };
+  const std::vector<Case> cases = {
+      {"infer --world " + w + " --demos " + d + " --prior " + truncated, truncated, "truncated or corrupted"},
+      {"infer --world " + w + " --demos " + d + " --prior " + flipped, flipped, ""},
+      {"infer --world " + w + " --demos " + d + " --prior " + empty, empty, ""},
+      {"infer --world " + w + " --demos " + d + " --prior " + text, text, "LibTorch archive"},
+      // A goal classifier where a reward prior belongs, and the reverse.
+      {"infer --world " + w + " --demos " + d + " --prior " + goal, goal, "expected a reward model"},
+      {"goal learn --prior " + prior + " --positives-dir " + positives, prior, "expected a goal model"},
+      // A sprite (pixel CNN) prior on a grid world, which has no pixels.
+      {"infer --world " + grid_w + " --demos " + d + " --prior " + prior, prior, "sprite"},
+      {"model info " + truncated, truncated, "truncated or corrupted"},
+  };
+  for (const Case& c : cases) {
+    const std::string out = dir.file("out.json");
+    const bool writes = c.args.rfind("model info", 0) != 0;
+    const Outcome run = intent(c.args + (writes ? " --out " + out : ""));
+    EXPECT_EQ(run.code, 2) << c.args << "\n" << run.output;
+    EXPECT_NE(run.output.find(c.file), std::string::npos) << c.args << "\n" << run.output;
+    EXPECT_NE(run.output.find(c.says), std::string::npos) << c.args << "\n" << run.output;
+    EXPECT_EQ(run.output.find("internal error"), std::string::npos) << run.output;
+    EXPECT_FALSE(exists(out)) << c.args;
+  }
+}
+
+TEST(Cli, ExtremeRewardsHorizonsAndDiscountsGiveFiniteOutputs) {
+  TempDir dir;
+  // The corridor with rewards of ±1e3, horizon 1000 and discount 1, then horizon 1.
+  for (const std::string& shape : {std::string(R"("horizon": 1000, "discount": 1.0)"), std::string(R"("horizon": 1, "discount": 1.0)")}) {
+    std::string mdp = kCorridorMdp;
+    mdp.replace(mdp.find(R"("horizon": 6, "discount": 0.95)"), std::string(R"("horizon": 6, "discount": 0.95)").size(), shape);
+    mdp.replace(mdp.find(R"("reward": [0, 0, 1])"), std::string(R"("reward": [0, 0, 1])").size(), R"("reward": [-1000, -1000, 1000])");
+    const std::string m = dir.write("m.json", mdp), d = dir.file("d.json"), r = dir.file("r.json");
+    ASSERT_EQ(intent("demos --mdp " + m + " --count 4 --out " + d).code, 0) << shape;
+    const Outcome infer = intent("infer --mdp " + m + " --demos " + d + " --out " + r);
+    ASSERT_EQ(infer.code, 0) << shape << "\n" << infer.output;
+    const Outcome score = intent("score --mdp " + m + " --reward " + r);
+    ASSERT_EQ(score.code, 0) << shape << "\n" << score.output;
+    // JSON writes NaN and infinities as null; printf as nan and inf.
+    const std::regex non_finite(R"(\bnull\b|\bnan\b|\binf\b)", std::regex::icase);
+    for (const std::string& text : {slurp(r), score.output})
+      EXPECT_FALSE(std::regex_search(text, non_finite)) << shape << "\n" << text;
   }
 }
 

@@ -59,5 +59,43 @@ TEST(ModelImages, UnreadableFilesAreErrorsNamingTheFile) {
   EXPECT_EQ(image_files(dir.path()).size(), 3u);  // by extension; reading them is what fails
 }
 
+
+// The header of `encoded` (a PNG, JPEG or BMP) rewritten to claim `side` × `side`.
+std::string claiming(const std::string& ext, int side) {
+  std::vector<unsigned char> bytes;
+  cv::imencode(ext, cv::Mat(8, 8, CV_8UC3, cv::Scalar(9, 8, 7)), bytes);
+  std::string b(bytes.begin(), bytes.end());
+  auto put_be = [&](std::size_t at, int n, std::uint32_t v) {
+    for (int i = n - 1; i >= 0; --i, v >>= 8) b[at + i] = static_cast<char>(v & 0xFF);
+  };
+  if (ext == ".png") put_be(16, 4, side), put_be(20, 4, side);
+  if (ext == ".bmp")
+    for (int i = 0; i < 4; ++i) b[18 + i] = b[22 + i] = static_cast<char>((static_cast<std::uint32_t>(side) >> (8 * i)) & 0xFF);
+  if (ext == ".jpg") {
+    std::size_t sof = b.find("\xFF\xC0");
+    put_be(sof + 5, 2, side), put_be(sof + 7, 2, side);
+  }
+  return b;
+}
+
+TEST(ModelImages, HeadersClaimingHugeImagesAreRefusedBeforeDecoding) {
+  for (const char* ext : {".png", ".jpg", ".bmp"}) {
+    EXPECT_EQ(decode_model_image(claiming(ext, 8), 64, "small", nullptr).rows, 64) << ext;
+    try {
+      decode_model_image(claiming(ext, 60000), 64, std::string("huge") + ext, nullptr);
+      ADD_FAILURE() << ext << " decoded a 60000 x 60000 header";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("60000x60000"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("huge"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    decode_model_image("GIF89a\x08\x00\x08\x00", 64, "anim.gif", nullptr);
+    ADD_FAILURE() << "decoded a GIF";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a PNG, JPEG or BMP"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace intent::goals
