@@ -355,6 +355,9 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
     if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
   }
   progress.finish();
+  // Once more, for a run resumed from its final checkpoint (no iteration
+  // left to write them), so that its outputs are whole and current.
+  write_curves(out, curves);
 
   FloSummary summary;
   summary.iterations = config.iterations;

@@ -34,13 +34,14 @@ fingerprint() {
   esac
 }
 
-# Every file of `dir` is whole: models load, JSON parses; and no temporaries.
+# Every file of `dir` is whole: archives load; and, unless `killed` (a killed
+# process cannot remove what it was writing), no temporaries are left.
 check_outputs_whole() {
-  local dir=$1 f
+  local dir=$1 killed=${2:-} f
   for f in "$dir"/*; do
     [[ -e $f ]] || continue
     case $f in
-      *.tmp-*) fail "temporary file left behind: $f" ;;
+      *.tmp-*) [[ -n $killed ]] || fail "temporary file left behind: $f" ;;
       *.pt | *.ckpt) "$bin" model info "$f" >/dev/null 2>&1 || fail "half-written archive: $f" ;;
     esac
   done
@@ -63,8 +64,8 @@ kill_and_resume() {
     sleep "$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))"
     if kill -KILL "$pid" 2>/dev/null; then killed=$((killed + 1)); fi
     wait "$pid" 2>/dev/null || true
-    check_outputs_whole "$(dirname "$out")"
-    [[ $kind == eval ]] && check_outputs_whole "$out"
+    check_outputs_whole "$(dirname "$out")" killed
+    [[ $kind == eval ]] && check_outputs_whole "$out" killed
     if ! "$@" --resume >"$work/resume.log" 2>&1; then
       fail "$name trial $trial: --resume failed: $(tail -1 "$work/resume.log")"
       continue

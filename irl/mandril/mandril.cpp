@@ -327,6 +327,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
   }
   progress.finish();
+  // Once more, for a run resumed from its final checkpoint (no iteration
+  // left to write them), so that its outputs are whole and current.
+  write_curves(out, curves);
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
@@ -365,7 +368,32 @@ struct RewardPrior::Impl {
   std::vector<Tensor> alphas;
   nlohmann::json metadata;
   int inner_steps = 1;
+  std::string source;  // the model file, for errors
 };
+
+namespace {
+
+// Throws intent::Error naming the model's file when `scene` is not what the
+// model reads: per-cell features of another width, or no sprite picture of
+// the size a CNN was trained on.
+void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, const std::string& source) {
+  const std::string field = "metadata.model.architecture";
+  if (spec.architecture == Architecture::Cnn) {
+    if (scene.family != "sprite")
+      throw Error(source, field, "a CNN reward prior reads the pictures of sprite worlds; this world is of family '" +
+                                     scene.family + "' (meta-train a prior with --family " + scene.family + ")");
+    if (spec.grid * spec.cell_px != scene.size * 10)
+      throw Error(source, "metadata.model.grid", "the prior reads " + std::to_string(spec.grid) + "x" + std::to_string(spec.grid) +
+                                                     " worlds; this one is " + std::to_string(scene.size) + "x" + std::to_string(scene.size));
+    return;
+  }
+  const int features = scene.n_terrain_types() + scene.n_object_types;
+  if (features != spec.n_features)
+    throw Error(source, "metadata.model.n_features", "the prior reads " + std::to_string(spec.n_features) +
+                                                         " features per cell; this world has " + std::to_string(features));
+}
+
+}  // namespace
 
 RewardPrior RewardPrior::load(const std::string& path) {
   LoadedModel loaded = load_model(path);
@@ -375,13 +403,13 @@ RewardPrior RewardPrior::load(const std::string& path) {
     for (auto& [name, t] : loaded.extra)
       if (name == "alpha." + std::to_string(j)) alphas[j] = t.to(torch::kFloat64);
   for (std::size_t j = 0; j < n; ++j)
-    if (!alphas[j].defined() || alphas[j].sizes() != loaded.model.parameters()[j].sizes())
+    if (!alphas[j].defined() || (alphas[j].numel() != 1 && alphas[j].sizes() != loaded.model.parameters()[j].sizes()))
       throw Error(path, "extra.alpha." + std::to_string(j), "the model's inner step sizes are missing or of the wrong shape");
   const JsonField metadata(loaded.metadata, path, "metadata");
   int inner_steps = 1;
   if (metadata.has("training") && metadata.at("training").has("inner_steps"))
     inner_steps = static_cast<int>(metadata.at("training").at("inner_steps").integer(0, 100));
-  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps}));
+  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps, path}));
 }
 
 RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
@@ -394,10 +422,11 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   RewardModel model(spec, seed);
   std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
   nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{model, alphas, meta}));
+  return RewardPrior(std::make_shared<const Impl>(Impl{model, alphas, meta, 1, "a randomly initialised " + architecture + " model"}));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
+  check_observable(impl_->model.spec(), scene, impl_->source);
   torch::NoGradGuard no_grad;  // non-finite values (a diverged adaptation) are returned as they are
   const Tensor r = impl_->model.forward(observe(scene));
   if (r.numel() != scene.cells())
@@ -409,6 +438,7 @@ Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
 RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos, int steps,
                                  double lr) const {
   if (steps < 0) throw Error("", "--steps", "expected an integer >= 0");
+  check_observable(impl_->model.spec(), scene, impl_->source);
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const Observation obs = observe(scene);
   std::vector<MaxEntSlot> slots;
@@ -431,7 +461,7 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "adapted";
   meta["adaptation"] = {{"steps", steps}, {"demonstrations", demos.trajectories.size()}, {"lr", lr}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps}));
+  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps, impl_->source}));
 }
 
 void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {

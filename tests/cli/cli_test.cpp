@@ -489,7 +489,7 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
       {"infer --world " + w + " --demos " + d + " --prior " + goal, goal, "expected a reward model"},
       {"goal learn --prior " + prior + " --positives-dir " + positives, prior, "expected a goal model"},
       // A sprite (pixel CNN) prior on a grid world, which has no pixels.
-      {"infer --world " + grid_w + " --demos " + d + " --prior " + prior, prior, "sprite"},
+      {"infer --world " + grid_w + " --demos " + d + " --prior " + prior, prior, "reads the pictures of sprite worlds"},
       {"model info " + truncated, truncated, "truncated or corrupted"},
   };
   for (const Case& c : cases) {
