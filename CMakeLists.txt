@@ -46,6 +46,19 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 set(INTENT_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
 
+# Distributed meta-training (mpirun / srun); the binary also runs without a launcher.
+if(INTENT_FUZZ)
+  set(INTENT_WITH_MPI OFF)
+else()
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX QUIET)
+  option(INTENT_WITH_MPI "Distributed meta-training over MPI (ON when MPI is found)" ${MPI_CXX_FOUND})
+  if(INTENT_WITH_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "INTENT_WITH_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
+  message(STATUS "intent: distributed meta-training over MPI: ${INTENT_WITH_MPI}")
+endif()
+
 if(INTENT_FUZZ)
   # The readers alone, with coverage instrumentation for libFuzzer.
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

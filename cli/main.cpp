@@ -5,15 +5,38 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <c10/util/Exception.h>  // LibTorch's error type alone, not <torch/torch.h>
 
 #include "cli/verbs.hpp"
+#include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "common/version.hpp"
 
+namespace {
+
+// Under mpirun or srun only the meta-trainers run; any other verb would run
+// P times over the same files. Its words, with the options skipped.
+bool distributed_verb(int argc, char** argv) {
+  std::vector<std::string> words;
+  for (int i = 1; i < argc && words.size() < 2; ++i)
+    if (argv[i][0] != '-') words.push_back(argv[i]);
+  return (!words.empty() && words[0] == "meta-train") || (words.size() == 2 && words[0] == "goal" && words[1] == "meta-train");
+}
+
+// An error on one rank of several stops them all (the others would wait for
+// it in the next collective forever).
+int fail(int code) {
+  intent::distributed::abort_job(code);
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  intent::distributed::init(&argc, &argv);
   // LibTorch allocates and frees many tensors of a few hundred KB per step;
   // glibc serves those with mmap and returns them at once, so every step
   // page-faults its working set back in (measured: 4x the wall time of a
@@ -42,7 +65,14 @@ int main(int argc, char** argv) {
   intent::cli::add_plan_verb(app);
   intent::cli::add_model_verb(app);
   intent::cli::add_bench_verb(app);
-  app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet); });
+  // Rank 0 alone reports: progress, the summary on stdout, the files.
+  const bool root = intent::distributed::is_root();
+  app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet || !root); });
+  if (!root && !std::freopen("/dev/null", "w", stdout)) return fail(2);
+  if (intent::distributed::size() > 1 && !distributed_verb(argc, argv)) {
+    if (root) std::fprintf(stderr, "intent: error: only meta-train and goal meta-train run under mpirun/srun\n");
+    return fail(2);
+  }
 
   try {
     app.parse(argc, argv);
@@ -50,22 +80,22 @@ int main(int argc, char** argv) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return 2;
+    return fail(2);
   } catch (const intent::Error& e) {
     std::fprintf(stderr, "intent: error: %s\n", e.what());
-    return 2;
+    return fail(2);
   } catch (const c10::Error& e) {
     // Loaders name the file of any archive they cannot read; this is the net
     // under them, so that a damaged model is still bad input, not a crash.
     const std::string what = e.what_without_backtrace();
     std::fprintf(stderr, "intent: error: a model or checkpoint could not be used: %s\n", what.substr(0, what.find('\n')).c_str());
-    return 2;
+    return fail(2);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "intent: error: out of memory\n");
-    return 1;
+    return fail(1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "intent: internal error: %s\n", e.what());
-    return 1;
+    return fail(1);
   }
   return intent::cli::exit_status();
 }

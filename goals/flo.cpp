@@ -10,9 +10,11 @@
 #include <torch/torch.h>
 
 #include "common/atomic_file.hpp"
+#include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
+#include "common/torch/data_parallel.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/concept_tasks.hpp"
 #include "goals/goal_net.hpp"
@@ -256,7 +258,10 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   // Validation: fixed concepts of the training split, from a stream of their own.
   std::vector<ValidationTask> validation;
   const std::uint64_t validation_seed = config.seed ^ 0x7a11da7e5eedULL;
-  for (int i = 0; i < (config.validation_every > 0 ? config.validation_concepts : 0); ++i) {
+  // Rank 0 alone validates: what it decides (the best prior, the test-time
+  // steps) only it writes.
+  const int validation_count = config.validation_every > 0 && distributed::is_root() ? config.validation_concepts : 0;
+  for (int i = 0; i < validation_count; ++i) {
     const ConceptTask t = concept_task(validation_seed, worlds::ConceptSplit::Train, families, config.shots, 10, 0, i);
     validation.push_back({image_batch(t.support), image_batch(t.query), t.labels});
   }
@@ -269,9 +274,17 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   if (!run.restore(resume, "goal meta-train") && config.pretrain_trunk > 0) pretrain_trunk(net, config);
   const int start = run.start();
   auto save_checkpoint = [&](int iteration) {
+    if (!distributed::is_root()) return;
     run.save(iteration);
     write_curves(out, curves);
   };
+  // Data parallel: this rank computes tasks [first_task, last_task) of every
+  // meta-batch; the tasks themselves do not depend on the number of ranks.
+  if (distributed::size() > config.meta_batch)
+    throw Error("", "--meta-batch", "expected at least one task per rank: " + std::to_string(config.meta_batch) +
+                                        " tasks, " + std::to_string(distributed::size()) + " ranks");
+  const auto [first_task, last_task] = distributed::slice(config.meta_batch);
+  GradientBlocks blocks(trained, 4);  // per task: query loss, support loss, correct, seen
 
   double best_auc = -1.0;
   int best_iteration = 0;
@@ -303,9 +316,10 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
       const int eighth = std::max(1, config.iterations / 8);
       active.resize(std::min<std::size_t>(families.size(), 1 + static_cast<std::size_t>(t / eighth)));
     }
-    Tensor query_loss = torch::zeros({}, torch::kFloat32), support_loss = torch::zeros({}, torch::kFloat32);
-    double correct = 0.0, seen = 0.0;
-    for (int i = 0; i < config.meta_batch; ++i) {
+    // One gradient block per task, summed over all tasks in task order on
+    // every rank: the step is the same, bit for bit, for any number of ranks.
+    adam.zero_grad();
+    for (int i = first_task; i < last_task; ++i) {
       const ConceptTask task = concept_task(config.seed, worlds::ConceptSplit::Train, active, config.shots, config.query, t, i);
       Tensor support = image_batch(task.support), query = image_batch(task.query);
       if (config.augment) {
@@ -318,19 +332,19 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
           adapt_to_positives(net, net.parameters(), alphas, support, config.inner_steps, first_adapted, config.order == 2, &before);
       const Tensor logits = net.forward(phi, query);
       const Tensor labels = torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
-      query_loss = query_loss + F::cross_entropy(logits, labels) / config.meta_batch;
-      support_loss = support_loss + before / config.meta_batch;
-      correct += (logits.argmax(1) == labels).sum().item<double>();
-      seen += static_cast<double>(labels.size(0));
+      const Tensor query_loss = F::cross_entropy(logits, labels) / config.meta_batch;
+      query_loss.backward();
+      blocks.add(trained, {query_loss.item<double>(), (before / config.meta_batch).item<double>(),
+                  (logits.argmax(1) == labels).sum().item<double>(), static_cast<double>(labels.size(0))});
     }
-    adam.zero_grad();
-    query_loss.backward();
+    const std::vector<double> sums = blocks.reduce();
+    const double query_loss = sums[0], support_loss = sums[1], correct = sums[2], seen = sums[3];
     if (config.clip > 0) torch::nn::utils::clip_grad_norm_(trained, config.clip);
     adam.step();
 
     curves.iteration.push_back(t + 1);
-    curves.query_loss.push_back(query_loss.item<double>());
-    curves.support_loss.push_back(support_loss.item<double>());
+    curves.query_loss.push_back(query_loss);
+    curves.support_loss.push_back(support_loss);
     curves.query_accuracy.push_back(correct / seen);
     recent.push_back(curves.query_loss.back());
     if (static_cast<int>(recent.size()) > kCollapseWindow) recent.pop_front();
@@ -357,7 +371,7 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   progress.finish();
   // Once more, for a run resumed from its final checkpoint (no iteration
   // left to write them), so that its outputs are whole and current.
-  write_curves(out, curves);
+  if (distributed::is_root()) write_curves(out, curves);
 
   FloSummary summary;
   summary.iterations = config.iterations;
@@ -390,7 +404,8 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["validation_by_steps"] = step_choice;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
-  save_model_file(out, meta, named(net, net.parameters()), alpha_entries(net, alphas));
+  meta["training"]["ranks"] = distributed::size();
+  if (distributed::is_root()) save_model_file(out, meta, named(net, net.parameters()), alpha_entries(net, alphas));
   return summary;
 }
 

@@ -4,6 +4,7 @@
 # sanitizer report or a runaway allocation (> 2 GB).
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET ...]     (default 60, all)
+#   FUZZ_JOBS=1 scripts/fuzz.sh 600                       (targets at a time; default nproc)
 #
 # Builds the fuzz preset (clang 14) first. Corpora grow in build/fuzz/corpus/
 # across runs and start from fuzz/seeds/ plus every file of data/ in the
@@ -58,7 +59,8 @@ run_target() {
   fi
 }
 
-echo "fuzz: ${#targets[@]} targets, ${seconds}s each, $(nproc) at a time"
+jobs=${FUZZ_JOBS:-$(nproc)}
+echo "fuzz: ${#targets[@]} targets, ${seconds}s each, $jobs at a time"
 status=0
 pids=()
 names=()
@@ -66,7 +68,7 @@ for name in "${targets[@]}"; do
   run_target "$name" &
   pids+=($!)
   names+=("$name")
-  if [[ ${#pids[@]} -ge $(nproc) ]]; then
+  if [[ ${#pids[@]} -ge $jobs ]]; then
     wait "${pids[0]}" || status=1
     pids=("${pids[@]:1}")
   fi

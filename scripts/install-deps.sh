@@ -19,6 +19,8 @@ packages=(
   # learned models (LibTorch C++ API, CPU); an optimised BLAS for its matrix
   # products (Debian's default is the netlib reference implementation)
   libtorch-dev libopenblas0-openmp
+  # distributed meta-training (mpirun -np P intent meta-train ...)
+  libopenmpi-dev openmpi-bin
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fuzzing the readers (make fuzz): clang with libFuzzer and the sanitizer runtimes

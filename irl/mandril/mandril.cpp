@@ -9,7 +9,9 @@
 
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/distributed.hpp"
 #include "common/json_reader.hpp"
+#include "common/torch/data_parallel.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "irl/experts.hpp"
@@ -89,10 +91,11 @@ Eigen::VectorXd to_eigen(const Tensor& t) {
 // φ = θ - α ∇L after `steps` steps on the support demonstrations of each task
 // (one batched solve per step). With create_graph the steps stay differentiable
 // (second-order MAML); otherwise φ is detached from the inner gradients.
+// `first_losses`, when given, receives the tasks' losses before the first step [B].
 std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std::vector<Tensor>& theta,
                                              const std::vector<Tensor>& alphas, const std::vector<const Observation*>& obs,
                                              std::vector<MaxEntSlot>& slots, int steps, bool create_graph,
-                                             Tensor* first_loss = nullptr) {
+                                             Tensor* first_losses = nullptr) {
   const std::size_t B = obs.size(), P = theta.size();
   std::vector<std::vector<Tensor>> phi(B);
   for (auto& p : phi)
@@ -101,7 +104,7 @@ std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std
     std::vector<Tensor> rewards;
     for (std::size_t i = 0; i < B; ++i) rewards.push_back(model.forward(phi[i], *obs[i]));
     const Tensor losses = maxent_loss(torch::stack(rewards), slots[step]);
-    if (step == 0 && first_loss) *first_loss = losses.mean().detach();
+    if (step == 0 && first_losses) *first_losses = losses.detach();
     std::vector<Tensor> flat;
     for (const auto& p : phi) flat.insert(flat.end(), p.begin(), p.end());
     const auto grads = torch::autograd::grad({losses.sum()}, flat, {}, true, create_graph);
@@ -191,6 +194,13 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   torch::set_num_threads(1);  // determinism; the 2 cores go to the solver threads and the batch
   const std::string arch_name = config.architecture.empty() ? (config.family == "sprite" ? "cnn" : "mlp") : config.architecture;
   const int B = config.meta_batch;
+  // Data parallel: this rank computes tasks [first_task, last_task) of every
+  // meta-batch; the tasks themselves do not depend on the number of ranks.
+  if (distributed::size() > B)
+    throw Error("", "--meta-batch", "expected at least one task per rank: " + std::to_string(B) + " tasks, " +
+                                        std::to_string(distributed::size()) + " ranks");
+  const auto [first_task, last_task] = distributed::slice(B);
+  const int local = last_task - first_task;
 
   const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
@@ -210,13 +220,15 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   SolverOptions solver_options;
   solver_options.threads = config.threads;
   std::vector<MaxEntSlot> support_slots;
-  for (int k = 0; k < config.inner_steps; ++k) support_slots.emplace_back(mdp, B, solver_options);
-  MaxEntSlot query_slot(mdp, B, solver_options);
+  for (int k = 0; k < config.inner_steps; ++k) support_slots.emplace_back(mdp, 1, solver_options);
+  MaxEntSlot query_slot(mdp, 1, solver_options);
 
   // Validation: fixed tasks from a stream of their own, K = support_demos in A, scored in B.
   std::vector<TaskData> validation;
   const std::uint64_t validation_seed = config.seed ^ 0x7a11da7e5eedULL;
-  for (int i = 0; i < (config.validation_every > 0 ? config.validation_tasks : 0); ++i) {
+  // Rank 0 alone validates: what it decides (the best prior) only it writes.
+  const int validation_count = config.validation_every > 0 && distributed::is_root() ? config.validation_tasks : 0;
+  for (int i = 0; i < validation_count; ++i) {
     Rng rng = Rng(validation_seed).split(1u << 20).split(i);
     validation.push_back(task_data(family_task(config, validation_seed, 0, i), config.support_demos, 0, rng));
   }
@@ -231,9 +243,12 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   run.restore(resume, "meta-train");
   const int start = run.start();
   auto save_checkpoint = [&](int iteration) {
+    if (!distributed::is_root()) return;
     run.save(iteration);
     write_curves(out, curves);
   };
+  // One block per task: its meta-gradient, meta loss / B and support loss / B.
+  GradientBlocks blocks(trained, 2);
   double validation_seconds = 0.0;
   // The prior written is the one with the lowest validation EVD so far
   // (early stopping on validation tasks): meta-training is not monotone.
@@ -271,43 +286,39 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
       const double lr = config.outer_lr * (0.1 + 0.45 * (1.0 + std::cos(M_PI * t / config.iterations)));
       for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     }
-    if (config.pretrain_all) adam.zero_grad();
     std::vector<TaskData> batch;
     std::vector<DemoStatistics> support, query;
-    for (int i = 0; i < B; ++i) {
+    for (int i = first_task; i < last_task; ++i) {
       Rng rng = Rng(config.seed).split(t).split(i).split(7);
       batch.push_back(task_data(family_task(config, config.seed, t, i), config.support_demos,
                                 config.query == "expected" ? -1 : config.query_demos, rng));
       support.push_back(batch.back().support_demos);
       query.push_back(batch.back().query_demos);
     }
-    for (auto& s : support_slots) s.set_demos(support);
-    query_slot.set_demos(query);
-    std::vector<const Observation*> support_obs;
-    for (const TaskData& d : batch) support_obs.push_back(&d.support_obs);
 
-    Tensor support_loss, meta_loss;
-    if (config.pretrain_all) {
-      std::vector<Tensor> in_a, in_b;
-      for (int i = 0; i < B; ++i) {
-        in_a.push_back(model.forward(batch[i].support_obs));
-        in_b.push_back(model.forward(batch[i].query_obs));
+    // Task by task, each with solves of its own (batch width 1): a task's
+    // meta-gradient is then computed the same way whichever tasks share its
+    // rank, and the blocks are summed in task order, so that the step is the
+    // same, bit for bit, for any number of ranks. (Batching the tasks' solves
+    // measured within 10% of this; a lane's rounding depends on the width.)
+    adam.zero_grad();
+    for (int i = 0; i < local; ++i) {
+      for (auto& s : support_slots) s.set_demos({support[i]});
+      query_slot.set_demos({query[i]});
+      Tensor support_loss, meta_loss;
+      if (config.pretrain_all) {
+        support_loss = maxent_loss(model.forward(batch[i].support_obs).unsqueeze(0), support_slots[0]).sum();
+        meta_loss = maxent_loss(model.forward(batch[i].query_obs).unsqueeze(0), query_slot).sum();
+        (0.5 * (support_loss + meta_loss) / B).backward();
+      } else {
+        const auto phi = adapt_batch(model, model.parameters(), alphas, {&batch[i].support_obs}, support_slots,
+                                     config.inner_steps, config.order == 2, &support_loss);
+        meta_loss = maxent_loss(model.forward(phi[0], batch[i].query_obs).unsqueeze(0), query_slot).sum();
+        (meta_loss / B).backward();
       }
-      support_loss = maxent_loss(torch::stack(in_a), support_slots[0]).mean();
-      meta_loss = maxent_loss(torch::stack(in_b), query_slot).mean();
-      (0.5 * (support_loss + meta_loss)).backward();
-      support_loss = support_loss.detach();
-    } else {
-      const auto phi = adapt_batch(model, model.parameters(), alphas, support_obs, support_slots, config.inner_steps,
-                                   config.order == 2, &support_loss);
-      std::vector<Tensor> rewards;
-      for (int i = 0; i < B; ++i) rewards.push_back(model.forward(phi[i], batch[i].query_obs));
-      meta_loss = maxent_loss(torch::stack(rewards), query_slot).mean();
+      blocks.add(trained, {meta_loss.item<double>() / B, support_loss.sum().item<double>() / B});
     }
-    if (!config.pretrain_all) {
-      adam.zero_grad();
-      meta_loss.backward();
-    }
+    const std::vector<double> losses = blocks.reduce();
     if (config.clip > 0) torch::nn::utils::clip_grad_norm_(trained, config.clip);
     adam.step();
     if (config.learn_alpha) {
@@ -316,8 +327,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     }
 
     curves.iteration.push_back(t + 1);
-    curves.meta_loss.push_back(meta_loss.item<double>());
-    curves.support_loss.push_back(support_loss.item<double>());
+    curves.meta_loss.push_back(losses[0]);
+    curves.support_loss.push_back(losses[1]);
     const bool last = t + 1 == config.iterations;
     if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) validate(t + 1);
     char status[128];
@@ -329,7 +340,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   progress.finish();
   // Once more, for a run resumed from its final checkpoint (no iteration
   // left to write them), so that its outputs are whole and current.
-  write_curves(out, curves);
+  if (distributed::is_root()) write_curves(out, curves);
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
@@ -354,9 +365,10 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
   meta["training"]["validation_success"] = summary.validation_success;
   meta["training"]["best_iteration"] = best_theta.empty() ? config.iterations : best_iteration;
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"evd", curves.val_evd}};
+  meta["training"]["ranks"] = distributed::size();
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), alphas[j]);
-  save_model(out, model, meta, extra);
+  if (distributed::is_root()) save_model(out, model, meta, extra);
   return summary;
 }
 

@@ -1,0 +1,98 @@
+#include "common/distributed.hpp"
+
+#include <cstdlib>
+
+#include "common/error.hpp"
+
+#ifdef INTENT_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace intent::distributed {
+namespace {
+
+bool g_started = false;
+int g_rank = 0, g_size = 1;
+
+// Launchers announce themselves in the environment: OpenMPI's mpirun, MPICH
+// and Intel MPI (PMI), PMIx-based launchers and Slurm's srun.
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+    if (std::getenv(v)) return true;
+  const char* tasks = std::getenv("SLURM_NTASKS");
+  return std::getenv("SLURM_PROCID") && tasks && std::atoi(tasks) > 1;
+}
+
+}  // namespace
+
+bool available() {
+#ifdef INTENT_WITH_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+void init(int* argc, char*** argv) {
+#ifdef INTENT_WITH_MPI
+  if (g_started || !launched_by_mpi()) return;
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  // Errors come back as return codes, turned into intent::Error (and, from
+  // main, into an abort of the whole job) instead of killing this rank alone.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+  g_started = true;
+  std::atexit(finalize);
+#else
+  (void)argc, (void)argv;
+#endif
+}
+
+void finalize() {
+#ifdef INTENT_WITH_MPI
+  if (!g_started) return;
+  g_started = false;
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+#endif
+}
+
+int rank() { return g_rank; }
+int size() { return g_size; }
+
+std::pair<int, int> slice(int count) {
+  const long long n = count;
+  return {static_cast<int>(n * g_rank / g_size), static_cast<int>(n * (g_rank + 1) / g_size)};
+}
+
+std::vector<double> all_gather(const std::vector<double>& local) {
+  if (g_size == 1) return local;
+#ifdef INTENT_WITH_MPI
+  std::vector<int> counts(g_size), offsets(g_size);
+  const int mine = static_cast<int>(local.size());
+  if (MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD) != MPI_SUCCESS)
+    throw Error("", "mpi", "MPI_Allgather of the block sizes failed (a rank is gone?)");
+  int total = 0;
+  for (int r = 0; r < g_size; ++r) offsets[r] = total, total += counts[r];
+  std::vector<double> all(static_cast<std::size_t>(total));
+  if (MPI_Allgatherv(local.data(), mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                     MPI_COMM_WORLD) != MPI_SUCCESS)
+    throw Error("", "mpi", "MPI_Allgatherv of the gradients failed (a rank is gone?)");
+  return all;
+#else
+  return local;
+#endif
+}
+
+void abort_job(int code) {
+#ifdef INTENT_WITH_MPI
+  if (g_started && g_size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+  (void)code;
+#endif
+}
+
+}  // namespace intent::distributed
