@@ -26,6 +26,9 @@ if(INTENT_SANITIZE OR INTENT_FUZZ)
   set(INTENT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${INTENT_SANITIZER_FLAGS})
   add_link_options(${INTENT_SANITIZER_FLAGS})
+  # Instrumented code runs several times slower: the planners' calibrated
+  # rates and the tests' time budgets take it into account.
+  add_compile_definitions(INTENT_SANITIZED_BUILD=1)
 endif()
 if(INTENT_NATIVE)
   add_compile_options(-march=native)

@@ -7,6 +7,7 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
+#include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "goals/flo.hpp"
@@ -89,8 +90,9 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     args->config.provenance = {{"command", command_line}};
     const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
     std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_auc\": %.4f, \"validation_accuracy\": %.4f, "
-                "\"test_steps\": %d, \"collapse_warnings\": %d}\n",
-                s.iterations, s.seconds, s.validation_auc, s.validation_accuracy, s.test_steps, s.collapse_warnings);
+                "\"test_steps\": %d, \"collapse_warnings\": %d, \"ranks\": %d, \"communication_seconds\": %.3f}\n",
+                s.iterations, s.seconds, s.validation_auc, s.validation_accuracy, s.test_steps, s.collapse_warnings,
+                distributed::size(), distributed::communication_seconds());
   });
 }
 

@@ -5,6 +5,7 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
+#include "common/distributed.hpp"
 #include "irl/mandril/mandril.hpp"
 
 namespace intent::cli {
@@ -57,8 +58,10 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
-    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g}\n",
-                summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success);
+    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "
+                "\"ranks\": %d, \"communication_seconds\": %.3f}\n",
+                summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success,
+                distributed::size(), distributed::communication_seconds());
   });
 }
 

@@ -1,5 +1,6 @@
 #include "common/distributed.hpp"
 
+#include <chrono>
 #include <cstdlib>
 
 #include "common/error.hpp"
@@ -13,6 +14,7 @@ namespace {
 
 bool g_started = false;
 int g_rank = 0, g_size = 1;
+double g_communication_seconds = 0.0;
 
 // Launchers announce themselves in the environment: OpenMPI's mpirun, MPICH
 // and Intel MPI (PMI), PMIx-based launchers and Slurm's srun.
@@ -68,9 +70,16 @@ std::pair<int, int> slice(int count) {
   return {static_cast<int>(n * g_rank / g_size), static_cast<int>(n * (g_rank + 1) / g_size)};
 }
 
+double communication_seconds() { return g_communication_seconds; }
+
 std::vector<double> all_gather(const std::vector<double>& local) {
   if (g_size == 1) return local;
 #ifdef INTENT_WITH_MPI
+  const auto began = std::chrono::steady_clock::now();
+  struct Timer {
+    std::chrono::steady_clock::time_point began;
+    ~Timer() { g_communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(); }
+  } timer{began};
   std::vector<int> counts(g_size), offsets(g_size);
   const int mine = static_cast<int>(local.size());
   if (MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD) != MPI_SUCCESS)

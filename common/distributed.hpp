@@ -34,6 +34,10 @@ std::pair<int, int> slice(int count);
 /// taken in one fixed order. Throws intent::Error if the communication fails.
 std::vector<double> all_gather(const std::vector<double>& local);
 
+/// Seconds this process has spent in all_gather, waiting for slower ranks
+/// included: the communication (and imbalance) share of a run.
+double communication_seconds();
+
 /// Stops every rank of the job with `code` (MPI_Abort) when there are several;
 /// returns otherwise. For an error one rank met while the others wait.
 void abort_job(int code);

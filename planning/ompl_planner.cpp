@@ -28,6 +28,12 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace {
 
+#ifdef INTENT_SANITIZED_BUILD
+constexpr double kBuildSlowdown = 4.0;  // ASan + UBSan instrumentation, measured ~3-4x on collision checks
+#else
+constexpr double kBuildSlowdown = 1.0;
+#endif
+
 // States are (x, y) for a disc robot (rotation changes nothing) and SE(2)
 // poses for a box; `se2` says which.
 Pose pose(const ob::State* s, bool se2) {
@@ -165,7 +171,7 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
     // sized to what the budget can connect here (~1,000 FCL-checked samples a
     // second); a radius above the default (1.1) connects narrow passages.
     auto fmt = std::make_shared<og::FMT>(si);
-    const double per_second = si->getStateDimension() > 2 ? 1400.0 : 700.0;  // SE(2) needs a denser batch
+    const double per_second = (si->getStateDimension() > 2 ? 1400.0 : 700.0) / kBuildSlowdown;  // SE(2) needs a denser batch
     fmt->setNumSamples(static_cast<unsigned>(std::clamp(per_second * time_s, 200.0, 20000.0)));
     fmt->setRadiusMultiplier(1.5);
     fmt->setHeuristics(true);

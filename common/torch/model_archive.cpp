@@ -39,9 +39,48 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
   return t;
 }
 
+namespace {
+
+constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL, kFnvPrime = 1099511628211ULL;
+
+void fnv1a(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * kFnvPrime;
+}
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// The "param." and "extra." tensors of a model file, sorted by name.
+NamedTensors stored_tensors(const NamedTensors& params, const NamedTensors& extra) {
+  NamedTensors all;
+  for (const auto& [name, t] : params) all.emplace_back("param." + name, t.detach());
+  for (const auto& [name, t] : extra) all.emplace_back("extra." + name, t.detach());
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return all;
+}
+
+}  // namespace
+
+std::uint64_t tensors_digest(const NamedTensors& tensors) {
+  std::uint64_t h = kFnvOffset;
+  for (const auto& [name, tensor] : tensors) {
+    const torch::Tensor t = tensor.contiguous();
+    const std::vector<std::int64_t> shape = t.sizes().vec();
+    fnv1a(h, name.data(), name.size());
+    fnv1a(h, shape.data(), shape.size() * sizeof(std::int64_t));
+    fnv1a(h, t.data_ptr(), t.numel() * t.element_size());
+  }
+  return h;
+}
+
 void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra) {
   metadata["format"] = "intent.model";
   metadata["version"] = 1;
+  metadata["tensor_digest"] = hex(tensors_digest(stored_tensors(params, extra)));
   torch::serialize::OutputArchive archive;
   archive.write("metadata", c10::IValue(metadata.dump()));
   for (const auto& [name, tensor] : params) archive.write("param." + name, tensor.detach());
@@ -64,8 +103,16 @@ ModelFile load_model_file(const std::string& path, const std::string& kind) {
   file.metadata = parse_model_metadata(text, path, kind);
   std::vector<std::string> keys = file.archive.keys();
   std::sort(keys.begin(), keys.end());
-  for (const std::string& key : keys)
-    if (key.rfind("extra.", 0) == 0) file.extra.emplace_back(key.substr(6), read_tensor(file.archive, key, path));
+  NamedTensors stored;
+  for (const std::string& key : keys) {
+    if (key.rfind("param.", 0) != 0 && key.rfind("extra.", 0) != 0) continue;
+    stored.emplace_back(key, read_tensor(file.archive, key, path));
+    if (key.rfind("extra.", 0) == 0) file.extra.emplace_back(key.substr(6), stored.back().second);
+  }
+  // LibTorch does not check the archive's CRCs: a flipped byte in a tensor
+  // would load as a wrong weight. The digest written at save catches it.
+  if (file.metadata.contains("tensor_digest") && file.metadata["tensor_digest"] != hex(tensors_digest(stored)))
+    throw Error(path, "tensor_digest", "the tensors differ from those written: the file is corrupted");
   return file;
 }
 

@@ -7,6 +7,7 @@
 // Includes LibTorch: include this only from the torch translation units.
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,7 +29,13 @@ void read_archive(const std::string& path, torch::serialize::InputArchive& archi
 /// dtype). Throws intent::Error naming `path` and `key` when it is missing.
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path);
 
-/// Writes a model file: `metadata` plus format and version, `params`, `extra`.
+/// FNV-1a 64 over each tensor's name, shape and contiguous bytes, in order:
+/// equal digests, equal tensors (bit for bit).
+std::uint64_t tensors_digest(const NamedTensors& tensors);
+
+/// Writes a model file: `metadata` plus format and version, `params`, `extra`,
+/// and "tensor_digest", the digest of every "param." and "extra." tensor in
+/// name order, which load_model_file checks.
 void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra);
 
 struct ModelFile {
@@ -36,9 +43,10 @@ struct ModelFile {
   torch::serialize::InputArchive archive;  // for the caller's "param.<name>" reads
   NamedTensors extra;                      // sorted by name
 };
-/// Reads a model file and checks format and version; the caller checks
-/// `kind` (e.g. "reward" or "goal") when not empty. Throws intent::Error
-/// naming the file and field.
+/// Reads a model file and checks format, version, `kind` (e.g. "reward" or
+/// "goal", when not empty) and, when the metadata records one, the tensor
+/// digest (files written before digests are read unchecked). Throws
+/// intent::Error naming the file and field, or saying the file is corrupted.
 ModelFile load_model_file(const std::string& path, const std::string& kind = "");
 
 /// Checkpoints of a training run: the resumable configuration (a JSON dump

@@ -7,24 +7,14 @@
 #include "common/torch/model_archive.hpp"
 
 namespace intent {
-namespace {
-
-constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL, kFnvPrime = 1099511628211ULL;
-
-void fnv1a(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * kFnvPrime;
-}
-
-}  // namespace
 
 ArchiveContents inspect_archive(const std::string& path) {
   torch::serialize::InputArchive archive;
   read_archive(path, archive);
   ArchiveContents out;
-  out.digest = kFnvOffset;
   std::vector<std::string> keys = archive.keys();
   std::sort(keys.begin(), keys.end());
+  NamedTensors all;
   for (const std::string& key : keys) {
     c10::IValue value;
     try {
@@ -34,14 +24,11 @@ ArchiveContents inspect_archive(const std::string& path) {
     }
     if (key == "metadata" && value.isString()) out.metadata = parse_model_metadata(value.toStringRef(), path, "");
     if (!value.isTensor()) continue;
-    const torch::Tensor t = value.toTensor().contiguous();
-    StoredTensor s{key, t.sizes().vec(), std::string(c10::toString(t.scalar_type())), kFnvOffset};
-    fnv1a(s.digest, t.data_ptr(), t.numel() * t.element_size());
-    fnv1a(out.digest, key.data(), key.size());
-    fnv1a(out.digest, s.shape.data(), s.shape.size() * sizeof(std::int64_t));
-    fnv1a(out.digest, &s.digest, sizeof s.digest);
-    out.tensors.push_back(std::move(s));
+    const torch::Tensor t = value.toTensor();
+    out.tensors.push_back({key, t.sizes().vec(), std::string(c10::toString(t.scalar_type())), tensors_digest({{key, t}})});
+    all.emplace_back(key, t);
   }
+  out.digest = tensors_digest(all);
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/time_scale.hpp"
 #include "worlds/tabletop.hpp"
 
 namespace intent {
@@ -250,7 +251,7 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   ASSERT_EQ(walls.code, 0) << walls.output;
   nlohmann::json world = nlohmann::json::parse(slurp(dir.file("n.json")));
   ASSERT_EQ(world.at("solids").size(), 4u);
-  const Outcome plan = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.5 --out " + dir.file("p.json") +
+  const Outcome plan = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.5) + " --out " + dir.file("p.json") +
                               " --png " + dir.file("p.png"));
   ASSERT_EQ(plan.code, 0) << plan.output;
   EXPECT_TRUE(is_png(dir.file("p.png")));
@@ -260,16 +261,16 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   EXPECT_GE(path.at("waypoints").size(), 2u);
   EXPECT_LE(path.at("cost").get<double>(), path.at("refine").at("refined").get<bool>() ? path.at("unrefined").at("cost").get<double>() : 1e300);
   // The same plan for a box robot (SE(2)), and with a grid policy rollout.
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3 --time 0.5 --out " + dir.file("b.json")).code, 0);
+  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3 --time " + testing::budget_arg(0.5) + " --out " + dir.file("b.json")).code, 0);
 
   // A goal inside a wall, a start inside a wall, a goal walled in: exit 1, a message, a path file that says so.
   const auto& wall = world.at("solids").at(0).at("center");
   const std::string inside = std::to_string(wall.at(0).get<double>()) + "," + std::to_string(wall.at(1).get<double>());
-  Outcome none = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.2 --goal " + inside + " --out " + dir.file("x.json"));
+  Outcome none = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.2) + " --goal " + inside + " --out " + dir.file("x.json"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("goal is inside an obstacle"), std::string::npos) << none.output;
   EXPECT_FALSE(nlohmann::json::parse(slurp(dir.file("x.json"))).at("solved").get<bool>());
-  none = intent("plan --world " + dir.file("n.json") + " --true-reward --time 0.2 --start " + inside + " --out " + dir.file("x.json"));
+  none = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.2) + " --start " + inside + " --out " + dir.file("x.json"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("start is inside an obstacle"), std::string::npos) << none.output;
   const std::vector<double> goal = path.at("goal").get<std::vector<double>>();
@@ -279,7 +280,7 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
     world["solids"].push_back({{"shape", "box"}, {"center", {x, y}}, {"size", {horizontal ? 1.2 : 0.2, horizontal ? 0.2 : 1.2}}, {"angle", 0}});
   }
   std::ofstream(dir.file("closed.json")) << world.dump();
-  none = intent("plan --world " + dir.file("closed.json") + " --true-reward --time 0.3 --out " + dir.file("x.json") + " --png " + dir.file("x.png"));
+  none = intent("plan --world " + dir.file("closed.json") + " --true-reward --time " + testing::budget_arg(0.3) + " --out " + dir.file("x.json") + " --png " + dir.file("x.png"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("no path"), std::string::npos) << none.output;
   EXPECT_TRUE(is_png(dir.file("x.png")));
@@ -305,7 +306,7 @@ TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
     std::snprintf(name, sizeof name, "s/negatives/negative-%03d.json", k);
     const nlohmann::json before = nlohmann::json::parse(slurp(dir.file(name)));
     if (before.at("kind") != "hard negative") continue;
-    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal " + dir.file("g.pt") + " --movable-type 18 --time 0.3 --out " +
+    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal " + dir.file("g.pt") + " --movable-type 18 --time " + testing::budget_arg(0.3) + " --out " +
                                 dir.file("p.json") + " --png " + dir.file("p.png"));
     ASSERT_EQ(plan.code, 0) << plan.output;
     const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
@@ -465,7 +466,10 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
   TempDir dir;
   const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
   const std::string prior = data + "priors/sprite.pt", goal = data + "goals/flo.pt";
-  const std::string bytes = slurp(prior);
+  // A fresh prior (with the tensor digest every model written now records) to damage.
+  const std::string fresh = dir.file("fresh.pt");
+  ASSERT_EQ(intent("meta-train --family sprite --hidden 4 --iterations 1 --meta-batch 1 --validate-every 0 --out " + fresh).code, 0);
+  const std::string bytes = slurp(fresh);
   std::string corrupted = bytes;
   for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i) corrupted[i] = static_cast<char>(corrupted[i] ^ 0x5a);
   const std::string truncated = dir.write("truncated.pt", bytes.substr(0, bytes.size() / 2));
@@ -482,7 +486,7 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
   };
   const std::vector<Case> cases = {
       {"infer --world " + w + " --demos " + d + " --prior " + truncated, truncated, "truncated or corrupted"},
-      {"infer --world " + w + " --demos " + d + " --prior " + flipped, flipped, ""},
+      {"infer --world " + w + " --demos " + d + " --prior " + flipped, flipped, "corrupted"},
       {"infer --world " + w + " --demos " + d + " --prior " + empty, empty, ""},
       {"infer --world " + w + " --demos " + d + " --prior " + text, text, "LibTorch archive"},
       // A goal classifier where a reward prior belongs, and the reverse.

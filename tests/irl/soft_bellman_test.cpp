@@ -296,7 +296,7 @@ TEST(SweepMatrix, ValueTableGivesTheSameSumsAsPlainValues) {
   for (int i = begin; i < end; ++i) {
     double acc = 0.0;
     for (std::int64_t k = m.row_ptr[i]; k < m.row_ptr[i + 1]; ++k) acc += m.value[k] * x[m.col[k]];
-    EXPECT_EQ(y[i - begin], 0.5 * acc);
+    EXPECT_DOUBLE_EQ(y[i - begin], 0.5 * acc);  // the same terms; the kernel may sum them in another order
   }
   EXPECT_FALSE(detail::SweepMatrix(worlds::reference_gridworld(8, 2).transitions).uses_value_table());
 }

@@ -8,6 +8,7 @@
 #include "planning/fine_grid.hpp"
 #include "planning/ompl_planner.hpp"
 #include "planning/refine.hpp"
+#include "tests/support/time_scale.hpp"
 
 namespace intent::planning {
 namespace {
@@ -32,7 +33,7 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
   ASSERT_TRUE(optimum.found);
   for (const std::string& name : planner_names()) {
     PlanRequest request;
-    request.start = start, request.goal = goal, request.planner = name, request.time_s = 0.5, request.goal_tolerance = 0.1;
+    request.start = start, request.goal = goal, request.planner = name, request.time_s = testing::budget(0.5), request.goal_tolerance = 0.1;
     const PlanResult r = plan_path(field, world, request);
     EXPECT_TRUE(r.solved) << name << ": " << r.message;
     if (!r.solved) continue;
@@ -61,7 +62,7 @@ TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
   ASSERT_FALSE(world.valid({4, 4, M_PI / 2}));  // the gap is narrower than the box is long...
   ASSERT_TRUE(world.valid({4, 4, 0}));          // ...but wider than it is thick
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = 1.0, request.planner = "bitstar";
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(1.0), request.planner = "bitstar";
   PlanResult r = plan_path(field, world, request);
   ASSERT_TRUE(r.solved) << r.message;
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
@@ -78,7 +79,7 @@ TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
   const CostField field(Eigen::VectorXd::Zero(64), 8, 8);
   const CollisionWorld world(blocks(true), Footprint::parse("disc:0.2"));
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = 0.2, request.planner = "rrtstar";
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(0.2), request.planner = "rrtstar";
   const PlanResult none = plan_path(field, world, request);
   EXPECT_FALSE(none.solved);
   EXPECT_TRUE(none.path.empty());

@@ -8,6 +8,7 @@
 #include "planning/fine_grid.hpp"
 #include "planning/world_plan.hpp"
 #include "worlds/nav2d.hpp"
+#include "tests/support/time_scale.hpp"
 
 namespace intent::planning {
 namespace {
@@ -41,14 +42,14 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     // The five OMPL planners in turn; BIT* for box robots in FMT*'s turn: FMT*'s
     // one batch of samples does not cover SE(2) in a second on this hardware.
     options.planner = box && planners[w % 5] == "fmt" ? "bitstar" : planners[w % 5];
-    options.time_s = options.planner == "fmt" ? 1.0 : 0.3;
+    options.time_s = testing::budget(options.planner == "fmt" ? 1.0 : 0.3);
     options.seed = static_cast<std::uint64_t>(w);
     options.robot = Footprint::parse(box ? "box:0.4x0.25" : "disc:0.25");
     options.refine = w % 4 == 0;
     WorldPlan plan = plan_in_world(scene, reward, options);
     if (!plan.plan.solved && !wall_goal) {  // anytime planners: a narrow corridor may need more than the first budget
       ++retried;
-      options.time_s = 2.5;
+      options.time_s = testing::budget(2.5);
       plan = plan_in_world(scene, reward, options);
     }
     const CostField field = world_cost_field(reward, 8);
