@@ -9,7 +9,8 @@
 # Builds the fuzz preset (clang 14) first. Corpora grow in build/fuzz/corpus/
 # across runs and start from fuzz/seeds/ plus every file of data/ in the
 # target's format; whatever crashes is saved in build/fuzz/artifacts/, and
-# belongs, minimised, in the regression tests (tests/worlds/fuzz_regression_test.cpp).
+# belongs in fuzz/regressions/<target>/ with a test in
+# tests/worlds/fuzz_regression_test.cpp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,7 +29,10 @@ mkdir -p "$build/artifacts" "$build/logs"
 seed_corpus() {
   local name=$1 dir=$build/corpus/$1
   mkdir -p "$dir"
-  if [[ -d fuzz/seeds/$name ]]; then cp -n fuzz/seeds/"$name"/* "$dir"/; fi
+  local seeds
+  for seeds in fuzz/seeds/"$name" fuzz/regressions/"$name"; do
+    if [[ -d $seeds ]]; then cp -n "$seeds"/* "$dir"/; fi
+  done
   local format=""
   case $name in
     mdp | demos | world | reward | scene) format="intent.$name" ;;

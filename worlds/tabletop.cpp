@@ -544,8 +544,11 @@ TabletopScene scene_from_json(const nlohmann::json& document, const std::string&
   for (std::size_t i = 0; i < zones.array_size(); ++i) {
     TableZone z;
     z.colour = static_cast<int>(zones.at(i).at("colour").integer(0, kZoneColours - 1));
-    const std::vector<double> box = zones.at(i).at("box").numbers(4);
-    z.x0 = box[0], z.y0 = box[1], z.x1 = box[2], z.y1 = box[3];
+    const JsonField box = zones.at(i).at("box");
+    box.expect_array_size(4);
+    double corner[4];
+    for (std::size_t k = 0; k < 4; ++k) corner[k] = box.at(k).number_in(0, kTabletopPx);  // on the table, in px
+    z.x0 = corner[0], z.y0 = corner[1], z.x1 = corner[2], z.y1 = corner[3];
     if (!(z.x0 < z.x1 && z.y0 < z.y1)) zones.at(i).at("box").fail("[x0, y0, x1, y1] with x0 < x1 and y0 < y1");
     s.zones.push_back(z);
   }
