@@ -12,28 +12,23 @@
 namespace intent::distributed {
 namespace {
 
-bool g_started = false;
 int g_rank = 0, g_size = 1;
 double g_communication_seconds = 0.0;
 
-// Launchers announce themselves in the environment: OpenMPI's mpirun, MPICH
-// and Intel MPI (PMI), PMIx-based launchers and Slurm's srun.
+#ifdef INTENT_WITH_MPI
+bool g_started = false;
+
+// Launchers announce themselves in the environment of the processes they
+// start: OpenMPI's mpirun, MPICH / Intel MPI (PMI), and PMIx launchers such as
+// srun --mpi=pmix. (Not SLURM_* alone: a batch script's own shell has those.)
 bool launched_by_mpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
     if (std::getenv(v)) return true;
-  const char* tasks = std::getenv("SLURM_NTASKS");
-  return std::getenv("SLURM_PROCID") && tasks && std::atoi(tasks) > 1;
+  return false;
 }
+#endif
 
 }  // namespace
-
-bool available() {
-#ifdef INTENT_WITH_MPI
-  return true;
-#else
-  return false;
-#endif
-}
 
 void init(int* argc, char*** argv) {
 #ifdef INTENT_WITH_MPI

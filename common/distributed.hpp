@@ -21,8 +21,6 @@ void finalize();
 int rank();
 int size();
 inline bool is_root() { return rank() == 0; }
-/// Whether this build can run distributed (INTENT_WITH_MPI).
-bool available();
 
 /// The tasks [begin, end) of `count` this rank computes: contiguous slices in
 /// rank order, sizes differing by at most one.

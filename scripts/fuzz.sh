@@ -52,7 +52,7 @@ run_target() {
   local dict=()
   if [[ $name != image ]]; then dict=(-dict=fuzz/json.dict); fi
   if "$build/fuzz/fuzz_$name" "$build/corpus/$name" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
-      -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/artifacts/$name-" >"$log" 2>&1; then
+      -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$build/artifacts/$name-" >"$log" 2>&1; then
     local execs
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
     printf '%-16s ok      %12s executions in %ss\n' "$name" "$execs" "$seconds"

@@ -233,6 +233,9 @@ EvalReport evaluate_irl(const EvalConfig& config) {
     for (int k : config.shots)
       for (int j = 0; j < config.tasks; ++j) {
         if (static_cast<std::size_t>(done) < resumed) {  // the checkpoint's rows are these, in this order
+          const EvalRow& r = report.rows[done];
+          if (r.method != method || r.shots != k || r.task != j)
+            throw Error(config.checkpoint, "rows[" + std::to_string(done) + "]", "is not the run this position holds");
           progress.update(++done, "resumed");
           continue;
         }

@@ -294,9 +294,12 @@ TEST(SweepMatrix, ValueTableGivesTheSameSumsAsPlainValues) {
   P.gather(x.data(), 1, 0.5, nullptr, 1, begin, end, y.data());
   const auto& m = mdp.transitions;
   for (int i = begin; i < end; ++i) {
-    double acc = 0.0;
-    for (std::int64_t k = m.row_ptr[i]; k < m.row_ptr[i + 1]; ++k) acc += m.value[k] * x[m.col[k]];
-    EXPECT_DOUBLE_EQ(y[i - begin], 0.5 * acc);  // the same terms; the kernel may sum them in another order
+    double acc = 0.0, magnitude = 0.0;
+    for (std::int64_t k = m.row_ptr[i]; k < m.row_ptr[i + 1]; ++k)
+      acc += m.value[k] * x[m.col[k]], magnitude += std::abs(m.value[k] * x[m.col[k]]);
+    // The same terms; the kernel may add them in another order (or fuse a
+    // multiply-add), so agreement is to rounding of the terms' magnitude.
+    EXPECT_NEAR(y[i - begin], 0.5 * acc, 1e-14 * magnitude);
   }
   EXPECT_FALSE(detail::SweepMatrix(worlds::reference_gridworld(8, 2).transitions).uses_value_table());
 }
