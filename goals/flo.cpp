@@ -353,7 +353,8 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
         t - last_warning >= 500) {
       curves.collapse_warnings.push_back(t + 1);
       last_warning = t;
-      std::fprintf(stderr,
+      if (distributed::is_root())
+        std::fprintf(stderr,
                    "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
                    "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
                    "--curriculum ladder.\n",
