@@ -15,7 +15,8 @@ bin=${1:-build/release/cli/intent}
 shift || true
 ranks=("$@")
 if [[ ${#ranks[@]} -eq 0 ]]; then ranks=(1 2); fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
+# Loopback only; no cross-process memory attach (containers often forbid it).
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
