@@ -148,7 +148,13 @@ chmod 555 "$work/ro"
 ro=("${more[@]}")
 ro[${#ro[@]} - 1]=$work/ro/prior.pt
 as_user=()
-if [[ $(id -u) -eq 0 ]]; then as_user=(setpriv --reuid=nobody --regid=nogroup --clear-groups); fi
+if [[ $(id -u) -eq 0 ]]; then
+  as_user=(setpriv --reuid=nobody --regid=nogroup --clear-groups)
+  # nobody may not reach the build directory (a clone under /root): a copy it can.
+  cp "$bin" "$work/intent"
+  chmod 755 "$work/intent"
+  ro[0]=$work/intent
+fi
 expect_clear_error "read-only directory" "$work/ro/prior.pt.ckpt" "$work/ckpt.orig" "${as_user[@]}" "${ro[@]}" --resume
 
 if [[ $failures -gt 0 ]]; then
