@@ -36,6 +36,7 @@ int run(const std::string& command) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+
 // mpirun as CI runs it: on loopback, more ranks than cores, and as root.
 std::string mpirun(int ranks) {
   return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe -np " +
@@ -85,13 +86,28 @@ const std::string kSpriteMandril = " -q meta-train --family sprite --hidden 8 --
 const std::string kFlo = " -q goal meta-train --family tabletop --meta-batch 4 --shots 1 --query 2 --channels 4 --hidden 4 "
                          "--validate-every 0 --seed 3 --checkpoint-every 0 --iterations ";
 
+// Runs a meta-trainer under `ranks` ranks and checks that the job really was
+// split: exactly one summary line (rank 0's), saying it ran on `ranks` ranks.
+// Identical parameters would prove nothing if every rank trained alone.
+void train_distributed(int ranks, const std::string& args) {
+  FILE* pipe = ::popen((mpirun(ranks) + kBin + args + " 2>/dev/null").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ranks << " ranks: " << args;
+  const std::string said = "\"ranks\": " + std::to_string(ranks) + ",";
+  EXPECT_NE(out.find(said), std::string::npos) << out;
+  EXPECT_EQ(out.find("\"iterations\""), out.rfind("\"iterations\"")) << "more than one rank reported:\n" << out;
+}
+
 TEST(Distributed, FloGivesBitIdenticalParametersForOneTwoAndFourRanks) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
   ASSERT_EQ(run(kBin + kFlo + "8 --out " + dir.file("single.pt")), 0);
   for (int ranks : {1, 2, 4}) {
     const std::string out = dir.file("p" + std::to_string(ranks) + ".pt");
-    ASSERT_EQ(run(mpirun(ranks) + kBin + kFlo + "8 --out " + out), 0) << ranks;
+    train_distributed(ranks, kFlo + "8 --out " + out);
     EXPECT_TRUE(compare_models(dir.file("single.pt"), out).identical) << ranks << " ranks";
   }
 }
@@ -103,7 +119,7 @@ TEST(Distributed, MandrilGivesBitIdenticalParametersForOneTwoAndFourRanks) {
     ASSERT_EQ(run(kBin + config + " --out " + dir.file("single.pt")), 0);
     for (int ranks : {1, 2, 4}) {
       const std::string out = dir.file("p" + std::to_string(ranks) + ".pt");
-      ASSERT_EQ(run(mpirun(ranks) + kBin + config + " --out " + out), 0) << ranks;
+      train_distributed(ranks, config + " --out " + out);
       const Difference d = compare_models(dir.file("single.pt"), out);
       EXPECT_TRUE(d.identical) << ranks << " ranks: " << config << ": relative difference " << d.relative;
     }
