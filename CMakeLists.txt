@@ -1,4 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
+# Builds go to build/<preset> (cmake --preset release): an in-source build
+# would scatter CMake's files over the tree that git tracks.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "intent refuses in-source builds: use `cmake --preset release` (build/release) or "
+                      "`cmake -S . -B build/NAME`, then remove CMakeCache.txt and CMakeFiles/ from the source tree.")
+endif()
 project(intent VERSION 0.1.0 DESCRIPTION "Infer what a person wants from little evidence, and plan with it" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -124,8 +124,8 @@ void run_plan_bench(const PlanBenchArgs& args) {
       const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
       Row& row = rows[name];
       Run run{{"world INTEGER", std::to_string(w)}, {"time REAL", real(plan.plan.seconds)},
-              {"solved BOOLEAN", plan.plan.solved ? "1" : "0"}};
-      if (plan.plan.solved) {
+              {"solved BOOLEAN", plan.plan.solved() ? "1" : "0"}};
+      if (plan.plan.solved()) {
         ++row.solved;
         const bool clean = planning::path_valid(world, plan.plan.path, 0.05) && planning::path_valid(world, plan.path(), 0.05);
         row.collisions += !clean;
@@ -135,7 +135,7 @@ void run_plan_bench(const PlanBenchArgs& args) {
         run["refined cost REAL"] = real(plan.cost());
         run["refine time REAL"] = real(plan.refined ? plan.refined->seconds : 0.0);
         run["collisions INTEGER"] = clean ? "0" : "1";
-        if (plan.refined) row.refine_s.push_back(plan.refined->seconds), row.refined += plan.refined->refined;
+        if (plan.refined) row.refine_s.push_back(plan.refined->seconds), row.refined += plan.refined->refined();
         if (optimum.found) {
           row.ratio.push_back(plan.plan.cost / optimum.cost);
           row.refined_ratio.push_back(plan.cost() / optimum.cost);

@@ -175,21 +175,44 @@ void run_meta_bench(int iterations) {
     std::printf("| %d | %d | %d | %.3f |\n", n, t, n * n, irl_part_ms(n, t, 8, 0));
   char dir[] = "/tmp/intent-bench-XXXXXX";
   if (!::mkdtemp(dir)) throw Error("", "bench", "cannot create a temporary directory");
+  const std::string out = std::string(dir) + "/bench.pt";
+  std::printf("\nWhole meta-iterations, default configurations (MandRIL: sprite CNN, batch 8, 1 inner step; FLO: tabletop,\n"
+              "batch 8, 5 positives), tasks of the batch on 1 or 2 worker threads (results bit-identical)\n\n"
+              "| trainer | order | threads | ms / meta-iteration | meta-iterations / s | 2 threads / 1 | IRL part ms | IRL share |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  Progress::set_quiet(true);
   for (int order : {2, 1}) {
-    irl::mandril::MetaTrainConfig config;  // the default sprite configuration: CNN on pixels, batch 8
-    config.iterations = iterations;
-    config.order = order;
-    config.validation_every = 0;
-    Progress::set_quiet(true);
-    const auto s = irl::mandril::meta_train(config, std::string(dir) + "/bench.pt", false);
-    Progress::set_quiet(false);
-    const double per = 1e3 * s.seconds / s.iterations, irl = 1e3 * s.irl_seconds / s.iterations;
-    if (order == 2) std::printf("\nWhole meta-iterations, default sprite configuration (CNN, batch 8, 1 inner step)\n\n"
-                                "| order | ms / meta-iteration | meta-iterations / s | IRL part ms | IRL share |\n|---:|---:|---:|---:|---:|\n");
-    std::printf("| %d | %.1f | %.2f | %.2f | %.0f%% |\n", order, per, 1e3 / per, irl, 100.0 * irl / per);
+    double rate_one = 0.0;
+    for (int threads : {1, 2}) {
+      irl::mandril::MetaTrainConfig config;
+      config.iterations = iterations;
+      config.order = order;
+      config.threads = threads;
+      config.validation_every = 0;
+      const auto s = irl::mandril::meta_train(config, out, false);
+      const double per = 1e3 * s.seconds / s.iterations, irl = 1e3 * s.irl_seconds / s.iterations;
+      if (threads == 1) rate_one = 1e3 / per;
+      std::printf("| MandRIL | %d | %d | %.1f | %.2f | %s | %.2f | %.0f%% |\n", order, threads, per, 1e3 / per,
+                  threads == 1 ? "" : (std::to_string(1e3 / per / rate_one).substr(0, 4) + "x").c_str(), irl,
+                  100.0 * irl / (per * threads));
+    }
   }
+  double rate_one = 0.0;
+  for (int threads : {1, 2}) {
+    goals::FloConfig config;
+    config.iterations = std::max(1, iterations / 2);
+    config.threads = threads;
+    config.validation_every = 0;
+    const auto s = goals::flo_meta_train(config, out, false);
+    const double per = 1e3 * s.seconds / s.iterations;
+    if (threads == 1) rate_one = 1e3 / per;
+    std::printf("| FLO | %d | %d | %.1f | %.2f | %s | | |\n", config.order, threads, per, 1e3 / per,
+                threads == 1 ? "" : (std::to_string(1e3 / per / rate_one).substr(0, 4) + "x").c_str());
+  }
+  Progress::set_quiet(false);
   std::filesystem::remove_all(dir);
-  std::printf("\nThe rest of a meta-iteration is the CNN (forward, first and second backward), task sampling and rendering.\n");
+  std::printf("\nThe rest of a meta-iteration is the network (forward, first and second backward), task sampling and rendering.\n"
+              "IRL share: of the worker threads' time. Target: 2 threads >= 1.7x one thread.\n");
 }
 
 struct AdaptArgs {

@@ -68,22 +68,22 @@ void run_plan_eval(PlanEvalArgs& args) {
       const Eigen::VectorXd reward = which == std::string("true") ? worlds::true_reward(scene) : tasks[j].reward;
       const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
       bool reached = false, touched = false, clean = false;
-      if (plan.plan.solved) {
+      if (plan.plan.solved()) {
         const std::vector<int> cells = planning::cells_visited(plan.path(), scene.size);
         const planning::Pose& end = plan.path().back();
         reached = std::find(goals.begin(), goals.end(), planning::cell_at({end.x, end.y}, scene.size)) != goals.end();
         for (int c : cells) touched |= std::find(obstacles.begin(), obstacles.end(), c) != obstacles.end();
         clean = planning::path_valid(world, plan.path());
       }
-      const bool success = plan.plan.solved && reached && !touched && clean;
-      solved[which] += plan.plan.solved;
+      const bool success = plan.plan.solved() && reached && !touched && clean;
+      solved[which] += plan.plan.solved();
       successes[which] += success;
-      csv << j << "," << which << "," << plan.plan.solved << "," << reached << "," << touched << "," << clean << "," << success << ","
-          << plan.cost() << ",\"" << plan.plan.message << "\"\n";
+      csv << j << "," << which << "," << plan.plan.solved() << "," << reached << "," << touched << "," << clean << "," << success << ","
+          << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
       if (static_cast<int>(j) < kPictures) {
         const planning::CostField field = planning::world_cost_field(reward, scene.size);
         const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + (success ? "success" : "failure") +
-                                  (plan.plan.solved ? "" : " (" + plan.plan.message + ")");
+                                  (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
         worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
                           planning::render_plan(field, scene, plan, args.plan.robot, title));
       }

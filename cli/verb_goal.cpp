@@ -79,7 +79,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--validate-every", c.validation_every, "Iterations between validations (0: never)")->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
   verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads, "LibTorch threads")->capture_default_str();
+  verb->add_option("--threads", c.threads, "Worker threads for the meta-batch's concepts (0: all cores; results do not depend on it)")
+      ->capture_default_str();
   verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
   verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
   verb->callback([args, command_line] {

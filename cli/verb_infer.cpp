@@ -101,8 +101,8 @@ void add_infer_verb(CLI::App& app) {
                      {"demonstrations", demos.trajectories.size()},
                      {"l2", args->options.l2},
                      {"iterations", fit.iterations},
-                     {"converged", fit.converged},
-                     {"stop_reason", fit.stop_reason},
+                     {"converged", fit.converged()},
+                     {"stop_reason", irl::describe(fit.stop)},
                      {"loss", fit.loss_curve.back()},
                      {"loss_curve", fit.loss_curve},
                      {"visitation_gap", fit.visitation_gap}};

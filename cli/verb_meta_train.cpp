@@ -49,7 +49,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")->capture_default_str();
   verb->add_option("--validation-tasks", c.validation_tasks, "Validation tasks")->capture_default_str();
   verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads, "Solver threads")->capture_default_str();
+  verb->add_option("--threads", c.threads, "Worker threads for the meta-batch's tasks (0: all cores; results do not depend on it)")->capture_default_str();
   verb->add_flag("--pretrain-all", c.pretrain_all,
                  "Train the pretrain-all baseline instead: one model on all tasks' demonstrations, no inner loop");
   verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();

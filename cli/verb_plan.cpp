@@ -46,13 +46,13 @@ void finish(const planning::WorldPlan& plan, const std::string& robot, double to
   for (auto& [key, value] : extra.items()) document[key] = value;
   planning::write_path(out, document);
   if (!png.empty()) worlds::write_png(png, picture);
-  if (!plan.plan.solved) {
-    std::fprintf(stderr, "intent: no path: %s\n", plan.plan.message.c_str());
+  if (!plan.plan.solved()) {
+    std::fprintf(stderr, "intent: no path: %s\n", plan.plan.message().c_str());
     exit_status() = 1;
     return;
   }
   std::string line = plan.plan.planner + ": cost " + format_cost(plan.plan.cost);
-  if (plan.refined) line += plan.refined->refined ? ", refined " + format_cost(plan.refined->cost) : ", not refined (" + plan.refined->message + ")";
+  if (plan.refined) line += plan.refined->refined() ? ", refined " + format_cost(plan.refined->cost) : ", not refined (" + plan.refined->message() + ")";
   std::printf("%s, %zu waypoints\n", line.c_str(), plan.path().size());
 }
 
@@ -134,8 +134,8 @@ void add_plan_verb(CLI::App& app) {
       if (!args->goal.empty()) options.goal = parse_point(args->goal, "--goal");
       const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
       const planning::CostField field = planning::world_cost_field(values, scene.size);
-      const std::string title = std::string(plan.plan.solved ? "" : "NO PATH: " + plan.plan.message + "  ") + plan.plan.planner +
-                                "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
+      const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") + plan.plan.planner +
+                                "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined() ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
                                 "  white: planner, orange: refined";
       nlohmann::json extra = {{"world", args->world}, {"reward", args->true_reward ? "true" : args->reward}};
       finish(plan, args->robot, args->tolerance, extra, args->out, args->png,

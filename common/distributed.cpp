@@ -1,7 +1,9 @@
 #include "common/distributed.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "common/error.hpp"
 
@@ -59,6 +61,17 @@ void finalize() {
 
 int rank() { return g_rank; }
 int size() { return g_size; }
+
+int cores_per_rank() {
+  int local = g_size;
+  for (const char* v : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "PMIX_LOCAL_SIZE"})
+    if (const char* value = std::getenv(v); value && g_size > 1) {
+      local = std::atoi(value);
+      break;
+    }
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, cores / std::max(1, local));
+}
 
 std::pair<int, int> slice(int count) {
   const long long n = count;

@@ -22,6 +22,11 @@ int rank();
 int size();
 inline bool is_root() { return rank() == 0; }
 
+/// The cores this rank may use: the machine's hardware threads divided by
+/// the ranks on this machine (the launcher's local size; all ranks when it
+/// says none), at least 1. The default for worker threads.
+int cores_per_rank();
+
 /// The tasks [begin, end) of `count` this rank computes: contiguous slices in
 /// rank order, sizes differing by at most one.
 std::pair<int, int> slice(int count);

@@ -5,15 +5,70 @@
 
 namespace intent {
 
+namespace {
+
+// The continued fraction of the regularised incomplete beta function I_x(a, b)
+// (modified Lentz), convergent for x < (a + 1) / (a + b + 2).
+double beta_fraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+  double h = d;
+  for (int m = 1; m <= 500; ++m) {
+    for (int odd = 0; odd < 2; ++odd) {
+      const double num = odd == 0 ? m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
+                                  : -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
+      d = 1.0 + num * d;
+      d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+      c = 1.0 + num / c;
+      if (std::abs(c) < kTiny) c = kTiny;
+      h *= c * d;
+      if (odd == 1 && std::abs(c * d - 1.0) < 1e-15) return h;
+    }
+  }
+  return h;
+}
+
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_fraction(a, b, x) / a;
+  return 1.0 - front * beta_fraction(b, a, 1.0 - x) / b;
+}
+
+// P(T <= t) for Student's t with df degrees of freedom.
+double student_t_cdf(double t, double df) {
+  const double tail = 0.5 * incomplete_beta(0.5 * df, 0.5, df / (df + t * t));
+  return t >= 0 ? 1.0 - tail : tail;
+}
+
+}  // namespace
+
+double student_t_quantile(double p, double df) {
+  if (!(p > 0.0 && p < 1.0) || !(df > 0.0)) return NAN;
+  if (p < 0.5) return -student_t_quantile(1.0 - p, df);
+  // Bisection on the monotone CDF: slow but exact, and called a few times per report.
+  double lo = 0.0, hi = 1.0;
+  while (student_t_cdf(hi, df) < p) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-13 * std::max(1.0, hi); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (student_t_cdf(mid, df) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 std::pair<double, double> mean_ci(const std::vector<double>& v) {
   if (v.empty()) return {NAN, NAN};
+  const double n = static_cast<double>(v.size());
   double mean = 0.0;
   for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
+  mean /= n;
+  if (v.size() == 1) return {mean, 0.0};
   double var = 0.0;
   for (double x : v) var += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
-  return {mean, 1.96 * sd / std::sqrt(static_cast<double>(v.size()))};
+  const double sd = std::sqrt(var / (n - 1.0));
+  return {mean, student_t_quantile(0.975, n - 1.0) * sd / std::sqrt(n)};
 }
 
 double quantile(std::vector<double> v, double q) {

@@ -6,12 +6,17 @@
 
 namespace intent {
 
-/// Mean and 95% CI half-width (1.96 · sd / sqrt(n), sample sd) of `values`;
-/// NaN, NaN when empty; half-width 0 for one value.
+/// Mean and 95% CI half-width of `values`: t_{0.975, n−1} · sd / sqrt(n),
+/// with the sample sd and Student's t quantile (1.96 only in the limit).
+/// NaN, NaN when empty; half-width 0 for one value (no spread to estimate).
 std::pair<double, double> mean_ci(const std::vector<double>& values);
 
-/// The q-quantile (q in [0, 1]) of `values` by linear interpolation between
-/// order statistics; NaN when empty.
+/// The p-quantile of Student's t distribution with `df` > 0 degrees of
+/// freedom, p in (0, 1); accurate to ~1e-10. NaN outside those ranges.
+double student_t_quantile(double p, double df);
+
+/// The q-quantile (q in [0, 1], clamped) of `values` by linear interpolation
+/// between order statistics; NaN when empty.
 double quantile(std::vector<double> values, double q);
 
 }  // namespace intent

@@ -5,7 +5,6 @@
 #include <deque>
 #include <filesystem>
 #include <numeric>
-#include <sstream>
 
 #include <torch/torch.h>
 
@@ -14,7 +13,7 @@
 #include "common/error.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
-#include "common/torch/data_parallel.hpp"
+#include "common/torch/meta_loop.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/concept_tasks.hpp"
 #include "goals/goal_net.hpp"
@@ -66,8 +65,9 @@ void FloConfig::validate() const {
   if (curriculum != "none" && curriculum != "ladder") throw Error("", "--curriculum", "expected none or ladder, got " + curriculum);
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"}, {shots, "--shots"},
                                       {query, "--query"}, {channels, "--channels"}, {hidden, "--hidden"},
-                                      {threads, "--threads"}, {validation_concepts, "--validation-concepts"}})
+                                      {validation_concepts, "--validation-concepts"}})
     require_at_least(value, 1, option);
+  require_at_least(threads, 0, "--threads");
   require_in_range(inner_steps, 1, 10, "--inner-steps");
   require_in_range(order, 1, 2, "--order");
   require_positive(inner_lr, "--inner-lr");
@@ -84,7 +84,7 @@ nlohmann::json FloConfig::to_json() const {
           {"clip", clip},               {"augment", augment},         {"coords", coords},
           {"channels", channels},       {"hidden", hidden},           {"seed", seed},
           {"validation_every", validation_every}, {"validation_concepts", validation_concepts},
-          {"threads", threads},         {"pretrain_trunk", pretrain_trunk}};
+          {"pretrain_trunk", pretrain_trunk}};
 }
 
 // ---------------------------------------------------------------------------
@@ -102,19 +102,11 @@ struct Curves {
   }
 };
 
-void write_curves(const std::string& out, Curves& c) {
-  std::ostringstream csv;
-  csv << "iteration,query_loss,support_loss_before,query_accuracy,validation_auc,validation_accuracy\n";
-  std::size_t v = 0;
-  for (std::size_t i = 0; i < c.iteration.size(); ++i) {
-    csv << c.iteration[i] << "," << c.query_loss[i] << "," << c.support_loss[i] << "," << c.query_accuracy[i];
-    if (v < c.val_iteration.size() && c.val_iteration[v] == c.iteration[i])
-      csv << "," << c.val_auc[v] << "," << c.val_accuracy[v], ++v;
-    else
-      csv << ",,";
-    csv << "\n";
-  }
-  write_file_atomic(out + ".curves.csv", csv.str());
+void write_curves(const std::string& out, const Curves& c) {
+  const std::string csv = curves_csv("iteration,query_loss,support_loss_before,query_accuracy,validation_auc,validation_accuracy",
+                                     c.iteration, {&c.query_loss, &c.support_loss, &c.query_accuracy}, c.val_iteration,
+                                     {&c.val_auc, &c.val_accuracy});
+  write_file_atomic(out + ".curves.csv", csv);
   const std::vector<double> ln2(c.iteration.size(), std::log(2.0));
   cv::Mat chart = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.query_loss), {}, {}},
                                       {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}},
@@ -234,11 +226,122 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
   progress.finish();
 }
 
+
+// FLO for MetaLoop: a concept's meta-gradient is the query cross-entropy
+// after adapting to its positives, on one autograd graph of its own.
+class FloLearner final : public MetaLearner {
+ public:
+  FloLearner(const FloConfig& config, const std::vector<worlds::ConceptFamily>& families, const GoalNet& net,
+             std::vector<Tensor> alphas, std::vector<Tensor> trained, std::size_t first_adapted, Curves& curves,
+             std::string out)
+      : config_(config), families_(families), net_(net), alphas_(std::move(alphas)), trained_(std::move(trained)),
+        first_adapted_(first_adapted), curves_(curves), out_(std::move(out)),
+        // A resumed run goes on with the window and the warnings it had.
+        recent_(curves.query_loss.end() - std::min<std::ptrdiff_t>(kCollapseWindow, curves.query_loss.size()),
+                curves.query_loss.end()),
+        last_warning_(curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1) {}
+
+  // Validation: fixed concepts of the training split, from a stream of their own.
+  void set_validation_concepts() {
+    const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
+    for (int i = 0; i < config_.validation_concepts; ++i) {
+      const ConceptTask t = concept_task(seed, worlds::ConceptSplit::Train, families_, config_.shots, 10, 0, i);
+      validation_.push_back({image_batch(t.support), image_batch(t.query), t.labels});
+    }
+  }
+  const std::vector<ValidationTask>& validation_concepts() const { return validation_; }
+
+  void begin_iteration(int t) override {
+    active_ = families_;
+    if (config_.curriculum == "ladder") {
+      const int eighth = std::max(1, config_.iterations / 8);
+      active_.resize(std::min<std::size_t>(families_.size(), 1 + static_cast<std::size_t>(t / eighth)));
+    }
+  }
+
+  TaskGradient task_gradient(int t, int i, int) override {
+    const ConceptTask task = concept_task(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
+    Tensor support = image_batch(task.support), query = image_batch(task.query);
+    if (config_.augment) {
+      Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
+      support = augment(support, rng);
+      query = augment(query, rng);
+    }
+    Tensor before;
+    const std::vector<Tensor> phi = adapt_to_positives(net_, net_.parameters(), alphas_, support, config_.inner_steps,
+                                                       first_adapted_, config_.order == 2, &before);
+    const Tensor logits = net_.forward(phi, query);
+    const Tensor labels = torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
+    const Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
+    TaskGradient g;
+    g.gradients = torch::autograd::grad({query_loss}, trained_, {}, false, false, true);
+    g.scalars = {query_loss.item<double>(), (before / config_.meta_batch).item<double>(),
+                 (logits.argmax(1) == labels).sum().item<double>(), static_cast<double>(labels.size(0))};
+    return g;
+  }
+
+  void record(int done, const std::vector<double>& sums) override {
+    curves_.iteration.push_back(done);
+    curves_.query_loss.push_back(sums[0]);
+    curves_.support_loss.push_back(sums[1]);
+    curves_.query_accuracy.push_back(sums[2] / sums[3]);
+    recent_.push_back(sums[0]);
+    if (static_cast<int>(recent_.size()) > kCollapseWindow) recent_.pop_front();
+    recent_mean_ = std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
+    // The collapse: adapted outputs 0.5 on every query image, query loss ln 2.
+    const int t = done - 1;
+    if (static_cast<int>(recent_.size()) == kCollapseWindow && std::abs(recent_mean_ - std::log(2.0)) < 0.01 &&
+        t - last_warning_ >= 500) {
+      curves_.collapse_warnings.push_back(done);
+      last_warning_ = t;
+      if (distributed::is_root())
+        std::fprintf(stderr,
+                     "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
+                     "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
+                     "--curriculum ladder.\n",
+                     kCollapseWindow, done);
+    }
+  }
+
+  double validate(int done) override {
+    const Validation v = goals::validate(net_, net_.parameters(), alphas_, validation_, config_.inner_steps, first_adapted_);
+    curves_.val_iteration.push_back(done);
+    curves_.val_auc.push_back(v.auc);
+    curves_.val_accuracy.push_back(v.accuracy);
+    return v.auc;
+  }
+
+  std::string status() const override {
+    char status[128];
+    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", recent_mean_, curves_.query_accuracy.back(),
+                  curves_.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves_.val_auc.back()).substr(0, 5)).c_str());
+    return status;
+  }
+
+  void write_curves() const override { goals::write_curves(out_, curves_); }
+
+ private:
+  static constexpr int kCollapseWindow = 100;
+  const FloConfig& config_;
+  const std::vector<worlds::ConceptFamily>& families_;
+  std::vector<worlds::ConceptFamily> active_;
+  const GoalNet& net_;
+  std::vector<Tensor> alphas_, trained_;
+  std::size_t first_adapted_;
+  Curves& curves_;
+  std::string out_;
+  std::vector<ValidationTask> validation_;
+  std::deque<double> recent_;
+  double recent_mean_ = 0.0;
+  int last_warning_;
+};
+
 }  // namespace
 
-FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume) {
-  config.validate();
-  torch::set_num_threads(config.threads);
+FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bool resume) {
+  requested.validate();
+  FloConfig config = requested;
+  if (config.threads == 0) config.threads = distributed::cores_per_rank();
   const std::vector<worlds::ConceptFamily> families = parse_families(config.families);
 
   GoalNetSpec spec;
@@ -255,134 +358,34 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
 
-  // Validation: fixed concepts of the training split, from a stream of their own.
-  std::vector<ValidationTask> validation;
-  const std::uint64_t validation_seed = config.seed ^ 0x7a11da7e5eedULL;
+  MetaLoopOptions options;
+  options.who = "goal meta-train";
+  options.checkpoint = out + ".ckpt";
+  options.config = config.to_json();
+  options.iterations = config.iterations;
+  options.meta_batch = config.meta_batch;
+  options.scalars = 4;  // per task: query loss, support loss, correct, seen
+  options.threads = config.threads;
+  options.validation_every = config.validation_every;
+  options.clip = config.clip;
+  options.checkpoint_every_s = config.checkpoint_every_s;
+  std::vector<Tensor> snapshot = net.parameters();
+  snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
+  Curves curves;
+  MetaLoop loop(options, snapshot, trained, adam, curves.all());
+  if (!loop.restore(resume) && config.pretrain_trunk > 0) pretrain_trunk(net, config);
+  FloLearner learner(config, families, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
   // steps) only it writes.
-  const int validation_count = config.validation_every > 0 && distributed::is_root() ? config.validation_concepts : 0;
-  for (int i = 0; i < validation_count; ++i) {
-    const ConceptTask t = concept_task(validation_seed, worlds::ConceptSplit::Train, families, config.shots, 10, 0, i);
-    validation.push_back({image_batch(t.support), image_batch(t.query), t.labels});
-  }
-
-  Curves curves;
-  const nlohmann::json config_json = config.to_json();
-  TrainingState state{net.parameters(), trained, &adam, curves.all()};
-  state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
-  TrainingRun run(out + ".ckpt", config_json, state);
-  if (!run.restore(resume, "goal meta-train") && config.pretrain_trunk > 0) pretrain_trunk(net, config);
-  const int start = run.start();
-  auto save_checkpoint = [&](int iteration) {
-    if (!distributed::is_root()) return;
-    run.save(iteration);
-    write_curves(out, curves);
-  };
-  // Data parallel: this rank computes tasks [first_task, last_task) of every
-  // meta-batch; the tasks themselves do not depend on the number of ranks.
-  if (distributed::size() > config.meta_batch)
-    throw Error("", "--meta-batch", "expected at least one task per rank: " + std::to_string(config.meta_batch) +
-                                        " tasks, " + std::to_string(distributed::size()) + " ranks");
-  const auto [first_task, last_task] = distributed::slice(config.meta_batch);
-  GradientBlocks blocks(trained, 4);  // per task: query loss, support loss, correct, seen
-
-  double best_auc = -1.0;
-  int best_iteration = 0;
-  std::vector<Tensor> best_theta, best_alphas;
-  auto run_validation = [&](int iteration) {
-    const Validation v = validate(net, net.parameters(), alphas, validation, config.inner_steps, first_adapted);
-    curves.val_iteration.push_back(iteration);
-    curves.val_auc.push_back(v.auc);
-    curves.val_accuracy.push_back(v.accuracy);
-    if (v.auc > best_auc) {
-      best_auc = v.auc;
-      best_iteration = iteration;
-      best_theta.clear(), best_alphas.clear();
-      for (const Tensor& p : net.parameters()) best_theta.push_back(p.detach().clone());
-      for (const Tensor& a : alphas) best_alphas.push_back(a.detach().clone());
-    }
-  };
-
-  // The collapse: adapted outputs 0.5 on every query image, query loss ln 2.
-  constexpr int kCollapseWindow = 100;
-  std::deque<double> recent(curves.query_loss.end() - std::min<std::ptrdiff_t>(kCollapseWindow, curves.query_loss.size()),
-                            curves.query_loss.end());
-  int last_warning = curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1;
-
-  Progress progress("goal meta-train", config.iterations, "it", 10.0, start);
-  for (int t = start; t < config.iterations; ++t) {
-    std::vector<worlds::ConceptFamily> active = families;
-    if (config.curriculum == "ladder") {
-      const int eighth = std::max(1, config.iterations / 8);
-      active.resize(std::min<std::size_t>(families.size(), 1 + static_cast<std::size_t>(t / eighth)));
-    }
-    // One gradient block per task, summed over all tasks in task order on
-    // every rank: the step is the same, bit for bit, for any number of ranks.
-    adam.zero_grad();
-    for (int i = first_task; i < last_task; ++i) {
-      const ConceptTask task = concept_task(config.seed, worlds::ConceptSplit::Train, active, config.shots, config.query, t, i);
-      Tensor support = image_batch(task.support), query = image_batch(task.query);
-      if (config.augment) {
-        Rng rng = Rng(config.seed).split(t).split(i).split(0xa06);
-        support = augment(support, rng);
-        query = augment(query, rng);
-      }
-      Tensor before;
-      const std::vector<Tensor> phi =
-          adapt_to_positives(net, net.parameters(), alphas, support, config.inner_steps, first_adapted, config.order == 2, &before);
-      const Tensor logits = net.forward(phi, query);
-      const Tensor labels = torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
-      const Tensor query_loss = F::cross_entropy(logits, labels) / config.meta_batch;
-      query_loss.backward();
-      blocks.add(trained, {query_loss.item<double>(), (before / config.meta_batch).item<double>(),
-                  (logits.argmax(1) == labels).sum().item<double>(), static_cast<double>(labels.size(0))});
-    }
-    const std::vector<double> sums = blocks.reduce();
-    const double query_loss = sums[0], support_loss = sums[1], correct = sums[2], seen = sums[3];
-    if (config.clip > 0) torch::nn::utils::clip_grad_norm_(trained, config.clip);
-    adam.step();
-
-    curves.iteration.push_back(t + 1);
-    curves.query_loss.push_back(query_loss);
-    curves.support_loss.push_back(support_loss);
-    curves.query_accuracy.push_back(correct / seen);
-    recent.push_back(curves.query_loss.back());
-    if (static_cast<int>(recent.size()) > kCollapseWindow) recent.pop_front();
-    const double recent_mean = std::accumulate(recent.begin(), recent.end(), 0.0) / static_cast<double>(recent.size());
-    if (static_cast<int>(recent.size()) == kCollapseWindow && std::abs(recent_mean - std::log(2.0)) < 0.01 &&
-        t - last_warning >= 500) {
-      curves.collapse_warnings.push_back(t + 1);
-      last_warning = t;
-      if (distributed::is_root())
-        std::fprintf(stderr,
-                   "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
-                   "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
-                   "--curriculum ladder.\n",
-                   kCollapseWindow, t + 1);
-    }
-    const bool last = t + 1 == config.iterations;
-    if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) run_validation(t + 1);
-    char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", recent_mean,
-                  curves.query_accuracy.back(),
-                  curves.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves.val_auc.back()).substr(0, 5)).c_str());
-    progress.update(t + 1, status);
-    if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
-  }
-  progress.finish();
-  // Once more, for a run resumed from its final checkpoint (no iteration
-  // left to write them), so that its outputs are whole and current.
-  if (distributed::is_root()) write_curves(out, curves);
+  if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_concepts();
+  const MetaLoopResult result = loop.run(learner);
 
   FloSummary summary;
   summary.iterations = config.iterations;
   summary.collapse_warnings = static_cast<int>(curves.collapse_warnings.size());
-  if (!best_theta.empty()) {  // this process saw a validation: ship its best
-    torch::NoGradGuard no_grad;
-    for (std::size_t j = 0; j < best_theta.size(); ++j) net.parameters()[j].copy_(best_theta[j]), alphas[j].copy_(best_alphas[j]);
-  }
   // Test-time steps: more than in training only where the validation concepts say it helps.
   nlohmann::json step_choice = nlohmann::json::object();
+  const std::vector<ValidationTask>& validation = learner.validation_concepts();
   if (!validation.empty()) {
     for (int steps : {1, 2, 3, 5, 10}) {
       const Validation v = validate(net, net.parameters(), alphas, validation, steps, first_adapted);
@@ -393,19 +396,20 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
   } else {
     summary.test_steps = config.inner_steps;
   }
-  summary.seconds = run.elapsed();
+  summary.seconds = result.seconds;
   nlohmann::json meta = config.provenance;
   meta.update(model_metadata(net, config.inner_steps, summary.test_steps, config.head_only));
   meta["kind"] = "goal-prior";
   meta["family"] = "tabletop";
-  meta["training"] = config_json;
+  meta["training"] = options.config;
   meta["training"]["seconds"] = summary.seconds;
-  meta["training"]["best_iteration"] = best_theta.empty() ? config.iterations : best_iteration;
+  meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_auc"] = summary.validation_auc;
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["validation_by_steps"] = step_choice;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["ranks"] = distributed::size();
+  meta["training"]["threads"] = loop.workers();
   if (distributed::is_root()) save_model_file(out, meta, named(net, net.parameters()), alpha_entries(net, alphas));
   return summary;
 }

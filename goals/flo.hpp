@@ -44,7 +44,10 @@ struct FloConfig {
   int validation_every = 250;  // iterations between validations (0: never)
   int validation_concepts = 32;
   double checkpoint_every_s = 120;
-  int threads = 1;             // LibTorch intra-op threads (recorded: results depend on it)
+  /// Worker threads computing the meta-batch's concepts in parallel (0: this
+  /// rank's cores). Results are bit-identical for any count, so it is not
+  /// part of the configuration a resume must match.
+  int threads = 0;
   nlohmann::json provenance = nlohmann::json::object();
 
   /// Throws intent::Error naming the option for values out of range.

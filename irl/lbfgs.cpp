@@ -18,8 +18,7 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
   Eigen::VectorXd direction, x_new, g_new;
   for (int it = 0; it < options.max_iterations; ++it) {
     if (result.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) {
-      result.converged = true;
-      result.stop_reason = "gradient norm below tolerance";
+      result.stop = LbfgsStop::GradientTolerance;
       return result;
     }
     // Two-loop recursion: direction = -H_k ∇f.
@@ -57,7 +56,7 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
       }
     }
     if (!accepted) {
-      result.stop_reason = "line search found no decrease";
+      result.stop = LbfgsStop::LineSearchFailed;
       return result;
     }
     Eigen::VectorXd s = x_new - result.x;
@@ -77,14 +76,23 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
     result.loss_curve.push_back(result.loss);
     if (on_iteration) on_iteration(result.iterations, result.loss);
     if (change <= options.loss_tolerance * std::max(1.0, std::abs(result.loss))) {
-      result.converged = true;
-      result.stop_reason = "loss change below tolerance";
+      result.stop = LbfgsStop::LossTolerance;
       return result;
     }
   }
-  result.converged = result.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance;
-  result.stop_reason = result.converged ? "gradient norm below tolerance" : "iteration limit";
+  result.stop = result.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance ? LbfgsStop::GradientTolerance
+                                                                                         : LbfgsStop::IterationLimit;
   return result;
+}
+
+std::string describe(LbfgsStop stop) {
+  switch (stop) {
+    case LbfgsStop::GradientTolerance: return "gradient norm below tolerance";
+    case LbfgsStop::LossTolerance: return "loss change below tolerance";
+    case LbfgsStop::IterationLimit: return "iteration limit";
+    case LbfgsStop::LineSearchFailed: return "line search found no decrease";
+  }
+  return "unknown stop";
 }
 
 }  // namespace intent::irl

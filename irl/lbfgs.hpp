@@ -17,15 +17,27 @@ struct LbfgsOptions {
   int max_line_search_steps = 40;
 };
 
+/// Why minimize_lbfgs stopped.
+enum class LbfgsStop {
+  GradientTolerance,   ///< ||∇f||_∞ <= gradient_tolerance
+  LossTolerance,       ///< |Δf| <= loss_tolerance · max(1, |f|)
+  IterationLimit,      ///< max_iterations done, no tolerance met
+  LineSearchFailed,    ///< no step along the direction decreased f (Armijo) in max_line_search_steps halvings
+};
+
+/// "gradient norm below tolerance", "iteration limit", ...: for logs and files.
+std::string describe(LbfgsStop stop);
+
 struct LbfgsResult {
   Eigen::VectorXd x;
   double loss = 0.0;
   Eigen::VectorXd gradient;
   int iterations = 0;
   int evaluations = 0;
-  bool converged = false;   // a tolerance was met (not the iteration limit or a failed line search)
-  std::string stop_reason;
-  std::vector<double> loss_curve;  // f at the start and after each iteration
+  LbfgsStop stop = LbfgsStop::IterationLimit;
+  /// A tolerance was met (not the iteration limit or a failed line search).
+  bool converged() const { return stop == LbfgsStop::GradientTolerance || stop == LbfgsStop::LossTolerance; }
+  std::vector<double> loss_curve;  ///< f at the start and after each iteration
 };
 
 /// f(x, gradient) returns f(x) and writes ∇f(x) into *gradient.

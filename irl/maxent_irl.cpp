@@ -39,15 +39,14 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   const LbfgsResult fit = minimize_lbfgs(f, theta0, lbfgs, [&](int it, double loss) {
     if (progress) progress->update(it, "loss " + std::to_string(loss));
   });
-  if (progress) progress->finish(fit.stop_reason);
+  if (progress) progress->finish(describe(fit.stop));
 
   IrlResult result;
   result.parameters = fit.x;
   result.reward = reward_of(fit.x);
   result.loss_curve = fit.loss_curve;
   result.iterations = fit.iterations;
-  result.converged = fit.converged;
-  result.stop_reason = fit.stop_reason;
+  result.stop = fit.stop;
   objective.evaluate(result.reward, &grad_r);
   result.visitation_gap = grad_r.lpNorm<Eigen::Infinity>();
   return result;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "irl/lbfgs.hpp"
 #include "irl/soft_bellman.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/mdp.hpp"
@@ -33,8 +34,8 @@ struct IrlResult {
   Eigen::VectorXd parameters;  // θ: [S] (tabular) or [F] (linear)
   std::vector<double> loss_curve;  // regularised loss at the start and after each iteration
   int iterations = 0;
-  bool converged = false;
-  std::string stop_reason;
+  LbfgsStop stop = LbfgsStop::IterationLimit;
+  bool converged() const { return stop == LbfgsStop::GradientTolerance || stop == LbfgsStop::LossTolerance; }
   double visitation_gap = 0.0;  // ||μ - μ_D||_∞ at the result
 };
 

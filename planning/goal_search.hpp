@@ -41,7 +41,7 @@ struct GoalSearchResult {
   int candidates_scored = 0;
   worlds::GridScene plane;                // the 8 × 8 plane: the other objects as disc solids
   WorldPlan plan;                         // units of the plane (px / kTablePxPerUnit)
-  bool solved() const { return plan.plan.solved; }
+  bool solved() const { return plan.plan.solved(); }
 };
 
 /// The 8 × 8 planning plane of `scene` for moving object `movable`: every other

@@ -204,6 +204,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
 
   PlanResult result;
   result.planner = request.planner;
+  result.time_budget_s = request.time_s;
   if (std::find(planner_names().begin(), planner_names().end(), request.planner) == planner_names().end())
     make_planner(request.planner, nullptr, request.time_s);  // throws, naming the known planners
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
@@ -235,10 +236,16 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   } else {
     start[0] = start_pose.x, start[1] = start_pose.y;
   }
-  if (!world.valid(start_pose)) return result.message = "the start is inside an obstacle", result;
+  if (!world.valid(start_pose)) {
+    result.status = PlanStatus::StartBlocked;
+    return result;
+  }
   bool goal_fits = false;
   for (int k = 0; k < (se2 ? 8 : 1) && !goal_fits; ++k) goal_fits = world.valid({request.goal.x(), request.goal.y(), k * M_PI / 8});
-  if (!goal_fits) return result.message = "the goal is inside an obstacle", result;
+  if (!goal_fits) {
+    result.status = PlanStatus::GoalBlocked;
+    return result;
+  }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->addStartState(start);
   pdef->setGoal(std::make_shared<PositionGoal>(si, request.goal, request.goal_tolerance, se2));
@@ -254,7 +261,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   const ob::PlannerStatus status = planner->solve(request.time_s);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.message = "no path to the goal found in " + std::to_string(request.time_s) + " s (" + status.asString() + ")";
+    result.status = PlanStatus::Timeout;  // OMPL's TIMEOUT or APPROXIMATE_SOLUTION: nothing reaches the goal region
     return result;
   }
   auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
@@ -272,8 +279,28 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   const std::vector<Pose> shorter = poses(simplified);
   const double shorter_cost = path_cost(field, positions(shorter));
   if (simplified.check() && shorter_cost < result.cost) result.path = shorter, result.cost = shorter_cost;
-  result.solved = true;
+  result.status = PlanStatus::Solved;
   return result;
+}
+
+std::string describe(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Solved: return "solved";
+    case PlanStatus::StartBlocked: return "the start is inside an obstacle";
+    case PlanStatus::GoalBlocked: return "the goal is inside an obstacle";
+    case PlanStatus::Timeout: return "no path to the goal found in the time given";
+    case PlanStatus::HorizonTooShort: return "the grid policy does not reach the goal within the MDP's horizon";
+    case PlanStatus::CrossesSolid:
+      return "the grid rollout crosses a solid obstacle (the tabular MDP does not model solids); use an OMPL planner";
+  }
+  return "unknown planning status";
+}
+
+std::string PlanResult::message() const {
+  if (status != PlanStatus::Timeout) return describe(status);
+  char budget[64];
+  std::snprintf(budget, sizeof budget, "no path to the goal found in %g s", time_budget_s);
+  return budget;
 }
 
 }  // namespace intent::planning

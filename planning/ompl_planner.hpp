@@ -27,20 +27,36 @@ struct PlanRequest {
   std::uint64_t seed = 0;
 };
 
+/// How a planning request ended. Only Solved comes with a path.
+enum class PlanStatus {
+  Solved,             ///< an exact solution: the path reaches the goal region
+  StartBlocked,       ///< the robot fits at the start in no heading tried
+  GoalBlocked,        ///< the robot fits at the goal in no heading tried
+  Timeout,            ///< no path to the goal region within the time budget
+  HorizonTooShort,    ///< grid policy: the rollout ends before the goal (the MDP's horizon)
+  CrossesSolid,       ///< grid policy: the rollout passes through a solid obstacle
+};
+
+/// One line for the user, e.g. "the start is inside an obstacle".
+std::string describe(PlanStatus status);
+
 struct PlanResult {
-  bool solved = false;                     // an exact solution (reaches the goal region) was found
-  std::vector<Pose> path;                  // start ... goal, cells and radians (θ = 0 for a disc); empty when not solved
-  double cost = 0.0;                       // path_cost of the path's positions
-  double first_solution_s = -1.0;          // when the first solution was reported (-1: none)
+  PlanStatus status = PlanStatus::Timeout;
+  std::vector<Pose> path;                  ///< start ... goal, cells and radians (θ = 0 for a disc); empty unless solved
+  double cost = 0.0;                       ///< path_cost of the path's positions
+  double first_solution_s = -1.0;          ///< when the first solution was reported (-1: none)
   double seconds = 0.0;
+  double time_budget_s = 0.0;              ///< what the planner was given
   std::string planner;
-  std::string message;                     // why not solved, for the user
+  bool solved() const { return status == PlanStatus::Solved; }
+  /// Why not solved (or "solved"), with the budget where it ran out.
+  std::string message() const;
 };
 
 /// A box robot starts at the first heading in {0, π/8, ..., 7π/8} that fits.
 /// Throws intent::Error for an unknown planner, a non-positive time, or a
 /// start/goal outside the plane. A start or goal where the robot cannot fit,
-/// or no solution in the time, is a result with solved = false and a message.
+/// or no solution in the time, is a result with that status and no path.
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request);
 
 /// The planner names plan_path accepts.

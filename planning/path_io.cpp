@@ -16,9 +16,9 @@ nlohmann::json waypoints_json(const std::vector<Pose>& path) {
 
 nlohmann::json path_to_json(const WorldPlan& plan, const std::string& robot, double goal_tolerance) {
   nlohmann::json j = new_document("intent.path", 1);
-  const bool refined = plan.refined && plan.refined->refined;
-  j["solved"] = plan.plan.solved;
-  j["message"] = plan.plan.message;
+  const bool refined = plan.refined && plan.refined->refined();
+  j["solved"] = plan.plan.solved();
+  j["message"] = plan.plan.message();
   j["planner"] = plan.plan.planner;
   j["robot"] = robot;
   j["start"] = {plan.start.x(), plan.start.y()};
@@ -28,9 +28,9 @@ nlohmann::json path_to_json(const WorldPlan& plan, const std::string& robot, dou
   j["cost"] = plan.cost();
   if (refined) j["unrefined"] = {{"waypoints", waypoints_json(plan.plan.path)}, {"cost", plan.plan.cost}};
   if (plan.refined)
-    j["refine"] = {{"refined", plan.refined->refined},
+    j["refine"] = {{"refined", plan.refined->refined()},
                    {"iterations", plan.refined->iterations},
-                   {"message", plan.refined->message},
+                   {"message", plan.refined->message()},
                    {"seconds", plan.refined->seconds}};
   j["timings"] = {{"first_solution_s", plan.plan.first_solution_s}, {"planning_s", plan.plan.seconds}};
   return j;

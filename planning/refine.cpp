@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -16,9 +17,9 @@ namespace {
 
 constexpr double kDelta2 = 1e-12;  // δ² of the smoothed segment length
 
-// Ipopt's view of a RefinementProblem. The variables are bounded to the plane;
-// the constraints g_i >= margin have one row per interior waypoint with two
-// entries (its x and y), so the sparsity is the same at every iterate.
+// Ipopt's view of a RefinementProblem. The variables are bounded to the plane
+// and to the trust boxes; the constraint rows are the problem's (clearance
+// rows, then segment rows), whose sparsity is fixed at construction.
 class IpoptAdapter : public Ipopt::TNLP {
  public:
   explicit IpoptAdapter(const RefinementProblem& problem) : problem_(problem), best_(problem.initial()) {
@@ -81,15 +82,22 @@ class IpoptAdapter : public Ipopt::TNLP {
   std::vector<double> jacobian_;
 };
 
-std::string status_text(Ipopt::ApplicationReturnStatus s) {
+// The outcome of an Ipopt status whose iterate is a candidate; none for a failure.
+std::optional<RefineStatus> accepted_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "converged";
-    case Ipopt::Solved_To_Acceptable_Level: return "converged to an acceptable level";
+    case Ipopt::Solve_Succeeded: return RefineStatus::Converged;
+    case Ipopt::Solved_To_Acceptable_Level: return RefineStatus::AcceptableLevel;
+    case Ipopt::Maximum_Iterations_Exceeded: return RefineStatus::IterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded: return RefineStatus::TimeLimit;
+    default: return std::nullopt;
+  }
+}
+
+std::string ipopt_failure_text(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
     case Ipopt::Infeasible_Problem_Detected: return "Ipopt found the constraints infeasible";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Ipopt reached its iteration limit";
     case Ipopt::Restoration_Failed: return "Ipopt's restoration phase failed";
     case Ipopt::Error_In_Step_Computation: return "Ipopt could not compute a step";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Ipopt reached its time limit";
     default: return "Ipopt stopped with status " + std::to_string(static_cast<int>(s));
   }
 }
@@ -246,19 +254,18 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
   RefineResult result;
   result.path = path;
   result.cost = path_cost(field, positions(path));
-  auto finish = [&](std::string message) {
-    result.message = std::move(message);
+  auto finish = [&](RefineStatus status) {
+    result.status = status;
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
   };
   const std::vector<Pose> dense = resample(path, options.spacing, options.max_waypoints);
   double longest = 0.0;  // the resampled spacing (it grows when max_waypoints binds)
   for (std::size_t k = 1; k < dense.size(); ++k) longest = std::max(longest, std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y));
-  if (dense.size() < 3) return finish("nothing to refine: the path has no interior waypoints");
+  if (dense.size() < 3) return finish(RefineStatus::NothingToRefine);
 
   // A segment between two waypoints that each keep the margin can still clip a
   // corner; each retry doubles the margin before giving up.
-  std::string why;
   double margin = options.margin;
   for (int attempt = 0; attempt < 3; ++attempt, margin = std::max(2.0 * margin, 0.05)) {
     const RefinementProblem problem(field, world, dense, options.smoothness, margin, options.trust_radius,
@@ -272,27 +279,44 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
     app->Options()->SetNumericValue("tol", 1e-5);
     app->Options()->SetNumericValue("acceptable_tol", 1e-3);
     app->Options()->SetIntegerValue("acceptable_iter", 5);
-    if (app->Initialize() != Ipopt::Solve_Succeeded) return finish("Ipopt failed to initialise; kept the unrefined path");
+    if (app->Initialize() != Ipopt::Solve_Succeeded) return finish(RefineStatus::IpoptUnavailable);
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    result.ipopt_status = static_cast<int>(status);
     if (IsValid(app->Statistics())) result.iterations += app->Statistics()->IterationCount();
     // An iterate at the iteration or time limit is still a candidate: the dense
     // re-verification and the cost comparison below decide whether it is used.
-    if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level &&
-        status != Ipopt::Maximum_Iterations_Exceeded && status != Ipopt::Maximum_CpuTime_Exceeded)
-      return finish(status_text(status) + "; kept the unrefined path");
+    const std::optional<RefineStatus> accepted = accepted_status(status);
+    if (!accepted) return finish(RefineStatus::IpoptFailed);
     std::vector<Pose> refined = problem.path(nlp->solution());
-    if (!path_valid(world, refined, options.check_step)) {
-      why = "the refined path touches an obstacle between waypoints; kept the unrefined path";
-      continue;
-    }
+    if (!path_valid(world, refined, options.check_step)) continue;
     const double cost = path_cost(field, positions(refined));
-    if (!(cost <= result.cost)) return finish("refinement did not lower the cost; kept the unrefined path");
+    if (!(cost <= result.cost)) return finish(RefineStatus::NoCostGain);
     result.path = std::move(refined);
     result.cost = cost;
-    result.refined = true;
-    return finish(status_text(status));
+    return finish(*accepted);
   }
-  return finish(why);
+  return finish(RefineStatus::TouchesObstacle);
+}
+
+bool RefineResult::refined() const {
+  return status == RefineStatus::Converged || status == RefineStatus::AcceptableLevel ||
+         status == RefineStatus::IterationLimit || status == RefineStatus::TimeLimit;
+}
+
+std::string RefineResult::message() const {
+  switch (status) {
+    case RefineStatus::Converged: return "converged";
+    case RefineStatus::AcceptableLevel: return "converged to an acceptable level";
+    case RefineStatus::IterationLimit: return "Ipopt reached its iteration limit";
+    case RefineStatus::TimeLimit: return "Ipopt reached its time limit";
+    case RefineStatus::NothingToRefine: return "nothing to refine: the path has no interior waypoints";
+    case RefineStatus::IpoptUnavailable: return "Ipopt failed to initialise; kept the unrefined path";
+    case RefineStatus::IpoptFailed:
+      return ipopt_failure_text(static_cast<Ipopt::ApplicationReturnStatus>(ipopt_status)) + "; kept the unrefined path";
+    case RefineStatus::TouchesObstacle: return "the refined path touches an obstacle between waypoints; kept the unrefined path";
+    case RefineStatus::NoCostGain: return "refinement did not lower the cost; kept the unrefined path";
+  }
+  return "unknown refinement status";
 }
 
 }  // namespace intent::planning

@@ -77,22 +77,42 @@ class RefinementProblem {
   std::vector<std::pair<int, int>> pairs_;  // (waypoint, obstacle) of each clearance row
 };
 
+/// How a refinement ended. The first four accept Ipopt's last iterate (the
+/// path is refined); the others keep the input path.
+enum class RefineStatus {
+  Converged,            ///< Ipopt met its tolerance
+  AcceptableLevel,      ///< Ipopt stopped at an acceptable point
+  IterationLimit,       ///< Ipopt's iteration limit; the iterate passed the checks
+  TimeLimit,            ///< Ipopt's time limit; the iterate passed the checks
+  NothingToRefine,      ///< the resampled path has no interior waypoints
+  IpoptUnavailable,     ///< Ipopt failed to initialise
+  IpoptFailed,          ///< Ipopt stopped with another status (RefineResult::ipopt_status)
+  TouchesObstacle,      ///< every attempt's iterate failed the dense collision check
+  NoCostGain,           ///< the iterate was not cheaper than the input
+};
+
 struct RefineResult {
-  bool refined = false;        // false: `path` is the input path, unchanged
-  std::vector<Pose> path;
-  double cost = 0.0;           // path_cost of `path`
-  int iterations = 0;
+  RefineStatus status = RefineStatus::NothingToRefine;
+  std::vector<Pose> path;      ///< the refined path, or the input path unchanged
+  double cost = 0.0;           ///< path_cost of `path`
+  int iterations = 0;          ///< Ipopt's, over every attempt
   double seconds = 0.0;
-  std::string message;         // what Ipopt or the re-verification said
+  int ipopt_status = 0;        ///< Ipopt's ApplicationReturnStatus of the last attempt
+  /// Whether `path` is Ipopt's (true) or the input (false).
+  bool refined() const;
+  /// For the user: what Ipopt or the re-verification said.
+  std::string message() const;
 };
 
 /// `path` resampled at `options.spacing`, then optimised by Ipopt (limited-memory
-/// Hessian, exact sparse Jacobian). The refined path is accepted only when Ipopt
-/// converged (or stopped at an acceptable point), every segment is valid under
-/// dense FCL checks at `options.check_step`, and its path_cost is no higher than
-/// the input's; otherwise the input path is returned with refined = false and
-/// the reason. Throws intent::Error for a path of fewer than 2 poses or
-/// out-of-range options; never for an optimisation that fails.
+/// Hessian, exact sparse Jacobian). Ipopt's last iterate is accepted when Ipopt
+/// converged, stopped at an acceptable point, or reached its iteration or time
+/// limit, and the iterate passes a dense FCL check at `options.check_step` of
+/// every segment and has a path_cost no higher than the input's; a failed
+/// collision check retries with a doubled margin (3 attempts in all).
+/// Otherwise the input path is returned with the status saying why. Throws
+/// intent::Error for a path of fewer than 2 poses or out-of-range options;
+/// never for an optimisation that fails.
 RefineResult refine_path(const CostField& field, const CollisionWorld& world, const std::vector<Pose>& path,
                          const RefineOptions& options = {});
 

@@ -49,7 +49,7 @@ cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, cons
   worlds::draw_solids(image, scene, px);
   const cv::Scalar white(255, 255, 255), orange(0, 140, 255), green(60, 200, 60), gold(0, 200, 255);
   draw_path(image, plan.plan.path, white, 2, px);
-  if (plan.refined && plan.refined->refined) {
+  if (plan.refined && plan.refined->refined()) {
     draw_path(image, plan.refined->path, orange, 3, px);
     if (robot.shape == Footprint::Shape::Box)
       for (std::size_t k = 0; k < plan.refined->path.size(); k += 4) draw_footprint(image, plan.refined->path[k], robot, orange, px);
@@ -77,7 +77,7 @@ cv::Mat render_goal_search(const worlds::TabletopScene& before, const GoalSearch
   std::snprintf(score, sizeof score, "after: p(success) %.3f", found.score);
   std::vector<cv::Mat> panels{magnified(before, "before"), magnified(found.goal_scene, score),
                               render_plan(flat, found.plane, found.plan, object,
-                                          found.solved() ? "the moved object's path" : "NO PATH: " + found.plan.plan.message, kCellPx)};
+                                          found.solved() ? "the moved object's path" : "NO PATH: " + found.plan.plan.message(), kCellPx)};
   int rows = 0;
   for (const cv::Mat& p : panels) rows = std::max(rows, p.rows);
   for (cv::Mat& p : panels)

@@ -35,12 +35,12 @@ PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& r
   result.cost = path_cost(field, positions(result.path));
   const Pose& end = result.path.back();
   if (std::hypot(end.x - plan.goal.x(), end.y - plan.goal.y()) > options.goal_tolerance)
-    result.message = "the grid policy does not reach the goal within the horizon (" + std::to_string(mdp.horizon) + " steps)";
+    result.status = PlanStatus::HorizonTooShort;
   else if (!path_valid(world, result.path))
-    result.message = "the grid rollout crosses a solid obstacle (the tabular MDP does not model solids); use an OMPL planner";
+    result.status = PlanStatus::CrossesSolid;
   else
-    result.solved = true;
-  if (!result.solved) result.path.clear();
+    result.status = PlanStatus::Solved;
+  if (!result.solved()) result.path.clear();
   return result;
 }
 
@@ -109,7 +109,7 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
   request.start = plan.start, request.goal = plan.goal, request.goal_tolerance = options.goal_tolerance;
   request.planner = options.planner, request.time_s = options.time_s, request.seed = options.seed;
   plan.plan = plan_path(field, world, request);
-  if (plan.plan.solved && options.refine) plan.refined = refine_path(field, world, plan.plan.path, options.refine_options);
+  if (plan.plan.solved() && options.refine) plan.refined = refine_path(field, world, plan.plan.path, options.refine_options);
   return plan;
 }
 

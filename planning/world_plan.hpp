@@ -38,8 +38,8 @@ struct WorldPlan {
   PlanResult plan;                     // the planner's path (before refinement)
   std::optional<RefineResult> refined; // when refinement ran
   /// The path to follow: the refined one when refinement was accepted.
-  const std::vector<Pose>& path() const { return refined && refined->refined ? refined->path : plan.path; }
-  double cost() const { return refined && refined->refined ? refined->cost : plan.cost; }
+  const std::vector<Pose>& path() const { return refined && refined->refined() ? refined->path : plan.path; }
+  double cost() const { return refined && refined->refined() ? refined->cost : plan.cost; }
 };
 
 /// The cost field plan_in_world plans over: `reward` ([size²], per cell) with
@@ -62,7 +62,7 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
 /// Plans in `scene` over the cost field of `reward` ([N²], per cell). Throws
 /// intent::Error for a reward of the wrong size, an unknown planner, or a
 /// start/goal outside the plane; an unreachable goal or a blocked start is a
-/// plan with solved = false and a message.
+/// plan whose status says so.
 WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const WorldPlanOptions& options);
 
 /// The planner names plan_in_world accepts.

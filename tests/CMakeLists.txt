@@ -6,6 +6,7 @@ function(intent_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(worlds)
 add_subdirectory(irl)
 add_subdirectory(mandril)

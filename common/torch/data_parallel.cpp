@@ -9,21 +9,19 @@ GradientBlocks::GradientBlocks(std::vector<torch::Tensor> trained, int scalars)
   for (const torch::Tensor& t : trained_) n_ += t.numel();
 }
 
-void GradientBlocks::add(const std::vector<torch::Tensor>& sources, const std::vector<double>& scalars) {
+void GradientBlocks::add(const std::vector<torch::Tensor>& gradients, const std::vector<double>& scalars) {
   TORCH_CHECK(static_cast<int>(scalars.size()) == scalars_, "GradientBlocks::add: wrong scalar count");
-  TORCH_CHECK(sources.size() == trained_.size(), "GradientBlocks::add: wrong tensor count");
+  TORCH_CHECK(gradients.size() == trained_.size(), "GradientBlocks::add: wrong tensor count");
   const std::size_t at = blocks_.size();
   blocks_.resize(at + static_cast<std::size_t>(n_) + scalars_, 0.0);
   double* out = blocks_.data() + at;
-  for (std::size_t j = 0; j < sources.size(); ++j) {
-    torch::Tensor t = sources[j];
-    TORCH_CHECK(t.numel() == trained_[j].numel(), "GradientBlocks::add: wrong tensor shape");
-    if (t.grad().defined()) {
-      const torch::Tensor g = t.grad().to(torch::kFloat64).contiguous();
+  for (std::size_t j = 0; j < gradients.size(); ++j) {
+    if (gradients[j].defined()) {
+      TORCH_CHECK(gradients[j].numel() == trained_[j].numel(), "GradientBlocks::add: wrong tensor shape");
+      const torch::Tensor g = gradients[j].detach().to(torch::kFloat64).contiguous();
       std::copy(g.data_ptr<double>(), g.data_ptr<double>() + g.numel(), out);
-      t.mutable_grad().zero_();
     }
-    out += t.numel();
+    out += trained_[j].numel();
   }
   std::copy(scalars.begin(), scalars.end(), out);
 }

@@ -18,12 +18,10 @@ class GradientBlocks {
   /// `scalars`: how many numbers each block carries besides the gradient.
   GradientBlocks(std::vector<torch::Tensor> trained, int scalars);
 
-  /// Moves the .grad of `sources` (zero them before the first block of a
-  /// step: whatever they hold is taken) (tensors of the trained tensors' shapes, in
-  /// their order: the trained tensors themselves or per-task copies; zeros
-  /// where undefined) and `scalars` (exactly the count given) into a new
-  /// block, and zeroes those gradients for the next block.
-  void add(const std::vector<torch::Tensor>& sources, const std::vector<double>& scalars);
+  /// Appends a block: `gradients` (the trained tensors' shapes, in their
+  /// order; an undefined tensor counts as zero) and `scalars` (exactly the
+  /// count given). Throws c10::Error on a count or shape mismatch.
+  void add(const std::vector<torch::Tensor>& gradients, const std::vector<double>& scalars);
 
   /// Gathers the blocks of every rank, sets each trained tensor's .grad to
   /// the sum of all blocks (accumulated in double, block by block in rank

@@ -1,9 +1,9 @@
 #include "irl/mandril/mandril.hpp"
 
 #include <chrono>
+#include <deque>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <torch/torch.h>
 
@@ -11,9 +11,8 @@
 #include "common/error.hpp"
 #include "common/distributed.hpp"
 #include "common/json_reader.hpp"
-#include "common/torch/data_parallel.hpp"
+#include "common/torch/meta_loop.hpp"
 #include "common/option_checks.hpp"
-#include "common/progress.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
 #include "irl/mandril/maxent_bridge.hpp"
@@ -26,6 +25,7 @@
 namespace intent::irl::mandril {
 
 using torch::Tensor;
+using torch::optim::Adam;
 
 // ---------------------------------------------------------------------------
 // Tasks and their data
@@ -128,8 +128,9 @@ void MetaTrainConfig::validate() const {
   if (family == "grid" && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"},
                                       {support_demos, "--support-demos"}, {query_demos, "--query-demos"},
-                                      {hidden, "--hidden"}, {threads, "--threads"}})
+                                      {hidden, "--hidden"}})
     require_at_least(value, 1, option);
+  require_at_least(threads, 0, "--threads");
   require_in_range(inner_steps, 1, 20, "--inner-steps");
   require_in_range(order, 1, 2, "--order");
   require_positive(inner_lr, "--inner-lr");
@@ -161,20 +162,10 @@ struct Curves {
   }
 };
 
-
 void write_curves(const std::string& out, const Curves& c) {
-  std::ostringstream csv;
-  csv << "iteration,meta_loss,support_loss_before,validation_evd,validation_success\n";
-  std::size_t v = 0;
-  for (std::size_t i = 0; i < c.iteration.size(); ++i) {
-    csv << c.iteration[i] << "," << c.meta_loss[i] << "," << c.support_loss[i];
-    if (v < c.val_iteration.size() && c.val_iteration[v] == c.iteration[i])
-      csv << "," << c.val_evd[v] << "," << c.val_success[v], ++v;
-    else
-      csv << ",,";
-    csv << "\n";
-  }
-  write_file_atomic(out + ".curves.csv", csv.str());
+  const std::string csv = curves_csv("iteration,meta_loss,support_loss_before,validation_evd,validation_success", c.iteration,
+                                     {&c.meta_loss, &c.support_loss}, c.val_iteration, {&c.val_evd, &c.val_success});
+  write_file_atomic(out + ".curves.csv", csv);
   const cv::Mat loss = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.meta_loss), {}, {}},
                                            {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}}},
                                           "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
@@ -187,20 +178,144 @@ void write_curves(const std::string& out, const Curves& c) {
   worlds::write_png(out + ".curves.png", chart);
 }
 
+// The solver state one worker thread needs for one task: a slot per inner
+// step (each must stay differentiable until the meta-gradient) and the query's.
+struct WorkerSlots {
+  std::vector<MaxEntSlot> support;
+  MaxEntSlot query;
+  WorkerSlots(const worlds::TabularMdp& mdp, int inner_steps, SolverOptions options) : query(mdp, 1, options) {
+    for (int k = 0; k < inner_steps; ++k) support.emplace_back(mdp, 1, options);
+  }
+  double seconds() const {
+    double s = query.seconds();
+    for (const MaxEntSlot& slot : support) s += slot.seconds();
+    return s;
+  }
+};
+
+// MAML (or pretrain-all) over a task family, for MetaLoop: a task's
+// meta-gradient is one solve per inner step in A and one in B, each task
+// with solves of its own (batch width 1), so that its rounding is the same
+// whichever worker or rank computes it. (Batching the tasks' solves measured
+// within 10% of this; a lane's rounding depends on the width.)
+class MandrilLearner final : public MetaLearner {
+ public:
+  MandrilLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> alphas,
+                 std::vector<Tensor> trained, const worlds::TabularMdp& mdp, Adam& adam, Curves& curves, int workers,
+                 std::string out)
+      : config_(config), model_(model), alphas_(std::move(alphas)), trained_(std::move(trained)), adam_(adam),
+        curves_(curves), out_(std::move(out)) {
+    for (int w = 0; w < workers; ++w) workers_.emplace_back(mdp, config.inner_steps, SolverOptions{});
+    validation_slots_ = std::make_unique<WorkerSlots>(mdp, config.inner_steps, SolverOptions{});
+  }
+
+  // Validation: fixed tasks from a stream of their own, K = support_demos in A, scored in B.
+  void set_validation_tasks() {
+    const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
+    for (int i = 0; i < config_.validation_tasks; ++i) {
+      Rng rng = Rng(seed).split(1u << 20).split(i);
+      validation_.push_back(task_data(family_task(config_, seed, 0, i), config_.support_demos, 0, rng));
+    }
+  }
+
+  double validation_seconds() const { return validation_seconds_; }
+  double irl_seconds() const {
+    double s = 0.0;
+    for (const WorkerSlots& w : workers_) s += w.seconds();
+    return s;
+  }
+
+  void begin_iteration(int t) override {
+    if (!config_.cosine_decay) return;
+    const double lr = config_.outer_lr * (0.1 + 0.45 * (1.0 + std::cos(M_PI * t / config_.iterations)));
+    for (auto& group : adam_.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
+
+  TaskGradient task_gradient(int t, int i, int worker) override {
+    Rng rng = Rng(config_.seed).split(t).split(i).split(7);
+    const TaskData task = task_data(family_task(config_, config_.seed, t, i), config_.support_demos,
+                                    config_.query == "expected" ? -1 : config_.query_demos, rng);
+    WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
+    for (MaxEntSlot& s : slots.support) s.set_demos({task.support_demos});
+    slots.query.set_demos({task.query_demos});
+    const double B = config_.meta_batch;
+    Tensor support_loss, meta_loss, objective;
+    if (config_.pretrain_all) {
+      support_loss = maxent_loss(model_.forward(task.support_obs).unsqueeze(0), slots.support[0]).sum();
+      meta_loss = maxent_loss(model_.forward(task.query_obs).unsqueeze(0), slots.query).sum();
+      objective = 0.5 * (support_loss + meta_loss) / B;
+    } else {
+      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs}, slots.support,
+                                   config_.inner_steps, config_.order == 2, &support_loss);
+      meta_loss = maxent_loss(model_.forward(phi[0], task.query_obs).unsqueeze(0), slots.query).sum();
+      objective = meta_loss / B;
+    }
+    TaskGradient g;
+    g.gradients = torch::autograd::grad({objective}, trained_, {}, false, false, true);
+    g.scalars = {meta_loss.item<double>() / B, support_loss.sum().item<double>() / B};
+    return g;
+  }
+
+  void after_step() override {
+    if (!config_.learn_alpha) return;
+    torch::NoGradGuard no_grad;
+    for (Tensor& a : alphas_) a.clamp_min_(0.0);  // a negative step size would ascend the loss
+  }
+
+  void record(int done, const std::vector<double>& sums) override {
+    curves_.iteration.push_back(done);
+    curves_.meta_loss.push_back(sums[0]);
+    curves_.support_loss.push_back(sums[1]);
+  }
+
+  double validate(int done) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    double evd = 0.0, success = 0.0;
+    for (const TaskData& task : validation_) {
+      for (MaxEntSlot& s : validation_slots_->support) s.set_demos({task.support_demos});
+      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs}, validation_slots_->support,
+                                   config_.inner_steps, false);
+      const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
+      const Eigen::VectorXd r = to_eigen(model_.forward(phi[0], task.query_obs));
+      evd += expected_value_difference(b, b.reward, r);
+      success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+    }
+    curves_.val_iteration.push_back(done);
+    curves_.val_evd.push_back(evd / static_cast<double>(validation_.size()));
+    curves_.val_success.push_back(success / static_cast<double>(validation_.size()));
+    validation_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return -curves_.val_evd.back();  // the prior kept is the one with the lowest validation EVD
+  }
+
+  std::string status() const override {
+    char status[128];
+    std::snprintf(status, sizeof status, "loss %.3f%s", curves_.meta_loss.back(),
+                  curves_.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves_.val_evd.back()).substr(0, 6)).c_str());
+    return status;
+  }
+
+  void write_curves() const override { mandril::write_curves(out_, curves_); }
+
+ private:
+  const MetaTrainConfig& config_;
+  const RewardModel& model_;
+  std::vector<Tensor> alphas_, trained_;
+  Adam& adam_;
+  Curves& curves_;
+  std::string out_;
+  std::deque<WorkerSlots> workers_;  // a deque: slots do not move
+  std::unique_ptr<WorkerSlots> validation_slots_;
+  std::vector<TaskData> validation_;
+  double validation_seconds_ = 0.0;
+};
+
 }  // namespace
 
-MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& out, bool resume) {
-  config.validate();
-  torch::set_num_threads(1);  // determinism; the 2 cores go to the solver threads and the batch
+MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string& out, bool resume) {
+  requested.validate();
+  MetaTrainConfig config = requested;
+  if (config.threads == 0) config.threads = distributed::cores_per_rank();
   const std::string arch_name = config.architecture.empty() ? (config.family == "sprite" ? "cnn" : "mlp") : config.architecture;
-  const int B = config.meta_batch;
-  // Data parallel: this rank computes tasks [first_task, last_task) of every
-  // meta-batch; the tasks themselves do not depend on the number of ranks.
-  if (distributed::size() > B)
-    throw Error("", "--meta-batch", "expected at least one task per rank: " + std::to_string(B) + " tasks, " +
-                                        std::to_string(distributed::size()) + " ranks");
-  const auto [first_task, last_task] = distributed::slice(B);
-  const int local = last_task - first_task;
 
   const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
@@ -215,157 +330,48 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
     alphas.push_back(torch::full({}, config.inner_lr, torch::kFloat64).set_requires_grad(config.learn_alpha));
   std::vector<Tensor> trained = model.parameters();
   if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
-  torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
+  Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
 
-  SolverOptions solver_options;
-  solver_options.threads = config.threads;
-  std::vector<MaxEntSlot> support_slots;
-  for (int k = 0; k < config.inner_steps; ++k) support_slots.emplace_back(mdp, 1, solver_options);
-  MaxEntSlot query_slot(mdp, 1, solver_options);
-
-  // Validation: fixed tasks from a stream of their own, K = support_demos in A, scored in B.
-  std::vector<TaskData> validation;
-  const std::uint64_t validation_seed = config.seed ^ 0x7a11da7e5eedULL;
-  // Rank 0 alone validates: what it decides (the best prior) only it writes.
-  const int validation_count = config.validation_every > 0 && distributed::is_root() ? config.validation_tasks : 0;
-  for (int i = 0; i < validation_count; ++i) {
-    Rng rng = Rng(validation_seed).split(1u << 20).split(i);
-    validation.push_back(task_data(family_task(config, validation_seed, 0, i), config.support_demos, 0, rng));
-  }
-  std::vector<MaxEntSlot> validation_slots;
-  for (int k = 0; k < config.inner_steps; ++k) validation_slots.emplace_back(mdp, 1, solver_options);
-
+  MetaLoopOptions options;
+  options.who = "meta-train";
+  options.checkpoint = out + ".ckpt";
+  options.config = config.to_json();
+  options.iterations = config.iterations;
+  options.meta_batch = config.meta_batch;
+  options.scalars = 2;  // per task: meta loss / B, support loss / B
+  options.threads = config.threads;
+  options.validation_every = config.validation_every;
+  options.clip = config.clip;
+  options.checkpoint_every_s = config.checkpoint_every_s;
+  std::vector<Tensor> snapshot = model.parameters();
+  snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
-  const nlohmann::json config_json = config.to_json();
-  TrainingState state{model.parameters(), trained, &adam, curves.all()};
-  state.tensors.insert(state.tensors.end(), alphas.begin(), alphas.end());
-  TrainingRun run(out + ".ckpt", config_json, state);
-  run.restore(resume, "meta-train");
-  const int start = run.start();
-  auto save_checkpoint = [&](int iteration) {
-    if (!distributed::is_root()) return;
-    run.save(iteration);
-    write_curves(out, curves);
-  };
-  // One block per task: its meta-gradient, meta loss / B and support loss / B.
-  GradientBlocks blocks(trained, 2);
-  double validation_seconds = 0.0;
-  // The prior written is the one with the lowest validation EVD so far
-  // (early stopping on validation tasks): meta-training is not monotone.
-  double best_evd = INFINITY;
-  int best_iteration = 0;
-  std::vector<Tensor> best_theta, best_alphas;
-  auto validate = [&](int iteration) {
-    const auto t0 = std::chrono::steady_clock::now();
-    double evd = 0.0, success = 0.0;
-    for (const TaskData& task : validation) {
-      for (auto& s : validation_slots) s.set_demos({task.support_demos});
-      const auto phi = adapt_batch(model, model.parameters(), alphas, {&task.support_obs}, validation_slots,
-                                   config.inner_steps, false);
-      const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
-      const Eigen::VectorXd r = to_eigen(model.forward(phi[0], task.query_obs));
-      evd += expected_value_difference(b, b.reward, r);
-      success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
-    }
-    curves.val_iteration.push_back(iteration);
-    curves.val_evd.push_back(evd / validation.size());
-    curves.val_success.push_back(success / validation.size());
-    if (curves.val_evd.back() < best_evd) {
-      best_evd = curves.val_evd.back();
-      best_iteration = iteration;
-      best_theta.clear(), best_alphas.clear();
-      for (const Tensor& p : model.parameters()) best_theta.push_back(p.detach().clone());
-      for (const Tensor& a : alphas) best_alphas.push_back(a.detach().clone());
-    }
-    validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-
-  Progress progress("meta-train", config.iterations, "it", 10.0, start);
-  for (int t = start; t < config.iterations; ++t) {
-    if (config.cosine_decay) {
-      const double lr = config.outer_lr * (0.1 + 0.45 * (1.0 + std::cos(M_PI * t / config.iterations)));
-      for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    }
-    std::vector<TaskData> batch;
-    std::vector<DemoStatistics> support, query;
-    for (int i = first_task; i < last_task; ++i) {
-      Rng rng = Rng(config.seed).split(t).split(i).split(7);
-      batch.push_back(task_data(family_task(config, config.seed, t, i), config.support_demos,
-                                config.query == "expected" ? -1 : config.query_demos, rng));
-      support.push_back(batch.back().support_demos);
-      query.push_back(batch.back().query_demos);
-    }
-
-    // Task by task, each with solves of its own (batch width 1): a task's
-    // meta-gradient is then computed the same way whichever tasks share its
-    // rank, and the blocks are summed in task order, so that the step is the
-    // same, bit for bit, for any number of ranks. (Batching the tasks' solves
-    // measured within 10% of this; a lane's rounding depends on the width.)
-    adam.zero_grad();
-    for (int i = 0; i < local; ++i) {
-      for (auto& s : support_slots) s.set_demos({support[i]});
-      query_slot.set_demos({query[i]});
-      Tensor support_loss, meta_loss;
-      if (config.pretrain_all) {
-        support_loss = maxent_loss(model.forward(batch[i].support_obs).unsqueeze(0), support_slots[0]).sum();
-        meta_loss = maxent_loss(model.forward(batch[i].query_obs).unsqueeze(0), query_slot).sum();
-        (0.5 * (support_loss + meta_loss) / B).backward();
-      } else {
-        const auto phi = adapt_batch(model, model.parameters(), alphas, {&batch[i].support_obs}, support_slots,
-                                     config.inner_steps, config.order == 2, &support_loss);
-        meta_loss = maxent_loss(model.forward(phi[0], batch[i].query_obs).unsqueeze(0), query_slot).sum();
-        (meta_loss / B).backward();
-      }
-      blocks.add(trained, {meta_loss.item<double>() / B, support_loss.sum().item<double>() / B});
-    }
-    const std::vector<double> losses = blocks.reduce();
-    if (config.clip > 0) torch::nn::utils::clip_grad_norm_(trained, config.clip);
-    adam.step();
-    if (config.learn_alpha) {
-      torch::NoGradGuard no_grad;
-      for (Tensor& a : alphas) a.clamp_min_(0.0);  // a negative step size would ascend the loss
-    }
-
-    curves.iteration.push_back(t + 1);
-    curves.meta_loss.push_back(losses[0]);
-    curves.support_loss.push_back(losses[1]);
-    const bool last = t + 1 == config.iterations;
-    if (config.validation_every > 0 && ((t + 1) % config.validation_every == 0 || last)) validate(t + 1);
-    char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f%s", curves.meta_loss.back(),
-                  curves.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves.val_evd.back()).substr(0, 6)).c_str());
-    progress.update(t + 1, status);
-    if (run.checkpoint_due(config.checkpoint_every_s, last)) save_checkpoint(t + 1);
-  }
-  progress.finish();
-  // Once more, for a run resumed from its final checkpoint (no iteration
-  // left to write them), so that its outputs are whole and current.
-  if (distributed::is_root()) write_curves(out, curves);
+  MetaLoop loop(options, snapshot, trained, adam, curves.all());
+  MandrilLearner learner(config, model, alphas, trained, mdp, adam, curves, loop.workers(), out);
+  // Rank 0 alone validates: what it decides (the best prior) only it writes.
+  if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
+  loop.restore(resume);
+  const MetaLoopResult result = loop.run(learner);
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
-  summary.seconds = run.elapsed();
-  summary.validation_seconds = validation_seconds;
-  summary.irl_seconds = query_slot.seconds();
-  for (const MaxEntSlot& s : support_slots) summary.irl_seconds += s.seconds();
-  if (!curves.val_evd.empty()) summary.validation_evd = curves.val_evd.back(), summary.validation_success = curves.val_success.back();
-  if (!best_theta.empty()) {  // this process saw a validation: ship its best
-    torch::NoGradGuard no_grad;
-    for (std::size_t j = 0; j < best_theta.size(); ++j) model.parameters()[j].copy_(best_theta[j]), alphas[j].copy_(best_alphas[j]);
-    for (std::size_t k = 0; k < curves.val_iteration.size(); ++k)
-      if (curves.val_iteration[k] == best_iteration)
-        summary.validation_evd = curves.val_evd[k], summary.validation_success = curves.val_success[k];
-  }
+  summary.seconds = result.seconds;
+  summary.validation_seconds = learner.validation_seconds();
+  summary.irl_seconds = learner.irl_seconds();
+  for (std::size_t k = 0; k < curves.val_iteration.size(); ++k)
+    if (curves.val_iteration[k] == result.best_iteration)
+      summary.validation_evd = curves.val_evd[k], summary.validation_success = curves.val_success[k];
   nlohmann::json meta = config.provenance;
   meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";
   meta["family"] = config.family;
-  meta["training"] = config_json;
+  meta["training"] = options.config;
   meta["training"]["seconds"] = summary.seconds;
   meta["training"]["validation_evd"] = summary.validation_evd;
   meta["training"]["validation_success"] = summary.validation_success;
-  meta["training"]["best_iteration"] = best_theta.empty() ? config.iterations : best_iteration;
+  meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"evd", curves.val_evd}};
   meta["training"]["ranks"] = distributed::size();
+  meta["training"]["threads"] = loop.workers();
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), alphas[j]);
   if (distributed::is_root()) save_model(out, model, meta, extra);

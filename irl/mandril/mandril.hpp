@@ -20,7 +20,7 @@ struct MetaTrainConfig {
   std::string family = "sprite";   // sprite (CNN on pixels) | grid (on per-cell features)
   std::string architecture;        // cnn | mlp | linear; empty: cnn for sprite, mlp for grid
   int iterations = 2000;
-  int meta_batch = 8;              // tasks per meta-iteration, solved in one batched call
+  int meta_batch = 8;              // tasks per meta-iteration
   int inner_steps = 1;             // gradient steps on the support demonstrations
   double inner_lr = 0.1;           // α (initial value when learned)
   bool learn_alpha = false;        // one learned α per parameter tensor
@@ -39,7 +39,10 @@ struct MetaTrainConfig {
   int validation_every = 100;      // iterations between validation EVDs (0: never)
   int validation_tasks = 16;
   double checkpoint_every_s = 120;
-  int threads = 1;                 // solver threads
+  /// Worker threads computing the meta-batch's tasks in parallel (0: this
+  /// rank's cores). Results are bit-identical for any count, so it is not
+  /// part of the configuration a resume must match.
+  int threads = 0;
   /// The pretrain-all baseline instead of MAML: one model fit to every task's
   /// demonstrations (support in A and query in B) jointly, with no inner loop.
   bool pretrain_all = false;

@@ -62,6 +62,22 @@ TEST(FloMetaTrain, ResumingIsBitIdenticalToAnUninterruptedRun) {
   EXPECT_THROW(flo_meta_train(other, dir.file("p.pt"), true), Error);
 }
 
+TEST(FloMetaTrain, ResultsAreBitIdenticalForAnyNumberOfWorkerThreads) {
+  // Concepts of a meta-batch run on worker threads, summed in task order.
+  testing::TempDir dir;
+  FloConfig c = tiny(3);
+  c.meta_batch = 3;
+  std::vector<std::vector<torch::Tensor>> runs;
+  for (int threads : {1, 2}) {
+    c.threads = threads;
+    const std::string out = dir.file("t" + std::to_string(threads) + ".pt");
+    flo_meta_train(c, out, false);
+    runs.push_back(parameters_of(out));
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t i = 0; i < runs[0].size(); ++i) EXPECT_TRUE(torch::equal(runs[0][i], runs[1][i])) << "tensor " << i;
+}
+
 TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   testing::TempDir dir;
   FloConfig c = tiny(2);

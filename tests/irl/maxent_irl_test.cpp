@@ -113,7 +113,7 @@ TEST(Lbfgs, MinimisesRosenbrock) {
   options.gradient_tolerance = 1e-9;
   options.loss_tolerance = 0;
   const LbfgsResult result = minimize_lbfgs(f, Eigen::Vector2d(-1.2, 1.0), options);
-  EXPECT_TRUE(result.converged) << result.stop_reason;
+  EXPECT_TRUE(result.converged()) << describe(result.stop);
   EXPECT_NEAR(result.x[0], 1.0, 1e-6);
   EXPECT_NEAR(result.x[1], 1.0, 1e-6);
   EXPECT_TRUE(std::is_sorted(result.loss_curve.rbegin(), result.loss_curve.rend()));
@@ -127,8 +127,8 @@ TEST(Lbfgs, ReportsTheIterationLimitAsAnOutcome) {
   LbfgsOptions options;
   options.max_iterations = 0;
   const LbfgsResult result = minimize_lbfgs(f, Eigen::Vector3d(1, 2, 3), options);
-  EXPECT_FALSE(result.converged);
-  EXPECT_EQ(result.stop_reason, "iteration limit");
+  EXPECT_EQ(result.stop, LbfgsStop::IterationLimit);
+  EXPECT_FALSE(result.converged());
 }
 
 }  // namespace

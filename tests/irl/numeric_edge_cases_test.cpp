@@ -144,10 +144,9 @@ TEST(NumericEdgeCases, ADisconnectedPartAndAnUnreachableGoalAreDefined) {
   // A goal on the other chain cannot be reached from any start on it; the
   // success rate over the first chain's cells is 0, and defined.
   Eigen::VectorXd learned = fit.reward;
-  const double rate = success_rate(mdp, learned, {9}, {});
-  EXPECT_TRUE(std::isfinite(rate));
-  EXPECT_GE(rate, 0.0);
-  EXPECT_TRUE(std::isfinite(expected_value_difference(mdp, learned, learned)));
+  EXPECT_EQ(success_rate(mdp, learned, {9}, {}), 0.0);
+  // A reward is its own optimum: no value lost, unreachable states or not.
+  EXPECT_NEAR(expected_value_difference(mdp, learned, learned), 0.0, 1e-12);
 }
 
 TEST(NumericEdgeCases, DemonstrationsWithATransitionOfProbabilityZeroAreRefusedNamingTheStep) {

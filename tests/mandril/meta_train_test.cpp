@@ -79,6 +79,55 @@ TEST(MetaTrain, ResumingFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
   }
 }
 
+TEST(MetaTrain, ResultsAreBitIdenticalForAnyNumberOfWorkerThreads) {
+  // Tasks of a meta-batch run on worker threads; their gradients are summed
+  // in task order, so the thread count (3 leaves the threads uneven loads)
+  // must not change a bit of the prior. Second order and learned step sizes
+  // exercise the HVP bridge and every trained tensor from several threads.
+  testing::TempDir dir;
+  MetaTrainConfig c = small_linear_grid(6);
+  c.architecture = "mlp";
+  c.hidden = 8;
+  c.meta_batch = 5;
+  c.learn_alpha = true;
+  c.inner_steps = 2;
+  std::vector<std::vector<torch::Tensor>> runs;
+  for (int threads : {1, 2, 3}) {
+    c.threads = threads;
+    const std::string out = dir.file("t" + std::to_string(threads) + ".pt");
+    meta_train(c, out, false);
+    runs.push_back(parameters_of(out));
+  }
+  for (std::size_t r = 1; r < runs.size(); ++r)
+    for (std::size_t i = 0; i < runs[0].size(); ++i)
+      EXPECT_TRUE(torch::equal(runs[0][i], runs[r][i])) << (r + 1) << " threads, tensor " << i;
+  // And training moved the parameters: equal runs of an idle trainer prove nothing.
+  const auto init = RewardModel(load_model(dir.file("t1.pt")).model.spec(), c.seed).parameters();
+  EXPECT_FALSE(torch::equal(init[0], runs[0][0]));
+}
+
+TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
+  // The best snapshot travels in the checkpoint: a run interrupted after its
+  // best validation still writes that prior, as an uninterrupted run does.
+  testing::TempDir dir;
+  MetaTrainConfig c = small_linear_grid(8);
+  c.architecture = "mlp";
+  c.hidden = 8;
+  c.validation_every = 2;
+  c.validation_tasks = 4;
+  c.outer_lr = 0.05;  // large steps: validation EVD is not monotone
+  const std::string whole = dir.file("whole.pt"), parts = dir.file("parts.pt");
+  meta_train(c, whole, false);
+  MetaTrainConfig first_half = c;
+  first_half.iterations = 4;
+  meta_train(first_half, parts, false);
+  meta_train(c, parts, true);
+  const auto a = parameters_of(whole), b = parameters_of(parts);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
+  EXPECT_EQ(load_model(whole).metadata.at("training").at("best_iteration"),
+            load_model(parts).metadata.at("training").at("best_iteration"));
+}
+
 TEST(MetaTrain, RefusesACheckpointOfOtherSettings) {
   testing::TempDir dir;
   const std::string out = dir.file("p.pt");

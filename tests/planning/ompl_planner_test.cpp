@@ -35,8 +35,8 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
     PlanRequest request;
     request.start = start, request.goal = goal, request.planner = name, request.time_s = testing::budget(0.5), request.goal_tolerance = 0.1;
     const PlanResult r = plan_path(field, world, request);
-    EXPECT_TRUE(r.solved) << name << ": " << r.message;
-    if (!r.solved) continue;
+    EXPECT_TRUE(r.solved()) << name << ": " << r.message();
+    if (!r.solved()) continue;
     const std::vector<Eigen::Vector2d> points = positions(r.path);
     EXPECT_NEAR((points.front() - start).norm(), 0.0, 1e-9) << name;
     EXPECT_LE((points.back() - goal).norm(), 0.1 + 1e-9) << name;
@@ -64,15 +64,15 @@ TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
   PlanRequest request;
   request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(1.0), request.planner = "bitstar";
   PlanResult r = plan_path(field, world, request);
-  ASSERT_TRUE(r.solved) << r.message;
+  ASSERT_TRUE(r.solved()) << r.message();
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
   // Starting across the gap's axis the box has to turn on the way.
   request.start = {1.5, 2.0}, request.goal = {6.5, 6.0};
   r = plan_path(field, world, request);
-  ASSERT_TRUE(r.solved) << r.message;
+  ASSERT_TRUE(r.solved()) << r.message();
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
   const CollisionWorld disc_world(scene, Footprint::parse("disc:0.6"));  // a disc as wide as the box is long cannot pass
-  EXPECT_FALSE(plan_path(field, disc_world, request).solved);
+  EXPECT_FALSE(plan_path(field, disc_world, request).solved());
 }
 
 TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
@@ -81,11 +81,13 @@ TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
   PlanRequest request;
   request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(0.2), request.planner = "rrtstar";
   const PlanResult none = plan_path(field, world, request);
-  EXPECT_FALSE(none.solved);
+  EXPECT_EQ(none.status, PlanStatus::Timeout);
   EXPECT_TRUE(none.path.empty());
-  EXPECT_FALSE(none.message.empty());
   request.start = {4, 4};
-  EXPECT_NE(plan_path(field, world, request).message.find("start"), std::string::npos);
+  EXPECT_EQ(plan_path(field, world, request).status, PlanStatus::StartBlocked);
+  request.start = {1.5, 4}, request.goal = {4, 4};
+  EXPECT_EQ(plan_path(field, world, request).status, PlanStatus::GoalBlocked);
+  request.goal = {6.5, 4};
   request.planner = "astar";
   EXPECT_THROW(plan_path(field, world, request), Error);
   request.planner = "rrtstar";

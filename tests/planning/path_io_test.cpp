@@ -16,11 +16,11 @@ TEST(PathFile, RoundTripsAPlanAndRejectsDamagedFiles) {
   testing::TempDir dir;
   WorldPlan plan;
   plan.start = {1.5, 2.5}, plan.goal = {6.5, 6.5};
-  plan.plan.solved = true, plan.plan.planner = "bitstar";
+  plan.plan.status = PlanStatus::Solved, plan.plan.planner = "bitstar";
   plan.plan.path = {{1.5, 2.5, 0.0}, {4.0, 4.0, 0.3}, {6.5, 6.5, 0.5}};
   plan.plan.cost = 7.25;
   plan.refined = RefineResult{};
-  plan.refined->refined = true, plan.refined->cost = 7.0;
+  plan.refined->status = RefineStatus::Converged, plan.refined->cost = 7.0;
   plan.refined->path = {{1.5, 2.5, 0.0}, {4.2, 3.9, 0.3}, {6.5, 6.5, 0.5}};
   write_path(dir.file("p.json"), path_to_json(plan, "box:0.5x0.3", 0.25));
   const PathFile read = read_path(dir.file("p.json"));

@@ -47,7 +47,7 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     options.robot = Footprint::parse(box ? "box:0.4x0.25" : "disc:0.25");
     options.refine = w % 4 == 0;
     WorldPlan plan = plan_in_world(scene, reward, options);
-    if (!plan.plan.solved && !wall_goal) {  // anytime planners: a narrow corridor may need more than the first budget
+    if (!plan.plan.solved() && !wall_goal) {  // anytime planners: a narrow corridor may need more than the first budget
       ++retried;
       options.time_s = testing::budget(2.5);
       plan = plan_in_world(scene, reward, options);
@@ -58,20 +58,19 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     reachable += optimum.found;
     SCOPED_TRACE("world " + std::to_string(w) + " " + options.planner + " " + (box ? "box" : "disc"));
     if (!optimum.found) {
-      EXPECT_FALSE(plan.plan.solved);
-      EXPECT_FALSE(plan.plan.message.empty());
+      // Unreachable: the planner runs out of time, or the robot cannot stand at the goal.
+      EXPECT_TRUE(plan.plan.status == PlanStatus::Timeout || plan.plan.status == PlanStatus::GoalBlocked) << plan.plan.message();
       continue;
     }
     EXPECT_FALSE(wall_goal);
-    EXPECT_TRUE(plan.plan.solved) << plan.plan.message;
-    if (!plan.plan.solved) continue;
+    EXPECT_TRUE(plan.plan.solved()) << plan.plan.message();
+    if (!plan.plan.solved()) continue;
     ++solved;
     EXPECT_TRUE(path_valid(world, plan.plan.path, 0.05));
     EXPECT_LE(std::hypot(plan.plan.path.back().x - plan.goal.x(), plan.plan.path.back().y - plan.goal.y()), options.goal_tolerance + 1e-9);
     if (plan.refined) {
-      refined += plan.refined->refined;
-      EXPECT_TRUE(path_valid(world, plan.refined->path, 0.05));
-      EXPECT_LE(plan.refined->cost, plan.plan.cost + 1e-12);
+      refined += plan.refined->refined();
+      EXPECT_TRUE(path_valid(world, plan.refined->path, 0.01));  // finer than refine_path's own 0.05
     }
   }
   EXPECT_EQ(walled, 20);

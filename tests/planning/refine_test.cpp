@@ -81,10 +81,10 @@ TEST(Refine, LowersTheCostAndStaysCollisionFree) {
     const std::vector<Pose> input = detour();
     ASSERT_TRUE(path_valid(world, input));
     const RefineResult r = refine_path(field, world, input);
-    EXPECT_TRUE(r.refined) << robot << ": " << r.message;
-    EXPECT_TRUE(path_valid(world, r.path, 0.05)) << robot;
+    EXPECT_TRUE(r.refined()) << robot << ": " << r.message();
+    // Five times finer than refine_path's own re-verification (0.05).
+    EXPECT_TRUE(path_valid(world, r.path, 0.01)) << robot;
     const double before = path_cost(field, positions(input));
-    EXPECT_LE(r.cost, before) << robot;
     EXPECT_LT(r.cost, 0.98 * before) << robot << ": a hand-drawn detour leaves room to improve";
     EXPECT_NEAR(r.path.front().x, input.front().x, 1e-12);
     EXPECT_NEAR(r.path.back().y, input.back().y, 1e-12);
@@ -92,14 +92,32 @@ TEST(Refine, LowersTheCostAndStaysCollisionFree) {
   }
 }
 
+bool same_poses(const std::vector<Pose>& a, const std::vector<Pose>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].x != b[k].x || a[k].y != b[k].y || a[k].theta != b[k].theta) return false;
+  return true;
+}
+
 TEST(Refine, KeepsTheInputWhenThereIsNothingToGain) {
   const CostField field(varied_reward(), 8, 8);
   const CollisionWorld world(block_scene(), Footprint::parse("disc:0.2"));
-  // A straight segment: resampled, its interior waypoints can only bend it.
-  const std::vector<Pose> straight{{0.5, 0.5, 0}, {0.5, 0.9, 0}};
-  const RefineResult r = refine_path(field, world, straight);
-  EXPECT_LE(r.cost, path_cost(field, positions(straight)) + 1e-12);
-  EXPECT_TRUE(path_valid(world, r.path));
+  // Shorter than the resampling spacing: no interior waypoint to move.
+  const std::vector<Pose> short_hop{{0.5, 0.5, 0}, {0.5, 0.6, 0}};
+  const RefineResult none = refine_path(field, world, short_hop);
+  EXPECT_EQ(none.status, RefineStatus::NothingToRefine);
+  EXPECT_FALSE(none.refined());
+  EXPECT_TRUE(same_poses(none.path, short_hop));
+  EXPECT_EQ(none.cost, path_cost(field, positions(short_hop)));
+  // A straight line over a uniform cost is optimal: whatever Ipopt does, the
+  // result costs what the input does, and an unrefined result is the input itself.
+  const CostField flat(Eigen::VectorXd::Constant(64, -0.1), 8, 8);
+  const std::vector<Pose> straight{{0.5, 0.5, 0}, {0.5, 2.5, 0}};
+  const RefineResult r = refine_path(flat, world, straight);
+  EXPECT_NEAR(r.cost, path_cost(flat, positions(straight)), 1e-6);
+  if (!r.refined()) {
+    EXPECT_TRUE(same_poses(r.path, straight)) << r.message();
+  }
   EXPECT_THROW(refine_path(field, world, {{1, 1, 0}}), Error);
   RefineOptions bad;
   bad.spacing = 0;

@@ -206,9 +206,14 @@ TEST(AtomicFile, ReplacesWholeFilesAndLeavesNothingBehindOnFailure) {
   write_file_atomic(path, "second");
   EXPECT_EQ(read_file(path), "second");
   expect_error([&] { write_file_atomic(dir.file("no/such/dir/out.txt"), "x"); }, "no/such/dir/out.txt", {"cannot write"});
+  // A write that fails after its temporary file exists: the target is a
+  // directory, so the rename fails. The directory stays, and no temporary is left.
+  std::filesystem::create_directory(dir.file("taken"));
+  expect_error([&] { write_file_atomic(dir.file("taken"), "x"); }, "taken", {"cannot rename into place"});
+  EXPECT_TRUE(std::filesystem::is_directory(dir.file("taken")));
   int entries = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) entries += e.is_regular_file();
-  EXPECT_EQ(entries, 1);  // no temporary files left
+  EXPECT_EQ(entries, 1);  // out.txt alone: no temporary files left
 }
 
 TEST(JsonField, IntegersMayBeWrittenAsWholeFloats) {

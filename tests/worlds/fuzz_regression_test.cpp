@@ -1,6 +1,7 @@
 // Inputs the fuzzers (fuzz/, make fuzz) once crashed on, kept in
 // fuzz/regressions/<target>/: each goes through its reader again, as the
-// fuzz target does it, and must come back accepted or as intent::Error.
+// fuzz target does it, and must be refused with an intent::Error naming the
+// file (each was an input the reader wrongly accepted).
 
 #include <algorithm>
 #include <filesystem>
@@ -30,6 +31,7 @@ TEST(FuzzRegression, SceneWithAZoneCornerBeyondIntIsRefusedNamingTheCorner) {
   for (const std::string& file : files) {
     try {
       render_tabletop(scene_from_json(parse_json_text(read_file(file), file), file));
+      ADD_FAILURE() << file << " was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
       if (file.find("zone-box") != std::string::npos)

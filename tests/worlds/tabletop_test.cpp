@@ -22,6 +22,35 @@ TEST(Tabletop, HeldOutTypesCoverEveryShapeAndColourOnce) {
   EXPECT_EQ(colours.size(), 8u);
 }
 
+TEST(Tabletop, TheOracleDecidesHandBuiltScenesAtTheirBoundaries) {
+  // The samplers are checked against the oracle below; here the oracle itself
+  // meets scenes whose answers are known by construction.
+  TabletopScene s;
+  s.objects = {{3, 20, 20}, {17, 33, 20}};  // A (type 3) and B (type 17), 13 px apart on a row
+  s.zones = {{1, 10, 10, 20, 30}};          // zone colour 1: x in [10, 20], y in [10, 30]
+  EXPECT_TRUE(concept_holds(parse_concept("present(3)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("present(4)"), s));
+  // Zone: A's centre on the zone's edge x = 20 is inside; moved past it, not;
+  // a zone of another colour never counts.
+  EXPECT_TRUE(concept_holds(parse_concept("zone(3,1)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("zone(3,2)"), s));
+  s.objects[0].x = 20.01;
+  EXPECT_FALSE(concept_holds(parse_concept("zone(3,1)"), s));
+  s.objects[0].x = 20;
+  // Near: the distance is inclusive (exactly 13 px holds, 12 does not).
+  EXPECT_TRUE(concept_holds(parse_concept("near(3,17,13)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("near(3,17,12)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("near(3,18,20)"), s)) << "no object of type 18";
+  // Offset: A at B + (dx, dy) within the tolerance, inclusive; direction matters.
+  EXPECT_TRUE(concept_holds(parse_concept("offset(3,17,-13,0,1)"), s));
+  EXPECT_TRUE(concept_holds(parse_concept("offset(3,17,-16,0,3)"), s));   // 3 px off, tolerance 3
+  EXPECT_FALSE(concept_holds(parse_concept("offset(3,17,-16,0,2)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("offset(3,17,13,0,4)"), s));   // A is left of B, not right
+  // The first object of a type is the one a concept is about.
+  s.objects.push_back({3, 60, 60});
+  EXPECT_TRUE(concept_holds(parse_concept("near(3,17,13)"), s));
+}
+
 TEST(Tabletop, PositivesSatisfyTheConceptAndNegativesDoNot) {
   for (ConceptFamily family : kConceptFamilies)
     for (ConceptSplit split : {ConceptSplit::Train, ConceptSplit::Test})

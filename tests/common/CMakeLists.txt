@@ -1,0 +1,2 @@
+intent_test(common_tests statistics_test.cpp)
+target_link_libraries(common_tests PRIVATE intent_common)
