@@ -63,6 +63,7 @@ void add_eval_verb(CLI::App& app) {
   eval->require_subcommand(1);
   struct Args {
     irl::mandril::EvalConfig config;
+    std::string family = "sprite";  // parsed into the config's enum in the callback
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -71,7 +72,7 @@ void add_eval_verb(CLI::App& app) {
       "irl",
       "MandRIL meta-test: for each held-out task, K demonstrations in A, adapt, score EVD and success in the\n"
       "rearranged B. Writes results.csv, summary.md, evd.png and success.png into --out.");
-  irl->add_option("--family", c.family, "Task family")->capture_default_str();
+  irl->add_option("--family", args->family, "Task family")->capture_default_str();
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
@@ -84,6 +85,7 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
   irl->callback([args] {
+    args->config.family = irl::mandril::parse_task_family(args->family);
     args->config.validate();
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.

@@ -41,7 +41,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
     std::string family = "tabletop";
-    std::string families = "present,zone,near,offset";
+    std::string families = "present,zone,near,offset", curriculum = "none";  // parsed into the config's enums
     std::string out;
     bool resume = false;
   };
@@ -55,7 +55,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
   verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
   verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
-  verb->add_option("--curriculum", c.curriculum, "none, or ladder (present first, then zone, near, offset)")->capture_default_str();
+  verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")->capture_default_str();
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Concepts per meta-iteration")->capture_default_str();
   verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
@@ -87,7 +87,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     check_output_path(args->out, "--out");
     args->config.families.clear();
     std::stringstream list(args->families);
-    for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(f);
+    for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(worlds::parse_family(f));
+    args->config.curriculum = goals::parse_curriculum(args->curriculum);
     args->config.provenance = {{"command", command_line}};
     const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
     std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_auc\": %.4f, \"validation_accuracy\": %.4f, "

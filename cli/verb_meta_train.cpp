@@ -13,6 +13,7 @@ namespace intent::cli {
 void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   struct Args {
     irl::mandril::MetaTrainConfig config;
+    std::string family = "sprite", query = "demos";  // parsed into the config's enums in the callback
     std::string out;
     bool resume = false;
   };
@@ -24,7 +25,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
       "adapts to K demonstrations in environment A and scores the adapted reward on demonstrations in the\n"
       "rearranged environment B. Writes the prior, a checkpoint (OUT.ckpt) every few minutes, and training\n"
       "curves (OUT.curves.csv, OUT.curves.png); --resume continues from the checkpoint.");
-  verb->add_option("--family", c.family, "Task family: sprite (CNN on pixels) or grid (per-cell features)")
+  verb->add_option("--family", args->family, "Task family: sprite (CNN on pixels) or grid (per-cell features)")
       ->check(CLI::IsMember({"sprite", "grid"}))
       ->capture_default_str();
   verb->add_option("--model", c.architecture, "cnn, mlp or linear (default: cnn for sprite, mlp for grid)");
@@ -39,7 +40,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
   verb->add_option("--support-demos", c.support_demos, "Demonstrations in A per task")->capture_default_str();
   verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();
-  verb->add_option("--query", c.query,
+  verb->add_option("--query", args->query,
                    "Query loss: demos (sampled in B) or expected (the expert's exact expected visitation in B)")
       ->check(CLI::IsMember({"demos", "expected"}))
       ->capture_default_str();
@@ -57,6 +58,8 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};
+    args->config.family = irl::mandril::parse_task_family(args->family);
+    args->config.query = irl::mandril::parse_query_loss(args->query);
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
     std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "
                 "\"ranks\": %d, \"communication_seconds\": %.3f}\n",

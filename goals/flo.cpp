@@ -48,10 +48,10 @@ Tensor probabilities_of(const GoalNet& net, const std::vector<Tensor>& params, c
 
 std::vector<double> to_vector(const Tensor& t) { return tensor_vector(t.detach()); }
 
-std::vector<worlds::ConceptFamily> parse_families(const std::vector<std::string>& names) {
-  std::vector<worlds::ConceptFamily> families;
-  for (const std::string& n : names) families.push_back(worlds::parse_family(n));
-  return families;
+std::vector<std::string> family_names(const std::vector<worlds::ConceptFamily>& families) {
+  std::vector<std::string> names;
+  for (worlds::ConceptFamily f : families) names.push_back(worlds::family_name(f));
+  return names;
 }
 
 }  // namespace
@@ -59,10 +59,16 @@ std::vector<worlds::ConceptFamily> parse_families(const std::vector<std::string>
 // ---------------------------------------------------------------------------
 // Configuration
 // ---------------------------------------------------------------------------
+std::string to_string(Curriculum curriculum) { return curriculum == Curriculum::None ? "none" : "ladder"; }
+
+Curriculum parse_curriculum(const std::string& name, const std::string& option) {
+  if (name == "none") return Curriculum::None;
+  if (name == "ladder") return Curriculum::Ladder;
+  throw Error("", option, "expected none or ladder, got '" + name + "'");
+}
+
 void FloConfig::validate() const {
   if (families.empty()) throw Error("", "--families", "expected at least one of present, zone, near, offset");
-  parse_families(families);
-  if (curriculum != "none" && curriculum != "ladder") throw Error("", "--curriculum", "expected none or ladder, got " + curriculum);
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"}, {shots, "--shots"},
                                       {query, "--query"}, {channels, "--channels"}, {hidden, "--hidden"},
                                       {validation_concepts, "--validation-concepts"}})
@@ -77,7 +83,7 @@ void FloConfig::validate() const {
 }
 
 nlohmann::json FloConfig::to_json() const {
-  return {{"families", families},       {"curriculum", curriculum},   {"iterations", iterations},
+  return {{"families", family_names(families)},       {"curriculum", to_string(curriculum)},   {"iterations", iterations},
           {"meta_batch", meta_batch},   {"shots", shots},             {"query", query},
           {"inner_steps", inner_steps}, {"inner_lr", inner_lr},       {"learn_alpha", learn_alpha},
           {"head_only", head_only},     {"order", order},             {"outer_lr", outer_lr},
@@ -253,7 +259,7 @@ class FloLearner final : public MetaLearner {
 
   void begin_iteration(int t) override {
     active_ = families_;
-    if (config_.curriculum == "ladder") {
+    if (config_.curriculum == Curriculum::Ladder) {
       const int eighth = std::max(1, config_.iterations / 8);
       active_.resize(std::min<std::size_t>(families_.size(), 1 + static_cast<std::size_t>(t / eighth)));
     }
@@ -342,7 +348,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   requested.validate();
   FloConfig config = requested;
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
-  const std::vector<worlds::ConceptFamily> families = parse_families(config.families);
+  const std::vector<worlds::ConceptFamily>& families = config.families;
 
   GoalNetSpec spec;
   spec.channels = config.channels;

@@ -4,6 +4,7 @@
 // new goal concept. This header does not include LibTorch.
 
 #include <cstdint>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,13 +12,25 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "worlds/tabletop.hpp"
+
 namespace intent::goals {
 
+/// The order in which the concept families enter meta-training.
+enum class Curriculum {
+  None,    ///< every batch mixes all families evenly
+  Ladder,  ///< the first family alone for the first eighth of the run, then one more each eighth
+};
+/// "none" | "ladder".
+std::string to_string(Curriculum curriculum);
+/// Throws intent::Error naming `option` for another name.
+Curriculum parse_curriculum(const std::string& name, const std::string& option = "--curriculum");
+
 struct FloConfig {
-  std::vector<std::string> families{"present", "zone", "near", "offset"};
-  /// none: every batch mixes all families evenly; ladder: present alone for the
-  /// first eighth of the run, then zone, then near join, all from the half-way point.
-  std::string curriculum = "none";
+  std::vector<worlds::ConceptFamily> families{std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)};
+  /// Ladder with the default families: present alone for the first eighth,
+  /// then zone, then near join, all four from the half-way point.
+  Curriculum curriculum = Curriculum::None;
   int iterations = 4000;
   int meta_batch = 8;         // concepts per meta-iteration
   int shots = 5;              // K support positives

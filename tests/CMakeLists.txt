@@ -3,7 +3,9 @@ include(GoogleTest)
 function(intent_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # A test that skips itself (GTEST_SKIP: a feature the build lacks) shows as
+  # skipped in ctest's summary, not as passed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 add_subdirectory(common)

@@ -92,7 +92,7 @@ Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init
 }  // namespace
 
 nlohmann::json EvalConfig::settings() const {
-  return {{"family", family}, {"setting", setting}, {"shots", shots}, {"tasks", tasks}, {"methods", methods},
+  return {{"family", to_string(family)}, {"setting", setting}, {"shots", shots}, {"tasks", tasks}, {"methods", methods},
           {"prior", prior}, {"pretrained", pretrained}, {"prior_steps", prior_steps}, {"tuning_tasks", tuning_tasks},
           {"grid", grid}, {"seed", seed}};
 }
@@ -150,7 +150,7 @@ class EvalCheckpoint {
 }  // namespace
 
 void EvalConfig::validate() const {
-  if (family != "sprite") throw Error("", "--family", "the evaluation protocol is defined for sprite tasks");
+  if (family != TaskFamily::Sprite) throw Error("", "--family", "the evaluation protocol is defined for sprite tasks");
   worlds::parse_split(setting, "--setting");
   if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {

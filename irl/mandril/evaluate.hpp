@@ -11,12 +11,13 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "irl/mandril/mandril.hpp"
 #include "worlds/grid_world.hpp"
 
 namespace intent::irl::mandril {
 
 struct EvalConfig {
-  std::string family = "sprite";
+  TaskFamily family = TaskFamily::Sprite;
   std::string setting = "test-seen";  // test-seen | test-unseen
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;

@@ -34,7 +34,7 @@ namespace {
 
 // Task i of batch t of a family's meta-training stream.
 worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
-  if (c.family == "sprite") {
+  if (c.family == TaskFamily::Sprite) {
     worlds::SpriteWorldConfig config;
     config.size = c.grid;
     return worlds::SpriteTaskStream(stream_seed, worlds::SpriteSplit::Train, config).task(t, i);
@@ -122,10 +122,25 @@ std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std
 // ---------------------------------------------------------------------------
 // Configuration
 // ---------------------------------------------------------------------------
+std::string to_string(TaskFamily family) { return family == TaskFamily::Sprite ? "sprite" : "grid"; }
+
+TaskFamily parse_task_family(const std::string& name, const std::string& option) {
+  if (name == "sprite") return TaskFamily::Sprite;
+  if (name == "grid") return TaskFamily::Grid;
+  throw Error("", option, "expected sprite or grid, got '" + name + "'");
+}
+
+std::string to_string(QueryLoss query) { return query == QueryLoss::Demos ? "demos" : "expected"; }
+
+QueryLoss parse_query_loss(const std::string& name, const std::string& option) {
+  if (name == "demos") return QueryLoss::Demos;
+  if (name == "expected") return QueryLoss::Expected;
+  throw Error("", option, "expected demos or expected, got '" + name + "'");
+}
+
 void MetaTrainConfig::validate() const {
-  if (family != "sprite" && family != "grid") throw Error("", "--family", "expected sprite or grid, got " + family);
   if (!architecture.empty()) parse_architecture(architecture);
-  if (family == "grid" && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
+  if (family == TaskFamily::Grid && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"},
                                       {support_demos, "--support-demos"}, {query_demos, "--query-demos"},
                                       {hidden, "--hidden"}})
@@ -136,14 +151,13 @@ void MetaTrainConfig::validate() const {
   require_positive(inner_lr, "--inner-lr");
   require_positive(outer_lr, "--outer-lr");
   require_in_range(grid, 3, 64, "--size");
-  if (query != "demos" && query != "expected") throw Error("", "--query", "expected demos or expected, got " + query);
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
-  return {{"family", family},           {"architecture", architecture}, {"iterations", iterations},
+  return {{"family", to_string(family)}, {"architecture", architecture}, {"iterations", iterations},
           {"meta_batch", meta_batch},   {"inner_steps", inner_steps},   {"inner_lr", inner_lr},
           {"learn_alpha", learn_alpha}, {"order", order},               {"outer_lr", outer_lr},
-          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos}, {"query", query},
+          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos}, {"query", to_string(query)},
           {"grid", grid},               {"hidden", hidden},             {"seed", seed},
           {"validation_every", validation_every}, {"validation_tasks", validation_tasks},
           {"pretrain_all", pretrain_all}, {"cosine_decay", cosine_decay}};
@@ -234,7 +248,7 @@ class MandrilLearner final : public MetaLearner {
   TaskGradient task_gradient(int t, int i, int worker) override {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
     const TaskData task = task_data(family_task(config_, config_.seed, t, i), config_.support_demos,
-                                    config_.query == "expected" ? -1 : config_.query_demos, rng);
+                                    config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng);
     WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
     for (MaxEntSlot& s : slots.support) s.set_demos({task.support_demos});
     slots.query.set_demos({task.query_demos});
@@ -315,7 +329,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   requested.validate();
   MetaTrainConfig config = requested;
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
-  const std::string arch_name = config.architecture.empty() ? (config.family == "sprite" ? "cnn" : "mlp") : config.architecture;
+  const std::string arch_name = config.architecture.empty() ? (config.family == TaskFamily::Sprite ? "cnn" : "mlp") : config.architecture;
 
   const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
@@ -363,7 +377,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
       summary.validation_evd = curves.val_evd[k], summary.validation_success = curves.val_success[k];
   nlohmann::json meta = config.provenance;
   meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";
-  meta["family"] = config.family;
+  meta["family"] = to_string(config.family);
   meta["training"] = options.config;
   meta["training"]["seconds"] = summary.seconds;
   meta["training"]["validation_evd"] = summary.validation_evd;

@@ -16,8 +16,28 @@
 
 namespace intent::irl::mandril {
 
+/// The task families of meta-training and evaluation.
+enum class TaskFamily {
+  Sprite,  ///< SpriteWorld: rewards read from the rendered pixels
+  Grid,    ///< gridworlds: rewards read from per-cell features
+};
+/// "sprite" | "grid".
+std::string to_string(TaskFamily family);
+/// Throws intent::Error naming `option` for another name.
+TaskFamily parse_task_family(const std::string& name, const std::string& option = "--family");
+
+/// What the query loss of a meta-iteration scores the adapted reward on.
+enum class QueryLoss {
+  Demos,     ///< query_demos demonstrations sampled in B
+  Expected,  ///< the optimal expert's exact expected visitation in B (no sampling noise)
+};
+/// "demos" | "expected".
+std::string to_string(QueryLoss query);
+/// Throws intent::Error naming `option` for another name.
+QueryLoss parse_query_loss(const std::string& name, const std::string& option = "--query");
+
 struct MetaTrainConfig {
-  std::string family = "sprite";   // sprite (CNN on pixels) | grid (on per-cell features)
+  TaskFamily family = TaskFamily::Sprite;
   std::string architecture;        // cnn | mlp | linear; empty: cnn for sprite, mlp for grid
   int iterations = 2000;
   int meta_batch = 8;              // tasks per meta-iteration
@@ -30,9 +50,7 @@ struct MetaTrainConfig {
   double clip = 10.0;              // meta-gradient norm clip (0: none)
   int support_demos = 4;           // K during meta-training, in environment A
   int query_demos = 16;            // in the rearranged environment B
-  /// demos: the query loss uses query_demos sampled demonstrations; expected:
-  /// the optimal expert's exact expected visitation in B (no sampling noise).
-  std::string query = "demos";
+  QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   int hidden = 32;
   std::uint64_t seed = 0;

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,9 +76,17 @@ TEST(Cli, GridPipelineInfersAUsefulReward) {
   const Outcome score = intent("score --world " + w + " --reward " + r + " --demos " + h);
   ASSERT_EQ(score.code, 0) << score.output;
   const nlohmann::json j = nlohmann::json::parse(score.output);
-  EXPECT_GE(j.at("evd").get<double>(), 0.0);
+  // Against the uninformed reward (zero everywhere: a uniform soft policy),
+  // the inferred one loses less value and explains held-out demos better.
+  nlohmann::json zero{{"format", "intent.reward"}, {"version", 1}, {"model", "tabular"}, {"n_states", 64},
+                      {"values", std::vector<double>(64, 0.0)}};
+  std::ofstream(dir.file("zero.json")) << zero.dump();
+  const Outcome baseline = intent("score --world " + w + " --reward " + dir.file("zero.json") + " --demos " + h);
+  ASSERT_EQ(baseline.code, 0) << baseline.output;
+  const nlohmann::json z = nlohmann::json::parse(baseline.output);
+  EXPECT_LT(j.at("evd").get<double>(), 0.5 * z.at("evd").get<double>());
+  EXPECT_LT(j.at("nll").get<double>(), z.at("nll").get<double>());
   EXPECT_GE(j.at("success").get<double>(), 0.8);
-  EXPECT_GT(j.at("nll").get<double>(), 0.0);
   for (const char* png : {"w.png", "d.png", "r.png"}) EXPECT_TRUE(is_png(dir.file(png))) << png;
 }
 
@@ -259,7 +269,22 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   EXPECT_EQ(path.at("format"), "intent.path");
   EXPECT_TRUE(path.at("solved").get<bool>());
   EXPECT_GE(path.at("waypoints").size(), 2u);
-  EXPECT_LE(path.at("cost").get<double>(), path.at("refine").at("refined").get<bool>() ? path.at("unrefined").at("cost").get<double>() : 1e300);
+  // Checked here without FCL: the path ends at the goal, and no waypoint lies
+  // within the robot's radius (default disc 0.25) of a wall box (rotated boxes
+  // measured in their own frame).
+  const auto points = path.at("waypoints");
+  const std::vector<double> end = points.back().get<std::vector<double>>(), aim = path.at("goal").get<std::vector<double>>();
+  EXPECT_LE(std::hypot(end[0] - aim[0], end[1] - aim[1]), path.at("goal_tolerance").get<double>() + 1e-9);
+  for (const auto& solid : world.at("solids")) {
+    const double cx = solid.at("center").at(0), cy = solid.at("center").at(1), angle = solid.at("angle");
+    const double hw = 0.5 * solid.at("size").at(0).get<double>(), hh = 0.5 * solid.at("size").at(1).get<double>();
+    for (const auto& p : points) {
+      const double dx = p.at(0).get<double>() - cx, dy = p.at(1).get<double>() - cy;
+      const double u = std::cos(angle) * dx + std::sin(angle) * dy, v = -std::sin(angle) * dx + std::cos(angle) * dy;
+      const double outside = std::hypot(std::max(0.0, std::abs(u) - hw), std::max(0.0, std::abs(v) - hh));
+      EXPECT_GE(outside, 0.25 - 1e-6) << "waypoint " << p << " touches the wall at " << solid.at("center");
+    }
+  }
   // The same plan for a box robot (SE(2)), and with a grid policy rollout.
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3 --time " + testing::budget_arg(0.5) + " --out " + dir.file("b.json")).code, 0);
 

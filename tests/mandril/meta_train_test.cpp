@@ -17,7 +17,7 @@ namespace {
 
 MetaTrainConfig small_linear_grid(int iterations) {
   MetaTrainConfig c;
-  c.family = "grid";
+  c.family = TaskFamily::Grid;
   c.architecture = "linear";
   c.iterations = iterations;
   c.meta_batch = 4;
@@ -41,7 +41,7 @@ TEST_P(MetaTrainQuery, LowersTheValidationEvdOfAdaptedRewards) {
   c.hidden = 16;
   c.validation_every = 150;
   c.validation_tasks = 16;
-  c.query = GetParam();
+  c.query = parse_query_loss(GetParam());
   MetaTrainConfig untrained = c;
   untrained.outer_lr = 1e-12;  // one step that changes nothing measurable
   untrained.iterations = 1;
@@ -115,9 +115,11 @@ TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
   c.hidden = 8;
   c.validation_every = 2;
   c.validation_tasks = 4;
-  c.outer_lr = 0.05;  // large steps: validation EVD is not monotone
+  c.outer_lr = 0.2;  // large steps: the best validation (measured: iteration 2) comes before the interruption
   const std::string whole = dir.file("whole.pt"), parts = dir.file("parts.pt");
   meta_train(c, whole, false);
+  ASSERT_LE(load_model(whole).metadata.at("training").at("best_iteration").get<int>(), 4)
+      << "the test needs a best validation before the interruption at 4";
   MetaTrainConfig first_half = c;
   first_half.iterations = 4;
   meta_train(first_half, parts, false);
@@ -136,7 +138,7 @@ TEST(MetaTrain, RefusesACheckpointOfOtherSettings) {
   other.inner_lr = 0.25;
   EXPECT_THROW(meta_train(other, out, true), Error);
   other = small_linear_grid(4);
-  other.query = "expected";
+  other.query = QueryLoss::Expected;
   EXPECT_THROW(meta_train(other, out, true), Error);
 }
 
