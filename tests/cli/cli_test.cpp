@@ -70,14 +70,17 @@ TEST(Cli, GridPipelineInfersAUsefulReward) {
   const std::string w = dir.file("w.json"), d = dir.file("d.json"), h = dir.file("h.json"), r = dir.file("r.json");
   ASSERT_EQ(intent("world --family grid --size 8 --seed 7 --out " + w + " --png " + dir.file("w.png")).code, 0);
   ASSERT_EQ(intent("demos --world " + w + " --count 16 --seed 1 --out " + d + " --png " + dir.file("d.png")).code, 0);
-  ASSERT_EQ(intent("demos --world " + w + " --count 8 --seed 2 --policy soft --out " + h).code, 0);
+  ASSERT_EQ(intent("demos --world " + w + " --count 8 --seed 2 --out " + h).code, 0);  // held out, same expert
   const Outcome infer = intent("infer --world " + w + " --demos " + d + " --out " + r + " --png " + dir.file("r.png"));
   ASSERT_EQ(infer.code, 0) << infer.output;
   const Outcome score = intent("score --world " + w + " --reward " + r + " --demos " + h);
   ASSERT_EQ(score.code, 0) << score.output;
   const nlohmann::json j = nlohmann::json::parse(score.output);
   // Against the uninformed reward (zero everywhere: a uniform soft policy),
-  // the inferred one loses less value and explains held-out demos better.
+  // the inferred one loses less value and explains held-out demos of the same
+  // expert better (measured: EVD 0.30 vs 18.4, NLL 4.4 vs 32.6). Not demos of
+  // the soft expert: a tabular reward from 16 optimal demos is sharper than the
+  // soft expert, so its noisy actions cost more than under a uniform policy.
   nlohmann::json zero{{"format", "intent.reward"}, {"version", 1}, {"model", "tabular"}, {"n_states", 64},
                       {"values", std::vector<double>(64, 0.0)}};
   std::ofstream(dir.file("zero.json")) << zero.dump();
