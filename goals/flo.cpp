@@ -364,17 +364,8 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
 
-  MetaLoopOptions options;
-  options.who = "goal meta-train";
-  options.checkpoint = out + ".ckpt";
-  options.config = config.to_json();
-  options.iterations = config.iterations;
-  options.meta_batch = config.meta_batch;
-  options.scalars = 4;  // per task: query loss, support loss, correct, seen
-  options.threads = config.threads;
-  options.validation_every = config.validation_every;
-  options.clip = config.clip;
-  options.checkpoint_every_s = config.checkpoint_every_s;
+  // Per task: query loss, support loss, correct, seen.
+  const MetaLoopOptions options = meta_loop_options(config, "goal meta-train", out, 4);
   std::vector<Tensor> snapshot = net.parameters();
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;

@@ -20,6 +20,7 @@
 // Includes LibTorch: include this only from the torch translation units.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,25 @@ struct MetaLoopOptions {
   double clip = 0.0;               ///< meta-gradient norm clip (0: none)
   double checkpoint_every_s = 120;
 };
+
+/// The options of a trainer's configuration `c` (any type with iterations,
+/// meta_batch, threads, validation_every, clip, checkpoint_every_s and
+/// to_json()), checkpointing to `out`.ckpt, `scalars` numbers per task.
+template <typename Config>
+MetaLoopOptions meta_loop_options(const Config& c, std::string who, const std::string& out, int scalars) {
+  MetaLoopOptions o;
+  o.who = std::move(who);
+  o.checkpoint = out + ".ckpt";
+  o.config = c.to_json();
+  o.iterations = c.iterations;
+  o.meta_batch = c.meta_batch;
+  o.scalars = scalars;
+  o.threads = c.threads;
+  o.validation_every = c.validation_every;
+  o.clip = c.clip;
+  o.checkpoint_every_s = c.checkpoint_every_s;
+  return o;
+}
 
 struct MetaLoopResult {
   int best_iteration = 0;  ///< the validation whose parameters the snapshot holds (0: none was run)

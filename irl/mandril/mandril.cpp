@@ -346,17 +346,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
   Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
 
-  MetaLoopOptions options;
-  options.who = "meta-train";
-  options.checkpoint = out + ".ckpt";
-  options.config = config.to_json();
-  options.iterations = config.iterations;
-  options.meta_batch = config.meta_batch;
-  options.scalars = 2;  // per task: meta loss / B, support loss / B
-  options.threads = config.threads;
-  options.validation_every = config.validation_every;
-  options.clip = config.clip;
-  options.checkpoint_every_s = config.checkpoint_every_s;
+  // Per task: meta loss / B, support loss / B.
+  const MetaLoopOptions options = meta_loop_options(config, "meta-train", out, 2);
   std::vector<Tensor> snapshot = model.parameters();
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
