@@ -96,7 +96,9 @@ std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string,
 
 void run_plan_bench(const PlanBenchArgs& args) {
   const planning::Footprint robot = planning::Footprint::parse(args.robot);
-  std::vector<std::string> planners = args.planners.empty() ? planning::planner_names() : args.planners;
+  std::vector<std::string> planners = args.planners;
+  if (planners.empty())
+    for (planning::Planner p : planning::ompl_planners()) planners.push_back(planning::to_string(p));
   struct Row {
     std::vector<double> first, ratio, refined_ratio, refine_s;
     int solved = 0, collisions = 0, refined = 0;
@@ -119,7 +121,7 @@ void run_plan_bench(const PlanBenchArgs& args) {
     reachable += optimum.found;
     for (const std::string& name : planners) {
       planning::WorldPlanOptions options;
-      options.planner = name, options.time_s = args.time_s, options.seed = args.seed, options.robot = robot;
+      options.planner = planning::parse_planner(name), options.time_s = args.time_s, options.seed = args.seed, options.robot = robot;
       options.start = start, options.goal = goal, options.goal_tolerance = 0.05;
       const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
       Row& row = rows[name];
@@ -187,8 +189,8 @@ void add_plan_bench(CLI::App& bench) {
   plan->add_option("--log", args->log, "OMPL benchmark log to write")->capture_default_str();
   plan->callback([args] {
     for (const std::string& p : args->planners)
-      if (std::find(planning::planner_names().begin(), planning::planner_names().end(), p) == planning::planner_names().end())
-        throw Error("", "--planners", "unknown planner '" + p + "'");
+      if (!planning::is_ompl(planning::parse_planner(p, "--planners")))
+        throw Error("", "--planners", "the benchmark compares OMPL's planners; '" + p + "' is a grid rollout");
     run_plan_bench(*args);
   });
 }

@@ -22,6 +22,7 @@
 #include "goals/flo.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "planning/goal_search.hpp"
+#include "planning/plan_episodes.hpp"
 #include "planning/render_plan.hpp"
 #include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
@@ -41,66 +42,62 @@ struct PlanEvalArgs {
   irl::mandril::EvalConfig config;
   int shots = 4, walls = 4;
   planning::WorldPlanOptions plan;
-  std::string robot = "disc:0.25", refine = "ipopt", out;
+  std::string robot = "disc:0.25", refine = "ipopt", planner = "bitstar", out;
 };
 
 void run_plan_eval(PlanEvalArgs& args) {
   create_output_directory(args.out, "--out");
   args.plan.robot = planning::Footprint::parse(args.robot);
   args.plan.refine = args.refine == "ipopt";
+  args.plan.planner = planning::parse_planner(args.planner);
   std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks, args.shots);
   const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots);
   std::ostringstream csv;
-  csv << "task,reward,solved,reached_goal,touched_obstacle_cell,collision_free,success,cost,message\n";
-  std::map<std::string, int> successes, solved;
-  int evaluated = 0;
+  csv << "task,reward,solved,failure,success,cost,message\n";
+  const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
+                                                  planning::PlanFailure::ObstacleCell, planning::PlanFailure::Collision};
+  std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // reward -> failure -> count
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
   for (std::size_t j = 0; j < tasks.size(); ++j) {
     worlds::GridScene scene = tasks[j].query;
     worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
-    const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
-    const planning::CollisionWorld world(scene, args.plan.robot);
-    const Eigen::Vector2d true_goal = planning::cell_centre(goals.front(), scene.size);
-    planning::WorldPlanOptions options = args.plan;
-    options.start = planning::default_start(scene, world, true_goal);
-    ++evaluated;
     for (const std::string which : {"inferred", "true"}) {
       const Eigen::VectorXd reward = which == std::string("true") ? worlds::true_reward(scene) : tasks[j].reward;
-      const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
-      bool reached = false, touched = false, clean = false;
-      if (plan.plan.solved()) {
-        const std::vector<int> cells = planning::cells_visited(plan.path(), scene.size);
-        const planning::Pose& end = plan.path().back();
-        reached = std::find(goals.begin(), goals.end(), planning::cell_at({end.x, end.y}, scene.size)) != goals.end();
-        for (int c : cells) touched |= std::find(obstacles.begin(), obstacles.end(), c) != obstacles.end();
-        clean = planning::path_valid(world, plan.path());
-      }
-      const bool success = plan.plan.solved() && reached && !touched && clean;
-      solved[which] += plan.plan.solved();
-      successes[which] += success;
-      csv << j << "," << which << "," << plan.plan.solved() << "," << reached << "," << touched << "," << clean << "," << success << ","
-          << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
+      const planning::PlanEpisode episode = planning::plan_episode(scene, reward, args.plan);
+      const planning::WorldPlan& plan = episode.plan;
+      ++outcomes[which][episode.failure];
+      csv << j << "," << which << "," << plan.plan.solved() << "," << planning::describe(episode.failure) << "," << episode.success()
+          << "," << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
       if (static_cast<int>(j) < kPictures) {
         const planning::CostField field = planning::world_cost_field(reward, scene.size);
-        const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + (success ? "success" : "failure") +
+        const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + planning::describe(episode.failure) +
                                   (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
         worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
                           planning::render_plan(field, scene, plan, args.plan.robot, title));
       }
     }
-    progress.update(static_cast<std::int64_t>(j + 1), "success " + std::to_string(successes["inferred"]));
+    progress.update(static_cast<std::int64_t>(j + 1), "success " + std::to_string(outcomes["inferred"][planning::PlanFailure::None]));
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
+  const int evaluated = static_cast<int>(tasks.size());
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
      << "Held-out " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `" << args.config.prior
-     << "` adapted, applied to the rearranged B with " << args.walls << " walls; " << args.plan.planner << " for " << args.plan.time_s
-     << " s, refine " << args.refine << ", robot " << args.robot << ", from the start cell farthest from the true goal to the "
-     << "argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, and touches no wall.\n\n"
-     << "| reward | solved | success |\n|---|---:|---:|\n";
-  for (const std::string which : {"inferred", "true"})
-    md << "| " << which << " | " << percent(solved[which], evaluated) << " | " << percent(successes[which], evaluated) << " |\n";
+     << "` adapted, applied to the rearranged B with " << args.walls << " walls; " << planning::to_string(args.plan.planner) << " for "
+     << args.plan.time_s << " s, refine " << args.refine << ", robot " << args.robot << ", from the start cell farthest from the true goal "
+     << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, and touches no "
+     << "wall; a failure is counted under the first of these it breaks.\n\n"
+     << "| reward | success |";
+  for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
+  md << "\n|---|---:|";
+  for (std::size_t k = 0; k < causes.size(); ++k) md << "---:|";
+  md << "\n";
+  for (const std::string which : {"inferred", "true"}) {
+    md << "| " << which << " | " << percent(outcomes[which][planning::PlanFailure::None], evaluated) << " |";
+    for (planning::PlanFailure f : causes) md << " " << outcomes[which][f] << " |";
+    md << "\n";
+  }
   write_file_atomic(args.out + "/summary.md", md.str());
   std::printf("%s", md.str().c_str());
 }
@@ -120,9 +117,9 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
   const goals::GoalClassifier prior = goals::GoalClassifier::load(args.prior);
   std::ostringstream csv;
-  csv << "concept,spec,score,oracle_after,solved,success\n";
+  csv << "concept,spec,started,score,oracle_after,solved,success\n";
   std::map<std::string, std::pair<int, int>> by_family;  // successes, concepts
-  int successes = 0;
+  int successes = 0, unstarted = 0;
   Progress progress("eval goal-plan", args.concepts, "concept");
   for (int j = 0; j < args.concepts; ++j) {
     Rng rng = Rng(args.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
@@ -130,32 +127,20 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     std::vector<cv::Mat> positives;
     for (int k = 0; k < args.shots; ++k) positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
     const goals::GoalClassifier classifier = prior.adapted(positives, args.steps);
-    // A scene where the goal is reachable by moving A: a positive, with A moved
-    // to a random free place where the concept does not hold.
-    worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
-    int movable = 0;
-    while (scene.objects[movable].type != concept.a) ++movable;
-    for (int attempt = 0; attempt < 1000 && worlds::concept_holds(concept, scene); ++attempt) {
-      worlds::TabletopScene moved = scene;
-      const double lo = worlds::kObjectRadius + 1, hi = worlds::kTabletopPx - worlds::kObjectRadius - 1;
-      moved.objects[movable].x = lo + (hi - lo) * rng.uniform(), moved.objects[movable].y = lo + (hi - lo) * rng.uniform();
-      bool apart = true;
-      for (int k = 0; k < static_cast<int>(moved.objects.size()); ++k)
-        if (k != movable && std::hypot(moved.objects[k].x - moved.objects[movable].x, moved.objects[k].y - moved.objects[movable].y) < 2 * worlds::kObjectRadius + 1)
-          apart = false;
-      if (apart && !worlds::concept_holds(concept, moved)) scene = moved;
-    }
     planning::GoalSearchOptions search = args.search;
     search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
-    const planning::GoalSearchResult found =
-        planning::search_goal(scene, movable, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search);
-    const bool holds = worlds::concept_holds(concept, found.goal_scene), success = holds && found.solved();
+    const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
+        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search, rng);
+    const bool success = episode.success();
     successes += success;
+    unstarted += !episode.start;
     auto& family = by_family[worlds::family_name(concept.family)];
-    family.first += success, ++family.second;
-    csv << j << ",\"" << concept.spec() << "\"," << found.score << "," << holds << "," << found.solved() << "," << success << "\n";
-    if (j < kPictures)
-      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png", planning::render_goal_search(scene, found));
+    family.first += success;
+    ++family.second;
+    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start) << "," << episode.found.score << "," << episode.holds_after
+        << "," << episode.found.solved() << "," << success << "\n";
+    if (j < kPictures && episode.start)
+      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png", planning::render_goal_search(*episode.start, episode.found));
     progress.update(j + 1, "success " + std::to_string(successes));
   }
   progress.finish();
@@ -164,11 +149,14 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   md << "# Classifier-driven goals\n\n"
      << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from " << args.shots
      << " positives; in a positive scene of each concept with the concept's object moved to a random free place where the concept no longer holds, CEM (" << args.search.population << " candidates, " << args.search.elites
-     << " elites, " << args.search.iterations << " iterations) moves the concept's object, " << args.search.planner << " for "
+     << " elites, " << args.search.iterations << " iterations) moves the concept's object, " << planning::to_string(args.search.planner) << " for "
      << args.search.time_s << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
      << "| family | success |\n|---|---:|\n";
   for (const auto& [name, count] : by_family) md << "| " << name << " | " << percent(count.first, count.second) << " |\n";
   md << "| all | " << percent(successes, args.concepts) << " |\n";
+  if (unstarted > 0)
+    md << "\n" << unstarted << " concept" << (unstarted == 1 ? "" : "s") << " had no start scene (no place for the object where the "
+       << "concept does not hold): counted as failures.\n";
   write_file_atomic(args.out + "/summary.md", md.str());
   std::printf("%s", md.str().c_str());
 }
@@ -189,7 +177,7 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
   plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
   plan->add_option("--walls", args->walls, "Walls added to each rearranged world")->check(CLI::Range(0, 64))->capture_default_str();
-  plan->add_option("--planner", args->plan.planner, "Planner")->capture_default_str();
+  plan->add_option("--planner", args->planner, "Planner")->capture_default_str();
   plan->add_option("--time", args->plan.time_s, "Planning time, seconds")->check(CLI::PositiveNumber)->capture_default_str();
   plan->add_option("--refine", args->refine, "ipopt or none")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
   plan->add_option("--robot", args->robot, "Robot footprint")->capture_default_str();

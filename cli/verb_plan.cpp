@@ -51,7 +51,7 @@ void finish(const planning::WorldPlan& plan, const std::string& robot, double to
     exit_status() = 1;
     return;
   }
-  std::string line = plan.plan.planner + ": cost " + format_cost(plan.plan.cost);
+  std::string line = planning::to_string(plan.plan.planner) + ": cost " + format_cost(plan.plan.cost);
   if (plan.refined) line += plan.refined->refined() ? ", refined " + format_cost(plan.refined->cost) : ", not refined (" + plan.refined->message() + ")";
   std::printf("%s, %zu waypoints\n", line.c_str(), plan.path().size());
 }
@@ -127,14 +127,14 @@ void add_plan_verb(CLI::App& app) {
         values = file.values;
       }
       planning::WorldPlanOptions options;
-      options.planner = args->planner, options.time_s = args->time_s, options.seed = args->seed;
+      options.planner = planning::parse_planner(args->planner), options.time_s = args->time_s, options.seed = args->seed;
       options.goal_tolerance = args->tolerance, options.refine = args->refine == "ipopt";
       options.robot = planning::Footprint::parse(args->robot);
       if (!args->start.empty()) options.start = parse_point(args->start, "--start");
       if (!args->goal.empty()) options.goal = parse_point(args->goal, "--goal");
       const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
       const planning::CostField field = planning::world_cost_field(values, scene.size);
-      const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") + plan.plan.planner +
+      const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") + planning::to_string(plan.plan.planner) +
                                 "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined() ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
                                 "  white: planner, orange: refined";
       nlohmann::json extra = {{"world", args->world}, {"reward", args->true_reward ? "true" : args->reward}};
@@ -153,7 +153,7 @@ void add_plan_verb(CLI::App& app) {
       if (index < 0) throw Error(args->scene, "objects", "no object of type " + std::to_string(args->movable_type) + " (--movable-type)");
     }
     const goals::GoalClassifier classifier = goals::GoalClassifier::load(args->goal);
-    args->search.seed = args->seed, args->search.planner = args->planner, args->search.time_s = args->time_s;
+    args->search.seed = args->seed, args->search.planner = planning::parse_planner(args->planner), args->search.time_s = args->time_s;
     args->search.refine = args->refine == "ipopt";
     const planning::GoalSearchResult found = planning::search_goal(
         table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, args->search);

@@ -29,7 +29,7 @@ struct GoalSearchOptions {
   int elites = 8;
   int iterations = 6;
   std::uint64_t seed = 0;
-  std::string planner = "bitstar";
+  Planner planner = Planner::BitStar;
   double time_s = 0.5;   // planning budget for the carrying path
   bool refine = true;
 };

@@ -151,22 +151,27 @@ class FclMotionValidator : public ob::MotionValidator {
   bool se2_;
 };
 
-ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si, double time_s) {
+ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, double time_s) {
   // RRT*'s default range (a fifth of the plane's extent, 2.3 cells on 8 × 8)
   // steers into walls and rarely threads a one-cell corridor; 0.75 cells does.
-  if (name == "rrtstar") {
-    auto rrt = std::make_shared<og::RRTstar>(si);
-    rrt->setRange(0.75);
-    return rrt;
+  switch (planner) {
+    case Planner::RrtStar: {
+      auto rrt = std::make_shared<og::RRTstar>(si);
+      rrt->setRange(0.75);
+      return rrt;
+    }
+    case Planner::InformedRrtStar: {
+      auto rrt = std::make_shared<og::InformedRRTstar>(si);
+      rrt->setRange(0.75);
+      return rrt;
+    }
+    case Planner::BitStar: return std::make_shared<og::BITstar>(si, "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
+    case Planner::PrmStar: return std::make_shared<og::PRMstar>(si);
+    case Planner::Fmt: break;
+    case Planner::GridOptimal:
+    case Planner::GridSoft: throw Error("", "--planner", "the grid planners plan in worlds only (plan_in_world)");
   }
-  if (name == "informedrrtstar") {
-    auto rrt = std::make_shared<og::InformedRRTstar>(si);
-    rrt->setRange(0.75);
-    return rrt;
-  }
-  if (name == "bitstar") return std::make_shared<og::BITstar>(si, "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
-  if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
-  if (name == "fmt") {
+  {
     // FMT* plans over one batch of samples fixed in advance, so the batch is
     // sized to what the budget can connect here (~1,000 FCL-checked samples a
     // second); a radius above the default (1.1) connects narrow passages.
@@ -177,16 +182,41 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
     fmt->setHeuristics(true);
     return fmt;
   }
-  std::string known;
-  for (const std::string& n : planner_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("", "--planner", "expected one of " + known + ", got '" + name + "'");
 }
 
 }  // namespace
 
-const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"rrtstar", "informedrrtstar", "bitstar", "prmstar", "fmt"};
-  return names;
+std::string to_string(Planner planner) {
+  switch (planner) {
+    case Planner::RrtStar: return "rrtstar";
+    case Planner::InformedRrtStar: return "informedrrtstar";
+    case Planner::BitStar: return "bitstar";
+    case Planner::PrmStar: return "prmstar";
+    case Planner::Fmt: return "fmt";
+    case Planner::GridOptimal: return "grid-optimal";
+    case Planner::GridSoft: return "grid-soft";
+  }
+  return "unknown";
+}
+
+const std::vector<Planner>& all_planners() {
+  static const std::vector<Planner> planners{Planner::RrtStar, Planner::InformedRrtStar, Planner::BitStar, Planner::PrmStar,
+                                             Planner::Fmt,     Planner::GridOptimal,     Planner::GridSoft};
+  return planners;
+}
+
+const std::vector<Planner>& ompl_planners() {
+  static const std::vector<Planner> planners(all_planners().begin(), all_planners().begin() + 5);
+  return planners;
+}
+
+Planner parse_planner(const std::string& name, const std::string& option) {
+  std::string known;
+  for (Planner p : all_planners()) {
+    if (to_string(p) == name) return p;
+    known += (known.empty() ? "" : ", ") + to_string(p);
+  }
+  throw Error("", option, "expected one of " + known + ", got '" + name + "'");
 }
 
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request) {
@@ -205,8 +235,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   PlanResult result;
   result.planner = request.planner;
   result.time_budget_s = request.time_s;
-  if (std::find(planner_names().begin(), planner_names().end(), request.planner) == planner_names().end())
-    make_planner(request.planner, nullptr, request.time_s);  // throws, naming the known planners
+  if (!is_ompl(request.planner)) make_planner(request.planner, nullptr, request.time_s);  // throws
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
   ob::StateSpacePtr space;
   ob::RealVectorBounds bounds(2);

@@ -16,11 +16,25 @@
 
 namespace intent::planning {
 
+/// The planners: OMPL's asymptotically optimal ones, and two rollouts of the
+/// reward's grid policy (planning::plan_in_world only; see WorldPlanOptions).
+enum class Planner { RrtStar, InformedRrtStar, BitStar, PrmStar, Fmt, GridOptimal, GridSoft };
+
+/// "rrtstar", "informedrrtstar", "bitstar", "prmstar", "fmt", "grid-optimal", "grid-soft".
+std::string to_string(Planner planner);
+/// Throws intent::Error naming `option` and listing the names for another name.
+Planner parse_planner(const std::string& name, const std::string& option = "--planner");
+/// OMPL's planners (those plan_path accepts), in the order above.
+const std::vector<Planner>& ompl_planners();
+/// Every planner, in the order above.
+const std::vector<Planner>& all_planners();
+inline bool is_ompl(Planner p) { return p != Planner::GridOptimal && p != Planner::GridSoft; }
+
 struct PlanRequest {
   Eigen::Vector2d start{0.5, 0.5};
   Eigen::Vector2d goal{0.5, 0.5};
-  double goal_tolerance = 0.25;  // cells
-  std::string planner = "bitstar";  // rrtstar | informedrrtstar | bitstar | prmstar | fmt
+  double goal_tolerance = 0.25;  ///< cells
+  Planner planner = Planner::BitStar;  ///< one of ompl_planners()
   double time_s = 1.0;
   /// OMPL's random seed. OMPL seeds its generator once per process: only the
   /// first request of a process can set it; later ones report it unchanged.
@@ -47,19 +61,16 @@ struct PlanResult {
   double first_solution_s = -1.0;          ///< when the first solution was reported (-1: none)
   double seconds = 0.0;
   double time_budget_s = 0.0;              ///< what the planner was given
-  std::string planner;
+  Planner planner = Planner::BitStar;
   bool solved() const { return status == PlanStatus::Solved; }
   /// Why not solved (or "solved"), with the budget where it ran out.
   std::string message() const;
 };
 
 /// A box robot starts at the first heading in {0, π/8, ..., 7π/8} that fits.
-/// Throws intent::Error for an unknown planner, a non-positive time, or a
+/// Throws intent::Error for a grid planner, a non-positive time, or a
 /// start/goal outside the plane. A start or goal where the robot cannot fit,
 /// or no solution in the time, is a result with that status and no path.
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request);
-
-/// The planner names plan_path accepts.
-const std::vector<std::string>& planner_names();
 
 }  // namespace intent::planning

@@ -19,7 +19,7 @@ nlohmann::json path_to_json(const WorldPlan& plan, const std::string& robot, dou
   const bool refined = plan.refined && plan.refined->refined();
   j["solved"] = plan.plan.solved();
   j["message"] = plan.plan.message();
-  j["planner"] = plan.plan.planner;
+  j["planner"] = to_string(plan.plan.planner);
   j["robot"] = robot;
   j["start"] = {plan.start.x(), plan.start.y()};
   j["goal"] = {plan.goal.x(), plan.goal.y()};

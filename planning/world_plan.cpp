@@ -21,7 +21,7 @@ PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& r
   result.planner = options.planner;
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   Rng rng(options.seed);
-  const irl::ExpertKind kind = options.planner == "grid-optimal" ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
+  const irl::ExpertKind kind = options.planner == Planner::GridOptimal ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
   const worlds::Demonstrations rollout =
       irl::sample_demonstrations(mdp, reward, kind, 1, {cell_at(plan.start, scene.size)}, rng);
   const int goal_cell = cell_at(plan.goal, scene.size);
@@ -54,12 +54,6 @@ int cell_at(const Eigen::Vector2d& p, int size) {
 
 Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
 
-std::vector<std::string> world_planner_names() {
-  std::vector<std::string> names = planner_names();
-  names.insert(names.end(), {"grid-optimal", "grid-soft"});
-  return names;
-}
-
 CostField world_cost_field(const Eigen::VectorXd& reward, int size) {
   return CostField(reward, size, size, 1e-3, reward_reference(reward));
 }
@@ -86,12 +80,6 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
   if (reward.size() != scene.cells())
     throw Error("", "reward", "expected " + std::to_string(scene.cells()) + " cell values for the " + std::to_string(scene.size) +
                                   "x" + std::to_string(scene.size) + " world, got " + std::to_string(reward.size()));
-  const std::vector<std::string> names = world_planner_names();
-  if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
-    std::string known;
-    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw Error("", "--planner", "expected one of " + known + ", got '" + options.planner + "'");
-  }
   const CostField field = world_cost_field(reward, scene.size);
   const CollisionWorld world(scene, options.robot);
   WorldPlan plan;
@@ -101,7 +89,7 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
     if (!(p->x() >= 0 && p->x() <= scene.size && p->y() >= 0 && p->y() <= scene.size))
       throw Error("", p == &plan.start ? "--start" : "--goal", "outside the " + std::to_string(scene.size) + "x" +
                                                                    std::to_string(scene.size) + " plane");
-  if (options.planner.rfind("grid-", 0) == 0) {
+  if (!is_ompl(options.planner)) {
     plan.plan = grid_rollout(scene, reward, world, field, plan, options);
     return plan;
   }

@@ -19,11 +19,11 @@
 namespace intent::planning {
 
 struct WorldPlanOptions {
-  /// OMPL planners (planner_names()), or "grid-optimal" / "grid-soft": a
-  /// rollout of the optimal / soft-optimal policy of the reward on the scene's
-  /// tabular MDP, through cell centres (it knows nothing of solids: a rollout
-  /// that crosses one is reported as not solved).
-  std::string planner = "bitstar";
+  /// OMPL planners, or GridOptimal / GridSoft: a rollout of the optimal /
+  /// soft-optimal policy of the reward on the scene's tabular MDP, through
+  /// cell centres (it knows nothing of solids: a rollout that crosses one is
+  /// reported as CrossesSolid).
+  Planner planner = Planner::BitStar;
   double time_s = 1.0;
   std::uint64_t seed = 0;
   double goal_tolerance = 0.25;
@@ -64,9 +64,6 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
 /// start/goal outside the plane; an unreachable goal or a blocked start is a
 /// plan whose status says so.
 WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const WorldPlanOptions& options);
-
-/// The planner names plan_in_world accepts.
-std::vector<std::string> world_planner_names();
 
 /// The cells whose square [col, col+1) × [row, row+1) the robot's centre
 /// passes through along `path` (sampled every 0.05 cells), in path order, no repeats.

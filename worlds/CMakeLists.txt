@@ -9,6 +9,10 @@ add_library(intent_worlds
   sprites.cpp
   sprite_tasks.cpp
   tabletop.cpp
+  tabletop_render.cpp
+  tabletop_concepts.cpp
+  tabletop_sampling.cpp
+  tabletop_io.cpp
   nav2d.cpp
   render_grid.cpp
   png.cpp

@@ -23,7 +23,20 @@ inline constexpr int kTabletopShapes = 8;   // circle, ring, square, triangle, d
 inline constexpr int kTabletopColours = 8;  // red, green, blue, yellow, magenta, cyan, orange, white
 inline constexpr int kTabletopTypes = kTabletopShapes * kTabletopColours;  // type = shape * 8 + colour
 inline constexpr int kZoneColours = 4;      // pale red, pale green, pale blue, pale yellow
-inline constexpr double kObjectRadius = 5.0;
+inline constexpr double kObjectRadius = 5.0;  // px: every shape fits a disc of about this radius
+/// Object centres stay this far from the border (px): an object is whole on the table.
+inline constexpr double kPlacementMargin = kObjectRadius + 2.0;
+/// The least distance between two objects' centres (px): objects never overlap.
+inline constexpr double kObjectSeparation = 2.0 * kObjectRadius + 2.0;
+
+/// The shapes, in type order: type = shape · kTabletopColours + colour.
+enum class TableShape { Circle, Ring, Square, Triangle, Diamond, Cross, Hexagon, Star };
+inline TableShape shape_of(int type) { return static_cast<TableShape>(type / kTabletopColours); }
+inline int colour_of(int type) { return type % kTabletopColours; }
+
+/// Throw intent::Error (field "type" / "zone") for a value outside [0, kTabletopTypes) / [0, kZoneColours).
+void check_object_type(int type);
+void check_zone_colour(int zone_colour);
 
 /// 8 of the 64 object types are held out of meta-training: one per shape and
 /// one per colour (shape s with colour (8 - 3s) mod 8), so every held-out type

@@ -31,9 +31,10 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
   const Eigen::Vector2d start(1.5, 1.5), goal(7.5, 6.5);
   const ReferencePath optimum = fine_grid_optimum(field, world, start, goal);
   ASSERT_TRUE(optimum.found);
-  for (const std::string& name : planner_names()) {
+  for (const Planner planner : ompl_planners()) {
+    const std::string name = to_string(planner);
     PlanRequest request;
-    request.start = start, request.goal = goal, request.planner = name, request.time_s = testing::budget(0.5), request.goal_tolerance = 0.1;
+    request.start = start, request.goal = goal, request.planner = planner, request.time_s = testing::budget(0.5), request.goal_tolerance = 0.1;
     const PlanResult r = plan_path(field, world, request);
     EXPECT_TRUE(r.solved()) << name << ": " << r.message();
     if (!r.solved()) continue;
@@ -62,7 +63,7 @@ TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
   ASSERT_FALSE(world.valid({4, 4, M_PI / 2}));  // the gap is narrower than the box is long...
   ASSERT_TRUE(world.valid({4, 4, 0}));          // ...but wider than it is thick
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(1.0), request.planner = "bitstar";
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(1.0), request.planner = Planner::BitStar;
   PlanResult r = plan_path(field, world, request);
   ASSERT_TRUE(r.solved()) << r.message();
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
@@ -79,7 +80,7 @@ TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
   const CostField field(Eigen::VectorXd::Zero(64), 8, 8);
   const CollisionWorld world(blocks(true), Footprint::parse("disc:0.2"));
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(0.2), request.planner = "rrtstar";
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(0.2), request.planner = Planner::RrtStar;
   const PlanResult none = plan_path(field, world, request);
   EXPECT_EQ(none.status, PlanStatus::Timeout);
   EXPECT_TRUE(none.path.empty());
@@ -88,9 +89,11 @@ TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
   request.start = {1.5, 4}, request.goal = {4, 4};
   EXPECT_EQ(plan_path(field, world, request).status, PlanStatus::GoalBlocked);
   request.goal = {6.5, 4};
-  request.planner = "astar";
+  request.planner = Planner::GridSoft;  // not an OMPL planner
   EXPECT_THROW(plan_path(field, world, request), Error);
-  request.planner = "rrtstar";
+  EXPECT_THROW(parse_planner("astar"), Error);
+  for (Planner p : all_planners()) EXPECT_EQ(parse_planner(to_string(p)), p);
+  request.planner = Planner::RrtStar;
   request.start = {-1, 4};
   EXPECT_THROW(plan_path(field, world, request), Error);
 }

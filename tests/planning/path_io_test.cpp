@@ -16,7 +16,7 @@ TEST(PathFile, RoundTripsAPlanAndRejectsDamagedFiles) {
   testing::TempDir dir;
   WorldPlan plan;
   plan.start = {1.5, 2.5}, plan.goal = {6.5, 6.5};
-  plan.plan.status = PlanStatus::Solved, plan.plan.planner = "bitstar";
+  plan.plan.status = PlanStatus::Solved, plan.plan.planner = Planner::BitStar;
   plan.plan.path = {{1.5, 2.5, 0.0}, {4.0, 4.0, 0.3}, {6.5, 6.5, 0.5}};
   plan.plan.cost = 7.25;
   plan.refined = RefineResult{};

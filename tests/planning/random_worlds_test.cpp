@@ -28,7 +28,7 @@ void wall_in(worlds::GridScene& scene, int cell) {
 }
 
 TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
-  const std::vector<std::string> planners = world_planner_names();
+  const std::vector<Planner>& planners = ompl_planners();
   int reachable = 0, solved = 0, refined = 0, walled = 0, retried = 0;
   std::uint64_t next_seed = 7000;
   for (int w = 0; w < 200; ++w) {
@@ -41,8 +41,8 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     const bool box = w % 3 == 2;
     // The five OMPL planners in turn; BIT* for box robots in FMT*'s turn: FMT*'s
     // one batch of samples does not cover SE(2) in a second on this hardware.
-    options.planner = box && planners[w % 5] == "fmt" ? "bitstar" : planners[w % 5];
-    options.time_s = testing::budget(options.planner == "fmt" ? 1.0 : 0.3);
+    options.planner = box && planners[w % 5] == Planner::Fmt ? Planner::BitStar : planners[w % 5];
+    options.time_s = testing::budget(options.planner == Planner::Fmt ? 1.0 : 0.3);
     options.seed = static_cast<std::uint64_t>(w);
     options.robot = Footprint::parse(box ? "box:0.4x0.25" : "disc:0.25");
     options.refine = w % 4 == 0;
@@ -56,7 +56,7 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     const CollisionWorld world(scene, options.robot);
     const ReferencePath optimum = fine_grid_optimum(field, world, plan.start, plan.goal, 8, false);  // 8-connected: half the checks, and what it reaches the 16-connected lattice reaches too
     reachable += optimum.found;
-    SCOPED_TRACE("world " + std::to_string(w) + " " + options.planner + " " + (box ? "box" : "disc"));
+    SCOPED_TRACE("world " + std::to_string(w) + " " + to_string(options.planner) + " " + (box ? "box" : "disc"));
     if (!optimum.found) {
       // Unreachable: the planner runs out of time, or the robot cannot stand at the goal.
       EXPECT_TRUE(plan.plan.status == PlanStatus::Timeout || plan.plan.status == PlanStatus::GoalBlocked) << plan.plan.message();

@@ -1,0 +1,80 @@
+#include "planning/plan_episodes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "planning/collision.hpp"
+#include "planning/refine.hpp"
+
+namespace intent::planning {
+
+std::string describe(PlanFailure failure) {
+  switch (failure) {
+    case PlanFailure::None: return "success";
+    case PlanFailure::NoPath: return "no path";
+    case PlanFailure::WrongGoal: return "wrong goal";
+    case PlanFailure::ObstacleCell: return "obstacle cell";
+    case PlanFailure::Collision: return "collision";
+  }
+  return "unknown";
+}
+
+PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& reward, WorldPlanOptions options) {
+  const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
+  if (goals.empty()) throw Error("", "world", "the scene has no goal cell to judge a plan by");
+  const CollisionWorld world(scene, options.robot);
+  if (!options.start) options.start = default_start(scene, world, cell_centre(goals.front(), scene.size));
+  PlanEpisode episode;
+  episode.plan = plan_in_world(scene, reward, options);
+  const WorldPlan& plan = episode.plan;
+  if (!plan.plan.solved()) return episode;  // NoPath
+  auto is_in = [](const std::vector<int>& cells, int c) { return std::find(cells.begin(), cells.end(), c) != cells.end(); };
+  const Pose& end = plan.path().back();
+  const std::vector<int> visited = cells_visited(plan.path(), scene.size);
+  if (!is_in(goals, cell_at({end.x, end.y}, scene.size)))
+    episode.failure = PlanFailure::WrongGoal;
+  else if (std::any_of(visited.begin(), visited.end(), [&](int c) { return is_in(obstacles, c); }))
+    episode.failure = PlanFailure::ObstacleCell;
+  else if (!path_valid(world, plan.path()))
+    episode.failure = PlanFailure::Collision;
+  else
+    episode.failure = PlanFailure::None;
+  return episode;
+}
+
+std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split, Rng& rng,
+                                                     int positives, int attempts) {
+  constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
+  for (int p = 0; p < positives; ++p) {
+    worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
+    const auto a = std::find_if(scene.objects.begin(), scene.objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; });
+    for (int k = 0; k < attempts; ++k) {
+      const double x = lo + (hi - lo) * rng.uniform(), y = lo + (hi - lo) * rng.uniform();
+      const bool apart = std::all_of(scene.objects.begin(), scene.objects.end(), [&](const worlds::TableObject& o) {
+        return &o == &*a || std::hypot(o.x - x, o.y - y) >= worlds::kObjectSeparation;
+      });
+      if (!apart) continue;
+      worlds::TabletopScene moved = scene;
+      moved.objects[static_cast<std::size_t>(a - scene.objects.begin())].x = x;
+      moved.objects[static_cast<std::size_t>(a - scene.objects.begin())].y = y;
+      if (!worlds::concept_holds(concept, moved)) return moved;
+    }
+  }
+  return std::nullopt;
+}
+
+GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
+                                  const GoalSearchOptions& options, Rng& rng) {
+  GoalPlanEpisode episode;
+  episode.start = goal_plan_start(concept, split, rng);
+  if (!episode.start) return episode;
+  const auto& objects = episode.start->objects;
+  episode.movable = static_cast<int>(
+      std::find_if(objects.begin(), objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; }) - objects.begin());
+  episode.found = search_goal(*episode.start, episode.movable, score, options);
+  episode.holds_after = worlds::concept_holds(concept, episode.found.goal_scene);
+  return episode;
+}
+
+}  // namespace intent::planning

@@ -1,0 +1,68 @@
+#pragma once
+// The episodes of the end-to-end planning evaluations (`intent eval plan`,
+// `intent eval goal-plan`): how one task is set up, planned and judged. The
+// CLI verbs loop over tasks and write the tables; the judging lives here so
+// that it is tested like the IRL and goal evaluations.
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "common/rng.hpp"
+#include "planning/goal_search.hpp"
+#include "planning/world_plan.hpp"
+#include "worlds/grid_world.hpp"
+#include "worlds/tabletop.hpp"
+
+namespace intent::planning {
+
+/// Why a world-planning episode failed; None for a success.
+enum class PlanFailure {
+  None,
+  NoPath,         ///< the planner found no path (PlanResult::status says why)
+  WrongGoal,      ///< the path ends outside the true goal cells
+  ObstacleCell,   ///< the path passes through a cell of an obstacle object
+  Collision,      ///< the path touches a solid (dense FCL check at 0.05 cells)
+};
+/// "success", "no path", "wrong goal", "obstacle cell", "collision".
+std::string describe(PlanFailure failure);
+
+struct PlanEpisode {
+  WorldPlan plan;
+  PlanFailure failure = PlanFailure::NoPath;
+  bool success() const { return failure == PlanFailure::None; }
+};
+
+/// Plans in `scene` (a grid scene with a task: goal and obstacle objects, and
+/// solids) with `reward` ([N²]) from the start cell farthest from the true
+/// goal (options.start, when set, instead), to the reward's argmax cell, and
+/// judges the path against the scene's true task. Failures are checked in the
+/// order of PlanFailure. Throws intent::Error as plan_in_world does, or when
+/// the scene has no goal cell.
+PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& reward, WorldPlanOptions options);
+
+struct GoalPlanEpisode {
+  /// A positive scene of the concept with its object moved to where the
+  /// concept does not hold; none when no such scene was found (the episode
+  /// then failed before planning: it is never a success).
+  std::optional<worlds::TabletopScene> start;
+  int movable = -1;              ///< the index of the concept's object in *start
+  GoalSearchResult found;        ///< when started
+  bool holds_after = false;      ///< the oracle on found.goal_scene
+  bool success() const { return start && found.solved() && holds_after; }
+};
+
+/// The start scene of a goal-plan episode: a positive of `concept` drawn from
+/// `rng`, with the concept's object moved to a uniformly random place on the
+/// table (kPlacementMargin from the border, kObjectSeparation from the other
+/// objects) where the concept does not hold. Tries `positives` positives of
+/// `attempts` moves each; none when every try failed.
+std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split, Rng& rng,
+                                                     int positives = 20, int attempts = 200);
+
+/// One goal-plan episode: goal_plan_start, then search_goal with `score`
+/// (options.seed as given), judged by the oracle.
+GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
+                                  const GoalSearchOptions& options, Rng& rng);
+
+}  // namespace intent::planning

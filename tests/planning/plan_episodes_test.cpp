@@ -1,0 +1,94 @@
+// The planning evaluations' episodes: a plan is judged against the scene's true
+// task (goal reached, obstacle cells avoided), and a goal-plan episode starts
+// only from a scene where its concept does not hold.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "planning/plan_episodes.hpp"
+
+namespace intent::planning {
+namespace {
+
+// A 5 × 5 grid, one terrain: the goal (type 0) at row 2, column 4; obstacles
+// (types 1 and 2) down column 2, on rows 1–3 or, with `wall`, on every row.
+worlds::GridScene corridor(bool wall) {
+  worlds::GridScene s;
+  s.size = 5;
+  s.terrain_names = {"grass"};
+  s.n_object_types = 3;
+  s.terrain.assign(25, 0);
+  s.object.assign(25, -1);
+  s.object[2 * 5 + 4] = 0;
+  for (int row = wall ? 0 : 1; row <= (wall ? 4 : 3); ++row) s.object[row * 5 + 2] = 1 + row % 2;
+  worlds::GridTask task;
+  task.terrain_reward = {0.0};
+  s.task = task;
+  worlds::validate_scene(s, "corridor");
+  return s;
+}
+
+WorldPlanOptions from_the_left() {
+  WorldPlanOptions o;
+  o.planner = Planner::GridOptimal;  // deterministic: no time budget
+  o.start = Eigen::Vector2d(0.5, 2.5);
+  return o;
+}
+
+TEST(PlanEpisode, JudgesThePathAgainstTheTrueTask) {
+  // The true reward: around the obstacles, to the goal.
+  const worlds::GridScene open = corridor(false);
+  const PlanEpisode good = plan_episode(open, worlds::true_reward(open), from_the_left());
+  EXPECT_TRUE(good.success()) << describe(good.failure);
+  // A reward whose best cell is not the goal: the path ends elsewhere.
+  Eigen::VectorXd elsewhere = worlds::true_reward(open);
+  elsewhere[0] = 10.0;
+  EXPECT_EQ(plan_episode(open, elsewhere, from_the_left()).failure, PlanFailure::WrongGoal);
+  // A wall of obstacle objects: every path to the goal crosses an obstacle cell.
+  const worlds::GridScene closed = corridor(true);
+  const PlanEpisode crossed = plan_episode(closed, worlds::true_reward(closed), from_the_left());
+  EXPECT_TRUE(crossed.plan.plan.solved());
+  EXPECT_EQ(crossed.failure, PlanFailure::ObstacleCell);
+  // A solid across the grid policy's way: no path (the rollout would cross it).
+  worlds::GridScene blocked = open;
+  worlds::Solid box;
+  box.x = 3.5, box.y = 2.5, box.width = 1.0, box.height = 5.0;
+  blocked.solids.push_back(box);
+  const PlanEpisode none = plan_episode(blocked, worlds::true_reward(blocked), from_the_left());
+  EXPECT_EQ(none.failure, PlanFailure::NoPath);
+  EXPECT_EQ(none.plan.plan.status, PlanStatus::CrossesSolid);
+}
+
+TEST(GoalPlanStart, IsAScenewhereTheConceptDoesNotHoldWithObjectsApartAndOnTheTable) {
+  for (worlds::ConceptFamily family : {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset})
+    for (int k = 0; k < 10; ++k) {
+      Rng rng = Rng(3).split(static_cast<int>(family)).split(k);
+      const worlds::Concept concept = worlds::sample_concept(family, worlds::ConceptSplit::Test, rng);
+      const std::optional<worlds::TabletopScene> start = goal_plan_start(concept, worlds::ConceptSplit::Test, rng);
+      ASSERT_TRUE(start) << concept.spec();
+      EXPECT_FALSE(worlds::concept_holds(concept, *start)) << concept.spec();
+      for (std::size_t i = 0; i < start->objects.size(); ++i) {
+        const worlds::TableObject& o = start->objects[i];
+        EXPECT_GE(std::min({o.x, o.y, worlds::kTabletopPx - o.x, worlds::kTabletopPx - o.y}), worlds::kPlacementMargin - 1e-9);
+        for (std::size_t j = i + 1; j < start->objects.size(); ++j)
+          EXPECT_GE(std::hypot(o.x - start->objects[j].x, o.y - start->objects[j].y), worlds::kObjectSeparation - 1e-9)
+              << concept.spec();
+      }
+    }
+}
+
+TEST(GoalPlanEpisode, AConceptThatMovingCannotBreakIsNeverASuccess) {
+  // present(A) holds wherever A stands: there is no start scene, and an
+  // episode without one fails, however much the classifier likes the scene.
+  Rng rng(5);
+  const worlds::Concept present = worlds::parse_concept("present(3)");
+  EXPECT_FALSE(goal_plan_start(present, worlds::ConceptSplit::Train, rng, 2, 20));
+  const SceneScorer always = [](const std::vector<cv::Mat>& images) { return std::vector<double>(images.size(), 1.0); };
+  const GoalPlanEpisode episode = goal_plan_episode(present, worlds::ConceptSplit::Train, always, {}, rng);
+  EXPECT_FALSE(episode.start);
+  EXPECT_FALSE(episode.success());
+}
+
+}  // namespace
+}  // namespace intent::planning
