@@ -15,17 +15,104 @@
 
 namespace intent::cli {
 
+namespace {
+
+struct InferArgs {
+  TaskInput task;
+  std::string demos;
+  std::string model = "tabular";
+  irl::IrlOptions options;
+  bool steps_given = false;  // --steps on the command line (else a prior adapts with its own count)
+  std::string prior;
+  std::string model_out;
+  std::string out, png;
+  bool model_file() const { return model != "tabular" && model != "linear"; }
+};
+
+// A learned reward model on the task's world: --prior adapted to the
+// demonstrations, or a saved --model applied as it is. Returns the title.
+std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {
+  const TaskInput& task = args.task;
+  const bool model_file = args.model_file();
+  const auto loaded = irl::mandril::RewardPrior::load(model_file ? args.model : args.prior);
+  auto applied = loaded;
+  int steps = 0;
+  if (!args.prior.empty()) {
+    worlds::check_demos_fit(demos, task.mdp, args.demos);
+    steps = args.steps_given ? args.options.max_iterations : loaded.inner_steps();
+    applied = loaded.adapted(*task.scene, demos, steps);
+    if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
+  }
+  reward.model = model_file ? "model:" + args.model : "mandril";
+  reward.values = applied.reward(*task.scene);
+  if (!reward.values.allFinite()) throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
+  reward.info = {{"source", task.source()}, {"model", model_file ? args.model : args.prior}, {"steps", steps},
+                 {"demonstrations", demos.trajectories.size()}};
+  return model_file ? "reward of " + args.model
+                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " + std::to_string(steps) + " steps)";
+}
+
+// MaxEnt IRL from scratch, tabular or linear. Returns the title.
+std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {
+  const TaskInput& task = args.task;
+  args.options.model = args.model == "linear" ? irl::RewardModelKind::Linear : irl::RewardModelKind::Tabular;
+  args.options.show_progress = true;
+  const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args.options, args.demos);
+  reward.model = args.model;
+  reward.values = fit.reward;
+  if (args.model == "linear") {
+    reward.weights = fit.parameters;
+    reward.feature_names = task.mdp.feature_names;
+  }
+  reward.info = {{"source", task.source()},
+                 {"demos", args.demos},
+                 {"demonstrations", demos.trajectories.size()},
+                 {"l2", args.options.l2},
+                 {"iterations", fit.iterations},
+                 {"converged", fit.converged()},
+                 {"stop_reason", irl::describe(fit.stop)},
+                 {"loss", fit.loss_curve.back()},
+                 {"loss_curve", fit.loss_curve},
+                 {"visitation_gap", fit.visitation_gap}};
+  return "inferred reward (" + args.model + ", " + std::to_string(demos.trajectories.size()) + " demos, " +
+         std::to_string(fit.iterations) + " iterations)";
+}
+
+void infer(InferArgs& args) {
+  check_output_path(args.out, "--out");
+  check_output_path(args.png, "--png");
+  check_output_path(args.model_out, "--model-out");
+  TaskInput& task = args.task;
+  const bool model_file = args.model_file();
+  if (!args.prior.empty() && model_file) throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
+  if ((!args.prior.empty() || model_file) && task.world_path.empty())
+    throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
+  if (model_file && !args.demos.empty()) throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
+  if (!model_file && args.demos.empty()) throw Error("", "--demos", "required (the demonstrations to learn from)");
+  task.load();
+  worlds::Demonstrations demos;
+  if (!args.demos.empty()) demos = worlds::read_demos(args.demos);
+
+  worlds::RewardFile reward;
+  reward.grid_rows = task.mdp.grid_rows;
+  reward.grid_cols = task.mdp.grid_cols;
+  const std::string title =
+      !args.prior.empty() || model_file ? learned_reward(args, demos, reward) : fitted_reward(args, demos, reward);
+  worlds::write_reward(args.out, reward);
+  if (args.png.empty()) return;
+  if (task.mdp.grid_rows > 0) {
+    worlds::write_png(args.png, worlds::render_reward(reward.values, task.mdp.grid_rows, task.mdp.grid_cols,
+                                                      task.scene ? &*task.scene : nullptr, title,
+                                                      demos.trajectories.empty() ? nullptr : &demos));
+  } else {
+    std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n", task.source().c_str());
+  }
+}
+
+}  // namespace
+
 void add_infer_verb(CLI::App& app) {
-  struct Args {
-    TaskInput task;
-    std::string demos;
-    std::string model = "tabular";
-    irl::IrlOptions options;
-    std::string prior;
-    std::string model_out;
-    std::string out, png;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<InferArgs>();
   CLI::App* verb = app.add_subcommand(
       "infer",
       "Infer a reward from demonstrations (MaxEnt IRL), from scratch or from a meta-learned prior.\n"
@@ -37,7 +124,6 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
-
   auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
                                         "Maximum L-BFGS iterations; with --prior, adaptation steps (default: as in meta-training)")
                            ->capture_default_str();
@@ -46,79 +132,8 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--out", args->out, "Output reward (intent.reward)")->required();
   verb->add_option("--png", args->png, "Also write the reward as a heat map (grid tasks)");
   verb->callback([args, steps_option] {
-    check_output_path(args->out, "--out");
-    check_output_path(args->png, "--png");
-    check_output_path(args->model_out, "--model-out");
-    TaskInput& task = args->task;
-    const bool model_file = args->model != "tabular" && args->model != "linear";
-    if (!args->prior.empty() && model_file) throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
-    if ((!args->prior.empty() || model_file) && task.world_path.empty())
-      throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
-    if (model_file && !args->demos.empty())
-      throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
-    if (!model_file && args->demos.empty()) throw Error("", "--demos", "required (the demonstrations to learn from)");
-    task.load();
-    worlds::Demonstrations demos;
-    if (!args->demos.empty()) demos = worlds::read_demos(args->demos);
-
-    worlds::RewardFile reward;
-    reward.grid_rows = task.mdp.grid_rows;
-    reward.grid_cols = task.mdp.grid_cols;
-    std::string title;
-    if (!args->prior.empty() || model_file) {
-      const auto loaded = irl::mandril::RewardPrior::load(model_file ? args->model : args->prior);
-      auto applied = loaded;
-      int steps = 0;
-      if (!args->prior.empty()) {
-        worlds::check_demos_fit(demos, task.mdp, args->demos);
-        steps = steps_option->count() > 0
-                    ? args->options.max_iterations
-                    : loaded.inner_steps();
-        applied = loaded.adapted(*task.scene, demos, steps);
-        if (!args->model_out.empty()) applied.save(args->model_out, {{"adapted_on", task.source()}, {"demos", args->demos}});
-      }
-      reward.model = model_file ? "model:" + args->model : "mandril";
-      reward.values = applied.reward(*task.scene);
-      if (!reward.values.allFinite())
-        throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
-      reward.info = {{"source", task.source()}, {"model", model_file ? args->model : args->prior}, {"steps", steps},
-                     {"demonstrations", demos.trajectories.size()}};
-      title = model_file ? "reward of " + args->model
-                         : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " +
-                               std::to_string(steps) + " steps)";
-    } else {
-      args->options.model = args->model == "linear" ? irl::RewardModelKind::Linear : irl::RewardModelKind::Tabular;
-      args->options.show_progress = true;
-      const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args->options, args->demos);
-      reward.model = args->model;
-      reward.values = fit.reward;
-      if (args->model == "linear") {
-        reward.weights = fit.parameters;
-        reward.feature_names = task.mdp.feature_names;
-      }
-      reward.info = {{"source", task.source()},
-                     {"demos", args->demos},
-                     {"demonstrations", demos.trajectories.size()},
-                     {"l2", args->options.l2},
-                     {"iterations", fit.iterations},
-                     {"converged", fit.converged()},
-                     {"stop_reason", irl::describe(fit.stop)},
-                     {"loss", fit.loss_curve.back()},
-                     {"loss_curve", fit.loss_curve},
-                     {"visitation_gap", fit.visitation_gap}};
-      title = "inferred reward (" + args->model + ", " + std::to_string(demos.trajectories.size()) + " demos, " +
-              std::to_string(fit.iterations) + " iterations)";
-    }
-    worlds::write_reward(args->out, reward);
-    if (args->png.empty()) return;
-    if (task.mdp.grid_rows > 0) {
-      worlds::write_png(args->png, worlds::render_reward(reward.values, task.mdp.grid_rows, task.mdp.grid_cols,
-                                                         task.scene ? &*task.scene : nullptr, title,
-                                                         demos.trajectories.empty() ? nullptr : &demos));
-    } else {
-      std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n",
-                   task.source().c_str());
-    }
+    args->steps_given = steps_option->count() > 0;
+    infer(*args);
   });
 }
 

@@ -56,6 +56,83 @@ void finish(const planning::WorldPlan& plan, const std::string& robot, double to
   std::printf("%s, %zu waypoints\n", line.c_str(), plan.path().size());
 }
 
+// The options of both modes; the callback parses them into the libraries' types.
+struct PlanArgs {
+  std::string world, reward, scene, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
+  std::string start, goal, out, png;
+  bool true_reward = false;
+  double time_s = 1.0, tolerance = 0.25;
+  std::uint64_t seed = 0;
+  int movable = 0, movable_type = -1;
+  planning::GoalSearchOptions search;
+};
+
+// The reward of a world-mode plan: the world's true one, or --reward's.
+Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scene) {
+  if (args.true_reward) {
+    if (!scene.task) throw Error(args.world, "task", "--true-reward needs a world with a task");
+    return worlds::true_reward(scene);
+  }
+  const worlds::RewardFile file = worlds::read_reward(args.reward);
+  if (file.values.size() != scene.cells())
+    throw Error(args.reward, "n_states", "the reward has " + std::to_string(file.values.size()) + " states, the " +
+                                             std::to_string(scene.size) + "x" + std::to_string(scene.size) + " world " +
+                                             std::to_string(scene.cells()));
+  return file.values;
+}
+
+// --world: OMPL (or a grid rollout) over the reward's cost field, then Ipopt.
+void plan_world(const PlanArgs& args) {
+  if (args.reward.empty() && !args.true_reward) throw Error("", "--reward", "give --reward r.json or --true-reward");
+  const worlds::GridScene scene = worlds::read_world(args.world);
+  const Eigen::VectorXd values = world_reward(args, scene);
+  planning::WorldPlanOptions options;
+  options.planner = planning::parse_planner(args.planner), options.time_s = args.time_s, options.seed = args.seed;
+  options.goal_tolerance = args.tolerance, options.refine = args.refine == "ipopt";
+  options.robot = planning::Footprint::parse(args.robot);
+  if (!args.start.empty()) options.start = parse_point(args.start, "--start");
+  if (!args.goal.empty()) options.goal = parse_point(args.goal, "--goal");
+  const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
+  const planning::CostField field = planning::world_cost_field(values, scene.size);
+  const bool refined = plan.refined && plan.refined->refined();
+  const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") +
+                            planning::to_string(plan.plan.planner) + "  cost " + format_cost(plan.cost()) +
+                            (refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") + "  white: planner, orange: refined";
+  nlohmann::json extra = {{"world", args.world}, {"reward", args.true_reward ? "true" : args.reward}};
+  finish(plan, args.robot, args.tolerance, extra, args.out, args.png,
+         args.png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
+}
+
+// --scene: CEM over the movable object's position with the goal classifier, then a path there.
+void plan_scene(const PlanArgs& args) {
+  if (args.goal.empty()) throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
+  const worlds::TabletopScene table = worlds::scene_from_json(read_json_file(args.scene), args.scene);
+  int index = args.movable;
+  if (args.movable_type >= 0) {
+    index = -1;
+    for (int k = 0; k < static_cast<int>(table.objects.size()) && index < 0; ++k)
+      if (table.objects[k].type == args.movable_type) index = k;
+    if (index < 0) throw Error(args.scene, "objects", "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
+  }
+  const goals::GoalClassifier classifier = goals::GoalClassifier::load(args.goal);
+  planning::GoalSearchOptions search = args.search;
+  search.seed = args.seed, search.planner = planning::parse_planner(args.planner), search.time_s = args.time_s;
+  search.refine = args.refine == "ipopt";
+  const planning::GoalSearchResult found = planning::search_goal(
+      table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search);
+  nlohmann::json extra = {{"scene", args.scene},
+                          {"goal_model", args.goal},
+                          {"movable", index},
+                          {"goal_score", found.score},
+                          {"candidates_scored", found.candidates_scored},
+                          {"units", "tabletop px / 8"},
+                          {"goal_scene", worlds::scene_to_json(found.goal_scene)}};
+  const cv::Mat picture = args.png.empty() ? cv::Mat() : planning::render_goal_search(table, found);
+  std::printf("goal p(success) %.3f after %d candidates\n", found.score, found.candidates_scored);
+  finish(found.plan, "disc:" + format_cost(worlds::kObjectRadius / planning::kTablePxPerUnit), 0.05, extra, args.out, args.png,
+         picture);
+}
+
 }  // namespace
 
 int& exit_status() {
@@ -64,16 +141,7 @@ int& exit_status() {
 }
 
 void add_plan_verb(CLI::App& app) {
-  struct Args {
-    std::string world, reward, scene, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
-    std::string start, goal, out, png;
-    bool true_reward = false;
-    double time_s = 1.0, tolerance = 0.25;
-    std::uint64_t seed = 0;
-    int movable = 0, movable_type = -1;
-    planning::GoalSearchOptions search;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<PlanArgs>();
   CLI::App* verb = app.add_subcommand(
       "plan",
       "Plan with an inferred objective.\n"
@@ -110,64 +178,12 @@ void add_plan_verb(CLI::App& app) {
   verb->callback([args] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
-    if (args->world.empty() == args->scene.empty()) throw Error("", "--world", "give --world (with --reward or --true-reward) or --scene (with --goal goal.pt)");
-    if (!args->world.empty()) {
-      if (args->reward.empty() && !args->true_reward) throw Error("", "--reward", "give --reward r.json or --true-reward");
-      const worlds::GridScene scene = worlds::read_world(args->world);
-      Eigen::VectorXd values;
-      if (args->true_reward) {
-        if (!scene.task) throw Error(args->world, "task", "--true-reward needs a world with a task");
-        values = worlds::true_reward(scene);
-      } else {
-        const worlds::RewardFile file = worlds::read_reward(args->reward);
-        if (file.values.size() != scene.cells())
-          throw Error(args->reward, "n_states", "the reward has " + std::to_string(file.values.size()) + " states, the " +
-                                                    std::to_string(scene.size) + "x" + std::to_string(scene.size) + " world " +
-                                                    std::to_string(scene.cells()));
-        values = file.values;
-      }
-      planning::WorldPlanOptions options;
-      options.planner = planning::parse_planner(args->planner), options.time_s = args->time_s, options.seed = args->seed;
-      options.goal_tolerance = args->tolerance, options.refine = args->refine == "ipopt";
-      options.robot = planning::Footprint::parse(args->robot);
-      if (!args->start.empty()) options.start = parse_point(args->start, "--start");
-      if (!args->goal.empty()) options.goal = parse_point(args->goal, "--goal");
-      const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
-      const planning::CostField field = planning::world_cost_field(values, scene.size);
-      const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") + planning::to_string(plan.plan.planner) +
-                                "  cost " + format_cost(plan.cost()) + (plan.refined && plan.refined->refined() ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
-                                "  white: planner, orange: refined";
-      nlohmann::json extra = {{"world", args->world}, {"reward", args->true_reward ? "true" : args->reward}};
-      finish(plan, args->robot, args->tolerance, extra, args->out, args->png,
-             args->png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
-      return;
-    }
-    if (args->goal.empty()) throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
-    const nlohmann::json document = read_json_file(args->scene);
-    const worlds::TabletopScene table = worlds::scene_from_json(document, args->scene);
-    int index = args->movable;
-    if (args->movable_type >= 0) {
-      index = -1;
-      for (int k = 0; k < static_cast<int>(table.objects.size()) && index < 0; ++k)
-        if (table.objects[k].type == args->movable_type) index = k;
-      if (index < 0) throw Error(args->scene, "objects", "no object of type " + std::to_string(args->movable_type) + " (--movable-type)");
-    }
-    const goals::GoalClassifier classifier = goals::GoalClassifier::load(args->goal);
-    args->search.seed = args->seed, args->search.planner = planning::parse_planner(args->planner), args->search.time_s = args->time_s;
-    args->search.refine = args->refine == "ipopt";
-    const planning::GoalSearchResult found = planning::search_goal(
-        table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, args->search);
-    nlohmann::json extra = {{"scene", args->scene},
-                            {"goal_model", args->goal},
-                            {"movable", index},
-                            {"goal_score", found.score},
-                            {"candidates_scored", found.candidates_scored},
-                            {"units", "tabletop px / 8"},
-                            {"goal_scene", worlds::scene_to_json(found.goal_scene)}};
-    const cv::Mat picture = args->png.empty() ? cv::Mat() : planning::render_goal_search(table, found);
-    std::printf("goal p(success) %.3f after %d candidates\n", found.score, found.candidates_scored);
-    finish(found.plan, "disc:" + format_cost(worlds::kObjectRadius / planning::kTablePxPerUnit), 0.05, extra, args->out,
-           args->png, picture);
+    if (args->world.empty() == args->scene.empty())
+      throw Error("", "--world", "give --world (with --reward or --true-reward) or --scene (with --goal goal.pt)");
+    if (!args->world.empty())
+      plan_world(*args);
+    else
+      plan_scene(*args);
   });
 }
 

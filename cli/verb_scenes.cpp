@@ -15,18 +15,90 @@
 
 namespace intent::cli {
 
+namespace {
+
+struct ScenesArgs {
+  std::string family = "tabletop";
+  std::string concept_arg = "0";
+  std::string concept_family = "present";
+  std::string split = "test";
+  int positives = 5;
+  int negatives = 5;
+  std::uint64_t seed = 0;
+  std::string out_dir;
+};
+
+// A sheet of the first scenes: positives on top, negatives below, magnified 3x without smoothing.
+cv::Mat contact_sheet(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives) {
+  const int px = worlds::kTabletopPx, gap = 4;
+  const std::size_t columns = std::max<std::size_t>({positives.size(), negatives.size(), 1});
+  cv::Mat sheet((px + gap) * 2, static_cast<int>(columns) * (px + gap), CV_8UC3, cv::Scalar(255, 255, 255));
+  const std::vector<cv::Mat>* rows[2] = {&positives, &negatives};
+  for (int r = 0; r < 2; ++r)
+    for (std::size_t c = 0; c < rows[r]->size(); ++c)
+      (*rows[r])[c].copyTo(sheet(cv::Rect(static_cast<int>(c) * (px + gap), r * (px + gap), px, px)));
+  cv::resize(sheet, sheet, cv::Size(), 3, 3, cv::INTER_NEAREST);
+  return sheet;
+}
+
+// The concept of --concept: a spec, or the N-th random concept of --concept-family.
+worlds::Concept chosen_concept(const ScenesArgs& args, worlds::ConceptSplit split) {
+  if (!args.concept_arg.empty() && args.concept_arg.find_first_not_of("0123456789") == std::string::npos) {
+    Rng rng = Rng(args.seed).split(std::stoull(args.concept_arg));
+    return worlds::sample_concept(worlds::parse_family(args.concept_family, "--concept-family"), split, rng);
+  }
+  return worlds::parse_concept(args.concept_arg);
+}
+
+void write_scenes(const ScenesArgs& args) {
+  const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
+  const worlds::Concept concept = chosen_concept(args, split);
+  for (const char* sub : {"", "/positives", "/negatives"}) create_output_directory(args.out_dir + sub, "--out");
+
+  Rng rng = Rng(args.seed).split(0x5ce4e5);
+  nlohmann::json index = new_document("intent.concept", 1);
+  index["spec"] = concept.spec();
+  index["description"] = concept.describe();
+  index["split"] = args.split;
+  index["seed"] = args.seed;
+  index["scenes"] = nlohmann::json::array();
+  std::vector<cv::Mat> row[2];
+  for (int label = 1; label >= 0; --label) {
+    const int count = label ? args.positives : args.negatives;
+    for (int i = 0; i < count; ++i) {
+      const bool hard = !label && i % 2 == 0;
+      worlds::TabletopScene scene;
+      if (label) {
+        scene = worlds::sample_positive(concept, split, rng);
+      } else if (hard) {
+        scene = worlds::sample_hard_negative(concept, split, rng);
+      } else {
+        do scene = worlds::sample_random_scene(split, rng);
+        while (worlds::concept_holds(concept, scene));
+      }
+      char stem[32];
+      std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
+      const std::string rel = std::string(label ? "positives/" : "negatives/") + stem;
+      const std::string base = args.out_dir + "/" + rel;
+      nlohmann::json doc = worlds::scene_to_json(scene);
+      doc["label"] = label;
+      doc["kind"] = label ? "positive" : (hard ? "hard negative" : "random negative");
+      doc["concept"] = concept.spec();
+      write_json_file(base + ".json", doc);
+      const cv::Mat image = worlds::render_tabletop(scene);
+      worlds::write_png(base + ".png", image);
+      index["scenes"].push_back({{"image", rel + ".png"}, {"label", label}, {"kind", doc["kind"]}});
+      if (i < 10) row[label].push_back(image);
+    }
+  }
+  write_json_file(args.out_dir + "/concept.json", index);
+  worlds::write_png(args.out_dir + "/sheet.png", contact_sheet(row[1], row[0]));
+}
+
+}  // namespace
+
 void add_scenes_verb(CLI::App& app) {
-  struct Args {
-    std::string family = "tabletop";
-    std::string concept_arg = "0";
-    std::string concept_family = "present";
-    std::string split = "test";
-    int positives = 5;
-    int negatives = 5;
-    std::uint64_t seed = 0;
-    std::string out_dir;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<ScenesArgs>();
   CLI::App* verb = app.add_subcommand(
       "scenes",
       "Render tabletop scenes of a goal concept: positives/positive-NNN.png (the concept holds) and\n"
@@ -47,64 +119,7 @@ void add_scenes_verb(CLI::App& app) {
   verb->add_option("--negatives", args->negatives, "Negative scenes")->check(CLI::Range(0, 10000))->capture_default_str();
   verb->add_option("--seed", args->seed, "Seed of the scenes (and of an index concept)")->capture_default_str();
   verb->add_option("--out", args->out_dir, "Output directory (created if missing)")->required();
-  verb->callback([args] {
-    const worlds::ConceptSplit split = worlds::parse_concept_split(args->split);
-    worlds::Concept concept;
-    if (!args->concept_arg.empty() && args->concept_arg.find_first_not_of("0123456789") == std::string::npos) {
-      Rng rng = Rng(args->seed).split(std::stoull(args->concept_arg));
-      concept = worlds::sample_concept(worlds::parse_family(args->concept_family, "--concept-family"), split, rng);
-    } else {
-      concept = worlds::parse_concept(args->concept_arg);
-    }
-    for (const char* sub : {"", "/positives", "/negatives"}) create_output_directory(args->out_dir + sub, "--out");
-
-    Rng rng = Rng(args->seed).split(0x5ce4e5);
-    nlohmann::json index = new_document("intent.concept", 1);
-    index["spec"] = concept.spec();
-    index["description"] = concept.describe();
-    index["split"] = args->split;
-    index["seed"] = args->seed;
-    index["scenes"] = nlohmann::json::array();
-    std::vector<cv::Mat> row[2];
-    for (int label = 1; label >= 0; --label) {
-      const int count = label ? args->positives : args->negatives;
-      for (int i = 0; i < count; ++i) {
-        const bool hard = !label && i % 2 == 0;
-        worlds::TabletopScene scene;
-        if (label) {
-          scene = worlds::sample_positive(concept, split, rng);
-        } else if (hard) {
-          scene = worlds::sample_hard_negative(concept, split, rng);
-        } else {
-          do scene = worlds::sample_random_scene(split, rng);
-          while (worlds::concept_holds(concept, scene));
-        }
-        char stem[32];
-        std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
-        const std::string rel = std::string(label ? "positives/" : "negatives/") + stem;
-        const std::string base = args->out_dir + "/" + rel;
-        nlohmann::json doc = worlds::scene_to_json(scene);
-        doc["label"] = label;
-        doc["kind"] = label ? "positive" : (hard ? "hard negative" : "random negative");
-        doc["concept"] = concept.spec();
-        write_json_file(base + ".json", doc);
-        const cv::Mat image = worlds::render_tabletop(scene);
-        worlds::write_png(base + ".png", image);
-        index["scenes"].push_back({{"image", rel + ".png"}, {"label", label}, {"kind", doc["kind"]}});
-        if (i < 10) row[label].push_back(image);
-      }
-    }
-    write_json_file(args->out_dir + "/concept.json", index);
-    // A sheet: positives on top, negatives below, magnified 3x without smoothing.
-    const int px = worlds::kTabletopPx, gap = 4;
-    const std::size_t columns = std::max<std::size_t>({row[0].size(), row[1].size(), 1});
-    cv::Mat sheet((px + gap) * 2, static_cast<int>(columns) * (px + gap), CV_8UC3, cv::Scalar(255, 255, 255));
-    for (int r = 0; r < 2; ++r)
-      for (std::size_t c = 0; c < row[1 - r].size(); ++c)
-        row[1 - r][c].copyTo(sheet(cv::Rect(static_cast<int>(c) * (px + gap), r * (px + gap), px, px)));
-    cv::resize(sheet, sheet, cv::Size(), 3, 3, cv::INTER_NEAREST);
-    worlds::write_png(args->out_dir + "/sheet.png", sheet);
-  });
+  verb->callback([args] { write_scenes(*args); });
 }
 
 }  // namespace intent::cli

@@ -206,6 +206,10 @@ Eigen::MatrixXd SoftBellmanSolver::policy(int b, int t) const {
   return pi;
 }
 
+// One function of ~100 lines on purpose: its two passes (the backward tangent
+// dQ, dV, dπ, then the forward pass of (D, dD) together) share the lazily
+// allocated tangent buffers and the tiling set up at its top, and read in the
+// order of the derivation (DESIGN §2); split, each piece would need all of it.
 void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
   if (!solved_) throw std::logic_error("SoftBellmanSolver::hvp called before solve");
   check_shape(tangents, B_, R_, "tangent");

@@ -184,6 +184,30 @@ ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, 
   }
 }
 
+// The plane (R² for a disc, SE(2) for a box) over [0, N]², with FCL state
+// and swept-motion checks of `world`, which must outlive it.
+ob::SpaceInformationPtr space_information(const CollisionWorld& world, bool se2) {
+  ob::StateSpacePtr space;
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0.0);
+  bounds.setHigh(world.size());
+  if (se2) {
+    auto plane = std::make_shared<ob::SE2StateSpace>();
+    plane->setBounds(bounds);
+    space = plane;
+  } else {
+    auto plane = std::make_shared<ob::RealVectorStateSpace>(2);
+    plane->setBounds(bounds);
+    space = plane;
+  }
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&world, se2](const ob::State* s) { return world.valid(pose(s, se2)); });
+  si->setMotionValidator(std::make_shared<FclMotionValidator>(si, world, se2));
+  si->setStateValidityCheckingResolution(0.02 / si->getMaximumExtent());
+  si->setup();
+  return si;
+}
+
 }  // namespace
 
 std::string to_string(Planner planner) {
@@ -237,23 +261,8 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   result.time_budget_s = request.time_s;
   if (!is_ompl(request.planner)) make_planner(request.planner, nullptr, request.time_s);  // throws
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
-  ob::StateSpacePtr space;
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0.0), bounds.setHigh(n);
-  if (se2) {
-    auto plane = std::make_shared<ob::SE2StateSpace>();
-    plane->setBounds(bounds);
-    space = plane;
-  } else {
-    auto plane = std::make_shared<ob::RealVectorStateSpace>(2);
-    plane->setBounds(bounds);
-    space = plane;
-  }
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&world, se2](const ob::State* s) { return world.valid(pose(s, se2)); });
-  si->setMotionValidator(std::make_shared<FclMotionValidator>(si, world, se2));
-  si->setStateValidityCheckingResolution(0.02 / si->getMaximumExtent());
-  si->setup();
+  const ob::SpaceInformationPtr si = space_information(world, se2);
+  const ob::StateSpacePtr space = si->getStateSpace();
 
   // The start's heading: 0, or for a box the first of 8 headings that fits.
   ob::ScopedState<> start(space);

@@ -44,6 +44,47 @@ nlohmann::json world_to_json(const GridScene& scene) {
   return j;
 }
 
+namespace {
+
+// One entry of "solids": a box (center, size, angle) or a disc (center, radius).
+Solid solid_from_json(const JsonField& s) {
+  Solid solid;
+  const std::string shape = s.at("shape").string();
+  const std::vector<double> center = s.at("center").numbers(2);
+  solid.x = center[0];
+  solid.y = center[1];
+  if (shape == "box") {
+    solid.shape = Solid::Shape::Box;
+    const JsonField size = s.at("size");
+    const std::vector<double> wh = size.numbers(2);
+    if (!(wh[0] > 0 && wh[1] > 0)) size.fail("two positive numbers [width, height]");
+    solid.width = wh[0];
+    solid.height = wh[1];
+    solid.angle = s.has("angle") ? s.at("angle").number() : 0.0;
+  } else if (shape == "disc") {
+    solid.shape = Solid::Shape::Disc;
+    solid.radius = s.at("radius").number_in(1e-9, 1e9, "a positive number");
+  } else {
+    s.at("shape").fail("\"box\" or \"disc\"");
+  }
+  return solid;
+}
+
+// "task": goal and obstacle object types, the preferred terrain, the rewards.
+GridTask task_from_json(const JsonField& t, int n_object_types, int n_terrain) {
+  GridTask task;
+  task.goal_type = static_cast<int>(t.at("goal").integer(0, n_object_types - 1));
+  const auto obstacles = t.at("obstacles").integers(0, n_object_types - 1, 2);
+  task.obstacle_types = {static_cast<int>(obstacles[0]), static_cast<int>(obstacles[1])};
+  task.preferred_terrain = static_cast<int>(t.at("preferred_terrain").integer(0, n_terrain - 1));
+  task.terrain_reward = t.at("terrain_reward").numbers(n_terrain);
+  task.goal_reward = t.has("goal_reward") ? t.at("goal_reward").number_in(-1e6, 1e6) : GridTask{}.goal_reward;
+  task.obstacle_reward = t.has("obstacle_reward") ? t.at("obstacle_reward").number_in(-1e6, 1e6) : GridTask{}.obstacle_reward;
+  return task;
+}
+
+}  // namespace
+
 GridScene world_from_json(const nlohmann::json& document, const std::string& file) {
   const JsonField root(document, file, "");
   root.expect_format("intent.world", 1);
@@ -88,45 +129,10 @@ GridScene world_from_json(const nlohmann::json& document, const std::string& fil
     scene.object[r * n + c] = type;
   }
 
-  if (root.has("solids")) {
-    const JsonField solids = root.at("solids");
-    for (std::size_t i = 0; i < solids.array_size(); ++i) {
-      const JsonField s = solids.at(i);
-      Solid solid;
-      const std::string shape = s.at("shape").string();
-      const std::vector<double> center = s.at("center").numbers(2);
-      solid.x = center[0];
-      solid.y = center[1];
-      if (shape == "box") {
-        solid.shape = Solid::Shape::Box;
-        const JsonField size = s.at("size");
-        const std::vector<double> wh = size.numbers(2);
-        if (!(wh[0] > 0 && wh[1] > 0)) size.fail("two positive numbers [width, height]");
-        solid.width = wh[0];
-        solid.height = wh[1];
-        solid.angle = s.has("angle") ? s.at("angle").number() : 0.0;
-      } else if (shape == "disc") {
-        solid.shape = Solid::Shape::Disc;
-        solid.radius = s.at("radius").number_in(1e-9, 1e9, "a positive number");
-      } else {
-        s.at("shape").fail("\"box\" or \"disc\"");
-      }
-      scene.solids.push_back(solid);
-    }
-  }
+  if (root.has("solids"))
+    for (std::size_t i = 0; i < root.at("solids").array_size(); ++i) scene.solids.push_back(solid_from_json(root.at("solids").at(i)));
 
-  if (root.has("task")) {
-    const JsonField t = root.at("task");
-    GridTask task;
-    task.goal_type = static_cast<int>(t.at("goal").integer(0, scene.n_object_types - 1));
-    const auto obstacles = t.at("obstacles").integers(0, scene.n_object_types - 1, 2);
-    task.obstacle_types = {static_cast<int>(obstacles[0]), static_cast<int>(obstacles[1])};
-    task.preferred_terrain = static_cast<int>(t.at("preferred_terrain").integer(0, static_cast<std::int64_t>(n_terrain) - 1));
-    task.terrain_reward = t.at("terrain_reward").numbers(static_cast<long>(n_terrain));
-    task.goal_reward = t.has("goal_reward") ? t.at("goal_reward").number_in(-1e6, 1e6) : GridTask{}.goal_reward;
-    task.obstacle_reward = t.has("obstacle_reward") ? t.at("obstacle_reward").number_in(-1e6, 1e6) : GridTask{}.obstacle_reward;
-    scene.task = task;
-  }
+  if (root.has("task")) scene.task = task_from_json(root.at("task"), scene.n_object_types, static_cast<int>(n_terrain));
   validate_scene(scene, file);
   return scene;
 }
