@@ -16,7 +16,8 @@ struct Fixture {
     demos.visitation = Eigen::VectorXd::Zero(mdp.n_states);
     intent::irl::SolverOptions options;
     options.threads = threads;
-    objective = std::make_unique<intent::irl::MaxEntObjective>(mdp, std::vector<intent::irl::DemoStatistics>{demos}, options);
+    objective =
+        std::make_unique<intent::irl::MaxEntObjective>(mdp, std::vector<intent::irl::DemoStatistics>{demos}, options);
     tangent = Eigen::VectorXd::Ones(mdp.n_states);
   }
   intent::worlds::TabularMdp mdp;
@@ -27,8 +28,9 @@ struct Fixture {
 void BM_Gradient(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(f.objective->evaluate(f.mdp.reward, &f.gradient));
-  state.counters["SA-updates/s"] = benchmark::Counter(
-      static_cast<double>(f.mdp.n_states) * f.mdp.n_actions * f.mdp.horizon, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["SA-updates/s"] =
+      benchmark::Counter(static_cast<double>(f.mdp.n_states) * f.mdp.n_actions * f.mdp.horizon,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Hvp(benchmark::State& state) {

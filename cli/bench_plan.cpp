@@ -3,14 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <algorithm>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "cli/verbs.hpp"
@@ -30,6 +30,7 @@ struct PlanBenchArgs {
   int size = 8;
   int walls = 3;
   double time_s = 1.0;
+  int planner_iterations = 0;
   std::uint64_t seed = 0;
   std::vector<std::string> planners;
   std::string robot = "disc:0.25";
@@ -47,7 +48,8 @@ std::string real(double v) {
 
 // OMPL's benchmark log (ompl::tools::Benchmark::saveResultsToStream's layout),
 // which ompl_benchmark_statistics.py turns into a Planner Arena database.
-std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string, std::vector<Run>>& runs, double seconds) {
+std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string, std::vector<Run>>& runs,
+                          double seconds) {
   char host[256] = "UNKNOWN";
   gethostname(host, sizeof host - 1);
   char date[64];
@@ -63,7 +65,8 @@ std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string,
       << "robot STRING = " << args.robot << "\n"
       << "Running on " << host << "\n"
       << "Starting at " << date << "\n"
-      << "<<<|\nintent bench plan: random grid worlds with walls, true reward, cost = integral of softplus(r_max - r) + eps\n|>>>\n"
+      << "<<<|\nintent bench plan: random grid worlds with walls, true reward, cost = integral of softplus(r_max - r) "
+         "+ eps\n|>>>\n"
       << "<<<|\n|>>>\n"
       << args.seed << " is the random seed\n"
       << args.time_s << " seconds per run\n"
@@ -94,16 +97,41 @@ std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string,
   return out.str();
 }
 
+// One planner's figures over the worlds.
+struct PlannerRow {
+  std::vector<double> first, ratio, refined_ratio, refine_s;
+  int solved = 0, collisions = 0, refined = 0;
+};
+
+void print_plan_table(const PlanBenchArgs& args, const std::vector<std::string>& planners,
+                      const std::map<std::string, PlannerRow>& rows, int reachable) {
+  std::printf(
+      "\nintent bench plan: %d random %dx%d worlds with %d walls, true reward, robot %s, %.2f s per run;\n"
+      "cost = integral of c(x) along the path, / the 8x fine-grid Dijkstra optimum (%d of %d worlds reachable)\n\n",
+      args.worlds, args.size, args.size, args.walls, args.robot.c_str(), args.time_s, reachable, args.worlds);
+  std::printf("%-16s %7s %12s %22s %22s %10s %9s %10s\n", "planner", "solved", "first sol. s", "cost/optimum med [IQR]",
+              "+Ipopt med [IQR]", "refined", "Ipopt s", "collisions");
+  for (const std::string& name : planners) {
+    const PlannerRow& row = rows.at(name);
+    auto range = [](const std::vector<double>& v) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", quantile(v, 0.5), quantile(v, 0.25), quantile(v, 0.75));
+      return std::string(text);
+    };
+    std::printf("%-16s %3d/%-3d %12.3f %22s %22s %6d/%-3d %9.3f %10d\n", name.c_str(), row.solved, args.worlds,
+                quantile(row.first, 0.5), range(row.ratio).c_str(), range(row.refined_ratio).c_str(), row.refined,
+                row.solved, quantile(row.refine_s, 0.5), row.collisions);
+  }
+  std::printf("\nOMPL benchmark log (with objective cost): %s  (ompl_benchmark_statistics.py %s -d plan.db)\n",
+              args.log.c_str(), args.log.c_str());
+}
+
 void run_plan_bench(const PlanBenchArgs& args) {
   const planning::Footprint robot = planning::Footprint::parse(args.robot);
   std::vector<std::string> planners = args.planners;
   if (planners.empty())
     for (planning::Planner p : planning::ompl_planners()) planners.push_back(planning::to_string(p));
-  struct Row {
-    std::vector<double> first, ratio, refined_ratio, refine_s;
-    int solved = 0, collisions = 0, refined = 0;
-  };
-  std::map<std::string, Row> rows;
+  std::map<std::string, PlannerRow> rows;
   std::map<std::string, std::vector<Run>> runs;
   const auto t0 = std::chrono::steady_clock::now();
   Progress progress("plan bench", static_cast<long>(args.worlds) * static_cast<long>(planners.size()), "runs");
@@ -121,15 +149,23 @@ void run_plan_bench(const PlanBenchArgs& args) {
     reachable += optimum.found;
     for (const std::string& name : planners) {
       planning::WorldPlanOptions options;
-      options.planner = planning::parse_planner(name), options.time_s = args.time_s, options.seed = args.seed, options.robot = robot;
-      options.start = start, options.goal = goal, options.goal_tolerance = 0.05;
+      options.planner = planning::parse_planner(name);
+      options.time_s = args.time_s;
+      options.planner_iterations = args.planner_iterations;
+      options.seed = args.seed;
+      options.robot = robot;
+      options.start = start;
+      options.goal = goal;
+      options.goal_tolerance = 0.05;
       const planning::WorldPlan plan = planning::plan_in_world(scene, reward, options);
-      Row& row = rows[name];
-      Run run{{"world INTEGER", std::to_string(w)}, {"time REAL", real(plan.plan.seconds)},
+      PlannerRow& row = rows[name];
+      Run run{{"world INTEGER", std::to_string(w)},
+              {"time REAL", real(plan.plan.seconds)},
               {"solved BOOLEAN", plan.plan.solved() ? "1" : "0"}};
       if (plan.plan.solved()) {
         ++row.solved;
-        const bool clean = planning::path_valid(world, plan.plan.path, 0.05) && planning::path_valid(world, plan.path(), 0.05);
+        const bool clean =
+            planning::path_valid(world, plan.plan.path, 0.05) && planning::path_valid(world, plan.path(), 0.05);
         row.collisions += !clean;
         row.first.push_back(plan.plan.first_solution_s);
         run["first solution time REAL"] = real(plan.plan.first_solution_s);
@@ -137,7 +173,10 @@ void run_plan_bench(const PlanBenchArgs& args) {
         run["refined cost REAL"] = real(plan.cost());
         run["refine time REAL"] = real(plan.refined ? plan.refined->seconds : 0.0);
         run["collisions INTEGER"] = clean ? "0" : "1";
-        if (plan.refined) row.refine_s.push_back(plan.refined->seconds), row.refined += plan.refined->refined();
+        if (plan.refined) {
+          row.refine_s.push_back(plan.refined->seconds);
+          row.refined += plan.refined->refined();
+        }
         if (optimum.found) {
           row.ratio.push_back(plan.plan.cost / optimum.cost);
           row.refined_ratio.push_back(plan.cost() / optimum.cost);
@@ -152,25 +191,7 @@ void run_plan_bench(const PlanBenchArgs& args) {
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(args.log, benchmark_log(args, runs, seconds));
-
-  std::printf("\nintent bench plan: %d random %dx%d worlds with %d walls, true reward, robot %s, %.2f s per run;\n"
-              "cost = integral of c(x) along the path, / the 8x fine-grid Dijkstra optimum (%d of %d worlds reachable)\n\n",
-              args.worlds, args.size, args.size, args.walls, args.robot.c_str(), args.time_s, reachable, args.worlds);
-  std::printf("%-16s %7s %12s %22s %22s %10s %9s %10s\n", "planner", "solved", "first sol. s", "cost/optimum med [IQR]",
-              "+Ipopt med [IQR]", "refined", "Ipopt s", "collisions");
-  for (const std::string& name : planners) {
-    const Row& row = rows[name];
-    auto range = [](const std::vector<double>& v) {
-      char text[64];
-      std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", quantile(v, 0.5), quantile(v, 0.25), quantile(v, 0.75));
-      return std::string(text);
-    };
-    std::printf("%-16s %3d/%-3d %12.3f %22s %22s %6d/%-3d %9.3f %10d\n", name.c_str(), row.solved, args.worlds,
-                quantile(row.first, 0.5), range(row.ratio).c_str(), range(row.refined_ratio).c_str(), row.refined, row.solved,
-                quantile(row.refine_s, 0.5), row.collisions);
-  }
-  std::printf("\nOMPL benchmark log (with objective cost): %s  (ompl_benchmark_statistics.py %s -d plan.db)\n", args.log.c_str(),
-              args.log.c_str());
+  print_plan_table(args, planners, rows, reachable);
 }
 
 }  // namespace
@@ -180,10 +201,17 @@ void add_plan_bench(CLI::App& bench) {
   CLI::App* plan = bench.add_subcommand(
       "plan", "Planners on random nav2d worlds: time to first solution, cost / fine-grid optimum, Ipopt, collisions");
   plan->add_option("--worlds", args->worlds, "Random worlds")->check(CLI::Range(1, 10000))->capture_default_str();
-  plan->add_option("--time", args->time_s, "Planning time per run, seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  plan->add_option("--time", args->time_s, "Planning time per run, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  plan->add_option("--planner-iterations", args->planner_iterations,
+                   "Also stop each run after this many planner iterations, --time a ceiling (0: --time alone)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   plan->add_option("--size", args->size, "Grid size N")->check(CLI::Range(4, 64))->capture_default_str();
   plan->add_option("--walls", args->walls, "Walls per world")->check(CLI::Range(0, 64))->capture_default_str();
-  plan->add_option("--planners", args->planners, "Planners, comma-separated (default: all OMPL planners)")->delimiter(',');
+  plan->add_option("--planners", args->planners, "Planners, comma-separated (default: all OMPL planners)")
+      ->delimiter(',');
   plan->add_option("--robot", args->robot, "Robot footprint: disc:R or box:WxH")->capture_default_str();
   plan->add_option("--seed", args->seed, "Seed of the worlds and of OMPL")->capture_default_str();
   plan->add_option("--log", args->log, "OMPL benchmark log to write")->capture_default_str();

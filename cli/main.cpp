@@ -23,7 +23,8 @@ bool distributed_verb(int argc, char** argv) {
   std::vector<std::string> words;
   for (int i = 1; i < argc && words.size() < 2; ++i)
     if (argv[i][0] != '-') words.push_back(argv[i]);
-  return (!words.empty() && words[0] == "meta-train") || (words.size() == 2 && words[0] == "goal" && words[1] == "meta-train");
+  return (!words.empty() && words[0] == "meta-train") ||
+         (words.size() == 2 && words[0] == "goal" && words[1] == "meta-train");
 }
 
 // An error on one rank of several stops them all (the others would wait for
@@ -43,8 +44,9 @@ int main(int argc, char** argv) {
   // goal-classifier fit). Keep them on the heap and keep the heap.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  CLI::App app{"intent: infer what a person wants from very little evidence, and plan with it.\n"
-               "Run `intent <verb> --help` for the options of each verb."};
+  CLI::App app{
+      "intent: infer what a person wants from very little evidence, and plan with it.\n"
+      "Run `intent <verb> --help` for the options of each verb."};
   app.set_version_flag("--version", std::string("intent ") + intent::kVersion);
   app.require_subcommand(1);
   app.fallthrough();
@@ -88,7 +90,8 @@ int main(int argc, char** argv) {
     // Loaders name the file of any archive they cannot read; this is the net
     // under them, so that a damaged model is still bad input, not a crash.
     const std::string what = e.what_without_backtrace();
-    std::fprintf(stderr, "intent: error: a model or checkpoint could not be used: %s\n", what.substr(0, what.find('\n')).c_str());
+    std::fprintf(stderr, "intent: error: a model or checkpoint could not be used: %s\n",
+                 what.substr(0, what.find('\n')).c_str());
     return fail(2);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "intent: error: out of memory\n");

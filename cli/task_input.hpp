@@ -24,7 +24,7 @@ struct TaskInput {
   const std::string& source() const { return world_path.empty() ? mdp_path : world_path; }
 
   worlds::TabularMdp mdp;
-  std::optional<worlds::GridScene> scene;  // when given a world
+  std::optional<worlds::GridScene> scene;  ///< when given a world
 };
 
 /// Throws intent::Error for `option` unless its parent directory exists, so a

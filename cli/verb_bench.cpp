@@ -50,7 +50,8 @@ double peak_rss_mb() {
 double median_ms(const std::function<void()>& f, int repeat) {
   std::vector<double> times;
   double total = 0.0;
-  while (repeat > 0 ? static_cast<int>(times.size()) < repeat : (times.size() < 3 || (total < 500.0 && times.size() < 50))) {
+  while (repeat > 0 ? static_cast<int>(times.size()) < repeat
+                    : (times.size() < 3 || (total < 500.0 && times.size() < 50))) {
     const auto t0 = std::chrono::steady_clock::now();
     f();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -125,11 +126,15 @@ SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
 
 void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, int threads) {
   std::printf("Soft value iteration + visitation (one MaxEnt gradient) and its exact HVP\n");
-  std::printf("reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
-              "%d thread%s\n\n", horizon, threads, threads == 1 ? "" : "s");
+  std::printf(
+      "reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
+      "%d thread%s\n\n",
+      horizon, threads, threads == 1 ? "" : "s");
   std::printf("| %5s | %8s | %10s | %10s | %8s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms", "HVP ms",
               "HVP/grad", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
-  std::printf("|------:|---------:|-----------:|-----------:|---------:|-------------:|-----------:|---------------:|---------:|\n");
+  std::printf(
+      "|------:|---------:|-----------:|-----------:|---------:|-------------:|-----------:|---------------:|---------:"
+      "|\n");
   for (int n : sizes) {
     const SolverRow r = measure_in_child(n, horizon, repeat, threads);
     char dense[32] = "-", ratio[32] = "-";
@@ -141,8 +146,9 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
                 r.hvp_ms, r.hvp_ms / r.grad_ms, dense, ratio, r.updates_per_s, r.peak_mb);
     std::fflush(stdout);
   }
-  std::printf("\ndense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
-              "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
+  std::printf(
+      "\ndense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
+      "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }
 
 // The IRL part of one second-order meta-iteration for a batch of B tasks:
@@ -169,17 +175,20 @@ double irl_part_ms(int grid, int horizon, int batch, int repeat) {
 }
 
 void run_meta_bench(int iterations) {
-  std::printf("IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), 1 thread\n\n");
+  std::printf(
+      "IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), 1 thread\n\n");
   std::printf("| grid | horizon | states | IRL part ms |\n|---:|---:|---:|---:|\n");
   for (auto [n, t] : {std::pair{8, 16}, std::pair{32, 64}})
     std::printf("| %d | %d | %d | %.3f |\n", n, t, n * n, irl_part_ms(n, t, 8, 0));
   char dir[] = "/tmp/intent-bench-XXXXXX";
   if (!::mkdtemp(dir)) throw Error("", "bench", "cannot create a temporary directory");
   const std::string out = std::string(dir) + "/bench.pt";
-  std::printf("\nWhole meta-iterations, default configurations (MandRIL: sprite CNN, batch 8, 1 inner step; FLO: tabletop,\n"
-              "batch 8, 5 positives), tasks of the batch on 1 or 2 worker threads (results bit-identical)\n\n"
-              "| trainer | order | threads | ms / meta-iteration | meta-iterations / s | 2 threads / 1 | IRL part ms | IRL share |\n"
-              "|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "\nWhole meta-iterations, default configurations (MandRIL: sprite CNN, batch 8, 1 inner step; FLO: tabletop,\n"
+      "batch 8, 5 positives), tasks of the batch on 1 or 2 worker threads (results bit-identical)\n\n"
+      "| trainer | order | threads | ms / meta-iteration | meta-iterations / s | 2 threads / 1 | IRL part ms | IRL "
+      "share |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|\n");
   Progress::set_quiet(true);
   for (int order : {2, 1}) {
     double rate_one = 0.0;
@@ -211,8 +220,10 @@ void run_meta_bench(int iterations) {
   }
   Progress::set_quiet(false);
   std::filesystem::remove_all(dir);
-  std::printf("\nThe rest of a meta-iteration is the network (forward, first and second backward), task sampling and rendering.\n"
-              "IRL share: of the worker threads' time. Target: 2 threads >= 1.7x one thread.\n");
+  std::printf(
+      "\nThe rest of a meta-iteration is the network (forward, first and second backward), task sampling and "
+      "rendering.\n"
+      "IRL share: of the worker threads' time. Target: 2 threads >= 1.7x one thread.\n");
 }
 
 struct AdaptArgs {
@@ -249,10 +260,12 @@ void run_adapt_bench(const AdaptArgs& args) {
   goals::set_compute_threads(1);
   std::printf("| what | figure | target |\n|---|---:|---:|\n");
   std::printf("| reward from K=4 demos with the prior (20 inner steps, 1 thread) | %.1f ms | <= 100 ms |\n", reward_ms);
-  std::printf("| goal classifier from 5 positives (%d step%s, 1 thread) | %.1f ms | <= 50 ms |\n", steps, steps == 1 ? "" : "s", goal_ms);
+  std::printf("| goal classifier from 5 positives (%d step%s, 1 thread) | %.1f ms | <= 50 ms |\n", steps,
+              steps == 1 ? "" : "s", goal_ms);
   std::printf("| goal classifier from 5 positives (1 step, 1 thread) | %.1f ms | |\n", goal_one_ms);
   std::printf("| classifier scoring, batched, 1 thread | %.0f images/s | |\n", per_s[0]);
-  std::printf("| classifier scoring, batched, 2 threads | %.0f images/s (%.2fx) | >= 2000 images/s |\n", per_s[1], per_s[1] / per_s[0]);
+  std::printf("| classifier scoring, batched, 2 threads | %.0f images/s (%.2fx) | >= 2000 images/s |\n", per_s[1],
+              per_s[1] / per_s[0]);
 }
 
 }  // namespace
@@ -280,15 +293,21 @@ void add_bench_verb(CLI::App& app) {
     run_solver_bench(args->sizes, args->horizon, args->repeat, args->threads);
   });
   auto meta_iterations = std::make_shared<int>(50);
-  CLI::App* meta = bench->add_subcommand("meta", "MandRIL: the IRL part of a meta-iteration, and whole meta-iterations");
-  meta->add_option("--iterations", *meta_iterations, "Meta-iterations timed per order")->check(CLI::Range(1, 100000))->capture_default_str();
+  CLI::App* meta =
+      bench->add_subcommand("meta", "MandRIL: the IRL part of a meta-iteration, and whole meta-iterations");
+  meta->add_option("--iterations", *meta_iterations, "Meta-iterations timed per order")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   meta->callback([meta_iterations] { run_meta_bench(*meta_iterations); });
   auto adapt_args = std::make_shared<AdaptArgs>();
   CLI::App* adapt = bench->add_subcommand(
-      "adapt", "Inference from little evidence: a reward from 4 demos, a goal classifier from 5 positives, scoring rate");
+      "adapt",
+      "Inference from little evidence: a reward from 4 demos, a goal classifier from 5 positives, scoring rate");
   adapt->add_option("--prior", adapt_args->reward_prior, "MandRIL prior")->capture_default_str();
   adapt->add_option("--goal-prior", adapt_args->goal_prior, "FLO prior")->capture_default_str();
-  adapt->add_option("--images", adapt_args->images, "Images scored per timing")->check(CLI::Range(2, 1000000))->capture_default_str();
+  adapt->add_option("--images", adapt_args->images, "Images scored per timing")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
   adapt->callback([adapt_args] { run_adapt_bench(*adapt_args); });
   add_plan_bench(*bench);
 }

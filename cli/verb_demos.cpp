@@ -43,8 +43,8 @@ void add_demos_verb(CLI::App& app) {
     const std::vector<int> starts = task.scene ? worlds::start_cells(*task.scene) : std::vector<int>{};
     Rng rng(args->seed);
     worlds::Demonstrations demos = irl::sample_demonstrations(
-        task.mdp, task.mdp.reward, args->policy == "soft" ? irl::ExpertKind::Soft : irl::ExpertKind::Optimal, args->count,
-        starts, rng);
+        task.mdp, task.mdp.reward, args->policy == "soft" ? irl::ExpertKind::Soft : irl::ExpertKind::Optimal,
+        args->count, starts, rng);
     demos.world = task.source();
     worlds::write_demos(args->out, demos);
     if (args->png.empty()) return;
@@ -53,8 +53,8 @@ void add_demos_verb(CLI::App& app) {
       worlds::draw_trajectories(img, demos, task.scene->size);
       worlds::write_png(args->png, img);
     } else if (task.mdp.grid_rows > 0) {
-      worlds::write_png(args->png, worlds::render_reward(task.mdp.reward, task.mdp.grid_rows, task.mdp.grid_cols, nullptr,
-                                                         "true reward and demonstrations", &demos));
+      worlds::write_png(args->png, worlds::render_reward(task.mdp.reward, task.mdp.grid_rows, task.mdp.grid_cols,
+                                                         nullptr, "true reward and demonstrations", &demos));
     } else {
       std::fprintf(stderr, "intent: notice: %s has no grid layout, so no picture is drawn (--png skipped)\n",
                    task.source().c_str());

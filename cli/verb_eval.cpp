@@ -7,9 +7,9 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/statistics.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/statistics.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"
@@ -17,10 +17,12 @@
 namespace intent::cli {
 namespace {
 
-void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report, const std::string& dir) {
+void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
+                   const std::string& dir) {
   std::ostringstream csv;
   csv << "method,shots,task,evd,success\n";
-  for (const auto& r : report.rows) csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "\n";
+  for (const auto& r : report.rows)
+    csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 
   std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> groups;
@@ -50,10 +52,12 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   }
   md << "\nChosen on validation tasks (training split, K = 4): `" << report.tuning.dump() << "`\n";
   write_file_atomic(dir + "/summary.md", md.str());
-  worlds::write_png(dir + "/evd.png", worlds::line_chart(evd_series, "EVD in B vs demonstrations (" + config.setting + ")",
-                                                         "demonstrations K", "EVD (lower is better)", true));
-  worlds::write_png(dir + "/success.png", worlds::line_chart(success_series, "success in B vs demonstrations (" + config.setting + ")",
-                                                             "demonstrations K", "success rate", true));
+  worlds::write_png(dir + "/evd.png",
+                    worlds::line_chart(evd_series, "EVD in B vs demonstrations (" + config.setting + ")",
+                                       "demonstrations K", "EVD (lower is better)", true));
+  worlds::write_png(dir + "/success.png",
+                    worlds::line_chart(success_series, "success in B vs demonstrations (" + config.setting + ")",
+                                       "demonstrations K", "success rate", true));
 }
 
 }  // namespace
@@ -78,9 +82,12 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   irl->add_option("--shots", c.shots, "Demonstration counts K")->delimiter(',')->capture_default_str();
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
-  irl->add_option("--methods", c.methods, "mandril, scratch, pretrain-all, linear")->delimiter(',')->capture_default_str();
+  irl->add_option("--methods", c.methods, "mandril, scratch, pretrain-all, linear")
+      ->delimiter(',')
+      ->capture_default_str();
   irl->add_option("--steps", c.prior_steps, "MandRIL adaptation steps (default: as in meta-training)");
-  irl->add_option("--tuning-tasks", c.tuning_tasks, "Validation tasks for the baselines' lr and steps")->capture_default_str();
+  irl->add_option("--tuning-tasks", c.tuning_tasks, "Validation tasks for the baselines' lr and steps")
+      ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");

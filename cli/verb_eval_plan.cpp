@@ -50,12 +50,14 @@ void run_plan_eval(PlanEvalArgs& args) {
   args.plan.robot = planning::Footprint::parse(args.robot);
   args.plan.refine = args.refine == "ipopt";
   args.plan.planner = planning::parse_planner(args.planner);
-  std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks, args.shots);
+  std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks,
+               args.shots);
   const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots);
   std::ostringstream csv;
   csv << "task,reward,solved,failure,success,cost,message\n";
   const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
-                                                  planning::PlanFailure::ObstacleCell, planning::PlanFailure::Collision};
+                                                  planning::PlanFailure::ObstacleCell,
+                                                  planning::PlanFailure::Collision};
   std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // reward -> failure -> count
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
   for (std::size_t j = 0; j < tasks.size(); ++j) {
@@ -66,27 +68,31 @@ void run_plan_eval(PlanEvalArgs& args) {
       const planning::PlanEpisode episode = planning::plan_episode(scene, reward, args.plan);
       const planning::WorldPlan& plan = episode.plan;
       ++outcomes[which][episode.failure];
-      csv << j << "," << which << "," << plan.plan.solved() << "," << planning::describe(episode.failure) << "," << episode.success()
-          << "," << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
+      csv << j << "," << which << "," << plan.plan.solved() << "," << planning::describe(episode.failure) << ","
+          << episode.success() << "," << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
       if (static_cast<int>(j) < kPictures) {
         const planning::CostField field = planning::world_cost_field(reward, scene.size);
-        const std::string title = "task " + std::to_string(j) + ", " + which + " reward: " + planning::describe(episode.failure) +
+        const std::string title = "task " + std::to_string(j) + ", " + which +
+                                  " reward: " + planning::describe(episode.failure) +
                                   (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
         worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
                           planning::render_plan(field, scene, plan, args.plan.robot, title));
       }
     }
-    progress.update(static_cast<std::int64_t>(j + 1), "success " + std::to_string(outcomes["inferred"][planning::PlanFailure::None]));
+    progress.update(static_cast<std::int64_t>(j + 1),
+                    "success " + std::to_string(outcomes["inferred"][planning::PlanFailure::None]));
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
   const int evaluated = static_cast<int>(tasks.size());
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
-     << "Held-out " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `" << args.config.prior
-     << "` adapted, applied to the rearranged B with " << args.walls << " walls; " << planning::to_string(args.plan.planner) << " for "
-     << args.plan.time_s << " s, refine " << args.refine << ", robot " << args.robot << ", from the start cell farthest from the true goal "
-     << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, and touches no "
+     << "Held-out " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `"
+     << args.config.prior << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
+     << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine " << args.refine
+     << ", robot " << args.robot << ", from the start cell farthest from the true goal "
+     << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
+        "and touches no "
      << "wall; a failure is counted under the first of these it breaks.\n\n"
      << "| reward | success |";
   for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
@@ -125,37 +131,47 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     Rng rng = Rng(args.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
     const worlds::Concept concept = worlds::sample_concept(families[j % families.size()], split, rng);
     std::vector<cv::Mat> positives;
-    for (int k = 0; k < args.shots; ++k) positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
+    for (int k = 0; k < args.shots; ++k)
+      positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
     const goals::GoalClassifier classifier = prior.adapted(positives, args.steps);
     planning::GoalSearchOptions search = args.search;
     search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
     const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
-        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search, rng);
+        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search,
+        rng);
     const bool success = episode.success();
     successes += success;
     unstarted += !episode.start;
     auto& family = by_family[worlds::family_name(concept.family)];
     family.first += success;
     ++family.second;
-    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start) << "," << episode.found.score << "," << episode.holds_after
-        << "," << episode.found.solved() << "," << success << "\n";
+    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start) << "," << episode.found.score << ","
+        << episode.holds_after << "," << episode.found.solved() << "," << success << "\n";
     if (j < kPictures && episode.start)
-      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png", planning::render_goal_search(*episode.start, episode.found));
+      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
+                        planning::render_goal_search(*episode.start, episode.found));
     progress.update(j + 1, "success " + std::to_string(successes));
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
   std::ostringstream md;
   md << "# Classifier-driven goals\n\n"
-     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from " << args.shots
-     << " positives; in a positive scene of each concept with the concept's object moved to a random free place where the concept no longer holds, CEM (" << args.search.population << " candidates, " << args.search.elites
-     << " elites, " << args.search.iterations << " iterations) moves the concept's object, " << planning::to_string(args.search.planner) << " for "
-     << args.search.time_s << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
+     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from "
+     << args.shots
+     << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
+        "the concept no longer holds, CEM ("
+     << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
+     << " iterations) moves the concept's object, " << planning::to_string(args.search.planner) << " for "
+     << args.search.time_s
+     << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
      << "| family | success |\n|---|---:|\n";
-  for (const auto& [name, count] : by_family) md << "| " << name << " | " << percent(count.first, count.second) << " |\n";
+  for (const auto& [name, count] : by_family)
+    md << "| " << name << " | " << percent(count.first, count.second) << " |\n";
   md << "| all | " << percent(successes, args.concepts) << " |\n";
   if (unstarted > 0)
-    md << "\n" << unstarted << " concept" << (unstarted == 1 ? "" : "s") << " had no start scene (no place for the object where the "
+    md << "\n"
+       << unstarted << " concept" << (unstarted == 1 ? "" : "s")
+       << " had no start scene (no place for the object where the "
        << "concept does not hold): counted as failures.\n";
   write_file_atomic(args.out + "/summary.md", md.str());
   std::printf("%s", md.str().c_str());
@@ -176,10 +192,20 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
   plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
-  plan->add_option("--walls", args->walls, "Walls added to each rearranged world")->check(CLI::Range(0, 64))->capture_default_str();
+  plan->add_option("--walls", args->walls, "Walls added to each rearranged world")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   plan->add_option("--planner", args->planner, "Planner")->capture_default_str();
-  plan->add_option("--time", args->plan.time_s, "Planning time, seconds")->check(CLI::PositiveNumber)->capture_default_str();
-  plan->add_option("--refine", args->refine, "ipopt or none")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
+  plan->add_option("--time", args->plan.time_s, "Planning time, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  plan->add_option("--planner-iterations", args->plan.planner_iterations,
+                   "Also stop OMPL after this many iterations, --time a ceiling (0: --time alone)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  plan->add_option("--refine", args->refine, "ipopt or none")
+      ->check(CLI::IsMember({"ipopt", "none"}))
+      ->capture_default_str();
   plan->add_option("--robot", args->robot, "Robot footprint")->capture_default_str();
   plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
   plan->add_option("--out", args->out, "Output directory")->required();
@@ -192,17 +218,29 @@ void add_plan_evals(CLI::App& eval) {
       "in a scene where the concept does not hold (CEM + planning), judge by the oracle. Writes results.csv,\n"
       "summary.md and pictures of the first concepts into --out.");
   goal_plan->add_option("--prior", goal->prior, "The FLO prior")->capture_default_str();
-  goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")->check(CLI::Range(1, 10000))->capture_default_str();
+  goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   goal_plan->add_option("--shots", goal->shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
-  goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")->delimiter(',')->capture_default_str();
+  goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")
+      ->delimiter(',')
+      ->capture_default_str();
   goal_plan->add_option("--split", goal->split, "Concept split")->capture_default_str();
   goal_plan->add_option("--steps", goal->steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
       ->check(CLI::Range(-1, 1000))
       ->capture_default_str();
-  goal_plan->add_option("--population", goal->search.population, "CEM candidates per iteration")->check(CLI::Range(2, 4096))->capture_default_str();
-  goal_plan->add_option("--elites", goal->search.elites, "CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
-  goal_plan->add_option("--iterations", goal->search.iterations, "CEM iterations")->check(CLI::Range(1, 1000))->capture_default_str();
-  goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  goal_plan->add_option("--population", goal->search.population, "CEM candidates per iteration")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  goal_plan->add_option("--elites", goal->search.elites, "CEM elites")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  goal_plan->add_option("--iterations", goal->search.iterations, "CEM iterations")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   goal_plan->add_option("--seed", goal->seed, "Seed")->capture_default_str();
   goal_plan->add_option("--out", goal->out, "Output directory")->required();
   goal_plan->callback([goal] { run_goal_plan_eval(*goal); });

@@ -10,8 +10,8 @@
 #include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
-#include "goals/flo.hpp"
 #include "goals/baselines.hpp"
+#include "goals/flo.hpp"
 #include "goals/images.hpp"
 #include "worlds/png.hpp"
 #include "worlds/tabletop.hpp"
@@ -55,7 +55,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
   verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
   verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
-  verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")->capture_default_str();
+  verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")
+      ->capture_default_str();
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Concepts per meta-iteration")->capture_default_str();
   verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
@@ -65,10 +66,13 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--learn-alpha", c.learn_alpha, "Learn a step size per parameter entry (Meta-SGD): true|false")
       ->capture_default_str();
   verb->add_flag("--head-only", c.head_only, "Adapt only the fully connected head in the inner loop");
-  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")->check(CLI::IsMember({1, 2}))->capture_default_str();
+  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
   verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
-  verb->add_option("--augment", c.augment, "Brightness and +-8 px shift augmentation: true|false")->capture_default_str();
+  verb->add_option("--augment", c.augment, "Brightness and +-8 px shift augmentation: true|false")
+      ->capture_default_str();
   verb->add_flag("--coords", c.coords, "Append coordinate channels to the input");
   verb->add_option("--pretrain-trunk", c.pretrain_trunk,
                    "Iterations of supervised trunk pretraining first (what shapes, colours, zones are where)")
@@ -76,10 +80,12 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the initialisation and the concept stream")->capture_default_str();
-  verb->add_option("--validate-every", c.validation_every, "Iterations between validations (0: never)")->capture_default_str();
+  verb->add_option("--validate-every", c.validation_every, "Iterations between validations (0: never)")
+      ->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
   verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads, "Worker threads for the meta-batch's concepts (0: all cores; results do not depend on it)")
+  verb->add_option("--threads", c.threads,
+                   "Worker threads for the meta-batch's concepts (0: all cores; results do not depend on it)")
       ->capture_default_str();
   verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
   verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
@@ -91,10 +97,11 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     args->config.curriculum = goals::parse_curriculum(args->curriculum);
     args->config.provenance = {{"command", command_line}};
     const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
-    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_auc\": %.4f, \"validation_accuracy\": %.4f, "
-                "\"test_steps\": %d, \"collapse_warnings\": %d, \"ranks\": %d, \"communication_seconds\": %.3f}\n",
-                s.iterations, s.seconds, s.validation_auc, s.validation_accuracy, s.test_steps, s.collapse_warnings,
-                distributed::size(), distributed::communication_seconds());
+    std::printf(
+        "{\"iterations\": %d, \"seconds\": %.1f, \"validation_auc\": %.4f, \"validation_accuracy\": %.4f, "
+        "\"test_steps\": %d, \"collapse_warnings\": %d, \"ranks\": %d, \"communication_seconds\": %.3f}\n",
+        s.iterations, s.seconds, s.validation_auc, s.validation_accuracy, s.test_steps, s.collapse_warnings,
+        distributed::size(), distributed::communication_seconds());
   });
 }
 
@@ -108,7 +115,8 @@ void add_learn(CLI::App& goal) {
   CLI::App* verb = goal.add_subcommand(
       "learn", "Adapt a FLO prior to a goal concept from a few images of success (positives only).");
   verb->add_option("--prior", args->prior, "Meta-learned prior (goal meta-train)")->required();
-  verb->add_option("--positives", args->positives, "Images of the goal reached (any size; converted to the model's input)");
+  verb->add_option("--positives", args->positives,
+                   "Images of the goal reached (any size; converted to the model's input)");
   verb->add_option("--positives-dir", args->dir, "A directory of such images, instead");
   verb->add_option("--steps", args->steps, "Adaptation steps (default: as chosen on validation concepts in training)");
   verb->add_option("--out", args->out, "Output classifier (LibTorch archive)")->required();
@@ -117,7 +125,8 @@ void add_learn(CLI::App& goal) {
     if (args->steps < -1 || args->steps > 100) throw Error("", "--steps", "expected 0..100");
     const goals::GoalClassifier prior = goals::GoalClassifier::load(args->prior);
     std::vector<std::string> names;
-    const std::vector<cv::Mat> images = read_images(args->positives, args->dir, prior.image_px(), "--positives", &names);
+    const std::vector<cv::Mat> images =
+        read_images(args->positives, args->dir, prior.image_px(), "--positives", &names);
     const goals::GoalClassifier model = prior.adapted(images, args->steps);
     model.save(args->out, {{"prior", args->prior}, {"positive_files", names}});
     const std::vector<double> p = model.probabilities(images);
@@ -174,7 +183,8 @@ void add_autoencoder(CLI::App& goal) {
     const goals::Autoencoder ae = goals::Autoencoder::train(args->config, args->out);
     Rng rng(args->config.seed ^ 0x5eeULL);
     std::vector<cv::Mat> scenes;
-    for (int i = 0; i < 8; ++i) scenes.push_back(worlds::render_tabletop(worlds::sample_random_scene(worlds::ConceptSplit::Test, rng)));
+    for (int i = 0; i < 8; ++i)
+      scenes.push_back(worlds::render_tabletop(worlds::sample_random_scene(worlds::ConceptSplit::Test, rng)));
     const std::vector<cv::Mat> recon = ae.reconstruct(scenes);
     cv::Mat top, bottom, sheet;
     cv::hconcat(scenes, top);

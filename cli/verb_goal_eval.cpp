@@ -17,7 +17,8 @@
 namespace intent::cli {
 namespace {
 
-void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows, const std::string& dir) {
+void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows,
+                   const std::string& dir) {
   std::ostringstream csv;
   csv << "method,family,shots,concept,spec,accuracy,roc_auc\n";
   for (const auto& r : rows)
@@ -50,7 +51,8 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
         const auto [am, aci] = mean_ci(g.first);
         const auto [um, uci] = mean_ci(g.second);
         char line[200];
-        std::snprintf(line, sizeof line, "| %s | %s | %d | %.3f ± %.3f | %.3f ± %.3f |\n", f.c_str(), m.c_str(), k, am, aci, um, uci);
+        std::snprintf(line, sizeof line, "| %s | %s | %d | %.3f ± %.3f | %.3f ± %.3f |\n", f.c_str(), m.c_str(), k, am,
+                      aci, um, uci);
         md << line;
         s.x.push_back(k), s.y.push_back(am), s.lo.push_back(am - aci), s.hi.push_back(am + aci);
       }
@@ -90,7 +92,9 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--concepts", c.concepts, "Held-out concepts per family")->capture_default_str();
   verb->add_option("--shots", c.shots, "Positive counts K")->delimiter(',')->capture_default_str();
   verb->add_option("--families", c.families, "present, zone, near, offset")->delimiter(',')->capture_default_str();
-  verb->add_option("--methods", c.methods, "flo, pixel, embedding, scratch, oracle")->delimiter(',')->capture_default_str();
+  verb->add_option("--methods", c.methods, "flo, pixel, embedding, scratch, oracle")
+      ->delimiter(',')
+      ->capture_default_str();
   verb->add_option("--split", c.split, "Concept split: test (held-out) or train")->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
   verb->add_option("--steps", c.steps, "FLO adaptation steps (default: as chosen in training)");

@@ -45,11 +45,15 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
   }
   reward.model = model_file ? "model:" + args.model : "mandril";
   reward.values = applied.reward(*task.scene);
-  if (!reward.values.allFinite()) throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
-  reward.info = {{"source", task.source()}, {"model", model_file ? args.model : args.prior}, {"steps", steps},
+  if (!reward.values.allFinite())
+    throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
+  reward.info = {{"source", task.source()},
+                 {"model", model_file ? args.model : args.prior},
+                 {"steps", steps},
                  {"demonstrations", demos.trajectories.size()}};
   return model_file ? "reward of " + args.model
-                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " + std::to_string(steps) + " steps)";
+                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " +
+                          std::to_string(steps) + " steps)";
 }
 
 // MaxEnt IRL from scratch, tabular or linear. Returns the title.
@@ -84,10 +88,12 @@ void infer(InferArgs& args) {
   check_output_path(args.model_out, "--model-out");
   TaskInput& task = args.task;
   const bool model_file = args.model_file();
-  if (!args.prior.empty() && model_file) throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
+  if (!args.prior.empty() && model_file)
+    throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
   if ((!args.prior.empty() || model_file) && task.world_path.empty())
     throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
-  if (model_file && !args.demos.empty()) throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
+  if (model_file && !args.demos.empty())
+    throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
   if (!model_file && args.demos.empty()) throw Error("", "--demos", "required (the demonstrations to learn from)");
   task.load();
   worlds::Demonstrations demos;
@@ -105,7 +111,8 @@ void infer(InferArgs& args) {
                                                       task.scene ? &*task.scene : nullptr, title,
                                                       demos.trajectories.empty() ? nullptr : &demos));
   } else {
-    std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n", task.source().c_str());
+    std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n",
+                 task.source().c_str());
   }
 }
 
@@ -124,11 +131,14 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
-  auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
-                                        "Maximum L-BFGS iterations; with --prior, adaptation steps (default: as in meta-training)")
-                           ->capture_default_str();
+  auto* steps_option =
+      verb->add_option("--steps", args->options.max_iterations,
+                       "Maximum L-BFGS iterations; with --prior, adaptation steps (default: as in meta-training)")
+          ->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
-  verb->add_option("--threads", args->options.threads, "Solver threads")->check(CLI::Range(1, 256))->capture_default_str();
+  verb->add_option("--threads", args->options.threads, "Solver threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   verb->add_option("--out", args->out, "Output reward (intent.reward)")->required();
   verb->add_option("--png", args->png, "Also write the reward as a heat map (grid tasks)");
   verb->callback([args, steps_option] {

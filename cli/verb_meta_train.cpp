@@ -31,10 +31,14 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--model", c.architecture, "cnn, mlp or linear (default: cnn for sprite, mlp for grid)");
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
-  verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")->capture_default_str();
-  verb->add_option("--inner-lr", c.inner_lr, "Inner step size alpha (initial value with --learn-alpha)")->capture_default_str();
+  verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")
+      ->capture_default_str();
+  verb->add_option("--inner-lr", c.inner_lr, "Inner step size alpha (initial value with --learn-alpha)")
+      ->capture_default_str();
   verb->add_flag("--learn-alpha", c.learn_alpha, "Learn one inner step size per parameter tensor");
-  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")->check(CLI::IsMember({1, 2}))->capture_default_str();
+  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
   verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
   verb->add_flag("--cosine-decay", c.cosine_decay, "Decay the Adam step size to 10% along a cosine over the run");
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
@@ -47,10 +51,13 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();
-  verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")->capture_default_str();
+  verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")
+      ->capture_default_str();
   verb->add_option("--validation-tasks", c.validation_tasks, "Validation tasks")->capture_default_str();
   verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads, "Worker threads for the meta-batch's tasks (0: all cores; results do not depend on it)")->capture_default_str();
+  verb->add_option("--threads", c.threads,
+                   "Worker threads for the meta-batch's tasks (0: all cores; results do not depend on it)")
+      ->capture_default_str();
   verb->add_flag("--pretrain-all", c.pretrain_all,
                  "Train the pretrain-all baseline instead: one model on all tasks' demonstrations, no inner loop");
   verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
@@ -61,10 +68,11 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
     args->config.family = irl::mandril::parse_task_family(args->family);
     args->config.query = irl::mandril::parse_query_loss(args->query);
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
-    std::printf("{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "
-                "\"ranks\": %d, \"communication_seconds\": %.3f}\n",
-                summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success,
-                distributed::size(), distributed::communication_seconds());
+    std::printf(
+        "{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "
+        "\"ranks\": %d, \"communication_seconds\": %.3f}\n",
+        summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success, distributed::size(),
+        distributed::communication_seconds());
   });
 }
 

@@ -35,7 +35,9 @@ void add_model_verb(CLI::App& app) {
   info->add_flag("--tensors", args->tensors, "Also list each tensor's name, shape, type and digest");
   info->callback([args] {
     const ArchiveContents contents = inspect_archive(args->file);
-    nlohmann::json out{{"file", args->file}, {"metadata", contents.metadata}, {"tensors", contents.tensors.size()},
+    nlohmann::json out{{"file", args->file},
+                       {"metadata", contents.metadata},
+                       {"tensors", contents.tensors.size()},
                        {"digest", hex(contents.digest)}};
     if (args->tensors) {
       nlohmann::json list = nlohmann::json::array();

@@ -52,7 +52,9 @@ void finish(const planning::WorldPlan& plan, const std::string& robot, double to
     return;
   }
   std::string line = planning::to_string(plan.plan.planner) + ": cost " + format_cost(plan.plan.cost);
-  if (plan.refined) line += plan.refined->refined() ? ", refined " + format_cost(plan.refined->cost) : ", not refined (" + plan.refined->message() + ")";
+  if (plan.refined)
+    line += plan.refined->refined() ? ", refined " + format_cost(plan.refined->cost)
+                                    : ", not refined (" + plan.refined->message() + ")";
   std::printf("%s, %zu waypoints\n", line.c_str(), plan.path().size());
 }
 
@@ -62,6 +64,7 @@ struct PlanArgs {
   std::string start, goal, out, png;
   bool true_reward = false;
   double time_s = 1.0, tolerance = 0.25;
+  int planner_iterations = 0;
   std::uint64_t seed = 0;
   int movable = 0, movable_type = -1;
   planning::GoalSearchOptions search;
@@ -75,9 +78,9 @@ Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scen
   }
   const worlds::RewardFile file = worlds::read_reward(args.reward);
   if (file.values.size() != scene.cells())
-    throw Error(args.reward, "n_states", "the reward has " + std::to_string(file.values.size()) + " states, the " +
-                                             std::to_string(scene.size) + "x" + std::to_string(scene.size) + " world " +
-                                             std::to_string(scene.cells()));
+    throw Error(args.reward, "n_states",
+                "the reward has " + std::to_string(file.values.size()) + " states, the " + std::to_string(scene.size) +
+                    "x" + std::to_string(scene.size) + " world " + std::to_string(scene.cells()));
   return file.values;
 }
 
@@ -89,6 +92,7 @@ void plan_world(const PlanArgs& args) {
   planning::WorldPlanOptions options;
   options.planner = planning::parse_planner(args.planner), options.time_s = args.time_s, options.seed = args.seed;
   options.goal_tolerance = args.tolerance, options.refine = args.refine == "ipopt";
+  options.planner_iterations = args.planner_iterations;
   options.robot = planning::Footprint::parse(args.robot);
   if (!args.start.empty()) options.start = parse_point(args.start, "--start");
   if (!args.goal.empty()) options.goal = parse_point(args.goal, "--goal");
@@ -97,7 +101,8 @@ void plan_world(const PlanArgs& args) {
   const bool refined = plan.refined && plan.refined->refined();
   const std::string title = std::string(plan.plan.solved() ? "" : "NO PATH: " + plan.plan.message() + "  ") +
                             planning::to_string(plan.plan.planner) + "  cost " + format_cost(plan.cost()) +
-                            (refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") + "  white: planner, orange: refined";
+                            (refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
+                            "  white: planner, orange: refined";
   nlohmann::json extra = {{"world", args.world}, {"reward", args.true_reward ? "true" : args.reward}};
   finish(plan, args.robot, args.tolerance, extra, args.out, args.png,
          args.png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
@@ -105,19 +110,23 @@ void plan_world(const PlanArgs& args) {
 
 // --scene: CEM over the movable object's position with the goal classifier, then a path there.
 void plan_scene(const PlanArgs& args) {
-  if (args.goal.empty()) throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
+  if (args.goal.empty())
+    throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
   const worlds::TabletopScene table = worlds::scene_from_json(read_json_file(args.scene), args.scene);
   int index = args.movable;
   if (args.movable_type >= 0) {
     index = -1;
     for (int k = 0; k < static_cast<int>(table.objects.size()) && index < 0; ++k)
       if (table.objects[k].type == args.movable_type) index = k;
-    if (index < 0) throw Error(args.scene, "objects", "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
+    if (index < 0)
+      throw Error(args.scene, "objects",
+                  "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
   }
   const goals::GoalClassifier classifier = goals::GoalClassifier::load(args.goal);
   planning::GoalSearchOptions search = args.search;
   search.seed = args.seed, search.planner = planning::parse_planner(args.planner), search.time_s = args.time_s;
   search.refine = args.refine == "ipopt";
+  search.planner_iterations = args.planner_iterations;
   const planning::GoalSearchResult found = planning::search_goal(
       table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search);
   nlohmann::json extra = {{"scene", args.scene},
@@ -129,8 +138,8 @@ void plan_scene(const PlanArgs& args) {
                           {"goal_scene", worlds::scene_to_json(found.goal_scene)}};
   const cv::Mat picture = args.png.empty() ? cv::Mat() : planning::render_goal_search(table, found);
   std::printf("goal p(success) %.3f after %d candidates\n", found.score, found.candidates_scored);
-  finish(found.plan, "disc:" + format_cost(worlds::kObjectRadius / planning::kTablePxPerUnit), 0.05, extra, args.out, args.png,
-         picture);
+  finish(found.plan, "disc:" + format_cost(worlds::kObjectRadius / planning::kTablePxPerUnit), 0.05, extra, args.out,
+         args.png, picture);
 }
 
 }  // namespace
@@ -146,32 +155,57 @@ void add_plan_verb(CLI::App& app) {
       "plan",
       "Plan with an inferred objective.\n"
       "  --world w.json (--reward r.json | --true-reward): a path for the robot from --start to the goal (the\n"
-      "    highest-reward cell unless --goal), minimising the integral of c(x) = softplus(r_max - r(x)) + eps over the\n"
+      "    highest-reward cell unless --goal), minimising the integral of c(x) = softplus(r_max - r(x)) + eps over "
+      "the\n"
       "    bicubic interpolation of the per-cell reward, touching no solid of the world; OMPL, then Ipopt refinement.\n"
       "  --scene s.json --goal goal.pt: moves one object of a tabletop scene to where the goal classifier\n"
       "    (intent goal learn) scores success highest (cross-entropy method over its position), along a path\n"
       "    that touches no other object.\n"
       "Writes an intent.path file and, with --png, a picture. Exit 1 when no path is found (the file says why).");
-  auto* world = verb->add_option("--world", args->world, "World file (intent.world), e.g. from intent world --family nav2d");
-  auto* reward = verb->add_option("--reward", args->reward, "Reward to plan with (intent.reward), e.g. from intent infer");
+  auto* world =
+      verb->add_option("--world", args->world, "World file (intent.world), e.g. from intent world --family nav2d");
+  auto* reward =
+      verb->add_option("--reward", args->reward, "Reward to plan with (intent.reward), e.g. from intent infer");
   auto* true_reward = verb->add_flag("--true-reward", args->true_reward, "Plan with the world's true reward");
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
   world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
-  verb->add_option("--planner", args->planner, "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
+  verb->add_option("--planner", args->planner,
+                   "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
       ->capture_default_str();
-  verb->add_option("--time", args->time_s, "Planning time budget, seconds")->check(CLI::PositiveNumber)->capture_default_str();
-  verb->add_option("--refine", args->refine, "Trajectory refinement")->check(CLI::IsMember({"ipopt", "none"}))->capture_default_str();
-  verb->add_option("--robot", args->robot, "World robot footprint: disc:R or box:WxH (cells; a box plans in SE(2))")->capture_default_str();
+  verb->add_option("--time", args->time_s, "Planning time budget, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  verb->add_option(
+          "--planner-iterations", args->planner_iterations,
+          "Also stop OMPL after this many iterations (FMT*: samples), --time a ceiling: a budget independent of "
+          "the machine's load (0: --time alone)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  verb->add_option("--refine", args->refine, "Trajectory refinement")
+      ->check(CLI::IsMember({"ipopt", "none"}))
+      ->capture_default_str();
+  verb->add_option("--robot", args->robot, "World robot footprint: disc:R or box:WxH (cells; a box plans in SE(2))")
+      ->capture_default_str();
   verb->add_option("--start", args->start, "World start x,y in cells (default: the start cell farthest from the goal)");
   verb->add_option("--goal", args->goal,
                    "World: the goal x,y in cells (default: the centre of the highest-reward cell).\n"
                    "Scene: the adapted goal classifier (from intent goal learn), required");
-  verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->check(CLI::PositiveNumber)->capture_default_str();
-  auto* movable = verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
-  verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")->excludes(movable);
-  verb->add_option("--population", args->search.population, "Scene: CEM candidates per iteration")->check(CLI::Range(2, 4096))->capture_default_str();
-  verb->add_option("--elites", args->search.elites, "Scene: CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
-  verb->add_option("--iterations", args->search.iterations, "Scene: CEM iterations")->check(CLI::Range(1, 1000))->capture_default_str();
+  verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  auto* movable =
+      verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
+  verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")
+      ->excludes(movable);
+  verb->add_option("--population", args->search.population, "Scene: CEM candidates per iteration")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  verb->add_option("--elites", args->search.elites, "Scene: CEM elites")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  verb->add_option("--iterations", args->search.iterations, "Scene: CEM iterations")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   verb->add_option("--seed", args->seed, "Random seed (OMPL, the grid-soft rollout, CEM)")->capture_default_str();
   verb->add_option("--out", args->out, "Output path file (intent.path)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the plan");

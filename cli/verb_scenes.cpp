@@ -115,8 +115,12 @@ void add_scenes_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--split", args->split, "train or test: which object types and offsets scenes (and concepts) use")
       ->capture_default_str();
-  verb->add_option("--positives", args->positives, "Positive scenes")->check(CLI::Range(0, 10000))->capture_default_str();
-  verb->add_option("--negatives", args->negatives, "Negative scenes")->check(CLI::Range(0, 10000))->capture_default_str();
+  verb->add_option("--positives", args->positives, "Positive scenes")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  verb->add_option("--negatives", args->negatives, "Negative scenes")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
   verb->add_option("--seed", args->seed, "Seed of the scenes (and of an index concept)")->capture_default_str();
   verb->add_option("--out", args->out_dir, "Output directory (created if missing)")->required();
   verb->callback([args] { write_scenes(*args); });

@@ -19,7 +19,9 @@ void add_sprites_verb(CLI::App& app) {
   CLI::App* verb = app.add_subcommand("sprites", "Draw all 100 SpriteWorld sprites on a labelled contact sheet");
   verb->add_option("--png", args->png, "Output picture")->required();
   verb->add_option("--cell-px", args->cell_px, "Pixels per cell, as the reward model sees them")->capture_default_str();
-  verb->add_option("--zoom", args->zoom, "Magnification of each cell on the sheet")->check(CLI::Range(1, 16))->capture_default_str();
+  verb->add_option("--zoom", args->zoom, "Magnification of each cell on the sheet")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
   verb->callback([args] {
     check_output_path(args->png, "--png");
     worlds::write_png(args->png, worlds::SpriteRenderer(args->cell_px).contact_sheet(args->zoom));

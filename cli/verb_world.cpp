@@ -34,19 +34,26 @@ void add_world_verb(CLI::App& app) {
       "  nav2d:  an existing world (--from) with --walls solid walls added, the goal kept reachable from\n"
       "          every start cell; the scene keeps its family, the walls are for the planner (intent plan).\n"
       "With --rearrange, the same task with its objects moved and its terrain re-tiled.");
-  auto* family = verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"grid", "sprite", "nav2d"}))->capture_default_str();
+  auto* family = verb->add_option("--family", args->family, "Task family")
+                     ->check(CLI::IsMember({"grid", "sprite", "nav2d"}))
+                     ->capture_default_str();
   verb->add_option("--from", args->from, "nav2d: the world file to add walls to");
-  verb->add_option("--walls", args->walls, "nav2d: number of walls to add")->check(CLI::Range(0, 64))->capture_default_str();
+  verb->add_option("--walls", args->walls, "nav2d: number of walls to add")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   verb->add_option("--size", args->config.size, "Grid size N (N x N cells)")->capture_default_str();
   verb->add_option("--seed", args->config.seed, "Random seed: same seed, same world")->capture_default_str();
   verb->add_option("--split", args->split, "Sprite tasks: train, test-seen or test-unseen")
       ->check(CLI::IsMember({"train", "test-seen", "test-unseen"}))
       ->capture_default_str();
-  verb->add_option("--rearrange", args->rearrange, "A world file to rearrange (same task, new layout)")->excludes(family);
-  verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")->capture_default_str();
+  verb->add_option("--rearrange", args->rearrange, "A world file to rearrange (same task, new layout)")
+      ->excludes(family);
+  verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")
+      ->capture_default_str();
   verb->add_option("--horizon", args->config.horizon, "Horizon T (0: 2N)")->capture_default_str();
   verb->add_option("--discount", args->config.discount, "Discount in (0, 1]")->capture_default_str();
-  verb->add_option("--object-types", args->config.n_object_types, "Grid worlds: number of object types")->capture_default_str();
+  verb->add_option("--object-types", args->config.n_object_types, "Grid worlds: number of object types")
+      ->capture_default_str();
   verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the world");
   verb->callback([args] {
@@ -54,7 +61,8 @@ void add_world_verb(CLI::App& app) {
     check_output_path(args->png, "--png");
     worlds::GridScene scene;
     if (args->family == "nav2d") {
-      if (args->from.empty()) throw Error("", "--from", "--family nav2d adds walls to an existing world: give --from world.json");
+      if (args->from.empty())
+        throw Error("", "--from", "--family nav2d adds walls to an existing world: give --from world.json");
       scene = worlds::read_world(args->from);
       worlds::add_walls(scene, args->walls, args->config.seed);
     } else if (!args->rearrange.empty()) {

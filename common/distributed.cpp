@@ -86,7 +86,9 @@ std::vector<double> all_gather(const std::vector<double>& local) {
   const auto began = std::chrono::steady_clock::now();
   struct Timer {
     std::chrono::steady_clock::time_point began;
-    ~Timer() { g_communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(); }
+    ~Timer() {
+      g_communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    }
   } timer{began};
   std::vector<int> counts(g_size), offsets(g_size);
   const int mine = static_cast<int>(local.size());

@@ -17,6 +17,9 @@ std::string compose(const std::string& file, const std::string& field, const std
 Error::Error(const std::string& message) : std::runtime_error(message), message_(message) {}
 
 Error::Error(std::string file, std::string field, const std::string& message)
-    : std::runtime_error(compose(file, field, message)), file_(std::move(file)), field_(std::move(field)), message_(message) {}
+    : std::runtime_error(compose(file, field, message)),
+      file_(std::move(file)),
+      field_(std::move(field)),
+      message_(message) {}
 
 }  // namespace intent

@@ -86,7 +86,8 @@ std::int64_t JsonField::integer(std::int64_t lo, std::int64_t hi) const {
   const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (value_.is_number_integer()) {
     const std::int64_t x = value_.get<std::int64_t>();
-    if (value_.is_number_unsigned() && value_.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) fail(expected);
+    if (value_.is_number_unsigned() && value_.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+      fail(expected);
     if (x < lo || x > hi) fail(expected);
     return x;
   }

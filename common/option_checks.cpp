@@ -6,11 +6,14 @@ namespace intent {
 
 void require_in_range(long long value, long long lo, long long hi, const std::string& option) {
   if (value < lo || value > hi)
-    throw Error("", option, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(value));
+    throw Error("", option,
+                "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                    std::to_string(value));
 }
 
 void require_at_least(long long value, long long lo, const std::string& option) {
-  if (value < lo) throw Error("", option, "expected an integer >= " + std::to_string(lo) + ", got " + std::to_string(value));
+  if (value < lo)
+    throw Error("", option, "expected an integer >= " + std::to_string(lo) + ", got " + std::to_string(value));
 }
 
 void require_positive(double value, const std::string& option) {

@@ -63,11 +63,11 @@ struct Autoencoder::Impl {
                              nn::Conv2d(nn::Conv2dOptions(C, C, 3).stride(2).padding(1)), nn::ReLU(),
                              nn::Conv2d(nn::Conv2dOptions(C, C, 3).stride(2).padding(1)), nn::ReLU(), nn::Flatten(),
                              nn::Linear(C * side * side, latent));
-    decoder = nn::Sequential(nn::Linear(latent, C * side * side), nn::ReLU(),
-                             nn::Unflatten(nn::UnflattenOptions(1, {C, side, side})),
-                             nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, C, 4).stride(2).padding(1)), nn::ReLU(),
-                             nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, C, 4).stride(2).padding(1)), nn::ReLU(),
-                             nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, 3, 4).stride(2).padding(1)), nn::Sigmoid());
+    decoder = nn::Sequential(
+        nn::Linear(latent, C * side * side), nn::ReLU(), nn::Unflatten(nn::UnflattenOptions(1, {C, side, side})),
+        nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, C, 4).stride(2).padding(1)), nn::ReLU(),
+        nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, C, 4).stride(2).padding(1)), nn::ReLU(),
+        nn::ConvTranspose2d(nn::ConvTranspose2dOptions(C, 3, 4).stride(2).padding(1)), nn::Sigmoid());
   }
   NamedTensors parameters() const {
     NamedTensors out;
@@ -107,8 +107,11 @@ Autoencoder Autoencoder::train(const AutoencoderConfig& config, const std::strin
   impl->metadata = config.provenance;
   impl->metadata["kind"] = "autoencoder";
   impl->metadata["model"] = {{"kind", "autoencoder"}, {"latent", config.latent}, {"image_px", worlds::kTabletopPx}};
-  impl->metadata["training"] = {{"iterations", config.iterations}, {"batch", config.batch}, {"lr", config.lr},
-                                {"seed", config.seed}, {"final_mse", loss.back()}};
+  impl->metadata["training"] = {{"iterations", config.iterations},
+                                {"batch", config.batch},
+                                {"lr", config.lr},
+                                {"seed", config.seed},
+                                {"final_mse", loss.back()}};
   save_model_file(out, impl->metadata, impl->parameters(), {});
   worlds::write_png(out + ".curves.png", worlds::line_chart({{"reconstruction MSE", iteration, loss, {}, {}}},
                                                             "autoencoder training", "iteration", "MSE"));
@@ -117,7 +120,8 @@ Autoencoder Autoencoder::train(const AutoencoderConfig& config, const std::strin
 
 Autoencoder Autoencoder::load(const std::string& path) {
   ModelFile file = load_model_file(path, "autoencoder");
-  const int latent = static_cast<int>(JsonField(file.metadata, path, "metadata").at("model").at("latent").integer(1, 4096));
+  const int latent =
+      static_cast<int>(JsonField(file.metadata, path, "metadata").at("model").at("latent").integer(1, 4096));
   auto impl = std::make_shared<Impl>(latent);
   torch::NoGradGuard no_grad;
   for (auto& [name, p] : impl->parameters()) {
@@ -133,7 +137,8 @@ std::vector<std::vector<float>> Autoencoder::encode(const std::vector<cv::Mat>& 
   torch::InferenceMode inference;
   const Tensor z = impl_->encoder->forward(image_batch(images)).contiguous();
   std::vector<std::vector<float>> out(images.size());
-  for (std::size_t i = 0; i < images.size(); ++i) out[i].assign(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
+  for (std::size_t i = 0; i < images.size(); ++i)
+    out[i].assign(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
   return out;
 }
 
@@ -143,7 +148,9 @@ std::vector<cv::Mat> Autoencoder::reconstruct(const std::vector<cv::Mat>& images
   const Tensor bytes = (y * 255).round().clamp(0, 255).to(torch::kUInt8).permute({0, 2, 3, 1}).flip(3).contiguous();
   std::vector<cv::Mat> out;
   for (std::int64_t i = 0; i < bytes.size(0); ++i)
-    out.push_back(cv::Mat(static_cast<int>(bytes.size(1)), static_cast<int>(bytes.size(2)), CV_8UC3, bytes[i].data_ptr()).clone());
+    out.push_back(
+        cv::Mat(static_cast<int>(bytes.size(1)), static_cast<int>(bytes.size(2)), CV_8UC3, bytes[i].data_ptr())
+            .clone());
   return out;
 }
 
@@ -154,7 +161,8 @@ std::vector<double> embedding_distance_scores(const Autoencoder& encoder, const 
   check_positives(positives);
   if (images.empty()) return {};
   auto stack = [](const std::vector<std::vector<float>>& rows) {
-    Tensor t = torch::empty({static_cast<std::int64_t>(rows.size()), static_cast<std::int64_t>(rows[0].size())}, torch::kFloat32);
+    Tensor t = torch::empty({static_cast<std::int64_t>(rows.size()), static_cast<std::int64_t>(rows[0].size())},
+                            torch::kFloat32);
     for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), t[i].data_ptr<float>());
     return t;
   };

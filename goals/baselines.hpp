@@ -57,9 +57,9 @@ std::vector<double> embedding_distance_scores(const Autoencoder& encoder, const 
                                               const std::vector<cv::Mat>& images);
 
 struct ScratchConfig {
-  int steps = 60;          // full-batch Adam steps
+  int steps = 60;  ///< full-batch Adam steps
   double lr = 3e-3;
-  std::uint64_t seed = 0;  // initialisation
+  std::uint64_t seed = 0;  ///< initialisation
 };
 /// p(success) from the reference classifier trained from a random
 /// initialisation on `positives` (label 1) against `negatives` (label 0, e.g.

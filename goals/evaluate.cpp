@@ -18,7 +18,8 @@ void GoalEvalConfig::validate() const {
       throw Error("", "--methods", "expected flo, pixel, embedding, scratch or oracle, got '" + m + "'");
   auto uses = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
   if (uses("flo") && prior.empty()) throw Error("", "--prior", "the flo method needs a prior");
-  if (uses("embedding") && autoencoder.empty()) throw Error("", "--autoencoder", "the embedding method needs an autoencoder");
+  if (uses("embedding") && autoencoder.empty())
+    throw Error("", "--autoencoder", "the embedding method needs an autoencoder");
   if (methods.empty()) throw Error("", "--methods", "expected at least one method");
   if (families.empty()) throw Error("", "--families", "expected at least one family");
   for (const std::string& f : families) worlds::parse_family(f);
@@ -53,10 +54,12 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
       std::vector<cv::Mat> support, query, random_scenes;
       std::vector<worlds::TabletopScene> query_scenes;
       std::vector<int> labels;
-      for (int k = 0; k < max_shots; ++k) support.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
+      for (int k = 0; k < max_shots; ++k)
+        support.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
       for (int label = 1; label >= 0; --label)
         for (int k = 0; k < config.query; ++k) {
-          query_scenes.push_back(label ? worlds::sample_positive(concept, split, rng) : worlds::sample_negative(concept, split, rng));
+          query_scenes.push_back(label ? worlds::sample_positive(concept, split, rng)
+                                       : worlds::sample_negative(concept, split, rng));
           query.push_back(worlds::render_tabletop(query_scenes.back()));
           labels.push_back(label);
         }
@@ -80,9 +83,11 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
             sc.seed = config.seed + static_cast<std::uint64_t>(c);
             scores = scratch_scores(positives, random_scenes, query, sc);
           } else {  // oracle
-            for (const worlds::TabletopScene& s : query_scenes) scores.push_back(worlds::concept_holds(concept, s) ? 1.0 : 0.0);
+            for (const worlds::TabletopScene& s : query_scenes)
+              scores.push_back(worlds::concept_holds(concept, s) ? 1.0 : 0.0);
           }
-          rows.push_back({method, family_name, concept.spec(), shots, c, accuracy(scores, labels, threshold), roc_auc(scores, labels)});
+          rows.push_back({method, family_name, concept.spec(), shots, c, accuracy(scores, labels, threshold),
+                          roc_auc(scores, labels)});
         }
       }
       progress.update(++done, family_name);

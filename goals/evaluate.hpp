@@ -11,16 +11,16 @@
 namespace intent::goals {
 
 struct GoalEvalConfig {
-  std::string prior;        // FLO prior, for flo
-  std::string autoencoder;  // for embedding
-  int concepts = 32;        // per family
+  std::string prior;        ///< FLO prior, for flo
+  std::string autoencoder;  ///< for embedding
+  int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
   std::vector<std::string> families{"present", "zone", "near", "offset"};
   std::vector<std::string> methods{"flo", "pixel", "embedding", "scratch", "oracle"};
   std::string split = "test";
-  int query = 20;           // positives and as many negatives per concept
-  int steps = -1;           // FLO adaptation steps; -1: as chosen in training
-  int scratch_negatives = 20;  // random scenes the scratch classifier trains against
+  int query = 20;              ///< positives and as many negatives per concept
+  int steps = -1;              ///< FLO adaptation steps; -1: as chosen in training
+  int scratch_negatives = 20;  ///< random scenes the scratch classifier trains against
   std::uint64_t seed = 1;
 
   /// Throws intent::Error naming the option for an unknown method or family,

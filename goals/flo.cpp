@@ -35,7 +35,8 @@ Tensor augment(const Tensor& images, Rng& rng) {
   const Tensor padded = F::pad(images, F::PadFuncOptions({kShift, kShift, kShift, kShift}).mode(torch::kReplicate));
   std::vector<Tensor> out;
   for (std::int64_t i = 0; i < n; ++i) {
-    const std::int64_t dx = static_cast<std::int64_t>(rng.below(2 * kShift + 1)), dy = static_cast<std::int64_t>(rng.below(2 * kShift + 1));
+    const std::int64_t dx = static_cast<std::int64_t>(rng.below(2 * kShift + 1)),
+                       dy = static_cast<std::int64_t>(rng.below(2 * kShift + 1));
     const double gain = 0.8 + 0.4 * rng.uniform();
     out.push_back((padded[i].narrow(1, dy, px).narrow(2, dx, px) * gain).clamp(0.0, 1.0));
   }
@@ -69,8 +70,12 @@ Curriculum parse_curriculum(const std::string& name, const std::string& option) 
 
 void FloConfig::validate() const {
   if (families.empty()) throw Error("", "--families", "expected at least one of present, zone, near, offset");
-  for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"}, {shots, "--shots"},
-                                      {query, "--query"}, {channels, "--channels"}, {hidden, "--hidden"},
+  for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
+                                      {meta_batch, "--meta-batch"},
+                                      {shots, "--shots"},
+                                      {query, "--query"},
+                                      {channels, "--channels"},
+                                      {hidden, "--hidden"},
                                       {validation_concepts, "--validation-concepts"}})
     require_at_least(value, 1, option);
   require_at_least(threads, 0, "--threads");
@@ -83,13 +88,26 @@ void FloConfig::validate() const {
 }
 
 nlohmann::json FloConfig::to_json() const {
-  return {{"families", family_names(families)},       {"curriculum", to_string(curriculum)},   {"iterations", iterations},
-          {"meta_batch", meta_batch},   {"shots", shots},             {"query", query},
-          {"inner_steps", inner_steps}, {"inner_lr", inner_lr},       {"learn_alpha", learn_alpha},
-          {"head_only", head_only},     {"order", order},             {"outer_lr", outer_lr},
-          {"clip", clip},               {"augment", augment},         {"coords", coords},
-          {"channels", channels},       {"hidden", hidden},           {"seed", seed},
-          {"validation_every", validation_every}, {"validation_concepts", validation_concepts},
+  return {{"families", family_names(families)},
+          {"curriculum", to_string(curriculum)},
+          {"iterations", iterations},
+          {"meta_batch", meta_batch},
+          {"shots", shots},
+          {"query", query},
+          {"inner_steps", inner_steps},
+          {"inner_lr", inner_lr},
+          {"learn_alpha", learn_alpha},
+          {"head_only", head_only},
+          {"order", order},
+          {"outer_lr", outer_lr},
+          {"clip", clip},
+          {"augment", augment},
+          {"coords", coords},
+          {"channels", channels},
+          {"hidden", hidden},
+          {"seed", seed},
+          {"validation_every", validation_every},
+          {"validation_concepts", validation_concepts},
           {"pretrain_trunk", pretrain_trunk}};
 }
 
@@ -102,22 +120,24 @@ struct Curves {
   std::vector<double> iteration, query_loss, support_loss, query_accuracy, val_iteration, val_auc, val_accuracy;
   std::vector<double> collapse_warnings;  // the iterations at which the collapse warning was given
   std::vector<std::pair<std::string, std::vector<double>*>> all() {
-    return {{"iteration", &iteration},     {"query_loss", &query_loss}, {"support_loss", &support_loss},
-            {"query_accuracy", &query_accuracy}, {"val_iteration", &val_iteration}, {"val_auc", &val_auc},
-            {"val_accuracy", &val_accuracy}, {"collapse_warnings", &collapse_warnings}};
+    return {{"iteration", &iteration},         {"query_loss", &query_loss},
+            {"support_loss", &support_loss},   {"query_accuracy", &query_accuracy},
+            {"val_iteration", &val_iteration}, {"val_auc", &val_auc},
+            {"val_accuracy", &val_accuracy},   {"collapse_warnings", &collapse_warnings}};
   }
 };
 
 void write_curves(const std::string& out, const Curves& c) {
-  const std::string csv = curves_csv("iteration,query_loss,support_loss_before,query_accuracy,validation_auc,validation_accuracy",
-                                     c.iteration, {&c.query_loss, &c.support_loss, &c.query_accuracy}, c.val_iteration,
-                                     {&c.val_auc, &c.val_accuracy});
+  const std::string csv = curves_csv(
+      "iteration,query_loss,support_loss_before,query_accuracy,validation_auc,validation_accuracy", c.iteration,
+      {&c.query_loss, &c.support_loss, &c.query_accuracy}, c.val_iteration, {&c.val_auc, &c.val_accuracy});
   write_file_atomic(out + ".curves.csv", csv);
   const std::vector<double> ln2(c.iteration.size(), std::log(2.0));
-  cv::Mat chart = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.query_loss), {}, {}},
-                                      {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}},
-                                      {"ln 2 (constant 0.5: collapse)", c.iteration, ln2, {}, {}}},
-                                     "FLO meta-training", "meta-iteration", "cross-entropy");
+  cv::Mat chart =
+      worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.query_loss), {}, {}},
+                          {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}},
+                          {"ln 2 (constant 0.5: collapse)", c.iteration, ln2, {}, {}}},
+                         "FLO meta-training", "meta-iteration", "cross-entropy");
   if (!c.val_iteration.empty()) {
     const cv::Mat val = worlds::line_chart({{"validation ROC-AUC", c.val_iteration, c.val_auc, {}, {}},
                                             {"validation accuracy", c.val_iteration, c.val_accuracy, {}, {}}},
@@ -202,7 +222,8 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
                        .uniform_(-1.0 / std::sqrt(double(features)), 1.0 / std::sqrt(double(features)), generator)
                        .requires_grad_(true);
   Tensor bias = torch::zeros({3 * kAttributes}, torch::kFloat32).requires_grad_(true);
-  std::vector<Tensor> trained(net.parameters().begin(), net.parameters().begin() + static_cast<std::ptrdiff_t>(net.head_begin()));
+  std::vector<Tensor> trained(net.parameters().begin(),
+                              net.parameters().begin() + static_cast<std::ptrdiff_t>(net.head_begin()));
   trained.push_back(readout);
   trained.push_back(bias);
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
@@ -211,7 +232,8 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
   for (int t = 0; t < config.pretrain_trunk; ++t) {
     Rng rng = Rng(config.seed).split(0x97e7).split(t);
     std::vector<cv::Mat> images;
-    Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32), position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
+    Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32),
+           position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
     for (int i = 0; i < kBatch; ++i) {
       const worlds::TabletopScene s = worlds::sample_random_scene(worlds::ConceptSplit::Train, rng);
       images.push_back(worlds::render_tabletop(s));
@@ -232,7 +254,6 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
   progress.finish();
 }
 
-
 // FLO for MetaLoop: a concept's meta-gradient is the query cross-entropy
 // after adapting to its positives, on one autograd graph of its own.
 class FloLearner final : public MetaLearner {
@@ -240,12 +261,19 @@ class FloLearner final : public MetaLearner {
   FloLearner(const FloConfig& config, const std::vector<worlds::ConceptFamily>& families, const GoalNet& net,
              std::vector<Tensor> alphas, std::vector<Tensor> trained, std::size_t first_adapted, Curves& curves,
              std::string out)
-      : config_(config), families_(families), net_(net), alphas_(std::move(alphas)), trained_(std::move(trained)),
-        first_adapted_(first_adapted), curves_(curves), out_(std::move(out)),
+      : config_(config),
+        families_(families),
+        net_(net),
+        alphas_(std::move(alphas)),
+        trained_(std::move(trained)),
+        first_adapted_(first_adapted),
+        curves_(curves),
+        out_(std::move(out)),
         // A resumed run goes on with the window and the warnings it had.
         recent_(curves.query_loss.end() - std::min<std::ptrdiff_t>(kCollapseWindow, curves.query_loss.size()),
                 curves.query_loss.end()),
-        last_warning_(curves.collapse_warnings.empty() ? -1000000 : static_cast<int>(curves.collapse_warnings.back()) - 1) {}
+        last_warning_(curves.collapse_warnings.empty() ? -1000000
+                                                       : static_cast<int>(curves.collapse_warnings.back()) - 1) {}
 
   // Validation: fixed concepts of the training split, from a stream of their own.
   void set_validation_concepts() {
@@ -266,7 +294,8 @@ class FloLearner final : public MetaLearner {
   }
 
   TaskGradient task_gradient(int t, int i, int) override {
-    const ConceptTask task = concept_task(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
+    const ConceptTask task =
+        concept_task(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
     Tensor support = image_batch(task.support), query = image_batch(task.query);
     if (config_.augment) {
       Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
@@ -277,7 +306,8 @@ class FloLearner final : public MetaLearner {
     const std::vector<Tensor> phi = adapt_to_positives(net_, net_.parameters(), alphas_, support, config_.inner_steps,
                                                        first_adapted_, config_.order == 2, &before);
     const Tensor logits = net_.forward(phi, query);
-    const Tensor labels = torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
+    const Tensor labels =
+        torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
     const Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
     TaskGradient g;
     g.gradients = torch::autograd::grad({query_loss}, trained_, {}, false, false, true);
@@ -301,16 +331,18 @@ class FloLearner final : public MetaLearner {
       curves_.collapse_warnings.push_back(done);
       last_warning_ = t;
       if (distributed::is_root())
-        std::fprintf(stderr,
-                     "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
-                     "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
-                     "--curriculum ladder.\n",
-                     kCollapseWindow, done);
+        std::fprintf(
+            stderr,
+            "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
+            "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
+            "--curriculum ladder.\n",
+            kCollapseWindow, done);
     }
   }
 
   double validate(int done) override {
-    const Validation v = goals::validate(net_, net_.parameters(), alphas_, validation_, config_.inner_steps, first_adapted_);
+    const Validation v =
+        goals::validate(net_, net_.parameters(), alphas_, validation_, config_.inner_steps, first_adapted_);
     curves_.val_iteration.push_back(done);
     curves_.val_auc.push_back(v.auc);
     curves_.val_accuracy.push_back(v.accuracy);
@@ -319,8 +351,9 @@ class FloLearner final : public MetaLearner {
 
   std::string status() const override {
     char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f acc %.2f%s", recent_mean_, curves_.query_accuracy.back(),
-                  curves_.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves_.val_auc.back()).substr(0, 5)).c_str());
+    std::snprintf(
+        status, sizeof status, "loss %.3f acc %.2f%s", recent_mean_, curves_.query_accuracy.back(),
+        curves_.val_auc.empty() ? "" : (" val-AUC " + std::to_string(curves_.val_auc.back()).substr(0, 5)).c_str());
     return status;
   }
 
@@ -358,8 +391,9 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
   std::vector<Tensor> alphas;
   for (const Tensor& p : net.parameters())
-    alphas.push_back(torch::full(config.learn_alpha ? p.sizes() : torch::IntArrayRef{}, config.inner_lr, torch::kFloat32)
-                         .requires_grad_(config.learn_alpha));
+    alphas.push_back(
+        torch::full(config.learn_alpha ? p.sizes() : torch::IntArrayRef{}, config.inner_lr, torch::kFloat32)
+            .requires_grad_(config.learn_alpha));
   std::vector<Tensor> trained = net.parameters();
   if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
@@ -446,13 +480,15 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   if (positives.empty()) throw Error("", "--positives", "expected at least one positive image");
   if (steps < 0) steps = impl_->adaptation.test_steps;
   const std::size_t first = impl_->adaptation.head_only ? impl_->net.head_begin() : 0;
-  const std::vector<Tensor> phi = adapt_to_positives(impl_->net, impl_->net.parameters(), impl_->alphas, image_batch(positives), steps, first, false);
+  const std::vector<Tensor> phi = adapt_to_positives(impl_->net, impl_->net.parameters(), impl_->alphas,
+                                                     image_batch(positives), steps, first, false);
   std::vector<Tensor> params;
   for (const Tensor& p : phi) params.push_back(p.detach().clone().set_requires_grad(true));
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
-  return GoalClassifier(std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
+  return GoalClassifier(
+      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
 }
 
 std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {

@@ -32,21 +32,21 @@ struct FloConfig {
   /// then zone, then near join, all four from the half-way point.
   Curriculum curriculum = Curriculum::None;
   int iterations = 4000;
-  int meta_batch = 8;         // concepts per meta-iteration
-  int shots = 5;              // K support positives
-  int query = 8;              // query positives and as many negatives per concept
-  int inner_steps = 1;        // steps on the positives during meta-training
-  double inner_lr = 0.1;      // α (initial value when learned)
+  int meta_batch = 8;     ///< concepts per meta-iteration
+  int shots = 5;          ///< K support positives
+  int query = 8;          ///< query positives and as many negatives per concept
+  int inner_steps = 1;    ///< steps on the positives during meta-training
+  double inner_lr = 0.1;  ///< α (initial value when learned)
   /// A learned step size per parameter entry (Meta-SGD), initialised to
   /// inner_lr and free in sign, so the step on positives need not raise
   /// p(success) everywhere.
   bool learn_alpha = true;
-  bool head_only = false;     // the inner loop adapts only the fully connected head
-  int order = 2;              // 2: exact second-order MAML; 1: first-order
-  double outer_lr = 1e-3;     // Adam
-  double clip = 10.0;         // meta-gradient norm clip (0: none)
-  bool augment = true;        // brightness ×[0.8, 1.2] and ±8 px shifts of every training image
-  bool coords = false;        // coordinate channels on the input
+  bool head_only = false;  ///< the inner loop adapts only the fully connected head
+  int order = 2;           ///< 2: exact second-order MAML; 1: first-order
+  double outer_lr = 1e-3;  ///< Adam
+  double clip = 10.0;      ///< meta-gradient norm clip (0: none)
+  bool augment = true;     ///< brightness ×[0.8, 1.2] and ±8 px shifts of every training image
+  bool coords = false;     ///< coordinate channels on the input
   /// Iterations of supervised trunk pretraining before meta-training: from
   /// the soft-argmax keypoints, a linear read-out of which shapes, colours
   /// and zone colours a random training scene holds and where (0: none).
@@ -54,7 +54,7 @@ struct FloConfig {
   int channels = 32;
   int hidden = 40;
   std::uint64_t seed = 0;
-  int validation_every = 250;  // iterations between validations (0: never)
+  int validation_every = 250;  ///< iterations between validations (0: never)
   int validation_concepts = 32;
   double checkpoint_every_s = 120;
   /// Worker threads computing the meta-batch's concepts in parallel (0: this
@@ -71,10 +71,10 @@ struct FloConfig {
 struct FloSummary {
   int iterations = 0;
   double seconds = 0.0;
-  double validation_auc = -1.0;       // of the model written (the best validation), -1 if none
+  double validation_auc = -1.0;  ///< of the model written (the best validation), -1 if none
   double validation_accuracy = -1.0;
-  int test_steps = 1;                 // adaptation steps chosen on the validation concepts
-  int collapse_warnings = 0;          // times the query loss sat at ln 2
+  int test_steps = 1;         ///< adaptation steps chosen on the validation concepts
+  int collapse_warnings = 0;  ///< times the query loss sat at ln 2
 };
 
 /// Meta-trains and writes `out` (the parameters with the best validation

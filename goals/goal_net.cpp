@@ -59,7 +59,8 @@ GoalNet::GoalNet(const GoalNetSpec& spec, std::vector<torch::Tensor> params) : s
   check_goal_net_spec(spec);
   const std::vector<ParamShape> shapes = shapes_of(spec);
   if (shapes.size() != params_.size())
-    throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors, got " + std::to_string(params_.size()));
+    throw Error("", "parameters",
+                "expected " + std::to_string(shapes.size()) + " tensors, got " + std::to_string(params_.size()));
   for (std::size_t i = 0; i < shapes.size(); ++i)
     if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != params_[0].scalar_type())
       throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");
@@ -95,7 +96,8 @@ nlohmann::json GoalNet::describe() const {
 
 torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
   if (images.dim() != 4 || images.size(1) != 3 || images.size(2) != spec_.image_px || images.size(3) != spec_.image_px)
-    throw Error("", "images", "expected a batch N x 3 x " + std::to_string(spec_.image_px) + " x " + std::to_string(spec_.image_px));
+    throw Error("", "images",
+                "expected a batch N x 3 x " + std::to_string(spec_.image_px) + " x " + std::to_string(spec_.image_px));
   torch::Tensor x = images - 0.5;  // centred pixels
   if (spec_.coords) {
     const std::int64_t n = x.size(0), px = spec_.image_px;
@@ -151,7 +153,8 @@ torch::Tensor image_batch(const std::vector<cv::Mat>& images) {
   auto a = batch.accessor<float, 4>();
   for (std::size_t i = 0; i < images.size(); ++i) {
     const cv::Mat& m = images[i];
-    if (m.rows != h || m.cols != w || m.type() != CV_8UC3) throw Error("", "images", "expected 8-bit BGR images of one size");
+    if (m.rows != h || m.cols != w || m.type() != CV_8UC3)
+      throw Error("", "images", "expected 8-bit BGR images of one size");
     for (int y = 0; y < h; ++y) {
       const cv::Vec3b* row = m.ptr<cv::Vec3b>(y);
       for (int x = 0; x < w; ++x)

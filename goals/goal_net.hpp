@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <torch/types.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <torch/types.h>
 
 #include "goals/goal_net_spec.hpp"
 

@@ -10,10 +10,10 @@
 namespace intent::goals {
 
 struct GoalNetSpec {
-  int image_px = 64;    // input side; images are converted to it
-  int channels = 32;    // filters of each of the 3 convolutions
-  int hidden = 40;      // width of the 2 fully connected layers
-  bool coords = false;  // append x, y coordinate channels to the input (CoordConv)
+  int image_px = 64;    ///< input side; images are converted to it
+  int channels = 32;    ///< filters of each of the 3 convolutions
+  int hidden = 40;      ///< width of the 2 fully connected layers
+  bool coords = false;  ///< append x, y coordinate channels to the input (CoordConv)
 };
 
 /// Throws intent::Error (no file) naming the field unless image_px is in
@@ -22,8 +22,8 @@ void check_goal_net_spec(const GoalNetSpec& spec);
 
 /// How a goal model adapts to positives at test time.
 struct GoalAdaptation {
-  int test_steps = 1;      // gradient steps on the positives
-  bool head_only = false;  // adapt only the fully connected head
+  int test_steps = 1;      ///< gradient steps on the positives
+  bool head_only = false;  ///< adapt only the fully connected head
 };
 
 struct GoalModelRecord {

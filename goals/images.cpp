@@ -22,9 +22,12 @@ cv::Mat to_model_input(const cv::Mat& image, int px, const std::string& name, st
   cv::Mat m = image;
   if (m.depth() != CV_8U) {
     double scale = 1.0;
-    if (m.depth() == CV_16U) scale = 255.0 / 65535.0;
-    else if (m.depth() == CV_16S) scale = 255.0 / 32767.0;
-    else if (m.depth() == CV_32F || m.depth() == CV_64F) scale = 255.0;  // floats in [0, 1]
+    if (m.depth() == CV_16U)
+      scale = 255.0 / 65535.0;
+    else if (m.depth() == CV_16S)
+      scale = 255.0 / 32767.0;
+    else if (m.depth() == CV_32F || m.depth() == CV_64F)
+      scale = 255.0;  // floats in [0, 1]
     m.convertTo(m, CV_MAKETYPE(CV_8U, m.channels()), scale);
     changes.push_back("scaled to 8 bits");
   }
@@ -115,9 +118,10 @@ void check_image_header(const std::string& b, const std::string& name) {
   }
   if (width <= 0 || height <= 0) throw Error(name, "", "not a readable image (truncated or corrupted header)");
   if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels)
-    throw Error(name, "", "the image is " + std::to_string(width) + "x" + std::to_string(height) + "; at most " +
-                              std::to_string(kMaxImageSide) + " a side and " + std::to_string(kMaxImagePixels) +
-                              " pixels are read");
+    throw Error(name, "",
+                "the image is " + std::to_string(width) + "x" + std::to_string(height) + "; at most " +
+                    std::to_string(kMaxImageSide) + " a side and " + std::to_string(kMaxImagePixels) +
+                    " pixels are read");
 }
 
 }  // namespace
@@ -127,7 +131,8 @@ cv::Mat decode_model_image(const std::string& bytes, int px, const std::string& 
   check_image_header(bytes, name);
   cv::Mat decoded;
   try {
-    decoded = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())), cv::IMREAD_UNCHANGED);
+    decoded = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+                           cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     decoded.release();
   }
@@ -146,8 +151,7 @@ std::vector<std::string> image_files(const std::string& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     std::string ext = entry.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (entry.is_regular_file() &&
-        (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp"))
+    if (entry.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp"))
       files.push_back(entry.path().string());
   }
   if (ec) throw Error(dir, "", "cannot list the directory: " + ec.message());

@@ -10,7 +10,8 @@ namespace {
 
 void check_reward(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward) {
   if (reward.size() != mdp.n_states)
-    throw Error("", "reward", "expected " + std::to_string(mdp.n_states) + " values, got " + std::to_string(reward.size()));
+    throw Error("", "reward",
+                "expected " + std::to_string(mdp.n_states) + " values, got " + std::to_string(reward.size()));
   if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
 }
 
@@ -43,13 +44,15 @@ GreedyPolicy optimal_policy(const worlds::TabularMdp& mdp, const Eigen::VectorXd
   return policy;
 }
 
-Eigen::MatrixXd policy_values(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& reward) {
+Eigen::MatrixXd policy_values(const worlds::TabularMdp& mdp, const GreedyPolicy& policy,
+                              const Eigen::VectorXd& reward) {
   check_reward(mdp, reward);
   const int S = mdp.n_states, T = mdp.horizon;
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(S, T + 1);
   for (int t = T - 1; t >= 0; --t)
     for (int s = 0; s < S; ++s)
-      V(s, t) = reward[s] + mdp.discount * expected_next(mdp.transitions, mdp.row(s, policy.action(t, s)), V.col(t + 1).data());
+      V(s, t) = reward[s] +
+                mdp.discount * expected_next(mdp.transitions, mdp.row(s, policy.action(t, s)), V.col(t + 1).data());
   return V;
 }
 
@@ -58,10 +61,12 @@ double policy_return(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, 
   return policy_values(mdp, policy, reward).col(0).dot(p0);
 }
 
-Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& p0) {
+Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy,
+                                    const Eigen::VectorXd& p0) {
   const int S = mdp.n_states;
   if (p0.size() != S)
-    throw Error("", "start", "expected a distribution over " + std::to_string(S) + " states, got " + std::to_string(p0.size()));
+    throw Error("", "start",
+                "expected a distribution over " + std::to_string(S) + " states, got " + std::to_string(p0.size()));
   const worlds::SparseRows& P = mdp.transitions;
   Eigen::VectorXd d = p0, next(S), mu = Eigen::VectorXd::Zero(S);
   double discount = 1.0;

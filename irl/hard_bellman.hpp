@@ -14,7 +14,7 @@ namespace intent::irl {
 struct GreedyPolicy {
   int horizon = 0;
   int n_states = 0;
-  std::vector<int> actions;  // [T × S]
+  std::vector<int> actions;  ///< [T × S]
   int action(int t, int s) const { return actions[static_cast<std::size_t>(t) * n_states + s]; }
 };
 
@@ -35,6 +35,7 @@ double policy_return(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, 
 /// from `p0` [S] (d_0 = p0, d_{t+1} = d_t P_π_t): what infinitely many of its
 /// demonstrations would average to, in the convention of DemoStatistics.
 /// Throws intent::Error if `p0` has the wrong size.
-Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy, const Eigen::VectorXd& p0);
+Eigen::VectorXd expected_visitation(const worlds::TabularMdp& mdp, const GreedyPolicy& policy,
+                                    const Eigen::VectorXd& p0);
 
 }  // namespace intent::irl

@@ -66,7 +66,8 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
       s_hist.push_back(std::move(s));
       y_hist.push_back(std::move(y));
       rho_hist.push_back(1.0 / sy);
-      if (static_cast<int>(s_hist.size()) > options.memory) s_hist.pop_front(), y_hist.pop_front(), rho_hist.pop_front();
+      if (static_cast<int>(s_hist.size()) > options.memory)
+        s_hist.pop_front(), y_hist.pop_front(), rho_hist.pop_front();
     }
     const double change = std::abs(result.loss - loss_new);
     result.x.swap(x_new);
@@ -81,16 +82,20 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
     }
   }
   result.stop = result.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance ? LbfgsStop::GradientTolerance
-                                                                                         : LbfgsStop::IterationLimit;
+                                                                                        : LbfgsStop::IterationLimit;
   return result;
 }
 
 std::string describe(LbfgsStop stop) {
   switch (stop) {
-    case LbfgsStop::GradientTolerance: return "gradient norm below tolerance";
-    case LbfgsStop::LossTolerance: return "loss change below tolerance";
-    case LbfgsStop::IterationLimit: return "iteration limit";
-    case LbfgsStop::LineSearchFailed: return "line search found no decrease";
+    case LbfgsStop::GradientTolerance:
+      return "gradient norm below tolerance";
+    case LbfgsStop::LossTolerance:
+      return "loss change below tolerance";
+    case LbfgsStop::IterationLimit:
+      return "iteration limit";
+    case LbfgsStop::LineSearchFailed:
+      return "line search found no decrease";
   }
   return "unknown stop";
 }

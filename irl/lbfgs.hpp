@@ -11,18 +11,18 @@ namespace intent::irl {
 
 struct LbfgsOptions {
   int max_iterations = 200;
-  int memory = 10;                    // correction pairs kept
-  double gradient_tolerance = 1e-6;   // stop when ||∇f||_∞ <= this
-  double loss_tolerance = 1e-12;      // stop when |Δf| <= this · max(1, |f|)
+  int memory = 10;                   ///< correction pairs kept
+  double gradient_tolerance = 1e-6;  ///< stop when ||∇f||_∞ <= this
+  double loss_tolerance = 1e-12;     ///< stop when |Δf| <= this · max(1, |f|)
   int max_line_search_steps = 40;
 };
 
 /// Why minimize_lbfgs stopped.
 enum class LbfgsStop {
-  GradientTolerance,   ///< ||∇f||_∞ <= gradient_tolerance
-  LossTolerance,       ///< |Δf| <= loss_tolerance · max(1, |f|)
-  IterationLimit,      ///< max_iterations done, no tolerance met
-  LineSearchFailed,    ///< no step along the direction decreased f (Armijo) in max_line_search_steps halvings
+  GradientTolerance,  ///< ||∇f||_∞ <= gradient_tolerance
+  LossTolerance,      ///< |Δf| <= loss_tolerance · max(1, |f|)
+  IterationLimit,     ///< max_iterations done, no tolerance met
+  LineSearchFailed,   ///< no step along the direction decreased f (Armijo) in max_line_search_steps halvings
 };
 
 /// "gradient norm below tolerance", "iteration limit", ...: for logs and files.

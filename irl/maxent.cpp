@@ -36,7 +36,8 @@ SolverOptions with_batch(SolverOptions options, std::size_t batch) {
 
 }  // namespace
 
-MaxEntObjective::MaxEntObjective(const worlds::TabularMdp& mdp, std::vector<DemoStatistics> demos, SolverOptions options)
+MaxEntObjective::MaxEntObjective(const worlds::TabularMdp& mdp, std::vector<DemoStatistics> demos,
+                                 SolverOptions options)
     : solver_(mdp, with_batch(options, demos.size())) {
   set_demos(std::move(demos));
 }
@@ -59,7 +60,8 @@ void MaxEntObjective::evaluate(const BatchMatrix& rewards, Eigen::VectorXd* loss
   const int B = solver_.batch();
   if (loss) {
     loss->resize(B);
-    for (int b = 0; b < B; ++b) (*loss)[b] = solver_.start_value()[b] - demos_[b].visitation.dot(rewards.row(b).transpose());
+    for (int b = 0; b < B; ++b)
+      (*loss)[b] = solver_.start_value()[b] - demos_[b].visitation.dot(rewards.row(b).transpose());
   }
   if (gradient) {
     *gradient = solver_.visitation();

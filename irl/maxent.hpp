@@ -17,9 +17,9 @@ namespace intent::irl {
 
 /// What the loss needs from a set of demonstrations.
 struct DemoStatistics {
-  Eigen::VectorXd start;       // [S] p̂0, the empirical distribution of first states
-  Eigen::VectorXd visitation;  // [R] μ_D = (1/K) Σ_k Σ_t γ^t 1[s_t = s] (or of (s_t, a_t) pairs)
-  int count = 0;               // K
+  Eigen::VectorXd start;       ///< [S] p̂0, the empirical distribution of first states
+  Eigen::VectorXd visitation;  ///< [R] μ_D = (1/K) Σ_k Σ_t γ^t 1[s_t = s] (or of (s_t, a_t) pairs)
+  int count = 0;               ///< K
 };
 
 /// Statistics of `demos` under `mdp`'s discount. For state-action rewards only

@@ -22,7 +22,9 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
 
   const Eigen::MatrixXd& phi = mdp.features;
   Eigen::VectorXd grad_r;
-  auto reward_of = [&](const Eigen::VectorXd& theta) -> Eigen::VectorXd { return linear ? Eigen::VectorXd(phi * theta) : theta; };
+  auto reward_of = [&](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
+    return linear ? Eigen::VectorXd(phi * theta) : theta;
+  };
   const SmoothObjective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
     const double loss = objective.evaluate(reward_of(theta), &grad_r);
     *gradient = linear ? Eigen::VectorXd(phi.transpose() * grad_r) : grad_r;

@@ -30,13 +30,13 @@ struct IrlOptions {
 };
 
 struct IrlResult {
-  Eigen::VectorXd reward;      // [S]
-  Eigen::VectorXd parameters;  // θ: [S] (tabular) or [F] (linear)
-  std::vector<double> loss_curve;  // regularised loss at the start and after each iteration
+  Eigen::VectorXd reward;          ///< [S]
+  Eigen::VectorXd parameters;      ///< θ: [S] (tabular) or [F] (linear)
+  std::vector<double> loss_curve;  ///< regularised loss at the start and after each iteration
   int iterations = 0;
   LbfgsStop stop = LbfgsStop::IterationLimit;
   bool converged() const { return stop == LbfgsStop::GradientTolerance || stop == LbfgsStop::LossTolerance; }
-  double visitation_gap = 0.0;  // ||μ - μ_D||_∞ at the result
+  double visitation_gap = 0.0;  ///< ||μ - μ_D||_∞ at the result
 };
 
 /// Fits the model to `demos` by minimising L(r(θ)) + (λ/2)||θ||² with L-BFGS

@@ -54,7 +54,8 @@ double success_rate(const worlds::TabularMdp& mdp, const Eigen::VectorXd& learne
   return count > 0 ? total / count : 1.0;
 }
 
-double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward, const worlds::Demonstrations& demos) {
+double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
+                       const worlds::Demonstrations& demos) {
   SoftBellmanSolver solver(mdp);
   const BatchMatrix r = reward.transpose();
   const BatchMatrix p0 = mdp.start.transpose();

@@ -27,10 +27,11 @@ Eigen::VectorXd success_probability(const worlds::TabularMdp& mdp, const GreedyP
 /// success_probability over the start states that are neither goal nor
 /// obstacle (exact; equals the fraction of such cells under deterministic dynamics).
 /// Throws intent::Error if `goals` is empty.
-double success_rate(const worlds::TabularMdp& mdp, const Eigen::VectorXd& learned_reward,
-                    const std::vector<int>& goals, const std::vector<int>& obstacles);
+double success_rate(const worlds::TabularMdp& mdp, const Eigen::VectorXd& learned_reward, const std::vector<int>& goals,
+                    const std::vector<int>& obstacles);
 
 /// Action NLL of `demos` under the soft-optimal policy of `reward` (see irl::action_nll).
-double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward, const worlds::Demonstrations& demos);
+double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
+                       const worlds::Demonstrations& demos);
 
 }  // namespace intent::irl

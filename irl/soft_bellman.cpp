@@ -35,8 +35,9 @@ void from_batch_innermost(const Vec& in, BatchMatrix& m) {
 
 void check_shape(const BatchMatrix& m, int rows, int cols, const char* what) {
   if (m.rows() != rows || m.cols() != cols)
-    throw Error("", what, "expected a " + std::to_string(rows) + " x " + std::to_string(cols) + " matrix, got " +
-                              std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
+    throw Error("", what,
+                "expected a " + std::to_string(rows) + " x " + std::to_string(cols) + " matrix, got " +
+                    std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
 }
 
 int thread_id() {
@@ -97,8 +98,7 @@ void SoftBellmanSolver::for_each_tile(F&& f) {
 void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
   const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
   // Row a·S + s takes its reward from row s (state rewards) or a·S + s (state-action): base row = row mod R.
-  for (int a = 0; a < A_; ++a)
-    P_.gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
+  for (int a = 0; a < A_; ++a) P_.gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
 }
 
 const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const {
@@ -131,8 +131,9 @@ void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& sta
     for (int b = 0; b < B_; ++b)
       for (int i = 0; i < R_; ++i)
         if (!std::isfinite(rewards(b, i)))
-          throw Error("", "reward", "value " + std::to_string(i) + (B_ > 1 ? " of batch item " + std::to_string(b) : "") +
-                                        " is not finite");
+          throw Error(
+              "", "reward",
+              "value " + std::to_string(i) + (B_ > 1 ? " of batch item " + std::to_string(b) : "") + " is not finite");
   }
   to_batch_innermost(rewards, r_);
   to_batch_innermost(start, start_);
@@ -280,7 +281,8 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
         tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
         const double* dv = dV_.data() + t * SB + offset;
         for (int a = 0; a < A_; ++a)
-          for (std::size_t i = 0; i < len; ++i) scratch.dpi[a * len + i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
+          for (std::size_t i = 0; i < len; ++i)
+            scratch.dpi[a * len + i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
         dpi = scratch.dpi.data();
         dstride = len;
       }

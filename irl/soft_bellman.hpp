@@ -95,33 +95,33 @@ class SoftBellmanSolver {
   void propagate(const double* w, int width, double* d_next) const;
 
   const worlds::TabularMdp& mdp_;
-  detail::SweepMatrix P_;   // P: row a·S + s lists (s', P(s'|s,a))
-  detail::SweepMatrix PT_;  // P^T: row s' lists (a·S + s, P(s'|s,a))
+  detail::SweepMatrix P_;   ///< P: row a·S + s lists (s', P(s'|s,a))
+  detail::SweepMatrix PT_;  ///< P^T: row s' lists (a·S + s, P(s'|s,a))
   int S_, A_, T_, B_, R_, threads_;
   double gamma_;
   int tile_states_;
   int n_tiles_;
   bool cache_policy_;
   bool solved_ = false;
-  std::vector<TileScratch> scratch_;  // one per thread
+  std::vector<TileScratch> scratch_;  ///< one per thread
 
-  Buffer r_;        // [R × B]
-  Buffer start_;    // [S × B]
-  Buffer V_;        // [(T+1) × S × B]
-  Buffer pi_;       // [T × A × S × B] when cached
-  Buffer d_, d_next_;  // [S × B]
-  Buffer w_;        // [A × S × B]: D_t(s) π_t(a|s)
-  Buffer mu_;       // [R × B]
+  Buffer r_;           ///< [R × B]
+  Buffer start_;       ///< [S × B]
+  Buffer V_;           ///< [(T+1) × S × B]
+  Buffer pi_;          ///< [T × A × S × B] when cached
+  Buffer d_, d_next_;  ///< [S × B]
+  Buffer w_;           ///< [A × S × B]: D_t(s) π_t(a|s)
+  Buffer mu_;          ///< [R × B]
   Eigen::VectorXd start_value_;
   BatchMatrix visitation_;
 
   // Tangent arrays for hvp(), allocated on first use.
-  Buffer v_;        // [R × B]
-  Buffer dV_;       // [(T+1) × S × B]
-  Buffer dpi_;      // [T × A × S × B] when cached
-  Buffer dd2_, dd2_next_;  // [S × 2B]: (D_t, dD_t) interleaved per state
-  Buffer w2_;       // [A × S × 2B]: (W_t, dW_t)
-  Buffer dmu_;      // [R × B]
+  Buffer v_;               ///< [R × B]
+  Buffer dV_;              ///< [(T+1) × S × B]
+  Buffer dpi_;             ///< [T × A × S × B] when cached
+  Buffer dd2_, dd2_next_;  ///< [S × 2B]: (D_t, dD_t) interleaved per state
+  Buffer w2_;              ///< [A × S × 2B]: (W_t, dW_t)
+  Buffer dmu_;             ///< [R × B]
 };
 
 }  // namespace intent::irl

@@ -67,7 +67,8 @@ SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
   slice_ptr_.assign(static_cast<std::size_t>(n_slices) + 1, 0);
   for (int s = 0; s < n_slices; ++s) {
     std::int64_t longest = 0;
-    for (int r = s * L; r < std::min(n_rows_, (s + 1) * L); ++r) longest = std::max(longest, m.row_ptr[r + 1] - m.row_ptr[r]);
+    for (int r = s * L; r < std::min(n_rows_, (s + 1) * L); ++r)
+      longest = std::max(longest, m.row_ptr[r + 1] - m.row_ptr[r]);
     slice_ptr_[s + 1] = slice_ptr_[s] + longest * L;
   }
   col_.assign(slice_ptr_.back(), 0);
@@ -105,11 +106,16 @@ void SweepMatrix::gather_with(Value value, const double* x, int width, double sc
   const std::int64_t* sp = slice_ptr_.data();
   const std::int32_t* col = col_.data();
   switch (width) {
-    case 1: return gather_slices<1>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 2: return gather_slices<2>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 4: return gather_slices<4>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 8: return gather_slices<8>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    default: return gather_slices<0>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 1:
+      return gather_slices<1>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 2:
+      return gather_slices<2>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 4:
+      return gather_slices<4>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    case 8:
+      return gather_slices<8>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
+    default:
+      return gather_slices<0>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
   }
 }
 

@@ -44,15 +44,15 @@ class SweepMatrix {
 
  private:
   template <class Value>
-  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows,
-                   int begin, int end, double* y) const;
+  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows, int begin,
+                   int end, double* y) const;
 
   int n_rows_;
-  std::vector<std::int64_t> slice_ptr_;  // first entry of each slice; slice s holds (ptr[s+1] - ptr[s]) / 8 per row
+  std::vector<std::int64_t> slice_ptr_;  ///< first entry of each slice; slice s holds (ptr[s+1] - ptr[s]) / 8 per row
   std::vector<std::int32_t> col_;
-  std::vector<double> value_;            // when not tabled
-  std::vector<std::uint8_t> index_;      // when tabled
-  std::vector<double> table_;            // distinct values, when tabled
+  std::vector<double> value_;        ///< when not tabled
+  std::vector<std::uint8_t> index_;  ///< when tabled
+  std::vector<double> table_;        ///< distinct values, when tabled
 };
 
 /// For n columns i of the A rows q[a·q_stride + i]:

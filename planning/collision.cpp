@@ -50,7 +50,8 @@ Footprint Footprint::parse(const std::string& text, const std::string& option) {
         f.width = std::stod(dims.substr(0, cross), &used);
         std::size_t used_h = 0;
         f.height = std::stod(dims.substr(cross + 1), &used_h);
-        if (used == cross && cross + 1 + used_h == dims.size() && f.width > 0 && f.height > 0 && f.width < 10 && f.height < 10)
+        if (used == cross && cross + 1 + used_h == dims.size() && f.width > 0 && f.height > 0 && f.width < 10 &&
+            f.height < 10)
           return f;
       }
     }
@@ -62,7 +63,7 @@ Footprint Footprint::parse(const std::string& text, const std::string& option) {
 struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
   std::shared_ptr<fcl::CollisionGeometryd> robot, swept;  // the footprint, and grown by kSweepMargin
-  double circumradius = 0.0;                               // how far a footprint point is from the centre, at most
+  double circumradius = 0.0;                              // how far a footprint point is from the centre, at most
   bool collides(const std::shared_ptr<fcl::CollisionGeometryd>& shape, const Pose& q) const;
 };
 
@@ -74,7 +75,8 @@ bool CollisionWorld::Impl::collides(const std::shared_ptr<fcl::CollisionGeometry
   const double reach = circumradius + 0.05;
   for (const auto& o : obstacles) {
     const fcl::AABBd& box = o->getAABB();
-    if (q.x + reach < box.min_.x() || q.x - reach > box.max_.x() || q.y + reach < box.min_.y() || q.y - reach > box.max_.y())
+    if (q.x + reach < box.min_.x() || q.x - reach > box.max_.x() || q.y + reach < box.min_.y() ||
+        q.y - reach > box.max_.y())
       continue;
     fcl::CollisionResultd result;
     if (fcl::collide(&robot_object, o.get(), request, result) > 0) return true;
@@ -89,7 +91,8 @@ CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& 
     throw Error("", "--robot", "expected a footprint of positive size");
   impl_->robot = prism(robot);
   impl_->swept = prism(robot, kSweepMargin);
-  impl_->circumradius = robot.shape == Footprint::Shape::Disc ? robot.radius : 0.5 * std::hypot(robot.width, robot.height);
+  impl_->circumradius =
+      robot.shape == Footprint::Shape::Disc ? robot.radius : 0.5 * std::hypot(robot.width, robot.height);
   auto add = [&](std::shared_ptr<fcl::CollisionGeometryd> shape, double x, double y, double theta) {
     impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(shape, planar(x, y, theta)));
     impl_->obstacles.back()->computeAABB();
@@ -126,8 +129,9 @@ double CollisionWorld::distance_to(int k, const Pose& q, Eigen::Vector2d* gradie
     // From the obstacle's nearest point to the robot's; reversed when penetrating.
     const Eigen::Vector3d d = result.nearest_points[0] - result.nearest_points[1];
     const Eigen::Vector2d planar_d(d.x(), d.y());
-    *gradient = planar_d.norm() > 1e-12 ? Eigen::Vector2d(planar_d.normalized() * (result.min_distance < 0 ? -1.0 : 1.0))
-                                        : Eigen::Vector2d::Zero();
+    *gradient = planar_d.norm() > 1e-12
+                    ? Eigen::Vector2d(planar_d.normalized() * (result.min_distance < 0 ? -1.0 : 1.0))
+                    : Eigen::Vector2d::Zero();
   }
   return result.min_distance;
 }

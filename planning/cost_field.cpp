@@ -42,10 +42,12 @@ CostField::CostField(const Eigen::VectorXd& reward, int rows, int cols, double e
   if (!(scale > 0 && std::isfinite(scale))) throw Error("", "scale", "expected a positive finite scale");
   if (rows < 1 || cols < 1) throw Error("", "grid", "expected at least one row and one column");
   if (reward.size() != static_cast<Eigen::Index>(rows) * cols)
-    throw Error("", "reward", "expected " + std::to_string(rows * cols) + " cell values, got " + std::to_string(reward.size()));
+    throw Error("", "reward",
+                "expected " + std::to_string(rows * cols) + " cell values, got " + std::to_string(reward.size()));
   if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
   if (!(epsilon > 0)) throw Error("", "epsilon", "expected a positive number");
-  if (!std::isnan(reference) && !std::isfinite(reference)) throw Error("", "reference", "expected a finite reference reward");
+  if (!std::isnan(reference) && !std::isfinite(reference))
+    throw Error("", "reference", "expected a finite reference reward");
   r_max_ = std::isnan(reference) ? reward.maxCoeff() : reference;
 }
 

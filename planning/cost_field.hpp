@@ -20,7 +20,8 @@ class CostField {
   /// `scale` > 0 multiplies the softplus argument: c = softplus(scale · (r_max − r)) + ε.
   /// Throws intent::Error for a size mismatch, an empty grid, NaN or inf
   /// values, or ε <= 0.
-  CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon = 1e-3, double reference = NAN, double scale = 1.0);
+  CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon = 1e-3, double reference = NAN,
+            double scale = 1.0);
 
   /// r(x, y): Keys' cubic convolution (a = −½) through the cell centres, the
   /// border cells extended outwards; C¹, and exact at the centres. Points

@@ -30,8 +30,8 @@ namespace {
 // The 8 neighbours and the 8 knight moves (16-connected: headings every ~26.6°
 // instead of 45°, so a lattice path costs at most ~2.7% more than the straight
 // line rather than ~8.2%).
-constexpr std::pair<int, int> kMoves[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1}, {1, 1},   {1, -1}, {-1, 1}, {-1, -1},
-                                          {1, 2},  {2, 1},  {-1, 2}, {-2, 1}, {1, -2},  {2, -1}, {-1, -2}, {-2, -1}};
+constexpr std::pair<int, int> kMoves[] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1}, {1, 1},  {1, -1}, {-1, 1},  {-1, -1},
+                                          {1, 2}, {2, 1},  {-1, 2}, {-2, 1}, {1, -2}, {2, -1}, {-1, -2}, {-2, -1}};
 
 }  // namespace
 
@@ -54,12 +54,14 @@ ReferencePath fine_grid_optimum(const CostField& field, const CollisionWorld& wo
     return free[node] == 1;
   };
   auto nearest = [&](const Eigen::Vector2d& p) {
-    const int i = std::clamp(static_cast<int>(p.x() / h), 0, side - 1), j = std::clamp(static_cast<int>(p.y() / h), 0, side - 1);
+    const int i = std::clamp(static_cast<int>(p.x() / h), 0, side - 1),
+              j = std::clamp(static_cast<int>(p.y() / h), 0, side - 1);
     return j * side + i;
   };
   const int source = nearest(start), target = nearest(goal);
   ReferencePath path;
-  if (!is_free(source) || !is_free(target) || !world.valid({start.x(), start.y(), 0}) || !world.valid({goal.x(), goal.y(), 0}))
+  if (!is_free(source) || !is_free(target) || !world.valid({start.x(), start.y(), 0}) ||
+      !world.valid({goal.x(), goal.y(), 0}))
     return path;
 
   std::vector<double> dist(free.size(), std::numeric_limits<double>::infinity());
@@ -90,8 +92,9 @@ ReferencePath fine_grid_optimum(const CostField& field, const CollisionWorld& wo
       }
       if ((dx && dy) && !world.valid({mid.x(), mid.y(), 0.0})) continue;  // no corner cutting
       // Trapezoid through the midpoint for the longer knight edges.
-      const double w = knight ? (0.25 * (cu + field.cost(pv.x(), pv.y())) + 0.5 * field.cost(mid.x(), mid.y())) * (pv - pu).norm()
-                              : 0.5 * (cu + field.cost(pv.x(), pv.y())) * (pv - pu).norm();
+      const double w =
+          knight ? (0.25 * (cu + field.cost(pv.x(), pv.y())) + 0.5 * field.cost(mid.x(), mid.y())) * (pv - pu).norm()
+                 : 0.5 * (cu + field.cost(pv.x(), pv.y())) * (pv - pu).norm();
       if (dist[u] + w < dist[v]) {
         dist[v] = dist[u] + w;
         parent[v] = u;

@@ -13,9 +13,9 @@
 namespace intent::planning {
 
 struct ReferencePath {
-  bool found = false;                       // false: the goal is unreachable on the lattice (not an error)
-  double cost = 0.0;                        // Σ ½(c(a) + c(b)) |b − a| over the lattice edges
-  std::vector<Eigen::Vector2d> waypoints;   // start, lattice nodes, goal (cells)
+  bool found = false;                      ///< false: the goal is unreachable on the lattice (not an error)
+  double cost = 0.0;                       ///< Σ ½(c(a) + c(b)) |b − a| over the lattice edges
+  std::vector<Eigen::Vector2d> waypoints;  ///< start, lattice nodes, goal (cells)
 };
 
 /// The cheapest 16-connected lattice path (8 neighbours and, with

@@ -74,11 +74,13 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
     std::vector<int> order(options.population);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
-    if (!rendered.empty() && scores[order[0]] > result.score) result.score = scores[order[0]], best = candidates[order[0]];
+    if (!rendered.empty() && scores[order[0]] > result.score)
+      result.score = scores[order[0]], best = candidates[order[0]];
     // Refit to the elites among the candidates that fit; keep a floor on the spread so the search never freezes early.
     Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
     int used = 0;
-    for (int e = 0; e < options.elites && e < static_cast<int>(rendered.size()); ++e, ++used) sum += candidates[order[e]];
+    for (int e = 0; e < options.elites && e < static_cast<int>(rendered.size()); ++e, ++used)
+      sum += candidates[order[e]];
     if (used > 0) {
       mean = sum / used;
       for (int e = 0; e < used; ++e) sq += (candidates[order[e]] - mean).cwiseAbs2();
@@ -92,7 +94,11 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
 
   result.plane = tabletop_plane(scene, movable);
   WorldPlanOptions plan;
-  plan.planner = options.planner, plan.time_s = options.time_s, plan.seed = options.seed, plan.refine = options.refine;
+  plan.planner = options.planner;
+  plan.time_s = options.time_s;
+  plan.planner_iterations = options.planner_iterations;
+  plan.seed = options.seed;
+  plan.refine = options.refine;
   plan.robot.shape = Footprint::Shape::Disc;
   plan.robot.radius = worlds::kObjectRadius / kTablePxPerUnit;
   plan.start = Eigen::Vector2d(scene.objects[movable].x, scene.objects[movable].y) / kTablePxPerUnit;

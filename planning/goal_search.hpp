@@ -25,22 +25,23 @@ using SceneScorer = std::function<std::vector<double>(const std::vector<cv::Mat>
 inline constexpr double kTablePxPerUnit = 8.0;
 
 struct GoalSearchOptions {
-  int population = 64;   // candidates per CEM iteration
+  int population = 64;  ///< candidates per CEM iteration
   int elites = 8;
   int iterations = 6;
   std::uint64_t seed = 0;
   Planner planner = Planner::BitStar;
-  double time_s = 0.5;   // planning budget for the carrying path
+  double time_s = 0.5;         ///< planning budget for the carrying path
+  int planner_iterations = 0;  ///< PlanRequest::iterations of the carrying path (0: time_s alone)
   bool refine = true;
 };
 
 struct GoalSearchResult {
-  worlds::TabletopScene goal_scene;       // the scene with the object at its chosen position
-  double score = 0.0;                     // the classifier's p(success) there
-  std::vector<double> best_per_iteration; // best score so far after each CEM iteration
+  worlds::TabletopScene goal_scene;        ///< the scene with the object at its chosen position
+  double score = 0.0;                      ///< the classifier's p(success) there
+  std::vector<double> best_per_iteration;  ///< best score so far after each CEM iteration
   int candidates_scored = 0;
-  worlds::GridScene plane;                // the 8 × 8 plane: the other objects as disc solids
-  WorldPlan plan;                         // units of the plane (px / kTablePxPerUnit)
+  worlds::GridScene plane;  ///< the 8 × 8 plane: the other objects as disc solids
+  WorldPlan plan;           ///< units of the plane (px / kTablePxPerUnit)
   bool solved() const { return plan.plan.solved(); }
 };
 

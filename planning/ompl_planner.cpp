@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/objectives/StateCostIntegralObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
@@ -132,7 +135,8 @@ class FclMotionValidator : public ob::MotionValidator {
     if (world_.motion_valid(p, q, kStep)) return ++valid_, true;
     // The last valid point: the end of the longest valid prefix of kStep pieces.
     const double turn = std::remainder(q.theta - p.theta, 2 * M_PI);
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(std::hypot(q.x - p.x, q.y - p.y), std::abs(turn) * 0.5) / kStep)));
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(std::hypot(q.x - p.x, q.y - p.y), std::abs(turn) * 0.5) / kStep)));
     auto at = [&](int k) {
       const double t = static_cast<double>(k) / n;
       return Pose{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.theta + t * turn};
@@ -151,7 +155,7 @@ class FclMotionValidator : public ob::MotionValidator {
   bool se2_;
 };
 
-ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, double time_s) {
+ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, double time_s, int iterations) {
   // RRT*'s default range (a fifth of the plane's extent, 2.3 cells on 8 × 8)
   // steers into walls and rarely threads a one-cell corridor; 0.75 cells does.
   switch (planner) {
@@ -165,21 +169,31 @@ ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, 
       rrt->setRange(0.75);
       return rrt;
     }
-    case Planner::BitStar: return std::make_shared<og::BITstar>(si, "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
-    case Planner::PrmStar: return std::make_shared<og::PRMstar>(si);
-    case Planner::Fmt: break;
+    case Planner::BitStar:
+      return std::make_shared<og::BITstar>(si,
+                                           "kBITstar");  // 1.5.2 renames the default k-nearest BIT* so, with a warning
+    case Planner::PrmStar:
+      return std::make_shared<og::PRMstar>(si);
+    case Planner::Fmt:
+      break;
     case Planner::GridOptimal:
-    case Planner::GridSoft: throw Error("", "--planner", "the grid planners plan in worlds only (plan_in_world)");
+    case Planner::GridSoft:
+      throw Error("", "--planner", "the grid planners plan in worlds only (plan_in_world)");
   }
   {
     // FMT* plans over one batch of samples fixed in advance, so the batch is
     // sized to what the budget can connect here (~1,000 FCL-checked samples a
     // second); a radius above the default (1.1) connects narrow passages.
     auto fmt = std::make_shared<og::FMT>(si);
-    const double per_second = (si->getStateDimension() > 2 ? 1400.0 : 700.0) / kBuildSlowdown;  // SE(2) needs a denser batch
-    fmt->setNumSamples(static_cast<unsigned>(std::clamp(per_second * time_s, 200.0, 20000.0)));
+    const double per_second =
+        (si->getStateDimension() > 2 ? 1400.0 : 700.0) / kBuildSlowdown;  // SE(2) needs a denser batch
+    const double samples = iterations > 0 ? iterations : per_second * time_s;
+    fmt->setNumSamples(static_cast<unsigned>(std::clamp(samples, 200.0, 20000.0)));
     fmt->setRadiusMultiplier(1.5);
     fmt->setHeuristics(true);
+    // With an iteration budget the batch is the budget: no samples added
+    // after it (extended FMT* would sample on until the time ceiling).
+    if (iterations > 0) fmt->setExtendedFMT(false);
     return fmt;
   }
 }
@@ -208,24 +222,57 @@ ob::SpaceInformationPtr space_information(const CollisionWorld& world, bool se2)
   return si;
 }
 
+// The solution of `pdef`, or its shortcut when that is valid and cheaper, as
+// poses with its path_cost. Shortcut by the objective, not by length (OMPL
+// 1.5.2's SimpleSetup would use length).
+std::pair<std::vector<Pose>, double> solution_path(const ob::ProblemDefinition& pdef, const ob::SpaceInformationPtr& si,
+                                                   const ob::OptimizationObjectivePtr& objective,
+                                                   const CostField& field, bool se2) {
+  const auto path = std::static_pointer_cast<og::PathGeometric>(pdef.getSolutionPath());
+  og::PathGeometric simplified(*path);
+  og::PathSimplifier(si, pdef.getGoal(), objective).shortcutPath(simplified);
+  auto poses = [se2](const og::PathGeometric& p) {
+    std::vector<Pose> out;
+    for (std::size_t k = 0; k < p.getStateCount(); ++k) out.push_back(pose(p.getState(k), se2));
+    return out;
+  };
+  std::vector<Pose> best = poses(*path);
+  double cost = path_cost(field, positions(best));
+  const std::vector<Pose> shorter = poses(simplified);
+  const double shorter_cost = path_cost(field, positions(shorter));
+  if (simplified.check() && shorter_cost < cost) {
+    best = shorter;
+    cost = shorter_cost;
+  }
+  return {best, cost};
+}
+
 }  // namespace
 
 std::string to_string(Planner planner) {
   switch (planner) {
-    case Planner::RrtStar: return "rrtstar";
-    case Planner::InformedRrtStar: return "informedrrtstar";
-    case Planner::BitStar: return "bitstar";
-    case Planner::PrmStar: return "prmstar";
-    case Planner::Fmt: return "fmt";
-    case Planner::GridOptimal: return "grid-optimal";
-    case Planner::GridSoft: return "grid-soft";
+    case Planner::RrtStar:
+      return "rrtstar";
+    case Planner::InformedRrtStar:
+      return "informedrrtstar";
+    case Planner::BitStar:
+      return "bitstar";
+    case Planner::PrmStar:
+      return "prmstar";
+    case Planner::Fmt:
+      return "fmt";
+    case Planner::GridOptimal:
+      return "grid-optimal";
+    case Planner::GridSoft:
+      return "grid-soft";
   }
   return "unknown";
 }
 
 const std::vector<Planner>& all_planners() {
-  static const std::vector<Planner> planners{Planner::RrtStar, Planner::InformedRrtStar, Planner::BitStar, Planner::PrmStar,
-                                             Planner::Fmt,     Planner::GridOptimal,     Planner::GridSoft};
+  static const std::vector<Planner> planners{
+      Planner::RrtStar, Planner::InformedRrtStar, Planner::BitStar, Planner::PrmStar,
+      Planner::Fmt,     Planner::GridOptimal,     Planner::GridSoft};
   return planners;
 }
 
@@ -248,7 +295,8 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   const double n = world.size();
   for (const Eigen::Vector2d* p : {&request.start, &request.goal})
     if (!(p->x() >= 0 && p->x() <= n && p->y() >= 0 && p->y() <= n))
-      throw Error("", "start/goal", "outside the " + std::to_string(world.size()) + "x" + std::to_string(world.size()) + " plane");
+      throw Error("", "start/goal",
+                  "outside the " + std::to_string(world.size()) + "x" + std::to_string(world.size()) + " plane");
   static const bool seeded = [&] {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     ompl::RNG::setSeed(request.seed == 0 ? 1 : request.seed);  // OMPL reads 0 as "no seed"
@@ -259,7 +307,9 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   PlanResult result;
   result.planner = request.planner;
   result.time_budget_s = request.time_s;
-  if (!is_ompl(request.planner)) make_planner(request.planner, nullptr, request.time_s);  // throws
+  result.iteration_budget = request.iterations;
+  if (request.iterations < 0) throw Error("", "--planner-iterations", "expected an integer >= 0");
+  if (!is_ompl(request.planner)) make_planner(request.planner, nullptr, request.time_s, 0);  // throws
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
   const ob::SpaceInformationPtr si = space_information(world, se2);
   const ob::StateSpacePtr space = si->getStateSpace();
@@ -279,7 +329,8 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
     return result;
   }
   bool goal_fits = false;
-  for (int k = 0; k < (se2 ? 8 : 1) && !goal_fits; ++k) goal_fits = world.valid({request.goal.x(), request.goal.y(), k * M_PI / 8});
+  for (int k = 0; k < (se2 ? 8 : 1) && !goal_fits; ++k)
+    goal_fits = world.valid({request.goal.x(), request.goal.y(), k * M_PI / 8});
   if (!goal_fits) {
     result.status = PlanStatus::GoalBlocked;
     return result;
@@ -287,47 +338,47 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->addStartState(start);
   pdef->setGoal(std::make_shared<PositionGoal>(si, request.goal, request.goal_tolerance, se2));
-  auto objective = std::make_shared<CostFieldObjective>(si, field, se2);
+  const ob::OptimizationObjectivePtr objective = std::make_shared<CostFieldObjective>(si, field, se2);
   pdef->setOptimizationObjective(objective);
   const auto t0 = std::chrono::steady_clock::now();
   pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
-    if (result.first_solution_s < 0) result.first_solution_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (result.first_solution_s < 0)
+      result.first_solution_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
-  ob::PlannerPtr planner = make_planner(request.planner, si, request.time_s);
+  ob::PlannerPtr planner = make_planner(request.planner, si, request.time_s, request.iterations);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(request.time_s);
+  ob::IterationTerminationCondition iterations(static_cast<unsigned>(request.iterations));
+  // FMT*'s iterations are its batch of samples (make_planner): it runs until
+  // that batch is connected, with the time as the only stop.
+  const bool counted = request.iterations > 0 && request.planner != Planner::Fmt;
+  const ob::PlannerTerminationCondition stop =
+      counted ? ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(request.time_s), iterations)
+              : ob::timedPlannerTerminationCondition(request.time_s);
+  const ob::PlannerStatus status = planner->solve(stop);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = PlanStatus::Timeout;  // OMPL's TIMEOUT or APPROXIMATE_SOLUTION: nothing reaches the goal region
     return result;
   }
-  auto path = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
   if (result.first_solution_s < 0) result.first_solution_s = result.seconds;
-  // Simplify by the objective, not by length (OMPL 1.5.2's SimpleSetup would use length); keep the cheaper.
-  og::PathGeometric simplified(*path);
-  og::PathSimplifier(si, pdef->getGoal(), objective).shortcutPath(simplified);
-  auto poses = [se2](const og::PathGeometric& p) {
-    std::vector<Pose> out;
-    for (std::size_t k = 0; k < p.getStateCount(); ++k) out.push_back(pose(p.getState(k), se2));
-    return out;
-  };
-  result.path = poses(*path);
-  result.cost = path_cost(field, positions(result.path));
-  const std::vector<Pose> shorter = poses(simplified);
-  const double shorter_cost = path_cost(field, positions(shorter));
-  if (simplified.check() && shorter_cost < result.cost) result.path = shorter, result.cost = shorter_cost;
+  std::tie(result.path, result.cost) = solution_path(*pdef, si, objective, field, se2);
   result.status = PlanStatus::Solved;
   return result;
 }
 
 std::string describe(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::StartBlocked: return "the start is inside an obstacle";
-    case PlanStatus::GoalBlocked: return "the goal is inside an obstacle";
-    case PlanStatus::Timeout: return "no path to the goal found in the time given";
-    case PlanStatus::HorizonTooShort: return "the grid policy does not reach the goal within the MDP's horizon";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::StartBlocked:
+      return "the start is inside an obstacle";
+    case PlanStatus::GoalBlocked:
+      return "the goal is inside an obstacle";
+    case PlanStatus::Timeout:
+      return "no path to the goal found in the time given";
+    case PlanStatus::HorizonTooShort:
+      return "the grid policy does not reach the goal within the MDP's horizon";
     case PlanStatus::CrossesSolid:
       return "the grid rollout crosses a solid obstacle (the tabular MDP does not model solids); use an OMPL planner";
   }
@@ -336,8 +387,12 @@ std::string describe(PlanStatus status) {
 
 std::string PlanResult::message() const {
   if (status != PlanStatus::Timeout) return describe(status);
-  char budget[64];
-  std::snprintf(budget, sizeof budget, "no path to the goal found in %g s", time_budget_s);
+  char budget[96];
+  if (iteration_budget > 0)
+    std::snprintf(budget, sizeof budget, "no path to the goal found in %d iterations or %g s", iteration_budget,
+                  time_budget_s);
+  else
+    std::snprintf(budget, sizeof budget, "no path to the goal found in %g s", time_budget_s);
   return budget;
 }
 

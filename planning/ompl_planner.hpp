@@ -33,9 +33,13 @@ inline bool is_ompl(Planner p) { return p != Planner::GridOptimal && p != Planne
 struct PlanRequest {
   Eigen::Vector2d start{0.5, 0.5};
   Eigen::Vector2d goal{0.5, 0.5};
-  double goal_tolerance = 0.25;  ///< cells
+  double goal_tolerance = 0.25;        ///< cells
   Planner planner = Planner::BitStar;  ///< one of ompl_planners()
   double time_s = 1.0;
+  /// > 0: also stop after this many iterations of the planner (for FMT*, its
+  /// batch of samples), time_s remaining a ceiling: a budget that does not
+  /// depend on the machine's speed or load. 0: time_s alone.
+  int iterations = 0;
   /// OMPL's random seed. OMPL seeds its generator once per process: only the
   /// first request of a process can set it; later ones report it unchanged.
   std::uint64_t seed = 0;
@@ -43,12 +47,12 @@ struct PlanRequest {
 
 /// How a planning request ended. Only Solved comes with a path.
 enum class PlanStatus {
-  Solved,             ///< an exact solution: the path reaches the goal region
-  StartBlocked,       ///< the robot fits at the start in no heading tried
-  GoalBlocked,        ///< the robot fits at the goal in no heading tried
-  Timeout,            ///< no path to the goal region within the time budget
-  HorizonTooShort,    ///< grid policy: the rollout ends before the goal (the MDP's horizon)
-  CrossesSolid,       ///< grid policy: the rollout passes through a solid obstacle
+  Solved,           ///< an exact solution: the path reaches the goal region
+  StartBlocked,     ///< the robot fits at the start in no heading tried
+  GoalBlocked,      ///< the robot fits at the goal in no heading tried
+  Timeout,          ///< no path to the goal region within the time budget
+  HorizonTooShort,  ///< grid policy: the rollout ends before the goal (the MDP's horizon)
+  CrossesSolid,     ///< grid policy: the rollout passes through a solid obstacle
 };
 
 /// One line for the user, e.g. "the start is inside an obstacle".
@@ -56,11 +60,12 @@ std::string describe(PlanStatus status);
 
 struct PlanResult {
   PlanStatus status = PlanStatus::Timeout;
-  std::vector<Pose> path;                  ///< start ... goal, cells and radians (θ = 0 for a disc); empty unless solved
-  double cost = 0.0;                       ///< path_cost of the path's positions
-  double first_solution_s = -1.0;          ///< when the first solution was reported (-1: none)
+  std::vector<Pose> path;          ///< start ... goal, cells and radians (θ = 0 for a disc); empty unless solved
+  double cost = 0.0;               ///< path_cost of the path's positions
+  double first_solution_s = -1.0;  ///< when the first solution was reported (-1: none)
   double seconds = 0.0;
-  double time_budget_s = 0.0;              ///< what the planner was given
+  double time_budget_s = 0.0;  ///< what the planner was given
+  int iteration_budget = 0;    ///< PlanRequest::iterations
   Planner planner = Planner::BitStar;
   bool solved() const { return status == PlanStatus::Solved; }
   /// Why not solved (or "solved"), with the budget where it ran out.

@@ -55,7 +55,8 @@ PathFile read_path(const std::string& file) {
     const std::vector<double> q = waypoints.at(i).numbers(3);
     path.waypoints.push_back({q[0], q[1], q[2]});
   }
-  if (path.solved && path.waypoints.size() < 2) throw Error(file, "waypoints", "expected at least 2 waypoints in a solved path");
+  if (path.solved && path.waypoints.size() < 2)
+    throw Error(file, "waypoints", "expected at least 2 waypoints in a solved path");
   path.cost = root.at("cost").number();
   return path;
 }

@@ -23,7 +23,7 @@ struct PathFile {
   bool solved = false;
   std::string planner, robot, message;
   Eigen::Vector2d start{0, 0}, goal{0, 0};
-  std::vector<Pose> waypoints;  // empty when not solved
+  std::vector<Pose> waypoints;  ///< empty when not solved
   double cost = 0.0;
 };
 

@@ -11,11 +11,16 @@ namespace intent::planning {
 
 std::string describe(PlanFailure failure) {
   switch (failure) {
-    case PlanFailure::None: return "success";
-    case PlanFailure::NoPath: return "no path";
-    case PlanFailure::WrongGoal: return "wrong goal";
-    case PlanFailure::ObstacleCell: return "obstacle cell";
-    case PlanFailure::Collision: return "collision";
+    case PlanFailure::None:
+      return "success";
+    case PlanFailure::NoPath:
+      return "no path";
+    case PlanFailure::WrongGoal:
+      return "wrong goal";
+    case PlanFailure::ObstacleCell:
+      return "obstacle cell";
+    case PlanFailure::Collision:
+      return "collision";
   }
   return "unknown";
 }
@@ -29,7 +34,9 @@ PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& 
   episode.plan = plan_in_world(scene, reward, options);
   const WorldPlan& plan = episode.plan;
   if (!plan.plan.solved()) return episode;  // NoPath
-  auto is_in = [](const std::vector<int>& cells, int c) { return std::find(cells.begin(), cells.end(), c) != cells.end(); };
+  auto is_in = [](const std::vector<int>& cells, int c) {
+    return std::find(cells.begin(), cells.end(), c) != cells.end();
+  };
   const Pose& end = plan.path().back();
   const std::vector<int> visited = cells_visited(plan.path(), scene.size);
   if (!is_in(goals, cell_at({end.x, end.y}, scene.size)))
@@ -43,12 +50,13 @@ PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& 
   return episode;
 }
 
-std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split, Rng& rng,
-                                                     int positives, int attempts) {
+std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split,
+                                                     Rng& rng, int positives, int attempts) {
   constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
   for (int p = 0; p < positives; ++p) {
     worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
-    const auto a = std::find_if(scene.objects.begin(), scene.objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; });
+    const auto a = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                [&](const worlds::TableObject& o) { return o.type == concept.a; });
     for (int k = 0; k < attempts; ++k) {
       const double x = lo + (hi - lo) * rng.uniform(), y = lo + (hi - lo) * rng.uniform();
       const bool apart = std::all_of(scene.objects.begin(), scene.objects.end(), [&](const worlds::TableObject& o) {
@@ -71,7 +79,8 @@ GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::Concep
   if (!episode.start) return episode;
   const auto& objects = episode.start->objects;
   episode.movable = static_cast<int>(
-      std::find_if(objects.begin(), objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; }) - objects.begin());
+      std::find_if(objects.begin(), objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; }) -
+      objects.begin());
   episode.found = search_goal(*episode.start, episode.movable, score, options);
   episode.holds_after = worlds::concept_holds(concept, episode.found.goal_scene);
   return episode;

@@ -19,10 +19,10 @@ namespace intent::planning {
 /// Why a world-planning episode failed; None for a success.
 enum class PlanFailure {
   None,
-  NoPath,         ///< the planner found no path (PlanResult::status says why)
-  WrongGoal,      ///< the path ends outside the true goal cells
-  ObstacleCell,   ///< the path passes through a cell of an obstacle object
-  Collision,      ///< the path touches a solid (dense FCL check at 0.05 cells)
+  NoPath,        ///< the planner found no path (PlanResult::status says why)
+  WrongGoal,     ///< the path ends outside the true goal cells
+  ObstacleCell,  ///< the path passes through a cell of an obstacle object
+  Collision,     ///< the path touches a solid (dense FCL check at 0.05 cells)
 };
 /// "success", "no path", "wrong goal", "obstacle cell", "collision".
 std::string describe(PlanFailure failure);
@@ -46,9 +46,9 @@ struct GoalPlanEpisode {
   /// concept does not hold; none when no such scene was found (the episode
   /// then failed before planning: it is never a success).
   std::optional<worlds::TabletopScene> start;
-  int movable = -1;              ///< the index of the concept's object in *start
-  GoalSearchResult found;        ///< when started
-  bool holds_after = false;      ///< the oracle on found.goal_scene
+  int movable = -1;          ///< the index of the concept's object in *start
+  GoalSearchResult found;    ///< when started
+  bool holds_after = false;  ///< the oracle on found.goal_scene
   bool success() const { return start && found.solved() && holds_after; }
 };
 
@@ -57,8 +57,8 @@ struct GoalPlanEpisode {
 /// table (kPlacementMargin from the border, kObjectSeparation from the other
 /// objects) where the concept does not hold. Tries `positives` positives of
 /// `attempts` moves each; none when every try failed.
-std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split, Rng& rng,
-                                                     int positives = 20, int attempts = 200);
+std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split,
+                                                     Rng& rng, int positives = 20, int attempts = 200);
 
 /// One goal-plan episode: goal_plan_start, then search_goal with `score`
 /// (options.seed as given), judged by the oracle.

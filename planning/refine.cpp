@@ -26,7 +26,8 @@ class IpoptAdapter : public Ipopt::TNLP {
     problem.jacobian_structure(rows_, cols_);
   }
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = problem_.variables(), m = problem_.constraint_rows(), nnz_jac = static_cast<Ipopt::Index>(rows_.size());
     nnz_h = 0, style = C_STYLE;
     return true;
@@ -39,8 +40,8 @@ class IpoptAdapter : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd>(g_l, m) = gl, Eigen::Map<Eigen::VectorXd>(g_u, m) = gu;
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool,
-                          Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
     Eigen::Map<Eigen::VectorXd>(x, n) = problem_.initial();
     return true;
   }
@@ -68,9 +69,9 @@ class IpoptAdapter : public Ipopt::TNLP {
     std::copy(jacobian_.begin(), jacobian_.end(), values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     best_ = Eigen::Map<const Eigen::VectorXd>(x, n);
   }
   const Eigen::VectorXd& solution() const { return best_; }
@@ -85,20 +86,29 @@ class IpoptAdapter : public Ipopt::TNLP {
 // The outcome of an Ipopt status whose iterate is a candidate; none for a failure.
 std::optional<RefineStatus> accepted_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return RefineStatus::Converged;
-    case Ipopt::Solved_To_Acceptable_Level: return RefineStatus::AcceptableLevel;
-    case Ipopt::Maximum_Iterations_Exceeded: return RefineStatus::IterationLimit;
-    case Ipopt::Maximum_CpuTime_Exceeded: return RefineStatus::TimeLimit;
-    default: return std::nullopt;
+    case Ipopt::Solve_Succeeded:
+      return RefineStatus::Converged;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return RefineStatus::AcceptableLevel;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return RefineStatus::IterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return RefineStatus::TimeLimit;
+    default:
+      return std::nullopt;
   }
 }
 
 std::string ipopt_failure_text(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Infeasible_Problem_Detected: return "Ipopt found the constraints infeasible";
-    case Ipopt::Restoration_Failed: return "Ipopt's restoration phase failed";
-    case Ipopt::Error_In_Step_Computation: return "Ipopt could not compute a step";
-    default: return "Ipopt stopped with status " + std::to_string(static_cast<int>(s));
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Ipopt found the constraints infeasible";
+    case Ipopt::Restoration_Failed:
+      return "Ipopt's restoration phase failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Ipopt could not compute a step";
+    default:
+      return "Ipopt stopped with status " + std::to_string(static_cast<int>(s));
   }
 }
 
@@ -106,8 +116,13 @@ std::string ipopt_failure_text(Ipopt::ApplicationReturnStatus s) {
 
 RefinementProblem::RefinementProblem(const CostField& field, const CollisionWorld& world, std::vector<Pose> path,
                                      double smoothness, double margin, double trust_radius, double max_segment)
-    : field_(field), world_(world), path_(std::move(path)), smoothness_(smoothness), margin_(margin),
-      trust_radius_(trust_radius), max_segment_(max_segment) {
+    : field_(field),
+      world_(world),
+      path_(std::move(path)),
+      smoothness_(smoothness),
+      margin_(margin),
+      trust_radius_(trust_radius),
+      max_segment_(max_segment) {
   if (path_.size() < 2) throw Error("", "path", "expected at least 2 waypoints");
   const double reach = std::sqrt(2.0) * trust_radius + margin;  // the furthest a box corner moves, plus the margin
   for (int i = 1; i + 1 < static_cast<int>(path_.size()); ++i)
@@ -225,14 +240,16 @@ bool path_valid(const CollisionWorld& world, const std::vector<Pose>& path, doub
 std::vector<Pose> resample(const std::vector<Pose>& path, double spacing, int max_poses) {
   if (path.size() < 2) return path;
   double length = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) length += std::hypot(path[k].x - path[k - 1].x, path[k].y - path[k - 1].y);
+  for (std::size_t k = 1; k < path.size(); ++k)
+    length += std::hypot(path[k].x - path[k - 1].x, path[k].y - path[k - 1].y);
   const int budget = max_poses - static_cast<int>(path.size());
   if (budget > 0 && length / spacing > budget) spacing = length / budget;
   std::vector<Pose> out{path.front()};
   for (std::size_t k = 1; k < path.size(); ++k) {
     const Pose& a = path[k - 1];
     const Pose& b = path[k];
-    const int pieces = budget > 0 ? std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / spacing - 1e-9))) : 1;
+    const int pieces =
+        budget > 0 ? std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / spacing - 1e-9))) : 1;
     const double turn = std::remainder(b.theta - a.theta, 2 * M_PI);
     for (int j = 1; j < pieces; ++j) {
       const double s = static_cast<double>(j) / pieces;
@@ -247,9 +264,11 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
                          const RefineOptions& options) {
   if (path.size() < 2) throw Error("", "path", "expected at least 2 waypoints to refine");
   if (!(options.spacing > 0) || options.max_waypoints < 3 || !(options.margin >= 0) || !(options.smoothness >= 0) ||
-      options.max_iterations < 1 || !(options.check_step > 0) || !(options.max_segment >= 1) || !(options.trust_radius > 0))
-    throw Error("", "refine options", "expected spacing > 0, max_waypoints >= 3, margin >= 0, smoothness >= 0, "
-                                      "max_iterations >= 1, check_step > 0, max_segment >= 1, trust_radius > 0");
+      options.max_iterations < 1 || !(options.check_step > 0) || !(options.max_segment >= 1) ||
+      !(options.trust_radius > 0))
+    throw Error("", "refine options",
+                "expected spacing > 0, max_waypoints >= 3, margin >= 0, smoothness >= 0, "
+                "max_iterations >= 1, check_step > 0, max_segment >= 1, trust_radius > 0");
   const auto t0 = std::chrono::steady_clock::now();
   RefineResult result;
   result.path = path;
@@ -261,7 +280,8 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
   };
   const std::vector<Pose> dense = resample(path, options.spacing, options.max_waypoints);
   double longest = 0.0;  // the resampled spacing (it grows when max_waypoints binds)
-  for (std::size_t k = 1; k < dense.size(); ++k) longest = std::max(longest, std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y));
+  for (std::size_t k = 1; k < dense.size(); ++k)
+    longest = std::max(longest, std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y));
   if (dense.size() < 3) return finish(RefineStatus::NothingToRefine);
 
   // A segment between two waypoints that each keep the margin can still clip a
@@ -305,16 +325,25 @@ bool RefineResult::refined() const {
 
 std::string RefineResult::message() const {
   switch (status) {
-    case RefineStatus::Converged: return "converged";
-    case RefineStatus::AcceptableLevel: return "converged to an acceptable level";
-    case RefineStatus::IterationLimit: return "Ipopt reached its iteration limit";
-    case RefineStatus::TimeLimit: return "Ipopt reached its time limit";
-    case RefineStatus::NothingToRefine: return "nothing to refine: the path has no interior waypoints";
-    case RefineStatus::IpoptUnavailable: return "Ipopt failed to initialise; kept the unrefined path";
+    case RefineStatus::Converged:
+      return "converged";
+    case RefineStatus::AcceptableLevel:
+      return "converged to an acceptable level";
+    case RefineStatus::IterationLimit:
+      return "Ipopt reached its iteration limit";
+    case RefineStatus::TimeLimit:
+      return "Ipopt reached its time limit";
+    case RefineStatus::NothingToRefine:
+      return "nothing to refine: the path has no interior waypoints";
+    case RefineStatus::IpoptUnavailable:
+      return "Ipopt failed to initialise; kept the unrefined path";
     case RefineStatus::IpoptFailed:
-      return ipopt_failure_text(static_cast<Ipopt::ApplicationReturnStatus>(ipopt_status)) + "; kept the unrefined path";
-    case RefineStatus::TouchesObstacle: return "the refined path touches an obstacle between waypoints; kept the unrefined path";
-    case RefineStatus::NoCostGain: return "refinement did not lower the cost; kept the unrefined path";
+      return ipopt_failure_text(static_cast<Ipopt::ApplicationReturnStatus>(ipopt_status)) +
+             "; kept the unrefined path";
+    case RefineStatus::TouchesObstacle:
+      return "the refined path touches an obstacle between waypoints; kept the unrefined path";
+    case RefineStatus::NoCostGain:
+      return "refinement did not lower the cost; kept the unrefined path";
   }
   return "unknown refinement status";
 }

@@ -15,15 +15,15 @@
 namespace intent::planning {
 
 struct RefineOptions {
-  double spacing = 0.25;      // cells between the resampled waypoints (at most; at most max_waypoints of them)
-  int max_waypoints = 240;    // start and goal included
-  double margin = 0.06;       // cells: every interior waypoint keeps d(x_i) >= margin (doubled on each of 2 retries);
+  double spacing = 0.25;      ///< cells between the resampled waypoints (at most; at most max_waypoints of them)
+  int max_waypoints = 240;    ///< start and goal included
+  double margin = 0.06;       ///< cells: every interior waypoint keeps d(x_i) >= margin (doubled on each of 2 retries);
                               // with max_segment 1.25 a disc of radius >= 0.2 cannot clip a corner between waypoints
-  double max_segment = 1.25;  // × the resampled spacing: the longest segment allowed
-  double trust_radius = 1.0;  // cells each waypoint may move, per axis
-  double smoothness = 0.05;   // λ of the second-difference term
-  int max_iterations = 60;    // Ipopt iterations per attempt; the last iterate is still a candidate
-  double check_step = 0.05;   // cells between the poses of the dense re-verification
+  double max_segment = 1.25;  ///< × the resampled spacing: the longest segment allowed
+  double trust_radius = 1.0;  ///< cells each waypoint may move, per axis
+  double smoothness = 0.05;   ///< λ of the second-difference term
+  int max_iterations = 60;    ///< Ipopt iterations per attempt; the last iterate is still a candidate
+  double check_step = 0.05;   ///< cells between the poses of the dense re-verification
 };
 
 /// The nonlinear program of DESIGN §7 over the interior waypoints
@@ -56,7 +56,8 @@ class RefinementProblem {
   /// The interior positions of the path given at construction.
   Eigen::VectorXd initial() const;
   /// Variable bounds (the trust box, clipped to the plane) and constraint bounds.
-  void bounds(Eigen::VectorXd& z_lower, Eigen::VectorXd& z_upper, Eigen::VectorXd& g_lower, Eigen::VectorXd& g_upper) const;
+  void bounds(Eigen::VectorXd& z_lower, Eigen::VectorXd& z_upper, Eigen::VectorXd& g_lower,
+              Eigen::VectorXd& g_upper) const;
   /// f(z), and ∇f into `gradient` (size variables()) when not null.
   double objective(const Eigen::VectorXd& z, Eigen::VectorXd* gradient = nullptr) const;
   /// (row, column) of each structurally non-zero Jacobian entry, in the order
@@ -74,30 +75,30 @@ class RefinementProblem {
   const CollisionWorld& world_;
   std::vector<Pose> path_;
   double smoothness_, margin_, trust_radius_, max_segment_;
-  std::vector<std::pair<int, int>> pairs_;  // (waypoint, obstacle) of each clearance row
+  std::vector<std::pair<int, int>> pairs_;  ///< (waypoint, obstacle) of each clearance row
 };
 
 /// How a refinement ended. The first four accept Ipopt's last iterate (the
 /// path is refined); the others keep the input path.
 enum class RefineStatus {
-  Converged,            ///< Ipopt met its tolerance
-  AcceptableLevel,      ///< Ipopt stopped at an acceptable point
-  IterationLimit,       ///< Ipopt's iteration limit; the iterate passed the checks
-  TimeLimit,            ///< Ipopt's time limit; the iterate passed the checks
-  NothingToRefine,      ///< the resampled path has no interior waypoints
-  IpoptUnavailable,     ///< Ipopt failed to initialise
-  IpoptFailed,          ///< Ipopt stopped with another status (RefineResult::ipopt_status)
-  TouchesObstacle,      ///< every attempt's iterate failed the dense collision check
-  NoCostGain,           ///< the iterate was not cheaper than the input
+  Converged,         ///< Ipopt met its tolerance
+  AcceptableLevel,   ///< Ipopt stopped at an acceptable point
+  IterationLimit,    ///< Ipopt's iteration limit; the iterate passed the checks
+  TimeLimit,         ///< Ipopt's time limit; the iterate passed the checks
+  NothingToRefine,   ///< the resampled path has no interior waypoints
+  IpoptUnavailable,  ///< Ipopt failed to initialise
+  IpoptFailed,       ///< Ipopt stopped with another status (RefineResult::ipopt_status)
+  TouchesObstacle,   ///< every attempt's iterate failed the dense collision check
+  NoCostGain,        ///< the iterate was not cheaper than the input
 };
 
 struct RefineResult {
   RefineStatus status = RefineStatus::NothingToRefine;
-  std::vector<Pose> path;      ///< the refined path, or the input path unchanged
-  double cost = 0.0;           ///< path_cost of `path`
-  int iterations = 0;          ///< Ipopt's, over every attempt
+  std::vector<Pose> path;  ///< the refined path, or the input path unchanged
+  double cost = 0.0;       ///< path_cost of `path`
+  int iterations = 0;      ///< Ipopt's, over every attempt
   double seconds = 0.0;
-  int ipopt_status = 0;        ///< Ipopt's ApplicationReturnStatus of the last attempt
+  int ipopt_status = 0;  ///< Ipopt's ApplicationReturnStatus of the last attempt
   /// Whether `path` is Ipopt's (true) or the input (false).
   bool refined() const;
   /// For the user: what Ipopt or the re-verification said.

@@ -11,7 +11,9 @@
 namespace intent::planning {
 namespace {
 
-cv::Point to_pixel(double x, double y, int px) { return {static_cast<int>(std::lround(x * px)), static_cast<int>(std::lround(y * px))}; }
+cv::Point to_pixel(double x, double y, int px) {
+  return {static_cast<int>(std::lround(x * px)), static_cast<int>(std::lround(y * px))};
+}
 
 void draw_path(cv::Mat& image, const std::vector<Pose>& path, const cv::Scalar& colour, int thickness, int px) {
   std::vector<cv::Point> points;
@@ -34,8 +36,8 @@ void draw_footprint(cv::Mat& image, const Pose& q, const Footprint& robot, const
 
 }  // namespace
 
-cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, const WorldPlan& plan, const Footprint& robot,
-                    const std::string& title, int px) {
+cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, const WorldPlan& plan,
+                    const Footprint& robot, const std::string& title, int px) {
   const int side = scene.size * px;
   cv::Mat level(side, side, CV_64FC1);
   for (int y = 0; y < side; ++y)
@@ -43,7 +45,8 @@ cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, cons
   double lo = 0, hi = 0;
   cv::minMaxLoc(level, &lo, &hi);
   cv::Mat bytes, image;
-  level.convertTo(bytes, CV_8UC1, hi > lo ? -255.0 / (hi - lo) : 0.0, hi > lo ? 255.0 * hi / (hi - lo) : 128.0);  // cheap = 255
+  level.convertTo(bytes, CV_8UC1, hi > lo ? -255.0 / (hi - lo) : 0.0,
+                  hi > lo ? 255.0 * hi / (hi - lo) : 128.0);  // cheap = 255
   cv::applyColorMap(bytes, image, cv::COLORMAP_VIRIDIS);
   worlds::outline_task_cells(image, scene, px);
   worlds::draw_solids(image, scene, px);
@@ -52,11 +55,13 @@ cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, cons
   if (plan.refined && plan.refined->refined()) {
     draw_path(image, plan.refined->path, orange, 3, px);
     if (robot.shape == Footprint::Shape::Box)
-      for (std::size_t k = 0; k < plan.refined->path.size(); k += 4) draw_footprint(image, plan.refined->path[k], robot, orange, px);
+      for (std::size_t k = 0; k < plan.refined->path.size(); k += 4)
+        draw_footprint(image, plan.refined->path[k], robot, orange, px);
   } else if (robot.shape == Footprint::Shape::Box) {
     for (const Pose& q : plan.plan.path) draw_footprint(image, q, robot, white, px);
   }
-  draw_footprint(image, {plan.start.x(), plan.start.y(), plan.path().empty() ? 0.0 : plan.path().front().theta}, robot, green, px);
+  draw_footprint(image, {plan.start.x(), plan.start.y(), plan.path().empty() ? 0.0 : plan.path().front().theta}, robot,
+                 green, px);
   cv::circle(image, to_pixel(plan.start.x(), plan.start.y(), px), std::max(4, px / 8), green, cv::FILLED, cv::LINE_AA);
   cv::circle(image, to_pixel(plan.goal.x(), plan.goal.y(), px), std::max(5, px / 4), gold, 2, cv::LINE_AA);
   return worlds::with_caption(image, title);
@@ -75,9 +80,10 @@ cv::Mat render_goal_search(const worlds::TabletopScene& before, const GoalSearch
   };
   char score[64];
   std::snprintf(score, sizeof score, "after: p(success) %.3f", found.score);
-  std::vector<cv::Mat> panels{magnified(before, "before"), magnified(found.goal_scene, score),
-                              render_plan(flat, found.plane, found.plan, object,
-                                          found.solved() ? "the moved object's path" : "NO PATH: " + found.plan.plan.message(), kCellPx)};
+  std::vector<cv::Mat> panels{
+      magnified(before, "before"), magnified(found.goal_scene, score),
+      render_plan(flat, found.plane, found.plan, object,
+                  found.solved() ? "the moved object's path" : "NO PATH: " + found.plan.plan.message(), kCellPx)};
   int rows = 0;
   for (const cv::Mat& p : panels) rows = std::max(rows, p.rows);
   for (cv::Mat& p : panels)

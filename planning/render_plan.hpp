@@ -16,8 +16,8 @@ namespace intent::planning {
 /// gold and obstacle cells boxed in red, the planner's path in white, the
 /// refined path in orange (box robots: their footprint along it), the start as
 /// a green dot and the goal region as a gold circle.
-cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, const WorldPlan& plan, const Footprint& robot,
-                    const std::string& title, int cell_px = 48);
+cv::Mat render_plan(const CostField& field, const worlds::GridScene& scene, const WorldPlan& plan,
+                    const Footprint& robot, const std::string& title, int cell_px = 48);
 
 /// A classifier-driven goal, side by side: the scene before, the scene with the
 /// object at its chosen position (and the classifier's score), and the path

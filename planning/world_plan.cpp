@@ -21,17 +21,20 @@ PlanResult grid_rollout(const worlds::GridScene& scene, const Eigen::VectorXd& r
   result.planner = options.planner;
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   Rng rng(options.seed);
-  const irl::ExpertKind kind = options.planner == Planner::GridOptimal ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
+  const irl::ExpertKind kind =
+      options.planner == Planner::GridOptimal ? irl::ExpertKind::Optimal : irl::ExpertKind::Soft;
   const worlds::Demonstrations rollout =
       irl::sample_demonstrations(mdp, reward, kind, 1, {cell_at(plan.start, scene.size)}, rng);
   const int goal_cell = cell_at(plan.goal, scene.size);
   result.path.push_back({plan.start.x(), plan.start.y(), 0.0});
   for (int s : rollout.trajectories.front().states) {
     const Eigen::Vector2d p = s == goal_cell ? plan.goal : cell_centre(s, scene.size);
-    if (std::hypot(p.x() - result.path.back().x, p.y() - result.path.back().y) > 1e-12) result.path.push_back({p.x(), p.y(), 0.0});
+    if (std::hypot(p.x() - result.path.back().x, p.y() - result.path.back().y) > 1e-12)
+      result.path.push_back({p.x(), p.y(), 0.0});
     if (s == goal_cell) break;
   }
-  result.seconds = result.first_solution_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.seconds = result.first_solution_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.cost = path_cost(field, positions(result.path));
   const Pose& end = result.path.back();
   if (std::hypot(end.x - plan.goal.x(), end.y - plan.goal.y()) > options.goal_tolerance)
@@ -64,7 +67,8 @@ Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
   return cell_centre(static_cast<int>(best), size);
 }
 
-Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWorld& world, const Eigen::Vector2d& goal) {
+Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWorld& world,
+                              const Eigen::Vector2d& goal) {
   double farthest = -1;
   Eigen::Vector2d start;
   for (int c : worlds::start_cells(scene)) {
@@ -76,10 +80,12 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
   return start;
 }
 
-WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& reward, const WorldPlanOptions& options) {
+WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& reward,
+                        const WorldPlanOptions& options) {
   if (reward.size() != scene.cells())
-    throw Error("", "reward", "expected " + std::to_string(scene.cells()) + " cell values for the " + std::to_string(scene.size) +
-                                  "x" + std::to_string(scene.size) + " world, got " + std::to_string(reward.size()));
+    throw Error("", "reward",
+                "expected " + std::to_string(scene.cells()) + " cell values for the " + std::to_string(scene.size) +
+                    "x" + std::to_string(scene.size) + " world, got " + std::to_string(reward.size()));
   const CostField field = world_cost_field(reward, scene.size);
   const CollisionWorld world(scene, options.robot);
   WorldPlan plan;
@@ -87,8 +93,8 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
   plan.start = options.start ? *options.start : default_start(scene, world, plan.goal);
   for (const Eigen::Vector2d* p : {&plan.start, &plan.goal})
     if (!(p->x() >= 0 && p->x() <= scene.size && p->y() >= 0 && p->y() <= scene.size))
-      throw Error("", p == &plan.start ? "--start" : "--goal", "outside the " + std::to_string(scene.size) + "x" +
-                                                                   std::to_string(scene.size) + " plane");
+      throw Error("", p == &plan.start ? "--start" : "--goal",
+                  "outside the " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " plane");
   if (!is_ompl(options.planner)) {
     plan.plan = grid_rollout(scene, reward, world, field, plan, options);
     return plan;
@@ -96,8 +102,10 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
   PlanRequest request;
   request.start = plan.start, request.goal = plan.goal, request.goal_tolerance = options.goal_tolerance;
   request.planner = options.planner, request.time_s = options.time_s, request.seed = options.seed;
+  request.iterations = options.planner_iterations;
   plan.plan = plan_path(field, world, request);
-  if (plan.plan.solved() && options.refine) plan.refined = refine_path(field, world, plan.plan.path, options.refine_options);
+  if (plan.plan.solved() && options.refine)
+    plan.refined = refine_path(field, world, plan.plan.path, options.refine_options);
   return plan;
 }
 

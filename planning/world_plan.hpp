@@ -25,18 +25,19 @@ struct WorldPlanOptions {
   /// reported as CrossesSolid).
   Planner planner = Planner::BitStar;
   double time_s = 1.0;
+  int planner_iterations = 0;  ///< PlanRequest::iterations (0: time_s alone)
   std::uint64_t seed = 0;
   double goal_tolerance = 0.25;
-  bool refine = true;  // Ipopt, OMPL planners only
+  bool refine = true;  ///< Ipopt, OMPL planners only
   RefineOptions refine_options;
   Footprint robot;
-  std::optional<Eigen::Vector2d> start, goal;  // cells; defaults below
+  std::optional<Eigen::Vector2d> start, goal;  ///< cells; defaults below
 };
 
 struct WorldPlan {
   Eigen::Vector2d start, goal;
-  PlanResult plan;                     // the planner's path (before refinement)
-  std::optional<RefineResult> refined; // when refinement ran
+  PlanResult plan;                      ///< the planner's path (before refinement)
+  std::optional<RefineResult> refined;  ///< when refinement ran
   /// The path to follow: the refined one when refinement was accepted.
   const std::vector<Pose>& path() const { return refined && refined->refined() ? refined->path : plan.path; }
   double cost() const { return refined && refined->refined() ? refined->cost : plan.cost; }

@@ -23,7 +23,8 @@ Demonstrations demos_from_json(const nlohmann::json& document, const std::string
     for (std::int64_t a : t.at("actions").integers(0, demos.n_actions - 1)) traj.actions.push_back(static_cast<int>(a));
     const std::size_t L = traj.states.size();
     if (traj.actions.size() != L && traj.actions.size() + 1 != L)
-      t.at("actions").fail(std::to_string(L) + " or " + std::to_string(L - 1) + " actions (one per state, the last may be missing)");
+      t.at("actions").fail(std::to_string(L) + " or " + std::to_string(L - 1) +
+                           " actions (one per state, the last may be missing)");
     demos.trajectories.push_back(std::move(traj));
   }
   return demos;
@@ -46,22 +47,26 @@ void write_demos(const std::string& path, const Demonstrations& demos) { write_j
 
 void check_demos_fit(const Demonstrations& demos, const TabularMdp& mdp, const std::string& file) {
   if (demos.n_states != mdp.n_states)
-    throw Error(file, "n_states", "the demonstrations have " + std::to_string(demos.n_states) + " states, the MDP " +
-                                      std::to_string(mdp.n_states));
+    throw Error(file, "n_states",
+                "the demonstrations have " + std::to_string(demos.n_states) + " states, the MDP " +
+                    std::to_string(mdp.n_states));
   if (demos.n_actions != mdp.n_actions)
-    throw Error(file, "n_actions", "the demonstrations have " + std::to_string(demos.n_actions) + " actions, the MDP " +
-                                       std::to_string(mdp.n_actions));
+    throw Error(file, "n_actions",
+                "the demonstrations have " + std::to_string(demos.n_actions) + " actions, the MDP " +
+                    std::to_string(mdp.n_actions));
   for (std::size_t k = 0; k < demos.trajectories.size(); ++k) {
     const Trajectory& t = demos.trajectories[k];
     const std::string field = "trajectories[" + std::to_string(k) + "]";
     if (t.states.size() > static_cast<std::size_t>(mdp.horizon))
-      throw Error(file, field + ".states", "has " + std::to_string(t.states.size()) + " states, more than the horizon " +
-                                               std::to_string(mdp.horizon));
+      throw Error(
+          file, field + ".states",
+          "has " + std::to_string(t.states.size()) + " states, more than the horizon " + std::to_string(mdp.horizon));
     for (std::size_t i = 0; i + 1 < t.states.size(); ++i) {
       if (mdp.probability(t.states[i], t.actions[i], t.states[i + 1]) <= 0.0)
-        throw Error(file, field, "step " + std::to_string(i) + " goes from state " + std::to_string(t.states[i]) +
-                                     " by action " + std::to_string(t.actions[i]) + " to state " +
-                                     std::to_string(t.states[i + 1]) + ", which the MDP gives probability 0");
+        throw Error(file, field,
+                    "step " + std::to_string(i) + " goes from state " + std::to_string(t.states[i]) + " by action " +
+                        std::to_string(t.actions[i]) + " to state " + std::to_string(t.states[i + 1]) +
+                        ", which the MDP gives probability 0");
     }
   }
 }

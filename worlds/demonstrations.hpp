@@ -19,11 +19,11 @@ namespace intent::worlds {
 
 struct Trajectory {
   std::vector<int> states;
-  std::vector<int> actions;  // states.size() or states.size() - 1 entries
+  std::vector<int> actions;  ///< states.size() or states.size() - 1 entries
 };
 
 struct Demonstrations {
-  std::string world;  // free text: the world or MDP file they belong to
+  std::string world;  ///< free text: the world or MDP file they belong to
   int n_states = 0;
   int n_actions = 0;
   std::vector<Trajectory> trajectories;

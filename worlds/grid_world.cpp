@@ -72,8 +72,9 @@ std::vector<int> task_objects(const GridTask& task, int per_obstacle, const std:
 
 void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng) {
   if (objects.size() > static_cast<std::size_t>(scene.cells()))
-    throw Error("", "--size", "a " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " grid cannot hold " +
-                                  std::to_string(objects.size()) + " objects");
+    throw Error("", "--size",
+                "a " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " grid cannot hold " +
+                    std::to_string(objects.size()) + " objects");
   scene.object.assign(scene.cells(), -1);
   std::vector<int> cells(scene.cells());
   std::iota(cells.begin(), cells.end(), 0);
@@ -87,7 +88,8 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   if (config.n_terrain_types < 1 || config.n_terrain_types > 4)
     throw Error("", "terrain types", "expected 1..4, got " + std::to_string(config.n_terrain_types));
   if (config.n_object_types < 3)
-    throw Error("", "object types", "expected at least 3 (goal + two obstacles), got " + std::to_string(config.n_object_types));
+    throw Error("", "object types",
+                "expected at least 3 (goal + two obstacles), got " + std::to_string(config.n_object_types));
   if (!(config.slip >= 0.0 && config.slip < 1.0))
     throw Error("", "--slip", "expected a number in [0, 1), got " + std::to_string(config.slip));
   if (!(config.discount > 0.0 && config.discount <= 1.0))
@@ -130,9 +132,8 @@ std::vector<int> goal_cells(const GridScene& scene) {
 }
 
 std::vector<int> obstacle_cells(const GridScene& scene) {
-  return cells_where(scene, [](const GridTask& t, int type) {
-    return type == t.obstacle_types[0] || type == t.obstacle_types[1];
-  });
+  return cells_where(
+      scene, [](const GridTask& t, int type) { return type == t.obstacle_types[0] || type == t.obstacle_types[1]; });
 }
 
 std::vector<int> start_cells(const GridScene& scene) {
@@ -198,7 +199,8 @@ TabularMdp grid_mdp(const GridScene& scene) {
     return (r < 0 || r >= n || c < 0 || c >= n) ? s : r * n + c;
   };
   const double p_other = scene.slip / (kGridActions - 1);
-  SparseRowsBuilder builder(S * kGridActions, S, static_cast<std::int64_t>(S) * kGridActions * (scene.slip > 0 ? 9 : 1));
+  SparseRowsBuilder builder(S * kGridActions, S,
+                            static_cast<std::int64_t>(S) * kGridActions * (scene.slip > 0 ? 9 : 1));
   for (int a = 0; a < kGridActions; ++a) {
     for (int s = 0; s < S; ++s) {
       for (int b = 0; b < kGridActions; ++b) {
@@ -218,7 +220,8 @@ void validate_scene(const GridScene& scene, const std::string& file) {
   if (scene.terrain_names.empty()) throw Error(file, "terrain_types", "expected at least one terrain type");
   if (scene.terrain.size() != static_cast<std::size_t>(n) * n) throw Error(file, "terrain", "expected N*N cells");
   for (int t : scene.terrain)
-    if (t < 0 || t >= scene.n_terrain_types()) throw Error(file, "terrain", "terrain type " + std::to_string(t) + " does not exist");
+    if (t < 0 || t >= scene.n_terrain_types())
+      throw Error(file, "terrain", "terrain type " + std::to_string(t) + " does not exist");
   if (scene.object.size() != static_cast<std::size_t>(n) * n) throw Error(file, "objects", "expected N*N cells");
   if (!(scene.slip >= 0.0 && scene.slip < 1.0)) throw Error(file, "slip", "expected a number in [0, 1)");
   if (scene.horizon < 1) throw Error(file, "horizon", "expected an integer >= 1");
@@ -227,8 +230,9 @@ void validate_scene(const GridScene& scene, const std::string& file) {
   const GridTask& task = *scene.task;
   auto check_type = [&](int type, const std::string& field) {
     if (type < 0 || type >= scene.n_object_types)
-      throw Error(file, field, "expected an object type in [0, " + std::to_string(scene.n_object_types - 1) + "], got " +
-                                   std::to_string(type));
+      throw Error(file, field,
+                  "expected an object type in [0, " + std::to_string(scene.n_object_types - 1) + "], got " +
+                      std::to_string(type));
   };
   check_type(task.goal_type, "task.goal");
   check_type(task.obstacle_types[0], "task.obstacles[0]");
@@ -240,7 +244,8 @@ void validate_scene(const GridScene& scene, const std::string& file) {
   if (task.preferred_terrain < 0 || task.preferred_terrain >= scene.n_terrain_types())
     throw Error(file, "task.preferred_terrain", "terrain type does not exist");
   if (goal_cells(scene).empty())
-    throw Error(file, "task.goal", "no object of the goal type " + std::to_string(task.goal_type) + " is placed in the scene");
+    throw Error(file, "task.goal",
+                "no object of the goal type " + std::to_string(task.goal_type) + " is placed in the scene");
 }
 
 }  // namespace intent::worlds

@@ -25,36 +25,36 @@ const std::vector<std::string>& grid_action_names();
 
 /// What the person wants in a grid scene.
 struct GridTask {
-  int goal_type = 0;                       // the goal is the cell holding this object type
-  std::array<int, 2> obstacle_types{{1, 2}};  // cells holding these are to be avoided
+  int goal_type = 0;                          ///< the goal is the cell holding this object type
+  std::array<int, 2> obstacle_types{{1, 2}};  ///< cells holding these are to be avoided
   int preferred_terrain = 0;
-  std::vector<double> terrain_reward;      // one per terrain type; 0 for the preferred one
-  double goal_reward = 1.0;                // +R_goal on goal cells
+  std::vector<double> terrain_reward;  ///< one per terrain type; 0 for the preferred one
+  double goal_reward = 1.0;            ///< +R_goal on goal cells
   // Strongly negative: with +1 per step at the goal, crossing an obstacle must
   // cost more than any short detour, or the optimal expert walks through it.
-  double obstacle_reward = -5.0;           // -R_obs on obstacle cells
+  double obstacle_reward = -5.0;  ///< -R_obs on obstacle cells
 };
 
 /// A solid obstacle in world units (1 unit = 1 cell, x = column, y = row), for
 /// continuous planning. Never part of the tabular MDP (obstacles there are penalised).
 struct Solid {
   enum class Shape { Box, Disc } shape = Shape::Box;
-  double x = 0.0, y = 0.0;            // centre
-  double width = 0.0, height = 0.0;   // Box only
-  double angle = 0.0;                 // Box only, radians
-  double radius = 0.0;                // Disc only
+  double x = 0.0, y = 0.0;           ///< centre
+  double width = 0.0, height = 0.0;  ///< Box only
+  double angle = 0.0;                ///< Box only, radians
+  double radius = 0.0;               ///< Disc only
 };
 
 struct GridScene {
   std::string family = "grid";
-  std::string split;                        // sprite scenes: "train", "test-seen" or "test-unseen"
+  std::string split;  ///< sprite scenes: "train", "test-seen" or "test-unseen"
   std::uint64_t seed = 0;
-  int size = 8;                             // N: cells (row, col), state = row * N + col
-  std::vector<std::string> terrain_names;   // one per terrain type
+  int size = 8;                            ///< N: cells (row, col), state = row * N + col
+  std::vector<std::string> terrain_names;  ///< one per terrain type
   int n_object_types = 0;
-  std::vector<int> terrain;                 // [N*N] terrain type of each cell
-  std::vector<int> object;                  // [N*N] object type of each cell, -1 for none
-  double slip = 0.0;                        // probability that a move is replaced by another action
+  std::vector<int> terrain;  ///< [N*N] terrain type of each cell
+  std::vector<int> object;   ///< [N*N] object type of each cell, -1 for none
+  double slip = 0.0;         ///< probability that a move is replaced by another action
   int horizon = 16;
   double discount = 0.99;
   std::optional<GridTask> task;
@@ -65,15 +65,15 @@ struct GridScene {
 };
 
 struct GridWorldConfig {
-  int size = 8;                   // N >= 2
+  int size = 8;  ///< N >= 2
   std::uint64_t seed = 0;
-  double slip = 0.0;              // in [0, 1)
-  int horizon = 0;                // 0: 2N
+  double slip = 0.0;  ///< in [0, 1)
+  int horizon = 0;    ///< 0: 2N
   double discount = 0.99;
-  int n_terrain_types = 3;        // 1..4 (grass, dirt, sand, gravel)
-  int n_object_types = 8;         // >= 3
-  int obstacles_per_type = 0;     // cells per obstacle type; 0: max(1, N²/20)
-  int distractors = 0;            // objects of other types; 0: max(1, N²/32)
+  int n_terrain_types = 3;     ///< 1..4 (grass, dirt, sand, gravel)
+  int n_object_types = 8;      ///< >= 3
+  int obstacles_per_type = 0;  ///< cells per obstacle type; 0: max(1, N²/20)
+  int distractors = 0;         ///< objects of other types; 0: max(1, N²/32)
 };
 
 /// A random `grid` scene with a random task, fully determined by `config`.

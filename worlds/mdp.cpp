@@ -87,12 +87,13 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
       for (std::int64_t k = P.row_ptr[r]; k < P.row_ptr[r + 1]; ++k) {
         const double p = P.value[k];
         if (P.col[k] < 0 || P.col[k] >= S)
-          throw Error(file, "transitions", "successor " + std::to_string(P.col[k]) + " of (state " +
-                                               std::to_string(s) + ", action " + std::to_string(a) +
-                                               ") is outside [0, " + std::to_string(S - 1) + "]");
+          throw Error(file, "transitions",
+                      "successor " + std::to_string(P.col[k]) + " of (state " + std::to_string(s) + ", action " +
+                          std::to_string(a) + ") is outside [0, " + std::to_string(S - 1) + "]");
         if (!(p >= 0.0 && p <= 1.0))
-          throw Error(file, "transitions", "probability " + std::to_string(p) + " of (state " + std::to_string(s) +
-                                               ", action " + std::to_string(a) + ") is outside [0, 1]");
+          throw Error(file, "transitions",
+                      "probability " + std::to_string(p) + " of (state " + std::to_string(s) + ", action " +
+                          std::to_string(a) + ") is outside [0, 1]");
         sum += p;
       }
       if (std::abs(sum - 1.0) > 1e-6)
@@ -102,7 +103,8 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
     }
   }
   if (mdp.start.size() != S)
-    throw Error(file, "start", "expected " + std::to_string(S) + " probabilities, got " + std::to_string(mdp.start.size()));
+    throw Error(file, "start",
+                "expected " + std::to_string(S) + " probabilities, got " + std::to_string(mdp.start.size()));
   if (!mdp.start.allFinite() || (mdp.start.array() < 0).any())
     throw Error(file, "start", "expected non-negative finite probabilities");
   if (std::abs(mdp.start.sum() - 1.0) > 1e-6)

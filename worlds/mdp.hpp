@@ -14,7 +14,7 @@ namespace intent::worlds {
 struct SparseRows {
   int n_rows = 0;
   int n_cols = 0;
-  std::vector<std::int64_t> row_ptr;  // n_rows + 1
+  std::vector<std::int64_t> row_ptr;  ///< n_rows + 1
   std::vector<std::int32_t> col;
   std::vector<double> value;
 
@@ -50,14 +50,14 @@ struct TabularMdp {
   int n_states = 0;
   int n_actions = 0;
   SparseRows transitions;
-  Eigen::VectorXd start;            // [S] distribution p0
-  int horizon = 1;                  // T >= 1: states s_0 .. s_{T-1}
-  double discount = 1.0;            // γ in (0, 1]
-  Eigen::MatrixXd features;         // [S × F] per-state features; F = 0 when none
-  std::vector<std::string> feature_names;  // F names, or empty
-  Eigen::VectorXd reward;           // [S] true state reward when known, else empty
-  std::vector<std::string> action_names;   // A names, or empty
-  int grid_rows = 0;                // > 0 when state = row * grid_cols + col
+  Eigen::VectorXd start;                   ///< [S] distribution p0
+  int horizon = 1;                         ///< T >= 1: states s_0 .. s_{T-1}
+  double discount = 1.0;                   ///< γ in (0, 1]
+  Eigen::MatrixXd features;                ///< [S × F] per-state features; F = 0 when none
+  std::vector<std::string> feature_names;  ///< F names, or empty
+  Eigen::VectorXd reward;                  ///< [S] true state reward when known, else empty
+  std::vector<std::string> action_names;   ///< A names, or empty
+  int grid_rows = 0;                       ///< > 0 when state = row * grid_cols + col
   int grid_cols = 0;
 
   int row(int state, int action) const { return action * n_states + state; }

@@ -54,8 +54,9 @@ TabularMdp mdp_from_json(const nlohmann::json& document, const std::string& file
     const double p = t.at(3).number_in(0.0, 1.0);
     entries.push_back({a * S + s, next, p, i});
   }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& x, const Entry& y) { return std::tie(x.row, x.next, x.index) < std::tie(y.row, y.next, y.index); });
+  std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
+    return std::tie(x.row, x.next, x.index) < std::tie(y.row, y.next, y.index);
+  });
   SparseRowsBuilder builder(S * A, S, static_cast<std::int64_t>(n_entries));
   std::size_t k = 0;
   for (int row = 0; row < S * A; ++row) {
@@ -117,7 +118,8 @@ nlohmann::json mdp_to_json(const TabularMdp& mdp) {
     j["features"] = rows;
     if (!mdp.feature_names.empty()) j["feature_names"] = mdp.feature_names;
   }
-  if (mdp.reward.size() > 0) j["reward"] = std::vector<double>(mdp.reward.data(), mdp.reward.data() + mdp.reward.size());
+  if (mdp.reward.size() > 0)
+    j["reward"] = std::vector<double>(mdp.reward.data(), mdp.reward.data() + mdp.reward.size());
   if (!mdp.action_names.empty()) j["action_names"] = mdp.action_names;
   if (mdp.grid_rows > 0) j["grid"] = {mdp.grid_rows, mdp.grid_cols};
   return j;

@@ -92,8 +92,9 @@ void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness
       if (!placed) scene.solids.pop_back();
     }
     if (!placed)
-      throw Error("", "--walls", "could not place wall " + std::to_string(w + 1) + " of " + std::to_string(walls) +
-                                      " in " + std::to_string(kDraws) + " draws while keeping the goal reachable; ask for fewer");
+      throw Error("", "--walls",
+                  "could not place wall " + std::to_string(w + 1) + " of " + std::to_string(walls) + " in " +
+                      std::to_string(kDraws) + " draws while keeping the goal reachable; ask for fewer");
   }
 }
 

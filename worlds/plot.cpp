@@ -10,7 +10,8 @@
 namespace intent::worlds {
 namespace {
 
-const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}, {75, 86, 140}};
+const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},
+                               {40, 39, 214},  {189, 103, 148}, {75, 86, 140}};
 const cv::Scalar kInk{40, 40, 40};
 
 std::string tick_label(double v) {
@@ -77,13 +78,14 @@ cv::Mat line_chart(const std::vector<Series>& series, const std::string& title, 
     cv::polylines(img, line, false, colour, 2, cv::LINE_AA);
     if (line.size() <= 40)
       for (const cv::Point& p : line) cv::circle(img, p, 3, colour, cv::FILLED, cv::LINE_AA);
-    cv::line(img, {width - right + 12, top + 12 + 20 * static_cast<int>(k)}, {width - right + 36, top + 12 + 20 * static_cast<int>(k)},
-             colour, 3, cv::LINE_AA);
+    cv::line(img, {width - right + 12, top + 12 + 20 * static_cast<int>(k)},
+             {width - right + 36, top + 12 + 20 * static_cast<int>(k)}, colour, 3, cv::LINE_AA);
     cv::putText(img, s.name, {width - right + 42, top + 16 + 20 * static_cast<int>(k)}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 kInk, 1, cv::LINE_AA);
   }
   cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, kInk, 1, cv::LINE_AA);
-  cv::putText(img, x_label, {plot.x + plot.width / 2 - 40, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
+  cv::putText(img, x_label, {plot.x + plot.width / 2 - 40, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1,
+              cv::LINE_AA);
   cv::Mat label(24, plot.height, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(label, y_label, {plot.height / 2 - 40, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
   cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);

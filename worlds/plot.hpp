@@ -11,7 +11,7 @@ namespace intent::worlds {
 struct Series {
   std::string name;
   std::vector<double> x, y;
-  std::vector<double> lo, hi;  // optional band (e.g. a 95% CI), same length as y
+  std::vector<double> lo, hi;  ///< optional band (e.g. a 95% CI), same length as y
 };
 
 /// A chart of `series` (each a coloured line with markers, its band shaded),

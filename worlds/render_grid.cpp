@@ -13,7 +13,7 @@ namespace intent::worlds {
 namespace {
 
 const cv::Scalar kTerrainColours[] = {{80, 160, 95}, {70, 110, 150}, {140, 200, 220}, {150, 150, 150}};
-const cv::Scalar kObjectColours[] = {{200, 60, 40},  {40, 40, 200},  {200, 200, 40}, {160, 40, 160},
+const cv::Scalar kObjectColours[] = {{200, 60, 40},  {40, 40, 200},   {200, 200, 40}, {160, 40, 160},
                                      {40, 160, 220}, {240, 240, 240}, {30, 30, 30},   {100, 200, 60}};
 const cv::Scalar kGold{0, 200, 255};
 const cv::Scalar kRed{30, 30, 230};
@@ -26,8 +26,12 @@ void draw_object(cv::Mat& img, cv::Point c, int type, int px) {
   const cv::Scalar colour = kObjectColours[type % 8];
   const int r = px * 3 / 10;
   switch ((type / 8) % 4) {  // shape varies once the colours run out
-    case 0: cv::circle(img, c, r, colour, cv::FILLED, cv::LINE_AA); break;
-    case 1: cv::rectangle(img, c - cv::Point(r, r), c + cv::Point(r, r), colour, cv::FILLED, cv::LINE_AA); break;
+    case 0:
+      cv::circle(img, c, r, colour, cv::FILLED, cv::LINE_AA);
+      break;
+    case 1:
+      cv::rectangle(img, c - cv::Point(r, r), c + cv::Point(r, r), colour, cv::FILLED, cv::LINE_AA);
+      break;
     case 2: {
       const std::vector<cv::Point> tri{{c.x, c.y - r}, {c.x + r, c.y + r}, {c.x - r, c.y + r}};
       cv::fillConvexPoly(img, tri, colour, cv::LINE_AA);
@@ -49,10 +53,13 @@ void draw_object(cv::Mat& img, cv::Point c, int type, int px) {
 
 std::string task_caption(const GridScene& scene) {
   std::string caption = scene.family + (scene.split.empty() ? "" : " (" + scene.split + ")") + " " +
-                        std::to_string(scene.size) + "x" + std::to_string(scene.size) + " seed " + std::to_string(scene.seed);
+                        std::to_string(scene.size) + "x" + std::to_string(scene.size) + " seed " +
+                        std::to_string(scene.seed);
   if (!scene.task) return caption;
   const GridTask& t = *scene.task;
-  auto name = [&](int type) { return scene.family == "sprite" ? describe_sprite(type) + " (" + std::to_string(type) + ")" : std::to_string(type); };
+  auto name = [&](int type) {
+    return scene.family == "sprite" ? describe_sprite(type) + " (" + std::to_string(type) + ")" : std::to_string(type);
+  };
   return caption + "  goal " + name(t.goal_type) + "  obstacles " + name(t.obstacle_types[0]) + ", " +
          name(t.obstacle_types[1]) + "  prefers " + scene.terrain_names[t.preferred_terrain];
 }
@@ -69,7 +76,8 @@ cv::Mat render_sprite_scene(const GridScene& scene, int px) {
 }  // namespace
 
 void outline_task_cells(cv::Mat& img, const GridScene& scene, int px) {
-  for (int c : goal_cells(scene)) cv::circle(img, centre(c, scene.size, px), px * 9 / 20, kGold, std::max(2, px / 16), cv::LINE_AA);
+  for (int c : goal_cells(scene))
+    cv::circle(img, centre(c, scene.size, px), px * 9 / 20, kGold, std::max(2, px / 16), cv::LINE_AA);
   for (int c : obstacle_cells(scene)) {
     const cv::Point o((c % scene.size) * px + 2, (c / scene.size) * px + 2);
     cv::rectangle(img, o, o + cv::Point(px - 5, px - 5), kRed, std::max(2, px / 20), cv::LINE_AA);
@@ -85,7 +93,8 @@ cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
   while (words >> word) {
     const std::string joined = lines.back().empty() ? word : lines.back() + " " + word;
     int base = 0;
-    if (!lines.back().empty() && cv::getTextSize(joined, cv::FONT_HERSHEY_SIMPLEX, kScale, 1, &base).width > body.cols - 12)
+    if (!lines.back().empty() &&
+        cv::getTextSize(joined, cv::FONT_HERSHEY_SIMPLEX, kScale, 1, &base).width > body.cols - 12)
       lines.push_back(word);
     else
       lines.back() = joined;
@@ -93,8 +102,8 @@ cv::Mat with_caption(const cv::Mat& body, const std::string& text) {
   cv::Mat out(body.rows + 10 + kLine * static_cast<int>(lines.size()), body.cols, CV_8UC3, kWhite);
   body.copyTo(out(cv::Rect(0, 0, body.cols, body.rows)));
   for (std::size_t i = 0; i < lines.size(); ++i)
-    cv::putText(out, lines[i], {6, body.rows + 18 + kLine * static_cast<int>(i)}, cv::FONT_HERSHEY_SIMPLEX, kScale, kInk, 1,
-                cv::LINE_AA);
+    cv::putText(out, lines[i], {6, body.rows + 18 + kLine * static_cast<int>(i)}, cv::FONT_HERSHEY_SIMPLEX, kScale,
+                kInk, 1, cv::LINE_AA);
   return out;
 }
 
@@ -152,16 +161,18 @@ void draw_trajectories(cv::Mat& image, const Demonstrations& demos, int cols) {
   }
 }
 
-cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const GridScene* scene, const std::string& title,
-                      const Demonstrations* demos, int px) {
+cv::Mat render_reward(const Eigen::VectorXd& values, int rows, int cols, const GridScene* scene,
+                      const std::string& title, const Demonstrations* demos, int px) {
   if (rows < 1 || cols < 1 || static_cast<Eigen::Index>(rows) * cols != values.size())
-    throw Error("", "reward", "cannot lay " + std::to_string(values.size()) + " values out as " + std::to_string(rows) +
-                                  "x" + std::to_string(cols) + " cells");
+    throw Error("", "reward",
+                "cannot lay " + std::to_string(values.size()) + " values out as " + std::to_string(rows) + "x" +
+                    std::to_string(cols) + " cells");
   px = std::max(px, 160 / rows);  // thin layouts (a corridor) still get a readable colour bar
   const double lo = values.minCoeff(), hi = values.maxCoeff();
   const double span = hi > lo ? hi - lo : 1.0;
   cv::Mat level(rows, cols, CV_8UC1);
-  for (int i = 0; i < rows * cols; ++i) level.at<unsigned char>(i / cols, i % cols) = static_cast<unsigned char>(255.0 * (values[i] - lo) / span);
+  for (int i = 0; i < rows * cols; ++i)
+    level.at<unsigned char>(i / cols, i % cols) = static_cast<unsigned char>(255.0 * (values[i] - lo) / span);
   cv::Mat small, heat;
   cv::applyColorMap(level, small, cv::COLORMAP_VIRIDIS);
   cv::resize(small, heat, cv::Size(cols * px, rows * px), 0, 0, cv::INTER_NEAREST);

@@ -15,7 +15,8 @@ RewardFile reward_from_json(const nlohmann::json& document, const std::string& f
   reward.values = Eigen::Map<const Eigen::VectorXd>(values.data(), S);
   if (root.has("grid")) {
     const auto grid = root.at("grid").integers(1, INT32_MAX, 2);
-    if (grid[0] * grid[1] != S) root.at("grid").fail("[rows, cols] with rows * cols == n_states (" + std::to_string(S) + ")");
+    if (grid[0] * grid[1] != S)
+      root.at("grid").fail("[rows, cols] with rows * cols == n_states (" + std::to_string(S) + ")");
     reward.grid_rows = static_cast<int>(grid[0]);
     reward.grid_cols = static_cast<int>(grid[1]);
   }

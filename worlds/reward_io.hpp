@@ -16,10 +16,10 @@ namespace intent::worlds {
 
 struct RewardFile {
   std::string model;
-  Eigen::VectorXd values;  // [S]
-  int grid_rows = 0;       // 0 when not a grid
+  Eigen::VectorXd values;  ///< [S]
+  int grid_rows = 0;       ///< 0 when not a grid
   int grid_cols = 0;
-  Eigen::VectorXd weights;  // [F] for linear models, else empty
+  Eigen::VectorXd weights;  ///< [F] for linear models, else empty
   std::vector<std::string> feature_names;
   nlohmann::json info = nlohmann::json::object();
 };

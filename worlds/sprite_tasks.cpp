@@ -30,17 +30,21 @@ void lay_out(GridScene& scene, const std::vector<int>& objects, Rng& rng) {
     place_objects(scene, objects, rng);
     if (goal_reachable_everywhere(scene)) return;
   }
-  throw Error("", "--size", "no layout in " + std::to_string(kLayoutAttempts) +
-                                " attempts lets every cell reach the goal; use a larger grid or fewer obstacles");
+  throw Error("", "--size",
+              "no layout in " + std::to_string(kLayoutAttempts) +
+                  " attempts lets every cell reach the goal; use a larger grid or fewer obstacles");
 }
 
 }  // namespace
 
 std::string split_name(SpriteSplit split) {
   switch (split) {
-    case SpriteSplit::Train: return "train";
-    case SpriteSplit::TestSeen: return "test-seen";
-    default: return "test-unseen";
+    case SpriteSplit::Train:
+      return "train";
+    case SpriteSplit::TestSeen:
+      return "test-seen";
+    default:
+      return "test-unseen";
   }
 }
 

@@ -35,11 +35,11 @@ bool is_test_seen_combination(int goal, int obstacle_a, int obstacle_b);
 GridTask sample_sprite_task(SpriteSplit split, Rng& rng);
 
 struct SpriteWorldConfig {
-  int size = 8;                  // N
-  int obstacles_per_type = 0;    // 0: max(1, N²/20)
-  int distractors = -1;          // -1: max(1, N²/32)
+  int size = 8;                ///< N
+  int obstacles_per_type = 0;  ///< 0: max(1, N²/20)
+  int distractors = -1;        ///< -1: max(1, N²/32)
   double slip = 0.0;
-  int horizon = 0;               // 0: 2N
+  int horizon = 0;  ///< 0: 2N
   double discount = 0.99;
 };
 

@@ -14,7 +14,8 @@ namespace {
 constexpr int kShapes = 5, kColours = 5, kPatterns = 4, kTerrainVariants = 4;
 constexpr int kSupersample = 8;
 // BGR, chosen to stand out against both grass and dirt.
-const cv::Scalar kColourBgr[kColours] = {{40, 40, 225}, {230, 110, 30}, {40, 220, 245}, {245, 245, 245}, {190, 50, 160}};
+const cv::Scalar kColourBgr[kColours] = {
+    {40, 40, 225}, {230, 110, 30}, {40, 220, 245}, {245, 245, 245}, {190, 50, 160}};
 const char* const kColourNames[kColours] = {"red", "blue", "yellow", "white", "purple"};
 const char* const kShapeNames[kShapes] = {"circle", "square", "triangle", "diamond", "cross"};
 const char* const kPatternNames[kPatterns] = {"solid", "hollow", "dotted", "two-tone"};
@@ -36,16 +37,22 @@ const std::array<int, kSprites>& look_permutation() {
 }
 
 // The contrasting colour for patterns: dark on light colours, white on dark ones.
-cv::Scalar contrast(int colour) { return (colour == 2 || colour == 3) ? cv::Scalar(30, 30, 30) : cv::Scalar(250, 250, 250); }
+cv::Scalar contrast(int colour) {
+  return (colour == 2 || colour == 3) ? cv::Scalar(30, 30, 30) : cv::Scalar(250, 250, 250);
+}
 
 std::vector<cv::Point> shape_outline(int shape, int size) {
   const int c = size / 2, r = size * 42 / 100, t = size * 19 / 100;
   switch (shape) {
-    case 2: return {{c, c - r}, {c + r, c + r * 8 / 10}, {c - r, c + r * 8 / 10}};
-    case 3: return {{c, c - r}, {c + r, c}, {c, c + r}, {c - r, c}};
-    case 4: return {{c - t, c - r}, {c + t, c - r}, {c + t, c - t}, {c + r, c - t}, {c + r, c + t}, {c + t, c + t},
-                    {c + t, c + r}, {c - t, c + r}, {c - t, c + t}, {c - r, c + t}, {c - r, c - t}, {c - t, c - t}};
-    default: return {};
+    case 2:
+      return {{c, c - r}, {c + r, c + r * 8 / 10}, {c - r, c + r * 8 / 10}};
+    case 3:
+      return {{c, c - r}, {c + r, c}, {c, c + r}, {c - r, c}};
+    case 4:
+      return {{c - t, c - r}, {c + t, c - r}, {c + t, c - t}, {c + r, c - t}, {c + r, c + t}, {c + t, c + t},
+              {c + t, c + r}, {c - t, c + r}, {c - t, c + t}, {c - r, c + t}, {c - r, c - t}, {c - t, c - t}};
+    default:
+      return {};
   }
 }
 
@@ -60,7 +67,8 @@ void draw_shape(cv::Mat& mask, int shape, int thickness = 0) {
     const int h = r * 85 / 100 - (thickness > 0 ? thickness / 2 : 0);
     cv::rectangle(mask, {c - h, c - h}, {c + h, c + h}, 255, line);
   } else if (thickness > 0) {
-    cv::polylines(mask, std::vector<std::vector<cv::Point>>{shape_outline(shape, size)}, true, 255, thickness, cv::LINE_AA);
+    cv::polylines(mask, std::vector<std::vector<cv::Point>>{shape_outline(shape, size)}, true, 255, thickness,
+                  cv::LINE_AA);
   } else {
     cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{shape_outline(shape, size)}, 255, cv::LINE_AA);
   }
@@ -92,7 +100,8 @@ const std::vector<std::string>& sprite_terrain_names() {
 }
 
 SpriteRenderer::SpriteRenderer(int cell_px) : px_(cell_px) {
-  if (px_ < 4 || px_ > 256) throw Error("", "cell_px", "expected a cell size in [4, 256] pixels, got " + std::to_string(px_));
+  if (px_ < 4 || px_ > 256)
+    throw Error("", "cell_px", "expected a cell size in [4, 256] pixels, got " + std::to_string(px_));
   const int big = px_ * kSupersample;
   for (int i = 0; i < kSprites; ++i) {
     const SpriteLook look = sprite_look(i);
@@ -147,12 +156,14 @@ cv::Mat SpriteRenderer::render(const GridScene& scene) const {
   for (int c = 0; c < scene.cells(); ++c) {
     const int terrain = scene.terrain[c];
     if (terrain < 0 || terrain >= static_cast<int>(terrain_.size()))
-      throw Error("", "terrain", "sprite scenes have terrain types 0 (grass) and 1 (dirt), got " + std::to_string(terrain));
+      throw Error("", "terrain",
+                  "sprite scenes have terrain types 0 (grass) and 1 (dirt), got " + std::to_string(terrain));
     cv::Mat cell = canvas(cv::Rect((c % n) * px_, (c / n) * px_, px_, px_));
     terrain_[terrain][variants.below(kTerrainVariants)].copyTo(cell);
     const int sprite = scene.object[c];
     if (sprite < 0) continue;
-    if (sprite >= kSprites) throw Error("", "objects", "object type " + std::to_string(sprite) + " is not a sprite (0..99)");
+    if (sprite >= kSprites)
+      throw Error("", "objects", "object type " + std::to_string(sprite) + " is not a sprite (0..99)");
     const Tile& tile = sprites_[sprite];
     for (int y = 0; y < px_; ++y)
       for (int x = 0; x < px_; ++x) {
@@ -190,7 +201,8 @@ cv::Mat SpriteRenderer::contact_sheet(int zoom) const {
     if (held_out)
       cv::rectangle(sheet, {x0 + 2, y0 + 2}, {x0 + cell_w - 3, y0 + cell_h - 3}, cv::Scalar(30, 30, 220), 2);
     cv::putText(sheet, std::to_string(i) + (held_out ? " held out" : ""), {x0 + kPad, y0 + cell_h - kPad - 2},
-                cv::FONT_HERSHEY_SIMPLEX, 0.4, held_out ? cv::Scalar(30, 30, 200) : cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, held_out ? cv::Scalar(30, 30, 200) : cv::Scalar(40, 40, 40), 1,
+                cv::LINE_AA);
   }
   cv::putText(sheet,
               "SpriteWorld sprites at " + std::to_string(px_) + " px (x" + std::to_string(zoom) +

@@ -22,9 +22,9 @@ inline bool is_held_out_sprite(int sprite) { return sprite >= kTrainSprites; }
 /// held-out sprites mix every shape, colour and pattern rather than being, say,
 /// all crosses. Fixed forever: an index always names the same picture.
 struct SpriteLook {
-  int shape;    // 0 circle, 1 square, 2 triangle, 3 diamond, 4 cross
-  int colour;   // 0 red, 1 blue, 2 yellow, 3 white, 4 purple
-  int pattern;  // 0 solid, 1 hollow, 2 centre dot, 3 two-tone
+  int shape;    ///< 0 circle, 1 square, 2 triangle, 3 diamond, 4 cross
+  int colour;   ///< 0 red, 1 blue, 2 yellow, 3 white, 4 purple
+  int pattern;  ///< 0 solid, 1 hollow, 2 centre dot, 3 two-tone
 };
 /// Throws intent::Error for an index outside [0, 100).
 SpriteLook sprite_look(int sprite);
@@ -57,12 +57,12 @@ class SpriteRenderer {
 
  private:
   struct Tile {
-    cv::Mat bgr;    // CV_32FC3, px × px
-    cv::Mat alpha;  // CV_32FC1
+    cv::Mat bgr;    ///< CV_32FC3, px × px
+    cv::Mat alpha;  ///< CV_32FC1
   };
   int px_;
-  std::vector<Tile> sprites_;                // kSprites
-  std::vector<std::vector<cv::Mat>> terrain_;  // [terrain type][variant] CV_32FC3
+  std::vector<Tile> sprites_;                  ///< kSprites
+  std::vector<std::vector<cv::Mat>> terrain_;  ///< [terrain type][variant] CV_32FC3
 };
 
 /// `image` (8-bit BGR, H × W) as a float buffer in RGB channel-major order

@@ -9,21 +9,24 @@
 namespace intent::worlds {
 namespace {
 
-const char* const kShapeNames[kTabletopShapes] = {"circle", "ring", "square", "triangle",
+const char* const kShapeNames[kTabletopShapes] = {"circle",  "ring",  "square",  "triangle",
                                                   "diamond", "cross", "hexagon", "star"};
-const char* const kColourNames[kTabletopColours] = {"red", "green", "blue", "yellow", "magenta", "cyan", "orange", "white"};
+const char* const kColourNames[kTabletopColours] = {"red",     "green", "blue",   "yellow",
+                                                    "magenta", "cyan",  "orange", "white"};
 const char* const kZoneNames[kZoneColours] = {"pale red", "pale green", "pale blue", "pale yellow"};
 
 }  // namespace
 
 void check_object_type(int type) {
   if (type < 0 || type >= kTabletopTypes)
-    throw Error("", "type", "expected an object type in [0, " + std::to_string(kTabletopTypes) + "), got " + std::to_string(type));
+    throw Error("", "type",
+                "expected an object type in [0, " + std::to_string(kTabletopTypes) + "), got " + std::to_string(type));
 }
 
 void check_zone_colour(int z) {
   if (z < 0 || z >= kZoneColours)
-    throw Error("", "zone", "expected a zone colour in [0, " + std::to_string(kZoneColours) + "), got " + std::to_string(z));
+    throw Error("", "zone",
+                "expected a zone colour in [0, " + std::to_string(kZoneColours) + "), got " + std::to_string(z));
 }
 
 bool is_held_out_type(int type) {

@@ -22,7 +22,7 @@ inline constexpr int kTabletopPx = 64;
 inline constexpr int kTabletopShapes = 8;   // circle, ring, square, triangle, diamond, cross, hexagon, star
 inline constexpr int kTabletopColours = 8;  // red, green, blue, yellow, magenta, cyan, orange, white
 inline constexpr int kTabletopTypes = kTabletopShapes * kTabletopColours;  // type = shape * 8 + colour
-inline constexpr int kZoneColours = 4;      // pale red, pale green, pale blue, pale yellow
+inline constexpr int kZoneColours = 4;        // pale red, pale green, pale blue, pale yellow
 inline constexpr double kObjectRadius = 5.0;  // px: every shape fits a disc of about this radius
 /// Object centres stay this far from the border (px): an object is whole on the table.
 inline constexpr double kPlacementMargin = kObjectRadius + 2.0;
@@ -48,22 +48,22 @@ std::string zone_colour_name(int zone_colour);
 
 struct TableObject {
   int type = 0;
-  double x = 0, y = 0;  // centre, px
+  double x = 0, y = 0;  ///< centre, px
 };
 
 struct TableZone {
   int colour = 0;
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // axis-aligned box, px
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< axis-aligned box, px
   bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
 };
 
 struct TabletopScene {
-  std::uint64_t seed = 0;     // table texture
-  double brightness = 1.0;    // global gain, [0.5, 1.5]
-  double light_x = 0.0;       // linear light gradient across the image, [-0.5, 0.5]
+  std::uint64_t seed = 0;   ///< table texture
+  double brightness = 1.0;  ///< global gain, [0.5, 1.5]
+  double light_x = 0.0;     ///< linear light gradient across the image, [-0.5, 0.5]
   double light_y = 0.0;
   std::vector<TableZone> zones;
-  std::vector<TableObject> objects;  // drawn in order
+  std::vector<TableObject> objects;  ///< drawn in order
   /// The first object of `type`, or null.
   const TableObject* find(int type) const;
 };
@@ -75,7 +75,7 @@ cv::Mat render_tabletop(const TabletopScene& scene);
 
 enum class ConceptFamily { Present, Zone, Near, Offset };
 inline constexpr ConceptFamily kConceptFamilies[] = {ConceptFamily::Present, ConceptFamily::Zone, ConceptFamily::Near,
-                                                    ConceptFamily::Offset};
+                                                     ConceptFamily::Offset};
 std::string family_name(ConceptFamily family);  // present | zone | near | offset
 /// Throws intent::Error naming `field` for another name.
 ConceptFamily parse_family(const std::string& name, const std::string& field = "--families");
@@ -83,12 +83,12 @@ ConceptFamily parse_family(const std::string& name, const std::string& field = "
 /// A goal concept: what must hold in a scene for the goal to count as reached.
 struct Concept {
   ConceptFamily family = ConceptFamily::Present;
-  int a = 0;                  // the object the concept is about
-  int b = -1;                 // near, offset: the reference object
-  int zone = -1;              // zone: the zone colour
-  double distance = 0;        // near: centres at most this far apart, px
-  double dx = 0, dy = 0;      // offset: A's centre at B's centre + (dx, dy) ...
-  double tolerance = 0;       // ... within this distance, px
+  int a = 0;              ///< the object the concept is about
+  int b = -1;             ///< near, offset: the reference object
+  int zone = -1;          ///< zone: the zone colour
+  double distance = 0;    ///< near: centres at most this far apart, px
+  double dx = 0, dy = 0;  ///< offset: A's centre at B's centre + (dx, dy) ...
+  double tolerance = 0;   ///< ... within this distance, px
 
   /// The spec, e.g. "present(3)", "zone(3,1)", "near(3,17,14)", "offset(3,17,16,0,4)".
   std::string spec() const;

@@ -11,10 +11,14 @@ namespace intent::worlds {
 
 std::string family_name(ConceptFamily family) {
   switch (family) {
-    case ConceptFamily::Present: return "present";
-    case ConceptFamily::Zone: return "zone";
-    case ConceptFamily::Near: return "near";
-    case ConceptFamily::Offset: return "offset";
+    case ConceptFamily::Present:
+      return "present";
+    case ConceptFamily::Zone:
+      return "zone";
+    case ConceptFamily::Near:
+      return "near";
+    case ConceptFamily::Offset:
+      return "offset";
   }
   return "";
 }
@@ -35,10 +39,17 @@ std::string Concept::spec() const {
   std::ostringstream s;
   s << family_name(family) << "(" << a;
   switch (family) {
-    case ConceptFamily::Present: break;
-    case ConceptFamily::Zone: s << "," << zone; break;
-    case ConceptFamily::Near: s << "," << b << "," << distance; break;
-    case ConceptFamily::Offset: s << "," << b << "," << dx << "," << dy << "," << tolerance; break;
+    case ConceptFamily::Present:
+      break;
+    case ConceptFamily::Zone:
+      s << "," << zone;
+      break;
+    case ConceptFamily::Near:
+      s << "," << b << "," << distance;
+      break;
+    case ConceptFamily::Offset:
+      s << "," << b << "," << dx << "," << dy << "," << tolerance;
+      break;
   }
   s << ")";
   return s.str();
@@ -48,8 +59,10 @@ std::string Concept::describe() const {
   char buf[160];
   const std::string A = describe_object_type(a);
   switch (family) {
-    case ConceptFamily::Present: return A + " on the table";
-    case ConceptFamily::Zone: return A + " inside the " + zone_colour_name(zone) + " zone";
+    case ConceptFamily::Present:
+      return A + " on the table";
+    case ConceptFamily::Zone:
+      return A + " inside the " + zone_colour_name(zone) + " zone";
     case ConceptFamily::Near:
       std::snprintf(buf, sizeof buf, " within %g px of the ", distance);
       return A + buf + describe_object_type(b);
@@ -63,7 +76,8 @@ std::string Concept::describe() const {
 Concept parse_concept(const std::string& spec, const std::string& field) {
   const auto open = spec.find('('), close = spec.rfind(')');
   if (open == std::string::npos || close != spec.size() - 1)
-    throw Error("", field, "expected e.g. present(3), zone(3,1), near(3,17,14) or offset(3,17,16,0,4), got '" + spec + "'");
+    throw Error("", field,
+                "expected e.g. present(3), zone(3,1), near(3,17,14) or offset(3,17,16,0,4), got '" + spec + "'");
   Concept c;
   c.family = parse_family(spec.substr(0, open), field);
   std::vector<double> v;
@@ -82,8 +96,9 @@ Concept parse_concept(const std::string& spec, const std::string& field) {
   }
   const std::size_t want[] = {1, 2, 3, 5};
   if (v.size() != want[static_cast<int>(c.family)])
-    throw Error("", field, family_name(c.family) + " takes " + std::to_string(want[static_cast<int>(c.family)]) +
-                               " arguments, got " + std::to_string(v.size()) + " in '" + spec + "'");
+    throw Error("", field,
+                family_name(c.family) + " takes " + std::to_string(want[static_cast<int>(c.family)]) +
+                    " arguments, got " + std::to_string(v.size()) + " in '" + spec + "'");
   auto type = [&](double x) {
     if (x != std::floor(x) || x < 0 || x >= kTabletopTypes)
       throw Error("", field, "expected object types in [0, 63] in '" + spec + "'");
@@ -101,13 +116,15 @@ Concept parse_concept(const std::string& spec, const std::string& field) {
   }
   if (c.family == ConceptFamily::Near) {
     c.distance = v[2];
-    if (c.distance < kObjectSeparation || c.distance > 40) throw Error("", field, "expected a distance in [12, 40] px in '" + spec + "'");
+    if (c.distance < kObjectSeparation || c.distance > 40)
+      throw Error("", field, "expected a distance in [12, 40] px in '" + spec + "'");
   }
   if (c.family == ConceptFamily::Offset) {
     c.dx = v[2], c.dy = v[3], c.tolerance = v[4];
     if (std::hypot(c.dx, c.dy) < kObjectSeparation || std::hypot(c.dx, c.dy) > 30)
       throw Error("", field, "expected an offset of length in [12, 30] px in '" + spec + "'");
-    if (c.tolerance < 1 || c.tolerance > 10) throw Error("", field, "expected a tolerance in [1, 10] px in '" + spec + "'");
+    if (c.tolerance < 1 || c.tolerance > 10)
+      throw Error("", field, "expected a tolerance in [1, 10] px in '" + spec + "'");
   }
   return c;
 }
@@ -116,7 +133,8 @@ bool concept_holds(const Concept& c, const TabletopScene& scene) {
   const TableObject* a = scene.find(c.a);
   if (!a) return false;
   switch (c.family) {
-    case ConceptFamily::Present: return true;
+    case ConceptFamily::Present:
+      return true;
     case ConceptFamily::Zone:
       for (const TableZone& z : scene.zones)
         if (z.colour == c.zone && z.contains(a->x, a->y)) return true;

@@ -10,8 +10,8 @@
 namespace intent::worlds {
 namespace {
 
-const cv::Vec3f kColours[kTabletopColours] = {{40, 40, 220},  {60, 190, 60},   {220, 90, 40},  {40, 220, 235},
-                                              {200, 60, 200}, {220, 210, 60},  {30, 140, 255}, {245, 245, 245}};
+const cv::Vec3f kColours[kTabletopColours] = {{40, 40, 220},  {60, 190, 60},  {220, 90, 40},  {40, 220, 235},
+                                              {200, 60, 200}, {220, 210, 60}, {30, 140, 255}, {245, 245, 245}};
 const cv::Vec3f kZoneBgr[kZoneColours] = {{150, 150, 235}, {150, 225, 150}, {235, 185, 150}, {150, 230, 235}};
 
 constexpr int kSuper = 4;  // supersampling factor of object drawing
@@ -22,7 +22,8 @@ std::vector<cv::Point> polygon(int sides, double radius, double phase, double cx
   for (int k = 0; k < n; ++k) {
     const double r = (inner > 0 && k % 2 == 1) ? inner : radius;
     const double a = phase + 2.0 * M_PI * k / n;
-    p.emplace_back(static_cast<int>(std::lround(cx + r * std::cos(a))), static_cast<int>(std::lround(cy + r * std::sin(a))));
+    p.emplace_back(static_cast<int>(std::lround(cx + r * std::cos(a))),
+                   static_cast<int>(std::lround(cy + r * std::sin(a))));
   }
   return p;
 }
@@ -31,21 +32,37 @@ std::vector<cv::Point> polygon(int sides, double radius, double phase, double cx
 void draw_shape(cv::Mat& img, TableShape shape, double cx, double cy, const cv::Scalar& value) {
   const double R = kObjectRadius * kSuper;
   const cv::Point c(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(cy)));
-  auto fill = [&](const std::vector<cv::Point>& pts) { cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, value, cv::LINE_8); };
+  auto fill = [&](const std::vector<cv::Point>& pts) {
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, value, cv::LINE_8);
+  };
   switch (shape) {
-    case TableShape::Circle: cv::circle(img, c, static_cast<int>(R), value, cv::FILLED); break;
-    case TableShape::Ring: cv::circle(img, c, static_cast<int>(0.78 * R), value, static_cast<int>(0.45 * R)); break;
-    case TableShape::Square: fill(polygon(4, 1.2 * R, M_PI / 4, cx, cy)); break;
-    case TableShape::Triangle: fill(polygon(3, 1.15 * R, -M_PI / 2, cx, cy + 0.15 * R)); break;
-    case TableShape::Diamond: fill(polygon(4, 1.15 * R, 0.0, cx, cy)); break;
+    case TableShape::Circle:
+      cv::circle(img, c, static_cast<int>(R), value, cv::FILLED);
+      break;
+    case TableShape::Ring:
+      cv::circle(img, c, static_cast<int>(0.78 * R), value, static_cast<int>(0.45 * R));
+      break;
+    case TableShape::Square:
+      fill(polygon(4, 1.2 * R, M_PI / 4, cx, cy));
+      break;
+    case TableShape::Triangle:
+      fill(polygon(3, 1.15 * R, -M_PI / 2, cx, cy + 0.15 * R));
+      break;
+    case TableShape::Diamond:
+      fill(polygon(4, 1.15 * R, 0.0, cx, cy));
+      break;
     case TableShape::Cross:
       cv::rectangle(img, cv::Point(c.x - static_cast<int>(R), c.y - static_cast<int>(0.35 * R)),
                     cv::Point(c.x + static_cast<int>(R), c.y + static_cast<int>(0.35 * R)), value, cv::FILLED);
       cv::rectangle(img, cv::Point(c.x - static_cast<int>(0.35 * R), c.y - static_cast<int>(R)),
                     cv::Point(c.x + static_cast<int>(0.35 * R), c.y + static_cast<int>(R)), value, cv::FILLED);
       break;
-    case TableShape::Hexagon: fill(polygon(6, 1.05 * R, 0.0, cx, cy)); break;
-    case TableShape::Star: fill(polygon(5, 1.25 * R, -M_PI / 2, cx, cy, 0.5 * R)); break;
+    case TableShape::Hexagon:
+      fill(polygon(6, 1.05 * R, 0.0, cx, cy));
+      break;
+    case TableShape::Star:
+      fill(polygon(5, 1.25 * R, -M_PI / 2, cx, cy, 0.5 * R));
+      break;
   }
 }
 
@@ -83,7 +100,9 @@ void blend_object(cv::Mat& image, const TableObject& o) {
 }
 
 // Fraction of pixel [p, p+1) covered by the interval [a, b].
-double coverage(int p, double a, double b) { return std::clamp(std::min(b, p + 1.0) - std::max(a, double(p)), 0.0, 1.0); }
+double coverage(int p, double a, double b) {
+  return std::clamp(std::min(b, p + 1.0) - std::max(a, double(p)), 0.0, 1.0);
+}
 
 }  // namespace
 
@@ -114,9 +133,11 @@ cv::Mat render_tabletop(const TabletopScene& scene) {
   cv::Mat out(N, N, CV_8UC3);
   for (int y = 0; y < N; ++y)
     for (int x = 0; x < N; ++x) {
-      const double gain = scene.brightness * (1.0 + scene.light_x * (x - N / 2.0) / N + scene.light_y * (y - N / 2.0) / N);
+      const double gain =
+          scene.brightness * (1.0 + scene.light_x * (x - N / 2.0) / N + scene.light_y * (y - N / 2.0) / N);
       const cv::Vec3f v = image.at<cv::Vec3f>(y, x) * static_cast<float>(gain);
-      out.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(v[0]), cv::saturate_cast<uchar>(v[1]), cv::saturate_cast<uchar>(v[2]));
+      out.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(cv::saturate_cast<uchar>(v[0]), cv::saturate_cast<uchar>(v[1]), cv::saturate_cast<uchar>(v[2]));
     }
   return out;
 }

@@ -133,7 +133,9 @@ bool try_scene(const Concept& c, ConceptSplit split, bool positive, Rng& rng, Ta
       s.zones.push_back(random_zone(c.zone, rng));
       add_zones(s, static_cast<int>(rng.below(2)), rng, c.zone);
       const TableZone z = s.zones[0];
-      auto inside = [&](double x, double y) { return x >= z.x0 + 2 && x <= z.x1 - 2 && y >= z.y0 + 2 && y <= z.y1 - 2; };
+      auto inside = [&](double x, double y) {
+        return x >= z.x0 + 2 && x <= z.x1 - 2 && y >= z.y0 + 2 && y <= z.y1 - 2;
+      };
       auto outside = [&](double x, double y) { return x < z.x0 - 3 || x > z.x1 + 3 || y < z.y0 - 3 || y > z.y1 + 3; };
       if (!(positive ? place(s, c.a, rng, inside) : place(s, c.a, rng, outside))) return false;
       add_distractors(s, total, split, rng, {c.a});
@@ -156,7 +158,9 @@ bool try_scene(const Concept& c, ConceptSplit split, bool positive, Rng& rng, Ta
         // (mirrored or turned 90°): the relation, not the distance, is wrong.
         const int how = static_cast<int>(rng.below(4));
         const double ox[] = {-c.dx, -c.dy, c.dy}, oy[] = {-c.dy, c.dx, -c.dx};
-        auto wrong = [&](double x, double y) { return std::hypot(x - (b.x + c.dx), y - (b.y + c.dy)) >= c.tolerance + 4; };
+        auto wrong = [&](double x, double y) {
+          return std::hypot(x - (b.x + c.dx), y - (b.y + c.dy)) >= c.tolerance + 4;
+        };
         if (how < 3) {
           if (!place_at(s, c.a, b.x + ox[how], b.y + oy[how])) return false;
         } else if (!place(s, c.a, rng, wrong)) {
@@ -175,7 +179,8 @@ TabletopScene sample_scene(const Concept& c, ConceptSplit split, bool positive, 
   TabletopScene s;
   for (int attempt = 0; attempt < 1000; ++attempt)
     if (try_scene(c, split, positive, rng, s)) return s;
-  throw Error("", "concept", "no " + std::string(positive ? "positive" : "negative") + " scene fits '" + c.spec() + "' on the table");
+  throw Error("", "concept",
+              "no " + std::string(positive ? "positive" : "negative") + " scene fits '" + c.spec() + "' on the table");
 }
 
 }  // namespace
@@ -193,8 +198,11 @@ Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
   }
   const bool train = split == ConceptSplit::Train;
   switch (family) {
-    case ConceptFamily::Present: break;
-    case ConceptFamily::Zone: c.zone = static_cast<int>(rng.below(kZoneColours)); break;
+    case ConceptFamily::Present:
+      break;
+    case ConceptFamily::Zone:
+      c.zone = static_cast<int>(rng.below(kZoneColours));
+      break;
     case ConceptFamily::Near:
       c.b = random_type(split, rng, {c.a});
       c.distance = train ? kTrainNear[rng.below(2)] : kTestNear[0];
@@ -203,7 +211,8 @@ Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
       c.b = random_type(split, rng, {c.a});
       const double length = train ? kTrainOffset[rng.below(2)] : kTestOffset[0];
       const double angle = M_PI / 4 * static_cast<double>(rng.below(8));
-      c.dx = std::round(length * std::cos(angle)) + 0.0, c.dy = std::round(length * std::sin(angle)) + 0.0;  // + 0: no -0
+      c.dx = std::round(length * std::cos(angle)) + 0.0,
+      c.dy = std::round(length * std::sin(angle)) + 0.0;  // + 0: no -0
       c.tolerance = kOffsetTolerance;
       break;
     }
@@ -211,8 +220,12 @@ Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
   return c;
 }
 
-TabletopScene sample_positive(const Concept& c, ConceptSplit split, Rng& rng) { return sample_scene(c, split, true, rng); }
-TabletopScene sample_hard_negative(const Concept& c, ConceptSplit split, Rng& rng) { return sample_scene(c, split, false, rng); }
+TabletopScene sample_positive(const Concept& c, ConceptSplit split, Rng& rng) {
+  return sample_scene(c, split, true, rng);
+}
+TabletopScene sample_hard_negative(const Concept& c, ConceptSplit split, Rng& rng) {
+  return sample_scene(c, split, false, rng);
+}
 
 TabletopScene sample_random_scene(ConceptSplit split, Rng& rng) {
   TabletopScene s = empty_scene(rng);

@@ -18,11 +18,13 @@ nlohmann::json world_to_json(const GridScene& scene) {
   j["object_types"] = scene.n_object_types;
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < scene.size; ++r)
-    rows.push_back(std::vector<int>(scene.terrain.begin() + r * scene.size, scene.terrain.begin() + (r + 1) * scene.size));
+    rows.push_back(
+        std::vector<int>(scene.terrain.begin() + r * scene.size, scene.terrain.begin() + (r + 1) * scene.size));
   j["terrain"] = rows;
   nlohmann::json objects = nlohmann::json::array();
   for (int c = 0; c < scene.cells(); ++c)
-    if (scene.object[c] >= 0) objects.push_back({{"row", c / scene.size}, {"col", c % scene.size}, {"type", scene.object[c]}});
+    if (scene.object[c] >= 0)
+      objects.push_back({{"row", c / scene.size}, {"col", c % scene.size}, {"type", scene.object[c]}});
   j["objects"] = objects;
   nlohmann::json solids = nlohmann::json::array();
   for (const Solid& s : scene.solids) {
@@ -79,7 +81,8 @@ GridTask task_from_json(const JsonField& t, int n_object_types, int n_terrain) {
   task.preferred_terrain = static_cast<int>(t.at("preferred_terrain").integer(0, n_terrain - 1));
   task.terrain_reward = t.at("terrain_reward").numbers(n_terrain);
   task.goal_reward = t.has("goal_reward") ? t.at("goal_reward").number_in(-1e6, 1e6) : GridTask{}.goal_reward;
-  task.obstacle_reward = t.has("obstacle_reward") ? t.at("obstacle_reward").number_in(-1e6, 1e6) : GridTask{}.obstacle_reward;
+  task.obstacle_reward =
+      t.has("obstacle_reward") ? t.at("obstacle_reward").number_in(-1e6, 1e6) : GridTask{}.obstacle_reward;
   return task;
 }
 
@@ -125,12 +128,14 @@ GridScene world_from_json(const nlohmann::json& document, const std::string& fil
     const int c = static_cast<int>(o.at("col").integer(0, n - 1));
     const int type = static_cast<int>(o.at("type").integer(0, scene.n_object_types - 1));
     if (scene.object[r * n + c] >= 0)
-      throw Error(file, o.path(), "cell (" + std::to_string(r) + ", " + std::to_string(c) + ") already holds an object");
+      throw Error(file, o.path(),
+                  "cell (" + std::to_string(r) + ", " + std::to_string(c) + ") already holds an object");
     scene.object[r * n + c] = type;
   }
 
   if (root.has("solids"))
-    for (std::size_t i = 0; i < root.at("solids").array_size(); ++i) scene.solids.push_back(solid_from_json(root.at("solids").at(i)));
+    for (std::size_t i = 0; i < root.at("solids").array_size(); ++i)
+      scene.solids.push_back(solid_from_json(root.at("solids").at(i)));
 
   if (root.has("task")) scene.task = task_from_json(root.at("task"), scene.n_object_types, static_cast<int>(n_terrain));
   validate_scene(scene, file);

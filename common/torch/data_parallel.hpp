@@ -33,7 +33,7 @@ class GradientBlocks {
  private:
   std::vector<torch::Tensor> trained_;
   int scalars_;
-  std::int64_t n_ = 0;  // gradient values per block
+  std::int64_t n_ = 0;  ///< gradient values per block
   std::vector<double> blocks_;
 };
 

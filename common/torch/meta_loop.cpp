@@ -33,7 +33,8 @@ std::vector<TaskGradient> task_gradients(MetaLearner& learner, int t, int first,
   std::vector<std::exception_ptr> failures(static_cast<std::size_t>(workers));
   auto work = [&](int w) {
     try {
-      for (int i = first + w; i < last; i += workers) out[static_cast<std::size_t>(i - first)] = learner.task_gradient(t, i, w);
+      for (int i = first + w; i < last; i += workers)
+        out[static_cast<std::size_t>(i - first)] = learner.task_gradient(t, i, w);
     } catch (...) {
       failures[static_cast<std::size_t>(w)] = std::current_exception();
     }
@@ -65,8 +66,9 @@ MetaLoop::MetaLoop(MetaLoopOptions options, std::vector<torch::Tensor> snapshot,
   // Data parallel: this rank computes tasks [first_task_, last_task_) of every
   // meta-batch; the tasks themselves do not depend on the number of ranks.
   if (distributed::size() > options_.meta_batch)
-    throw Error("", "--meta-batch", "expected at least one task per rank: " + std::to_string(options_.meta_batch) +
-                                        " tasks, " + std::to_string(distributed::size()) + " ranks");
+    throw Error("", "--meta-batch",
+                "expected at least one task per rank: " + std::to_string(options_.meta_batch) + " tasks, " +
+                    std::to_string(distributed::size()) + " ranks");
   if (options_.threads < 1) throw Error("", "--threads", "expected an integer >= 1");
   std::tie(first_task_, last_task_) = distributed::slice(options_.meta_batch);
   workers_ = std::max(1, std::min(options_.threads, last_task_ - first_task_));
@@ -123,7 +125,8 @@ MetaLoopResult MetaLoop::run(MetaLearner& learner) {
 }
 
 std::string curves_csv(const std::string& header, const std::vector<double>& iteration,
-                       const std::vector<const std::vector<double>*>& per_iteration, const std::vector<double>& val_iteration,
+                       const std::vector<const std::vector<double>*>& per_iteration,
+                       const std::vector<double>& val_iteration,
                        const std::vector<const std::vector<double>*>& per_validation) {
   std::ostringstream csv;
   csv << header << "\n";

@@ -23,8 +23,8 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <torch/torch.h>
+#include <nlohmann/json.hpp>
 
 #include "common/torch/model_archive.hpp"
 
@@ -66,15 +66,15 @@ class MetaLearner {
 };
 
 struct MetaLoopOptions {
-  std::string who;                 ///< the verb, for messages ("meta-train")
-  std::string checkpoint;          ///< the checkpoint file
-  nlohmann::json config;           ///< what a resume must match (all but "iterations")
-  int iterations = 1;              ///< total, including those of earlier processes
-  int meta_batch = 1;              ///< tasks per iteration (≥ the number of ranks)
-  int scalars = 0;                 ///< numbers per TaskGradient
-  int threads = 1;                 ///< worker threads of this process (≥ 1; results do not depend on it)
-  int validation_every = 0;        ///< iterations between validations (0: never; always after the last when > 0)
-  double clip = 0.0;               ///< meta-gradient norm clip (0: none)
+  std::string who;           ///< the verb, for messages ("meta-train")
+  std::string checkpoint;    ///< the checkpoint file
+  nlohmann::json config;     ///< what a resume must match (all but "iterations")
+  int iterations = 1;        ///< total, including those of earlier processes
+  int meta_batch = 1;        ///< tasks per iteration (≥ the number of ranks)
+  int scalars = 0;           ///< numbers per TaskGradient
+  int threads = 1;           ///< worker threads of this process (≥ 1; results do not depend on it)
+  int validation_every = 0;  ///< iterations between validations (0: never; always after the last when > 0)
+  double clip = 0.0;         ///< meta-gradient norm clip (0: none)
   double checkpoint_every_s = 120;
 };
 
@@ -100,7 +100,7 @@ MetaLoopOptions meta_loop_options(const Config& c, std::string who, const std::s
 struct MetaLoopResult {
   int best_iteration = 0;  ///< the validation whose parameters the snapshot holds (0: none was run)
   double best_score = 0.0;
-  double seconds = 0.0;    ///< of training, earlier processes included
+  double seconds = 0.0;  ///< of training, earlier processes included
 };
 
 class MetaLoop {
@@ -134,7 +134,7 @@ class MetaLoop {
   MetaLoopOptions options_;
   std::vector<torch::Tensor> snapshot_, best_, trained_;
   torch::optim::Adam& adam_;
-  std::vector<double> best_record_;  // {iteration, score}; empty until a validation
+  std::vector<double> best_record_;  ///< {iteration, score}; empty until a validation
   TrainingRun run_;
   int first_task_ = 0, last_task_ = 0, workers_ = 1;
 };
@@ -144,7 +144,8 @@ class MetaLoop {
 /// `per_validation` values on the rows whose iteration is in `val_iteration`
 /// (ascending) and empty fields elsewhere. Every column has its index's length.
 std::string curves_csv(const std::string& header, const std::vector<double>& iteration,
-                       const std::vector<const std::vector<double>*>& per_iteration, const std::vector<double>& val_iteration,
+                       const std::vector<const std::vector<double>*>& per_iteration,
+                       const std::vector<double>& val_iteration,
                        const std::vector<const std::vector<double>*>& per_validation);
 
 }  // namespace intent

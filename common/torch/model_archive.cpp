@@ -77,7 +77,8 @@ std::uint64_t tensors_digest(const NamedTensors& tensors) {
   return h;
 }
 
-void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra) {
+void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params,
+                     const NamedTensors& extra) {
   metadata["format"] = "intent.model";
   metadata["version"] = 1;
   metadata["tensor_digest"] = hex(tensors_digest(stored_tensors(params, extra)));
@@ -123,7 +124,8 @@ void write_checkpoint_header(torch::serialize::OutputArchive& archive, const std
   archive.write("seconds", torch::tensor(seconds, torch::kFloat64));
 }
 
-CheckpointHeader read_checkpoint(const std::string& path, const std::string& config, torch::serialize::InputArchive& archive) {
+CheckpointHeader read_checkpoint(const std::string& path, const std::string& config,
+                                 torch::serialize::InputArchive& archive) {
   read_archive(path, archive);
   c10::IValue saved;
   if (!archive.try_read("config", saved) || !saved.isString()) throw Error(path, "config", "missing: not a checkpoint");
@@ -139,7 +141,8 @@ void save_training_state(const std::string& path, const std::string& config, int
                          const TrainingState& state) {
   torch::serialize::OutputArchive archive;
   write_checkpoint_header(archive, config, iteration, seconds);
-  for (std::size_t j = 0; j < state.tensors.size(); ++j) archive.write("tensor." + std::to_string(j), state.tensors[j].detach());
+  for (std::size_t j = 0; j < state.tensors.size(); ++j)
+    archive.write("tensor." + std::to_string(j), state.tensors[j].detach());
   if (state.adam) save_adam(archive, *state.adam, state.trained);
   for (const auto& [name, values] : state.curves) archive.write("curve." + name, vector_tensor(*values));
   write_archive(path, archive);
@@ -198,7 +201,8 @@ namespace {
 std::string state_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
 }  // namespace
 
-void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained) {
+void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam,
+               const std::vector<torch::Tensor>& trained) {
   for (std::size_t j = 0; j < trained.size(); ++j) {
     const auto it = adam.state().find(state_key(trained[j]));
     if (it == adam.state().end()) continue;
@@ -210,7 +214,8 @@ void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& ada
   }
 }
 
-void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained) {
+void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam,
+                  const std::vector<torch::Tensor>& trained) {
   for (std::size_t j = 0; j < trained.size(); ++j) {
     const std::string k = "adam." + std::to_string(j) + ".";
     torch::Tensor step, m, v;

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <torch/torch.h>
+#include <nlohmann/json.hpp>
 
 namespace intent {
 
@@ -36,12 +36,13 @@ std::uint64_t tensors_digest(const NamedTensors& tensors);
 /// Writes a model file: `metadata` plus format and version, `params`, `extra`,
 /// and "tensor_digest", the digest of every "param." and "extra." tensor in
 /// name order, which load_model_file checks.
-void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params, const NamedTensors& extra);
+void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params,
+                     const NamedTensors& extra);
 
 struct ModelFile {
   nlohmann::json metadata;
-  torch::serialize::InputArchive archive;  // for the caller's "param.<name>" reads
-  NamedTensors extra;                      // sorted by name
+  torch::serialize::InputArchive archive;  ///< for the caller's "param.<name>" reads
+  NamedTensors extra;                      ///< sorted by name
 };
 /// Reads a model file and checks format, version, `kind` (e.g. "reward" or
 /// "goal", when not empty) and, when the metadata records one, the tensor
@@ -60,14 +61,15 @@ struct CheckpointHeader {
 };
 /// Reads the checkpoint at `path` into `archive`. Throws intent::Error naming
 /// the file when it is unreadable or was written with another configuration.
-CheckpointHeader read_checkpoint(const std::string& path, const std::string& config, torch::serialize::InputArchive& archive);
+CheckpointHeader read_checkpoint(const std::string& path, const std::string& config,
+                                 torch::serialize::InputArchive& archive);
 
 /// Everything a trainer's checkpoint holds beyond the header.
 struct TrainingState {
-  std::vector<torch::Tensor> tensors;  // parameters, step sizes, ...: by position, restored in place
-  std::vector<torch::Tensor> trained;  // the optimizer's parameters, in its order
+  std::vector<torch::Tensor> tensors;  ///< parameters, step sizes, ...: by position, restored in place
+  std::vector<torch::Tensor> trained;  ///< the optimizer's parameters, in its order
   torch::optim::Adam* adam = nullptr;
-  std::vector<std::pair<std::string, std::vector<double>*>> curves;  // restored by name
+  std::vector<std::pair<std::string, std::vector<double>*>> curves;  ///< restored by name
 };
 /// Writes a checkpoint (atomic): header, tensors, Adam's moments, curves.
 void save_training_state(const std::string& path, const std::string& config, int iteration, double seconds,
@@ -108,8 +110,10 @@ class TrainingRun {
 
 /// Adam's moments per trained tensor, saved by position: LibTorch keys its
 /// optimizer state by tensor address, which does not survive a restart.
-void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained);
-void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam, const std::vector<torch::Tensor>& trained);
+void save_adam(torch::serialize::OutputArchive& archive, torch::optim::Adam& adam,
+               const std::vector<torch::Tensor>& trained);
+void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& adam,
+                  const std::vector<torch::Tensor>& trained);
 
 torch::Tensor vector_tensor(const std::vector<double>& v);
 std::vector<double> tensor_vector(const torch::Tensor& t);

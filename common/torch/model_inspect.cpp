@@ -25,7 +25,8 @@ ArchiveContents inspect_archive(const std::string& path) {
     if (key == "metadata" && value.isString()) out.metadata = parse_model_metadata(value.toStringRef(), path, "");
     if (!value.isTensor()) continue;
     const torch::Tensor t = value.toTensor();
-    out.tensors.push_back({key, t.sizes().vec(), std::string(c10::toString(t.scalar_type())), tensors_digest({{key, t}})});
+    out.tensors.push_back(
+        {key, t.sizes().vec(), std::string(c10::toString(t.scalar_type())), tensors_digest({{key, t}})});
     all.emplace_back(key, t);
   }
   out.digest = tensors_digest(all);

@@ -13,14 +13,14 @@ namespace intent {
 struct StoredTensor {
   std::string name;
   std::vector<std::int64_t> shape;
-  std::string dtype;     // LibTorch's name: "double", "float", "long", ...
-  std::uint64_t digest;  // FNV-1a 64 of its name, shape and contiguous bytes
+  std::string dtype;     ///< LibTorch's name: "double", "float", "long", ...
+  std::uint64_t digest;  ///< FNV-1a 64 of its name, shape and contiguous bytes
 };
 
 struct ArchiveContents {
-  nlohmann::json metadata;  // the model metadata; null for a checkpoint
-  std::vector<StoredTensor> tensors;  // every tensor, sorted by name
-  std::uint64_t digest;     // FNV-1a 64 over every tensor's name, shape and bytes, in name order
+  nlohmann::json metadata;            ///< the model metadata; null for a checkpoint
+  std::vector<StoredTensor> tensors;  ///< every tensor, sorted by name
+  std::uint64_t digest;               ///< FNV-1a 64 over every tensor's name, shape and bytes, in name order
 };
 
 /// Reads the archive at `path` (a model file or a checkpoint). Throws

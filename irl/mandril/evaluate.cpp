@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
@@ -34,7 +34,8 @@ TestTask test_task(const worlds::SpriteTaskStream& stream, std::uint64_t seed, i
   TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
   Rng rng = Rng(seed).split(0xde305).split(j);
-  t.demos = sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, worlds::start_cells(t.envs.support), rng);
+  t.demos =
+      sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, worlds::start_cells(t.envs.support), rng);
   return t;
 }
 
@@ -55,7 +56,8 @@ Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int*
   const bool finite = reward.allFinite();
   if (!finite && diverged) ++*diverged;
   const Eigen::VectorXd r = finite ? reward : Eigen::VectorXd::Zero(reward.size());
-  return {expected_value_difference(mdp, mdp.reward, r), success_rate(mdp, r, worlds::goal_cells(b), worlds::obstacle_cells(b))};
+  return {expected_value_difference(mdp, mdp.reward, r),
+          success_rate(mdp, r, worlds::goal_cells(b), worlds::obstacle_cells(b))};
 }
 
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
@@ -80,7 +82,8 @@ Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init
     for (int steps : {1, 5, 20}) {
       double total = 0.0;
       for (std::size_t j = 0; j < tasks.size(); ++j) {
-        const RewardPrior model = init(tasks[j].envs.support, static_cast<int>(j)).adapted(tasks[j].envs.support, first(tasks[j].demos, 4), steps, lr);
+        const RewardPrior model = init(tasks[j].envs.support, static_cast<int>(j))
+                                      .adapted(tasks[j].envs.support, first(tasks[j].demos, 4), steps, lr);
         total += score_on_b(tasks[j].envs.query, model.reward(tasks[j].envs.query)).evd;  // diverged: zero reward
       }
       if (total < best_evd) best_evd = total, best = {lr, steps};
@@ -92,9 +95,17 @@ Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init
 }  // namespace
 
 nlohmann::json EvalConfig::settings() const {
-  return {{"family", to_string(family)}, {"setting", setting}, {"shots", shots}, {"tasks", tasks}, {"methods", methods},
-          {"prior", prior}, {"pretrained", pretrained}, {"prior_steps", prior_steps}, {"tuning_tasks", tuning_tasks},
-          {"grid", grid}, {"seed", seed}};
+  return {{"family", to_string(family)},
+          {"setting", setting},
+          {"shots", shots},
+          {"tasks", tasks},
+          {"methods", methods},
+          {"prior", prior},
+          {"pretrained", pretrained},
+          {"prior_steps", prior_steps},
+          {"tuning_tasks", tuning_tasks},
+          {"grid", grid},
+          {"seed", seed}};
 }
 
 namespace {
@@ -118,7 +129,8 @@ class EvalCheckpoint {
     for (std::size_t i = 0; i < rows.array_size(); ++i) {
       const JsonField r = rows.at(i);
       report.rows.push_back({r.at("method").string(), static_cast<int>(r.at("shots").integer(1, kMaxShots)),
-                             static_cast<int>(r.at("task").integer(0, INT32_MAX)), r.at("evd").number(), r.at("success").number()});
+                             static_cast<int>(r.at("task").integer(0, INT32_MAX)), r.at("evd").number(),
+                             r.at("success").number()});
     }
     if (root.has("diverged")) report.tuning["diverged"] = root.at("diverged").json();
     std::fprintf(stderr, "eval: resuming from %s after %zu runs\n", path_.c_str(), report.rows.size());
@@ -134,7 +146,8 @@ class EvalCheckpoint {
     doc["settings"] = settings_;
     nlohmann::json rows = nlohmann::json::array();
     for (const EvalRow& r : report.rows)
-      rows.push_back({{"method", r.method}, {"shots", r.shots}, {"task", r.task}, {"evd", r.evd}, {"success", r.success}});
+      rows.push_back(
+          {{"method", r.method}, {"shots", r.shots}, {"task", r.task}, {"evd", r.evd}, {"success", r.success}});
     doc["rows"] = rows;
     if (report.tuning.contains("diverged")) doc["diverged"] = report.tuning["diverged"];
     write_json_file(path_, doc);
@@ -157,23 +170,57 @@ void EvalConfig::validate() const {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
       throw Error("", "--methods", "unknown method \"" + m + "\" (mandril, scratch, pretrain-all, linear)");
     if (m == "mandril" && prior.empty()) throw Error("", "--prior", "the mandril method needs --prior");
-    if (m == "pretrain-all" && pretrained.empty()) throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
+    if (m == "pretrain-all" && pretrained.empty())
+      throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
   }
   for (int k : shots)
     if (k < 1 || k > kMaxShots) throw Error("", "--shots", "expected shots in 1..16, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
 }
 
+namespace {
+
+worlds::SpriteTaskStream evaluated_stream(const EvalConfig& config) {
+  worlds::SpriteWorldConfig world;
+  world.size = config.grid;
+  return worlds::SpriteTaskStream(config.seed, worlds::parse_split(config.setting), world);
+}
+
+worlds::SpriteTaskStream tuning_stream(const EvalConfig& config) {
+  worlds::SpriteWorldConfig world;
+  world.size = config.grid;
+  return worlds::SpriteTaskStream(config.seed ^ 0x70e1ULL, worlds::SpriteSplit::Train, world);
+}
+
+std::vector<TestTask> tuning_tasks(const EvalConfig& config) {
+  const worlds::SpriteTaskStream stream = tuning_stream(config);
+  std::vector<TestTask> out;
+  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(stream, config.seed ^ 0x70e1ULL, j));
+  return out;
+}
+
+}  // namespace
+
+std::vector<worlds::MetaTask> evaluated_environments(const EvalConfig& config) {
+  const worlds::SpriteTaskStream stream = evaluated_stream(config);
+  std::vector<worlds::MetaTask> out;
+  for (int j = 0; j < config.tasks; ++j) out.push_back(stream.task(0, static_cast<std::uint64_t>(j)));
+  return out;
+}
+
+std::vector<worlds::MetaTask> tuning_environments(const EvalConfig& config) {
+  std::vector<worlds::MetaTask> out;
+  for (const TestTask& t : tuning_tasks(config)) out.push_back(t.envs);
+  return out;
+}
+
 std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
   EvalConfig mandril = config;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
-  worlds::SpriteWorldConfig world;
-  world.size = config.grid;
-  const worlds::SpriteTaskStream stream(config.seed, worlds::parse_split(config.setting), world);
+  const worlds::SpriteTaskStream stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
-  const int steps = config.prior_steps >= 0 ? config.prior_steps
-                                            : prior.inner_steps();
+  const int steps = config.prior_steps >= 0 ? config.prior_steps : prior.inner_steps();
   std::vector<AdaptedTask> out;
   for (int j = 0; j < config.tasks; ++j) {
     const TestTask t = test_task(stream, config.seed, j);
@@ -184,18 +231,16 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
 
 EvalReport evaluate_irl(const EvalConfig& config) {
   config.validate();
-  worlds::SpriteWorldConfig world;
-  world.size = config.grid;
-  const worlds::SpriteTaskStream stream(config.seed, worlds::parse_split(config.setting), world);
-  const worlds::SpriteTaskStream tuning_stream(config.seed ^ 0x70e1ULL, worlds::SpriteSplit::Train, world);
-  auto uses = [&](const char* m) { return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end(); };
+  const worlds::SpriteTaskStream stream = evaluated_stream(config);
+  auto uses = [&](const char* m) {
+    return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end();
+  };
 
   EvalCheckpoint checkpoint(config);
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  std::vector<TestTask> tuning;
-  if (uses("scratch") || uses("pretrain-all"))
-    for (int j = 0; j < config.tuning_tasks; ++j) tuning.push_back(test_task(tuning_stream, config.seed ^ 0x70e1ULL, j));
+  const std::vector<TestTask> tuning =
+      uses("scratch") || uses("pretrain-all") ? tuning_tasks(config) : std::vector<TestTask>{};
 
   std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int, int)>> adapt;  // (A, task, K) -> model
   std::vector<TestTask> tasks;
@@ -205,23 +250,28 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   std::optional<RewardPrior> prior, pretrained;
   if (uses("mandril")) {
     prior = RewardPrior::load(config.prior);
-    const int steps = config.prior_steps >= 0 ? config.prior_steps
-                                              : prior->inner_steps();
+    const int steps = config.prior_steps >= 0 ? config.prior_steps : prior->inner_steps();
     report.tuning["mandril"] = {{"steps", steps}, {"lr", "meta-learned"}};
-    adapt["mandril"] = [&, steps](const worlds::GridScene& a, int j, int k) { return prior->adapted(a, demos_of(j, k), steps); };
+    adapt["mandril"] = [&, steps](const worlds::GridScene& a, int j, int k) {
+      return prior->adapted(a, demos_of(j, k), steps);
+    };
   }
   const std::string arch = prior ? prior->metadata().at("model").value("architecture", "cnn") : "cnn";
   if (uses("scratch")) {
     auto init = [&](const worlds::GridScene& a, int j) { return RewardPrior::random(arch, a, 1000 + j, 0.1); };
     const Tuned t = tune(init, tuning);
     report.tuning["scratch"] = {{"lr", t.lr}, {"steps", t.steps}, {"architecture", arch}};
-    adapt["scratch"] = [=](const worlds::GridScene& a, int j, int k) { return init(a, j).adapted(a, demos_of(j, k), t.steps, t.lr); };
+    adapt["scratch"] = [=](const worlds::GridScene& a, int j, int k) {
+      return init(a, j).adapted(a, demos_of(j, k), t.steps, t.lr);
+    };
   }
   if (uses("pretrain-all")) {
     pretrained = RewardPrior::load(config.pretrained);
     const Tuned t = tune([&](const worlds::GridScene&, int) { return *pretrained; }, tuning);
     report.tuning["pretrain-all"] = {{"lr", t.lr}, {"steps", t.steps}};
-    adapt["pretrain-all"] = [&, t](const worlds::GridScene& a, int j, int k) { return pretrained->adapted(a, demos_of(j, k), t.steps, t.lr); };
+    adapt["pretrain-all"] = [&, t](const worlds::GridScene& a, int j, int k) {
+      return pretrained->adapted(a, demos_of(j, k), t.steps, t.lr);
+    };
   }
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
@@ -240,8 +290,8 @@ EvalReport evaluate_irl(const EvalConfig& config) {
           continue;
         }
         const worlds::GridScene& b = tasks[j].envs.query;
-        const Eigen::VectorXd reward = method == "linear" ? linear_reward(tasks[j], k)
-                                                          : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
+        const Eigen::VectorXd reward =
+            method == "linear" ? linear_reward(tasks[j], k) : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
         int diverged = 0;
         const Score s = score_on_b(b, reward, &diverged);
         report.rows.push_back({method, k, j, s.evd, s.success});

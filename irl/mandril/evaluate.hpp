@@ -13,19 +13,20 @@
 
 #include "irl/mandril/mandril.hpp"
 #include "worlds/grid_world.hpp"
+#include "worlds/sprite_tasks.hpp"
 
 namespace intent::irl::mandril {
 
 struct EvalConfig {
   TaskFamily family = TaskFamily::Sprite;
-  std::string setting = "test-seen";  // test-seen | test-unseen
+  std::string setting = "test-seen";  ///< test-seen | test-unseen
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
-  std::string prior;       // for mandril
-  std::string pretrained;  // for pretrain-all
-  int prior_steps = -1;    // mandril adaptation steps; -1: as in meta-training
-  int tuning_tasks = 8;    // validation tasks (training split) that pick lr and steps for scratch / pretrain-all
+  std::string prior;       ///< for mandril
+  std::string pretrained;  ///< for pretrain-all
+  int prior_steps = -1;    ///< mandril adaptation steps; -1: as in meta-training
+  int tuning_tasks = 8;    ///< validation tasks (training split) that pick lr and steps for scratch / pretrain-all
   int grid = 8;
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
@@ -52,7 +53,7 @@ struct EvalRow {
 
 struct EvalReport {
   std::vector<EvalRow> rows;
-  nlohmann::json tuning = nlohmann::json::object();  // lr and steps chosen per baseline
+  nlohmann::json tuning = nlohmann::json::object();  ///< lr and steps chosen per baseline
 };
 
 /// Runs the protocol; shows progress on stderr. With config.resume, the rows
@@ -65,7 +66,7 @@ EvalReport evaluate_irl(const EvalConfig& config);
 /// reward the adapted model assigns to B's cells.
 struct AdaptedTask {
   worlds::GridScene query;
-  Eigen::VectorXd reward;  // [N²]
+  Eigen::VectorXd reward;  ///< [N²]
 };
 
 /// The same held-out tasks evaluate_irl uses (config.setting, config.seed,
@@ -73,5 +74,12 @@ struct AdaptedTask {
 /// demonstrations in A, and the adapted rewards of B. Throws intent::Error as
 /// EvalConfig::validate does.
 std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots);
+
+/// The environments (A, B) of the tasks evaluate_irl evaluates, and of the
+/// config.tuning_tasks validation tasks that choose the baselines' step size
+/// and count: those come from the training split's stream, seeded apart from
+/// the test tasks, whatever config.setting is (no test task tunes anything).
+std::vector<worlds::MetaTask> evaluated_environments(const EvalConfig& config);
+std::vector<worlds::MetaTask> tuning_environments(const EvalConfig& config);
 
 }  // namespace intent::irl::mandril

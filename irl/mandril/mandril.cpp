@@ -8,11 +8,11 @@
 #include <torch/torch.h>
 
 #include "common/atomic_file.hpp"
-#include "common/error.hpp"
 #include "common/distributed.hpp"
+#include "common/error.hpp"
 #include "common/json_reader.hpp"
-#include "common/torch/meta_loop.hpp"
 #include "common/option_checks.hpp"
+#include "common/torch/meta_loop.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
 #include "irl/mandril/maxent_bridge.hpp"
@@ -72,9 +72,11 @@ DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vec
 TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng) {
   TaskData d;
   const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
-  d.support_demos = demo_statistics(a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, worlds::start_cells(task.support), rng));
+  d.support_demos = demo_statistics(
+      a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, worlds::start_cells(task.support), rng));
   if (query_k > 0)
-    d.query_demos = demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
+    d.query_demos = demo_statistics(
+        b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
   else if (query_k < 0)
     d.query_demos = expected_statistics(b, worlds::start_cells(task.query));
   d.support_obs = observe(task.support);
@@ -93,9 +95,9 @@ Eigen::VectorXd to_eigen(const Tensor& t) {
 // (second-order MAML); otherwise φ is detached from the inner gradients.
 // `first_losses`, when given, receives the tasks' losses before the first step [B].
 std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std::vector<Tensor>& theta,
-                                             const std::vector<Tensor>& alphas, const std::vector<const Observation*>& obs,
-                                             std::vector<MaxEntSlot>& slots, int steps, bool create_graph,
-                                             Tensor* first_losses = nullptr) {
+                                             const std::vector<Tensor>& alphas,
+                                             const std::vector<const Observation*>& obs, std::vector<MaxEntSlot>& slots,
+                                             int steps, bool create_graph, Tensor* first_losses = nullptr) {
   const std::size_t B = obs.size(), P = theta.size();
   std::vector<std::vector<Tensor>> phi(B);
   for (auto& p : phi)
@@ -140,9 +142,12 @@ QueryLoss parse_query_loss(const std::string& name, const std::string& option) {
 
 void MetaTrainConfig::validate() const {
   if (!architecture.empty()) parse_architecture(architecture);
-  if (family == TaskFamily::Grid && architecture == "cnn") throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
-  for (const auto& [value, option] : {std::pair{iterations, "--iterations"}, {meta_batch, "--meta-batch"},
-                                      {support_demos, "--support-demos"}, {query_demos, "--query-demos"},
+  if (family == TaskFamily::Grid && architecture == "cnn")
+    throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
+  for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
+                                      {meta_batch, "--meta-batch"},
+                                      {support_demos, "--support-demos"},
+                                      {query_demos, "--query-demos"},
                                       {hidden, "--hidden"}})
     require_at_least(value, 1, option);
   require_at_least(threads, 0, "--threads");
@@ -154,13 +159,26 @@ void MetaTrainConfig::validate() const {
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
-  return {{"family", to_string(family)}, {"architecture", architecture}, {"iterations", iterations},
-          {"meta_batch", meta_batch},   {"inner_steps", inner_steps},   {"inner_lr", inner_lr},
-          {"learn_alpha", learn_alpha}, {"order", order},               {"outer_lr", outer_lr},
-          {"clip", clip},               {"support_demos", support_demos}, {"query_demos", query_demos}, {"query", to_string(query)},
-          {"grid", grid},               {"hidden", hidden},             {"seed", seed},
-          {"validation_every", validation_every}, {"validation_tasks", validation_tasks},
-          {"pretrain_all", pretrain_all}, {"cosine_decay", cosine_decay}};
+  return {{"family", to_string(family)},
+          {"architecture", architecture},
+          {"iterations", iterations},
+          {"meta_batch", meta_batch},
+          {"inner_steps", inner_steps},
+          {"inner_lr", inner_lr},
+          {"learn_alpha", learn_alpha},
+          {"order", order},
+          {"outer_lr", outer_lr},
+          {"clip", clip},
+          {"support_demos", support_demos},
+          {"query_demos", query_demos},
+          {"query", to_string(query)},
+          {"grid", grid},
+          {"hidden", hidden},
+          {"seed", seed},
+          {"validation_every", validation_every},
+          {"validation_tasks", validation_tasks},
+          {"pretrain_all", pretrain_all},
+          {"cosine_decay", cosine_decay}};
 }
 
 // ---------------------------------------------------------------------------
@@ -177,12 +195,14 @@ struct Curves {
 };
 
 void write_curves(const std::string& out, const Curves& c) {
-  const std::string csv = curves_csv("iteration,meta_loss,support_loss_before,validation_evd,validation_success", c.iteration,
-                                     {&c.meta_loss, &c.support_loss}, c.val_iteration, {&c.val_evd, &c.val_success});
+  const std::string csv =
+      curves_csv("iteration,meta_loss,support_loss_before,validation_evd,validation_success", c.iteration,
+                 {&c.meta_loss, &c.support_loss}, c.val_iteration, {&c.val_evd, &c.val_success});
   write_file_atomic(out + ".curves.csv", csv);
-  const cv::Mat loss = worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.meta_loss), {}, {}},
-                                           {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}}},
-                                          "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
+  const cv::Mat loss =
+      worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.meta_loss), {}, {}},
+                          {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}}},
+                         "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
   cv::Mat chart = loss;
   if (!c.val_iteration.empty()) {
     const cv::Mat evd = worlds::line_chart({{"validation EVD", c.val_iteration, c.val_evd, {}, {}}},
@@ -217,8 +237,13 @@ class MandrilLearner final : public MetaLearner {
   MandrilLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> alphas,
                  std::vector<Tensor> trained, const worlds::TabularMdp& mdp, Adam& adam, Curves& curves, int workers,
                  std::string out)
-      : config_(config), model_(model), alphas_(std::move(alphas)), trained_(std::move(trained)), adam_(adam),
-        curves_(curves), out_(std::move(out)) {
+      : config_(config),
+        model_(model),
+        alphas_(std::move(alphas)),
+        trained_(std::move(trained)),
+        adam_(adam),
+        curves_(curves),
+        out_(std::move(out)) {
     for (int w = 0; w < workers; ++w) workers_.emplace_back(mdp, config.inner_steps, SolverOptions{});
     validation_slots_ = std::make_unique<WorkerSlots>(mdp, config.inner_steps, SolverOptions{});
   }
@@ -287,8 +312,8 @@ class MandrilLearner final : public MetaLearner {
     double evd = 0.0, success = 0.0;
     for (const TaskData& task : validation_) {
       for (MaxEntSlot& s : validation_slots_->support) s.set_demos({task.support_demos});
-      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs}, validation_slots_->support,
-                                   config_.inner_steps, false);
+      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs},
+                                   validation_slots_->support, config_.inner_steps, false);
       const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
       const Eigen::VectorXd r = to_eigen(model_.forward(phi[0], task.query_obs));
       evd += expected_value_difference(b, b.reward, r);
@@ -303,8 +328,9 @@ class MandrilLearner final : public MetaLearner {
 
   std::string status() const override {
     char status[128];
-    std::snprintf(status, sizeof status, "loss %.3f%s", curves_.meta_loss.back(),
-                  curves_.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves_.val_evd.back()).substr(0, 6)).c_str());
+    std::snprintf(
+        status, sizeof status, "loss %.3f%s", curves_.meta_loss.back(),
+        curves_.val_evd.empty() ? "" : (" val-EVD " + std::to_string(curves_.val_evd.back()).substr(0, 6)).c_str());
     return status;
   }
 
@@ -329,7 +355,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   requested.validate();
   MetaTrainConfig config = requested;
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
-  const std::string arch_name = config.architecture.empty() ? (config.family == TaskFamily::Sprite ? "cnn" : "mlp") : config.architecture;
+  const std::string arch_name =
+      config.architecture.empty() ? (config.family == TaskFamily::Sprite ? "cnn" : "mlp") : config.architecture;
 
   const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
@@ -403,17 +430,20 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
   const std::string field = "metadata.model.architecture";
   if (spec.architecture == Architecture::Cnn) {
     if (scene.family != "sprite")
-      throw Error(source, field, "a CNN reward prior reads the pictures of sprite worlds; this world is of family '" +
-                                     scene.family + "' (meta-train a prior with --family " + scene.family + ")");
+      throw Error(source, field,
+                  "a CNN reward prior reads the pictures of sprite worlds; this world is of family '" + scene.family +
+                      "' (meta-train a prior with --family " + scene.family + ")");
     if (spec.grid * spec.cell_px != scene.size * 10)
-      throw Error(source, "metadata.model.grid", "the prior reads " + std::to_string(spec.grid) + "x" + std::to_string(spec.grid) +
-                                                     " worlds; this one is " + std::to_string(scene.size) + "x" + std::to_string(scene.size));
+      throw Error(source, "metadata.model.grid",
+                  "the prior reads " + std::to_string(spec.grid) + "x" + std::to_string(spec.grid) +
+                      " worlds; this one is " + std::to_string(scene.size) + "x" + std::to_string(scene.size));
     return;
   }
   const int features = scene.n_terrain_types() + scene.n_object_types;
   if (features != spec.n_features)
-    throw Error(source, "metadata.model.n_features", "the prior reads " + std::to_string(spec.n_features) +
-                                                         " features per cell; this world has " + std::to_string(features));
+    throw Error(source, "metadata.model.n_features",
+                "the prior reads " + std::to_string(spec.n_features) + " features per cell; this world has " +
+                    std::to_string(features));
 }
 
 }  // namespace
@@ -427,7 +457,8 @@ RewardPrior RewardPrior::load(const std::string& path) {
       if (name == "alpha." + std::to_string(j)) alphas[j] = t.to(torch::kFloat64);
   for (std::size_t j = 0; j < n; ++j)
     if (!alphas[j].defined() || (alphas[j].numel() != 1 && alphas[j].sizes() != loaded.model.parameters()[j].sizes()))
-      throw Error(path, "extra.alpha." + std::to_string(j), "the model's inner step sizes are missing or of the wrong shape");
+      throw Error(path, "extra.alpha." + std::to_string(j),
+                  "the model's inner step sizes are missing or of the wrong shape");
   const JsonField metadata(loaded.metadata, path, "metadata");
   int inner_steps = 1;
   if (metadata.has("training") && metadata.at("training").has("inner_steps"))
@@ -445,7 +476,8 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   RewardModel model(spec, seed);
   std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
   nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{model, alphas, meta, 1, "a randomly initialised " + architecture + " model"}));
+  return RewardPrior(
+      std::make_shared<const Impl>(Impl{model, alphas, meta, 1, "a randomly initialised " + architecture + " model"}));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
@@ -453,8 +485,9 @@ Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
   torch::NoGradGuard no_grad;  // non-finite values (a diverged adaptation) are returned as they are
   const Tensor r = impl_->model.forward(observe(scene));
   if (r.numel() != scene.cells())
-    throw Error("", "model", "the model gives " + std::to_string(r.numel()) + " rewards, the scene has " +
-                                 std::to_string(scene.cells()) + " cells");
+    throw Error("", "model",
+                "the model gives " + std::to_string(r.numel()) + " rewards, the scene has " +
+                    std::to_string(scene.cells()) + " cells");
   return to_eigen(r);
 }
 
@@ -484,14 +517,16 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "adapted";
   meta["adaptation"] = {{"steps", steps}, {"demonstrations", demos.trajectories.size()}, {"lr", lr}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps, impl_->source}));
+  return RewardPrior(std::make_shared<const Impl>(
+      Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps, impl_->source}));
 }
 
 void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {
   nlohmann::json meta = impl_->metadata;
   meta.update(info);
   std::vector<std::pair<std::string, Tensor>> extra;
-  for (std::size_t j = 0; j < impl_->alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);
+  for (std::size_t j = 0; j < impl_->alphas.size(); ++j)
+    extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);
   save_model(path, impl_->model, meta, extra);
 }
 

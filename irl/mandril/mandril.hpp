@@ -38,23 +38,23 @@ QueryLoss parse_query_loss(const std::string& name, const std::string& option = 
 
 struct MetaTrainConfig {
   TaskFamily family = TaskFamily::Sprite;
-  std::string architecture;        // cnn | mlp | linear; empty: cnn for sprite, mlp for grid
+  std::string architecture;  ///< cnn | mlp | linear; empty: cnn for sprite, mlp for grid
   int iterations = 2000;
-  int meta_batch = 8;              // tasks per meta-iteration
-  int inner_steps = 1;             // gradient steps on the support demonstrations
-  double inner_lr = 0.1;           // α (initial value when learned)
-  bool learn_alpha = false;        // one learned α per parameter tensor
-  int order = 2;                   // 2: exact second-order MAML; 1: first-order
-  double outer_lr = 1e-3;          // Adam step size
-  bool cosine_decay = false;       // decay the Adam step size to 10% along a cosine over the run
-  double clip = 10.0;              // meta-gradient norm clip (0: none)
-  int support_demos = 4;           // K during meta-training, in environment A
-  int query_demos = 16;            // in the rearranged environment B
+  int meta_batch = 8;         ///< tasks per meta-iteration
+  int inner_steps = 1;        ///< gradient steps on the support demonstrations
+  double inner_lr = 0.1;      ///< α (initial value when learned)
+  bool learn_alpha = false;   ///< one learned α per parameter tensor
+  int order = 2;              ///< 2: exact second-order MAML; 1: first-order
+  double outer_lr = 1e-3;     ///< Adam step size
+  bool cosine_decay = false;  ///< decay the Adam step size to 10% along a cosine over the run
+  double clip = 10.0;         ///< meta-gradient norm clip (0: none)
+  int support_demos = 4;      ///< K during meta-training, in environment A
+  int query_demos = 16;       ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   int hidden = 32;
   std::uint64_t seed = 0;
-  int validation_every = 100;      // iterations between validation EVDs (0: never)
+  int validation_every = 100;  ///< iterations between validation EVDs (0: never)
   int validation_tasks = 16;
   double checkpoint_every_s = 120;
   /// Worker threads computing the meta-batch's tasks in parallel (0: this
@@ -64,7 +64,7 @@ struct MetaTrainConfig {
   /// The pretrain-all baseline instead of MAML: one model fit to every task's
   /// demonstrations (support in A and query in B) jointly, with no inner loop.
   bool pretrain_all = false;
-  nlohmann::json provenance = nlohmann::json::object();  // recorded in the prior (e.g. the command line)
+  nlohmann::json provenance = nlohmann::json::object();  ///< recorded in the prior (e.g. the command line)
 
   /// Throws intent::Error naming the option for values out of range.
   void validate() const;
@@ -74,9 +74,9 @@ struct MetaTrainConfig {
 struct MetaTrainSummary {
   int iterations = 0;
   double seconds = 0.0;
-  double irl_seconds = 0.0;          // of this process's training: solver and bridge (solves, HVPs)
-  double validation_seconds = 0.0;   // of this process's training
-  double validation_evd = -1.0;      // of the prior written (the best validation), -1 if none
+  double irl_seconds = 0.0;         ///< of this process's training: solver and bridge (solves, HVPs)
+  double validation_seconds = 0.0;  ///< of this process's training
+  double validation_evd = -1.0;     ///< of the prior written (the best validation), -1 if none
   double validation_success = -1.0;
 };
 

@@ -22,9 +22,7 @@ torch::Tensor to_tensor(const BatchMatrix& m) {
   return t;
 }
 
-MaxEntSlot* slot_of(AutogradContext* ctx) {
-  return reinterpret_cast<MaxEntSlot*>(ctx->saved_data["slot"].toInt());
-}
+MaxEntSlot* slot_of(AutogradContext* ctx) { return reinterpret_cast<MaxEntSlot*>(ctx->saved_data["slot"].toInt()); }
 
 // Forward: returns μ - μ_D of the slot's last solve. Backward: H · grad.
 struct VisitationGap : torch::autograd::Function<VisitationGap> {

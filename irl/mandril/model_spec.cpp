@@ -7,9 +7,12 @@ namespace intent::irl::mandril {
 
 std::string architecture_name(Architecture a) {
   switch (a) {
-    case Architecture::Linear: return "linear";
-    case Architecture::Mlp: return "mlp";
-    default: return "cnn";
+    case Architecture::Linear:
+      return "linear";
+    case Architecture::Mlp:
+      return "mlp";
+    default:
+      return "cnn";
   }
 }
 

@@ -20,10 +20,10 @@ Architecture parse_architecture(const std::string& name, const std::string& fiel
 
 struct ModelSpec {
   Architecture architecture = Architecture::Cnn;
-  int n_features = 0;  // F, for linear and MLP
-  int grid = 8;        // N, for the CNN
-  int cell_px = 10;    // pixels per cell, for the CNN
-  int hidden = 32;     // MLP width; CNN channels
+  int n_features = 0;  ///< F, for linear and MLP
+  int grid = 8;        ///< N, for the CNN
+  int cell_px = 10;    ///< pixels per cell, for the CNN
+  int hidden = 32;     ///< MLP width; CNN channels
 };
 
 /// Throws intent::Error (no file) naming the field when `spec` cannot be

@@ -23,12 +23,15 @@ struct ParamShape {
 std::vector<ParamShape> shapes_of(const ModelSpec& s) {
   const std::int64_t F = s.n_features, H = s.hidden, E = kCellEmbedding, k = s.cell_px;
   switch (s.architecture) {
-    case Architecture::Linear: return {{"w", {F}, F}, {"b", {1}, F}};
-    case Architecture::Mlp: return {{"w1", {F, H}, F}, {"b1", {H}, F}, {"w2", {H}, H}, {"b2", {1}, H}};
+    case Architecture::Linear:
+      return {{"w", {F}, F}, {"b", {1}, F}};
+    case Architecture::Mlp:
+      return {{"w1", {F, H}, F}, {"b1", {H}, F}, {"w2", {H}, H}, {"b2", {1}, H}};
     default:
-      return {{"conv1.w", {E, 3, k, k}, 3 * k * k}, {"conv1.b", {E}, 3 * k * k}, {"conv2.w", {H, E, 3, 3}, E * 9},
-              {"conv2.b", {H}, E * 9},           {"conv3.w", {H, H, 3, 3}, H * 9}, {"conv3.b", {H}, H * 9},
-              {"head.w", {1, H, 1, 1}, H},       {"head.b", {1}, H}};
+      return {{"conv1.w", {E, 3, k, k}, 3 * k * k}, {"conv1.b", {E}, 3 * k * k},
+              {"conv2.w", {H, E, 3, 3}, E * 9},     {"conv2.b", {H}, E * 9},
+              {"conv3.w", {H, H, 3, 3}, H * 9},     {"conv3.b", {H}, H * 9},
+              {"head.w", {1, H, 1, 1}, H},          {"head.b", {1}, H}};
   }
 }
 
@@ -45,7 +48,8 @@ Observation observe(const worlds::GridScene& scene) {
     static const worlds::SpriteRenderer renderer(10);
     const cv::Mat img = renderer.render(scene);
     const std::vector<float> chw = worlds::to_chw_rgb(img);
-    obs.image = torch::from_blob(const_cast<float*>(chw.data()), {3, img.rows, img.cols}, torch::kFloat32).to(torch::kFloat64);
+    obs.image =
+        torch::from_blob(const_cast<float*>(chw.data()), {3, img.rows, img.cols}, torch::kFloat32).to(torch::kFloat64);
   }
   return obs;
 }
@@ -60,12 +64,14 @@ RewardModel::RewardModel(const ModelSpec& spec, std::uint64_t seed) : spec_(spec
   }
 }
 
-RewardModel::RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> params) : spec_(spec), params_(std::move(params)) {
+RewardModel::RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> params)
+    : spec_(spec), params_(std::move(params)) {
   check_model_spec(spec);
   const std::vector<ParamShape> shapes = shapes_of(spec);
   if (shapes.size() != params_.size())
-    throw Error("", "parameters", "expected " + std::to_string(shapes.size()) + " tensors for a " +
-                                      architecture_name(spec.architecture) + " model, got " + std::to_string(params_.size()));
+    throw Error("", "parameters",
+                "expected " + std::to_string(shapes.size()) + " tensors for a " + architecture_name(spec.architecture) +
+                    " model, got " + std::to_string(params_.size()));
   for (std::size_t i = 0; i < shapes.size(); ++i)
     if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != torch::kFloat64)
       throw Error("", shapes[i].name, "parameter shape or type does not match the architecture");

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <torch/types.h>
+#include <nlohmann/json.hpp>
 
 #include "common/torch/model_archive.hpp"
 #include "irl/mandril/model_spec.hpp"
@@ -21,8 +21,8 @@ namespace intent::irl::mandril {
 
 /// What a model sees of one environment.
 struct Observation {
-  torch::Tensor features;  // [S × F] double: one-hot terrain and object type
-  torch::Tensor image;     // [3 × H × W] double in [0, 1], RGB: sprite scenes only
+  torch::Tensor features;  ///< [S × F] double: one-hot terrain and object type
+  torch::Tensor image;     ///< [3 × H × W] double in [0, 1], RGB: sprite scenes only
 };
 /// The observation of `scene`: features always, the 10-px rendering for sprite scenes.
 Observation observe(const worlds::GridScene& scene);

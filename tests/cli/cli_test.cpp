@@ -57,12 +57,14 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(intent("--version").code, 0);
   const Outcome help = intent("--help");
   EXPECT_EQ(help.code, 0);
-  for (const char* verb : {"world", "demos", "infer", "score", "sprites", "tasks", "scenes", "meta-train", "eval", "goal", "bench"}) EXPECT_NE(help.output.find(verb), std::string::npos);
+  for (const char* verb :
+       {"world", "demos", "infer", "score", "sprites", "tasks", "scenes", "meta-train", "eval", "goal", "bench"})
+    EXPECT_NE(help.output.find(verb), std::string::npos);
   const Outcome infer_help = intent("infer --help");
   EXPECT_EQ(infer_help.code, 0);
   EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
   EXPECT_NE(infer_help.output.find("0.01"), std::string::npos);  // defaults are shown
-  EXPECT_EQ(intent("").code, 2);  // a verb is required
+  EXPECT_EQ(intent("").code, 2);                                 // a verb is required
 }
 
 TEST(Cli, GridPipelineInfersAUsefulReward) {
@@ -81,7 +83,10 @@ TEST(Cli, GridPipelineInfersAUsefulReward) {
   // expert better (measured: EVD 0.30 vs 18.4, NLL 4.4 vs 32.6). Not demos of
   // the soft expert: a tabular reward from 16 optimal demos is sharper than the
   // soft expert, so its noisy actions cost more than under a uniform policy.
-  nlohmann::json zero{{"format", "intent.reward"}, {"version", 1}, {"model", "tabular"}, {"n_states", 64},
+  nlohmann::json zero{{"format", "intent.reward"},
+                      {"version", 1},
+                      {"model", "tabular"},
+                      {"n_states", 64},
                       {"values", std::vector<double>(64, 0.0)}};
   std::ofstream(dir.file("zero.json")) << zero.dump();
   const Outcome baseline = intent("score --world " + w + " --reward " + dir.file("zero.json") + " --demos " + h);
@@ -111,7 +116,8 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
   TempDir dir;
   for (const char* k : {"a", "b"}) {
     const std::string p = dir.file(k);
-    ASSERT_EQ(intent("world --family sprite --split test-unseen --seed 5 --out " + p + ".json --png " + p + ".png").code, 0);
+    ASSERT_EQ(
+        intent("world --family sprite --split test-unseen --seed 5 --out " + p + ".json --png " + p + ".png").code, 0);
   }
   EXPECT_EQ(slurp(dir.file("a.json")), slurp(dir.file("b.json")));
   EXPECT_EQ(slurp(dir.file("a.png")), slurp(dir.file("b.png")));
@@ -121,12 +127,27 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
   EXPECT_GE(a.at("task").at("goal").get<int>(), 80);
 
   const std::string b = dir.file("r.json");
-  ASSERT_EQ(intent("world --rearrange " + dir.file("a.json") + " --seed 9 --out " + b + " --png " + dir.file("r.png")).code, 0);
+  ASSERT_EQ(
+      intent("world --rearrange " + dir.file("a.json") + " --seed 9 --out " + b + " --png " + dir.file("r.png")).code,
+      0);
   const nlohmann::json r = nlohmann::json::parse(slurp(b));
   EXPECT_EQ(r.at("task"), a.at("task"));
   EXPECT_NE(r.at("objects"), a.at("objects"));
-  ASSERT_EQ(intent("demos --world " + b + " --count 4 --out " + dir.file("d.json") + " --png " + dir.file("d.png")).code, 0);
+  ASSERT_EQ(
+      intent("demos --world " + b + " --count 4 --out " + dir.file("d.json") + " --png " + dir.file("d.png")).code, 0);
   ASSERT_EQ(intent("infer --world " + b + " --demos " + dir.file("d.json") + " --out " + dir.file("rw.json")).code, 0);
+  // Tabular IRL on 4 demonstrations puts the reward's maximum on the goal object's cell.
+  {
+    const std::vector<double> values =
+        nlohmann::json::parse(slurp(dir.file("rw.json"))).at("values").get<std::vector<double>>();
+    const int best = static_cast<int>(std::max_element(values.begin(), values.end()) - values.begin()),
+              size = r.at("size");
+    bool on_goal = false;
+    for (const auto& o : r.at("objects"))
+      on_goal |=
+          o.at("type") == r.at("task").at("goal") && o.at("row").get<int>() * size + o.at("col").get<int>() == best;
+    EXPECT_TRUE(on_goal) << "argmax cell " << best;
+  }
 
   ASSERT_EQ(intent("sprites --png " + dir.file("sheet.png")).code, 0);
   ASSERT_EQ(intent("tasks --split train --count 2 --seed 1 --out-dir " + dir.file("tasks")).code, 0);
@@ -141,26 +162,38 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
 TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
   TempDir dir;
   const std::string prior = dir.file("prior.pt");
-  const Outcome train = intent("meta-train --family sprite --model linear --iterations 3 --meta-batch 2 --inner-lr 0.5 "
-                               "--validate-every 3 --validation-tasks 2 --out " + prior);
+  const Outcome train = intent(
+      "meta-train --family sprite --model linear --iterations 3 --meta-batch 2 --inner-lr 0.5 "
+      "--validate-every 3 --validation-tasks 2 --out " +
+      prior);
   ASSERT_EQ(train.code, 0) << train.output;
   EXPECT_NE(train.output.find("\"validation_evd\""), std::string::npos);
-  for (const char* f : {"prior.pt", "prior.pt.ckpt", "prior.pt.curves.csv", "prior.pt.curves.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
+  for (const char* f : {"prior.pt", "prior.pt.ckpt", "prior.pt.curves.csv", "prior.pt.curves.png"})
+    EXPECT_TRUE(exists(dir.file(f))) << f;
 
   const std::string a = dir.file("a.json"), b = dir.file("b.json"), d = dir.file("d.json");
   ASSERT_EQ(intent("world --family sprite --split test-unseen --seed 4 --out " + a).code, 0);
   ASSERT_EQ(intent("world --rearrange " + a + " --seed 5 --out " + b).code, 0);
   ASSERT_EQ(intent("demos --world " + a + " --count 2 --out " + d).code, 0);
-  const Outcome infer = intent("infer --world " + a + " --demos " + d + " --prior " + prior + " --model-out " +
-                               dir.file("adapted.pt") + " --out " + dir.file("ra.json") + " --png " + dir.file("ra.png"));
+  const Outcome infer =
+      intent("infer --world " + a + " --demos " + d + " --prior " + prior + " --model-out " + dir.file("adapted.pt") +
+             " --out " + dir.file("ra.json") + " --png " + dir.file("ra.png"));
   ASSERT_EQ(infer.code, 0) << infer.output;
-  ASSERT_EQ(intent("infer --world " + b + " --model " + dir.file("adapted.pt") + " --out " + dir.file("rb.json")).code, 0);
+  ASSERT_EQ(intent("infer --world " + b + " --model " + dir.file("adapted.pt") + " --out " + dir.file("rb.json")).code,
+            0);
   const Outcome score = intent("score --world " + b + " --reward " + dir.file("rb.json"));
   ASSERT_EQ(score.code, 0) << score.output;
   EXPECT_TRUE(nlohmann::json::parse(score.output).contains("evd"));
+  // --model-out kept the adapted model itself: applied to A again, it gives A's adapted reward exactly.
+  ASSERT_EQ(intent("infer --world " + a + " --model " + dir.file("adapted.pt") + " --out " + dir.file("ra2.json")).code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("ra.json"))).at("values"),
+            nlohmann::json::parse(slurp(dir.file("ra2.json"))).at("values"));
 
-  const Outcome eval = intent("eval irl --prior " + prior + " --setting test-unseen --shots 1,2 --tasks 2 --methods mandril,linear "
-                              "--out " + dir.file("results"));
+  const Outcome eval = intent("eval irl --prior " + prior +
+                              " --setting test-unseen --shots 1,2 --tasks 2 --methods mandril,linear "
+                              "--out " +
+                              dir.file("results"));
   ASSERT_EQ(eval.code, 0) << eval.output;
   for (const char* f : {"results/results.csv", "results/summary.md", "results/evd.png", "results/success.png"})
     EXPECT_TRUE(exists(dir.file(f))) << f;
@@ -169,37 +202,47 @@ TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
 
   // Bad model files and mismatched uses exit 2 naming what is wrong.
   std::ofstream(dir.file("broken.pt")) << "not an archive";
-  const Outcome broken = intent("infer --world " + a + " --demos " + d + " --prior " + dir.file("broken.pt") + " --out " + dir.file("x.json"));
+  const Outcome broken = intent("infer --world " + a + " --demos " + d + " --prior " + dir.file("broken.pt") +
+                                " --out " + dir.file("x.json"));
   EXPECT_EQ(broken.code, 2);
   EXPECT_NE(broken.output.find("broken.pt"), std::string::npos) << broken.output;
-  const Outcome no_world = intent("infer --mdp " + a + " --demos " + d + " --prior " + prior + " --out " + dir.file("x.json"));
+  const Outcome no_world =
+      intent("infer --mdp " + a + " --demos " + d + " --prior " + prior + " --out " + dir.file("x.json"));
   EXPECT_EQ(no_world.code, 2);
-  EXPECT_NE(intent("eval irl --setting test-seen --methods mandril --out " + dir.file("r2")).output.find("--prior"), std::string::npos);
+  EXPECT_NE(intent("eval irl --setting test-seen --methods mandril --out " + dir.file("r2")).output.find("--prior"),
+            std::string::npos);
   EXPECT_FALSE(exists(dir.file("x.json")));
 }
 
 TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
   TempDir dir;
-  const std::string train = "meta-train --family grid --model mlp --hidden 16 --iterations 800 --meta-batch 4 "
-                            "--inner-lr 0.5 --validate-every 0 --seed 2 --checkpoint-every 0.2 --out ";
+  const std::string train =
+      "meta-train --family grid --model mlp --hidden 16 --meta-batch 4 "
+      "--inner-lr 0.5 --validate-every 0 --seed 2 --checkpoint-every 0.2 --out ";
   const std::string whole = dir.file("whole.pt"), killed = dir.file("killed.pt");
-  ASSERT_EQ(intent(train + whole).code, 0);
+  ASSERT_EQ(intent(train + whole + " --iterations 800").code, 0);
 
-  // Killed as soon as its first checkpoint exists (mid-way: a checkpoint every 0.2 s of a run of seconds).
+  // Killed as soon as its first checkpoint exists. The killed run is asked for
+  // far more iterations than it can do before that (the iteration count is not
+  // part of what a resume must match), so however fast the machine, it is
+  // still running when killed; it then resumes to the whole run's 800.
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + std::string(INTENT_BINARY) + " -q " + train + killed + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    ::execl("/bin/sh", "sh", "-c",
+            ("exec " + std::string(INTENT_BINARY) + " -q " + train + killed + " --iterations 1000000 >/dev/null 2>&1")
+                .c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   for (int i = 0; i < 6000 && !exists(killed + ".ckpt"); ++i) ::usleep(10000);
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed; make it longer";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
   EXPECT_FALSE(exists(killed)) << "a killed run must not leave a prior";
 
-  const Outcome resumed = intent(train + killed + " --resume");
+  const Outcome resumed = intent(train + killed + " --iterations 800 --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
   EXPECT_EQ(slurp(whole + ".curves.csv"), slurp(killed + ".curves.csv"));
@@ -217,12 +260,17 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt";
   // A held-out concept (blue square, a held-out type, in the pale yellow zone):
   // support positives, and fresh positives and negatives to score.
-  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code, 0);
-  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code, 0);
+  ASSERT_EQ(
+      intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 0 --seed 1 --out " + dir.file("support")).code,
+      0);
+  ASSERT_EQ(
+      intent("scenes --concept 'zone(18,3)' --positives 10 --negatives 10 --seed 2 --out " + dir.file("fresh")).code,
+      0);
   EXPECT_TRUE(is_png(dir.file("support/sheet.png")));
   const nlohmann::json scene = nlohmann::json::parse(slurp(dir.file("fresh/negatives/negative-000.json")));
   EXPECT_EQ(scene.at("kind"), "hard negative");
-  const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support/positives") + " --out " + dir.file("g.pt"));
+  const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support/positives") +
+                               " --out " + dir.file("g.pt"));
   ASSERT_EQ(learn.code, 0) << learn.output;
   double mean_p[2] = {0, 0};  // negatives, positives
   for (int label : {0, 1}) {
@@ -242,13 +290,15 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   cv::imwrite(odd + "/grey.png", grey);
   cv::resize(cv::imread(dir.file("support/positives/positive-001.png")), big, cv::Size(200, 150));
   cv::imwrite(odd + "/big.jpg", big);
-  const Outcome converted = intent("goal score --model " + dir.file("g.pt") + " " + odd + "/grey.png " + odd + "/big.jpg");
+  const Outcome converted =
+      intent("goal score --model " + dir.file("g.pt") + " " + odd + "/grey.png " + odd + "/big.jpg");
   ASSERT_EQ(converted.code, 0) << converted.output;
   EXPECT_NE(converted.output.find("grey to 3 channels"), std::string::npos) << converted.output;
   EXPECT_NE(converted.output.find("centre-cropped"), std::string::npos) << converted.output;
   const std::string png = slurp(dir.file("support/positives/positive-002.png"));
   std::ofstream(odd + "/cut.png", std::ios::binary) << png.substr(0, png.size() / 3);
-  const Outcome truncated = intent("goal learn --prior " + prior + " --positives " + odd + "/cut.png --out " + dir.file("x.pt"));
+  const Outcome truncated =
+      intent("goal learn --prior " + prior + " --positives " + odd + "/cut.png --out " + dir.file("x.pt"));
   EXPECT_EQ(truncated.code, 2);
   EXPECT_NE(truncated.output.find("cut.png"), std::string::npos) << truncated.output;
   EXPECT_FALSE(exists(dir.file("x.pt")));
@@ -259,13 +309,14 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
 TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   TempDir dir;
   ASSERT_EQ(intent("world --family sprite --split test-seen --seed 3 --out " + dir.file("w.json")).code, 0);
-  const Outcome walls = intent("world --family nav2d --from " + dir.file("w.json") + " --walls 4 --seed 1 --out " + dir.file("n.json") +
-                               " --png " + dir.file("n.png"));
+  const Outcome walls = intent("world --family nav2d --from " + dir.file("w.json") + " --walls 4 --seed 1 --out " +
+                               dir.file("n.json") + " --png " + dir.file("n.png"));
   ASSERT_EQ(walls.code, 0) << walls.output;
   nlohmann::json world = nlohmann::json::parse(slurp(dir.file("n.json")));
   ASSERT_EQ(world.at("solids").size(), 4u);
-  const Outcome plan = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.5) + " --out " + dir.file("p.json") +
-                              " --png " + dir.file("p.png"));
+  const Outcome plan =
+      intent("plan --world " + dir.file("n.json") + " --true-reward" + testing::planner_budget_args(5000) + " --out " +
+             dir.file("p.json") + " --png " + dir.file("p.png"));
   ASSERT_EQ(plan.code, 0) << plan.output;
   EXPECT_TRUE(is_png(dir.file("p.png")));
   const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
@@ -276,7 +327,8 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
   // within the robot's radius (default disc 0.25) of a wall box (rotated boxes
   // measured in their own frame).
   const auto points = path.at("waypoints");
-  const std::vector<double> end = points.back().get<std::vector<double>>(), aim = path.at("goal").get<std::vector<double>>();
+  const std::vector<double> end = points.back().get<std::vector<double>>(),
+                            aim = path.at("goal").get<std::vector<double>>();
   EXPECT_LE(std::hypot(end[0] - aim[0], end[1] - aim[1]), path.at("goal_tolerance").get<double>() + 1e-9);
   for (const auto& solid : world.at("solids")) {
     const double cx = solid.at("center").at(0), cy = solid.at("center").at(1), angle = solid.at("angle");
@@ -288,35 +340,59 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
       EXPECT_GE(outside, 0.25 - 1e-6) << "waypoint " << p << " touches the wall at " << solid.at("center");
     }
   }
-  // The same plan for a box robot (SE(2)), and with a grid policy rollout.
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3 --time " + testing::budget_arg(0.5) + " --out " + dir.file("b.json")).code, 0);
+  // The same plan for a box robot (SE(2)): to the same goal, with headings.
+  ASSERT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot box:0.5x0.3" +
+                   testing::planner_budget_args(5000) + " --out " + dir.file("b.json"))
+                .code,
+            0);
+  const nlohmann::json box = nlohmann::json::parse(slurp(dir.file("b.json")));
+  EXPECT_TRUE(box.at("solved").get<bool>());
+  EXPECT_EQ(box.at("robot"), "box:0.5x0.3");
+  EXPECT_EQ(box.at("goal"), path.at("goal"));
+  for (const auto& p : box.at("waypoints")) EXPECT_EQ(p.size(), 3u) << "[x, y, theta]";
 
   // A goal inside a wall, a start inside a wall, a goal walled in: exit 1, a message, a path file that says so.
   const auto& wall = world.at("solids").at(0).at("center");
   const std::string inside = std::to_string(wall.at(0).get<double>()) + "," + std::to_string(wall.at(1).get<double>());
-  Outcome none = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.2) + " --goal " + inside + " --out " + dir.file("x.json"));
+  Outcome none = intent("plan --world " + dir.file("n.json") + " --true-reward" + testing::planner_budget_args(2000) +
+                        " --goal " + inside + " --out " + dir.file("x.json"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("goal is inside an obstacle"), std::string::npos) << none.output;
   EXPECT_FALSE(nlohmann::json::parse(slurp(dir.file("x.json"))).at("solved").get<bool>());
-  none = intent("plan --world " + dir.file("n.json") + " --true-reward --time " + testing::budget_arg(0.2) + " --start " + inside + " --out " + dir.file("x.json"));
+  none = intent("plan --world " + dir.file("n.json") + " --true-reward" + testing::planner_budget_args(2000) +
+                " --start " + inside + " --out " + dir.file("x.json"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("start is inside an obstacle"), std::string::npos) << none.output;
   const std::vector<double> goal = path.at("goal").get<std::vector<double>>();
   for (int side = 0; side < 4; ++side) {
     const bool horizontal = side < 2;
-    const double x = goal[0] + (horizontal ? 0 : side == 2 ? -0.5 : 0.5), y = goal[1] + (horizontal ? (side == 0 ? -0.5 : 0.5) : 0);
-    world["solids"].push_back({{"shape", "box"}, {"center", {x, y}}, {"size", {horizontal ? 1.2 : 0.2, horizontal ? 0.2 : 1.2}}, {"angle", 0}});
+    const double x = goal[0] + (horizontal  ? 0
+                                : side == 2 ? -0.5
+                                            : 0.5),
+                 y = goal[1] + (horizontal ? (side == 0 ? -0.5 : 0.5) : 0);
+    world["solids"].push_back({{"shape", "box"},
+                               {"center", {x, y}},
+                               {"size", {horizontal ? 1.2 : 0.2, horizontal ? 0.2 : 1.2}},
+                               {"angle", 0}});
   }
   std::ofstream(dir.file("closed.json")) << world.dump();
-  none = intent("plan --world " + dir.file("closed.json") + " --true-reward --time " + testing::budget_arg(0.3) + " --out " + dir.file("x.json") + " --png " + dir.file("x.png"));
+  none = intent("plan --world " + dir.file("closed.json") + " --true-reward" + testing::planner_budget_args(2000) +
+                " --out " + dir.file("x.json") + " --png " + dir.file("x.png"));
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.output.find("no path"), std::string::npos) << none.output;
   EXPECT_TRUE(is_png(dir.file("x.png")));
   // Bad input: exit 2.
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --robot disc:-1 --out " + dir.file("y.json")).code, 2);
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start '1;2' --out " + dir.file("y.json")).code, 2);
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --start 9,2 --out " + dir.file("y.json")).code, 2);
-  EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --true-reward --planner astar --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(
+      intent("plan --world " + dir.file("n.json") + " --true-reward --robot disc:-1 --out " + dir.file("y.json")).code,
+      2);
+  EXPECT_EQ(
+      intent("plan --world " + dir.file("n.json") + " --true-reward --start '1;2' --out " + dir.file("y.json")).code,
+      2);
+  EXPECT_EQ(
+      intent("plan --world " + dir.file("n.json") + " --true-reward --start 9,2 --out " + dir.file("y.json")).code, 2);
+  EXPECT_EQ(
+      intent("plan --world " + dir.file("n.json") + " --true-reward --planner astar --out " + dir.file("y.json")).code,
+      2);
   EXPECT_EQ(intent("plan --world " + dir.file("n.json") + " --out " + dir.file("y.json")).code, 2);  // no reward
   EXPECT_FALSE(exists(dir.file("y.json")));
   EXPECT_EQ(intent("world --family nav2d --walls 3 --out " + dir.file("y.json")).code, 2);  // no --from
@@ -325,8 +401,12 @@ TEST(Cli, PlanInANav2dWorldAndReportUnreachableGoalsAndBlockedStarts) {
 TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
   TempDir dir;
   const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt";
-  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 4 --seed 1 --out " + dir.file("s")).code, 0);
-  ASSERT_EQ(intent("goal learn --prior " + prior + " --positives-dir " + dir.file("s/positives") + " --out " + dir.file("g.pt")).code, 0);
+  ASSERT_EQ(intent("scenes --concept 'zone(18,3)' --positives 5 --negatives 4 --seed 1 --out " + dir.file("s")).code,
+            0);
+  ASSERT_EQ(intent("goal learn --prior " + prior + " --positives-dir " + dir.file("s/positives") + " --out " +
+                   dir.file("g.pt"))
+                .code,
+            0);
   const worlds::Concept concept = worlds::parse_concept("zone(18,3)");
   int moved = 0;
   for (int k = 0; k < 4; ++k) {
@@ -334,27 +414,46 @@ TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
     std::snprintf(name, sizeof name, "s/negatives/negative-%03d.json", k);
     const nlohmann::json before = nlohmann::json::parse(slurp(dir.file(name)));
     if (before.at("kind") != "hard negative") continue;
-    const Outcome plan = intent("plan --scene " + dir.file(name) + " --goal " + dir.file("g.pt") + " --movable-type 18 --time " + testing::budget_arg(0.3) + " --out " +
-                                dir.file("p.json") + " --png " + dir.file("p.png"));
+    const Outcome plan =
+        intent("plan --scene " + dir.file(name) + " --goal " + dir.file("g.pt") + " --movable-type 18" +
+               testing::planner_budget_args(2000) + " --out " + dir.file("p.json") + " --png " + dir.file("p.png"));
     ASSERT_EQ(plan.code, 0) << plan.output;
     const nlohmann::json path = nlohmann::json::parse(slurp(dir.file("p.json")));
     EXPECT_TRUE(path.at("solved").get<bool>());
     EXPECT_FALSE(worlds::concept_holds(concept, worlds::scene_from_json(before, name)));
-    EXPECT_TRUE(worlds::concept_holds(concept, worlds::scene_from_json(path.at("goal_scene"), "goal_scene"))) << "after " << plan.output;
+    EXPECT_TRUE(worlds::concept_holds(concept, worlds::scene_from_json(path.at("goal_scene"), "goal_scene")))
+        << "after " << plan.output;
     EXPECT_TRUE(is_png(dir.file("p.png")));
     ++moved;
   }
   EXPECT_GE(moved, 1);
-  EXPECT_EQ(intent("plan --scene " + dir.file("s/negatives/negative-000.json") + " --out " + dir.file("y.json")).code, 2);  // no model
+  EXPECT_EQ(intent("plan --scene " + dir.file("s/negatives/negative-000.json") + " --out " + dir.file("y.json")).code,
+            2);  // no model
 }
 
 TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {
   TempDir dir;
-  const Outcome train = intent("goal meta-train --family tabletop --iterations 2 --meta-batch 1 --shots 1 --query 1 "
-                               "--channels 4 --hidden 4 --validate-every 2 --validation-concepts 1 --out " + dir.file("g.pt"));
+  const Outcome train = intent(
+      "goal meta-train --family tabletop --iterations 2 --meta-batch 1 --shots 1 --query 1 "
+      "--channels 4 --hidden 4 --validate-every 2 --validation-concepts 1 --out " +
+      dir.file("g.pt"));
   ASSERT_EQ(train.code, 0) << train.output;
-  EXPECT_NE(train.output.find("\"validation_auc\""), std::string::npos);
-  for (const char* f : {"g.pt", "g.pt.ckpt", "g.pt.curves.csv", "g.pt.curves.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
+  const nlohmann::json summary = nlohmann::json::parse(train.output.substr(train.output.rfind("{\"")));
+  const double auc = summary.at("validation_auc");
+  EXPECT_TRUE(auc >= 0 && auc <= 1) << auc;
+  for (const char* f : {"g.pt", "g.pt.ckpt", "g.pt.curves.csv", "g.pt.curves.png"})
+    EXPECT_TRUE(exists(dir.file(f))) << f;
+  // The curves: a row per iteration, the validation's columns filled where it ran (iteration 2).
+  std::istringstream csv(slurp(dir.file("g.pt.curves.csv")));
+  std::vector<std::string> rows;
+  for (std::string row; std::getline(csv, row);) rows.push_back(row);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].substr(rows[1].size() - 2), ",,") << rows[1];
+  EXPECT_NE(rows[2].substr(rows[2].size() - 2), ",,") << rows[2];
+  // The prior itself says what it is and what it was trained with.
+  const nlohmann::json info = nlohmann::json::parse(intent("model info " + dir.file("g.pt")).output);
+  EXPECT_EQ(info.at("metadata").at("kind"), "goal-prior");
+  EXPECT_EQ(info.at("metadata").at("training").at("iterations"), 2);
   const Outcome bad = intent("goal meta-train --families present,nearby --out " + dir.file("h.pt"));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("nearby"), std::string::npos) << bad.output;
@@ -362,12 +461,15 @@ TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {
 
 TEST(Cli, GoalEvalWritesTablesAndPlots) {
   TempDir dir;
-  const Outcome eval = intent("goal eval --prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt --concepts 2 "
-                              "--shots 1,5 --query 4 --methods flo,pixel,oracle --out " + dir.file("r"));
+  const Outcome eval = intent("goal eval --prior " + std::string(INTENT_SOURCE_DIR) +
+                              "/data/goals/flo.pt --concepts 2 "
+                              "--shots 1,5 --query 4 --methods flo,pixel,oracle --out " +
+                              dir.file("r"));
   ASSERT_EQ(eval.code, 0) << eval.output;
   for (const char* f : {"r/results.csv", "r/summary.md", "r/accuracy.png"}) EXPECT_TRUE(exists(dir.file(f))) << f;
   const std::string csv = slurp(dir.file("r/results.csv"));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 4 * 2 * 2);  // header + methods x families x shots x concepts
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
+            1 + 3 * 4 * 2 * 2);  // header + methods x families x shots x concepts
   EXPECT_NE(slurp(dir.file("r/summary.md")).find("| all | oracle | 5 | 1.000"), std::string::npos);
   const Outcome no_prior = intent("goal eval --methods flo --out " + dir.file("r2"));
   EXPECT_EQ(no_prior.code, 2);
@@ -388,8 +490,8 @@ TEST(Cli, HandWrittenMdpGoesThroughInferAndScore) {
   const std::string m = dir.write("m.json", kCorridorMdp), d = dir.file("d.json"), r = dir.file("r.json");
   ASSERT_EQ(intent("demos --mdp " + m + " --count 6 --seed 1 --out " + d).code, 0);
   for (const char* model : {"tabular", "linear"}) {
-    const Outcome infer = intent("infer --mdp " + m + " --demos " + d + " --model " + model + " --out " + r + " --png " +
-                             dir.file("r.png"));
+    const Outcome infer = intent("infer --mdp " + m + " --demos " + d + " --model " + model + " --out " + r +
+                                 " --png " + dir.file("r.png"));
     ASSERT_EQ(infer.code, 0) << infer.output;
     const Outcome score = intent("score --mdp " + m + " --reward " + r + " --demos " + d);
     ASSERT_EQ(score.code, 0) << score.output;
@@ -430,16 +532,16 @@ const std::string kHead = R"({"format":"intent.mdp","version":1,"n_states":3,"n_
 const std::string kRows = R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,2,1],[2,0,1,1],[2,1,2,1]],)";
 const std::string kTail = R"("start":[1,0,0],"horizon":6,"discount":0.95})";
 const std::string kCases[] = {
-    "{\"format\": \"intent.mdp\"",                                                   // malformed
-    R"({"format":"intent.demos","version":1})",                                      // wrong format
-    R"({"format":"intent.mdp","version":2})",                                        // wrong version
-    kHead + kRows + R"("start":[1,0],"horizon":6,"discount":0.95})",                 // sizes disagree
+    "{\"format\": \"intent.mdp\"",                                    // malformed
+    R"({"format":"intent.demos","version":1})",                       // wrong format
+    R"({"format":"intent.mdp","version":2})",                         // wrong version
+    kHead + kRows + R"("start":[1,0],"horizon":6,"discount":0.95})",  // sizes disagree
     kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,2,1],[2,0,1,1],[2,1,2,0.9]],)" + kTail,  // row sum
     kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,1,3,1],[2,0,1,1],[2,1,2,1]],)" + kTail,    // state
     kHead + R"("transitions":[[0,0,0,1],[0,1,1,1],[1,0,0,1],[1,2,2,1],[2,0,1,1],[2,1,2,1]],)" + kTail,    // action
-    kHead + kRows + R"("start":[1,0,0],"horizon":0,"discount":0.95})",               // horizon
-    kHead + kRows + R"("start":[1,0,0],"horizon":-3,"discount":0.95})",              // negative horizon
-    kHead + kRows + R"("start":[1,0,0],"horizon":6,"discount":1.01})",               // discount
+    kHead + kRows + R"("start":[1,0,0],"horizon":0,"discount":0.95})",                                    // horizon
+    kHead + kRows + R"("start":[1,0,0],"horizon":-3,"discount":0.95})",                      // negative horizon
+    kHead + kRows + R"("start":[1,0,0],"horizon":6,"discount":1.01})",                       // discount
     kHead + kRows + R"("start":[1,0,0],"horizon":6,"discount":0.95,"reward":[0,1e400,0]})",  // inf
 };
 INSTANTIATE_TEST_SUITE_P(Files, CliBadMdp,
@@ -489,17 +591,20 @@ TEST(Cli, BadDemosRewardsAndArgumentsExitTwo) {
   }
 }
 
-
 TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
   TempDir dir;
   const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
   const std::string prior = data + "priors/sprite.pt", goal = data + "goals/flo.pt";
   // A fresh prior (with the tensor digest every model written now records) to damage.
   const std::string fresh = dir.file("fresh.pt");
-  ASSERT_EQ(intent("meta-train --family sprite --hidden 4 --iterations 1 --meta-batch 1 --validate-every 0 --out " + fresh).code, 0);
+  ASSERT_EQ(
+      intent("meta-train --family sprite --hidden 4 --iterations 1 --meta-batch 1 --validate-every 0 --out " + fresh)
+          .code,
+      0);
   const std::string bytes = slurp(fresh);
   std::string corrupted = bytes;
-  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i) corrupted[i] = static_cast<char>(corrupted[i] ^ 0x5a);
+  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 64; ++i)
+    corrupted[i] = static_cast<char>(corrupted[i] ^ 0x5a);
   const std::string truncated = dir.write("truncated.pt", bytes.substr(0, bytes.size() / 2));
   const std::string flipped = dir.write("corrupted.pt", corrupted);
   const std::string empty = dir.write("empty.pt", "");
@@ -515,7 +620,7 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
   const std::vector<Case> cases = {
       {"infer --world " + w + " --demos " + d + " --prior " + truncated, truncated, "truncated or corrupted"},
       {"infer --world " + w + " --demos " + d + " --prior " + flipped, flipped, "corrupted"},
-      {"infer --world " + w + " --demos " + d + " --prior " + empty, empty, ""},
+      {"infer --world " + w + " --demos " + d + " --prior " + empty, empty, "not a readable LibTorch archive"},
       {"infer --world " + w + " --demos " + d + " --prior " + text, text, "LibTorch archive"},
       // A goal classifier where a reward prior belongs, and the reverse.
       {"infer --world " + w + " --demos " + d + " --prior " + goal, goal, "expected a reward model"},
@@ -539,10 +644,13 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
 TEST(Cli, ExtremeRewardsHorizonsAndDiscountsGiveFiniteOutputs) {
   TempDir dir;
   // The corridor with rewards of ±1e3, horizon 1000 and discount 1, then horizon 1.
-  for (const std::string& shape : {std::string(R"("horizon": 1000, "discount": 1.0)"), std::string(R"("horizon": 1, "discount": 1.0)")}) {
+  for (const std::string& shape :
+       {std::string(R"("horizon": 1000, "discount": 1.0)"), std::string(R"("horizon": 1, "discount": 1.0)")}) {
     std::string mdp = kCorridorMdp;
-    mdp.replace(mdp.find(R"("horizon": 6, "discount": 0.95)"), std::string(R"("horizon": 6, "discount": 0.95)").size(), shape);
-    mdp.replace(mdp.find(R"("reward": [0, 0, 1])"), std::string(R"("reward": [0, 0, 1])").size(), R"("reward": [-1000, -1000, 1000])");
+    mdp.replace(mdp.find(R"("horizon": 6, "discount": 0.95)"), std::string(R"("horizon": 6, "discount": 0.95)").size(),
+                shape);
+    mdp.replace(mdp.find(R"("reward": [0, 0, 1])"), std::string(R"("reward": [0, 0, 1])").size(),
+                R"("reward": [-1000, -1000, 1000])");
     const std::string m = dir.write("m.json", mdp), d = dir.file("d.json"), r = dir.file("r.json");
     ASSERT_EQ(intent("demos --mdp " + m + " --count 4 --out " + d).code, 0) << shape;
     const Outcome infer = intent("infer --mdp " + m + " --demos " + d + " --out " + r);
@@ -554,6 +662,56 @@ TEST(Cli, ExtremeRewardsHorizonsAndDiscountsGiveFiniteOutputs) {
     for (const std::string& text : {slurp(r), score.output})
       EXPECT_FALSE(std::regex_search(text, non_finite)) << shape << "\n" << text;
   }
+}
+
+TEST(Cli, ModelInfoDigestsTellEqualParametersFromDifferentOnes) {
+  TempDir dir;
+  const std::string train =
+      "meta-train --family grid --model mlp --hidden 8 --iterations 3 --meta-batch 3 --validate-every 0 ";
+  ASSERT_EQ(intent(train + "--seed 1 --threads 1 --out " + dir.file("a.pt")).code, 0);
+  ASSERT_EQ(intent(train + "--seed 1 --threads 2 --out " + dir.file("b.pt")).code, 0);  // same run on 2 threads
+  ASSERT_EQ(intent(train + "--seed 2 --out " + dir.file("c.pt")).code, 0);
+  auto info = [&](const std::string& args) {
+    const Outcome run = intent("model info " + args);
+    EXPECT_EQ(run.code, 0) << run.output;
+    return nlohmann::json::parse(run.output);
+  };
+  const nlohmann::json a = info(dir.file("a.pt") + " --tensors"), b = info(dir.file("b.pt")),
+                       c = info(dir.file("c.pt"));
+  EXPECT_EQ(a.at("digest"), b.at("digest"));
+  EXPECT_NE(a.at("digest"), c.at("digest"));
+  EXPECT_EQ(a.at("metadata").at("kind"), "prior");
+  EXPECT_EQ(a.at("tensor_list").size(), a.at("tensors").get<std::size_t>());
+  bool has_param = false;
+  for (const auto& t : a.at("tensor_list")) has_param |= t.at("name").get<std::string>().rfind("param.", 0) == 0;
+  EXPECT_TRUE(has_param);
+  // A checkpoint is inspected too: no model metadata, a digest of its own.
+  const nlohmann::json ckpt = info(dir.file("a.pt.ckpt"));
+  EXPECT_TRUE(ckpt.at("metadata").is_null());
+  EXPECT_NE(ckpt.at("digest"), a.at("digest"));
+}
+
+TEST(Cli, BenchVerbsPrintTheirTables) {
+  // The figures are timings (not asserted); the tables and their rows must be there.
+  TempDir dir;
+  const Outcome solver = intent("bench solver --sizes 8 --repeat 1");
+  ASSERT_EQ(solver.code, 0) << solver.output;
+  EXPECT_NE(solver.output.find("|     8 |"), std::string::npos) << solver.output;
+  const Outcome meta = intent("bench meta --iterations 1");
+  ASSERT_EQ(meta.code, 0) << meta.output;
+  for (const char* row : {"| MandRIL | 2 | 2 |", "| MandRIL | 1 | 2 |", "| FLO | 2 | 2 |", "| 32 | 64 | 1024 |"})
+    EXPECT_NE(meta.output.find(row), std::string::npos) << row << "\n" << meta.output;
+  const Outcome adapt =
+      intent("bench adapt --images 8 --prior " + std::string(INTENT_SOURCE_DIR) +
+             "/data/priors/sprite.pt --goal-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
+  ASSERT_EQ(adapt.code, 0) << adapt.output;
+  EXPECT_NE(adapt.output.find("| goal classifier from 5 positives"), std::string::npos) << adapt.output;
+  const Outcome plan =
+      intent("bench plan --worlds 1 --planners rrtstar,bitstar --time 0.2 --log " + dir.file("plan.log"));
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  EXPECT_NE(plan.output.find("bitstar"), std::string::npos) << plan.output;
+  EXPECT_NE(slurp(dir.file("plan.log")).find("geometric_rrtstar"), std::string::npos);
+  EXPECT_EQ(intent("bench plan --worlds 1 --planners grid-soft").code, 2);  // not an OMPL planner
 }
 
 }  // namespace

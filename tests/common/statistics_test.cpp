@@ -12,8 +12,9 @@ namespace {
 
 TEST(StudentT, MatchesPublishedQuantiles) {
   // Two-sided 95% critical values, t_{0.975, df}, from standard tables.
-  const std::pair<double, double> table[] = {{1, 12.7062047362}, {2, 4.3026527297}, {3, 3.1824463053}, {4, 2.7764451052},
-                                             {9, 2.2621571628},  {15, 2.1314495456}, {31, 2.0395134464}, {1000, 1.9623390808}};
+  const std::pair<double, double> table[] = {{1, 12.7062047362}, {2, 4.3026527297},   {3, 3.1824463053},
+                                             {4, 2.7764451052},  {9, 2.2621571628},   {15, 2.1314495456},
+                                             {31, 2.0395134464}, {1000, 1.9623390808}};
   for (const auto& [df, t] : table) EXPECT_NEAR(student_t_quantile(0.975, df), t, 1e-8) << "df " << df;
   EXPECT_NEAR(student_t_quantile(0.995, 5), 4.0321429836, 1e-8);
   EXPECT_NEAR(student_t_quantile(0.025, 4), -2.7764451052, 1e-8);  // symmetric

@@ -36,10 +36,10 @@ int run(const std::string& command) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-
 // mpirun as CI runs it: on loopback, more ranks than cores, and as root.
 std::string mpirun(int ranks) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe -np " +
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader "
+         "OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe -np " +
          std::to_string(ranks) + " ";
 }
 
@@ -78,13 +78,16 @@ Difference compare_models(const std::string& a, const std::string& b) {
 }
 
 const std::string kBin = INTENT_BINARY;
-const std::string kMandrilOptions = " -q meta-train --family grid --model mlp --hidden 16 --meta-batch 4 --inner-lr 0.5 "
-                                    "--learn-alpha --validate-every 0 --seed 2 ";
+const std::string kMandrilOptions =
+    " -q meta-train --family grid --model mlp --hidden 16 --meta-batch 4 --inner-lr 0.5 "
+    "--learn-alpha --validate-every 0 --seed 2 ";
 const std::string kMandril = kMandrilOptions + "--checkpoint-every 0 --iterations ";
-const std::string kSpriteMandril = " -q meta-train --family sprite --hidden 8 --meta-batch 4 --inner-lr 1 --order 2 "
-                                   "--validate-every 0 --seed 2 --checkpoint-every 0 --iterations ";
-const std::string kFlo = " -q goal meta-train --family tabletop --meta-batch 4 --shots 1 --query 2 --channels 4 --hidden 4 "
-                         "--validate-every 0 --seed 3 --checkpoint-every 0 --iterations ";
+const std::string kSpriteMandril =
+    " -q meta-train --family sprite --hidden 8 --meta-batch 4 --inner-lr 1 --order 2 "
+    "--validate-every 0 --seed 2 --checkpoint-every 0 --iterations ";
+const std::string kFlo =
+    " -q goal meta-train --family tabletop --meta-batch 4 --shots 1 --query 2 --channels 4 --hidden 4 "
+    "--validate-every 0 --seed 3 --checkpoint-every 0 --iterations ";
 
 // Runs a meta-trainer under `ranks` ranks and checks that the job really was
 // split: exactly one summary line (rank 0's), saying it ran on `ranks` ranks.
@@ -144,12 +147,14 @@ TEST(Distributed, AKilledRankStopsTheJobWithinSecondsAndTheRunResumes) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
   const std::string out = dir.file("killed.pt");
-  const std::string command = mpirun(2) + kBin + kMandrilOptions + "--checkpoint-every 0.2 --iterations 100000 --out " + out;
+  const std::string command =
+      mpirun(2) + kBin + kMandrilOptions + "--checkpoint-every 0.2 --iterations 100000 --out " + out;
   const pid_t launcher = ::fork();
   ASSERT_GE(launcher, 0);
   if (launcher == 0) {
     ::setpgid(0, 0);
-    ::execl("/bin/sh", "sh", "-c", ("exec env " + command + " >" + dir.file("log") + " 2>&1").c_str(), static_cast<char*>(nullptr));
+    ::execl("/bin/sh", "sh", "-c", ("exec env " + command + " >" + dir.file("log") + " 2>&1").c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   for (int i = 0; i < 3000 && !exists(out + ".ckpt"); ++i) ::usleep(10000);
@@ -177,7 +182,8 @@ TEST(Distributed, AKilledRankStopsTheJobWithinSecondsAndTheRunResumes) {
   torch::serialize::InputArchive checkpoint;
   ASSERT_NO_THROW(read_archive(out + ".ckpt", checkpoint));
   const int iteration = static_cast<int>(read_tensor(checkpoint, "iteration", out).item<std::int64_t>());
-  const std::string finish = mpirun(2) + kBin + kMandril + std::to_string(iteration + 10) + " --out " + out + " --resume";
+  const std::string finish =
+      mpirun(2) + kBin + kMandril + std::to_string(iteration + 10) + " --out " + out + " --resume";
   EXPECT_EQ(run(finish), 0);
   EXPECT_TRUE(exists(out));
 }

@@ -51,7 +51,8 @@ TEST(FloMetaTrain, ResumingIsBitIdenticalToAnUninterruptedRun) {
     flo_meta_train(c, parts, true);
     const auto a = parameters_of(whole), b = parameters_of(parts);
     ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
     for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"}) EXPECT_TRUE(testing::exists(whole + suffix));
     std::filesystem::remove(whole + ".ckpt");
     std::filesystem::remove(parts + ".ckpt");
@@ -122,8 +123,8 @@ TEST(ShippedFloPrior, LearnsHeldOutConceptsFromFivePositives) {
   double auc = 0.0;
   const int concepts = 8;
   for (int i = 0; i < concepts; ++i) {
-    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near},
-                                          5, 20, 0, i);
+    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test,
+                                          {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near}, 5, 20, 0, i);
     auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
   }
   EXPECT_GT(auc, 0.85);

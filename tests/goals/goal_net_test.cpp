@@ -49,7 +49,8 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
     alphas.push_back((0.05 + 0.1 * torch::rand(p.sizes(), g, torch::kFloat64)).requires_grad_(true));
   std::vector<Tensor> inputs = net.parameters();
   inputs.insert(inputs.end(), alphas.begin(), alphas.end());
-  const auto grads = torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, true)}, inputs);
+  const auto grads =
+      torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, true)}, inputs);
 
   // Directional derivative along a random direction in (θ, α), both ways.
   std::vector<Tensor> direction;
@@ -67,9 +68,11 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
     return meta_loss(net, theta, a, support, query, labels, false).item<double>();
   };
   const double h = 1e-5, numeric = (at(h) - at(-h)) / (2 * h);
-  EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << "analytic " << analytic << " numeric " << numeric;
+  EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
+      << "analytic " << analytic << " numeric " << numeric;
   // First-order MAML differs: it drops the inner step's curvature.
-  const auto first = torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, false)}, inputs);
+  const auto first =
+      torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, false)}, inputs);
   double first_order = 0.0;
   for (std::size_t j = 0; j < inputs.size(); ++j) first_order += (first[j] * direction[j]).sum().item<double>();
   EXPECT_GT(std::abs(first_order - analytic), 1e-3 * std::abs(analytic));

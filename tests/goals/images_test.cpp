@@ -37,14 +37,16 @@ TEST(ModelImages, AnySizeDepthAndChannelCountBecomes64x64Bgr) {
     }
   }
   std::string notice;
-  EXPECT_EQ(to_model_input(cv::Mat(64, 64, CV_16UC3, cv::Scalar(65535, 0, 0)), 64, "x", &notice).at<cv::Vec3b>(0, 0)[0], 255);
+  EXPECT_EQ(to_model_input(cv::Mat(64, 64, CV_16UC3, cv::Scalar(65535, 0, 0)), 64, "x", &notice).at<cv::Vec3b>(0, 0)[0],
+            255);
 }
 
 TEST(ModelImages, UnreadableFilesAreErrorsNamingTheFile) {
   testing::TempDir dir;
   std::vector<unsigned char> png;
   cv::imencode(".png", cv::Mat(64, 64, CV_8UC3, cv::Scalar(1, 2, 3)), png);
-  std::ofstream(dir.file("truncated.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size() / 2);
+  std::ofstream(dir.file("truncated.png"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), png.size() / 2);
   std::ofstream(dir.file("empty.png"));
   std::ofstream(dir.file("text.png")) << "not an image";
   for (const char* bad : {"truncated.png", "empty.png", "text.png", "missing.png"}) {
@@ -59,7 +61,6 @@ TEST(ModelImages, UnreadableFilesAreErrorsNamingTheFile) {
   EXPECT_EQ(image_files(dir.path()).size(), 3u);  // by extension; reading them is what fails
 }
 
-
 // The header of `encoded` (a PNG, JPEG or BMP) rewritten to claim `side` × `side`.
 std::string claiming(const std::string& ext, int side) {
   std::vector<unsigned char> bytes;
@@ -70,7 +71,8 @@ std::string claiming(const std::string& ext, int side) {
   };
   if (ext == ".png") put_be(16, 4, side), put_be(20, 4, side);
   if (ext == ".bmp")
-    for (int i = 0; i < 4; ++i) b[18 + i] = b[22 + i] = static_cast<char>((static_cast<std::uint32_t>(side) >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 4; ++i)
+      b[18 + i] = b[22 + i] = static_cast<char>((static_cast<std::uint32_t>(side) >> (8 * i)) & 0xFF);
   if (ext == ".jpg") {
     std::size_t sof = b.find("\xFF\xC0");
     put_be(sof + 5, 2, side), put_be(sof + 7, 2, side);

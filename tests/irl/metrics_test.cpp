@@ -53,9 +53,9 @@ TEST(Metrics, SuccessProbabilityCountsOnlyGoalsReachedInTimeAvoidingObstacles) {
   const Eigen::VectorXd p = success_probability(mdp, policy, {5}, {1});
   EXPECT_DOUBLE_EQ(p[5], 1.0);  // at the goal already
   EXPECT_DOUBLE_EQ(p[4], 1.0);
-  EXPECT_DOUBLE_EQ(p[2], 1.0);  // 3 moves: 2 -> 5
-  EXPECT_DOUBLE_EQ(p[1], 0.0);  // an obstacle
-  EXPECT_DOUBLE_EQ(p[0], 0.0);  // passes the obstacle at state 1
+  EXPECT_DOUBLE_EQ(p[2], 1.0);                                      // 3 moves: 2 -> 5
+  EXPECT_DOUBLE_EQ(p[1], 0.0);                                      // an obstacle
+  EXPECT_DOUBLE_EQ(p[0], 0.0);                                      // passes the obstacle at state 1
   EXPECT_DOUBLE_EQ(success_rate(mdp, right, {5}, {1}), 3.0 / 4.0);  // starts 0, 2, 3, 4
   EXPECT_THROW(success_rate(mdp, right, {}, {1}), Error);
 }
@@ -104,7 +104,8 @@ TEST(Experts, ExpectedVisitationIsTheLimitOfManyDemonstrations) {
   const DemoStatistics sampled = demo_statistics(mdp, demos);
   const Eigen::VectorXd exact = expected_visitation(mdp, policy, mdp.start);
   EXPECT_NEAR(exact.sum(), (1 - std::pow(0.9, 6)) / (1 - 0.9), 1e-12);  // Σ_t γ^t over T = 6 steps
-  EXPECT_LT((exact - sampled.visitation).cwiseAbs().maxCoeff(), 0.05) << exact.transpose() << "\n" << sampled.visitation.transpose();
+  EXPECT_LT((exact - sampled.visitation).cwiseAbs().maxCoeff(), 0.05) << exact.transpose() << "\n"
+                                                                      << sampled.visitation.transpose();
   // Deterministic corridor from cell 0 towards a goal at 3: 0, 1, 2, 3, 3.
   const auto c = corridor(4, 5);
   Eigen::VectorXd goal = Eigen::VectorXd::Zero(4), p0 = Eigen::VectorXd::Zero(4);

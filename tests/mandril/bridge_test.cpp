@@ -107,7 +107,8 @@ TEST_P(BridgeMatchesUnrolledAutograd, SecondOrderMamlMetaGradient) {
   RewardModel model = make_model(GetParam(), f);
   auto& theta = model.parameters();
   Rng rng(9);
-  const DemoStatistics query = demo_statistics(f.mdp, sample_demonstrations(f.mdp, f.mdp.reward, ExpertKind::Soft, 5, {}, rng));
+  const DemoStatistics query =
+      demo_statistics(f.mdp, sample_demonstrations(f.mdp, f.mdp.reward, ExpertKind::Soft, 5, {}, rng));
   const double alpha = 0.05;
   MaxEntSlot support_slot(f.mdp, 1), query_slot(f.mdp, 1);
   support_slot.set_demos({f.demos});
@@ -122,9 +123,8 @@ TEST_P(BridgeMatchesUnrolledAutograd, SecondOrderMamlMetaGradient) {
   const Tensor bridge = meta_gradient([&](const Tensor& r, bool support) {
     return maxent_loss(r.unsqueeze(0), support ? support_slot : query_slot)[0];
   });
-  const Tensor reference = meta_gradient([&](const Tensor& r, bool support) {
-    return reference_loss(f.mdp, support ? f.demos : query, r);
-  });
+  const Tensor reference =
+      meta_gradient([&](const Tensor& r, bool support) { return reference_loss(f.mdp, support ? f.demos : query, r); });
   EXPECT_LT(relative_error(bridge, reference), 1e-6);
 }
 
@@ -135,7 +135,8 @@ INSTANTIATE_TEST_SUITE_P(Models, BridgeMatchesUnrolledAutograd,
 TEST(Bridge, BatchedLossesAreThePerTaskLosses) {
   const Fixture f;
   Rng rng(2);
-  const DemoStatistics other = demo_statistics(f.mdp, sample_demonstrations(f.mdp, f.mdp.reward, ExpertKind::Soft, 4, {}, rng));
+  const DemoStatistics other =
+      demo_statistics(f.mdp, sample_demonstrations(f.mdp, f.mdp.reward, ExpertKind::Soft, 4, {}, rng));
   MaxEntSlot slot(f.mdp, 2);
   slot.set_demos({f.demos, other});
   torch::manual_seed(4);

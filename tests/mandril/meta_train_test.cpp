@@ -51,7 +51,8 @@ TEST_P(MetaTrainQuery, LowersTheValidationEvdOfAdaptedRewards) {
   EXPECT_LT(after.validation_evd, 0.25 * before.validation_evd)
       << "validation EVD " << before.validation_evd << " -> " << after.validation_evd;
   EXPECT_GT(after.validation_success, before.validation_success);
-  for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"}) EXPECT_TRUE(testing::exists(dir.file("after.pt") + suffix));
+  for (const char* suffix : {".ckpt", ".curves.csv", ".curves.png"})
+    EXPECT_TRUE(testing::exists(dir.file("after.pt") + suffix));
 }
 
 INSTANTIATE_TEST_SUITE_P(QueryLoss, MetaTrainQuery, ::testing::Values("demos", "expected"));
@@ -73,7 +74,8 @@ TEST(MetaTrain, ResumingFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
     meta_train(c, parts, true);
     const auto a = parameters_of(whole), b = parameters_of(parts);
     ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_TRUE(torch::equal(a[i], b[i])) << "order " << order << " tensor " << i;
     std::filesystem::remove(whole + ".ckpt");
     std::filesystem::remove(parts + ".ckpt");
   }

@@ -26,12 +26,13 @@ worlds::GridScene one_block() {
 TEST(Collision, DiscAgainstABoxAndTheBorders) {
   const CollisionWorld world(one_block(), Footprint::parse("disc:0.5"));
   EXPECT_TRUE(world.valid({1.5, 1.5, 0}));
-  EXPECT_FALSE(world.valid({4, 4, 0}));     // inside the block
-  EXPECT_FALSE(world.valid({2.6, 4, 0}));   // 0.4 from its left face
-  EXPECT_TRUE(world.valid({2.4, 4, 0}));    // 0.6 from it
-  EXPECT_FALSE(world.valid({0.3, 1.5, 0})); // through the left border
+  EXPECT_FALSE(world.valid({4, 4, 0}));      // inside the block
+  EXPECT_FALSE(world.valid({2.6, 4, 0}));    // 0.4 from its left face
+  EXPECT_TRUE(world.valid({2.4, 4, 0}));     // 0.6 from it
+  EXPECT_FALSE(world.valid({0.3, 1.5, 0}));  // through the left border
   Eigen::Vector2d g;
-  EXPECT_NEAR(world.distance({1.5, 4, 0}, &g), 1.5 - 0.5, 1e-6);  // to the block's left face (x = 3), also the border (x = 0)
+  EXPECT_NEAR(world.distance({1.5, 4, 0}, &g), 1.5 - 0.5,
+              1e-6);  // to the block's left face (x = 3), also the border (x = 0)
   EXPECT_NEAR(world.distance({2.0, 4, 0}, &g), 0.5, 1e-6);
   EXPECT_NEAR(g.x(), -1.0, 1e-6);  // moving left increases the distance
   EXPECT_NEAR(g.y(), 0.0, 1e-6);
@@ -47,10 +48,10 @@ TEST(Collision, BoxFootprintTurnsWithItsPose) {
   const CollisionWorld world(one_block(), Footprint::parse("box:1.6x0.4"));
   // Long axis along x, 1.9 left of the block's centre line: its tip reaches x = 2.1 + 0.8 = 2.9 < 3.
   EXPECT_TRUE(world.valid({2.1, 4, 0}));
-  EXPECT_FALSE(world.valid({2.3, 4, 0}));          // tip at 3.1
-  EXPECT_TRUE(world.valid({2.3, 4, M_PI / 2}));    // turned: half-width 0.2 only
-  EXPECT_TRUE(world.motion_valid({1.5, 1.5, 0}, {6.5, 1.5, 0}));   // below the block
-  EXPECT_FALSE(world.motion_valid({1.5, 4, 0}, {6.5, 4, 0}));      // through it
+  EXPECT_FALSE(world.valid({2.3, 4, 0}));                         // tip at 3.1
+  EXPECT_TRUE(world.valid({2.3, 4, M_PI / 2}));                   // turned: half-width 0.2 only
+  EXPECT_TRUE(world.motion_valid({1.5, 1.5, 0}, {6.5, 1.5, 0}));  // below the block
+  EXPECT_FALSE(world.motion_valid({1.5, 4, 0}, {6.5, 4, 0}));     // through it
 }
 
 TEST(Collision, FootprintSpecsAreCheckedAndNamed) {

@@ -37,7 +37,8 @@ TEST(FineGrid, StraightOnOpenGroundAndAroundABlock) {
   EXPECT_GT(around.cost, straight.cost * 1.2);
   for (std::size_t k = 1; k < around.waypoints.size(); ++k) {
     const Eigen::Vector2d a = around.waypoints[k - 1], b = around.waypoints[k];
-    EXPECT_TRUE(blocked.motion_valid({a.x(), a.y(), 0}, {b.x(), b.y(), 0}, 0.01)) << a.transpose() << " -> " << b.transpose();
+    EXPECT_TRUE(blocked.motion_valid({a.x(), a.y(), 0}, {b.x(), b.y(), 0}, 0.01))
+        << a.transpose() << " -> " << b.transpose();
   }
   EXPECT_NEAR(around.cost, path_cost(flat, around.waypoints), 1e-12);
 }

@@ -8,6 +8,7 @@
 #include "planning/fine_grid.hpp"
 #include "planning/ompl_planner.hpp"
 #include "planning/refine.hpp"
+#include "tests/support/planner_iterations.hpp"
 #include "tests/support/time_scale.hpp"
 
 namespace intent::planning {
@@ -34,7 +35,9 @@ TEST(OmplPlanner, EveryPlannerFindsACollisionFreePathNearTheOptimum) {
   for (const Planner planner : ompl_planners()) {
     const std::string name = to_string(planner);
     PlanRequest request;
-    request.start = start, request.goal = goal, request.planner = planner, request.time_s = testing::budget(0.5), request.goal_tolerance = 0.1;
+    request.start = start, request.goal = goal, request.planner = planner,
+    request.time_s = testing::kPlannerCeilingSeconds, request.iterations = testing::planner_iterations(planner),
+    request.goal_tolerance = 0.1;
     const PlanResult r = plan_path(field, world, request);
     EXPECT_TRUE(r.solved()) << name << ": " << r.message();
     if (!r.solved()) continue;
@@ -63,7 +66,8 @@ TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
   ASSERT_FALSE(world.valid({4, 4, M_PI / 2}));  // the gap is narrower than the box is long...
   ASSERT_TRUE(world.valid({4, 4, 0}));          // ...but wider than it is thick
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(1.0), request.planner = Planner::BitStar;
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::kPlannerCeilingSeconds,
+  request.iterations = 20000, request.planner = Planner::BitStar;
   PlanResult r = plan_path(field, world, request);
   ASSERT_TRUE(r.solved()) << r.message();
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
@@ -72,7 +76,8 @@ TEST(OmplPlanner, ABoxRobotTurnsToPassAGap) {
   r = plan_path(field, world, request);
   ASSERT_TRUE(r.solved()) << r.message();
   EXPECT_TRUE(path_valid(world, r.path, 0.05));
-  const CollisionWorld disc_world(scene, Footprint::parse("disc:0.6"));  // a disc as wide as the box is long cannot pass
+  const CollisionWorld disc_world(scene,
+                                  Footprint::parse("disc:0.6"));  // a disc as wide as the box is long cannot pass
   EXPECT_FALSE(plan_path(field, disc_world, request).solved());
 }
 
@@ -80,7 +85,8 @@ TEST(OmplPlanner, UnreachableGoalsAndBlockedStartsAreResultsNotErrors) {
   const CostField field(Eigen::VectorXd::Zero(64), 8, 8);
   const CollisionWorld world(blocks(true), Footprint::parse("disc:0.2"));
   PlanRequest request;
-  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::budget(0.2), request.planner = Planner::RrtStar;
+  request.start = {1.5, 4}, request.goal = {6.5, 4}, request.time_s = testing::kPlannerCeilingSeconds,
+  request.iterations = 500, request.planner = Planner::RrtStar;
   const PlanResult none = plan_path(field, world, request);
   EXPECT_EQ(none.status, PlanStatus::Timeout);
   EXPECT_TRUE(none.path.empty());

@@ -61,7 +61,8 @@ TEST(PlanEpisode, JudgesThePathAgainstTheTrueTask) {
 }
 
 TEST(GoalPlanStart, IsAScenewhereTheConceptDoesNotHoldWithObjectsApartAndOnTheTable) {
-  for (worlds::ConceptFamily family : {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset})
+  for (worlds::ConceptFamily family :
+       {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset})
     for (int k = 0; k < 10; ++k) {
       Rng rng = Rng(3).split(static_cast<int>(family)).split(k);
       const worlds::Concept concept = worlds::sample_concept(family, worlds::ConceptSplit::Test, rng);
@@ -70,10 +71,11 @@ TEST(GoalPlanStart, IsAScenewhereTheConceptDoesNotHoldWithObjectsApartAndOnTheTa
       EXPECT_FALSE(worlds::concept_holds(concept, *start)) << concept.spec();
       for (std::size_t i = 0; i < start->objects.size(); ++i) {
         const worlds::TableObject& o = start->objects[i];
-        EXPECT_GE(std::min({o.x, o.y, worlds::kTabletopPx - o.x, worlds::kTabletopPx - o.y}), worlds::kPlacementMargin - 1e-9);
+        EXPECT_GE(std::min({o.x, o.y, worlds::kTabletopPx - o.x, worlds::kTabletopPx - o.y}),
+                  worlds::kPlacementMargin - 1e-9);
         for (std::size_t j = i + 1; j < start->objects.size(); ++j)
-          EXPECT_GE(std::hypot(o.x - start->objects[j].x, o.y - start->objects[j].y), worlds::kObjectSeparation - 1e-9)
-              << concept.spec();
+        EXPECT_GE(std::hypot(o.x - start->objects[j].x, o.y - start->objects[j].y), worlds::kObjectSeparation - 1e-9)
+            << concept.spec();
       }
     }
 }

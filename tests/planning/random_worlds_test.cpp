@@ -7,8 +7,9 @@
 
 #include "planning/fine_grid.hpp"
 #include "planning/world_plan.hpp"
-#include "worlds/nav2d.hpp"
+#include "tests/support/planner_iterations.hpp"
 #include "tests/support/time_scale.hpp"
+#include "worlds/nav2d.hpp"
 
 namespace intent::planning {
 namespace {
@@ -27,6 +28,28 @@ void wall_in(worlds::GridScene& scene, int cell) {
   }
 }
 
+TEST(RandomWorlds, EveryStartCellReachesTheGoalAroundWallsAndObstacleCells) {
+  // nav2d's guarantee (worlds::add_walls), checked by other means: with each
+  // obstacle cell made a solid box, the fine-grid Dijkstra finds a path for a
+  // disc of radius 0.25 (under the 0.3 clearance) from every start cell.
+  std::uint64_t next_seed = 500;
+  for (int w = 0; w < 4; ++w) {
+    worlds::GridScene scene = worlds::random_nav2d_world(8, 4, next_seed);
+    const Eigen::VectorXd reward = worlds::true_reward(scene);
+    for (int cell : worlds::obstacle_cells(scene)) {
+      worlds::Solid box;
+      box.x = cell % 8 + 0.5, box.y = cell / 8 + 0.5, box.width = 1.0, box.height = 1.0;
+      scene.solids.push_back(box);
+    }
+    const CostField field = world_cost_field(reward, 8);
+    const CollisionWorld world(scene, Footprint::parse("disc:0.25"));
+    const Eigen::Vector2d goal = cell_centre(worlds::goal_cells(scene).front(), 8);
+    for (int start : worlds::start_cells(scene))
+      EXPECT_TRUE(fine_grid_optimum(field, world, cell_centre(start, 8), goal, 8, false).found)
+          << "world " << w << ": start cell " << start;
+  }
+}
+
 TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
   const std::vector<Planner>& planners = ompl_planners();
   int reachable = 0, solved = 0, refined = 0, walled = 0, retried = 0;
@@ -42,24 +65,28 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     // The five OMPL planners in turn; BIT* for box robots in FMT*'s turn: FMT*'s
     // one batch of samples does not cover SE(2) in a second on this hardware.
     options.planner = box && planners[w % 5] == Planner::Fmt ? Planner::BitStar : planners[w % 5];
-    options.time_s = testing::budget(options.planner == Planner::Fmt ? 1.0 : 0.3);
+    options.time_s = testing::kPlannerCeilingSeconds;
+    options.planner_iterations = testing::planner_iterations(options.planner);
     options.seed = static_cast<std::uint64_t>(w);
     options.robot = Footprint::parse(box ? "box:0.4x0.25" : "disc:0.25");
     options.refine = w % 4 == 0;
     WorldPlan plan = plan_in_world(scene, reward, options);
     if (!plan.plan.solved() && !wall_goal) {  // anytime planners: a narrow corridor may need more than the first budget
       ++retried;
-      options.time_s = testing::budget(2.5);
+      options.planner_iterations *= 8;
       plan = plan_in_world(scene, reward, options);
     }
     const CostField field = world_cost_field(reward, 8);
     const CollisionWorld world(scene, options.robot);
-    const ReferencePath optimum = fine_grid_optimum(field, world, plan.start, plan.goal, 8, false);  // 8-connected: half the checks, and what it reaches the 16-connected lattice reaches too
+    const ReferencePath optimum = fine_grid_optimum(
+        field, world, plan.start, plan.goal, 8,
+        false);  // 8-connected: half the checks, and what it reaches the 16-connected lattice reaches too
     reachable += optimum.found;
     SCOPED_TRACE("world " + std::to_string(w) + " " + to_string(options.planner) + " " + (box ? "box" : "disc"));
     if (!optimum.found) {
       // Unreachable: the planner runs out of time, or the robot cannot stand at the goal.
-      EXPECT_TRUE(plan.plan.status == PlanStatus::Timeout || plan.plan.status == PlanStatus::GoalBlocked) << plan.plan.message();
+      EXPECT_TRUE(plan.plan.status == PlanStatus::Timeout || plan.plan.status == PlanStatus::GoalBlocked)
+          << plan.plan.message();
       continue;
     }
     EXPECT_FALSE(wall_goal);
@@ -67,7 +94,8 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
     if (!plan.plan.solved()) continue;
     ++solved;
     EXPECT_TRUE(path_valid(world, plan.plan.path, 0.05));
-    EXPECT_LE(std::hypot(plan.plan.path.back().x - plan.goal.x(), plan.plan.path.back().y - plan.goal.y()), options.goal_tolerance + 1e-9);
+    EXPECT_LE(std::hypot(plan.plan.path.back().x - plan.goal.x(), plan.plan.path.back().y - plan.goal.y()),
+              options.goal_tolerance + 1e-9);
     if (plan.refined) {
       refined += plan.refined->refined();
       EXPECT_TRUE(path_valid(world, plan.refined->path, 0.01));  // finer than refine_path's own 0.05

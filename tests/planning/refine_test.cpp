@@ -31,7 +31,9 @@ Eigen::VectorXd varied_reward() {
 }
 
 // A detour around the block's left side with waypoints off any symmetry.
-std::vector<Pose> detour() { return {{1.2, 1.1, 0}, {1.7, 2.3, 0.2}, {2.1, 4.6, 0.4}, {2.6, 6.4, 0.1}, {4.3, 7.1, 0}, {6.8, 6.9, 0}}; }
+std::vector<Pose> detour() {
+  return {{1.2, 1.1, 0}, {1.7, 2.3, 0.2}, {2.1, 4.6, 0.4}, {2.6, 6.4, 0.1}, {4.3, 7.1, 0}, {6.8, 6.9, 0}};
+}
 
 TEST(Refine, ObjectiveGradientMatchesCentralDifferences) {
   const CostField field(varied_reward(), 8, 8);

@@ -1,20 +1,18 @@
 #pragma once
-// Time budgets of tests that run anytime planners: instrumented builds
-// (make test-sanitize) run several times slower, so they get more time.
+// Budgets of the tests that run anytime planners. They stop on a count of
+// planner iterations (PlanRequest::iterations, `--planner-iterations`), so
+// that what a test sees does not depend on how fast or loaded the machine is
+// (ctest -j, sanitizers); the time is only a ceiling against a hang.
 
 #include <string>
 
 namespace intent::testing {
 
-#ifdef INTENT_SANITIZED_BUILD
-constexpr double kTimeScale = 4.0;
-#else
-constexpr double kTimeScale = 1.0;
-#endif
+inline constexpr double kPlannerCeilingSeconds = 300.0;
 
-/// `seconds` of this build's time.
-inline double budget(double seconds) { return seconds * kTimeScale; }
-/// The same, formatted for a command line.
-inline std::string budget_arg(double seconds) { return std::to_string(budget(seconds)); }
+/// ` --planner-iterations N --time <ceiling>`, for a command line.
+inline std::string planner_budget_args(int iterations) {
+  return " --planner-iterations " + std::to_string(iterations) + " --time " + std::to_string(kPlannerCeilingSeconds);
+}
 
 }  // namespace intent::testing

@@ -95,19 +95,23 @@ TEST(MdpFile, RejectsEachKindOfBadInput) {
     } catch (const Error& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(path), std::string::npos) << what;
-      for (const auto& f : cases[i].fragments) EXPECT_NE(what.find(f), std::string::npos) << "case " << i << ": " << what;
+      for (const auto& f : cases[i].fragments)
+        EXPECT_NE(what.find(f), std::string::npos) << "case " << i << ": " << what;
     }
   }
   const auto t = "[[0,0,0,1],[0,1,1,1],[1,0,1,1],[1,1,0,1]]";
-  expect_error([&] { read_mdp(dir.write("h0.json", mdp_text(t, "[0.5,0.5]", "0"))); }, "h0.json", {"horizon", "[1,", "got 0"});
+  expect_error([&] { read_mdp(dir.write("h0.json", mdp_text(t, "[0.5,0.5]", "0"))); }, "h0.json",
+               {"horizon", "[1,", "got 0"});
   expect_error([&] { read_mdp(dir.write("h-.json", mdp_text(t, "[0.5,0.5]", "-4"))); }, "h-.json", {"horizon"});
-  expect_error([&] { read_mdp(dir.write("g0.json", mdp_text(t, "[0.5,0.5]", "3", "0"))); }, "g0.json", {"discount", "(0, 1]"});
+  expect_error([&] { read_mdp(dir.write("g0.json", mdp_text(t, "[0.5,0.5]", "3", "0"))); }, "g0.json",
+               {"discount", "(0, 1]"});
   expect_error([&] { read_mdp(dir.write("g2.json", mdp_text(t, "[0.5,0.5]", "3", "1.5"))); }, "g2.json", {"discount"});
   expect_error([&] { read_mdp(dir.write("p0.json", mdp_text(t, "[0.7,0.5]"))); }, "p0.json", {"start", "summing to 1"});
   expect_error([&] { read_mdp(dir.write("inf.json", mdp_text(t, "[0.5,0.5]", "3", "0.9", R"(,"reward":[1e999,0])"))); },
                "inf.json", {"malformed JSON", "number overflow"});
-  expect_error([&] { read_mdp(dir.write("f.json", mdp_text(t, "[0.5,0.5]", "3", "0.9", R"(,"features":[[1,2],[3]])"))); },
-               "f.json", {"features[1]", "array of 2"});
+  expect_error(
+      [&] { read_mdp(dir.write("f.json", mdp_text(t, "[0.5,0.5]", "3", "0.9", R"(,"features":[[1,2],[3]])"))); },
+      "f.json", {"features[1]", "array of 2"});
   expect_error([&] { read_mdp(dir.file("missing.json")); }, "missing.json", {"cannot open"});
 }
 
@@ -142,7 +146,10 @@ TEST(WorldFile, RoundTripsAndRejectsInconsistentScenes) {
         w["objects"] = kept;
       },
       {"task.goal", "no object of the goal type"});
-  bad("solid.json", [](auto& w) { w["solids"] = {{{"shape", "box"}, {"center", {1, 2}}, {"size", {0, 1}}}}; },
+  bad("solid.json",
+      [](auto& w) {
+        w["solids"] = {{{"shape", "box"}, {"center", {1, 2}}, {"size", {0, 1}}}};
+      },
       {"solids[0].size", "positive"});
 }
 
@@ -195,8 +202,8 @@ TEST(RewardFile, RoundTripsAndValidatesSizes) {
   const std::string head = R"({"format":"intent.reward","version":1,"model":"tabular",)";
   expect_error([&] { read_reward(dir.write("n.json", head + R"("n_states":3,"values":[1,2]})")); }, "n.json",
                {"values", "array of 3 numbers"});
-  expect_error([&] { read_reward(dir.write("g.json", head + R"("n_states":2,"values":[1,2],"grid":[2,2]})")); }, "g.json",
-               {"grid", "rows * cols == n_states"});
+  expect_error([&] { read_reward(dir.write("g.json", head + R"("n_states":2,"values":[1,2],"grid":[2,2]})")); },
+               "g.json", {"grid", "rows * cols == n_states"});
 }
 
 TEST(AtomicFile, ReplacesWholeFilesAndLeavesNothingBehindOnFailure) {
@@ -205,7 +212,8 @@ TEST(AtomicFile, ReplacesWholeFilesAndLeavesNothingBehindOnFailure) {
   write_file_atomic(path, "first");
   write_file_atomic(path, "second");
   EXPECT_EQ(read_file(path), "second");
-  expect_error([&] { write_file_atomic(dir.file("no/such/dir/out.txt"), "x"); }, "no/such/dir/out.txt", {"cannot write"});
+  expect_error([&] { write_file_atomic(dir.file("no/such/dir/out.txt"), "x"); }, "no/such/dir/out.txt",
+               {"cannot write"});
   // A write that fails after its temporary file exists: the target is a
   // directory, so the rename fails. The directory stays, and no temporary is left.
   std::filesystem::create_directory(dir.file("taken"));

@@ -19,7 +19,8 @@ namespace {
 
 std::vector<std::string> regressions(const std::string& target) {
   std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(INTENT_SOURCE_DIR) + "/fuzz/regressions/" + target))
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(INTENT_SOURCE_DIR) + "/fuzz/regressions/" + target))
     files.push_back(entry.path().string());
   std::sort(files.begin(), files.end());
   return files;

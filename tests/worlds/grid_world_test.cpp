@@ -18,12 +18,12 @@ TEST(GridWorld, MdpIsValidAndSlipsUniformlyToTheOtherMoves) {
   const TabularMdp mdp = grid_mdp(scene);
   validate_mdp(mdp, "grid");
   EXPECT_EQ(mdp.n_actions, kGridActions);
-  const int s = 2 * 6 + 3;  // interior cell (2, 3)
-  EXPECT_NEAR(mdp.probability(s, 3, s + 1), 0.84, 1e-15);           // east as intended
-  EXPECT_NEAR(mdp.probability(s, 3, s - 6), 0.02, 1e-15);           // slipped north
-  EXPECT_NEAR(mdp.probability(s, 3, s), 0.02, 1e-15);               // slipped to stay
+  const int s = 2 * 6 + 3;                                 // interior cell (2, 3)
+  EXPECT_NEAR(mdp.probability(s, 3, s + 1), 0.84, 1e-15);  // east as intended
+  EXPECT_NEAR(mdp.probability(s, 3, s - 6), 0.02, 1e-15);  // slipped north
+  EXPECT_NEAR(mdp.probability(s, 3, s), 0.02, 1e-15);      // slipped to stay
   // A corner: moves off the grid stay put, so staying collects their mass.
-  EXPECT_NEAR(mdp.probability(0, 1, 0), 0.84 + 0.02 * 5, 1e-15);    // north from (0, 0)
+  EXPECT_NEAR(mdp.probability(0, 1, 0), 0.84 + 0.02 * 5, 1e-15);  // north from (0, 0)
 }
 
 TEST(GridWorld, SameSeedSameWorldDifferentSeedDifferentWorld) {
@@ -78,8 +78,8 @@ TEST(ReferenceGridworld, MatchesTheBenchmarkDefinition) {
   EXPECT_DOUBLE_EQ(mdp.start.sum(), 1.0);
   for (int r = 0; r < 5; ++r) EXPECT_DOUBLE_EQ(mdp.start[r * 5], 0.2);
   const int s = 2 * 5 + 2;
-  EXPECT_DOUBLE_EQ(mdp.probability(s, 4, s + 1), 0.9);    // right
-  EXPECT_DOUBLE_EQ(mdp.probability(s, 4, s - 5), 0.025);  // slipped up
+  EXPECT_DOUBLE_EQ(mdp.probability(s, 4, s + 1), 0.9);          // right
+  EXPECT_DOUBLE_EQ(mdp.probability(s, 4, s - 5), 0.025);        // slipped up
   EXPECT_EQ(reference_gridworld(5, 64, 0).reward, mdp.reward);  // seeded
 }
 

@@ -28,7 +28,8 @@ TEST(Sprites, HundredDistinctLooksWithHeldOutOnesMixingEveryAttribute) {
   for (int i = 0; i < kSprites; ++i) {
     const SpriteLook l = sprite_look(i);
     looks.insert({l.shape, l.colour, l.pattern});
-    if (is_held_out_sprite(i)) held_out_shapes.insert(l.shape), held_out_colours.insert(l.colour), held_out_patterns.insert(l.pattern);
+    if (is_held_out_sprite(i))
+      held_out_shapes.insert(l.shape), held_out_colours.insert(l.colour), held_out_patterns.insert(l.pattern);
   }
   EXPECT_EQ(looks.size(), 100u);
   EXPECT_GE(held_out_shapes.size(), 4u);

@@ -43,9 +43,9 @@ TEST(Tabletop, TheOracleDecidesHandBuiltScenesAtTheirBoundaries) {
   EXPECT_FALSE(concept_holds(parse_concept("near(3,18,20)"), s)) << "no object of type 18";
   // Offset: A at B + (dx, dy) within the tolerance, inclusive; direction matters.
   EXPECT_TRUE(concept_holds(parse_concept("offset(3,17,-13,0,1)"), s));
-  EXPECT_TRUE(concept_holds(parse_concept("offset(3,17,-16,0,3)"), s));   // 3 px off, tolerance 3
+  EXPECT_TRUE(concept_holds(parse_concept("offset(3,17,-16,0,3)"), s));  // 3 px off, tolerance 3
   EXPECT_FALSE(concept_holds(parse_concept("offset(3,17,-16,0,2)"), s));
-  EXPECT_FALSE(concept_holds(parse_concept("offset(3,17,13,0,4)"), s));   // A is left of B, not right
+  EXPECT_FALSE(concept_holds(parse_concept("offset(3,17,13,0,4)"), s));  // A is left of B, not right
   // The first object of a type is the one a concept is about.
   s.objects.push_back({3, 60, 60});
   EXPECT_TRUE(concept_holds(parse_concept("near(3,17,13)"), s));
@@ -104,8 +104,10 @@ TEST(Tabletop, RenderingIsDeterministicAndShowsTheObjects) {
   bare.objects.clear();
   const cv::Mat table = render_tabletop(bare);
   for (const TableObject& o : s.objects) {  // each object changes the pixel at its centre
-    const cv::Vec3b p = a.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x)), q = table.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x));
-    EXPECT_GT(cv::norm(cv::Vec3d(p[0], p[1], p[2]) - cv::Vec3d(q[0], q[1], q[2])), 20.0) << describe_object_type(o.type);
+    const cv::Vec3b p = a.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x)),
+                    q = table.at<cv::Vec3b>(static_cast<int>(o.y), static_cast<int>(o.x));
+    EXPECT_GT(cv::norm(cv::Vec3d(p[0], p[1], p[2]) - cv::Vec3d(q[0], q[1], q[2])), 20.0)
+        << describe_object_type(o.type);
   }
 }
 
