@@ -691,6 +691,38 @@ TEST(Cli, ModelInfoDigestsTellEqualParametersFromDifferentOnes) {
   EXPECT_NE(ckpt.at("digest"), a.at("digest"));
 }
 
+TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
+  TempDir dir;
+  const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
+  const Outcome plan = intent("eval plan --prior " + data + "priors/sprite.pt --tasks 2 --shots 2 --walls 2" +
+                              testing::planner_budget_args(5000) + " --refine none --out " + dir.file("plan"));
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  std::istringstream csv(slurp(dir.file("plan/results.csv")));
+  std::vector<std::string> rows;
+  for (std::string row; std::getline(csv, row);) rows.push_back(row);
+  ASSERT_EQ(rows.size(), 1u + 2 * 2);  // header + tasks x {inferred, true}
+  EXPECT_EQ(rows[0], "task,reward,solved,failure,success,cost,message");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const bool known = std::regex_search(rows[k], std::regex(",(success|no path|wrong goal|obstacle cell|collision),"));
+    EXPECT_TRUE(known) << rows[k];
+    // success is 1 exactly when the failure column says "success".
+    EXPECT_EQ(rows[k].find(",success,1,") != std::string::npos, rows[k].find(",success,") != std::string::npos)
+        << rows[k];
+  }
+  const std::string summary = slurp(dir.file("plan/summary.md"));
+  EXPECT_NE(summary.find("| reward | success | no path | wrong goal | obstacle cell | collision |"), std::string::npos)
+      << summary;
+  const Outcome goal = intent("eval goal-plan --prior " + data + "goals/flo.pt --concepts 2 --shots 2 --population 8 " +
+                              "--elites 2 --iterations 1 --families zone,present --out " + dir.file("goal"));
+  ASSERT_EQ(goal.code, 0) << goal.output;
+  const std::string goal_csv = slurp(dir.file("goal/results.csv"));
+  EXPECT_EQ(std::count(goal_csv.begin(), goal_csv.end(), '\n'), 3);  // header + 2 concepts
+  // The present concept (the second) has no start scene: not started, not a success.
+  EXPECT_NE(goal_csv.find("\"present("), std::string::npos) << goal_csv;
+  EXPECT_NE(goal_csv.find("\",0,"), std::string::npos) << goal_csv;
+  EXPECT_NE(slurp(dir.file("goal/summary.md")).find("no start scene"), std::string::npos);
+}
+
 TEST(Cli, BenchVerbsPrintTheirTables) {
   // The figures are timings (not asserted); the tables and their rows must be there.
   TempDir dir;
