@@ -27,6 +27,13 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# Only the shared libraries a binary uses are its own dependencies. This also
+# decides which MPI_Comm_rank intent calls: MUMPS' sequential build (under
+# Ipopt) exports stub MPI_Init / MPI_Comm_rank / MPI_Finalize, and a binary
+# that lists libdmumps_seq before libmpi binds those to the stubs (every rank
+# then believed it was rank 0: the defect the sanitized build showed). With
+# --as-needed, MUMPS comes in only behind libipopt, after libmpi.
+add_link_options(LINKER:--as-needed)
 if(INTENT_SANITIZE OR INTENT_FUZZ)
   # Every undefined behaviour is an error that stops the run, not a warning.
   set(INTENT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -37,7 +37,13 @@ int fail(int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  intent::distributed::init(&argc, &argv);
+  try {
+    intent::distributed::init(&argc, &argv);
+  } catch (const intent::Error& e) {  // MPI unusable: this rank cannot take part, so the job stops
+    std::fprintf(stderr, "intent: error: %s\n", e.what());
+    intent::distributed::abort_job(1);
+    return 1;
+  }
   // LibTorch allocates and frees many tensors of a few hundred KB per step;
   // glibc serves those with mmap and returns them at once, so every step
   // page-faults its working set back in (measured: 4x the wall time of a

@@ -28,6 +28,19 @@ bool launched_by_mpi() {
     if (std::getenv(v)) return true;
   return false;
 }
+
+// The launcher says which rank this process is; MPI must agree. It does not
+// when MPI_Comm_rank binds to another library's stub (MUMPS' sequential
+// build exports one that answers 0): every rank would then act as rank 0.
+void check_rank_against_launcher(int rank) {
+  const char* said = nullptr;
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if ((said = std::getenv(v))) break;
+  if (said && std::atoi(said) != rank)
+    throw Error("", "mpi",
+                "the launcher started this process as rank " + std::string(said) + " but MPI_Comm_rank says " +
+                    std::to_string(rank) + ": the binary binds MPI to another library's stub (link order)");
+}
 #endif
 
 }  // namespace
@@ -43,6 +56,7 @@ void init(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &g_size);
   g_started = true;
+  check_rank_against_launcher(g_rank);
   std::atexit(finalize);
 #else
   (void)argc, (void)argv;

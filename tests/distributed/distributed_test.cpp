@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -25,32 +26,38 @@ namespace {
 using testing::exists;
 using testing::TempDir;
 
-#ifdef INTENT_SANITIZED_BUILD
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
 int run(const std::string& command) {
   const int status = std::system((command + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+#ifdef INTENT_SANITIZED_BUILD
+// What OpenMPI keeps for the life of a process (its plugins' registries) is
+// reported by LeakSanitizer with empty stacks under the fast unwinder (OpenMPI
+// has no frame pointers), so the suppressions by library name cannot match:
+// the ranks unwind the slow way, and keep their plugins loaded to the end.
+const std::string kSanitizerEnvironment =
+    "ASAN_OPTIONS=${ASAN_OPTIONS}:fast_unwind_on_malloc=0 OMPI_MCA_mca_base_component_disable_dlclose=1 ";
+// Instrumented ranks run several times slower: 1 and 2 ranks check what the
+// sanitizers are for (the distributed path's memory, every rank's identity);
+// 4 ranks on 2 cores are checked in the plain build.
+const std::vector<int> kRankCounts{1, 2};
+#else
+const std::string kSanitizerEnvironment;
+const std::vector<int> kRankCounts{1, 2, 4};
+#endif
+
 // mpirun as CI runs it: on loopback, more ranks than cores, and as root.
 std::string mpirun(int ranks) {
   return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader "
-         "OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe -np " +
-         std::to_string(ranks) + " ";
+         "OMPI_MCA_btl_vader_single_copy_mechanism=none " +
+         kSanitizerEnvironment + "mpirun --oversubscribe -np " + std::to_string(ranks) + " ";
 }
 
 bool have_mpi() { return INTENT_WITH_MPI && run("command -v mpirun") == 0; }
 
-// Why a test does not run here, or empty. In the ASan + UBSan build (make
-// test-sanitize) MPI_Comm_rank reports rank 0 on every rank of intent (an
-// instrumented MPI program on its own is fine; not understood yet), and
-// OpenMPI's plugins leak at MPI_Finalize: these tests run in the plain build.
+// Why a test does not run here, or empty.
 std::string skip_reason() {
-  if (kSanitized) return "distributed runs are checked in the uninstrumented build";
   if (!have_mpi()) return "built without MPI or no mpirun";
   return "";
 }
@@ -108,7 +115,7 @@ TEST(Distributed, FloGivesBitIdenticalParametersForOneTwoAndFourRanks) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
   ASSERT_EQ(run(kBin + kFlo + "8 --out " + dir.file("single.pt")), 0);
-  for (int ranks : {1, 2, 4}) {
+  for (int ranks : kRankCounts) {
     const std::string out = dir.file("p" + std::to_string(ranks) + ".pt");
     train_distributed(ranks, kFlo + "8 --out " + out);
     EXPECT_TRUE(compare_models(dir.file("single.pt"), out).identical) << ranks << " ranks";
@@ -120,7 +127,7 @@ TEST(Distributed, MandrilGivesBitIdenticalParametersForOneTwoAndFourRanks) {
   TempDir dir;
   for (const std::string& config : {kMandril + "20", kSpriteMandril + "4"}) {
     ASSERT_EQ(run(kBin + config + " --out " + dir.file("single.pt")), 0);
-    for (int ranks : {1, 2, 4}) {
+    for (int ranks : kRankCounts) {
       const std::string out = dir.file("p" + std::to_string(ranks) + ".pt");
       train_distributed(ranks, config + " --out " + out);
       const Difference d = compare_models(dir.file("single.pt"), out);
