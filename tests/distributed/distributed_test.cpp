@@ -42,9 +42,11 @@ const std::string kSanitizerEnvironment =
 // sanitizers are for (the distributed path's memory, every rank's identity);
 // 4 ranks on 2 cores are checked in the plain build.
 const std::vector<int> kRankCounts{1, 2};
+constexpr bool kSanitized = true;
 #else
 const std::string kSanitizerEnvironment;
 const std::vector<int> kRankCounts{1, 2, 4};
+constexpr bool kSanitized = false;
 #endif
 
 // mpirun as CI runs it: on loopback, more ranks than cores, and as root.
@@ -125,7 +127,10 @@ TEST(Distributed, FloGivesBitIdenticalParametersForOneTwoAndFourRanks) {
 TEST(Distributed, MandrilGivesBitIdenticalParametersForOneTwoAndFourRanks) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
-  for (const std::string& config : {kMandril + "20", kSpriteMandril + "4"}) {
+  // The sprite CNN under the sanitizers costs minutes; its distributed path is the grid one's.
+  std::vector<std::string> configs{kMandril + "20"};
+  if (!kSanitized) configs.push_back(kSpriteMandril + "4");
+  for (const std::string& config : configs) {
     ASSERT_EQ(run(kBin + config + " --out " + dir.file("single.pt")), 0);
     for (int ranks : kRankCounts) {
       const std::string out = dir.file("p" + std::to_string(ranks) + ".pt");

@@ -1,4 +1,4 @@
-// Every planner on 200 random nav2d worlds: each returned path is collision-
+// Every planner on 200 random nav2d worlds (50 in the sanitized build): each returned path is collision-
 // free under dense FCL checks (1/20 cell), refinement never raises the cost,
 // the goal is reached wherever the fine-grid reference can reach it, and a
 // walled-in goal is a clean failure.
@@ -50,11 +50,20 @@ TEST(RandomWorlds, EveryStartCellReachesTheGoalAroundWallsAndObstacleCells) {
   }
 }
 
+#ifdef INTENT_SANITIZED_BUILD
+// Instrumented planning runs ~7x slower (measured: 200 worlds took 11 min):
+// the sanitizers look at the code paths, which 50 worlds cover (all planners,
+// both robots, walled-in goals).
+constexpr int kWorlds = 50;
+#else
+constexpr int kWorlds = 200;
+#endif
+
 TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
   const std::vector<Planner>& planners = ompl_planners();
   int reachable = 0, solved = 0, refined = 0, walled = 0, retried = 0;
   std::uint64_t next_seed = 7000;
-  for (int w = 0; w < 200; ++w) {
+  for (int w = 0; w < kWorlds; ++w) {
     worlds::GridScene scene = worlds::random_nav2d_world(8, 1 + w % 4, next_seed);
     const Eigen::VectorXd reward = worlds::true_reward(scene);
     const bool wall_goal = w % 10 == 9;
@@ -101,9 +110,9 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
       EXPECT_TRUE(path_valid(world, plan.refined->path, 0.01));  // finer than refine_path's own 0.05
     }
   }
-  EXPECT_EQ(walled, 20);
-  EXPECT_LE(retried, 20) << "more than a tenth of the runs needed the second budget";
-  EXPECT_GE(reachable, 170);
+  EXPECT_EQ(walled, kWorlds / 10);
+  EXPECT_LE(retried, kWorlds / 10) << "more than a tenth of the runs needed the second budget";
+  EXPECT_GE(reachable, kWorlds * 85 / 100);
   EXPECT_GE(refined, solved / 8);  // refinement is accepted for most of the refined quarter
 }
 
