@@ -50,22 +50,32 @@ PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& 
   return episode;
 }
 
+namespace {
+
+// The index of the concept's object in `scene` (TabletopScene::find: the
+// first object of its type; every positive holds one).
+std::size_t concept_object(const worlds::TabletopScene& scene, const worlds::Concept& concept) {
+  return static_cast<std::size_t>(scene.find(concept.a) - scene.objects.data());
+}
+
+}  // namespace
+
 std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split,
                                                      Rng& rng, int positives, int attempts) {
   constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
   for (int p = 0; p < positives; ++p) {
-    worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
-    const auto a = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                [&](const worlds::TableObject& o) { return o.type == concept.a; });
+    const worlds::TabletopScene scene = worlds::sample_positive(concept, split, rng);
+    const std::size_t a = concept_object(scene, concept);
     for (int k = 0; k < attempts; ++k) {
       const double x = lo + (hi - lo) * rng.uniform(), y = lo + (hi - lo) * rng.uniform();
-      const bool apart = std::all_of(scene.objects.begin(), scene.objects.end(), [&](const worlds::TableObject& o) {
-        return &o == &*a || std::hypot(o.x - x, o.y - y) >= worlds::kObjectSeparation;
-      });
+      bool apart = true;
+      for (std::size_t j = 0; j < scene.objects.size(); ++j)
+        apart = apart &&
+                (j == a || std::hypot(scene.objects[j].x - x, scene.objects[j].y - y) >= worlds::kObjectSeparation);
       if (!apart) continue;
       worlds::TabletopScene moved = scene;
-      moved.objects[static_cast<std::size_t>(a - scene.objects.begin())].x = x;
-      moved.objects[static_cast<std::size_t>(a - scene.objects.begin())].y = y;
+      moved.objects[a].x = x;
+      moved.objects[a].y = y;
       if (!worlds::concept_holds(concept, moved)) return moved;
     }
   }
@@ -77,10 +87,7 @@ GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::Concep
   GoalPlanEpisode episode;
   episode.start = goal_plan_start(concept, split, rng);
   if (!episode.start) return episode;
-  const auto& objects = episode.start->objects;
-  episode.movable = static_cast<int>(
-      std::find_if(objects.begin(), objects.end(), [&](const worlds::TableObject& o) { return o.type == concept.a; }) -
-      objects.begin());
+  episode.movable = static_cast<int>(concept_object(*episode.start, concept));
   episode.found = search_goal(*episode.start, episode.movable, score, options);
   episode.holds_after = worlds::concept_holds(concept, episode.found.goal_scene);
   return episode;
