@@ -242,7 +242,7 @@ void run_adapt_bench(const AdaptArgs& args) {
   Rng rng(2);
   const worlds::Demonstrations demos =
       irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Optimal, 4, worlds::start_cells(task.support), rng);
-  const double reward_ms = median_ms([&] { prior.adapted(task.support, demos, 20); }, 0);
+  const double reward_ms = median_ms([&] { prior.adapted(task.support, demos, {20}); }, 0);
 
   // FLO: a goal classifier from 5 positives of a held-out concept; then scoring.
   const goals::GoalClassifier flo = goals::GoalClassifier::load(args.goal_prior);

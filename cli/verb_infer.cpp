@@ -40,7 +40,7 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
   if (!args.prior.empty()) {
     worlds::check_demos_fit(demos, task.mdp, args.demos);
     steps = args.steps_given ? args.options.max_iterations : loaded.inner_steps();
-    applied = loaded.adapted(*task.scene, demos, steps);
+    applied = loaded.adapted(*task.scene, demos, {steps});
     if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
   }
   reward.model = model_file ? "model:" + args.model : "mandril";

@@ -13,7 +13,8 @@ namespace intent::cli {
 void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   struct Args {
     irl::mandril::MetaTrainConfig config;
-    std::string family = "sprite", query = "demos";  // parsed into the config's enums in the callback
+    // Parsed into the config's enums in the callback.
+    std::string family = "sprite", query = "demos", adapt = "all", inner_loss = "mean";
     std::string out;
     bool resume = false;
   };
@@ -28,21 +29,36 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--family", args->family, "Task family: sprite (CNN on pixels) or grid (per-cell features)")
       ->check(CLI::IsMember({"sprite", "grid"}))
       ->capture_default_str();
-  verb->add_option("--model", c.architecture, "cnn, mlp or linear (default: cnn for sprite, mlp for grid)");
+  verb->add_option("--model", c.architecture,
+                   "cnn (pixels, 5x5-cell receptive field), cell (pixels, each cell's own plus a pooled scene\n"
+                   "context), mlp or linear (features); default: cnn for sprite, mlp for grid");
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
   verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")
       ->capture_default_str();
   verb->add_option("--inner-lr", c.inner_lr, "Inner step size alpha (initial value with --learn-alpha)")
       ->capture_default_str();
-  verb->add_flag("--learn-alpha", c.learn_alpha, "Learn one inner step size per parameter tensor");
+  verb->add_flag("--learn-alpha", c.learn_alpha,
+                 "Learn the inner step sizes (alpha = exp(rho), one per parameter tensor)");
+  verb->add_flag("--alpha-per-element", c.alpha_per_element,
+                 "With --learn-alpha: one step size per parameter (Meta-SGD) instead of per tensor");
+  verb->add_option("--adapt", args->adapt, "Tensors the inner loop adapts: all, or head (the last layer)")
+      ->check(CLI::IsMember({"all", "head"}))
+      ->capture_default_str();
+  verb->add_option("--inner-loss", args->inner_loss,
+                   "Inner loss of the K demos: mean (per demonstration) or sum (K times it: steps grow with K)")
+      ->check(CLI::IsMember({"mean", "sum"}))
+      ->capture_default_str();
   verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
       ->check(CLI::IsMember({1, 2}))
       ->capture_default_str();
   verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
   verb->add_flag("--cosine-decay", c.cosine_decay, "Decay the Adam step size to 10% along a cosine over the run");
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
-  verb->add_option("--support-demos", c.support_demos, "Demonstrations in A per task")->capture_default_str();
+  verb->add_option("--support-demos", c.support_demos,
+                   "Demonstrations K in A per task; a list (1,2,4,8): each task draws one")
+      ->delimiter(',')
+      ->capture_default_str();
   verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();
   verb->add_option("--query", args->query,
                    "Query loss: demos (sampled in B) or expected (the expert's exact expected visitation in B)")
@@ -53,7 +69,11 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();
   verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")
       ->capture_default_str();
-  verb->add_option("--validation-tasks", c.validation_tasks, "Validation tasks")->capture_default_str();
+  verb->add_option("--validation-tasks", c.validation_tasks,
+                   "Validation tasks (the prior kept has the lowest median EVD over them)")
+      ->capture_default_str();
+  verb->add_option("--validation-shots", c.validation_shots, "Demonstrations K of the validation tasks")
+      ->capture_default_str();
   verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
   verb->add_option("--threads", c.threads,
                    "Worker threads for the meta-batch's tasks (0: all cores; results do not depend on it)")
@@ -67,6 +87,8 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
     args->config.provenance = {{"command", command_line}};
     args->config.family = irl::mandril::parse_task_family(args->family);
     args->config.query = irl::mandril::parse_query_loss(args->query);
+    args->config.adapt = irl::mandril::parse_adapted_tensors(args->adapt);
+    args->config.inner_loss = irl::mandril::parse_inner_loss(args->inner_loss);
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
     std::printf(
         "{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "

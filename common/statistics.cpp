@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+
+#include "common/rng.hpp"
 
 namespace intent {
 
@@ -78,6 +81,40 @@ double quantile(std::vector<double> v, double q) {
   const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
   const std::size_t lo = static_cast<std::size_t>(std::floor(at)), hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels) {
+  // Mann–Whitney U over ranks, with tied scores sharing their mean rank.
+  const std::size_t n = scores.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
+  double positive_rank_sum = 0.0;
+  std::size_t positives = 0;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j < n && scores[order[j]] == scores[order[i]]) ++j;
+    const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1 .. j
+    for (std::size_t k = i; k < j; ++k)
+      if (labels[order[k]] == 1) positive_rank_sum += rank, ++positives;
+    i = j;
+  }
+  const std::size_t negatives = n - positives;
+  if (positives == 0 || negatives == 0) return 0.5;
+  const double p = static_cast<double>(positives);
+  return (positive_rank_sum - p * (p + 1) / 2) / (p * static_cast<double>(negatives));
+}
+
+std::pair<double, double> bootstrap_mean_ci(const std::vector<double>& values, int resamples, std::uint64_t seed) {
+  if (values.empty() || resamples < 1) return {NAN, NAN};
+  Rng rng(seed);
+  std::vector<double> means(static_cast<std::size_t>(resamples));
+  for (double& m : means) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < values.size(); ++i) sum += values[rng.below(values.size())];
+    m = sum / static_cast<double>(values.size());
+  }
+  return {quantile(means, 0.025), quantile(means, 0.975)};
 }
 
 }  // namespace intent

@@ -1,6 +1,7 @@
 #pragma once
 // Summaries of repeated measurements (per task, per concept) for reports.
 
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -18,5 +19,16 @@ double student_t_quantile(double p, double df);
 /// The q-quantile (q in [0, 1], clamped) of `values` by linear interpolation
 /// between order statistics; NaN when empty.
 double quantile(std::vector<double> values, double q);
+
+/// The probability that a random positive scores above a random negative
+/// (ties count 1/2): the area under the ROC curve. `labels` are 0 or 1, same
+/// length as `scores`; 0.5 when either class is empty.
+double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels);
+
+/// Percentile-bootstrap 95% CI (2.5% and 97.5% quantiles) of the mean of
+/// `values`, from `resamples` resamples drawn with `seed` (deterministic).
+/// NaN, NaN when empty.
+std::pair<double, double> bootstrap_mean_ci(const std::vector<double>& values, int resamples = 10000,
+                                            std::uint64_t seed = 0);
 
 }  // namespace intent

@@ -3,12 +3,9 @@
 
 #include <vector>
 
-namespace intent::goals {
+#include "common/statistics.hpp"  // roc_auc
 
-/// The probability that a random positive scores above a random negative
-/// (ties count 1/2): the area under the ROC curve. `labels` are 0 or 1, same
-/// length as `scores`; 0.5 when either class is empty.
-double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels);
+namespace intent::goals {
 
 /// Fraction of items with (score >= threshold) == label.
 double accuracy(const std::vector<double>& scores, const std::vector<int>& labels, double threshold);

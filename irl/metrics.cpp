@@ -1,6 +1,7 @@
 #include "irl/metrics.hpp"
 
 #include "common/error.hpp"
+#include "common/statistics.hpp"
 #include "irl/maxent.hpp"
 #include "irl/soft_bellman.hpp"
 
@@ -52,6 +53,18 @@ double success_rate(const worlds::TabularMdp& mdp, const Eigen::VectorXd& learne
   for (int s = 0; s < mdp.n_states; ++s)
     if (!excluded[s]) total += p[s], ++count;
   return count > 0 ? total / count : 1.0;
+}
+
+double obstacle_ranking_auc(const Eigen::VectorXd& reward, const std::vector<int>& goals,
+                            const std::vector<int>& obstacles) {
+  std::vector<int> label(static_cast<std::size_t>(reward.size()), 1);  // 1: free, 0: obstacle, -1: goal
+  for (int s : obstacles) label[s] = 0;
+  for (int s : goals) label[s] = -1;
+  std::vector<double> scores;
+  std::vector<int> labels;
+  for (Eigen::Index s = 0; s < reward.size(); ++s)
+    if (label[s] >= 0) scores.push_back(reward[s]), labels.push_back(label[s]);
+  return roc_auc(scores, labels);
 }
 
 double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,

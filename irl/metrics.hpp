@@ -30,6 +30,12 @@ Eigen::VectorXd success_probability(const worlds::TabularMdp& mdp, const GreedyP
 double success_rate(const worlds::TabularMdp& mdp, const Eigen::VectorXd& learned_reward, const std::vector<int>& goals,
                     const std::vector<int>& obstacles);
 
+/// ROC-AUC with which `reward` [S] ranks the obstacle states below the free
+/// states that are not goals: 1 when every obstacle is below every free
+/// state, 0.5 for chance (ties count 1/2) and when either set is empty.
+double obstacle_ranking_auc(const Eigen::VectorXd& reward, const std::vector<int>& goals,
+                            const std::vector<int>& obstacles);
+
 /// Action NLL of `demos` under the soft-optimal policy of `reward` (see irl::action_nll).
 double demo_action_nll(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
                        const worlds::Demonstrations& demos);

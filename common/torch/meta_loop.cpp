@@ -97,7 +97,6 @@ MetaLoopResult MetaLoop::run(MetaLearner& learner) {
     const std::vector<double> sums = blocks.reduce();
     if (options_.clip > 0) torch::nn::utils::clip_grad_norm_(trained_, options_.clip);
     adam_.step();
-    learner.after_step();
     learner.record(t + 1, sums);
     const bool last = t + 1 == options_.iterations;
     if (root && options_.validation_every > 0 && ((t + 1) % options_.validation_every == 0 || last))

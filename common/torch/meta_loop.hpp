@@ -12,7 +12,7 @@
 //      that computes it, nor on the other tasks: one solve and one autograd
 //      graph per task, LibTorch intra-op threads fixed at 1);
 //   2. the gradients are summed in double, in task order (GradientBlocks);
-//   3. then clip, Adam step, after_step(), record(), validation, checkpoint,
+//   3. then clip, Adam step, record(), validation, checkpoint,
 //      always in that order, so that a checkpoint written after iteration t
 //      holds exactly what iteration t + 1 reads: the trained tensors, Adam's
 //      moments, the curves, and the best snapshot so far with its score.
@@ -52,8 +52,6 @@ class MetaLearner {
   /// MetaLoop::workers()) naming the per-thread resources to use; the result
   /// must not depend on `worker`. Must not write the trained tensors.
   virtual TaskGradient task_gradient(int t, int task, int worker) = 0;
-  /// After Adam's step (e.g. projecting step sizes onto their domain).
-  virtual void after_step() {}
   /// The sums of the tasks' scalars of iteration `done` (1-based: iterations done).
   virtual void record(int done, const std::vector<double>& sums) = 0;
   /// Scores the current parameters after `done` iterations (rank 0 only);

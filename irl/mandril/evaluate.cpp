@@ -46,7 +46,8 @@ worlds::Demonstrations first(const worlds::Demonstrations& demos, int k) {
 }
 
 struct Score {
-  double evd, success;
+  double evd, success, obstacle_auc;
+  int argmax;
 };
 
 // A diverged adaptation (non-finite rewards, e.g. too large a step) is scored
@@ -56,8 +57,11 @@ Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int*
   const bool finite = reward.allFinite();
   if (!finite && diverged) ++*diverged;
   const Eigen::VectorXd r = finite ? reward : Eigen::VectorXd::Zero(reward.size());
-  return {expected_value_difference(mdp, mdp.reward, r),
-          success_rate(mdp, r, worlds::goal_cells(b), worlds::obstacle_cells(b))};
+  const std::vector<int> goals = worlds::goal_cells(b), obstacles = worlds::obstacle_cells(b);
+  Eigen::Index argmax = 0;
+  r.maxCoeff(&argmax);
+  return {expected_value_difference(mdp, mdp.reward, r), success_rate(mdp, r, goals, obstacles),
+          obstacle_ranking_auc(r, goals, obstacles), static_cast<int>(argmax)};
 }
 
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
@@ -69,27 +73,52 @@ Eigen::VectorXd linear_reward(const TestTask& t, int k) {
   return b.features * fit.parameters;
 }
 
-struct Tuned {
-  double lr;
-  int steps;
+// An adaptation to try on the tuning tasks: run once to the largest of
+// `steps`, scored after each of them.
+struct Candidate {
+  Adaptation adaptation;
+  std::vector<int> steps;
 };
 
-// The step size and step count with the lowest mean EVD at K = 4 on training-split validation tasks.
-Tuned tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init, const std::vector<TestTask>& tasks) {
-  Tuned best{0.0, 0};
+// The baselines' grid: Adam at four step sizes, with and without a proximal
+// pull towards the initial model, 10 to 200 steps (enough to converge).
+std::vector<Candidate> baseline_candidates() {
+  std::vector<Candidate> out;
+  for (double lr : {0.003, 0.01, 0.03, 0.1})
+    for (double proximal : {0.0, 0.1}) out.push_back({{200, lr, true, proximal}, {10, 25, 50, 100, 200}});
+  return out;
+}
+
+// MandRIL's own step sizes; the count chosen from 1 to 20.
+std::vector<Candidate> prior_candidates(int fixed_steps) {
+  if (fixed_steps >= 0) return {{{fixed_steps}, {fixed_steps}}};
+  return {{{20}, {1, 2, 3, 5, 10, 20}}};
+}
+
+// The candidate and step count with the lowest mean EVD in B at K = `k` on
+// the tuning tasks, as an Adaptation, with that EVD as JSON.
+std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init,
+                                           const std::vector<Candidate>& candidates,
+                                           const std::vector<TestTask>& tasks, int k) {
+  Adaptation best;
   double best_evd = INFINITY;
-  for (double lr : {0.03, 0.1, 0.3, 1.0, 3.0}) {
-    for (int steps : {1, 5, 20}) {
-      double total = 0.0;
-      for (std::size_t j = 0; j < tasks.size(); ++j) {
-        const RewardPrior model = init(tasks[j].envs.support, static_cast<int>(j))
-                                      .adapted(tasks[j].envs.support, first(tasks[j].demos, 4), steps, lr);
-        total += score_on_b(tasks[j].envs.query, model.reward(tasks[j].envs.query)).evd;  // diverged: zero reward
-      }
-      if (total < best_evd) best_evd = total, best = {lr, steps};
+  for (const Candidate& c : candidates) {
+    std::vector<double> total(c.steps.size(), 0.0);
+    for (std::size_t j = 0; j < tasks.size(); ++j) {
+      const worlds::MetaTask& envs = tasks[j].envs;
+      const std::vector<RewardPrior> path = init(envs.support, static_cast<int>(j))
+                                                .adaptation_path(envs.support, first(tasks[j].demos, k),
+                                                                 c.adaptation, c.steps);
+      for (std::size_t n = 0; n < path.size(); ++n)
+        total[n] += score_on_b(envs.query, path[n].reward(envs.query)).evd;  // diverged: zero reward
     }
+    for (std::size_t n = 0; n < c.steps.size(); ++n)
+      if (total[n] < best_evd) best_evd = total[n], best = c.adaptation, best.steps = c.steps[n];
   }
-  return best;
+  nlohmann::json chosen{{"steps", best.steps}, {"tuning_evd", best_evd / static_cast<double>(tasks.size())}};
+  if (best.adam) chosen.update({{"optimizer", "adam"}, {"lr", best.lr}, {"proximal", best.proximal}});
+  else chosen["lr"] = "meta-learned";
+  return {best, chosen};
 }
 
 }  // namespace
@@ -130,7 +159,8 @@ class EvalCheckpoint {
       const JsonField r = rows.at(i);
       report.rows.push_back({r.at("method").string(), static_cast<int>(r.at("shots").integer(1, kMaxShots)),
                              static_cast<int>(r.at("task").integer(0, INT32_MAX)), r.at("evd").number(),
-                             r.at("success").number()});
+                             r.at("success").number(), r.at("obstacle_auc").number(),
+                             static_cast<int>(r.at("argmax").integer(0, INT32_MAX))});
     }
     if (root.has("diverged")) report.tuning["diverged"] = root.at("diverged").json();
     std::fprintf(stderr, "eval: resuming from %s after %zu runs\n", path_.c_str(), report.rows.size());
@@ -146,8 +176,13 @@ class EvalCheckpoint {
     doc["settings"] = settings_;
     nlohmann::json rows = nlohmann::json::array();
     for (const EvalRow& r : report.rows)
-      rows.push_back(
-          {{"method", r.method}, {"shots", r.shots}, {"task", r.task}, {"evd", r.evd}, {"success", r.success}});
+      rows.push_back({{"method", r.method},
+                      {"shots", r.shots},
+                      {"task", r.task},
+                      {"evd", r.evd},
+                      {"success", r.success},
+                      {"obstacle_auc", r.obstacle_auc},
+                      {"argmax", r.argmax}});
     doc["rows"] = rows;
     if (report.tuning.contains("diverged")) doc["diverged"] = report.tuning["diverged"];
     write_json_file(path_, doc);
@@ -220,11 +255,14 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
   mandril.validate();
   const worlds::SpriteTaskStream stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
-  const int steps = config.prior_steps >= 0 ? config.prior_steps : prior.inner_steps();
+  const Adaptation adaptation =
+      tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps),
+           tuning_tasks(config), shots)
+          .first;
   std::vector<AdaptedTask> out;
   for (int j = 0; j < config.tasks; ++j) {
     const TestTask t = test_task(stream, config.seed, j);
-    out.push_back({t.envs.query, prior.adapted(t.envs.support, first(t.demos, shots), steps).reward(t.envs.query)});
+    out.push_back({t.envs.query, prior.adapted(t.envs.support, first(t.demos, shots), adaptation).reward(t.envs.query)});
   }
   return out;
 }
@@ -239,40 +277,40 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   EvalCheckpoint checkpoint(config);
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  const std::vector<TestTask> tuning =
-      uses("scratch") || uses("pretrain-all") ? tuning_tasks(config) : std::vector<TestTask>{};
+  const bool tuned = uses("mandril") || uses("scratch") || uses("pretrain-all");
+  const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
 
-  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int, int)>> adapt;  // (A, task, K) -> model
   std::vector<TestTask> tasks;
   for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(stream, config.seed, j));
-  auto demos_of = [&](int j, int k) { return first(tasks[j].demos, k); };
 
+  // Per method: the model a task's adaptation starts from, and the candidate adaptations.
   std::optional<RewardPrior> prior, pretrained;
+  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int)>> init;
+  std::map<std::string, std::vector<Candidate>> candidates;
   if (uses("mandril")) {
     prior = RewardPrior::load(config.prior);
-    const int steps = config.prior_steps >= 0 ? config.prior_steps : prior->inner_steps();
-    report.tuning["mandril"] = {{"steps", steps}, {"lr", "meta-learned"}};
-    adapt["mandril"] = [&, steps](const worlds::GridScene& a, int j, int k) {
-      return prior->adapted(a, demos_of(j, k), steps);
-    };
+    init["mandril"] = [&](const worlds::GridScene&, int) { return *prior; };
+    candidates["mandril"] = prior_candidates(config.prior_steps);
   }
   const std::string arch = prior ? prior->metadata().at("model").value("architecture", "cnn") : "cnn";
   if (uses("scratch")) {
-    auto init = [&](const worlds::GridScene& a, int j) { return RewardPrior::random(arch, a, 1000 + j, 0.1); };
-    const Tuned t = tune(init, tuning);
-    report.tuning["scratch"] = {{"lr", t.lr}, {"steps", t.steps}, {"architecture", arch}};
-    adapt["scratch"] = [=](const worlds::GridScene& a, int j, int k) {
-      return init(a, j).adapted(a, demos_of(j, k), t.steps, t.lr);
-    };
+    init["scratch"] = [arch](const worlds::GridScene& a, int j) { return RewardPrior::random(arch, a, 1000 + j, 0.1); };
+    candidates["scratch"] = baseline_candidates();
   }
   if (uses("pretrain-all")) {
     pretrained = RewardPrior::load(config.pretrained);
-    const Tuned t = tune([&](const worlds::GridScene&, int) { return *pretrained; }, tuning);
-    report.tuning["pretrain-all"] = {{"lr", t.lr}, {"steps", t.steps}};
-    adapt["pretrain-all"] = [&, t](const worlds::GridScene& a, int j, int k) {
-      return pretrained->adapted(a, demos_of(j, k), t.steps, t.lr);
-    };
+    init["pretrain-all"] = [&](const worlds::GridScene&, int) { return *pretrained; };
+    candidates["pretrain-all"] = baseline_candidates();
   }
+  // Chosen per method and K before any test task is seen (kept by a resumed run's checkpoint settings).
+  std::map<std::pair<std::string, int>, Adaptation> chosen;
+  for (const auto& [method, from] : init)
+    for (int k : config.shots) {
+      auto [adaptation, record] = tune(from, candidates.at(method), tuning, k);
+      chosen[{method, k}] = adaptation;
+      report.tuning[method][std::to_string(k)] = record;
+    }
+  if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
   if (resumed > static_cast<std::size_t>(total))
@@ -290,11 +328,13 @@ EvalReport evaluate_irl(const EvalConfig& config) {
           continue;
         }
         const worlds::GridScene& b = tasks[j].envs.query;
+        const worlds::GridScene& a = tasks[j].envs.support;
         const Eigen::VectorXd reward =
-            method == "linear" ? linear_reward(tasks[j], k) : adapt.at(method)(tasks[j].envs.support, j, k).reward(b);
+            method == "linear" ? linear_reward(tasks[j], k)
+                               : init.at(method)(a, j).adapted(a, first(tasks[j].demos, k), chosen.at({method, k})).reward(b);
         int diverged = 0;
         const Score s = score_on_b(b, reward, &diverged);
-        report.rows.push_back({method, k, j, s.evd, s.success});
+        report.rows.push_back({method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax});
         if (diverged) {
           nlohmann::json& count = report.tuning["diverged"];
           if (!count.is_object()) count = nlohmann::json::object();

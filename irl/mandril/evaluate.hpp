@@ -25,8 +25,10 @@ struct EvalConfig {
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
   std::string prior;       ///< for mandril
   std::string pretrained;  ///< for pretrain-all
-  int prior_steps = -1;    ///< mandril adaptation steps; -1: as in meta-training
-  int tuning_tasks = 8;    ///< validation tasks (training split) that pick lr and steps for scratch / pretrain-all
+  int prior_steps = -1;    ///< mandril adaptation steps; -1: chosen per K on the tuning tasks
+  /// Validation tasks (training split) that choose, per K, the baselines' Adam
+  /// step size, proximal weight and step count, and MandRIL's step count.
+  int tuning_tasks = 8;
   int grid = 8;
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
@@ -49,11 +51,16 @@ struct EvalRow {
   int task = 0;
   double evd = 0.0;
   double success = 0.0;
+  double obstacle_auc = 0.5;  ///< how the reward in B ranks obstacles below free cells (irl::obstacle_ranking_auc)
+  int argmax = -1;            ///< the cell of B where the reward is highest
 };
 
 struct EvalReport {
   std::vector<EvalRow> rows;
-  nlohmann::json tuning = nlohmann::json::object();  ///< lr and steps chosen per baseline
+  /// Per method and K ("mandril": {"4": {...}}): the adaptation chosen on the
+  /// tuning tasks and its mean tuning EVD; "diverged": runs per method whose
+  /// rewards were non-finite (scored as the zero reward).
+  nlohmann::json tuning = nlohmann::json::object();
 };
 
 /// Runs the protocol; shows progress on stderr. With config.resume, the rows
@@ -71,7 +78,8 @@ struct AdaptedTask {
 
 /// The same held-out tasks evaluate_irl uses (config.setting, config.seed,
 /// config.tasks), adapted by the prior (config.prior) from the first `shots`
-/// demonstrations in A, and the adapted rewards of B. Throws intent::Error as
+/// demonstrations in A with config.prior_steps steps (-1: the count
+/// evaluate_irl chooses on the tuning tasks), and the adapted rewards of B. Throws intent::Error as
 /// EvalConfig::validate does.
 std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots);
 

@@ -4,6 +4,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <torch/torch.h>
 
@@ -12,6 +13,7 @@
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "common/option_checks.hpp"
+#include "common/statistics.hpp"
 #include "common/torch/meta_loop.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
@@ -90,34 +92,35 @@ Eigen::VectorXd to_eigen(const Tensor& t) {
   return Eigen::Map<const Eigen::VectorXd>(c.data_ptr<double>(), c.numel());
 }
 
-// φ = θ - α ∇L after `steps` steps on the support demonstrations of each task
-// (one batched solve per step). With create_graph the steps stay differentiable
+// φ = θ - α ∇(scale · L) after `steps` steps on the support demonstrations
+// (one solve per step; slots[k] serves step k). Tensor j with an undefined
+// alphas[j] is not adapted. With create_graph the steps stay differentiable
 // (second-order MAML); otherwise φ is detached from the inner gradients.
-// `first_losses`, when given, receives the tasks' losses before the first step [B].
-std::vector<std::vector<Tensor>> adapt_batch(const RewardModel& model, const std::vector<Tensor>& theta,
-                                             const std::vector<Tensor>& alphas,
-                                             const std::vector<const Observation*>& obs, std::vector<MaxEntSlot>& slots,
-                                             int steps, bool create_graph, Tensor* first_losses = nullptr) {
-  const std::size_t B = obs.size(), P = theta.size();
-  std::vector<std::vector<Tensor>> phi(B);
-  for (auto& p : phi)
-    for (const Tensor& t : theta) p.push_back(t.clone());  // distinct nodes: per-task gradients
+// `first_loss`, when given, receives the loss before the first step.
+std::vector<Tensor> adapt(const RewardModel& model, const std::vector<Tensor>& theta,
+                          const std::vector<Tensor>& alphas, const Observation& obs, std::vector<MaxEntSlot>& slots,
+                          int steps, bool create_graph, double scale, Tensor* first_loss = nullptr) {
+  std::vector<Tensor> phi;
+  for (const Tensor& t : theta) phi.push_back(t.clone());  // a distinct node: per-task gradients
+  std::vector<std::size_t> adapted;
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    if (alphas[j].defined()) adapted.push_back(j);
   for (int step = 0; step < steps; ++step) {
-    std::vector<Tensor> rewards;
-    for (std::size_t i = 0; i < B; ++i) rewards.push_back(model.forward(phi[i], *obs[i]));
-    const Tensor losses = maxent_loss(torch::stack(rewards), slots[step]);
-    if (step == 0 && first_losses) *first_losses = losses.detach();
-    std::vector<Tensor> flat;
-    for (const auto& p : phi) flat.insert(flat.end(), p.begin(), p.end());
-    const auto grads = torch::autograd::grad({losses.sum()}, flat, {}, true, create_graph);
-    for (std::size_t i = 0; i < B; ++i)
-      for (std::size_t j = 0; j < P; ++j) {
-        const Tensor g = create_graph ? grads[i * P + j] : grads[i * P + j].detach();
-        phi[i][j] = phi[i][j] - alphas[j] * g;
-      }
+    const Tensor loss = maxent_loss(model.forward(phi, obs).unsqueeze(0), slots[step]).sum();
+    if (step == 0 && first_loss) *first_loss = loss.detach();
+    std::vector<Tensor> wrt;
+    for (std::size_t j : adapted) wrt.push_back(phi[j]);
+    const auto grads = torch::autograd::grad({loss * scale}, wrt, {}, true, create_graph);
+    for (std::size_t n = 0; n < adapted.size(); ++n) {
+      const std::size_t j = adapted[n];
+      phi[j] = phi[j] - alphas[j] * (create_graph ? grads[n] : grads[n].detach());
+    }
   }
   return phi;
 }
+
+// The inner loss's multiplier for K support demonstrations.
+double inner_scale(InnerLoss loss, int k) { return loss == InnerLoss::Sum ? static_cast<double>(k) : 1.0; }
 
 }  // namespace
 
@@ -140,13 +143,31 @@ QueryLoss parse_query_loss(const std::string& name, const std::string& option) {
   throw Error("", option, "expected demos or expected, got '" + name + "'");
 }
 
+std::string to_string(AdaptedTensors adapted) { return adapted == AdaptedTensors::All ? "all" : "head"; }
+
+AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& option) {
+  if (name == "all") return AdaptedTensors::All;
+  if (name == "head") return AdaptedTensors::Head;
+  throw Error("", option, "expected all or head, got '" + name + "'");
+}
+
+std::string to_string(InnerLoss loss) { return loss == InnerLoss::Mean ? "mean" : "sum"; }
+
+InnerLoss parse_inner_loss(const std::string& name, const std::string& option) {
+  if (name == "mean") return InnerLoss::Mean;
+  if (name == "sum") return InnerLoss::Sum;
+  throw Error("", option, "expected mean or sum, got '" + name + "'");
+}
+
 void MetaTrainConfig::validate() const {
-  if (!architecture.empty()) parse_architecture(architecture);
-  if (family == TaskFamily::Grid && architecture == "cnn")
+  if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
     throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
+  if (support_demos.empty()) throw Error("", "--support-demos", "expected at least one demonstration count");
+  for (int k : support_demos) require_in_range(k, 1, 64, "--support-demos");
+  if (alpha_per_element && !learn_alpha) throw Error("", "--alpha-per-element", "needs --learn-alpha");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
                                       {meta_batch, "--meta-batch"},
-                                      {support_demos, "--support-demos"},
+                                      {validation_shots, "--validation-shots"},
                                       {query_demos, "--query-demos"},
                                       {hidden, "--hidden"}})
     require_at_least(value, 1, option);
@@ -166,6 +187,9 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"inner_steps", inner_steps},
           {"inner_lr", inner_lr},
           {"learn_alpha", learn_alpha},
+          {"alpha_per_element", alpha_per_element},
+          {"adapt", to_string(adapt)},
+          {"inner_loss", to_string(inner_loss)},
           {"order", order},
           {"outer_lr", outer_lr},
           {"clip", clip},
@@ -177,6 +201,7 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"seed", seed},
           {"validation_every", validation_every},
           {"validation_tasks", validation_tasks},
+          {"validation_shots", validation_shots},
           {"pretrain_all", pretrain_all},
           {"cosine_decay", cosine_decay}};
 }
@@ -227,6 +252,15 @@ struct WorkerSlots {
   }
 };
 
+// The inner step sizes α = exp(ρ) of the adapted tensors (positive by
+// construction: a clamp at 0 pinned a tensor there for good); an undefined ρ
+// (a tensor not adapted) stays undefined.
+std::vector<Tensor> step_sizes(const std::vector<Tensor>& log_alphas) {
+  std::vector<Tensor> alphas;
+  for (const Tensor& rho : log_alphas) alphas.push_back(rho.defined() ? rho.exp() : Tensor());
+  return alphas;
+}
+
 // MAML (or pretrain-all) over a task family, for MetaLoop: a task's
 // meta-gradient is one solve per inner step in A and one in B, each task
 // with solves of its own (batch width 1), so that its rounding is the same
@@ -234,12 +268,12 @@ struct WorkerSlots {
 // within 10% of this; a lane's rounding depends on the width.)
 class MandrilLearner final : public MetaLearner {
  public:
-  MandrilLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> alphas,
+  MandrilLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> log_alphas,
                  std::vector<Tensor> trained, const worlds::TabularMdp& mdp, Adam& adam, Curves& curves, int workers,
                  std::string out)
       : config_(config),
         model_(model),
-        alphas_(std::move(alphas)),
+        log_alphas_(std::move(log_alphas)),
         trained_(std::move(trained)),
         adam_(adam),
         curves_(curves),
@@ -248,12 +282,12 @@ class MandrilLearner final : public MetaLearner {
     validation_slots_ = std::make_unique<WorkerSlots>(mdp, config.inner_steps, SolverOptions{});
   }
 
-  // Validation: fixed tasks from a stream of their own, K = support_demos in A, scored in B.
+  // Validation: fixed tasks from a stream of their own, K = validation_shots in A, scored in B.
   void set_validation_tasks() {
     const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
     for (int i = 0; i < config_.validation_tasks; ++i) {
       Rng rng = Rng(seed).split(1u << 20).split(i);
-      validation_.push_back(task_data(family_task(config_, seed, 0, i), config_.support_demos, 0, rng));
+      validation_.push_back(task_data(family_task(config_, seed, 0, i), config_.validation_shots, 0, rng));
     }
   }
 
@@ -272,7 +306,9 @@ class MandrilLearner final : public MetaLearner {
 
   TaskGradient task_gradient(int t, int i, int worker) override {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
-    const TaskData task = task_data(family_task(config_, config_.seed, t, i), config_.support_demos,
+    const std::vector<int>& shots = config_.support_demos;
+    const int k = shots.size() == 1 ? shots[0] : shots[Rng(config_.seed).split(t).split(i).split(9).below(shots.size())];
+    const TaskData task = task_data(family_task(config_, config_.seed, t, i), k,
                                     config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng);
     WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
     for (MaxEntSlot& s : slots.support) s.set_demos({task.support_demos});
@@ -284,9 +320,10 @@ class MandrilLearner final : public MetaLearner {
       meta_loss = maxent_loss(model_.forward(task.query_obs).unsqueeze(0), slots.query).sum();
       objective = 0.5 * (support_loss + meta_loss) / B;
     } else {
-      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs}, slots.support,
-                                   config_.inner_steps, config_.order == 2, &support_loss);
-      meta_loss = maxent_loss(model_.forward(phi[0], task.query_obs).unsqueeze(0), slots.query).sum();
+      const auto phi = adapt(model_, model_.parameters(), step_sizes(log_alphas_), task.support_obs, slots.support,
+                             config_.inner_steps, config_.order == 2, inner_scale(config_.inner_loss, k),
+                             &support_loss);
+      meta_loss = maxent_loss(model_.forward(phi, task.query_obs).unsqueeze(0), slots.query).sum();
       objective = meta_loss / B;
     }
     TaskGradient g;
@@ -295,35 +332,32 @@ class MandrilLearner final : public MetaLearner {
     return g;
   }
 
-  void after_step() override {
-    if (!config_.learn_alpha) return;
-    torch::NoGradGuard no_grad;
-    for (Tensor& a : alphas_) a.clamp_min_(0.0);  // a negative step size would ascend the loss
-  }
-
   void record(int done, const std::vector<double>& sums) override {
     curves_.iteration.push_back(done);
     curves_.meta_loss.push_back(sums[0]);
     curves_.support_loss.push_back(sums[1]);
   }
 
+  // The median EVD, not the mean: one catastrophic task moved a 16-task mean by ~4.
   double validate(int done) override {
     const auto t0 = std::chrono::steady_clock::now();
-    double evd = 0.0, success = 0.0;
+    std::vector<double> evd;
+    double success = 0.0;
+    const std::vector<Tensor> alphas = step_sizes(log_alphas_);
     for (const TaskData& task : validation_) {
       for (MaxEntSlot& s : validation_slots_->support) s.set_demos({task.support_demos});
-      const auto phi = adapt_batch(model_, model_.parameters(), alphas_, {&task.support_obs},
-                                   validation_slots_->support, config_.inner_steps, false);
+      const auto phi = adapt(model_, model_.parameters(), alphas, task.support_obs, validation_slots_->support,
+                             config_.inner_steps, false, inner_scale(config_.inner_loss, config_.validation_shots));
       const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
-      const Eigen::VectorXd r = to_eigen(model_.forward(phi[0], task.query_obs));
-      evd += expected_value_difference(b, b.reward, r);
+      const Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
+      evd.push_back(expected_value_difference(b, b.reward, r));
       success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
     }
     curves_.val_iteration.push_back(done);
-    curves_.val_evd.push_back(evd / static_cast<double>(validation_.size()));
+    curves_.val_evd.push_back(quantile(evd, 0.5));
     curves_.val_success.push_back(success / static_cast<double>(validation_.size()));
     validation_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return -curves_.val_evd.back();  // the prior kept is the one with the lowest validation EVD
+    return -curves_.val_evd.back();
   }
 
   std::string status() const override {
@@ -339,7 +373,7 @@ class MandrilLearner final : public MetaLearner {
  private:
   const MetaTrainConfig& config_;
   const RewardModel& model_;
-  std::vector<Tensor> alphas_, trained_;
+  std::vector<Tensor> log_alphas_, trained_;
   Adam& adam_;
   Curves& curves_;
   std::string out_;
@@ -366,20 +400,27 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   spec.grid = config.grid;
   spec.hidden = config.hidden;
   RewardModel model(spec, config.seed);
-  std::vector<Tensor> alphas;
-  for (std::size_t j = 0; j < model.parameters().size(); ++j)
-    alphas.push_back(torch::full({}, config.inner_lr, torch::kFloat64).set_requires_grad(config.learn_alpha));
-  std::vector<Tensor> trained = model.parameters();
-  if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
+  // ρ = log α per adapted tensor (the head: every architecture's last weight and bias).
+  const std::size_t P = model.parameters().size();
+  std::vector<Tensor> log_alphas(P);
+  for (std::size_t j = 0; j < P; ++j) {
+    if (config.adapt == AdaptedTensors::Head && j + 2 < P) continue;
+    const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
+    log_alphas[j] = torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
+  }
+  std::vector<Tensor> trained = model.parameters(), snapshot = model.parameters();
+  for (const Tensor& rho : log_alphas)
+    if (rho.defined()) {
+      snapshot.push_back(rho);
+      if (config.learn_alpha) trained.push_back(rho);
+    }
   Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
 
   // Per task: meta loss / B, support loss / B.
   const MetaLoopOptions options = meta_loop_options(config, "meta-train", out, 2);
-  std::vector<Tensor> snapshot = model.parameters();
-  snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  MandrilLearner learner(config, model, alphas, trained, mdp, adam, curves, loop.workers(), out);
+  MandrilLearner learner(config, model, log_alphas, trained, mdp, adam, curves, loop.workers(), out);
   // Rank 0 alone validates: what it decides (the best prior) only it writes.
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);
@@ -401,11 +442,14 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["training"]["validation_evd"] = summary.validation_evd;
   meta["training"]["validation_success"] = summary.validation_success;
   meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
-  meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"evd", curves.val_evd}};
+  meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
   meta["training"]["ranks"] = distributed::size();
   meta["training"]["threads"] = loop.workers();
+  // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
   std::vector<std::pair<std::string, Tensor>> extra;
-  for (std::size_t j = 0; j < alphas.size(); ++j) extra.emplace_back("alpha." + std::to_string(j), alphas[j]);
+  for (std::size_t j = 0; j < P; ++j)
+    extra.emplace_back("alpha." + std::to_string(j),
+                       log_alphas[j].defined() ? log_alphas[j].detach().exp() : torch::zeros({}, torch::kFloat64));
   if (distributed::is_root()) save_model(out, model, meta, extra);
   return summary;
 }
@@ -415,9 +459,10 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
 // ---------------------------------------------------------------------------
 struct RewardPrior::Impl {
   RewardModel model;
-  std::vector<Tensor> alphas;
+  std::vector<Tensor> alphas;  // a tensor whose step sizes are all 0 is not adapted
   nlohmann::json metadata;
   int inner_steps = 1;
+  InnerLoss inner_loss = InnerLoss::Mean;
   std::string source;  // the model file, for errors
 };
 
@@ -428,7 +473,7 @@ namespace {
 // the size a CNN was trained on.
 void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, const std::string& source) {
   const std::string field = "metadata.model.architecture";
-  if (spec.architecture == Architecture::Cnn) {
+  if (reads_pixels(spec.architecture)) {
     if (scene.family != "sprite")
       throw Error(source, field,
                   "a CNN reward prior reads the pictures of sprite worlds; this world is of family '" + scene.family +
@@ -461,9 +506,20 @@ RewardPrior RewardPrior::load(const std::string& path) {
                   "the model's inner step sizes are missing or of the wrong shape");
   const JsonField metadata(loaded.metadata, path, "metadata");
   int inner_steps = 1;
-  if (metadata.has("training") && metadata.at("training").has("inner_steps"))
-    inner_steps = static_cast<int>(metadata.at("training").at("inner_steps").integer(0, 100));
-  return RewardPrior(std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps, path}));
+  InnerLoss inner_loss = InnerLoss::Mean;
+  if (metadata.has("training")) {
+    const JsonField training = metadata.at("training");
+    if (training.has("inner_steps")) inner_steps = static_cast<int>(training.at("inner_steps").integer(0, 100));
+    if (training.has("inner_loss")) {
+      try {
+        inner_loss = parse_inner_loss(training.at("inner_loss").string());
+      } catch (const Error& e) {
+        throw Error(path, "metadata.training.inner_loss", e.message());
+      }
+    }
+  }
+  return RewardPrior(
+      std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path}));
 }
 
 RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
@@ -476,8 +532,8 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   RewardModel model(spec, seed);
   std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
   nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
-  return RewardPrior(
-      std::make_shared<const Impl>(Impl{model, alphas, meta, 1, "a randomly initialised " + architecture + " model"}));
+  return RewardPrior(std::make_shared<const Impl>(
+      Impl{model, alphas, meta, 1, InnerLoss::Mean, "a randomly initialised " + architecture + " model"}));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
@@ -491,34 +547,86 @@ Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
   return to_eigen(r);
 }
 
-RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos, int steps,
-                                 double lr) const {
-  if (steps < 0) throw Error("", "--steps", "expected an integer >= 0");
+RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                                 const Adaptation& adaptation) const {
+  const int steps = adaptation.steps >= 0 ? adaptation.steps : impl_->inner_steps;
+  return adaptation_path(scene, demos, adaptation, {steps}).front();
+}
+
+std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& scene,
+                                                      const worlds::Demonstrations& demos,
+                                                      const Adaptation& adaptation,
+                                                      const std::vector<int>& at_steps) const {
+  if (at_steps.empty()) throw Error("", "--steps", "expected at least one step count");
+  for (std::size_t n = 0; n < at_steps.size(); ++n)
+    if (at_steps[n] < 0 || (n > 0 && at_steps[n] < at_steps[n - 1]) ||
+        (adaptation.steps >= 0 && at_steps[n] > adaptation.steps))
+      throw Error("", "--steps", "expected ascending step counts >= 0 (and within the adaptation's steps)");
+  if (adaptation.adam && !(adaptation.lr > 0)) throw Error("", "--lr", "Adam adaptation needs a step size > 0");
+  if (!(adaptation.proximal >= 0)) throw Error("", "--proximal", "expected a number >= 0");
   check_observable(impl_->model.spec(), scene, impl_->source);
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const Observation obs = observe(scene);
   std::vector<MaxEntSlot> slots;
   slots.emplace_back(mdp, 1);
-  slots[0].set_demos({demo_statistics(mdp, demos, RewardKind::State, "demos")});
-  std::vector<Tensor> alphas = impl_->alphas;
-  if (lr > 0)
-    for (Tensor& a : alphas) a = torch::full({}, lr, torch::kFloat64);
-  // One step at a time, stopping if a step diverges: the rewards of a
-  // diverged model are non-finite and are returned as they are.
-  std::vector<std::vector<Tensor>> phi{impl_->model.parameters()};
-  for (int k = 0; k < steps; ++k) {
-    bool finite = true;
-    for (const Tensor& p : phi[0]) finite = finite && torch::isfinite(p).all().item<bool>();
-    if (!finite || !torch::isfinite(impl_->model.forward(phi[0], obs)).all().item<bool>()) break;
-    phi = adapt_batch(impl_->model, phi[0], alphas, {&obs}, slots, 1, false);
+  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
+  slots[0].set_demos({stats});
+  const double scale = inner_scale(impl_->inner_loss, stats.count);
+
+  const std::vector<Tensor>& theta = impl_->model.parameters();
+  std::vector<Tensor> alphas;  // the prior's own: undefined for the tensors it does not adapt
+  for (const Tensor& a : impl_->alphas)
+    alphas.push_back(adaptation.lr > 0               ? torch::full({}, adaptation.lr, torch::kFloat64)
+                     : (a != 0).any().item<bool>() ? a
+                                                     : Tensor());
+  std::vector<Tensor> phi;
+  for (const Tensor& t : theta) phi.push_back(t.detach().clone().set_requires_grad(true));
+  std::optional<Adam> adam;
+  if (adaptation.adam) adam.emplace(phi, torch::optim::AdamOptions(adaptation.lr));
+
+  auto snapshot = [&](int done) {
+    std::vector<Tensor> params;
+    for (const Tensor& p : phi) params.push_back(p.detach().clone().set_requires_grad(true));
+    nlohmann::json meta = impl_->metadata;
+    meta["kind"] = "adapted";
+    meta["adaptation"] = {{"steps", done},
+                          {"demonstrations", demos.trajectories.size()},
+                          {"lr", adaptation.lr},
+                          {"optimizer", adaptation.adam ? "adam" : "gradient"},
+                          {"proximal", adaptation.proximal}};
+    return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), impl_->alphas,
+                                                         meta, impl_->inner_steps, impl_->inner_loss,
+                                                         impl_->source}));
+  };
+  std::vector<RewardPrior> path;
+  std::size_t next = 0;
+  bool diverged = false;
+  for (int done = 0; next < at_steps.size(); ++done) {
+    while (next < at_steps.size() && at_steps[next] == done) path.push_back(snapshot(done)), ++next;
+    if (next == at_steps.size()) break;
+    // A diverged model (non-finite parameters or rewards) is kept as it is.
+    if (!diverged) {
+      for (const Tensor& p : phi) diverged = diverged || !torch::isfinite(p).all().item<bool>();
+      diverged = diverged || !torch::isfinite(impl_->model.forward(phi, obs)).all().item<bool>();
+    }
+    if (diverged) continue;
+    if (adam) {
+      Tensor loss = maxent_loss(impl_->model.forward(phi, obs).unsqueeze(0), slots[0]).sum() * scale;
+      if (adaptation.proximal > 0)
+        for (std::size_t j = 0; j < phi.size(); ++j)
+          loss = loss + 0.5 * adaptation.proximal * (phi[j] - theta[j].detach()).pow(2).sum();
+      adam->zero_grad();
+      loss.backward();
+      adam->step();
+      continue;
+    }
+    std::vector<Tensor> stepped = adapt(impl_->model, phi, alphas, obs, slots, 1, false, scale);
+    if (adaptation.proximal > 0)
+      for (std::size_t j = 0; j < phi.size(); ++j)
+        if (alphas[j].defined()) stepped[j] = stepped[j] - alphas[j] * adaptation.proximal * (phi[j] - theta[j]).detach();
+    for (std::size_t j = 0; j < phi.size(); ++j) phi[j] = stepped[j].detach().set_requires_grad(true);
   }
-  std::vector<Tensor> params;
-  for (const Tensor& p : phi[0]) params.push_back(p.detach().clone().set_requires_grad(true));
-  nlohmann::json meta = impl_->metadata;
-  meta["kind"] = "adapted";
-  meta["adaptation"] = {{"steps", steps}, {"demonstrations", demos.trajectories.size()}, {"lr", lr}};
-  return RewardPrior(std::make_shared<const Impl>(
-      Impl{RewardModel(impl_->model.spec(), params), alphas, meta, impl_->inner_steps, impl_->source}));
+  return path;
 }
 
 void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {

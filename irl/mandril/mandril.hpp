@@ -36,26 +36,50 @@ std::string to_string(QueryLoss query);
 /// Throws intent::Error naming `option` for another name.
 QueryLoss parse_query_loss(const std::string& name, const std::string& option = "--query");
 
+/// Which parameter tensors the inner loop adapts.
+enum class AdaptedTensors {
+  All,   ///< every tensor
+  Head,  ///< the last layer only (its weight and bias): the features below are meta-learned, not adapted
+};
+/// "all" | "head".
+std::string to_string(AdaptedTensors adapted);
+/// Throws intent::Error naming `option` for another name.
+AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& option = "--adapt");
+
+/// The inner loss of K support demonstrations.
+enum class InnerLoss {
+  Mean,  ///< the MaxEnt loss per demonstration: a step's size does not grow with K
+  Sum,   ///< K times it (the negative log-likelihood of all K): more evidence, larger steps
+};
+/// "mean" | "sum".
+std::string to_string(InnerLoss loss);
+/// Throws intent::Error naming `option` for another name.
+InnerLoss parse_inner_loss(const std::string& name, const std::string& option = "--inner-loss");
+
 struct MetaTrainConfig {
   TaskFamily family = TaskFamily::Sprite;
-  std::string architecture;  ///< cnn | mlp | linear; empty: cnn for sprite, mlp for grid
+  std::string architecture;  ///< cnn | cell | mlp | linear; empty: cnn for sprite, mlp for grid
   int iterations = 2000;
   int meta_batch = 8;         ///< tasks per meta-iteration
   int inner_steps = 1;        ///< gradient steps on the support demonstrations
   double inner_lr = 0.1;      ///< α (initial value when learned)
-  bool learn_alpha = false;   ///< one learned α per parameter tensor
+  bool learn_alpha = false;   ///< learned α = exp(ρ) (positive by construction), one per tensor
+  bool alpha_per_element = false;  ///< with learn_alpha: one α per parameter (Meta-SGD) instead
+  AdaptedTensors adapt = AdaptedTensors::All;
+  InnerLoss inner_loss = InnerLoss::Mean;
   int order = 2;              ///< 2: exact second-order MAML; 1: first-order
   double outer_lr = 1e-3;     ///< Adam step size
   bool cosine_decay = false;  ///< decay the Adam step size to 10% along a cosine over the run
   double clip = 10.0;         ///< meta-gradient norm clip (0: none)
-  int support_demos = 4;      ///< K during meta-training, in environment A
+  std::vector<int> support_demos{4};  ///< K in A: each task draws one of these uniformly
   int query_demos = 16;       ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   int hidden = 32;
   std::uint64_t seed = 0;
   int validation_every = 100;  ///< iterations between validation EVDs (0: never)
-  int validation_tasks = 16;
+  int validation_tasks = 64;
+  int validation_shots = 4;  ///< K of the validation tasks
   double checkpoint_every_s = 120;
   /// Worker threads computing the meta-batch's tasks in parallel (0: this
   /// rank's cores). Results are bit-identical for any count, so it is not
@@ -76,12 +100,12 @@ struct MetaTrainSummary {
   double seconds = 0.0;
   double irl_seconds = 0.0;         ///< of this process's training: solver and bridge (solves, HVPs)
   double validation_seconds = 0.0;  ///< of this process's training
-  double validation_evd = -1.0;     ///< of the prior written (the best validation), -1 if none
-  double validation_success = -1.0;
+  double validation_evd = -1.0;     ///< median over the validation tasks, of the prior written (the best), -1 if none
+  double validation_success = -1.0; ///< mean, of the same
 };
 
 /// Meta-trains and writes `out` (the prior: the parameters with the lowest
-/// validation EVD seen by this process, or the last ones without validation;
+/// median validation EVD of the run, or the last ones without validation;
 /// the metadata records which iteration), `out`.ckpt (checkpoints, atomic,
 /// every checkpoint_every_s and at the end), `out`.curves.csv and
 /// `out`.curves.png. With `resume`, continues from `out`.ckpt when it exists
@@ -90,6 +114,14 @@ struct MetaTrainSummary {
 /// stderr. Throws intent::Error for a bad configuration, an unreadable or
 /// mismatched checkpoint, or I/O failure.
 MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& out, bool resume);
+
+/// How a model adapts to demonstrations at test time.
+struct Adaptation {
+  int steps = -1;      ///< -1: the steps the prior was meta-trained with
+  double lr = 0.0;     ///< > 0: this step size for every tensor instead of the prior's own
+  bool adam = false;   ///< Adam with step size `lr` on every tensor instead of gradient steps
+  double proximal = 0.0;  ///< λ of (λ/2)|φ − θ|² added to the loss: keeps φ near the model it started from
+};
 
 /// A reward model as a user holds it: a meta-learned prior, a model adapted
 /// to a task, or a fresh random one. Immutable; copies share the parameters.
@@ -104,10 +136,17 @@ class RewardPrior {
 
   /// [N²] reward of `scene`. Throws intent::Error if the scene does not fit the model.
   Eigen::VectorXd reward(const worlds::GridScene& scene) const;
-  /// This model after `steps` gradient steps on the MaxEnt loss of `demos` in
-  /// `scene`, with its own inner step sizes, or with `lr` when lr > 0.
-  RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos, int steps,
-                      double lr = 0.0) const;
+  /// This model after `adaptation` on the MaxEnt loss of `demos` in `scene`
+  /// (see Adaptation). A step that makes the rewards non-finite ends the
+  /// adaptation: the diverged model is returned, its rewards non-finite.
+  /// Throws intent::Error when the scene does not fit the model or the demos
+  /// do not fit the scene, and for negative steps or Adam without a step size.
+  RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                      const Adaptation& adaptation = {}) const;
+  /// The models after each of `at_steps` steps (ascending, each ≤ adaptation.steps
+  /// when that is given) of one adaptation run: what a sweep over step counts needs.
+  std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                                           const Adaptation& adaptation, const std::vector<int>& at_steps) const;
   /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;

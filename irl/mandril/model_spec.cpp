@@ -11,25 +11,30 @@ std::string architecture_name(Architecture a) {
       return "linear";
     case Architecture::Mlp:
       return "mlp";
-    default:
+    case Architecture::Cnn:
       return "cnn";
+    default:
+      return "cell";
   }
 }
+
+bool reads_pixels(Architecture a) { return a == Architecture::Cnn || a == Architecture::Cell; }
 
 Architecture parse_architecture(const std::string& name, const std::string& field) {
   if (name == "linear") return Architecture::Linear;
   if (name == "mlp") return Architecture::Mlp;
   if (name == "cnn") return Architecture::Cnn;
-  throw Error("", field, "expected linear, mlp or cnn, got \"" + name + "\"");
+  if (name == "cell") return Architecture::Cell;
+  throw Error("", field, "expected linear, mlp, cnn or cell, got \"" + name + "\"");
 }
 
 void check_model_spec(const ModelSpec& s) {
-  if (s.architecture != Architecture::Cnn && s.n_features < 1)
+  if (!reads_pixels(s.architecture) && s.n_features < 1)
     throw Error("", "--model", "a " + architecture_name(s.architecture) + " reward needs per-state features");
   if (s.n_features < 0 || s.n_features > 4096) throw Error("", "n_features", "expected a feature count in [0, 4096]");
   if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
-  if (s.architecture == Architecture::Cnn && (s.grid < 1 || s.grid > 256 || s.cell_px < 1 || s.cell_px > 64))
-    throw Error("", "grid", "a CNN reward needs a grid size in [1, 256] and a cell size in [1, 64]");
+  if (reads_pixels(s.architecture) && (s.grid < 1 || s.grid > 256 || s.cell_px < 1 || s.cell_px > 64))
+    throw Error("", "grid", "a pixel reward model needs a grid size in [1, 256] and a cell size in [1, 64]");
 }
 
 ModelSpec model_spec_from_metadata(const nlohmann::json& metadata, const std::string& path) {

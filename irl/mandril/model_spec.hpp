@@ -12,23 +12,26 @@ namespace intent::irl::mandril {
 enum class Architecture {
   Linear,  // r = features · w + b
   Mlp,     // r = relu(features · W1 + b1) · w2 + b2
-  Cnn      // fully convolutional over the rendered image, one output per cell
+  Cnn,     // fully convolutional over the rendered image, one output per cell (5×5-cell receptive field)
+  Cell     // on the rendered image, each cell's reward from its own pixels and a pooled scene context
 };
+/// True for the architectures that read the rendered image (cnn, cell).
+bool reads_pixels(Architecture a);
 std::string architecture_name(Architecture a);
-/// Throws intent::Error naming `field` unless `name` is linear, mlp or cnn.
+/// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn or cell.
 Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
 
 struct ModelSpec {
   Architecture architecture = Architecture::Cnn;
   int n_features = 0;  ///< F, for linear and MLP
-  int grid = 8;        ///< N, for the CNN
-  int cell_px = 10;    ///< pixels per cell, for the CNN
+  int grid = 8;        ///< N, for the pixel models
+  int cell_px = 10;    ///< pixels per cell, for the pixel models
   int hidden = 32;     ///< MLP width; CNN channels
 };
 
 /// Throws intent::Error (no file) naming the field when `spec` cannot be
-/// built: linear/MLP without features, widths outside [1, 4096], a CNN
-/// without a grid in [1, 256] and a cell size in [1, 64].
+/// built: linear/MLP without features, widths outside [1, 4096], a pixel
+/// model without a grid in [1, 256] and a cell size in [1, 64].
 void check_model_spec(const ModelSpec& spec);
 
 /// The spec recorded under "model" in the (already format-checked) metadata

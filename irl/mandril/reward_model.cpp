@@ -27,6 +27,13 @@ std::vector<ParamShape> shapes_of(const ModelSpec& s) {
       return {{"w", {F}, F}, {"b", {1}, F}};
     case Architecture::Mlp:
       return {{"w1", {F, H}, F}, {"b1", {H}, F}, {"w2", {H}, H}, {"b2", {1}, H}};
+    case Architecture::Cell:
+      // The cell's embedding e (E = hidden) and e ⊙ mean(e): how much of the
+      // scene looks like this cell (a sprite's frequency, for one-hot-like e).
+      return {{"conv1.w", {H, 3, k, k}, 3 * k * k}, {"conv1.b", {H}, 3 * k * k},
+              {"mix.w", {H, 2 * H, 1, 1}, 2 * H},   {"mix.b", {H}, 2 * H},
+              {"conv3.w", {H, H, 1, 1}, H},         {"conv3.b", {H}, H},
+              {"head.w", {1, H, 1, 1}, H},          {"head.b", {1}, H}};
     default:
       return {{"conv1.w", {E, 3, k, k}, 3 * k * k}, {"conv1.b", {E}, 3 * k * k},
               {"conv2.w", {H, E, 3, 3}, E * 9},     {"conv2.b", {H}, E * 9},
@@ -117,9 +124,15 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
         throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
       torch::Tensor x = obs.image.unsqueeze(0) - 0.5;  // centred pixels: ReLU units start on both sides
-      x = torch::relu(torch::conv2d(x, p[0], p[1], spec_.cell_px));
-      x = torch::relu(torch::conv2d(x, p[2], p[3], 1, 1));
-      x = torch::relu(torch::conv2d(x, p[4], p[5], 1, 1));
+      x = torch::relu(torch::conv2d(x, p[0], p[1], spec_.cell_px));  // [1 × E × N × N], one embedding per cell
+      if (spec_.architecture == Architecture::Cell) {
+        x = torch::cat({x, x * x.mean({2, 3}, true)}, 1);
+        x = torch::relu(torch::conv2d(x, p[2], p[3]));
+        x = torch::relu(torch::conv2d(x, p[4], p[5]));
+      } else {
+        x = torch::relu(torch::conv2d(x, p[2], p[3], 1, 1));
+        x = torch::relu(torch::conv2d(x, p[4], p[5], 1, 1));
+      }
       x = torch::conv2d(x, p[6], p[7]);
       return x.reshape({-1});  // [N·N], row-major cells = states
     }

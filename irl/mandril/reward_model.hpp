@@ -32,6 +32,10 @@ Observation observe(const worlds::GridScene& scene);
 /// CNN: on pixels - 0.5, conv k=cell_px stride=cell_px (one 32-d embedding per cell), ReLU,
 /// conv 3×3 (hidden), ReLU, conv 3×3 (hidden), ReLU, conv 1×1 -> 1: receptive
 /// field 5×5 cells, output N×N.
+/// Cell: the same per-cell embedding e (hidden wide), then 1×1 layers only on
+/// [e, e ⊙ mean over cells of e], ReLU, 1×1 (hidden), ReLU, 1×1 -> 1: a cell's
+/// reward reads its own pixels and how much of the scene looks like it, never
+/// its neighbours (a rearrangement moves every neighbourhood).
 class RewardModel {
  public:
   /// Parameters initialised from `seed` (PyTorch's default init: uniform in

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/rng.hpp"
 #include "common/statistics.hpp"
 
 namespace intent {
@@ -45,6 +46,32 @@ TEST(Quantile, InterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(quantile(v, 2.0), 4.0);  // clamped
   EXPECT_DOUBLE_EQ(quantile({5.0}, 0.3), 5.0);
   EXPECT_TRUE(std::isnan(quantile({}, 0.5)));
+}
+
+TEST(RocAuc, CountsOrderedPairsAndHalvesTies) {
+  EXPECT_DOUBLE_EQ(roc_auc({0.9, 0.8, 0.2, 0.1}, {1, 1, 0, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {1, 1, 0, 0}), 0.0);
+  // Pairs (pos, neg): (0.8, 0.5) win, (0.8, 0.9) loss, (0.3, 0.5) loss, (0.3, 0.9) loss -> 1/4.
+  EXPECT_DOUBLE_EQ(roc_auc({0.8, 0.3, 0.5, 0.9}, {1, 1, 0, 0}), 0.25);
+  EXPECT_DOUBLE_EQ(roc_auc({0.5, 0.5, 0.5, 0.5}, {1, 0, 1, 0}), 0.5);  // all tied
+  EXPECT_DOUBLE_EQ(roc_auc({0.7, 0.5, 0.5}, {1, 1, 0}), 0.75);         // one win, one tie
+  EXPECT_DOUBLE_EQ(roc_auc({0.7, 0.5}, {1, 1}), 0.5);                  // no negatives
+}
+
+TEST(BootstrapMeanCi, CoversTheMeanWithTheNormalWidthAndIsDeterministic) {
+  std::vector<double> v;
+  Rng rng(3);
+  for (int i = 0; i < 400; ++i) v.push_back(rng.uniform());
+  const auto [lo, hi] = bootstrap_mean_ci(v, 4000, 11);
+  const auto [mean, half] = mean_ci(v);
+  EXPECT_LT(lo, mean);
+  EXPECT_GT(hi, mean);
+  // For a mean of 400 uniforms the bootstrap and the t interval agree closely.
+  EXPECT_NEAR(hi - lo, 2 * half, 0.15 * 2 * half);
+  EXPECT_EQ(bootstrap_mean_ci(v, 4000, 11), (std::pair<double, double>{lo, hi}));
+  // Paired differences that are all negative give an interval below zero.
+  EXPECT_LT(bootstrap_mean_ci({-1.0, -0.5, -2.0, -0.1}).second, 0.0);
+  EXPECT_TRUE(std::isnan(bootstrap_mean_ci({}).first));
 }
 
 }  // namespace
