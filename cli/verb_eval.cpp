@@ -17,47 +17,115 @@
 namespace intent::cli {
 namespace {
 
+// "linear" reads the sprite identities the pixel models must discover: a
+// reference of what perfect features give, not a baseline to beat.
+std::string method_label(const std::string& method) {
+  return method == "linear" ? "linear (oracle features)" : method;
+}
+
+// What a cell of B holds, for the table of catastrophic tasks.
+std::string cell_content(const worlds::GridScene& b, int cell) {
+  const int o = b.object[cell];
+  std::string what = o < 0 ? "empty" : "sprite " + std::to_string(o);
+  if (b.task && o == b.task->goal_type) what += " (the goal)";
+  if (b.task && (o == b.task->obstacle_types[0] || o == b.task->obstacle_types[1])) what += " (an obstacle)";
+  return what + " on " + b.terrain_names[b.terrain[cell]] + " at (" + std::to_string(cell / b.size) + ", " +
+         std::to_string(cell % b.size) + ")";
+}
+
+struct Group {
+  std::vector<double> evd, success, auc;
+};
+
 void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
                    const std::string& dir) {
   std::ostringstream csv;
-  csv << "method,shots,task,evd,success\n";
+  csv << "method,shots,task,evd,success,obstacle_auc,argmax\n";
   for (const auto& r : report.rows)
-    csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "\n";
+    csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "," << r.obstacle_auc
+        << "," << r.argmax << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 
-  std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> groups;
+  std::map<std::pair<std::string, int>, Group> groups;
   for (const auto& r : report.rows) {
-    groups[{r.method, r.shots}].first.push_back(r.evd);
-    groups[{r.method, r.shots}].second.push_back(r.success);
+    Group& g = groups[{r.method, r.shots}];
+    g.evd.push_back(r.evd), g.success.push_back(r.success), g.auc.push_back(r.obstacle_auc);
   }
   std::ostringstream md;
+  char line[320];
   md << "# MandRIL evaluation: " << config.setting << ", " << config.tasks << " tasks\n\n"
-     << "EVD (lower is better) and success rate in the rearranged environment B, mean ± 95% CI over tasks.\n\n"
-     << "| method | K | EVD | success |\n|---|---:|---:|---:|\n";
-  std::vector<worlds::Series> evd_series, success_series;
+     << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
+     << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
+     << "median. `linear` is handed the sprite identities (oracle features): a reference, not a baseline.\n\n"
+     << "| method | K | EVD mean | EVD median | success mean | success median | obstacle AUC mean | AUC median |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<worlds::Series> evd_series, success_series, auc_series;
   for (const std::string& m : config.methods) {
-    worlds::Series e{m, {}, {}, {}, {}}, s{m, {}, {}, {}, {}};
+    worlds::Series e{method_label(m), {}, {}, {}, {}}, s = e, u = e;
     for (int k : config.shots) {
-      const auto& g = groups[{m, k}];
-      const auto [em, eci] = mean_ci(g.first);
-      const auto [sm, sci] = mean_ci(g.second);
-      char line[160];
-      std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f ± %.3f |\n", m.c_str(), k, em, eci, sm, sci);
+      const Group& g = groups[{m, k}];
+      const auto [em, eci] = mean_ci(g.evd);
+      const auto [sm, sci] = mean_ci(g.success);
+      const auto [am, aci] = mean_ci(g.auc);
+      std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f |\n",
+                    method_label(m).c_str(), k, em, eci, quantile(g.evd, 0.5), sm, sci, quantile(g.success, 0.5), am,
+                    aci, quantile(g.auc, 0.5));
       md << line;
       e.x.push_back(k), e.y.push_back(em), e.lo.push_back(em - eci), e.hi.push_back(em + eci);
       s.x.push_back(k), s.y.push_back(sm), s.lo.push_back(sm - sci), s.hi.push_back(sm + sci);
+      u.x.push_back(k), u.y.push_back(am), u.lo.push_back(am - aci), u.hi.push_back(am + aci);
     }
-    evd_series.push_back(e);
-    success_series.push_back(s);
+    evd_series.push_back(e), success_series.push_back(s), auc_series.push_back(u);
   }
-  md << "\nChosen on validation tasks (training split, K = 4): `" << report.tuning.dump() << "`\n";
+
+  // Paired per task: the same task's EVD under MandRIL minus under each baseline.
+  const bool has_mandril = groups.count({"mandril", config.shots.front()}) > 0;
+  if (has_mandril) {
+    md << "\n## Paired differences, EVD of MandRIL − EVD of the baseline (per task; < 0: MandRIL better)\n\n"
+       << "| baseline | K | mean | 95% bootstrap CI | median | tasks MandRIL better |\n|---|---:|---:|---|---:|---:|\n";
+    for (const std::string& m : config.methods) {
+      if (m == "mandril") continue;
+      for (int k : config.shots) {
+        const auto& ours = groups[{"mandril", k}].evd;
+        const auto& theirs = groups[{m, k}].evd;
+        std::vector<double> d;
+        int better = 0;
+        for (std::size_t j = 0; j < ours.size() && j < theirs.size(); ++j)
+          d.push_back(ours[j] - theirs[j]), better += ours[j] < theirs[j];
+        const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
+        std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %zu |\n",
+                      method_label(m).c_str(), k, mean_ci(d).first, lo, hi, quantile(d, 0.5), better, d.size());
+        md << line;
+      }
+    }
+  }
+
+  // The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
+  const std::vector<worlds::MetaTask> envs = irl::mandril::evaluated_environments(config);
+  md << "\n## Tasks with EVD > 20\n\n";
+  int listed = 0;
+  for (const auto& r : report.rows) {
+    if (r.evd <= 20) continue;
+    if (listed++ == 0)
+      md << "| method | K | task | EVD | goal | obstacles | the reward's argmax in B |\n|---|---:|---:|---:|---|---|---|\n";
+    const worlds::GridScene& b = envs[static_cast<std::size_t>(r.task)].query;
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %.2f | sprite %d | sprites %d, %d | %s |\n",
+                  method_label(r.method).c_str(), r.shots, r.task, r.evd, b.task->goal_type,
+                  b.task->obstacle_types[0], b.task->obstacle_types[1], cell_content(b, r.argmax).c_str());
+    md << line;
+  }
+  if (listed == 0) md << "None.\n";
+  md << "\n## Chosen on the tuning tasks (training split, never a test task), per method and K\n\n```\n"
+     << report.tuning.dump(1) << "\n```\n";
   write_file_atomic(dir + "/summary.md", md.str());
-  worlds::write_png(dir + "/evd.png",
-                    worlds::line_chart(evd_series, "EVD in B vs demonstrations (" + config.setting + ")",
-                                       "demonstrations K", "EVD (lower is better)", true));
-  worlds::write_png(dir + "/success.png",
-                    worlds::line_chart(success_series, "success in B vs demonstrations (" + config.setting + ")",
-                                       "demonstrations K", "success rate", true));
+  const std::string setting = " (" + config.setting + ")";
+  worlds::write_png(dir + "/evd.png", worlds::line_chart(evd_series, "EVD in B vs demonstrations" + setting,
+                                                         "demonstrations K", "EVD (lower is better)", true));
+  worlds::write_png(dir + "/success.png", worlds::line_chart(success_series, "success in B vs demonstrations" + setting,
+                                                             "demonstrations K", "success rate", true));
+  worlds::write_png(dir + "/obstacle_auc.png",
+                    worlds::line_chart(auc_series, "obstacle ranking in B vs demonstrations" + setting,
+                                       "demonstrations K", "obstacle-ranking AUC", true));
 }
 
 }  // namespace
@@ -74,8 +142,11 @@ void add_eval_verb(CLI::App& app) {
   auto& c = args->config;
   CLI::App* irl = eval->add_subcommand(
       "irl",
-      "MandRIL meta-test: for each held-out task, K demonstrations in A, adapt, score EVD and success in the\n"
-      "rearranged B. Writes results.csv, summary.md, evd.png and success.png into --out.");
+      "MandRIL meta-test: for each held-out task, K demonstrations in A, adapt, score EVD, success and\n"
+      "obstacle ranking in the rearranged B. The baselines' Adam step size, proximal weight and step count,\n"
+      "and MandRIL's step count, are chosen per K on training-split tuning tasks. Writes results.csv,\n"
+      "summary.md (means, medians, paired differences with bootstrap CIs, the catastrophic tasks), evd.png,\n"
+      "success.png and obstacle_auc.png into --out.");
   irl->add_option("--family", args->family, "Task family")->capture_default_str();
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
@@ -85,8 +156,8 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--methods", c.methods, "mandril, scratch, pretrain-all, linear")
       ->delimiter(',')
       ->capture_default_str();
-  irl->add_option("--steps", c.prior_steps, "MandRIL adaptation steps (default: as in meta-training)");
-  irl->add_option("--tuning-tasks", c.tuning_tasks, "Validation tasks for the baselines' lr and steps")
+  irl->add_option("--steps", c.prior_steps, "MandRIL adaptation steps (default: chosen per K on the tuning tasks)");
+  irl->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose each method's adaptation per K")
       ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();

@@ -89,10 +89,10 @@ std::vector<Candidate> baseline_candidates() {
   return out;
 }
 
-// MandRIL's own step sizes; the count chosen from 1 to 20.
+// MandRIL's own step sizes; the count chosen from 1 to 50.
 std::vector<Candidate> prior_candidates(int fixed_steps) {
   if (fixed_steps >= 0) return {{{fixed_steps}, {fixed_steps}}};
-  return {{{20}, {1, 2, 3, 5, 10, 20}}};
+  return {{{50}, {1, 2, 3, 5, 10, 20, 50}}};
 }
 
 // The candidate and step count with the lowest mean EVD in B at K = `k` on
