@@ -32,9 +32,11 @@ namespace {
 
 constexpr int kPictures = 4;  // tasks / concepts drawn as PNGs
 
+// "k/n (p%, 95% CI lo–hi%)", the Wilson interval.
 std::string percent(int k, int n) {
-  char text[48];
-  std::snprintf(text, sizeof text, "%d/%d (%.0f%%)", k, n, n ? 100.0 * k / n : 0.0);
+  const auto [lo, hi] = proportion_ci(k, n);
+  char text[80];
+  std::snprintf(text, sizeof text, "%d/%d (%.0f%%, CI %.0f–%.0f%%)", k, n, n ? 100.0 * k / n : 0.0, 100 * lo, 100 * hi);
   return text;
 }
 
@@ -93,7 +95,7 @@ void run_plan_eval(PlanEvalArgs& args) {
      << ", robot " << args.robot << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
-     << "wall; a failure is counted under the first of these it breaks.\n\n"
+     << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.\n\n"
      << "| reward | success |";
   for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
   md << "\n|---|---:|";

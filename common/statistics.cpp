@@ -105,6 +105,14 @@ double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels
   return (positive_rank_sum - p * (p + 1) / 2) / (p * static_cast<double>(negatives));
 }
 
+std::pair<double, double> proportion_ci(int successes, int trials) {
+  if (trials <= 0) return {NAN, NAN};
+  const double z = 1.959963984540054, n = trials, p = successes / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 std::pair<double, double> bootstrap_mean_ci(const std::vector<double>& values, int resamples, std::uint64_t seed) {
   if (values.empty() || resamples < 1) return {NAN, NAN};
   Rng rng(seed);

@@ -25,6 +25,11 @@ double quantile(std::vector<double> values, double q);
 /// length as `scores`; 0.5 when either class is empty.
 double roc_auc(const std::vector<double>& scores, const std::vector<int>& labels);
 
+/// Wilson score 95% interval of a proportion: `successes` of `trials` (z =
+/// 1.96), which stays inside [0, 1] and is not degenerate at 0 or n
+/// successes. NaN, NaN for no trials.
+std::pair<double, double> proportion_ci(int successes, int trials);
+
 /// Percentile-bootstrap 95% CI (2.5% and 97.5% quantiles) of the mean of
 /// `values`, from `resamples` resamples drawn with `seed` (deterministic).
 /// NaN, NaN when empty.

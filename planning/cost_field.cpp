@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
+#include "common/statistics.hpp"
 
 namespace intent::planning {
 namespace {
@@ -24,16 +27,6 @@ void keys_weights(double t, double w[4], double dw[4]) {
 }
 
 }  // namespace
-
-double reward_reference(const Eigen::VectorXd& reward) {
-  if (reward.size() < 2) return reward.size() ? reward[0] : 0.0;
-  Eigen::Index best = 0;
-  reward.maxCoeff(&best);
-  double second = -INFINITY;
-  for (Eigen::Index i = 0; i < reward.size(); ++i)
-    if (i != best) second = std::max(second, reward[i]);
-  return second;
-}
 
 double softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
 
@@ -83,6 +76,33 @@ double CostField::cost(double x, double y, Eigen::Vector2d* gradient) const {
   const double z = scale_ * (r_max_ - reward(x, y, gradient ? &dr : nullptr));
   if (gradient) *gradient = -scale_ * dr / (1.0 + std::exp(-z));  // softplus' = sigmoid
   return softplus(z) + epsilon_;
+}
+
+CostField ranked_cost_field(const Eigen::VectorXd& reward, int rows, int cols, double epsilon) {
+  if (rows < 1 || cols < 1 || reward.size() != static_cast<Eigen::Index>(rows) * cols || !reward.allFinite())
+    return CostField(reward, rows, cols, epsilon);  // throws the constructor's error
+  Eigen::Index goal = 0;
+  reward.maxCoeff(&goal);
+  const int goal_row = static_cast<int>(goal) / cols, goal_col = static_cast<int>(goal) % cols;
+  std::vector<double> away, others;
+  for (Eigen::Index c = 0; c < reward.size(); ++c) {
+    if (c == goal) continue;
+    others.push_back(reward[c]);
+    const int row = static_cast<int>(c) / cols, col = static_cast<int>(c) % cols;
+    if (std::max(std::abs(row - goal_row), std::abs(col - goal_col)) > 1) away.push_back(reward[c]);
+  }
+  if (away.empty()) away = others;
+  if (away.empty()) return CostField(reward, rows, cols, epsilon);  // one cell: nothing to rank
+  const double reference = *std::max_element(away.begin(), away.end());
+  double spread = quantile(away, 0.75) - quantile(away, 0.25);
+  if (!(spread > 0)) {
+    const double mean = std::accumulate(away.begin(), away.end(), 0.0) / static_cast<double>(away.size());
+    double squares = 0.0;
+    for (double r : away) squares += (r - mean) * (r - mean);
+    spread = std::sqrt(squares / static_cast<double>(away.size()));
+  }
+  if (!(spread > 0)) spread = 1.0;
+  return CostField(reward.cwiseMin(reference), rows, cols, epsilon, reference, 1.0 / spread);
 }
 
 }  // namespace intent::planning

@@ -1,7 +1,8 @@
 #pragma once
 // The continuous cost a planner minimises over a grid scene's plane (DESIGN
 // §7): a per-cell reward (learned or true), interpolated bicubically, turned
-// into a positive cost c(x) = softplus(r_max − r(x)) + ε, with its gradient.
+// into a positive cost c(x) = softplus(scale · (r_max − r(x))) + ε, with its
+// gradient; ranked_cost_field chooses r_max and the scale from the reward.
 //
 // Units: world units are cells; cell (row, col) covers [col, col+1) ×
 // [row, row+1) in (x, y), and its value sits at its centre (col + ½, row + ½).
@@ -28,7 +29,7 @@ class CostField {
   /// outside the plane are clamped onto it (zero gradient across the border).
   /// `gradient`, when not null, receives (∂r/∂x, ∂r/∂y).
   double reward(double x, double y, Eigen::Vector2d* gradient = nullptr) const;
-  /// c(x, y) = softplus(r_max − r(x, y)) + ε, and its gradient.
+  /// c(x, y) = softplus(scale · (r_max − r(x, y))) + ε, and its gradient.
   double cost(double x, double y, Eigen::Vector2d* gradient = nullptr) const;
 
   int rows() const { return rows_; }
@@ -42,14 +43,17 @@ class CostField {
   double epsilon_, r_max_, scale_;
 };
 
-/// The r_max planning uses for a reward whose goal is its highest cell: the
-/// largest value outside that cell. DESIGN §7's max over all cells lets a
-/// learned reward's goal spike (often several times the spread elsewhere) set
-/// the cost everywhere, so that c is nearly uniform off the goal and crossing
-/// an obstacle cell costs little more than a detour; measured against the
-/// true reward's planning, this reference keeps obstacle cells several times
-/// costlier than free ones for both. Equals the max when several cells tie.
-double reward_reference(const Eigen::VectorXd& reward);
+/// The cost field planning uses: c = softplus((r_ref − r̃(x)) / σ) + ε, with
+/// r̃ the interpolation of the cell values clamped to at most r_ref. The
+/// goal is the highest cell; r_ref is the largest value among the cells
+/// outside its 3×3 neighbourhood (all cells but the goal on grids too small
+/// to have any) and σ the interquartile range of those cells (their standard
+/// deviation when that is 0, and 1 when both are). So the cost depends only
+/// on how the reward ranks and spreads the cells away from the goal: it is
+/// unchanged by r -> a·r + b (a > 0) and by the height of the goal's spike,
+/// which neither sets the cost everywhere nor rings (Keys' overshoot) into
+/// dips around the goal. Same contract and errors as the constructor.
+CostField ranked_cost_field(const Eigen::VectorXd& reward, int rows, int cols, double epsilon = 1e-3);
 
 /// softplus(z) = log(1 + e^z), without overflow for large |z|.
 double softplus(double z);

@@ -8,6 +8,7 @@
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
 #include "planning/fine_grid.hpp"
+#include "worlds/nav2d.hpp"
 
 namespace intent::planning {
 namespace {
@@ -58,7 +59,7 @@ int cell_at(const Eigen::Vector2d& p, int size) {
 Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
 
 CostField world_cost_field(const Eigen::VectorXd& reward, int size) {
-  return CostField(reward, size, size, 1e-3, reward_reference(reward));
+  return ranked_cost_field(reward, size, size);
 }
 
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
@@ -71,7 +72,8 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
                               const Eigen::Vector2d& goal) {
   double farthest = -1;
   Eigen::Vector2d start;
-  for (int c : worlds::start_cells(scene)) {
+  // With a task, only the cells from which the goal can be reached at all.
+  for (int c : scene.task ? worlds::start_cells_reaching_goal(scene) : worlds::start_cells(scene)) {
     const Eigen::Vector2d p = cell_centre(c, scene.size);
     const double d = (p - goal).norm();
     if (d > farthest && world.valid({p.x(), p.y(), 0.0})) farthest = d, start = p;

@@ -43,8 +43,8 @@ struct WorldPlan {
   double cost() const { return refined && refined->refined() ? refined->cost : plan.cost; }
 };
 
-/// The cost field plan_in_world plans over: `reward` ([size²], per cell) with
-/// r_max = reward_reference(reward).
+/// The cost field plan_in_world plans over: ranked_cost_field of `reward`
+/// ([size²], per cell).
 CostField world_cost_field(const Eigen::VectorXd& reward, int size);
 
 /// The cell (row · size + col) holding point p (cells), clamped onto the grid,
@@ -55,8 +55,10 @@ Eigen::Vector2d cell_centre(int cell, int size);
 /// The centre of the highest-reward cell (the inferred goal); ties to the lowest index.
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size);
 
-/// The default start: the centre of the start cell (worlds::start_cells) farthest
-/// from `goal` where the robot fits; ties to the lowest cell. Throws
+/// The default start: the centre of the start cell farthest from `goal` where
+/// the robot fits, among the cells that reach the task's goal around the
+/// solids (worlds::start_cells_reaching_goal; all worlds::start_cells when
+/// the scene has no task); ties to the lowest cell. Throws
 /// intent::Error when the robot fits at no start cell.
 Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWorld& world, const Eigen::Vector2d& goal);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 
@@ -35,14 +36,14 @@ bool passage_open(const GridScene& scene, int a, int b) {
 
 }  // namespace
 
-bool goal_reachable_around_solids(const GridScene& scene) {
+std::vector<int> start_cells_reaching_goal(const GridScene& scene) {
+  if (!scene.task) return {};
   const int n = scene.size;
   std::vector<char> blocked(scene.cells(), 0);
   for (int c : obstacle_cells(scene)) blocked[c] = 1;
   std::vector<char> reached(scene.cells(), 0);
   std::deque<int> frontier;
   for (int c : goal_cells(scene)) reached[c] = 1, frontier.push_back(c);
-  if (frontier.empty()) return false;
   static constexpr int kSteps[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
   while (!frontier.empty()) {
     const int c = frontier.front();
@@ -56,17 +57,25 @@ bool goal_reachable_around_solids(const GridScene& scene) {
       frontier.push_back(next);
     }
   }
+  std::vector<int> out;
   for (int c : start_cells(scene))
-    if (!reached[c]) return false;
-  return true;
+    if (reached[c]) out.push_back(c);
+  return out;
+}
+
+bool goal_reachable_around_solids(const GridScene& scene) {
+  return scene.task && !goal_cells(scene).empty() && start_cells_reaching_goal(scene).size() == start_cells(scene).size();
 }
 
 void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness) {
   if (walls < 0) throw Error("", "--walls", "expected a non-negative number of walls");
   if (!(thickness > 0 && thickness < 0.5)) throw Error("", "thickness", "expected a wall thickness in (0, 0.5) cells");
   if (!scene.task) throw Error("", "task", "walls keep the goal reachable, so the world needs a task");
-  if (walls > 0 && !goal_reachable_around_solids(scene))
-    throw Error("", "solids", "the goal is already unreachable from some start cell");
+  // Start cells already cut off (a pocket the 8-connected grid leaves through a
+  // diagonal between two obstacle corners, which no disc passes) stay so;
+  // every wall must keep each of the others reaching the goal.
+  const std::size_t reaching = start_cells_reaching_goal(scene).size();
+  if (walls > 0 && reaching == 0) throw Error("", "solids", "the goal is unreachable from every start cell");
   const int n = scene.size;
   if (n < 3 && walls > 0) throw Error("", "size", "walls need a grid of at least 3 x 3 cells");
   Rng rng(seed ^ 0x3a11'5eedULL);
@@ -88,7 +97,7 @@ void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness
       wall.width = horizontal ? length + thickness : thickness;
       wall.height = horizontal ? thickness : length + thickness;
       scene.solids.push_back(wall);
-      placed = goal_reachable_around_solids(scene);
+      placed = start_cells_reaching_goal(scene).size() == reaching;  // walls only ever cut cells off
       if (!placed) scene.solids.pop_back();
     }
     if (!placed)

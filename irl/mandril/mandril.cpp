@@ -631,7 +631,7 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
 
 void RewardPrior::save(const std::string& path, const nlohmann::json& info) const {
   nlohmann::json meta = impl_->metadata;
-  meta.update(info);
+  if (!info.is_null()) meta.update(info);
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < impl_->alphas.size(); ++j)
     extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);

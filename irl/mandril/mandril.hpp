@@ -147,7 +147,7 @@ class RewardPrior {
   /// when that is given) of one adaptation run: what a sweep over step counts needs.
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                                            const Adaptation& adaptation, const std::vector<int>& at_steps) const;
-  /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
+  /// Writes a LibTorch archive (atomic); `info` (an object, or null for nothing) is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
   /// The adaptation steps the prior was meta-trained with (metadata

@@ -58,6 +58,19 @@ TEST(RocAuc, CountsOrderedPairsAndHalvesTies) {
   EXPECT_DOUBLE_EQ(roc_auc({0.7, 0.5}, {1, 1}), 0.5);                  // no negatives
 }
 
+TEST(ProportionCi, IsTheWilsonIntervalAndStaysInsideZeroOne) {
+  // 8 of 10: Wilson's interval is [0.490, 0.943] (published tables).
+  const auto [lo, hi] = proportion_ci(8, 10);
+  EXPECT_NEAR(lo, 0.4902, 1e-4);
+  EXPECT_NEAR(hi, 0.9433, 1e-4);
+  // All successes: not the degenerate [1, 1] of the normal approximation.
+  const auto [all_lo, all_hi] = proportion_ci(32, 32);
+  EXPECT_NEAR(all_lo, 0.8928, 1e-4);
+  EXPECT_NEAR(all_hi, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(proportion_ci(0, 5).first, 0.0);
+  EXPECT_TRUE(std::isnan(proportion_ci(0, 0).first));
+}
+
 TEST(BootstrapMeanCi, CoversTheMeanWithTheNormalWidthAndIsDeterministic) {
   std::vector<double> v;
   Rng rng(3);

@@ -1,3 +1,4 @@
-intent_test(mandril_tests bridge_test.cpp meta_train_test.cpp evaluate_test.cpp)
+intent_test(mandril_tests bridge_test.cpp meta_train_test.cpp evaluate_test.cpp reward_prior_test.cpp)
 target_link_libraries(mandril_tests PRIVATE intent_mandril)
 target_precompile_headers(mandril_tests REUSE_FROM intent_mandril)
+target_compile_definitions(mandril_tests PRIVATE INTENT_SOURCE_DIR="${INTENT_ROOT}")

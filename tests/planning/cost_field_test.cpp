@@ -97,5 +97,47 @@ TEST(CostField, RefusesBadInput) {
   EXPECT_THROW(CostField(Eigen::VectorXd::Zero(4), 2, 2, 0.0), Error);
 }
 
+// A 9×9 plain of free cells (0 and -0.1 in a checkerboard), one obstacle
+// cell (-5) at (1, 1) and the goal spike at the centre (4, 4).
+Eigen::VectorXd plain_with_goal(double goal) {
+  Eigen::VectorXd r(81);
+  for (int c = 0; c < 81; ++c) r[c] = ((c / 9 + c % 9) % 2) ? -0.1 : 0.0;
+  r[1 * 9 + 1] = -5.0;
+  r[4 * 9 + 4] = goal;
+  return r;
+}
+
+TEST(RankedCost, IsUnchangedByTheRewardsScaleOffsetAndGoalHeight) {
+  const CostField base = ranked_cost_field(plain_with_goal(10.0), 9, 9);
+  const CostField scaled = ranked_cost_field(3.0 * plain_with_goal(10.0).array() + 7.0, 9, 9);
+  const CostField taller = ranked_cost_field(plain_with_goal(1000.0), 9, 9);
+  Rng rng(5);
+  for (int k = 0; k < 100; ++k) {
+    const double x = 9 * rng.uniform(), y = 9 * rng.uniform();
+    EXPECT_NEAR(scaled.cost(x, y), base.cost(x, y), 1e-9) << x << ", " << y;
+    EXPECT_NEAR(taller.cost(x, y), base.cost(x, y), 1e-9) << x << ", " << y;
+  }
+}
+
+TEST(RankedCost, TheGoalsSpikeDoesNotRingAndObstaclesCostFarMoreThanFreeGround) {
+  const Eigen::VectorXd r = plain_with_goal(10.0);
+  const CostField ranked = ranked_cost_field(r, 9, 9), raw(r, 9, 9, 1e-3, 0.0);
+  // Around the goal, the clamped interpolation never rises above the costliest
+  // free cell; the unclamped one rings: Keys' negative lobes dip the reward
+  // next to the spike, which a planner pays to cross.
+  const double free_max = std::max(ranked.cost(6.5, 6.5), ranked.cost(6.5, 7.5));
+  double ranked_ring = 0.0, raw_ring = 0.0;
+  for (double t = 0.0; t <= 1.0; t += 0.01) {
+    ranked_ring = std::max(ranked_ring, ranked.cost(3.0 + 3.0 * t, 4.5));
+    raw_ring = std::max(raw_ring, raw.cost(3.0 + 3.0 * t, 4.5));
+  }
+  EXPECT_LE(ranked_ring, free_max + 1e-9);
+  EXPECT_GT(raw_ring, raw.cost(6.5, 6.5) + 0.2);
+  // The obstacle, five times the free cells' spread below them, costs tens of
+  // times a free cell; with r_max = 0 and no scale it costs ~7 times.
+  EXPECT_GT(ranked.cost(1.5, 1.5), 20 * free_max);
+  EXPECT_LT(raw.cost(1.5, 1.5), 10 * raw.cost(6.5, 6.5));
+}
+
 }  // namespace
 }  // namespace intent::planning

@@ -36,6 +36,22 @@ WorldPlanOptions from_the_left() {
   return o;
 }
 
+TEST(DefaultStart, SkipsACellThatReachesTheGoalOnlyDiagonallyBetweenObstacleCorners) {
+  // (0, 0) is the open cell farthest from the goal at (2, 4); obstacles at
+  // (0, 1) and (1, 0) leave it only through the diagonal, which a disc cannot pass.
+  worlds::GridScene s = corridor(false);
+  s.object[1] = 1, s.object[5] = 2;
+  const CollisionWorld world(s, Footprint{});
+  const Eigen::Vector2d start = default_start(s, world, Eigen::Vector2d(4.5, 2.5));
+  EXPECT_EQ(cell_at(start, 5), 4 * 5 + 0);  // (4, 0): as far, and open
+  const PlanEpisode episode = plan_episode(s, worlds::true_reward(s), [] {
+    WorldPlanOptions o;
+    o.planner = Planner::GridOptimal;
+    return o;
+  }());
+  EXPECT_TRUE(episode.success()) << describe(episode.failure);
+}
+
 TEST(PlanEpisode, JudgesThePathAgainstTheTrueTask) {
   // The true reward: around the obstacles, to the goal.
   const worlds::GridScene open = corridor(false);

@@ -1,6 +1,8 @@
 // nav2d's passage judgement on hand-built walls: a wall across the plane
 // separates, a gap wider than the clearance lets through, a narrower one does not.
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
@@ -48,14 +50,37 @@ TEST(Nav2d, APassageIsOpenExactlyWhenItClearsTheRobot) {
   EXPECT_TRUE(goal_reachable_around_solids(s));
 }
 
-TEST(Nav2d, AddWallsKeepsTheGoalReachableAndRefusesAWorldThatIsNot) {
+TEST(Nav2d, AddWallsKeepsTheGoalReachableAndRefusesAWorldWhereNothingReachesIt) {
   GridScene s = open_square();
   add_walls(s, 3, 7);
   EXPECT_EQ(s.solids.size(), 3u);
   EXPECT_TRUE(goal_reachable_around_solids(s));
   GridScene cut = open_square();
-  cut.solids = {wall(0, 4)};
-  EXPECT_THROW(add_walls(cut, 1, 7), Error);
+  cut.solids = {wall(0, 4)};  // the left half cannot reach the goal: it stays cut off
+  const std::vector<int> reaching = start_cells_reaching_goal(cut);
+  add_walls(cut, 1, 7);
+  EXPECT_EQ(start_cells_reaching_goal(cut), reaching);
+  GridScene enclosed = open_square();
+  enclosed.object[2] = 1, enclosed.object[7] = 2;  // obstacles on both edges of the goal's corner
+  ASSERT_TRUE(start_cells_reaching_goal(enclosed).empty());
+  EXPECT_THROW(add_walls(enclosed, 1, 7), Error);
+}
+
+TEST(Nav2d, ACellLeftOnlyDiagonallyBetweenObstacleCornersIsNoPlanningStart) {
+  // The goal at (3, 3); obstacles at (0, 1) and (1, 0) leave (0, 0) a pocket
+  // that the 8-connected grid MDP leaves through the diagonal, which no disc
+  // passes: the one start cell that does not reach the goal around the solids.
+  GridScene s = open_square();
+  s.object[3] = -1, s.object[15] = 0;
+  s.object[1] = 1, s.object[4] = 2;
+  EXPECT_FALSE(goal_reachable_around_solids(s));
+  const std::vector<int> reaching = start_cells_reaching_goal(s);
+  EXPECT_EQ(reaching.size(), start_cells(s).size() - 1);
+  EXPECT_EQ(std::count(reaching.begin(), reaching.end(), 0), 0);
+  // Walls can still be added, and they keep every other start cell reaching the goal.
+  add_walls(s, 3, 11);
+  EXPECT_EQ(s.solids.size(), 3u);
+  EXPECT_EQ(start_cells_reaching_goal(s), reaching);
 }
 
 }  // namespace

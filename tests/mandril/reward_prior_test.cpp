@@ -1,0 +1,173 @@
+// What a user of a reward prior relies on: a per-cell model reads each cell
+// alone, adaptation grows with the evidence and adapts what the prior says,
+// and the shipped prior knows the sprite tasks (a random model does not).
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "irl/experts.hpp"
+#include "irl/mandril/evaluate.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "irl/mandril/reward_model.hpp"
+#include "irl/metrics.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "worlds/sprite_tasks.hpp"
+
+namespace intent::irl::mandril {
+namespace {
+
+using torch::Tensor;
+
+worlds::GridScene sprite_scene(std::uint64_t seed) {
+  return worlds::generate_sprite_world(worlds::SpriteSplit::Train, {}, seed);
+}
+
+worlds::Demonstrations optimal_demos(const worlds::GridScene& scene, int k, std::uint64_t seed) {
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  Rng rng(seed);
+  return sample_demonstrations(mdp, mdp.reward, ExpertKind::Optimal, k, worlds::start_cells(scene), rng);
+}
+
+// The observation with the pixels of cells a and b exchanged.
+Observation swapped(const Observation& obs, int a, int b, int n, int px) {
+  Observation out = obs;
+  out.image = obs.image.clone();
+  auto block = [&](const Tensor& image, int c) { return image.narrow(1, (c / n) * px, px).narrow(2, (c % n) * px, px); };
+  block(out.image, a).copy_(block(obs.image, b));
+  block(out.image, b).copy_(block(obs.image, a));
+  return out;
+}
+
+TEST(CellModel, ACellsRewardFollowsItsPixelsWhereverTheyAre) {
+  const worlds::GridScene scene = sprite_scene(3);
+  const int a = 9, b = 54;  // (1, 1) and (6, 6): far apart
+  const Observation obs = observe(scene), moved = swapped(obs, a, b, scene.size, 10);
+  for (Architecture arch : {Architecture::Cell, Architecture::Cnn}) {
+    ModelSpec spec;
+    spec.architecture = arch;
+    const RewardModel model(spec, 5);
+    torch::NoGradGuard no_grad;
+    const Tensor before = model.forward(obs), after = model.forward(moved);
+    const double spread = (before.max() - before.min()).item<double>();
+    ASSERT_GT(spread, 0.0);
+    double largest_other_change = 0.0;
+    for (int c = 0; c < scene.cells(); ++c)
+      if (c != a && c != b)
+        largest_other_change = std::max(largest_other_change, std::abs((after[c] - before[c]).item<double>()));
+    if (arch == Architecture::Cell) {
+      EXPECT_NEAR(after[a].item<double>(), before[b].item<double>(), 1e-12 * spread);
+      EXPECT_NEAR(after[b].item<double>(), before[a].item<double>(), 1e-12 * spread);
+      EXPECT_LT(largest_other_change, 1e-12 * spread);
+    } else {  // the 5×5-cell receptive field: moving pixels changes the neighbours' rewards
+      EXPECT_GT(largest_other_change, 1e-3 * spread);
+    }
+  }
+}
+
+TEST(RewardPrior, AnAdaptationPathHoldsTheModelsOfSeparateRuns) {
+  const worlds::GridScene scene = sprite_scene(4);
+  const worlds::Demonstrations demos = optimal_demos(scene, 4, 1);
+  const RewardPrior model = RewardPrior::random("cell", scene, 2, 0.05);
+  for (const Adaptation& how : {Adaptation{5, 0.05}, Adaptation{5, 0.01, true, 0.1}}) {
+    const std::vector<RewardPrior> path = model.adaptation_path(scene, demos, how, {0, 2, 5});
+    ASSERT_EQ(path.size(), 3u);
+    EXPECT_EQ(path[0].reward(scene), model.reward(scene));
+    for (int n : {1, 2}) {
+      Adaptation separate = how;
+      separate.steps = n == 1 ? 2 : 5;
+      EXPECT_EQ(path[n].reward(scene), model.adapted(scene, demos, separate).reward(scene)) << n;
+    }
+  }
+  EXPECT_THROW(model.adaptation_path(scene, demos, {5}, {3, 2}), Error);  // not ascending
+  EXPECT_THROW(model.adapted(scene, demos, {5, 0.0, true}), Error);      // Adam without a step size
+}
+
+TEST(RewardPrior, AdamAdaptationFromScratchFitsTheDemonstrations) {
+  const worlds::GridScene scene = sprite_scene(6);
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  const worlds::Demonstrations demos = optimal_demos(scene, 8, 2);
+  const RewardPrior model = RewardPrior::random("cell", scene, 3, 0.1);
+  const RewardPrior fitted = model.adapted(scene, demos, {100, 0.03, true});
+  EXPECT_LT(demo_action_nll(mdp, fitted.reward(scene), demos), 0.5 * demo_action_nll(mdp, model.reward(scene), demos));
+  EXPECT_EQ(fitted.metadata().at("adaptation").at("optimizer"), "adam");
+}
+
+MetaTrainConfig tiny_sprite_prior() {
+  MetaTrainConfig c;
+  c.architecture = "cell";
+  c.hidden = 8;
+  c.iterations = 2;
+  c.meta_batch = 2;
+  c.validation_every = 0;
+  c.adapt = AdaptedTensors::Head;
+  c.learn_alpha = true;
+  c.alpha_per_element = true;
+  c.threads = 1;
+  return c;
+}
+
+// The parameters of `prior` adapted to `demos` minus the prior's own.
+std::vector<Tensor> adaptation_steps(const RewardPrior& prior, const std::string& path,
+                                     const worlds::GridScene& scene, const worlds::Demonstrations& demos) {
+  testing::TempDir dir;
+  prior.adapted(scene, demos, {1}).save(dir.file("adapted.pt"), {});
+  const auto before = load_model(path).model.parameters();
+  const auto after = load_model(dir.file("adapted.pt")).model.parameters();
+  std::vector<Tensor> delta;
+  for (std::size_t j = 0; j < before.size(); ++j) delta.push_back(after[j] - before[j]);
+  return delta;
+}
+
+TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence) {
+  testing::TempDir dir;
+  const worlds::GridScene scene = sprite_scene(8);
+  const worlds::Demonstrations one = optimal_demos(scene, 1, 3);
+  worlds::Demonstrations twice = one;  // the same demonstration twice: twice the evidence, the same mean
+  twice.trajectories.push_back(one.trajectories[0]);
+  for (InnerLoss loss : {InnerLoss::Mean, InnerLoss::Sum}) {
+    MetaTrainConfig c = tiny_sprite_prior();
+    c.inner_loss = loss;
+    const std::string path = dir.file(to_string(loss) + ".pt");
+    meta_train(c, path, false);
+    const RewardPrior prior = RewardPrior::load(path);
+    const std::vector<Tensor> d1 = adaptation_steps(prior, path, scene, one);
+    const std::vector<Tensor> d2 = adaptation_steps(prior, path, scene, twice);
+    for (std::size_t j = 0; j + 2 < d1.size(); ++j) EXPECT_EQ(d1[j].abs().max().item<double>(), 0.0) << j;
+    const double ratio = d2.back().abs().max().item<double>() / d1.back().abs().max().item<double>();
+    EXPECT_GT(d1.back().abs().max().item<double>(), 0.0);
+    EXPECT_NEAR(ratio, loss == InnerLoss::Sum ? 2.0 : 1.0, 1e-9) << to_string(loss);
+  }
+}
+
+TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
+  // The prior in data/priors, adapted to 4 demonstrations of held-out tasks
+  // (test-seen and test-unseen), against a random model of its architecture
+  // adapted the same way: the shipped file must carry what training learned.
+  const RewardPrior prior = RewardPrior::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt");
+  const std::string arch = prior.metadata().at("model").at("architecture");
+  for (const char* setting : {"test-seen", "test-unseen"}) {
+    EvalConfig config;
+    config.setting = setting;
+    config.tasks = 8;
+    double evd = 0.0, random_evd = 0.0, success = 0.0;
+    int j = 0;
+    for (const worlds::MetaTask& t : evaluated_environments(config)) {
+      const worlds::Demonstrations demos = optimal_demos(t.support, 4, 100 + j);
+      const worlds::TabularMdp b = worlds::grid_mdp(t.query);
+      const RewardPrior random = RewardPrior::random(arch, t.support, 50 + j++, 0.1);
+      const Eigen::VectorXd r = prior.adapted(t.support, demos, {10}).reward(t.query);
+      evd += expected_value_difference(b, b.reward, r) / config.tasks;
+      success += success_rate(b, r, worlds::goal_cells(t.query), worlds::obstacle_cells(t.query)) / config.tasks;
+      random_evd += expected_value_difference(b, b.reward, random.adapted(t.support, demos, {10}).reward(t.query)) /
+                    config.tasks;
+    }
+    EXPECT_LT(evd, 2.0) << setting;
+    EXPECT_LT(evd, 0.25 * random_evd) << setting;
+    EXPECT_GT(success, 0.8) << setting;
+  }
+}
+
+}  // namespace
+}  // namespace intent::irl::mandril
