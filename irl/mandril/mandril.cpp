@@ -279,7 +279,7 @@ class MandrilLearner final : public MetaLearner {
         curves_(curves),
         out_(std::move(out)) {
     for (int w = 0; w < workers; ++w) workers_.emplace_back(mdp, config.inner_steps, SolverOptions{});
-    validation_slots_ = std::make_unique<WorkerSlots>(mdp, config.inner_steps, SolverOptions{});
+    validation_slots_.emplace_back(mdp, 1);
   }
 
   // Validation: fixed tasks from a stream of their own, K = validation_shots in A, scored in B.
@@ -341,23 +341,41 @@ class MandrilLearner final : public MetaLearner {
   // The median EVD, not the mean: one catastrophic task moved a 16-task mean by ~4.
   double validate(int done) override {
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<double> evd;
-    double success = 0.0;
+    const ValidationScore score = validation_scores({config_.inner_steps}).front();
+    curves_.val_iteration.push_back(done);
+    curves_.val_evd.push_back(score.median_evd);
+    curves_.val_success.push_back(score.success);
+    validation_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return -score.median_evd;
+  }
+
+  struct ValidationScore {
+    double median_evd, success;
+  };
+  // The validation tasks' median EVD and mean success after each of `steps`
+  // (ascending) adaptation steps of one run per task, at the current parameters.
+  std::vector<ValidationScore> validation_scores(const std::vector<int>& steps) {
+    std::vector<std::vector<double>> evd(steps.size());
+    std::vector<double> success(steps.size(), 0.0);
     const std::vector<Tensor> alphas = step_sizes(log_alphas_);
     for (const TaskData& task : validation_) {
-      for (MaxEntSlot& s : validation_slots_->support) s.set_demos({task.support_demos});
-      const auto phi = adapt(model_, model_.parameters(), alphas, task.support_obs, validation_slots_->support,
-                             config_.inner_steps, false, inner_scale(config_.inner_loss, config_.validation_shots));
+      validation_slots_[0].set_demos({task.support_demos});
+      std::vector<Tensor> phi = model_.parameters();
       const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
-      const Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
-      evd.push_back(expected_value_difference(b, b.reward, r));
-      success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+      for (std::size_t n = 0, done = 0; n < steps.size(); ++n) {
+        // Without a graph to keep, one slot serves every step.
+        for (; static_cast<int>(done) < steps[n]; ++done)
+          phi = adapt(model_, phi, alphas, task.support_obs, validation_slots_, 1, false,
+                      inner_scale(config_.inner_loss, config_.validation_shots));
+        const Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
+        evd[n].push_back(expected_value_difference(b, b.reward, r));
+        success[n] += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+      }
     }
-    curves_.val_iteration.push_back(done);
-    curves_.val_evd.push_back(quantile(evd, 0.5));
-    curves_.val_success.push_back(success / static_cast<double>(validation_.size()));
-    validation_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return -curves_.val_evd.back();
+    std::vector<ValidationScore> out;
+    for (std::size_t n = 0; n < steps.size(); ++n)
+      out.push_back({quantile(evd[n], 0.5), success[n] / static_cast<double>(validation_.size())});
+    return out;
   }
 
   std::string status() const override {
@@ -378,7 +396,7 @@ class MandrilLearner final : public MetaLearner {
   Curves& curves_;
   std::string out_;
   std::deque<WorkerSlots> workers_;  // a deque: slots do not move
-  std::unique_ptr<WorkerSlots> validation_slots_;
+  std::vector<MaxEntSlot> validation_slots_;  // one: validation keeps no graph
   std::vector<TaskData> validation_;
   double validation_seconds_ = 0.0;
 };
@@ -425,6 +443,24 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);
   const MetaLoopResult result = loop.run(learner);
+  // The adaptation steps a user of the prior gets by default: the count, from
+  // the training count up to 50, with the lowest median validation EVD at the
+  // parameters kept (more steps than in training often help: later steps
+  // push back what the first raised).
+  int test_steps = config.inner_steps;
+  nlohmann::json step_choice = nlohmann::json::array();
+  if (config.validation_every > 0 && distributed::is_root() && !config.pretrain_all) {
+    std::vector<int> candidates{config.inner_steps};
+    for (int k : {5, 10, 20, 50})
+      if (k > config.inner_steps) candidates.push_back(k);
+    const auto scores = learner.validation_scores(candidates);
+    double best = INFINITY;
+    for (std::size_t n = 0; n < candidates.size(); ++n) {
+      step_choice.push_back({{"steps", candidates[n]}, {"median_evd", scores[n].median_evd},
+                             {"success", scores[n].success}});
+      if (scores[n].median_evd < best) best = scores[n].median_evd, test_steps = candidates[n];
+    }
+  }
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
@@ -443,6 +479,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["training"]["validation_success"] = summary.validation_success;
   meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
+  meta["adaptation_steps"] = test_steps;
+  meta["training"]["adaptation_step_choice"] = step_choice;
   meta["training"]["ranks"] = distributed::size();
   meta["training"]["threads"] = loop.workers();
   // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
@@ -510,6 +548,7 @@ RewardPrior RewardPrior::load(const std::string& path) {
   if (metadata.has("training")) {
     const JsonField training = metadata.at("training");
     if (training.has("inner_steps")) inner_steps = static_cast<int>(training.at("inner_steps").integer(0, 100));
+    if (metadata.has("adaptation_steps")) inner_steps = static_cast<int>(metadata.at("adaptation_steps").integer(0, 1000));
     if (training.has("inner_loss")) {
       try {
         inner_loss = parse_inner_loss(training.at("inner_loss").string());

@@ -106,7 +106,9 @@ struct MetaTrainSummary {
 
 /// Meta-trains and writes `out` (the prior: the parameters with the lowest
 /// median validation EVD of the run, or the last ones without validation;
-/// the metadata records which iteration), `out`.ckpt (checkpoints, atomic,
+/// the metadata records which iteration, and as "adaptation_steps" the
+/// test-time step count, from the training count to 50, with the lowest
+/// median validation EVD at those parameters), `out`.ckpt (checkpoints, atomic,
 /// every checkpoint_every_s and at the end), `out`.curves.csv and
 /// `out`.curves.png. With `resume`, continues from `out`.ckpt when it exists
 /// and matches the configuration (the iteration count may be larger); the
@@ -150,8 +152,9 @@ class RewardPrior {
   /// Writes a LibTorch archive (atomic); `info` (an object, or null for nothing) is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
-  /// The adaptation steps the prior was meta-trained with (metadata
-  /// "training.inner_steps"; 1 when not recorded): the default at test time.
+  /// The default adaptation steps at test time: metadata "adaptation_steps"
+  /// (meta-train's choice on its validation tasks), else the steps it was
+  /// meta-trained with ("training.inner_steps"), else 1.
   int inner_steps() const;
 
   struct Impl;
