@@ -43,38 +43,90 @@ std::string percent(int k, int n) {
 struct PlanEvalArgs {
   irl::mandril::EvalConfig config;
   int shots = 4, walls = 4;
+  std::vector<double> risks{0.0};  ///< κ of the lower bound r − κσ; more than one: chosen on tuning tasks
+  double prior_precision = 1.0;
   planning::WorldPlanOptions plan;
   std::string robot = "disc:0.25", refine = "ipopt", planner = "bitstar", out;
 };
+
+// The reward a setting plans with: the true one, or the inferred one at risk κ.
+Eigen::VectorXd planning_reward(const irl::mandril::AdaptedTask& task, const worlds::GridScene& scene, double risk,
+                                bool truth) {
+  if (truth) return worlds::true_reward(scene);
+  return risk > 0 ? planning::risk_averse_reward(task.reward, task.sd, risk) : task.reward;
+}
+
+std::string risk_label(double risk) {
+  char text[48];
+  std::snprintf(text, sizeof text, "inferred, risk %g", risk);
+  return risk > 0 ? text : "inferred";
+}
+
+// The κ with the most successes on the training-split tuning tasks (ties: the smaller κ).
+double choose_risk(PlanEvalArgs& args) {
+  if (args.risks.size() == 1) return args.risks.front();
+  irl::mandril::AdaptedRewardsOptions options;
+  options.tuning = options.uncertainty = true;
+  options.prior_precision = args.prior_precision;
+  std::fprintf(stderr, "choosing the risk on %d training-split tuning tasks...\n", args.config.tuning_tasks);
+  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots, options);
+  double best = args.risks.front();
+  int best_successes = -1;
+  for (double risk : args.risks) {
+    int successes = 0;
+    for (std::size_t j = 0; j < tasks.size(); ++j) {
+      worlds::GridScene scene = tasks[j].query;
+      worlds::add_walls(scene, args.walls, args.config.seed * 7919 + 1'000'003 + j);
+      successes += planning::plan_episode(scene, planning_reward(tasks[j], scene, risk, false), args.plan).success();
+    }
+    std::fprintf(stderr, "  risk %g: %d/%zu\n", risk, successes, tasks.size());
+    if (successes > best_successes) best_successes = successes, best = risk;
+  }
+  return best;
+}
 
 void run_plan_eval(PlanEvalArgs& args) {
   create_output_directory(args.out, "--out");
   args.plan.robot = planning::Footprint::parse(args.robot);
   args.plan.refine = args.refine == "ipopt";
   args.plan.planner = planning::parse_planner(args.planner);
+  std::sort(args.risks.begin(), args.risks.end());
+  args.risks.erase(std::unique(args.risks.begin(), args.risks.end()), args.risks.end());
+  const bool uncertainty = args.risks.back() > 0;
+  const double chosen = choose_risk(args);
   std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks,
                args.shots);
-  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots);
+  irl::mandril::AdaptedRewardsOptions options;
+  options.uncertainty = uncertainty;
+  options.prior_precision = args.prior_precision;
+  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots, options);
   std::ostringstream csv;
-  csv << "task,reward,solved,failure,success,cost,message\n";
+  csv << "task,reward,risk,solved,failure,success,cost,message\n";
   const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
                                                   planning::PlanFailure::ObstacleCell,
                                                   planning::PlanFailure::Collision};
-  std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // reward -> failure -> count
+  // The settings: each risk with the inferred reward, then the true reward.
+  std::vector<std::pair<std::string, double>> settings;
+  for (double risk : args.risks) settings.emplace_back(risk_label(risk), risk);
+  settings.emplace_back("true", 0.0);
+  std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // setting -> failure -> count
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
   for (std::size_t j = 0; j < tasks.size(); ++j) {
     worlds::GridScene scene = tasks[j].query;
     worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
-    for (const std::string which : {"inferred", "true"}) {
-      const Eigen::VectorXd reward = which == std::string("true") ? worlds::true_reward(scene) : tasks[j].reward;
+    for (const auto& [label, risk] : settings) {
+      const bool truth = label == "true";
+      const Eigen::VectorXd reward = planning_reward(tasks[j], scene, risk, truth);
       const planning::PlanEpisode episode = planning::plan_episode(scene, reward, args.plan);
       const planning::WorldPlan& plan = episode.plan;
-      ++outcomes[which][episode.failure];
-      csv << j << "," << which << "," << plan.plan.solved() << "," << planning::describe(episode.failure) << ","
-          << episode.success() << "," << plan.cost() << ",\"" << plan.plan.message() << "\"\n";
-      if (static_cast<int>(j) < kPictures) {
+      ++outcomes[label][episode.failure];
+      csv << j << "," << (truth ? "true" : "inferred") << "," << risk << "," << plan.plan.solved() << ","
+          << planning::describe(episode.failure) << "," << episode.success() << "," << plan.cost() << ",\""
+          << plan.plan.message() << "\"\n";
+      if (static_cast<int>(j) < kPictures && (truth || risk == chosen)) {
         const planning::CostField field = planning::world_cost_field(reward, scene.size);
-        const std::string title = "task " + std::to_string(j) + ", " + which +
+        const std::string which = truth ? "true" : "inferred";
+        const std::string title = "task " + std::to_string(j) + ", " + label +
                                   " reward: " + planning::describe(episode.failure) +
                                   (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
         worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
@@ -82,7 +134,7 @@ void run_plan_eval(PlanEvalArgs& args) {
       }
     }
     progress.update(static_cast<std::int64_t>(j + 1),
-                    "success " + std::to_string(outcomes["inferred"][planning::PlanFailure::None]));
+                    "success " + std::to_string(outcomes[risk_label(chosen)][planning::PlanFailure::None]));
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
@@ -95,15 +147,23 @@ void run_plan_eval(PlanEvalArgs& args) {
      << ", robot " << args.robot << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
-     << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.\n\n"
-     << "| reward | success |";
+     << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.";
+  if (uncertainty)
+    md << " `risk κ` plans on r − κσ (σ: the Laplace posterior over the adapted head, prior precision "
+       << args.prior_precision << "), the goal kept at the point estimate's best cell; κ = " << chosen
+       << (args.risks.size() > 1 ? " was chosen on " + std::to_string(args.config.tuning_tasks) +
+                                       " training-split tuning tasks (most successes, ties to the smaller κ)."
+                                 : ".");
+  md << "\n\n| reward | success |";
   for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
   md << "\n|---|---:|";
   for (std::size_t k = 0; k < causes.size(); ++k) md << "---:|";
   md << "\n";
-  for (const std::string which : {"inferred", "true"}) {
-    md << "| " << which << " | " << percent(outcomes[which][planning::PlanFailure::None], evaluated) << " |";
-    for (planning::PlanFailure f : causes) md << " " << outcomes[which][f] << " |";
+  for (const auto& [label, risk] : settings) {
+    const bool marked = label != "true" && args.risks.size() > 1 && risk == chosen;
+    md << "| " << label << (marked ? " (chosen)" : "") << " | "
+       << percent(outcomes[label][planning::PlanFailure::None], evaluated) << " |";
+    for (planning::PlanFailure f : causes) md << " " << outcomes[label][f] << " |";
     md << "\n";
   }
   write_file_atomic(args.out + "/summary.md", md.str());
@@ -188,8 +248,8 @@ void add_plan_evals(CLI::App& eval) {
   CLI::App* plan = eval.add_subcommand(
       "plan",
       "Plan with rewards inferred from K demonstrations of held-out tasks (MandRIL prior) in the rearranged worlds\n"
-      "with walls; success = reaching the true goal cell through no obstacle cell. Writes results.csv, summary.md\n"
-      "and pictures of the first tasks into --out.");
+      "with walls; success = reaching the true goal cell through no obstacle cell. With --risk, also on the\n"
+      "reward's lower confidence bound. Writes results.csv, summary.md and pictures of the first tasks into --out.");
   plan->add_option("--prior", c.prior, "The MandRIL prior")->capture_default_str();
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
@@ -210,6 +270,18 @@ void add_plan_evals(CLI::App& eval) {
       ->capture_default_str();
   plan->add_option("--robot", args->robot, "Robot footprint")->capture_default_str();
   plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
+  plan->add_option("--risk", args->risks,
+                   "Risk levels k: plan on r - k*sd (Laplace posterior sd of the adapted reward); several: each is\n"
+                   "reported, and the one with the most successes on training-split tuning tasks is marked chosen")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  plan->add_option("--prior-precision", args->prior_precision, "With --risk: the posterior's prior precision")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  plan->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose the adaptation and the risk")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   plan->add_option("--out", args->out, "Output directory")->required();
   plan->callback([args] { run_plan_eval(*args); });
 

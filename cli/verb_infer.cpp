@@ -2,11 +2,13 @@
 
 #include <cstdio>
 #include <memory>
+#include <tuple>
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "irl/mandril/mandril.hpp"
+#include "irl/laplace.hpp"
 #include "irl/maxent_irl.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/png.hpp"
@@ -25,7 +27,9 @@ struct InferArgs {
   bool steps_given = false;  // --steps on the command line (else a prior adapts with its own count)
   std::string prior;
   std::string model_out;
-  std::string out, png;
+  std::string out, png, sd_png;
+  bool uncertainty = false;
+  double prior_precision = 1.0;
   bool model_file() const { return model != "tabular" && model != "linear"; }
 };
 
@@ -41,10 +45,12 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
     worlds::check_demos_fit(demos, task.mdp, args.demos);
     steps = args.steps_given ? args.options.max_iterations : loaded.inner_steps();
     applied = loaded.adapted(*task.scene, demos, {steps});
+    if (args.uncertainty) applied = applied.with_posterior(*task.scene, demos, args.prior_precision);
     if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
   }
   reward.model = model_file ? "model:" + args.model : "mandril";
   reward.values = applied.reward(*task.scene);
+  if (args.uncertainty) reward.sd = applied.reward_sd(*task.scene);
   if (!reward.values.allFinite())
     throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
   reward.info = {{"source", task.source()},
@@ -68,6 +74,23 @@ std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, 
     reward.weights = fit.parameters;
     reward.feature_names = task.mdp.feature_names;
   }
+  if (args.uncertainty) {
+    // The Laplace posterior of the fitted parameters: J = I (tabular) or the
+    // features (linear); the L2 penalty of all K demonstrations' loss adds
+    // K·l2 to the prior's precision.
+    constexpr int kMaxTabularStates = 4096;  // S Hessian-vector products and an S × S inverse
+    if (args.model == "tabular" && task.mdp.n_states > kMaxTabularStates)
+      throw Error("", "--uncertainty",
+                  "a tabular posterior needs one Hessian-vector product per state; this MDP has " +
+                      std::to_string(task.mdp.n_states) + " (at most " + std::to_string(kMaxTabularStates) +
+                      "): use --model linear");
+    const Eigen::MatrixXd jacobian = args.model == "linear" ? Eigen::MatrixXd(task.mdp.features)
+                                                            : Eigen::MatrixXd::Identity(task.mdp.n_states,
+                                                                                        task.mdp.n_states);
+    const irl::DemoStatistics stats = irl::demo_statistics(task.mdp, demos, irl::RewardKind::State, args.demos);
+    const double precision = args.prior_precision + stats.count * args.options.l2;
+    reward.sd = irl::reward_sd(jacobian, irl::laplace_covariance(task.mdp, stats, fit.reward, jacobian, precision));
+  }
   reward.info = {{"source", task.source()},
                  {"demos", args.demos},
                  {"demonstrations", demos.trajectories.size()},
@@ -86,6 +109,8 @@ void infer(InferArgs& args) {
   check_output_path(args.out, "--out");
   check_output_path(args.png, "--png");
   check_output_path(args.model_out, "--model-out");
+  check_output_path(args.sd_png, "--sd-png");
+  if (!args.sd_png.empty() && !args.uncertainty) throw Error("", "--sd-png", "needs --uncertainty");
   TaskInput& task = args.task;
   const bool model_file = args.model_file();
   if (!args.prior.empty() && model_file)
@@ -104,15 +129,19 @@ void infer(InferArgs& args) {
   reward.grid_cols = task.mdp.grid_cols;
   const std::string title =
       !args.prior.empty() || model_file ? learned_reward(args, demos, reward) : fitted_reward(args, demos, reward);
+  if (args.uncertainty) reward.info["posterior"] = {{"prior_precision", args.prior_precision}};
   worlds::write_reward(args.out, reward);
-  if (args.png.empty()) return;
-  if (task.mdp.grid_rows > 0) {
-    worlds::write_png(args.png, worlds::render_reward(reward.values, task.mdp.grid_rows, task.mdp.grid_cols,
-                                                      task.scene ? &*task.scene : nullptr, title,
-                                                      demos.trajectories.empty() ? nullptr : &demos));
-  } else {
-    std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (--png skipped)\n",
-                 task.source().c_str());
+  for (const auto& [png, values, what] :
+       {std::tuple{args.png, &reward.values, title}, {args.sd_png, &reward.sd, "posterior sd of the " + title}}) {
+    if (png.empty()) continue;
+    if (task.mdp.grid_rows > 0) {
+      worlds::write_png(png, worlds::render_reward(*values, task.mdp.grid_rows, task.mdp.grid_cols,
+                                                   task.scene ? &*task.scene : nullptr, what,
+                                                   demos.trajectories.empty() ? nullptr : &demos));
+    } else {
+      std::fprintf(stderr, "intent: notice: %s has no grid layout, so no heat map is drawn (%s skipped)\n",
+                   task.source().c_str(), png == args.png ? "--png" : "--sd-png");
+    }
   }
 }
 
@@ -141,6 +170,15 @@ void add_infer_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--out", args->out, "Output reward (intent.reward)")->required();
   verb->add_option("--png", args->png, "Also write the reward as a heat map (grid tasks)");
+  verb->add_flag("--uncertainty", args->uncertainty,
+                 "Also compute the reward's posterior standard deviation per state (Laplace, exact Hessian): for\n"
+                 "--prior over the adapted model's head (kept by --model-out, so that --model gives it in other\n"
+                 "worlds), for tabular and linear over their parameters; written as \"sd\" in --out");
+  verb->add_option("--prior-precision", args->prior_precision,
+                   "With --uncertainty: precision of the Gaussian prior on the posterior's parameters")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  verb->add_option("--sd-png", args->sd_png, "With --uncertainty: the standard deviation as a heat map");
   verb->callback([args, steps_option] {
     args->steps_given = steps_option->count() > 0;
     infer(*args);

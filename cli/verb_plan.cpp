@@ -63,14 +63,14 @@ struct PlanArgs {
   std::string world, reward, scene, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
   std::string start, goal, out, png;
   bool true_reward = false;
-  double time_s = 1.0, tolerance = 0.25;
+  double time_s = 1.0, tolerance = 0.25, risk = 0.0;
   int planner_iterations = 0;
   std::uint64_t seed = 0;
   int movable = 0, movable_type = -1;
   planning::GoalSearchOptions search;
 };
 
-// The reward of a world-mode plan: the world's true one, or --reward's.
+// The reward of a world-mode plan: the world's true one, or --reward's (with --risk, its lower bound).
 Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scene) {
   if (args.true_reward) {
     if (!scene.task) throw Error(args.world, "task", "--true-reward needs a world with a task");
@@ -81,12 +81,16 @@ Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scen
     throw Error(args.reward, "n_states",
                 "the reward has " + std::to_string(file.values.size()) + " states, the " + std::to_string(scene.size) +
                     "x" + std::to_string(scene.size) + " world " + std::to_string(scene.cells()));
-  return file.values;
+  if (args.risk == 0) return file.values;
+  if (file.sd.size() == 0)
+    throw Error(args.reward, "sd", "--risk needs the reward's standard deviations (intent infer --uncertainty)");
+  return planning::risk_averse_reward(file.values, file.sd, args.risk);
 }
 
 // --world: OMPL (or a grid rollout) over the reward's cost field, then Ipopt.
 void plan_world(const PlanArgs& args) {
   if (args.reward.empty() && !args.true_reward) throw Error("", "--reward", "give --reward r.json or --true-reward");
+  if (args.risk > 0 && args.true_reward) throw Error("", "--risk", "the true reward has no uncertainty to avoid");
   const worlds::GridScene scene = worlds::read_world(args.world);
   const Eigen::VectorXd values = world_reward(args, scene);
   planning::WorldPlanOptions options;
@@ -103,7 +107,8 @@ void plan_world(const PlanArgs& args) {
                             planning::to_string(plan.plan.planner) + "  cost " + format_cost(plan.cost()) +
                             (refined ? " (refined from " + format_cost(plan.plan.cost) + ")" : "") +
                             "  white: planner, orange: refined";
-  nlohmann::json extra = {{"world", args.world}, {"reward", args.true_reward ? "true" : args.reward}};
+  nlohmann::json extra = {
+      {"world", args.world}, {"reward", args.true_reward ? "true" : args.reward}, {"risk", args.risk}};
   finish(plan, args.robot, args.tolerance, extra, args.out, args.png,
          args.png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
 }
@@ -167,6 +172,11 @@ void add_plan_verb(CLI::App& app) {
   auto* reward =
       verb->add_option("--reward", args->reward, "Reward to plan with (intent.reward), e.g. from intent infer");
   auto* true_reward = verb->add_flag("--true-reward", args->true_reward, "Plan with the world's true reward");
+  verb->add_option("--risk", args->risk,
+                   "World: plan on r - risk * sd (the reward's lower confidence bound; the goal stays the point\n"
+                   "estimate's best cell); needs a --reward from intent infer --uncertainty (0: the point estimate)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
   world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
   verb->add_option("--planner", args->planner,

@@ -13,6 +13,12 @@ RewardFile reward_from_json(const nlohmann::json& document, const std::string& f
   const int S = static_cast<int>(root.at("n_states").integer(1, INT32_MAX));
   const std::vector<double> values = root.at("values").numbers(S);
   reward.values = Eigen::Map<const Eigen::VectorXd>(values.data(), S);
+  if (root.has("sd")) {
+    const std::vector<double> sd = root.at("sd").numbers(S);
+    for (double v : sd)
+      if (!(v >= 0)) root.at("sd").fail("standard deviations >= 0, one per state");
+    reward.sd = Eigen::Map<const Eigen::VectorXd>(sd.data(), S);
+  }
   if (root.has("grid")) {
     const auto grid = root.at("grid").integers(1, INT32_MAX, 2);
     if (grid[0] * grid[1] != S)
@@ -43,6 +49,7 @@ nlohmann::json reward_to_json(const RewardFile& reward) {
   j["model"] = reward.model;
   j["n_states"] = reward.values.size();
   j["values"] = std::vector<double>(reward.values.data(), reward.values.data() + reward.values.size());
+  if (reward.sd.size() > 0) j["sd"] = std::vector<double>(reward.sd.data(), reward.sd.data() + reward.sd.size());
   if (reward.grid_rows > 0) j["grid"] = {reward.grid_rows, reward.grid_cols};
   if (reward.weights.size() > 0) {
     j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());

@@ -17,6 +17,7 @@ namespace intent::worlds {
 struct RewardFile {
   std::string model;
   Eigen::VectorXd values;  ///< [S]
+  Eigen::VectorXd sd;      ///< [S] posterior standard deviation of each value, or empty (none computed)
   int grid_rows = 0;       ///< 0 when not a grid
   int grid_cols = 0;
   Eigen::VectorXd weights;  ///< [F] for linear models, else empty
@@ -25,7 +26,8 @@ struct RewardFile {
 };
 
 /// Reads an intent.reward file; throws intent::Error naming file and field on
-/// malformed JSON, wrong format/version, a size mismatch or NaN/inf values.
+/// malformed JSON, wrong format/version, a size mismatch, NaN/inf values or
+/// a negative standard deviation.
 RewardFile read_reward(const std::string& path);
 RewardFile reward_from_json(const nlohmann::json& document, const std::string& file);
 nlohmann::json reward_to_json(const RewardFile& reward);

@@ -249,20 +249,26 @@ std::vector<worlds::MetaTask> tuning_environments(const EvalConfig& config) {
   return out;
 }
 
-std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots) {
+std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, const AdaptedRewardsOptions& options) {
   EvalConfig mandril = config;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
   const worlds::SpriteTaskStream stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
+  const std::vector<TestTask> tuning = tuning_tasks(config);
   const Adaptation adaptation =
-      tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps),
-           tuning_tasks(config), shots)
+      tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps), tuning, shots)
           .first;
   std::vector<AdaptedTask> out;
-  for (int j = 0; j < config.tasks; ++j) {
-    const TestTask t = test_task(stream, config.seed, j);
-    out.push_back({t.envs.query, prior.adapted(t.envs.support, first(t.demos, shots), adaptation).reward(t.envs.query)});
+  const int count = options.tuning ? config.tuning_tasks : config.tasks;
+  for (int j = 0; j < count; ++j) {
+    const TestTask t = options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(stream, config.seed, j);
+    const worlds::Demonstrations demos = first(t.demos, shots);
+    RewardPrior model = prior.adapted(t.envs.support, demos, adaptation);
+    AdaptedTask task{t.envs.query, model.reward(t.envs.query), {}};
+    if (options.uncertainty)
+      task.sd = model.with_posterior(t.envs.support, demos, options.prior_precision).reward_sd(t.envs.query);
+    out.push_back(std::move(task));
   }
   return out;
 }

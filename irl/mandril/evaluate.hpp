@@ -74,14 +74,21 @@ EvalReport evaluate_irl(const EvalConfig& config);
 struct AdaptedTask {
   worlds::GridScene query;
   Eigen::VectorXd reward;  ///< [N²]
+  Eigen::VectorXd sd;      ///< [N²] the reward's posterior sd (RewardPrior::with_posterior), or empty
+};
+
+struct AdaptedRewardsOptions {
+  bool tuning = false;         ///< the config.tuning_tasks training-split tasks instead of the evaluated ones
+  bool uncertainty = false;    ///< also the posterior sd of each reward
+  double prior_precision = 1.0;  ///< of the posterior
 };
 
 /// The same held-out tasks evaluate_irl uses (config.setting, config.seed,
-/// config.tasks), adapted by the prior (config.prior) from the first `shots`
-/// demonstrations in A with config.prior_steps steps (-1: the count
-/// evaluate_irl chooses on the tuning tasks), and the adapted rewards of B. Throws intent::Error as
-/// EvalConfig::validate does.
-std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots);
+/// config.tasks; or its tuning tasks), adapted by the prior (config.prior)
+/// from the first `shots` demonstrations in A with config.prior_steps steps
+/// (-1: the count evaluate_irl chooses on the tuning tasks), and the adapted
+/// rewards of B. Throws intent::Error as EvalConfig::validate does.
+std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, const AdaptedRewardsOptions& options = {});
 
 /// The environments (A, B) of the tasks evaluate_irl evaluates, and of the
 /// config.tuning_tasks validation tasks that choose the baselines' step size

@@ -17,6 +17,7 @@
 #include "common/torch/meta_loop.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
+#include "irl/laplace.hpp"
 #include "irl/mandril/maxent_bridge.hpp"
 #include "irl/mandril/reward_model.hpp"
 #include "irl/metrics.hpp"
@@ -502,6 +503,7 @@ struct RewardPrior::Impl {
   int inner_steps = 1;
   InnerLoss inner_loss = InnerLoss::Mean;
   std::string source;  // the model file, for errors
+  Tensor covariance;   // the head's Laplace posterior [P × P], undefined when none
 };
 
 namespace {
@@ -529,7 +531,68 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
                     std::to_string(features));
 }
 
+// Parameters in the head: every architecture's last weight and bias.
+std::int64_t head_size(const RewardModel& model) {
+  const auto& p = model.parameters();
+  return p[p.size() - 2].numel() + p.back().numel();
+}
+
+// [S × P] the derivative of the reward of `obs` w.r.t. the head at `params`:
+// the reward is linear in the head, so column j is the reward with the head
+// set to the j-th unit vector (the bias last).
+Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) {
+  torch::NoGradGuard no_grad;
+  std::vector<Tensor> p;
+  for (const Tensor& t : model.parameters()) p.push_back(t.detach());
+  const std::size_t w = p.size() - 2, b = p.size() - 1;
+  const std::int64_t weights = p[w].numel();
+  const Tensor zero_w = torch::zeros_like(p[w]), zero_b = torch::zeros_like(p[b]);
+  Eigen::MatrixXd j;
+  for (std::int64_t k = 0; k <= weights; ++k) {
+    p[w] = zero_w.clone(), p[b] = zero_b.clone();
+    if (k < weights)
+      p[w].view(-1)[k] = 1.0;
+    else
+      p[b].fill_(1.0);
+    const Eigen::VectorXd column = to_eigen(model.forward(p, obs));
+    if (j.size() == 0) j.resize(column.size(), weights + 1);
+    j.col(k) = column;
+  }
+  return j;
+}
+
 }  // namespace
+
+RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                                        double prior_precision) const {
+  check_observable(impl_->model.spec(), scene, impl_->source);
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
+  const Observation obs = observe(scene);
+  const Eigen::MatrixXd sigma = laplace_covariance(mdp, stats, reward(scene), head_jacobian(impl_->model, obs),
+                                                   prior_precision);
+  Impl impl = *impl_;
+  impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
+                                     torch::kFloat64)
+                        .clone();  // symmetric: column-major data is its own row-major transpose
+  impl.metadata["posterior"] = {{"block", "head"},
+                                {"parameters", sigma.rows()},
+                                {"prior_precision", prior_precision},
+                                {"demonstrations", demos.trajectories.size()}};
+  return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
+}
+
+bool RewardPrior::has_posterior() const { return impl_->covariance.defined(); }
+
+Eigen::VectorXd RewardPrior::reward_sd(const worlds::GridScene& scene) const {
+  if (!has_posterior())
+    throw Error(impl_->source, "posterior",
+                "the model holds no posterior; adapt it with --uncertainty to compute one");
+  check_observable(impl_->model.spec(), scene, impl_->source);
+  const Tensor c = impl_->covariance.contiguous();
+  const Eigen::Map<const Eigen::MatrixXd> sigma(c.data_ptr<double>(), c.size(0), c.size(1));
+  return irl::reward_sd(head_jacobian(impl_->model, observe(scene)), sigma);
+}
 
 RewardPrior RewardPrior::load(const std::string& path) {
   LoadedModel loaded = load_model(path);
@@ -557,8 +620,15 @@ RewardPrior RewardPrior::load(const std::string& path) {
       }
     }
   }
-  return RewardPrior(
-      std::make_shared<const Impl>(Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path}));
+  Tensor covariance;
+  for (auto& [name, t] : loaded.extra)
+    if (name == "posterior.covariance") covariance = t.to(torch::kFloat64);
+  const std::int64_t head = head_size(loaded.model);
+  if (covariance.defined() && covariance.sizes() != torch::IntArrayRef{head, head})
+    throw Error(path, "extra.posterior.covariance", "expected a " + std::to_string(head) + " x " +
+                                                         std::to_string(head) + " covariance over the model's head");
+  return RewardPrior(std::make_shared<const Impl>(
+      Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path, covariance}));
 }
 
 RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
@@ -572,7 +642,7 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
   nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
   return RewardPrior(std::make_shared<const Impl>(
-      Impl{model, alphas, meta, 1, InnerLoss::Mean, "a randomly initialised " + architecture + " model"}));
+      Impl{model, alphas, meta, 1, InnerLoss::Mean, "a randomly initialised " + architecture + " model", {}}));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
@@ -635,7 +705,7 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
                           {"proximal", adaptation.proximal}};
     return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), impl_->alphas,
                                                          meta, impl_->inner_steps, impl_->inner_loss,
-                                                         impl_->source}));
+                                                         impl_->source, {}}));  // a posterior is of the model it was computed at
   };
   std::vector<RewardPrior> path;
   std::size_t next = 0;
@@ -674,6 +744,7 @@ void RewardPrior::save(const std::string& path, const nlohmann::json& info) cons
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < impl_->alphas.size(); ++j)
     extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);
+  if (impl_->covariance.defined()) extra.emplace_back("posterior.covariance", impl_->covariance);
   save_model(path, impl_->model, meta, extra);
 }
 

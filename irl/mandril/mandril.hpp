@@ -149,6 +149,18 @@ class RewardPrior {
   /// when that is given) of one adaptation run: what a sweep over step counts needs.
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                                            const Adaptation& adaptation, const std::vector<int>& at_steps) const;
+  /// This model with the Laplace posterior over its head (the last weight
+  /// and bias, in which every architecture's reward is linear) given `demos`
+  /// in `scene`, at this model's parameters (adapt first): precision = K times
+  /// the exact Hessian of the per-demonstration MaxEnt loss through the
+  /// head's Jacobian, plus `prior_precision` (irl::laplace_covariance). Saved
+  /// with the model. Throws intent::Error as adapted() does.
+  RewardPrior with_posterior(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                             double prior_precision = 1.0) const;
+  bool has_posterior() const;
+  /// [N²] the reward's posterior standard deviation in `scene` (any scene the
+  /// model reads). Throws intent::Error when the model has no posterior.
+  Eigen::VectorXd reward_sd(const worlds::GridScene& scene) const;
   /// Writes a LibTorch archive (atomic); `info` (an object, or null for nothing) is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;

@@ -143,8 +143,9 @@ TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence
 
 TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
   // The prior in data/priors, adapted to 4 demonstrations of held-out tasks
-  // (test-seen and test-unseen), against a random model of its architecture
-  // adapted the same way: the shipped file must carry what training learned.
+  // (test-seen and test-unseen) with its own step sizes and count, against a
+  // random model of its architecture fitted to them from scratch (Adam, 100
+  // steps): the shipped file must carry what training learned.
   const RewardPrior prior = RewardPrior::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt");
   const std::string arch = prior.metadata().at("model").at("architecture");
   for (const char* setting : {"test-seen", "test-unseen"}) {
@@ -157,14 +158,14 @@ TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
       const worlds::Demonstrations demos = optimal_demos(t.support, 4, 100 + j);
       const worlds::TabularMdp b = worlds::grid_mdp(t.query);
       const RewardPrior random = RewardPrior::random(arch, t.support, 50 + j++, 0.1);
-      const Eigen::VectorXd r = prior.adapted(t.support, demos, {10}).reward(t.query);
+      const Eigen::VectorXd r = prior.adapted(t.support, demos).reward(t.query);  // its own step count
       evd += expected_value_difference(b, b.reward, r) / config.tasks;
       success += success_rate(b, r, worlds::goal_cells(t.query), worlds::obstacle_cells(t.query)) / config.tasks;
-      random_evd += expected_value_difference(b, b.reward, random.adapted(t.support, demos, {10}).reward(t.query)) /
-                    config.tasks;
+      const Eigen::VectorXd fitted = random.adapted(t.support, demos, {100, 0.01, true}).reward(t.query);
+      random_evd += expected_value_difference(b, b.reward, fitted.allFinite() ? fitted : 0 * fitted) / config.tasks;
     }
     EXPECT_LT(evd, 2.0) << setting;
-    EXPECT_LT(evd, 0.25 * random_evd) << setting;
+    EXPECT_LT(evd, 0.5 * random_evd) << setting << ": EVD " << evd << ", random " << random_evd;
     EXPECT_GT(success, 0.8) << setting;
   }
 }

@@ -1,0 +1,43 @@
+#include "irl/laplace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "common/error.hpp"
+
+namespace intent::irl {
+
+Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStatistics& demos,
+                                   const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
+                                   double prior_precision) {
+  if (!(prior_precision > 0 && std::isfinite(prior_precision)))
+    throw Error("", "--prior-precision", "expected a positive number");
+  if (reward.size() != mdp.n_states || jacobian.rows() != mdp.n_states)
+    throw Error("", "jacobian",
+                "expected " + std::to_string(mdp.n_states) + " state rewards and Jacobian rows, got " +
+                    std::to_string(reward.size()) + " and " + std::to_string(jacobian.rows()));
+  if (!jacobian.allFinite()) throw Error("", "jacobian", "expected finite values");
+  MaxEntObjective objective(mdp, {demos});
+  objective.evaluate(reward, nullptr);  // throws for non-finite rewards
+  const Eigen::Index P = jacobian.cols();
+  Eigen::MatrixXd hj(mdp.n_states, P);
+  for (Eigen::Index j = 0; j < P; ++j) hj.col(j) = objective.hvp(jacobian.col(j));
+  Eigen::MatrixXd precision = jacobian.transpose() * hj;
+  precision = 0.5 * (precision + precision.transpose()) * static_cast<double>(std::max(1, demos.count));
+  precision.diagonal().array() += prior_precision;
+  return precision.ldlt().solve(Eigen::MatrixXd::Identity(P, P));
+}
+
+Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance) {
+  if (covariance.rows() != jacobian.cols() || covariance.cols() != jacobian.cols())
+    throw Error("", "posterior",
+                "the covariance is over " + std::to_string(covariance.rows()) + " parameters, the Jacobian has " +
+                    std::to_string(jacobian.cols()) + " columns");
+  // Rounding can leave a variance a hair below 0 where it is ~0.
+  return (jacobian * covariance).cwiseProduct(jacobian).rowwise().sum().cwiseMax(0.0).cwiseSqrt();
+}
+
+}  // namespace intent::irl

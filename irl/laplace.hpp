@@ -1,0 +1,36 @@
+#pragma once
+// What the demonstrations did not say: the Laplace approximation of the
+// posterior over a block of reward parameters after MaxEnt IRL. At the fitted
+// parameters the exact Hessian of the demonstrations' negative log-likelihood
+// is the information they carry; with a Gaussian prior it gives the
+// posterior's precision, and its inverse the covariance. The reward is taken
+// to be linear in the block (r = J·φ + const: the head of every reward model,
+// the weights of a linear one, the values of a tabular one), so that
+// σ(s) = sqrt(J(s) Σ J(s)ᵀ) is exact under that Gaussian.
+
+#include <Eigen/Core>
+
+#include "irl/maxent.hpp"
+#include "worlds/mdp.hpp"
+
+namespace intent::irl {
+
+/// Σ = (K · Jᵀ H J + λ I)⁻¹ [P × P]: H [R × R] the exact Hessian of the
+/// per-demonstration MaxEnt loss of `demos` at `reward` ([R], state rewards)
+/// in `mdp` (by P Hessian-vector products, never formed), K = demos.count
+/// (the loss of all K demonstrations is K times it; at least 1), J
+/// `jacobian` [R × P] the reward's derivative w.r.t. the block, λ =
+/// `prior_precision` > 0 the precision of an isotropic Gaussian prior on the
+/// block (which keeps Σ finite in the directions the demonstrations do not
+/// constrain: there σ is 1/sqrt(λ) times the reward's sensitivity). Throws
+/// intent::Error for mismatched sizes, λ <= 0 or non-finite input.
+Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStatistics& demos,
+                                   const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
+                                   double prior_precision = 1.0);
+
+/// σ(s) = sqrt(J(s) Σ J(s)ᵀ) per row of `jacobian` [S × P] (the block's
+/// Jacobian in any environment the parameters apply to). Throws intent::Error
+/// when the sizes do not match.
+Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance);
+
+}  // namespace intent::irl

@@ -1,0 +1,111 @@
+// The Laplace posterior over reward parameters: its precision is the exact
+// Hessian (checked against central differences of the gradient), its σ is the
+// spread of rewards sampled from it, and more demonstrations shrink it.
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "irl/experts.hpp"
+#include "irl/laplace.hpp"
+#include "irl/maxent.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::irl {
+namespace {
+
+struct SmallTask {
+  explicit SmallTask(int demos, std::uint64_t seed = 4) {
+    worlds::GridWorldConfig config;
+    config.size = 4;
+    config.seed = seed;
+    scene = worlds::generate_grid_world(config);
+    mdp = worlds::grid_mdp(scene);
+    Rng rng(seed + 9);
+    stats = demo_statistics(
+        mdp, sample_demonstrations(mdp, mdp.reward, ExpertKind::Soft, demos, worlds::start_cells(scene), rng));
+    Rng r(3);
+    reward = Eigen::VectorXd(mdp.n_states);
+    for (Eigen::Index s = 0; s < reward.size(); ++s) reward[s] = 0.3 * r.normal();
+  }
+  worlds::GridScene scene;
+  worlds::TabularMdp mdp;
+  DemoStatistics stats;
+  Eigen::VectorXd reward;
+};
+
+Eigen::MatrixXd random_jacobian(int rows, int cols, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd j(rows, cols);
+  for (Eigen::Index k = 0; k < j.size(); ++k) j.data()[k] = rng.normal();
+  return j;
+}
+
+TEST(Laplace, PrecisionIsTheFiniteDifferenceHessianOfTheDemonstrationsNll) {
+  const SmallTask t(5);
+  MaxEntObjective objective(t.mdp, {t.stats});
+  const Eigen::Index S = t.mdp.n_states;
+  const double h = 1e-5;
+  Eigen::MatrixXd hessian(S, S);
+  for (Eigen::Index i = 0; i < S; ++i) {
+    Eigen::VectorXd up = t.reward, down = t.reward, g_up, g_down;
+    up[i] += h, down[i] -= h;
+    objective.evaluate(up, &g_up);
+    objective.evaluate(down, &g_down);
+    hessian.col(i) = (g_up - g_down) / (2 * h);
+  }
+  for (const Eigen::MatrixXd& j : {Eigen::MatrixXd(Eigen::MatrixXd::Identity(S, S)), random_jacobian(S, 3, 7)}) {
+    const double lambda = 0.5;
+    Eigen::MatrixXd precision = t.stats.count * j.transpose() * hessian * j;
+    precision.diagonal().array() += lambda;
+    const Eigen::MatrixXd expected = precision.inverse();
+    const Eigen::MatrixXd sigma = laplace_covariance(t.mdp, t.stats, t.reward, j, lambda);
+    EXPECT_LT((sigma - expected).norm(), 1e-6 * expected.norm()) << j.cols() << " parameters";
+  }
+}
+
+TEST(Laplace, SdIsTheSpreadOfRewardsSampledFromThePosterior) {
+  const SmallTask t(5);
+  const Eigen::MatrixXd j = random_jacobian(t.mdp.n_states, 4, 8);
+  const Eigen::MatrixXd sigma = laplace_covariance(t.mdp, t.stats, t.reward, j, 1.0);
+  const Eigen::VectorXd sd = reward_sd(j, sigma);
+  const Eigen::MatrixXd root = sigma.llt().matrixL();
+  Rng rng(11);
+  const int n = 20000;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(sd.size()), squares = sum;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd z(4);
+    for (Eigen::Index i = 0; i < 4; ++i) z[i] = rng.normal();
+    const Eigen::VectorXd r = j * (root * z);
+    sum += r, squares += r.cwiseProduct(r);
+  }
+  const Eigen::VectorXd sampled = (squares / n - (sum / n).cwiseProduct(sum / n)).cwiseSqrt();
+  for (Eigen::Index s = 0; s < sd.size(); ++s) EXPECT_NEAR(sampled[s], sd[s], 0.03 * sd[s] + 1e-12) << s;
+}
+
+TEST(Laplace, MoreDemonstrationsShrinkTheRewardsSd) {
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(16, 16);
+  const SmallTask few(2), many(32);
+  const Eigen::VectorXd sd_few = reward_sd(identity, laplace_covariance(few.mdp, few.stats, few.reward, identity));
+  const Eigen::VectorXd sd_many =
+      reward_sd(identity, laplace_covariance(many.mdp, many.stats, many.reward, identity));
+  EXPECT_LT(sd_many.mean(), 0.8 * sd_few.mean());
+  EXPECT_TRUE((sd_many.array() <= sd_few.array() + 1e-12).all());
+  // Without evidence a state's σ is the prior's: 1/sqrt(λ) through J = I.
+  EXPECT_TRUE((sd_few.array() <= 1.0 + 1e-12).all());
+}
+
+TEST(Laplace, RefusesMismatchedSizesAndANonPositivePrior) {
+  const SmallTask t(2);
+  const Eigen::MatrixXd j = random_jacobian(t.mdp.n_states, 2, 1);
+  EXPECT_THROW(laplace_covariance(t.mdp, t.stats, t.reward, j, 0.0), Error);
+  EXPECT_THROW(laplace_covariance(t.mdp, t.stats, t.reward.head(3), j), Error);
+  EXPECT_THROW(reward_sd(j, Eigen::MatrixXd::Identity(3, 3)), Error);
+}
+
+}  // namespace
+}  // namespace intent::irl
