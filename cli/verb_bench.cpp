@@ -243,6 +243,10 @@ void run_adapt_bench(const AdaptArgs& args) {
   const worlds::Demonstrations demos =
       irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Optimal, 4, worlds::start_cells(task.support), rng);
   const double reward_ms = median_ms([&] { prior.adapted(task.support, demos, {20}); }, 0);
+  const irl::mandril::RewardPrior adapted_reward = prior.adapted(task.support, demos, {20});
+  const double posterior_ms = median_ms([&] { adapted_reward.with_posterior(task.support, demos); }, 0);
+  const irl::mandril::RewardPrior posterior = adapted_reward.with_posterior(task.support, demos);
+  const double sd_ms = median_ms([&] { posterior.reward_sd(task.query); }, 0);
 
   // FLO: a goal classifier from 5 positives of a held-out concept; then scoring.
   const goals::GoalClassifier flo = goals::GoalClassifier::load(args.goal_prior);
@@ -260,6 +264,8 @@ void run_adapt_bench(const AdaptArgs& args) {
   goals::set_compute_threads(1);
   std::printf("| what | figure | target |\n|---|---:|---:|\n");
   std::printf("| reward from K=4 demos with the prior (20 inner steps, 1 thread) | %.1f ms | <= 100 ms |\n", reward_ms);
+  std::printf("| its Laplace posterior over the head (exact Hessian, 1 thread) | %.1f ms | <= 20 ms |\n", posterior_ms);
+  std::printf("| the posterior sd of the reward in another world | %.1f ms | |\n", sd_ms);
   std::printf("| goal classifier from 5 positives (%d step%s, 1 thread) | %.1f ms | <= 50 ms |\n", steps,
               steps == 1 ? "" : "s", goal_ms);
   std::printf("| goal classifier from 5 positives (1 step, 1 thread) | %.1f ms | |\n", goal_one_ms);

@@ -159,6 +159,59 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
   EXPECT_NE(bad.output.find("--split"), std::string::npos);
 }
 
+TEST(Cli, InferWithUncertaintyAndPlanOnTheRewardsLowerBound) {
+  // The shipped prior adapted to 4 demonstrations with --uncertainty: σ beside
+  // the reward, kept by the adapted model for another world, and a plan on
+  // r - κσ there; a reward without σ cannot be planned at a risk.
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt";
+  const std::string a = dir.file("a.json"), b = dir.file("b.json"), d = dir.file("d.json");
+  ASSERT_EQ(intent("world --family sprite --split test-seen --seed 4 --out " + a).code, 0);
+  ASSERT_EQ(intent("world --rearrange " + a + " --seed 5 --out " + b).code, 0);
+  ASSERT_EQ(intent("demos --world " + a + " --count 4 --out " + d).code, 0);
+  const Outcome infer = intent("infer --world " + a + " --demos " + d + " --prior " + prior +
+                               " --uncertainty --model-out " + dir.file("adapted.pt") + " --out " + dir.file("ra.json") +
+                               " --sd-png " + dir.file("sd.png"));
+  ASSERT_EQ(infer.code, 0) << infer.output;
+  EXPECT_TRUE(exists(dir.file("sd.png")));
+  const auto sd_a = nlohmann::json::parse(slurp(dir.file("ra.json"))).at("sd").get<std::vector<double>>();
+  ASSERT_EQ(sd_a.size(), 64u);
+  EXPECT_GT(*std::max_element(sd_a.begin(), sd_a.end()), 0.0);
+  ASSERT_EQ(intent("infer --world " + b + " --model " + dir.file("adapted.pt") + " --uncertainty --out " +
+                   dir.file("rb.json"))
+                .code,
+            0);
+  ASSERT_EQ(intent("infer --world " + b + " --model " + dir.file("adapted.pt") + " --out " + dir.file("rb0.json")).code,
+            0);
+  const std::string nav = dir.file("nav.json");
+  ASSERT_EQ(intent("world --family nav2d --from " + b + " --walls 2 --seed 3 --out " + nav).code, 0);
+  const Outcome plan = intent("plan --world " + nav + " --reward " + dir.file("rb.json") + " --risk 10" +
+                              testing::planner_budget_args(5000) + " --refine none --out " + dir.file("path.json"));
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("path.json"))).at("risk"), 10.0);
+  const Outcome no_sd = intent("plan --world " + nav + " --reward " + dir.file("rb0.json") + " --risk 10" +
+                               testing::planner_budget_args(5000) + " --out " + dir.file("p2.json"));
+  EXPECT_EQ(no_sd.code, 2);
+  EXPECT_NE(no_sd.output.find("--uncertainty"), std::string::npos) << no_sd.output;
+  // A model adapted without --uncertainty holds no posterior to apply elsewhere.
+  ASSERT_EQ(intent("infer --world " + a + " --demos " + d + " --prior " + prior + " --model-out " +
+                   dir.file("plain.pt") + " --out " + dir.file("r.json"))
+                .code,
+            0);
+  EXPECT_EQ(intent("infer --world " + b + " --model " + dir.file("plain.pt") + " --uncertainty --out " +
+                   dir.file("x.json"))
+                .code,
+            2);
+  EXPECT_EQ(intent("infer --world " + a + " --demos " + d + " --model tabular --sd-png " + dir.file("y.png") +
+                   " --out " + dir.file("y.json"))
+                .code,
+            2);
+  const Outcome tabular = intent("infer --world " + a + " --demos " + d + " --model tabular --uncertainty --out " +
+                                 dir.file("t.json"));
+  ASSERT_EQ(tabular.code, 0) << tabular.output;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("t.json"))).at("sd").size(), 64u);
+}
+
 TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
   TempDir dir;
   const std::string prior = dir.file("prior.pt");

@@ -8,6 +8,8 @@
 #include "common/error.hpp"
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
+#include "irl/laplace.hpp"
+#include "irl/maxent.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/mandril/reward_model.hpp"
@@ -139,6 +141,51 @@ TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence
     EXPECT_GT(d1.back().abs().max().item<double>(), 0.0);
     EXPECT_NEAR(ratio, loss == InnerLoss::Sum ? 2.0 : 1.0, 1e-9) << to_string(loss);
   }
+}
+
+TEST(RewardPrior, HeadPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobianAndTravelsWithTheModel) {
+  // σ from with_posterior against the Laplace covariance of a head Jacobian
+  // taken by central differences of the reward w.r.t. the head's parameters.
+  testing::TempDir dir;
+  const worlds::GridScene a = sprite_scene(9), b = worlds::rearrange(a, 10);
+  const worlds::Demonstrations demos = optimal_demos(a, 4, 5);
+  const RewardPrior model = RewardPrior::random("cell", a, 4, 0.1).adapted(a, demos, {5, 0.05});
+  EXPECT_FALSE(model.has_posterior());
+  EXPECT_THROW(model.reward_sd(b), Error);
+  const RewardPrior posterior = model.with_posterior(a, demos, 2.0);
+  posterior.save(dir.file("p.pt"), nullptr);
+  RewardModel net = load_model(dir.file("p.pt")).model;
+  auto& p = net.parameters();
+  const Observation obs_a = observe(a), obs_b = observe(b);
+  auto fd_jacobian = [&](const Observation& obs) {
+    torch::NoGradGuard no_grad;
+    std::vector<Tensor*> head{&p[p.size() - 2], &p.back()};
+    Eigen::MatrixXd j(obs.features.size(0), head[0]->numel() + head[1]->numel());
+    const double h = 1e-6;
+    int column = 0;
+    for (Tensor* t : head)
+      for (std::int64_t k = 0; k < t->numel(); ++k, ++column) {
+        const double saved = t->view(-1)[k].item<double>();
+        t->view(-1)[k] = saved + h;
+        const Tensor up = net.forward(obs).clone();
+        t->view(-1)[k] = saved - h;
+        const Tensor down = net.forward(obs).clone();
+        t->view(-1)[k] = saved;
+        const Tensor d = ((up - down) / (2 * h)).contiguous();
+        j.col(column) = Eigen::Map<const Eigen::VectorXd>(d.data_ptr<double>(), d.numel());
+      }
+    return j;
+  };
+  const worlds::TabularMdp mdp = worlds::grid_mdp(a);
+  const Eigen::MatrixXd sigma = laplace_covariance(
+      mdp, demo_statistics(mdp, demos, RewardKind::State, "demos"), model.reward(a), fd_jacobian(obs_a), 2.0);
+  const Eigen::VectorXd expected = irl::reward_sd(fd_jacobian(obs_b), sigma), sd = posterior.reward_sd(b);
+  EXPECT_LT((sd - expected).norm(), 1e-5 * expected.norm());
+  EXPECT_GT(expected.minCoeff(), 0.0);
+  EXPECT_EQ(RewardPrior::load(dir.file("p.pt")).reward_sd(b), sd);  // saved with the model
+  // More demonstrations, tighter posterior.
+  const worlds::Demonstrations more = optimal_demos(a, 16, 5);
+  EXPECT_LT(model.with_posterior(a, more, 2.0).reward_sd(b).mean(), sd.mean());
 }
 
 TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
