@@ -86,8 +86,11 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
                               const Eigen::Vector2d& goal) {
   double farthest = -1;
   Eigen::Vector2d start;
-  // With a task, only the cells from which the goal can be reached at all.
-  for (int c : scene.task ? worlds::start_cells_reaching_goal(scene) : worlds::start_cells(scene)) {
+  // With a task, only the cells from which the goal can be reached at all
+  // (all of them when none can: the planner then says so).
+  std::vector<int> candidates = scene.task ? worlds::start_cells_reaching_goal(scene) : std::vector<int>{};
+  if (candidates.empty()) candidates = worlds::start_cells(scene);
+  for (int c : candidates) {
     const Eigen::Vector2d p = cell_centre(c, scene.size);
     const double d = (p - goal).norm();
     if (d > farthest && world.valid({p.x(), p.y(), 0.0})) farthest = d, start = p;

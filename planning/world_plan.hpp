@@ -67,7 +67,7 @@ Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size);
 /// The default start: the centre of the start cell farthest from `goal` where
 /// the robot fits, among the cells that reach the task's goal around the
 /// solids (worlds::start_cells_reaching_goal; all worlds::start_cells when
-/// the scene has no task); ties to the lowest cell. Throws
+/// the scene has no task or none reaches its goal); ties to the lowest cell. Throws
 /// intent::Error when the robot fits at no start cell.
 Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWorld& world, const Eigen::Vector2d& goal);
 

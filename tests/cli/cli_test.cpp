@@ -748,13 +748,14 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
   TempDir dir;
   const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
   const Outcome plan = intent("eval plan --prior " + data + "priors/sprite.pt --tasks 2 --shots 2 --walls 2" +
-                              testing::planner_budget_args(5000) + " --refine none --out " + dir.file("plan"));
+                              testing::planner_budget_args(5000) + " --refine none --risk 0,10 --tuning-tasks 2 --out " +
+                              dir.file("plan"));
   ASSERT_EQ(plan.code, 0) << plan.output;
   std::istringstream csv(slurp(dir.file("plan/results.csv")));
   std::vector<std::string> rows;
   for (std::string row; std::getline(csv, row);) rows.push_back(row);
-  ASSERT_EQ(rows.size(), 1u + 2 * 2);  // header + tasks x {inferred, true}
-  EXPECT_EQ(rows[0], "task,reward,solved,failure,success,cost,message");
+  ASSERT_EQ(rows.size(), 1u + 2 * 3);  // header + tasks x {inferred at risk 0 and 10, true}
+  EXPECT_EQ(rows[0], "task,reward,risk,solved,failure,success,cost,message");
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const bool known = std::regex_search(rows[k], std::regex(",(success|no path|wrong goal|obstacle cell|collision),"));
     EXPECT_TRUE(known) << rows[k];
@@ -765,6 +766,8 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
   const std::string summary = slurp(dir.file("plan/summary.md"));
   EXPECT_NE(summary.find("| reward | success | no path | wrong goal | obstacle cell | collision |"), std::string::npos)
       << summary;
+  EXPECT_NE(summary.find("(chosen)"), std::string::npos) << summary;  // the risk the tuning tasks chose
+  EXPECT_NE(summary.find("| inferred, risk 10"), std::string::npos) << summary;
   const Outcome goal = intent("eval goal-plan --prior " + data + "goals/flo.pt --concepts 2 --shots 2 --population 8 " +
                               "--elites 2 --iterations 1 --families zone,present --out " + dir.file("goal"));
   ASSERT_EQ(goal.code, 0) << goal.output;
