@@ -40,10 +40,10 @@ struct Group {
 void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
                    const std::string& dir) {
   std::ostringstream csv;
-  csv << "method,shots,task,evd,success,obstacle_auc,argmax\n";
+  csv << "method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc\n";
   for (const auto& r : report.rows)
     csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "," << r.obstacle_auc
-        << "," << r.argmax << "\n";
+        << "," << r.argmax << "," << r.sd_coverage << "," << r.sd_error_auc << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 
   std::map<std::pair<std::string, int>, Group> groups;
@@ -100,6 +100,24 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
     }
   }
 
+  // How well the posterior's σ predicts the point estimate's error (mandril-risk).
+  std::map<int, std::pair<std::vector<double>, std::vector<double>>> calibration;
+  for (const auto& r : report.rows)
+    if (r.sd_coverage >= 0) calibration[r.shots].first.push_back(r.sd_coverage), calibration[r.shots].second.push_back(r.sd_error_auc);
+  if (!calibration.empty()) {
+    md << "\n## Calibration of the posterior σ (mandril-risk: risk " << config.risk << ", prior precision "
+       << config.prior_precision << ")\n\n"
+       << "After an affine alignment r_true ≈ a·r + b of the estimate (least squares over B's cells): the fraction of\n"
+       << "cells whose true reward lies within ±2aσ, and the AUC with which σ ranks the cells of above-median\n"
+       << "aligned error over the others (0.5: σ says nothing of where the estimate is wrong).\n\n"
+       << "| K | within ±2σ, mean | median | error AUC, mean | median |\n|---:|---:|---:|---:|---:|\n";
+    for (const auto& [k, values] : calibration) {
+      std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f |\n", k, mean_ci(values.first).first,
+                    quantile(values.first, 0.5), mean_ci(values.second).first, quantile(values.second, 0.5));
+      md << line;
+    }
+  }
+
   // The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
   const std::vector<worlds::MetaTask> envs = irl::mandril::evaluated_environments(config);
   md << "\n## Tasks with EVD > 20\n\n";
@@ -153,13 +171,19 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   irl->add_option("--shots", c.shots, "Demonstration counts K")->delimiter(',')->capture_default_str();
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
-  irl->add_option("--methods", c.methods, "mandril, scratch, pretrain-all, linear")
+  irl->add_option("--methods", c.methods,
+                  "mandril, mandril-risk (the same adaptation scored on r - risk*sd, with calibration of sd),\n"
+                  "scratch, pretrain-all, linear")
       ->delimiter(',')
       ->capture_default_str();
   irl->add_option("--steps", c.prior_steps, "MandRIL adaptation steps (default: chosen per K on the tuning tasks)");
   irl->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose each method's adaptation per K")
       ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
+  irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")->check(CLI::NonNegativeNumber)->capture_default_str();
+  irl->add_option("--prior-precision", c.prior_precision, "mandril-risk: the posterior's prior precision")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
   irl->callback([args] {

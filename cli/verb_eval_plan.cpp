@@ -19,10 +19,13 @@
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "common/statistics.hpp"
+#include "irl/laplace.hpp"
 #include "goals/flo.hpp"
 #include "irl/mandril/evaluate.hpp"
+#include "planning/fine_grid.hpp"
 #include "planning/goal_search.hpp"
 #include "planning/plan_episodes.hpp"
+#include "planning/refine.hpp"
 #include "planning/render_plan.hpp"
 #include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
@@ -53,7 +56,7 @@ struct PlanEvalArgs {
 Eigen::VectorXd planning_reward(const irl::mandril::AdaptedTask& task, const worlds::GridScene& scene, double risk,
                                 bool truth) {
   if (truth) return worlds::true_reward(scene);
-  return risk > 0 ? planning::risk_averse_reward(task.reward, task.sd, risk) : task.reward;
+  return risk > 0 ? irl::risk_averse_reward(task.reward, task.sd, risk) : task.reward;
 }
 
 std::string risk_label(double risk) {
@@ -105,21 +108,27 @@ void run_plan_eval(PlanEvalArgs& args) {
   const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
                                                   planning::PlanFailure::ObstacleCell,
                                                   planning::PlanFailure::Collision};
-  // The settings: each risk with the inferred reward, then the true reward.
-  std::vector<std::pair<std::string, double>> settings;
+  // The settings: the true reward first (its plan is what the others' paths are costed against),
+  // then each risk with the inferred reward.
+  std::vector<std::pair<std::string, double>> settings{{"true", 0.0}};
   for (double risk : args.risks) settings.emplace_back(risk_label(risk), risk);
-  settings.emplace_back("true", 0.0);
   std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // setting -> failure -> count
+  std::map<std::string, std::vector<double>> cost_ratios;  // setting -> per task, both successful
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
   for (std::size_t j = 0; j < tasks.size(); ++j) {
     worlds::GridScene scene = tasks[j].query;
     worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
+    const planning::CostField true_field = planning::world_cost_field(worlds::true_reward(scene), scene.size);
+    double true_cost = -1.0;  // of the true reward's plan, when it succeeded
     for (const auto& [label, risk] : settings) {
       const bool truth = label == "true";
       const Eigen::VectorXd reward = planning_reward(tasks[j], scene, risk, truth);
       const planning::PlanEpisode episode = planning::plan_episode(scene, reward, args.plan);
       const planning::WorldPlan& plan = episode.plan;
       ++outcomes[label][episode.failure];
+      if (truth && episode.success()) true_cost = plan.cost();
+      if (!truth && episode.success() && true_cost > 0)
+        cost_ratios[label].push_back(planning::path_cost(true_field, planning::positions(plan.path())) / true_cost);
       csv << j << "," << (truth ? "true" : "inferred") << "," << risk << "," << plan.plan.solved() << ","
           << planning::describe(episode.failure) << "," << episode.success() << "," << plan.cost() << ",\""
           << plan.plan.message() << "\"\n";
@@ -154,17 +163,20 @@ void run_plan_eval(PlanEvalArgs& args) {
        << (args.risks.size() > 1 ? " was chosen on " + std::to_string(args.config.tuning_tasks) +
                                        " training-split tuning tasks (most successes, ties to the smaller κ)."
                                  : ".");
-  md << "\n\n| reward | success |";
+  md << " The cost ratio: the path's cost under the true reward's cost field over the true reward's own plan, "
+        "median over the tasks both solved.\n\n| reward | success |";
   for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
-  md << "\n|---|---:|";
-  for (std::size_t k = 0; k < causes.size(); ++k) md << "---:|";
+  md << " cost ratio |\n|---|---:|";
+  for (std::size_t k = 0; k <= causes.size(); ++k) md << "---:|";
   md << "\n";
   for (const auto& [label, risk] : settings) {
     const bool marked = label != "true" && args.risks.size() > 1 && risk == chosen;
     md << "| " << label << (marked ? " (chosen)" : "") << " | "
        << percent(outcomes[label][planning::PlanFailure::None], evaluated) << " |";
     for (planning::PlanFailure f : causes) md << " " << outcomes[label][f] << " |";
-    md << "\n";
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, " %.3f |", quantile(cost_ratios[label], 0.5));
+    md << (label == "true" ? " 1 |" : ratio) << "\n";
   }
   write_file_atomic(args.out + "/summary.md", md.str());
   std::printf("%s", md.str().c_str());

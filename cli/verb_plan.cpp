@@ -11,6 +11,7 @@
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
+#include "irl/laplace.hpp"
 #include "common/json_reader.hpp"
 #include "goals/flo.hpp"
 #include "planning/goal_search.hpp"
@@ -84,7 +85,7 @@ Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scen
   if (args.risk == 0) return file.values;
   if (file.sd.size() == 0)
     throw Error(args.reward, "sd", "--risk needs the reward's standard deviations (intent infer --uncertainty)");
-  return planning::risk_averse_reward(file.values, file.sd, args.risk);
+  return irl::risk_averse_reward(file.values, file.sd, args.risk);
 }
 
 // --world: OMPL (or a grid rollout) over the reward's cost field, then Ipopt.

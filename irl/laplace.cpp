@@ -40,4 +40,18 @@ Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd
   return (jacobian * covariance).cwiseProduct(jacobian).rowwise().sum().cwiseMax(0.0).cwiseSqrt();
 }
 
+Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa) {
+  if (!(kappa >= 0 && std::isfinite(kappa))) throw Error("", "--risk", "expected a finite number >= 0");
+  if (sd.size() != reward.size())
+    throw Error("", "sd",
+                "expected " + std::to_string(reward.size()) + " standard deviations, got " + std::to_string(sd.size()));
+  if (!(sd.array() >= 0).all()) throw Error("", "sd", "expected standard deviations >= 0");
+  if (kappa == 0 || reward.size() == 0) return reward;
+  Eigen::Index goal = 0;
+  reward.maxCoeff(&goal);
+  Eigen::VectorXd out = reward - kappa * sd;
+  out[goal] = reward[goal];
+  return out;
+}
+
 }  // namespace intent::irl

@@ -33,4 +33,13 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
 /// when the sizes do not match.
 Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance);
 
+/// The lower confidence bound r − κσ of a reward ([S]) with posterior
+/// standard deviations `sd`, everywhere but at the point estimate's argmax
+/// (the goal, ties to the lowest state), which keeps r: the goal is chosen by
+/// the point estimate, and the penalty falls on the way there (penalising the
+/// goal's own uncertainty moves the goal). κ = 0 returns `reward`. Throws
+/// intent::Error naming `--risk` for κ < 0 or non-finite, and `sd` for a
+/// size mismatch or a negative value.
+Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa);
+
 }  // namespace intent::irl

@@ -62,20 +62,6 @@ CostField world_cost_field(const Eigen::VectorXd& reward, int size) {
   return ranked_cost_field(reward, size, size);
 }
 
-Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa) {
-  if (!(kappa >= 0 && std::isfinite(kappa))) throw Error("", "--risk", "expected a finite number >= 0");
-  if (sd.size() != reward.size())
-    throw Error("", "sd",
-                "expected " + std::to_string(reward.size()) + " standard deviations, got " + std::to_string(sd.size()));
-  if (!(sd.array() >= 0).all()) throw Error("", "sd", "expected standard deviations >= 0");
-  if (kappa == 0 || reward.size() == 0) return reward;
-  Eigen::Index goal = 0;
-  reward.maxCoeff(&goal);
-  Eigen::VectorXd out = reward - kappa * sd;
-  out[goal] = reward[goal];
-  return out;
-}
-
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
   Eigen::Index best = 0;
   reward.maxCoeff(&best);

@@ -52,15 +52,6 @@ CostField world_cost_field(const Eigen::VectorXd& reward, int size);
 int cell_at(const Eigen::Vector2d& p, int size);
 Eigen::Vector2d cell_centre(int cell, int size);
 
-/// The lower confidence bound r − κσ of a per-cell reward with posterior
-/// standard deviations `sd`, everywhere but at the point estimate's argmax
-/// (the goal, ties to the lowest cell), which keeps r: the goal is chosen by
-/// the point estimate, and the penalty falls on the way there (penalising the
-/// goal's own uncertainty moves the goal). κ = 0 returns `reward`. Throws
-/// intent::Error naming `--risk` for κ < 0 or non-finite, and `sd` for a
-/// size mismatch or a negative value.
-Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa);
-
 /// The centre of the highest-reward cell (the inferred goal); ties to the lowest index.
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size);
 

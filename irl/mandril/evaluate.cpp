@@ -8,10 +8,13 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "common/progress.hpp"
+#include "common/statistics.hpp"
+#include "irl/laplace.hpp"
 #include "irl/experts.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/maxent_irl.hpp"
@@ -22,7 +25,7 @@ namespace intent::irl::mandril {
 namespace {
 
 constexpr int kMaxShots = 16;
-const std::vector<std::string> kMethods{"mandril", "scratch", "pretrain-all", "linear"};
+const std::vector<std::string> kMethods{"mandril", "mandril-risk", "scratch", "pretrain-all", "linear"};
 
 // A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
 struct TestTask {
@@ -62,6 +65,26 @@ Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int*
   r.maxCoeff(&argmax);
   return {expected_value_difference(mdp, mdp.reward, r), success_rate(mdp, r, goals, obstacles),
           obstacle_ranking_auc(r, goals, obstacles), static_cast<int>(argmax)};
+}
+
+// How well σ predicts the point estimate's error, after an affine alignment
+// r_true ≈ a·r + b (least squares over the cells; a MaxEnt reward is known up
+// to such a map): the fraction of cells whose true reward lies within ±2aσ of
+// the aligned estimate, and the ROC-AUC with which σ ranks the cells whose
+// aligned error is above its median over those below it.
+std::pair<double, double> calibration(const Eigen::VectorXd& truth, const Eigen::VectorXd& reward,
+                                      const Eigen::VectorXd& sd) {
+  const double n = static_cast<double>(reward.size());
+  const double mr = reward.mean(), mt = truth.mean();
+  const double var = (reward.array() - mr).square().sum();
+  const double a = var > 0 ? std::max(1e-12, ((reward.array() - mr) * (truth.array() - mt)).sum() / var) : 1e-12;
+  const Eigen::ArrayXd error = (truth.array() - (a * (reward.array() - mr) + mt)).abs();
+  const double covered = (error <= 2 * a * sd.array()).cast<double>().sum() / n;
+  const double median = quantile(std::vector<double>(error.data(), error.data() + error.size()), 0.5);
+  std::vector<double> scores(sd.data(), sd.data() + sd.size());
+  std::vector<int> labels;
+  for (Eigen::Index c = 0; c < error.size(); ++c) labels.push_back(error[c] > median);
+  return {covered, roc_auc(scores, labels)};
 }
 
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
@@ -133,6 +156,8 @@ nlohmann::json EvalConfig::settings() const {
           {"pretrained", pretrained},
           {"prior_steps", prior_steps},
           {"tuning_tasks", tuning_tasks},
+          {"risk", risk},
+          {"prior_precision", prior_precision},
           {"grid", grid},
           {"seed", seed}};
 }
@@ -160,7 +185,8 @@ class EvalCheckpoint {
       report.rows.push_back({r.at("method").string(), static_cast<int>(r.at("shots").integer(1, kMaxShots)),
                              static_cast<int>(r.at("task").integer(0, INT32_MAX)), r.at("evd").number(),
                              r.at("success").number(), r.at("obstacle_auc").number(),
-                             static_cast<int>(r.at("argmax").integer(0, INT32_MAX))});
+                             static_cast<int>(r.at("argmax").integer(0, INT32_MAX)), r.at("sd_coverage").number(),
+                             r.at("sd_error_auc").number()});
     }
     if (root.has("diverged")) report.tuning["diverged"] = root.at("diverged").json();
     std::fprintf(stderr, "eval: resuming from %s after %zu runs\n", path_.c_str(), report.rows.size());
@@ -182,7 +208,9 @@ class EvalCheckpoint {
                       {"evd", r.evd},
                       {"success", r.success},
                       {"obstacle_auc", r.obstacle_auc},
-                      {"argmax", r.argmax}});
+                      {"argmax", r.argmax},
+                      {"sd_coverage", r.sd_coverage},
+                      {"sd_error_auc", r.sd_error_auc}});
     doc["rows"] = rows;
     if (report.tuning.contains("diverged")) doc["diverged"] = report.tuning["diverged"];
     write_json_file(path_, doc);
@@ -203,14 +231,18 @@ void EvalConfig::validate() const {
   if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
-      throw Error("", "--methods", "unknown method \"" + m + "\" (mandril, scratch, pretrain-all, linear)");
-    if (m == "mandril" && prior.empty()) throw Error("", "--prior", "the mandril method needs --prior");
+      throw Error("", "--methods", "unknown method \"" + m + "\" (mandril, mandril-risk, scratch, pretrain-all, linear)");
+    if ((m == "mandril" || m == "mandril-risk") && prior.empty())
+      throw Error("", "--prior", "the " + m + " method needs --prior");
     if (m == "pretrain-all" && pretrained.empty())
       throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
   }
   for (int k : shots)
     if (k < 1 || k > kMaxShots) throw Error("", "--shots", "expected shots in 1..16, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
+  if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "--risk", "expected a finite number >= 0");
+  if (!(prior_precision > 0 && std::isfinite(prior_precision)))
+    throw Error("", "--prior-precision", "expected a positive number");
 }
 
 namespace {
@@ -283,7 +315,8 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   EvalCheckpoint checkpoint(config);
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  const bool tuned = uses("mandril") || uses("scratch") || uses("pretrain-all");
+  const bool with_prior = uses("mandril") || uses("mandril-risk");
+  const bool tuned = with_prior || uses("scratch") || uses("pretrain-all");
   const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
 
   std::vector<TestTask> tasks;
@@ -293,7 +326,7 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   std::optional<RewardPrior> prior, pretrained;
   std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int)>> init;
   std::map<std::string, std::vector<Candidate>> candidates;
-  if (uses("mandril")) {
+  if (with_prior) {  // mandril-risk adapts as mandril does
     prior = RewardPrior::load(config.prior);
     init["mandril"] = [&](const worlds::GridScene&, int) { return *prior; };
     candidates["mandril"] = prior_candidates(config.prior_steps);
@@ -335,12 +368,22 @@ EvalReport evaluate_irl(const EvalConfig& config) {
         }
         const worlds::GridScene& b = tasks[j].envs.query;
         const worlds::GridScene& a = tasks[j].envs.support;
-        const Eigen::VectorXd reward =
-            method == "linear" ? linear_reward(tasks[j], k)
-                               : init.at(method)(a, j).adapted(a, first(tasks[j].demos, k), chosen.at({method, k})).reward(b);
+        const worlds::Demonstrations demos = first(tasks[j].demos, k);
+        Eigen::VectorXd reward, sd;
+        if (method == "linear") {
+          reward = linear_reward(tasks[j], k);
+        } else {
+          const std::string from = method == "mandril-risk" ? "mandril" : method;
+          const RewardPrior model = init.at(from)(a, j).adapted(a, demos, chosen.at({from, k}));
+          reward = model.reward(b);
+          if (method == "mandril-risk" && reward.allFinite())
+            sd = model.with_posterior(a, demos, config.prior_precision).reward_sd(b);
+        }
         int diverged = 0;
-        const Score s = score_on_b(b, reward, &diverged);
-        report.rows.push_back({method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax});
+        const Score s = score_on_b(b, sd.size() ? risk_averse_reward(reward, sd, config.risk) : reward, &diverged);
+        EvalRow row{method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax};
+        if (sd.size()) std::tie(row.sd_coverage, row.sd_error_auc) = calibration(worlds::true_reward(b), reward, sd);
+        report.rows.push_back(row);
         if (diverged) {
           nlohmann::json& count = report.tuning["diverged"];
           if (!count.is_object()) count = nlohmann::json::object();

@@ -22,6 +22,8 @@ struct EvalConfig {
   std::string setting = "test-seen";  ///< test-seen | test-unseen
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;
+  /// mandril, mandril-risk (the same adaptation, scored on its lower
+  /// confidence bound), scratch, pretrain-all, linear.
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
   std::string prior;       ///< for mandril
   std::string pretrained;  ///< for pretrain-all
@@ -29,6 +31,8 @@ struct EvalConfig {
   /// Validation tasks (training split) that choose, per K, the baselines' Adam
   /// step size, proximal weight and step count, and MandRIL's step count.
   int tuning_tasks = 8;
+  double risk = 10.0;            ///< κ of mandril-risk: it is scored on r − κσ (irl::risk_averse_reward)
+  double prior_precision = 1.0;  ///< of mandril-risk's posterior
   int grid = 8;
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
@@ -53,6 +57,10 @@ struct EvalRow {
   double success = 0.0;
   double obstacle_auc = 0.5;  ///< how the reward in B ranks obstacles below free cells (irl::obstacle_ranking_auc)
   int argmax = -1;            ///< the cell of B where the reward is highest
+  /// mandril-risk only (else -1): the fraction of B's cells whose true reward
+  /// lies within ±2σ of the estimate after an affine alignment, and the AUC
+  /// with which σ flags the cells of above-median aligned error.
+  double sd_coverage = -1.0, sd_error_auc = -1.0;
 };
 
 struct EvalReport {

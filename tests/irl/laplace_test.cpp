@@ -107,5 +107,19 @@ TEST(Laplace, RefusesMismatchedSizesAndANonPositivePrior) {
   EXPECT_THROW(reward_sd(j, Eigen::MatrixXd::Identity(3, 3)), Error);
 }
 
+TEST(RiskAverseReward, LowersEveryCellButTheGoalByKappaSigma) {
+  const Eigen::VectorXd r = (Eigen::VectorXd(4) << 0.0, 5.0, -1.0, 0.5).finished();
+  const Eigen::VectorXd sd = (Eigen::VectorXd(4) << 0.1, 2.0, 0.0, 0.3).finished();
+  const Eigen::VectorXd lower = risk_averse_reward(r, sd, 10.0);
+  EXPECT_DOUBLE_EQ(lower[1], 5.0);  // the goal: the point estimate's best cell keeps its value
+  EXPECT_DOUBLE_EQ(lower[0], -1.0);
+  EXPECT_DOUBLE_EQ(lower[2], -1.0);
+  EXPECT_DOUBLE_EQ(lower[3], -2.5);  // an uncertain cell falls below a certain one of lower reward
+  EXPECT_EQ(risk_averse_reward(r, sd, 0.0), r);
+  EXPECT_THROW(risk_averse_reward(r, sd, -1.0), Error);
+  EXPECT_THROW(risk_averse_reward(r, sd.head(3), 1.0), Error);
+  EXPECT_THROW(risk_averse_reward(r, -sd, 1.0), Error);
+}
+
 }  // namespace
 }  // namespace intent::irl

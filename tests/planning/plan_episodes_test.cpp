@@ -6,9 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
 #include "planning/plan_episodes.hpp"
-#include "planning/world_plan.hpp"
 
 namespace intent::planning {
 namespace {
@@ -36,20 +34,6 @@ WorldPlanOptions from_the_left() {
   o.planner = Planner::GridOptimal;  // deterministic: no time budget
   o.start = Eigen::Vector2d(0.5, 2.5);
   return o;
-}
-
-TEST(RiskAverseReward, LowersEveryCellButTheGoalByKappaSigma) {
-  const Eigen::VectorXd r = (Eigen::VectorXd(4) << 0.0, 5.0, -1.0, 0.5).finished();
-  const Eigen::VectorXd sd = (Eigen::VectorXd(4) << 0.1, 2.0, 0.0, 0.3).finished();
-  const Eigen::VectorXd lower = risk_averse_reward(r, sd, 10.0);
-  EXPECT_DOUBLE_EQ(lower[1], 5.0);  // the goal: the point estimate's best cell keeps its value
-  EXPECT_DOUBLE_EQ(lower[0], -1.0);
-  EXPECT_DOUBLE_EQ(lower[2], -1.0);
-  EXPECT_DOUBLE_EQ(lower[3], -2.5);  // an uncertain cell falls below a certain one of lower reward
-  EXPECT_EQ(risk_averse_reward(r, sd, 0.0), r);
-  EXPECT_THROW(risk_averse_reward(r, sd, -1.0), Error);
-  EXPECT_THROW(risk_averse_reward(r, sd.head(3), 1.0), Error);
-  EXPECT_THROW(risk_averse_reward(r, -sd, 1.0), Error);
 }
 
 TEST(DefaultStart, SkipsACellThatReachesTheGoalOnlyDiagonallyBetweenObstacleCorners) {
