@@ -19,9 +19,7 @@ namespace {
 
 // "linear" reads the sprite identities the pixel models must discover: a
 // reference of what perfect features give, not a baseline to beat.
-std::string method_label(const std::string& method) {
-  return method == "linear" ? "linear (oracle features)" : method;
-}
+std::string method_label(const std::string& method) { return method == "linear" ? "linear (oracle features)" : method; }
 
 // What a cell of B holds, for the table of catastrophic tasks.
 std::string cell_content(const worlds::GridScene& b, int cell) {
@@ -103,7 +101,8 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   // How well the posterior's σ predicts the point estimate's error (mandril-risk).
   std::map<int, std::pair<std::vector<double>, std::vector<double>>> calibration;
   for (const auto& r : report.rows)
-    if (r.sd_coverage >= 0) calibration[r.shots].first.push_back(r.sd_coverage), calibration[r.shots].second.push_back(r.sd_error_auc);
+    if (r.sd_coverage >= 0)
+      calibration[r.shots].first.push_back(r.sd_coverage), calibration[r.shots].second.push_back(r.sd_error_auc);
   if (!calibration.empty()) {
     md << "\n## Calibration of the posterior σ (mandril-risk: risk " << config.risk << ", prior precision "
        << config.prior_precision << ")\n\n"
@@ -125,11 +124,12 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   for (const auto& r : report.rows) {
     if (r.evd <= 20) continue;
     if (listed++ == 0)
-      md << "| method | K | task | EVD | goal | obstacles | the reward's argmax in B |\n|---|---:|---:|---:|---|---|---|\n";
+      md << "| method | K | task | EVD | goal | obstacles | the reward's argmax in B "
+            "|\n|---|---:|---:|---:|---|---|---|\n";
     const worlds::GridScene& b = envs[static_cast<std::size_t>(r.task)].query;
     std::snprintf(line, sizeof line, "| %s | %d | %d | %.2f | sprite %d | sprites %d, %d | %s |\n",
-                  method_label(r.method).c_str(), r.shots, r.task, r.evd, b.task->goal_type,
-                  b.task->obstacle_types[0], b.task->obstacle_types[1], cell_content(b, r.argmax).c_str());
+                  method_label(r.method).c_str(), r.shots, r.task, r.evd, b.task->goal_type, b.task->obstacle_types[0],
+                  b.task->obstacle_types[1], cell_content(b, r.argmax).c_str());
     md << line;
   }
   if (listed == 0) md << "None.\n";
@@ -180,7 +180,9 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose each method's adaptation per K")
       ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
-  irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")->check(CLI::NonNegativeNumber)->capture_default_str();
+  irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   irl->add_option("--prior-precision", c.prior_precision, "mandril-risk: the posterior's prior precision")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

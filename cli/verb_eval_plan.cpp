@@ -19,8 +19,8 @@
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "common/statistics.hpp"
-#include "irl/laplace.hpp"
 #include "goals/flo.hpp"
+#include "irl/laplace.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "planning/fine_grid.hpp"
 #include "planning/goal_search.hpp"
@@ -113,7 +113,7 @@ void run_plan_eval(PlanEvalArgs& args) {
   std::vector<std::pair<std::string, double>> settings{{"true", 0.0}};
   for (double risk : args.risks) settings.emplace_back(risk_label(risk), risk);
   std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // setting -> failure -> count
-  std::map<std::string, std::vector<double>> cost_ratios;  // setting -> per task, both successful
+  std::map<std::string, std::vector<double>> cost_ratios;                // setting -> per task, both successful
   Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
   for (std::size_t j = 0; j < tasks.size(); ++j) {
     worlds::GridScene scene = tasks[j].query;

@@ -7,8 +7,8 @@
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
-#include "irl/mandril/mandril.hpp"
 #include "irl/laplace.hpp"
+#include "irl/mandril/mandril.hpp"
 #include "irl/maxent_irl.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/png.hpp"
@@ -84,9 +84,9 @@ std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, 
                   "a tabular posterior needs one Hessian-vector product per state; this MDP has " +
                       std::to_string(task.mdp.n_states) + " (at most " + std::to_string(kMaxTabularStates) +
                       "): use --model linear");
-    const Eigen::MatrixXd jacobian = args.model == "linear" ? Eigen::MatrixXd(task.mdp.features)
-                                                            : Eigen::MatrixXd::Identity(task.mdp.n_states,
-                                                                                        task.mdp.n_states);
+    const Eigen::MatrixXd jacobian = args.model == "linear"
+                                         ? Eigen::MatrixXd(task.mdp.features)
+                                         : Eigen::MatrixXd::Identity(task.mdp.n_states, task.mdp.n_states);
     const irl::DemoStatistics stats = irl::demo_statistics(task.mdp, demos, irl::RewardKind::State, args.demos);
     const double precision = args.prior_precision + stats.count * args.options.l2;
     reward.sd = irl::reward_sd(jacobian, irl::laplace_covariance(task.mdp, stats, fit.reward, jacobian, precision));

@@ -58,9 +58,7 @@ int cell_at(const Eigen::Vector2d& p, int size) {
 
 Eigen::Vector2d cell_centre(int cell, int size) { return {cell % size + 0.5, cell / size + 0.5}; }
 
-CostField world_cost_field(const Eigen::VectorXd& reward, int size) {
-  return ranked_cost_field(reward, size, size);
-}
+CostField world_cost_field(const Eigen::VectorXd& reward, int size) { return ranked_cost_field(reward, size, size); }
 
 Eigen::Vector2d reward_goal(const Eigen::VectorXd& reward, int size) {
   Eigen::Index best = 0;

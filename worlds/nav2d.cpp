@@ -64,7 +64,8 @@ std::vector<int> start_cells_reaching_goal(const GridScene& scene) {
 }
 
 bool goal_reachable_around_solids(const GridScene& scene) {
-  return scene.task && !goal_cells(scene).empty() && start_cells_reaching_goal(scene).size() == start_cells(scene).size();
+  return scene.task && !goal_cells(scene).empty() &&
+         start_cells_reaching_goal(scene).size() == start_cells(scene).size();
 }
 
 void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness) {

@@ -14,8 +14,8 @@
 #include "common/json_reader.hpp"
 #include "common/progress.hpp"
 #include "common/statistics.hpp"
-#include "irl/laplace.hpp"
 #include "irl/experts.hpp"
+#include "irl/laplace.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
@@ -121,17 +121,17 @@ std::vector<Candidate> prior_candidates(int fixed_steps) {
 // The candidate and step count with the lowest mean EVD in B at K = `k` on
 // the tuning tasks, as an Adaptation, with that EVD as JSON.
 std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init,
-                                           const std::vector<Candidate>& candidates,
-                                           const std::vector<TestTask>& tasks, int k) {
+                                           const std::vector<Candidate>& candidates, const std::vector<TestTask>& tasks,
+                                           int k) {
   Adaptation best;
   double best_evd = INFINITY;
   for (const Candidate& c : candidates) {
     std::vector<double> total(c.steps.size(), 0.0);
     for (std::size_t j = 0; j < tasks.size(); ++j) {
       const worlds::MetaTask& envs = tasks[j].envs;
-      const std::vector<RewardPrior> path = init(envs.support, static_cast<int>(j))
-                                                .adaptation_path(envs.support, first(tasks[j].demos, k),
-                                                                 c.adaptation, c.steps);
+      const std::vector<RewardPrior> path =
+          init(envs.support, static_cast<int>(j))
+              .adaptation_path(envs.support, first(tasks[j].demos, k), c.adaptation, c.steps);
       for (std::size_t n = 0; n < path.size(); ++n)
         total[n] += score_on_b(envs.query, path[n].reward(envs.query)).evd;  // diverged: zero reward
     }
@@ -139,8 +139,10 @@ std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const
       if (total[n] < best_evd) best_evd = total[n], best = c.adaptation, best.steps = c.steps[n];
   }
   nlohmann::json chosen{{"steps", best.steps}, {"tuning_evd", best_evd / static_cast<double>(tasks.size())}};
-  if (best.adam) chosen.update({{"optimizer", "adam"}, {"lr", best.lr}, {"proximal", best.proximal}});
-  else chosen["lr"] = "meta-learned";
+  if (best.adam)
+    chosen.update({{"optimizer", "adam"}, {"lr", best.lr}, {"proximal", best.proximal}});
+  else
+    chosen["lr"] = "meta-learned";
   return {best, chosen};
 }
 
@@ -231,7 +233,8 @@ void EvalConfig::validate() const {
   if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
-      throw Error("", "--methods", "unknown method \"" + m + "\" (mandril, mandril-risk, scratch, pretrain-all, linear)");
+      throw Error("", "--methods",
+                  "unknown method \"" + m + "\" (mandril, mandril-risk, scratch, pretrain-all, linear)");
     if ((m == "mandril" || m == "mandril-risk") && prior.empty())
       throw Error("", "--prior", "the " + m + " method needs --prior");
     if (m == "pretrain-all" && pretrained.empty())

@@ -86,8 +86,8 @@ struct AdaptedTask {
 };
 
 struct AdaptedRewardsOptions {
-  bool tuning = false;         ///< the config.tuning_tasks training-split tasks instead of the evaluated ones
-  bool uncertainty = false;    ///< also the posterior sd of each reward
+  bool tuning = false;           ///< the config.tuning_tasks training-split tasks instead of the evaluated ones
+  bool uncertainty = false;      ///< also the posterior sd of each reward
   double prior_precision = 1.0;  ///< of the posterior
 };
 
@@ -96,7 +96,8 @@ struct AdaptedRewardsOptions {
 /// from the first `shots` demonstrations in A with config.prior_steps steps
 /// (-1: the count evaluate_irl chooses on the tuning tasks), and the adapted
 /// rewards of B. Throws intent::Error as EvalConfig::validate does.
-std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, const AdaptedRewardsOptions& options = {});
+std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots,
+                                         const AdaptedRewardsOptions& options = {});
 
 /// The environments (A, B) of the tasks evaluate_irl evaluates, and of the
 /// config.tuning_tasks validation tasks that choose the baselines' step size

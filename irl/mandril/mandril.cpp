@@ -98,9 +98,9 @@ Eigen::VectorXd to_eigen(const Tensor& t) {
 // alphas[j] is not adapted. With create_graph the steps stay differentiable
 // (second-order MAML); otherwise φ is detached from the inner gradients.
 // `first_loss`, when given, receives the loss before the first step.
-std::vector<Tensor> adapt(const RewardModel& model, const std::vector<Tensor>& theta,
-                          const std::vector<Tensor>& alphas, const Observation& obs, std::vector<MaxEntSlot>& slots,
-                          int steps, bool create_graph, double scale, Tensor* first_loss = nullptr) {
+std::vector<Tensor> adapt(const RewardModel& model, const std::vector<Tensor>& theta, const std::vector<Tensor>& alphas,
+                          const Observation& obs, std::vector<MaxEntSlot>& slots, int steps, bool create_graph,
+                          double scale, Tensor* first_loss = nullptr) {
   std::vector<Tensor> phi;
   for (const Tensor& t : theta) phi.push_back(t.clone());  // a distinct node: per-task gradients
   std::vector<std::size_t> adapted;
@@ -308,7 +308,8 @@ class MandrilLearner final : public MetaLearner {
   TaskGradient task_gradient(int t, int i, int worker) override {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
     const std::vector<int>& shots = config_.support_demos;
-    const int k = shots.size() == 1 ? shots[0] : shots[Rng(config_.seed).split(t).split(i).split(9).below(shots.size())];
+    const int k =
+        shots.size() == 1 ? shots[0] : shots[Rng(config_.seed).split(t).split(i).split(9).below(shots.size())];
     const TaskData task = task_data(family_task(config_, config_.seed, t, i), k,
                                     config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng);
     WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
@@ -321,9 +322,9 @@ class MandrilLearner final : public MetaLearner {
       meta_loss = maxent_loss(model_.forward(task.query_obs).unsqueeze(0), slots.query).sum();
       objective = 0.5 * (support_loss + meta_loss) / B;
     } else {
-      const auto phi = adapt(model_, model_.parameters(), step_sizes(log_alphas_), task.support_obs, slots.support,
-                             config_.inner_steps, config_.order == 2, inner_scale(config_.inner_loss, k),
-                             &support_loss);
+      const auto phi =
+          adapt(model_, model_.parameters(), step_sizes(log_alphas_), task.support_obs, slots.support,
+                config_.inner_steps, config_.order == 2, inner_scale(config_.inner_loss, k), &support_loss);
       meta_loss = maxent_loss(model_.forward(phi, task.query_obs).unsqueeze(0), slots.query).sum();
       objective = meta_loss / B;
     }
@@ -370,7 +371,8 @@ class MandrilLearner final : public MetaLearner {
                       inner_scale(config_.inner_loss, config_.validation_shots));
         const Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
         evd[n].push_back(expected_value_difference(b, b.reward, r));
-        success[n] += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+        success[n] +=
+            success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
       }
     }
     std::vector<ValidationScore> out;
@@ -396,7 +398,7 @@ class MandrilLearner final : public MetaLearner {
   Adam& adam_;
   Curves& curves_;
   std::string out_;
-  std::deque<WorkerSlots> workers_;  // a deque: slots do not move
+  std::deque<WorkerSlots> workers_;           // a deque: slots do not move
   std::vector<MaxEntSlot> validation_slots_;  // one: validation keeps no graph
   std::vector<TaskData> validation_;
   double validation_seconds_ = 0.0;
@@ -425,7 +427,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   for (std::size_t j = 0; j < P; ++j) {
     if (config.adapt == AdaptedTensors::Head && j + 2 < P) continue;
     const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
-    log_alphas[j] = torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
+    log_alphas[j] =
+        torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
   }
   std::vector<Tensor> trained = model.parameters(), snapshot = model.parameters();
   for (const Tensor& rho : log_alphas)
@@ -457,8 +460,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
     const auto scores = learner.validation_scores(candidates);
     double best = INFINITY;
     for (std::size_t n = 0; n < candidates.size(); ++n) {
-      step_choice.push_back({{"steps", candidates[n]}, {"median_evd", scores[n].median_evd},
-                             {"success", scores[n].success}});
+      step_choice.push_back(
+          {{"steps", candidates[n]}, {"median_evd", scores[n].median_evd}, {"success", scores[n].success}});
       if (scores[n].median_evd < best) best = scores[n].median_evd, test_steps = candidates[n];
     }
   }
@@ -510,13 +513,14 @@ namespace {
 
 // Throws intent::Error naming the model's file when `scene` is not what the
 // model reads: per-cell features of another width, or no sprite picture of
-// the size a CNN was trained on.
+// the size a pixel model was trained on.
 void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, const std::string& source) {
   const std::string field = "metadata.model.architecture";
   if (reads_pixels(spec.architecture)) {
     if (scene.family != "sprite")
       throw Error(source, field,
-                  "a CNN reward prior reads the pictures of sprite worlds; this world is of family '" + scene.family +
+                  "a pixel reward prior (" + architecture_name(spec.architecture) +
+                      ") reads the pictures of sprite worlds; this world is of family '" + scene.family +
                       "' (meta-train a prior with --family " + scene.family + ")");
     if (spec.grid * spec.cell_px != scene.size * 10)
       throw Error(source, "metadata.model.grid",
@@ -569,8 +573,8 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
   const Observation obs = observe(scene);
-  const Eigen::MatrixXd sigma = laplace_covariance(mdp, stats, reward(scene), head_jacobian(impl_->model, obs),
-                                                   prior_precision);
+  const Eigen::MatrixXd sigma =
+      laplace_covariance(mdp, stats, reward(scene), head_jacobian(impl_->model, obs), prior_precision);
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
                                      torch::kFloat64)
@@ -586,8 +590,7 @@ bool RewardPrior::has_posterior() const { return impl_->covariance.defined(); }
 
 Eigen::VectorXd RewardPrior::reward_sd(const worlds::GridScene& scene) const {
   if (!has_posterior())
-    throw Error(impl_->source, "posterior",
-                "the model holds no posterior; adapt it with --uncertainty to compute one");
+    throw Error(impl_->source, "posterior", "the model holds no posterior; adapt it with --uncertainty to compute one");
   check_observable(impl_->model.spec(), scene, impl_->source);
   const Tensor c = impl_->covariance.contiguous();
   const Eigen::Map<const Eigen::MatrixXd> sigma(c.data_ptr<double>(), c.size(0), c.size(1));
@@ -611,7 +614,8 @@ RewardPrior RewardPrior::load(const std::string& path) {
   if (metadata.has("training")) {
     const JsonField training = metadata.at("training");
     if (training.has("inner_steps")) inner_steps = static_cast<int>(training.at("inner_steps").integer(0, 100));
-    if (metadata.has("adaptation_steps")) inner_steps = static_cast<int>(metadata.at("adaptation_steps").integer(0, 1000));
+    if (metadata.has("adaptation_steps"))
+      inner_steps = static_cast<int>(metadata.at("adaptation_steps").integer(0, 1000));
     if (training.has("inner_loss")) {
       try {
         inner_loss = parse_inner_loss(training.at("inner_loss").string());
@@ -625,8 +629,9 @@ RewardPrior RewardPrior::load(const std::string& path) {
     if (name == "posterior.covariance") covariance = t.to(torch::kFloat64);
   const std::int64_t head = head_size(loaded.model);
   if (covariance.defined() && covariance.sizes() != torch::IntArrayRef{head, head})
-    throw Error(path, "extra.posterior.covariance", "expected a " + std::to_string(head) + " x " +
-                                                         std::to_string(head) + " covariance over the model's head");
+    throw Error(
+        path, "extra.posterior.covariance",
+        "expected a " + std::to_string(head) + " x " + std::to_string(head) + " covariance over the model's head");
   return RewardPrior(std::make_shared<const Impl>(
       Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path, covariance}));
 }
@@ -663,8 +668,7 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
 }
 
 std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& scene,
-                                                      const worlds::Demonstrations& demos,
-                                                      const Adaptation& adaptation,
+                                                      const worlds::Demonstrations& demos, const Adaptation& adaptation,
                                                       const std::vector<int>& at_steps) const {
   if (at_steps.empty()) throw Error("", "--steps", "expected at least one step count");
   for (std::size_t n = 0; n < at_steps.size(); ++n)
@@ -685,9 +689,9 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
   const std::vector<Tensor>& theta = impl_->model.parameters();
   std::vector<Tensor> alphas;  // the prior's own: undefined for the tensors it does not adapt
   for (const Tensor& a : impl_->alphas)
-    alphas.push_back(adaptation.lr > 0               ? torch::full({}, adaptation.lr, torch::kFloat64)
+    alphas.push_back(adaptation.lr > 0             ? torch::full({}, adaptation.lr, torch::kFloat64)
                      : (a != 0).any().item<bool>() ? a
-                                                     : Tensor());
+                                                   : Tensor());
   std::vector<Tensor> phi;
   for (const Tensor& t : theta) phi.push_back(t.detach().clone().set_requires_grad(true));
   std::optional<Adam> adam;
@@ -703,9 +707,13 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
                           {"lr", adaptation.lr},
                           {"optimizer", adaptation.adam ? "adam" : "gradient"},
                           {"proximal", adaptation.proximal}};
-    return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params), impl_->alphas,
-                                                         meta, impl_->inner_steps, impl_->inner_loss,
-                                                         impl_->source, {}}));  // a posterior is of the model it was computed at
+    return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params),
+                                                         impl_->alphas,
+                                                         meta,
+                                                         impl_->inner_steps,
+                                                         impl_->inner_loss,
+                                                         impl_->source,
+                                                         {}}));  // a posterior is of the model it was computed at
   };
   std::vector<RewardPrior> path;
   std::size_t next = 0;
@@ -732,7 +740,8 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
     std::vector<Tensor> stepped = adapt(impl_->model, phi, alphas, obs, slots, 1, false, scale);
     if (adaptation.proximal > 0)
       for (std::size_t j = 0; j < phi.size(); ++j)
-        if (alphas[j].defined()) stepped[j] = stepped[j] - alphas[j] * adaptation.proximal * (phi[j] - theta[j]).detach();
+        if (alphas[j].defined())
+          stepped[j] = stepped[j] - alphas[j] * adaptation.proximal * (phi[j] - theta[j]).detach();
     for (std::size_t j = 0; j < phi.size(); ++j) phi[j] = stepped[j].detach().set_requires_grad(true);
   }
   return path;

@@ -60,19 +60,19 @@ struct MetaTrainConfig {
   TaskFamily family = TaskFamily::Sprite;
   std::string architecture;  ///< cnn | cell | mlp | linear; empty: cnn for sprite, mlp for grid
   int iterations = 2000;
-  int meta_batch = 8;         ///< tasks per meta-iteration
-  int inner_steps = 1;        ///< gradient steps on the support demonstrations
-  double inner_lr = 0.1;      ///< α (initial value when learned)
-  bool learn_alpha = false;   ///< learned α = exp(ρ) (positive by construction), one per tensor
+  int meta_batch = 8;              ///< tasks per meta-iteration
+  int inner_steps = 1;             ///< gradient steps on the support demonstrations
+  double inner_lr = 0.1;           ///< α (initial value when learned)
+  bool learn_alpha = false;        ///< learned α = exp(ρ) (positive by construction), one per tensor
   bool alpha_per_element = false;  ///< with learn_alpha: one α per parameter (Meta-SGD) instead
   AdaptedTensors adapt = AdaptedTensors::All;
   InnerLoss inner_loss = InnerLoss::Mean;
-  int order = 2;              ///< 2: exact second-order MAML; 1: first-order
-  double outer_lr = 1e-3;     ///< Adam step size
-  bool cosine_decay = false;  ///< decay the Adam step size to 10% along a cosine over the run
-  double clip = 10.0;         ///< meta-gradient norm clip (0: none)
+  int order = 2;                      ///< 2: exact second-order MAML; 1: first-order
+  double outer_lr = 1e-3;             ///< Adam step size
+  bool cosine_decay = false;          ///< decay the Adam step size to 10% along a cosine over the run
+  double clip = 10.0;                 ///< meta-gradient norm clip (0: none)
   std::vector<int> support_demos{4};  ///< K in A: each task draws one of these uniformly
-  int query_demos = 16;       ///< in the rearranged environment B
+  int query_demos = 16;               ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   int hidden = 32;
@@ -98,10 +98,10 @@ struct MetaTrainConfig {
 struct MetaTrainSummary {
   int iterations = 0;
   double seconds = 0.0;
-  double irl_seconds = 0.0;         ///< of this process's training: solver and bridge (solves, HVPs)
-  double validation_seconds = 0.0;  ///< of this process's training
-  double validation_evd = -1.0;     ///< median over the validation tasks, of the prior written (the best), -1 if none
-  double validation_success = -1.0; ///< mean, of the same
+  double irl_seconds = 0.0;          ///< of this process's training: solver and bridge (solves, HVPs)
+  double validation_seconds = 0.0;   ///< of this process's training
+  double validation_evd = -1.0;      ///< median over the validation tasks, of the prior written (the best), -1 if none
+  double validation_success = -1.0;  ///< mean, of the same
 };
 
 /// Meta-trains and writes `out` (the prior: the parameters with the lowest
@@ -119,9 +119,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& config, const std::string& ou
 
 /// How a model adapts to demonstrations at test time.
 struct Adaptation {
-  int steps = -1;      ///< -1: the steps the prior was meta-trained with
-  double lr = 0.0;     ///< > 0: this step size for every tensor instead of the prior's own
-  bool adam = false;   ///< Adam with step size `lr` on every tensor instead of gradient steps
+  int steps = -1;         ///< -1: the steps the prior was meta-trained with
+  double lr = 0.0;        ///< > 0: this step size for every tensor instead of the prior's own
+  bool adam = false;      ///< Adam with step size `lr` on every tensor instead of gradient steps
   double proximal = 0.0;  ///< λ of (λ/2)|φ − θ|² added to the loss: keeps φ near the model it started from
 };
 

@@ -123,7 +123,7 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
       if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
         throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
-      torch::Tensor x = obs.image.unsqueeze(0) - 0.5;  // centred pixels: ReLU units start on both sides
+      torch::Tensor x = obs.image.unsqueeze(0) - 0.5;                // centred pixels: ReLU units start on both sides
       x = torch::relu(torch::conv2d(x, p[0], p[1], spec_.cell_px));  // [1 × E × N × N], one embedding per cell
       if (spec_.architecture == Architecture::Cell) {
         x = torch::cat({x, x * x.mean({2, 3}, true)}, 1);

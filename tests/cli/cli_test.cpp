@@ -169,9 +169,9 @@ TEST(Cli, InferWithUncertaintyAndPlanOnTheRewardsLowerBound) {
   ASSERT_EQ(intent("world --family sprite --split test-seen --seed 4 --out " + a).code, 0);
   ASSERT_EQ(intent("world --rearrange " + a + " --seed 5 --out " + b).code, 0);
   ASSERT_EQ(intent("demos --world " + a + " --count 4 --out " + d).code, 0);
-  const Outcome infer = intent("infer --world " + a + " --demos " + d + " --prior " + prior +
-                               " --uncertainty --model-out " + dir.file("adapted.pt") + " --out " + dir.file("ra.json") +
-                               " --sd-png " + dir.file("sd.png"));
+  const Outcome infer =
+      intent("infer --world " + a + " --demos " + d + " --prior " + prior + " --uncertainty --model-out " +
+             dir.file("adapted.pt") + " --out " + dir.file("ra.json") + " --sd-png " + dir.file("sd.png"));
   ASSERT_EQ(infer.code, 0) << infer.output;
   EXPECT_TRUE(exists(dir.file("sd.png")));
   const auto sd_a = nlohmann::json::parse(slurp(dir.file("ra.json"))).at("sd").get<std::vector<double>>();
@@ -198,16 +198,16 @@ TEST(Cli, InferWithUncertaintyAndPlanOnTheRewardsLowerBound) {
                    dir.file("plain.pt") + " --out " + dir.file("r.json"))
                 .code,
             0);
-  EXPECT_EQ(intent("infer --world " + b + " --model " + dir.file("plain.pt") + " --uncertainty --out " +
-                   dir.file("x.json"))
-                .code,
-            2);
+  EXPECT_EQ(
+      intent("infer --world " + b + " --model " + dir.file("plain.pt") + " --uncertainty --out " + dir.file("x.json"))
+          .code,
+      2);
   EXPECT_EQ(intent("infer --world " + a + " --demos " + d + " --model tabular --sd-png " + dir.file("y.png") +
                    " --out " + dir.file("y.json"))
                 .code,
             2);
-  const Outcome tabular = intent("infer --world " + a + " --demos " + d + " --model tabular --uncertainty --out " +
-                                 dir.file("t.json"));
+  const Outcome tabular =
+      intent("infer --world " + a + " --demos " + d + " --model tabular --uncertainty --out " + dir.file("t.json"));
   ASSERT_EQ(tabular.code, 0) << tabular.output;
   EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("t.json"))).at("sd").size(), 64u);
 }
@@ -748,8 +748,8 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
   TempDir dir;
   const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
   const Outcome plan = intent("eval plan --prior " + data + "priors/sprite.pt --tasks 2 --shots 2 --walls 2" +
-                              testing::planner_budget_args(5000) + " --refine none --risk 0,10 --tuning-tasks 2 --out " +
-                              dir.file("plan"));
+                              testing::planner_budget_args(5000) +
+                              " --refine none --risk 0,10 --tuning-tasks 2 --out " + dir.file("plan"));
   ASSERT_EQ(plan.code, 0) << plan.output;
   std::istringstream csv(slurp(dir.file("plan/results.csv")));
   std::vector<std::string> rows;

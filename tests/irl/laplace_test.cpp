@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include "common/error.hpp"
 #include "common/rng.hpp"
@@ -91,8 +91,7 @@ TEST(Laplace, MoreDemonstrationsShrinkTheRewardsSd) {
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(16, 16);
   const SmallTask few(2), many(32);
   const Eigen::VectorXd sd_few = reward_sd(identity, laplace_covariance(few.mdp, few.stats, few.reward, identity));
-  const Eigen::VectorXd sd_many =
-      reward_sd(identity, laplace_covariance(many.mdp, many.stats, many.reward, identity));
+  const Eigen::VectorXd sd_many = reward_sd(identity, laplace_covariance(many.mdp, many.stats, many.reward, identity));
   EXPECT_LT(sd_many.mean(), 0.8 * sd_few.mean());
   EXPECT_TRUE((sd_many.array() <= sd_few.array() + 1e-12).all());
   // Without evidence a state's σ is the prior's: 1/sqrt(λ) through J = I.

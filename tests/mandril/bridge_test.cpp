@@ -129,7 +129,8 @@ TEST_P(BridgeMatchesUnrolledAutograd, SecondOrderMamlMetaGradient) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, BridgeMatchesUnrolledAutograd,
-                         ::testing::Values(Architecture::Linear, Architecture::Mlp, Architecture::Cnn, Architecture::Cell),
+                         ::testing::Values(Architecture::Linear, Architecture::Mlp, Architecture::Cnn,
+                                           Architecture::Cell),
                          [](const auto& info) { return architecture_name(info.param); });
 
 TEST(Bridge, BatchedLossesAreThePerTaskLosses) {

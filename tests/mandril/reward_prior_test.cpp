@@ -9,10 +9,10 @@
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
 #include "irl/laplace.hpp"
-#include "irl/maxent.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/mandril/reward_model.hpp"
+#include "irl/maxent.hpp"
 #include "irl/metrics.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "worlds/sprite_tasks.hpp"
@@ -36,7 +36,9 @@ worlds::Demonstrations optimal_demos(const worlds::GridScene& scene, int k, std:
 Observation swapped(const Observation& obs, int a, int b, int n, int px) {
   Observation out = obs;
   out.image = obs.image.clone();
-  auto block = [&](const Tensor& image, int c) { return image.narrow(1, (c / n) * px, px).narrow(2, (c % n) * px, px); };
+  auto block = [&](const Tensor& image, int c) {
+    return image.narrow(1, (c / n) * px, px).narrow(2, (c % n) * px, px);
+  };
   block(out.image, a).copy_(block(obs.image, b));
   block(out.image, b).copy_(block(obs.image, a));
   return out;
@@ -83,7 +85,7 @@ TEST(RewardPrior, AnAdaptationPathHoldsTheModelsOfSeparateRuns) {
     }
   }
   EXPECT_THROW(model.adaptation_path(scene, demos, {5}, {3, 2}), Error);  // not ascending
-  EXPECT_THROW(model.adapted(scene, demos, {5, 0.0, true}), Error);      // Adam without a step size
+  EXPECT_THROW(model.adapted(scene, demos, {5, 0.0, true}), Error);       // Adam without a step size
 }
 
 TEST(RewardPrior, AdamAdaptationFromScratchFitsTheDemonstrations) {
@@ -111,8 +113,8 @@ MetaTrainConfig tiny_sprite_prior() {
 }
 
 // The parameters of `prior` adapted to `demos` minus the prior's own.
-std::vector<Tensor> adaptation_steps(const RewardPrior& prior, const std::string& path,
-                                     const worlds::GridScene& scene, const worlds::Demonstrations& demos) {
+std::vector<Tensor> adaptation_steps(const RewardPrior& prior, const std::string& path, const worlds::GridScene& scene,
+                                     const worlds::Demonstrations& demos) {
   testing::TempDir dir;
   prior.adapted(scene, demos, {1}).save(dir.file("adapted.pt"), {});
   const auto before = load_model(path).model.parameters();
@@ -177,8 +179,8 @@ TEST(RewardPrior, HeadPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobianAndTrave
     return j;
   };
   const worlds::TabularMdp mdp = worlds::grid_mdp(a);
-  const Eigen::MatrixXd sigma = laplace_covariance(
-      mdp, demo_statistics(mdp, demos, RewardKind::State, "demos"), model.reward(a), fd_jacobian(obs_a), 2.0);
+  const Eigen::MatrixXd sigma = laplace_covariance(mdp, demo_statistics(mdp, demos, RewardKind::State, "demos"),
+                                                   model.reward(a), fd_jacobian(obs_a), 2.0);
   const Eigen::VectorXd expected = irl::reward_sd(fd_jacobian(obs_b), sigma), sd = posterior.reward_sd(b);
   EXPECT_LT((sd - expected).norm(), 1e-5 * expected.norm());
   EXPECT_GT(expected.minCoeff(), 0.0);
