@@ -194,9 +194,11 @@ TEST(RewardFile, RoundTripsAndValidatesSizes) {
   reward.grid_rows = reward.grid_cols = 2;
   reward.weights = Eigen::Vector2d(0.5, -1);
   reward.feature_names = {"a", "b"};
+  reward.sd = Eigen::Vector4d(0.1, 0.0, 2.5, 1.0);
   write_reward(dir.file("r.json"), reward);
   const RewardFile back = read_reward(dir.file("r.json"));
   EXPECT_EQ(back.values, reward.values);
+  EXPECT_EQ(back.sd, reward.sd);
   EXPECT_EQ(back.weights, reward.weights);
   EXPECT_EQ(back.feature_names, reward.feature_names);
   const std::string head = R"({"format":"intent.reward","version":1,"model":"tabular",)";
@@ -204,6 +206,10 @@ TEST(RewardFile, RoundTripsAndValidatesSizes) {
                {"values", "array of 3 numbers"});
   expect_error([&] { read_reward(dir.write("g.json", head + R"("n_states":2,"values":[1,2],"grid":[2,2]})")); },
                "g.json", {"grid", "rows * cols == n_states"});
+  expect_error([&] { read_reward(dir.write("s.json", head + R"("n_states":2,"values":[1,2],"sd":[0.5]})")); },
+               "s.json", {"sd", "array of 2 numbers"});
+  expect_error([&] { read_reward(dir.write("m.json", head + R"("n_states":2,"values":[1,2],"sd":[0.5,-1]})")); },
+               "m.json", {"sd", ">= 0"});
 }
 
 TEST(AtomicFile, ReplacesWholeFilesAndLeavesNothingBehindOnFailure) {
