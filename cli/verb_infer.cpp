@@ -160,10 +160,10 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
-  auto* steps_option =
-      verb->add_option("--steps", args->options.max_iterations,
-                       "Maximum L-BFGS iterations; with --prior, adaptation steps (default: as in meta-training)")
-          ->capture_default_str();
+  auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
+                                        "Maximum L-BFGS iterations; with --prior, adaptation steps (default: the "
+                                        "prior's own, chosen in meta-training)")
+                           ->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
   verb->add_option("--threads", args->options.threads, "Solver threads")
       ->check(CLI::Range(1, 256))
