@@ -315,15 +315,7 @@ void add_plan_evals(CLI::App& eval) {
   goal_plan->add_option("--steps", goal->steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
       ->check(CLI::Range(-1, 1000))
       ->capture_default_str();
-  goal_plan->add_option("--population", goal->search.population, "CEM candidates per iteration")
-      ->check(CLI::Range(2, 4096))
-      ->capture_default_str();
-  goal_plan->add_option("--elites", goal->search.elites, "CEM elites")
-      ->check(CLI::Range(1, 4096))
-      ->capture_default_str();
-  goal_plan->add_option("--iterations", goal->search.iterations, "CEM iterations")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_cem_options(*goal_plan, goal->search);
   goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

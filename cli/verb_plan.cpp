@@ -155,6 +155,16 @@ int& exit_status() {
   return status;
 }
 
+void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix) {
+  verb.add_option("--population", search.population, prefix + "CEM candidates per iteration")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  verb.add_option("--elites", search.elites, prefix + "CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
+  verb.add_option("--iterations", search.iterations, prefix + "CEM iterations")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+}
+
 void add_plan_verb(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* verb = app.add_subcommand(
@@ -208,15 +218,7 @@ void add_plan_verb(CLI::App& app) {
       verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")
       ->excludes(movable);
-  verb->add_option("--population", args->search.population, "Scene: CEM candidates per iteration")
-      ->check(CLI::Range(2, 4096))
-      ->capture_default_str();
-  verb->add_option("--elites", args->search.elites, "Scene: CEM elites")
-      ->check(CLI::Range(1, 4096))
-      ->capture_default_str();
-  verb->add_option("--iterations", args->search.iterations, "Scene: CEM iterations")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  add_cem_options(*verb, args->search, "Scene: ");
   verb->add_option("--seed", args->seed, "Random seed (OMPL, the grid-soft rollout, CEM)")->capture_default_str();
   verb->add_option("--out", args->out, "Output path file (intent.path)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the plan");

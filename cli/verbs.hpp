@@ -6,6 +6,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace intent::planning {
+struct GoalSearchOptions;
+}
+
 namespace intent::cli {
 
 void add_world_verb(CLI::App& app);
@@ -23,6 +27,9 @@ void add_model_verb(CLI::App& app);
 void add_plan_verb(CLI::App& app);
 /// `eval plan` and `eval goal-plan`, registered by add_eval_verb.
 void add_plan_evals(CLI::App& eval);
+/// --population, --elites and --iterations of the cross-entropy goal search
+/// (shared by `plan --scene` and `eval goal-plan`); `prefix` leads each help text.
+void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix = "");
 /// `bench plan`, registered by add_bench_verb.
 void add_plan_bench(CLI::App& bench);
 

@@ -572,9 +572,13 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
   check_observable(impl_->model.spec(), scene, impl_->source);
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
-  const Observation obs = observe(scene);
-  const Eigen::MatrixXd sigma =
-      laplace_covariance(mdp, stats, reward(scene), head_jacobian(impl_->model, obs), prior_precision);
+  const Observation obs = observe(scene);  // rendered once, for the reward and the Jacobian
+  Eigen::VectorXd at;                      // the reward at this model's parameters
+  {
+    torch::NoGradGuard no_grad;
+    at = to_eigen(impl_->model.forward(obs));
+  }
+  const Eigen::MatrixXd sigma = laplace_covariance(mdp, stats, at, head_jacobian(impl_->model, obs), prior_precision);
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
                                      torch::kFloat64)
@@ -722,27 +726,27 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
     while (next < at_steps.size() && at_steps[next] == done) path.push_back(snapshot(done)), ++next;
     if (next == at_steps.size()) break;
     // A diverged model (non-finite parameters or rewards) is kept as it is.
-    if (!diverged) {
-      for (const Tensor& p : phi) diverged = diverged || !torch::isfinite(p).all().item<bool>();
-      diverged = diverged || !torch::isfinite(impl_->model.forward(phi, obs)).all().item<bool>();
-    }
+    for (const Tensor& p : phi) diverged = diverged || !torch::isfinite(p).all().item<bool>();
     if (diverged) continue;
+    const Tensor rewards = impl_->model.forward(phi, obs);
+    diverged = !torch::isfinite(rewards).all().item<bool>();
+    if (diverged) continue;
+    Tensor loss = maxent_loss(rewards.unsqueeze(0), slots[0]).sum() * scale;
+    if (adaptation.proximal > 0)
+      for (std::size_t j = 0; j < phi.size(); ++j)
+        loss = loss + 0.5 * adaptation.proximal * (phi[j] - theta[j].detach()).pow(2).sum();
     if (adam) {
-      Tensor loss = maxent_loss(impl_->model.forward(phi, obs).unsqueeze(0), slots[0]).sum() * scale;
-      if (adaptation.proximal > 0)
-        for (std::size_t j = 0; j < phi.size(); ++j)
-          loss = loss + 0.5 * adaptation.proximal * (phi[j] - theta[j].detach()).pow(2).sum();
       adam->zero_grad();
       loss.backward();
       adam->step();
       continue;
     }
-    std::vector<Tensor> stepped = adapt(impl_->model, phi, alphas, obs, slots, 1, false, scale);
-    if (adaptation.proximal > 0)
-      for (std::size_t j = 0; j < phi.size(); ++j)
-        if (alphas[j].defined())
-          stepped[j] = stepped[j] - alphas[j] * adaptation.proximal * (phi[j] - theta[j]).detach();
-    for (std::size_t j = 0; j < phi.size(); ++j) phi[j] = stepped[j].detach().set_requires_grad(true);
+    std::vector<Tensor> wrt;
+    for (std::size_t j = 0; j < phi.size(); ++j)
+      if (alphas[j].defined()) wrt.push_back(phi[j]);
+    const auto grads = torch::autograd::grad({loss}, wrt);
+    for (std::size_t j = 0, n = 0; j < phi.size(); ++j)
+      if (alphas[j].defined()) phi[j] = (phi[j] - alphas[j] * grads[n++]).detach().set_requires_grad(true);
   }
   return path;
 }
