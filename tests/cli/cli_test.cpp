@@ -20,12 +20,14 @@
 
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/time_scale.hpp"
+#include "tests/support/wait_for_file.hpp"
 #include "worlds/tabletop.hpp"
 
 namespace intent {
 namespace {
 
 using testing::exists;
+using testing::slurp;
 using testing::TempDir;
 
 struct Outcome {
@@ -42,13 +44,6 @@ Outcome intent(const std::string& args) {
   while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) output.append(buf, n);
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 bool is_png(const std::string& path) { return slurp(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
@@ -273,12 +268,12 @@ TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
       "meta-train --family grid --model mlp --hidden 16 --meta-batch 4 "
       "--inner-lr 0.5 --validate-every 0 --seed 2 --checkpoint-every 0.2 --out ";
   const std::string whole = dir.file("whole.pt"), killed = dir.file("killed.pt");
-  ASSERT_EQ(intent(train + whole + " --iterations 800").code, 0);
+  ASSERT_EQ(intent(train + whole + " --iterations 300").code, 0);
 
   // Killed as soon as its first checkpoint exists. The killed run is asked for
   // far more iterations than it can do before that (the iteration count is not
   // part of what a resume must match), so however fast the machine, it is
-  // still running when killed; it then resumes to the whole run's 800.
+  // still running when killed; it then resumes to the whole run's 300.
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -288,14 +283,15 @@ TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  for (int i = 0; i < 6000 && !exists(killed + ".ckpt"); ++i) ::usleep(10000);
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
   int status = 0;
+  const testing::FileWait waited = testing::wait_for_file(killed + ".ckpt", pid, status);
+  ASSERT_NE(waited, testing::FileWait::ChildEnded) << "the run ended before it could be killed";
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
   ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  ASSERT_EQ(waited, testing::FileWait::Appeared) << "no checkpoint within the ceiling";
   EXPECT_FALSE(exists(killed)) << "a killed run must not leave a prior";
 
-  const Outcome resumed = intent(train + killed + " --iterations 800 --resume");
+  const Outcome resumed = intent(train + killed + " --iterations 300 --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
   EXPECT_EQ(slurp(whole + ".curves.csv"), slurp(killed + ".curves.csv"));

@@ -19,6 +19,7 @@
 
 #include "common/torch/model_archive.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/wait_for_file.hpp"
 
 namespace intent {
 namespace {
@@ -145,8 +146,9 @@ TEST(Distributed, ACheckpointResumesUnderAnotherRankCount) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
   ASSERT_EQ(run(kBin + kFlo + "10 --out " + dir.file("whole.pt")), 0);
-  ASSERT_EQ(run(mpirun(4) + kBin + kFlo + "5 --out " + dir.file("split.pt")), 0);
-  ASSERT_EQ(run(mpirun(2) + kBin + kFlo + "10 --out " + dir.file("split.pt") + " --resume"), 0);
+  const int most = kRankCounts.back();  // 4 ranks resumed on 2 (2 on 1 instrumented)
+  ASSERT_EQ(run(mpirun(most) + kBin + kFlo + "5 --out " + dir.file("split.pt")), 0);
+  ASSERT_EQ(run(mpirun(most / 2) + kBin + kFlo + "10 --out " + dir.file("split.pt") + " --resume"), 0);
   EXPECT_TRUE(compare_models(dir.file("whole.pt"), dir.file("split.pt")).identical);
 
   ASSERT_EQ(run(kBin + kMandril + "16 --out " + dir.file("m-whole.pt")), 0);
@@ -169,8 +171,13 @@ TEST(Distributed, AKilledRankStopsTheJobWithinSecondsAndTheRunResumes) {
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  for (int i = 0; i < 3000 && !exists(out + ".ckpt"); ++i) ::usleep(10000);
-  ASSERT_TRUE(exists(out + ".ckpt")) << "no checkpoint within 30 s";
+  int status = 0;
+  const testing::FileWait waited = testing::wait_for_file(out + ".ckpt", launcher, status);
+  if (waited == testing::FileWait::TimedOut) ::kill(-launcher, SIGKILL), ::waitpid(launcher, &status, 0);
+  ASSERT_EQ(waited, testing::FileWait::Appeared)
+      << (waited == testing::FileWait::ChildEnded ? "the job ended before its first checkpoint: "
+                                                  : "no checkpoint within 600 s: ")
+      << testing::slurp(dir.file("log"));
   // The ranks are mpirun's children; kill the last one started.
   FILE* ranks = ::popen(("pgrep -n -P " + std::to_string(launcher)).c_str(), "r");
   int rank_pid = 0;
@@ -178,7 +185,6 @@ TEST(Distributed, AKilledRankStopsTheJobWithinSecondsAndTheRunResumes) {
   ::pclose(ranks);
   ASSERT_EQ(::kill(rank_pid, SIGKILL), 0);
   const auto killed_at = std::chrono::steady_clock::now();
-  int status = 0;
   pid_t done = 0;
   while ((done = ::waitpid(launcher, &status, WNOHANG)) == 0 &&
          std::chrono::steady_clock::now() - killed_at < std::chrono::seconds(30))

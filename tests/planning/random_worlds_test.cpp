@@ -1,7 +1,9 @@
-// Every planner on 200 random nav2d worlds (50 in the sanitized build): each returned path is collision-
+// Every planner on 200 random nav2d worlds (30 in the sanitized build): each returned path is collision-
 // free under dense FCL checks (1/20 cell), refinement never raises the cost,
 // the goal is reached wherever the fine-grid reference can reach it, and a
 // walled-in goal is a clean failure.
+
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -51,10 +53,10 @@ TEST(RandomWorlds, EveryStartCellReachesTheGoalAroundWallsAndObstacleCells) {
 }
 
 #ifdef INTENT_SANITIZED_BUILD
-// Instrumented planning runs ~7x slower (measured: 200 worlds took 11 min):
-// the sanitizers look at the code paths, which 50 worlds cover (all planners,
-// both robots, walled-in goals).
-constexpr int kWorlds = 50;
+// Instrumented planning runs ~7x slower (measured: 50 worlds took 470 s, the
+// longest test of the sanitized suite): the sanitizers look at the code paths,
+// which 30 worlds cover (every planner with both robots, refinement, 3 walled-in goals).
+constexpr int kWorlds = 30;
 #else
 constexpr int kWorlds = 200;
 #endif
@@ -110,6 +112,8 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
       EXPECT_TRUE(path_valid(world, plan.refined->path, 0.01));  // finer than refine_path's own 0.05
     }
   }
+  std::printf("%d worlds: %d reachable, %d solved, %d refined, %d walled in, %d retried\n", kWorlds, reachable, solved,
+              refined, walled, retried);
   EXPECT_EQ(walled, kWorlds / 10);
   EXPECT_LE(retried, kWorlds / 10) << "more than a tenth of the runs needed the second budget";
   EXPECT_GE(reachable, kWorlds * 85 / 100);

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace intent::testing {
@@ -34,5 +35,13 @@ class TempDir {
 };
 
 inline bool exists(const std::string& path) { return std::filesystem::exists(path); }
+
+/// The bytes of the file at `path`; empty when it cannot be read.
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 }  // namespace intent::testing
