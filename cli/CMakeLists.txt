@@ -17,4 +17,4 @@ add_executable(intent
   verb_model.cpp
   verb_bench.cpp
   bench_plan.cpp)
-target_link_libraries(intent PRIVATE intent_torch_common intent_planning intent_goals intent_mandril intent_irl intent_worlds CLI11::CLI11)
+target_link_libraries(intent PRIVATE intent_limit_kernel intent_torch_common intent_planning intent_goals intent_mandril intent_irl intent_worlds CLI11::CLI11)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bench/dense_soft_bellman.hpp"
+#include "bench/limit_soft_bellman.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "common/progress.hpp"
@@ -35,7 +36,7 @@ namespace {
 struct SolverRow {
   int n = 0;
   long states = 0;
-  double grad_ms = 0, hvp_ms = 0, dense_ms = -1, updates_per_s = 0, peak_mb = 0;
+  double grad_ms = 0, hvp_ms = 0, limit_ms = 0, dense_ms = -1, updates_per_s = 0, peak_mb = 0;
 };
 
 double peak_rss_mb() {
@@ -83,11 +84,17 @@ SolverRow measure_solver(int n, int horizon, int repeat, int threads) {
   objective.hvp(tangent);
   row.hvp_ms = median_ms([&] { objective.hvp(tangent); }, repeat);
   row.updates_per_s = static_cast<double>(mdp.n_states) * mdp.n_actions * mdp.horizon / (row.grad_ms * 1e-3);
+  row.peak_mb = peak_rss_mb();  // the solver's: before the references below allocate theirs
+  {
+    bench::LimitSoftBellman limit(mdp);
+    Eigen::VectorXd mu(mdp.n_states);
+    limit.visitation(mdp.reward.data(), mdp.start.data(), mu.data());
+    row.limit_ms = median_ms([&] { limit.visitation(mdp.reward.data(), mdp.start.data(), mu.data()); }, repeat);
+  }
   if (mdp.n_states <= 1024) {  // dense matrices beyond this take gigabytes
     const bench::DenseSoftBellman dense(mdp);
     row.dense_ms = median_ms([&] { dense.visitation(mdp.reward, mdp.start); }, std::min(repeat > 0 ? repeat : 3, 3));
   }
-  row.peak_mb = peak_rss_mb();
   return row;
 }
 
@@ -104,8 +111,8 @@ SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
     ::close(fds[0]);
     const SolverRow r = measure_solver(n, horizon, repeat, threads);
     char buf[256];
-    const int len = std::snprintf(buf, sizeof buf, "%d %ld %.17g %.17g %.17g %.17g %.17g\n", r.n, r.states, r.grad_ms,
-                                  r.hvp_ms, r.dense_ms, r.updates_per_s, r.peak_mb);
+    const int len = std::snprintf(buf, sizeof buf, "%d %ld %.17g %.17g %.17g %.17g %.17g %.17g\n", r.n, r.states,
+                                  r.grad_ms, r.hvp_ms, r.limit_ms, r.dense_ms, r.updates_per_s, r.peak_mb);
     if (::write(fds[1], buf, static_cast<std::size_t>(len)) != len) ::_exit(1);
     ::_exit(0);
   }
@@ -119,7 +126,7 @@ SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
   ::waitpid(pid, &status, 0);
   SolverRow r;
   std::istringstream in(text);
-  if (!(in >> r.n >> r.states >> r.grad_ms >> r.hvp_ms >> r.dense_ms >> r.updates_per_s >> r.peak_mb))
+  if (!(in >> r.n >> r.states >> r.grad_ms >> r.hvp_ms >> r.limit_ms >> r.dense_ms >> r.updates_per_s >> r.peak_mb))
     throw Error("", "bench", "the measurement for N=" + std::to_string(n) + " failed (out of memory?)");
   return r;
 }
@@ -130,11 +137,12 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
       "reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
       "%d thread%s\n\n",
       horizon, threads, threads == 1 ? "" : "s");
-  std::printf("| %5s | %8s | %10s | %10s | %8s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms", "HVP ms",
-              "HVP/grad", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
+  std::printf("| %5s | %8s | %10s | %10s | %8s | %10s | %10s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms",
+              "HVP ms", "HVP/grad", "limit ms", "grad/limit", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
   std::printf(
-      "|------:|---------:|-----------:|-----------:|---------:|-------------:|-----------:|---------------:|---------:"
-      "|\n");
+      "|------:|---------:|-----------:|-----------:|---------:|-----------:|-----------:|-------------:|-----------:|-"
+      "---"
+      "-----------:|---------:|\n");
   for (int n : sizes) {
     const SolverRow r = measure_in_child(n, horizon, repeat, threads);
     char dense[32] = "-", ratio[32] = "-";
@@ -142,12 +150,15 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
       std::snprintf(dense, sizeof dense, "%.2f", r.dense_ms);
       std::snprintf(ratio, sizeof ratio, "%.0fx", r.dense_ms / r.grad_ms);
     }
-    std::printf("| %5d | %8ld | %10.3f | %10.3f | %7.2fx | %12s | %10s | %14.3g | %8.1f |\n", r.n, r.states, r.grad_ms,
-                r.hvp_ms, r.hvp_ms / r.grad_ms, dense, ratio, r.updates_per_s, r.peak_mb);
+    std::printf("| %5d | %8ld | %10.3f | %10.3f | %7.2fx | %10.3f | %9.2fx | %12s | %10s | %14.3g | %8.1f |\n", r.n,
+                r.states, r.grad_ms, r.hvp_ms, r.hvp_ms / r.grad_ms, r.limit_ms, r.grad_ms / r.limit_ms, dense, ratio,
+                r.updates_per_s, r.peak_mb);
     std::fflush(stdout);
   }
   std::printf(
-      "\ndense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
+      "\nlimit: a single-purpose kernel of the same soft value iteration + visitation (one reward, no batch,\n"
+      "threads or HVP; padded rows, every step's policy stored, -Ofast so exp/log vectorise): the ceiling.\n"
+      "dense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
       "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }
 

@@ -781,6 +781,7 @@ TEST(Cli, BenchVerbsPrintTheirTables) {
   const Outcome solver = intent("bench solver --sizes 8 --repeat 1");
   ASSERT_EQ(solver.code, 0) << solver.output;
   EXPECT_NE(solver.output.find("|     8 |"), std::string::npos) << solver.output;
+  EXPECT_NE(solver.output.find("grad/limit"), std::string::npos) << solver.output;
   const Outcome meta = intent("bench meta --iterations 1");
   ASSERT_EQ(meta.code, 0) << meta.output;
   for (const char* row : {"| MandRIL | 2 | 2 |", "| MandRIL | 1 | 2 |", "| FLO | 2 | 2 |", "| 32 | 64 | 1024 |"})

@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 
 #include "bench/dense_soft_bellman.hpp"
+#include "bench/limit_soft_bellman.hpp"
 #include "irl/maxent.hpp"
 #include "irl/soft_bellman.hpp"
 #include "tests/support/random_mdp.hpp"
@@ -215,7 +216,7 @@ TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
   EXPECT_LT(relative_error(ha.row(0).transpose(), hb.row(0).transpose()), 1e-13);
 }
 
-TEST(SoftBellman, AgreesWithDenseImplementation) {
+TEST(SoftBellman, AgreesWithTheDenseAndTheLimitImplementations) {
   const auto mdp = random_mdp(25, 4, 5, 15, 0.9, 21);
   const Eigen::VectorXd r = random_vector(25, 22, 3.0);
   const bench::DenseSoftBellman dense(mdp);
@@ -225,6 +226,12 @@ TEST(SoftBellman, AgreesWithDenseImplementation) {
   solver.solve(r.transpose(), mdp.start.transpose());
   EXPECT_LT(relative_error(solver.visitation().row(0).transpose(), mu_dense), 1e-12);
   for (int s = 0; s < 25; ++s) EXPECT_NEAR(solver.value(0, 0, s), v0[s], 1e-11 * std::abs(v0[s]) + 1e-12);
+  // The bench's ceiling (-Ofast: vectorised exp/log within a few ulp) computes the same quantities.
+  bench::LimitSoftBellman limit(mdp);
+  Eigen::VectorXd mu_limit(25);
+  const double start_value = limit.visitation(r.data(), mdp.start.data(), mu_limit.data());
+  EXPECT_LT(relative_error(mu_limit, mu_dense), 1e-12);
+  EXPECT_NEAR(start_value, mdp.start.dot(v0), 1e-11 * std::abs(mdp.start.dot(v0)));
 }
 
 TEST(SoftBellman, ExtremeRewardsStayFinite) {
