@@ -1,14 +1,15 @@
 #pragma once
 // The limit reference of `intent bench solver`: one state reward, soft value
 // iteration + visitation and nothing else, written the way a one-off kernel for
-// this hardware would be. P and P^T are stored column-major ELL (entry k of
-// every row together, rows padded to one length) so that each sweep is K
-// contiguous gather-FMA passes over all rows, which vectorise; the policy of
-// every step is stored; the exp/log loops are compiled with -Ofast so that they
-// vectorise too (glibc's libmvec). It has no batch, no threads, no HVP, no
-// state-action rewards, no tiling and no checks, which is what makes it a
-// ceiling rather than a competitor: the solver is measured against it in the
-// same process.
+// this hardware would be. P is stored per slice of 8 states in lock-step, each
+// state with the union of its actions' successors and their probabilities for
+// every action (one gather of V(s') serves all actions); the backward pass is
+// K gather-FMA steps per slice, the forward pass scatters through the same
+// blocks (no transpose); the policy of every step is stored; exp/log loops are
+// compiled with -Ofast so that they vectorise (glibc's libmvec). It has no
+// batch, no threads, no HVP, no state-action rewards, no tiling and no checks,
+// which is what makes it a ceiling rather than a competitor: the solver is
+// measured against it in the same process.
 
 #include <cstdint>
 #include <vector>
@@ -27,24 +28,19 @@ class LimitSoftBellman {
   double visitation(const double* r, const double* p0, double* mu);
 
  private:
-  // A sparse matrix as K columns of (index, value) over all rows: row i's entry k at k·rows + i.
-  struct Ell {
-    int rows = 0, K = 0;
-    std::vector<std::int32_t> col;
-    std::vector<double> value;
-  };
-  static Ell to_ell(const worlds::SparseRows& m);
-  // y[i] = Σ_k value(k, i) · x[col(k, i)] for every row i (y is overwritten).
-  static void gather(const Ell& m, const double* x, double* y);
+  static constexpr int kLanes = 8;
+  static constexpr int kMaxActions = 16;
 
-  int S_, A_, T_;
+  int S_, A_, T_, slices_;
   double gamma_;
-  Ell P_, PT_;                      ///< P: rows a·S + s; P^T: rows s', columns a·S + s
-  std::vector<double> v_, v_next_;  ///< [S]
-  std::vector<double> q_, w_;       ///< [A × S]
-  std::vector<double> sum_;         ///< [S]
-  std::vector<double> pi_;          ///< [T × A × S]
-  std::vector<double> d_;           ///< [S]
+  std::vector<std::int64_t> slot_ptr_;  ///< first slot of each slice
+  std::vector<std::int32_t> col_;       ///< [slots × 8]: successor of (slot, lane); padding: 0
+  std::vector<double> value_;           ///< [slots × A × 8]: P(successor | state, a); padding: 0.0
+  std::vector<double> r_, v_, v_next_;  ///< [slices × 8]
+  std::vector<double> q_;               ///< [A × slices × 8]
+  std::vector<double> sum_;             ///< [slices × 8]
+  std::vector<double> pi_;              ///< [T × A × slices × 8]
+  std::vector<double> d_, d_next_;      ///< [slices × 8]
 };
 
 }  // namespace intent::bench

@@ -52,7 +52,6 @@ int thread_id() {
 
 SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const SolverOptions& options)
     : mdp_(mdp),
-      P_(mdp.transitions),
       PT_(mdp.transitions.transposed()),
       S_(mdp.n_states),
       A_(mdp.n_actions),
@@ -63,6 +62,8 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
       gamma_(mdp.discount) {
   if (B_ < 1) throw std::invalid_argument("SoftBellmanSolver: batch must be >= 1");
   if (threads_ < 1) throw std::invalid_argument("SoftBellmanSolver: threads must be >= 1");
+  if (options.action_blocks) P_blocks_ = detail::ActionBlockMatrix::build(mdp.transitions, S_, A_);
+  if (!P_blocks_) P_.emplace(mdp.transitions);
   tile_states_ = std::max(1, kTileElements / B_);
   n_tiles_ = (S_ + tile_states_ - 1) / tile_states_;
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
@@ -98,7 +99,8 @@ void SoftBellmanSolver::for_each_tile(F&& f) {
 void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
   const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
   // Row a·S + s takes its reward from row s (state rewards) or a·S + s (state-action): base row = row mod R.
-  for (int a = 0; a < A_; ++a) P_.gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
+  if (P_blocks_) return P_blocks_->gather(v_next, B_, gamma_, r, R_, s0, s1, q);
+  for (int a = 0; a < A_; ++a) P_->gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
 }
 
 const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const {

@@ -10,6 +10,7 @@
 // any finite reward gives finite values, policies and visitations.
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,6 +34,11 @@ struct SolverOptions {
   /// this many bytes, and otherwise recomputed from the stored V on the forward
   /// pass (one more sparse sweep, far less memory).
   std::size_t policy_cache_bytes = std::size_t{256} << 20;
+  /// The backward sweeps read P as blocks of all actions of a state when the
+  /// actions share successors (detail::ActionBlockMatrix: a gradient ~20%
+  /// faster on the reference gridworld); false, or actions that reach
+  /// different states: one row per (state, action). Results agree to rounding.
+  bool action_blocks = true;
 };
 
 /// One row per batch item: [B × n], row-major.
@@ -95,7 +101,10 @@ class SoftBellmanSolver {
   void propagate(const double* w, int width, double* d_next) const;
 
   const worlds::TabularMdp& mdp_;
-  detail::SweepMatrix P_;   ///< P: row a·S + s lists (s', P(s'|s,a))
+  // P for the backward sweeps: as blocks of all actions of a state when the actions share successors
+  // (SolverOptions::action_blocks), else row a·S + s lists (s', P(s'|s,a)). Exactly one is set.
+  std::optional<detail::ActionBlockMatrix> P_blocks_;
+  std::optional<detail::SweepMatrix> P_;
   detail::SweepMatrix PT_;  ///< P^T: row s' lists (a·S + s, P(s'|s,a))
   int S_, A_, T_, B_, R_, threads_;
   double gamma_;

@@ -1,6 +1,7 @@
 #include "irl/sweep_kernels.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -59,6 +60,27 @@ void gather_slices(Value value, const std::int64_t* slice_ptr, const std::int32_
   }
 }
 
+// Stores `values` as one-byte indices into a table of the distinct ones, and
+// returns true, when the matrix they belong to takes more than 8 MiB
+// (`matrix_bytes`) and they hold at most 256 distinct values. Measured on the
+// reference gridworld: the table wins ~20% once the matrix is far larger than
+// the caches (N = 512) and loses ~25% while it fits (N = 32), where the extra
+// dependent load is what costs.
+bool tabulate(const std::vector<double>& values, std::size_t matrix_bytes, std::vector<std::uint8_t>* index,
+              std::vector<double>* table) {
+  constexpr std::size_t kTableAboveBytes = std::size_t{8} << 20;
+  if (matrix_bytes <= kTableAboveBytes) return false;
+  std::vector<double> distinct = values;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.size() > 256) return false;
+  *table = std::move(distinct);
+  index->resize(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k)
+    (*index)[k] = static_cast<std::uint8_t>(std::lower_bound(table->begin(), table->end(), values[k]) - table->begin());
+  return true;
+}
+
 }  // namespace
 
 SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
@@ -80,24 +102,8 @@ SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
       values[slice_ptr_[s] + k * L + lane] = m.value[m.row_ptr[r] + k];
     }
   }
-  // Measured on the reference gridworld: the table wins ~20% once the matrix
-  // is far larger than the caches (N = 512) and loses ~25% while it fits (N = 32),
-  // where the extra dependent load is what costs.
-  constexpr std::size_t kTableAboveBytes = std::size_t{8} << 20;
-  std::vector<double> distinct;
-  if (values.size() * (sizeof(double) + sizeof(std::int32_t)) > kTableAboveBytes) {
-    distinct = values;
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  }
-  if (distinct.empty() || distinct.size() > 256) {
+  if (!tabulate(values, values.size() * (sizeof(double) + sizeof(std::int32_t)), &index_, &table_))
     value_ = std::move(values);
-    return;
-  }
-  table_ = std::move(distinct);
-  index_.resize(values.size());
-  for (std::size_t k = 0; k < values.size(); ++k)
-    index_[k] = static_cast<std::uint8_t>(std::lower_bound(table_.begin(), table_.end(), values[k]) - table_.begin());
 }
 
 template <class Value>
@@ -129,6 +135,138 @@ void SweepMatrix::gather(const double* x, int width, double scale, const double*
     const double* value = value_.data();
     gather_with([=](std::int64_t k) { return value[k]; }, x, width, scale, base, base_rows, begin, end, y);
   }
+}
+
+std::optional<ActionBlockMatrix> ActionBlockMatrix::build(const worlds::SparseRows& m, int n_states, int n_actions) {
+  constexpr int L = kSlice;
+  const int S = n_states, A = n_actions;
+  // Per state, the union of its actions' successors, in increasing order.
+  std::vector<std::vector<std::int32_t>> successors(S);
+  for (int s = 0; s < S; ++s) {
+    std::vector<std::int32_t>& u = successors[s];
+    for (int a = 0; a < A; ++a)
+      for (std::int64_t k = m.row_ptr[a * S + s]; k < m.row_ptr[a * S + s + 1]; ++k) u.push_back(m.col[k]);
+    std::sort(u.begin(), u.end());
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+  }
+  ActionBlockMatrix b;
+  b.S_ = S, b.A_ = A;
+  const int n_slices = (S + L - 1) / L;
+  b.slice_ptr_.assign(static_cast<std::size_t>(n_slices) + 1, 0);
+  for (int sl = 0; sl < n_slices; ++sl) {
+    std::size_t longest = 0;
+    for (int s = sl * L; s < std::min(S, (sl + 1) * L); ++s) longest = std::max(longest, successors[s].size());
+    b.slice_ptr_[sl + 1] = b.slice_ptr_[sl] + static_cast<std::int64_t>(longest);
+  }
+  const std::int64_t slots = b.slice_ptr_.back();
+  if (static_cast<double>(slots) * L * A > 1.5 * static_cast<double>(m.nnz())) return std::nullopt;
+  b.col_.assign(static_cast<std::size_t>(slots) * L, 0);
+  std::vector<double> values(static_cast<std::size_t>(slots) * A * L, 0.0);
+  for (int s = 0; s < S; ++s) {
+    const int sl = s / L, lane = s % L;
+    const std::vector<std::int32_t>& u = successors[s];
+    for (std::size_t k = 0; k < u.size(); ++k) b.col_[(b.slice_ptr_[sl] + k) * L + lane] = u[k];
+    for (int a = 0; a < A; ++a)
+      for (std::int64_t e = m.row_ptr[a * S + s]; e < m.row_ptr[a * S + s + 1]; ++e) {
+        const std::size_t k = std::lower_bound(u.begin(), u.end(), m.col[e]) - u.begin();
+        values[((b.slice_ptr_[sl] + k) * A + a) * L + lane] = m.value[e];
+      }
+  }
+  if (!tabulate(values, values.size() * sizeof(double) + b.col_.size() * sizeof(std::int32_t), &b.index_, &b.table_))
+    b.value_ = std::move(values);
+  return b;
+}
+
+// Lock-step accumulators for width 1 hold A × 8 doubles on the stack; more actions take the per-lane path.
+constexpr int kLockStepActions = 16;
+
+template <int W, class Value>
+void ActionBlockMatrix::gather_with(Value value, const double* x, int runtime_width, double scale, const double* base,
+                                    int base_rows, int begin, int end, double* y) const {
+  constexpr int L = kSlice;
+  const int width = W > 0 ? W : runtime_width;
+  const int A = A_;
+  const std::size_t len = static_cast<std::size_t>(end - begin) * width;
+  const bool state_base = base_rows == S_;
+  for (int sl = begin / L; sl * L < end; ++sl) {
+    const int r0 = sl * L;
+    const int l0 = std::max(begin, r0) - r0, l1 = std::min(end, r0 + L) - r0;
+    const std::int64_t k0 = slice_ptr_[sl], k1 = slice_ptr_[sl + 1];
+    if (W == 1 && A <= kLockStepActions) {
+      alignas(64) double acc[kLockStepActions * L] = {};
+      for (std::int64_t k = k0; k < k1; ++k) {
+        const std::int32_t* c = col_.data() + k * L;
+        double xv[L];
+        for (int l = 0; l < L; ++l) xv[l] = x[c[l]];
+        for (int a = 0; a < A; ++a)
+          for (int l = 0; l < L; ++l) acc[a * L + l] += value((k * A + a) * L + l) * xv[l];
+      }
+      for (int a = 0; a < A; ++a)
+        for (int l = l0; l < l1; ++l) {
+          const int s = r0 + l;
+          const double b = base ? base[state_base ? s : static_cast<std::size_t>(a) * S_ + s] : 0.0;
+          y[a * len + (s - begin)] = b + scale * acc[a * L + l];
+        }
+      continue;
+    }
+    for (int l = l0; l < l1; ++l) {
+      const int s = r0 + l;
+      for (int a = 0; a < A; ++a) std::fill_n(y + a * len + static_cast<std::size_t>(s - begin) * width, width, 0.0);
+      for (std::int64_t k = k0; k < k1; ++k) {
+        const double* xc = x + static_cast<std::size_t>(col_[k * L + l]) * width;
+        for (int a = 0; a < A; ++a) {
+          const double p = value((k * A + a) * L + l);
+          double* o = y + a * len + static_cast<std::size_t>(s - begin) * width;
+          for (int j = 0; j < width; ++j) o[j] += p * xc[j];
+        }
+      }
+      for (int a = 0; a < A; ++a) {
+        double* o = y + a * len + static_cast<std::size_t>(s - begin) * width;
+        const double* b =
+            base ? base + (state_base ? s : static_cast<std::size_t>(a) * S_ + s) * static_cast<std::size_t>(width)
+                 : nullptr;
+        for (int j = 0; j < width; ++j) o[j] = (b ? b[j] : 0.0) + scale * o[j];
+      }
+    }
+  }
+}
+
+// Calls f(std::integral_constant<int, W>) with W the width for the common widths (0: any other).
+template <class F>
+void dispatch_width(int width, F&& f) {
+  switch (width) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 8:
+      return f(std::integral_constant<int, 8>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+
+template <class F>
+void ActionBlockMatrix::with_values(F&& f) const {
+  if (!index_.empty()) {
+    const std::uint8_t* index = index_.data();
+    const double* table = table_.data();
+    f([=](std::int64_t k) { return table[index[k]]; });
+  } else {
+    const double* value = value_.data();
+    f([=](std::int64_t k) { return value[k]; });
+  }
+}
+
+void ActionBlockMatrix::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,
+                               int end, double* y) const {
+  with_values([&](auto value) {
+    dispatch_width(width, [&](auto w) {
+      gather_with<decltype(w)::value>(value, x, width, scale, base, base_rows, begin, end, y);
+    });
+  });
 }
 
 void softmax_over_actions(const double* q, std::size_t q_stride, int A, std::size_t n, double* v, double* pi,

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "worlds/mdp.hpp"
@@ -53,6 +54,52 @@ class SweepMatrix {
   std::vector<double> value_;        ///< when not tabled
   std::vector<std::uint8_t> index_;  ///< when tabled
   std::vector<double> table_;        ///< distinct values, when tabled
+};
+
+/// P with the A actions of a state as one block: per state, the union of the
+/// states its actions lead to (K of them) and a [K × A] table of
+/// probabilities, for slices of 8 states in lock-step. One index read and one
+/// gather of x(s') then serve A multiply-adds instead of one: on MDPs whose
+/// actions share successors (slip and noise models: a gridworld's 5 actions
+/// reach the same 5 cells) the backward sweeps cost less than with SweepMatrix
+/// (measured on the reference gridworld: a gradient ~20% faster at N = 32 and
+/// 128). Missing (action, successor) pairs are stored as 0.0 and add exactly +0.
+/// The same blocks for P^T (the forward sweep: A loads from the action-major
+/// weights per index) were measured slower than SweepMatrix, so P^T keeps rows.
+///
+/// Values are tabled (one byte each) exactly when SweepMatrix would table them:
+/// far larger than the caches and at most 256 distinct probabilities.
+class ActionBlockMatrix {
+ public:
+  static constexpr int kSlice = 8;
+
+  /// The blocks of `transitions` (rows a·S + s, S = n_states, A = n_actions), or nothing when they
+  /// would hold more than 1.5× its entries (actions that reach different states, e.g. a deterministic
+  /// gridworld, where SweepMatrix is the better layout).
+  static std::optional<ActionBlockMatrix> build(const worlds::SparseRows& transitions, int n_states, int n_actions);
+
+  /// For states s in [begin, end), actions a < A and j < width, with len = (end - begin) · width:
+  ///   y[a · len + (s - begin) · width + j] = base(row, j) + scale · Σ_s' P(s'|s,a) · x(s', j)
+  /// where row = s when base_rows == S (state rewards) and a·S + s when base_rows == A·S; base may be null (then 0).
+  void gather(const double* x, int width, double scale, const double* base, int base_rows, int begin, int end,
+              double* y) const;
+
+ private:
+  ActionBlockMatrix() = default;
+  // f(value) with value(k) the k-th stored value, tabled or not.
+  template <class F>
+  void with_values(F&& f) const;
+  // W > 0: the width fixed at compile time; W == 0: `width`.
+  template <int W, class Value>
+  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows, int begin,
+                   int end, double* y) const;
+
+  int S_ = 0, A_ = 0;
+  std::vector<std::int64_t> slice_ptr_;  ///< first slot of each slice; slot k of lane l at (ptr + k)·8 + l
+  std::vector<std::int32_t> col_;        ///< [slots × 8]: the successor of the slot
+  std::vector<double> value_;            ///< [slots × A × 8]: (slot k, action a, lane l) at ((ptr + k)·A + a)·8 + l
+  std::vector<std::uint8_t> index_;      ///< the same, as indices into table_, when tabled
+  std::vector<double> table_;
 };
 
 /// For n columns i of the A rows q[a·q_stride + i]:

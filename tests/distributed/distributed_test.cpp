@@ -59,9 +59,13 @@ std::string mpirun(int ranks) {
 
 bool have_mpi() { return INTENT_WITH_MPI && run("command -v mpirun") == 0; }
 
-// Why a test does not run here, or empty.
-std::string skip_reason() {
+// Why a test does not run here, or empty. `memory_checked`: the test also runs instrumented. The
+// sanitizers are for memory and undefined behaviour on the distributed path, which the MandRIL test
+// drives end to end on every rank (it found the MPI stub defect); the others check protocol outcomes
+// (resume, a killed rank) that the plain build checks, and instrumented they cost ~6 minutes of CI.
+std::string skip_reason(bool memory_checked = false) {
   if (!have_mpi()) return "built without MPI or no mpirun";
+  if (kSanitized && !memory_checked) return "checked in the plain build; the instrumented run keeps the MandRIL test";
   return "";
 }
 
@@ -126,7 +130,7 @@ TEST(Distributed, FloGivesBitIdenticalParametersForOneTwoAndFourRanks) {
 }
 
 TEST(Distributed, MandrilGivesBitIdenticalParametersForOneTwoAndFourRanks) {
-  if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
+  if (!skip_reason(true).empty()) GTEST_SKIP() << skip_reason(true);
   TempDir dir;
   // The sprite CNN under the sanitizers costs minutes; its distributed path is the grid one's.
   std::vector<std::string> configs{kMandril + "20"};
@@ -146,9 +150,8 @@ TEST(Distributed, ACheckpointResumesUnderAnotherRankCount) {
   if (!skip_reason().empty()) GTEST_SKIP() << skip_reason();
   TempDir dir;
   ASSERT_EQ(run(kBin + kFlo + "10 --out " + dir.file("whole.pt")), 0);
-  const int most = kRankCounts.back();  // 4 ranks resumed on 2 (2 on 1 instrumented)
-  ASSERT_EQ(run(mpirun(most) + kBin + kFlo + "5 --out " + dir.file("split.pt")), 0);
-  ASSERT_EQ(run(mpirun(most / 2) + kBin + kFlo + "10 --out " + dir.file("split.pt") + " --resume"), 0);
+  ASSERT_EQ(run(mpirun(4) + kBin + kFlo + "5 --out " + dir.file("split.pt")), 0);
+  ASSERT_EQ(run(mpirun(2) + kBin + kFlo + "10 --out " + dir.file("split.pt") + " --resume"), 0);
   EXPECT_TRUE(compare_models(dir.file("whole.pt"), dir.file("split.pt")).identical);
 
   ASSERT_EQ(run(kBin + kMandril + "16 --out " + dir.file("m-whole.pt")), 0);

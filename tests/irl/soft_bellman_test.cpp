@@ -216,6 +216,44 @@ TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
   EXPECT_LT(relative_error(ha.row(0).transpose(), hb.row(0).transpose()), 1e-13);
 }
 
+TEST(SoftBellman, ActionBlocksAgreeWithRowsForStateAndStateActionRewards) {
+  // The FD-verified row layout is the reference for the block layout (the
+  // same derivation over another sparse format): values, visitation and HVP
+  // agree to rounding, batched, threaded, with the policy stored or recomputed.
+  const auto mdp = testing::random_slip_mdp(29, 5, 4, 9, 0.93, 31);
+  ASSERT_TRUE(detail::ActionBlockMatrix::build(mdp.transitions, 29, 5).has_value());
+  ASSERT_FALSE(detail::ActionBlockMatrix::build(random_mdp(29, 5, 4, 9, 0.93, 31).transitions, 29, 5).has_value())
+      << "actions with different successors must keep the row layout";
+  for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
+    for (int threads : {1, 2})
+      for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
+        const int R = kind == RewardKind::State ? 29 : 29 * 5, B = 3;
+        SolverOptions blocks;
+        blocks.reward = kind, blocks.batch = B, blocks.threads = threads, blocks.policy_cache_bytes = cache;
+        SolverOptions rows = blocks;
+        rows.action_blocks = false;
+        SoftBellmanSolver a(mdp, blocks), b(mdp, rows);
+        BatchMatrix r(B, R), v(B, R), start(B, 29);
+        for (int i = 0; i < B; ++i) {
+          r.row(i) = random_vector(R, 40 + i, 2.0).transpose();
+          v.row(i) = random_vector(R, 50 + i).transpose();
+          start.row(i) = mdp.start.transpose();
+        }
+        a.solve(r, start);
+        b.solve(r, start);
+        SCOPED_TRACE(std::string(kind == RewardKind::State ? "state" : "state-action") + " rewards, " +
+                     std::to_string(threads) + " threads, cache " + std::to_string(cache));
+        for (int i = 0; i < B; ++i) {
+          EXPECT_LT(relative_error(a.visitation().row(i).transpose(), b.visitation().row(i).transpose()), 1e-13);
+          EXPECT_NEAR(a.start_value()[i], b.start_value()[i], 1e-13 * std::abs(b.start_value()[i]));
+        }
+        BatchMatrix ha, hb;
+        a.hvp(v, &ha);
+        b.hvp(v, &hb);
+        for (int i = 0; i < B; ++i) EXPECT_LT(relative_error(ha.row(i).transpose(), hb.row(i).transpose()), 1e-12);
+      }
+}
+
 TEST(SoftBellman, AgreesWithTheDenseAndTheLimitImplementations) {
   const auto mdp = random_mdp(25, 4, 5, 15, 0.9, 21);
   const Eigen::VectorXd r = random_vector(25, 22, 3.0);
@@ -309,6 +347,39 @@ TEST(SweepMatrix, ValueTableGivesTheSameSumsAsPlainValues) {
     EXPECT_NEAR(y[i - begin], 0.5 * acc, 1e-14 * magnitude);
   }
   EXPECT_FALSE(detail::SweepMatrix(worlds::reference_gridworld(8, 2).transitions).uses_value_table());
+}
+
+TEST(ActionBlockMatrix, GivesTheRowSumsOfEveryActionForAnyWidthTabledOrNot) {
+  // A 256 x 256 grid's blocks are tabled, an 8 x 8 grid's are not; the range
+  // starts and ends inside slices; state and state-action bases.
+  for (int n : {256, 8}) {
+    const auto mdp = worlds::reference_gridworld(n, 2);
+    const int S = mdp.n_states, A = mdp.n_actions;
+    const auto blocks = detail::ActionBlockMatrix::build(mdp.transitions, S, A);
+    ASSERT_TRUE(blocks.has_value());
+    const int begin = n == 256 ? 1003 : 3, end = n == 256 ? 1200 : 61;
+    for (int width : {1, 3})
+      for (int base_rows : {S, A * S}) {
+        const Eigen::VectorXd x = testing::random_vector(S * width, 1), base = testing::random_vector(A * S * width, 2);
+        const std::size_t len = static_cast<std::size_t>(end - begin) * width;
+        std::vector<double> y(A * len);
+        blocks->gather(x.data(), width, 0.5, base.data(), base_rows, begin, end, y.data());
+        const auto& m = mdp.transitions;
+        for (int a = 0; a < A; ++a)
+          for (int s = begin; s < end; ++s)
+            for (int j = 0; j < width; ++j) {
+              const int row = a * S + s;
+              double acc = 0.0, magnitude = 0.0;
+              for (std::int64_t k = m.row_ptr[row]; k < m.row_ptr[row + 1]; ++k) {
+                const double term = m.value[k] * x[m.col[k] * width + j];
+                acc += term, magnitude += std::abs(term);
+              }
+              const double b = base[(base_rows == S ? s : row) * width + j];
+              EXPECT_NEAR(y[a * len + (s - begin) * width + j], b + 0.5 * acc, 1e-14 * (magnitude + std::abs(b)))
+                  << "N " << n << " width " << width << " action " << a << " state " << s;
+            }
+      }
+  }
 }
 
 }  // namespace

@@ -36,6 +36,28 @@ inline worlds::TabularMdp random_mdp(int S, int A, int branching, int T, double 
   return mdp;
 }
 
+/// Like random_mdp, but every action of a state reaches the same `branching`
+/// random successors with its own random probabilities: a slip model, the
+/// case the solver's action blocks are for.
+inline worlds::TabularMdp random_slip_mdp(int S, int A, int branching, int T, double gamma, std::uint64_t seed) {
+  worlds::TabularMdp mdp = random_mdp(S, A, 1, T, gamma, seed);
+  Rng rng(seed + 1);
+  std::vector<std::vector<int>> successors(S);
+  for (auto& u : successors)
+    for (int k = 0; k < branching; ++k) u.push_back(static_cast<int>(rng.below(S)));
+  worlds::SparseRowsBuilder builder(S * A, S);
+  for (int a = 0; a < A; ++a)
+    for (int s = 0; s < S; ++s) {
+      std::vector<double> w(branching);
+      double total = 0;
+      for (double& x : w) total += (x = 0.1 + rng.uniform());
+      for (int k = 0; k < branching; ++k) builder.add(successors[s][k], w[k] / total);
+      builder.end_row();
+    }
+  mdp.transitions = builder.finish();
+  return mdp;
+}
+
 inline Eigen::VectorXd random_vector(int n, std::uint64_t seed, double scale = 1.0) {
   Rng rng(seed);
   Eigen::VectorXd v(n);
