@@ -135,6 +135,15 @@ TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence
     c.inner_loss = loss;
     const std::string path = dir.file(to_string(loss) + ".pt");
     meta_train(c, path, false);
+    {
+      // The last tensor starts at 0, so that the stored float parameters after one step hold the step itself
+      // at full precision: from a nonzero value the step is a few float ulps of it, and the ratio of two
+      // such rounded steps is not 2 (it was 11/6 in one build).
+      LoadedModel m = load_model(path);
+      torch::NoGradGuard no_grad;
+      m.model.parameters().back().zero_();
+      save_model(path, m.model, m.metadata, m.extra);
+    }
     const RewardPrior prior = RewardPrior::load(path);
     const std::vector<Tensor> d1 = adaptation_steps(prior, path, scene, one);
     const std::vector<Tensor> d2 = adaptation_steps(prior, path, scene, twice);
