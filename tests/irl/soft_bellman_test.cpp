@@ -219,21 +219,25 @@ TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
 TEST(SoftBellman, ActionBlocksAgreeWithRowsForStateAndStateActionRewards) {
   // The FD-verified row layout is the reference for the block layout (the
   // same derivation over another sparse format): values, visitation and HVP
-  // agree to rounding, batched, threaded, with the policy stored or recomputed.
-  const auto mdp = testing::random_slip_mdp(29, 5, 4, 9, 0.93, 31);
-  ASSERT_TRUE(detail::ActionBlockMatrix::build(mdp.transitions, 29, 5).has_value());
+  // agree to rounding, batched, threaded, with the policy stored or recomputed;
+  // and the blocks give bit-identical results for 1 and 2 threads.
+  // 400 states: more than one tile of 170 (B = 3), so that 2 threads split the sweeps.
+  const int S = 400;
+  const auto mdp = testing::random_slip_mdp(S, 5, 4, 9, 0.93, 31);
+  ASSERT_TRUE(detail::ActionBlockMatrix::build(mdp.transitions, S, 5).has_value());
   ASSERT_FALSE(detail::ActionBlockMatrix::build(random_mdp(29, 5, 4, 9, 0.93, 31).transitions, 29, 5).has_value())
       << "actions with different successors must keep the row layout";
   for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
-    for (int threads : {1, 2})
-      for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
-        const int R = kind == RewardKind::State ? 29 : 29 * 5, B = 3;
+    for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
+      BatchMatrix one_thread_visitation, one_thread_hvp;  // the blocks' results must not depend on the threads
+      for (int threads : {1, 2}) {
+        const int R = kind == RewardKind::State ? S : S * 5, B = 3;
         SolverOptions blocks;
         blocks.reward = kind, blocks.batch = B, blocks.threads = threads, blocks.policy_cache_bytes = cache;
         SolverOptions rows = blocks;
         rows.action_blocks = false;
         SoftBellmanSolver a(mdp, blocks), b(mdp, rows);
-        BatchMatrix r(B, R), v(B, R), start(B, 29);
+        BatchMatrix r(B, R), v(B, R), start(B, S);
         for (int i = 0; i < B; ++i) {
           r.row(i) = random_vector(R, 40 + i, 2.0).transpose();
           v.row(i) = random_vector(R, 50 + i).transpose();
@@ -251,7 +255,14 @@ TEST(SoftBellman, ActionBlocksAgreeWithRowsForStateAndStateActionRewards) {
         a.hvp(v, &ha);
         b.hvp(v, &hb);
         for (int i = 0; i < B; ++i) EXPECT_LT(relative_error(ha.row(i).transpose(), hb.row(i).transpose()), 1e-12);
+        if (threads == 1) {
+          one_thread_visitation = a.visitation(), one_thread_hvp = ha;
+        } else {
+          EXPECT_EQ(a.visitation(), one_thread_visitation);
+          EXPECT_EQ(ha, one_thread_hvp);
+        }
       }
+    }
 }
 
 TEST(SoftBellman, AgreesWithTheDenseAndTheLimitImplementations) {
