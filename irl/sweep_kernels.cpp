@@ -81,6 +81,39 @@ bool tabulate(const std::vector<double>& values, std::size_t matrix_bytes, std::
   return true;
 }
 
+// Calls f(std::integral_constant<int, W>) with W the width for the common widths (0: any other), so that
+// the kernels' inner loops have a compile-time trip count.
+template <class F>
+void dispatch_width(int width, F&& f) {
+  switch (width) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 8:
+      return f(std::integral_constant<int, 8>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+
+// f(value) with value(k) the k-th stored value of a matrix: from `index` into `table` when tabled (see
+// tabulate), else `value`.
+template <class F>
+void with_values(const std::vector<double>& value, const std::vector<std::uint8_t>& index,
+                 const std::vector<double>& table, F&& f) {
+  if (!index.empty()) {
+    const std::uint8_t* i = index.data();
+    const double* t = table.data();
+    f([=](std::int64_t k) { return t[i[k]]; });
+  } else {
+    const double* v = value.data();
+    f([=](std::int64_t k) { return v[k]; });
+  }
+}
+
 }  // namespace
 
 SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
@@ -106,35 +139,14 @@ SweepMatrix::SweepMatrix(const worlds::SparseRows& m) : n_rows_(m.n_rows) {
     value_ = std::move(values);
 }
 
-template <class Value>
-void SweepMatrix::gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows,
-                              int begin, int end, double* y) const {
-  const std::int64_t* sp = slice_ptr_.data();
-  const std::int32_t* col = col_.data();
-  switch (width) {
-    case 1:
-      return gather_slices<1>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 2:
-      return gather_slices<2>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 4:
-      return gather_slices<4>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    case 8:
-      return gather_slices<8>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-    default:
-      return gather_slices<0>(value, sp, col, x, width, scale, base, base_rows, begin, end, y);
-  }
-}
-
 void SweepMatrix::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,
                          int end, double* y) const {
-  if (!index_.empty()) {
-    const std::uint8_t* index = index_.data();
-    const double* table = table_.data();
-    gather_with([=](std::int64_t k) { return table[index[k]]; }, x, width, scale, base, base_rows, begin, end, y);
-  } else {
-    const double* value = value_.data();
-    gather_with([=](std::int64_t k) { return value[k]; }, x, width, scale, base, base_rows, begin, end, y);
-  }
+  with_values(value_, index_, table_, [&](auto value) {
+    dispatch_width(width, [&](auto w) {
+      gather_slices<decltype(w)::value>(value, slice_ptr_.data(), col_.data(), x, width, scale, base, base_rows, begin,
+                                        end, y);
+    });
+  });
 }
 
 std::optional<ActionBlockMatrix> ActionBlockMatrix::build(const worlds::SparseRows& m, int n_states, int n_actions) {
@@ -231,38 +243,9 @@ void ActionBlockMatrix::gather_with(Value value, const double* x, int runtime_wi
   }
 }
 
-// Calls f(std::integral_constant<int, W>) with W the width for the common widths (0: any other).
-template <class F>
-void dispatch_width(int width, F&& f) {
-  switch (width) {
-    case 1:
-      return f(std::integral_constant<int, 1>{});
-    case 2:
-      return f(std::integral_constant<int, 2>{});
-    case 4:
-      return f(std::integral_constant<int, 4>{});
-    case 8:
-      return f(std::integral_constant<int, 8>{});
-    default:
-      return f(std::integral_constant<int, 0>{});
-  }
-}
-
-template <class F>
-void ActionBlockMatrix::with_values(F&& f) const {
-  if (!index_.empty()) {
-    const std::uint8_t* index = index_.data();
-    const double* table = table_.data();
-    f([=](std::int64_t k) { return table[index[k]]; });
-  } else {
-    const double* value = value_.data();
-    f([=](std::int64_t k) { return value[k]; });
-  }
-}
-
 void ActionBlockMatrix::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,
                                int end, double* y) const {
-  with_values([&](auto value) {
+  with_values(value_, index_, table_, [&](auto value) {
     dispatch_width(width, [&](auto w) {
       gather_with<decltype(w)::value>(value, x, width, scale, base, base_rows, begin, end, y);
     });

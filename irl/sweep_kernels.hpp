@@ -44,10 +44,6 @@ class SweepMatrix {
   bool uses_value_table() const { return !index_.empty(); }
 
  private:
-  template <class Value>
-  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows, int begin,
-                   int end, double* y) const;
-
   int n_rows_;
   std::vector<std::int64_t> slice_ptr_;  ///< first entry of each slice; slice s holds (ptr[s+1] - ptr[s]) / 8 per row
   std::vector<std::int32_t> col_;
@@ -86,9 +82,6 @@ class ActionBlockMatrix {
 
  private:
   ActionBlockMatrix() = default;
-  // f(value) with value(k) the k-th stored value, tabled or not.
-  template <class F>
-  void with_values(F&& f) const;
   // W > 0: the width fixed at compile time; W == 0: `width`.
   template <int W, class Value>
   void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows, int begin,
