@@ -248,7 +248,7 @@ void run_adapt_bench(const AdaptArgs& args) {
   goals::set_compute_threads(1);
   const irl::mandril::RewardPrior prior = irl::mandril::RewardPrior::load(args.reward_prior);
   worlds::SpriteWorldConfig config;
-  const worlds::MetaTask task = worlds::SpriteTaskStream(1, worlds::SpriteSplit::TestSeen, config).task(0, 0);
+  const worlds::MetaTask task = worlds::SpriteTaskStream(1, worlds::TaskSplit::TestSeen, config).task(0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(task.support);
   Rng rng(2);
   const worlds::Demonstrations demos =

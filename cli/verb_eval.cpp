@@ -17,14 +17,21 @@
 namespace intent::cli {
 namespace {
 
-// "linear" reads the sprite identities the pixel models must discover: a
-// reference of what perfect features give, not a baseline to beat.
-std::string method_label(const std::string& method) { return method == "linear" ? "linear (oracle features)" : method; }
+// On sprites "linear" reads the identities the pixel models must discover: a
+// reference of what perfect features give, not a baseline to beat. On grids
+// every model reads the same one-hot features.
+std::string method_label(const std::string& method, irl::mandril::TaskFamily family) {
+  if (method != "linear") return method;
+  return family == irl::mandril::TaskFamily::Sprite ? "linear (oracle features)" : "linear (on the features)";
+}
+
+// "sprite" or "object": what the family calls an object type.
+std::string object_word(const worlds::GridScene& scene) { return scene.family == "sprite" ? "sprite" : "object"; }
 
 // What a cell of B holds, for the table of catastrophic tasks.
 std::string cell_content(const worlds::GridScene& b, int cell) {
   const int o = b.object[cell];
-  std::string what = o < 0 ? "empty" : "sprite " + std::to_string(o);
+  std::string what = o < 0 ? "empty" : object_word(b) + " " + std::to_string(o);
   if (b.task && o == b.task->goal_type) what += " (the goal)";
   if (b.task && (o == b.task->obstacle_types[0] || o == b.task->obstacle_types[1])) what += " (an obstacle)";
   return what + " on " + b.terrain_names[b.terrain[cell]] + " at (" + std::to_string(cell / b.size) + ", " +
@@ -51,23 +58,28 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   }
   std::ostringstream md;
   char line[320];
-  md << "# MandRIL evaluation: " << config.setting << ", " << config.tasks << " tasks\n\n"
+  md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
+     << ", " << config.setting << ", " << config.tasks << " tasks\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
-     << "median. `linear` is handed the sprite identities (oracle features): a reference, not a baseline.\n\n"
+     << (config.family == irl::mandril::TaskFamily::Sprite
+             ? "median. `linear` is handed the sprite identities (oracle features): a reference, not a baseline.\n\n"
+             : "median. Grid tasks (" + std::to_string(config.grid) + "×" + std::to_string(config.grid) +
+                   "): every method reads the same one-hot terrain and object-type features; the true reward is\n"
+                   "linear in them, so `linear` is the exactly specified model: a reference, not a deep baseline.\n\n")
      << "| method | K | EVD mean | EVD median | success mean | success median | obstacle AUC mean | AUC median |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   std::vector<worlds::Series> evd_series, success_series, auc_series;
   for (const std::string& m : config.methods) {
-    worlds::Series e{method_label(m), {}, {}, {}, {}}, s = e, u = e;
+    worlds::Series e{method_label(m, config.family), {}, {}, {}, {}}, s = e, u = e;
     for (int k : config.shots) {
       const Group& g = groups[{m, k}];
       const auto [em, eci] = mean_ci(g.evd);
       const auto [sm, sci] = mean_ci(g.success);
       const auto [am, aci] = mean_ci(g.auc);
       std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f |\n",
-                    method_label(m).c_str(), k, em, eci, quantile(g.evd, 0.5), sm, sci, quantile(g.success, 0.5), am,
-                    aci, quantile(g.auc, 0.5));
+                    method_label(m, config.family).c_str(), k, em, eci, quantile(g.evd, 0.5), sm, sci,
+                    quantile(g.success, 0.5), am, aci, quantile(g.auc, 0.5));
       md << line;
       e.x.push_back(k), e.y.push_back(em), e.lo.push_back(em - eci), e.hi.push_back(em + eci);
       s.x.push_back(k), s.y.push_back(sm), s.lo.push_back(sm - sci), s.hi.push_back(sm + sci);
@@ -92,7 +104,8 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
           d.push_back(ours[j] - theirs[j]), better += ours[j] < theirs[j];
         const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
         std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %zu |\n",
-                      method_label(m).c_str(), k, mean_ci(d).first, lo, hi, quantile(d, 0.5), better, d.size());
+                      method_label(m, config.family).c_str(), k, mean_ci(d).first, lo, hi, quantile(d, 0.5), better,
+                      d.size());
         md << line;
       }
     }
@@ -127,9 +140,11 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
       md << "| method | K | task | EVD | goal | obstacles | the reward's argmax in B "
             "|\n|---|---:|---:|---:|---|---|---|\n";
     const worlds::GridScene& b = envs[static_cast<std::size_t>(r.task)].query;
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %.2f | sprite %d | sprites %d, %d | %s |\n",
-                  method_label(r.method).c_str(), r.shots, r.task, r.evd, b.task->goal_type, b.task->obstacle_types[0],
-                  b.task->obstacle_types[1], cell_content(b, r.argmax).c_str());
+    const std::string word = object_word(b);
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %.2f | %s %d | %ss %d, %d | %s |\n",
+                  method_label(r.method, config.family).c_str(), r.shots, r.task, r.evd, word.c_str(),
+                  b.task->goal_type, word.c_str(), b.task->obstacle_types[0], b.task->obstacle_types[1],
+                  cell_content(b, r.argmax).c_str());
     md << line;
   }
   if (listed == 0) md << "None.\n";
@@ -148,12 +163,28 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
 
 }  // namespace
 
+void select_tasks(irl::mandril::EvalConfig& config, const std::string& family, int size) {
+  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
+  irl::mandril::ModelTasks tasks;
+  if (!model.empty()) tasks = irl::mandril::model_tasks(model);
+  if (!family.empty()) {
+    const irl::mandril::TaskFamily chosen = irl::mandril::parse_task_family(family);
+    if (!model.empty() && chosen != tasks.family)
+      throw Error(model, "--family",
+                  "was meta-trained on " + irl::mandril::to_string(tasks.family) + " tasks, not " + family + " tasks");
+    tasks.family = chosen;
+  }
+  config.family = tasks.family;
+  config.grid = size > 0 ? size : tasks.grid;
+}
+
 void add_eval_verb(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluation protocols that write tables and plots");
   eval->require_subcommand(1);
   struct Args {
     irl::mandril::EvalConfig config;
-    std::string family = "sprite";  // parsed into the config's enum in the callback
+    std::string family;  // empty: the models' (parsed into the config's enum in the callback)
+    int size = 0;        // 0: the models'
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -165,7 +196,10 @@ void add_eval_verb(CLI::App& app) {
       "and MandRIL's step count, are chosen per K on training-split tuning tasks. Writes results.csv,\n"
       "summary.md (means, medians, paired differences with bootstrap CIs, the catastrophic tasks), evd.png,\n"
       "success.png and obstacle_auc.png into --out.");
-  irl->add_option("--family", args->family, "Task family")->capture_default_str();
+  irl->add_option("--family", args->family,
+                  "Task family, sprite or grid (default: the one --prior or --pretrained was meta-trained on)");
+  irl->add_option("--size", args->size, "Grid size N of the tasks (default: the models'; 8 without one)")
+      ->check(CLI::Range(3, 64));
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
@@ -189,7 +223,7 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
   irl->callback([args] {
-    args->config.family = irl::mandril::parse_task_family(args->family);
+    select_tasks(args->config, args->family, args->size);
     args->config.validate();
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.

@@ -45,6 +45,8 @@ std::string percent(int k, int n) {
 
 struct PlanEvalArgs {
   irl::mandril::EvalConfig config;
+  std::string family;  ///< "": the prior's
+  int size = 0;        ///< 0: the prior's grid
   int shots = 4, walls = 4;
   std::vector<double> risks{0.0};  ///< κ of the lower bound r − κσ; more than one: chosen on tuning tasks
   double prior_precision = 1.0;
@@ -89,6 +91,7 @@ double choose_risk(PlanEvalArgs& args) {
 }
 
 void run_plan_eval(PlanEvalArgs& args) {
+  select_tasks(args.config, args.family, args.size);
   create_output_directory(args.out, "--out");
   args.plan.robot = planning::Footprint::parse(args.robot);
   args.plan.refine = args.refine == "ipopt";
@@ -150,7 +153,8 @@ void run_plan_eval(PlanEvalArgs& args) {
   const int evaluated = static_cast<int>(tasks.size());
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
-     << "Held-out " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `"
+     << "Held-out " << irl::mandril::to_string(args.config.family) << " " << args.config.grid << "×" << args.config.grid
+     << " " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `"
      << args.config.prior << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
      << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine " << args.refine
      << ", robot " << args.robot << ", from the start cell farthest from the true goal "
@@ -262,7 +266,9 @@ void add_plan_evals(CLI::App& eval) {
       "Plan with rewards inferred from K demonstrations of held-out tasks (MandRIL prior) in the rearranged worlds\n"
       "with walls; success = reaching the true goal cell through no obstacle cell. With --risk, also on the\n"
       "reward's lower confidence bound. Writes results.csv, summary.md and pictures of the first tasks into --out.");
-  plan->add_option("--prior", c.prior, "The MandRIL prior")->capture_default_str();
+  plan->add_option("--prior", c.prior, "The MandRIL prior (sprite or grid)")->capture_default_str();
+  plan->add_option("--family", args->family, "Task family (default: the prior's)");
+  plan->add_option("--size", args->size, "Grid size N of the tasks (default: the prior's)")->check(CLI::Range(3, 64));
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
   plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();

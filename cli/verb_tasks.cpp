@@ -9,9 +9,9 @@
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
+#include "irl/mandril/mandril.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
-#include "worlds/sprite_tasks.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::cli {
@@ -31,20 +31,21 @@ void add_tasks_verb(CLI::App& app) {
       "tasks",
       "Export tasks of the meta-training stream: for each, the support world A and the rearranged query world B\n"
       "(JSON and PNG), an index tasks.json, and sheet.png with every pair side by side.");
-  verb->add_option("--family", args->family, "Task family")->check(CLI::IsMember({"sprite"}))->capture_default_str();
+  verb->add_option("--family", args->family, "Task family: sprite or grid")
+      ->check(CLI::IsMember({"sprite", "grid"}))
+      ->capture_default_str();
   verb->add_option("--split", args->split, "train, test-seen or test-unseen")
       ->check(CLI::IsMember({"train", "test-seen", "test-unseen"}))
       ->capture_default_str();
   verb->add_option("--seed", args->seed, "Stream seed (as given to meta-training)")->capture_default_str();
   verb->add_option("--batch", args->batch, "Which batch of the stream")->capture_default_str();
   verb->add_option("--count", args->count, "Tasks to export")->check(CLI::Range(1, 1000))->capture_default_str();
-  verb->add_option("--size", args->size, "Grid size N")->capture_default_str();
+  verb->add_option("--size", args->size, "Grid size N")->check(CLI::Range(3, 64))->capture_default_str();
   verb->add_option("--out-dir", args->out_dir, "Output directory (created if missing)")->required();
   verb->callback([args] {
     create_output_directory(args->out_dir, "--out-dir");
-    worlds::SpriteWorldConfig config;
-    config.size = args->size;
-    const worlds::SpriteTaskStream stream(args->seed, worlds::parse_split(args->split), config);
+    const auto stream = irl::mandril::task_stream(irl::mandril::parse_task_family(args->family), args->seed,
+                                                  worlds::parse_split(args->split), args->size);
     nlohmann::json index = new_document("intent.tasks", 1);
     index["family"] = args->family;
     index["split"] = args->split;
@@ -53,7 +54,7 @@ void add_tasks_verb(CLI::App& app) {
     index["tasks"] = nlohmann::json::array();
     std::vector<cv::Mat> rows;
     for (int i = 0; i < args->count; ++i) {
-      const worlds::MetaTask task = stream.task(args->batch, static_cast<std::uint64_t>(i));
+      const worlds::MetaTask task = stream->task(args->batch, static_cast<std::uint64_t>(i));
       char stem[32];
       std::snprintf(stem, sizeof stem, "task-%03d", i);
       const std::string base = args->out_dir + "/" + stem;

@@ -9,6 +9,9 @@
 namespace intent::planning {
 struct GoalSearchOptions;
 }
+namespace intent::irl::mandril {
+struct EvalConfig;
+}
 
 namespace intent::cli {
 
@@ -27,6 +30,11 @@ void add_model_verb(CLI::App& app);
 void add_plan_verb(CLI::App& app);
 /// `eval plan` and `eval goal-plan`, registered by add_eval_verb.
 void add_plan_evals(CLI::App& eval);
+/// Sets config.family and config.grid: `family` ("" for the one config.prior,
+/// else config.pretrained, was meta-trained on; sprite without either) and
+/// `size` (0 for the model's grid; 8 without one). Throws intent::Error when
+/// `family` is not the model's.
+void select_tasks(irl::mandril::EvalConfig& config, const std::string& family, int size);
 /// --population, --elites and --iterations of the cross-entropy goal search
 /// (shared by `plan --scene` and `eval goal-plan`); `prefix` leads each help text.
 void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix = "");

@@ -7,7 +7,9 @@ add_library(intent_worlds
   reward_io.cpp
   reference_grid.cpp
   sprites.cpp
+  meta_tasks.cpp
   sprite_tasks.cpp
+  grid_tasks.cpp
   tabletop.cpp
   tabletop_render.cpp
   tabletop_concepts.cpp

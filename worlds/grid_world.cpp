@@ -82,7 +82,7 @@ void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng) 
   for (std::size_t i = 0; i < objects.size(); ++i) scene.object[cells[i]] = objects[i];
 }
 
-GridScene generate_grid_world(const GridWorldConfig& config) {
+GridScene blank_grid_scene(const GridWorldConfig& config) {
   const int n = config.size;
   if (n < 2 || n > 4096) throw Error("", "--size", "expected an integer in [2, 4096], got " + std::to_string(n));
   if (config.n_terrain_types < 1 || config.n_terrain_types > 4)
@@ -95,11 +95,6 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   if (!(config.discount > 0.0 && config.discount <= 1.0))
     throw Error("", "--discount", "expected a number in (0, 1], got " + std::to_string(config.discount));
   if (config.horizon < 0) throw Error("", "--horizon", "expected an integer >= 1 (0 for 2N)");
-  const int per_type = config.obstacles_per_type > 0 ? config.obstacles_per_type : std::max(1, n * n / 20);
-  const int distractors =
-      config.distractors > 0 ? config.distractors : (config.n_object_types > 3 ? std::max(1, n * n / 32) : 0);
-
-  Rng rng(config.seed);
   GridScene scene;
   scene.family = "grid";
   scene.seed = config.seed;
@@ -109,7 +104,21 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   scene.slip = config.slip;
   scene.horizon = config.horizon > 0 ? config.horizon : 2 * n;
   scene.discount = config.discount;
+  return scene;
+}
 
+int obstacle_cells_per_type(const GridWorldConfig& config) {
+  return config.obstacles_per_type > 0 ? config.obstacles_per_type : std::max(1, config.size * config.size / 20);
+}
+
+int distractor_count(const GridWorldConfig& config) {
+  if (config.distractors > 0) return config.distractors;
+  return config.n_object_types > 3 ? std::max(1, config.size * config.size / 32) : 0;
+}
+
+GridScene generate_grid_world(const GridWorldConfig& config) {
+  GridScene scene = blank_grid_scene(config);
+  Rng rng(config.seed);
   GridTask task;
   std::vector<int> types(config.n_object_types);
   std::iota(types.begin(), types.end(), 0);
@@ -119,10 +128,10 @@ GridScene generate_grid_world(const GridWorldConfig& config) {
   task.preferred_terrain = static_cast<int>(rng.below(config.n_terrain_types));
   task.terrain_reward = terrain_rewards(config.n_terrain_types, task.preferred_terrain);
 
-  scene.terrain = random_terrain(n, config.n_terrain_types, rng);
-  std::vector<int> distractor_types(distractors);
+  scene.terrain = random_terrain(scene.size, config.n_terrain_types, rng);
+  std::vector<int> distractor_types(distractor_count(config));
   for (int& d : distractor_types) d = types[3 + rng.below(config.n_object_types - 3)];
-  place_objects(scene, task_objects(task, per_type, distractor_types), rng);
+  place_objects(scene, task_objects(task, obstacle_cells_per_type(config), distractor_types), rng);
   scene.task = task;
   return scene;
 }

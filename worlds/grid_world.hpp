@@ -76,6 +76,14 @@ struct GridWorldConfig {
   int distractors = 0;         ///< objects of other types; 0: max(1, N²/32)
 };
 
+/// A `grid` scene of `config`'s size, terrain types, object types and
+/// dynamics, with no terrain, objects or task yet. Throws intent::Error for
+/// out-of-range configuration.
+GridScene blank_grid_scene(const GridWorldConfig& config);
+/// The cells per obstacle type and the distractor count `config` asks for, its 0 defaults resolved.
+int obstacle_cells_per_type(const GridWorldConfig& config);
+int distractor_count(const GridWorldConfig& config);
+
 /// A random `grid` scene with a random task, fully determined by `config`.
 /// Throws intent::Error for out-of-range configuration (too many objects for the grid).
 GridScene generate_grid_world(const GridWorldConfig& config);

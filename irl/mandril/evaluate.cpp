@@ -33,7 +33,7 @@ struct TestTask {
   worlds::Demonstrations demos;
 };
 
-TestTask test_task(const worlds::SpriteTaskStream& stream, std::uint64_t seed, int j) {
+TestTask test_task(const worlds::MetaTaskStream& stream, std::uint64_t seed, int j) {
   TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
   Rng rng = Rng(seed).split(0xde305).split(j);
@@ -228,7 +228,7 @@ class EvalCheckpoint {
 }  // namespace
 
 void EvalConfig::validate() const {
-  if (family != TaskFamily::Sprite) throw Error("", "--family", "the evaluation protocol is defined for sprite tasks");
+  if (grid < 3 || grid > 64) throw Error("", "--size", "expected a grid size in [3, 64], got " + std::to_string(grid));
   worlds::parse_split(setting, "--setting");
   if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {
@@ -250,31 +250,42 @@ void EvalConfig::validate() const {
 
 namespace {
 
-worlds::SpriteTaskStream evaluated_stream(const EvalConfig& config) {
-  worlds::SpriteWorldConfig world;
-  world.size = config.grid;
-  return worlds::SpriteTaskStream(config.seed, worlds::parse_split(config.setting), world);
+std::unique_ptr<worlds::MetaTaskStream> evaluated_stream(const EvalConfig& config) {
+  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid);
 }
 
-worlds::SpriteTaskStream tuning_stream(const EvalConfig& config) {
-  worlds::SpriteWorldConfig world;
-  world.size = config.grid;
-  return worlds::SpriteTaskStream(config.seed ^ 0x70e1ULL, worlds::SpriteSplit::Train, world);
+std::unique_ptr<worlds::MetaTaskStream> tuning_stream(const EvalConfig& config) {
+  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid);
 }
 
 std::vector<TestTask> tuning_tasks(const EvalConfig& config) {
-  const worlds::SpriteTaskStream stream = tuning_stream(config);
+  const auto stream = tuning_stream(config);
   std::vector<TestTask> out;
-  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(stream, config.seed ^ 0x70e1ULL, j));
+  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(*stream, config.seed ^ 0x70e1ULL, j));
   return out;
 }
 
 }  // namespace
 
+ModelTasks model_tasks(const std::string& path) {
+  const nlohmann::json& metadata = RewardPrior::load(path).metadata();
+  const JsonField root(metadata, path, "metadata");
+  ModelTasks tasks;
+  if (root.has("family")) {
+    try {
+      tasks.family = parse_task_family(root.at("family").string(), "metadata.family");
+    } catch (const Error& e) {
+      throw Error(path, "metadata.family", e.message());
+    }
+  }
+  tasks.grid = static_cast<int>(root.at("model").at("grid").integer(3, 64));
+  return tasks;
+}
+
 std::vector<worlds::MetaTask> evaluated_environments(const EvalConfig& config) {
-  const worlds::SpriteTaskStream stream = evaluated_stream(config);
+  const auto stream = evaluated_stream(config);
   std::vector<worlds::MetaTask> out;
-  for (int j = 0; j < config.tasks; ++j) out.push_back(stream.task(0, static_cast<std::uint64_t>(j)));
+  for (int j = 0; j < config.tasks; ++j) out.push_back(stream->task(0, static_cast<std::uint64_t>(j)));
   return out;
 }
 
@@ -288,7 +299,7 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, co
   EvalConfig mandril = config;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
-  const worlds::SpriteTaskStream stream = evaluated_stream(config);
+  const auto stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
   const std::vector<TestTask> tuning = tuning_tasks(config);
   const Adaptation adaptation =
@@ -297,7 +308,7 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, co
   std::vector<AdaptedTask> out;
   const int count = options.tuning ? config.tuning_tasks : config.tasks;
   for (int j = 0; j < count; ++j) {
-    const TestTask t = options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(stream, config.seed, j);
+    const TestTask t = options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(*stream, config.seed, j);
     const worlds::Demonstrations demos = first(t.demos, shots);
     RewardPrior model = prior.adapted(t.envs.support, demos, adaptation);
     AdaptedTask task{t.envs.query, model.reward(t.envs.query), {}};
@@ -310,7 +321,7 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, co
 
 EvalReport evaluate_irl(const EvalConfig& config) {
   config.validate();
-  const worlds::SpriteTaskStream stream = evaluated_stream(config);
+  const auto stream = evaluated_stream(config);
   auto uses = [&](const char* m) {
     return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end();
   };
@@ -323,7 +334,7 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
 
   std::vector<TestTask> tasks;
-  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(stream, config.seed, j));
+  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(*stream, config.seed, j));
 
   // Per method: the model a task's adaptation starts from, and the candidate adaptations.
   std::optional<RewardPrior> prior, pretrained;
@@ -334,9 +345,14 @@ EvalReport evaluate_irl(const EvalConfig& config) {
     init["mandril"] = [&](const worlds::GridScene&, int) { return *prior; };
     candidates["mandril"] = prior_candidates(config.prior_steps);
   }
-  const std::string arch = prior ? prior->metadata().at("model").value("architecture", "cnn") : "cnn";
+  // scratch: the prior's architecture and width, freshly initialised per task.
+  const std::string family_default = config.family == TaskFamily::Grid ? "mlp" : "cnn";
+  const std::string arch = prior ? prior->metadata().at("model").value("architecture", family_default) : family_default;
+  const int hidden = prior ? prior->metadata().at("model").value("hidden", 32) : 32;
   if (uses("scratch")) {
-    init["scratch"] = [arch](const worlds::GridScene& a, int j) { return RewardPrior::random(arch, a, 1000 + j, 0.1); };
+    init["scratch"] = [arch, hidden](const worlds::GridScene& a, int j) {
+      return RewardPrior::random(arch, a, 1000 + j, 0.1, hidden);
+    };
     candidates["scratch"] = baseline_candidates();
   }
   if (uses("pretrain-all")) {

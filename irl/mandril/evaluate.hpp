@@ -33,7 +33,7 @@ struct EvalConfig {
   int tuning_tasks = 8;
   double risk = 10.0;            ///< κ of mandril-risk: it is scored on r − κσ (irl::risk_averse_reward)
   double prior_precision = 1.0;  ///< of mandril-risk's posterior
-  int grid = 8;
+  int grid = 8;                  ///< N of the N×N tasks, in [3, 64]
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
   /// a second), so that a killed run can continue; empty: nowhere.
@@ -70,6 +70,15 @@ struct EvalReport {
   /// rewards were non-finite (scored as the zero reward).
   nlohmann::json tuning = nlohmann::json::object();
 };
+
+/// The tasks a model file was made for: its metadata's "family" (sprite when
+/// absent) and "model.grid" (the grid it was meta-trained or initialised on).
+struct ModelTasks {
+  TaskFamily family = TaskFamily::Sprite;
+  int grid = 8;
+};
+/// Throws intent::Error naming the file as RewardPrior::load does.
+ModelTasks model_tasks(const std::string& path);
 
 /// Runs the protocol; shows progress on stderr. With config.resume, the rows
 /// of config.checkpoint are kept and the run goes on after them, so the report

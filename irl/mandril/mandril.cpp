@@ -21,6 +21,7 @@
 #include "irl/mandril/maxent_bridge.hpp"
 #include "irl/mandril/reward_model.hpp"
 #include "irl/metrics.hpp"
+#include "worlds/grid_tasks.hpp"
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"
 #include "worlds/sprite_tasks.hpp"
@@ -35,21 +36,9 @@ using torch::optim::Adam;
 // ---------------------------------------------------------------------------
 namespace {
 
-// Task i of batch t of a family's meta-training stream.
+// Task i of batch t of a family's meta-training stream (the training split).
 worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
-  if (c.family == TaskFamily::Sprite) {
-    worlds::SpriteWorldConfig config;
-    config.size = c.grid;
-    return worlds::SpriteTaskStream(stream_seed, worlds::SpriteSplit::Train, config).task(t, i);
-  }
-  Rng rng = Rng(stream_seed).split(t).split(i);
-  worlds::GridWorldConfig config;
-  config.size = c.grid;
-  config.seed = rng.next_u64();
-  worlds::MetaTask task;
-  task.support = worlds::generate_grid_world(config);
-  task.query = worlds::rearrange(task.support, rng.next_u64());
-  return task;
+  return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid)->task(t, i);
 }
 
 // One task as the learner sees it: observations and demonstration statistics
@@ -134,6 +123,18 @@ TaskFamily parse_task_family(const std::string& name, const std::string& option)
   if (name == "sprite") return TaskFamily::Sprite;
   if (name == "grid") return TaskFamily::Grid;
   throw Error("", option, "expected sprite or grid, got '" + name + "'");
+}
+
+std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
+                                                    int size) {
+  if (family == TaskFamily::Sprite) {
+    worlds::SpriteWorldConfig config;
+    config.size = size;
+    return std::make_unique<worlds::SpriteTaskStream>(seed, split, config);
+  }
+  worlds::GridWorldConfig config;
+  config.size = size;
+  return std::make_unique<worlds::GridTaskStream>(seed, split, config);
 }
 
 std::string to_string(QueryLoss query) { return query == QueryLoss::Demos ? "demos" : "expected"; }

@@ -13,6 +13,7 @@
 
 #include "worlds/demonstrations.hpp"
 #include "worlds/grid_world.hpp"
+#include "worlds/meta_tasks.hpp"
 
 namespace intent::irl::mandril {
 
@@ -25,6 +26,11 @@ enum class TaskFamily {
 std::string to_string(TaskFamily family);
 /// Throws intent::Error naming `option` for another name.
 TaskFamily parse_task_family(const std::string& name, const std::string& option = "--family");
+
+/// The task stream of `family` and `split` on N×N grids (the family's default
+/// world otherwise): SpriteTaskStream or GridTaskStream.
+std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
+                                                    int size);
 
 /// What the query loss of a meta-iteration scores the adapted reward on.
 enum class QueryLoss {

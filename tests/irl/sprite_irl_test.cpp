@@ -18,7 +18,7 @@ namespace {
 using worlds::start_cells;
 
 TEST(SpriteEnvironments, OptimalExpertsReachTheGoalFromEveryStartAvoidingObstacles) {
-  const worlds::SpriteTaskStream stream(3, worlds::SpriteSplit::Train);
+  const worlds::SpriteTaskStream stream(3, worlds::TaskSplit::Train);
   for (std::uint64_t i = 0; i < 40; ++i) {
     const worlds::MetaTask m = stream.task(0, i);
     for (const worlds::GridScene* scene : {&m.support, &m.query}) {
@@ -36,7 +36,7 @@ TEST(SpriteEnvironments, OptimalExpertsReachTheGoalFromEveryStartAvoidingObstacl
 }
 
 TEST(SpriteEnvironments, TabularMaxEntIrlRecoversTheGoal) {
-  for (worlds::SpriteSplit split : {worlds::SpriteSplit::Train, worlds::SpriteSplit::TestUnseen}) {
+  for (worlds::TaskSplit split : {worlds::TaskSplit::Train, worlds::TaskSplit::TestUnseen}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const worlds::GridScene scene = worlds::generate_sprite_world(split, {}, seed);
       const auto mdp = worlds::grid_mdp(scene);

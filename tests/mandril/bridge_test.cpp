@@ -49,7 +49,7 @@ double relative_error(const Tensor& a, const Tensor& b) {
 }
 
 struct Fixture {
-  Fixture() : scene(worlds::generate_sprite_world(worlds::SpriteSplit::Train, {}, 4)), mdp(worlds::grid_mdp(scene)) {
+  Fixture() : scene(worlds::generate_sprite_world(worlds::TaskSplit::Train, {}, 4)), mdp(worlds::grid_mdp(scene)) {
     Rng rng(1);
     demos = demo_statistics(mdp, sample_demonstrations(mdp, mdp.reward, ExpertKind::Optimal, 3, {}, rng));
     obs = observe(scene);

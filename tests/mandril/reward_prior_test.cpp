@@ -23,7 +23,7 @@ namespace {
 using torch::Tensor;
 
 worlds::GridScene sprite_scene(std::uint64_t seed) {
-  return worlds::generate_sprite_world(worlds::SpriteSplit::Train, {}, seed);
+  return worlds::generate_sprite_world(worlds::TaskSplit::Train, {}, seed);
 }
 
 worlds::Demonstrations optimal_demos(const worlds::GridScene& scene, int k, std::uint64_t seed) {

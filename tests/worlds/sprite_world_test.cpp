@@ -70,7 +70,7 @@ TEST(Sprites, TerrainIsTexturedAndTheTwoTypesDiffer) {
 }
 
 TEST(SpriteRenderer, RendersEightyByEightyAndATensorReadyBuffer) {
-  const GridScene scene = generate_sprite_world(SpriteSplit::Train, {}, 3);
+  const GridScene scene = generate_sprite_world(TaskSplit::Train, {}, 3);
   const SpriteRenderer renderer(10);
   const cv::Mat img = renderer.render(scene);
   EXPECT_EQ(img.rows, 80);
@@ -85,7 +85,7 @@ TEST(SpriteRenderer, RendersEightyByEightyAndATensorReadyBuffer) {
 }
 
 TEST(SpriteWorld, SameSeedGivesByteIdenticalWorldAndPicture) {
-  for (SpriteSplit split : {SpriteSplit::Train, SpriteSplit::TestSeen, SpriteSplit::TestUnseen}) {
+  for (TaskSplit split : {TaskSplit::Train, TaskSplit::TestSeen, TaskSplit::TestUnseen}) {
     const GridScene a = generate_sprite_world(split, {}, 11), b = generate_sprite_world(split, {}, 11);
     EXPECT_EQ(world_to_json(a).dump(), world_to_json(b).dump());
     std::vector<unsigned char> pa, pb;
@@ -98,11 +98,11 @@ TEST(SpriteWorld, SameSeedGivesByteIdenticalWorldAndPicture) {
 }
 
 TEST(SpriteTasks, TrainStreamNeverHoldsATestSeenCombinationOrAHeldOutSprite) {
-  const SpriteTaskStream stream(2024, SpriteSplit::Train);
+  const SpriteTaskStream stream(2024, TaskSplit::Train);
   std::set<int> goals;
   for (std::uint64_t t = 0; t < 100000; ++t) {
     Rng rng = Rng(2024).split(t / 8).split(t % 8);  // the stream's own keying
-    const GridTask task = sample_sprite_task(SpriteSplit::Train, rng);
+    const GridTask task = sample_sprite_task(TaskSplit::Train, rng);
     ASSERT_FALSE(is_test_seen_combination(task.goal_type, task.obstacle_types[0], task.obstacle_types[1])) << t;
     ASSERT_FALSE(is_held_out_sprite(task.goal_type) || is_held_out_sprite(task.obstacle_types[0]) ||
                  is_held_out_sprite(task.obstacle_types[1]))
@@ -128,19 +128,19 @@ TEST(SpriteTasks, TestSplitsDrawWhatTheyPromise) {
   EXPECT_NEAR(static_cast<double>(reserved) / combinations, 1.0 / 8, 0.01);
   EXPECT_EQ(is_test_seen_combination(3, 10, 20), is_test_seen_combination(3, 20, 10));  // obstacles unordered
   for (int i = 0; i < 2000; ++i) {
-    const GridTask seen = sample_sprite_task(SpriteSplit::TestSeen, rng);
+    const GridTask seen = sample_sprite_task(TaskSplit::TestSeen, rng);
     EXPECT_TRUE(is_test_seen_combination(seen.goal_type, seen.obstacle_types[0], seen.obstacle_types[1]));
     EXPECT_FALSE(is_held_out_sprite(seen.goal_type));
-    const GridTask unseen = sample_sprite_task(SpriteSplit::TestUnseen, rng);
+    const GridTask unseen = sample_sprite_task(TaskSplit::TestUnseen, rng);
     EXPECT_TRUE(is_held_out_sprite(unseen.goal_type) && is_held_out_sprite(unseen.obstacle_types[0]) &&
                 is_held_out_sprite(unseen.obstacle_types[1]));
   }
-  const GridScene unseen = generate_sprite_world(SpriteSplit::TestUnseen, {}, 9);
+  const GridScene unseen = generate_sprite_world(TaskSplit::TestUnseen, {}, 9);
   for (int o : unseen.object) EXPECT_TRUE(o < 0 || is_held_out_sprite(o));
 }
 
 TEST(SpriteTasks, EveryEnvironmentIsSolvableAndRearrangingKeepsTheTask) {
-  const SpriteTaskStream stream(7, SpriteSplit::Train);
+  const SpriteTaskStream stream(7, TaskSplit::Train);
   for (std::uint64_t i = 0; i < 200; ++i) {
     const MetaTask m = stream.task(0, i);
     ASSERT_TRUE(goal_reachable_everywhere(m.support)) << i;
@@ -157,7 +157,7 @@ TEST(SpriteTasks, EveryEnvironmentIsSolvableAndRearrangingKeepsTheTask) {
 }
 
 TEST(SpriteTasks, UnreachableGoalsAreDetected) {
-  GridScene scene = generate_sprite_world(SpriteSplit::Train, {}, 1);
+  GridScene scene = generate_sprite_world(TaskSplit::Train, {}, 1);
   // Wall the goal in with obstacles.
   const int g = goal_cells(scene)[0], n = scene.size;
   for (const auto& m : grid_moves()) {
