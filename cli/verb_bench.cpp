@@ -157,7 +157,8 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
   }
   std::printf(
       "\nlimit: a single-purpose kernel of the same soft value iteration + visitation (one reward, no batch,\n"
-      "threads or HVP; all actions of 8 states at a time per gather, every step's policy stored, -Ofast): the ceiling.\n"
+      "threads or HVP; all actions of 8 states at a time per gather, every step's policy stored, -Ofast): the "
+      "ceiling.\n"
       "dense: the same log-space algorithm with one dense S x S matrix per action (N <= 32 only).\n"
       "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }

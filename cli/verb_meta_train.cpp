@@ -80,6 +80,9 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   verb->add_flag("--pretrain-all", c.pretrain_all,
                  "Train the pretrain-all baseline instead: one model on all tasks' demonstrations, no inner loop");
+  verb->add_option("--init", c.init,
+                   "Start from this prior's parameters and step sizes instead of a random initialisation (same\n"
+                   "--model and --hidden; e.g. an 8x8 grid prior continued on 32x32 grids)");
   verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
   verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
   verb->callback([args, command_line] {
@@ -91,10 +94,10 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
     args->config.inner_loss = irl::mandril::parse_inner_loss(args->inner_loss);
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
     std::printf(
-        "{\"iterations\": %d, \"seconds\": %.1f, \"validation_evd\": %.6g, \"validation_success\": %.6g, "
-        "\"ranks\": %d, \"communication_seconds\": %.3f}\n",
-        summary.iterations, summary.seconds, summary.validation_evd, summary.validation_success, distributed::size(),
-        distributed::communication_seconds());
+        "{\"iterations\": %d, \"seconds\": %.1f, \"irl_seconds\": %.1f, \"validation_seconds\": %.1f, "
+        "\"validation_evd\": %.6g, \"validation_success\": %.6g, \"ranks\": %d, \"communication_seconds\": %.3f}\n",
+        summary.iterations, summary.seconds, summary.irl_seconds, summary.validation_seconds, summary.validation_evd,
+        summary.validation_success, distributed::size(), distributed::communication_seconds());
   });
 }
 

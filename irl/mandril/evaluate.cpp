@@ -268,7 +268,7 @@ std::vector<TestTask> tuning_tasks(const EvalConfig& config) {
 }  // namespace
 
 ModelTasks model_tasks(const std::string& path) {
-  const nlohmann::json& metadata = RewardPrior::load(path).metadata();
+  const nlohmann::json metadata = RewardPrior::load(path).metadata();  // a copy: the prior is a temporary
   const JsonField root(metadata, path, "metadata");
   ModelTasks tasks;
   if (root.has("family")) {

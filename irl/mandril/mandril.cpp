@@ -205,7 +205,8 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"validation_tasks", validation_tasks},
           {"validation_shots", validation_shots},
           {"pretrain_all", pretrain_all},
-          {"cosine_decay", cosine_decay}};
+          {"cosine_decay", cosine_decay},
+          {"init", init}};
 }
 
 // ---------------------------------------------------------------------------
@@ -405,6 +406,35 @@ class MandrilLearner final : public MetaLearner {
   double validation_seconds_ = 0.0;
 };
 
+// θ, and ρ = log α of the tensors that both adapt, from the prior at `path`.
+void start_from(const std::string& path, RewardModel& model, std::vector<Tensor>& log_alphas) {
+  LoadedModel prior = load_model(path);
+  const std::vector<Tensor>& from = prior.model.parameters();
+  std::vector<Tensor>& to = model.parameters();
+  const std::string advice = " (use the prior's --model and --hidden)";
+  if (from.size() != to.size())
+    throw Error(path, "--init",
+                "holds " + std::to_string(from.size()) + " parameter tensors, the model trained has " +
+                    std::to_string(to.size()) + advice);
+  torch::NoGradGuard no_grad;
+  for (std::size_t j = 0; j < to.size(); ++j) {
+    if (from[j].sizes() != to[j].sizes())
+      throw Error(path, "--init",
+                  "parameter tensor " + std::to_string(j) + " has another shape than the model trained's" + advice);
+    to[j].copy_(from[j]);
+  }
+  for (std::size_t j = 0; j < log_alphas.size(); ++j) {
+    if (!log_alphas[j].defined()) continue;
+    for (const auto& [name, alpha] : prior.extra) {
+      // α = 0 marks a tensor the prior did not adapt: it keeps --inner-lr;
+      // per-tensor α here and per-element there: the same.
+      if (name != "alpha." + std::to_string(j) || !(alpha > 0).all().item<bool>()) continue;
+      if (alpha.numel() != 1 && alpha.sizes() != log_alphas[j].sizes()) continue;
+      log_alphas[j].copy_(alpha.to(torch::kFloat64).log().expand_as(log_alphas[j]));
+    }
+  }
+}
+
 }  // namespace
 
 MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string& out, bool resume) {
@@ -431,6 +461,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
     log_alphas[j] =
         torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
   }
+  if (!config.init.empty()) start_from(config.init, model, log_alphas);
   std::vector<Tensor> trained = model.parameters(), snapshot = model.parameters();
   for (const Tensor& rho : log_alphas)
     if (rho.defined()) {
@@ -480,6 +511,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["family"] = to_string(config.family);
   meta["training"] = options.config;
   meta["training"]["seconds"] = summary.seconds;
+  meta["training"]["irl_seconds"] = summary.irl_seconds;  // summed over worker threads, this process's
   meta["training"]["validation_evd"] = summary.validation_evd;
   meta["training"]["validation_success"] = summary.validation_success;
   meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;

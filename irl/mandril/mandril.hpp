@@ -94,6 +94,11 @@ struct MetaTrainConfig {
   /// The pretrain-all baseline instead of MAML: one model fit to every task's
   /// demonstrations (support in A and query in B) jointly, with no inner loop.
   bool pretrain_all = false;
+  /// A prior (meta-train's output) to start from instead of a random
+  /// initialisation: its parameters, and its step sizes for the tensors both
+  /// adapt. A curriculum, e.g. a prior of 8×8 grids continued on 32×32 ones.
+  /// Empty: none. Its tensors must have the shapes of this configuration's.
+  std::string init;
   nlohmann::json provenance = nlohmann::json::object();  ///< recorded in the prior (e.g. the command line)
 
   /// Throws intent::Error naming the option for values out of range.

@@ -22,6 +22,7 @@
 #include "tests/support/time_scale.hpp"
 #include "tests/support/wait_for_file.hpp"
 #include "worlds/tabletop.hpp"
+#include "worlds/world_io.hpp"
 
 namespace intent {
 namespace {
@@ -260,6 +261,44 @@ TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
   EXPECT_NE(intent("eval irl --setting test-seen --methods mandril --out " + dir.file("r2")).output.find("--prior"),
             std::string::npos);
   EXPECT_FALSE(exists(dir.file("x.json")));
+}
+
+TEST(Cli, TheShippedGridPriorFindsTheGoalFromFourDemosOnAGridWorldAndIsEvaluatedOnGridTasks) {
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/priors/grid8.pt";
+  // Worlds as a user makes them (all 8 object types, held-out ones included):
+  // 4 demonstrations, adapt, and the reward must put its maximum on the goal
+  // and rank the obstacles below the free cells.
+  for (int seed : {3, 7, 11}) {
+    const std::string w = dir.file("w.json"), d = dir.file("d.json"), r = dir.file("r.json");
+    ASSERT_EQ(intent("world --family grid --size 8 --seed " + std::to_string(seed) + " --out " + w).code, 0);
+    ASSERT_EQ(intent("demos --world " + w + " --count 4 --seed 1 --out " + d).code, 0);
+    const Outcome infer = intent("infer --world " + w + " --demos " + d + " --prior " + prior + " --out " + r);
+    ASSERT_EQ(infer.code, 0) << infer.output;
+    const std::vector<double> reward = nlohmann::json::parse(slurp(r)).at("values").get<std::vector<double>>();
+    const worlds::GridScene scene = worlds::read_world(w);
+    const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
+    const int best = static_cast<int>(std::max_element(reward.begin(), reward.end()) - reward.begin());
+    EXPECT_NE(std::find(goals.begin(), goals.end(), best), goals.end()) << "seed " << seed;
+    double obstacle = 0, free = 0;
+    for (int c : obstacles) obstacle += reward[c] / obstacles.size();
+    const std::vector<int> starts = worlds::start_cells(scene);
+    for (int c : starts) free += reward[c] / starts.size();
+    EXPECT_LT(obstacle, free) << "seed " << seed;
+  }
+  // The protocol on grid tasks: the family and size come from the prior.
+  const Outcome eval = intent("eval irl --prior " + prior +
+                              " --setting test-seen --shots 4 --tasks 3 --methods mandril,linear --tuning-tasks 2 "
+                              "--out " +
+                              dir.file("eval"));
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  const std::string csv = slurp(dir.file("eval/results.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3);  // header + methods x tasks
+  EXPECT_NE(slurp(dir.file("eval/summary.md")).find("grid 8×8, test-seen"), std::string::npos);
+  const Outcome wrong =
+      intent("eval irl --prior " + prior + " --family sprite --methods mandril --out " + dir.file("x"));
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.output.find("meta-trained on grid tasks"), std::string::npos) << wrong.output;
 }
 
 TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {

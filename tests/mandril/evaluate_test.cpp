@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "irl/mandril/evaluate.hpp"
+#include "worlds/grid_tasks.hpp"
 #include "worlds/sprite_tasks.hpp"
 #include "worlds/sprites.hpp"
 
@@ -11,30 +12,39 @@ namespace intent::irl::mandril {
 namespace {
 
 TEST(EvalIrl, TunesBaselinesOnTrainingSplitTasksOnly) {
-  for (const char* setting : {"test-seen", "test-unseen"}) {
-    EvalConfig config;
-    config.setting = setting;
-    config.tasks = 16;
-    config.tuning_tasks = 16;
-    const std::vector<worlds::MetaTask> evaluated = evaluated_environments(config), tuning = tuning_environments(config);
-    ASSERT_EQ(tuning.size(), 16u);
-    for (const worlds::MetaTask& t : tuning) {
-      EXPECT_EQ(t.support.split, "train") << setting;
-      const worlds::GridTask& task = *t.support.task;
-      for (int sprite : {task.goal_type, task.obstacle_types[0], task.obstacle_types[1]})
-        EXPECT_FALSE(worlds::is_held_out_sprite(sprite)) << setting;
-      EXPECT_FALSE(worlds::is_test_seen_combination(task.goal_type, task.obstacle_types[0], task.obstacle_types[1]))
-          << setting;
+  for (TaskFamily family : {TaskFamily::Sprite, TaskFamily::Grid})
+    for (const char* setting : {"test-seen", "test-unseen"}) {
+      EvalConfig config;
+      config.family = family;
+      config.setting = setting;
+      config.tasks = 16;
+      config.tuning_tasks = 16;
+      auto held_out = [&](int type) {
+        return family == TaskFamily::Sprite ? worlds::is_held_out_sprite(type) : worlds::is_held_out_grid_type(type, 8);
+      };
+      const std::string where = to_string(family) + " " + setting;
+      const std::vector<worlds::MetaTask> evaluated = evaluated_environments(config),
+                                          tuning = tuning_environments(config);
+      ASSERT_EQ(tuning.size(), 16u);
+      for (const worlds::MetaTask& t : tuning) {
+        EXPECT_EQ(t.support.split, "train") << where;
+        EXPECT_EQ(t.support.family, to_string(family)) << where;
+        const worlds::GridTask& task = *t.support.task;
+        for (int type : {task.goal_type, task.obstacle_types[0], task.obstacle_types[1]})
+          EXPECT_FALSE(held_out(type)) << where;
+        EXPECT_FALSE(worlds::is_test_seen_combination(task.goal_type, task.obstacle_types[0], task.obstacle_types[1]))
+            << where;
+      }
+      for (const worlds::MetaTask& t : evaluated) {
+        EXPECT_EQ(t.support.split, setting);
+        const worlds::GridTask& task = *t.support.task;
+        if (std::string(setting) == "test-unseen")
+          EXPECT_TRUE(held_out(task.goal_type)) << where;
+        else
+          EXPECT_TRUE(worlds::is_test_seen_combination(task.goal_type, task.obstacle_types[0], task.obstacle_types[1]))
+              << where;
+      }
     }
-    for (const worlds::MetaTask& t : evaluated) {
-      EXPECT_EQ(t.support.split, setting);
-      const worlds::GridTask& task = *t.support.task;
-      if (std::string(setting) == "test-unseen")
-        EXPECT_TRUE(worlds::is_held_out_sprite(task.goal_type));
-      else
-        EXPECT_TRUE(worlds::is_test_seen_combination(task.goal_type, task.obstacle_types[0], task.obstacle_types[1]));
-    }
-  }
 }
 
 }  // namespace

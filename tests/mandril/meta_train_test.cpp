@@ -134,6 +134,50 @@ TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
             load_model(parts).metadata.at("training").at("best_iteration"));
 }
 
+TEST(MetaTrain, InitStartsFromAnotherPriorsParametersAndStepSizesOnAnotherGridSize) {
+  // A curriculum: a prior of 8x8 grids continued on 5x5 ones starts exactly
+  // where the prior is (one step of a negligible learning rate moves nothing
+  // measurable), step sizes included; a model of another width is refused.
+  testing::TempDir dir;
+  MetaTrainConfig c = small_linear_grid(5);
+  c.architecture = "mlp";
+  c.hidden = 8;
+  c.learn_alpha = c.alpha_per_element = true;
+  c.adapt = AdaptedTensors::Head;
+  meta_train(c, dir.file("a.pt"), false);
+  MetaTrainConfig continued = c;
+  continued.grid = 5;
+  continued.iterations = 1;
+  continued.outer_lr = 1e-12;
+  continued.seed = 9;  // another random initialisation, which --init must replace
+  continued.init = dir.file("a.pt");
+  meta_train(continued, dir.file("b.pt"), false);
+  const LoadedModel a = load_model(dir.file("a.pt")), b = load_model(dir.file("b.pt"));
+  ASSERT_EQ(a.model.parameters().size(), b.model.parameters().size());
+  for (std::size_t j = 0; j < a.model.parameters().size(); ++j)
+    EXPECT_LT((a.model.parameters()[j] - b.model.parameters()[j]).abs().max().item<double>(), 1e-9) << "tensor " << j;
+  ASSERT_EQ(a.extra.size(), b.extra.size());
+  for (std::size_t k = 0; k < a.extra.size(); ++k) {
+    EXPECT_EQ(a.extra[k].first, b.extra[k].first);
+    EXPECT_LT((a.extra[k].second - b.extra[k].second).abs().max().item<double>(), 1e-9) << a.extra[k].first;
+  }
+  EXPECT_EQ(b.metadata.at("model").at("grid"), 5);
+  // Without --init the same configuration starts elsewhere: the check above can fail.
+  continued.init.clear();
+  meta_train(continued, dir.file("c.pt"), false);
+  EXPECT_GT((a.model.parameters()[0] - load_model(dir.file("c.pt")).model.parameters()[0]).abs().max().item<double>(),
+            1e-3);
+  MetaTrainConfig narrower = continued;
+  narrower.hidden = 4;
+  narrower.init = dir.file("a.pt");
+  try {
+    meta_train(narrower, dir.file("d.pt"), false);
+    FAIL() << "a prior of another width was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a.pt"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MetaTrain, RefusesACheckpointOfOtherSettings) {
   testing::TempDir dir;
   const std::string out = dir.file("p.pt");
