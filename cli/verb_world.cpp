@@ -6,6 +6,7 @@
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
+#include "worlds/grid_tasks.hpp"
 #include "worlds/grid_world.hpp"
 #include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
@@ -28,7 +29,10 @@ void add_world_verb(CLI::App& app) {
   CLI::App* verb = app.add_subcommand(
       "world",
       "Make a world: a scene with a task and its true reward.\n"
-      "  grid:   terrain and numbered objects; features are one-hot terrain and object type.\n"
+      "  grid:   terrain and numbered objects; features are one-hot terrain and object type. Without --split,\n"
+      "          any of the object types in any role; with it, the meta-learning split's tasks (types 6 and 7\n"
+      "          held out of train; test-seen: reserved combinations of 0-5; test-unseen: 6 or 7 is the goal),\n"
+      "          laid out so that the goal is reachable from every non-obstacle cell.\n"
       "  sprite: the same scene model drawn with 100 sprites over textured terrain (what a reward CNN sees);\n"
       "          --split picks training sprites, unseen combinations of them, or held-out sprites.\n"
       "  nav2d:  an existing world (--from) with --walls solid walls added, the goal kept reachable from\n"
@@ -43,9 +47,9 @@ void add_world_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--size", args->config.size, "Grid size N (N x N cells)")->capture_default_str();
   verb->add_option("--seed", args->config.seed, "Random seed: same seed, same world")->capture_default_str();
-  verb->add_option("--split", args->split, "Sprite tasks: train, test-seen or test-unseen")
-      ->check(CLI::IsMember({"train", "test-seen", "test-unseen"}))
-      ->capture_default_str();
+  auto* split = verb->add_option("--split", args->split, "Meta-learning split: train, test-seen or test-unseen")
+                    ->check(CLI::IsMember({"train", "test-seen", "test-unseen"}))
+                    ->capture_default_str();
   verb->add_option("--rearrange", args->rearrange, "A world file to rearrange (same task, new layout)")
       ->excludes(family);
   verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")
@@ -56,7 +60,7 @@ void add_world_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the world");
-  verb->callback([args] {
+  verb->callback([args, split] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
     worlds::GridScene scene;
@@ -74,6 +78,8 @@ void add_world_verb(CLI::App& app) {
       config.horizon = args->config.horizon;
       config.discount = args->config.discount;
       scene = worlds::generate_sprite_world(worlds::parse_split(args->split), config, args->config.seed);
+    } else if (split->count() > 0) {
+      scene = worlds::generate_grid_split_world(worlds::parse_split(args->split), args->config);
     } else {
       scene = worlds::generate_grid_world(args->config);
     }

@@ -69,6 +69,14 @@ GridScene sample_grid_environment(const GridTask& task, TaskSplit split, const G
   return scene;
 }
 
+GridScene generate_grid_split_world(TaskSplit split, const GridWorldConfig& config) {
+  Rng rng(config.seed);
+  const GridTask task = sample_grid_task(split, config, rng);
+  GridScene scene = sample_grid_environment(task, split, config, rng.next_u64());
+  scene.seed = config.seed;  // the world is named by the seed it was asked for
+  return scene;
+}
+
 GridTaskStream::GridTaskStream(std::uint64_t seed, TaskSplit split, GridWorldConfig config)
     : MetaTaskStream(seed, split), config_(config) {}
 

@@ -39,6 +39,10 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
 GridScene sample_grid_environment(const GridTask& task, TaskSplit split, const GridWorldConfig& config,
                                   std::uint64_t seed);
 
+/// A task of `split` and an environment of it from config.seed: what `intent
+/// world --family grid --split` makes.
+GridScene generate_grid_split_world(TaskSplit split, const GridWorldConfig& config);
+
 /// The grid family's task stream: a task of `split`, its environment A and
 /// the rearranged B, from (seed, split, config, batch, index).
 class GridTaskStream : public MetaTaskStream {

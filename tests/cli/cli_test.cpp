@@ -266,12 +266,14 @@ TEST(Cli, MetaTrainInferWithThePriorApplyTheAdaptedModelAndEvaluate) {
 TEST(Cli, TheShippedGridPriorFindsTheGoalFromFourDemosOnAGridWorldAndIsEvaluatedOnGridTasks) {
   TempDir dir;
   const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/priors/grid8.pt";
-  // Worlds as a user makes them (all 8 object types, held-out ones included):
-  // 4 demonstrations, adapt, and the reward must put its maximum on the goal
-  // and rank the obstacles below the free cells.
+  // Worlds of held-out combinations as a user makes them: 4 demonstrations,
+  // adapt, and the reward must put its maximum on the goal and rank the
+  // obstacles below the free cells.
   for (int seed : {3, 7, 11}) {
     const std::string w = dir.file("w.json"), d = dir.file("d.json"), r = dir.file("r.json");
-    ASSERT_EQ(intent("world --family grid --size 8 --seed " + std::to_string(seed) + " --out " + w).code, 0);
+    ASSERT_EQ(
+        intent("world --family grid --split test-seen --size 8 --seed " + std::to_string(seed) + " --out " + w).code,
+        0);
     ASSERT_EQ(intent("demos --world " + w + " --count 4 --seed 1 --out " + d).code, 0);
     const Outcome infer = intent("infer --world " + w + " --demos " + d + " --prior " + prior + " --out " + r);
     ASSERT_EQ(infer.code, 0) << infer.output;

@@ -56,6 +56,14 @@ TEST(GridTasks, EachSplitDrawsWhatItPromises) {
     EXPECT_EQ(unseen.support.split, "test-unseen");
   }
   EXPECT_EQ(train_goals.size(), 6u);  // every training type is a goal somewhere
+  // One world of a split, as `intent world --family grid --split` makes it: named by its seed.
+  GridWorldConfig one = config;
+  one.seed = 21;
+  const GridScene world = generate_grid_split_world(TaskSplit::TestUnseen, one);
+  EXPECT_TRUE(is_held_out_grid_type(world.task->goal_type, types));
+  EXPECT_EQ(world.seed, 21u);
+  EXPECT_TRUE(goal_reachable_everywhere(world));
+  EXPECT_EQ(world_to_json(world).dump(), world_to_json(generate_grid_split_world(TaskSplit::TestUnseen, one)).dump());
   EXPECT_GE(seen_combinations.size(), 3u);
 }
 
