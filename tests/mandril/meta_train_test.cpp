@@ -119,13 +119,13 @@ TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
   c.hidden = 8;
   c.validation_every = 2;
   c.validation_tasks = 4;
-  c.outer_lr = 0.2;  // large steps: the best validation (measured: iteration 2) comes before the interruption
+  c.outer_lr = 0.2;  // large steps: the best validation (measured: iteration 6) comes before the interruption
   const std::string whole = dir.file("whole.pt"), parts = dir.file("parts.pt");
   meta_train(c, whole, false);
-  ASSERT_LE(load_model(whole).metadata.at("training").at("best_iteration").get<int>(), 4)
-      << "the test needs a best validation before the interruption at 4";
+  ASSERT_LE(load_model(whole).metadata.at("training").at("best_iteration").get<int>(), 6)
+      << "the test needs a best validation before the interruption at 6";
   MetaTrainConfig first_half = c;
-  first_half.iterations = 4;
+  first_half.iterations = 6;
   meta_train(first_half, parts, false);
   meta_train(c, parts, true);
   const auto a = parameters_of(whole), b = parameters_of(parts);
