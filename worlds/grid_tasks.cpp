@@ -38,7 +38,10 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
     task.obstacle_types = {others[0], others[1]};
   } else {
     const bool seen = split == TaskSplit::TestSeen;
-    for (;;) {  // a reserved combination is about one in eight: a few draws
+    // A reserved combination is about one in eight: a few draws. The loop
+    // ends for every type count: the training types always include 0, 1 and
+    // 2, whose three combinations are of both kinds (tested).
+    for (;;) {
       draw_front(training, 3, rng);
       if (is_test_seen_combination(training[0], training[1], training[2]) == seen) break;
     }

@@ -89,11 +89,20 @@ TEST(GridTasks, EveryEnvironmentIsReachableAtEightAndThirtyTwoAndTheStreamIsAFun
   }
 }
 
-TEST(GridTasks, TooFewObjectTypesForTheSplitsAreRefused) {
+TEST(GridTasks, TooFewObjectTypesAreRefusedAndFiveAreEnoughForEverySplit) {
   GridWorldConfig config;
   config.n_object_types = 4;  // 2 held out leaves 2 training types: no task of three
   Rng rng(1);
   EXPECT_THROW(sample_grid_task(TaskSplit::Train, config, rng), Error);
+  // The fewest types the splits take: training types 0, 1 and 2, whose three
+  // combinations hold both kinds, so that every larger count can draw both.
+  int reserved = 0;
+  for (int goal : {0, 1, 2}) reserved += is_test_seen_combination(goal, (goal + 1) % 3, (goal + 2) % 3);
+  EXPECT_GT(reserved, 0);
+  EXPECT_LT(reserved, 3);
+  config.n_object_types = 5;
+  for (TaskSplit split : {TaskSplit::Train, TaskSplit::TestSeen, TaskSplit::TestUnseen})
+    EXPECT_NO_THROW(sample_grid_task(split, config, rng));
 }
 
 }  // namespace
