@@ -27,8 +27,8 @@ std::string to_string(TaskFamily family);
 /// Throws intent::Error naming `option` for another name.
 TaskFamily parse_task_family(const std::string& name, const std::string& option = "--family");
 
-/// The task stream of `family` and `split` on N×N grids (the family's default
-/// world otherwise): SpriteTaskStream or GridTaskStream.
+/// The task stream of `family` and `split`: SpriteTaskStream or
+/// GridTaskStream over the family's default scenes with N = `size`.
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
                                                     int size);
 
