@@ -32,6 +32,12 @@ class Rng {
   void shuffle(std::vector<T>& v) {
     for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[below(i)]);
   }
+  /// Moves `count` (<= v.size()) distinct elements of `v`, drawn uniformly,
+  /// to its front, in draw order: a partial Fisher–Yates shuffle from the front.
+  template <class T>
+  void draw_front(std::vector<T>& v, std::size_t count) {
+    for (std::size_t k = 0; k < count; ++k) std::swap(v[k], v[k + below(v.size() - k)]);
+  }
 
  private:
   std::uint64_t s_[4];

@@ -9,11 +9,6 @@ namespace {
 
 int held_out_types(int n_object_types) { return std::max(2, n_object_types / 4); }
 
-// Distinct draws from `pool` (which it reorders): a partial Fisher–Yates shuffle.
-void draw_front(std::vector<int>& pool, int count, Rng& rng) {
-  for (int k = 0; k < count; ++k) std::swap(pool[k], pool[k + rng.below(pool.size() - k)]);
-}
-
 }  // namespace
 
 bool is_held_out_grid_type(int type, int n_object_types) {
@@ -29,12 +24,12 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
   for (int t = 0; t < types; ++t) (is_held_out_grid_type(t, types) ? held_out : training).push_back(t);
   GridTask task;
   if (split == TaskSplit::TestUnseen) {
-    draw_front(held_out, 1, rng);
+    rng.draw_front(held_out, 1);
     task.goal_type = held_out[0];
     std::vector<int> others;
     for (int t = 0; t < types; ++t)
       if (t != task.goal_type) others.push_back(t);
-    draw_front(others, 2, rng);
+    rng.draw_front(others, 2);
     task.obstacle_types = {others[0], others[1]};
   } else {
     const bool seen = split == TaskSplit::TestSeen;
@@ -42,7 +37,7 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
     // ends for every type count: the training types always include 0, 1 and
     // 2, whose three combinations are of both kinds (tested).
     for (;;) {
-      draw_front(training, 3, rng);
+      rng.draw_front(training, 3);
       if (is_test_seen_combination(training[0], training[1], training[2]) == seen) break;
     }
     task.goal_type = training[0];

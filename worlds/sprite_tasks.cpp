@@ -20,8 +20,7 @@ GridTask sample_sprite_task(TaskSplit split, Rng& rng) {
   std::vector<int> sprites = pool(split);
   GridTask task;
   for (;;) {
-    // Three distinct sprites: a partial Fisher–Yates shuffle.
-    for (int k = 0; k < 3; ++k) std::swap(sprites[k], sprites[k + rng.below(sprites.size() - k)]);
+    rng.draw_front(sprites, 3);  // three distinct sprites
     task.goal_type = sprites[0];
     task.obstacle_types = {sprites[1], sprites[2]};
     if (split == TaskSplit::TestUnseen) break;
