@@ -163,35 +163,53 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
       "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }
 
-// The IRL part of one second-order meta-iteration for a batch of B tasks:
-// a batched support solve, a batched query solve and a batched HVP.
-double irl_part_ms(int grid, int horizon, int batch, int repeat) {
+// The IRL part of one second-order meta-iteration for a batch of B tasks on a
+// grid-family MDP: a batched support solve, a batched query solve and a
+// batched HVP, the solver's sweeps on 1 and on 2 threads.
+struct IrlPartTimes {
+  double one_thread_ms, two_threads_ms;
+};
+
+IrlPartTimes irl_part_ms(int grid, int horizon, int batch) {
   worlds::GridWorldConfig config;
   config.size = grid;
   config.horizon = horizon;
   const worlds::TabularMdp mdp = worlds::grid_mdp(worlds::generate_grid_world(config));
   std::vector<irl::DemoStatistics> demos(batch);
   for (auto& d : demos) d.start = mdp.start, d.visitation = Eigen::VectorXd::Zero(mdp.n_states);
-  irl::MaxEntObjective support(mdp, demos), query(mdp, demos);
   Rng rng(3);
   irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
   for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
   Eigen::VectorXd loss;
-  return median_ms(
-      [&] {
-        support.evaluate(r, &loss, &gap);
-        query.evaluate(r, &loss, &gap);
-        support.hvp(v, &out);
-      },
-      repeat);
+  const auto time_on = [&](int threads) {
+    irl::SolverOptions options;
+    options.threads = threads;
+    irl::MaxEntObjective support(mdp, demos, options), query(mdp, demos, options);
+    return median_ms(
+        [&] {
+          support.evaluate(r, &loss, &gap);
+          query.evaluate(r, &loss, &gap);
+          support.hvp(v, &out);
+        },
+        0);
+  };
+  IrlPartTimes times{};
+  times.one_thread_ms = time_on(1);
+  times.two_threads_ms = time_on(2);
+  return times;
 }
 
 void run_meta_bench(int iterations) {
   std::printf(
-      "IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), 1 thread\n\n");
-  std::printf("| grid | horizon | states | IRL part ms |\n|---:|---:|---:|---:|\n");
-  for (auto [n, t] : {std::pair{8, 16}, std::pair{32, 64}})
-    std::printf("| %d | %d | %d | %.3f |\n", n, t, n * n, irl_part_ms(n, t, 8, 0));
+      "IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), the sweeps on\n"
+      "1 and 2 threads (target at grid 32: <= 20 ms)\n\n");
+  std::printf("| grid | horizon | states | 1 thread ms | 2 threads ms | 1 / 2 |\n|---:|---:|---:|---:|---:|---:|\n");
+  for (auto [n, t] : {std::pair{8, 16}, std::pair{32, 64}}) {
+    const IrlPartTimes times = irl_part_ms(n, t, 8);
+    std::printf("| %d | %d | %d | %.3f | %.3f | %.2fx |\n", n, t, n * n, times.one_thread_ms, times.two_threads_ms,
+                times.one_thread_ms / times.two_threads_ms);
+    std::fflush(stdout);
+  }
   char dir[] = "/tmp/intent-bench-XXXXXX";
   if (!::mkdtemp(dir)) throw Error("", "bench", "cannot create a temporary directory");
   const std::string out = std::string(dir) + "/bench.pt";
