@@ -55,7 +55,8 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # imgcodecs: image input, goals/ only
+find_package(PNG REQUIRED)  # PNG output (worlds/png.cpp)
 
 # Headers sit next to their sources and are included from the repository root:
 # #include "irl/soft_bellman.hpp".

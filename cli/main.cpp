@@ -7,7 +7,13 @@
 #include <string>
 #include <vector>
 
+#if INTENT_WITH_TORCH
 #include <c10/util/Exception.h>  // LibTorch's error type alone, not <torch/torch.h>
+#else
+#include <cstring>
+
+#include "cli/torch_seams.hpp"
+#endif
 
 #include "cli/verbs.hpp"
 #include "common/distributed.hpp"
@@ -34,9 +40,31 @@ int fail(int code) {
   return code;
 }
 
+#if !INTENT_WITH_TORCH
+// This binary (intent, without LibTorch) runs the verbs that need none; any
+// other word, and the help of the whole program (which lists every verb), is
+// intent-torch's. Options before the verb are the program's own flags.
+bool runs_here(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') {
+      if (std::strcmp(argv[i], "--version") == 0) return true;
+      continue;
+    }
+    for (const char* verb : {"world", "demos", "infer", "score", "plan", "sprites", "scenes"})
+      if (std::strcmp(argv[i], verb) == 0) return true;
+    return false;
+  }
+  return false;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#if !INTENT_WITH_TORCH
+  intent::cli::remember_arguments(argc, argv);
+  if (!runs_here(argc, argv)) intent::cli::run_in_torch_binary();
+#endif
   try {
     intent::distributed::init(&argc, &argv);
   } catch (const intent::Error& e) {  // MPI unusable: this rank cannot take part, so the job stops
@@ -58,21 +86,24 @@ int main(int argc, char** argv) {
   app.fallthrough();
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress output");
+  // The verbs that need no LibTorch (all that intent runs itself), then those that do.
   intent::cli::add_world_verb(app);
   intent::cli::add_demos_verb(app);
   intent::cli::add_infer_verb(app);
   intent::cli::add_score_verb(app);
+  intent::cli::add_plan_verb(app);
   intent::cli::add_sprites_verb(app);
-  intent::cli::add_tasks_verb(app);
   intent::cli::add_scenes_verb(app);
+#if INTENT_WITH_TORCH
+  intent::cli::add_tasks_verb(app);
   std::string command_line = "intent";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   intent::cli::add_meta_train_verb(app, command_line);
   intent::cli::add_eval_verb(app);
   intent::cli::add_goal_verb(app, command_line);
-  intent::cli::add_plan_verb(app);
   intent::cli::add_model_verb(app);
   intent::cli::add_bench_verb(app);
+#endif
   // Rank 0 alone reports: progress, the summary on stdout, the files.
   const bool root = intent::distributed::is_root();
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet || !root); });
@@ -92,6 +123,7 @@ int main(int argc, char** argv) {
   } catch (const intent::Error& e) {
     std::fprintf(stderr, "intent: error: %s\n", e.what());
     return fail(2);
+#if INTENT_WITH_TORCH
   } catch (const c10::Error& e) {
     // Loaders name the file of any archive they cannot read; this is the net
     // under them, so that a damaged model is still bad input, not a crash.
@@ -99,6 +131,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "intent: error: a model or checkpoint could not be used: %s\n",
                  what.substr(0, what.find('\n')).c_str());
     return fail(2);
+#endif
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "intent: error: out of memory\n");
     return fail(1);

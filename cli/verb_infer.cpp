@@ -4,11 +4,11 @@
 #include <memory>
 #include <tuple>
 
-#include "cli/task_input.hpp"
+#include "cli/torch_seams.hpp"
+#include "cli/verb_infer.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "irl/laplace.hpp"
-#include "irl/mandril/mandril.hpp"
 #include "irl/maxent_irl.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/png.hpp"
@@ -18,49 +18,6 @@
 namespace intent::cli {
 
 namespace {
-
-struct InferArgs {
-  TaskInput task;
-  std::string demos;
-  std::string model = "tabular";
-  irl::IrlOptions options;
-  bool steps_given = false;  // --steps on the command line (else a prior adapts with its own count)
-  std::string prior;
-  std::string model_out;
-  std::string out, png, sd_png;
-  bool uncertainty = false;
-  double prior_precision = 1.0;
-  bool model_file() const { return model != "tabular" && model != "linear"; }
-};
-
-// A learned reward model on the task's world: --prior adapted to the
-// demonstrations, or a saved --model applied as it is. Returns the title.
-std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {
-  const TaskInput& task = args.task;
-  const bool model_file = args.model_file();
-  const auto loaded = irl::mandril::RewardPrior::load(model_file ? args.model : args.prior);
-  auto applied = loaded;
-  int steps = 0;
-  if (!args.prior.empty()) {
-    worlds::check_demos_fit(demos, task.mdp, args.demos);
-    steps = args.steps_given ? args.options.max_iterations : loaded.inner_steps();
-    applied = loaded.adapted(*task.scene, demos, {steps});
-    if (args.uncertainty) applied = applied.with_posterior(*task.scene, demos, args.prior_precision);
-    if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
-  }
-  reward.model = model_file ? "model:" + args.model : "mandril";
-  reward.values = applied.reward(*task.scene);
-  if (args.uncertainty) reward.sd = applied.reward_sd(*task.scene);
-  if (!reward.values.allFinite())
-    throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
-  reward.info = {{"source", task.source()},
-                 {"model", model_file ? args.model : args.prior},
-                 {"steps", steps},
-                 {"demonstrations", demos.trajectories.size()}};
-  return model_file ? "reward of " + args.model
-                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " +
-                          std::to_string(steps) + " steps)";
-}
 
 // MaxEnt IRL from scratch, tabular or linear. Returns the title.
 std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/task_input.hpp"
+#include "cli/torch_seams.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
-#include "goals/flo.hpp"
 #include "irl/laplace.hpp"
 #include "planning/goal_search.hpp"
 #include "planning/path_io.hpp"
@@ -128,13 +128,12 @@ void plan_scene(const PlanArgs& args) {
       throw Error(args.scene, "objects",
                   "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
   }
-  const goals::GoalClassifier classifier = goals::GoalClassifier::load(args.goal);
+  const planning::SceneScorer score = load_goal_scorer(args.goal);
   planning::GoalSearchOptions search = args.search;
   search.seed = args.seed, search.planner = planning::parse_planner(args.planner), search.time_s = args.time_s;
   search.refine = args.refine == "ipopt";
   search.planner_iterations = args.planner_iterations;
-  const planning::GoalSearchResult found = planning::search_goal(
-      table, index, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search);
+  const planning::GoalSearchResult found = planning::search_goal(table, index, score, search);
   nlohmann::json extra = {{"scene", args.scene},
                           {"goal_model", args.goal},
                           {"movable", index},

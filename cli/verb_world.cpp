@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "worlds/grid_tasks.hpp"
 #include "worlds/grid_world.hpp"
+#include "worlds/mdp_io.hpp"
 #include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
@@ -23,7 +24,7 @@ void add_world_verb(CLI::App& app) {
     std::string rearrange, from;
     int walls = 3;
     worlds::GridWorldConfig config;
-    std::string out, png;
+    std::string out, png, mdp_out;
   };
   auto args = std::make_shared<Args>();
   CLI::App* verb = app.add_subcommand(
@@ -60,9 +61,13 @@ void add_world_verb(CLI::App& app) {
       ->capture_default_str();
   verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the world");
+  verb->add_option("--mdp-out", args->mdp_out,
+                   "Also write the world's tabular MDP (intent.mdp: transitions, start, horizon, discount, features\n"
+                   "and the true reward), for what takes MDPs: intent infer --mdp, Python's intent.MDP.load");
   verb->callback([args, split] {
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
+    check_output_path(args->mdp_out, "--mdp-out");
     worlds::GridScene scene;
     if (args->family == "nav2d") {
       if (args->from.empty())
@@ -85,6 +90,7 @@ void add_world_verb(CLI::App& app) {
     }
     worlds::write_world(args->out, scene);
     if (!args->png.empty()) worlds::write_png(args->png, worlds::render_scene(scene));
+    if (!args->mdp_out.empty()) worlds::write_mdp(args->mdp_out, worlds::grid_mdp(scene));
   });
 }
 

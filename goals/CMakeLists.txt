@@ -10,5 +10,5 @@ add_library(intent_goals
   flo.cpp
   baselines.cpp
   evaluate.cpp)
-target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common)
+target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common PRIVATE opencv_imgcodecs)
 target_precompile_headers(intent_goals PRIVATE <torch/torch.h>)

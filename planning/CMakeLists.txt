@@ -8,4 +8,4 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # Ipopt 3.11: headers u
 add_library(intent_planning cost_field.cpp collision.cpp fine_grid.cpp ompl_planner.cpp refine.cpp world_plan.cpp
   render_plan.cpp path_io.cpp goal_search.cpp plan_episodes.cpp)
 target_include_directories(intent_planning PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(intent_planning PUBLIC intent_irl intent_goals PRIVATE fcl ${OMPL_LIBRARIES} PkgConfig::IPOPT)
+target_link_libraries(intent_planning PUBLIC intent_irl PRIVATE fcl ${OMPL_LIBRARIES} PkgConfig::IPOPT)

@@ -19,5 +19,5 @@ add_library(intent_worlds
   render_grid.cpp
   png.cpp
   plot.cpp)
-target_link_libraries(intent_worlds PUBLIC intent_common Eigen3::Eigen ${OpenCV_LIBS})
+target_link_libraries(intent_worlds PUBLIC intent_common Eigen3::Eigen opencv_core opencv_imgproc PRIVATE PNG::PNG)
 target_include_directories(intent_worlds PUBLIC ${OpenCV_INCLUDE_DIRS})

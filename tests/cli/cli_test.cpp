@@ -36,8 +36,8 @@ struct Outcome {
   std::string output;  // stdout and stderr together
 };
 
-Outcome intent(const std::string& args) {
-  const std::string command = std::string(INTENT_BINARY) + " " + args + " 2>&1 </dev/null";
+Outcome run_binary(const std::string& binary, const std::string& args) {
+  const std::string command = binary + " " + args + " 2>&1 </dev/null";
   FILE* pipe = ::popen(command.c_str(), "r");
   std::string output;
   char buf[4096];
@@ -46,6 +46,8 @@ Outcome intent(const std::string& args) {
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
 }
+
+Outcome intent(const std::string& args) { return run_binary(INTENT_BINARY, args); }
 
 bool is_png(const std::string& path) { return slurp(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
@@ -61,6 +63,45 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_NE(infer_help.output.find("--l2"), std::string::npos);
   EXPECT_NE(infer_help.output.find("0.01"), std::string::npos);  // defaults are shown
   EXPECT_EQ(intent("").code, 2);                                 // a verb is required
+}
+
+// intent runs the verbs that need no LibTorch itself and hands the others to
+// intent-torch beside it: alone in a directory, it still makes worlds, fits
+// rewards and plans, and a verb that needs LibTorch fails with one line that
+// says what is missing (exit 1: an installation fault, not bad input).
+TEST(Cli, WithoutIntentTorchBesideItTheLibTorchFreeVerbsStillRunAndTheOthersSayWhatIsMissing) {
+  TempDir dir;
+  const std::string alone = dir.file("bin/intent");
+  std::filesystem::create_directories(dir.file("bin"));
+  std::filesystem::copy_file(INTENT_BINARY, alone);
+  const auto run = [&](const std::string& args) { return run_binary(alone, args); };
+  const std::string w = dir.file("w.json"), d = dir.file("d.json"), r = dir.file("r.json");
+  EXPECT_EQ(run("--version").code, 0);
+  ASSERT_EQ(run("-q world --size 8 --seed 7 --out " + w + " --mdp-out " + dir.file("m.json")).code, 0);
+  ASSERT_EQ(run("-q demos --world " + w + " --count 8 --seed 1 --out " + d).code, 0);
+  const Outcome linear = run("-q infer --mdp " + dir.file("m.json") + " --demos " + d + " --model linear --out " + r);
+  ASSERT_EQ(linear.code, 0) << linear.output;
+  EXPECT_EQ(run("-q plan --world " + w + " --reward " + r + " --out " + dir.file("p.json")).code, 0);
+  for (const std::string& needs_torch : std::vector<std::string>{
+           "model info x.pt", "--help", "infer --world " + w + " --demos " + d + " --prior p.pt --out " + r}) {
+    const Outcome o = run(needs_torch);
+    EXPECT_EQ(o.code, 1) << needs_torch << "\n" << o.output;
+    EXPECT_NE(o.output.find("intent-torch"), std::string::npos) << o.output;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+  }
+}
+
+// The verbs intent runs itself take the same options in both binaries.
+TEST(Cli, TheLibTorchFreeVerbsHaveTheSameOptionsInIntentAndIntentTorch) {
+  const std::string torch = std::filesystem::path(INTENT_BINARY).parent_path() / "intent-torch";
+  for (const char* verb : {"world", "demos", "infer", "score", "plan", "sprites", "scenes"}) {
+    const Outcome here = intent(std::string(verb) + " --help");
+    const Outcome there = run_binary(torch, std::string(verb) + " --help");
+    // The usage line names the binary; everything after it must agree.
+    const auto options = [](const std::string& help) { return help.substr(help.find("\n", help.find("Usage:"))); };
+    ASSERT_EQ(here.code, 0) << here.output;
+    EXPECT_EQ(options(here.output), options(there.output)) << verb;
+  }
 }
 
 TEST(Cli, GridPipelineInfersAUsefulReward) {

@@ -1,4 +1,4 @@
 intent_test(goals_tests metrics_test.cpp images_test.cpp goal_net_test.cpp flo_test.cpp baselines_test.cpp)
-target_link_libraries(goals_tests PRIVATE intent_goals)
+target_link_libraries(goals_tests PRIVATE intent_goals opencv_imgcodecs)
 target_precompile_headers(goals_tests REUSE_FROM intent_goals)
 target_compile_definitions(goals_tests PRIVATE INTENT_SOURCE_DIR="${INTENT_ROOT}")

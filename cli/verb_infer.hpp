@@ -1,0 +1,26 @@
+#pragma once
+// The options of `intent infer`, shared by its torch-free part (verb_infer.cpp)
+// and its LibTorch part (infer_learned.cpp, learned_reward).
+
+#include <string>
+
+#include "cli/task_input.hpp"
+#include "irl/maxent_irl.hpp"
+
+namespace intent::cli {
+
+struct InferArgs {
+  TaskInput task;
+  std::string demos;
+  std::string model = "tabular";
+  irl::IrlOptions options;
+  bool steps_given = false;  // --steps on the command line (else a prior adapts with its own count)
+  std::string prior;
+  std::string model_out;
+  std::string out, png, sd_png;
+  bool uncertainty = false;
+  double prior_precision = 1.0;
+  bool model_file() const { return model != "tabular" && model != "linear"; }
+};
+
+}  // namespace intent::cli
