@@ -10,7 +10,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config
   # numerics, images, formats, CLI, logging
-  libeigen3-dev libopencv-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  libeigen3-dev libopencv-dev libpng-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   # collision checking and sampling-based planning (OMPL 1.5.2 needs boost + ode)
   libfcl-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev libboost-program-options-dev libode-dev
