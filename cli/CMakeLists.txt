@@ -28,6 +28,7 @@ add_executable(intent-torch
   verb_goal.cpp
   verb_goal_eval.cpp
   verb_eval_plan.cpp
+  verb_eval_deep_irl.cpp
   verb_model.cpp
   verb_bench.cpp
   bench_plan.cpp)

@@ -233,6 +233,7 @@ void add_eval_verb(CLI::App& app) {
     std::filesystem::remove(args->config.checkpoint, ignored);
   });
   add_plan_evals(*eval);
+  add_deep_irl_eval(*eval);
 }
 
 }  // namespace intent::cli

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "cli/torch_seams.hpp"
@@ -19,12 +20,19 @@ namespace intent::cli {
 
 namespace {
 
-// MaxEnt IRL from scratch, tabular or linear. Returns the title.
+// MaxEnt IRL from scratch: tabular, linear or mlp. Returns the title.
 std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {
   const TaskInput& task = args.task;
-  args.options.model = args.model == "linear" ? irl::RewardModelKind::Linear : irl::RewardModelKind::Tabular;
+  args.options.model = args.model == "linear" ? irl::RewardModelKind::Linear
+                       : args.model == "mlp"  ? irl::RewardModelKind::Mlp
+                                              : irl::RewardModelKind::Tabular;
   args.options.show_progress = true;
-  const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args.options, args.demos);
+  if (args.uncertainty && args.model == "mlp")
+    throw Error("", "--uncertainty", "has no Laplace posterior for an mlp reward: use --model linear or tabular");
+  std::optional<worlds::Demonstrations> validation;
+  if (!args.validation_demos.empty()) validation = worlds::read_demos(args.validation_demos);
+  const irl::IrlResult fit = irl::maxent_irl(task.mdp, demos, args.options, args.demos,
+                                             validation ? &*validation : nullptr, args.validation_demos);
   reward.model = args.model;
   reward.values = fit.reward;
   if (args.model == "linear") {
@@ -58,6 +66,16 @@ std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, 
                  {"loss", fit.loss_curve.back()},
                  {"loss_curve", fit.loss_curve},
                  {"visitation_gap", fit.visitation_gap}};
+  if (args.model == "mlp")
+    reward.info["mlp"] = {{"hidden", args.options.hidden},
+                          {"parameters", fit.parameters.size()},
+                          {"seed", args.options.seed},
+                          {"activation", "tanh"}};
+  if (validation)
+    reward.info["validation"] = {{"demos", args.validation_demos},
+                                 {"patience", args.options.patience},
+                                 {"best_iteration", fit.best_iteration},
+                                 {"loss_curve", fit.validation_curve}};
   return "inferred reward (" + args.model + ", " + std::to_string(demos.trajectories.size()) + " demos, " +
          std::to_string(fit.iterations) + " iterations)";
 }
@@ -110,11 +128,23 @@ void add_infer_verb(CLI::App& app) {
       "infer",
       "Infer a reward from demonstrations (MaxEnt IRL), from scratch or from a meta-learned prior.\n"
       "  --model tabular|linear   fit a value per state, or weights on the per-state features;\n"
+      "  --model mlp              deep MaxEnt IRL: a tanh MLP on the per-state features (--hidden, --seed),\n"
+      "                           early-stopped on --validation-demos when given;\n"
       "  --prior prior.pt         adapt a MandRIL prior to the demonstrations (--model-out keeps the result);\n"
       "  --model adapted.pt       apply a saved (adapted) model to this world, without demonstrations.");
   args->task.add_options(*verb);
   verb->add_option("--demos", args->demos, "Demonstrations (intent.demos)");
-  verb->add_option("--model", args->model, "tabular, linear, or a saved model file (.pt)")->capture_default_str();
+  verb->add_option("--model", args->model, "tabular, linear, mlp, or a saved model file (.pt)")->capture_default_str();
+  verb->add_option("--hidden", args->options.hidden, "mlp: hidden layer widths, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  verb->add_option("--seed", args->options.seed, "mlp: seed of the initial weights")->capture_default_str();
+  verb->add_option("--validation-demos", args->validation_demos,
+                   "Held-out demonstrations (intent.demos): stop when their MaxEnt loss has not improved for\n"
+                   "--patience iterations, and keep the parameters where it was lowest");
+  verb->add_option("--patience", args->options.patience, "With --validation-demos: iterations without improvement")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
   auto* steps_option = verb->add_option("--steps", args->options.max_iterations,

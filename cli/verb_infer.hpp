@@ -20,7 +20,8 @@ struct InferArgs {
   std::string out, png, sd_png;
   bool uncertainty = false;
   double prior_precision = 1.0;
-  bool model_file() const { return model != "tabular" && model != "linear"; }
+  std::string validation_demos;
+  bool model_file() const { return model != "tabular" && model != "linear" && model != "mlp"; }
 };
 
 }  // namespace intent::cli

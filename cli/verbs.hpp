@@ -30,6 +30,8 @@ void add_model_verb(CLI::App& app);
 void add_plan_verb(CLI::App& app);
 /// `eval plan` and `eval goal-plan`, registered by add_eval_verb.
 void add_plan_evals(CLI::App& eval);
+/// `eval deep-irl`, registered by add_eval_verb.
+void add_deep_irl_eval(CLI::App& eval);
 /// Sets config.family and config.grid: `family` ("" for the one config.prior,
 /// else config.pretrained, was meta-trained on; sprite without either) and
 /// `size` (0 for the model's grid; 8 without one). Throws intent::Error when

@@ -7,6 +7,8 @@ add_library(intent_irl
   experts.cpp
   lbfgs.cpp
   maxent_irl.cpp
+  mlp_reward.cpp
+  nonlinear_benchmark.cpp
   laplace.cpp
   mandril/model_spec.cpp)
 target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX)

@@ -6,7 +6,7 @@
 namespace intent::irl {
 
 LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
-                           const std::function<void(int, double)>& on_iteration) {
+                           const LbfgsCallback& on_iteration) {
   LbfgsResult result;
   result.x = std::move(x0);
   result.loss = f(result.x, &result.gradient);
@@ -75,7 +75,10 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
     result.loss = loss_new;
     result.iterations = it + 1;
     result.loss_curve.push_back(result.loss);
-    if (on_iteration) on_iteration(result.iterations, result.loss);
+    if (on_iteration && !on_iteration(result.iterations, result.loss, result.x)) {
+      result.stop = LbfgsStop::Stopped;
+      return result;
+    }
     if (change <= options.loss_tolerance * std::max(1.0, std::abs(result.loss))) {
       result.stop = LbfgsStop::LossTolerance;
       return result;
@@ -96,6 +99,8 @@ std::string describe(LbfgsStop stop) {
       return "iteration limit";
     case LbfgsStop::LineSearchFailed:
       return "line search found no decrease";
+    case LbfgsStop::Stopped:
+      return "stopped early by its caller";
   }
   return "unknown stop";
 }

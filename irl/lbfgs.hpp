@@ -23,6 +23,7 @@ enum class LbfgsStop {
   LossTolerance,      ///< |Δf| <= loss_tolerance · max(1, |f|)
   IterationLimit,     ///< max_iterations done, no tolerance met
   LineSearchFailed,   ///< no step along the direction decreased f (Armijo) in max_line_search_steps halvings
+  Stopped,            ///< the caller's on_iteration returned false (e.g. validation early stopping)
 };
 
 /// "gradient norm below tolerance", "iteration limit", ...: for logs and files.
@@ -43,10 +44,14 @@ struct LbfgsResult {
 /// f(x, gradient) returns f(x) and writes ∇f(x) into *gradient.
 using SmoothObjective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)>;
 
+/// Called after each iteration with (iteration, loss, x); returning false stops
+/// the run there (LbfgsStop::Stopped), with x as the result.
+using LbfgsCallback = std::function<bool(int iteration, double loss, const Eigen::VectorXd& x)>;
+
 /// Minimises `f` from `x0` with L-BFGS and a backtracking (Armijo) line search.
-/// `on_iteration(iteration, loss)` is called after each iteration when given.
-/// Stopping on the iteration limit is an outcome reported in the result, not an error.
+/// `on_iteration` is called after each iteration when given. Stopping on the
+/// iteration limit is an outcome reported in the result, not an error.
 LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
-                           const std::function<void(int, double)>& on_iteration = {});
+                           const LbfgsCallback& on_iteration = {});
 
 }  // namespace intent::irl

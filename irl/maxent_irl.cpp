@@ -1,35 +1,85 @@
 #include "irl/maxent_irl.hpp"
 
+#include <functional>
 #include <memory>
+#include <optional>
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
 #include "irl/lbfgs.hpp"
 #include "irl/maxent.hpp"
+#include "irl/mlp_reward.hpp"
 
 namespace intent::irl {
+namespace {
+
+// θ ↦ r(θ) [S] and (θ, g) ↦ J(θ)ᵀ g for the three models, and where θ starts.
+struct RewardParameterization {
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> reward;
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&, const Eigen::VectorXd&)> pullback;
+  Eigen::VectorXd initial;
+};
+
+RewardParameterization parameterization(const worlds::TabularMdp& mdp, const IrlOptions& options) {
+  const Eigen::MatrixXd& phi = mdp.features;
+  if (options.model != RewardModelKind::Tabular && phi.cols() == 0)
+    throw Error("", "--model",
+                std::string("a ") + (options.model == RewardModelKind::Linear ? "linear" : "mlp") +
+                    " reward needs per-state features, and this MDP has none");
+  switch (options.model) {
+    case RewardModelKind::Tabular:
+      return {[](const Eigen::VectorXd& theta) { return theta; },
+              [](const Eigen::VectorXd&, const Eigen::VectorXd& g) { return g; }, Eigen::VectorXd::Zero(mdp.n_states)};
+    case RewardModelKind::Linear:
+      return {[&phi](const Eigen::VectorXd& theta) { return Eigen::VectorXd(phi * theta); },
+              [&phi](const Eigen::VectorXd&, const Eigen::VectorXd& g) { return Eigen::VectorXd(phi.transpose() * g); },
+              Eigen::VectorXd::Zero(phi.cols())};
+    case RewardModelKind::Mlp:
+      break;
+  }
+  for (int w : options.hidden)
+    if (w < 1) throw Error("", "--hidden", "expected widths >= 1, got " + std::to_string(w));
+  auto mlp = std::make_shared<const MlpReward>(phi, options.hidden);
+  return {[mlp](const Eigen::VectorXd& theta) { return mlp->reward(theta); },
+          [mlp](const Eigen::VectorXd& theta, const Eigen::VectorXd& g) { return mlp->pullback(theta, g); },
+          mlp->initial_parameters(options.seed)};
+}
+
+}  // namespace
 
 IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos, const IrlOptions& options,
-                     const std::string& demos_file) {
-  const bool linear = options.model == RewardModelKind::Linear;
-  if (linear && mdp.features.cols() == 0)
-    throw Error("", "--model", "a linear reward needs per-state features, and this MDP has none");
+                     const std::string& demos_file, const worlds::Demonstrations* validation,
+                     const std::string& validation_file) {
   if (!(options.l2 >= 0.0)) throw Error("", "--l2", "expected a number >= 0");
   if (options.max_iterations < 0) throw Error("", "--steps", "expected an integer >= 0");
+  if (options.patience < 1) throw Error("", "--patience", "expected an integer >= 1");
+  const RewardParameterization model = parameterization(mdp, options);
   SolverOptions solver_options;
   solver_options.threads = options.threads;
   MaxEntObjective objective(mdp, {demo_statistics(mdp, demos, RewardKind::State, demos_file)}, solver_options);
+  std::optional<MaxEntObjective> held_out;
+  if (validation)
+    held_out.emplace(mdp, std::vector{demo_statistics(mdp, *validation, RewardKind::State, validation_file)},
+                     solver_options);
 
-  const Eigen::MatrixXd& phi = mdp.features;
   Eigen::VectorXd grad_r;
-  auto reward_of = [&](const Eigen::VectorXd& theta) -> Eigen::VectorXd {
-    return linear ? Eigen::VectorXd(phi * theta) : theta;
-  };
   const SmoothObjective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
-    const double loss = objective.evaluate(reward_of(theta), &grad_r);
-    *gradient = linear ? Eigen::VectorXd(phi.transpose() * grad_r) : grad_r;
+    const double loss = objective.evaluate(model.reward(theta), &grad_r);
+    *gradient = model.pullback(theta, grad_r);
     *gradient += options.l2 * theta;
     return loss + 0.5 * options.l2 * theta.squaredNorm();
+  };
+
+  IrlResult result;
+  Eigen::VectorXd best;
+  double best_loss = 0.0;
+  // The held-out loss at θ; returns false once it has not improved for `patience` iterations.
+  const auto validate = [&](int iteration, const Eigen::VectorXd& theta) {
+    const double loss = held_out->evaluate(model.reward(theta), nullptr);
+    result.validation_curve.push_back(loss);
+    if (result.best_iteration < 0 || loss < best_loss)
+      best_loss = loss, best = theta, result.best_iteration = iteration;
+    return iteration - result.best_iteration < options.patience;
   };
 
   LbfgsOptions lbfgs;
@@ -37,15 +87,19 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   lbfgs.gradient_tolerance = options.gradient_tolerance;
   std::unique_ptr<Progress> progress;
   if (options.show_progress) progress = std::make_unique<Progress>("infer", options.max_iterations);
-  const Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(linear ? phi.cols() : mdp.n_states);
-  const LbfgsResult fit = minimize_lbfgs(f, theta0, lbfgs, [&](int it, double loss) {
-    if (progress) progress->update(it, "loss " + std::to_string(loss));
-  });
+  if (held_out) validate(0, model.initial);
+  const LbfgsResult fit =
+      minimize_lbfgs(f, model.initial, lbfgs, [&](int it, double loss, const Eigen::VectorXd& theta) {
+        const bool go_on = !held_out || validate(it, theta);
+        if (progress)
+          progress->update(it, "loss " + std::to_string(loss) +
+                                   (held_out ? ", held-out " + std::to_string(result.validation_curve.back()) : ""));
+        return go_on;
+      });
   if (progress) progress->finish(describe(fit.stop));
 
-  IrlResult result;
-  result.parameters = fit.x;
-  result.reward = reward_of(fit.x);
+  result.parameters = held_out ? best : fit.x;
+  result.reward = model.reward(result.parameters);
   result.loss_curve = fit.loss_curve;
   result.iterations = fit.iterations;
   result.stop = fit.stop;

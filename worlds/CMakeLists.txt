@@ -6,6 +6,7 @@ add_library(intent_worlds
   demonstrations.cpp
   reward_io.cpp
   reference_grid.cpp
+  objectworld.cpp
   sprites.cpp
   meta_tasks.cpp
   sprite_tasks.cpp

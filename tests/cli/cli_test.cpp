@@ -104,6 +104,41 @@ TEST(Cli, TheLibTorchFreeVerbsHaveTheSameOptionsInIntentAndIntentTorch) {
   }
 }
 
+// Deep MaxEnt IRL from the CLI: an mlp reward on an MDP file's features, early
+// stopped on held-out demonstrations, recorded in the reward file; bad
+// settings exit 2 naming the option.
+TEST(Cli, InferFitsAnMlpRewardOnAnMdpFileAndStopsOnHeldOutDemos) {
+  TempDir dir;
+  const std::string w = dir.file("w.json"), m = dir.file("m.json"), d = dir.file("d.json"), h = dir.file("h.json");
+  ASSERT_EQ(intent("-q world --size 8 --seed 7 --out " + w + " --mdp-out " + m).code, 0);
+  ASSERT_EQ(intent("-q demos --world " + w + " --count 8 --seed 1 --out " + d).code, 0);
+  ASSERT_EQ(intent("-q demos --world " + w + " --count 4 --seed 2 --out " + h).code, 0);
+  const std::string r = dir.file("r.json");
+  const Outcome fit = intent("-q infer --mdp " + m + " --demos " + d + " --model mlp --hidden 16,8 --seed 3 " +
+                             "--validation-demos " + h + " --patience 5 --out " + r);
+  ASSERT_EQ(fit.code, 0) << fit.output;
+  const nlohmann::json reward = nlohmann::json::parse(slurp(r));
+  EXPECT_EQ(reward["model"], "mlp");
+  EXPECT_EQ(reward["info"]["mlp"]["hidden"], nlohmann::json::array({16, 8}));
+  const nlohmann::json& validation = reward["info"]["validation"];
+  const std::vector<double> curve = validation["loss_curve"];
+  const int best = validation["best_iteration"];
+  ASSERT_LT(best, static_cast<int>(curve.size()));
+  EXPECT_EQ(curve[best], *std::min_element(curve.begin(), curve.end()));
+  // The world's true reward is linear in its features, so the mlp must find the goal the demos went to.
+  const Outcome score = intent("score --world " + w + " --reward " + r + " --demos " + h);
+  ASSERT_EQ(score.code, 0) << score.output;
+  EXPECT_GT(nlohmann::json::parse(score.output)["success"].get<double>(), 0.9) << score.output;
+  for (const auto& [args, option] : {std::pair{std::string("--model mlp --hidden 16,0"), "--hidden"},
+                                     {"--model mlp --uncertainty", "--uncertainty"},
+                                     {"--model mlp --patience 0", "--patience"}}) {
+    const Outcome bad = intent("-q infer --mdp " + m + " --demos " + d + " " + args + " --out " + dir.file("x.json"));
+    EXPECT_EQ(bad.code, 2) << args << "\n" << bad.output;
+    EXPECT_NE(bad.output.find(option), std::string::npos) << bad.output;
+    EXPECT_FALSE(exists(dir.file("x.json")));
+  }
+}
+
 TEST(Cli, GridPipelineInfersAUsefulReward) {
   TempDir dir;
   const std::string w = dir.file("w.json"), d = dir.file("d.json"), h = dir.file("h.json"), r = dir.file("r.json");

@@ -1,0 +1,133 @@
+// intent eval deep-irl: tabular, linear and mlp MaxEnt IRL on a reward that is
+// nonlinear in the features (ObjectWorld), EVD against the number of demonstrations.
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "cli/task_input.hpp"
+#include "cli/verbs.hpp"
+#include "common/atomic_file.hpp"
+#include "common/progress.hpp"
+#include "common/statistics.hpp"
+#include "irl/nonlinear_benchmark.hpp"
+#include "worlds/plot.hpp"
+#include "worlds/png.hpp"
+
+namespace intent::cli {
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
+                            const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+  std::ostringstream csv;
+  csv << "method,demos,world,l2,evd\n";
+  // evd[method][K] in world order (the rows come world by world).
+  std::map<std::string, std::map<int, std::vector<double>>> evd;
+  std::map<std::string, std::map<int, double>> l2;
+  for (const auto& r : rows) {
+    csv << r.method << ',' << r.demos << ',' << r.world << ',' << r.l2 << ',' << format("%.6f", r.evd) << '\n';
+    evd[r.method][r.demos].push_back(r.evd);
+    l2[r.method][r.demos] = r.l2;
+  }
+  write_file_atomic(out + "/results.csv", csv.str());
+
+  std::ostringstream md;
+  md << "# Deep MaxEnt IRL on a nonlinear reward (ObjectWorld)\n\n"
+     << config.size << "x" << config.size << " ObjectWorlds with " << config.objects
+     << " objects; features: the distance to the nearest object of each colour; true reward +1 within 3 of "
+        "colour 0 and 2 of colour 1, -1 within 3 of colour 0 alone, 0 elsewhere. Optimal-expert demonstrations "
+        "from uniform starts. "
+     << config.test_worlds << " test worlds; each method's L2 penalty chosen per K from {";
+  for (std::size_t i = 0; i < config.l2_grid.size(); ++i) md << (i ? ", " : "") << config.l2_grid[i];
+  md << "} on " << config.train_worlds << " training worlds (other seeds). mlp: tanh, hidden " << config.hidden.size()
+     << " layers of " << (config.hidden.empty() ? 0 : config.hidden.front())
+     << "; mlp+val holds a quarter of the K demos out and stops early on them (K >= 4). EVD from the uniform "
+        "start distribution, lower is better.\n\n"
+     << "| K | method | mean EVD (95% CI) | median EVD | L2 |\n|---:|---|---:|---:|---:|\n";
+  for (int k : config.demos)
+    for (const std::string& m : irl::nonlinear_benchmark_methods()) {
+      if (!evd[m].count(k)) continue;
+      const auto [mean, half] = mean_ci(evd[m][k]);
+      md << "| " << k << " | " << m << " | " << format("%.3f (%.3f)", mean, half) << " | "
+         << format("%.3f", quantile(evd[m][k], 0.5)) << " | " << l2[m][k] << " |\n";
+    }
+  md << "\nPaired differences of EVD per test world (negative: the first is better), mean and 95% bootstrap CI:\n\n"
+     << "| K | comparison | mean | 95% CI |\n|---:|---|---:|---|\n";
+  for (int k : config.demos)
+    for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}}) {
+      if (!evd[a].count(k) || !evd[b].count(k)) continue;
+      std::vector<double> d;
+      for (std::size_t i = 0; i < evd[a][k].size(); ++i) d.push_back(evd[a][k][i] - evd[b][k][i]);
+      const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
+      double mean = 0.0;
+      for (double x : d) mean += x / static_cast<double>(d.size());
+      md << "| " << k << " | " << a << " - " << b << " | " << format("%.3f", mean) << " | "
+         << format("[%.3f, %.3f]", lo, hi) << " |\n";
+    }
+  write_file_atomic(out + "/summary.md", md.str());
+
+  std::vector<worlds::Series> series;
+  for (const std::string& m : irl::nonlinear_benchmark_methods()) {
+    worlds::Series s{m, {}, {}, {}, {}};
+    for (const auto& [k, values] : evd[m]) {
+      const auto [mean, half] = mean_ci(values);
+      s.x.push_back(k), s.y.push_back(mean), s.lo.push_back(mean - half), s.hi.push_back(mean + half);
+    }
+    if (!s.x.empty()) series.push_back(std::move(s));
+  }
+  worlds::write_png(out + "/evd.png",
+                    worlds::line_chart(series, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations",
+                                       "demonstrations K", "EVD (mean, 95% CI)", true));
+  std::fputs(md.str().c_str(), stdout);
+}
+
+}  // namespace
+
+void add_deep_irl_eval(CLI::App& eval) {
+  struct Args {
+    irl::NonlinearBenchmarkConfig config;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  auto& c = args->config;
+  CLI::App* verb = eval.add_subcommand(
+      "deep-irl",
+      "Deep MaxEnt IRL on a reward that is nonlinear in the features (ObjectWorld, Levine et al. 2011):\n"
+      "tabular, linear and mlp rewards (and mlp early-stopped on held-out demos), EVD against the number\n"
+      "of demonstrations, each method's L2 penalty tuned per K on training worlds. Writes results.csv,\n"
+      "summary.md (means with CIs, medians, paired differences with bootstrap CIs) and evd.png into --out.");
+  verb->add_option("--size", c.size, "ObjectWorld size N")->check(CLI::Range(4, 64))->capture_default_str();
+  verb->add_option("--objects", c.objects, "Objects per world")->check(CLI::Range(2, 4096))->capture_default_str();
+  verb->add_option("--worlds", c.test_worlds, "Test worlds")->check(CLI::Range(1, 10000))->capture_default_str();
+  verb->add_option("--train-worlds", c.train_worlds, "Training worlds for tuning the L2 penalty")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  verb->add_option("--demos", c.demos, "Numbers of demonstrations K")->delimiter(',')->capture_default_str();
+  verb->add_option("--l2-grid", c.l2_grid, "L2 penalties to tune over")->delimiter(',')->capture_default_str();
+  verb->add_option("--hidden", c.hidden, "mlp hidden layer widths")->delimiter(',')->capture_default_str();
+  verb->add_option("--steps", c.max_iterations, "L-BFGS iterations per fit")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  verb->add_option("--seed", c.seed, "Seed of the worlds, the demonstrations and the mlp weights")
+      ->capture_default_str();
+  verb->add_option("--out", args->out, "Output directory (created if missing)")->required();
+  verb->callback([args] {
+    create_output_directory(args->out, "--out");
+    std::unique_ptr<Progress> progress;
+    const auto rows = irl::run_nonlinear_benchmark(args->config, [&](int done, int total) {
+      if (!progress) progress = std::make_unique<Progress>("deep-irl", total, "fits");
+      progress->update(done);
+    });
+    if (progress) progress->finish("done");
+    write_deep_irl_results(args->config, rows, args->out);
+  });
+}
+
+}  // namespace intent::cli

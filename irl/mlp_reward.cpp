@@ -1,0 +1,95 @@
+#include "irl/mlp_reward.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "common/rng.hpp"
+
+namespace intent::irl {
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+}  // namespace
+
+MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden) : hidden_(std::move(hidden)) {
+  if (features.cols() == 0) throw std::invalid_argument("MlpReward: the MDP has no features");
+  for (int w : hidden_)
+    if (w < 1) throw std::invalid_argument("MlpReward: hidden width " + std::to_string(w) + " < 1");
+  inputs_ = features;
+  for (Eigen::Index f = 0; f < inputs_.cols(); ++f) {
+    auto column = inputs_.col(f);
+    column.array() -= column.mean();
+    const double sd = std::sqrt(column.squaredNorm() / static_cast<double>(column.size()));
+    if (sd > 1e-12) column /= sd;
+  }
+  widths_.push_back(static_cast<int>(features.cols()));
+  widths_.insert(widths_.end(), hidden_.begin(), hidden_.end());
+  widths_.push_back(1);
+  for (std::size_t l = 0; l + 1 < widths_.size(); ++l) n_parameters_ += (widths_[l] + 1) * widths_[l + 1];
+}
+
+void MlpReward::check(const Eigen::VectorXd& theta) const {
+  if (theta.size() != n_parameters_)
+    throw std::invalid_argument("MlpReward: " + std::to_string(theta.size()) + " parameters given, " +
+                                std::to_string(n_parameters_) + " expected");
+}
+
+Eigen::VectorXd MlpReward::initial_parameters(std::uint64_t seed) const {
+  Rng rng(seed);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(n_parameters_);
+  int offset = 0;
+  for (std::size_t l = 0; l + 1 < widths_.size(); ++l) {
+    const int in = widths_[l], out = widths_[l + 1];
+    const double limit = std::sqrt(6.0 / (in + out));
+    for (int k = 0; k < in * out; ++k) theta[offset + k] = limit * (2.0 * rng.uniform() - 1.0);
+    offset += (in + 1) * out;  // the biases stay 0
+  }
+  return theta;
+}
+
+std::vector<Eigen::MatrixXd> MlpReward::forward(const Eigen::VectorXd& theta) const {
+  check(theta);
+  std::vector<Eigen::MatrixXd> h{inputs_};
+  int offset = 0;
+  for (std::size_t l = 0; l + 1 < widths_.size(); ++l) {
+    const int in = widths_[l], out = widths_[l + 1];
+    const Eigen::Map<const RowMajor> W(theta.data() + offset, in, out);
+    const Eigen::Map<const Eigen::RowVectorXd> b(theta.data() + offset + in * out, out);
+    offset += (in + 1) * out;
+    Eigen::MatrixXd z = h.back() * W;
+    z.rowwise() += b;
+    const bool output = l + 2 == widths_.size();
+    h.push_back(output ? z : Eigen::MatrixXd(z.array().tanh()));
+  }
+  return h;
+}
+
+Eigen::VectorXd MlpReward::reward(const Eigen::VectorXd& theta) const { return forward(theta).back().col(0); }
+
+Eigen::VectorXd MlpReward::pullback(const Eigen::VectorXd& theta, const Eigen::VectorXd& g) const {
+  if (g.size() != inputs_.rows())
+    throw std::invalid_argument("MlpReward: a gradient of " + std::to_string(g.size()) + " states, " +
+                                std::to_string(inputs_.rows()) + " expected");
+  const std::vector<Eigen::MatrixXd> h = forward(theta);
+  Eigen::VectorXd out(n_parameters_);
+  // Layer offsets, to walk them backwards.
+  std::vector<int> offsets{0};
+  for (std::size_t l = 0; l + 1 < widths_.size(); ++l)
+    offsets.push_back(offsets.back() + (widths_[l] + 1) * widths_[l + 1]);
+  Eigen::MatrixXd delta = g;  // ∂loss/∂z of the output layer: [S × 1]
+  for (int l = static_cast<int>(widths_.size()) - 2; l >= 0; --l) {
+    const int in = widths_[l], o = widths_[l + 1];
+    Eigen::Map<RowMajor> dW(out.data() + offsets[l], in, o);
+    Eigen::Map<Eigen::RowVectorXd> db(out.data() + offsets[l] + in * o, o);
+    dW = h[l].transpose() * delta;
+    db = delta.colwise().sum();
+    if (l == 0) break;
+    const Eigen::Map<const RowMajor> W(theta.data() + offsets[l], in, o);
+    delta = (delta * W.transpose()).array() * (1.0 - h[l].array().square());  // through tanh of layer l
+  }
+  return out;
+}
+
+}  // namespace intent::irl

@@ -1,0 +1,50 @@
+#pragma once
+// A nonlinear reward on an MDP's per-state features for deep MaxEnt IRL
+// (Wulfmeier et al. 2015): r(s) = MLP(standardised φ(s)), tanh hidden layers
+// and a linear output, with all weights and biases in one parameter vector θ.
+// tanh keeps r smooth in θ, which L-BFGS and the finite-difference tests of
+// its pullback rely on.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace intent::irl {
+
+class MlpReward {
+ public:
+  /// `features` [S × F], F >= 1 (each column is standardised to zero mean and
+  /// unit variance over the states; a constant column is only centred);
+  /// `hidden`: the width of each hidden layer, each >= 1 (empty: a linear
+  /// model on the standardised features). Throws std::invalid_argument for
+  /// F == 0 or a width < 1.
+  MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden);
+
+  /// P: every weight and bias, layer by layer (W_l row-major [n_in × n_out], then b_l).
+  int n_parameters() const { return n_parameters_; }
+  int n_states() const { return static_cast<int>(inputs_.rows()); }
+  const std::vector<int>& hidden() const { return hidden_; }
+
+  /// θ [P] with Glorot-uniform weights drawn from `seed` and zero biases.
+  Eigen::VectorXd initial_parameters(std::uint64_t seed) const;
+
+  /// r(θ) [S]. `theta` must have n_parameters() entries (std::invalid_argument otherwise).
+  Eigen::VectorXd reward(const Eigen::VectorXd& theta) const;
+
+  /// J(θ)ᵀ g [P], with J = ∂r/∂θ [S × P] and `g` [S]: the gradient with
+  /// respect to θ of any loss whose gradient with respect to r is g.
+  Eigen::VectorXd pullback(const Eigen::VectorXd& theta, const Eigen::VectorXd& g) const;
+
+ private:
+  // Activations of every layer at θ: H_0 = inputs, H_l = tanh(H_{l-1} W_l + b_l); the output is last.
+  std::vector<Eigen::MatrixXd> forward(const Eigen::VectorXd& theta) const;
+  void check(const Eigen::VectorXd& theta) const;
+
+  Eigen::MatrixXd inputs_;  ///< [S × F], standardised
+  std::vector<int> hidden_;
+  std::vector<int> widths_;  ///< F, hidden..., 1
+  int n_parameters_ = 0;
+};
+
+}  // namespace intent::irl

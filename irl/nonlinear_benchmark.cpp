@@ -1,0 +1,106 @@
+#include "irl/nonlinear_benchmark.hpp"
+
+#include <limits>
+#include <map>
+
+#include "common/error.hpp"
+#include "common/rng.hpp"
+#include "irl/experts.hpp"
+#include "irl/maxent_irl.hpp"
+#include "irl/metrics.hpp"
+#include "worlds/objectworld.hpp"
+
+namespace intent::irl {
+namespace {
+
+// A world of the benchmark and the expert demonstrations of it, all from one key:
+// world i of a split (0: train, 1: test), K demonstrations.
+struct Instance {
+  worlds::TabularMdp mdp;
+  worlds::Demonstrations demos;
+};
+
+Instance instance(const NonlinearBenchmarkConfig& config, int split, int world, int demos) {
+  const Rng key = Rng(config.seed).split(static_cast<std::uint64_t>(split)).split(static_cast<std::uint64_t>(world));
+  worlds::ObjectWorldConfig oc;
+  oc.size = config.size;
+  oc.objects = config.objects;
+  oc.seed = Rng(key).split(0).next_u64();
+  Instance out{worlds::objectworld(oc), {}};
+  Rng rng = Rng(key).split(1 + static_cast<std::uint64_t>(demos));
+  out.demos = sample_demonstrations(out.mdp, out.mdp.reward, ExpertKind::Optimal, demos, {}, rng);
+  return out;
+}
+
+double fit_evd(const NonlinearBenchmarkConfig& config, const std::string& method, const Instance& task, double l2) {
+  IrlOptions options;
+  options.l2 = l2;
+  options.max_iterations = config.max_iterations;
+  options.hidden = config.hidden;
+  options.seed = config.seed;
+  options.model = method == "tabular"  ? RewardModelKind::Tabular
+                  : method == "linear" ? RewardModelKind::Linear
+                                       : RewardModelKind::Mlp;
+  IrlResult fit;
+  if (method == "mlp+val") {
+    // The last quarter of the demonstrations is held out for early stopping.
+    worlds::Demonstrations train = task.demos, held_out = task.demos;
+    const std::size_t k = task.demos.trajectories.size(), v = k / 4;
+    train.trajectories.assign(task.demos.trajectories.begin(), task.demos.trajectories.end() - v);
+    held_out.trajectories.assign(task.demos.trajectories.end() - v, task.demos.trajectories.end());
+    fit = maxent_irl(task.mdp, train, options, "demonstrations", &held_out);
+  } else {
+    fit = maxent_irl(task.mdp, task.demos, options);
+  }
+  return expected_value_difference(task.mdp, task.mdp.reward, fit.reward);
+}
+
+}  // namespace
+
+const std::vector<std::string>& nonlinear_benchmark_methods() {
+  static const std::vector<std::string> methods = {"tabular", "linear", "mlp", "mlp+val"};
+  return methods;
+}
+
+std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBenchmarkConfig& config,
+                                                              const std::function<void(int, int)>& on_fit) {
+  if (config.demos.empty()) throw Error("", "--demos", "expected at least one number of demonstrations");
+  for (int k : config.demos)
+    if (k < 1) throw Error("", "--demos", "expected numbers >= 1, got " + std::to_string(k));
+  if (config.test_worlds < 1) throw Error("", "--worlds", "expected at least one test world");
+  if (config.train_worlds < 1) throw Error("", "--train-worlds", "expected at least one training world");
+  if (config.l2_grid.empty()) throw Error("", "--l2-grid", "expected at least one L2 value");
+  const auto& methods = nonlinear_benchmark_methods();
+  int total = 0;
+  for (const std::string& m : methods)
+    for (int k : config.demos)
+      if (m != "mlp+val" || k >= 4)
+        total += config.train_worlds * static_cast<int>(config.l2_grid.size()) + config.test_worlds;
+  int done = 0;
+  const auto tick = [&] {
+    if (on_fit) on_fit(++done, total);
+  };
+
+  std::vector<NonlinearBenchmarkResult> results;
+  for (int k : config.demos) {
+    std::vector<Instance> train, test;
+    for (int i = 0; i < config.train_worlds; ++i) train.push_back(instance(config, 0, i, k));
+    for (int i = 0; i < config.test_worlds; ++i) test.push_back(instance(config, 1, i, k));
+    for (const std::string& method : methods) {
+      if (method == "mlp+val" && k < 4) continue;
+      double best_l2 = config.l2_grid.front(), best = std::numeric_limits<double>::infinity();
+      for (double l2 : config.l2_grid) {
+        double sum = 0.0;
+        for (const Instance& task : train) sum += fit_evd(config, method, task, l2), tick();
+        if (sum < best) best = sum, best_l2 = l2;
+      }
+      for (int i = 0; i < config.test_worlds; ++i) {
+        results.push_back({method, k, i, best_l2, fit_evd(config, method, test[i], best_l2)});
+        tick();
+      }
+    }
+  }
+  return results;
+}
+
+}  // namespace intent::irl

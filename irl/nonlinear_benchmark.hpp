@@ -1,0 +1,47 @@
+#pragma once
+// The nonlinear-reward benchmark of `intent eval deep-irl`: MaxEnt IRL with
+// tabular, linear and mlp rewards on ObjectWorld (worlds/objectworld.hpp),
+// whose true reward is a nonlinear function of the features, scored by EVD as
+// the number of demonstrations grows. Every method's L2 penalty is tuned on
+// training worlds (seeds disjoint from the test worlds') per number of
+// demonstrations; the test worlds only score.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace intent::irl {
+
+struct NonlinearBenchmarkConfig {
+  int size = 16;     ///< ObjectWorld N
+  int objects = 12;  ///< objects per world
+  int test_worlds = 16;
+  int train_worlds = 4;  ///< for tuning the L2 penalty only
+  std::vector<int> demos = {1, 2, 4, 8, 16, 32};
+  std::vector<double> l2_grid = {1e-3, 1e-2, 1e-1, 1.0};
+  std::vector<int> hidden = {64, 64};  ///< mlp widths
+  int max_iterations = 200;            ///< L-BFGS iterations per fit
+  std::uint64_t seed = 0;
+};
+
+/// The methods, in report order. "mlp+val" holds a quarter of the K
+/// demonstrations out (K >= 4 only) and stops early on their loss.
+const std::vector<std::string>& nonlinear_benchmark_methods();
+
+struct NonlinearBenchmarkResult {
+  std::string method;
+  int demos = 0;
+  int world = 0;    ///< test world index
+  double l2 = 0.0;  ///< the tuned penalty
+  double evd = 0.0;
+};
+
+/// Runs the benchmark: for each method and K, the L2 of the lowest mean EVD
+/// over the training worlds, then one fit per test world with it.
+/// `on_fit(done, total)` reports progress. Throws intent::Error for an empty
+/// or non-positive demos list, no test worlds or an empty L2 grid.
+std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBenchmarkConfig& config,
+                                                              const std::function<void(int, int)>& on_fit = {});
+
+}  // namespace intent::irl
