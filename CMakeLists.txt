@@ -99,6 +99,7 @@ add_subdirectory(goals)
 add_subdirectory(planning)
 add_subdirectory(bench)
 add_subdirectory(cli)
+include(cmake/install.cmake)
 
 if(INTENT_BUILD_TESTS)
   find_package(GTest REQUIRED)

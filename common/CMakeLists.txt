@@ -8,7 +8,9 @@ add_library(intent_common
   option_checks.cpp
   model_metadata.cpp
   distributed.cpp)
-target_include_directories(intent_common PUBLIC ${INTENT_ROOT} ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(intent_common PUBLIC $<BUILD_INTERFACE:${INTENT_ROOT}>
+                                                $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                                                $<INSTALL_INTERFACE:include/intent>)
 target_link_libraries(intent_common PUBLIC nlohmann_json::nlohmann_json)
 if(INTENT_WITH_MPI)
   # Only distributed.cpp includes <mpi.h>.
@@ -17,4 +19,11 @@ if(INTENT_WITH_MPI)
 endif()
 if(NOT INTENT_FUZZ)
   add_subdirectory(torch)
+endif()
+target_compile_features(intent_common PUBLIC cxx_std_17)
+if(INTENT_NATIVE)
+  # Eigen's fixed-size types align and vectorise by the instruction set, so
+  # code that shares them with the installed libraries must be built for the
+  # same one (the build tree sets it for everything already).
+  target_compile_options(intent_common INTERFACE $<INSTALL_INTERFACE:-march=native>)
 endif()

@@ -16,3 +16,10 @@ add_subdirectory(goals)
 add_subdirectory(planning)
 add_subdirectory(cli)
 add_subdirectory(distributed)
+
+# The installed package, used from outside the tree. Not in the sanitized build:
+# a consumer would need the sanitizer runtimes on its own link line.
+if(NOT INTENT_SANITIZE)
+  add_test(NAME Install.AConsumerProjectFindsTheInstalledPackageAndInfersAReward
+           COMMAND ${INTENT_ROOT}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${INTENT_ROOT})
+endif()
