@@ -9,7 +9,7 @@ JOBS    ?= $(shell nproc)
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps build test test-sanitize fuzz demo bench clean
+.PHONY: all deps build test test-sanitize fuzz demo bench docs clean
 
 all: build
 
@@ -41,6 +41,12 @@ demo: build
 
 bench: build
 	$(INTENT) bench solver --sizes 32,512
+
+# The C++ API reference from the public headers: build/docs/html/index.html.
+docs: deps
+	@mkdir -p build/docs
+	doxygen docs/Doxyfile
+	@echo "build/docs/html/index.html"
 
 clean:
 	rm -rf build out

@@ -1,0 +1,39 @@
+# The Python package `intent`: two pybind11 extension modules over the static
+# libraries, _intent (no LibTorch) and _intent_torch (priors and goal
+# classifiers, imported on first use), and the pure-Python package around them.
+# Built into build/<preset>/python/intent, which tests put on PYTHONPATH.
+
+# Debian's interpreter, whose dist-packages hold numpy and pybind11 (a pyenv
+# python3 earlier on PATH would not see them).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(INTENT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/intent)
+pybind11_add_module(_intent src/core_module.cpp)
+target_link_libraries(_intent PRIVATE intent_planning intent_irl intent_worlds)
+pybind11_add_module(_intent_torch src/torch_module.cpp)
+target_link_libraries(_intent_torch PRIVATE intent_mandril intent_goals opencv_imgproc)
+target_precompile_headers(_intent_torch REUSE_FROM intent_goals)
+set_target_properties(_intent _intent_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INTENT_PYTHON_DIR})
+
+# The package's Python files next to the modules.
+set(INTENT_PYTHON_FILES __init__.py __init__.pyi py.typed)
+foreach(file IN LISTS INTENT_PYTHON_FILES)
+  configure_file(intent/${file} ${INTENT_PYTHON_DIR}/${file} COPYONLY)
+endforeach()
+
+include(GNUInstallDirs)
+set(INTENT_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/intent)
+install(TARGETS _intent _intent_torch LIBRARY DESTINATION ${INTENT_PYTHON_INSTALL_DIR})
+list(TRANSFORM INTENT_PYTHON_FILES PREPEND intent/)
+install(FILES ${INTENT_PYTHON_FILES} DESTINATION ${INTENT_PYTHON_INSTALL_DIR})
+
+if(INTENT_BUILD_TESTS)
+  add_test(NAME Python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;INTENT_SOURCE_DIR=${INTENT_ROOT};INTENT_BINARY=$<TARGET_FILE:intent>")
+endif()

@@ -1,0 +1,144 @@
+# Type stubs for the intent package (the extension modules _intent and _intent_torch).
+from typing import Iterable, Optional, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FloatArray = npt.NDArray[np.float64]
+Trajectory = Tuple[Sequence[int], Sequence[int]]
+DemosLike = Union["Demos", str, Iterable[Trajectory]]
+
+class IntentError(ValueError): ...
+
+class MDP:
+    n_states: int
+    n_actions: int
+    horizon: int
+    discount: float
+    def __init__(
+        self,
+        transitions: object,
+        start: npt.ArrayLike,
+        horizon: int,
+        discount: float = 1.0,
+        features: Optional[npt.ArrayLike] = None,
+        reward: Optional[npt.ArrayLike] = None,
+    ) -> None: ...
+    @staticmethod
+    def load(path: str) -> MDP: ...
+    def save(self, path: str) -> None: ...
+    @property
+    def start(self) -> FloatArray: ...
+    @property
+    def features(self) -> FloatArray: ...
+    @property
+    def reward(self) -> Optional[FloatArray]: ...
+    def dense_transitions(self) -> FloatArray: ...
+
+class Demos:
+    def __init__(self, trajectories: Iterable[Trajectory]) -> None: ...
+    @staticmethod
+    def load(path: str) -> Demos: ...
+    @staticmethod
+    def coerce(demos: DemosLike) -> Demos: ...
+    def save(self, path: str) -> None: ...
+    def __len__(self) -> int: ...
+    @property
+    def trajectories(self) -> list[Tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]]: ...
+
+class Solver:
+    batch: int
+    def __init__(self, mdp: MDP, batch: int = 1, threads: int = 1) -> None: ...
+    def solve(self, rewards: npt.ArrayLike, start: Optional[npt.ArrayLike] = None) -> None: ...
+    @property
+    def visitation(self) -> FloatArray: ...
+    @property
+    def log_partition(self) -> FloatArray: ...
+    def values(self) -> FloatArray: ...
+    def policy(self, b: int, t: int) -> FloatArray: ...
+    def hvp(self, tangents: npt.ArrayLike) -> FloatArray: ...
+
+@overload
+def maxent_loss(mdp: MDP, demos: DemosLike, rewards: FloatArray) -> Tuple[FloatArray, FloatArray]: ...
+@overload
+def maxent_loss(mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike) -> Tuple[float, FloatArray]: ...
+def maxent_hvp(mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike, tangents: npt.ArrayLike) -> FloatArray: ...
+
+class IrlResult:
+    reward: FloatArray
+    parameters: FloatArray
+    loss_curve: list[float]
+    iterations: int
+    stop_reason: str
+    converged: bool
+    visitation_gap: float
+    validation_curve: list[float]
+    best_iteration: int
+
+def maxent_irl(
+    mdp: MDP,
+    demos: DemosLike,
+    model: str = "tabular",
+    l2: float = 0.01,
+    steps: int = 200,
+    hidden: Sequence[int] = (64, 64),
+    seed: int = 0,
+    validation: Optional[DemosLike] = None,
+    patience: int = 10,
+    threads: int = 1,
+) -> IrlResult: ...
+
+class World:
+    size: int
+    @staticmethod
+    def load(path: str) -> World: ...
+    @staticmethod
+    def generate(size: int = 8, seed: int = 0) -> World: ...
+    def save(self, path: str) -> None: ...
+    def mdp(self) -> MDP: ...
+    def true_reward(self) -> FloatArray: ...
+    def expert_demos(self, count: int = 8, seed: int = 0) -> Demos: ...
+
+class Plan:
+    waypoints: FloatArray
+    cost: float
+    solved: bool
+    message: str
+    planner: str
+
+def plan(
+    world: World,
+    reward: npt.ArrayLike,
+    planner: str = "bitstar",
+    time: float = 1.0,
+    refine: bool = True,
+    start: Optional[Tuple[float, float]] = None,
+    goal: Optional[Tuple[float, float]] = None,
+    seed: int = 0,
+    robot: str = "disc:0.25",
+    iterations: int = 0,
+    tolerance: float = 0.25,
+) -> Plan: ...
+
+ImagesLike = Union[npt.NDArray[np.uint8], Sequence[str]]
+
+class RewardPrior:
+    inner_steps: int
+    metadata: dict
+    @staticmethod
+    def load(path: str) -> RewardPrior: ...
+    def adapt(self, world: World, demos: DemosLike, steps: Optional[int] = None) -> RewardPrior: ...
+    def reward(self, world: World) -> FloatArray: ...
+    def save(self, path: str) -> None: ...
+
+class GoalClassifier:
+    image_px: int
+    metadata: dict
+    @staticmethod
+    def load(path: str) -> GoalClassifier: ...
+    @staticmethod
+    def learn(prior: Union[GoalClassifier, str], images: ImagesLike, steps: Optional[int] = None) -> GoalClassifier: ...
+    def score(self, images: ImagesLike) -> FloatArray: ...
+    def save(self, path: str) -> None: ...

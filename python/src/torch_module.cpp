@@ -1,0 +1,123 @@
+// intent._intent_torch: the learned models for Python — MandRIL reward priors
+// and FLO goal classifiers. A module of its own, imported on first use, so that
+// `import intent` does not load LibTorch (~0.7 s).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+#include <pybind11/stl.h>
+
+#include "common/error.hpp"
+#include "goals/flo.hpp"
+#include "goals/images.hpp"
+#include "irl/mandril/mandril.hpp"
+#include "python/src/numpy_eigen.hpp"
+#include "worlds/demonstrations.hpp"
+#include "worlds/grid_world.hpp"
+
+namespace intent::python {
+namespace {
+
+using goals::GoalClassifier;
+using irl::mandril::RewardPrior;
+
+// Images as the model's input: a uint8 array [N, H, W, 3] (or one [H, W, 3]), RGB, or a list of paths.
+std::vector<cv::Mat> model_images(const py::object& images, int px) {
+  std::vector<cv::Mat> out;
+  std::string notice;
+  if (py::isinstance<py::array>(images)) {
+    const auto a = images.cast<py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>>();
+    if ((a.ndim() != 4 && a.ndim() != 3) || a.shape(a.ndim() - 1) != 3)
+      throw Error("", "images", "expected a uint8 array of shape (N, H, W, 3) or (H, W, 3), RGB; got " + shape_text(a));
+    const bool one = a.ndim() == 3;
+    const int n = one ? 1 : static_cast<int>(a.shape(0));
+    const int h = static_cast<int>(a.shape(one ? 0 : 1)), w = static_cast<int>(a.shape(one ? 1 : 2));
+    for (int i = 0; i < n; ++i) {
+      const cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(a.data()) + static_cast<std::size_t>(i) * h * w * 3);
+      cv::Mat bgr;
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+      out.push_back(goals::to_model_input(bgr, px, "images[" + std::to_string(i) + "]", &notice));
+    }
+  } else {
+    for (const py::handle path : images) out.push_back(goals::read_model_image(path.cast<std::string>(), px, &notice));
+  }
+  if (out.empty()) throw Error("", "images", "expected at least one image");
+  return out;
+}
+
+py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+}  // namespace
+}  // namespace intent::python
+
+PYBIND11_MODULE(_intent_torch, m) {
+  using namespace intent;
+  using namespace intent::python;
+  m.doc() = "intent's learned models: MandRIL reward priors and FLO goal classifiers (LibTorch).";
+  py::module_::import("intent._intent");  // World and Demos, and the ValueError translation
+
+  py::class_<RewardPrior>(m, "RewardPrior", R"doc(
+A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)doc")
+      .def_static("load", &RewardPrior::load, py::arg("path"), "Reads a prior or adapted model (.pt).")
+      .def(
+          "adapt",
+          [](const RewardPrior& prior, const worlds::GridScene& world, const py::object& demo_input,
+             std::optional<int> steps) {
+            const auto demos = py::module_::import("intent._intent")
+                                   .attr("Demos")
+                                   .attr("coerce")(demo_input)
+                                   .cast<worlds::Demonstrations>();
+            irl::mandril::Adaptation adaptation;
+            adaptation.steps = steps ? *steps : -1;
+            py::gil_scoped_release release;
+            return prior.adapted(world, demos, adaptation);
+          },
+          py::arg("world"), py::arg("demos"), py::arg("steps") = py::none(),
+          "The prior adapted to `demos` (Demos, a path, or (states, actions) pairs) in `world` (World), `steps` gradient steps (default: the prior's "
+          "own). Releases the GIL.")
+      .def(
+          "reward", [](const RewardPrior& p, const worlds::GridScene& world) { return to_numpy(p.reward(world)); },
+          py::arg("world"), "[N*N]: the model's reward in `world`")
+      .def(
+          "save", [](const RewardPrior& p, const std::string& path) { p.save(path, nlohmann::json::object()); },
+          py::arg("path"), "Writes the model (.pt), atomically.")
+      .def_property_readonly("inner_steps", &RewardPrior::inner_steps)
+      .def_property_readonly("metadata", [](const RewardPrior& p) { return json_to_python(p.metadata()); });
+
+  py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
+A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or
+a classifier learned from a few images of success with GoalClassifier.learn.)doc")
+      .def_static("load", &GoalClassifier::load, py::arg("path"), "Reads a prior or classifier (.pt).")
+      .def_static(
+          "learn",
+          [](const py::object& prior, const py::object& images, std::optional<int> steps) {
+            const GoalClassifier p = py::isinstance<py::str>(prior) ? GoalClassifier::load(prior.cast<std::string>())
+                                                                    : prior.cast<GoalClassifier>();
+            const std::vector<cv::Mat> positives = model_images(images, p.image_px());
+            py::gil_scoped_release release;
+            return p.adapted(positives, steps ? *steps : -1);
+          },
+          py::arg("prior"), py::arg("images"), py::arg("steps") = py::none(), R"doc(
+A classifier of the concept shown by `images` (positives only): uint8 [N, H, W, 3]
+RGB, or a list of image paths. prior: a GoalClassifier or the path of one.
+steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
+      .def(
+          "score",
+          [](const GoalClassifier& c, const py::object& images) {
+            const std::vector<cv::Mat> input = model_images(images, c.image_px());
+            std::vector<double> p;
+            {
+              py::gil_scoped_release release;
+              p = c.probabilities(input);
+            }
+            return to_numpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()))));
+          },
+          py::arg("images"), "[N]: p(success) of each image (uint8 [N, H, W, 3] RGB, or paths). Releases the GIL.")
+      .def(
+          "save", [](const GoalClassifier& c, const std::string& path) { c.save(path, nlohmann::json::object()); },
+          py::arg("path"), "Writes the classifier (.pt), atomically.")
+      .def_property_readonly("image_px", &GoalClassifier::image_px, "The side of the square input images, in px")
+      .def_property_readonly("metadata", [](const GoalClassifier& c) { return json_to_python(c.metadata()); });
+}

@@ -1,0 +1,61 @@
+"""Every class of bad input raises ValueError naming what is wrong, as the CLI does."""
+
+import numpy as np
+import pytest
+
+import intent
+from conftest import EXAMPLES, random_mdp
+
+
+def raises(match, f, *args, **kwargs):
+    with pytest.raises(ValueError, match=match):
+        f(*args, **kwargs)
+
+
+def test_bad_mdps_name_the_field():
+    _, p = random_mdp(1)
+    start = np.full(p.shape[0], 1.0 / p.shape[0])
+    raises("transitions", intent.MDP, p[:, :, :3], start, 5)  # not (S, A, S)
+    raises("transitions", intent.MDP, p * 0.5, start, 5)  # rows do not sum to 1
+    raises("start", intent.MDP, p, start[:3], 5)
+    raises("start", intent.MDP, p, start * 2, 5)  # not a distribution
+    raises("horizon", intent.MDP, p, start, 0)
+    raises("discount", intent.MDP, p, start, 5, discount=1.5)
+    raises("features", intent.MDP, p, start, 5, features=np.zeros((2, 2)))
+    raises("reward", intent.MDP, p, start, 5, reward=np.full(p.shape[0], np.nan))
+
+
+def test_bad_files_name_the_file(tmp_path):
+    raises("no-such.json", intent.MDP.load, str(tmp_path / "no-such.json"))
+    (tmp_path / "bad.json").write_text('{"format": "intent.mdp", "version": 1}')
+    raises("bad.json", intent.MDP.load, str(tmp_path / "bad.json"))
+    raises("bad.json", intent.World.load, str(tmp_path / "bad.json"))
+    raises("bad.json", intent.Demos.load, str(tmp_path / "bad.json"))
+
+
+def test_bad_demos_rewards_and_models_are_refused(corridor):
+    mdp, demos = corridor
+    raises("demos", intent.maxent_loss, mdp, [([0, 9], [1, 1])], np.zeros(mdp.n_states))  # state out of range
+    raises("demos", intent.maxent_loss, mdp, [], np.zeros(mdp.n_states))
+    raises("rewards", intent.maxent_loss, mdp, demos, np.zeros(mdp.n_states + 1))
+    raises("reward", intent.maxent_loss, mdp, demos, np.full(mdp.n_states, np.inf))
+    raises("tangents", intent.maxent_hvp, mdp, demos, np.zeros(mdp.n_states), np.zeros((2, mdp.n_states)))
+    raises("model", intent.maxent_irl, mdp, demos, model="deep")
+    raises("hidden", intent.maxent_irl, mdp, demos, model="mlp", hidden=(8, 0))
+    raises("l2", intent.maxent_irl, mdp, demos, l2=-1.0)
+    raises("batch", intent.Solver, mdp, batch=0)
+    solver = intent.Solver(mdp, batch=2)
+    raises("rewards", solver.solve, np.zeros(mdp.n_states))  # one reward for a batch of two
+
+
+def test_bad_plans_and_learned_model_input_are_refused(tmp_path):
+    world = intent.World.load(str(EXAMPLES / "grid8-world.json"))
+    raises("reward", intent.plan, world, np.zeros(5))
+    raises("planner", intent.plan, world, world.true_reward(), planner="astar")
+    raises("robot", intent.plan, world, world.true_reward(), robot="triangle")
+    raises("no-such.pt", intent.RewardPrior.load, str(tmp_path / "no-such.pt"))
+    (tmp_path / "junk.pt").write_bytes(b"not an archive")
+    raises("junk.pt", intent.GoalClassifier.load, str(tmp_path / "junk.pt"))
+    flo = intent.GoalClassifier.load(str(EXAMPLES.parent / "goals" / "flo.pt"))
+    raises("images", flo.score, np.zeros((2, 64, 64), dtype=np.uint8))  # no colour channels
+    raises("images", intent.GoalClassifier.learn, flo, [])
