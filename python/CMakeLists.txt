@@ -3,6 +3,12 @@
 # classifiers, imported on first use), and the pure-Python package around them.
 # Built into build/<preset>/python/intent, which tests put on PYTHONPATH.
 
+# Not in the sanitized build: the interpreter would have to preload the
+# sanitizer runtimes before it could import an instrumented module.
+if(INTENT_SANITIZE)
+  return()
+endif()
+
 # Debian's interpreter, whose dist-packages hold numpy and pybind11 (a pyenv
 # python3 earlier on PATH would not see them).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -10,6 +16,7 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
+set(INTENT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpreter of the package's tests")
 
 set(INTENT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/intent)
 pybind11_add_module(_intent src/core_module.cpp)
@@ -30,10 +37,3 @@ set(INTENT_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/inte
 install(TARGETS _intent _intent_torch LIBRARY DESTINATION ${INTENT_PYTHON_INSTALL_DIR})
 list(TRANSFORM INTENT_PYTHON_FILES PREPEND intent/)
 install(FILES ${INTENT_PYTHON_FILES} DESTINATION ${INTENT_PYTHON_INSTALL_DIR})
-
-if(INTENT_BUILD_TESTS)
-  add_test(NAME Python.pytest
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;INTENT_SOURCE_DIR=${INTENT_ROOT};INTENT_BINARY=$<TARGET_FILE:intent>")
-endif()

@@ -23,3 +23,11 @@ if(NOT INTENT_SANITIZE)
   add_test(NAME Install.AConsumerProjectFindsTheInstalledPackageAndInfersAReward
            COMMAND ${INTENT_ROOT}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${INTENT_ROOT})
 endif()
+
+# The Python package's suite (python/tests), against the modules in the build tree.
+if(TARGET _intent)
+  add_test(NAME Python.pytest
+           COMMAND ${INTENT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${INTENT_ROOT}/python/tests)
+  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;INTENT_SOURCE_DIR=${INTENT_ROOT};INTENT_BINARY=$<TARGET_FILE:intent>")
+endif()

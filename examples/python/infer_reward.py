@@ -4,10 +4,10 @@ solver against a plain dense numpy soft value iteration of the same MDP.
     PYTHONPATH=build/release/python python3 examples/python/infer_reward.py
 
 The MDP: a 32 x 32 grid (1,024 states), 5 actions with 20% slip, horizon 64,
-a goal in one corner and a band of mud across the middle; the expert is the
-soft-optimal policy of the true reward. MaxEnt IRL with a linear reward on
-(goal, mud) features recovers the weights' signs; the reward's argmax lands
-on the goal.
+uniform starts, a goal in one corner and a band of mud across the middle; the
+expert is the soft-optimal policy of the true reward (MaxEnt's own model of
+the expert). MaxEnt IRL with a linear reward on (goal, mud) features recovers
+the weights' signs, and the inferred reward's argmax lands on the goal.
 """
 
 import time
@@ -56,9 +56,9 @@ def main():
     goal = (rows >= N - 3) & (cols >= N - 3)
     mud = np.abs(rows - N // 2) <= 1
     features = np.stack([goal, mud], axis=1).astype(float)
-    true_reward = features @ np.array([1.0, -0.5])
-    start = np.zeros(S)
-    start[cols == 0] = 1.0 / N  # the left column
+    true_weights = np.array([2.0, -1.0])
+    true_reward = features @ true_weights
+    start = np.full(S, 1.0 / S)
     mdp = intent.MDP(p, start, T, GAMMA, features=features, reward=true_reward)
 
     # Soft-optimal expert trajectories of the true reward.
@@ -66,7 +66,7 @@ def main():
     solver.solve(true_reward)
     rng = np.random.default_rng(0)
     demos = []
-    for _ in range(16):
+    for _ in range(32):
         s = rng.choice(S, p=start)
         states, actions = [], []
         for t in range(T):
@@ -77,8 +77,9 @@ def main():
         demos.append((states, actions))
 
     fit = intent.maxent_irl(mdp, demos, model="linear", l2=0.01)
-    print(f"linear MaxEnt IRL: weights goal {fit.parameters[0]:+.2f}, mud {fit.parameters[1]:+.2f} "
-          f"(true +1.00, -0.50); {fit.iterations} iterations, {fit.stop_reason}")
+    print(f"linear MaxEnt IRL from {len(demos)} demos: weights goal {fit.parameters[0]:+.2f}, mud "
+          f"{fit.parameters[1]:+.2f} (true {true_weights[0]:+.2f}, {true_weights[1]:+.2f}); {fit.iterations} "
+          f"iterations, {fit.stop_reason}")
     print(f"argmax of the inferred reward on the goal: {bool(goal[np.argmax(fit.reward)])}")
 
     # The same soft VI + visitation, intent's solver against dense numpy.

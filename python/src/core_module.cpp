@@ -29,7 +29,7 @@ namespace {
 using worlds::Demonstrations;
 using worlds::GridScene;
 using worlds::TabularMdp;
-using MdpPtr = std::shared_ptr<const TabularMdp>;
+using MdpPtr = std::shared_ptr<TabularMdp>;  // the MDP class holder: Solvers keep theirs alive
 
 // ---- MDP ---------------------------------------------------------------
 
