@@ -10,8 +10,8 @@
 #include <pybind11/stl.h>
 
 #include "common/error.hpp"
-#include "common/version.hpp"
 #include "common/rng.hpp"
+#include "common/version.hpp"
 #include "irl/experts.hpp"
 #include "irl/maxent.hpp"
 #include "irl/maxent_irl.hpp"
@@ -64,7 +64,35 @@ worlds::SparseRows rows_from_sparse(const py::object& m) {
   const int rows = static_cast<int>(shape.first), S = static_cast<int>(shape.second);
   worlds::SparseRowsBuilder builder(rows, S, data.size());
   for (int r = 0; r < rows; ++r) {
-    for (std::int64_t k = indptr.at(r); k < indptr.at(r + 1); ++k) builder.add(static_cast<int>(indices.at(k)), data.at(k));
+    for (std::int64_t k = indptr.at(r); k < indptr.at(r + 1); ++k)
+      builder.add(static_cast<int>(indices.at(k)), data.at(k));
+    builder.end_row();
+  }
+  return builder.finish();
+}
+
+// The rows from entries [nnz, 4] of (s, a, s', p), as in an intent.mdp file's
+// "transitions"; S and A are one more than the largest s and a (every (s, a)
+// has entries, since each row sums to 1).
+worlds::SparseRows rows_from_entries(const Array& entries) {
+  if (entries.ndim() != 2 || entries.shape(1) != 4 || entries.shape(0) == 0)
+    throw Error("", "transitions", "expected entries of shape (nnz, 4): s, a, s', p; got " + shape_text(entries));
+  const auto e = entries.unchecked<2>();
+  int S = 0, A = 0;
+  for (py::ssize_t k = 0; k < e.shape(0); ++k) {
+    for (int j : {0, 1, 2})
+      if (!(e(k, j) >= 0 && e(k, j) < (1 << 30) && e(k, j) == static_cast<int>(e(k, j))))
+        throw Error("", "transitions", "entry " + std::to_string(k) + ": s, a and s' must be integers >= 0");
+    S = std::max({S, static_cast<int>(e(k, 0)) + 1, static_cast<int>(e(k, 2)) + 1});
+    A = std::max(A, static_cast<int>(e(k, 1)) + 1);
+  }
+  std::vector<std::vector<std::pair<int, double>>> rows(static_cast<std::size_t>(A) * S);
+  for (py::ssize_t k = 0; k < e.shape(0); ++k)
+    rows[static_cast<std::size_t>(e(k, 1)) * S + static_cast<std::size_t>(e(k, 0))].push_back(
+        {static_cast<int>(e(k, 2)), e(k, 3)});
+  worlds::SparseRowsBuilder builder(A * S, S, e.shape(0));
+  for (const auto& row : rows) {
+    for (const auto& [next, p] : row) builder.add(next, p);
     builder.end_row();
   }
   return builder.finish();
@@ -73,8 +101,12 @@ worlds::SparseRows rows_from_sparse(const py::object& m) {
 MdpPtr make_mdp(const py::object& transitions, const Array& start, int horizon, double discount,
                 const std::optional<Array>& features, const std::optional<Array>& reward) {
   auto mdp = std::make_shared<TabularMdp>();
-  mdp->transitions = py::hasattr(transitions, "tocsr") ? rows_from_sparse(transitions)
-                                                       : rows_from_dense(transitions.cast<Array>());
+  if (py::hasattr(transitions, "tocsr")) {
+    mdp->transitions = rows_from_sparse(transitions);
+  } else {
+    const auto dense = transitions.cast<Array>();
+    mdp->transitions = dense.ndim() == 2 ? rows_from_entries(dense) : rows_from_dense(dense);
+  }
   mdp->n_states = mdp->transitions.n_cols;
   mdp->n_actions = mdp->transitions.n_rows / std::max(1, mdp->n_states);
   mdp->start = vector_view(start, mdp->n_states, "start");
@@ -135,8 +167,9 @@ class Solver {
   void solve(const Array& rewards, const std::optional<Array>& start) {
     const irl::BatchMatrix r = batch_of(rewards, mdp_->n_states, "rewards");
     if (r.rows() != solver_.batch())
-      throw Error("", "rewards", "expected " + std::to_string(solver_.batch()) + " rewards (the solver's batch), got " +
-                                     std::to_string(r.rows()));
+      throw Error("", "rewards",
+                  "expected " + std::to_string(solver_.batch()) + " rewards (the solver's batch), got " +
+                      std::to_string(r.rows()));
     irl::BatchMatrix p0 = start ? batch_of(*start, mdp_->n_states, "start")
                                 : irl::BatchMatrix(mdp_->start.transpose().replicate(solver_.batch(), 1));
     if (p0.rows() == 1 && solver_.batch() > 1) p0 = p0.replicate(solver_.batch(), 1).eval();
@@ -300,20 +333,21 @@ A finite-horizon, discounted tabular MDP.
 MDP(transitions, start, horizon, discount=1.0, features=None, reward=None)
 
 transitions: a dense array [S, A, S] with P[s, a, s'] (the layout of imitation's
-  tabular models), or a scipy.sparse matrix of shape (A*S, S) whose row a*S + s
-  holds P(. | s, a). Every row must sum to 1.
+  tabular models); sparse rows, an array [nnz, 4] of (s, a, s', p) entries as in
+  an intent.mdp file; or a scipy.sparse matrix of shape (A*S, S) whose row a*S + s
+  holds P(. | s, a). Every (s, a) must sum to 1.
 start: [S], the start distribution. horizon: T >= 1 steps. discount: in (0, 1].
 features: [S, F] per-state features (for linear and mlp rewards). reward: [S],
   a known true reward (optional).
 Raises ValueError naming the field when the MDP is inconsistent.)doc")
-      .def(py::init(&make_mdp), py::arg("transitions"), py::arg("start"), py::arg("horizon"),
-           py::arg("discount") = 1.0, py::arg("features") = py::none(), py::arg("reward") = py::none())
+      .def(py::init(&make_mdp), py::arg("transitions"), py::arg("start"), py::arg("horizon"), py::arg("discount") = 1.0,
+           py::arg("features") = py::none(), py::arg("reward") = py::none())
       .def_static(
           "load", [](const std::string& path) { return MdpPtr(std::make_shared<TabularMdp>(worlds::read_mdp(path))); },
           py::arg("path"), "Reads an intent.mdp file; ValueError naming the file and field when it is malformed.")
       .def(
-          "save", [](const TabularMdp& mdp, const std::string& path) { worlds::write_mdp(path, mdp); },
-          py::arg("path"), "Writes the MDP as an intent.mdp file (atomically: temporary name, then rename).")
+          "save", [](const TabularMdp& mdp, const std::string& path) { worlds::write_mdp(path, mdp); }, py::arg("path"),
+          "Writes the MDP as an intent.mdp file (atomically: temporary name, then rename).")
       .def_readonly("n_states", &TabularMdp::n_states, "S")
       .def_readonly("n_actions", &TabularMdp::n_actions, "A")
       .def_readonly("horizon", &TabularMdp::horizon, "T")
@@ -351,14 +385,16 @@ sequences; a trajectory of L states has L or L - 1 actions.)doc")
             return demos_from_pairs(demos);
           },
           py::arg("demos"), "Demos from a Demos, the path of an intent.demos file, or (states, actions) pairs.")
-      .def("save", [](const Demonstrations& d, const std::string& path) { worlds::write_demos(path, d); },
-           py::arg("path"), "Writes an intent.demos file (atomically).")
+      .def(
+          "save", [](const Demonstrations& d, const std::string& path) { worlds::write_demos(path, d); },
+          py::arg("path"), "Writes an intent.demos file (atomically).")
       .def("__len__", [](const Demonstrations& d) { return d.trajectories.size(); })
       .def_property_readonly(
           "trajectories",
           [](const Demonstrations& d) {
             py::list out;
-            for (const auto& t : d.trajectories) out.append(py::make_tuple(py::array(py::cast(t.states)), py::array(py::cast(t.actions))));
+            for (const auto& t : d.trajectories)
+              out.append(py::make_tuple(py::array(py::cast(t.states)), py::array(py::cast(t.actions))));
             return out;
           },
           "The trajectories as (states, actions) pairs of int arrays");
@@ -390,11 +426,12 @@ demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releas
         "shape. Releases the GIL.");
 
   py::class_<irl::IrlResult>(m, "IrlResult", "What maxent_irl returns.")
-      .def_property_readonly("reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
-                             "[S] the inferred reward")
-      .def_property_readonly("parameters",
-                             [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.parameters)); },
-                             "theta: [S] (tabular), [F] (linear) or the mlp's weights")
+      .def_property_readonly(
+          "reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
+          "[S] the inferred reward")
+      .def_property_readonly(
+          "parameters", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.parameters)); },
+          "theta: [S] (tabular), [F] (linear) or the mlp's weights")
       .def_readonly("loss_curve", &irl::IrlResult::loss_curve, "Regularised loss at the start and after each iteration")
       .def_readonly("iterations", &irl::IrlResult::iterations)
       .def_property_readonly("stop_reason", [](const irl::IrlResult& r) { return irl::describe(r.stop); })
@@ -404,8 +441,8 @@ demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releas
                     "With validation demos: their MaxEnt loss at the start and after each iteration")
       .def_readonly("best_iteration", &irl::IrlResult::best_iteration,
                     "With validation demos: the iteration whose parameters are returned");
-  m.def("maxent_irl", &maxent_irl, py::arg("mdp"), py::arg("demos"), py::arg("model") = "tabular",
-        py::arg("l2") = 0.01, py::arg("steps") = 200, py::arg("hidden") = std::vector<int>{64, 64}, py::arg("seed") = 0,
+  m.def("maxent_irl", &maxent_irl, py::arg("mdp"), py::arg("demos"), py::arg("model") = "tabular", py::arg("l2") = 0.01,
+        py::arg("steps") = 200, py::arg("hidden") = std::vector<int>{64, 64}, py::arg("seed") = 0,
         py::arg("validation") = py::none(), py::arg("patience") = 10, py::arg("threads") = 1, R"doc(
 MaxEnt IRL from scratch: minimises L(r(theta)) + (l2/2)|theta|^2 with L-BFGS.
 model: "tabular" (a value per state), "linear" (weights on mdp.features) or
@@ -424,18 +461,21 @@ demos and validation: Demos, a path, or (states, actions) pairs. Releases the GI
             return worlds::generate_grid_world(config);
           },
           py::arg("size") = 8, py::arg("seed") = 0, "A grid world as `intent world --size N --seed K` makes it.")
-      .def("save", [](const GridScene& w, const std::string& path) { worlds::write_world(path, w); }, py::arg("path"))
+      .def(
+          "save", [](const GridScene& w, const std::string& path) { worlds::write_world(path, w); }, py::arg("path"))
       .def_readonly("size", &GridScene::size, "N: the world has N x N cells, state = row * N + col")
-      .def("mdp", [](const GridScene& w) { return MdpPtr(std::make_shared<TabularMdp>(worlds::grid_mdp(w))); },
-           "The world's tabular MDP (features, true reward included)")
-      .def("true_reward", [](const GridScene& w) { return to_numpy(worlds::true_reward(w)); }, "[N*N]")
+      .def(
+          "mdp", [](const GridScene& w) { return MdpPtr(std::make_shared<TabularMdp>(worlds::grid_mdp(w))); },
+          "The world's tabular MDP (features, true reward included)")
+      .def(
+          "true_reward", [](const GridScene& w) { return to_numpy(worlds::true_reward(w)); }, "[N*N]")
       .def(
           "expert_demos",
           [](const GridScene& w, int count, std::uint64_t seed) {
             const TabularMdp mdp = worlds::grid_mdp(w);
             Rng rng(seed);
-            return irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Optimal, count,
-                                              worlds::start_cells(w), rng);
+            return irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Optimal, count, worlds::start_cells(w),
+                                              rng);
           },
           py::arg("count") = 8, py::arg("seed") = 0,
           "Optimal-expert demonstrations of the true reward from the world's start cells");

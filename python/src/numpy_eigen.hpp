@@ -6,9 +6,9 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Core>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <Eigen/Core>
 
 #include "common/error.hpp"
 
@@ -39,9 +39,9 @@ inline Eigen::Map<const Eigen::VectorXd> vector_view(const Array& a, Eigen::Inde
 inline Eigen::Map<const RowMatrix> matrix_view(const Array& a, Eigen::Index rows, Eigen::Index cols,
                                                const std::string& what) {
   if (a.ndim() != 2 || (rows >= 0 && a.shape(0) != rows) || (cols >= 0 && a.shape(1) != cols))
-    throw Error("", what,
-                "expected an array of shape (" + extent_text(rows) + ", " + extent_text(cols) + "), got " +
-                    shape_text(a));
+    throw Error(
+        "", what,
+        "expected an array of shape (" + extent_text(rows) + ", " + extent_text(cols) + "), got " + shape_text(a));
   return {a.data(), a.shape(0), a.shape(1)};
 }
 

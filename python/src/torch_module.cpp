@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
 #include <pybind11/stl.h>
+#include <opencv2/imgproc.hpp>
 
 #include "common/error.hpp"
 #include "goals/flo.hpp"
@@ -75,7 +75,8 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
             return prior.adapted(world, demos, adaptation);
           },
           py::arg("world"), py::arg("demos"), py::arg("steps") = py::none(),
-          "The prior adapted to `demos` (Demos, a path, or (states, actions) pairs) in `world` (World), `steps` gradient steps (default: the prior's "
+          "The prior adapted to `demos` (Demos, a path, or (states, actions) pairs) in `world` (World), `steps` "
+          "gradient steps (default: the prior's "
           "own). Releases the GIL.")
       .def(
           "reward", [](const RewardPrior& p, const worlds::GridScene& world) { return to_numpy(p.reward(world)); },
@@ -112,7 +113,8 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
               py::gil_scoped_release release;
               p = c.probabilities(input);
             }
-            return to_numpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()))));
+            return to_numpy(
+                Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()))));
           },
           py::arg("images"), "[N]: p(success) of each image (uint8 [N, H, W, 3] RGB, or paths). Releases the GIL.")
       .def(

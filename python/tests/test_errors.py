@@ -17,6 +17,7 @@ def test_bad_mdps_name_the_field():
     start = np.full(p.shape[0], 1.0 / p.shape[0])
     raises("transitions", intent.MDP, p[:, :, :3], start, 5)  # not (S, A, S)
     raises("transitions", intent.MDP, p * 0.5, start, 5)  # rows do not sum to 1
+    raises("transitions", intent.MDP, np.array([[0, 0, 1.5, 1.0]]), start[:2], 5)  # s' not an integer
     raises("start", intent.MDP, p, start[:3], 5)
     raises("start", intent.MDP, p, start * 2, 5)  # not a distribution
     raises("horizon", intent.MDP, p, start, 0)

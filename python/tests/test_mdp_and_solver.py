@@ -36,6 +36,14 @@ def test_a_scipy_sparse_mdp_equals_the_dense_one():
                                atol=1e-14)
 
 
+def test_sparse_row_entries_give_the_same_mdp_as_the_dense_array():
+    mdp, p = random_mdp(11)
+    s, a, nxt = np.nonzero(p)
+    entries = np.stack([s, a, nxt, p[s, a, nxt]], axis=1)
+    from_entries = intent.MDP(entries[::-1], mdp.start, mdp.horizon, mdp.discount)  # any order
+    np.testing.assert_array_equal(from_entries.dense_transitions(), p)
+
+
 def test_the_gradient_and_hvp_match_central_differences():
     mdp, p = random_mdp(3)
     demos = rollouts(p, mdp.start, mdp.horizon, 5, seed=4)
