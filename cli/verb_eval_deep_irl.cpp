@@ -1,6 +1,7 @@
 // intent eval deep-irl: tabular, linear and mlp MaxEnt IRL on a reward that is
 // nonlinear in the features (ObjectWorld), EVD against the number of demonstrations.
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -27,13 +28,16 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
                             const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
   std::ostringstream csv;
-  csv << "method,demos,world,l2,evd\n";
-  // evd[method][K] in world order (the rows come world by world).
-  std::map<std::string, std::map<int, std::vector<double>>> evd;
+  csv << "method,demos,world,l2,evd,transfer_evd\n";
+  // evd[method][K] and transfer[method][K] in world order (the rows come world by world).
+  using Table = std::map<std::string, std::map<int, std::vector<double>>>;
+  Table evd, transfer;
   std::map<std::string, std::map<int, double>> l2;
   for (const auto& r : rows) {
-    csv << r.method << ',' << r.demos << ',' << r.world << ',' << r.l2 << ',' << format("%.6f", r.evd) << '\n';
+    csv << r.method << ',' << r.demos << ',' << r.world << ',' << r.l2 << ',' << format("%.6f", r.evd) << ','
+        << (std::isnan(r.transfer_evd) ? std::string() : format("%.6f", r.transfer_evd)) << '\n';
     evd[r.method][r.demos].push_back(r.evd);
+    if (!std::isnan(r.transfer_evd)) transfer[r.method][r.demos].push_back(r.transfer_evd);
     l2[r.method][r.demos] = r.l2;
   }
   write_file_atomic(out + "/results.csv", csv.str());
@@ -49,42 +53,63 @@ void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
   md << "} on " << config.train_worlds << " training worlds (other seeds). mlp: tanh, hidden " << config.hidden.size()
      << " layers of " << (config.hidden.empty() ? 0 : config.hidden.front())
      << "; mlp+val holds a quarter of the K demos out and stops early on them (K >= 4). EVD from the uniform "
-        "start distribution, lower is better.\n\n"
-     << "| K | method | mean EVD (95% CI) | median EVD | L2 |\n|---:|---|---:|---:|---:|\n";
+        "start distribution, lower is better. Transferred: the parameters fitted in test world i applied to the "
+        "features of test world i + 1 (a layout no demonstration showed) and scored there; a tabular reward has "
+        "nothing to carry.\n\n"
+     << "| K | method | mean EVD (95% CI) | median EVD | transferred: mean EVD (95% CI) | median | L2 |\n"
+     << "|---:|---|---:|---:|---:|---:|---:|\n";
   for (int k : config.demos)
     for (const std::string& m : irl::nonlinear_benchmark_methods()) {
       if (!evd[m].count(k)) continue;
       const auto [mean, half] = mean_ci(evd[m][k]);
       md << "| " << k << " | " << m << " | " << format("%.3f (%.3f)", mean, half) << " | "
-         << format("%.3f", quantile(evd[m][k], 0.5)) << " | " << l2[m][k] << " |\n";
+         << format("%.3f", quantile(evd[m][k], 0.5)) << " | ";
+      if (transfer[m].count(k)) {
+        const auto [t_mean, t_half] = mean_ci(transfer[m][k]);
+        md << format("%.3f (%.3f)", t_mean, t_half) << " | " << format("%.3f", quantile(transfer[m][k], 0.5));
+      } else {
+        md << "n/a | n/a";
+      }
+      md << " | " << l2[m][k] << " |\n";
     }
   md << "\nPaired differences of EVD per test world (negative: the first is better), mean and 95% bootstrap CI:\n\n"
      << "| K | comparison | mean | 95% CI |\n|---:|---|---:|---|\n";
-  for (int k : config.demos)
-    for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}}) {
-      if (!evd[a].count(k) || !evd[b].count(k)) continue;
-      std::vector<double> d;
-      for (std::size_t i = 0; i < evd[a][k].size(); ++i) d.push_back(evd[a][k][i] - evd[b][k][i]);
-      const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
-      double mean = 0.0;
-      for (double x : d) mean += x / static_cast<double>(d.size());
-      md << "| " << k << " | " << a << " - " << b << " | " << format("%.3f", mean) << " | "
-         << format("[%.3f, %.3f]", lo, hi) << " |\n";
-    }
+  const auto paired = [&](const Table& table, const std::string& a, const std::string& b, int k,
+                          const std::string& label) {
+    const auto ia = table.find(a), ib = table.find(b);
+    if (ia == table.end() || ib == table.end() || !ia->second.count(k) || !ib->second.count(k)) return;
+    const std::vector<double>& x = ia->second.at(k);
+    const std::vector<double>& y = ib->second.at(k);
+    std::vector<double> d;
+    for (std::size_t i = 0; i < x.size(); ++i) d.push_back(x[i] - y[i]);
+    const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
+    md << "| " << k << " | " << label << " | " << format("%.3f", mean_ci(d).first) << " | "
+       << format("[%.3f, %.3f]", lo, hi) << " |\n";
+  };
+  for (int k : config.demos) {
+    for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}})
+      paired(evd, a, b, k, std::string(a) + " - " + b);
+    paired(transfer, "mlp", "linear", k, "transferred: mlp - linear");
+  }
   write_file_atomic(out + "/summary.md", md.str());
 
-  std::vector<worlds::Series> series;
-  for (const std::string& m : irl::nonlinear_benchmark_methods()) {
-    worlds::Series s{m, {}, {}, {}, {}};
-    for (const auto& [k, values] : evd[m]) {
-      const auto [mean, half] = mean_ci(values);
-      s.x.push_back(k), s.y.push_back(mean), s.lo.push_back(mean - half), s.hi.push_back(mean + half);
+  const auto chart = [&](const Table& table, const std::string& title, const std::string& file) {
+    std::vector<worlds::Series> series;
+    for (const std::string& m : irl::nonlinear_benchmark_methods()) {
+      const auto it = table.find(m);
+      if (it == table.end()) continue;
+      worlds::Series s{m, {}, {}, {}, {}};
+      for (const auto& [k, values] : it->second) {
+        const auto [mean, half] = mean_ci(values);
+        s.x.push_back(k), s.y.push_back(mean), s.lo.push_back(mean - half), s.hi.push_back(mean + half);
+      }
+      series.push_back(std::move(s));
     }
-    if (!s.x.empty()) series.push_back(std::move(s));
-  }
-  worlds::write_png(out + "/evd.png",
-                    worlds::line_chart(series, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations",
-                                       "demonstrations K", "EVD (mean, 95% CI)", true));
+    worlds::write_png(out + "/" + file,
+                      worlds::line_chart(series, title, "demonstrations K", "EVD (mean, 95% CI)", true));
+  };
+  chart(evd, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations", "evd.png");
+  chart(transfer, "The same rewards in a new layout: EVD vs demonstrations", "transfer.png");
   std::fputs(md.str().c_str(), stdout);
 }
 
@@ -101,8 +126,9 @@ void add_deep_irl_eval(CLI::App& eval) {
       "deep-irl",
       "Deep MaxEnt IRL on a reward that is nonlinear in the features (ObjectWorld, Levine et al. 2011):\n"
       "tabular, linear and mlp rewards (and mlp early-stopped on held-out demos), EVD against the number\n"
-      "of demonstrations, each method's L2 penalty tuned per K on training worlds. Writes results.csv,\n"
-      "summary.md (means with CIs, medians, paired differences with bootstrap CIs) and evd.png into --out.");
+      "of demonstrations, each method's L2 penalty tuned per K on training worlds, and each fit also scored\n"
+      "in another test world (a new layout, through its features). Writes results.csv, summary.md (means\n"
+      "with CIs, medians, paired differences with bootstrap CIs), evd.png and transfer.png into --out.");
   verb->add_option("--size", c.size, "ObjectWorld size N")->check(CLI::Range(4, 64))->capture_default_str();
   verb->add_option("--objects", c.objects, "Objects per world")->check(CLI::Range(2, 4096))->capture_default_str();
   verb->add_option("--worlds", c.test_worlds, "Test worlds")->check(CLI::Range(1, 10000))->capture_default_str();

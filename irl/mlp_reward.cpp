@@ -17,13 +17,13 @@ MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden) :
   if (features.cols() == 0) throw std::invalid_argument("MlpReward: the MDP has no features");
   for (int w : hidden_)
     if (w < 1) throw std::invalid_argument("MlpReward: hidden width " + std::to_string(w) + " < 1");
-  inputs_ = features;
-  for (Eigen::Index f = 0; f < inputs_.cols(); ++f) {
-    auto column = inputs_.col(f);
-    column.array() -= column.mean();
-    const double sd = std::sqrt(column.squaredNorm() / static_cast<double>(column.size()));
-    if (sd > 1e-12) column /= sd;
+  mean_ = features.colwise().mean();
+  scale_ = Eigen::RowVectorXd::Ones(features.cols());
+  for (Eigen::Index f = 0; f < features.cols(); ++f) {
+    const double sd = std::sqrt((features.col(f).array() - mean_[f]).square().mean());
+    if (sd > 1e-12) scale_[f] = sd;
   }
+  inputs_ = standardised(features);
   widths_.push_back(static_cast<int>(features.cols()));
   widths_.insert(widths_.end(), hidden_.begin(), hidden_.end());
   widths_.push_back(1);
@@ -49,9 +49,16 @@ Eigen::VectorXd MlpReward::initial_parameters(std::uint64_t seed) const {
   return theta;
 }
 
-std::vector<Eigen::MatrixXd> MlpReward::forward(const Eigen::VectorXd& theta) const {
+Eigen::MatrixXd MlpReward::standardised(const Eigen::MatrixXd& features) const {
+  if (features.cols() != mean_.size())
+    throw std::invalid_argument("MlpReward: " + std::to_string(features.cols()) + " features, " +
+                                std::to_string(mean_.size()) + " expected");
+  return (features.rowwise() - mean_).array().rowwise() / scale_.array();
+}
+
+std::vector<Eigen::MatrixXd> MlpReward::forward(const Eigen::VectorXd& theta, Eigen::MatrixXd inputs) const {
   check(theta);
-  std::vector<Eigen::MatrixXd> h{inputs_};
+  std::vector<Eigen::MatrixXd> h{std::move(inputs)};
   int offset = 0;
   for (std::size_t l = 0; l + 1 < widths_.size(); ++l) {
     const int in = widths_[l], out = widths_[l + 1];
@@ -66,13 +73,17 @@ std::vector<Eigen::MatrixXd> MlpReward::forward(const Eigen::VectorXd& theta) co
   return h;
 }
 
-Eigen::VectorXd MlpReward::reward(const Eigen::VectorXd& theta) const { return forward(theta).back().col(0); }
+Eigen::VectorXd MlpReward::reward(const Eigen::VectorXd& theta) const { return forward(theta, inputs_).back().col(0); }
+
+Eigen::VectorXd MlpReward::reward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& features) const {
+  return forward(theta, standardised(features)).back().col(0);
+}
 
 Eigen::VectorXd MlpReward::pullback(const Eigen::VectorXd& theta, const Eigen::VectorXd& g) const {
   if (g.size() != inputs_.rows())
     throw std::invalid_argument("MlpReward: a gradient of " + std::to_string(g.size()) + " states, " +
                                 std::to_string(inputs_.rows()) + " expected");
-  const std::vector<Eigen::MatrixXd> h = forward(theta);
+  const std::vector<Eigen::MatrixXd> h = forward(theta, inputs_);
   Eigen::VectorXd out(n_parameters_);
   // Layer offsets, to walk them backwards.
   std::vector<int> offsets{0};

@@ -31,6 +31,10 @@ class MlpReward {
 
   /// r(θ) [S]. `theta` must have n_parameters() entries (std::invalid_argument otherwise).
   Eigen::VectorXd reward(const Eigen::VectorXd& theta) const;
+  /// The same network on other states' features [S' × F] (another world's),
+  /// standardised as the training features were: what carries a learned
+  /// reward to a new layout. std::invalid_argument for another F.
+  Eigen::VectorXd reward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& features) const;
 
   /// J(θ)ᵀ g [P], with J = ∂r/∂θ [S × P] and `g` [S]: the gradient with
   /// respect to θ of any loss whose gradient with respect to r is g.
@@ -38,10 +42,12 @@ class MlpReward {
 
  private:
   // Activations of every layer at θ: H_0 = inputs, H_l = tanh(H_{l-1} W_l + b_l); the output is last.
-  std::vector<Eigen::MatrixXd> forward(const Eigen::VectorXd& theta) const;
+  std::vector<Eigen::MatrixXd> forward(const Eigen::VectorXd& theta, Eigen::MatrixXd inputs) const;
   void check(const Eigen::VectorXd& theta) const;
+  Eigen::MatrixXd standardised(const Eigen::MatrixXd& features) const;
 
-  Eigen::MatrixXd inputs_;  ///< [S × F], standardised
+  Eigen::RowVectorXd mean_, scale_;  ///< per feature: x̂ = (x - mean) / scale
+  Eigen::MatrixXd inputs_;           ///< [S × F], standardised
   std::vector<int> hidden_;
   std::vector<int> widths_;  ///< F, hidden..., 1
   int n_parameters_ = 0;

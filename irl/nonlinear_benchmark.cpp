@@ -1,13 +1,14 @@
 #include "irl/nonlinear_benchmark.hpp"
 
 #include <limits>
-#include <map>
+#include <utility>
 
 #include "common/error.hpp"
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
+#include "irl/mlp_reward.hpp"
 #include "worlds/objectworld.hpp"
 
 namespace intent::irl {
@@ -32,7 +33,10 @@ Instance instance(const NonlinearBenchmarkConfig& config, int split, int world, 
   return out;
 }
 
-double fit_evd(const NonlinearBenchmarkConfig& config, const std::string& method, const Instance& task, double l2) {
+// EVD of one fit in its own world, and of the same parameters applied to the
+// features of `transfer` (another world's layout; NaN for tabular, which has no features to carry).
+std::pair<double, double> fit_evd(const NonlinearBenchmarkConfig& config, const std::string& method,
+                                  const Instance& task, const Instance* transfer, double l2) {
   IrlOptions options;
   options.l2 = l2;
   options.max_iterations = config.max_iterations;
@@ -52,7 +56,13 @@ double fit_evd(const NonlinearBenchmarkConfig& config, const std::string& method
   } else {
     fit = maxent_irl(task.mdp, task.demos, options);
   }
-  return expected_value_difference(task.mdp, task.mdp.reward, fit.reward);
+  const double evd = expected_value_difference(task.mdp, task.mdp.reward, fit.reward);
+  if (!transfer || options.model == RewardModelKind::Tabular) return {evd, std::numeric_limits<double>::quiet_NaN()};
+  const Eigen::MatrixXd& phi = transfer->mdp.features;
+  const Eigen::VectorXd carried = options.model == RewardModelKind::Linear
+                                      ? Eigen::VectorXd(phi * fit.parameters)
+                                      : MlpReward(task.mdp.features, config.hidden).reward(fit.parameters, phi);
+  return {evd, expected_value_difference(transfer->mdp, transfer->mdp.reward, carried)};
 }
 
 }  // namespace
@@ -70,6 +80,10 @@ std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBen
   if (config.test_worlds < 1) throw Error("", "--worlds", "expected at least one test world");
   if (config.train_worlds < 1) throw Error("", "--train-worlds", "expected at least one training world");
   if (config.l2_grid.empty()) throw Error("", "--l2-grid", "expected at least one L2 value");
+  for (double l2 : config.l2_grid)
+    if (!(l2 >= 0.0)) throw Error("", "--l2-grid", "expected L2 values >= 0");
+  for (int w : config.hidden)
+    if (w < 1) throw Error("", "--hidden", "expected widths >= 1, got " + std::to_string(w));
   const auto& methods = nonlinear_benchmark_methods();
   int total = 0;
   for (const std::string& m : methods)
@@ -91,11 +105,13 @@ std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBen
       double best_l2 = config.l2_grid.front(), best = std::numeric_limits<double>::infinity();
       for (double l2 : config.l2_grid) {
         double sum = 0.0;
-        for (const Instance& task : train) sum += fit_evd(config, method, task, l2), tick();
+        for (const Instance& task : train) sum += fit_evd(config, method, task, nullptr, l2).first, tick();
         if (sum < best) best = sum, best_l2 = l2;
       }
       for (int i = 0; i < config.test_worlds; ++i) {
-        results.push_back({method, k, i, best_l2, fit_evd(config, method, test[i], best_l2)});
+        const Instance* next = config.test_worlds > 1 ? &test[(i + 1) % config.test_worlds] : nullptr;
+        const auto [evd, transfer] = fit_evd(config, method, test[i], next, best_l2);
+        results.push_back({method, k, i, best_l2, evd, transfer});
         tick();
       }
     }

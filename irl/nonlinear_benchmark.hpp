@@ -4,7 +4,9 @@
 // whose true reward is a nonlinear function of the features, scored by EVD as
 // the number of demonstrations grows. Every method's L2 penalty is tuned on
 // training worlds (seeds disjoint from the test worlds') per number of
-// demonstrations; the test worlds only score.
+// demonstrations; the test worlds only score. A reward on features also
+// carries to a world it has never seen: each fit is scored in the next test
+// world as well, with that world's features.
 
 #include <cstdint>
 #include <functional>
@@ -35,6 +37,10 @@ struct NonlinearBenchmarkResult {
   int world = 0;    ///< test world index
   double l2 = 0.0;  ///< the tuned penalty
   double evd = 0.0;
+  /// The same fit's parameters applied to the next test world's features
+  /// (a new layout, never demonstrated), scored there; NaN for tabular, and
+  /// with a single test world.
+  double transfer_evd = 0.0;
 };
 
 /// Runs the benchmark: for each method and K, the L2 of the lowest mean EVD

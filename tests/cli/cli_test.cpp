@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -136,6 +137,36 @@ TEST(Cli, InferFitsAnMlpRewardOnAnMdpFileAndStopsOnHeldOutDemos) {
     EXPECT_EQ(bad.code, 2) << args << "\n" << bad.output;
     EXPECT_NE(bad.output.find(option), std::string::npos) << bad.output;
     EXPECT_FALSE(exists(dir.file("x.json")));
+  }
+}
+
+// eval deep-irl writes its tables and plots, one row per method, K and test
+// world, with a transfer EVD for every method but tabular; bad settings exit 2.
+TEST(Cli, EvalDeepIrlWritesEveryMethodsEvdInItsOwnWorldAndInANewLayout) {
+  TempDir dir;
+  const Outcome run = intent(
+      "-q eval deep-irl --size 8 --objects 6 --worlds 2 --train-worlds 1 --demos 4 "
+      "--l2-grid 0.1 --hidden 8 --steps 20 --out " +
+      dir.file("e"));
+  ASSERT_EQ(run.code, 0) << run.output;
+  std::istringstream csv(slurp(dir.file("e/results.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "method,demos,world,l2,evd,transfer_evd");
+  std::map<std::string, int> rows;
+  while (std::getline(csv, line)) {
+    const std::string method = line.substr(0, line.find(','));
+    ++rows[method];
+    const bool transferred = line.back() != ',';
+    EXPECT_EQ(transferred, method != "tabular") << line;
+  }
+  EXPECT_EQ(rows, (std::map<std::string, int>{{"linear", 2}, {"mlp", 2}, {"mlp+val", 2}, {"tabular", 2}}));
+  EXPECT_NE(slurp(dir.file("e/summary.md")).find("transferred: mlp - linear"), std::string::npos);
+  EXPECT_TRUE(is_png(dir.file("e/evd.png")) && is_png(dir.file("e/transfer.png")));
+  for (const char* bad : {"--demos 0", "--l2-grid -1", "--size 2", "--hidden 0"}) {
+    const Outcome o = intent(std::string("-q eval deep-irl --worlds 1 --train-worlds 1 --steps 1 --demos 1 ") + bad +
+                             " --out " + dir.file("bad"));
+    EXPECT_EQ(o.code, 2) << bad << "\n" << o.output;
   }
 }
 

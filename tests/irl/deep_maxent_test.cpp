@@ -47,6 +47,21 @@ TEST(MlpReward, PullbackMatchesCentralDifferences) {
   }
 }
 
+// Another world's features are read on the training features' scale: the
+// same states give the same rewards, and shifted features give other rewards
+// (standardising them anew would hide the shift).
+TEST(MlpReward, AppliedToOtherFeaturesItKeepsTheTrainingStandardisation) {
+  Rng rng(8);
+  Eigen::MatrixXd features(10, 2);
+  for (Eigen::Index i = 0; i < features.size(); ++i) features.data()[i] = 4.0 * rng.normal();
+  const MlpReward mlp(features, {6});
+  const Eigen::VectorXd theta = mlp.initial_parameters(2);
+  EXPECT_LT((mlp.reward(theta, features) - mlp.reward(theta)).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::MatrixXd shifted = features.array() + 3.0;
+  EXPECT_GT((mlp.reward(theta, shifted) - mlp.reward(theta)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_THROW(mlp.reward(theta, Eigen::MatrixXd::Zero(10, 3)), std::invalid_argument);
+}
+
 TEST(DeepMaxEnt, TheIrlLossGradientThroughTheMlpMatchesCentralDifferences) {
   worlds::ObjectWorldConfig config;
   config.size = 5;
