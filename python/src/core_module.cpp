@@ -388,7 +388,8 @@ sequences; a trajectory of L states has L or L - 1 actions.)doc")
       .def(
           "save", [](const Demonstrations& d, const std::string& path) { worlds::write_demos(path, d); },
           py::arg("path"), "Writes an intent.demos file (atomically).")
-      .def("__len__", [](const Demonstrations& d) { return d.trajectories.size(); })
+      .def(
+          "__len__", [](const Demonstrations& d) { return d.trajectories.size(); }, "The number of trajectories")
       .def_property_readonly(
           "trajectories",
           [](const Demonstrations& d) {
@@ -415,7 +416,7 @@ Solver(mdp, batch=1, threads=1). Not thread-safe: one solver per thread.)doc")
       .def("policy", &Solver::policy, py::arg("b"), py::arg("t"), "[A, S]: pi_t(a|s) of batch item b")
       .def("hvp", &Solver::hvp, py::arg("tangents"),
            "H v for tangents [B, S] at the last solve: d/de mu(r + e v), exactly. Releases the GIL.")
-      .def_property_readonly("batch", &Solver::batch);
+      .def_property_readonly("batch", &Solver::batch, "B: the rewards solved together");
 
   m.def("maxent_loss", &maxent_loss, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), R"doc(
 The MaxEnt IRL loss of `demos` and its gradient mu - mu_D at each reward.
@@ -433,9 +434,11 @@ demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releas
           "parameters", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.parameters)); },
           "theta: [S] (tabular), [F] (linear) or the mlp's weights")
       .def_readonly("loss_curve", &irl::IrlResult::loss_curve, "Regularised loss at the start and after each iteration")
-      .def_readonly("iterations", &irl::IrlResult::iterations)
-      .def_property_readonly("stop_reason", [](const irl::IrlResult& r) { return irl::describe(r.stop); })
-      .def_property_readonly("converged", &irl::IrlResult::converged)
+      .def_readonly("iterations", &irl::IrlResult::iterations, "L-BFGS iterations run")
+      .def_property_readonly(
+          "stop_reason", [](const irl::IrlResult& r) { return irl::describe(r.stop); }, "Why the fit stopped")
+      .def_property_readonly("converged", &irl::IrlResult::converged,
+                             "A tolerance was met (not the iteration limit, a failed line search or early stopping)")
       .def_readonly("visitation_gap", &irl::IrlResult::visitation_gap, "||mu - mu_D||_inf at the result")
       .def_readonly("validation_curve", &irl::IrlResult::validation_curve,
                     "With validation demos: their MaxEnt loss at the start and after each iteration")
@@ -482,10 +485,10 @@ demos and validation: Demos, a path, or (states, actions) pairs. Releases the GI
 
   py::class_<Plan>(m, "Plan", "What plan returns.")
       .def_readonly("waypoints", &Plan::waypoints, "[N, 3]: x, y (cells) and theta of each waypoint")
-      .def_readonly("cost", &Plan::cost)
-      .def_readonly("solved", &Plan::solved)
-      .def_readonly("message", &Plan::message)
-      .def_readonly("planner", &Plan::planner);
+      .def_readonly("cost", &Plan::cost, "The path's cost: the integral of the reward's cost field along it")
+      .def_readonly("solved", &Plan::solved, "Whether a path was found")
+      .def_readonly("message", &Plan::message, "Why not solved (or \"solved\"), with the budget where it ran out")
+      .def_readonly("planner", &Plan::planner, "The planner that ran");
   m.def("plan", &plan, py::arg("world"), py::arg("reward"), py::arg("planner") = "bitstar", py::arg("time") = 1.0,
         py::arg("refine") = true, py::arg("start") = py::none(), py::arg("goal") = py::none(), py::arg("seed") = 0,
         py::arg("robot") = "disc:0.25", py::arg("iterations") = 0, py::arg("tolerance") = 0.25, R"doc(

@@ -84,8 +84,11 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
       .def(
           "save", [](const RewardPrior& p, const std::string& path) { p.save(path, nlohmann::json::object()); },
           py::arg("path"), "Writes the model (.pt), atomically.")
-      .def_property_readonly("inner_steps", &RewardPrior::inner_steps)
-      .def_property_readonly("metadata", [](const RewardPrior& p) { return json_to_python(p.metadata()); });
+      .def_property_readonly("inner_steps", &RewardPrior::inner_steps,
+                             "The adaptation steps chosen in meta-training (adapt's default)")
+      .def_property_readonly(
+          "metadata", [](const RewardPrior& p) { return json_to_python(p.metadata()); },
+          "The model file's metadata (architecture, training command and settings) as a dict");
 
   py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
 A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or
@@ -121,5 +124,7 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
           "save", [](const GoalClassifier& c, const std::string& path) { c.save(path, nlohmann::json::object()); },
           py::arg("path"), "Writes the classifier (.pt), atomically.")
       .def_property_readonly("image_px", &GoalClassifier::image_px, "The side of the square input images, in px")
-      .def_property_readonly("metadata", [](const GoalClassifier& c) { return json_to_python(c.metadata()); });
+      .def_property_readonly(
+          "metadata", [](const GoalClassifier& c) { return json_to_python(c.metadata()); },
+          "The model file's metadata as a dict");
 }
