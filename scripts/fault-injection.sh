@@ -150,9 +150,11 @@ ro[${#ro[@]} - 1]=$work/ro/prior.pt
 as_user=()
 if [[ $(id -u) -eq 0 ]]; then
   as_user=(setpriv --reuid=nobody --regid=nogroup --clear-groups)
-  # nobody may not reach the build directory (a clone under /root): a copy it can.
+  # nobody may not reach the build directory (a clone under /root): a copy it
+  # can, with the intent-torch it hands meta-train to.
   cp "$bin" "$work/intent"
-  chmod 755 "$work/intent"
+  cp "$(dirname "$bin")/intent-torch" "$work/intent-torch"
+  chmod 755 "$work/intent" "$work/intent-torch"
   ro[0]=$work/intent
 fi
 expect_clear_error "read-only directory" "$work/ro/prior.pt.ckpt" "$work/ckpt.orig" "${as_user[@]}" "${ro[@]}" --resume
