@@ -23,9 +23,7 @@ namespace {
 // MaxEnt IRL from scratch: tabular, linear or mlp. Returns the title.
 std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward) {
   const TaskInput& task = args.task;
-  args.options.model = args.model == "linear" ? irl::RewardModelKind::Linear
-                       : args.model == "mlp"  ? irl::RewardModelKind::Mlp
-                                              : irl::RewardModelKind::Tabular;
+  args.options.model = irl::parse_reward_model(args.model);
   args.options.show_progress = true;
   if (args.uncertainty && args.model == "mlp")
     throw Error("", "--uncertainty", "has no Laplace posterior for an mlp reward: use --model linear or tabular");

@@ -47,6 +47,13 @@ RewardParameterization parameterization(const worlds::TabularMdp& mdp, const Irl
 
 }  // namespace
 
+RewardModelKind parse_reward_model(const std::string& name, const std::string& field) {
+  if (name == "tabular") return RewardModelKind::Tabular;
+  if (name == "linear") return RewardModelKind::Linear;
+  if (name == "mlp") return RewardModelKind::Mlp;
+  throw Error("", field, "expected tabular, linear or mlp, got '" + name + "'");
+}
+
 IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos, const IrlOptions& options,
                      const std::string& demos_file, const worlds::Demonstrations* validation,
                      const std::string& validation_file) {

@@ -20,6 +20,9 @@ enum class RewardModelKind {
   Mlp       // r = MLP(features; θ): deep MaxEnt IRL (irl/mlp_reward.hpp)
 };
 
+/// "tabular", "linear" or "mlp". Throws intent::Error naming `field` for another name.
+RewardModelKind parse_reward_model(const std::string& name, const std::string& field = "--model");
+
 struct IrlOptions {
   RewardModelKind model = RewardModelKind::Tabular;
   int max_iterations = 200;

@@ -42,9 +42,7 @@ std::pair<double, double> fit_evd(const NonlinearBenchmarkConfig& config, const 
   options.max_iterations = config.max_iterations;
   options.hidden = config.hidden;
   options.seed = config.seed;
-  options.model = method == "tabular"  ? RewardModelKind::Tabular
-                  : method == "linear" ? RewardModelKind::Linear
-                                       : RewardModelKind::Mlp;
+  options.model = parse_reward_model(method == "mlp+val" ? "mlp" : method);
   IrlResult fit;
   if (method == "mlp+val") {
     // The last quarter of the demonstrations is held out for early stopping.

@@ -142,11 +142,16 @@ Demonstrations demos_from_pairs(const py::iterable& pairs) {
   return demos;
 }
 
-// `demos` as Demos, a path, or (states, actions) pairs, checked against `mdp`.
+// `demos` as Demos, the path of an intent.demos file, or (states, actions) pairs (Demos.coerce).
+Demonstrations coerce_demos(const py::object& demos) {
+  if (py::isinstance<Demonstrations>(demos)) return demos.cast<Demonstrations>();
+  if (py::isinstance<py::str>(demos)) return worlds::read_demos(demos.cast<std::string>());
+  return demos_from_pairs(demos);
+}
+
+// coerce_demos, checked against `mdp`.
 Demonstrations to_demos(const py::object& demos, const TabularMdp& mdp, const std::string& what = "demos") {
-  Demonstrations d = py::isinstance<Demonstrations>(demos) ? demos.cast<Demonstrations>()
-                     : py::isinstance<py::str>(demos)      ? worlds::read_demos(demos.cast<std::string>())
-                                                           : demos_from_pairs(demos);  // as Demos.coerce
+  Demonstrations d = coerce_demos(demos);
   if (d.n_states == 0) d.n_states = mdp.n_states, d.n_actions = mdp.n_actions;
   worlds::check_demos_fit(d, mdp, what);
   return d;
@@ -259,14 +264,7 @@ irl::IrlResult maxent_irl(const MdpPtr& mdp, const py::object& demos, const std:
                           std::vector<int> hidden, std::uint64_t seed, const py::object& validation, int patience,
                           int threads) {
   irl::IrlOptions options;
-  if (model == "tabular")
-    options.model = irl::RewardModelKind::Tabular;
-  else if (model == "linear")
-    options.model = irl::RewardModelKind::Linear;
-  else if (model == "mlp")
-    options.model = irl::RewardModelKind::Mlp;
-  else
-    throw Error("", "model", "expected tabular, linear or mlp, got " + model);
+  options.model = irl::parse_reward_model(model, "model");
   options.l2 = l2, options.max_iterations = steps, options.hidden = std::move(hidden), options.seed = seed;
   options.patience = patience, options.threads = threads;
   if (threads < 1) throw Error("", "threads", "expected an integer >= 1");
@@ -377,14 +375,8 @@ Demos(trajectories): trajectories as a list of (states, actions) pairs of intege
 sequences; a trajectory of L states has L or L - 1 actions.)doc")
       .def(py::init([](const py::iterable& pairs) { return demos_from_pairs(pairs); }), py::arg("trajectories"))
       .def_static("load", &worlds::read_demos, py::arg("path"), "Reads an intent.demos file.")
-      .def_static(
-          "coerce",
-          [](const py::object& demos) {
-            if (py::isinstance<Demonstrations>(demos)) return demos.cast<Demonstrations>();
-            if (py::isinstance<py::str>(demos)) return worlds::read_demos(demos.cast<std::string>());
-            return demos_from_pairs(demos);
-          },
-          py::arg("demos"), "Demos from a Demos, the path of an intent.demos file, or (states, actions) pairs.")
+      .def_static("coerce", &coerce_demos, py::arg("demos"),
+                  "Demos from a Demos, the path of an intent.demos file, or (states, actions) pairs.")
       .def(
           "save", [](const Demonstrations& d, const std::string& path) { worlds::write_demos(path, d); },
           py::arg("path"), "Writes an intent.demos file (atomically).")
