@@ -200,10 +200,20 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   for (const std::string& f : args.families) families.push_back(worlds::parse_family(f));
   const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
   const goals::GoalClassifier prior = goals::GoalClassifier::load(args.prior);
+  // Success at 4, 6 and 8 px: the object's centre within 0, 2, 4 px of where the concept holds (an offset's
+  // target within 4, 6, 8 px, its tolerance being 4).
+  constexpr double kJudgedAtPx[] = {4, 6, 8};
+  constexpr double kTolerancePx = 4;
   std::ostringstream csv;
-  csv << "concept,spec,started,score,oracle_after,solved,success\n";
-  std::map<std::string, std::pair<int, int>> by_family;  // successes, concepts
-  int successes = 0, unstarted = 0;
+  csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
+         "success_8px\n";
+  struct Tally {
+    int started = 0, collisions = 0, success[3] = {0, 0, 0};
+    std::vector<double> errors;
+  };
+  std::map<std::string, Tally> by_family;
+  Tally all;
+  int unstarted = 0;
   Progress progress("eval goal-plan", args.concepts, "concept");
   for (int j = 0; j < args.concepts; ++j) {
     Rng rng = Rng(args.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
@@ -217,18 +227,28 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
         concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search,
         rng);
-    const bool success = episode.success();
-    successes += success;
-    unstarted += !episode.start;
-    auto& family = by_family[worlds::family_name(concept.family)];
-    family.first += success;
-    ++family.second;
-    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start) << "," << episode.found.score << ","
-        << episode.holds_after << "," << episode.found.solved() << "," << success << "\n";
-    if (j < kPictures && episode.start)
+    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start);
+    if (!episode.start) {
+      ++unstarted;
+      csv << ",,,,,,,,\n";
+      progress.update(j + 1, "skipped");
+      continue;
+    }
+    bool ok[3];
+    for (int k = 0; k < 3; ++k) ok[k] = episode.success(kJudgedAtPx[k] - kTolerancePx);
+    for (Tally* t : {&by_family[worlds::family_name(concept.family)], &all}) {
+      ++t->started;
+      t->collisions += episode.found.solved() && !episode.collision_free;
+      for (int k = 0; k < 3; ++k) t->success[k] += ok[k];
+      t->errors.push_back(episode.placement_error);
+    }
+    csv << "," << episode.found.score << "," << episode.found.objective << "," << episode.found.solved() << ","
+        << episode.collision_free << "," << episode.placement_error << "," << ok[0] << "," << ok[1] << "," << ok[2]
+        << "\n";
+    if (j < kPictures)
       worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
                         planning::render_goal_search(*episode.start, episode.found));
-    progress.update(j + 1, "success " + std::to_string(successes));
+    progress.update(j + 1, "success " + std::to_string(all.success[0]));
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
@@ -239,18 +259,31 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
      << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
         "the concept no longer holds, CEM ("
      << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
-     << " iterations) moves the concept's object, " << planning::to_string(args.search.planner) << " for "
-     << args.search.time_s
-     << " s carries it. Success: a collision-free path, and the oracle says the concept holds after.\n\n"
-     << "| family | success |\n|---|---:|\n";
-  for (const auto& [name, count] : by_family)
-    md << "| " << name << " | " << percent(count.first, count.second) << " |\n";
-  md << "| all | " << percent(successes, args.concepts) << " |\n";
+     << " iterations, objective the mean log p over " << args.search.perturbations << " renderings with moves of up to "
+     << args.search.jitter_px
+     << " px) and a local refinement of the elites' mean choose where the concept's object goes, "
+     << planning::to_string(args.search.planner) << " for " << args.search.time_s
+     << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
+        "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
+        "where the concept holds. Placement error: how far it is from there (0 where the concept holds).\n\n"
+     << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
+        "|\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const std::string& name, const Tally& t) {
+    char errors[64];
+    double mean = 0;
+    for (double e : t.errors) mean += e / static_cast<double>(t.errors.size());
+    std::snprintf(errors, sizeof errors, "%.2f | %.2f", t.errors.empty() ? 0.0 : quantile(t.errors, 0.5),
+                  t.errors.empty() ? 0.0 : mean);
+    md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
+       << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | " << errors << " | "
+       << t.collisions << " |\n";
+  };
+  for (const auto& [name, t] : by_family) row(name, t);
+  row("all", all);
   if (unstarted > 0)
     md << "\n"
        << unstarted << " concept" << (unstarted == 1 ? "" : "s")
-       << " had no start scene (no place for the object where the "
-       << "concept does not hold): counted as failures.\n";
+       << " had no start scene (no place for the object where the concept does not hold): skipped, not counted.\n";
   write_file_atomic(args.out + "/summary.md", md.str());
   std::printf("%s", md.str().c_str());
 }

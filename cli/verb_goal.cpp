@@ -41,7 +41,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
     std::string family = "tabletop";
-    std::string families = "present,zone,near,offset", curriculum = "none";  // parsed into the config's enums
+    std::string families = "present,zone,near,offset", curriculum = "none", architecture = "cells";  // parsed below
     std::string out;
     bool resume = false;
   };
@@ -53,6 +53,11 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       "draws a batch of concepts, adapts to K positives and scores the adapted classifier on a balanced query set.\n"
       "Writes the prior, a checkpoint (OUT.ckpt) every few minutes and curves (OUT.curves.csv/png); --resume\n"
       "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
+  verb->add_option("--architecture", args->architecture,
+                   "cells (per-cell read-out, detections, a head over objects and pairs) or convnet (the reference\n"
+                   "classifier: convolutions, soft-argmax keypoints, fully connected head)")
+      ->check(CLI::IsMember({"cells", "convnet"}))
+      ->capture_default_str();
   verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
   verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
   verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")
@@ -62,20 +67,28 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
   verb->add_option("--inner-steps", c.inner_steps, "Steps on the positives in training")->capture_default_str();
-  verb->add_option("--inner-lr", c.inner_lr, "Inner step size (initial value when learned)")->capture_default_str();
-  verb->add_option("--learn-alpha", c.learn_alpha, "Learn a step size per parameter entry (Meta-SGD): true|false")
+  verb->add_option("--inner-lr", c.inner_lr,
+                   "Inner step size (initial value when learned; 0: the architecture's, convnet 0.1, cells 10)")
       ->capture_default_str();
-  verb->add_flag("--head-only", c.head_only, "Adapt only the fully connected head in the inner loop");
+  verb->add_option("--learn-alpha", c.learn_alpha,
+                   "Learn the step sizes (Meta-SGD; convnet one per entry, cells one per tensor): true|false")
+      ->capture_default_str();
+  verb->add_flag("--head-only", c.head_only, "convnet: adapt only the fully connected head (cells always do)");
   verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
       ->check(CLI::IsMember({1, 2}))
       ->capture_default_str();
   verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
   verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
-  verb->add_option("--augment", c.augment, "Brightness and +-8 px shift augmentation: true|false")
+  verb->add_option(
+          "--augment", c.augment,
+          "Brightness x[0.8, 1.2] and scene shifts of up to +-8 px that keep the objects on the table: true|false")
       ->capture_default_str();
   verb->add_flag("--coords", c.coords, "Append coordinate channels to the input");
   verb->add_option("--pretrain-trunk", c.pretrain_trunk,
                    "Iterations of supervised trunk pretraining first (what shapes, colours, zones are where)")
+      ->capture_default_str();
+  verb->add_option("--dense-weight", c.dense_weight,
+                   "cells: weight of the read-out's supervised loss on the meta-training scenes (0: none)")
       ->capture_default_str();
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
@@ -95,6 +108,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     std::stringstream list(args->families);
     for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(worlds::parse_family(f));
     args->config.curriculum = goals::parse_curriculum(args->curriculum);
+    args->config.architecture = goals::parse_goal_architecture(args->architecture);
     args->config.provenance = {{"command", command_line}};
     const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
     std::printf(

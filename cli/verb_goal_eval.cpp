@@ -1,5 +1,6 @@
 // intent goal eval: the FLO meta-test protocol against the baselines.
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -17,30 +18,86 @@
 namespace intent::cli {
 namespace {
 
+// "0.912 [0.880, 0.940]": the mean and its 95% CI, bootstrapped over held-out object types.
+std::string mean_with_ci(const std::vector<double>& values, const std::vector<int>& clusters) {
+  double mean = 0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  const auto [lo, hi] = cluster_bootstrap_mean_ci(values, clusters);
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", mean, lo, hi);
+  return text;
+}
+
 void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows,
                    const std::string& dir) {
   std::ostringstream csv;
-  csv << "method,family,shots,concept,spec,accuracy,roc_auc\n";
+  csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard\n";
   for (const auto& r : rows)
     csv << r.method << "," << r.family << "," << r.shots << "," << r.concept_index << ",\"" << r.concept_spec << "\","
-        << r.accuracy << "," << r.auc << "\n";
+        << r.held_out_type << "," << r.accuracy << "," << r.auc << "," << r.auc_hard << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 
-  // (method, family, shots) -> accuracies, AUCs; family "all" pools the families.
-  std::map<std::tuple<std::string, std::string, int>, std::pair<std::vector<double>, std::vector<double>>> groups;
+  // (method, family, shots) -> the rows; family "all" pools the families.
+  std::map<std::tuple<std::string, std::string, int>, std::vector<const goals::GoalEvalRow*>> groups;
   for (const auto& r : rows)
-    for (const std::string& f : {r.family, std::string("all")}) {
-      groups[{r.method, f, r.shots}].first.push_back(r.accuracy);
-      groups[{r.method, f, r.shots}].second.push_back(r.auc);
-    }
+    for (const std::string& f : {r.family, std::string("all")}) groups[{r.method, f, r.shots}].push_back(&r);
+  auto column = [](const std::vector<const goals::GoalEvalRow*>& g, double goals::GoalEvalRow::*field) {
+    std::vector<double> v;
+    for (const auto* r : g) v.push_back(r->*field);
+    return v;
+  };
+  auto clusters = [](const std::vector<const goals::GoalEvalRow*>& g) {
+    std::vector<int> c;
+    for (const auto* r : g) c.push_back(r->held_out_type);
+    return c;
+  };
   std::vector<std::string> families = config.families;
   if (families.size() > 1) families.push_back("all");
   std::ostringstream md;
   md << "# FLO evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
-     << "Accuracy and ROC-AUC on balanced query sets (" << config.query << " positives, " << config.query
-     << " negatives: half hard, half random), mean ± 95% CI over concepts. Thresholds: flo and scratch at p = 0.5; "
-        "pixel and embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
-     << "| family | method | K | accuracy | ROC-AUC |\n|---|---|---:|---:|---:|\n";
+     << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
+     << " positives, " << config.query / 2 << " hard and " << config.query - config.query / 2
+     << " random negatives), mean [95% CI] over concepts; the CIs resample held-out object types (concepts about one "
+        "type are not independent). Thresholds: flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
+        "embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
+     << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC "
+        "|\n|---|---|---:|---:|---:|---:|---:|\n";
+  for (const std::string& f : families)
+    for (const std::string& m : config.methods)
+      for (int k : config.shots) {
+        const auto& g = groups[{m, f, k}];
+        md << "| " << f << " | " << m << " | " << k << " | "
+           << mean_with_ci(column(g, &goals::GoalEvalRow::accuracy), clusters(g)) << " | "
+           << mean_with_ci(column(g, &goals::GoalEvalRow::auc), clusters(g)) << " | "
+           << mean_with_ci(column(g, &goals::GoalEvalRow::auc_hard), clusters(g)) << " | ";
+        char median[16];
+        std::snprintf(median, sizeof median, "%.3f", quantile(column(g, &goals::GoalEvalRow::auc), 0.5));
+        md << median << " |\n";
+      }
+  // Paired by concept: the same concepts and query sets for every method.
+  if (std::find(config.methods.begin(), config.methods.end(), "flo") != config.methods.end()) {
+    md << "\n## flo minus each method, ROC-AUC, paired by concept (mean [95% CI over held-out types])\n\n| family | K "
+          "|";
+    for (const std::string& m : config.methods)
+      if (m != "flo") md << " " << m << " |";
+    md << "\n|---|---:|";
+    for (std::size_t i = 1; i < config.methods.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const std::string& f : families)
+      for (int k : config.shots) {
+        md << "| " << f << " | " << k << " |";
+        const auto& flo = groups[{"flo", f, k}];
+        for (const std::string& m : config.methods) {
+          if (m == "flo") continue;
+          const auto& other = groups[{m, f, k}];
+          std::vector<double> diff;
+          for (std::size_t i = 0; i < flo.size() && i < other.size(); ++i) diff.push_back(flo[i]->auc - other[i]->auc);
+          md << " " << mean_with_ci(diff, clusters(flo)) << " |";
+        }
+        md << "\n";
+      }
+  }
+  write_file_atomic(dir + "/summary.md", md.str());
   std::vector<cv::Mat> panels;
   for (const std::string& f : families) {
     std::vector<worlds::Series> series;
@@ -48,19 +105,15 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
       worlds::Series s{m, {}, {}, {}, {}};
       for (int k : config.shots) {
         const auto& g = groups[{m, f, k}];
-        const auto [am, aci] = mean_ci(g.first);
-        const auto [um, uci] = mean_ci(g.second);
-        char line[200];
-        std::snprintf(line, sizeof line, "| %s | %s | %d | %.3f ± %.3f | %.3f ± %.3f |\n", f.c_str(), m.c_str(), k, am,
-                      aci, um, uci);
-        md << line;
-        s.x.push_back(k), s.y.push_back(am), s.lo.push_back(am - aci), s.hi.push_back(am + aci);
+        const std::vector<double> a = column(g, &goals::GoalEvalRow::accuracy);
+        const auto [am, aci] = mean_ci(a);
+        const auto [lo, hi] = cluster_bootstrap_mean_ci(a, clusters(g));
+        s.x.push_back(k), s.y.push_back(am), s.lo.push_back(lo), s.hi.push_back(hi);
       }
       series.push_back(s);
     }
     panels.push_back(worlds::line_chart(series, "accuracy: " + f, "positives K", "accuracy", true, 560, 360));
   }
-  write_file_atomic(dir + "/summary.md", md.str());
   // Panels two to a row.
   std::vector<cv::Mat> rows_of_panels;
   for (std::size_t i = 0; i < panels.size(); i += 2) {
@@ -88,14 +141,23 @@ void add_goal_eval(CLI::App& goal) {
       "FLO meta-test: for each held-out concept, K positives; each method scores a balanced query set.\n"
       "Writes results.csv, summary.md (accuracy and ROC-AUC per method, family and K, with 95% CIs) and accuracy.png.");
   verb->add_option("--prior", c.prior, "The FLO prior (goal meta-train), for flo");
+  verb->add_option(
+      "--pretrained", c.pretrained,
+      "The prior's net before meta-training, for trunk-distance and trunk-head (default: PRIOR.pretrained.pt)");
   verb->add_option("--autoencoder", c.autoencoder, "The autoencoder (goal autoencoder), for embedding");
   verb->add_option("--concepts", c.concepts, "Held-out concepts per family")->capture_default_str();
   verb->add_option("--shots", c.shots, "Positive counts K")->delimiter(',')->capture_default_str();
   verb->add_option("--families", c.families, "present, zone, near, offset")->delimiter(',')->capture_default_str();
-  verb->add_option("--methods", c.methods, "flo, pixel, embedding, scratch, oracle")
+  verb->add_option(
+          "--methods", c.methods,
+          "flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head (the pretrained\n"
+          "net's head fitted on the positives against random scenes); pixel; embedding; scratch; oracle")
       ->delimiter(',')
       ->capture_default_str();
-  verb->add_option("--split", c.split, "Concept split: test (held-out) or train")->capture_default_str();
+  verb->add_option("--split", c.split, "Concept split: test (held-out) or train (a diagnostic: training concepts)")
+      ->capture_default_str();
+  verb->add_option("--head-steps", c.head_steps, "trunk-head: Adam steps")->capture_default_str();
+  verb->add_option("--head-lr", c.head_lr, "trunk-head: Adam step size")->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
   verb->add_option("--steps", c.steps, "FLO adaptation steps (default: as chosen in training)");
   verb->add_option("--seed", c.seed, "Seed of the concepts and their scenes")->capture_default_str();

@@ -162,6 +162,15 @@ void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const 
   verb.add_option("--iterations", search.iterations, prefix + "CEM iterations")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  verb.add_option("--perturbations", search.perturbations,
+                  prefix +
+                      "Renderings per candidate in the objective (mean log p): the candidate, then moved by up\n"
+                      "to --jitter px with another table texture, brightness and light")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  verb.add_option("--jitter", search.jitter_px, prefix + "Largest move of a perturbation per axis, px")
+      ->check(CLI::Range(0.0, 8.0))
+      ->capture_default_str();
 }
 
 void add_plan_verb(CLI::App& app) {

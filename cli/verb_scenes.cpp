@@ -102,10 +102,17 @@ void add_scenes_verb(CLI::App& app) {
   CLI::App* verb = app.add_subcommand(
       "scenes",
       "Render tabletop scenes of a goal concept: positives/positive-NNN.png (the concept holds) and\n"
-      "negatives/negative-NNN.png (alternately hard negatives, with the concept's objects and the relation\n"
-      "violated, and random scenes), each with its intent.scene JSON, plus concept.json and sheet.png.\n"
+      "negatives/negative-NNN.png (alternately hard negatives and random scenes where the concept does not hold),\n"
+      "each with its intent.scene JSON, plus concept.json and sheet.png. Hard negatives: present, a look-alike of A\n"
+      "(same shape or colour) instead of A; zone, near, offset, in 2/5, 3/10, 3/10 of them, A just outside the\n"
+      "boundary (0.5-4 px; offset: 0.5 px beyond the tolerance to twice it, half in the right direction at a wrong\n"
+      "length), A clearly outside (offset: mostly mirrored or turned 90 degrees), or a look-alike of A where A\n"
+      "should be. Positives reach to within 0.5 px of the boundary (offset: 5% of the tolerance).\n"
       "Concepts: present(A), zone(A,Z), near(A,B,d), offset(A,B,dx,dy,tol) with object types A, B in 0..63\n"
-      "(type = shape*8 + colour), zone colours Z in 0..3 and lengths in px of the 64x64 picture.");
+      "(type = shape*8 + colour), zone colours Z in 0..3 and lengths in px of the 64x64 picture.\n"
+      "Held out of training (--split test): A's type (one per shape and per colour: 0 13 18 31 36 41 54 59), the\n"
+      "near distance and offset length 17 px (training: 14 and 20). Offset directions are the 8 multiples of\n"
+      "45 degrees in both splits: no direction is held out.");
   verb->add_option("--family", args->family, "Scene family")->check(CLI::IsMember({"tabletop"}))->capture_default_str();
   verb->add_option("--concept", args->concept_arg,
                    "A concept spec, e.g. near(3,17,14), or an index N: the N-th random concept of --concept-family "

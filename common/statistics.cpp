@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "common/rng.hpp"
@@ -121,6 +122,29 @@ std::pair<double, double> bootstrap_mean_ci(const std::vector<double>& values, i
     double sum = 0.0;
     for (std::size_t i = 0; i < values.size(); ++i) sum += values[rng.below(values.size())];
     m = sum / static_cast<double>(values.size());
+  }
+  return {quantile(means, 0.025), quantile(means, 0.975)};
+}
+
+std::pair<double, double> cluster_bootstrap_mean_ci(const std::vector<double>& values, const std::vector<int>& clusters,
+                                                    int resamples, std::uint64_t seed) {
+  if (values.empty() || resamples < 1 || clusters.size() != values.size()) return {NAN, NAN};
+  std::map<int, std::pair<double, double>> by_cluster;  // sum, count
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    by_cluster[clusters[i]].first += values[i];
+    by_cluster[clusters[i]].second += 1.0;
+  }
+  std::vector<std::pair<double, double>> groups;
+  for (const auto& [label, g] : by_cluster) groups.push_back(g);
+  Rng rng(seed);
+  std::vector<double> means(static_cast<std::size_t>(resamples));
+  for (double& m : means) {
+    double sum = 0.0, count = 0.0;
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      const auto& g = groups[rng.below(groups.size())];
+      sum += g.first, count += g.second;
+    }
+    m = sum / count;
   }
   return {quantile(means, 0.025), quantile(means, 0.975)};
 }

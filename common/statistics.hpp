@@ -36,4 +36,11 @@ std::pair<double, double> proportion_ci(int successes, int trials);
 std::pair<double, double> bootstrap_mean_ci(const std::vector<double>& values, int resamples = 10000,
                                             std::uint64_t seed = 0);
 
+/// The same when the values come in clusters that are not independent (e.g.
+/// concepts about one object type): whole clusters are resampled, as many as
+/// there are, and the mean is taken over the values they hold. `clusters[i]`
+/// labels values[i]; same length as `values`. NaN, NaN when empty.
+std::pair<double, double> cluster_bootstrap_mean_ci(const std::vector<double>& values, const std::vector<int>& clusters,
+                                                    int resamples = 10000, std::uint64_t seed = 0);
+
 }  // namespace intent

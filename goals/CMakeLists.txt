@@ -3,6 +3,7 @@
 # <torch/torch.h> once.
 add_library(intent_goals
   concept_tasks.cpp
+  cell_head.cpp
   images.cpp
   metrics.cpp
   goal_net_spec.cpp

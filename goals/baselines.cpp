@@ -156,17 +156,28 @@ std::vector<cv::Mat> Autoencoder::reconstruct(const std::vector<cv::Mat>& images
 
 const nlohmann::json& Autoencoder::metadata() const { return impl_->metadata; }
 
+std::vector<double> nearest_positive_scores(const std::vector<std::vector<float>>& positives,
+                                            const std::vector<std::vector<float>>& images) {
+  if (positives.empty()) throw Error("", "positives", "expected at least one positive image");
+  if (images.empty()) return {};
+  const std::size_t width = positives[0].size();
+  auto stack = [&](const std::vector<std::vector<float>>& rows) {
+    Tensor t =
+        torch::empty({static_cast<std::int64_t>(rows.size()), static_cast<std::int64_t>(width)}, torch::kFloat32);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].size() != width) throw Error("", "embeddings", "expected rows of one length");
+      std::copy(rows[i].begin(), rows[i].end(), t[i].data_ptr<float>());
+    }
+    return t;
+  };
+  return nearest_scores(stack(positives), stack(images));
+}
+
 std::vector<double> embedding_distance_scores(const Autoencoder& encoder, const std::vector<cv::Mat>& positives,
                                               const std::vector<cv::Mat>& images) {
   check_positives(positives);
   if (images.empty()) return {};
-  auto stack = [](const std::vector<std::vector<float>>& rows) {
-    Tensor t = torch::empty({static_cast<std::int64_t>(rows.size()), static_cast<std::int64_t>(rows[0].size())},
-                            torch::kFloat32);
-    for (std::size_t i = 0; i < rows.size(); ++i) std::copy(rows[i].begin(), rows[i].end(), t[i].data_ptr<float>());
-    return t;
-  };
-  return nearest_scores(stack(encoder.encode(positives)), stack(encoder.encode(images)));
+  return nearest_positive_scores(encoder.encode(positives), encoder.encode(images));
 }
 
 // ---------------------------------------------------------------------------

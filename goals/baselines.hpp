@@ -52,6 +52,12 @@ class Autoencoder {
   std::shared_ptr<Impl> impl_;
 };
 
+/// −min_k ‖x − p_k‖₂ over embeddings (rows of one length, e.g.
+/// GoalClassifier::embeddings). Throws intent::Error for no positives or rows
+/// of different lengths.
+std::vector<double> nearest_positive_scores(const std::vector<std::vector<float>>& positives,
+                                            const std::vector<std::vector<float>>& images);
+
 /// −min_k ‖z(x) − z(p_k)‖₂ in the autoencoder's latent space.
 std::vector<double> embedding_distance_scores(const Autoencoder& encoder, const std::vector<cv::Mat>& positives,
                                               const std::vector<cv::Mat>& images);

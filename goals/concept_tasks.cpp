@@ -8,16 +8,15 @@ ConceptTask concept_task(const worlds::Concept& concept, worlds::ConceptSplit sp
                          Rng& rng) {
   ConceptTask task;
   task.concept = concept;
-  for (int k = 0; k < shots; ++k)
-    task.support.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
-  for (int k = 0; k < query_per_class; ++k) {
-    task.query.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
-    task.labels.push_back(1);
-  }
-  for (int k = 0; k < query_per_class; ++k) {
-    task.query.push_back(worlds::render_tabletop(worlds::sample_negative(concept, split, rng)));
-    task.labels.push_back(0);
-  }
+  for (int k = 0; k < shots; ++k) task.support_scenes.push_back(worlds::sample_positive(concept, split, rng));
+  for (int label = 1; label >= 0; --label)
+    for (int k = 0; k < query_per_class; ++k) {
+      task.query_scenes.push_back(label ? worlds::sample_positive(concept, split, rng)
+                                        : worlds::sample_negative(concept, split, rng));
+      task.labels.push_back(label);
+    }
+  for (const worlds::TabletopScene& s : task.support_scenes) task.support.push_back(worlds::render_tabletop(s));
+  for (const worlds::TabletopScene& s : task.query_scenes) task.query.push_back(worlds::render_tabletop(s));
   return task;
 }
 

@@ -16,6 +16,7 @@ struct ConceptTask {
   std::vector<cv::Mat> support;  ///< K positives (8-bit BGR, 64 × 64)
   std::vector<cv::Mat> query;    ///< `query_per_class` positives, then as many negatives
   std::vector<int> labels;       ///< of the query images: 1, ..., 1, 0, ..., 0
+  std::vector<worlds::TabletopScene> support_scenes, query_scenes;  ///< what the images show
 };
 
 /// Task i of batch t of the stream (seed, split): its concept's family is

@@ -14,10 +14,16 @@ namespace intent::goals {
 
 void GoalEvalConfig::validate() const {
   for (const std::string& m : methods)
-    if (m != "flo" && m != "pixel" && m != "embedding" && m != "scratch" && m != "oracle")
-      throw Error("", "--methods", "expected flo, pixel, embedding, scratch or oracle, got '" + m + "'");
+    if (m != "flo" && m != "trunk-distance" && m != "trunk-head" && m != "pixel" && m != "embedding" &&
+        m != "scratch" && m != "oracle")
+      throw Error("", "--methods",
+                  "expected flo, trunk-distance, trunk-head, pixel, embedding, scratch or oracle, got '" + m + "'");
   auto uses = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
   if (uses("flo") && prior.empty()) throw Error("", "--prior", "the flo method needs a prior");
+  if ((uses("trunk-distance") || uses("trunk-head")) && prior.empty() && pretrained.empty())
+    throw Error("", "--pretrained", "the trunk methods need the pretrained net (or --prior, beside which it lies)");
+  if (head_steps < 1) throw Error("", "--head-steps", "expected an integer >= 1");
+  if (!(head_lr > 0)) throw Error("", "--head-lr", "expected a positive number");
   if (uses("embedding") && autoencoder.empty())
     throw Error("", "--autoencoder", "the embedding method needs an autoencoder");
   if (methods.empty()) throw Error("", "--methods", "expected at least one method");
@@ -35,10 +41,13 @@ void GoalEvalConfig::validate() const {
 std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
   config.validate();
   const worlds::ConceptSplit split = worlds::parse_concept_split(config.split);
-  std::optional<GoalClassifier> prior;
+  std::optional<GoalClassifier> prior, pretrained;
   std::optional<Autoencoder> encoder;
   for (const std::string& m : config.methods) {
     if (m == "flo" && !prior) prior = GoalClassifier::load(config.prior);
+    if ((m == "trunk-distance" || m == "trunk-head") && !pretrained)
+      pretrained =
+          GoalClassifier::load(config.pretrained.empty() ? config.prior + ".pretrained.pt" : config.pretrained);
     if (m == "embedding" && !encoder) encoder = Autoencoder::load(config.autoencoder);
   }
   const int max_shots = *std::max_element(config.shots.begin(), config.shots.end());
@@ -53,16 +62,18 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
       const worlds::Concept concept = worlds::sample_concept(family, split, rng);
       std::vector<cv::Mat> support, query, random_scenes;
       std::vector<worlds::TabletopScene> query_scenes;
-      std::vector<int> labels;
+      std::vector<int> labels, hard_labels;  // hard_labels: -1 for the random negatives, left out of auc_hard
       for (int k = 0; k < max_shots; ++k)
         support.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
-      for (int label = 1; label >= 0; --label)
-        for (int k = 0; k < config.query; ++k) {
-          query_scenes.push_back(label ? worlds::sample_positive(concept, split, rng)
-                                       : worlds::sample_negative(concept, split, rng));
-          query.push_back(worlds::render_tabletop(query_scenes.back()));
-          labels.push_back(label);
-        }
+      for (int k = 0; k < 2 * config.query; ++k) {
+        const bool positive = k < config.query, hard = k < config.query + config.query / 2;
+        query_scenes.push_back(positive ? worlds::sample_positive(concept, split, rng)
+                               : hard   ? worlds::sample_hard_negative(concept, split, rng)
+                                        : worlds::sample_random_negative(concept, split, rng));
+        query.push_back(worlds::render_tabletop(query_scenes.back()));
+        labels.push_back(positive);
+        hard_labels.push_back(positive || hard ? positive : -1);
+      }
       for (int k = 0; k < config.scratch_negatives; ++k)
         random_scenes.push_back(worlds::render_tabletop(worlds::sample_random_scene(split, rng)));
       for (int shots : config.shots) {
@@ -72,6 +83,12 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
           double threshold = 0.5;
           if (method == "flo") {
             scores = prior->adapted(positives, config.steps).probabilities(query);
+          } else if (method == "trunk-distance") {
+            scores = nearest_positive_scores(pretrained->embeddings(positives), pretrained->embeddings(query));
+            threshold = median(scores);
+          } else if (method == "trunk-head") {
+            scores = pretrained->head_fitted(positives, random_scenes, config.head_steps, config.head_lr)
+                         .probabilities(query);
           } else if (method == "pixel") {
             scores = pixel_distance_scores(positives, query);
             threshold = median(scores);
@@ -86,8 +103,12 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
             for (const worlds::TabletopScene& s : query_scenes)
               scores.push_back(worlds::concept_holds(concept, s) ? 1.0 : 0.0);
           }
-          rows.push_back({method, family_name, concept.spec(), shots, c, accuracy(scores, labels, threshold),
-                          roc_auc(scores, labels)});
+          std::vector<double> hard_scores;
+          std::vector<int> hard_only;
+          for (std::size_t q = 0; q < scores.size(); ++q)
+            if (hard_labels[q] >= 0) hard_scores.push_back(scores[q]), hard_only.push_back(hard_labels[q]);
+          rows.push_back({method, family_name, concept.spec(), shots, c, concept.a, accuracy(scores, labels, threshold),
+                          roc_auc(scores, labels), roc_auc(hard_scores, hard_only)});
         }
       }
       progress.update(++done, family_name);

@@ -1,7 +1,8 @@
 #pragma once
 // The FLO meta-test protocol (DESIGN §5): for each held-out concept, K
 // positives; each method scores a balanced query set of fresh positives and
-// negatives (half hard, half random); accuracy and ROC-AUC per concept.
+// negatives (half hard, half random); accuracy, ROC-AUC, and ROC-AUC against
+// the hard negatives alone, per concept.
 // This header does not include LibTorch.
 
 #include <cstdint>
@@ -11,16 +12,25 @@
 namespace intent::goals {
 
 struct GoalEvalConfig {
-  std::string prior;        ///< FLO prior, for flo
+  std::string prior;  ///< FLO prior, for flo
+  /// The prior's net before meta-training, for trunk-distance and trunk-head
+  /// (empty: prior + ".pretrained.pt", as goal meta-train writes it).
+  std::string pretrained;
   std::string autoencoder;  ///< for embedding
   int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
   std::vector<std::string> families{"present", "zone", "near", "offset"};
-  std::vector<std::string> methods{"flo", "pixel", "embedding", "scratch", "oracle"};
+  /// flo; trunk-distance (nearest positive in the pretrained net's
+  /// embedding); trunk-head (the pretrained net's head fitted on the
+  /// positives against scratch_negatives random scenes); pixel; embedding
+  /// (autoencoder); scratch; oracle.
+  std::vector<std::string> methods{"flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"};
   std::string split = "test";
   int query = 20;              ///< positives and as many negatives per concept
   int steps = -1;              ///< FLO adaptation steps; -1: as chosen in training
-  int scratch_negatives = 20;  ///< random scenes the scratch classifier trains against
+  int scratch_negatives = 20;  ///< random scenes scratch and trunk-head train against
+  int head_steps = 100;        ///< trunk-head: full-batch Adam steps ...
+  double head_lr = 0.03;       ///< ... of this size
   std::uint64_t seed = 1;
 
   /// Throws intent::Error naming the option for an unknown method or family,
@@ -32,13 +42,18 @@ struct GoalEvalRow {
   std::string method, family, concept_spec;
   int shots = 0;
   int concept_index = 0;
+  int held_out_type = 0;  ///< the concept's object type A (what CIs cluster by)
   double accuracy = 0.0;
   double auc = 0.0;
+  double auc_hard = 0.0;  ///< positives against the hard negatives alone
 };
 
-/// Runs the protocol; shows progress on stderr. Accuracy thresholds: FLO and
-/// scratch at p = 0.5; the distance baselines, which have no calibrated
-/// threshold, at the median query score (they are told the query set is balanced).
+/// Runs the protocol; shows progress on stderr. The query negatives are
+/// query/2 hard ones (worlds::sample_hard_negative) and the rest random
+/// scenes where the concept does not hold. Accuracy thresholds: flo,
+/// trunk-head and scratch at p = 0.5; the distance baselines, which have no
+/// calibrated threshold, at the median query score (they are told the query
+/// set is balanced).
 std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config);
 
 }  // namespace intent::goals

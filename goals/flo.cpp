@@ -15,6 +15,7 @@
 #include "common/progress.hpp"
 #include "common/torch/meta_loop.hpp"
 #include "common/torch/model_archive.hpp"
+#include "goals/cell_head.hpp"
 #include "goals/concept_tasks.hpp"
 #include "goals/goal_net.hpp"
 #include "goals/metrics.hpp"
@@ -28,19 +29,19 @@ namespace F = torch::nn::functional;
 
 namespace {
 
-// Brightness ×[0.8, 1.2] and a shift of up to ±8 px (edges replicated), per image.
-Tensor augment(const Tensor& images, Rng& rng) {
-  constexpr int kShift = 8;
-  const std::int64_t n = images.size(0), px = images.size(2);
-  const Tensor padded = F::pad(images, F::PadFuncOptions({kShift, kShift, kShift, kShift}).mode(torch::kReplicate));
+// Brightness ×[0.8, 1.2], per image. (Shifts are applied to the scenes, where
+// they can keep the objects on the table: worlds::shifted_on_table.)
+Tensor brighten(const Tensor& images, Rng& rng) {
   std::vector<Tensor> out;
-  for (std::int64_t i = 0; i < n; ++i) {
-    const std::int64_t dx = static_cast<std::int64_t>(rng.below(2 * kShift + 1)),
-                       dy = static_cast<std::int64_t>(rng.below(2 * kShift + 1));
-    const double gain = 0.8 + 0.4 * rng.uniform();
-    out.push_back((padded[i].narrow(1, dy, px).narrow(2, dx, px) * gain).clamp(0.0, 1.0));
-  }
+  for (std::int64_t i = 0; i < images.size(0); ++i)
+    out.push_back((images[i] * (0.8 + 0.4 * rng.uniform())).clamp(0.0, 1.0));
   return torch::stack(out);
+}
+
+std::vector<cv::Mat> render_all(const std::vector<worlds::TabletopScene>& scenes) {
+  std::vector<cv::Mat> images;
+  for (const worlds::TabletopScene& s : scenes) images.push_back(worlds::render_tabletop(s));
+  return images;
 }
 
 Tensor probabilities_of(const GoalNet& net, const std::vector<Tensor>& params, const Tensor& images) {
@@ -81,14 +82,17 @@ void FloConfig::validate() const {
   require_at_least(threads, 0, "--threads");
   require_in_range(inner_steps, 1, 10, "--inner-steps");
   require_in_range(order, 1, 2, "--order");
-  require_positive(inner_lr, "--inner-lr");
+  if (!(inner_lr >= 0)) throw Error("", "--inner-lr", "expected a number >= 0 (0: the architecture's default)");
+  if (!(dense_weight >= 0)) throw Error("", "--dense-weight", "expected a number >= 0");
   require_positive(outer_lr, "--outer-lr");
   require_at_least(validation_every, 0, "--validate-every");
   require_at_least(pretrain_trunk, 0, "--pretrain-trunk");
 }
 
 nlohmann::json FloConfig::to_json() const {
-  return {{"families", family_names(families)},
+  return {{"architecture", goals::to_string(architecture)},
+          {"dense_weight", dense_weight},
+          {"families", family_names(families)},
           {"curriculum", to_string(curriculum)},
           {"iterations", iterations},
           {"meta_batch", meta_batch},
@@ -211,11 +215,13 @@ void scene_attributes(const worlds::TabletopScene& s, float* present, float* pos
     if (present[a] > 0) position[2 * a] /= present[a], position[2 * a + 1] /= present[a], present[a] = 1.0f;
 }
 
-// Supervised pretraining of the trunk (the convolutions) on random training
-// scenes: a linear read-out of the keypoints predicts each attribute's
-// presence (logistic) and position (squared error, where present). Gives
-// the inner loop features that already say what is where.
+// Supervised pretraining of the trunk on random training scenes: convnet, a
+// linear read-out of the keypoints predicts each attribute's presence
+// (logistic) and position (squared error, where present); cells, the
+// per-cell read-out learns its dense targets. Gives the inner loop features
+// that already say what is where.
 void pretrain_trunk(GoalNet& net, const FloConfig& config) {
+  const bool cells = net.spec().architecture == GoalArchitecture::Cells;
   const std::int64_t features = 2 * config.channels;
   auto generator = at::detail::createCPUGenerator(config.seed ^ 0x97e7ULL);
   Tensor readout = torch::empty({features, 3 * kAttributes}, torch::kFloat32)
@@ -224,26 +230,30 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
   Tensor bias = torch::zeros({3 * kAttributes}, torch::kFloat32).requires_grad_(true);
   std::vector<Tensor> trained(net.parameters().begin(),
                               net.parameters().begin() + static_cast<std::ptrdiff_t>(net.head_begin()));
-  trained.push_back(readout);
-  trained.push_back(bias);
+  if (!cells) trained.insert(trained.end(), {readout, bias});
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
   constexpr int kBatch = 32;
   Progress progress("trunk pretrain", config.pretrain_trunk, "it");
   for (int t = 0; t < config.pretrain_trunk; ++t) {
     Rng rng = Rng(config.seed).split(0x97e7).split(t);
-    std::vector<cv::Mat> images;
-    Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32),
-           position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
-    for (int i = 0; i < kBatch; ++i) {
-      const worlds::TabletopScene s = worlds::sample_random_scene(worlds::ConceptSplit::Train, rng);
-      images.push_back(worlds::render_tabletop(s));
-      scene_attributes(s, present[i].data_ptr<float>(), position[i].data_ptr<float>());
+    std::vector<worlds::TabletopScene> scenes;
+    for (int i = 0; i < kBatch; ++i) scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
+    const Tensor images = image_batch(render_all(scenes));
+    Tensor loss;
+    if (cells) {
+      loss = cells::dense_loss(net.readout(net.parameters(), images), cells::dense_targets(scenes));
+    } else {
+      Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32),
+             position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
+      for (int i = 0; i < kBatch; ++i)
+        scene_attributes(scenes[static_cast<std::size_t>(i)], present[i].data_ptr<float>(),
+                         position[i].data_ptr<float>());
+      const Tensor out = torch::addmm(bias, net.features(net.parameters(), images), readout);
+      const Tensor logits = out.narrow(1, 0, kAttributes), where = out.narrow(1, kAttributes, 2 * kAttributes);
+      const Tensor mask = present.repeat_interleave(2, 1);
+      loss = F::binary_cross_entropy_with_logits(logits, present) +
+             4.0 * ((where - position).pow(2) * mask).sum() / mask.sum().clamp_min(1.0);
     }
-    const Tensor out = torch::addmm(bias, net.features(net.parameters(), image_batch(images)), readout);
-    const Tensor logits = out.narrow(1, 0, kAttributes), where = out.narrow(1, kAttributes, 2 * kAttributes);
-    const Tensor mask = present.repeat_interleave(2, 1);
-    const Tensor loss = F::binary_cross_entropy_with_logits(logits, present) +
-                        4.0 * ((where - position).pow(2) * mask).sum() / mask.sum().clamp_min(1.0);
     adam.zero_grad();
     loss.backward();
     adam.step();
@@ -294,13 +304,19 @@ class FloLearner final : public MetaLearner {
   }
 
   TaskGradient task_gradient(int t, int i, int) override {
-    const ConceptTask task =
+    ConceptTask task =
         concept_task(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
+    Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
+    if (config_.augment) {
+      for (auto* scenes : {&task.support_scenes, &task.query_scenes})
+        for (worlds::TabletopScene& scene : *scenes) scene = worlds::shifted_on_table(scene, 8, rng);
+      task.support = render_all(task.support_scenes);
+      task.query = render_all(task.query_scenes);
+    }
     Tensor support = image_batch(task.support), query = image_batch(task.query);
     if (config_.augment) {
-      Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
-      support = augment(support, rng);
-      query = augment(query, rng);
+      support = brighten(support, rng);
+      query = brighten(query, rng);
     }
     Tensor before;
     const std::vector<Tensor> phi = adapt_to_positives(net_, net_.parameters(), alphas_, support, config_.inner_steps,
@@ -308,10 +324,19 @@ class FloLearner final : public MetaLearner {
     const Tensor logits = net_.forward(phi, query);
     const Tensor labels =
         torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
-    const Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
+    Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
+    const double meta_loss = query_loss.item<double>();
+    if (net_.spec().architecture == GoalArchitecture::Cells && config_.dense_weight > 0) {
+      // The read-out's own targets on this concept's scenes (the support's read-out is evaluated again: cheap).
+      std::vector<worlds::TabletopScene> scenes = task.support_scenes;
+      scenes.insert(scenes.end(), task.query_scenes.begin(), task.query_scenes.end());
+      query_loss = query_loss + config_.dense_weight / config_.meta_batch *
+                                    cells::dense_loss(net_.readout(net_.parameters(), torch::cat({support, query})),
+                                                      cells::dense_targets(scenes));
+    }
     TaskGradient g;
     g.gradients = torch::autograd::grad({query_loss}, trained_, {}, false, false, true);
-    g.scalars = {query_loss.item<double>(), (before / config_.meta_batch).item<double>(),
+    g.scalars = {meta_loss, (before / config_.meta_batch).item<double>(),
                  (logits.argmax(1) == labels).sum().item<double>(), static_cast<double>(labels.size(0))};
     return g;
   }
@@ -383,20 +408,38 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
   const std::vector<worlds::ConceptFamily>& families = config.families;
 
+  const bool cells = config.architecture == GoalArchitecture::Cells;
+  if (config.inner_lr == 0) config.inner_lr = cells ? 10.0 : 0.1;
+  if (cells) config.head_only = true;
   GoalNetSpec spec;
+  spec.architecture = config.architecture;
   spec.channels = config.channels;
   spec.hidden = config.hidden;
   spec.coords = config.coords;
   GoalNet net(spec, config.seed);
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
   std::vector<Tensor> alphas;
-  for (const Tensor& p : net.parameters())
-    alphas.push_back(
-        torch::full(config.learn_alpha ? p.sizes() : torch::IntArrayRef{}, config.inner_lr, torch::kFloat32)
-            .requires_grad_(config.learn_alpha));
-  std::vector<Tensor> trained = net.parameters();
-  if (config.learn_alpha) trained.insert(trained.end(), alphas.begin(), alphas.end());
-  torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
+  // Cells: the pooling scales and the bias start unadapted (α = 0); a step of
+  // inner_lr on the bias alone would call every image a success.
+  for (std::size_t j = 0; j < net.parameters().size(); ++j)
+    alphas.push_back(torch::full(config.learn_alpha && !cells ? net.parameters()[j].sizes() : torch::IntArrayRef{},
+                                 config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
+                         .requires_grad_(config.learn_alpha));
+  std::vector<Tensor> trained;
+  for (std::size_t j = 0; j < net.parameters().size(); ++j)
+    if (net.meta_trained(j)) trained.push_back(net.parameters()[j]);
+  if (config.learn_alpha)
+    for (std::size_t j = first_adapted; j < alphas.size(); ++j) trained.push_back(alphas[j]);
+  // Cells: the step sizes, pooling scales and bias are a few scalars that set
+  // the adapted classifier's scale and calibration; they learn 10× faster.
+  std::vector<Tensor> slow, fast;
+  for (const Tensor& t : trained) (cells && t.numel() <= 2 ? fast : slow).push_back(t);
+  trained = slow;
+  trained.insert(trained.end(), fast.begin(), fast.end());
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(slow, std::make_unique<torch::optim::AdamOptions>(config.outer_lr));
+  if (!fast.empty()) groups.emplace_back(fast, std::make_unique<torch::optim::AdamOptions>(10 * config.outer_lr));
+  torch::optim::Adam adam(groups, torch::optim::AdamOptions(config.outer_lr));
 
   // Per task: query loss, support loss, correct, seen.
   const MetaLoopOptions options = meta_loop_options(config, "goal meta-train", out, 4);
@@ -404,7 +447,16 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  if (!loop.restore(resume) && config.pretrain_trunk > 0) pretrain_trunk(net, config);
+  if (!loop.restore(resume) && config.pretrain_trunk > 0) {
+    pretrain_trunk(net, config);
+    nlohmann::json meta = config.provenance;
+    meta.update(model_metadata(net, config.inner_steps, config.inner_steps, config.head_only));
+    meta["kind"] = "goal-prior";
+    meta["family"] = "tabletop";
+    meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"meta_iterations", 0}};
+    if (distributed::is_root())
+      save_model_file(out + ".pretrained.pt", meta, named(net, net.parameters()), alpha_entries(net, alphas));
+  }
   FloLearner learner(config, families, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
   // steps) only it writes.
@@ -502,6 +554,57 @@ std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& im
     out.insert(out.end(), p.begin(), p.end());
   }
   return out;
+}
+
+std::vector<std::vector<float>> GoalClassifier::embeddings(const std::vector<cv::Mat>& images) const {
+  torch::InferenceMode inference;
+  std::vector<std::vector<float>> out;
+  constexpr std::size_t kChunk = 256;
+  for (std::size_t b = 0; b < images.size(); b += kChunk) {
+    const std::vector<cv::Mat> chunk(images.begin() + static_cast<std::ptrdiff_t>(b),
+                                     images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), b + kChunk)));
+    const Tensor z = impl_->net.features(impl_->net.parameters(), image_batch(chunk)).contiguous();
+    for (std::int64_t i = 0; i < z.size(0); ++i)
+      out.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
+  }
+  return out;
+}
+
+GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives,
+                                           int steps, double lr) const {
+  if (positives.empty() || negatives.empty())
+    throw Error("", "images", "fitting a head needs at least one positive and one negative");
+  std::vector<Tensor> params;
+  for (const Tensor& p : impl_->net.parameters()) params.push_back(p.detach().clone());
+  const GoalNet net(impl_->net.spec(), params);
+  std::vector<Tensor> head(params.begin() + static_cast<std::ptrdiff_t>(impl_->net.head_begin()), params.end());
+  for (Tensor& h : head) h.requires_grad_(true);
+  std::vector<cv::Mat> images = positives;
+  images.insert(images.end(), negatives.begin(), negatives.end());
+  Tensor trunk;
+  {
+    // The trunk is fixed: its output is computed once.
+    torch::NoGradGuard no_grad;
+    trunk = net.trunk(params, image_batch(images));
+  }
+  Tensor labels = torch::zeros({trunk.size(0)}, torch::kInt64);
+  labels.narrow(0, 0, static_cast<std::int64_t>(positives.size())).fill_(1);
+  const double ratio = static_cast<double>(negatives.size()) / static_cast<double>(positives.size());
+  const Tensor weight = torch::tensor({1.0f, static_cast<float>(ratio)});
+  torch::optim::Adam adam(head, torch::optim::AdamOptions(lr));
+  for (int step = 0; step < steps; ++step) {
+    const Tensor loss = F::cross_entropy(net.head(params, trunk), labels, F::CrossEntropyFuncOptions().weight(weight));
+    adam.zero_grad();
+    loss.backward();
+    adam.step();
+  }
+  for (Tensor& p : params) p = p.detach().set_requires_grad(true);
+  nlohmann::json meta = impl_->metadata;
+  meta["kind"] = "goal";
+  meta["head_fitted"] = {
+      {"steps", steps}, {"lr", lr}, {"positives", positives.size()}, {"negatives", negatives.size()}};
+  return GoalClassifier(
+      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
 }
 
 void GoalClassifier::save(const std::string& path, const nlohmann::json& info) const {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "goals/goal_net_spec.hpp"
 #include "worlds/tabletop.hpp"
 
 namespace intent::goals {
@@ -27,30 +28,41 @@ std::string to_string(Curriculum curriculum);
 Curriculum parse_curriculum(const std::string& name, const std::string& option = "--curriculum");
 
 struct FloConfig {
+  GoalArchitecture architecture = GoalArchitecture::Cells;
   std::vector<worlds::ConceptFamily> families{std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)};
   /// Ladder with the default families: present alone for the first eighth,
   /// then zone, then near join, all four from the half-way point.
   Curriculum curriculum = Curriculum::None;
   int iterations = 4000;
-  int meta_batch = 8;     ///< concepts per meta-iteration
-  int shots = 5;          ///< K support positives
-  int query = 8;          ///< query positives and as many negatives per concept
-  int inner_steps = 1;    ///< steps on the positives during meta-training
-  double inner_lr = 0.1;  ///< α (initial value when learned)
-  /// A learned step size per parameter entry (Meta-SGD), initialised to
-  /// inner_lr and free in sign, so the step on positives need not raise
-  /// p(success) everywhere.
+  int meta_batch = 8;   ///< concepts per meta-iteration
+  int shots = 5;        ///< K support positives
+  int query = 8;        ///< query positives and as many negatives per concept
+  int inner_steps = 1;  ///< steps on the positives during meta-training
+  /// α (initial value when learned); 0: the architecture's default (convnet 0.1, cells 10).
+  double inner_lr = 0.0;
+  /// Learned step sizes (Meta-SGD), initialised to inner_lr and free in sign,
+  /// so the step on positives need not raise p(success) everywhere: one per
+  /// parameter entry for convnet, one per tensor for cells (whose prototype
+  /// entries must treat every object type alike).
   bool learn_alpha = true;
-  bool head_only = false;  ///< the inner loop adapts only the fully connected head
+  bool head_only = false;  ///< convnet: the inner loop adapts only the fully connected head (cells always do)
   int order = 2;           ///< 2: exact second-order MAML; 1: first-order
   double outer_lr = 1e-3;  ///< Adam
   double clip = 10.0;      ///< meta-gradient norm clip (0: none)
-  bool augment = true;     ///< brightness ×[0.8, 1.2] and ±8 px shifts of every training image
-  bool coords = false;     ///< coordinate channels on the input
-  /// Iterations of supervised trunk pretraining before meta-training: from
-  /// the soft-argmax keypoints, a linear read-out of which shapes, colours
-  /// and zone colours a random training scene holds and where (0: none).
+  /// Brightness ×[0.8, 1.2] of every training image, and its scene shifted by
+  /// up to ±8 px where the objects stay on the table (worlds::shifted_on_table).
+  bool augment = true;
+  bool coords = false;  ///< coordinate channels on the input
+  /// Iterations of supervised trunk pretraining before meta-training on
+  /// random training scenes (0: none). convnet: from the soft-argmax
+  /// keypoints, a linear read-out of which shapes, colours and zone colours
+  /// a scene holds and where; cells: the per-cell read-out's targets
+  /// (cells::dense_loss).
   int pretrain_trunk = 0;
+  /// cells: the weight of the read-out's supervised loss on every meta-training
+  /// scene, added to the meta-loss, so that meta-training keeps the read-out
+  /// saying what is where (0: none).
+  double dense_weight = 1.0;
   int channels = 32;
   int hidden = 40;
   std::uint64_t seed = 0;
@@ -78,7 +90,9 @@ struct FloSummary {
 };
 
 /// Meta-trains and writes `out` (the parameters with the best validation
-/// ROC-AUC seen by this process), `out`.ckpt (atomic checkpoints every
+/// ROC-AUC seen by this process), `out`.pretrained.pt (with pretrain_trunk:
+/// the net after trunk pretraining, before meta-training, for the baselines
+/// that isolate what meta-learning adds), `out`.ckpt (atomic checkpoints every
 /// checkpoint_every_s and at the end), `out`.curves.csv and `out`.curves.png.
 /// With `resume`, continues from `out`.ckpt when it exists and matches the
 /// configuration (the iteration count may grow), bit for bit. Warns on stderr
@@ -105,6 +119,16 @@ class GoalClassifier {
   GoalClassifier adapted(const std::vector<cv::Mat>& positives, int steps = -1) const;
   /// p(success) of each image, batched. Throws intent::Error for images of the wrong size.
   std::vector<double> probabilities(const std::vector<cv::Mat>& images) const;
+  /// The trunk's embedding of each image (GoalNet::features), one row per
+  /// image. Throws intent::Error for images of the wrong size.
+  std::vector<std::vector<float>> embeddings(const std::vector<cv::Mat>& images) const;
+  /// This model with its head (the tensors adapted at test time in a cells
+  /// net, the fully connected layers in a convnet) trained by `steps`
+  /// full-batch Adam steps of step size `lr` on the class-balanced
+  /// cross-entropy of `positives` (success) against `negatives`; the trunk
+  /// stays. Throws intent::Error for an empty class or images of the wrong size.
+  GoalClassifier head_fitted(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives, int steps,
+                             double lr) const;
   /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include "common/error.hpp"
+#include "goals/cell_head.hpp"
 
 namespace intent::goals {
 namespace {
@@ -12,21 +13,36 @@ namespace {
 struct ParamShape {
   std::string name;
   std::vector<std::int64_t> shape;
-  std::int64_t fan_in;  // 0: a layer-norm scale (init 1) or shift (init 0)
+  std::int64_t fan_in;  // 0: a constant `fill` (layer-norm scale 1, shift 0; the cells head)
   double fill = 0.0;
+  bool prototype = false;  // see GoalNet::meta_trained
 };
+
+// Convolution + layer-norm tensors of trunk layer `layer`.
+void add_conv(std::vector<ParamShape>& p, int layer, std::int64_t cin, std::int64_t cout) {
+  const std::string k = "conv" + std::to_string(layer + 1);
+  p.push_back({k + ".w", {cout, cin, 3, 3}, cin * 9});
+  p.push_back({k + ".b", {cout}, cin * 9});
+  p.push_back({k + ".ln_scale", {cout}, 0, 1.0});
+  p.push_back({k + ".ln_shift", {cout}, 0, 0.0});
+}
+
+// The cells trunk: strides 2, 2, 1, 1 (the last dilated 2, for context around a 10-px object).
+constexpr int kCellLayers = 4;
+constexpr int kCellStride[kCellLayers] = {2, 2, 1, 1}, kCellDilation[kCellLayers] = {1, 1, 1, 2};
+constexpr std::ptrdiff_t kCellHeadBegin = 4 * kCellLayers + 2;  // after the trunk and the read-out
 
 std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
   const std::int64_t C = s.channels, H = s.hidden, in = s.coords ? 5 : 3;
   std::vector<ParamShape> p;
-  for (int layer = 0; layer < 3; ++layer) {
-    const std::int64_t cin = layer == 0 ? in : C;
-    const std::string k = "conv" + std::to_string(layer + 1);
-    p.push_back({k + ".w", {C, cin, 3, 3}, cin * 9});
-    p.push_back({k + ".b", {C}, cin * 9});
-    p.push_back({k + ".ln_scale", {C}, 0, 1.0});
-    p.push_back({k + ".ln_shift", {C}, 0, 0.0});
+  if (s.architecture == GoalArchitecture::Cells) {
+    for (int layer = 0; layer < kCellLayers; ++layer) add_conv(p, layer, layer == 0 ? in : C, C);
+    p.push_back({"readout.w", {cells::kReadout, C, 1, 1}, C});
+    p.push_back({"readout.b", {cells::kReadout}, C});
+    for (const cells::HeadTensor& h : cells::head_tensors()) p.push_back({h.name, h.shape, 0, h.initial, h.prototype});
+    return p;
   }
+  for (int layer = 0; layer < 3; ++layer) add_conv(p, layer, layer == 0 ? in : C, C);
   p.push_back({"fc1.w", {H, 2 * C}, 2 * C});
   p.push_back({"fc1.b", {H}, 2 * C});
   p.push_back({"fc2.w", {H, H}, H});
@@ -35,7 +51,16 @@ std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
   p.push_back({"out.b", {2}, H});
   return p;
 }
-constexpr std::size_t kHeadBegin = 12;
+
+// Conv, layer norm over C×H×W with a per-channel scale and shift, ReLU; tensors p[k..k+3].
+torch::Tensor conv_block(const torch::Tensor& x, const std::vector<torch::Tensor>& p, std::size_t k, int stride,
+                         int dilation) {
+  torch::Tensor y = torch::conv2d(x, p[k], p[k + 1], stride, dilation, dilation);
+  const torch::Tensor mean = y.mean({1, 2, 3}, true);
+  const torch::Tensor var = (y - mean).pow(2).mean({1, 2, 3}, true);
+  y = (y - mean) * torch::rsqrt(var + 1e-5) * p[k + 2].view({1, -1, 1, 1}) + p[k + 3].view({1, -1, 1, 1});
+  return torch::relu(y);
+}
 
 }  // namespace
 
@@ -72,7 +97,15 @@ std::vector<std::string> GoalNet::parameter_names(const GoalNetSpec& spec) {
   return names;
 }
 
-std::size_t GoalNet::head_begin() const { return kHeadBegin; }
+std::size_t GoalNet::head_begin() const { return spec_.architecture == GoalArchitecture::Cells ? kCellHeadBegin : 12; }
+
+bool GoalNet::meta_trained(std::size_t j) const { return !shapes_of(spec_)[j].prototype; }
+
+double GoalNet::initial_step_scale(std::size_t j) const {
+  if (spec_.architecture != GoalArchitecture::Cells) return 1.0;
+  if (j < static_cast<std::size_t>(kCellHeadBegin)) return 0.0;
+  return cells::head_tensors()[j - static_cast<std::size_t>(kCellHeadBegin)].step_scale;
+}
 
 std::int64_t GoalNet::parameter_count() const {
   std::int64_t n = 0;
@@ -82,7 +115,7 @@ std::int64_t GoalNet::parameter_count() const {
 
 nlohmann::json GoalNet::describe() const {
   nlohmann::json j{{"kind", "goal"},
-                   {"architecture", "flo-convnet"},
+                   {"architecture", to_string(spec_.architecture)},
                    {"image_px", spec_.image_px},
                    {"channels", spec_.channels},
                    {"hidden", spec_.hidden},
@@ -94,24 +127,27 @@ nlohmann::json GoalNet::describe() const {
   return j;
 }
 
-torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
-  if (images.dim() != 4 || images.size(1) != 3 || images.size(2) != spec_.image_px || images.size(3) != spec_.image_px)
+namespace {
+
+torch::Tensor input_of(const GoalNetSpec& spec, const torch::Tensor& images) {
+  if (images.dim() != 4 || images.size(1) != 3 || images.size(2) != spec.image_px || images.size(3) != spec.image_px)
     throw Error("", "images",
-                "expected a batch N x 3 x " + std::to_string(spec_.image_px) + " x " + std::to_string(spec_.image_px));
+                "expected a batch N x 3 x " + std::to_string(spec.image_px) + " x " + std::to_string(spec.image_px));
   torch::Tensor x = images - 0.5;  // centred pixels
-  if (spec_.coords) {
-    const std::int64_t n = x.size(0), px = spec_.image_px;
+  if (spec.coords) {
+    const std::int64_t n = x.size(0), px = spec.image_px;
     const torch::Tensor r = torch::linspace(-1, 1, px, x.options());
     x = torch::cat({x, r.view({1, 1, 1, px}).expand({n, 1, px, px}), r.view({1, 1, px, 1}).expand({n, 1, px, px})}, 1);
   }
-  for (int layer = 0; layer < 3; ++layer) {
-    const std::size_t k = 4 * layer;
-    x = torch::conv2d(x, p[k], p[k + 1], 2, 1);
-    const torch::Tensor mean = x.mean({1, 2, 3}, true);
-    const torch::Tensor var = (x - mean).pow(2).mean({1, 2, 3}, true);
-    x = (x - mean) * torch::rsqrt(var + 1e-5) * p[k + 2].view({1, -1, 1, 1}) + p[k + 3].view({1, -1, 1, 1});
-    x = torch::relu(x);
-  }
+  return x;
+}
+
+}  // namespace
+
+torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  if (spec_.architecture == GoalArchitecture::Cells) return cells::pooled_embedding(cells::detect(readout(p, images)));
+  torch::Tensor x = input_of(spec_, images);
+  for (int layer = 0; layer < 3; ++layer) x = conv_block(x, p, 4 * static_cast<std::size_t>(layer), 2, 1);
   // Spatial soft-argmax: each channel's expected position under a softmax over its map.
   const std::int64_t n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3);
   const torch::Tensor attention = torch::softmax(x.reshape({n, c, h * w}), 2).reshape({n, c, h, w});
@@ -120,9 +156,25 @@ torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch
   return torch::cat({ex, ey}, 1);  // [N × 2C]
 }
 
-torch::Tensor GoalNet::forward(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
-  torch::Tensor h = features(p, images);
-  h = torch::relu(torch::addmm(p[13], h, p[12].t()));
+torch::Tensor GoalNet::readout(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  if (spec_.architecture != GoalArchitecture::Cells) throw Error("", "architecture", "only cells nets have a read-out");
+  torch::Tensor x = input_of(spec_, images);
+  for (int layer = 0; layer < kCellLayers; ++layer)
+    x = conv_block(x, p, 4 * static_cast<std::size_t>(layer), kCellStride[layer], kCellDilation[layer]);
+  return torch::conv2d(x, p[kCellHeadBegin - 2], p[kCellHeadBegin - 1]);
+}
+
+torch::Tensor GoalNet::trunk(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  return spec_.architecture == GoalArchitecture::Cells ? readout(p, images) : features(p, images);
+}
+
+torch::Tensor GoalNet::head(const std::vector<torch::Tensor>& p, const torch::Tensor& trunk_output) const {
+  if (spec_.architecture == GoalArchitecture::Cells) {
+    const std::vector<torch::Tensor> head(p.begin() + kCellHeadBegin, p.end());
+    const torch::Tensor logit = cells::head_logit(cells::detect(trunk_output), head);
+    return torch::stack({torch::zeros_like(logit), logit}, 1);
+  }
+  torch::Tensor h = torch::relu(torch::addmm(p[13], trunk_output, p[12].t()));
   h = torch::relu(torch::addmm(p[15], h, p[14].t()));
   return torch::addmm(p[17], h, p[16].t());
 }

@@ -17,12 +17,15 @@
 
 namespace intent::goals {
 
-/// The reference architecture: 3 × (conv 3×3 stride 2, `channels` filters,
-/// layer norm over C×H×W with a per-channel scale and shift, ReLU); spatial
-/// soft-argmax (the expected x, y of each channel's softmax over positions,
-/// in [-1, 1]); FC `hidden`, ReLU, FC `hidden`, ReLU, FC 2. Logit 1 is
-/// "success". Parameters are float32 (a net built from double parameters runs
-/// in double, for derivative checks).
+/// convnet, the reference architecture: 3 × (conv 3×3 stride 2, `channels`
+/// filters, layer norm over C×H×W with a per-channel scale and shift, ReLU);
+/// spatial soft-argmax (the expected x, y of each channel's softmax over
+/// positions, in [-1, 1]); FC `hidden`, ReLU, FC `hidden`, ReLU, FC 2.
+/// cells: 4 such blocks with strides 2, 2, 1, 1 (the last dilated 2) to a
+/// 16 × 16 map, a 1 × 1 read-out (goals/cell_head.hpp), detections and the
+/// pooled unary and pair head; logits (0, head logit). Logit 1 is "success".
+/// Parameters are float32 (a net built from double parameters runs in
+/// double, for derivative checks).
 class GoalNet {
  public:
   /// Parameters from `seed` (PyTorch's default init; layer-norm scales 1,
@@ -37,16 +40,34 @@ class GoalNet {
   std::vector<std::string> parameter_names() const { return parameter_names(spec_); }
   /// The tensors' names, in order, for a net of `spec`.
   static std::vector<std::string> parameter_names(const GoalNetSpec& spec);
-  /// Index of the first parameter of the fully connected head (for head-only adaptation).
+  /// Index of the first parameter of the head (for head-only adaptation; cells nets always adapt only the head).
   std::size_t head_begin() const;
+  /// False for the cells head's prototype tensors: they start at zero, are
+  /// moved only by the inner loop, and are not meta-trained, so that no
+  /// object type (the held-out ones never appear in training) gets a prior of
+  /// its own.
+  bool meta_trained(std::size_t j) const;
+  /// Tensor j's initial inner step size in units of the configured one:
+  /// convnet 1; cells, the head's HeadTensor::step_scale (0 for the pooling
+  /// scales and bias, which start unadapted) and 0 for the trunk.
+  double initial_step_scale(std::size_t j) const;
   std::int64_t parameter_count() const;
   nlohmann::json describe() const;
 
   /// Logits [N × 2] of `images` [N × 3 × px × px] (RGB in [0, 1]) at `params`.
-  torch::Tensor forward(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+  torch::Tensor forward(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const {
+    return head(params, trunk(params, images));
+  }
   torch::Tensor forward(const torch::Tensor& images) const { return forward(params_, images); }
-  /// The trunk's features [N × 2·channels] (the soft-argmax keypoints).
+  /// The trunk's features: convnet, [N × 2·channels] soft-argmax keypoints;
+  /// cells, cells::pooled_embedding of the detections.
   torch::Tensor features(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+  /// What the head reads: convnet, the keypoints [N × 2·channels]; cells, the read-out.
+  torch::Tensor trunk(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+  /// Logits [N × 2] from `trunk_output` (of trunk()) with the head tensors of `params`.
+  torch::Tensor head(const std::vector<torch::Tensor>& params, const torch::Tensor& trunk_output) const;
+  /// Cells nets: the read-out [N × cells::kReadout × 16 × 16]. Throws intent::Error for a convnet.
+  torch::Tensor readout(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
 
  private:
   GoalNetSpec spec_;

@@ -5,8 +5,20 @@
 
 namespace intent::goals {
 
+std::string to_string(GoalArchitecture architecture) {
+  return architecture == GoalArchitecture::Convnet ? "flo-convnet" : "flo-cells";
+}
+
+GoalArchitecture parse_goal_architecture(const std::string& name, const std::string& field) {
+  if (name == "convnet" || name == "flo-convnet") return GoalArchitecture::Convnet;
+  if (name == "cells" || name == "flo-cells") return GoalArchitecture::Cells;
+  throw Error("", field, "expected convnet or cells, got '" + name + "'");
+}
+
 void check_goal_net_spec(const GoalNetSpec& s) {
   if (s.image_px < 16 || s.image_px > 512) throw Error("", "image_px", "expected an image side in [16, 512]");
+  if (s.architecture == GoalArchitecture::Cells && s.image_px != 64)
+    throw Error("", "image_px", "the cells architecture takes 64-px images");
   if (s.channels < 1 || s.channels > 1024) throw Error("", "channels", "expected [1, 1024] filters");
   if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
 }
@@ -15,6 +27,12 @@ GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::str
   const JsonField root(metadata, path, "metadata");
   const JsonField m = root.at("model");
   GoalModelRecord record;
+  const std::string architecture = m.at("architecture").string();
+  try {
+    record.spec.architecture = parse_goal_architecture(architecture, "model.architecture");
+  } catch (const Error& e) {
+    throw Error(path, e.field(), e.message());
+  }
   record.spec.image_px = static_cast<int>(m.at("image_px").integer(16, 512));
   record.spec.channels = static_cast<int>(m.at("channels").integer(1, 1024));
   record.spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));

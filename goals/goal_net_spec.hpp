@@ -9,15 +9,26 @@
 
 namespace intent::goals {
 
+/// convnet: the reference classifier (convolutions, soft-argmax keypoints,
+/// fully connected head). cells: a 16 × 16 per-cell read-out of what is
+/// where, detections, and a head over detections and their pairs
+/// (goals/cell_head.hpp); its images must be 64 px.
+enum class GoalArchitecture { Convnet, Cells };
+/// "flo-convnet" | "flo-cells", as model files record it.
+std::string to_string(GoalArchitecture architecture);
+/// Accepts "convnet", "cells" and the recorded names; throws intent::Error naming `field` otherwise.
+GoalArchitecture parse_goal_architecture(const std::string& name, const std::string& field = "--architecture");
+
 struct GoalNetSpec {
+  GoalArchitecture architecture = GoalArchitecture::Convnet;
   int image_px = 64;    ///< input side; images are converted to it
-  int channels = 32;    ///< filters of each of the 3 convolutions
-  int hidden = 40;      ///< width of the 2 fully connected layers
+  int channels = 32;    ///< filters of each convolution (convnet 3, cells 4)
+  int hidden = 40;      ///< convnet: width of the 2 fully connected layers
   bool coords = false;  ///< append x, y coordinate channels to the input (CoordConv)
 };
 
 /// Throws intent::Error (no file) naming the field unless image_px is in
-/// [16, 512], channels in [1, 1024] and hidden in [1, 4096].
+/// [16, 512] (cells: 64), channels in [1, 1024] and hidden in [1, 4096].
 void check_goal_net_spec(const GoalNetSpec& spec);
 
 /// How a goal model adapts to positives at test time.

@@ -10,15 +10,75 @@
 namespace intent::planning {
 namespace {
 
-constexpr double kClearancePx = 0.5;  // between the moved object and any other, beyond touching
-
-bool fits(const worlds::TabletopScene& scene, int movable, double x, double y) {
-  const double r = worlds::kObjectRadius;
-  if (x < r + 1 || y < r + 1 || x > worlds::kTabletopPx - r - 1 || y > worlds::kTabletopPx - r - 1) return false;
+// Where the scene generator would put the object: on the table, clear of the others.
+bool fits(const worlds::TabletopScene& scene, int movable, const Eigen::Vector2d& at) {
+  constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
+  if (at.x() < lo || at.y() < lo || at.x() > hi || at.y() > hi) return false;
   for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k)
-    if (k != movable && std::hypot(scene.objects[k].x - x, scene.objects[k].y - y) < 2 * r + kClearancePx) return false;
+    if (k != movable &&
+        std::hypot(scene.objects[k].x - at.x(), scene.objects[k].y - at.y()) < worlds::kObjectSeparation)
+      return false;
   return true;
 }
+
+// The robust objective: exp(mean log p) over the perturbed renderings of each
+// candidate (0 for one that does not fit). The perturbations are drawn from
+// `rng` in candidate order, so the result depends only on the seed.
+class RobustObjective {
+ public:
+  RobustObjective(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
+                  const GoalSearchOptions& options)
+      : scene_(scene), movable_(movable), score_(score), options_(options) {}
+
+  std::vector<double> operator()(const std::vector<Eigen::Vector2d>& candidates, Rng& rng, int& scored,
+                                 std::vector<double>* unperturbed = nullptr) const {
+    std::vector<cv::Mat> images;
+    std::vector<int> owner, first(candidates.size(), -1);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (!fits(scene_, movable_, candidates[k])) continue;
+      for (int r = 0; r < options_.perturbations; ++r) {
+        worlds::TabletopScene moved = scene_;
+        Eigen::Vector2d at = candidates[k];
+        if (r > 0) {
+          at += options_.jitter_px * Eigen::Vector2d(2 * rng.uniform() - 1, 2 * rng.uniform() - 1);
+          moved.seed = rng.next_u64() >> 11;
+          moved.brightness = std::clamp(moved.brightness * (0.9 + 0.2 * rng.uniform()), 0.5, 1.5);
+          moved.light_x = std::clamp(moved.light_x + 0.1 * (rng.uniform() - 0.5), -0.5, 0.5);
+          moved.light_y = std::clamp(moved.light_y + 0.1 * (rng.uniform() - 0.5), -0.5, 0.5);
+          if (!fits(scene_, movable_, at)) continue;
+        }
+        moved.objects[movable_].x = at.x(), moved.objects[movable_].y = at.y();
+        if (r == 0) first[k] = static_cast<int>(images.size());
+        images.push_back(worlds::render_tabletop(moved));
+        owner.push_back(static_cast<int>(k));
+      }
+    }
+    std::vector<double> log_sum(candidates.size(), 0.0), count(candidates.size(), 0.0);
+    std::vector<double> p;
+    if (!images.empty()) {
+      p = score_(images);
+      if (p.size() != images.size()) throw Error("", "scorer", "expected one score per image");
+      scored += static_cast<int>(images.size());
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        log_sum[owner[j]] += std::log(std::max(p[j], 1e-9));
+        count[owner[j]] += 1;
+      }
+    }
+    std::vector<double> objective(candidates.size(), 0.0);
+    if (unperturbed) unperturbed->assign(candidates.size(), 0.0);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (count[k] > 0) objective[k] = std::exp(log_sum[k] / count[k]);
+      if (unperturbed && first[k] >= 0) (*unperturbed)[k] = p[first[k]];
+    }
+    return objective;
+  }
+
+ private:
+  const worlds::TabletopScene& scene_;
+  int movable_;
+  const SceneScorer& score_;
+  const GoalSearchOptions& options_;
+};
 
 }  // namespace
 
@@ -44,53 +104,56 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
                              const GoalSearchOptions& options) {
   if (movable < 0 || movable >= static_cast<int>(scene.objects.size()))
     throw Error("", "--movable", "expected an object index in [0, " + std::to_string(scene.objects.size()) + ")");
-  if (options.population < 2 || options.elites < 1 || options.elites > options.population || options.iterations < 1)
-    throw Error("", "search options", "expected population >= 2, 1 <= elites <= population, iterations >= 1");
+  if (options.population < 2 || options.elites < 1 || options.elites > options.population || options.iterations < 1 ||
+      options.perturbations < 1 || options.refine_side < 1 || !(options.jitter_px >= 0) ||
+      !(options.refine_step_px > 0))
+    throw Error("", "search options",
+                "expected population >= 2, 1 <= elites <= population, iterations >= 1, perturbations >= 1, "
+                "refine side >= 1, jitter >= 0 and refine step > 0");
   Rng rng(options.seed ^ 0xce3'5eedULL);
-  const double half = worlds::kTabletopPx / 2.0;
-  Eigen::Vector2d mean(half, half), spread(half / 2, half / 2);
+  const RobustObjective objective(scene, movable, score, options);
+  constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
+  Eigen::Vector2d mean = Eigen::Vector2d::Constant(worlds::kTabletopPx / 2.0), spread = Eigen::Vector2d::Zero();
   GoalSearchResult result;
-  Eigen::Vector2d best(scene.objects[movable].x, scene.objects[movable].y);
-  result.score = -1.0;
+  double best = 0.0;
   for (int it = 0; it < options.iterations; ++it) {
     std::vector<Eigen::Vector2d> candidates(options.population);
-    std::vector<double> scores(options.population, 0.0);
-    std::vector<cv::Mat> images;
-    std::vector<int> rendered;
-    for (int k = 0; k < options.population; ++k) {
-      candidates[k] = mean + Eigen::Vector2d(spread.x() * rng.normal(), spread.y() * rng.normal());
-      if (!fits(scene, movable, candidates[k].x(), candidates[k].y())) continue;
-      worlds::TabletopScene moved = scene;
-      moved.objects[movable].x = candidates[k].x(), moved.objects[movable].y = candidates[k].y();
-      images.push_back(worlds::render_tabletop(moved));
-      rendered.push_back(k);
-    }
-    if (!images.empty()) {
-      const std::vector<double> p = score(images);
-      if (p.size() != images.size()) throw Error("", "scorer", "expected one score per image");
-      for (std::size_t j = 0; j < rendered.size(); ++j) scores[rendered[j]] = p[j];
-      result.candidates_scored += static_cast<int>(images.size());
-    }
+    for (Eigen::Vector2d& c : candidates)
+      c = it == 0 ? Eigen::Vector2d(lo + (hi - lo) * rng.uniform(), lo + (hi - lo) * rng.uniform())
+                  : Eigen::Vector2d(mean + spread.cwiseProduct(Eigen::Vector2d(rng.normal(), rng.normal())));
+    const std::vector<double> scores = objective(candidates, rng, result.candidates_scored);
     std::vector<int> order(options.population);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
-    if (!rendered.empty() && scores[order[0]] > result.score)
-      result.score = scores[order[0]], best = candidates[order[0]];
+    best = std::max(best, scores[order[0]]);
     // Refit to the elites among the candidates that fit; keep a floor on the spread so the search never freezes early.
     Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
     int used = 0;
-    for (int e = 0; e < options.elites && e < static_cast<int>(rendered.size()); ++e, ++used)
-      sum += candidates[order[e]];
+    for (int e = 0; e < options.elites && scores[order[e]] > 0; ++e, ++used) sum += candidates[order[e]];
     if (used > 0) {
       mean = sum / used;
       for (int e = 0; e < used; ++e) sq += (candidates[order[e]] - mean).cwiseAbs2();
       spread = (sq / used).cwiseSqrt().cwiseMax(1.0);
+    } else if (it == 0) {
+      spread = Eigen::Vector2d::Constant((hi - lo) / 4);  // nothing fit: search around the centre
     }
-    result.best_per_iteration.push_back(std::max(result.score, 0.0));
+    result.best_per_iteration.push_back(best);
   }
-  result.score = std::max(result.score, 0.0);
+  // The elites' mean, refined on a small grid around it by the same objective.
+  std::vector<Eigen::Vector2d> grid;
+  const double half = (options.refine_side - 1) / 2.0;
+  for (int i = 0; i < options.refine_side; ++i)
+    for (int j = 0; j < options.refine_side; ++j)
+      grid.push_back(mean + options.refine_step_px * Eigen::Vector2d(j - half, i - half));
+  std::vector<double> plain;
+  const std::vector<double> refined = objective(grid, rng, result.candidates_scored, &plain);
+  const std::size_t chosen =
+      static_cast<std::size_t>(std::max_element(refined.begin(), refined.end()) - refined.begin());
+  Eigen::Vector2d goal(scene.objects[movable].x, scene.objects[movable].y);
+  if (refined[chosen] > 0) goal = grid[chosen], result.objective = refined[chosen], result.score = plain[chosen];
+  result.best_per_iteration.push_back(std::max(best, result.objective));
   result.goal_scene = scene;
-  result.goal_scene.objects[movable].x = best.x(), result.goal_scene.objects[movable].y = best.y();
+  result.goal_scene.objects[movable].x = goal.x(), result.goal_scene.objects[movable].y = goal.y();
 
   result.plane = tabletop_plane(scene, movable);
   WorldPlanOptions plan;
@@ -102,7 +165,7 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
   plan.robot.shape = Footprint::Shape::Disc;
   plan.robot.radius = worlds::kObjectRadius / kTablePxPerUnit;
   plan.start = Eigen::Vector2d(scene.objects[movable].x, scene.objects[movable].y) / kTablePxPerUnit;
-  plan.goal = best / kTablePxPerUnit;
+  plan.goal = goal / kTablePxPerUnit;
   plan.goal_tolerance = 0.05;
   result.plan = plan_in_world(result.plane, Eigen::VectorXd::Zero(result.plane.cells()), plan);
   return result;

@@ -1,8 +1,10 @@
 #pragma once
 // Classifier-driven goals (DESIGN §7): in a tabletop scene where one object is
 // movable, the cross-entropy method searches the object's final position for
-// the scene a goal classifier likes best (render each candidate, score the
-// batch, refit to the elites), then a collision-free path carries the object
+// the place a goal classifier likes best *robustly* — the mean
+// log-probability over small moves of the object and re-renderings of the
+// table, so that the search cannot live on one lucky pixel — then refines
+// the elites' mean locally, and a collision-free path carries the object
 // there among the other objects.
 
 #include <cstdint>
@@ -25,9 +27,16 @@ using SceneScorer = std::function<std::vector<double>(const std::vector<cv::Mat>
 inline constexpr double kTablePxPerUnit = 8.0;
 
 struct GoalSearchOptions {
-  int population = 64;  ///< candidates per CEM iteration
+  int population = 64;  ///< candidates per CEM iteration (the first iteration samples the table uniformly)
   int elites = 8;
   int iterations = 6;
+  /// Renderings per candidate in the objective: the candidate as is, and
+  /// perturbations - 1 with the object moved by up to ±jitter_px per axis,
+  /// another table texture, brightness ×[0.9, 1.1] and light ±0.05.
+  int perturbations = 4;
+  double jitter_px = 1.5;
+  int refine_side = 5;           ///< the local refinement: a refine_side² grid ...
+  double refine_step_px = 0.75;  ///< ... this far apart, centred on the last elites' mean
   std::uint64_t seed = 0;
   Planner planner = Planner::BitStar;
   double time_s = 0.5;         ///< planning budget for the carrying path
@@ -37,11 +46,12 @@ struct GoalSearchOptions {
 
 struct GoalSearchResult {
   worlds::TabletopScene goal_scene;        ///< the scene with the object at its chosen position
-  double score = 0.0;                      ///< the classifier's p(success) there
-  std::vector<double> best_per_iteration;  ///< best score so far after each CEM iteration
-  int candidates_scored = 0;
-  worlds::GridScene plane;  ///< the 8 × 8 plane: the other objects as disc solids
-  WorldPlan plan;           ///< units of the plane (px / kTablePxPerUnit)
+  double score = 0.0;                      ///< the classifier's p(success) there (unperturbed)
+  double objective = 0.0;                  ///< exp(mean log p) over the perturbations there
+  std::vector<double> best_per_iteration;  ///< the best objective so far after each CEM iteration, then the refinement
+  int candidates_scored = 0;               ///< renderings scored
+  worlds::GridScene plane;                 ///< the 8 × 8 plane: the other objects as disc solids
+  WorldPlan plan;                          ///< units of the plane (px / kTablePxPerUnit)
   bool solved() const { return plan.plan.solved(); }
 };
 
@@ -49,10 +59,12 @@ struct GoalSearchResult {
 /// object is a disc solid of radius kObjectRadius; no task, no terrain cost.
 worlds::GridScene tabletop_plane(const worlds::TabletopScene& scene, int movable);
 
-/// The search. Candidates where the object would leave the table or touch
-/// another object score 0 without being rendered. Deterministic in `seed`
+/// The search. Candidates lie where the scene generator puts objects
+/// (kPlacementMargin from the border, kObjectSeparation from the others);
+/// others are not rendered, nor are perturbations that leave that region. Deterministic in `seed`
 /// (and in the OMPL seed of the process, see PlanRequest::seed). Throws
-/// intent::Error for `movable` out of range or out-of-range options; a path
+/// intent::Error for `movable` out of range or out-of-range options, or a
+/// scorer that returns the wrong number of scores; a path
 /// that cannot be found is a result with solved() false and the plan's message.
 GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
                              const GoalSearchOptions& options = {});

@@ -89,7 +89,17 @@ GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::Concep
   if (!episode.start) return episode;
   episode.movable = static_cast<int>(concept_object(*episode.start, concept));
   episode.found = search_goal(*episode.start, episode.movable, score, options);
-  episode.holds_after = worlds::concept_holds(concept, episode.found.goal_scene);
+  episode.end_scene = episode.found.goal_scene;
+  if (episode.found.solved()) {
+    const Pose& end = episode.found.plan.path().back();
+    worlds::TableObject& moved = episode.end_scene.objects[static_cast<std::size_t>(episode.movable)];
+    moved.x = end.x * kTablePxPerUnit, moved.y = end.y * kTablePxPerUnit;
+    Footprint object;
+    object.shape = Footprint::Shape::Disc;
+    object.radius = worlds::kObjectRadius / kTablePxPerUnit;
+    episode.collision_free = path_valid(CollisionWorld(episode.found.plane, object), episode.found.plan.path());
+  }
+  episode.placement_error = worlds::placement_error(concept, episode.end_scene);
   return episode;
 }
 

@@ -4,6 +4,7 @@
 // CLI verbs loop over tasks and write the tables; the judging lives here so
 // that it is tested like the IRL and goal evaluations.
 
+#include <limits>
 #include <optional>
 
 #include <Eigen/Core>
@@ -44,12 +45,22 @@ PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& 
 struct GoalPlanEpisode {
   /// A positive scene of the concept with its object moved to where the
   /// concept does not hold; none when no such scene was found (the episode
-  /// then failed before planning: it is never a success).
+  /// is then not run, and evaluations skip it and count it).
   std::optional<worlds::TabletopScene> start;
-  int movable = -1;          ///< the index of the concept's object in *start
-  GoalSearchResult found;    ///< when started
-  bool holds_after = false;  ///< the oracle on found.goal_scene
-  bool success() const { return start && found.solved() && holds_after; }
+  int movable = -1;        ///< the index of the concept's object in *start
+  GoalSearchResult found;  ///< when started
+  /// The start scene with the object where the executed path ends (the
+  /// search's goal when no path was found).
+  worlds::TabletopScene end_scene;
+  /// worlds::placement_error of end_scene, px (infinity when not started).
+  double placement_error = std::numeric_limits<double>::infinity();
+  bool collision_free = false;  ///< the path touches no other object (dense FCL check at 0.05 units)
+  /// Started, a path found, collision-free, and the object within `slack_px`
+  /// of where the concept holds (0: the oracle itself; an offset at
+  /// tolerance 4 px judged "at 6 px" is slack 2).
+  bool success(double slack_px = 0.0) const {
+    return start && found.solved() && collision_free && placement_error <= slack_px;
+  }
 };
 
 /// The start scene of a goal-plan episode: a positive of `concept` drawn from
@@ -61,7 +72,7 @@ std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& conc
                                                      Rng& rng, int positives = 20, int attempts = 200);
 
 /// One goal-plan episode: goal_plan_start, then search_goal with `score`
-/// (options.seed as given), judged by the oracle.
+/// (options.seed as given), judged at the end of the executed path.
 GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
                                   const GoalSearchOptions& options, Rng& rng);
 

@@ -102,6 +102,12 @@ Concept parse_concept(const std::string& spec, const std::string& field = "--con
 
 /// The oracle: whether `concept` holds in `scene`.
 bool concept_holds(const Concept& concept, const TabletopScene& scene);
+/// How far A's centre is from where `concept` would hold with everything else
+/// where it is, px: 0 where it holds; outside the nearest zone of the
+/// concept's colour (zone), beyond the near distance (near), beyond the
+/// tolerance around the offset's target (offset). Infinity when A, B or such
+/// a zone is missing.
+double placement_error(const Concept& concept, const TabletopScene& scene);
 
 /// Train concepts use only the 56 training object types and the training
 /// offsets and distances; test concepts are about a held-out object type
@@ -112,16 +118,33 @@ ConceptSplit parse_concept_split(const std::string& name, const std::string& fie
 
 /// A random concept of `family` for `split`.
 Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng);
-/// A scene where `concept` holds, with 2–4 objects in all.
+/// A scene where `concept` holds, with 2–4 objects in all. Positives reach
+/// to the boundary: A up to 0.5 px inside the zone's edge or the near
+/// distance, up to 0.95 of the tolerance from an offset's target; `present`
+/// positives hold a look-alike of A beside it one time in three.
 TabletopScene sample_positive(const Concept& concept, ConceptSplit split, Rng& rng);
-/// A scene with the concept's objects where it does not hold (the relation is
-/// violated; for present, A is replaced by a look-alike of the same shape or colour).
+/// A scene with the concept's objects where it does not hold. present: a
+/// look-alike of A (the same shape or the same colour) instead of A. The
+/// relational families draw, in 2/5, 3/10 and 3/10 of the scenes, a near
+/// miss (A 0.5–4 px outside the zone or the near distance; offset: 0.5 px
+/// beyond the tolerance to twice it from the target, half of them in the
+/// offset's own direction at a wrong length), a clear miss (offset: mostly
+/// the same length mirrored or turned 90°), or a look-alike of A where A
+/// should be, with A clearly elsewhere or absent.
 TabletopScene sample_hard_negative(const Concept& concept, ConceptSplit split, Rng& rng);
 /// A random scene of the split's object types (the concept may hold in it).
 TabletopScene sample_random_scene(ConceptSplit split, Rng& rng);
-/// A negative: a hard negative or, with probability 1/2, a random scene in
-/// which the concept does not hold.
+/// A random scene (sample_random_scene) in which the concept does not hold.
+TabletopScene sample_random_negative(const Concept& concept, ConceptSplit split, Rng& rng);
+/// A negative: a hard negative or, with probability 1/2, a random negative.
 TabletopScene sample_negative(const Concept& concept, ConceptSplit split, Rng& rng);
+
+/// `scene` with its objects and zones moved together by one random
+/// whole-pixel shift of up to ±`max_shift` px per axis that keeps every
+/// object centre kPlacementMargin from the border (the shift is 0 on an axis
+/// where none fits). The table texture and lighting stay; every concept holds
+/// in the result exactly when it holds in `scene`.
+TabletopScene shifted_on_table(const TabletopScene& scene, int max_shift, Rng& rng);
 
 /// `intent.scene` documents (DESIGN §8 style): lighting, zones, objects.
 nlohmann::json scene_to_json(const TabletopScene& scene);

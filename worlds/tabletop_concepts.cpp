@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -149,6 +150,31 @@ bool concept_holds(const Concept& c, const TabletopScene& scene) {
     }
   }
   return false;
+}
+
+double placement_error(const Concept& c, const TabletopScene& scene) {
+  constexpr double kMissing = std::numeric_limits<double>::infinity();
+  const TableObject* a = scene.find(c.a);
+  if (!a) return kMissing;
+  const TableObject* b = c.family == ConceptFamily::Near || c.family == ConceptFamily::Offset ? scene.find(c.b) : a;
+  if (!b) return kMissing;
+  switch (c.family) {
+    case ConceptFamily::Present:
+      return 0.0;
+    case ConceptFamily::Zone: {
+      double error = kMissing;
+      for (const TableZone& z : scene.zones)
+        if (z.colour == c.zone)
+          error = std::min(
+              error, std::hypot(std::max({z.x0 - a->x, a->x - z.x1, 0.0}), std::max({z.y0 - a->y, a->y - z.y1, 0.0})));
+      return error;
+    }
+    case ConceptFamily::Near:
+      return std::max(0.0, std::hypot(a->x - b->x, a->y - b->y) - c.distance);
+    case ConceptFamily::Offset:
+      return std::max(0.0, std::hypot(a->x - (b->x + c.dx), a->y - (b->y + c.dy)) - c.tolerance);
+  }
+  return kMissing;
 }
 
 }  // namespace intent::worlds

@@ -109,76 +109,152 @@ int total_objects(Rng& rng) { return 2 + static_cast<int>(rng.below(3)); }  // 2
 // Draws objects in a random order, so that the concept's objects are not always first.
 void shuffle_objects(TabletopScene& s, Rng& rng) { rng.shuffle(s.objects); }
 
-// One attempt at a scene with the concept's objects where the relation holds
-// (`positive`) or is violated; false when the layout did not fit.
-bool try_scene(const Concept& c, ConceptSplit split, bool positive, Rng& rng, TabletopScene& s) {
+// A look-alike of `type`: the same shape in another colour or the same colour
+// in another shape, of the split's types.
+int look_alike(int type, ConceptSplit split, Rng& rng) {
+  const int shape = type / kTabletopColours, colour = type % kTabletopColours;
+  for (;;) {
+    const int t = rng.below(2) ? shape * kTabletopColours + static_cast<int>(rng.below(kTabletopColours))
+                               : static_cast<int>(rng.below(kTabletopShapes)) * kTabletopColours + colour;
+    if (t != type && !(split == ConceptSplit::Train && is_held_out_type(t))) return t;
+  }
+}
+
+// A point at a uniformly random distance in [r0, r1] and direction from (x, y).
+std::pair<double, double> around(double x, double y, double r0, double r1, Rng& rng) {
+  const double r = r0 + (r1 - r0) * rng.uniform(), t = 2 * M_PI * rng.uniform();
+  return {x + r * std::cos(t), y + r * std::sin(t)};
+}
+
+// How a negative breaks the concept (sample_hard_negative draws one).
+enum class Violation {
+  NearMiss,  ///< A just outside the relation's boundary
+  Far,       ///< A clearly outside it (offset: also mirrored or turned 90°)
+  Identity,  ///< a look-alike of A satisfies the relation; A is elsewhere or absent
+};
+
+// Where A may go for the relation of `c` with reference `b` (zone: the
+// concept's zone) to hold (`inside`), to be missed narrowly or clearly.
+struct Region {
+  const Concept& c;
+  const TableObject* b;
+  const TableZone* zone;
+  // Distance outside the zone box (0 inside), px.
+  double zone_gap(double x, double y) const {
+    const double gx = std::max({zone->x0 - x, x - zone->x1, 0.0}), gy = std::max({zone->y0 - y, y - zone->y1, 0.0});
+    return std::hypot(gx, gy);
+  }
+  double target_gap(double x, double y) const {
+    return c.family == ConceptFamily::Near ? std::hypot(x - b->x, y - b->y) - c.distance
+                                           : std::hypot(x - (b->x + c.dx), y - (b->y + c.dy)) - c.tolerance;
+  }
+  // Positives come within 0.5 px (offset: 5% of the tolerance) of the boundary.
+  bool inside(double x, double y) const {
+    if (c.family == ConceptFamily::Zone)
+      return std::min({x - zone->x0, zone->x1 - x, y - zone->y0, zone->y1 - y}) >= 0.5;
+    if (c.family == ConceptFamily::Near) return target_gap(x, y) <= -0.5;
+    return target_gap(x, y) <= -0.05 * c.tolerance;
+  }
+  // Near misses: 0.5–4 px outside the zone or the near distance; offset: tol + 0.5 … 2·tol from the target.
+  bool near_miss(double x, double y) const {
+    if (c.family == ConceptFamily::Zone) {
+      const double g = zone_gap(x, y);
+      return g >= 0.5 && g <= 4.0;
+    }
+    const double g = target_gap(x, y), hi = c.family == ConceptFamily::Near ? 4.0 : c.tolerance;
+    return g >= 0.5 && g <= hi;
+  }
+  bool far(double x, double y) const {
+    return c.family == ConceptFamily::Zone ? zone_gap(x, y) > 4.0
+                                           : target_gap(x, y) > (c.family == ConceptFamily::Near ? 4.0 : c.tolerance);
+  }
+};
+
+// Places `type` where the relation holds; offsets are sampled around the target, the rest by rejection.
+bool place_inside(TabletopScene& s, int type, const Region& region, Rng& rng) {
+  if (region.c.family != ConceptFamily::Offset)
+    return place(s, type, rng, [&](double x, double y) { return region.inside(x, y); });
+  const double r = 0.95 * region.c.tolerance * std::sqrt(rng.uniform()), t = 2 * M_PI * rng.uniform();
+  return place_at(s, type, region.b->x + region.c.dx + r * std::cos(t), region.b->y + region.c.dy + r * std::sin(t));
+}
+
+bool place_near_miss(TabletopScene& s, int type, const Region& region, Rng& rng) {
+  const Concept& c = region.c;
+  if (c.family == ConceptFamily::Offset) {
+    // Half along the offset's own direction (the right direction at a wrong length).
+    const double g = c.tolerance + 0.5 + (c.tolerance - 0.5) * rng.uniform(), len = std::hypot(c.dx, c.dy);
+    if (rng.below(2)) {
+      const double k = (rng.below(2) ? len + g : len - g) / len;
+      return place_at(s, type, region.b->x + k * c.dx, region.b->y + k * c.dy);
+    }
+    const auto [x, y] = around(region.b->x + c.dx, region.b->y + c.dy, g, g, rng);
+    return place_at(s, type, x, y);
+  }
+  return place(s, type, rng, [&](double x, double y) { return region.near_miss(x, y); });
+}
+
+bool place_far(TabletopScene& s, int type, const Region& region, Rng& rng) {
+  const Concept& c = region.c;
+  if (c.family == ConceptFamily::Offset && rng.below(4) < 3) {
+    // The same length in a wrong direction (mirrored or turned 90°): the relation, not the distance, is wrong.
+    const int how = static_cast<int>(rng.below(3));
+    const double ox[] = {-c.dx, -c.dy, c.dy}, oy[] = {-c.dy, c.dx, -c.dx};
+    return place_at(s, type, region.b->x + ox[how], region.b->y + oy[how]);
+  }
+  return place(s, type, rng, [&](double x, double y) { return region.far(x, y); });
+}
+
+// One attempt at a scene with the concept's objects where it holds
+// (`positive`) or is broken by `violation`; false when the layout did not fit.
+bool try_scene(const Concept& c, ConceptSplit split, bool positive, Violation violation, Rng& rng, TabletopScene& s) {
   s = empty_scene(rng);
   const int total = total_objects(rng);
-  switch (c.family) {
-    case ConceptFamily::Present: {
-      add_zones(s, static_cast<int>(rng.below(3)), rng);
-      int a = c.a;
-      if (!positive) {  // a look-alike: the same shape or the same colour
-        const int shape = c.a / kTabletopColours, colour = c.a % kTabletopColours;
-        do {
-          a = rng.below(2) ? shape * kTabletopColours + static_cast<int>(rng.below(kTabletopColours))
-                           : static_cast<int>(rng.below(kTabletopShapes)) * kTabletopColours + colour;
-        } while (a == c.a || (split == ConceptSplit::Train && is_held_out_type(a)));
-      }
-      if (!place(s, a, rng)) return false;
-      add_distractors(s, total, split, rng, {c.a});
-      break;
-    }
-    case ConceptFamily::Zone: {
+  std::vector<int> exclude{c.a};
+  if (c.family == ConceptFamily::Present) {
+    add_zones(s, static_cast<int>(rng.below(3)), rng);
+    // Negatives hold a look-alike instead of A; positives sometimes hold one beside A.
+    if (!place(s, positive ? c.a : look_alike(c.a, split, rng), rng)) return false;
+    if (positive && rng.below(3) == 0 && !place(s, look_alike(c.a, split, rng), rng)) return false;
+  } else {
+    TableObject b;
+    TableZone zone;
+    if (c.family == ConceptFamily::Zone) {
       s.zones.push_back(random_zone(c.zone, rng));
       add_zones(s, static_cast<int>(rng.below(2)), rng, c.zone);
-      const TableZone z = s.zones[0];
-      auto inside = [&](double x, double y) {
-        return x >= z.x0 + 2 && x <= z.x1 - 2 && y >= z.y0 + 2 && y <= z.y1 - 2;
-      };
-      auto outside = [&](double x, double y) { return x < z.x0 - 3 || x > z.x1 + 3 || y < z.y0 - 3 || y > z.y1 + 3; };
-      if (!(positive ? place(s, c.a, rng, inside) : place(s, c.a, rng, outside))) return false;
-      add_distractors(s, total, split, rng, {c.a});
-      break;
-    }
-    case ConceptFamily::Near:
-    case ConceptFamily::Offset: {
+      zone = s.zones[0];
+    } else {
       add_zones(s, static_cast<int>(rng.below(3)), rng);
       if (!place(s, c.b, rng)) return false;
-      const TableObject b = s.objects.back();
-      if (c.family == ConceptFamily::Near) {
-        auto near = [&](double x, double y) { return std::hypot(x - b.x, y - b.y) <= c.distance - 1.5; };
-        auto far = [&](double x, double y) { return std::hypot(x - b.x, y - b.y) >= c.distance + 5; };
-        if (!(positive ? place(s, c.a, rng, near) : place(s, c.a, rng, far))) return false;
-      } else if (positive) {
-        const double r = 0.8 * c.tolerance * std::sqrt(rng.uniform()), t = 2 * M_PI * rng.uniform();
-        if (!place_at(s, c.a, b.x + c.dx + r * std::cos(t), b.y + c.dy + r * std::sin(t))) return false;
-      } else {
-        // Half the hard negatives put A at a wrong offset of the same length
-        // (mirrored or turned 90°): the relation, not the distance, is wrong.
-        const int how = static_cast<int>(rng.below(4));
-        const double ox[] = {-c.dx, -c.dy, c.dy}, oy[] = {-c.dy, c.dx, -c.dx};
-        auto wrong = [&](double x, double y) {
-          return std::hypot(x - (b.x + c.dx), y - (b.y + c.dy)) >= c.tolerance + 4;
-        };
-        if (how < 3) {
-          if (!place_at(s, c.a, b.x + ox[how], b.y + oy[how])) return false;
-        } else if (!place(s, c.a, rng, wrong)) {
-          return false;
-        }
-      }
-      add_distractors(s, total, split, rng, {c.a, c.b});
-      break;
+      b = s.objects.back();
+      exclude.push_back(c.b);
+    }
+    const Region region{c, &b, &zone};
+    if (positive) {
+      if (!place_inside(s, c.a, region, rng)) return false;
+    } else if (violation == Violation::NearMiss) {
+      if (!place_near_miss(s, c.a, region, rng)) return false;
+    } else if (violation == Violation::Far) {
+      if (!place_far(s, c.a, region, rng)) return false;
+    } else {
+      if (!place_inside(s, look_alike(c.a, split, rng), region, rng)) return false;
+      if (rng.below(2) && !place_far(s, c.a, region, rng)) return false;
     }
   }
+  add_distractors(s, total, split, rng, exclude);
   shuffle_objects(s, rng);
   return concept_holds(c, s) == positive;
 }
 
 TabletopScene sample_scene(const Concept& c, ConceptSplit split, bool positive, Rng& rng) {
+  // Negatives: near misses 2/5, clear misses 3/10, look-alikes 3/10 (present: look-alikes only).
+  const std::uint64_t roll = rng.below(10);
+  const Violation violation = c.family == ConceptFamily::Present ? Violation::Identity
+                              : roll < 4                         ? Violation::NearMiss
+                              : roll < 7                         ? Violation::Far
+                                                                 : Violation::Identity;
   TabletopScene s;
   for (int attempt = 0; attempt < 1000; ++attempt)
-    if (try_scene(c, split, positive, rng, s)) return s;
+    if (try_scene(c, split, positive, violation, rng, s)) return s;
   throw Error("", "concept",
               "no " + std::string(positive ? "positive" : "negative") + " scene fits '" + c.spec() + "' on the table");
 }
@@ -235,11 +311,31 @@ TabletopScene sample_random_scene(ConceptSplit split, Rng& rng) {
 }
 
 TabletopScene sample_negative(const Concept& c, ConceptSplit split, Rng& rng) {
-  if (rng.below(2) == 0) return sample_hard_negative(c, split, rng);
+  return rng.below(2) == 0 ? sample_hard_negative(c, split, rng) : sample_random_negative(c, split, rng);
+}
+
+TabletopScene sample_random_negative(const Concept& c, ConceptSplit split, Rng& rng) {
   for (;;) {
     TabletopScene s = sample_random_scene(split, rng);
     if (!concept_holds(c, s)) return s;
   }
+}
+
+TabletopScene shifted_on_table(const TabletopScene& scene, int max_shift, Rng& rng) {
+  double lo_x = kTabletopPx, hi_x = 0, lo_y = kTabletopPx, hi_y = 0;
+  for (const TableObject& o : scene.objects)
+    lo_x = std::min(lo_x, o.x), hi_x = std::max(hi_x, o.x), lo_y = std::min(lo_y, o.y), hi_y = std::max(hi_y, o.y);
+  // The whole-pixel shifts d on one axis with lo + d >= margin and hi + d <= px - margin, within ±max_shift.
+  auto shift = [&](double lo, double hi) {
+    const int from = std::max(-max_shift, static_cast<int>(std::ceil(kPlacementMargin - lo)));
+    const int to = std::min(max_shift, static_cast<int>(std::floor(kTabletopPx - kPlacementMargin - hi)));
+    return from > to ? 0 : from + static_cast<int>(rng.below(static_cast<std::uint64_t>(to - from + 1)));
+  };
+  const int dx = scene.objects.empty() ? 0 : shift(lo_x, hi_x), dy = scene.objects.empty() ? 0 : shift(lo_y, hi_y);
+  TabletopScene out = scene;
+  for (TableObject& o : out.objects) o.x += dx, o.y += dy;
+  for (TableZone& z : out.zones) z.x0 += dx, z.x1 += dx, z.y0 += dy, z.y1 += dy;
+  return out;
 }
 
 }  // namespace intent::worlds

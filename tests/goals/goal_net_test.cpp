@@ -1,6 +1,7 @@
-// The FLO classifier's derivatives against central finite differences in
+// The FLO classifiers' derivatives against central finite differences in
 // double precision: the inner-loop gradient, and the second-order MAML
-// meta-gradient through the inner step (in θ and in the learned step sizes).
+// meta-gradient through the inner step (in θ and in the learned step sizes),
+// for both architectures (convnet with and without coordinate channels, cells).
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -13,44 +14,66 @@ namespace {
 namespace F = torch::nn::functional;
 using torch::Tensor;
 
-GoalNet double_net(bool coords) {
+struct Variant {
+  GoalArchitecture architecture;
+  bool coords;
+};
+
+GoalNet double_net(const Variant& v) {
   GoalNetSpec spec;
-  spec.image_px = 16;
+  spec.architecture = v.architecture;
+  spec.image_px = v.architecture == GoalArchitecture::Cells ? 64 : 16;
   spec.channels = 4;
   spec.hidden = 6;
-  spec.coords = coords;
+  spec.coords = v.coords;
   const GoalNet f(spec, 3);
   std::vector<Tensor> p;
   for (const Tensor& t : f.parameters()) p.push_back(t.detach().to(torch::kFloat64).requires_grad_(true));
   return GoalNet(spec, p);
 }
 
-Tensor images(int n, std::uint64_t seed) {
+Tensor images(const GoalNet& net, int n, std::uint64_t seed) {
   auto g = at::detail::createCPUGenerator(seed);
-  return torch::rand({n, 3, 16, 16}, g, torch::kFloat64);
+  const std::int64_t px = net.spec().image_px;
+  return torch::rand({n, 3, px, px}, g, torch::kFloat64);
+}
+
+// Cells nets adapt their head alone, with one step size per tensor.
+std::size_t first_adapted(const GoalNet& net) {
+  return net.spec().architecture == GoalArchitecture::Cells ? net.head_begin() : 0;
 }
 
 // The meta-loss after one inner step on `support` from θ with step sizes α.
 Tensor meta_loss(const GoalNet& net, const std::vector<Tensor>& theta, const std::vector<Tensor>& alphas,
                  const Tensor& support, const Tensor& query, const Tensor& labels, bool create_graph) {
-  const std::vector<Tensor> phi = adapt_to_positives(net, theta, alphas, support, 1, 0, create_graph);
+  const std::vector<Tensor> phi = adapt_to_positives(net, theta, alphas, support, 1, first_adapted(net), create_graph);
   return F::cross_entropy(net.forward(phi, query), labels);
 }
 
-class GoalNetDerivatives : public ::testing::TestWithParam<bool> {};
+class GoalNetDerivatives : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
   const GoalNet net = double_net(GetParam());
-  const Tensor support = images(3, 1), query = images(4, 2);
+  const Tensor support = images(net, 3, 1), query = images(net, 4, 2);
   const Tensor labels = torch::tensor({1, 0, 1, 0}, torch::kInt64);
   std::vector<Tensor> alphas;
   auto g = at::detail::createCPUGenerator(7);
+  const bool cells = net.spec().architecture == GoalArchitecture::Cells;
   for (const Tensor& p : net.parameters())
-    alphas.push_back((0.05 + 0.1 * torch::rand(p.sizes(), g, torch::kFloat64)).requires_grad_(true));
+    alphas.push_back(
+        (cells ? 1.0 + torch::rand({}, g, torch::kFloat64) : 0.05 + 0.1 * torch::rand(p.sizes(), g, torch::kFloat64))
+            .requires_grad_(true));
   std::vector<Tensor> inputs = net.parameters();
   inputs.insert(inputs.end(), alphas.begin(), alphas.end());
-  const auto grads =
-      torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, true)}, inputs);
+  // The step sizes of tensors a cells net does not adapt are unused: their gradient is zero.
+  auto gradient = [&](bool second_order) {
+    auto g = torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, second_order)},
+                                   inputs, {}, false, false, true);
+    for (std::size_t j = 0; j < g.size(); ++j)
+      if (!g[j].defined()) g[j] = torch::zeros_like(inputs[j]);
+    return g;
+  };
+  const auto grads = gradient(true);
 
   // Directional derivative along a random direction in (θ, α), both ways.
   std::vector<Tensor> direction;
@@ -67,12 +90,11 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
     }
     return meta_loss(net, theta, a, support, query, labels, false).item<double>();
   };
-  const double h = 1e-5, numeric = (at(h) - at(-h)) / (2 * h);
+  const double h = 1e-6, numeric = (at(h) - at(-h)) / (2 * h);
   EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
       << "analytic " << analytic << " numeric " << numeric;
   // First-order MAML differs: it drops the inner step's curvature.
-  const auto first =
-      torch::autograd::grad({meta_loss(net, net.parameters(), alphas, support, query, labels, false)}, inputs);
+  const auto first = gradient(false);
   double first_order = 0.0;
   for (std::size_t j = 0; j < inputs.size(); ++j) first_order += (first[j] * direction[j]).sum().item<double>();
   EXPECT_GT(std::abs(first_order - analytic), 1e-3 * std::abs(analytic));
@@ -80,10 +102,10 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
 
 TEST_P(GoalNetDerivatives, InnerStepLowersThePositivesLossAndHeadOnlyLeavesTheTrunk) {
   const GoalNet net = double_net(GetParam());
-  const Tensor support = images(5, 3);
+  const Tensor support = images(net, 5, 3);
   std::vector<Tensor> alphas(net.parameters().size(), torch::full({}, 0.5, torch::kFloat64));
   Tensor before;
-  const auto phi = adapt_to_positives(net, net.parameters(), alphas, support, 3, 0, false, &before);
+  const auto phi = adapt_to_positives(net, net.parameters(), alphas, support, 3, first_adapted(net), false, &before);
   const double after = F::cross_entropy(net.forward(phi, support), torch::ones({5}, torch::kInt64)).item<double>();
   EXPECT_LT(after, before.item<double>());
   const auto head = adapt_to_positives(net, net.parameters(), alphas, support, 1, net.head_begin(), false);
@@ -91,7 +113,15 @@ TEST_P(GoalNetDerivatives, InnerStepLowersThePositivesLossAndHeadOnlyLeavesTheTr
   EXPECT_FALSE(torch::equal(head.back(), net.parameters().back()));
 }
 
-INSTANTIATE_TEST_SUITE_P(CoordChannels, GoalNetDerivatives, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(Architectures, GoalNetDerivatives,
+                         ::testing::Values(Variant{GoalArchitecture::Convnet, false},
+                                           Variant{GoalArchitecture::Convnet, true},
+                                           Variant{GoalArchitecture::Cells, false}),
+                         [](const auto& info) {
+                           return std::string(info.param.architecture == GoalArchitecture::Cells ? "Cells"
+                                                                                                 : "Convnet") +
+                                  (info.param.coords ? "Coords" : "");
+                         });
 
 }  // namespace
 }  // namespace intent::goals

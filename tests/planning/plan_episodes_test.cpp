@@ -4,9 +4,13 @@
 
 #include <cmath>
 
+#include <opencv2/core.hpp>
+
 #include <gtest/gtest.h>
 
+#include "planning/collision.hpp"
 #include "planning/plan_episodes.hpp"
+#include "planning/refine.hpp"
 
 namespace intent::planning {
 namespace {
@@ -94,6 +98,91 @@ TEST(GoalPlanStart, IsAScenewhereTheConceptDoesNotHoldWithObjectsApartAndOnTheTa
             << concept.spec();
       }
     }
+}
+
+// The centroid of the pixels of one pure colour (red: channel 2 of BGR, green: 1).
+Eigen::Vector2d centroid(const cv::Mat& m, int channel) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double n = 0;
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) {
+      const cv::Vec3b& bgr = m.at<cv::Vec3b>(y, x);
+      bool pure = bgr[channel] > 150;
+      for (int c = 0; c < 3; ++c) pure = pure && (c == channel || bgr[c] < 90);
+      if (pure) sum += Eigen::Vector2d(x + 0.5, y + 0.5), n += 1;
+    }
+  return n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(-100, -100);
+}
+
+// p(success) from the pixels alone, a smooth bump as a classifier's would be:
+// high where the red object's centroid is within ~3 px of the green object's
+// centroid + `offset` (or of `offset` itself, with `absolute`).
+SceneScorer red_at(Eigen::Vector2d offset, bool absolute = false) {
+  return [offset, absolute](const std::vector<cv::Mat>& images) {
+    std::vector<double> p;
+    for (const cv::Mat& m : images) {
+      const Eigen::Vector2d target = absolute ? offset : Eigen::Vector2d(centroid(m, 1) + offset);
+      p.push_back(1.0 / (1.0 + std::exp((centroid(m, 2) - target).norm() - 3.0)));
+    }
+    return p;
+  };
+}
+
+TEST(SearchGoal, PutsTheObjectWhereThePixelScorerSaysSuccessAndCarriesItThereWithoutCollision) {
+  worlds::TabletopScene scene;
+  scene.objects = {{0, 14, 50}, {9, 34, 30}, {18, 46, 46}};  // red circle (movable), green ring, blue square
+  const Eigen::Vector2d target(44, 18);
+  GoalSearchOptions options;
+  options.seed = 3;
+  const GoalSearchResult found = search_goal(scene, 0, red_at(target, true), options);
+  const Eigen::Vector2d goal(found.goal_scene.objects[0].x, found.goal_scene.objects[0].y);
+  EXPECT_LT((goal - target).norm(), 1.5) << goal.transpose();
+  EXPECT_GT(found.score, 0.85);     // the scorer's best is 0.95, at the target itself
+  EXPECT_GT(found.objective, 0.5);  // the perturbed renderings agree
+  EXPECT_GT(found.candidates_scored, options.population * options.iterations);  // perturbations were scored too
+  ASSERT_TRUE(found.solved()) << found.plan.plan.message();
+  Footprint object;
+  object.shape = Footprint::Shape::Disc;
+  object.radius = worlds::kObjectRadius / kTablePxPerUnit;
+  EXPECT_TRUE(path_valid(CollisionWorld(found.plane, object), found.plan.path()));
+}
+
+TEST(GoalPlanEpisode, IsJudgedWhereThePathEndsWithSlackForNearMisses) {
+  const worlds::Concept concept = worlds::parse_concept("offset(0,9,17,0,4)");  // red circle right of green ring
+  // A seed whose start scene holds no other object of pure red or green, so that the scorer sees A and B alone,
+  // and leaves room on the table 24 px right of B.
+  std::uint64_t seed = 0;
+  for (;; ++seed) {
+    Rng rng(seed);
+    const auto start = goal_plan_start(concept, worlds::ConceptSplit::Test, rng);
+    ASSERT_TRUE(start);
+    bool alone = start->find(9)->x <= 30;
+    for (const worlds::TableObject& o : start->objects)
+      alone =
+          alone && (o.type == 0 || o.type == 9 || (worlds::colour_of(o.type) != 0 && worlds::colour_of(o.type) != 1));
+    if (alone) break;
+  }
+  const GoalSearchOptions options;
+  Rng exact_rng(seed);
+  const GoalPlanEpisode exact =
+      goal_plan_episode(concept, worlds::ConceptSplit::Test, red_at({17, 0}), options, exact_rng);
+  ASSERT_TRUE(exact.start && exact.found.solved());
+  EXPECT_TRUE(exact.collision_free);
+  EXPECT_EQ(exact.placement_error, 0.0);
+  EXPECT_TRUE(exact.success());
+  // The end scene is where the path ends, within the planner's goal tolerance of the search's goal.
+  const Pose& end = exact.found.plan.path().back();
+  EXPECT_DOUBLE_EQ(exact.end_scene.objects[exact.movable].x, end.x * kTablePxPerUnit);
+  // A scorer that wants A 7 px beyond the target: 3 px outside the tolerance, a success only with slack.
+  Rng beyond_rng(seed);
+  const GoalPlanEpisode beyond =
+      goal_plan_episode(concept, worlds::ConceptSplit::Test, red_at({24, 0}), options, beyond_rng);
+  ASSERT_TRUE(beyond.start && beyond.found.solved());
+  EXPECT_GT(beyond.placement_error, 1.5);
+  EXPECT_LT(beyond.placement_error, 4.0);
+  EXPECT_FALSE(beyond.success());
+  EXPECT_FALSE(beyond.success(1.0));
+  EXPECT_TRUE(beyond.success(4.0));
 }
 
 TEST(GoalPlanEpisode, AConceptThatMovingCannotBreakIsNeverASuccess) {

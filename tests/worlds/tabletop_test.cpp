@@ -2,6 +2,8 @@
 // says, the splits keep held-out object types out of training, and the
 // formats round-trip and reject bad input.
 
+#include <cmath>
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -70,15 +72,123 @@ TEST(Tabletop, PositivesSatisfyTheConceptAndNegativesDoNot) {
             for (const TableObject& o : s->objects)
               if (split == ConceptSplit::Train) EXPECT_FALSE(is_held_out_type(o.type)) << c.spec();
           }
-          // Hard negatives keep the concept's objects (present: a look-alike instead of A).
-          if (family == ConceptFamily::Present) {
-            EXPECT_EQ(hard.find(c.a), nullptr);
-          } else {
-            EXPECT_NE(hard.find(c.a), nullptr) << c.spec();
-            if (c.b >= 0) EXPECT_NE(hard.find(c.b), nullptr) << c.spec();
-          }
+          // Hard negatives keep B; present's replace A by a look-alike.
+          if (family == ConceptFamily::Present) EXPECT_EQ(hard.find(c.a), nullptr);
+          if (c.b >= 0) EXPECT_NE(hard.find(c.b), nullptr) << c.spec();
         }
       }
+}
+
+// Whether `scene` holds a look-alike of A (same shape or colour, another type)
+// that would satisfy the concept in A's place.
+bool look_alike_satisfies(const Concept& c, const TabletopScene& scene) {
+  for (const TableObject& o : scene.objects) {
+    if (o.type == c.a || (shape_of(o.type) != shape_of(c.a) && colour_of(o.type) != colour_of(c.a))) continue;
+    TabletopScene swapped = scene;
+    for (TableObject& s : swapped.objects)
+      s.type = &s - swapped.objects.data() == &o - scene.objects.data() ? c.a : (s.type == c.a ? -1 : s.type);
+    if (concept_holds(c, swapped)) return true;
+  }
+  return false;
+}
+
+TEST(Tabletop, HardNegativesMissNarrowlyClearlyOrByIdentityAndPositivesReachTheBoundary) {
+  for (const char* spec : {"zone(3,1)", "near(3,17,17)", "offset(3,17,17,0,4)", "offset(3,17,12,-12,4)"}) {
+    const Concept c = parse_concept(spec);
+    Rng rng(8);
+    int identity = 0, near_miss = 0, clear = 0;
+    constexpr int kScenes = 300;
+    for (int i = 0; i < kScenes; ++i) {
+      const TabletopScene s = sample_hard_negative(c, ConceptSplit::Train, rng);
+      const double error = placement_error(c, s);
+      if (look_alike_satisfies(c, s))
+        ++identity;
+      else if (error > 0 && error <= 4.0)
+        ++near_miss;
+      else
+        ++clear;
+    }
+    // Drawn 3/10, 2/5, 3/10.
+    EXPECT_GT(identity, kScenes / 5) << spec;
+    EXPECT_GT(near_miss, kScenes / 4) << spec;
+    EXPECT_GT(clear, kScenes / 5) << spec;
+    // Positives come close to the boundary: within 0.5 px (zone, near) or 5% of the tolerance (offset).
+    double closest = 1e9;
+    for (int i = 0; i < kScenes; ++i) {
+      const TabletopScene s = sample_positive(c, ConceptSplit::Train, rng);
+      const TableObject* a = s.find(c.a);
+      const TableObject* b = c.b >= 0 ? s.find(c.b) : nullptr;
+      double margin = 0;
+      if (c.family == ConceptFamily::Zone) {
+        const TableZone& z = s.zones[0];
+        margin = std::min({a->x - z.x0, z.x1 - a->x, a->y - z.y0, z.y1 - a->y});
+      } else if (c.family == ConceptFamily::Near) {
+        margin = c.distance - std::hypot(a->x - b->x, a->y - b->y);
+      } else {
+        margin = c.tolerance - std::hypot(a->x - (b->x + c.dx), a->y - (b->y + c.dy));
+      }
+      EXPECT_GE(margin, 0.2 - 1e-9) << spec;
+      closest = std::min(closest, margin);
+    }
+    EXPECT_LT(closest, 1.0) << spec;
+  }
+}
+
+TEST(Tabletop, PresentPositivesSometimesHoldALookAlikeBesideA) {
+  const Concept c = parse_concept("present(3)");
+  Rng rng(2);
+  int with = 0;
+  for (int i = 0; i < 90; ++i) {
+    const TabletopScene s = sample_positive(c, ConceptSplit::Train, rng);
+    for (const TableObject& o : s.objects)
+      with += o.type != c.a && (shape_of(o.type) == shape_of(c.a) || colour_of(o.type) == colour_of(c.a));
+  }
+  EXPECT_GT(with, 20);  // one in three by construction, more by chance
+}
+
+TEST(Tabletop, ShiftedScenesKeepObjectsOnTheTableAndConceptsTheirTruth) {
+  Rng rng(6);
+  bool moved = false;
+  for (ConceptFamily family : kConceptFamilies)
+    for (int k = 0; k < 20; ++k) {
+      const Concept c = sample_concept(family, ConceptSplit::Train, rng);
+      const TabletopScene s =
+          k % 2 ? sample_positive(c, ConceptSplit::Train, rng) : sample_hard_negative(c, ConceptSplit::Train, rng);
+      const TabletopScene t = shifted_on_table(s, 8, rng);
+      EXPECT_EQ(concept_holds(c, t), concept_holds(c, s)) << c.spec();
+      const double dx = t.objects[0].x - s.objects[0].x, dy = t.objects[0].y - s.objects[0].y;
+      EXPECT_LE(std::abs(dx), 8.0 + 1e-9);
+      EXPECT_LE(std::abs(dy), 8.0 + 1e-9);
+      EXPECT_NEAR(dx, std::round(dx), 1e-9);
+      moved = moved || dx != 0 || dy != 0;
+      for (const TableObject& o : t.objects) {
+        EXPECT_GE(std::min(o.x, o.y), kPlacementMargin - 1e-9) << c.spec();
+        EXPECT_LE(std::max(o.x, o.y), kTabletopPx - kPlacementMargin + 1e-9) << c.spec();
+      }
+    }
+  EXPECT_TRUE(moved);
+}
+
+TEST(Tabletop, PlacementErrorIsZeroWhereTheConceptHoldsAndTheDistanceToThereElsewhere) {
+  TabletopScene s;
+  s.objects = {{3, 20, 20}, {17, 36, 20}};  // 16 px apart on a row
+  s.zones = {{1, 10, 10, 18, 30}};          // A is 2 px right of the zone
+  EXPECT_DOUBLE_EQ(placement_error(parse_concept("zone(3,1)"), s), 2.0);
+  EXPECT_EQ(placement_error(parse_concept("zone(3,2)"), s), std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(placement_error(parse_concept("near(3,17,16)"), s), 0.0);
+  EXPECT_DOUBLE_EQ(placement_error(parse_concept("near(3,17,13)"), s), 3.0);
+  EXPECT_DOUBLE_EQ(placement_error(parse_concept("offset(3,17,-16,0,4)"), s), 0.0);
+  EXPECT_DOUBLE_EQ(placement_error(parse_concept("offset(3,17,-22,0,4)"), s), 2.0);
+  EXPECT_EQ(placement_error(parse_concept("present(5)"), s), std::numeric_limits<double>::infinity());
+  // Zero exactly where the oracle says yes, on sampled scenes too.
+  Rng rng(3);
+  for (ConceptFamily family : kConceptFamilies)
+    for (int k = 0; k < 10; ++k) {
+      const Concept c = sample_concept(family, ConceptSplit::Test, rng);
+      const TabletopScene t =
+          k % 2 ? sample_positive(c, ConceptSplit::Test, rng) : sample_negative(c, ConceptSplit::Test, rng);
+      EXPECT_EQ(placement_error(c, t) == 0.0, concept_holds(c, t)) << c.spec();
+    }
 }
 
 TEST(Tabletop, OffsetPositivesDifferInAbsolutePosition) {
