@@ -75,7 +75,8 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
         md << median << " |\n";
       }
   // Paired by concept: the same concepts and query sets for every method.
-  if (std::find(config.methods.begin(), config.methods.end(), "flo") != config.methods.end()) {
+  if (config.methods.size() > 1 &&
+      std::find(config.methods.begin(), config.methods.end(), "flo") != config.methods.end()) {
     md << "\n## flo minus each method, ROC-AUC, paired by concept (mean [95% CI over held-out types])\n\n| family | K "
           "|";
     for (const std::string& m : config.methods)

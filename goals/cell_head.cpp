@@ -73,7 +73,6 @@ std::vector<HeadTensor> head_tensors() {
           {"head.pair_second", {types}, true, 0.0, 3.0},
           {"head.pair_relation", {types, relation_feature_count()}, true, 0.0, 0.5},
           {"head.pair_relation_second", {types, relation_feature_count()}, true, 0.0, 0.5},
-          {"head.pool_scales", {2}, false, 1.0, 0.0},
           {"head.bias", {1}, false, -1.0, 0.0}};
 }
 
@@ -86,7 +85,7 @@ Tensor self_pair_mask(const Tensor& like) { return torch::eye(kDetections, like.
 
 Tensor head_logit(const Detections& d, const std::vector<Tensor>& head) {
   const Tensor &unary_type = head[0], &unary_type_zone = head[1], &first = head[2], &second = head[3],
-               &relation = head[4], &relation_second = head[5], &scales = head[6], &bias = head[7];
+               &relation = head[4], &relation_second = head[5], &bias = head[6];
   const Tensor unary = torch::matmul(d.type, unary_type) + torch::matmul(d.type_zone, unary_type_zone);  // [N × D]
   // Log-mean-exp under the detection weights: 0 for scores of 0, whatever the number of objects, so that the
   // prior's logit is its bias, and near the best score minus log(objects) once one object stands out.
@@ -100,7 +99,9 @@ Tensor head_logit(const Detections& d, const std::vector<Tensor>& head) {
                       d.log_weight.unsqueeze(2) + d.log_weight.unsqueeze(1) + self_pair_mask(bound);
   const Tensor pair_weight = d.log_weight.unsqueeze(2) + d.log_weight.unsqueeze(1) + self_pair_mask(bound);
   const Tensor pair_pool = torch::logsumexp(pair.flatten(1), 1) - torch::logsumexp(pair_weight.flatten(1), 1);
-  return bias + scales[0] * unary_pool + scales[1] * pair_pool;
+  // No learned scale on either pool: a scale that meta-training drives to 0 takes the inner loop's gradient
+  // on that pool's prototypes with it, and never comes back (the first trained prior lost its pairs so).
+  return bias + unary_pool + pair_pool;
 }
 
 Tensor pooled_embedding(const Detections& d) {

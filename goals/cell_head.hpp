@@ -58,13 +58,13 @@ struct HeadTensor {
   bool prototype;  ///< starts at zero and only the inner loop moves it (see GoalNet::meta_trained)
   double initial;  ///< every entry's initial value
   /// Prototypes: the initial inner step size, in units of FloConfig::inner_lr
-  /// (the displacement features are larger than the type features).
+  /// (the displacement features are larger than the type features); 0 for the bias.
   double step_scale;
 };
 std::vector<HeadTensor> head_tensors();
 
 /// The "success" logit [N] of `detections` under the head tensors `head`
-/// (in head_tensors() order): bias + s_u·LME_i(u_i) + s_p·LME_{i≠j}(p_ij),
+/// (in head_tensors() order): bias + LME_i(u_i) + LME_{i≠j}(p_ij),
 /// LME the log-mean-exp under the detection weights w_i (pairs w_i·w_j),
 /// u_i linear in type and type-in-zone, p_ij = first·type_i + second·type_j
 /// + type_iᵀ·R·φ(x_i − x_j) + type_jᵀ·R₂·φ(x_i − x_j). With the prototypes at

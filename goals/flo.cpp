@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <numeric>
 
 #include <torch/torch.h>
@@ -419,8 +420,8 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   GoalNet net(spec, config.seed);
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
   std::vector<Tensor> alphas;
-  // Cells: the pooling scales and the bias start unadapted (α = 0); a step of
-  // inner_lr on the bias alone would call every image a success.
+  // Cells: the bias starts unadapted (α = 0); a step of inner_lr on the bias
+  // alone would call every image a success.
   for (std::size_t j = 0; j < net.parameters().size(); ++j)
     alphas.push_back(torch::full(config.learn_alpha && !cells ? net.parameters()[j].sizes() : torch::IntArrayRef{},
                                  config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
@@ -430,8 +431,8 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
     if (net.meta_trained(j)) trained.push_back(net.parameters()[j]);
   if (config.learn_alpha)
     for (std::size_t j = first_adapted; j < alphas.size(); ++j) trained.push_back(alphas[j]);
-  // Cells: the step sizes, pooling scales and bias are a few scalars that set
-  // the adapted classifier's scale and calibration; they learn 10× faster.
+  // Cells: the step sizes and the bias are a few scalars that set the adapted
+  // classifier's scale and calibration; they learn 10× faster.
   std::vector<Tensor> slow, fast;
   for (const Tensor& t : trained) (cells && t.numel() <= 2 ? fast : slow).push_back(t);
   trained = slow;
@@ -543,30 +544,35 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
       std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
 }
 
-std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {
+namespace {
+
+// f(batch) for `images` in batches of 256 (memory stays bounded), the rows concatenated: [N × ...].
+Tensor in_batches(const std::vector<cv::Mat>& images, const std::function<Tensor(const Tensor&)>& f) {
   torch::InferenceMode inference;
-  std::vector<double> out;
-  constexpr std::size_t kChunk = 256;
-  for (std::size_t b = 0; b < images.size(); b += kChunk) {
-    const std::vector<cv::Mat> chunk(images.begin() + static_cast<std::ptrdiff_t>(b),
-                                     images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), b + kChunk)));
-    const std::vector<double> p = to_vector(probabilities_of(impl_->net, impl_->net.parameters(), image_batch(chunk)));
-    out.insert(out.end(), p.begin(), p.end());
+  constexpr std::size_t kBatch = 256;
+  std::vector<Tensor> parts;
+  for (std::size_t b = 0; b < images.size(); b += kBatch) {
+    const std::vector<cv::Mat> batch(images.begin() + static_cast<std::ptrdiff_t>(b),
+                                     images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), b + kBatch)));
+    parts.push_back(f(image_batch(batch)));
   }
-  return out;
+  return parts.empty() ? Tensor() : torch::cat(parts).contiguous();
+}
+
+}  // namespace
+
+std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {
+  if (images.empty()) return {};
+  return to_vector(
+      in_batches(images, [&](const Tensor& x) { return probabilities_of(impl_->net, impl_->net.parameters(), x); }));
 }
 
 std::vector<std::vector<float>> GoalClassifier::embeddings(const std::vector<cv::Mat>& images) const {
-  torch::InferenceMode inference;
+  if (images.empty()) return {};
+  const Tensor z = in_batches(images, [&](const Tensor& x) { return impl_->net.features(impl_->net.parameters(), x); });
   std::vector<std::vector<float>> out;
-  constexpr std::size_t kChunk = 256;
-  for (std::size_t b = 0; b < images.size(); b += kChunk) {
-    const std::vector<cv::Mat> chunk(images.begin() + static_cast<std::ptrdiff_t>(b),
-                                     images.begin() + static_cast<std::ptrdiff_t>(std::min(images.size(), b + kChunk)));
-    const Tensor z = impl_->net.features(impl_->net.parameters(), image_batch(chunk)).contiguous();
-    for (std::int64_t i = 0; i < z.size(0); ++i)
-      out.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
-  }
+  for (std::int64_t i = 0; i < z.size(0); ++i)
+    out.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
   return out;
 }
 

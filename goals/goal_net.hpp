@@ -48,8 +48,8 @@ class GoalNet {
   /// its own.
   bool meta_trained(std::size_t j) const;
   /// Tensor j's initial inner step size in units of the configured one:
-  /// convnet 1; cells, the head's HeadTensor::step_scale (0 for the pooling
-  /// scales and bias, which start unadapted) and 0 for the trunk.
+  /// convnet 1; cells, the head's HeadTensor::step_scale (0 for the bias,
+  /// which starts unadapted) and 0 for the trunk.
   double initial_step_scale(std::size_t j) const;
   std::int64_t parameter_count() const;
   nlohmann::json describe() const;

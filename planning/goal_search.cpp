@@ -116,16 +116,18 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
   Eigen::Vector2d mean = Eigen::Vector2d::Constant(worlds::kTabletopPx / 2.0), spread = Eigen::Vector2d::Zero();
   GoalSearchResult result;
   double best = 0.0;
+  Eigen::Vector2d best_at = mean;
   for (int it = 0; it < options.iterations; ++it) {
-    std::vector<Eigen::Vector2d> candidates(options.population);
+    // The first iteration covers the table uniformly, 4× as densely: a goal region can be a 4-px disc.
+    std::vector<Eigen::Vector2d> candidates(it == 0 ? 4 * options.population : options.population);
     for (Eigen::Vector2d& c : candidates)
       c = it == 0 ? Eigen::Vector2d(lo + (hi - lo) * rng.uniform(), lo + (hi - lo) * rng.uniform())
                   : Eigen::Vector2d(mean + spread.cwiseProduct(Eigen::Vector2d(rng.normal(), rng.normal())));
     const std::vector<double> scores = objective(candidates, rng, result.candidates_scored);
-    std::vector<int> order(options.population);
+    std::vector<int> order(candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
-    best = std::max(best, scores[order[0]]);
+    if (scores[order[0]] > best) best = scores[order[0]], best_at = candidates[order[0]];
     // Refit to the elites among the candidates that fit; keep a floor on the spread so the search never freezes early.
     Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
     int used = 0;
@@ -139,12 +141,14 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
     }
     result.best_per_iteration.push_back(best);
   }
-  // The elites' mean, refined on a small grid around it by the same objective.
+  // The last elites' mean and the best candidate seen, each refined on a small grid around it by the same
+  // objective (the mean alone can fall between two good regions).
   std::vector<Eigen::Vector2d> grid;
   const double half = (options.refine_side - 1) / 2.0;
-  for (int i = 0; i < options.refine_side; ++i)
-    for (int j = 0; j < options.refine_side; ++j)
-      grid.push_back(mean + options.refine_step_px * Eigen::Vector2d(j - half, i - half));
+  for (const Eigen::Vector2d& centre : {mean, best_at})
+    for (int i = 0; i < options.refine_side; ++i)
+      for (int j = 0; j < options.refine_side; ++j)
+        grid.push_back(centre + options.refine_step_px * Eigen::Vector2d(j - half, i - half));
   std::vector<double> plain;
   const std::vector<double> refined = objective(grid, rng, result.candidates_scored, &plain);
   const std::size_t chosen =

@@ -27,7 +27,7 @@ using SceneScorer = std::function<std::vector<double>(const std::vector<cv::Mat>
 inline constexpr double kTablePxPerUnit = 8.0;
 
 struct GoalSearchOptions {
-  int population = 64;  ///< candidates per CEM iteration (the first iteration samples the table uniformly)
+  int population = 64;  ///< candidates per CEM iteration (the first samples 4× as many uniformly on the table)
   int elites = 8;
   int iterations = 6;
   /// Renderings per candidate in the objective: the candidate as is, and
@@ -35,8 +35,8 @@ struct GoalSearchOptions {
   /// another table texture, brightness ×[0.9, 1.1] and light ±0.05.
   int perturbations = 4;
   double jitter_px = 1.5;
-  int refine_side = 5;           ///< the local refinement: a refine_side² grid ...
-  double refine_step_px = 0.75;  ///< ... this far apart, centred on the last elites' mean
+  int refine_side = 5;           ///< the local refinement: refine_side² grids ...
+  double refine_step_px = 0.75;  ///< ... this far apart, centred on the last elites' mean and on the best candidate
   std::uint64_t seed = 0;
   Planner planner = Planner::BitStar;
   double time_s = 0.5;         ///< planning budget for the carrying path

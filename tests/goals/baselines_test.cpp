@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "common/rng.hpp"
 #include "goals/baselines.hpp"
+#include "goals/flo.hpp"
 #include "goals/metrics.hpp"
 #include "worlds/tabletop.hpp"
 
@@ -58,6 +59,24 @@ TEST(Baselines, EachBeatsChanceOnNearCopiesOfOneScene) {
   EXPECT_GT(pixel, 0.95);
   EXPECT_GT(embedding, 0.9);
   EXPECT_GT(scratch, 0.8);
+}
+
+TEST(Baselines, ThePretrainedTrunkSeparatesNearCopiesByDistanceAndByAFittedHead) {
+  const GoalClassifier pretrained =
+      GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt.pretrained.pt");
+  double distance = 0, head = 0;
+  const int tasks = 3;
+  for (int k = 0; k < tasks; ++k) {
+    const EasyTask t = near_copies(20 + k);
+    distance +=
+        roc_auc(nearest_positive_scores(pretrained.embeddings(t.positives), pretrained.embeddings(t.query)), t.labels) /
+        tasks;
+    head +=
+        roc_auc(pretrained.head_fitted(t.positives, t.negatives, 100, 0.03).probabilities(t.query), t.labels) / tasks;
+  }
+  EXPECT_GT(distance, 0.9);
+  EXPECT_GT(head, 0.9);
+  EXPECT_THROW(pretrained.head_fitted(near_copies(1).positives, {}, 10, 0.03), Error);
 }
 
 TEST(Baselines, RefuseNoPositivesAndMismatchedSizes) {

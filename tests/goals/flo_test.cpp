@@ -116,15 +116,16 @@ TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   EXPECT_THROW(GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt"), Error);
 }
 
-TEST(ShippedFloPrior, LearnsHeldOutConceptsFromFivePositives) {
-  // Held-out zone and near concepts (unseen object types, unseen distances):
-  // measured ROC-AUC ~0.96 and ~0.93 at K = 5 over 32 concepts each.
+TEST(ShippedFloPrior, LearnsHeldOutConceptsOfEveryFamilyFromFivePositives) {
+  // Held-out concepts (unseen object types, unseen lengths) of all four
+  // families, against negatives half of which are near misses and look-alikes.
   const GoalClassifier prior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
   double auc = 0.0;
-  const int concepts = 8;
+  const int concepts = 12;
   for (int i = 0; i < concepts; ++i) {
-    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test,
-                                          {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near}, 5, 20, 0, i);
+    const ConceptTask task =
+        concept_task(99, worlds::ConceptSplit::Test,
+                     {std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)}, 5, 20, 0, i);
     auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
   }
   EXPECT_GT(auc, 0.85);
