@@ -40,10 +40,11 @@ struct FloConfig {
   int inner_steps = 1;  ///< steps on the positives during meta-training
   /// α (initial value when learned); 0: the architecture's default (convnet 0.1, cells 10).
   double inner_lr = 0.0;
-  /// Learned step sizes (Meta-SGD), initialised to inner_lr and free in sign,
-  /// so the step on positives need not raise p(success) everywhere: one per
-  /// parameter entry for convnet, one per tensor for cells (whose prototype
-  /// entries must treat every object type alike).
+  /// Learned step sizes (Meta-SGD), free in sign, so the step on positives
+  /// need not raise p(success) everywhere: for convnet one per parameter
+  /// entry, initialised to inner_lr; for cells one per head tensor (whose
+  /// prototype entries must treat every object type alike), initialised to
+  /// inner_lr × GoalNet::initial_step_scale and learned 10× faster.
   bool learn_alpha = true;
   bool head_only = false;  ///< convnet: the inner loop adapts only the fully connected head (cells always do)
   int order = 2;           ///< 2: exact second-order MAML; 1: first-order
