@@ -69,12 +69,19 @@ TEST(Tabletop, PositivesSatisfyTheConceptAndNegativesDoNot) {
           for (const TabletopScene* s : {&pos, &hard, &neg}) {
             EXPECT_GE(s->objects.size(), 2u);
             EXPECT_LE(s->objects.size(), 4u);
-            for (const TableObject& o : s->objects)
-              if (split == ConceptSplit::Train) EXPECT_FALSE(is_held_out_type(o.type)) << c.spec();
+            for (const TableObject& o : s->objects) {
+              if (split == ConceptSplit::Train) {
+                EXPECT_FALSE(is_held_out_type(o.type)) << c.spec();
+              }
+            }
           }
           // Hard negatives keep B; present's replace A by a look-alike.
-          if (family == ConceptFamily::Present) EXPECT_EQ(hard.find(c.a), nullptr);
-          if (c.b >= 0) EXPECT_NE(hard.find(c.b), nullptr) << c.spec();
+          if (family == ConceptFamily::Present) {
+            EXPECT_EQ(hard.find(c.a), nullptr);
+          }
+          if (c.b >= 0) {
+            EXPECT_NE(hard.find(c.b), nullptr) << c.spec();
+          }
         }
       }
 }
@@ -82,11 +89,14 @@ TEST(Tabletop, PositivesSatisfyTheConceptAndNegativesDoNot) {
 // Whether `scene` holds a look-alike of A (same shape or colour, another type)
 // that would satisfy the concept in A's place.
 bool look_alike_satisfies(const Concept& c, const TabletopScene& scene) {
-  for (const TableObject& o : scene.objects) {
-    if (o.type == c.a || (shape_of(o.type) != shape_of(c.a) && colour_of(o.type) != colour_of(c.a))) continue;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    const int t = scene.objects[k].type;
+    if (t == c.a || (shape_of(t) != shape_of(c.a) && colour_of(t) != colour_of(c.a))) continue;
+    // The look-alike becomes A, and A (if present) something else.
     TabletopScene swapped = scene;
-    for (TableObject& s : swapped.objects)
-      s.type = &s - swapped.objects.data() == &o - scene.objects.data() ? c.a : (s.type == c.a ? -1 : s.type);
+    for (TableObject& o : swapped.objects)
+      if (o.type == c.a) o.type = -1;
+    swapped.objects[k].type = c.a;
     if (concept_holds(c, swapped)) return true;
   }
   return false;
