@@ -261,7 +261,8 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
      << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
      << " iterations, objective the mean log p over " << args.search.perturbations << " renderings with moves of up to "
      << args.search.jitter_px
-     << " px) and a local refinement of the elites' mean choose where the concept's object goes, "
+     << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
+        "candidate choose where the concept's object goes, "
      << planning::to_string(args.search.planner) << " for " << args.search.time_s
      << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
         "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "

@@ -31,4 +31,12 @@ ConceptTask concept_task(std::uint64_t seed, worlds::ConceptSplit split,
 ConceptTask concept_task(const worlds::Concept& concept, worlds::ConceptSplit split, int shots, int query_per_class,
                          Rng& rng);
 
+/// The same task with its scenes only (support and query left empty), for a
+/// caller that transforms the scenes before rendering them with render_task.
+ConceptTask concept_task_scenes(std::uint64_t seed, worlds::ConceptSplit split,
+                                const std::vector<worlds::ConceptFamily>& families, int shots, int query_per_class,
+                                std::uint64_t t, std::uint64_t i);
+/// Renders the task's scenes into its support and query images.
+void render_task(ConceptTask& task);
+
 }  // namespace intent::goals

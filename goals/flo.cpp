@@ -305,15 +305,14 @@ class FloLearner final : public MetaLearner {
   }
 
   TaskGradient task_gradient(int t, int i, int) override {
+    // Scenes first: the shifts move them before anything is rendered.
     ConceptTask task =
-        concept_task(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
+        concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
     Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
-    if (config_.augment) {
+    if (config_.augment)
       for (auto* scenes : {&task.support_scenes, &task.query_scenes})
         for (worlds::TabletopScene& scene : *scenes) scene = worlds::shifted_on_table(scene, 8, rng);
-      task.support = render_all(task.support_scenes);
-      task.query = render_all(task.query_scenes);
-    }
+    render_task(task);
     Tensor support = image_batch(task.support), query = image_batch(task.query);
     if (config_.augment) {
       support = brighten(support, rng);

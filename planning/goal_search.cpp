@@ -10,17 +10,6 @@
 namespace intent::planning {
 namespace {
 
-// Where the scene generator would put the object: on the table, clear of the others.
-bool fits(const worlds::TabletopScene& scene, int movable, const Eigen::Vector2d& at) {
-  constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
-  if (at.x() < lo || at.y() < lo || at.x() > hi || at.y() > hi) return false;
-  for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k)
-    if (k != movable &&
-        std::hypot(scene.objects[k].x - at.x(), scene.objects[k].y - at.y()) < worlds::kObjectSeparation)
-      return false;
-  return true;
-}
-
 // The robust objective: exp(mean log p) over the perturbed renderings of each
 // candidate (0 for one that does not fit). The perturbations are drawn from
 // `rng` in candidate order, so the result depends only on the seed.
@@ -35,7 +24,7 @@ class RobustObjective {
     std::vector<cv::Mat> images;
     std::vector<int> owner, first(candidates.size(), -1);
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (!fits(scene_, movable_, candidates[k])) continue;
+      if (!worlds::placeable(scene_, candidates[k].x(), candidates[k].y(), movable_)) continue;
       for (int r = 0; r < options_.perturbations; ++r) {
         worlds::TabletopScene moved = scene_;
         Eigen::Vector2d at = candidates[k];
@@ -45,7 +34,7 @@ class RobustObjective {
           moved.brightness = std::clamp(moved.brightness * (0.9 + 0.2 * rng.uniform()), 0.5, 1.5);
           moved.light_x = std::clamp(moved.light_x + 0.1 * (rng.uniform() - 0.5), -0.5, 0.5);
           moved.light_y = std::clamp(moved.light_y + 0.1 * (rng.uniform() - 0.5), -0.5, 0.5);
-          if (!fits(scene_, movable_, at)) continue;
+          if (!worlds::placeable(scene_, at.x(), at.y(), movable_)) continue;
         }
         moved.objects[movable_].x = at.x(), moved.objects[movable_].y = at.y();
         if (r == 0) first[k] = static_cast<int>(images.size());

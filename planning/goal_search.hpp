@@ -4,7 +4,7 @@
 // the place a goal classifier likes best *robustly* — the mean
 // log-probability over small moves of the object and re-renderings of the
 // table, so that the search cannot live on one lucky pixel — then refines
-// the elites' mean locally, and a collision-free path carries the object
+// the last elites' mean and the best candidate locally, and a collision-free path carries the object
 // there among the other objects.
 
 #include <cstdint>

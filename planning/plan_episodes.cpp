@@ -68,11 +68,7 @@ std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& conc
     const std::size_t a = concept_object(scene, concept);
     for (int k = 0; k < attempts; ++k) {
       const double x = lo + (hi - lo) * rng.uniform(), y = lo + (hi - lo) * rng.uniform();
-      bool apart = true;
-      for (std::size_t j = 0; j < scene.objects.size(); ++j)
-        apart = apart &&
-                (j == a || std::hypot(scene.objects[j].x - x, scene.objects[j].y - y) >= worlds::kObjectSeparation);
-      if (!apart) continue;
+      if (!worlds::placeable(scene, x, y, static_cast<int>(a))) continue;
       worlds::TabletopScene moved = scene;
       moved.objects[a].x = x;
       moved.objects[a].y = y;

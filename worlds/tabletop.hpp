@@ -139,6 +139,11 @@ TabletopScene sample_random_negative(const Concept& concept, ConceptSplit split,
 /// A negative: a hard negative or, with probability 1/2, a random negative.
 TabletopScene sample_negative(const Concept& concept, ConceptSplit split, Rng& rng);
 
+/// Whether an object centred at (x, y) lies where the scene generator puts
+/// objects: kPlacementMargin from the border, kObjectSeparation from every
+/// object of `scene` but the one at index `except` (-1: none).
+bool placeable(const TabletopScene& scene, double x, double y, int except = -1);
+
 /// `scene` with its objects and zones moved together by one random
 /// whole-pixel shift of up to ±`max_shift` px per axis that keeps every
 /// object centre kPlacementMargin from the border (the shift is 0 on an axis

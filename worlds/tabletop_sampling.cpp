@@ -23,11 +23,6 @@ int random_type(ConceptSplit split, Rng& rng, const std::vector<int>& exclude = 
   }
 }
 
-bool fits(double x, double y) {
-  constexpr double lo = kPlacementMargin, hi = kTabletopPx - kPlacementMargin;
-  return x >= lo && x <= hi && y >= lo && y <= hi;
-}
-
 bool clear_of(const TabletopScene& s, double x, double y) {
   for (const TableObject& o : s.objects)
     if (std::hypot(o.x - x, o.y - y) < kObjectSeparation) return false;
@@ -54,7 +49,7 @@ bool place(TabletopScene& s, int type, Rng& rng) {
 }
 // At (x, y) exactly when it fits there.
 bool place_at(TabletopScene& s, int type, double x, double y) {
-  if (!fits(x, y) || !clear_of(s, x, y)) return false;
+  if (!placeable(s, x, y)) return false;
   s.objects.push_back({type, x, y});
   return true;
 }
@@ -319,6 +314,15 @@ TabletopScene sample_random_negative(const Concept& c, ConceptSplit split, Rng& 
     TabletopScene s = sample_random_scene(split, rng);
     if (!concept_holds(c, s)) return s;
   }
+}
+
+bool placeable(const TabletopScene& scene, double x, double y, int except) {
+  constexpr double lo = kPlacementMargin, hi = kTabletopPx - kPlacementMargin;
+  if (x < lo || y < lo || x > hi || y > hi) return false;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (static_cast<int>(k) != except && std::hypot(scene.objects[k].x - x, scene.objects[k].y - y) < kObjectSeparation)
+      return false;
+  return true;
 }
 
 TabletopScene shifted_on_table(const TabletopScene& scene, int max_shift, Rng& rng) {
