@@ -9,7 +9,7 @@ namespace intent::cli {
 
 planning::SceneScorer load_goal_scorer(const std::string& path) {
   auto classifier = std::make_shared<const goals::GoalClassifier>(goals::GoalClassifier::load(path));
-  return [classifier](const std::vector<cv::Mat>& images) { return classifier->probabilities(images); };
+  return [classifier](const std::vector<cv::Mat>& images) { return classifier->log_odds(images); };
 }
 
 }  // namespace intent::cli

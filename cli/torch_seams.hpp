@@ -22,7 +22,7 @@ struct InferArgs;
 /// `reward`; returns the picture's title. Throws intent::Error for bad input.
 std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward);
 
-/// A goal classifier's p(success) for tabletop pictures, loaded from `path`
+/// A goal classifier's log-odds of success for tabletop pictures, loaded from `path`
 /// (intent goal learn). Throws intent::Error naming `path` when it cannot be used.
 planning::SceneScorer load_goal_scorer(const std::string& path);
 

@@ -7,6 +7,7 @@
 // where the concept does not hold; success = the oracle says it holds after.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -206,10 +207,10 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   constexpr double kTolerancePx = 4;
   std::ostringstream csv;
   csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
-         "success_8px\n";
+         "success_8px,placement_auc\n";
   struct Tally {
     int started = 0, collisions = 0, success[3] = {0, 0, 0};
-    std::vector<double> errors;
+    std::vector<double> errors, placement_aucs;
   };
   std::map<std::string, Tally> by_family;
   Tally all;
@@ -225,12 +226,12 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     planning::GoalSearchOptions search = args.search;
     search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
     const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
-        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.probabilities(images); }, search,
-        rng);
+        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search,
+        rng, true);
     csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start);
     if (!episode.start) {
       ++unstarted;
-      csv << ",,,,,,,,\n";
+      csv << ",,,,,,,,,\n";
       progress.update(j + 1, "skipped");
       continue;
     }
@@ -241,10 +242,11 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
       t->collisions += episode.found.solved() && !episode.collision_free;
       for (int k = 0; k < 3; ++k) t->success[k] += ok[k];
       t->errors.push_back(episode.placement_error);
+      if (!std::isnan(episode.placement_auc)) t->placement_aucs.push_back(episode.placement_auc);
     }
     csv << "," << episode.found.score << "," << episode.found.objective << "," << episode.found.solved() << ","
         << episode.collision_free << "," << episode.placement_error << "," << ok[0] << "," << ok[1] << "," << ok[2]
-        << "\n";
+        << "," << episode.placement_auc << "\n";
     if (j < kPictures)
       worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
                         planning::render_goal_search(*episode.start, episode.found));
@@ -259,25 +261,33 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
      << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
         "the concept no longer holds, CEM ("
      << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
-     << " iterations, objective the mean log p over " << args.search.perturbations << " renderings with moves of up to "
+     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations << " renderings with moves of up to "
      << args.search.jitter_px
      << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
         "candidate choose where the concept's object goes, "
      << planning::to_string(args.search.planner) << " for " << args.search.time_s
      << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
         "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
-        "where the concept holds. Placement error: how far it is from there (0 where the concept holds).\n\n"
+        "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement AUC: in each start "
+        "scene, the classifier's log-odds at every free place of the object on a 1-px grid, the places where the "
+        "concept holds against the rest (the ranking the search needs).\n\n"
      << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
-        "|\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+        "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto row = [&](const std::string& name, const Tally& t) {
     char errors[64];
     double mean = 0;
     for (double e : t.errors) mean += e / static_cast<double>(t.errors.size());
     std::snprintf(errors, sizeof errors, "%.2f | %.2f", t.errors.empty() ? 0.0 : quantile(t.errors, 0.5),
                   t.errors.empty() ? 0.0 : mean);
+    char aucs[64] = "– | –";
+    if (!t.placement_aucs.empty()) {
+      double auc_mean = 0;
+      for (double a : t.placement_aucs) auc_mean += a / static_cast<double>(t.placement_aucs.size());
+      std::snprintf(aucs, sizeof aucs, "%.3f | %.3f", auc_mean, quantile(t.placement_aucs, 0.5));
+    }
     md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
        << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | " << errors << " | "
-       << t.collisions << " |\n";
+       << t.collisions << " | " << aucs << " |\n";
   };
   for (const auto& [name, t] : by_family) row(name, t);
   row("all", all);

@@ -1,6 +1,7 @@
 // intent goal: FLO goal classifiers — meta-train a prior, learn a concept from
 // a few positive images, score images, evaluate against baselines.
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "goals/baselines.hpp"
 #include "goals/flo.hpp"
 #include "goals/images.hpp"
+#include "goals/posterior_prior.hpp"
 #include "worlds/png.hpp"
 #include "worlds/tabletop.hpp"
 
@@ -119,6 +121,43 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   });
 }
 
+void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
+  struct Args {
+    goals::PosteriorPriorConfig config;
+    std::string trunk, out;
+  };
+  auto args = std::make_shared<Args>();
+  auto& c = args->config;
+  CLI::App* verb = goal.add_subcommand(
+      "posterior-prior",
+      "Make a concept-posterior prior: a cells net's trunk (whose detections the posterior reads) and the\n"
+      "posterior's scalars (noise, softness, family priors, log-odds scale and bias) meta-learned on training\n"
+      "concepts by the query cross-entropy. goal learn with it fits a posterior over readable hypotheses:\n"
+      "present(A), zone(A, z), near(A, B, rho), offset(A, B, c, tau).");
+  verb->add_option("--trunk", args->trunk, "A cells goal model (goal meta-train) whose trunk detects the objects")
+      ->required();
+  verb->add_option("--concepts", c.concepts, "Training concepts per family")->capture_default_str();
+  verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
+  verb->add_option("--query", c.query, "Query positives (and as many negatives, half hard) per concept")
+      ->capture_default_str();
+  verb->add_option("--rounds", c.fit.rounds, "Coordinate-search rounds")->capture_default_str();
+  verb->add_option("--seed", c.seed, "Seed of the training concepts")->capture_default_str();
+  verb->add_option("--threads", c.fit.threads, "Worker threads (0: all cores; results do not depend on it)")
+      ->capture_default_str();
+  verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
+  verb->callback([args, command_line] {
+    check_output_path(args->out, "--out");
+    const goals::GoalClassifier trunk = goals::GoalClassifier::load(args->trunk);
+    const goals::PosteriorPriorResult r = goals::make_posterior_prior(trunk, args->config);
+    r.prior.save(args->out, {{"command", command_line}, {"trunk", args->trunk}});
+    nlohmann::json out = r.prior.metadata().at("posterior");
+    out["query_cross_entropy"] = r.fit.query_cross_entropy;
+    out["start_cross_entropy"] = r.fit.start_cross_entropy;
+    out["evaluations"] = r.fit.evaluations;
+    std::printf("%s\n", out.dump().c_str());
+  });
+}
+
 void add_learn(CLI::App& goal) {
   struct Args {
     std::string prior, dir, out;
@@ -127,7 +166,9 @@ void add_learn(CLI::App& goal) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* verb = goal.add_subcommand(
-      "learn", "Adapt a FLO prior to a goal concept from a few images of success (positives only).");
+      "learn", "Adapt a goal prior to a concept from a few images of success (positives only): a FLO prior by gradient\n"
+      "steps, a posterior prior (goal posterior-prior) by fitting the concept posterior, whose most probable\n"
+      "hypotheses it prints in words.");
   verb->add_option("--prior", args->prior, "Meta-learned prior (goal meta-train)")->required();
   verb->add_option("--positives", args->positives,
                    "Images of the goal reached (any size; converted to the model's input)");
@@ -146,8 +187,16 @@ void add_learn(CLI::App& goal) {
     const std::vector<double> p = model.probabilities(images);
     double mean = 0;
     for (double v : p) mean += v / static_cast<double>(p.size());
-    std::printf("{\"positives\": %zu, \"steps\": %d, \"mean_p_on_positives\": %.4f}\n", images.size(),
-                model.metadata().at("adapted").at("steps").get<int>(), mean);
+    nlohmann::json out{{"method", model.method()},
+                       {"positives", images.size()},
+                       {"steps", model.metadata().at("adapted").at("steps").get<int>()},
+                       {"mean_p_on_positives", mean}};
+    if (const goals::ConceptPosterior* posterior = model.posterior()) {
+      // The hypotheses in words, most probable first: what the model believes the goal is.
+      out["hypotheses"] = nlohmann::json::array();
+      for (const goals::HypothesisSummary& h : posterior->summary(5)) out["hypotheses"].push_back(h.text);
+    }
+    std::printf("%s\n", out.dump(1).c_str());
   });
 }
 
@@ -165,11 +214,15 @@ void add_score(CLI::App& goal) {
     const goals::GoalClassifier model = goals::GoalClassifier::load(args->model);
     std::vector<std::string> names;
     const std::vector<cv::Mat> images = read_images(args->images, args->dir, model.image_px(), "--images", &names);
-    const std::vector<double> p = model.probabilities(images);
+    const std::vector<double> z = model.log_odds(images);
     nlohmann::json out = new_document("intent.goal-scores", 1);
     out["model"] = args->model;
     out["scores"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < p.size(); ++i) out["scores"].push_back({{"image", names[i]}, {"p_success", p[i]}});
+    // The log-odds beside p: p rounds to 1 long before the log-odds stop ranking.
+    for (std::size_t i = 0; i < z.size(); ++i)
+      out["scores"].push_back({{"image", names[i]},
+                               {"p_success", z[i] >= 0 ? 1 / (1 + std::exp(-z[i])) : std::exp(z[i]) / (1 + std::exp(z[i]))},
+                               {"log_odds", z[i]}});
     std::printf("%s\n", out.dump(1).c_str());
   });
 }
@@ -217,6 +270,7 @@ void add_goal_verb(CLI::App& app, const std::string& command_line) {
   CLI::App* goal = app.add_subcommand("goal", "FLO goal classifiers: meta-train, learn, score, eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
+  add_posterior_prior(*goal, command_line);
   add_learn(*goal);
   add_score(*goal);
   add_autoencoder(*goal);

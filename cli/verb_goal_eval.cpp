@@ -54,11 +54,13 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
   std::vector<std::string> families = config.families;
   if (families.size() > 1) families.push_back("all");
   std::ostringstream md;
-  md << "# FLO evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
+  md << "# Goal classifier evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
      << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
      << " positives, " << config.query / 2 << " hard and " << config.query - config.query / 2
      << " random negatives), mean [95% CI] over concepts; the CIs resample held-out object types (concepts about one "
-        "type are not independent). Thresholds: flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
+        "type are not independent). Scores are log-odds where a method has them (posterior, flo, trunk-head). "
+        "posterior-exact is the posterior on the generator's own objects: a ceiling, not a method. Thresholds: "
+        "posterior, flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
         "embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
      << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC "
         "|\n|---|---|---:|---:|---:|---:|---:|\n";
@@ -74,22 +76,23 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
         std::snprintf(median, sizeof median, "%.3f", quantile(column(g, &goals::GoalEvalRow::auc), 0.5));
         md << median << " |\n";
       }
-  // Paired by concept: the same concepts and query sets for every method.
-  if (config.methods.size() > 1 &&
-      std::find(config.methods.begin(), config.methods.end(), "flo") != config.methods.end()) {
-    md << "\n## flo minus each method, ROC-AUC, paired by concept (mean [95% CI over held-out types])\n\n| family | K "
+  // Paired by concept: the same concepts and query sets for every method; the first method is the reference.
+  const std::string& reference = config.methods.front();
+  if (config.methods.size() > 1) {
+    md << "\n## " << reference
+       << " minus each method, ROC-AUC, paired by concept (mean [95% CI over held-out types])\n\n| family | K "
           "|";
     for (const std::string& m : config.methods)
-      if (m != "flo") md << " " << m << " |";
+      if (m != reference) md << " " << m << " |";
     md << "\n|---|---:|";
     for (std::size_t i = 1; i < config.methods.size(); ++i) md << "---:|";
     md << "\n";
     for (const std::string& f : families)
       for (int k : config.shots) {
         md << "| " << f << " | " << k << " |";
-        const auto& flo = groups[{"flo", f, k}];
+        const auto& flo = groups[{reference, f, k}];
         for (const std::string& m : config.methods) {
-          if (m == "flo") continue;
+          if (m == reference) continue;
           const auto& other = groups[{m, f, k}];
           std::vector<double> diff;
           for (std::size_t i = 0; i < flo.size() && i < other.size(); ++i) diff.push_back(flo[i]->auc - other[i]->auc);
@@ -142,6 +145,7 @@ void add_goal_eval(CLI::App& goal) {
       "FLO meta-test: for each held-out concept, K positives; each method scores a balanced query set.\n"
       "Writes results.csv, summary.md (accuracy and ROC-AUC per method, family and K, with 95% CIs) and accuracy.png.");
   verb->add_option("--prior", c.prior, "The FLO prior (goal meta-train), for flo");
+  verb->add_option("--posterior", c.posterior, "The posterior prior (goal posterior-prior), for posterior and posterior-exact");
   verb->add_option(
       "--pretrained", c.pretrained,
       "The prior's net before meta-training, for trunk-distance and trunk-head (default: PRIOR.pretrained.pt)");
@@ -151,7 +155,8 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--families", c.families, "present, zone, near, offset")->delimiter(',')->capture_default_str();
   verb->add_option(
           "--methods", c.methods,
-          "flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head (the pretrained\n"
+          "posterior (the concept posterior, needs --posterior); posterior-exact (the same on the generator's own\n"
+          "objects: a ceiling); flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head (the pretrained\n"
           "net's head fitted on the positives against random scenes); pixel; embedding; scratch; oracle")
       ->delimiter(',')
       ->capture_default_str();

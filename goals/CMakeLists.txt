@@ -8,7 +8,10 @@ add_library(intent_goals
   metrics.cpp
   goal_net_spec.cpp
   goal_net.cpp
+  concept_posterior.cpp
+  concept_posterior_fit.cpp
   flo.cpp
+  posterior_prior.cpp
   baselines.cpp
   evaluate.cpp)
 target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common PRIVATE opencv_imgcodecs)

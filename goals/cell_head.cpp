@@ -43,14 +43,34 @@ Detections detect(const Tensor& readout) {
   d.log_weight = F::logsigmoid(at.select(2, kObjectness));
   const Tensor shape = torch::softmax(at.narrow(2, kShape, worlds::kTabletopShapes), 2);
   const Tensor colour = torch::softmax(at.narrow(2, kColour, worlds::kTabletopColours), 2);
-  const Tensor zone = torch::softmax(at.narrow(2, kZone, kZoneClasses), 2);
+  d.zone = torch::softmax(at.narrow(2, kZone, kZoneClasses), 2);
   d.type = (shape.unsqueeze(3) * colour.unsqueeze(2)).flatten(2);  // type = shape · 8 + colour
-  d.type_zone = (d.type.unsqueeze(3) * zone.unsqueeze(2)).flatten(2);
+  d.type_zone = (d.type.unsqueeze(3) * d.zone.unsqueeze(2)).flatten(2);
   const Tensor cell_x = idx.remainder(kGrid).to(readout.scalar_type()),
                cell_y = idx.div(kGrid, "floor").to(readout.scalar_type());
   const Tensor centre = torch::stack({cell_x, cell_y}, 2) * kCellPx + kCellPx / 2.0;
   d.position = centre + kCellPx * at.narrow(2, kOffset, 2);
   return d;
+}
+
+std::vector<SceneDetections> scene_detections(const Detections& d, double min_weight) {
+  const Tensor weight = d.log_weight.detach().exp().to(torch::kFloat64).contiguous();
+  const Tensor type = d.type.detach().to(torch::kFloat64).contiguous();
+  const Tensor zone = d.zone.detach().to(torch::kFloat64).contiguous();
+  const Tensor position = d.position.detach().to(torch::kFloat64).contiguous();
+  auto w = weight.accessor<double, 2>();
+  auto t = type.accessor<double, 3>(), z = zone.accessor<double, 3>(), x = position.accessor<double, 3>();
+  std::vector<SceneDetections> out(static_cast<std::size_t>(weight.size(0)));
+  for (std::int64_t i = 0; i < weight.size(0); ++i)
+    for (std::int64_t k = 0; k < weight.size(1); ++k) {
+      if (w[i][k] < min_weight) continue;
+      Detection det;
+      det.x = x[i][k][0], det.y = x[i][k][1], det.weight = w[i][k];
+      for (int c = 0; c < worlds::kTabletopTypes; ++c) det.type[static_cast<std::size_t>(c)] = t[i][k][c];
+      for (int c = 0; c < kZoneClasses; ++c) det.zone[static_cast<std::size_t>(c)] = z[i][k][c];
+      out[static_cast<std::size_t>(i)].push_back(det);
+    }
+  return out;
 }
 
 Tensor relation_features(const Tensor& position) {

@@ -18,6 +18,7 @@
 
 #include <torch/types.h>
 
+#include "goals/concept_posterior.hpp"
 #include "worlds/tabletop.hpp"
 
 namespace intent::goals::cells {
@@ -26,7 +27,7 @@ inline constexpr int kGrid = 16;     ///< feature-map side (64-px images)
 inline constexpr int kCellPx = 4;    ///< image px per cell
 inline constexpr int kReadout = 24;  ///< read-out channels, in the order below
 inline constexpr int kObjectness = 0, kShape = 1, kColour = 9, kZone = 17, kOffset = 22;
-inline constexpr int kZoneClasses = worlds::kZoneColours + 1;  ///< none, then the zone colours
+inline constexpr int kZoneClasses = kDetectionZones;  ///< none, then the zone colours
 inline constexpr int kDetections = 6;                          ///< cells kept per image (scenes hold 2–4 objects)
 inline constexpr int kTypeZone = worlds::kTabletopTypes * kZoneClasses;
 
@@ -38,7 +39,8 @@ int relation_feature_count();
 struct Detections {
   torch::Tensor log_weight;  ///< [N × D] log σ(objectness) of each detection
   torch::Tensor type;        ///< [N × D × 64] outer product of its shape and colour probabilities
-  torch::Tensor type_zone;   ///< [N × D × 64·kZoneClasses] the same times the zone probabilities
+  torch::Tensor zone;        ///< [N × D × kZoneClasses] zone probabilities under the detection (none first)
+  torch::Tensor type_zone;   ///< [N × D × 64·kZoneClasses] the type times the zone probabilities
   torch::Tensor position;    ///< [N × D × 2] centre, image px
 };
 
@@ -46,6 +48,10 @@ struct Detections {
 /// highest objectness among its 3 × 3 local maxima. The choice of cells is
 /// not differentiated; everything read at them is.
 Detections detect(const torch::Tensor& readout);
+
+/// The detections of each image, for the concept posterior: those with an
+/// object probability of at least `min_weight`, in `detect`'s order.
+std::vector<SceneDetections> scene_detections(const Detections& detections, double min_weight = 0.05);
 
 /// [N × D × D × relation_feature_count()] features of the displacements
 /// position_i − position_j (px) of `position` [N × D × 2].

@@ -12,7 +12,8 @@
 namespace intent::goals {
 
 struct GoalEvalConfig {
-  std::string prior;  ///< FLO prior, for flo
+  std::string prior;      ///< FLO prior, for flo
+  std::string posterior;  ///< posterior prior (goal posterior-prior), for posterior and posterior-exact
   /// The prior's net before meta-training, for trunk-distance and trunk-head
   /// (empty: prior + ".pretrained.pt", as goal meta-train writes it).
   std::string pretrained;
@@ -20,10 +21,13 @@ struct GoalEvalConfig {
   int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
   std::vector<std::string> families{"present", "zone", "near", "offset"};
+  /// posterior (the concept posterior over the posterior prior's
+  /// detections); posterior-exact (the same posterior on the generator's own
+  /// objects: the ceiling a perfect detector would give, never a method);
   /// flo; trunk-distance (nearest positive in the pretrained net's
   /// embedding); trunk-head (the pretrained net's head fitted on the
   /// positives against scratch_negatives random scenes); pixel; embedding
-  /// (autoencoder); scratch; oracle.
+  /// (autoencoder); scratch; oracle. The first is the reference of the paired table.
   std::vector<std::string> methods{"flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"};
   std::string split = "test";
   int query = 20;              ///< positives and as many negatives per concept
@@ -50,10 +54,12 @@ struct GoalEvalRow {
 
 /// Runs the protocol; shows progress on stderr. The query negatives are
 /// query/2 hard ones (worlds::sample_hard_negative) and the rest random
-/// scenes where the concept does not hold. Accuracy thresholds: flo,
-/// trunk-head and scratch at p = 0.5; the distance baselines, which have no
-/// calibrated threshold, at the median query score (they are told the query
-/// set is balanced).
+/// scenes where the concept does not hold. Scores are log-odds where a
+/// method has them (posterior, flo, trunk-head), so that AUCs do not tie
+/// where p rounds to 1. Accuracy thresholds: posterior, flo, trunk-head and
+/// scratch at p = 0.5; the distance baselines, which have no calibrated
+/// threshold, at the median query score (they are told the query set is
+/// balanced).
 std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config);
 
 }  // namespace intent::goals

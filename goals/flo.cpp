@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <functional>
 #include <numeric>
+#include <optional>
 
 #include <torch/torch.h>
 
 #include "common/atomic_file.hpp"
 #include "common/distributed.hpp"
 #include "common/error.hpp"
+#include "common/json_reader.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "common/torch/meta_loop.hpp"
@@ -507,7 +509,27 @@ struct GoalClassifier::Impl {
   std::vector<Tensor> alphas;
   nlohmann::json metadata;
   GoalAdaptation adaptation;
+  std::string method = "flo";
+  /// posterior: the prior's scalars; the adapted posterior when adapted.
+  std::optional<PosteriorScalars> posterior_scalars;
+  std::shared_ptr<const ConceptPosterior> posterior;
 };
+
+namespace {
+
+// The posterior part of a model's metadata: none, a prior's scalars, or an adapted posterior.
+void read_posterior(GoalClassifier::Impl& impl, const std::string& path) {
+  const JsonField root(impl.metadata, path, "metadata");
+  if (!root.has("posterior")) return;
+  if (impl.net.spec().architecture != GoalArchitecture::Cells)
+    root.at("posterior").fail("no posterior: the posterior reads a cells net's detections, this is a convnet");
+  const JsonField f = root.at("posterior");
+  impl.method = "posterior";
+  impl.posterior_scalars = PosteriorScalars::from_json(f.at("scalars"));
+  if (f.has("hypotheses")) impl.posterior = std::make_shared<const ConceptPosterior>(ConceptPosterior::from_json(f));
+}
+
+}  // namespace
 
 GoalClassifier GoalClassifier::load(const std::string& path) {
   ModelFile file = load_model_file(path, "goal");
@@ -518,18 +540,54 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
       params.push_back(read_tensor(file.archive, "param." + name, path).to(torch::kFloat32).set_requires_grad(true));
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }
-    return GoalClassifier(std::make_shared<const Impl>(
-        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation}));
+    auto impl = std::make_shared<Impl>(
+        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation});
+    read_posterior(*impl, path);
+    return GoalClassifier(impl);
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
     throw Error(path, e.field(), "does not match the architecture recorded in the metadata");
   }
 }
 
+const std::string& GoalClassifier::method() const { return impl_->method; }
+
+const ConceptPosterior* GoalClassifier::posterior() const { return impl_->posterior.get(); }
+
+const PosteriorScalars& GoalClassifier::posterior_scalars() const {
+  if (!impl_->posterior_scalars) throw Error("", "model", "a flo model has no posterior scalars");
+  return *impl_->posterior_scalars;
+}
+
+GoalClassifier GoalClassifier::with_posterior(const PosteriorScalars& scalars, const nlohmann::json& info) const {
+  if (impl_->net.spec().architecture != GoalArchitecture::Cells)
+    throw Error("", "prior", "the posterior reads a cells net's detections; this is a convnet");
+  scalars.validate();
+  auto impl = std::make_shared<Impl>(*impl_);
+  impl->metadata.update(info);
+  impl->metadata["kind"] = "goal-prior";
+  impl->metadata["method"] = "posterior";
+  impl->metadata["posterior"] = {{"scalars", scalars.to_json()}};
+  impl->metadata.erase("adapted");
+  impl->method = "posterior";
+  impl->posterior_scalars = scalars;
+  impl->posterior.reset();
+  return GoalClassifier(impl);
+}
+
 int GoalClassifier::image_px() const { return impl_->net.spec().image_px; }
 
 GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, int steps) const {
-  if (positives.empty()) throw Error("", "--positives", "expected at least one positive image");
+  if (positives.empty()) throw Error("", "positives", "expected at least one positive image");
+  if (impl_->posterior_scalars) {
+    auto impl = std::make_shared<Impl>(*impl_);
+    impl->posterior =
+        std::make_shared<const ConceptPosterior>(ConceptPosterior::fit(detections(positives), *impl_->posterior_scalars));
+    impl->metadata["kind"] = "goal";
+    impl->metadata["posterior"] = impl->posterior->to_json();
+    impl->metadata["adapted"] = {{"steps", 0}, {"positives", positives.size()}};
+    return GoalClassifier(impl);
+  }
   if (steps < 0) steps = impl_->adaptation.test_steps;
   const std::size_t first = impl_->adaptation.head_only ? impl_->net.head_begin() : 0;
   const std::vector<Tensor> phi = adapt_to_positives(impl_->net, impl_->net.parameters(), impl_->alphas,
@@ -558,12 +616,44 @@ Tensor in_batches(const std::vector<cv::Mat>& images, const std::function<Tensor
   return parts.empty() ? Tensor() : torch::cat(parts).contiguous();
 }
 
+void check_image_batch(const GoalNet& net, const std::vector<cv::Mat>& images) {
+  const int px = net.spec().image_px;
+  for (const cv::Mat& m : images)
+    if (m.rows != px || m.cols != px || m.type() != CV_8UC3)
+      throw Error("", "images", "expected 8-bit BGR images of " + std::to_string(px) + " x " + std::to_string(px));
+}
+
 }  // namespace
 
 std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {
+  std::vector<double> p = log_odds(images);
+  for (double& z : p) z = z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+  return p;
+}
+
+std::vector<double> GoalClassifier::log_odds(const std::vector<cv::Mat>& images) const {
   if (images.empty()) return {};
-  return to_vector(
-      in_batches(images, [&](const Tensor& x) { return probabilities_of(impl_->net, impl_->net.parameters(), x); }));
+  if (impl_->posterior_scalars) {
+    if (!impl_->posterior) {
+      check_image_batch(impl_->net, images);
+      return std::vector<double>(images.size(), impl_->posterior_scalars->bias);
+    }
+    std::vector<double> out;
+    for (const SceneDetections& d : detections(images)) out.push_back(impl_->posterior->log_odds(d));
+    return out;
+  }
+  const Tensor logits = in_batches(images, [&](const Tensor& x) { return impl_->net.forward(impl_->net.parameters(), x); });
+  return to_vector((logits.select(1, 1) - logits.select(1, 0)).to(torch::kFloat64));
+}
+
+std::vector<SceneDetections> GoalClassifier::detections(const std::vector<cv::Mat>& images) const {
+  if (impl_->net.spec().architecture != GoalArchitecture::Cells)
+    throw Error("", "model", "only cells nets detect objects; this is a convnet");
+  if (images.empty()) return {};
+  const Tensor readout =
+      in_batches(images, [&](const Tensor& x) { return impl_->net.readout(impl_->net.parameters(), x); });
+  torch::InferenceMode inference;
+  return cells::scene_detections(cells::detect(readout));
 }
 
 std::vector<std::vector<float>> GoalClassifier::embeddings(const std::vector<cv::Mat>& images) const {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "goals/concept_posterior.hpp"
 #include "goals/goal_net_spec.hpp"
 #include "worlds/tabletop.hpp"
 
@@ -105,7 +106,11 @@ FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool 
 void set_compute_threads(int threads);
 
 /// A goal classifier as a user holds it: a meta-learned prior or a model
-/// adapted to one concept. Immutable; copies share the parameters.
+/// adapted to one concept. Two methods: "flo", the meta-learned head adapted
+/// by gradient steps on the positives, and "posterior", the concept
+/// posterior (goals/concept_posterior.hpp) over the trunk's detections, which
+/// a prior holds as its meta-learned scalars and an adapted model as its
+/// hypothesis table. Immutable; copies share the parameters.
 class GoalClassifier {
  public:
   /// Throws intent::Error naming the file for missing, damaged or foreign archives.
@@ -113,13 +118,31 @@ class GoalClassifier {
 
   /// The side of the square images it takes (8-bit BGR).
   int image_px() const;
-  /// This model after `steps` gradient steps (-1: the number chosen on
+  /// "flo" or "posterior".
+  const std::string& method() const;
+  /// flo: this model after `steps` gradient steps (-1: the number chosen on
   /// validation concepts in training) on the cross-entropy of `positives`
-  /// labelled "success". Throws intent::Error for no positives or images of
-  /// the wrong size.
+  /// labelled "success". posterior: the concept posterior of the positives'
+  /// detections (`steps` is not used). Throws intent::Error for no
+  /// positives, images of the wrong size, or (posterior) positives in which
+  /// nothing was detected.
   GoalClassifier adapted(const std::vector<cv::Mat>& positives, int steps = -1) const;
-  /// p(success) of each image, batched. Throws intent::Error for images of the wrong size.
+  /// p(success) of each image, batched: σ(log_odds). Throws intent::Error for images of the wrong size.
   std::vector<double> probabilities(const std::vector<cv::Mat>& images) const;
+  /// The log-odds of success of each image (flo: the head's logit;
+  /// posterior: ConceptPosterior::log_odds; an unadapted posterior prior:
+  /// its bias), finite where p saturates in float32. Throws as probabilities.
+  std::vector<double> log_odds(const std::vector<cv::Mat>& images) const;
+  /// The trunk's detected objects in each image (cells nets). Throws
+  /// intent::Error for a convnet or images of the wrong size.
+  std::vector<SceneDetections> detections(const std::vector<cv::Mat>& images) const;
+  /// An adapted posterior model's posterior; null for every other model.
+  const ConceptPosterior* posterior() const;
+  /// A posterior prior's or model's scalars. Throws intent::Error for a flo model.
+  const PosteriorScalars& posterior_scalars() const;
+  /// A posterior prior: this model's trunk with `scalars`; `info` is added to
+  /// its metadata. Throws intent::Error for a convnet or invalid scalars.
+  GoalClassifier with_posterior(const PosteriorScalars& scalars, const nlohmann::json& info) const;
   /// The trunk's embedding of each image (GoalNet::features), one row per
   /// image. Throws intent::Error for images of the wrong size.
   std::vector<std::vector<float>> embeddings(const std::vector<cv::Mat>& images) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "common/error.hpp"
@@ -10,9 +11,16 @@
 namespace intent::planning {
 namespace {
 
-// The robust objective: exp(mean log p) over the perturbed renderings of each
-// candidate (0 for one that does not fit). The perturbations are drawn from
+// The robust objective: mean log p over the perturbed renderings of each
+// candidate (-infinity for one that does not fit), with log p = log σ(z)
+// computed from the log-odds z, so that it keeps ranking where p would round
+// to 0 or 1. The perturbations are drawn from
 // `rng` in candidate order, so the result depends only on the seed.
+constexpr double kUnfit = -std::numeric_limits<double>::infinity();
+
+// log σ(z), exact for large |z|.
+double log_sigmoid(double z) { return z >= 0 ? -std::log1p(std::exp(-z)) : z - std::log1p(std::exp(z)); }
+
 class RobustObjective {
  public:
   RobustObjective(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
@@ -43,21 +51,22 @@ class RobustObjective {
       }
     }
     std::vector<double> log_sum(candidates.size(), 0.0), count(candidates.size(), 0.0);
-    std::vector<double> p;
+    std::vector<double> z;
     if (!images.empty()) {
-      p = score_(images);
-      if (p.size() != images.size()) throw Error("", "scorer", "expected one score per image");
+      z = score_(images);
+      if (z.size() != images.size()) throw Error("", "scorer", "expected one score per image");
       scored += static_cast<int>(images.size());
-      for (std::size_t j = 0; j < p.size(); ++j) {
-        log_sum[owner[j]] += std::log(std::max(p[j], 1e-9));
+      for (std::size_t j = 0; j < z.size(); ++j) {
+        if (std::isnan(z[j])) throw Error("", "scorer", "expected log-odds, got NaN");
+        log_sum[owner[j]] += log_sigmoid(z[j]);
         count[owner[j]] += 1;
       }
     }
-    std::vector<double> objective(candidates.size(), 0.0);
+    std::vector<double> objective(candidates.size(), kUnfit);
     if (unperturbed) unperturbed->assign(candidates.size(), 0.0);
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (count[k] > 0) objective[k] = std::exp(log_sum[k] / count[k]);
-      if (unperturbed && first[k] >= 0) (*unperturbed)[k] = p[first[k]];
+      if (count[k] > 0) objective[k] = log_sum[k] / count[k];
+      if (unperturbed && first[k] >= 0) (*unperturbed)[k] = std::exp(log_sigmoid(z[first[k]]));
     }
     return objective;
   }
@@ -104,7 +113,7 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
   constexpr double lo = worlds::kPlacementMargin, hi = worlds::kTabletopPx - worlds::kPlacementMargin;
   Eigen::Vector2d mean = Eigen::Vector2d::Constant(worlds::kTabletopPx / 2.0), spread = Eigen::Vector2d::Zero();
   GoalSearchResult result;
-  double best = 0.0;
+  double best = kUnfit;
   Eigen::Vector2d best_at = mean;
   for (int it = 0; it < options.iterations; ++it) {
     // The first iteration covers the table uniformly, 4× as densely: a goal region can be a 4-px disc.
@@ -120,7 +129,7 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
     // Refit to the elites among the candidates that fit; keep a floor on the spread so the search never freezes early.
     Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
     int used = 0;
-    for (int e = 0; e < options.elites && scores[order[e]] > 0; ++e, ++used) sum += candidates[order[e]];
+    for (int e = 0; e < options.elites && scores[order[e]] > kUnfit; ++e, ++used) sum += candidates[order[e]];
     if (used > 0) {
       mean = sum / used;
       for (int e = 0; e < used; ++e) sq += (candidates[order[e]] - mean).cwiseAbs2();
@@ -128,7 +137,7 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
     } else if (it == 0) {
       spread = Eigen::Vector2d::Constant((hi - lo) / 4);  // nothing fit: search around the centre
     }
-    result.best_per_iteration.push_back(best);
+    result.best_per_iteration.push_back(std::exp(best));
   }
   // The last elites' mean and the best candidate seen, each refined on a small grid around it by the same
   // objective (the mean alone can fall between two good regions).
@@ -143,8 +152,9 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
   const std::size_t chosen =
       static_cast<std::size_t>(std::max_element(refined.begin(), refined.end()) - refined.begin());
   Eigen::Vector2d goal(scene.objects[movable].x, scene.objects[movable].y);
-  if (refined[chosen] > 0) goal = grid[chosen], result.objective = refined[chosen], result.score = plain[chosen];
-  result.best_per_iteration.push_back(std::max(best, result.objective));
+  if (refined[chosen] > kUnfit)
+    goal = grid[chosen], result.objective = std::exp(refined[chosen]), result.score = plain[chosen];
+  result.best_per_iteration.push_back(std::exp(std::max(best, refined[chosen])));
   result.goal_scene = scene;
   result.goal_scene.objects[movable].x = goal.x(), result.goal_scene.objects[movable].y = goal.y();
 

@@ -19,8 +19,9 @@
 
 namespace intent::planning {
 
-/// p(success) for each image (8-bit BGR, 64 × 64), in order: e.g. an adapted
-/// goals::GoalClassifier's probabilities.
+/// The log-odds of success for each image (8-bit BGR, 64 × 64), in order:
+/// e.g. an adapted goals::GoalClassifier's log_odds. Log-odds rather than p,
+/// so that the search still ranks where p rounds to 0 or 1.
 using SceneScorer = std::function<std::vector<double>(const std::vector<cv::Mat>&)>;
 
 /// Tabletop pixels per planning unit: the 64-px table is an 8 × 8 plane.

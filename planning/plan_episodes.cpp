@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/error.hpp"
+#include "common/statistics.hpp"
 #include "planning/collision.hpp"
 #include "planning/refine.hpp"
 
@@ -78,12 +80,36 @@ std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& conc
   return std::nullopt;
 }
 
+double placement_auc(const worlds::Concept& concept, const worlds::TabletopScene& scene, int movable,
+                     const SceneScorer& score, double step_px) {
+  if (movable < 0 || movable >= static_cast<int>(scene.objects.size()))
+    throw Error("", "movable", "expected an object index of the scene");
+  if (!(step_px > 0)) throw Error("", "step_px", "expected a positive grid step");
+  std::vector<cv::Mat> images;
+  std::vector<int> labels;
+  for (double y = worlds::kPlacementMargin; y <= worlds::kTabletopPx - worlds::kPlacementMargin; y += step_px)
+    for (double x = worlds::kPlacementMargin; x <= worlds::kTabletopPx - worlds::kPlacementMargin; x += step_px) {
+      if (!worlds::placeable(scene, x, y, movable)) continue;
+      worlds::TabletopScene moved = scene;
+      moved.objects[static_cast<std::size_t>(movable)].x = x, moved.objects[static_cast<std::size_t>(movable)].y = y;
+      labels.push_back(worlds::concept_holds(concept, moved));
+      images.push_back(worlds::render_tabletop(moved));
+    }
+  const std::vector<double> z = score(images);
+  if (z.size() != images.size()) throw Error("", "scorer", "expected one score per image");
+  const auto positives = std::count(labels.begin(), labels.end(), 1);
+  if (positives == 0 || positives == static_cast<std::ptrdiff_t>(labels.size()))
+    return std::numeric_limits<double>::quiet_NaN();
+  return roc_auc(z, labels);
+}
+
 GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
-                                  const GoalSearchOptions& options, Rng& rng) {
+                                  const GoalSearchOptions& options, Rng& rng, bool measure_placement_auc) {
   GoalPlanEpisode episode;
   episode.start = goal_plan_start(concept, split, rng);
   if (!episode.start) return episode;
   episode.movable = static_cast<int>(concept_object(*episode.start, concept));
+  if (measure_placement_auc) episode.placement_auc = placement_auc(concept, *episode.start, episode.movable, score);
   episode.found = search_goal(*episode.start, episode.movable, score, options);
   episode.end_scene = episode.found.goal_scene;
   if (episode.found.solved()) {

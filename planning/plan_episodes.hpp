@@ -54,6 +54,8 @@ struct GoalPlanEpisode {
   worlds::TabletopScene end_scene;
   /// worlds::placement_error of end_scene, px (infinity when not started).
   double placement_error = std::numeric_limits<double>::infinity();
+  /// placement_auc of the scorer in the start scene (NaN when not started or not measured).
+  double placement_auc = std::numeric_limits<double>::quiet_NaN();
   bool collision_free = false;  ///< the path touches no other object (dense FCL check at 0.05 units)
   /// Started, a path found, collision-free, and the object within `slack_px`
   /// of where the concept holds (0: the oracle itself; an offset at
@@ -71,9 +73,20 @@ struct GoalPlanEpisode {
 std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& concept, worlds::ConceptSplit split,
                                                      Rng& rng, int positives = 20, int attempts = 200);
 
+/// The within-scene placement AUC: over every place on a `step_px` grid
+/// where the object `movable` of `scene` fits (worlds::placeable), the
+/// ROC-AUC of `score` at the places where `concept` holds against the places
+/// where it does not — the ranking a goal search needs, in the scene it
+/// searches. NaN when either set is empty. Throws intent::Error for
+/// `movable` out of range, step_px <= 0, or a scorer that returns the wrong
+/// number of scores.
+double placement_auc(const worlds::Concept& concept, const worlds::TabletopScene& scene, int movable,
+                     const SceneScorer& score, double step_px = 1.0);
+
 /// One goal-plan episode: goal_plan_start, then search_goal with `score`
 /// (options.seed as given), judged at the end of the executed path.
+/// With `measure_placement_auc`, also the start scene's placement_auc at 1 px.
 GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
-                                  const GoalSearchOptions& options, Rng& rng);
+                                  const GoalSearchOptions& options, Rng& rng, bool measure_placement_auc = false);
 
 }  // namespace intent::planning

@@ -121,6 +121,41 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
           },
           py::arg("images"), "[N]: p(success) of each image (uint8 [N, H, W, 3] RGB, or paths). Releases the GIL.")
       .def(
+          "log_odds",
+          [](const GoalClassifier& c, const py::object& images) {
+            const std::vector<cv::Mat> input = model_images(images, c.image_px());
+            std::vector<double> z;
+            {
+              py::gil_scoped_release release;
+              z = c.log_odds(input);
+            }
+            return to_numpy(
+                Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()))));
+          },
+          py::arg("images"),
+          "[N]: the log-odds of success of each image, finite where p(success) rounds to 0 or 1. Releases the GIL.")
+      .def_property_readonly("method", &GoalClassifier::method,
+                             "\"flo\" (a meta-learned head adapted by gradient steps) or \"posterior\" (the concept "
+                             "posterior over detected objects)")
+      .def_property_readonly(
+          "hypotheses",
+          [](const GoalClassifier& c) {
+            py::list out;
+            if (const goals::ConceptPosterior* p = c.posterior())
+              for (const goals::HypothesisSummary& h : p->summary(10)) {
+                py::dict d;
+                d["text"] = h.text;
+                d["family"] = worlds::family_name(h.mean.family);
+                d["concept"] = h.mean.spec();
+                d["mass"] = h.mass;
+                d["spread_px"] = h.spread_px;
+                out.append(d);
+              }
+            return out;
+          },
+          "A posterior model's most probable goal hypotheses (at most 10, most probable first) as dicts: text, "
+          "family, concept (its spec at the posterior mean), mass, spread_px; [] for other models")
+      .def(
           "save", [](const GoalClassifier& c, const std::string& path) { c.save(path, nlohmann::json::object()); },
           py::arg("path"), "Writes the classifier (.pt), atomically.")
       .def_property_readonly("image_px", &GoalClassifier::image_px, "The side of the square input images, in px")

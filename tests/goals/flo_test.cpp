@@ -131,5 +131,42 @@ TEST(ShippedFloPrior, LearnsHeldOutConceptsOfEveryFamilyFromFivePositives) {
   EXPECT_GT(auc, 0.8);  // measured 0.846 (12 concepts, 3 of each family)
 }
 
+TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHypotheses) {
+  // Held-out near and offset concepts through the shipped trunk's detections, against query sets half of whose
+  // negatives are hard (near misses, mirrored offsets, look-alikes).
+  const GoalClassifier prior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt");
+  ASSERT_EQ(prior.method(), "posterior");
+  testing::TempDir dir;
+  double auc = 0.0;
+  const int concepts = 8;
+  for (int i = 0; i < concepts; ++i) {
+    const ConceptTask task =
+        concept_task(77, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset}, 5,
+                     20, 0, static_cast<std::uint64_t>(i));
+    const GoalClassifier model = prior.adapted(task.support);
+    ASSERT_NE(model.posterior(), nullptr);
+    auc += roc_auc(model.log_odds(task.query), task.labels) / concepts;
+    if (i > 0) continue;
+    // What it believes, in words, is the concept's family; and the saved model scores as the one in memory.
+    const HypothesisSummary top = model.posterior()->summary(1).front();
+    EXPECT_EQ(top.mean.family, task.concept.family) << top.text << " for " << task.concept.describe();
+    model.save(dir.file("m.pt"), {});
+    EXPECT_EQ(GoalClassifier::load(dir.file("m.pt")).log_odds(task.query), model.log_odds(task.query));
+    // A broken hypothesis table is refused, naming the field.
+    nlohmann::json broken = model.metadata().at("posterior");
+    broken["hypotheses"][0]["concept"] = "near(5,5,14)";
+    model.save(dir.file("broken.pt"), {{"posterior", broken}});
+    try {
+      GoalClassifier::load(dir.file("broken.pt"));
+      ADD_FAILURE() << "a broken hypothesis table was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "metadata.posterior.hypotheses[0].concept") << e.what();
+      EXPECT_NE(e.file().find("broken.pt"), std::string::npos) << e.what();
+    }
+  }
+  // FLO's learned head scores 0.74-0.76 on all negatives of these families; the posterior must clear 0.9.
+  EXPECT_GT(auc, 0.9);
+}
+
 }  // namespace
 }  // namespace intent::goals

@@ -114,15 +114,16 @@ Eigen::Vector2d centroid(const cv::Mat& m, int channel) {
   return n > 0 ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(-100, -100);
 }
 
-// p(success) from the pixels alone, a smooth bump as a classifier's would be:
-// high where the red object's centroid is within ~3 px of the green object's
-// centroid + `offset` (or of `offset` itself, with `absolute`).
+// Log-odds of success from the pixels alone, a smooth bump as a classifier's
+// would be: p = σ(3 − distance) is high where the red object's centroid is
+// within ~3 px of the green object's centroid + `offset` (or of `offset`
+// itself, with `absolute`).
 SceneScorer red_at(Eigen::Vector2d offset, bool absolute = false) {
   return [offset, absolute](const std::vector<cv::Mat>& images) {
     std::vector<double> p;
     for (const cv::Mat& m : images) {
       const Eigen::Vector2d target = absolute ? offset : Eigen::Vector2d(centroid(m, 1) + offset);
-      p.push_back(1.0 / (1.0 + std::exp((centroid(m, 2) - target).norm() - 3.0)));
+      p.push_back(3.0 - (centroid(m, 2) - target).norm());
     }
     return p;
   };
@@ -191,7 +192,7 @@ TEST(GoalPlanEpisode, AConceptThatMovingCannotBreakIsNeverASuccess) {
   Rng rng(5);
   const worlds::Concept present = worlds::parse_concept("present(3)");
   EXPECT_FALSE(goal_plan_start(present, worlds::ConceptSplit::Train, rng, 2, 20));
-  const SceneScorer always = [](const std::vector<cv::Mat>& images) { return std::vector<double>(images.size(), 1.0); };
+  const SceneScorer always = [](const std::vector<cv::Mat>& images) { return std::vector<double>(images.size(), 20.0); };
   const GoalPlanEpisode episode = goal_plan_episode(present, worlds::ConceptSplit::Train, always, {}, rng);
   EXPECT_FALSE(episode.start);
   EXPECT_FALSE(episode.success());
