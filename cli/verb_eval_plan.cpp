@@ -353,7 +353,7 @@ void add_plan_evals(CLI::App& eval) {
       "Classifier-driven goals on held-out concepts: adapt the FLO prior from K positives, move the concept's object\n"
       "in a scene where the concept does not hold (CEM + planning), judge by the oracle. Writes results.csv,\n"
       "summary.md and pictures of the first concepts into --out.");
-  goal_plan->add_option("--prior", goal->prior, "The FLO prior")->capture_default_str();
+  goal_plan->add_option("--prior", goal->prior, "The goal prior (goal meta-train or goal posterior-prior)")->capture_default_str();
   goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();

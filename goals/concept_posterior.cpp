@@ -187,6 +187,7 @@ void PosteriorScalars::validate() const {
   for (double v : family_log_prior)
     if (!std::isfinite(v)) throw Error("", "family_log_prior", "expected finite numbers");
   if (!(scale > 0 && scale <= 100)) throw Error("", "scale", "expected a number in (0, 100]");
+  if (!(relative >= -2 && relative <= 2)) throw Error("", "relative", "expected a number in [-2, 2]");
   if (!std::isfinite(bias)) throw Error("", "bias", "expected a finite number");
 }
 
@@ -195,6 +196,7 @@ nlohmann::json PosteriorScalars::to_json() const {
           {"softness_px", softness_px},
           {"family_log_prior", family_log_prior},
           {"scale", scale},
+          {"relative", relative},
           {"bias", bias}};
 }
 
@@ -205,6 +207,7 @@ PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
   const std::vector<double> prior = f.at("family_log_prior").numbers(4);
   std::copy(prior.begin(), prior.end(), s.family_log_prior.begin());
   s.scale = f.at("scale").number_in(1e-12, 100.0, "a number in (0, 100]");
+  s.relative = f.at("relative").number_in(-2.0, 2.0);
   s.bias = f.at("bias").number();
   return s;
 }
@@ -310,7 +313,15 @@ ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& posit
   p.scalars_ = s;
   p.hypotheses_ = std::move(all);
   p.positives_ = static_cast<int>(K);
+  p.finish();
   return p;
+}
+
+void ConceptPosterior::finish() {
+  std::vector<double> terms;
+  for (const Hypothesis& h : hypotheses_)
+    terms.push_back(h.log_posterior + log_likelihood_ratio(1.0, h.log_size, scalars_.noise));
+  log_ratio_max_ = log_sum_exp(terms);
 }
 
 double ConceptPosterior::log_predictive_ratio(const SceneDetections& scene) const {
@@ -329,7 +340,7 @@ double ConceptPosterior::log_predictive_ratio(const SceneDetections& scene) cons
 }
 
 double ConceptPosterior::log_odds(const SceneDetections& scene) const {
-  return scalars_.scale * log_predictive_ratio(scene) + scalars_.bias;
+  return scalars_.scale * (log_predictive_ratio(scene) - scalars_.relative * log_ratio_max_) + scalars_.bias;
 }
 
 std::vector<HypothesisSummary> ConceptPosterior::summary(std::size_t top) const {
@@ -420,6 +431,7 @@ ConceptPosterior ConceptPosterior::from_json(const JsonField& f) {
     p.hypotheses_.push_back(h);
   }
   if (std::abs(log_sum_exp(lp)) > 1e-6) table.fail("posterior probabilities that sum to 1");
+  p.finish();
   return p;
 }
 

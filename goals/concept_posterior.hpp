@@ -53,8 +53,14 @@ struct PosteriorScalars {
   double softness_px = 0.5;
   /// Log prior of each family (present, zone, near, offset), up to a constant. Finite.
   std::array<double, 4> family_log_prior{0.0, 0.0, 0.0, 0.0};
-  /// log-odds = scale · log(p(x | positives) / p(x)) + bias. scale in (0, 100], bias finite.
+  /// log-odds = scale · (log R(x) − relative · log R_max) + bias, R(x) =
+  /// p(x | positives) / p(x) and R_max the ratio of a scene that meets the
+  /// posterior's hypotheses perfectly: with relative > 0 the threshold
+  /// follows how much a positive of this posterior can score (a present
+  /// concept's positives score far less than an offset's). scale in (0, 100],
+  /// relative in [-2, 2], bias finite.
   double scale = 1.0;
+  double relative = 0.0;
   double bias = 0.0;
 
   /// Throws intent::Error naming the field for a value outside its range.
@@ -93,7 +99,9 @@ class ConceptPosterior {
 
   /// log(p(scene | positives) / p(scene)), the posterior predictive against a random scene: finite.
   double log_predictive_ratio(const SceneDetections& scene) const;
-  /// scale · log_predictive_ratio + bias: the log-odds that the goal holds. Finite.
+  /// log R_max: the log predictive ratio of a scene in which every hypothesis holds fully.
+  double log_ratio_max() const { return log_ratio_max_; }
+  /// scale · (log_predictive_ratio − relative · log_ratio_max) + bias: the log-odds that the goal holds. Finite.
   double log_odds(const SceneDetections& scene) const;
 
   /// Most probable first.
@@ -110,9 +118,13 @@ class ConceptPosterior {
   static ConceptPosterior from_json(const JsonField& field);
 
  private:
+  /// Sets log_ratio_max_ from the hypotheses.
+  void finish();
+
   PosteriorScalars scalars_;
   std::vector<Hypothesis> hypotheses_;
   int positives_ = 0;
+  double log_ratio_max_ = 0.0;
 };
 
 }  // namespace intent::goals

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <tuple>
+
 #include <cmath>
 #include <cstdio>
 #include <thread>
+
+#include <Eigen/Dense>
 
 #include "common/error.hpp"
 #include "common/progress.hpp"
@@ -29,44 +31,54 @@ void for_each_index(std::size_t n, int threads, F f) {
 
 double log1p_exp(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
 
-// Mean cross-entropy of labels under σ(a·r + b).
-double cross_entropy(const std::vector<double>& r, const std::vector<int>& y, double a, double b) {
+// The log-odds model's inputs for one query scene: log R and the posterior's log R_max.
+struct Ratio {
+  double r, r_max;
+};
+
+// Mean cross-entropy of labels under σ(a·(r − γ·r_max) + b).
+double cross_entropy(const std::vector<Ratio>& x, const std::vector<int>& y, double a, double gamma, double b) {
   double ce = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const double z = a * r[i] + b;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double z = a * (x[i].r - gamma * x[i].r_max) + b;
     ce += y[i] ? log1p_exp(-z) : log1p_exp(z);
   }
-  return ce / static_cast<double>(r.size());
+  return ce / static_cast<double>(x.size());
 }
 
-// Logistic regression of y on r (two parameters, convex): Newton's method
-// with step halving, from (1, 0). Returns (a, b), a clamped to the scalars' range.
-std::pair<double, double> fit_scale_and_bias(const std::vector<double>& r, const std::vector<int>& y) {
-  double a = 1, b = 0, ce = cross_entropy(r, y, a, b);
+// Logistic regression of y on (r, r_max, 1), convex in (a, c = −a·γ, b):
+// Newton's method with step halving from (1, 0, 0), then (a, γ, b) clamped
+// to the scalars' ranges.
+std::array<double, 3> fit_log_odds(const std::vector<Ratio>& x, const std::vector<int>& y) {
+  Eigen::Vector3d w(1, 0, 0);
+  auto ce_at = [&](const Eigen::Vector3d& v) { return cross_entropy(x, y, v[0], v[0] != 0 ? -v[1] / v[0] : 0, v[2]); };
+  double ce = ce_at(w);
   for (int it = 0; it < 50; ++it) {
-    double ga = 0, gb = 0, haa = 1e-9, hab = 0, hbb = 1e-9;
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const double z = a * r[i] + b, p = z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
-      const double g = p - y[i], w = p * (1 - p);
-      ga += g * r[i], gb += g, haa += w * r[i] * r[i], hab += w * r[i], hbb += w;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d h = 1e-9 * Eigen::Matrix3d::Identity();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const Eigen::Vector3d f(x[i].r, x[i].r_max, 1.0);
+      const double z = w.dot(f), p = z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+      g += (p - y[i]) * f;
+      h += p * (1 - p) * f * f.transpose();
     }
-    const double det = haa * hbb - hab * hab;
-    if (!(det > 0)) break;
-    const double da = (hbb * ga - hab * gb) / det, db = (haa * gb - hab * ga) / det;
-    double step = 1;
+    const Eigen::Vector3d step = h.ldlt().solve(g);
     bool moved = false;
-    for (int half = 0; half < 30; ++half, step /= 2) {
-      const double na = std::clamp(a - step * da, 1e-3, 100.0), nb = b - step * db;
-      const double nce = cross_entropy(r, y, na, nb);
+    double t = 1;
+    for (int half = 0; half < 30; ++half, t /= 2) {
+      Eigen::Vector3d next = w - t * step;
+      next[0] = std::clamp(next[0], 1e-3, 100.0);
+      next[1] = std::clamp(next[1], -2 * next[0], 2 * next[0]);
+      const double nce = ce_at(next);
       if (nce < ce) {
         moved = ce - nce > 1e-12;
-        a = na, b = nb, ce = nce;
+        w = next, ce = nce;
         break;
       }
     }
     if (!moved) break;
   }
-  return {a, b};
+  return {w[0], -w[1] / w[0], w[2]};
 }
 
 // The searched coordinates: log ε, log softness, and the zone, near and
@@ -96,19 +108,20 @@ struct Scored {
 // The scalars at `c` with their scale and bias fitted, and the query cross-entropy there.
 Scored score(const std::vector<PosteriorTask>& tasks, const std::array<double, kCoordinates>& c, int threads) {
   PosteriorScalars s = scalars_of(c);
-  std::vector<std::vector<double>> ratio(tasks.size());
+  std::vector<std::vector<Ratio>> ratio(tasks.size());
   for_each_index(tasks.size(), threads, [&](std::size_t i) {
     const ConceptPosterior p = ConceptPosterior::fit(tasks[i].support, s);
-    for (const SceneDetections& q : tasks[i].query) ratio[i].push_back(p.log_predictive_ratio(q));
+    for (const SceneDetections& q : tasks[i].query) ratio[i].push_back({p.log_predictive_ratio(q), p.log_ratio_max()});
   });
-  std::vector<double> r;
+  std::vector<Ratio> x;
   std::vector<int> y;
   for (std::size_t i = 0; i < tasks.size(); ++i) {
-    r.insert(r.end(), ratio[i].begin(), ratio[i].end());
+    x.insert(x.end(), ratio[i].begin(), ratio[i].end());
     y.insert(y.end(), tasks[i].labels.begin(), tasks[i].labels.end());
   }
-  std::tie(s.scale, s.bias) = fit_scale_and_bias(r, y);
-  return {s, cross_entropy(r, y, s.scale, s.bias)};
+  const std::array<double, 3> fitted = fit_log_odds(x, y);
+  s.scale = fitted[0], s.relative = fitted[1], s.bias = fitted[2];
+  return {s, cross_entropy(x, y, s.scale, s.relative, s.bias)};
 }
 
 }  // namespace

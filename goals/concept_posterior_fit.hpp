@@ -3,7 +3,7 @@
 // concepts, the posterior fitted to each concept's K positives scores the
 // concept's query scenes; the noise, the softness and the family priors are
 // chosen by coordinate search on the mean query cross-entropy, and for each
-// choice the log-odds' scale and bias by exact logistic regression. The
+// choice the log-odds' scale, relative threshold and bias by exact logistic regression. The
 // posterior itself is closed form, so no gradient passes through it.
 // This header does not include LibTorch.
 

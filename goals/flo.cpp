@@ -541,7 +541,7 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }
     auto impl = std::make_shared<Impl>(
-        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation});
+        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation, "flo", std::nullopt, nullptr});
     read_posterior(*impl, path);
     return GoalClassifier(impl);
   } catch (const Error& e) {
@@ -598,7 +598,7 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
   return GoalClassifier(
-      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
+      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
 }
 
 namespace {
@@ -699,7 +699,7 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
   meta["head_fitted"] = {
       {"steps", steps}, {"lr", lr}, {"positives", positives.size()}, {"negatives", negatives.size()}};
   return GoalClassifier(
-      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation}));
+      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
 }
 
 void GoalClassifier::save(const std::string& path, const nlohmann::json& info) const {

@@ -211,18 +211,32 @@ TEST(ConceptPosterior, ReloadsToIdenticalScoresAndRefusesABrokenTable) {
   EXPECT_EQ(refused_at(broken), "posterior.hypotheses");
 }
 
+// A detector's view of `scene`: centres off by up to ±1.5 px, types and zones blurred, weights 0.9, so that
+// queries are not perfectly separable.
+SceneDetections noisy_detections(const worlds::TabletopScene& scene, Rng& rng) {
+  SceneDetections d = exact_detections(scene);
+  for (Detection& x : d) {
+    x.x += 3 * (rng.uniform() - 0.5), x.y += 3 * (rng.uniform() - 0.5), x.weight = 0.9;
+    for (double& t : x.type) t = 0.7 * t + 0.3 / worlds::kTabletopTypes;
+    for (double& z : x.zone) z = 0.8 * z + 0.2 / kDetectionZones;
+  }
+  return d;
+}
+
 TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingConcepts) {
-  // Exact detections of 4 training concepts per family, from a deliberately poor start (noise 0.4, everything
+  // Noisy detections of 4 training concepts per family, from a deliberately poor start (noise 0.4, everything
   // offset-averse): the fitted scalars must score the queries better than the start and than a constant 0.5.
   std::vector<PosteriorTask> tasks;
   for (int i = 0; i < 16; ++i) {
     Rng rng = Rng(9).split(static_cast<std::uint64_t>(i));
     const worlds::Concept c = worlds::sample_concept(worlds::kConceptFamilies[i % 4], worlds::ConceptSplit::Train, rng);
     PosteriorTask t;
-    for (int k = 0; k < 5; ++k) t.support.push_back(exact_detections(worlds::sample_positive(c, worlds::ConceptSplit::Train, rng)));
+    for (int k = 0; k < 5; ++k)
+      t.support.push_back(noisy_detections(worlds::sample_positive(c, worlds::ConceptSplit::Train, rng), rng));
     for (int q = 0; q < 8; ++q) {
-      t.query.push_back(exact_detections(q < 4 ? worlds::sample_positive(c, worlds::ConceptSplit::Train, rng)
-                                               : worlds::sample_negative(c, worlds::ConceptSplit::Train, rng)));
+      t.query.push_back(noisy_detections(q < 4 ? worlds::sample_positive(c, worlds::ConceptSplit::Train, rng)
+                                               : worlds::sample_negative(c, worlds::ConceptSplit::Train, rng),
+                                         rng));
       t.labels.push_back(q < 4);
     }
     tasks.push_back(t);
