@@ -259,6 +259,7 @@ void run_meta_bench(int iterations) {
 struct AdaptArgs {
   std::string reward_prior = "data/priors/sprite.pt";
   std::string goal_prior = "data/goals/flo.pt";
+  std::string posterior_prior = "data/goals/posterior.pt";
   int images = 1024;
 };
 
@@ -291,6 +292,19 @@ void run_adapt_bench(const AdaptArgs& args) {
     goals::set_compute_threads(threads);
     per_s[threads - 1] = args.images / (1e-3 * median_ms([&] { adapted.probabilities(concept.query); }, 3));
   }
+  // The concept posterior, on an offset concept (its largest hypothesis tables).
+  const goals::GoalClassifier posterior_prior = goals::GoalClassifier::load(args.posterior_prior);
+  const goals::ConceptTask offset =
+      goals::concept_task(3, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Offset}, 5, args.images / 2, 0, 0);
+  goals::set_compute_threads(1);
+  const double posterior_learn_ms = median_ms([&] { posterior_prior.adapted(offset.support); }, 0);
+  const goals::GoalClassifier posterior_model = posterior_prior.adapted(offset.support);
+  double posterior_per_s[2] = {0, 0};
+  for (int threads : {1, 2}) {
+    goals::set_compute_threads(threads);
+    posterior_per_s[threads - 1] =
+        args.images / (1e-3 * median_ms([&] { posterior_model.log_odds(offset.query); }, 3));
+  }
   goals::set_compute_threads(1);
   std::printf("| what | figure | target |\n|---|---:|---:|\n");
   std::printf("| reward from K=4 demos with the prior (20 inner steps, 1 thread) | %.1f ms | <= 100 ms |\n", reward_ms);
@@ -302,6 +316,11 @@ void run_adapt_bench(const AdaptArgs& args) {
   std::printf("| classifier scoring, batched, 1 thread | %.0f images/s | |\n", per_s[0]);
   std::printf("| classifier scoring, batched, 2 threads | %.0f images/s (%.2fx) | >= 2000 images/s |\n", per_s[1],
               per_s[1] / per_s[0]);
+  std::printf("| concept posterior from 5 positives of an offset (%zu hypotheses, 1 thread) | %.1f ms | <= 100 ms |\n",
+              posterior_model.posterior()->hypotheses().size(), posterior_learn_ms);
+  std::printf("| posterior scoring, batched, 1 thread | %.0f images/s | |\n", posterior_per_s[0]);
+  std::printf("| posterior scoring, batched, 2 threads | %.0f images/s (%.2fx) | >= 2000 images/s |\n",
+              posterior_per_s[1], posterior_per_s[1] / posterior_per_s[0]);
 }
 
 }  // namespace
@@ -341,6 +360,8 @@ void add_bench_verb(CLI::App& app) {
       "Inference from little evidence: a reward from 4 demos, a goal classifier from 5 positives, scoring rate");
   adapt->add_option("--prior", adapt_args->reward_prior, "MandRIL prior")->capture_default_str();
   adapt->add_option("--goal-prior", adapt_args->goal_prior, "FLO prior")->capture_default_str();
+  adapt->add_option("--posterior-prior", adapt_args->posterior_prior, "Concept-posterior prior (goal posterior-prior)")
+      ->capture_default_str();
   adapt->add_option("--images", adapt_args->images, "Images scored per timing")
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();

@@ -188,7 +188,7 @@ void run_plan_eval(PlanEvalArgs& args) {
 }
 
 struct GoalPlanEvalArgs {
-  std::string prior = "data/goals/flo.pt", split = "test", out;
+  std::string prior = "data/goals/posterior.pt", split = "test", out;
   std::vector<std::string> families{"zone", "near", "offset"};
   int concepts = 32, shots = 5, steps = -1;
   std::uint64_t seed = 1;

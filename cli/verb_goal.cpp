@@ -137,7 +137,9 @@ void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--trunk", args->trunk, "A cells goal model (goal meta-train) whose trunk detects the objects")
       ->required();
   verb->add_option("--concepts", c.concepts, "Training concepts per family")->capture_default_str();
-  verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
+  verb->add_option("--shots", c.shots, "K support positives, comma-separated: the concepts of a family take them in turn")
+      ->delimiter(',')
+      ->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives, half hard) per concept")
       ->capture_default_str();
   verb->add_option("--rounds", c.fit.rounds, "Coordinate-search rounds")->capture_default_str();

@@ -212,93 +212,101 @@ PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
   return s;
 }
 
-ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& s) {
-  if (positives.empty()) throw Error("", "positives", "expected at least one positive scene");
-  s.validate();
-  const double K = static_cast<double>(positives.size());
-  // Candidate objects: the types the positives share best (each positive's
-  // strongest detection of the type, under the noise floor).
+namespace {
+
+// The (at most kMaxTypes) types the positives share best: each positive's
+// strongest detection of the type, under the noise floor.
+std::vector<int> shared_types(const std::vector<SceneDetections>& positives, double noise) {
   std::vector<std::pair<double, int>> shared;
   for (int t = 0; t < worlds::kTabletopTypes; ++t) {
     double score = 0, total = 0;
     for (const SceneDetections& scene : positives) {
       double best = 0;
       for (const Detection& d : scene) best = std::max(best, d.weight * d.type[static_cast<std::size_t>(t)]);
-      score += std::log(s.noise + (1 - s.noise) * best);
+      score += std::log(noise + (1 - noise) * best);
       total += best;
     }
     if (total >= 0.5) shared.push_back({score, t});
   }
   std::sort(shared.begin(), shared.end(), std::greater<>());
-  if (shared.size() > kMaxTypes) shared.resize(kMaxTypes);
+  std::vector<int> out;
+  for (std::size_t i = 0; i < shared.size() && i < kMaxTypes; ++i) out.push_back(shared[i].second);
+  return out;
+}
 
-  const double log_type = -std::log(static_cast<double>(worlds::kTabletopTypes));
-  const double log_second_type = -std::log(static_cast<double>(worlds::kTabletopTypes - 1));
-  auto family_prior = [&](ConceptFamily f) { return s.family_log_prior[static_cast<std::size_t>(f)]; };
-  std::vector<Hypothesis> all;
-  auto per_positive = [&](const Concept& c) {
-    std::vector<std::vector<Candidate>> out;
-    for (const SceneDetections& scene : positives) out.push_back(candidates_for(scene, c));
-    return out;
-  };
-  for (const auto& [unused, a] : shared) {
-    Concept c;
-    c.a = a;
-    c.family = ConceptFamily::Present;
-    GroupScorer{per_positive(c), s, family_prior(c.family) + log_type, all}(c, 0.0);
-    c.family = ConceptFamily::Zone;
-    for (int z = 0; z < worlds::kZoneColours; ++z) {
-      c.zone = z;
-      GroupScorer{per_positive(c), s, family_prior(c.family) + log_type - std::log(worlds::kZoneColours), all}(c, 0.0);
-    }
-    for (const auto& [unused_b, b] : shared) {
-      // near(A, B, ρ) is near(B, A, ρ) and offset(A, B, c, τ) is offset(B, A, -c, τ): one of each pair, A < B.
-      if (b <= a) continue;
-      Concept r;
-      r.a = a, r.b = b;
-      r.family = ConceptFamily::Near;
-      const std::vector<std::vector<Candidate>> pairs = per_positive(r);
-      const double log_pair = log_type + log_second_type;
-      const GroupScorer near{pairs, s, family_prior(ConceptFamily::Near) + log_pair, all};
-      const double log_rho = -std::log(kNearLast - kNearFirst + 1);
-      for (double rho = kNearFirst; rho <= kNearLast; rho += 1) {
-        r.distance = rho;
-        near(r, log_rho);
-      }
-      // Offsets: the target on a 0.5-px grid around the positives' median
-      // displacement (each positive's strongest pair), uniform in prior over
-      // the lengths an offset may have.
-      std::vector<double> xs, ys;
-      for (const std::vector<Candidate>& k : pairs) {
-        if (k.empty()) continue;
-        const Candidate& best =
-            *std::max_element(k.begin(), k.end(), [](const Candidate& u, const Candidate& v) { return u.weight < v.weight; });
-        xs.push_back(best.dx), ys.push_back(best.dy);
-      }
-      if (xs.empty()) continue;
-      const double cx = std::round(median(xs) / kGridPx) * kGridPx, cy = std::round(median(ys) / kGridPx) * kGridPx;
-      r.family = ConceptFamily::Offset;
-      r.distance = 0;
-      const GroupScorer offset{pairs, s, family_prior(ConceptFamily::Offset) + log_pair, all};
-      const double log_target = std::log(kGridPx * kGridPx / (M_PI * (kMaxOffset * kMaxOffset - kMinLength * kMinLength))),
-                   log_tau = -std::log(static_cast<double>(std::size(kTolerances)));
-      for (int u = -kGridHalf; u <= kGridHalf; ++u)
-        for (int v = -kGridHalf; v <= kGridHalf; ++v) {
-          r.dx = cx + u * kGridPx + 0.0, r.dy = cy + v * kGridPx + 0.0;  // + 0.0: no -0
-          const double length = std::hypot(r.dx, r.dy);
-          if (length < kMinLength || length > kMaxOffset) continue;
-          for (double tau : kTolerances) {
-            r.tolerance = tau;
-            offset(r, log_target + log_tau);
-          }
-        }
-    }
+std::vector<std::vector<Candidate>> candidates_per_positive(const std::vector<SceneDetections>& positives,
+                                                            const Concept& c) {
+  std::vector<std::vector<Candidate>> out;
+  for (const SceneDetections& scene : positives) out.push_back(candidates_for(scene, c));
+  return out;
+}
+
+const double kLogType = -std::log(static_cast<double>(worlds::kTabletopTypes));
+const double kLogSecondType = -std::log(static_cast<double>(worlds::kTabletopTypes - 1));
+
+double family_prior(const PosteriorScalars& s, ConceptFamily f) {
+  return s.family_log_prior[static_cast<std::size_t>(f)];
+}
+
+// present(a) and zone(a, z) for every zone colour.
+void add_unary(int a, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
+               std::vector<Hypothesis>& all) {
+  Concept c;
+  c.a = a;
+  c.family = ConceptFamily::Present;
+  GroupScorer{candidates_per_positive(positives, c), s, family_prior(s, c.family) + kLogType, all}(c, 0.0);
+  c.family = ConceptFamily::Zone;
+  for (int z = 0; z < worlds::kZoneColours; ++z) {
+    c.zone = z;
+    GroupScorer{candidates_per_positive(positives, c), s,
+                family_prior(s, c.family) + kLogType - std::log(worlds::kZoneColours), all}(c, 0.0);
   }
-  if (all.empty()) {
-    // Nothing the positives share was detected: present of the strongest
-    // detection's type would be arbitrary, so the posterior is uninformative.
-    throw Error("", "positives", "no object was detected in the positive scenes");
+}
+
+// near(a, b, ρ) on ρ's grid, and offset(a, b, c, τ) with the target on a
+// 0.5-px grid around the positives' median displacement (each positive's
+// strongest pair), uniform in prior over the lengths an offset may have.
+void add_relations(int a, int b, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
+                   std::vector<Hypothesis>& all) {
+  Concept r;
+  r.a = a, r.b = b;
+  r.family = ConceptFamily::Near;
+  const std::vector<std::vector<Candidate>> pairs = candidates_per_positive(positives, r);
+  const double log_pair = kLogType + kLogSecondType;
+  const GroupScorer near{pairs, s, family_prior(s, ConceptFamily::Near) + log_pair, all};
+  const double log_rho = -std::log(kNearLast - kNearFirst + 1);
+  for (double rho = kNearFirst; rho <= kNearLast; rho += 1) {
+    r.distance = rho;
+    near(r, log_rho);
   }
+  std::vector<double> xs, ys;
+  for (const std::vector<Candidate>& k : pairs) {
+    if (k.empty()) continue;
+    const Candidate& best =
+        *std::max_element(k.begin(), k.end(), [](const Candidate& u, const Candidate& v) { return u.weight < v.weight; });
+    xs.push_back(best.dx), ys.push_back(best.dy);
+  }
+  if (xs.empty()) return;
+  const double cx = std::round(median(xs) / kGridPx) * kGridPx, cy = std::round(median(ys) / kGridPx) * kGridPx;
+  r.family = ConceptFamily::Offset;
+  r.distance = 0;
+  const GroupScorer offset{pairs, s, family_prior(s, ConceptFamily::Offset) + log_pair, all};
+  const double log_target = std::log(kGridPx * kGridPx / (M_PI * (kMaxOffset * kMaxOffset - kMinLength * kMinLength)));
+  const double log_tau = -std::log(static_cast<double>(std::size(kTolerances)));
+  for (int u = -kGridHalf; u <= kGridHalf; ++u)
+    for (int v = -kGridHalf; v <= kGridHalf; ++v) {
+      r.dx = cx + u * kGridPx + 0.0, r.dy = cy + v * kGridPx + 0.0;  // + 0.0: no -0
+      const double length = std::hypot(r.dx, r.dy);
+      if (length < kMinLength || length > kMaxOffset) continue;
+      for (double tau : kTolerances) {
+        r.tolerance = tau;
+        offset(r, log_target + log_tau);
+      }
+    }
+}
+
+// The kMaxHypotheses most probable within e^-kDropBelow of the best, normalised.
+void keep_and_normalise(std::vector<Hypothesis>& all) {
   std::sort(all.begin(), all.end(),
             [](const Hypothesis& u, const Hypothesis& v) { return u.log_posterior > v.log_posterior; });
   const double best = all.front().log_posterior;
@@ -309,10 +317,27 @@ ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& posit
   for (const Hypothesis& h : all) lp.push_back(h.log_posterior);
   const double z = log_sum_exp(lp);
   for (Hypothesis& h : all) h.log_posterior -= z;
+}
+
+}  // namespace
+
+ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& s) {
+  if (positives.empty()) throw Error("", "positives", "expected at least one positive scene");
+  s.validate();
+  const std::vector<int> types = shared_types(positives, s.noise);
+  std::vector<Hypothesis> all;
+  for (int a : types) {
+    add_unary(a, positives, s, all);
+    // near(A, B, ρ) is near(B, A, ρ) and offset(A, B, c, τ) is offset(B, A, -c, τ): one of each pair, A < B.
+    for (int b : types)
+      if (a < b) add_relations(a, b, positives, s, all);
+  }
+  if (all.empty()) throw Error("", "positives", "no object was detected in the positive scenes");
+  keep_and_normalise(all);
   ConceptPosterior p;
   p.scalars_ = s;
   p.hypotheses_ = std::move(all);
-  p.positives_ = static_cast<int>(K);
+  p.positives_ = static_cast<int>(positives.size());
   p.finish();
   return p;
 }

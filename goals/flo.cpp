@@ -482,6 +482,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
     summary.test_steps = config.inner_steps;
   }
   summary.seconds = result.seconds;
+  summary.resumed_from = result.first_iteration;
   nlohmann::json meta = config.provenance;
   meta.update(model_metadata(net, config.inner_steps, summary.test_steps, config.head_only));
   meta["kind"] = "goal-prior";
@@ -704,7 +705,7 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
 
 void GoalClassifier::save(const std::string& path, const nlohmann::json& info) const {
   nlohmann::json meta = impl_->metadata;
-  meta.update(info);
+  if (!info.is_null()) meta.update(info);  // `{}` in C++ is null: nothing to add
   save_model_file(path, meta, named(impl_->net, impl_->net.parameters()), alpha_entries(impl_->net, impl_->alphas));
 }
 

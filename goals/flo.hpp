@@ -89,6 +89,7 @@ struct FloSummary {
   double validation_accuracy = -1.0;
   int test_steps = 1;         ///< adaptation steps chosen on the validation concepts
   int collapse_warnings = 0;  ///< times the query loss sat at ln 2
+  int resumed_from = 0;       ///< the checkpoint's iteration count a resumed run began at (0: from scratch)
 };
 
 /// Meta-trains and writes `out` (the parameters with the best validation
@@ -153,7 +154,8 @@ class GoalClassifier {
   /// stays. Throws intent::Error for an empty class or images of the wrong size.
   GoalClassifier head_fitted(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives, int steps,
                              double lr) const;
-  /// Writes a LibTorch archive (atomic); `info` is added to the metadata.
+  /// Writes a LibTorch archive (atomic); `info` (an object, or null for
+  /// nothing) is added to the metadata, replacing keys it names.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
 

@@ -11,7 +11,9 @@ namespace intent::goals {
 
 void PosteriorPriorConfig::validate() const {
   if (concepts < 1 || concepts > 10000) throw Error("", "concepts", "expected 1..10000 concepts per family");
-  if (shots < 1 || shots > 50) throw Error("", "shots", "expected 1..50 positives");
+  if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
+  for (int k : shots)
+    if (k < 1 || k > 50) throw Error("", "shots", "expected 1..50 positives");
   if (query < 1 || query > 1000) throw Error("", "query", "expected 1..1000 query scenes per class");
   if (fit.rounds < 0 || fit.rounds > 100) throw Error("", "rounds", "expected 0..100 rounds");
   if (fit.threads < 0 || fit.threads > 256) throw Error("", "threads", "expected 0..256 threads");
@@ -32,8 +34,10 @@ PosteriorPriorResult make_posterior_prior(const GoalClassifier& trunk, const Pos
   std::vector<PosteriorTask> tasks;
   Progress progress("posterior prior: detecting", n, "concept");
   for (int i = 0; i < n; ++i) {
-    const ConceptTask t = concept_task(config.seed, worlds::ConceptSplit::Train, families, config.shots, config.query,
-                                       0, static_cast<std::uint64_t>(i));
+    // Concepts i of one family are i, i + 4, ...: their index within the family picks the shot count.
+    const int shots = config.shots[static_cast<std::size_t>(i / static_cast<int>(families.size())) % config.shots.size()];
+    const ConceptTask t = concept_task(config.seed, worlds::ConceptSplit::Train, families, shots, config.query, 0,
+                                       static_cast<std::uint64_t>(i));
     tasks.push_back({trunk.detections(t.support), trunk.detections(t.query), t.labels});
     progress.update(i + 1);
   }

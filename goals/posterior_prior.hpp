@@ -5,6 +5,7 @@
 // This header does not include LibTorch.
 
 #include <cstdint>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@ namespace intent::goals {
 
 struct PosteriorPriorConfig {
   int concepts = 32;  ///< training concepts per family (present, zone, near, offset)
-  int shots = 5;      ///< K support positives per concept
+  std::vector<int> shots{5};  ///< K support positives: concept i of a family has shots[i mod |shots|]
   int query = 8;      ///< query positives and as many negatives (half hard, half random) per concept
   std::uint64_t seed = 0;
   PosteriorFitOptions fit;

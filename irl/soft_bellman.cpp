@@ -60,8 +60,20 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
       R_(options.reward == RewardKind::State ? mdp.n_states : mdp.n_states * mdp.n_actions),
       threads_(options.threads),
       gamma_(mdp.discount) {
-  if (B_ < 1) throw std::invalid_argument("SoftBellmanSolver: batch must be >= 1");
-  if (threads_ < 1) throw std::invalid_argument("SoftBellmanSolver: threads must be >= 1");
+  if (B_ < 1 || B_ > kMaxBatch)
+    throw Error("", "batch", "expected an integer in [1, " + std::to_string(kMaxBatch) + "], got " + std::to_string(B_));
+  if (threads_ < 1 || threads_ > kMaxThreads)
+    throw Error("", "threads",
+                "expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads_));
+  {
+    // The values V [T+1][S][B] and the visitation D [T][S][B] at the least; the policy cache is optional.
+    const double bytes = 2.0 * (static_cast<double>(T_) + 1) * S_ * B_ * sizeof(double);
+    if (bytes > options.max_bytes)
+      throw Error("", "horizon",
+                  "horizon " + std::to_string(T_) + " x " + std::to_string(S_) + " states x batch " +
+                      std::to_string(B_) + " needs " + std::to_string(bytes / (1u << 30)) + " GiB, more than the " +
+                      std::to_string(options.max_bytes / (1u << 30)) + " GiB allowed (SolverOptions::max_bytes)");
+  }
   if (options.action_blocks) P_blocks_ = detail::ActionBlockMatrix::build(mdp.transitions, S_, A_);
   if (!P_blocks_) P_.emplace(mdp.transitions);
   tile_states_ = std::max(1, kTileElements / B_);

@@ -24,12 +24,17 @@ namespace intent::irl {
 /// Rewards on states, r ∈ R^S, or on state-action pairs, r ∈ R^{A·S} (index a·S + s).
 enum class RewardKind { State, StateAction };
 
+inline constexpr int kMaxBatch = 65536;
+inline constexpr int kMaxThreads = 256;
+
 struct SolverOptions {
   RewardKind reward = RewardKind::State;
   /// B >= 1 rewards solved together in one sweep over the shared transitions.
   int batch = 1;
-  /// OpenMP threads for the sweeps (>= 1). Results are bit-identical for any count.
+  /// OpenMP threads for the sweeps, [1, kMaxThreads]. Results are bit-identical for any count.
   int threads = 1;
+  /// The most memory the solver's arrays may take; a larger MDP × batch is refused rather than a bad_alloc.
+  double max_bytes = 64.0 * (1ull << 30);
   /// The time-indexed policy π_t (T·A·S·B doubles) is stored when it fits in
   /// this many bytes, and otherwise recomputed from the stored V on the forward
   /// pass (one more sparse sweep, far less memory).
@@ -50,7 +55,10 @@ using BatchMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen:
 class SoftBellmanSolver {
  public:
   /// Keeps a reference to `mdp` (which must be valid, see worlds::validate_mdp,
-  /// and outlive the solver). Throws std::invalid_argument for batch < 1 or threads < 1.
+  /// and outlive the solver). Throws intent::Error naming the option for
+  /// batch outside [1, kMaxBatch], threads outside [1, kMaxThreads], or
+  /// arrays (values, and the policy cache when it is on) that would need more
+  /// than `options.max_bytes`.
   explicit SoftBellmanSolver(const worlds::TabularMdp& mdp, const SolverOptions& options = {});
 
   int batch() const { return B_; }

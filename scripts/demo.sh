@@ -52,10 +52,10 @@ if [ -f "$prior" ]; then
   echo "   ... the same with the true reward, for comparison ($out/plan-b-true.png)"
   "$intent" plan --world "$out/nav-b.json" --true-reward --planner bitstar --time 1 --out "$out/plan-b-true.json" --png "$out/plan-b-true.png"
 fi
-goal=data/goals/flo.pt
+goal=data/goals/posterior.pt
 if [ -f "$goal" ]; then
   concept=data/goals/examples/near
-  echo "== FLO: a goal classifier for a held-out concept from 5 positive images ($concept/sheet.png)"
+  echo "== a goal classifier (the concept posterior) for a held-out concept from 5 positive images ($concept/sheet.png)"
   "$intent" goal learn --prior "$goal" --positives-dir "$concept/positives" --out "$out/goal-near.pt"
   echo "   ... scored on fresh scenes of the same concept ($out/goal-scenes/sheet.png)"
   "$intent" -q scenes --concept "$(sed -n 's/.*"spec": "\(.*\)".*/\1/p' "$concept/concept.json")" --split test \

@@ -109,7 +109,10 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
     throw Error(file, "start", "expected non-negative finite probabilities");
   if (std::abs(mdp.start.sum() - 1.0) > 1e-6)
     throw Error(file, "start", "expected probabilities summing to 1 (±1e-6), got " + std::to_string(mdp.start.sum()));
-  if (mdp.horizon < 1) throw Error(file, "horizon", "expected an integer >= 1, got " + std::to_string(mdp.horizon));
+  // The bound of world files: a solver keeps (T + 1) values per state, so a larger horizon is a mistake, not a task.
+  if (mdp.horizon < 1 || mdp.horizon > kMaxHorizon)
+    throw Error(file, "horizon",
+                "expected an integer in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(mdp.horizon));
   if (!(mdp.discount > 0.0 && mdp.discount <= 1.0))
     throw Error(file, "discount", "expected a number in (0, 1], got " + std::to_string(mdp.discount));
   if (mdp.features.size() > 0 && (mdp.features.rows() != S || !mdp.features.allFinite()))

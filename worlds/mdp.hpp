@@ -65,10 +65,13 @@ struct TabularMdp {
   double probability(int state, int action, int next) const;
 };
 
+/// The largest horizon an MDP may have (as world files, worlds/world_io.hpp).
+inline constexpr int kMaxHorizon = 1000000;
+
 /// Throws intent::Error naming `file` and the field when `mdp` is inconsistent:
 /// sizes that disagree, probabilities outside [0,1] or rows not summing to 1
-/// (±1e-6), columns out of range, start not a distribution, horizon < 1,
-/// discount outside (0,1], non-finite features or reward.
+/// (±1e-6), columns out of range, start not a distribution, horizon outside
+/// [1, kMaxHorizon], discount outside (0,1], non-finite features or reward.
 void validate_mdp(const TabularMdp& mdp, const std::string& file);
 
 }  // namespace intent::worlds

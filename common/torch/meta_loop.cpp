@@ -114,6 +114,7 @@ MetaLoopResult MetaLoop::run(MetaLearner& learner) {
 
   MetaLoopResult result;
   result.seconds = run_.elapsed();
+  result.first_iteration = run_.start();
   if (!best_record_.empty()) {
     result.best_iteration = static_cast<int>(best_record_[0]);
     result.best_score = best_record_[1];

@@ -501,6 +501,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
   summary.seconds = result.seconds;
+  summary.resumed_from = result.first_iteration;
   summary.validation_seconds = learner.validation_seconds();
   summary.irl_seconds = learner.irl_seconds();
   for (std::size_t k = 0; k < curves.val_iteration.size(); ++k)

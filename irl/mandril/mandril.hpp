@@ -113,6 +113,7 @@ struct MetaTrainSummary {
   double validation_seconds = 0.0;   ///< of this process's training
   double validation_evd = -1.0;      ///< median over the validation tasks, of the prior written (the best), -1 if none
   double validation_success = -1.0;  ///< mean, of the same
+  int resumed_from = 0;              ///< the checkpoint's iteration count a resumed run began at (0: from scratch)
 };
 
 /// Meta-trains and writes `out` (the prior: the parameters with the lowest

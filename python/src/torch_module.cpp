@@ -2,6 +2,7 @@
 // and FLO goal classifiers. A module of its own, imported on first use, so that
 // `import intent` does not load LibTorch (~0.7 s).
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,7 +29,24 @@ std::vector<cv::Mat> model_images(const py::object& images, int px) {
   std::vector<cv::Mat> out;
   std::string notice;
   if (py::isinstance<py::array>(images)) {
-    const auto a = images.cast<py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>>();
+    // uint8 as it is; floats in [0, 1] scaled by 255 (a silent cast would turn them into black images); else refused.
+    py::array raw = images.cast<py::array>();
+    const char kind = raw.dtype().kind();
+    if (kind == 'f') {
+      const auto f = raw.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+      const double* v = f.data();
+      for (py::ssize_t i = 0; i < f.size(); ++i)
+        if (!(v[i] >= 0.0 && v[i] <= 1.0))
+          throw Error("", "images", "expected floating-point pixels in [0, 1] (or uint8), got " + std::to_string(v[i]));
+      py::array_t<std::uint8_t> scaled(std::vector<py::ssize_t>(f.shape(), f.shape() + f.ndim()));
+      for (py::ssize_t i = 0; i < f.size(); ++i)
+        scaled.mutable_data()[i] = static_cast<std::uint8_t>(std::lround(255.0 * v[i]));
+      raw = scaled;
+    } else if (raw.dtype().kind() != 'u' || raw.dtype().itemsize() != 1) {
+      throw Error("", "images",
+                  std::string("expected uint8 pixels (or floats in [0, 1]), got dtype kind '") + kind + "'");
+    }
+    const auto a = raw.cast<py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>>();
     if ((a.ndim() != 4 && a.ndim() != 3) || a.shape(a.ndim() - 1) != 3)
       throw Error("", "images", "expected a uint8 array of shape (N, H, W, 3) or (H, W, 3), RGB; got " + shape_text(a));
     const bool one = a.ndim() == 3;
@@ -105,7 +123,7 @@ a classifier learned from a few images of success with GoalClassifier.learn.)doc
           },
           py::arg("prior"), py::arg("images"), py::arg("steps") = py::none(), R"doc(
 A classifier of the concept shown by `images` (positives only): uint8 [N, H, W, 3]
-RGB, or a list of image paths. prior: a GoalClassifier or the path of one.
+RGB (floats in [0, 1] are scaled by 255; other dtypes are refused), or a list of image paths. prior: a GoalClassifier or the path of one.
 steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def(
           "score",

@@ -60,3 +60,26 @@ def test_bad_plans_and_learned_model_input_are_refused(tmp_path):
     flo = intent.GoalClassifier.load(str(EXAMPLES.parent / "goals" / "flo.pt"))
     raises("images", flo.score, np.zeros((2, 64, 64), dtype=np.uint8))  # no colour channels
     raises("images", intent.GoalClassifier.learn, flo, [])
+
+
+def test_limits_the_cli_enforces_hold_for_python_callers_too():
+    _, p = random_mdp(1)
+    start = np.full(p.shape[0], 1.0 / p.shape[0])
+    mdp = intent.MDP(p, start, 5)
+    # Once a segmentation fault: the thread count was unbounded in the library.
+    raises("threads", intent.Solver, mdp, threads=100000)
+    raises("threads", intent.Solver, mdp, threads=0)
+    raises("batch", intent.Solver, mdp, batch=10**6)
+    # Once a bare MemoryError from the solver: the horizon is bounded as in world files.
+    raises("horizon", intent.MDP, p, start, 2**31 - 1)
+
+
+def test_goal_images_are_uint8_or_floats_in_unit_range():
+    prior = intent.GoalClassifier.load(str(EXAMPLES.parent / "goals" / "flo.pt"))  # its log-odds read every pixel
+    rng = np.random.default_rng(1)
+    as_uint8 = rng.integers(0, 256, size=(2, 64, 64, 3), dtype=np.uint8)
+    # Floats in [0, 1] are the same pictures scaled (they were once cast to black images).
+    np.testing.assert_array_equal(prior.log_odds(as_uint8.astype(np.float64) / 255.0), prior.log_odds(as_uint8))
+    raises("images", prior.log_odds, as_uint8.astype(np.float64))  # 0..255 as floats: not in [0, 1]
+    raises("images", prior.log_odds, np.full((1, 64, 64, 3), np.nan))
+    raises("images", prior.log_odds, as_uint8.astype(np.int64))

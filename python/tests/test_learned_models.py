@@ -36,3 +36,23 @@ def test_a_goal_classifier_learned_from_five_positives_separates_new_positives_f
     noise = np.random.default_rng(0).integers(0, 256, size=(3, 64, 64, 3), dtype=np.uint8)
     p = classifier.score(noise)
     assert p.shape == (3,) and np.all((p >= 0) & (p <= 1))
+
+
+def test_the_concept_posterior_learns_an_offset_says_so_in_words_and_ranks_by_log_odds(tmp_path):
+    concept = tmp_path / "offset"
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "scenes", "--concept", "offset(13,40,17,0,4)", "--split", "test",
+                    "--positives", "15", "--negatives", "10", "--seed", "5", "--out", str(concept)], check=True)
+    positives = sorted(str(p) for p in (concept / "positives").glob("*.png"))
+    negatives = sorted(str(p) for p in (concept / "negatives").glob("*.png"))
+    classifier = intent.GoalClassifier.learn(str(SOURCE / "data" / "goals" / "posterior.pt"), positives[:5])
+    assert classifier.method == "posterior"
+    top = classifier.hypotheses[0]
+    assert top["family"] == "offset", top
+    assert 0.5 < top["mass"] <= 1.0, top
+    z_pos, z_neg = classifier.log_odds(positives[5:]), classifier.log_odds(negatives)
+    auc = np.mean([(a > b) + 0.5 * (a == b) for a in z_pos for b in z_neg])
+    assert auc > 0.9, auc
+    # p is σ of the log-odds.
+    np.testing.assert_allclose(classifier.score(negatives), 1 / (1 + np.exp(-z_neg)), rtol=1e-12)
+    # A FLO model has no hypotheses.
+    assert intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt")).hypotheses == []

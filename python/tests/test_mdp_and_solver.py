@@ -103,22 +103,30 @@ def test_the_solver_agrees_with_a_plain_numpy_soft_value_iteration():
 
 
 def test_the_solver_releases_the_gil():
+    import sys
     import threading
 
     world = intent.World.generate(size=48, seed=1)
     mdp = world.mdp()
     solver = intent.Solver(mdp, batch=8)
     rewards = np.random.default_rng(0).normal(size=(8, mdp.n_states))
-    ticks = 0
+    entering, solved = threading.Event(), threading.Event()
 
     def solve():
-        for _ in range(5):
-            solver.solve(rewards)
+        entering.set()
+        solver.solve(rewards)
+        solved.set()
 
-    worker = threading.Thread(target=solve)
-    worker.start()
-    while worker.is_alive():
-        ticks += 1  # runs only while the solver does not hold the GIL
-    worker.join()
-    # Holding the GIL, the solver would leave this loop a handful of turns between calls.
-    assert ticks > 10000, ticks
+    # With no forced switches, a thread keeps the GIL until it blocks or releases it: the main thread can then
+    # wake from its wait between `entering` and `solved` only if the solve itself releases the GIL. No timing.
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e6)
+    try:
+        worker = threading.Thread(target=solve)
+        worker.start()
+        entering.wait()
+        ran_during_the_solve = not solved.is_set()
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert ran_during_the_solve, "the main thread could not run while the solver worked: the GIL was held"

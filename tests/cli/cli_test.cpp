@@ -936,9 +936,11 @@ TEST(Cli, BenchVerbsPrintTheirTables) {
     EXPECT_NE(meta.output.find(row), std::string::npos) << row << "\n" << meta.output;
   const Outcome adapt =
       intent("bench adapt --images 8 --prior " + std::string(INTENT_SOURCE_DIR) +
-             "/data/priors/sprite.pt --goal-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
+             "/data/priors/sprite.pt --goal-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt" +
+             " --posterior-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt");
   ASSERT_EQ(adapt.code, 0) << adapt.output;
   EXPECT_NE(adapt.output.find("| goal classifier from 5 positives"), std::string::npos) << adapt.output;
+  EXPECT_NE(adapt.output.find("| concept posterior from 5 positives"), std::string::npos) << adapt.output;
   const Outcome plan =
       intent("bench plan --worlds 1 --planners rrtstar,bitstar --time 0.2 --log " + dir.file("plan.log"));
   ASSERT_EQ(plan.code, 0) << plan.output;

@@ -194,8 +194,9 @@ TEST(Distributed, AKilledRankStopsTheJobWithinSecondsAndTheRunResumes) {
     ::usleep(20000);
   if (done == 0) ::kill(-launcher, SIGKILL), ::waitpid(launcher, &status, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
-  ASSERT_NE(done, 0) << "the job hung after a rank was killed";
-  EXPECT_LT(seconds, 10.0) << "the job took " << seconds << " s to stop";
+  // 30 s is a ceiling against a hang, not a speed target (tests assert no wall-clock times): the outcome is
+  // that the job stopped by itself and said it failed.
+  ASSERT_NE(done, 0) << "the job hung after a rank was killed (still running after 30 s)";
   std::printf("the job stopped %.2f s after a rank was killed\n", seconds);
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "a job with a dead rank reported success";
 

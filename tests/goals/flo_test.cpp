@@ -10,6 +10,7 @@
 #include "common/torch/model_archive.hpp"
 #include "goals/concept_tasks.hpp"
 #include "goals/flo.hpp"
+#include "goals/goal_net.hpp"
 #include "goals/metrics.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -47,8 +48,10 @@ TEST(FloMetaTrain, ResumingIsBitIdenticalToAnUninterruptedRun) {
     flo_meta_train(c, whole, false);
     FloConfig first = c;
     first.iterations = 3;
-    flo_meta_train(first, parts, false);
-    flo_meta_train(c, parts, true);
+    EXPECT_EQ(flo_meta_train(first, parts, false).resumed_from, 0);
+    // Training is deterministic, so equal tensors alone would not show that the checkpoint was used: the resumed
+    // run must also have begun at its iteration.
+    EXPECT_EQ(flo_meta_train(c, parts, true).resumed_from, 3) << "order " << order;
     const auto a = parameters_of(whole), b = parameters_of(parts);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -77,6 +80,18 @@ TEST(FloMetaTrain, ResultsAreBitIdenticalForAnyNumberOfWorkerThreads) {
   }
   ASSERT_EQ(runs[0].size(), runs[1].size());
   for (std::size_t i = 0; i < runs[0].size(); ++i) EXPECT_TRUE(torch::equal(runs[0][i], runs[1][i])) << "tensor " << i;
+  // And training moved the parameters: equal runs of an idle trainer prove nothing.
+  GoalNetSpec spec;
+  spec.channels = c.channels, spec.hidden = c.hidden;
+  const GoalNet init(spec, c.seed);
+  const GoalClassifier trained = GoalClassifier::load(dir.file("t1.pt"));
+  std::size_t moved = 0;
+  const std::vector<std::string> names = init.parameter_names();
+  ModelFile f = load_model_file(dir.file("t1.pt"), "goal");
+  for (std::size_t j = 0; j < names.size(); ++j)
+    moved += !torch::equal(init.parameters()[j], read_tensor(f.archive, "param." + names[j], dir.file("t1.pt")));
+  EXPECT_GT(moved, names.size() / 2) << "tensors moved by training: " << moved << " of " << names.size();
+  EXPECT_EQ(trained.method(), "flo");
 }
 
 TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
@@ -128,7 +143,10 @@ TEST(ShippedFloPrior, LearnsHeldOutConceptsOfEveryFamilyFromFivePositives) {
                      {std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)}, 5, 20, 0, i);
     auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
   }
-  EXPECT_GT(auc, 0.8);  // measured 0.846 (12 concepts, 3 of each family)
+  // What a user needs: clearly better than the best baseline without meta-learning (trunk-distance, 0.605 mean
+  // ROC-AUC in data/goals/eval). Per-concept AUCs spread with an sd of about 0.1, so the mean of 12 concepts has a
+  // standard error near 0.03: 0.605 + 3 × 0.03 ≈ 0.70. (Measured 0.846.)
+  EXPECT_GT(auc, 0.70);
 }
 
 TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHypotheses) {
@@ -164,8 +182,9 @@ TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHy
       EXPECT_NE(e.file().find("broken.pt"), std::string::npos) << e.what();
     }
   }
-  // FLO's learned head scores 0.74-0.76 on all negatives of these families; the posterior must clear 0.9.
-  EXPECT_GT(auc, 0.9);
+  // The target for these families is a mean ROC-AUC of 0.95 (FLO's learned head: 0.74-0.76). Per-concept AUCs
+  // spread with an sd near 0.05, so an 8-concept mean has a standard error near 0.018: 0.95 - 2 × 0.018 ≈ 0.91.
+  EXPECT_GT(auc, 0.91);
 }
 
 }  // namespace

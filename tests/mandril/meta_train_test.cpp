@@ -72,8 +72,9 @@ TEST(MetaTrain, ResumingFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
     meta_train(c, whole, false);
     MetaTrainConfig first_half = c;
     first_half.iterations = 5;
-    meta_train(first_half, parts, false);
-    meta_train(c, parts, true);
+    EXPECT_EQ(meta_train(first_half, parts, false).resumed_from, 0);
+    // Training is deterministic: the resumed run must have begun at the checkpoint, not merely ended equal.
+    EXPECT_EQ(meta_train(c, parts, true).resumed_from, 5) << "order " << order;
     const auto a = parameters_of(whole), b = parameters_of(parts);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -127,7 +128,7 @@ TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
   MetaTrainConfig first_half = c;
   first_half.iterations = 6;
   meta_train(first_half, parts, false);
-  meta_train(c, parts, true);
+  EXPECT_EQ(meta_train(c, parts, true).resumed_from, 6);
   const auto a = parameters_of(whole), b = parameters_of(parts);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
   EXPECT_EQ(load_model(whole).metadata.at("training").at("best_iteration"),

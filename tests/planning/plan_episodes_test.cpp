@@ -11,6 +11,8 @@
 #include "planning/collision.hpp"
 #include "planning/plan_episodes.hpp"
 #include "planning/refine.hpp"
+#include "tests/support/planner_iterations.hpp"
+#include "tests/support/time_scale.hpp"
 
 namespace intent::planning {
 namespace {
@@ -135,6 +137,8 @@ TEST(SearchGoal, PutsTheObjectWhereThePixelScorerSaysSuccessAndCarriesItThereWit
   const Eigen::Vector2d target(44, 18);
   GoalSearchOptions options;
   options.seed = 3;
+  options.time_s = testing::kPlannerCeilingSeconds;
+  options.planner_iterations = testing::planner_iterations(options.planner);
   const GoalSearchResult found = search_goal(scene, 0, red_at(target, true), options);
   const Eigen::Vector2d goal(found.goal_scene.objects[0].x, found.goal_scene.objects[0].y);
   EXPECT_LT((goal - target).norm(), 1.5) << goal.transpose();
@@ -153,17 +157,22 @@ TEST(GoalPlanEpisode, IsJudgedWhereThePathEndsWithSlackForNearMisses) {
   // A seed whose start scene holds no other object of pure red or green, so that the scorer sees A and B alone,
   // and leaves room on the table 24 px right of B.
   std::uint64_t seed = 0;
-  for (;; ++seed) {
+  bool alone = false;
+  for (; seed < 200 && !alone; ++seed) {
     Rng rng(seed);
     const auto start = goal_plan_start(concept, worlds::ConceptSplit::Test, rng);
     ASSERT_TRUE(start);
-    bool alone = start->find(9)->x <= 30;
+    alone = start->find(9)->x <= 30;
     for (const worlds::TableObject& o : start->objects)
       alone =
           alone && (o.type == 0 || o.type == 9 || (worlds::colour_of(o.type) != 0 && worlds::colour_of(o.type) != 1));
-    if (alone) break;
   }
-  const GoalSearchOptions options;
+  ASSERT_TRUE(alone) << "no seed below 200 gives a start scene the pixel scorer can read";
+  --seed;
+  // An iteration budget, not a time budget: the outcome must not depend on the machine's load.
+  GoalSearchOptions options;
+  options.time_s = testing::kPlannerCeilingSeconds;
+  options.planner_iterations = testing::planner_iterations(options.planner);
   Rng exact_rng(seed);
   const GoalPlanEpisode exact =
       goal_plan_episode(concept, worlds::ConceptSplit::Test, red_at({17, 0}), options, exact_rng);

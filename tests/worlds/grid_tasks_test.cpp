@@ -26,8 +26,10 @@ TEST(GridTasks, TheDefaultEightTypesHoldOutTwoAndReserveSomeCombinationsOfTheRes
       for (int b = a + 1; b < 6; ++b)
         if (g != a && g != b) reserved += is_test_seen_combination(g, a, b), ++combinations;
   EXPECT_EQ(combinations, 60);
-  EXPECT_GE(reserved, 3);
-  EXPECT_LE(reserved, 15);
+  // "One in eight" by a hash: the count must lie where Binomial(60, 1/8) puts 99.9% of its mass, 1..17
+  // (P(X = 0) = 3.3e-4, P(X >= 18) = 2.7e-4); a hash that reserved none or a third would fail.
+  EXPECT_GE(reserved, 1);
+  EXPECT_LE(reserved, 17);
 }
 
 TEST(GridTasks, EachSplitDrawsWhatItPromises) {
