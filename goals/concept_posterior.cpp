@@ -347,19 +347,24 @@ void ConceptPosterior::finish() {
   for (const Hypothesis& h : hypotheses_)
     terms.push_back(h.log_posterior + log_likelihood_ratio(1.0, h.log_size, scalars_.noise));
   log_ratio_max_ = log_sum_exp(terms);
+  std::map<GroupKey, int> index;
+  group_.clear(), group_concept_.clear();
+  for (const Hypothesis& h : hypotheses_) {
+    const auto [it, added] = index.emplace(key_of(h.concept), static_cast<int>(group_concept_.size()));
+    if (added) group_concept_.push_back(h.concept);
+    group_.push_back(it->second);
+  }
 }
 
 double ConceptPosterior::log_predictive_ratio(const SceneDetections& scene) const {
   // Σ_h p(h | positives) · p(scene | h) / p(scene), one candidate list per group of hypotheses.
-  std::map<GroupKey, std::vector<Candidate>> candidates;
-  std::vector<double> terms;
-  terms.reserve(hypotheses_.size());
-  for (const Hypothesis& h : hypotheses_) {
-    const GroupKey key = key_of(h.concept);
-    auto it = candidates.find(key);
-    if (it == candidates.end()) it = candidates.emplace(key, candidates_for(scene, h.concept)).first;
-    terms.push_back(h.log_posterior + log_likelihood_ratio(membership(h.concept, it->second, scalars_.softness_px),
-                                                           h.log_size, scalars_.noise));
+  std::vector<std::vector<Candidate>> candidates;
+  for (const Concept& c : group_concept_) candidates.push_back(candidates_for(scene, c));
+  std::vector<double> terms(hypotheses_.size());
+  for (std::size_t i = 0; i < hypotheses_.size(); ++i) {
+    const Hypothesis& h = hypotheses_[i];
+    const double m = membership(h.concept, candidates[static_cast<std::size_t>(group_[i])], scalars_.softness_px);
+    terms[i] = h.log_posterior + log_likelihood_ratio(m, h.log_size, scalars_.noise);
   }
   return log_sum_exp(terms);
 }

@@ -118,13 +118,17 @@ class ConceptPosterior {
   static ConceptPosterior from_json(const JsonField& field);
 
  private:
-  /// Sets log_ratio_max_ from the hypotheses.
+  /// Sets log_ratio_max_ and the groups from the hypotheses.
   void finish();
 
   PosteriorScalars scalars_;
   std::vector<Hypothesis> hypotheses_;
   int positives_ = 0;
   double log_ratio_max_ = 0.0;
+  /// Hypotheses that share family and objects share one candidate list per
+  /// scene: group_[i] is hypothesis i's group, represented by group_concept_.
+  std::vector<int> group_;
+  std::vector<worlds::Concept> group_concept_;
 };
 
 }  // namespace intent::goals

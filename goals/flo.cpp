@@ -7,6 +7,7 @@
 #include <functional>
 #include <numeric>
 #include <optional>
+#include <thread>
 
 #include <torch/torch.h>
 
@@ -639,8 +640,17 @@ std::vector<double> GoalClassifier::log_odds(const std::vector<cv::Mat>& images)
       check_image_batch(impl_->net, images);
       return std::vector<double>(images.size(), impl_->posterior_scalars->bias);
     }
-    std::vector<double> out;
-    for (const SceneDetections& d : detections(images)) out.push_back(impl_->posterior->log_odds(d));
+    // The posterior's sums per image on as many threads as LibTorch's (set_compute_threads).
+    const std::vector<SceneDetections> found = detections(images);
+    std::vector<double> out(found.size());
+    const std::size_t threads = std::min<std::size_t>(found.size(), static_cast<std::size_t>(torch::get_num_threads()));
+    std::vector<std::thread> pool;
+    auto work = [&](std::size_t w) {
+      for (std::size_t i = w; i < found.size(); i += threads) out[i] = impl_->posterior->log_odds(found[i]);
+    };
+    for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(work, w);
+    work(0);
+    for (std::thread& t : pool) t.join();
     return out;
   }
   const Tensor logits = in_batches(images, [&](const Tensor& x) { return impl_->net.forward(impl_->net.parameters(), x); });

@@ -82,7 +82,7 @@ TEST(FloMetaTrain, ResultsAreBitIdenticalForAnyNumberOfWorkerThreads) {
   for (std::size_t i = 0; i < runs[0].size(); ++i) EXPECT_TRUE(torch::equal(runs[0][i], runs[1][i])) << "tensor " << i;
   // And training moved the parameters: equal runs of an idle trainer prove nothing.
   GoalNetSpec spec;
-  spec.channels = c.channels, spec.hidden = c.hidden;
+  spec.architecture = c.architecture, spec.channels = c.channels, spec.hidden = c.hidden;
   const GoalNet init(spec, c.seed);
   const GoalClassifier trained = GoalClassifier::load(dir.file("t1.pt"));
   std::size_t moved = 0;
