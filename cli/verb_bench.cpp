@@ -302,8 +302,7 @@ void run_adapt_bench(const AdaptArgs& args) {
   double posterior_per_s[2] = {0, 0};
   for (int threads : {1, 2}) {
     goals::set_compute_threads(threads);
-    posterior_per_s[threads - 1] =
-        args.images / (1e-3 * median_ms([&] { posterior_model.log_odds(offset.query); }, 3));
+    posterior_per_s[threads - 1] = args.images / (1e-3 * median_ms([&] { posterior_model.log_odds(offset.query); }, 3));
   }
   goals::set_compute_threads(1);
   std::printf("| what | figure | target |\n|---|---:|---:|\n");

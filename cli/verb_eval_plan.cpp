@@ -226,8 +226,8 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     planning::GoalSearchOptions search = args.search;
     search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
     const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
-        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search,
-        rng, true);
+        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search, rng,
+        true);
     csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start);
     if (!episode.start) {
       ++unstarted;
@@ -261,14 +261,15 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
      << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
         "the concept no longer holds, CEM ("
      << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
-     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations << " renderings with moves of up to "
-     << args.search.jitter_px
+     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations
+     << " renderings with moves of up to " << args.search.jitter_px
      << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
         "candidate choose where the concept's object goes, "
      << planning::to_string(args.search.planner) << " for " << args.search.time_s
      << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
         "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
-        "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement AUC: in each start "
+        "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement "
+        "AUC: in each start "
         "scene, the classifier's log-odds at every free place of the object on a 1-px grid, the places where the "
         "concept holds against the rest (the ranking the search needs).\n\n"
      << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
@@ -353,7 +354,8 @@ void add_plan_evals(CLI::App& eval) {
       "Classifier-driven goals on held-out concepts: adapt the FLO prior from K positives, move the concept's object\n"
       "in a scene where the concept does not hold (CEM + planning), judge by the oracle. Writes results.csv,\n"
       "summary.md and pictures of the first concepts into --out.");
-  goal_plan->add_option("--prior", goal->prior, "The goal prior (goal meta-train or goal posterior-prior)")->capture_default_str();
+  goal_plan->add_option("--prior", goal->prior, "The goal prior (goal meta-train or goal posterior-prior)")
+      ->capture_default_str();
   goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();

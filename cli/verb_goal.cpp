@@ -137,7 +137,8 @@ void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--trunk", args->trunk, "A cells goal model (goal meta-train) whose trunk detects the objects")
       ->required();
   verb->add_option("--concepts", c.concepts, "Training concepts per family")->capture_default_str();
-  verb->add_option("--shots", c.shots, "K support positives, comma-separated: the concepts of a family take them in turn")
+  verb->add_option("--shots", c.shots,
+                   "K support positives, comma-separated: the concepts of a family take them in turn")
       ->delimiter(',')
       ->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives, half hard) per concept")
@@ -168,7 +169,8 @@ void add_learn(CLI::App& goal) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* verb = goal.add_subcommand(
-      "learn", "Adapt a goal prior to a concept from a few images of success (positives only): a FLO prior by gradient\n"
+      "learn",
+      "Adapt a goal prior to a concept from a few images of success (positives only): a FLO prior by gradient\n"
       "steps, a posterior prior (goal posterior-prior) by fitting the concept posterior, whose most probable\n"
       "hypotheses it prints in words.");
   verb->add_option("--prior", args->prior, "Meta-learned prior (goal meta-train)")->required();
@@ -222,9 +224,10 @@ void add_score(CLI::App& goal) {
     out["scores"] = nlohmann::json::array();
     // The log-odds beside p: p rounds to 1 long before the log-odds stop ranking.
     for (std::size_t i = 0; i < z.size(); ++i)
-      out["scores"].push_back({{"image", names[i]},
-                               {"p_success", z[i] >= 0 ? 1 / (1 + std::exp(-z[i])) : std::exp(z[i]) / (1 + std::exp(z[i]))},
-                               {"log_odds", z[i]}});
+      out["scores"].push_back(
+          {{"image", names[i]},
+           {"p_success", z[i] >= 0 ? 1 / (1 + std::exp(-z[i])) : std::exp(z[i]) / (1 + std::exp(z[i]))},
+           {"log_odds", z[i]}});
     std::printf("%s\n", out.dump(1).c_str());
   });
 }

@@ -145,7 +145,8 @@ void add_goal_eval(CLI::App& goal) {
       "FLO meta-test: for each held-out concept, K positives; each method scores a balanced query set.\n"
       "Writes results.csv, summary.md (accuracy and ROC-AUC per method, family and K, with 95% CIs) and accuracy.png.");
   verb->add_option("--prior", c.prior, "The FLO prior (goal meta-train), for flo");
-  verb->add_option("--posterior", c.posterior, "The posterior prior (goal posterior-prior), for posterior and posterior-exact");
+  verb->add_option("--posterior", c.posterior,
+                   "The posterior prior (goal posterior-prior), for posterior and posterior-exact");
   verb->add_option(
       "--pretrained", c.pretrained,
       "The prior's net before meta-training, for trunk-distance and trunk-head (default: PRIOR.pretrained.pt)");
@@ -156,7 +157,8 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option(
           "--methods", c.methods,
           "posterior (the concept posterior, needs --posterior); posterior-exact (the same on the generator's own\n"
-          "objects: a ceiling); flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head (the pretrained\n"
+          "objects: a ceiling); flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head "
+          "(the pretrained\n"
           "net's head fitted on the positives against random scenes); pixel; embedding; scratch; oracle")
       ->delimiter(',')
       ->capture_default_str();

@@ -28,7 +28,7 @@ inline constexpr int kCellPx = 4;    ///< image px per cell
 inline constexpr int kReadout = 24;  ///< read-out channels, in the order below
 inline constexpr int kObjectness = 0, kShape = 1, kColour = 9, kZone = 17, kOffset = 22;
 inline constexpr int kZoneClasses = kDetectionZones;  ///< none, then the zone colours
-inline constexpr int kDetections = 6;                          ///< cells kept per image (scenes hold 2–4 objects)
+inline constexpr int kDetections = 6;                 ///< cells kept per image (scenes hold 2–4 objects)
 inline constexpr int kTypeZone = worlds::kTabletopTypes * kZoneClasses;
 
 /// The number of displacement features of a pair: a 25 × 25 grid of Gaussian

@@ -24,8 +24,8 @@ namespace {
 // meta-learned, absorb what these constants get wrong.
 constexpr double kPresence = 0.05;
 constexpr double kInZone = 0.15;
-constexpr double kPlacementArea = (worlds::kTabletopPx - 2 * worlds::kPlacementMargin) *
-                                  (worlds::kTabletopPx - 2 * worlds::kPlacementMargin);
+constexpr double kPlacementArea =
+    (worlds::kTabletopPx - 2 * worlds::kPlacementMargin) * (worlds::kTabletopPx - 2 * worlds::kPlacementMargin);
 constexpr double kMinLength = worlds::kObjectSeparation;  // no two objects are closer
 constexpr double kMaxOffset = 30.0;                       // offsets: lengths in [12, 30] px (worlds::parse_concept)
 constexpr double kNearFirst = 13.0, kNearLast = 40.0;     // near: ρ = 13, 14, ..., 40 px
@@ -56,8 +56,9 @@ double log_size_of(const Concept& c) {
     case ConceptFamily::Zone:
       return std::log(kPresence * kInZone);
     case ConceptFamily::Near:
-      return std::log(kPresence * kPresence *
-                      std::clamp(M_PI * (c.distance * c.distance - kMinLength * kMinLength) / kPlacementArea, 1e-3, 1.0));
+      return std::log(
+          kPresence * kPresence *
+          std::clamp(M_PI * (c.distance * c.distance - kMinLength * kMinLength) / kPlacementArea, 1e-3, 1.0));
     case ConceptFamily::Offset:
       return std::log(kPresence * kPresence * std::min(1.0, M_PI * c.tolerance * c.tolerance / kPlacementArea));
   }
@@ -75,8 +76,8 @@ struct Candidate {
 std::vector<Candidate> unary_candidates(const SceneDetections& scene, int a, int zone) {
   std::vector<Candidate> out;
   for (const Detection& d : scene) {
-    const double w = d.weight * d.type[static_cast<std::size_t>(a)] *
-                     (zone < 0 ? 1.0 : d.zone[static_cast<std::size_t>(zone + 1)]);
+    const double w =
+        d.weight * d.type[static_cast<std::size_t>(a)] * (zone < 0 ? 1.0 : d.zone[static_cast<std::size_t>(zone + 1)]);
     if (w > kNegligible) out.push_back({w, 0, 0});
   }
   return out;
@@ -148,7 +149,8 @@ struct GroupScorer {
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   double m = v[v.size() / 2];
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2)));
+  if (v.size() % 2 == 0)
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2)));
   return m;
 }
 
@@ -192,12 +194,8 @@ void PosteriorScalars::validate() const {
 }
 
 nlohmann::json PosteriorScalars::to_json() const {
-  return {{"noise", noise},
-          {"softness_px", softness_px},
-          {"family_log_prior", family_log_prior},
-          {"scale", scale},
-          {"relative", relative},
-          {"bias", bias}};
+  return {{"noise", noise}, {"softness_px", softness_px}, {"family_log_prior", family_log_prior},
+          {"scale", scale}, {"relative", relative},       {"bias", bias}};
 }
 
 PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
@@ -282,8 +280,8 @@ void add_relations(int a, int b, const std::vector<SceneDetections>& positives, 
   std::vector<double> xs, ys;
   for (const std::vector<Candidate>& k : pairs) {
     if (k.empty()) continue;
-    const Candidate& best =
-        *std::max_element(k.begin(), k.end(), [](const Candidate& u, const Candidate& v) { return u.weight < v.weight; });
+    const Candidate& best = *std::max_element(
+        k.begin(), k.end(), [](const Candidate& u, const Candidate& v) { return u.weight < v.weight; });
     xs.push_back(best.dx), ys.push_back(best.dy);
   }
   if (xs.empty()) return;
@@ -422,7 +420,8 @@ std::vector<HypothesisSummary> ConceptPosterior::summary(std::size_t top) const 
     s.text += ": " + fixed(s.mass);
     out.push_back(s);
   }
-  std::sort(out.begin(), out.end(), [](const HypothesisSummary& u, const HypothesisSummary& v) { return u.mass > v.mass; });
+  std::sort(out.begin(), out.end(),
+            [](const HypothesisSummary& u, const HypothesisSummary& v) { return u.mass > v.mass; });
   if (out.size() > top) out.resize(top);
   return out;
 }

@@ -32,8 +32,8 @@ inline constexpr int kDetectionZones = worlds::kZoneColours + 1;
 
 /// One object as a detector saw it.
 struct Detection {
-  double x = 0, y = 0;  ///< centre, image px
-  double weight = 1;    ///< probability that an object is there, [0, 1]
+  double x = 0, y = 0;                                ///< centre, image px
+  double weight = 1;                                  ///< probability that an object is there, [0, 1]
   std::array<double, worlds::kTabletopTypes> type{};  ///< probability of each object type (type = shape · 8 + colour)
   std::array<double, kDetectionZones> zone{};         ///< probability of each zone class under the centre
 };
@@ -82,10 +82,10 @@ struct Hypothesis {
 /// Hypotheses that differ only in their continuous parameters, pooled: what a
 /// person reads.
 struct HypothesisSummary {
-  worlds::Concept mean;   ///< the posterior mean of ρ or of (dx, dy) and τ
-  double spread_px = 0;   ///< near: the sd of ρ; offset: the sd of the target displacement (rms over axes)
-  double mass = 0;        ///< posterior probability of the group
-  std::string text;       ///< e.g. "offset: red cross at (+12.1, -3.0) px ± 1.1 from the cyan ring (τ 4.0 px): 0.93"
+  worlds::Concept mean;  ///< the posterior mean of ρ or of (dx, dy) and τ
+  double spread_px = 0;  ///< near: the sd of ρ; offset: the sd of the target displacement (rms over axes)
+  double mass = 0;       ///< posterior probability of the group
+  std::string text;      ///< e.g. "offset: red cross at (+12.1, -3.0) px ± 1.1 from the cyan ring (τ 4.0 px): 0.93"
 };
 
 class ConceptPosterior {

@@ -19,7 +19,8 @@ namespace {
 template <class F>
 void for_each_index(std::size_t n, int threads, F f) {
   const std::size_t t = std::max<std::size_t>(
-      1, std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads) : std::thread::hardware_concurrency()));
+      1,
+      std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads) : std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < t; ++w)
     pool.emplace_back([&, w] {

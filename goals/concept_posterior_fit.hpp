@@ -28,10 +28,10 @@ struct PosteriorFitOptions {
 
 struct PosteriorFitResult {
   PosteriorScalars scalars;
-  double query_cross_entropy = 0.0;    ///< mean over the query scenes, nats
-  double start_cross_entropy = 0.0;    ///< at the starting scalars (with their scale and bias fitted)
-  int evaluations = 0;                 ///< settings scored
-  std::vector<std::string> log;        ///< one line per accepted move, for the record
+  double query_cross_entropy = 0.0;  ///< mean over the query scenes, nats
+  double start_cross_entropy = 0.0;  ///< at the starting scalars (with their scale and bias fitted)
+  int evaluations = 0;               ///< settings scored
+  std::vector<std::string> log;      ///< one line per accepted move, for the record
 };
 
 /// Throws intent::Error for no tasks, a task without support, query or with

@@ -113,8 +113,8 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
             scores = nearest_positive_scores(pretrained->embeddings(positives), pretrained->embeddings(query));
             threshold = median(scores);
           } else if (method == "trunk-head") {
-            scores = pretrained->head_fitted(positives, random_scenes, config.head_steps, config.head_lr)
-                         .log_odds(query);
+            scores =
+                pretrained->head_fitted(positives, random_scenes, config.head_steps, config.head_lr).log_odds(query);
             threshold = 0.0;
           } else if (method == "pixel") {
             scores = pixel_distance_scores(positives, query);

@@ -542,8 +542,8 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
       params.push_back(read_tensor(file.archive, "param." + name, path).to(torch::kFloat32).set_requires_grad(true));
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }
-    auto impl = std::make_shared<Impl>(
-        Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata, record.adaptation, "flo", std::nullopt, nullptr});
+    auto impl = std::make_shared<Impl>(Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata,
+                                            record.adaptation, "flo", std::nullopt, nullptr});
     read_posterior(*impl, path);
     return GoalClassifier(impl);
   } catch (const Error& e) {
@@ -583,8 +583,8 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   if (positives.empty()) throw Error("", "positives", "expected at least one positive image");
   if (impl_->posterior_scalars) {
     auto impl = std::make_shared<Impl>(*impl_);
-    impl->posterior =
-        std::make_shared<const ConceptPosterior>(ConceptPosterior::fit(detections(positives), *impl_->posterior_scalars));
+    impl->posterior = std::make_shared<const ConceptPosterior>(
+        ConceptPosterior::fit(detections(positives), *impl_->posterior_scalars));
     impl->metadata["kind"] = "goal";
     impl->metadata["posterior"] = impl->posterior->to_json();
     impl->metadata["adapted"] = {{"steps", 0}, {"positives", positives.size()}};
@@ -599,8 +599,8 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
-  return GoalClassifier(
-      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
+  return GoalClassifier(std::make_shared<const Impl>(
+      Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
 }
 
 namespace {
@@ -653,7 +653,8 @@ std::vector<double> GoalClassifier::log_odds(const std::vector<cv::Mat>& images)
     for (std::thread& t : pool) t.join();
     return out;
   }
-  const Tensor logits = in_batches(images, [&](const Tensor& x) { return impl_->net.forward(impl_->net.parameters(), x); });
+  const Tensor logits =
+      in_batches(images, [&](const Tensor& x) { return impl_->net.forward(impl_->net.parameters(), x); });
   return to_vector((logits.select(1, 1) - logits.select(1, 0)).to(torch::kFloat64));
 }
 
@@ -709,8 +710,8 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
   meta["kind"] = "goal";
   meta["head_fitted"] = {
       {"steps", steps}, {"lr", lr}, {"positives", positives.size()}, {"negatives", negatives.size()}};
-  return GoalClassifier(
-      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
+  return GoalClassifier(std::make_shared<const Impl>(
+      Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
 }
 
 void GoalClassifier::save(const std::string& path, const nlohmann::json& info) const {

@@ -21,8 +21,8 @@ void PosteriorPriorConfig::validate() const {
 }
 
 nlohmann::json PosteriorPriorConfig::to_json() const {
-  return {{"concepts_per_family", concepts}, {"shots", shots},           {"query", query},
-          {"seed", seed},                    {"rounds", fit.rounds},     {"start", start.to_json()}};
+  return {{"concepts_per_family", concepts}, {"shots", shots}, {"query", query}, {"seed", seed}, {"rounds", fit.rounds},
+          {"start", start.to_json()}};
 }
 
 PosteriorPriorResult make_posterior_prior(const GoalClassifier& trunk, const PosteriorPriorConfig& config) {
@@ -35,7 +35,8 @@ PosteriorPriorResult make_posterior_prior(const GoalClassifier& trunk, const Pos
   Progress progress("posterior prior: detecting", n, "concept");
   for (int i = 0; i < n; ++i) {
     // Concepts i of one family are i, i + 4, ...: their index within the family picks the shot count.
-    const int shots = config.shots[static_cast<std::size_t>(i / static_cast<int>(families.size())) % config.shots.size()];
+    const int shots =
+        config.shots[static_cast<std::size_t>(i / static_cast<int>(families.size())) % config.shots.size()];
     const ConceptTask t = concept_task(config.seed, worlds::ConceptSplit::Train, families, shots, config.query, 0,
                                        static_cast<std::uint64_t>(i));
     tasks.push_back({trunk.detections(t.support), trunk.detections(t.query), t.labels});

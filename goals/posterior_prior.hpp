@@ -15,9 +15,9 @@
 namespace intent::goals {
 
 struct PosteriorPriorConfig {
-  int concepts = 32;  ///< training concepts per family (present, zone, near, offset)
+  int concepts = 32;          ///< training concepts per family (present, zone, near, offset)
   std::vector<int> shots{5};  ///< K support positives: concept i of a family has shots[i mod |shots|]
-  int query = 8;      ///< query positives and as many negatives (half hard, half random) per concept
+  int query = 8;              ///< query positives and as many negatives (half hard, half random) per concept
   std::uint64_t seed = 0;
   PosteriorFitOptions fit;
   PosteriorScalars start;  ///< where the coordinate search starts

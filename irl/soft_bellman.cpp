@@ -61,7 +61,8 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
       threads_(options.threads),
       gamma_(mdp.discount) {
   if (B_ < 1 || B_ > kMaxBatch)
-    throw Error("", "batch", "expected an integer in [1, " + std::to_string(kMaxBatch) + "], got " + std::to_string(B_));
+    throw Error("", "batch",
+                "expected an integer in [1, " + std::to_string(kMaxBatch) + "], got " + std::to_string(B_));
   if (threads_ < 1 || threads_ > kMaxThreads)
     throw Error("", "threads",
                 "expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads_));

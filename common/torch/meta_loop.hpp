@@ -98,7 +98,7 @@ MetaLoopOptions meta_loop_options(const Config& c, std::string who, const std::s
 struct MetaLoopResult {
   int best_iteration = 0;  ///< the validation whose parameters the snapshot holds (0: none was run)
   double best_score = 0.0;
-  double seconds = 0.0;  ///< of training, earlier processes included
+  double seconds = 0.0;     ///< of training, earlier processes included
   int first_iteration = 0;  ///< where this process began: 0, or a resumed checkpoint's iteration count
 };
 

@@ -65,6 +65,18 @@ std::vector<cv::Mat> model_images(const py::object& images, int px) {
   return out;
 }
 
+// [N]: `score` of `images` (converted to the model's input) computed with the GIL released.
+py::array_t<double> per_image(const goals::GoalClassifier& c, const py::object& images,
+                              std::vector<double> (goals::GoalClassifier::*score)(const std::vector<cv::Mat>&) const) {
+  const std::vector<cv::Mat> input = model_images(images, c.image_px());
+  std::vector<double> v;
+  {
+    py::gil_scoped_release release;
+    v = (c.*score)(input);
+  }
+  return to_numpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()))));
+}
+
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 }  // namespace
@@ -123,32 +135,19 @@ a classifier learned from a few images of success with GoalClassifier.learn.)doc
           },
           py::arg("prior"), py::arg("images"), py::arg("steps") = py::none(), R"doc(
 A classifier of the concept shown by `images` (positives only): uint8 [N, H, W, 3]
-RGB (floats in [0, 1] are scaled by 255; other dtypes are refused), or a list of image paths. prior: a GoalClassifier or the path of one.
+RGB (floats in [0, 1] are scaled by 255; other dtypes are refused), or a list of
+image paths. prior: a GoalClassifier or the path of one.
 steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def(
           "score",
           [](const GoalClassifier& c, const py::object& images) {
-            const std::vector<cv::Mat> input = model_images(images, c.image_px());
-            std::vector<double> p;
-            {
-              py::gil_scoped_release release;
-              p = c.probabilities(input);
-            }
-            return to_numpy(
-                Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size()))));
+            return per_image(c, images, &GoalClassifier::probabilities);
           },
           py::arg("images"), "[N]: p(success) of each image (uint8 [N, H, W, 3] RGB, or paths). Releases the GIL.")
       .def(
           "log_odds",
           [](const GoalClassifier& c, const py::object& images) {
-            const std::vector<cv::Mat> input = model_images(images, c.image_px());
-            std::vector<double> z;
-            {
-              py::gil_scoped_release release;
-              z = c.log_odds(input);
-            }
-            return to_numpy(
-                Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()))));
+            return per_image(c, images, &GoalClassifier::log_odds);
           },
           py::arg("images"),
           "[N]: the log-odds of success of each image, finite where p(success) rounds to 0 or 1. Releases the GIL.")

@@ -103,7 +103,8 @@ SceneDetections relabelled(const SceneDetections& scene, const std::vector<int>&
   SceneDetections out = scene;
   for (std::size_t i = 0; i < scene.size(); ++i)
     for (int t = 0; t < worlds::kTabletopTypes; ++t)
-      out[i].type[static_cast<std::size_t>(perm[static_cast<std::size_t>(t)])] = scene[i].type[static_cast<std::size_t>(t)];
+      out[i].type[static_cast<std::size_t>(perm[static_cast<std::size_t>(t)])] =
+          scene[i].type[static_cast<std::size_t>(t)];
   return out;
 }
 
@@ -124,8 +125,9 @@ TEST(ConceptPosterior, RelabellingObjectTypesLeavesEveryScoreUnchanged) {
     const ConceptPosterior p = ConceptPosterior::fit(positives, PosteriorScalars{});
     const ConceptPosterior q = ConceptPosterior::fit(moved, PosteriorScalars{});
     for (int k = 0; k < 6; ++k) {
-      const SceneDetections scene = exact_detections(k % 2 ? worlds::sample_positive(c, worlds::ConceptSplit::Test, rng)
-                                                           : worlds::sample_negative(c, worlds::ConceptSplit::Test, rng));
+      const SceneDetections scene =
+          exact_detections(k % 2 ? worlds::sample_positive(c, worlds::ConceptSplit::Test, rng)
+                                 : worlds::sample_negative(c, worlds::ConceptSplit::Test, rng));
       EXPECT_NEAR(p.log_odds(scene), q.log_odds(relabelled(scene, perm)), 1e-9) << c.spec();
     }
   }
@@ -149,8 +151,9 @@ TEST(ConceptPosterior, OnTheGeneratorsOwnObjectsItSeparatesHardNegativesOfEveryF
       std::vector<int> labels;
       for (int q = 0; q < 20; ++q) {
         const bool positive = q < 10;
-        scores.push_back(p.log_odds(exact_detections(positive ? worlds::sample_positive(concept, worlds::ConceptSplit::Test, rng)
-                                                              : worlds::sample_hard_negative(concept, worlds::ConceptSplit::Test, rng))));
+        scores.push_back(p.log_odds(
+            exact_detections(positive ? worlds::sample_positive(concept, worlds::ConceptSplit::Test, rng)
+                                      : worlds::sample_hard_negative(concept, worlds::ConceptSplit::Test, rng))));
         labels.push_back(positive);
       }
       auc += roc_auc(scores, labels) / 8;

@@ -201,7 +201,9 @@ TEST(GoalPlanEpisode, AConceptThatMovingCannotBreakIsNeverASuccess) {
   Rng rng(5);
   const worlds::Concept present = worlds::parse_concept("present(3)");
   EXPECT_FALSE(goal_plan_start(present, worlds::ConceptSplit::Train, rng, 2, 20));
-  const SceneScorer always = [](const std::vector<cv::Mat>& images) { return std::vector<double>(images.size(), 20.0); };
+  const SceneScorer always = [](const std::vector<cv::Mat>& images) {
+    return std::vector<double>(images.size(), 20.0);
+  };
   const GoalPlanEpisode episode = goal_plan_episode(present, worlds::ConceptSplit::Train, always, {}, rng);
   EXPECT_FALSE(episode.start);
   EXPECT_FALSE(episode.success());
