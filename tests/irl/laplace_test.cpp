@@ -98,6 +98,65 @@ TEST(Laplace, MoreDemonstrationsShrinkTheRewardsSd) {
   EXPECT_TRUE((sd_few.array() <= 1.0 + 1e-12).all());
 }
 
+// A choice between two doors: from s0, action 0 goes to s1 and action 1 to s2, both absorbing; horizon 2, so
+// the first action is the only informative one and p(action 0) = σ(θ) for the reward θ on s1.
+worlds::TabularMdp two_doors() {
+  worlds::TabularMdp mdp;
+  mdp.n_states = 3, mdp.n_actions = 2, mdp.horizon = 2, mdp.discount = 1.0;
+  worlds::SparseRowsBuilder rows(6, 3);  // row a·S + s
+  for (int a = 0; a < 2; ++a)
+    for (int s = 0; s < 3; ++s) {
+      rows.add(s == 0 ? 1 + a : s, 1.0);
+      rows.end_row();
+    }
+  mdp.transitions = rows.finish();
+  mdp.start = Eigen::Vector3d(1, 0, 0);
+  worlds::validate_mdp(mdp, "two doors");
+  return mdp;
+}
+
+TEST(Laplace, MatchesTheExactPosteriorOfAOneParameterRewardIntegratedNumerically) {
+  // K demonstrations, k of them through door 0, a Gaussian prior of precision λ on θ: the exact posterior is
+  // ∝ σ(θ)^k σ(−θ)^(K−k) e^(−λθ²/2), which a fine grid integrates. The Laplace covariance at the MAP must give its
+  // variance (to the O(1/K) the Gaussian approximation misses) — an independent check of the Hessian and of the
+  // K scaling, not of the algebra the code already does.
+  const worlds::TabularMdp mdp = two_doors();
+  const int K = 400, k = 300;
+  const double lambda = 2.0;
+  auto log_posterior = [&](double t) {
+    const double log_sig = -std::log1p(std::exp(-t)), log_sig_neg = -std::log1p(std::exp(t));
+    return k * log_sig + (K - k) * log_sig_neg - 0.5 * lambda * t * t;
+  };
+  // The exact posterior's mean and variance on a 1e-4 grid.
+  double z = 0, m1 = 0, m2 = 0;
+  const double peak = log_posterior(std::log(3.0));
+  for (double t = -3; t <= 5; t += 1e-4) {
+    const double w = std::exp(log_posterior(t) - peak);
+    z += w, m1 += w * t, m2 += w * t * t;
+  }
+  const double mean = m1 / z, variance = m2 / z - mean * mean;
+  // The MAP by Newton's method: K(σ(θ) − k/K) + λθ = 0.
+  double map = 0;
+  for (int it = 0; it < 50; ++it) {
+    const double p = 1 / (1 + std::exp(-map));
+    map -= (K * p - k + lambda * map) / (K * p * (1 - p) + lambda);
+  }
+  DemoStatistics demos;
+  demos.count = K;
+  demos.start = Eigen::Vector3d(1, 0, 0);
+  demos.visitation = Eigen::Vector3d(1, static_cast<double>(k) / K, static_cast<double>(K - k) / K);
+  const Eigen::MatrixXd jacobian = Eigen::Vector3d(0, 1, 0);
+  const Eigen::MatrixXd sigma =
+      laplace_covariance(mdp, demos, jacobian * Eigen::VectorXd::Constant(1, map), jacobian, lambda);
+  EXPECT_NEAR(sigma(0, 0), variance, 0.03 * variance) << "exact posterior sd " << std::sqrt(variance);
+  EXPECT_NEAR(map, mean, 0.1 * std::sqrt(variance));
+  // The sd of the reward on s1 is the posterior's sd of θ; nothing is uncertain about s0 and s2.
+  const Eigen::VectorXd sd = reward_sd(jacobian, sigma);
+  EXPECT_NEAR(sd[1], std::sqrt(variance), 0.02 * std::sqrt(variance));
+  EXPECT_EQ(sd[0], 0.0);
+  EXPECT_EQ(sd[2], 0.0);
+}
+
 TEST(Laplace, RefusesMismatchedSizesAndANonPositivePrior) {
   const SmallTask t(2);
   const Eigen::MatrixXd j = random_jacobian(t.mdp.n_states, 2, 1);
@@ -118,6 +177,17 @@ TEST(RiskAverseReward, LowersEveryCellButTheGoalByKappaSigma) {
   EXPECT_THROW(risk_averse_reward(r, sd, -1.0), Error);
   EXPECT_THROW(risk_averse_reward(r, sd.head(3), 1.0), Error);
   EXPECT_THROW(risk_averse_reward(r, -sd, 1.0), Error);
+}
+
+TEST(RiskAverseReward, ATieForTheGoalGoesToTheLowestState) {
+  // Two cells share the best reward: the goal is the lower-numbered one, which keeps its value; the other is
+  // penalised like any other cell, so the plan's goal cannot flip with the uncertainty.
+  const Eigen::VectorXd r = (Eigen::VectorXd(4) << 0.0, 2.0, -1.0, 2.0).finished();
+  const Eigen::VectorXd sd = (Eigen::VectorXd(4) << 0.1, 0.5, 0.2, 0.5).finished();
+  const Eigen::VectorXd lower = risk_averse_reward(r, sd, 2.0);
+  EXPECT_DOUBLE_EQ(lower[1], 2.0);
+  EXPECT_DOUBLE_EQ(lower[3], 1.0);
+  EXPECT_DOUBLE_EQ(lower[0], -0.2);
 }
 
 }  // namespace
