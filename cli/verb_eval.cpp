@@ -122,7 +122,7 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
        << "After an affine alignment r_true ≈ a·r + b of the estimate (least squares over B's cells): the fraction of\n"
        << "cells whose true reward lies within ±2aσ, and the AUC with which σ ranks the cells of above-median\n"
        << "aligned error over the others (0.5: σ says nothing of where the estimate is wrong).\n\n"
-       << "| K | within ±2σ, mean | median | error AUC, mean | median |\n|---:|---:|---:|---:|---:|\n";
+       << "| K | within ±2aσ, mean | median | error AUC, mean | median |\n|---:|---:|---:|---:|---:|\n";
     for (const auto& [k, values] : calibration) {
       std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f |\n", k, mean_ci(values.first).first,
                     quantile(values.first, 0.5), mean_ci(values.second).first, quantile(values.second, 0.5));

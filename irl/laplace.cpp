@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "common/error.hpp"
+#include "common/statistics.hpp"
 
 namespace intent::irl {
 
@@ -52,6 +54,23 @@ Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::V
   Eigen::VectorXd out = reward - kappa * sd;
   out[goal] = reward[goal];
   return out;
+}
+
+SdCalibration sd_calibration(const Eigen::VectorXd& truth, const Eigen::VectorXd& reward, const Eigen::VectorXd& sd) {
+  if (reward.size() == 0 || truth.size() != reward.size() || sd.size() != reward.size())
+    throw Error("", "sd", "expected truth, reward and sd of one non-zero size");
+  const double n = static_cast<double>(reward.size());
+  const double mr = reward.mean(), mt = truth.mean();
+  const double var = (reward.array() - mr).square().sum();
+  SdCalibration c;
+  c.scale = var > 0 ? std::max(1e-12, ((reward.array() - mr) * (truth.array() - mt)).sum() / var) : 1e-12;
+  const Eigen::ArrayXd error = (truth.array() - (c.scale * (reward.array() - mr) + mt)).abs();
+  c.coverage = (error <= 2 * c.scale * sd.array()).cast<double>().sum() / n;
+  const double median = quantile(std::vector<double>(error.data(), error.data() + error.size()), 0.5);
+  std::vector<int> labels;
+  for (Eigen::Index k = 0; k < error.size(); ++k) labels.push_back(error[k] > median);
+  c.error_auc = roc_auc(std::vector<double>(sd.data(), sd.data() + sd.size()), labels);
+  return c;
 }
 
 }  // namespace intent::irl

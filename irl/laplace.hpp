@@ -33,6 +33,22 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
 /// when the sizes do not match.
 Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance);
 
+/// How well posterior standard deviations `sd` ([S]) describe the error of a
+/// point estimate `reward` ([S]) against `truth` ([S]), after the affine
+/// alignment truth ≈ scale·(reward − mean) + mean(truth) fitted by least
+/// squares (a MaxEnt reward is known up to such a map; scale is floored at
+/// 1e-12): coverage, the fraction of cells whose true reward lies within
+/// ±2·scale·σ of the aligned estimate (about 0.95 for a calibrated σ), and
+/// error_auc, the ROC-AUC with which σ ranks the cells whose aligned error is
+/// above its median over those below it (0.5: σ says nothing of where the
+/// estimate is wrong). Throws intent::Error for sizes that differ or are 0.
+struct SdCalibration {
+  double coverage = 0.0;
+  double error_auc = 0.5;
+  double scale = 1.0;
+};
+SdCalibration sd_calibration(const Eigen::VectorXd& truth, const Eigen::VectorXd& reward, const Eigen::VectorXd& sd);
+
 /// The lower confidence bound r − κσ of a reward ([S]) with posterior
 /// standard deviations `sd`, everywhere but at the point estimate's argmax
 /// (the goal, ties to the lowest state), which keeps r: the goal is chosen by

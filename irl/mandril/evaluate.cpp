@@ -67,26 +67,6 @@ Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int*
           obstacle_ranking_auc(r, goals, obstacles), static_cast<int>(argmax)};
 }
 
-// How well σ predicts the point estimate's error, after an affine alignment
-// r_true ≈ a·r + b (least squares over the cells; a MaxEnt reward is known up
-// to such a map): the fraction of cells whose true reward lies within ±2aσ of
-// the aligned estimate, and the ROC-AUC with which σ ranks the cells whose
-// aligned error is above its median over those below it.
-std::pair<double, double> calibration(const Eigen::VectorXd& truth, const Eigen::VectorXd& reward,
-                                      const Eigen::VectorXd& sd) {
-  const double n = static_cast<double>(reward.size());
-  const double mr = reward.mean(), mt = truth.mean();
-  const double var = (reward.array() - mr).square().sum();
-  const double a = var > 0 ? std::max(1e-12, ((reward.array() - mr) * (truth.array() - mt)).sum() / var) : 1e-12;
-  const Eigen::ArrayXd error = (truth.array() - (a * (reward.array() - mr) + mt)).abs();
-  const double covered = (error <= 2 * a * sd.array()).cast<double>().sum() / n;
-  const double median = quantile(std::vector<double>(error.data(), error.data() + error.size()), 0.5);
-  std::vector<double> scores(sd.data(), sd.data() + sd.size());
-  std::vector<int> labels;
-  for (Eigen::Index c = 0; c < error.size(); ++c) labels.push_back(error[c] > median);
-  return {covered, roc_auc(scores, labels)};
-}
-
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
 Eigen::VectorXd linear_reward(const TestTask& t, int k) {
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support), b = worlds::grid_mdp(t.envs.query);
@@ -401,7 +381,10 @@ EvalReport evaluate_irl(const EvalConfig& config) {
         int diverged = 0;
         const Score s = score_on_b(b, sd.size() ? risk_averse_reward(reward, sd, config.risk) : reward, &diverged);
         EvalRow row{method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax};
-        if (sd.size()) std::tie(row.sd_coverage, row.sd_error_auc) = calibration(worlds::true_reward(b), reward, sd);
+        if (sd.size()) {
+          const SdCalibration c = sd_calibration(worlds::true_reward(b), reward, sd);
+          row.sd_coverage = c.coverage, row.sd_error_auc = c.error_auc;
+        }
         report.rows.push_back(row);
         if (diverged) {
           nlohmann::json& count = report.tuning["diverged"];

@@ -179,6 +179,32 @@ TEST(RiskAverseReward, LowersEveryCellButTheGoalByKappaSigma) {
   EXPECT_THROW(risk_averse_reward(r, -sd, 1.0), Error);
 }
 
+TEST(SdCalibration, ACalibratedSdCoversNinetyFivePercentAndFindsTheLargeErrors) {
+  // truth = 3·(r + σ⊙z) + 1, z ~ N(0, 1): after the affine alignment the error of cell c is 3σ_c|z_c|, so a
+  // calibrated σ covers P(|z| <= 2) = 0.954 of the cells, and cells of large σ are where the large errors are.
+  // Shuffled, the same σ covers about as much on average but ranks nothing (AUC near 0.5).
+  Rng rng(21);
+  const int n = 20000;
+  Eigen::VectorXd r(n), sd(n), truth(n), shuffled(n);
+  std::vector<double> values;
+  for (int c = 0; c < n; ++c) {
+    r[c] = rng.normal();
+    sd[c] = 0.05 + 0.5 * rng.uniform();
+    truth[c] = 3.0 * (r[c] + sd[c] * rng.normal()) + 1.0;
+    values.push_back(sd[c]);
+  }
+  rng.shuffle(values);
+  for (int c = 0; c < n; ++c) shuffled[c] = values[static_cast<std::size_t>(c)];
+  const SdCalibration calibrated = sd_calibration(truth, r, sd);
+  EXPECT_NEAR(calibrated.scale, 3.0, 0.05);
+  EXPECT_NEAR(calibrated.coverage, 0.954, 0.01);  // binomial sd at n = 20000: 0.0015
+  EXPECT_GT(calibrated.error_auc, 0.7);
+  EXPECT_NEAR(sd_calibration(truth, r, shuffled).error_auc, 0.5, 0.02);
+  // σ half as large as it should be covers P(|z| <= 1) = 0.683.
+  EXPECT_NEAR(sd_calibration(truth, r, Eigen::VectorXd(0.5 * sd)).coverage, 0.683, 0.015);
+  EXPECT_THROW(sd_calibration(truth, r, sd.head(3)), Error);
+}
+
 TEST(RiskAverseReward, ATieForTheGoalGoesToTheLowestState) {
   // Two cells share the best reward: the goal is the lower-numbered one, which keeps its value; the other is
   // penalised like any other cell, so the plan's goal cannot flip with the uncertainty.
