@@ -50,7 +50,7 @@ bool runs_here(int argc, char** argv) {
       if (std::strcmp(argv[i], "--version") == 0) return true;
       continue;
     }
-    for (const char* verb : {"world", "demos", "infer", "score", "plan", "sprites", "scenes"})
+    for (const char* verb : intent::cli::kTorchFreeVerbs)
       if (std::strcmp(argv[i], verb) == 0) return true;
     return false;
   }

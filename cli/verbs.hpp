@@ -15,6 +15,10 @@ struct EvalConfig;
 
 namespace intent::cli {
 
+/// The verbs `intent` runs itself, without LibTorch (everything else is
+/// intent-torch's): one list for the dispatch and its tests.
+inline constexpr const char* kTorchFreeVerbs[] = {"world", "demos", "infer", "score", "plan", "sprites", "scenes"};
+
 void add_world_verb(CLI::App& app);
 void add_demos_verb(CLI::App& app);
 void add_infer_verb(CLI::App& app);

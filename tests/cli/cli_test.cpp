@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cli/verbs.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/time_scale.hpp"
 #include "tests/support/wait_for_file.hpp"
@@ -95,7 +96,7 @@ TEST(Cli, WithoutIntentTorchBesideItTheLibTorchFreeVerbsStillRunAndTheOthersSayW
 // The verbs intent runs itself take the same options in both binaries.
 TEST(Cli, TheLibTorchFreeVerbsHaveTheSameOptionsInIntentAndIntentTorch) {
   const std::string torch = std::filesystem::path(INTENT_BINARY).parent_path() / "intent-torch";
-  for (const char* verb : {"world", "demos", "infer", "score", "plan", "sprites", "scenes"}) {
+  for (const char* verb : cli::kTorchFreeVerbs) {
     const Outcome here = intent(std::string(verb) + " --help");
     const Outcome there = run_binary(torch, std::string(verb) + " --help");
     // The usage line names the binary; everything after it must agree.
