@@ -1,5 +1,6 @@
-// intent goal: FLO goal classifiers — meta-train a prior, learn a concept from
-// a few positive images, score images, evaluate against baselines.
+// intent goal: goal classifiers (the concept posterior, FLO) — make a prior,
+// learn a concept from a few positive images, score images, evaluate against
+// baselines.
 
 #include <cmath>
 #include <cstdio>
@@ -131,8 +132,8 @@ void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
   CLI::App* verb = goal.add_subcommand(
       "posterior-prior",
       "Make a concept-posterior prior: a cells net's trunk (whose detections the posterior reads) and the\n"
-      "posterior's scalars (noise, softness, family priors, log-odds scale and bias) meta-learned on training\n"
-      "concepts by the query cross-entropy. goal learn with it fits a posterior over readable hypotheses:\n"
+      "posterior's scalars (noise, softness, family priors, the log-odds' scale, threshold and bias) meta-learned on\n"
+      "training concepts by the query cross-entropy. goal learn with it fits a posterior over readable hypotheses:\n"
       "present(A), zone(A, z), near(A, B, rho), offset(A, B, c, tau).");
   verb->add_option("--trunk", args->trunk, "A cells goal model (goal meta-train) whose trunk detects the objects")
       ->required();
@@ -173,7 +174,7 @@ void add_learn(CLI::App& goal) {
       "Adapt a goal prior to a concept from a few images of success (positives only): a FLO prior by gradient\n"
       "steps, a posterior prior (goal posterior-prior) by fitting the concept posterior, whose most probable\n"
       "hypotheses it prints in words.");
-  verb->add_option("--prior", args->prior, "Meta-learned prior (goal meta-train)")->required();
+  verb->add_option("--prior", args->prior, "Goal prior (goal posterior-prior, or goal meta-train for FLO)")->required();
   verb->add_option("--positives", args->positives,
                    "Images of the goal reached (any size; converted to the model's input)");
   verb->add_option("--positives-dir", args->dir, "A directory of such images, instead");
@@ -272,7 +273,8 @@ void add_autoencoder(CLI::App& goal) {
 }  // namespace
 
 void add_goal_verb(CLI::App& app, const std::string& command_line) {
-  CLI::App* goal = app.add_subcommand("goal", "FLO goal classifiers: meta-train, learn, score, eval");
+  CLI::App* goal = app.add_subcommand(
+      "goal", "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
   add_posterior_prior(*goal, command_line);
