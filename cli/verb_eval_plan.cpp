@@ -195,6 +195,62 @@ struct GoalPlanEvalArgs {
   planning::GoalSearchOptions search;
 };
 
+// What a goal-plan evaluation counts, for one family or all.
+struct GoalPlanTally {
+  int started = 0, collisions = 0, success[3] = {0, 0, 0};
+  std::vector<double> errors, placement_aucs;
+};
+
+// The median and the mean of `values` (the mean first with `mean_first`) in
+// `format`, which takes two numbers; `none` when there are none.
+std::string two_averages(const std::vector<double>& values, const char* format, const char* none, bool mean_first) {
+  if (values.empty()) return none;
+  double mean = 0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  const double median = quantile(values, 0.5);
+  char text[64];
+  std::snprintf(text, sizeof text, format, mean_first ? mean : median, mean_first ? median : mean);
+  return text;
+}
+
+// summary.md of a goal-plan evaluation.
+std::string goal_plan_summary(const GoalPlanEvalArgs& args, const std::map<std::string, GoalPlanTally>& by_family,
+                              const GoalPlanTally& all, int unstarted) {
+  std::ostringstream md;
+  md << "# Classifier-driven goals\n\n"
+     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from "
+     << args.shots
+     << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
+        "the concept no longer holds, CEM ("
+     << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
+     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations
+     << " renderings with moves of up to " << args.search.jitter_px
+     << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
+        "candidate choose where the concept's object goes, "
+     << planning::to_string(args.search.planner) << " for " << args.search.time_s
+     << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
+        "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
+        "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement "
+        "AUC: in each start "
+        "scene, the classifier's log-odds at every free place of the object on a 1-px grid, the places where the "
+        "concept holds against the rest (the ranking the search needs).\n\n"
+     << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
+        "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const std::string& name, const GoalPlanTally& t) {
+    md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
+       << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | "
+       << two_averages(t.errors, "%.2f | %.2f", "0.00 | 0.00", false) << " | " << t.collisions << " | "
+       << two_averages(t.placement_aucs, "%.3f | %.3f", "– | –", true) << " |\n";
+  };
+  for (const auto& [name, t] : by_family) row(name, t);
+  row("all", all);
+  if (unstarted > 0)
+    md << "\n"
+       << unstarted << " concept" << (unstarted == 1 ? "" : "s")
+       << " had no start scene (no place for the object where the concept does not hold): skipped, not counted.\n";
+  return md.str();
+}
+
 void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   create_output_directory(args.out, "--out");
   std::vector<worlds::ConceptFamily> families;
@@ -208,12 +264,8 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   std::ostringstream csv;
   csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
          "success_8px,placement_auc\n";
-  struct Tally {
-    int started = 0, collisions = 0, success[3] = {0, 0, 0};
-    std::vector<double> errors, placement_aucs;
-  };
-  std::map<std::string, Tally> by_family;
-  Tally all;
+  std::map<std::string, GoalPlanTally> by_family;
+  GoalPlanTally all;
   int unstarted = 0;
   Progress progress("eval goal-plan", args.concepts, "concept");
   for (int j = 0; j < args.concepts; ++j) {
@@ -237,7 +289,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     }
     bool ok[3];
     for (int k = 0; k < 3; ++k) ok[k] = episode.success(kJudgedAtPx[k] - kTolerancePx);
-    for (Tally* t : {&by_family[worlds::family_name(concept.family)], &all}) {
+    for (GoalPlanTally* t : {&by_family[worlds::family_name(concept.family)], &all}) {
       ++t->started;
       t->collisions += episode.found.solved() && !episode.collision_free;
       for (int k = 0; k < 3; ++k) t->success[k] += ok[k];
@@ -254,50 +306,9 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   }
   progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
-  std::ostringstream md;
-  md << "# Classifier-driven goals\n\n"
-     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from "
-     << args.shots
-     << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
-        "the concept no longer holds, CEM ("
-     << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
-     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations
-     << " renderings with moves of up to " << args.search.jitter_px
-     << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
-        "candidate choose where the concept's object goes, "
-     << planning::to_string(args.search.planner) << " for " << args.search.time_s
-     << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
-        "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
-        "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement "
-        "AUC: in each start "
-        "scene, the classifier's log-odds at every free place of the object on a 1-px grid, the places where the "
-        "concept holds against the rest (the ranking the search needs).\n\n"
-     << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
-        "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  auto row = [&](const std::string& name, const Tally& t) {
-    char errors[64];
-    double mean = 0;
-    for (double e : t.errors) mean += e / static_cast<double>(t.errors.size());
-    std::snprintf(errors, sizeof errors, "%.2f | %.2f", t.errors.empty() ? 0.0 : quantile(t.errors, 0.5),
-                  t.errors.empty() ? 0.0 : mean);
-    char aucs[64] = "– | –";
-    if (!t.placement_aucs.empty()) {
-      double auc_mean = 0;
-      for (double a : t.placement_aucs) auc_mean += a / static_cast<double>(t.placement_aucs.size());
-      std::snprintf(aucs, sizeof aucs, "%.3f | %.3f", auc_mean, quantile(t.placement_aucs, 0.5));
-    }
-    md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
-       << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | " << errors << " | "
-       << t.collisions << " | " << aucs << " |\n";
-  };
-  for (const auto& [name, t] : by_family) row(name, t);
-  row("all", all);
-  if (unstarted > 0)
-    md << "\n"
-       << unstarted << " concept" << (unstarted == 1 ? "" : "s")
-       << " had no start scene (no place for the object where the concept does not hold): skipped, not counted.\n";
-  write_file_atomic(args.out + "/summary.md", md.str());
-  std::printf("%s", md.str().c_str());
+  const std::string md = goal_plan_summary(args, by_family, all, unstarted);
+  write_file_atomic(args.out + "/summary.md", md);
+  std::printf("%s", md.c_str());
 }
 
 }  // namespace

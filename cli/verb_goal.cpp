@@ -2,7 +2,6 @@
 // learn a concept from a few positive images, score images, evaluate against
 // baselines.
 
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
+#include "common/logistic.hpp"
 #include "goals/baselines.hpp"
 #include "goals/flo.hpp"
 #include "goals/images.hpp"
@@ -225,10 +225,7 @@ void add_score(CLI::App& goal) {
     out["scores"] = nlohmann::json::array();
     // The log-odds beside p: p rounds to 1 long before the log-odds stop ranking.
     for (std::size_t i = 0; i < z.size(); ++i)
-      out["scores"].push_back(
-          {{"image", names[i]},
-           {"p_success", z[i] >= 0 ? 1 / (1 + std::exp(-z[i])) : std::exp(z[i]) / (1 + std::exp(z[i]))},
-           {"log_odds", z[i]}});
+      out["scores"].push_back({{"image", names[i]}, {"p_success", logistic(z[i])}, {"log_odds", z[i]}});
     std::printf("%s\n", out.dump(1).c_str());
   });
 }

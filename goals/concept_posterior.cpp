@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "common/error.hpp"
+#include "common/logistic.hpp"
 
 namespace intent::goals {
 
@@ -37,9 +38,8 @@ constexpr double kDropBelow = 16.0;                       // hypotheses below e^
 constexpr std::size_t kMaxHypotheses = 4096;
 constexpr double kNegligible = 1e-3;  // detections and pairs whose type weight is below this count as absent
 
-double sigmoid(double z) { return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z)); }
 // Soft "value <= limit".
-double soft_at_most(double value, double limit, double softness) { return sigmoid((limit - value) / softness); }
+double soft_at_most(double value, double limit, double softness) { return logistic((limit - value) / softness); }
 
 double log_sum_exp(const std::vector<double>& v) {
   if (v.empty()) return -std::numeric_limits<double>::infinity();

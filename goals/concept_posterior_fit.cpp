@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "common/error.hpp"
+#include "common/logistic.hpp"
 #include "common/progress.hpp"
 
 namespace intent::goals {
@@ -30,8 +31,6 @@ void for_each_index(std::size_t n, int threads, F f) {
   for (std::thread& th : pool) th.join();
 }
 
-double log1p_exp(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
-
 // The log-odds model's inputs for one query scene: log R and the posterior's log R_max.
 struct Ratio {
   double r, r_max;
@@ -42,7 +41,7 @@ double cross_entropy(const std::vector<Ratio>& x, const std::vector<int>& y, dou
   double ce = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double z = a * (x[i].r - gamma * x[i].r_max) + b;
-    ce += y[i] ? log1p_exp(-z) : log1p_exp(z);
+    ce += y[i] ? softplus(-z) : softplus(z);
   }
   return ce / static_cast<double>(x.size());
 }
@@ -59,7 +58,7 @@ std::array<double, 3> fit_log_odds(const std::vector<Ratio>& x, const std::vecto
     Eigen::Matrix3d h = 1e-9 * Eigen::Matrix3d::Identity();
     for (std::size_t i = 0; i < x.size(); ++i) {
       const Eigen::Vector3d f(x[i].r, x[i].r_max, 1.0);
-      const double z = w.dot(f), p = z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+      const double p = logistic(w.dot(f));
       g += (p - y[i]) * f;
       h += p * (1 - p) * f * f.transpose();
     }

@@ -15,6 +15,7 @@
 #include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
+#include "common/logistic.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "common/torch/meta_loop.hpp"
@@ -629,7 +630,7 @@ void check_image_batch(const GoalNet& net, const std::vector<cv::Mat>& images) {
 
 std::vector<double> GoalClassifier::probabilities(const std::vector<cv::Mat>& images) const {
   std::vector<double> p = log_odds(images);
-  for (double& z : p) z = z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+  for (double& z : p) z = logistic(z);
   return p;
 }
 

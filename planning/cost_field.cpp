@@ -28,8 +28,6 @@ void keys_weights(double t, double w[4], double dw[4]) {
 
 }  // namespace
 
-double softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
-
 CostField::CostField(const Eigen::VectorXd& reward, int rows, int cols, double epsilon, double reference, double scale)
     : values_(reward), rows_(rows), cols_(cols), epsilon_(epsilon), scale_(scale) {
   if (!(scale > 0 && std::isfinite(scale))) throw Error("", "scale", "expected a positive finite scale");

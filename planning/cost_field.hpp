@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "common/logistic.hpp"  // softplus, for the callers of this header
+
 namespace intent::planning {
 
 class CostField {
@@ -54,8 +56,5 @@ class CostField {
 /// which neither sets the cost everywhere nor rings (Keys' overshoot) into
 /// dips around the goal. Same contract and errors as the constructor.
 CostField ranked_cost_field(const Eigen::VectorXd& reward, int rows, int cols, double epsilon = 1e-3);
-
-/// softplus(z) = log(1 + e^z), without overflow for large |z|.
-double softplus(double z);
 
 }  // namespace intent::planning

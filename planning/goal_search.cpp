@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "common/error.hpp"
+#include "common/logistic.hpp"
 #include "common/rng.hpp"
 
 namespace intent::planning {
@@ -17,9 +18,6 @@ namespace {
 // to 0 or 1. The perturbations are drawn from
 // `rng` in candidate order, so the result depends only on the seed.
 constexpr double kUnfit = -std::numeric_limits<double>::infinity();
-
-// log σ(z), exact for large |z|.
-double log_sigmoid(double z) { return z >= 0 ? -std::log1p(std::exp(-z)) : z - std::log1p(std::exp(z)); }
 
 class RobustObjective {
  public:
@@ -58,7 +56,7 @@ class RobustObjective {
       scored += static_cast<int>(images.size());
       for (std::size_t j = 0; j < z.size(); ++j) {
         if (std::isnan(z[j])) throw Error("", "scorer", "expected log-odds, got NaN");
-        log_sum[owner[j]] += log_sigmoid(z[j]);
+        log_sum[owner[j]] += log_logistic(z[j]);
         count[owner[j]] += 1;
       }
     }
@@ -66,7 +64,7 @@ class RobustObjective {
     if (unperturbed) unperturbed->assign(candidates.size(), 0.0);
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       if (count[k] > 0) objective[k] = log_sum[k] / count[k];
-      if (unperturbed && first[k] >= 0) (*unperturbed)[k] = std::exp(log_sigmoid(z[first[k]]));
+      if (unperturbed && first[k] >= 0) (*unperturbed)[k] = logistic(z[first[k]]);
     }
     return objective;
   }

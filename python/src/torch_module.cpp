@@ -77,6 +77,22 @@ py::array_t<double> per_image(const goals::GoalClassifier& c, const py::object& 
   return to_numpy(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()))));
 }
 
+// A posterior model's 10 most probable groups of hypotheses as dicts; [] for a FLO model.
+py::list hypotheses_of(const goals::GoalClassifier& c) {
+  py::list out;
+  if (const goals::ConceptPosterior* p = c.posterior())
+    for (const goals::HypothesisSummary& h : p->summary(10)) {
+      py::dict d;
+      d["text"] = h.text;
+      d["family"] = worlds::family_name(h.mean.family);
+      d["concept"] = h.mean.spec();
+      d["mass"] = h.mass;
+      d["spread_px"] = h.spread_px;
+      out.append(d);
+    }
+  return out;
+}
+
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 }  // namespace
@@ -155,21 +171,7 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
                              "\"flo\" (a meta-learned head adapted by gradient steps) or \"posterior\" (the concept "
                              "posterior over detected objects)")
       .def_property_readonly(
-          "hypotheses",
-          [](const GoalClassifier& c) {
-            py::list out;
-            if (const goals::ConceptPosterior* p = c.posterior())
-              for (const goals::HypothesisSummary& h : p->summary(10)) {
-                py::dict d;
-                d["text"] = h.text;
-                d["family"] = worlds::family_name(h.mean.family);
-                d["concept"] = h.mean.spec();
-                d["mass"] = h.mass;
-                d["spread_px"] = h.spread_px;
-                out.append(d);
-              }
-            return out;
-          },
+          "hypotheses", &hypotheses_of,
           "A posterior model's most probable goal hypotheses (at most 10, most probable first) as dicts: text, "
           "family, concept (its spec at the posterior mean), mass, spread_px; [] for other models")
       .def(
