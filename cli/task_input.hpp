@@ -27,6 +27,10 @@ struct TaskInput {
   std::optional<worlds::GridScene> scene;  ///< when given a world
 };
 
+/// Adds --counts (fixed | random: worlds::ObjectCounts) to a verb that makes
+/// tasks of the meta-learning families, writing into `counts`.
+void add_counts_option(CLI::App& verb, worlds::ObjectCounts& counts);
+
 /// Throws intent::Error for `option` unless its parent directory exists, so a
 /// long job fails before it starts rather than when it writes.
 void check_output_path(const std::string& path, const std::string& option);

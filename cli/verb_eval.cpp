@@ -20,7 +20,10 @@ namespace {
 // On sprites "linear" reads the identities the pixel models must discover: a
 // reference of what perfect features give, not a baseline to beat. On grids
 // every model reads the same one-hot features.
+// The role oracle knows the generator's reward values: a ceiling, labelled so.
 std::string method_label(const std::string& method, irl::mandril::TaskFamily family) {
+  if (method == "oracle-roles") return "oracle-roles (ceiling)";
+  if (method == "tied-linear") return "tied-linear (exact identities)";
   if (method != "linear") return method;
   return family == irl::mandril::TaskFamily::Sprite ? "linear (oracle features)" : "linear (on the features)";
 }
@@ -203,11 +206,14 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
+  add_counts_option(*irl, c.counts);
   irl->add_option("--shots", c.shots, "Demonstration counts K")->delimiter(',')->capture_default_str();
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
   irl->add_option("--methods", c.methods,
                   "mandril, mandril-risk (the same adaptation scored on r - risk*sd, with calibration of sd),\n"
-                  "scratch, pretrain-all, linear")
+                  "scratch, pretrain-all, linear, tied-linear (MAP linear IRL on [terrain, objectness, type]\n"
+                  "with every type alike in the prior, tuned per K on the tuning tasks), oracle-roles (a\n"
+                  "ceiling: the posterior over the generator's role assignments given the demonstrations)")
       ->delimiter(',')
       ->capture_default_str();
   irl->add_option("--steps", c.prior_steps, "MandRIL adaptation steps (default: chosen per K on the tuning tasks)");

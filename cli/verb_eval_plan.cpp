@@ -326,6 +326,7 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--family", args->family, "Task family (default: the prior's)");
   plan->add_option("--size", args->size, "Grid size N of the tasks (default: the prior's)")->check(CLI::Range(3, 64));
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
+  add_counts_option(*plan, c.counts);
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
   plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
   plan->add_option("--walls", args->walls, "Walls added to each rearranged world")

@@ -31,7 +31,9 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   verb->add_option("--model", c.architecture,
                    "cnn (pixels, 5x5-cell receptive field), cell (pixels, each cell's own plus a pooled scene\n"
-                   "context), mlp or linear (features); default: cnn for sprite, mlp for grid");
+                   "context), mlp, linear or typed (features; typed: terrain weights, an object bias and per-type\n"
+                   "weights that start at 0 in every task, so an unseen type gets the prior of a seen one);\n"
+                   "default: cnn for sprite, mlp for grid");
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
   verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")
@@ -65,6 +67,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
       ->check(CLI::IsMember({"demos", "expected"}))
       ->capture_default_str();
   verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
+  add_counts_option(*verb, c.counts);
   verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();
   verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")

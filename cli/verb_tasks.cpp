@@ -24,6 +24,7 @@ void add_tasks_verb(CLI::App& app) {
     std::uint64_t batch = 0;
     int count = 8;
     int size = 8;
+    worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;
     std::string out_dir;
   };
   auto args = std::make_shared<Args>();
@@ -41,11 +42,12 @@ void add_tasks_verb(CLI::App& app) {
   verb->add_option("--batch", args->batch, "Which batch of the stream")->capture_default_str();
   verb->add_option("--count", args->count, "Tasks to export")->check(CLI::Range(1, 1000))->capture_default_str();
   verb->add_option("--size", args->size, "Grid size N")->check(CLI::Range(3, 64))->capture_default_str();
+  add_counts_option(*verb, args->counts);
   verb->add_option("--out-dir", args->out_dir, "Output directory (created if missing)")->required();
   verb->callback([args] {
     create_output_directory(args->out_dir, "--out-dir");
     const auto stream = irl::mandril::task_stream(irl::mandril::parse_task_family(args->family), args->seed,
-                                                  worlds::parse_split(args->split), args->size);
+                                                  worlds::parse_split(args->split), args->size, args->counts);
     nlohmann::json index = new_document("intent.tasks", 1);
     index["family"] = args->family;
     index["split"] = args->split;

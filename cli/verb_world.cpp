@@ -59,6 +59,7 @@ void add_world_verb(CLI::App& app) {
   verb->add_option("--discount", args->config.discount, "Discount in (0, 1]")->capture_default_str();
   verb->add_option("--object-types", args->config.n_object_types, "Grid worlds: number of object types")
       ->capture_default_str();
+  add_counts_option(*verb, args->config.counts);
   verb->add_option("--out", args->out, "Output world file (intent.world)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the world");
   verb->add_option("--mdp-out", args->mdp_out,
@@ -82,6 +83,7 @@ void add_world_verb(CLI::App& app) {
       config.slip = args->config.slip;
       config.horizon = args->config.horizon;
       config.discount = args->config.discount;
+      config.counts = args->config.counts;
       scene = worlds::generate_sprite_world(worlds::parse_split(args->split), config, args->config.seed);
     } else if (split->count() > 0) {
       scene = worlds::generate_grid_split_world(worlds::parse_split(args->split), args->config);

@@ -60,7 +60,18 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   if (!(options.l2 >= 0.0)) throw Error("", "--l2", "expected a number >= 0");
   if (options.max_iterations < 0) throw Error("", "--steps", "expected an integer >= 0");
   if (options.patience < 1) throw Error("", "--patience", "expected an integer >= 1");
-  const RewardParameterization model = parameterization(mdp, options);
+  RewardParameterization model = parameterization(mdp, options);
+  const Eigen::Index P = model.initial.size();
+  for (const auto& [v, field] : {std::pair{&options.prior_mean, "prior_mean"}, {&options.prior_precision, "prior_precision"}})
+    if (v->size() != 0 && (v->size() != P || !v->allFinite()))
+      throw Error("", field, "expected " + std::to_string(P) + " finite values (one per parameter), got " +
+                                 std::to_string(v->size()));
+  if (options.prior_precision.size() && (options.prior_precision.array() < 0).any())
+    throw Error("", "prior_precision", "expected precisions >= 0");
+  const Eigen::VectorXd mean = options.prior_mean.size() ? options.prior_mean : Eigen::VectorXd::Zero(P);
+  const Eigen::VectorXd precision =
+      options.prior_precision.size() ? options.prior_precision : Eigen::VectorXd::Constant(P, options.l2);
+  if (options.prior_mean.size() && options.model != RewardModelKind::Mlp) model.initial = mean;
   SolverOptions solver_options;
   solver_options.threads = options.threads;
   MaxEntObjective objective(mdp, {demo_statistics(mdp, demos, RewardKind::State, demos_file)}, solver_options);
@@ -73,8 +84,9 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   const SmoothObjective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) {
     const double loss = objective.evaluate(model.reward(theta), &grad_r);
     *gradient = model.pullback(theta, grad_r);
-    *gradient += options.l2 * theta;
-    return loss + 0.5 * options.l2 * theta.squaredNorm();
+    const Eigen::VectorXd offset = theta - mean;
+    *gradient += precision.cwiseProduct(offset);
+    return loss + 0.5 * offset.dot(precision.cwiseProduct(offset));
   };
 
   IrlResult result;

@@ -29,6 +29,11 @@ struct IrlOptions {
   /// λ of the penalty (λ/2)·||θ||². Needed in practice: demonstrations from a
   /// deterministic expert make the unregularised optimum lie at infinity.
   double l2 = 0.01;
+  /// A Gaussian prior instead (MAP IRL): the penalty (1/2)·Σ_j λ_j (θ_j − μ_j)²
+  /// with μ = prior_mean and λ = prior_precision (each [P], or empty: μ = 0,
+  /// λ = l2 for every parameter), and the fit starts from μ (tabular, linear).
+  Eigen::VectorXd prior_mean;
+  Eigen::VectorXd prior_precision;
   double gradient_tolerance = 1e-6;
   int threads = 1;
   bool show_progress = false;

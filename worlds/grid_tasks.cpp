@@ -61,9 +61,9 @@ GridScene sample_grid_environment(const GridTask& task, TaskSplit split, const G
       others.push_back(t);
   }
   Rng rng(seed);
-  std::vector<int> distractors(others.empty() ? 0 : distractor_count(config));
-  for (int& d : distractors) d = others[rng.below(others.size())];
-  lay_out_reachable(scene, task_objects(task, obstacle_cells_per_type(config), distractors), rng);
+  const std::vector<int> objects =
+      role_objects(task, config.counts, obstacle_cells_per_type(config), distractor_count(config), others, rng);
+  lay_out_reachable(scene, objects, rng);
   return scene;
 }
 

@@ -33,7 +33,8 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
 
 /// An environment of `task` (config's size, dynamics and counts; config.seed
 /// unused): the goal once, each obstacle type obstacle_cells_per_type times,
-/// distractor_count distractors of the split's other types, on random terrain,
+/// distractor_count distractors of the split's other types (or, with
+/// config.counts Random, the counts role_objects draws), on random terrain,
 /// laid out reachable (lay_out_reachable). Determined by `seed`. Throws
 /// intent::Error for a configuration that cannot be built.
 GridScene sample_grid_environment(const GridTask& task, TaskSplit split, const GridWorldConfig& config,

@@ -107,6 +107,14 @@ GridScene blank_grid_scene(const GridWorldConfig& config) {
   return scene;
 }
 
+std::string counts_name(ObjectCounts counts) { return counts == ObjectCounts::Fixed ? "fixed" : "random"; }
+
+ObjectCounts parse_counts(const std::string& name, const std::string& option) {
+  if (name == "fixed") return ObjectCounts::Fixed;
+  if (name == "random") return ObjectCounts::Random;
+  throw Error("", option, "expected fixed or random, got \"" + name + "\"");
+}
+
 int obstacle_cells_per_type(const GridWorldConfig& config) {
   return config.obstacles_per_type > 0 ? config.obstacles_per_type : std::max(1, config.size * config.size / 20);
 }

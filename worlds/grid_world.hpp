@@ -64,6 +64,22 @@ struct GridScene {
   int n_terrain_types() const { return static_cast<int>(terrain_names.size()); }
 };
 
+/// How many cells each object type of a task's scene covers.
+enum class ObjectCounts {
+  /// The goal once, each obstacle type `per_obstacle` times, `distractors`
+  /// objects of random other types: a type's count names its role ("three
+  /// copies: an obstacle"), a shortcut no user's world keeps.
+  Fixed,
+  /// Counts that say nothing of roles: the goal on 1–3 cells, each obstacle
+  /// type and each of two distractor types (fewer when the pool is smaller)
+  /// on m..3m cells, m = max(1, per_obstacle / 3), every count drawn
+  /// uniformly and independently. At N = 8 every role covers 1–3 cells.
+  Random,
+};
+/// "fixed", "random"; parse throws intent::Error naming `option` otherwise.
+std::string counts_name(ObjectCounts counts);
+ObjectCounts parse_counts(const std::string& name, const std::string& option = "counts");
+
 struct GridWorldConfig {
   int size = 8;  ///< N >= 2
   std::uint64_t seed = 0;
@@ -74,6 +90,9 @@ struct GridWorldConfig {
   int n_object_types = 8;      ///< >= 3
   int obstacles_per_type = 0;  ///< cells per obstacle type; 0: max(1, N²/20)
   int distractors = 0;         ///< objects of other types; 0: max(1, N²/32)
+  /// For the task splits (generate_grid_split_world, GridTaskStream): how
+  /// many cells each role covers. generate_grid_world always uses Fixed.
+  ObjectCounts counts = ObjectCounts::Fixed;
 };
 
 /// A `grid` scene of `config`'s size, terrain types, object types and

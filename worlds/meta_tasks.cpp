@@ -30,6 +30,24 @@ TaskSplit parse_split(const std::string& name, const std::string& option) {
   throw Error("", option, "expected train, test-seen or test-unseen, got \"" + name + "\"");
 }
 
+std::vector<int> role_objects(const GridTask& task, ObjectCounts counts, int per_obstacle, int distractors,
+                              const std::vector<int>& others, Rng& rng) {
+  if (counts == ObjectCounts::Fixed) {
+    std::vector<int> drawn(others.empty() ? 0 : distractors);
+    for (int& d : drawn) d = others[rng.below(others.size())];
+    return task_objects(task, per_obstacle, drawn);
+  }
+  const int m = std::max(1, per_obstacle / 3);
+  auto copies = [&](int lo, int hi) { return lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(hi - lo + 1))); };
+  std::vector<int> objects(static_cast<std::size_t>(copies(1, 3)), task.goal_type);
+  for (int type : task.obstacle_types) objects.insert(objects.end(), copies(m, 3 * m), type);
+  std::vector<int> pool = others;
+  const std::size_t types = std::min<std::size_t>(2, pool.size());
+  rng.draw_front(pool, types);
+  for (std::size_t k = 0; k < types; ++k) objects.insert(objects.end(), copies(m, 3 * m), pool[k]);
+  return objects;
+}
+
 bool is_test_seen_combination(int goal, int obstacle_a, int obstacle_b) {
   const std::uint64_t key = (static_cast<std::uint64_t>(goal) << 16) |
                             (static_cast<std::uint64_t>(std::min(obstacle_a, obstacle_b)) << 8) |
@@ -56,10 +74,14 @@ GridScene rearrange(const GridScene& scene, std::uint64_t seed) {
   // The goal first, then the rest in a canonical order: the result depends on
   // the scene's objects, not on where they were.
   std::vector<int> objects;
+  std::size_t goals = 0;
   for (int o : scene.object)
-    if (o >= 0 && o != scene.task->goal_type) objects.push_back(o);
+    if (o == scene.task->goal_type)
+      ++goals;
+    else if (o >= 0)
+      objects.push_back(o);
   std::sort(objects.begin(), objects.end());
-  objects.insert(objects.begin(), scene.task->goal_type);
+  objects.insert(objects.begin(), std::max<std::size_t>(goals, 1), scene.task->goal_type);
   Rng rng(seed);
   lay_out_reachable(out, objects, rng);
   return out;

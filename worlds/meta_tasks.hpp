@@ -24,6 +24,13 @@ enum class TaskSplit {
 std::string split_name(TaskSplit split);
 TaskSplit parse_split(const std::string& name, const std::string& option = "--split");
 
+/// The objects (types) of a scene of `task`, the goal's first, as `counts`
+/// says; `others` the pool of distractor types (not the task's), `per_obstacle`
+/// and `distractors` the fixed setting's counts. Draws from `rng`; with
+/// Fixed exactly the draws the generators have always made.
+std::vector<int> role_objects(const GridTask& task, ObjectCounts counts, int per_obstacle, int distractors,
+                              const std::vector<int>& others, Rng& rng);
+
 /// Whether the combination of goal and (unordered) obstacles is reserved for
 /// test-seen: a fixed hash of (goal, {obstacles}), so no training stream can
 /// ever produce one. About one combination in eight is reserved.

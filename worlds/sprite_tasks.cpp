@@ -55,9 +55,8 @@ GridScene sample_sprite_environment(const GridTask& task, TaskSplit split, const
   std::vector<int> others;
   for (int s : pool(split))
     if (s != task.goal_type && s != task.obstacle_types[0] && s != task.obstacle_types[1]) others.push_back(s);
-  std::vector<int> distractors(config.distractors >= 0 ? config.distractors : std::max(1, n * n / 32));
-  for (int& d : distractors) d = others[rng.below(others.size())];
-  lay_out_reachable(scene, task_objects(task, per_type, distractors), rng);
+  const int distractors = config.distractors >= 0 ? config.distractors : std::max(1, n * n / 32);
+  lay_out_reachable(scene, role_objects(task, config.counts, per_type, distractors, others, rng), rng);
   return scene;
 }
 

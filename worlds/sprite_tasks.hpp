@@ -32,10 +32,12 @@ struct SpriteWorldConfig {
   double slip = 0.0;
   int horizon = 0;  ///< 0: 2N
   double discount = 0.99;
+  ObjectCounts counts = ObjectCounts::Fixed;  ///< how many cells each role covers
 };
 
 /// An environment of `task`: the goal sprite once, each obstacle sprite
-/// `obstacles_per_type` times, distractor sprites of the split's pool, and a
+/// `obstacles_per_type` times, distractor sprites of the split's pool (or,
+/// with counts Random, the counts role_objects draws), and a
 /// random terrain tiling, laid out so that from every non-obstacle cell the goal
 /// can be reached without touching an obstacle within the horizon. Determined
 /// by `seed`. Throws intent::Error for a configuration that cannot be built.

@@ -17,6 +17,7 @@
 #include "irl/experts.hpp"
 #include "irl/laplace.hpp"
 #include "irl/mandril/mandril.hpp"
+#include "irl/maxent.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
 #include "worlds/sprite_tasks.hpp"
@@ -25,7 +26,8 @@ namespace intent::irl::mandril {
 namespace {
 
 constexpr int kMaxShots = 16;
-const std::vector<std::string> kMethods{"mandril", "mandril-risk", "scratch", "pretrain-all", "linear"};
+const std::vector<std::string> kMethods{"mandril",     "mandril-risk", "scratch",     "pretrain-all",
+                                        "linear",      "tied-linear",  "oracle-roles"};
 
 // A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
 struct TestTask {
@@ -74,6 +76,100 @@ Eigen::VectorXd linear_reward(const TestTask& t, int k) {
   options.model = RewardModelKind::Linear;
   const IrlResult fit = maxent_irl(a, first(t.demos, k), options);
   return b.features * fit.parameters;
+}
+
+// The tied linear prior on exact object identities: r = θ·[terrain one-hot,
+// objectness, type one-hot], fitted by MAP MaxEnt IRL under a Gaussian prior
+// of mean (0, b0, 0) with precision λ_type on the type weights and λ_rest on
+// the others. Every type is alike before the demonstrations (a type never
+// seen gets b0, "an unknown object is probably bad" when b0 < 0): the
+// ceiling of a typed prior's structure, the role identities handed to it.
+struct TiedPrior {
+  double b0 = 0.0, type_precision = 1.0, rest_precision = 1.0;
+};
+
+Eigen::MatrixXd tied_features(const worlds::GridScene& scene) {
+  const Eigen::MatrixXd f = worlds::cell_features(scene);
+  const Eigen::Index terrain = scene.n_terrain_types(), types = f.cols() - terrain;
+  Eigen::MatrixXd out(f.rows(), f.cols() + 1);
+  out << f.leftCols(terrain), f.rightCols(types).rowwise().sum(), f.rightCols(types);
+  return out;
+}
+
+Eigen::VectorXd tied_linear_reward(const TestTask& t, int k, const TiedPrior& prior) {
+  worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
+  a.features = tied_features(t.envs.support);
+  const Eigen::Index F = a.features.cols(), terrain = t.envs.support.n_terrain_types();
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  options.prior_mean = Eigen::VectorXd::Zero(F);
+  options.prior_mean[terrain] = prior.b0;
+  options.prior_precision = Eigen::VectorXd::Constant(F, prior.rest_precision);
+  options.prior_precision.tail(F - terrain - 1).setConstant(prior.type_precision);
+  return tied_features(t.envs.query) * maxent_irl(a, first(t.demos, k), options).parameters;
+}
+
+// The tied prior with the lowest mean EVD in B at K = `k` on the tuning
+// tasks, over a grid of b0 and the two precisions, with that EVD as JSON.
+std::pair<TiedPrior, nlohmann::json> tune_tied(const std::vector<TestTask>& tasks, int k) {
+  TiedPrior best;
+  double best_evd = INFINITY;
+  for (double b0 : {-8.0, -4.0, -2.0, -1.0, 0.0, 1.0})
+    for (double type_precision : {0.001, 0.003, 0.03, 0.3})
+      for (double rest_precision : {0.1, 1.0, 10.0}) {
+        const TiedPrior p{b0, type_precision, rest_precision};
+        double evd = 0.0;
+        for (const TestTask& t : tasks) evd += score_on_b(t.envs.query, tied_linear_reward(t, k, p)).evd;
+        if (evd < best_evd) best_evd = evd, best = p;
+      }
+  return {best,
+          {{"b0", best.b0},
+           {"type_precision", best.type_precision},
+           {"rest_precision", best.rest_precision},
+           {"tuning_evd", best_evd / static_cast<double>(tasks.size())}}};
+}
+
+// The Bayes role oracle, a ceiling and never a method: every assignment of
+// the generator's roles (goal type, two obstacle types, preferred terrain)
+// to the types present in A, with the generator's reward values, weighed by
+// the MaxEnt likelihood of the demonstrations in A under a uniform prior;
+// the posterior mean reward in B (what maximises the expected return).
+Eigen::VectorXd oracle_roles_reward(const TestTask& t, int k) {
+  const worlds::GridScene& a = t.envs.support;
+  const worlds::TabularMdp mdp = worlds::grid_mdp(a);
+  const worlds::Demonstrations demos = first(t.demos, k);
+  MaxEntObjective objective(mdp, {demo_statistics(mdp, demos, RewardKind::State, "demos")});
+  std::vector<int> present;
+  for (int o : a.object)
+    if (o >= 0 && std::find(present.begin(), present.end(), o) == present.end()) present.push_back(o);
+  std::sort(present.begin(), present.end());
+  std::vector<worlds::GridScene> hypotheses;
+  std::vector<double> log_likelihood;
+  for (int goal : present)
+    for (std::size_t i = 0; i < present.size(); ++i)
+      for (std::size_t j = i + 1; j < present.size(); ++j) {
+        if (present[i] == goal || present[j] == goal) continue;
+        for (int terrain = 0; terrain < a.n_terrain_types(); ++terrain) {
+          worlds::GridScene h = a;
+          h.task->goal_type = goal;
+          h.task->obstacle_types = {present[i], present[j]};
+          h.task->preferred_terrain = terrain;
+          h.task->terrain_reward = worlds::terrain_rewards(a.n_terrain_types(), terrain);
+          log_likelihood.push_back(-k * objective.evaluate(worlds::true_reward(h), nullptr));
+          hypotheses.push_back(std::move(h));
+        }
+      }
+  const double top = *std::max_element(log_likelihood.begin(), log_likelihood.end());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(t.envs.query.cells());
+  double total = 0.0;
+  for (std::size_t h = 0; h < hypotheses.size(); ++h) {
+    worlds::GridScene b = t.envs.query;
+    b.task = hypotheses[h].task;
+    const double w = std::exp(log_likelihood[h] - top);
+    mean += w * worlds::true_reward(b);
+    total += w;
+  }
+  return mean / total;
 }
 
 // An adaptation to try on the tuning tasks: run once to the largest of
@@ -141,6 +237,7 @@ nlohmann::json EvalConfig::settings() const {
           {"risk", risk},
           {"prior_precision", prior_precision},
           {"grid", grid},
+          {"counts", worlds::counts_name(counts)},
           {"seed", seed}};
 }
 
@@ -214,7 +311,8 @@ void EvalConfig::validate() const {
   for (const std::string& m : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
       throw Error("", "--methods",
-                  "unknown method \"" + m + "\" (mandril, mandril-risk, scratch, pretrain-all, linear)");
+                  "unknown method \"" + m +
+                      "\" (mandril, mandril-risk, scratch, pretrain-all, linear, tied-linear, oracle-roles)");
     if ((m == "mandril" || m == "mandril-risk") && prior.empty())
       throw Error("", "--prior", "the " + m + " method needs --prior");
     if (m == "pretrain-all" && pretrained.empty())
@@ -231,11 +329,11 @@ void EvalConfig::validate() const {
 namespace {
 
 std::unique_ptr<worlds::MetaTaskStream> evaluated_stream(const EvalConfig& config) {
-  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid);
+  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid, config.counts);
 }
 
 std::unique_ptr<worlds::MetaTaskStream> tuning_stream(const EvalConfig& config) {
-  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid);
+  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid, config.counts);
 }
 
 std::vector<TestTask> tuning_tasks(const EvalConfig& config) {
@@ -310,7 +408,7 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
   const bool with_prior = uses("mandril") || uses("mandril-risk");
-  const bool tuned = with_prior || uses("scratch") || uses("pretrain-all");
+  const bool tuned = with_prior || uses("scratch") || uses("pretrain-all") || uses("tied-linear");
   const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
 
   std::vector<TestTask> tasks;
@@ -349,6 +447,13 @@ EvalReport evaluate_irl(const EvalConfig& config) {
       report.tuning[method][std::to_string(k)] = record;
     }
   if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
+  std::map<int, TiedPrior> tied;
+  if (uses("tied-linear"))
+    for (int k : config.shots) {
+      auto [p, record] = tune_tied(tuning, k);
+      tied[k] = p;
+      report.tuning["tied-linear"][std::to_string(k)] = record;
+    }
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
   if (resumed > static_cast<std::size_t>(total))
@@ -371,6 +476,10 @@ EvalReport evaluate_irl(const EvalConfig& config) {
         Eigen::VectorXd reward, sd;
         if (method == "linear") {
           reward = linear_reward(tasks[j], k);
+        } else if (method == "tied-linear") {
+          reward = tied_linear_reward(tasks[j], k, tied.at(k));
+        } else if (method == "oracle-roles") {
+          reward = oracle_roles_reward(tasks[j], k);
         } else {
           const std::string from = method == "mandril-risk" ? "mandril" : method;
           const RewardPrior model = init.at(from)(a, j).adapted(a, demos, chosen.at({from, k}));

@@ -34,6 +34,8 @@ struct EvalConfig {
   double risk = 10.0;            ///< κ of mandril-risk: it is scored on r − κσ (irl::risk_averse_reward)
   double prior_precision = 1.0;  ///< of mandril-risk's posterior
   int grid = 8;                  ///< N of the N×N tasks, in [3, 64]
+  /// Object counts of the evaluated and the tuning tasks (Random: counts say nothing of roles).
+  worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
   /// a second), so that a killed run can continue; empty: nowhere.

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 
+#include <Eigen/QR>
 #include <torch/torch.h>
 
 #include "common/atomic_file.hpp"
@@ -38,7 +39,7 @@ namespace {
 
 // Task i of batch t of a family's meta-training stream (the training split).
 worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
-  return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid)->task(t, i);
+  return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid, c.counts)->task(t, i);
 }
 
 // One task as the learner sees it: observations and demonstration statistics
@@ -126,14 +127,16 @@ TaskFamily parse_task_family(const std::string& name, const std::string& option)
 }
 
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
-                                                    int size) {
+                                                    int size, worlds::ObjectCounts counts) {
   if (family == TaskFamily::Sprite) {
     worlds::SpriteWorldConfig config;
     config.size = size;
+    config.counts = counts;
     return std::make_unique<worlds::SpriteTaskStream>(seed, split, config);
   }
   worlds::GridWorldConfig config;
   config.size = size;
+  config.counts = counts;
   return std::make_unique<worlds::GridTaskStream>(seed, split, config);
 }
 
@@ -163,10 +166,17 @@ InnerLoss parse_inner_loss(const std::string& name, const std::string& option) {
 
 void MetaTrainConfig::validate() const {
   if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
-    throw Error("", "--model", "grid worlds have no pixels; use mlp or linear");
+    throw Error("", "--model", "grid worlds have no pixels; use mlp, typed or linear");
   if (support_demos.empty()) throw Error("", "--support-demos", "expected at least one demonstration count");
   for (int k : support_demos) require_in_range(k, 1, 64, "--support-demos");
   if (alpha_per_element && !learn_alpha) throw Error("", "--alpha-per-element", "needs --learn-alpha");
+  if (alpha_per_element && architecture == "typed")
+    throw Error("", "--alpha-per-element",
+                "a typed prior adapts with one step size per tensor: every object type shares u's (so that "
+                "relabelling types changes nothing) and every terrain w's (per-terrain steps would shift the "
+                "reward, a direction MaxEnt cannot see)");
+  if (architecture == "typed" && pretrain_all)
+    throw Error("", "--pretrain-all", "a typed model's type weights are the task's own: pretrain a linear model");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
                                       {meta_batch, "--meta-batch"},
                                       {validation_shots, "--validation-shots"},
@@ -199,6 +209,7 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"query_demos", query_demos},
           {"query", to_string(query)},
           {"grid", grid},
+          {"counts", worlds::counts_name(counts)},
           {"hidden", hidden},
           {"seed", seed},
           {"validation_every", validation_every},
@@ -449,20 +460,27 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   ModelSpec spec;
   spec.architecture = parse_architecture(arch_name);
   spec.n_features = static_cast<int>(mdp.features.cols());
+  spec.n_terrain = first.support.n_terrain_types();
   spec.grid = config.grid;
   spec.hidden = config.hidden;
   RewardModel model(spec, config.seed);
-  // ρ = log α per adapted tensor (the head: every architecture's last weight and bias).
+  const bool typed = spec.architecture == Architecture::Typed;
+  // ρ = log α per adapted tensor: the head (every architecture's last weight)
+  // or all, never the last bias, a constant shift that MaxEnt cannot see (its
+  // gradient is 0: a step there only adds rounding); typed adapts all three.
   const std::size_t P = model.parameters().size();
   std::vector<Tensor> log_alphas(P);
   for (std::size_t j = 0; j < P; ++j) {
-    if (config.adapt == AdaptedTensors::Head && j + 2 < P) continue;
+    if (!typed && (j + 1 == P || (config.adapt == AdaptedTensors::Head && j + 2 < P))) continue;
     const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
     log_alphas[j] =
         torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
   }
   if (!config.init.empty()) start_from(config.init, model, log_alphas);
+  // typed's u (the last tensor) is the task's own: it starts at 0 in every
+  // task, so meta-training does not move it.
   std::vector<Tensor> trained = model.parameters(), snapshot = model.parameters();
+  if (typed) trained.pop_back();
   for (const Tensor& rho : log_alphas)
     if (rho.defined()) {
       snapshot.push_back(rho);
@@ -563,40 +581,79 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
     return;
   }
   const int features = scene.n_terrain_types() + scene.n_object_types;
+  if (spec.architecture == Architecture::Typed && spec.n_terrain != scene.n_terrain_types())
+    throw Error(source, "metadata.model.n_terrain",
+                "the prior reads " + std::to_string(spec.n_terrain) + " terrain types; this world has " +
+                    std::to_string(scene.n_terrain_types()));
   if (features != spec.n_features)
     throw Error(source, "metadata.model.n_features",
                 "the prior reads " + std::to_string(spec.n_features) + " features per cell; this world has " +
                     std::to_string(features));
 }
 
-// Parameters in the head: every architecture's last weight and bias.
-std::int64_t head_size(const RewardModel& model) {
-  const auto& p = model.parameters();
-  return p[p.size() - 2].numel() + p.back().numel();
+// The tensors of the posterior's block: those in which the reward is linear
+// and that a task changes. The head (the last weight and bias) of the deep
+// models; every tensor of linear and typed.
+std::vector<std::size_t> posterior_block(const RewardModel& model) {
+  const std::size_t n = model.parameters().size();
+  const Architecture a = model.spec().architecture;
+  if (a == Architecture::Linear || a == Architecture::Typed) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t j = 0; j < n; ++j) all[j] = j;
+    return all;
+  }
+  return {n - 2, n - 1};
 }
 
-// [S × P] the derivative of the reward of `obs` w.r.t. the head at `params`:
-// the reward is linear in the head, so column j is the reward with the head
-// set to the j-th unit vector (the bias last).
+std::int64_t head_size(const RewardModel& model) {
+  std::int64_t n = 0;
+  for (std::size_t j : posterior_block(model)) n += model.parameters()[j].numel();
+  return n;
+}
+
+// [S × P] the derivative of the reward of `obs` w.r.t. the block at the
+// model's parameters: the reward is linear in the block, so column k is the
+// reward with the block set to the k-th unit vector (in the block's tensor
+// order, each flattened).
 Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) {
   torch::NoGradGuard no_grad;
   std::vector<Tensor> p;
   for (const Tensor& t : model.parameters()) p.push_back(t.detach());
-  const std::size_t w = p.size() - 2, b = p.size() - 1;
-  const std::int64_t weights = p[w].numel();
-  const Tensor zero_w = torch::zeros_like(p[w]), zero_b = torch::zeros_like(p[b]);
+  const std::vector<std::size_t> block = posterior_block(model);
   Eigen::MatrixXd j;
-  for (std::int64_t k = 0; k <= weights; ++k) {
-    p[w] = zero_w.clone(), p[b] = zero_b.clone();
-    if (k < weights)
-      p[w].view(-1)[k] = 1.0;
-    else
-      p[b].fill_(1.0);
-    const Eigen::VectorXd column = to_eigen(model.forward(p, obs));
-    if (j.size() == 0) j.resize(column.size(), weights + 1);
-    j.col(k) = column;
-  }
+  Eigen::Index column = 0;
+  for (std::size_t unit : block)
+    for (std::int64_t k = 0; k < p[unit].numel(); ++k, ++column) {
+      for (std::size_t b : block) p[b] = torch::zeros_like(model.parameters()[b]);
+      p[unit].view(-1)[k] = 1.0;
+      const Eigen::VectorXd r = to_eigen(model.forward(p, obs));
+      if (j.size() == 0) j.resize(r.size(), head_size(model));
+      j.col(column) = r;
+    }
   return j;
+}
+
+// [P] the direction of the block along which the reward of every scene moves
+// by the same constant (J·v = 1): MaxEnt cannot see it, so it has no place in
+// the posterior. typed: every terrain weight (each cell has one terrain);
+// the others: the last bias.
+Eigen::VectorXd shift_direction(const RewardModel& model) {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(head_size(model));
+  if (model.spec().architecture == Architecture::Typed)
+    v.head(model.spec().n_terrain).setOnes();
+  else
+    v[v.size() - 1] = 1.0;
+  return v;
+}
+
+// [P × (P − 1)] an orthonormal basis of the block's directions orthogonal to `shift`.
+Eigen::MatrixXd complement_basis(const Eigen::VectorXd& shift) {
+  const Eigen::Index P = shift.size();
+  Eigen::MatrixXd a(P, P);
+  a.col(0) = shift.normalized();
+  a.rightCols(P - 1) = Eigen::MatrixXd::Identity(P, P).leftCols(P - 1);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  return (qr.householderQ() * Eigen::MatrixXd::Identity(P, P)).rightCols(P - 1);
 }
 
 }  // namespace
@@ -612,12 +669,17 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
     torch::NoGradGuard no_grad;
     at = to_eigen(impl_->model.forward(obs));
   }
-  const Eigen::MatrixXd sigma = laplace_covariance(mdp, stats, at, head_jacobian(impl_->model, obs), prior_precision);
+  // The posterior of the directions the demonstrations can inform: a prior
+  // variance along the shift would add the same σ to every cell.
+  const Eigen::MatrixXd q = complement_basis(shift_direction(impl_->model));
+  const Eigen::MatrixXd sigma =
+      q * laplace_covariance(mdp, stats, at, head_jacobian(impl_->model, obs) * q, prior_precision) * q.transpose();
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
                                      torch::kFloat64)
                         .clone();  // symmetric: column-major data is its own row-major transpose
   impl.metadata["posterior"] = {{"block", "head"},
+                                {"without", "the constant shift"},
                                 {"parameters", sigma.rows()},
                                 {"prior_precision", prior_precision},
                                 {"demonstrations", demos.trajectories.size()}};
@@ -679,6 +741,7 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   ModelSpec spec;
   spec.architecture = parse_architecture(architecture);
   spec.n_features = scene.n_terrain_types() + scene.n_object_types;
+  spec.n_terrain = scene.n_terrain_types();
   spec.grid = scene.size;
   spec.hidden = hidden;
   RewardModel model(spec, seed);

@@ -28,9 +28,11 @@ std::string to_string(TaskFamily family);
 TaskFamily parse_task_family(const std::string& name, const std::string& option = "--family");
 
 /// The task stream of `family` and `split`: SpriteTaskStream or
-/// GridTaskStream over the family's default scenes with N = `size`.
+/// GridTaskStream over the family's default scenes with N = `size` and
+/// object counts `counts`.
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
-                                                    int size);
+                                                    int size,
+                                                    worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed);
 
 /// What the query loss of a meta-iteration scores the adapted reward on.
 enum class QueryLoss {
@@ -81,6 +83,7 @@ struct MetaTrainConfig {
   int query_demos = 16;               ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
+  worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;  ///< of the training (and validation) tasks
   int hidden = 32;
   std::uint64_t seed = 0;
   int validation_every = 100;  ///< iterations between validation EVDs (0: never)

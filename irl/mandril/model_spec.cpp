@@ -13,6 +13,8 @@ std::string architecture_name(Architecture a) {
       return "mlp";
     case Architecture::Cnn:
       return "cnn";
+    case Architecture::Typed:
+      return "typed";
     default:
       return "cell";
   }
@@ -25,12 +27,17 @@ Architecture parse_architecture(const std::string& name, const std::string& fiel
   if (name == "mlp") return Architecture::Mlp;
   if (name == "cnn") return Architecture::Cnn;
   if (name == "cell") return Architecture::Cell;
-  throw Error("", field, "expected linear, mlp, cnn or cell, got \"" + name + "\"");
+  if (name == "typed") return Architecture::Typed;
+  throw Error("", field, "expected linear, mlp, cnn, cell or typed, got \"" + name + "\"");
 }
 
 void check_model_spec(const ModelSpec& s) {
   if (!reads_pixels(s.architecture) && s.n_features < 1)
-    throw Error("", "--model", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+    throw Error("", "architecture", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+  if (s.architecture == Architecture::Typed && (s.n_terrain < 1 || s.n_terrain >= s.n_features))
+    throw Error("", "n_terrain",
+                "a typed reward needs terrain columns and object-type columns, got " + std::to_string(s.n_terrain) +
+                    " terrain of " + std::to_string(s.n_features) + " features");
   if (s.n_features < 0 || s.n_features > 4096) throw Error("", "n_features", "expected a feature count in [0, 4096]");
   if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
   if (reads_pixels(s.architecture) && (s.grid < 1 || s.grid > 256 || s.cell_px < 1 || s.cell_px > 64))
@@ -45,6 +52,7 @@ ModelSpec model_spec_from_metadata(const nlohmann::json& metadata, const std::st
   spec.grid = static_cast<int>(m.at("grid").integer(0, 256));
   spec.cell_px = static_cast<int>(m.at("cell_px").integer(0, 64));
   spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
+  if (m.has("n_terrain")) spec.n_terrain = static_cast<int>(m.at("n_terrain").integer(0, 4096));
   try {
     check_model_spec(spec);
   } catch (const Error& e) {

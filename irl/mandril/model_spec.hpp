@@ -13,12 +13,17 @@ enum class Architecture {
   Linear,  // r = features · w + b
   Mlp,     // r = relu(features · W1 + b1) · w2 + b2
   Cnn,     // fully convolutional over the rendered image, one output per cell (5×5-cell receptive field)
-  Cell     // on the rendered image, each cell's reward from its own pixels and a pooled scene context
+  Cell,    // on the rendered image, each cell's reward from its own pixels and a pooled scene context
+  // r = terrain · w + o · (b + u · type), o = 1 on a cell holding an object:
+  // exchangeable in the object types (u starts at 0 in every task, one step
+  // size for all types), so a type never seen in training gets the prior of
+  // every trained one, b the learned "an unknown object is probably bad"
+  Typed
 };
 /// True for the architectures that read the rendered image (cnn, cell).
 bool reads_pixels(Architecture a);
 std::string architecture_name(Architecture a);
-/// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn or cell.
+/// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn, cell or typed.
 Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
 
 struct ModelSpec {
@@ -27,10 +32,12 @@ struct ModelSpec {
   int grid = 8;        ///< N, for the pixel models
   int cell_px = 10;    ///< pixels per cell, for the pixel models
   int hidden = 32;     ///< MLP width; CNN channels
+  int n_terrain = 0;   ///< typed: the leading n_terrain feature columns are terrain, the rest object types
 };
 
 /// Throws intent::Error (no file) naming the field when `spec` cannot be
-/// built: linear/MLP without features, widths outside [1, 4096], a pixel
+/// built: linear/MLP/typed without features, typed without terrain and
+/// object columns, widths outside [1, 4096], a pixel
 /// model without a grid in [1, 256] and a cell size in [1, 64].
 void check_model_spec(const ModelSpec& spec);
 

@@ -17,7 +17,7 @@ const auto kDouble = torch::TensorOptions().dtype(torch::kFloat64);
 struct ParamShape {
   std::string name;
   std::vector<std::int64_t> shape;
-  std::int64_t fan_in;
+  std::int64_t fan_in;  ///< 0: initialised to zero
 };
 
 std::vector<ParamShape> shapes_of(const ModelSpec& s) {
@@ -27,6 +27,9 @@ std::vector<ParamShape> shapes_of(const ModelSpec& s) {
       return {{"w", {F}, F}, {"b", {1}, F}};
     case Architecture::Mlp:
       return {{"w1", {F, H}, F}, {"b1", {H}, F}, {"w2", {H}, H}, {"b2", {1}, H}};
+    case Architecture::Typed:
+      // u is the task's own: 0 in the prior, so that no type is told apart before the demonstrations.
+      return {{"w", {s.n_terrain}, F}, {"b", {1}, F}, {"u", {F - s.n_terrain}, 0}};
     case Architecture::Cell:
       // The cell's embedding e (E = hidden) and e ⊙ mean(e): how much of the
       // scene looks like this cell (a sprite's frequency, for one-hot-like e).
@@ -66,7 +69,11 @@ RewardModel::RewardModel(const ModelSpec& spec, std::uint64_t seed) : spec_(spec
   torch::NoGradGuard no_grad;
   auto generator = at::detail::createCPUGenerator(seed);
   for (const ParamShape& p : shapes_of(spec)) {
-    const double bound = 1.0 / std::sqrt(static_cast<double>(std::max<std::int64_t>(1, p.fan_in)));
+    if (p.fan_in == 0) {
+      params_.push_back(torch::zeros(p.shape, kDouble).requires_grad_(true));
+      continue;
+    }
+    const double bound = 1.0 / std::sqrt(static_cast<double>(p.fan_in));
     params_.push_back(at::empty(p.shape, kDouble).uniform_(-bound, bound, generator).requires_grad_(true));
   }
 }
@@ -103,6 +110,7 @@ nlohmann::json RewardModel::describe() const {
                    {"cell_px", spec_.cell_px},
                    {"hidden", spec_.hidden},
                    {"parameters", parameter_count()}};
+  if (spec_.architecture == Architecture::Typed) j["n_terrain"] = spec_.n_terrain;
   nlohmann::json tensors = nlohmann::json::array();
   for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
   j["tensors"] = tensors;
@@ -119,6 +127,13 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
         throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
       return torch::mv(torch::relu(torch::mm(obs.features, p[0]) + p[1]), p[2]) + p[3];
+    case Architecture::Typed: {
+      if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
+        throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
+      const torch::Tensor terrain = obs.features.narrow(1, 0, spec_.n_terrain);
+      const torch::Tensor types = obs.features.narrow(1, spec_.n_terrain, spec_.n_features - spec_.n_terrain);
+      return torch::mv(terrain, p[0]) + types.sum(1) * p[1] + torch::mv(types, p[2]);
+    }
     default: {
       const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
       if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)

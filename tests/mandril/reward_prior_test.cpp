@@ -135,21 +135,24 @@ TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence
     c.inner_loss = loss;
     const std::string path = dir.file(to_string(loss) + ".pt");
     meta_train(c, path, false);
+    const std::size_t head = load_model(path).model.parameters().size() - 2;  // the head's weight
     {
-      // The last tensor starts at 0, so that the stored float parameters after one step hold the step itself
-      // at full precision: from a nonzero value the step is a few float ulps of it, and the ratio of two
-      // such rounded steps is not 2 (it was 11/6 in one build).
+      // The head's weight starts at 0, so that the stored float parameters after one step hold the step
+      // itself at full precision: from a nonzero value the step is a few float ulps of it, and the ratio of
+      // two such rounded steps is not 2 (it was 11/6 in one build).
       LoadedModel m = load_model(path);
       torch::NoGradGuard no_grad;
-      m.model.parameters().back().zero_();
+      m.model.parameters()[head].zero_();
       save_model(path, m.model, m.metadata, m.extra);
     }
     const RewardPrior prior = RewardPrior::load(path);
     const std::vector<Tensor> d1 = adaptation_steps(prior, path, scene, one);
     const std::vector<Tensor> d2 = adaptation_steps(prior, path, scene, twice);
-    for (std::size_t j = 0; j + 2 < d1.size(); ++j) EXPECT_EQ(d1[j].abs().max().item<double>(), 0.0) << j;
-    const double ratio = d2.back().abs().max().item<double>() / d1.back().abs().max().item<double>();
-    EXPECT_GT(d1.back().abs().max().item<double>(), 0.0);
+    // Only the head's weight moves: not the layers below, and not its bias, the constant shift.
+    for (std::size_t j = 0; j < d1.size(); ++j)
+      if (j != head) EXPECT_EQ(d1[j].abs().max().item<double>(), 0.0) << j;
+    const double ratio = d2[head].abs().max().item<double>() / d1[head].abs().max().item<double>();
+    EXPECT_GT(d1[head].abs().max().item<double>(), 0.0);
     EXPECT_NEAR(ratio, loss == InnerLoss::Sum ? 2.0 : 1.0, 1e-9) << to_string(loss);
   }
 }
@@ -187,10 +190,15 @@ TEST(RewardPrior, HeadPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobianAndTrave
       }
     return j;
   };
+  // The bias (the last column) moves every cell's reward alike, which MaxEnt cannot see: the posterior is
+  // over the head's weights alone, the bias with no variance.
   const worlds::TabularMdp mdp = worlds::grid_mdp(a);
+  const Eigen::MatrixXd j_a = fd_jacobian(obs_a), j_b = fd_jacobian(obs_b);
+  const Eigen::Index weights = j_a.cols() - 1;
+  ASSERT_LT((j_a.col(weights).array() - 1.0).abs().maxCoeff(), 1e-6);
   const Eigen::MatrixXd sigma = laplace_covariance(mdp, demo_statistics(mdp, demos, RewardKind::State, "demos"),
-                                                   model.reward(a), fd_jacobian(obs_a), 2.0);
-  const Eigen::VectorXd expected = irl::reward_sd(fd_jacobian(obs_b), sigma), sd = posterior.reward_sd(b);
+                                                   model.reward(a), j_a.leftCols(weights), 2.0);
+  const Eigen::VectorXd expected = irl::reward_sd(j_b.leftCols(weights), sigma), sd = posterior.reward_sd(b);
   EXPECT_LT((sd - expected).norm(), 1e-5 * expected.norm());
   EXPECT_GT(expected.minCoeff(), 0.0);
   EXPECT_EQ(RewardPrior::load(dir.file("p.pt")).reward_sd(b), sd);  // saved with the model

@@ -2,12 +2,18 @@
 // contain, that every environment is solvable, and that the stream is a pure
 // function of its settings.
 
+#include <array>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
 #include "worlds/grid_tasks.hpp"
+#include "worlds/sprite_tasks.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::worlds {
@@ -105,6 +111,90 @@ TEST(GridTasks, TooFewObjectTypesAreRefusedAndFiveAreEnoughForEverySplit) {
   config.n_object_types = 5;
   for (TaskSplit split : {TaskSplit::Train, TaskSplit::TestSeen, TaskSplit::TestUnseen})
     EXPECT_NO_THROW(sample_grid_task(split, config, rng));
+}
+
+// How many cells each role covers in one scene: the goal's, then each obstacle type's and each
+// distractor type's (types neither goal nor obstacle).
+struct RoleCounts {
+  int goal = 0;
+  std::vector<int> obstacle, distractor;
+};
+RoleCounts role_counts(const GridScene& scene) {
+  std::map<int, int> per_type;
+  for (int o : scene.object)
+    if (o >= 0) ++per_type[o];
+  RoleCounts c;
+  for (const auto& [type, n] : per_type)
+    if (type == scene.task->goal_type)
+      c.goal = n;
+    else if (type == scene.task->obstacle_types[0] || type == scene.task->obstacle_types[1])
+      c.obstacle.push_back(n);
+    else
+      c.distractor.push_back(n);
+  return c;
+}
+
+TEST(GridTasks, RandomCountsSayNothingOfRolesWhereFixedCountsNameThem) {
+  // Over 600 scenes of each family's training stream, the distribution of a type's cell count is the
+  // same whatever its role: each of 1, 2, 3 cells in about a third of the goals, obstacle types and
+  // distractor types. With n ≥ 600 draws per role a frequency has sd ≤ 0.019; the band 1/3 ± 0.09 is
+  // ±4.7 sd (a role that never took a count, or whose counts were fixed, lies far outside it).
+  GridWorldConfig grid;
+  grid.counts = ObjectCounts::Random;
+  SpriteWorldConfig sprite;
+  sprite.counts = ObjectCounts::Random;
+  const GridTaskStream grids(5, TaskSplit::Train, grid);
+  const SpriteTaskStream sprites(5, TaskSplit::Train, sprite);
+  for (const MetaTaskStream* stream : std::vector<const MetaTaskStream*>{&grids, &sprites}) {
+    std::array<std::array<double, 4>, 3> frequency{};  // [role][count]
+    std::array<double, 3> draws{};
+    for (std::uint64_t i = 0; i < 600; ++i) {
+      const RoleCounts c = role_counts(stream->task(i / 8, i % 8).support);
+      ASSERT_GE(c.goal, 1);
+      ASSERT_LE(c.goal, 3);
+      ++frequency[0][c.goal], ++draws[0];
+      for (int role = 1; role < 3; ++role)
+        for (int n : role == 1 ? c.obstacle : c.distractor) {
+          ASSERT_GE(n, 1);
+          ASSERT_LE(n, 3);
+          ++frequency[role][n], ++draws[role];
+        }
+    }
+    for (int role = 0; role < 3; ++role) {
+      ASSERT_GE(draws[role], 600);
+      for (int n = 1; n <= 3; ++n) EXPECT_NEAR(frequency[role][n] / draws[role], 1.0 / 3.0, 0.09) << role << " " << n;
+    }
+  }
+  // The fixed setting: every obstacle type on 3 cells, the goal on 1.
+  const RoleCounts fixed = role_counts(GridTaskStream(5, TaskSplit::Train, {}).task(0, 0).support);
+  EXPECT_EQ(fixed.goal, 1);
+  EXPECT_EQ(fixed.obstacle, (std::vector<int>{3, 3}));
+}
+
+TEST(GridTasks, ARearrangedSceneKeepsEveryGoalCell) {
+  GridWorldConfig config;
+  config.counts = ObjectCounts::Random;
+  for (std::uint64_t i = 0; i < 40; ++i) {
+    const MetaTask t = GridTaskStream(9, TaskSplit::TestUnseen, config).task(0, i);
+    EXPECT_EQ(goal_cells(t.query).size(), goal_cells(t.support).size()) << i;
+    EXPECT_EQ(obstacle_cells(t.query).size(), obstacle_cells(t.support).size()) << i;
+  }
+}
+
+TEST(GridTasks, TheFixedSettingStillMakesTheShippedExampleWorlds) {
+  // data/examples/sprite-unseen-{a,b}.json were made before random counts existed
+  // (intent world --family sprite --split test-unseen --seed 7; --rearrange it --seed 8).
+  const std::string examples = std::string(INTENT_SOURCE_DIR) + "/data/examples/";
+  const GridScene a = generate_sprite_world(TaskSplit::TestUnseen, {}, 7);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const testing::TempDir dir;
+  write_world(dir.file("a.json"), a);
+  write_world(dir.file("b.json"), rearrange(a, 8));
+  EXPECT_EQ(bytes(dir.file("a.json")), bytes(examples + "sprite-unseen-a.json"));
+  EXPECT_EQ(bytes(dir.file("b.json")), bytes(examples + "sprite-unseen-b.json"));
 }
 
 }  // namespace
