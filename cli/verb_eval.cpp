@@ -62,7 +62,8 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   std::ostringstream md;
   char line[320];
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
-     << ", " << config.setting << ", " << config.tasks << " tasks\n\n"
+     << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::counts_name(config.counts)
+     << " object counts\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
      << (config.family == irl::mandril::TaskFamily::Sprite

@@ -155,8 +155,9 @@ void run_plan_eval(PlanEvalArgs& args) {
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
      << "Held-out " << irl::mandril::to_string(args.config.family) << " " << args.config.grid << "×" << args.config.grid
-     << " " << args.config.setting << " tasks: " << args.shots << " demonstrations in A, the prior `"
-     << args.config.prior << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
+     << " " << args.config.setting << " tasks (" << worlds::counts_name(args.config.counts)
+     << " object counts): " << args.shots << " demonstrations in A, the prior `" << args.config.prior
+     << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
      << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine " << args.refine
      << ", robot " << args.robot << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "

@@ -32,8 +32,9 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--model", c.architecture,
                    "cnn (pixels, 5x5-cell receptive field), cell (pixels, each cell's own plus a pooled scene\n"
                    "context), mlp, linear or typed (features; typed: terrain weights, an object bias and per-type\n"
-                   "weights that start at 0 in every task, so an unseen type gets the prior of a seen one);\n"
-                   "default: cnn for sprite, mlp for grid");
+                   "weights that start at 0 in every task, so an unseen type gets the prior of a seen one),\n"
+                   "typed-pixels (sprite: the typed head on a per-cell read-out of terrain, objectness, shape,\n"
+                   "colour and pattern, trained on training sprites first); default: cnn for sprite, mlp for grid");
   verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
   verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
   verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")

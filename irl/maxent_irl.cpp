@@ -62,10 +62,12 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   if (options.patience < 1) throw Error("", "--patience", "expected an integer >= 1");
   RewardParameterization model = parameterization(mdp, options);
   const Eigen::Index P = model.initial.size();
-  for (const auto& [v, field] : {std::pair{&options.prior_mean, "prior_mean"}, {&options.prior_precision, "prior_precision"}})
+  for (const auto& [v, field] :
+       {std::pair{&options.prior_mean, "prior_mean"}, {&options.prior_precision, "prior_precision"}})
     if (v->size() != 0 && (v->size() != P || !v->allFinite()))
-      throw Error("", field, "expected " + std::to_string(P) + " finite values (one per parameter), got " +
-                                 std::to_string(v->size()));
+      throw Error(
+          "", field,
+          "expected " + std::to_string(P) + " finite values (one per parameter), got " + std::to_string(v->size()));
   if (options.prior_precision.size() && (options.prior_precision.array() < 0).any())
     throw Error("", "prior_precision", "expected precisions >= 0");
   const Eigen::VectorXd mean = options.prior_mean.size() ? options.prior_mean : Eigen::VectorXd::Zero(P);

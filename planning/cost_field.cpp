@@ -91,7 +91,6 @@ CostField ranked_cost_field(const Eigen::VectorXd& reward, int rows, int cols, d
   }
   if (away.empty()) away = others;
   if (away.empty()) return CostField(reward, rows, cols, epsilon);  // one cell: nothing to rank
-  const double reference = *std::max_element(away.begin(), away.end());
   double spread = quantile(away, 0.75) - quantile(away, 0.25);
   if (!(spread > 0)) {
     const double mean = std::accumulate(away.begin(), away.end(), 0.0) / static_cast<double>(away.size());
@@ -100,6 +99,13 @@ CostField ranked_cost_field(const Eigen::VectorXd& reward, int rows, int cols, d
     spread = std::sqrt(squares / static_cast<double>(away.size()));
   }
   if (!(spread > 0)) spread = 1.0;
+  // The other cells of a goal that covers several stand far above the rest
+  // (Tukey's far-out fence): they must not set the reference, or every free
+  // cell would look far below it and an obstacle little worse.
+  const double fence = quantile(away, 0.75) + 3.0 * spread;
+  double reference = -INFINITY;
+  for (double r : away)
+    if (r <= fence) reference = std::max(reference, r);
   return CostField(reward.cwiseMin(reference), rows, cols, epsilon, reference, 1.0 / spread);
 }
 

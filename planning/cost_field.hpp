@@ -47,10 +47,11 @@ class CostField {
 
 /// The cost field planning uses: c = softplus((r_ref − r̃(x)) / σ) + ε, with
 /// r̃ the interpolation of the cell values clamped to at most r_ref. The
-/// goal is the highest cell; r_ref is the largest value among the cells
+/// goal is the highest cell; σ is the interquartile range of the cells
 /// outside its 3×3 neighbourhood (all cells but the goal on grids too small
-/// to have any) and σ the interquartile range of those cells (their standard
-/// deviation when that is 0, and 1 when both are). So the cost depends only
+/// to have any; their standard deviation when that is 0, and 1 when both
+/// are) and r_ref the largest of those cells below q75 + 3σ (above it: the
+/// other cells of a goal that covers several). So the cost depends only
 /// on how the reward ranks and spreads the cells away from the goal: it is
 /// unchanged by r -> a·r + b (a > 0) and by the height of the goal's spike,
 /// which neither sets the cost everywhere nor rings (Keys' overshoot) into

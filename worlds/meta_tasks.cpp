@@ -38,7 +38,9 @@ std::vector<int> role_objects(const GridTask& task, ObjectCounts counts, int per
     return task_objects(task, per_obstacle, drawn);
   }
   const int m = std::max(1, per_obstacle / 3);
-  auto copies = [&](int lo, int hi) { return lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(hi - lo + 1))); };
+  auto copies = [&](int lo, int hi) {
+    return lo + static_cast<int>(rng.below(static_cast<std::uint64_t>(hi - lo + 1)));
+  };
   std::vector<int> objects(static_cast<std::size_t>(copies(1, 3)), task.goal_type);
   for (int type : task.obstacle_types) objects.insert(objects.end(), copies(m, 3 * m), type);
   std::vector<int> pool = others;

@@ -26,8 +26,8 @@ namespace intent::irl::mandril {
 namespace {
 
 constexpr int kMaxShots = 16;
-const std::vector<std::string> kMethods{"mandril",     "mandril-risk", "scratch",     "pretrain-all",
-                                        "linear",      "tied-linear",  "oracle-roles"};
+const std::vector<std::string> kMethods{"mandril", "mandril-risk", "scratch",     "pretrain-all",
+                                        "linear",  "tied-linear",  "oracle-roles"};
 
 // A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
 struct TestTask {

@@ -1,19 +1,21 @@
 #include "irl/mandril/mandril.hpp"
 
+#include <array>
 #include <chrono>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 
-#include <Eigen/QR>
 #include <torch/torch.h>
+#include <Eigen/QR>
 
 #include "common/atomic_file.hpp"
 #include "common/distributed.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "common/option_checks.hpp"
+#include "common/progress.hpp"
 #include "common/statistics.hpp"
 #include "common/torch/meta_loop.hpp"
 #include "irl/experts.hpp"
@@ -26,6 +28,7 @@
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"
 #include "worlds/sprite_tasks.hpp"
+#include "worlds/sprites.hpp"
 
 namespace intent::irl::mandril {
 
@@ -170,13 +173,16 @@ void MetaTrainConfig::validate() const {
   if (support_demos.empty()) throw Error("", "--support-demos", "expected at least one demonstration count");
   for (int k : support_demos) require_in_range(k, 1, 64, "--support-demos");
   if (alpha_per_element && !learn_alpha) throw Error("", "--alpha-per-element", "needs --learn-alpha");
-  if (alpha_per_element && architecture == "typed")
+  const bool typed = architecture == "typed" || architecture == "typed-pixels";
+  if (alpha_per_element && typed)
     throw Error("", "--alpha-per-element",
                 "a typed prior adapts with one step size per tensor: every object type shares u's (so that "
                 "relabelling types changes nothing) and every terrain w's (per-terrain steps would shift the "
                 "reward, a direction MaxEnt cannot see)");
-  if (architecture == "typed" && pretrain_all)
+  if (typed && pretrain_all)
     throw Error("", "--pretrain-all", "a typed model's type weights are the task's own: pretrain a linear model");
+  if (architecture == "typed-pixels" && family != TaskFamily::Sprite)
+    throw Error("", "--model", "typed-pixels reads sprite pictures; for grid worlds use typed");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
                                       {meta_batch, "--meta-batch"},
                                       {validation_shots, "--validation-shots"},
@@ -417,6 +423,62 @@ class MandrilLearner final : public MetaLearner {
   double validation_seconds_ = 0.0;
 };
 
+// typed-pixels: trains the read-out (the model's first kReadoutTensors) to
+// tell each cell's terrain, whether it holds a sprite and that sprite's
+// shape, colour and pattern, on rendered scenes of the training split only
+// (held-out sprites never), by Adam on the summed cross-entropies.
+// Deterministic: the scenes are drawn from the configuration's seed.
+void pretrain_readout(RewardModel& model, const MetaTrainConfig& config) {
+  constexpr int kIterations = 600, kScenes = 4;
+  std::vector<Tensor> params = model.parameters();
+  std::vector<Tensor> readout(params.begin(), params.begin() + RewardModel::kReadoutTensors);
+  Adam adam(readout, torch::optim::AdamOptions(3e-3));
+  const auto stream =
+      task_stream(config.family, config.seed ^ 0x4ead07ULL, worlds::TaskSplit::Train, config.grid, config.counts);
+  const std::int64_t terrains = model.spec().n_terrain;
+  Progress progress("read-out", kIterations, "it");
+  double accuracy = 0.0;
+  for (int it = 0; it < kIterations; ++it) {
+    Tensor loss = torch::zeros({}, torch::kFloat64);
+    double correct = 0.0, objects = 0.0;
+    for (int i = 0; i < kScenes; ++i) {
+      const worlds::GridScene scene =
+          stream->task(static_cast<std::uint64_t>(it), static_cast<std::uint64_t>(i)).support;
+      const Tensor logits = model.readout_logits(params, observe(scene));
+      std::vector<std::int64_t> terrain(scene.terrain.begin(), scene.terrain.end()), cells;
+      std::vector<double> occupied;
+      std::vector<std::array<std::int64_t, 3>> look;
+      for (int c = 0; c < scene.cells(); ++c) {
+        occupied.push_back(scene.object[c] >= 0 ? 1.0 : 0.0);
+        if (scene.object[c] < 0) continue;
+        const worlds::SpriteLook l = worlds::sprite_look(scene.object[c]);
+        cells.push_back(c), look.push_back({l.shape, l.colour, l.pattern});
+      }
+      loss = loss + torch::nn::functional::cross_entropy(logits.narrow(1, 0, terrains), torch::tensor(terrain));
+      loss = loss + torch::nn::functional::binary_cross_entropy_with_logits(logits.select(1, terrains),
+                                                                            torch::tensor(occupied, torch::kFloat64));
+      const Tensor on = logits.index_select(0, torch::tensor(cells));
+      std::int64_t offset = terrains + 1;
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t width = a == 2 ? 4 : 5;
+        std::vector<std::int64_t> label;
+        for (const auto& l : look) label.push_back(l[a]);
+        const Tensor part = on.narrow(1, offset, width), target = torch::tensor(label);
+        loss = loss + torch::nn::functional::cross_entropy(part, target);
+        correct += part.argmax(1).eq(target).sum().item<double>();
+        offset += width;
+      }
+      objects += 3.0 * static_cast<double>(cells.size());
+    }
+    adam.zero_grad();
+    loss.backward();
+    adam.step();
+    accuracy = correct / objects;
+    progress.update(it + 1, "attribute accuracy " + std::to_string(accuracy).substr(0, 5));
+  }
+  progress.finish("attribute accuracy " + std::to_string(accuracy).substr(0, 5) + " (last batch)");
+}
+
 // θ, and ρ = log α of the tensors that both adapt, from the prior at `path`.
 void start_from(const std::string& path, RewardModel& model, std::vector<Tensor>& log_alphas) {
   LoadedModel prior = load_model(path);
@@ -464,22 +526,27 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   spec.grid = config.grid;
   spec.hidden = config.hidden;
   RewardModel model(spec, config.seed);
-  const bool typed = spec.architecture == Architecture::Typed;
+  const bool typed = spec.architecture == Architecture::Typed || spec.architecture == Architecture::TypedPixels;
+  const std::size_t readout = spec.architecture == Architecture::TypedPixels ? RewardModel::kReadoutTensors : 0;
   // ρ = log α per adapted tensor: the head (every architecture's last weight)
   // or all, never the last bias, a constant shift that MaxEnt cannot see (its
-  // gradient is 0: a step there only adds rounding); typed adapts all three.
+  // gradient is 0: a step there only adds rounding); typed adapts w, b and u.
   const std::size_t P = model.parameters().size();
   std::vector<Tensor> log_alphas(P);
-  for (std::size_t j = 0; j < P; ++j) {
+  for (std::size_t j = readout; j < P; ++j) {
     if (!typed && (j + 1 == P || (config.adapt == AdaptedTensors::Head && j + 2 < P))) continue;
     const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
     log_alphas[j] =
         torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
   }
-  if (!config.init.empty()) start_from(config.init, model, log_alphas);
+  if (!config.init.empty())
+    start_from(config.init, model, log_alphas);
+  else if (readout > 0)
+    pretrain_readout(model, config);
   // typed's u (the last tensor) is the task's own: it starts at 0 in every
-  // task, so meta-training does not move it.
-  std::vector<Tensor> trained = model.parameters(), snapshot = model.parameters();
+  // task, so meta-training does not move it; nor the read-out, fixed.
+  std::vector<Tensor> snapshot = model.parameters();
+  std::vector<Tensor> trained(snapshot.begin() + static_cast<std::ptrdiff_t>(readout), snapshot.end());
   if (typed) trained.pop_back();
   for (const Tensor& rho : log_alphas)
     if (rho.defined()) {
@@ -593,7 +660,7 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
 
 // The tensors of the posterior's block: those in which the reward is linear
 // and that a task changes. The head (the last weight and bias) of the deep
-// models; every tensor of linear and typed.
+// models; every tensor of linear and typed; typed-pixels' w, b and u.
 std::vector<std::size_t> posterior_block(const RewardModel& model) {
   const std::size_t n = model.parameters().size();
   const Architecture a = model.spec().architecture;
@@ -602,6 +669,7 @@ std::vector<std::size_t> posterior_block(const RewardModel& model) {
     for (std::size_t j = 0; j < n; ++j) all[j] = j;
     return all;
   }
+  if (a == Architecture::TypedPixels) return {n - 3, n - 2, n - 1};  // w, b, u: not the read-out
   return {n - 2, n - 1};
 }
 
@@ -635,11 +703,12 @@ Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) 
 
 // [P] the direction of the block along which the reward of every scene moves
 // by the same constant (J·v = 1): MaxEnt cannot see it, so it has no place in
-// the posterior. typed: every terrain weight (each cell has one terrain);
+// the posterior. typed: every terrain weight (each cell's terrain weights sum to 1);
 // the others: the last bias.
 Eigen::VectorXd shift_direction(const RewardModel& model) {
   Eigen::VectorXd v = Eigen::VectorXd::Zero(head_size(model));
-  if (model.spec().architecture == Architecture::Typed)
+  const Architecture a = model.spec().architecture;
+  if (a == Architecture::Typed || a == Architecture::TypedPixels)  // terrain one-hot or probabilities: they sum to 1
     v.head(model.spec().n_terrain).setOnes();
   else
     v[v.size() - 1] = 1.0;

@@ -15,12 +15,16 @@ std::string architecture_name(Architecture a) {
       return "cnn";
     case Architecture::Typed:
       return "typed";
+    case Architecture::TypedPixels:
+      return "typed-pixels";
     default:
       return "cell";
   }
 }
 
-bool reads_pixels(Architecture a) { return a == Architecture::Cnn || a == Architecture::Cell; }
+bool reads_pixels(Architecture a) {
+  return a == Architecture::Cnn || a == Architecture::Cell || a == Architecture::TypedPixels;
+}
 
 Architecture parse_architecture(const std::string& name, const std::string& field) {
   if (name == "linear") return Architecture::Linear;
@@ -28,12 +32,16 @@ Architecture parse_architecture(const std::string& name, const std::string& fiel
   if (name == "cnn") return Architecture::Cnn;
   if (name == "cell") return Architecture::Cell;
   if (name == "typed") return Architecture::Typed;
-  throw Error("", field, "expected linear, mlp, cnn, cell or typed, got \"" + name + "\"");
+  if (name == "typed-pixels") return Architecture::TypedPixels;
+  throw Error("", field, "expected linear, mlp, cnn, cell, typed or typed-pixels, got \"" + name + "\"");
 }
 
 void check_model_spec(const ModelSpec& s) {
   if (!reads_pixels(s.architecture) && s.n_features < 1)
     throw Error("", "architecture", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+  if (s.architecture == Architecture::TypedPixels && (s.n_terrain < 1 || s.n_terrain > 16))
+    throw Error("", "n_terrain",
+                "a typed-pixels reward reads 1 to 16 terrain types, got " + std::to_string(s.n_terrain));
   if (s.architecture == Architecture::Typed && (s.n_terrain < 1 || s.n_terrain >= s.n_features))
     throw Error("", "n_terrain",
                 "a typed reward needs terrain columns and object-type columns, got " + std::to_string(s.n_terrain) +

@@ -18,12 +18,17 @@ enum class Architecture {
   // exchangeable in the object types (u starts at 0 in every task, one step
   // size for all types), so a type never seen in training gets the prior of
   // every trained one, b the learned "an unknown object is probably bad"
-  Typed
+  Typed,
+  // typed on the rendered image: a per-cell read-out (trained on training
+  // sprites only, then fixed) gives the terrain, the objectness and the
+  // sprite's shape, colour and pattern; the type code is their outer product,
+  // so an unseen sprite is a new combination of seen attributes
+  TypedPixels
 };
-/// True for the architectures that read the rendered image (cnn, cell).
+/// True for the architectures that read the rendered image (cnn, cell, typed-pixels).
 bool reads_pixels(Architecture a);
 std::string architecture_name(Architecture a);
-/// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn, cell or typed.
+/// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn, cell, typed or typed-pixels.
 Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
 
 struct ModelSpec {

@@ -12,6 +12,8 @@ namespace intent::irl::mandril {
 namespace {
 
 constexpr int kCellEmbedding = 32;
+// The attributes of a sprite (worlds::SpriteLook): 5 shapes, 5 colours, 4 patterns.
+constexpr std::int64_t kShapes = 5, kColours = 5, kPatterns = 4, kAttributeLogits = 1 + kShapes + kColours + kPatterns;
 const auto kDouble = torch::TensorOptions().dtype(torch::kFloat64);
 
 struct ParamShape {
@@ -30,6 +32,26 @@ std::vector<ParamShape> shapes_of(const ModelSpec& s) {
     case Architecture::Typed:
       // u is the task's own: 0 in the prior, so that no type is told apart before the demonstrations.
       return {{"w", {s.n_terrain}, F}, {"b", {1}, F}, {"u", {F - s.n_terrain}, 0}};
+    case Architecture::TypedPixels: {
+      // One tower per question (terrain and objectness, shape, colour, pattern): towers of their own
+      // cannot share units that detect whole sprites, which read unseen combinations of seen attributes
+      // wrongly (one shared tower: 0.85 of held-out attributes).
+      std::vector<ParamShape> out;
+      const std::int64_t widths[] = {s.n_terrain + 1, kShapes, kColours, kPatterns};
+      for (int t = 0; t < 4; ++t) {
+        const std::string name = "readout." + std::to_string(t) + ".";
+        out.push_back({name + "conv1.w", {H, 3, k, k}, 3 * k * k});
+        out.push_back({name + "conv1.b", {H}, 3 * k * k});
+        out.push_back({name + "conv2.w", {H, H, 1, 1}, H});
+        out.push_back({name + "conv2.b", {H}, H});
+        out.push_back({name + "head.w", {widths[t], H, 1, 1}, H});
+        out.push_back({name + "head.b", {widths[t]}, H});
+      }
+      out.push_back({"w", {s.n_terrain}, s.n_terrain + 1});
+      out.push_back({"b", {1}, s.n_terrain + 1});
+      out.push_back({"u", {kShapes * kColours * kPatterns}, 0});
+      return out;
+    }
     case Architecture::Cell:
       // The cell's embedding e (E = hidden) and e ⊙ mean(e): how much of the
       // scene looks like this cell (a sprite's frequency, for one-hot-like e).
@@ -110,7 +132,8 @@ nlohmann::json RewardModel::describe() const {
                    {"cell_px", spec_.cell_px},
                    {"hidden", spec_.hidden},
                    {"parameters", parameter_count()}};
-  if (spec_.architecture == Architecture::Typed) j["n_terrain"] = spec_.n_terrain;
+  if (spec_.architecture == Architecture::Typed || spec_.architecture == Architecture::TypedPixels)
+    j["n_terrain"] = spec_.n_terrain;
   nlohmann::json tensors = nlohmann::json::array();
   for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
   j["tensors"] = tensors;
@@ -134,10 +157,22 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       const torch::Tensor types = obs.features.narrow(1, spec_.n_terrain, spec_.n_features - spec_.n_terrain);
       return torch::mv(terrain, p[0]) + types.sum(1) * p[1] + torch::mv(types, p[2]);
     }
+    case Architecture::TypedPixels: {
+      const torch::Tensor logits = readout_logits(p, obs);
+      const std::int64_t t = spec_.n_terrain, S = logits.size(0);
+      const torch::Tensor terrain = torch::softmax(logits.narrow(1, 0, t), 1);
+      const torch::Tensor object = torch::sigmoid(logits.select(1, t));
+      const torch::Tensor shape = torch::softmax(logits.narrow(1, t + 1, kShapes), 1);
+      const torch::Tensor colour = torch::softmax(logits.narrow(1, t + 1 + kShapes, kColours), 1);
+      const torch::Tensor pattern = torch::softmax(logits.narrow(1, t + 1 + kShapes + kColours, kPatterns), 1);
+      const torch::Tensor type =
+          (shape.view({S, kShapes, 1, 1}) * colour.view({S, 1, kColours, 1}) * pattern.view({S, 1, 1, kPatterns}))
+              .reshape({S, -1});
+      const std::size_t w = kReadoutTensors;
+      return torch::mv(terrain, p[w]) + object * (p[w + 1] + torch::mv(type, p[w + 2]));
+    }
     default: {
-      const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
-      if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
-        throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
+      check_image(obs);
       torch::Tensor x = obs.image.unsqueeze(0) - 0.5;                // centred pixels: ReLU units start on both sides
       x = torch::relu(torch::conv2d(x, p[0], p[1], spec_.cell_px));  // [1 × E × N × N], one embedding per cell
       if (spec_.architecture == Architecture::Cell) {
@@ -152,6 +187,28 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       return x.reshape({-1});  // [N·N], row-major cells = states
     }
   }
+}
+
+void RewardModel::check_image(const Observation& obs) const {
+  const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
+  if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
+    throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
+}
+
+torch::Tensor RewardModel::readout_logits(const std::vector<torch::Tensor>& p, const Observation& obs) const {
+  if (spec_.architecture != Architecture::TypedPixels)
+    throw Error("", "architecture", "only a typed-pixels model has a read-out");
+  check_image(obs);
+  const torch::Tensor image = obs.image.unsqueeze(0) - 0.5;
+  std::vector<torch::Tensor> towers;
+  for (std::size_t t = 0; t < 4; ++t) {
+    const std::size_t j = 6 * t;
+    torch::Tensor x = torch::relu(torch::conv2d(image, p[j], p[j + 1], spec_.cell_px));
+    x = torch::relu(torch::conv2d(x, p[j + 2], p[j + 3]));
+    towers.push_back(torch::conv2d(x, p[j + 4], p[j + 5]));  // [1 × width × N × N]
+  }
+  const torch::Tensor x = torch::cat(towers, 1);
+  return x.reshape({x.size(1), -1}).t();  // [N·N × out]
 }
 
 void save_model(const std::string& path, const RewardModel& model, const nlohmann::json& metadata,

@@ -32,6 +32,10 @@ Observation observe(const worlds::GridScene& scene);
 /// CNN: on pixels - 0.5, conv k=cell_px stride=cell_px (one 32-d embedding per cell), ReLU,
 /// conv 3×3 (hidden), ReLU, conv 3×3 (hidden), ReLU, conv 1×1 -> 1: receptive
 /// field 5×5 cells, output N×N.
+/// Typed: r = terrain·w + o·(b + u·type) on the one-hot features (u zero in the prior).
+/// TypedPixels: the same head on what a per-cell read-out (four towers of conv
+/// k=cell_px, ReLU, 1×1, ReLU, 1×1) sees: terrain probabilities, objectness o and the outer
+/// product of the shape, colour and pattern probabilities (100 type columns).
 /// Cell: the same per-cell embedding e (hidden wide), then 1×1 layers only on
 /// [e, e ⊙ mean over cells of e], ReLU, 1×1 (hidden), ReLU, 1×1 -> 1: a cell's
 /// reward reads its own pixels and how much of the scene looks like it, never
@@ -57,7 +61,17 @@ class RewardModel {
   torch::Tensor forward(const std::vector<torch::Tensor>& params, const Observation& obs) const;
   torch::Tensor forward(const Observation& obs) const { return forward(params_, obs); }
 
+  /// typed-pixels: the first kReadoutTensors parameters are the per-cell
+  /// read-out, trained on training sprites (pretrain_readout) and then fixed.
+  static constexpr std::size_t kReadoutTensors = 24;
+  /// typed-pixels: [S × (n_terrain + 15)] the read-out's logits per cell
+  /// (row-major cells): terrain, objectness, then the sprite's shape (5),
+  /// colour (5) and pattern (4) as worlds::SpriteLook numbers them. Throws
+  /// intent::Error for another architecture or an observation without the image.
+  torch::Tensor readout_logits(const std::vector<torch::Tensor>& params, const Observation& obs) const;
+
  private:
+  void check_image(const Observation& obs) const;  // throws unless obs holds the image this model reads
   ModelSpec spec_;
   std::vector<torch::Tensor> params_;
 };

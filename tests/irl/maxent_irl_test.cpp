@@ -9,6 +9,7 @@
 
 #include "irl/experts.hpp"
 #include "irl/lbfgs.hpp"
+#include "irl/maxent.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
 #include "worlds/grid_world.hpp"
@@ -89,6 +90,34 @@ TEST(LinearIrl, RecoversTheSignPatternOfTheTrueWeights) {
       EXPECT_GT(w[truth.preferred_terrain], w[t]) << "terrain " << t;
     }
   }
+}
+
+TEST(LinearIrl, AGaussianPriorGivesTheMapEstimate) {
+  // At the MAP estimate the loss's gradient balances the prior's pull: ∇L(θ) + Λ(θ − μ) = 0, checked with
+  // the loss's own gradient at the returned θ; a prior too strong to move pins θ at μ.
+  const GridTaskFixture t(4, 2);
+  const Eigen::Index F = t.mdp.features.cols();
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  options.max_iterations = 500;
+  options.gradient_tolerance = 1e-10;
+  options.prior_mean = Eigen::VectorXd::LinSpaced(F, -1.0, 1.0);
+  options.prior_precision = Eigen::VectorXd::LinSpaced(F, 0.05, 0.5);
+  const IrlResult fit = maxent_irl(t.mdp, t.demos, options);
+  ASSERT_TRUE(fit.converged());
+  MaxEntObjective objective(t.mdp, {demo_statistics(t.mdp, t.demos, RewardKind::State, "demos")});
+  Eigen::VectorXd grad_r;
+  objective.evaluate(fit.reward, &grad_r);
+  const Eigen::VectorXd stationarity =
+      t.mdp.features.transpose() * grad_r + options.prior_precision.cwiseProduct(fit.parameters - options.prior_mean);
+  // L-BFGS stops at a relative loss change of 1e-12, which leaves a gradient of a few 1e-6; a prior
+  // centred elsewhere (μ = 0) leaves O(0.1).
+  EXPECT_LT(stationarity.lpNorm<Eigen::Infinity>(), 1e-4);
+  EXPECT_GT((fit.parameters - options.prior_mean).norm(), 0.1);  // the demonstrations moved it
+  options.prior_precision.setConstant(1e9);
+  EXPECT_LT((maxent_irl(t.mdp, t.demos, options).parameters - options.prior_mean).lpNorm<Eigen::Infinity>(), 1e-6);
+  options.prior_precision.resize(2);
+  EXPECT_THROW(maxent_irl(t.mdp, t.demos, options), Error);
 }
 
 TEST(MaxEntIrl, RejectsLinearModelWithoutFeatures) {

@@ -139,5 +139,18 @@ TEST(RankedCost, TheGoalsSpikeDoesNotRingAndObstaclesCostFarMoreThanFreeGround) 
   EXPECT_LT(raw.cost(1.5, 1.5), 10 * raw.cost(6.5, 6.5));
 }
 
+TEST(RankedCost, AGoalOfSeveralCellsCostsTheRestAsAGoalOfOne) {
+  // Tasks with random counts have up to three goal cells. The others must not become the reference that
+  // every free cell is measured from: with the plain maximum of the cells away from the argmax, free ground
+  // cost (10 − 0)/0.1 and the obstacle (10 + 5)/0.1, 1.5 times as much, and plans cut through obstacles.
+  const Eigen::VectorXd one = plain_with_goal(10.0);
+  Eigen::VectorXd three = one;
+  three[0 * 9 + 8] = 9.0, three[8 * 9 + 0] = 9.5;
+  const CostField a = ranked_cost_field(one, 9, 9), b = ranked_cost_field(three, 9, 9);
+  for (const auto& [x, y] : {std::pair{1.5, 1.5}, {6.5, 6.5}, {2.5, 7.5}, {7.5, 2.5}})
+    EXPECT_NEAR(b.cost(x, y), a.cost(x, y), 1e-9) << x << ", " << y;
+  EXPECT_GT(b.cost(1.5, 1.5), 20 * b.cost(6.5, 6.5));
+}
+
 }  // namespace
 }  // namespace intent::planning

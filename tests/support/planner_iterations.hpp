@@ -10,10 +10,14 @@ namespace intent::testing {
 inline int planner_iterations(planning::Planner planner) {
   switch (planner) {
     case planning::Planner::RrtStar:
-    case planning::Planner::InformedRrtStar: return 700;
-    case planning::Planner::BitStar: return 5000;
-    case planning::Planner::PrmStar: return 1000;
-    default: return 1000;  // FMT*: samples
+    case planning::Planner::InformedRrtStar:
+      return 700;
+    case planning::Planner::BitStar:
+      return 5000;
+    case planning::Planner::PrmStar:
+      return 1000;
+    default:
+      return 1000;  // FMT*: samples
   }
 }
 

@@ -206,8 +206,8 @@ TEST(RewardFile, RoundTripsAndValidatesSizes) {
                {"values", "array of 3 numbers"});
   expect_error([&] { read_reward(dir.write("g.json", head + R"("n_states":2,"values":[1,2],"grid":[2,2]})")); },
                "g.json", {"grid", "rows * cols == n_states"});
-  expect_error([&] { read_reward(dir.write("s.json", head + R"("n_states":2,"values":[1,2],"sd":[0.5]})")); },
-               "s.json", {"sd", "array of 2 numbers"});
+  expect_error([&] { read_reward(dir.write("s.json", head + R"("n_states":2,"values":[1,2],"sd":[0.5]})")); }, "s.json",
+               {"sd", "array of 2 numbers"});
   expect_error([&] { read_reward(dir.write("m.json", head + R"("n_states":2,"values":[1,2],"sd":[0.5,-1]})")); },
                "m.json", {"sd", ">= 0"});
 }

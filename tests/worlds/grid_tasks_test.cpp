@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "worlds/grid_tasks.hpp"
 #include "worlds/sprite_tasks.hpp"
-#include "tests/support/temp_dir.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::worlds {
