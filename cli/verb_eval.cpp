@@ -212,6 +212,7 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
   irl->add_option("--methods", c.methods,
                   "mandril, mandril-risk (the same adaptation scored on r - risk*sd, with calibration of sd),\n"
+                  "mandril-map (typed priors: MAP under the implicit prior of n gradient steps, n tuned),\n"
                   "scratch, pretrain-all, linear, tied-linear (MAP linear IRL on [terrain, objectness, type]\n"
                   "with every type alike in the prior, tuned per K on the tuning tasks), oracle-roles (a\n"
                   "ceiling: the posterior over the generator's role assignments given the demonstrations)")

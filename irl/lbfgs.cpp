@@ -3,10 +3,17 @@
 #include <cmath>
 #include <deque>
 
+#include "common/error.hpp"
+
 namespace intent::irl {
 
 LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
                            const LbfgsCallback& on_iteration) {
+  if (options.max_iterations < 0) throw Error("", "max_iterations", "expected an integer >= 0");
+  if (options.memory < 1) throw Error("", "memory", "expected at least 1 correction pair");
+  if (!(options.gradient_tolerance >= 0)) throw Error("", "gradient_tolerance", "expected a number >= 0");
+  if (!(options.loss_tolerance >= 0)) throw Error("", "loss_tolerance", "expected a number >= 0");
+  if (options.max_line_search_steps < 1) throw Error("", "max_line_search_steps", "expected an integer >= 1");
   LbfgsResult result;
   result.x = std::move(x0);
   result.loss = f(result.x, &result.gradient);

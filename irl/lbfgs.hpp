@@ -50,7 +50,9 @@ using LbfgsCallback = std::function<bool(int iteration, double loss, const Eigen
 
 /// Minimises `f` from `x0` with L-BFGS and a backtracking (Armijo) line search.
 /// `on_iteration` is called after each iteration when given. Stopping on the
-/// iteration limit is an outcome reported in the result, not an error.
+/// iteration limit is an outcome reported in the result, not an error. Throws
+/// intent::Error naming the field for options out of range (max_iterations <
+/// 0, memory < 1, a tolerance negative or NaN, max_line_search_steps < 1).
 LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
                            const LbfgsCallback& on_iteration = {});
 

@@ -45,6 +45,7 @@ struct RefineOptions {
 class RefinementProblem {
  public:
   /// `path` has at least 2 poses; its first and last positions are the fixed endpoints.
+  /// Keeps references to `field` and `world`, which must outlive the problem.
   RefinementProblem(const CostField& field, const CollisionWorld& world, std::vector<Pose> path, double smoothness,
                     double margin, double trust_radius, double max_segment);
 

@@ -107,6 +107,8 @@ class MetaLoop {
   /// `snapshot`: the tensors a best validation keeps (parameters, step sizes),
   /// restored in place at the end of run(). `trained`: the optimizer's tensors,
   /// in its order. `curves`: the learner's curves, checkpointed by name.
+  /// Keeps references: `adam` and the vectors `curves` points to must outlive
+  /// the loop (the tensors are shared handles, so their storage lives on).
   /// Throws intent::Error if the meta-batch has fewer tasks than there are ranks.
   MetaLoop(MetaLoopOptions options, std::vector<torch::Tensor> snapshot, std::vector<torch::Tensor> trained,
            torch::optim::Adam& adam, std::vector<std::pair<std::string, std::vector<double>*>> curves);

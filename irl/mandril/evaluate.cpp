@@ -26,8 +26,8 @@ namespace intent::irl::mandril {
 namespace {
 
 constexpr int kMaxShots = 16;
-const std::vector<std::string> kMethods{"mandril", "mandril-risk", "scratch",     "pretrain-all",
-                                        "linear",  "tied-linear",  "oracle-roles"};
+const std::vector<std::string> kMethods{"mandril",      "mandril-risk", "mandril-map", "scratch",
+                                        "pretrain-all", "linear",       "tied-linear", "oracle-roles"};
 
 // A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
 struct TestTask {
@@ -127,6 +127,21 @@ std::pair<TiedPrior, nlohmann::json> tune_tied(const std::vector<TestTask>& task
            {"type_precision", best.type_precision},
            {"rest_precision", best.rest_precision},
            {"tuning_evd", best_evd / static_cast<double>(tasks.size())}}};
+}
+
+// mandril-map's implicit step count: the one with the lowest mean EVD in B at
+// K = `k` on the tuning tasks, with that EVD as JSON.
+std::pair<int, nlohmann::json> tune_implicit_steps(const RewardPrior& prior, const std::vector<TestTask>& tasks,
+                                                   int k) {
+  int best = 1;
+  double best_evd = INFINITY;
+  for (int n : {1, 3, 10, 30, 100, 300}) {
+    double evd = 0.0;
+    for (const TestTask& t : tasks)
+      evd += score_on_b(t.envs.query, prior.map_adapted(t.envs.support, first(t.demos, k), n).reward(t.envs.query)).evd;
+    if (evd < best_evd) best_evd = evd, best = n;
+  }
+  return {best, {{"implicit_steps", best}, {"tuning_evd", best_evd / static_cast<double>(tasks.size())}}};
 }
 
 // The Bayes role oracle, a ceiling and never a method: every assignment of
@@ -312,8 +327,9 @@ void EvalConfig::validate() const {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
       throw Error("", "--methods",
                   "unknown method \"" + m +
-                      "\" (mandril, mandril-risk, scratch, pretrain-all, linear, tied-linear, oracle-roles)");
-    if ((m == "mandril" || m == "mandril-risk") && prior.empty())
+                      "\" (mandril, mandril-risk, mandril-map, scratch, pretrain-all, linear, tied-linear, "
+                      "oracle-roles)");
+    if ((m == "mandril" || m == "mandril-risk" || m == "mandril-map") && prior.empty())
       throw Error("", "--prior", "the " + m + " method needs --prior");
     if (m == "pretrain-all" && pretrained.empty())
       throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
@@ -407,7 +423,7 @@ EvalReport evaluate_irl(const EvalConfig& config) {
   EvalCheckpoint checkpoint(config);
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  const bool with_prior = uses("mandril") || uses("mandril-risk");
+  const bool with_prior = uses("mandril") || uses("mandril-risk") || uses("mandril-map");
   const bool tuned = with_prior || uses("scratch") || uses("pretrain-all") || uses("tied-linear");
   const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
 
@@ -447,6 +463,13 @@ EvalReport evaluate_irl(const EvalConfig& config) {
       report.tuning[method][std::to_string(k)] = record;
     }
   if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
+  std::map<int, int> implicit_steps;
+  if (uses("mandril-map"))
+    for (int k : config.shots) {
+      auto [n, record] = tune_implicit_steps(*prior, tuning, k);
+      implicit_steps[k] = n;
+      report.tuning["mandril-map"][std::to_string(k)] = record;
+    }
   std::map<int, TiedPrior> tied;
   if (uses("tied-linear"))
     for (int k : config.shots) {
@@ -480,6 +503,8 @@ EvalReport evaluate_irl(const EvalConfig& config) {
           reward = tied_linear_reward(tasks[j], k, tied.at(k));
         } else if (method == "oracle-roles") {
           reward = oracle_roles_reward(tasks[j], k);
+        } else if (method == "mandril-map") {
+          reward = prior->map_adapted(a, demos, implicit_steps.at(k)).reward(b);
         } else {
           const std::string from = method == "mandril-risk" ? "mandril" : method;
           const RewardPrior model = init.at(from)(a, j).adapted(a, demos, chosen.at({from, k}));

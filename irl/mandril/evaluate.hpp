@@ -23,7 +23,10 @@ struct EvalConfig {
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;
   /// mandril, mandril-risk (the same adaptation, scored on its lower
-  /// confidence bound), scratch, pretrain-all, linear.
+  /// confidence bound), mandril-map (typed priors: RewardPrior::map_adapted,
+  /// the implicit step count chosen per K on the tuning tasks), scratch,
+  /// pretrain-all, linear, tied-linear and oracle-roles (ceilings: see
+  /// evaluate.cpp).
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
   std::string prior;       ///< for mandril
   std::string pretrained;  ///< for pretrain-all

@@ -23,6 +23,7 @@
 #include "irl/laplace.hpp"
 #include "irl/mandril/maxent_bridge.hpp"
 #include "irl/mandril/reward_model.hpp"
+#include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
 #include "worlds/grid_tasks.hpp"
 #include "worlds/plot.hpp"
@@ -818,6 +819,58 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
   return RewardPrior(std::make_shared<const Impl>(
       Impl{model, alphas, meta, 1, InnerLoss::Mean, "a randomly initialised " + architecture + " model", {}}));
+}
+
+RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                                     int implicit_steps) const {
+  const RewardModel& model = impl_->model;
+  const Architecture a = model.spec().architecture;
+  if (a != Architecture::Typed && a != Architecture::TypedPixels)
+    throw Error(impl_->source, "metadata.model.architecture",
+                "MAP adaptation needs a reward linear in the tensors it adapts (typed, typed-pixels), not " +
+                    architecture_name(a));
+  if (implicit_steps < 1) throw Error("", "implicit_steps", "expected an integer >= 1");
+  check_observable(model.spec(), scene, impl_->source);
+  worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  mdp.features = head_jacobian(model, observe(scene));  // r = J·φ over the block, exactly
+  const std::vector<std::size_t> block = posterior_block(model);
+  Eigen::VectorXd theta(mdp.features.cols()), precision(mdp.features.cols());
+  const double scale = inner_scale(impl_->inner_loss, static_cast<int>(demos.trajectories.size()));
+  Eigen::Index k = 0;
+  for (std::size_t j : block) {
+    const Eigen::VectorXd values = to_eigen(model.parameters()[j]);
+    const Eigen::VectorXd alpha = to_eigen(impl_->alphas[j].expand_as(model.parameters()[j]));
+    for (Eigen::Index e = 0; e < values.size(); ++e, ++k) {
+      theta[k] = values[e];
+      // maxent_irl's loss is per demonstration: the inner loss's `scale` divides the prior's weight.
+      precision[k] = alpha[e] > 0 ? 1.0 / (implicit_steps * alpha[e] * scale) : 1e12;  // α = 0: not adapted
+    }
+  }
+  IrlOptions options;
+  options.model = RewardModelKind::Linear;
+  options.max_iterations = 1000;
+  options.prior_mean = theta;
+  options.prior_precision = precision;
+  const Eigen::VectorXd phi = maxent_irl(mdp, demos, options, "demos").parameters;
+  std::vector<Tensor> params;
+  for (const Tensor& p : model.parameters()) params.push_back(p.detach().clone());
+  k = 0;
+  for (std::size_t j : block) {
+    auto flat = params[j].view(-1);
+    for (std::int64_t e = 0; e < flat.numel(); ++e, ++k) flat[e] = phi[k];
+    params[j].set_requires_grad(true);
+  }
+  nlohmann::json meta = impl_->metadata;
+  meta["kind"] = "adapted";
+  meta["adaptation"] = {
+      {"method", "map"}, {"implicit_steps", implicit_steps}, {"demonstrations", demos.trajectories.size()}};
+  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(model.spec(), params),
+                                                       impl_->alphas,
+                                                       meta,
+                                                       impl_->inner_steps,
+                                                       impl_->inner_loss,
+                                                       impl_->source,
+                                                       {}}));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {

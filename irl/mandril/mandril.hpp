@@ -160,6 +160,15 @@ class RewardPrior {
   /// do not fit the scene, and for negative steps or Adam without a step size.
   RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                       const Adaptation& adaptation = {}) const;
+  /// typed and typed-pixels priors: this model adapted by MAP instead of
+  /// gradient steps, the limit the steps approximate: L-BFGS to convergence
+  /// on the inner loss of `demos` in `scene` plus the implicit Gaussian prior
+  /// of `implicit_steps` gradient steps, Σ_j (φ_j − θ_j)² / (2·implicit_steps·α_j)
+  /// over the tensors the prior adapts (w, b, u; α its step sizes). The
+  /// reward is linear in them, so the problem is convex. Throws intent::Error
+  /// for other architectures, implicit_steps < 1, and as adapted() does.
+  RewardPrior map_adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                          int implicit_steps) const;
   /// The models after each of `at_steps` steps (ascending, each ≤ adaptation.steps
   /// when that is given) of one adaptation run: what a sweep over step counts needs.
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,

@@ -2,6 +2,8 @@
 // where the demonstrations went, and the optimiser underneath converges.
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -146,6 +148,31 @@ TEST(Lbfgs, MinimisesRosenbrock) {
   EXPECT_NEAR(result.x[0], 1.0, 1e-6);
   EXPECT_NEAR(result.x[1], 1.0, 1e-6);
   EXPECT_TRUE(std::is_sorted(result.loss_curve.rbegin(), result.loss_curve.rend()));
+}
+
+TEST(Lbfgs, RefusesOptionsOutOfRangeNamingTheField) {
+  const SmoothObjective square = [](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    *g = 2 * x;
+    return x.squaredNorm();
+  };
+  const std::vector<std::pair<std::string, std::function<void(LbfgsOptions&)>>> cases{
+      {"max_iterations", [](LbfgsOptions& o) { o.max_iterations = -1; }},
+      {"memory", [](LbfgsOptions& o) { o.memory = 0; }},
+      {"gradient_tolerance", [](LbfgsOptions& o) { o.gradient_tolerance = NAN; }},
+      {"loss_tolerance", [](LbfgsOptions& o) { o.loss_tolerance = -1; }},
+      {"max_line_search_steps", [](LbfgsOptions& o) { o.max_line_search_steps = 0; }}};
+  for (const auto& [field, spoil] : cases) {
+    LbfgsOptions options;
+    spoil(options);
+    try {
+      minimize_lbfgs(square, Eigen::VectorXd::Ones(2), options);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), field);
+    }
+  }
+  // The defaults are in range.
+  EXPECT_TRUE(minimize_lbfgs(square, Eigen::VectorXd::Ones(2), {}).converged());
 }
 
 TEST(Lbfgs, ReportsTheIterationLimitAsAnOutcome) {

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "common/error.hpp"
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
 #include "irl/mandril/evaluate.hpp"
@@ -135,6 +136,31 @@ TEST(TypedPrior, TheConstantShiftGetsNoStepAndNoPosteriorVariance) {
   // What remains is informative: cells far from every demonstration are less certain than cells on them.
   const Eigen::VectorXd sd = adapted.with_posterior(a, demos, 1.0).reward_sd(b);
   EXPECT_GT(sd.maxCoeff(), 2.0 * sd.minCoeff());
+}
+
+TEST(TypedPrior, MapAdaptationMovesFurtherUnderAWeakerImplicitPriorAndFindsTheGoal) {
+  // The implicit prior of n gradient steps has precision 1/(n·α): few steps keep the prior's reward, many
+  // let the demonstrations speak. Only a model linear in what it adapts has a convex MAP problem.
+  testing::TempDir dir;
+  const RewardPrior prior = RewardPrior::load(tiny_grid_prior(dir, "typed"));
+  const worlds::GridScene a = held_out_scene(12), b = worlds::rearrange(a, 13);
+  const worlds::Demonstrations demos = demos_of(a, 4);
+  const Eigen::VectorXd start = prior.reward(a);
+  double moved_before = 0.0;
+  for (int n : {1, 10, 1000}) {
+    const RewardPrior adapted = prior.map_adapted(a, demos, n);
+    const double moved = (adapted.reward(a) - start).norm();
+    EXPECT_GT(moved, moved_before) << n;
+    moved_before = moved;
+    if (n == 1000) {
+      Eigen::Index best = 0;
+      adapted.reward(b).maxCoeff(&best);
+      const std::vector<int> goals = worlds::goal_cells(b);
+      EXPECT_NE(std::find(goals.begin(), goals.end(), static_cast<int>(best)), goals.end());
+    }
+  }
+  EXPECT_THROW(prior.map_adapted(a, demos, 0), Error);
+  EXPECT_THROW(RewardPrior::load(tiny_grid_prior(dir, "mlp")).map_adapted(a, demos, 10), Error);
 }
 
 TEST(TypedPrior, TheRoleOracleAndTheTiedPriorFindTheGoalOfUnseenTypes) {
