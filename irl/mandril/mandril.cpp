@@ -686,6 +686,12 @@ std::int64_t head_size(const RewardModel& model) {
 // order, each flattened).
 Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) {
   torch::NoGradGuard no_grad;
+  const Architecture a = model.spec().architecture;
+  if (a == Architecture::Typed || a == Architecture::TypedPixels) {  // the features it reads: one forward pass
+    const Tensor f = model.typed_features(model.parameters(), obs).contiguous();
+    return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        f.data_ptr<double>(), f.size(0), f.size(1));
+  }
   std::vector<Tensor> p;
   for (const Tensor& t : model.parameters()) p.push_back(t.detach());
   const std::vector<std::size_t> block = posterior_block(model);

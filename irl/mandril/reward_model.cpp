@@ -150,26 +150,14 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
         throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
       return torch::mv(torch::relu(torch::mm(obs.features, p[0]) + p[1]), p[2]) + p[3];
-    case Architecture::Typed: {
-      if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
-        throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
-      const torch::Tensor terrain = obs.features.narrow(1, 0, spec_.n_terrain);
-      const torch::Tensor types = obs.features.narrow(1, spec_.n_terrain, spec_.n_features - spec_.n_terrain);
-      return torch::mv(terrain, p[0]) + types.sum(1) * p[1] + torch::mv(types, p[2]);
-    }
+    case Architecture::Typed:
     case Architecture::TypedPixels: {
-      const torch::Tensor logits = readout_logits(p, obs);
-      const std::int64_t t = spec_.n_terrain, S = logits.size(0);
-      const torch::Tensor terrain = torch::softmax(logits.narrow(1, 0, t), 1);
-      const torch::Tensor object = torch::sigmoid(logits.select(1, t));
-      const torch::Tensor shape = torch::softmax(logits.narrow(1, t + 1, kShapes), 1);
-      const torch::Tensor colour = torch::softmax(logits.narrow(1, t + 1 + kShapes, kColours), 1);
-      const torch::Tensor pattern = torch::softmax(logits.narrow(1, t + 1 + kShapes + kColours, kPatterns), 1);
-      const torch::Tensor type =
-          (shape.view({S, kShapes, 1, 1}) * colour.view({S, 1, kColours, 1}) * pattern.view({S, 1, 1, kPatterns}))
-              .reshape({S, -1});
-      const std::size_t w = kReadoutTensors;
-      return torch::mv(terrain, p[w]) + object * (p[w + 1] + torch::mv(type, p[w + 2]));
+      // In this order of operations the shipped typed priors were trained: keep it.
+      const TypedParts t = typed_parts(p, obs);
+      const std::size_t w = spec_.architecture == Architecture::Typed ? 0 : kReadoutTensors;
+      if (spec_.architecture == Architecture::Typed)
+        return torch::mv(t.terrain, p[w]) + t.object * p[w + 1] + torch::mv(t.type, p[w + 2]);
+      return torch::mv(t.terrain, p[w]) + t.object * (p[w + 1] + torch::mv(t.type, p[w + 2]));
     }
     default: {
       check_image(obs);
@@ -187,6 +175,32 @@ torch::Tensor RewardModel::forward(const std::vector<torch::Tensor>& p, const Ob
       return x.reshape({-1});  // [N·N], row-major cells = states
     }
   }
+}
+
+RewardModel::TypedParts RewardModel::typed_parts(const std::vector<torch::Tensor>& p, const Observation& obs) const {
+  if (spec_.architecture == Architecture::Typed) {
+    if (!obs.features.defined() || obs.features.size(1) != spec_.n_features)
+      throw Error("", "features", "expected " + std::to_string(spec_.n_features) + " features per state");
+    const torch::Tensor types = obs.features.narrow(1, spec_.n_terrain, spec_.n_features - spec_.n_terrain);
+    return {obs.features.narrow(1, 0, spec_.n_terrain), types.sum(1), types};  // one-hot: o·τ = τ
+  }
+  if (spec_.architecture != Architecture::TypedPixels)
+    throw Error("", "architecture", "only typed models have typed features");
+  const torch::Tensor logits = readout_logits(p, obs);
+  const std::int64_t t = spec_.n_terrain, S = logits.size(0);
+  const torch::Tensor shape = torch::softmax(logits.narrow(1, t + 1, kShapes), 1);
+  const torch::Tensor colour = torch::softmax(logits.narrow(1, t + 1 + kShapes, kColours), 1);
+  const torch::Tensor pattern = torch::softmax(logits.narrow(1, t + 1 + kShapes + kColours, kPatterns), 1);
+  const torch::Tensor type =
+      (shape.view({S, kShapes, 1, 1}) * colour.view({S, 1, kColours, 1}) * pattern.view({S, 1, 1, kPatterns}))
+          .reshape({S, -1});
+  return {torch::softmax(logits.narrow(1, 0, t), 1), torch::sigmoid(logits.select(1, t)), type};
+}
+
+torch::Tensor RewardModel::typed_features(const std::vector<torch::Tensor>& p, const Observation& obs) const {
+  const TypedParts t = typed_parts(p, obs);
+  const torch::Tensor object = t.object.unsqueeze(1);
+  return torch::cat({t.terrain, object, spec_.architecture == Architecture::Typed ? t.type : object * t.type}, 1);
 }
 
 void RewardModel::check_image(const Observation& obs) const {

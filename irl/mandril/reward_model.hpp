@@ -61,6 +61,11 @@ class RewardModel {
   torch::Tensor forward(const std::vector<torch::Tensor>& params, const Observation& obs) const;
   torch::Tensor forward(const Observation& obs) const { return forward(params_, obs); }
 
+  /// typed, typed-pixels: [S × (n_terrain + 1 + types)] what the head reads,
+  /// [terrain, o, o·τ] per cell (one-hot, or the read-out's probabilities),
+  /// so that the reward is this times [w; b; u]: the head's exact Jacobian.
+  /// Throws intent::Error for another architecture or an observation that does not fit.
+  torch::Tensor typed_features(const std::vector<torch::Tensor>& params, const Observation& obs) const;
   /// typed-pixels: the first kReadoutTensors parameters are the per-cell
   /// read-out, trained on training sprites (pretrain_readout) and then fixed.
   static constexpr std::size_t kReadoutTensors = 24;
@@ -72,6 +77,11 @@ class RewardModel {
 
  private:
   void check_image(const Observation& obs) const;  // throws unless obs holds the image this model reads
+  // What a typed head reads per cell: terrain [S × n_terrain], objectness o [S], type code τ [S × types].
+  struct TypedParts {
+    torch::Tensor terrain, object, type;
+  };
+  TypedParts typed_parts(const std::vector<torch::Tensor>& params, const Observation& obs) const;
   ModelSpec spec_;
   std::vector<torch::Tensor> params_;
 };

@@ -16,9 +16,11 @@
 #include "common/error.hpp"
 #include "common/rng.hpp"
 #include "irl/experts.hpp"
+#include "irl/laplace.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/mandril/reward_model.hpp"
+#include "irl/maxent.hpp"
 #include "irl/metrics.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "worlds/grid_tasks.hpp"
@@ -237,6 +239,61 @@ TEST(TypedPixelsPrior, ItsReadOutGivesEverySpriteItNeverSawACodeOfItsOwn) {
   EXPECT_GE(codes.size(), 15u);
   std::printf("held-out attribute accuracy %.3f (%d of %d); cells reading their sprite's code %.3f\n",
               static_cast<double>(right) / attributes, right, attributes, static_cast<double>(consistent) / total);
+}
+
+TEST(TypedPixelsPrior, ItsPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobian) {
+  // σ from with_posterior (whose Jacobian is the head's features, one forward pass) against the Laplace
+  // covariance of a Jacobian by central differences of the reward w.r.t. w, b and u, restricted by
+  // Gram–Schmidt to the directions orthogonal to the shift (every terrain weight at once).
+  testing::TempDir dir;
+  const worlds::GridScene a = worlds::generate_sprite_world(worlds::TaskSplit::Train, {}, 21),
+                          b = worlds::rearrange(a, 22);
+  const worlds::Demonstrations demos = demos_of(a, 4);
+  const RewardPrior model = RewardPrior::random("typed-pixels", a, 3, 0.1).adapted(a, demos, {3, 0.05});
+  model.save(dir.file("m.pt"), nullptr);
+  RewardModel net = load_model(dir.file("m.pt")).model;
+  auto& p = net.parameters();
+  auto fd_jacobian = [&](const Observation& obs) {
+    torch::NoGradGuard no_grad;
+    const std::size_t first = p.size() - 3;
+    std::int64_t columns = 0;
+    for (std::size_t j = first; j < p.size(); ++j) columns += p[j].numel();
+    Eigen::MatrixXd jac(obs.image.size(1) / 10 * (obs.image.size(2) / 10), columns);
+    const double h = 1e-6;
+    int column = 0;
+    for (std::size_t j = first; j < p.size(); ++j)
+      for (std::int64_t k = 0; k < p[j].numel(); ++k, ++column) {
+        const double saved = p[j].view(-1)[k].item<double>();
+        p[j].view(-1)[k] = saved + h;
+        const torch::Tensor up = net.forward(obs).clone();
+        p[j].view(-1)[k] = saved - h;
+        const torch::Tensor down = net.forward(obs).clone();
+        p[j].view(-1)[k] = saved;
+        const torch::Tensor d = ((up - down) / (2 * h)).contiguous();
+        jac.col(column) = Eigen::Map<const Eigen::VectorXd>(d.data_ptr<double>(), d.numel());
+      }
+    return jac;
+  };
+  const Eigen::MatrixXd j_a = fd_jacobian(observe(a)), j_b = fd_jacobian(observe(b));
+  const Eigen::Index P = j_a.cols();
+  Eigen::VectorXd shift = Eigen::VectorXd::Zero(P);
+  shift.head(a.n_terrain_types()).setOnes();
+  ASSERT_LT((j_a * shift - Eigen::VectorXd::Ones(j_a.rows())).lpNorm<Eigen::Infinity>(), 1e-6);
+  Eigen::MatrixXd q(P, P - 1);  // Gram–Schmidt of the unit vectors e_1.. against the shift
+  for (Eigen::Index c = 0, e = 0; c < P - 1; ++e) {
+    Eigen::VectorXd v = Eigen::VectorXd::Unit(P, e);
+    v -= v.dot(shift) / shift.squaredNorm() * shift;
+    for (Eigen::Index d = 0; d < c; ++d) v -= v.dot(q.col(d)) * q.col(d);
+    if (v.norm() < 1e-9) continue;
+    q.col(c++) = v.normalized();
+  }
+  const worlds::TabularMdp mdp = worlds::grid_mdp(a);
+  const Eigen::MatrixXd sigma =
+      laplace_covariance(mdp, demo_statistics(mdp, demos, RewardKind::State, "demos"), model.reward(a), j_a * q, 1.0);
+  const Eigen::VectorXd expected = irl::reward_sd(j_b * q, sigma);
+  const Eigen::VectorXd sd = model.with_posterior(a, demos, 1.0).reward_sd(b);
+  EXPECT_LT((sd - expected).norm(), 1e-5 * expected.norm());
+  EXPECT_GT(expected.maxCoeff(), 0.0);
 }
 
 }  // namespace
