@@ -458,10 +458,11 @@ void pretrain_readout(RewardModel& model, const MetaTrainConfig& config) {
       loss = loss + torch::nn::functional::cross_entropy(logits.narrow(1, 0, terrains), torch::tensor(terrain));
       loss = loss + torch::nn::functional::binary_cross_entropy_with_logits(logits.select(1, terrains),
                                                                             torch::tensor(occupied, torch::kFloat64));
+      if (cells.empty()) continue;  // no sprite: nothing to name
       const Tensor on = logits.index_select(0, torch::tensor(cells));
       std::int64_t offset = terrains + 1;
-      for (int a = 0; a < 3; ++a) {
-        const std::int64_t width = a == 2 ? 4 : 5;
+      for (std::size_t a = 0; a < RewardModel::kAttributeWidths.size(); ++a) {
+        const std::int64_t width = RewardModel::kAttributeWidths[a];
         std::vector<std::int64_t> label;
         for (const auto& l : look) label.push_back(l[a]);
         const Tensor part = on.narrow(1, offset, width), target = torch::tensor(label);

@@ -13,7 +13,8 @@ namespace {
 
 constexpr int kCellEmbedding = 32;
 // The attributes of a sprite (worlds::SpriteLook): 5 shapes, 5 colours, 4 patterns.
-constexpr std::int64_t kShapes = 5, kColours = 5, kPatterns = 4, kAttributeLogits = 1 + kShapes + kColours + kPatterns;
+constexpr std::int64_t kShapes = RewardModel::kAttributeWidths[0], kColours = RewardModel::kAttributeWidths[1],
+                       kPatterns = RewardModel::kAttributeWidths[2];
 const auto kDouble = torch::TensorOptions().dtype(torch::kFloat64);
 
 struct ParamShape {

@@ -5,6 +5,7 @@
 //
 // Includes LibTorch: include this only from the torch translation units.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -69,6 +70,9 @@ class RewardModel {
   /// typed-pixels: the first kReadoutTensors parameters are the per-cell
   /// read-out, trained on training sprites (pretrain_readout) and then fixed.
   static constexpr std::size_t kReadoutTensors = 24;
+  /// typed-pixels: the read-out's attribute logits after terrain and
+  /// objectness: shape, colour, pattern, as worlds::SpriteLook numbers them.
+  static constexpr std::array<std::int64_t, 3> kAttributeWidths{5, 5, 4};
   /// typed-pixels: [S × (n_terrain + 15)] the read-out's logits per cell
   /// (row-major cells): terrain, objectness, then the sprite's shape (5),
   /// colour (5) and pattern (4) as worlds::SpriteLook numbers them. Throws
