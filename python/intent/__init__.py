@@ -38,9 +38,10 @@ __all__ = [
     "plan",
     "RewardPrior",
     "GoalClassifier",
+    "eval_irl",
 ]
 
-_LEARNED_MODELS = ("RewardPrior", "GoalClassifier")
+_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl")
 
 
 def __getattr__(name):

@@ -1,5 +1,5 @@
 # Type stubs for the intent package (the extension modules _intent and _intent_torch).
-from typing import Iterable, List, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -132,6 +132,19 @@ class RewardPrior:
     def adapt(self, world: World, demos: DemosLike, steps: Optional[int] = None) -> RewardPrior: ...
     def reward(self, world: World) -> FloatArray: ...
     def save(self, path: str) -> None: ...
+
+def eval_irl(
+    prior: str = "",
+    pretrained: str = "",
+    setting: str = "test-seen",
+    shots: Sequence[int] = (1, 2, 4, 8, 16),
+    tasks: int = 32,
+    methods: Sequence[str] = ("mandril", "scratch", "pretrain-all", "linear"),
+    counts: str = "fixed",
+    tuning_tasks: int = 8,
+    seed: int = 1,
+    size: Optional[int] = None,
+) -> Dict[str, Any]: ...
 
 class GoalClassifier:
     image_px: int

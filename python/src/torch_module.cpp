@@ -13,6 +13,7 @@
 #include "common/error.hpp"
 #include "goals/flo.hpp"
 #include "goals/images.hpp"
+#include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "python/src/numpy_eigen.hpp"
 #include "worlds/demonstrations.hpp"
@@ -95,6 +96,52 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
 
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// The meta-test protocol (irl::mandril::evaluate_irl) as `intent eval irl` runs it: the family and grid
+// size default to the models', the rows come back as columns (numpy arrays, methods as a list).
+py::dict eval_irl(const std::string& prior, const std::string& pretrained, const std::string& setting,
+                  const std::vector<int>& shots, int tasks, const std::vector<std::string>& methods,
+                  const std::string& counts, int tuning_tasks, std::uint64_t seed, std::optional<int> size) {
+  irl::mandril::EvalConfig config;
+  config.prior = prior, config.pretrained = pretrained, config.setting = setting, config.shots = shots;
+  config.tasks = tasks, config.methods = methods, config.tuning_tasks = tuning_tasks, config.seed = seed;
+  config.counts = worlds::parse_counts(counts);
+  const std::string model = !prior.empty() ? prior : pretrained;
+  if (!model.empty()) {
+    const irl::mandril::ModelTasks of = irl::mandril::model_tasks(model);
+    config.family = of.family, config.grid = of.grid;
+  }
+  if (size) config.grid = *size;
+  irl::mandril::EvalReport report;
+  {
+    py::gil_scoped_release release;
+    report = irl::mandril::evaluate_irl(config);
+  }
+  const auto column = [&](auto field) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(report.rows.size()));
+    for (std::size_t i = 0; i < report.rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report.rows[i]);
+    return to_numpy(v);
+  };
+  using Row = irl::mandril::EvalRow;
+  py::dict rows;
+  py::list method;
+  for (const Row& r : report.rows) method.append(r.method);
+  rows["method"] = method;
+  rows["shots"] = column([](const Row& r) { return r.shots; });
+  rows["task"] = column([](const Row& r) { return r.task; });
+  rows["evd"] = column([](const Row& r) { return r.evd; });
+  rows["success"] = column([](const Row& r) { return r.success; });
+  rows["obstacle_auc"] = column([](const Row& r) { return r.obstacle_auc; });
+  rows["argmax"] = column([](const Row& r) { return r.argmax; });
+  rows["sd_coverage"] = column([](const Row& r) { return r.sd_coverage; });
+  rows["sd_error_auc"] = column([](const Row& r) { return r.sd_error_auc; });
+  py::dict out;
+  out["rows"] = rows;
+  out["tuning"] = json_to_python(report.tuning);
+  out["family"] = irl::mandril::to_string(config.family);
+  out["size"] = config.grid;
+  return out;
+}
+
 }  // namespace
 }  // namespace intent::python
 
@@ -135,6 +182,23 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
       .def_property_readonly(
           "metadata", [](const RewardPrior& p) { return json_to_python(p.metadata()); },
           "The model file's metadata (architecture, training command and settings) as a dict");
+
+  m.def("eval_irl", &eval_irl, py::arg("prior") = "", py::arg("pretrained") = "", py::arg("setting") = "test-seen",
+        py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = 32,
+        py::arg("methods") = std::vector<std::string>{"mandril", "scratch", "pretrain-all", "linear"},
+        py::arg("counts") = "fixed", py::arg("tuning_tasks") = 8, py::arg("seed") = 1, py::arg("size") = py::none(),
+        R"doc(
+The MandRIL meta-test protocol of `intent eval irl`: for each held-out task of
+`setting` (test-seen, test-unseen), K = `shots` demonstrations in A, each
+method adapted (baselines and MandRIL's step count tuned per K on
+`tuning_tasks` training-split tasks), scored in the rearranged B. The family
+and size are the prior's (or the pretrained model's); `size` overrides the
+size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
+linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
+or "random". Returns {"rows": {"method": list, "shots", "task", "evd",
+"success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
+arrays, one entry per method x K x task, in results.csv's order}, "tuning":
+dict (the choices per method and K), "family", "size"}. Releases the GIL.)doc");
 
   py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
 A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or

@@ -56,3 +56,26 @@ def test_the_concept_posterior_learns_an_offset_says_so_in_words_and_ranks_by_lo
     np.testing.assert_allclose(classifier.score(negatives), 1 / (1 + np.exp(-z_neg)), rtol=1e-12)
     # A FLO model has no hypotheses.
     assert intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt")).hypotheses == []
+
+
+def test_eval_irl_reproduces_the_shipped_results_csv():
+    # The same protocol as `intent eval irl` (data/priors/README.md), from Python: row for row, to the
+    # digits results.csv keeps (C++'s default 6 significant digits, %g).
+    shipped = SOURCE / "data" / "priors" / "eval" / "grid8-typed-fixed-test-seen" / "results.csv"
+    out = intent.eval_irl(
+        prior=str(SOURCE / "data" / "priors" / "grid8-typed.pt"),
+        methods=["mandril", "tied-linear", "oracle-roles", "linear"],
+        setting="test-seen",
+        shots=[1, 4],
+        tasks=128,
+    )
+    assert (out["family"], out["size"]) == ("grid", 8)
+    r = out["rows"]
+    lines = ["method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc"]
+    for i, method in enumerate(r["method"]):
+        numbers = [f"{r[k][i]:g}" for k in ("evd", "success", "obstacle_auc")]
+        ints = [str(int(r[k][i])) for k in ("shots", "task")]
+        tail = [str(int(r["argmax"][i]))] + [f"{r[k][i]:g}" for k in ("sd_coverage", "sd_error_auc")]
+        lines.append(",".join([method] + ints + numbers + tail))
+    assert "\n".join(lines) + "\n" == shipped.read_text()
+    assert out["tuning"]["tied-linear"]["4"]["b0"] < 0  # "an unknown object is probably bad"
