@@ -109,39 +109,46 @@ Eigen::VectorXd tied_linear_reward(const TestTask& t, int k, const TiedPrior& pr
   return tied_features(t.envs.query) * maxent_irl(a, first(t.demos, k), options).parameters;
 }
 
-// The tied prior with the lowest mean EVD in B at K = `k` on the tuning
-// tasks, over a grid of b0 and the two precisions, with that EVD as JSON.
+// Of `candidates`, the one whose rewards (`reward_of`: a tuning task's
+// reward in B) have the lowest mean EVD in B over `tasks`, and that mean.
+template <class Candidate>
+std::pair<Candidate, double> best_on_tuning(
+    const std::vector<Candidate>& candidates, const std::vector<TestTask>& tasks,
+    const std::function<Eigen::VectorXd(const TestTask&, const Candidate&)>& reward_of) {
+  std::pair<Candidate, double> best{candidates.front(), INFINITY};
+  for (const Candidate& c : candidates) {
+    double evd = 0.0;
+    for (const TestTask& t : tasks) evd += score_on_b(t.envs.query, reward_of(t, c)).evd;
+    if (evd < best.second) best = {c, evd};
+  }
+  best.second /= static_cast<double>(tasks.size());
+  return best;
+}
+
+// The tied prior for K = `k`: the best on the tuning tasks over a grid of b0
+// and the two precisions, with its tuning EVD as JSON.
 std::pair<TiedPrior, nlohmann::json> tune_tied(const std::vector<TestTask>& tasks, int k) {
-  TiedPrior best;
-  double best_evd = INFINITY;
+  std::vector<TiedPrior> grid;
   for (double b0 : {-8.0, -4.0, -2.0, -1.0, 0.0, 1.0})
     for (double type_precision : {0.001, 0.003, 0.03, 0.3})
-      for (double rest_precision : {0.1, 1.0, 10.0}) {
-        const TiedPrior p{b0, type_precision, rest_precision};
-        double evd = 0.0;
-        for (const TestTask& t : tasks) evd += score_on_b(t.envs.query, tied_linear_reward(t, k, p)).evd;
-        if (evd < best_evd) best_evd = evd, best = p;
-      }
+      for (double rest_precision : {0.1, 1.0, 10.0}) grid.push_back({b0, type_precision, rest_precision});
+  const auto [best, evd] = best_on_tuning<TiedPrior>(
+      grid, tasks, [k](const TestTask& t, const TiedPrior& p) { return tied_linear_reward(t, k, p); });
   return {best,
           {{"b0", best.b0},
            {"type_precision", best.type_precision},
            {"rest_precision", best.rest_precision},
-           {"tuning_evd", best_evd / static_cast<double>(tasks.size())}}};
+           {"tuning_evd", evd}}};
 }
 
-// mandril-map's implicit step count: the one with the lowest mean EVD in B at
-// K = `k` on the tuning tasks, with that EVD as JSON.
+// mandril-map's implicit step count for K = `k`: the best on the tuning
+// tasks, with its tuning EVD as JSON.
 std::pair<int, nlohmann::json> tune_implicit_steps(const RewardPrior& prior, const std::vector<TestTask>& tasks,
                                                    int k) {
-  int best = 1;
-  double best_evd = INFINITY;
-  for (int n : {1, 3, 10, 30, 100, 300}) {
-    double evd = 0.0;
-    for (const TestTask& t : tasks)
-      evd += score_on_b(t.envs.query, prior.map_adapted(t.envs.support, first(t.demos, k), n).reward(t.envs.query)).evd;
-    if (evd < best_evd) best_evd = evd, best = n;
-  }
-  return {best, {{"implicit_steps", best}, {"tuning_evd", best_evd / static_cast<double>(tasks.size())}}};
+  const auto [best, evd] = best_on_tuning<int>({1, 3, 10, 30, 100, 300}, tasks, [&](const TestTask& t, const int& n) {
+    return prior.map_adapted(t.envs.support, first(t.demos, k), n).reward(t.envs.query);
+  });
+  return {best, {{"implicit_steps", best}, {"tuning_evd", evd}}};
 }
 
 // The Bayes role oracle, a ceiling and never a method: every assignment of
