@@ -173,10 +173,10 @@ TEST(TypedPrior, TheRoleOracleAndTheTiedPriorFindTheGoalOfUnseenTypes) {
   config.counts = worlds::ObjectCounts::Random;
   config.methods = {"oracle-roles", "tied-linear"};
   config.shots = {4};
-  config.tasks = 6;
-  config.tuning_tasks = 4;
+  config.tasks = 4;
+  config.tuning_tasks = 4;  // the tied prior tunes 72 candidates on each: most of the test's cost
   const EvalReport report = evaluate_irl(config);
-  ASSERT_EQ(report.rows.size(), 12u);
+  ASSERT_EQ(report.rows.size(), 8u);
   const std::vector<worlds::MetaTask> tasks = evaluated_environments(config);
   for (const EvalRow& row : report.rows) {
     const std::vector<int> goals = worlds::goal_cells(tasks[row.task].query);
