@@ -1,7 +1,6 @@
 #include "cli/task_input.hpp"
 
 #include <filesystem>
-#include <map>
 
 #include "common/error.hpp"
 #include "worlds/mdp_io.hpp"
@@ -27,13 +26,12 @@ void TaskInput::load() {
 }
 
 void add_counts_option(CLI::App& verb, worlds::ObjectCounts& counts) {
-  const std::map<std::string, worlds::ObjectCounts> names{{"fixed", worlds::ObjectCounts::Fixed},
-                                                          {"random", worlds::ObjectCounts::Random}};
-  verb.add_option("--counts", counts,
-                  "Object counts of the tasks: fixed (the goal once, each obstacle type N^2/20 times: a count\n"
-                  "names a role) or random (every role on 1-3 cells at N = 8, m..3m with m = N^2/60: counts say\n"
-                  "nothing of roles)")
-      ->transform(CLI::CheckedTransformer(names))
+  verb.add_option_function<std::string>(
+          "--counts", [&counts](const std::string& name) { counts = worlds::parse_counts(name, "--counts"); },
+          "Object counts of the tasks: fixed (the goal once, each obstacle type N^2/20 times: a count\n"
+          "names a role) or random (every role on 1-3 cells at N = 8, m..3m with m = N^2/60: counts say\n"
+          "nothing of roles)")
+      ->check(CLI::IsMember({"fixed", "random"}))
       ->default_str("fixed");
 }
 

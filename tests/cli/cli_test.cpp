@@ -778,6 +778,7 @@ TEST(Cli, BadDemosRewardsAndArgumentsExitTwo) {
       {"infer --mdp " + m + " --demos " + dir.file("missing.json"), "cannot open"},
       {"infer --mdp " + m + " --world " + m, "excludes"},
       {"world --bogus", "bogus"},
+      {"world --split train --counts many", "--counts"},
   };
   for (const Case& c : cases) {
     // Every verb but score writes a file; give it one that must not appear.
@@ -787,6 +788,11 @@ TEST(Cli, BadDemosRewardsAndArgumentsExitTwo) {
     EXPECT_NE(run.output.find(c.field), std::string::npos) << c.args << "\n" << run.output;
     EXPECT_FALSE(exists(out)) << c.args;
   }
+  // MAP adaptation asked of a prior that is not linear in what it adapts: refused before any task is scored.
+  const Outcome map = intent("eval irl --prior " + std::string(INTENT_SOURCE_DIR) +
+                             "/data/priors/grid8.pt --methods mandril-map --tasks 2 --out " + dir.file("eval"));
+  EXPECT_EQ(map.code, 2) << map.output;
+  EXPECT_NE(map.output.find("MAP adaptation needs a reward linear"), std::string::npos) << map.output;
 }
 
 TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
