@@ -59,8 +59,9 @@ def test_the_concept_posterior_learns_an_offset_says_so_in_words_and_ranks_by_lo
 
 
 def test_eval_irl_reproduces_the_shipped_results_csv():
-    # The same protocol as `intent eval irl` (data/priors/README.md), from Python: row for row, to the
-    # digits results.csv keeps (C++'s default 6 significant digits, %g).
+    # The same protocol as `intent eval irl` (data/priors/README.md), from Python: row for row. On the
+    # machine that wrote the file every field matches to the 6 digits results.csv keeps; another CPU
+    # (the build is -march=native) may round the last of them otherwise, so numbers are compared to 1e-4.
     shipped = SOURCE / "data" / "priors" / "eval" / "grid8-typed-fixed-test-seen" / "results.csv"
     out = intent.eval_irl(
         prior=str(SOURCE / "data" / "priors" / "grid8-typed.pt"),
@@ -71,11 +72,14 @@ def test_eval_irl_reproduces_the_shipped_results_csv():
     )
     assert (out["family"], out["size"]) == ("grid", 8)
     r = out["rows"]
-    lines = ["method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc"]
-    for i, method in enumerate(r["method"]):
-        numbers = [f"{r[k][i]:g}" for k in ("evd", "success", "obstacle_auc")]
-        ints = [str(int(r[k][i])) for k in ("shots", "task")]
-        tail = [str(int(r["argmax"][i]))] + [f"{r[k][i]:g}" for k in ("sd_coverage", "sd_error_auc")]
-        lines.append(",".join([method] + ints + numbers + tail))
-    assert "\n".join(lines) + "\n" == shipped.read_text()
+    lines = shipped.read_text().splitlines()
+    assert lines[0] == "method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc"
+    assert len(lines) - 1 == len(r["method"])
+    for i, line in enumerate(lines[1:]):
+        method, shots, task, evd, success, auc, argmax, coverage, error_auc = line.split(",")
+        assert (method, int(shots), int(task), int(argmax)) == (
+            r["method"][i], int(r["shots"][i]), int(r["task"][i]), int(r["argmax"][i])), line
+        for key, value in (("evd", evd), ("success", success), ("obstacle_auc", auc),
+                           ("sd_coverage", coverage), ("sd_error_auc", error_auc)):
+            assert abs(r[key][i] - float(value)) <= 1e-4 * max(1.0, abs(float(value))), (line, key, r[key][i])
     assert out["tuning"]["tied-linear"]["4"]["b0"] < 0  # "an unknown object is probably bad"
