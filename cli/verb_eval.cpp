@@ -225,8 +225,10 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  irl->add_option("--prior-precision", c.prior_precision, "mandril-risk: the posterior's prior precision")
-      ->check(CLI::PositiveNumber)
+  irl->add_option("--prior-precision", c.prior_precision,
+                  "mandril-risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
+                  "gradient steps, K / (n * alpha) per parameter)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");

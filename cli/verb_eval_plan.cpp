@@ -352,8 +352,10 @@ void add_plan_evals(CLI::App& eval) {
       ->delimiter(',')
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  plan->add_option("--prior-precision", args->prior_precision, "With --risk: the posterior's prior precision")
-      ->check(CLI::PositiveNumber)
+  plan->add_option("--prior-precision", args->prior_precision,
+                   "With --risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
+                   "gradient steps, K / (n * alpha) per parameter)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   plan->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose the adaptation and the risk")
       ->check(CLI::Range(1, 10000))

@@ -17,6 +17,19 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
                                    double prior_precision) {
   if (!(prior_precision > 0 && std::isfinite(prior_precision)))
     throw Error("", "--prior-precision", "expected a positive number");
+  const Eigen::Index P = jacobian.cols();
+  return laplace_covariance(mdp, demos, reward, jacobian,
+                            Eigen::MatrixXd(prior_precision * Eigen::MatrixXd::Identity(P, P)));
+}
+
+Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStatistics& demos,
+                                   const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
+                                   const Eigen::MatrixXd& prior_precision) {
+  if (prior_precision.rows() != jacobian.cols() || prior_precision.cols() != jacobian.cols() ||
+      !prior_precision.allFinite())
+    throw Error(
+        "", "prior_precision",
+        "expected a finite " + std::to_string(jacobian.cols()) + " x " + std::to_string(jacobian.cols()) + " matrix");
   if (reward.size() != mdp.n_states || jacobian.rows() != mdp.n_states)
     throw Error("", "jacobian",
                 "expected " + std::to_string(mdp.n_states) + " state rewards and Jacobian rows, got " +
@@ -29,7 +42,7 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
   for (Eigen::Index j = 0; j < P; ++j) hj.col(j) = objective.hvp(jacobian.col(j));
   Eigen::MatrixXd precision = jacobian.transpose() * hj;
   precision = 0.5 * (precision + precision.transpose()) * static_cast<double>(std::max(1, demos.count));
-  precision.diagonal().array() += prior_precision;
+  precision += 0.5 * (prior_precision + prior_precision.transpose());
   return precision.ldlt().solve(Eigen::MatrixXd::Identity(P, P));
 }
 

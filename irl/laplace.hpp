@@ -28,6 +28,14 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
                                    const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
                                    double prior_precision = 1.0);
 
+/// The same with a Gaussian prior of precision matrix `prior_precision`
+/// [P × P], symmetric positive definite (e.g. diagonal, one precision per
+/// parameter): Σ = (K · Jᵀ H J + Λ)⁻¹. Throws intent::Error for a size
+/// mismatch or a non-finite matrix; positive definiteness is the caller's.
+Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStatistics& demos,
+                                   const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
+                                   const Eigen::MatrixXd& prior_precision);
+
 /// σ(s) = sqrt(J(s) Σ J(s)ᵀ) per row of `jacobian` [S × P] (the block's
 /// Jacobian in any environment the parameters apply to). Throws intent::Error
 /// when the sizes do not match.

@@ -345,8 +345,8 @@ void EvalConfig::validate() const {
     if (k < 1 || k > kMaxShots) throw Error("", "--shots", "expected shots in 1..16, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
   if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "--risk", "expected a finite number >= 0");
-  if (!(prior_precision > 0 && std::isfinite(prior_precision)))
-    throw Error("", "--prior-precision", "expected a positive number");
+  if (!(prior_precision >= 0 && std::isfinite(prior_precision)))
+    throw Error("", "--prior-precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
 }
 
 namespace {

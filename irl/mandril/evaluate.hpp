@@ -35,7 +35,7 @@ struct EvalConfig {
   /// step size, proximal weight and step count, and MandRIL's step count.
   int tuning_tasks = 8;
   double risk = 10.0;            ///< κ of mandril-risk: it is scored on r − κσ (irl::risk_averse_reward)
-  double prior_precision = 1.0;  ///< of mandril-risk's posterior
+  double prior_precision = 1.0;  ///< of mandril-risk's posterior (0: the implicit prior, RewardPrior::with_posterior)
   int grid = 8;                  ///< N of the N×N tasks, in [3, 64]
   /// Object counts of the evaluated and the tuning tasks (Random: counts say nothing of roles).
   worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;

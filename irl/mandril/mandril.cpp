@@ -749,8 +749,16 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
   // The posterior of the directions the demonstrations can inform: a prior
   // variance along the shift would add the same σ to every cell.
   const Eigen::MatrixXd q = complement_basis(shift_direction(impl_->model));
+  const Eigen::MatrixXd jq = head_jacobian(impl_->model, obs) * q;
+  if (!(prior_precision >= 0 && std::isfinite(prior_precision)))
+    throw Error("", "prior_precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
   const Eigen::MatrixXd sigma =
-      q * laplace_covariance(mdp, stats, at, head_jacobian(impl_->model, obs) * q, prior_precision) * q.transpose();
+      q *
+      (prior_precision > 0
+           ? laplace_covariance(mdp, stats, at, jq, prior_precision)
+           : laplace_covariance(mdp, stats, at, jq,
+                                Eigen::MatrixXd(q.transpose() * implicit_precision(stats.count).asDiagonal() * q))) *
+      q.transpose();
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
                                      torch::kFloat64)
@@ -761,6 +769,20 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
                                 {"prior_precision", prior_precision},
                                 {"demonstrations", demos.trajectories.size()}};
   return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
+}
+
+Eigen::VectorXd RewardPrior::implicit_precision(int demonstrations) const {
+  const int k = std::max(1, demonstrations);
+  const double scale = inner_scale(impl_->inner_loss, k);
+  Eigen::VectorXd precision(head_size(impl_->model));
+  Eigen::Index e = 0;
+  for (std::size_t j : posterior_block(impl_->model)) {
+    const Tensor& param = impl_->model.parameters()[j];
+    const Eigen::VectorXd alpha = to_eigen(impl_->alphas[j].expand_as(param));
+    for (Eigen::Index i = 0; i < alpha.size(); ++i, ++e)
+      precision[e] = alpha[i] > 0 ? k / (scale * impl_->inner_steps * alpha[i]) : 1e12;  // never adapted: fixed
+  }
+  return precision;
 }
 
 bool RewardPrior::has_posterior() const { return impl_->covariance.defined(); }

@@ -174,11 +174,17 @@ class RewardPrior {
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                                            const Adaptation& adaptation, const std::vector<int>& at_steps) const;
   /// This model with the Laplace posterior over its head (the last weight
-  /// and bias, in which every architecture's reward is linear) given `demos`
-  /// in `scene`, at this model's parameters (adapt first): precision = K times
-  /// the exact Hessian of the per-demonstration MaxEnt loss through the
-  /// head's Jacobian, plus `prior_precision` (irl::laplace_covariance). Saved
-  /// with the model. Throws intent::Error as adapted() does.
+  /// and bias, in which every architecture's reward is linear; typed: w, b
+  /// and u) given `demos` in `scene`, at this model's parameters (adapt
+  /// first), over the directions orthogonal to the constant shift:
+  /// precision = K times the exact Hessian of the per-demonstration MaxEnt
+  /// loss through the head's Jacobian, plus `prior_precision` × I
+  /// (irl::laplace_covariance); 0: the implicit prior of the model's own
+  /// gradient steps instead, precision K / (scale · n · α_j) for parameter j
+  /// (n = inner_steps(), α its step size, scale K for a `sum` inner loss and 1
+  /// for `mean`; a parameter never adapted is held fixed). Saved with the
+  /// model. Throws intent::Error as adapted() does, and for a negative
+  /// prior_precision.
   RewardPrior with_posterior(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                              double prior_precision = 1.0) const;
   bool has_posterior() const;
@@ -197,6 +203,8 @@ class RewardPrior {
 
  private:
   explicit RewardPrior(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  // [P] the implicit prior's precision per parameter of the posterior's block, for K demonstrations.
+  Eigen::VectorXd implicit_precision(int demonstrations) const;
   std::shared_ptr<const Impl> impl_;
 };
 

@@ -165,6 +165,33 @@ TEST(TypedPrior, MapAdaptationMovesFurtherUnderAWeakerImplicitPriorAndFindsTheGo
   EXPECT_THROW(RewardPrior::load(tiny_grid_prior(dir, "mlp")).map_adapted(a, demos, 10), Error);
 }
 
+TEST(TypedPrior, TheImplicitPriorGivesATypeTheDemonstrationsNeverSawThePriorVarianceOfItsSteps) {
+  // With prior_precision 0 the posterior's prior is that of the model's own gradient steps: precision
+  // K / (scale · n · α) per parameter. A type absent from the scene has no likelihood term (its Jacobian
+  // column is 0), so its variance is exactly that prior's, n · α_u · scale / K (the `sum` loss: scale = K).
+  testing::TempDir dir;
+  const std::string path = tiny_grid_prior(dir, "typed");
+  const RewardPrior prior = RewardPrior::load(path);
+  const worlds::GridScene a = held_out_scene(14);
+  const worlds::Demonstrations demos = demos_of(a, 3);
+  int absent = -1;
+  for (int t = 0; t < a.n_object_types && absent < 0; ++t)
+    if (std::find(a.object.begin(), a.object.end(), t) == a.object.end()) absent = t;
+  ASSERT_GE(absent, 0);
+  prior.with_posterior(a, demos, 0.0).save(dir.file("p.pt"), nullptr);
+  const LoadedModel saved = load_model(dir.file("p.pt"));
+  torch::Tensor covariance, alpha_u;
+  for (const auto& [name, t] : saved.extra) {
+    if (name == "posterior.covariance") covariance = t;
+    if (name == "alpha.2") alpha_u = t;
+  }
+  ASSERT_TRUE(covariance.defined() && alpha_u.defined());
+  const int u = a.n_terrain_types() + 1 + absent;
+  const double expected = prior.inner_steps() * alpha_u.item<double>();  // scale / K = 1 for the sum loss
+  EXPECT_NEAR(covariance[u][u].item<double>(), expected, 1e-9 * expected);
+  EXPECT_THROW(prior.with_posterior(a, demos, -1.0), Error);
+}
+
 TEST(TypedPrior, TheRoleOracleAndTheTiedPriorFindTheGoalOfUnseenTypes) {
   // The ceilings of eval irl: on held-out goal types with random counts, from 4 demonstrations.
   EvalConfig config;
