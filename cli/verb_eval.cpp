@@ -45,6 +45,30 @@ struct Group {
   std::vector<double> evd, success, auc;
 };
 
+// The calibration table of mandril-risk's σ: how well it predicts the point
+// estimate's error (nothing when no row has a posterior).
+void write_calibration(std::ostream& md, const irl::mandril::EvalConfig& config,
+                       const irl::mandril::EvalReport& report) {
+  char line[320];
+  std::map<int, std::pair<std::vector<double>, std::vector<double>>> calibration;
+  for (const auto& r : report.rows)
+    if (r.sd_coverage >= 0)
+      calibration[r.shots].first.push_back(r.sd_coverage), calibration[r.shots].second.push_back(r.sd_error_auc);
+  if (!calibration.empty()) {
+    md << "\n## Calibration of the posterior σ (mandril-risk: risk " << config.risk << ", prior precision "
+       << config.prior_precision << ")\n\n"
+       << "After an affine alignment r_true ≈ a·r + b of the estimate (least squares over B's cells): the fraction of\n"
+       << "cells whose true reward lies within ±2aσ, and the AUC with which σ ranks the cells of above-median\n"
+       << "aligned error over the others (0.5: σ says nothing of where the estimate is wrong).\n\n"
+       << "| K | within ±2aσ, mean | median | error AUC, mean | median |\n|---:|---:|---:|---:|---:|\n";
+    for (const auto& [k, values] : calibration) {
+      std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f |\n", k, mean_ci(values.first).first,
+                    quantile(values.first, 0.5), mean_ci(values.second).first, quantile(values.second, 0.5));
+      md << line;
+    }
+  }
+}
+
 void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
                    const std::string& dir) {
   std::ostringstream csv;
@@ -115,24 +139,7 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
     }
   }
 
-  // How well the posterior's σ predicts the point estimate's error (mandril-risk).
-  std::map<int, std::pair<std::vector<double>, std::vector<double>>> calibration;
-  for (const auto& r : report.rows)
-    if (r.sd_coverage >= 0)
-      calibration[r.shots].first.push_back(r.sd_coverage), calibration[r.shots].second.push_back(r.sd_error_auc);
-  if (!calibration.empty()) {
-    md << "\n## Calibration of the posterior σ (mandril-risk: risk " << config.risk << ", prior precision "
-       << config.prior_precision << ")\n\n"
-       << "After an affine alignment r_true ≈ a·r + b of the estimate (least squares over B's cells): the fraction of\n"
-       << "cells whose true reward lies within ±2aσ, and the AUC with which σ ranks the cells of above-median\n"
-       << "aligned error over the others (0.5: σ says nothing of where the estimate is wrong).\n\n"
-       << "| K | within ±2aσ, mean | median | error AUC, mean | median |\n|---:|---:|---:|---:|---:|\n";
-    for (const auto& [k, values] : calibration) {
-      std::snprintf(line, sizeof line, "| %d | %.3f | %.3f | %.3f | %.3f |\n", k, mean_ci(values.first).first,
-                    quantile(values.first, 0.5), mean_ci(values.second).first, quantile(values.second, 0.5));
-      md << line;
-    }
-  }
+  write_calibration(md, config, report);
 
   // The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
   const std::vector<worlds::MetaTask> envs = irl::mandril::evaluated_environments(config);

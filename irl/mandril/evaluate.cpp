@@ -346,7 +346,7 @@ void EvalConfig::validate() const {
   if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
   if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "--risk", "expected a finite number >= 0");
   if (!(prior_precision >= 0 && std::isfinite(prior_precision)))
-    throw Error("", "--prior-precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
+    throw Error("", "prior_precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
 }
 
 namespace {
@@ -420,70 +420,130 @@ std::vector<AdaptedTask> adapted_rewards(const EvalConfig& config, int shots, co
   return out;
 }
 
+namespace {
+
+// A reward and, for mandril-risk, its posterior sd, both in B.
+struct Estimate {
+  Eigen::VectorXd reward, sd;
+};
+
+// The evaluated methods ready to run: the models they start from, and what
+// the tuning tasks chose per method and K, before any test task is seen
+// (kept by a resumed run's checkpoint settings). The choices go into
+// report.tuning.
+class Methods {
+ public:
+  Methods(const EvalConfig& config, const std::vector<TestTask>& tuning, EvalReport& report) : config_(config) {
+    if (uses("mandril") || uses("mandril-risk") || uses("mandril-map")) {  // mandril-risk adapts as mandril does
+      prior_ = RewardPrior::load(config.prior);
+      init_["mandril"] = [this](const worlds::GridScene&, int) { return *prior_; };
+      candidates_["mandril"] = prior_candidates(config.prior_steps);
+    }
+    // scratch: the prior's architecture and width, freshly initialised per task.
+    const std::string family_default = config.family == TaskFamily::Grid ? "mlp" : "cnn";
+    const std::string arch =
+        prior_ ? prior_->metadata().at("model").value("architecture", family_default) : family_default;
+    const int hidden = prior_ ? prior_->metadata().at("model").value("hidden", 32) : 32;
+    if (uses("scratch")) {
+      init_["scratch"] = [arch, hidden](const worlds::GridScene& a, int j) {
+        return RewardPrior::random(arch, a, 1000 + j, 0.1, hidden);
+      };
+      candidates_["scratch"] = baseline_candidates();
+    }
+    if (uses("pretrain-all")) {
+      pretrained_ = RewardPrior::load(config.pretrained);
+      init_["pretrain-all"] = [this](const worlds::GridScene&, int) { return *pretrained_; };
+      candidates_["pretrain-all"] = baseline_candidates();
+    }
+    for (const auto& [method, from] : init_)
+      for (int k : config.shots) {
+        auto [adaptation, record] = tune(from, candidates_.at(method), tuning, k);
+        chosen_[{method, k}] = adaptation;
+        report.tuning[method][std::to_string(k)] = record;
+      }
+    if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
+    for (int k : config.shots) {
+      if (uses("mandril-map")) {
+        auto [n, record] = tune_implicit_steps(*prior_, tuning, k);
+        implicit_steps_[k] = n;
+        report.tuning["mandril-map"][std::to_string(k)] = record;
+      }
+      if (uses("tied-linear")) {
+        auto [p, record] = tune_tied(tuning, k);
+        tied_[k] = p;
+        report.tuning["tied-linear"][std::to_string(k)] = record;
+      }
+    }
+  }
+
+  // Whether anything the methods use is chosen on tuning tasks.
+  static bool needs_tuning(const EvalConfig& config) {
+    for (const std::string& m : config.methods)
+      if (m != "linear" && m != "oracle-roles") return true;
+    return false;
+  }
+
+  // `method`'s estimate for test task `j` (`t`) from its first `k` demonstrations.
+  Estimate estimate(const std::string& method, const TestTask& t, int k, int j) const {
+    const worlds::GridScene &a = t.envs.support, &b = t.envs.query;
+    const worlds::Demonstrations demos = first(t.demos, k);
+    if (method == "linear") return {linear_reward(t, k), {}};
+    if (method == "tied-linear") return {tied_linear_reward(t, k, tied_.at(k)), {}};
+    if (method == "oracle-roles") return {oracle_roles_reward(t, k), {}};
+    if (method == "mandril-map") return {prior_->map_adapted(a, demos, implicit_steps_.at(k)).reward(b), {}};
+    const std::string from = method == "mandril-risk" ? "mandril" : method;
+    const RewardPrior model = init_.at(from)(a, j).adapted(a, demos, chosen_.at({from, k}));
+    Estimate e{model.reward(b), {}};
+    if (method == "mandril-risk" && e.reward.allFinite())
+      e.sd = model.with_posterior(a, demos, config_.prior_precision).reward_sd(b);
+    return e;
+  }
+
+ private:
+  bool uses(const char* m) const {
+    return std::find(config_.methods.begin(), config_.methods.end(), m) != config_.methods.end();
+  }
+
+  const EvalConfig& config_;
+  std::optional<RewardPrior> prior_, pretrained_;
+  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int)>> init_;
+  std::map<std::string, std::vector<Candidate>> candidates_;
+  std::map<std::pair<std::string, int>, Adaptation> chosen_;
+  std::map<int, int> implicit_steps_;
+  std::map<int, TiedPrior> tied_;
+};
+
+// The row of `method` on test task `j` at K = `k`, from its estimate; counts
+// a diverged estimate in report.tuning["diverged"].
+EvalRow score_row(const EvalConfig& config, const std::string& method, int k, int j, const worlds::GridScene& b,
+                  const Estimate& e, EvalReport& report) {
+  int diverged = 0;
+  const Score s = score_on_b(b, e.sd.size() ? risk_averse_reward(e.reward, e.sd, config.risk) : e.reward, &diverged);
+  EvalRow row{method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax};
+  if (e.sd.size()) {
+    const SdCalibration c = sd_calibration(worlds::true_reward(b), e.reward, e.sd);
+    row.sd_coverage = c.coverage, row.sd_error_auc = c.error_auc;
+  }
+  if (diverged) {
+    nlohmann::json& count = report.tuning["diverged"];
+    if (!count.is_object()) count = nlohmann::json::object();
+    count[method] = count.value(method, 0) + 1;
+  }
+  return row;
+}
+
+}  // namespace
+
 EvalReport evaluate_irl(const EvalConfig& config) {
   config.validate();
   const auto stream = evaluated_stream(config);
-  auto uses = [&](const char* m) {
-    return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end();
-  };
-
   EvalCheckpoint checkpoint(config);
   EvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  const bool with_prior = uses("mandril") || uses("mandril-risk") || uses("mandril-map");
-  const bool tuned = with_prior || uses("scratch") || uses("pretrain-all") || uses("tied-linear");
-  const std::vector<TestTask> tuning = tuned ? tuning_tasks(config) : std::vector<TestTask>{};
-
+  const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
   std::vector<TestTask> tasks;
   for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(*stream, config.seed, j));
-
-  // Per method: the model a task's adaptation starts from, and the candidate adaptations.
-  std::optional<RewardPrior> prior, pretrained;
-  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int)>> init;
-  std::map<std::string, std::vector<Candidate>> candidates;
-  if (with_prior) {  // mandril-risk adapts as mandril does
-    prior = RewardPrior::load(config.prior);
-    init["mandril"] = [&](const worlds::GridScene&, int) { return *prior; };
-    candidates["mandril"] = prior_candidates(config.prior_steps);
-  }
-  // scratch: the prior's architecture and width, freshly initialised per task.
-  const std::string family_default = config.family == TaskFamily::Grid ? "mlp" : "cnn";
-  const std::string arch = prior ? prior->metadata().at("model").value("architecture", family_default) : family_default;
-  const int hidden = prior ? prior->metadata().at("model").value("hidden", 32) : 32;
-  if (uses("scratch")) {
-    init["scratch"] = [arch, hidden](const worlds::GridScene& a, int j) {
-      return RewardPrior::random(arch, a, 1000 + j, 0.1, hidden);
-    };
-    candidates["scratch"] = baseline_candidates();
-  }
-  if (uses("pretrain-all")) {
-    pretrained = RewardPrior::load(config.pretrained);
-    init["pretrain-all"] = [&](const worlds::GridScene&, int) { return *pretrained; };
-    candidates["pretrain-all"] = baseline_candidates();
-  }
-  // Chosen per method and K before any test task is seen (kept by a resumed run's checkpoint settings).
-  std::map<std::pair<std::string, int>, Adaptation> chosen;
-  for (const auto& [method, from] : init)
-    for (int k : config.shots) {
-      auto [adaptation, record] = tune(from, candidates.at(method), tuning, k);
-      chosen[{method, k}] = adaptation;
-      report.tuning[method][std::to_string(k)] = record;
-    }
-  if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
-  std::map<int, int> implicit_steps;
-  if (uses("mandril-map"))
-    for (int k : config.shots) {
-      auto [n, record] = tune_implicit_steps(*prior, tuning, k);
-      implicit_steps[k] = n;
-      report.tuning["mandril-map"][std::to_string(k)] = record;
-    }
-  std::map<int, TiedPrior> tied;
-  if (uses("tied-linear"))
-    for (int k : config.shots) {
-      auto [p, record] = tune_tied(tuning, k);
-      tied[k] = p;
-      report.tuning["tied-linear"][std::to_string(k)] = record;
-    }
+  const Methods methods(config, tuning, report);
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
   if (resumed > static_cast<std::size_t>(total))
@@ -500,38 +560,8 @@ EvalReport evaluate_irl(const EvalConfig& config) {
           progress.update(++done, "resumed");
           continue;
         }
-        const worlds::GridScene& b = tasks[j].envs.query;
-        const worlds::GridScene& a = tasks[j].envs.support;
-        const worlds::Demonstrations demos = first(tasks[j].demos, k);
-        Eigen::VectorXd reward, sd;
-        if (method == "linear") {
-          reward = linear_reward(tasks[j], k);
-        } else if (method == "tied-linear") {
-          reward = tied_linear_reward(tasks[j], k, tied.at(k));
-        } else if (method == "oracle-roles") {
-          reward = oracle_roles_reward(tasks[j], k);
-        } else if (method == "mandril-map") {
-          reward = prior->map_adapted(a, demos, implicit_steps.at(k)).reward(b);
-        } else {
-          const std::string from = method == "mandril-risk" ? "mandril" : method;
-          const RewardPrior model = init.at(from)(a, j).adapted(a, demos, chosen.at({from, k}));
-          reward = model.reward(b);
-          if (method == "mandril-risk" && reward.allFinite())
-            sd = model.with_posterior(a, demos, config.prior_precision).reward_sd(b);
-        }
-        int diverged = 0;
-        const Score s = score_on_b(b, sd.size() ? risk_averse_reward(reward, sd, config.risk) : reward, &diverged);
-        EvalRow row{method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax};
-        if (sd.size()) {
-          const SdCalibration c = sd_calibration(worlds::true_reward(b), reward, sd);
-          row.sd_coverage = c.coverage, row.sd_error_auc = c.error_auc;
-        }
-        report.rows.push_back(row);
-        if (diverged) {
-          nlohmann::json& count = report.tuning["diverged"];
-          if (!count.is_object()) count = nlohmann::json::object();
-          count[method] = count.value(method, 0) + 1;
-        }
+        const Estimate e = methods.estimate(method, tasks[j], k, j);
+        report.rows.push_back(score_row(config, method, k, j, tasks[j].envs.query, e, report));
         progress.update(++done, method + " K=" + std::to_string(k));
         checkpoint.save(report, false);
       }

@@ -170,20 +170,20 @@ InnerLoss parse_inner_loss(const std::string& name, const std::string& option) {
 
 void MetaTrainConfig::validate() const {
   if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
-    throw Error("", "--model", "grid worlds have no pixels; use mlp, typed or linear");
+    throw Error("", "architecture", "grid worlds have no pixels; use mlp, typed or linear");
   if (support_demos.empty()) throw Error("", "--support-demos", "expected at least one demonstration count");
   for (int k : support_demos) require_in_range(k, 1, 64, "--support-demos");
   if (alpha_per_element && !learn_alpha) throw Error("", "--alpha-per-element", "needs --learn-alpha");
   const bool typed = architecture == "typed" || architecture == "typed-pixels";
   if (alpha_per_element && typed)
-    throw Error("", "--alpha-per-element",
+    throw Error("", "alpha_per_element",
                 "a typed prior adapts with one step size per tensor: every object type shares u's (so that "
                 "relabelling types changes nothing) and every terrain w's (per-terrain steps would shift the "
                 "reward, a direction MaxEnt cannot see)");
   if (typed && pretrain_all)
-    throw Error("", "--pretrain-all", "a typed model's type weights are the task's own: pretrain a linear model");
+    throw Error("", "pretrain_all", "a typed model's type weights are the task's own: pretrain a linear model");
   if (architecture == "typed-pixels" && family != TaskFamily::Sprite)
-    throw Error("", "--model", "typed-pixels reads sprite pictures; for grid worlds use typed");
+    throw Error("", "architecture", "typed-pixels reads sprite pictures; for grid worlds use typed");
   for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
                                       {meta_batch, "--meta-batch"},
                                       {validation_shots, "--validation-shots"},
@@ -470,7 +470,7 @@ void pretrain_readout(RewardModel& model, const MetaTrainConfig& config) {
         correct += part.argmax(1).eq(target).sum().item<double>();
         offset += width;
       }
-      objects += 3.0 * static_cast<double>(cells.size());
+      objects += static_cast<double>(RewardModel::kAttributeWidths.size() * cells.size());
     }
     adam.zero_grad();
     loss.backward();
@@ -510,6 +510,63 @@ void start_from(const std::string& path, RewardModel& model, std::vector<Tensor>
   }
 }
 
+bool is_typed(Architecture a) { return a == Architecture::Typed || a == Architecture::TypedPixels; }
+
+// The architecture meta-training builds for scenes like `scene` (whose MDP is `mdp`).
+ModelSpec trained_spec(const MetaTrainConfig& config, const std::string& architecture, const worlds::GridScene& scene,
+                       const worlds::TabularMdp& mdp) {
+  ModelSpec spec;
+  spec.architecture = parse_architecture(architecture);
+  spec.n_features = static_cast<int>(mdp.features.cols());
+  spec.n_terrain = scene.n_terrain_types();
+  spec.grid = config.grid;
+  spec.hidden = config.hidden;
+  return spec;
+}
+
+// ρ = log α per adapted tensor, at log(inner_lr): the head (every
+// architecture's last weight) or all, never the last bias, a constant shift
+// that MaxEnt cannot see (its gradient is 0: a step there only adds
+// rounding); typed adapts w, b and u, never a read-out. Undefined for a
+// tensor not adapted.
+std::vector<Tensor> initial_log_step_sizes(const RewardModel& model, const MetaTrainConfig& config) {
+  const Architecture a = model.spec().architecture;
+  const std::size_t P = model.parameters().size();
+  const std::size_t first = a == Architecture::TypedPixels ? RewardModel::kReadoutTensors : 0;
+  std::vector<Tensor> log_alphas(P);
+  for (std::size_t j = first; j < P; ++j) {
+    if (!is_typed(a) && (j + 1 == P || (config.adapt == AdaptedTensors::Head && j + 2 < P))) continue;
+    const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
+    log_alphas[j] =
+        torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
+  }
+  return log_alphas;
+}
+
+// The adaptation steps a user of the prior gets by default: the count, from
+// the training count up to 50, with the lowest median validation EVD at the
+// parameters kept (more steps than in training often help: later steps
+// push back what the first raised); and each candidate's scores, as JSON.
+// The training count when nothing validates (no validation, another rank,
+// pretrain-all).
+std::pair<int, nlohmann::json> choose_test_steps(MandrilLearner& learner, const MetaTrainConfig& config) {
+  int test_steps = config.inner_steps;
+  nlohmann::json step_choice = nlohmann::json::array();
+  if (config.validation_every > 0 && distributed::is_root() && !config.pretrain_all) {
+    std::vector<int> candidates{config.inner_steps};
+    for (int k : {5, 10, 20, 50})
+      if (k > config.inner_steps) candidates.push_back(k);
+    const auto scores = learner.validation_scores(candidates);
+    double best = INFINITY;
+    for (std::size_t n = 0; n < candidates.size(); ++n) {
+      step_choice.push_back(
+          {{"steps", candidates[n]}, {"median_evd", scores[n].median_evd}, {"success", scores[n].success}});
+      if (scores[n].median_evd < best) best = scores[n].median_evd, test_steps = candidates[n];
+    }
+  }
+  return {test_steps, step_choice};
+}
+
 }  // namespace
 
 MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string& out, bool resume) {
@@ -521,26 +578,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
 
   const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
-  ModelSpec spec;
-  spec.architecture = parse_architecture(arch_name);
-  spec.n_features = static_cast<int>(mdp.features.cols());
-  spec.n_terrain = first.support.n_terrain_types();
-  spec.grid = config.grid;
-  spec.hidden = config.hidden;
-  RewardModel model(spec, config.seed);
-  const bool typed = spec.architecture == Architecture::Typed || spec.architecture == Architecture::TypedPixels;
-  const std::size_t readout = spec.architecture == Architecture::TypedPixels ? RewardModel::kReadoutTensors : 0;
-  // ρ = log α per adapted tensor: the head (every architecture's last weight)
-  // or all, never the last bias, a constant shift that MaxEnt cannot see (its
-  // gradient is 0: a step there only adds rounding); typed adapts w, b and u.
-  const std::size_t P = model.parameters().size();
-  std::vector<Tensor> log_alphas(P);
-  for (std::size_t j = readout; j < P; ++j) {
-    if (!typed && (j + 1 == P || (config.adapt == AdaptedTensors::Head && j + 2 < P))) continue;
-    const auto shape = config.alpha_per_element ? model.parameters()[j].sizes() : torch::IntArrayRef{};
-    log_alphas[j] =
-        torch::full(shape, std::log(config.inner_lr), torch::kFloat64).set_requires_grad(config.learn_alpha);
-  }
+  RewardModel model(trained_spec(config, arch_name, first.support, mdp), config.seed);
+  std::vector<Tensor> log_alphas = initial_log_step_sizes(model, config);
+  const std::size_t readout = model.spec().architecture == Architecture::TypedPixels ? RewardModel::kReadoutTensors : 0;
   if (!config.init.empty())
     start_from(config.init, model, log_alphas);
   else if (readout > 0)
@@ -549,7 +589,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   // task, so meta-training does not move it; nor the read-out, fixed.
   std::vector<Tensor> snapshot = model.parameters();
   std::vector<Tensor> trained(snapshot.begin() + static_cast<std::ptrdiff_t>(readout), snapshot.end());
-  if (typed) trained.pop_back();
+  if (is_typed(model.spec().architecture)) trained.pop_back();
   for (const Tensor& rho : log_alphas)
     if (rho.defined()) {
       snapshot.push_back(rho);
@@ -566,24 +606,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);
   const MetaLoopResult result = loop.run(learner);
-  // The adaptation steps a user of the prior gets by default: the count, from
-  // the training count up to 50, with the lowest median validation EVD at the
-  // parameters kept (more steps than in training often help: later steps
-  // push back what the first raised).
-  int test_steps = config.inner_steps;
-  nlohmann::json step_choice = nlohmann::json::array();
-  if (config.validation_every > 0 && distributed::is_root() && !config.pretrain_all) {
-    std::vector<int> candidates{config.inner_steps};
-    for (int k : {5, 10, 20, 50})
-      if (k > config.inner_steps) candidates.push_back(k);
-    const auto scores = learner.validation_scores(candidates);
-    double best = INFINITY;
-    for (std::size_t n = 0; n < candidates.size(); ++n) {
-      step_choice.push_back(
-          {{"steps", candidates[n]}, {"median_evd", scores[n].median_evd}, {"success", scores[n].success}});
-      if (scores[n].median_evd < best) best = scores[n].median_evd, test_steps = candidates[n];
-    }
-  }
+  const auto [test_steps, step_choice] = choose_test_steps(learner, config);
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
@@ -610,7 +633,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["training"]["threads"] = loop.workers();
   // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
   std::vector<std::pair<std::string, Tensor>> extra;
-  for (std::size_t j = 0; j < P; ++j)
+  for (std::size_t j = 0; j < log_alphas.size(); ++j)
     extra.emplace_back("alpha." + std::to_string(j),
                        log_alphas[j].defined() ? log_alphas[j].detach().exp() : torch::zeros({}, torch::kFloat64));
   if (distributed::is_root()) save_model(out, model, meta, extra);
@@ -688,7 +711,7 @@ std::int64_t head_size(const RewardModel& model) {
 Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) {
   torch::NoGradGuard no_grad;
   const Architecture a = model.spec().architecture;
-  if (a == Architecture::Typed || a == Architecture::TypedPixels) {  // the features it reads: one forward pass
+  if (is_typed(a)) {  // the features it reads: one forward pass
     const Tensor f = model.typed_features(model.parameters(), obs).contiguous();
     return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         f.data_ptr<double>(), f.size(0), f.size(1));
@@ -716,7 +739,7 @@ Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) 
 Eigen::VectorXd shift_direction(const RewardModel& model) {
   Eigen::VectorXd v = Eigen::VectorXd::Zero(head_size(model));
   const Architecture a = model.spec().architecture;
-  if (a == Architecture::Typed || a == Architecture::TypedPixels)  // terrain one-hot or probabilities: they sum to 1
+  if (is_typed(a))  // terrain one-hot or probabilities: they sum to 1
     v.head(model.spec().n_terrain).setOnes();
   else
     v[v.size() - 1] = 1.0;
@@ -756,8 +779,12 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
       q *
       (prior_precision > 0
            ? laplace_covariance(mdp, stats, at, jq, prior_precision)
-           : laplace_covariance(mdp, stats, at, jq,
-                                Eigen::MatrixXd(q.transpose() * implicit_precision(stats.count).asDiagonal() * q))) *
+           : laplace_covariance(
+                 mdp, stats, at, jq,
+                 Eigen::MatrixXd(
+                     q.transpose() *
+                     (std::max(1, stats.count) * implicit_precision(stats.count, impl_->inner_steps)).asDiagonal() *
+                     q))) *
       q.transpose();
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
@@ -771,16 +798,15 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
   return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
 }
 
-Eigen::VectorXd RewardPrior::implicit_precision(int demonstrations) const {
-  const int k = std::max(1, demonstrations);
-  const double scale = inner_scale(impl_->inner_loss, k);
+Eigen::VectorXd RewardPrior::implicit_precision(int demonstrations, int steps) const {
+  const double scale = inner_scale(impl_->inner_loss, std::max(1, demonstrations));
   Eigen::VectorXd precision(head_size(impl_->model));
   Eigen::Index e = 0;
   for (std::size_t j : posterior_block(impl_->model)) {
     const Tensor& param = impl_->model.parameters()[j];
     const Eigen::VectorXd alpha = to_eigen(impl_->alphas[j].expand_as(param));
     for (Eigen::Index i = 0; i < alpha.size(); ++i, ++e)
-      precision[e] = alpha[i] > 0 ? k / (scale * impl_->inner_steps * alpha[i]) : 1e12;  // never adapted: fixed
+      precision[e] = alpha[i] > 0 ? 1.0 / (steps * alpha[i] * scale) : 1e12;  // never adapted: fixed
   }
   return precision;
 }
@@ -854,7 +880,7 @@ RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const world
                                      int implicit_steps) const {
   const RewardModel& model = impl_->model;
   const Architecture a = model.spec().architecture;
-  if (a != Architecture::Typed && a != Architecture::TypedPixels)
+  if (!is_typed(a))
     throw Error(impl_->source, "metadata.model.architecture",
                 "MAP adaptation needs a reward linear in the tensors it adapts (typed, typed-pixels), not " +
                     architecture_name(a));
@@ -863,18 +889,13 @@ RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const world
   worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   mdp.features = head_jacobian(model, observe(scene));  // r = J·φ over the block, exactly
   const std::vector<std::size_t> block = posterior_block(model);
-  Eigen::VectorXd theta(mdp.features.cols()), precision(mdp.features.cols());
-  const double scale = inner_scale(impl_->inner_loss, static_cast<int>(demos.trajectories.size()));
+  Eigen::VectorXd theta(mdp.features.cols());
   Eigen::Index k = 0;
   for (std::size_t j : block) {
     const Eigen::VectorXd values = to_eigen(model.parameters()[j]);
-    const Eigen::VectorXd alpha = to_eigen(impl_->alphas[j].expand_as(model.parameters()[j]));
-    for (Eigen::Index e = 0; e < values.size(); ++e, ++k) {
-      theta[k] = values[e];
-      // maxent_irl's loss is per demonstration: the inner loss's `scale` divides the prior's weight.
-      precision[k] = alpha[e] > 0 ? 1.0 / (implicit_steps * alpha[e] * scale) : 1e12;  // α = 0: not adapted
-    }
+    theta.segment(k, values.size()) = values, k += values.size();
   }
+  const Eigen::VectorXd precision = implicit_precision(static_cast<int>(demos.trajectories.size()), implicit_steps);
   IrlOptions options;
   options.model = RewardModelKind::Linear;
   options.max_iterations = 1000;

@@ -203,8 +203,11 @@ class RewardPrior {
 
  private:
   explicit RewardPrior(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
-  // [P] the implicit prior's precision per parameter of the posterior's block, for K demonstrations.
-  Eigen::VectorXd implicit_precision(int demonstrations) const;
+  // [P] per parameter of the posterior's block, the precision of the
+  // implicit prior of `steps` gradient steps on the inner loss of K
+  // demonstrations, per demonstration (the loss MaxEnt IRL minimises; K times
+  // it for K·L): 1 / (steps · α_j · scale), 1e12 (fixed) where α_j = 0.
+  Eigen::VectorXd implicit_precision(int demonstrations, int steps) const;
   std::shared_ptr<const Impl> impl_;
 };
 

@@ -142,6 +142,29 @@ py::dict eval_irl(const std::string& prior, const std::string& pretrained, const
   return out;
 }
 
+// eval_irl's docstring.
+constexpr const char* kEvalIrlDoc = R"doc(
+The MandRIL meta-test protocol of `intent eval irl`: for each held-out task of
+`setting` (test-seen, test-unseen), K = `shots` demonstrations in A, each
+method adapted (baselines and MandRIL's step count tuned per K on
+`tuning_tasks` training-split tasks), scored in the rearranged B. The family
+and size are the prior's (or the pretrained model's); `size` overrides the
+size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
+linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
+or "random". Returns {"rows": {"method": list, "shots", "task", "evd",
+"success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
+arrays, one entry per method x K x task, in results.csv's order}, "tuning":
+dict (the choices per method and K), "family", "size"}. Releases the GIL.)doc";
+
+// Registers eval_irl on `m`.
+void def_eval_irl(py::module_& m) {
+  m.def("eval_irl", &eval_irl, py::arg("prior") = "", py::arg("pretrained") = "", py::arg("setting") = "test-seen",
+        py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = 32,
+        py::arg("methods") = std::vector<std::string>{"mandril", "scratch", "pretrain-all", "linear"},
+        py::arg("counts") = "fixed", py::arg("tuning_tasks") = 8, py::arg("seed") = 1, py::arg("size") = py::none(),
+        kEvalIrlDoc);
+}
+
 }  // namespace
 }  // namespace intent::python
 
@@ -183,22 +206,7 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
           "metadata", [](const RewardPrior& p) { return json_to_python(p.metadata()); },
           "The model file's metadata (architecture, training command and settings) as a dict");
 
-  m.def("eval_irl", &eval_irl, py::arg("prior") = "", py::arg("pretrained") = "", py::arg("setting") = "test-seen",
-        py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = 32,
-        py::arg("methods") = std::vector<std::string>{"mandril", "scratch", "pretrain-all", "linear"},
-        py::arg("counts") = "fixed", py::arg("tuning_tasks") = 8, py::arg("seed") = 1, py::arg("size") = py::none(),
-        R"doc(
-The MandRIL meta-test protocol of `intent eval irl`: for each held-out task of
-`setting` (test-seen, test-unseen), K = `shots` demonstrations in A, each
-method adapted (baselines and MandRIL's step count tuned per K on
-`tuning_tasks` training-split tasks), scored in the rearranged B. The family
-and size are the prior's (or the pretrained model's); `size` overrides the
-size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
-linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
-or "random". Returns {"rows": {"method": list, "shots", "task", "evd",
-"success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
-arrays, one entry per method x K x task, in results.csv's order}, "tuning":
-dict (the choices per method and K), "family", "size"}. Releases the GIL.)doc");
+  def_eval_irl(m);
 
   py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
 A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or
