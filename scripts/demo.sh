@@ -65,7 +65,7 @@ if [ -f "$goal" ]; then
     printf '%-9s p(success): %s\n' "$kind" "$(grep -o '"p_success": [0-9.e-]*' "$out/goal-scores-$kind.json" | cut -d' ' -f2 | \
       awk '{printf "%.2f ", $1}')"
   done
-  scene=$(grep -l '"hard negative"' "$out"/goal-scenes/negatives/*.json | head -n 1)
+  scene=$(grep -l '"hard negative"' "$out"/goal-scenes/negatives/*.json | sed -n 1p) # sed, not head: no SIGPIPE under pipefail
   a=$(sed -n 's/.*"spec": "[a-z]*(\([0-9]*\).*/\1/p' "$concept/concept.json")
   echo "== a classifier-driven goal: move object $a of $scene to where the classifier sees success ($out/plan-goal.png)"
   "$intent" plan --scene "$scene" --goal "$out/goal-near.pt" --movable-type "$a" --time 0.5 \

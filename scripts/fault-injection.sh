@@ -117,7 +117,7 @@ expect_clear_error() {
   fi
   cmp -s "$ckpt" "$before" || fail "$what: the checkpoint changed"
   check_outputs_whole "$(dirname "$ckpt")"
-  echo "$what: $(grep 'intent: error:' "$work/err.log" | head -1)"
+  echo "$what: $(grep -m 1 'intent: error:' "$work/err.log")"
 }
 
 # Full disk: a tmpfs just big enough for the checkpoint (root), else a file-size limit.

@@ -42,7 +42,10 @@ seed_corpus() {
       cp -n "$f" "$dir/data-$(echo "$f" | tr '/' '_')"
     done
   elif [[ $name == image ]]; then
-    find data -name '*.png' -size -64k | head -40 | while read -r f; do cp -n "$f" "$dir/data-$(echo "$f" | tr '/' '_')"; done
+    # The first 40 in a fixed order; not `find | head`, whose SIGPIPE fails the pipeline under pipefail.
+    local pngs
+    mapfile -t pngs < <(find data -name '*.png' -size -64k | sort)
+    for f in "${pngs[@]:0:40}"; do cp -n "$f" "$dir/data-$(echo "$f" | tr '/' '_')"; done
   fi
 }
 
