@@ -4,6 +4,7 @@
 # LibTorch's libraries costs ~1 s per process, which `intent --version`,
 # `intent infer --model linear` and the planner calls should not pay.
 add_library(intent_cli_common OBJECT
+  error_flags.cpp
   task_input.cpp
   verb_world.cpp
   verb_demos.cpp

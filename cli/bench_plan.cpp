@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
@@ -202,11 +203,11 @@ void add_plan_bench(CLI::App& bench) {
       "plan", "Planners on random nav2d worlds: time to first solution, cost / fine-grid optimum, Ipopt, collisions");
   plan->add_option("--worlds", args->worlds, "Random worlds")->check(CLI::Range(1, 10000))->capture_default_str();
   plan->add_option("--time", args->time_s, "Planning time per run, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   plan->add_option("--planner-iterations", args->planner_iterations,
                    "Also stop each run after this many planner iterations, --time a ceiling (0: --time alone)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--size", args->size, "Grid size N")->check(CLI::Range(4, 64))->capture_default_str();
   plan->add_option("--walls", args->walls, "Walls per world")->check(CLI::Range(0, 64))->capture_default_str();

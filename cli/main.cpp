@@ -15,6 +15,7 @@
 #include "cli/torch_seams.hpp"
 #endif
 
+#include "cli/error_flags.hpp"
 #include "cli/verbs.hpp"
 #include "common/distributed.hpp"
 #include "common/error.hpp"
@@ -58,6 +59,29 @@ bool runs_here(int argc, char** argv) {
 }
 #endif
 
+// The verbs that need no LibTorch (all that intent runs itself), then those that do.
+void add_verbs(CLI::App& app, int argc, char** argv) {
+  intent::cli::add_world_verb(app);
+  intent::cli::add_demos_verb(app);
+  intent::cli::add_infer_verb(app);
+  intent::cli::add_score_verb(app);
+  intent::cli::add_plan_verb(app);
+  intent::cli::add_sprites_verb(app);
+  intent::cli::add_scenes_verb(app);
+#if INTENT_WITH_TORCH
+  intent::cli::add_tasks_verb(app);
+  std::string command_line = "intent";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  intent::cli::add_meta_train_verb(app, command_line);
+  intent::cli::add_eval_verb(app);
+  intent::cli::add_goal_verb(app, command_line);
+  intent::cli::add_model_verb(app);
+  intent::cli::add_bench_verb(app);
+#else
+  (void)argc, (void)argv;  // the command line is recorded by the meta-trainers alone
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,24 +110,7 @@ int main(int argc, char** argv) {
   app.fallthrough();
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress output");
-  // The verbs that need no LibTorch (all that intent runs itself), then those that do.
-  intent::cli::add_world_verb(app);
-  intent::cli::add_demos_verb(app);
-  intent::cli::add_infer_verb(app);
-  intent::cli::add_score_verb(app);
-  intent::cli::add_plan_verb(app);
-  intent::cli::add_sprites_verb(app);
-  intent::cli::add_scenes_verb(app);
-#if INTENT_WITH_TORCH
-  intent::cli::add_tasks_verb(app);
-  std::string command_line = "intent";
-  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
-  intent::cli::add_meta_train_verb(app, command_line);
-  intent::cli::add_eval_verb(app);
-  intent::cli::add_goal_verb(app, command_line);
-  intent::cli::add_model_verb(app);
-  intent::cli::add_bench_verb(app);
-#endif
+  add_verbs(app, argc, argv);
   // Rank 0 alone reports: progress, the summary on stdout, the files.
   const bool root = intent::distributed::is_root();
   app.parse_complete_callback([&] { intent::Progress::set_quiet(quiet || !root); });
@@ -121,7 +128,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return fail(2);
   } catch (const intent::Error& e) {
-    std::fprintf(stderr, "intent: error: %s\n", e.what());
+    std::fprintf(stderr, "intent: error: %s\n", intent::cli::with_flag(app, e).what());
     return fail(2);
 #if INTENT_WITH_TORCH
   } catch (const c10::Error& e) {

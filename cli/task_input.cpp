@@ -1,5 +1,6 @@
 #include "cli/task_input.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "common/error.hpp"
@@ -33,6 +34,29 @@ void add_counts_option(CLI::App& verb, worlds::ObjectCounts& counts) {
           "nothing of roles)")
       ->check(CLI::IsMember({"fixed", "random"}))
       ->default_str("fixed");
+}
+
+namespace {
+
+CLI::Validator number_check(const char* name, const char* expected, bool (*holds)(double)) {
+  return CLI::Validator(
+      [expected, holds](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !holds(v))
+          return std::string("expected ") + expected + ", got " + text;
+        return "";
+      },
+      name);
+}
+
+}  // namespace
+
+CLI::Validator positive_number() {
+  return number_check("POSITIVE", "a number > 0", [](double v) { return v > 0 && std::isfinite(v); });
+}
+
+CLI::Validator non_negative_number() {
+  return number_check("NONNEGATIVE", "a number >= 0", [](double v) { return v >= 0 && std::isfinite(v); });
 }
 
 void check_output_path(const std::string& path, const std::string& option) {

@@ -86,7 +86,7 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
   std::ostringstream md;
   char line[320];
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
-     << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::counts_name(config.counts)
+     << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::to_string(config.counts)
      << " object counts\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
@@ -230,12 +230,12 @@ void add_eval_verb(CLI::App& app) {
       ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
   irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   irl->add_option("--prior-precision", c.prior_precision,
                   "mandril-risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
                   "gradient steps, K / (n * alpha) per parameter)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");

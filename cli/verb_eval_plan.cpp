@@ -155,7 +155,7 @@ void run_plan_eval(PlanEvalArgs& args) {
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
      << "Held-out " << irl::mandril::to_string(args.config.family) << " " << args.config.grid << "×" << args.config.grid
-     << " " << args.config.setting << " tasks (" << worlds::counts_name(args.config.counts)
+     << " " << args.config.setting << " tasks (" << worlds::to_string(args.config.counts)
      << " object counts): " << args.shots << " demonstrations in A, the prior `" << args.config.prior
      << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
      << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine " << args.refine
@@ -290,7 +290,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
     }
     bool ok[3];
     for (int k = 0; k < 3; ++k) ok[k] = episode.success(kJudgedAtPx[k] - kTolerancePx);
-    for (GoalPlanTally* t : {&by_family[worlds::family_name(concept.family)], &all}) {
+    for (GoalPlanTally* t : {&by_family[worlds::to_string(concept.family)], &all}) {
       ++t->started;
       t->collisions += episode.found.solved() && !episode.collision_free;
       for (int k = 0; k < 3; ++k) t->success[k] += ok[k];
@@ -335,11 +335,11 @@ void add_plan_evals(CLI::App& eval) {
       ->capture_default_str();
   plan->add_option("--planner", args->planner, "Planner")->capture_default_str();
   plan->add_option("--time", args->plan.time_s, "Planning time, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   plan->add_option("--planner-iterations", args->plan.planner_iterations,
                    "Also stop OMPL after this many iterations, --time a ceiling (0: --time alone)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--refine", args->refine, "ipopt or none")
       ->check(CLI::IsMember({"ipopt", "none"}))
@@ -350,12 +350,12 @@ void add_plan_evals(CLI::App& eval) {
                    "Risk levels k: plan on r - k*sd (Laplace posterior sd of the adapted reward); several: each is\n"
                    "reported, and the one with the most successes on training-split tuning tasks is marked chosen")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--prior-precision", args->prior_precision,
                    "With --risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
                    "gradient steps, K / (n * alpha) per parameter)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose the adaptation and the risk")
       ->check(CLI::Range(1, 10000))
@@ -384,7 +384,7 @@ void add_plan_evals(CLI::App& eval) {
       ->capture_default_str();
   add_cem_options(*goal_plan, goal->search);
   goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   goal_plan->add_option("--seed", goal->seed, "Seed")->capture_default_str();
   goal_plan->add_option("--out", goal->out, "Output directory")->required();

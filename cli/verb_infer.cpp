@@ -9,8 +9,9 @@
 #include "cli/verb_infer.hpp"
 #include "cli/verbs.hpp"
 #include "common/error.hpp"
-#include "irl/laplace.hpp"
+#include "irl/feature_reward.hpp"
 #include "irl/maxent_irl.hpp"
+#include "irl/mlp_reward.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
@@ -37,23 +38,16 @@ std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, 
     reward.weights = fit.parameters;
     reward.feature_names = task.mdp.feature_names;
   }
-  if (args.uncertainty) {
-    // The Laplace posterior of the fitted parameters: J = I (tabular) or the
-    // features (linear); the L2 penalty of all K demonstrations' loss adds
-    // K·l2 to the prior's precision.
-    constexpr int kMaxTabularStates = 4096;  // S Hessian-vector products and an S × S inverse
-    if (args.model == "tabular" && task.mdp.n_states > kMaxTabularStates)
-      throw Error("", "--uncertainty",
-                  "a tabular posterior needs one Hessian-vector product per state; this MDP has " +
-                      std::to_string(task.mdp.n_states) + " (at most " + std::to_string(kMaxTabularStates) +
-                      "): use --model linear");
-    const Eigen::MatrixXd jacobian = args.model == "linear"
-                                         ? Eigen::MatrixXd(task.mdp.features)
-                                         : Eigen::MatrixXd::Identity(task.mdp.n_states, task.mdp.n_states);
-    const irl::DemoStatistics stats = irl::demo_statistics(task.mdp, demos, irl::RewardKind::State, args.demos);
-    const double precision = args.prior_precision + stats.count * args.options.l2;
-    reward.sd = irl::reward_sd(jacobian, irl::laplace_covariance(task.mdp, stats, fit.reward, jacobian, precision));
+  if (args.model == "mlp") {  // the network itself, so that infer --model applies it to other states
+    const irl::MlpReward network(task.mdp.features, args.options.hidden);
+    reward.mlp_hidden = args.options.hidden;
+    reward.mlp_parameters = fit.parameters;
+    reward.feature_mean = network.feature_mean().transpose();
+    reward.feature_scale = network.feature_scale().transpose();
+    reward.feature_names = task.mdp.feature_names;
   }
+  if (args.uncertainty)
+    reward.sd = irl::maxent_reward_sd(task.mdp, demos, fit.reward, args.options, args.prior_precision, args.demos);
   reward.info = {{"source", task.source()},
                  {"demos", args.demos},
                  {"demonstrations", demos.trajectories.size()},
@@ -78,6 +72,16 @@ std::string fitted_reward(InferArgs& args, const worlds::Demonstrations& demos, 
          std::to_string(fit.iterations) + " iterations)";
 }
 
+// --model r.json: the reward file's linear or mlp model recomputed on this task's features.
+std::string applied_reward(const InferArgs& args, worlds::RewardFile& reward) {
+  const worlds::RewardFile source = worlds::read_reward(args.model);
+  reward = irl::reward_on(source, args.task.mdp, args.model);
+  reward.info = {{"source", args.task.source()},
+                 {"applied", args.model},
+                 {"inferred_on", source.info.value("source", std::string())}};
+  return source.model + " reward of " + args.model;
+}
+
 void infer(InferArgs& args) {
   check_output_path(args.out, "--out");
   check_output_path(args.png, "--png");
@@ -88,8 +92,11 @@ void infer(InferArgs& args) {
   const bool model_file = args.model_file();
   if (!args.prior.empty() && model_file)
     throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
-  if ((!args.prior.empty() || model_file) && task.world_path.empty())
+  if ((!args.prior.empty() || (model_file && !args.reward_file())) && task.world_path.empty())
     throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
+  if (args.reward_file() && args.uncertainty)
+    throw Error("", "--uncertainty",
+                "a reward file's sd describes the states it was inferred on; infer the posterior here from --demos");
   if (model_file && !args.demos.empty())
     throw Error("", "--demos", "a saved model is applied as it is; to adapt it, give it as --prior");
   if (!model_file && args.demos.empty()) throw Error("", "--demos", "required (the demonstrations to learn from)");
@@ -100,8 +107,10 @@ void infer(InferArgs& args) {
   worlds::RewardFile reward;
   reward.grid_rows = task.mdp.grid_rows;
   reward.grid_cols = task.mdp.grid_cols;
-  const std::string title =
-      !args.prior.empty() || model_file ? learned_reward(args, demos, reward) : fitted_reward(args, demos, reward);
+  const std::string title = args.reward_file()                  ? applied_reward(args, reward)
+                            : !args.prior.empty() || model_file ? learned_reward(args, demos, reward)
+                                                                : fitted_reward(args, demos, reward);
+  reward.states_digest = worlds::state_digest(task.mdp);
   if (args.uncertainty) reward.info["posterior"] = {{"prior_precision", args.prior_precision}};
   worlds::write_reward(args.out, reward);
   for (const auto& [png, values, what] :
@@ -129,10 +138,12 @@ void add_infer_verb(CLI::App& app) {
       "  --model mlp              deep MaxEnt IRL: a tanh MLP on the per-state features (--hidden, --seed),\n"
       "                           early-stopped on --validation-demos when given;\n"
       "  --prior prior.pt         adapt a MandRIL prior to the demonstrations (--model-out keeps the result);\n"
-      "  --model adapted.pt       apply a saved (adapted) model to this world, without demonstrations.");
+      "  --model adapted.pt       apply a saved (adapted) model to this world, without demonstrations;\n"
+      "  --model reward.json      apply a linear or mlp reward inferred elsewhere to this task's features.");
   args->task.add_options(*verb);
   verb->add_option("--demos", args->demos, "Demonstrations (intent.demos)");
-  verb->add_option("--model", args->model, "tabular, linear, mlp, or a saved model file (.pt)")->capture_default_str();
+  verb->add_option("--model", args->model, "tabular, linear, mlp, a saved model (.pt) or a linear/mlp reward (.json)")
+      ->capture_default_str();
   verb->add_option("--hidden", args->options.hidden, "mlp: hidden layer widths, comma-separated")
       ->delimiter(',')
       ->capture_default_str();
@@ -141,8 +152,7 @@ void add_infer_verb(CLI::App& app) {
                    "Held-out demonstrations (intent.demos): stop when their MaxEnt loss has not improved for\n"
                    "--patience iterations, and keep the parameters where it was lowest");
   verb->add_option("--patience", args->options.patience, "With --validation-demos: iterations without improvement")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->capture_default_str();  // checked by maxent_irl, which names it
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
   auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
@@ -161,7 +171,7 @@ void add_infer_verb(CLI::App& app) {
                  "worlds), for tabular and linear over their parameters; written as \"sd\" in --out");
   verb->add_option("--prior-precision", args->prior_precision,
                    "With --uncertainty: precision of the Gaussian prior on the posterior's parameters")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   verb->add_option("--sd-png", args->sd_png, "With --uncertainty: the standard deviation as a heat map");
   verb->callback([args, steps_option] {

@@ -22,6 +22,10 @@ struct InferArgs {
   double prior_precision = 1.0;
   std::string validation_demos;
   bool model_file() const { return model != "tabular" && model != "linear" && model != "mlp"; }
+  /// --model r.json: a reward file (intent.reward) whose linear or mlp model is applied, not a LibTorch model.
+  bool reward_file() const {
+    return model_file() && model.size() > 5 && model.compare(model.size() - 5, 5, ".json") == 0;
+  }
 };
 
 }  // namespace intent::cli

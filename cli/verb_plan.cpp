@@ -17,6 +17,7 @@
 #include "planning/goal_search.hpp"
 #include "planning/path_io.hpp"
 #include "planning/render_plan.hpp"
+#include "worlds/grid_world.hpp"
 #include "worlds/png.hpp"
 #include "worlds/render_grid.hpp"
 #include "worlds/reward_io.hpp"
@@ -78,10 +79,7 @@ Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scen
     return worlds::true_reward(scene);
   }
   const worlds::RewardFile file = worlds::read_reward(args.reward);
-  if (file.values.size() != scene.cells())
-    throw Error(args.reward, "n_states",
-                "the reward has " + std::to_string(file.values.size()) + " states, the " + std::to_string(scene.size) +
-                    "x" + std::to_string(scene.size) + " world " + std::to_string(scene.cells()));
+  worlds::check_reward_fits(file, worlds::grid_mdp(scene), args.reward, args.world);
   if (args.risk == 0) return file.values;
   if (file.sd.size() == 0)
     throw Error(args.reward, "sd", "--risk needs the reward's standard deviations (intent infer --uncertainty)");
@@ -194,7 +192,7 @@ void add_plan_verb(CLI::App& app) {
   verb->add_option("--risk", args->risk,
                    "World: plan on r - risk * sd (the reward's lower confidence bound; the goal stays the point\n"
                    "estimate's best cell); needs a --reward from intent infer --uncertainty (0: the point estimate)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
   world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
@@ -202,13 +200,13 @@ void add_plan_verb(CLI::App& app) {
                    "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
       ->capture_default_str();
   verb->add_option("--time", args->time_s, "Planning time budget, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   verb->add_option(
           "--planner-iterations", args->planner_iterations,
           "Also stop OMPL after this many iterations (FMT*: samples), --time a ceiling: a budget independent of "
           "the machine's load (0: --time alone)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   verb->add_option("--refine", args->refine, "Trajectory refinement")
       ->check(CLI::IsMember({"ipopt", "none"}))
@@ -220,7 +218,7 @@ void add_plan_verb(CLI::App& app) {
                    "World: the goal x,y in cells (default: the centre of the highest-reward cell).\n"
                    "Scene: the adapted goal classifier (from intent goal learn), required");
   verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   auto* movable =
       verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();

@@ -31,10 +31,7 @@ void add_score_verb(CLI::App& app) {
     TaskInput& task = args->task;
     task.load();
     const worlds::RewardFile reward = worlds::read_reward(args->reward);
-    if (reward.values.size() != task.mdp.n_states)
-      throw Error(args->reward, "n_states",
-                  "the reward has " + std::to_string(reward.values.size()) + " states, " + task.source() + " has " +
-                      std::to_string(task.mdp.n_states));
+    worlds::check_reward_fits(reward, task.mdp, args->reward, task.source());
     nlohmann::json score = nlohmann::json::object();
     if (task.mdp.reward.size() > 0)
       score["evd"] = irl::expected_value_difference(task.mdp, task.mdp.reward, reward.values);

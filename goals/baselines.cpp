@@ -46,11 +46,11 @@ std::vector<double> pixel_distance_scores(const std::vector<cv::Mat>& positives,
 // Autoencoder
 // ---------------------------------------------------------------------------
 void AutoencoderConfig::validate() const {
-  if (iterations < 1) throw Error("", "--iterations", "expected an integer >= 1");
-  if (batch < 1) throw Error("", "--batch", "expected an integer >= 1");
-  if (latent < 1 || latent > 4096) throw Error("", "--latent", "expected a width in [1, 4096]");
-  if (!(lr > 0)) throw Error("", "--lr", "expected a positive number");
-  if (threads < 1) throw Error("", "--threads", "expected an integer >= 1");
+  if (iterations < 1) throw Error("", "iterations", "expected an integer >= 1");
+  if (batch < 1) throw Error("", "batch", "expected an integer >= 1");
+  if (latent < 1 || latent > 4096) throw Error("", "latent", "expected a width in [1, 4096]");
+  if (!(lr > 0)) throw Error("", "lr", "expected a positive number");
+  if (threads < 1) throw Error("", "threads", "expected an integer >= 1");
 }
 
 struct Autoencoder::Impl {

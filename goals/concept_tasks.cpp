@@ -39,7 +39,7 @@ ConceptTask concept_task(const worlds::Concept& concept, worlds::ConceptSplit sp
 ConceptTask concept_task_scenes(std::uint64_t seed, worlds::ConceptSplit split,
                                 const std::vector<worlds::ConceptFamily>& families, int shots, int query_per_class,
                                 std::uint64_t t, std::uint64_t i) {
-  if (families.empty()) throw Error("", "--families", "expected at least one concept family");
+  if (families.empty()) throw Error("", "families", "expected at least one concept family");
   Rng rng = Rng(seed).split(static_cast<std::uint64_t>(split)).split(t).split(i);
   const worlds::Concept concept = worlds::sample_concept(families[i % families.size()], split, rng);
   return sample_scenes(concept, split, shots, query_per_class, rng);

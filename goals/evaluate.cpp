@@ -16,30 +16,30 @@ void GoalEvalConfig::validate() const {
   for (const std::string& m : methods)
     if (m != "posterior" && m != "posterior-exact" && m != "flo" && m != "trunk-distance" && m != "trunk-head" &&
         m != "pixel" && m != "embedding" && m != "scratch" && m != "oracle")
-      throw Error("", "--methods",
+      throw Error("", "methods",
                   "expected posterior, posterior-exact, flo, trunk-distance, trunk-head, pixel, embedding, scratch or "
                   "oracle, got '" +
                       m + "'");
   auto uses = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
   if ((uses("posterior") || uses("posterior-exact")) && posterior.empty())
     throw Error("", "posterior", "the posterior methods need a posterior prior (goal posterior-prior)");
-  if (uses("flo") && prior.empty()) throw Error("", "--prior", "the flo method needs a prior");
+  if (uses("flo") && prior.empty()) throw Error("", "prior", "the flo method needs a prior");
   if ((uses("trunk-distance") || uses("trunk-head")) && prior.empty() && pretrained.empty())
-    throw Error("", "--pretrained", "the trunk methods need the pretrained net (or --prior, beside which it lies)");
-  if (head_steps < 1) throw Error("", "--head-steps", "expected an integer >= 1");
-  if (!(head_lr > 0)) throw Error("", "--head-lr", "expected a positive number");
+    throw Error("", "pretrained", "the trunk methods need the pretrained net (or a prior, beside which it lies)");
+  if (head_steps < 1) throw Error("", "head_steps", "expected an integer >= 1");
+  if (!(head_lr > 0)) throw Error("", "head_lr", "expected a positive number");
   if (uses("embedding") && autoencoder.empty())
-    throw Error("", "--autoencoder", "the embedding method needs an autoencoder");
-  if (methods.empty()) throw Error("", "--methods", "expected at least one method");
-  if (families.empty()) throw Error("", "--families", "expected at least one family");
+    throw Error("", "autoencoder", "the embedding method needs an autoencoder");
+  if (methods.empty()) throw Error("", "methods", "expected at least one method");
+  if (families.empty()) throw Error("", "families", "expected at least one family");
   for (const std::string& f : families) worlds::parse_family(f);
   worlds::parse_concept_split(split);
-  if (shots.empty()) throw Error("", "--shots", "expected at least one shot count");
+  if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
   for (int k : shots)
-    if (k < 1 || k > 50) throw Error("", "--shots", "expected shot counts in 1..50");
-  if (concepts < 1) throw Error("", "--concepts", "expected an integer >= 1");
-  if (query < 1) throw Error("", "--query", "expected an integer >= 1");
-  if (scratch_negatives < 1) throw Error("", "--scratch-negatives", "expected an integer >= 1");
+    if (k < 1 || k > 50) throw Error("", "shots", "expected shot counts in 1..50");
+  if (concepts < 1) throw Error("", "concepts", "expected an integer >= 1");
+  if (query < 1) throw Error("", "query", "expected an integer >= 1");
+  if (scratch_negatives < 1) throw Error("", "scratch_negatives", "expected an integer >= 1");
 }
 
 namespace {

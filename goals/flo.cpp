@@ -13,6 +13,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/distributed.hpp"
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "common/logistic.hpp"
@@ -57,7 +58,7 @@ std::vector<double> to_vector(const Tensor& t) { return tensor_vector(t.detach()
 
 std::vector<std::string> family_names(const std::vector<worlds::ConceptFamily>& families) {
   std::vector<std::string> names;
-  for (worlds::ConceptFamily f : families) names.push_back(worlds::family_name(f));
+  for (worlds::ConceptFamily f : families) names.push_back(worlds::to_string(f));
   return names;
 }
 
@@ -66,32 +67,37 @@ std::vector<std::string> family_names(const std::vector<worlds::ConceptFamily>& 
 // ---------------------------------------------------------------------------
 // Configuration
 // ---------------------------------------------------------------------------
-std::string to_string(Curriculum curriculum) { return curriculum == Curriculum::None ? "none" : "ladder"; }
+namespace {
 
-Curriculum parse_curriculum(const std::string& name, const std::string& option) {
-  if (name == "none") return Curriculum::None;
-  if (name == "ladder") return Curriculum::Ladder;
-  throw Error("", option, "expected none or ladder, got '" + name + "'");
+constexpr std::array<EnumName<Curriculum>, 2> kCurriculumNames{
+    {{Curriculum::None, "none"}, {Curriculum::Ladder, "ladder"}}};
+
+}  // namespace
+
+std::string to_string(Curriculum curriculum) { return name_of(kCurriculumNames, curriculum); }
+
+Curriculum parse_curriculum(const std::string& name, const std::string& field) {
+  return value_of(kCurriculumNames, name, field);
 }
 
 void FloConfig::validate() const {
-  if (families.empty()) throw Error("", "--families", "expected at least one of present, zone, near, offset");
-  for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
-                                      {meta_batch, "--meta-batch"},
-                                      {shots, "--shots"},
-                                      {query, "--query"},
-                                      {channels, "--channels"},
-                                      {hidden, "--hidden"},
-                                      {validation_concepts, "--validation-concepts"}})
+  if (families.empty()) throw Error("", "families", "expected at least one of present, zone, near, offset");
+  for (const auto& [value, option] : {std::pair{iterations, "iterations"},
+                                      {meta_batch, "meta_batch"},
+                                      {shots, "shots"},
+                                      {query, "query"},
+                                      {channels, "channels"},
+                                      {hidden, "hidden"},
+                                      {validation_concepts, "validation_concepts"}})
     require_at_least(value, 1, option);
-  require_at_least(threads, 0, "--threads");
-  require_in_range(inner_steps, 1, 10, "--inner-steps");
-  require_in_range(order, 1, 2, "--order");
-  if (!(inner_lr >= 0)) throw Error("", "--inner-lr", "expected a number >= 0 (0: the architecture's default)");
-  if (!(dense_weight >= 0)) throw Error("", "--dense-weight", "expected a number >= 0");
-  require_positive(outer_lr, "--outer-lr");
-  require_at_least(validation_every, 0, "--validate-every");
-  require_at_least(pretrain_trunk, 0, "--pretrain-trunk");
+  require_at_least(threads, 0, "threads");
+  require_in_range(inner_steps, 1, 10, "inner_steps");
+  require_in_range(order, 1, 2, "order");
+  if (!(inner_lr >= 0)) throw Error("", "inner_lr", "expected a number >= 0 (0: the architecture's default)");
+  if (!(dense_weight >= 0)) throw Error("", "dense_weight", "expected a number >= 0");
+  require_positive(outer_lr, "outer_lr");
+  require_at_least(validation_every, 0, "validation_every");
+  require_at_least(pretrain_trunk, 0, "pretrain_trunk");
 }
 
 nlohmann::json FloConfig::to_json() const {
@@ -363,8 +369,8 @@ class FloLearner final : public MetaLearner {
         std::fprintf(
             stderr,
             "\ngoal meta-train: warning: the query loss has sat at ln 2 = 0.693 for %d iterations (at %d): the "
-            "adapted classifier says 0.5 to everything. Try a smaller or learned --inner-lr, --clip, or "
-            "--curriculum ladder.\n",
+            "adapted classifier says 0.5 to everything. Try a smaller or learned inner step "
+            "size, gradient clipping, or the ladder curriculum.\n",
             kCollapseWindow, done);
     }
   }

@@ -25,8 +25,8 @@ enum class Curriculum {
 };
 /// "none" | "ladder".
 std::string to_string(Curriculum curriculum);
-/// Throws intent::Error naming `option` for another name.
-Curriculum parse_curriculum(const std::string& name, const std::string& option = "--curriculum");
+/// Throws intent::Error naming `field` for another name.
+Curriculum parse_curriculum(const std::string& name, const std::string& field = "curriculum");
 
 struct FloConfig {
   GoalArchitecture architecture = GoalArchitecture::Cells;

@@ -1,18 +1,25 @@
 #include "goals/goal_net_spec.hpp"
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 
 namespace intent::goals {
 
-std::string to_string(GoalArchitecture architecture) {
-  return architecture == GoalArchitecture::Convnet ? "flo-convnet" : "flo-cells";
-}
+namespace {
+
+// The short names (the CLI's) parse too; the long ones are what files record.
+constexpr std::array<EnumName<GoalArchitecture>, 4> kGoalArchitectureNames{{{GoalArchitecture::Convnet, "flo-convnet"},
+                                                                            {GoalArchitecture::Cells, "flo-cells"},
+                                                                            {GoalArchitecture::Convnet, "convnet"},
+                                                                            {GoalArchitecture::Cells, "cells"}}};
+
+}  // namespace
+
+std::string to_string(GoalArchitecture architecture) { return name_of(kGoalArchitectureNames, architecture); }
 
 GoalArchitecture parse_goal_architecture(const std::string& name, const std::string& field) {
-  if (name == "convnet" || name == "flo-convnet") return GoalArchitecture::Convnet;
-  if (name == "cells" || name == "flo-cells") return GoalArchitecture::Cells;
-  throw Error("", field, "expected convnet or cells, got '" + name + "'");
+  return value_of(kGoalArchitectureNames, name, field);
 }
 
 void check_goal_net_spec(const GoalNetSpec& s) {

@@ -17,7 +17,7 @@ enum class GoalArchitecture { Convnet, Cells };
 /// "flo-convnet" | "flo-cells", as model files record it.
 std::string to_string(GoalArchitecture architecture);
 /// Accepts "convnet", "cells" and the recorded names; throws intent::Error naming `field` otherwise.
-GoalArchitecture parse_goal_architecture(const std::string& name, const std::string& field = "--architecture");
+GoalArchitecture parse_goal_architecture(const std::string& name, const std::string& field = "architecture");
 
 struct GoalNetSpec {
   GoalArchitecture architecture = GoalArchitecture::Convnet;

@@ -8,6 +8,7 @@ add_library(intent_irl
   lbfgs.cpp
   maxent_irl.cpp
   mlp_reward.cpp
+  feature_reward.cpp
   nonlinear_benchmark.cpp
   laplace.cpp
   mandril/model_spec.cpp)

@@ -8,7 +8,7 @@ namespace intent::irl {
 
 worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
                                              ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng) {
-  if (count < 1) throw Error("", "--count", "expected at least 1 demonstration, got " + std::to_string(count));
+  if (count < 1) throw Error("", "count", "expected at least 1 demonstration, got " + std::to_string(count));
   for (int s : starts)
     if (s < 0 || s >= mdp.n_states) throw Error("", "starts", "state " + std::to_string(s) + " does not exist");
   const int S = mdp.n_states, A = mdp.n_actions, T = mdp.horizon;

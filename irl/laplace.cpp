@@ -16,7 +16,7 @@ Eigen::MatrixXd laplace_covariance(const worlds::TabularMdp& mdp, const DemoStat
                                    const Eigen::VectorXd& reward, const Eigen::MatrixXd& jacobian,
                                    double prior_precision) {
   if (!(prior_precision > 0 && std::isfinite(prior_precision)))
-    throw Error("", "--prior-precision", "expected a positive number");
+    throw Error("", "prior_precision", "expected a positive number");
   const Eigen::Index P = jacobian.cols();
   return laplace_covariance(mdp, demos, reward, jacobian,
                             Eigen::MatrixXd(prior_precision * Eigen::MatrixXd::Identity(P, P)));
@@ -56,11 +56,12 @@ Eigen::VectorXd reward_sd(const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd
 }
 
 Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa) {
-  if (!(kappa >= 0 && std::isfinite(kappa))) throw Error("", "--risk", "expected a finite number >= 0");
+  if (!(kappa >= 0 && std::isfinite(kappa))) throw Error("", "kappa", "expected a finite number >= 0");
   if (sd.size() != reward.size())
     throw Error("", "sd",
                 "expected " + std::to_string(reward.size()) + " standard deviations, got " + std::to_string(sd.size()));
-  if (!(sd.array() >= 0).all()) throw Error("", "sd", "expected standard deviations >= 0");
+  if (!reward.allFinite()) throw Error("", "reward", "expected finite values");
+  if (!(sd.array() >= 0).all() || !sd.allFinite()) throw Error("", "sd", "expected finite standard deviations >= 0");
   if (kappa == 0 || reward.size() == 0) return reward;
   Eigen::Index goal = 0;
   reward.maxCoeff(&goal);

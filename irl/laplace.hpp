@@ -62,8 +62,9 @@ SdCalibration sd_calibration(const Eigen::VectorXd& truth, const Eigen::VectorXd
 /// (the goal, ties to the lowest state), which keeps r: the goal is chosen by
 /// the point estimate, and the penalty falls on the way there (penalising the
 /// goal's own uncertainty moves the goal). κ = 0 returns `reward`. Throws
-/// intent::Error naming `--risk` for κ < 0 or non-finite, and `sd` for a
-/// size mismatch or a negative value.
+/// intent::Error naming `kappa` for κ < 0 or non-finite, `reward` for a
+/// non-finite value, and `sd` for a size mismatch or a negative or
+/// non-finite value.
 Eigen::VectorXd risk_averse_reward(const Eigen::VectorXd& reward, const Eigen::VectorXd& sd, double kappa);
 
 }  // namespace intent::irl

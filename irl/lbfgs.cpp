@@ -1,55 +1,94 @@
 #include "irl/lbfgs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
+#include <vector>
 
 #include "common/error.hpp"
 
 namespace intent::irl {
 
-LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
-                           const LbfgsCallback& on_iteration) {
+namespace {
+
+// The last `memory` correction pairs (s, y) = (Δx, Δ∇f) and the two-loop
+// recursion over them (Nocedal & Wright, Algorithm 7.4).
+class CorrectionPairs {
+ public:
+  explicit CorrectionPairs(int memory) : memory_(memory) {}
+
+  // -H_k g; with no pairs yet, -g scaled to unit length at most.
+  Eigen::VectorXd direction(const Eigen::VectorXd& g) const {
+    Eigen::VectorXd d = -g;
+    std::vector<double> alpha(s_.size());
+    for (int i = static_cast<int>(s_.size()) - 1; i >= 0; --i) {
+      alpha[i] = rho_[i] * s_[i].dot(d);
+      d -= alpha[i] * y_[i];
+    }
+    if (!s_.empty())
+      d *= s_.back().dot(y_.back()) / y_.back().squaredNorm();
+    else
+      d /= std::max(1.0, g.norm());
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const double beta = rho_[i] * y_[i].dot(d);
+      d += (alpha[i] - beta) * s_[i];
+    }
+    return d;
+  }
+
+  // Keeps the pair when s·y > 0 (so that H_k stays positive definite), dropping the oldest beyond `memory`.
+  void add(Eigen::VectorXd s, Eigen::VectorXd y) {
+    const double sy = s.dot(y);
+    if (!(sy > 1e-12 * s.norm() * y.norm())) return;
+    s_.push_back(std::move(s));
+    y_.push_back(std::move(y));
+    rho_.push_back(1.0 / sy);
+    if (static_cast<int>(s_.size()) > memory_) s_.pop_front(), y_.pop_front(), rho_.pop_front();
+  }
+
+  void clear() { s_.clear(), y_.clear(), rho_.clear(); }
+
+ private:
+  int memory_;
+  std::deque<Eigen::VectorXd> s_, y_;
+  std::deque<double> rho_;
+};
+
+void validate(const LbfgsOptions& options) {
   if (options.max_iterations < 0) throw Error("", "max_iterations", "expected an integer >= 0");
   if (options.memory < 1) throw Error("", "memory", "expected at least 1 correction pair");
   if (!(options.gradient_tolerance >= 0)) throw Error("", "gradient_tolerance", "expected a number >= 0");
   if (!(options.loss_tolerance >= 0)) throw Error("", "loss_tolerance", "expected a number >= 0");
   if (options.max_line_search_steps < 1) throw Error("", "max_line_search_steps", "expected an integer >= 1");
+}
+
+}  // namespace
+
+LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const LbfgsOptions& options,
+                           const LbfgsCallback& on_iteration) {
+  validate(options);
   LbfgsResult result;
   result.x = std::move(x0);
   result.loss = f(result.x, &result.gradient);
   result.evaluations = 1;
   result.loss_curve.push_back(result.loss);
 
-  std::deque<Eigen::VectorXd> s_hist, y_hist;
-  std::deque<double> rho_hist;
+  CorrectionPairs pairs(options.memory);
   Eigen::VectorXd direction, x_new, g_new;
   for (int it = 0; it < options.max_iterations; ++it) {
     if (result.gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) {
       result.stop = LbfgsStop::GradientTolerance;
       return result;
     }
-    // Two-loop recursion: direction = -H_k ∇f.
-    direction = -result.gradient;
-    std::vector<double> alpha(s_hist.size());
-    for (int i = static_cast<int>(s_hist.size()) - 1; i >= 0; --i) {
-      alpha[i] = rho_hist[i] * s_hist[i].dot(direction);
-      direction -= alpha[i] * y_hist[i];
-    }
-    if (!s_hist.empty())
-      direction *= s_hist.back().dot(y_hist.back()) / y_hist.back().squaredNorm();
-    else
-      direction /= std::max(1.0, result.gradient.norm());  // first step: unit length at most
-    for (std::size_t i = 0; i < s_hist.size(); ++i) {
-      const double beta = rho_hist[i] * y_hist[i].dot(direction);
-      direction += (alpha[i] - beta) * s_hist[i];
-    }
+    direction = pairs.direction(result.gradient);
     double slope = result.gradient.dot(direction);
     if (!(slope < 0.0)) {  // not a descent direction: restart from steepest descent
-      s_hist.clear(), y_hist.clear(), rho_hist.clear();
+      pairs.clear();
       direction = -result.gradient / std::max(1.0, result.gradient.norm());
       slope = result.gradient.dot(direction);
     }
 
+    // Backtracking to the Armijo condition.
     double step = 1.0;
     double loss_new = 0.0;
     bool accepted = false;
@@ -66,16 +105,7 @@ LbfgsResult minimize_lbfgs(const SmoothObjective& f, Eigen::VectorXd x0, const L
       result.stop = LbfgsStop::LineSearchFailed;
       return result;
     }
-    Eigen::VectorXd s = x_new - result.x;
-    Eigen::VectorXd y = g_new - result.gradient;
-    const double sy = s.dot(y);
-    if (sy > 1e-12 * s.norm() * y.norm()) {  // keep the update positive definite
-      s_hist.push_back(std::move(s));
-      y_hist.push_back(std::move(y));
-      rho_hist.push_back(1.0 / sy);
-      if (static_cast<int>(s_hist.size()) > options.memory)
-        s_hist.pop_front(), y_hist.pop_front(), rho_hist.pop_front();
-    }
+    pairs.add(x_new - result.x, g_new - result.gradient);
     const double change = std::abs(result.loss - loss_new);
     result.x.swap(x_new);
     result.gradient.swap(g_new);
@@ -108,6 +138,8 @@ std::string describe(LbfgsStop stop) {
       return "line search found no decrease";
     case LbfgsStop::Stopped:
       return "stopped early by its caller";
+    case LbfgsStop::NotRun:
+      return "not run";
   }
   return "unknown stop";
 }

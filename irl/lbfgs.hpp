@@ -24,6 +24,7 @@ enum class LbfgsStop {
   IterationLimit,     ///< max_iterations done, no tolerance met
   LineSearchFailed,   ///< no step along the direction decreased f (Armijo) in max_line_search_steps halvings
   Stopped,            ///< the caller's on_iteration returned false (e.g. validation early stopping)
+  NotRun,             ///< no minimisation has filled this result
 };
 
 /// "gradient norm below tolerance", "iteration limit", ...: for logs and files.
@@ -35,7 +36,7 @@ struct LbfgsResult {
   Eigen::VectorXd gradient;
   int iterations = 0;
   int evaluations = 0;
-  LbfgsStop stop = LbfgsStop::IterationLimit;
+  LbfgsStop stop = LbfgsStop::NotRun;
   /// A tolerance was met (not the iteration limit or a failed line search).
   bool converged() const { return stop == LbfgsStop::GradientTolerance || stop == LbfgsStop::LossTolerance; }
   std::vector<double> loss_curve;  ///< f at the start and after each iteration

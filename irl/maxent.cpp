@@ -1,6 +1,6 @@
 #include "irl/maxent.hpp"
 
-#include <stdexcept>
+#include "common/error.hpp"
 
 namespace intent::irl {
 
@@ -29,7 +29,7 @@ DemoStatistics demo_statistics(const worlds::TabularMdp& mdp, const worlds::Demo
 namespace {
 
 SolverOptions with_batch(SolverOptions options, std::size_t batch) {
-  if (batch == 0) throw std::invalid_argument("MaxEntObjective: no demonstrations");
+  if (batch == 0) throw Error("", "demos", "expected at least one demonstration set");
   options.batch = static_cast<int>(batch);
   return options;
 }
@@ -44,12 +44,13 @@ MaxEntObjective::MaxEntObjective(const worlds::TabularMdp& mdp, std::vector<Demo
 
 void MaxEntObjective::set_demos(std::vector<DemoStatistics> demos) {
   if (static_cast<int>(demos.size()) != solver_.batch())
-    throw std::invalid_argument("MaxEntObjective: " + std::to_string(demos.size()) + " demo sets for a batch of " +
-                                std::to_string(solver_.batch()));
+    throw Error("", "demos",
+                "expected " + std::to_string(solver_.batch()) + " demonstration sets (the batch), got " +
+                    std::to_string(demos.size()));
   start_.resize(solver_.batch(), solver_.n_states());
   for (int b = 0; b < solver_.batch(); ++b) {
     if (demos[b].visitation.size() != solver_.reward_size() || demos[b].start.size() != solver_.n_states())
-      throw std::invalid_argument("MaxEntObjective: demo statistics of the wrong size or reward kind");
+      throw Error("", "demos", "demonstration statistics of another size or reward kind than the objective's");
     start_.row(b) = demos[b].start.transpose();
   }
   demos_ = std::move(demos);

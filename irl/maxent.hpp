@@ -46,7 +46,7 @@ class MaxEntObjective {
 
   /// Replaces the demonstrations (one per batch item, of this objective's
   /// reward kind): lets one objective, and its allocations, serve many tasks.
-  /// Throws std::invalid_argument on a count or size mismatch.
+  /// Throws intent::Error (field `demos`) on a count or size mismatch.
   void set_demos(std::vector<DemoStatistics> demos);
 
   SoftBellmanSolver& solver() { return solver_; }

@@ -4,8 +4,10 @@
 #include <memory>
 #include <optional>
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/progress.hpp"
+#include "irl/laplace.hpp"
 #include "irl/lbfgs.hpp"
 #include "irl/maxent.hpp"
 #include "irl/mlp_reward.hpp"
@@ -23,13 +25,16 @@ struct RewardParameterization {
 RewardParameterization parameterization(const worlds::TabularMdp& mdp, const IrlOptions& options) {
   const Eigen::MatrixXd& phi = mdp.features;
   if (options.model != RewardModelKind::Tabular && phi.cols() == 0)
-    throw Error("", "--model",
+    throw Error("", "model",
                 std::string("a ") + (options.model == RewardModelKind::Linear ? "linear" : "mlp") +
                     " reward needs per-state features, and this MDP has none");
+  if (options.model != RewardModelKind::Tabular && options.reward == RewardKind::StateAction)
+    throw Error("", "model", "state-action rewards are tabular (a value per state and action)");
   switch (options.model) {
     case RewardModelKind::Tabular:
       return {[](const Eigen::VectorXd& theta) { return theta; },
-              [](const Eigen::VectorXd&, const Eigen::VectorXd& g) { return g; }, Eigen::VectorXd::Zero(mdp.n_states)};
+              [](const Eigen::VectorXd&, const Eigen::VectorXd& g) { return g; },
+              Eigen::VectorXd::Zero(options.reward == RewardKind::State ? mdp.n_states : mdp.n_states * mdp.n_actions)};
     case RewardModelKind::Linear:
       return {[&phi](const Eigen::VectorXd& theta) { return Eigen::VectorXd(phi * theta); },
               [&phi](const Eigen::VectorXd&, const Eigen::VectorXd& g) { return Eigen::VectorXd(phi.transpose() * g); },
@@ -38,7 +43,7 @@ RewardParameterization parameterization(const worlds::TabularMdp& mdp, const Irl
       break;
   }
   for (int w : options.hidden)
-    if (w < 1) throw Error("", "--hidden", "expected widths >= 1, got " + std::to_string(w));
+    if (w < 1) throw Error("", "hidden", "expected widths >= 1, got " + std::to_string(w));
   auto mlp = std::make_shared<const MlpReward>(phi, options.hidden);
   return {[mlp](const Eigen::VectorXd& theta) { return mlp->reward(theta); },
           [mlp](const Eigen::VectorXd& theta, const Eigen::VectorXd& g) { return mlp->pullback(theta, g); },
@@ -47,19 +52,25 @@ RewardParameterization parameterization(const worlds::TabularMdp& mdp, const Irl
 
 }  // namespace
 
+namespace {
+
+constexpr std::array<EnumName<RewardModelKind>, 3> kRewardModelNames{
+    {{RewardModelKind::Tabular, "tabular"}, {RewardModelKind::Linear, "linear"}, {RewardModelKind::Mlp, "mlp"}}};
+
+}  // namespace
+
+std::string to_string(RewardModelKind kind) { return name_of(kRewardModelNames, kind); }
+
 RewardModelKind parse_reward_model(const std::string& name, const std::string& field) {
-  if (name == "tabular") return RewardModelKind::Tabular;
-  if (name == "linear") return RewardModelKind::Linear;
-  if (name == "mlp") return RewardModelKind::Mlp;
-  throw Error("", field, "expected tabular, linear or mlp, got '" + name + "'");
+  return value_of(kRewardModelNames, name, field);
 }
 
 IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos, const IrlOptions& options,
                      const std::string& demos_file, const worlds::Demonstrations* validation,
                      const std::string& validation_file) {
-  if (!(options.l2 >= 0.0)) throw Error("", "--l2", "expected a number >= 0");
-  if (options.max_iterations < 0) throw Error("", "--steps", "expected an integer >= 0");
-  if (options.patience < 1) throw Error("", "--patience", "expected an integer >= 1");
+  if (!(options.l2 >= 0.0)) throw Error("", "l2", "expected a number >= 0");
+  if (options.max_iterations < 0) throw Error("", "max_iterations", "expected an integer >= 0");
+  if (options.patience < 1) throw Error("", "patience", "expected an integer >= 1");
   RewardParameterization model = parameterization(mdp, options);
   const Eigen::Index P = model.initial.size();
   for (const auto& [v, field] :
@@ -76,10 +87,11 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   if (options.prior_mean.size() && options.model != RewardModelKind::Mlp) model.initial = mean;
   SolverOptions solver_options;
   solver_options.threads = options.threads;
-  MaxEntObjective objective(mdp, {demo_statistics(mdp, demos, RewardKind::State, demos_file)}, solver_options);
+  solver_options.reward = options.reward;
+  MaxEntObjective objective(mdp, {demo_statistics(mdp, demos, options.reward, demos_file)}, solver_options);
   std::optional<MaxEntObjective> held_out;
   if (validation)
-    held_out.emplace(mdp, std::vector{demo_statistics(mdp, *validation, RewardKind::State, validation_file)},
+    held_out.emplace(mdp, std::vector{demo_statistics(mdp, *validation, options.reward, validation_file)},
                      solver_options);
 
   Eigen::VectorXd grad_r;
@@ -127,6 +139,26 @@ IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations
   objective.evaluate(result.reward, &grad_r);
   result.visitation_gap = grad_r.lpNorm<Eigen::Infinity>();
   return result;
+}
+
+Eigen::VectorXd maxent_reward_sd(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos,
+                                 const Eigen::VectorXd& reward, const IrlOptions& options, double prior_precision,
+                                 const std::string& demos_file) {
+  if (options.model == RewardModelKind::Mlp)
+    throw Error("", "model", "has no Laplace posterior for an mlp reward: use a linear or tabular one");
+  if (options.reward != RewardKind::State) throw Error("", "model", "the posterior is of state rewards");
+  if (options.model == RewardModelKind::Tabular && mdp.n_states > kMaxTabularPosteriorStates)
+    throw Error("", "model",
+                "a tabular posterior needs one Hessian-vector product per state; this MDP has " +
+                    std::to_string(mdp.n_states) + " (at most " + std::to_string(kMaxTabularPosteriorStates) +
+                    "): use a linear model");
+  const Eigen::MatrixXd jacobian = options.model == RewardModelKind::Linear
+                                       ? Eigen::MatrixXd(mdp.features)
+                                       : Eigen::MatrixXd::Identity(mdp.n_states, mdp.n_states);
+  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, demos_file);
+  // The fit's penalty (l2/2)|θ|² is on the per-demonstration loss; over all K it is a prior of precision K·l2.
+  const double precision = prior_precision + stats.count * options.l2;
+  return reward_sd(jacobian, laplace_covariance(mdp, stats, reward, jacobian, precision));
 }
 
 }  // namespace intent::irl

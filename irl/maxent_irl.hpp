@@ -20,11 +20,17 @@ enum class RewardModelKind {
   Mlp       // r = MLP(features; θ): deep MaxEnt IRL (irl/mlp_reward.hpp)
 };
 
-/// "tabular", "linear" or "mlp". Throws intent::Error naming `field` for another name.
-RewardModelKind parse_reward_model(const std::string& name, const std::string& field = "--model");
+/// "tabular", "linear" or "mlp".
+std::string to_string(RewardModelKind kind);
+/// The kind to_string names `name`. Throws intent::Error naming `field`, and listing the names, for another name.
+RewardModelKind parse_reward_model(const std::string& name, const std::string& field = "model");
 
 struct IrlOptions {
   RewardModelKind model = RewardModelKind::Tabular;
+  /// State rewards r(s) [S], or (tabular only) state-action rewards r(s, a)
+  /// [A·S], index a·S + s: what a demonstrator's choice of action says
+  /// beyond where it went.
+  RewardKind reward = RewardKind::State;
   int max_iterations = 200;
   /// λ of the penalty (λ/2)·||θ||². Needed in practice: demonstrations from a
   /// deterministic expert make the unregularised optimum lie at infinity.
@@ -46,11 +52,11 @@ struct IrlOptions {
 };
 
 struct IrlResult {
-  Eigen::VectorXd reward;          ///< [S]
-  Eigen::VectorXd parameters;      ///< θ: [S] (tabular) or [F] (linear)
+  Eigen::VectorXd reward;          ///< [S], or [A·S] for state-action rewards
+  Eigen::VectorXd parameters;      ///< θ: [S] or [A·S] (tabular), [F] (linear) or the mlp's weights
   std::vector<double> loss_curve;  ///< regularised loss at the start and after each iteration
   int iterations = 0;
-  LbfgsStop stop = LbfgsStop::IterationLimit;
+  LbfgsStop stop = LbfgsStop::NotRun;
   bool converged() const { return stop == LbfgsStop::GradientTolerance || stop == LbfgsStop::LossTolerance; }
   double visitation_gap = 0.0;  ///< ||μ - μ_D||_∞ at the result
   /// With validation demonstrations: the held-out MaxEnt loss (per
@@ -65,11 +71,27 @@ struct IrlResult {
 /// options.seed). With `validation` (held-out demonstrations, may be null),
 /// stops early on their MaxEnt loss (options.patience) and returns the best
 /// parameters seen. Throws intent::Error if the demonstrations do not fit the
-/// MDP, a linear or mlp model is asked for an MDP without features, or a
-/// hidden width is < 1.
+/// MDP, a linear or mlp model is asked for an MDP without features or for
+/// state-action rewards, or a hidden width is < 1.
 IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos, const IrlOptions& options,
                      const std::string& demos_file = "demonstrations",
                      const worlds::Demonstrations* validation = nullptr,
                      const std::string& validation_file = "validation demonstrations");
+
+/// The largest MDP whose tabular reward maxent_reward_sd takes: its posterior
+/// costs one Hessian-vector product per state and an S × S inverse.
+inline constexpr int kMaxTabularPosteriorStates = 4096;
+
+/// [S]: the Laplace posterior standard deviation of each state's reward
+/// (irl/laplace.hpp) for a tabular or linear state reward `reward` [S] that
+/// maxent_irl fitted to `demos` with `options`: the block is the values
+/// (J = I) or the weights (J = the features), and the prior's precision is
+/// `prior_precision` (> 0) plus the fit's own L2 penalty over all K
+/// demonstrations, K·l2. Throws intent::Error naming `model` for an mlp,
+/// state-action rewards, or a tabular MDP over kMaxTabularPosteriorStates
+/// states, and as laplace_covariance and demo_statistics (`demos_file`).
+Eigen::VectorXd maxent_reward_sd(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos,
+                                 const Eigen::VectorXd& reward, const IrlOptions& options, double prior_precision,
+                                 const std::string& demos_file = "demonstrations");
 
 }  // namespace intent::irl

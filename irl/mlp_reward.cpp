@@ -1,9 +1,9 @@
 #include "irl/mlp_reward.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
+#include "common/error.hpp"
 #include "common/rng.hpp"
 
 namespace intent::irl {
@@ -11,18 +11,31 @@ namespace {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// Each column's standard deviation over the states; 1 for a constant column (only centred).
+Eigen::RowVectorXd column_scale(const Eigen::MatrixXd& features) {
+  const Eigen::RowVectorXd mean = features.colwise().mean();
+  Eigen::RowVectorXd scale = Eigen::RowVectorXd::Ones(features.cols());
+  for (Eigen::Index f = 0; f < features.cols(); ++f) {
+    const double sd = std::sqrt((features.col(f).array() - mean[f]).square().mean());
+    if (sd > 1e-12) scale[f] = sd;
+  }
+  return scale;
+}
+
 }  // namespace
 
-MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden) : hidden_(std::move(hidden)) {
-  if (features.cols() == 0) throw std::invalid_argument("MlpReward: the MDP has no features");
+MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden)
+    : MlpReward(features, std::move(hidden), features.colwise().mean(), column_scale(features)) {}
+
+MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden, Eigen::RowVectorXd mean,
+                     Eigen::RowVectorXd scale)
+    : mean_(std::move(mean)), scale_(std::move(scale)), hidden_(std::move(hidden)) {
+  if (features.cols() == 0) throw Error("", "features", "an mlp reward needs per-state features; the MDP has none");
   for (int w : hidden_)
-    if (w < 1) throw std::invalid_argument("MlpReward: hidden width " + std::to_string(w) + " < 1");
-  mean_ = features.colwise().mean();
-  scale_ = Eigen::RowVectorXd::Ones(features.cols());
-  for (Eigen::Index f = 0; f < features.cols(); ++f) {
-    const double sd = std::sqrt((features.col(f).array() - mean_[f]).square().mean());
-    if (sd > 1e-12) scale_[f] = sd;
-  }
+    if (w < 1) throw Error("", "hidden", "expected widths >= 1, got " + std::to_string(w));
+  if (mean_.size() != features.cols() || scale_.size() != features.cols() || !(scale_.array() > 0).all())
+    throw Error("", "feature_scale",
+                "expected a mean and a scale > 0 for each of the " + std::to_string(features.cols()) + " features");
   inputs_ = standardised(features);
   widths_.push_back(static_cast<int>(features.cols()));
   widths_.insert(widths_.end(), hidden_.begin(), hidden_.end());
@@ -32,8 +45,8 @@ MlpReward::MlpReward(const Eigen::MatrixXd& features, std::vector<int> hidden) :
 
 void MlpReward::check(const Eigen::VectorXd& theta) const {
   if (theta.size() != n_parameters_)
-    throw std::invalid_argument("MlpReward: " + std::to_string(theta.size()) + " parameters given, " +
-                                std::to_string(n_parameters_) + " expected");
+    throw Error("", "theta",
+                "expected " + std::to_string(n_parameters_) + " mlp parameters, got " + std::to_string(theta.size()));
 }
 
 Eigen::VectorXd MlpReward::initial_parameters(std::uint64_t seed) const {
@@ -51,8 +64,9 @@ Eigen::VectorXd MlpReward::initial_parameters(std::uint64_t seed) const {
 
 Eigen::MatrixXd MlpReward::standardised(const Eigen::MatrixXd& features) const {
   if (features.cols() != mean_.size())
-    throw std::invalid_argument("MlpReward: " + std::to_string(features.cols()) + " features, " +
-                                std::to_string(mean_.size()) + " expected");
+    throw Error("", "features",
+                "expected " + std::to_string(mean_.size()) + " features per state (those the mlp was built on), got " +
+                    std::to_string(features.cols()));
   return (features.rowwise() - mean_).array().rowwise() / scale_.array();
 }
 
@@ -81,8 +95,8 @@ Eigen::VectorXd MlpReward::reward(const Eigen::VectorXd& theta, const Eigen::Mat
 
 Eigen::VectorXd MlpReward::pullback(const Eigen::VectorXd& theta, const Eigen::VectorXd& g) const {
   if (g.size() != inputs_.rows())
-    throw std::invalid_argument("MlpReward: a gradient of " + std::to_string(g.size()) + " states, " +
-                                std::to_string(inputs_.rows()) + " expected");
+    throw Error("", "gradient",
+                "expected a value per state (" + std::to_string(inputs_.rows()) + "), got " + std::to_string(g.size()));
   const std::vector<Eigen::MatrixXd> h = forward(theta, inputs_);
   Eigen::VectorXd out(n_parameters_);
   // Layer offsets, to walk them backwards.

@@ -72,16 +72,16 @@ const std::vector<std::string>& nonlinear_benchmark_methods() {
 
 std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBenchmarkConfig& config,
                                                               const std::function<void(int, int)>& on_fit) {
-  if (config.demos.empty()) throw Error("", "--demos", "expected at least one number of demonstrations");
+  if (config.demos.empty()) throw Error("", "demos", "expected at least one number of demonstrations");
   for (int k : config.demos)
-    if (k < 1) throw Error("", "--demos", "expected numbers >= 1, got " + std::to_string(k));
-  if (config.test_worlds < 1) throw Error("", "--worlds", "expected at least one test world");
-  if (config.train_worlds < 1) throw Error("", "--train-worlds", "expected at least one training world");
-  if (config.l2_grid.empty()) throw Error("", "--l2-grid", "expected at least one L2 value");
+    if (k < 1) throw Error("", "demos", "expected numbers >= 1, got " + std::to_string(k));
+  if (config.test_worlds < 1) throw Error("", "test_worlds", "expected at least one test world");
+  if (config.train_worlds < 1) throw Error("", "train_worlds", "expected at least one training world");
+  if (config.l2_grid.empty()) throw Error("", "l2_grid", "expected at least one L2 value");
   for (double l2 : config.l2_grid)
-    if (!(l2 >= 0.0)) throw Error("", "--l2-grid", "expected L2 values >= 0");
+    if (!(l2 >= 0.0)) throw Error("", "l2_grid", "expected L2 values >= 0");
   for (int w : config.hidden)
-    if (w < 1) throw Error("", "--hidden", "expected widths >= 1, got " + std::to_string(w));
+    if (w < 1) throw Error("", "hidden", "expected widths >= 1, got " + std::to_string(w));
   const auto& methods = nonlinear_benchmark_methods();
   int total = 0;
   for (const std::string& m : methods)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #ifdef _OPENMP
@@ -227,7 +226,7 @@ Eigen::MatrixXd SoftBellmanSolver::policy(int b, int t) const {
 // allocated tangent buffers and the tiling set up at its top, and read in the
 // order of the derivation (DESIGN §2); split, each piece would need all of it.
 void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
-  if (!solved_) throw std::logic_error("SoftBellmanSolver::hvp called before solve");
+  if (!solved_) throw Error("", "tangents", "a Hessian-vector product needs a solve first (call solve, then hvp)");
   check_shape(tangents, B_, R_, "tangent");
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   const std::size_t ASB = SB * A_;

@@ -88,7 +88,7 @@ class SoftBellmanSolver {
 
   /// H·v = d/dε μ(r + ε v), exactly (forward-mode through both passes), for
   /// each batch item at the rewards and starts of the last solve():
-  /// `tangents` [B × R] → `out` [B × R]. Throws std::logic_error before any solve().
+  /// `tangents` [B × R] → `out` [B × R]. Throws intent::Error (field `tangents`) before any solve().
   void hvp(const BatchMatrix& tangents, BatchMatrix* out);
 
  private:

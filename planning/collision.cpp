@@ -34,7 +34,7 @@ fcl::Transform3d planar(double x, double y, double theta) {
 
 }  // namespace
 
-Footprint Footprint::parse(const std::string& text, const std::string& option) {
+Footprint Footprint::parse(const std::string& text, const std::string& field) {
   Footprint f;
   try {
     std::size_t used = 0;
@@ -57,7 +57,7 @@ Footprint Footprint::parse(const std::string& text, const std::string& option) {
     }
   } catch (const std::exception&) {
   }
-  throw Error("", option, "expected disc:R or box:WxH with sizes in (0, 10) cells, got '" + text + "'");
+  throw Error("", field, "expected disc:R or box:WxH with sizes in (0, 10) cells, got '" + text + "'");
 }
 
 struct CollisionWorld::Impl {
@@ -88,7 +88,7 @@ CollisionWorld::CollisionWorld(const worlds::GridScene& scene, const Footprint& 
     : impl_(std::make_unique<Impl>()), robot_(robot), size_(scene.size) {
   if ((robot.shape == Footprint::Shape::Disc && !(robot.radius > 0)) ||
       (robot.shape == Footprint::Shape::Box && !(robot.width > 0 && robot.height > 0)))
-    throw Error("", "--robot", "expected a footprint of positive size");
+    throw Error("", "robot", "expected a footprint of positive size");
   impl_->robot = prism(robot);
   impl_->swept = prism(robot, kSweepMargin);
   impl_->circumradius =

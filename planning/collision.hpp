@@ -16,8 +16,8 @@ struct Footprint {
   enum class Shape { Disc, Box } shape = Shape::Disc;
   double radius = 0.25;              ///< Disc
   double width = 0.5, height = 0.5;  ///< Box: along the robot's x and y axes
-  /// "disc:R" or "box:WxH" (cells). Throws intent::Error naming `option` otherwise.
-  static Footprint parse(const std::string& text, const std::string& option = "--robot");
+  /// "disc:R" or "box:WxH" (cells). Throws intent::Error naming `field` otherwise.
+  static Footprint parse(const std::string& text, const std::string& field = "robot");
 };
 
 struct Pose {

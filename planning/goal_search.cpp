@@ -99,7 +99,7 @@ worlds::GridScene tabletop_plane(const worlds::TabletopScene& scene, int movable
 GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
                              const GoalSearchOptions& options) {
   if (movable < 0 || movable >= static_cast<int>(scene.objects.size()))
-    throw Error("", "--movable", "expected an object index in [0, " + std::to_string(scene.objects.size()) + ")");
+    throw Error("", "movable", "expected an object index in [0, " + std::to_string(scene.objects.size()) + ")");
   if (options.population < 2 || options.elites < 1 || options.elites > options.population || options.iterations < 1 ||
       options.perturbations < 1 || options.refine_side < 1 || !(options.jitter_px >= 0) ||
       !(options.refine_step_px > 0))

@@ -22,6 +22,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "planning/fine_grid.hpp"
 #include "planning/refine.hpp"
@@ -178,7 +179,7 @@ ob::PlannerPtr make_planner(Planner planner, const ob::SpaceInformationPtr& si, 
       break;
     case Planner::GridOptimal:
     case Planner::GridSoft:
-      throw Error("", "--planner", "the grid planners plan in worlds only (plan_in_world)");
+      throw Error("", "planner", "the grid planners plan in worlds only (plan_in_world)");
   }
   {
     // FMT* plans over one batch of samples fixed in advance, so the batch is
@@ -249,49 +250,48 @@ std::pair<std::vector<Pose>, double> solution_path(const ob::ProblemDefinition& 
 
 }  // namespace
 
-std::string to_string(Planner planner) {
-  switch (planner) {
-    case Planner::RrtStar:
-      return "rrtstar";
-    case Planner::InformedRrtStar:
-      return "informedrrtstar";
-    case Planner::BitStar:
-      return "bitstar";
-    case Planner::PrmStar:
-      return "prmstar";
-    case Planner::Fmt:
-      return "fmt";
-    case Planner::GridOptimal:
-      return "grid-optimal";
-    case Planner::GridSoft:
-      return "grid-soft";
-  }
-  return "unknown";
-}
+namespace {
+
+// OMPL's first, in the order ompl_planners() lists them.
+constexpr std::array<EnumName<Planner>, 7> kPlannerNames{{{Planner::RrtStar, "rrtstar"},
+                                                          {Planner::InformedRrtStar, "informedrrtstar"},
+                                                          {Planner::BitStar, "bitstar"},
+                                                          {Planner::PrmStar, "prmstar"},
+                                                          {Planner::Fmt, "fmt"},
+                                                          {Planner::GridOptimal, "grid-optimal"},
+                                                          {Planner::GridSoft, "grid-soft"}}};
+
+}  // namespace
+
+std::string to_string(Planner planner) { return name_of(kPlannerNames, planner); }
 
 const std::vector<Planner>& all_planners() {
-  static const std::vector<Planner> planners{
-      Planner::RrtStar, Planner::InformedRrtStar, Planner::BitStar, Planner::PrmStar,
-      Planner::Fmt,     Planner::GridOptimal,     Planner::GridSoft};
+  static const std::vector<Planner> planners = [] {
+    std::vector<Planner> all;
+    for (const EnumName<Planner>& entry : kPlannerNames) all.push_back(entry.value);
+    return all;
+  }();
   return planners;
 }
 
 const std::vector<Planner>& ompl_planners() {
-  static const std::vector<Planner> planners(all_planners().begin(), all_planners().begin() + 5);
+  static const std::vector<Planner> planners = [] {
+    std::vector<Planner> ompl;
+    for (Planner p : all_planners())
+      if (is_ompl(p)) ompl.push_back(p);
+    return ompl;
+  }();
   return planners;
 }
 
-Planner parse_planner(const std::string& name, const std::string& option) {
-  std::string known;
-  for (Planner p : all_planners()) {
-    if (to_string(p) == name) return p;
-    known += (known.empty() ? "" : ", ") + to_string(p);
-  }
-  throw Error("", option, "expected one of " + known + ", got '" + name + "'");
+Planner parse_planner(const std::string& name, const std::string& field) {
+  return value_of(kPlannerNames, name, field);
 }
 
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request) {
-  if (!(request.time_s > 0)) throw Error("", "--time", "expected a positive number of seconds");
+  // Finite: OMPL's optimising planners use all the time they are given, so an infinite budget never returns.
+  if (!(request.time_s > 0 && request.time_s <= kMaxPlanSeconds))
+    throw Error("", "time_s", "expected a number of seconds in (0, " + std::to_string(int(kMaxPlanSeconds)) + "]");
   const double n = world.size();
   for (const Eigen::Vector2d* p : {&request.start, &request.goal})
     if (!(p->x() >= 0 && p->x() <= n && p->y() >= 0 && p->y() <= n))
@@ -308,7 +308,7 @@ PlanResult plan_path(const CostField& field, const CollisionWorld& world, const 
   result.planner = request.planner;
   result.time_budget_s = request.time_s;
   result.iteration_budget = request.iterations;
-  if (request.iterations < 0) throw Error("", "--planner-iterations", "expected an integer >= 0");
+  if (request.iterations < 0) throw Error("", "iterations", "expected an integer >= 0");
   if (!is_ompl(request.planner)) make_planner(request.planner, nullptr, request.time_s, 0);  // throws
   const bool se2 = world.robot().shape == Footprint::Shape::Box;
   const ob::SpaceInformationPtr si = space_information(world, se2);
@@ -381,6 +381,8 @@ std::string describe(PlanStatus status) {
       return "the grid policy does not reach the goal within the MDP's horizon";
     case PlanStatus::CrossesSolid:
       return "the grid rollout crosses a solid obstacle (the tabular MDP does not model solids); use an OMPL planner";
+    case PlanStatus::NotRun:
+      return "not planned";
   }
   return "unknown planning status";
 }

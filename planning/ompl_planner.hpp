@@ -22,20 +22,24 @@ enum class Planner { RrtStar, InformedRrtStar, BitStar, PrmStar, Fmt, GridOptima
 
 /// "rrtstar", "informedrrtstar", "bitstar", "prmstar", "fmt", "grid-optimal", "grid-soft".
 std::string to_string(Planner planner);
-/// Throws intent::Error naming `option` and listing the names for another name.
-Planner parse_planner(const std::string& name, const std::string& option = "--planner");
+/// Throws intent::Error naming `field` and listing the names for another name.
+Planner parse_planner(const std::string& name, const std::string& field = "planner");
 /// OMPL's planners (those plan_path accepts), in the order above.
 const std::vector<Planner>& ompl_planners();
 /// Every planner, in the order above.
 const std::vector<Planner>& all_planners();
 inline bool is_ompl(Planner p) { return p != Planner::GridOptimal && p != Planner::GridSoft; }
 
+/// The longest planning time a request may ask for (an hour): OMPL's optimising
+/// planners spend all of it, so a larger or infinite budget is a mistake.
+inline constexpr double kMaxPlanSeconds = 3600.0;
+
 struct PlanRequest {
   Eigen::Vector2d start{0.5, 0.5};
   Eigen::Vector2d goal{0.5, 0.5};
   double goal_tolerance = 0.25;        ///< cells
   Planner planner = Planner::BitStar;  ///< one of ompl_planners()
-  double time_s = 1.0;
+  double time_s = 1.0;  ///< (0, kMaxPlanSeconds]
   /// > 0: also stop after this many iterations of the planner (for FMT*, its
   /// batch of samples), time_s remaining a ceiling: a budget that does not
   /// depend on the machine's speed or load. 0: time_s alone.
@@ -53,13 +57,14 @@ enum class PlanStatus {
   Timeout,          ///< no path to the goal region within the time budget
   HorizonTooShort,  ///< grid policy: the rollout ends before the goal (the MDP's horizon)
   CrossesSolid,     ///< grid policy: the rollout passes through a solid obstacle
+  NotRun,           ///< no planner has filled this result
 };
 
 /// One line for the user, e.g. "the start is inside an obstacle".
 std::string describe(PlanStatus status);
 
 struct PlanResult {
-  PlanStatus status = PlanStatus::Timeout;
+  PlanStatus status = PlanStatus::NotRun;
   std::vector<Pose> path;          ///< start ... goal, cells and radians (θ = 0 for a disc); empty unless solved
   double cost = 0.0;               ///< path_cost of the path's positions
   double first_solution_s = -1.0;  ///< when the first solution was reported (-1: none)
@@ -73,7 +78,7 @@ struct PlanResult {
 };
 
 /// A box robot starts at the first heading in {0, π/8, ..., 7π/8} that fits.
-/// Throws intent::Error for a grid planner, a non-positive time, or a
+/// Throws intent::Error for a grid planner, a time outside (0, kMaxPlanSeconds], or a
 /// start/goal outside the plane. A start or goal where the robot cannot fit,
 /// or no solution in the time, is a result with that status and no path.
 PlanResult plan_path(const CostField& field, const CollisionWorld& world, const PlanRequest& request);

@@ -344,6 +344,8 @@ std::string RefineResult::message() const {
       return "the refined path touches an obstacle between waypoints; kept the unrefined path";
     case RefineStatus::NoCostGain:
       return "refinement did not lower the cost; kept the unrefined path";
+    case RefineStatus::NotRun:
+      return "refinement not run";
   }
   return "unknown refinement status";
 }

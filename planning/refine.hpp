@@ -91,10 +91,11 @@ enum class RefineStatus {
   IpoptFailed,       ///< Ipopt stopped with another status (RefineResult::ipopt_status)
   TouchesObstacle,   ///< every attempt's iterate failed the dense collision check
   NoCostGain,        ///< the iterate was not cheaper than the input
+  NotRun,            ///< no refinement has filled this result
 };
 
 struct RefineResult {
-  RefineStatus status = RefineStatus::NothingToRefine;
+  RefineStatus status = RefineStatus::NotRun;
   std::vector<Pose> path;  ///< the refined path, or the input path unchanged
   double cost = 0.0;       ///< path_cost of `path`
   int iterations = 0;      ///< Ipopt's, over every attempt

@@ -79,7 +79,7 @@ Eigen::Vector2d default_start(const worlds::GridScene& scene, const CollisionWor
     const double d = (p - goal).norm();
     if (d > farthest && world.valid({p.x(), p.y(), 0.0})) farthest = d, start = p;
   }
-  if (farthest < 0) throw Error("", "--start", "the robot fits at no start cell of the world; give --start x,y");
+  if (farthest < 0) throw Error("", "start", "the robot fits at no start cell of the world; give a start");
   return start;
 }
 
@@ -96,7 +96,7 @@ WorldPlan plan_in_world(const worlds::GridScene& scene, const Eigen::VectorXd& r
   plan.start = options.start ? *options.start : default_start(scene, world, plan.goal);
   for (const Eigen::Vector2d* p : {&plan.start, &plan.goal})
     if (!(p->x() >= 0 && p->x() <= scene.size && p->y() >= 0 && p->y() <= scene.size))
-      throw Error("", p == &plan.start ? "--start" : "--goal",
+      throw Error("", p == &plan.start ? "start" : "goal",
                   "outside the " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " plane");
   if (!is_ompl(options.planner)) {
     plan.plan = grid_rollout(scene, reward, world, field, plan, options);

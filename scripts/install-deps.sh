@@ -21,8 +21,9 @@ packages=(
   libtorch-dev libopenblas0-openmp
   # distributed meta-training (mpirun -np P intent meta-train ...)
   libopenmpi-dev openmpi-bin
-  # the Python package (pybind11 modules; numpy, scipy.sparse input; pytest; schema checks)
-  python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-jsonschema
+  # the Python package (pybind11 modules; numpy, scipy.sparse input; pytest; schema checks;
+  # property-based tests of every binding's arguments)
+  python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-jsonschema python3-hypothesis
   # tests and benchmarks; the API reference (make docs)
   libgtest-dev libgmock-dev libbenchmark-dev doxygen
   # fuzzing the readers (make fuzz): clang with libFuzzer and the sanitizer runtimes

@@ -1,5 +1,7 @@
 #include "worlds/demonstrations.hpp"
 
+#include <tuple>
+
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 
@@ -54,9 +56,25 @@ void check_demos_fit(const Demonstrations& demos, const TabularMdp& mdp, const s
     throw Error(file, "n_actions",
                 "the demonstrations have " + std::to_string(demos.n_actions) + " actions, the MDP " +
                     std::to_string(mdp.n_actions));
+  if (demos.trajectories.empty()) throw Error(file, "trajectories", "expected at least one trajectory");
   for (std::size_t k = 0; k < demos.trajectories.size(); ++k) {
     const Trajectory& t = demos.trajectories[k];
     const std::string field = "trajectories[" + std::to_string(k) + "]";
+    // What a file's reader checks, again: demonstrations built in code or from Python come here directly.
+    const std::size_t L = t.states.size();
+    if (L == 0) throw Error(file, field + ".states", "expected at least one state");
+    if (t.actions.size() != L && t.actions.size() + 1 != L)
+      throw Error(file, field + ".actions",
+                  "expected " + std::to_string(L) + " or " + std::to_string(L - 1) +
+                      " actions (one per state, the "
+                      "last may be missing), got " +
+                      std::to_string(t.actions.size()));
+    for (const auto& [values, name, n] :
+         {std::tuple{&t.states, ".states", mdp.n_states}, std::tuple{&t.actions, ".actions", mdp.n_actions}})
+      for (int v : *values)
+        if (v < 0 || v >= n)
+          throw Error(file, field + name,
+                      "expected indices in [0, " + std::to_string(n) + "), got " + std::to_string(v));
     if (t.states.size() > static_cast<std::size_t>(mdp.horizon))
       throw Error(
           file, field + ".states",

@@ -39,8 +39,10 @@ nlohmann::json demos_to_json(const Demonstrations& demos);
 void write_demos(const std::string& path, const Demonstrations& demos);
 
 /// Throws intent::Error naming `file` unless `demos` can have come from `mdp`:
-/// same state and action counts, no trajectory longer than the horizon, and
-/// every recorded step (s_t, a_t) -> s_{t+1} possible (P > 0) under the MDP.
+/// same state and action counts, at least one trajectory, each of 1 to T
+/// states (T the horizon) with as many actions or one fewer, every index in
+/// range, and every recorded step (s_t, a_t) -> s_{t+1} possible (P > 0)
+/// under the MDP.
 void check_demos_fit(const Demonstrations& demos, const TabularMdp& mdp, const std::string& file);
 
 }  // namespace intent::worlds

@@ -51,7 +51,7 @@ GridTask sample_grid_task(TaskSplit split, const GridWorldConfig& config, Rng& r
 GridScene sample_grid_environment(const GridTask& task, TaskSplit split, const GridWorldConfig& config,
                                   std::uint64_t seed) {
   GridScene scene = blank_grid_scene(config);
-  scene.split = split_name(split);
+  scene.split = to_string(split);
   scene.seed = seed;
   scene.task = task;
   std::vector<int> others;

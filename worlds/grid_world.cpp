@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/rng.hpp"
 
@@ -72,7 +73,7 @@ std::vector<int> task_objects(const GridTask& task, int per_obstacle, const std:
 
 void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng) {
   if (objects.size() > static_cast<std::size_t>(scene.cells()))
-    throw Error("", "--size",
+    throw Error("", "size",
                 "a " + std::to_string(scene.size) + "x" + std::to_string(scene.size) + " grid cannot hold " +
                     std::to_string(objects.size()) + " objects");
   scene.object.assign(scene.cells(), -1);
@@ -84,17 +85,17 @@ void place_objects(GridScene& scene, const std::vector<int>& objects, Rng& rng) 
 
 GridScene blank_grid_scene(const GridWorldConfig& config) {
   const int n = config.size;
-  if (n < 2 || n > 4096) throw Error("", "--size", "expected an integer in [2, 4096], got " + std::to_string(n));
+  if (n < 2 || n > 4096) throw Error("", "size", "expected an integer in [2, 4096], got " + std::to_string(n));
   if (config.n_terrain_types < 1 || config.n_terrain_types > 4)
     throw Error("", "terrain types", "expected 1..4, got " + std::to_string(config.n_terrain_types));
   if (config.n_object_types < 3)
     throw Error("", "object types",
                 "expected at least 3 (goal + two obstacles), got " + std::to_string(config.n_object_types));
   if (!(config.slip >= 0.0 && config.slip < 1.0))
-    throw Error("", "--slip", "expected a number in [0, 1), got " + std::to_string(config.slip));
-  if (!(config.discount > 0.0 && config.discount <= 1.0))
-    throw Error("", "--discount", "expected a number in (0, 1], got " + std::to_string(config.discount));
-  if (config.horizon < 0) throw Error("", "--horizon", "expected an integer >= 1 (0 for 2N)");
+    throw Error("", "slip", "expected a number in [0, 1), got " + std::to_string(config.slip));
+  if (!(config.discount >= 0.0 && config.discount <= 1.0))
+    throw Error("", "discount", "expected a number in [0, 1], got " + std::to_string(config.discount));
+  if (config.horizon < 0) throw Error("", "horizon", "expected an integer >= 1 (0 for 2N)");
   GridScene scene;
   scene.family = "grid";
   scene.seed = config.seed;
@@ -107,12 +108,17 @@ GridScene blank_grid_scene(const GridWorldConfig& config) {
   return scene;
 }
 
-std::string counts_name(ObjectCounts counts) { return counts == ObjectCounts::Fixed ? "fixed" : "random"; }
+namespace {
 
-ObjectCounts parse_counts(const std::string& name, const std::string& option) {
-  if (name == "fixed") return ObjectCounts::Fixed;
-  if (name == "random") return ObjectCounts::Random;
-  throw Error("", option, "expected fixed or random, got \"" + name + "\"");
+constexpr std::array<EnumName<ObjectCounts>, 2> kCountsNames{
+    {{ObjectCounts::Fixed, "fixed"}, {ObjectCounts::Random, "random"}}};
+
+}  // namespace
+
+std::string to_string(ObjectCounts counts) { return name_of(kCountsNames, counts); }
+
+ObjectCounts parse_counts(const std::string& name, const std::string& field) {
+  return value_of(kCountsNames, name, field);
 }
 
 int obstacle_cells_per_type(const GridWorldConfig& config) {
@@ -242,7 +248,7 @@ void validate_scene(const GridScene& scene, const std::string& file) {
   if (scene.object.size() != static_cast<std::size_t>(n) * n) throw Error(file, "objects", "expected N*N cells");
   if (!(scene.slip >= 0.0 && scene.slip < 1.0)) throw Error(file, "slip", "expected a number in [0, 1)");
   if (scene.horizon < 1) throw Error(file, "horizon", "expected an integer >= 1");
-  if (!(scene.discount > 0.0 && scene.discount <= 1.0)) throw Error(file, "discount", "expected a number in (0, 1]");
+  if (!(scene.discount >= 0.0 && scene.discount <= 1.0)) throw Error(file, "discount", "expected a number in [0, 1]");
   if (!scene.task) return;
   const GridTask& task = *scene.task;
   auto check_type = [&](int type, const std::string& field) {

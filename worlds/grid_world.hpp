@@ -76,9 +76,9 @@ enum class ObjectCounts {
   /// uniformly and independently. At N = 8 every role covers 1–3 cells.
   Random,
 };
-/// "fixed", "random"; parse throws intent::Error naming `option` otherwise.
-std::string counts_name(ObjectCounts counts);
-ObjectCounts parse_counts(const std::string& name, const std::string& option = "counts");
+/// "fixed", "random"; parse throws intent::Error naming `field` otherwise.
+std::string to_string(ObjectCounts counts);
+ObjectCounts parse_counts(const std::string& name, const std::string& field = "counts");
 
 struct GridWorldConfig {
   int size = 8;  ///< N >= 2

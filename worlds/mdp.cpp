@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/digest.hpp"
 #include "common/error.hpp"
 
 namespace intent::worlds {
@@ -113,8 +114,8 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
   if (mdp.horizon < 1 || mdp.horizon > kMaxHorizon)
     throw Error(file, "horizon",
                 "expected an integer in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(mdp.horizon));
-  if (!(mdp.discount > 0.0 && mdp.discount <= 1.0))
-    throw Error(file, "discount", "expected a number in (0, 1], got " + std::to_string(mdp.discount));
+  if (!(mdp.discount >= 0.0 && mdp.discount <= 1.0))
+    throw Error(file, "discount", "expected a number in [0, 1], got " + std::to_string(mdp.discount));
   if (mdp.features.size() > 0 && (mdp.features.rows() != S || !mdp.features.allFinite()))
     throw Error(file, "features", "expected " + std::to_string(S) + " rows of finite numbers");
   if (!mdp.feature_names.empty() && mdp.feature_names.size() != static_cast<std::size_t>(mdp.features.cols()))
@@ -125,6 +126,20 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
     throw Error(file, "action_names", "expected one name per action");
   if ((mdp.grid_rows > 0 || mdp.grid_cols > 0) && static_cast<std::int64_t>(mdp.grid_rows) * mdp.grid_cols != S)
     throw Error(file, "grid", "expected rows * cols == n_states");
+}
+
+std::string state_digest(const TabularMdp& mdp) {
+  Fnv1a h;
+  const std::int64_t shape[] = {mdp.n_states, mdp.grid_rows, mdp.grid_cols, mdp.features.rows(), mdp.features.cols()};
+  h.add(shape, sizeof shape);
+  h.add(mdp.features.data(), static_cast<std::size_t>(mdp.features.size()) * sizeof(double));
+  if (mdp.features.cols() == 0) {
+    const SparseRows& p = mdp.transitions;
+    h.add(p.row_ptr.data(), p.row_ptr.size() * sizeof(std::int64_t));
+    h.add(p.col.data(), p.col.size() * sizeof(std::int32_t));
+    h.add(p.value.data(), p.value.size() * sizeof(double));
+  }
+  return h.hex();
 }
 
 }  // namespace intent::worlds

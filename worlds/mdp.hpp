@@ -52,7 +52,7 @@ struct TabularMdp {
   SparseRows transitions;
   Eigen::VectorXd start;                   ///< [S] distribution p0
   int horizon = 1;                         ///< T >= 1: states s_0 .. s_{T-1}
-  double discount = 1.0;                   ///< γ in (0, 1]
+  double discount = 1.0;                   ///< γ in [0, 1] (0: only the first step counts)
   Eigen::MatrixXd features;                ///< [S × F] per-state features; F = 0 when none
   std::vector<std::string> feature_names;  ///< F names, or empty
   Eigen::VectorXd reward;                  ///< [S] true state reward when known, else empty
@@ -71,7 +71,14 @@ inline constexpr int kMaxHorizon = 1000000;
 /// Throws intent::Error naming `file` and the field when `mdp` is inconsistent:
 /// sizes that disagree, probabilities outside [0,1] or rows not summing to 1
 /// (±1e-6), columns out of range, start not a distribution, horizon outside
-/// [1, kMaxHorizon], discount outside (0,1], non-finite features or reward.
+/// [1, kMaxHorizon], discount outside [0, 1], non-finite features or reward.
 void validate_mdp(const TabularMdp& mdp, const std::string& file);
+
+/// 16 hex digits naming the states a per-state reward describes: FNV-1a 64
+/// over S, the grid shape and the features (with no features, the
+/// transitions, the only thing that tells the states apart). Two MDPs with
+/// equal digests read a feature reward, and index a tabular one, alike; a
+/// world rearranged (objects moved) has another digest.
+std::string state_digest(const TabularMdp& mdp);
 
 }  // namespace intent::worlds

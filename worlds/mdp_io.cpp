@@ -33,7 +33,7 @@ TabularMdp mdp_from_json(const nlohmann::json& document, const std::string& file
   if (static_cast<std::int64_t>(S) * A > INT32_MAX)
     throw Error(file, "n_states", "n_states * n_actions must stay below 2^31");
   mdp.horizon = static_cast<int>(root.at("horizon").integer(1, 1000000));
-  mdp.discount = root.at("discount").number_in(1e-12, 1.0, "a number in (0, 1]");
+  mdp.discount = root.at("discount").number_in(0.0, 1.0, "a number in [0, 1]");
   mdp.start = to_vector(root.at("start").numbers(S));
 
   const JsonField transitions = root.at("transitions");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deque>
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 
 namespace intent::worlds {
@@ -12,23 +13,16 @@ constexpr int kLayoutAttempts = 200;
 
 }  // namespace
 
-std::string split_name(TaskSplit split) {
-  switch (split) {
-    case TaskSplit::Train:
-      return "train";
-    case TaskSplit::TestSeen:
-      return "test-seen";
-    default:
-      return "test-unseen";
-  }
-}
+namespace {
 
-TaskSplit parse_split(const std::string& name, const std::string& option) {
-  if (name == "train") return TaskSplit::Train;
-  if (name == "test-seen") return TaskSplit::TestSeen;
-  if (name == "test-unseen") return TaskSplit::TestUnseen;
-  throw Error("", option, "expected train, test-seen or test-unseen, got \"" + name + "\"");
-}
+constexpr std::array<EnumName<TaskSplit>, 3> kSplitNames{
+    {{TaskSplit::Train, "train"}, {TaskSplit::TestSeen, "test-seen"}, {TaskSplit::TestUnseen, "test-unseen"}}};
+
+}  // namespace
+
+std::string to_string(TaskSplit split) { return name_of(kSplitNames, split); }
+
+TaskSplit parse_split(const std::string& name, const std::string& field) { return value_of(kSplitNames, name, field); }
 
 std::vector<int> role_objects(const GridTask& task, ObjectCounts counts, int per_obstacle, int distractors,
                               const std::vector<int>& others, Rng& rng) {
@@ -63,7 +57,7 @@ void lay_out_reachable(GridScene& scene, const std::vector<int>& objects, Rng& r
     place_objects(scene, objects, rng);
     if (goal_reachable_everywhere(scene)) return;
   }
-  throw Error("", "--size",
+  throw Error("", "size",
               "no layout in " + std::to_string(kLayoutAttempts) +
                   " attempts lets every cell reach the goal; use a larger grid or fewer obstacles");
 }

@@ -20,9 +20,9 @@ enum class TaskSplit {
   TestUnseen,  ///< held-out object types: never in a training scene
 };
 
-/// "train", "test-seen", "test-unseen"; parse throws intent::Error naming `option` otherwise.
-std::string split_name(TaskSplit split);
-TaskSplit parse_split(const std::string& name, const std::string& option = "--split");
+/// "train", "test-seen", "test-unseen"; parse throws intent::Error naming `field` otherwise.
+std::string to_string(TaskSplit split);
+TaskSplit parse_split(const std::string& name, const std::string& field = "split");
 
 /// The objects (types) of a scene of `task`, the goal's first, as `counts`
 /// says; `others` the pool of distractor types (not the task's), `per_obstacle`

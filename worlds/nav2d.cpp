@@ -69,7 +69,7 @@ bool goal_reachable_around_solids(const GridScene& scene) {
 }
 
 void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness) {
-  if (walls < 0) throw Error("", "--walls", "expected a non-negative number of walls");
+  if (walls < 0) throw Error("", "walls", "expected a non-negative number of walls");
   if (!(thickness > 0 && thickness < 0.5)) throw Error("", "thickness", "expected a wall thickness in (0, 0.5) cells");
   if (!scene.task) throw Error("", "task", "walls keep the goal reachable, so the world needs a task");
   // Start cells already cut off (a pocket the 8-connected grid leaves through a
@@ -102,7 +102,7 @@ void add_walls(GridScene& scene, int walls, std::uint64_t seed, double thickness
       if (!placed) scene.solids.pop_back();
     }
     if (!placed)
-      throw Error("", "--walls",
+      throw Error("", "walls",
                   "could not place wall " + std::to_string(w + 1) + " of " + std::to_string(walls) + " in " +
                       std::to_string(kDraws) + " draws while keeping the goal reachable; ask for fewer");
   }

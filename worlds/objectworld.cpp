@@ -15,9 +15,9 @@ namespace intent::worlds {
 
 TabularMdp objectworld(const ObjectWorldConfig& config) {
   const int n = config.size;
-  if (n < 4 || n > 256) throw Error("", "--size", "expected an ObjectWorld size in [4, 256], got " + std::to_string(n));
+  if (n < 4 || n > 256) throw Error("", "size", "expected an ObjectWorld size in [4, 256], got " + std::to_string(n));
   if (config.objects < 2 || config.objects > n * n)
-    throw Error("", "--objects",
+    throw Error("", "objects",
                 "expected 2 to " + std::to_string(n * n) + " objects, got " + std::to_string(config.objects));
   const int S = n * n;
   TabularMdp mdp;

@@ -24,8 +24,8 @@ SparseRows five_action_grid_transitions(int n, double intended) {
 }
 
 TabularMdp reference_gridworld(int n, int horizon, std::uint64_t seed) {
-  if (n < 2 || n > 8192) throw Error("", "--sizes", "expected grid sizes in [2, 8192], got " + std::to_string(n));
-  if (horizon < 1) throw Error("", "--horizon", "expected an integer >= 1");
+  if (n < 2 || n > 8192) throw Error("", "size", "expected grid sizes in [2, 8192], got " + std::to_string(n));
+  if (horizon < 1) throw Error("", "horizon", "expected an integer >= 1");
   const int S = n * n;
   TabularMdp mdp;
   mdp.n_states = S;

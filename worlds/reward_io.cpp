@@ -35,6 +35,29 @@ RewardFile reward_from_json(const nlohmann::json& document, const std::string& f
       for (std::size_t i = 0; i < w.size(); ++i) reward.feature_names.push_back(names.at(i).string());
     }
   }
+  if (root.has("mlp")) {
+    const JsonField mlp = root.at("mlp");
+    for (std::int64_t w : mlp.at("hidden").integers(1, 1 << 20)) reward.mlp_hidden.push_back(static_cast<int>(w));
+    const std::vector<double> mean = mlp.at("feature_mean").numbers();
+    const std::size_t F = mean.size();
+    if (F == 0) mlp.at("feature_mean").fail("a mean per feature (at least one)");
+    const std::vector<double> scale = mlp.at("feature_scale").numbers(static_cast<long>(F));
+    for (double v : scale)
+      if (!(v > 0)) mlp.at("feature_scale").fail("scales > 0, one per feature");
+    long long count = 0, in = static_cast<long long>(F);
+    for (int w : reward.mlp_hidden) count += (in + 1) * w, in = w;
+    count += in + 1;
+    const std::vector<double> theta = mlp.at("parameters").numbers(static_cast<long>(count));
+    reward.feature_mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<Eigen::Index>(F));
+    reward.feature_scale = Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(F));
+    reward.mlp_parameters = Eigen::Map<const Eigen::VectorXd>(theta.data(), static_cast<Eigen::Index>(count));
+  }
+  if (root.has("states_digest")) {
+    reward.states_digest = root.at("states_digest").string();
+    if (reward.states_digest.size() != 16 ||
+        reward.states_digest.find_first_not_of("0123456789abcdef") != std::string::npos)
+      root.at("states_digest").fail("16 lower-case hex digits");
+  }
   if (root.has("info")) {
     if (!root.at("info").json().is_object()) root.at("info").fail("an object");
     reward.info = root.at("info").json();
@@ -55,8 +78,30 @@ nlohmann::json reward_to_json(const RewardFile& reward) {
     j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());
     if (!reward.feature_names.empty()) j["feature_names"] = reward.feature_names;
   }
+  if (reward.mlp_parameters.size() > 0) {
+    const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    j["mlp"] = {{"hidden", reward.mlp_hidden},
+                {"parameters", list(reward.mlp_parameters)},
+                {"feature_mean", list(reward.feature_mean)},
+                {"feature_scale", list(reward.feature_scale)}};
+  }
+  if (!reward.states_digest.empty()) j["states_digest"] = reward.states_digest;
   j["info"] = reward.info;
   return j;
+}
+
+void check_reward_fits(const RewardFile& reward, const TabularMdp& mdp, const std::string& file,
+                       const std::string& target) {
+  if (reward.values.size() != mdp.n_states)
+    throw Error(file, "n_states",
+                "the reward has " + std::to_string(reward.values.size()) + " states, " + target + " has " +
+                    std::to_string(mdp.n_states));
+  if (!reward.states_digest.empty() && reward.states_digest != state_digest(mdp))
+    throw Error(file, "states_digest",
+                "the values were computed for another world's states than " + target +
+                    "'s (another layout, or the same world rearranged); a linear or mlp reward can be applied to "
+                    "these states (infer --model with this file, or intent.apply_reward), any other reward "
+                    "inferred here");
 }
 
 void write_reward(const std::string& path, const RewardFile& reward) { write_json_file(path, reward_to_json(reward)); }

@@ -34,13 +34,13 @@ GridTask sample_sprite_task(TaskSplit split, Rng& rng) {
 GridScene sample_sprite_environment(const GridTask& task, TaskSplit split, const SpriteWorldConfig& config,
                                     std::uint64_t seed) {
   const int n = config.size;
-  if (n < 3 || n > 1024) throw Error("", "--size", "expected an integer in [3, 1024], got " + std::to_string(n));
-  if (!(config.slip >= 0.0 && config.slip < 1.0)) throw Error("", "--slip", "expected a number in [0, 1)");
-  if (!(config.discount > 0.0 && config.discount <= 1.0)) throw Error("", "--discount", "expected a number in (0, 1]");
-  if (config.horizon < 0) throw Error("", "--horizon", "expected an integer >= 1 (0 for 2N)");
+  if (n < 3 || n > 1024) throw Error("", "size", "expected an integer in [3, 1024], got " + std::to_string(n));
+  if (!(config.slip >= 0.0 && config.slip < 1.0)) throw Error("", "slip", "expected a number in [0, 1)");
+  if (!(config.discount >= 0.0 && config.discount <= 1.0)) throw Error("", "discount", "expected a number in [0, 1]");
+  if (config.horizon < 0) throw Error("", "horizon", "expected an integer >= 1 (0 for 2N)");
   GridScene scene;
   scene.family = "sprite";
-  scene.split = split_name(split);
+  scene.split = to_string(split);
   scene.seed = seed;
   scene.size = n;
   scene.terrain_names = sprite_terrain_names();

@@ -76,9 +76,9 @@ cv::Mat render_tabletop(const TabletopScene& scene);
 enum class ConceptFamily { Present, Zone, Near, Offset };
 inline constexpr ConceptFamily kConceptFamilies[] = {ConceptFamily::Present, ConceptFamily::Zone, ConceptFamily::Near,
                                                      ConceptFamily::Offset};
-std::string family_name(ConceptFamily family);  // present | zone | near | offset
+std::string to_string(ConceptFamily family);  // present | zone | near | offset
 /// Throws intent::Error naming `field` for another name.
-ConceptFamily parse_family(const std::string& name, const std::string& field = "--families");
+ConceptFamily parse_family(const std::string& name, const std::string& field = "family");
 
 /// A goal concept: what must hold in a scene for the goal to count as reached.
 struct Concept {
@@ -98,7 +98,7 @@ struct Concept {
 
 /// Parses a spec as written by Concept::spec. Throws intent::Error naming
 /// `field` for bad syntax, unknown types or out-of-range values.
-Concept parse_concept(const std::string& spec, const std::string& field = "--concept");
+Concept parse_concept(const std::string& spec, const std::string& field = "concept");
 
 /// The oracle: whether `concept` holds in `scene`.
 bool concept_holds(const Concept& concept, const TabletopScene& scene);
@@ -114,7 +114,8 @@ double placement_error(const Concept& concept, const TabletopScene& scene);
 /// (and, for offsets and distances, held-out values), with scenes that mix
 /// held-out and training types.
 enum class ConceptSplit { Train, Test };
-ConceptSplit parse_concept_split(const std::string& name, const std::string& field = "--split");
+std::string to_string(ConceptSplit split);  // train | test
+ConceptSplit parse_concept_split(const std::string& name, const std::string& field = "split");
 
 /// A random concept of `family` for `split`.
 Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng);

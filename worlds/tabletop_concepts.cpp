@@ -5,40 +5,38 @@
 #include <limits>
 #include <sstream>
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "worlds/tabletop.hpp"
 
 namespace intent::worlds {
 
-std::string family_name(ConceptFamily family) {
-  switch (family) {
-    case ConceptFamily::Present:
-      return "present";
-    case ConceptFamily::Zone:
-      return "zone";
-    case ConceptFamily::Near:
-      return "near";
-    case ConceptFamily::Offset:
-      return "offset";
-  }
-  return "";
-}
+namespace {
+
+constexpr std::array<EnumName<ConceptFamily>, 4> kFamilyNames{{{ConceptFamily::Present, "present"},
+                                                               {ConceptFamily::Zone, "zone"},
+                                                               {ConceptFamily::Near, "near"},
+                                                               {ConceptFamily::Offset, "offset"}}};
+constexpr std::array<EnumName<ConceptSplit>, 2> kConceptSplitNames{
+    {{ConceptSplit::Train, "train"}, {ConceptSplit::Test, "test"}}};
+
+}  // namespace
+
+std::string to_string(ConceptFamily family) { return name_of(kFamilyNames, family); }
 
 ConceptFamily parse_family(const std::string& name, const std::string& field) {
-  for (ConceptFamily f : kConceptFamilies)
-    if (family_name(f) == name) return f;
-  throw Error("", field, "expected present, zone, near or offset, got '" + name + "'");
+  return value_of(kFamilyNames, name, field);
 }
 
+std::string to_string(ConceptSplit split) { return name_of(kConceptSplitNames, split); }
+
 ConceptSplit parse_concept_split(const std::string& name, const std::string& field) {
-  if (name == "train") return ConceptSplit::Train;
-  if (name == "test") return ConceptSplit::Test;
-  throw Error("", field, "expected train or test, got '" + name + "'");
+  return value_of(kConceptSplitNames, name, field);
 }
 
 std::string Concept::spec() const {
   std::ostringstream s;
-  s << family_name(family) << "(" << a;
+  s << to_string(family) << "(" << a;
   switch (family) {
     case ConceptFamily::Present:
       break;
@@ -98,7 +96,7 @@ Concept parse_concept(const std::string& spec, const std::string& field) {
   const std::size_t want[] = {1, 2, 3, 5};
   if (v.size() != want[static_cast<int>(c.family)])
     throw Error("", field,
-                family_name(c.family) + " takes " + std::to_string(want[static_cast<int>(c.family)]) +
+                to_string(c.family) + " takes " + std::to_string(want[static_cast<int>(c.family)]) +
                     " arguments, got " + std::to_string(v.size()) + " in '" + spec + "'");
   auto type = [&](double x) {
     if (x != std::floor(x) || x < 0 || x >= kTabletopTypes)

@@ -105,7 +105,7 @@ GridScene world_from_json(const nlohmann::json& document, const std::string& fil
   const int n = scene.size;
   scene.slip = root.has("slip") ? root.at("slip").number_in(0.0, 0.999999, "a number in [0, 1)") : 0.0;
   scene.horizon = static_cast<int>(root.at("horizon").integer(1, 1000000));
-  scene.discount = root.at("discount").number_in(1e-12, 1.0, "a number in (0, 1]");
+  scene.discount = root.at("discount").number_in(0.0, 1.0, "a number in [0, 1]");
 
   const JsonField terrain_types = root.at("terrain_types");
   const std::size_t n_terrain = terrain_types.array_size();

@@ -66,10 +66,10 @@ MetaLoop::MetaLoop(MetaLoopOptions options, std::vector<torch::Tensor> snapshot,
   // Data parallel: this rank computes tasks [first_task_, last_task_) of every
   // meta-batch; the tasks themselves do not depend on the number of ranks.
   if (distributed::size() > options_.meta_batch)
-    throw Error("", "--meta-batch",
+    throw Error("", "meta_batch",
                 "expected at least one task per rank: " + std::to_string(options_.meta_batch) + " tasks, " +
                     std::to_string(distributed::size()) + " ranks");
-  if (options_.threads < 1) throw Error("", "--threads", "expected an integer >= 1");
+  if (options_.threads < 1) throw Error("", "threads", "expected an integer >= 1");
   std::tie(first_task_, last_task_) = distributed::slice(options_.meta_batch);
   workers_ = std::max(1, std::min(options_.threads, last_task_ - first_task_));
   // One autograd graph per task on each worker; LibTorch's own intra-op

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.hpp"
+#include "common/digest.hpp"
 #include "common/error.hpp"
 #include "common/model_metadata.hpp"
 
@@ -41,19 +42,6 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
 
 namespace {
 
-constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL, kFnvPrime = 1099511628211ULL;
-
-void fnv1a(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * kFnvPrime;
-}
-
-std::string hex(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
 // The "param." and "extra." tensors of a model file, sorted by name.
 NamedTensors stored_tensors(const NamedTensors& params, const NamedTensors& extra) {
   NamedTensors all;
@@ -66,22 +54,22 @@ NamedTensors stored_tensors(const NamedTensors& params, const NamedTensors& extr
 }  // namespace
 
 std::uint64_t tensors_digest(const NamedTensors& tensors) {
-  std::uint64_t h = kFnvOffset;
+  Fnv1a h;
   for (const auto& [name, tensor] : tensors) {
     const torch::Tensor t = tensor.contiguous();
     const std::vector<std::int64_t> shape = t.sizes().vec();
-    fnv1a(h, name.data(), name.size());
-    fnv1a(h, shape.data(), shape.size() * sizeof(std::int64_t));
-    fnv1a(h, t.data_ptr(), t.numel() * t.element_size());
+    h.add(name.data(), name.size());
+    h.add(shape.data(), shape.size() * sizeof(std::int64_t));
+    h.add(t.data_ptr(), t.numel() * t.element_size());
   }
-  return h;
+  return h.value();
 }
 
 void save_model_file(const std::string& path, nlohmann::json metadata, const NamedTensors& params,
                      const NamedTensors& extra) {
   metadata["format"] = "intent.model";
   metadata["version"] = 1;
-  metadata["tensor_digest"] = hex(tensors_digest(stored_tensors(params, extra)));
+  metadata["tensor_digest"] = hex16(tensors_digest(stored_tensors(params, extra)));
   torch::serialize::OutputArchive archive;
   archive.write("metadata", c10::IValue(metadata.dump()));
   for (const auto& [name, tensor] : params) archive.write("param." + name, tensor.detach());
@@ -112,7 +100,7 @@ ModelFile load_model_file(const std::string& path, const std::string& kind) {
   }
   // LibTorch does not check the archive's CRCs: a flipped byte in a tensor
   // would load as a wrong weight. The digest written at save catches it.
-  if (file.metadata.contains("tensor_digest") && file.metadata["tensor_digest"] != hex(tensors_digest(stored)))
+  if (file.metadata.contains("tensor_digest") && file.metadata["tensor_digest"] != hex16(tensors_digest(stored)))
     throw Error(path, "tensor_digest", "the tensors differ from those written: the file is corrupted");
   return file;
 }

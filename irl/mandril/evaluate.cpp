@@ -259,7 +259,7 @@ nlohmann::json EvalConfig::settings() const {
           {"risk", risk},
           {"prior_precision", prior_precision},
           {"grid", grid},
-          {"counts", worlds::counts_name(counts)},
+          {"counts", worlds::to_string(counts)},
           {"seed", seed}};
 }
 
@@ -327,24 +327,24 @@ class EvalCheckpoint {
 }  // namespace
 
 void EvalConfig::validate() const {
-  if (grid < 3 || grid > 64) throw Error("", "--size", "expected a grid size in [3, 64], got " + std::to_string(grid));
-  worlds::parse_split(setting, "--setting");
-  if (setting == "train") throw Error("", "--setting", "evaluate on test-seen or test-unseen tasks");
+  if (grid < 3 || grid > 64) throw Error("", "grid", "expected a grid size in [3, 64], got " + std::to_string(grid));
+  worlds::parse_split(setting, "setting");
+  if (setting == "train") throw Error("", "setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
-      throw Error("", "--methods",
+      throw Error("", "methods",
                   "unknown method \"" + m +
                       "\" (mandril, mandril-risk, mandril-map, scratch, pretrain-all, linear, tied-linear, "
                       "oracle-roles)");
     if ((m == "mandril" || m == "mandril-risk" || m == "mandril-map") && prior.empty())
-      throw Error("", "--prior", "the " + m + " method needs --prior");
+      throw Error("", "prior", "the " + m + " method needs a prior");
     if (m == "pretrain-all" && pretrained.empty())
-      throw Error("", "--pretrained", "the pretrain-all method needs --pretrained");
+      throw Error("", "pretrained", "the pretrain-all method needs a pretrained model");
   }
   for (int k : shots)
-    if (k < 1 || k > kMaxShots) throw Error("", "--shots", "expected shots in 1..16, got " + std::to_string(k));
-  if (tasks < 2) throw Error("", "--tasks", "expected at least 2 tasks (for a confidence interval)");
-  if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "--risk", "expected a finite number >= 0");
+    if (k < 1 || k > kMaxShots) throw Error("", "shots", "expected shots in 1..16, got " + std::to_string(k));
+  if (tasks < 2) throw Error("", "tasks", "expected at least 2 tasks (for a confidence interval)");
+  if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "risk", "expected a finite number >= 0");
   if (!(prior_precision >= 0 && std::isfinite(prior_precision)))
     throw Error("", "prior_precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
 }

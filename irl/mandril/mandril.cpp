@@ -12,6 +12,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/distributed.hpp"
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 #include "common/option_checks.hpp"
@@ -122,12 +123,22 @@ double inner_scale(InnerLoss loss, int k) { return loss == InnerLoss::Sum ? stat
 // ---------------------------------------------------------------------------
 // Configuration
 // ---------------------------------------------------------------------------
-std::string to_string(TaskFamily family) { return family == TaskFamily::Sprite ? "sprite" : "grid"; }
+namespace {
 
-TaskFamily parse_task_family(const std::string& name, const std::string& option) {
-  if (name == "sprite") return TaskFamily::Sprite;
-  if (name == "grid") return TaskFamily::Grid;
-  throw Error("", option, "expected sprite or grid, got '" + name + "'");
+constexpr std::array<EnumName<TaskFamily>, 2> kTaskFamilyNames{
+    {{TaskFamily::Sprite, "sprite"}, {TaskFamily::Grid, "grid"}}};
+constexpr std::array<EnumName<QueryLoss>, 2> kQueryLossNames{
+    {{QueryLoss::Demos, "demos"}, {QueryLoss::Expected, "expected"}}};
+constexpr std::array<EnumName<AdaptedTensors>, 2> kAdaptedTensorsNames{
+    {{AdaptedTensors::All, "all"}, {AdaptedTensors::Head, "head"}}};
+constexpr std::array<EnumName<InnerLoss>, 2> kInnerLossNames{{{InnerLoss::Mean, "mean"}, {InnerLoss::Sum, "sum"}}};
+
+}  // namespace
+
+std::string to_string(TaskFamily family) { return name_of(kTaskFamilyNames, family); }
+
+TaskFamily parse_task_family(const std::string& name, const std::string& field) {
+  return value_of(kTaskFamilyNames, name, field);
 }
 
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
@@ -144,36 +155,30 @@ std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint
   return std::make_unique<worlds::GridTaskStream>(seed, split, config);
 }
 
-std::string to_string(QueryLoss query) { return query == QueryLoss::Demos ? "demos" : "expected"; }
+std::string to_string(QueryLoss query) { return name_of(kQueryLossNames, query); }
 
-QueryLoss parse_query_loss(const std::string& name, const std::string& option) {
-  if (name == "demos") return QueryLoss::Demos;
-  if (name == "expected") return QueryLoss::Expected;
-  throw Error("", option, "expected demos or expected, got '" + name + "'");
+QueryLoss parse_query_loss(const std::string& name, const std::string& field) {
+  return value_of(kQueryLossNames, name, field);
 }
 
-std::string to_string(AdaptedTensors adapted) { return adapted == AdaptedTensors::All ? "all" : "head"; }
+std::string to_string(AdaptedTensors adapted) { return name_of(kAdaptedTensorsNames, adapted); }
 
-AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& option) {
-  if (name == "all") return AdaptedTensors::All;
-  if (name == "head") return AdaptedTensors::Head;
-  throw Error("", option, "expected all or head, got '" + name + "'");
+AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& field) {
+  return value_of(kAdaptedTensorsNames, name, field);
 }
 
-std::string to_string(InnerLoss loss) { return loss == InnerLoss::Mean ? "mean" : "sum"; }
+std::string to_string(InnerLoss loss) { return name_of(kInnerLossNames, loss); }
 
-InnerLoss parse_inner_loss(const std::string& name, const std::string& option) {
-  if (name == "mean") return InnerLoss::Mean;
-  if (name == "sum") return InnerLoss::Sum;
-  throw Error("", option, "expected mean or sum, got '" + name + "'");
+InnerLoss parse_inner_loss(const std::string& name, const std::string& field) {
+  return value_of(kInnerLossNames, name, field);
 }
 
 void MetaTrainConfig::validate() const {
   if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
     throw Error("", "architecture", "grid worlds have no pixels; use mlp, typed or linear");
-  if (support_demos.empty()) throw Error("", "--support-demos", "expected at least one demonstration count");
-  for (int k : support_demos) require_in_range(k, 1, 64, "--support-demos");
-  if (alpha_per_element && !learn_alpha) throw Error("", "--alpha-per-element", "needs --learn-alpha");
+  if (support_demos.empty()) throw Error("", "support_demos", "expected at least one demonstration count");
+  for (int k : support_demos) require_in_range(k, 1, 64, "support_demos");
+  if (alpha_per_element && !learn_alpha) throw Error("", "alpha_per_element", "needs learn_alpha (learned step sizes)");
   const bool typed = architecture == "typed" || architecture == "typed-pixels";
   if (alpha_per_element && typed)
     throw Error("", "alpha_per_element",
@@ -184,18 +189,18 @@ void MetaTrainConfig::validate() const {
     throw Error("", "pretrain_all", "a typed model's type weights are the task's own: pretrain a linear model");
   if (architecture == "typed-pixels" && family != TaskFamily::Sprite)
     throw Error("", "architecture", "typed-pixels reads sprite pictures; for grid worlds use typed");
-  for (const auto& [value, option] : {std::pair{iterations, "--iterations"},
-                                      {meta_batch, "--meta-batch"},
-                                      {validation_shots, "--validation-shots"},
-                                      {query_demos, "--query-demos"},
-                                      {hidden, "--hidden"}})
+  for (const auto& [value, option] : {std::pair{iterations, "iterations"},
+                                      {meta_batch, "meta_batch"},
+                                      {validation_shots, "validation_shots"},
+                                      {query_demos, "query_demos"},
+                                      {hidden, "hidden"}})
     require_at_least(value, 1, option);
-  require_at_least(threads, 0, "--threads");
-  require_in_range(inner_steps, 1, 20, "--inner-steps");
-  require_in_range(order, 1, 2, "--order");
-  require_positive(inner_lr, "--inner-lr");
-  require_positive(outer_lr, "--outer-lr");
-  require_in_range(grid, 3, 64, "--size");
+  require_at_least(threads, 0, "threads");
+  require_in_range(inner_steps, 1, 20, "inner_steps");
+  require_in_range(order, 1, 2, "order");
+  require_positive(inner_lr, "inner_lr");
+  require_positive(outer_lr, "outer_lr");
+  require_in_range(grid, 3, 64, "grid");
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
@@ -216,7 +221,7 @@ nlohmann::json MetaTrainConfig::to_json() const {
           {"query_demos", query_demos},
           {"query", to_string(query)},
           {"grid", grid},
-          {"counts", worlds::counts_name(counts)},
+          {"counts", worlds::to_string(counts)},
           {"hidden", hidden},
           {"seed", seed},
           {"validation_every", validation_every},
@@ -486,15 +491,15 @@ void start_from(const std::string& path, RewardModel& model, std::vector<Tensor>
   LoadedModel prior = load_model(path);
   const std::vector<Tensor>& from = prior.model.parameters();
   std::vector<Tensor>& to = model.parameters();
-  const std::string advice = " (use the prior's --model and --hidden)";
+  const std::string advice = " (give the model the prior's architecture and hidden width)";
   if (from.size() != to.size())
-    throw Error(path, "--init",
+    throw Error(path, "",
                 "holds " + std::to_string(from.size()) + " parameter tensors, the model trained has " +
                     std::to_string(to.size()) + advice);
   torch::NoGradGuard no_grad;
   for (std::size_t j = 0; j < to.size(); ++j) {
     if (from[j].sizes() != to[j].sizes())
-      throw Error(path, "--init",
+      throw Error(path, "",
                   "parameter tensor " + std::to_string(j) + " has another shape than the model trained's" + advice);
     to[j].copy_(from[j]);
   }
@@ -663,9 +668,9 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
   if (reads_pixels(spec.architecture)) {
     if (scene.family != "sprite")
       throw Error(source, field,
-                  "a pixel reward prior (" + architecture_name(spec.architecture) +
+                  "a pixel reward prior (" + to_string(spec.architecture) +
                       ") reads the pictures of sprite worlds; this world is of family '" + scene.family +
-                      "' (meta-train a prior with --family " + scene.family + ")");
+                      "' (meta-train a prior on that family)");
     if (spec.grid * spec.cell_px != scene.size * 10)
       throw Error(source, "metadata.model.grid",
                   "the prior reads " + std::to_string(spec.grid) + "x" + std::to_string(spec.grid) +
@@ -815,7 +820,8 @@ bool RewardPrior::has_posterior() const { return impl_->covariance.defined(); }
 
 Eigen::VectorXd RewardPrior::reward_sd(const worlds::GridScene& scene) const {
   if (!has_posterior())
-    throw Error(impl_->source, "posterior", "the model holds no posterior; adapt it with --uncertainty to compute one");
+    throw Error(impl_->source, "posterior",
+                "the model holds no posterior; adapt it with a posterior (uncertainty) to compute one");
   check_observable(impl_->model.spec(), scene, impl_->source);
   const Tensor c = impl_->covariance.contiguous();
   const Eigen::Map<const Eigen::MatrixXd> sigma(c.data_ptr<double>(), c.size(0), c.size(1));
@@ -881,9 +887,9 @@ RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const world
   const RewardModel& model = impl_->model;
   const Architecture a = model.spec().architecture;
   if (!is_typed(a))
-    throw Error(impl_->source, "metadata.model.architecture",
-                "MAP adaptation needs a reward linear in the tensors it adapts (typed, typed-pixels), not " +
-                    architecture_name(a));
+    throw Error(
+        impl_->source, "metadata.model.architecture",
+        "MAP adaptation needs a reward linear in the tensors it adapts (typed, typed-pixels), not " + to_string(a));
   if (implicit_steps < 1) throw Error("", "implicit_steps", "expected an integer >= 1");
   check_observable(model.spec(), scene, impl_->source);
   worlds::TabularMdp mdp = worlds::grid_mdp(scene);
@@ -943,13 +949,13 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
 std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& scene,
                                                       const worlds::Demonstrations& demos, const Adaptation& adaptation,
                                                       const std::vector<int>& at_steps) const {
-  if (at_steps.empty()) throw Error("", "--steps", "expected at least one step count");
+  if (at_steps.empty()) throw Error("", "at_steps", "expected at least one step count");
   for (std::size_t n = 0; n < at_steps.size(); ++n)
     if (at_steps[n] < 0 || (n > 0 && at_steps[n] < at_steps[n - 1]) ||
         (adaptation.steps >= 0 && at_steps[n] > adaptation.steps))
-      throw Error("", "--steps", "expected ascending step counts >= 0 (and within the adaptation's steps)");
-  if (adaptation.adam && !(adaptation.lr > 0)) throw Error("", "--lr", "Adam adaptation needs a step size > 0");
-  if (!(adaptation.proximal >= 0)) throw Error("", "--proximal", "expected a number >= 0");
+      throw Error("", "at_steps", "expected ascending step counts >= 0 (and within the adaptation's steps)");
+  if (adaptation.adam && !(adaptation.lr > 0)) throw Error("", "lr", "Adam adaptation needs a step size > 0");
+  if (!(adaptation.proximal >= 0)) throw Error("", "proximal", "expected a number >= 0");
   check_observable(impl_->model.spec(), scene, impl_->source);
   const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
   const Observation obs = observe(scene);

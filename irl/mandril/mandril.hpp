@@ -24,8 +24,8 @@ enum class TaskFamily {
 };
 /// "sprite" | "grid".
 std::string to_string(TaskFamily family);
-/// Throws intent::Error naming `option` for another name.
-TaskFamily parse_task_family(const std::string& name, const std::string& option = "--family");
+/// Throws intent::Error naming `field` for another name.
+TaskFamily parse_task_family(const std::string& name, const std::string& field = "family");
 
 /// The task stream of `family` and `split`: SpriteTaskStream or
 /// GridTaskStream over the family's default scenes with N = `size` and
@@ -41,8 +41,8 @@ enum class QueryLoss {
 };
 /// "demos" | "expected".
 std::string to_string(QueryLoss query);
-/// Throws intent::Error naming `option` for another name.
-QueryLoss parse_query_loss(const std::string& name, const std::string& option = "--query");
+/// Throws intent::Error naming `field` for another name.
+QueryLoss parse_query_loss(const std::string& name, const std::string& field = "query");
 
 /// Which parameter tensors the inner loop adapts.
 enum class AdaptedTensors {
@@ -51,8 +51,8 @@ enum class AdaptedTensors {
 };
 /// "all" | "head".
 std::string to_string(AdaptedTensors adapted);
-/// Throws intent::Error naming `option` for another name.
-AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& option = "--adapt");
+/// Throws intent::Error naming `field` for another name.
+AdaptedTensors parse_adapted_tensors(const std::string& name, const std::string& field = "adapt");
 
 /// The inner loss of K support demonstrations.
 enum class InnerLoss {
@@ -61,8 +61,8 @@ enum class InnerLoss {
 };
 /// "mean" | "sum".
 std::string to_string(InnerLoss loss);
-/// Throws intent::Error naming `option` for another name.
-InnerLoss parse_inner_loss(const std::string& name, const std::string& option = "--inner-loss");
+/// Throws intent::Error naming `field` for another name.
+InnerLoss parse_inner_loss(const std::string& name, const std::string& field = "inner_loss");
 
 struct MetaTrainConfig {
   TaskFamily family = TaskFamily::Sprite;

@@ -1,44 +1,35 @@
 #include "irl/mandril/model_spec.hpp"
 
+#include "common/enum_names.hpp"
 #include "common/error.hpp"
 #include "common/json_reader.hpp"
 
 namespace intent::irl::mandril {
 
-std::string architecture_name(Architecture a) {
-  switch (a) {
-    case Architecture::Linear:
-      return "linear";
-    case Architecture::Mlp:
-      return "mlp";
-    case Architecture::Cnn:
-      return "cnn";
-    case Architecture::Typed:
-      return "typed";
-    case Architecture::TypedPixels:
-      return "typed-pixels";
-    default:
-      return "cell";
-  }
-}
+namespace {
+
+constexpr std::array<EnumName<Architecture>, 6> kArchitectureNames{{{Architecture::Linear, "linear"},
+                                                                    {Architecture::Mlp, "mlp"},
+                                                                    {Architecture::Cnn, "cnn"},
+                                                                    {Architecture::Cell, "cell"},
+                                                                    {Architecture::Typed, "typed"},
+                                                                    {Architecture::TypedPixels, "typed-pixels"}}};
+
+}  // namespace
+
+std::string to_string(Architecture a) { return name_of(kArchitectureNames, a); }
 
 bool reads_pixels(Architecture a) {
   return a == Architecture::Cnn || a == Architecture::Cell || a == Architecture::TypedPixels;
 }
 
 Architecture parse_architecture(const std::string& name, const std::string& field) {
-  if (name == "linear") return Architecture::Linear;
-  if (name == "mlp") return Architecture::Mlp;
-  if (name == "cnn") return Architecture::Cnn;
-  if (name == "cell") return Architecture::Cell;
-  if (name == "typed") return Architecture::Typed;
-  if (name == "typed-pixels") return Architecture::TypedPixels;
-  throw Error("", field, "expected linear, mlp, cnn, cell, typed or typed-pixels, got \"" + name + "\"");
+  return value_of(kArchitectureNames, name, field);
 }
 
 void check_model_spec(const ModelSpec& s) {
   if (!reads_pixels(s.architecture) && s.n_features < 1)
-    throw Error("", "architecture", "a " + architecture_name(s.architecture) + " reward needs per-state features");
+    throw Error("", "architecture", "a " + to_string(s.architecture) + " reward needs per-state features");
   if (s.architecture == Architecture::TypedPixels && (s.n_terrain < 1 || s.n_terrain > 16))
     throw Error("", "n_terrain",
                 "a typed-pixels reward reads 1 to 16 terrain types, got " + std::to_string(s.n_terrain));

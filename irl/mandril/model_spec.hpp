@@ -27,9 +27,9 @@ enum class Architecture {
 };
 /// True for the architectures that read the rendered image (cnn, cell, typed-pixels).
 bool reads_pixels(Architecture a);
-std::string architecture_name(Architecture a);
+std::string to_string(Architecture a);
 /// Throws intent::Error naming `field` unless `name` is linear, mlp, cnn, cell, typed or typed-pixels.
-Architecture parse_architecture(const std::string& name, const std::string& field = "--model");
+Architecture parse_architecture(const std::string& name, const std::string& field = "architecture");
 
 struct ModelSpec {
   Architecture architecture = Architecture::Cnn;

@@ -107,7 +107,7 @@ RewardModel::RewardModel(const ModelSpec& spec, std::vector<torch::Tensor> param
   const std::vector<ParamShape> shapes = shapes_of(spec);
   if (shapes.size() != params_.size())
     throw Error("", "parameters",
-                "expected " + std::to_string(shapes.size()) + " tensors for a " + architecture_name(spec.architecture) +
+                "expected " + std::to_string(shapes.size()) + " tensors for a " + to_string(spec.architecture) +
                     " model, got " + std::to_string(params_.size()));
   for (std::size_t i = 0; i < shapes.size(); ++i)
     if (params_[i].sizes().vec() != shapes[i].shape || params_[i].scalar_type() != torch::kFloat64)
@@ -127,7 +127,7 @@ std::int64_t RewardModel::parameter_count() const {
 }
 
 nlohmann::json RewardModel::describe() const {
-  nlohmann::json j{{"architecture", architecture_name(spec_.architecture)},
+  nlohmann::json j{{"architecture", to_string(spec_.architecture)},
                    {"n_features", spec_.n_features},
                    {"grid", spec_.grid},
                    {"cell_px", spec_.cell_px},

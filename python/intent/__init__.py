@@ -18,10 +18,13 @@ from ._intent import (
     Solver,
     World,
     __version__,
+    apply_reward,
     maxent_hvp,
     maxent_irl,
     maxent_loss,
     plan,
+    reward_sd,
+    risk_averse_reward,
 )
 
 __all__ = [
@@ -32,10 +35,13 @@ __all__ = [
     "Plan",
     "Solver",
     "World",
+    "apply_reward",
     "maxent_hvp",
     "maxent_irl",
     "maxent_loss",
     "plan",
+    "reward_sd",
+    "risk_averse_reward",
     "RewardPrior",
     "GoalClassifier",
     "eval_irl",

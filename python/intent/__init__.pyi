@@ -10,7 +10,12 @@ FloatArray = npt.NDArray[np.float64]
 Trajectory = Tuple[Sequence[int], Sequence[int]]
 DemosLike = Union["Demos", str, Iterable[Trajectory]]
 
-class IntentError(ValueError): ...
+class IntentError(ValueError):
+    """Bad input; str() is the CLI's message, these are its parts."""
+
+    file: str  # the file, or "" for an argument
+    field: str  # the keyword or the file's field ("" for the whole file)
+    message: str  # what was found and what was expected
 
 class MDP:
     n_states: int
@@ -50,7 +55,7 @@ class Demos:
 
 class Solver:
     batch: int
-    def __init__(self, mdp: MDP, batch: int = 1, threads: int = 1) -> None: ...
+    def __init__(self, mdp: MDP, batch: int = 1, threads: int = 1, reward: str = "state") -> None: ...
     def solve(self, rewards: npt.ArrayLike, start: Optional[npt.ArrayLike] = None) -> None: ...
     @property
     def visitation(self) -> FloatArray: ...
@@ -61,10 +66,14 @@ class Solver:
     def hvp(self, tangents: npt.ArrayLike) -> FloatArray: ...
 
 @overload
-def maxent_loss(mdp: MDP, demos: DemosLike, rewards: FloatArray) -> Tuple[FloatArray, FloatArray]: ...
+def maxent_loss(
+    mdp: MDP, demos: DemosLike, rewards: FloatArray, reward: str = "state"
+) -> Tuple[FloatArray, FloatArray]: ...
 @overload
-def maxent_loss(mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike) -> Tuple[float, FloatArray]: ...
-def maxent_hvp(mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike, tangents: npt.ArrayLike) -> FloatArray: ...
+def maxent_loss(mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike, reward: str = "state") -> Tuple[float, FloatArray]: ...
+def maxent_hvp(
+    mdp: MDP, demos: DemosLike, rewards: npt.ArrayLike, tangents: npt.ArrayLike, reward: str = "state"
+) -> FloatArray: ...
 
 class IrlResult:
     reward: FloatArray
@@ -88,7 +97,13 @@ def maxent_irl(
     validation: Optional[DemosLike] = None,
     patience: int = 10,
     threads: int = 1,
+    reward: str = "state",
 ) -> IrlResult: ...
+def reward_sd(
+    mdp: MDP, demos: DemosLike, reward: npt.ArrayLike, model: str = "tabular", l2: float = 0.01, prior_precision: float = 1.0
+) -> FloatArray: ...
+def risk_averse_reward(reward: npt.ArrayLike, sd: npt.ArrayLike, kappa: float) -> FloatArray: ...
+def apply_reward(path: str, mdp: MDP) -> FloatArray: ...
 
 class World:
     size: int

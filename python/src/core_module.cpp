@@ -13,14 +13,18 @@
 #include "common/rng.hpp"
 #include "common/version.hpp"
 #include "irl/experts.hpp"
+#include "irl/feature_reward.hpp"
+#include "irl/laplace.hpp"
 #include "irl/maxent.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/soft_bellman.hpp"
 #include "planning/world_plan.hpp"
+#include "python/src/errors.hpp"
 #include "python/src/numpy_eigen.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/grid_world.hpp"
 #include "worlds/mdp_io.hpp"
+#include "worlds/reward_io.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::python {
@@ -159,6 +163,17 @@ Demonstrations to_demos(const py::object& demos, const TabularMdp& mdp, const st
 
 // ---- Solver --------------------------------------------------------------
 
+// "state" (r [S]) or "state-action" (r [A*S], index a*S + s).
+irl::RewardKind reward_kind(const std::string& name) {
+  if (name == "state") return irl::RewardKind::State;
+  if (name == "state-action") return irl::RewardKind::StateAction;
+  throw Error("", "reward", "expected state or state-action, got \"" + name + "\"");
+}
+
+Eigen::Index reward_width(const TabularMdp& mdp, irl::RewardKind kind) {
+  return kind == irl::RewardKind::State ? mdp.n_states : static_cast<Eigen::Index>(mdp.n_states) * mdp.n_actions;
+}
+
 // [B, n] from a [B, n] or [n] array (B = 1).
 irl::BatchMatrix batch_of(const Array& a, Eigen::Index n, const std::string& what) {
   if (a.ndim() == 1) return vector_view(a, n, what).transpose();
@@ -167,10 +182,11 @@ irl::BatchMatrix batch_of(const Array& a, Eigen::Index n, const std::string& wha
 
 class Solver {
  public:
-  Solver(MdpPtr mdp, int batch, int threads) : mdp_(std::move(mdp)), solver_(*mdp_, options(batch, threads)) {}
+  Solver(MdpPtr mdp, int batch, int threads, const std::string& reward)
+      : mdp_(std::move(mdp)), solver_(*mdp_, options(batch, threads, reward_kind(reward))) {}
 
   void solve(const Array& rewards, const std::optional<Array>& start) {
-    const irl::BatchMatrix r = batch_of(rewards, mdp_->n_states, "rewards");
+    const irl::BatchMatrix r = batch_of(rewards, solver_.reward_size(), "rewards");
     if (r.rows() != solver_.batch())
       throw Error("", "rewards",
                   "expected " + std::to_string(solver_.batch()) + " rewards (the solver's batch), got " +
@@ -198,7 +214,7 @@ class Solver {
     return to_numpy(RowMatrix(solver_.policy(b, t)));
   }
   py::array_t<double> hvp(const Array& tangents) {
-    const irl::BatchMatrix v = batch_of(tangents, mdp_->n_states, "tangents");
+    const irl::BatchMatrix v = batch_of(tangents, solver_.reward_size(), "tangents");
     irl::BatchMatrix out;
     {
       py::gil_scoped_release release;
@@ -209,29 +225,38 @@ class Solver {
   int batch() const { return solver_.batch(); }
 
  private:
-  static irl::SolverOptions options(int batch, int threads) {
+  static irl::SolverOptions options(int batch, int threads, irl::RewardKind reward) {
     if (batch < 1) throw Error("", "batch", "expected an integer >= 1");
     if (threads < 1) throw Error("", "threads", "expected an integer >= 1");
     irl::SolverOptions o;
     o.batch = batch;
     o.threads = threads;
+    o.reward = reward;
     return o;
   }
   MdpPtr mdp_;
   irl::SoftBellmanSolver solver_;
 };
 
-// The MaxEnt objective of one demonstration set, replicated over a batch of B rewards.
+// The MaxEnt objective of one demonstration set, replicated over a batch of B rewards of one kind.
 struct BatchedObjective {
-  BatchedObjective(const TabularMdp& mdp, const py::object& demos, Eigen::Index batch)
-      : objective(mdp, std::vector<irl::DemoStatistics>(
-                           batch, irl::demo_statistics(mdp, to_demos(demos, mdp), irl::RewardKind::State, "demos"))) {}
+  BatchedObjective(const TabularMdp& mdp, const py::object& demos, Eigen::Index batch, irl::RewardKind kind)
+      : objective(
+            mdp,
+            std::vector<irl::DemoStatistics>(batch, irl::demo_statistics(mdp, to_demos(demos, mdp), kind, "demos")),
+            options(kind)) {}
+  static irl::SolverOptions options(irl::RewardKind kind) {
+    irl::SolverOptions o;
+    o.reward = kind;
+    return o;
+  }
   irl::MaxEntObjective objective;
 };
 
-py::tuple maxent_loss(const MdpPtr& mdp, const py::object& demos, const Array& rewards) {
-  const irl::BatchMatrix r = batch_of(rewards, mdp->n_states, "rewards");
-  BatchedObjective f(*mdp, demos, r.rows());
+py::tuple maxent_loss(const MdpPtr& mdp, const py::object& demos, const Array& rewards, const std::string& reward) {
+  const irl::RewardKind kind = reward_kind(reward);
+  const irl::BatchMatrix r = batch_of(rewards, reward_width(*mdp, kind), "rewards");
+  BatchedObjective f(*mdp, demos, r.rows(), kind);
   Eigen::VectorXd loss;
   irl::BatchMatrix gradient;
   {
@@ -242,12 +267,13 @@ py::tuple maxent_loss(const MdpPtr& mdp, const py::object& demos, const Array& r
   return py::make_tuple(to_numpy(std::move(loss)), to_numpy(RowMatrix(std::move(gradient))));
 }
 
-py::array_t<double> maxent_hvp(const MdpPtr& mdp, const py::object& demos, const Array& rewards,
-                               const Array& tangents) {
-  const irl::BatchMatrix r = batch_of(rewards, mdp->n_states, "rewards");
-  const irl::BatchMatrix v = batch_of(tangents, mdp->n_states, "tangents");
+py::array_t<double> maxent_hvp(const MdpPtr& mdp, const py::object& demos, const Array& rewards, const Array& tangents,
+                               const std::string& reward) {
+  const irl::RewardKind kind = reward_kind(reward);
+  const irl::BatchMatrix r = batch_of(rewards, reward_width(*mdp, kind), "rewards");
+  const irl::BatchMatrix v = batch_of(tangents, reward_width(*mdp, kind), "tangents");
   if (v.rows() != r.rows()) throw Error("", "tangents", "expected one tangent per reward");
-  BatchedObjective f(*mdp, demos, r.rows());
+  BatchedObjective f(*mdp, demos, r.rows(), kind);
   irl::BatchMatrix out;
   {
     py::gil_scoped_release release;
@@ -260,19 +286,37 @@ py::array_t<double> maxent_hvp(const MdpPtr& mdp, const py::object& demos, const
 
 // ---- MaxEnt IRL --------------------------------------------------------
 
-irl::IrlResult maxent_irl(const MdpPtr& mdp, const py::object& demos, const std::string& model, double l2, int steps,
-                          std::vector<int> hidden, std::uint64_t seed, const py::object& validation, int patience,
-                          int threads) {
+irl::IrlOptions irl_options(const std::string& model, double l2, const std::string& reward) {
   irl::IrlOptions options;
   options.model = irl::parse_reward_model(model, "model");
-  options.l2 = l2, options.max_iterations = steps, options.hidden = std::move(hidden), options.seed = seed;
+  options.l2 = l2;
+  options.reward = reward_kind(reward);
+  return options;
+}
+
+irl::IrlResult maxent_irl(const MdpPtr& mdp, const py::object& demos, const std::string& model, double l2, int steps,
+                          std::vector<int> hidden, std::uint64_t seed, const py::object& validation, int patience,
+                          int threads, const std::string& reward) {
+  irl::IrlOptions options = irl_options(model, l2, reward);
+  options.max_iterations = steps, options.hidden = std::move(hidden), options.seed = seed;
   options.patience = patience, options.threads = threads;
   if (threads < 1) throw Error("", "threads", "expected an integer >= 1");
   const Demonstrations d = to_demos(demos, *mdp);
   std::optional<Demonstrations> held_out;
   if (!validation.is_none()) held_out = to_demos(validation, *mdp, "validation");
   py::gil_scoped_release release;
-  return irl::maxent_irl(*mdp, d, options, "demos", held_out ? &*held_out : nullptr, "validation");
+  return with_keywords({{"max_iterations", "steps"}}, [&] {
+    return irl::maxent_irl(*mdp, d, options, "demos", held_out ? &*held_out : nullptr, "validation");
+  });
+}
+
+py::array_t<double> reward_sd(const MdpPtr& mdp, const py::object& demos, const Array& reward, const std::string& model,
+                              double l2, double prior_precision) {
+  const irl::IrlOptions options = irl_options(model, l2, "state");
+  const Demonstrations d = to_demos(demos, *mdp);
+  const Eigen::VectorXd r = vector_view(reward, mdp->n_states, "reward");
+  py::gil_scoped_release release;
+  return to_numpy(irl::maxent_reward_sd(*mdp, d, r, options, prior_precision, "demos"));
 }
 
 // ---- Planning ----------------------------------------------------------
@@ -298,7 +342,7 @@ Plan plan(const GridScene& world, const Array& reward, const std::string& planne
   planning::WorldPlan result;
   {
     py::gil_scoped_release release;
-    result = planning::plan_in_world(world, r, options);
+    result = with_keywords({{"time_s", "time"}}, [&] { return planning::plan_in_world(world, r, options); });
   }
   RowMatrix points(static_cast<Eigen::Index>(result.path().size()), 3);
   for (std::size_t i = 0; i < result.path().size(); ++i)
@@ -307,24 +351,30 @@ Plan plan(const GridScene& world, const Array& reward, const std::string& planne
           planning::to_string(result.plan.planner)};
 }
 
-}  // namespace
-}  // namespace intent::python
-
-PYBIND11_MODULE(_intent, m) {
-  using namespace intent;
-  using namespace intent::python;
-  m.doc() = "intent's C++ core: tabular MDPs, the soft-Bellman solver, MaxEnt IRL, worlds and planning.";
-  m.attr("__version__") = kVersion;
-  // Bad input raises ValueError with the message the CLI prints after "intent: error: ".
+// IntentError: every intent::Error, with its parts.
+void bind_errors(py::module_& m) {
+  // Bad input raises ValueError with the message the CLI prints after
+  // "intent: error: " (the field a keyword, not a flag), and its parts.
   static py::exception<Error> error(m, "IntentError", PyExc_ValueError);
+  error.doc() =
+      "Bad input: str() is the CLI's message; .file (empty for an argument), .field (the keyword, or the field "
+      "of the file; may be empty) and .message (what was found and expected) are its parts.";
+  for (const char* part : {"file", "field", "message"}) error.attr(part) = "";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
-      error(e.what());
+      py::object instance = py::handle(error.ptr())(e.what());
+      instance.attr("file") = e.file();
+      instance.attr("field") = e.field();
+      instance.attr("message") = e.message();
+      PyErr_SetObject(error.ptr(), instance.ptr());
     }
   });
+}
 
+// MDP and Demos.
+void bind_mdps(py::module_& m) {
   py::class_<TabularMdp, MdpPtr>(m, "MDP", R"doc(
 A finite-horizon, discounted tabular MDP.
 
@@ -334,7 +384,7 @@ transitions: a dense array [S, A, S] with P[s, a, s'] (the layout of imitation's
   tabular models); sparse rows, an array [nnz, 4] of (s, a, s', p) entries as in
   an intent.mdp file; or a scipy.sparse matrix of shape (A*S, S) whose row a*S + s
   holds P(. | s, a). Every (s, a) must sum to 1.
-start: [S], the start distribution. horizon: T >= 1 steps. discount: in (0, 1].
+start: [S], the start distribution. horizon: T >= 1 steps. discount: in [0, 1] (0: a myopic expert).
 features: [S, F] per-state features (for linear and mlp rewards). reward: [S],
   a known true reward (optional).
 Raises ValueError naming the field when the MDP is inconsistent.)doc")
@@ -391,14 +441,21 @@ sequences; a trajectory of L states has L or L - 1 actions.)doc")
             return out;
           },
           "The trajectories as (states, actions) pairs of int arrays");
+}
 
+// The soft-Bellman solver and the MaxEnt loss.
+void bind_solver(py::module_& m) {
   py::class_<Solver>(m, "Solver", R"doc(
 The soft-Bellman solver for one MDP: soft value iteration and expected
 visitation for a batch of B state rewards at once, and the exact
 Hessian-vector product of the MaxEnt loss.
 
-Solver(mdp, batch=1, threads=1). Not thread-safe: one solver per thread.)doc")
-      .def(py::init<MdpPtr, int, int>(), py::arg("mdp"), py::arg("batch") = 1, py::arg("threads") = 1)
+Solver(mdp, batch=1, threads=1, reward="state"). reward: "state" (rewards
+[B, S]) or "state-action" (rewards [B, A*S], index a*S + s: r.reshape(A, S)
+is r(s, a) by action; visitation is then of (state, action) pairs, same
+layout). Not thread-safe: one solver per thread.)doc")
+      .def(py::init<MdpPtr, int, int, const std::string&>(), py::arg("mdp"), py::arg("batch") = 1,
+           py::arg("threads") = 1, py::arg("reward") = "state")
       .def("solve", &Solver::solve, py::arg("rewards"), py::arg("start") = py::none(),
            "Backward and forward passes for rewards [B, S] (or [S] when B = 1) from start [B, S] or [S] "
            "(default: the MDP's). Releases the GIL.")
@@ -410,14 +467,20 @@ Solver(mdp, batch=1, threads=1). Not thread-safe: one solver per thread.)doc")
            "H v for tangents [B, S] at the last solve: d/de mu(r + e v), exactly. Releases the GIL.")
       .def_property_readonly("batch", &Solver::batch, "B: the rewards solved together");
 
-  m.def("maxent_loss", &maxent_loss, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), R"doc(
+  m.def("maxent_loss", &maxent_loss, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), py::arg("reward") = "state",
+        R"doc(
 The MaxEnt IRL loss of `demos` and its gradient mu - mu_D at each reward.
-rewards: [B, S] (returns losses [B] and gradients [B, S]) or [S] (a float and [S]).
+rewards: [B, S] (returns losses [B] and gradients [B, S]) or [S] (a float and [S]);
+with reward="state-action", [B, A*S] or [A*S] (index a*S + s).
 demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releases the GIL.)doc");
   m.def("maxent_hvp", &maxent_hvp, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), py::arg("tangents"),
-        "The exact Hessian-vector products of the MaxEnt loss at rewards [B, S] (or [S]) with tangents of the same "
-        "shape. Releases the GIL.");
+        py::arg("reward") = "state",
+        "The exact Hessian-vector products of the MaxEnt loss at rewards [B, S] (or [S]; state-action: [B, A*S] "
+        "or [A*S]) with tangents of the same shape. Releases the GIL.");
+}
 
+// MaxEnt IRL, its posterior and rewards applied elsewhere.
+void bind_irl(py::module_& m) {
   py::class_<irl::IrlResult>(m, "IrlResult", "What maxent_irl returns.")
       .def_property_readonly(
           "reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
@@ -438,14 +501,49 @@ demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releas
                     "With validation demos: the iteration whose parameters are returned");
   m.def("maxent_irl", &maxent_irl, py::arg("mdp"), py::arg("demos"), py::arg("model") = "tabular", py::arg("l2") = 0.01,
         py::arg("steps") = 200, py::arg("hidden") = std::vector<int>{64, 64}, py::arg("seed") = 0,
-        py::arg("validation") = py::none(), py::arg("patience") = 10, py::arg("threads") = 1, R"doc(
+        py::arg("validation") = py::none(), py::arg("patience") = 10, py::arg("threads") = 1,
+        py::arg("reward") = "state", R"doc(
 MaxEnt IRL from scratch: minimises L(r(theta)) + (l2/2)|theta|^2 with L-BFGS.
 model: "tabular" (a value per state), "linear" (weights on mdp.features) or
 "mlp" (deep MaxEnt IRL: a tanh MLP on the features, widths `hidden`, initial
 weights from `seed`). validation: held-out demos for early stopping (patience
 iterations without improvement; the best parameters are returned).
+reward: "state" (r [S]) or, tabular only, "state-action" (r [A*S], index a*S + s).
 demos and validation: Demos, a path, or (states, actions) pairs. Releases the GIL.)doc");
 
+  m.def("reward_sd", &reward_sd, py::arg("mdp"), py::arg("demos"), py::arg("reward"), py::arg("model") = "tabular",
+        py::arg("l2") = 0.01, py::arg("prior_precision") = 1.0, R"doc(
+[S]: the Laplace posterior standard deviation of each state's reward, for a
+tabular or linear `reward` [S] that maxent_irl fitted to `demos` with `model`
+and `l2` (as `intent infer --uncertainty`): large where the demonstrations
+say little. prior_precision > 0: the Gaussian prior on the values or weights
+(the fit's L2 penalty over all K demonstrations is added). Releases the GIL.)doc");
+  m.def(
+      "risk_averse_reward",
+      [](const Array& reward, const Array& sd, double kappa) {
+        const Eigen::VectorXd r = vector_view(reward, -1, "reward");
+        return to_numpy(irl::risk_averse_reward(r, vector_view(sd, r.size(), "sd"), kappa));
+      },
+      py::arg("reward"), py::arg("sd"), py::arg("kappa"), R"doc(
+[S]: r - kappa*sd everywhere but at the point estimate's argmax (the goal,
+which keeps r): what `intent plan --risk kappa` plans with, so that a plan
+avoids the cells the demonstrations left uncertain. kappa >= 0.)doc");
+
+  m.def(
+      "apply_reward",
+      [](const std::string& path, const MdpPtr& mdp) {
+        return to_numpy(irl::apply_feature_reward(worlds::read_reward(path), *mdp, path));
+      },
+      py::arg("path"), py::arg("mdp"), R"doc(
+[S]: the linear or mlp reward of an intent.reward file (`intent infer --model
+linear|mlp`) recomputed on mdp's per-state features: a reward inferred in one
+world, applied to another (a rearranged one, another size) with the same
+features. IntentError naming the file for any other model (a tabular reward's
+values describe only the states they were inferred on) or other features.)doc");
+}
+
+// Grid worlds and planning.
+void bind_worlds_and_planning(py::module_& m) {
   py::class_<GridScene>(m, "World", "A grid world (intent.world): scene, task and true reward.")
       .def_static("load", &worlds::read_world, py::arg("path"), "Reads an intent.world file.")
       .def_static(
@@ -490,4 +588,19 @@ fmtstar; grid-optimal, grid-soft) for `time` seconds (or `iterations`), then
 Ipopt refinement when `refine`. start and goal: (x, y) in cells (defaults: as
 the CLI chooses). An unreachable goal is a plan with solved False, not an
 error. Releases the GIL.)doc");
+}
+
+}  // namespace
+}  // namespace intent::python
+
+PYBIND11_MODULE(_intent, m) {
+  using namespace intent;
+  using namespace intent::python;
+  m.doc() = "intent's C++ core: tabular MDPs, the soft-Bellman solver, MaxEnt IRL, worlds and planning.";
+  m.attr("__version__") = kVersion;
+  bind_errors(m);
+  bind_mdps(m);
+  bind_solver(m);
+  bind_irl(m);
+  bind_worlds_and_planning(m);
 }

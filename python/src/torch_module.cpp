@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <c10/util/Exception.h>
 #include <pybind11/stl.h>
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +16,7 @@
 #include "goals/images.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
+#include "python/src/errors.hpp"
 #include "python/src/numpy_eigen.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/grid_world.hpp"
@@ -53,6 +55,7 @@ std::vector<cv::Mat> model_images(const py::object& images, int px) {
     const bool one = a.ndim() == 3;
     const int n = one ? 1 : static_cast<int>(a.shape(0));
     const int h = static_cast<int>(a.shape(one ? 0 : 1)), w = static_cast<int>(a.shape(one ? 1 : 2));
+    if (h == 0 || w == 0) throw Error("", "images", "expected images of at least 1 x 1 pixels; got " + shape_text(a));
     for (int i = 0; i < n; ++i) {
       const cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(a.data()) + static_cast<std::size_t>(i) * h * w * 3);
       cv::Mat bgr;
@@ -85,7 +88,7 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
     for (const goals::HypothesisSummary& h : p->summary(10)) {
       py::dict d;
       d["text"] = h.text;
-      d["family"] = worlds::family_name(h.mean.family);
+      d["family"] = worlds::to_string(h.mean.family);
       d["concept"] = h.mean.spec();
       d["mass"] = h.mass;
       d["spread_px"] = h.spread_px;
@@ -114,7 +117,7 @@ py::dict eval_irl(const std::string& prior, const std::string& pretrained, const
   irl::mandril::EvalReport report;
   {
     py::gil_scoped_release release;
-    report = irl::mandril::evaluate_irl(config);
+    report = with_keywords({{"grid", "size"}}, [&] { return irl::mandril::evaluate_irl(config); });
   }
   const auto column = [&](auto field) {
     Eigen::VectorXd v(static_cast<Eigen::Index>(report.rows.size()));
@@ -165,15 +168,8 @@ void def_eval_irl(py::module_& m) {
         kEvalIrlDoc);
 }
 
-}  // namespace
-}  // namespace intent::python
-
-PYBIND11_MODULE(_intent_torch, m) {
-  using namespace intent;
-  using namespace intent::python;
-  m.doc() = "intent's learned models: MandRIL reward priors and FLO goal classifiers (LibTorch).";
-  py::module_::import("intent._intent");  // World and Demos, and the ValueError translation
-
+// MandRIL reward priors and the eval irl protocol.
+void bind_reward_priors(py::module_& m) {
   py::class_<RewardPrior>(m, "RewardPrior", R"doc(
 A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)doc")
       .def_static("load", &RewardPrior::load, py::arg("path"), "Reads a prior or adapted model (.pt).")
@@ -207,7 +203,10 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
           "The model file's metadata (architecture, training command and settings) as a dict");
 
   def_eval_irl(m);
+}
 
+// FLO goal classifiers.
+void bind_goal_classifiers(py::module_& m) {
   py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
 A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or
 a classifier learned from a few images of success with GoalClassifier.learn.)doc")
@@ -253,4 +252,29 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def_property_readonly(
           "metadata", [](const GoalClassifier& c) { return json_to_python(c.metadata()); },
           "The model file's metadata as a dict");
+}
+
+}  // namespace
+}  // namespace intent::python
+
+PYBIND11_MODULE(_intent_torch, m) {
+  using namespace intent;
+  using namespace intent::python;
+  m.doc() = "intent's learned models: MandRIL reward priors and FLO goal classifiers (LibTorch).";
+  py::module_::import("intent._intent");  // World and Demos, and the IntentError translation
+  // LibTorch's and OpenCV's own errors (an archive it cannot read, a tensor of
+  // another shape, an image it cannot convert) reach Python as what they are
+  // for a caller: bad input.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const c10::Error& e) {
+      const std::string what = e.what_without_backtrace();
+      throw Error("", "", "a model or tensor could not be used: " + what.substr(0, what.find('\n')));
+    } catch (const cv::Exception& e) {
+      throw Error("", "images", "OpenCV could not use an image: " + e.err);
+    }
+  });
+  bind_reward_priors(m);
+  bind_goal_classifiers(m);
 }

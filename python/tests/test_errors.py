@@ -1,5 +1,8 @@
 """Every class of bad input raises ValueError naming what is wrong, as the CLI does."""
 
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -83,3 +86,52 @@ def test_goal_images_are_uint8_or_floats_in_unit_range():
     raises("images", prior.log_odds, as_uint8.astype(np.float64))  # 0..255 as floats: not in [0, 1]
     raises("images", prior.log_odds, np.full((1, 64, 64, 3), np.nan))
     raises("images", prior.log_odds, as_uint8.astype(np.int64))
+
+
+def cli_error(*args):
+    """What `intent` prints after "intent: error: " for these arguments (it must exit 2)."""
+    out = subprocess.run([os.environ["INTENT_BINARY"], "-q", *args], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2, (args, out.returncode, out.stderr)
+    return out.stderr.strip().removeprefix("intent: error: ")
+
+
+def test_python_and_the_cli_say_the_same_of_the_same_bad_input(tmp_path, corridor):
+    """The library names its parameter; Python shows the keyword passed, the CLI the flag typed."""
+    mdp_path, demos_path = str(EXAMPLES / "corridor.mdp.json"), str(EXAMPLES / "corridor-demos.json")
+    world_path = str(EXAMPLES / "grid8-world.json")
+    world = intent.World.load(world_path)
+    out = str(tmp_path / "out.json")
+    cases = [  # (the Python call, its keyword, the same input to the CLI, its flag)
+        (lambda: intent.maxent_irl(corridor[0], demos_path, l2=-1.0), "l2",
+         ["infer", "--mdp", mdp_path, "--demos", demos_path, "--l2", "-1", "--out", out], "--l2"),
+        (lambda: intent.maxent_irl(corridor[0], demos_path, steps=-1), "steps",
+         ["infer", "--mdp", mdp_path, "--demos", demos_path, "--steps", "-1", "--out", out], "--steps"),
+        (lambda: intent.maxent_irl(corridor[0], demos_path, validation=demos_path, patience=0), "patience",
+         ["infer", "--mdp", mdp_path, "--demos", demos_path, "--validation-demos", demos_path, "--patience", "0",
+          "--out", out], "--patience"),
+        (lambda: intent.World.generate(size=1), "size", ["world", "--size", "1", "--out", out], "--size"),
+        (lambda: intent.plan(world, world.true_reward(), goal=(100.0, 100.0)), "goal",
+         ["plan", "--world", world_path, "--true-reward", "--goal", "100,100", "--out", out], "--goal"),
+    ]
+    for call, keyword, argv, flag in cases:
+        with pytest.raises(intent.IntentError) as raised:
+            call()
+        e = raised.value
+        assert (e.file, e.field) == ("", keyword), (keyword, e.file, e.field)
+        assert str(e) == f"field '{keyword}': {e.message}"
+        assert cli_error(*argv) == f"field '{flag}': {e.message}", argv
+
+
+def test_errors_from_files_carry_the_file_and_field(tmp_path):
+    (tmp_path / "bad.json").write_text('{"format": "intent.mdp", "version": 1}')
+    with pytest.raises(intent.IntentError) as raised:
+        intent.MDP.load(str(tmp_path / "bad.json"))
+    assert raised.value.file == str(tmp_path / "bad.json") and raised.value.message
+    assert str(raised.value).startswith(str(tmp_path / "bad.json") + ": ")
+
+
+def test_a_solver_used_out_of_order_raises_an_intent_error():
+    mdp, _ = random_mdp(2)
+    with pytest.raises(intent.IntentError, match="solve first") as raised:
+        intent.Solver(mdp).hvp(np.zeros(mdp.n_states))  # no solve yet: a bare RuntimeError once
+    assert raised.value.field == "tangents"

@@ -1,8 +1,15 @@
 """MaxEnt IRL from Python recovers known rewards; plans are collision-free paths to the goal."""
 
+import json
+import os
+import pathlib
+import subprocess
+
 import numpy as np
+import pytest
 
 import intent
+from conftest import EXAMPLES
 
 
 def test_linear_irl_puts_the_highest_reward_on_the_corridor_charger(corridor):
@@ -43,3 +50,48 @@ def test_a_plan_reaches_the_goal_along_a_path_of_waypoints():
     goal = np.argmax(reward)
     centre = np.array([goal % world.size + 0.5, goal // world.size + 0.5])
     assert np.linalg.norm(result.waypoints[-1, :2] - centre) <= 0.25 + 1e-9
+
+
+def test_a_linear_reward_from_one_world_applies_to_another_as_the_cli_applies_it(tmp_path):
+    binary = os.environ["INTENT_BINARY"]
+    a, b, d, ra, rb = (str(tmp_path / f) for f in ("a.json", "b.json", "d.json", "ra.json", "rb.json"))
+    for argv in (["world", "--size", "8", "--seed", "3", "--out", a], ["world", "--rearrange", a, "--seed", "4", "--out", b],
+                 ["demos", "--world", a, "--count", "4", "--out", d],
+                 ["infer", "--world", a, "--demos", d, "--model", "linear", "--out", ra],
+                 ["infer", "--world", b, "--model", ra, "--out", rb]):
+        subprocess.run([binary, "-q", *argv], check=True, timeout=120)
+    world_b = intent.World.load(b)
+    on_b = intent.apply_reward(ra, world_b.mdp())
+    np.testing.assert_allclose(on_b, json.loads(pathlib.Path(rb).read_text())["values"], rtol=1e-12, atol=1e-12)
+    weights = json.loads(pathlib.Path(ra).read_text())["weights"]
+    np.testing.assert_allclose(on_b, world_b.mdp().features @ weights, rtol=1e-12, atol=1e-12)
+    subprocess.run([binary, "-q", "infer", "--world", a, "--demos", d, "--out", str(tmp_path / "t.json")], check=True)
+    with pytest.raises(intent.IntentError, match="tabular") as raised:  # values of A's cells: nothing to apply
+        intent.apply_reward(str(tmp_path / "t.json"), world_b.mdp())
+    assert raised.value.file == str(tmp_path / "t.json") and raised.value.field == "model"
+
+
+def test_reward_sd_is_the_clis_posterior_and_risk_aversion_keeps_the_goal(tmp_path, corridor):
+    mdp, demos = corridor
+    out = tmp_path / "r.json"
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "infer", "--mdp", str(EXAMPLES / "corridor.mdp.json"), "--demos",
+                    demos, "--model", "linear", "--uncertainty", "--out", str(out)], check=True, timeout=120)
+    cli = json.loads(out.read_text())
+    fit = intent.maxent_irl(mdp, demos, model="linear")
+    sd = intent.reward_sd(mdp, demos, fit.reward, model="linear")
+    np.testing.assert_allclose(fit.reward, cli["values"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(sd, cli["sd"], rtol=1e-9, atol=1e-9)
+    # A linear reward is 0 wherever the features are (the corridor's cell 2), whatever the weights: sd 0 there
+    # alone; the prior's finite precision leaves every other cell some uncertainty.
+    featureless = ~mdp.features.any(axis=1)
+    assert featureless.any() and (sd[featureless] == 0).all() and (sd[~featureless] > 0).all()
+    lower = intent.risk_averse_reward(fit.reward, sd, 2.0)
+    goal = int(np.argmax(fit.reward))
+    assert lower[goal] == fit.reward[goal]
+    others = np.arange(mdp.n_states) != goal
+    np.testing.assert_allclose(lower[others], (fit.reward - 2.0 * sd)[others])
+    with pytest.raises(intent.IntentError) as raised:
+        intent.risk_averse_reward(fit.reward, sd, -1.0)
+    assert raised.value.field == "kappa"
+    with pytest.raises(intent.IntentError, match="mlp"):
+        intent.reward_sd(mdp, demos, fit.reward, model="mlp")

@@ -89,8 +89,9 @@ def numpy_soft_value_iteration(p, reward, start, horizon, discount):
     return mu, start @ v
 
 
-def test_the_solver_agrees_with_a_plain_numpy_soft_value_iteration():
-    mdp, p = random_mdp(9, n_states=12, n_actions=4, horizon=7)
+@pytest.mark.parametrize("discount", [0.0, 0.9, 1.0])  # 0: a myopic expert
+def test_the_solver_agrees_with_a_plain_numpy_soft_value_iteration(discount):
+    mdp, p = random_mdp(9, n_states=12, n_actions=4, horizon=7, discount=discount)
     reward = np.random.default_rng(10).normal(size=mdp.n_states)
     solver = intent.Solver(mdp)
     solver.solve(reward)
@@ -130,3 +131,48 @@ def test_the_solver_releases_the_gil():
     finally:
         sys.setswitchinterval(interval)
     assert ran_during_the_solve, "the main thread could not run while the solver worked: the GIL was held"
+
+
+def test_state_action_rewards_agree_with_numpy_and_their_gradient_with_central_differences():
+    mdp, p = random_mdp(11, n_states=7, n_actions=3, horizon=6)
+    S, A = mdp.n_states, mdp.n_actions
+    r = np.random.default_rng(12).normal(size=A * S)  # index a*S + s
+    solver = intent.Solver(mdp, reward="state-action")
+    solver.solve(r)
+    # The reference: numpy soft VI with q = r(s, a) + gamma P v.
+    v, policies = np.zeros(S), []
+    for _ in range(mdp.horizon):
+        q = r.reshape(A, S).T + mdp.discount * p @ v
+        v = np.log(np.exp(q - q.max(axis=1, keepdims=True)).sum(axis=1)) + q.max(axis=1)
+        policies.append(np.exp(q - v[:, None]))
+    assert abs(solver.log_partition[0] - mdp.start @ v) < 1e-12
+    d, mu = mdp.start.copy(), np.zeros((A, S))
+    for t, pi in enumerate(reversed(policies)):
+        mu += mdp.discount**t * (d[:, None] * pi).T
+        d = np.einsum("s,sa,sat->t", d, pi, p)
+    np.testing.assert_allclose(solver.visitation[0], mu.reshape(-1), atol=1e-12)
+    demos = rollouts(p, mdp.start, mdp.horizon, 3, 13)
+    loss, grad = intent.maxent_loss(mdp, demos, r, reward="state-action")
+    h, numeric = 1e-6, np.zeros(A * S)
+    for i in range(A * S):
+        e = np.zeros(A * S)
+        e[i] = h
+        numeric[i] = (intent.maxent_loss(mdp, demos, r + e, reward="state-action")[0]
+                      - intent.maxent_loss(mdp, demos, r - e, reward="state-action")[0]) / (2 * h)
+    np.testing.assert_allclose(grad, numeric, atol=1e-7)
+    tangent = np.random.default_rng(14).normal(size=A * S)
+    hv = intent.maxent_hvp(mdp, demos, r, tangent, reward="state-action")
+    fd = (intent.maxent_loss(mdp, demos, r + h * tangent, reward="state-action")[1]
+          - intent.maxent_loss(mdp, demos, r - h * tangent, reward="state-action")[1]) / (2 * h)
+    np.testing.assert_allclose(hv, fd, atol=1e-6)
+
+
+def test_state_action_irl_says_which_action_the_demonstrator_preferred(corridor):
+    mdp, demos = corridor  # every step but the last, the demonstrators move right (action 1), then stay
+    fit = intent.maxent_irl(mdp, demos, reward="state-action")
+    assert fit.reward.shape == (mdp.n_actions * mdp.n_states,) and fit.converged, fit.stop_reason
+    solver = intent.Solver(mdp, reward="state-action")
+    solver.solve(fit.reward)
+    assert (solver.policy(0, 0)[1, :4] > 0.9).all()  # its soft-optimal policy moves right, as they did
+    with pytest.raises(intent.IntentError, match="tabular"):
+        intent.maxent_irl(mdp, demos, model="linear", reward="state-action")

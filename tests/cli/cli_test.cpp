@@ -263,6 +263,38 @@ TEST(Cli, SpriteWorldsRearrangementsAndTheSpriteSheet) {
   EXPECT_NE(bad.output.find("--split"), std::string::npos);
 }
 
+TEST(Cli, AFeatureRewardTravelsByItsModelAndItsValuesAreRefusedElsewhere) {
+  // Tried as a new user would: a linear reward inferred in A, then scored in
+  // the rearranged B. A's per-state values once scored there silently (EVD
+  // 12.8, success 0); the weights on B's features are what carries.
+  TempDir dir;
+  const std::string a = dir.file("a.json"), b = dir.file("b.json"), d = dir.file("d.json");
+  const std::string ra = dir.file("ra.json"), rb = dir.file("rb.json"), t = dir.file("t.json");
+  ASSERT_EQ(intent("world --size 8 --seed 3 --out " + a).code, 0);
+  ASSERT_EQ(intent("world --rearrange " + a + " --seed 4 --out " + b).code, 0);
+  ASSERT_EQ(intent("demos --world " + a + " --count 4 --out " + d).code, 0);
+  ASSERT_EQ(intent("infer --world " + a + " --demos " + d + " --model linear --out " + ra).code, 0);
+  const Outcome stale = intent("score --world " + b + " --reward " + ra);
+  EXPECT_EQ(stale.code, 2);
+  EXPECT_NE(stale.output.find(ra + ": field 'states_digest'"), std::string::npos) << stale.output;
+  EXPECT_EQ(intent("plan --world " + b + " --reward " + ra + " --out " + dir.file("p.json")).code, 2);
+  const Outcome applied = intent("infer --world " + b + " --model " + ra + " --out " + rb);
+  ASSERT_EQ(applied.code, 0) << applied.output;
+  const Outcome in_a = intent("score --world " + a + " --reward " + ra),
+                in_b = intent("score --world " + b + " --reward " + rb);
+  ASSERT_EQ(in_a.code, 0) << in_a.output;
+  ASSERT_EQ(in_b.code, 0) << in_b.output;
+  // What the weights learned in A they do in B: about as well (the worlds differ in layout only).
+  const double success_a = nlohmann::json::parse(in_a.output).at("success"),
+               success_b = nlohmann::json::parse(in_b.output).at("success");
+  EXPECT_GT(success_b, success_a - 0.15) << in_a.output << " " << in_b.output;
+  // A tabular reward's values name A's cells: nothing to apply.
+  ASSERT_EQ(intent("infer --world " + a + " --demos " + d + " --out " + t).code, 0);
+  const Outcome tabular = intent("infer --world " + b + " --model " + t + " --out " + dir.file("x.json"));
+  EXPECT_EQ(tabular.code, 2);
+  EXPECT_NE(tabular.output.find(t + ": field 'model'"), std::string::npos) << tabular.output;
+}
+
 TEST(Cli, InferWithUncertaintyAndPlanOnTheRewardsLowerBound) {
   // The shipped prior adapted to 4 demonstrations with --uncertainty: σ beside
   // the reward, kept by the adapted model for another world, and a plan on

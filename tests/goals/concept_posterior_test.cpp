@@ -158,7 +158,7 @@ TEST(ConceptPosterior, OnTheGeneratorsOwnObjectsItSeparatesHardNegativesOfEveryF
       }
       auc += roc_auc(scores, labels) / 8;
     }
-    EXPECT_GE(auc, 0.95) << worlds::family_name(f);
+    EXPECT_GE(auc, 0.95) << worlds::to_string(f);
   }
 }
 

@@ -6,12 +6,22 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "goals/flo.hpp"
 #include "goals/goal_net.hpp"
+#include "goals/goal_net_spec.hpp"
 
 namespace intent::goals {
 namespace {
 
 namespace F = torch::nn::functional;
+
+TEST(EnumNames, EveryGoalEnumValueRoundTripsAndTheShortNamesParse) {
+  for (GoalArchitecture v : {GoalArchitecture::Convnet, GoalArchitecture::Cells})
+    EXPECT_EQ(parse_goal_architecture(to_string(v)), v);
+  EXPECT_EQ(parse_goal_architecture("cells"), GoalArchitecture::Cells);
+  EXPECT_EQ(to_string(GoalArchitecture::Cells), "flo-cells");  // what files record
+  for (Curriculum v : {Curriculum::None, Curriculum::Ladder}) EXPECT_EQ(parse_curriculum(to_string(v)), v);
+}
 using torch::Tensor;
 
 struct Variant {

@@ -59,7 +59,7 @@ TEST(MlpReward, AppliedToOtherFeaturesItKeepsTheTrainingStandardisation) {
   EXPECT_LT((mlp.reward(theta, features) - mlp.reward(theta)).cwiseAbs().maxCoeff(), 1e-12);
   const Eigen::MatrixXd shifted = features.array() + 3.0;
   EXPECT_GT((mlp.reward(theta, shifted) - mlp.reward(theta)).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_THROW(mlp.reward(theta, Eigen::MatrixXd::Zero(10, 3)), std::invalid_argument);
+  EXPECT_THROW(mlp.reward(theta, Eigen::MatrixXd::Zero(10, 3)), intent::Error);
 }
 
 TEST(DeepMaxEnt, TheIrlLossGradientThroughTheMlpMatchesCentralDifferences) {
@@ -147,7 +147,7 @@ TEST(DeepMaxEnt, BadModelsAreRefusedNamingTheOption) {
     maxent_irl(mdp, demos, options);
     FAIL() << "a zero-width layer was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--hidden"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "hidden") << e.what();
   }
   options.hidden = {8};
   mdp.features.resize(mdp.n_states, 0);

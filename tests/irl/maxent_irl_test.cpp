@@ -19,6 +19,11 @@
 namespace intent::irl {
 namespace {
 
+TEST(EnumNames, EveryRewardModelKindRoundTripsThroughItsName) {
+  for (RewardModelKind v : {RewardModelKind::Tabular, RewardModelKind::Linear, RewardModelKind::Mlp})
+    EXPECT_EQ(parse_reward_model(to_string(v)), v);
+}
+
 struct GridTaskFixture {
   explicit GridTaskFixture(std::uint64_t seed, int demos = 16) {
     worlds::GridWorldConfig config;

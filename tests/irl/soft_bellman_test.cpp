@@ -124,7 +124,7 @@ TEST_P(SoftBellmanDerivatives, HessianIsSymmetricPositiveSemiDefinite) {
   objective.evaluate(random_vector(S, 12, 2.0), nullptr);
   Eigen::MatrixXd H(S, S);
   for (int i = 0; i < S; ++i) H.col(i) = objective.hvp(Eigen::VectorXd::Unit(S, i));
-  EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+  EXPECT_LE((H - H.transpose()).norm(), 1e-12 * H.norm());  // <=: at γ = 0, H = 0
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));
   EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-12);
   // Adding a constant to every state's reward changes nothing: H·1 = 0.
@@ -155,7 +155,8 @@ TEST_P(SoftBellmanDerivatives, StateActionGradientAndHvpMatchCentralDifferences)
   EXPECT_LT(relative_error(hv, (g_up - g_down) / (2 * h)), 1e-8);
 }
 
-INSTANTIATE_TEST_SUITE_P(Discounts, SoftBellmanDerivatives, ::testing::Values(0.9, 1.0));
+// 0: a myopic expert (only the first step counts), which imitation's tests cover too.
+INSTANTIATE_TEST_SUITE_P(Discounts, SoftBellmanDerivatives, ::testing::Values(0.0, 0.9, 1.0));
 
 TEST(SoftBellman, BatchedEqualsUnbatched) {
   const auto mdp = random_mdp(15, 4, 3, 10, 0.95, 17);

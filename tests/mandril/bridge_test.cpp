@@ -131,7 +131,7 @@ TEST_P(BridgeMatchesUnrolledAutograd, SecondOrderMamlMetaGradient) {
 INSTANTIATE_TEST_SUITE_P(Models, BridgeMatchesUnrolledAutograd,
                          ::testing::Values(Architecture::Linear, Architecture::Mlp, Architecture::Cnn,
                                            Architecture::Cell),
-                         [](const auto& info) { return architecture_name(info.param); });
+                         [](const auto& info) { return to_string(info.param); });
 
 TEST(Bridge, BatchedLossesAreThePerTaskLosses) {
   const Fixture f;

@@ -20,6 +20,17 @@
 namespace intent::irl::mandril {
 namespace {
 
+TEST(EnumNames, EveryMandrilEnumValueRoundTripsThroughItsName) {
+  for (Architecture v : {Architecture::Linear, Architecture::Mlp, Architecture::Cnn, Architecture::Cell,
+                         Architecture::Typed, Architecture::TypedPixels})
+    EXPECT_EQ(parse_architecture(to_string(v)), v);
+  for (TaskFamily v : {TaskFamily::Sprite, TaskFamily::Grid}) EXPECT_EQ(parse_task_family(to_string(v)), v);
+  for (QueryLoss v : {QueryLoss::Demos, QueryLoss::Expected}) EXPECT_EQ(parse_query_loss(to_string(v)), v);
+  for (AdaptedTensors v : {AdaptedTensors::All, AdaptedTensors::Head})
+    EXPECT_EQ(parse_adapted_tensors(to_string(v)), v);
+  for (InnerLoss v : {InnerLoss::Mean, InnerLoss::Sum}) EXPECT_EQ(parse_inner_loss(to_string(v)), v);
+}
+
 using torch::Tensor;
 
 worlds::GridScene sprite_scene(std::uint64_t seed) {

@@ -62,7 +62,7 @@ TEST(Collision, FootprintSpecsAreCheckedAndNamed) {
       Footprint::parse(bad);
       ADD_FAILURE() << bad;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("--robot"), std::string::npos) << e.what();
+      EXPECT_EQ(e.field(), "robot") << e.what();
     }
   }
 }

@@ -103,8 +103,9 @@ TEST(MdpFile, RejectsEachKindOfBadInput) {
   expect_error([&] { read_mdp(dir.write("h0.json", mdp_text(t, "[0.5,0.5]", "0"))); }, "h0.json",
                {"horizon", "[1,", "got 0"});
   expect_error([&] { read_mdp(dir.write("h-.json", mdp_text(t, "[0.5,0.5]", "-4"))); }, "h-.json", {"horizon"});
-  expect_error([&] { read_mdp(dir.write("g0.json", mdp_text(t, "[0.5,0.5]", "3", "0"))); }, "g0.json",
-               {"discount", "(0, 1]"});
+  expect_error([&] { read_mdp(dir.write("g-.json", mdp_text(t, "[0.5,0.5]", "3", "-0.1"))); }, "g-.json",
+               {"discount", "[0, 1]"});
+  EXPECT_EQ(read_mdp(dir.write("g0.json", mdp_text(t, "[0.5,0.5]", "3", "0"))).discount, 0.0);  // a myopic expert
   expect_error([&] { read_mdp(dir.write("g2.json", mdp_text(t, "[0.5,0.5]", "3", "1.5"))); }, "g2.json", {"discount"});
   expect_error([&] { read_mdp(dir.write("p0.json", mdp_text(t, "[0.7,0.5]"))); }, "p0.json", {"start", "summing to 1"});
   expect_error([&] { read_mdp(dir.write("inf.json", mdp_text(t, "[0.5,0.5]", "3", "0.9", R"(,"reward":[1e999,0])"))); },

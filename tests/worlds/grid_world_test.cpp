@@ -4,11 +4,23 @@
 
 #include "common/error.hpp"
 #include "worlds/grid_world.hpp"
+#include "worlds/meta_tasks.hpp"
 #include "worlds/reference_grid.hpp"
+#include "worlds/tabletop.hpp"
 #include "worlds/world_io.hpp"
 
 namespace intent::worlds {
 namespace {
+
+// One table per enum: every value's name parses back to it.
+TEST(EnumNames, EveryWorldsEnumValueRoundTripsThroughItsName) {
+  for (TaskSplit v : {TaskSplit::Train, TaskSplit::TestSeen, TaskSplit::TestUnseen})
+    EXPECT_EQ(parse_split(to_string(v)), v);
+  for (ObjectCounts v : {ObjectCounts::Fixed, ObjectCounts::Random}) EXPECT_EQ(parse_counts(to_string(v)), v);
+  for (ConceptFamily v : kConceptFamilies) EXPECT_EQ(parse_family(to_string(v)), v);
+  for (ConceptSplit v : {ConceptSplit::Train, ConceptSplit::Test}) EXPECT_EQ(parse_concept_split(to_string(v)), v);
+  EXPECT_EQ(to_string(TaskSplit::TestUnseen), "test-unseen");
+}
 
 TEST(GridWorld, MdpIsValidAndSlipsUniformlyToTheOtherMoves) {
   GridWorldConfig config;

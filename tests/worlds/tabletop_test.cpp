@@ -244,7 +244,7 @@ TEST(Tabletop, ConceptSpecsRoundTripAndBadSpecsNameTheProblem) {
       parse_concept(bad);
       ADD_FAILURE() << bad;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("--concept"), std::string::npos) << e.what();
+      EXPECT_EQ(e.field(), "concept") << e.what();
     }
   }
 }
