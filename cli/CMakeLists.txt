@@ -5,6 +5,7 @@
 # `intent infer --model linear` and the planner calls should not pay.
 add_library(intent_cli_common OBJECT
   error_flags.cpp
+  planner_options.cpp
   task_input.cpp
   verb_world.cpp
   verb_demos.cpp
@@ -21,6 +22,7 @@ target_link_libraries(intent PRIVATE intent_cli_common)
 
 add_executable(intent-torch
   main.cpp
+  meta_options.cpp
   infer_learned.cpp
   goal_scorer.cpp
   verb_tasks.cpp

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/planner_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
@@ -30,11 +31,9 @@ struct PlanBenchArgs {
   int worlds = 20;
   int size = 8;
   int walls = 3;
-  double time_s = 1.0;
-  int planner_iterations = 0;
+  PlannerArgs planner_args;  ///< its --time, --planner-iterations and --robot
   std::uint64_t seed = 0;
   std::vector<std::string> planners;
-  std::string robot = "disc:0.25";
   std::string log = "plan-bench.log";
 };
 
@@ -63,14 +62,14 @@ std::string benchmark_log(const PlanBenchArgs& args, const std::map<std::string,
       << "worlds INTEGER = " << args.worlds << "\n"
       << "size INTEGER = " << args.size << "\n"
       << "walls INTEGER = " << args.walls << "\n"
-      << "robot STRING = " << args.robot << "\n"
+      << "robot STRING = " << args.planner_args.robot << "\n"
       << "Running on " << host << "\n"
       << "Starting at " << date << "\n"
       << "<<<|\nintent bench plan: random grid worlds with walls, true reward, cost = integral of softplus(r_max - r) "
          "+ eps\n|>>>\n"
       << "<<<|\n|>>>\n"
       << args.seed << " is the random seed\n"
-      << args.time_s << " seconds per run\n"
+      << args.planner_args.time_s << " seconds per run\n"
       << "8192 MB per run\n"
       << args.worlds << " runs per planner\n"
       << seconds << " seconds spent to collect the data\n"
@@ -109,7 +108,8 @@ void print_plan_table(const PlanBenchArgs& args, const std::vector<std::string>&
   std::printf(
       "\nintent bench plan: %d random %dx%d worlds with %d walls, true reward, robot %s, %.2f s per run;\n"
       "cost = integral of c(x) along the path, / the 8x fine-grid Dijkstra optimum (%d of %d worlds reachable)\n\n",
-      args.worlds, args.size, args.size, args.walls, args.robot.c_str(), args.time_s, reachable, args.worlds);
+      args.worlds, args.size, args.size, args.walls, args.planner_args.robot.c_str(), args.planner_args.time_s,
+      reachable, args.worlds);
   std::printf("%-16s %7s %12s %22s %22s %10s %9s %10s\n", "planner", "solved", "first sol. s", "cost/optimum med [IQR]",
               "+Ipopt med [IQR]", "refined", "Ipopt s", "collisions");
   for (const std::string& name : planners) {
@@ -128,7 +128,7 @@ void print_plan_table(const PlanBenchArgs& args, const std::vector<std::string>&
 }
 
 void run_plan_bench(const PlanBenchArgs& args) {
-  const planning::Footprint robot = planning::Footprint::parse(args.robot);
+  const planning::Footprint robot = planning::Footprint::parse(args.planner_args.robot);
   std::vector<std::string> planners = args.planners;
   if (planners.empty())
     for (planning::Planner p : planning::ompl_planners()) planners.push_back(planning::to_string(p));
@@ -151,8 +151,8 @@ void run_plan_bench(const PlanBenchArgs& args) {
     for (const std::string& name : planners) {
       planning::WorldPlanOptions options;
       options.planner = planning::parse_planner(name);
-      options.time_s = args.time_s;
-      options.planner_iterations = args.planner_iterations;
+      options.time_s = args.planner_args.time_s;
+      options.planner_iterations = args.planner_args.planner_iterations;
       options.seed = args.seed;
       options.robot = robot;
       options.start = start;
@@ -202,18 +202,11 @@ void add_plan_bench(CLI::App& bench) {
   CLI::App* plan = bench.add_subcommand(
       "plan", "Planners on random nav2d worlds: time to first solution, cost / fine-grid optimum, Ipopt, collisions");
   plan->add_option("--worlds", args->worlds, "Random worlds")->check(CLI::Range(1, 10000))->capture_default_str();
-  plan->add_option("--time", args->time_s, "Planning time per run, seconds")
-      ->check(positive_number())
-      ->capture_default_str();
-  plan->add_option("--planner-iterations", args->planner_iterations,
-                   "Also stop each run after this many planner iterations, --time a ceiling (0: --time alone)")
-      ->check(non_negative_number())
-      ->capture_default_str();
+  add_planner_options(*plan, args->planner_args, PlannerFlags{false, false, true});
   plan->add_option("--size", args->size, "Grid size N")->check(CLI::Range(4, 64))->capture_default_str();
   plan->add_option("--walls", args->walls, "Walls per world")->check(CLI::Range(0, 64))->capture_default_str();
   plan->add_option("--planners", args->planners, "Planners, comma-separated (default: all OMPL planners)")
       ->delimiter(',');
-  plan->add_option("--robot", args->robot, "Robot footprint: disc:R or box:WxH")->capture_default_str();
   plan->add_option("--seed", args->seed, "Seed of the worlds and of OMPL")->capture_default_str();
   plan->add_option("--log", args->log, "OMPL benchmark log to write")->capture_default_str();
   plan->callback([args] {

@@ -283,7 +283,7 @@ void run_adapt_bench(const AdaptArgs& args) {
   const goals::GoalClassifier flo = goals::GoalClassifier::load(args.goal_prior);
   const goals::ConceptTask concept =
       goals::concept_task(3, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Present}, 5, args.images / 2, 0, 0);
-  const int steps = flo.metadata().at("adaptation").at("test_steps").get<int>();
+  const int steps = flo.test_steps();
   const double goal_ms = median_ms([&] { flo.adapted(concept.support); }, 0);
   const double goal_one_ms = median_ms([&] { flo.adapted(concept.support, 1); }, 0);
   const goals::GoalClassifier adapted = flo.adapted(concept.support);

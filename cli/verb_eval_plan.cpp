@@ -14,6 +14,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/planner_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
@@ -51,8 +52,9 @@ struct PlanEvalArgs {
   int shots = 4, walls = 4;
   std::vector<double> risks{0.0};  ///< κ of the lower bound r − κσ; more than one: chosen on tuning tasks
   double prior_precision = 1.0;
-  planning::WorldPlanOptions plan;
-  std::string robot = "disc:0.25", refine = "ipopt", planner = "bitstar", out;
+  PlannerArgs planner_args;
+  planning::WorldPlanOptions plan;  ///< `planner_args` applied, by run_plan_eval
+  std::string out;
 };
 
 // The reward a setting plans with: the true one, or the inferred one at risk κ.
@@ -94,9 +96,7 @@ double choose_risk(PlanEvalArgs& args) {
 void run_plan_eval(PlanEvalArgs& args) {
   select_tasks(args.config, args.family, args.size);
   create_output_directory(args.out, "--out");
-  args.plan.robot = planning::Footprint::parse(args.robot);
-  args.plan.refine = args.refine == "ipopt";
-  args.plan.planner = planning::parse_planner(args.planner);
+  args.plan = args.planner_args.applied_to(args.plan);
   std::sort(args.risks.begin(), args.risks.end());
   args.risks.erase(std::unique(args.risks.begin(), args.risks.end()), args.risks.end());
   const bool uncertainty = args.risks.back() > 0;
@@ -158,8 +158,9 @@ void run_plan_eval(PlanEvalArgs& args) {
      << " " << args.config.setting << " tasks (" << worlds::to_string(args.config.counts)
      << " object counts): " << args.shots << " demonstrations in A, the prior `" << args.config.prior
      << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
-     << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine " << args.refine
-     << ", robot " << args.robot << ", from the start cell farthest from the true goal "
+     << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine "
+     << args.planner_args.refine << ", robot " << args.planner_args.robot
+     << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
      << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.";
@@ -333,18 +334,7 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--walls", args->walls, "Walls added to each rearranged world")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  plan->add_option("--planner", args->planner, "Planner")->capture_default_str();
-  plan->add_option("--time", args->plan.time_s, "Planning time, seconds")
-      ->check(positive_number())
-      ->capture_default_str();
-  plan->add_option("--planner-iterations", args->plan.planner_iterations,
-                   "Also stop OMPL after this many iterations, --time a ceiling (0: --time alone)")
-      ->check(non_negative_number())
-      ->capture_default_str();
-  plan->add_option("--refine", args->refine, "ipopt or none")
-      ->check(CLI::IsMember({"ipopt", "none"}))
-      ->capture_default_str();
-  plan->add_option("--robot", args->robot, "Robot footprint")->capture_default_str();
+  add_planner_options(*plan, args->planner_args);
   plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
   plan->add_option("--risk", args->risks,
                    "Risk levels k: plan on r - k*sd (Laplace posterior sd of the adapted reward); several: each is\n"

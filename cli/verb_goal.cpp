@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/meta_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/distributed.hpp"
@@ -65,11 +66,9 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--families", args->families, "Concept families, comma-separated")->capture_default_str();
   verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")
       ->capture_default_str();
-  verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
-  verb->add_option("--meta-batch", c.meta_batch, "Concepts per meta-iteration")->capture_default_str();
+  add_meta_learning_options(*verb, c, "concept", args->out, args->resume);
   verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
-  verb->add_option("--inner-steps", c.inner_steps, "Steps on the positives in training")->capture_default_str();
   verb->add_option("--inner-lr", c.inner_lr,
                    "Inner step size (initial value when learned; 0: the architecture's, convnet 0.1, cells 10)")
       ->capture_default_str();
@@ -77,11 +76,6 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
                    "Learn the step sizes (Meta-SGD; convnet one per entry, cells one per tensor): true|false")
       ->capture_default_str();
   verb->add_flag("--head-only", c.head_only, "convnet: adapt only the fully connected head (cells always do)");
-  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
-      ->check(CLI::IsMember({1, 2}))
-      ->capture_default_str();
-  verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
-  verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
   verb->add_option(
           "--augment", c.augment,
           "Brightness x[0.8, 1.2] and scene shifts of up to +-8 px that keep the objects on the table: true|false")
@@ -95,16 +89,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       ->capture_default_str();
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
-  verb->add_option("--seed", c.seed, "Seed of the initialisation and the concept stream")->capture_default_str();
-  verb->add_option("--validate-every", c.validation_every, "Iterations between validations (0: never)")
-      ->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
-  verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads,
-                   "Worker threads for the meta-batch's concepts (0: all cores; results do not depend on it)")
-      ->capture_default_str();
-  verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
-  verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.families.clear();

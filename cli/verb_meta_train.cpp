@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/meta_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "common/distributed.hpp"
@@ -35,10 +36,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
                    "weights that start at 0 in every task, so an unseen type gets the prior of a seen one),\n"
                    "typed-pixels (sprite: the typed head on a per-cell read-out of terrain, objectness, shape,\n"
                    "colour and pattern, trained on training sprites first); default: cnn for sprite, mlp for grid");
-  verb->add_option("--iterations", c.iterations, "Meta-iterations")->capture_default_str();
-  verb->add_option("--meta-batch", c.meta_batch, "Tasks per meta-iteration")->capture_default_str();
-  verb->add_option("--inner-steps", c.inner_steps, "Adaptation steps during training (1-3 typical)")
-      ->capture_default_str();
+  add_meta_learning_options(*verb, c, "task", args->out, args->resume);
   verb->add_option("--inner-lr", c.inner_lr, "Inner step size alpha (initial value with --learn-alpha)")
       ->capture_default_str();
   verb->add_flag("--learn-alpha", c.learn_alpha,
@@ -52,12 +50,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
                    "Inner loss of the K demos: mean (per demonstration) or sum (K times it: steps grow with K)")
       ->check(CLI::IsMember({"mean", "sum"}))
       ->capture_default_str();
-  verb->add_option("--order", c.order, "2: exact second-order MAML; 1: first-order")
-      ->check(CLI::IsMember({1, 2}))
-      ->capture_default_str();
-  verb->add_option("--outer-lr", c.outer_lr, "Adam step size")->capture_default_str();
   verb->add_flag("--cosine-decay", c.cosine_decay, "Decay the Adam step size to 10% along a cosine over the run");
-  verb->add_option("--clip", c.clip, "Meta-gradient norm clip (0: none)")->capture_default_str();
   verb->add_option("--support-demos", c.support_demos,
                    "Demonstrations K in A per task; a list (1,2,4,8): each task draws one")
       ->delimiter(',')
@@ -70,25 +63,16 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
   add_counts_option(*verb, c.counts);
   verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
-  verb->add_option("--seed", c.seed, "Seed of the model's initialisation and the task stream")->capture_default_str();
-  verb->add_option("--validate-every", c.validation_every, "Iterations between validation EVDs (0: never)")
-      ->capture_default_str();
   verb->add_option("--validation-tasks", c.validation_tasks,
                    "Validation tasks (the prior kept has the lowest median EVD over them)")
       ->capture_default_str();
   verb->add_option("--validation-shots", c.validation_shots, "Demonstrations K of the validation tasks")
-      ->capture_default_str();
-  verb->add_option("--checkpoint-every", c.checkpoint_every_s, "Seconds between checkpoints")->capture_default_str();
-  verb->add_option("--threads", c.threads,
-                   "Worker threads for the meta-batch's tasks (0: all cores; results do not depend on it)")
       ->capture_default_str();
   verb->add_flag("--pretrain-all", c.pretrain_all,
                  "Train the pretrain-all baseline instead: one model on all tasks' demonstrations, no inner loop");
   verb->add_option("--init", c.init,
                    "Start from this prior's parameters and step sizes instead of a random initialisation (same\n"
                    "--model and --hidden; e.g. an 8x8 grid prior continued on 32x32 grids)");
-  verb->add_option("--out", args->out, "Output prior (LibTorch archive)")->required();
-  verb->add_flag("--resume", args->resume, "Continue from OUT.ckpt if it exists");
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};

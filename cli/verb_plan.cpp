@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/planner_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/torch_seams.hpp"
 #include "cli/verbs.hpp"
@@ -62,11 +63,11 @@ void finish(const planning::WorldPlan& plan, const std::string& robot, double to
 
 // The options of both modes; the callback parses them into the libraries' types.
 struct PlanArgs {
-  std::string world, reward, scene, planner = "bitstar", refine = "ipopt", robot = "disc:0.25";
+  std::string world, reward, scene;
   std::string start, goal, out, png;
   bool true_reward = false;
-  double time_s = 1.0, tolerance = 0.25, risk = 0.0;
-  int planner_iterations = 0;
+  PlannerArgs planner_args;
+  double tolerance = 0.25, risk = 0.0;
   std::uint64_t seed = 0;
   int movable = 0, movable_type = -1;
   planning::GoalSearchOptions search;
@@ -92,11 +93,8 @@ void plan_world(const PlanArgs& args) {
   if (args.risk > 0 && args.true_reward) throw Error("", "--risk", "the true reward has no uncertainty to avoid");
   const worlds::GridScene scene = worlds::read_world(args.world);
   const Eigen::VectorXd values = world_reward(args, scene);
-  planning::WorldPlanOptions options;
-  options.planner = planning::parse_planner(args.planner), options.time_s = args.time_s, options.seed = args.seed;
-  options.goal_tolerance = args.tolerance, options.refine = args.refine == "ipopt";
-  options.planner_iterations = args.planner_iterations;
-  options.robot = planning::Footprint::parse(args.robot);
+  planning::WorldPlanOptions options = args.planner_args.applied_to({});
+  options.seed = args.seed, options.goal_tolerance = args.tolerance;
   if (!args.start.empty()) options.start = parse_point(args.start, "--start");
   if (!args.goal.empty()) options.goal = parse_point(args.goal, "--goal");
   const planning::WorldPlan plan = planning::plan_in_world(scene, values, options);
@@ -108,7 +106,7 @@ void plan_world(const PlanArgs& args) {
                             "  white: planner, orange: refined";
   nlohmann::json extra = {
       {"world", args.world}, {"reward", args.true_reward ? "true" : args.reward}, {"risk", args.risk}};
-  finish(plan, args.robot, args.tolerance, extra, args.out, args.png,
+  finish(plan, args.planner_args.robot, args.tolerance, extra, args.out, args.png,
          args.png.empty() ? cv::Mat() : planning::render_plan(field, scene, plan, options.robot, title));
 }
 
@@ -128,9 +126,9 @@ void plan_scene(const PlanArgs& args) {
   }
   const planning::SceneScorer score = load_goal_scorer(args.goal);
   planning::GoalSearchOptions search = args.search;
-  search.seed = args.seed, search.planner = planning::parse_planner(args.planner), search.time_s = args.time_s;
-  search.refine = args.refine == "ipopt";
-  search.planner_iterations = args.planner_iterations;
+  const planning::WorldPlanOptions chosen = args.planner_args.applied_to({});
+  search.seed = args.seed, search.planner = chosen.planner, search.time_s = chosen.time_s;
+  search.refine = chosen.refine, search.planner_iterations = chosen.planner_iterations;
   const planning::GoalSearchResult found = planning::search_goal(table, index, score, search);
   nlohmann::json extra = {{"scene", args.scene},
                           {"goal_model", args.goal},
@@ -196,23 +194,7 @@ void add_plan_verb(CLI::App& app) {
       ->capture_default_str();
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
   world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
-  verb->add_option("--planner", args->planner,
-                   "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
-      ->capture_default_str();
-  verb->add_option("--time", args->time_s, "Planning time budget, seconds")
-      ->check(positive_number())
-      ->capture_default_str();
-  verb->add_option(
-          "--planner-iterations", args->planner_iterations,
-          "Also stop OMPL after this many iterations (FMT*: samples), --time a ceiling: a budget independent of "
-          "the machine's load (0: --time alone)")
-      ->check(non_negative_number())
-      ->capture_default_str();
-  verb->add_option("--refine", args->refine, "Trajectory refinement")
-      ->check(CLI::IsMember({"ipopt", "none"}))
-      ->capture_default_str();
-  verb->add_option("--robot", args->robot, "World robot footprint: disc:R or box:WxH (cells; a box plans in SE(2))")
-      ->capture_default_str();
+  add_planner_options(*verb, args->planner_args);
   verb->add_option("--start", args->start, "World start x,y in cells (default: the start cell farthest from the goal)");
   verb->add_option("--goal", args->goal,
                    "World: the goal x,y in cells (default: the centre of the highest-reward cell).\n"

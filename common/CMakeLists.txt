@@ -6,6 +6,8 @@ add_library(intent_common
   rng.cpp
   statistics.cpp
   option_checks.cpp
+  test_steps.cpp
+  meta_learning.cpp
   model_metadata.cpp
   distributed.cpp)
 target_include_directories(intent_common PUBLIC $<BUILD_INTERFACE:${INTENT_ROOT}>

@@ -5,6 +5,7 @@
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "common/logistic.hpp"
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
+#include "common/test_steps.hpp"
 #include "common/torch/meta_loop.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/cell_head.hpp"
@@ -82,48 +84,32 @@ Curriculum parse_curriculum(const std::string& name, const std::string& field) {
 
 void FloConfig::validate() const {
   if (families.empty()) throw Error("", "families", "expected at least one of present, zone, near, offset");
-  for (const auto& [value, option] : {std::pair{iterations, "iterations"},
-                                      {meta_batch, "meta_batch"},
-                                      {shots, "shots"},
-                                      {query, "query"},
-                                      {channels, "channels"},
-                                      {hidden, "hidden"},
-                                      {validation_concepts, "validation_concepts"}})
-    require_at_least(value, 1, option);
-  require_at_least(threads, 0, "threads");
-  require_in_range(inner_steps, 1, 10, "inner_steps");
-  require_in_range(order, 1, 2, "order");
+  validate_shared(10);
+  for (const auto& [value, field] : {std::pair{shots, "shots"},
+                                     {query, "query"},
+                                     {channels, "channels"},
+                                     {validation_concepts, "validation_concepts"}})
+    require_at_least(value, 1, field);
   if (!(inner_lr >= 0)) throw Error("", "inner_lr", "expected a number >= 0 (0: the architecture's default)");
   if (!(dense_weight >= 0)) throw Error("", "dense_weight", "expected a number >= 0");
-  require_positive(outer_lr, "outer_lr");
-  require_at_least(validation_every, 0, "validation_every");
   require_at_least(pretrain_trunk, 0, "pretrain_trunk");
 }
 
 nlohmann::json FloConfig::to_json() const {
-  return {{"architecture", goals::to_string(architecture)},
-          {"dense_weight", dense_weight},
-          {"families", family_names(families)},
-          {"curriculum", to_string(curriculum)},
-          {"iterations", iterations},
-          {"meta_batch", meta_batch},
-          {"shots", shots},
-          {"query", query},
-          {"inner_steps", inner_steps},
-          {"inner_lr", inner_lr},
-          {"learn_alpha", learn_alpha},
-          {"head_only", head_only},
-          {"order", order},
-          {"outer_lr", outer_lr},
-          {"clip", clip},
-          {"augment", augment},
-          {"coords", coords},
-          {"channels", channels},
-          {"hidden", hidden},
-          {"seed", seed},
-          {"validation_every", validation_every},
-          {"validation_concepts", validation_concepts},
-          {"pretrain_trunk", pretrain_trunk}};
+  nlohmann::json j = shared_json();
+  j.update({{"architecture", goals::to_string(architecture)},
+            {"dense_weight", dense_weight},
+            {"families", family_names(families)},
+            {"curriculum", to_string(curriculum)},
+            {"shots", shots},
+            {"query", query},
+            {"head_only", head_only},
+            {"augment", augment},
+            {"coords", coords},
+            {"channels", channels},
+            {"validation_concepts", validation_concepts},
+            {"pretrain_trunk", pretrain_trunk}});
+  return j;
 }
 
 // ---------------------------------------------------------------------------
@@ -188,7 +174,8 @@ Validation validate(const GoalNet& net, const std::vector<Tensor>& theta, const 
 
 nlohmann::json model_metadata(const GoalNet& net, int inner_steps, int test_steps, bool head_only) {
   return {{"model", net.describe()},
-          {"adaptation", {{"inner_steps", inner_steps}, {"test_steps", test_steps}, {"head_only", head_only}}}};
+          {"adaptation", {{"inner_steps", inner_steps}, {"head_only", head_only}}},
+          {"test_steps", test_steps}};
 }
 
 NamedTensors named(const GoalNet& net, const std::vector<Tensor>& tensors) {
@@ -476,19 +463,19 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   FloSummary summary;
   summary.iterations = config.iterations;
   summary.collapse_warnings = static_cast<int>(curves.collapse_warnings.size());
-  // Test-time steps: more than in training only where the validation concepts say it helps.
-  nlohmann::json step_choice = nlohmann::json::object();
+  // Test-time steps: more than in training only where the validation concepts say it helps (the one rule,
+  // common/test_steps.hpp, on validation AUC).
+  TestStepChoice steps{config.inner_steps, nlohmann::json::array()};
   const std::vector<ValidationTask>& validation = learner.validation_concepts();
   if (!validation.empty()) {
-    for (int steps : {1, 2, 3, 5, 10}) {
-      const Validation v = validate(net, net.parameters(), alphas, validation, steps, first_adapted);
-      step_choice[std::to_string(steps)] = {{"auc", v.auc}, {"accuracy", v.accuracy}};
-      if (steps == 1 || v.auc > summary.validation_auc + 1e-3)
-        summary.validation_auc = v.auc, summary.validation_accuracy = v.accuracy, summary.test_steps = steps;
-    }
-  } else {
-    summary.test_steps = config.inner_steps;
+    std::map<int, Validation> by_steps;
+    steps = choose_test_steps(test_step_candidates(config.inner_steps, 10), [&](int k) {
+      const Validation v = by_steps[k] = validate(net, net.parameters(), alphas, validation, k, first_adapted);
+      return std::pair{v.auc, nlohmann::json{{"auc", v.auc}, {"accuracy", v.accuracy}}};
+    });
+    summary.validation_auc = by_steps[steps.steps].auc, summary.validation_accuracy = by_steps[steps.steps].accuracy;
   }
+  summary.test_steps = steps.steps;
   summary.seconds = result.seconds;
   summary.resumed_from = result.first_iteration;
   nlohmann::json meta = config.provenance;
@@ -500,7 +487,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_auc"] = summary.validation_auc;
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
-  meta["training"]["validation_by_steps"] = step_choice;
+  meta["training"]["test_step_choice"] = steps.scores;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["ranks"] = distributed::size();
   meta["training"]["threads"] = loop.workers();
@@ -585,6 +572,8 @@ GoalClassifier GoalClassifier::with_posterior(const PosteriorScalars& scalars, c
 }
 
 int GoalClassifier::image_px() const { return impl_->net.spec().image_px; }
+
+int GoalClassifier::test_steps() const { return impl_->adaptation.test_steps; }
 
 GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, int steps) const {
   if (positives.empty()) throw Error("", "positives", "expected at least one positive image");

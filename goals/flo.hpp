@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "common/meta_learning.hpp"
 #include "goals/concept_posterior.hpp"
 #include "goals/goal_net_spec.hpp"
 #include "worlds/tabletop.hpp"
@@ -28,29 +29,26 @@ std::string to_string(Curriculum curriculum);
 /// Throws intent::Error naming `field` for another name.
 Curriculum parse_curriculum(const std::string& name, const std::string& field = "curriculum");
 
-struct FloConfig {
+/// The shared fields (common/meta_learning.hpp) with FLO's defaults: 4000
+/// iterations, learned step sizes starting at the architecture's α, width
+/// 40, validation every 250.
+struct FloConfig : MetaLearningConfig {
+  FloConfig() { iterations = 4000, inner_lr = 0.0, learn_alpha = true, hidden = 40, validation_every = 250; }
+
   GoalArchitecture architecture = GoalArchitecture::Cells;
   std::vector<worlds::ConceptFamily> families{std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)};
   /// Ladder with the default families: present alone for the first eighth,
   /// then zone, then near join, all four from the half-way point.
   Curriculum curriculum = Curriculum::None;
-  int iterations = 4000;
-  int meta_batch = 8;   ///< concepts per meta-iteration
-  int shots = 5;        ///< K support positives
-  int query = 8;        ///< query positives and as many negatives per concept
-  int inner_steps = 1;  ///< steps on the positives during meta-training
-  /// α (initial value when learned); 0: the architecture's default (convnet 0.1, cells 10).
-  double inner_lr = 0.0;
-  /// Learned step sizes (Meta-SGD), free in sign, so the step on positives
-  /// need not raise p(success) everywhere: for convnet one per parameter
-  /// entry, initialised to inner_lr; for cells one per head tensor (whose
-  /// prototype entries must treat every object type alike), initialised to
-  /// inner_lr × GoalNet::initial_step_scale and learned 10× faster.
-  bool learn_alpha = true;
+  int shots = 5;  ///< K support positives
+  int query = 8;  ///< query positives and as many negatives per concept
+  // inner_lr 0: the architecture's default α (convnet 0.1, cells 10).
+  // learn_alpha: learned step sizes (Meta-SGD), free in sign, so the step on
+  // positives need not raise p(success) everywhere: for convnet one per
+  // parameter entry, initialised to inner_lr; for cells one per head tensor
+  // (whose prototype entries must treat every object type alike), initialised
+  // to inner_lr × GoalNet::initial_step_scale and learned 10× faster.
   bool head_only = false;  ///< convnet: the inner loop adapts only the fully connected head (cells always do)
-  int order = 2;           ///< 2: exact second-order MAML; 1: first-order
-  double outer_lr = 1e-3;  ///< Adam
-  double clip = 10.0;      ///< meta-gradient norm clip (0: none)
   /// Brightness ×[0.8, 1.2] of every training image, and its scene shifted by
   /// up to ±8 px where the objects stay on the table (worlds::shifted_on_table).
   bool augment = true;
@@ -66,18 +64,9 @@ struct FloConfig {
   /// saying what is where (0: none).
   double dense_weight = 1.0;
   int channels = 32;
-  int hidden = 40;
-  std::uint64_t seed = 0;
-  int validation_every = 250;  ///< iterations between validations (0: never)
   int validation_concepts = 32;
-  double checkpoint_every_s = 120;
-  /// Worker threads computing the meta-batch's concepts in parallel (0: this
-  /// rank's cores). Results are bit-identical for any count, so it is not
-  /// part of the configuration a resume must match.
-  int threads = 0;
-  nlohmann::json provenance = nlohmann::json::object();
 
-  /// Throws intent::Error naming the option for values out of range.
+  /// Throws intent::Error naming the field for values out of range.
   void validate() const;
   nlohmann::json to_json() const;
 };
@@ -121,6 +110,8 @@ class GoalClassifier {
   int image_px() const;
   /// "flo" or "posterior".
   const std::string& method() const;
+  /// The gradient steps `adapted` takes by default: chosen on validation concepts in training.
+  int test_steps() const;
   /// flo: this model after `steps` gradient steps (-1: the number chosen on
   /// validation concepts in training) on the cross-entropy of `positives`
   /// labelled "success". posterior: the concept posterior of the positives'

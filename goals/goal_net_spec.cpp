@@ -45,7 +45,9 @@ GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::str
   record.spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
   record.spec.coords = m.at("coords").boolean();
   const JsonField a = root.at("adaptation");
-  record.adaptation.test_steps = static_cast<int>(a.at("test_steps").integer(0, 100));
+  // Top-level since the one test-step rule (common/test_steps.hpp); under "adaptation" before.
+  const JsonField steps = root.has("test_steps") ? root.at("test_steps") : a.at("test_steps");
+  record.adaptation.test_steps = static_cast<int>(steps.integer(0, 100));
   record.adaptation.head_only = a.at("head_only").boolean();
   return record;
 }

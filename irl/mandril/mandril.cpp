@@ -1,5 +1,6 @@
 #include "irl/mandril/mandril.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <deque>
@@ -18,6 +19,7 @@
 #include "common/option_checks.hpp"
 #include "common/progress.hpp"
 #include "common/statistics.hpp"
+#include "common/test_steps.hpp"
 #include "common/torch/meta_loop.hpp"
 #include "irl/experts.hpp"
 #include "irl/hard_bellman.hpp"
@@ -189,47 +191,31 @@ void MetaTrainConfig::validate() const {
     throw Error("", "pretrain_all", "a typed model's type weights are the task's own: pretrain a linear model");
   if (architecture == "typed-pixels" && family != TaskFamily::Sprite)
     throw Error("", "architecture", "typed-pixels reads sprite pictures; for grid worlds use typed");
-  for (const auto& [value, option] : {std::pair{iterations, "iterations"},
-                                      {meta_batch, "meta_batch"},
-                                      {validation_shots, "validation_shots"},
-                                      {query_demos, "query_demos"},
-                                      {hidden, "hidden"}})
-    require_at_least(value, 1, option);
-  require_at_least(threads, 0, "threads");
-  require_in_range(inner_steps, 1, 20, "inner_steps");
-  require_in_range(order, 1, 2, "order");
+  validate_shared(20);
+  for (const auto& [value, field] : {std::pair{validation_shots, "validation_shots"}, {query_demos, "query_demos"}})
+    require_at_least(value, 1, field);
   require_positive(inner_lr, "inner_lr");
-  require_positive(outer_lr, "outer_lr");
   require_in_range(grid, 3, 64, "grid");
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
-  return {{"family", to_string(family)},
-          {"architecture", architecture},
-          {"iterations", iterations},
-          {"meta_batch", meta_batch},
-          {"inner_steps", inner_steps},
-          {"inner_lr", inner_lr},
-          {"learn_alpha", learn_alpha},
-          {"alpha_per_element", alpha_per_element},
-          {"adapt", to_string(adapt)},
-          {"inner_loss", to_string(inner_loss)},
-          {"order", order},
-          {"outer_lr", outer_lr},
-          {"clip", clip},
-          {"support_demos", support_demos},
-          {"query_demos", query_demos},
-          {"query", to_string(query)},
-          {"grid", grid},
-          {"counts", worlds::to_string(counts)},
-          {"hidden", hidden},
-          {"seed", seed},
-          {"validation_every", validation_every},
-          {"validation_tasks", validation_tasks},
-          {"validation_shots", validation_shots},
-          {"pretrain_all", pretrain_all},
-          {"cosine_decay", cosine_decay},
-          {"init", init}};
+  nlohmann::json j = shared_json();
+  j.update({{"family", to_string(family)},
+            {"architecture", architecture},
+            {"alpha_per_element", alpha_per_element},
+            {"adapt", to_string(adapt)},
+            {"inner_loss", to_string(inner_loss)},
+            {"support_demos", support_demos},
+            {"query_demos", query_demos},
+            {"query", to_string(query)},
+            {"grid", grid},
+            {"counts", worlds::to_string(counts)},
+            {"validation_tasks", validation_tasks},
+            {"validation_shots", validation_shots},
+            {"pretrain_all", pretrain_all},
+            {"cosine_decay", cosine_decay},
+            {"init", init}});
+  return j;
 }
 
 // ---------------------------------------------------------------------------
@@ -548,28 +534,20 @@ std::vector<Tensor> initial_log_step_sizes(const RewardModel& model, const MetaT
   return log_alphas;
 }
 
-// The adaptation steps a user of the prior gets by default: the count, from
-// the training count up to 50, with the lowest median validation EVD at the
-// parameters kept (more steps than in training often help: later steps
-// push back what the first raised); and each candidate's scores, as JSON.
-// The training count when nothing validates (no validation, another rank,
-// pretrain-all).
-std::pair<int, nlohmann::json> choose_test_steps(MandrilLearner& learner, const MetaTrainConfig& config) {
-  int test_steps = config.inner_steps;
-  nlohmann::json step_choice = nlohmann::json::array();
-  if (config.validation_every > 0 && distributed::is_root() && !config.pretrain_all) {
-    std::vector<int> candidates{config.inner_steps};
-    for (int k : {5, 10, 20, 50})
-      if (k > config.inner_steps) candidates.push_back(k);
-    const auto scores = learner.validation_scores(candidates);
-    double best = INFINITY;
-    for (std::size_t n = 0; n < candidates.size(); ++n) {
-      step_choice.push_back(
-          {{"steps", candidates[n]}, {"median_evd", scores[n].median_evd}, {"success", scores[n].success}});
-      if (scores[n].median_evd < best) best = scores[n].median_evd, test_steps = candidates[n];
-    }
-  }
-  return {test_steps, step_choice};
+// The adaptation steps a user of the prior gets by default (the one rule,
+// common/test_steps.hpp, on −median validation EVD at the parameters kept;
+// more steps than in training often help: later steps push back what the
+// first raised), and each candidate's scores. The training count when
+// nothing validates (no validation, another rank, pretrain-all).
+TestStepChoice choose_steps(MandrilLearner& learner, const MetaTrainConfig& config) {
+  if (config.validation_every <= 0 || !distributed::is_root() || config.pretrain_all)
+    return {config.inner_steps, nlohmann::json::array()};
+  const std::vector<int> candidates = test_step_candidates(config.inner_steps, 50);
+  const auto scores = learner.validation_scores(candidates);  // one adaptation path for all counts
+  return choose_test_steps(candidates, [&](int k) {
+    const auto& v = scores[std::find(candidates.begin(), candidates.end(), k) - candidates.begin()];
+    return std::pair{-v.median_evd, nlohmann::json{{"median_evd", v.median_evd}, {"success", v.success}}};
+  });
 }
 
 }  // namespace
@@ -611,7 +589,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);
   const MetaLoopResult result = loop.run(learner);
-  const auto [test_steps, step_choice] = choose_test_steps(learner, config);
+  const TestStepChoice steps = choose_steps(learner, config);
 
   MetaTrainSummary summary;
   summary.iterations = config.iterations;
@@ -632,8 +610,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["training"]["validation_success"] = summary.validation_success;
   meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
-  meta["adaptation_steps"] = test_steps;
-  meta["training"]["adaptation_step_choice"] = step_choice;
+  meta["test_steps"] = steps.steps;
+  meta["training"]["test_step_choice"] = steps.scores;
   meta["training"]["ranks"] = distributed::size();
   meta["training"]["threads"] = loop.workers();
   // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
@@ -845,8 +823,11 @@ RewardPrior RewardPrior::load(const std::string& path) {
   if (metadata.has("training")) {
     const JsonField training = metadata.at("training");
     if (training.has("inner_steps")) inner_steps = static_cast<int>(training.at("inner_steps").integer(0, 100));
-    if (metadata.has("adaptation_steps"))
-      inner_steps = static_cast<int>(metadata.at("adaptation_steps").integer(0, 1000));
+    for (const char* key : {"test_steps", "adaptation_steps"})  // the second: priors written before the one rule
+      if (metadata.has(key)) {
+        inner_steps = static_cast<int>(metadata.at(key).integer(0, 1000));
+        break;
+      }
     if (training.has("inner_loss")) {
       try {
         inner_loss = parse_inner_loss(training.at("inner_loss").string());

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "common/meta_learning.hpp"
 #include "worlds/demonstrations.hpp"
 #include "worlds/grid_world.hpp"
 #include "worlds/meta_tasks.hpp"
@@ -64,36 +65,22 @@ std::string to_string(InnerLoss loss);
 /// Throws intent::Error naming `field` for another name.
 InnerLoss parse_inner_loss(const std::string& name, const std::string& field = "inner_loss");
 
-struct MetaTrainConfig {
+/// The shared fields (common/meta_learning.hpp) keep their defaults there:
+/// 2000 iterations, α = 0.1 fixed, width 32, validation every 100.
+struct MetaTrainConfig : MetaLearningConfig {
   TaskFamily family = TaskFamily::Sprite;
-  std::string architecture;  ///< cnn | cell | mlp | linear; empty: cnn for sprite, mlp for grid
-  int iterations = 2000;
-  int meta_batch = 8;              ///< tasks per meta-iteration
-  int inner_steps = 1;             ///< gradient steps on the support demonstrations
-  double inner_lr = 0.1;           ///< α (initial value when learned)
-  bool learn_alpha = false;        ///< learned α = exp(ρ) (positive by construction), one per tensor
-  bool alpha_per_element = false;  ///< with learn_alpha: one α per parameter (Meta-SGD) instead
+  std::string architecture;        ///< cnn | cell | mlp | linear; empty: cnn for sprite, mlp for grid
+  bool alpha_per_element = false;  ///< with learn_alpha: one α per parameter (Meta-SGD) instead of one per tensor
   AdaptedTensors adapt = AdaptedTensors::All;
   InnerLoss inner_loss = InnerLoss::Mean;
-  int order = 2;                      ///< 2: exact second-order MAML; 1: first-order
-  double outer_lr = 1e-3;             ///< Adam step size
   bool cosine_decay = false;          ///< decay the Adam step size to 10% along a cosine over the run
-  double clip = 10.0;                 ///< meta-gradient norm clip (0: none)
   std::vector<int> support_demos{4};  ///< K in A: each task draws one of these uniformly
   int query_demos = 16;               ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;  ///< of the training (and validation) tasks
-  int hidden = 32;
-  std::uint64_t seed = 0;
-  int validation_every = 100;  ///< iterations between validation EVDs (0: never)
   int validation_tasks = 64;
   int validation_shots = 4;  ///< K of the validation tasks
-  double checkpoint_every_s = 120;
-  /// Worker threads computing the meta-batch's tasks in parallel (0: this
-  /// rank's cores). Results are bit-identical for any count, so it is not
-  /// part of the configuration a resume must match.
-  int threads = 0;
   /// The pretrain-all baseline instead of MAML: one model fit to every task's
   /// demonstrations (support in A and query in B) jointly, with no inner loop.
   bool pretrain_all = false;
@@ -102,9 +89,8 @@ struct MetaTrainConfig {
   /// adapt. A curriculum, e.g. a prior of 8×8 grids continued on 32×32 ones.
   /// Empty: none. Its tensors must have the shapes of this configuration's.
   std::string init;
-  nlohmann::json provenance = nlohmann::json::object();  ///< recorded in the prior (e.g. the command line)
 
-  /// Throws intent::Error naming the option for values out of range.
+  /// Throws intent::Error naming the field for values out of range.
   void validate() const;
   nlohmann::json to_json() const;
 };
@@ -121,9 +107,10 @@ struct MetaTrainSummary {
 
 /// Meta-trains and writes `out` (the prior: the parameters with the lowest
 /// median validation EVD of the run, or the last ones without validation;
-/// the metadata records which iteration, and as "adaptation_steps" the
-/// test-time step count, from the training count to 50, with the lowest
-/// median validation EVD at those parameters), `out`.ckpt (checkpoints, atomic,
+/// the metadata records which iteration, and as "test_steps" the test-time
+/// step count chosen by the one rule of common/test_steps.hpp, from the
+/// training count to 50, on −median validation EVD at those parameters),
+/// `out`.ckpt (checkpoints, atomic,
 /// every checkpoint_every_s and at the end), `out`.curves.csv and
 /// `out`.curves.png. With `resume`, continues from `out`.ckpt when it exists
 /// and matches the configuration (the iteration count may be larger); the
@@ -194,8 +181,9 @@ class RewardPrior {
   /// Writes a LibTorch archive (atomic); `info` (an object, or null for nothing) is added to the metadata.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
-  /// The default adaptation steps at test time: metadata "adaptation_steps"
-  /// (meta-train's choice on its validation tasks), else the steps it was
+  /// The default adaptation steps at test time: metadata "test_steps"
+  /// ("adaptation_steps" in priors written before it; meta-train's choice on
+  /// its validation tasks), else the steps it was
   /// meta-trained with ("training.inner_steps"), else 1.
   int inner_steps() const;
 

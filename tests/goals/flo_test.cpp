@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
+#include "common/test_steps.hpp"
 #include "common/torch/model_archive.hpp"
 #include "goals/concept_tasks.hpp"
 #include "goals/flo.hpp"
@@ -102,6 +103,11 @@ TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   const FloSummary s = flo_meta_train(c, dir.file("p.pt"), false);
   EXPECT_GE(s.validation_auc, 0.0);
   const GoalClassifier prior = GoalClassifier::load(dir.file("p.pt"));
+  // The test-time steps by the one rule (common/test_steps.hpp), recorded as MandRIL records them.
+  EXPECT_EQ(prior.test_steps(), s.test_steps);
+  EXPECT_EQ(prior.metadata().at("test_steps"), s.test_steps);
+  EXPECT_EQ(prior.metadata().at("training").at("test_step_choice").size(),
+            test_step_candidates(c.inner_steps, 10).size());
   Rng rng(1);
   const ConceptTask task = concept_task(worlds::parse_concept("present(3)"), worlds::ConceptSplit::Train, 3, 4, rng);
   const GoalClassifier adapted = prior.adapted(task.support, 2);

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include "common/error.hpp"
+#include "common/test_steps.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "irl/mandril/reward_model.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -133,6 +134,14 @@ TEST(MetaTrain, AResumedRunShipsTheBestValidationOfTheWholeRun) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
   EXPECT_EQ(load_model(whole).metadata.at("training").at("best_iteration"),
             load_model(parts).metadata.at("training").at("best_iteration"));
+  // The test-time steps by the one rule: the candidates scored, the count kept among them, the prior's default.
+  const nlohmann::json meta = load_model(whole).metadata;
+  const nlohmann::json& scores = meta.at("training").at("test_step_choice");
+  ASSERT_EQ(scores.size(), test_step_candidates(c.inner_steps, 50).size());
+  bool kept = false;
+  for (const auto& s : scores) kept |= s.at("steps") == meta.at("test_steps");
+  EXPECT_TRUE(kept) << meta.at("training").at("test_step_choice").dump();
+  EXPECT_EQ(RewardPrior::load(whole).inner_steps(), meta.at("test_steps").get<int>());
 }
 
 TEST(MetaTrain, InitStartsFromAnotherPriorsParametersAndStepSizesOnAnotherGridSize) {

@@ -224,6 +224,7 @@ TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
   // random model of its architecture fitted to them from scratch (Adam, 100
   // steps): the shipped file must carry what training learned.
   const RewardPrior prior = RewardPrior::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt");
+  EXPECT_EQ(prior.inner_steps(), 50);  // its "adaptation_steps", written before the key was "test_steps"
   const std::string arch = prior.metadata().at("model").at("architecture");
   for (const char* setting : {"test-seen", "test-unseen"}) {
     EvalConfig config;
