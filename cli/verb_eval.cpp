@@ -1,5 +1,7 @@
 // intent eval irl: the MandRIL meta-test protocol against the baselines.
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -10,6 +12,7 @@
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
 #include "common/statistics.hpp"
+#include "irl/mandril/eval_summary.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"
@@ -41,10 +44,6 @@ std::string cell_content(const worlds::GridScene& b, int cell) {
          std::to_string(cell % b.size) + ")";
 }
 
-struct Group {
-  std::vector<double> evd, success, auc;
-};
-
 // The calibration table of mandril-risk's σ: how well it predicts the point
 // estimate's error (nothing when no row has a posterior).
 void write_calibration(std::ostream& md, const irl::mandril::EvalConfig& config,
@@ -69,21 +68,18 @@ void write_calibration(std::ostream& md, const irl::mandril::EvalConfig& config,
   }
 }
 
-void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
-                   const std::string& dir) {
+void write_rows(const irl::mandril::EvalReport& report, const std::string& dir) {
   std::ostringstream csv;
   csv << "method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc\n";
   for (const auto& r : report.rows)
     csv << r.method << "," << r.shots << "," << r.task << "," << r.evd << "," << r.success << "," << r.obstacle_auc
         << "," << r.argmax << "," << r.sd_coverage << "," << r.sd_error_auc << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
+}
 
-  std::map<std::pair<std::string, int>, Group> groups;
-  for (const auto& r : report.rows) {
-    Group& g = groups[{r.method, r.shots}];
-    g.evd.push_back(r.evd), g.success.push_back(r.success), g.auc.push_back(r.obstacle_auc);
-  }
-  std::ostringstream md;
+// The table of methods × K, and its three charts.
+void write_method_table(std::ostream& md, const irl::mandril::EvalConfig& config,
+                        const irl::mandril::EvalSummary& summary, const std::string& dir) {
   char line[320];
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
      << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::to_string(config.counts)
@@ -97,51 +93,54 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
                    "linear in them, so `linear` is the exactly specified model: a reference, not a deep baseline.\n\n")
      << "| method | K | EVD mean | EVD median | success mean | success median | obstacle AUC mean | AUC median |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  std::vector<worlds::Series> evd_series, success_series, auc_series;
-  for (const std::string& m : config.methods) {
-    worlds::Series e{method_label(m, config.family), {}, {}, {}, {}}, s = e, u = e;
-    for (int k : config.shots) {
-      const Group& g = groups[{m, k}];
-      const auto [em, eci] = mean_ci(g.evd);
-      const auto [sm, sci] = mean_ci(g.success);
-      const auto [am, aci] = mean_ci(g.auc);
-      std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f |\n",
-                    method_label(m, config.family).c_str(), k, em, eci, quantile(g.evd, 0.5), sm, sci,
-                    quantile(g.success, 0.5), am, aci, quantile(g.auc, 0.5));
-      md << line;
-      e.x.push_back(k), e.y.push_back(em), e.lo.push_back(em - eci), e.hi.push_back(em + eci);
-      s.x.push_back(k), s.y.push_back(sm), s.lo.push_back(sm - sci), s.hi.push_back(sm + sci);
-      u.x.push_back(k), u.y.push_back(am), u.lo.push_back(am - aci), u.hi.push_back(am + aci);
-    }
-    evd_series.push_back(e), success_series.push_back(s), auc_series.push_back(u);
-  }
-
-  // Paired per task: the same task's EVD under MandRIL minus under each baseline.
-  const bool has_mandril = groups.count({"mandril", config.shots.front()}) > 0;
-  if (has_mandril) {
-    md << "\n## Paired differences, EVD of MandRIL − EVD of the baseline (per task; < 0: MandRIL better)\n\n"
-       << "| baseline | K | mean | 95% bootstrap CI | median | tasks MandRIL better |\n|---|---:|---:|---|---:|---:|\n";
-    for (const std::string& m : config.methods) {
-      if (m == "mandril") continue;
-      for (int k : config.shots) {
-        const auto& ours = groups[{"mandril", k}].evd;
-        const auto& theirs = groups[{m, k}].evd;
-        std::vector<double> d;
-        int better = 0;
-        for (std::size_t j = 0; j < ours.size() && j < theirs.size(); ++j)
-          d.push_back(ours[j] - theirs[j]), better += ours[j] < theirs[j];
-        const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
-        std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %zu |\n",
-                      method_label(m, config.family).c_str(), k, mean_ci(d).first, lo, hi, quantile(d, 0.5), better,
-                      d.size());
-        md << line;
-      }
+  std::map<std::string, std::array<worlds::Series, 3>> series;  // per method: EVD, success, obstacle AUC
+  for (const irl::mandril::MethodSummary& c : summary.methods) {
+    const std::string label = method_label(c.method, config.family);
+    std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f |\n",
+                  label.c_str(), c.shots, c.evd.mean, c.evd.ci, c.evd.median, c.success.mean, c.success.ci,
+                  c.success.median, c.obstacle_auc.mean, c.obstacle_auc.ci, c.obstacle_auc.median);
+    md << line;
+    auto [it, fresh] = series.try_emplace(c.method);
+    const irl::mandril::MetricSummary* metrics[3] = {&c.evd, &c.success, &c.obstacle_auc};
+    for (int i = 0; i < 3; ++i) {
+      worlds::Series& line_of = it->second[i];
+      if (fresh) line_of.name = label;
+      const irl::mandril::MetricSummary& m = *metrics[i];
+      line_of.x.push_back(c.shots), line_of.y.push_back(m.mean);
+      line_of.lo.push_back(m.mean - m.ci), line_of.hi.push_back(m.mean + m.ci);
     }
   }
+  std::vector<worlds::Series> charts[3];
+  for (const std::string& m : config.methods)
+    for (int i = 0; i < 3; ++i) charts[i].push_back(series[m][i]);
+  const std::string setting = " (" + config.setting + ")";
+  worlds::write_png(dir + "/evd.png", worlds::line_chart(charts[0], "EVD in B vs demonstrations" + setting,
+                                                         "demonstrations K", "EVD (lower is better)", true));
+  worlds::write_png(dir + "/success.png", worlds::line_chart(charts[1], "success in B vs demonstrations" + setting,
+                                                             "demonstrations K", "success rate", true));
+  worlds::write_png(dir + "/obstacle_auc.png",
+                    worlds::line_chart(charts[2], "obstacle ranking in B vs demonstrations" + setting,
+                                       "demonstrations K", "obstacle-ranking AUC", true));
+}
 
-  write_calibration(md, config, report);
+// Paired per task: the same task's EVD under MandRIL minus under each baseline.
+void write_paired(std::ostream& md, const irl::mandril::EvalConfig& config, const irl::mandril::EvalSummary& summary) {
+  if (std::find(config.methods.begin(), config.methods.end(), "mandril") == config.methods.end()) return;
+  char line[320];
+  md << "\n## Paired differences, EVD of MandRIL − EVD of the baseline (per task; < 0: MandRIL better)\n\n"
+     << "| baseline | K | mean | 95% bootstrap CI | median | tasks MandRIL better |\n|---|---:|---:|---|---:|---:|\n";
+  for (const irl::mandril::PairedEvd& p : summary.paired) {
+    std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %d |\n",
+                  method_label(p.baseline, config.family).c_str(), p.shots, p.mean, p.lo, p.hi, p.median,
+                  p.mandril_better, p.tasks);
+    md << line;
+  }
+}
 
-  // The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
+// The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
+void write_catastrophes(std::ostream& md, const irl::mandril::EvalConfig& config,
+                        const irl::mandril::EvalReport& report) {
+  char line[320];
   const std::vector<worlds::MetaTask> envs = irl::mandril::evaluated_environments(config);
   md << "\n## Tasks with EVD > 20\n\n";
   int listed = 0;
@@ -159,17 +158,21 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
     md << line;
   }
   if (listed == 0) md << "None.\n";
+}
+
+// results.csv, summary.md and the charts; the numbers are summarize()'s.
+void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
+                   const std::string& dir) {
+  write_rows(report, dir);
+  const irl::mandril::EvalSummary summary = irl::mandril::summarize(config, report);
+  std::ostringstream md;
+  write_method_table(md, config, summary, dir);
+  write_paired(md, config, summary);
+  write_calibration(md, config, report);
+  write_catastrophes(md, config, report);
   md << "\n## Chosen on the tuning tasks (training split, never a test task), per method and K\n\n```\n"
      << report.tuning.dump(1) << "\n```\n";
   write_file_atomic(dir + "/summary.md", md.str());
-  const std::string setting = " (" + config.setting + ")";
-  worlds::write_png(dir + "/evd.png", worlds::line_chart(evd_series, "EVD in B vs demonstrations" + setting,
-                                                         "demonstrations K", "EVD (lower is better)", true));
-  worlds::write_png(dir + "/success.png", worlds::line_chart(success_series, "success in B vs demonstrations" + setting,
-                                                             "demonstrations K", "success rate", true));
-  worlds::write_png(dir + "/obstacle_auc.png",
-                    worlds::line_chart(auc_series, "obstacle ranking in B vs demonstrations" + setting,
-                                       "demonstrations K", "obstacle-ranking AUC", true));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ add_library(intent_mandril
   mandril/reward_model.cpp
   mandril/maxent_bridge.cpp
   mandril/mandril.cpp
-  mandril/evaluate.cpp)
+  mandril/evaluate.cpp
+  mandril/eval_summary.cpp)
 target_link_libraries(intent_mandril PUBLIC intent_irl intent_torch_common)
 target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "goals/flo.hpp"
 #include "goals/images.hpp"
+#include "irl/mandril/eval_summary.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
 #include "python/src/errors.hpp"
@@ -99,6 +100,32 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
 
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// summarize()'s tables as lists of dicts: "methods" ({method, shots, evd, success, obstacle_auc}, each metric
+// {mean, ci, median}) and "paired" ({baseline, shots, mean, lo, hi, median, mandril_better, tasks}).
+py::dict summary_dict(const irl::mandril::EvalSummary& summary) {
+  const auto metric = [](const irl::mandril::MetricSummary& m) {
+    py::dict d;
+    d["mean"] = m.mean, d["ci"] = m.ci, d["median"] = m.median;
+    return d;
+  };
+  py::list methods, paired;
+  for (const auto& c : summary.methods) {
+    py::dict d;
+    d["method"] = c.method, d["shots"] = c.shots, d["evd"] = metric(c.evd), d["success"] = metric(c.success);
+    d["obstacle_auc"] = metric(c.obstacle_auc);
+    methods.append(d);
+  }
+  for (const auto& p : summary.paired) {
+    py::dict d;
+    d["baseline"] = p.baseline, d["shots"] = p.shots, d["mean"] = p.mean, d["lo"] = p.lo, d["hi"] = p.hi;
+    d["median"] = p.median, d["mandril_better"] = p.mandril_better, d["tasks"] = p.tasks;
+    paired.append(d);
+  }
+  py::dict out;
+  out["methods"] = methods, out["paired"] = paired;
+  return out;
+}
+
 // The meta-test protocol (irl::mandril::evaluate_irl) as `intent eval irl` runs it: the family and grid
 // size default to the models', the rows come back as columns (numpy arrays, methods as a list).
 py::dict eval_irl(const std::string& prior, const std::string& pretrained, const std::string& setting,
@@ -140,6 +167,7 @@ py::dict eval_irl(const std::string& prior, const std::string& pretrained, const
   py::dict out;
   out["rows"] = rows;
   out["tuning"] = json_to_python(report.tuning);
+  out["summary"] = summary_dict(irl::mandril::summarize(config, report));
   out["family"] = irl::mandril::to_string(config.family);
   out["size"] = config.grid;
   return out;
@@ -157,7 +185,11 @@ linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
 or "random". Returns {"rows": {"method": list, "shots", "task", "evd",
 "success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
 arrays, one entry per method x K x task, in results.csv's order}, "tuning":
-dict (the choices per method and K), "family", "size"}. Releases the GIL.)doc";
+dict (the choices per method and K), "summary": {"methods": [per method and
+K: evd, success, obstacle_auc, each {mean, ci (95% t), median}], "paired":
+[per baseline and K: EVD(mandril) - EVD(baseline) per task, mean, lo, hi
+(95% bootstrap), median, mandril_better, tasks]} (summary.md's tables),
+"family", "size"}. Releases the GIL.)doc";
 
 // Registers eval_irl on `m`.
 void def_eval_irl(py::module_& m) {

@@ -83,3 +83,13 @@ def test_eval_irl_reproduces_the_shipped_results_csv():
                            ("sd_coverage", coverage), ("sd_error_auc", error_auc)):
             assert abs(r[key][i] - float(value)) <= 1e-4 * max(1.0, abs(float(value))), (line, key, r[key][i])
     assert out["tuning"]["tied-linear"]["4"]["b0"] < 0  # "an unknown object is probably bad"
+    # The summary is summary.md's table, from the library: the same numbers to the 3 decimals it shows.
+    table = {}
+    for line in shipped.with_name("summary.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 8 and cells[1].isdigit():
+            table[(cells[0], int(cells[1]))] = cells[2]
+    for cell in out["summary"]["methods"]:
+        label = next(k for k in table if k[0].split(" ")[0] == cell["method"] and k[1] == cell["shots"])
+        mean, ci = (float(v) for v in table[label].split(" ± "))
+        assert abs(cell["evd"]["mean"] - mean) <= 5e-4 and abs(cell["evd"]["ci"] - ci) <= 5e-4, (label, cell["evd"])
