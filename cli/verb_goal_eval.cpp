@@ -11,6 +11,7 @@
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
 #include "common/statistics.hpp"
+#include "goals/eval_summary.hpp"
 #include "goals/evaluate.hpp"
 #include "worlds/plot.hpp"
 #include "worlds/png.hpp"
@@ -18,41 +19,23 @@
 namespace intent::cli {
 namespace {
 
-// "0.912 [0.880, 0.940]": the mean and its 95% CI, bootstrapped over held-out object types.
-std::string mean_with_ci(const std::vector<double>& values, const std::vector<int>& clusters) {
-  double mean = 0;
-  for (double v : values) mean += v / static_cast<double>(values.size());
-  const auto [lo, hi] = cluster_bootstrap_mean_ci(values, clusters);
-  char text[64];
-  std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", mean, lo, hi);
-  return text;
+// "0.912 [0.880, 0.940]": the mean and its 95% CI over held-out object types.
+std::string text(const goals::TypeInterval& v) {
+  char out[64];
+  std::snprintf(out, sizeof out, "%.3f [%.3f, %.3f]", v.mean, v.lo, v.hi);
+  return out;
 }
 
-void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows,
-                   const std::string& dir) {
+void write_rows(const std::vector<goals::GoalEvalRow>& rows, const std::string& dir) {
   std::ostringstream csv;
   csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard\n";
   for (const auto& r : rows)
     csv << r.method << "," << r.family << "," << r.shots << "," << r.concept_index << ",\"" << r.concept_spec << "\","
         << r.held_out_type << "," << r.accuracy << "," << r.auc << "," << r.auc_hard << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
+}
 
-  // (method, family, shots) -> the rows; family "all" pools the families.
-  std::map<std::tuple<std::string, std::string, int>, std::vector<const goals::GoalEvalRow*>> groups;
-  for (const auto& r : rows)
-    for (const std::string& f : {r.family, std::string("all")}) groups[{r.method, f, r.shots}].push_back(&r);
-  auto column = [](const std::vector<const goals::GoalEvalRow*>& g, double goals::GoalEvalRow::*field) {
-    std::vector<double> v;
-    for (const auto* r : g) v.push_back(r->*field);
-    return v;
-  };
-  auto clusters = [](const std::vector<const goals::GoalEvalRow*>& g) {
-    std::vector<int> c;
-    for (const auto* r : g) c.push_back(r->held_out_type);
-    return c;
-  };
-  std::vector<std::string> families = config.families;
-  if (families.size() > 1) families.push_back("all");
+void write_tables(const goals::GoalEvalConfig& config, const goals::GoalEvalSummary& summary, const std::string& dir) {
   std::ostringstream md;
   md << "# Goal classifier evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
      << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
@@ -64,21 +47,15 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
         "embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
      << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC "
         "|\n|---|---|---:|---:|---:|---:|---:|\n";
-  for (const std::string& f : families)
-    for (const std::string& m : config.methods)
-      for (int k : config.shots) {
-        const auto& g = groups[{m, f, k}];
-        md << "| " << f << " | " << m << " | " << k << " | "
-           << mean_with_ci(column(g, &goals::GoalEvalRow::accuracy), clusters(g)) << " | "
-           << mean_with_ci(column(g, &goals::GoalEvalRow::auc), clusters(g)) << " | "
-           << mean_with_ci(column(g, &goals::GoalEvalRow::auc_hard), clusters(g)) << " | ";
-        char median[16];
-        std::snprintf(median, sizeof median, "%.3f", quantile(column(g, &goals::GoalEvalRow::auc), 0.5));
-        md << median << " |\n";
-      }
+  for (const goals::GoalEvalCell& c : summary.cells) {
+    char median[16];
+    std::snprintf(median, sizeof median, "%.3f", c.median_auc);
+    md << "| " << c.family << " | " << c.method << " | " << c.shots << " | " << text(c.accuracy) << " | " << text(c.auc)
+       << " | " << text(c.auc_hard) << " | " << median << " |\n";
+  }
   // Paired by concept: the same concepts and query sets for every method; the first method is the reference.
-  const std::string& reference = config.methods.front();
-  if (config.methods.size() > 1) {
+  if (!summary.paired.empty()) {
+    const std::string& reference = config.methods.front();
     md << "\n## " << reference
        << " minus each method, ROC-AUC, paired by concept (mean [95% CI over held-out types])\n\n| family | K "
           "|";
@@ -86,39 +63,33 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
       if (m != reference) md << " " << m << " |";
     md << "\n|---|---:|";
     for (std::size_t i = 1; i < config.methods.size(); ++i) md << "---:|";
+    std::string row;  // paired holds the other methods of each (family, K) in turn
+    for (std::size_t i = 0; i < summary.paired.size(); ++i) {
+      const goals::GoalPairedAuc& p = summary.paired[i];
+      if (i % (config.methods.size() - 1) == 0) md << "\n| " << p.family << " | " << p.shots << " |";
+      md << " " << text(p.difference) << " |";
+    }
     md << "\n";
-    for (const std::string& f : families)
-      for (int k : config.shots) {
-        md << "| " << f << " | " << k << " |";
-        const auto& flo = groups[{reference, f, k}];
-        for (const std::string& m : config.methods) {
-          if (m == reference) continue;
-          const auto& other = groups[{m, f, k}];
-          std::vector<double> diff;
-          for (std::size_t i = 0; i < flo.size() && i < other.size(); ++i) diff.push_back(flo[i]->auc - other[i]->auc);
-          md << " " << mean_with_ci(diff, clusters(flo)) << " |";
-        }
-        md << "\n";
-      }
   }
   write_file_atomic(dir + "/summary.md", md.str());
+}
+
+// accuracy.png: a panel per family, accuracy against K per method with its interval, two panels to a row.
+void write_accuracy_chart(const goals::GoalEvalConfig& config, const goals::GoalEvalSummary& summary,
+                          const std::string& dir) {
   std::vector<cv::Mat> panels;
-  for (const std::string& f : families) {
+  for (const std::string& f : summary.families) {
     std::vector<worlds::Series> series;
     for (const std::string& m : config.methods) {
       worlds::Series s{m, {}, {}, {}, {}};
-      for (int k : config.shots) {
-        const auto& g = groups[{m, f, k}];
-        const std::vector<double> a = column(g, &goals::GoalEvalRow::accuracy);
-        const auto [am, aci] = mean_ci(a);
-        const auto [lo, hi] = cluster_bootstrap_mean_ci(a, clusters(g));
-        s.x.push_back(k), s.y.push_back(am), s.lo.push_back(lo), s.hi.push_back(hi);
-      }
+      for (const goals::GoalEvalCell& c : summary.cells)
+        if (c.family == f && c.method == m)
+          s.x.push_back(c.shots), s.y.push_back(c.accuracy.mean), s.lo.push_back(c.accuracy.lo),
+              s.hi.push_back(c.accuracy.hi);
       series.push_back(s);
     }
     panels.push_back(worlds::line_chart(series, "accuracy: " + f, "positives K", "accuracy", true, 560, 360));
   }
-  // Panels two to a row.
   std::vector<cv::Mat> rows_of_panels;
   for (std::size_t i = 0; i < panels.size(); i += 2) {
     cv::Mat row = panels[i];
@@ -129,6 +100,15 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
   cv::Mat sheet;
   cv::vconcat(rows_of_panels, sheet);
   worlds::write_png(dir + "/accuracy.png", sheet);
+}
+
+// results.csv, summary.md and accuracy.png; the numbers are goals::summarize()'s.
+void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows,
+                   const std::string& dir) {
+  write_rows(rows, dir);
+  const goals::GoalEvalSummary summary = goals::summarize(config, rows);
+  write_tables(config, summary, dir);
+  write_accuracy_chart(config, summary, dir);
 }
 
 }  // namespace

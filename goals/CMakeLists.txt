@@ -13,6 +13,7 @@ add_library(intent_goals
   flo.cpp
   posterior_prior.cpp
   baselines.cpp
-  evaluate.cpp)
+  evaluate.cpp
+  eval_summary.cpp)
 target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common PRIVATE opencv_imgcodecs)
 target_precompile_headers(intent_goals PRIVATE <torch/torch.h>)

@@ -45,9 +45,10 @@ __all__ = [
     "RewardPrior",
     "GoalClassifier",
     "eval_irl",
+    "goal_eval",
 ]
 
-_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl")
+_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl", "goal_eval")
 
 
 def __getattr__(name):

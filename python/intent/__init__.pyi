@@ -161,6 +161,23 @@ def eval_irl(
     size: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 
+def goal_eval(
+    prior: str = "",
+    posterior: str = "",
+    pretrained: str = "",
+    autoencoder: str = "",
+    methods: Sequence[str] = ("flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"),
+    families: Sequence[str] = ("present", "zone", "near", "offset"),
+    shots: Sequence[int] = (1, 5, 10),
+    concepts: int = 32,
+    split: str = "test",
+    query: int = 20,
+    steps: int = -1,
+    head_steps: int = 100,
+    head_lr: float = 0.03,
+    seed: int = 1,
+) -> Dict[str, Any]: ...
+
 class GoalClassifier:
     image_px: int
     metadata: dict

@@ -12,6 +12,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.hpp"
+#include "goals/eval_summary.hpp"
+#include "goals/evaluate.hpp"
 #include "goals/flo.hpp"
 #include "goals/images.hpp"
 #include "irl/mandril/eval_summary.hpp"
@@ -191,6 +193,86 @@ K: evd, success, obstacle_auc, each {mean, ci (95% t), median}], "paired":
 (95% bootstrap), median, mandril_better, tasks]} (summary.md's tables),
 "family", "size"}. Releases the GIL.)doc";
 
+// goals::summarize()'s tables as lists of dicts (the intervals {mean, lo, hi}).
+py::dict goal_summary_dict(const goals::GoalEvalSummary& summary) {
+  const auto interval = [](const goals::TypeInterval& v) {
+    py::dict d;
+    d["mean"] = v.mean, d["lo"] = v.lo, d["hi"] = v.hi;
+    return d;
+  };
+  py::list cells, paired;
+  for (const auto& c : summary.cells) {
+    py::dict d;
+    d["family"] = c.family, d["method"] = c.method, d["shots"] = c.shots, d["accuracy"] = interval(c.accuracy);
+    d["roc_auc"] = interval(c.auc), d["roc_auc_hard"] = interval(c.auc_hard), d["median_roc_auc"] = c.median_auc;
+    cells.append(d);
+  }
+  for (const auto& p : summary.paired) {
+    py::dict d;
+    d["family"] = p.family, d["reference"] = p.reference, d["method"] = p.method, d["shots"] = p.shots;
+    d["roc_auc_difference"] = interval(p.difference);
+    paired.append(d);
+  }
+  py::dict out;
+  out["families"] = summary.families, out["cells"] = cells, out["paired"] = paired;
+  return out;
+}
+
+// The goal-classifier protocol (goals::evaluate_goals) as `intent goal eval` runs it.
+py::dict goal_eval(const std::string& prior, const std::string& posterior, const std::string& pretrained,
+                   const std::string& autoencoder, const std::vector<std::string>& methods,
+                   const std::vector<std::string>& families, const std::vector<int>& shots, int concepts,
+                   const std::string& split, int query, int steps, int head_steps, double head_lr, std::uint64_t seed) {
+  goals::GoalEvalConfig config;
+  config.prior = prior, config.posterior = posterior, config.pretrained = pretrained, config.autoencoder = autoencoder;
+  config.methods = methods, config.families = families, config.shots = shots, config.concepts = concepts;
+  config.split = split, config.query = query, config.steps = steps, config.head_steps = head_steps;
+  config.head_lr = head_lr, config.seed = seed;
+  std::vector<goals::GoalEvalRow> report;
+  {
+    py::gil_scoped_release release;
+    config.validate();
+    report = goals::evaluate_goals(config);
+  }
+  using Row = goals::GoalEvalRow;
+  const auto column = [&](auto field) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(report.size()));
+    for (std::size_t i = 0; i < report.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report[i]);
+    return to_numpy(v);
+  };
+  py::list method, family, spec;
+  for (const Row& r : report) method.append(r.method), family.append(r.family), spec.append(r.concept_spec);
+  py::dict rows;
+  rows["method"] = method, rows["family"] = family, rows["spec"] = spec;
+  rows["shots"] = column([](const Row& r) { return r.shots; });
+  rows["concept"] = column([](const Row& r) { return r.concept_index; });
+  rows["held_out_type"] = column([](const Row& r) { return r.held_out_type; });
+  rows["accuracy"] = column([](const Row& r) { return r.accuracy; });
+  rows["roc_auc"] = column([](const Row& r) { return r.auc; });
+  rows["roc_auc_hard"] = column([](const Row& r) { return r.auc_hard; });
+  py::dict out;
+  out["rows"] = rows;
+  out["summary"] = goal_summary_dict(goals::summarize(config, report));
+  return out;
+}
+
+constexpr const char* kGoalEvalDoc = R"doc(
+The goal-classifier protocol of `intent goal eval`: for `concepts` held-out
+concepts of each family (split "test"; "train" for training concepts), each
+method learns from K = `shots` positives and is scored on a balanced query set
+(`query` positives, half as many hard and half random negatives). methods:
+posterior (needs `posterior`), posterior-exact (its ceiling on the
+generator's objects), flo (needs `prior`), trunk-distance, trunk-head (the
+prior's pretrained net: `pretrained`, default prior + ".pretrained.pt"),
+pixel, embedding (needs `autoencoder`), scratch, oracle; the first is the
+reference of the paired differences. Returns {"rows": {"method", "family",
+"spec": lists; "shots", "concept", "held_out_type", "accuracy", "roc_auc",
+"roc_auc_hard": numpy arrays, in results.csv's order}, "summary":
+{"families", "cells": [per family (and "all"), method and K: accuracy,
+roc_auc, roc_auc_hard as {mean, lo, hi} (95% over held-out types),
+median_roc_auc], "paired": [reference minus method, ROC-AUC, per family and
+K]}} (summary.md's tables). Releases the GIL.)doc";
+
 // Registers eval_irl on `m`.
 void def_eval_irl(py::module_& m) {
   m.def("eval_irl", &eval_irl, py::arg("prior") = "", py::arg("pretrained") = "", py::arg("setting") = "test-seen",
@@ -284,6 +366,14 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def_property_readonly(
           "metadata", [](const GoalClassifier& c) { return json_to_python(c.metadata()); },
           "The model file's metadata as a dict");
+  m.def("goal_eval", &goal_eval, py::arg("prior") = "", py::arg("posterior") = "", py::arg("pretrained") = "",
+        py::arg("autoencoder") = "",
+        py::arg("methods") =
+            std::vector<std::string>{"flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"},
+        py::arg("families") = std::vector<std::string>{"present", "zone", "near", "offset"},
+        py::arg("shots") = std::vector<int>{1, 5, 10}, py::arg("concepts") = 32, py::arg("split") = "test",
+        py::arg("query") = 20, py::arg("steps") = -1, py::arg("head_steps") = 100, py::arg("head_lr") = 0.03,
+        py::arg("seed") = 1, kGoalEvalDoc);
 }
 
 }  // namespace

@@ -93,3 +93,32 @@ def test_eval_irl_reproduces_the_shipped_results_csv():
         label = next(k for k in table if k[0].split(" ")[0] == cell["method"] and k[1] == cell["shots"])
         mean, ci = (float(v) for v in table[label].split(" ± "))
         assert abs(cell["evd"]["mean"] - mean) <= 5e-4 and abs(cell["evd"]["ci"] - ci) <= 5e-4, (label, cell["evd"])
+
+
+def test_goal_eval_reproduces_the_shipped_results_csv_and_summary():
+    # `intent goal eval --posterior data/goals/posterior.pt --split train --methods posterior,posterior-exact
+    # --shots 5` (data/goals/README.md), from Python: row for row, and summary.md's numbers.
+    shipped = SOURCE / "data" / "goals" / "eval-train-posterior"
+    out = intent.goal_eval(posterior=str(SOURCE / "data" / "goals" / "posterior.pt"), split="train",
+                           methods=["posterior", "posterior-exact"], shots=[5])
+    r = out["rows"]
+    lines = shipped.joinpath("results.csv").read_text().splitlines()
+    assert lines[0] == "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard"
+    assert len(lines) - 1 == len(r["method"])
+    for i, line in enumerate(lines[1:]):
+        head, spec, tail = line.split('"')
+        method, family, shots, concept, _ = head.split(",")
+        _, held_out, accuracy, auc, auc_hard = tail.split(",")
+        assert (method, family, spec, int(shots), int(concept), int(held_out)) == (
+            r["method"][i], r["family"][i], r["spec"][i], int(r["shots"][i]), int(r["concept"][i]),
+            int(r["held_out_type"][i])), line
+        for key, value in (("accuracy", accuracy), ("roc_auc", auc), ("roc_auc_hard", auc_hard)):
+            assert abs(r[key][i] - float(value)) <= 1e-4 * max(1.0, abs(float(value))), (line, key, r[key][i])
+    table = {}
+    for line in shipped.joinpath("summary.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 7 and cells[2].isdigit():
+            table[(cells[0], cells[1])] = float(cells[4].split(" ")[0])  # the ROC-AUC mean
+    assert out["summary"]["families"] == ["present", "zone", "near", "offset", "all"]
+    for cell in out["summary"]["cells"]:
+        assert abs(cell["roc_auc"]["mean"] - table[(cell["family"], cell["method"])]) <= 5e-4, cell
