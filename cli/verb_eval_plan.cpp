@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "cli/planner_options.hpp"
@@ -24,6 +25,7 @@
 #include "goals/flo.hpp"
 #include "irl/laplace.hpp"
 #include "irl/mandril/evaluate.hpp"
+#include "irl/mandril/plan_eval.hpp"
 #include "planning/fine_grid.hpp"
 #include "planning/goal_search.hpp"
 #include "planning/plan_episodes.hpp"
@@ -46,147 +48,88 @@ std::string percent(int k, int n) {
 }
 
 struct PlanEvalArgs {
-  irl::mandril::EvalConfig config;
+  irl::mandril::PlanEvalConfig config;
   std::string family;  ///< "": the prior's
   int size = 0;        ///< 0: the prior's grid
-  int shots = 4, walls = 4;
-  std::vector<double> risks{0.0};  ///< κ of the lower bound r − κσ; more than one: chosen on tuning tasks
-  double prior_precision = 1.0;
   PlannerArgs planner_args;
-  planning::WorldPlanOptions plan;  ///< `planner_args` applied, by run_plan_eval
   std::string out;
 };
 
-// The reward a setting plans with: the true one, or the inferred one at risk κ.
-Eigen::VectorXd planning_reward(const irl::mandril::AdaptedTask& task, const worlds::GridScene& scene, double risk,
-                                bool truth) {
-  if (truth) return worlds::true_reward(scene);
-  return risk > 0 ? irl::risk_averse_reward(task.reward, task.sd, risk) : task.reward;
-}
-
-std::string risk_label(double risk) {
-  char text[48];
-  std::snprintf(text, sizeof text, "inferred, risk %g", risk);
-  return risk > 0 ? text : "inferred";
-}
-
-// The κ with the most successes on the training-split tuning tasks (ties: the smaller κ).
-double choose_risk(PlanEvalArgs& args) {
-  if (args.risks.size() == 1) return args.risks.front();
-  irl::mandril::AdaptedRewardsOptions options;
-  options.tuning = options.uncertainty = true;
-  options.prior_precision = args.prior_precision;
-  std::fprintf(stderr, "choosing the risk on %d training-split tuning tasks...\n", args.config.tuning_tasks);
-  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots, options);
-  double best = args.risks.front();
-  int best_successes = -1;
-  for (double risk : args.risks) {
-    int successes = 0;
-    for (std::size_t j = 0; j < tasks.size(); ++j) {
-      worlds::GridScene scene = tasks[j].query;
-      worlds::add_walls(scene, args.walls, args.config.seed * 7919 + 1'000'003 + j);
-      successes += planning::plan_episode(scene, planning_reward(tasks[j], scene, risk, false), args.plan).success();
-    }
-    std::fprintf(stderr, "  risk %g: %d/%zu\n", risk, successes, tasks.size());
-    if (successes > best_successes) best_successes = successes, best = risk;
-  }
-  return best;
-}
-
-void run_plan_eval(PlanEvalArgs& args) {
-  select_tasks(args.config, args.family, args.size);
-  create_output_directory(args.out, "--out");
-  args.plan = args.planner_args.applied_to(args.plan);
-  std::sort(args.risks.begin(), args.risks.end());
-  args.risks.erase(std::unique(args.risks.begin(), args.risks.end()), args.risks.end());
-  const bool uncertainty = args.risks.back() > 0;
-  const double chosen = choose_risk(args);
-  std::fprintf(stderr, "adapting the prior to %d tasks from %d demonstrations each...\n", args.config.tasks,
-               args.shots);
-  irl::mandril::AdaptedRewardsOptions options;
-  options.uncertainty = uncertainty;
-  options.prior_precision = args.prior_precision;
-  const std::vector<irl::mandril::AdaptedTask> tasks = irl::mandril::adapted_rewards(args.config, args.shots, options);
+// results.csv: a row per plan, in the order planned.
+void write_plan_rows(const irl::mandril::PlanEvalReport& report, const std::string& dir) {
   std::ostringstream csv;
   csv << "task,reward,risk,solved,failure,success,cost,message\n";
-  const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
-                                                  planning::PlanFailure::ObstacleCell,
-                                                  planning::PlanFailure::Collision};
-  // The settings: the true reward first (its plan is what the others' paths are costed against),
-  // then each risk with the inferred reward.
-  std::vector<std::pair<std::string, double>> settings{{"true", 0.0}};
-  for (double risk : args.risks) settings.emplace_back(risk_label(risk), risk);
-  std::map<std::string, std::map<planning::PlanFailure, int>> outcomes;  // setting -> failure -> count
-  std::map<std::string, std::vector<double>> cost_ratios;                // setting -> per task, both successful
-  Progress progress("eval plan", static_cast<std::int64_t>(tasks.size()), "task");
-  for (std::size_t j = 0; j < tasks.size(); ++j) {
-    worlds::GridScene scene = tasks[j].query;
-    worlds::add_walls(scene, args.walls, args.config.seed * 7919 + j);
-    const planning::CostField true_field = planning::world_cost_field(worlds::true_reward(scene), scene.size);
-    double true_cost = -1.0;  // of the true reward's plan, when it succeeded
-    for (const auto& [label, risk] : settings) {
-      const bool truth = label == "true";
-      const Eigen::VectorXd reward = planning_reward(tasks[j], scene, risk, truth);
-      const planning::PlanEpisode episode = planning::plan_episode(scene, reward, args.plan);
-      const planning::WorldPlan& plan = episode.plan;
-      ++outcomes[label][episode.failure];
-      if (truth && episode.success()) true_cost = plan.cost();
-      if (!truth && episode.success() && true_cost > 0)
-        cost_ratios[label].push_back(planning::path_cost(true_field, planning::positions(plan.path())) / true_cost);
-      csv << j << "," << (truth ? "true" : "inferred") << "," << risk << "," << plan.plan.solved() << ","
-          << planning::describe(episode.failure) << "," << episode.success() << "," << plan.cost() << ",\""
-          << plan.plan.message() << "\"\n";
-      if (static_cast<int>(j) < kPictures && (truth || risk == chosen)) {
-        const planning::CostField field = planning::world_cost_field(reward, scene.size);
-        const std::string which = truth ? "true" : "inferred";
-        const std::string title = "task " + std::to_string(j) + ", " + label +
-                                  " reward: " + planning::describe(episode.failure) +
-                                  (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
-        worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + which + ".png",
-                          planning::render_plan(field, scene, plan, args.plan.robot, title));
-      }
-    }
-    progress.update(static_cast<std::int64_t>(j + 1),
-                    "success " + std::to_string(outcomes[risk_label(chosen)][planning::PlanFailure::None]));
-  }
-  progress.finish();
-  write_file_atomic(args.out + "/results.csv", csv.str());
-  const int evaluated = static_cast<int>(tasks.size());
+  for (const irl::mandril::PlanEvalRow& r : report.rows)
+    csv << r.task << "," << (r.truth ? "true" : "inferred") << "," << r.risk << "," << r.solved << ","
+        << planning::describe(r.failure) << "," << r.success << "," << r.cost << ",\"" << r.message << "\"\n";
+  write_file_atomic(dir + "/results.csv", csv.str());
+}
+
+// summary.md: the protocol in a paragraph, then a row per setting.
+std::string plan_summary(const PlanEvalArgs& args, const irl::mandril::PlanEvalReport& report) {
+  const irl::mandril::EvalConfig& c = args.config.tasks;
+  const std::vector<double>& risks = args.config.risks;
+  const bool several = std::set<double>(risks.begin(), risks.end()).size() > 1;
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
-     << "Held-out " << irl::mandril::to_string(args.config.family) << " " << args.config.grid << "×" << args.config.grid
-     << " " << args.config.setting << " tasks (" << worlds::to_string(args.config.counts)
-     << " object counts): " << args.shots << " demonstrations in A, the prior `" << args.config.prior
-     << "` adapted, applied to the rearranged B with " << args.walls << " walls; "
-     << planning::to_string(args.plan.planner) << " for " << args.plan.time_s << " s, refine "
-     << args.planner_args.refine << ", robot " << args.planner_args.robot
+     << "Held-out " << irl::mandril::to_string(c.family) << " " << c.grid << "×" << c.grid << " " << c.setting
+     << " tasks (" << worlds::to_string(c.counts) << " object counts): " << args.config.shots
+     << " demonstrations in A, the prior `" << c.prior << "` adapted, applied to the rearranged B with "
+     << args.config.walls << " walls; " << planning::to_string(args.config.plan.planner) << " for "
+     << args.config.plan.time_s << " s, refine " << args.planner_args.refine << ", robot " << args.planner_args.robot
      << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
      << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.";
-  if (uncertainty)
+  if (*std::max_element(risks.begin(), risks.end()) > 0)
     md << " `risk κ` plans on r − κσ (σ: the Laplace posterior over the adapted head, prior precision "
-       << args.prior_precision << "), the goal kept at the point estimate's best cell; κ = " << chosen
-       << (args.risks.size() > 1 ? " was chosen on " + std::to_string(args.config.tuning_tasks) +
-                                       " training-split tuning tasks (most successes, ties to the smaller κ)."
-                                 : ".");
+       << args.config.prior_precision
+       << "), the goal kept at the point estimate's best cell; κ = " << report.chosen_risk
+       << (several ? " was chosen on " + std::to_string(c.tuning_tasks) +
+                         " training-split tuning tasks (most successes, ties to the smaller κ)."
+                   : ".");
+  const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
+                                                  planning::PlanFailure::ObstacleCell,
+                                                  planning::PlanFailure::Collision};
   md << " The cost ratio: the path's cost under the true reward's cost field over the true reward's own plan, "
         "median over the tasks both solved.\n\n| reward | success |";
   for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
   md << " cost ratio |\n|---|---:|";
   for (std::size_t k = 0; k <= causes.size(); ++k) md << "---:|";
   md << "\n";
-  for (const auto& [label, risk] : settings) {
-    const bool marked = label != "true" && args.risks.size() > 1 && risk == chosen;
-    md << "| " << label << (marked ? " (chosen)" : "") << " | "
-       << percent(outcomes[label][planning::PlanFailure::None], evaluated) << " |";
-    for (planning::PlanFailure f : causes) md << " " << outcomes[label][f] << " |";
+  for (const irl::mandril::PlanEvalSetting& s : report.settings) {
+    std::map<planning::PlanFailure, int> outcomes = s.outcomes;
+    md << "| " << s.label << (s.chosen && several ? " (chosen)" : "") << " | "
+       << percent(outcomes[planning::PlanFailure::None], report.tasks) << " |";
+    for (planning::PlanFailure f : causes) md << " " << outcomes[f] << " |";
     char ratio[32];
-    std::snprintf(ratio, sizeof ratio, " %.3f |", quantile(cost_ratios[label], 0.5));
-    md << (label == "true" ? " 1 |" : ratio) << "\n";
+    std::snprintf(ratio, sizeof ratio, " %.3f |", s.median_cost_ratio);
+    md << (s.truth ? " 1 |" : ratio) << "\n";
   }
-  write_file_atomic(args.out + "/summary.md", md.str());
-  std::printf("%s", md.str().c_str());
+  return md.str();
+}
+
+void run_plan_eval(PlanEvalArgs& args) {
+  select_tasks(args.config.tasks, args.family, args.size);
+  create_output_directory(args.out, "--out");
+  args.config.plan = args.planner_args.applied_to(args.config.plan);
+  // Pictures of the first tasks: the true reward's plan and the chosen κ's.
+  const auto draw = [&](int j, const irl::mandril::PlanEvalSetting& setting, const worlds::GridScene& scene,
+                        const Eigen::VectorXd& reward, const planning::PlanEpisode& episode) {
+    if (j >= kPictures || !(setting.truth || setting.chosen)) return;
+    const planning::WorldPlan& plan = episode.plan;
+    const std::string title = "task " + std::to_string(j) + ", " + setting.label +
+                              " reward: " + planning::describe(episode.failure) +
+                              (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
+    worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + (setting.truth ? "true" : "inferred") + ".png",
+                      planning::render_plan(planning::world_cost_field(reward, scene.size), scene, plan,
+                                            args.config.plan.robot, title));
+  };
+  const irl::mandril::PlanEvalReport report = irl::mandril::evaluate_plans(args.config, draw);
+  write_plan_rows(report, args.out);
+  const std::string md = plan_summary(args, report);
+  write_file_atomic(args.out + "/summary.md", md);
+  std::printf("%s", md.c_str());
 }
 
 struct GoalPlanEvalArgs {
@@ -317,7 +260,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
 
 void add_plan_evals(CLI::App& eval) {
   auto args = std::make_shared<PlanEvalArgs>();
-  auto& c = args->config;
+  auto& c = args->config.tasks;
   c.prior = "data/priors/sprite.pt";
   CLI::App* plan = eval.add_subcommand(
       "plan",
@@ -330,19 +273,19 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   add_counts_option(*plan, c.counts);
   plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
-  plan->add_option("--shots", args->shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
-  plan->add_option("--walls", args->walls, "Walls added to each rearranged world")
+  plan->add_option("--shots", args->config.shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
+  plan->add_option("--walls", args->config.walls, "Walls added to each rearranged world")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   add_planner_options(*plan, args->planner_args);
   plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
-  plan->add_option("--risk", args->risks,
+  plan->add_option("--risk", args->config.risks,
                    "Risk levels k: plan on r - k*sd (Laplace posterior sd of the adapted reward); several: each is\n"
                    "reported, and the one with the most successes on training-split tuning tasks is marked chosen")
       ->delimiter(',')
       ->check(non_negative_number())
       ->capture_default_str();
-  plan->add_option("--prior-precision", args->prior_precision,
+  plan->add_option("--prior-precision", args->config.prior_precision,
                    "With --risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
                    "gradient steps, K / (n * alpha) per parameter)")
       ->check(non_negative_number())

@@ -22,6 +22,7 @@ add_library(intent_mandril
   mandril/maxent_bridge.cpp
   mandril/mandril.cpp
   mandril/evaluate.cpp
-  mandril/eval_summary.cpp)
-target_link_libraries(intent_mandril PUBLIC intent_irl intent_torch_common)
+  mandril/eval_summary.cpp
+  mandril/plan_eval.cpp)
+target_link_libraries(intent_mandril PUBLIC intent_irl intent_planning intent_torch_common)
 target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

@@ -45,10 +45,11 @@ __all__ = [
     "RewardPrior",
     "GoalClassifier",
     "eval_irl",
+    "eval_plan",
     "goal_eval",
 ]
 
-_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl", "goal_eval")
+_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl", "eval_plan", "goal_eval")
 
 
 def __getattr__(name):

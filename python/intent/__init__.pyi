@@ -161,6 +161,24 @@ def eval_irl(
     size: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 
+def eval_plan(
+    prior: str,
+    setting: str = "test-seen",
+    counts: str = "fixed",
+    tasks: int = 32,
+    shots: int = 4,
+    walls: int = 4,
+    risks: Sequence[float] = (0.0,),
+    prior_precision: float = 1.0,
+    tuning_tasks: int = 8,
+    seed: int = 1,
+    planner: str = "bitstar",
+    time: float = 1.0,
+    iterations: int = 0,
+    refine: bool = True,
+    robot: str = "disc:0.25",
+    size: Optional[int] = None,
+) -> Dict[str, Any]: ...
 def goal_eval(
     prior: str = "",
     posterior: str = "",

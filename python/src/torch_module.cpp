@@ -19,6 +19,10 @@
 #include "irl/mandril/eval_summary.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/mandril.hpp"
+#include "irl/mandril/plan_eval.hpp"
+#include "planning/collision.hpp"
+#include "planning/ompl_planner.hpp"
+#include "planning/plan_episodes.hpp"
 #include "python/src/errors.hpp"
 #include "python/src/numpy_eigen.hpp"
 #include "worlds/demonstrations.hpp"
@@ -102,6 +106,16 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
 
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+// The family and grid size of the tasks: the prior's (or the pretrained model's), `size` overriding the size.
+void tasks_of_models(irl::mandril::EvalConfig& config, std::optional<int> size) {
+  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
+  if (!model.empty()) {
+    const irl::mandril::ModelTasks of = irl::mandril::model_tasks(model);
+    config.family = of.family, config.grid = of.grid;
+  }
+  if (size) config.grid = *size;
+}
+
 // summarize()'s tables as lists of dicts: "methods" ({method, shots, evd, success, obstacle_auc}, each metric
 // {mean, ci, median}) and "paired" ({baseline, shots, mean, lo, hi, median, mandril_better, tasks}).
 py::dict summary_dict(const irl::mandril::EvalSummary& summary) {
@@ -137,12 +151,7 @@ py::dict eval_irl(const std::string& prior, const std::string& pretrained, const
   config.prior = prior, config.pretrained = pretrained, config.setting = setting, config.shots = shots;
   config.tasks = tasks, config.methods = methods, config.tuning_tasks = tuning_tasks, config.seed = seed;
   config.counts = worlds::parse_counts(counts);
-  const std::string model = !prior.empty() ? prior : pretrained;
-  if (!model.empty()) {
-    const irl::mandril::ModelTasks of = irl::mandril::model_tasks(model);
-    config.family = of.family, config.grid = of.grid;
-  }
-  if (size) config.grid = *size;
+  tasks_of_models(config, size);
   irl::mandril::EvalReport report;
   {
     py::gil_scoped_release release;
@@ -256,6 +265,74 @@ py::dict goal_eval(const std::string& prior, const std::string& posterior, const
   return out;
 }
 
+// The planning protocol (irl::mandril::evaluate_plans) as `intent eval plan` runs it.
+py::dict eval_plan(const std::string& prior, const std::string& setting, const std::string& counts, int tasks,
+                   int shots, int walls, const std::vector<double>& risks, double prior_precision, int tuning_tasks,
+                   std::uint64_t seed, const std::string& planner, double time, int iterations, bool refine,
+                   const std::string& robot, std::optional<int> size) {
+  irl::mandril::PlanEvalConfig config;
+  irl::mandril::EvalConfig& t = config.tasks;
+  t.prior = prior, t.setting = setting, t.counts = worlds::parse_counts(counts), t.tasks = tasks;
+  t.tuning_tasks = tuning_tasks, t.seed = seed;
+  tasks_of_models(t, size);
+  config.shots = shots, config.walls = walls, config.risks = risks, config.prior_precision = prior_precision;
+  config.plan.planner = planning::parse_planner(planner), config.plan.time_s = time;
+  config.plan.planner_iterations = iterations, config.plan.refine = refine;
+  config.plan.robot = planning::Footprint::parse(robot);
+  irl::mandril::PlanEvalReport report;
+  {
+    py::gil_scoped_release release;
+    report =
+        with_keywords({{"grid", "size"}, {"time_s", "time"}}, [&] { return irl::mandril::evaluate_plans(config); });
+  }
+  using Row = irl::mandril::PlanEvalRow;
+  const auto column = [&](auto field) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(report.rows.size()));
+    for (std::size_t i = 0; i < report.rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report.rows[i]);
+    return to_numpy(v);
+  };
+  py::list failure, message;
+  for (const Row& r : report.rows) failure.append(planning::describe(r.failure)), message.append(r.message);
+  py::dict rows;
+  rows["task"] = column([](const Row& r) { return r.task; });
+  rows["truth"] = column([](const Row& r) { return r.truth; });
+  rows["risk"] = column([](const Row& r) { return r.risk; });
+  rows["solved"] = column([](const Row& r) { return r.solved; });
+  rows["success"] = column([](const Row& r) { return r.success; });
+  rows["cost"] = column([](const Row& r) { return r.cost; });
+  rows["failure"] = failure, rows["message"] = message;
+  py::list settings;
+  for (const irl::mandril::PlanEvalSetting& st : report.settings) {
+    py::dict d, outcomes;
+    for (const auto& [f, n] : st.outcomes) outcomes[py::str(planning::describe(f))] = n;
+    d["label"] = st.label, d["truth"] = st.truth, d["risk"] = st.risk, d["chosen"] = st.chosen;
+    d["outcomes"] = outcomes, d["median_cost_ratio"] = st.median_cost_ratio;
+    settings.append(d);
+  }
+  py::dict out;
+  out["rows"] = rows, out["settings"] = settings, out["chosen_risk"] = report.chosen_risk;
+  out["tuning"] = report.tuning, out["tasks"] = report.tasks;
+  out["family"] = irl::mandril::to_string(t.family), out["size"] = t.grid;
+  return out;
+}
+
+constexpr const char* kEvalPlanDoc = R"doc(
+The planning protocol of `intent eval plan`: the prior adapted to K = `shots`
+demonstrations of each held-out task in A, its reward applied to the
+rearranged B with `walls` walls, planned from the start cell farthest from
+the true goal (OMPL `planner` for `time` s or `iterations`, then Ipopt when
+`refine`) with the true reward first and then each risk level k of `risks`
+(plans on r - k*sd, the Laplace posterior's sd); several risks: the one with
+the most successes on `tuning_tasks` training-split tasks is chosen first.
+Success: the path ends in the true goal cell through no obstacle cell and
+touches no wall. Returns {"rows": {"task", "truth", "risk", "solved",
+"success", "cost": numpy arrays; "failure", "message": lists; in
+results.csv's order}, "settings": [per setting: label, truth, risk, chosen,
+outcomes {failure: tasks}, median_cost_ratio], "chosen_risk", "tuning":
+[(risk, successes)], "tasks", "family", "size"}. OMPL draws from one stream
+per process, seeded by the process's first plan: a run reproduces a shipped
+results.csv when it is the first planning of its process. Releases the GIL.)doc";
+
 constexpr const char* kGoalEvalDoc = R"doc(
 The goal-classifier protocol of `intent goal eval`: for `concepts` held-out
 concepts of each family (split "test"; "train" for training concepts), each
@@ -317,6 +394,11 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
           "The model file's metadata (architecture, training command and settings) as a dict");
 
   def_eval_irl(m);
+  m.def("eval_plan", &eval_plan, py::arg("prior"), py::arg("setting") = "test-seen", py::arg("counts") = "fixed",
+        py::arg("tasks") = 32, py::arg("shots") = 4, py::arg("walls") = 4, py::arg("risks") = std::vector<double>{0.0},
+        py::arg("prior_precision") = 1.0, py::arg("tuning_tasks") = 8, py::arg("seed") = 1,
+        py::arg("planner") = "bitstar", py::arg("time") = 1.0, py::arg("iterations") = 0, py::arg("refine") = true,
+        py::arg("robot") = "disc:0.25", py::arg("size") = py::none(), kEvalPlanDoc);
 }
 
 // FLO goal classifiers.

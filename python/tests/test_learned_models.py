@@ -1,7 +1,9 @@
 """The shipped MandRIL prior and FLO prior, used from Python."""
 
+import json
 import os
 import subprocess
+import sys
 
 import numpy as np
 
@@ -122,3 +124,32 @@ def test_goal_eval_reproduces_the_shipped_results_csv_and_summary():
     assert out["summary"]["families"] == ["present", "zone", "near", "offset", "all"]
     for cell in out["summary"]["cells"]:
         assert abs(cell["roc_auc"]["mean"] - table[(cell["family"], cell["method"])]) <= 5e-4, cell
+
+
+def test_eval_plan_reproduces_the_shipped_results_csv_in_a_fresh_process():
+    # OMPL draws from one stream per process, seeded by its first plan: the protocol reproduces a shipped
+    # table when it is its process's first planning, as it was in `intent eval plan` (data/planning/README.md).
+    shipped = SOURCE / "data" / "planning" / "eval" / "grid8-typed-small"
+    script = f"""
+import json, intent
+out = intent.eval_plan(prior={str(SOURCE / "data" / "priors" / "grid8-typed.pt")!r}, setting="test-unseen",
+                       counts="random", tasks=4, shots=4, walls=4, risks=[0, 10], tuning_tasks=4, time=60,
+                       iterations=2000)
+r = out["rows"]
+print(json.dumps({{"rows": {{k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in r.items()}},
+                  "settings": out["settings"], "chosen": out["chosen_risk"]}}))
+"""
+    run = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True,
+                         env=dict(os.environ), timeout=600)
+    out = json.loads(run.stdout)
+    r = out["rows"]
+    lines = shipped.joinpath("results.csv").read_text().splitlines()
+    assert lines[0] == "task,reward,risk,solved,failure,success,cost,message"
+    assert len(lines) - 1 == len(r["task"])
+    for i, line in enumerate(lines[1:]):
+        task, reward, risk, solved, failure, success, cost, message = line.split(",", 7)
+        assert (int(task), reward == "true", float(risk), int(solved), failure, int(success), message.strip('"')) == (
+            int(r["task"][i]), bool(r["truth"][i]), r["risk"][i], int(r["solved"][i]), r["failure"][i],
+            int(r["success"][i]), r["message"][i]), line
+        assert abs(r["cost"][i] - float(cost)) <= 1e-4 * max(1.0, abs(float(cost))), line
+    assert out["chosen"] == 0 and [s["label"] for s in out["settings"]] == ["true", "inferred", "inferred, risk 10"]
