@@ -7,9 +7,7 @@
 // where the concept does not hold; success = the oracle says it holds after.
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
@@ -20,18 +18,13 @@
 #include "cli/verbs.hpp"
 #include "common/atomic_file.hpp"
 #include "common/error.hpp"
-#include "common/progress.hpp"
 #include "common/statistics.hpp"
-#include "goals/flo.hpp"
-#include "irl/laplace.hpp"
+#include "goals/goal_plan_eval.hpp"
 #include "irl/mandril/evaluate.hpp"
 #include "irl/mandril/plan_eval.hpp"
-#include "planning/fine_grid.hpp"
 #include "planning/goal_search.hpp"
 #include "planning/plan_episodes.hpp"
-#include "planning/refine.hpp"
 #include "planning/render_plan.hpp"
-#include "worlds/nav2d.hpp"
 #include "worlds/png.hpp"
 
 namespace intent::cli {
@@ -133,17 +126,9 @@ void run_plan_eval(PlanEvalArgs& args) {
 }
 
 struct GoalPlanEvalArgs {
-  std::string prior = "data/goals/posterior.pt", split = "test", out;
-  std::vector<std::string> families{"zone", "near", "offset"};
-  int concepts = 32, shots = 5, steps = -1;
-  std::uint64_t seed = 1;
-  planning::GoalSearchOptions search;
-};
-
-// What a goal-plan evaluation counts, for one family or all.
-struct GoalPlanTally {
-  int started = 0, collisions = 0, success[3] = {0, 0, 0};
-  std::vector<double> errors, placement_aucs;
+  goals::GoalPlanEvalConfig config;
+  std::string split = "test", out;
+  std::vector<std::string> families{"zone", "near", "offset"};  // parsed into the config in the callback
 };
 
 // The median and the mean of `values` (the mean first with `mean_first`) in
@@ -159,20 +144,20 @@ std::string two_averages(const std::vector<double>& values, const char* format, 
 }
 
 // summary.md of a goal-plan evaluation.
-std::string goal_plan_summary(const GoalPlanEvalArgs& args, const std::map<std::string, GoalPlanTally>& by_family,
-                              const GoalPlanTally& all, int unstarted) {
+std::string goal_plan_summary(const GoalPlanEvalArgs& args, const goals::GoalPlanReport& report) {
+  const goals::GoalPlanEvalConfig& c = args.config;
   std::ostringstream md;
   md << "# Classifier-driven goals\n\n"
-     << args.concepts << " held-out (" << args.split << ") concepts; the prior `" << args.prior << "` adapted from "
-     << args.shots
+     << c.concepts << " held-out (" << args.split << ") concepts; the prior `" << c.prior << "` adapted from "
+     << c.shots
      << " positives; in a positive scene of each concept with the concept's object moved to a random free place where "
         "the concept no longer holds, CEM ("
-     << args.search.population << " candidates, " << args.search.elites << " elites, " << args.search.iterations
-     << " iterations, objective the mean log p (from the log-odds) over " << args.search.perturbations
-     << " renderings with moves of up to " << args.search.jitter_px
+     << c.search.population << " candidates, " << c.search.elites << " elites, " << c.search.iterations
+     << " iterations, objective the mean log p (from the log-odds) over " << c.search.perturbations
+     << " renderings with moves of up to " << c.search.jitter_px
      << " px; 4x as many uniform candidates first) and local refinements around the last elites' mean and the best "
         "candidate choose where the concept's object goes, "
-     << planning::to_string(args.search.planner) << " for " << args.search.time_s
+     << planning::to_string(c.search.planner) << " for " << c.search.time_s
      << " s carries it. Judged where the executed path ends: success at 4 px is a collision-free path and the oracle "
         "(an offset's target within its 4-px tolerance); at 6 and 8 px the object may be 2 and 4 px further from "
         "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement "
@@ -181,77 +166,47 @@ std::string goal_plan_summary(const GoalPlanEvalArgs& args, const std::map<std::
         "concept holds against the rest (the ranking the search needs).\n\n"
      << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
         "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  auto row = [&](const std::string& name, const GoalPlanTally& t) {
+  auto row = [&](const std::string& name, const goals::GoalPlanTally& t) {
     md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
        << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | "
        << two_averages(t.errors, "%.2f | %.2f", "0.00 | 0.00", false) << " | " << t.collisions << " | "
        << two_averages(t.placement_aucs, "%.3f | %.3f", "– | –", true) << " |\n";
   };
-  for (const auto& [name, t] : by_family) row(name, t);
-  row("all", all);
-  if (unstarted > 0)
+  for (const auto& [name, t] : report.by_family) row(name, t);
+  row("all", report.all);
+  if (report.unstarted > 0)
     md << "\n"
-       << unstarted << " concept" << (unstarted == 1 ? "" : "s")
+       << report.unstarted << " concept" << (report.unstarted == 1 ? "" : "s")
        << " had no start scene (no place for the object where the concept does not hold): skipped, not counted.\n";
   return md.str();
 }
 
 void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   create_output_directory(args.out, "--out");
-  std::vector<worlds::ConceptFamily> families;
-  for (const std::string& f : args.families) families.push_back(worlds::parse_family(f));
-  const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
-  const goals::GoalClassifier prior = goals::GoalClassifier::load(args.prior);
-  // Success at 4, 6 and 8 px: the object's centre within 0, 2, 4 px of where the concept holds (an offset's
-  // target within 4, 6, 8 px, its tolerance being 4).
-  constexpr double kJudgedAtPx[] = {4, 6, 8};
-  constexpr double kTolerancePx = 4;
+  args.config.families.clear();
+  for (const std::string& f : args.families) args.config.families.push_back(worlds::parse_family(f));
+  args.config.split = worlds::parse_concept_split(args.split);
+  const goals::GoalPlanReport report =
+      goals::evaluate_goal_plans(args.config, [&](int j, const planning::GoalPlanEpisode& episode) {
+        if (j < kPictures)
+          worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
+                            planning::render_goal_search(*episode.start, episode.found));
+      });
   std::ostringstream csv;
   csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
          "success_8px,placement_auc\n";
-  std::map<std::string, GoalPlanTally> by_family;
-  GoalPlanTally all;
-  int unstarted = 0;
-  Progress progress("eval goal-plan", args.concepts, "concept");
-  for (int j = 0; j < args.concepts; ++j) {
-    Rng rng = Rng(args.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
-    const worlds::Concept concept = worlds::sample_concept(families[j % families.size()], split, rng);
-    std::vector<cv::Mat> positives;
-    for (int k = 0; k < args.shots; ++k)
-      positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, split, rng)));
-    const goals::GoalClassifier classifier = prior.adapted(positives, args.steps);
-    planning::GoalSearchOptions search = args.search;
-    search.seed = args.seed * 7919 + static_cast<std::uint64_t>(j);
-    const planning::GoalPlanEpisode episode = planning::goal_plan_episode(
-        concept, split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search, rng,
-        true);
-    csv << j << ",\"" << concept.spec() << "\"," << bool(episode.start);
-    if (!episode.start) {
-      ++unstarted;
+  for (const goals::GoalPlanRow& r : report.rows) {
+    csv << r.concept << ",\"" << r.spec << "\"," << r.started;
+    if (!r.started) {
       csv << ",,,,,,,,,\n";
-      progress.update(j + 1, "skipped");
       continue;
     }
-    bool ok[3];
-    for (int k = 0; k < 3; ++k) ok[k] = episode.success(kJudgedAtPx[k] - kTolerancePx);
-    for (GoalPlanTally* t : {&by_family[worlds::to_string(concept.family)], &all}) {
-      ++t->started;
-      t->collisions += episode.found.solved() && !episode.collision_free;
-      for (int k = 0; k < 3; ++k) t->success[k] += ok[k];
-      t->errors.push_back(episode.placement_error);
-      if (!std::isnan(episode.placement_auc)) t->placement_aucs.push_back(episode.placement_auc);
-    }
-    csv << "," << episode.found.score << "," << episode.found.objective << "," << episode.found.solved() << ","
-        << episode.collision_free << "," << episode.placement_error << "," << ok[0] << "," << ok[1] << "," << ok[2]
-        << "," << episode.placement_auc << "\n";
-    if (j < kPictures)
-      worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
-                        planning::render_goal_search(*episode.start, episode.found));
-    progress.update(j + 1, "success " + std::to_string(all.success[0]));
+    csv << "," << r.score << "," << r.objective << "," << r.solved << "," << r.collision_free << ","
+        << r.placement_error_px << "," << r.success[0] << "," << r.success[1] << "," << r.success[2] << ","
+        << r.placement_auc << "\n";
   }
-  progress.finish();
   write_file_atomic(args.out + "/results.csv", csv.str());
-  const std::string md = goal_plan_summary(args, by_family, all, unstarted);
+  const std::string md = goal_plan_summary(args, report);
   write_file_atomic(args.out + "/summary.md", md);
   std::printf("%s", md.c_str());
 }
@@ -302,24 +257,25 @@ void add_plan_evals(CLI::App& eval) {
       "Classifier-driven goals on held-out concepts: adapt the FLO prior from K positives, move the concept's object\n"
       "in a scene where the concept does not hold (CEM + planning), judge by the oracle. Writes results.csv,\n"
       "summary.md and pictures of the first concepts into --out.");
-  goal_plan->add_option("--prior", goal->prior, "The goal prior (goal meta-train or goal posterior-prior)")
+  goal_plan->add_option("--prior", goal->config.prior, "The goal prior (goal meta-train or goal posterior-prior)")
       ->capture_default_str();
-  goal_plan->add_option("--concepts", goal->concepts, "Held-out concepts")
+  goal_plan->add_option("--concepts", goal->config.concepts, "Held-out concepts")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  goal_plan->add_option("--shots", goal->shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
+  goal_plan->add_option("--shots", goal->config.shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
   goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")
       ->delimiter(',')
       ->capture_default_str();
   goal_plan->add_option("--split", goal->split, "Concept split")->capture_default_str();
-  goal_plan->add_option("--steps", goal->steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
+  goal_plan
+      ->add_option("--steps", goal->config.steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
       ->check(CLI::Range(-1, 1000))
       ->capture_default_str();
-  add_cem_options(*goal_plan, goal->search);
-  goal_plan->add_option("--time", goal->search.time_s, "Planning time, seconds")
+  add_cem_options(*goal_plan, goal->config.search);
+  goal_plan->add_option("--time", goal->config.search.time_s, "Planning time, seconds")
       ->check(positive_number())
       ->capture_default_str();
-  goal_plan->add_option("--seed", goal->seed, "Seed")->capture_default_str();
+  goal_plan->add_option("--seed", goal->config.seed, "Seed")->capture_default_str();
   goal_plan->add_option("--out", goal->out, "Output directory")->required();
   goal_plan->callback([goal] { run_goal_plan_eval(*goal); });
 }

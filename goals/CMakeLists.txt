@@ -14,6 +14,7 @@ add_library(intent_goals
   posterior_prior.cpp
   baselines.cpp
   evaluate.cpp
-  eval_summary.cpp)
-target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common PRIVATE opencv_imgcodecs)
+  eval_summary.cpp
+  goal_plan_eval.cpp)
+target_link_libraries(intent_goals PUBLIC intent_worlds intent_planning intent_torch_common PRIVATE opencv_imgcodecs)
 target_precompile_headers(intent_goals PRIVATE <torch/torch.h>)
