@@ -25,23 +25,31 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
-                            const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
-  std::ostringstream csv;
-  csv << "method,demos,world,l2,evd,transfer_evd\n";
-  // evd[method][K] and transfer[method][K] in world order (the rows come world by world).
+// evd[method][K] and transfer[method][K] in world order (the rows come world by world), and each method's L2.
+struct DeepIrlTables {
   using Table = std::map<std::string, std::map<int, std::vector<double>>>;
   Table evd, transfer;
   std::map<std::string, std::map<int, double>> l2;
+};
+
+// results.csv, and the tables the summary and the charts read.
+DeepIrlTables write_deep_irl_rows(const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+  std::ostringstream csv;
+  csv << "method,demos,world,l2,evd,transfer_evd\n";
+  DeepIrlTables t;
   for (const auto& r : rows) {
     csv << r.method << ',' << r.demos << ',' << r.world << ',' << r.l2 << ',' << format("%.6f", r.evd) << ','
         << (std::isnan(r.transfer_evd) ? std::string() : format("%.6f", r.transfer_evd)) << '\n';
-    evd[r.method][r.demos].push_back(r.evd);
-    if (!std::isnan(r.transfer_evd)) transfer[r.method][r.demos].push_back(r.transfer_evd);
-    l2[r.method][r.demos] = r.l2;
+    t.evd[r.method][r.demos].push_back(r.evd);
+    if (!std::isnan(r.transfer_evd)) t.transfer[r.method][r.demos].push_back(r.transfer_evd);
+    t.l2[r.method][r.demos] = r.l2;
   }
   write_file_atomic(out + "/results.csv", csv.str());
+  return t;
+}
 
+std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, DeepIrlTables& t) {
+  using Table = DeepIrlTables::Table;
   std::ostringstream md;
   md << "# Deep MaxEnt IRL on a nonlinear reward (ObjectWorld)\n\n"
      << config.size << "x" << config.size << " ObjectWorlds with " << config.objects
@@ -60,17 +68,17 @@ void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
      << "|---:|---|---:|---:|---:|---:|---:|\n";
   for (int k : config.demos)
     for (const std::string& m : irl::nonlinear_benchmark_methods()) {
-      if (!evd[m].count(k)) continue;
-      const auto [mean, half] = mean_ci(evd[m][k]);
+      if (!t.evd[m].count(k)) continue;
+      const auto [mean, half] = mean_ci(t.evd[m][k]);
       md << "| " << k << " | " << m << " | " << format("%.3f (%.3f)", mean, half) << " | "
-         << format("%.3f", quantile(evd[m][k], 0.5)) << " | ";
-      if (transfer[m].count(k)) {
-        const auto [t_mean, t_half] = mean_ci(transfer[m][k]);
-        md << format("%.3f (%.3f)", t_mean, t_half) << " | " << format("%.3f", quantile(transfer[m][k], 0.5));
+         << format("%.3f", quantile(t.evd[m][k], 0.5)) << " | ";
+      if (t.transfer[m].count(k)) {
+        const auto [t_mean, t_half] = mean_ci(t.transfer[m][k]);
+        md << format("%.3f (%.3f)", t_mean, t_half) << " | " << format("%.3f", quantile(t.transfer[m][k], 0.5));
       } else {
         md << "n/a | n/a";
       }
-      md << " | " << l2[m][k] << " |\n";
+      md << " | " << t.l2[m][k] << " |\n";
     }
   md << "\nPaired differences of EVD per test world (negative: the first is better), mean and 95% bootstrap CI:\n\n"
      << "| K | comparison | mean | 95% CI |\n|---:|---|---:|---|\n";
@@ -88,12 +96,15 @@ void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
   };
   for (int k : config.demos) {
     for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}})
-      paired(evd, a, b, k, std::string(a) + " - " + b);
-    paired(transfer, "mlp", "linear", k, "transferred: mlp - linear");
+      paired(t.evd, a, b, k, std::string(a) + " - " + b);
+    paired(t.transfer, "mlp", "linear", k, "transferred: mlp - linear");
   }
-  write_file_atomic(out + "/summary.md", md.str());
+  return md.str();
+}
 
-  const auto chart = [&](const Table& table, const std::string& title, const std::string& file) {
+// evd.png and transfer.png: mean EVD with its interval against K, per method.
+void write_deep_irl_charts(const DeepIrlTables& t, const std::string& out) {
+  const auto chart = [&](const DeepIrlTables::Table& table, const std::string& title, const std::string& file) {
     std::vector<worlds::Series> series;
     for (const std::string& m : irl::nonlinear_benchmark_methods()) {
       const auto it = table.find(m);
@@ -108,9 +119,17 @@ void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
     worlds::write_png(out + "/" + file,
                       worlds::line_chart(series, title, "demonstrations K", "EVD (mean, 95% CI)", true));
   };
-  chart(evd, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations", "evd.png");
-  chart(transfer, "The same rewards in a new layout: EVD vs demonstrations", "transfer.png");
-  std::fputs(md.str().c_str(), stdout);
+  chart(t.evd, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations", "evd.png");
+  chart(t.transfer, "The same rewards in a new layout: EVD vs demonstrations", "transfer.png");
+}
+
+void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
+                            const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+  DeepIrlTables tables = write_deep_irl_rows(rows, out);
+  const std::string md = deep_irl_summary(config, tables);
+  write_file_atomic(out + "/summary.md", md);
+  write_deep_irl_charts(tables, out);
+  std::fputs(md.c_str(), stdout);
 }
 
 }  // namespace

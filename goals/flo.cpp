@@ -397,6 +397,29 @@ class FloLearner final : public MetaLearner {
   int last_warning_;
 };
 
+// The inner step sizes before meta-training: one per tensor (per entry for a
+// learned convnet), inner_lr times the tensor's scale. Cells: the bias starts
+// unadapted (α = 0); a step of inner_lr on the bias alone would call every
+// image a success.
+std::vector<Tensor> initial_step_sizes(const GoalNet& net, const FloConfig& config) {
+  const bool cells = config.architecture == GoalArchitecture::Cells;
+  std::vector<Tensor> alphas;
+  for (std::size_t j = 0; j < net.parameters().size(); ++j)
+    alphas.push_back(torch::full(config.learn_alpha && !cells ? net.parameters()[j].sizes() : torch::IntArrayRef{},
+                                 config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
+                         .requires_grad_(config.learn_alpha));
+  return alphas;
+}
+
+// What every goal prior's metadata says before its training record: provenance, model, adaptation, kind.
+nlohmann::json prior_metadata(const FloConfig& config, const GoalNet& net, int test_steps) {
+  nlohmann::json meta = config.provenance;
+  meta.update(model_metadata(net, config.inner_steps, test_steps, config.head_only));
+  meta["kind"] = "goal-prior";
+  meta["family"] = "tabletop";
+  return meta;
+}
+
 }  // namespace
 
 FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bool resume) {
@@ -415,13 +438,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   spec.coords = config.coords;
   GoalNet net(spec, config.seed);
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
-  std::vector<Tensor> alphas;
-  // Cells: the bias starts unadapted (α = 0); a step of inner_lr on the bias
-  // alone would call every image a success.
-  for (std::size_t j = 0; j < net.parameters().size(); ++j)
-    alphas.push_back(torch::full(config.learn_alpha && !cells ? net.parameters()[j].sizes() : torch::IntArrayRef{},
-                                 config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
-                         .requires_grad_(config.learn_alpha));
+  std::vector<Tensor> alphas = initial_step_sizes(net, config);
   std::vector<Tensor> trained;
   for (std::size_t j = 0; j < net.parameters().size(); ++j)
     if (net.meta_trained(j)) trained.push_back(net.parameters()[j]);
@@ -446,10 +463,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
   if (!loop.restore(resume) && config.pretrain_trunk > 0) {
     pretrain_trunk(net, config);
-    nlohmann::json meta = config.provenance;
-    meta.update(model_metadata(net, config.inner_steps, config.inner_steps, config.head_only));
-    meta["kind"] = "goal-prior";
-    meta["family"] = "tabletop";
+    nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
     meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"meta_iterations", 0}};
     if (distributed::is_root())
       save_model_file(out + ".pretrained.pt", meta, named(net, net.parameters()), alpha_entries(net, alphas));
@@ -478,19 +492,11 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   summary.test_steps = steps.steps;
   summary.seconds = result.seconds;
   summary.resumed_from = result.first_iteration;
-  nlohmann::json meta = config.provenance;
-  meta.update(model_metadata(net, config.inner_steps, summary.test_steps, config.head_only));
-  meta["kind"] = "goal-prior";
-  meta["family"] = "tabletop";
-  meta["training"] = options.config;
-  meta["training"]["seconds"] = summary.seconds;
-  meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
+  nlohmann::json meta = prior_metadata(config, net, summary.test_steps);
+  meta["training"] = training_record(options, result, loop.workers(), steps.scores);
   meta["training"]["validation_auc"] = summary.validation_auc;
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
-  meta["training"]["test_step_choice"] = steps.scores;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
-  meta["training"]["ranks"] = distributed::size();
-  meta["training"]["threads"] = loop.workers();
   if (distributed::is_root()) save_model_file(out, meta, named(net, net.parameters()), alpha_entries(net, alphas));
   return summary;
 }

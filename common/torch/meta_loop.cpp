@@ -145,4 +145,15 @@ std::string curves_csv(const std::string& header, const std::vector<double>& ite
   return csv.str();
 }
 
+nlohmann::json training_record(const MetaLoopOptions& options, const MetaLoopResult& result, int workers,
+                               const nlohmann::json& test_step_choice) {
+  nlohmann::json record = options.config;
+  record["seconds"] = result.seconds;
+  record["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : options.iterations;
+  record["test_step_choice"] = test_step_choice;
+  record["ranks"] = distributed::size();
+  record["threads"] = workers;
+  return record;
+}
+
 }  // namespace intent

@@ -102,6 +102,14 @@ struct MetaLoopResult {
   int first_iteration = 0;  ///< where this process began: 0, or a resumed checkpoint's iteration count
 };
 
+/// The "training" record of a meta-learned model's metadata, as both learners
+/// write it: the configuration (options.config), the training seconds, the
+/// iteration whose parameters were kept (the last when nothing validated),
+/// the test-step choice (common/test_steps.hpp), and the ranks and this
+/// process's `workers` it ran on. Each learner adds its own scores.
+nlohmann::json training_record(const MetaLoopOptions& options, const MetaLoopResult& result, int workers,
+                               const nlohmann::json& test_step_choice);
+
 class MetaLoop {
  public:
   /// `snapshot`: the tensors a best validation keeps (parameters, step sizes),

@@ -603,17 +603,12 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   nlohmann::json meta = config.provenance;
   meta["kind"] = config.pretrain_all ? "pretrain-all" : "prior";
   meta["family"] = to_string(config.family);
-  meta["training"] = options.config;
-  meta["training"]["seconds"] = summary.seconds;
+  meta["training"] = training_record(options, result, loop.workers(), steps.scores);
   meta["training"]["irl_seconds"] = summary.irl_seconds;  // summed over worker threads, this process's
   meta["training"]["validation_evd"] = summary.validation_evd;
   meta["training"]["validation_success"] = summary.validation_success;
-  meta["training"]["best_iteration"] = result.best_iteration > 0 ? result.best_iteration : config.iterations;
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
   meta["test_steps"] = steps.steps;
-  meta["training"]["test_step_choice"] = steps.scores;
-  meta["training"]["ranks"] = distributed::size();
-  meta["training"]["threads"] = loop.workers();
   // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
   std::vector<std::pair<std::string, Tensor>> extra;
   for (std::size_t j = 0; j < log_alphas.size(); ++j)
