@@ -104,6 +104,14 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
   return out;
 }
 
+// [rows]: field(row) of each row, as a numpy column (the protocols' per-task rows for Python).
+template <class Row, class Field>
+py::array_t<double> column_of(const std::vector<Row>& rows, Field field) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(rows[i]);
+  return to_numpy(v);
+}
+
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 // The family and grid size of the tasks: the prior's (or the pretrained model's), `size` overriding the size.
@@ -157,11 +165,7 @@ py::dict eval_irl(const std::string& prior, const std::string& pretrained, const
     py::gil_scoped_release release;
     report = with_keywords({{"grid", "size"}}, [&] { return irl::mandril::evaluate_irl(config); });
   }
-  const auto column = [&](auto field) {
-    Eigen::VectorXd v(static_cast<Eigen::Index>(report.rows.size()));
-    for (std::size_t i = 0; i < report.rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report.rows[i]);
-    return to_numpy(v);
-  };
+  const auto column = [&](auto field) { return column_of(report.rows, field); };
   using Row = irl::mandril::EvalRow;
   py::dict rows;
   py::list method;
@@ -244,11 +248,7 @@ py::dict goal_eval(const std::string& prior, const std::string& posterior, const
     report = goals::evaluate_goals(config);
   }
   using Row = goals::GoalEvalRow;
-  const auto column = [&](auto field) {
-    Eigen::VectorXd v(static_cast<Eigen::Index>(report.size()));
-    for (std::size_t i = 0; i < report.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report[i]);
-    return to_numpy(v);
-  };
+  const auto column = [&](auto field) { return column_of(report, field); };
   py::list method, family, spec;
   for (const Row& r : report) method.append(r.method), family.append(r.family), spec.append(r.concept_spec);
   py::dict rows;
@@ -286,11 +286,7 @@ py::dict eval_plan(const std::string& prior, const std::string& setting, const s
         with_keywords({{"grid", "size"}, {"time_s", "time"}}, [&] { return irl::mandril::evaluate_plans(config); });
   }
   using Row = irl::mandril::PlanEvalRow;
-  const auto column = [&](auto field) {
-    Eigen::VectorXd v(static_cast<Eigen::Index>(report.rows.size()));
-    for (std::size_t i = 0; i < report.rows.size(); ++i) v[static_cast<Eigen::Index>(i)] = field(report.rows[i]);
-    return to_numpy(v);
-  };
+  const auto column = [&](auto field) { return column_of(report.rows, field); };
   py::list failure, message;
   for (const Row& r : report.rows) failure.append(planning::describe(r.failure)), message.append(r.message);
   py::dict rows;
