@@ -25,31 +25,16 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-// evd[method][K] and transfer[method][K] in world order (the rows come world by world), and each method's L2.
-struct DeepIrlTables {
-  using Table = std::map<std::string, std::map<int, std::vector<double>>>;
-  Table evd, transfer;
-  std::map<std::string, std::map<int, double>> l2;
-};
-
-// results.csv, and the tables the summary and the charts read.
-DeepIrlTables write_deep_irl_rows(const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+void write_deep_irl_rows(const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
   std::ostringstream csv;
   csv << "method,demos,world,l2,evd,transfer_evd\n";
-  DeepIrlTables t;
-  for (const auto& r : rows) {
+  for (const auto& r : rows)
     csv << r.method << ',' << r.demos << ',' << r.world << ',' << r.l2 << ',' << format("%.6f", r.evd) << ','
         << (std::isnan(r.transfer_evd) ? std::string() : format("%.6f", r.transfer_evd)) << '\n';
-    t.evd[r.method][r.demos].push_back(r.evd);
-    if (!std::isnan(r.transfer_evd)) t.transfer[r.method][r.demos].push_back(r.transfer_evd);
-    t.l2[r.method][r.demos] = r.l2;
-  }
   write_file_atomic(out + "/results.csv", csv.str());
-  return t;
 }
 
-std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, DeepIrlTables& t) {
-  using Table = DeepIrlTables::Table;
+std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, const irl::NonlinearBenchmarkSummary& s) {
   std::ostringstream md;
   md << "# Deep MaxEnt IRL on a nonlinear reward (ObjectWorld)\n\n"
      << config.size << "x" << config.size << " ObjectWorlds with " << config.objects
@@ -66,69 +51,53 @@ std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, DeepIr
         "nothing to carry.\n\n"
      << "| K | method | mean EVD (95% CI) | median EVD | transferred: mean EVD (95% CI) | median | L2 |\n"
      << "|---:|---|---:|---:|---:|---:|---:|\n";
-  for (int k : config.demos)
-    for (const std::string& m : irl::nonlinear_benchmark_methods()) {
-      if (!t.evd[m].count(k)) continue;
-      const auto [mean, half] = mean_ci(t.evd[m][k]);
-      md << "| " << k << " | " << m << " | " << format("%.3f (%.3f)", mean, half) << " | "
-         << format("%.3f", quantile(t.evd[m][k], 0.5)) << " | ";
-      if (t.transfer[m].count(k)) {
-        const auto [t_mean, t_half] = mean_ci(t.transfer[m][k]);
-        md << format("%.3f (%.3f)", t_mean, t_half) << " | " << format("%.3f", quantile(t.transfer[m][k], 0.5));
-      } else {
-        md << "n/a | n/a";
-      }
-      md << " | " << t.l2[m][k] << " |\n";
-    }
+  for (const irl::NonlinearBenchmarkCell& c : s.cells) {
+    md << "| " << c.demos << " | " << c.method << " | " << format("%.3f (%.3f)", c.evd.mean, c.evd.ci) << " | "
+       << format("%.3f", c.evd.median) << " | ";
+    if (c.has_transfer)
+      md << format("%.3f (%.3f)", c.transfer.mean, c.transfer.ci) << " | " << format("%.3f", c.transfer.median);
+    else
+      md << "n/a | n/a";
+    md << " | " << c.l2 << " |\n";
+  }
   md << "\nPaired differences of EVD per test world (negative: the first is better), mean and 95% bootstrap CI:\n\n"
      << "| K | comparison | mean | 95% CI |\n|---:|---|---:|---|\n";
-  const auto paired = [&](const Table& table, const std::string& a, const std::string& b, int k,
-                          const std::string& label) {
-    const auto ia = table.find(a), ib = table.find(b);
-    if (ia == table.end() || ib == table.end() || !ia->second.count(k) || !ib->second.count(k)) return;
-    const std::vector<double>& x = ia->second.at(k);
-    const std::vector<double>& y = ib->second.at(k);
-    std::vector<double> d;
-    for (std::size_t i = 0; i < x.size(); ++i) d.push_back(x[i] - y[i]);
-    const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
-    md << "| " << k << " | " << label << " | " << format("%.3f", mean_ci(d).first) << " | "
-       << format("[%.3f, %.3f]", lo, hi) << " |\n";
-  };
-  for (int k : config.demos) {
-    for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}})
-      paired(t.evd, a, b, k, std::string(a) + " - " + b);
-    paired(t.transfer, "mlp", "linear", k, "transferred: mlp - linear");
-  }
+  for (const irl::NonlinearBenchmarkPaired& p : s.paired)
+    md << "| " << p.demos << " | " << p.label << " | " << format("%.3f", p.mean) << " | "
+       << format("[%.3f, %.3f]", p.lo, p.hi) << " |\n";
   return md.str();
 }
 
 // evd.png and transfer.png: mean EVD with its interval against K, per method.
-void write_deep_irl_charts(const DeepIrlTables& t, const std::string& out) {
-  const auto chart = [&](const DeepIrlTables::Table& table, const std::string& title, const std::string& file) {
+void write_deep_irl_charts(const irl::NonlinearBenchmarkSummary& s, const std::string& out) {
+  for (const bool transferred : {false, true}) {
     std::vector<worlds::Series> series;
     for (const std::string& m : irl::nonlinear_benchmark_methods()) {
-      const auto it = table.find(m);
-      if (it == table.end()) continue;
-      worlds::Series s{m, {}, {}, {}, {}};
-      for (const auto& [k, values] : it->second) {
-        const auto [mean, half] = mean_ci(values);
-        s.x.push_back(k), s.y.push_back(mean), s.lo.push_back(mean - half), s.hi.push_back(mean + half);
-      }
-      series.push_back(std::move(s));
+      std::map<int, irl::WorldsMetric> by_k;  // K ascending, whatever order --demos gave
+      for (const irl::NonlinearBenchmarkCell& c : s.cells)
+        if (c.method == m && (!transferred || c.has_transfer)) by_k[c.demos] = transferred ? c.transfer : c.evd;
+      if (by_k.empty()) continue;
+      worlds::Series line{m, {}, {}, {}, {}};
+      for (const auto& [k, v] : by_k)
+        line.x.push_back(k), line.y.push_back(v.mean), line.lo.push_back(v.mean - v.ci),
+            line.hi.push_back(v.mean + v.ci);
+      series.push_back(std::move(line));
     }
-    worlds::write_png(out + "/" + file,
-                      worlds::line_chart(series, title, "demonstrations K", "EVD (mean, 95% CI)", true));
-  };
-  chart(t.evd, "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations", "evd.png");
-  chart(t.transfer, "The same rewards in a new layout: EVD vs demonstrations", "transfer.png");
+    worlds::write_png(out + (transferred ? "/transfer.png" : "/evd.png"),
+                      worlds::line_chart(series,
+                                         transferred ? "The same rewards in a new layout: EVD vs demonstrations"
+                                                     : "Deep MaxEnt IRL on ObjectWorld: EVD vs demonstrations",
+                                         "demonstrations K", "EVD (mean, 95% CI)", true));
+  }
 }
 
 void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
                             const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
-  DeepIrlTables tables = write_deep_irl_rows(rows, out);
-  const std::string md = deep_irl_summary(config, tables);
+  write_deep_irl_rows(rows, out);
+  const irl::NonlinearBenchmarkSummary summary = irl::summarize(config, rows);
+  const std::string md = deep_irl_summary(config, summary);
   write_file_atomic(out + "/summary.md", md);
-  write_deep_irl_charts(tables, out);
+  write_deep_irl_charts(summary, out);
   std::fputs(md.c_str(), stdout);
 }
 

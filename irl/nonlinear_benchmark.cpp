@@ -1,10 +1,13 @@
 #include "irl/nonlinear_benchmark.hpp"
 
+#include <cmath>
 #include <limits>
+#include <map>
 #include <utility>
 
 #include "common/error.hpp"
 #include "common/rng.hpp"
+#include "common/statistics.hpp"
 #include "irl/experts.hpp"
 #include "irl/maxent_irl.hpp"
 #include "irl/metrics.hpp"
@@ -115,6 +118,48 @@ std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBen
     }
   }
   return results;
+}
+
+NonlinearBenchmarkSummary summarize(const NonlinearBenchmarkConfig& config,
+                                    const std::vector<NonlinearBenchmarkResult>& rows) {
+  // evd[method][K] and transfer[method][K] in world order (the rows come world by world), and each method's L2.
+  using Table = std::map<std::string, std::map<int, std::vector<double>>>;
+  Table evd, transfer;
+  std::map<std::string, std::map<int, double>> l2;
+  for (const auto& r : rows) {
+    evd[r.method][r.demos].push_back(r.evd);
+    if (!std::isnan(r.transfer_evd)) transfer[r.method][r.demos].push_back(r.transfer_evd);
+    l2[r.method][r.demos] = r.l2;
+  }
+  const auto metric = [](const std::vector<double>& v) {
+    const auto [mean, ci] = mean_ci(v);
+    return WorldsMetric{mean, ci, quantile(v, 0.5)};
+  };
+  NonlinearBenchmarkSummary summary;
+  for (int k : config.demos)
+    for (const std::string& m : nonlinear_benchmark_methods()) {
+      if (!evd[m].count(k)) continue;
+      NonlinearBenchmarkCell cell{k, m, l2[m][k], metric(evd[m][k]), transfer[m].count(k) > 0, {}};
+      if (cell.has_transfer) cell.transfer = metric(transfer[m][k]);
+      summary.cells.push_back(cell);
+    }
+  const auto paired = [&](const Table& table, const std::string& a, const std::string& b, int k,
+                          const std::string& label) {
+    const auto ia = table.find(a), ib = table.find(b);
+    if (ia == table.end() || ib == table.end() || !ia->second.count(k) || !ib->second.count(k)) return;
+    const std::vector<double>& x = ia->second.at(k);
+    const std::vector<double>& y = ib->second.at(k);
+    std::vector<double> d;
+    for (std::size_t i = 0; i < x.size(); ++i) d.push_back(x[i] - y[i]);
+    const auto [lo, hi] = bootstrap_mean_ci(d, 10000, config.seed);
+    summary.paired.push_back({k, label, mean_ci(d).first, lo, hi});
+  };
+  for (int k : config.demos) {
+    for (const auto& [a, b] : {std::pair{"mlp", "linear"}, {"mlp", "tabular"}, {"mlp+val", "mlp"}})
+      paired(evd, a, b, k, std::string(a) + " - " + b);
+    paired(transfer, "mlp", "linear", k, "transferred: mlp - linear");
+  }
+  return summary;
 }
 
 }  // namespace intent::irl

@@ -50,4 +50,36 @@ struct NonlinearBenchmarkResult {
 std::vector<NonlinearBenchmarkResult> run_nonlinear_benchmark(const NonlinearBenchmarkConfig& config,
                                                               const std::function<void(int, int)>& on_fit = {});
 
+/// One metric over the test worlds: the mean with its 95% Student-t half-width, and the median.
+struct WorldsMetric {
+  double mean = 0.0, ci = 0.0, median = 0.0;
+};
+
+/// A (K, method) row of the benchmark's table.
+struct NonlinearBenchmarkCell {
+  int demos = 0;
+  std::string method;
+  double l2 = 0.0;  ///< the tuned penalty
+  WorldsMetric evd;
+  bool has_transfer = false;  ///< false for tabular (nothing carries) and with one test world
+  WorldsMetric transfer;      ///< the fits applied to the next world's features
+};
+
+/// EVD(first) − EVD(second) paired on the test worlds: mean and 95% bootstrap interval.
+struct NonlinearBenchmarkPaired {
+  int demos = 0;
+  std::string label;  ///< "mlp - linear", ..., "transferred: mlp - linear"
+  double mean = 0.0, lo = 0.0, hi = 0.0;
+};
+
+struct NonlinearBenchmarkSummary {
+  std::vector<NonlinearBenchmarkCell> cells;     ///< config.demos × nonlinear_benchmark_methods(), those that ran
+  std::vector<NonlinearBenchmarkPaired> paired;  ///< per K: mlp − linear, mlp − tabular, mlp+val − mlp, transferred
+};
+
+/// The aggregates of `rows` (run_nonlinear_benchmark(config)'s): what the
+/// CLI's tables and charts show. The bootstrap is seeded with config.seed.
+NonlinearBenchmarkSummary summarize(const NonlinearBenchmarkConfig& config,
+                                    const std::vector<NonlinearBenchmarkResult>& rows);
+
 }  // namespace intent::irl

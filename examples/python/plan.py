@@ -21,6 +21,10 @@ def main():
     result = intent.plan(world, reward, planner="bitstar", time=1.0)
     print(f"{result.planner}: solved {result.solved}, cost {result.cost:.2f}, {len(result.waypoints)} waypoints")
     print("path (x, y):", np.round(result.waypoints[:, :2], 2).tolist())
+    # The world's own goal: the cell of the highest true reward, centre at (col + 0.5, row + 0.5).
+    row, col = divmod(int(np.argmax(world.true_reward())), world.size)
+    end = result.waypoints[-1, :2]
+    print("ends in the true goal cell:", bool(col <= end[0] <= col + 1 and row <= end[1] <= row + 1))
 
 
 if __name__ == "__main__":

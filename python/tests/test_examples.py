@@ -19,9 +19,12 @@ def test_infer_reward_finds_the_goal_and_reports_the_solver_against_numpy():
     assert "dense numpy" in out and "x);" in out, out
 
 
-def test_learn_goal_and_plan_run():
-    assert "AUC" in run("learn_goal.py")
-    assert "solved True" in run("plan.py")
+def test_a_goal_learned_from_five_positives_separates_held_out_scenes_and_the_plan_reaches_the_goal():
+    out = run("learn_goal.py")
+    auc = float(out.split("AUC ")[1].split()[0])
+    assert auc > 0.9, out  # a zone concept from 5 positives: the posterior's test AUC is 0.96 (data/goals/README.md)
+    out = run("plan.py")
+    assert "solved True" in out and "ends in the true goal cell: True" in out, out
 
 
 def test_eval_irl_shows_the_typed_prior_beating_linear_irl_on_unseen_types():
