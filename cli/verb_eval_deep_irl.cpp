@@ -73,10 +73,16 @@ void write_deep_irl_charts(const irl::NonlinearBenchmarkSummary& s, const std::s
   for (const bool transferred : {false, true}) {
     std::vector<worlds::Series> series;
     for (const std::string& m : irl::nonlinear_benchmark_methods()) {
+      // Every method that ran has a series in both charts (tabular's transferred one empty), so that a
+      // method keeps its colour from one chart to the other.
       std::map<int, irl::WorldsMetric> by_k;  // K ascending, whatever order --demos gave
-      for (const irl::NonlinearBenchmarkCell& c : s.cells)
-        if (c.method == m && (!transferred || c.has_transfer)) by_k[c.demos] = transferred ? c.transfer : c.evd;
-      if (by_k.empty()) continue;
+      bool ran = false;
+      for (const irl::NonlinearBenchmarkCell& c : s.cells) {
+        if (c.method != m) continue;
+        ran = true;
+        if (!transferred || c.has_transfer) by_k[c.demos] = transferred ? c.transfer : c.evd;
+      }
+      if (!ran) continue;
       worlds::Series line{m, {}, {}, {}, {}};
       for (const auto& [k, v] : by_k)
         line.x.push_back(k), line.y.push_back(v.mean), line.lo.push_back(v.mean - v.ci),
