@@ -56,7 +56,8 @@ void add_world_verb(CLI::App& app) {
   verb->add_option("--slip", args->config.slip, "Probability that a move is replaced by another")
       ->capture_default_str();
   verb->add_option("--horizon", args->config.horizon, "Horizon T (0: 2N)")->capture_default_str();
-  verb->add_option("--discount", args->config.discount, "Discount in [0, 1] (0: a myopic expert)")->capture_default_str();
+  verb->add_option("--discount", args->config.discount, "Discount in [0, 1] (0: a myopic expert)")
+      ->capture_default_str();
   verb->add_option("--object-types", args->config.n_object_types, "Grid worlds: number of object types")
       ->capture_default_str();
   add_counts_option(*verb, args->config.counts);

@@ -39,7 +39,7 @@ struct PlanRequest {
   Eigen::Vector2d goal{0.5, 0.5};
   double goal_tolerance = 0.25;        ///< cells
   Planner planner = Planner::BitStar;  ///< one of ompl_planners()
-  double time_s = 1.0;  ///< (0, kMaxPlanSeconds]
+  double time_s = 1.0;                 ///< (0, kMaxPlanSeconds]
   /// > 0: also stop after this many iterations of the planner (for FMT*, its
   /// batch of samples), time_s remaining a ceiling: a budget that does not
   /// depend on the machine's speed or load. 0: time_s alone.
