@@ -13,6 +13,8 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -155,14 +157,29 @@ TEST(Cli, EvalDeepIrlWritesEveryMethodsEvdInItsOwnWorldAndInANewLayout) {
   std::getline(csv, line);
   EXPECT_EQ(line, "method,demos,world,l2,evd,transfer_evd");
   std::map<std::string, int> rows;
+  std::map<std::string, double> evd_sum;  // per method, over the test worlds
   while (std::getline(csv, line)) {
     const std::string method = line.substr(0, line.find(','));
     ++rows[method];
     const bool transferred = line.back() != ',';
     EXPECT_EQ(transferred, method != "tabular") << line;
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) cells.push_back(f);
+    const double evd = std::stod(cells.at(4));
+    EXPECT_TRUE(std::isfinite(evd) && evd >= -1e-9) << line;  // no reward beats the true one's policy
+    evd_sum[method] += evd;
   }
   EXPECT_EQ(rows, (std::map<std::string, int>{{"linear", 2}, {"mlp", 2}, {"mlp+val", 2}, {"tabular", 2}}));
-  EXPECT_NE(slurp(dir.file("e/summary.md")).find("transferred: mlp - linear"), std::string::npos);
+  // The table is the rows' statistics: each method's mean EVD, to the 3 decimals it shows (the rows keep 6).
+  const std::string summary = slurp(dir.file("e/summary.md"));
+  EXPECT_NE(summary.find("transferred: mlp - linear"), std::string::npos);
+  for (const auto& [method, sum] : evd_sum) {
+    const std::string head = "| 4 | " + method + " | ";
+    const std::size_t at = summary.find(head);
+    ASSERT_NE(at, std::string::npos) << head << "\n" << summary;
+    EXPECT_NEAR(std::stod(summary.substr(at + head.size())), sum / 2, 5e-4 + 1e-6) << method;
+  }
   EXPECT_TRUE(is_png(dir.file("e/evd.png")) && is_png(dir.file("e/transfer.png")));
   for (const char* bad : {"--demos 0", "--l2-grid -1", "--size 2", "--hidden 0"}) {
     const Outcome o = intent(std::string("-q eval deep-irl --worlds 1 --train-worlds 1 --steps 1 --demos 1 ") + bad +
