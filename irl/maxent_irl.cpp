@@ -56,6 +56,8 @@ namespace {
 
 constexpr std::array<EnumName<RewardModelKind>, 3> kRewardModelNames{
     {{RewardModelKind::Tabular, "tabular"}, {RewardModelKind::Linear, "linear"}, {RewardModelKind::Mlp, "mlp"}}};
+constexpr std::array<EnumName<RewardKind>, 2> kRewardKindNames{
+    {{RewardKind::State, "state"}, {RewardKind::StateAction, "state-action"}}};
 
 }  // namespace
 
@@ -63,6 +65,12 @@ std::string to_string(RewardModelKind kind) { return name_of(kRewardModelNames, 
 
 RewardModelKind parse_reward_model(const std::string& name, const std::string& field) {
   return value_of(kRewardModelNames, name, field);
+}
+
+std::string to_string(RewardKind kind) { return name_of(kRewardKindNames, kind); }
+
+RewardKind parse_reward_kind(const std::string& name, const std::string& field) {
+  return value_of(kRewardKindNames, name, field);
 }
 
 IrlResult maxent_irl(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos, const IrlOptions& options,

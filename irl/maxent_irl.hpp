@@ -25,6 +25,11 @@ std::string to_string(RewardModelKind kind);
 /// The kind to_string names `name`. Throws intent::Error naming `field`, and listing the names, for another name.
 RewardModelKind parse_reward_model(const std::string& name, const std::string& field = "model");
 
+/// "state" or "state-action".
+std::string to_string(RewardKind kind);
+/// The kind to_string names `name`. Throws intent::Error naming `field`, and listing the names, for another name.
+RewardKind parse_reward_kind(const std::string& name, const std::string& field = "reward");
+
 struct IrlOptions {
   RewardModelKind model = RewardModelKind::Tabular;
   /// State rewards r(s) [S], or (tabular only) state-action rewards r(s, a)

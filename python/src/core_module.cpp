@@ -164,11 +164,7 @@ Demonstrations to_demos(const py::object& demos, const TabularMdp& mdp, const st
 // ---- Solver --------------------------------------------------------------
 
 // "state" (r [S]) or "state-action" (r [A*S], index a*S + s).
-irl::RewardKind reward_kind(const std::string& name) {
-  if (name == "state") return irl::RewardKind::State;
-  if (name == "state-action") return irl::RewardKind::StateAction;
-  throw Error("", "reward", "expected state or state-action, got \"" + name + "\"");
-}
+irl::RewardKind reward_kind(const std::string& name) { return irl::parse_reward_kind(name, "reward"); }
 
 Eigen::Index reward_width(const TabularMdp& mdp, irl::RewardKind kind) {
   return kind == irl::RewardKind::State ? mdp.n_states : static_cast<Eigen::Index>(mdp.n_states) * mdp.n_actions;

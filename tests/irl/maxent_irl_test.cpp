@@ -22,6 +22,7 @@ namespace {
 TEST(EnumNames, EveryRewardModelKindRoundTripsThroughItsName) {
   for (RewardModelKind v : {RewardModelKind::Tabular, RewardModelKind::Linear, RewardModelKind::Mlp})
     EXPECT_EQ(parse_reward_model(to_string(v)), v);
+  for (RewardKind v : {RewardKind::State, RewardKind::StateAction}) EXPECT_EQ(parse_reward_kind(to_string(v)), v);
 }
 
 struct GridTaskFixture {
