@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <set>
 #include <sstream>
 
 #include "cli/planner_options.hpp"
@@ -61,8 +60,7 @@ void write_plan_rows(const irl::mandril::PlanEvalReport& report, const std::stri
 // summary.md: the protocol in a paragraph, then a row per setting.
 std::string plan_summary(const PlanEvalArgs& args, const irl::mandril::PlanEvalReport& report) {
   const irl::mandril::EvalConfig& c = args.config.tasks;
-  const std::vector<double>& risks = args.config.risks;
-  const bool several = std::set<double>(risks.begin(), risks.end()).size() > 1;
+  const bool several = report.settings.size() > 2;  // "true" and more than one κ
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
      << "Held-out " << irl::mandril::to_string(c.family) << " " << c.grid << "×" << c.grid << " " << c.setting
@@ -74,7 +72,7 @@ std::string plan_summary(const PlanEvalArgs& args, const irl::mandril::PlanEvalR
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
      << "wall; a failure is counted under the first of these it breaks. Success with its 95% Wilson interval.";
-  if (*std::max_element(risks.begin(), risks.end()) > 0)
+  if (report.settings.back().risk > 0)  // the settings' κ ascend
     md << " `risk κ` plans on r − κσ (σ: the Laplace posterior over the adapted head, prior precision "
        << args.config.prior_precision
        << "), the goal kept at the point estimate's best cell; κ = " << report.chosen_risk

@@ -80,7 +80,7 @@ Eigen::VectorXd world_reward(const PlanArgs& args, const worlds::GridScene& scen
     return worlds::true_reward(scene);
   }
   const worlds::RewardFile file = worlds::read_reward(args.reward);
-  worlds::check_reward_fits(file, worlds::grid_mdp(scene), args.reward, args.world);
+  worlds::check_reward_fits(file, scene.cells(), worlds::state_digest(scene), args.reward, args.world);
   if (args.risk == 0) return file.values;
   if (file.sd.size() == 0)
     throw Error(args.reward, "sd", "--risk needs the reward's standard deviations (intent infer --uncertainty)");

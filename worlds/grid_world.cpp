@@ -237,6 +237,10 @@ TabularMdp grid_mdp(const GridScene& scene) {
   return mdp;
 }
 
+std::string state_digest(const GridScene& scene) {
+  return state_digest(scene.cells(), scene.size, scene.size, cell_features(scene), SparseRows{});
+}
+
 void validate_scene(const GridScene& scene, const std::string& file) {
   const int n = scene.size;
   if (n < 2 || n > 4096) throw Error(file, "size", "expected an integer in [2, 4096], got " + std::to_string(n));

@@ -139,6 +139,9 @@ Eigen::MatrixXd cell_features(const GridScene& scene, std::vector<std::string>* 
 /// probability `slip` the action is replaced by one of the 8 others uniformly;
 /// uniform start over all cells; features and (if the task is known) the true reward.
 TabularMdp grid_mdp(const GridScene& scene);
+/// state_digest(grid_mdp(scene)), without building the MDP's transitions (a
+/// world's cells always have features, so the transitions do not enter it).
+std::string state_digest(const GridScene& scene);
 
 /// Throws intent::Error naming `file` when the scene is inconsistent (sizes,
 /// type indices, task types that do not exist, a goal type placed nowhere).

@@ -129,12 +129,16 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file) {
 }
 
 std::string state_digest(const TabularMdp& mdp) {
+  return state_digest(mdp.n_states, mdp.grid_rows, mdp.grid_cols, mdp.features, mdp.transitions);
+}
+
+std::string state_digest(int n_states, int grid_rows, int grid_cols, const Eigen::MatrixXd& features,
+                         const SparseRows& p) {
   Fnv1a h;
-  const std::int64_t shape[] = {mdp.n_states, mdp.grid_rows, mdp.grid_cols, mdp.features.rows(), mdp.features.cols()};
+  const std::int64_t shape[] = {n_states, grid_rows, grid_cols, features.rows(), features.cols()};
   h.add(shape, sizeof shape);
-  h.add(mdp.features.data(), static_cast<std::size_t>(mdp.features.size()) * sizeof(double));
-  if (mdp.features.cols() == 0) {
-    const SparseRows& p = mdp.transitions;
+  h.add(features.data(), static_cast<std::size_t>(features.size()) * sizeof(double));
+  if (features.cols() == 0) {
     h.add(p.row_ptr.data(), p.row_ptr.size() * sizeof(std::int64_t));
     h.add(p.col.data(), p.col.size() * sizeof(std::int32_t));
     h.add(p.value.data(), p.value.size() * sizeof(double));

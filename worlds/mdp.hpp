@@ -80,5 +80,9 @@ void validate_mdp(const TabularMdp& mdp, const std::string& file);
 /// equal digests read a feature reward, and index a tabular one, alike; a
 /// world rearranged (objects moved) has another digest.
 std::string state_digest(const TabularMdp& mdp);
+/// The same digest from its parts: S, the grid shape (0 × 0 when none), the
+/// features [S × F] and the transitions (read only when F = 0).
+std::string state_digest(int n_states, int grid_rows, int grid_cols, const Eigen::MatrixXd& features,
+                         const SparseRows& transitions);
 
 }  // namespace intent::worlds

@@ -92,11 +92,16 @@ nlohmann::json reward_to_json(const RewardFile& reward) {
 
 void check_reward_fits(const RewardFile& reward, const TabularMdp& mdp, const std::string& file,
                        const std::string& target) {
-  if (reward.values.size() != mdp.n_states)
+  check_reward_fits(reward, mdp.n_states, state_digest(mdp), file, target);
+}
+
+void check_reward_fits(const RewardFile& reward, int n_states, const std::string& digest, const std::string& file,
+                       const std::string& target) {
+  if (reward.values.size() != n_states)
     throw Error(file, "n_states",
                 "the reward has " + std::to_string(reward.values.size()) + " states, " + target + " has " +
-                    std::to_string(mdp.n_states));
-  if (!reward.states_digest.empty() && reward.states_digest != state_digest(mdp))
+                    std::to_string(n_states));
+  if (!reward.states_digest.empty() && reward.states_digest != digest)
     throw Error(file, "states_digest",
                 "the values were computed for another world's states than " + target +
                     "'s (another layout, or the same world rearranged); a linear or mlp reward can be applied to "

@@ -52,6 +52,9 @@ nlohmann::json reward_to_json(const RewardFile& reward);
 /// where the file records one, the same state_digest.
 void check_reward_fits(const RewardFile& reward, const TabularMdp& mdp, const std::string& file,
                        const std::string& target);
+/// The same for states known by their count and state_digest alone.
+void check_reward_fits(const RewardFile& reward, int n_states, const std::string& digest, const std::string& file,
+                       const std::string& target);
 /// Atomic write (temp file + rename).
 void write_reward(const std::string& path, const RewardFile& reward);
 

@@ -163,9 +163,6 @@ Demonstrations to_demos(const py::object& demos, const TabularMdp& mdp, const st
 
 // ---- Solver --------------------------------------------------------------
 
-// "state" (r [S]) or "state-action" (r [A*S], index a*S + s).
-irl::RewardKind reward_kind(const std::string& name) { return irl::parse_reward_kind(name, "reward"); }
-
 Eigen::Index reward_width(const TabularMdp& mdp, irl::RewardKind kind) {
   return kind == irl::RewardKind::State ? mdp.n_states : static_cast<Eigen::Index>(mdp.n_states) * mdp.n_actions;
 }
@@ -179,7 +176,7 @@ irl::BatchMatrix batch_of(const Array& a, Eigen::Index n, const std::string& wha
 class Solver {
  public:
   Solver(MdpPtr mdp, int batch, int threads, const std::string& reward)
-      : mdp_(std::move(mdp)), solver_(*mdp_, options(batch, threads, reward_kind(reward))) {}
+      : mdp_(std::move(mdp)), solver_(*mdp_, options(batch, threads, irl::parse_reward_kind(reward))) {}
 
   void solve(const Array& rewards, const std::optional<Array>& start) {
     const irl::BatchMatrix r = batch_of(rewards, solver_.reward_size(), "rewards");
@@ -250,7 +247,7 @@ struct BatchedObjective {
 };
 
 py::tuple maxent_loss(const MdpPtr& mdp, const py::object& demos, const Array& rewards, const std::string& reward) {
-  const irl::RewardKind kind = reward_kind(reward);
+  const irl::RewardKind kind = irl::parse_reward_kind(reward);
   const irl::BatchMatrix r = batch_of(rewards, reward_width(*mdp, kind), "rewards");
   BatchedObjective f(*mdp, demos, r.rows(), kind);
   Eigen::VectorXd loss;
@@ -265,7 +262,7 @@ py::tuple maxent_loss(const MdpPtr& mdp, const py::object& demos, const Array& r
 
 py::array_t<double> maxent_hvp(const MdpPtr& mdp, const py::object& demos, const Array& rewards, const Array& tangents,
                                const std::string& reward) {
-  const irl::RewardKind kind = reward_kind(reward);
+  const irl::RewardKind kind = irl::parse_reward_kind(reward);
   const irl::BatchMatrix r = batch_of(rewards, reward_width(*mdp, kind), "rewards");
   const irl::BatchMatrix v = batch_of(tangents, reward_width(*mdp, kind), "tangents");
   if (v.rows() != r.rows()) throw Error("", "tangents", "expected one tangent per reward");
@@ -286,7 +283,7 @@ irl::IrlOptions irl_options(const std::string& model, double l2, const std::stri
   irl::IrlOptions options;
   options.model = irl::parse_reward_model(model, "model");
   options.l2 = l2;
-  options.reward = reward_kind(reward);
+  options.reward = irl::parse_reward_kind(reward);
   return options;
 }
 

@@ -85,6 +85,9 @@ TEST(FeatureReward, AnMlpRewardAppliedElsewhereIsTheTrainedNetworkOnThoseFeature
 
 TEST(FeatureReward, ValuesOfOtherStatesAreRefusedNamingTheFile) {
   const TwoWorlds w;
+  // A world's digest without its MDP (what plan computes) is its MDP's.
+  EXPECT_EQ(worlds::state_digest(w.b), worlds::state_digest(w.mdp_b));
+  EXPECT_NE(worlds::state_digest(w.a), worlds::state_digest(w.b));
   const worlds::RewardFile tabular = w.inferred(RewardModelKind::Tabular);
   EXPECT_NO_THROW(worlds::check_reward_fits(tabular, w.mdp_a, "a.json", "A"));
   try {
