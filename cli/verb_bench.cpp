@@ -164,10 +164,11 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
 }
 
 // The IRL part of one second-order meta-iteration for a batch of B tasks on a
-// grid-family MDP: a batched support solve, a batched query solve and a
-// batched HVP, the solver's sweeps on 1 and on 2 threads.
+// grid-family MDP (deterministic: the solver's fused kernel): a batched support
+// solve, a batched query solve and a batched HVP, the sweeps on 1 and on 2
+// threads, and on 1 thread with the general sparse path for comparison.
 struct IrlPartTimes {
-  double one_thread_ms, two_threads_ms;
+  double one_thread_ms, two_threads_ms, general_ms;
 };
 
 IrlPartTimes irl_part_ms(int grid, int horizon, int batch) {
@@ -181,9 +182,10 @@ IrlPartTimes irl_part_ms(int grid, int horizon, int batch) {
   irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
   for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
   Eigen::VectorXd loss;
-  const auto time_on = [&](int threads) {
+  const auto time_on = [&](int threads, bool deterministic_kernel) {
     irl::SolverOptions options;
     options.threads = threads;
+    options.deterministic_kernel = deterministic_kernel;
     irl::MaxEntObjective support(mdp, demos, options), query(mdp, demos, options);
     return median_ms(
         [&] {
@@ -194,20 +196,25 @@ IrlPartTimes irl_part_ms(int grid, int horizon, int batch) {
         0);
   };
   IrlPartTimes times{};
-  times.one_thread_ms = time_on(1);
-  times.two_threads_ms = time_on(2);
+  times.one_thread_ms = time_on(1, true);
+  times.two_threads_ms = time_on(2, true);
+  times.general_ms = time_on(1, false);
   return times;
 }
 
 void run_meta_bench(int iterations) {
   std::printf(
       "IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), the sweeps on\n"
-      "1 and 2 threads (target at grid 32: <= 20 ms)\n\n");
-  std::printf("| grid | horizon | states | 1 thread ms | 2 threads ms | 1 / 2 |\n|---:|---:|---:|---:|---:|---:|\n");
+      "1 and 2 threads, the deterministic kernel against the general sparse path (targets at 1 thread: grid 8\n"
+      "<= 0.4 ms, grid 32 <= 20 ms)\n\n");
+  std::printf(
+      "| grid | horizon | states | 1 thread ms | 2 threads ms | 1 / 2 | general path, 1 thread ms | general / kernel "
+      "|\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (auto [n, t] : {std::pair{8, 16}, std::pair{32, 64}}) {
     const IrlPartTimes times = irl_part_ms(n, t, 8);
-    std::printf("| %d | %d | %d | %.3f | %.3f | %.2fx |\n", n, t, n * n, times.one_thread_ms, times.two_threads_ms,
-                times.one_thread_ms / times.two_threads_ms);
+    std::printf("| %d | %d | %d | %.3f | %.3f | %.2fx | %.3f | %.2fx |\n", n, t, n * n, times.one_thread_ms,
+                times.two_threads_ms, times.one_thread_ms / times.two_threads_ms, times.general_ms,
+                times.general_ms / times.one_thread_ms);
     std::fflush(stdout);
   }
   char dir[] = "/tmp/intent-bench-XXXXXX";
@@ -215,23 +222,39 @@ void run_meta_bench(int iterations) {
   const std::string out = std::string(dir) + "/bench.pt";
   std::printf(
       "\nWhole meta-iterations, default configurations (MandRIL: sprite CNN, batch 8, 1 inner step; FLO: tabletop,\n"
-      "batch 8, 5 positives), tasks of the batch on 1 or 2 worker threads (results bit-identical)\n\n"
+      "batch 8, 5 positives) and grid32.pt's (mlp, head, 3 inner steps, second order, batch 8; target with 2\n"
+      "threads: <= 50 ms), tasks of the batch on 1 or 2 worker threads (results bit-identical)\n\n"
       "| trainer | order | threads | ms / meta-iteration | meta-iterations / s | 2 threads / 1 | IRL part ms | IRL "
       "share |\n"
       "|---|---:|---:|---:|---:|---:|---:|---:|\n");
   Progress::set_quiet(true);
-  for (int order : {2, 1}) {
+  // The sprite default at both orders, and the 32×32 grid prior's configuration (data/priors/README.md:
+  // mlp 32, head adapted, 3 inner steps with per-element step sizes, second order).
+  irl::mandril::MetaTrainConfig grid32;
+  grid32.family = irl::mandril::TaskFamily::Grid;
+  grid32.grid = 32;
+  grid32.architecture = "mlp";
+  grid32.adapt = irl::mandril::AdaptedTensors::Head;
+  grid32.inner_steps = 3;
+  grid32.learn_alpha = grid32.alpha_per_element = true;
+  grid32.inner_loss = irl::mandril::InnerLoss::Sum;
+  grid32.support_demos = {1, 2, 4, 8};
+  grid32.query = irl::mandril::QueryLoss::Expected;
+  grid32.inner_lr = 0.3;
+  irl::mandril::MetaTrainConfig sprite_first_order;
+  sprite_first_order.order = 1;
+  for (auto [name, base] : {std::pair{"MandRIL", irl::mandril::MetaTrainConfig{}},
+                            std::pair{"MandRIL", sprite_first_order}, std::pair{"MandRIL grid 32", grid32}}) {
     double rate_one = 0.0;
     for (int threads : {1, 2}) {
-      irl::mandril::MetaTrainConfig config;
+      irl::mandril::MetaTrainConfig config = base;
       config.iterations = iterations;
-      config.order = order;
       config.threads = threads;
       config.validation_every = 0;
       const auto s = irl::mandril::meta_train(config, out, false);
       const double per = 1e3 * s.seconds / s.iterations, irl = 1e3 * s.irl_seconds / s.iterations;
       if (threads == 1) rate_one = 1e3 / per;
-      std::printf("| MandRIL | %d | %d | %.1f | %.2f | %s | %.2f | %.0f%% |\n", order, threads, per, 1e3 / per,
+      std::printf("| %s | %d | %d | %.1f | %.2f | %s | %.2f | %.0f%% |\n", name, config.order, threads, per, 1e3 / per,
                   threads == 1 ? "" : (std::to_string(1e3 / per / rate_one).substr(0, 4) + "x").c_str(), irl,
                   100.0 * irl / (per * threads));
     }

@@ -1,5 +1,6 @@
 add_library(intent_irl
   sweep_kernels.cpp
+  deterministic_sweeps.cpp
   soft_bellman.cpp
   maxent.cpp
   hard_bellman.cpp

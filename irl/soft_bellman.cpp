@@ -39,6 +39,33 @@ void check_shape(const BatchMatrix& m, int rows, int cols, const char* what) {
                     std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
 }
 
+// The HVP's forward weights on states [s0, s1) for every action: W = D π and dW = dD π + D dπ, with
+// (D, dD) read from dd2 [S × 2B] and (W, dW) written to w2 [A × S × 2B], each interleaved per state;
+// for state-action rewards (dmu_sa not null, [A·S × B]) dmu_sa += discount · dW. BATCH > 0 fixes B at
+// compile time (the width-1 solves of meta-training then vectorise over states), 0: `batch`.
+template <int BATCH>
+void tangent_weights(int batch, int A, int S, int s0, int s1, const double* dd2, const double* pi, std::size_t stride,
+                     const double* dpi, std::size_t dstride, double* w2, double* dmu_sa, double discount) {
+  const int B = BATCH > 0 ? BATCH : batch;
+  const std::size_t B2 = 2 * static_cast<std::size_t>(B);
+  for (int a = 0; a < A; ++a) {
+    const double* p = pi + a * stride;
+    const double* dp = dpi + a * dstride;
+    double* wa = w2 + static_cast<std::size_t>(a) * S * B2;
+    for (int s = s0; s < s1; ++s) {
+      const std::size_t local = static_cast<std::size_t>(s - s0) * B;
+      const double* dd = dd2 + s * B2;
+      double* w = wa + s * B2;
+      for (int b = 0; b < B; ++b) {
+        w[b] = dd[b] * p[local + b];
+        w[B + b] = dd[B + b] * p[local + b] + dd[b] * dp[local + b];
+      }
+      if (dmu_sa)
+        for (int b = 0; b < B; ++b) dmu_sa[(static_cast<std::size_t>(a) * S + s) * B + b] += discount * w[B + b];
+    }
+  }
+}
+
 int thread_id() {
 #ifdef _OPENMP
   return omp_get_thread_num();
@@ -65,17 +92,21 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
   if (threads_ < 1 || threads_ > kMaxThreads)
     throw Error("", "threads",
                 "expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads_));
+  if (options.deterministic_kernel) P_det_ = detail::DeterministicSweeps::build(mdp.transitions, S_, A_);
+  // The deterministic kernel with state rewards keeps π_t as successor weights and 1 / Z_t ([T][S][B] each).
+  const bool weighted = P_det_ && R_ == S_;
   {
-    // The values V [T+1][S][B] and the visitation D [T][S][B] at the least; the policy cache is optional.
-    const double bytes = 2.0 * (static_cast<double>(T_) + 1) * S_ * B_ * sizeof(double);
+    // The values V [T+1][S][B] and the visitation D [T][S][B] at the least (and the weights); the policy
+    // cache is optional.
+    const double bytes = (weighted ? 4.0 : 2.0) * (static_cast<double>(T_) + 1) * S_ * B_ * sizeof(double);
     if (bytes > options.max_bytes)
       throw Error("", "horizon",
                   "horizon " + std::to_string(T_) + " x " + std::to_string(S_) + " states x batch " +
                       std::to_string(B_) + " needs " + std::to_string(bytes / (1u << 30)) + " GiB, more than the " +
                       std::to_string(options.max_bytes / (1u << 30)) + " GiB allowed (SolverOptions::max_bytes)");
   }
-  if (options.action_blocks) P_blocks_ = detail::ActionBlockMatrix::build(mdp.transitions, S_, A_);
-  if (!P_blocks_) P_.emplace(mdp.transitions);
+  if (!P_det_ && options.action_blocks) P_blocks_ = detail::ActionBlockMatrix::build(mdp.transitions, S_, A_);
+  if (!P_det_ && !P_blocks_) P_.emplace(mdp.transitions);
   tile_states_ = std::max(1, kTileElements / B_);
   n_tiles_ = (S_ + tile_states_ - 1) / tile_states_;
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
@@ -90,7 +121,24 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
   r_.resize(static_cast<std::size_t>(R_) * B_);
   start_.resize(SB);
   V_.resize((static_cast<std::size_t>(T_) + 1) * SB);
-  if (cache_policy_) pi_.resize(static_cast<std::size_t>(T_) * ASB);
+  // π_t from the weights (a gather per use) instead of from a stored policy (a read from memory) once
+  // the policy would be far larger than the caches: measured on 32 × 32 grids, the stored policy wins
+  // at batch 1 (5 MB) and loses at batch 8 (38 MB).
+  constexpr double kPolicyFromWeightsAboveBytes = 8 << 20;
+  policy_from_weights_ =
+      weighted && (!cache_policy_ || static_cast<double>(T_) * ASB * sizeof(double) > kPolicyFromWeightsAboveBytes);
+  // With the policy from weights, the cache is allocated only if a step's values spread too far for them.
+  if (cache_policy_ && !policy_from_weights_) pi_.resize(static_cast<std::size_t>(T_) * ASB);
+  // dπ_t is cheap to recompute on a deterministic MDP (one gather of dV, no exps), and storing it
+  // doubles the HVP's memory traffic, which is what bounds its sweeps.
+  cache_tangent_policy_ = cache_policy_ && !P_det_;
+  if (weighted) {
+    shift_.resize(B_);
+    // Every step's weights when the policy is read from them, else one step's at a time.
+    weights_.resize((policy_from_weights_ ? static_cast<std::size_t>(T_) : 1) * SB);
+    inv_z_.resize((policy_from_weights_ ? static_cast<std::size_t>(T_) : 1) * SB);
+    weighted_at_.assign(T_, false);
+  }
   d_.resize(SB);
   d_next_.resize(SB);
   w_.resize(ASB);
@@ -111,17 +159,24 @@ void SoftBellmanSolver::for_each_tile(F&& f) {
 void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
   const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
   // Row a·S + s takes its reward from row s (state rewards) or a·S + s (state-action): base row = row mod R.
+  if (P_det_) return P_det_->gather(v_next, B_, gamma_, r, R_, s0, s1, q);
   if (P_blocks_) return P_blocks_->gather(v_next, B_, gamma_, r, R_, s0, s1, q);
   for (int a = 0; a < A_; ++a) P_->gather(v_next, B_, gamma_, r, R_, a * S_ + s0, a * S_ + s1, q + a * len);
 }
 
 const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const {
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+  if (policy_from_weights_ && weighted_at_[t]) {
+    P_det_->weighted_policy(weights_.data() + t * SB, inv_z_.data() + t * SB + static_cast<std::size_t>(s0) * B_, B_,
+                            s0, s1, scratch.pi.data(), len);
+    *stride = len;
+    return scratch.pi.data();
+  }
   if (cache_policy_) {
     *stride = SB;
     return pi_.data() + t * SB * A_ + static_cast<std::size_t>(s0) * B_;
   }
-  const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
   tile_action_values(r_.data(), V_.data() + (t + 1) * SB, s0, s1, scratch.q.data());
   detail::policy_from_values(scratch.q.data(), V_.data() + t * SB + static_cast<std::size_t>(s0) * B_, A_, len,
                              scratch.pi.data());
@@ -157,13 +212,26 @@ void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& sta
   // Backward: soft value iteration from V_T = 0, a tile of states at a time.
   std::fill(V_.begin() + T_ * SB, V_.end(), 0.0);
   for (int t = T_ - 1; t >= 0; --t) {
+    const double* v_next = V_.data() + (t + 1) * SB;
+    const std::size_t step = policy_from_weights_ ? t * SB : 0;  // where this step's weights go
+    const bool weighted =
+        !weighted_at_.empty() && P_det_->successor_weights(v_next, B_, gamma_, shift_.data(), weights_.data() + step);
+    if (!weighted_at_.empty()) weighted_at_[t] = weighted;
+    // The first step whose values spread too far for the weights: the policy cache after all (once).
+    if (!weighted && cache_policy_ && pi_.empty()) pi_.resize(static_cast<std::size_t>(T_) * ASB);
     for_each_tile([&](int s0, int s1, TileScratch& scratch) {
       const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
       const std::size_t offset = static_cast<std::size_t>(s0) * B_;
-      tile_action_values(r_.data(), V_.data() + (t + 1) * SB, s0, s1, scratch.q.data());
+      double* v = V_.data() + t * SB + offset;
+      if (weighted)
+        return P_det_->weighted_backup(r_.data(), weights_.data() + step, shift_.data(), B_, s0, s1, v,
+                                       inv_z_.data() + step + offset,
+                                       policy_from_weights_ ? nullptr : pi_.data() + t * ASB + offset, SB);
       double* pi = cache_policy_ ? pi_.data() + t * ASB + offset : scratch.pi.data();
-      detail::softmax_over_actions(scratch.q.data(), len, A_, len, V_.data() + t * SB + offset, pi,
-                                   cache_policy_ ? SB : len);
+      const std::size_t stride = cache_policy_ ? SB : len;
+      if (P_det_) return P_det_->soft_backup(r_.data(), R_, v_next, B_, gamma_, s0, s1, v, pi, stride);
+      tile_action_values(r_.data(), v_next, s0, s1, scratch.q.data());
+      detail::softmax_over_actions(scratch.q.data(), len, A_, len, v, pi, stride);
     });
   }
   for (int b = 0; b < B_; ++b) {
@@ -238,7 +306,7 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
     }
     v_.resize(static_cast<std::size_t>(R_) * B_);
     dV_.resize((static_cast<std::size_t>(T_) + 1) * SB);
-    if (cache_policy_) dpi_.resize(static_cast<std::size_t>(T_) * ASB);
+    if (cache_tangent_policy_) dpi_.resize(static_cast<std::size_t>(T_) * ASB);
     dd2_.resize(2 * SB);
     dd2_next_.resize(2 * SB);
     w2_.resize(2 * ASB);
@@ -254,13 +322,16 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
       const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
       const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+      double* dv = dV_.data() + t * SB + offset;
+      if (P_det_)
+        return P_det_->tangent_backup(v_.data(), R_, dV_.data() + (t + 1) * SB, B_, gamma_, s0, s1, pi, stride, dv,
+                                      cache_tangent_policy_ ? dpi_.data() + t * ASB + offset : nullptr, SB);
       double* dq = scratch.dq.data();
       tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
-      double* dv = dV_.data() + t * SB + offset;
       std::fill(dv, dv + len, 0.0);
       for (int a = 0; a < A_; ++a)
         for (std::size_t i = 0; i < len; ++i) dv[i] += pi[a * stride + i] * dq[a * len + i];
-      if (cache_policy_) {
+      if (cache_tangent_policy_) {
         for (int a = 0; a < A_; ++a) {
           double* dpi = dpi_.data() + t * ASB + a * SB + offset;
           for (std::size_t i = 0; i < len; ++i) dpi[i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
@@ -287,9 +358,15 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
       const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
       const std::size_t offset = static_cast<std::size_t>(s0) * B_;
       const double* dpi;
-      if (cache_policy_) {
+      if (cache_tangent_policy_) {
         dpi = dpi_.data() + t * ASB + offset;
         dstride = SB;
+      } else if (P_det_) {
+        // dV_t comes out again, bit-identical, into scratch.dq; dπ_t into scratch.dpi.
+        P_det_->tangent_backup(v_.data(), R_, dV_.data() + (t + 1) * SB, B_, gamma_, s0, s1, pi, stride,
+                               scratch.dq.data(), scratch.dpi.data(), len);
+        dpi = scratch.dpi.data();
+        dstride = len;
       } else {
         double* dq = scratch.dq.data();
         tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
@@ -300,19 +377,14 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
         dpi = scratch.dpi.data();
         dstride = len;
       }
-      for (int a = 0; a < A_; ++a) {
-        for (int s = s0; s < s1; ++s) {
-          const std::size_t local = static_cast<std::size_t>(s - s0) * B_;
-          const double* dd = dd2_.data() + static_cast<std::size_t>(s) * B2;
-          double* w2 = w2_.data() + (static_cast<std::size_t>(a) * S_ + s) * B2;
-          for (int b = 0; b < B_; ++b) {
-            const double p = pi[a * stride + local + b];
-            w2[b] = dd[b] * p;
-            w2[B_ + b] = dd[B_ + b] * p + dd[b] * dpi[a * dstride + local + b];
-            if (!state_reward) dmu_[(static_cast<std::size_t>(a) * S_ + s) * B_ + b] += discount * w2[B_ + b];
-          }
-        }
-      }
+      const auto weights = [&](auto batch) {
+        tangent_weights<decltype(batch)::value>(B_, A_, S_, s0, s1, dd2_.data(), pi, stride, dpi, dstride, w2_.data(),
+                                                state_reward ? nullptr : dmu_.data(), discount);
+      };
+      if (B_ == 1)
+        weights(std::integral_constant<int, 1>{});
+      else
+        weights(std::integral_constant<int, 0>{});
       if (state_reward)
         for (int s = s0; s < s1; ++s)
           for (int b = 0; b < B_; ++b) dmu_[s * B_ + b] += discount * dd2_[s * B2 + B_ + b];

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/StdVector>
 
+#include "irl/deterministic_sweeps.hpp"
 #include "irl/sweep_kernels.hpp"
 #include "worlds/mdp.hpp"
 
@@ -44,6 +45,11 @@ struct SolverOptions {
   /// faster on the reference gridworld); false, or actions that reach
   /// different states: one row per (state, action). Results agree to rounding.
   bool action_blocks = true;
+  /// When every action leads to one state with probability 1 (grid and sprite task MDPs), the
+  /// backward sweeps store only the successor of each (state, action) and fuse Q, the softmax over
+  /// actions and the policy's store into one pass (detail::DeterministicSweeps); false: the general
+  /// sparse path. Results agree to rounding.
+  bool deterministic_kernel = true;
 };
 
 /// One row per batch item: [B × n], row-major.
@@ -51,7 +57,9 @@ using BatchMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen:
 
 /// The soft-Bellman solver for one MDP. Construction allocates every array the
 /// sweeps use; solve() and hvp() allocate nothing (hvp's tangent arrays are
-/// allocated on its first call). Not thread-safe: one solver per thread.
+/// allocated on its first call, and on a deterministic MDP the policy cache on
+/// the first solve whose values spread too far for the kernel's weights).
+/// Not thread-safe: one solver per thread.
 class SoftBellmanSolver {
  public:
   /// Keeps a reference to `mdp` (which must be valid, see worlds::validate_mdp,
@@ -109,8 +117,10 @@ class SoftBellmanSolver {
   void propagate(const double* w, int width, double* d_next) const;
 
   const worlds::TabularMdp& mdp_;
-  // P for the backward sweeps: as blocks of all actions of a state when the actions share successors
-  // (SolverOptions::action_blocks), else row a·S + s lists (s', P(s'|s,a)). Exactly one is set.
+  // P for the backward sweeps: the successors alone when the MDP is deterministic
+  // (SolverOptions::deterministic_kernel), else as blocks of all actions of a state when the actions share
+  // successors (SolverOptions::action_blocks), else row a·S + s lists (s', P(s'|s,a)). Exactly one is set.
+  std::optional<detail::DeterministicSweeps> P_det_;
   std::optional<detail::ActionBlockMatrix> P_blocks_;
   std::optional<detail::SweepMatrix> P_;
   detail::SweepMatrix PT_;  ///< P^T: row s' lists (a·S + s, P(s'|s,a))
@@ -119,6 +129,7 @@ class SoftBellmanSolver {
   int tile_states_;
   int n_tiles_;
   bool cache_policy_;
+  bool cache_tangent_policy_;  ///< dπ_t stored by the HVP's backward pass (else recomputed on its forward pass)
   bool solved_ = false;
   std::vector<TileScratch> scratch_;  ///< one per thread
 
@@ -129,13 +140,21 @@ class SoftBellmanSolver {
   Buffer d_, d_next_;  ///< [S × B]
   Buffer w_;           ///< [A × S × B]: D_t(s) π_t(a|s)
   Buffer mu_;          ///< [R × B]
+  // The deterministic kernel with state rewards backs up the steps t whose values the weights can take
+  // (weighted_at_[t]) from one exp per successor; with policy_from_weights_, π_t(a|s) = w_t(succ(s, a)) / Z_t(s)
+  // is recomputed where it is used instead of stored.
+  bool policy_from_weights_ = false;
+  Buffer shift_;                   ///< [B]: the weights' shift of the current step
+  Buffer weights_;                 ///< [T × S × B]: w_t with policy_from_weights_, else [S × B] of one step
+  Buffer inv_z_;                   ///< 1 / Z_t, the same shape
+  std::vector<bool> weighted_at_;  ///< [T]; empty without weights
   Eigen::VectorXd start_value_;
   BatchMatrix visitation_;
 
   // Tangent arrays for hvp(), allocated on first use.
   Buffer v_;               ///< [R × B]
   Buffer dV_;              ///< [(T+1) × S × B]
-  Buffer dpi_;             ///< [T × A × S × B] when cached
+  Buffer dpi_;             ///< [T × A × S × B] when cache_tangent_policy_
   Buffer dd2_, dd2_next_;  ///< [S × 2B]: (D_t, dD_t) interleaved per state
   Buffer w2_;              ///< [A × S × 2B]: (W_t, dW_t)
   Buffer dmu_;             ///< [R × B]

@@ -94,6 +94,8 @@ void dispatch_width(int width, F&& f) {
       return f(std::integral_constant<int, 4>{});
     case 8:
       return f(std::integral_constant<int, 8>{});
+    case 16:  // (D, dD) of a batch of 8 in the HVP's forward pass
+      return f(std::integral_constant<int, 16>{});
     default:
       return f(std::integral_constant<int, 0>{});
   }

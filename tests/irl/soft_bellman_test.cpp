@@ -131,13 +131,14 @@ TEST_P(SoftBellmanDerivatives, HessianIsSymmetricPositiveSemiDefinite) {
   EXPECT_LT((H * Eigen::VectorXd::Ones(S)).norm(), 1e-12);
 }
 
-TEST_P(SoftBellmanDerivatives, StateActionGradientAndHvpMatchCentralDifferences) {
-  const auto mdp = random_mdp(7, 3, 3, 6, GetParam(), 13);
-  const int R = 7 * 3;
+// The MaxEnt gradient and the HVP for `kind` rewards on `mdp` against central differences of the loss
+// and of the gradient.
+void expect_derivatives_match_central_differences(const worlds::TabularMdp& mdp, RewardKind kind, std::uint64_t seed) {
+  const int R = kind == RewardKind::State ? mdp.n_states : mdp.n_states * mdp.n_actions;
   SolverOptions options;
-  options.reward = RewardKind::StateAction;
-  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, R, 14)}, options);
-  const Eigen::VectorXd r = random_vector(R, 15), v = random_vector(R, 16);
+  options.reward = kind;
+  MaxEntObjective objective(mdp, {some_demo_statistics(mdp, R, seed)}, options);
+  const Eigen::VectorXd r = random_vector(R, seed + 1), v = random_vector(R, seed + 2);
   Eigen::VectorXd gradient;
   objective.evaluate(r, &gradient);
   const Eigen::VectorXd hv = objective.hvp(v);
@@ -153,6 +154,19 @@ TEST_P(SoftBellmanDerivatives, StateActionGradientAndHvpMatchCentralDifferences)
   objective.evaluate(r + h * v, &g_up);
   objective.evaluate(r - h * v, &g_down);
   EXPECT_LT(relative_error(hv, (g_up - g_down) / (2 * h)), 1e-8);
+}
+
+TEST_P(SoftBellmanDerivatives, StateActionGradientAndHvpMatchCentralDifferences) {
+  expect_derivatives_match_central_differences(random_mdp(7, 3, 3, 6, GetParam(), 13), RewardKind::StateAction, 14);
+}
+
+TEST_P(SoftBellmanDerivatives, DeterministicKernelGradientAndHvpMatchCentralDifferences) {
+  // One successor per (s, a): the solver takes the fused deterministic kernel, whose derivatives are
+  // checked here on their own.
+  const auto mdp = random_mdp(11, 4, 1, 8, GetParam(), 17);
+  ASSERT_TRUE(detail::DeterministicSweeps::build(mdp.transitions, 11, 4).has_value());
+  for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
+    expect_derivatives_match_central_differences(mdp, kind, 18);
 }
 
 // 0: a myopic expert (only the first step counts), which imitation's tests cover too.
@@ -217,53 +231,108 @@ TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
   EXPECT_LT(relative_error(ha.row(0).transpose(), hb.row(0).transpose()), 1e-13);
 }
 
+// A faster layout of the sweeps against the FD-verified general rows (the same
+// derivation over another format): values, visitation and HVP agree to
+// rounding for state and state-action rewards, with the policy stored or
+// recomputed, at each batch width; and the fast layout gives bit-identical
+// results for 1 and 2 threads. `to_reference` turns the fast options into the
+// reference's; rewards are normal with standard deviation `reward_scale`, and
+// HVPs agree to `hvp_tolerance` (relative).
+template <class ToReference>
+void expect_agrees_with_rows(const worlds::TabularMdp& mdp, std::initializer_list<int> batches,
+                             ToReference to_reference, double reward_scale = 2.0, double hvp_tolerance = 1e-12) {
+  const int S = mdp.n_states, A = mdp.n_actions;
+  for (int B : batches)
+    for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
+      for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
+        BatchMatrix one_thread_visitation, one_thread_hvp;  // the fast results must not depend on the threads
+        for (int threads : {1, 2}) {
+          const int R = kind == RewardKind::State ? S : S * A;
+          SolverOptions fast;
+          fast.reward = kind, fast.batch = B, fast.threads = threads, fast.policy_cache_bytes = cache;
+          SolverOptions rows = fast;
+          to_reference(rows);
+          // The reference stores its policy: recomputed from the values, it is itself ~1e-13 off.
+          rows.policy_cache_bytes = SolverOptions{}.policy_cache_bytes;
+          SoftBellmanSolver a(mdp, fast), b(mdp, rows);
+          BatchMatrix r(B, R), v(B, R), start(B, S);
+          for (int i = 0; i < B; ++i) {
+            r.row(i) = random_vector(R, 40 + i, reward_scale).transpose();
+            v.row(i) = random_vector(R, 50 + i).transpose();
+            start.row(i) = mdp.start.transpose();
+          }
+          a.solve(r, start);
+          b.solve(r, start);
+          SCOPED_TRACE(std::string(kind == RewardKind::State ? "state" : "state-action") + " rewards of scale " +
+                       std::to_string(reward_scale) + ", batch " + std::to_string(B) + ", " + std::to_string(threads) +
+                       " threads, cache " + std::to_string(cache));
+          for (int i = 0; i < B; ++i) {
+            EXPECT_LT(relative_error(a.visitation().row(i).transpose(), b.visitation().row(i).transpose()), 1e-13);
+            EXPECT_NEAR(a.start_value()[i], b.start_value()[i], 1e-13 * std::abs(b.start_value()[i]));
+            for (int t : {0, mdp.horizon / 2})
+              for (int s = 0; s < S; s += 7)
+                EXPECT_NEAR(a.value(i, t, s), b.value(i, t, s), 1e-12 * std::max(1.0, std::abs(b.value(i, t, s))));
+          }
+          BatchMatrix ha, hb;
+          a.hvp(v, &ha);
+          b.hvp(v, &hb);
+          for (int i = 0; i < B; ++i)
+            EXPECT_LT(relative_error(ha.row(i).transpose(), hb.row(i).transpose()), hvp_tolerance);
+          if (threads == 1) {
+            one_thread_visitation = a.visitation(), one_thread_hvp = ha;
+          } else {
+            EXPECT_EQ(a.visitation(), one_thread_visitation);
+            EXPECT_EQ(ha, one_thread_hvp);
+          }
+        }
+      }
+}
+
 TEST(SoftBellman, ActionBlocksAgreeWithRowsForStateAndStateActionRewards) {
-  // The FD-verified row layout is the reference for the block layout (the
-  // same derivation over another sparse format): values, visitation and HVP
-  // agree to rounding, batched, threaded, with the policy stored or recomputed;
-  // and the blocks give bit-identical results for 1 and 2 threads.
   // 400 states: more than one tile of 170 (B = 3), so that 2 threads split the sweeps.
   const int S = 400;
   const auto mdp = testing::random_slip_mdp(S, 5, 4, 9, 0.93, 31);
   ASSERT_TRUE(detail::ActionBlockMatrix::build(mdp.transitions, S, 5).has_value());
   ASSERT_FALSE(detail::ActionBlockMatrix::build(random_mdp(29, 5, 4, 9, 0.93, 31).transitions, 29, 5).has_value())
       << "actions with different successors must keep the row layout";
-  for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
-    for (std::size_t cache : {std::size_t{256} << 20, std::size_t{0}}) {
-      BatchMatrix one_thread_visitation, one_thread_hvp;  // the blocks' results must not depend on the threads
-      for (int threads : {1, 2}) {
-        const int R = kind == RewardKind::State ? S : S * 5, B = 3;
-        SolverOptions blocks;
-        blocks.reward = kind, blocks.batch = B, blocks.threads = threads, blocks.policy_cache_bytes = cache;
-        SolverOptions rows = blocks;
-        rows.action_blocks = false;
-        SoftBellmanSolver a(mdp, blocks), b(mdp, rows);
-        BatchMatrix r(B, R), v(B, R), start(B, S);
-        for (int i = 0; i < B; ++i) {
-          r.row(i) = random_vector(R, 40 + i, 2.0).transpose();
-          v.row(i) = random_vector(R, 50 + i).transpose();
-          start.row(i) = mdp.start.transpose();
-        }
-        a.solve(r, start);
-        b.solve(r, start);
-        SCOPED_TRACE(std::string(kind == RewardKind::State ? "state" : "state-action") + " rewards, " +
-                     std::to_string(threads) + " threads, cache " + std::to_string(cache));
-        for (int i = 0; i < B; ++i) {
-          EXPECT_LT(relative_error(a.visitation().row(i).transpose(), b.visitation().row(i).transpose()), 1e-13);
-          EXPECT_NEAR(a.start_value()[i], b.start_value()[i], 1e-13 * std::abs(b.start_value()[i]));
-        }
-        BatchMatrix ha, hb;
-        a.hvp(v, &ha);
-        b.hvp(v, &hb);
-        for (int i = 0; i < B; ++i) EXPECT_LT(relative_error(ha.row(i).transpose(), hb.row(i).transpose()), 1e-12);
-        if (threads == 1) {
-          one_thread_visitation = a.visitation(), one_thread_hvp = ha;
-        } else {
-          EXPECT_EQ(a.visitation(), one_thread_visitation);
-          EXPECT_EQ(ha, one_thread_hvp);
-        }
-      }
-    }
+  expect_agrees_with_rows(mdp, {3}, [](SolverOptions& o) { o.action_blocks = false; });
+}
+
+TEST(SoftBellman, DeterministicKernelAgreesWithRowsAtEveryBatchLayout) {
+  // One successor per (s, a) with probability 1: the fused kernel, its successor weights for state
+  // rewards, and (cache 0) the policy recomputed from them. 603 states: 2 tiles at B = 1 (the last with
+  // a partial group of 8 states), 4 at B = 3 (groups straddling states), 10 at B = 8 (the batch as the
+  // SIMD lane); horizon 11.
+  const int S = 603, A = 9;
+  const auto mdp = random_mdp(S, A, 1, 11, 0.95, 61);
+  ASSERT_TRUE(detail::DeterministicSweeps::build(mdp.transitions, S, A).has_value());
+  ASSERT_FALSE(detail::DeterministicSweeps::build(testing::random_slip_mdp(40, A, 2, 5, 0.9, 3).transitions, 40, A))
+      << "a slip MDP must keep the general path";
+  const auto general = [](SolverOptions& o) { o.deterministic_kernel = false; };
+  expect_agrees_with_rows(mdp, {1, 3, 8}, general);
+  // Rewards of scale 100 spread the values beyond what the kernel's successor weights take
+  // (DeterministicSweeps::kMaxWeightSpread) at all but the last steps: the per-state backup takes those
+  // steps, and the policy comes from weights at some steps and from the cache or the values at others.
+  // With values of ~1e3, π recomputed as exp(Q − V) (cache 0, at the steps without weights) is ~1e-13
+  // off, as the general path's own recomputation is, and the HVP ~1e-12.
+  expect_agrees_with_rows(mdp, {1, 8}, general, 100.0, 1e-11);
+}
+
+TEST(SoftBellman, DeterministicKernelOnAGridTaskAgreesWithRows) {
+  // The MDPs meta-training solves: a 9-move grid world, moves off the grid staying put.
+  auto mdp = worlds::reference_gridworld(16, 20);
+  worlds::SparseRowsBuilder b(mdp.n_states * mdp.n_actions, mdp.n_states);
+  for (int row = 0; row < mdp.n_states * mdp.n_actions; ++row) {
+    // The most likely successor of each row, with probability 1: the same grid without slip.
+    std::int64_t best = mdp.transitions.row_ptr[row];
+    for (std::int64_t k = best; k < mdp.transitions.row_ptr[row + 1]; ++k)
+      if (mdp.transitions.value[k] > mdp.transitions.value[best]) best = k;
+    b.add(mdp.transitions.col[best], 1.0), b.end_row();
+  }
+  mdp.transitions = b.finish();
+  worlds::validate_mdp(mdp, "test");
+  ASSERT_TRUE(detail::DeterministicSweeps::build(mdp.transitions, mdp.n_states, mdp.n_actions).has_value());
+  expect_agrees_with_rows(mdp, {1, 8}, [](SolverOptions& o) { o.deterministic_kernel = false; });
 }
 
 TEST(SoftBellman, AgreesWithTheDenseAndTheLimitImplementations) {
