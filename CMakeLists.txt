@@ -17,7 +17,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(INTENT_NATIVE "Tune for this machine's CPU (-march=native); everything is built where it runs" ON)
+# The instruction set (-march=VALUE): native tunes for the build machine's CPU (the fastest here; the
+# result runs on CPUs like it only); a level such as x86-64-v2 (any x86-64 CPU since ~2009) or x86-64-v3
+# (AVX2 + FMA) builds for every CPU that has it; empty, the compiler's baseline. An installed intent
+# passes it on to the projects that link it (common/CMakeLists.txt).
+set(INTENT_MARCH "native" CACHE STRING "Instruction set, -march=VALUE: native, x86-64-v2, x86-64-v3, ... or empty")
 option(INTENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(INTENT_BUILD_BENCH "Build the benchmark programs" ON)
 option(INTENT_SANITIZE "Instrument everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -45,8 +49,8 @@ if(INTENT_SANITIZE OR INTENT_FUZZ)
   # rates and the tests' time budgets take it into account.
   add_compile_definitions(INTENT_SANITIZED_BUILD=1)
 endif()
-if(INTENT_NATIVE)
-  add_compile_options(-march=native)
+if(INTENT_MARCH)
+  add_compile_options(-march=${INTENT_MARCH})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 reports false 'maybe-uninitialized' and 'array-bounds' positives
     # inside its own AVX-512 intrinsics whenever Eigen's packet math is inlined.

@@ -42,11 +42,13 @@ demo: build
 bench: build
 	$(INTENT) bench solver --sizes 32,512
 
-# The C++ API reference from the public headers: build/docs/html/index.html.
-docs: deps
+# The API references: C++ from the public headers (Doxygen, build/docs/html/index.html) and Python from
+# the package's docstrings (Sphinx, build/docs/python/index.html); a warning of either fails the target.
+docs: build
 	@mkdir -p build/docs
 	doxygen docs/Doxyfile
-	@echo "build/docs/html/index.html"
+	INTENT_PYTHONPATH=$(CURDIR)/$(BUILD)/python /usr/bin/python3 -m sphinx -W --keep-going -q -b html docs/python build/docs/python
+	@echo "build/docs/html/index.html build/docs/python/index.html"
 
 clean:
 	rm -rf build out

@@ -23,9 +23,9 @@ if(NOT INTENT_FUZZ)
   add_subdirectory(torch)
 endif()
 target_compile_features(intent_common PUBLIC cxx_std_17)
-if(INTENT_NATIVE)
+if(INTENT_MARCH)
   # Eigen's fixed-size types align and vectorise by the instruction set, so
   # code that shares them with the installed libraries must be built for the
   # same one (the build tree sets it for everything already).
-  target_compile_options(intent_common INTERFACE $<INSTALL_INTERFACE:-march=native>)
+  target_compile_options(intent_common INTERFACE $<INSTALL_INTERFACE:-march=${INTENT_MARCH}>)
 endif()

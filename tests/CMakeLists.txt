@@ -17,11 +17,14 @@ add_subdirectory(planning)
 add_subdirectory(cli)
 add_subdirectory(distributed)
 
-# The installed package, used from outside the tree. Not in the sanitized build:
-# a consumer would need the sanitizer runtimes on its own link line.
+# README.md's quick starts, run exactly as the page shows them (tests/docs/quickstart_test.sh). The C++
+# one installs the package and builds a project outside the tree against it with find_package; it is
+# not in the sanitized build, where a consumer would need the sanitizer runtimes on its own link line.
+add_test(NAME Docs.QuickStartCommandLine COMMAND ${INTENT_ROOT}/tests/docs/quickstart_test.sh cli ${CMAKE_BINARY_DIR}
+                                                 ${INTENT_ROOT})
 if(NOT INTENT_SANITIZE)
-  add_test(NAME Install.AConsumerProjectFindsTheInstalledPackageAndInfersAReward
-           COMMAND ${INTENT_ROOT}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${INTENT_ROOT})
+  add_test(NAME Docs.QuickStartCppFindsTheInstalledPackageAndInfersAReward
+           COMMAND ${INTENT_ROOT}/tests/docs/quickstart_test.sh cpp ${CMAKE_BINARY_DIR} ${INTENT_ROOT})
 endif()
 
 # The Python package's suite (python/tests), against the modules in the build tree.
@@ -30,4 +33,6 @@ if(TARGET _intent)
            COMMAND ${INTENT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${INTENT_ROOT}/python/tests)
   set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;INTENT_SOURCE_DIR=${INTENT_ROOT};INTENT_BINARY=$<TARGET_FILE:intent>")
+  add_test(NAME Docs.QuickStartPython COMMAND ${INTENT_ROOT}/tests/docs/quickstart_test.sh python ${CMAKE_BINARY_DIR}
+                                              ${INTENT_ROOT})
 endif()

@@ -349,9 +349,18 @@ void bind_errors(py::module_& m) {
   // Bad input raises ValueError with the message the CLI prints after
   // "intent: error: " (the field a keyword, not a flag), and its parts.
   static py::exception<Error> error(m, "IntentError", PyExc_ValueError);
-  error.doc() =
-      "Bad input: str() is the CLI's message; .file (empty for an argument), .field (the keyword, or the field "
-      "of the file; may be empty) and .message (what was found and expected) are its parts.";
+  error.doc() = R"doc(Bad input: a ValueError whose str() is the CLI's message; .file (empty for an
+argument), .field (the keyword, or the field of the file; may be empty) and .message (what was found and
+expected) are its parts.
+
+Examples
+--------
+>>> import numpy as np
+>>> try:
+...     intent.MDP(np.zeros((2, 1, 2)), start=[1, 0], horizon=3)  # rows that sum to 0
+... except intent.IntentError as e:
+...     print(e.field)
+transitions)doc";
   for (const char* part : {"file", "field", "message"}) error.attr(part) = "";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -369,18 +378,40 @@ void bind_errors(py::module_& m) {
 // MDP and Demos.
 void bind_mdps(py::module_& m) {
   py::class_<TabularMdp, MdpPtr>(m, "MDP", R"doc(
-A finite-horizon, discounted tabular MDP.
+A finite-horizon, discounted tabular MDP: MDP(transitions, start, horizon, discount=1.0,
+features=None, reward=None).
 
-MDP(transitions, start, horizon, discount=1.0, features=None, reward=None)
+Parameters
+----------
+transitions
+    A dense array [S, A, S] with P[s, a, s'] (the layout of imitation's tabular models); sparse
+    rows, an array [nnz, 4] of (s, a, s', p) entries as in an intent.mdp file; or a scipy.sparse
+    matrix of shape (A*S, S) whose row a*S + s holds P(. | s, a). Every (s, a) must sum to 1.
+start
+    [S], the start distribution.
+horizon
+    T >= 1 steps.
+discount
+    In [0, 1] (0: a myopic expert).
+features
+    [S, F] per-state features (for linear and mlp rewards), or None.
+reward
+    [S], a known true reward, or None.
 
-transitions: a dense array [S, A, S] with P[s, a, s'] (the layout of imitation's
-  tabular models); sparse rows, an array [nnz, 4] of (s, a, s', p) entries as in
-  an intent.mdp file; or a scipy.sparse matrix of shape (A*S, S) whose row a*S + s
-  holds P(. | s, a). Every (s, a) must sum to 1.
-start: [S], the start distribution. horizon: T >= 1 steps. discount: in [0, 1] (0: a myopic expert).
-features: [S, F] per-state features (for linear and mlp rewards). reward: [S],
-  a known true reward (optional).
-Raises ValueError naming the field when the MDP is inconsistent.)doc")
+Raises
+------
+IntentError
+    A ValueError naming the field when the MDP is inconsistent.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))  # a corridor: action 0 left, action 1 right
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> mdp
+<intent.MDP S=3 A=2 T=4>)doc")
       .def(py::init(&make_mdp), py::arg("transitions"), py::arg("start"), py::arg("horizon"), py::arg("discount") = 1.0,
            py::arg("features") = py::none(), py::arg("reward") = py::none())
       .def_static(
@@ -415,7 +446,13 @@ Raises ValueError naming the field when the MDP is inconsistent.)doc")
 Demonstrations: trajectories of states and actions.
 
 Demos(trajectories): trajectories as a list of (states, actions) pairs of integer
-sequences; a trajectory of L states has L or L - 1 actions.)doc")
+sequences; a trajectory of L states has L or L - 1 actions.
+
+Examples
+--------
+>>> demos = intent.Demos([([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])])
+>>> len(demos)
+2)doc")
       .def(py::init([](const py::iterable& pairs) { return demos_from_pairs(pairs); }), py::arg("trajectories"))
       .def_static("load", &worlds::read_demos, py::arg("path"), "Reads an intent.demos file.")
       .def_static("coerce", &coerce_demos, py::arg("demos"),
@@ -446,7 +483,22 @@ Hessian-vector product of the MaxEnt loss.
 Solver(mdp, batch=1, threads=1, reward="state"). reward: "state" (rewards
 [B, S]) or "state-action" (rewards [B, A*S], index a*S + s: r.reshape(A, S)
 is r(s, a) by action; visitation is then of (state, action) pairs, same
-layout). Not thread-safe: one solver per thread.)doc")
+layout). Not thread-safe: one solver per thread.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> solver = intent.Solver(mdp, batch=2)
+>>> solver.solve(np.zeros((2, 3)))
+>>> solver.visitation.shape  # each row sums to 1 + 0.9 + 0.9**2 + 0.9**3
+(2, 3)
+>>> bool(np.allclose(solver.visitation.sum(axis=1), 3.439))
+True)doc")
       .def(py::init<MdpPtr, int, int, const std::string&>(), py::arg("mdp"), py::arg("batch") = 1,
            py::arg("threads") = 1, py::arg("reward") = "state")
       .def("solve", &Solver::solve, py::arg("rewards"), py::arg("start") = py::none(),
@@ -465,16 +517,52 @@ layout). Not thread-safe: one solver per thread.)doc")
 The MaxEnt IRL loss of `demos` and its gradient mu - mu_D at each reward.
 rewards: [B, S] (returns losses [B] and gradients [B, S]) or [S] (a float and [S]);
 with reward="state-action", [B, A*S] or [A*S] (index a*S + s).
-demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releases the GIL.)doc");
+demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releases the GIL.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> loss, gradient = intent.maxent_loss(mdp, demos, np.zeros(3))
+>>> int(gradient.argmin())  # raising the reward where the demonstrations went lowers the loss most
+2)doc");
   m.def("maxent_hvp", &maxent_hvp, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), py::arg("tangents"),
         py::arg("reward") = "state",
-        "The exact Hessian-vector products of the MaxEnt loss at rewards [B, S] (or [S]; state-action: [B, A*S] "
-        "or [A*S]) with tangents of the same shape. Releases the GIL.");
+        R"doc(The exact Hessian-vector products of the MaxEnt loss at rewards [B, S] (or [S]; state-action:
+[B, A*S] or [A*S]) with tangents of the same shape. Releases the GIL.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> hv = intent.maxent_hvp(mdp, demos, np.zeros(3), np.ones(3))
+>>> bool(np.abs(hv).max() < 1e-12)  # a constant shift of the reward changes nothing: H 1 = 0
+True)doc");
 }
 
 // MaxEnt IRL, its posterior and rewards applied elsewhere.
 void bind_irl(py::module_& m) {
-  py::class_<irl::IrlResult>(m, "IrlResult", "What maxent_irl returns.")
+  py::class_<irl::IrlResult>(m, "IrlResult", R"doc(What maxent_irl returns.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> fit = intent.maxent_irl(mdp, demos)
+>>> int(fit.reward.argmax()), fit.converged
+(2, True))doc")
       .def_property_readonly(
           "reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
           "[S] the inferred reward")
@@ -496,13 +584,27 @@ void bind_irl(py::module_& m) {
         py::arg("steps") = 200, py::arg("hidden") = std::vector<int>{64, 64}, py::arg("seed") = 0,
         py::arg("validation") = py::none(), py::arg("patience") = 10, py::arg("threads") = 1,
         py::arg("reward") = "state", R"doc(
-MaxEnt IRL from scratch: minimises L(r(theta)) + (l2/2)|theta|^2 with L-BFGS.
+MaxEnt IRL from scratch: minimises ``L(r(theta)) + (l2/2) |theta|^2`` with L-BFGS.
 model: "tabular" (a value per state), "linear" (weights on mdp.features) or
 "mlp" (deep MaxEnt IRL: a tanh MLP on the features, widths `hidden`, initial
 weights from `seed`). validation: held-out demos for early stopping (patience
 iterations without improvement; the best parameters are returned).
 reward: "state" (r [S]) or, tabular only, "state-action" (r [A*S], index a*S + s).
-demos and validation: Demos, a path, or (states, actions) pairs. Releases the GIL.)doc");
+demos and validation: Demos, a path, or (states, actions) pairs. Releases the GIL.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> fit = intent.maxent_irl(mdp, demos, model="tabular")
+>>> int(fit.reward.argmax())  # where the demonstrations went
+2
+>>> fit.stop_reason
+'gradient norm below tolerance')doc");
 
   m.def("reward_sd", &reward_sd, py::arg("mdp"), py::arg("demos"), py::arg("reward"), py::arg("model") = "tabular",
         py::arg("l2") = 0.01, py::arg("prior_precision") = 1.0, R"doc(
@@ -510,7 +612,20 @@ demos and validation: Demos, a path, or (states, actions) pairs. Releases the GI
 tabular or linear `reward` [S] that maxent_irl fitted to `demos` with `model`
 and `l2` (as `intent infer --uncertainty`): large where the demonstrations
 say little. prior_precision > 0: the Gaussian prior on the values or weights
-(the fit's L2 penalty over all K demonstrations is added). Releases the GIL.)doc");
+(the fit's L2 penalty over all K demonstrations is added). Releases the GIL.
+
+Examples
+--------
+>>> import numpy as np
+>>> P = np.zeros((3, 2, 3))
+>>> for s in range(3):
+...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
+>>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
+>>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> fit = intent.maxent_irl(mdp, demos)
+>>> sd = intent.reward_sd(mdp, demos, fit.reward)
+>>> sd.shape
+(3,))doc");
   m.def(
       "risk_averse_reward",
       [](const Array& reward, const Array& sd, double kappa) {
@@ -518,9 +633,15 @@ say little. prior_precision > 0: the Gaussian prior on the values or weights
         return to_numpy(irl::risk_averse_reward(r, vector_view(sd, r.size(), "sd"), kappa));
       },
       py::arg("reward"), py::arg("sd"), py::arg("kappa"), R"doc(
-[S]: r - kappa*sd everywhere but at the point estimate's argmax (the goal,
+[S]: ``r - kappa * sd`` everywhere but at the point estimate's argmax (the goal,
 which keeps r): what `intent plan --risk kappa` plans with, so that a plan
-avoids the cells the demonstrations left uncertain. kappa >= 0.)doc");
+avoids the cells the demonstrations left uncertain. kappa >= 0.
+
+Examples
+--------
+>>> import numpy as np
+>>> intent.risk_averse_reward(np.array([0.0, 1.0, 2.0]), np.array([1.0, 1.0, 1.0]), kappa=2.0)
+array([-2., -1.,  2.]))doc");
 
   m.def(
       "apply_reward",
@@ -532,12 +653,27 @@ avoids the cells the demonstrations left uncertain. kappa >= 0.)doc");
 linear|mlp`) recomputed on mdp's per-state features: a reward inferred in one
 world, applied to another (a rearranged one, another size) with the same
 features. IntentError naming the file for any other model (a tabular reward's
-values describe only the states they were inferred on) or other features.)doc");
+values describe only the states they were inferred on) or other features.
+
+Examples
+--------
+>>> world = intent.World.load("data/examples/grid8-world.json")
+>>> reward = intent.apply_reward("data/examples/grid8-reward-linear.json", world.mdp())
+>>> bool(reward.argmax() == world.true_reward().argmax())
+True)doc");
 }
 
 // Grid worlds and planning.
 void bind_worlds_and_planning(py::module_& m) {
-  py::class_<GridScene>(m, "World", "A grid world (intent.world): scene, task and true reward.")
+  py::class_<GridScene>(m, "World", R"doc(A grid world (intent.world): scene, task and true reward.
+
+Examples
+--------
+>>> world = intent.World.load("data/examples/grid8-world.json")
+>>> world.size, world.mdp().n_states
+(8, 64)
+>>> len(world.expert_demos(count=4))
+4)doc")
       .def_static("load", &worlds::read_world, py::arg("path"), "Reads an intent.world file.")
       .def_static(
           "generate",
@@ -566,7 +702,14 @@ void bind_worlds_and_planning(py::module_& m) {
           py::arg("count") = 8, py::arg("seed") = 0,
           "Optimal-expert demonstrations of the true reward from the world's start cells");
 
-  py::class_<Plan>(m, "Plan", "What plan returns.")
+  py::class_<Plan>(m, "Plan", R"doc(What plan returns.
+
+Examples
+--------
+>>> world = intent.World.load("data/examples/grid8-world.json")
+>>> path = intent.plan(world, world.true_reward(), planner="grid-optimal")
+>>> path.solved, path.planner, path.waypoints.shape[1]
+(True, 'grid-optimal', 3))doc")
       .def_readonly("waypoints", &Plan::waypoints, "[N, 3]: x, y (cells) and theta of each waypoint")
       .def_readonly("cost", &Plan::cost, "The path's cost: the integral of the reward's cost field along it")
       .def_readonly("solved", &Plan::solved, "Whether a path was found")
@@ -580,7 +723,14 @@ A collision-free path in `world` over the cost field of `reward` [N*N] (as
 fmtstar; grid-optimal, grid-soft) for `time` seconds (or `iterations`), then
 Ipopt refinement when `refine`. start and goal: (x, y) in cells (defaults: as
 the CLI chooses). An unreachable goal is a plan with solved False, not an
-error. Releases the GIL.)doc");
+error. Releases the GIL.
+
+Examples
+--------
+>>> world = intent.World.load("data/examples/grid8-world.json")
+>>> path = intent.plan(world, world.true_reward(), planner="bitstar", iterations=500)
+>>> path.solved
+True)doc");
 }
 
 }  // namespace

@@ -204,7 +204,13 @@ dict (the choices per method and K), "summary": {"methods": [per method and
 K: evd, success, obstacle_auc, each {mean, ci (95% t), median}], "paired":
 [per baseline and K: EVD(mandril) - EVD(baseline) per task, mean, lo, hi
 (95% bootstrap), median, mandril_better, tasks]} (summary.md's tables),
-"family", "size"}. Releases the GIL.)doc";
+"family", "size"}. Releases the GIL.
+
+Examples
+--------
+>>> out = intent.eval_irl(prior="data/priors/grid8.pt", methods=["mandril"], shots=[1], tasks=2, tuning_tasks=1)
+>>> len(out["rows"]["evd"]), sorted(out)
+(2, ['family', 'rows', 'size', 'summary', 'tuning']))doc";
 
 // goals::summarize()'s tables as lists of dicts (the intervals {mean, lo, hi}).
 py::dict goal_summary_dict(const goals::GoalEvalSummary& summary) {
@@ -327,7 +333,13 @@ results.csv's order}, "settings": [per setting: label, truth, risk, chosen,
 outcomes {failure: tasks}, median_cost_ratio], "chosen_risk", "tuning":
 [(risk, successes)], "tasks", "family", "size"}. OMPL draws from one stream
 per process, seeded by the process's first plan: a run reproduces a shipped
-results.csv when it is the first planning of its process. Releases the GIL.)doc";
+results.csv when it is the first planning of its process. Releases the GIL.
+
+Examples
+--------
+>>> out = intent.eval_plan(prior="data/priors/grid8.pt", tasks=2, tuning_tasks=2, iterations=300)
+>>> sorted(out["rows"])
+['cost', 'failure', 'message', 'risk', 'solved', 'success', 'task', 'truth'])doc";
 
 constexpr const char* kGoalEvalDoc = R"doc(
 The goal-classifier protocol of `intent goal eval`: for `concepts` held-out
@@ -344,7 +356,14 @@ reference of the paired differences. Returns {"rows": {"method", "family",
 {"families", "cells": [per family (and "all"), method and K: accuracy,
 roc_auc, roc_auc_hard as {mean, lo, hi} (95% over held-out types),
 median_roc_auc], "paired": [reference minus method, ROC-AUC, per family and
-K]}} (summary.md's tables). Releases the GIL.)doc";
+K]}} (summary.md's tables). Releases the GIL.
+
+Examples
+--------
+>>> out = intent.goal_eval(posterior="data/goals/posterior.pt", methods=["posterior"], shots=[1], concepts=2,
+...                       families=["near"])
+>>> len(out["rows"]["roc_auc"]), sorted(out)
+(2, ['rows', 'summary']))doc";
 
 // Registers eval_irl on `m`.
 void def_eval_irl(py::module_& m) {
@@ -358,7 +377,15 @@ void def_eval_irl(py::module_& m) {
 // MandRIL reward priors and the eval irl protocol.
 void bind_reward_priors(py::module_& m) {
   py::class_<RewardPrior>(m, "RewardPrior", R"doc(
-A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)doc")
+A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.
+
+Examples
+--------
+>>> world = intent.World.load("data/examples/grid8-world.json")
+>>> prior = intent.RewardPrior.load("data/priors/grid8.pt")
+>>> reward = prior.adapt(world, world.expert_demos(count=4)).reward(world)
+>>> bool(reward.argmax() == world.true_reward().argmax())  # the goal, from 4 demonstrations
+True)doc")
       .def_static("load", &RewardPrior::load, py::arg("path"), "Reads a prior or adapted model (.pt).")
       .def(
           "adapt",
@@ -401,7 +428,17 @@ A MandRIL reward prior (from `intent meta-train`), or a model adapted from one.)
 void bind_goal_classifiers(py::module_& m) {
   py::class_<GoalClassifier>(m, "GoalClassifier", R"doc(
 A FLO goal classifier: a meta-learned prior (from `intent goal meta-train`), or
-a classifier learned from a few images of success with GoalClassifier.learn.)doc")
+a classifier learned from a few images of success with GoalClassifier.learn.
+
+Examples
+--------
+>>> import glob
+>>> positives = sorted(glob.glob("data/goals/examples/near/positives/*.png"))
+>>> goal = intent.GoalClassifier.learn("data/goals/posterior.pt", positives)
+>>> goal.method, goal.score(positives[:2]).shape
+('posterior', (2,))
+>>> goal.hypotheses[0]["family"]
+'near')doc")
       .def_static("load", &GoalClassifier::load, py::arg("path"), "Reads a prior or classifier (.pt).")
       .def_static(
           "learn",
