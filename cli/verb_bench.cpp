@@ -63,13 +63,23 @@ double median_ms(const std::function<void()>& f, int repeat) {
   return times[times.size() / 2];
 }
 
-SolverRow measure_solver(int n, int horizon, int repeat, int threads) {
+// What `intent bench solver` measures each size with.
+struct SolverBenchSettings {
+  int horizon = 64;
+  int repeat = 0;
+  int threads = 1;
+  std::size_t policy_cache_bytes = irl::SolverOptions{}.policy_cache_bytes;
+};
+
+SolverRow measure_solver(int n, const SolverBenchSettings& settings) {
+  const int horizon = settings.horizon, repeat = settings.repeat;
   const worlds::TabularMdp mdp = worlds::reference_gridworld(n, horizon, 0);
   irl::DemoStatistics demos;  // μ_D = 0: the gradient costs the same for any demonstrations
   demos.start = mdp.start;
   demos.visitation = Eigen::VectorXd::Zero(mdp.n_states);
   irl::SolverOptions options;
-  options.threads = threads;
+  options.threads = settings.threads;
+  options.policy_cache_bytes = settings.policy_cache_bytes;
   irl::MaxEntObjective objective(mdp, {demos}, options);
   Eigen::VectorXd gradient(mdp.n_states);
   Rng rng(1);
@@ -99,17 +109,17 @@ SolverRow measure_solver(int n, int horizon, int repeat, int threads) {
 }
 
 // Runs measure_solver in a child so that peak memory is per size; inline if fork fails.
-SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
+SolverRow measure_in_child(int n, const SolverBenchSettings& settings) {
   int fds[2];
-  if (::pipe(fds) != 0) return measure_solver(n, horizon, repeat, threads);
+  if (::pipe(fds) != 0) return measure_solver(n, settings);
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]), ::close(fds[1]);
-    return measure_solver(n, horizon, repeat, threads);
+    return measure_solver(n, settings);
   }
   if (pid == 0) {
     ::close(fds[0]);
-    const SolverRow r = measure_solver(n, horizon, repeat, threads);
+    const SolverRow r = measure_solver(n, settings);
     char buf[256];
     const int len = std::snprintf(buf, sizeof buf, "%d %ld %.17g %.17g %.17g %.17g %.17g %.17g\n", r.n, r.states,
                                   r.grad_ms, r.hvp_ms, r.limit_ms, r.dense_ms, r.updates_per_s, r.peak_mb);
@@ -131,12 +141,12 @@ SolverRow measure_in_child(int n, int horizon, int repeat, int threads) {
   return r;
 }
 
-void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, int threads) {
+void run_solver_bench(const std::vector<int>& sizes, const SolverBenchSettings& settings) {
   std::printf("Soft value iteration + visitation (one MaxEnt gradient) and its exact HVP\n");
   std::printf(
       "reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
-      "%d thread%s\n\n",
-      horizon, threads, threads == 1 ? "" : "s");
+      "%d thread%s, policy cache %zu MiB\n\n",
+      settings.horizon, settings.threads, settings.threads == 1 ? "" : "s", settings.policy_cache_bytes >> 20);
   std::printf("| %5s | %8s | %10s | %10s | %8s | %10s | %10s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms",
               "HVP ms", "HVP/grad", "limit ms", "grad/limit", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
   std::printf(
@@ -144,7 +154,7 @@ void run_solver_bench(const std::vector<int>& sizes, int horizon, int repeat, in
       "---"
       "-----------:|---------:|\n");
   for (int n : sizes) {
-    const SolverRow r = measure_in_child(n, horizon, repeat, threads);
+    const SolverRow r = measure_in_child(n, settings);
     char dense[32] = "-", ratio[32] = "-";
     if (r.dense_ms >= 0) {
       std::snprintf(dense, sizeof dense, "%.2f", r.dense_ms);
@@ -352,22 +362,32 @@ void add_bench_verb(CLI::App& app) {
   bench->require_subcommand(1);
   struct SolverArgs {
     std::vector<int> sizes{16, 32, 64, 128, 256, 512};
-    int horizon = 64;
-    int repeat = 0;
-    int threads = 1;
+    SolverBenchSettings settings;
+    int policy_cache_mb = static_cast<int>(irl::SolverOptions{}.policy_cache_bytes >> 20);
   };
   auto args = std::make_shared<SolverArgs>();
   CLI::App* solver = bench->add_subcommand("solver", "Soft-Bellman solver: ms per gradient and per HVP, memory");
   solver->add_option("--sizes", args->sizes, "Grid sizes N, comma-separated")->delimiter(',')->capture_default_str();
-  solver->add_option("--horizon", args->horizon, "Horizon")->check(CLI::Range(1, 100000))->capture_default_str();
-  solver->add_option("--repeat", args->repeat, "Timed runs per figure (0: enough for ~0.5 s, at least 3)")
+  solver->add_option("--horizon", args->settings.horizon, "Horizon")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  solver->add_option("--repeat", args->settings.repeat, "Timed runs per figure (0: enough for ~0.5 s, at least 3)")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
-  solver->add_option("--threads", args->threads, "Solver threads")->check(CLI::Range(1, 256))->capture_default_str();
+  solver->add_option("--threads", args->settings.threads, "Solver threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  solver
+      ->add_option("--policy-cache-mb", args->policy_cache_mb,
+                   "The solver's policy cache (SolverOptions::policy_cache_bytes), MiB: larger policies are "
+                   "recomputed on the forward pass")
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
   solver->callback([args] {
     for (int n : args->sizes)
       if (n < 2 || n > 8192) throw Error("", "--sizes", "expected grid sizes in [2, 8192], got " + std::to_string(n));
-    run_solver_bench(args->sizes, args->horizon, args->repeat, args->threads);
+    args->settings.policy_cache_bytes = static_cast<std::size_t>(args->policy_cache_mb) << 20;
+    run_solver_bench(args->sizes, args->settings);
   });
   auto meta_iterations = std::make_shared<int>(50);
   CLI::App* meta =

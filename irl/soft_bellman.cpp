@@ -148,12 +148,23 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
 }
 
 template <class F>
+void SoftBellmanSolver::parallel_for(int n, F&& f) const {
+  // One thread runs the loop itself: an OpenMP region, even of one thread, costs about a microsecond,
+  // which is most of a step of a small MDP (a 32 × 32 grid's step is ~10 µs).
+  if (threads_ == 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int i = 0; i < n; ++i) f(i);
+}
+
+template <class F>
 void SoftBellmanSolver::for_each_tile(F&& f) {
-#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
-  for (int tile = 0; tile < n_tiles_; ++tile) {
+  parallel_for(n_tiles_, [&](int tile) {
     const int s0 = tile * tile_states_;
     f(s0, std::min(S_, s0 + tile_states_), scratch_[thread_id()]);
-  }
+  });
 }
 
 void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
@@ -185,12 +196,10 @@ const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch&
 }
 
 void SoftBellmanSolver::propagate(const double* w, int width, double* d_next) const {
-  const int blocks = (S_ + kPropagateRows - 1) / kPropagateRows;
-#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
-  for (int block = 0; block < blocks; ++block) {
+  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
     const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
     PT_.gather(w, width, 1.0, nullptr, 1, begin, end, d_next + static_cast<std::size_t>(begin) * width);
-  }
+  });
 }
 
 void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& start) {

@@ -105,6 +105,9 @@ class SoftBellmanSolver {
   struct TileScratch {
     Buffer q, pi, dq, dpi;
   };
+  // Runs f(i) for i in [0, n) over the threads (in this thread when there is one).
+  template <class F>
+  void parallel_for(int n, F&& f) const;
   // Runs f(s0, s1, scratch) for every tile [s0, s1) of states, over the threads.
   // Tiles do not depend on the thread count, so neither do the results.
   template <class F>
