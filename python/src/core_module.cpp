@@ -488,16 +488,13 @@ layout). Not thread-safe: one solver per thread.
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
 >>> solver = intent.Solver(mdp, batch=2)
->>> solver.solve(np.zeros((2, 3)))
->>> solver.visitation.shape  # each row sums to 1 + 0.9 + 0.9**2 + 0.9**3
-(2, 3)
->>> bool(np.allclose(solver.visitation.sum(axis=1), 3.439))
+>>> solver.solve(np.zeros((2, 5)))
+>>> solver.visitation.shape
+(2, 5)
+>>> bool(np.allclose(solver.visitation.sum(axis=1), sum(0.95**t for t in range(10))))  # sum of gamma^t
 True)doc")
       .def(py::init<MdpPtr, int, int, const std::string&>(), py::arg("mdp"), py::arg("batch") = 1,
            py::arg("threads") = 1, py::arg("reward") = "state")
@@ -522,14 +519,11 @@ demos: Demos, a path to an intent.demos file, or (states, actions) pairs. Releas
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
->>> loss, gradient = intent.maxent_loss(mdp, demos, np.zeros(3))
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
+>>> loss, gradient = intent.maxent_loss(mdp, demos, np.zeros(5))
 >>> int(gradient.argmin())  # raising the reward where the demonstrations went lowers the loss most
-2)doc");
+4)doc");
   m.def("maxent_hvp", &maxent_hvp, py::arg("mdp"), py::arg("demos"), py::arg("rewards"), py::arg("tangents"),
         py::arg("reward") = "state",
         R"doc(The exact Hessian-vector products of the MaxEnt loss at rewards [B, S] (or [S]; state-action:
@@ -538,12 +532,9 @@ Examples
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
->>> hv = intent.maxent_hvp(mdp, demos, np.zeros(3), np.ones(3))
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
+>>> hv = intent.maxent_hvp(mdp, demos, np.zeros(5), np.ones(5))
 >>> bool(np.abs(hv).max() < 1e-12)  # a constant shift of the reward changes nothing: H 1 = 0
 True)doc");
 }
@@ -555,14 +546,11 @@ void bind_irl(py::module_& m) {
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
 >>> fit = intent.maxent_irl(mdp, demos)
 >>> int(fit.reward.argmax()), fit.converged
-(2, True))doc")
+(4, True))doc")
       .def_property_readonly(
           "reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
           "[S] the inferred reward")
@@ -595,14 +583,11 @@ demos and validation: Demos, a path, or (states, actions) pairs. Releases the GI
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
 >>> fit = intent.maxent_irl(mdp, demos, model="tabular")
 >>> int(fit.reward.argmax())  # where the demonstrations went
-2
+4
 >>> fit.stop_reason
 'gradient norm below tolerance')doc");
 
@@ -617,15 +602,12 @@ say little. prior_precision > 0: the Gaussian prior on the values or weights
 Examples
 --------
 >>> import numpy as np
->>> P = np.zeros((3, 2, 3))
->>> for s in range(3):
-...     P[s, 0, max(s - 1, 0)] = P[s, 1, min(s + 1, 2)] = 1.0
->>> mdp = intent.MDP(P, start=np.full(3, 1 / 3), horizon=4, discount=0.9)
->>> demos = [([0, 1, 2, 2], [1, 1, 1, 1]), ([1, 2, 2, 2], [1, 1, 1, 1])]  # both head right
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
+>>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
 >>> fit = intent.maxent_irl(mdp, demos)
 >>> sd = intent.reward_sd(mdp, demos, fit.reward)
 >>> sd.shape
-(3,))doc");
+(5,))doc");
   m.def(
       "risk_averse_reward",
       [](const Array& reward, const Array& sd, double kappa) {
