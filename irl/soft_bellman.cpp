@@ -93,7 +93,7 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
     throw Error("", "threads",
                 "expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads_));
   if (options.deterministic_kernel) P_det_ = detail::DeterministicSweeps::build(mdp.transitions, S_, A_);
-  // The deterministic kernel with state rewards keeps π_t as successor weights and 1 / Z_t ([T][S][B] each).
+  // The deterministic kernel with state rewards keeps successor weights and 1 / Z_t: [T][S][B] each at most.
   const bool weighted = P_det_ && R_ == S_;
   {
     // The values V [T+1][S][B] and the visitation D [T][S][B] at the least (and the weights); the policy

@@ -46,9 +46,10 @@ struct SolverOptions {
   /// different states: one row per (state, action). Results agree to rounding.
   bool action_blocks = true;
   /// When every action leads to one state with probability 1 (grid and sprite task MDPs), the
-  /// backward sweeps store only the successor of each (state, action) and fuse Q, the softmax over
-  /// actions and the policy's store into one pass (detail::DeterministicSweeps); false: the general
-  /// sparse path. Results agree to rounding.
+  /// backward sweeps store only the successor of each (state, action), fuse Q, the softmax over
+  /// actions and the policy's store into one pass, and with state rewards take one exp per successor
+  /// state instead of one per (state, action) (detail::DeterministicSweeps, DESIGN §2); false: the
+  /// general sparse path. Results agree to rounding (tested to 1e-12).
   bool deterministic_kernel = true;
 };
 
