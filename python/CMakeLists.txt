@@ -21,6 +21,9 @@ set(INTENT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpret
 set(INTENT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/intent)
 pybind11_add_module(_intent src/core_module.cpp)
 target_link_libraries(_intent PRIVATE intent_planning intent_irl intent_worlds)
+# intent.__march__: the instruction set the package was built for (INTENT_MARCH), which decides the last
+# bits of floating-point results and so whether a shipped table made by a native build reproduces exactly.
+target_compile_definitions(_intent PRIVATE INTENT_MARCH_NAME="${INTENT_MARCH}")
 pybind11_add_module(_intent_torch src/torch_module.cpp)
 target_link_libraries(_intent_torch PRIVATE intent_mandril intent_goals opencv_imgproc)
 target_precompile_headers(_intent_torch REUSE_FROM intent_goals)

@@ -17,6 +17,7 @@ from ._intent import (
     Plan,
     Solver,
     World,
+    __march__,
     __version__,
     apply_reward,
     maxent_hvp,

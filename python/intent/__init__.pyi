@@ -5,6 +5,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__march__: str  # the instruction set the package was built for: INTENT_MARCH ("native", "x86-64-v2", ...)
 
 FloatArray = npt.NDArray[np.float64]
 Trajectory = Tuple[Sequence[int], Sequence[int]]

@@ -723,6 +723,7 @@ PYBIND11_MODULE(_intent, m) {
   using namespace intent::python;
   m.doc() = "intent's C++ core: tabular MDPs, the soft-Bellman solver, MaxEnt IRL, worlds and planning.";
   m.attr("__version__") = kVersion;
+  m.attr("__march__") = INTENT_MARCH_NAME;
   bind_errors(m);
   bind_mdps(m);
   bind_solver(m);

@@ -151,5 +151,9 @@ print(json.dumps({{"rows": {{k: (v.tolist() if hasattr(v, "tolist") else v) for 
         assert (int(task), reward == "true", float(risk), int(solved), failure, int(success), message.strip('"')) == (
             int(r["task"][i]), bool(r["truth"][i]), r["risk"][i], int(r["solved"][i]), r["failure"][i],
             int(r["success"][i]), r["message"][i]), line
-        assert abs(r["cost"][i] - float(cost)) <= 1e-4 * max(1.0, abs(float(cost))), line
+        # The table was made by a native build (of this machine type): such a build gives its costs to
+        # rounding. Another instruction set rounds differently inside the planner (the true reward's plans
+        # too), which BIT* and Ipopt carry to ~0.3% of a path's cost; the outcomes stay the same.
+        tolerance = 1e-4 if intent.__march__ == "native" else 1e-2
+        assert abs(r["cost"][i] - float(cost)) <= tolerance * max(1.0, abs(float(cost))), line
     assert out["chosen"] == 0 and [s["label"] for s in out["settings"]] == ["true", "inferred", "inferred, risk 10"]
