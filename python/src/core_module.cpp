@@ -545,12 +545,12 @@ void bind_irl(py::module_& m) {
 
 Examples
 --------
->>> import numpy as np
->>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # 5 states, the charger at 4
->>> demos = "data/examples/corridor-demos.json"  # or Demos, or (states, actions) pairs
->>> fit = intent.maxent_irl(mdp, demos)
->>> int(fit.reward.argmax()), fit.converged
-(4, True))doc")
+>>> mdp = intent.MDP.load("data/examples/corridor.mdp.json")  # features: mud, charger
+>>> fit = intent.maxent_irl(mdp, "data/examples/corridor-demos.json", model="linear")
+>>> fit.parameters.shape, fit.loss_curve[-1] < fit.loss_curve[0]  # one weight per feature; the loss fell
+((2,), True)
+>>> len(fit.loss_curve) == fit.iterations + 1  # at the start and after each iteration
+True)doc")
       .def_property_readonly(
           "reward", [](const irl::IrlResult& r) { return to_numpy(Eigen::VectorXd(r.reward)); },
           "[S] the inferred reward")
