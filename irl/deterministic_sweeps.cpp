@@ -116,6 +116,8 @@ inline Lanes exp_nonpositive(const Lanes& x) {
   constexpr double kInverseFactorial[] = {
       1.0,        1.0,         1.0 / 2,      1.0 / 6,       1.0 / 24,       1.0 / 120,       1.0 / 720,
       1.0 / 5040, 1.0 / 40320, 1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800};
+  std::int64_t round_bits;
+  std::memcpy(&round_bits, &kRound, sizeof round_bits);
   Lanes out;
   for (int l = 0; l < L; ++l) {
     const double xc = std::max(x[l], -708.0);
@@ -124,9 +126,8 @@ inline Lanes exp_nonpositive(const Lanes& x) {
     const double r = (xc - k * kLn2Hi) - k * kLn2Lo;
     double p = kInverseFactorial[13];
     for (int n = 12; n >= 0; --n) p = p * r + kInverseFactorial[n];
-    std::int64_t bits, round_bits;
+    std::int64_t bits;
     std::memcpy(&bits, &shifted, sizeof bits);
-    std::memcpy(&round_bits, &kRound, sizeof round_bits);
     const std::int64_t exponent = (bits - round_bits + 1023) << 52;  // 2^k, k in [-1022, 0]
     double scale;
     std::memcpy(&scale, &exponent, sizeof scale);
@@ -141,6 +142,15 @@ void dispatch_layout(int width, F&& f) {
   if (width == 1) return f(std::integral_constant<Layout, Layout::One>{});
   if (width % L == 0) return f(std::integral_constant<Layout, Layout::Rows>{});
   return f(std::integral_constant<Layout, Layout::Any>{});
+}
+
+// f(layout, g) for every group g of the outputs of states [begin, end) at `width`, with
+// decltype(layout)::value the groups' Layout (a compile-time constant).
+template <class F>
+void for_each_output_group(int begin, int end, int width, F&& f) {
+  dispatch_layout(width, [&](auto layout) {
+    for_each_group<decltype(layout)::value>(begin, end, width, [&](const Group& g) { f(layout, g); });
+  });
 }
 
 }  // namespace
@@ -180,27 +190,24 @@ void DeterministicSweeps::soft_backup(const double* r, int reward_rows, const do
                                       int begin, int end, double* v, double* pi, std::size_t pi_stride) const {
   const bool state_reward = reward_rows == S_;
   const int A = A_, S = S_;
-  const std::int32_t* succ = successor_.data();
-  dispatch_layout(width, [&](auto layout) {
+  for_each_output_group(begin, end, width, [&](auto layout, const Group& g) {
     constexpr Layout K = decltype(layout)::value;
-    for_each_group<K>(begin, end, width, [&](const Group& g) {
-      Lanes q[kMaxActions];
-      for (int a = 0; a < A; ++a) {
-        const Lanes reward = load_rows<K>(r, width, g, state_reward ? 0 : a * S);
-        q[a] = reward + gamma * load_successors<K>(v_next, width, g, succ + static_cast<std::size_t>(a) * S);
-      }
-      Lanes m = q[0];
-      for (int a = 1; a < A; ++a) m = m.max(q[a]);
-      Lanes sum = Lanes::Zero();
-      for (int a = 0; a < A; ++a) {
-        q[a] = exp_nonpositive(q[a] - m);
-        sum += q[a];
-      }
-      // sum >= 1 (the maximal action contributes exp(0)), so the log is finite.
-      store(m + sum.log(), g, v);
-      const Lanes inverse = sum.inverse();
-      for (int a = 0; a < A; ++a) store(q[a] * inverse, g, pi + a * pi_stride);
-    });
+    Lanes q[kMaxActions];
+    for (int a = 0; a < A; ++a) {
+      const Lanes reward = load_rows<K>(r, width, g, state_reward ? 0 : a * S);
+      q[a] = reward + gamma * load_successors<K>(v_next, width, g, successors(a));
+    }
+    Lanes m = q[0];
+    for (int a = 1; a < A; ++a) m = m.max(q[a]);
+    Lanes sum = Lanes::Zero();
+    for (int a = 0; a < A; ++a) {
+      q[a] = exp_nonpositive(q[a] - m);
+      sum += q[a];
+    }
+    // sum >= 1 (the maximal action contributes exp(0)), so the log is finite.
+    store(m + sum.log(), g, v);
+    const Lanes inverse = sum.inverse();
+    for (int a = 0; a < A; ++a) store(q[a] * inverse, g, pi + a * pi_stride);
   });
 }
 
@@ -227,44 +234,37 @@ bool DeterministicSweeps::successor_weights(const double* v_next, int width, dou
 
 void DeterministicSweeps::weighted_backup(const double* r, const double* w, const double* shift, int width, int begin,
                                           int end, double* v, double* inv_z, double* pi, std::size_t pi_stride) const {
-  const int A = A_, S = S_;
-  const std::int32_t* succ = successor_.data();
-  dispatch_layout(width, [&](auto layout) {
+  const int A = A_;
+  for_each_output_group(begin, end, width, [&](auto layout, const Group& g) {
     constexpr Layout K = decltype(layout)::value;
-    for_each_group<K>(begin, end, width, [&](const Group& g) {
-      Lanes e[kMaxActions];
-      Lanes z = Lanes::Zero();
-      for (int a = 0; a < A; ++a) {
-        e[a] = load_successors<K>(w, width, g, succ + static_cast<std::size_t>(a) * S);
-        z += e[a];
-      }
-      Lanes c;
-      if constexpr (K == Layout::Rows) {
-        c = Eigen::Map<const Lanes>(shift + g.column[0]);
-      } else {
-        for (int l = 0; l < L; ++l) c[l] = shift[K == Layout::One ? 0 : g.column[l]];
-      }
-      // z >= e^-kMaxWeightSpread (every weight is), so the log is finite.
-      store(load_rows<K>(r, width, g, 0) + c + z.log(), g, v);
-      const Lanes inverse = z.inverse();
-      store(inverse, g, inv_z);
-      if (pi)
-        for (int a = 0; a < A; ++a) store(e[a] * inverse, g, pi + a * pi_stride);
-    });
+    Lanes e[kMaxActions];
+    Lanes z = Lanes::Zero();
+    for (int a = 0; a < A; ++a) {
+      e[a] = load_successors<K>(w, width, g, successors(a));
+      z += e[a];
+    }
+    Lanes c;
+    if constexpr (K == Layout::Rows) {
+      c = Eigen::Map<const Lanes>(shift + g.column[0]);
+    } else {
+      for (int l = 0; l < L; ++l) c[l] = shift[K == Layout::One ? 0 : g.column[l]];
+    }
+    // z >= e^-kMaxWeightSpread (every weight is), so the log is finite.
+    store(load_rows<K>(r, width, g, 0) + c + z.log(), g, v);
+    const Lanes inverse = z.inverse();
+    store(inverse, g, inv_z);
+    if (pi)
+      for (int a = 0; a < A; ++a) store(e[a] * inverse, g, pi + a * pi_stride);
   });
 }
 
 void DeterministicSweeps::weighted_policy(const double* w, const double* inv_z, int width, int begin, int end,
                                           double* pi, std::size_t pi_stride) const {
-  const int A = A_, S = S_;
-  const std::int32_t* succ = successor_.data();
-  dispatch_layout(width, [&](auto layout) {
+  const int A = A_;
+  for_each_output_group(begin, end, width, [&](auto layout, const Group& g) {
     constexpr Layout K = decltype(layout)::value;
-    for_each_group<K>(begin, end, width, [&](const Group& g) {
-      const Lanes scale = load_outputs(inv_z, g);
-      for (int a = 0; a < A; ++a)
-        store(load_successors<K>(w, width, g, succ + static_cast<std::size_t>(a) * S) * scale, g, pi + a * pi_stride);
-    });
+    const Lanes scale = load_outputs(inv_z, g);
+    for (int a = 0; a < A; ++a) store(load_successors<K>(w, width, g, successors(a)) * scale, g, pi + a * pi_stride);
   });
 }
 
@@ -273,22 +273,19 @@ void DeterministicSweeps::tangent_backup(const double* u, int reward_rows, const
                                          double* dv, double* dpi, std::size_t dpi_stride) const {
   const bool state_reward = reward_rows == S_;
   const int A = A_, S = S_;
-  const std::int32_t* succ = successor_.data();
   const auto policy = [&](int a, const Group& g) { return load_outputs(pi + a * pi_stride, g); };
-  dispatch_layout(width, [&](auto layout) {
+  for_each_output_group(begin, end, width, [&](auto layout, const Group& g) {
     constexpr Layout K = decltype(layout)::value;
-    for_each_group<K>(begin, end, width, [&](const Group& g) {
-      Lanes dq[kMaxActions];
-      Lanes total = Lanes::Zero();
-      for (int a = 0; a < A; ++a) {
-        const Lanes tangent = load_rows<K>(u, width, g, state_reward ? 0 : a * S);
-        dq[a] = tangent + gamma * load_successors<K>(dv_next, width, g, succ + static_cast<std::size_t>(a) * S);
-        total += policy(a, g) * dq[a];
-      }
-      store(total, g, dv);
-      if (dpi)
-        for (int a = 0; a < A; ++a) store(policy(a, g) * (dq[a] - total), g, dpi + a * dpi_stride);
-    });
+    Lanes dq[kMaxActions];
+    Lanes total = Lanes::Zero();
+    for (int a = 0; a < A; ++a) {
+      const Lanes tangent = load_rows<K>(u, width, g, state_reward ? 0 : a * S);
+      dq[a] = tangent + gamma * load_successors<K>(dv_next, width, g, successors(a));
+      total += policy(a, g) * dq[a];
+    }
+    store(total, g, dv);
+    if (dpi)
+      for (int a = 0; a < A; ++a) store(policy(a, g) * (dq[a] - total), g, dpi + a * dpi_stride);
   });
 }
 

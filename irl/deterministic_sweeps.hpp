@@ -78,6 +78,9 @@ class DeterministicSweeps {
  private:
   DeterministicSweeps() = default;
 
+  // succ(·, a) for the states: [S].
+  const std::int32_t* successors(int a) const { return successor_.data() + static_cast<std::size_t>(a) * S_; }
+
   int S_ = 0, A_ = 0;
   std::vector<std::int32_t> successor_;  ///< [A × S]: the state that (s, a) leads to, at a·S + s
 };

@@ -195,6 +195,30 @@ const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch&
   return scratch.pi.data();
 }
 
+const double* SoftBellmanSolver::tile_tangent_policy(int t, int s0, int s1, const double* pi, std::size_t stride,
+                                                     TileScratch& scratch, std::size_t* dstride) const {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
+  const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+  if (cache_tangent_policy_) {
+    *dstride = SB;
+    return dpi_.data() + t * SB * A_ + offset;
+  }
+  *dstride = len;
+  if (P_det_) {
+    // dV_t comes out again, bit-identical, into scratch.dq; dπ_t into scratch.dpi.
+    P_det_->tangent_backup(v_.data(), R_, dV_.data() + (t + 1) * SB, B_, gamma_, s0, s1, pi, stride, scratch.dq.data(),
+                           scratch.dpi.data(), len);
+    return scratch.dpi.data();
+  }
+  double* dq = scratch.dq.data();
+  tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
+  const double* dv = dV_.data() + t * SB + offset;
+  for (int a = 0; a < A_; ++a)
+    for (std::size_t i = 0; i < len; ++i) scratch.dpi[a * len + i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
+  return scratch.dpi.data();
+}
+
 void SoftBellmanSolver::propagate(const double* w, int width, double* d_next) const {
   parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
     const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
@@ -364,28 +388,7 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
     for_each_tile([&](int s0, int s1, TileScratch& scratch) {
       std::size_t stride, dstride;
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
-      const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
-      const std::size_t offset = static_cast<std::size_t>(s0) * B_;
-      const double* dpi;
-      if (cache_tangent_policy_) {
-        dpi = dpi_.data() + t * ASB + offset;
-        dstride = SB;
-      } else if (P_det_) {
-        // dV_t comes out again, bit-identical, into scratch.dq; dπ_t into scratch.dpi.
-        P_det_->tangent_backup(v_.data(), R_, dV_.data() + (t + 1) * SB, B_, gamma_, s0, s1, pi, stride,
-                               scratch.dq.data(), scratch.dpi.data(), len);
-        dpi = scratch.dpi.data();
-        dstride = len;
-      } else {
-        double* dq = scratch.dq.data();
-        tile_action_values(v_.data(), dV_.data() + (t + 1) * SB, s0, s1, dq);
-        const double* dv = dV_.data() + t * SB + offset;
-        for (int a = 0; a < A_; ++a)
-          for (std::size_t i = 0; i < len; ++i)
-            scratch.dpi[a * len + i] = pi[a * stride + i] * (dq[a * len + i] - dv[i]);
-        dpi = scratch.dpi.data();
-        dstride = len;
-      }
+      const double* dpi = tile_tangent_policy(t, s0, s1, pi, stride, scratch, &dstride);
       const auto weights = [&](auto batch) {
         tangent_weights<decltype(batch)::value>(B_, A_, S_, s0, s1, dd2_.data(), pi, stride, dpi, dstride, w2_.data(),
                                                 state_reward ? nullptr : dmu_.data(), discount);

@@ -117,6 +117,10 @@ class SoftBellmanSolver {
   void tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const;
   // π_t on a tile: the stored one (stride S·B) or recomputed into scratch (stride len).
   const double* tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const;
+  // dπ_t on a tile, after the HVP's backward pass: the stored one (stride S·B) or recomputed into
+  // scratch.dpi (stride len) from π_t on the tile (`pi`, `stride`) and the stored dV.
+  const double* tile_tangent_policy(int t, int s0, int s1, const double* pi, std::size_t stride, TileScratch& scratch,
+                                    std::size_t* dstride) const;
   // D_{t+1} = P^T w, for `width` interleaved columns.
   void propagate(const double* w, int width, double* d_next) const;
 
