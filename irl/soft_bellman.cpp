@@ -322,7 +322,7 @@ Eigen::MatrixXd SoftBellmanSolver::policy(int b, int t) const {
   return pi;
 }
 
-// One function of ~100 lines on purpose: its two passes (the backward tangent
+// One function of ~85 lines on purpose: its two passes (the backward tangent
 // dQ, dV, dπ, then the forward pass of (D, dD) together) share the lazily
 // allocated tangent buffers and the tiling set up at its top, and read in the
 // order of the derivation (DESIGN §2); split, each piece would need all of it.
