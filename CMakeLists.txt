@@ -20,7 +20,7 @@ endif()
 # The instruction set (-march=VALUE): native tunes for the build machine's CPU (the fastest here; the
 # result runs on CPUs like it only); a level such as x86-64-v2 (any x86-64 CPU since ~2009) or x86-64-v3
 # (AVX2 + FMA) builds for every CPU that has it; empty, the compiler's baseline. An installed intent
-# passes it on to the projects that link it (common/CMakeLists.txt).
+# passes it on to the projects that link it (intent/common/CMakeLists.txt).
 set(INTENT_MARCH "native" CACHE STRING "Instruction set, -march=VALUE: native, x86-64-v2, x86-64-v3, ... or empty")
 option(INTENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(INTENT_BUILD_BENCH "Build the benchmark programs" ON)
@@ -61,13 +61,13 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # imgcodecs: image input, goals/ only
-find_package(PNG REQUIRED)  # PNG output (worlds/png.cpp)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # imgcodecs: image input, intent/goals/ only
+find_package(PNG REQUIRED)  # PNG output (intent/worlds/png.cpp)
 
-# Headers sit next to their sources and are included from the repository root:
-# #include "irl/soft_bellman.hpp".
+# The libraries live under intent/, one folder each, headers next to their sources, and are included by
+# the path an installed package has too: #include "intent/irl/soft_bellman.hpp".
 set(INTENT_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
-configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version.hpp @ONLY)
+configure_file(intent/common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/intent/common/version.hpp @ONLY)
 
 # Distributed meta-training (mpirun / srun); the binary also runs without a launcher.
 if(INTENT_FUZZ)
@@ -88,8 +88,8 @@ if(INTENT_FUZZ)
     message(FATAL_ERROR "INTENT_FUZZ needs clang for libFuzzer: configure with the fuzz preset (clang++-14)")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link)
-  add_subdirectory(common)
-  add_subdirectory(worlds)
+  add_subdirectory(intent/common)
+  add_subdirectory(intent/worlds)
   add_subdirectory(fuzz)
   return()
 endif()
@@ -98,11 +98,16 @@ find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
 
-add_subdirectory(common)
-add_subdirectory(worlds)
-add_subdirectory(irl)
-add_subdirectory(goals)
-add_subdirectory(planning)
+# The libraries, one folder and one target each, from the bottom of the house up (docs/design.md §1): a
+# library links only those above it in this list (tests/layering checks the includes say the same).
+add_subdirectory(intent/common)        # intent_common: errors, JSON, files, RNG, statistics
+add_subdirectory(intent/common/torch)  # intent_torch_common: LibTorch model files and training loops
+add_subdirectory(intent/worlds)        # intent_worlds: MDPs, worlds, tasks, formats, pictures
+add_subdirectory(intent/irl)           # intent_irl: the soft-Bellman solver, MaxEnt IRL
+add_subdirectory(intent/irl/mandril)   # intent_mandril: meta-learned reward priors (LibTorch)
+add_subdirectory(intent/planning)      # intent_planning: cost fields, collision, OMPL, Ipopt, goal search
+add_subdirectory(intent/goals)         # intent_goals: goal classifiers (LibTorch)
+add_subdirectory(intent/eval)          # intent_eval: the evaluation protocols over all of the above
 add_subdirectory(bench)
 add_subdirectory(cli)
 add_subdirectory(python)

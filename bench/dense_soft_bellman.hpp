@@ -9,7 +9,7 @@
 
 #include <Eigen/Dense>
 
-#include "worlds/mdp.hpp"
+#include "intent/worlds/mdp.hpp"
 
 namespace intent::bench {
 

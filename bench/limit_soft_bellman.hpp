@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "worlds/mdp.hpp"
+#include "intent/worlds/mdp.hpp"
 
 namespace intent::bench {
 

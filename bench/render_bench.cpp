@@ -2,8 +2,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/sprites.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/sprites.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "common/rng.hpp"
-#include "irl/maxent.hpp"
-#include "worlds/reference_grid.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/worlds/reference_grid.hpp"
 
 namespace {
 

@@ -36,7 +36,6 @@ add_executable(intent-torch
   verb_bench.cpp
   bench_plan.cpp)
 target_compile_definitions(intent-torch PRIVATE INTENT_WITH_TORCH=1)
-target_link_libraries(intent-torch PRIVATE intent_cli_common intent_limit_kernel intent_torch_common intent_goals
-                      intent_mandril)
+target_link_libraries(intent-torch PRIVATE intent_cli_common intent_limit_kernel intent_eval)
 # intent runs intent-torch from its own directory: building one builds both.
 add_dependencies(intent intent-torch)

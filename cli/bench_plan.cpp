@@ -16,13 +16,13 @@
 #include "cli/planner_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/atomic_file.hpp"
-#include "common/error.hpp"
-#include "common/progress.hpp"
-#include "common/statistics.hpp"
-#include "planning/fine_grid.hpp"
-#include "planning/world_plan.hpp"
-#include "worlds/nav2d.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/progress.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/planning/fine_grid.hpp"
+#include "intent/planning/world_plan.hpp"
+#include "intent/worlds/nav2d.hpp"
 
 namespace intent::cli {
 namespace {

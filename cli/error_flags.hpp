@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
 namespace intent::cli {
 

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli/torch_seams.hpp"
-#include "goals/flo.hpp"
+#include "intent/goals/flo.hpp"
 
 namespace intent::cli {
 

@@ -2,8 +2,8 @@
 
 #include "cli/torch_seams.hpp"
 #include "cli/verb_infer.hpp"
-#include "common/error.hpp"
-#include "irl/mandril/mandril.hpp"
+#include "intent/common/error.hpp"
+#include "intent/irl/mandril/mandril.hpp"
 
 namespace intent::cli {
 

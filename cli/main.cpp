@@ -17,10 +17,10 @@
 
 #include "cli/error_flags.hpp"
 #include "cli/verbs.hpp"
-#include "common/distributed.hpp"
-#include "common/error.hpp"
-#include "common/progress.hpp"
-#include "common/version.hpp"
+#include "intent/common/distributed.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/progress.hpp"
+#include "intent/common/version.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/meta_learning.hpp"
+#include "intent/common/meta_learning.hpp"
 
 namespace intent::cli {
 

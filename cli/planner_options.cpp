@@ -1,8 +1,8 @@
 #include "cli/planner_options.hpp"
 
 #include "cli/task_input.hpp"
-#include "planning/collision.hpp"
-#include "planning/ompl_planner.hpp"
+#include "intent/planning/collision.hpp"
+#include "intent/planning/ompl_planner.hpp"
 
 namespace intent::cli {
 

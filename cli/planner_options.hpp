@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "planning/world_plan.hpp"
+#include "intent/planning/world_plan.hpp"
 
 namespace intent::cli {
 

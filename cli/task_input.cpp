@@ -3,9 +3,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "common/error.hpp"
-#include "worlds/mdp_io.hpp"
-#include "worlds/world_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/mdp_io.hpp"
+#include "intent/worlds/world_io.hpp"
 
 namespace intent::cli {
 

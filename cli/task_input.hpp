@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "worlds/grid_world.hpp"
-#include "worlds/mdp.hpp"
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/mdp.hpp"
 
 namespace intent::cli {
 

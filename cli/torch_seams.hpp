@@ -9,9 +9,9 @@
 
 #include <string>
 
-#include "planning/goal_search.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/reward_io.hpp"
+#include "intent/planning/goal_search.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/reward_io.hpp"
 
 namespace intent::cli {
 

@@ -5,12 +5,12 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/experts.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/png.hpp"
-#include "worlds/render_grid.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/render_grid.hpp"
 
 namespace intent::cli {
 

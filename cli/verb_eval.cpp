@@ -9,13 +9,13 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/atomic_file.hpp"
-#include "common/error.hpp"
-#include "common/statistics.hpp"
-#include "irl/mandril/eval_summary.hpp"
-#include "irl/mandril/evaluate.hpp"
-#include "worlds/plot.hpp"
-#include "worlds/png.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/eval/irl_eval.hpp"
+#include "intent/eval/irl_eval_summary.hpp"
+#include "intent/worlds/plot.hpp"
+#include "intent/worlds/png.hpp"
 
 namespace intent::cli {
 namespace {
@@ -46,8 +46,7 @@ std::string cell_content(const worlds::GridScene& b, int cell) {
 
 // The calibration table of mandril-risk's σ: how well it predicts the point
 // estimate's error (nothing when no row has a posterior).
-void write_calibration(std::ostream& md, const irl::mandril::EvalConfig& config,
-                       const irl::mandril::EvalReport& report) {
+void write_calibration(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalReport& report) {
   char line[320];
   std::map<int, std::pair<std::vector<double>, std::vector<double>>> calibration;
   for (const auto& r : report.rows)
@@ -68,7 +67,7 @@ void write_calibration(std::ostream& md, const irl::mandril::EvalConfig& config,
   }
 }
 
-void write_rows(const irl::mandril::EvalReport& report, const std::string& dir) {
+void write_rows(const eval::IrlEvalReport& report, const std::string& dir) {
   std::ostringstream csv;
   csv << "method,shots,task,evd,success,obstacle_auc,argmax,sd_coverage,sd_error_auc\n";
   for (const auto& r : report.rows)
@@ -78,8 +77,8 @@ void write_rows(const irl::mandril::EvalReport& report, const std::string& dir) 
 }
 
 // The table of methods × K, and its three charts.
-void write_method_table(std::ostream& md, const irl::mandril::EvalConfig& config,
-                        const irl::mandril::EvalSummary& summary, const std::string& dir) {
+void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary,
+                        const std::string& dir) {
   char line[320];
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
      << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::to_string(config.counts)
@@ -94,18 +93,18 @@ void write_method_table(std::ostream& md, const irl::mandril::EvalConfig& config
      << "| method | K | EVD mean | EVD median | success mean | success median | obstacle AUC mean | AUC median |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   std::map<std::string, std::array<worlds::Series, 3>> series;  // per method: EVD, success, obstacle AUC
-  for (const irl::mandril::MethodSummary& c : summary.methods) {
+  for (const eval::MethodSummary& c : summary.methods) {
     const std::string label = method_label(c.method, config.family);
     std::snprintf(line, sizeof line, "| %s | %d | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f | %.3f ± %.3f | %.3f |\n",
                   label.c_str(), c.shots, c.evd.mean, c.evd.ci, c.evd.median, c.success.mean, c.success.ci,
                   c.success.median, c.obstacle_auc.mean, c.obstacle_auc.ci, c.obstacle_auc.median);
     md << line;
     auto [it, fresh] = series.try_emplace(c.method);
-    const irl::mandril::MetricSummary* metrics[3] = {&c.evd, &c.success, &c.obstacle_auc};
+    const eval::MetricSummary* metrics[3] = {&c.evd, &c.success, &c.obstacle_auc};
     for (int i = 0; i < 3; ++i) {
       worlds::Series& line_of = it->second[i];
       if (fresh) line_of.name = label;
-      const irl::mandril::MetricSummary& m = *metrics[i];
+      const eval::MetricSummary& m = *metrics[i];
       line_of.x.push_back(c.shots), line_of.y.push_back(m.mean);
       line_of.lo.push_back(m.mean - m.ci), line_of.hi.push_back(m.mean + m.ci);
     }
@@ -124,12 +123,12 @@ void write_method_table(std::ostream& md, const irl::mandril::EvalConfig& config
 }
 
 // Paired per task: the same task's EVD under MandRIL minus under each baseline.
-void write_paired(std::ostream& md, const irl::mandril::EvalConfig& config, const irl::mandril::EvalSummary& summary) {
+void write_paired(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary) {
   if (std::find(config.methods.begin(), config.methods.end(), "mandril") == config.methods.end()) return;
   char line[320];
   md << "\n## Paired differences, EVD of MandRIL − EVD of the baseline (per task; < 0: MandRIL better)\n\n"
      << "| baseline | K | mean | 95% bootstrap CI | median | tasks MandRIL better |\n|---|---:|---:|---|---:|---:|\n";
-  for (const irl::mandril::PairedEvd& p : summary.paired) {
+  for (const eval::PairedEvd& p : summary.paired) {
     std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %d |\n",
                   method_label(p.baseline, config.family).c_str(), p.shots, p.mean, p.lo, p.hi, p.median,
                   p.mandril_better, p.tasks);
@@ -138,10 +137,9 @@ void write_paired(std::ostream& md, const irl::mandril::EvalConfig& config, cons
 }
 
 // The catastrophic tasks: what the adapted reward ranked highest instead of the goal.
-void write_catastrophes(std::ostream& md, const irl::mandril::EvalConfig& config,
-                        const irl::mandril::EvalReport& report) {
+void write_catastrophes(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalReport& report) {
   char line[320];
-  const std::vector<worlds::MetaTask> envs = irl::mandril::evaluated_environments(config);
+  const std::vector<worlds::MetaTask> envs = eval::evaluated_environments(config);
   md << "\n## Tasks with EVD > 20\n\n";
   int listed = 0;
   for (const auto& r : report.rows) {
@@ -160,11 +158,10 @@ void write_catastrophes(std::ostream& md, const irl::mandril::EvalConfig& config
   if (listed == 0) md << "None.\n";
 }
 
-// results.csv, summary.md and the charts; the numbers are summarize()'s.
-void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::EvalReport& report,
-                   const std::string& dir) {
+// results.csv, summary.md and the charts; the numbers are eval::summarize_irl_eval()'s.
+void write_results(const eval::IrlEvalConfig& config, const eval::IrlEvalReport& report, const std::string& dir) {
   write_rows(report, dir);
-  const irl::mandril::EvalSummary summary = irl::mandril::summarize(config, report);
+  const eval::IrlEvalSummary summary = eval::summarize_irl_eval(config, report);
   std::ostringstream md;
   write_method_table(md, config, summary, dir);
   write_paired(md, config, summary);
@@ -177,10 +174,10 @@ void write_results(const irl::mandril::EvalConfig& config, const irl::mandril::E
 
 }  // namespace
 
-void select_tasks(irl::mandril::EvalConfig& config, const std::string& family, int size) {
+void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int size) {
   const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
-  irl::mandril::ModelTasks tasks;
-  if (!model.empty()) tasks = irl::mandril::model_tasks(model);
+  eval::ModelTasks tasks;
+  if (!model.empty()) tasks = eval::model_tasks(model);
   if (!family.empty()) {
     const irl::mandril::TaskFamily chosen = irl::mandril::parse_task_family(family);
     if (!model.empty() && chosen != tasks.family)
@@ -196,7 +193,7 @@ void add_eval_verb(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluation protocols that write tables and plots");
   eval->require_subcommand(1);
   struct Args {
-    irl::mandril::EvalConfig config;
+    eval::IrlEvalConfig config;
     std::string family;  // empty: the models' (parsed into the config's enum in the callback)
     int size = 0;        // 0: the models'
     std::string out;
@@ -248,7 +245,7 @@ void add_eval_verb(CLI::App& app) {
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.
     args->config.checkpoint = args->out + "/eval.ckpt.json";
-    write_results(args->config, irl::mandril::evaluate_irl(args->config), args->out);
+    write_results(args->config, eval::evaluate_irl(args->config), args->out);
     std::error_code ignored;
     std::filesystem::remove(args->config.checkpoint, ignored);
   });

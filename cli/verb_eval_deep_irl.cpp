@@ -9,12 +9,12 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/atomic_file.hpp"
-#include "common/progress.hpp"
-#include "common/statistics.hpp"
-#include "irl/nonlinear_benchmark.hpp"
-#include "worlds/plot.hpp"
-#include "worlds/png.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/progress.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/eval/deep_irl_eval.hpp"
+#include "intent/worlds/plot.hpp"
+#include "intent/worlds/png.hpp"
 
 namespace intent::cli {
 namespace {
@@ -25,7 +25,7 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-void write_deep_irl_rows(const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+void write_deep_irl_rows(const std::vector<eval::DeepIrlEvalResult>& rows, const std::string& out) {
   std::ostringstream csv;
   csv << "method,demos,world,l2,evd,transfer_evd\n";
   for (const auto& r : rows)
@@ -34,7 +34,7 @@ void write_deep_irl_rows(const std::vector<irl::NonlinearBenchmarkResult>& rows,
   write_file_atomic(out + "/results.csv", csv.str());
 }
 
-std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, const irl::NonlinearBenchmarkSummary& s) {
+std::string deep_irl_summary(const eval::DeepIrlEvalConfig& config, const eval::DeepIrlEvalSummary& s) {
   std::ostringstream md;
   md << "# Deep MaxEnt IRL on a nonlinear reward (ObjectWorld)\n\n"
      << config.size << "x" << config.size << " ObjectWorlds with " << config.objects
@@ -51,7 +51,7 @@ std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, const 
         "nothing to carry.\n\n"
      << "| K | method | mean EVD (95% CI) | median EVD | transferred: mean EVD (95% CI) | median | L2 |\n"
      << "|---:|---|---:|---:|---:|---:|---:|\n";
-  for (const irl::NonlinearBenchmarkCell& c : s.cells) {
+  for (const eval::DeepIrlEvalCell& c : s.cells) {
     md << "| " << c.demos << " | " << c.method << " | " << format("%.3f (%.3f)", c.evd.mean, c.evd.ci) << " | "
        << format("%.3f", c.evd.median) << " | ";
     if (c.has_transfer)
@@ -62,22 +62,22 @@ std::string deep_irl_summary(const irl::NonlinearBenchmarkConfig& config, const 
   }
   md << "\nPaired differences of EVD per test world (negative: the first is better), mean and 95% bootstrap CI:\n\n"
      << "| K | comparison | mean | 95% CI |\n|---:|---|---:|---|\n";
-  for (const irl::NonlinearBenchmarkPaired& p : s.paired)
+  for (const eval::DeepIrlEvalPaired& p : s.paired)
     md << "| " << p.demos << " | " << p.label << " | " << format("%.3f", p.mean) << " | "
        << format("[%.3f, %.3f]", p.lo, p.hi) << " |\n";
   return md.str();
 }
 
 // evd.png and transfer.png: mean EVD with its interval against K, per method.
-void write_deep_irl_charts(const irl::NonlinearBenchmarkSummary& s, const std::string& out) {
+void write_deep_irl_charts(const eval::DeepIrlEvalSummary& s, const std::string& out) {
   for (const bool transferred : {false, true}) {
     std::vector<worlds::Series> series;
-    for (const std::string& m : irl::nonlinear_benchmark_methods()) {
+    for (const std::string& m : eval::deep_irl_eval_methods()) {
       // Every method that ran has a series in both charts (tabular's transferred one empty), so that a
       // method keeps its colour from one chart to the other.
-      std::map<int, irl::WorldsMetric> by_k;  // K ascending, whatever order --demos gave
+      std::map<int, eval::WorldsMetric> by_k;  // K ascending, whatever order --demos gave
       bool ran = false;
-      for (const irl::NonlinearBenchmarkCell& c : s.cells) {
+      for (const eval::DeepIrlEvalCell& c : s.cells) {
         if (c.method != m) continue;
         ran = true;
         if (!transferred || c.has_transfer) by_k[c.demos] = transferred ? c.transfer : c.evd;
@@ -97,10 +97,10 @@ void write_deep_irl_charts(const irl::NonlinearBenchmarkSummary& s, const std::s
   }
 }
 
-void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
-                            const std::vector<irl::NonlinearBenchmarkResult>& rows, const std::string& out) {
+void write_deep_irl_results(const eval::DeepIrlEvalConfig& config, const std::vector<eval::DeepIrlEvalResult>& rows,
+                            const std::string& out) {
   write_deep_irl_rows(rows, out);
-  const irl::NonlinearBenchmarkSummary summary = irl::summarize(config, rows);
+  const eval::DeepIrlEvalSummary summary = eval::summarize_deep_irl_eval(config, rows);
   const std::string md = deep_irl_summary(config, summary);
   write_file_atomic(out + "/summary.md", md);
   write_deep_irl_charts(summary, out);
@@ -111,7 +111,7 @@ void write_deep_irl_results(const irl::NonlinearBenchmarkConfig& config,
 
 void add_deep_irl_eval(CLI::App& eval) {
   struct Args {
-    irl::NonlinearBenchmarkConfig config;
+    eval::DeepIrlEvalConfig config;
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -141,7 +141,7 @@ void add_deep_irl_eval(CLI::App& eval) {
   verb->callback([args] {
     create_output_directory(args->out, "--out");
     std::unique_ptr<Progress> progress;
-    const auto rows = irl::run_nonlinear_benchmark(args->config, [&](int done, int total) {
+    const auto rows = eval::evaluate_deep_irl(args->config, [&](int done, int total) {
       if (!progress) progress = std::make_unique<Progress>("deep-irl", total, "fits");
       progress->update(done);
     });

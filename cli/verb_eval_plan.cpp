@@ -15,16 +15,16 @@
 #include "cli/planner_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/atomic_file.hpp"
-#include "common/error.hpp"
-#include "common/statistics.hpp"
-#include "goals/goal_plan_eval.hpp"
-#include "irl/mandril/evaluate.hpp"
-#include "irl/mandril/plan_eval.hpp"
-#include "planning/goal_search.hpp"
-#include "planning/plan_episodes.hpp"
-#include "planning/render_plan.hpp"
-#include "worlds/png.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/eval/goal_plan_eval.hpp"
+#include "intent/eval/irl_eval.hpp"
+#include "intent/eval/plan_episodes.hpp"
+#include "intent/eval/plan_eval.hpp"
+#include "intent/planning/goal_search.hpp"
+#include "intent/planning/render_plan.hpp"
+#include "intent/worlds/png.hpp"
 
 namespace intent::cli {
 namespace {
@@ -40,7 +40,7 @@ std::string percent(int k, int n) {
 }
 
 struct PlanEvalArgs {
-  irl::mandril::PlanEvalConfig config;
+  eval::PlanEvalConfig config;
   std::string family;  ///< "": the prior's
   int size = 0;        ///< 0: the prior's grid
   PlannerArgs planner_args;
@@ -48,18 +48,18 @@ struct PlanEvalArgs {
 };
 
 // results.csv: a row per plan, in the order planned.
-void write_plan_rows(const irl::mandril::PlanEvalReport& report, const std::string& dir) {
+void write_plan_rows(const eval::PlanEvalReport& report, const std::string& dir) {
   std::ostringstream csv;
   csv << "task,reward,risk,solved,failure,success,cost,message\n";
-  for (const irl::mandril::PlanEvalRow& r : report.rows)
+  for (const eval::PlanEvalRow& r : report.rows)
     csv << r.task << "," << (r.truth ? "true" : "inferred") << "," << r.risk << "," << r.solved << ","
-        << planning::describe(r.failure) << "," << r.success << "," << r.cost << ",\"" << r.message << "\"\n";
+        << eval::describe(r.failure) << "," << r.success << "," << r.cost << ",\"" << r.message << "\"\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 
 // summary.md: the protocol in a paragraph, then a row per setting.
-std::string plan_summary(const PlanEvalArgs& args, const irl::mandril::PlanEvalReport& report) {
-  const irl::mandril::EvalConfig& c = args.config.tasks;
+std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& report) {
+  const eval::IrlEvalConfig& c = args.config.tasks;
   const bool several = report.settings.size() > 2;  // "true" and more than one κ
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
@@ -79,20 +79,19 @@ std::string plan_summary(const PlanEvalArgs& args, const irl::mandril::PlanEvalR
        << (several ? " was chosen on " + std::to_string(c.tuning_tasks) +
                          " training-split tuning tasks (most successes, ties to the smaller κ)."
                    : ".");
-  const std::vector<planning::PlanFailure> causes{planning::PlanFailure::NoPath, planning::PlanFailure::WrongGoal,
-                                                  planning::PlanFailure::ObstacleCell,
-                                                  planning::PlanFailure::Collision};
+  const std::vector<eval::PlanFailure> causes{eval::PlanFailure::NoPath, eval::PlanFailure::WrongGoal,
+                                              eval::PlanFailure::ObstacleCell, eval::PlanFailure::Collision};
   md << " The cost ratio: the path's cost under the true reward's cost field over the true reward's own plan, "
         "median over the tasks both solved.\n\n| reward | success |";
-  for (planning::PlanFailure f : causes) md << " " << planning::describe(f) << " |";
+  for (eval::PlanFailure f : causes) md << " " << eval::describe(f) << " |";
   md << " cost ratio |\n|---|---:|";
   for (std::size_t k = 0; k <= causes.size(); ++k) md << "---:|";
   md << "\n";
-  for (const irl::mandril::PlanEvalSetting& s : report.settings) {
-    std::map<planning::PlanFailure, int> outcomes = s.outcomes;
+  for (const eval::PlanEvalSetting& s : report.settings) {
+    std::map<eval::PlanFailure, int> outcomes = s.outcomes;
     md << "| " << s.label << (s.chosen && several ? " (chosen)" : "") << " | "
-       << percent(outcomes[planning::PlanFailure::None], report.tasks) << " |";
-    for (planning::PlanFailure f : causes) md << " " << outcomes[f] << " |";
+       << percent(outcomes[eval::PlanFailure::None], report.tasks) << " |";
+    for (eval::PlanFailure f : causes) md << " " << outcomes[f] << " |";
     char ratio[32];
     std::snprintf(ratio, sizeof ratio, " %.3f |", s.median_cost_ratio);
     md << (s.truth ? " 1 |" : ratio) << "\n";
@@ -105,18 +104,18 @@ void run_plan_eval(PlanEvalArgs& args) {
   create_output_directory(args.out, "--out");
   args.config.plan = args.planner_args.applied_to(args.config.plan);
   // Pictures of the first tasks: the true reward's plan and the chosen κ's.
-  const auto draw = [&](int j, const irl::mandril::PlanEvalSetting& setting, const worlds::GridScene& scene,
-                        const Eigen::VectorXd& reward, const planning::PlanEpisode& episode) {
+  const auto draw = [&](int j, const eval::PlanEvalSetting& setting, const worlds::GridScene& scene,
+                        const Eigen::VectorXd& reward, const eval::PlanEpisode& episode) {
     if (j >= kPictures || !(setting.truth || setting.chosen)) return;
     const planning::WorldPlan& plan = episode.plan;
     const std::string title = "task " + std::to_string(j) + ", " + setting.label +
-                              " reward: " + planning::describe(episode.failure) +
+                              " reward: " + eval::describe(episode.failure) +
                               (plan.plan.solved() ? "" : " (" + plan.plan.message() + ")");
     worlds::write_png(args.out + "/plan-" + std::to_string(j) + "-" + (setting.truth ? "true" : "inferred") + ".png",
                       planning::render_plan(planning::world_cost_field(reward, scene.size), scene, plan,
                                             args.config.plan.robot, title));
   };
-  const irl::mandril::PlanEvalReport report = irl::mandril::evaluate_plans(args.config, draw);
+  const eval::PlanEvalReport report = eval::evaluate_plans(args.config, draw);
   write_plan_rows(report, args.out);
   const std::string md = plan_summary(args, report);
   write_file_atomic(args.out + "/summary.md", md);
@@ -124,7 +123,7 @@ void run_plan_eval(PlanEvalArgs& args) {
 }
 
 struct GoalPlanEvalArgs {
-  goals::GoalPlanEvalConfig config;
+  eval::GoalPlanEvalConfig config;
   std::string split = "test", out;
   std::vector<std::string> families{"zone", "near", "offset"};  // parsed into the config in the callback
 };
@@ -142,8 +141,8 @@ std::string two_averages(const std::vector<double>& values, const char* format, 
 }
 
 // summary.md of a goal-plan evaluation.
-std::string goal_plan_summary(const GoalPlanEvalArgs& args, const goals::GoalPlanReport& report) {
-  const goals::GoalPlanEvalConfig& c = args.config;
+std::string goal_plan_summary(const GoalPlanEvalArgs& args, const eval::GoalPlanReport& report) {
+  const eval::GoalPlanEvalConfig& c = args.config;
   std::ostringstream md;
   md << "# Classifier-driven goals\n\n"
      << c.concepts << " held-out (" << args.split << ") concepts; the prior `" << c.prior << "` adapted from "
@@ -164,7 +163,7 @@ std::string goal_plan_summary(const GoalPlanEvalArgs& args, const goals::GoalPla
         "concept holds against the rest (the ranking the search needs).\n\n"
      << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
         "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  auto row = [&](const std::string& name, const goals::GoalPlanTally& t) {
+  auto row = [&](const std::string& name, const eval::GoalPlanTally& t) {
     md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
        << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | "
        << two_averages(t.errors, "%.2f | %.2f", "0.00 | 0.00", false) << " | " << t.collisions << " | "
@@ -184,8 +183,8 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   args.config.families.clear();
   for (const std::string& f : args.families) args.config.families.push_back(worlds::parse_family(f));
   args.config.split = worlds::parse_concept_split(args.split);
-  const goals::GoalPlanReport report =
-      goals::evaluate_goal_plans(args.config, [&](int j, const planning::GoalPlanEpisode& episode) {
+  const eval::GoalPlanReport report =
+      eval::evaluate_goal_plans(args.config, [&](int j, const eval::GoalPlanEpisode& episode) {
         if (j < kPictures)
           worlds::write_png(args.out + "/goal-plan-" + std::to_string(j) + ".png",
                             planning::render_goal_search(*episode.start, episode.found));
@@ -193,7 +192,7 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
   std::ostringstream csv;
   csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
          "success_8px,placement_auc\n";
-  for (const goals::GoalPlanRow& r : report.rows) {
+  for (const eval::GoalPlanRow& r : report.rows) {
     csv << r.concept << ",\"" << r.spec << "\"," << r.started;
     if (!r.started) {
       csv << ",,,,,,,,,\n";

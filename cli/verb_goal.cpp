@@ -9,16 +9,16 @@
 #include "cli/meta_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/distributed.hpp"
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
-#include "common/logistic.hpp"
-#include "goals/baselines.hpp"
-#include "goals/flo.hpp"
-#include "goals/images.hpp"
-#include "goals/posterior_prior.hpp"
-#include "worlds/png.hpp"
-#include "worlds/tabletop.hpp"
+#include "intent/common/distributed.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
+#include "intent/common/logistic.hpp"
+#include "intent/goals/baselines.hpp"
+#include "intent/goals/flo.hpp"
+#include "intent/goals/images.hpp"
+#include "intent/goals/posterior_prior.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/tabletop.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -167,7 +167,6 @@ void add_learn(CLI::App& goal) {
   verb->add_option("--out", args->out, "Output classifier (LibTorch archive)")->required();
   verb->callback([args] {
     check_output_path(args->out, "--out");
-    if (args->steps < -1 || args->steps > 100) throw Error("", "--steps", "expected 0..100");
     const goals::GoalClassifier prior = goals::GoalClassifier::load(args->prior);
     std::vector<std::string> names;
     const std::vector<cv::Mat> images =

@@ -9,24 +9,24 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/atomic_file.hpp"
-#include "common/statistics.hpp"
-#include "goals/eval_summary.hpp"
-#include "goals/evaluate.hpp"
-#include "worlds/plot.hpp"
-#include "worlds/png.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/eval/goal_eval.hpp"
+#include "intent/eval/goal_eval_summary.hpp"
+#include "intent/worlds/plot.hpp"
+#include "intent/worlds/png.hpp"
 
 namespace intent::cli {
 namespace {
 
 // "0.912 [0.880, 0.940]": the mean and its 95% CI over held-out object types.
-std::string text(const goals::TypeInterval& v) {
+std::string text(const eval::TypeInterval& v) {
   char out[64];
   std::snprintf(out, sizeof out, "%.3f [%.3f, %.3f]", v.mean, v.lo, v.hi);
   return out;
 }
 
-void write_rows(const std::vector<goals::GoalEvalRow>& rows, const std::string& dir) {
+void write_rows(const std::vector<eval::GoalEvalRow>& rows, const std::string& dir) {
   std::ostringstream csv;
   csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard\n";
   for (const auto& r : rows)
@@ -35,7 +35,7 @@ void write_rows(const std::vector<goals::GoalEvalRow>& rows, const std::string& 
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 
-void write_tables(const goals::GoalEvalConfig& config, const goals::GoalEvalSummary& summary, const std::string& dir) {
+void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummary& summary, const std::string& dir) {
   std::ostringstream md;
   md << "# Goal classifier evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
      << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
@@ -47,7 +47,7 @@ void write_tables(const goals::GoalEvalConfig& config, const goals::GoalEvalSumm
         "embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
      << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC "
         "|\n|---|---|---:|---:|---:|---:|---:|\n";
-  for (const goals::GoalEvalCell& c : summary.cells) {
+  for (const eval::GoalEvalCell& c : summary.cells) {
     char median[16];
     std::snprintf(median, sizeof median, "%.3f", c.median_auc);
     md << "| " << c.family << " | " << c.method << " | " << c.shots << " | " << text(c.accuracy) << " | " << text(c.auc)
@@ -65,7 +65,7 @@ void write_tables(const goals::GoalEvalConfig& config, const goals::GoalEvalSumm
     for (std::size_t i = 1; i < config.methods.size(); ++i) md << "---:|";
     std::string row;  // paired holds the other methods of each (family, K) in turn
     for (std::size_t i = 0; i < summary.paired.size(); ++i) {
-      const goals::GoalPairedAuc& p = summary.paired[i];
+      const eval::GoalPairedAuc& p = summary.paired[i];
       if (i % (config.methods.size() - 1) == 0) md << "\n| " << p.family << " | " << p.shots << " |";
       md << " " << text(p.difference) << " |";
     }
@@ -75,14 +75,14 @@ void write_tables(const goals::GoalEvalConfig& config, const goals::GoalEvalSumm
 }
 
 // accuracy.png: a panel per family, accuracy against K per method with its interval, two panels to a row.
-void write_accuracy_chart(const goals::GoalEvalConfig& config, const goals::GoalEvalSummary& summary,
+void write_accuracy_chart(const eval::GoalEvalConfig& config, const eval::GoalEvalSummary& summary,
                           const std::string& dir) {
   std::vector<cv::Mat> panels;
   for (const std::string& f : summary.families) {
     std::vector<worlds::Series> series;
     for (const std::string& m : config.methods) {
       worlds::Series s{m, {}, {}, {}, {}};
-      for (const goals::GoalEvalCell& c : summary.cells)
+      for (const eval::GoalEvalCell& c : summary.cells)
         if (c.family == f && c.method == m)
           s.x.push_back(c.shots), s.y.push_back(c.accuracy.mean), s.lo.push_back(c.accuracy.lo),
               s.hi.push_back(c.accuracy.hi);
@@ -102,11 +102,11 @@ void write_accuracy_chart(const goals::GoalEvalConfig& config, const goals::Goal
   worlds::write_png(dir + "/accuracy.png", sheet);
 }
 
-// results.csv, summary.md and accuracy.png; the numbers are goals::summarize()'s.
-void write_results(const goals::GoalEvalConfig& config, const std::vector<goals::GoalEvalRow>& rows,
+// results.csv, summary.md and accuracy.png; the numbers are eval::summarize_goal_eval()'s.
+void write_results(const eval::GoalEvalConfig& config, const std::vector<eval::GoalEvalRow>& rows,
                    const std::string& dir) {
   write_rows(rows, dir);
-  const goals::GoalEvalSummary summary = goals::summarize(config, rows);
+  const eval::GoalEvalSummary summary = eval::summarize_goal_eval(config, rows);
   write_tables(config, summary, dir);
   write_accuracy_chart(config, summary, dir);
 }
@@ -115,7 +115,7 @@ void write_results(const goals::GoalEvalConfig& config, const std::vector<goals:
 
 void add_goal_eval(CLI::App& goal) {
   struct Args {
-    goals::GoalEvalConfig config;
+    eval::GoalEvalConfig config;
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -153,7 +153,7 @@ void add_goal_eval(CLI::App& goal) {
   verb->callback([args] {
     args->config.validate();
     create_output_directory(args->out, "--out");
-    write_results(args->config, goals::evaluate_goals(args->config), args->out);
+    write_results(args->config, eval::evaluate_goals(args->config), args->out);
   });
 }
 

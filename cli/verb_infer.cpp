@@ -8,14 +8,14 @@
 #include "cli/torch_seams.hpp"
 #include "cli/verb_infer.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "irl/feature_reward.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/mlp_reward.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/png.hpp"
-#include "worlds/render_grid.hpp"
-#include "worlds/reward_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/irl/feature_reward.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/mlp_reward.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/render_grid.hpp"
+#include "intent/worlds/reward_io.hpp"
 
 namespace intent::cli {
 

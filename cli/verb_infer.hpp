@@ -5,7 +5,7 @@
 #include <string>
 
 #include "cli/task_input.hpp"
-#include "irl/maxent_irl.hpp"
+#include "intent/irl/maxent_irl.hpp"
 
 namespace intent::cli {
 

@@ -6,8 +6,8 @@
 #include "cli/meta_options.hpp"
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/distributed.hpp"
-#include "irl/mandril/mandril.hpp"
+#include "intent/common/distributed.hpp"
+#include "intent/irl/mandril/mandril.hpp"
 
 namespace intent::cli {
 

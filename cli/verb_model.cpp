@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli/verbs.hpp"
-#include "common/torch/model_inspect.hpp"
+#include "intent/common/torch/model_inspect.hpp"
 
 namespace intent::cli {
 namespace {

@@ -8,10 +8,10 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
-#include "worlds/png.hpp"
-#include "worlds/tabletop.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/tabletop.hpp"
 
 namespace intent::cli {
 

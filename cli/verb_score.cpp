@@ -7,10 +7,10 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "irl/metrics.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/reward_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/reward_io.hpp"
 
 namespace intent::cli {
 

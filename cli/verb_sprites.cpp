@@ -4,8 +4,8 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "worlds/png.hpp"
-#include "worlds/sprites.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/sprites.hpp"
 
 namespace intent::cli {
 

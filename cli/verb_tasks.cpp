@@ -7,12 +7,12 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
-#include "irl/mandril/mandril.hpp"
-#include "worlds/png.hpp"
-#include "worlds/render_grid.hpp"
-#include "worlds/world_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
+#include "intent/irl/mandril/mandril.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/render_grid.hpp"
+#include "intent/worlds/world_io.hpp"
 
 namespace intent::cli {
 

@@ -5,15 +5,15 @@
 
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
-#include "common/error.hpp"
-#include "worlds/grid_tasks.hpp"
-#include "worlds/grid_world.hpp"
-#include "worlds/mdp_io.hpp"
-#include "worlds/nav2d.hpp"
-#include "worlds/png.hpp"
-#include "worlds/render_grid.hpp"
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/world_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/grid_tasks.hpp"
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/mdp_io.hpp"
+#include "intent/worlds/nav2d.hpp"
+#include "intent/worlds/png.hpp"
+#include "intent/worlds/render_grid.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/world_io.hpp"
 
 namespace intent::cli {
 

@@ -9,8 +9,8 @@
 namespace intent::planning {
 struct GoalSearchOptions;
 }
-namespace intent::irl::mandril {
-struct EvalConfig;
+namespace intent::eval {
+struct IrlEvalConfig;
 }
 
 namespace intent::cli {
@@ -40,7 +40,7 @@ void add_deep_irl_eval(CLI::App& eval);
 /// else config.pretrained, was meta-trained on; sprite without either) and
 /// `size` (0 for the model's grid; 8 without one). Throws intent::Error when
 /// `family` is not the model's.
-void select_tasks(irl::mandril::EvalConfig& config, const std::string& family, int size);
+void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int size);
 /// --population, --elites and --iterations of the cross-entropy goal search
 /// (shared by `plan --scene` and `eval goal-plan`); `prefix` leads each help text.
 void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix = "");

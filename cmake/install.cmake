@@ -1,4 +1,4 @@
-# cmake --install: headers under include/intent (the repository's layout),
+# cmake --install: headers under include/intent (the repository's intent/ folder: #include <intent/irl/maxent.hpp>),
 # the static libraries with an exported intentConfig.cmake (namespace
 # intent::), `intent` in bin/ and `intent-torch` in libexec/intent/, where
 # `intent` looks for it.
@@ -8,7 +8,7 @@ include(CMakePackageConfigHelpers)
 set(INTENT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/intent)
 set(INTENT_EXPORTED_LIBRARIES
   intent_common:common intent_worlds:worlds intent_irl:irl intent_planning:planning
-  intent_torch_common:torch_common intent_mandril:mandril intent_goals:goals)
+  intent_torch_common:torch_common intent_mandril:mandril intent_goals:goals intent_eval:eval)
 set(targets)
 foreach(pair IN LISTS INTENT_EXPORTED_LIBRARIES)
   string(REPLACE ":" ";" pair ${pair})
@@ -18,9 +18,8 @@ foreach(pair IN LISTS INTENT_EXPORTED_LIBRARIES)
   list(APPEND targets ${target})
 endforeach()
 install(TARGETS ${targets} EXPORT intentTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY common worlds irl goals planning DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/intent
-        FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${CMAKE_BINARY_DIR}/generated/common/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/intent/common)
+install(DIRECTORY intent DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_BINARY_DIR}/generated/intent/common/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/intent/common)
 install(EXPORT intentTargets NAMESPACE intent:: DESTINATION ${INTENT_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/intentConfig.cmake.in ${CMAKE_BINARY_DIR}/intentConfig.cmake
                               INSTALL_DESTINATION ${INTENT_INSTALL_CMAKEDIR})

@@ -1,7 +1,7 @@
 // Images of success (goal learn --positives): the header check, OpenCV's
 // decoder and the conversion to the classifier's 64×64 BGR input.
 #include "fuzz/fuzz_reader.hpp"
-#include "goals/images.hpp"
+#include "intent/goals/images.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return intent::fuzz::read_text(data, size, [](const std::string& bytes) {

@@ -2,11 +2,11 @@
 // check, then the reward-model and goal-model records the loaders build their
 // networks from, before any tensor is read, and a goal model's concept
 // posterior (a prior's scalars or an adapted model's hypothesis table).
-#include "common/model_metadata.hpp"
 #include "fuzz/fuzz_reader.hpp"
-#include "goals/concept_posterior.hpp"
-#include "goals/goal_net_spec.hpp"
-#include "irl/mandril/model_spec.hpp"
+#include "intent/common/model_metadata.hpp"
+#include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/goal_net_spec.hpp"
+#include "intent/irl/mandril/model_spec.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace intent;

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <string>
 
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
 
 namespace intent::fuzz {
 

@@ -1,6 +1,6 @@
 // intent.reward: the reader.
 #include "fuzz/fuzz_reader.hpp"
-#include "worlds/reward_io.hpp"
+#include "intent/worlds/reward_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return intent::fuzz::read_json(data, size, [](const nlohmann::json& doc) {

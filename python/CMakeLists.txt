@@ -19,13 +19,14 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(INTENT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpreter of the package's tests")
 
 set(INTENT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/intent)
-pybind11_add_module(_intent src/core_module.cpp)
+pybind11_add_module(_intent src/core_module.cpp src/bind_mdp.cpp src/bind_solver.cpp src/bind_irl.cpp src/bind_worlds.cpp
+                    src/bind_planning.cpp)
 target_link_libraries(_intent PRIVATE intent_planning intent_irl intent_worlds)
 # intent.__march__: the instruction set the package was built for (INTENT_MARCH), which decides the last
 # bits of floating-point results and so whether a shipped table made by a native build reproduces exactly.
 target_compile_definitions(_intent PRIVATE INTENT_MARCH_NAME="${INTENT_MARCH}")
-pybind11_add_module(_intent_torch src/torch_module.cpp)
-target_link_libraries(_intent_torch PRIVATE intent_mandril intent_goals opencv_imgproc)
+pybind11_add_module(_intent_torch src/torch_module.cpp src/bind_priors.cpp src/bind_goals.cpp src/bind_eval.cpp)
+target_link_libraries(_intent_torch PRIVATE intent_eval opencv_imgproc)
 target_precompile_headers(_intent_torch REUSE_FROM intent_goals)
 set_target_properties(_intent _intent_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${INTENT_PYTHON_DIR})
 

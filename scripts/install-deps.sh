@@ -26,8 +26,8 @@ packages=(
   python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-jsonschema python3-hypothesis python3-sphinx
   # tests and benchmarks; the API reference (make docs)
   libgtest-dev libgmock-dev libbenchmark-dev doxygen
-  # fuzzing the readers (make fuzz): clang with libFuzzer and the sanitizer runtimes
-  clang-14 libclang-rt-14-dev libfuzzer-14-dev
+  # fuzzing the readers (make fuzz): clang with libFuzzer and the sanitizer runtimes; the format check
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format
 )
 
 missing=()

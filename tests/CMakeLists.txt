@@ -14,8 +14,19 @@ add_subdirectory(irl)
 add_subdirectory(mandril)
 add_subdirectory(goals)
 add_subdirectory(planning)
+add_subdirectory(eval)
 add_subdirectory(cli)
 add_subdirectory(distributed)
+
+# The layering (docs/design.md §1): every folder under intent/ one library, linking and including only those
+# below it. The second test shows the check can fail: a planning header that includes a goals header.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.EveryLibraryIncludesOnlyItselfAndThoseBelowIt
+         COMMAND ${Python3_EXECUTABLE} ${INTENT_ROOT}/tests/layering/check_layering.py ${INTENT_ROOT})
+add_test(NAME Layering.AnIncludeFromPlanningIntoGoalsFailsTheCheck
+         COMMAND ${Python3_EXECUTABLE} ${INTENT_ROOT}/tests/layering/check_layering.py ${INTENT_ROOT} --inject
+                 planning:intent/goals/flo.hpp)
+set_tests_properties(Layering.AnIncludeFromPlanningIntoGoalsFailsTheCheck PROPERTIES WILL_FAIL TRUE)
 
 # README.md's quick starts, run exactly as the page shows them (tests/docs/quickstart_test.sh). The C++
 # one installs the package and builds a project outside the tree against it with find_package; it is

@@ -17,6 +17,7 @@ from ._intent import (
     Plan,
     Solver,
     World,
+    __isa__,
     __march__,
     __version__,
     apply_reward,

@@ -5,6 +5,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__isa__: str  # what the compiler built for under it: vector extensions, FMA, tuning ("avx512f avx512vl avx2 fma tune=znver3")
 __march__: str  # the instruction set the package was built for: INTENT_MARCH ("native", "x86-64-v2", ...)
 
 FloatArray = npt.NDArray[np.float64]

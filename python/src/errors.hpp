@@ -6,7 +6,7 @@
 
 #include <initializer_list>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
 namespace intent::python {
 

@@ -10,7 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <Eigen/Core>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
 namespace intent::python {
 

@@ -135,3 +135,8 @@ def test_a_solver_used_out_of_order_raises_an_intent_error():
     with pytest.raises(intent.IntentError, match="solve first") as raised:
         intent.Solver(mdp).hvp(np.zeros(mdp.n_states))  # no solve yet: a bare RuntimeError once
     assert raised.value.field == "tangents"
+    # Before any solve the solver holds no solution: reading one is refused (the policy was all ones once).
+    for read in (lambda s: s.policy(0, 0), lambda s: s.values(), lambda s: s.visitation(), lambda s: s.log_partition()):
+        with pytest.raises(intent.IntentError, match="solve first") as raised:
+            read(intent.Solver(mdp))
+        assert raised.value.field == "solve"

@@ -144,6 +144,7 @@ print(json.dumps({{"rows": {{k: (v.tolist() if hasattr(v, "tolist") else v) for 
     out = json.loads(run.stdout)
     r = out["rows"]
     lines = shipped.joinpath("results.csv").read_text().splitlines()
+    made_by = shipped.joinpath("instruction_set.txt").read_text().strip()
     assert lines[0] == "task,reward,risk,solved,failure,success,cost,message"
     assert len(lines) - 1 == len(r["task"])
     for i, line in enumerate(lines[1:]):
@@ -151,9 +152,9 @@ print(json.dumps({{"rows": {{k: (v.tolist() if hasattr(v, "tolist") else v) for 
         assert (int(task), reward == "true", float(risk), int(solved), failure, int(success), message.strip('"')) == (
             int(r["task"][i]), bool(r["truth"][i]), r["risk"][i], int(r["solved"][i]), r["failure"][i],
             int(r["success"][i]), r["message"][i]), line
-        # The table was made by a native build (of this machine type): such a build gives its costs to
-        # rounding. Another instruction set rounds differently inside the planner (the true reward's plans
-        # too), which BIT* and Ipopt carry to ~0.3% of a path's cost; the outcomes stay the same.
-        tolerance = 1e-4 if intent.__march__ == "native" else 1e-2
+        # A build for the instruction set that made the table (instruction_set.txt beside it) gives its
+        # costs to rounding. Another rounds differently inside the planner (the true reward's plans too),
+        # which BIT* and Ipopt carry to ~0.3% of a path's cost; the outcomes stay the same.
+        tolerance = 1e-4 if intent.__isa__ == made_by else 1e-2
         assert abs(r["cost"][i] - float(cost)) <= tolerance * max(1.0, abs(float(cost))), line
     assert out["chosen"] == 0 and [s["label"] for s in out["settings"]] == ["true", "inferred", "inferred, risk 10"]

@@ -162,6 +162,56 @@ def test_a_path_that_is_no_file_of_its_kind_is_refused(path):
             raise AssertionError(f"{path!r} was read")
 
 
+@SETTINGS
+@given(content=st.binary(max_size=64) | st.sampled_from([b"\x89PNG\r\n\x1a\n\x00\x00", b"\xff\xd8\xff\xe0", b"{\"a\": \"\xc3\x28\"}"]))
+def test_a_file_of_any_bytes_is_refused_as_bad_input(tmp_path_factory, content):
+    # A picture or any binary given where a JSON file belongs: an IntentError whose text is printable (a
+    # parser quoting the bytes it read once made it a UnicodeDecodeError).
+    path = tmp_path_factory.mktemp("bytes") / "file.json"
+    path.write_bytes(content)
+    for load in (intent.MDP.load, intent.World.load, intent.Demos.load):
+        try:
+            load(str(path))
+        except intent.IntentError as e:
+            assert str(e).isprintable() and e.file == str(path)
+
+
+MODEL_FILES = [EXAMPLES.parent / "goals" / "flo.pt", EXAMPLES.parent / "goals" / "posterior.pt",
+               EXAMPLES.parent / "priors" / "grid8.pt"]
+
+
+def pickle_range(archive):
+    """The byte range of the archive's (uncompressed) data.pkl entry in the zip file's bytes."""
+    import zipfile
+    with zipfile.ZipFile(archive) as z:
+        info = next(i for i in z.infolist() if i.filename.endswith("/data.pkl"))
+    raw = archive.read_bytes()
+    name_length, extra_length = int.from_bytes(raw[info.header_offset + 26:info.header_offset + 28], "little"), \
+        int.from_bytes(raw[info.header_offset + 28:info.header_offset + 30], "little")
+    start = info.header_offset + 30 + name_length + extra_length
+    return start, start + info.compress_size
+
+
+@settings(SETTINGS, max_examples=40)
+@given(model=st.sampled_from(MODEL_FILES), flips=st.lists(st.tuples(st.floats(0, 1, exclude_max=True),
+                                                                     st.integers(0, 7)), min_size=1, max_size=3))
+def test_a_model_file_with_flipped_bits_in_its_pickle_loads_or_is_refused_naming_the_file(tmp_path_factory, model,
+                                                                                          flips):
+    # LibTorch does not check the zip's CRCs: a flipped bit in the tensors' pickle reaches its unpickler,
+    # which let a std::out_of_range through once ("Argument passed to at() was not in the map", exit 1).
+    start, end = pickle_range(model)
+    raw = bytearray(model.read_bytes())
+    for where, bit in flips:
+        raw[start + int(where * (end - start))] ^= 1 << bit
+    path = tmp_path_factory.mktemp("flipped") / model.name
+    path.write_bytes(bytes(raw))
+    load = intent.RewardPrior.load if model.parent.name == "priors" else intent.GoalClassifier.load
+    try:
+        load(str(path))
+    except intent.IntentError as e:
+        assert e.file == str(path) or str(path) in str(e), str(e)
+
+
 CLASSIFIER = intent.GoalClassifier.load(str(EXAMPLES.parent / "goals" / "flo.pt"))
 
 

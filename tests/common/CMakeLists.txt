@@ -1,2 +1,2 @@
-intent_test(common_tests statistics_test.cpp enum_names_test.cpp test_steps_test.cpp)
+intent_test(common_tests statistics_test.cpp enum_names_test.cpp test_steps_test.cpp option_checks_test.cpp)
 target_link_libraries(common_tests PRIVATE intent_common)

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/enum_names.hpp"
+#include "intent/common/enum_names.hpp"
 
 namespace intent {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/rng.hpp"
-#include "common/statistics.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/common/statistics.hpp"
 
 namespace intent {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/test_steps.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/test_steps.hpp"
 
 namespace intent {
 namespace {

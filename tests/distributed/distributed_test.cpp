@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "common/torch/model_archive.hpp"
+#include "intent/common/torch/model_archive.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/wait_for_file.hpp"
 

@@ -6,12 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "goals/baselines.hpp"
-#include "goals/flo.hpp"
-#include "goals/metrics.hpp"
-#include "worlds/tabletop.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/goals/baselines.hpp"
+#include "intent/goals/flo.hpp"
+#include "intent/goals/metrics.hpp"
+#include "intent/worlds/tabletop.hpp"
 
 namespace intent::goals {
 namespace {

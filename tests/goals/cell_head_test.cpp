@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "common/statistics.hpp"
-#include "goals/cell_head.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/goals/cell_head.hpp"
 
 namespace intent::goals::cells {
 namespace {

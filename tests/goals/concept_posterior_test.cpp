@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "common/statistics.hpp"
-#include "goals/concept_posterior.hpp"
-#include "goals/concept_posterior_fit.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/common/statistics.hpp"
+#include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/concept_posterior_fit.hpp"
 
 namespace intent::goals {
 namespace {

@@ -6,13 +6,13 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/test_steps.hpp"
-#include "common/torch/model_archive.hpp"
-#include "goals/concept_tasks.hpp"
-#include "goals/flo.hpp"
-#include "goals/goal_net.hpp"
-#include "goals/metrics.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/test_steps.hpp"
+#include "intent/common/torch/model_archive.hpp"
+#include "intent/goals/concept_tasks.hpp"
+#include "intent/goals/flo.hpp"
+#include "intent/goals/goal_net.hpp"
+#include "intent/goals/metrics.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace intent::goals {
@@ -103,7 +103,7 @@ TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   const FloSummary s = flo_meta_train(c, dir.file("p.pt"), false);
   EXPECT_GE(s.validation_auc, 0.0);
   const GoalClassifier prior = GoalClassifier::load(dir.file("p.pt"));
-  // The test-time steps by the one rule (common/test_steps.hpp), recorded as MandRIL records them.
+  // The test-time steps by the one rule (intent/common/test_steps.hpp), recorded as MandRIL records them.
   EXPECT_EQ(prior.test_steps(), s.test_steps);
   EXPECT_EQ(prior.metadata().at("test_steps"), s.test_steps);
   EXPECT_EQ(prior.metadata().at("training").at("test_step_choice").size(),

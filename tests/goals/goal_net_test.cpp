@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "goals/flo.hpp"
-#include "goals/goal_net.hpp"
-#include "goals/goal_net_spec.hpp"
+#include "intent/goals/flo.hpp"
+#include "intent/goals/goal_net.hpp"
+#include "intent/goals/goal_net_spec.hpp"
 
 namespace intent::goals {
 namespace {

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "common/error.hpp"
-#include "goals/images.hpp"
+#include "intent/common/error.hpp"
+#include "intent/goals/images.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace intent::goals {

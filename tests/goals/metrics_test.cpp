@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "goals/metrics.hpp"
+#include "intent/goals/metrics.hpp"
 
 namespace intent::goals {
 namespace {

@@ -8,14 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/experts.hpp"
-#include "irl/maxent.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/metrics.hpp"
-#include "irl/mlp_reward.hpp"
-#include "worlds/objectworld.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/irl/mlp_reward.hpp"
+#include "intent/worlds/objectworld.hpp"
 
 namespace intent::irl {
 namespace {

@@ -7,15 +7,15 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "irl/experts.hpp"
-#include "irl/feature_reward.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/metrics.hpp"
-#include "irl/mlp_reward.hpp"
-#include "worlds/grid_world.hpp"
-#include "worlds/meta_tasks.hpp"
-#include "worlds/reward_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/feature_reward.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/irl/mlp_reward.hpp"
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/meta_tasks.hpp"
+#include "intent/worlds/reward_io.hpp"
 
 namespace intent::irl {
 namespace {

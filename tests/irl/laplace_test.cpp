@@ -8,12 +8,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/experts.hpp"
-#include "irl/laplace.hpp"
-#include "irl/maxent.hpp"
-#include "worlds/grid_world.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/laplace.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/worlds/grid_world.hpp"
 
 namespace intent::irl {
 namespace {

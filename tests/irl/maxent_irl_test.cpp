@@ -7,14 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
-#include "irl/experts.hpp"
-#include "irl/lbfgs.hpp"
-#include "irl/maxent.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/metrics.hpp"
-#include "worlds/grid_world.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/lbfgs.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/grid_world.hpp"
 
 namespace intent::irl {
 namespace {

@@ -4,14 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
-#include "irl/experts.hpp"
-#include "irl/hard_bellman.hpp"
-#include "irl/maxent.hpp"
-#include "irl/metrics.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/hard_bellman.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/grid_world.hpp"
 #include "tests/support/random_mdp.hpp"
-#include "worlds/grid_world.hpp"
 
 namespace intent::irl {
 namespace {

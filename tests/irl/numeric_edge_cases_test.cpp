@@ -7,13 +7,13 @@
 
 #include <string>
 
-#include "common/error.hpp"
-#include "irl/maxent.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/metrics.hpp"
-#include "irl/soft_bellman.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/mdp.hpp"
+#include "intent/common/error.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/irl/soft_bellman.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/mdp.hpp"
 
 namespace intent::irl {
 namespace {

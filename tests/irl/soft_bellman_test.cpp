@@ -7,14 +7,14 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
 
 #include "bench/dense_soft_bellman.hpp"
 #include "bench/limit_soft_bellman.hpp"
-#include "irl/maxent.hpp"
-#include "irl/soft_bellman.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/soft_bellman.hpp"
+#include "intent/worlds/reference_grid.hpp"
 #include "tests/support/random_mdp.hpp"
-#include "worlds/reference_grid.hpp"
 
 namespace intent::irl {
 namespace {
@@ -236,11 +236,13 @@ TEST(SoftBellman, RecomputedPolicyEqualsStoredPolicy) {
 // rounding for state and state-action rewards, with the policy stored or
 // recomputed, at each batch width; and the fast layout gives bit-identical
 // results for 1 and 2 threads. `to_reference` turns the fast options into the
-// reference's; rewards are normal with standard deviation `reward_scale`, and
-// HVPs agree to `hvp_tolerance` (relative).
+// reference's; the fast solver must run `fast_backup` and the reference another
+// (SoftBellmanSolver::paths). Rewards are normal with standard deviation
+// `reward_scale`, and HVPs agree to `hvp_tolerance` (relative).
 template <class ToReference>
 void expect_agrees_with_rows(const worlds::TabularMdp& mdp, std::initializer_list<int> batches,
-                             ToReference to_reference, double reward_scale = 2.0, double hvp_tolerance = 1e-12) {
+                             SolverPaths::Backup fast_backup, ToReference to_reference, double reward_scale = 2.0,
+                             double hvp_tolerance = 1e-12) {
   const int S = mdp.n_states, A = mdp.n_actions;
   for (int B : batches)
     for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
@@ -255,6 +257,8 @@ void expect_agrees_with_rows(const worlds::TabularMdp& mdp, std::initializer_lis
           // The reference stores its policy: recomputed from the values, it is itself ~1e-13 off.
           rows.policy_cache_bytes = SolverOptions{}.policy_cache_bytes;
           SoftBellmanSolver a(mdp, fast), b(mdp, rows);
+          ASSERT_EQ(a.paths().backup, fast_backup) << "the fast options must run the code under test";
+          ASSERT_NE(b.paths().backup, fast_backup) << "the reference must run another";
           BatchMatrix r(B, R), v(B, R), start(B, S);
           for (int i = 0; i < B; ++i) {
             r.row(i) = random_vector(R, 40 + i, reward_scale).transpose();
@@ -295,7 +299,8 @@ TEST(SoftBellman, ActionBlocksAgreeWithRowsForStateAndStateActionRewards) {
   ASSERT_TRUE(detail::ActionBlockMatrix::build(mdp.transitions, S, 5).has_value());
   ASSERT_FALSE(detail::ActionBlockMatrix::build(random_mdp(29, 5, 4, 9, 0.93, 31).transitions, 29, 5).has_value())
       << "actions with different successors must keep the row layout";
-  expect_agrees_with_rows(mdp, {3}, [](SolverOptions& o) { o.action_blocks = false; });
+  expect_agrees_with_rows(mdp, {3}, SolverPaths::Backup::ActionBlocks,
+                          [](SolverOptions& o) { o.action_blocks = false; });
 }
 
 TEST(SoftBellman, DeterministicKernelAgreesWithRowsAtEveryBatchLayout) {
@@ -309,13 +314,60 @@ TEST(SoftBellman, DeterministicKernelAgreesWithRowsAtEveryBatchLayout) {
   ASSERT_FALSE(detail::DeterministicSweeps::build(testing::random_slip_mdp(40, A, 2, 5, 0.9, 3).transitions, 40, A))
       << "a slip MDP must keep the general path";
   const auto general = [](SolverOptions& o) { o.deterministic_kernel = false; };
-  expect_agrees_with_rows(mdp, {1, 3, 8}, general);
+  const auto kernel = SolverPaths::Backup::Deterministic;
+  expect_agrees_with_rows(mdp, {1, 3, 8}, kernel, general);
   // Rewards of scale 100 spread the values beyond what the kernel's successor weights take
   // (DeterministicSweeps::kMaxWeightSpread) at all but the last steps: the per-state backup takes those
   // steps, and the policy comes from weights at some steps and from the cache or the values at others.
   // With values of ~1e3, π recomputed as exp(Q − V) (cache 0, at the steps without weights) is ~1e-13
   // off, as the general path's own recomputation is, and the HVP ~1e-12.
-  expect_agrees_with_rows(mdp, {1, 8}, general, 100.0, 1e-11);
+  expect_agrees_with_rows(mdp, {1, 3, 8}, kernel, general, 100.0, 1e-11);
+  // Which steps took the weights: every one at scale 2, some but not all at scale 100.
+  for (const auto& [scale, all] : {std::pair{2.0, true}, {100.0, false}}) {
+    SolverOptions o;
+    o.batch = 3;
+    SoftBellmanSolver solver(mdp, o);
+    BatchMatrix r(3, S), start(3, S);
+    for (int i = 0; i < 3; ++i)
+      r.row(i) = random_vector(S, 40 + i, scale).transpose(), start.row(i) = mdp.start.transpose();
+    solver.solve(r, start);
+    const SolverPaths paths = solver.paths();
+    EXPECT_FALSE(paths.policy_from_weights) << "a 1.4 MB policy is cached";
+    if (all) {
+      EXPECT_EQ(paths.weighted_steps, mdp.horizon);
+    } else {
+      EXPECT_GT(paths.weighted_steps, 0);
+      EXPECT_LT(paths.weighted_steps, mdp.horizon);
+    }
+  }
+}
+
+TEST(SoftBellman, DeterministicKernelMixesWeightsWithALazilyAllocatedPolicyCache) {
+  // Meta-training's regime on 32 x 32 grids at batch 8: a policy over 8 MiB is recomputed from the
+  // successor weights, and the cache is allocated only at the first step whose values spread too far for
+  // them, which then reads its policy from the cache while the other steps read theirs from the weights.
+  // 1,400 states x 9 actions x batch 8 x horizon 11 (as the layout test's): 8.9 MB of policy.
+  const int S = 1400;
+  const auto mdp = random_mdp(S, 9, 1, 11, 0.95, 62);
+  SolverOptions o;
+  o.batch = 8;
+  SoftBellmanSolver solver(mdp, o);
+  BatchMatrix r(8, S), start(8, S);
+  for (int i = 0; i < 8; ++i)
+    r.row(i) = random_vector(S, 40 + i, 0.5).transpose(), start.row(i) = mdp.start.transpose();
+  solver.solve(r, start);
+  EXPECT_TRUE(solver.paths().policy_from_weights);
+  EXPECT_FALSE(solver.paths().policy_cached) << "no step needed it";
+  for (int i = 0; i < 8; ++i) r.row(i) = random_vector(S, 40 + i, 100.0).transpose();
+  solver.solve(r, start);
+  const SolverPaths paths = solver.paths();
+  EXPECT_TRUE(paths.policy_from_weights);
+  EXPECT_TRUE(paths.policy_cached);
+  EXPECT_GT(paths.weighted_steps, 0);
+  EXPECT_LT(paths.weighted_steps, mdp.horizon);
+  // The tolerances of the layout test at this scale (its comment says why).
+  const auto general = [](SolverOptions& ref) { ref.deterministic_kernel = false; };
+  expect_agrees_with_rows(mdp, {8}, SolverPaths::Backup::Deterministic, general, 100.0, 1e-11);
 }
 
 TEST(SoftBellman, DeterministicKernelOnAGridTaskAgreesWithRows) {
@@ -332,7 +384,8 @@ TEST(SoftBellman, DeterministicKernelOnAGridTaskAgreesWithRows) {
   mdp.transitions = b.finish();
   worlds::validate_mdp(mdp, "test");
   ASSERT_TRUE(detail::DeterministicSweeps::build(mdp.transitions, mdp.n_states, mdp.n_actions).has_value());
-  expect_agrees_with_rows(mdp, {1, 8}, [](SolverOptions& o) { o.deterministic_kernel = false; });
+  expect_agrees_with_rows(mdp, {1, 8}, SolverPaths::Backup::Deterministic,
+                          [](SolverOptions& o) { o.deterministic_kernel = false; });
 }
 
 TEST(SoftBellman, AgreesWithTheDenseAndTheLimitImplementations) {

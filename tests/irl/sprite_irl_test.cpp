@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "irl/experts.hpp"
-#include "irl/maxent_irl.hpp"
-#include "irl/metrics.hpp"
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/sprites.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/sprites.hpp"
 
 namespace intent::irl {
 namespace {

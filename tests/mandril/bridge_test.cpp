@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "irl/experts.hpp"
-#include "irl/mandril/maxent_bridge.hpp"
-#include "irl/mandril/reward_model.hpp"
-#include "worlds/sprite_tasks.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/mandril/maxent_bridge.hpp"
+#include "intent/irl/mandril/reward_model.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
 
 namespace intent::irl::mandril {
 namespace {

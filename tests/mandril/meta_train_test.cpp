@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "common/error.hpp"
-#include "common/test_steps.hpp"
-#include "irl/mandril/mandril.hpp"
-#include "irl/mandril/reward_model.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/test_steps.hpp"
+#include "intent/irl/mandril/mandril.hpp"
+#include "intent/irl/mandril/reward_model.hpp"
+#include "intent/worlds/grid_world.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "worlds/grid_world.hpp"
 
 namespace intent::irl::mandril {
 namespace {

@@ -5,17 +5,16 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/experts.hpp"
-#include "irl/laplace.hpp"
-#include "irl/mandril/evaluate.hpp"
-#include "irl/mandril/mandril.hpp"
-#include "irl/mandril/reward_model.hpp"
-#include "irl/maxent.hpp"
-#include "irl/metrics.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/laplace.hpp"
+#include "intent/irl/mandril/mandril.hpp"
+#include "intent/irl/mandril/reward_model.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "worlds/sprite_tasks.hpp"
 
 namespace intent::irl::mandril {
 namespace {
@@ -216,36 +215,6 @@ TEST(RewardPrior, HeadPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobianAndTrave
   // More demonstrations, tighter posterior.
   const worlds::Demonstrations more = optimal_demos(a, 16, 5);
   EXPECT_LT(model.with_posterior(a, more, 2.0).reward_sd(b).mean(), sd.mean());
-}
-
-TEST(ShippedPrior, BeatsARandomModelOfTheSameArchitectureOnHeldOutTasks) {
-  // The prior in data/priors, adapted to 4 demonstrations of held-out tasks
-  // (test-seen and test-unseen) with its own step sizes and count, against a
-  // random model of its architecture fitted to them from scratch (Adam, 100
-  // steps): the shipped file must carry what training learned.
-  const RewardPrior prior = RewardPrior::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt");
-  EXPECT_EQ(prior.inner_steps(), 50);  // its "adaptation_steps", written before the key was "test_steps"
-  const std::string arch = prior.metadata().at("model").at("architecture");
-  for (const char* setting : {"test-seen", "test-unseen"}) {
-    EvalConfig config;
-    config.setting = setting;
-    config.tasks = 8;
-    double evd = 0.0, random_evd = 0.0, success = 0.0;
-    int j = 0;
-    for (const worlds::MetaTask& t : evaluated_environments(config)) {
-      const worlds::Demonstrations demos = optimal_demos(t.support, 4, 100 + j);
-      const worlds::TabularMdp b = worlds::grid_mdp(t.query);
-      const RewardPrior random = RewardPrior::random(arch, t.support, 50 + j++, 0.1);
-      const Eigen::VectorXd r = prior.adapted(t.support, demos).reward(t.query);  // its own step count
-      evd += expected_value_difference(b, b.reward, r) / config.tasks;
-      success += success_rate(b, r, worlds::goal_cells(t.query), worlds::obstacle_cells(t.query)) / config.tasks;
-      const Eigen::VectorXd fitted = random.adapted(t.support, demos, {100, 0.01, true}).reward(t.query);
-      random_evd += expected_value_difference(b, b.reward, fitted.allFinite() ? fitted : 0 * fitted) / config.tasks;
-    }
-    EXPECT_LT(evd, 2.0) << setting;
-    EXPECT_LT(evd, 0.5 * random_evd) << setting << ": EVD " << evd << ", random " << random_evd;
-    EXPECT_GT(success, 0.8) << setting;
-  }
 }
 
 }  // namespace

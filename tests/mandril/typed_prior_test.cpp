@@ -13,19 +13,18 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "irl/experts.hpp"
-#include "irl/laplace.hpp"
-#include "irl/mandril/evaluate.hpp"
-#include "irl/mandril/mandril.hpp"
-#include "irl/mandril/reward_model.hpp"
-#include "irl/maxent.hpp"
-#include "irl/metrics.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/irl/experts.hpp"
+#include "intent/irl/laplace.hpp"
+#include "intent/irl/mandril/mandril.hpp"
+#include "intent/irl/mandril/reward_model.hpp"
+#include "intent/irl/maxent.hpp"
+#include "intent/irl/metrics.hpp"
+#include "intent/worlds/grid_tasks.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/sprites.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "worlds/grid_tasks.hpp"
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/sprites.hpp"
 
 namespace intent::irl::mandril {
 namespace {
@@ -190,26 +189,6 @@ TEST(TypedPrior, TheImplicitPriorGivesATypeTheDemonstrationsNeverSawThePriorVari
   const double expected = prior.inner_steps() * alpha_u.item<double>();  // scale / K = 1 for the sum loss
   EXPECT_NEAR(covariance[u][u].item<double>(), expected, 1e-9 * expected);
   EXPECT_THROW(prior.with_posterior(a, demos, -1.0), Error);
-}
-
-TEST(TypedPrior, TheRoleOracleAndTheTiedPriorFindTheGoalOfUnseenTypes) {
-  // The ceilings of eval irl: on held-out goal types with random counts, from 4 demonstrations.
-  EvalConfig config;
-  config.family = TaskFamily::Grid;
-  config.setting = "test-unseen";
-  config.counts = worlds::ObjectCounts::Random;
-  config.methods = {"oracle-roles", "tied-linear"};
-  config.shots = {4};
-  config.tasks = 4;
-  config.tuning_tasks = 4;  // the tied prior tunes 72 candidates on each: most of the test's cost
-  const EvalReport report = evaluate_irl(config);
-  ASSERT_EQ(report.rows.size(), 8u);
-  const std::vector<worlds::MetaTask> tasks = evaluated_environments(config);
-  for (const EvalRow& row : report.rows) {
-    const std::vector<int> goals = worlds::goal_cells(tasks[row.task].query);
-    EXPECT_NE(std::find(goals.begin(), goals.end(), row.argmax), goals.end()) << row.method << " " << row.task;
-    EXPECT_GT(row.success, 0.9) << row.method << " " << row.task;
-  }
 }
 
 TEST(TypedPixelsPrior, ItsReadOutGivesEverySpriteItNeverSawACodeOfItsOwn) {

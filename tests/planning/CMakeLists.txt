@@ -1,2 +1,2 @@
-intent_test(planning_tests cost_field_test.cpp collision_test.cpp fine_grid_test.cpp ompl_planner_test.cpp refine_test.cpp random_worlds_test.cpp path_io_test.cpp plan_episodes_test.cpp)
+intent_test(planning_tests cost_field_test.cpp collision_test.cpp fine_grid_test.cpp ompl_planner_test.cpp refine_test.cpp random_worlds_test.cpp path_io_test.cpp options_test.cpp)
 target_link_libraries(planning_tests PRIVATE intent_planning)

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "planning/collision.hpp"
+#include "intent/common/error.hpp"
+#include "intent/planning/collision.hpp"
 
 namespace intent::planning {
 namespace {

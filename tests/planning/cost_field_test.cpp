@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "common/rng.hpp"
-#include "planning/cost_field.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/planning/cost_field.hpp"
 
 namespace intent::planning {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "planning/fine_grid.hpp"
+#include "intent/common/error.hpp"
+#include "intent/planning/fine_grid.hpp"
 
 namespace intent::planning {
 namespace {

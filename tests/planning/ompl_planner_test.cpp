@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "planning/fine_grid.hpp"
-#include "planning/ompl_planner.hpp"
-#include "planning/refine.hpp"
+#include "intent/common/error.hpp"
+#include "intent/planning/fine_grid.hpp"
+#include "intent/planning/ompl_planner.hpp"
+#include "intent/planning/refine.hpp"
 #include "tests/support/planner_iterations.hpp"
 #include "tests/support/time_scale.hpp"
 

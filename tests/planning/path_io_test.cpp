@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "planning/path_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/planning/path_io.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace intent::planning {

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "planning/fine_grid.hpp"
-#include "planning/world_plan.hpp"
+#include "intent/planning/fine_grid.hpp"
+#include "intent/planning/world_plan.hpp"
+#include "intent/worlds/nav2d.hpp"
 #include "tests/support/planner_iterations.hpp"
 #include "tests/support/time_scale.hpp"
-#include "worlds/nav2d.hpp"
 
 namespace intent::planning {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "planning/fine_grid.hpp"
-#include "planning/refine.hpp"
+#include "intent/common/error.hpp"
+#include "intent/planning/fine_grid.hpp"
+#include "intent/planning/refine.hpp"
 
 namespace intent::planning {
 namespace {

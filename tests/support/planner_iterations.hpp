@@ -3,7 +3,7 @@
 // each planner does in a third of a second here (RRT*'s iterations grow dear
 // with its tree; BIT*'s are cheap; FMT*'s are its batch of samples).
 
-#include "planning/ompl_planner.hpp"
+#include "intent/planning/ompl_planner.hpp"
 
 namespace intent::testing {
 

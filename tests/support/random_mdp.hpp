@@ -1,8 +1,8 @@
 #pragma once
 // Small random MDPs with stochastic transitions, for derivative and agreement tests.
 
-#include "common/rng.hpp"
-#include "worlds/mdp.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/worlds/mdp.hpp"
 
 namespace intent::testing {
 

@@ -5,15 +5,15 @@
 
 #include <gtest/gtest.h>
 
-#include "common/atomic_file.hpp"
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
+#include "intent/worlds/demonstrations.hpp"
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/mdp_io.hpp"
+#include "intent/worlds/reward_io.hpp"
+#include "intent/worlds/world_io.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "worlds/demonstrations.hpp"
-#include "worlds/grid_world.hpp"
-#include "worlds/mdp_io.hpp"
-#include "worlds/reward_io.hpp"
-#include "worlds/world_io.hpp"
 
 namespace intent::worlds {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "common/atomic_file.hpp"
-#include "common/error.hpp"
-#include "common/json_reader.hpp"
-#include "worlds/tabletop.hpp"
+#include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
+#include "intent/common/json_reader.hpp"
+#include "intent/worlds/tabletop.hpp"
 
 namespace intent::worlds {
 namespace {

@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/grid_tasks.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/world_io.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "worlds/grid_tasks.hpp"
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/world_io.hpp"
 
 namespace intent::worlds {
 namespace {

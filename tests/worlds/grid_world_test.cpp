@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "worlds/grid_world.hpp"
-#include "worlds/meta_tasks.hpp"
-#include "worlds/reference_grid.hpp"
-#include "worlds/tabletop.hpp"
-#include "worlds/world_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/meta_tasks.hpp"
+#include "intent/worlds/reference_grid.hpp"
+#include "intent/worlds/tabletop.hpp"
+#include "intent/worlds/world_io.hpp"
 
 namespace intent::worlds {
 namespace {

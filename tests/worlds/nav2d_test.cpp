@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "worlds/nav2d.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/nav2d.hpp"
 
 namespace intent::worlds {
 namespace {

@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "common/error.hpp"
-#include "worlds/sprite_tasks.hpp"
-#include "worlds/sprites.hpp"
-#include "worlds/world_io.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/sprites.hpp"
+#include "intent/worlds/world_io.hpp"
 
 namespace intent::worlds {
 namespace {

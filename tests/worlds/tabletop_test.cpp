@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
-#include "worlds/tabletop.hpp"
+#include "intent/common/error.hpp"
+#include "intent/worlds/tabletop.hpp"
 
 namespace intent::worlds {
 namespace {

@@ -1,0 +1,65 @@
+#pragma once
+// The FLO meta-test protocol (DESIGN §5): for each held-out concept, K
+// positives; each method scores a balanced query set of fresh positives and
+// negatives (half hard, half random); accuracy, ROC-AUC, and ROC-AUC against
+// the hard negatives alone, per concept.
+// This header does not include LibTorch.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace intent::eval {
+
+struct GoalEvalConfig {
+  std::string prior;      ///< FLO prior, for flo
+  std::string posterior;  ///< posterior prior (goal posterior-prior), for posterior and posterior-exact
+  /// The prior's net before meta-training, for trunk-distance and trunk-head
+  /// (empty: prior + ".pretrained.pt", as goal meta-train writes it).
+  std::string pretrained;
+  std::string autoencoder;  ///< for embedding
+  int concepts = 32;        ///< per family
+  std::vector<int> shots{1, 5, 10};
+  std::vector<std::string> families{"present", "zone", "near", "offset"};
+  /// posterior (the concept posterior over the posterior prior's
+  /// detections); posterior-exact (the same posterior on the generator's own
+  /// objects: the ceiling a perfect detector would give, never a method);
+  /// flo; trunk-distance (nearest positive in the pretrained net's
+  /// embedding); trunk-head (the pretrained net's head fitted on the
+  /// positives against scratch_negatives random scenes); pixel; embedding
+  /// (autoencoder); scratch; oracle. The first is the reference of the paired table.
+  std::vector<std::string> methods{"flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"};
+  std::string split = "test";
+  int query = 20;              ///< positives and as many negatives per concept
+  int steps = -1;              ///< FLO adaptation steps; -1: as chosen in training
+  int scratch_negatives = 20;  ///< random scenes scratch and trunk-head train against
+  int head_steps = 100;        ///< trunk-head: full-batch Adam steps ...
+  double head_lr = 0.03;       ///< ... of this size
+  std::uint64_t seed = 1;
+
+  /// Throws intent::Error naming the option for an unknown method or family,
+  /// a method without its model file, or shots outside 1..50.
+  void validate() const;
+};
+
+struct GoalEvalRow {
+  std::string method, family, concept_spec;
+  int shots = 0;
+  int concept_index = 0;
+  int held_out_type = 0;  ///< the concept's object type A (what CIs cluster by)
+  double accuracy = 0.0;
+  double auc = 0.0;
+  double auc_hard = 0.0;  ///< positives against the hard negatives alone
+};
+
+/// Runs the protocol; shows progress on stderr. The query negatives are
+/// query/2 hard ones (worlds::sample_hard_negative) and the rest random
+/// scenes where the concept does not hold. Scores are log-odds where a
+/// method has them (posterior, flo, trunk-head), so that AUCs do not tie
+/// where p rounds to 1. Accuracy thresholds: posterior, flo, trunk-head and
+/// scratch at p = 0.5; the distance baselines, which have no calibrated
+/// threshold, at the median query score (they are told the query set is
+/// balanced).
+std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config);
+
+}  // namespace intent::eval

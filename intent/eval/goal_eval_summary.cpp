@@ -1,0 +1,68 @@
+#include "intent/eval/goal_eval_summary.hpp"
+
+#include <map>
+#include <tuple>
+
+#include "intent/common/statistics.hpp"
+
+namespace intent::eval {
+
+namespace {
+
+using Group = std::vector<const GoalEvalRow*>;
+
+std::vector<double> column(const Group& g, double GoalEvalRow::*field) {
+  std::vector<double> v;
+  for (const GoalEvalRow* r : g) v.push_back(r->*field);
+  return v;
+}
+
+std::vector<int> clusters(const Group& g) {
+  std::vector<int> c;
+  for (const GoalEvalRow* r : g) c.push_back(r->held_out_type);
+  return c;
+}
+
+TypeInterval interval(const std::vector<double>& values, const std::vector<int>& types) {
+  double mean = 0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  const auto [lo, hi] = cluster_bootstrap_mean_ci(values, types);
+  return {mean, lo, hi};
+}
+
+}  // namespace
+
+GoalEvalSummary summarize_goal_eval(const GoalEvalConfig& config, const std::vector<GoalEvalRow>& rows) {
+  // (method, family, shots) -> the rows, in concept order: family "all" pools the families.
+  std::map<std::tuple<std::string, std::string, int>, Group> groups;
+  for (const GoalEvalRow& r : rows)
+    for (const std::string& f : {r.family, std::string("all")}) groups[{r.method, f, r.shots}].push_back(&r);
+  GoalEvalSummary summary;
+  summary.families = config.families;
+  if (summary.families.size() > 1) summary.families.push_back("all");
+  for (const std::string& f : summary.families)
+    for (const std::string& m : config.methods)
+      for (int k : config.shots) {
+        const Group& g = groups[{m, f, k}];
+        summary.cells.push_back({f, m, k, interval(column(g, &GoalEvalRow::accuracy), clusters(g)),
+                                 interval(column(g, &GoalEvalRow::auc), clusters(g)),
+                                 interval(column(g, &GoalEvalRow::auc_hard), clusters(g)),
+                                 quantile(column(g, &GoalEvalRow::auc), 0.5)});
+      }
+  if (config.methods.size() < 2) return summary;
+  const std::string& reference = config.methods.front();
+  for (const std::string& f : summary.families)
+    for (int k : config.shots) {
+      const Group& ours = groups[{reference, f, k}];
+      for (const std::string& m : config.methods) {
+        if (m == reference) continue;
+        const Group& other = groups[{m, f, k}];
+        std::vector<double> diff;
+        for (std::size_t i = 0; i < ours.size() && i < other.size(); ++i) diff.push_back(ours[i]->auc - other[i]->auc);
+        summary.paired.push_back({f, reference, m, k, interval(diff, clusters(ours))});
+      }
+    }
+  return summary;
+}
+
+}  // namespace intent::eval

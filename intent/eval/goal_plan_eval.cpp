@@ -1,0 +1,72 @@
+#include "intent/eval/goal_plan_eval.hpp"
+
+#include <cmath>
+
+#include "intent/common/error.hpp"
+#include "intent/common/option_checks.hpp"
+#include "intent/common/progress.hpp"
+#include "intent/common/rng.hpp"
+#include "intent/goals/flo.hpp"
+
+namespace intent::eval {
+
+using goals::GoalClassifier;
+
+void GoalPlanEvalConfig::validate() const {
+  if (families.empty()) throw Error("", "families", "expected at least one concept family");
+  for (worlds::ConceptFamily f : families) require_known(worlds::to_string(f), "families");
+  require_known(worlds::to_string(split), "split");
+  require_at_least(concepts, 1, "concepts");
+  require_at_least(shots, 1, "shots");
+  require_at_least(steps, -1, "steps");
+  search.validate();
+}
+
+GoalPlanReport evaluate_goal_plans(const GoalPlanEvalConfig& config, const GoalPlanSink& on_episode) {
+  config.validate();
+  const GoalClassifier prior = GoalClassifier::load(config.prior);
+  constexpr double kTolerancePx = 4;
+  GoalPlanReport report;
+  Progress progress("eval goal-plan", config.concepts, "concept");
+  for (int j = 0; j < config.concepts; ++j) {
+    Rng rng = Rng(config.seed).split(0x90a1).split(static_cast<std::uint64_t>(j));
+    const worlds::Concept concept =
+        worlds::sample_concept(config.families[j % config.families.size()], config.split, rng);
+    std::vector<cv::Mat> positives;
+    for (int k = 0; k < config.shots; ++k)
+      positives.push_back(worlds::render_tabletop(worlds::sample_positive(concept, config.split, rng)));
+    const GoalClassifier classifier = prior.adapted(positives, config.steps);
+    planning::GoalSearchOptions search = config.search;
+    search.seed = config.seed * 7919 + static_cast<std::uint64_t>(j);
+    const GoalPlanEpisode episode = goal_plan_episode(
+        concept, config.split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search,
+        rng, true);
+    GoalPlanRow row;
+    row.concept = j, row.spec = concept.spec(), row.family = worlds::to_string(concept.family);
+    row.started = bool(episode.start);
+    if (!row.started) {
+      ++report.unstarted;
+      report.rows.push_back(row);
+      progress.update(j + 1, "skipped");
+      continue;
+    }
+    row.score = episode.found.score, row.objective = episode.found.objective, row.solved = episode.found.solved();
+    row.collision_free = episode.collision_free, row.placement_error_px = episode.placement_error;
+    row.placement_auc = episode.placement_auc;
+    for (int k = 0; k < 3; ++k) row.success[k] = episode.success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
+    for (GoalPlanTally* t : {&report.by_family[row.family], &report.all}) {
+      ++t->started;
+      t->collisions += row.solved && !row.collision_free;
+      for (int k = 0; k < 3; ++k) t->success[k] += row.success[k];
+      t->errors.push_back(row.placement_error_px);
+      if (!std::isnan(row.placement_auc)) t->placement_aucs.push_back(row.placement_auc);
+    }
+    report.rows.push_back(row);
+    if (on_episode) on_episode(j, episode);
+    progress.update(j + 1, "success " + std::to_string(report.all.success[0]));
+  }
+  progress.finish();
+  return report;
+}
+
+}  // namespace intent::eval

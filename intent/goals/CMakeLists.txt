@@ -1,0 +1,18 @@
+# FLO goal classifiers (DESIGN §5). The torch-free parts (concept tasks, image
+# input, metrics) and the LibTorch parts share one target; the PCH pays for
+# <torch/torch.h> once.
+add_library(intent_goals
+  concept_tasks.cpp
+  cell_head.cpp
+  images.cpp
+  metrics.cpp
+  goal_net_spec.cpp
+  goal_net.cpp
+  concept_posterior.cpp
+  concept_posterior_fit.cpp
+  flo_meta_train.cpp
+  goal_classifier.cpp
+  posterior_prior.cpp
+  baselines.cpp)
+target_link_libraries(intent_goals PUBLIC intent_worlds intent_torch_common PRIVATE opencv_imgcodecs)
+target_precompile_headers(intent_goals PRIVATE <torch/torch.h>)

@@ -1,0 +1,164 @@
+#pragma once
+// FLO (DESIGN §5): a goal classifier meta-learned with MAML so that a few
+// gradient steps on K *positive* images alone turn it into a detector of a
+// new goal concept. This header does not include LibTorch.
+
+#include <cstdint>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "intent/common/meta_learning.hpp"
+#include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/goal_net_spec.hpp"
+#include "intent/worlds/tabletop.hpp"
+
+namespace intent::goals {
+
+/// The order in which the concept families enter meta-training.
+enum class Curriculum {
+  None,    ///< every batch mixes all families evenly
+  Ladder,  ///< the first family alone for the first eighth of the run, then one more each eighth
+};
+/// "none" | "ladder".
+std::string to_string(Curriculum curriculum);
+/// Throws intent::Error naming `field` for another name.
+Curriculum parse_curriculum(const std::string& name, const std::string& field = "curriculum");
+
+/// The shared fields (intent/common/meta_learning.hpp) with FLO's defaults: 4000
+/// iterations, learned step sizes starting at the architecture's α, width
+/// 40, validation every 250.
+struct FloConfig : MetaLearningConfig {
+  FloConfig() { iterations = 4000, inner_lr = 0.0, learn_alpha = true, hidden = 40, validation_every = 250; }
+
+  GoalArchitecture architecture = GoalArchitecture::Cells;
+  std::vector<worlds::ConceptFamily> families{std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)};
+  /// Ladder with the default families: present alone for the first eighth,
+  /// then zone, then near join, all four from the half-way point.
+  Curriculum curriculum = Curriculum::None;
+  int shots = 5;  ///< K support positives
+  int query = 8;  ///< query positives and as many negatives per concept
+  // inner_lr 0: the architecture's default α (convnet 0.1, cells 10).
+  // learn_alpha: learned step sizes (Meta-SGD), free in sign, so the step on
+  // positives need not raise p(success) everywhere: for convnet one per
+  // parameter entry, initialised to inner_lr; for cells one per head tensor
+  // (whose prototype entries must treat every object type alike), initialised
+  // to inner_lr × GoalNet::initial_step_scale and learned 10× faster.
+  bool head_only = false;  ///< convnet: the inner loop adapts only the fully connected head (cells always do)
+  /// Brightness ×[0.8, 1.2] of every training image, and its scene shifted by
+  /// up to ±8 px where the objects stay on the table (worlds::shifted_on_table).
+  bool augment = true;
+  bool coords = false;  ///< coordinate channels on the input
+  /// Iterations of supervised trunk pretraining before meta-training on
+  /// random training scenes (0: none). convnet: from the soft-argmax
+  /// keypoints, a linear read-out of which shapes, colours and zone colours
+  /// a scene holds and where; cells: the per-cell read-out's targets
+  /// (cells::dense_loss).
+  int pretrain_trunk = 0;
+  /// cells: the weight of the read-out's supervised loss on every meta-training
+  /// scene, added to the meta-loss, so that meta-training keeps the read-out
+  /// saying what is where (0: none).
+  double dense_weight = 1.0;
+  int channels = 32;
+  int validation_concepts = 32;
+
+  /// Throws intent::Error naming the field for values out of range.
+  void validate() const;
+  nlohmann::json to_json() const;
+};
+
+struct FloSummary {
+  int iterations = 0;
+  double seconds = 0.0;
+  double validation_auc = -1.0;  ///< of the model written (the best validation), -1 if none
+  double validation_accuracy = -1.0;
+  int test_steps = 1;         ///< adaptation steps chosen on the validation concepts
+  int collapse_warnings = 0;  ///< times the query loss sat at ln 2
+  int resumed_from = 0;       ///< the checkpoint's iteration count a resumed run began at (0: from scratch)
+};
+
+/// Meta-trains and writes `out` (the parameters with the best validation
+/// ROC-AUC seen by this process), `out`.pretrained.pt (with pretrain_trunk:
+/// the net after trunk pretraining, before meta-training, for the baselines
+/// that isolate what meta-learning adds), `out`.ckpt (atomic checkpoints every
+/// checkpoint_every_s and at the end), `out`.curves.csv and `out`.curves.png.
+/// With `resume`, continues from `out`.ckpt when it exists and matches the
+/// configuration (the iteration count may grow), bit for bit. Warns on stderr
+/// when the query loss sits at ln 2 (the collapse to a constant 0.5). Throws
+/// intent::Error for a bad configuration, a mismatched checkpoint, or I/O failure.
+FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume);
+
+/// LibTorch's intra-op threads for what follows (scoring, adaptation).
+void set_compute_threads(int threads);
+
+/// The most gradient steps GoalClassifier::adapted takes (a goal prior's test_steps is at most this too).
+inline constexpr int kMaxAdaptationSteps = 100;
+
+/// A goal classifier as a user holds it: a meta-learned prior or a model
+/// adapted to one concept. Two methods: "flo", the meta-learned head adapted
+/// by gradient steps on the positives, and "posterior", the concept
+/// posterior (intent/goals/concept_posterior.hpp) over the trunk's detections, which
+/// a prior holds as its meta-learned scalars and an adapted model as its
+/// hypothesis table. Immutable; copies share the parameters.
+class GoalClassifier {
+ public:
+  /// Throws intent::Error naming the file for missing, damaged or foreign archives.
+  static GoalClassifier load(const std::string& path);
+
+  /// The side of the square images it takes (8-bit BGR).
+  int image_px() const;
+  /// "flo" or "posterior".
+  const std::string& method() const;
+  /// The gradient steps `adapted` takes by default: chosen on validation concepts in training.
+  int test_steps() const;
+  /// flo: this model after `steps` gradient steps (-1: the number chosen on
+  /// validation concepts in training; at most kMaxAdaptationSteps) on the
+  /// cross-entropy of `positives` labelled "success". posterior: the concept
+  /// posterior of the positives' detections (`steps` is not used). Throws
+  /// intent::Error for steps outside [-1, kMaxAdaptationSteps], no positives,
+  /// images of the wrong size, or (posterior) positives in which nothing was
+  /// detected.
+  GoalClassifier adapted(const std::vector<cv::Mat>& positives, int steps = -1) const;
+  /// p(success) of each image, batched: σ(log_odds). Throws intent::Error for images of the wrong size.
+  std::vector<double> probabilities(const std::vector<cv::Mat>& images) const;
+  /// The log-odds of success of each image (flo: the head's logit;
+  /// posterior: ConceptPosterior::log_odds; an unadapted posterior prior:
+  /// its bias), finite where p saturates in float32. Throws as probabilities.
+  std::vector<double> log_odds(const std::vector<cv::Mat>& images) const;
+  /// The trunk's detected objects in each image (cells nets). Throws
+  /// intent::Error for a convnet or images of the wrong size.
+  std::vector<SceneDetections> detections(const std::vector<cv::Mat>& images) const;
+  /// An adapted posterior model's posterior; null for every other model.
+  const ConceptPosterior* posterior() const;
+  /// A posterior prior's or model's scalars. Throws intent::Error for a flo model.
+  const PosteriorScalars& posterior_scalars() const;
+  /// A posterior prior: this model's trunk with `scalars`; `info` is added to
+  /// its metadata. Throws intent::Error for a convnet or invalid scalars.
+  GoalClassifier with_posterior(const PosteriorScalars& scalars, const nlohmann::json& info) const;
+  /// The trunk's embedding of each image (GoalNet::features), one row per
+  /// image. Throws intent::Error for images of the wrong size.
+  std::vector<std::vector<float>> embeddings(const std::vector<cv::Mat>& images) const;
+  /// This model with its head (the tensors adapted at test time in a cells
+  /// net, the fully connected layers in a convnet) trained by `steps`
+  /// full-batch Adam steps of step size `lr` on the class-balanced
+  /// cross-entropy of `positives` (success) against `negatives`; the trunk
+  /// stays. Throws intent::Error for an empty class or images of the wrong size.
+  GoalClassifier head_fitted(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives, int steps,
+                             double lr) const;
+  /// Writes a LibTorch archive (atomic); `info` (an object, or null for
+  /// nothing) is added to the metadata, replacing keys it names.
+  void save(const std::string& path, const nlohmann::json& info) const;
+  const nlohmann::json& metadata() const;
+
+  struct Impl;
+
+ private:
+  explicit GoalClassifier(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace intent::goals

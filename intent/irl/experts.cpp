@@ -1,0 +1,48 @@
+#include "intent/irl/experts.hpp"
+
+#include "intent/common/error.hpp"
+#include "intent/irl/hard_bellman.hpp"
+#include "intent/irl/soft_bellman.hpp"
+
+namespace intent::irl {
+
+worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
+                                             ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng) {
+  if (count < 1) throw Error("", "count", "expected at least 1 demonstration, got " + std::to_string(count));
+  for (int s : starts)
+    if (s < 0 || s >= mdp.n_states) throw Error("", "starts", "state " + std::to_string(s) + " does not exist");
+  const int S = mdp.n_states, A = mdp.n_actions, T = mdp.horizon;
+
+  GreedyPolicy greedy;
+  std::vector<Eigen::MatrixXd> soft;  // π_t as [A × S] for each t
+  if (kind == ExpertKind::Optimal) {
+    greedy = optimal_policy(mdp, reward);
+  } else {
+    SoftBellmanSolver solver(mdp);
+    solver.solve(reward.transpose(), mdp.start.transpose());
+    for (int t = 0; t < T; ++t) soft.push_back(solver.policy(0, t));
+  }
+
+  worlds::Demonstrations demos;
+  demos.n_states = S;
+  demos.n_actions = A;
+  const auto& P = mdp.transitions;
+  for (int k = 0; k < count; ++k) {
+    worlds::Trajectory traj;
+    int s = starts.empty() ? static_cast<int>(rng.categorical(mdp.start.data(), S)) : starts[rng.below(starts.size())];
+    for (int t = 0; t < T; ++t) {
+      const int a = kind == ExpertKind::Optimal ? greedy.action(t, s)
+                                                : static_cast<int>(rng.categorical(soft[t].col(s).data(), A));
+      traj.states.push_back(s);
+      traj.actions.push_back(a);
+      if (t + 1 == T) break;
+      const int row = mdp.row(s, a);
+      const std::int64_t first = P.row_ptr[row];
+      s = P.col[first + static_cast<std::int64_t>(rng.categorical(P.value.data() + first, P.row_ptr[row + 1] - first))];
+    }
+    demos.trajectories.push_back(std::move(traj));
+  }
+  return demos;
+}
+
+}  // namespace intent::irl
