@@ -98,12 +98,8 @@ TEST(PlanEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       plan_config(), [](PlanEvalConfig& c) { c.tasks.prior.clear(); }, "prior");
   PlanEvalConfig bad = plan_config();
   bad.walls = -3;
-  try {
-    evaluate_plans(bad);
-    ADD_FAILURE() << "evaluated with -3 walls";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "walls") << "validated before the prior file is read";
-  }
+  // Refused before the prior file (which does not exist) is read.
+  testing::expect_refused_naming([&] { evaluate_plans(bad); }, "walls", "evaluated with -3 walls");
 }
 
 TEST(GoalPlanEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {

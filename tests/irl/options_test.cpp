@@ -33,12 +33,7 @@ TEST(SolverOptions, TheSolverRefusesThemBeforeBuildingAnything) {
   const worlds::TabularMdp mdp = worlds::reference_gridworld(4, 5);
   SolverOptions o;
   o.batch = kMaxBatch + 1;
-  try {
-    SoftBellmanSolver solver(mdp, o);
-    ADD_FAILURE() << "built a solver for batch " << o.batch;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "batch");
-  }
+  testing::expect_refused_naming([&] { SoftBellmanSolver solver(mdp, o); }, "batch", "built a solver for batch 65537");
 }
 
 TEST(IrlOptions, ValidateNamesTheFieldOfEachClassOfBadValue) {
@@ -77,12 +72,7 @@ TEST(IrlOptions, MaxentIrlRefusesThemAtItsEntry) {
   demos.trajectories.push_back({{0, 1}, {0, 0}});
   IrlOptions o;
   o.l2 = -1;
-  try {
-    maxent_irl(mdp, demos, o);
-    ADD_FAILURE() << "fitted with l2 < 0";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "l2");
-  }
+  testing::expect_refused_naming([&] { maxent_irl(mdp, demos, o); }, "l2", "fitted with l2 < 0");
 }
 
 TEST(LbfgsOptions, ValidateNamesTheFieldOfEachClassOfBadValue) {

@@ -36,12 +36,8 @@ TEST(Adaptation, TheRewardPriorRefusesThemAtItsEntry) {
   demos.trajectories.push_back({{0, 1}, {0, 0}});
   Adaptation a;
   a.proximal = -1;
-  try {
-    prior.adapted(scene, demos, a);
-    ADD_FAILURE() << "adapted with a negative proximal weight";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "proximal");
-  }
+  testing::expect_refused_naming([&] { prior.adapted(scene, demos, a); }, "proximal",
+                                 "adapted with a negative proximal weight");
 }
 
 TEST(MetaTrainConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {

@@ -79,12 +79,8 @@ TEST(WorldPlanOptions, PlanInWorldRefusesThemAtItsEntry) {
   const worlds::GridScene world = worlds::generate_grid_world(config);
   WorldPlanOptions o;
   o.refine_options.max_iterations = 0;
-  try {
-    plan_in_world(world, worlds::true_reward(world), o);
-    ADD_FAILURE() << "planned with refinement of 0 iterations";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "max_iterations");
-  }
+  testing::expect_refused_naming([&] { plan_in_world(world, worlds::true_reward(world), o); }, "max_iterations",
+                                 "planned with refinement of 0 iterations");
 }
 
 TEST(GoalSearchOptions, ValidateNamesTheFieldOfEachClassOfBadValue) {
