@@ -166,7 +166,88 @@ std::optional<DeterministicSweeps> DeterministicSweeps::build(const worlds::Spar
     if (m.row_ptr[row + 1] - m.row_ptr[row] != 1 || m.value[m.row_ptr[row]] != 1.0) return std::nullopt;
     d.successor_[row] = m.col[m.row_ptr[row]];
   }
+  // Predecessors by counting sort over s' (rows in ascending s within each s').
+  d.predecessor_ptr_.assign(n_states + 1, 0);
+  for (std::int32_t next : d.successor_) ++d.predecessor_ptr_[next + 1];
+  for (int s = 0; s < n_states; ++s) d.predecessor_ptr_[s + 1] += d.predecessor_ptr_[s];
+  d.predecessor_.resize(d.successor_.size());
+  std::vector<std::int32_t> fill(d.predecessor_ptr_.begin(), d.predecessor_ptr_.end() - 1);
+  for (int s = 0; s < n_states; ++s)
+    for (int a = 0; a < n_actions; ++a) d.predecessor_[fill[d.successor_[a * n_states + s]]++] = s;
   return d;
+}
+
+namespace {
+
+// d_next(s', ·) = w(s', ·) · Σ_pred u(pred, ·) for one state, WIDTH lanes at a time (0: any width).
+template <int WIDTH>
+void forward_state(const double* u, const double* w, int width, const std::int32_t* pred, const std::int32_t* pred_end,
+                   std::size_t out, double* d_next) {
+  const int n = WIDTH > 0 ? WIDTH : width;
+  double sum[WIDTH > 0 ? WIDTH : 1] = {};
+  if constexpr (WIDTH > 0) {
+    for (const std::int32_t* p = pred; p != pred_end; ++p) {
+      const double* up = u + static_cast<std::size_t>(*p) * WIDTH;
+      for (int j = 0; j < WIDTH; ++j) sum[j] += up[j];
+    }
+    for (int j = 0; j < WIDTH; ++j) d_next[out + j] = w[out + j] * sum[j];
+  } else {
+    for (int j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (const std::int32_t* p = pred; p != pred_end; ++p) s += u[static_cast<std::size_t>(*p) * width + j];
+      d_next[out + j] = w[out + j] * s;
+    }
+  }
+}
+
+}  // namespace
+
+void DeterministicSweeps::weighted_tangent_backup(const double* u, const double* x, const double* inv_z, int width,
+                                                  double gamma, int begin, int end, double* dv) const {
+  for (int s = begin; s < end; ++s) {
+    const std::size_t row = static_cast<std::size_t>(s) * width, i = static_cast<std::size_t>(s - begin) * width;
+    for (int j = 0; j < width; ++j) dv[i + j] = 0.0;
+    for (int a = 0; a < A_; ++a) {
+      const double* xs = x + static_cast<std::size_t>(successors(a)[s]) * width;
+      for (int j = 0; j < width; ++j) dv[i + j] += xs[j];
+    }
+    for (int j = 0; j < width; ++j) dv[i + j] = u[row + j] + gamma * inv_z[i + j] * dv[i + j];
+  }
+}
+
+void DeterministicSweeps::weighted_tangent_forward(const double* y, const double* w, const double* dv_next, int width,
+                                                   double gamma, int begin, int end, double* dd2_next) const {
+  const std::size_t width2 = 2 * static_cast<std::size_t>(width);
+  for (int s = begin; s < end; ++s) {
+    double* out = dd2_next + static_cast<std::size_t>(s) * width2;
+    for (std::size_t j = 0; j < width2; ++j) out[j] = 0.0;
+    for (std::int32_t k = predecessor_ptr_[s]; k < predecessor_ptr_[s + 1]; ++k) {
+      const double* yp = y + static_cast<std::size_t>(predecessor_[k]) * width2;
+      for (std::size_t j = 0; j < width2; ++j) out[j] += yp[j];
+    }
+    const std::size_t row = static_cast<std::size_t>(s) * width;
+    for (int j = 0; j < width; ++j) {
+      const double sum_d = out[j];
+      out[j] = w[row + j] * sum_d;
+      out[width + j] = w[row + j] * (out[width + j] + gamma * dv_next[row + j] * sum_d);
+    }
+  }
+}
+
+void DeterministicSweeps::weighted_forward(const double* u, const double* w, int width, int begin, int end,
+                                           double* d_next) const {
+  for (int s = begin; s < end; ++s) {
+    const std::int32_t* pred = predecessor_.data() + predecessor_ptr_[s];
+    const std::int32_t* pred_end = predecessor_.data() + predecessor_ptr_[s + 1];
+    const std::size_t out = static_cast<std::size_t>(s) * width;
+    if (width == 8) {
+      forward_state<8>(u, w, width, pred, pred_end, out, d_next);
+    } else if (width == 1) {
+      forward_state<1>(u, w, width, pred, pred_end, out, d_next);
+    } else {
+      forward_state<0>(u, w, width, pred, pred_end, out, d_next);
+    }
+  }
 }
 
 void DeterministicSweeps::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,

@@ -68,6 +68,30 @@ class DeterministicSweeps {
   void weighted_policy(const double* w, const double* inv_z, int width, int begin, int end, double* pi,
                        std::size_t pi_stride) const;
 
+  /// The forward pass's step from successor weights, without the policy: π_t(a|s) = w_t(succ(s, a)) / Z_t(s)
+  /// depends on succ(s, a) only through w_t, so for s' in [begin, end) and j < width
+  ///   d_next(s', j) = w(s', j) · Σ_{(s, a): succ(s, a) = s'} u(s, j),   u = D_t ⊙ inv_z  [S × width],
+  /// a gather over the predecessor states of s' (each once per action that leads there). Equal to
+  /// Σ_{s, a} D_t(s) π_t(a|s) [succ(s, a) = s'] to rounding; no A·S-sized array is read or written.
+  /// u, w and d_next are [S × width] (all states); d_next's rows [begin, end) are written.
+  void weighted_forward(const double* u, const double* w, int width, int begin, int end, double* d_next) const;
+
+  /// The tangent of weighted_backup, without the policy (state rewards): for states s in [begin, end) and
+  /// j < width, i = (s - begin)·width + j,
+  ///   dv[i] = u(s, j) + γ · inv_z[i] · Σ_a x(succ(s, a), j),   x = w_t ⊙ dv_next  [S × width],
+  /// x the caller's, over all states. Equal to tangent_backup at the weights' policy to rounding.
+  void weighted_tangent_backup(const double* u, const double* x, const double* inv_z, int width, double gamma,
+                               int begin, int end, double* dv) const;
+
+  /// The HVP's forward step from successor weights, without the policy, on (D, dD) interleaved per state
+  /// ([S × 2·width]: D_t in a state's first width columns, dD_t in the next): from y = [D_t / Z_t, α / Z_t]
+  /// per state, α = dD_t + D_t ⊙ (u − dV_t) (the caller's, all states), for s' in [begin, end)
+  ///   D_{t+1}(s') = w(s') Σ_pred y_D,   dD_{t+1}(s') = w(s') (Σ_pred y_α + γ dv_next(s') Σ_pred y_D)
+  /// into dd2_next's rows [begin, end) (w and dv_next [S × width]): dπ = π (dQ − dV) summed over the
+  /// actions that lead to s', as weighted_forward sums π.
+  void weighted_tangent_forward(const double* y, const double* w, const double* dv_next, int width, double gamma,
+                                int begin, int end, double* dd2_next) const;
+
   /// The tangent of soft_backup at the policy `pi` (stride pi_stride), for tangents u of the rewards:
   ///   dQ(a) = u(row, j) + γ · dv_next(succ(s, a), j),  dv[i] = Σ_a π(a) dQ(a),
   /// and, when dpi is not null, dpi[a·dpi_stride + i] = π(a) (dQ(a) - dv[i]).
@@ -83,6 +107,9 @@ class DeterministicSweeps {
 
   int S_ = 0, A_ = 0;
   std::vector<std::int32_t> successor_;  ///< [A × S]: the state that (s, a) leads to, at a·S + s
+  /// The predecessors of each state s' (CSR, ascending s; s once per action that leads to s'):
+  /// predecessor_[predecessor_ptr_[s'] .. predecessor_ptr_[s' + 1]).
+  std::vector<std::int32_t> predecessor_ptr_, predecessor_;
 };
 
 }  // namespace intent::irl::detail

@@ -144,7 +144,8 @@ SoftBellmanSolver::SoftBellmanSolver(const worlds::TabularMdp& mdp, const Solver
   cache_tangent_policy_ = cache_policy_ && !P_det_;
   if (weighted) {
     shift_.resize(B_);
-    // Every step's weights when the policy is read from them, else one step's at a time.
+    // Every step's when the policy is read from them (and the forward passes step D from them without a
+    // policy), else one step's at a time.
     weights_.resize((policy_from_weights_ ? static_cast<std::size_t>(T_) : 1) * SB);
     inv_z_.resize((policy_from_weights_ ? static_cast<std::size_t>(T_) : 1) * SB);
     weighted_at_.assign(T_, false);
@@ -247,6 +248,69 @@ void SoftBellmanSolver::propagate(const double* w, int width, double* d_next) co
   });
 }
 
+void SoftBellmanSolver::weighted_forward_step(int t, double discount) {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const double* inv_z = inv_z_.data() + t * SB;
+  double* u = w_.data();  // D_t / Z_t: the first [S × B] of the forward scratch
+  parallel_for(n_tiles_, [&](int tile) {
+    const std::size_t i0 = static_cast<std::size_t>(tile) * tile_states_ * B_;
+    const std::size_t i1 = std::min(SB, i0 + static_cast<std::size_t>(tile_states_) * B_);
+    for (std::size_t i = i0; i < i1; ++i) {
+      mu_[i] += discount * d_[i];
+      u[i] = d_[i] * inv_z[i];
+    }
+  });
+  if (t + 1 == T_) return;
+  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
+    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+    P_det_->weighted_forward(u, weights_.data() + t * SB, B_, begin, end, d_next_.data());
+  });
+  std::swap(d_, d_next_);
+}
+
+void SoftBellmanSolver::weighted_tangent_backup_step(int t) {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const double* w = weights_.data() + t * SB;
+  const double* dv_next = dV_.data() + (t + 1) * SB;
+  double* x = w2_.data();  // w_t ⊙ dV_{t+1}: the first [S × B] of the HVP's forward scratch
+  parallel_for(n_tiles_, [&](int tile) {
+    const std::size_t i0 = static_cast<std::size_t>(tile) * tile_states_ * B_;
+    const std::size_t i1 = std::min(SB, i0 + static_cast<std::size_t>(tile_states_) * B_);
+    for (std::size_t i = i0; i < i1; ++i) x[i] = w[i] * dv_next[i];
+  });
+  for_each_tile([&](int s0, int s1, TileScratch&) {
+    const std::size_t offset = static_cast<std::size_t>(s0) * B_;
+    P_det_->weighted_tangent_backup(v_.data(), x, inv_z_.data() + t * SB + offset, B_, gamma_, s0, s1,
+                                    dV_.data() + t * SB + offset);
+  });
+}
+
+void SoftBellmanSolver::weighted_tangent_forward_step(int t, double discount) {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const int B2 = 2 * B_;
+  const double* inv_z = inv_z_.data() + t * SB;
+  const double* dv = dV_.data() + t * SB;
+  double* y = w2_.data();  // [D_t / Z_t, α / Z_t] per state: the first [S × 2B] of the forward scratch
+  parallel_for(n_tiles_, [&](int tile) {
+    const int s0 = tile * tile_states_, s1 = std::min(S_, s0 + tile_states_);
+    for (int s = s0; s < s1; ++s)
+      for (int b = 0; b < B_; ++b) {
+        const std::size_t i = static_cast<std::size_t>(s) * B_ + b, k = static_cast<std::size_t>(s) * B2 + b;
+        const double d = dd2_[k], dd = dd2_[k + B_];
+        dmu_[i] += discount * dd;
+        y[k] = d * inv_z[i];
+        y[k + B_] = (dd + d * (v_[i] - dv[i])) * inv_z[i];
+      }
+  });
+  if (t + 1 == T_) return;
+  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
+    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+    P_det_->weighted_tangent_forward(y, weights_.data() + t * SB, dV_.data() + (t + 1) * SB, B_, gamma_, begin, end,
+                                     dd2_next_.data());
+  });
+  std::swap(dd2_, dd2_next_);
+}
+
 void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& start) {
   check_shape(rewards, B_, R_, "reward");
   check_shape(start, B_, S_, "start");
@@ -294,12 +358,20 @@ void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& sta
     start_value_[b] = v;
   }
 
-  // Forward: W_t = D_t ⊙ π_t per tile, then D_{t+1} = P^T W_t; μ accumulates on the way.
+  // Forward: W_t = D_t ⊙ π_t per tile, then D_{t+1} = P^T W_t; μ accumulates on the way. Where the policy
+  // is read from the weights (a policy too large to store well), a step with weights takes
+  // D_{t+1} = w_t ⊙ (predecessor sum of D_t / Z_t) instead: no policy, no A·S array. (With a stored policy,
+  // at batch 1 say, the vectorised gather over 8 states of the stored π is faster.)
   std::copy(start_.begin(), start_.end(), d_.begin());
   std::fill(mu_.begin(), mu_.end(), 0.0);
   const bool state_reward = R_ == S_;
   double discount = 1.0;
   for (int t = 0; t < T_; ++t) {
+    if (policy_from_weights_ && weighted_at_[t]) {
+      weighted_forward_step(t, discount);
+      discount *= gamma_;
+      continue;
+    }
     for_each_tile([&](int s0, int s1, TileScratch& scratch) {
       std::size_t stride;
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
@@ -373,6 +445,10 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
   // Backward tangent: dQ_t = v + γ P dV_{t+1},  dV_t = Σ_a π_t dQ_t,  dπ_t = π_t (dQ_t - dV_t).
   std::fill(dV_.begin() + T_ * SB, dV_.end(), 0.0);
   for (int t = T_ - 1; t >= 0; --t) {
+    if (policy_from_weights_ && weighted_at_[t]) {
+      weighted_tangent_backup_step(t);
+      continue;
+    }
     for_each_tile([&](int s0, int s1, TileScratch& scratch) {
       std::size_t stride;
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
@@ -408,6 +484,11 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
   const bool state_reward = R_ == S_;
   double discount = 1.0;
   for (int t = 0; t < T_; ++t) {
+    if (policy_from_weights_ && weighted_at_[t]) {
+      weighted_tangent_forward_step(t, discount);
+      discount *= gamma_;
+      continue;
+    }
     for_each_tile([&](int s0, int s1, TileScratch& scratch) {
       std::size_t stride, dstride;
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);

@@ -151,6 +151,14 @@ class SoftBellmanSolver {
                                     std::size_t* dstride) const;
   // D_{t+1} = P^T w, for `width` interleaved columns.
   void propagate(const double* w, int width, double* d_next) const;
+  // With policy_from_weights_, forward step t at a step with successor weights: μ += γ^t D_t, then
+  // D_{t+1} from w_t and 1 / Z_t alone (DeterministicSweeps::weighted_forward), into d_.
+  void weighted_forward_step(int t, double discount);
+  // With policy_from_weights_, the HVP's steps t with successor weights, policy-free: dV_t from w_t ⊙ dV_{t+1} and 1 /
+  // Z_t (DeterministicSweeps::weighted_tangent_backup); dμ += γ^t dD_t, then (D, dD)_{t+1}
+  // (DeterministicSweeps::weighted_tangent_forward).
+  void weighted_tangent_backup_step(int t);
+  void weighted_tangent_forward_step(int t, double discount);
 
   const worlds::TabularMdp& mdp_;
   // P for the backward sweeps: the successors alone when the MDP is deterministic

@@ -132,11 +132,14 @@ TEST_P(SoftBellmanDerivatives, HessianIsSymmetricPositiveSemiDefinite) {
 }
 
 // The MaxEnt gradient and the HVP for `kind` rewards on `mdp` against central differences of the loss
-// and of the gradient.
-void expect_derivatives_match_central_differences(const worlds::TabularMdp& mdp, RewardKind kind, std::uint64_t seed) {
+// and of the gradient; `policy_cache_bytes` 0 recomputes the policy (on a deterministic MDP with state
+// rewards: the policy-free passes from the successor weights).
+void expect_derivatives_match_central_differences(const worlds::TabularMdp& mdp, RewardKind kind, std::uint64_t seed,
+                                                  std::size_t policy_cache_bytes = SolverOptions{}.policy_cache_bytes) {
   const int R = kind == RewardKind::State ? mdp.n_states : mdp.n_states * mdp.n_actions;
   SolverOptions options;
   options.reward = kind;
+  options.policy_cache_bytes = policy_cache_bytes;
   MaxEntObjective objective(mdp, {some_demo_statistics(mdp, R, seed)}, options);
   const Eigen::VectorXd r = random_vector(R, seed + 1), v = random_vector(R, seed + 2);
   Eigen::VectorXd gradient;
@@ -167,6 +170,11 @@ TEST_P(SoftBellmanDerivatives, DeterministicKernelGradientAndHvpMatchCentralDiff
   ASSERT_TRUE(detail::DeterministicSweeps::build(mdp.transitions, 11, 4).has_value());
   for (RewardKind kind : {RewardKind::State, RewardKind::StateAction})
     expect_derivatives_match_central_differences(mdp, kind, 18);
+  // The policy-free forward and tangent passes (the policy read from the weights, not stored).
+  SolverOptions no_cache;
+  no_cache.policy_cache_bytes = 0;
+  ASSERT_TRUE(SoftBellmanSolver(mdp, no_cache).paths().policy_from_weights);
+  expect_derivatives_match_central_differences(mdp, RewardKind::State, 18, 0);
 }
 
 // 0: a myopic expert (only the first step counts), which imitation's tests cover too.
