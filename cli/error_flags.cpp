@@ -14,10 +14,18 @@ struct Alias {
   const char* flag;
 };
 constexpr Alias kAliases[] = {
-    {"grid", "--size"},          {"max_iterations", "--steps"}, {"at_steps", "--steps"},
-    {"kappa", "--risk"},         {"time_s", "--time"},          {"iterations", "--planner-iterations"},
-    {"test_worlds", "--worlds"}, {"size", "--sizes"},           {"validation_every", "--validate-every"},
+    {"grid", "--size"},
+    {"max_iterations", "--steps"},
+    {"at_steps", "--steps"},
+    {"kappa", "--risk"},
+    {"time_s", "--time"},
+    {"iterations", "--planner-iterations"},
+    {"test_worlds", "--worlds"},
+    {"size", "--sizes"},
+    {"validation_every", "--validate-every"},
     {"family", "--families"},
+    {"goal_tolerance", "--tolerance"},
+    {"demonstrator", "--demo-policy"},
 };
 
 // The verb that ran, innermost first, up to the program.

@@ -21,12 +21,10 @@ void add_planner_options(CLI::App& verb, PlannerArgs& args, PlannerFlags flags) 
                     "rrtstar, informedrrtstar, bitstar, prmstar, fmt; worlds also grid-optimal, grid-soft")
         ->capture_default_str();
   verb.add_option("--time", args.time_s, "Planning time budget per plan, seconds (at most 3600)")
-      ->check(positive_number())
       ->capture_default_str();
   verb.add_option("--planner-iterations", args.planner_iterations,
                   "Also stop OMPL after this many iterations (FMT*: samples), --time a ceiling: a budget independent "
                   "of the machine's load (0: --time alone)")
-      ->check(non_negative_number())
       ->capture_default_str();
   if (flags.refine)
     verb.add_option("--refine", args.refine, "Trajectory refinement: ipopt or none")

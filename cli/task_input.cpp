@@ -55,10 +55,6 @@ CLI::Validator positive_number() {
   return number_check("POSITIVE", "a number > 0", [](double v) { return v > 0 && std::isfinite(v); });
 }
 
-CLI::Validator non_negative_number() {
-  return number_check("NONNEGATIVE", "a number >= 0", [](double v) { return v >= 0 && std::isfinite(v); });
-}
-
 void check_output_path(const std::string& path, const std::string& option) {
   if (path.empty()) return;
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();

@@ -31,10 +31,9 @@ struct TaskInput {
 /// tasks of the meta-learning families, writing into `counts`.
 void add_counts_option(CLI::App& verb, worlds::ObjectCounts& counts);
 
-/// Checks of a number option, with the messages a user can read ("expected a
-/// number > 0, got 0"; CLI11's own print their bounds to 300 digits).
+/// A check of a number option that no library options struct validates, with the message a user
+/// can read ("expected a number > 0, got 0"; CLI11's own print their bounds to 300 digits).
 CLI::Validator positive_number();
-CLI::Validator non_negative_number();
 
 /// Throws intent::Error for `option` unless its parent directory exists, so a
 /// long job fails before it starts rather than when it writes.

@@ -19,6 +19,7 @@ void add_demos_verb(CLI::App& app) {
     TaskInput task;
     int count = 8;
     std::string policy = "optimal";
+    double rationality = 1.0;
     std::uint64_t seed = 0;
     std::string out, png;
   };
@@ -29,10 +30,17 @@ void add_demos_verb(CLI::App& app) {
   verb->add_option("--policy", args->policy, "optimal: greedy; soft: sampled from the MaxEnt policy")
       ->check(CLI::IsMember({"optimal", "soft"}))
       ->capture_default_str();
+  CLI::Option* rationality =
+      verb->add_option("--rationality", args->rationality,
+                       "With --policy soft: beta > 0 of pi ~ exp(beta Q) (1: the MaxEnt model; smaller: noisier; "
+                       "large: near optimal)")
+          ->capture_default_str();
   verb->add_option("--seed", args->seed, "Random seed for starts, slips and soft actions")->capture_default_str();
   verb->add_option("--out", args->out, "Output demonstrations (intent.demos)")->required();
   verb->add_option("--png", args->png, "Also write a picture of the trajectories (grid tasks)");
-  verb->callback([args] {
+  verb->callback([args, rationality] {
+    if (rationality->count() > 0 && args->policy != "soft")
+      throw Error("", "--rationality", "only the soft expert has one: give --policy soft");
     check_output_path(args->out, "--out");
     check_output_path(args->png, "--png");
     TaskInput& task = args->task;
@@ -42,9 +50,9 @@ void add_demos_verb(CLI::App& app) {
     // Worlds: any cell but goals and obstacles; MDPs: drawn from "start".
     const std::vector<int> starts = task.scene ? worlds::start_cells(*task.scene) : std::vector<int>{};
     Rng rng(args->seed);
-    worlds::Demonstrations demos = irl::sample_demonstrations(
-        task.mdp, task.mdp.reward, args->policy == "soft" ? irl::ExpertKind::Soft : irl::ExpertKind::Optimal,
-        args->count, starts, rng);
+    worlds::Demonstrations demos =
+        irl::sample_demonstrations(task.mdp, task.mdp.reward, irl::parse_expert_kind(args->policy, "--policy"),
+                                   args->count, starts, rng, args->rationality);
     demos.world = task.source();
     worlds::write_demos(args->out, demos);
     if (args->png.empty()) return;

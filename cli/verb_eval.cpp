@@ -77,12 +77,23 @@ void write_rows(const eval::IrlEvalReport& report, const std::string& dir) {
 }
 
 // The table of methods × K, and its three charts.
+// ", soft demonstrators (β = 3), slip 0.1": what differs from the optimal demonstrator in slip-free worlds
+// (nothing for those, so that every table made before reads as it did).
+std::string demonstrator_text(const eval::IrlEvalConfig& config) {
+  char text[96] = "";
+  if (config.demonstrator == irl::ExpertKind::Soft)
+    std::snprintf(text, sizeof text, ", soft demonstrators (β = %g)", config.rationality);
+  std::string out = text;
+  if (config.slip != 0.0) std::snprintf(text, sizeof text, ", slip %g", config.slip), out += text;
+  return out;
+}
+
 void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary,
                         const std::string& dir) {
   char line[320];
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
      << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::to_string(config.counts)
-     << " object counts\n\n"
+     << " object counts" << demonstrator_text(config) << "\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
      << (config.family == irl::mandril::TaskFamily::Sprite
@@ -174,6 +185,19 @@ void write_results(const eval::IrlEvalConfig& config, const eval::IrlEvalReport&
 
 }  // namespace
 
+void add_demonstrator_options(CLI::App& verb, eval::IrlEvalConfig& config) {
+  verb.add_option_function<std::string>(
+          "--demo-policy",
+          [&config](const std::string& name) { config.demonstrator = irl::parse_expert_kind(name, "--demo-policy"); },
+          "Who demonstrates the tasks: optimal (greedy) or soft (sampled from pi ~ exp(beta Q))")
+      ->type_name("optimal|soft")
+      ->default_str("optimal");
+  verb.add_option("--rationality", config.rationality, "With --demo-policy soft: beta (1: the MaxEnt model)")
+      ->capture_default_str();
+  verb.add_option("--slip", config.slip, "Probability that a move of the tasks' worlds slips to a random neighbour")
+      ->capture_default_str();
+}
+
 void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int size) {
   const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
   eval::ModelTasks tasks;
@@ -209,12 +233,12 @@ void add_eval_verb(CLI::App& app) {
       "success.png and obstacle_auc.png into --out.");
   irl->add_option("--family", args->family,
                   "Task family, sprite or grid (default: the one --prior or --pretrained was meta-trained on)");
-  irl->add_option("--size", args->size, "Grid size N of the tasks (default: the models'; 8 without one)")
-      ->check(CLI::Range(3, 64));
+  irl->add_option("--size", args->size, "Grid size N of the tasks (default: the models'; 8 without one)");
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
   irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   add_counts_option(*irl, c.counts);
+  add_demonstrator_options(*irl, c);
   irl->add_option("--shots", c.shots, "Demonstration counts K")->delimiter(',')->capture_default_str();
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
   irl->add_option("--methods", c.methods,
@@ -229,13 +253,10 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose each method's adaptation per K")
       ->capture_default_str();
   irl->add_option("--seed", c.seed, "Seed of the test tasks and their demonstrations")->capture_default_str();
-  irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")
-      ->check(non_negative_number())
-      ->capture_default_str();
+  irl->add_option("--risk", c.risk, "mandril-risk: the k of r - k*sd")->capture_default_str();
   irl->add_option("--prior-precision", c.prior_precision,
                   "mandril-risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
                   "gradient steps, K / (n * alpha) per parameter)")
-      ->check(non_negative_number())
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");

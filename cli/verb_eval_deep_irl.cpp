@@ -123,22 +123,20 @@ void add_deep_irl_eval(CLI::App& eval) {
       "of demonstrations, each method's L2 penalty tuned per K on training worlds, and each fit also scored\n"
       "in another test world (a new layout, through its features). Writes results.csv, summary.md (means\n"
       "with CIs, medians, paired differences with bootstrap CIs), evd.png and transfer.png into --out.");
-  verb->add_option("--size", c.size, "ObjectWorld size N")->check(CLI::Range(4, 64))->capture_default_str();
-  verb->add_option("--objects", c.objects, "Objects per world")->check(CLI::Range(2, 4096))->capture_default_str();
-  verb->add_option("--worlds", c.test_worlds, "Test worlds")->check(CLI::Range(1, 10000))->capture_default_str();
+  verb->add_option("--size", c.size, "ObjectWorld size N")->capture_default_str();
+  verb->add_option("--objects", c.objects, "Objects per world")->capture_default_str();
+  verb->add_option("--worlds", c.test_worlds, "Test worlds")->capture_default_str();
   verb->add_option("--train-worlds", c.train_worlds, "Training worlds for tuning the L2 penalty")
-      ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   verb->add_option("--demos", c.demos, "Numbers of demonstrations K")->delimiter(',')->capture_default_str();
   verb->add_option("--l2-grid", c.l2_grid, "L2 penalties to tune over")->delimiter(',')->capture_default_str();
   verb->add_option("--hidden", c.hidden, "mlp hidden layer widths")->delimiter(',')->capture_default_str();
-  verb->add_option("--steps", c.max_iterations, "L-BFGS iterations per fit")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  verb->add_option("--steps", c.max_iterations, "L-BFGS iterations per fit")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the worlds, the demonstrations and the mlp weights")
       ->capture_default_str();
   verb->add_option("--out", args->out, "Output directory (created if missing)")->required();
   verb->callback([args] {
+    args->config.validate();  // before anything is written
     create_output_directory(args->out, "--out");
     std::unique_ptr<Progress> progress;
     const auto rows = eval::evaluate_deep_irl(args->config, [&](int done, int total) {

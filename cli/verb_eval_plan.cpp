@@ -101,8 +101,9 @@ std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& r
 
 void run_plan_eval(PlanEvalArgs& args) {
   select_tasks(args.config.tasks, args.family, args.size);
-  create_output_directory(args.out, "--out");
   args.config.plan = args.planner_args.applied_to(args.config.plan);
+  args.config.validate();  // before anything is written
+  create_output_directory(args.out, "--out");
   // Pictures of the first tasks: the true reward's plan and the chosen κ's.
   const auto draw = [&](int j, const eval::PlanEvalSetting& setting, const worlds::GridScene& scene,
                         const Eigen::VectorXd& reward, const eval::PlanEpisode& episode) {
@@ -179,10 +180,11 @@ std::string goal_plan_summary(const GoalPlanEvalArgs& args, const eval::GoalPlan
 }
 
 void run_goal_plan_eval(GoalPlanEvalArgs& args) {
-  create_output_directory(args.out, "--out");
   args.config.families.clear();
   for (const std::string& f : args.families) args.config.families.push_back(worlds::parse_family(f));
   args.config.split = worlds::parse_concept_split(args.split);
+  args.config.validate();  // before anything is written
+  create_output_directory(args.out, "--out");
   const eval::GoalPlanReport report =
       eval::evaluate_goal_plans(args.config, [&](int j, const eval::GoalPlanEpisode& episode) {
         if (j < kPictures)
@@ -221,29 +223,25 @@ void add_plan_evals(CLI::App& eval) {
       "reward's lower confidence bound. Writes results.csv, summary.md and pictures of the first tasks into --out.");
   plan->add_option("--prior", c.prior, "The MandRIL prior (sprite or grid)")->capture_default_str();
   plan->add_option("--family", args->family, "Task family (default: the prior's)");
-  plan->add_option("--size", args->size, "Grid size N of the tasks (default: the prior's)")->check(CLI::Range(3, 64));
+  plan->add_option("--size", args->size, "Grid size N of the tasks (default: the prior's)");
   plan->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
   add_counts_option(*plan, c.counts);
-  plan->add_option("--tasks", c.tasks, "Held-out tasks")->check(CLI::Range(2, 10000))->capture_default_str();
-  plan->add_option("--shots", args->config.shots, "Demonstrations K")->check(CLI::Range(1, 16))->capture_default_str();
-  plan->add_option("--walls", args->config.walls, "Walls added to each rearranged world")
-      ->check(CLI::Range(0, 64))
-      ->capture_default_str();
+  add_demonstrator_options(*plan, c);
+  plan->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
+  plan->add_option("--shots", args->config.shots, "Demonstrations K")->capture_default_str();
+  plan->add_option("--walls", args->config.walls, "Walls added to each rearranged world")->capture_default_str();
   add_planner_options(*plan, args->planner_args);
   plan->add_option("--seed", c.seed, "Seed of the tasks (as intent eval irl) and of the walls")->capture_default_str();
   plan->add_option("--risk", args->config.risks,
                    "Risk levels k: plan on r - k*sd (Laplace posterior sd of the adapted reward); several: each is\n"
                    "reported, and the one with the most successes on training-split tuning tasks is marked chosen")
       ->delimiter(',')
-      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--prior-precision", args->config.prior_precision,
                    "With --risk: the posterior's prior precision (0: the implicit prior of the prior's own\n"
                    "gradient steps, K / (n * alpha) per parameter)")
-      ->check(non_negative_number())
       ->capture_default_str();
   plan->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose the adaptation and the risk")
-      ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   plan->add_option("--out", args->out, "Output directory")->required();
   plan->callback([args] { run_plan_eval(*args); });
@@ -256,22 +254,17 @@ void add_plan_evals(CLI::App& eval) {
       "summary.md and pictures of the first concepts into --out.");
   goal_plan->add_option("--prior", goal->config.prior, "The goal prior (goal meta-train or goal posterior-prior)")
       ->capture_default_str();
-  goal_plan->add_option("--concepts", goal->config.concepts, "Held-out concepts")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  goal_plan->add_option("--shots", goal->config.shots, "Positives K")->check(CLI::Range(1, 100))->capture_default_str();
+  goal_plan->add_option("--concepts", goal->config.concepts, "Held-out concepts")->capture_default_str();
+  goal_plan->add_option("--shots", goal->config.shots, "Positives K")->capture_default_str();
   goal_plan->add_option("--families", goal->families, "Concept families (a movable object can satisfy)")
       ->delimiter(',')
       ->capture_default_str();
   goal_plan->add_option("--split", goal->split, "Concept split")->capture_default_str();
   goal_plan
       ->add_option("--steps", goal->config.steps, "Adaptation steps (-1: as chosen on validation concepts in training)")
-      ->check(CLI::Range(-1, 1000))
       ->capture_default_str();
   add_cem_options(*goal_plan, goal->config.search);
-  goal_plan->add_option("--time", goal->config.search.time_s, "Planning time, seconds")
-      ->check(positive_number())
-      ->capture_default_str();
+  goal_plan->add_option("--time", goal->config.search.time_s, "Planning time, seconds")->capture_default_str();
   goal_plan->add_option("--seed", goal->config.seed, "Seed")->capture_default_str();
   goal_plan->add_option("--out", goal->out, "Output directory")->required();
   goal_plan->callback([goal] { run_goal_plan_eval(*goal); });

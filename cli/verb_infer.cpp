@@ -160,9 +160,7 @@ void add_infer_verb(CLI::App& app) {
                                         "prior's own, chosen in meta-training)")
                            ->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
-  verb->add_option("--threads", args->options.threads, "Solver threads")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
+  verb->add_option("--threads", args->options.threads, "Solver threads")->capture_default_str();
   verb->add_option("--out", args->out, "Output reward (intent.reward)")->required();
   verb->add_option("--png", args->png, "Also write the reward as a heat map (grid tasks)");
   verb->add_flag("--uncertainty", args->uncertainty,

@@ -151,21 +151,15 @@ int& exit_status() {
 }
 
 void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix) {
-  verb.add_option("--population", search.population, prefix + "CEM candidates per iteration")
-      ->check(CLI::Range(2, 4096))
-      ->capture_default_str();
-  verb.add_option("--elites", search.elites, prefix + "CEM elites")->check(CLI::Range(1, 4096))->capture_default_str();
-  verb.add_option("--iterations", search.iterations, prefix + "CEM iterations")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  verb.add_option("--population", search.population, prefix + "CEM candidates per iteration")->capture_default_str();
+  verb.add_option("--elites", search.elites, prefix + "CEM elites")->capture_default_str();
+  verb.add_option("--iterations", search.iterations, prefix + "CEM iterations")->capture_default_str();
   verb.add_option("--perturbations", search.perturbations,
                   prefix +
                       "Renderings per candidate in the objective (mean log p): the candidate, then moved by up\n"
                       "to --jitter px with another table texture, brightness and light")
-      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   verb.add_option("--jitter", search.jitter_px, prefix + "Largest move of a perturbation per axis, px")
-      ->check(CLI::Range(0.0, 8.0))
       ->capture_default_str();
 }
 
@@ -190,7 +184,6 @@ void add_plan_verb(CLI::App& app) {
   verb->add_option("--risk", args->risk,
                    "World: plan on r - risk * sd (the reward's lower confidence bound; the goal stays the point\n"
                    "estimate's best cell); needs a --reward from intent infer --uncertainty (0: the point estimate)")
-      ->check(non_negative_number())
       ->capture_default_str();
   auto* scene = verb->add_option("--scene", args->scene, "Tabletop scene (intent.scene), e.g. from intent scenes");
   world->excludes(scene), reward->excludes(true_reward), reward->needs(world), true_reward->needs(world);
@@ -199,9 +192,7 @@ void add_plan_verb(CLI::App& app) {
   verb->add_option("--goal", args->goal,
                    "World: the goal x,y in cells (default: the centre of the highest-reward cell).\n"
                    "Scene: the adapted goal classifier (from intent goal learn), required");
-  verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")
-      ->check(positive_number())
-      ->capture_default_str();
+  verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->capture_default_str();
   auto* movable =
       verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")

@@ -41,6 +41,8 @@ void add_deep_irl_eval(CLI::App& eval);
 /// `size` (0 for the model's grid; 8 without one). Throws intent::Error when
 /// `family` is not the model's.
 void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int size);
+/// --demo-policy, --rationality and --slip of the evaluated tasks (`eval irl`, `eval plan`).
+void add_demonstrator_options(CLI::App& verb, eval::IrlEvalConfig& config);
 /// --population, --elites and --iterations of the cross-entropy goal search
 /// (shared by `plan --scene` and `eval goal-plan`); `prefix` leads each help text.
 void add_cem_options(CLI::App& verb, planning::GoalSearchOptions& search, const std::string& prefix = "");

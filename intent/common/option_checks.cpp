@@ -29,7 +29,7 @@ void require_at_least(long long value, long long lo, const std::string& paramete
 }
 
 void require_positive(double value, const std::string& parameter) {
-  if (!(value > 0)) throw Error("", parameter, "expected a positive number, got " + std::to_string(value));
+  if (!(value > 0)) throw Error("", parameter, "expected a positive number, got " + number(value));
 }
 
 void require_finite_at_least(double value, double lo, const std::string& parameter) {

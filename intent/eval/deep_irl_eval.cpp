@@ -86,11 +86,12 @@ const std::vector<std::string>& deep_irl_eval_methods() {
 }
 
 void DeepIrlEvalConfig::validate() const {
+  require_in_range(size, 4, 64, "size");
   worlds::ObjectWorldConfig world;
   world.size = size, world.objects = objects;
   world.validate();
-  if (test_worlds < 1) throw Error("", "test_worlds", "expected at least one test world");
-  if (train_worlds < 1) throw Error("", "train_worlds", "expected at least one training world");
+  require_in_range(test_worlds, 1, 10000, "test_worlds");
+  require_in_range(train_worlds, 1, 10000, "train_worlds");
   if (demos.empty()) throw Error("", "demos", "expected at least one number of demonstrations");
   for (int k : demos)
     if (k < 1) throw Error("", "demos", "expected numbers >= 1, got " + std::to_string(k));
@@ -98,7 +99,7 @@ void DeepIrlEvalConfig::validate() const {
   for (double l2 : l2_grid) require_finite_at_least(l2, 0.0, "l2_grid");
   for (int w : hidden)
     if (w < 1) throw Error("", "hidden", "expected widths >= 1, got " + std::to_string(w));
-  require_at_least(max_iterations, 0, "max_iterations");
+  require_in_range(max_iterations, 1, 100000, "max_iterations");
 }
 
 std::vector<DeepIrlEvalResult> evaluate_deep_irl(const DeepIrlEvalConfig& config,

@@ -26,9 +26,10 @@ struct DeepIrlEvalConfig {
   int max_iterations = 200;            ///< L-BFGS iterations per fit
   std::uint64_t seed = 0;
 
-  /// Throws intent::Error naming the first field out of range: size or objects as ObjectWorldConfig
-  /// checks them, test_worlds or train_worlds < 1, demos empty or a count < 1, l2_grid empty or a
-  /// value negative or not finite, a hidden width < 1, max_iterations < 0.
+  /// Throws intent::Error naming the first field out of range: size outside [4, 64], objects as
+  /// ObjectWorldConfig checks them, test_worlds or train_worlds outside [1, 10000], demos empty or a
+  /// count < 1, l2_grid empty or a value negative or not finite, a hidden width < 1, max_iterations
+  /// outside [1, 100000].
   void validate() const;
 };
 

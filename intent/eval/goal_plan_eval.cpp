@@ -16,9 +16,9 @@ void GoalPlanEvalConfig::validate() const {
   if (families.empty()) throw Error("", "families", "expected at least one concept family");
   for (worlds::ConceptFamily f : families) require_known(worlds::to_string(f), "families");
   require_known(worlds::to_string(split), "split");
-  require_at_least(concepts, 1, "concepts");
-  require_at_least(shots, 1, "shots");
-  require_at_least(steps, -1, "steps");
+  require_in_range(concepts, 1, 10000, "concepts");
+  require_in_range(shots, 1, 100, "shots");
+  require_in_range(steps, -1, goals::kMaxAdaptationSteps, "steps");
   search.validate();
 }
 

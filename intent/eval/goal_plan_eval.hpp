@@ -29,7 +29,8 @@ struct GoalPlanEvalConfig {
   planning::GoalSearchOptions search;
 
   /// Throws intent::Error naming the first field out of range: families empty or a family not a
-  /// ConceptFamily, split not a ConceptSplit, concepts or shots < 1, steps < -1, a search field
+  /// ConceptFamily, split not a ConceptSplit, concepts outside [1, 10000], shots outside [1, 100],
+  /// steps outside [-1, goals::kMaxAdaptationSteps], a search field
   /// (GoalSearchOptions::validate). Whether `prior` can be read is evaluate_goal_plans' to find out.
   void validate() const;
 };

@@ -49,6 +49,7 @@ using irl::mandril::TaskFamily;
 namespace {
 
 constexpr int kMaxShots = 16;
+constexpr int kMaxTasks = 10000;  // of the evaluated and of the tuning tasks
 const std::vector<std::string> kMethods{"mandril",      "mandril-risk", "mandril-map", "scratch",
                                         "pretrain-all", "linear",       "tied-linear", "oracle-roles"};
 
@@ -58,12 +59,12 @@ struct TestTask {
   worlds::Demonstrations demos;
 };
 
-TestTask test_task(const worlds::MetaTaskStream& stream, std::uint64_t seed, int j) {
+TestTask test_task(const IrlEvalConfig& config, const worlds::MetaTaskStream& stream, std::uint64_t seed, int j) {
   TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
   Rng rng = Rng(seed).split(0xde305).split(j);
-  t.demos =
-      sample_demonstrations(a, a.reward, ExpertKind::Optimal, kMaxShots, worlds::start_cells(t.envs.support), rng);
+  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, kMaxShots, worlds::start_cells(t.envs.support), rng,
+                                  config.rationality);
   return t;
 }
 
@@ -270,20 +271,26 @@ std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const
 }  // namespace
 
 nlohmann::json IrlEvalConfig::settings() const {
-  return {{"family", to_string(family)},
-          {"setting", setting},
-          {"shots", shots},
-          {"tasks", tasks},
-          {"methods", methods},
-          {"prior", prior},
-          {"pretrained", pretrained},
-          {"prior_steps", prior_steps},
-          {"tuning_tasks", tuning_tasks},
-          {"risk", risk},
-          {"prior_precision", prior_precision},
-          {"grid", grid},
-          {"counts", worlds::to_string(counts)},
-          {"seed", seed}};
+  nlohmann::json j = {{"family", to_string(family)},
+                      {"setting", setting},
+                      {"shots", shots},
+                      {"tasks", tasks},
+                      {"methods", methods},
+                      {"prior", prior},
+                      {"pretrained", pretrained},
+                      {"prior_steps", prior_steps},
+                      {"tuning_tasks", tuning_tasks},
+                      {"risk", risk},
+                      {"prior_precision", prior_precision},
+                      {"grid", grid},
+                      {"counts", worlds::to_string(counts)},
+                      {"seed", seed}};
+  // The demonstrator and the slip only where they differ from the defaults, so that the settings of every
+  // run before they existed (checkpoints to resume) stay what they were.
+  if (demonstrator != irl::ExpertKind::Optimal)
+    j["demonstrator"] = irl::to_string(demonstrator), j["rationality"] = rationality;
+  if (slip != 0.0) j["slip"] = slip;
+  return j;
 }
 
 namespace {
@@ -353,8 +360,12 @@ void IrlEvalConfig::validate() const {
   require_known(irl::mandril::to_string(family), "family");
   if (grid < 3 || grid > 64) throw Error("", "grid", "expected a grid size in [3, 64], got " + std::to_string(grid));
   require_known(worlds::to_string(counts), "counts");
-  require_at_least(tuning_tasks, 1, "tuning_tasks");
+  require_in_range(tuning_tasks, 1, kMaxTasks, "tuning_tasks");
   require_at_least(prior_steps, -1, "prior_steps");
+  require_known(irl::to_string(demonstrator), "demonstrator");
+  require_finite(rationality, "rationality");
+  require_positive(rationality, "rationality");
+  if (!(slip >= 0.0 && slip < 1.0)) throw Error("", "slip", "expected a number in [0, 1)");
   worlds::parse_split(setting, "setting");
   if (setting == "train") throw Error("", "setting", "evaluate on test-seen or test-unseen tasks");
   for (const std::string& m : methods) {
@@ -371,6 +382,7 @@ void IrlEvalConfig::validate() const {
   for (int k : shots)
     if (k < 1 || k > kMaxShots) throw Error("", "shots", "expected shots in 1..16, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "tasks", "expected at least 2 tasks (for a confidence interval)");
+  require_in_range(tasks, 2, kMaxTasks, "tasks");
   if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "risk", "expected a finite number >= 0");
   if (!(prior_precision >= 0 && std::isfinite(prior_precision)))
     throw Error("", "prior_precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
@@ -379,17 +391,19 @@ void IrlEvalConfig::validate() const {
 namespace {
 
 std::unique_ptr<worlds::MetaTaskStream> evaluated_stream(const IrlEvalConfig& config) {
-  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid, config.counts);
+  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid, config.counts,
+                     config.slip);
 }
 
 std::unique_ptr<worlds::MetaTaskStream> tuning_stream(const IrlEvalConfig& config) {
-  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid, config.counts);
+  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid, config.counts,
+                     config.slip);
 }
 
 std::vector<TestTask> tuning_tasks(const IrlEvalConfig& config) {
   const auto stream = tuning_stream(config);
   std::vector<TestTask> out;
-  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(*stream, config.seed ^ 0x70e1ULL, j));
+  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(config, *stream, config.seed ^ 0x70e1ULL, j));
   return out;
 }
 
@@ -439,7 +453,8 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   std::vector<AdaptedTask> out;
   const int count = options.tuning ? config.tuning_tasks : config.tasks;
   for (int j = 0; j < count; ++j) {
-    const TestTask t = options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(*stream, config.seed, j);
+    const TestTask t =
+        options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(config, *stream, config.seed, j);
     const worlds::Demonstrations demos = first(t.demos, shots);
     RewardPrior model = prior.adapted(t.envs.support, demos, adaptation);
     AdaptedTask task{t.envs.query, model.reward(t.envs.query), {}};
@@ -572,7 +587,7 @@ IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
   const std::size_t resumed = report.rows.size();
   const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
   std::vector<TestTask> tasks;
-  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(*stream, config.seed, j));
+  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(config, *stream, config.seed, j));
   const Methods methods(config, tuning, report);
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();

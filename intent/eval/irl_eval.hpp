@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "intent/irl/experts.hpp"
 #include "intent/irl/mandril/mandril.hpp"
 #include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/sprite_tasks.hpp"
@@ -39,6 +40,11 @@ struct IrlEvalConfig {
   int grid = 8;                  ///< N of the N×N tasks, in [3, 64]
   /// Object counts of the evaluated and the tuning tasks (Random: counts say nothing of roles).
   worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;
+  /// Who demonstrates, in the evaluated and the tuning tasks: the optimal expert, or the soft expert of
+  /// `rationality` β (π ∝ exp(β Q), irl::sample_demonstrations), the demonstrator MaxEnt assumes at β = 1.
+  irl::ExpertKind demonstrator = irl::ExpertKind::Optimal;
+  double rationality = 1.0;
+  double slip = 0.0;  ///< of the evaluated and tuning tasks' worlds, in [0, 1)
   std::uint64_t seed = 1;
   /// Where the rows done so far are kept (JSON, written atomically about once
   /// a second), so that a killed run can continue; empty: nowhere.
@@ -51,8 +57,9 @@ struct IrlEvalConfig {
   nlohmann::json settings() const;
   /// Throws intent::Error naming the first option out of range or inconsistent: family or counts not
   /// one of its enum's values, grid outside [3, 64], a setting other than test-seen or test-unseen,
-  /// tuning_tasks < 1, prior_steps < -1, an unknown method or one without its model file, shots
-  /// outside 1..16, tasks < 2, risk or prior_precision negative or not finite.
+  /// tuning_tasks outside [1, 10000], prior_steps < -1, demonstrator not an ExpertKind, rationality
+  /// not positive and finite, slip outside [0, 1), an unknown method or one without its model
+  /// file, shots outside 1..16, tasks outside [2, 10000], risk or prior_precision negative or not finite.
   void validate() const;
 };
 

@@ -64,7 +64,7 @@ void PlanEvalConfig::validate() const {
   IrlEvalConfig mandril = tasks;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
-  require_at_least(walls, 0, "walls");
+  require_in_range(walls, 0, 64, "walls");
   if (risks.empty()) throw Error("", "risks", "expected at least one risk level");
   for (double k : risks) require_finite_at_least(k, 0.0, "risks");
   require_finite_at_least(prior_precision, 0.0, "prior_precision");

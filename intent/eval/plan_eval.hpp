@@ -31,7 +31,7 @@ struct PlanEvalConfig {
   planning::WorldPlanOptions plan;  ///< planner, budget, refinement, robot
 
   /// Throws intent::Error naming the first field out of range: a tasks field (IrlEvalConfig::validate,
-  /// for the mandril method), shots outside 1..16, walls < 0, risks empty or a risk negative or not
+  /// for the mandril method), shots outside 1..16, walls outside [0, 64], risks empty or a risk negative or not
   /// finite, prior_precision negative or not finite, a plan field (WorldPlanOptions::validate).
   void validate() const;
 };

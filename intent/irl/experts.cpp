@@ -1,14 +1,33 @@
 #include "intent/irl/experts.hpp"
 
+#include <array>
+
+#include "intent/common/enum_names.hpp"
 #include "intent/common/error.hpp"
+#include "intent/common/option_checks.hpp"
 #include "intent/irl/hard_bellman.hpp"
 #include "intent/irl/soft_bellman.hpp"
 
 namespace intent::irl {
+namespace {
+
+constexpr std::array<EnumName<ExpertKind>, 2> kExpertNames{
+    {{ExpertKind::Optimal, "optimal"}, {ExpertKind::Soft, "soft"}}};
+
+}  // namespace
+
+std::string to_string(ExpertKind kind) { return name_of(kExpertNames, kind); }
+
+ExpertKind parse_expert_kind(const std::string& name, const std::string& field) {
+  return value_of(kExpertNames, name, field);
+}
 
 worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
-                                             ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng) {
+                                             ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng,
+                                             double rationality) {
   if (count < 1) throw Error("", "count", "expected at least 1 demonstration, got " + std::to_string(count));
+  require_finite(rationality, "rationality");
+  require_positive(rationality, "rationality");
   for (int s : starts)
     if (s < 0 || s >= mdp.n_states) throw Error("", "starts", "state " + std::to_string(s) + " does not exist");
   const int S = mdp.n_states, A = mdp.n_actions, T = mdp.horizon;
@@ -19,7 +38,7 @@ worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, cons
     greedy = optimal_policy(mdp, reward);
   } else {
     SoftBellmanSolver solver(mdp);
-    solver.solve(reward.transpose(), mdp.start.transpose());
+    solver.solve((rationality * reward).transpose(), mdp.start.transpose());
     for (int t = 0; t < T; ++t) soft.push_back(solver.policy(0, t));
   }
 

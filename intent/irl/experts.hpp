@@ -17,12 +17,21 @@ enum class ExpertKind {
   Optimal,  // greedy w.r.t. the optimal Q_t (ties to the lowest action)
   Soft      // samples a ~ π_t(·|s) of soft value iteration (the MaxEnt model of the expert)
 };
+/// "optimal" or "soft".
+std::string to_string(ExpertKind kind);
+/// Throws intent::Error naming `field` unless `name` is optimal or soft.
+ExpertKind parse_expert_kind(const std::string& name, const std::string& field = "policy");
 
 /// `count` trajectories of T states (and T actions) under `reward` [S], each
 /// from a start drawn uniformly from `starts` (from mdp.start when empty), moving
-/// by sampling the MDP's transitions. Deterministic given `rng`'s state.
-/// Throws intent::Error for count < 1, a bad reward, or starts out of range.
+/// by sampling the MDP's transitions. A Soft expert of `rationality` β > 0
+/// samples the MaxEnt policy of β·reward, π_t ∝ exp(β Q_t) with Q_t the soft
+/// values at temperature 1/β: β = 1 is the model MaxEnt IRL assumes, smaller is
+/// noisier, and β → ∞ approaches the optimal expert (rationality is not used by
+/// Optimal). Deterministic given `rng`'s state. Throws intent::Error for
+/// count < 1, a bad reward, starts out of range, or β not positive and finite.
 worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,
-                                             ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng);
+                                             ExpertKind kind, int count, const std::vector<int>& starts, Rng& rng,
+                                             double rationality = 1.0);
 
 }  // namespace intent::irl

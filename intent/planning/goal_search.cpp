@@ -98,12 +98,12 @@ worlds::GridScene tabletop_plane(const worlds::TabletopScene& scene, int movable
 }
 
 void GoalSearchOptions::validate() const {
-  require_at_least(population, 2, "population");
+  require_in_range(population, 2, kMaxCandidates, "population");
   require_in_range(elites, 1, population, "elites");
-  require_at_least(iterations, 1, "iterations");
-  require_at_least(perturbations, 1, "perturbations");
+  require_in_range(iterations, 1, 1000, "iterations");
+  require_in_range(perturbations, 1, 64, "perturbations");
   require_at_least(refine_side, 1, "refine_side");
-  require_finite_at_least(jitter_px, 0.0, "jitter_px");
+  require_number_in_range(jitter_px, 0.0, 8.0, "jitter_px");
   require_finite(refine_step_px, "refine_step_px");
   require_positive(refine_step_px, "refine_step_px");
   PlanRequest request;  // the carrying path's budget, checked as plan_path checks it

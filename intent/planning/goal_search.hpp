@@ -27,6 +27,9 @@ using SceneScorer = std::function<std::vector<double>(const std::vector<cv::Mat>
 /// Tabletop pixels per planning unit: the 64-px table is an 8 × 8 plane.
 inline constexpr double kTablePxPerUnit = 8.0;
 
+/// The most candidates a CEM iteration may have (GoalSearchOptions::population).
+inline constexpr int kMaxCandidates = 4096;
+
 struct GoalSearchOptions {
   int population = 64;  ///< candidates per CEM iteration (the first samples 4× as many uniformly on the table)
   int elites = 8;
@@ -44,8 +47,9 @@ struct GoalSearchOptions {
   int planner_iterations = 0;  ///< PlanRequest::iterations of the carrying path (0: time_s alone)
   bool refine = true;
 
-  /// Throws intent::Error naming the first field out of range: population < 2, elites outside
-  /// [1, population], iterations, perturbations or refine_side < 1, jitter_px negative or not finite,
+  /// Throws intent::Error naming the first field out of range: population outside [2, kMaxCandidates],
+  /// elites outside [1, population], iterations outside [1, 1000], perturbations outside [1, 64],
+  /// refine_side < 1, jitter_px outside [0, 8],
   /// refine_step_px not positive and finite, planner not a Planner, time_s outside (0, kMaxPlanSeconds],
   /// planner_iterations < 0.
   void validate() const;

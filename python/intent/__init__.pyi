@@ -161,6 +161,9 @@ def eval_irl(
     tuning_tasks: int = 8,
     seed: int = 1,
     size: Optional[int] = None,
+    demo_policy: str = "optimal",
+    rationality: float = 1.0,
+    slip: float = 0.0,
 ) -> Dict[str, Any]: ...
 
 def eval_plan(

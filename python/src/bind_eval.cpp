@@ -72,11 +72,14 @@ py::dict summary_dict(const eval::IrlEvalSummary& summary) {
 // size default to the models', the rows come back as columns (numpy arrays, methods as a list).
 py::dict eval_irl(const std::string& prior, const std::string& pretrained, const std::string& setting,
                   const std::vector<int>& shots, int tasks, const std::vector<std::string>& methods,
-                  const std::string& counts, int tuning_tasks, std::uint64_t seed, std::optional<int> size) {
+                  const std::string& counts, int tuning_tasks, std::uint64_t seed, std::optional<int> size,
+                  const std::string& demo_policy, double rationality, double slip) {
   eval::IrlEvalConfig config;
   config.prior = prior, config.pretrained = pretrained, config.setting = setting, config.shots = shots;
   config.tasks = tasks, config.methods = methods, config.tuning_tasks = tuning_tasks, config.seed = seed;
   config.counts = worlds::parse_counts(counts);
+  config.demonstrator = irl::parse_expert_kind(demo_policy, "demo_policy");
+  config.rationality = rationality, config.slip = slip;
   tasks_of_models(config, size);
   eval::IrlEvalReport report;
   {
@@ -115,7 +118,8 @@ method adapted (baselines and MandRIL's step count tuned per K on
 and size are the prior's (or the pretrained model's); `size` overrides the
 size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
 linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
-or "random". Returns {"rows": {"method": list, "shots", "task", "evd",
+or "random". demo_policy: who demonstrates, "optimal" or "soft" (of rationality
+beta: pi ~ exp(beta Q)); slip: of the tasks' worlds. Returns {"rows": {"method": list, "shots", "task", "evd",
 "success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
 arrays, one entry per method x K x task, in results.csv's order}, "tuning":
 dict (the choices per method and K), "summary": {"methods": [per method and
@@ -290,7 +294,7 @@ void bind_evaluation(py::module_& m) {
         py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = 32,
         py::arg("methods") = std::vector<std::string>{"mandril", "scratch", "pretrain-all", "linear"},
         py::arg("counts") = "fixed", py::arg("tuning_tasks") = 8, py::arg("seed") = 1, py::arg("size") = py::none(),
-        kEvalIrlDoc);
+        py::arg("demo_policy") = "optimal", py::arg("rationality") = 1.0, py::arg("slip") = 0.0, kEvalIrlDoc);
   m.def("eval_plan", &eval_plan, py::arg("prior"), py::arg("setting") = "test-seen", py::arg("counts") = "fixed",
         py::arg("tasks") = 32, py::arg("shots") = 4, py::arg("walls") = 4, py::arg("risks") = std::vector<double>{0.0},
         py::arg("prior_precision") = 1.0, py::arg("tuning_tasks") = 8, py::arg("seed") = 1,

@@ -442,6 +442,28 @@ TEST(Cli, TheShippedGridPriorFindsTheGoalFromFourDemosOnAGridWorldAndIsEvaluated
   EXPECT_NE(wrong.output.find("meta-trained on grid tasks"), std::string::npos) << wrong.output;
 }
 
+TEST(Cli, EvalIrlOnSoftDemonstratorsAndSlippingWorldsEvaluatesOtherDemonstrations) {
+  // The same tasks (seed) demonstrated by a soft expert in slipping worlds: the table says so, and its
+  // rows differ from the optimal expert's; a rationality that is not positive is refused before any output.
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/priors/grid8-typed.pt";
+  const std::string common =
+      "eval irl --prior " + prior + " --setting test-unseen --shots 4 --tasks 3 --methods linear --tuning-tasks 2 ";
+  ASSERT_EQ(intent(common + "--out " + dir.file("optimal")).code, 0);
+  const Outcome soft = intent(common + "--demo-policy soft --rationality 0.5 --slip 0.1 --out " + dir.file("soft"));
+  ASSERT_EQ(soft.code, 0) << soft.output;
+  EXPECT_NE(slurp(dir.file("soft/summary.md")).find("soft demonstrators (β = 0.5), slip 0.1"), std::string::npos);
+  EXPECT_NE(slurp(dir.file("soft/results.csv")), slurp(dir.file("optimal/results.csv")));
+  const Outcome bad = intent(common + "--demo-policy soft --rationality 0 --out " + dir.file("bad"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--rationality"), std::string::npos) << bad.output;
+  EXPECT_FALSE(exists(dir.file("bad")));
+  // The demos verb's rationality is the soft expert's alone.
+  const std::string world = std::string(INTENT_SOURCE_DIR) + "/data/examples/grid8-world.json";
+  EXPECT_EQ(intent("demos --world " + world + " --rationality 2 --out " + dir.file("d.json")).code, 2);
+  EXPECT_EQ(intent("demos --world " + world + " --policy soft --rationality 2 --out " + dir.file("d.json")).code, 0);
+}
+
 TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
   TempDir dir;
   const std::string train =

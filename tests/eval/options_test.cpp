@@ -44,6 +44,12 @@ TEST(IrlEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       linear_only(), [](IrlEvalConfig& c) { c.counts = static_cast<worlds::ObjectCounts>(5); }, "counts");
   expect_field_refused(
       linear_only(), [](IrlEvalConfig& c) { c.methods = {"mandril"}; }, "prior");
+  expect_field_refused(
+      linear_only(), [](IrlEvalConfig& c) { c.rationality = kNan; }, "rationality");
+  expect_field_refused(
+      linear_only(), [](IrlEvalConfig& c) { c.slip = 1.0; }, "slip");
+  expect_field_refused(
+      linear_only(), [](IrlEvalConfig& c) { c.demonstrator = static_cast<irl::ExpertKind>(5); }, "demonstrator");
 }
 
 TEST(AdaptedRewardsOptions, ValidateNamesTheFieldOfEachClassOfBadValue) {

@@ -29,11 +29,12 @@ std::string to_string(TaskFamily family);
 TaskFamily parse_task_family(const std::string& name, const std::string& field = "family");
 
 /// The task stream of `family` and `split`: SpriteTaskStream or
-/// GridTaskStream over the family's default scenes with N = `size` and
-/// object counts `counts`.
+/// GridTaskStream over the family's default scenes with N = `size`, object
+/// counts `counts` and `slip` (the probability that a move goes to a random
+/// neighbour instead, in [0, 1)).
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
-                                                    int size,
-                                                    worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed);
+                                                    int size, worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed,
+                                                    double slip = 0.0);
 
 /// What the query loss of a meta-iteration scores the adapted reward on.
 enum class QueryLoss {

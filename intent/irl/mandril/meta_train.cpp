@@ -123,16 +123,18 @@ TaskFamily parse_task_family(const std::string& name, const std::string& field) 
 }
 
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
-                                                    int size, worlds::ObjectCounts counts) {
+                                                    int size, worlds::ObjectCounts counts, double slip) {
   if (family == TaskFamily::Sprite) {
     worlds::SpriteWorldConfig config;
     config.size = size;
     config.counts = counts;
+    config.slip = slip;
     return std::make_unique<worlds::SpriteTaskStream>(seed, split, config);
   }
   worlds::GridWorldConfig config;
   config.size = size;
   config.counts = counts;
+  config.slip = slip;
   return std::make_unique<worlds::GridTaskStream>(seed, split, config);
 }
 
