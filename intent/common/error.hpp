@@ -13,7 +13,7 @@ namespace intent {
 ///
 /// what() reads "<file>: <field>: <message>", omitting the parts that are empty.
 /// The message is kept printable on one line: control characters and bytes that
-/// are not UTF-8 (a parser quoting a binary file) are written as \xNN.
+/// are not UTF-8 (a parser quoting a binary file) are written as `\xNN`.
 class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message);
