@@ -311,22 +311,9 @@ void SoftBellmanSolver::weighted_tangent_forward_step(int t, double discount) {
   std::swap(dd2_, dd2_next_);
 }
 
-void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& start) {
-  check_shape(rewards, B_, R_, "reward");
-  check_shape(start, B_, S_, "start");
-  if (!rewards.allFinite()) {
-    for (int b = 0; b < B_; ++b)
-      for (int i = 0; i < R_; ++i)
-        if (!std::isfinite(rewards(b, i)))
-          throw Error(
-              "", "reward",
-              "value " + std::to_string(i) + (B_ > 1 ? " of batch item " + std::to_string(b) : "") + " is not finite");
-  }
-  to_batch_innermost(rewards, r_);
-  to_batch_innermost(start, start_);
+void SoftBellmanSolver::backward_pass() {
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   const std::size_t ASB = SB * A_;
-
   // Backward: soft value iteration from V_T = 0, a tile of states at a time.
   std::fill(V_.begin() + T_ * SB, V_.end(), 0.0);
   for (int t = T_ - 1; t >= 0; --t) {
@@ -357,7 +344,10 @@ void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& sta
     for (int s = 0; s < S_; ++s) v += start_[s * B_ + b] * V_[s * B_ + b];
     start_value_[b] = v;
   }
+}
 
+void SoftBellmanSolver::forward_pass() {
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   // Forward: W_t = D_t ⊙ π_t per tile, then D_{t+1} = P^T W_t; μ accumulates on the way. Where the policy
   // is read from the weights (a policy too large to store well), a step with weights takes
   // D_{t+1} = w_t ⊙ (predecessor sum of D_t / Z_t) instead: no policy, no A·S array. (With a stored policy,
@@ -393,6 +383,23 @@ void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& sta
     }
     discount *= gamma_;
   }
+}
+
+void SoftBellmanSolver::solve(const BatchMatrix& rewards, const BatchMatrix& start) {
+  check_shape(rewards, B_, R_, "reward");
+  check_shape(start, B_, S_, "start");
+  if (!rewards.allFinite()) {
+    for (int b = 0; b < B_; ++b)
+      for (int i = 0; i < R_; ++i)
+        if (!std::isfinite(rewards(b, i)))
+          throw Error(
+              "", "reward",
+              "value " + std::to_string(i) + (B_ > 1 ? " of batch item " + std::to_string(b) : "") + " is not finite");
+  }
+  to_batch_innermost(rewards, r_);
+  to_batch_innermost(start, start_);
+  backward_pass();
+  forward_pass();
   from_batch_innermost(mu_, visitation_);
   solved_ = true;
 }
@@ -421,27 +428,9 @@ Eigen::MatrixXd SoftBellmanSolver::policy(int b, int t) const {
 // dQ, dV, dπ, then the forward pass of (D, dD) together) share the lazily
 // allocated tangent buffers and the tiling set up at its top, and read in the
 // order of the derivation (DESIGN §2); split, each piece would need all of it.
-void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
-  if (!solved_) throw Error("", "tangents", "a Hessian-vector product needs a solve first (call solve, then hvp)");
-  check_shape(tangents, B_, R_, "tangent");
+void SoftBellmanSolver::tangent_backward_pass() {
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   const std::size_t ASB = SB * A_;
-  if (v_.empty()) {
-    const std::size_t tile = static_cast<std::size_t>(A_) * tile_states_ * B_;
-    for (TileScratch& s : scratch_) {
-      s.dq.resize(tile);
-      s.dpi.resize(tile);
-    }
-    v_.resize(static_cast<std::size_t>(R_) * B_);
-    dV_.resize((static_cast<std::size_t>(T_) + 1) * SB);
-    if (cache_tangent_policy_) dpi_.resize(static_cast<std::size_t>(T_) * ASB);
-    dd2_.resize(2 * SB);
-    dd2_next_.resize(2 * SB);
-    w2_.resize(2 * ASB);
-    dmu_.resize(static_cast<std::size_t>(R_) * B_);
-  }
-  to_batch_innermost(tangents, v_);
-
   // Backward tangent: dQ_t = v + γ P dV_{t+1},  dV_t = Σ_a π_t dQ_t,  dπ_t = π_t (dQ_t - dV_t).
   std::fill(dV_.begin() + T_ * SB, dV_.end(), 0.0);
   for (int t = T_ - 1; t >= 0; --t) {
@@ -471,7 +460,9 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
       }
     });
   }
+}
 
+void SoftBellmanSolver::tangent_forward_pass() {
   // Forward: (D, dD) together, interleaved per state so one gather moves both:
   // dD_{t+1} = P^T (dD_t ⊙ π_t + D_t ⊙ dπ_t).
   const int B2 = 2 * B_;
@@ -511,6 +502,30 @@ void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
     }
     discount *= gamma_;
   }
+}
+
+void SoftBellmanSolver::hvp(const BatchMatrix& tangents, BatchMatrix* out) {
+  if (!solved_) throw Error("", "tangents", "a Hessian-vector product needs a solve first (call solve, then hvp)");
+  check_shape(tangents, B_, R_, "tangent");
+  const std::size_t SB = static_cast<std::size_t>(S_) * B_;
+  const std::size_t ASB = SB * A_;
+  if (v_.empty()) {
+    const std::size_t tile = static_cast<std::size_t>(A_) * tile_states_ * B_;
+    for (TileScratch& s : scratch_) {
+      s.dq.resize(tile);
+      s.dpi.resize(tile);
+    }
+    v_.resize(static_cast<std::size_t>(R_) * B_);
+    dV_.resize((static_cast<std::size_t>(T_) + 1) * SB);
+    if (cache_tangent_policy_) dpi_.resize(static_cast<std::size_t>(T_) * ASB);
+    dd2_.resize(2 * SB);
+    dd2_next_.resize(2 * SB);
+    w2_.resize(2 * ASB);
+    dmu_.resize(static_cast<std::size_t>(R_) * B_);
+  }
+  to_batch_innermost(tangents, v_);
+  tangent_backward_pass();
+  tangent_forward_pass();
   out->resize(B_, R_);
   from_batch_innermost(dmu_, *out);
 }

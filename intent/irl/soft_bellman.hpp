@@ -149,6 +149,13 @@ class SoftBellmanSolver {
   // scratch.dpi (stride len) from π_t on the tile (`pi`, `stride`) and the stored dV.
   const double* tile_tangent_policy(int t, int s0, int s1, const double* pi, std::size_t stride, TileScratch& scratch,
                                     std::size_t* dstride) const;
+  // solve()'s passes: soft value iteration from V_T = 0 (the policy, the weights, Σ start V_0), then the
+  // visitation D_t and μ.
+  void backward_pass();
+  void forward_pass();
+  // hvp()'s: dV_t (and dπ_t where stored), then (D, dD)_t and dμ.
+  void tangent_backward_pass();
+  void tangent_forward_pass();
   // D_{t+1} = P^T w, for `width` interleaved columns.
   void propagate(const double* w, int width, double* d_next) const;
   // With policy_from_weights_, forward step t at a step with successor weights: μ += γ^t D_t, then
