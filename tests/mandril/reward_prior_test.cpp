@@ -159,8 +159,11 @@ TEST(RewardPrior, AHeadPriorAdaptsItsHeadAndASumLossStepsFurtherWithMoreEvidence
     const std::vector<Tensor> d1 = adaptation_steps(prior, path, scene, one);
     const std::vector<Tensor> d2 = adaptation_steps(prior, path, scene, twice);
     // Only the head's weight moves: not the layers below, and not its bias, the constant shift.
-    for (std::size_t j = 0; j < d1.size(); ++j)
-      if (j != head) EXPECT_EQ(d1[j].abs().max().item<double>(), 0.0) << j;
+    for (std::size_t j = 0; j < d1.size(); ++j) {
+      if (j != head) {
+        EXPECT_EQ(d1[j].abs().max().item<double>(), 0.0) << j;
+      }
+    }
     const double ratio = d2[head].abs().max().item<double>() / d1[head].abs().max().item<double>();
     EXPECT_GT(d1[head].abs().max().item<double>(), 0.0);
     EXPECT_NEAR(ratio, loss == InnerLoss::Sum ? 2.0 : 1.0, 1e-9) << to_string(loss);
