@@ -214,9 +214,10 @@ void restore_adam(torch::serialize::InputArchive& archive, torch::optim::Adam& a
                   const std::vector<torch::Tensor>& trained, const std::string& path) {
   for (std::size_t j = 0; j < trained.size(); ++j) {
     const std::string k = "adam." + std::to_string(j) + ".";
-    c10::IValue present;
-    if (!read_value(archive, k + "step", path, &present)) continue;
-    const torch::Tensor step = read_tensor(archive, k + "step", path), m = read_tensor(archive, k + "exp_avg", path),
+    c10::IValue stored_step;
+    if (!read_value(archive, k + "step", path, &stored_step)) continue;  // a tensor Adam has not stepped yet
+    if (!stored_step.isTensor()) throw Error(path, k + "step", "expected a tensor");
+    const torch::Tensor step = stored_step.toTensor(), m = read_tensor(archive, k + "exp_avg", path),
                         v = read_tensor(archive, k + "exp_avg_sq", path);
     auto st = std::make_unique<torch::optim::AdamParamState>();
     st->step(step.item<std::int64_t>());
