@@ -52,7 +52,7 @@ std::string compose(const std::string& file, const std::string& field, const std
 
 }  // namespace
 
-Error::Error(const std::string& message) : std::runtime_error(printable(message)), message_(printable(message)) {}
+Error::Error(const std::string& message) : Error("", "", message) {}
 
 Error::Error(std::string file, std::string field, const std::string& message)
     : std::runtime_error(compose(file, field, printable(message))),

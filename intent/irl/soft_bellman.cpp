@@ -189,6 +189,14 @@ void SoftBellmanSolver::for_each_tile(F&& f) {
   });
 }
 
+template <class F>
+void SoftBellmanSolver::for_each_row_block(F&& f) const {
+  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
+    const int begin = block * kPropagateRows;
+    f(begin, std::min(S_, begin + kPropagateRows));
+  });
+}
+
 void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const {
   const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
   // Row a·S + s takes its reward from row s (state rewards) or a·S + s (state-action): base row = row mod R.
@@ -200,7 +208,7 @@ void SoftBellmanSolver::tile_action_values(const double* r, const double* v_next
 const double* SoftBellmanSolver::tile_policy(int t, int s0, int s1, TileScratch& scratch, std::size_t* stride) const {
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
-  if (policy_from_weights_ && weighted_at_[t]) {
+  if (policy_free(t)) {
     P_det_->weighted_policy(weights_.data() + t * SB, inv_z_.data() + t * SB + static_cast<std::size_t>(s0) * B_, B_,
                             s0, s1, scratch.pi.data(), len);
     *stride = len;
@@ -242,8 +250,7 @@ const double* SoftBellmanSolver::tile_tangent_policy(int t, int s0, int s1, cons
 }
 
 void SoftBellmanSolver::propagate(const double* w, int width, double* d_next) const {
-  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
-    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+  for_each_row_block([&](int begin, int end) {
     PT_.gather(w, width, 1.0, nullptr, 1, begin, end, d_next + static_cast<std::size_t>(begin) * width);
   });
 }
@@ -252,17 +259,14 @@ void SoftBellmanSolver::weighted_forward_step(int t, double discount) {
   const std::size_t SB = static_cast<std::size_t>(S_) * B_;
   const double* inv_z = inv_z_.data() + t * SB;
   double* u = w_.data();  // D_t / Z_t: the first [S × B] of the forward scratch
-  parallel_for(n_tiles_, [&](int tile) {
-    const std::size_t i0 = static_cast<std::size_t>(tile) * tile_states_ * B_;
-    const std::size_t i1 = std::min(SB, i0 + static_cast<std::size_t>(tile_states_) * B_);
-    for (std::size_t i = i0; i < i1; ++i) {
+  for_each_tile([&](int s0, int s1, TileScratch&) {
+    for (std::size_t i = static_cast<std::size_t>(s0) * B_; i < static_cast<std::size_t>(s1) * B_; ++i) {
       mu_[i] += discount * d_[i];
       u[i] = d_[i] * inv_z[i];
     }
   });
   if (t + 1 == T_) return;
-  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
-    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+  for_each_row_block([&](int begin, int end) {
     P_det_->weighted_forward(u, weights_.data() + t * SB, B_, begin, end, d_next_.data());
   });
   std::swap(d_, d_next_);
@@ -273,10 +277,9 @@ void SoftBellmanSolver::weighted_tangent_backup_step(int t) {
   const double* w = weights_.data() + t * SB;
   const double* dv_next = dV_.data() + (t + 1) * SB;
   double* x = w2_.data();  // w_t ⊙ dV_{t+1}: the first [S × B] of the HVP's forward scratch
-  parallel_for(n_tiles_, [&](int tile) {
-    const std::size_t i0 = static_cast<std::size_t>(tile) * tile_states_ * B_;
-    const std::size_t i1 = std::min(SB, i0 + static_cast<std::size_t>(tile_states_) * B_);
-    for (std::size_t i = i0; i < i1; ++i) x[i] = w[i] * dv_next[i];
+  for_each_tile([&](int s0, int s1, TileScratch&) {
+    for (std::size_t i = static_cast<std::size_t>(s0) * B_; i < static_cast<std::size_t>(s1) * B_; ++i)
+      x[i] = w[i] * dv_next[i];
   });
   for_each_tile([&](int s0, int s1, TileScratch&) {
     const std::size_t offset = static_cast<std::size_t>(s0) * B_;
@@ -291,8 +294,7 @@ void SoftBellmanSolver::weighted_tangent_forward_step(int t, double discount) {
   const double* inv_z = inv_z_.data() + t * SB;
   const double* dv = dV_.data() + t * SB;
   double* y = w2_.data();  // [D_t / Z_t, α / Z_t] per state: the first [S × 2B] of the forward scratch
-  parallel_for(n_tiles_, [&](int tile) {
-    const int s0 = tile * tile_states_, s1 = std::min(S_, s0 + tile_states_);
+  for_each_tile([&](int s0, int s1, TileScratch&) {
     for (int s = s0; s < s1; ++s)
       for (int b = 0; b < B_; ++b) {
         const std::size_t i = static_cast<std::size_t>(s) * B_ + b, k = static_cast<std::size_t>(s) * B2 + b;
@@ -303,8 +305,7 @@ void SoftBellmanSolver::weighted_tangent_forward_step(int t, double discount) {
       }
   });
   if (t + 1 == T_) return;
-  parallel_for((S_ + kPropagateRows - 1) / kPropagateRows, [&](int block) {
-    const int begin = block * kPropagateRows, end = std::min(S_, begin + kPropagateRows);
+  for_each_row_block([&](int begin, int end) {
     P_det_->weighted_tangent_forward(y, weights_.data() + t * SB, dV_.data() + (t + 1) * SB, B_, gamma_, begin, end,
                                      dd2_next_.data());
   });
@@ -357,7 +358,7 @@ void SoftBellmanSolver::forward_pass() {
   const bool state_reward = R_ == S_;
   double discount = 1.0;
   for (int t = 0; t < T_; ++t) {
-    if (policy_from_weights_ && weighted_at_[t]) {
+    if (policy_free(t)) {
       weighted_forward_step(t, discount);
       discount *= gamma_;
       continue;
@@ -434,7 +435,7 @@ void SoftBellmanSolver::tangent_backward_pass() {
   // Backward tangent: dQ_t = v + γ P dV_{t+1},  dV_t = Σ_a π_t dQ_t,  dπ_t = π_t (dQ_t - dV_t).
   std::fill(dV_.begin() + T_ * SB, dV_.end(), 0.0);
   for (int t = T_ - 1; t >= 0; --t) {
-    if (policy_from_weights_ && weighted_at_[t]) {
+    if (policy_free(t)) {
       weighted_tangent_backup_step(t);
       continue;
     }
@@ -475,7 +476,7 @@ void SoftBellmanSolver::tangent_forward_pass() {
   const bool state_reward = R_ == S_;
   double discount = 1.0;
   for (int t = 0; t < T_; ++t) {
-    if (policy_from_weights_ && weighted_at_[t]) {
+    if (policy_free(t)) {
       weighted_tangent_forward_step(t, discount);
       discount *= gamma_;
       continue;

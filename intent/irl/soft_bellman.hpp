@@ -141,6 +141,13 @@ class SoftBellmanSolver {
   // Tiles do not depend on the thread count, so neither do the results.
   template <class F>
   void for_each_tile(F&& f);
+  // Runs f(begin, end) for every block [begin, end) of destination states (fixed blocks), over the threads:
+  // the forward passes' gathers into D_{t+1}.
+  template <class F>
+  void for_each_row_block(F&& f) const;
+  // Step t of the forward passes steps D from the successor weights alone (policy_from_weights_ and a
+  // step that took the weights).
+  bool policy_free(int t) const { return policy_from_weights_ && weighted_at_[t]; }
   // Q_t (or dQ_t, given tangents and dV) on states [s0, s1), all actions: [A × len].
   void tile_action_values(const double* r, const double* v_next, int s0, int s1, double* q) const;
   // π_t on a tile: the stored one (stride S·B) or recomputed into scratch (stride len).
