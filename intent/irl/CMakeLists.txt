@@ -10,5 +10,6 @@ add_library(intent_irl
   maxent_irl.cpp
   mlp_reward.cpp
   feature_reward.cpp
-  laplace.cpp)
+  laplace.cpp
+  linear_map.cpp)
 target_link_libraries(intent_irl PUBLIC intent_worlds PRIVATE OpenMP::OpenMP_CXX)

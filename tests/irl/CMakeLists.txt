@@ -1,2 +1,2 @@
-intent_test(irl_tests soft_bellman_test.cpp maxent_irl_test.cpp deep_maxent_test.cpp feature_reward_test.cpp metrics_test.cpp sprite_irl_test.cpp numeric_edge_cases_test.cpp laplace_test.cpp options_test.cpp experts_test.cpp)
+intent_test(irl_tests soft_bellman_test.cpp maxent_irl_test.cpp deep_maxent_test.cpp feature_reward_test.cpp metrics_test.cpp sprite_irl_test.cpp numeric_edge_cases_test.cpp laplace_test.cpp options_test.cpp experts_test.cpp linear_map_test.cpp)
 target_link_libraries(irl_tests PRIVATE intent_irl intent_limit_kernel)

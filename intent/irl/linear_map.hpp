@@ -1,0 +1,81 @@
+#pragma once
+// MAP MaxEnt IRL of a reward linear in a small block of parameters, and the
+// implicit gradient of a held-out loss through that MAP (iMAML).
+//
+// For a reward r = J·θ (J [S × P] the block's features, P small: a typed
+// prior's terrain weights, object offset and type weights) and K
+// demonstrations, the MAP minimises the negative log-likelihood of all K
+// under a diagonal Gaussian prior N(μ, diag(λ)⁻¹):
+//
+//   F(θ) = K · ℓ(J θ) + ½ Σ_i λ_i (θ_i − μ_i)²,
+//
+// with ℓ the per-demonstration MaxEnt loss (intent/irl/maxent.hpp). F is
+// strictly convex (ℓ is convex in r, λ > 0), so the MAP is unique; Newton's
+// method with the exact Hessian K·Jᵀ∇²ℓ J + diag(λ) (P Hessian-vector
+// products) and a backtracking line search reaches it from any start, and
+// more demonstrations only sharpen it: no step size can make it diverge.
+//
+// The meta-gradient of a query loss L_q(θ*) (the MaxEnt loss of other
+// demonstrations, in another environment, of the reward J_q θ*) w.r.t. the
+// prior follows from ∇F(θ*) = 0 (the implicit function theorem): with
+// H v = ∇L_q(θ*),
+//
+//   dL_q/dμ = λ ⊙ v,   dL_q/d(log λ_i) = −λ_i (θ*_i − μ_i) v_i.
+
+#include <Eigen/Core>
+
+#include "intent/irl/maxent.hpp"
+
+namespace intent::irl {
+
+struct LinearMapOptions {
+  int max_iterations = 100;          ///< Newton iterations
+  double gradient_tolerance = 1e-9;  ///< stop when ||∇F||∞ is at most this
+
+  /// Throws intent::Error naming the field: max_iterations < 1, gradient_tolerance not finite or not > 0.
+  void validate() const;
+};
+
+struct LinearMapResult {
+  Eigen::VectorXd weights;     ///< θ [P]
+  double objective = 0.0;      ///< F(θ)
+  double gradient_norm = 0.0;  ///< ||∇F(θ)||∞
+  int iterations = 0;          ///< Newton steps taken
+  bool converged = false;      ///< gradient_norm <= the tolerance
+};
+
+/// The MAP θ* of F above, Newton from `start` [P] (empty: from the prior mean).
+/// `objective` holds the K demonstrations (one batch item; K =
+/// objective.demos()[0].count, at least 1) in its MDP; `features` [S × P].
+/// `prior_mean` [P] finite, `prior_precision` [P] finite and > 0. Ends
+/// unconverged after max_iterations, or when no step decreases F (the
+/// rounding floor). Throws intent::Error naming the argument for sizes that do
+/// not match, non-finite values or precisions <= 0, and as options.validate().
+LinearMapResult linear_map(MaxEntObjective& objective, const Eigen::MatrixXd& features,
+                           const Eigen::VectorXd& prior_mean, const Eigen::VectorXd& prior_precision,
+                           const Eigen::VectorXd& start = {}, const LinearMapOptions& options = {});
+
+/// [P × P] K·Jᵀ ∇²ℓ(J θ) J + diag(prior_precision), the Hessian of F at
+/// `weights`: P Hessian-vector products. Throws intent::Error as linear_map.
+Eigen::MatrixXd linear_map_hessian(MaxEntObjective& objective, const Eigen::MatrixXd& features,
+                                   const Eigen::VectorXd& prior_precision, const Eigen::VectorXd& weights);
+
+/// The query loss at the MAP and its gradient w.r.t. the prior.
+struct PriorMetaGradient {
+  double query_loss = 0.0;          ///< ℓ_q(J_q θ*), per query demonstration
+  Eigen::VectorXd d_mean;           ///< [P] dℓ_q/dμ
+  Eigen::VectorXd d_log_precision;  ///< [P] dℓ_q/d(log λ)
+  LinearMapResult map;              ///< θ* on the support
+};
+
+/// The MAP on the support (`support`, `support_features`, as linear_map with
+/// `options`) and the implicit gradient of the query loss (`query`: one batch
+/// item, its own MDP; `query_features` [S_q × P]) through it. Exact up to the
+/// MAP's convergence (the implicit function theorem holds at ∇F = 0). Throws
+/// intent::Error as linear_map, and naming `query_features` for a size mismatch.
+PriorMetaGradient prior_meta_gradient(MaxEntObjective& support, const Eigen::MatrixXd& support_features,
+                                      MaxEntObjective& query, const Eigen::MatrixXd& query_features,
+                                      const Eigen::VectorXd& prior_mean, const Eigen::VectorXd& prior_precision,
+                                      const LinearMapOptions& options = {});
+
+}  // namespace intent::irl
