@@ -13,10 +13,12 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
   const auto loaded = irl::mandril::RewardPrior::load(model_file ? args.model : args.prior);
   auto applied = loaded;
   int steps = 0;
+  bool map = false;
   if (!args.prior.empty()) {
     worlds::check_demos_fit(demos, task.mdp, args.demos);
-    steps = args.steps_given ? args.options.max_iterations : loaded.inner_steps();
-    applied = loaded.adapted(*task.scene, demos, {steps});
+    map = args.adaptation == "map" || (args.adaptation.empty() && loaded.has_learned_precision());
+    steps = args.steps_given ? args.options.max_iterations : map ? 0 : loaded.inner_steps();
+    applied = map ? loaded.map_adapted(*task.scene, demos, steps) : loaded.adapted(*task.scene, demos, {steps});
     if (args.uncertainty) applied = applied.with_posterior(*task.scene, demos, args.prior_precision);
     if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
   }
@@ -27,11 +29,15 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
     throw Error("", "--steps", "adaptation diverged (non-finite rewards); use fewer --steps");
   reward.info = {{"source", task.source()},
                  {"model", model_file ? args.model : args.prior},
+                 {"adaptation", model_file ? "none"
+                                : map      ? "map"
+                                           : "steps"},
                  {"steps", steps},
                  {"demonstrations", demos.trajectories.size()}};
+  const std::string how = map ? (steps == 0 ? "MAP" : "MAP, implicit prior of " + std::to_string(steps) + " steps")
+                              : std::to_string(steps) + " steps";
   return model_file ? "reward of " + args.model
-                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " +
-                          std::to_string(steps) + " steps)";
+                    : "MandRIL reward (" + std::to_string(demos.trajectories.size()) + " demos, " + how + ")";
 }
 
 }  // namespace intent::cli

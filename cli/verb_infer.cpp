@@ -88,6 +88,7 @@ void infer(InferArgs& args) {
   check_output_path(args.model_out, "--model-out");
   check_output_path(args.sd_png, "--sd-png");
   if (!args.sd_png.empty() && !args.uncertainty) throw Error("", "--sd-png", "needs --uncertainty");
+  if (!args.adaptation.empty() && args.prior.empty()) throw Error("", "--adaptation", "needs --prior");
   TaskInput& task = args.task;
   const bool model_file = args.model_file();
   if (!args.prior.empty() && model_file)
@@ -154,10 +155,16 @@ void add_infer_verb(CLI::App& app) {
   verb->add_option("--patience", args->options.patience, "With --validation-demos: iterations without improvement")
       ->capture_default_str();  // checked by maxent_irl, which names it
   verb->add_option("--prior", args->prior, "A MandRIL prior to adapt (LibTorch archive from meta-train)");
+  verb->add_option("--adaptation", args->adaptation,
+                   "With --prior: map (Newton to the MAP under the prior's Gaussian: typed priors; it cannot\n"
+                   "diverge) or steps (the prior's gradient steps); default: map for a prior meta-trained with\n"
+                   "--outer implicit, else steps")
+      ->check(CLI::IsMember({"map", "steps"}));
   verb->add_option("--model-out", args->model_out, "With --prior: write the adapted model here");
   auto* steps_option = verb->add_option("--steps", args->options.max_iterations,
                                         "Maximum L-BFGS iterations; with --prior, adaptation steps (default: the "
-                                        "prior's own, chosen in meta-training)")
+                                        "prior's own, chosen in meta-training); with --adaptation map, the steps\n"
+                                        "whose implicit prior the MAP uses (default: the prior's learned one)")
                            ->capture_default_str();
   verb->add_option("--l2", args->options.l2, "L2 penalty (l2/2)*|theta|^2")->capture_default_str();
   verb->add_option("--threads", args->options.threads, "Solver threads")->capture_default_str();

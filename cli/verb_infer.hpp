@@ -16,6 +16,7 @@ struct InferArgs {
   irl::IrlOptions options;
   bool steps_given = false;  // --steps on the command line (else a prior adapts with its own count)
   std::string prior;
+  std::string adaptation;  // with --prior: map | steps; empty: map for a prior with a learned precision, else steps
   std::string model_out;
   std::string out, png, sd_png;
   bool uncertainty = false;

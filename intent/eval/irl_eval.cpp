@@ -508,7 +508,10 @@ class Methods {
       }
     if (uses("scratch")) report.tuning["scratch"]["architecture"] = arch;
     for (int k : config.shots) {
-      if (uses("mandril-map")) {
+      if (uses("mandril-map") && prior_->has_learned_precision()) {
+        implicit_steps_[k] = 0;  // its own meta-learned prior: nothing to tune
+        report.tuning["mandril-map"][std::to_string(k)] = {{"prior", "learned"}};
+      } else if (uses("mandril-map")) {
         auto [n, record] = tune_implicit_steps(*prior_, tuning, k);
         implicit_steps_[k] = n;
         report.tuning["mandril-map"][std::to_string(k)] = record;

@@ -25,7 +25,8 @@ struct IrlEvalConfig {
   int tasks = 32;
   /// mandril, mandril-risk (the same adaptation, scored on its lower
   /// confidence bound), mandril-map (typed priors: RewardPrior::map_adapted,
-  /// the implicit step count chosen per K on the tuning tasks), scratch,
+  /// under the prior's learned precision when it holds one, else with the
+  /// implicit step count chosen per K on the tuning tasks), scratch,
   /// pretrain-all, linear, tied-linear and oracle-roles (ceilings: see
   /// irl_eval.cpp).
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};

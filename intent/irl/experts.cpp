@@ -1,6 +1,9 @@
 #include "intent/irl/experts.hpp"
 
 #include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "intent/common/enum_names.hpp"
 #include "intent/common/error.hpp"
@@ -20,6 +23,26 @@ std::string to_string(ExpertKind kind) { return name_of(kExpertNames, kind); }
 
 ExpertKind parse_expert_kind(const std::string& name, const std::string& field) {
   return value_of(kExpertNames, name, field);
+}
+
+std::string to_string(const Demonstrator& demonstrator) {
+  if (demonstrator.kind == ExpertKind::Optimal) return "optimal";
+  char beta[32];
+  std::snprintf(beta, sizeof beta, "%g", demonstrator.rationality);
+  return "soft:" + std::string(beta);
+}
+
+Demonstrator parse_demonstrator(const std::string& name, const std::string& field) {
+  const std::size_t colon = name.find(':');
+  Demonstrator d{parse_expert_kind(name.substr(0, colon), field), 1.0};
+  if (colon == std::string::npos) return d;
+  const std::string beta = name.substr(colon + 1);
+  char* end = nullptr;
+  d.rationality = std::strtod(beta.c_str(), &end);
+  if (d.kind != ExpertKind::Soft || beta.empty() || *end != '\0' || !(d.rationality > 0) ||
+      !std::isfinite(d.rationality))
+    throw Error("", field, "expected optimal, soft or soft:β with a rationality β > 0, got '" + name + "'");
+  return d;
 }
 
 worlds::Demonstrations sample_demonstrations(const worlds::TabularMdp& mdp, const Eigen::VectorXd& reward,

@@ -22,6 +22,16 @@ std::string to_string(ExpertKind kind);
 /// Throws intent::Error naming `field` unless `name` is optimal or soft.
 ExpertKind parse_expert_kind(const std::string& name, const std::string& field = "policy");
 
+/// A demonstrator of meta-training's mix: an expert kind and, for Soft, its rationality β.
+struct Demonstrator {
+  ExpertKind kind = ExpertKind::Optimal;
+  double rationality = 1.0;  ///< β > 0 (Soft only)
+};
+/// "optimal", or "soft:β" (β as %g).
+std::string to_string(const Demonstrator& demonstrator);
+/// "optimal", "soft" (β = 1) or "soft:β" with β > 0 finite. Throws intent::Error naming `field` otherwise.
+Demonstrator parse_demonstrator(const std::string& name, const std::string& field = "demonstrators");
+
 /// `count` trajectories of T states (and T actions) under `reward` [S], each
 /// from a start drawn uniformly from `starts` (from mdp.start when empty), moving
 /// by sampling the MDP's transitions. A Soft expert of `rationality` β > 0

@@ -77,6 +77,21 @@ TEST(ExpertKind, EveryValueRoundTripsThroughItsName) {
   EXPECT_THROW(parse_expert_kind("greedy"), Error);
 }
 
+TEST(Demonstrator, ItsNameRoundTripsAndABadOneIsRefusedNamingTheField) {
+  for (const char* name : {"optimal", "soft:1", "soft:0.3", "soft:3"})
+    EXPECT_EQ(to_string(parse_demonstrator(name)), name);
+  EXPECT_EQ(parse_demonstrator("soft").rationality, 1.0);
+  EXPECT_EQ(parse_demonstrator("soft:2.5").kind, ExpertKind::Soft);
+  for (const char* bad : {"soft:", "soft:0", "soft:-1", "soft:x", "soft:inf", "optimal:2", "greedy"}) {
+    try {
+      parse_demonstrator(bad, "demonstrators");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "demonstrators") << bad;
+    }
+  }
+}
+
 TEST(SoftExpert, RefusesARationalityThatIsNotPositiveAndFinite) {
   const worlds::TabularMdp mdp = three_doors(0.9);
   for (double beta : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {

@@ -160,7 +160,7 @@ TEST(TypedPrior, MapAdaptationMovesFurtherUnderAWeakerImplicitPriorAndFindsTheGo
       EXPECT_NE(std::find(goals.begin(), goals.end(), static_cast<int>(best)), goals.end());
     }
   }
-  EXPECT_THROW(prior.map_adapted(a, demos, 0), Error);
+  EXPECT_THROW(prior.map_adapted(a, demos, -1), Error);
   EXPECT_THROW(RewardPrior::load(tiny_grid_prior(dir, "mlp")).map_adapted(a, demos, 10), Error);
 }
 

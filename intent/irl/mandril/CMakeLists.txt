@@ -6,7 +6,10 @@ add_library(intent_mandril
   reward_model.cpp
   maxent_bridge.cpp
   adaptation.cpp
+  training_tasks.cpp
+  prior_block.cpp
   meta_train.cpp
+  implicit_train.cpp
   reward_prior.cpp)
 target_link_libraries(intent_mandril PUBLIC intent_irl intent_torch_common)
 target_precompile_headers(intent_mandril PRIVATE <torch/torch.h>)

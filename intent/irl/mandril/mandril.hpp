@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "intent/common/meta_learning.hpp"
+#include "intent/irl/experts.hpp"
 #include "intent/worlds/demonstrations.hpp"
 #include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/meta_tasks.hpp"
@@ -66,6 +67,17 @@ std::string to_string(InnerLoss loss);
 /// Throws intent::Error naming `field` for another name.
 InnerLoss parse_inner_loss(const std::string& name, const std::string& field = "inner_loss");
 
+/// How meta-training differentiates the query loss w.r.t. the prior.
+enum class OuterGradient {
+  Maml,      ///< through inner_steps gradient steps (second- or first-order: `order`)
+  Implicit,  ///< iMAML: through the MAP's optimum (implicit function theorem), for typed priors:
+             ///< the prior is the block's mean and one learned precision per tensor (w, b, u)
+};
+/// "maml" | "implicit".
+std::string to_string(OuterGradient outer);
+/// Throws intent::Error naming `field` for another name.
+OuterGradient parse_outer_gradient(const std::string& name, const std::string& field = "outer");
+
 /// The shared fields (intent/common/meta_learning.hpp) keep their defaults there:
 /// 2000 iterations, α = 0.1 fixed, width 32, validation every 100.
 struct MetaTrainConfig : MetaLearningConfig {
@@ -76,7 +88,12 @@ struct MetaTrainConfig : MetaLearningConfig {
   InnerLoss inner_loss = InnerLoss::Mean;
   bool cosine_decay = false;          ///< decay the Adam step size to 10% along a cosine over the run
   std::vector<int> support_demos{4};  ///< K in A: each task draws one of these uniformly
-  int query_demos = 16;               ///< in the rearranged environment B
+  /// Who demonstrates in A: each task draws one of these uniformly (the query in B stays optimal).
+  std::vector<Demonstrator> demonstrators{Demonstrator{}};
+  /// The worlds' slip: each task draws one of these uniformly, each in [0, 1); other than {0}: implicit only.
+  std::vector<double> slips{0.0};
+  OuterGradient outer = OuterGradient::Maml;
+  int query_demos = 16;  ///< in the rearranged environment B
   QueryLoss query = QueryLoss::Demos;
   int grid = 8;
   worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed;  ///< of the training (and validation) tasks
@@ -153,14 +170,26 @@ class RewardPrior {
   RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
                       const Adaptation& adaptation = {}) const;
   /// typed and typed-pixels priors: this model adapted by MAP instead of
-  /// gradient steps, the limit the steps approximate: L-BFGS to convergence
-  /// on the inner loss of `demos` in `scene` plus the implicit Gaussian prior
-  /// of `implicit_steps` gradient steps, Σ_j (φ_j − θ_j)² / (2·implicit_steps·α_j)
-  /// over the tensors the prior adapts (w, b, u; α its step sizes). The
-  /// reward is linear in them, so the problem is convex. Throws intent::Error
-  /// for other architectures, implicit_steps < 1, and as adapted() does.
+  /// gradient steps: Newton to convergence (irl::linear_map: ||∇||∞ ≤ 1e-9,
+  /// from any start the same optimum) on the negative log-likelihood of the K
+  /// `demos` in `scene` (K times the per-demonstration MaxEnt loss) plus a
+  /// Gaussian prior over the tensors the prior adapts (w, b, u), centred at
+  /// this model's values. Its precision: with implicit_steps = 0, the prior's
+  /// learned one (has_learned_precision(); meta-trained by implicit
+  /// gradients), else the implicit prior of inner_steps() gradient steps;
+  /// with implicit_steps > 0, the implicit prior of that many steps,
+  /// Σ_j K·(φ_j − θ_j)² / (2·implicit_steps·α_j·scale) (α the step sizes,
+  /// scale as with_posterior's). The reward is linear in the block, so the
+  /// problem is strictly convex: more demonstrations only sharpen it, and no
+  /// step size can make it diverge. The metadata records the Newton
+  /// iterations and the final gradient norm. Throws intent::Error for other
+  /// architectures, implicit_steps < 0, and as adapted() does.
   RewardPrior map_adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
-                          int implicit_steps) const;
+                          int implicit_steps = 0) const;
+  /// Whether the prior holds a learned Gaussian prior over its block (a
+  /// precision per parameter, meta-trained by implicit gradients): then MAP
+  /// is its test-time rule.
+  bool has_learned_precision() const;
   /// The models after each of `at_steps` steps (ascending, each ≤ adaptation.steps
   /// when that is given) of one adaptation run: what a sweep over step counts needs.
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
@@ -171,8 +200,10 @@ class RewardPrior {
   /// first), over the directions orthogonal to the constant shift:
   /// precision = K times the exact Hessian of the per-demonstration MaxEnt
   /// loss through the head's Jacobian, plus `prior_precision` × I
-  /// (irl::laplace_covariance); 0: the implicit prior of the model's own
-  /// gradient steps instead, precision K / (scale · n · α_j) for parameter j
+  /// (irl::laplace_covariance); 0: the prior's learned precision when it
+  /// holds one (has_learned_precision(): the posterior of map_adapted's
+  /// problem), else the implicit prior of the model's own
+  /// gradient steps, precision K / (scale · n · α_j) for parameter j
   /// (n = inner_steps(), α its step size, scale K for a `sum` inner loss and 1
   /// for `mean`; a parameter never adapted is held fixed). Saved with the
   /// model. Throws intent::Error as adapted() does, and for a negative
@@ -201,6 +232,10 @@ class RewardPrior {
   // demonstrations, per demonstration (the loss MaxEnt IRL minimises; K times
   // it for K·L): 1 / (steps · α_j · scale), 1e12 (fixed) where α_j = 0.
   Eigen::VectorXd implicit_precision(int demonstrations, int steps) const;
+  // [P] the precision of the K-demonstration MAP's Gaussian prior: the
+  // learned one when implicit_steps = 0 and the prior holds one, else K times
+  // implicit_precision of implicit_steps (0: inner_steps()) steps.
+  Eigen::VectorXd block_precision(int demonstrations, int implicit_steps) const;
   std::shared_ptr<const Impl> impl_;
 };
 

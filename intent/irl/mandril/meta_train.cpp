@@ -23,6 +23,7 @@
 #include "intent/irl/mandril/adaptation.hpp"
 #include "intent/irl/mandril/maxent_bridge.hpp"
 #include "intent/irl/mandril/reward_model.hpp"
+#include "intent/irl/mandril/training_tasks.hpp"
 #include "intent/irl/metrics.hpp"
 #include "intent/worlds/grid_tasks.hpp"
 #include "intent/worlds/plot.hpp"
@@ -39,47 +40,6 @@ using torch::optim::Adam;
 // Tasks and their data
 // ---------------------------------------------------------------------------
 namespace {
-
-// Task i of batch t of a family's meta-training stream (the training split).
-worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i) {
-  return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid, c.counts)->task(t, i);
-}
-
-// One task as the learner sees it: observations and demonstration statistics
-// in A (support) and B (query), and B's MDP for scoring.
-struct TaskData {
-  Observation support_obs, query_obs;
-  DemoStatistics support_demos, query_demos;
-  worlds::GridScene query_scene;
-};
-
-// The optimal expert's exact expected statistics in `mdp`, from a start drawn
-// uniformly from `starts`: the limit of demo_statistics over many demonstrations.
-DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vector<int>& starts) {
-  DemoStatistics stats;
-  stats.start = Eigen::VectorXd::Zero(mdp.n_states);
-  for (int s : starts) stats.start[s] += 1.0 / static_cast<double>(starts.size());
-  stats.visitation = expected_visitation(mdp, optimal_policy(mdp, mdp.reward), stats.start);
-  stats.count = 0;
-  return stats;
-}
-
-// query_k = 0: no query set; < 0: the expected statistics instead of demonstrations.
-TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng) {
-  TaskData d;
-  const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
-  d.support_demos = demo_statistics(
-      a, sample_demonstrations(a, a.reward, ExpertKind::Optimal, support_k, worlds::start_cells(task.support), rng));
-  if (query_k > 0)
-    d.query_demos = demo_statistics(
-        b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
-  else if (query_k < 0)
-    d.query_demos = expected_statistics(b, worlds::start_cells(task.query));
-  d.support_obs = observe(task.support);
-  d.query_obs = observe(task.query);
-  d.query_scene = task.query;
-  return d;
-}
 
 // φ = θ - α ∇(scale · L) after `steps` steps on the support demonstrations
 // (one solve per step; slots[k] serves step k). Tensor j with an undefined
@@ -113,6 +73,8 @@ constexpr std::array<EnumName<QueryLoss>, 2> kQueryLossNames{
 constexpr std::array<EnumName<AdaptedTensors>, 2> kAdaptedTensorsNames{
     {{AdaptedTensors::All, "all"}, {AdaptedTensors::Head, "head"}}};
 constexpr std::array<EnumName<InnerLoss>, 2> kInnerLossNames{{{InnerLoss::Mean, "mean"}, {InnerLoss::Sum, "sum"}}};
+constexpr std::array<EnumName<OuterGradient>, 2> kOuterGradientNames{
+    {{OuterGradient::Maml, "maml"}, {OuterGradient::Implicit, "implicit"}}};
 
 }  // namespace
 
@@ -156,6 +118,12 @@ InnerLoss parse_inner_loss(const std::string& name, const std::string& field) {
   return value_of(kInnerLossNames, name, field);
 }
 
+std::string to_string(OuterGradient outer) { return name_of(kOuterGradientNames, outer); }
+
+OuterGradient parse_outer_gradient(const std::string& name, const std::string& field) {
+  return value_of(kOuterGradientNames, name, field);
+}
+
 void MetaTrainConfig::validate() const {
   require_known(to_string(family), "family");
   require_known(to_string(adapt), "adapt");
@@ -177,6 +145,22 @@ void MetaTrainConfig::validate() const {
     throw Error("", "pretrain_all", "a typed model's type weights are the task's own: pretrain a linear model");
   if (architecture == "typed-pixels" && family != TaskFamily::Sprite)
     throw Error("", "architecture", "typed-pixels reads sprite pictures; for grid worlds use typed");
+  require_known(to_string(outer), "outer");
+  if (demonstrators.empty()) throw Error("", "demonstrators", "expected at least one demonstrator");
+  for (const Demonstrator& d : demonstrators) {
+    require_known(to_string(d.kind), "demonstrators");
+    require_finite(d.rationality, "demonstrators");
+    require_positive(d.rationality, "demonstrators");
+  }
+  if (slips.empty()) throw Error("", "slips", "expected at least one slip");
+  for (double slip : slips) require_number_in_range(slip, 0.0, 0.99, "slips");
+  if (outer == OuterGradient::Maml && slips != std::vector<double>{0.0})
+    throw Error("", "slips", "MAML's solver slots share one world's dynamics; slipping worlds need outer implicit");
+  if (outer == OuterGradient::Implicit) {
+    if (!typed) throw Error("", "outer", "implicit meta-gradients need a typed or typed-pixels architecture");
+    if (architecture == "typed-pixels" && init.empty())
+      throw Error("", "init", "implicit meta-training of typed-pixels keeps its read-out: give a prior to start from");
+  }
   validate_shared(20);
   for (const auto& [value, field] : {std::pair{validation_shots, "validation_shots"}, {query_demos, "query_demos"}})
     require_at_least(value, 1, field);
@@ -202,6 +186,13 @@ nlohmann::json MetaTrainConfig::to_json() const {
             {"pretrain_all", pretrain_all},
             {"cosine_decay", cosine_decay},
             {"init", init}});
+  // Only where they differ from the defaults: a MAML run's record (and checkpoint) stays as it was.
+  if (outer != OuterGradient::Maml) j["outer"] = to_string(outer);
+  if (demonstrators.size() != 1 || demonstrators[0].kind != ExpertKind::Optimal) {
+    j["demonstrators"] = nlohmann::json::array();
+    for (const Demonstrator& d : demonstrators) j["demonstrators"].push_back(irl::to_string(d));
+  }
+  if (slips != std::vector<double>{0.0}) j["slips"] = slips;
   return j;
 }
 
@@ -209,32 +200,6 @@ nlohmann::json MetaTrainConfig::to_json() const {
 // Meta-training
 // ---------------------------------------------------------------------------
 namespace {
-
-struct Curves {
-  std::vector<double> iteration, meta_loss, support_loss, val_iteration, val_evd, val_success;
-  std::vector<std::pair<std::string, std::vector<double>*>> all() {
-    return {{"iteration", &iteration},         {"meta_loss", &meta_loss}, {"support_loss", &support_loss},
-            {"val_iteration", &val_iteration}, {"val_evd", &val_evd},     {"val_success", &val_success}};
-  }
-};
-
-void write_curves(const std::string& out, const Curves& c) {
-  const std::string csv =
-      curves_csv("iteration,meta_loss,support_loss_before,validation_evd,validation_success", c.iteration,
-                 {&c.meta_loss, &c.support_loss}, c.val_iteration, {&c.val_evd, &c.val_success});
-  write_file_atomic(out + ".curves.csv", csv);
-  const cv::Mat loss =
-      worlds::line_chart({{"query loss after adaptation", c.iteration, worlds::moving_average(c.meta_loss), {}, {}},
-                          {"support loss before", c.iteration, worlds::moving_average(c.support_loss), {}, {}}},
-                         "MandRIL meta-training", "meta-iteration", "MaxEnt loss");
-  cv::Mat chart = loss;
-  if (!c.val_iteration.empty()) {
-    const cv::Mat evd = worlds::line_chart({{"validation EVD", c.val_iteration, c.val_evd, {}, {}}},
-                                           "validation tasks (rearranged environment B)", "meta-iteration", "EVD");
-    cv::vconcat(loss, evd, chart);
-  }
-  worlds::write_png(out + ".curves.png", chart);
-}
 
 // The solver state one worker thread needs for one task: a slot per inner
 // step (each must stay differentiable until the meta-gradient) and the query's.
@@ -308,8 +273,11 @@ class MandrilLearner final : public MetaLearner {
     const std::vector<int>& shots = config_.support_demos;
     const int k =
         shots.size() == 1 ? shots[0] : shots[Rng(config_.seed).split(t).split(i).split(9).below(shots.size())];
+    const std::vector<Demonstrator>& who = config_.demonstrators;
+    const Demonstrator& demonstrator =
+        who[who.size() == 1 ? 0 : Rng(config_.seed).split(t).split(i).split(10).below(who.size())];
     const TaskData task = task_data(family_task(config_, config_.seed, t, i), k,
-                                    config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng);
+                                    config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng, demonstrator);
     WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
     for (MaxEntSlot& s : slots.support) s.set_demos({task.support_demos});
     slots.query.set_demos({task.query_demos});
@@ -553,6 +521,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
     start_from(config.init, model, log_alphas);
   else if (readout > 0)
     pretrain_readout(model, config);
+  if (config.outer == OuterGradient::Implicit) return implicit_meta_train(config, model, log_alphas, out, resume);
   // typed's u (the last tensor) is the task's own: it starts at 0 in every
   // task, so meta-training does not move it; nor the read-out, fixed.
   std::vector<Tensor> snapshot = model.parameters();
@@ -595,11 +564,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
   meta["test_steps"] = steps.steps;
   // The step sizes as the prior uses them: α = exp(ρ), 0 for a tensor not adapted.
-  std::vector<std::pair<std::string, Tensor>> extra;
-  for (std::size_t j = 0; j < log_alphas.size(); ++j)
-    extra.emplace_back("alpha." + std::to_string(j),
-                       log_alphas[j].defined() ? log_alphas[j].detach().exp() : torch::zeros({}, torch::kFloat64));
-  if (distributed::is_root()) save_model(out, model, meta, extra);
+  if (distributed::is_root()) save_model(out, model, meta, step_size_extras(log_alphas));
   return summary;
 }
 

@@ -13,10 +13,12 @@
 #include "intent/common/option_checks.hpp"
 #include "intent/common/test_steps.hpp"
 #include "intent/irl/laplace.hpp"
+#include "intent/irl/linear_map.hpp"
 #include "intent/irl/mandril/adaptation.hpp"
 #include "intent/irl/mandril/maxent_bridge.hpp"
+#include "intent/irl/mandril/prior_block.hpp"
 #include "intent/irl/mandril/reward_model.hpp"
-#include "intent/irl/maxent_irl.hpp"
+#include "intent/irl/maxent.hpp"
 #include "intent/worlds/grid_tasks.hpp"
 #include "intent/worlds/sprite_tasks.hpp"
 #include "intent/worlds/sprites.hpp"
@@ -41,6 +43,9 @@ struct RewardPrior::Impl {
   InnerLoss inner_loss = InnerLoss::Mean;
   std::string source;  // the model file, for errors
   Tensor covariance;   // the head's Laplace posterior [P × P], undefined when none
+  // Per tensor of the block, a learned Gaussian prior's precision (of the
+  // K-demonstration loss; shaped as the tensor), all undefined when none.
+  std::vector<Tensor> precisions;
 };
 
 namespace {
@@ -71,55 +76,6 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
     throw Error(source, "metadata.model.n_features",
                 "the prior reads " + std::to_string(spec.n_features) + " features per cell; this world has " +
                     std::to_string(features));
-}
-
-// The tensors of the posterior's block: those in which the reward is linear
-// and that a task changes. The head (the last weight and bias) of the deep
-// models; every tensor of linear and typed; typed-pixels' w, b and u.
-std::vector<std::size_t> posterior_block(const RewardModel& model) {
-  const std::size_t n = model.parameters().size();
-  const Architecture a = model.spec().architecture;
-  if (a == Architecture::Linear || a == Architecture::Typed) {
-    std::vector<std::size_t> all(n);
-    for (std::size_t j = 0; j < n; ++j) all[j] = j;
-    return all;
-  }
-  if (a == Architecture::TypedPixels) return {n - 3, n - 2, n - 1};  // w, b, u: not the read-out
-  return {n - 2, n - 1};
-}
-
-std::int64_t head_size(const RewardModel& model) {
-  std::int64_t n = 0;
-  for (std::size_t j : posterior_block(model)) n += model.parameters()[j].numel();
-  return n;
-}
-
-// [S × P] the derivative of the reward of `obs` w.r.t. the block at the
-// model's parameters: the reward is linear in the block, so column k is the
-// reward with the block set to the k-th unit vector (in the block's tensor
-// order, each flattened).
-Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) {
-  torch::NoGradGuard no_grad;
-  const Architecture a = model.spec().architecture;
-  if (is_typed(a)) {  // the features it reads: one forward pass
-    const Tensor f = model.typed_features(model.parameters(), obs).contiguous();
-    return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        f.data_ptr<double>(), f.size(0), f.size(1));
-  }
-  std::vector<Tensor> p;
-  for (const Tensor& t : model.parameters()) p.push_back(t.detach());
-  const std::vector<std::size_t> block = posterior_block(model);
-  Eigen::MatrixXd j;
-  Eigen::Index column = 0;
-  for (std::size_t unit : block)
-    for (std::int64_t k = 0; k < p[unit].numel(); ++k, ++column) {
-      for (std::size_t b : block) p[b] = torch::zeros_like(model.parameters()[b]);
-      p[unit].view(-1)[k] = 1.0;
-      const Eigen::VectorXd r = to_eigen(model.forward(p, obs));
-      if (j.size() == 0) j.resize(r.size(), head_size(model));
-      j.col(column) = r;
-    }
-  return j;
 }
 
 // [P] the direction of the block along which the reward of every scene moves
@@ -169,12 +125,8 @@ RewardPrior RewardPrior::with_posterior(const worlds::GridScene& scene, const wo
       q *
       (prior_precision > 0
            ? laplace_covariance(mdp, stats, at, jq, prior_precision)
-           : laplace_covariance(
-                 mdp, stats, at, jq,
-                 Eigen::MatrixXd(
-                     q.transpose() *
-                     (std::max(1, stats.count) * implicit_precision(stats.count, impl_->inner_steps)).asDiagonal() *
-                     q))) *
+           : laplace_covariance(mdp, stats, at, jq,
+                                Eigen::MatrixXd(q.transpose() * block_precision(stats.count, 0).asDiagonal() * q))) *
       q.transpose();
   Impl impl = *impl_;
   impl.covariance = torch::from_blob(const_cast<double*>(sigma.data()), {sigma.rows(), sigma.cols()},
@@ -200,6 +152,22 @@ Eigen::VectorXd RewardPrior::implicit_precision(int demonstrations, int steps) c
   }
   return precision;
 }
+
+Eigen::VectorXd RewardPrior::block_precision(int demonstrations, int implicit_steps) const {
+  if (has_learned_precision() && implicit_steps == 0) {
+    Eigen::VectorXd precision(head_size(impl_->model));
+    Eigen::Index e = 0;
+    for (const Tensor& p : impl_->precisions) {
+      const Eigen::VectorXd values = to_eigen(p);
+      precision.segment(e, values.size()) = values, e += values.size();
+    }
+    return precision;
+  }
+  const int k = std::max(1, demonstrations);
+  return k * implicit_precision(k, implicit_steps > 0 ? implicit_steps : impl_->inner_steps);
+}
+
+bool RewardPrior::has_learned_precision() const { return !impl_->precisions.empty(); }
 
 bool RewardPrior::has_posterior() const { return impl_->covariance.defined(); }
 
@@ -251,8 +219,22 @@ RewardPrior RewardPrior::load(const std::string& path) {
     throw Error(
         path, "extra.posterior.covariance",
         "expected a " + std::to_string(head) + " x " + std::to_string(head) + " covariance over the model's head");
+  std::vector<Tensor> precisions;
+  const std::vector<std::size_t> block = posterior_block(loaded.model);
+  for (std::size_t j : block)
+    for (auto& [name, t] : loaded.extra)
+      if (name == "prior.precision." + std::to_string(j)) precisions.push_back(t.to(torch::kFloat64));
+  if (!precisions.empty()) {
+    if (precisions.size() != block.size())
+      throw Error(path, "extra.prior.precision", "expected a learned precision for every tensor of the block or none");
+    for (std::size_t i = 0; i < block.size(); ++i)
+      if (precisions[i].sizes() != loaded.model.parameters()[block[i]].sizes() ||
+          !(torch::isfinite(precisions[i]).all().item<bool>() && (precisions[i] > 0).all().item<bool>()))
+        throw Error(path, "extra.prior.precision." + std::to_string(block[i]),
+                    "expected finite precisions > 0 shaped as the parameter tensor");
+  }
   return RewardPrior(std::make_shared<const Impl>(
-      Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path, covariance}));
+      Impl{loaded.model, alphas, loaded.metadata, inner_steps, inner_loss, path, covariance, precisions}));
 }
 
 RewardPrior RewardPrior::random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
@@ -278,43 +260,34 @@ RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const world
     throw Error(
         impl_->source, "metadata.model.architecture",
         "MAP adaptation needs a reward linear in the tensors it adapts (typed, typed-pixels), not " + to_string(a));
-  if (implicit_steps < 1) throw Error("", "implicit_steps", "expected an integer >= 1");
+  if (implicit_steps < 0) throw Error("", "implicit_steps", "expected an integer >= 0 (0: the prior's own)");
   check_observable(model.spec(), scene, impl_->source);
-  worlds::TabularMdp mdp = worlds::grid_mdp(scene);
-  mdp.features = head_jacobian(model, observe(scene));  // r = J·φ over the block, exactly
-  const std::vector<std::size_t> block = posterior_block(model);
-  Eigen::VectorXd theta(mdp.features.cols());
-  Eigen::Index k = 0;
-  for (std::size_t j : block) {
-    const Eigen::VectorXd values = to_eigen(model.parameters()[j]);
-    theta.segment(k, values.size()) = values, k += values.size();
-  }
-  const Eigen::VectorXd precision = implicit_precision(static_cast<int>(demos.trajectories.size()), implicit_steps);
-  IrlOptions options;
-  options.model = RewardModelKind::Linear;
-  options.max_iterations = 1000;
-  options.prior_mean = theta;
-  options.prior_precision = precision;
-  const Eigen::VectorXd phi = maxent_irl(mdp, demos, options, "demos").parameters;
+  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
+  const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");
+  const Eigen::MatrixXd features = head_jacobian(model, observe(scene));  // r = J·φ over the block, exactly
+  MaxEntObjective objective(mdp, {stats});
+  const LinearMapResult map =
+      linear_map(objective, features, block_values(model), block_precision(stats.count, implicit_steps));
   std::vector<Tensor> params;
   for (const Tensor& p : model.parameters()) params.push_back(p.detach().clone());
-  k = 0;
-  for (std::size_t j : block) {
+  Eigen::Index k = 0;
+  for (std::size_t j : posterior_block(model)) {
     auto flat = params[j].view(-1);
-    for (std::int64_t e = 0; e < flat.numel(); ++e, ++k) flat[e] = phi[k];
-    params[j].set_requires_grad(true);
+    for (std::int64_t e = 0; e < flat.numel(); ++e, ++k) flat[e] = map.weights[k];
   }
-  nlohmann::json meta = impl_->metadata;
-  meta["kind"] = "adapted";
-  meta["adaptation"] = {
-      {"method", "map"}, {"implicit_steps", implicit_steps}, {"demonstrations", demos.trajectories.size()}};
-  return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(model.spec(), params),
-                                                       impl_->alphas,
-                                                       meta,
-                                                       impl_->inner_steps,
-                                                       impl_->inner_loss,
-                                                       impl_->source,
-                                                       {}}));
+  for (Tensor& p : params) p.set_requires_grad(true);
+  Impl impl = *impl_;
+  impl.model = RewardModel(model.spec(), params);
+  impl.metadata["kind"] = "adapted";
+  impl.metadata["adaptation"] = {{"method", "map"},
+                                 {"prior", implicit_steps == 0 && has_learned_precision() ? "learned" : "implicit"},
+                                 {"implicit_steps", implicit_steps},
+                                 {"demonstrations", demos.trajectories.size()},
+                                 {"newton_iterations", map.iterations},
+                                 {"gradient_norm", map.gradient_norm},
+                                 {"converged", map.converged}};
+  impl.covariance = Tensor();  // a posterior is of the model it was computed at
+  return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
 }
 
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
@@ -373,13 +346,11 @@ std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& s
                           {"lr", adaptation.lr},
                           {"optimizer", adaptation.adam ? "adam" : "gradient"},
                           {"proximal", adaptation.proximal}};
-    return RewardPrior(std::make_shared<const Impl>(Impl{RewardModel(impl_->model.spec(), params),
-                                                         impl_->alphas,
-                                                         meta,
-                                                         impl_->inner_steps,
-                                                         impl_->inner_loss,
-                                                         impl_->source,
-                                                         {}}));  // a posterior is of the model it was computed at
+    Impl impl = *impl_;
+    impl.model = RewardModel(impl_->model.spec(), params);
+    impl.metadata = meta;
+    impl.covariance = Tensor();  // a posterior is of the model it was computed at
+    return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
   };
   std::vector<RewardPrior> path;
   std::size_t next = 0;
@@ -415,6 +386,9 @@ void RewardPrior::save(const std::string& path, const nlohmann::json& info) cons
   for (std::size_t j = 0; j < impl_->alphas.size(); ++j)
     extra.emplace_back("alpha." + std::to_string(j), impl_->alphas[j]);
   if (impl_->covariance.defined()) extra.emplace_back("posterior.covariance", impl_->covariance);
+  const std::vector<std::size_t> block = posterior_block(impl_->model);
+  for (std::size_t i = 0; i < impl_->precisions.size(); ++i)
+    extra.emplace_back("prior.precision." + std::to_string(block[i]), impl_->precisions[i]);
   save_model(path, impl_->model, meta, extra);
 }
 
