@@ -50,10 +50,11 @@ struct PlanEvalArgs {
 // results.csv: a row per plan, in the order planned.
 void write_plan_rows(const eval::PlanEvalReport& report, const std::string& dir) {
   std::ostringstream csv;
-  csv << "task,reward,risk,solved,failure,success,cost,message\n";
+  csv << "task,reward,risk,solved,failure,success,feasible,cost,message\n";
   for (const eval::PlanEvalRow& r : report.rows)
     csv << r.task << "," << (r.truth ? "true" : "inferred") << "," << r.risk << "," << r.solved << ","
-        << eval::describe(r.failure) << "," << r.success << "," << r.cost << ",\"" << r.message << "\"\n";
+        << eval::describe(r.failure) << "," << r.success << "," << r.feasible << "," << r.cost << ",\""
+        << r.message << "\"\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 
@@ -82,15 +83,19 @@ std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& r
   const std::vector<eval::PlanFailure> causes{eval::PlanFailure::NoPath, eval::PlanFailure::WrongGoal,
                                               eval::PlanFailure::ObstacleCell, eval::PlanFailure::Collision};
   md << " The cost ratio: the path's cost under the true reward's cost field over the true reward's own plan, "
-        "median over the tasks both solved.\n\n| reward | success |";
+        "median over the tasks both solved. Feasible: the "
+     << report.feasible_tasks << " of " << report.tasks
+     << " tasks where a route from a start cell to the goal enters no obstacle cell and passes the walls "
+        "(no reward can succeed on the others).\n\n| reward | success | success on feasible |";
   for (eval::PlanFailure f : causes) md << " " << eval::describe(f) << " |";
-  md << " cost ratio |\n|---|---:|";
+  md << " cost ratio |\n|---|---:|---:|";
   for (std::size_t k = 0; k <= causes.size(); ++k) md << "---:|";
   md << "\n";
   for (const eval::PlanEvalSetting& s : report.settings) {
     std::map<eval::PlanFailure, int> outcomes = s.outcomes;
     md << "| " << s.label << (s.chosen && several ? " (chosen)" : "") << " | "
-       << percent(outcomes[eval::PlanFailure::None], report.tasks) << " |";
+       << percent(outcomes[eval::PlanFailure::None], report.tasks) << " | "
+       << percent(s.feasible_successes, report.feasible_tasks) << " |";
     for (eval::PlanFailure f : causes) md << " " << outcomes[f] << " |";
     char ratio[32];
     std::snprintf(ratio, sizeof ratio, " %.3f |", s.median_cost_ratio);

@@ -8,6 +8,7 @@
 #include "intent/common/statistics.hpp"
 #include "intent/planning/collision.hpp"
 #include "intent/planning/refine.hpp"
+#include "intent/worlds/nav2d.hpp"
 
 namespace intent::eval {
 
@@ -46,8 +47,8 @@ std::string describe(PlanFailure failure) {
 PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& reward, WorldPlanOptions options) {
   const std::vector<int> goals = worlds::goal_cells(scene), obstacles = worlds::obstacle_cells(scene);
   if (goals.empty()) throw Error("", "world", "the scene has no goal cell to judge a plan by");
+  options.start = episode_start(scene, options);
   const CollisionWorld world(scene, options.robot);
-  if (!options.start) options.start = default_start(scene, world, cell_centre(goals.front(), scene.size));
   PlanEpisode episode;
   episode.plan = plan_in_world(scene, reward, options);
   const WorldPlan& plan = episode.plan;
@@ -66,6 +67,18 @@ PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& 
   else
     episode.failure = PlanFailure::None;
   return episode;
+}
+
+Eigen::Vector2d episode_start(const worlds::GridScene& scene, const WorldPlanOptions& options) {
+  if (options.start) return *options.start;
+  const std::vector<int> goals = worlds::goal_cells(scene);
+  if (goals.empty()) throw Error("", "world", "the scene has no goal cell to judge a plan by");
+  return default_start(scene, CollisionWorld(scene, options.robot), cell_centre(goals.front(), scene.size));
+}
+
+bool route_exists(const worlds::GridScene& scene, const Eigen::Vector2d& start) {
+  const std::vector<int> reaching = worlds::start_cells_reaching_goal(scene);
+  return std::find(reaching.begin(), reaching.end(), cell_at(start, scene.size)) != reaching.end();
 }
 
 namespace {

@@ -43,6 +43,20 @@ struct PlanEpisode {
 PlanEpisode plan_episode(const worlds::GridScene& scene, const Eigen::VectorXd& reward,
                          planning::WorldPlanOptions options);
 
+/// Where plan_episode starts: options.start, else the default start (the
+/// start cell farthest from the first goal cell among those that reach it,
+/// planning::default_start). Throws intent::Error as default_start does, or
+/// when the scene has no goal cell.
+Eigen::Vector2d episode_start(const worlds::GridScene& scene, const planning::WorldPlanOptions& options);
+
+/// Whether the task of `scene` can be solved at all from `start` (cells):
+/// its cell reaches a goal cell through edge-adjacent moves that enter no
+/// obstacle cell and stay clear of every solid
+/// (worlds::start_cells_reaching_goal, the rule walls are added by). A task
+/// that cannot (walled off, or reachable only through obstacles) is
+/// infeasible: no reward, the true one included, can succeed there.
+bool route_exists(const worlds::GridScene& scene, const Eigen::Vector2d& start);
+
 struct GoalPlanEpisode {
   /// A positive scene of the concept with its object moved to where the
   /// concept does not hold; none when no such scene was found (the episode

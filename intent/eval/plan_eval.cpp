@@ -93,6 +93,8 @@ PlanEvalReport evaluate_plans(PlanEvalConfig config, const PlanEvalSink& on_epis
   for (std::size_t j = 0; j < tasks.size(); ++j) {
     worlds::GridScene scene = tasks[j].query;
     worlds::add_walls(scene, config.walls, config.tasks.seed * kWallSeedStride + j);
+    const bool feasible = route_exists(scene, episode_start(scene, config.plan));
+    report.feasible_tasks += feasible;
     const planning::CostField true_field = planning::world_cost_field(worlds::true_reward(scene), scene.size);
     double true_cost = -1.0;  // of the true reward's plan, when it succeeded
     for (std::size_t s = 0; s < report.settings.size(); ++s) {
@@ -101,11 +103,12 @@ PlanEvalReport evaluate_plans(PlanEvalConfig config, const PlanEvalSink& on_epis
       const PlanEpisode episode = plan_episode(scene, reward, config.plan);
       const planning::WorldPlan& plan = episode.plan;
       ++setting.outcomes[episode.failure];
+      setting.feasible_successes += feasible && episode.success();
       if (setting.truth && episode.success()) true_cost = plan.cost();
       if (!setting.truth && episode.success() && true_cost > 0)
         cost_ratios[s].push_back(planning::path_cost(true_field, planning::positions(plan.path())) / true_cost);
       report.rows.push_back({static_cast<int>(j), setting.truth, setting.risk, plan.plan.solved(), episode.failure,
-                             episode.success(), plan.cost(), plan.plan.message()});
+                             episode.success(), feasible, plan.cost(), plan.plan.message()});
       if (on_episode) on_episode(static_cast<int>(j), setting, scene, reward, episode);
     }
     int chosen_successes = 0;

@@ -44,7 +44,8 @@ struct PlanEvalRow {
   bool solved = false;
   PlanFailure failure = PlanFailure::NoPath;
   bool success = false;
-  double cost = 0.0;    ///< under the planned reward's own cost field
+  bool feasible = true;  ///< route_exists in the task's world (with its walls): else no reward can succeed
+  double cost = 0.0;     ///< under the planned reward's own cost field
   std::string message;  ///< the planner's
 };
 
@@ -58,6 +59,7 @@ struct PlanEvalSetting {
   /// The path's cost under the true reward's cost field over the true
   /// reward's own plan, median over the tasks both solved (1 for "true").
   double median_cost_ratio = 1.0;
+  int feasible_successes = 0;  ///< successes on the feasible tasks
 };
 
 struct PlanEvalReport {
@@ -66,6 +68,7 @@ struct PlanEvalReport {
   double chosen_risk = 0.0;
   std::vector<std::pair<double, int>> tuning;  ///< successes per κ on the tuning tasks (with several risks)
   int tasks = 0;
+  int feasible_tasks = 0;  ///< of them, those where route_exists: success is also reported over these
 };
 
 /// What a caller sees of each plan as it is made (to draw it): the task, its

@@ -222,6 +222,7 @@ py::dict eval_plan(const std::string& prior, const std::string& setting, const s
   rows["risk"] = column([](const Row& r) { return r.risk; });
   rows["solved"] = column([](const Row& r) { return r.solved; });
   rows["success"] = column([](const Row& r) { return r.success; });
+  rows["feasible"] = column([](const Row& r) { return r.feasible; });
   rows["cost"] = column([](const Row& r) { return r.cost; });
   rows["failure"] = failure, rows["message"] = message;
   py::list settings;
@@ -230,11 +231,12 @@ py::dict eval_plan(const std::string& prior, const std::string& setting, const s
     for (const auto& [f, n] : st.outcomes) outcomes[py::str(eval::describe(f))] = n;
     d["label"] = st.label, d["truth"] = st.truth, d["risk"] = st.risk, d["chosen"] = st.chosen;
     d["outcomes"] = outcomes, d["median_cost_ratio"] = st.median_cost_ratio;
+    d["feasible_successes"] = st.feasible_successes;
     settings.append(d);
   }
   py::dict out;
   out["rows"] = rows, out["settings"] = settings, out["chosen_risk"] = report.chosen_risk;
-  out["tuning"] = report.tuning, out["tasks"] = report.tasks;
+  out["tuning"] = report.tuning, out["tasks"] = report.tasks, out["feasible_tasks"] = report.feasible_tasks;
   out["family"] = irl::mandril::to_string(t.family), out["size"] = t.grid;
   return out;
 }
@@ -248,11 +250,14 @@ the true goal (OMPL `planner` for `time` s or `iterations`, then Ipopt when
 (plans on r - k*sd, the Laplace posterior's sd); several risks: the one with
 the most successes on `tuning_tasks` training-split tasks is chosen first.
 Success: the path ends in the true goal cell through no obstacle cell and
-touches no wall. Returns {"rows": {"task", "truth", "risk", "solved",
-"success", "cost": numpy arrays; "failure", "message": lists; in
+touches no wall. A task is feasible when some start cell reaches the goal
+through no obstacle cell and past the walls (no reward can succeed on the
+others). Returns {"rows": {"task", "truth", "risk", "solved", "success",
+"feasible", "cost": numpy arrays; "failure", "message": lists; in
 results.csv's order}, "settings": [per setting: label, truth, risk, chosen,
-outcomes {failure: tasks}, median_cost_ratio], "chosen_risk", "tuning":
-[(risk, successes)], "tasks", "family", "size"}. OMPL draws from one stream
+outcomes {failure: tasks}, median_cost_ratio, feasible_successes],
+"chosen_risk", "tuning": [(risk, successes)], "tasks", "feasible_tasks",
+"family", "size"}. OMPL draws from one stream
 per process, seeded by the process's first plan: a run reproduces a shipped
 results.csv when it is the first planning of its process. Releases the GIL.
 
@@ -260,7 +265,7 @@ Examples
 --------
 >>> out = intent.eval_plan(prior="data/priors/grid8.pt", tasks=2, tuning_tasks=2, iterations=300)
 >>> sorted(out["rows"])
-['cost', 'failure', 'message', 'risk', 'solved', 'success', 'task', 'truth'])doc";
+['cost', 'failure', 'feasible', 'message', 'risk', 'solved', 'success', 'task', 'truth'])doc";
 
 constexpr const char* kGoalEvalDoc = R"doc(
 The goal-classifier protocol of `intent goal eval`: for `concepts` held-out

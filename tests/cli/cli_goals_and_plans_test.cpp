@@ -286,16 +286,17 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
   std::vector<std::string> rows;
   for (std::string row; std::getline(csv, row);) rows.push_back(row);
   ASSERT_EQ(rows.size(), 1u + 2 * 3);  // header + tasks x {inferred at risk 0 and 10, true}
-  EXPECT_EQ(rows[0], "task,reward,risk,solved,failure,success,cost,message");
+  EXPECT_EQ(rows[0], "task,reward,risk,solved,failure,success,feasible,cost,message");
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const bool known = std::regex_search(rows[k], std::regex(",(success|no path|wrong goal|obstacle cell|collision),"));
     EXPECT_TRUE(known) << rows[k];
-    // success is 1 exactly when the failure column says "success".
-    EXPECT_EQ(rows[k].find(",success,1,") != std::string::npos, rows[k].find(",success,") != std::string::npos)
+    // success is 1 exactly when the failure column says "success", and only on a feasible task.
+    EXPECT_EQ(rows[k].find(",success,1,1,") != std::string::npos, rows[k].find(",success,") != std::string::npos)
         << rows[k];
   }
   const std::string summary = slurp(dir.file("plan/summary.md"));
-  EXPECT_NE(summary.find("| reward | success | no path | wrong goal | obstacle cell | collision |"), std::string::npos)
+  EXPECT_NE(summary.find("| reward | success | success on feasible | no path | wrong goal | obstacle cell | collision |"),
+            std::string::npos)
       << summary;
   EXPECT_NE(summary.find("(chosen)"), std::string::npos) << summary;  // the risk the tuning tasks chose
   EXPECT_NE(summary.find("| inferred, risk 10"), std::string::npos) << summary;

@@ -97,6 +97,33 @@ TEST(PlanEpisode, JudgesThePathAgainstTheTrueTask) {
   EXPECT_EQ(none.plan.plan.status, PlanStatus::CrossesSolid);
 }
 
+TEST(RouteExists, ATaskWalledOffOrReachableOnlyThroughObstaclesIsInfeasibleNotAPlannerFailure) {
+  const Eigen::Vector2d left(0.5, 2.5);
+  // Open: the true reward succeeds, and the task is feasible.
+  const worlds::GridScene open = corridor(false);
+  EXPECT_TRUE(route_exists(open, left));
+  // Obstacle objects down the whole column: the true reward's plan crosses one, and no route avoids them.
+  const worlds::GridScene closed = corridor(true);
+  EXPECT_FALSE(route_exists(closed, left));
+  EXPECT_FALSE(plan_episode(closed, worlds::true_reward(closed), from_the_left()).success());
+  // A wall across the grid: walled off.
+  worlds::GridScene walled = open;
+  worlds::Solid box;
+  box.x = 3.5, box.y = 2.5, box.width = 0.2, box.height = 5.0;
+  walled.solids.push_back(box);
+  EXPECT_FALSE(route_exists(walled, left));
+  EXPECT_FALSE(plan_episode(walled, worlds::true_reward(walled), from_the_left()).success());
+  // From the goal's side of that wall the task is feasible again, and that is where the default start
+  // goes: it starts only where the goal can be reached at all.
+  EXPECT_TRUE(route_exists(walled, Eigen::Vector2d(4.5, 0.5)));
+  WorldPlanOptions defaults;
+  defaults.planner = Planner::GridOptimal;
+  const Eigen::Vector2d start = episode_start(walled, defaults);
+  EXPECT_GT(start.x(), 3.5);
+  EXPECT_TRUE(route_exists(walled, start));
+  EXPECT_TRUE(plan_episode(walled, worlds::true_reward(walled), defaults).success());
+}
+
 TEST(GoalPlanStart, IsAScenewhereTheConceptDoesNotHoldWithObjectsApartAndOnTheTable) {
   for (worlds::ConceptFamily family :
        {worlds::ConceptFamily::Zone, worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset})
