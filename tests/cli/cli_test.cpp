@@ -464,6 +464,43 @@ TEST(Cli, EvalIrlOnSoftDemonstratorsAndSlippingWorldsEvaluatesOtherDemonstration
   EXPECT_EQ(intent("demos --world " + world + " --policy soft --rationality 2 --out " + dir.file("d.json")).code, 0);
 }
 
+TEST(Cli, AnImplicitPriorTrainsOnNoisyDemonstratorsAndSlippingWorldsAndAdaptsByMapByDefault) {
+  TempDir dir;
+  const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
+  const std::string train = "meta-train --family grid --iterations 3 --meta-batch 2 --validate-every 0 ";
+  const Outcome trained =
+      intent(train + "--model typed --outer implicit --init " + data + "priors/grid8-typed.pt --demonstrators optimal,soft:1 " +
+             "--slips 0,0.1 --out " + dir.file("p.pt"));
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  // A user's soft demonstrations of held-out types: MAP is the rule, and it finds the goal.
+  const std::string w = dir.file("w.json"), d = dir.file("d.json"), r = dir.file("r.json");
+  ASSERT_EQ(intent("world --family grid --split test-unseen --seed 5 --out " + w).code, 0);
+  ASSERT_EQ(intent("demos --world " + w + " --policy soft --rationality 1 --count 8 --seed 2 --out " + d).code, 0);
+  const std::string infer = "infer --world " + w + " --demos " + d + " --prior " + dir.file("p.pt") + " --out " + r;
+  const Outcome map = intent(infer);
+  ASSERT_EQ(map.code, 0) << map.output;
+  const nlohmann::json reward = nlohmann::json::parse(slurp(r));
+  EXPECT_EQ(reward.at("info").at("adaptation"), "map");
+  const std::vector<double> values = reward.at("values").get<std::vector<double>>();
+  const std::vector<int> goals = worlds::goal_cells(worlds::read_world(w));
+  const int best = static_cast<int>(std::max_element(values.begin(), values.end()) - values.begin());
+  EXPECT_NE(std::find(goals.begin(), goals.end(), best), goals.end());
+  ASSERT_EQ(intent(infer + " --adaptation steps").code, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(r)).at("info").at("adaptation"), "steps");
+  // What does not fit is refused, naming the flag.
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"infer --world " + w + " --demos " + d + " --adaptation map --out " + dir.file("x.json"), "--adaptation"},
+           {train + "--model typed --slips 0.1 --out " + dir.file("x.pt"), "--slips"},
+           {train + "--model typed --outer implicit --demonstrators soft:0 --out " + dir.file("x.pt"),
+            "--demonstrators"},
+           {train + "--outer implicit --model mlp --out " + dir.file("x.pt"), "--outer"}}) {
+    const Outcome bad = intent(args);
+    EXPECT_EQ(bad.code, 2) << args << "\n" << bad.output;
+    EXPECT_NE(bad.output.find(flag), std::string::npos) << bad.output;
+  }
+  EXPECT_FALSE(exists(dir.file("x.pt")));
+}
+
 TEST(Cli, MetaTrainKilledWithSigkillResumesToTheSameRun) {
   TempDir dir;
   const std::string train =
