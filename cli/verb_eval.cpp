@@ -135,10 +135,13 @@ void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, con
 
 // Paired per task: the same task's EVD under MandRIL minus under each baseline.
 void write_paired(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary) {
-  if (std::find(config.methods.begin(), config.methods.end(), "mandril") == config.methods.end()) return;
+  if (summary.reference.empty()) return;
   char line[320];
-  md << "\n## Paired differences, EVD of MandRIL − EVD of the baseline (per task; < 0: MandRIL better)\n\n"
-     << "| baseline | K | mean | 95% bootstrap CI | median | tasks MandRIL better |\n|---|---:|---:|---|---:|---:|\n";
+  const std::string ours = method_label(summary.reference, config.family);
+  md << "\n## Paired differences, EVD of " << ours << " − EVD of the baseline (per task; < 0: " << ours
+     << " better)\n\n"
+     << "| baseline | K | mean | 95% bootstrap CI | median | tasks " << ours
+     << " better |\n|---|---:|---:|---|---:|---:|\n";
   for (const eval::PairedEvd& p : summary.paired) {
     std::snprintf(line, sizeof line, "| %s | %d | %.3f | [%.3f, %.3f] | %.3f | %d / %d |\n",
                   method_label(p.baseline, config.family).c_str(), p.shots, p.mean, p.lo, p.hi, p.median,

@@ -53,8 +53,8 @@ void write_plan_rows(const eval::PlanEvalReport& report, const std::string& dir)
   csv << "task,reward,risk,solved,failure,success,feasible,cost,message\n";
   for (const eval::PlanEvalRow& r : report.rows)
     csv << r.task << "," << (r.truth ? "true" : "inferred") << "," << r.risk << "," << r.solved << ","
-        << eval::describe(r.failure) << "," << r.success << "," << r.feasible << "," << r.cost << ",\""
-        << r.message << "\"\n";
+        << eval::describe(r.failure) << "," << r.success << "," << r.feasible << "," << r.cost << ",\"" << r.message
+        << "\"\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 

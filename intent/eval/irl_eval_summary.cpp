@@ -33,11 +33,15 @@ IrlEvalSummary summarize_irl_eval(const IrlEvalConfig& config, const IrlEvalRepo
       const Metrics& g = groups[{m, k}];
       summary.methods.push_back({m, k, metric(g.evd), metric(g.success), metric(g.auc)});
     }
-  if (std::find(config.methods.begin(), config.methods.end(), "mandril") == config.methods.end()) return summary;
+  const auto uses = [&](const char* m) {
+    return std::find(config.methods.begin(), config.methods.end(), m) != config.methods.end();
+  };
+  summary.reference = uses("mandril") ? "mandril" : uses("mandril-map") ? "mandril-map" : "";
+  if (summary.reference.empty()) return summary;
   for (const std::string& m : config.methods) {
-    if (m == "mandril") continue;
+    if (m == summary.reference) continue;
     for (int k : config.shots) {
-      const std::vector<double>& ours = groups[{"mandril", k}].evd;
+      const std::vector<double>& ours = groups[{summary.reference, k}].evd;
       const std::vector<double>& theirs = groups[{m, k}].evd;
       std::vector<double> d;
       int better = 0;

@@ -35,7 +35,9 @@ struct PairedEvd {
 
 struct IrlEvalSummary {
   std::vector<MethodSummary> methods;  ///< config.methods × config.shots, in that order
-  std::vector<PairedEvd> paired;       ///< every other method × K, when mandril is one of config.methods
+  /// The method the others are paired against: mandril, else mandril-map; empty (no pairs) with neither.
+  std::string reference;
+  std::vector<PairedEvd> paired;  ///< every other method × K, against the reference
 };
 
 /// The summary of `report` (evaluate_irl(config)'s). The bootstrap draws

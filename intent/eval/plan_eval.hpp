@@ -46,7 +46,7 @@ struct PlanEvalRow {
   bool success = false;
   bool feasible = true;  ///< route_exists in the task's world (with its walls): else no reward can succeed
   double cost = 0.0;     ///< under the planned reward's own cost field
-  std::string message;  ///< the planner's
+  std::string message;   ///< the planner's
 };
 
 /// A setting of the summary: "true", "inferred" (κ = 0) or "inferred, risk κ".

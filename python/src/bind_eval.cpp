@@ -43,7 +43,8 @@ void tasks_of_models(eval::IrlEvalConfig& config, std::optional<int> size) {
 }
 
 // eval::summarize_irl_eval()'s tables as lists of dicts: "methods" ({method, shots, evd, success, obstacle_auc}, each
-// metric {mean, ci, median}) and "paired" ({baseline, shots, mean, lo, hi, median, mandril_better, tasks}).
+// metric {mean, ci, median}), "paired" ({baseline, shots, mean, lo, hi, median, mandril_better, tasks}) and
+// "reference" (the method paired against).
 py::dict summary_dict(const eval::IrlEvalSummary& summary) {
   const auto metric = [](const eval::MetricSummary& m) {
     py::dict d;
@@ -64,7 +65,7 @@ py::dict summary_dict(const eval::IrlEvalSummary& summary) {
     paired.append(d);
   }
   py::dict out;
-  out["methods"] = methods, out["paired"] = paired;
+  out["methods"] = methods, out["paired"] = paired, out["reference"] = summary.reference;
   return out;
 }
 
@@ -124,8 +125,9 @@ beta: pi ~ exp(beta Q)); slip: of the tasks' worlds. Returns {"rows": {"method":
 arrays, one entry per method x K x task, in results.csv's order}, "tuning":
 dict (the choices per method and K), "summary": {"methods": [per method and
 K: evd, success, obstacle_auc, each {mean, ci (95% t), median}], "paired":
-[per baseline and K: EVD(mandril) - EVD(baseline) per task, mean, lo, hi
-(95% bootstrap), median, mandril_better, tasks]} (summary.md's tables),
+[per baseline and K: EVD(reference) - EVD(baseline) per task, mean, lo, hi
+(95% bootstrap), median, mandril_better, tasks], "reference": mandril, else
+mandril-map (empty: no pairs)} (summary.md's tables),
 "family", "size"}. Releases the GIL.
 
 Examples

@@ -295,8 +295,9 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
         << rows[k];
   }
   const std::string summary = slurp(dir.file("plan/summary.md"));
-  EXPECT_NE(summary.find("| reward | success | success on feasible | no path | wrong goal | obstacle cell | collision |"),
-            std::string::npos)
+  EXPECT_NE(
+      summary.find("| reward | success | success on feasible | no path | wrong goal | obstacle cell | collision |"),
+      std::string::npos)
       << summary;
   EXPECT_NE(summary.find("(chosen)"), std::string::npos) << summary;  // the risk the tuning tasks chose
   EXPECT_NE(summary.find("| inferred, risk 10"), std::string::npos) << summary;

@@ -302,5 +302,39 @@ TEST(TypedPixelsPrior, ItsPosteriorIsTheLaplaceOfTheFiniteDifferenceJacobian) {
   EXPECT_GT(expected.maxCoeff(), 0.0);
 }
 
+TEST(TypedPixelsPrior, ReadsSpriteWorldsOfAnotherSizeCellByCellAndFindsTheGoalThere) {
+  // The read-out is per cell, so the 8×8-trained prior reads a 16×16 world (as does the cell prior,
+  // sprite.pt); a CNN, whose receptive field spans cells (trained on 8×8 borders), still refuses it.
+  const std::string priors = std::string(INTENT_SOURCE_DIR) + "/data/priors/";
+  const RewardPrior prior = RewardPrior::load(priors + "sprite-typed.pt");
+  int found = 0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    worlds::SpriteWorldConfig config;
+    config.size = 16;
+    config.counts = worlds::ObjectCounts::Random;
+    const worlds::GridScene a = worlds::generate_sprite_world(worlds::TaskSplit::TestUnseen, config, seed);
+    const worlds::GridScene b = worlds::rearrange(a, seed + 50);
+    const Eigen::VectorXd r = prior.map_adapted(a, demos_of(a, 4)).reward(b);
+    ASSERT_EQ(r.size(), 256);
+    Eigen::Index best = 0;
+    r.maxCoeff(&best);
+    const std::vector<int> goals = worlds::goal_cells(b);
+    found += std::find(goals.begin(), goals.end(), static_cast<int>(best)) != goals.end();
+  }
+  EXPECT_GE(found, 3) << "the goal was the 16×16 reward's argmax in " << found << " of 4 worlds";
+  worlds::SpriteWorldConfig config;
+  config.size = 16;
+  const worlds::GridScene big = worlds::generate_sprite_world(worlds::TaskSplit::TestUnseen, config, 9);
+  EXPECT_EQ(RewardPrior::load(priors + "sprite.pt").reward(big).size(), 256);
+  worlds::SpriteWorldConfig small;
+  const worlds::GridScene eight = worlds::generate_sprite_world(worlds::TaskSplit::TestUnseen, small, 9);
+  try {
+    RewardPrior::random("cnn", eight, 1, 0.1).reward(big);
+    ADD_FAILURE() << "a CNN prior of 8x8 worlds read a 16x16 world";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("16x16"), std::string::npos) << e.message();
+  }
+}
+
 }  // namespace
 }  // namespace intent::irl::mandril

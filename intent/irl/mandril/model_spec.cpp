@@ -25,6 +25,8 @@ bool reads_pixels(Architecture a) {
   return a == Architecture::Cnn || a == Architecture::Cell || a == Architecture::TypedPixels;
 }
 
+bool reads_any_grid_size(Architecture a) { return a == Architecture::Cell || a == Architecture::TypedPixels; }
+
 Architecture parse_architecture(const std::string& name, const std::string& field) {
   return value_of(kArchitectureNames, name, field);
 }

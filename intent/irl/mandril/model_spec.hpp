@@ -27,6 +27,9 @@ enum class Architecture {
 };
 /// True for the architectures that read the rendered image (cnn, cell, typed-pixels).
 bool reads_pixels(Architecture a);
+/// True for the pixel architectures whose reward of a cell reads that cell's pixels alone (cell: and a
+/// mean over the scene's cells; typed-pixels): they read scenes of any grid size at their cell size.
+bool reads_any_grid_size(Architecture a);
 /// True for the type-exchangeable heads (typed, typed-pixels), whose last tensor is the per-type u.
 bool is_typed(Architecture a);
 std::string to_string(Architecture a);

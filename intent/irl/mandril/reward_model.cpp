@@ -205,8 +205,14 @@ torch::Tensor RewardModel::typed_features(const std::vector<torch::Tensor>& p, c
 }
 
 void RewardModel::check_image(const Observation& obs) const {
-  const std::int64_t side = static_cast<std::int64_t>(spec_.grid) * spec_.cell_px;
-  if (!obs.image.defined() || obs.image.dim() != 3 || obs.image.size(1) != side || obs.image.size(2) != side)
+  const std::int64_t px = spec_.cell_px, side = static_cast<std::int64_t>(spec_.grid) * px;
+  const bool square = obs.image.defined() && obs.image.dim() == 3 && obs.image.size(1) == obs.image.size(2);
+  if (reads_any_grid_size(spec_.architecture)) {
+    if (!square || obs.image.size(1) == 0 || obs.image.size(1) % px != 0)
+      throw Error("", "image", "expected a square 3-channel image whose side is a multiple of " + std::to_string(px));
+    return;
+  }
+  if (!square || obs.image.size(1) != side)
     throw Error("", "image", "expected a 3 x " + std::to_string(side) + " x " + std::to_string(side) + " image");
 }
 

@@ -61,7 +61,7 @@ void check_observable(const ModelSpec& spec, const worlds::GridScene& scene, con
                   "a pixel reward prior (" + to_string(spec.architecture) +
                       ") reads the pictures of sprite worlds; this world is of family '" + scene.family +
                       "' (meta-train a prior on that family)");
-    if (spec.grid * spec.cell_px != scene.size * 10)
+    if (reads_any_grid_size(spec.architecture) ? spec.cell_px != 10 : spec.grid * spec.cell_px != scene.size * 10)
       throw Error(source, "metadata.model.grid",
                   "the prior reads " + std::to_string(spec.grid) + "x" + std::to_string(spec.grid) +
                       " worlds; this one is " + std::to_string(scene.size) + "x" + std::to_string(scene.size));
