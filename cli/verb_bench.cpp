@@ -26,6 +26,7 @@
 #include "intent/irl/experts.hpp"
 #include "intent/irl/mandril/mandril.hpp"
 #include "intent/irl/maxent.hpp"
+#include "intent/worlds/grid_tasks.hpp"
 #include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/reference_grid.hpp"
 #include "intent/worlds/sprite_tasks.hpp"
@@ -291,10 +292,43 @@ void run_meta_bench(int iterations) {
 
 struct AdaptArgs {
   std::string reward_prior = "data/priors/sprite.pt";
+  std::string grid_typed_prior = "data/priors/grid8-typed.pt";
+  std::string sprite_typed_prior = "data/priors/sprite-typed.pt";
   std::string goal_prior = "data/goals/flo.pt";
   std::string posterior_prior = "data/goals/posterior.pt";
   int images = 1024;
 };
+
+// MAP adaptation of the typed priors (Newton to convergence, irl::linear_map) from K = 4 demonstrations of
+// a held-out-type task: the grid prior at 8×8 and 32×32, the sprite prior at 8×8; a table row each.
+void print_map_rows(const AdaptArgs& args) {
+  struct Case {
+    std::string prior, what, target;
+    worlds::GridScene scene;
+  };
+  worlds::GridWorldConfig grid8, grid32;
+  grid8.counts = grid32.counts = worlds::ObjectCounts::Random;
+  grid32.size = 32;
+  worlds::SpriteWorldConfig sprite;
+  sprite.counts = worlds::ObjectCounts::Random;
+  const std::vector<Case> cases{{args.grid_typed_prior, "grid 8x8", "<= 100 ms",
+                                 worlds::generate_grid_split_world(worlds::TaskSplit::TestUnseen, grid8)},
+                                {args.grid_typed_prior, "grid 32x32", "<= 1000 ms",
+                                 worlds::generate_grid_split_world(worlds::TaskSplit::TestUnseen, grid32)},
+                                {args.sprite_typed_prior, "sprite 8x8", "<= 100 ms",
+                                 worlds::generate_sprite_world(worlds::TaskSplit::TestUnseen, sprite, 1)}};
+  for (const Case& c : cases) {
+    const irl::mandril::RewardPrior prior = irl::mandril::RewardPrior::load(c.prior);
+    const worlds::TabularMdp mdp = worlds::grid_mdp(c.scene);
+    Rng rng(2);
+    const worlds::Demonstrations demos =
+        irl::sample_demonstrations(mdp, mdp.reward, irl::ExpertKind::Soft, 4, worlds::start_cells(c.scene), rng);
+    const double ms = median_ms([&] { prior.map_adapted(c.scene, demos); }, 0);
+    const nlohmann::json how = prior.map_adapted(c.scene, demos).metadata().at("adaptation");
+    std::printf("| MAP reward of a typed prior from K=4 soft demos, %s (%d Newton steps, 1 thread) | %.1f ms | %s |\n",
+                c.what.c_str(), how.at("newton_iterations").get<int>(), ms, c.target.c_str());
+  }
+}
 
 void run_adapt_bench(const AdaptArgs& args) {
   // MandRIL: a reward from K = 4 demonstrations of a held-out task, 20 inner steps.
@@ -341,6 +375,7 @@ void run_adapt_bench(const AdaptArgs& args) {
   std::printf("| what | figure | target |\n|---|---:|---:|\n");
   std::printf("| reward from K=4 demos with the prior (20 inner steps, 1 thread) | %.1f ms | <= 100 ms |\n", reward_ms);
   std::printf("| its Laplace posterior over the head (exact Hessian, 1 thread) | %.1f ms | <= 20 ms |\n", posterior_ms);
+  print_map_rows(args);
   std::printf("| the posterior sd of the reward in another world | %.1f ms | |\n", sd_ms);
   std::printf("| goal classifier from 5 positives (%d step%s, 1 thread) | %.1f ms | <= 50 ms |\n", steps,
               steps == 1 ? "" : "s", goal_ms);
@@ -401,6 +436,10 @@ void add_bench_verb(CLI::App& app) {
       "adapt",
       "Inference from little evidence: a reward from 4 demos, a goal classifier from 5 positives, scoring rate");
   adapt->add_option("--prior", adapt_args->reward_prior, "MandRIL prior")->capture_default_str();
+  adapt->add_option("--grid-typed-prior", adapt_args->grid_typed_prior, "Typed grid prior (MAP rows)")
+      ->capture_default_str();
+  adapt->add_option("--sprite-typed-prior", adapt_args->sprite_typed_prior, "Typed sprite prior (MAP rows)")
+      ->capture_default_str();
   adapt->add_option("--goal-prior", adapt_args->goal_prior, "FLO prior")->capture_default_str();
   adapt->add_option("--posterior-prior", adapt_args->posterior_prior, "Concept-posterior prior (goal posterior-prior)")
       ->capture_default_str();
