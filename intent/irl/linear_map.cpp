@@ -82,9 +82,17 @@ LinearMapResult linear_map(MaxEntObjective& objective, const Eigen::MatrixXd& fe
     result.converged = result.gradient_norm <= options.gradient_tolerance;
     if (result.converged || result.iterations == options.max_iterations) break;
     const Eigen::VectorXd step = -hessian_at_last(objective, features, prior_precision).ldlt().solve(gradient);
+    // The Newton decrement δ² = −∇F·step bounds what any step can still gain
+    // (F − F* ≈ δ²/2): at rounding level the optimum is reached, whatever the
+    // gradient's scale (a precision of 1e12 pins a parameter, and rounding
+    // there leaves a gradient of ~1e12 ulp).
+    const double slope = gradient.dot(step);
+    if (-slope <= 1e-15 * std::max(1.0, std::abs(result.objective))) {
+      result.converged = true;
+      break;
+    }
     // Backtracking (Armijo): a full Newton step near the optimum, shorter
     // ones far from it, where the MaxEnt loss is far from quadratic.
-    const double slope = gradient.dot(step);
     bool accepted = false;
     Eigen::VectorXd trial_gradient;
     for (double t = 1.0; t > 1e-10 && !accepted; t *= 0.5) {

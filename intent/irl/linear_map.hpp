@@ -41,15 +41,17 @@ struct LinearMapResult {
   double objective = 0.0;      ///< F(θ)
   double gradient_norm = 0.0;  ///< ||∇F(θ)||∞
   int iterations = 0;          ///< Newton steps taken
-  bool converged = false;      ///< gradient_norm <= the tolerance
+  /// gradient_norm <= the tolerance, or the Newton decrement at rounding level
+  /// (no step can lower F by more than 1e-15·max(1, |F|))
+  bool converged = false;
 };
 
 /// The MAP θ* of F above, Newton from `start` [P] (empty: from the prior mean).
 /// `objective` holds the K demonstrations (one batch item; K =
 /// objective.demos()[0].count, at least 1) in its MDP; `features` [S × P].
 /// `prior_mean` [P] finite, `prior_precision` [P] finite and > 0. Ends
-/// unconverged after max_iterations, or when no step decreases F (the
-/// rounding floor). Throws intent::Error naming the argument for sizes that do
+/// unconverged after max_iterations, or when no step along Newton's
+/// direction decreases F. Throws intent::Error naming the argument for sizes that do
 /// not match, non-finite values or precisions <= 0, and as options.validate().
 LinearMapResult linear_map(MaxEntObjective& objective, const Eigen::MatrixXd& features,
                            const Eigen::VectorXd& prior_mean, const Eigen::VectorXd& prior_precision,

@@ -33,20 +33,28 @@ True)doc")
       .def(
           "adapt",
           [](const RewardPrior& prior, const worlds::GridScene& world, const py::object& demo_input,
-             std::optional<int> steps) {
+             std::optional<int> steps, std::optional<std::string> adaptation) {
             const auto demos = py::module_::import("intent._intent")
                                    .attr("Demos")
                                    .attr("coerce")(demo_input)
                                    .cast<worlds::Demonstrations>();
-            irl::mandril::Adaptation adaptation;
-            adaptation.steps = steps ? *steps : -1;
+            if (adaptation && *adaptation != "map" && *adaptation != "steps")
+              throw Error("", "adaptation", "expected 'map' or 'steps', got '" + *adaptation + "'");
+            const bool map = adaptation ? *adaptation == "map" : prior.has_learned_precision();
             py::gil_scoped_release release;
-            return prior.adapted(world, demos, adaptation);
+            if (map) return prior.map_adapted(world, demos, steps ? *steps : 0);
+            irl::mandril::Adaptation by_steps;
+            by_steps.steps = steps ? *steps : -1;
+            return prior.adapted(world, demos, by_steps);
           },
-          py::arg("world"), py::arg("demos"), py::arg("steps") = py::none(),
-          "The prior adapted to `demos` (Demos, a path, or (states, actions) pairs) in `world` (World), `steps` "
-          "gradient steps (default: the prior's "
-          "own). Releases the GIL.")
+          py::arg("world"), py::arg("demos"), py::arg("steps") = py::none(), py::arg("adaptation") = py::none(),
+          "The prior adapted to `demos` (Demos, a path, or (states, actions) pairs) in `world` (World). "
+          "`adaptation`: \"map\" (Newton to the MAP under the prior's Gaussian: typed priors), \"steps\" "
+          "(`steps` gradient steps, default the prior's own), or None: map for a prior with a learned "
+          "precision (meta-trained with outer=\"implicit\"), else steps. With map, `steps` names the implicit "
+          "prior of that many steps instead of the learned one. Releases the GIL.")
+      .def_property_readonly("has_learned_precision", &RewardPrior::has_learned_precision,
+                             "Whether the prior holds a learned Gaussian over its typed block (MAP is its rule)")
       .def(
           "reward", [](const RewardPrior& p, const worlds::GridScene& world) { return to_numpy(p.reward(world)); },
           py::arg("world"), "[N*N]: the model's reward in `world`")

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import intent
 from conftest import EXAMPLES, SOURCE
@@ -20,6 +21,20 @@ def test_the_grid_prior_adapted_to_four_demos_puts_its_highest_reward_on_the_goa
         reward = adapted.reward(world)
         assert reward.shape == (64,)
         assert int(np.argmax(reward)) in goal_cells, seed
+
+
+def test_a_typed_prior_adapts_by_map_on_request_converges_and_finds_the_goal():
+    prior = intent.RewardPrior.load(str(SOURCE / "data" / "priors" / "grid8-typed.pt"))
+    assert not prior.has_learned_precision  # meta-trained by MAML: gradient steps are its default
+    for seed in (1, 2, 3):
+        world = intent.World.generate(size=8, seed=seed)
+        goal_cells = set(np.flatnonzero(world.true_reward() == world.true_reward().max()))
+        adapted = prior.adapt(world, world.expert_demos(count=4, seed=seed), adaptation="map")
+        how = adapted.metadata["adaptation"]
+        assert how["method"] == "map" and how["converged"] and how["gradient_norm"] <= 1e-6, how
+        assert int(np.argmax(adapted.reward(world))) in goal_cells, seed
+    with pytest.raises(intent.IntentError, match="adaptation"):
+        prior.adapt(world, world.expert_demos(count=1), adaptation="newton")
 
 
 def test_a_goal_classifier_learned_from_five_positives_separates_new_positives_from_negatives(tmp_path):
