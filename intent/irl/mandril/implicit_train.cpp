@@ -93,11 +93,7 @@ class ImplicitLearner final : public MetaLearner {
     return out;
   }
 
-  void record(int done, const std::vector<double>& sums) override {
-    curves_.iteration.push_back(done);
-    curves_.meta_loss.push_back(sums[0]);
-    curves_.support_loss.push_back(sums[1]);
-  }
+  void record(int done, const std::vector<double>& sums) override { curves_.record(done, sums); }
 
   // The median EVD in B of the MAP at validation_shots demonstrations.
   double validate(int done) override {

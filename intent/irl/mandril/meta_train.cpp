@@ -300,11 +300,7 @@ class MandrilLearner final : public MetaLearner {
     return g;
   }
 
-  void record(int done, const std::vector<double>& sums) override {
-    curves_.iteration.push_back(done);
-    curves_.meta_loss.push_back(sums[0]);
-    curves_.support_loss.push_back(sums[1]);
-  }
+  void record(int done, const std::vector<double>& sums) override { curves_.record(done, sums); }
 
   // The median EVD, not the mean: one catastrophic task moved a 16-task mean by ~4.
   double validate(int done) override {

@@ -48,6 +48,12 @@ std::vector<std::pair<std::string, std::vector<double>*>> Curves::all() {
           {"val_iteration", &val_iteration}, {"val_evd", &val_evd},     {"val_success", &val_success}};
 }
 
+void Curves::record(int done, const std::vector<double>& sums) {
+  iteration.push_back(done);
+  meta_loss.push_back(sums[0]);
+  support_loss.push_back(sums[1]);
+}
+
 void write_curves(const std::string& out, const Curves& c) {
   const std::string csv =
       curves_csv("iteration,meta_loss,support_loss_before,validation_evd,validation_success", c.iteration,

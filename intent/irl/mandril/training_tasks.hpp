@@ -42,6 +42,8 @@ TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng
 struct Curves {
   std::vector<double> iteration, meta_loss, support_loss, val_iteration, val_evd, val_success;
   std::vector<std::pair<std::string, std::vector<double>*>> all();
+  /// Iteration `done`'s sums over its tasks: {meta loss, support loss before adaptation}.
+  void record(int done, const std::vector<double>& sums);
 };
 
 /// `out`.curves.csv and `out`.curves.png (atomic). Throws intent::Error on I/O failure.
