@@ -239,7 +239,10 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--size", args->size, "Grid size N of the tasks (default: the models'; 8 without one)");
   irl->add_option("--prior", c.prior, "The MandRIL prior (from meta-train)");
   irl->add_option("--pretrained", c.pretrained, "The pretrain-all model (from meta-train --pretrain-all)");
-  irl->add_option("--setting", c.setting, "test-seen or test-unseen")->capture_default_str();
+  irl->add_option("--setting", c.setting,
+                  "test-seen, test-unseen, or validation (training-split tasks apart from the tuning tasks:\n"
+                  "where choices are made before a test run)")
+      ->capture_default_str();
   add_counts_option(*irl, c.counts);
   add_demonstrator_options(*irl, c);
   irl->add_option("--shots", c.shots, "Demonstration counts K")->delimiter(',')->capture_default_str();

@@ -60,8 +60,10 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   verb->add_option("--query-demos", c.query_demos, "Demonstrations in B per task")->capture_default_str();
   verb->add_option("--query", args->query,
-                   "Query loss: demos (sampled in B) or expected (the expert's exact expected visitation in B)")
-      ->check(CLI::IsMember({"demos", "expected"}))
+                   "Query loss: demos (sampled in B), expected (the expert's exact expected visitation in B) or,\n"
+                   "with --outer implicit, return (the negated true return in B of the adapted reward's\n"
+                   "soft-optimal policy: what EVD measures)")
+      ->check(CLI::IsMember({"demos", "expected", "return"}))
       ->capture_default_str();
   verb->add_option("--outer", args->outer,
                    "Meta-gradient: maml (through the inner gradient steps) or implicit (iMAML, typed and\n"

@@ -6,8 +6,10 @@
 # task by task (scripts/paired_evd.py). Run once, after every choice was made on training-split
 # validation tasks.
 #
-#   scripts/eval-implicit-prior.sh IMPLICIT.pt MAML.pt OUT [extra eval irl flags, e.g. --size 16]
+#   [SETTING=validation] [TASKS=128] scripts/eval-implicit-prior.sh IMPLICIT.pt MAML.pt OUT [extra flags]
 #
+# (SETTING=validation: training-split tasks apart from the tuning tasks, where choices are made; extra
+# flags go to every eval irl, e.g. --size 16.)
 # Writes OUT/SETTING/{implicit,maml}/ (each eval irl's results.csv, summary.md, PNGs) and
 # OUT/SETTING/paired.md (the implicit prior's mandril-map against the MAML prior's mandril and
 # mandril-map).
@@ -15,7 +17,7 @@ set -euo pipefail
 INTENT=${INTENT:-build/release/cli/intent}
 implicit=$1 maml=$2 out=$3
 shift 3
-common=(--setting test-unseen --counts random --shots 1,4,16 --tasks "${TASKS:-128}" --tuning-tasks 8)
+common=(--setting "${SETTING:-test-unseen}" --counts random --shots 1,4,16 --tasks "${TASKS:-128}" --tuning-tasks 8)
 for setting in optimal soft-b1 soft-b3 slip01; do
   case $setting in
     optimal) flags=() ;;

@@ -366,8 +366,11 @@ void IrlEvalConfig::validate() const {
   require_finite(rationality, "rationality");
   require_positive(rationality, "rationality");
   if (!(slip >= 0.0 && slip < 1.0)) throw Error("", "slip", "expected a number in [0, 1)");
-  worlds::parse_split(setting, "setting");
-  if (setting == "train") throw Error("", "setting", "evaluate on test-seen or test-unseen tasks");
+  if (setting != "validation") {
+    worlds::parse_split(setting, "setting");
+    if (setting == "train")
+      throw Error("", "setting", "evaluate on test-seen, test-unseen or validation (training-split) tasks");
+  }
   for (const std::string& m : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end())
       throw Error("", "methods",
@@ -390,7 +393,14 @@ void IrlEvalConfig::validate() const {
 
 namespace {
 
+// "validation": training-split tasks of a stream of their own, apart from the tuning tasks' and from
+// meta-training's (whose streams are keyed by the training seed alone).
+constexpr std::uint64_t kValidationStream = 0x7a1d0e7a1ULL;
+
 std::unique_ptr<worlds::MetaTaskStream> evaluated_stream(const IrlEvalConfig& config) {
+  if (config.setting == "validation")
+    return task_stream(config.family, config.seed ^ kValidationStream, worlds::TaskSplit::Train, config.grid,
+                       config.counts, config.slip);
   return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid, config.counts,
                      config.slip);
 }

@@ -20,7 +20,9 @@ namespace intent::eval {
 
 struct IrlEvalConfig {
   irl::mandril::TaskFamily family = irl::mandril::TaskFamily::Sprite;
-  std::string setting = "test-seen";  ///< test-seen | test-unseen
+  /// test-seen | test-unseen | validation (training-split tasks of a stream of their own, apart from the
+  /// tuning tasks and from meta-training's: where design choices are made, before any test run)
+  std::string setting = "test-seen";
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;
   /// mandril, mandril-risk (the same adaptation, scored on its lower

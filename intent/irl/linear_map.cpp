@@ -122,19 +122,38 @@ Eigen::MatrixXd linear_map_hessian(MaxEntObjective& objective, const Eigen::Matr
   return hessian_at_last(objective, features, prior_precision);
 }
 
+QueryObjective maxent_query_loss(MaxEntObjective& query) {
+  return
+      [&query](const Eigen::VectorXd& reward, Eigen::VectorXd* gradient) { return query.evaluate(reward, gradient); };
+}
+
+QueryObjective soft_return_query_loss(MaxEntObjective& policy, const Eigen::VectorXd& true_reward) {
+  if (!policy.demos().front().visitation.isZero())
+    throw Error("", "policy", "expected demonstrations of visitation 0 (a start distribution alone)");
+  if (true_reward.size() != policy.solver().mdp().n_states || !true_reward.allFinite())
+    throw Error("", "true_reward",
+                "expected " + std::to_string(policy.solver().mdp().n_states) + " finite rewards (one per state)");
+  return [&policy, true_reward](const Eigen::VectorXd& reward, Eigen::VectorXd* gradient) {
+    Eigen::VectorXd visitation;
+    policy.evaluate(reward, &visitation);  // μ − 0
+    *gradient = -policy.hvp(true_reward);
+    return -visitation.dot(true_reward);
+  };
+}
+
 PriorMetaGradient prior_meta_gradient(MaxEntObjective& support, const Eigen::MatrixXd& support_features,
-                                      MaxEntObjective& query, const Eigen::MatrixXd& query_features,
+                                      const QueryObjective& query, const Eigen::MatrixXd& query_features,
                                       const Eigen::VectorXd& prior_mean, const Eigen::VectorXd& prior_precision,
                                       const LinearMapOptions& options) {
   PriorMetaGradient out;
   out.map = linear_map(support, support_features, prior_mean, prior_precision, {}, options);
-  check_block(query, query_features, "query_features");
-  if (query_features.cols() != support_features.cols())
-    throw Error("", "query_features",
-                "expected " + std::to_string(support_features.cols()) + " columns (the support's block)");
+  if (query_features.cols() != support_features.cols() || !query_features.allFinite())
+    throw Error(
+        "", "query_features",
+        "expected finite values in " + std::to_string(support_features.cols()) + " columns (the support's block)");
   const Eigen::VectorXd& theta = out.map.weights;
   Eigen::VectorXd query_reward_gradient;
-  out.query_loss = query.evaluate(Eigen::VectorXd(query_features * theta), &query_reward_gradient);
+  out.query_loss = query(Eigen::VectorXd(query_features * theta), &query_reward_gradient);
   // linear_map leaves the support's solve at θ*.
   const Eigen::VectorXd v = hessian_at_last(support, support_features, prior_precision)
                                 .ldlt()

@@ -15,12 +15,14 @@
 // products) and a backtracking line search reaches it from any start, and
 // more demonstrations only sharpen it: no step size can make it diverge.
 //
-// The meta-gradient of a query loss L_q(θ*) (the MaxEnt loss of other
-// demonstrations, in another environment, of the reward J_q θ*) w.r.t. the
-// prior follows from ∇F(θ*) = 0 (the implicit function theorem): with
+// The meta-gradient of a query loss L_q(θ*) (of the reward J_q θ* in another
+// environment: the MaxEnt loss of demonstrations there, or the negated true
+// return of its soft-optimal policy) w.r.t. the prior follows from ∇F(θ*) = 0 (the implicit function theorem): with
 // H v = ∇L_q(θ*),
 //
 //   dL_q/dμ = λ ⊙ v,   dL_q/d(log λ_i) = −λ_i (θ*_i − μ_i) v_i.
+
+#include <functional>
 
 #include <Eigen/Core>
 
@@ -62,21 +64,42 @@ LinearMapResult linear_map(MaxEntObjective& objective, const Eigen::MatrixXd& fe
 Eigen::MatrixXd linear_map_hessian(MaxEntObjective& objective, const Eigen::MatrixXd& features,
                                    const Eigen::VectorXd& prior_precision, const Eigen::VectorXd& weights);
 
+/// A query objective: its value at a reward [S_q] of the query's MDP, and its
+/// gradient w.r.t. that reward into `gradient` (never null).
+using QueryObjective = std::function<double(const Eigen::VectorXd& reward, Eigen::VectorXd* gradient)>;
+
+/// The MaxEnt loss of `query`'s demonstrations (per demonstration; one batch
+/// item). Keeps a reference to `query`.
+QueryObjective maxent_query_loss(MaxEntObjective& query);
+
+/// The negated expected discounted return, under `true_reward` [S], of the
+/// soft-optimal policy of the reward, from the start distribution of
+/// `policy`'s demonstrations: −μ(r)·r_true, with gradient −∇²L(r)·r_true (μ
+/// is the MaxEnt loss's gradient when the demonstrations' visitation is 0, so
+/// its derivative is the loss's Hessian: one Hessian-vector product). What
+/// EVD measures, made differentiable: the greedy policy's return is the limit
+/// of large reward scales. Keeps a reference to `policy`. Throws
+/// intent::Error naming `policy` when its demonstrations' visitation is not
+/// 0, and `true_reward` for a size mismatch or non-finite values.
+QueryObjective soft_return_query_loss(MaxEntObjective& policy, const Eigen::VectorXd& true_reward);
+
 /// The query loss at the MAP and its gradient w.r.t. the prior.
 struct PriorMetaGradient {
-  double query_loss = 0.0;          ///< ℓ_q(J_q θ*), per query demonstration
+  double query_loss = 0.0;          ///< the query loss at J_q θ*
   Eigen::VectorXd d_mean;           ///< [P] dℓ_q/dμ
   Eigen::VectorXd d_log_precision;  ///< [P] dℓ_q/d(log λ)
   LinearMapResult map;              ///< θ* on the support
 };
 
 /// The MAP on the support (`support`, `support_features`, as linear_map with
-/// `options`) and the implicit gradient of the query loss (`query`: one batch
-/// item, its own MDP; `query_features` [S_q × P]) through it. Exact up to the
-/// MAP's convergence (the implicit function theorem holds at ∇F = 0). Throws
-/// intent::Error as linear_map, and naming `query_features` for a size mismatch.
+/// `options`) and the implicit gradient through it of `query` (a loss of the
+/// reward query_features·θ, query_features [S_q × P], S_q the query MDP's
+/// states). Exact up to the MAP's convergence (the implicit function theorem
+/// holds at ∇F = 0). Throws intent::Error as linear_map, naming
+/// `query_features` for a column count other than the support's, and as
+/// `query` does.
 PriorMetaGradient prior_meta_gradient(MaxEntObjective& support, const Eigen::MatrixXd& support_features,
-                                      MaxEntObjective& query, const Eigen::MatrixXd& query_features,
+                                      const QueryObjective& query, const Eigen::MatrixXd& query_features,
                                       const Eigen::VectorXd& prior_mean, const Eigen::VectorXd& prior_precision,
                                       const LinearMapOptions& options = {});
 

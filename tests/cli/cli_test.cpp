@@ -493,7 +493,8 @@ TEST(Cli, AnImplicitPriorTrainsOnNoisyDemonstratorsAndSlippingWorldsAndAdaptsByM
            {train + "--model typed --slips 0.1 --out " + dir.file("x.pt"), "--slips"},
            {train + "--model typed --outer implicit --demonstrators soft:0 --out " + dir.file("x.pt"),
             "--demonstrators"},
-           {train + "--outer implicit --model mlp --out " + dir.file("x.pt"), "--outer"}}) {
+           {train + "--outer implicit --model mlp --out " + dir.file("x.pt"), "--outer"},
+           {train + "--model typed --query return --out " + dir.file("x.pt"), "--query"}}) {
     const Outcome bad = intent(args);
     EXPECT_EQ(bad.code, 2) << args << "\n" << bad.output;
     EXPECT_NE(bad.output.find(flag), std::string::npos) << bad.output;

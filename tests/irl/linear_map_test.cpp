@@ -96,10 +96,11 @@ TEST(LinearMap, MoreDemonstrationsMoveTheMapFurtherFromThePrior) {
   }
 }
 
-TEST(PriorMetaGradient, MatchesCentralDifferencesOfTheQueryLossThroughTheMap) {
-  const FeatureTask a(9, 3), b(10, 5);
-  ASSERT_EQ(a.parameters(), b.parameters());
-  MaxEntObjective support(a.mdp, {a.stats}), query(b.mdp, {b.stats});
+// The meta-gradient of `query` (a loss of b's reward b.features·θ*) through the MAP on a's demonstrations,
+// against central differences of the query loss at MAPs solved to 1e-11.
+void expect_meta_gradient_matches_central_differences(const FeatureTask& a, const FeatureTask& b,
+                                                      const QueryObjective& query) {
+  MaxEntObjective support(a.mdp, {a.stats});
   const Eigen::Index P = a.parameters();
   const Eigen::VectorXd mean = random_vector(P, -0.4, 0.4, 2);
   const Eigen::VectorXd log_precision = random_vector(P, std::log(0.3), std::log(3.0), 3);
@@ -111,7 +112,8 @@ TEST(PriorMetaGradient, MatchesCentralDifferencesOfTheQueryLossThroughTheMap) {
   auto query_loss = [&](const Eigen::VectorXd& mu, const Eigen::VectorXd& rho) {
     const LinearMapResult m = linear_map(support, a.mdp.features, mu, rho.array().exp(), {}, tight);
     EXPECT_TRUE(m.converged);
-    return query.evaluate(Eigen::VectorXd(b.mdp.features * m.weights), nullptr);
+    Eigen::VectorXd unused;
+    return query(Eigen::VectorXd(b.mdp.features * m.weights), &unused);
   };
   const double h = 1e-5;
   Eigen::VectorXd fd_mean(P), fd_log_precision(P);
@@ -127,6 +129,28 @@ TEST(PriorMetaGradient, MatchesCentralDifferencesOfTheQueryLossThroughTheMap) {
   EXPECT_LE((g.d_log_precision - fd_log_precision).norm(), 1e-5 * fd_log_precision.norm())
       << g.d_log_precision.transpose() << "\n"
       << fd_log_precision.transpose();
+}
+
+TEST(PriorMetaGradient, OfTheQueryDemonstrationsMaxEntLossMatchesCentralDifferencesThroughTheMap) {
+  const FeatureTask a(9, 3), b(10, 5);
+  ASSERT_EQ(a.parameters(), b.parameters());
+  MaxEntObjective query(b.mdp, {b.stats});
+  expect_meta_gradient_matches_central_differences(a, b, maxent_query_loss(query));
+}
+
+TEST(PriorMetaGradient, OfTheSoftPolicysTrueReturnMatchesCentralDifferencesThroughTheMap) {
+  const FeatureTask a(9, 3), b(10, 5);
+  DemoStatistics start_only = b.stats;
+  start_only.visitation.setZero();
+  MaxEntObjective policy(b.mdp, {start_only});
+  expect_meta_gradient_matches_central_differences(a, b, soft_return_query_loss(policy, b.mdp.reward));
+  // The loss is the negated return: a reward equal to the true one earns more than its negation.
+  Eigen::VectorXd unused;
+  const QueryObjective loss = soft_return_query_loss(policy, b.mdp.reward);
+  EXPECT_LT(loss(b.mdp.reward, &unused), loss(Eigen::VectorXd(-b.mdp.reward), &unused));
+  EXPECT_THROW(soft_return_query_loss(policy, Eigen::VectorXd::Zero(3)), Error);
+  MaxEntObjective with_demos(b.mdp, {b.stats});
+  EXPECT_THROW(soft_return_query_loss(with_demos, b.mdp.reward), Error);
 }
 
 TEST(LinearMap, RefusesAPriorThatDoesNotFitTheBlock) {

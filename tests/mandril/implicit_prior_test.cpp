@@ -31,7 +31,7 @@ MetaTrainConfig implicit_config(int iterations) {
   c.demonstrators = {parse_demonstrator("soft:1"), parse_demonstrator("optimal")};
   c.slips = {0.0, 0.1};
   c.support_demos = {1, 4};
-  c.query = QueryLoss::Expected;
+  c.query = QueryLoss::Return;
   c.iterations = iterations;
   c.meta_batch = 8;
   c.outer_lr = 0.1;

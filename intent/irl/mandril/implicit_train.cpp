@@ -40,7 +40,8 @@ TaskData draw_task(const MetaTrainConfig& c, std::uint64_t seed, std::uint64_t t
   const int k = support_k > 0 ? support_k : drawn(c.support_demos, pick);
   const Demonstrator demonstrator = drawn(c.demonstrators, pick);
   const double slip = drawn(c.slips, pick);
-  return task_data(family_task(c, seed, t, i, slip), k, c.query == QueryLoss::Expected ? -1 : c.query_demos, rng,
+  // The return query needs B's start distribution alone: the expected statistics carry it.
+  return task_data(family_task(c, seed, t, i, slip), k, c.query == QueryLoss::Demos ? c.query_demos : -1, rng,
                    demonstrator);
 }
 
@@ -71,11 +72,15 @@ class ImplicitLearner final : public MetaLearner {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
     const TaskData task = draw_task(config_, config_.seed, t, i, 0, rng);
     const worlds::TabularMdp a = worlds::grid_mdp(task.support_scene), b = worlds::grid_mdp(task.query_scene);
-    MaxEntObjective support(a, {task.support_demos}), query(b, {task.query_demos});
+    const bool by_return = config_.query == QueryLoss::Return;
+    DemoStatistics query_demos = task.query_demos;
+    if (by_return) query_demos.visitation.setZero();
+    MaxEntObjective support(a, {task.support_demos}), query(b, {query_demos});
+    const QueryObjective objective = by_return ? soft_return_query_loss(query, b.reward) : maxent_query_loss(query);
     const Eigen::MatrixXd ja = head_jacobian(model_, task.support_obs), jb = head_jacobian(model_, task.query_obs);
     const Eigen::VectorXd mean = block_values(model_), precision = precisions();
     const double support_before = support.evaluate(Eigen::VectorXd(ja * mean), nullptr);
-    const PriorMetaGradient g = prior_meta_gradient(support, ja, query, jb, mean, precision);
+    const PriorMetaGradient g = prior_meta_gradient(support, ja, objective, jb, mean, precision);
     const double B = config_.meta_batch;
     TaskGradient out;
     // The trained tensors: the means of w and b (u's stays at 0), then one log-precision per block tensor.

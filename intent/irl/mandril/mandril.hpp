@@ -41,8 +41,12 @@ std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint
 enum class QueryLoss {
   Demos,     ///< query_demos demonstrations sampled in B
   Expected,  ///< the optimal expert's exact expected visitation in B (no sampling noise)
+  /// outer implicit only: the negated true return in B of the adapted reward's soft-optimal policy
+  /// (irl::soft_return_query_loss), what EVD measures; the MaxEnt loss of the expert in B says nothing of
+  /// how bad the cells it avoids are, so it can prefer a prior that makes every object attractive
+  Return,
 };
-/// "demos" | "expected".
+/// "demos" | "expected" | "return".
 std::string to_string(QueryLoss query);
 /// Throws intent::Error naming `field` for another name.
 QueryLoss parse_query_loss(const std::string& name, const std::string& field = "query");

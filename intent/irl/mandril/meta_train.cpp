@@ -68,8 +68,8 @@ namespace {
 
 constexpr std::array<EnumName<TaskFamily>, 2> kTaskFamilyNames{
     {{TaskFamily::Sprite, "sprite"}, {TaskFamily::Grid, "grid"}}};
-constexpr std::array<EnumName<QueryLoss>, 2> kQueryLossNames{
-    {{QueryLoss::Demos, "demos"}, {QueryLoss::Expected, "expected"}}};
+constexpr std::array<EnumName<QueryLoss>, 3> kQueryLossNames{
+    {{QueryLoss::Demos, "demos"}, {QueryLoss::Expected, "expected"}, {QueryLoss::Return, "return"}}};
 constexpr std::array<EnumName<AdaptedTensors>, 2> kAdaptedTensorsNames{
     {{AdaptedTensors::All, "all"}, {AdaptedTensors::Head, "head"}}};
 constexpr std::array<EnumName<InnerLoss>, 2> kInnerLossNames{{{InnerLoss::Mean, "mean"}, {InnerLoss::Sum, "sum"}}};
@@ -156,6 +156,8 @@ void MetaTrainConfig::validate() const {
   for (double slip : slips) require_number_in_range(slip, 0.0, 0.99, "slips");
   if (outer == OuterGradient::Maml && slips != std::vector<double>{0.0})
     throw Error("", "slips", "MAML's solver slots share one world's dynamics; slipping worlds need outer implicit");
+  if (query == QueryLoss::Return && outer != OuterGradient::Implicit)
+    throw Error("", "query", "the return query differentiates through a MAP: it needs outer implicit");
   if (outer == OuterGradient::Implicit) {
     if (!typed) throw Error("", "outer", "implicit meta-gradients need a typed or typed-pixels architecture");
     if (architecture == "typed-pixels" && init.empty())
