@@ -469,8 +469,8 @@ TEST(Cli, AnImplicitPriorTrainsOnNoisyDemonstratorsAndSlippingWorldsAndAdaptsByM
   const std::string data = std::string(INTENT_SOURCE_DIR) + "/data/";
   const std::string train = "meta-train --family grid --iterations 3 --meta-batch 2 --validate-every 0 ";
   const Outcome trained =
-      intent(train + "--model typed --outer implicit --init " + data +
-             "priors/grid8-typed.pt --demonstrators optimal,soft:1 " + "--slips 0,0.1 --out " + dir.file("p.pt"));
+      intent(train + "--model typed --outer implicit --query return --init " + data +
+             "priors/grid8-typed.pt --demonstrators optimal,soft:1 --slips 0,0.1 --out " + dir.file("p.pt"));
   ASSERT_EQ(trained.code, 0) << trained.output;
   // A user's soft demonstrations of held-out types: MAP is the rule, and it finds the goal.
   const std::string w = dir.file("w.json"), d = dir.file("d.json"), r = dir.file("r.json");
