@@ -15,6 +15,7 @@
 #include "intent/irl/experts.hpp"
 #include "intent/irl/mandril/mandril.hpp"
 #include "intent/irl/mandril/reward_model.hpp"
+#include "intent/irl/maxent.hpp"
 #include "intent/irl/metrics.hpp"
 #include "intent/worlds/grid_tasks.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -75,13 +76,14 @@ TEST(ImplicitPrior, MetaTrainingImprovesTheMapOnHeldOutTypesOverThePriorItStarte
   const RewardPrior start = implicit_prior(dir, 1), trained = implicit_prior(dir, 60);
   ASSERT_TRUE(trained.has_learned_precision());
   std::vector<double> before, after;
-  for (std::uint64_t seed = 100; seed < 116; ++seed) {
+  for (std::uint64_t seed = 100; seed < 124; ++seed) {
     const HeldOutTask t = held_out_task(seed, 4);
     before.push_back(evd_in_b(t, start.map_adapted(t.a, t.demos).reward(t.b)));
     after.push_back(evd_in_b(t, trained.map_adapted(t.a, t.demos).reward(t.b)));
   }
-  EXPECT_LT(mean_ci(after).first, 0.8 * mean_ci(before).first)
-      << "median " << quantile(before, 0.5) << " -> " << quantile(after, 0.5);
+  // The median: soft demonstrators at β = 1 make a few tasks hopeless at any prior, and they move a mean of 24.
+  EXPECT_LT(quantile(after, 0.5), 0.8 * quantile(before, 0.5))
+      << "mean " << mean_ci(before).first << " -> " << mean_ci(after).first;
 }
 
 TEST(ImplicitPrior, ItsMapConvergesWhereGradientStepsOfTooLargeASizeDiverge) {
@@ -91,15 +93,20 @@ TEST(ImplicitPrior, ItsMapConvergesWhereGradientStepsOfTooLargeASizeDiverge) {
   Adaptation large;
   large.steps = 30;
   large.lr = 20.0;
-  const Eigen::VectorXd stepped = prior.adapted(t.a, t.demos, large).reward(t.b);
+  const Eigen::VectorXd stepped = prior.adapted(t.a, t.demos, large).reward(t.a);
   const RewardPrior map = prior.map_adapted(t.a, t.demos);
   const nlohmann::json& how = map.metadata().at("adaptation");
   EXPECT_TRUE(how.at("converged").get<bool>());
   EXPECT_LE(how.at("gradient_norm").get<double>(), 1e-6);
   EXPECT_EQ(how.at("prior").get<std::string>(), "learned");
-  const double map_evd = evd_in_b(t, map.reward(t.b));
-  EXPECT_TRUE(!stepped.allFinite() || evd_in_b(t, stepped) > map_evd + 1.0)
-      << "gradient steps of size 20 did not diverge: EVD " << evd_in_b(t, stepped) << " against the MAP's " << map_evd;
+  // The demonstrations' negative log-likelihood in A: the MAP trades it against the prior and lands near its
+  // minimum; the oversized steps overshoot it, and end far above.
+  const worlds::TabularMdp a = worlds::grid_mdp(t.a);
+  MaxEntObjective nll(a, {demo_statistics(a, t.demos)});
+  const double map_nll = nll.evaluate(map.reward(t.a), nullptr);
+  const double stepped_nll = stepped.allFinite() ? nll.evaluate(stepped, nullptr) : INFINITY;
+  EXPECT_GT(stepped_nll, map_nll + 1.0) << "gradient steps of size 20 did not diverge: NLL " << stepped_nll
+                                         << " against the MAP's " << map_nll;
 }
 
 // The learned precision of tensor j ("prior.precision.j") of the prior file at `path`, element 0.

@@ -200,6 +200,16 @@ MetaTrainSummary implicit_meta_train(const MetaTrainConfig& config, RewardModel&
   meta["training"]["validation_curve"] = {{"iteration", curves.val_iteration}, {"median_evd", curves.val_evd}};
   meta["test_steps"] = config.inner_steps;  // gradient-step adaptation, by name; MAP is the rule
   meta["adaptation"] = "map";
+  // What was learned, readable without LibTorch: the mean of w and b and the precision of each tensor.
+  const char* names[] = {"w", "b", "u"};
+  for (std::size_t n = 0; n < block.size(); ++n) {
+    const std::string name = n < 3 ? names[n] : std::to_string(block[n]);
+    if (n + 1 < block.size()) {
+      const Eigen::VectorXd mean = to_eigen(model.parameters()[block[n]]);
+      meta["learned_prior"]["mean"][name] = std::vector<double>(mean.data(), mean.data() + mean.size());
+    }
+    meta["learned_prior"]["precision"][name] = std::exp(log_precisions[n].item<double>());
+  }
   NamedTensors extra = step_size_extras(log_alphas);
   for (std::size_t n = 0; n < block.size(); ++n)
     extra.emplace_back(
