@@ -292,8 +292,8 @@ void run_meta_bench(int iterations) {
 
 struct AdaptArgs {
   std::string reward_prior = "data/priors/sprite.pt";
-  std::string grid_typed_prior = "data/priors/grid8-typed.pt";
-  std::string sprite_typed_prior = "data/priors/sprite-typed.pt";
+  std::string grid_typed_prior = "data/priors/grid8-implicit.pt";
+  std::string sprite_typed_prior = "data/priors/sprite-implicit.pt";
   std::string goal_prior = "data/goals/flo.pt";
   std::string posterior_prior = "data/goals/posterior.pt";
   int images = 1024;

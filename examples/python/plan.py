@@ -16,7 +16,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def main():
     world = intent.World.generate(size=8, seed=3)
     demos = world.expert_demos(count=4, seed=1)
-    prior = intent.RewardPrior.load(str(ROOT / "data/priors/grid8.pt"))
+    prior = intent.RewardPrior.load(str(ROOT / "data/priors/grid8-implicit.pt"))
     reward = prior.adapt(world, demos).reward(world)
     result = intent.plan(world, reward, planner="bitstar", time=1.0)
     print(f"{result.planner}: solved {result.solved}, cost {result.cost:.2f}, {len(result.waypoints)} waypoints")

@@ -550,7 +550,10 @@ class Methods {
     if (method == "oracle-roles") return {oracle_roles_reward(t, k), {}};
     if (method == "mandril-map") return {prior_->map_adapted(a, demos, implicit_steps_.at(k)).reward(b), {}};
     const std::string from = method == "mandril-risk" ? "mandril" : method;
-    const RewardPrior model = init_.at(from)(a, j).adapted(a, demos, chosen_.at({from, k}));
+    // A prior with a learned precision is adapted by its rule, MAP, and its posterior is centred there.
+    const RewardPrior model = method == "mandril-risk" && prior_->has_learned_precision()
+                                  ? prior_->map_adapted(a, demos)
+                                  : init_.at(from)(a, j).adapted(a, demos, chosen_.at({from, k}));
     Estimate e{model.reward(b), {}};
     if (method == "mandril-risk" && e.reward.allFinite())
       e.sd = model.with_posterior(a, demos, config_.prior_precision).reward_sd(b);

@@ -26,7 +26,8 @@ struct IrlEvalConfig {
   std::vector<int> shots{1, 2, 4, 8, 16};
   int tasks = 32;
   /// mandril, mandril-risk (the same adaptation, scored on its lower
-  /// confidence bound), mandril-map (typed priors: RewardPrior::map_adapted,
+  /// confidence bound; for a prior with a learned precision, MAP and the
+  /// posterior at the MAP), mandril-map (typed priors: RewardPrior::map_adapted,
   /// under the prior's learned precision when it holds one, else with the
   /// implicit step count chosen per K on the tuning tasks), scratch,
   /// pretrain-all, linear, tied-linear and oracle-roles (ceilings: see

@@ -271,8 +271,12 @@ TEST(Cli, BenchVerbsPrintTheirTables) {
   const Outcome adapt =
       intent("bench adapt --images 8 --prior " + std::string(INTENT_SOURCE_DIR) +
              "/data/priors/sprite.pt --goal-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt" +
-             " --posterior-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt");
+             " --posterior-prior " + std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt" +
+             " --grid-typed-prior " + std::string(INTENT_SOURCE_DIR) + "/data/priors/grid8-implicit.pt" +
+             " --sprite-typed-prior " + std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite-implicit.pt");
   ASSERT_EQ(adapt.code, 0) << adapt.output;
+  EXPECT_NE(adapt.output.find("| MAP reward of a typed prior from K=4 soft demos, grid 32x32"), std::string::npos)
+      << adapt.output;
   EXPECT_NE(adapt.output.find("| goal classifier from 5 positives"), std::string::npos) << adapt.output;
   EXPECT_NE(adapt.output.find("| concept posterior from 5 positives"), std::string::npos) << adapt.output;
   const Outcome plan =
