@@ -26,7 +26,7 @@ namespace {
 // The role oracle knows the generator's reward values: a ceiling, labelled so.
 std::string method_label(const std::string& method, irl::mandril::TaskFamily family) {
   if (method == "oracle-roles") return "oracle-roles (ceiling)";
-  if (method == "tied-linear") return "tied-linear (exact identities)";
+  if (method == "tied-linear") return "tied-linear (rival, exact identities)";
   if (method != "linear") return method;
   return family == irl::mandril::TaskFamily::Sprite ? "linear (oracle features)" : "linear (on the features)";
 }
@@ -249,9 +249,10 @@ void add_eval_verb(CLI::App& app) {
   irl->add_option("--tasks", c.tasks, "Held-out tasks")->capture_default_str();
   irl->add_option("--methods", c.methods,
                   "mandril, mandril-risk (the same adaptation scored on r - risk*sd, with calibration of sd),\n"
-                  "mandril-map (typed priors: MAP under the implicit prior of n gradient steps, n tuned),\n"
-                  "scratch, pretrain-all, linear, tied-linear (MAP linear IRL on [terrain, objectness, type]\n"
-                  "with every type alike in the prior, tuned per K on the tuning tasks), oracle-roles (a\n"
+                  "mandril-map (typed priors: MAP under the prior's learned precision, or the implicit prior of\n"
+                  "n gradient steps, n tuned), scratch, pretrain-all, linear, tied-linear (a rival: MAP linear\n"
+                  "IRL on [terrain, objectness, type] with every type alike in the prior, tuned per K on the\n"
+                  "tuning tasks), oracle-roles (a\n"
                   "ceiling: the posterior over the generator's role assignments given the demonstrations)")
       ->delimiter(',')
       ->capture_default_str();

@@ -106,8 +106,10 @@ Eigen::VectorXd linear_reward(const TestTask& t, int k) {
 // objectness, type one-hot], fitted by MAP MaxEnt IRL under a Gaussian prior
 // of mean (0, b0, 0) with precision λ_type on the type weights and λ_rest on
 // the others. Every type is alike before the demonstrations (a type never
-// seen gets b0, "an unknown object is probably bad" when b0 < 0): the
-// ceiling of a typed prior's structure, the role identities handed to it.
+// seen gets b0, "an unknown object is probably bad" when b0 < 0): a typed
+// prior's structure with the role identities handed to it and its prior
+// tuned per K, a rival (it beats the meta-learned priors in places), not a
+// ceiling (oracle-roles is beaten by it at 32×32).
 struct TiedPrior {
   double b0 = 0.0, type_precision = 1.0, rest_precision = 1.0;
 };

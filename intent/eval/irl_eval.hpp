@@ -30,8 +30,8 @@ struct IrlEvalConfig {
   /// posterior at the MAP), mandril-map (typed priors: RewardPrior::map_adapted,
   /// under the prior's learned precision when it holds one, else with the
   /// implicit step count chosen per K on the tuning tasks), scratch,
-  /// pretrain-all, linear, tied-linear and oracle-roles (ceilings: see
-  /// irl_eval.cpp).
+  /// pretrain-all, linear, tied-linear (a rival tuned per K) and oracle-roles
+  /// (a ceiling; see irl_eval.cpp).
   std::vector<std::string> methods{"mandril", "scratch", "pretrain-all", "linear"};
   std::string prior;       ///< for mandril
   std::string pretrained;  ///< for pretrain-all

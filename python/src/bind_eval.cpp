@@ -118,7 +118,7 @@ method adapted (baselines and MandRIL's step count tuned per K on
 `tuning_tasks` training-split tasks), scored in the rearranged B. The family
 and size are the prior's (or the pretrained model's); `size` overrides the
 size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
-linear, tied-linear, oracle-roles (the last two are ceilings). counts: "fixed"
+linear, tied-linear (a rival tuned per K), oracle-roles (a ceiling). counts: "fixed"
 or "random". demo_policy: who demonstrates, "optimal" or "soft" (of rationality
 beta: pi ~ exp(beta Q)); slip: of the tasks' worlds. Returns {"rows": {"method": list, "shots", "task", "evd",
 "success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
