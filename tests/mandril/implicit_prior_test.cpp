@@ -106,7 +106,7 @@ TEST(ImplicitPrior, ItsMapConvergesWhereGradientStepsOfTooLargeASizeDiverge) {
   const double map_nll = nll.evaluate(map.reward(t.a), nullptr);
   const double stepped_nll = stepped.allFinite() ? nll.evaluate(stepped, nullptr) : INFINITY;
   EXPECT_GT(stepped_nll, map_nll + 1.0) << "gradient steps of size 20 did not diverge: NLL " << stepped_nll
-                                         << " against the MAP's " << map_nll;
+                                        << " against the MAP's " << map_nll;
 }
 
 // The learned precision of tensor j ("prior.precision.j") of the prior file at `path`, element 0.
