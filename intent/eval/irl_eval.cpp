@@ -459,16 +459,21 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   const auto stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
   const std::vector<TestTask> tuning = tuning_tasks(config);
+  // A prior with a learned precision adapts by its rule, MAP: nothing to tune.
+  const bool by_map = prior.has_learned_precision();
   const Adaptation adaptation =
-      tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps), tuning, shots)
-          .first;
+      by_map ? Adaptation{}
+             : tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps),
+                    tuning, shots)
+                   .first;
   std::vector<AdaptedTask> out;
   const int count = options.tuning ? config.tuning_tasks : config.tasks;
   for (int j = 0; j < count; ++j) {
     const TestTask t =
         options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(config, *stream, config.seed, j);
     const worlds::Demonstrations demos = first(t.demos, shots);
-    RewardPrior model = prior.adapted(t.envs.support, demos, adaptation);
+    const RewardPrior model =
+        by_map ? prior.map_adapted(t.envs.support, demos) : prior.adapted(t.envs.support, demos, adaptation);
     AdaptedTask task{t.envs.query, model.reward(t.envs.query), {}};
     if (options.uncertainty)
       task.sd = model.with_posterior(t.envs.support, demos, options.prior_precision).reward_sd(t.envs.query);
