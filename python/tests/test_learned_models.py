@@ -35,6 +35,11 @@ def test_a_typed_prior_adapts_by_map_on_request_converges_and_finds_the_goal():
         assert int(np.argmax(adapted.reward(world))) in goal_cells, seed
     with pytest.raises(intent.IntentError, match="adaptation"):
         prior.adapt(world, world.expert_demos(count=1), adaptation="newton")
+    # A prior meta-trained by implicit gradients holds a learned precision: MAP is its default.
+    implicit = intent.RewardPrior.load(str(SOURCE / "data" / "priors" / "grid8-implicit.pt"))
+    assert implicit.has_learned_precision
+    how = implicit.adapt(world, world.expert_demos(count=4)).metadata["adaptation"]
+    assert how["method"] == "map" and how["prior"] == "learned" and how["converged"], how
 
 
 def test_a_goal_classifier_learned_from_five_positives_separates_new_positives_from_negatives(tmp_path):
