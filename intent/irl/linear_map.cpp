@@ -103,11 +103,19 @@ LinearMapResult linear_map(MaxEntObjective& objective, const Eigen::MatrixXd& fe
         accepted = true;
       }
     }
-    if (!accepted) {  // the rounding floor: restore the solve at the weights kept
+    if (!accepted) {  // restore the solve at the weights kept
       map_objective(objective, features, prior_mean, prior_precision, result.weights, &gradient);
+      result.gradient_norm = gradient.lpNorm<Eigen::Infinity>();
       break;
     }
     ++result.iterations;
+  }
+  if (!result.converged) {
+    // Stopped by the iteration cap or a failed line search. F as evaluated carries the solver's rounding
+    // (~1e-12 of F), which can hide the last of the descent: the optimum all the same when Newton's
+    // decrement at the weights kept is at that level.
+    const Eigen::VectorXd step = -hessian_at_last(objective, features, prior_precision).ldlt().solve(gradient);
+    result.converged = -gradient.dot(step) <= 1e-10 * std::max(1.0, std::abs(result.objective));
   }
   return result;
 }

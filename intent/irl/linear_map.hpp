@@ -43,8 +43,10 @@ struct LinearMapResult {
   double objective = 0.0;      ///< F(θ)
   double gradient_norm = 0.0;  ///< ||∇F(θ)||∞
   int iterations = 0;          ///< Newton steps taken
-  /// gradient_norm <= the tolerance, or the Newton decrement at rounding level
-  /// (no step can lower F by more than 1e-15·max(1, |F|))
+  /// gradient_norm <= the tolerance, or the Newton decrement δ² at rounding
+  /// level: below 1e-15·max(1, |F|) during the iterations, or, when they end
+  /// otherwise (the cap, or no step lowering F as evaluated), below
+  /// 1e-10·max(1, |F|): the solver's rounding of F hides what is left
   bool converged = false;
 };
 
