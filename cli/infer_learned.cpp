@@ -19,7 +19,11 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
     map = args.adaptation == "map" || (args.adaptation.empty() && loaded.has_learned_precision());
     steps = args.steps_given ? args.options.max_iterations : map ? 0 : loaded.inner_steps();
     applied = map ? loaded.map_adapted(*task.scene, demos, steps) : loaded.adapted(*task.scene, demos, {steps});
-    if (args.uncertainty) applied = applied.with_posterior(*task.scene, demos, args.prior_precision);
+    if (args.uncertainty) {
+      // 0: the prior's own learned precision (the posterior of the MAP problem it adapted by).
+      if (loaded.has_learned_precision() && !args.prior_precision_given) args.prior_precision = 0.0;
+      applied = applied.with_posterior(*task.scene, demos, args.prior_precision);
+    }
     if (!args.model_out.empty()) applied.save(args.model_out, {{"adapted_on", task.source()}, {"demos", args.demos}});
   }
   reward.model = model_file ? "model:" + args.model : "mandril";

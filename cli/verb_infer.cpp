@@ -174,13 +174,16 @@ void add_infer_verb(CLI::App& app) {
                  "Also compute the reward's posterior standard deviation per state (Laplace, exact Hessian): for\n"
                  "--prior over the adapted model's head (kept by --model-out, so that --model gives it in other\n"
                  "worlds), for tabular and linear over their parameters; written as \"sd\" in --out");
-  verb->add_option("--prior-precision", args->prior_precision,
-                   "With --uncertainty: precision of the Gaussian prior on the posterior's parameters")
-      ->check(positive_number())
-      ->capture_default_str();
+  auto* precision_option =
+      verb->add_option("--prior-precision", args->prior_precision,
+                       "With --uncertainty: precision of the Gaussian prior on the posterior's parameters (for a\n"
+                       "--prior with a learned precision, default: that one)")
+          ->check(positive_number())
+          ->capture_default_str();
   verb->add_option("--sd-png", args->sd_png, "With --uncertainty: the standard deviation as a heat map");
-  verb->callback([args, steps_option] {
+  verb->callback([args, steps_option, precision_option] {
     args->steps_given = steps_option->count() > 0;
+    args->prior_precision_given = precision_option->count() > 0;
     infer(*args);
   });
 }

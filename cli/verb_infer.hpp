@@ -21,6 +21,7 @@ struct InferArgs {
   std::string out, png, sd_png;
   bool uncertainty = false;
   double prior_precision = 1.0;
+  bool prior_precision_given = false;  // else a prior with a learned precision uses that one
   std::string validation_demos;
   bool model_file() const { return model != "tabular" && model != "linear" && model != "mlp"; }
   /// --model r.json: a reward file (intent.reward) whose linear or mlp model is applied, not a LibTorch model.
