@@ -6,13 +6,13 @@
 #include "cli/task_input.hpp"
 #include "cli/verbs.hpp"
 #include "intent/common/error.hpp"
-#include "intent/worlds/grid_tasks.hpp"
 #include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/mdp_io.hpp"
+#include "intent/worlds/meta_tasks.hpp"
 #include "intent/worlds/nav2d.hpp"
 #include "intent/worlds/png.hpp"
 #include "intent/worlds/render_grid.hpp"
-#include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/world_generation.hpp"
 #include "intent/worlds/world_io.hpp"
 
 namespace intent::cli {
@@ -78,18 +78,10 @@ void add_world_verb(CLI::App& app) {
       worlds::add_walls(scene, args->walls, args->config.seed);
     } else if (!args->rearrange.empty()) {
       scene = worlds::rearrange(worlds::read_world(args->rearrange), args->config.seed);
-    } else if (args->family == "sprite") {
-      worlds::SpriteWorldConfig config;
-      config.size = args->config.size;
-      config.slip = args->config.slip;
-      config.horizon = args->config.horizon;
-      config.discount = args->config.discount;
-      config.counts = args->config.counts;
-      scene = worlds::generate_sprite_world(worlds::parse_split(args->split), config, args->config.seed);
-    } else if (split->count() > 0) {
-      scene = worlds::generate_grid_split_world(worlds::parse_split(args->split), args->config);
     } else {
-      scene = worlds::generate_grid_world(args->config);
+      worlds::WorldSpec spec{args->family, std::nullopt, args->config};
+      if (split->count() > 0 || args->family == "sprite") spec.split = args->split;
+      scene = worlds::generate_world(spec);
     }
     worlds::write_world(args->out, scene);
     if (!args->png.empty()) worlds::write_png(args->png, worlds::render_scene(scene));

@@ -3,6 +3,7 @@ add_library(intent_worlds
   mdp_io.cpp
   grid_world.cpp
   world_io.cpp
+  world_generation.cpp
   demonstrations.cpp
   reward_io.cpp
   reference_grid.cpp

@@ -95,3 +95,29 @@ def test_reward_sd_is_the_clis_posterior_and_risk_aversion_keeps_the_goal(tmp_pa
     assert raised.value.field == "kappa"
     with pytest.raises(intent.IntentError, match="mlp"):
         intent.reward_sd(mdp, demos, fit.reward, model="mlp")
+
+
+@pytest.mark.parametrize("family,split,counts", [("grid", None, "fixed"), ("grid", "test-unseen", "random"),
+                                                 ("sprite", "test-unseen", "random")])
+def test_a_generated_world_is_the_one_the_cli_makes_pixel_for_pixel(tmp_path, family, split, counts):
+    args = [os.environ["INTENT_BINARY"], "-q", "world", "--family", family, "--size", "8", "--seed", "5",
+            "--counts", counts, "--out", str(tmp_path / "cli.json"), "--png", str(tmp_path / "cli.png")]
+    if split:
+        args += ["--split", split]
+    subprocess.run(args, check=True)
+    world = intent.World.generate(8, 5, family=family, split=split, counts=counts)
+    world.save(str(tmp_path / "py.json"))
+    world.save_png(str(tmp_path / "py.png"))
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    picture = world.render()
+    assert picture.dtype == np.uint8 and picture.shape[2] == 3
+    assert picture.shape[1] % 8 == 0 and picture.shape[0] > picture.shape[1]  # 8 cells across, a caption below
+    assert len(np.unique(picture.reshape(-1, 3), axis=0)) > 3  # terrain, objects, grid lines: not a blank
+
+
+def test_a_world_of_an_unknown_family_or_split_is_refused_naming_the_argument():
+    with pytest.raises(intent.IntentError, match="family"):
+        intent.World.generate(family="nav2d")
+    with pytest.raises(intent.IntentError, match="split"):
+        intent.World.generate(family="sprite", split="validation")
