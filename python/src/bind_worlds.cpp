@@ -13,6 +13,7 @@
 #include "intent/common/rng.hpp"
 #include "intent/irl/experts.hpp"
 #include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/nav2d.hpp"
 #include "intent/worlds/png.hpp"
 #include "intent/worlds/render_grid.hpp"
 #include "intent/worlds/world_generation.hpp"
@@ -64,6 +65,17 @@ Examples
 >>> world = intent.World.generate(8, 3, family="sprite", split="test-unseen")
 >>> world.render().shape  # 40-px sprite cells, and a caption strip below
 (402, 320, 3))doc")
+      .def(
+          "with_walls",
+          [](const GridScene& w, int walls, std::uint64_t seed) {
+            if (walls < 0 || walls > 64) throw Error("", "walls", "expected 0 to 64 walls");
+            GridScene out = w;
+            worlds::add_walls(out, walls, seed);
+            return out;
+          },
+          py::arg("walls") = 4, py::arg("seed") = 0,
+          "This world with `walls` walls added for the continuous planner, as `intent world --family nav2d "
+          "--from world.json --walls W --seed K` adds them (every start cell that reached the goal still does)")
       .def(
           "render",
           [](const GridScene& w) {

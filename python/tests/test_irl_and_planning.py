@@ -116,6 +116,18 @@ def test_a_generated_world_is_the_one_the_cli_makes_pixel_for_pixel(tmp_path, fa
     assert len(np.unique(picture.reshape(-1, 3), axis=0)) > 3  # terrain, objects, grid lines: not a blank
 
 
+def test_walls_added_from_python_are_the_ones_the_cli_adds(tmp_path):
+    intent.World.generate(8, 5).save(str(tmp_path / "w.json"))
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "world", "--family", "nav2d", "--from", str(tmp_path / "w.json"),
+                    "--walls", "4", "--seed", "2", "--out", str(tmp_path / "cli.json")], check=True)
+    walled = intent.World.load(str(tmp_path / "w.json")).with_walls(4, seed=2)
+    walled.save(str(tmp_path / "py.json"))
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    assert json.loads((tmp_path / "py.json").read_text()) != json.loads((tmp_path / "w.json").read_text())
+    with pytest.raises(intent.IntentError, match="walls"):
+        walled.with_walls(-1)
+
+
 def test_a_world_of_an_unknown_family_or_split_is_refused_naming_the_argument():
     with pytest.raises(intent.IntentError, match="family"):
         intent.World.generate(family="nav2d")
