@@ -461,11 +461,10 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   const std::vector<TestTask> tuning = tuning_tasks(config);
   // A prior with a learned precision adapts by its rule, MAP: nothing to tune.
   const bool by_map = prior.has_learned_precision();
-  const Adaptation adaptation =
-      by_map ? Adaptation{}
-             : tune([&](const worlds::GridScene&, int) { return prior; }, prior_candidates(config.prior_steps),
-                    tuning, shots)
-                   .first;
+  const Adaptation adaptation = by_map ? Adaptation{}
+                                       : tune([&](const worlds::GridScene&, int) { return prior; },
+                                              prior_candidates(config.prior_steps), tuning, shots)
+                                             .first;
   std::vector<AdaptedTask> out;
   const int count = options.tuning ? config.tuning_tasks : config.tasks;
   for (int j = 0; j < count; ++j) {
