@@ -124,8 +124,8 @@ struct AdaptedRewardsOptions {
 /// config.tasks; or its tuning tasks), adapted by the prior (config.prior)
 /// from the first `shots` demonstrations in A with config.prior_steps steps
 /// (-1: the count evaluate_irl chooses on the tuning tasks), or by MAP for a
-/// prior with a learned precision (its rule), and the adapted rewards of B. Throws intent::Error as
-/// IrlEvalConfig::validate and options.validate() do.
+/// prior with a learned precision (its rule), and the adapted rewards of B.
+/// Throws intent::Error as IrlEvalConfig::validate and options.validate() do.
 std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
                                          const AdaptedRewardsOptions& options = {});
 
