@@ -13,16 +13,54 @@
 
 namespace intent::cli {
 
+namespace {
+
+struct MetaTrainArgs {
+  irl::mandril::MetaTrainConfig config;
+  // Parsed into the config's enums in the callback.
+  std::string family = "sprite", query = "demos", adapt = "all", inner_loss = "mean", outer = "maml";
+  std::vector<std::string> demonstrators{"optimal"};
+  std::string out;
+  bool resume = false;
+};
+
+// --outer, --demonstrators and --slips: how the meta-gradient is taken, and the mix of tasks it is taken on.
+void add_outer_and_mix_options(CLI::App& verb, MetaTrainArgs& args) {
+  verb.add_option("--outer", args.outer,
+                  "Meta-gradient: maml (through the inner gradient steps) or implicit (iMAML, typed and\n"
+                  "typed-pixels: the prior is a Gaussian over w, b and u with one learned precision per tensor, a\n"
+                  "task adapts by MAP to convergence, and the query loss is differentiated through the optimum)")
+      ->check(CLI::IsMember({"maml", "implicit"}))
+      ->capture_default_str();
+  verb.add_option("--demonstrators", args.demonstrators,
+                  "Who demonstrates in A, each task drawing one: optimal, soft (beta = 1) or soft:beta (the\n"
+                  "MaxEnt policy at rationality beta), comma-separated, e.g. optimal,soft:1,soft:3")
+      ->delimiter(',')
+      ->capture_default_str();
+  verb.add_option("--slips", args.config.slips,
+                  "The worlds' slip, each task drawing one, comma-separated, e.g. 0,0.1,0.2 (other than 0:\n"
+                  "--outer implicit)")
+      ->delimiter(',')
+      ->capture_default_str();
+}
+
+// The string options parsed into the configuration's enums and demonstrators.
+void parse_named_options(MetaTrainArgs& args) {
+  irl::mandril::MetaTrainConfig& c = args.config;
+  c.family = irl::mandril::parse_task_family(args.family);
+  c.query = irl::mandril::parse_query_loss(args.query);
+  c.adapt = irl::mandril::parse_adapted_tensors(args.adapt);
+  c.inner_loss = irl::mandril::parse_inner_loss(args.inner_loss);
+  c.outer = irl::mandril::parse_outer_gradient(args.outer);
+  c.demonstrators.clear();
+  for (const std::string& d : args.demonstrators)
+    c.demonstrators.push_back(irl::parse_demonstrator(d, "demonstrators"));
+}
+
+}  // namespace
+
 void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
-  struct Args {
-    irl::mandril::MetaTrainConfig config;
-    // Parsed into the config's enums in the callback.
-    std::string family = "sprite", query = "demos", adapt = "all", inner_loss = "mean", outer = "maml";
-    std::vector<std::string> demonstrators{"optimal"};
-    std::string out;
-    bool resume = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<MetaTrainArgs>();
   auto& c = args->config;
   CLI::App* verb = app.add_subcommand(
       "meta-train",
@@ -65,22 +103,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
                    "soft-optimal policy: what EVD measures)")
       ->check(CLI::IsMember({"demos", "expected", "return"}))
       ->capture_default_str();
-  verb->add_option("--outer", args->outer,
-                   "Meta-gradient: maml (through the inner gradient steps) or implicit (iMAML, typed and\n"
-                   "typed-pixels: the prior is a Gaussian over w, b and u with one learned precision per tensor, a\n"
-                   "task adapts by MAP to convergence, and the query loss is differentiated through the optimum)")
-      ->check(CLI::IsMember({"maml", "implicit"}))
-      ->capture_default_str();
-  verb->add_option("--demonstrators", args->demonstrators,
-                   "Who demonstrates in A, each task drawing one: optimal, soft (beta = 1) or soft:beta (the\n"
-                   "MaxEnt policy at rationality beta), comma-separated, e.g. optimal,soft:1,soft:3")
-      ->delimiter(',')
-      ->capture_default_str();
-  verb->add_option("--slips", c.slips,
-                   "The worlds' slip, each task drawing one, comma-separated, e.g. 0,0.1,0.2 (other than 0:\n"
-                   "--outer implicit)")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_outer_and_mix_options(*verb, *args);
   verb->add_option("--size", c.grid, "Grid size N")->capture_default_str();
   add_counts_option(*verb, c.counts);
   verb->add_option("--hidden", c.hidden, "MLP width / CNN channels")->capture_default_str();
@@ -97,14 +120,7 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};
-    args->config.family = irl::mandril::parse_task_family(args->family);
-    args->config.query = irl::mandril::parse_query_loss(args->query);
-    args->config.adapt = irl::mandril::parse_adapted_tensors(args->adapt);
-    args->config.inner_loss = irl::mandril::parse_inner_loss(args->inner_loss);
-    args->config.outer = irl::mandril::parse_outer_gradient(args->outer);
-    args->config.demonstrators.clear();
-    for (const std::string& d : args->demonstrators)
-      args->config.demonstrators.push_back(irl::parse_demonstrator(d, "demonstrators"));
+    parse_named_options(*args);
     const auto summary = irl::mandril::meta_train(args->config, args->out, args->resume);
     std::printf(
         "{\"iterations\": %d, \"seconds\": %.1f, \"irl_seconds\": %.1f, \"validation_seconds\": %.1f, "

@@ -28,6 +28,49 @@ using worlds::Demonstrations;
 using worlds::GridScene;
 using worlds::TabularMdp;
 
+namespace {
+
+// World.generate: the arguments of `intent world`, as worlds::generate_world takes them.
+GridScene generated_world(int size, std::uint64_t seed, const std::string& family,
+                          const std::optional<std::string>& split, const std::string& counts, double slip, int horizon,
+                          double discount, int object_types) {
+  worlds::WorldSpec spec;
+  spec.family = family, spec.split = split;
+  worlds::GridWorldConfig& c = spec.config;
+  c.size = size, c.seed = seed, c.slip = slip, c.horizon = horizon, c.discount = discount;
+  c.n_object_types = object_types, c.counts = worlds::parse_counts(counts);
+  return worlds::generate_world(spec);
+}
+
+constexpr const char* kGenerateDoc =
+    R"doc(The world `intent world --family FAMILY --size N --seed K [--split S] ...` makes, the same for the
+same arguments. family: "grid" (split None: any object types in any role; "train", "test-seen",
+"test-unseen": the meta-learning splits) or "sprite" (split None: "train"; "test-unseen": held-out
+sprites). counts: "fixed" or "random" (every role's cell count drawn). slip: the probability that a
+move is replaced by another. horizon 0: 2N. object_types: grid only. Raises IntentError naming the
+argument for a value out of range.
+
+Examples
+--------
+>>> world = intent.World.generate(8, 3, family="sprite", split="test-unseen")
+>>> world.render().shape  # 40-px sprite cells, and a caption strip below
+(402, 320, 3))doc";
+
+// [H, W, 3] uint8 RGB of render_scene's BGR picture.
+py::array_t<std::uint8_t> rgb_picture(const GridScene& w) {
+  const cv::Mat bgr = worlds::render_scene(w);
+  py::array_t<std::uint8_t> rgb({bgr.rows, bgr.cols, 3});
+  auto out = rgb.mutable_unchecked<3>();
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
+      out(y, x, 0) = p[2], out(y, x, 1) = p[1], out(y, x, 2) = p[0];
+    }
+  return rgb;
+}
+
+}  // namespace
+
 void bind_worlds(py::module_& m) {
   py::class_<GridScene>(m, "World", R"doc(A grid world (intent.world): scene, task and true reward.
 
@@ -39,32 +82,10 @@ Examples
 >>> len(world.expert_demos(count=4))
 4)doc")
       .def_static("load", &worlds::read_world, py::arg("path"), "Reads an intent.world file.")
-      .def_static(
-          "generate",
-          [](int size, std::uint64_t seed, const std::string& family, const std::optional<std::string>& split,
-             const std::string& counts, double slip, int horizon, double discount, int object_types) {
-            worlds::WorldSpec spec;
-            spec.family = family, spec.split = split;
-            worlds::GridWorldConfig& c = spec.config;
-            c.size = size, c.seed = seed, c.slip = slip, c.horizon = horizon, c.discount = discount;
-            c.n_object_types = object_types, c.counts = worlds::parse_counts(counts);
-            return worlds::generate_world(spec);
-          },
-          py::arg("size") = 8, py::arg("seed") = 0, py::kw_only(), py::arg("family") = "grid",
-          py::arg("split") = py::none(), py::arg("counts") = "fixed", py::arg("slip") = 0.0, py::arg("horizon") = 0,
-          py::arg("discount") = 0.99, py::arg("object_types") = 8,
-          R"doc(The world `intent world --family FAMILY --size N --seed K [--split S] ...` makes, the same for the
-same arguments. family: "grid" (split None: any object types in any role; "train", "test-seen",
-"test-unseen": the meta-learning splits) or "sprite" (split None: "train"; "test-unseen": held-out
-sprites). counts: "fixed" or "random" (every role's cell count drawn). slip: the probability that a
-move is replaced by another. horizon 0: 2N. object_types: grid only. Raises IntentError naming the
-argument for a value out of range.
-
-Examples
---------
->>> world = intent.World.generate(8, 3, family="sprite", split="test-unseen")
->>> world.render().shape  # 40-px sprite cells, and a caption strip below
-(402, 320, 3))doc")
+      .def_static("generate", &generated_world, py::arg("size") = 8, py::arg("seed") = 0, py::kw_only(),
+                  py::arg("family") = "grid", py::arg("split") = py::none(), py::arg("counts") = "fixed",
+                  py::arg("slip") = 0.0, py::arg("horizon") = 0, py::arg("discount") = 0.99,
+                  py::arg("object_types") = 8, kGenerateDoc)
       .def(
           "with_walls",
           [](const GridScene& w, int walls, std::uint64_t seed) {
@@ -76,20 +97,8 @@ Examples
           py::arg("walls") = 4, py::arg("seed") = 0,
           "This world with `walls` walls added for the continuous planner, as `intent world --family nav2d "
           "--from world.json --walls W --seed K` adds them (every start cell that reached the goal still does)")
-      .def(
-          "render",
-          [](const GridScene& w) {
-            const cv::Mat bgr = worlds::render_scene(w);
-            py::array_t<std::uint8_t> rgb({bgr.rows, bgr.cols, 3});
-            auto out = rgb.mutable_unchecked<3>();
-            for (int y = 0; y < bgr.rows; ++y)
-              for (int x = 0; x < bgr.cols; ++x) {
-                const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
-                out(y, x, 0) = p[2], out(y, x, 1) = p[1], out(y, x, 2) = p[0];
-              }
-            return rgb;
-          },
-          "[H, W, 3] uint8 RGB: the picture `intent world --png` writes (the cells, then a caption strip)")
+      .def("render", &rgb_picture,
+           "[H, W, 3] uint8 RGB: the picture `intent world --png` writes (the cells, then a caption strip)")
       .def(
           "save_png",
           [](const GridScene& w, const std::string& path) { worlds::write_png(path, worlds::render_scene(w)); },
