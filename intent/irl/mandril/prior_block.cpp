@@ -54,14 +54,22 @@ Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs) 
   return j;
 }
 
-Eigen::VectorXd block_values(const RewardModel& model) {
-  Eigen::VectorXd theta(head_size(model));
+Eigen::VectorXd flattened(const std::vector<Tensor>& tensors) {
+  Eigen::Index size = 0;
+  for (const Tensor& t : tensors) size += t.numel();
+  Eigen::VectorXd out(size);
   Eigen::Index k = 0;
-  for (std::size_t j : posterior_block(model)) {
-    const Eigen::VectorXd values = to_eigen(model.parameters()[j]);
-    theta.segment(k, values.size()) = values, k += values.size();
+  for (const Tensor& t : tensors) {
+    const Eigen::VectorXd values = to_eigen(t);
+    out.segment(k, values.size()) = values, k += values.size();
   }
-  return theta;
+  return out;
+}
+
+Eigen::VectorXd block_values(const RewardModel& model) {
+  std::vector<Tensor> block;
+  for (std::size_t j : posterior_block(model)) block.push_back(model.parameters()[j]);
+  return flattened(block);
 }
 
 }  // namespace intent::irl::mandril

@@ -27,6 +27,9 @@ std::int64_t head_size(const RewardModel& model);
 /// the other tensors give: nothing for typed models).
 Eigen::MatrixXd head_jacobian(const RewardModel& model, const Observation& obs);
 
+/// The values of `tensors`, each flattened, one after the other.
+Eigen::VectorXd flattened(const std::vector<torch::Tensor>& tensors);
+
 /// [P] the block's values, flattened as head_jacobian's columns.
 Eigen::VectorXd block_values(const RewardModel& model);
 

@@ -154,15 +154,7 @@ Eigen::VectorXd RewardPrior::implicit_precision(int demonstrations, int steps) c
 }
 
 Eigen::VectorXd RewardPrior::block_precision(int demonstrations, int implicit_steps) const {
-  if (has_learned_precision() && implicit_steps == 0) {
-    Eigen::VectorXd precision(head_size(impl_->model));
-    Eigen::Index e = 0;
-    for (const Tensor& p : impl_->precisions) {
-      const Eigen::VectorXd values = to_eigen(p);
-      precision.segment(e, values.size()) = values, e += values.size();
-    }
-    return precision;
-  }
+  if (has_learned_precision() && implicit_steps == 0) return flattened(impl_->precisions);
   const int k = std::max(1, demonstrations);
   return k * implicit_precision(k, implicit_steps > 0 ? implicit_steps : impl_->inner_steps);
 }
