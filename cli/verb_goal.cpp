@@ -158,7 +158,9 @@ void add_learn(CLI::App& goal) {
       "learn",
       "Adapt a goal prior to a concept from a few images of success (positives only): a FLO prior by gradient\n"
       "steps, a posterior prior (goal posterior-prior) by fitting the concept posterior, whose most probable\n"
-      "hypotheses it prints in words.");
+      "hypotheses it prints in words, with how many positives the top one explains. It warns (on stderr, exit 0)\n"
+      "when a positive is not explained, when no object is confidently detected in one (noise, photographs,\n"
+      "another renderer), or when the positives look more like random scenes than any goal it can state.");
   verb->add_option("--prior", args->prior, "Goal prior (goal posterior-prior, or goal meta-train for FLO)")->required();
   verb->add_option("--positives", args->positives,
                    "Images of the goal reached (any size; converted to the model's input)");
@@ -184,6 +186,16 @@ void add_learn(CLI::App& goal) {
       // The hypotheses in words, most probable first: what the model believes the goal is.
       out["hypotheses"] = nlohmann::json::array();
       for (const goals::HypothesisSummary& h : posterior->summary(5)) out["hypotheses"].push_back(h.text);
+      // What it cannot explain, with the files it means: a warning on stderr, the record in the model and here.
+      const goals::Explanation& e = posterior->explanation();
+      out["explanation"] = e.to_json();
+      if (e.warns()) {
+        std::string files;
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (!e.explained[k] || !e.detected[k]) files += (files.empty() ? "" : ", ") + names[k];
+        std::fprintf(stderr, "warning: the goal model %s (%s)\n", e.text().c_str(),
+                     files.empty() ? "every positive" : files.c_str());
+      }
     }
     std::printf("%s\n", out.dump(1).c_str());
   });
@@ -206,6 +218,9 @@ void add_score(CLI::App& goal) {
     const std::vector<double> z = model.log_odds(images);
     nlohmann::json out = new_document("intent.goal-scores", 1);
     out["model"] = args->model;
+    // The model's own confidence that its positives show a goal it can state, and what it left unexplained.
+    if (const goals::ConceptPosterior* posterior = model.posterior())
+      out["explanation"] = posterior->explanation().to_json();
     out["scores"] = nlohmann::json::array();
     // The log-odds beside p: p rounds to 1 long before the log-odds stop ranking.
     for (std::size_t i = 0; i < z.size(); ++i)

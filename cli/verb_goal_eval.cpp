@@ -1,6 +1,7 @@
 // intent goal eval: the FLO meta-test protocol against the baselines.
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -28,10 +29,11 @@ std::string text(const eval::TypeInterval& v) {
 
 void write_rows(const std::vector<eval::GoalEvalRow>& rows, const std::string& dir) {
   std::ostringstream csv;
-  csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard\n";
+  csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard,flagged,named\n";
   for (const auto& r : rows)
     csv << r.method << "," << r.family << "," << r.shots << "," << r.concept_index << ",\"" << r.concept_spec << "\","
-        << r.held_out_type << "," << r.accuracy << "," << r.auc << "," << r.auc_hard << "\n";
+        << r.held_out_type << "," << r.accuracy << "," << r.auc << "," << r.auc_hard << "," << r.flagged << ","
+        << r.named << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 
@@ -44,15 +46,20 @@ void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummar
         "type are not independent). Scores are log-odds where a method has them (posterior, flo, trunk-head). "
         "posterior-exact is the posterior on the generator's own objects: a ceiling, not a method. Thresholds: "
         "posterior, flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
-        "embedding at the median query score (told the set is balanced); `all` pools the families.\n\n"
-     << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC "
-        "|\n|---|---|---:|---:|---:|---:|---:|\n";
-  for (const eval::GoalEvalCell& c : summary.cells) {
-    char median[16];
-    std::snprintf(median, sizeof median, "%.3f", c.median_auc);
+        "embedding at the median query score (told the set is balanced); `all` pools the families. flagged: the "
+        "share of goals whose posterior warns that it cannot explain its positives (goal learn's warning); named: "
+        "the share whose top hypothesis names the goal's objects, family and zone (parameters aside).\n\n"
+     << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC | flagged | named "
+        "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto share = [](double v) {
+    char out[16];
+    std::snprintf(out, sizeof out, "%.3f", v);
+    return std::isnan(v) ? std::string("–") : std::string(out);
+  };
+  for (const eval::GoalEvalCell& c : summary.cells)
     md << "| " << c.family << " | " << c.method << " | " << c.shots << " | " << text(c.accuracy) << " | " << text(c.auc)
-       << " | " << text(c.auc_hard) << " | " << median << " |\n";
-  }
+       << " | " << text(c.auc_hard) << " | " << share(c.median_auc) << " | " << share(c.flagged) << " | "
+       << share(c.named) << " |\n";
   // Paired by concept: the same concepts and query sets for every method; the first method is the reference.
   if (!summary.paired.empty()) {
     const std::string& reference = config.methods.front();
@@ -133,10 +140,16 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--autoencoder", c.autoencoder, "The autoencoder (goal autoencoder), for embedding");
   verb->add_option("--concepts", c.concepts, "Held-out concepts per family")->capture_default_str();
   verb->add_option("--shots", c.shots, "Positive counts K")->delimiter(',')->capture_default_str();
-  verb->add_option("--families", c.families, "present, zone, near, offset")->delimiter(',')->capture_default_str();
+  verb->add_option("--families", c.families,
+                   "present, zone, near, offset (A a type); FAMILY-colour, FAMILY-shape (A any object of a colour\n"
+                   "or shape, e.g. zone-colour); near-and-zone (near(A,B) and A in a zone); between (A between B and\n"
+                   "C: outside the posterior's grammar); noise (uniform-noise positives)")
+      ->delimiter(',')
+      ->capture_default_str();
   verb->add_option(
           "--methods", c.methods,
-          "posterior (the concept posterior, needs --posterior); posterior-exact (the same on the generator's own\n"
+          "posterior (the concept posterior, needs --posterior); posterior-types (the same with types alone: no\n"
+          "categories, no conjunctions); posterior-exact (the same on the generator's own\n"
           "objects: a ceiling); flo; trunk-distance (nearest positive in the pretrained net's embedding); trunk-head "
           "(the pretrained\n"
           "net's head fitted on the positives against random scenes); pixel; embedding; scratch; oracle")

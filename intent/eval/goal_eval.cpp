@@ -5,7 +5,9 @@
 
 #include "intent/common/error.hpp"
 #include "intent/common/progress.hpp"
+#include "intent/eval/goal_families.hpp"
 #include "intent/goals/baselines.hpp"
+#include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
 #include "intent/goals/metrics.hpp"
 #include "intent/worlds/tabletop.hpp"
@@ -27,14 +29,15 @@ using goals::ScratchConfig;
 
 void GoalEvalConfig::validate() const {
   for (const std::string& m : methods)
-    if (m != "posterior" && m != "posterior-exact" && m != "flo" && m != "trunk-distance" && m != "trunk-head" &&
-        m != "pixel" && m != "embedding" && m != "scratch" && m != "oracle")
+    if (m != "posterior" && m != "posterior-exact" && m != "posterior-types" && m != "flo" && m != "trunk-distance" &&
+        m != "trunk-head" && m != "pixel" && m != "embedding" && m != "scratch" && m != "oracle")
       throw Error("", "methods",
-                  "expected posterior, posterior-exact, flo, trunk-distance, trunk-head, pixel, embedding, scratch or "
+                  "expected posterior, posterior-exact, posterior-types, flo, trunk-distance, trunk-head, pixel, "
+                  "embedding, scratch or "
                   "oracle, got '" +
                       m + "'");
   auto uses = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
-  if ((uses("posterior") || uses("posterior-exact")) && posterior.empty())
+  if ((uses("posterior") || uses("posterior-exact") || uses("posterior-types")) && posterior.empty())
     throw Error("", "posterior", "the posterior methods need a posterior prior (goal posterior-prior)");
   if (uses("flo") && prior.empty()) throw Error("", "prior", "the flo method needs a prior");
   if ((uses("trunk-distance") || uses("trunk-head")) && prior.empty() && pretrained.empty())
@@ -45,7 +48,7 @@ void GoalEvalConfig::validate() const {
     throw Error("", "autoencoder", "the embedding method needs an autoencoder");
   if (methods.empty()) throw Error("", "methods", "expected at least one method");
   if (families.empty()) throw Error("", "families", "expected at least one family");
-  for (const std::string& f : families) worlds::parse_family(f);
+  for (const std::string& f : families) check_goal_family(f);
   worlds::parse_concept_split(split);
   if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
   for (int k : shots)
@@ -67,7 +70,7 @@ Models load_models(const GoalEvalConfig& config) {
   Models m;
   for (const std::string& method : config.methods) {
     if (method == "flo" && !m.prior) m.prior = GoalClassifier::load(config.prior);
-    if ((method == "posterior" || method == "posterior-exact") && !m.posterior) {
+    if (method.rfind("posterior", 0) == 0 && !m.posterior) {
       m.posterior = GoalClassifier::load(config.posterior);
       if (m.posterior->method() != "posterior")
         throw Error(config.posterior, "metadata.posterior", "expected a posterior prior (goal posterior-prior)");
@@ -80,35 +83,47 @@ Models load_models(const GoalEvalConfig& config) {
   return m;
 }
 
-// One held-out concept with its scenes, pictures and (for the posterior methods) detections.
+// One held-out goal with its scenes, pictures and (for the posterior methods) detections.
 struct EvalConcept {
-  worlds::Concept concept;
-  std::vector<worlds::TabletopScene> support_scenes, query_scenes;
+  DrawnGoal goal;
+  std::vector<worlds::TabletopScene> support_scenes, query_scenes;  // noise positives: empty scenes
   std::vector<cv::Mat> support, query, random_scenes;
   std::vector<int> labels, hard_labels;  // hard_labels: -1 for the random negatives, left out of auc_hard
   // The posterior's detections of every scene, once per concept; exact ones from the generator.
   std::vector<SceneDetections> detected_support, detected_query, exact_support, exact_query;
 };
 
-// Concept c of a family and its scenes: they depend only on (seed, family, c).
-EvalConcept draw_concept(const GoalEvalConfig& config, worlds::ConceptFamily family, int c, int max_shots,
+// A 64×64 picture of uniform noise: no scene at all.
+cv::Mat noise_picture(Rng& rng) {
+  cv::Mat out(worlds::kTabletopPx, worlds::kTabletopPx, CV_8UC3);
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x)
+      for (int ch = 0; ch < 3; ++ch) out.at<cv::Vec3b>(y, x)[ch] = static_cast<unsigned char>(rng.below(256));
+  return out;
+}
+
+// Goal c of a family and its scenes: they depend only on (seed, family, c).
+EvalConcept draw_concept(const GoalEvalConfig& config, const std::string& family, int c, int max_shots,
                          const Models& models) {
   const worlds::ConceptSplit split = worlds::parse_concept_split(config.split);
-  Rng rng = Rng(config.seed).split(static_cast<std::uint64_t>(family)).split(static_cast<std::uint64_t>(c));
+  Rng rng = Rng(config.seed).split(goal_family_stream(family)).split(static_cast<std::uint64_t>(c));
   EvalConcept t;
-  t.concept = worlds::sample_concept(family, split, rng);
-  for (int k = 0; k < max_shots; ++k) {
-    t.support_scenes.push_back(worlds::sample_positive(t.concept, split, rng));
-    t.support.push_back(worlds::render_tabletop(t.support_scenes.back()));
-  }
+  t.goal = draw_goal(family, split, c, rng);
+  auto positive = [&](std::vector<worlds::TabletopScene>& scenes, std::vector<cv::Mat>& pictures) {
+    scenes.push_back(t.goal.noise ? worlds::TabletopScene{} : t.goal.positive(rng));
+    pictures.push_back(t.goal.noise ? noise_picture(rng) : worlds::render_tabletop(scenes.back()));
+  };
+  for (int k = 0; k < max_shots; ++k) positive(t.support_scenes, t.support);
   for (int k = 0; k < 2 * config.query; ++k) {
-    const bool positive = k < config.query, hard = k < config.query + config.query / 2;
-    t.query_scenes.push_back(positive ? worlds::sample_positive(t.concept, split, rng)
-                             : hard   ? worlds::sample_hard_negative(t.concept, split, rng)
-                                      : worlds::sample_random_negative(t.concept, split, rng));
-    t.query.push_back(worlds::render_tabletop(t.query_scenes.back()));
-    t.labels.push_back(positive);
-    t.hard_labels.push_back(positive || hard ? positive : -1);
+    const bool is_positive = k < config.query, hard = k < config.query + config.query / 2;
+    if (is_positive) {
+      positive(t.query_scenes, t.query);
+    } else {
+      t.query_scenes.push_back(hard ? t.goal.hard_negative(rng) : t.goal.random_negative(rng));
+      t.query.push_back(worlds::render_tabletop(t.query_scenes.back()));
+    }
+    t.labels.push_back(is_positive);
+    t.hard_labels.push_back(is_positive || hard ? is_positive : -1);
   }
   for (int k = 0; k < config.scratch_negatives; ++k)
     t.random_scenes.push_back(worlds::render_tabletop(worlds::sample_random_scene(split, rng)));
@@ -123,22 +138,61 @@ EvalConcept draw_concept(const GoalEvalConfig& config, worlds::ConceptFamily fam
 
 struct Scored {
   std::vector<double> scores;
-  double threshold = 0.5;  // of accuracy
+  double threshold = 0.5;           // of accuracy
+  double flagged = -1, named = -1;  // the posterior methods' explanation check and readable top hypothesis
 };
+
+// Whether two atoms name the same goal up to their continuous parameters (near and offset: in either order).
+bool same_atom(const worlds::Concept& x, const worlds::Concept& y) {
+  if (x.family != y.family || x.zone != y.zone) return false;
+  return (x.a == y.a && x.b == y.b) || (x.b >= 0 && x.a == y.b && x.b == y.a);
+}
+
+// Whether the summary's atoms are `truth`'s, in either order.
+bool names_goal(const goals::HypothesisSummary& top, const std::vector<worlds::Concept>& truth) {
+  if (truth.size() != (top.also_mean ? 2u : 1u)) return false;
+  if (truth.size() == 1) return same_atom(top.mean, truth[0]);
+  return (same_atom(top.mean, truth[0]) && same_atom(*top.also_mean, truth[1])) ||
+         (same_atom(top.mean, truth[1]) && same_atom(*top.also_mean, truth[0]));
+}
+
+// The posterior's scores of t's queries from its first `shots` positives, with its explanation check and
+// whether its top hypothesis names the goal; positives without any detected object are flagged and score alike.
+Scored posterior_scores(const std::vector<SceneDetections>& support, const std::vector<SceneDetections>& query,
+                        int shots, const goals::PosteriorScalars& scalars, const goals::GrammarOptions& grammar,
+                        const EvalConcept& t) {
+  Scored s;
+  s.threshold = 0.0;
+  const std::vector<SceneDetections> positives(support.begin(), support.begin() + shots);
+  std::optional<ConceptPosterior> fitted;
+  try {
+    fitted = ConceptPosterior::fit(positives, scalars, grammar);
+  } catch (const Error&) {  // no object detected in any positive: goal learn refuses, which counts as flagged
+    s.scores.assign(query.size(), 0.0);
+    s.flagged = 1;
+    s.named = t.goal.truth.empty() ? -1 : 0;
+    return s;
+  }
+  const ConceptPosterior& p = *fitted;
+  for (const SceneDetections& q : query) s.scores.push_back(p.log_odds(q));
+  s.flagged = p.explanation().warns() ? 1 : 0;
+  if (!t.goal.truth.empty()) s.named = names_goal(p.summary(1).front(), t.goal.truth) ? 1 : 0;
+  return s;
+}
 
 // `method`'s scores of t's queries from its first `shots` positives (concept index c seeds scratch).
 Scored score_method(const std::string& method, int shots, int c, const GoalEvalConfig& config, const Models& m,
                     const EvalConcept& t) {
   const std::vector<cv::Mat> positives(t.support.begin(), t.support.begin() + shots);
   Scored s;
-  if (method == "posterior" || method == "posterior-exact") {
+  if (method.rfind("posterior", 0) == 0) {
     const bool exact = method == "posterior-exact";
-    const std::vector<SceneDetections>& from = exact ? t.exact_support : t.detected_support;
-    const ConceptPosterior p = ConceptPosterior::fit(std::vector<SceneDetections>(from.begin(), from.begin() + shots),
-                                                     m.posterior->posterior_scalars());
-    for (const SceneDetections& q : exact ? t.exact_query : t.detected_query) s.scores.push_back(p.log_odds(q));
-    s.threshold = 0.0;
-  } else if (method == "flo") {
+    const goals::GrammarOptions grammar =
+        method == "posterior-types" ? goals::GrammarOptions{false, false} : goals::GrammarOptions{};
+    return posterior_scores(exact ? t.exact_support : t.detected_support, exact ? t.exact_query : t.detected_query,
+                            shots, m.posterior->posterior_scalars(), grammar, t);
+  }
+  if (method == "flo") {
     s.scores = m.prior->adapted(positives, config.steps).log_odds(t.query);
     s.threshold = 0.0;
   } else if (method == "trunk-distance") {
@@ -159,8 +213,7 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
     sc.seed = config.seed + static_cast<std::uint64_t>(c);
     s.scores = scratch_scores(positives, t.random_scenes, t.query, sc);
   } else {  // oracle
-    for (const worlds::TabletopScene& q : t.query_scenes)
-      s.scores.push_back(worlds::concept_holds(t.concept, q) ? 1.0 : 0.0);
+    for (const worlds::TabletopScene& q : t.query_scenes) s.scores.push_back(t.goal.holds(q) ? 1.0 : 0.0);
   }
   return s;
 }
@@ -175,9 +228,8 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
   Progress progress("goal eval", static_cast<std::int64_t>(config.families.size()) * config.concepts, "concept");
   std::int64_t done = 0;
   for (const std::string& family_name : config.families) {
-    const worlds::ConceptFamily family = worlds::parse_family(family_name);
     for (int c = 0; c < config.concepts; ++c) {
-      const EvalConcept t = draw_concept(config, family, c, max_shots, models);
+      const EvalConcept t = draw_concept(config, family_name, c, max_shots, models);
       for (int shots : config.shots)
         for (const std::string& method : config.methods) {
           const Scored s = score_method(method, shots, c, config, models, t);
@@ -185,9 +237,9 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
           std::vector<int> hard_only;
           for (std::size_t q = 0; q < s.scores.size(); ++q)
             if (t.hard_labels[q] >= 0) hard_scores.push_back(s.scores[q]), hard_only.push_back(t.hard_labels[q]);
-          rows.push_back({method, family_name, t.concept.spec(), shots, c, t.concept.a,
+          rows.push_back({method, family_name, t.goal.spec, shots, c, t.goal.cluster,
                           accuracy(s.scores, t.labels, s.threshold), roc_auc(s.scores, t.labels),
-                          roc_auc(hard_scores, hard_only)});
+                          roc_auc(hard_scores, hard_only), s.flagged, s.named});
         }
       progress.update(++done, family_name);
     }

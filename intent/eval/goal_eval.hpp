@@ -20,14 +20,16 @@ struct GoalEvalConfig {
   std::string autoencoder;  ///< for embedding
   int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
+  /// present, zone, near, offset; FAMILY-colour, FAMILY-shape; near-and-zone; between; noise (eval/goal_families.hpp).
   std::vector<std::string> families{"present", "zone", "near", "offset"};
   /// posterior (the concept posterior over the posterior prior's
   /// detections); posterior-exact (the same posterior on the generator's own
   /// objects: the ceiling a perfect detector would give, never a method);
-  /// flo; trunk-distance (nearest positive in the pretrained net's
-  /// embedding); trunk-head (the pretrained net's head fitted on the
-  /// positives against scratch_negatives random scenes); pixel; embedding
-  /// (autoencoder); scratch; oracle. The first is the reference of the paired table.
+  /// posterior-types (the posterior of types alone, without categories and
+  /// conjunctions: the grammar before it was opened, an ablation); flo; trunk-distance (nearest positive in the
+  /// pretrained net's embedding); trunk-head (the pretrained net's head fitted on the positives against
+  /// scratch_negatives random scenes); pixel; embedding (autoencoder); scratch; oracle. The first is the reference of
+  /// the paired table.
   std::vector<std::string> methods{"flo", "trunk-distance", "trunk-head", "pixel", "embedding", "scratch", "oracle"};
   std::string split = "test";
   int query = 20;              ///< positives and as many negatives per concept
@@ -46,10 +48,15 @@ struct GoalEvalRow {
   std::string method, family, concept_spec;
   int shots = 0;
   int concept_index = 0;
-  int held_out_type = 0;  ///< the concept's object type A (what CIs cluster by)
+  int held_out_type = 0;  ///< the goal's object A, a descriptor (what CIs cluster by; noise: the goal's index)
   double accuracy = 0.0;
   double auc = 0.0;
   double auc_hard = 0.0;  ///< positives against the hard negatives alone
+  /// posterior methods: 1 when the explanation check warns (goals::Explanation::warns), else 0; -1 for the rest.
+  double flagged = -1;
+  /// posterior methods: 1 when the top hypothesis names the goal's atoms (parameters aside), else 0; -1 for
+  /// the rest and for goals outside the grammar.
+  double named = -1;
 };
 
 /// Runs the protocol; shows progress on stderr. The query negatives are

@@ -1,5 +1,6 @@
 #include "intent/eval/goal_eval_summary.hpp"
 
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -21,6 +22,14 @@ std::vector<int> clusters(const Group& g) {
   std::vector<int> c;
   for (const GoalEvalRow* r : g) c.push_back(r->held_out_type);
   return c;
+}
+
+// The mean of `field` over the rows where it is >= 0; NaN where none is.
+double rate(const Group& g, double GoalEvalRow::*field) {
+  double sum = 0, n = 0;
+  for (const GoalEvalRow* r : g)
+    if (r->*field >= 0) sum += r->*field, n += 1;
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
 TypeInterval interval(const std::vector<double>& values, const std::vector<int>& types) {
@@ -47,7 +56,8 @@ GoalEvalSummary summarize_goal_eval(const GoalEvalConfig& config, const std::vec
         summary.cells.push_back({f, m, k, interval(column(g, &GoalEvalRow::accuracy), clusters(g)),
                                  interval(column(g, &GoalEvalRow::auc), clusters(g)),
                                  interval(column(g, &GoalEvalRow::auc_hard), clusters(g)),
-                                 quantile(column(g, &GoalEvalRow::auc), 0.5)});
+                                 quantile(column(g, &GoalEvalRow::auc), 0.5), rate(g, &GoalEvalRow::flagged),
+                                 rate(g, &GoalEvalRow::named)});
       }
   if (config.methods.size() < 2) return summary;
   const std::string& reference = config.methods.front();

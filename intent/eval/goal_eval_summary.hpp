@@ -22,6 +22,9 @@ struct GoalEvalCell {
   int shots = 0;
   TypeInterval accuracy, auc, auc_hard;
   double median_auc = 0.0;
+  /// The share of goals the explanation check flags and whose top hypothesis names the goal, over the rows
+  /// that have them (GoalEvalRow::flagged, named); NaN where none has.
+  double flagged = 0.0, named = 0.0;
 };
 
 /// ROC-AUC of `reference` (config.methods' first) minus that of `method`, paired by concept.

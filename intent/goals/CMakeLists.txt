@@ -8,7 +8,9 @@ add_library(intent_goals
   metrics.cpp
   goal_net_spec.cpp
   goal_net.cpp
+  concept_grammar.cpp
   concept_posterior.cpp
+  concept_posterior_io.cpp
   concept_posterior_fit.cpp
   flo_meta_train.cpp
   goal_classifier.cpp

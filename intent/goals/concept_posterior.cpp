@@ -10,6 +10,7 @@
 
 #include "intent/common/error.hpp"
 #include "intent/common/logistic.hpp"
+#include "intent/goals/concept_grammar.hpp"
 
 namespace intent::goals {
 
@@ -18,28 +19,34 @@ using worlds::ConceptFamily;
 
 namespace {
 
-// The sizes |h| (DESIGN §5.1): the probability that a given object type is
-// on a random table (about 3 objects of some 60 types), that it lies in a
-// given zone, and the area objects are placed in; a relation's size is the
-// share of that area its displacements cover. The family priors, which are
-// meta-learned, absorb what these constants get wrong.
-constexpr double kPresence = 0.05;
-constexpr double kInZone = 0.15;
-constexpr double kPlacementArea =
-    (worlds::kTabletopPx - 2 * worlds::kPlacementMargin) * (worlds::kTabletopPx - 2 * worlds::kPlacementMargin);
-constexpr double kMinLength = worlds::kObjectSeparation;  // no two objects are closer
-constexpr double kMaxOffset = 30.0;                       // offsets: lengths in [12, 30] px (worlds::parse_concept)
-constexpr double kNearFirst = 13.0, kNearLast = 40.0;     // near: ρ = 13, 14, ..., 40 px
-const double kTolerances[] = {1, 2, 3, 4, 5, 6, 8, 10};   // offset: τ, px
-constexpr double kGridPx = 0.5;                           // offset: the target displacement's grid
-constexpr int kGridHalf = 24;                             // ... ±12 px around the positives' median
-constexpr int kMaxTypes = 4;                              // candidate objects (scenes hold at most 4)
-constexpr double kDropBelow = 16.0;                       // hypotheses below e^-16 of the best are dropped
-constexpr std::size_t kMaxHypotheses = 4096;
-constexpr double kNegligible = 1e-3;  // detections and pairs whose type weight is below this count as absent
+using grammar::Candidate;
 
-// Soft "value <= limit".
-double soft_at_most(double value, double limit, double softness) { return logistic((limit - value) / softness); }
+// Offsets and near distances: the grid the posterior searches (worlds::parse_concept's ranges).
+constexpr double kMinLength = worlds::kObjectSeparation;
+constexpr double kMaxOffset = 30.0;                      // offsets: lengths in [12, 30] px
+constexpr double kNearFirst = 13.0, kNearLast = 40.0;    // near: ρ = 13, 14, ..., 40 px
+const double kTolerances[] = {1, 2, 3, 4, 5, 6, 8, 10};  // offset: τ, px
+constexpr double kGridPx = 0.5;                          // offset: the target displacement's grid
+constexpr int kGridHalf = 24;                            // ... ±12 px around the positives' median
+// Candidate objects: scenes hold at most 4 objects; a category competes with the types that fit it.
+constexpr int kMaxTypes = 4, kMaxColours = 2, kMaxShapes = 2;
+constexpr double kDropBelow = 16.0;  // hypotheses below e^-16 of the best are dropped
+constexpr std::size_t kMaxHypotheses = 4096;
+// Conjunctions pair the best kConjoinPerGroup hypotheses of each of the kConjoinGroups most probable groups.
+constexpr int kConjoinGroups = 12, kConjoinPerGroup = 4;
+// Priors: a colour or shape is a priori as probable as one type (the size
+// principle alone makes five different yellow shapes "yellow"); a second
+// atom costs its own prior and a factor 1/2, and an object it shares with
+// the first is not chosen twice; the background (no hypothesis of the
+// grammar) has prior 0.01 against the family priors' scale.
+const double kLogType = -std::log(static_cast<double>(worlds::kTabletopTypes));
+const double kLogSecondType = -std::log(static_cast<double>(worlds::kTabletopTypes - 1));
+const double kLogConjunction = std::log(0.5);
+const double kLogBackground = std::log(0.01);
+constexpr double kConfident = 0.5;  // a detection's weight and top type probability
+// A positive is explained when the top hypothesis gives it at least a tenth of the likelihood ratio of a scene
+// that meets it fully: an object detected near a boundary still counts, one the hypothesis does not name not.
+constexpr double kExplained = 0.1;
 
 double log_sum_exp(const std::vector<double>& v) {
   if (v.empty()) return -std::numeric_limits<double>::infinity();
@@ -49,100 +56,36 @@ double log_sum_exp(const std::vector<double>& v) {
   return m + std::log(s);
 }
 
-double log_size_of(const Concept& c) {
-  switch (c.family) {
-    case ConceptFamily::Present:
-      return std::log(kPresence);
-    case ConceptFamily::Zone:
-      return std::log(kPresence * kInZone);
-    case ConceptFamily::Near:
-      return std::log(
-          kPresence * kPresence *
-          std::clamp(M_PI * (c.distance * c.distance - kMinLength * kMinLength) / kPlacementArea, 1e-3, 1.0));
-    case ConceptFamily::Offset:
-      return std::log(kPresence * kPresence * std::min(1.0, M_PI * c.tolerance * c.tolerance / kPlacementArea));
-  }
-  return 0.0;
-}
-
-// What a scene offers a hypothesis's objects: the type weight of each
-// detection of A (unary) or of each ordered pair (A, B) with A's displacement
-// from B.
-struct Candidate {
-  double weight;  // w_i t_i[A] (· z_i[zone]) or w_i t_i[A] w_j t_j[B]
-  double dx, dy;  // pairs: x_i - x_j, px
-};
-
-std::vector<Candidate> unary_candidates(const SceneDetections& scene, int a, int zone) {
-  std::vector<Candidate> out;
-  for (const Detection& d : scene) {
-    const double w =
-        d.weight * d.type[static_cast<std::size_t>(a)] * (zone < 0 ? 1.0 : d.zone[static_cast<std::size_t>(zone + 1)]);
-    if (w > kNegligible) out.push_back({w, 0, 0});
-  }
-  return out;
-}
-
-std::vector<Candidate> pair_candidates(const SceneDetections& scene, int a, int b) {
-  std::vector<Candidate> out;
-  for (std::size_t i = 0; i < scene.size(); ++i) {
-    const double wa = scene[i].weight * scene[i].type[static_cast<std::size_t>(a)];
-    if (wa <= kNegligible) continue;
-    for (std::size_t j = 0; j < scene.size(); ++j) {
-      const double w = i == j ? 0.0 : wa * scene[j].weight * scene[j].type[static_cast<std::size_t>(b)];
-      if (w > kNegligible) out.push_back({w, scene[i].x - scene[j].x, scene[i].y - scene[j].y});
-    }
-  }
-  return out;
-}
-
-std::vector<Candidate> candidates_for(const SceneDetections& scene, const Concept& c) {
-  switch (c.family) {
-    case ConceptFamily::Present:
-      return unary_candidates(scene, c.a, -1);
-    case ConceptFamily::Zone:
-      return unary_candidates(scene, c.a, c.zone);
-    default:
-      return pair_candidates(scene, c.a, c.b);
-  }
-}
-
-// m_h: how well the scene's best candidate satisfies h, in [0, 1].
-double membership(const Concept& c, const std::vector<Candidate>& candidates, double softness) {
-  double m = 0;
-  for (const Candidate& k : candidates) {
-    double g = 1.0;
-    if (c.family == ConceptFamily::Near)
-      g = soft_at_most(std::hypot(k.dx, k.dy), c.distance, softness);
-    else if (c.family == ConceptFamily::Offset)
-      g = soft_at_most(std::hypot(k.dx - c.dx, k.dy - c.dy), c.tolerance, softness);
-    m = std::max(m, k.weight * g);
-  }
-  return m;
-}
-
-// log p(scene | h) / p(scene): the size principle with a noise floor.
-double log_likelihood_ratio(double m, double log_size, double noise) {
-  return std::log((1.0 - noise) * m * std::exp(-log_size) + noise);
-}
-
-// Hypotheses grouped by everything but their continuous parameters, for
-// scoring (one candidate list per group) and for the summary.
+// Atoms grouped by everything but their continuous parameters, for scoring
+// (one candidate list per group) and for the summary.
 using GroupKey = std::tuple<int, int, int, int>;  // family, a, b, zone
 GroupKey key_of(const Concept& c) { return {static_cast<int>(c.family), c.a, c.b, c.zone}; }
+using HypothesisKey = std::pair<GroupKey, GroupKey>;  // the second atom's: family -1 for none
+HypothesisKey key_of(const Hypothesis& h) {
+  return {key_of(h.concept), h.also ? key_of(*h.also) : GroupKey{-1, -1, -1, -1}};
+}
 
-// Scores hypotheses of one group against each positive's candidates.
+// An atom's score during fitting, with its prior kept for conjunctions.
+struct ScoredAtom {
+  Hypothesis h;
+  double log_prior;
+};
+
+// Scores atoms of one group against each positive's candidates.
 struct GroupScorer {
   const std::vector<std::vector<Candidate>>& per_positive;
   const PosteriorScalars& s;
   double log_prior;  // family prior and the prior of the discrete choices
-  std::vector<Hypothesis>& out;
+  std::vector<ScoredAtom>& out;
   void operator()(const Concept& c, double log_param_prior) const {
-    const double log_size = log_size_of(c);
-    double lp = log_prior + log_param_prior;
+    Hypothesis h;
+    h.concept = c;
+    h.log_size = grammar::log_atom_size(c);
+    const double prior = log_prior + log_param_prior;
+    h.log_posterior = prior;
     for (const std::vector<Candidate>& k : per_positive)
-      lp += log_likelihood_ratio(membership(c, k, s.softness_px), log_size, s.noise);
-    out.push_back({c, log_size, lp});
+      h.log_posterior += grammar::log_likelihood_ratio(grammar::membership(c, k, s.softness_px), h.log_size, s.noise);
+    out.push_back({h, prior});
   }
 };
 
@@ -152,18 +95,6 @@ double median(std::vector<double> v) {
   if (v.size() % 2 == 0)
     m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2)));
   return m;
-}
-
-std::string signed_px(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%+.1f", v);
-  return buf;
-}
-
-std::string fixed(double v, const char* format = "%.2f") {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
 }
 
 }  // namespace
@@ -212,35 +143,41 @@ PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
 
 namespace {
 
-// The (at most kMaxTypes) types the positives share best: each positive's
-// strongest detection of the type, under the noise floor.
-std::vector<int> shared_types(const std::vector<SceneDetections>& positives, double noise) {
+// The descriptors the positives share best, at most `keep` of `level`: each
+// positive's strongest detection of the descriptor, under the noise floor.
+void add_shared(const std::vector<SceneDetections>& positives, double noise, worlds::DescriptorLevel level, int keep,
+                std::vector<int>& out) {
   std::vector<std::pair<double, int>> shared;
-  for (int t = 0; t < worlds::kTabletopTypes; ++t) {
+  for (int d = 0; d < worlds::kObjectDescriptors; ++d) {
+    if (worlds::level_of(d) != level) continue;
     double score = 0, total = 0;
     for (const SceneDetections& scene : positives) {
       double best = 0;
-      for (const Detection& d : scene) best = std::max(best, d.weight * d.type[static_cast<std::size_t>(t)]);
+      for (const Detection& det : scene) best = std::max(best, grammar::descriptor_probability(det, d));
       score += std::log(noise + (1 - noise) * best);
       total += best;
     }
-    if (total >= 0.5) shared.push_back({score, t});
+    if (total >= 0.5) shared.push_back({score, d});
   }
   std::sort(shared.begin(), shared.end(), std::greater<>());
+  for (std::size_t i = 0; i < shared.size() && static_cast<int>(i) < keep; ++i) out.push_back(shared[i].second);
+}
+
+std::vector<int> shared_descriptors(const std::vector<SceneDetections>& positives, double noise, bool categories) {
   std::vector<int> out;
-  for (std::size_t i = 0; i < shared.size() && i < kMaxTypes; ++i) out.push_back(shared[i].second);
+  add_shared(positives, noise, worlds::DescriptorLevel::Type, kMaxTypes, out);
+  if (!categories) return out;
+  add_shared(positives, noise, worlds::DescriptorLevel::Colour, kMaxColours, out);
+  add_shared(positives, noise, worlds::DescriptorLevel::Shape, kMaxShapes, out);
   return out;
 }
 
 std::vector<std::vector<Candidate>> candidates_per_positive(const std::vector<SceneDetections>& positives,
                                                             const Concept& c) {
   std::vector<std::vector<Candidate>> out;
-  for (const SceneDetections& scene : positives) out.push_back(candidates_for(scene, c));
+  for (const SceneDetections& scene : positives) out.push_back(grammar::candidates_for(scene, c));
   return out;
 }
-
-const double kLogType = -std::log(static_cast<double>(worlds::kTabletopTypes));
-const double kLogSecondType = -std::log(static_cast<double>(worlds::kTabletopTypes - 1));
 
 double family_prior(const PosteriorScalars& s, ConceptFamily f) {
   return s.family_log_prior[static_cast<std::size_t>(f)];
@@ -248,7 +185,7 @@ double family_prior(const PosteriorScalars& s, ConceptFamily f) {
 
 // present(a) and zone(a, z) for every zone colour.
 void add_unary(int a, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
-               std::vector<Hypothesis>& all) {
+               std::vector<ScoredAtom>& all) {
   Concept c;
   c.a = a;
   c.family = ConceptFamily::Present;
@@ -261,22 +198,11 @@ void add_unary(int a, const std::vector<SceneDetections>& positives, const Poste
   }
 }
 
-// near(a, b, ρ) on ρ's grid, and offset(a, b, c, τ) with the target on a
-// 0.5-px grid around the positives' median displacement (each positive's
-// strongest pair), uniform in prior over the lengths an offset may have.
-void add_relations(int a, int b, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
-                   std::vector<Hypothesis>& all) {
-  Concept r;
-  r.a = a, r.b = b;
-  r.family = ConceptFamily::Near;
-  const std::vector<std::vector<Candidate>> pairs = candidates_per_positive(positives, r);
-  const double log_pair = kLogType + kLogSecondType;
-  const GroupScorer near{pairs, s, family_prior(s, ConceptFamily::Near) + log_pair, all};
-  const double log_rho = -std::log(kNearLast - kNearFirst + 1);
-  for (double rho = kNearFirst; rho <= kNearLast; rho += 1) {
-    r.distance = rho;
-    near(r, log_rho);
-  }
+// offset(a, b, c, τ) with the target on a 0.5-px grid around the positives'
+// median displacement (each positive's strongest pair), uniform in prior
+// over the lengths an offset may have.
+void add_offsets(Concept r, const std::vector<std::vector<Candidate>>& pairs, const PosteriorScalars& s,
+                 std::vector<ScoredAtom>& all) {
   std::vector<double> xs, ys;
   for (const std::vector<Candidate>& k : pairs) {
     if (k.empty()) continue;
@@ -288,7 +214,7 @@ void add_relations(int a, int b, const std::vector<SceneDetections>& positives, 
   const double cx = std::round(median(xs) / kGridPx) * kGridPx, cy = std::round(median(ys) / kGridPx) * kGridPx;
   r.family = ConceptFamily::Offset;
   r.distance = 0;
-  const GroupScorer offset{pairs, s, family_prior(s, ConceptFamily::Offset) + log_pair, all};
+  const GroupScorer offset{pairs, s, family_prior(s, ConceptFamily::Offset) + kLogType + kLogSecondType, all};
   const double log_target = std::log(kGridPx * kGridPx / (M_PI * (kMaxOffset * kMaxOffset - kMinLength * kMinLength)));
   const double log_tau = -std::log(static_cast<double>(std::size(kTolerances)));
   for (int u = -kGridHalf; u <= kGridHalf; ++u)
@@ -303,165 +229,179 @@ void add_relations(int a, int b, const std::vector<SceneDetections>& positives, 
     }
 }
 
+// near(a, b, ρ) on ρ's grid and the offsets of (a, b).
+void add_relations(int a, int b, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
+                   std::vector<ScoredAtom>& all) {
+  Concept r;
+  r.a = a, r.b = b;
+  r.family = ConceptFamily::Near;
+  const std::vector<std::vector<Candidate>> pairs = candidates_per_positive(positives, r);
+  const GroupScorer near{pairs, s, family_prior(s, ConceptFamily::Near) + kLogType + kLogSecondType, all};
+  const double log_rho = -std::log(kNearLast - kNearFirst + 1);
+  for (double rho = kNearFirst; rho <= kNearLast; rho += 1) {
+    r.distance = rho;
+    near(r, log_rho);
+  }
+  add_offsets(r, pairs, s, all);
+}
+
+// The best kConjoinPerGroup atoms of each of the kConjoinGroups best groups, group by group.
+std::vector<std::vector<const ScoredAtom*>> conjoinable_atoms(const std::vector<ScoredAtom>& atoms) {
+  std::vector<const ScoredAtom*> order;
+  for (const ScoredAtom& a : atoms) order.push_back(&a);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const ScoredAtom* u, const ScoredAtom* v) { return u->h.log_posterior > v->h.log_posterior; });
+  std::map<GroupKey, std::size_t> index;
+  std::vector<std::vector<const ScoredAtom*>> groups;
+  for (const ScoredAtom* a : order) {
+    const auto [it, added] = index.emplace(key_of(a->h.concept), groups.size());
+    if (added) {
+      if (static_cast<int>(groups.size()) == kConjoinGroups) continue;
+      groups.emplace_back();
+    }
+    if (it->second < groups.size() && static_cast<int>(groups[it->second].size()) < kConjoinPerGroup)
+      groups[it->second].push_back(a);
+  }
+  return groups;
+}
+
+// Two-atom conjunctions of the best atoms' groups (grammar::conjoinable).
+void add_conjunctions(const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
+                      std::vector<ScoredAtom>& all) {
+  const std::vector<std::vector<const ScoredAtom*>> groups = conjoinable_atoms(all);
+  std::vector<std::vector<std::vector<Candidate>>> candidates;  // [group][positive]
+  for (const std::vector<const ScoredAtom*>& g : groups)
+    candidates.push_back(candidates_per_positive(positives, g.front()->h.concept));
+  std::vector<ScoredAtom> conjunctions;
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (std::size_t h = g + 1; h < groups.size(); ++h) {
+      if (!grammar::conjoinable(groups[g].front()->h.concept, groups[h].front()->h.concept)) continue;
+      for (std::size_t i = 0; i < groups[g].size(); ++i)
+        for (std::size_t j = 0; j < groups[h].size(); ++j) {
+          ScoredAtom c{groups[g][i]->h, groups[g][i]->log_prior + groups[h][j]->log_prior + kLogConjunction};
+          c.h.also = groups[h][j]->h.concept;
+          c.h.log_size = grammar::log_size(c.h);
+          // An object both atoms name is chosen once.
+          c.log_prior -= kLogType * static_cast<double>(grammar::shared_objects(c.h.concept, *c.h.also).size());
+          c.h.log_posterior = c.log_prior;
+          for (std::size_t k = 0; k < positives.size(); ++k)
+            c.h.log_posterior +=
+                grammar::log_likelihood_ratio(grammar::conjunction_membership(c.h.concept, candidates[g][k], *c.h.also,
+                                                                              candidates[h][k], s.softness_px),
+                                              c.h.log_size, s.noise);
+          conjunctions.push_back(c);
+        }
+    }
+  all.insert(all.end(), conjunctions.begin(), conjunctions.end());
+}
+
 // The kMaxHypotheses most probable within e^-kDropBelow of the best, normalised.
-void keep_and_normalise(std::vector<Hypothesis>& all) {
+std::vector<Hypothesis> keep_and_normalise(std::vector<ScoredAtom>& all) {
   std::sort(all.begin(), all.end(),
-            [](const Hypothesis& u, const Hypothesis& v) { return u.log_posterior > v.log_posterior; });
-  const double best = all.front().log_posterior;
-  std::size_t keep = 0;
-  while (keep < all.size() && keep < kMaxHypotheses && all[keep].log_posterior >= best - kDropBelow) ++keep;
-  all.resize(keep);
+            [](const ScoredAtom& u, const ScoredAtom& v) { return u.h.log_posterior > v.h.log_posterior; });
+  const double best = all.front().h.log_posterior;
+  std::vector<Hypothesis> out;
+  for (std::size_t k = 0; k < all.size() && k < kMaxHypotheses && all[k].h.log_posterior >= best - kDropBelow; ++k)
+    out.push_back(all[k].h);
   std::vector<double> lp;
-  for (const Hypothesis& h : all) lp.push_back(h.log_posterior);
+  for (const Hypothesis& h : out) lp.push_back(h.log_posterior);
   const double z = log_sum_exp(lp);
-  for (Hypothesis& h : all) h.log_posterior -= z;
+  for (Hypothesis& h : out) h.log_posterior -= z;
+  return out;
+}
+
+bool confidently_detected(const SceneDetections& scene) {
+  for (const Detection& d : scene)
+    if (d.weight >= kConfident && *std::max_element(d.type.begin(), d.type.end()) >= kConfident) return true;
+  return false;
 }
 
 }  // namespace
 
-ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& s) {
+ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
+                                       const GrammarOptions& options) {
   if (positives.empty()) throw Error("", "positives", "expected at least one positive scene");
   s.validate();
-  const std::vector<int> types = shared_types(positives, s.noise);
-  std::vector<Hypothesis> all;
-  for (int a : types) {
+  const std::vector<int> objects = shared_descriptors(positives, s.noise, options.categories);
+  std::vector<ScoredAtom> all;
+  for (int a : objects) {
     add_unary(a, positives, s, all);
     // near(A, B, ρ) is near(B, A, ρ) and offset(A, B, c, τ) is offset(B, A, -c, τ): one of each pair, A < B.
-    for (int b : types)
-      if (a < b) add_relations(a, b, positives, s, all);
+    for (int b : objects)
+      if (a < b && worlds::descriptors_disjoint(a, b)) add_relations(a, b, positives, s, all);
   }
   if (all.empty()) throw Error("", "positives", "no object was detected in the positive scenes");
-  keep_and_normalise(all);
+  if (options.conjunctions) add_conjunctions(positives, s, all);
+  std::vector<double> lp;
+  for (const ScoredAtom& a : all) lp.push_back(a.h.log_posterior);
   ConceptPosterior p;
+  p.explanation_.confidence = logistic(log_sum_exp(lp) - kLogBackground);
   p.scalars_ = s;
-  p.hypotheses_ = std::move(all);
+  p.hypotheses_ = keep_and_normalise(all);
   p.positives_ = static_cast<int>(positives.size());
   p.finish();
+  p.explain(positives);
   return p;
+}
+
+void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
+  // Each positive's membership averaged over the top group's hypotheses by their posterior: a positive the
+  // group's most probable parameters leave just outside, its others include, is explained.
+  const HypothesisSummary top = summary(1).front();
+  const HypothesisKey top_key = key_of(Hypothesis{top.mean, top.also_mean, 0, 0});
+  for (const SceneDetections& scene : positives) {
+    std::vector<Candidate> first, second;
+    double mass = 0, m = 0;
+    for (const Hypothesis& h : hypotheses_) {
+      if (key_of(h) != top_key) continue;
+      if (mass == 0) {
+        first = grammar::candidates_for(scene, h.concept);
+        if (h.also) second = grammar::candidates_for(scene, *h.also);
+      }
+      const double w = std::exp(h.log_posterior);
+      mass += w;
+      m += w * (h.also ? grammar::conjunction_membership(h.concept, first, *h.also, second, scalars_.softness_px)
+                       : grammar::membership(h.concept, first, scalars_.softness_px));
+    }
+    explanation_.explained.push_back(m >= kExplained * mass);
+    explanation_.detected.push_back(confidently_detected(scene));
+  }
 }
 
 void ConceptPosterior::finish() {
   std::vector<double> terms;
   for (const Hypothesis& h : hypotheses_)
-    terms.push_back(h.log_posterior + log_likelihood_ratio(1.0, h.log_size, scalars_.noise));
+    terms.push_back(h.log_posterior + grammar::log_likelihood_ratio(1.0, h.log_size, scalars_.noise));
   log_ratio_max_ = log_sum_exp(terms);
   std::map<GroupKey, int> index;
-  group_.clear(), group_concept_.clear();
-  for (const Hypothesis& h : hypotheses_) {
-    const auto [it, added] = index.emplace(key_of(h.concept), static_cast<int>(group_concept_.size()));
-    if (added) group_concept_.push_back(h.concept);
-    group_.push_back(it->second);
-  }
+  atom_group_.clear(), group_concept_.clear();
+  auto group_of = [&](const Concept& c) {
+    const auto [it, added] = index.emplace(key_of(c), static_cast<int>(group_concept_.size()));
+    if (added) group_concept_.push_back(c);
+    return it->second;
+  };
+  for (const Hypothesis& h : hypotheses_) atom_group_.push_back({group_of(h.concept), h.also ? group_of(*h.also) : -1});
 }
 
 double ConceptPosterior::log_predictive_ratio(const SceneDetections& scene) const {
-  // Σ_h p(h | positives) · p(scene | h) / p(scene), one candidate list per group of hypotheses.
+  // Σ_h p(h | positives) · p(scene | h) / p(scene), one candidate list per group of atoms.
   std::vector<std::vector<Candidate>> candidates;
-  for (const Concept& c : group_concept_) candidates.push_back(candidates_for(scene, c));
+  for (const Concept& c : group_concept_) candidates.push_back(grammar::candidates_for(scene, c));
   std::vector<double> terms(hypotheses_.size());
   for (std::size_t i = 0; i < hypotheses_.size(); ++i) {
     const Hypothesis& h = hypotheses_[i];
-    const double m = membership(h.concept, candidates[static_cast<std::size_t>(group_[i])], scalars_.softness_px);
-    terms[i] = h.log_posterior + log_likelihood_ratio(m, h.log_size, scalars_.noise);
+    const std::vector<Candidate>& first = candidates[static_cast<std::size_t>(atom_group_[i][0])];
+    const double m = h.also ? grammar::conjunction_membership(h.concept, first, *h.also,
+                                                              candidates[static_cast<std::size_t>(atom_group_[i][1])],
+                                                              scalars_.softness_px)
+                            : grammar::membership(h.concept, first, scalars_.softness_px);
+    terms[i] = h.log_posterior + grammar::log_likelihood_ratio(m, h.log_size, scalars_.noise);
   }
   return log_sum_exp(terms);
 }
 
 double ConceptPosterior::log_odds(const SceneDetections& scene) const {
   return scalars_.scale * (log_predictive_ratio(scene) - scalars_.relative * log_ratio_max_) + scalars_.bias;
-}
-
-std::vector<HypothesisSummary> ConceptPosterior::summary(std::size_t top) const {
-  struct Acc {
-    double mass = 0, m1 = 0, m2 = 0, x1 = 0, y1 = 0, x2 = 0, y2 = 0, t1 = 0;
-    Concept first;
-  };
-  std::map<GroupKey, Acc> groups;
-  for (const Hypothesis& h : hypotheses_) {
-    Acc& g = groups[key_of(h.concept)];
-    if (g.mass == 0) g.first = h.concept;
-    const double w = std::exp(h.log_posterior);
-    const Concept& c = h.concept;
-    g.mass += w;
-    g.m1 += w * c.distance, g.m2 += w * c.distance * c.distance;
-    g.x1 += w * c.dx, g.y1 += w * c.dy, g.x2 += w * c.dx * c.dx, g.y2 += w * c.dy * c.dy;
-    g.t1 += w * c.tolerance;
-  }
-  std::vector<HypothesisSummary> out;
-  for (const auto& [key, g] : groups) {
-    HypothesisSummary s;
-    s.mass = g.mass;
-    s.mean = g.first;
-    const std::string A = worlds::describe_object_type(g.first.a);
-    switch (g.first.family) {
-      case ConceptFamily::Present:
-        s.text = "present: " + A;
-        break;
-      case ConceptFamily::Zone:
-        s.text = "zone: " + A + " inside the " + worlds::zone_colour_name(g.first.zone) + " zone";
-        break;
-      case ConceptFamily::Near: {
-        s.mean.distance = g.m1 / g.mass;
-        s.spread_px = std::sqrt(std::max(0.0, g.m2 / g.mass - s.mean.distance * s.mean.distance));
-        s.text = "near: " + A + " within " + fixed(s.mean.distance, "%.1f") + " px ± " + fixed(s.spread_px, "%.1f") +
-                 " of the " + worlds::describe_object_type(g.first.b);
-        break;
-      }
-      case ConceptFamily::Offset: {
-        s.mean.dx = g.x1 / g.mass, s.mean.dy = g.y1 / g.mass, s.mean.tolerance = g.t1 / g.mass;
-        const double vx = g.x2 / g.mass - s.mean.dx * s.mean.dx, vy = g.y2 / g.mass - s.mean.dy * s.mean.dy;
-        s.spread_px = std::sqrt(std::max(0.0, 0.5 * (vx + vy)));
-        s.text = "offset: " + A + " at (" + signed_px(s.mean.dx) + ", " + signed_px(s.mean.dy) + ") px ± " +
-                 fixed(s.spread_px, "%.1f") + " from the " + worlds::describe_object_type(g.first.b) + " (τ " +
-                 fixed(s.mean.tolerance, "%.1f") + " px)";
-        break;
-      }
-    }
-    s.text += ": " + fixed(s.mass);
-    out.push_back(s);
-  }
-  std::sort(out.begin(), out.end(),
-            [](const HypothesisSummary& u, const HypothesisSummary& v) { return u.mass > v.mass; });
-  if (out.size() > top) out.resize(top);
-  return out;
-}
-
-nlohmann::json ConceptPosterior::to_json() const {
-  nlohmann::json table = nlohmann::json::array();
-  for (const Hypothesis& h : hypotheses_)
-    table.push_back({{"concept", h.concept.spec()}, {"log_size", h.log_size}, {"log_posterior", h.log_posterior}});
-  nlohmann::json summaries = nlohmann::json::array();
-  for (const HypothesisSummary& s : summary()) summaries.push_back(s.text);
-  return {{"scalars", scalars_.to_json()}, {"positives", positives_}, {"summary", summaries}, {"hypotheses", table}};
-}
-
-ConceptPosterior ConceptPosterior::from_json(const JsonField& f) {
-  ConceptPosterior p;
-  p.scalars_ = PosteriorScalars::from_json(f.at("scalars"));
-  p.positives_ = static_cast<int>(f.at("positives").integer(1, 1 << 20));
-  const JsonField table = f.at("hypotheses");
-  const std::size_t n = table.array_size();
-  if (n == 0 || n > kMaxHypotheses) table.fail("1 to " + std::to_string(kMaxHypotheses) + " hypotheses");
-  std::vector<double> lp;
-  for (std::size_t i = 0; i < n; ++i) {
-    const JsonField row = table.at(i);
-    Hypothesis h;
-    const JsonField spec = row.at("concept");
-    try {
-      h.concept = worlds::parse_concept(spec.string(), spec.path());
-    } catch (const Error& e) {
-      throw Error(f.file(), e.field(), e.message());
-    }
-    h.log_size = row.at("log_size").number_in(-100.0, 0.0);
-    if (std::abs(h.log_size - log_size_of(h.concept)) > 1e-9)
-      row.at("log_size").fail("the size of " + spec.string() + " (" + std::to_string(log_size_of(h.concept)) + ")");
-    h.log_posterior = row.at("log_posterior").number_in(-1e6, 1e-9, "a log probability");
-    lp.push_back(h.log_posterior);
-    p.hypotheses_.push_back(h);
-  }
-  if (std::abs(log_sum_exp(lp)) > 1e-6) table.fail("posterior probabilities that sum to 1");
-  p.finish();
-  return p;
 }
 
 }  // namespace intent::goals

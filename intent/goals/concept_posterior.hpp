@@ -1,8 +1,13 @@
 #pragma once
 // A Bayesian goal model over detected objects (DESIGN §5.1): from K positive
 // scenes alone, a posterior over readable goal hypotheses — present(A),
-// in-zone(A, z), near(A, B, ρ), offset(A, B, c, τ) — and, for any scene, the
-// log-odds that the goal holds there under the posterior predictive.
+// in-zone(A, z), near(A, B, ρ), offset(A, B, c, τ), where an object is a
+// type, a colour or a shape, and conjunctions of two such atoms — and, for
+// any scene, the log-odds that the goal holds there under the posterior
+// predictive. Beside the hypotheses the posterior weighs a background (the
+// positives are random scenes, no hypothesis of the grammar): its mass is
+// what the model cannot explain, reported with which positives the top
+// hypothesis leaves unexplained.
 //
 // Why this shape: each hypothesis names objects by type, so a type never seen
 // in training is handled exactly like a trained one, and the relation is a
@@ -17,6 +22,7 @@
 // This header does not include LibTorch.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,8 +79,11 @@ struct PosteriorScalars {
 /// One goal hypothesis with its posterior.
 struct Hypothesis {
   /// Family, A (and B, the zone colour); near: the distance ρ; offset: the
-  /// target displacement (dx, dy) of A from B and the tolerance τ.
+  /// target displacement (dx, dy) of A from B and the tolerance τ. A and B
+  /// are object descriptors (a type, a colour or a shape).
   worlds::Concept concept;
+  /// A conjunction's second atom: the goal holds where both do.
+  std::optional<worlds::Concept> also;
   double log_size = 0.0;       ///< log |h|: log of the fraction of random scenes where h holds
   double log_posterior = 0.0;  ///< normalised over the posterior's hypotheses
 };
@@ -82,22 +91,57 @@ struct Hypothesis {
 /// Hypotheses that differ only in their continuous parameters, pooled: what a
 /// person reads.
 struct HypothesisSummary {
-  worlds::Concept mean;  ///< the posterior mean of ρ or of (dx, dy) and τ
+  worlds::Concept mean;                      ///< the posterior mean of ρ or of (dx, dy) and τ
+  std::optional<worlds::Concept> also_mean;  ///< a conjunction's second atom, its parameters' mean
   double spread_px = 0;  ///< near: the sd of ρ; offset: the sd of the target displacement (rms over axes)
   double mass = 0;       ///< posterior probability of the group
   std::string text;      ///< e.g. "offset: red cross at (+12.1, -3.0) px ± 1.1 from the cyan ring (τ 4.0 px): 0.93"
 };
 
+/// What the posterior makes of its own positives.
+struct Explanation {
+  /// Per positive: whether the top group of hypotheses holds there: its membership averaged over the group's
+  /// posterior is >= 0.1, a tenth of a scene that meets it fully (an object detected at a boundary counts, a
+  /// missing one does not).
+  std::vector<bool> explained;
+  /// Per positive: whether some detection is confident (weight and top type probability >= 0.5).
+  std::vector<bool> detected;
+  /// p(the goal is a hypothesis of the grammar | positives), against the background. [0, 1].
+  double confidence = 1.0;
+
+  int explained_count() const;
+  /// Whether a person should be told: a positive unexplained or undetected, or confidence < 0.5.
+  bool warns() const;
+  /// E.g. "explains 5/5 positives", "explains 3/5: positives 2 and 4 are not explained by any hypothesis",
+  /// with "; no object was confidently detected in positives 1 and 3" and "; confidence 0.02" as they apply.
+  std::string text() const;
+  nlohmann::json to_json() const;
+  /// Throws intent::Error naming the file and field for a broken record.
+  static Explanation from_json(const JsonField& field);
+};
+
+/// Which parts of the grammar a posterior weighs (each on by default); with
+/// both off it is the posterior of types alone, as before the open grammar
+/// (an ablation for `eval goal`'s posterior-types).
+struct GrammarOptions {
+  bool categories = true;    ///< colour and shape descriptors
+  bool conjunctions = true;  ///< two-atom conjunctions
+};
+
 class ConceptPosterior {
  public:
   /// The posterior given `positives` (the detections of K >= 1 positive
-  /// scenes). Candidate objects are the (at most 4) types the positives share
-  /// best; hypotheses with a posterior below e^-16 of the best are dropped
-  /// and at most 4096 are kept. Throws intent::Error for no positives or
-  /// invalid scalars.
-  static ConceptPosterior fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& scalars);
+  /// scenes). Candidate objects are the (at most 4) types, 2 colours and 2
+  /// shapes the positives share best; conjunctions pair the atoms of the 12
+  /// most probable groups; hypotheses with a posterior below e^-16 of the
+  /// best are dropped and at most 4096 are kept. Throws intent::Error for no
+  /// positives, no detection in any positive, or invalid scalars.
+  static ConceptPosterior fit(const std::vector<SceneDetections>& positives, const PosteriorScalars& scalars,
+                              const GrammarOptions& grammar = {});
 
-  /// log(p(scene | positives) / p(scene)), the posterior predictive against a random scene: finite.
+  /// log(p(scene | positives) / p(scene)), the posterior predictive over the
+  /// grammar's hypotheses (the background left out: it ranks no scene above
+  /// another) against a random scene: finite.
   double log_predictive_ratio(const SceneDetections& scene) const;
   /// log R_max: the log predictive ratio of a scene in which every hypothesis holds fully.
   double log_ratio_max() const { return log_ratio_max_; }
@@ -110,24 +154,31 @@ class ConceptPosterior {
   std::vector<HypothesisSummary> summary(std::size_t top = 5) const;
   const PosteriorScalars& scalars() const { return scalars_; }
   int positives() const { return positives_; }
+  const Explanation& explanation() const { return explanation_; }
 
   nlohmann::json to_json() const;
-  /// Reads what to_json wrote. Throws intent::Error naming the file and the
-  /// field for a broken hypothesis table (unknown family, types out of range,
-  /// parameters outside the family's range, non-finite or unnormalised masses).
+  /// Reads what to_json wrote (a file without an explanation, written before
+  /// there was one, reads as explaining every positive with confidence 1).
+  /// Throws intent::Error naming the file and the field for a broken
+  /// hypothesis table (unknown family, types out of range, parameters
+  /// outside the family's range, non-finite or unnormalised masses).
   static ConceptPosterior from_json(const JsonField& field);
 
  private:
   /// Sets log_ratio_max_ and the groups from the hypotheses.
   void finish();
+  /// Sets the explanation's per-positive flags (its confidence is set by fit).
+  void explain(const std::vector<SceneDetections>& positives);
 
   PosteriorScalars scalars_;
   std::vector<Hypothesis> hypotheses_;
   int positives_ = 0;
+  Explanation explanation_;
   double log_ratio_max_ = 0.0;
-  /// Hypotheses that share family and objects share one candidate list per
-  /// scene: group_[i] is hypothesis i's group, represented by group_concept_.
-  std::vector<int> group_;
+  /// Atoms that share family and objects share one candidate list per
+  /// scene: atom_group_[i] holds the groups of hypothesis i's atoms (the
+  /// second -1 for one atom), each represented by group_concept_.
+  std::vector<std::array<int, 2>> atom_group_;
   std::vector<worlds::Concept> group_concept_;
 };
 

@@ -16,6 +16,7 @@ add_library(intent_worlds
   tabletop_render.cpp
   tabletop_concepts.cpp
   tabletop_sampling.cpp
+  tabletop_compound.cpp
   tabletop_io.cpp
   nav2d.cpp
   render_grid.cpp

@@ -4,6 +4,8 @@
 
 #include "intent/worlds/tabletop.hpp"
 
+#include <string>
+
 #include "intent/common/error.hpp"
 
 namespace intent::worlds {
@@ -44,9 +46,81 @@ std::string zone_colour_name(int zone_colour) {
   return kZoneNames[zone_colour];
 }
 
-const TableObject* TabletopScene::find(int type) const {
+DescriptorLevel level_of(int d) {
+  if (d < 0 || d >= kObjectDescriptors)
+    throw Error(
+        "", "descriptor",
+        "expected an object descriptor in [0, " + std::to_string(kObjectDescriptors) + "), got " + std::to_string(d));
+  return d < kColourDescriptor  ? DescriptorLevel::Type
+         : d < kShapeDescriptor ? DescriptorLevel::Colour
+                                : DescriptorLevel::Shape;
+}
+
+bool descriptor_matches(int d, int type) {
+  switch (level_of(d)) {
+    case DescriptorLevel::Type:
+      return d == type;
+    case DescriptorLevel::Colour:
+      return colour_of(type) == d - kColourDescriptor;
+    case DescriptorLevel::Shape:
+      return static_cast<int>(shape_of(type)) == d - kShapeDescriptor;
+  }
+  return false;
+}
+
+bool descriptors_disjoint(int a, int b) {
+  for (int t = 0; t < kTabletopTypes; ++t)
+    if (descriptor_matches(a, t) && descriptor_matches(b, t)) return false;
+  return true;
+}
+
+int descriptor_types(int d) { return level_of(d) == DescriptorLevel::Type ? 1 : kTabletopTypes / kTabletopColours; }
+
+std::string describe_descriptor(int d) {
+  switch (level_of(d)) {
+    case DescriptorLevel::Type:
+      return describe_object_type(d);
+    case DescriptorLevel::Colour:
+      return std::string(kColourNames[d - kColourDescriptor]) + " object";
+    case DescriptorLevel::Shape:
+      return std::string(kShapeNames[d - kShapeDescriptor]) + " (any colour)";
+  }
+  return "";
+}
+
+std::string descriptor_token(int d) {
+  switch (level_of(d)) {
+    case DescriptorLevel::Type:
+      return std::to_string(d);
+    case DescriptorLevel::Colour:
+      return kColourNames[d - kColourDescriptor];
+    case DescriptorLevel::Shape:
+      return kShapeNames[d - kShapeDescriptor];
+  }
+  return "";
+}
+
+int parse_descriptor(const std::string& token, const std::string& field) {
+  for (int d = kColourDescriptor; d < kObjectDescriptors; ++d)
+    if (token == descriptor_token(d)) return d;
+  std::size_t used = 0;
+  int type = -1;
+  try {
+    type = std::stoi(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != token.size() || type < 0 || type >= kTabletopTypes)
+    throw Error("", field,
+                "expected an object type in [0, 63], a colour (red, green, ..., white) or a shape (circle, ring, "
+                "..., star), got '" +
+                    token + "'");
+  return type;
+}
+
+const TableObject* TabletopScene::find(int descriptor) const {
   for (const TableObject& o : objects)
-    if (o.type == type) return &o;
+    if (descriptor_matches(descriptor, o.type)) return &o;
   return nullptr;
 }
 

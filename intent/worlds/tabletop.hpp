@@ -34,6 +34,28 @@ enum class TableShape { Circle, Ring, Square, Triangle, Diamond, Cross, Hexagon,
 inline TableShape shape_of(int type) { return static_cast<TableShape>(type / kTabletopColours); }
 inline int colour_of(int type) { return type % kTabletopColours; }
 
+/// Object descriptors say what a concept's object must be, at three levels:
+/// an object type (0–63), any object of one colour (kColourDescriptor +
+/// colour) or any object of one shape (kShapeDescriptor + shape). A type is
+/// its own descriptor, so every type-level concept reads as before.
+inline constexpr int kColourDescriptor = kTabletopTypes;                       // 64–71
+inline constexpr int kShapeDescriptor = kColourDescriptor + kTabletopColours;  // 72–79
+inline constexpr int kObjectDescriptors = kShapeDescriptor + kTabletopShapes;  // 80
+enum class DescriptorLevel { Type, Colour, Shape };
+DescriptorLevel level_of(int descriptor);
+/// Whether an object of `type` fits `descriptor`.
+bool descriptor_matches(int descriptor, int type);
+/// Whether no object type fits both descriptors.
+bool descriptors_disjoint(int a, int b);
+/// How many of the 64 types fit `descriptor`: 1 or 8.
+int descriptor_types(int descriptor);
+/// E.g. "red circle", "red object", "circle (any colour)". Throws intent::Error outside [0, 80).
+std::string describe_descriptor(int descriptor);
+/// The spec token: the type's number, or the colour's or shape's name ("7", "yellow", "hexagon").
+std::string descriptor_token(int descriptor);
+/// Reads descriptor_token's output. Throws intent::Error naming `field` otherwise.
+int parse_descriptor(const std::string& token, const std::string& field);
+
 /// Throw intent::Error (field "type" / "zone") for a value outside [0, kTabletopTypes) / [0, kZoneColours).
 void check_object_type(int type);
 void check_zone_colour(int zone_colour);
@@ -64,8 +86,8 @@ struct TabletopScene {
   double light_y = 0.0;
   std::vector<TableZone> zones;
   std::vector<TableObject> objects;  ///< drawn in order
-  /// The first object of `type`, or null.
-  const TableObject* find(int type) const;
+  /// The first object that fits `descriptor` (a type fits only itself), or null.
+  const TableObject* find(int descriptor) const;
 };
 
 /// The scene as 8-bit BGR (OpenCV's order), 64 × 64; anti-aliased by drawing
@@ -83,14 +105,15 @@ ConceptFamily parse_family(const std::string& name, const std::string& field = "
 /// A goal concept: what must hold in a scene for the goal to count as reached.
 struct Concept {
   ConceptFamily family = ConceptFamily::Present;
-  int a = 0;              ///< the object the concept is about
-  int b = -1;             ///< near, offset: the reference object
+  int a = 0;              ///< the object the concept is about: a descriptor (kObjectDescriptors)
+  int b = -1;             ///< near, offset: the reference object, a descriptor disjoint from a
   int zone = -1;          ///< zone: the zone colour
   double distance = 0;    ///< near: centres at most this far apart, px
   double dx = 0, dy = 0;  ///< offset: A's centre at B's centre + (dx, dy) ...
   double tolerance = 0;   ///< ... within this distance, px
 
-  /// The spec, e.g. "present(3)", "zone(3,1)", "near(3,17,14)", "offset(3,17,16,0,4)".
+  /// The spec, e.g. "present(3)", "zone(3,1)", "near(3,17,14)", "offset(3,17,16,0,4)";
+  /// colour and shape descriptors by name: "zone(yellow,3)", "near(hexagon,17,14)".
   std::string spec() const;
   /// E.g. "red square 16 px right of blue circle (±4 px)".
   std::string describe() const;
@@ -100,7 +123,8 @@ struct Concept {
 /// `field` for bad syntax, unknown types or out-of-range values.
 Concept parse_concept(const std::string& spec, const std::string& field = "concept");
 
-/// The oracle: whether `concept` holds in `scene`.
+/// The oracle: whether `concept` holds in `scene` for some object that fits A
+/// (and some other object that fits B).
 bool concept_holds(const Concept& concept, const TabletopScene& scene);
 /// How far A's centre is from where `concept` would hold with everything else
 /// where it is, px: 0 where it holds; outside the nearest zone of the
@@ -117,9 +141,13 @@ enum class ConceptSplit { Train, Test };
 std::string to_string(ConceptSplit split);  // train | test
 ConceptSplit parse_concept_split(const std::string& name, const std::string& field = "split");
 
-/// A random concept of `family` for `split`.
-Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng);
-/// A scene where `concept` holds, with 2–4 objects in all. Positives reach
+/// A random concept of `family` for `split`, its object A at `level`: a
+/// type (held-out ones for test), or the colour or shape of such a type. B
+/// stays a type, of another colour and shape than A.
+Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng,
+                       DescriptorLevel level = DescriptorLevel::Type);
+/// A scene where `concept` holds, with 2–4 objects in all; a colour or shape
+/// descriptor is drawn as a random type that fits it, scene by scene. Positives reach
 /// to the boundary: A up to 0.5 px inside the zone's edge or the near
 /// distance, up to 0.95 of the tolerance from an offset's target; `present`
 /// positives hold a look-alike of A beside it one time in three.

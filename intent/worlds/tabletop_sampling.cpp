@@ -5,104 +5,17 @@
 
 #include "intent/common/error.hpp"
 #include "intent/worlds/tabletop.hpp"
+#include "intent/worlds/tabletop_scene_building.hpp"
 
 namespace intent::worlds {
 namespace {
+
+using namespace scene_building;  // NOLINT(google-build-using-namespace): the helpers this file is built of
 
 // Near distances and offset lengths: training values, and held-out ones between them.
 const double kTrainNear[] = {14, 20}, kTestNear[] = {17};
 const double kTrainOffset[] = {14, 20}, kTestOffset[] = {17};
 constexpr double kOffsetTolerance = 4.0;
-
-int random_type(ConceptSplit split, Rng& rng, const std::vector<int>& exclude = {}) {
-  for (;;) {
-    const int t = static_cast<int>(rng.below(kTabletopTypes));
-    if (split == ConceptSplit::Train && is_held_out_type(t)) continue;
-    if (std::find(exclude.begin(), exclude.end(), t) != exclude.end()) continue;
-    return t;
-  }
-}
-
-bool clear_of(const TabletopScene& s, double x, double y) {
-  for (const TableObject& o : s.objects)
-    if (std::hypot(o.x - x, o.y - y) < kObjectSeparation) return false;
-  return true;
-}
-
-double coordinate(Rng& rng) { return kPlacementMargin + (kTabletopPx - 2 * kPlacementMargin) * rng.uniform(); }
-
-// Places `type` uniformly where it fits and overlaps nothing, accepted by
-// `ok`; false when no such place was found.
-template <class Ok>
-bool place(TabletopScene& s, int type, Rng& rng, Ok ok) {
-  for (int attempt = 0; attempt < 200; ++attempt) {
-    const double x = coordinate(rng), y = coordinate(rng);
-    if (clear_of(s, x, y) && ok(x, y)) {
-      s.objects.push_back({type, x, y});
-      return true;
-    }
-  }
-  return false;
-}
-bool place(TabletopScene& s, int type, Rng& rng) {
-  return place(s, type, rng, [](double, double) { return true; });
-}
-// At (x, y) exactly when it fits there.
-bool place_at(TabletopScene& s, int type, double x, double y) {
-  if (!placeable(s, x, y)) return false;
-  s.objects.push_back({type, x, y});
-  return true;
-}
-
-TabletopScene empty_scene(Rng& rng) {
-  TabletopScene s;
-  s.seed = rng.next_u64() >> 11;  // 53 bits: exact in JSON readers everywhere
-  s.brightness = 0.75 + 0.5 * rng.uniform();
-  s.light_x = 0.4 * (rng.uniform() - 0.5);
-  s.light_y = 0.4 * (rng.uniform() - 0.5);
-  return s;
-}
-
-TableZone random_zone(int colour, Rng& rng) {
-  const double w = 20 + 6 * rng.uniform(), h = 20 + 6 * rng.uniform();
-  const double x0 = 2 + (kTabletopPx - 4 - w) * rng.uniform(), y0 = 2 + (kTabletopPx - 4 - h) * rng.uniform();
-  return {colour, x0, y0, x0 + w, y0 + h};
-}
-
-bool overlaps(const TableZone& a, const TableZone& b) {
-  return a.x0 < b.x1 + 2 && b.x0 < a.x1 + 2 && a.y0 < b.y1 + 2 && b.y0 < a.y1 + 2;
-}
-
-// Up to `count` zones of distinct colours, none overlapping, none of colour `avoid`.
-void add_zones(TabletopScene& s, int count, Rng& rng, int avoid = -1) {
-  for (int k = 0; k < count; ++k) {
-    const int colour = static_cast<int>(rng.below(kZoneColours));
-    if (colour == avoid) continue;
-    bool taken = false;
-    for (const TableZone& z : s.zones) taken = taken || z.colour == colour;
-    if (taken) continue;
-    const TableZone z = random_zone(colour, rng);
-    bool clear = true;
-    for (const TableZone& other : s.zones) clear = clear && !overlaps(z, other);
-    if (clear) s.zones.push_back(z);
-  }
-}
-
-// Distractors up to `total` objects in all, of types not in `exclude`.
-void add_distractors(TabletopScene& s, int total, ConceptSplit split, Rng& rng, const std::vector<int>& exclude) {
-  std::vector<int> used = exclude;
-  for (const TableObject& o : s.objects) used.push_back(o.type);
-  while (static_cast<int>(s.objects.size()) < total) {
-    const int t = random_type(split, rng, used);
-    if (!place(s, t, rng)) return;
-    used.push_back(t);
-  }
-}
-
-int total_objects(Rng& rng) { return 2 + static_cast<int>(rng.below(3)); }  // 2–4
-
-// Draws objects in a random order, so that the concept's objects are not always first.
-void shuffle_objects(TabletopScene& s, Rng& rng) { rng.shuffle(s.objects); }
 
 // A look-alike of `type`: the same shape in another colour or the same colour
 // in another shape, of the split's types.
@@ -240,6 +153,15 @@ bool try_scene(const Concept& c, ConceptSplit split, bool positive, Violation vi
   return concept_holds(c, s) == positive;
 }
 
+// A type that fits `descriptor`, of the split's types (a type: itself).
+int type_fitting(int descriptor, ConceptSplit split, Rng& rng) {
+  if (level_of(descriptor) == DescriptorLevel::Type) return descriptor;
+  for (;;) {
+    const int t = random_type(split, rng);
+    if (descriptor_matches(descriptor, t)) return t;
+  }
+}
+
 TabletopScene sample_scene(const Concept& c, ConceptSplit split, bool positive, Rng& rng) {
   // Negatives: near misses 2/5, clear misses 3/10, look-alikes 3/10 (present: look-alikes only).
   const std::uint64_t roll = rng.below(10);
@@ -248,15 +170,20 @@ TabletopScene sample_scene(const Concept& c, ConceptSplit split, bool positive, 
                               : roll < 7                         ? Violation::Far
                                                                  : Violation::Identity;
   TabletopScene s;
-  for (int attempt = 0; attempt < 1000; ++attempt)
-    if (try_scene(c, split, positive, violation, rng, s)) return s;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    // The scene's own types for A and B; whether the concept holds is judged on its descriptors.
+    Concept drawn = c;
+    drawn.a = type_fitting(c.a, split, rng);
+    if (c.b >= 0) drawn.b = type_fitting(c.b, split, rng);
+    if (try_scene(drawn, split, positive, violation, rng, s) && concept_holds(c, s) == positive) return s;
+  }
   throw Error("", "concept",
               "no " + std::string(positive ? "positive" : "negative") + " scene fits '" + c.spec() + "' on the table");
 }
 
 }  // namespace
 
-Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
+Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng, DescriptorLevel level) {
   Concept c;
   c.family = family;
   if (split == ConceptSplit::Train) {
@@ -268,6 +195,18 @@ Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
     c.a = held_out[rng.below(held_out.size())];
   }
   const bool train = split == ConceptSplit::Train;
+  const int type_a = c.a;
+  if (level == DescriptorLevel::Colour) c.a = kColourDescriptor + colour_of(type_a);
+  if (level == DescriptorLevel::Shape) c.a = kShapeDescriptor + static_cast<int>(shape_of(type_a));
+  // B: another type; for a colour or shape A, one that A's descriptor does not fit and no look-alike of A's type.
+  auto reference = [&] {
+    if (level == DescriptorLevel::Type) return random_type(split, rng, {c.a});
+    for (;;) {
+      const int b = random_type(split, rng, {type_a});
+      if (descriptors_disjoint(c.a, b) && colour_of(b) != colour_of(type_a) && shape_of(b) != shape_of(type_a))
+        return b;
+    }
+  };
   switch (family) {
     case ConceptFamily::Present:
       break;
@@ -275,11 +214,11 @@ Concept sample_concept(ConceptFamily family, ConceptSplit split, Rng& rng) {
       c.zone = static_cast<int>(rng.below(kZoneColours));
       break;
     case ConceptFamily::Near:
-      c.b = random_type(split, rng, {c.a});
+      c.b = reference();
       c.distance = train ? kTrainNear[rng.below(2)] : kTestNear[0];
       break;
     case ConceptFamily::Offset: {
-      c.b = random_type(split, rng, {c.a});
+      c.b = reference();
       const double length = train ? kTrainOffset[rng.below(2)] : kTestOffset[0];
       const double angle = M_PI / 4 * static_cast<double>(rng.below(8));
       c.dx = std::round(length * std::cos(angle)) + 0.0,

@@ -148,6 +148,7 @@ py::dict goal_summary_dict(const eval::GoalEvalSummary& summary) {
     py::dict d;
     d["family"] = c.family, d["method"] = c.method, d["shots"] = c.shots, d["accuracy"] = interval(c.accuracy);
     d["roc_auc"] = interval(c.auc), d["roc_auc_hard"] = interval(c.auc_hard), d["median_roc_auc"] = c.median_auc;
+    d["flagged"] = c.flagged, d["named"] = c.named;
     cells.append(d);
   }
   for (const auto& p : summary.paired) {
@@ -189,6 +190,8 @@ py::dict goal_eval(const std::string& prior, const std::string& posterior, const
   rows["accuracy"] = column([](const Row& r) { return r.accuracy; });
   rows["roc_auc"] = column([](const Row& r) { return r.auc; });
   rows["roc_auc_hard"] = column([](const Row& r) { return r.auc_hard; });
+  rows["flagged"] = column([](const Row& r) { return r.flagged; });
+  rows["named"] = column([](const Row& r) { return r.named; });
   py::dict out;
   out["rows"] = rows;
   out["summary"] = goal_summary_dict(eval::summarize_goal_eval(config, report));

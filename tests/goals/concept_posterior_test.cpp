@@ -109,12 +109,19 @@ SceneDetections relabelled(const SceneDetections& scene, const std::vector<int>&
 }
 
 TEST(ConceptPosterior, RelabellingObjectTypesLeavesEveryScoreUnchanged) {
-  // Exchangeable in types: a type never seen in training is treated as any other. Generated concepts of every
-  // family, scored before and after a random relabelling of all 64 types in positives and queries alike.
+  // Exchangeable in shapes and in colours: a type never seen in training is treated as any other. Generated
+  // concepts of every family, scored before and after relabelling the 8 shapes and the 8 colours, each by a random
+  // permutation, in positives and queries alike (what keeps the colour and shape descriptors whole).
   Rng rng(11);
-  std::vector<int> perm(worlds::kTabletopTypes);
-  std::iota(perm.begin(), perm.end(), 0);
-  rng.shuffle(perm);
+  std::vector<int> shapes(worlds::kTabletopShapes), colours(worlds::kTabletopColours);
+  std::iota(shapes.begin(), shapes.end(), 0);
+  std::iota(colours.begin(), colours.end(), 0);
+  rng.shuffle(shapes);
+  rng.shuffle(colours);
+  std::vector<int> perm;
+  for (int t = 0; t < worlds::kTabletopTypes; ++t)
+    perm.push_back(shapes[static_cast<std::size_t>(t / worlds::kTabletopColours)] * worlds::kTabletopColours +
+                   colours[static_cast<std::size_t>(t % worlds::kTabletopColours)]);
   for (ConceptFamily f : worlds::kConceptFamilies) {
     const worlds::Concept c = worlds::sample_concept(f, worlds::ConceptSplit::Test, rng);
     std::vector<SceneDetections> positives, moved;

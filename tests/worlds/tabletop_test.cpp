@@ -10,6 +10,7 @@
 
 #include "intent/common/error.hpp"
 #include "intent/worlds/tabletop.hpp"
+#include "intent/worlds/tabletop_compound.hpp"
 
 namespace intent::worlds {
 namespace {
@@ -238,8 +239,13 @@ TEST(Tabletop, ConceptSpecsRoundTripAndBadSpecsNameTheProblem) {
     EXPECT_EQ(parse_concept(c.spec()).spec(), c.spec());
     EXPECT_FALSE(c.describe().empty());
   }
+  // Colours and shapes by name; A and B must be objects no type fits both of.
+  for (const char* spec : {"zone(yellow,3)", "near(hexagon,17,14)", "offset(red,blue,16,0,4)", "present(star)"})
+    EXPECT_EQ(parse_concept(spec).spec(), spec);
+  EXPECT_EQ(parse_concept("zone(yellow,3)").describe(), "yellow object inside the pale yellow zone");
   for (const char* bad : {"present", "present(64)", "zone(3)", "zone(3,9)", "near(3,3,14)", "near(3,4,200)",
-                          "offset(3,4,1,1,4)", "offset(3,4,16,0,0)", "nearby(1,2,3)", "present(x)", "present(1.5)"}) {
+                          "offset(3,4,1,1,4)", "offset(3,4,16,0,0)", "nearby(1,2,3)", "present(x)", "present(1.5)",
+                          "near(red,0,14)", "near(circle,red,14)", "zone(purple,1)", "zone(yellow,red)"}) {
     try {
       parse_concept(bad);
       ADD_FAILURE() << bad;
@@ -247,6 +253,67 @@ TEST(Tabletop, ConceptSpecsRoundTripAndBadSpecsNameTheProblem) {
       EXPECT_EQ(e.field(), "concept") << e.what();
     }
   }
+}
+
+TEST(Tabletop, CategoryConceptsHoldForAnyObjectOfTheirColourOrShapeAndTheirSamplersAgree) {
+  // Positives draw A's type afresh from the descriptor; negatives hold no fitting object where the concept needs
+  // one; the oracle judges by the descriptor.
+  for (DescriptorLevel level : {DescriptorLevel::Colour, DescriptorLevel::Shape})
+    for (ConceptFamily family : kConceptFamilies) {
+      Rng rng(21);
+      const Concept c = sample_concept(family, ConceptSplit::Test, rng, level);
+      ASSERT_EQ(level_of(c.a), level) << c.spec();
+      std::set<int> types;
+      for (int k = 0; k < 12; ++k) {
+        const TabletopScene positive = sample_positive(c, ConceptSplit::Test, rng);
+        ASSERT_TRUE(concept_holds(c, positive)) << c.spec();
+        for (const TableObject& o : positive.objects)
+          if (descriptor_matches(c.a, o.type)) types.insert(o.type);
+        EXPECT_FALSE(concept_holds(c, sample_hard_negative(c, ConceptSplit::Test, rng))) << c.spec();
+      }
+      EXPECT_GE(types.size(), 3u) << c.spec() << ": positives of a category show several of its types";
+    }
+  // The oracle: a zone concept of a colour holds for whichever object of that colour is in the zone.
+  TabletopScene s;
+  s.zones = {{1, 0, 0, 30, 64}};
+  s.objects = {{2 * 8 + 3, 10, 10}, {5 * 8 + 0, 50, 50}};  // a yellow square in the zone, a red cross outside
+  EXPECT_TRUE(concept_holds(parse_concept("zone(yellow,1)"), s));
+  EXPECT_TRUE(concept_holds(parse_concept("zone(square,1)"), s));
+  EXPECT_FALSE(concept_holds(parse_concept("zone(red,1)"), s));
+  EXPECT_EQ(placement_error(parse_concept("zone(cross,1)"), s), 20.0);
+}
+
+TEST(Tabletop, CompoundGoalsSamplersAgreeWithTheirOracleAndHardNegativesBreakExactlyOneAtom) {
+  for (CompoundKind kind : {CompoundKind::NearAndZone, CompoundKind::Between}) {
+    Rng rng(17);
+    const CompoundGoal g = sample_compound_goal(kind, ConceptSplit::Test, rng);
+    EXPECT_EQ(g.atoms().size(), kind == CompoundKind::NearAndZone ? 2u : 0u) << g.spec();
+    int only_near = 0, only_zone = 0;
+    for (int k = 0; k < 20; ++k) {
+      EXPECT_TRUE(g.holds(sample_compound_positive(g, ConceptSplit::Test, rng))) << g.spec();
+      const TabletopScene hard = sample_compound_hard_negative(g, ConceptSplit::Test, rng);
+      EXPECT_FALSE(g.holds(hard)) << g.spec();
+      EXPECT_FALSE(g.holds(sample_compound_random_negative(g, ConceptSplit::Test, rng))) << g.spec();
+      if (kind == CompoundKind::NearAndZone) {
+        const bool near = concept_holds(g.atoms()[0], hard), zone = concept_holds(g.atoms()[1], hard);
+        EXPECT_NE(near, zone) << g.spec() << ": a hard negative keeps one atom";
+        only_near += near, only_zone += zone;
+      } else {
+        ASSERT_TRUE(hard.find(g.a) && hard.find(g.b) && hard.find(g.c)) << g.spec();
+      }
+    }
+    if (kind == CompoundKind::NearAndZone) EXPECT_TRUE(only_near > 3 && only_zone > 3) << only_near << " " << only_zone;
+  }
+  // between: A on the segment's middle holds, A beside it or beyond its end does not.
+  CompoundGoal between;
+  between.kind = CompoundKind::Between, between.a = 0, between.b = 9, between.c = 18;
+  TabletopScene s;
+  s.objects = {{9, 10, 30}, {18, 50, 30}, {0, 30, 32}};
+  EXPECT_TRUE(between.holds(s));
+  s.objects[2].y = 36;
+  EXPECT_FALSE(between.holds(s));
+  s.objects[2] = {0, 58, 30};
+  EXPECT_FALSE(between.holds(s));
 }
 
 TEST(Tabletop, SceneJsonRoundTripsAndRejectsBadFields) {

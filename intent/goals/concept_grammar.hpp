@@ -1,0 +1,68 @@
+#pragma once
+// The concept posterior's grammar (DESIGN §5.1): what an atom's objects are
+// in a scene's detections, how well a scene meets an atom, the size |h| of
+// an atom and of a two-atom conjunction, and which atoms may be conjoined.
+// Internal to intent/goals; the posterior (concept_posterior.cpp) and its
+// tests use it. This header does not include LibTorch.
+
+#include <string>
+#include <vector>
+
+#include "intent/goals/concept_posterior.hpp"
+
+namespace intent::goals::grammar {
+
+/// The probability that detection `d` is an object that fits `descriptor`
+/// (worlds::kObjectDescriptors): its weight times the type probabilities of
+/// the types that fit.
+double descriptor_probability(const Detection& d, int descriptor);
+
+/// log of the probability that a random table holds an object that fits `descriptor`.
+double log_presence(int descriptor);
+/// log |h| of one atom: the fraction of random scenes where it holds.
+double log_atom_size(const worlds::Concept& atom);
+/// log |h| of a hypothesis: an atom's, or a conjunction's under independence
+/// of its atoms, with the presence of an object both atoms name counted once.
+double log_size(const Hypothesis& h);
+
+/// The object descriptors both atoms name.
+std::vector<int> shared_objects(const worlds::Concept& x, const worlds::Concept& y);
+
+/// Whether `x` ∧ `y` is a hypothesis of the grammar: at most one relation;
+/// every object of one atom is the same descriptor as, or disjoint from,
+/// every object of the other (so the size's independence holds); and
+/// neither atom is implied by the other (present(A) with anything about A,
+/// two unary atoms about one object).
+bool conjoinable(const worlds::Concept& x, const worlds::Concept& y);
+
+/// What a scene offers an atom's objects: the probability of each detection
+/// of A (unary; zone: times its zone probability) or of each ordered pair
+/// (A, B) with A's displacement from B.
+struct Candidate {
+  double weight;
+  double dx, dy;  ///< pairs: x_A - x_B, px
+  int i, j;       ///< the detections of A and of B (-1: unary)
+};
+std::vector<Candidate> candidates_for(const SceneDetections& scene, const worlds::Concept& atom);
+
+/// m: how well the scene's best candidate meets `atom`, in [0, 1]; distances
+/// have soft boundaries of width `softness` px.
+double membership(const worlds::Concept& atom, const std::vector<Candidate>& candidates, double softness);
+
+/// m of the conjunction x ∧ y: the best product of the two atoms' factors
+/// over candidates that give an object both atoms name one detection and
+/// distinct objects distinct detections (one object detected as half star,
+/// half cross is not a star and a cross).
+double conjunction_membership(const worlds::Concept& x, const std::vector<Candidate>& cx, const worlds::Concept& y,
+                              const std::vector<Candidate>& cy, double softness);
+
+/// log p(scene | h) / p(scene) for membership m: the size principle with a noise floor.
+double log_likelihood_ratio(double m, double log_size, double noise);
+
+/// A hypothesis's spec: the atom's (worlds::Concept::spec), or "and(X,Y)".
+std::string spec_of(const Hypothesis& h);
+/// Reads spec_of's output into h.concept and h.also. Throws intent::Error
+/// naming `field` for a bad spec or a conjunction the grammar does not have.
+void parse_spec(const std::string& spec, const std::string& field, Hypothesis& h);
+
+}  // namespace intent::goals::grammar
