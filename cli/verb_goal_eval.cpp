@@ -162,6 +162,9 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
   verb->add_option("--steps", c.steps, "FLO adaptation steps (default: as chosen in training)");
   verb->add_option("--seed", c.seed, "Seed of the concepts and their scenes")->capture_default_str();
+  verb->add_option("--conjunction-prior", c.conjunction_log_prior,
+                   "The posterior methods' log prior of a conjunction's second atom, in [-30, 0], instead of the\n"
+                   "prior's (to choose it on training-split goals)");
   verb->add_option("--out", args->out, "Output directory (created if missing)")->required();
   verb->callback([args] {
     args->config.validate();

@@ -108,8 +108,10 @@ void add_scenes_verb(CLI::App& app) {
       "boundary (0.5-4 px; offset: 0.5 px beyond the tolerance to twice it, half in the right direction at a wrong\n"
       "length), A clearly outside (offset: mostly mirrored or turned 90 degrees), or a look-alike of A where A\n"
       "should be. Positives reach to within 0.5 px of the boundary (offset: 5% of the tolerance).\n"
-      "Concepts: present(A), zone(A,Z), near(A,B,d), offset(A,B,dx,dy,tol) with object types A, B in 0..63\n"
-      "(type = shape*8 + colour), zone colours Z in 0..3 and lengths in px of the 64x64 picture.\n"
+      "Concepts: present(A), zone(A,Z), near(A,B,d), offset(A,B,dx,dy,tol) with objects A, B an object type in\n"
+      "0..63 (type = shape*8 + colour), a colour (red green blue yellow magenta cyan orange white: any object of\n"
+      "it) or a shape (circle ring square triangle diamond cross hexagon star), e.g. zone(yellow,3); zone colours\n"
+      "Z in 0..3 and lengths in px of the 64x64 picture. A positive of a colour or shape draws a fitting type.\n"
       "Held out of training (--split test): A's type (one per shape and per colour: 0 13 18 31 36 41 54 59), the\n"
       "near distance and offset length 17 px (training: 14 and 20). Offset directions are the 8 multiples of\n"
       "45 degrees in both splits: no direction is held out.");

@@ -1,6 +1,7 @@
 #include "intent/eval/goal_eval.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "intent/common/error.hpp"
@@ -56,6 +57,8 @@ void GoalEvalConfig::validate() const {
   if (concepts < 1) throw Error("", "concepts", "expected an integer >= 1");
   if (query < 1) throw Error("", "query", "expected an integer >= 1");
   if (scratch_negatives < 1) throw Error("", "scratch_negatives", "expected an integer >= 1");
+  if (!std::isnan(conjunction_log_prior) && !(conjunction_log_prior >= -30 && conjunction_log_prior <= 0))
+    throw Error("", "conjunction_log_prior", "expected a log probability in [-30, 0]");
 }
 
 namespace {
@@ -189,8 +192,10 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
     const bool exact = method == "posterior-exact";
     const goals::GrammarOptions grammar =
         method == "posterior-types" ? goals::GrammarOptions{false, false} : goals::GrammarOptions{};
+    goals::PosteriorScalars scalars = m.posterior->posterior_scalars();
+    if (!std::isnan(config.conjunction_log_prior)) scalars.conjunction_log_prior = config.conjunction_log_prior;
     return posterior_scores(exact ? t.exact_support : t.detected_support, exact ? t.exact_query : t.detected_query,
-                            shots, m.posterior->posterior_scalars(), grammar, t);
+                            shots, scalars, grammar, t);
   }
   if (method == "flo") {
     s.scores = m.prior->adapted(positives, config.steps).log_odds(t.query);

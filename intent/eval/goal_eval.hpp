@@ -6,6 +6,7 @@
 // This header does not include LibTorch.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct GoalEvalConfig {
   int head_steps = 100;        ///< trunk-head: full-batch Adam steps ...
   double head_lr = 0.03;       ///< ... of this size
   std::uint64_t seed = 1;
+  /// The posterior methods' PosteriorScalars::conjunction_log_prior instead of the prior's (NaN: the prior's):
+  /// how it is chosen on training-split goals.
+  double conjunction_log_prior = std::numeric_limits<double>::quiet_NaN();
 
   /// Throws intent::Error naming the option for an unknown method or family,
   /// a method without its model file, or shots outside 1..50.

@@ -36,12 +36,12 @@ constexpr std::size_t kMaxHypotheses = 4096;
 constexpr int kConjoinGroups = 12, kConjoinPerGroup = 4;
 // Priors: a colour or shape is a priori as probable as one type (the size
 // principle alone makes five different yellow shapes "yellow"); a second
-// atom costs its own prior and a factor 1/2, and an object it shares with
-// the first is not chosen twice; the background (no hypothesis of the
-// grammar) has prior 0.01 against the family priors' scale.
+// atom costs its own prior and PosteriorScalars::conjunction_log_prior, and
+// an object it shares with the first is not chosen twice; the background
+// (no hypothesis of the grammar) has prior 0.01 against the family priors'
+// scale.
 const double kLogType = -std::log(static_cast<double>(worlds::kTabletopTypes));
 const double kLogSecondType = -std::log(static_cast<double>(worlds::kTabletopTypes - 1));
-const double kLogConjunction = std::log(0.5);
 const double kLogBackground = std::log(0.01);
 constexpr double kConfident = 0.5;  // a detection's weight and top type probability
 // A positive is explained when the top hypothesis gives it at least a tenth of the likelihood ratio of a scene
@@ -122,11 +122,18 @@ void PosteriorScalars::validate() const {
   if (!(scale > 0 && scale <= 100)) throw Error("", "scale", "expected a number in (0, 100]");
   if (!(relative >= -2 && relative <= 2)) throw Error("", "relative", "expected a number in [-2, 2]");
   if (!std::isfinite(bias)) throw Error("", "bias", "expected a finite number");
+  if (!(conjunction_log_prior >= -30 && conjunction_log_prior <= 0))
+    throw Error("", "conjunction_log_prior", "expected a log probability in [-30, 0]");
 }
 
 nlohmann::json PosteriorScalars::to_json() const {
-  return {{"noise", noise}, {"softness_px", softness_px}, {"family_log_prior", family_log_prior},
-          {"scale", scale}, {"relative", relative},       {"bias", bias}};
+  return {{"noise", noise},
+          {"softness_px", softness_px},
+          {"family_log_prior", family_log_prior},
+          {"scale", scale},
+          {"relative", relative},
+          {"bias", bias},
+          {"conjunction_log_prior", conjunction_log_prior}};
 }
 
 PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
@@ -138,6 +145,9 @@ PosteriorScalars PosteriorScalars::from_json(const JsonField& f) {
   s.scale = f.at("scale").number_in(1e-12, 100.0, "a number in (0, 100]");
   s.relative = f.at("relative").number_in(-2.0, 2.0);
   s.bias = f.at("bias").number();
+  // Files written before the open grammar have no conjunctions' prior: the default.
+  if (f.has("conjunction_log_prior"))
+    s.conjunction_log_prior = f.at("conjunction_log_prior").number_in(-30.0, 0.0, "a log probability in [-30, 0]");
   return s;
 }
 
@@ -278,7 +288,7 @@ void add_conjunctions(const std::vector<SceneDetections>& positives, const Poste
       if (!grammar::conjoinable(groups[g].front()->h.concept, groups[h].front()->h.concept)) continue;
       for (std::size_t i = 0; i < groups[g].size(); ++i)
         for (std::size_t j = 0; j < groups[h].size(); ++j) {
-          ScoredAtom c{groups[g][i]->h, groups[g][i]->log_prior + groups[h][j]->log_prior + kLogConjunction};
+          ScoredAtom c{groups[g][i]->h, groups[g][i]->log_prior + groups[h][j]->log_prior + s.conjunction_log_prior};
           c.h.also = groups[h][j]->h.concept;
           c.h.log_size = grammar::log_size(c.h);
           // An object both atoms name is chosen once.

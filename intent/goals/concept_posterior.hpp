@@ -68,6 +68,10 @@ struct PosteriorScalars {
   double scale = 1.0;
   double relative = 0.0;
   double bias = 0.0;
+  /// The log prior of a conjunction's second atom beyond its own prior, [-30, 0]. Not meta-learned (the
+  /// training concepts are single atoms, which would drive it to -30): chosen on training-split
+  /// near-and-zone and single-atom goals (data/goals/README.md).
+  double conjunction_log_prior = -4.5;
 
   /// Throws intent::Error naming the field for a value outside its range.
   void validate() const;

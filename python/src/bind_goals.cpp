@@ -84,11 +84,23 @@ py::list hypotheses_of(const goals::GoalClassifier& c) {
       d["text"] = h.text;
       d["family"] = worlds::to_string(h.mean.family);
       d["concept"] = h.mean.spec();
+      d["also"] = h.also_mean ? py::object(py::str(h.also_mean->spec())) : py::object(py::none());
       d["mass"] = h.mass;
       d["spread_px"] = h.spread_px;
       out.append(d);
     }
   return out;
+}
+
+// A posterior model's explanation of its positives as a dict; None for a FLO model.
+py::object explanation_of(const goals::GoalClassifier& c) {
+  const goals::ConceptPosterior* p = c.posterior();
+  if (!p) return py::none();
+  const goals::Explanation& e = p->explanation();
+  py::dict d;
+  d["explained"] = e.explained, d["detected"] = e.detected, d["confidence"] = e.confidence;
+  d["warns"] = e.warns(), d["text"] = e.text();
+  return d;
 }
 
 }  // namespace
@@ -107,7 +119,9 @@ Examples
 >>> goal.method, goal.score(positives[:2]).shape
 ('posterior', (2,))
 >>> goal.hypotheses[0]["family"]
-'near')doc")
+'near'
+>>> goal.explanation["text"], goal.explanation["warns"]
+('explains 5/5 positives', False))doc")
       .def_static("load", &GoalClassifier::load, py::arg("path"), "Reads a prior or classifier (.pt).")
       .def_static(
           "learn",
@@ -142,7 +156,14 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def_property_readonly(
           "hypotheses", &hypotheses_of,
           "A posterior model's most probable goal hypotheses (at most 10, most probable first) as dicts: text, "
-          "family, concept (its spec at the posterior mean), mass, spread_px; [] for other models")
+          "family, concept (its spec at the posterior mean), also (a conjunction's second atom, or None), mass, "
+          "spread_px; [] for other models")
+      .def_property_readonly(
+          "explanation", &explanation_of,
+          "A posterior model's account of its positives as a dict: explained and detected (a bool per positive: "
+          "the top hypothesis holds there; some object was confidently detected), confidence (that the goal is "
+          "one the grammar can state, against the positives being random scenes), warns (whether goal learn "
+          "warns), text (e.g. 'explains 4/5: positive 2 is not explained by the top hypothesis'); None for FLO")
       .def(
           "save", [](const GoalClassifier& c, const std::string& path) { c.save(path, nlohmann::json::object()); },
           py::arg("path"), "Writes the classifier (.pt), atomically.")
