@@ -3,13 +3,17 @@
 #include <memory>
 
 #include "cli/torch_seams.hpp"
+#include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
 
 namespace intent::cli {
 
-planning::SceneScorer load_goal_scorer(const std::string& path) {
+LoadedGoal load_goal(const std::string& path) {
   auto classifier = std::make_shared<const goals::GoalClassifier>(goals::GoalClassifier::load(path));
-  return [classifier](const std::vector<cv::Mat>& images) { return classifier->log_odds(images); };
+  LoadedGoal out;
+  out.score = [classifier](const std::vector<cv::Mat>& images) { return classifier->log_odds(images); };
+  if (const goals::ConceptPosterior* posterior = classifier->posterior()) out.subject = posterior->subject();
+  return out;
 }
 
 }  // namespace intent::cli

@@ -55,6 +55,6 @@ void run_in_torch_binary() {
 
 std::string learned_reward(InferArgs&, const worlds::Demonstrations&, worlds::RewardFile&) { run_in_torch_binary(); }
 
-planning::SceneScorer load_goal_scorer(const std::string&) { run_in_torch_binary(); }
+LoadedGoal load_goal(const std::string&) { run_in_torch_binary(); }
 
 }  // namespace intent::cli

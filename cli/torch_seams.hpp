@@ -7,6 +7,7 @@
 // Both are called after the verb has read its inputs and before it writes
 // anything, so the run that continues in intent-torch starts from scratch.
 
+#include <optional>
 #include <string>
 
 #include "intent/planning/goal_search.hpp"
@@ -22,9 +23,15 @@ struct InferArgs;
 /// `reward`; returns the picture's title. Throws intent::Error for bad input.
 std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward);
 
-/// A goal classifier's log-odds of success for tabletop pictures, loaded from `path`
-/// (intent goal learn). Throws intent::Error naming `path` when it cannot be used.
-planning::SceneScorer load_goal_scorer(const std::string& path);
+/// A goal classifier loaded from `path` (intent goal learn): its log-odds of
+/// success for tabletop pictures, and the object descriptor its goal is
+/// about (ConceptPosterior::subject; none for a FLO model). Throws
+/// intent::Error naming `path` when it cannot be used.
+struct LoadedGoal {
+  planning::SceneScorer score;
+  std::optional<int> subject;
+};
+LoadedGoal load_goal(const std::string& path);
 
 /// `intent` only: records the process's arguments for run_in_torch_binary
 /// (main calls it first).

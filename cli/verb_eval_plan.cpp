@@ -166,14 +166,18 @@ std::string goal_plan_summary(const GoalPlanEvalArgs& args, const eval::GoalPlan
         "where the concept holds. Placement error: how far it is from there (0 where the concept holds). Placement "
         "AUC: in each start "
         "scene, the classifier's log-odds at every free place of the object on a 1-px grid, the places where the "
-        "concept holds against the rest (the ranking the search needs).\n\n"
+        "concept holds against the rest (the ranking the search needs). Model's choice: the object the adapted "
+        "model's top hypothesis is about (what `plan --scene` moves by default; a FLO model names none), how often "
+        "it is the concept's object, and the success at 4 px moving it.\n\n"
      << "| family | started | success at 4 px | at 6 px | at 8 px | median placement error px | mean | collisions "
-        "| placement AUC mean | median |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "| placement AUC mean | median | model's choice = concept's object | success at 4 px, model's choice "
+        "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto row = [&](const std::string& name, const eval::GoalPlanTally& t) {
     md << "| " << name << " | " << t.started << " | " << percent(t.success[0], t.started) << " | "
        << percent(t.success[1], t.started) << " | " << percent(t.success[2], t.started) << " | "
        << two_averages(t.errors, "%.2f | %.2f", "0.00 | 0.00", false) << " | " << t.collisions << " | "
-       << two_averages(t.placement_aucs, "%.3f | %.3f", "– | –", true) << " |\n";
+       << two_averages(t.placement_aucs, "%.3f | %.3f", "– | –", true) << " | " << t.model_chose_oracle << "/"
+       << t.started << " | " << percent(t.model_success[0], t.started) << " |\n";
   };
   for (const auto& [name, t] : report.by_family) row(name, t);
   row("all", report.all);
@@ -198,16 +202,17 @@ void run_goal_plan_eval(GoalPlanEvalArgs& args) {
       });
   std::ostringstream csv;
   csv << "concept,spec,started,score,objective,solved,collision_free,placement_error_px,success_4px,success_6px,"
-         "success_8px,placement_auc\n";
+         "success_8px,placement_auc,model_movable,model_chose_oracle,model_success_4px\n";
   for (const eval::GoalPlanRow& r : report.rows) {
     csv << r.concept << ",\"" << r.spec << "\"," << r.started;
     if (!r.started) {
-      csv << ",,,,,,,,,\n";
+      csv << ",,,,,,,,,,,,\n";
       continue;
     }
     csv << "," << r.score << "," << r.objective << "," << r.solved << "," << r.collision_free << ","
         << r.placement_error_px << "," << r.success[0] << "," << r.success[1] << "," << r.success[2] << ","
-        << r.placement_auc << "\n";
+        << r.placement_auc << "," << r.model_movable << "," << r.model_chose_oracle << "," << r.model_success[0]
+        << "\n";
   }
   write_file_atomic(args.out + "/results.csv", csv.str());
   const std::string md = goal_plan_summary(args, report);

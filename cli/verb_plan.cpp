@@ -22,6 +22,7 @@
 #include "intent/worlds/png.hpp"
 #include "intent/worlds/render_grid.hpp"
 #include "intent/worlds/reward_io.hpp"
+#include "intent/worlds/tabletop.hpp"
 #include "intent/worlds/world_io.hpp"
 
 namespace intent::cli {
@@ -69,7 +70,7 @@ struct PlanArgs {
   PlannerArgs planner_args;
   double tolerance = 0.25, risk = 0.0;
   std::uint64_t seed = 0;
-  int movable = 0, movable_type = -1;
+  int movable = -1, movable_type = -1;  // -1, -1: the object the goal model's goal is about
   planning::GoalSearchOptions search;
 };
 
@@ -115,16 +116,24 @@ void plan_scene(const PlanArgs& args) {
   if (args.goal.empty())
     throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
   const worlds::TabletopScene table = worlds::scene_from_json(read_json_file(args.scene), args.scene);
+  const LoadedGoal goal = load_goal(args.goal);
   int index = args.movable;
-  if (args.movable_type >= 0) {
-    index = -1;
-    for (int k = 0; k < static_cast<int>(table.objects.size()) && index < 0; ++k)
-      if (table.objects[k].type == args.movable_type) index = k;
-    if (index < 0)
-      throw Error(args.scene, "objects",
-                  "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
+  // --movable-type, else the goal model's subject (a FLO model has none: object 0).
+  const int wanted = args.movable_type >= 0 ? args.movable_type : args.movable < 0 && goal.subject ? *goal.subject : -1;
+  if (wanted >= 0) {
+    const worlds::TableObject* found = table.find(wanted);
+    if (!found)
+      throw Error(
+          args.scene, "objects",
+          "no " + worlds::describe_descriptor(wanted) +
+              (args.movable_type >= 0 ? " (--movable-type)"
+                                      : ", the object the goal model's goal is about: name one with --movable"));
+    index = static_cast<int>(found - table.objects.data());
   }
-  const planning::SceneScorer score = load_goal_scorer(args.goal);
+  if (index < 0) index = 0;
+  if (index >= static_cast<int>(table.objects.size()))
+    throw Error(args.scene, "objects", "no object " + std::to_string(index) + " (--movable)");
+  const planning::SceneScorer& score = goal.score;
   planning::GoalSearchOptions search = args.search;
   const planning::WorldPlanOptions chosen = args.planner_args.applied_to({});
   search.seed = args.seed, search.planner = chosen.planner, search.time_s = chosen.time_s;
@@ -194,8 +203,11 @@ void add_plan_verb(CLI::App& app) {
                    "Scene: the adapted goal classifier (from intent goal learn), required");
   verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->capture_default_str();
   auto* movable =
-      verb->add_option("--movable", args->movable, "Scene: index of the object to move")->capture_default_str();
+      verb->add_option("--movable", args->movable,
+                       "Scene: index of the object to move (default: the first object the goal model's top\n"
+                       "hypothesis is about, e.g. A of near(A, B) and zone(A, z); object 0 for a FLO model)");
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")
+      ->check(CLI::Range(0, worlds::kTabletopTypes - 1))
       ->excludes(movable);
   add_cem_options(*verb, args->search, "Scene: ");
   verb->add_option("--seed", args->seed, "Random seed (OMPL, the grid-soft rollout, CEM)")->capture_default_str();

@@ -6,6 +6,7 @@
 #include "intent/common/option_checks.hpp"
 #include "intent/common/progress.hpp"
 #include "intent/common/rng.hpp"
+#include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
 
 namespace intent::eval {
@@ -22,10 +23,30 @@ void GoalPlanEvalConfig::validate() const {
   search.validate();
 }
 
+namespace {
+
+constexpr double kTolerancePx = 4;  // an offset's own tolerance: success at 4 px is the oracle
+
+// The row's model_* fields: the object the model names in the start scene, and the success moving it (a
+// search of its own only where it is not the concept's object).
+void judge_model_choice(const worlds::Concept& concept, const GoalClassifier& classifier,
+                        const GoalPlanEpisode& episode, const planning::SceneScorer& score,
+                        const planning::GoalSearchOptions& search, GoalPlanRow& row) {
+  const goals::ConceptPosterior* posterior = classifier.posterior();
+  const worlds::TableObject* chosen = posterior ? episode.start->find(posterior->subject()) : nullptr;
+  if (!chosen) return;
+  row.model_movable = static_cast<int>(chosen - episode.start->objects.data());
+  row.model_chose_oracle = row.model_movable == episode.movable;
+  const GoalPlanEpisode own =
+      row.model_chose_oracle ? episode : goal_plan_from(concept, *episode.start, row.model_movable, score, search);
+  for (int k = 0; k < 3; ++k) row.model_success[k] = own.success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
+}
+
+}  // namespace
+
 GoalPlanReport evaluate_goal_plans(const GoalPlanEvalConfig& config, const GoalPlanSink& on_episode) {
   config.validate();
   const GoalClassifier prior = GoalClassifier::load(config.prior);
-  constexpr double kTolerancePx = 4;
   GoalPlanReport report;
   Progress progress("eval goal-plan", config.concepts, "concept");
   for (int j = 0; j < config.concepts; ++j) {
@@ -38,9 +59,8 @@ GoalPlanReport evaluate_goal_plans(const GoalPlanEvalConfig& config, const GoalP
     const GoalClassifier classifier = prior.adapted(positives, config.steps);
     planning::GoalSearchOptions search = config.search;
     search.seed = config.seed * 7919 + static_cast<std::uint64_t>(j);
-    const GoalPlanEpisode episode = goal_plan_episode(
-        concept, config.split, [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); }, search,
-        rng, true);
+    const planning::SceneScorer score = [&](const std::vector<cv::Mat>& images) { return classifier.log_odds(images); };
+    const GoalPlanEpisode episode = goal_plan_episode(concept, config.split, score, search, rng, true);
     GoalPlanRow row;
     row.concept = j, row.spec = concept.spec(), row.family = worlds::to_string(concept.family);
     row.started = bool(episode.start);
@@ -54,10 +74,12 @@ GoalPlanReport evaluate_goal_plans(const GoalPlanEvalConfig& config, const GoalP
     row.collision_free = episode.collision_free, row.placement_error_px = episode.placement_error;
     row.placement_auc = episode.placement_auc;
     for (int k = 0; k < 3; ++k) row.success[k] = episode.success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
+    judge_model_choice(concept, classifier, episode, score, search, row);
     for (GoalPlanTally* t : {&report.by_family[row.family], &report.all}) {
       ++t->started;
       t->collisions += row.solved && !row.collision_free;
-      for (int k = 0; k < 3; ++k) t->success[k] += row.success[k];
+      t->model_chose_oracle += row.model_chose_oracle;
+      for (int k = 0; k < 3; ++k) t->success[k] += row.success[k], t->model_success[k] += row.model_success[k];
       t->errors.push_back(row.placement_error_px);
       if (!std::isnan(row.placement_auc)) t->placement_aucs.push_back(row.placement_auc);
     }

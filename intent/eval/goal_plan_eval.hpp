@@ -3,7 +3,9 @@
 // classifier adapted from K positives moves the concept's object in a scene
 // where the concept does not hold (CEM over the object's place, then a
 // collision-free path there: goal_plan_episode), judged by the
-// concept's oracle where the executed path ends.
+// concept's oracle where the executed path ends; and the same with the
+// object the model itself names (a posterior's subject), as `plan --scene`
+// moves by default.
 
 #include <cstdint>
 #include <functional>
@@ -48,11 +50,17 @@ struct GoalPlanRow {
   double placement_error_px = 0.0;
   bool success[3] = {false, false, false};  ///< at kGoalPlanJudgedAtPx
   double placement_auc = 0.0;               ///< NaN where undefined
+  /// The model's own choice of the object to move (ConceptPosterior::subject: the first object that fits
+  /// it; -1 for a FLO model or when none fits), and the success with it (the oracle's where they agree).
+  int model_movable = -1;
+  bool model_chose_oracle = false;
+  bool model_success[3] = {false, false, false};
 };
 
 /// What the evaluation counts, for one family or all.
 struct GoalPlanTally {
   int started = 0, collisions = 0, success[3] = {0, 0, 0};
+  int model_chose_oracle = 0, model_success[3] = {0, 0, 0};  ///< with the model's choice of the object
   std::vector<double> errors, placement_aucs;
 };
 

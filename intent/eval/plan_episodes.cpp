@@ -132,18 +132,19 @@ double placement_auc(const worlds::Concept& concept, const worlds::TabletopScene
   return roc_auc(z, labels);
 }
 
-GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
-                                  const GoalSearchOptions& options, Rng& rng, bool measure_placement_auc) {
+GoalPlanEpisode goal_plan_from(const worlds::Concept& concept, const worlds::TabletopScene& start, int movable,
+                               const SceneScorer& score, const GoalSearchOptions& options, bool measure_placement_auc) {
+  if (movable < 0 || movable >= static_cast<int>(start.objects.size()))
+    throw Error("", "movable", "expected an object index of the scene");
   GoalPlanEpisode episode;
-  episode.start = goal_plan_start(concept, split, rng);
-  if (!episode.start) return episode;
-  episode.movable = static_cast<int>(concept_object(*episode.start, concept));
-  if (measure_placement_auc) episode.placement_auc = placement_auc(concept, *episode.start, episode.movable, score);
-  episode.found = search_goal(*episode.start, episode.movable, score, options);
+  episode.start = start;
+  episode.movable = movable;
+  if (measure_placement_auc) episode.placement_auc = placement_auc(concept, start, movable, score);
+  episode.found = search_goal(start, movable, score, options);
   episode.end_scene = episode.found.goal_scene;
   if (episode.found.solved()) {
     const Pose& end = episode.found.plan.path().back();
-    worlds::TableObject& moved = episode.end_scene.objects[static_cast<std::size_t>(episode.movable)];
+    worlds::TableObject& moved = episode.end_scene.objects[static_cast<std::size_t>(movable)];
     moved.x = end.x * kTablePxPerUnit, moved.y = end.y * kTablePxPerUnit;
     Footprint object;
     object.shape = Footprint::Shape::Disc;
@@ -152,6 +153,14 @@ GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::Concep
   }
   episode.placement_error = worlds::placement_error(concept, episode.end_scene);
   return episode;
+}
+
+GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split, const SceneScorer& score,
+                                  const GoalSearchOptions& options, Rng& rng, bool measure_placement_auc) {
+  const std::optional<worlds::TabletopScene> start = goal_plan_start(concept, split, rng);
+  if (!start) return {};
+  return goal_plan_from(concept, *start, static_cast<int>(concept_object(*start, concept)), score, options,
+                        measure_placement_auc);
 }
 
 }  // namespace intent::eval

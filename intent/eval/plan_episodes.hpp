@@ -98,9 +98,15 @@ std::optional<worlds::TabletopScene> goal_plan_start(const worlds::Concept& conc
 double placement_auc(const worlds::Concept& concept, const worlds::TabletopScene& scene, int movable,
                      const planning::SceneScorer& score, double step_px = 1.0);
 
-/// One goal-plan episode: goal_plan_start, then search_goal with `score`
-/// (options.seed as given), judged at the end of the executed path.
-/// With `measure_placement_auc`, also the start scene's placement_auc at 1 px.
+/// search_goal from `start` moving object `movable` with `score` (options.seed
+/// as given), judged by `concept` at the end of the executed path. With
+/// `measure_placement_auc`, also the start scene's placement_auc at 1 px.
+/// Throws intent::Error for `movable` out of range.
+GoalPlanEpisode goal_plan_from(const worlds::Concept& concept, const worlds::TabletopScene& start, int movable,
+                               const planning::SceneScorer& score, const planning::GoalSearchOptions& options,
+                               bool measure_placement_auc = false);
+
+/// One goal-plan episode: goal_plan_start, then goal_plan_from with the concept's own object.
 GoalPlanEpisode goal_plan_episode(const worlds::Concept& concept, worlds::ConceptSplit split,
                                   const planning::SceneScorer& score, const planning::GoalSearchOptions& options,
                                   Rng& rng, bool measure_placement_auc = false);

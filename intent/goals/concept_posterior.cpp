@@ -378,6 +378,15 @@ void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
   }
 }
 
+int ConceptPosterior::subject() const {
+  const HypothesisSummary top = summary(1).front();
+  if (top.also_mean) {
+    const std::vector<int> shared = grammar::shared_objects(top.mean, *top.also_mean);
+    if (!shared.empty()) return shared.front();
+  }
+  return top.mean.a;
+}
+
 void ConceptPosterior::finish() {
   std::vector<double> terms;
   for (const Hypothesis& h : hypotheses_)

@@ -76,8 +76,31 @@ def test_the_concept_posterior_learns_an_offset_says_so_in_words_and_ranks_by_lo
     assert auc > 0.9, auc
     # p is σ of the log-odds.
     np.testing.assert_allclose(classifier.score(negatives), 1 / (1 + np.exp(-z_neg)), rtol=1e-12)
-    # A FLO model has no hypotheses.
-    assert intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt")).hypotheses == []
+    # A FLO model has no hypotheses and no explanation.
+    flo = intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt"))
+    assert flo.hypotheses == [] and flo.explanation is None
+
+
+def test_the_concept_posterior_names_a_category_and_flags_noise_it_cannot_explain(tmp_path):
+    # Five different yellow objects in the pale yellow zone: the colour, not one of its shapes.
+    concept = tmp_path / "yellow"
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "scenes", "--concept", "zone(yellow,3)", "--positives", "5",
+                    "--negatives", "0", "--seed", "3", "--out", str(concept)], check=True)
+    positives = sorted(str(p) for p in (concept / "positives").glob("*.png"))
+    prior = str(SOURCE / "data" / "goals" / "posterior.pt")
+    classifier = intent.GoalClassifier.learn(prior, positives)
+    top = classifier.hypotheses[0]
+    assert top["concept"] == "zone(yellow,3)" and top["also"] is None, top
+    e = classifier.explanation
+    assert len(e["explained"]) == 5 and e["confidence"] > 0.9, e
+    # Uniform noise: no object is confidently detected, and the model says so.
+    noise = np.random.default_rng(1).integers(0, 256, size=(5, 64, 64, 3), dtype=np.uint8)
+    try:
+        flagged = intent.GoalClassifier.learn(prior, noise).explanation
+    except intent.IntentError as error:  # nothing at all detected: refused, which is as good
+        assert "no object was detected" in str(error)
+    else:
+        assert flagged["warns"] and "no object was confidently detected" in flagged["text"], flagged
 
 
 def test_eval_irl_reproduces_the_shipped_results_csv():

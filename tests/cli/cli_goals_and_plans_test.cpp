@@ -224,8 +224,29 @@ TEST(Cli, PlanMovesAnObjectToWhereTheGoalClassifierSaysSuccessIs) {
     ++moved;
   }
   EXPECT_GE(moved, 1);
-  EXPECT_EQ(intent("plan --scene " + dir.file("s/negatives/negative-000.json") + " --out " + dir.file("y.json")).code,
-            2);  // no model
+  // A posterior model names the object its goal is about: without --movable it moves the type-18 object.
+  ASSERT_EQ(intent("goal learn --prior " + std::string(INTENT_SOURCE_DIR) +
+                   "/data/goals/posterior.pt --positives-dir " + dir.file("s/positives") + " --out " + dir.file("q.pt"))
+                .code,
+            0);
+  std::string negative;  // the first negative that holds the type-18 object
+  for (int k = 0; k < 4 && negative.empty(); ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "s/negatives/negative-%03d.json", k);
+    if (worlds::scene_from_json(nlohmann::json::parse(slurp(dir.file(name))), name).find(18)) negative = dir.file(name);
+  }
+  ASSERT_FALSE(negative.empty());
+  const Outcome own = intent("plan --scene " + negative + " --goal " + dir.file("q.pt") +
+                             testing::planner_budget_args(2000) + " --out " + dir.file("q.json"));
+  ASSERT_EQ(own.code, 0) << own.output;
+  const worlds::TabletopScene start = worlds::scene_from_json(nlohmann::json::parse(slurp(negative)), negative);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("q.json"))).at("movable").get<int>(),
+            static_cast<int>(start.find(18) - start.objects.data()));
+  EXPECT_EQ(
+      intent("plan --scene " + negative + " --goal " + dir.file("q.pt") + " --movable 9 --out " + dir.file("y.json"))
+          .code,
+      2);                                                                                  // no object 9
+  EXPECT_EQ(intent("plan --scene " + negative + " --out " + dir.file("y.json")).code, 2);  // no model
 }
 
 TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {

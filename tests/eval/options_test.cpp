@@ -134,7 +134,11 @@ TEST(GoalEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
   expect_field_refused(
       pixel_only(), [](GoalEvalConfig& c) { c.head_lr = kNan; }, "head_lr");
   expect_field_refused(
-      pixel_only(), [](GoalEvalConfig& c) { c.families = {"between"}; }, "family");
+      pixel_only(), [](GoalEvalConfig& c) { c.families = {"beside"}; }, "families");
+  expect_field_refused(
+      pixel_only(), [](GoalEvalConfig& c) { c.families = {"zone-size"}; }, "families");
+  expect_field_refused(
+      pixel_only(), [](GoalEvalConfig& c) { c.conjunction_log_prior = 0.5; }, "conjunction_log_prior");
   expect_field_refused(
       pixel_only(), [](GoalEvalConfig& c) { c.methods = {"flo"}; }, "prior");
 }

@@ -34,6 +34,15 @@ worlds::TabletopScene zone_scene(int inside, int outside, double y) {
 
 SceneDetections detected(const worlds::TabletopScene& s) { return exact_detections(s); }
 
+// A random near(A, B, ρ) ∧ zone(A, z) of the test split and five of its positives' exact detections.
+worlds::CompoundGoal near_and_zone(Rng& rng, std::vector<SceneDetections>& positives) {
+  const worlds::CompoundGoal goal =
+      worlds::sample_compound_goal(worlds::CompoundKind::NearAndZone, worlds::ConceptSplit::Test, rng);
+  for (int k = 0; k < 5; ++k)
+    positives.push_back(detected(worlds::sample_compound_positive(goal, worlds::ConceptSplit::Test, rng)));
+  return goal;
+}
+
 TEST(ConceptGrammar, FiveDifferentRedShapesInAZoneMakeTheColourAndFiveOfOneShapeTheType) {
   const worlds::TableShape shapes[] = {worlds::TableShape::Circle, worlds::TableShape::Square,
                                        worlds::TableShape::Triangle, worlds::TableShape::Cross,
@@ -62,11 +71,8 @@ TEST(ConceptGrammar, FiveDifferentRedShapesInAZoneMakeTheColourAndFiveOfOneShape
 TEST(ConceptGrammar, AConjunctionsPositivesSelectItAndAQuerySatisfyingOneAtomScoresBelowEveryPositive) {
   // near(A, B, 17) ∧ zone(A, pale green), from the generator's own objects.
   Rng rng(5);
-  const worlds::CompoundGoal goal =
-      worlds::sample_compound_goal(worlds::CompoundKind::NearAndZone, worlds::ConceptSplit::Test, rng);
   std::vector<SceneDetections> positives;
-  for (int k = 0; k < 5; ++k)
-    positives.push_back(detected(worlds::sample_compound_positive(goal, worlds::ConceptSplit::Test, rng)));
+  const worlds::CompoundGoal goal = near_and_zone(rng, positives);
   const ConceptPosterior p = ConceptPosterior::fit(positives, PosteriorScalars{});
   const HypothesisSummary top = p.summary(1).front();
   ASSERT_TRUE(top.also_mean) << top.text << " for " << goal.spec();
@@ -156,11 +162,8 @@ TEST(ConceptGrammar, ScenesNoHypothesisExplainsAreFlaggedAndTheGrammarsOwnAreNot
 
 TEST(ConceptGrammar, ConjunctionsAndCategoriesRoundTripThroughTheFileAndABrokenOneIsRefused) {
   Rng rng(8);
-  const worlds::CompoundGoal goal =
-      worlds::sample_compound_goal(worlds::CompoundKind::NearAndZone, worlds::ConceptSplit::Test, rng);
   std::vector<SceneDetections> positives;
-  for (int k = 0; k < 5; ++k)
-    positives.push_back(detected(worlds::sample_compound_positive(goal, worlds::ConceptSplit::Test, rng)));
+  const worlds::CompoundGoal goal = near_and_zone(rng, positives);
   const ConceptPosterior p = ConceptPosterior::fit(positives, PosteriorScalars{});
   const nlohmann::json j = p.to_json();
   const ConceptPosterior q = ConceptPosterior::from_json(JsonField(j, "posterior.json", ""));
