@@ -3,7 +3,6 @@
 #include <memory>
 
 #include "cli/torch_seams.hpp"
-#include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
 
 namespace intent::cli {
@@ -12,7 +11,7 @@ LoadedGoal load_goal(const std::string& path) {
   auto classifier = std::make_shared<const goals::GoalClassifier>(goals::GoalClassifier::load(path));
   LoadedGoal out;
   out.score = [classifier](const std::vector<cv::Mat>& images) { return classifier->log_odds(images); };
-  if (const goals::ConceptPosterior* posterior = classifier->posterior()) out.subject = posterior->subject();
+  out.subject_objects = [classifier](const worlds::TabletopScene& scene) { return classifier->subject_objects(scene); };
   return out;
 }
 

@@ -7,6 +7,7 @@
 // Both are called after the verb has read its inputs and before it writes
 // anything, so the run that continues in intent-torch starts from scratch.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -24,12 +25,12 @@ struct InferArgs;
 std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos, worlds::RewardFile& reward);
 
 /// A goal classifier loaded from `path` (intent goal learn): its log-odds of
-/// success for tabletop pictures, and the object descriptor its goal is
-/// about (ConceptPosterior::subject; none for a FLO model). Throws
-/// intent::Error naming `path` when it cannot be used.
+/// success for tabletop pictures, and the indices of the objects of a scene
+/// its goal is about (GoalClassifier::subject_objects; none for a FLO model).
+/// Throws intent::Error naming `path` when it cannot be used.
 struct LoadedGoal {
   planning::SceneScorer score;
-  std::optional<int> subject;
+  std::function<std::vector<int>(const worlds::TabletopScene&)> subject_objects;
 };
 LoadedGoal load_goal(const std::string& path);
 

@@ -117,28 +117,27 @@ void plan_scene(const PlanArgs& args) {
     throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
   const worlds::TabletopScene table = worlds::scene_from_json(read_json_file(args.scene), args.scene);
   const LoadedGoal goal = load_goal(args.goal);
-  int index = args.movable;
-  // --movable-type, else the goal model's subject (a FLO model has none: object 0).
-  const int wanted = args.movable_type >= 0 ? args.movable_type : args.movable < 0 && goal.subject ? *goal.subject : -1;
-  if (wanted >= 0) {
-    const worlds::TableObject* found = table.find(wanted);
+  // --movable, --movable-type, else the objects the goal model's goal is about (a FLO model names none: 0).
+  std::vector<int> candidates{args.movable};
+  if (args.movable_type >= 0) {
+    const worlds::TableObject* found = table.find(args.movable_type);
     if (!found)
-      throw Error(
-          args.scene, "objects",
-          "no " + worlds::describe_descriptor(wanted) +
-              (args.movable_type >= 0 ? " (--movable-type)"
-                                      : ", the object the goal model's goal is about: name one with --movable"));
-    index = static_cast<int>(found - table.objects.data());
+      throw Error(args.scene, "objects",
+                  "no object of type " + std::to_string(args.movable_type) + " (--movable-type)");
+    candidates = {static_cast<int>(found - table.objects.data())};
+  } else if (args.movable < 0) {
+    candidates = goal.subject_objects(table);
+    if (candidates.empty()) candidates = {0};
   }
-  if (index < 0) index = 0;
-  if (index >= static_cast<int>(table.objects.size()))
-    throw Error(args.scene, "objects", "no object " + std::to_string(index) + " (--movable)");
+  if (candidates.front() >= static_cast<int>(table.objects.size()))
+    throw Error(args.scene, "objects", "no object " + std::to_string(candidates.front()) + " (--movable)");
   const planning::SceneScorer& score = goal.score;
   planning::GoalSearchOptions search = args.search;
   const planning::WorldPlanOptions chosen = args.planner_args.applied_to({});
   search.seed = args.seed, search.planner = chosen.planner, search.time_s = chosen.time_s;
   search.refine = chosen.refine, search.planner_iterations = chosen.planner_iterations;
-  const planning::GoalSearchResult found = planning::search_goal(table, index, score, search);
+  int index = candidates.front();
+  const planning::GoalSearchResult found = planning::search_goal_moving_any(table, candidates, score, search, index);
   nlohmann::json extra = {{"scene", args.scene},
                           {"goal_model", args.goal},
                           {"movable", index},
@@ -204,8 +203,9 @@ void add_plan_verb(CLI::App& app) {
   verb->add_option("--tolerance", args->tolerance, "World goal region radius, cells")->capture_default_str();
   auto* movable =
       verb->add_option("--movable", args->movable,
-                       "Scene: index of the object to move (default: the first object the goal model's top\n"
-                       "hypothesis is about, e.g. A of near(A, B) and zone(A, z); object 0 for a FLO model)");
+                       "Scene: index of the object to move (default: the object the goal model's top hypothesis\n"
+                       "is about as its trunk reads the scene, e.g. A of near(A, B) and zone(A, z), then a\n"
+                       "relation's other object if moving the first reaches no p >= 0.5; 0 for a FLO model)");
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")
       ->check(CLI::Range(0, worlds::kTabletopTypes - 1))
       ->excludes(movable);

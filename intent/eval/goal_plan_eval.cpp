@@ -1,12 +1,12 @@
 #include "intent/eval/goal_plan_eval.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "intent/common/error.hpp"
 #include "intent/common/option_checks.hpp"
 #include "intent/common/progress.hpp"
 #include "intent/common/rng.hpp"
-#include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
 
 namespace intent::eval {
@@ -27,19 +27,24 @@ namespace {
 
 constexpr double kTolerancePx = 4;  // an offset's own tolerance: success at 4 px is the oracle
 
-// The row's model_* fields: the object the model names in the start scene, and the success moving it (a
+// The row's model_* fields: the object the model moves in the start scene, and the success moving it (a
 // search of its own only where it is not the concept's object).
 void judge_model_choice(const worlds::Concept& concept, const GoalClassifier& classifier,
                         const GoalPlanEpisode& episode, const planning::SceneScorer& score,
                         const planning::GoalSearchOptions& search, GoalPlanRow& row) {
-  const goals::ConceptPosterior* posterior = classifier.posterior();
-  const worlds::TableObject* chosen = posterior ? episode.start->find(posterior->subject()) : nullptr;
-  if (!chosen) return;
-  row.model_movable = static_cast<int>(chosen - episode.start->objects.data());
+  const std::vector<int> candidates = classifier.subject_objects(*episode.start);
+  if (candidates.empty()) return;
+  // As plan --scene: each candidate in turn until one's goal scores p >= 0.5 (the oracle's episode is reused).
+  std::optional<GoalPlanEpisode> own;
+  for (int candidate : candidates) {
+    GoalPlanEpisode tried =
+        candidate == episode.movable ? episode : goal_plan_from(concept, *episode.start, candidate, score, search);
+    if (!own || tried.found.score > own->found.score) own = std::move(tried);
+    if (own->found.score >= 0.5) break;
+  }
+  row.model_movable = own->movable;
   row.model_chose_oracle = row.model_movable == episode.movable;
-  const GoalPlanEpisode own =
-      row.model_chose_oracle ? episode : goal_plan_from(concept, *episode.start, row.model_movable, score, search);
-  for (int k = 0; k < 3; ++k) row.model_success[k] = own.success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
+  for (int k = 0; k < 3; ++k) row.model_success[k] = own->success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
 }
 
 }  // namespace

@@ -50,8 +50,9 @@ struct GoalPlanRow {
   double placement_error_px = 0.0;
   bool success[3] = {false, false, false};  ///< at kGoalPlanJudgedAtPx
   double placement_auc = 0.0;               ///< NaN where undefined
-  /// The model's own choice of the object to move (ConceptPosterior::subject: the first object that fits
-  /// it; -1 for a FLO model or when none fits), and the success with it (the oracle's where they agree).
+  /// The model's own choice of the object to move (GoalClassifier::subject_objects, tried in turn as
+  /// planning::search_goal_moving_any does; -1 for a FLO model or when no detection can be one), and the
+  /// success with it (the oracle's where they agree).
   int model_movable = -1;
   bool model_chose_oracle = false;
   bool model_success[3] = {false, false, false};

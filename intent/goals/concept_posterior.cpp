@@ -378,13 +378,19 @@ void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
   }
 }
 
-int ConceptPosterior::subject() const {
+std::vector<int> ConceptPosterior::subjects() const {
   const HypothesisSummary top = summary(1).front();
+  std::vector<int> out;
   if (top.also_mean) {
     const std::vector<int> shared = grammar::shared_objects(top.mean, *top.also_mean);
-    if (!shared.empty()) return shared.front();
+    if (!shared.empty()) out.push_back(shared.front());
   }
-  return top.mean.a;
+  for (const worlds::Concept* atom : {&top.mean, top.also_mean ? &*top.also_mean : nullptr})
+    if (atom)
+      for (int object : {atom->a, atom->b})
+        if (object >= 0 && std::find(out.begin(), out.end(), object) == out.end() && out.size() < 2)
+          out.push_back(object);
+  return out;
 }
 
 void ConceptPosterior::finish() {

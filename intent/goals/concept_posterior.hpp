@@ -159,10 +159,11 @@ class ConceptPosterior {
   const PosteriorScalars& scalars() const { return scalars_; }
   int positives() const { return positives_; }
   const Explanation& explanation() const { return explanation_; }
-  /// The object a person would move to reach the goal, as a descriptor: the
-  /// top group's A, or for a conjunction the object both atoms name (near(A,
-  /// B) ∧ zone(A, z): A), else its first atom's A.
-  int subject() const;
+  /// The objects a person might move to reach the goal, as descriptors, the
+  /// likeliest first: the top group's A, or for a conjunction the object both
+  /// atoms name (near(A, B) ∧ zone(A, z): A); then a relation's other object
+  /// (moving B also makes "A near B" hold). One or two, distinct.
+  std::vector<int> subjects() const;
 
   nlohmann::json to_json() const;
   /// Reads what to_json wrote (a file without an explanation, written before

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -134,6 +135,14 @@ class GoalClassifier {
   std::vector<SceneDetections> detections(const std::vector<cv::Mat>& images) const;
   /// An adapted posterior model's posterior; null for every other model.
   const ConceptPosterior* posterior() const;
+  /// The indices of the objects of `scene` this adapted posterior model's
+  /// goal is about (ConceptPosterior::subjects, the likeliest first) as the
+  /// trunk reads the scene: for each, the rendered scene's detection most
+  /// likely to be it, matched to the object nearest its centre — so a type
+  /// the trunk misreads in the positives is misread alike here. Distinct;
+  /// empty for every other model or when no detection can be one. Throws
+  /// intent::Error for a scene that does not render (worlds::render_tabletop).
+  std::vector<int> subject_objects(const worlds::TabletopScene& scene) const;
   /// A posterior prior's or model's scalars. Throws intent::Error for a flo model.
   const PosteriorScalars& posterior_scalars() const;
   /// A posterior prior: this model's trunk with `scalars`; `info` is added to

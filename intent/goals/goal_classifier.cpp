@@ -3,6 +3,7 @@
 #include "intent/goals/flo.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <optional>
 
@@ -14,6 +15,7 @@
 #include "intent/common/option_checks.hpp"
 #include "intent/common/torch/model_archive.hpp"
 #include "intent/goals/cell_head.hpp"
+#include "intent/goals/concept_grammar.hpp"
 #include "intent/goals/goal_net.hpp"
 
 namespace intent::goals {
@@ -186,6 +188,25 @@ std::vector<SceneDetections> GoalClassifier::detections(const std::vector<cv::Ma
       in_batches(images, [&](const Tensor& x) { return impl_->net.readout(impl_->net.parameters(), x); });
   torch::InferenceMode inference;
   return cells::scene_detections(cells::detect(readout));
+}
+
+std::vector<int> GoalClassifier::subject_objects(const worlds::TabletopScene& scene) const {
+  std::vector<int> out;
+  if (!impl_->posterior || scene.objects.empty()) return out;
+  const SceneDetections found = detections({worlds::render_tabletop(scene)}).front();
+  for (int subject : impl_->posterior->subjects()) {
+    const Detection* best = nullptr;
+    double best_p = 0;
+    for (const Detection& d : found)
+      if (const double p = grammar::descriptor_probability(d, subject); p > best_p) best = &d, best_p = p;
+    if (!best) continue;
+    const auto distance = [&](const worlds::TableObject& o) { return std::hypot(o.x - best->x, o.y - best->y); };
+    const auto nearest = std::min_element(scene.objects.begin(), scene.objects.end(),
+                                          [&](const auto& u, const auto& v) { return distance(u) < distance(v); });
+    const int index = static_cast<int>(nearest - scene.objects.begin());
+    if (std::find(out.begin(), out.end(), index) == out.end()) out.push_back(index);
+  }
+  return out;
 }
 
 std::vector<std::vector<float>> GoalClassifier::embeddings(const std::vector<cv::Mat>& images) const {

@@ -1,5 +1,7 @@
 #include "intent/planning/goal_search.hpp"
 
+#include <optional>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -180,6 +182,18 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
   plan.goal_tolerance = 0.05;
   result.plan = plan_in_world(result.plane, Eigen::VectorXd::Zero(result.plane.cells()), plan);
   return result;
+}
+
+GoalSearchResult search_goal_moving_any(const worlds::TabletopScene& scene, const std::vector<int>& candidates,
+                                        const SceneScorer& score, const GoalSearchOptions& options, int& movable) {
+  if (candidates.empty()) throw Error("", "movable", "expected at least one object to move");
+  std::optional<GoalSearchResult> best;
+  for (int candidate : candidates) {
+    GoalSearchResult found = search_goal(scene, candidate, score, options);
+    if (!best || found.score > best->score) best = std::move(found), movable = candidate;
+    if (best->score >= 0.5) break;
+  }
+  return *best;
 }
 
 }  // namespace intent::planning

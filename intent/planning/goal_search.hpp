@@ -80,4 +80,12 @@ worlds::GridScene tabletop_plane(const worlds::TabletopScene& scene, int movable
 GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
                              const GoalSearchOptions& options = {});
 
+/// search_goal moving each object of `candidates` in turn until one's goal
+/// scores p >= 0.5 (the first such), else the one whose goal scores best:
+/// the object whose move raises the score most, asked in the order given.
+/// `movable` is set to its index. Throws as search_goal, and intent::Error
+/// for no candidates.
+GoalSearchResult search_goal_moving_any(const worlds::TabletopScene& scene, const std::vector<int>& candidates,
+                                        const SceneScorer& score, const GoalSearchOptions& options, int& movable);
+
 }  // namespace intent::planning

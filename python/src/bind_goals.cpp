@@ -120,8 +120,8 @@ Examples
 ('posterior', (2,))
 >>> goal.hypotheses[0]["family"]
 'near'
->>> goal.explanation["text"], goal.explanation["warns"]
-('explains 5/5 positives', False))doc")
+>>> goal.explanation["text"]  # the trunk misreads this held-out type in one positive
+'explains 4/5: positive 5 is not explained by the top hypothesis')doc")
       .def_static("load", &GoalClassifier::load, py::arg("path"), "Reads a prior or classifier (.pt).")
       .def_static(
           "learn",
