@@ -66,9 +66,9 @@ if [ -f "$goal" ]; then
       awk '{printf "%.2f ", $1}')"
   done
   scene=$(grep -l '"hard negative"' "$out"/goal-scenes/negatives/*.json | sed -n 1p) # sed, not head: no SIGPIPE under pipefail
-  a=$(sed -n 's/.*"spec": "[a-z]*(\([0-9]*\).*/\1/p' "$concept/concept.json")
-  echo "== a classifier-driven goal: move object $a of $scene to where the classifier sees success ($out/plan-goal.png)"
-  "$intent" plan --scene "$scene" --goal "$out/goal-near.pt" --movable-type "$a" --time 0.5 \
+  echo "== a classifier-driven goal: in $scene, move the object the goal is about (the model chooses it)"
+  echo "   to where the classifier sees success ($out/plan-goal.png)"
+  "$intent" plan --scene "$scene" --goal "$out/goal-near.pt" --time 0.5 \
     --out "$out/plan-goal.json" --png "$out/plan-goal.png"
 fi
 echo "== done: pictures and files in $out/"
