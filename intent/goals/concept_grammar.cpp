@@ -29,8 +29,12 @@ constexpr double kNegligible = 1e-3;  // detections and pairs whose weight is be
 
 bool is_relation(const Concept& c) { return c.family == ConceptFamily::Near || c.family == ConceptFamily::Offset; }
 
-// Soft "value <= limit".
-double soft_at_most(double value, double limit, double softness) { return logistic((limit - value) / softness); }
+// Soft "value <= limit". Below e^-50 it is 0: far under any noise floor ε ≥ 1e-12 times the largest 1/|h|,
+// and the exp it saves is most of fit's time on the offsets' grids.
+double soft_at_most(double value, double limit, double softness) {
+  const double z = (limit - value) / softness;
+  return z < -50 ? 0.0 : logistic(z);
+}
 
 std::vector<int> objects_of(const Concept& c) {
   return is_relation(c) ? std::vector<int>{c.a, c.b} : std::vector<int>{c.a};
@@ -118,10 +122,11 @@ namespace {
 // The atom's factor for one candidate: its weight times how well its displacement meets the relation.
 double factor(const Concept& c, const Candidate& k, double softness) {
   double g = 1.0;
+  // sqrt, not hypot: displacements are tens of px, nowhere near overflow.
   if (c.family == ConceptFamily::Near)
-    g = soft_at_most(std::hypot(k.dx, k.dy), c.distance, softness);
+    g = soft_at_most(std::sqrt(k.dx * k.dx + k.dy * k.dy), c.distance, softness);
   else if (c.family == ConceptFamily::Offset)
-    g = soft_at_most(std::hypot(k.dx - c.dx, k.dy - c.dy), c.tolerance, softness);
+    g = soft_at_most(std::sqrt((k.dx - c.dx) * (k.dx - c.dx) + (k.dy - c.dy) * (k.dy - c.dy)), c.tolerance, softness);
   return k.weight * g;
 }
 
@@ -140,7 +145,10 @@ bool compatible(const Concept& x, const Candidate& kx, const Concept& y, const C
 
 double membership(const Concept& c, const std::vector<Candidate>& candidates, double softness) {
   double m = 0;
-  for (const Candidate& k : candidates) m = std::max(m, factor(c, k, softness));
+  for (const Candidate& k : candidates) {
+    if (k.weight <= m) break;  // heaviest first (candidates_for): no later one can do better
+    m = std::max(m, factor(c, k, softness));
+  }
   return m;
 }
 
@@ -148,10 +156,12 @@ double conjunction_membership(const Concept& x, const std::vector<Candidate>& cx
                               const std::vector<Candidate>& cy, double softness) {
   double m = 0;
   for (const Candidate& kx : cx) {
+    if (kx.weight <= m) break;  // heaviest first: neither this nor a later one can beat the best so far
     const double fx = factor(x, kx, softness);
-    if (fx <= m) continue;  // no partner can lift it above the best so far
-    for (const Candidate& ky : cy)
+    for (const Candidate& ky : cy) {
+      if (fx * ky.weight <= m) break;
       if (compatible(x, kx, y, ky)) m = std::max(m, fx * factor(y, ky, softness));
+    }
   }
   return m;
 }

@@ -43,6 +43,7 @@ struct Candidate {
   double dx, dy;  ///< pairs: x_A - x_B, px
   int i, j;       ///< the detections of A and of B (-1: unary)
 };
+/// Heaviest first.
 std::vector<Candidate> candidates_for(const SceneDetections& scene, const worlds::Concept& atom);
 
 /// m: how well the scene's best candidate meets `atom`, in [0, 1]; distances

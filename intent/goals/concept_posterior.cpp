@@ -71,21 +71,41 @@ struct ScoredAtom {
   double log_prior;
 };
 
+// The atoms scored so far within e^-kDropBelow of the best so far: one
+// below that is below the final best by as much, and would be dropped (the
+// offsets' grids are most of the atoms, and most of them fall here).
+struct Atoms {
+  std::vector<ScoredAtom> list;
+  double best = -std::numeric_limits<double>::infinity();
+  void add(const ScoredAtom& a) {
+    if (a.h.log_posterior < best - kDropBelow) return;
+    best = std::max(best, a.h.log_posterior);
+    list.push_back(a);
+  }
+};
+
 // Scores atoms of one group against each positive's candidates.
 struct GroupScorer {
   const std::vector<std::vector<Candidate>>& per_positive;
   const PosteriorScalars& s;
   double log_prior;  // family prior and the prior of the discrete choices
-  std::vector<ScoredAtom>& out;
+  Atoms& out;
   void operator()(const Concept& c, double log_param_prior) const {
     Hypothesis h;
     h.concept = c;
     h.log_size = grammar::log_atom_size(c);
     const double prior = log_prior + log_param_prior;
+    // Σ_k log((1 − ε) m_k / |h| + ε) as the log of a product, one log per hypothesis (the hot loop of fit),
+    // flushed before the product can leave double range.
+    const double scaled = (1.0 - s.noise) * std::exp(-h.log_size);
+    double product = 1.0;
     h.log_posterior = prior;
-    for (const std::vector<Candidate>& k : per_positive)
-      h.log_posterior += grammar::log_likelihood_ratio(grammar::membership(c, k, s.softness_px), h.log_size, s.noise);
-    out.push_back({h, prior});
+    for (const std::vector<Candidate>& k : per_positive) {
+      product *= scaled * grammar::membership(c, k, s.softness_px) + s.noise;
+      if (product > 1e150 || product < 1e-150) h.log_posterior += std::log(product), product = 1.0;
+    }
+    h.log_posterior += std::log(product);
+    out.add({h, prior});
   }
 };
 
@@ -194,8 +214,7 @@ double family_prior(const PosteriorScalars& s, ConceptFamily f) {
 }
 
 // present(a) and zone(a, z) for every zone colour.
-void add_unary(int a, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
-               std::vector<ScoredAtom>& all) {
+void add_unary(int a, const std::vector<SceneDetections>& positives, const PosteriorScalars& s, Atoms& all) {
   Concept c;
   c.a = a;
   c.family = ConceptFamily::Present;
@@ -211,8 +230,7 @@ void add_unary(int a, const std::vector<SceneDetections>& positives, const Poste
 // offset(a, b, c, τ) with the target on a 0.5-px grid around the positives'
 // median displacement (each positive's strongest pair), uniform in prior
 // over the lengths an offset may have.
-void add_offsets(Concept r, const std::vector<std::vector<Candidate>>& pairs, const PosteriorScalars& s,
-                 std::vector<ScoredAtom>& all) {
+void add_offsets(Concept r, const std::vector<std::vector<Candidate>>& pairs, const PosteriorScalars& s, Atoms& all) {
   std::vector<double> xs, ys;
   for (const std::vector<Candidate>& k : pairs) {
     if (k.empty()) continue;
@@ -240,8 +258,7 @@ void add_offsets(Concept r, const std::vector<std::vector<Candidate>>& pairs, co
 }
 
 // near(a, b, ρ) on ρ's grid and the offsets of (a, b).
-void add_relations(int a, int b, const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
-                   std::vector<ScoredAtom>& all) {
+void add_relations(int a, int b, const std::vector<SceneDetections>& positives, const PosteriorScalars& s, Atoms& all) {
   Concept r;
   r.a = a, r.b = b;
   r.family = ConceptFamily::Near;
@@ -255,30 +272,42 @@ void add_relations(int a, int b, const std::vector<SceneDetections>& positives, 
   add_offsets(r, pairs, s, all);
 }
 
-// The best kConjoinPerGroup atoms of each of the kConjoinGroups best groups, group by group.
+// The best kConjoinPerGroup atoms of each of the kConjoinGroups best groups,
+// group by group, the best group first (ties: the first scored).
 std::vector<std::vector<const ScoredAtom*>> conjoinable_atoms(const std::vector<ScoredAtom>& atoms) {
-  std::vector<const ScoredAtom*> order;
-  for (const ScoredAtom& a : atoms) order.push_back(&a);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const ScoredAtom* u, const ScoredAtom* v) { return u->h.log_posterior > v->h.log_posterior; });
+  // Atoms of a group are scored one after another: a run of one key is (part of) one group.
   std::map<GroupKey, std::size_t> index;
+  std::vector<std::vector<const ScoredAtom*>> members;
+  std::vector<double> best;
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    const GroupKey key = key_of(atoms[i].h.concept);
+    const bool same_run = i > 0 && key == key_of(atoms[i - 1].h.concept);
+    const std::size_t g = same_run ? index[key] : index.emplace(key, members.size()).first->second;
+    if (g == members.size()) members.emplace_back(), best.push_back(-std::numeric_limits<double>::infinity());
+    members[g].push_back(&atoms[i]);
+    best[g] = std::max(best[g], atoms[i].h.log_posterior);
+  }
+  std::vector<std::size_t> order(members.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) { return best[u] > best[v]; });
   std::vector<std::vector<const ScoredAtom*>> groups;
-  for (const ScoredAtom* a : order) {
-    const auto [it, added] = index.emplace(key_of(a->h.concept), groups.size());
-    if (added) {
-      if (static_cast<int>(groups.size()) == kConjoinGroups) continue;
-      groups.emplace_back();
-    }
-    if (it->second < groups.size() && static_cast<int>(groups[it->second].size()) < kConjoinPerGroup)
-      groups[it->second].push_back(a);
+  for (std::size_t k = 0; k < order.size() && static_cast<int>(k) < kConjoinGroups; ++k) {
+    std::vector<const ScoredAtom*> g = members[order[k]];
+    const std::size_t keep = std::min<std::size_t>(g.size(), kConjoinPerGroup);
+    std::partial_sort(g.begin(), g.begin() + static_cast<std::ptrdiff_t>(keep), g.end(),
+                      [](const ScoredAtom* u, const ScoredAtom* v) {
+                        return u->h.log_posterior > v->h.log_posterior ||
+                               (u->h.log_posterior == v->h.log_posterior && u < v);
+                      });
+    g.resize(keep);
+    groups.push_back(g);
   }
   return groups;
 }
 
 // Two-atom conjunctions of the best atoms' groups (grammar::conjoinable).
-void add_conjunctions(const std::vector<SceneDetections>& positives, const PosteriorScalars& s,
-                      std::vector<ScoredAtom>& all) {
-  const std::vector<std::vector<const ScoredAtom*>> groups = conjoinable_atoms(all);
+void add_conjunctions(const std::vector<SceneDetections>& positives, const PosteriorScalars& s, Atoms& all) {
+  const std::vector<std::vector<const ScoredAtom*>> groups = conjoinable_atoms(all.list);
   std::vector<std::vector<std::vector<Candidate>>> candidates;  // [group][positive]
   for (const std::vector<const ScoredAtom*>& g : groups)
     candidates.push_back(candidates_per_positive(positives, g.front()->h.concept));
@@ -302,17 +331,17 @@ void add_conjunctions(const std::vector<SceneDetections>& positives, const Poste
           conjunctions.push_back(c);
         }
     }
-  all.insert(all.end(), conjunctions.begin(), conjunctions.end());
+  for (const ScoredAtom& c : conjunctions) all.add(c);
 }
 
 // The kMaxHypotheses most probable within e^-kDropBelow of the best, normalised.
-std::vector<Hypothesis> keep_and_normalise(std::vector<ScoredAtom>& all) {
-  std::sort(all.begin(), all.end(),
-            [](const ScoredAtom& u, const ScoredAtom& v) { return u.h.log_posterior > v.h.log_posterior; });
-  const double best = all.front().h.log_posterior;
+std::vector<Hypothesis> keep_and_normalise(const Atoms& all) {
   std::vector<Hypothesis> out;
-  for (std::size_t k = 0; k < all.size() && k < kMaxHypotheses && all[k].h.log_posterior >= best - kDropBelow; ++k)
-    out.push_back(all[k].h);
+  for (const ScoredAtom& a : all.list)
+    if (a.h.log_posterior >= all.best - kDropBelow) out.push_back(a.h);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Hypothesis& u, const Hypothesis& v) { return u.log_posterior > v.log_posterior; });
+  if (out.size() > kMaxHypotheses) out.resize(kMaxHypotheses);
   std::vector<double> lp;
   for (const Hypothesis& h : out) lp.push_back(h.log_posterior);
   const double z = log_sum_exp(lp);
@@ -333,17 +362,17 @@ ConceptPosterior ConceptPosterior::fit(const std::vector<SceneDetections>& posit
   if (positives.empty()) throw Error("", "positives", "expected at least one positive scene");
   s.validate();
   const std::vector<int> objects = shared_descriptors(positives, s.noise, options.categories);
-  std::vector<ScoredAtom> all;
+  Atoms all;
   for (int a : objects) {
     add_unary(a, positives, s, all);
     // near(A, B, ρ) is near(B, A, ρ) and offset(A, B, c, τ) is offset(B, A, -c, τ): one of each pair, A < B.
     for (int b : objects)
       if (a < b && worlds::descriptors_disjoint(a, b)) add_relations(a, b, positives, s, all);
   }
-  if (all.empty()) throw Error("", "positives", "no object was detected in the positive scenes");
+  if (all.list.empty()) throw Error("", "positives", "no object was detected in the positive scenes");
   if (options.conjunctions) add_conjunctions(positives, s, all);
   std::vector<double> lp;
-  for (const ScoredAtom& a : all) lp.push_back(a.h.log_posterior);
+  for (const ScoredAtom& a : all.list) lp.push_back(a.h.log_posterior);
   ConceptPosterior p;
   p.explanation_.confidence = logistic(log_sum_exp(lp) - kLogBackground);
   p.scalars_ = s;
