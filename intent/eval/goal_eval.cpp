@@ -34,8 +34,7 @@ void GoalEvalConfig::validate() const {
         m != "trunk-head" && m != "pixel" && m != "embedding" && m != "scratch" && m != "oracle")
       throw Error("", "methods",
                   "expected posterior, posterior-exact, posterior-types, flo, trunk-distance, trunk-head, pixel, "
-                  "embedding, scratch or "
-                  "oracle, got '" +
+                  "embedding, scratch or oracle, got '" +
                       m + "'");
   auto uses = [&](const char* m) { return std::find(methods.begin(), methods.end(), m) != methods.end(); };
   if ((uses("posterior") || uses("posterior-exact") || uses("posterior-types")) && posterior.empty())

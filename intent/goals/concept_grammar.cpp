@@ -50,6 +50,12 @@ std::vector<int> shared_objects(const Concept& x, const Concept& y) {
   return out;
 }
 
+GroupKey key_of(const Concept& c) { return {static_cast<int>(c.family), c.a, c.b, c.zone}; }
+
+HypothesisKey key_of(const Hypothesis& h) {
+  return {key_of(h.concept), h.also ? key_of(*h.also) : GroupKey{-1, -1, -1, -1}};
+}
+
 double descriptor_probability(const Detection& d, int descriptor) {
   if (worlds::level_of(descriptor) == worlds::DescriptorLevel::Type)
     return d.weight * d.type[static_cast<std::size_t>(descriptor)];

@@ -5,12 +5,27 @@
 // Internal to intent/goals; the posterior (concept_posterior.cpp) and its
 // tests use it. This header does not include LibTorch.
 
+#include <cstddef>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "intent/goals/concept_posterior.hpp"
 
 namespace intent::goals::grammar {
+
+/// The most hypotheses a posterior keeps (and a file may hold).
+inline constexpr std::size_t kMaxHypotheses = 4096;
+
+/// Atoms grouped by everything but their continuous parameters (family, A,
+/// B, zone): one candidate list per scene serves a group, and a person reads
+/// a group as one hypothesis. A hypothesis's key pairs its atoms' keys, the
+/// second all -1 for a single atom.
+using GroupKey = std::tuple<int, int, int, int>;
+using HypothesisKey = std::pair<GroupKey, GroupKey>;
+GroupKey key_of(const worlds::Concept& atom);
+HypothesisKey key_of(const Hypothesis& h);
 
 /// The probability that detection `d` is an object that fits `descriptor`
 /// (worlds::kObjectDescriptors): its weight times the type probabilities of

@@ -20,6 +20,10 @@ using worlds::ConceptFamily;
 namespace {
 
 using grammar::Candidate;
+using grammar::GroupKey;
+using grammar::HypothesisKey;
+using grammar::key_of;
+using grammar::kMaxHypotheses;
 
 // Offsets and near distances: the grid the posterior searches (worlds::parse_concept's ranges).
 constexpr double kMinLength = worlds::kObjectSeparation;
@@ -31,7 +35,6 @@ constexpr int kGridHalf = 24;                            // ... ±12 px around t
 // Candidate objects: scenes hold at most 4 objects; a category competes with the types that fit it.
 constexpr int kMaxTypes = 4, kMaxColours = 2, kMaxShapes = 2;
 constexpr double kDropBelow = 16.0;  // hypotheses below e^-16 of the best are dropped
-constexpr std::size_t kMaxHypotheses = 4096;
 // Conjunctions pair the best kConjoinPerGroup hypotheses of each of the kConjoinGroups most probable groups.
 constexpr int kConjoinGroups = 12, kConjoinPerGroup = 4;
 // Priors: a colour or shape is a priori as probable as one type (the size
@@ -54,15 +57,6 @@ double log_sum_exp(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += std::exp(x - m);
   return m + std::log(s);
-}
-
-// Atoms grouped by everything but their continuous parameters, for scoring
-// (one candidate list per group) and for the summary.
-using GroupKey = std::tuple<int, int, int, int>;  // family, a, b, zone
-GroupKey key_of(const Concept& c) { return {static_cast<int>(c.family), c.a, c.b, c.zone}; }
-using HypothesisKey = std::pair<GroupKey, GroupKey>;  // the second atom's: family -1 for none
-HypothesisKey key_of(const Hypothesis& h) {
-  return {key_of(h.concept), h.also ? key_of(*h.also) : GroupKey{-1, -1, -1, -1}};
 }
 
 // An atom's score during fitting, with its prior kept for conjunctions.

@@ -19,7 +19,8 @@ using worlds::ConceptFamily;
 
 namespace {
 
-constexpr std::size_t kMaxHypotheses = 4096;  // as ConceptPosterior::fit keeps
+using grammar::key_of;
+using grammar::kMaxHypotheses;
 
 std::string signed_px(double v) {
   char buf[32];
@@ -72,9 +73,6 @@ struct AtomMoments {
   }
 };
 
-using GroupKey = std::tuple<int, int, int, int>;  // family, a, b, zone
-GroupKey key_of(const Concept& c) { return {static_cast<int>(c.family), c.a, c.b, c.zone}; }
-
 // "positive 2", "positives 2 and 4", "positives 1, 3 and 4" of the positives (1-based) where `flag` is false.
 std::string positives_without(const std::vector<bool>& flag) {
   std::vector<std::string> which;
@@ -125,9 +123,9 @@ Explanation Explanation::from_json(const JsonField& f) {
 }
 
 std::vector<HypothesisSummary> ConceptPosterior::summary(std::size_t top) const {
-  std::map<std::pair<GroupKey, GroupKey>, std::pair<AtomMoments, AtomMoments>> groups;
+  std::map<grammar::HypothesisKey, std::pair<AtomMoments, AtomMoments>> groups;
   for (const Hypothesis& h : hypotheses_) {
-    auto& g = groups[{key_of(h.concept), h.also ? key_of(*h.also) : GroupKey{-1, -1, -1, -1}}];
+    auto& g = groups[key_of(h)];
     const double w = std::exp(h.log_posterior);
     g.first.add(h.concept, w);
     if (h.also) g.second.add(*h.also, w);

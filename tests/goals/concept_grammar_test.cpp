@@ -112,7 +112,9 @@ TEST(ConceptGrammar, OneDetectionReadAsHalfOneTypeHalfAnotherIsNotTwoObjects) {
   }
   const ConceptPosterior p = ConceptPosterior::fit(positives, PosteriorScalars{});
   for (const Hypothesis& h : p.hypotheses())
-    if (h.also) EXPECT_LT(std::exp(h.log_posterior), 0.01) << grammar::spec_of(h);
+    if (h.also) {
+      EXPECT_LT(std::exp(h.log_posterior), 0.01) << grammar::spec_of(h);
+    }
   worlds::Concept at_star, at_cross;
   at_star.family = at_cross.family = ConceptFamily::Zone;
   at_star.a = star, at_cross.a = cross, at_star.zone = at_cross.zone = kYellowZone;
