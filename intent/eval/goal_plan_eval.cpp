@@ -1,7 +1,6 @@
 #include "intent/eval/goal_plan_eval.hpp"
 
 #include <cmath>
-#include <optional>
 
 #include "intent/common/error.hpp"
 #include "intent/common/option_checks.hpp"
@@ -34,17 +33,13 @@ void judge_model_choice(const worlds::Concept& concept, const GoalClassifier& cl
                         const planning::GoalSearchOptions& search, GoalPlanRow& row) {
   const std::vector<int> candidates = classifier.subject_objects(*episode.start);
   if (candidates.empty()) return;
-  // As plan --scene: each candidate in turn until one's goal scores p >= 0.5 (the oracle's episode is reused).
-  std::optional<GoalPlanEpisode> own;
-  for (int candidate : candidates) {
-    GoalPlanEpisode tried =
-        candidate == episode.movable ? episode : goal_plan_from(concept, *episode.start, candidate, score, search);
-    if (!own || tried.found.score > own->found.score) own = std::move(tried);
-    if (own->found.score >= 0.5) break;
-  }
-  row.model_movable = own->movable;
+  // As plan --scene chooses (the oracle's episode reused where the model tries the concept's object).
+  const GoalPlanEpisode own = planning::first_reaching_goal(candidates, [&](int candidate) {
+    return candidate == episode.movable ? episode : goal_plan_from(concept, *episode.start, candidate, score, search);
+  });
+  row.model_movable = own.movable;
   row.model_chose_oracle = row.model_movable == episode.movable;
-  for (int k = 0; k < 3; ++k) row.model_success[k] = own->success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
+  for (int k = 0; k < 3; ++k) row.model_success[k] = own.success(kGoalPlanJudgedAtPx[k] - kTolerancePx);
 }
 
 }  // namespace

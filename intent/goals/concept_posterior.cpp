@@ -269,17 +269,14 @@ void add_relations(int a, int b, const std::vector<SceneDetections>& positives, 
 // The best kConjoinPerGroup atoms of each of the kConjoinGroups best groups,
 // group by group, the best group first (ties: the first scored).
 std::vector<std::vector<const ScoredAtom*>> conjoinable_atoms(const std::vector<ScoredAtom>& atoms) {
-  // Atoms of a group are scored one after another: a run of one key is (part of) one group.
   std::map<GroupKey, std::size_t> index;
   std::vector<std::vector<const ScoredAtom*>> members;
   std::vector<double> best;
-  for (std::size_t i = 0; i < atoms.size(); ++i) {
-    const GroupKey key = key_of(atoms[i].h.concept);
-    const bool same_run = i > 0 && key == key_of(atoms[i - 1].h.concept);
-    const std::size_t g = same_run ? index[key] : index.emplace(key, members.size()).first->second;
+  for (const ScoredAtom& a : atoms) {
+    const std::size_t g = index.emplace(key_of(a.h.concept), members.size()).first->second;
     if (g == members.size()) members.emplace_back(), best.push_back(-std::numeric_limits<double>::infinity());
-    members[g].push_back(&atoms[i]);
-    best[g] = std::max(best[g], atoms[i].h.log_posterior);
+    members[g].push_back(&a);
+    best[g] = std::max(best[g], a.h.log_posterior);
   }
   std::vector<std::size_t> order(members.size());
   std::iota(order.begin(), order.end(), 0);

@@ -111,12 +111,15 @@ nlohmann::json Explanation::to_json() const {
 }
 
 Explanation Explanation::from_json(const JsonField& f) {
-  Explanation e;
-  for (const char* name : {"explained", "detected"}) {
+  const auto flags = [&](const char* name) {
     const JsonField list = f.at(name);
-    std::vector<bool>& out = std::string(name) == "explained" ? e.explained : e.detected;
+    std::vector<bool> out;
     for (std::size_t k = 0; k < list.array_size(); ++k) out.push_back(list.at(k).boolean());
-  }
+    return out;
+  };
+  Explanation e;
+  e.explained = flags("explained");
+  e.detected = flags("detected");
   if (e.detected.size() != e.explained.size()) f.at("detected").fail("one flag per positive, as explained has");
   e.confidence = f.at("confidence").number_in(0.0, 1.0);
   return e;

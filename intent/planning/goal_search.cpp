@@ -1,7 +1,5 @@
 #include "intent/planning/goal_search.hpp"
 
-#include <optional>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -186,14 +184,15 @@ GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, co
 
 GoalSearchResult search_goal_moving_any(const worlds::TabletopScene& scene, const std::vector<int>& candidates,
                                         const SceneScorer& score, const GoalSearchOptions& options, int& movable) {
-  if (candidates.empty()) throw Error("", "movable", "expected at least one object to move");
-  std::optional<GoalSearchResult> best;
-  for (int candidate : candidates) {
-    GoalSearchResult found = search_goal(scene, candidate, score, options);
-    if (!best || found.score > best->score) best = std::move(found), movable = candidate;
-    if (best->score >= 0.5) break;
-  }
-  return *best;
+  struct Tried {
+    int movable;
+    GoalSearchResult found;
+  };
+  Tried best = first_reaching_goal(candidates, [&](int candidate) {
+    return Tried{candidate, search_goal(scene, candidate, score, options)};
+  });
+  movable = best.movable;
+  return std::move(best.found);
 }
 
 }  // namespace intent::planning

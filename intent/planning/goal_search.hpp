@@ -14,6 +14,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "intent/common/error.hpp"
 #include "intent/planning/world_plan.hpp"
 #include "intent/worlds/tabletop.hpp"
 
@@ -80,11 +81,26 @@ worlds::GridScene tabletop_plane(const worlds::TabletopScene& scene, int movable
 GoalSearchResult search_goal(const worlds::TabletopScene& scene, int movable, const SceneScorer& score,
                              const GoalSearchOptions& options = {});
 
-/// search_goal moving each object of `candidates` in turn until one's goal
-/// scores p >= 0.5 (the first such), else the one whose goal scores best:
-/// the object whose move raises the score most, asked in the order given.
-/// `movable` is set to its index. Throws as search_goal, and intent::Error
-/// for no candidates.
+/// The rule by which a goal's object is chosen among candidates: `attempt`
+/// (a goal search moving that object, returning something with a
+/// GoalSearchResult `found`) for each of `candidates` in turn until one's
+/// goal scores p >= 0.5 (the first such), else the one whose goal scores
+/// best: the object whose move raises the score most, asked in the order
+/// given. Throws intent::Error for no candidates, and what `attempt` throws.
+template <class Attempt>
+auto first_reaching_goal(const std::vector<int>& candidates, Attempt attempt) -> decltype(attempt(0)) {
+  if (candidates.empty()) throw Error("", "movable", "expected at least one object to move");
+  auto best = attempt(candidates.front());
+  for (std::size_t k = 1; k < candidates.size() && best.found.score < 0.5; ++k) {
+    auto tried = attempt(candidates[k]);
+    if (tried.found.score > best.found.score) best = std::move(tried);
+  }
+  return best;
+}
+
+/// first_reaching_goal over search_goal: the search whose object it picks,
+/// with that object's index in `movable`. Throws as search_goal, and
+/// intent::Error for no candidates.
 GoalSearchResult search_goal_moving_any(const worlds::TabletopScene& scene, const std::vector<int>& candidates,
                                         const SceneScorer& score, const GoalSearchOptions& options, int& movable);
 
