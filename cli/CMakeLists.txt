@@ -30,6 +30,7 @@ add_executable(intent-torch
   verb_eval.cpp
   verb_goal.cpp
   verb_goal_eval.cpp
+  verb_goal_detect_eval.cpp
   verb_eval_plan.cpp
   verb_eval_deep_irl.cpp
   verb_model.cpp

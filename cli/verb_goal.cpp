@@ -87,6 +87,17 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--dense-weight", c.dense_weight,
                    "cells: weight of the read-out's supervised loss on the meta-training scenes (0: none)")
       ->capture_default_str();
+  verb->add_option("--recolour-weight", c.recolour_weight,
+                   "cells: weight of the read-out's shape, objectness and offset loss on recoloured copies of the\n"
+                   "pretraining scenes (random channel mixing: shapes read alike in any colour; 0: none)")
+      ->capture_default_str();
+  verb->add_option("--recoloured-shapes-only", c.recoloured_shapes_only,
+                   "cells: learn shapes from the recoloured copies alone (the palette's shape-colour pairs never\n"
+                   "teach the shape read-out anything): true|false")
+      ->capture_default_str();
+  verb->add_option("--object-zone-weight", c.object_zone_weight,
+                   "cells: weight of an extra zone loss over the cells objects own, in pretraining (0: none)")
+      ->capture_default_str();
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
@@ -270,7 +281,7 @@ void add_autoencoder(CLI::App& goal) {
 
 void add_goal_verb(CLI::App& app, const std::string& command_line) {
   CLI::App* goal = app.add_subcommand(
-      "goal", "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval");
+      "goal", "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval, detect-eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
   add_posterior_prior(*goal, command_line);
@@ -278,6 +289,7 @@ void add_goal_verb(CLI::App& app, const std::string& command_line) {
   add_score(*goal);
   add_autoencoder(*goal);
   add_goal_eval(*goal);
+  add_goal_detect_eval(*goal);
 }
 
 }  // namespace intent::cli

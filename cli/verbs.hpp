@@ -56,5 +56,7 @@ int& exit_status();
 void add_goal_verb(CLI::App& app, const std::string& command_line);
 /// `goal eval`, registered by add_goal_verb.
 void add_goal_eval(CLI::App& goal);
+/// `goal detect-eval`, registered by add_goal_verb.
+void add_goal_detect_eval(CLI::App& goal);
 
 }  // namespace intent::cli

@@ -182,21 +182,30 @@ DenseTargets dense_targets(const std::vector<worlds::TabletopScene>& scenes) {
   return t;
 }
 
-Tensor dense_loss(const Tensor& readout, const DenseTargets& t) {
+Tensor dense_loss(const Tensor& readout, const DenseTargets& t, DenseTerms terms, double object_zone_weight) {
   const Tensor r = readout.flatten(2);  // [N × kReadout × 256]
   const auto ignore = F::CrossEntropyFuncOptions().ignore_index(-1);
   const Tensor objectness = F::binary_cross_entropy_with_logits(
       r.select(1, kObjectness), t.objectness.to(r.scalar_type()),
       F::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(torch::full({1}, 4.0, r.options())));
   const Tensor shape = F::cross_entropy(r.narrow(1, kShape, worlds::kTabletopShapes), t.shape, ignore);
-  const Tensor colour = F::cross_entropy(r.narrow(1, kColour, worlds::kTabletopColours), t.colour, ignore);
-  const Tensor zone = F::cross_entropy(r.narrow(1, kZone, kZoneClasses), t.zone);
   // A small β: nearly L1, so sub-pixel errors still pull (offsets decide offset concepts at 0.5 px).
   const Tensor off = F::smooth_l1_loss(r.narrow(1, kOffset, 2), t.offset.to(r.scalar_type()),
                                        F::SmoothL1LossFuncOptions().reduction(torch::kNone).beta(0.05));
   const Tensor owned = t.owned.to(r.scalar_type());
   const Tensor offset = (off.sum(1) * owned).sum() / owned.sum().clamp_min(1.0);
-  return objectness + shape + colour + zone + 4.0 * offset;
+  if (terms == DenseTerms::ColourFree) return objectness + shape + 4.0 * offset;
+  const Tensor colour = F::cross_entropy(r.narrow(1, kColour, worlds::kTabletopColours), t.colour, ignore);
+  const Tensor zone = F::cross_entropy(r.narrow(1, kZone, kZoneClasses), t.zone);
+  // This order: the shipped nets were trained with it.
+  Tensor loss = terms == DenseTerms::ShapeFree ? objectness + colour + zone + 4.0 * offset
+                                               : objectness + shape + colour + zone + 4.0 * offset;
+  if (object_zone_weight > 0) {
+    const Tensor per_cell =
+        F::cross_entropy(r.narrow(1, kZone, kZoneClasses), t.zone, F::CrossEntropyFuncOptions().reduction(torch::kNone));
+    loss = loss + object_zone_weight * (per_cell * owned).sum() / owned.sum().clamp_min(1.0);
+  }
+  return loss;
 }
 
 }  // namespace intent::goals::cells

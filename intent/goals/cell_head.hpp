@@ -94,9 +94,18 @@ struct DenseTargets {
 /// A cell belongs to the nearest object whose centre cell is within one cell of it (max-norm).
 DenseTargets dense_targets(const std::vector<worlds::TabletopScene>& scenes);
 
+/// Which terms dense_loss sums: all; all but colour and zone (for
+/// recoloured images, whose colours are no longer the targets'); or all but
+/// shape (when shapes are learned from recoloured images alone).
+enum class DenseTerms { All, ColourFree, ShapeFree };
+
 /// The supervised loss of `readout` against `targets`: objectness BCE
 /// (positives weighted 4×), shape, colour and zone cross-entropy, smooth-L1
-/// offsets on owned cells.
-torch::Tensor dense_loss(const torch::Tensor& readout, const DenseTargets& targets);
+/// offsets on owned cells; with `object_zone_weight` > 0 (and a zone term),
+/// plus that times the zone cross-entropy over owned cells alone (objects are
+/// few of the cells, and those in zones fewer: the plain mean reads them as
+/// "no zone").
+torch::Tensor dense_loss(const torch::Tensor& readout, const DenseTargets& targets,
+                         DenseTerms terms = DenseTerms::All, double object_zone_weight = 0.0);
 
 }  // namespace intent::goals::cells

@@ -64,6 +64,15 @@ struct FloConfig : MetaLearningConfig {
   /// scene, added to the meta-loss, so that meta-training keeps the read-out
   /// saying what is where (0: none).
   double dense_weight = 1.0;
+  /// cells: the weight of the read-out's colour-free loss (cells::DenseTerms::ColourFree)
+  /// on recoloured copies of the pretraining scenes — random channel
+  /// mixing, so shapes are read alike in any colour (0: none).
+  double recolour_weight = 0.0;
+  /// cells: the pretraining's shape loss on the recoloured copies alone, so
+  /// that the read-out never learns which shapes the palette's colours come in.
+  bool recoloured_shapes_only = false;
+  /// cells: the pretraining's extra zone cross-entropy over the cells objects own (cells::dense_loss; 0: none).
+  double object_zone_weight = 0.0;
   int channels = 32;
   int validation_concepts = 32;
 

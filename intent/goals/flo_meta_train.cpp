@@ -2,6 +2,7 @@
 // flo_meta_train runs, and the goal prior it writes (read by goal_classifier.cpp).
 #include "intent/goals/flo.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -45,6 +46,27 @@ Tensor brighten(const Tensor& images, Rng& rng) {
   std::vector<Tensor> out;
   for (std::int64_t i = 0; i < images.size(0); ++i)
     out.push_back((images[i] * (0.8 + 0.4 * rng.uniform())).clamp(0.0, 1.0));
+  return torch::stack(out);
+}
+
+// Each image's colours mixed by its own random matrix: a permutation of the
+// three channels with gains ×[0.6, 1.4], and for a quarter of the images a
+// desaturation towards grey by a uniform share. Silhouettes stay; hues move
+// anywhere, so a shape read-out trained on these cannot lean on an object's
+// colour (the shortcut that misreads held-out shape–colour pairs).
+Tensor recolour(const Tensor& images, Rng& rng) {
+  std::vector<Tensor> out;
+  for (std::int64_t i = 0; i < images.size(0); ++i) {
+    std::array<std::int64_t, 3> order{0, 1, 2};
+    for (std::size_t k = 2; k > 0; --k) std::swap(order[k], order[rng.below(k + 1)]);
+    Tensor mix = torch::zeros({3, 3}, torch::kFloat32);
+    for (std::int64_t c = 0; c < 3; ++c) mix[c][order[static_cast<std::size_t>(c)]] = 0.6 + 0.8 * rng.uniform();
+    if (rng.below(4) == 0) {
+      const double grey = rng.uniform();
+      mix = (1.0 - grey) * mix + grey * mix.mean(0, true).expand({3, 3});
+    }
+    out.push_back(torch::einsum("cd,dhw->chw", {mix, images[i]}).clamp(0.0, 1.0));
+  }
   return torch::stack(out);
 }
 
@@ -98,6 +120,10 @@ void FloConfig::validate() const {
   if (!(inner_lr >= 0 && std::isfinite(inner_lr)))
     throw Error("", "inner_lr", "expected a finite number >= 0 (0: the architecture's default)");
   require_finite_at_least(dense_weight, 0.0, "dense_weight");
+  require_finite_at_least(recolour_weight, 0.0, "recolour_weight");
+  require_finite_at_least(object_zone_weight, 0.0, "object_zone_weight");
+  if (recoloured_shapes_only && !(recolour_weight > 0))
+    throw Error("", "recoloured_shapes_only", "needs recolour_weight > 0 (shapes would be learned from nothing)");
   require_at_least(pretrain_trunk, 0, "pretrain_trunk");
 }
 
@@ -114,7 +140,10 @@ nlohmann::json FloConfig::to_json() const {
             {"coords", coords},
             {"channels", channels},
             {"validation_concepts", validation_concepts},
-            {"pretrain_trunk", pretrain_trunk}});
+            {"pretrain_trunk", pretrain_trunk},
+            {"recolour_weight", recolour_weight},
+            {"recoloured_shapes_only", recoloured_shapes_only},
+            {"object_zone_weight", object_zone_weight}});
   return j;
 }
 
@@ -232,7 +261,13 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
     const Tensor images = image_batch(render_all(scenes));
     Tensor loss;
     if (cells) {
-      loss = cells::dense_loss(net.readout(net.parameters(), images), cells::dense_targets(scenes));
+      const cells::DenseTargets targets = cells::dense_targets(scenes);
+      loss = cells::dense_loss(net.readout(net.parameters(), images), targets,
+                               config.recoloured_shapes_only ? cells::DenseTerms::ShapeFree : cells::DenseTerms::All,
+                               config.object_zone_weight);
+      if (config.recolour_weight > 0)
+        loss = loss + config.recolour_weight * cells::dense_loss(net.readout(net.parameters(), recolour(images, rng)),
+                                                                 targets, cells::DenseTerms::ColourFree);
     } else {
       Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32),
              position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
