@@ -68,8 +68,8 @@ void write_report(const eval::DetectionEvalConfig& config, const eval::Detection
      << " |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (int t = 0; t < worlds::kTabletopTypes; ++t)
     if (worlds::is_held_out_type(t))
-      md << "| " << worlds::describe_object_type(t) << " | " << tally_cells(report.per_type[static_cast<std::size_t>(t)])
-         << " |\n";
+      md << "| " << worlds::describe_object_type(t) << " | "
+         << tally_cells(report.per_type[static_cast<std::size_t>(t)]) << " |\n";
   md << "\n## Zones under the objects found (rows: the zone under the centre; columns: read as)\n\n| zone |";
   auto zone_name = [](int z) { return z == 0 ? std::string("none") : worlds::zone_colour_name(z - 1); };
   for (int z = 0; z < goals::kDetectionZones; ++z) md << " " << zone_name(z) << " |";
@@ -97,11 +97,11 @@ void write_report(const eval::DetectionEvalConfig& config, const eval::Detection
   write_file_atomic(dir + "/summary.md", md.str());
   write_json_file(dir + "/summary.json", {{"prior", config.prior},
                                           {"scenes", report.scenes},
-                                            {"seed", config.seed},
-                                            {"false_detections", report.false_detections},
-                                            {"held_out", tally_json(report.held_out)},
-                                            {"training", tally_json(report.training)},
-                                            {"top_confusions", top}});
+                                          {"seed", config.seed},
+                                          {"false_detections", report.false_detections},
+                                          {"held_out", tally_json(report.held_out)},
+                                          {"training", tally_json(report.training)},
+                                          {"top_confusions", top}});
 }
 
 }  // namespace
@@ -122,8 +122,7 @@ void add_goal_detect_eval(CLI::App& goal) {
       "summary.json. Exits 1 when --require-held-out-accuracy is not met.");
   verb->add_option("--prior", c.prior, "A goal model with a cells trunk (a posterior prior or a FLO prior)")
       ->required();
-  verb->add_option("--scenes-per-type", c.scenes_per_type, "Scenes per object type (64 types)")
-      ->capture_default_str();
+  verb->add_option("--scenes-per-type", c.scenes_per_type, "Scenes per object type (64 types)")->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the scenes")->capture_default_str();
   verb->add_option("--match-px", c.match_px, "The farthest a detection's centre may be from its object's (px)")
       ->capture_default_str();
@@ -141,8 +140,7 @@ void add_goal_detect_eval(CLI::App& goal) {
     std::printf("%s\n", read_json_file(args->out + "/summary.json").dump(2).c_str());
     const double accuracy = report.held_out.type_accuracy();
     if (accuracy < args->require) {
-      std::fprintf(stderr, "intent: held-out type accuracy %.4f is below the required %.4f\n", accuracy,
-                   args->require);
+      std::fprintf(stderr, "intent: held-out type accuracy %.4f is below the required %.4f\n", accuracy, args->require);
       exit_status() = 1;
     }
   });
