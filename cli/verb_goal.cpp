@@ -140,7 +140,10 @@ void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
       ->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives, half hard) per concept")
       ->capture_default_str();
-  verb->add_option("--rounds", c.fit.rounds, "Coordinate-search rounds")->capture_default_str();
+  verb->add_option("--rounds", c.fit.rounds,
+                   "The most coordinate-search rounds (it stops sooner, converged, when a round moves nothing\n"
+                   "and every step has been halved three times)")
+      ->capture_default_str();
   verb->add_option("--seed", c.seed, "Seed of the training concepts")->capture_default_str();
   verb->add_option("--threads", c.fit.threads, "Worker threads (0: all cores; results do not depend on it)")
       ->capture_default_str();
@@ -154,6 +157,8 @@ void add_posterior_prior(CLI::App& goal, const std::string& command_line) {
     out["query_cross_entropy"] = r.fit.query_cross_entropy;
     out["start_cross_entropy"] = r.fit.start_cross_entropy;
     out["evaluations"] = r.fit.evaluations;
+    out["rounds_run"] = r.fit.rounds;
+    out["converged"] = r.fit.converged;
     std::printf("%s\n", out.dump().c_str());
   });
 }
@@ -281,7 +286,8 @@ void add_autoencoder(CLI::App& goal) {
 
 void add_goal_verb(CLI::App& app, const std::string& command_line) {
   CLI::App* goal = app.add_subcommand(
-      "goal", "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval, detect-eval");
+      "goal",
+      "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval, detect-eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
   add_posterior_prior(*goal, command_line);

@@ -95,15 +95,6 @@ struct EvalConcept {
   std::vector<SceneDetections> detected_support, detected_query, exact_support, exact_query;
 };
 
-// A 64×64 picture of uniform noise: no scene at all.
-cv::Mat noise_picture(Rng& rng) {
-  cv::Mat out(worlds::kTabletopPx, worlds::kTabletopPx, CV_8UC3);
-  for (int y = 0; y < out.rows; ++y)
-    for (int x = 0; x < out.cols; ++x)
-      for (int ch = 0; ch < 3; ++ch) out.at<cv::Vec3b>(y, x)[ch] = static_cast<unsigned char>(rng.below(256));
-  return out;
-}
-
 // Goal c of a family and its scenes: they depend only on (seed, family, c).
 EvalConcept draw_concept(const GoalEvalConfig& config, const std::string& family, int c, int max_shots,
                          const Models& models) {
@@ -112,8 +103,8 @@ EvalConcept draw_concept(const GoalEvalConfig& config, const std::string& family
   EvalConcept t;
   t.goal = draw_goal(family, split, c, rng);
   auto positive = [&](std::vector<worlds::TabletopScene>& scenes, std::vector<cv::Mat>& pictures) {
-    scenes.push_back(t.goal.noise ? worlds::TabletopScene{} : t.goal.positive(rng));
-    pictures.push_back(t.goal.noise ? noise_picture(rng) : worlds::render_tabletop(scenes.back()));
+    scenes.push_back(t.goal.positive(rng));
+    pictures.push_back(t.goal.picture ? t.goal.picture(scenes.back(), rng) : worlds::render_tabletop(scenes.back()));
   };
   for (int k = 0; k < max_shots; ++k) positive(t.support_scenes, t.support);
   for (int k = 0; k < 2 * config.query; ++k) {

@@ -21,7 +21,8 @@ struct GoalEvalConfig {
   std::string autoencoder;  ///< for embedding
   int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
-  /// present, zone, near, offset; FAMILY-colour, FAMILY-shape; near-and-zone; between; noise (eval/goal_families.hpp).
+  /// present, zone, near, offset; FAMILY-colour, FAMILY-shape; near-and-zone; between; noise, blurred,
+  /// recoloured (eval/goal_families.hpp).
   std::vector<std::string> families{"present", "zone", "near", "offset"};
   /// posterior (the concept posterior over the posterior prior's
   /// detections); posterior-exact (the same posterior on the generator's own

@@ -2,9 +2,12 @@
 // The goal families of the goal protocol (eval goal --families): the
 // generator's four concept families with a type as A (present, zone, near,
 // offset); the same with a colour or a shape as A (FAMILY-colour,
-// FAMILY-shape: category goals); the conjunction near-and-zone; and two
-// kinds of goal the concept posterior's grammar cannot state: between (A
-// between B and C) and noise (positives of uniform noise, no scene at all).
+// FAMILY-shape: category goals); the conjunction near-and-zone; a goal the
+// concept posterior's grammar cannot state, between (A between B and C); and
+// positives from elsewhere, which a goal model should flag: noise (uniform
+// noise, no scene at all), blurred and recoloured (a type-level goal's
+// scenes, Gaussian-blurred or with their colour channels permuted, as from
+// another camera or renderer; the negatives are plain scenes).
 // This header does not include LibTorch.
 
 #include <cstdint>
@@ -22,7 +25,9 @@ struct DrawnGoal {
   std::string spec;                    ///< e.g. "zone(yellow,3)", "and(near(0,17,17),zone(0,1))", "between(0,17,25)"
   int cluster = 0;                     ///< what CIs resample: A's descriptor (noise: the goal's index)
   std::vector<worlds::Concept> truth;  ///< the atoms a posterior should name; empty outside the grammar
-  bool noise = false;                  ///< positives are 64×64 uniform-noise pictures, not scenes
+  /// How a positive scene becomes its picture; null: worlds::render_tabletop. Noise ignores the scene
+  /// (positive() then gives an empty one).
+  std::function<cv::Mat(const worlds::TabletopScene&, Rng&)> picture;
   std::function<bool(const worlds::TabletopScene&)> holds;
   std::function<worlds::TabletopScene(Rng&)> positive, hard_negative, random_negative;
 };

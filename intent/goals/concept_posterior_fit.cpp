@@ -157,7 +157,9 @@ PosteriorFitResult fit_posterior_scalars(const std::vector<PosteriorTask>& tasks
   PosteriorFitResult result;
   result.start_cross_entropy = best.ce;
   result.evaluations = 1;
-  for (int round = 0; round < options.rounds; ++round) {
+  const std::array<double, kCoordinates> first_step = step;
+  for (int round = 0; round < options.rounds && !result.converged; ++round) {
+    bool moved = false;
     for (int k = 0; k < kCoordinates; ++k) {
       bool improved = false;
       for (double sign : {+1.0, -1.0}) {
@@ -176,8 +178,17 @@ PosteriorFitResult fit_posterior_scalars(const std::vector<PosteriorTask>& tasks
           break;
         }
       }
-      if (!improved) step[static_cast<std::size_t>(k)] /= 2;
+      // A compass search: a step that found an improvement grows (far optima are reached in a few rounds, not
+      // one step a round), one that did not is halved.
+      double& k_step = step[static_cast<std::size_t>(k)];
+      k_step = improved ? std::min(2 * k_step, 4 * first_step[static_cast<std::size_t>(k)]) : k_step / 2;
+      moved = moved || improved;
     }
+    result.rounds = round + 1;
+    bool small = true;
+    for (int k = 0; k < kCoordinates; ++k)
+      small = small && step[static_cast<std::size_t>(k)] <= first_step[static_cast<std::size_t>(k)] / 8;
+    result.converged = !moved && small;
   }
   progress.finish("query CE " + std::to_string(best.ce));
   result.scalars = best.scalars;

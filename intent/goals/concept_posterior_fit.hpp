@@ -22,7 +22,11 @@ struct PosteriorTask {
 };
 
 struct PosteriorFitOptions {
-  int rounds = 6;   ///< coordinate-search rounds; each halves the steps that found no improvement
+  /// The most coordinate-search rounds. Each doubles the steps that found an
+  /// improvement (up to 4× their start) and halves the others; the search
+  /// stops sooner, converged, after a round that moved nothing once every
+  /// step is at most 1/8 of its start.
+  int rounds = 24;
   int threads = 0;  ///< worker threads over tasks (0: all cores); results do not depend on it
   /// Throws intent::Error naming the first field out of range: rounds < 0, threads < 0.
   void validate() const;
@@ -33,6 +37,8 @@ struct PosteriorFitResult {
   double query_cross_entropy = 0.0;  ///< mean over the query scenes, nats
   double start_cross_entropy = 0.0;  ///< at the starting scalars (with their scale and bias fitted)
   int evaluations = 0;               ///< settings scored
+  int rounds = 0;                    ///< rounds run
+  bool converged = false;            ///< stopped by the rule above, not by the round limit
   std::vector<std::string> log;      ///< one line per accepted move, for the record
 };
 

@@ -50,6 +50,8 @@ PosteriorPriorResult make_posterior_prior(const GoalClassifier& trunk, const Pos
   training["query_cross_entropy"] = fit.query_cross_entropy;
   training["start_cross_entropy"] = fit.start_cross_entropy;
   training["evaluations"] = fit.evaluations;
+  training["rounds_run"] = fit.rounds;
+  training["converged"] = fit.converged;
   training["moves"] = fit.log;
   training["seconds"] = seconds;
   GoalClassifier prior = trunk.with_posterior(fit.scalars, {{"posterior_training", training}});

@@ -233,11 +233,10 @@ SceneDetections noisy_detections(const worlds::TabletopScene& scene, Rng& rng) {
   return d;
 }
 
-TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingConcepts) {
-  // Noisy detections of 4 training concepts per family, from a deliberately poor start (noise 0.4, everything
-  // offset-averse): the fitted scalars must score the queries better than the start and than a constant 0.5.
+// Noisy detections of `per_family` training concepts per family, 5 positives each, 4 + 4 queries.
+std::vector<PosteriorTask> noisy_training_tasks(int per_family) {
   std::vector<PosteriorTask> tasks;
-  for (int i = 0; i < 16; ++i) {
+  for (int i = 0; i < 4 * per_family; ++i) {
     Rng rng = Rng(9).split(static_cast<std::uint64_t>(i));
     const worlds::Concept c = worlds::sample_concept(worlds::kConceptFamilies[i % 4], worlds::ConceptSplit::Train, rng);
     PosteriorTask t;
@@ -251,6 +250,13 @@ TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingCon
     }
     tasks.push_back(t);
   }
+  return tasks;
+}
+
+TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingConcepts) {
+  // From a deliberately poor start (noise 0.4, everything offset-averse): the fitted scalars must score the
+  // queries better than the start and than a constant 0.5.
+  const std::vector<PosteriorTask> tasks = noisy_training_tasks(4);
   PosteriorScalars start;
   start.noise = 0.4;
   start.family_log_prior = {0, 0, 0, -8};
@@ -267,6 +273,24 @@ TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingCon
     for (std::size_t q = 0; q < z[i].size(); ++q, ++n)
       ce += tasks[i].labels[q] ? std::log1p(std::exp(-z[i][q])) : std::log1p(std::exp(z[i][q]));
   EXPECT_NEAR(ce / n, r.query_cross_entropy, 1e-9);
+}
+
+TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
+  // A search stopped by its round limit still moves (the shipped noise once fell one step a round until the
+  // rounds ran out); run to convergence, starts on either side of the best noise meet at one cross-entropy.
+  const std::vector<PosteriorTask> tasks = noisy_training_tasks(2);
+  PosteriorFitOptions options;
+  options.rounds = 60;
+  double ce[2];
+  for (int side = 0; side < 2; ++side) {
+    PosteriorScalars start;
+    start.noise = side == 0 ? 0.4 : 1e-5;
+    const PosteriorFitResult r = fit_posterior_scalars(tasks, start, options);
+    EXPECT_TRUE(r.converged) << "side " << side;
+    EXPECT_LT(r.rounds, options.rounds);
+    ce[side] = r.query_cross_entropy;
+  }
+  EXPECT_NEAR(ce[0], ce[1], 0.01);
 }
 
 }  // namespace
