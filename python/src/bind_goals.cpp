@@ -120,8 +120,9 @@ Examples
 ('posterior', (2,))
 >>> goal.hypotheses[0]["family"]
 'near'
->>> goal.explanation["text"]  # the trunk misreads this held-out type in one positive
-'explains 4/5: positive 5 is not explained by the top hypothesis')doc")
+>>> goal.explanation["text"], goal.hypotheses[0]["text"]
+('explains 5/5 positives', 'near: cyan ring within 17.0 px ± 1.4 of the red cross: 1.00')
+)doc")
       .def_static("load", &GoalClassifier::load, py::arg("path"), "Reads a prior or classifier (.pt).")
       .def_static(
           "learn",

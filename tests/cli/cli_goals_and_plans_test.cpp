@@ -294,6 +294,34 @@ TEST(Cli, GoalEvalWritesTablesAndPlots) {
   EXPECT_NE(no_prior.output.find("--prior"), std::string::npos);
 }
 
+// The detection benchmark of the shipped posterior prior's trunk: held-out
+// types are read at the accuracy the trunk was shipped for, and the gate
+// fails (exit 1) where they are not read perfectly.
+TEST(Cli, DetectEvalReadsHeldOutTypesAndGatesOnTheirAccuracy) {
+  // What the shipped trunk must keep: it reads 0.94 of the held-out types on these 256 scenes (0.96 on 1,024;
+  // data/goals/README.md), the trunk before colour-invariant shapes 0.52.
+  const std::string kShippedHeldOutTypeAccuracy = "0.90";
+  TempDir dir;
+  const std::string prior = std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt";
+  const Outcome run = intent("goal detect-eval --prior " + prior + " --scenes-per-type 4 --require-held-out-accuracy " +
+                             kShippedHeldOutTypeAccuracy + " --out " + dir.file("d"));
+  ASSERT_EQ(run.code, 0) << run.output;
+  for (const char* f : {"d/per_type.csv", "d/confusions.csv", "d/summary.md", "d/summary.json"})
+    EXPECT_TRUE(exists(dir.file(f))) << f;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir.file("d/summary.json")));
+  EXPECT_EQ(summary.at("scenes"), 4 * worlds::kTabletopTypes);
+  EXPECT_GE(summary.at("training").at("type_accuracy").get<double>(), 0.95);
+  EXPECT_LT(summary.at("held_out").at("mean_position_error_px").get<double>(), 1.0);
+  const Outcome gate = intent("goal detect-eval --prior " + prior +
+                              " --scenes-per-type 4 --require-held-out-accuracy 1 --out " + dir.file("e"));
+  EXPECT_EQ(gate.code, 1) << gate.output;
+  EXPECT_NE(gate.output.find("below the required"), std::string::npos) << gate.output;
+  const Outcome bad = intent("goal detect-eval --prior " + prior + " --scenes-per-type 0 --out " + dir.file("f"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("scenes-per-type"), std::string::npos) << bad.output;
+  EXPECT_FALSE(exists(dir.file("f")));
+}
+
 // A 3 x 1 corridor written by hand: reward at the right end, two features.
 
 TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {

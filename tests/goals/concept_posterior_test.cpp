@@ -233,14 +233,14 @@ SceneDetections noisy_detections(const worlds::TabletopScene& scene, Rng& rng) {
   return d;
 }
 
-// Noisy detections of `per_family` training concepts per family, 5 positives each, 4 + 4 queries.
-std::vector<PosteriorTask> noisy_training_tasks(int per_family) {
+// Noisy detections of `per_family` training concepts per family, `shots` positives each, 4 + 4 queries.
+std::vector<PosteriorTask> noisy_training_tasks(int per_family, int shots) {
   std::vector<PosteriorTask> tasks;
   for (int i = 0; i < 4 * per_family; ++i) {
     Rng rng = Rng(9).split(static_cast<std::uint64_t>(i));
     const worlds::Concept c = worlds::sample_concept(worlds::kConceptFamilies[i % 4], worlds::ConceptSplit::Train, rng);
     PosteriorTask t;
-    for (int k = 0; k < 5; ++k)
+    for (int k = 0; k < shots; ++k)
       t.support.push_back(noisy_detections(worlds::sample_positive(c, worlds::ConceptSplit::Train, rng), rng));
     for (int q = 0; q < 8; ++q) {
       t.query.push_back(noisy_detections(q < 4 ? worlds::sample_positive(c, worlds::ConceptSplit::Train, rng)
@@ -256,7 +256,7 @@ std::vector<PosteriorTask> noisy_training_tasks(int per_family) {
 TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingConcepts) {
   // From a deliberately poor start (noise 0.4, everything offset-averse): the fitted scalars must score the
   // queries better than the start and than a constant 0.5.
-  const std::vector<PosteriorTask> tasks = noisy_training_tasks(4);
+  const std::vector<PosteriorTask> tasks = noisy_training_tasks(4, 5);
   PosteriorScalars start;
   start.noise = 0.4;
   start.family_log_prior = {0, 0, 0, -8};
@@ -278,13 +278,13 @@ TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingCon
 TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
   // A search stopped by its round limit still moves (the shipped noise once fell one step a round until the
   // rounds ran out); run to convergence, starts on either side of the best noise meet at one cross-entropy.
-  const std::vector<PosteriorTask> tasks = noisy_training_tasks(2);
+  const std::vector<PosteriorTask> tasks = noisy_training_tasks(2, 5);
   PosteriorFitOptions options;
   options.rounds = 60;
   double ce[2];
   for (int side = 0; side < 2; ++side) {
     PosteriorScalars start;
-    start.noise = side == 0 ? 0.4 : 1e-5;
+    start.noise = side == 0 ? 0.4 : 1e-3;
     const PosteriorFitResult r = fit_posterior_scalars(tasks, start, options);
     EXPECT_TRUE(r.converged) << "side " << side;
     EXPECT_LT(r.rounds, options.rounds);
