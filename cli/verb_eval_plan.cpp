@@ -50,12 +50,33 @@ struct PlanEvalArgs {
 // results.csv: a row per plan, in the order planned.
 void write_plan_rows(const eval::PlanEvalReport& report, const std::string& dir) {
   std::ostringstream csv;
-  csv << "task,reward,risk,solved,failure,success,feasible,cost,message\n";
+  csv << "task,reward,risk,solved,failure,success,feasible,cost,unrefined_cost,refine_iterations,refine_converged,"
+         "message\n";
   for (const eval::PlanEvalRow& r : report.rows)
     csv << r.task << "," << (r.truth ? "true" : "inferred") << "," << r.risk << "," << r.solved << ","
-        << eval::describe(r.failure) << "," << r.success << "," << r.feasible << "," << r.cost << ",\"" << r.message
-        << "\"\n";
+        << eval::describe(r.failure) << "," << r.success << "," << r.feasible << "," << r.cost << ","
+        << r.unrefined_cost << "," << r.refine_iterations << "," << r.refine_converged << ",\"" << r.message << "\"\n";
   write_file_atomic(dir + "/results.csv", csv.str());
+}
+
+// What Ipopt did, over every refinement of the run: how often it converged, in how many iterations, and the
+// share of the unrefined path's cost it saved (medians).
+std::string refinement_summary(const eval::PlanEvalReport& report) {
+  std::vector<double> iterations, saved;
+  int converged = 0;
+  for (const eval::PlanEvalRow& r : report.rows) {
+    if (r.refine_iterations < 0) continue;
+    iterations.push_back(r.refine_iterations);
+    saved.push_back(r.unrefined_cost > 0 ? 1.0 - r.cost / r.unrefined_cost : 0.0);
+    converged += r.refine_converged;
+  }
+  if (iterations.empty()) return "";
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "\nRefinement: Ipopt converged (its tolerance or its acceptable level) in %d of %zu refinements, in a "
+                "median of %.0f iterations, and saved a median %.1f%% of the planner's path cost.\n",
+                converged, iterations.size(), quantile(iterations, 0.5), 100.0 * quantile(saved, 0.5));
+  return line;
 }
 
 // summary.md: the protocol in a paragraph, then a row per setting.
@@ -101,6 +122,7 @@ std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& r
     std::snprintf(ratio, sizeof ratio, " %.3f |", s.median_cost_ratio);
     md << (s.truth ? " 1 |" : ratio) << "\n";
   }
+  md << refinement_summary(report);
   return md.str();
 }
 

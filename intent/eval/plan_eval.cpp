@@ -107,8 +107,15 @@ PlanEvalReport evaluate_plans(PlanEvalConfig config, const PlanEvalSink& on_epis
       if (setting.truth && episode.success()) true_cost = plan.cost();
       if (!setting.truth && episode.success() && true_cost > 0)
         cost_ratios[s].push_back(planning::path_cost(true_field, planning::positions(plan.path())) / true_cost);
-      report.rows.push_back({static_cast<int>(j), setting.truth, setting.risk, plan.plan.solved(), episode.failure,
-                             episode.success(), feasible, plan.cost(), plan.plan.message()});
+      PlanEvalRow row{static_cast<int>(j), setting.truth, setting.risk, plan.plan.solved(), episode.failure,
+                      episode.success(), feasible, plan.cost(), plan.plan.message()};
+      row.unrefined_cost = plan.plan.cost;
+      if (plan.refined) {
+        row.refine_iterations = plan.refined->iterations;
+        row.refine_converged = plan.refined->status == planning::RefineStatus::Converged ||
+                               plan.refined->status == planning::RefineStatus::AcceptableLevel;
+      }
+      report.rows.push_back(row);
       if (on_episode) on_episode(static_cast<int>(j), setting, scene, reward, episode);
     }
     int chosen_successes = 0;

@@ -29,10 +29,13 @@ class CostField {
   /// r(x, y): Keys' cubic convolution (a = −½) through the cell centres, the
   /// border cells extended outwards; C¹, and exact at the centres. Points
   /// outside the plane are clamped onto it (zero gradient across the border).
-  /// `gradient`, when not null, receives (∂r/∂x, ∂r/∂y).
-  double reward(double x, double y, Eigen::Vector2d* gradient = nullptr) const;
-  /// c(x, y) = softplus(scale · (r_max − r(x, y))) + ε, and its gradient.
-  double cost(double x, double y, Eigen::Vector2d* gradient = nullptr) const;
+  /// `gradient`, when not null, receives (∂r/∂x, ∂r/∂y); `hessian` the second
+  /// derivatives (piecewise linear: they jump across cell-centre lines, where
+  /// either one-sided value is returned; zero across the border).
+  double reward(double x, double y, Eigen::Vector2d* gradient = nullptr, Eigen::Matrix2d* hessian = nullptr) const;
+  /// c(x, y) = softplus(scale · (r_max − r(x, y))) + ε, its gradient and its
+  /// Hessian (each when not null; as reward's).
+  double cost(double x, double y, Eigen::Vector2d* gradient = nullptr, Eigen::Matrix2d* hessian = nullptr) const;
 
   int rows() const { return rows_; }
   int cols() const { return cols_; }

@@ -23,14 +23,16 @@ constexpr double kDelta2 = 1e-12;  // δ² of the smoothed segment length
 // rows, then segment rows), whose sparsity is fixed at construction.
 class IpoptAdapter : public Ipopt::TNLP {
  public:
-  explicit IpoptAdapter(const RefinementProblem& problem) : problem_(problem), best_(problem.initial()) {
+  IpoptAdapter(const RefinementProblem& problem, bool exact_hessian)
+      : problem_(problem), best_(problem.initial()), exact_hessian_(exact_hessian) {
     problem.jacobian_structure(rows_, cols_);
+    if (exact_hessian) problem.hessian_structure(hessian_rows_, hessian_cols_);
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = problem_.variables(), m = problem_.constraint_rows(), nnz_jac = static_cast<Ipopt::Index>(rows_.size());
-    nnz_h = 0, style = C_STYLE;
+    nnz_h = static_cast<Ipopt::Index>(hessian_rows_.size()), style = C_STYLE;
     return true;
   }
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
@@ -70,6 +72,19 @@ class IpoptAdapter : public Ipopt::TNLP {
     std::copy(jacobian_.begin(), jacobian_.end(), values);
     return true;
   }
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
+              Ipopt::Number* values) override {
+    if (!exact_hessian_) return false;
+    if (!values) {
+      std::copy(hessian_rows_.begin(), hessian_rows_.end(), rows);
+      std::copy(hessian_cols_.begin(), hessian_cols_.end(), cols);
+      return true;
+    }
+    problem_.lagrangian_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, lambda, hessian_);
+    std::copy(hessian_.begin(), hessian_.end(), values);
+    return std::all_of(hessian_.begin(), hessian_.end(), [](double v) { return std::isfinite(v); });
+  }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -80,8 +95,9 @@ class IpoptAdapter : public Ipopt::TNLP {
  private:
   const RefinementProblem& problem_;
   Eigen::VectorXd best_;
-  std::vector<int> rows_, cols_;
-  std::vector<double> jacobian_;
+  bool exact_hessian_;
+  std::vector<int> rows_, cols_, hessian_rows_, hessian_cols_;
+  std::vector<double> jacobian_, hessian_;
 };
 
 // The outcome of an Ipopt status whose iterate is a candidate; none for a failure.
@@ -218,6 +234,69 @@ Eigen::VectorXd RefinementProblem::constraints(const Eigen::VectorXd& z, std::ve
   return g;
 }
 
+namespace {
+
+// The Lagrangian's Hessian over all waypoints, endpoints included, by 2 × 2
+// blocks: diagonal[i], before[i] (row i, column i − 1), two_before[i] (row i, column i − 2).
+struct HessianBlocks {
+  std::vector<Eigen::Matrix2d> diagonal, before, two_before;
+  explicit HessianBlocks(int waypoints)
+      : diagonal(waypoints, Eigen::Matrix2d::Zero()),
+        before(waypoints, Eigen::Matrix2d::Zero()),
+        two_before(waypoints, Eigen::Matrix2d::Zero()) {}
+};
+
+}  // namespace
+
+void RefinementProblem::hessian_structure(std::vector<int>& rows, std::vector<int>& cols) const {
+  rows.clear(), cols.clear();
+  for (int p = 0; p < interior(); ++p) {
+    for (const auto& [r, c] : {std::pair{0, 0}, {1, 0}, {1, 1}}) rows.push_back(2 * p + r), cols.push_back(2 * p + c);
+    for (int back = 1; back <= 2 && p - back >= 0; ++back)
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) rows.push_back(2 * p + r), cols.push_back(2 * (p - back) + c);
+  }
+}
+
+void RefinementProblem::lagrangian_hessian(const Eigen::VectorXd& z, double sigma, const double* lambda,
+                                           std::vector<double>& values) const {
+  const int m = static_cast<int>(path_.size());
+  std::vector<Eigen::Vector2d> x(m), dc(m);
+  std::vector<Eigen::Matrix2d> ddc(m);
+  std::vector<double> c(m);
+  for (int i = 0; i < m; ++i) x[i] = point(z, i), c[i] = field_.cost(x[i].x(), x[i].y(), &dc[i], &ddc[i]);
+  HessianBlocks h(m);
+  const Eigen::Matrix2d identity = Eigen::Matrix2d::Identity();
+  for (int i = 0; i + 1 < m; ++i) {
+    // ½(c_i + c_{i+1}) ℓ_i: ∂ℓ/∂x_{i+1} = u, ∂u/∂x_{i+1} = P = (I − s sᵀ/ℓ²)/ℓ.
+    const Eigen::Vector2d step = x[i + 1] - x[i];
+    const double length = std::sqrt(step.squaredNorm() + kDelta2), mean_cost = 0.5 * (c[i] + c[i + 1]);
+    const Eigen::Vector2d u = step / length;
+    const Eigen::Matrix2d P = (identity - u * u.transpose()) / length;
+    const Eigen::Matrix2d at_i = dc[i] * u.transpose(), at_next = dc[i + 1] * u.transpose();
+    h.diagonal[i] += sigma * (0.5 * length * ddc[i] - 0.5 * (at_i + at_i.transpose()) + mean_cost * P);
+    h.diagonal[i + 1] += sigma * (0.5 * length * ddc[i + 1] + 0.5 * (at_next + at_next.transpose()) + mean_cost * P);
+    h.before[i + 1] += sigma * (-0.5 * at_next + 0.5 * at_i.transpose() - mean_cost * P);
+    // The segment row |x_{i+1} − x_i|².
+    const double mu = lambda[clearance_rows() + i];
+    h.diagonal[i] += 2 * mu * identity, h.diagonal[i + 1] += 2 * mu * identity, h.before[i + 1] -= 2 * mu * identity;
+  }
+  const double bend = 2.0 * sigma * smoothness_;  // λ|x_{i+1} − 2x_i + x_{i−1}|²: 2λ a aᵀ, a = (1, −2, 1)
+  for (int i = 1; i + 1 < m; ++i) {
+    h.diagonal[i - 1] += bend * identity, h.diagonal[i] += 4 * bend * identity, h.diagonal[i + 1] += bend * identity;
+    h.before[i] -= 2 * bend * identity, h.before[i + 1] -= 2 * bend * identity, h.two_before[i + 1] += bend * identity;
+  }
+  values.clear();
+  for (int p = 0; p < interior(); ++p) {
+    const Eigen::Matrix2d& d = h.diagonal[p + 1];
+    values.insert(values.end(), {d(0, 0), d(1, 0), d(1, 1)});
+    for (int back = 1; back <= 2 && p - back >= 0; ++back) {
+      const Eigen::Matrix2d& b = back == 1 ? h.before[p + 1] : h.two_before[p + 1];
+      values.insert(values.end(), {b(0, 0), b(0, 1), b(1, 0), b(1, 1)});
+    }
+  }
+}
+
 std::vector<Pose> RefinementProblem::path(const Eigen::VectorXd& z) const {
   std::vector<Pose> out = path_;
   for (int i = 0; i < interior(); ++i) out[i + 1].x = z[2 * i], out[i + 1].y = z[2 * i + 1];
@@ -299,9 +378,9 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
   for (int attempt = 0; attempt < 3; ++attempt, margin = std::max(2.0 * margin, 0.05)) {
     const RefinementProblem problem(field, world, dense, options.smoothness, margin, options.trust_radius,
                                     options.max_segment * std::max(longest, options.spacing));
-    Ipopt::SmartPtr<IpoptAdapter> nlp = new IpoptAdapter(problem);
+    Ipopt::SmartPtr<IpoptAdapter> nlp = new IpoptAdapter(problem, options.exact_hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    app->Options()->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory");
     app->Options()->SetIntegerValue("max_iter", options.max_iterations);
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");  // no banner

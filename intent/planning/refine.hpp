@@ -22,7 +22,11 @@ struct RefineOptions {
   double max_segment = 1.25;  ///< × the resampled spacing: the longest segment allowed
   double trust_radius = 1.0;  ///< cells each waypoint may move, per axis
   double smoothness = 0.05;   ///< λ of the second-difference term
-  int max_iterations = 60;    ///< Ipopt iterations per attempt; the last iterate is still a candidate
+  int max_iterations = 150;   ///< Ipopt iterations per attempt; the last iterate is still a candidate
+  /// Newton steps on RefinementProblem::lagrangian_hessian (true) or Ipopt's
+  /// limited-memory quasi-Newton approximation (false: how refinement ran
+  /// before, kept to measure against).
+  bool exact_hessian = true;
   double check_step = 0.05;   ///< cells between the poses of the dense re-verification
 
   /// Throws intent::Error naming the first field out of range: spacing, trust_radius or check_step
@@ -72,6 +76,19 @@ class RefinementProblem {
   /// g(z) (size constraint_rows()), and the Jacobian's values in
   /// jacobian_structure() order into `jacobian` when not null.
   Eigen::VectorXd constraints(const Eigen::VectorXd& z, std::vector<double>* jacobian = nullptr) const;
+  /// (row, column), row >= column, of each structurally non-zero entry of the
+  /// lower triangle of the Lagrangian's Hessian, in the order
+  /// lagrangian_hessian() writes them: for each interior waypoint, its own
+  /// 2 × 2 block's (x, x), (y, x), (y, y), then its blocks with the waypoints
+  /// one and two before it (x-x, x-y, y-x, y-y), where those are interior.
+  void hessian_structure(std::vector<int>& rows, std::vector<int>& cols) const;
+  /// The lower triangle of sigma · ∇²f(z) + Σ_r lambda[r] · ∇²g_r(z), lambda
+  /// one multiplier per constraint row, into `values` in hessian_structure()
+  /// order. Exact for f and the segment rows; the clearance rows' curvature
+  /// is left out (it is zero while a waypoint's nearest obstacle feature is a
+  /// face, and Ipopt needs only a Hessian good enough for Newton steps).
+  void lagrangian_hessian(const Eigen::VectorXd& z, double sigma, const double* lambda,
+                          std::vector<double>& values) const;
   /// The full path for z: the fixed endpoints around z's waypoints, headings as given.
   std::vector<Pose> path(const Eigen::VectorXd& z) const;
 
@@ -112,8 +129,8 @@ struct RefineResult {
   std::string message() const;
 };
 
-/// `path` resampled at `options.spacing`, then optimised by Ipopt (limited-memory
-/// Hessian, exact sparse Jacobian). Ipopt's last iterate is accepted when Ipopt
+/// `path` resampled at `options.spacing`, then optimised by Ipopt (the
+/// Lagrangian's Hessian as options.exact_hessian says, exact sparse Jacobian). Ipopt's last iterate is accepted when Ipopt
 /// converged, stopped at an acceptable point, or reached its iteration or time
 /// limit, and the iterate passes a dense FCL check at `options.check_step` of
 /// every segment and has a path_cost no higher than the input's; a failed

@@ -229,6 +229,9 @@ py::dict eval_plan(const std::string& prior, const std::string& setting, const s
   rows["success"] = column([](const Row& r) { return r.success; });
   rows["feasible"] = column([](const Row& r) { return r.feasible; });
   rows["cost"] = column([](const Row& r) { return r.cost; });
+  rows["unrefined_cost"] = column([](const Row& r) { return r.unrefined_cost; });
+  rows["refine_iterations"] = column([](const Row& r) { return r.refine_iterations; });
+  rows["refine_converged"] = column([](const Row& r) { return r.refine_converged; });
   rows["failure"] = failure, rows["message"] = message;
   py::list settings;
   for (const eval::PlanEvalSetting& st : report.settings) {
@@ -258,8 +261,9 @@ Success: the path ends in the true goal cell through no obstacle cell and
 touches no wall. A task is feasible when some start cell reaches the goal
 through no obstacle cell and past the walls (no reward can succeed on the
 others). Returns {"rows": {"task", "truth", "risk", "solved", "success",
-"feasible", "cost": numpy arrays; "failure", "message": lists; in
-results.csv's order}, "settings": [per setting: label, truth, risk, chosen,
+"feasible", "cost", "unrefined_cost" (the planner's path before Ipopt),
+"refine_iterations" (-1: not refined), "refine_converged": numpy arrays;
+"failure", "message": lists; in results.csv's order}, "settings": [per setting: label, truth, risk, chosen,
 outcomes {failure: tasks}, median_cost_ratio, feasible_successes],
 "chosen_risk", "tuning": [(risk, successes)], "tasks", "feasible_tasks",
 "family", "size"}. OMPL draws from one stream
@@ -270,7 +274,7 @@ Examples
 --------
 >>> out = intent.eval_plan(prior="data/priors/grid8.pt", tasks=2, tuning_tasks=2, iterations=300)
 >>> sorted(out["rows"])
-['cost', 'failure', 'feasible', 'message', 'risk', 'solved', 'success', 'task', 'truth'])doc";
+['cost', 'failure', 'feasible', 'message', 'refine_converged', 'refine_iterations', 'risk', 'solved', 'success', 'task', 'truth', 'unrefined_cost'])doc";
 
 constexpr const char* kGoalEvalDoc = R"doc(
 The goal-classifier protocol of `intent goal eval`: for `concepts` held-out

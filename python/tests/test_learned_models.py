@@ -189,13 +189,17 @@ print(json.dumps({{"rows": {{k: (v.tolist() if hasattr(v, "tolist") else v) for 
     r = out["rows"]
     lines = shipped.joinpath("results.csv").read_text().splitlines()
     made_by = shipped.joinpath("instruction_set.txt").read_text().strip()
-    assert lines[0] == "task,reward,risk,solved,failure,success,cost,message"
+    assert lines[0] == ("task,reward,risk,solved,failure,success,feasible,cost,unrefined_cost,refine_iterations,"
+                        "refine_converged,message")
     assert len(lines) - 1 == len(r["task"])
     for i, line in enumerate(lines[1:]):
-        task, reward, risk, solved, failure, success, cost, message = line.split(",", 7)
-        assert (int(task), reward == "true", float(risk), int(solved), failure, int(success), message.strip('"')) == (
+        (task, reward, risk, solved, failure, success, feasible, cost, unrefined, iterations, converged,
+         message) = line.split(",", 11)
+        assert (int(task), reward == "true", float(risk), int(solved), failure, int(success), int(feasible),
+                int(converged), message.strip('"')) == (
             int(r["task"][i]), bool(r["truth"][i]), r["risk"][i], int(r["solved"][i]), r["failure"][i],
-            int(r["success"][i]), r["message"][i]), line
+            int(r["success"][i]), int(r["feasible"][i]), int(r["refine_converged"][i]), r["message"][i]), line
+        assert float(cost) <= float(unrefined) * (1 + 1e-9), line  # refinement never raises the cost
         # A build for the instruction set that made the table (instruction_set.txt beside it) gives its
         # costs to rounding. Another rounds differently inside the planner (the true reward's plans too),
         # which BIT* and Ipopt carry to ~0.3% of a path's cost; the outcomes stay the same.

@@ -335,7 +335,9 @@ TEST(Cli, EvalPlanAndGoalPlanWriteTheirTablesWithFailureCauses) {
   std::vector<std::string> rows;
   for (std::string row; std::getline(csv, row);) rows.push_back(row);
   ASSERT_EQ(rows.size(), 1u + 2 * 3);  // header + tasks x {inferred at risk 0 and 10, true}
-  EXPECT_EQ(rows[0], "task,reward,risk,solved,failure,success,feasible,cost,message");
+  EXPECT_EQ(rows[0],
+            "task,reward,risk,solved,failure,success,feasible,cost,unrefined_cost,refine_iterations,refine_converged,"
+            "message");
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const bool known = std::regex_search(rows[k], std::regex(",(success|no path|wrong goal|obstacle cell|collision),"));
     EXPECT_TRUE(known) << rows[k];

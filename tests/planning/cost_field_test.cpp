@@ -54,6 +54,32 @@ TEST(CostField, GradientsMatchCentralDifferences) {
   }
 }
 
+TEST(CostField, HessiansMatchCentralDifferencesOfTheGradients) {
+  const int rows = 6, cols = 6;
+  const CostField field(random_reward(rows, cols, 5), rows, cols, 1e-3, NAN, 1.7);
+  Rng rng(6);
+  const double h = 1e-6;
+  for (int k = 0; k < 200; ++k) {
+    // Off the cell-centre lines (x − ½ an integer), where the second derivatives jump.
+    const double x = std::floor(0.5 + 5.0 * rng.uniform()) + 0.55 + 0.9 * rng.uniform();
+    const double y = std::floor(0.5 + 5.0 * rng.uniform()) + 0.55 + 0.9 * rng.uniform();
+    Eigen::Matrix2d hr, hc;
+    field.reward(x, y, nullptr, &hr);
+    field.cost(x, y, nullptr, &hc);
+    for (int axis = 0; axis < 2; ++axis) {
+      const double dx = axis == 0 ? h : 0.0, dy = axis == 1 ? h : 0.0;
+      Eigen::Vector2d rp, rm, cp, cm;
+      field.reward(x + dx, y + dy, &rp), field.reward(x - dx, y - dy, &rm);
+      field.cost(x + dx, y + dy, &cp), field.cost(x - dx, y - dy, &cm);
+      const Eigen::Vector2d fr = (rp - rm) / (2 * h), fc = (cp - cm) / (2 * h);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(hr(i, axis), fr[i], 1e-6 * std::max(1.0, std::abs(fr[i]))) << x << ", " << y;
+        EXPECT_NEAR(hc(i, axis), fc[i], 1e-6 * std::max(1.0, std::abs(fc[i]))) << x << ", " << y;
+      }
+    }
+  }
+}
+
 TEST(CostField, IsContinuouslyDifferentiableAcrossCellBoundaries) {
   const CostField field(random_reward(4, 4, 4), 4, 4);
   for (double y : {1.3, 2.0, 2.9}) {

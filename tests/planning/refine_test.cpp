@@ -76,6 +76,49 @@ TEST(Refine, ConstraintJacobianMatchesCentralDifferences) {
   }
 }
 
+TEST(Refine, LagrangianHessianMatchesCentralDifferencesOfTheGradients) {
+  // σ∇²f + Σ λ_r ∇²g_r against differences of σ∇f + Σ λ_r ∇g_r, the segment rows with multipliers of both
+  // signs; the clearance rows' curvature is left out by contract, so their multipliers are 0 here.
+  const CostField field(varied_reward(), 8, 8, 1e-3, NAN, 1.3);
+  const CollisionWorld world(block_scene(), Footprint::parse("disc:0.2"));
+  const RefinementProblem problem(field, world, detour(), 0.1, 0.03, 1.0, 3.0);
+  const Eigen::VectorXd z = problem.initial();
+  const double sigma = 0.7;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(problem.constraint_rows());
+  for (int i = 0; i < problem.segments(); ++i) lambda[problem.clearance_rows() + i] = 0.3 * std::sin(1.0 + i);
+  std::vector<int> rows, cols;
+  problem.hessian_structure(rows, cols);
+  std::vector<double> values;
+  problem.lagrangian_hessian(z, sigma, lambda.data(), values);
+  ASSERT_EQ(values.size(), rows.size());
+  Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(problem.variables(), problem.variables());
+  for (std::size_t e = 0; e < values.size(); ++e) {
+    ASSERT_GE(rows[e], cols[e]) << "the lower triangle";
+    analytic(rows[e], cols[e]) += values[e];
+    if (rows[e] != cols[e]) analytic(cols[e], rows[e]) += values[e];
+  }
+  // ∇ of the Lagrangian: the objective's gradient and the Jacobian's transpose times λ.
+  auto lagrangian_gradient = [&](const Eigen::VectorXd& at) {
+    Eigen::VectorXd g;
+    problem.objective(at, &g);
+    std::vector<double> jacobian;
+    problem.constraints(at, &jacobian);
+    std::vector<int> jr, jc;
+    problem.jacobian_structure(jr, jc);
+    Eigen::VectorXd out = sigma * g;
+    for (std::size_t e = 0; e < jacobian.size(); ++e) out[jc[e]] += lambda[jr[e]] * jacobian[e];
+    return out;
+  };
+  const double h = 1e-6;
+  for (int k = 0; k < z.size(); ++k) {
+    Eigen::VectorXd p = z, m = z;
+    p[k] += h, m[k] -= h;
+    const Eigen::VectorXd fd = (lagrangian_gradient(p) - lagrangian_gradient(m)) / (2 * h);
+    for (int i = 0; i < z.size(); ++i)
+      EXPECT_NEAR(analytic(i, k), fd[i], 1e-5 * std::max(1.0, std::abs(fd[i]))) << "entry " << i << ", " << k;
+  }
+}
+
 TEST(Refine, LowersTheCostAndStaysCollisionFree) {
   const CostField field(varied_reward(), 8, 8);
   for (const char* robot : {"disc:0.2", "box:0.5x0.3"}) {
