@@ -98,8 +98,7 @@ std::vector<DetectionEvalReport::Confusion> DetectionEvalReport::top_confusions(
 void score_detections(const std::vector<worlds::TabletopScene>& scenes,
                       const std::vector<goals::SceneDetections>& detections, double match_px,
                       DetectionEvalReport& report) {
-  if (scenes.size() != detections.size())
-    throw Error("", "detections", "expected one list of detections per scene");
+  if (scenes.size() != detections.size()) throw Error("", "detections", "expected one list of detections per scene");
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const goals::SceneDetections truth = goals::exact_detections(scenes[i]);
     const goals::SceneDetections& found = detections[i];
@@ -120,8 +119,8 @@ void score_detections(const std::vector<worlds::TabletopScene>& scenes,
       o.zone_right = zone_read == zone;
       ++report.zone_confusions[static_cast<std::size_t>(zone)][static_cast<std::size_t>(zone_read)];
       o.type_probability = det.type[static_cast<std::size_t>(type)];
-      o.position_error = std::hypot(det.x - truth[static_cast<std::size_t>(k)].x,
-                                    det.y - truth[static_cast<std::size_t>(k)].y);
+      o.position_error =
+          std::hypot(det.x - truth[static_cast<std::size_t>(k)].x, det.y - truth[static_cast<std::size_t>(k)].y);
       ++report.confusions[static_cast<std::size_t>(type)][static_cast<std::size_t>(read_as)];
     }
     for (std::size_t k = 0; k < truth.size(); ++k) {
@@ -129,8 +128,8 @@ void score_detections(const std::vector<worlds::TabletopScene>& scenes,
       report.per_type[static_cast<std::size_t>(type)].add(object[k]);
       (worlds::is_held_out_type(type) ? report.held_out : report.training).add(object[k]);
     }
-    const long strong = std::count_if(found.begin(), found.end(),
-                                      [](const goals::Detection& d) { return d.weight >= kFoundWeight; });
+    const long strong =
+        std::count_if(found.begin(), found.end(), [](const goals::Detection& d) { return d.weight >= kFoundWeight; });
     report.false_detections += static_cast<int>(strong) - static_cast<int>(matched.size());
     ++report.scenes;
   }

@@ -17,7 +17,7 @@
 namespace intent::eval {
 
 struct DetectionEvalConfig {
-  std::string prior;        ///< a goal model with a cells trunk (a posterior prior or a FLO prior)
+  std::string prior;         ///< a goal model with a cells trunk (a posterior prior or a FLO prior)
   int scenes_per_type = 16;  ///< scenes per object type: a test-split random scene whose first object is that type
   std::uint64_t seed = 1;
   /// A detection is an object's when its weight is at least 0.5 and its
@@ -32,11 +32,11 @@ struct DetectionEvalConfig {
 /// What the detections say of a set of objects (one type, or a pool of types).
 struct DetectionTally {
   int objects = 0;
-  int found = 0;           ///< matched by a detection
-  int type_right = 0;      ///< found, and the most probable type is the object's
-  int shape_right = 0;     ///< found, and the most probable shape (type probabilities summed over colours) is its
-  int colour_right = 0;    ///< likewise for colours
-  int zone_right = 0;      ///< found, and the most probable zone class is the one under its centre
+  int found = 0;                ///< matched by a detection
+  int type_right = 0;           ///< found, and the most probable type is the object's
+  int shape_right = 0;          ///< found, and the most probable shape (type probabilities summed over colours) is its
+  int colour_right = 0;         ///< likewise for colours
+  int zone_right = 0;           ///< found, and the most probable zone class is the one under its centre
   double type_probability = 0;  ///< Σ over found objects of the probability given to the object's type
   double position_error = 0;    ///< Σ over found objects of the centre error, px
 

@@ -108,7 +108,7 @@ PlanEvalReport evaluate_plans(PlanEvalConfig config, const PlanEvalSink& on_epis
       if (!setting.truth && episode.success() && true_cost > 0)
         cost_ratios[s].push_back(planning::path_cost(true_field, planning::positions(plan.path())) / true_cost);
       PlanEvalRow row{static_cast<int>(j), setting.truth, setting.risk, plan.plan.solved(), episode.failure,
-                      episode.success(), feasible, plan.cost(), plan.plan.message()};
+                      episode.success(),   feasible,      plan.cost(),  plan.plan.message()};
       row.unrefined_cost = plan.plan.cost;
       if (plan.refined) {
         row.refine_iterations = plan.refined->iterations;

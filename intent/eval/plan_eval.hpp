@@ -44,11 +44,11 @@ struct PlanEvalRow {
   bool solved = false;
   PlanFailure failure = PlanFailure::NoPath;
   bool success = false;
-  bool feasible = true;  ///< route_exists in the task's world (with its walls): else no reward can succeed
-  double cost = 0.0;     ///< under the planned reward's own cost field
-  std::string message;   ///< the planner's
-  double unrefined_cost = 0.0;  ///< the planner's path before refinement, same field
-  int refine_iterations = -1;   ///< Ipopt's; -1 when refinement did not run
+  bool feasible = true;           ///< route_exists in the task's world (with its walls): else no reward can succeed
+  double cost = 0.0;              ///< under the planned reward's own cost field
+  std::string message;            ///< the planner's
+  double unrefined_cost = 0.0;    ///< the planner's path before refinement, same field
+  int refine_iterations = -1;     ///< Ipopt's; -1 when refinement did not run
   bool refine_converged = false;  ///< Ipopt met its tolerance or its acceptable level
 };
 

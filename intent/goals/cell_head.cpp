@@ -201,8 +201,8 @@ Tensor dense_loss(const Tensor& readout, const DenseTargets& t, DenseTerms terms
   Tensor loss = terms == DenseTerms::ShapeFree ? objectness + colour + zone + 4.0 * offset
                                                : objectness + shape + colour + zone + 4.0 * offset;
   if (object_zone_weight > 0) {
-    const Tensor per_cell =
-        F::cross_entropy(r.narrow(1, kZone, kZoneClasses), t.zone, F::CrossEntropyFuncOptions().reduction(torch::kNone));
+    const Tensor per_cell = F::cross_entropy(r.narrow(1, kZone, kZoneClasses), t.zone,
+                                             F::CrossEntropyFuncOptions().reduction(torch::kNone));
     loss = loss + object_zone_weight * (per_cell * owned).sum() / owned.sum().clamp_min(1.0);
   }
   return loss;

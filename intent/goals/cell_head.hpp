@@ -105,7 +105,7 @@ enum class DenseTerms { All, ColourFree, ShapeFree };
 /// plus that times the zone cross-entropy over owned cells alone (objects are
 /// few of the cells, and those in zones fewer: the plain mean reads them as
 /// "no zone").
-torch::Tensor dense_loss(const torch::Tensor& readout, const DenseTargets& targets,
-                         DenseTerms terms = DenseTerms::All, double object_zone_weight = 0.0);
+torch::Tensor dense_loss(const torch::Tensor& readout, const DenseTargets& targets, DenseTerms terms = DenseTerms::All,
+                         double object_zone_weight = 0.0);
 
 }  // namespace intent::goals::cells

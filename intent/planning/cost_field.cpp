@@ -85,7 +85,7 @@ double CostField::cost(double x, double y, Eigen::Vector2d* gradient, Eigen::Mat
   Eigen::Matrix2d ddr;
   const double z = scale_ * (r_max_ - reward(x, y, gradient || hessian ? &dr : nullptr, hessian ? &ddr : nullptr));
   if (gradient) *gradient = -scale_ * dr / (1.0 + std::exp(-z));  // softplus' = σ
-  if (hessian) {                                                    // softplus'' = σ(1 − σ)
+  if (hessian) {                                                  // softplus'' = σ(1 − σ)
     const double sigma = 1.0 / (1.0 + std::exp(-z));
     *hessian = scale_ * scale_ * sigma * (1.0 - sigma) * dr * dr.transpose() - scale_ * sigma * ddr;
   }

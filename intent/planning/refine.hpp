@@ -27,7 +27,7 @@ struct RefineOptions {
   /// limited-memory quasi-Newton approximation (false: how refinement ran
   /// before, kept to measure against).
   bool exact_hessian = true;
-  double check_step = 0.05;   ///< cells between the poses of the dense re-verification
+  double check_step = 0.05;  ///< cells between the poses of the dense re-verification
 
   /// Throws intent::Error naming the first field out of range: spacing, trust_radius or check_step
   /// not positive and finite, max_waypoints < 3, margin or smoothness negative or not finite,
@@ -130,10 +130,9 @@ struct RefineResult {
 };
 
 /// `path` resampled at `options.spacing`, then optimised by Ipopt (the
-/// Lagrangian's Hessian as options.exact_hessian says, exact sparse Jacobian). Ipopt's last iterate is accepted when Ipopt
-/// converged, stopped at an acceptable point, or reached its iteration or time
-/// limit, and the iterate passes a dense FCL check at `options.check_step` of
-/// every segment and has a path_cost no higher than the input's; a failed
+/// Lagrangian's Hessian as options.exact_hessian says, exact sparse Jacobian). Ipopt's last iterate is accepted when
+/// Ipopt converged, stopped at an acceptable point, or reached its iteration or time limit, and the iterate passes a
+/// dense FCL check at `options.check_step` of every segment and has a path_cost no higher than the input's; a failed
 /// collision check retries with a doubled margin (3 attempts in all).
 /// Otherwise the input path is returned with the status saying why. Throws
 /// intent::Error for a path of fewer than 2 poses or out-of-range options;

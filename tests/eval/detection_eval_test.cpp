@@ -77,7 +77,7 @@ TEST(DetectionEval, DisplacedAndFaintDetectionsFindNothing) {
   const std::vector<worlds::TabletopScene> scenes{benchmark_scenes().front()};
   std::vector<goals::SceneDetections> found = exact(scenes);
   ASSERT_GE(found[0].size(), 2u);
-  found[0][0].x += 5.0;    // beyond 4 px: a false detection, and its object is missed
+  found[0][0].x += 5.0;      // beyond 4 px: a false detection, and its object is missed
   found[0][1].weight = 0.3;  // too faint to count for anything
   DetectionEvalReport report;
   score_detections(scenes, found, 4.0, report);
