@@ -27,7 +27,9 @@ struct RefineOptions {
   /// limited-memory quasi-Newton approximation (false: how refinement ran
   /// before, kept to measure against).
   bool exact_hessian = true;
-  double check_step = 0.05;  ///< cells between the poses of the dense re-verification
+  /// Cells between the poses of the dense re-verification (at most 0.02 is used: CollisionWorld::motion_valid);
+  /// converged paths keep the margin at their waypoints and may pass within a hundredth of a cell between them.
+  double check_step = 0.01;
 
   /// Throws intent::Error naming the first field out of range: spacing, trust_radius or check_step
   /// not positive and finite, max_waypoints < 3, margin or smoothness negative or not finite,

@@ -109,7 +109,7 @@ TEST(RandomWorlds, EveryPathIsCollisionFreeAndReachesReachableGoals) {
               options.goal_tolerance + 1e-9);
     if (plan.refined) {
       refined += plan.refined->refined();
-      EXPECT_TRUE(path_valid(world, plan.refined->path, 0.01));  // finer than refine_path's own 0.05
+      EXPECT_TRUE(path_valid(world, plan.refined->path, 0.005));  // finer than refine_path's own 0.01
     }
   }
   std::printf("%d worlds: %d reachable, %d solved, %d refined, %d walled in, %d retried\n", kWorlds, reachable, solved,
