@@ -124,6 +124,9 @@ void FloConfig::validate() const {
   require_finite_at_least(object_zone_weight, 0.0, "object_zone_weight");
   if (recoloured_shapes_only && !(recolour_weight > 0))
     throw Error("", "recoloured_shapes_only", "needs recolour_weight > 0 (shapes would be learned from nothing)");
+  if (architecture != GoalArchitecture::Cells && (recolour_weight > 0 || object_zone_weight > 0))
+    throw Error("", recolour_weight > 0 ? "recolour_weight" : "object_zone_weight",
+                "is a weight of the cells read-out's pretraining loss; the convnet has no read-out");
   require_at_least(pretrain_trunk, 0, "pretrain_trunk");
 }
 

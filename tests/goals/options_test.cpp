@@ -64,6 +64,19 @@ TEST(FloConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       FloConfig{}, [](FloConfig& c) { c.architecture = static_cast<GoalArchitecture>(9); }, "architecture");
   expect_field_refused(
       FloConfig{}, [](FloConfig& c) { c.families = {static_cast<worlds::ConceptFamily>(9)}; }, "families");
+  expect_field_refused(
+      FloConfig{}, [](FloConfig& c) { c.recolour_weight = -1; }, "recolour_weight");
+  expect_field_refused(
+      FloConfig{}, [](FloConfig& c) { c.object_zone_weight = kNan; }, "object_zone_weight");
+  expect_field_refused(
+      FloConfig{}, [](FloConfig& c) { c.recoloured_shapes_only = true; }, "recoloured_shapes_only");
+  expect_field_refused(
+      FloConfig{},
+      [](FloConfig& c) {
+        c.architecture = GoalArchitecture::Convnet;
+        c.recolour_weight = 1;
+      },
+      "recolour_weight");
 }
 
 }  // namespace
