@@ -281,8 +281,14 @@ TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
   const std::vector<PosteriorTask> tasks = noisy_training_tasks(2, 5);
   PosteriorFitOptions options;
   options.rounds = 60;
-  double ce[2];
-  for (int side = 0; side < 2; ++side) {
+#ifdef INTENT_SANITIZED_BUILD
+  // Instrumented, each side takes ~150 s: the sanitizers look at the code paths, which one side covers.
+  constexpr int kSides = 1;
+#else
+  constexpr int kSides = 2;
+#endif
+  double ce[2] = {0, 0};
+  for (int side = 0; side < kSides; ++side) {
     PosteriorScalars start;
     start.noise = side == 0 ? 0.4 : 1e-3;
     const PosteriorFitResult r = fit_posterior_scalars(tasks, start, options);
@@ -290,7 +296,7 @@ TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
     EXPECT_LT(r.rounds, options.rounds);
     ce[side] = r.query_cross_entropy;
   }
-  EXPECT_NEAR(ce[0], ce[1], 0.01);
+  if (kSides == 2) EXPECT_NEAR(ce[0], ce[1], 0.01);
 }
 
 }  // namespace
