@@ -55,8 +55,9 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
       "meta-train",
       "Meta-learn a goal-classifier prior (FLO: MAML with the inner loop on positives only). Each meta-iteration\n"
       "draws a batch of concepts, adapts to K positives and scores the adapted classifier on a balanced query set.\n"
-      "Writes the prior, a checkpoint (OUT.ckpt) every few minutes and curves (OUT.curves.csv/png); --resume\n"
-      "continues from the checkpoint. Warns when the query loss sits at ln 2 (the collapse to a constant 0.5).");
+      "Writes the prior, a checkpoint (OUT.ckpt; OUT.pretrain.ckpt during --pretrain-trunk) every few minutes\n"
+      "and curves (OUT.curves.csv/png); --resume continues from the checkpoint. Warns when the query loss sits\n"
+      "at ln 2 (the collapse to a constant 0.5).");
   verb->add_option("--architecture", args->architecture,
                    "cells (per-cell read-out, detections, a head over objects and pairs) or convnet (the reference\n"
                    "classifier: convolutions, soft-argmax keypoints, fully connected head)")

@@ -87,7 +87,7 @@ timed() {
 mkdir -p "$work/m" "$work/g" "$work/e"
 meta=("$bin" -q meta-train --family grid --model mlp --hidden 16 --iterations 400 --meta-batch 4 --inner-lr 0.5
   --validate-every 0 --seed 2 --checkpoint-every 0.05 --out "$work/m/prior.pt")
-goal=("$bin" -q goal meta-train --family tabletop --iterations 40 --meta-batch 2 --shots 1 --query 1 --channels 4
+goal=("$bin" -q goal meta-train --family tabletop --iterations 40 --pretrain-trunk 60 --meta-batch 2 --shots 1 --query 1 --channels 4
   --hidden 4 --validate-every 0 --seed 3 --checkpoint-every 0.05 --out "$work/g/goal.pt")
 evaluate=("$bin" -q eval irl --prior data/priors/sprite.pt --methods mandril,linear --shots 1,2 --tasks 6 --seed 4
   --out "$work/e/eval")

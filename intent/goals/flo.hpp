@@ -95,9 +95,11 @@ struct FloSummary {
 /// ROC-AUC seen by this process), `out`.pretrained.pt (with pretrain_trunk:
 /// the net after trunk pretraining, before meta-training, for the baselines
 /// that isolate what meta-learning adds), `out`.ckpt (atomic checkpoints every
-/// checkpoint_every_s and at the end), `out`.curves.csv and `out`.curves.png.
+/// checkpoint_every_s and at the end; `out`.pretrain.ckpt likewise during
+/// trunk pretraining), `out`.curves.csv and `out`.curves.png.
 /// With `resume`, continues from `out`.ckpt when it exists and matches the
-/// configuration (the iteration count may grow), bit for bit. Warns on stderr
+/// configuration (the iteration count may grow), else from
+/// `out`.pretrain.ckpt when it exists, bit for bit. Warns on stderr
 /// when the query loss sits at ln 2 (the collapse to a constant 0.5). Throws
 /// intent::Error for a bad configuration, a mismatched checkpoint, or I/O failure.
 FloSummary flo_meta_train(const FloConfig& config, const std::string& out, bool resume);

@@ -242,8 +242,10 @@ void scene_attributes(const worlds::TabletopScene& s, float* present, float* pos
 // linear read-out of the keypoints predicts each attribute's presence
 // (logistic) and position (squared error, where present); cells, the
 // per-cell read-out learns its dense targets. Gives the inner loop features
-// that already say what is where.
-void pretrain_trunk(GoalNet& net, const FloConfig& config) {
+// that already say what is where. Checkpoints to `checkpoint` every
+// checkpoint_every_s and at the end; with `resume`, continues from it (each
+// iteration's scenes depend only on its index, so a resumed run is the same).
+void pretrain_trunk(GoalNet& net, const FloConfig& config, const std::string& checkpoint, bool resume) {
   const bool cells = net.spec().architecture == GoalArchitecture::Cells;
   const std::int64_t features = 2 * config.channels;
   auto generator = at::detail::createCPUGenerator(config.seed ^ 0x97e7ULL);
@@ -255,9 +257,11 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
                               net.parameters().begin() + static_cast<std::ptrdiff_t>(net.head_begin()));
   if (!cells) trained.insert(trained.end(), {readout, bias});
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
+  TrainingRun run(checkpoint, config.to_json(), {trained, trained, &adam, {}});
+  run.restore(resume, "goal meta-train (trunk pretraining)");
   constexpr int kBatch = 32;
-  Progress progress("trunk pretrain", config.pretrain_trunk, "it");
-  for (int t = 0; t < config.pretrain_trunk; ++t) {
+  Progress progress("trunk pretrain", config.pretrain_trunk, "it", 10.0, run.start());
+  for (int t = run.start(); t < config.pretrain_trunk; ++t) {
     Rng rng = Rng(config.seed).split(0x97e7).split(t);
     std::vector<worlds::TabletopScene> scenes;
     for (int i = 0; i < kBatch; ++i) scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
@@ -289,6 +293,8 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config) {
     char status[48];
     std::snprintf(status, sizeof status, "loss %.4f", loss.item<double>());
     progress.update(t + 1, status);
+    if (distributed::is_root() && run.checkpoint_due(config.checkpoint_every_s, t + 1 == config.pretrain_trunk))
+      run.save(t + 1);
   }
   progress.finish();
 }
@@ -493,7 +499,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
   if (!loop.restore(resume) && config.pretrain_trunk > 0) {
-    pretrain_trunk(net, config);
+    pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
     nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
     meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"meta_iterations", 0}};
     if (distributed::is_root())
