@@ -44,8 +44,10 @@ std::string tally_cells(const DetectionTally& t) {
 constexpr const char* kTallyHeader =
     "objects | found | type | shape | colour | zone | p(true type) | position error (px)";
 
-void write_report(const eval::DetectionEvalConfig& config, const eval::DetectionEvalReport& report,
-                  const std::string& dir) {
+// Writes the files; returns summary.json's content.
+nlohmann::json write_report(const eval::DetectionEvalConfig& config, const eval::DetectionEvalReport& report,
+                            const std::string& dir) {
+  const DetectionTally held_out = report.pooled(true), training = report.pooled(false);
   std::ostringstream csv, md, confusions;
   csv << "type,name,held_out,objects,recall,type_accuracy,shape_accuracy,colour_accuracy,zone_accuracy,"
          "mean_type_probability,mean_position_error_px\n";
@@ -63,8 +65,8 @@ void write_report(const eval::DetectionEvalConfig& config, const eval::Detection
      << ". Shares of objects (a missed object counts as wrong); p(true type) and the position error are means over "
         "the objects found. A detection is an object's when its weight is ≥ 0.5 and its centre within "
      << config.match_px << " px. False detections: " << report.false_detections << ".\n\n| types | " << kTallyHeader
-     << " |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n| held out | " << tally_cells(report.held_out)
-     << " |\n| training | " << tally_cells(report.training) << " |\n\n## Held-out types\n\n| type | " << kTallyHeader
+     << " |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n| held out | " << tally_cells(held_out)
+     << " |\n| training | " << tally_cells(training) << " |\n\n## Held-out types\n\n| type | " << kTallyHeader
      << " |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (int t = 0; t < worlds::kTabletopTypes; ++t)
     if (worlds::is_held_out_type(t))
@@ -95,13 +97,15 @@ void write_report(const eval::DetectionEvalConfig& config, const eval::Detection
   write_file_atomic(dir + "/per_type.csv", csv.str());
   write_file_atomic(dir + "/confusions.csv", confusions.str());
   write_file_atomic(dir + "/summary.md", md.str());
-  write_json_file(dir + "/summary.json", {{"prior", config.prior},
-                                          {"scenes", report.scenes},
-                                          {"seed", config.seed},
-                                          {"false_detections", report.false_detections},
-                                          {"held_out", tally_json(report.held_out)},
-                                          {"training", tally_json(report.training)},
-                                          {"top_confusions", top}});
+  const nlohmann::json summary = {{"prior", config.prior},
+                                  {"scenes", report.scenes},
+                                  {"seed", config.seed},
+                                  {"false_detections", report.false_detections},
+                                  {"held_out", tally_json(held_out)},
+                                  {"training", tally_json(training)},
+                                  {"top_confusions", top}};
+  write_json_file(dir + "/summary.json", summary);
+  return summary;
 }
 
 }  // namespace
@@ -136,9 +140,8 @@ void add_goal_detect_eval(CLI::App& goal) {
       throw Error("", "require-held-out-accuracy", "expected a share in [0, 1]");
     create_output_directory(args->out, "--out");
     const eval::DetectionEvalReport report = eval::evaluate_detections(args->config);
-    write_report(args->config, report, args->out);
-    std::printf("%s\n", read_json_file(args->out + "/summary.json").dump(2).c_str());
-    const double accuracy = report.held_out.type_accuracy();
+    std::printf("%s\n", write_report(args->config, report, args->out).dump(2).c_str());
+    const double accuracy = report.pooled(true).type_accuracy();
     if (accuracy < args->require) {
       std::fprintf(stderr, "intent: held-out type accuracy %.4f is below the required %.4f\n", accuracy, args->require);
       exit_status() = 1;

@@ -83,6 +83,13 @@ double DetectionTally::mean_position_error() const {
   return found > 0 ? position_error / found : std::numeric_limits<double>::quiet_NaN();
 }
 
+DetectionTally DetectionEvalReport::pooled(bool held_out) const {
+  DetectionTally sum;
+  for (int t = 0; t < worlds::kTabletopTypes; ++t)
+    if (worlds::is_held_out_type(t) == held_out) sum.add(per_type[static_cast<std::size_t>(t)]);
+  return sum;
+}
+
 std::vector<DetectionEvalReport::Confusion> DetectionEvalReport::top_confusions(std::size_t limit) const {
   std::vector<Confusion> all;
   for (int t = 0; t < worlds::kTabletopTypes; ++t)
@@ -123,11 +130,8 @@ void score_detections(const std::vector<worlds::TabletopScene>& scenes,
           std::hypot(det.x - truth[static_cast<std::size_t>(k)].x, det.y - truth[static_cast<std::size_t>(k)].y);
       ++report.confusions[static_cast<std::size_t>(type)][static_cast<std::size_t>(read_as)];
     }
-    for (std::size_t k = 0; k < truth.size(); ++k) {
-      const int type = scenes[i].objects[k].type;
-      report.per_type[static_cast<std::size_t>(type)].add(object[k]);
-      (worlds::is_held_out_type(type) ? report.held_out : report.training).add(object[k]);
-    }
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      report.per_type[static_cast<std::size_t>(scenes[i].objects[k].type)].add(object[k]);
     const long strong =
         std::count_if(found.begin(), found.end(), [](const goals::Detection& d) { return d.weight >= kFoundWeight; });
     report.false_detections += static_cast<int>(strong) - static_cast<int>(matched.size());

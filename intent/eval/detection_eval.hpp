@@ -54,13 +54,15 @@ struct DetectionTally {
 
 struct DetectionEvalReport {
   std::array<DetectionTally, worlds::kTabletopTypes> per_type{};
-  DetectionTally held_out, training;  ///< pooled over the held-out and the training types
   /// confusions[t][u]: found objects of type t read as type u (t ≠ u counts as an error).
   std::array<std::array<int, worlds::kTabletopTypes>, worlds::kTabletopTypes> confusions{};
   /// zone_confusions[z][y]: found objects whose centre lies in zone class z (0 none, 1 + zone colour) read as y.
   std::array<std::array<int, goals::kDetectionZones>, goals::kDetectionZones> zone_confusions{};
   int scenes = 0;
   int false_detections = 0;  ///< detections of weight ≥ 0.5 matched to no object
+
+  /// per_type pooled over the held-out types (true) or the training types (false).
+  DetectionTally pooled(bool held_out) const;
 
   struct Confusion {
     int truth, read_as, count;

@@ -23,10 +23,9 @@ constexpr double kDelta2 = 1e-12;  // δ² of the smoothed segment length
 // rows, then segment rows), whose sparsity is fixed at construction.
 class IpoptAdapter : public Ipopt::TNLP {
  public:
-  IpoptAdapter(const RefinementProblem& problem, bool exact_hessian)
-      : problem_(problem), best_(problem.initial()), exact_hessian_(exact_hessian) {
+  explicit IpoptAdapter(const RefinementProblem& problem) : problem_(problem), best_(problem.initial()) {
     problem.jacobian_structure(rows_, cols_);
-    if (exact_hessian) problem.hessian_structure(hessian_rows_, hessian_cols_);
+    problem.hessian_structure(hessian_rows_, hessian_cols_);
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -75,7 +74,6 @@ class IpoptAdapter : public Ipopt::TNLP {
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
               const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
               Ipopt::Number* values) override {
-    if (!exact_hessian_) return false;
     if (!values) {
       std::copy(hessian_rows_.begin(), hessian_rows_.end(), rows);
       std::copy(hessian_cols_.begin(), hessian_cols_.end(), cols);
@@ -95,7 +93,6 @@ class IpoptAdapter : public Ipopt::TNLP {
  private:
   const RefinementProblem& problem_;
   Eigen::VectorXd best_;
-  bool exact_hessian_;
   std::vector<int> rows_, cols_, hessian_rows_, hessian_cols_;
   std::vector<double> jacobian_, hessian_;
 };
@@ -378,9 +375,9 @@ RefineResult refine_path(const CostField& field, const CollisionWorld& world, co
   for (int attempt = 0; attempt < 3; ++attempt, margin = std::max(2.0 * margin, 0.05)) {
     const RefinementProblem problem(field, world, dense, options.smoothness, margin, options.trust_radius,
                                     options.max_segment * std::max(longest, options.spacing));
-    Ipopt::SmartPtr<IpoptAdapter> nlp = new IpoptAdapter(problem, options.exact_hessian);
+    Ipopt::SmartPtr<IpoptAdapter> nlp = new IpoptAdapter(problem);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory");
+    app->Options()->SetStringValue("hessian_approximation", "exact");
     app->Options()->SetIntegerValue("max_iter", options.max_iterations);
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");  // no banner

@@ -23,10 +23,6 @@ struct RefineOptions {
   double trust_radius = 1.0;  ///< cells each waypoint may move, per axis
   double smoothness = 0.05;   ///< λ of the second-difference term
   int max_iterations = 150;   ///< Ipopt iterations per attempt; the last iterate is still a candidate
-  /// Newton steps on RefinementProblem::lagrangian_hessian (true) or Ipopt's
-  /// limited-memory quasi-Newton approximation (false: how refinement ran
-  /// before, kept to measure against).
-  bool exact_hessian = true;
   /// Cells between the poses of the dense re-verification (at most 0.02 is used: CollisionWorld::motion_valid);
   /// converged paths keep the margin at their waypoints and may pass within a hundredth of a cell between them.
   double check_step = 0.01;
@@ -132,12 +128,11 @@ struct RefineResult {
 };
 
 /// `path` resampled at `options.spacing`, then optimised by Ipopt (the
-/// Lagrangian's Hessian as options.exact_hessian says, exact sparse Jacobian). Ipopt's last iterate is accepted when
-/// Ipopt converged, stopped at an acceptable point, or reached its iteration or time limit, and the iterate passes a
-/// dense FCL check at `options.check_step` of every segment and has a path_cost no higher than the input's; a failed
-/// collision check retries with a doubled margin (3 attempts in all).
-/// Otherwise the input path is returned with the status saying why. Throws
-/// intent::Error for a path of fewer than 2 poses or out-of-range options;
+/// Lagrangian's Hessian, RefinementProblem::lagrangian_hessian; exact sparse Jacobian). Ipopt's last iterate is
+/// accepted when Ipopt converged, stopped at an acceptable point, or reached its iteration or time limit, and the
+/// iterate passes a dense FCL check at `options.check_step` of every segment and has a path_cost no higher than the
+/// input's; a failed collision check retries with a doubled margin (3 attempts in all). Otherwise the input path is
+/// returned with the status saying why. Throws intent::Error for a path of fewer than 2 poses or out-of-range options;
 /// never for an optimisation that fails.
 RefineResult refine_path(const CostField& field, const CollisionWorld& world, const std::vector<Pose>& path,
                          const RefineOptions& options = {});

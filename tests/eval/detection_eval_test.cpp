@@ -32,7 +32,8 @@ TEST(DetectionEval, TheGeneratorsOwnObjectsScoreOneEverywhere) {
   const std::vector<worlds::TabletopScene> scenes = benchmark_scenes();
   DetectionEvalReport report;
   score_detections(scenes, exact(scenes), 4.0, report);
-  for (const DetectionTally* t : {&report.held_out, &report.training}) {
+  const DetectionTally held_out = report.pooled(true), training = report.pooled(false);
+  for (const DetectionTally* t : {&held_out, &training}) {
     EXPECT_GT(t->objects, 0);
     EXPECT_EQ(t->found, t->objects);
     EXPECT_EQ(t->type_accuracy(), 1.0);
@@ -69,8 +70,8 @@ TEST(DetectionEval, AMisreadShapeIsAConfusionOfThatPair) {
   EXPECT_EQ(top[0].truth, hexagon);
   EXPECT_EQ(top[0].read_as, circle);
   EXPECT_EQ(top[0].count, misread);
-  EXPECT_LT(report.held_out.type_accuracy(), 1.0);
-  EXPECT_EQ(report.training.type_accuracy(), 1.0);
+  EXPECT_LT(report.pooled(true).type_accuracy(), 1.0);
+  EXPECT_EQ(report.pooled(false).type_accuracy(), 1.0);
 }
 
 TEST(DetectionEval, DisplacedAndFaintDetectionsFindNothing) {
@@ -82,16 +83,17 @@ TEST(DetectionEval, DisplacedAndFaintDetectionsFindNothing) {
   DetectionEvalReport report;
   score_detections(scenes, found, 4.0, report);
   const int objects = static_cast<int>(scenes[0].objects.size());
-  EXPECT_EQ(report.held_out.objects + report.training.objects, objects);
-  EXPECT_EQ(report.held_out.found + report.training.found, objects - 2);
+  const DetectionTally held_out = report.pooled(true), training = report.pooled(false);
+  EXPECT_EQ(held_out.objects + training.objects, objects);
+  EXPECT_EQ(held_out.found + training.found, objects - 2);
   EXPECT_EQ(report.false_detections, 1);
   // Within 4 px it is found, with its error measured.
   found[0][0].x -= 2.0;
   DetectionEvalReport near;
   score_detections(scenes, found, 4.0, near);
-  EXPECT_EQ(near.held_out.found + near.training.found, objects - 1);
+  EXPECT_EQ(near.pooled(true).found + near.pooled(false).found, objects - 1);
   EXPECT_EQ(near.false_detections, 0);
-  EXPECT_NEAR(near.held_out.position_error + near.training.position_error, 3.0, 1e-12);
+  EXPECT_NEAR(near.pooled(true).position_error + near.pooled(false).position_error, 3.0, 1e-12);
 }
 
 TEST(DetectionEval, RefusesMismatchedInputAndBadOptions) {
