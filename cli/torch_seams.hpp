@@ -26,7 +26,7 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
 
 /// A goal classifier loaded from `path` (intent goal learn): its log-odds of
 /// success for tabletop pictures, and the indices of the objects of a scene
-/// its goal is about (GoalClassifier::subject_objects; none for a FLO model).
+/// its goal is about (GoalClassifier::subject_objects; none for a pooled-head FLO model).
 /// Throws intent::Error naming `path` when it cannot be used.
 struct LoadedGoal {
   planning::SceneScorer score;

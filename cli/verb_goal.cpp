@@ -45,7 +45,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
     std::string family = "tabletop";
-    std::string families = "present,zone,near,offset", curriculum = "none", architecture = "cells";  // parsed below
+    std::string families = "present,zone,near,offset", curriculum = "none", architecture = "cells",
+                head = "pooled";  // parsed below
     std::string out;
     bool resume = false;
   };
@@ -68,7 +69,10 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--curriculum", args->curriculum, "none, or ladder (present first, then zone, near, offset)")
       ->capture_default_str();
   add_meta_learning_options(*verb, c, "concept", args->out, args->resume);
-  verb->add_option("--shots", c.shots, "K support positives per concept")->capture_default_str();
+  verb->add_option("--shots", c.shots,
+                   "K support positives per concept, comma-separated: the concepts take them in turn")
+      ->delimiter(',')
+      ->capture_default_str();
   verb->add_option("--query", c.query, "Query positives (and as many negatives) per concept")->capture_default_str();
   verb->add_option("--inner-lr", c.inner_lr,
                    "Inner step size (initial value when learned; 0: the architecture's, convnet 0.1, cells 10)")
@@ -99,6 +103,15 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--object-zone-weight", c.object_zone_weight,
                    "cells: weight of an extra zone loss over the cells objects own, in pretraining (0: none)")
       ->capture_default_str();
+  verb->add_option("--head", args->head,
+                   "cells: pooled (unary and all-pairs scores) or anchored (the pairs of the detection the adapted\n"
+                   "unary scores pick; features centred on random scenes; per-step step sizes; a threshold\n"
+                   "relative to the positives; the trunk is not meta-trained: needs --trunk or --pretrain-trunk)")
+      ->check(CLI::IsMember({"pooled", "anchored"}))
+      ->capture_default_str();
+  verb->add_option("--trunk", c.trunk,
+                   "cells: start from this cells goal model's trunk and read-out (goal meta-train or\n"
+                   "posterior-prior) instead of pretraining one");
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
@@ -109,6 +122,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(worlds::parse_family(f));
     args->config.curriculum = goals::parse_curriculum(args->curriculum);
     args->config.architecture = goals::parse_goal_architecture(args->architecture);
+    args->config.head = goals::parse_cell_head(args->head);
     args->config.provenance = {{"command", command_line}};
     const goals::FloSummary s = goals::flo_meta_train(args->config, args->out, args->resume);
     std::printf(

@@ -117,7 +117,7 @@ void plan_scene(const PlanArgs& args) {
     throw Error("", "--goal", "--scene needs a goal classifier (--goal goal.pt, from intent goal learn)");
   const worlds::TabletopScene table = worlds::scene_from_json(read_json_file(args.scene), args.scene);
   const LoadedGoal goal = load_goal(args.goal);
-  // --movable, --movable-type, else the objects the goal model's goal is about (a FLO model names none: 0).
+  // --movable, --movable-type, else the objects the goal model's goal is about (a pooled FLO model names none: 0).
   std::vector<int> candidates{args.movable};
   if (args.movable_type >= 0) {
     const worlds::TableObject* found = table.find(args.movable_type);
@@ -205,7 +205,8 @@ void add_plan_verb(CLI::App& app) {
       verb->add_option("--movable", args->movable,
                        "Scene: index of the object to move (default: the object the goal model's top hypothesis\n"
                        "is about as its trunk reads the scene, e.g. A of near(A, B) and zone(A, z), then a\n"
-                       "relation's other object if moving the first reaches no p >= 0.5; 0 for a FLO model)");
+                       "relation's other object if moving the first reaches no p >= 0.5; an anchored FLO\n"
+                       "model: its detections in order of its subject weights; a pooled FLO model: 0)");
   verb->add_option("--movable-type", args->movable_type, "Scene: move the first object of this type instead")
       ->check(CLI::Range(0, worlds::kTabletopTypes - 1))
       ->excludes(movable);

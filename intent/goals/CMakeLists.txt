@@ -4,6 +4,7 @@
 add_library(intent_goals
   concept_tasks.cpp
   cell_head.cpp
+  anchored_head.cpp
   images.cpp
   metrics.cpp
   goal_net_spec.cpp

@@ -4,6 +4,8 @@
 
 #include <torch/torch.h>
 
+#include "intent/goals/anchored_head.hpp"
+
 namespace intent::goals::cells {
 
 using torch::Tensor;
@@ -13,8 +15,9 @@ namespace {
 
 constexpr int kCells = kGrid * kGrid;
 constexpr int kBumpSide = 25;  // bump centres −24, −22, …, 24 px on each axis
+static_assert(kBumpSide * kBumpSide == kBumpFeatures);
 constexpr double kBumpStep = 2.0, kBumpSigma = 1.5;
-constexpr int kSteps = 21;  // ρ = 10, 11, …, 30 px
+constexpr int kSteps = kDistanceFeatures;  // ρ = 10, 11, …, 30 px
 constexpr double kStepFirst = 10.0, kStepWidth = 0.5;
 
 // The bump centres [kBumpSide² × 2] in `options`.
@@ -84,24 +87,21 @@ Tensor relation_features(const Tensor& position) {
   return torch::cat({bumps, torch::sigmoid((rho - r) / kStepWidth)}, 3);
 }
 
-std::vector<HeadTensor> head_tensors() {
+std::vector<HeadTensor> head_tensors(CellHead head) {
+  if (head == CellHead::Anchored) return anchored_head_tensors();
   const std::int64_t types = worlds::kTabletopTypes;
+  constexpr HeadRole kPrototype = HeadRole::Prototype;
   // The bias starts at p = 0.27: "not the goal" until positives say what is.
-  return {{"head.unary_type", {types}, true, 0.0, 3.0},
-          {"head.unary_type_zone", {kTypeZone}, true, 0.0, 3.0},
-          {"head.pair_first", {types}, true, 0.0, 3.0},
-          {"head.pair_second", {types}, true, 0.0, 3.0},
-          {"head.pair_relation", {types, relation_feature_count()}, true, 0.0, 0.5},
-          {"head.pair_relation_second", {types, relation_feature_count()}, true, 0.0, 0.5},
-          {"head.bias", {1}, false, -1.0, 0.0}};
+  return {{"head.unary_type", {types}, kPrototype, 0.0, 3.0},
+          {"head.unary_type_zone", {kTypeZone}, kPrototype, 0.0, 3.0},
+          {"head.pair_first", {types}, kPrototype, 0.0, 3.0},
+          {"head.pair_second", {types}, kPrototype, 0.0, 3.0},
+          {"head.pair_relation", {types, relation_feature_count()}, kPrototype, 0.0, 0.5},
+          {"head.pair_relation_second", {types, relation_feature_count()}, kPrototype, 0.0, 0.5},
+          {"head.bias", {1}, HeadRole::MetaTrained, -1.0, 0.0}};
 }
 
-namespace {
-
-// [N × D × D]: 0 off the diagonal, a large negative number on it (no object pairs with itself).
 Tensor self_pair_mask(const Tensor& like) { return torch::eye(kDetections, like.options()).unsqueeze(0) * -1e4; }
-
-}  // namespace
 
 Tensor head_logit(const Detections& d, const std::vector<Tensor>& head) {
   const Tensor &unary_type = head[0], &unary_type_zone = head[1], &first = head[2], &second = head[3],

@@ -19,6 +19,7 @@
 #include <torch/types.h>
 
 #include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/goal_net_spec.hpp"
 #include "intent/worlds/tabletop.hpp"
 
 namespace intent::goals::cells {
@@ -31,9 +32,10 @@ inline constexpr int kZoneClasses = kDetectionZones;  ///< none, then the zone c
 inline constexpr int kDetections = 6;                 ///< cells kept per image (scenes hold 2–4 objects)
 inline constexpr int kTypeZone = worlds::kTabletopTypes * kZoneClasses;
 
-/// The number of displacement features of a pair: a 25 × 25 grid of Gaussian
-/// bumps (2 px apart, σ 1.5 px) over displacements of ±24 px, and 21 soft
-/// steps "closer than ρ" for ρ = 10 … 30 px.
+/// The displacement features of a pair: kBumpFeatures = a 25 × 25 grid of
+/// Gaussian bumps (2 px apart, σ 1.5 px) over displacements of ±24 px, then
+/// kDistanceFeatures = 21 soft steps "closer than ρ" for ρ = 10 … 30 px.
+inline constexpr int kBumpFeatures = 25 * 25, kDistanceFeatures = 21;
 int relation_feature_count();
 
 struct Detections {
@@ -57,17 +59,29 @@ std::vector<SceneDetections> scene_detections(const Detections& detections, doub
 /// position_i − position_j (px) of `position` [N × D × 2].
 torch::Tensor relation_features(const torch::Tensor& position);
 
+/// What trains a head tensor.
+enum class HeadRole {
+  Prototype,    ///< starts at zero and only the inner loop moves it (see GoalNet::meta_trained)
+  MetaTrained,  ///< the outer loop trains it; the inner loop may (pooled head's bias)
+  Constant,     ///< neither: set when the prior is made or when it adapts (anchored head)
+};
+
+/// [1 × D × D] in `like`'s options: 0 off the diagonal, -1e4 on it (added to
+/// pair scores: no detection pairs with itself).
+torch::Tensor self_pair_mask(const torch::Tensor& like);
+
 /// The head's tensors, in order, with their shapes.
 struct HeadTensor {
   const char* name;
   std::vector<std::int64_t> shape;
-  bool prototype;  ///< starts at zero and only the inner loop moves it (see GoalNet::meta_trained)
+  HeadRole role;
   double initial;  ///< every entry's initial value
   /// Prototypes: the initial inner step size, in units of FloConfig::inner_lr
-  /// (the displacement features are larger than the type features); 0 for the bias.
+  /// (the displacement features are larger than the type features); 0 for the rest.
   double step_scale;
 };
-std::vector<HeadTensor> head_tensors();
+/// The tensors of `head` (pooled: below; anchored: intent/goals/anchored_head.hpp).
+std::vector<HeadTensor> head_tensors(CellHead head = CellHead::Pooled);
 
 /// The "success" logit [N] of `detections` under the head tensors `head`
 /// (in head_tensors() order): bias + LME_i(u_i) + LME_{i≠j}(p_ij),

@@ -41,7 +41,9 @@ struct FloConfig : MetaLearningConfig {
   /// Ladder with the default families: present alone for the first eighth,
   /// then zone, then near join, all four from the half-way point.
   Curriculum curriculum = Curriculum::None;
-  int shots = 5;  ///< K support positives
+  /// K support positives; with several, the concepts take them in turn (so
+  /// that what is learned, the calibration above all, holds at each K).
+  std::vector<int> shots{5};
   int query = 8;  ///< query positives and as many negatives per concept
   // inner_lr 0: the architecture's default α (convnet 0.1, cells 10).
   // learn_alpha: learned step sizes (Meta-SGD), free in sign, so the step on
@@ -75,6 +77,14 @@ struct FloConfig : MetaLearningConfig {
   double object_zone_weight = 0.0;
   int channels = 32;
   int validation_concepts = 32;
+  /// cells: the head (GoalNetSpec::head). anchored: the trunk is not
+  /// meta-trained (the head's background means are its features'; no dense
+  /// loss), the step sizes are per inner step, and the prior adapts with
+  /// inner_steps at test time too; it needs `trunk` or pretrain_trunk.
+  CellHead head = CellHead::Pooled;
+  /// cells: a cells goal model (goal meta-train or posterior-prior) whose
+  /// trunk and read-out this prior starts from, instead of pretraining ("": none).
+  std::string trunk;
 
   /// Throws intent::Error naming the field for values out of range.
   void validate() const;
@@ -92,9 +102,9 @@ struct FloSummary {
 };
 
 /// Meta-trains and writes `out` (the parameters with the best validation
-/// ROC-AUC seen by this process), `out`.pretrained.pt (with pretrain_trunk:
-/// the net after trunk pretraining, before meta-training, for the baselines
-/// that isolate what meta-learning adds), `out`.ckpt (atomic checkpoints every
+/// ROC-AUC seen by this process), `out`.pretrained.pt (with pretrain_trunk or
+/// trunk: the net after trunk pretraining or as given, before meta-training,
+/// for the baselines that isolate what meta-learning adds), `out`.ckpt (atomic checkpoints every
 /// checkpoint_every_s and at the end; `out`.pretrain.ckpt likewise during
 /// trunk pretraining), `out`.curves.csv and `out`.curves.png.
 /// With `resume`, continues from `out`.ckpt when it exists and matches the
@@ -150,9 +160,11 @@ class GoalClassifier {
   /// goal is about (ConceptPosterior::subjects, the likeliest first) as the
   /// trunk reads the scene: for each, the rendered scene's detection most
   /// likely to be it, matched to the object nearest its centre — so a type
-  /// the trunk misreads in the positives is misread alike here. Distinct;
-  /// empty for every other model or when no detection can be one. Throws
-  /// intent::Error for a scene that does not render (worlds::render_tabletop).
+  /// the trunk misreads in the positives is misread alike here. An adapted
+  /// flo model with the anchored head: its detections (those more likely
+  /// objects than not) in order of its subject weights, matched likewise.
+  /// Distinct; empty for every other model or when no detection can be one.
+  /// Throws intent::Error for a scene that does not render (worlds::render_tabletop).
   std::vector<int> subject_objects(const worlds::TabletopScene& scene) const;
   /// A posterior prior's or model's scalars. Throws intent::Error for a flo model.
   const PosteriorScalars& posterior_scalars() const;

@@ -26,6 +26,7 @@
 #include "intent/common/test_steps.hpp"
 #include "intent/common/torch/meta_loop.hpp"
 #include "intent/common/torch/model_archive.hpp"
+#include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_tasks.hpp"
 #include "intent/goals/goal_net.hpp"
@@ -112,10 +113,10 @@ void FloConfig::validate() const {
   require_known(to_string(architecture), "architecture");
   require_known(to_string(curriculum), "curriculum");
   validate_shared(10);
-  for (const auto& [value, field] : {std::pair{shots, "shots"},
-                                     {query, "query"},
-                                     {channels, "channels"},
-                                     {validation_concepts, "validation_concepts"}})
+  if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
+  for (int k : shots) require_in_range(k, 1, 50, "shots");
+  for (const auto& [value, field] :
+       {std::pair{query, "query"}, {channels, "channels"}, {validation_concepts, "validation_concepts"}})
     require_at_least(value, 1, field);
   if (!(inner_lr >= 0 && std::isfinite(inner_lr)))
     throw Error("", "inner_lr", "expected a finite number >= 0 (0: the architecture's default)");
@@ -128,6 +129,12 @@ void FloConfig::validate() const {
     throw Error("", recolour_weight > 0 ? "recolour_weight" : "object_zone_weight",
                 "is a weight of the cells read-out's pretraining loss; the convnet has no read-out");
   require_at_least(pretrain_trunk, 0, "pretrain_trunk");
+  if (architecture != GoalArchitecture::Cells && (head != CellHead::Pooled || !trunk.empty()))
+    throw Error("", head != CellHead::Pooled ? "head" : "trunk", "is a cells net's; this is a convnet");
+  if (!trunk.empty() && pretrain_trunk > 0)
+    throw Error("", "pretrain_trunk", "a prior starts from a given trunk or pretrains one, not both");
+  if (head == CellHead::Anchored && trunk.empty() && pretrain_trunk == 0)
+    throw Error("", "head", "the anchored head keeps its trunk as it is: give a trunk or pretrain_trunk");
 }
 
 nlohmann::json FloConfig::to_json() const {
@@ -146,7 +153,9 @@ nlohmann::json FloConfig::to_json() const {
             {"pretrain_trunk", pretrain_trunk},
             {"recolour_weight", recolour_weight},
             {"recoloured_shapes_only", recoloured_shapes_only},
-            {"object_zone_weight", object_zone_weight}});
+            {"object_zone_weight", object_zone_weight},
+            {"head", goals::to_string(head)},
+            {"trunk", trunk}});
   return j;
 }
 
@@ -324,7 +333,7 @@ class FloLearner final : public MetaLearner {
   void set_validation_concepts() {
     const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
     for (int i = 0; i < config_.validation_concepts; ++i) {
-      const ConceptTask t = concept_task(seed, worlds::ConceptSplit::Train, families_, config_.shots, 10, 0, i);
+      const ConceptTask t = concept_task(seed, worlds::ConceptSplit::Train, families_, shots_of(i), 10, 0, i);
       validation_.push_back({image_batch(t.support), image_batch(t.query), t.labels});
     }
   }
@@ -340,8 +349,8 @@ class FloLearner final : public MetaLearner {
 
   TaskGradient task_gradient(int t, int i, int) override {
     // Scenes first: the shifts move them before anything is rendered.
-    ConceptTask task =
-        concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_, config_.shots, config_.query, t, i);
+    ConceptTask task = concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_,
+                                           shots_of(t * config_.meta_batch + i), config_.query, t, i);
     Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
     if (config_.augment)
       for (auto* scenes : {&task.support_scenes, &task.query_scenes})
@@ -352,15 +361,23 @@ class FloLearner final : public MetaLearner {
       support = brighten(support, rng);
       query = brighten(query, rng);
     }
-    Tensor before;
-    const std::vector<Tensor> phi = adapt_to_positives(net_, net_.parameters(), alphas_, support, config_.inner_steps,
-                                                       first_adapted_, config_.order == 2, &before);
-    const Tensor logits = net_.forward(phi, query);
+    Tensor before, logits;
+    const bool second_order = config_.order == 2;
+    if (first_adapted_ >= net_.head_begin()) {
+      const Tensor support_trunk = trunk_output(support), query_trunk = trunk_output(query);
+      const std::vector<Tensor> phi =
+          adapt_head(net_, net_.parameters(), alphas_, support_trunk, config_.inner_steps, second_order, &before);
+      logits = net_.head(phi, query_trunk);
+    } else {
+      const std::vector<Tensor> phi = adapt_to_positives(net_, net_.parameters(), alphas_, support, config_.inner_steps,
+                                                         first_adapted_, second_order, &before);
+      logits = net_.forward(phi, query);
+    }
     const Tensor labels =
         torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
     Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
     const double meta_loss = query_loss.item<double>();
-    if (net_.spec().architecture == GoalArchitecture::Cells && config_.dense_weight > 0) {
+    if (net_.spec().architecture == GoalArchitecture::Cells && config_.dense_weight > 0 && !frozen_trunk()) {
       // The read-out's own targets on this concept's scenes (the support's read-out is evaluated again: cheap).
       std::vector<worlds::TabletopScene> scenes = task.support_scenes;
       scenes.insert(scenes.end(), task.query_scenes.begin(), task.query_scenes.end());
@@ -385,7 +402,10 @@ class FloLearner final : public MetaLearner {
     recent_mean_ = std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
     // The collapse: adapted outputs 0.5 on every query image, query loss ln 2.
     const int t = done - 1;
-    if (static_cast<int>(recent_.size()) == kCollapseWindow && std::abs(recent_mean_ - std::log(2.0)) < 0.01 &&
+    // Every loss of the window near ln 2, not only their mean: a loss falling past ln 2 has that mean too.
+    const bool flat =
+        std::all_of(recent_.begin(), recent_.end(), [](double loss) { return std::abs(loss - std::log(2.0)) < 0.05; });
+    if (static_cast<int>(recent_.size()) == kCollapseWindow && std::abs(recent_mean_ - std::log(2.0)) < 0.01 && flat &&
         t - last_warning_ >= 500) {
       curves_.collapse_warnings.push_back(done);
       last_warning_ = t;
@@ -419,6 +439,16 @@ class FloLearner final : public MetaLearner {
   void write_curves() const override { goals::write_curves(out_, curves_); }
 
  private:
+  bool frozen_trunk() const { return config_.head == CellHead::Anchored; }
+  // The shot count of the n-th concept: the counts in turn.
+  int shots_of(int n) const { return config_.shots[static_cast<std::size_t>(n) % config_.shots.size()]; }
+  // The trunk's output at θ; a frozen trunk's without a graph (nothing is trained through it).
+  Tensor trunk_output(const Tensor& images) const {
+    if (!frozen_trunk()) return net_.trunk(net_.parameters(), images);
+    torch::NoGradGuard no_grad;
+    return net_.trunk(net_.parameters(), images);
+  }
+
   static constexpr int kCollapseWindow = 100;
   const FloConfig& config_;
   const std::vector<worlds::ConceptFamily>& families_;
@@ -435,17 +465,75 @@ class FloLearner final : public MetaLearner {
 };
 
 // The inner step sizes before meta-training: one per tensor (per entry for a
-// learned convnet), inner_lr times the tensor's scale. Cells: the bias starts
-// unadapted (α = 0); a step of inner_lr on the bias alone would call every
-// image a success.
+// learned convnet; per inner step for the anchored head), inner_lr times the
+// tensor's scale. Cells: the bias starts unadapted (α = 0); a step of
+// inner_lr on the bias alone would call every image a success.
 std::vector<Tensor> initial_step_sizes(const GoalNet& net, const FloConfig& config) {
   const bool cells = config.architecture == GoalArchitecture::Cells;
+  const std::vector<std::int64_t> per_step{config.inner_steps};
   std::vector<Tensor> alphas;
-  for (std::size_t j = 0; j < net.parameters().size(); ++j)
-    alphas.push_back(torch::full(config.learn_alpha && !cells ? net.parameters()[j].sizes() : torch::IntArrayRef{},
-                                 config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
+  for (std::size_t j = 0; j < net.parameters().size(); ++j) {
+    const torch::IntArrayRef shape = net.per_step_sizes()           ? torch::IntArrayRef(per_step)
+                                     : config.learn_alpha && !cells ? net.parameters()[j].sizes()
+                                                                    : torch::IntArrayRef{};
+    alphas.push_back(torch::full(shape, config.inner_lr * net.initial_step_scale(j), torch::kFloat32)
                          .requires_grad_(config.learn_alpha));
+  }
   return alphas;
+}
+
+// Whether meta-training learns tensor j's step size: every adapted tensor's,
+// but in the anchored head only the prototypes' (its scalars and constants
+// do not adapt).
+bool step_size_learned(const GoalNet& net, std::size_t j) {
+  return !net.per_step_sizes() || net.role(j) == cells::HeadRole::Prototype;
+}
+
+// The trunk and read-out of the cells goal model `path` copied into `net`.
+void load_trunk(GoalNet& net, const std::string& path) {
+  ModelFile file = load_model_file(path, "goal");
+  const GoalModelRecord record = goal_model_record(file.metadata, path);
+  if (record.spec.architecture != GoalArchitecture::Cells || record.spec.channels != net.spec().channels ||
+      record.spec.coords != net.spec().coords)
+    throw Error(path, "model",
+                "expected a cells goal model with " + std::to_string(net.spec().channels) +
+                    " channels and the same coordinate channels, for its trunk");
+  const std::vector<std::string> names = net.parameter_names();
+  torch::NoGradGuard no_grad;
+  for (std::size_t j = 0; j < net.head_begin(); ++j)
+    net.parameters()[j].copy_(read_tensor(file.archive, "param." + names[j], path).to(torch::kFloat32));
+}
+
+// The anchored head's background means (cells::background_means) on 256
+// random training scenes of their own stream, written into `net`.
+void set_background_means(GoalNet& net, const FloConfig& config) {
+  Rng rng = Rng(config.seed).split(0xb6c6);
+  std::vector<worlds::TabletopScene> scenes;
+  for (int i = 0; i < 256; ++i) scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
+  Tensor readout;
+  {
+    torch::NoGradGuard no_grad;
+    readout = net.readout(net.parameters(), image_batch(render_all(scenes)));
+  }
+  const std::vector<Tensor> means = cells::background_means(cells::detect(readout));
+  torch::NoGradGuard no_grad;
+  for (int k = 0; k < cells::kAnchoredPrototypes; ++k)
+    net.parameters()[net.head_begin() + cells::kBackground + static_cast<std::size_t>(k)].copy_(
+        means[static_cast<std::size_t>(k)]);
+}
+
+// What explains the prior's behaviour, for its metadata: each adapted
+// tensor's step sizes and the head's meta-trained scalars (cells nets).
+nlohmann::json learned_scalars(const GoalNet& net, const std::vector<Tensor>& alphas) {
+  nlohmann::json out = nlohmann::json::object();
+  if (net.spec().architecture != GoalArchitecture::Cells) return out;
+  const std::vector<std::string> names = net.parameter_names();
+  for (std::size_t j = net.head_begin(); j < names.size(); ++j) {
+    if (net.role(j) == cells::HeadRole::Prototype) out["step_size." + names[j]] = to_vector(alphas[j].flatten());
+    if (net.role(j) == cells::HeadRole::MetaTrained && net.parameters()[j].numel() == 1)
+      out[names[j]] = net.parameters()[j].item<double>();
+  }
+  return out;
 }
 
 // What every goal prior's metadata says before its training record: provenance, model, adaptation, kind.
@@ -473,18 +561,23 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   spec.channels = config.channels;
   spec.hidden = config.hidden;
   spec.coords = config.coords;
+  spec.head = config.head;
   GoalNet net(spec, config.seed);
+  const bool frozen_trunk = config.head == CellHead::Anchored;
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
   std::vector<Tensor> alphas = initial_step_sizes(net, config);
   std::vector<Tensor> trained;
-  for (std::size_t j = 0; j < net.parameters().size(); ++j)
+  for (std::size_t j = frozen_trunk ? net.head_begin() : 0; j < net.parameters().size(); ++j)
     if (net.meta_trained(j)) trained.push_back(net.parameters()[j]);
+  std::vector<Tensor> learned_alphas;
   if (config.learn_alpha)
-    for (std::size_t j = first_adapted; j < alphas.size(); ++j) trained.push_back(alphas[j]);
-  // Cells: the step sizes and the bias are a few scalars that set the adapted
+    for (std::size_t j = first_adapted; j < alphas.size(); ++j)
+      if (step_size_learned(net, j)) learned_alphas.push_back(alphas[j]);
+  // Cells: the step sizes and the head's scalars set the adapted
   // classifier's scale and calibration; they learn 10× faster.
   std::vector<Tensor> slow, fast;
   for (const Tensor& t : trained) (cells && t.numel() <= 2 ? fast : slow).push_back(t);
+  for (const Tensor& t : learned_alphas) (cells ? fast : slow).push_back(t);
   trained = slow;
   trained.insert(trained.end(), fast.begin(), fast.end());
   std::vector<torch::optim::OptimizerParamGroup> groups;
@@ -498,12 +591,16 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  if (!loop.restore(resume) && config.pretrain_trunk > 0) {
-    pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
-    nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
-    meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"meta_iterations", 0}};
-    if (distributed::is_root())
-      save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
+  if (!loop.restore(resume)) {
+    if (!config.trunk.empty()) load_trunk(net, config.trunk);
+    if (config.pretrain_trunk > 0) pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
+    if (config.head == CellHead::Anchored) set_background_means(net, config);
+    if (config.pretrain_trunk > 0 || !config.trunk.empty()) {
+      nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
+      meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"trunk", config.trunk}, {"meta_iterations", 0}};
+      if (distributed::is_root())
+        save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
+    }
   }
   FloLearner learner(config, families, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
@@ -520,7 +617,9 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   const std::vector<ValidationTask>& validation = learner.validation_concepts();
   if (!validation.empty()) {
     std::map<int, Validation> by_steps;
-    steps = choose_test_steps(test_step_candidates(config.inner_steps, 10), [&](int k) {
+    // The anchored head's per-step sizes were learned for inner_steps steps: it adapts with as many.
+    const int most_steps = net.per_step_sizes() ? config.inner_steps : 10;
+    steps = choose_test_steps(test_step_candidates(config.inner_steps, most_steps), [&](int k) {
       const Validation v = by_steps[k] = validate(net, net.parameters(), alphas, validation, k, first_adapted);
       return std::pair{v.auc, nlohmann::json{{"auc", v.auc}, {"accuracy", v.accuracy}}};
     });
@@ -534,6 +633,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["validation_auc"] = summary.validation_auc;
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
+  meta["training"]["learned"] = learned_scalars(net, alphas);
   if (distributed::is_root())
     save_model_file(out, meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
   return summary;

@@ -14,6 +14,7 @@
 #include "intent/common/logistic.hpp"
 #include "intent/common/option_checks.hpp"
 #include "intent/common/torch/model_archive.hpp"
+#include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_grammar.hpp"
 #include "intent/goals/goal_net.hpp"
@@ -190,21 +191,49 @@ std::vector<SceneDetections> GoalClassifier::detections(const std::vector<cv::Ma
   return cells::scene_detections(cells::detect(readout));
 }
 
+namespace {
+
+// The index of the object of `scene` nearest (x, y), px; `scene` holds at least one.
+int nearest_object(const worlds::TabletopScene& scene, double x, double y) {
+  const auto distance = [&](const worlds::TableObject& o) { return std::hypot(o.x - x, o.y - y); };
+  const auto nearest = std::min_element(scene.objects.begin(), scene.objects.end(),
+                                        [&](const auto& u, const auto& v) { return distance(u) < distance(v); });
+  return static_cast<int>(nearest - scene.objects.begin());
+}
+
+void add_distinct(std::vector<int>& out, int index) {
+  if (std::find(out.begin(), out.end(), index) == out.end()) out.push_back(index);
+}
+
+}  // namespace
+
 std::vector<int> GoalClassifier::subject_objects(const worlds::TabletopScene& scene) const {
   std::vector<int> out;
-  if (!impl_->posterior || scene.objects.empty()) return out;
-  const SceneDetections found = detections({worlds::render_tabletop(scene)}).front();
+  if (scene.objects.empty()) return out;
+  const bool anchored = impl_->net.per_step_sizes() && impl_->metadata.contains("adapted");
+  if (!impl_->posterior && !anchored) return out;
+  const cv::Mat image = worlds::render_tabletop(scene);
+  if (anchored) {
+    // The detections in order of the adapted head's subject weights (those at least as likely as not objects).
+    torch::InferenceMode inference;
+    const std::vector<Tensor>& p = impl_->net.parameters();
+    const cells::Detections d = cells::detect(impl_->net.readout(p, image_batch({image})));
+    const std::vector<Tensor> head(p.begin() + static_cast<std::ptrdiff_t>(impl_->net.head_begin()), p.end());
+    const Tensor order = std::get<1>(cells::subject_weights(d, head)[0].sort(0, true));
+    for (std::int64_t k = 0; k < order.size(0); ++k) {
+      const std::int64_t i = order[k].item<std::int64_t>();
+      if (d.log_weight[0][i].item<double>() < std::log(0.5)) continue;
+      add_distinct(out, nearest_object(scene, d.position[0][i][0].item<double>(), d.position[0][i][1].item<double>()));
+    }
+    return out;
+  }
+  const SceneDetections found = detections({image}).front();
   for (int subject : impl_->posterior->subjects()) {
     const Detection* best = nullptr;
     double best_p = 0;
     for (const Detection& d : found)
       if (const double p = grammar::descriptor_probability(d, subject); p > best_p) best = &d, best_p = p;
-    if (!best) continue;
-    const auto distance = [&](const worlds::TableObject& o) { return std::hypot(o.x - best->x, o.y - best->y); };
-    const auto nearest = std::min_element(scene.objects.begin(), scene.objects.end(),
-                                          [&](const auto& u, const auto& v) { return distance(u) < distance(v); });
-    const int index = static_cast<int>(nearest - scene.objects.begin());
-    if (std::find(out.begin(), out.end(), index) == out.end()) out.push_back(index);
+    if (best) add_distinct(out, nearest_object(scene, best->x, best->y));
   }
   return out;
 }
@@ -225,8 +254,10 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
   std::vector<Tensor> params;
   for (const Tensor& p : impl_->net.parameters()) params.push_back(p.detach().clone());
   const GoalNet net(impl_->net.spec(), params);
-  std::vector<Tensor> head(params.begin() + static_cast<std::ptrdiff_t>(impl_->net.head_begin()), params.end());
-  for (Tensor& h : head) h.requires_grad_(true);
+  // The head's prototypes and scalars; an anchored head's constants (background means, shift) stay.
+  std::vector<Tensor> head;
+  for (std::size_t j = impl_->net.head_begin(); j < params.size(); ++j)
+    if (net.role(j) != cells::HeadRole::Constant) head.push_back(params[j].requires_grad_(true));
   std::vector<cv::Mat> images = positives;
   images.insert(images.end(), negatives.begin(), negatives.end());
   Tensor trunk;

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include "intent/common/error.hpp"
+#include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 
 namespace intent::goals {
@@ -15,7 +16,7 @@ struct ParamShape {
   std::vector<std::int64_t> shape;
   std::int64_t fan_in;  // 0: a constant `fill` (layer-norm scale 1, shift 0; the cells head)
   double fill = 0.0;
-  bool prototype = false;  // see GoalNet::meta_trained
+  cells::HeadRole role = cells::HeadRole::MetaTrained;  // see GoalNet::meta_trained
 };
 
 // Convolution + layer-norm tensors of trunk layer `layer`.
@@ -39,7 +40,7 @@ std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
     for (int layer = 0; layer < kCellLayers; ++layer) add_conv(p, layer, layer == 0 ? in : C, C);
     p.push_back({"readout.w", {cells::kReadout, C, 1, 1}, C});
     p.push_back({"readout.b", {cells::kReadout}, C});
-    for (const cells::HeadTensor& h : cells::head_tensors()) p.push_back({h.name, h.shape, 0, h.initial, h.prototype});
+    for (const cells::HeadTensor& h : cells::head_tensors(s.head)) p.push_back({h.name, h.shape, 0, h.initial, h.role});
     return p;
   }
   for (int layer = 0; layer < 3; ++layer) add_conv(p, layer, layer == 0 ? in : C, C);
@@ -99,12 +100,18 @@ std::vector<std::string> GoalNet::parameter_names(const GoalNetSpec& spec) {
 
 std::size_t GoalNet::head_begin() const { return spec_.architecture == GoalArchitecture::Cells ? kCellHeadBegin : 12; }
 
-bool GoalNet::meta_trained(std::size_t j) const { return !shapes_of(spec_)[j].prototype; }
+bool GoalNet::meta_trained(std::size_t j) const { return role(j) == cells::HeadRole::MetaTrained; }
+
+cells::HeadRole GoalNet::role(std::size_t j) const { return shapes_of(spec_)[j].role; }
+
+bool GoalNet::per_step_sizes() const {
+  return spec_.architecture == GoalArchitecture::Cells && spec_.head == CellHead::Anchored;
+}
 
 double GoalNet::initial_step_scale(std::size_t j) const {
   if (spec_.architecture != GoalArchitecture::Cells) return 1.0;
   if (j < static_cast<std::size_t>(kCellHeadBegin)) return 0.0;
-  return cells::head_tensors()[j - static_cast<std::size_t>(kCellHeadBegin)].step_scale;
+  return cells::head_tensors(spec_.head)[j - static_cast<std::size_t>(kCellHeadBegin)].step_scale;
 }
 
 std::int64_t GoalNet::parameter_count() const {
@@ -121,6 +128,7 @@ nlohmann::json GoalNet::describe() const {
                    {"hidden", spec_.hidden},
                    {"coords", spec_.coords},
                    {"parameters", parameter_count()}};
+  if (spec_.head != CellHead::Pooled) j["head"] = to_string(spec_.head);  // absent: pooled (older files)
   nlohmann::json tensors = nlohmann::json::array();
   for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
   j["tensors"] = tensors;
@@ -171,7 +179,9 @@ torch::Tensor GoalNet::trunk(const std::vector<torch::Tensor>& p, const torch::T
 torch::Tensor GoalNet::head(const std::vector<torch::Tensor>& p, const torch::Tensor& trunk_output) const {
   if (spec_.architecture == GoalArchitecture::Cells) {
     const std::vector<torch::Tensor> head(p.begin() + kCellHeadBegin, p.end());
-    const torch::Tensor logit = cells::head_logit(cells::detect(trunk_output), head);
+    const cells::Detections d = cells::detect(trunk_output);
+    const torch::Tensor logit =
+        spec_.head == CellHead::Anchored ? cells::anchored_logit(d, head) : cells::head_logit(d, head);
     return torch::stack({torch::zeros_like(logit), logit}, 1);
   }
   torch::Tensor h = torch::relu(torch::addmm(p[13], trunk_output, p[12].t()));
@@ -179,21 +189,55 @@ torch::Tensor GoalNet::head(const std::vector<torch::Tensor>& p, const torch::Te
   return torch::addmm(p[17], h, p[16].t());
 }
 
+std::vector<torch::Tensor> adapt_head(const GoalNet& net, const std::vector<torch::Tensor>& theta,
+                                      const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives_trunk,
+                                      int steps, bool create_graph, torch::Tensor* loss_before) {
+  std::vector<torch::Tensor> phi(theta.begin(), theta.end());
+  const std::size_t first = net.head_begin();
+  const bool anchored = net.per_step_sizes();
+  const std::size_t shift = first + cells::kShift;
+  // An adapted model adapts again from its prior's logit, not its own threshold.
+  if (anchored) phi[shift] = torch::zeros_like(phi[shift]);
+  // The tensors that adapt: the whole head, but of the anchored head only its prototypes.
+  std::vector<std::size_t> adapted;
+  for (std::size_t j = first; j < phi.size(); ++j)
+    if (!anchored || net.role(j) == cells::HeadRole::Prototype) adapted.push_back(j);
+  const torch::Tensor labels = torch::ones({positives_trunk.size(0)}, torch::kInt64);
+  for (int step = 0; step < steps; ++step) {
+    const torch::Tensor loss = torch::nn::functional::cross_entropy(net.head(phi, positives_trunk), labels);
+    if (step == 0 && loss_before) *loss_before = loss.detach();
+    std::vector<torch::Tensor> inputs;
+    for (std::size_t j : adapted) inputs.push_back(phi[j]);
+    const auto grads = torch::autograd::grad({loss}, inputs, {}, true, create_graph);
+    for (std::size_t k = 0; k < adapted.size(); ++k) {
+      const std::size_t j = adapted[k];
+      const torch::Tensor g = create_graph ? grads[k] : grads[k].detach();
+      const torch::Tensor& a = alphas[j];
+      phi[j] = phi[j] - (a.dim() == 1 && anchored ? a[std::min<std::int64_t>(step, a.size(0) - 1)] : a) * g;
+    }
+  }
+  if (anchored) {
+    const std::vector<torch::Tensor> head(phi.begin() + static_cast<std::ptrdiff_t>(first), phi.end());
+    phi[shift] = cells::anchored_shift(cells::detect(positives_trunk), head).reshape({1});
+  }
+  return phi;
+}
+
 std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vector<torch::Tensor>& theta,
                                               const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives,
                                               int steps, std::size_t first_adapted, bool create_graph,
                                               torch::Tensor* loss_before) {
+  // The trunk stays when only the head adapts: its output is computed once.
+  if (first_adapted >= net.head_begin())
+    return adapt_head(net, theta, alphas, net.trunk(theta, positives), steps, create_graph, loss_before);
   std::vector<torch::Tensor> phi(theta.begin(), theta.end());
   const torch::Tensor labels = torch::ones({positives.size(0)}, torch::kInt64);
   for (int step = 0; step < steps; ++step) {
     const torch::Tensor loss = torch::nn::functional::cross_entropy(net.forward(phi, positives), labels);
     if (step == 0 && loss_before) *loss_before = loss.detach();
-    const std::vector<torch::Tensor> adapted(phi.begin() + static_cast<std::ptrdiff_t>(first_adapted), phi.end());
-    const auto grads = torch::autograd::grad({loss}, adapted, {}, true, create_graph);
-    for (std::size_t j = first_adapted; j < phi.size(); ++j) {
-      const torch::Tensor g = create_graph ? grads[j - first_adapted] : grads[j - first_adapted].detach();
-      phi[j] = phi[j] - alphas[j] * g;
-    }
+    const auto grads = torch::autograd::grad({loss}, phi, {}, true, create_graph);
+    for (std::size_t j = 0; j < phi.size(); ++j)
+      phi[j] = phi[j] - alphas[j] * (create_graph ? grads[j] : grads[j].detach());
   }
   return phi;
 }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "intent/goals/cell_head.hpp"
 #include "intent/goals/goal_net_spec.hpp"
 
 namespace intent::goals {
@@ -48,6 +49,10 @@ class GoalNet {
   /// object type (the held-out ones never appear in training) gets a prior of
   /// its own.
   bool meta_trained(std::size_t j) const;
+  /// Tensor j's role (trunk tensors: MetaTrained).
+  cells::HeadRole role(std::size_t j) const;
+  /// Whether each step size holds one entry per inner step (the anchored head) rather than one for all.
+  bool per_step_sizes() const;
   /// Tensor j's initial inner step size in units of the configured one:
   /// convnet 1; cells, the head's HeadTensor::step_scale (0 for the bias,
   /// which starts unadapted) and 0 for the trunk.
@@ -76,8 +81,11 @@ class GoalNet {
 };
 
 /// FLO's inner loop: φ after `steps` steps of φ_j ← φ_j − α_j ⊙ ∇_j CE(f_φ(positives), success)
-/// on the tensors j >= first_adapted (0: all; GoalNet::head_begin(): the head).
-/// `alphas` match `theta` in count; each is a scalar or of its tensor's shape.
+/// on the tensors j >= first_adapted (0: all; GoalNet::head_begin(): the head,
+/// whose trunk output is then computed once). `alphas` match `theta` in count;
+/// each is a scalar or of its tensor's shape, or with per_step_sizes() a
+/// vector with step k's size at k (the last one for later steps). An
+/// anchored head starts from shift 0 and ends with anchored_shift on the positives.
 /// With create_graph the steps stay differentiable in θ and α (second-order
 /// MAML); otherwise the gradients are constants. `loss_before`, when not null,
 /// receives the loss at θ.
@@ -85,6 +93,10 @@ std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vec
                                               const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives,
                                               int steps, std::size_t first_adapted, bool create_graph,
                                               torch::Tensor* loss_before = nullptr);
+/// adapt_to_positives of the head alone, from the positives' trunk output `positives_trunk` (GoalNet::trunk).
+std::vector<torch::Tensor> adapt_head(const GoalNet& net, const std::vector<torch::Tensor>& theta,
+                                      const std::vector<torch::Tensor>& alphas, const torch::Tensor& positives_trunk,
+                                      int steps, bool create_graph, torch::Tensor* loss_before = nullptr);
 
 /// `tensors` (one per parameter of `net`, in its order) paired with the parameters' names: the
 /// NamedTensors a model file stores (intent/common/torch/model_archive.hpp, which this header does not include).

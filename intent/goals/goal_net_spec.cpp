@@ -14,7 +14,16 @@ constexpr std::array<EnumName<GoalArchitecture>, 4> kGoalArchitectureNames{{{Goa
                                                                             {GoalArchitecture::Convnet, "convnet"},
                                                                             {GoalArchitecture::Cells, "cells"}}};
 
+constexpr std::array<EnumName<CellHead>, 2> kCellHeadNames{
+    {{CellHead::Pooled, "pooled"}, {CellHead::Anchored, "anchored"}}};
+
 }  // namespace
+
+std::string to_string(CellHead head) { return name_of(kCellHeadNames, head); }
+
+CellHead parse_cell_head(const std::string& name, const std::string& field) {
+  return value_of(kCellHeadNames, name, field);
+}
 
 std::string to_string(GoalArchitecture architecture) { return name_of(kGoalArchitectureNames, architecture); }
 
@@ -28,6 +37,8 @@ void check_goal_net_spec(const GoalNetSpec& s) {
     throw Error("", "image_px", "the cells architecture takes 64-px images");
   if (s.channels < 1 || s.channels > 1024) throw Error("", "channels", "expected [1, 1024] filters");
   if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
+  if (s.architecture != GoalArchitecture::Cells && s.head != CellHead::Pooled)
+    throw Error("", "head", "the anchored head reads detections: it needs the cells architecture");
 }
 
 GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::string& path) {
@@ -44,6 +55,14 @@ GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::str
   record.spec.channels = static_cast<int>(m.at("channels").integer(1, 1024));
   record.spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
   record.spec.coords = m.at("coords").boolean();
+  if (m.has("head")) {
+    try {
+      record.spec.head = parse_cell_head(m.at("head").string(), "model.head");
+      check_goal_net_spec(record.spec);
+    } catch (const Error& e) {
+      throw Error(path, "model.head", e.message());
+    }
+  }
   const JsonField a = root.at("adaptation");
   // Top-level since the one test-step rule (intent/common/test_steps.hpp); under "adaptation" before.
   const JsonField steps = root.has("test_steps") ? root.at("test_steps") : a.at("test_steps");

@@ -275,6 +275,16 @@ TEST(Cli, GoalMetaTrainWritesThePriorCheckpointAndCurves) {
   const Outcome bad = intent("goal meta-train --families present,nearby --out " + dir.file("h.pt"));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("nearby"), std::string::npos) << bad.output;
+  // The anchored head keeps a trunk: without one, or with one that is no goal model, nothing is written.
+  const Outcome no_trunk = intent("goal meta-train --head anchored --out " + dir.file("a.pt"));
+  EXPECT_EQ(no_trunk.code, 2);
+  EXPECT_NE(no_trunk.output.find("head"), std::string::npos) << no_trunk.output;
+  const std::string reward_prior = std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt";
+  const Outcome foreign =
+      intent("goal meta-train --head anchored --trunk " + reward_prior + " --out " + dir.file("a.pt"));
+  EXPECT_EQ(foreign.code, 2);
+  EXPECT_NE(foreign.output.find("sprite.pt"), std::string::npos) << foreign.output;
+  EXPECT_FALSE(exists(dir.file("a.pt")));
 }
 
 TEST(Cli, GoalEvalWritesTablesAndPlots) {

@@ -9,31 +9,13 @@
 
 #include "intent/common/statistics.hpp"
 #include "intent/goals/cell_head.hpp"
+#include "tests/goals/oracle_readout.hpp"
 
 namespace intent::goals::cells {
 namespace {
 
 namespace F = torch::nn::functional;
 using torch::Tensor;
-
-// The read-out a perfect trunk would give for `scenes`: confident logits for
-// the dense targets, exact offsets.
-Tensor oracle_readout(const std::vector<worlds::TabletopScene>& scenes) {
-  const DenseTargets t = dense_targets(scenes);
-  const std::int64_t n = static_cast<std::int64_t>(scenes.size());
-  Tensor r = torch::zeros({n, kReadout, kGrid * kGrid});
-  r.select(1, kObjectness).copy_(16.0 * t.objectness - 8.0);
-  const Tensor owned = t.owned.to(torch::kBool);
-  auto one_hot = [&](const Tensor& labels, int classes) {
-    return F::one_hot(labels.clamp_min(0), classes).permute({0, 2, 1}).to(torch::kFloat32) * 10.0;
-  };
-  r.narrow(1, kShape, worlds::kTabletopShapes).copy_(one_hot(t.shape, worlds::kTabletopShapes) * owned.unsqueeze(1));
-  r.narrow(1, kColour, worlds::kTabletopColours)
-      .copy_(one_hot(t.colour, worlds::kTabletopColours) * owned.unsqueeze(1));
-  r.narrow(1, kZone, kZoneClasses).copy_(one_hot(t.zone, kZoneClasses));
-  r.narrow(1, kOffset, 2).copy_(t.offset);
-  return r.view({n, kReadout, kGrid, kGrid});
-}
 
 std::vector<Tensor> initial_head() {
   std::vector<Tensor> head;
@@ -87,7 +69,9 @@ double auc_after_one_step(const std::string& spec, double alpha = 50, double rel
   const std::vector<HeadTensor> tensors = head_tensors();
   for (std::size_t j = 0; j < head.size(); ++j) {
     const std::string name = tensors[j].name;
-    const double step = !tensors[j].prototype ? 0.0 : name.rfind("head.pair_relation", 0) == 0 ? relation_alpha : alpha;
+    const double step = tensors[j].role != HeadRole::Prototype     ? 0.0
+                        : name.rfind("head.pair_relation", 0) == 0 ? relation_alpha
+                                                                   : alpha;
     adapted.push_back(head[j].detach() - step * grads[j]);
   }
   const Tensor scores = head_logit(detect(oracle_readout(query)), adapted);

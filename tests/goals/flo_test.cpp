@@ -1,6 +1,7 @@
 // FLO meta-training runs, resumes bit for bit and checks its files; the
 // shipped prior learns a held-out concept from 5 positives.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -22,7 +23,7 @@ FloConfig tiny(int iterations) {
   FloConfig c;
   c.iterations = iterations;
   c.meta_batch = 2;
-  c.shots = 2;
+  c.shots = {2};
   c.query = 2;
   c.channels = 4;
   c.hidden = 6;
@@ -95,6 +96,41 @@ TEST(FloMetaTrain, ResultsAreBitIdenticalForAnyNumberOfWorkerThreads) {
   EXPECT_EQ(trained.method(), "flo");
 }
 
+TEST(FloMetaTrain, AnAnchoredPriorKeepsItsGivenTrunkAndAdaptsWithItsTrainingSteps) {
+  // From the shipped posterior's trunk: meta-training moves the head's scalars and step sizes, never the trunk;
+  // the background means are set; the prior adapts with the steps it was trained with, and after a few
+  // meta-iterations already separates held-out relations from their hard negatives.
+  testing::TempDir dir;
+  const std::string trunk = std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt";
+  FloConfig c;
+  c.head = CellHead::Anchored;
+  c.trunk = trunk;
+  c.iterations = 12;
+  c.inner_steps = 2;
+  c.meta_batch = 4;
+  c.validation_every = 0;
+  const std::string out = dir.file("anchored.pt");
+  EXPECT_EQ(flo_meta_train(c, out, false).test_steps, 2);
+  const GoalClassifier prior = GoalClassifier::load(out);
+  EXPECT_EQ(prior.test_steps(), 2);
+  EXPECT_EQ(prior.metadata().at("model").at("head"), "anchored");
+  ModelFile given = load_model_file(trunk, "goal"), made = load_model_file(out, "goal");
+  for (const char* name : {"param.conv1.w", "param.conv4.ln_shift", "param.readout.w"})
+    EXPECT_TRUE(torch::equal(read_tensor(given.archive, name, trunk), read_tensor(made.archive, name, out))) << name;
+  EXPECT_GT(read_tensor(made.archive, "param.head.background.unary_type", out).abs().sum().item<double>(), 0.0);
+  EXPECT_NE(read_tensor(made.archive, "param.head.bias", out).item<double>(), -1.0);
+  EXPECT_EQ(read_tensor(made.archive, "extra.alpha.head.pair_bumps", out).numel(), 2);  // one per inner step
+  double auc = 0.0;
+  const int concepts = 8;
+  for (int i = 0; i < concepts; ++i) {
+    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test,
+                                          {worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset}, 5, 20, 0, i);
+    auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
+  }
+  // The shipped pooled prior scores 0.76 on these families (data/goals/README.md).
+  EXPECT_GT(auc, 0.85);
+}
+
 TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   testing::TempDir dir;
   FloConfig c = tiny(2);
@@ -137,22 +173,31 @@ TEST(GoalClassifier, RoundTripsAndRejectsDamagedOrForeignFiles) {
   EXPECT_THROW(GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/priors/sprite.pt"), Error);
 }
 
-TEST(ShippedFloPrior, LearnsHeldOutConceptsOfEveryFamilyFromFivePositives) {
-  // Held-out concepts (unseen object types, unseen lengths) of all four
-  // families, against negatives half of which are near misses and look-alikes.
+TEST(ShippedFloPrior, LearnsHeldOutRelationsFromFivePositivesAndNamesTheirObjects) {
+  // Held-out near and offset concepts (unseen object types, unseen lengths), against negatives half of which
+  // are near misses, mirrored offsets and look-alikes: the families the pooled head ranked at 0.74-0.76.
   const GoalClassifier prior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
   double auc = 0.0;
   const int concepts = 12;
   for (int i = 0; i < concepts; ++i) {
-    const ConceptTask task =
-        concept_task(99, worlds::ConceptSplit::Test,
-                     {std::begin(worlds::kConceptFamilies), std::end(worlds::kConceptFamilies)}, 5, 20, 0, i);
-    auc += roc_auc(prior.adapted(task.support).probabilities(task.query), task.labels) / concepts;
+    const ConceptTask task = concept_task(99, worlds::ConceptSplit::Test,
+                                          {worlds::ConceptFamily::Near, worlds::ConceptFamily::Offset}, 5, 20, 0, i);
+    const GoalClassifier model = prior.adapted(task.support);
+    auc += roc_auc(model.log_odds(task.query), task.labels) / concepts;
+    // The objects it names in a fresh positive (query_scenes[0]): the concept's two come first.
+    const worlds::TabletopScene& scene = task.query_scenes.front();
+    const std::vector<int> named = model.subject_objects(scene);
+    ASSERT_GE(named.size(), 2u) << task.concept.spec();
+    const std::vector<int> first_two{named[0], named[1]};
+    for (int descriptor : {task.concept.a, task.concept.b}) {
+      const int index = static_cast<int>(scene.find(descriptor) - scene.objects.data());
+      EXPECT_NE(std::find(first_two.begin(), first_two.end(), index), first_two.end())
+          << task.concept.spec() << ": object " << index;
+    }
   }
-  // What a user needs: clearly better than the best baseline without meta-learning (trunk-distance, 0.605 mean
-  // ROC-AUC in data/goals/eval). Per-concept AUCs spread with an sd of about 0.1, so the mean of 12 concepts has a
-  // standard error near 0.03: 0.605 + 3 × 0.03 ≈ 0.70. (Measured 0.846.)
-  EXPECT_GT(auc, 0.70);
+  // 0.90, the target for the hard negatives alone, which the AUC over all negatives must clear.
+  // (Measured 0.975; the pooled head, flo-pooled.pt, would fail it.)
+  EXPECT_GT(auc, 0.90) << auc;
 }
 
 TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHypotheses) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "intent/goals/anchored_head.hpp"
 #include "intent/goals/flo.hpp"
 #include "intent/goals/goal_net.hpp"
 #include "intent/goals/goal_net_spec.hpp"
@@ -21,13 +22,17 @@ TEST(EnumNames, EveryGoalEnumValueRoundTripsAndTheShortNamesParse) {
   EXPECT_EQ(parse_goal_architecture("cells"), GoalArchitecture::Cells);
   EXPECT_EQ(to_string(GoalArchitecture::Cells), "flo-cells");  // what files record
   for (Curriculum v : {Curriculum::None, Curriculum::Ladder}) EXPECT_EQ(parse_curriculum(to_string(v)), v);
+  for (CellHead v : {CellHead::Pooled, CellHead::Anchored}) EXPECT_EQ(parse_cell_head(to_string(v)), v);
 }
 using torch::Tensor;
 
 struct Variant {
   GoalArchitecture architecture;
   bool coords;
+  CellHead head = CellHead::Pooled;
 };
+
+bool anchored(const GoalNet& net) { return net.spec().head == CellHead::Anchored; }
 
 GoalNet double_net(const Variant& v) {
   GoalNetSpec spec;
@@ -36,9 +41,19 @@ GoalNet double_net(const Variant& v) {
   spec.channels = 4;
   spec.hidden = 6;
   spec.coords = v.coords;
+  spec.head = v.head;
   const GoalNet f(spec, 3);
   std::vector<Tensor> p;
   for (const Tensor& t : f.parameters()) p.push_back(t.detach().to(torch::kFloat64).requires_grad_(true));
+  if (v.head == CellHead::Anchored) {
+    // Background means and a relative threshold that are not zero, so that both paths are differentiated.
+    torch::NoGradGuard no_grad;
+    auto g = at::detail::createCPUGenerator(5);
+    for (int k = 0; k < cells::kAnchoredPrototypes; ++k)
+      p[f.head_begin() + cells::kBackground + k].copy_(0.1 *
+                                                       torch::randn(p[f.head_begin() + k].sizes(), g, torch::kFloat64));
+    p[f.head_begin() + cells::kRelative].fill_(0.5);
+  }
   return GoalNet(spec, p);
 }
 
@@ -70,9 +85,10 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
   auto g = at::detail::createCPUGenerator(7);
   const bool cells = net.spec().architecture == GoalArchitecture::Cells;
   for (const Tensor& p : net.parameters())
-    alphas.push_back(
-        (cells ? 1.0 + torch::rand({}, g, torch::kFloat64) : 0.05 + 0.1 * torch::rand(p.sizes(), g, torch::kFloat64))
-            .requires_grad_(true));
+    alphas.push_back((anchored(net) ? 1.0 + torch::rand({2}, g, torch::kFloat64)
+                      : cells       ? 1.0 + torch::rand({}, g, torch::kFloat64)
+                                    : 0.05 + 0.1 * torch::rand(p.sizes(), g, torch::kFloat64))
+                         .requires_grad_(true));
   std::vector<Tensor> inputs = net.parameters();
   inputs.insert(inputs.end(), alphas.begin(), alphas.end());
   // The step sizes of tensors a cells net does not adapt are unused: their gradient is zero.
@@ -115,7 +131,9 @@ TEST_P(GoalNetDerivatives, InnerStepLowersThePositivesLossAndHeadOnlyLeavesTheTr
   const Tensor support = images(net, 5, 3);
   std::vector<Tensor> alphas(net.parameters().size(), torch::full({}, 0.5, torch::kFloat64));
   Tensor before;
-  const auto phi = adapt_to_positives(net, net.parameters(), alphas, support, 3, first_adapted(net), false, &before);
+  auto phi = adapt_to_positives(net, net.parameters(), alphas, support, 3, first_adapted(net), false, &before);
+  // The loss the inner loop lowers is the one before the anchored head's threshold moves.
+  if (anchored(net)) phi[net.head_begin() + cells::kShift] = torch::zeros({1}, torch::kFloat64);
   const double after = F::cross_entropy(net.forward(phi, support), torch::ones({5}, torch::kInt64)).item<double>();
   EXPECT_LT(after, before.item<double>());
   const auto head = adapt_to_positives(net, net.parameters(), alphas, support, 1, net.head_begin(), false);
@@ -126,11 +144,13 @@ TEST_P(GoalNetDerivatives, InnerStepLowersThePositivesLossAndHeadOnlyLeavesTheTr
 INSTANTIATE_TEST_SUITE_P(Architectures, GoalNetDerivatives,
                          ::testing::Values(Variant{GoalArchitecture::Convnet, false},
                                            Variant{GoalArchitecture::Convnet, true},
-                                           Variant{GoalArchitecture::Cells, false}),
+                                           Variant{GoalArchitecture::Cells, false},
+                                           Variant{GoalArchitecture::Cells, false, CellHead::Anchored}),
                          [](const auto& info) {
                            return std::string(info.param.architecture == GoalArchitecture::Cells ? "Cells"
                                                                                                  : "Convnet") +
-                                  (info.param.coords ? "Coords" : "");
+                                  (info.param.coords ? "Coords" : "") +
+                                  (info.param.head == CellHead::Anchored ? "Anchored" : "");
                          });
 
 }  // namespace

@@ -53,7 +53,11 @@ TEST(PosteriorScalars, ValidateNamesTheFieldOfEachClassOfBadValue) {
 
 TEST(FloConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
   expect_field_refused(
-      FloConfig{}, [](FloConfig& c) { c.shots = 0; }, "shots");
+      FloConfig{},
+      [](FloConfig& c) {
+        c.shots = {5, 0};
+      },
+      "shots");
   expect_field_refused(
       FloConfig{}, [](FloConfig& c) { c.outer_lr = kInf; }, "outer_lr");
   expect_field_refused(
@@ -77,6 +81,22 @@ TEST(FloConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
         c.recolour_weight = 1;
       },
       "recolour_weight");
+  expect_field_refused(
+      FloConfig{}, [](FloConfig& c) { c.head = CellHead::Anchored; }, "head");  // no trunk to keep
+  expect_field_refused(
+      FloConfig{},
+      [](FloConfig& c) {
+        c.trunk = "trunk.pt";
+        c.pretrain_trunk = 10;
+      },
+      "pretrain_trunk");
+  expect_field_refused(
+      FloConfig{},
+      [](FloConfig& c) {
+        c.architecture = GoalArchitecture::Convnet;
+        c.trunk = "trunk.pt";
+      },
+      "trunk");
 }
 
 }  // namespace
