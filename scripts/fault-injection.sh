@@ -84,11 +84,14 @@ timed() {
   echo $((SECONDS - start > 0 ? SECONDS - start : 1))
 }
 
-mkdir -p "$work/m" "$work/g" "$work/e"
+mkdir -p "$work/m" "$work/g" "$work/a" "$work/e"
 meta=("$bin" -q meta-train --family grid --model mlp --hidden 16 --iterations 400 --meta-batch 4 --inner-lr 0.5
   --validate-every 0 --seed 2 --checkpoint-every 0.05 --out "$work/m/prior.pt")
 goal=("$bin" -q goal meta-train --family tabletop --iterations 40 --pretrain-trunk 60 --meta-batch 2 --shots 1 --query 1 --channels 4
   --hidden 4 --validate-every 0 --seed 3 --checkpoint-every 0.05 --out "$work/g/goal.pt")
+# The anchored head from a given trunk: its background means are set before the first checkpoint.
+anchored=("$bin" -q goal meta-train --head anchored --trunk data/goals/posterior.pt --iterations 60 --meta-batch 2
+  --shots 2 --query 2 --validate-every 0 --seed 5 --checkpoint-every 0.05 --out "$work/a/goal.pt")
 evaluate=("$bin" -q eval irl --prior data/priors/sprite.pt --methods mandril,linear --shots 1,2 --tasks 6 --seed 4
   --out "$work/e/eval")
 
@@ -96,6 +99,8 @@ t=$(timed "${meta[@]}")
 kill_and_resume "meta-train" model "$work/m/prior.pt" "$t" "${meta[@]}"
 t=$(timed "${goal[@]}")
 kill_and_resume "goal meta-train" model "$work/g/goal.pt" "$t" "${goal[@]}"
+t=$(timed "${anchored[@]}")
+kill_and_resume "goal meta-train --head anchored" model "$work/a/goal.pt" "$t" "${anchored[@]}"
 t=$(timed "${evaluate[@]}")
 kill_and_resume "eval irl" eval "$work/e/eval" "$t" "${evaluate[@]}"
 

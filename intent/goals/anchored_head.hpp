@@ -43,7 +43,7 @@ torch::Tensor coarse_bumps(const torch::Tensor& position);
 /// pair_bumps [64 × kBumpFeatures], pair_coarse_bumps [64 × kCoarseBumpFeatures],
 /// pair_distance [64 × kDistanceFeatures];
 /// the meta-trained scalars bias (−1), scale (1), relative (0) and threshold
-/// (0); the constants background.<prototype> (the prototypes' shapes: M) and
+/// (0); the constants background.PROTOTYPE (the prototypes' shapes: M) and
 /// shift [1] (0 in a prior; set by anchored_shift when it adapts).
 std::vector<HeadTensor> anchored_head_tensors();
 

@@ -545,6 +545,41 @@ nlohmann::json prior_metadata(const FloConfig& config, const GoalNet& net, int t
   return meta;
 }
 
+// What the outer loop trains: the meta-trained tensors (the head's alone
+// when the trunk is kept: the anchored head) and the learned step sizes.
+// Cells: the step sizes and the head's scalars set the adapted classifier's
+// scale and calibration; they are `fast`, learning 10× faster.
+struct OuterTensors {
+  std::vector<Tensor> slow, fast;
+};
+OuterTensors outer_tensors(const GoalNet& net, const std::vector<Tensor>& alphas, const FloConfig& config,
+                           std::size_t first_adapted) {
+  const bool cells = config.architecture == GoalArchitecture::Cells;
+  OuterTensors out;
+  for (std::size_t j = config.head == CellHead::Anchored ? net.head_begin() : 0; j < net.parameters().size(); ++j)
+    if (net.meta_trained(j))
+      (cells && net.parameters()[j].numel() <= 2 ? out.fast : out.slow).push_back(net.parameters()[j]);
+  if (config.learn_alpha)
+    for (std::size_t j = first_adapted; j < alphas.size(); ++j)
+      if (step_size_learned(net, j)) (cells ? out.fast : out.slow).push_back(alphas[j]);
+  return out;
+}
+
+// Before meta-training: the given trunk or a pretrained one, the anchored
+// head's background means on it, and `out`.pretrained.pt, the net as it
+// then is, for the baselines.
+void prepare_trunk(GoalNet& net, const std::vector<Tensor>& alphas, const FloConfig& config, const std::string& out,
+                   bool resume) {
+  if (!config.trunk.empty()) load_trunk(net, config.trunk);
+  if (config.pretrain_trunk > 0) pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
+  if (config.head == CellHead::Anchored) set_background_means(net, config);
+  if (config.pretrain_trunk == 0 && config.trunk.empty()) return;
+  nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
+  meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"trunk", config.trunk}, {"meta_iterations", 0}};
+  if (distributed::is_root())
+    save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
+}
+
 }  // namespace
 
 FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bool resume) {
@@ -563,26 +598,15 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   spec.coords = config.coords;
   spec.head = config.head;
   GoalNet net(spec, config.seed);
-  const bool frozen_trunk = config.head == CellHead::Anchored;
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;
   std::vector<Tensor> alphas = initial_step_sizes(net, config);
-  std::vector<Tensor> trained;
-  for (std::size_t j = frozen_trunk ? net.head_begin() : 0; j < net.parameters().size(); ++j)
-    if (net.meta_trained(j)) trained.push_back(net.parameters()[j]);
-  std::vector<Tensor> learned_alphas;
-  if (config.learn_alpha)
-    for (std::size_t j = first_adapted; j < alphas.size(); ++j)
-      if (step_size_learned(net, j)) learned_alphas.push_back(alphas[j]);
-  // Cells: the step sizes and the head's scalars set the adapted
-  // classifier's scale and calibration; they learn 10× faster.
-  std::vector<Tensor> slow, fast;
-  for (const Tensor& t : trained) (cells && t.numel() <= 2 ? fast : slow).push_back(t);
-  for (const Tensor& t : learned_alphas) (cells ? fast : slow).push_back(t);
-  trained = slow;
-  trained.insert(trained.end(), fast.begin(), fast.end());
+  const OuterTensors outer = outer_tensors(net, alphas, config, first_adapted);
+  std::vector<Tensor> trained = outer.slow;
+  trained.insert(trained.end(), outer.fast.begin(), outer.fast.end());
   std::vector<torch::optim::OptimizerParamGroup> groups;
-  groups.emplace_back(slow, std::make_unique<torch::optim::AdamOptions>(config.outer_lr));
-  if (!fast.empty()) groups.emplace_back(fast, std::make_unique<torch::optim::AdamOptions>(10 * config.outer_lr));
+  groups.emplace_back(outer.slow, std::make_unique<torch::optim::AdamOptions>(config.outer_lr));
+  if (!outer.fast.empty())
+    groups.emplace_back(outer.fast, std::make_unique<torch::optim::AdamOptions>(10 * config.outer_lr));
   torch::optim::Adam adam(groups, torch::optim::AdamOptions(config.outer_lr));
 
   // Per task: query loss, support loss, correct, seen.
@@ -591,17 +615,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  if (!loop.restore(resume)) {
-    if (!config.trunk.empty()) load_trunk(net, config.trunk);
-    if (config.pretrain_trunk > 0) pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
-    if (config.head == CellHead::Anchored) set_background_means(net, config);
-    if (config.pretrain_trunk > 0 || !config.trunk.empty()) {
-      nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
-      meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"trunk", config.trunk}, {"meta_iterations", 0}};
-      if (distributed::is_root())
-        save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
-    }
-  }
+  if (!loop.restore(resume)) prepare_trunk(net, alphas, config, out, resume);
   FloLearner learner(config, families, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
   // steps) only it writes.

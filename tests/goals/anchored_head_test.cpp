@@ -16,12 +16,7 @@ namespace {
 namespace F = torch::nn::functional;
 using torch::Tensor;
 
-std::vector<Tensor> zero_head() {
-  std::vector<Tensor> head;
-  for (const HeadTensor& h : anchored_head_tensors())
-    head.push_back(torch::full(h.shape, h.initial).requires_grad_(h.role == HeadRole::Prototype));
-  return head;
-}
+std::vector<Tensor> zero_head() { return initial_head(CellHead::Anchored); }
 
 // Four objects of distinct types; the subject is picked by a large unary score on its type.
 struct BuiltScene {

@@ -17,11 +17,7 @@ namespace {
 namespace F = torch::nn::functional;
 using torch::Tensor;
 
-std::vector<Tensor> initial_head() {
-  std::vector<Tensor> head;
-  for (const HeadTensor& h : head_tensors()) head.push_back(torch::full(h.shape, h.initial).requires_grad_(true));
-  return head;
-}
+std::vector<Tensor> initial_head() { return cells::initial_head(CellHead::Pooled); }
 
 TEST(CellHead, DetectionsOfAPerfectReadOutAreTheScenesObjects) {
   Rng rng(4);

@@ -1,6 +1,7 @@
 #pragma once
-// The read-out a perfect trunk would give for a scene: the cells head's tests
-// run on it, so that what they measure is the head, not a trained trunk.
+// The read-out a perfect trunk would give for a scene, and a head at its
+// initial values: the cells heads' tests run on them, so that what they
+// measure is the head, not a trained trunk.
 
 #include <vector>
 
@@ -27,6 +28,13 @@ inline torch::Tensor oracle_readout(const std::vector<worlds::TabletopScene>& sc
   r.narrow(1, kZone, kZoneClasses).copy_(one_hot(t.zone, kZoneClasses));
   r.narrow(1, kOffset, 2).copy_(t.offset);
   return r.view({n, kReadout, kGrid, kGrid});
+}
+
+/// The tensors of `head` at their initial values (prototypes zero), each requiring grad.
+inline std::vector<torch::Tensor> initial_head(CellHead head) {
+  std::vector<torch::Tensor> out;
+  for (const HeadTensor& h : head_tensors(head)) out.push_back(torch::full(h.shape, h.initial).requires_grad_(true));
+  return out;
 }
 
 }  // namespace intent::goals::cells
