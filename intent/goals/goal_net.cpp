@@ -235,9 +235,12 @@ std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vec
   for (int step = 0; step < steps; ++step) {
     const torch::Tensor loss = torch::nn::functional::cross_entropy(net.forward(phi, positives), labels);
     if (step == 0 && loss_before) *loss_before = loss.detach();
-    const auto grads = torch::autograd::grad({loss}, phi, {}, true, create_graph);
-    for (std::size_t j = 0; j < phi.size(); ++j)
-      phi[j] = phi[j] - alphas[j] * (create_graph ? grads[j] : grads[j].detach());
+    const std::vector<torch::Tensor> adapted(phi.begin() + static_cast<std::ptrdiff_t>(first_adapted), phi.end());
+    const auto grads = torch::autograd::grad({loss}, adapted, {}, true, create_graph);
+    for (std::size_t j = first_adapted; j < phi.size(); ++j) {
+      const torch::Tensor g = create_graph ? grads[j - first_adapted] : grads[j - first_adapted].detach();
+      phi[j] = phi[j] - alphas[j] * g;
+    }
   }
   return phi;
 }
