@@ -41,6 +41,33 @@ std::vector<cv::Mat> read_images(const std::vector<std::string>& files, const st
   return images;
 }
 
+// goal meta-train's options of the cells architecture: its read-out's losses, its head and its trunk.
+void add_cells_options(CLI::App& verb, goals::FloConfig& c, std::string& head) {
+  verb.add_option("--dense-weight", c.dense_weight,
+                  "cells: weight of the read-out's supervised loss on the meta-training scenes (0: none)")
+      ->capture_default_str();
+  verb.add_option("--recolour-weight", c.recolour_weight,
+                  "cells: weight of the read-out's shape, objectness and offset loss on recoloured copies of the\n"
+                  "pretraining scenes (random channel mixing: shapes read alike in any colour; 0: none)")
+      ->capture_default_str();
+  verb.add_option("--recoloured-shapes-only", c.recoloured_shapes_only,
+                  "cells: learn shapes from the recoloured copies alone (the palette's shape-colour pairs never\n"
+                  "teach the shape read-out anything): true|false")
+      ->capture_default_str();
+  verb.add_option("--object-zone-weight", c.object_zone_weight,
+                  "cells: weight of an extra zone loss over the cells objects own, in pretraining (0: none)")
+      ->capture_default_str();
+  verb.add_option("--head", head,
+                  "cells: pooled (unary and all-pairs scores) or anchored (the pairs of the detection the adapted\n"
+                  "unary scores pick; features centred on random scenes; per-step step sizes; a threshold\n"
+                  "relative to the positives; the trunk is not meta-trained: needs --trunk or --pretrain-trunk)")
+      ->check(CLI::IsMember({"pooled", "anchored"}))
+      ->capture_default_str();
+  verb.add_option("--trunk", c.trunk,
+                  "cells: start from this cells goal model's trunk and read-out (goal meta-train or\n"
+                  "posterior-prior) instead of pretraining one");
+}
+
 void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
@@ -89,29 +116,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--pretrain-trunk", c.pretrain_trunk,
                    "Iterations of supervised trunk pretraining first (what shapes, colours, zones are where)")
       ->capture_default_str();
-  verb->add_option("--dense-weight", c.dense_weight,
-                   "cells: weight of the read-out's supervised loss on the meta-training scenes (0: none)")
-      ->capture_default_str();
-  verb->add_option("--recolour-weight", c.recolour_weight,
-                   "cells: weight of the read-out's shape, objectness and offset loss on recoloured copies of the\n"
-                   "pretraining scenes (random channel mixing: shapes read alike in any colour; 0: none)")
-      ->capture_default_str();
-  verb->add_option("--recoloured-shapes-only", c.recoloured_shapes_only,
-                   "cells: learn shapes from the recoloured copies alone (the palette's shape-colour pairs never\n"
-                   "teach the shape read-out anything): true|false")
-      ->capture_default_str();
-  verb->add_option("--object-zone-weight", c.object_zone_weight,
-                   "cells: weight of an extra zone loss over the cells objects own, in pretraining (0: none)")
-      ->capture_default_str();
-  verb->add_option("--head", args->head,
-                   "cells: pooled (unary and all-pairs scores) or anchored (the pairs of the detection the adapted\n"
-                   "unary scores pick; features centred on random scenes; per-step step sizes; a threshold\n"
-                   "relative to the positives; the trunk is not meta-trained: needs --trunk or --pretrain-trunk)")
-      ->check(CLI::IsMember({"pooled", "anchored"}))
-      ->capture_default_str();
-  verb->add_option("--trunk", c.trunk,
-                   "cells: start from this cells goal model's trunk and read-out (goal meta-train or\n"
-                   "posterior-prior) instead of pretraining one");
+  add_cells_options(*verb, c, args->head);
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
   verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();

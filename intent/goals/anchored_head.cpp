@@ -33,12 +33,7 @@ std::vector<HeadTensor> anchored_head_tensors() {
 
 Tensor coarse_bumps(const Tensor& position) {
   const Tensor delta = position.unsqueeze(2) - position.unsqueeze(1);  // [N × D × D × 2]
-  const Tensor axis =
-      (torch::arange(kCoarseBumpSide, position.options()) - (kCoarseBumpSide - 1) / 2) * kCoarseBumpStep;
-  const std::vector<Tensor> grid = torch::meshgrid({axis, axis}, "ij");
-  const Tensor centres = torch::stack({grid[1].flatten(), grid[0].flatten()}, 1);  // (dx, dy)
-  const Tensor d2 = (delta.unsqueeze(3) - centres).pow(2).sum(4);
-  return torch::exp(-d2 / (2 * kCoarseBumpSigma * kCoarseBumpSigma));
+  return displacement_bumps(delta, kCoarseBumpSide, kCoarseBumpStep, kCoarseBumpSigma);
 }
 
 namespace {

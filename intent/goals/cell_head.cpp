@@ -20,13 +20,6 @@ constexpr double kBumpStep = 2.0, kBumpSigma = 1.5;
 constexpr int kSteps = kDistanceFeatures;  // ρ = 10, 11, …, 30 px
 constexpr double kStepFirst = 10.0, kStepWidth = 0.5;
 
-// The bump centres [kBumpSide² × 2] in `options`.
-Tensor bump_centres(const torch::TensorOptions& options) {
-  const Tensor axis = (torch::arange(kBumpSide, options) - (kBumpSide - 1) / 2) * kBumpStep;
-  const std::vector<Tensor> grid = torch::meshgrid({axis, axis}, "ij");
-  return torch::stack({grid[1].flatten(), grid[0].flatten()}, 1);  // (dx, dy)
-}
-
 }  // namespace
 
 int relation_feature_count() { return kBumpSide * kBumpSide + kSteps; }
@@ -76,11 +69,17 @@ std::vector<SceneDetections> scene_detections(const Detections& d, double min_we
   return out;
 }
 
+Tensor displacement_bumps(const Tensor& delta, int side, double step, double sigma) {
+  const Tensor axis = (torch::arange(side, delta.options()) - (side - 1) / 2) * step;
+  const std::vector<Tensor> grid = torch::meshgrid({axis, axis}, "ij");
+  const Tensor centres = torch::stack({grid[1].flatten(), grid[0].flatten()}, 1);  // (dx, dy)
+  const Tensor d2 = (delta.unsqueeze(3) - centres).pow(2).sum(4);
+  return torch::exp(-d2 / (2 * sigma * sigma));
+}
+
 Tensor relation_features(const Tensor& position) {
   const Tensor delta = position.unsqueeze(2) - position.unsqueeze(1);  // [N × D × D × 2]
-  const Tensor centres = bump_centres(position.options());
-  const Tensor d2 = (delta.unsqueeze(3) - centres).pow(2).sum(4);
-  const Tensor bumps = torch::exp(-d2 / (2 * kBumpSigma * kBumpSigma));
+  const Tensor bumps = displacement_bumps(delta, kBumpSide, kBumpStep, kBumpSigma);
   // +1e-6: the distance stays differentiable at i = j (whose pairs the head masks).
   const Tensor r = (delta.pow(2).sum(3, true) + 1e-6).sqrt();
   const Tensor rho = torch::arange(kSteps, position.options()) + kStepFirst;

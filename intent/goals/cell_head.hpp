@@ -55,6 +55,11 @@ Detections detect(const torch::Tensor& readout);
 /// object probability of at least `min_weight`, in `detect`'s order.
 std::vector<SceneDetections> scene_detections(const Detections& detections, double min_weight = 0.05);
 
+/// [N × D × D × side²] Gaussian bumps (σ `sigma` px) of the displacements
+/// `delta` [N × D × D × 2] (px) at centres on a side × side grid `step` px
+/// apart, centred on 0, x fastest.
+torch::Tensor displacement_bumps(const torch::Tensor& delta, int side, double step, double sigma);
+
 /// [N × D × D × relation_feature_count()] features of the displacements
 /// position_i − position_j (px) of `position` [N × D × 2].
 torch::Tensor relation_features(const torch::Tensor& position);

@@ -86,6 +86,8 @@ struct FloConfig : MetaLearningConfig {
   /// trunk and read-out this prior starts from, instead of pretraining ("": none).
   std::string trunk;
 
+  /// Whether meta-training leaves the trunk as given or pretrained (the anchored head).
+  bool keeps_trunk() const { return head == CellHead::Anchored; }
   /// Throws intent::Error naming the field for values out of range.
   void validate() const;
   nlohmann::json to_json() const;

@@ -377,7 +377,7 @@ class FloLearner final : public MetaLearner {
         torch::tensor(std::vector<std::int64_t>(task.labels.begin(), task.labels.end()), torch::kInt64);
     Tensor query_loss = F::cross_entropy(logits, labels) / config_.meta_batch;
     const double meta_loss = query_loss.item<double>();
-    if (net_.spec().architecture == GoalArchitecture::Cells && config_.dense_weight > 0 && !frozen_trunk()) {
+    if (net_.spec().architecture == GoalArchitecture::Cells && config_.dense_weight > 0 && !config_.keeps_trunk()) {
       // The read-out's own targets on this concept's scenes (the support's read-out is evaluated again: cheap).
       std::vector<worlds::TabletopScene> scenes = task.support_scenes;
       scenes.insert(scenes.end(), task.query_scenes.begin(), task.query_scenes.end());
@@ -439,12 +439,11 @@ class FloLearner final : public MetaLearner {
   void write_curves() const override { goals::write_curves(out_, curves_); }
 
  private:
-  bool frozen_trunk() const { return config_.head == CellHead::Anchored; }
   // The shot count of the n-th concept: the counts in turn.
   int shots_of(int n) const { return config_.shots[static_cast<std::size_t>(n) % config_.shots.size()]; }
   // The trunk's output at θ; a frozen trunk's without a graph (nothing is trained through it).
   Tensor trunk_output(const Tensor& images) const {
-    if (!frozen_trunk()) return net_.trunk(net_.parameters(), images);
+    if (!config_.keeps_trunk()) return net_.trunk(net_.parameters(), images);
     torch::NoGradGuard no_grad;
     return net_.trunk(net_.parameters(), images);
   }
@@ -556,7 +555,7 @@ OuterTensors outer_tensors(const GoalNet& net, const std::vector<Tensor>& alphas
                            std::size_t first_adapted) {
   const bool cells = config.architecture == GoalArchitecture::Cells;
   OuterTensors out;
-  for (std::size_t j = config.head == CellHead::Anchored ? net.head_begin() : 0; j < net.parameters().size(); ++j)
+  for (std::size_t j = config.keeps_trunk() ? net.head_begin() : 0; j < net.parameters().size(); ++j)
     if (net.meta_trained(j))
       (cells && net.parameters()[j].numel() <= 2 ? out.fast : out.slow).push_back(net.parameters()[j]);
   if (config.learn_alpha)
