@@ -16,6 +16,7 @@
 #include "intent/eval/irl_eval_summary.hpp"
 #include "intent/worlds/plot.hpp"
 #include "intent/worlds/png.hpp"
+#include "intent/worlds/task_set.hpp"
 
 namespace intent::cli {
 namespace {
@@ -91,9 +92,13 @@ std::string demonstrator_text(const eval::IrlEvalConfig& config) {
 void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary,
                         const std::string& dir) {
   char line[320];
+  const std::string tasks = config.task_set.empty()
+                                ? config.setting + ", " + std::to_string(config.tasks) + " tasks, " +
+                                      worlds::to_string(config.counts) + " object counts"
+                                : "the test tasks of task set " + config.task_set + " (" +
+                                      std::to_string(config.tasks) + ")";
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
-     << ", " << config.setting << ", " << config.tasks << " tasks, " << worlds::to_string(config.counts)
-     << " object counts" << demonstrator_text(config) << "\n\n"
+     << ", " << tasks << demonstrator_text(config) << "\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
      << (config.family == irl::mandril::TaskFamily::Sprite
@@ -181,7 +186,7 @@ void write_results(const eval::IrlEvalConfig& config, const eval::IrlEvalReport&
   write_paired(md, config, summary);
   write_calibration(md, config, report);
   write_catastrophes(md, config, report);
-  md << "\n## Chosen on the tuning tasks (training split, never a test task), per method and K\n\n```\n"
+  md << "\n## Chosen on the tuning tasks (training split, or a task set's validation tasks: never a test task), per method and K\n\n```\n"
      << report.tuning.dump(1) << "\n```\n";
   write_file_atomic(dir + "/summary.md", md.str());
 }
@@ -214,6 +219,21 @@ void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int si
   }
   config.family = tasks.family;
   config.grid = size > 0 ? size : tasks.grid;
+}
+
+// With --task-set: the family and grid of the set's worlds (which must be the models'), and, where the
+// options were not given, all of its test tasks and validation (tuning) tasks.
+void select_task_set(eval::IrlEvalConfig& config, bool count_given, bool tuning_given) {
+  const worlds::TaskSet set = worlds::read_task_set(config.task_set);
+  select_tasks(config, set.family == "sprite" ? "sprite" : "grid", set.size);
+  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
+  if (!model.empty() && eval::model_tasks(model).grid != set.size)
+    throw Error(model, "--task-set",
+                "was meta-trained on " + std::to_string(eval::model_tasks(model).grid) + "x" +
+                    std::to_string(eval::model_tasks(model).grid) + " worlds; the set's are " +
+                    std::to_string(set.size) + "x" + std::to_string(set.size));
+  if (!count_given) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
+  if (!tuning_given) config.tuning_tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Validation).size());
 }
 
 void add_eval_verb(CLI::App& app) {
@@ -267,8 +287,19 @@ void add_eval_verb(CLI::App& app) {
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
-  irl->callback([args] {
-    select_tasks(args->config, args->family, args->size);
+  CLI::Option* task_set =
+      irl->add_option("--task-set", c.task_set,
+                      "Evaluate on this task set's test tasks and tune on its validation tasks (a directory with\n"
+                      "tasks.json: docs/formats.md) instead of the family's streams; --tasks and --tuning-tasks\n"
+                      "default to all of them, and demonstrations recorded in A are used")
+          ->check(CLI::ExistingDirectory);
+  for (const char* decided : {"--family", "--size", "--setting", "--counts", "--slip"})
+    task_set->excludes(irl->get_option(decided));
+  irl->callback([args, irl] {
+    if (args->config.task_set.empty())
+      select_tasks(args->config, args->family, args->size);
+    else
+      select_task_set(args->config, irl->count("--tasks") > 0, irl->count("--tuning-tasks") > 0);
     args->config.validate();
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.

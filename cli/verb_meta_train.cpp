@@ -117,6 +117,13 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
   verb->add_option("--init", c.init,
                    "Start from this prior's parameters and step sizes instead of a random initialisation (same\n"
                    "--model and --hidden; e.g. an 8x8 grid prior continued on 32x32 grids)");
+  CLI::Option* task_set =
+      verb->add_option("--task-set", c.task_set,
+                       "Draw the tasks from this task set (a directory with tasks.json: docs/formats.md; intent\n"
+                       "tasks writes one) instead of the family's streams: its train tasks in the index's order,\n"
+                       "validation on its validation tasks; the set decides the family and the grid size")
+          ->check(CLI::ExistingDirectory);
+  for (const char* decided : {"--family", "--size", "--counts", "--slips"}) task_set->excludes(verb->get_option(decided));
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};

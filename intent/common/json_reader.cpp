@@ -118,6 +118,12 @@ std::vector<double> JsonField::numbers(long n) const {
   return out;
 }
 
+std::uint64_t JsonField::unsigned_integer() const {
+  if (value_.is_number_unsigned()) return value_.get<std::uint64_t>();
+  if (value_.is_number_float()) return static_cast<std::uint64_t>(integer(0, INT64_MAX));  // 3.0 for 3, as integer()
+  fail("an integer in [0, 18446744073709551615]");
+}
+
 std::vector<std::int64_t> JsonField::integers(std::int64_t lo, std::int64_t hi, long n) const {
   if (!value_.is_array() || (n >= 0 && value_.size() != static_cast<std::size_t>(n)))
     fail(n >= 0 ? "an array of " + std::to_string(n) + " integers" : "an array of integers");

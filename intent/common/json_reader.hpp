@@ -37,6 +37,8 @@ class JsonField {
   double number_in(double lo, double hi, const std::string& what = "") const;
   /// An integer in [lo, hi].
   std::int64_t integer(std::int64_t lo, std::int64_t hi) const;
+  /// An integer in [0, 2^64 - 1] (a seed: writers store every 64-bit value).
+  std::uint64_t unsigned_integer() const;
   std::string string() const;
   bool boolean() const;
   /// An array of finite numbers; of exactly `n` when n >= 0.

@@ -22,6 +22,7 @@
 #include "intent/irl/maxent_irl.hpp"
 #include "intent/irl/metrics.hpp"
 #include "intent/worlds/sprite_tasks.hpp"
+#include "intent/worlds/task_set.hpp"
 
 namespace intent::eval {
 
@@ -59,13 +60,43 @@ struct TestTask {
   worlds::Demonstrations demos;
 };
 
-TestTask test_task(const IrlEvalConfig& config, const worlds::MetaTaskStream& stream, std::uint64_t seed, int j) {
-  TestTask t{stream.task(0, static_cast<std::uint64_t>(j)), {}};
+// `envs` with kMaxShots demonstrations in A: those it recorded, else sampled from the stream `seed`'s task j's rng.
+TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint64_t seed, int j) {
+  TestTask t{std::move(envs), {}};
+  if (t.envs.support_demos) {
+    t.demos = *t.envs.support_demos;
+    return t;
+  }
   const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
   Rng rng = Rng(seed).split(0xde305).split(j);
   t.demos = sample_demonstrations(a, a.reward, config.demonstrator, kMaxShots, worlds::start_cells(t.envs.support), rng,
                                   config.rationality);
   return t;
+}
+
+// The first `count` tasks of `split` in config.task_set (`option` the count's name, for messages), their demos
+// sampled (where none are recorded) with seed `seed`. Throws intent::Error naming the set's index when it holds
+// fewer, or a task whose recorded demonstrations are fewer than the largest K.
+std::vector<TestTask> set_tasks(const IrlEvalConfig& config, worlds::TaskSetSplit split, int count,
+                                std::uint64_t seed, const std::string& option) {
+  const worlds::TaskSet set = worlds::read_task_set(config.task_set);
+  const std::vector<const worlds::TaskSetEntry*> entries = set.of(split);
+  if (static_cast<int>(entries.size()) < count)
+    throw Error(set.index, "tasks",
+                "holds " + std::to_string(entries.size()) + " " + worlds::to_string(split) + " tasks; " + option +
+                    " asks for " + std::to_string(count));
+  const int most = *std::max_element(config.shots.begin(), config.shots.end());
+  std::vector<TestTask> out;
+  for (int j = 0; j < count; ++j) {
+    const worlds::TaskSetEntry& entry = *entries[static_cast<std::size_t>(j)];
+    const auto& recorded = entry.task.support_demos;
+    if (recorded && static_cast<int>(recorded->trajectories.size()) < most)
+      throw Error(set.index, "tasks[" + std::to_string(entry.position) + "].support_demos",
+                  "holds " + std::to_string(recorded->trajectories.size()) + " demonstrations; K = " +
+                      std::to_string(most) + " needs as many");
+    out.push_back(test_task(config, entry.task, seed, j));
+  }
+  return out;
 }
 
 worlds::Demonstrations first(const worlds::Demonstrations& demos, int k) {
@@ -292,6 +323,7 @@ nlohmann::json IrlEvalConfig::settings() const {
   if (demonstrator != irl::ExpertKind::Optimal)
     j["demonstrator"] = irl::to_string(demonstrator), j["rationality"] = rationality;
   if (slip != 0.0) j["slip"] = slip;
+  if (!task_set.empty()) j["task_set"] = task_set;
   return j;
 }
 
@@ -384,6 +416,7 @@ void IrlEvalConfig::validate() const {
     if (m == "pretrain-all" && pretrained.empty())
       throw Error("", "pretrained", "the pretrain-all method needs a pretrained model");
   }
+  if (shots.empty()) throw Error("", "shots", "expected at least one demonstration count");
   for (int k : shots)
     if (k < 1 || k > kMaxShots) throw Error("", "shots", "expected shots in 1..16, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "tasks", "expected at least 2 tasks (for a confidence interval)");
@@ -413,9 +446,23 @@ std::unique_ptr<worlds::MetaTaskStream> tuning_stream(const IrlEvalConfig& confi
 }
 
 std::vector<TestTask> tuning_tasks(const IrlEvalConfig& config) {
+  const std::uint64_t seed = config.seed ^ 0x70e1ULL;
+  if (!config.task_set.empty())
+    return set_tasks(config, worlds::TaskSetSplit::Validation, config.tuning_tasks, seed, "tuning_tasks");
   const auto stream = tuning_stream(config);
   std::vector<TestTask> out;
-  for (int j = 0; j < config.tuning_tasks; ++j) out.push_back(test_task(config, *stream, config.seed ^ 0x70e1ULL, j));
+  for (int j = 0; j < config.tuning_tasks; ++j)
+    out.push_back(test_task(config, stream->task(0, static_cast<std::uint64_t>(j)), seed, j));
+  return out;
+}
+
+std::vector<TestTask> evaluated_tasks(const IrlEvalConfig& config) {
+  if (!config.task_set.empty())
+    return set_tasks(config, worlds::TaskSetSplit::Test, config.tasks, config.seed, "tasks");
+  const auto stream = evaluated_stream(config);
+  std::vector<TestTask> out;
+  for (int j = 0; j < config.tasks; ++j)
+    out.push_back(test_task(config, stream->task(0, static_cast<std::uint64_t>(j)), config.seed, j));
   return out;
 }
 
@@ -437,9 +484,8 @@ ModelTasks model_tasks(const std::string& path) {
 }
 
 std::vector<worlds::MetaTask> evaluated_environments(const IrlEvalConfig& config) {
-  const auto stream = evaluated_stream(config);
   std::vector<worlds::MetaTask> out;
-  for (int j = 0; j < config.tasks; ++j) out.push_back(stream->task(0, static_cast<std::uint64_t>(j)));
+  for (const TestTask& t : evaluated_tasks(config)) out.push_back(t.envs);
   return out;
 }
 
@@ -456,7 +502,6 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   IrlEvalConfig mandril = config;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
-  const auto stream = evaluated_stream(config);
   const RewardPrior prior = RewardPrior::load(config.prior);
   const std::vector<TestTask> tuning = tuning_tasks(config);
   // A prior with a learned precision adapts by its rule, MAP: nothing to tune.
@@ -466,10 +511,7 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
                                               prior_candidates(config.prior_steps), tuning, shots)
                                              .first;
   std::vector<AdaptedTask> out;
-  const int count = options.tuning ? config.tuning_tasks : config.tasks;
-  for (int j = 0; j < count; ++j) {
-    const TestTask t =
-        options.tuning ? tuning[static_cast<std::size_t>(j)] : test_task(config, *stream, config.seed, j);
+  for (const TestTask& t : options.tuning ? tuning : evaluated_tasks(config)) {
     const worlds::Demonstrations demos = first(t.demos, shots);
     const RewardPrior model =
         by_map ? prior.map_adapted(t.envs.support, demos) : prior.adapted(t.envs.support, demos, adaptation);
@@ -603,13 +645,11 @@ IrlEvalRow score_row(const IrlEvalConfig& config, const std::string& method, int
 
 IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
   config.validate();
-  const auto stream = evaluated_stream(config);
   EvalCheckpoint checkpoint(config);
   IrlEvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
   const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
-  std::vector<TestTask> tasks;
-  for (int j = 0; j < config.tasks; ++j) tasks.push_back(test_task(config, *stream, config.seed, j));
+  const std::vector<TestTask> tasks = evaluated_tasks(config);
   const Methods methods(config, tuning, report);
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();

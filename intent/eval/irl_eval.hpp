@@ -50,6 +50,12 @@ struct IrlEvalConfig {
   double rationality = 1.0;
   double slip = 0.0;  ///< of the evaluated and tuning tasks' worlds, in [0, 1)
   std::uint64_t seed = 1;
+  /// A task set's directory (worlds/task_set.hpp): its first `tasks` test
+  /// tasks are evaluated and its first `tuning_tasks` validation tasks tune,
+  /// instead of the family's streams (`setting`, `counts` and `slip` then
+  /// say nothing); demonstrations recorded in A are used, the first K of
+  /// them, else sampled as for a stream's task. Empty: none.
+  std::string task_set;
   /// Where the rows done so far are kept (JSON, written atomically about once
   /// a second), so that a killed run can continue; empty: nowhere.
   std::string checkpoint;

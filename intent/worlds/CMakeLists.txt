@@ -10,6 +10,7 @@ add_library(intent_worlds
   objectworld.cpp
   sprites.cpp
   meta_tasks.cpp
+  task_set.cpp
   sprite_tasks.cpp
   grid_tasks.cpp
   tabletop.cpp

@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "intent/common/rng.hpp"
+#include "intent/worlds/demonstrations.hpp"
 #include "intent/worlds/grid_world.hpp"
 
 namespace intent::worlds {
@@ -54,6 +57,9 @@ bool goal_reachable_everywhere(const GridScene& scene);
 struct MetaTask {
   GridScene support;
   GridScene query;
+  /// Demonstrations recorded in A and in B (a task set's files, worlds/task_set.hpp); where absent,
+  /// learners sample them from the world's true reward. The streams never record any.
+  std::optional<Demonstrations> support_demos, query_demos;
 };
 
 /// A family's on-the-fly task stream: task i of batch t depends only on the

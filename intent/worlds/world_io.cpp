@@ -100,7 +100,7 @@ GridScene world_from_json(const nlohmann::json& document, const std::string& fil
     if (scene.split != "train" && scene.split != "test-seen" && scene.split != "test-unseen")
       root.at("split").fail("one of \"train\", \"test-seen\", \"test-unseen\"");
   }
-  scene.seed = root.has("seed") ? static_cast<std::uint64_t>(root.at("seed").integer(0, INT64_MAX)) : 0;
+  scene.seed = root.has("seed") ? root.at("seed").unsigned_integer() : 0;
   scene.size = static_cast<int>(root.at("size").integer(2, 4096));
   const int n = scene.size;
   scene.slip = root.has("slip") ? root.at("slip").number_in(0.0, 0.999999, "a number in [0, 1)") : 0.0;

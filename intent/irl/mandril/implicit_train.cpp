@@ -32,18 +32,21 @@ const T& drawn(const std::vector<T>& options, Rng& rng) {
   return options[options.size() == 1 ? 0 : rng.below(options.size())];
 }
 
-// Task i of batch t: its support count, demonstrator and slip drawn from the
-// configuration's lists, its demonstrations from `rng`.
-TaskData draw_task(const MetaTrainConfig& c, std::uint64_t seed, std::uint64_t t, std::uint64_t i, int support_k,
-                   Rng& rng) {
+// What task i of batch t draws from the configuration's lists: its support count, demonstrator and slip.
+struct TaskDraw {
+  int k;
+  Demonstrator demonstrator;
+  double slip;
+};
+TaskDraw draw(const MetaTrainConfig& c, std::uint64_t seed, std::uint64_t t, std::uint64_t i) {
   Rng pick = Rng(seed).split(t).split(i).split(9);
-  const int k = support_k > 0 ? support_k : drawn(c.support_demos, pick);
+  const int k = drawn(c.support_demos, pick);
   const Demonstrator demonstrator = drawn(c.demonstrators, pick);
-  const double slip = drawn(c.slips, pick);
-  // The return query needs B's start distribution alone: the expected statistics carry it.
-  return task_data(family_task(c, seed, t, i, slip), k, c.query == QueryLoss::Demos ? c.query_demos : -1, rng,
-                   demonstrator);
+  return {k, demonstrator, drawn(c.slips, pick)};
 }
+
+// The return query needs B's start distribution alone: the expected statistics carry it.
+int query_count(const MetaTrainConfig& c) { return c.query == QueryLoss::Demos ? c.query_demos : -1; }
 
 Tensor to_tensor(const Eigen::VectorXd& v, torch::IntArrayRef shape) {
   return torch::from_blob(const_cast<double*>(v.data()), {v.size()}, torch::kFloat64).clone().view(shape);
@@ -51,9 +54,10 @@ Tensor to_tensor(const Eigen::VectorXd& v, torch::IntArrayRef shape) {
 
 class ImplicitLearner final : public MetaLearner {
  public:
-  ImplicitLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> log_precisions,
-                  Curves& curves, std::string out)
+  ImplicitLearner(const MetaTrainConfig& config, const TrainingTasks& tasks, const RewardModel& model,
+                  std::vector<Tensor> log_precisions, Curves& curves, std::string out)
       : config_(config),
+        tasks_(tasks),
         model_(model),
         block_(posterior_block(model)),
         log_precisions_(std::move(log_precisions)),
@@ -61,16 +65,19 @@ class ImplicitLearner final : public MetaLearner {
         out_(std::move(out)) {}
 
   void set_validation_tasks() {
-    const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
-    for (int i = 0; i < config_.validation_tasks; ++i) {
+    const std::uint64_t seed = validation_stream_seed(config_.seed);
+    for (int i = 0; i < tasks_.validation_count(); ++i) {
       Rng rng = Rng(seed).split(1u << 20).split(i);
-      validation_.push_back(draw_task(config_, seed, 0, i, config_.validation_shots, rng));
+      const TaskDraw d = draw(config_, seed, 0, i);
+      validation_.push_back(
+          task_data(tasks_.validation(i, d.slip), config_.validation_shots, query_count(config_), rng, d.demonstrator));
     }
   }
 
   TaskGradient task_gradient(int t, int i, int /*worker*/) override {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
-    const TaskData task = draw_task(config_, config_.seed, t, i, 0, rng);
+    const TaskDraw d = draw(config_, config_.seed, t, i);
+    const TaskData task = task_data(tasks_.train(t, i, d.slip), d.k, query_count(config_), rng, d.demonstrator);
     const worlds::TabularMdp a = worlds::grid_mdp(task.support_scene), b = worlds::grid_mdp(task.query_scene);
     const bool by_return = config_.query == QueryLoss::Return;
     DemoStatistics query_demos = task.query_demos;
@@ -148,6 +155,7 @@ class ImplicitLearner final : public MetaLearner {
 
  private:
   const MetaTrainConfig& config_;
+  const TrainingTasks& tasks_;
   const RewardModel& model_;
   std::vector<std::size_t> block_;
   std::vector<Tensor> log_precisions_;
@@ -159,7 +167,7 @@ class ImplicitLearner final : public MetaLearner {
 
 }  // namespace
 
-MetaTrainSummary implicit_meta_train(const MetaTrainConfig& config, RewardModel& model,
+MetaTrainSummary implicit_meta_train(const MetaTrainConfig& config, const TrainingTasks& tasks, RewardModel& model,
                                      const std::vector<Tensor>& log_alphas, const std::string& out, bool resume) {
   const std::vector<std::size_t> block = posterior_block(model);
   {
@@ -178,7 +186,7 @@ MetaTrainSummary implicit_meta_train(const MetaTrainConfig& config, RewardModel&
   const MetaLoopOptions options = meta_loop_options(config, "meta-train", out, 2);
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  ImplicitLearner learner(config, model, log_precisions, curves, out);
+  ImplicitLearner learner(config, tasks, model, log_precisions, curves, out);
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);
   const MetaLoopResult result = loop.run(learner);

@@ -82,6 +82,9 @@ std::string to_string(OuterGradient outer);
 /// Throws intent::Error naming `field` for another name.
 OuterGradient parse_outer_gradient(const std::string& name, const std::string& field = "outer");
 
+/// The seed of the stream meta-training's validation tasks come from, for a run of seed `seed`.
+std::uint64_t validation_stream_seed(std::uint64_t seed);
+
 /// The shared fields (intent/common/meta_learning.hpp) keep their defaults there:
 /// 2000 iterations, α = 0.1 fixed, width 32, validation every 100.
 struct MetaTrainConfig : MetaLearningConfig {
@@ -111,6 +114,13 @@ struct MetaTrainConfig : MetaLearningConfig {
   /// adapt. A curriculum, e.g. a prior of 8×8 grids continued on 32×32 ones.
   /// Empty: none. Its tensors must have the shapes of this configuration's.
   std::string init;
+  /// A task set's directory (worlds/task_set.hpp) to draw the tasks from
+  /// instead of the family's streams: training task (t · meta_batch + i) mod
+  /// its count at task i of iteration t, validation on (at most
+  /// validation_tasks of) its validation tasks, none when it has none. The
+  /// set decides the family (sprite for sprite worlds, else grid) and the
+  /// grid size; its worlds their slip (`slips` must stay {0}). Empty: none.
+  std::string task_set;
 
   /// Throws intent::Error naming the field for values out of range.
   void validate() const;

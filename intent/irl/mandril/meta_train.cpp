@@ -100,6 +100,8 @@ std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint
   return std::make_unique<worlds::GridTaskStream>(seed, split, config);
 }
 
+std::uint64_t validation_stream_seed(std::uint64_t seed) { return seed ^ 0x7a11da7e5eedULL; }
+
 std::string to_string(QueryLoss query) { return name_of(kQueryLossNames, query); }
 
 QueryLoss parse_query_loss(const std::string& name, const std::string& field) {
@@ -153,6 +155,8 @@ void MetaTrainConfig::validate() const {
     require_positive(d.rationality, "demonstrators");
   }
   if (slips.empty()) throw Error("", "slips", "expected at least one slip");
+  if (!task_set.empty() && slips != std::vector<double>{0.0})
+    throw Error("", "slips", "a task set's worlds carry their own slip");
   for (double slip : slips) require_number_in_range(slip, 0.0, 0.99, "slips");
   if (outer == OuterGradient::Maml && slips != std::vector<double>{0.0})
     throw Error("", "slips", "MAML's solver slots share one world's dynamics; slipping worlds need outer implicit");
@@ -195,6 +199,7 @@ nlohmann::json MetaTrainConfig::to_json() const {
     for (const Demonstrator& d : demonstrators) j["demonstrators"].push_back(irl::to_string(d));
   }
   if (slips != std::vector<double>{0.0}) j["slips"] = slips;
+  if (!task_set.empty()) j["task_set"] = task_set;
   return j;
 }
 
@@ -234,10 +239,11 @@ std::vector<Tensor> step_sizes(const std::vector<Tensor>& log_alphas) {
 // within 10% of this; a lane's rounding depends on the width.)
 class MandrilLearner final : public MetaLearner {
  public:
-  MandrilLearner(const MetaTrainConfig& config, const RewardModel& model, std::vector<Tensor> log_alphas,
-                 std::vector<Tensor> trained, const worlds::TabularMdp& mdp, Adam& adam, Curves& curves, int workers,
-                 std::string out)
+  MandrilLearner(const MetaTrainConfig& config, const TrainingTasks& tasks, const RewardModel& model,
+                 std::vector<Tensor> log_alphas, std::vector<Tensor> trained, const worlds::TabularMdp& mdp, Adam& adam,
+                 Curves& curves, int workers, std::string out)
       : config_(config),
+        tasks_(tasks),
         model_(model),
         log_alphas_(std::move(log_alphas)),
         trained_(std::move(trained)),
@@ -248,12 +254,11 @@ class MandrilLearner final : public MetaLearner {
     validation_slots_.emplace_back(mdp, 1);
   }
 
-  // Validation: fixed tasks from a stream of their own, K = validation_shots in A, scored in B.
+  // Validation: fixed tasks (TrainingTasks::validation), K = validation_shots in A, scored in B.
   void set_validation_tasks() {
-    const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
-    for (int i = 0; i < config_.validation_tasks; ++i) {
-      Rng rng = Rng(seed).split(1u << 20).split(i);
-      validation_.push_back(task_data(family_task(config_, seed, 0, i), config_.validation_shots, 0, rng));
+    for (int i = 0; i < tasks_.validation_count(); ++i) {
+      Rng rng = Rng(validation_stream_seed(config_.seed)).split(1u << 20).split(i);
+      validation_.push_back(task_data(tasks_.validation(i), config_.validation_shots, 0, rng));
     }
   }
 
@@ -278,7 +283,7 @@ class MandrilLearner final : public MetaLearner {
     const std::vector<Demonstrator>& who = config_.demonstrators;
     const Demonstrator& demonstrator =
         who[who.size() == 1 ? 0 : Rng(config_.seed).split(t).split(i).split(10).below(who.size())];
-    const TaskData task = task_data(family_task(config_, config_.seed, t, i), k,
+    const TaskData task = task_data(tasks_.train(t, i), k,
                                     config_.query == QueryLoss::Expected ? -1 : config_.query_demos, rng, demonstrator);
     WorkerSlots& slots = workers_[static_cast<std::size_t>(worker)];
     for (MaxEntSlot& s : slots.support) s.set_demos({task.support_demos});
@@ -328,12 +333,17 @@ class MandrilLearner final : public MetaLearner {
       validation_slots_[0].set_demos({task.support_demos});
       std::vector<Tensor> phi = model_.parameters();
       const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
+      bool diverged = false;
       for (std::size_t n = 0, done = 0; n < steps.size(); ++n) {
-        // Without a graph to keep, one slot serves every step.
-        for (; static_cast<int>(done) < steps[n]; ++done)
+        // Without a graph to keep, one slot serves every step. A step that made the rewards non-finite
+        // ends the adaptation, which is scored as the uninformed zero reward (as evaluation scores it).
+        for (; !diverged && static_cast<int>(done) < steps[n]; ++done) {
           phi = adapt(model_, phi, alphas, task.support_obs, validation_slots_, 1, false,
                       inner_scale(config_.inner_loss, config_.validation_shots));
-        const Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
+          diverged = !torch::isfinite(model_.forward(phi, task.support_obs)).all().item<bool>();
+        }
+        Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
+        if (diverged || !r.allFinite()) r.setZero();
         evd[n].push_back(expected_value_difference(b, b.reward, r));
         success[n] +=
             success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
@@ -357,6 +367,7 @@ class MandrilLearner final : public MetaLearner {
 
  private:
   const MetaTrainConfig& config_;
+  const TrainingTasks& tasks_;
   const RewardModel& model_;
   std::vector<Tensor> log_alphas_, trained_;
   Adam& adam_;
@@ -373,13 +384,11 @@ class MandrilLearner final : public MetaLearner {
 // shape, colour and pattern, on rendered scenes of the training split only
 // (held-out sprites never), by Adam on the summed cross-entropies.
 // Deterministic: the scenes are drawn from the configuration's seed.
-void pretrain_readout(RewardModel& model, const MetaTrainConfig& config) {
+void pretrain_readout(RewardModel& model, const TrainingTasks& tasks) {
   constexpr int kIterations = 600, kScenes = 4;
   std::vector<Tensor> params = model.parameters();
   std::vector<Tensor> readout(params.begin(), params.begin() + RewardModel::kReadoutTensors);
   Adam adam(readout, torch::optim::AdamOptions(3e-3));
-  const auto stream =
-      task_stream(config.family, config.seed ^ 0x4ead07ULL, worlds::TaskSplit::Train, config.grid, config.counts);
   const std::int64_t terrains = model.spec().n_terrain;
   Progress progress("read-out", kIterations, "it");
   double accuracy = 0.0;
@@ -387,8 +396,7 @@ void pretrain_readout(RewardModel& model, const MetaTrainConfig& config) {
     Tensor loss = torch::zeros({}, torch::kFloat64);
     double correct = 0.0, objects = 0.0;
     for (int i = 0; i < kScenes; ++i) {
-      const worlds::GridScene scene =
-          stream->task(static_cast<std::uint64_t>(it), static_cast<std::uint64_t>(i)).support;
+      const worlds::GridScene scene = tasks.readout_scene(it, i, kScenes);
       const Tensor logits = model.readout_logits(params, observe(scene));
       std::vector<std::int64_t> terrain(scene.terrain.begin(), scene.terrain.end()), cells;
       std::vector<double> occupied;
@@ -506,11 +514,17 @@ TestStepChoice choose_steps(MandrilLearner& learner, const MetaTrainConfig& conf
 MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string& out, bool resume) {
   requested.validate();
   MetaTrainConfig config = requested;
+  const TrainingTasks tasks(config, adopt_task_set(config));
+  config.validate();  // again: the family a task set decides must fit the architecture
+  if (tasks.validation_count() == 0 && config.validation_every > 0) {
+    std::fprintf(stderr, "meta-train: the task set has no validation task: the prior written is the last\n");
+    config.validation_every = 0;
+  }
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
   const std::string arch_name =
       config.architecture.empty() ? (config.family == TaskFamily::Sprite ? "cnn" : "mlp") : config.architecture;
 
-  const worlds::MetaTask first = family_task(config, config.seed, 0, 0);
+  const worlds::MetaTask first = tasks.train(0, 0);
   const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
   RewardModel model(trained_spec(config, arch_name, first.support, mdp), config.seed);
   std::vector<Tensor> log_alphas = initial_log_step_sizes(model, config);
@@ -518,8 +532,9 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   if (!config.init.empty())
     start_from(config.init, model, log_alphas);
   else if (readout > 0)
-    pretrain_readout(model, config);
-  if (config.outer == OuterGradient::Implicit) return implicit_meta_train(config, model, log_alphas, out, resume);
+    pretrain_readout(model, tasks);
+  if (config.outer == OuterGradient::Implicit)
+    return implicit_meta_train(config, tasks, model, log_alphas, out, resume);
   // typed's u (the last tensor) is the task's own: it starts at 0 in every
   // task, so meta-training does not move it; nor the read-out, fixed.
   std::vector<Tensor> snapshot = model.parameters();
@@ -536,7 +551,7 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
   const MetaLoopOptions options = meta_loop_options(config, "meta-train", out, 2);
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  MandrilLearner learner(config, model, log_alphas, trained, mdp, adam, curves, loop.workers(), out);
+  MandrilLearner learner(config, tasks, model, log_alphas, trained, mdp, adam, curves, loop.workers(), out);
   // Rank 0 alone validates: what it decides (the best prior) only it writes.
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_tasks();
   loop.restore(resume);

@@ -1,8 +1,11 @@
 #include "intent/irl/mandril/training_tasks.hpp"
 
+#include <algorithm>
+
 #include <opencv2/core.hpp>
 
 #include "intent/common/atomic_file.hpp"
+#include "intent/common/error.hpp"
 #include "intent/common/torch/meta_loop.hpp"
 #include "intent/irl/hard_bellman.hpp"
 #include "intent/worlds/plot.hpp"
@@ -10,9 +13,78 @@
 
 namespace intent::irl::mandril {
 
+namespace {
+
 worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed, std::uint64_t t, std::uint64_t i,
-                             double slip) {
+                             double slip = 0.0) {
   return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid, c.counts, slip)->task(t, i);
+}
+
+bool same_dynamics(const worlds::GridScene& a, const worlds::GridScene& b) {
+  return a.slip == b.slip && a.horizon == b.horizon && a.discount == b.discount;
+}
+
+// `recorded`'s demonstrations, or `count` of them drawn from `rng` when it holds more.
+worlds::Demonstrations subset(const worlds::Demonstrations& recorded, int count, Rng& rng) {
+  worlds::Demonstrations out = recorded;
+  if (static_cast<std::size_t>(count) >= out.trajectories.size()) return out;
+  rng.draw_front(out.trajectories, static_cast<std::size_t>(count));
+  out.trajectories.resize(static_cast<std::size_t>(count));
+  return out;
+}
+
+}  // namespace
+
+std::shared_ptr<const worlds::TaskSet> adopt_task_set(MetaTrainConfig& config) {
+  if (config.task_set.empty()) return nullptr;
+  auto set = std::make_shared<const worlds::TaskSet>(worlds::read_task_set(config.task_set));
+  config.family = set->family == "sprite" ? TaskFamily::Sprite : TaskFamily::Grid;
+  config.grid = set->size;
+  if (config.outer == OuterGradient::Maml) {
+    const worlds::GridScene& first = set->tasks.front().task.support;
+    for (std::size_t j = 0; j < set->tasks.size(); ++j)
+      for (const auto& [world, key] : {std::pair{&set->tasks[j].task.support, "support"},
+                                       {&set->tasks[j].task.query, "query"}})
+        if (!same_dynamics(*world, first))
+          throw Error(set->index, "tasks[" + std::to_string(j) + "]." + key,
+                      "expected the first world's slip, horizon and discount: MAML's solver slots share one "
+                      "world's dynamics (--outer implicit solves each task's own)");
+  }
+  return set;
+}
+
+TrainingTasks::TrainingTasks(const MetaTrainConfig& config, std::shared_ptr<const worlds::TaskSet> set)
+    : config_(config), set_(std::move(set)) {
+  if (!set_) return;
+  train_ = set_->of(worlds::TaskSetSplit::Train);
+  validation_ = set_->of(worlds::TaskSetSplit::Validation);
+  if (train_.empty()) throw Error(set_->index, "tasks", "expected at least one task of split train");
+}
+
+worlds::MetaTask TrainingTasks::train(std::uint64_t t, std::uint64_t i, double slip) const {
+  if (!set_) return family_task(config_, config_.seed, t, i, slip);
+  const std::uint64_t j = t * static_cast<std::uint64_t>(config_.meta_batch) + i;
+  return train_[j % train_.size()]->task;
+}
+
+worlds::MetaTask TrainingTasks::validation(int i, double slip) const {
+  if (!set_)
+    return family_task(config_, validation_stream_seed(config_.seed), 0, static_cast<std::uint64_t>(i), slip);
+  return validation_.at(static_cast<std::size_t>(i))->task;
+}
+
+int TrainingTasks::validation_count() const {
+  if (!set_) return config_.validation_tasks;
+  return std::min(config_.validation_tasks, static_cast<int>(validation_.size()));
+}
+
+worlds::GridScene TrainingTasks::readout_scene(int it, int i, int per_iteration) const {
+  if (!set_)
+    return task_stream(config_.family, config_.seed ^ 0x4ead07ULL, worlds::TaskSplit::Train, config_.grid,
+                       config_.counts)
+        ->task(static_cast<std::uint64_t>(it), static_cast<std::uint64_t>(i))
+        .support;
+  return train_[static_cast<std::size_t>(it * per_iteration + i) % train_.size()]->task.support;
 }
 
 DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vector<int>& starts) {
@@ -28,10 +100,13 @@ TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng
                    const Demonstrator& demonstrator) {
   TaskData d;
   const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
-  d.support_demos =
-      demo_statistics(a, sample_demonstrations(a, a.reward, demonstrator.kind, support_k,
-                                               worlds::start_cells(task.support), rng, demonstrator.rationality));
-  if (query_k > 0)
+  d.support_demos = demo_statistics(
+      a, task.support_demos ? subset(*task.support_demos, support_k, rng)
+                            : sample_demonstrations(a, a.reward, demonstrator.kind, support_k,
+                                                    worlds::start_cells(task.support), rng, demonstrator.rationality));
+  if (query_k != 0 && task.query_demos)
+    d.query_demos = demo_statistics(b, *task.query_demos);
+  else if (query_k > 0)
     d.query_demos = demo_statistics(
         b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
   else if (query_k < 0)
