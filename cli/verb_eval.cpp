@@ -92,11 +92,11 @@ std::string demonstrator_text(const eval::IrlEvalConfig& config) {
 void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, const eval::IrlEvalSummary& summary,
                         const std::string& dir) {
   char line[320];
-  const std::string tasks = config.task_set.empty()
-                                ? config.setting + ", " + std::to_string(config.tasks) + " tasks, " +
-                                      worlds::to_string(config.counts) + " object counts"
-                                : "the test tasks of task set " + config.task_set + " (" +
-                                      std::to_string(config.tasks) + ")";
+  const std::string tasks =
+      config.task_set.empty()
+          ? config.setting + ", " + std::to_string(config.tasks) + " tasks, " + worlds::to_string(config.counts) +
+                " object counts"
+          : "the test tasks of task set " + config.task_set + " (" + std::to_string(config.tasks) + ")";
   md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
      << ", " << tasks << demonstrator_text(config) << "\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
@@ -186,7 +186,8 @@ void write_results(const eval::IrlEvalConfig& config, const eval::IrlEvalReport&
   write_paired(md, config, summary);
   write_calibration(md, config, report);
   write_catastrophes(md, config, report);
-  md << "\n## Chosen on the tuning tasks (training split, or a task set's validation tasks: never a test task), per method and K\n\n```\n"
+  md << "\n## Chosen on the tuning tasks (training split, or a task set's validation tasks: never a test task), per "
+        "method and K\n\n```\n"
      << report.tuning.dump(1) << "\n```\n";
   write_file_atomic(dir + "/summary.md", md.str());
 }

@@ -123,7 +123,8 @@ void add_meta_train_verb(CLI::App& app, const std::string& command_line) {
                        "tasks writes one) instead of the family's streams: its train tasks in the index's order,\n"
                        "validation on its validation tasks; the set decides the family and the grid size")
           ->check(CLI::ExistingDirectory);
-  for (const char* decided : {"--family", "--size", "--counts", "--slips"}) task_set->excludes(verb->get_option(decided));
+  for (const char* decided : {"--family", "--size", "--counts", "--slips"})
+    task_set->excludes(verb->get_option(decided));
   verb->callback([args, command_line] {
     check_output_path(args->out, "--out");
     args->config.provenance = {{"command", command_line}};

@@ -66,11 +66,13 @@ void export_tasks(const TasksArgs& args) {
   const worlds::TaskSplit split = worlds::parse_split(args.split);
   const auto stream = irl::mandril::task_stream(family, args.seed, split, args.size, args.counts);
   nlohmann::json index = new_document("intent.tasks", 1);
-  index["source"] = {{"family", args.family}, {"split", args.split},         {"seed", args.seed},
-                     {"batch", args.batch},   {"meta_batch", args.meta_batch}, {"counts", worlds::to_string(args.counts)}};
+  index["source"] = {
+      {"family", args.family}, {"split", args.split},           {"seed", args.seed},
+      {"batch", args.batch},   {"meta_batch", args.meta_batch}, {"counts", worlds::to_string(args.counts)}};
   index["tasks"] = nlohmann::json::array();
   std::vector<cv::Mat> sheet;
-  const worlds::TaskSetSplit role = split == worlds::TaskSplit::Train ? worlds::TaskSetSplit::Train : worlds::TaskSetSplit::Test;
+  const worlds::TaskSetSplit role =
+      split == worlds::TaskSplit::Train ? worlds::TaskSetSplit::Train : worlds::TaskSetSplit::Test;
   for (int j = 0; j < args.count; ++j) {
     const auto per_batch = static_cast<std::uint64_t>(args.meta_batch > 0 ? args.meta_batch : args.count);
     const auto k = static_cast<std::uint64_t>(j);

@@ -77,8 +77,8 @@ TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint
 // The first `count` tasks of `split` in config.task_set (`option` the count's name, for messages), their demos
 // sampled (where none are recorded) with seed `seed`. Throws intent::Error naming the set's index when it holds
 // fewer, or a task whose recorded demonstrations are fewer than the largest K.
-std::vector<TestTask> set_tasks(const IrlEvalConfig& config, worlds::TaskSetSplit split, int count,
-                                std::uint64_t seed, const std::string& option) {
+std::vector<TestTask> set_tasks(const IrlEvalConfig& config, worlds::TaskSetSplit split, int count, std::uint64_t seed,
+                                const std::string& option) {
   const worlds::TaskSet set = worlds::read_task_set(config.task_set);
   const std::vector<const worlds::TaskSetEntry*> entries = set.of(split);
   if (static_cast<int>(entries.size()) < count)
@@ -92,8 +92,8 @@ std::vector<TestTask> set_tasks(const IrlEvalConfig& config, worlds::TaskSetSpli
     const auto& recorded = entry.task.support_demos;
     if (recorded && static_cast<int>(recorded->trajectories.size()) < most)
       throw Error(set.index, "tasks[" + std::to_string(entry.position) + "].support_demos",
-                  "holds " + std::to_string(recorded->trajectories.size()) + " demonstrations; K = " +
-                      std::to_string(most) + " needs as many");
+                  "holds " + std::to_string(recorded->trajectories.size()) +
+                      " demonstrations; K = " + std::to_string(most) + " needs as many");
     out.push_back(test_task(config, entry.task, seed, j));
   }
   return out;

@@ -41,14 +41,15 @@ void check_like_first(const TaskSet& set, const GridScene& world, const JsonFiel
     refuse(field, "a world of family " + set.family + " (as the first task's)", "family " + world.family);
   if (world.size != set.size)
     refuse(field, "a " + std::to_string(set.size) + "x" + std::to_string(set.size) + " world (as the first task's)",
-               std::to_string(world.size) + "x" + std::to_string(world.size));
+           std::to_string(world.size) + "x" + std::to_string(world.size));
 }
 
 TaskSetEntry read_entry(const JsonField& entry, std::size_t i, const std::string& directory, TaskSet& set) {
   TaskSetEntry out;
   out.position = i;
   out.name = entry.has("name") ? entry.at("name").string() : "task " + std::to_string(i);
-  if (entry.has("split")) out.split = parse_task_set_split(entry.at("split").string(), set.index, entry.path() + ".split");
+  if (entry.has("split"))
+    out.split = parse_task_set_split(entry.at("split").string(), set.index, entry.path() + ".split");
   out.task.support = read_world(resolve(directory, entry.at("support").string()));
   out.task.query = read_world(resolve(directory, entry.at("query").string()));
   if (i == 0) set.family = out.task.support.family, set.size = out.task.support.size;
@@ -58,13 +59,14 @@ TaskSetEntry read_entry(const JsonField& entry, std::size_t i, const std::string
   out.task.query_demos = recorded_demos(entry, "query_demos", directory, out.task.query);
   if (!out.task.support.task && !out.task.support_demos)
     refuse(entry.at("support"), "a world with a task (a true reward to demonstrate), or support_demos recorded in it",
-                             "a world without a task");
+           "a world without a task");
   if (!out.task.query.task && (out.split != TaskSetSplit::Train || !out.task.query_demos))
-    refuse(entry.at("query"), out.split == TaskSetSplit::Train
-                               ? "a world with a task (a true reward to demonstrate), or query_demos recorded in it"
-                               : "a world with a task: a " + to_string(out.split) +
-                                     " task is scored under the query world's true reward",
-                           "a world without a task");
+    refuse(
+        entry.at("query"),
+        out.split == TaskSetSplit::Train
+            ? "a world with a task (a true reward to demonstrate), or query_demos recorded in it"
+            : "a world with a task: a " + to_string(out.split) + " task is scored under the query world's true reward",
+        "a world without a task");
   return out;
 }
 

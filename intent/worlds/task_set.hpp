@@ -31,9 +31,9 @@ struct TaskSetEntry {
 };
 
 struct TaskSet {
-  std::string index;  ///< the index file read, for messages
-  std::string family;  ///< of every world: grid, sprite or nav2d
-  int size = 0;        ///< N of every world
+  std::string index;                ///< the index file read, for messages
+  std::string family;               ///< of every world: grid, sprite or nav2d
+  int size = 0;                     ///< N of every world
   std::vector<TaskSetEntry> tasks;  ///< in the index's order
 
   /// The tasks of `split`, in the index's order (empty when none).

@@ -132,6 +132,23 @@ class World:
     def true_reward(self) -> FloatArray: ...
     def expert_demos(self, count: int = 8, seed: int = 0) -> Demos: ...
 
+class Task:
+    name: str
+    split: str
+    support: World
+    query: World
+    support_demos: Optional[Demos]
+    query_demos: Optional[Demos]
+
+class Tasks:
+    family: str
+    size: int
+    @staticmethod
+    def load(directory: str) -> Tasks: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, i: int) -> Task: ...
+    def split(self, name: str) -> List[Task]: ...
+
 class Plan:
     waypoints: FloatArray
     cost: float

@@ -16,6 +16,7 @@
 #include "intent/worlds/nav2d.hpp"
 #include "intent/worlds/png.hpp"
 #include "intent/worlds/render_grid.hpp"
+#include "intent/worlds/task_set.hpp"
 #include "intent/worlds/world_generation.hpp"
 #include "intent/worlds/world_io.hpp"
 #include "python/src/core_bindings.hpp"
@@ -67,6 +68,64 @@ py::array_t<std::uint8_t> rgb_picture(const GridScene& w) {
       out(y, x, 0) = p[2], out(y, x, 1) = p[1], out(y, x, 2) = p[0];
     }
   return rgb;
+}
+
+// intent.Task and intent.Tasks: a task set (worlds/task_set.hpp) as read.
+void bind_task_sets(py::module_& m) {
+  using worlds::TaskSet;
+  using worlds::TaskSetEntry;
+  py::class_<TaskSetEntry>(m, "Task", R"doc(One task of a task set: the support world A, the query world B, the
+demonstrations recorded in each (None where the set gives none) and its split.
+
+Examples
+--------
+>>> task = intent.Tasks.load("examples/task-set").split("test")[0]
+>>> task.name, task.split, task.support.size, task.support_demos is None
+('test-00', 'test', 5, True))doc")
+      .def_readonly("name", &TaskSetEntry::name, "The index entry's name, else \"task <i>\"")
+      .def_property_readonly(
+          "split", [](const TaskSetEntry& t) { return worlds::to_string(t.split); }, "train, validation or test")
+      .def_property_readonly(
+          "support", [](const TaskSetEntry& t) { return t.task.support; }, "World A")
+      .def_property_readonly(
+          "query", [](const TaskSetEntry& t) { return t.task.query; }, "World B")
+      .def_property_readonly(
+          "support_demos", [](const TaskSetEntry& t) { return t.task.support_demos; }, "Demos recorded in A, or None")
+      .def_property_readonly(
+          "query_demos", [](const TaskSetEntry& t) { return t.task.query_demos; }, "Demos recorded in B, or None");
+  py::class_<TaskSet>(m, "Tasks", R"doc(A task set (a directory with the index tasks.json, docs/formats.md): what
+`intent meta-train --task-set DIR` and `intent eval irl --task-set DIR` read.
+
+Examples
+--------
+>>> tasks = intent.Tasks.load("examples/task-set")
+>>> len(tasks), tasks.family, tasks.size
+(48, 'grid', 5)
+>>> [len(tasks.split(s)) for s in ("train", "validation", "test")]
+[24, 8, 16]
+>>> tasks[0].support.true_reward().shape
+(25,))doc")
+      .def_static("load", &worlds::read_task_set, py::arg("directory"),
+                  "Reads the set in `directory` and every file its index names. Raises IntentError naming the "
+                  "index and the entry's field, or the file, for anything the readers refuse.")
+      .def_readonly("family", &TaskSet::family, "grid, sprite or nav2d: of every world")
+      .def_readonly("size", &TaskSet::size, "N of every world")
+      .def("__len__", [](const TaskSet& s) { return s.tasks.size(); })
+      .def(
+          "__getitem__",
+          [](const TaskSet& s, std::size_t i) {
+            if (i >= s.tasks.size()) throw py::index_error("task index out of range");
+            return s.tasks[i];
+          },
+          py::arg("i"))
+      .def(
+          "split",
+          [](const TaskSet& s, const std::string& name) {
+            std::vector<TaskSetEntry> out;
+            for (const TaskSetEntry* t : s.of(worlds::parse_task_set_split(name, "", "split"))) out.push_back(*t);
+            return out;
+          },
+          py::arg("name"), "The tasks of split `name` (train, validation or test), in the index's order");
 }
 
 }  // namespace
@@ -121,6 +180,7 @@ Examples
           },
           py::arg("count") = 8, py::arg("seed") = 0,
           "Optimal-expert demonstrations of the true reward from the world's start cells");
+  bind_task_sets(m);
 }
 
 }  // namespace intent::python

@@ -7,6 +7,7 @@ all (an integer beyond a C int); it is allowed only where a test says so.
 
 derandomize: the examples are the same in every run, like everything else here."""
 
+import json
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -152,7 +153,7 @@ def test_a_risk_averse_reward_is_lower_everywhere_but_the_goal_or_refused(reward
 @SETTINGS
 @given(path=st.text(max_size=12))
 def test_a_path_that_is_no_file_of_its_kind_is_refused(path):
-    for load in (intent.MDP.load, intent.World.load, intent.Demos.load,
+    for load in (intent.MDP.load, intent.World.load, intent.Demos.load, intent.Tasks.load,
                  lambda p: intent.apply_reward(p, VALID_MDP)):
         try:
             load(path)
@@ -174,6 +175,34 @@ def test_a_file_of_any_bytes_is_refused_as_bad_input(tmp_path_factory, content):
             load(str(path))
         except intent.IntentError as e:
             assert str(e).isprintable() and e.file == str(path)
+
+
+TASK_SET = EXAMPLES.parent.parent / "examples" / "task-set"
+# What an index entry may name: worlds of the example set (5x5), a world of another size, demonstrations of
+# another world, a file that is not there, and values of other types.
+ENTRY_VALUES = st.sampled_from([str(TASK_SET / "train-00-a.json"), str(TASK_SET / "test-03-b.json"),
+                                str(EXAMPLES / "grid8-world.json"), str(EXAMPLES / "grid8-demos.json"),
+                                "nowhere.json", "train-01-a.json"]) | st.integers(-2, 2) | st.none()
+ENTRIES = st.lists(st.fixed_dictionaries({}, optional={
+    "support": ENTRY_VALUES, "query": ENTRY_VALUES, "support_demos": ENTRY_VALUES, "query_demos": ENTRY_VALUES,
+    "split": st.sampled_from(["train", "validation", "test", "holdout", ""]) | st.integers(0, 1),
+    "name": st.text(max_size=6) | st.integers(0, 9)}), max_size=3)
+
+
+@SETTINGS
+@given(tasks=ENTRIES | st.integers() | st.text(alphabet="ab{[\"", max_size=4), version=st.sampled_from([1, 1, 2, "1"]))
+def test_a_task_set_index_of_any_entries_is_read_or_refused_naming_the_index_or_a_file(tmp_path_factory, tasks,
+                                                                                        version):
+    directory = tmp_path_factory.mktemp("set")
+    index = directory / "tasks.json"
+    index.write_text(json.dumps({"format": "intent.tasks", "version": version, "tasks": tasks}))
+    try:
+        loaded = intent.Tasks.load(str(directory))
+    except intent.IntentError as e:
+        named = {str(index), str(directory / "nowhere.json"), str(directory / "train-01-a.json")}
+        assert str(e).isprintable() and (e.file in named or e.file.startswith(str(EXAMPLES.parent.parent))), str(e)
+    else:
+        assert len(loaded) == len(tasks) and {t.support.size for t in loaded} == {loaded.size}
 
 
 MODEL_FILES = [EXAMPLES.parent / "goals" / "flo.pt", EXAMPLES.parent / "goals" / "posterior.pt",

@@ -36,10 +36,12 @@ def test_every_schema_is_a_valid_json_schema():
 
 
 def test_the_shipped_examples_validate():
-    files = [p for p in (SOURCE / "data").rglob("*.json") if json.loads(p.read_text()).get("format") in
-             {p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json")}]
+    known = {p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json")}
+    files = [p for folder in ("data", "examples") for p in (SOURCE / folder).rglob("*.json")
+             if json.loads(p.read_text()).get("format") in known]
     kinds = {validate(p) for p in files}
-    assert {"intent.mdp", "intent.demos", "intent.world", "intent.scene", "intent.concept"} <= kinds, kinds
+    assert {"intent.mdp", "intent.demos", "intent.world", "intent.scene", "intent.concept", "intent.tasks"} <= kinds, \
+        kinds
 
 
 def cli(*args):
@@ -59,7 +61,8 @@ def test_what_the_cli_writes_validates(tmp_path):
     cli("plan", "--world", str(tmp_path / "nav.json"), "--reward", str(tmp_path / "r-linear.json"), "--out",
         str(tmp_path / "p.json"))
     cli("scenes", "--concept-family", "offset", "--positives", "2", "--negatives", "2", "--out", str(tmp_path / "s"))
-    cli("tasks", "--family", "grid", "--out-dir", str(tmp_path / "t"))
+    cli("tasks", "--family", "grid", "--count", "2", "--meta-batch", "1", "--validation", "1", "--out-dir",
+        str(tmp_path / "t"))
     scores = cli("goal", "score", "--model", str(SOURCE / "data" / "goals" / "flo.pt"),
                  "--images-dir", str(tmp_path / "s" / "positives"))
     (tmp_path / "scores.json").write_text(scores)

@@ -38,4 +38,4 @@ def test_every_public_name_has_a_stub_and_every_stub_exists():
         members = {m for m in dir(obj) if not m.startswith("_")}
         if name == "IntentError":  # an exception type: ValueError's members, and the parts of the message
             members -= {m for m in dir(ValueError) if not m.startswith("_")}
-        assert members == stubs[name] - {"__init__", "__len__"}, (name, members ^ (stubs[name] - {"__init__", "__len__"}))
+        assert members == stubs[name] - {"__init__", "__len__", "__getitem__"}, (name, members ^ (stubs[name] - {"__init__", "__len__", "__getitem__"}))

@@ -43,8 +43,8 @@ std::shared_ptr<const worlds::TaskSet> adopt_task_set(MetaTrainConfig& config) {
   if (config.outer == OuterGradient::Maml) {
     const worlds::GridScene& first = set->tasks.front().task.support;
     for (std::size_t j = 0; j < set->tasks.size(); ++j)
-      for (const auto& [world, key] : {std::pair{&set->tasks[j].task.support, "support"},
-                                       {&set->tasks[j].task.query, "query"}})
+      for (const auto& [world, key] :
+           {std::pair{&set->tasks[j].task.support, "support"}, {&set->tasks[j].task.query, "query"}})
         if (!same_dynamics(*world, first))
           throw Error(set->index, "tasks[" + std::to_string(j) + "]." + key,
                       "expected the first world's slip, horizon and discount: MAML's solver slots share one "
@@ -68,8 +68,7 @@ worlds::MetaTask TrainingTasks::train(std::uint64_t t, std::uint64_t i, double s
 }
 
 worlds::MetaTask TrainingTasks::validation(int i, double slip) const {
-  if (!set_)
-    return family_task(config_, validation_stream_seed(config_.seed), 0, static_cast<std::uint64_t>(i), slip);
+  if (!set_) return family_task(config_, validation_stream_seed(config_.seed), 0, static_cast<std::uint64_t>(i), slip);
   return validation_.at(static_cast<std::size_t>(i))->task;
 }
 
