@@ -16,7 +16,6 @@
 #include "intent/eval/irl_eval_summary.hpp"
 #include "intent/worlds/plot.hpp"
 #include "intent/worlds/png.hpp"
-#include "intent/worlds/task_set.hpp"
 
 namespace intent::cli {
 namespace {
@@ -222,21 +221,6 @@ void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int si
   config.grid = size > 0 ? size : tasks.grid;
 }
 
-// With --task-set: the family and grid of the set's worlds (which must be the models'), and, where the
-// options were not given, all of its test tasks and validation (tuning) tasks.
-void select_task_set(eval::IrlEvalConfig& config, bool count_given, bool tuning_given) {
-  const worlds::TaskSet set = worlds::read_task_set(config.task_set);
-  select_tasks(config, set.family == "sprite" ? "sprite" : "grid", set.size);
-  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
-  if (!model.empty() && eval::model_tasks(model).grid != set.size)
-    throw Error(model, "--task-set",
-                "was meta-trained on " + std::to_string(eval::model_tasks(model).grid) + "x" +
-                    std::to_string(eval::model_tasks(model).grid) + " worlds; the set's are " +
-                    std::to_string(set.size) + "x" + std::to_string(set.size));
-  if (!count_given) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
-  if (!tuning_given) config.tuning_tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Validation).size());
-}
-
 void add_eval_verb(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluation protocols that write tables and plots");
   eval->require_subcommand(1);
@@ -288,19 +272,20 @@ void add_eval_verb(CLI::App& app) {
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
+  auto task_set_dir = std::make_shared<std::string>();
   CLI::Option* task_set =
-      irl->add_option("--task-set", c.task_set,
+      irl->add_option("--task-set", *task_set_dir,
                       "Evaluate on this task set's test tasks and tune on its validation tasks (a directory with\n"
                       "tasks.json: docs/formats.md) instead of the family's streams; --tasks and --tuning-tasks\n"
                       "default to all of them, and demonstrations recorded in A are used")
           ->check(CLI::ExistingDirectory);
   for (const char* decided : {"--family", "--size", "--setting", "--counts", "--slip"})
     task_set->excludes(irl->get_option(decided));
-  irl->callback([args, irl] {
-    if (args->config.task_set.empty())
+  irl->callback([args, irl, task_set_dir] {
+    if (task_set_dir->empty())
       select_tasks(args->config, args->family, args->size);
     else
-      select_task_set(args->config, irl->count("--tasks") > 0, irl->count("--tuning-tasks") > 0);
+      eval::adopt_task_set(args->config, *task_set_dir, irl->count("--tasks") == 0, irl->count("--tuning-tasks") == 0);
     args->config.validate();
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.

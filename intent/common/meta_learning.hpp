@@ -5,6 +5,7 @@
 // defaults; what only one of them has stays in its own.
 
 #include <cstdint>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,10 @@ struct MetaLearningConfig {
   /// the configuration a resume must match.
   int threads = 0;
   nlohmann::json provenance = nlohmann::json::object();  ///< recorded in the model (e.g. the command line)
+  /// Called on the root rank after each iteration with (iterations done,
+  /// total), e.g. a caller's progress display; empty: none. What it throws
+  /// ends the run (the last checkpoint stays). Not part of the configuration.
+  std::function<void(int, int)> on_iteration;
 
   /// Throws intent::Error naming the field of a shared value out of range;
   /// `max_inner_steps` bounds inner_steps (each learner's inner loop its own).

@@ -483,6 +483,25 @@ ModelTasks model_tasks(const std::string& path) {
   return tasks;
 }
 
+void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool all_test_tasks, bool all_tuning_tasks) {
+  const worlds::TaskSet set = worlds::read_task_set(directory);
+  config.task_set = directory;
+  config.family = set.family == "sprite" ? TaskFamily::Sprite : TaskFamily::Grid;
+  config.grid = set.size;
+  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
+  if (!model.empty()) {
+    const ModelTasks of = model_tasks(model);
+    const std::string size = std::to_string(set.size) + "x" + std::to_string(set.size);
+    if (of.family != config.family || of.grid != set.size)
+      throw Error(model, "task_set",
+                  "was meta-trained on " + std::to_string(of.grid) + "x" + std::to_string(of.grid) + " " +
+                      to_string(of.family) + " worlds; the set's are " + size + " " + to_string(config.family) +
+                      " worlds");
+  }
+  if (all_test_tasks) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
+  if (all_tuning_tasks) config.tuning_tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Validation).size());
+}
+
 std::vector<worlds::MetaTask> evaluated_environments(const IrlEvalConfig& config) {
   std::vector<worlds::MetaTask> out;
   for (const TestTask& t : evaluated_tasks(config)) out.push_back(t.envs);

@@ -104,6 +104,14 @@ struct ModelTasks {
 /// Throws intent::Error naming the file as RewardPrior::load does.
 ModelTasks model_tasks(const std::string& path);
 
+/// `config` set to evaluate on the task set in `directory`: its family
+/// (sprite for sprite worlds, else grid) and grid size, which must be those of
+/// the prior or pretrained model named (when one is); with `all_test_tasks`
+/// every test task of the set, with `all_tuning_tasks` every validation task.
+/// Throws intent::Error as worlds::read_task_set does, and naming the model
+/// file when it was meta-trained on another family or grid size.
+void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool all_test_tasks, bool all_tuning_tasks);
+
 /// Runs the protocol; shows progress on stderr. With config.resume, the rows
 /// of config.checkpoint are kept and the run goes on after them, so the report
 /// equals that of an uninterrupted run. Throws intent::Error naming the

@@ -53,9 +53,10 @@ __all__ = [
     "eval_irl",
     "eval_plan",
     "goal_eval",
+    "meta_train",
 ]
 
-_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl", "eval_plan", "goal_eval")
+_LEARNED_MODELS = ("RewardPrior", "GoalClassifier", "eval_irl", "eval_plan", "goal_eval", "meta_train")
 
 
 def __getattr__(name):

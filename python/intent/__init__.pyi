@@ -1,5 +1,5 @@
 # Type stubs for the intent package (the extension modules _intent and _intent_torch).
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -189,16 +189,42 @@ def eval_irl(
     pretrained: str = "",
     setting: str = "test-seen",
     shots: Sequence[int] = (1, 2, 4, 8, 16),
-    tasks: int = 32,
+    tasks: Optional[int] = None,
     methods: Sequence[str] = ("mandril", "scratch", "pretrain-all", "linear"),
     counts: str = "fixed",
-    tuning_tasks: int = 8,
+    tuning_tasks: Optional[int] = None,
     seed: int = 1,
     size: Optional[int] = None,
     demo_policy: str = "optimal",
     rationality: float = 1.0,
     slip: float = 0.0,
+    task_set: Optional[str] = None,
 ) -> Dict[str, Any]: ...
+
+def meta_train(
+    out: str,
+    *,
+    task_set: Optional[str] = None,
+    family: str = "grid",
+    size: int = 8,
+    model: str = "",
+    iterations: int = 2000,
+    meta_batch: int = 8,
+    inner_steps: int = 1,
+    inner_lr: float = 0.1,
+    learn_alpha: bool = False,
+    outer: str = "maml",
+    outer_lr: float = 1e-3,
+    support_demos: Sequence[int] = (4,),
+    query_demos: int = 16,
+    validation_tasks: int = 64,
+    validation_every: int = 100,
+    hidden: int = 32,
+    seed: int = 0,
+    threads: int = 0,
+    resume: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> RewardPrior: ...
 
 def eval_plan(
     prior: str,

@@ -72,16 +72,24 @@ py::dict summary_dict(const eval::IrlEvalSummary& summary) {
 // The meta-test protocol (eval::evaluate_irl) as `intent eval irl` runs it: the family and grid
 // size default to the models', the rows come back as columns (numpy arrays, methods as a list).
 py::dict eval_irl(const std::string& prior, const std::string& pretrained, const std::string& setting,
-                  const std::vector<int>& shots, int tasks, const std::vector<std::string>& methods,
-                  const std::string& counts, int tuning_tasks, std::uint64_t seed, std::optional<int> size,
-                  const std::string& demo_policy, double rationality, double slip) {
+                  const std::vector<int>& shots, std::optional<int> tasks, const std::vector<std::string>& methods,
+                  const std::string& counts, std::optional<int> tuning_tasks, std::uint64_t seed,
+                  std::optional<int> size, const std::string& demo_policy, double rationality, double slip,
+                  const std::optional<std::string>& task_set) {
   eval::IrlEvalConfig config;
   config.prior = prior, config.pretrained = pretrained, config.setting = setting, config.shots = shots;
-  config.tasks = tasks, config.methods = methods, config.tuning_tasks = tuning_tasks, config.seed = seed;
+  config.methods = methods, config.seed = seed;
+  if (tasks) config.tasks = *tasks;
+  if (tuning_tasks) config.tuning_tasks = *tuning_tasks;
   config.counts = worlds::parse_counts(counts);
   config.demonstrator = irl::parse_expert_kind(demo_policy, "demo_policy");
   config.rationality = rationality, config.slip = slip;
-  tasks_of_models(config, size);
+  if (task_set) {
+    if (size) throw Error("", "size", "a task set decides the size; leave size out");
+    eval::adopt_task_set(config, *task_set, !tasks, !tuning_tasks);
+  } else {
+    tasks_of_models(config, size);
+  }
   eval::IrlEvalReport report;
   {
     py::gil_scoped_release release;
@@ -120,7 +128,11 @@ and size are the prior's (or the pretrained model's); `size` overrides the
 size. methods: mandril, mandril-risk, mandril-map, scratch, pretrain-all,
 linear, tied-linear (a rival tuned per K), oracle-roles (a ceiling). counts: "fixed"
 or "random". demo_policy: who demonstrates, "optimal" or "soft" (of rationality
-beta: pi ~ exp(beta Q)); slip: of the tasks' worlds. Returns {"rows": {"method": list, "shots", "task", "evd",
+beta: pi ~ exp(beta Q)); slip: of the tasks' worlds. tasks: 32 (None), or all
+of a task set's test tasks. task_set: a task set's directory (Tasks.load):
+its test tasks are evaluated, its validation tasks tune (tuning_tasks: 8, or
+all of them), and it decides family and size (setting, counts and slip then
+say nothing). Returns {"rows": {"method": list, "shots", "task", "evd",
 "success", "obstacle_auc", "argmax", "sd_coverage", "sd_error_auc": numpy
 arrays, one entry per method x K x task, in results.csv's order}, "tuning":
 dict (the choices per method and K), "summary": {"methods": [per method and
@@ -305,10 +317,11 @@ Examples
 // The evaluation protocols (intent_eval) as `intent eval irl`, `eval plan` and `goal eval` run them.
 void bind_evaluation(py::module_& m) {
   m.def("eval_irl", &eval_irl, py::arg("prior") = "", py::arg("pretrained") = "", py::arg("setting") = "test-seen",
-        py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = 32,
+        py::arg("shots") = std::vector<int>{1, 2, 4, 8, 16}, py::arg("tasks") = py::none(),
         py::arg("methods") = std::vector<std::string>{"mandril", "scratch", "pretrain-all", "linear"},
-        py::arg("counts") = "fixed", py::arg("tuning_tasks") = 8, py::arg("seed") = 1, py::arg("size") = py::none(),
-        py::arg("demo_policy") = "optimal", py::arg("rationality") = 1.0, py::arg("slip") = 0.0, kEvalIrlDoc);
+        py::arg("counts") = "fixed", py::arg("tuning_tasks") = py::none(), py::arg("seed") = 1,
+        py::arg("size") = py::none(), py::arg("demo_policy") = "optimal", py::arg("rationality") = 1.0,
+        py::arg("slip") = 0.0, py::arg("task_set") = py::none(), kEvalIrlDoc);
   m.def("eval_plan", &eval_plan, py::arg("prior"), py::arg("setting") = "test-seen", py::arg("counts") = "fixed",
         py::arg("tasks") = 32, py::arg("shots") = 4, py::arg("walls") = 4, py::arg("risks") = std::vector<double>{0.0},
         py::arg("prior_precision") = 1.0, py::arg("tuning_tasks") = 8, py::arg("seed") = 1,

@@ -103,6 +103,33 @@ def test_the_concept_posterior_names_a_category_and_flags_noise_it_cannot_explai
         assert flagged["warns"] and "no object was confidently detected" in flagged["text"], flagged
 
 
+def test_a_hand_made_task_set_meta_trains_from_python_and_its_prior_beats_linear_irl_from_scratch(tmp_path):
+    task_set = str(SOURCE / "examples" / "task-set")
+    assert [len(intent.Tasks.load(task_set).split(s)) for s in ("train", "validation", "test")] == [24, 8, 16]
+    seen = []
+    prior = intent.meta_train(str(tmp_path / "rooms.pt"), task_set=task_set, iterations=300, validation_every=50,
+                              progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(t, 300) for t in range(1, 301)]
+    assert prior.metadata["training"]["task_set"] == task_set
+    out = intent.eval_irl(prior=str(tmp_path / "rooms.pt"), task_set=task_set, methods=["mandril", "linear"],
+                          shots=[1])
+    assert out["size"] == 5 and len(out["rows"]["evd"]) == 2 * 16  # every test task of the set
+    paired = next(p for p in out["summary"]["paired"] if p["baseline"] == "linear")
+    assert paired["hi"] < 0, paired  # MandRIL's EVD below linear IRL's, the 95% CI of the difference too
+
+
+def test_a_progress_callback_that_raises_stops_meta_training_with_its_own_error(tmp_path):
+    def stop(done, total):
+        if done == 3:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        intent.meta_train(str(tmp_path / "p.pt"), task_set=str(SOURCE / "examples" / "task-set"), iterations=10,
+                          progress=stop)
+    assert not (tmp_path / "p.pt").exists()
+    with pytest.raises(intent.IntentError, match="iterations"):
+        intent.meta_train(str(tmp_path / "p.pt"), iterations=0)
+
+
 def test_eval_irl_reproduces_the_shipped_results_csv():
     # The same protocol as `intent eval irl` (data/priors/README.md), from Python: row for row. On the
     # machine that wrote the file every field matches to the 6 digits results.csv keeps; another CPU

@@ -123,6 +123,7 @@ MetaLoopResult MetaLoop::run(MetaLearner& learner) {
     if (root && options_.validation_every > 0 && ((t + 1) % options_.validation_every == 0 || last))
       keep_best(t + 1, learner.validate(t + 1));
     progress.update(t + 1, learner.status());
+    if (root && options_.on_iteration) options_.on_iteration(t + 1, options_.iterations);
     if (root && run_.checkpoint_due(options_.checkpoint_every_s, last)) {
       run_.save(t + 1);
       learner.write_curves();

@@ -19,6 +19,7 @@
 //
 // Includes LibTorch: include this only from the torch translation units.
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -74,6 +75,7 @@ struct MetaLoopOptions {
   int validation_every = 0;  ///< iterations between validations (0: never; always after the last when > 0)
   double clip = 0.0;         ///< meta-gradient norm clip (0: none)
   double checkpoint_every_s = 120;
+  std::function<void(int, int)> on_iteration;  ///< MetaLearningConfig::on_iteration
 
   /// Throws intent::Error naming the first field out of range: iterations, meta_batch or threads < 1,
   /// scalars or validation_every < 0, clip or checkpoint_every_s negative or not finite.
@@ -96,6 +98,7 @@ MetaLoopOptions meta_loop_options(const Config& c, std::string who, const std::s
   o.validation_every = c.validation_every;
   o.clip = c.clip;
   o.checkpoint_every_s = c.checkpoint_every_s;
+  o.on_iteration = c.on_iteration;
   return o;
 }
 
