@@ -96,13 +96,18 @@ void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, con
           ? config.setting + ", " + std::to_string(config.tasks) + " tasks, " + worlds::to_string(config.counts) +
                 " object counts"
           : "the test tasks of task set " + config.task_set + " (" + std::to_string(config.tasks) + ")";
-  md << "# MandRIL evaluation: " << irl::mandril::to_string(config.family) << " " << config.grid << "×" << config.grid
-     << ", " << tasks << demonstrator_text(config) << "\n\n"
+  const bool mdps = config.family == irl::mandril::TaskFamily::Mdp;
+  const std::string size = std::to_string(config.grid) + "×" + std::to_string(config.grid);
+  md << "# MandRIL evaluation: " << (mdps ? "MDPs" : irl::mandril::to_string(config.family) + " " + size) << ", "
+     << tasks << demonstrator_text(config) << "\n\n"
      << "In the rearranged environment B, over tasks: EVD (lower is better), success of the greedy policy, and the\n"
      << "obstacle-ranking AUC (1: the reward puts every obstacle below every free cell); mean ± 95% t-interval and\n"
      << (config.family == irl::mandril::TaskFamily::Sprite
              ? "median. `linear` is handed the sprite identities (oracle features): a reference, not a baseline.\n\n"
-             : "median. Grid tasks (" + std::to_string(config.grid) + "×" + std::to_string(config.grid) +
+         : mdps
+             ? "median. MDPs have no goal or obstacle cells: success and the obstacle AUC are not measured (nan).\n"
+               "Every method reads the MDPs' per-state features.\n\n"
+             : "median. Grid tasks (" + size +
                    "): every method reads the same one-hot terrain and object-type features; the true reward is\n"
                    "linear in them, so `linear` is the exactly specified model: a reference, not a deep baseline.\n\n")
      << "| method | K | EVD mean | EVD median | success mean | success median | obstacle AUC mean | AUC median |\n"

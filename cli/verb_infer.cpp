@@ -93,8 +93,6 @@ void infer(InferArgs& args) {
   const bool model_file = args.model_file();
   if (!args.prior.empty() && model_file)
     throw Error("", "--prior", "give a prior to adapt or a model to apply, not both");
-  if ((!args.prior.empty() || (model_file && !args.reward_file())) && task.world_path.empty())
-    throw Error("", "--world", "learned reward models see worlds (--world), not tabular MDPs");
   if (args.reward_file() && args.uncertainty)
     throw Error("", "--uncertainty",
                 "a reward file's sd describes the states it was inferred on; infer the posterior here from --demos");

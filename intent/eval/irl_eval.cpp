@@ -67,9 +67,9 @@ TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint
     t.demos = *t.envs.support_demos;
     return t;
   }
-  const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support);
+  const worlds::TabularMdp a = worlds::support_mdp(t.envs);
   Rng rng = Rng(seed).split(0xde305).split(j);
-  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, kMaxShots, worlds::start_cells(t.envs.support), rng,
+  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, kMaxShots, worlds::support_starts(t.envs), rng,
                                   config.rationality);
   return t;
 }
@@ -112,21 +112,36 @@ struct Score {
 
 // A diverged adaptation (non-finite rewards, e.g. too large a step) is scored
 // as the uninformed zero reward: it knows nothing of the task.
-Score score_on_b(const worlds::GridScene& b, const Eigen::VectorXd& reward, int* diverged = nullptr) {
-  const worlds::TabularMdp mdp = worlds::grid_mdp(b);
+// An MDP has no goal or obstacle cells: its success and obstacle AUC are NaN.
+Score score_on_b(const worlds::MetaTask& envs, const Eigen::VectorXd& reward, int* diverged = nullptr) {
+  const worlds::TabularMdp mdp = worlds::query_mdp(envs);
   const bool finite = reward.allFinite();
   if (!finite && diverged) ++*diverged;
   const Eigen::VectorXd r = finite ? reward : Eigen::VectorXd::Zero(reward.size());
-  const std::vector<int> goals = worlds::goal_cells(b), obstacles = worlds::obstacle_cells(b);
   Eigen::Index argmax = 0;
   r.maxCoeff(&argmax);
-  return {expected_value_difference(mdp, mdp.reward, r), success_rate(mdp, r, goals, obstacles),
-          obstacle_ranking_auc(r, goals, obstacles), static_cast<int>(argmax)};
+  const double evd = expected_value_difference(mdp, mdp.reward, r);
+  if (envs.query_mdp) return {evd, NAN, NAN, static_cast<int>(argmax)};
+  const std::vector<int> goals = worlds::goal_cells(envs.query), obstacles = worlds::obstacle_cells(envs.query);
+  return {evd, success_rate(mdp, r, goals, obstacles), obstacle_ranking_auc(r, goals, obstacles),
+          static_cast<int>(argmax)};
+}
+
+// The prior's reward in B and its adaptation in A, in worlds or MDPs alike.
+Eigen::VectorXd reward_in_b(const RewardPrior& model, const worlds::MetaTask& envs) {
+  return envs.query_mdp ? model.reward(*envs.query_mdp) : model.reward(envs.query);
+}
+
+std::vector<RewardPrior> path_in_a(const RewardPrior& prior, const worlds::MetaTask& envs,
+                                   const worlds::Demonstrations& demos, const Adaptation& adaptation,
+                                   const std::vector<int>& steps) {
+  return envs.support_mdp ? prior.adaptation_path(*envs.support_mdp, demos, adaptation, steps)
+                          : prior.adaptation_path(envs.support, demos, adaptation, steps);
 }
 
 // Linear MaxEnt IRL on A's features; the weights carry over to B's features.
 Eigen::VectorXd linear_reward(const TestTask& t, int k) {
-  const worlds::TabularMdp a = worlds::grid_mdp(t.envs.support), b = worlds::grid_mdp(t.envs.query);
+  const worlds::TabularMdp a = worlds::support_mdp(t.envs), b = worlds::query_mdp(t.envs);
   IrlOptions options;
   options.model = RewardModelKind::Linear;
   const IrlResult fit = maxent_irl(a, first(t.demos, k), options);
@@ -175,7 +190,7 @@ std::pair<Candidate, double> best_on_tuning(
   std::pair<Candidate, double> best{candidates.front(), INFINITY};
   for (const Candidate& c : candidates) {
     double evd = 0.0;
-    for (const TestTask& t : tasks) evd += score_on_b(t.envs.query, reward_of(t, c)).evd;
+    for (const TestTask& t : tasks) evd += score_on_b(t.envs, reward_of(t, c)).evd;
     if (evd < best.second) best = {c, evd};
   }
   best.second /= static_cast<double>(tasks.size());
@@ -275,7 +290,7 @@ std::vector<Candidate> prior_candidates(int fixed_steps) {
 
 // The candidate and step count with the lowest mean EVD in B at K = `k` on
 // the tuning tasks, as an Adaptation, with that EVD as JSON.
-std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const worlds::GridScene&, int)>& init,
+std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const worlds::MetaTask&, int)>& init,
                                            const std::vector<Candidate>& candidates, const std::vector<TestTask>& tasks,
                                            int k) {
   Adaptation best;
@@ -285,10 +300,9 @@ std::pair<Adaptation, nlohmann::json> tune(const std::function<RewardPrior(const
     for (std::size_t j = 0; j < tasks.size(); ++j) {
       const worlds::MetaTask& envs = tasks[j].envs;
       const std::vector<RewardPrior> path =
-          init(envs.support, static_cast<int>(j))
-              .adaptation_path(envs.support, first(tasks[j].demos, k), c.adaptation, c.steps);
+          path_in_a(init(envs, static_cast<int>(j)), envs, first(tasks[j].demos, k), c.adaptation, c.steps);
       for (std::size_t n = 0; n < path.size(); ++n)
-        total[n] += score_on_b(envs.query, path[n].reward(envs.query)).evd;  // diverged: zero reward
+        total[n] += score_on_b(envs, reward_in_b(path[n], envs)).evd;  // diverged: zero reward
     }
     for (std::size_t n = 0; n < c.steps.size(); ++n)
       if (total[n] < best_evd) best_evd = total[n], best = c.adaptation, best.steps = c.steps[n];
@@ -392,7 +406,10 @@ class EvalCheckpoint {
 
 void IrlEvalConfig::validate() const {
   require_known(irl::mandril::to_string(family), "family");
-  if (grid < 3 || grid > 64) throw Error("", "grid", "expected a grid size in [3, 64], got " + std::to_string(grid));
+  if (family == TaskFamily::Mdp && task_set.empty())
+    throw Error("", "family", "MDP tasks come from a task set (task_set)");
+  if (family != TaskFamily::Mdp && (grid < 3 || grid > 64))
+    throw Error("", "grid", "expected a grid size in [3, 64], got " + std::to_string(grid));
   require_known(worlds::to_string(counts), "counts");
   require_in_range(tuning_tasks, 1, kMaxTasks, "tuning_tasks");
   require_at_least(prior_steps, -1, "prior_steps");
@@ -479,24 +496,30 @@ ModelTasks model_tasks(const std::string& path) {
       throw Error(path, "metadata.family", e.message());
     }
   }
-  tasks.grid = static_cast<int>(root.at("model").at("grid").integer(3, 64));
+  // MDP priors read features only: no grid (0).
+  tasks.grid = static_cast<int>(root.at("model").at("grid").integer(tasks.family == TaskFamily::Mdp ? 0 : 3, 64));
   return tasks;
 }
 
 void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool all_test_tasks, bool all_tuning_tasks) {
   const worlds::TaskSet set = worlds::read_task_set(directory);
   config.task_set = directory;
-  config.family = set.family == "sprite" ? TaskFamily::Sprite : TaskFamily::Grid;
+  config.family = set.family == "sprite" ? TaskFamily::Sprite
+                  : set.family == "mdp"  ? TaskFamily::Mdp
+                                         : TaskFamily::Grid;
   config.grid = set.size;
   const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
+  const auto tasks_of = [](TaskFamily family, int grid) {
+    return family == TaskFamily::Mdp
+               ? std::string("MDPs")
+               : std::to_string(grid) + "x" + std::to_string(grid) + " " + to_string(family) + " worlds";
+  };
   if (!model.empty()) {
     const ModelTasks of = model_tasks(model);
-    const std::string size = std::to_string(set.size) + "x" + std::to_string(set.size);
     if (of.family != config.family || of.grid != set.size)
       throw Error(model, "task_set",
-                  "was meta-trained on " + std::to_string(of.grid) + "x" + std::to_string(of.grid) + " " +
-                      to_string(of.family) + " worlds; the set's are " + size + " " + to_string(config.family) +
-                      " worlds");
+                  "was meta-trained on " + tasks_of(of.family, of.grid) + "; the set holds " +
+                      tasks_of(config.family, set.size));
   }
   if (all_test_tasks) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
   if (all_tuning_tasks) config.tuning_tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Validation).size());
@@ -521,12 +544,14 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   IrlEvalConfig mandril = config;
   mandril.methods = {"mandril"}, mandril.shots = {shots};
   mandril.validate();
+  if (config.family == TaskFamily::Mdp)
+    throw Error("", "task_set", "adapted rewards in worlds (for planning) need world tasks, not MDPs");
   const RewardPrior prior = RewardPrior::load(config.prior);
   const std::vector<TestTask> tuning = tuning_tasks(config);
   // A prior with a learned precision adapts by its rule, MAP: nothing to tune.
   const bool by_map = prior.has_learned_precision();
   const Adaptation adaptation = by_map ? Adaptation{}
-                                       : tune([&](const worlds::GridScene&, int) { return prior; },
+                                       : tune([&](const worlds::MetaTask&, int) { return prior; },
                                               prior_candidates(config.prior_steps), tuning, shots)
                                              .first;
   std::vector<AdaptedTask> out;
@@ -558,23 +583,24 @@ class Methods {
   Methods(const IrlEvalConfig& config, const std::vector<TestTask>& tuning, IrlEvalReport& report) : config_(config) {
     if (uses("mandril") || uses("mandril-risk") || uses("mandril-map")) {  // mandril-risk adapts as mandril does
       prior_ = RewardPrior::load(config.prior);
-      init_["mandril"] = [this](const worlds::GridScene&, int) { return *prior_; };
+      init_["mandril"] = [this](const worlds::MetaTask&, int) { return *prior_; };
       candidates_["mandril"] = prior_candidates(config.prior_steps);
     }
     // scratch: the prior's architecture and width, freshly initialised per task.
-    const std::string family_default = config.family == TaskFamily::Grid ? "mlp" : "cnn";
+    const std::string family_default = config.family == TaskFamily::Sprite ? "cnn" : "mlp";
     const std::string arch =
         prior_ ? prior_->metadata().at("model").value("architecture", family_default) : family_default;
     const int hidden = prior_ ? prior_->metadata().at("model").value("hidden", 32) : 32;
     if (uses("scratch")) {
-      init_["scratch"] = [arch, hidden](const worlds::GridScene& a, int j) {
-        return RewardPrior::random(arch, a, 1000 + j, 0.1, hidden);
+      init_["scratch"] = [arch, hidden](const worlds::MetaTask& envs, int j) {
+        return envs.support_mdp ? RewardPrior::random(arch, *envs.support_mdp, 1000 + j, 0.1, hidden)
+                                : RewardPrior::random(arch, envs.support, 1000 + j, 0.1, hidden);
       };
       candidates_["scratch"] = baseline_candidates();
     }
     if (uses("pretrain-all")) {
       pretrained_ = RewardPrior::load(config.pretrained);
-      init_["pretrain-all"] = [this](const worlds::GridScene&, int) { return *pretrained_; };
+      init_["pretrain-all"] = [this](const worlds::MetaTask&, int) { return *pretrained_; };
       candidates_["pretrain-all"] = baseline_candidates();
     }
     for (const auto& [method, from] : init_)
@@ -618,9 +644,15 @@ class Methods {
     if (method == "mandril-map") return {prior_->map_adapted(a, demos, implicit_steps_.at(k)).reward(b), {}};
     const std::string from = method == "mandril-risk" ? "mandril" : method;
     // A prior with a learned precision is adapted by its rule, MAP, and its posterior is centred there.
+    if (t.envs.support_mdp) {  // mlp and linear priors on MDPs: gradient steps only (the methods are checked)
+      const Adaptation& adaptation = chosen_.at({from, k});
+      const RewardPrior start = init_.at(from)(t.envs, j);
+      const int steps = adaptation.steps >= 0 ? adaptation.steps : start.inner_steps();
+      return {reward_in_b(path_in_a(start, t.envs, demos, adaptation, {steps}).front(), t.envs), {}};
+    }
     const RewardPrior model = method == "mandril-risk" && prior_->has_learned_precision()
                                   ? prior_->map_adapted(a, demos)
-                                  : init_.at(from)(a, j).adapted(a, demos, chosen_.at({from, k}));
+                                  : init_.at(from)(t.envs, j).adapted(a, demos, chosen_.at({from, k}));
     Estimate e{model.reward(b), {}};
     if (method == "mandril-risk" && e.reward.allFinite())
       e.sd = model.with_posterior(a, demos, config_.prior_precision).reward_sd(b);
@@ -634,7 +666,7 @@ class Methods {
 
   const IrlEvalConfig& config_;
   std::optional<RewardPrior> prior_, pretrained_;
-  std::map<std::string, std::function<RewardPrior(const worlds::GridScene&, int)>> init_;
+  std::map<std::string, std::function<RewardPrior(const worlds::MetaTask&, int)>> init_;
   std::map<std::string, std::vector<Candidate>> candidates_;
   std::map<std::pair<std::string, int>, Adaptation> chosen_;
   std::map<int, int> implicit_steps_;
@@ -643,13 +675,13 @@ class Methods {
 
 // The row of `method` on test task `j` at K = `k`, from its estimate; counts
 // a diverged estimate in report.tuning["diverged"].
-IrlEvalRow score_row(const IrlEvalConfig& config, const std::string& method, int k, int j, const worlds::GridScene& b,
+IrlEvalRow score_row(const IrlEvalConfig& config, const std::string& method, int k, int j, const worlds::MetaTask& envs,
                      const Estimate& e, IrlEvalReport& report) {
   int diverged = 0;
-  const Score s = score_on_b(b, e.sd.size() ? risk_averse_reward(e.reward, e.sd, config.risk) : e.reward, &diverged);
+  const Score s = score_on_b(envs, e.sd.size() ? risk_averse_reward(e.reward, e.sd, config.risk) : e.reward, &diverged);
   IrlEvalRow row{method, k, j, s.evd, s.success, s.obstacle_auc, s.argmax};
   if (e.sd.size()) {
-    const SdCalibration c = sd_calibration(worlds::true_reward(b), e.reward, e.sd);
+    const SdCalibration c = sd_calibration(worlds::true_reward(envs.query), e.reward, e.sd);
     row.sd_coverage = c.coverage, row.sd_error_auc = c.error_auc;
   }
   if (diverged) {
@@ -658,6 +690,15 @@ IrlEvalRow score_row(const IrlEvalConfig& config, const std::string& method, int
     count[method] = count.value(method, 0) + 1;
   }
   return row;
+}
+
+// Refuses the methods that read worlds (object types, goal cells, a posterior over a typed head) on MDP tasks.
+void check_mdp_methods(const IrlEvalConfig& config) {
+  for (const std::string& m : config.methods)
+    if (m != "mandril" && m != "scratch" && m != "pretrain-all" && m != "linear")
+      throw Error("", "methods",
+                  m + " reads worlds (object types, roles or a typed head); on MDP tasks use mandril, scratch, "
+                      "pretrain-all or linear");
 }
 
 }  // namespace
@@ -669,6 +710,7 @@ IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
   const std::size_t resumed = report.rows.size();
   const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
   const std::vector<TestTask> tasks = evaluated_tasks(config);
+  if (config.family == TaskFamily::Mdp) check_mdp_methods(config);
   const Methods methods(config, tuning, report);
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();
@@ -687,7 +729,7 @@ IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
           continue;
         }
         const Estimate e = methods.estimate(method, tasks[j], k, j);
-        report.rows.push_back(score_row(config, method, k, j, tasks[j].envs.query, e, report));
+        report.rows.push_back(score_row(config, method, k, j, tasks[j].envs, e, report));
         progress.update(++done, method + " K=" + std::to_string(k));
         checkpoint.save(report, false);
       }

@@ -108,6 +108,14 @@ bool goal_reachable_everywhere(const GridScene& scene) {
   return true;
 }
 
+TabularMdp support_mdp(const MetaTask& task) { return task.support_mdp ? *task.support_mdp : grid_mdp(task.support); }
+
+TabularMdp query_mdp(const MetaTask& task) { return task.query_mdp ? *task.query_mdp : grid_mdp(task.query); }
+
+std::vector<int> support_starts(const MetaTask& task) {
+  return task.support_mdp ? std::vector<int>{} : start_cells(task.support);
+}
+
 MetaTask MetaTaskStream::task(std::uint64_t batch, std::uint64_t index) const {
   Rng rng = root_.split(batch).split(index);
   const GridTask task = sample_task(rng);

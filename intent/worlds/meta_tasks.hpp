@@ -60,7 +60,18 @@ struct MetaTask {
   /// Demonstrations recorded in A and in B (a task set's files, worlds/task_set.hpp); where absent,
   /// learners sample them from the world's true reward. The streams never record any.
   std::optional<Demonstrations> support_demos, query_demos;
+  /// A task set's intent.mdp files in place of the worlds (`support` and `query` then default scenes):
+  /// tabular MDPs with per-state features, and a true reward where one is demonstrated or scored.
+  std::optional<TabularMdp> support_mdp, query_mdp;
 };
+
+/// A's tabular MDP: the task's own MDP, else grid_mdp of its support world.
+TabularMdp support_mdp(const MetaTask& task);
+/// B's tabular MDP: the task's own MDP, else grid_mdp of its query world.
+TabularMdp query_mdp(const MetaTask& task);
+/// Where demonstrations in A start: the support world's start_cells; empty
+/// (drawn from the MDP's start distribution) for an MDP.
+std::vector<int> support_starts(const MetaTask& task);
 
 /// A family's on-the-fly task stream: task i of batch t depends only on the
 /// stream's settings and (t, i), so a batch is the same however it is split

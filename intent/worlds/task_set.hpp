@@ -1,9 +1,10 @@
 #pragma once
 // Task sets (docs/formats.md, intent.tasks): meta-learning tasks that a user
 // brings or that `intent tasks` exports. A directory holds the index
-// tasks.json and the files it names: per task its support world A and query
-// world B (intent.world), optionally the demonstrations recorded in each
-// (intent.demos), and the split the task belongs to.
+// tasks.json and the files it names: per task its support environment A and
+// query environment B (intent.world files, or intent.mdp files with
+// per-state features: one kind throughout), optionally the demonstrations
+// recorded in each (intent.demos), and the split the task belongs to.
 
 #include <string>
 #include <vector>
@@ -31,10 +32,11 @@ struct TaskSetEntry {
 };
 
 struct TaskSet {
-  std::string index;                ///< the index file read, for messages
-  std::string family;               ///< of every world: grid, sprite or nav2d
-  int size = 0;                     ///< N of every world
-  std::vector<TaskSetEntry> tasks;  ///< in the index's order
+  std::string index;                       ///< the index file read, for messages
+  std::string family;                      ///< of every world: grid, sprite or nav2d; "mdp" for a set of MDPs
+  int size = 0;                            ///< N of every world; 0 for MDPs
+  std::vector<std::string> feature_names;  ///< of every MDP (the index's "feature_names" when given); worlds: none
+  std::vector<TaskSetEntry> tasks;         ///< in the index's order
 
   /// The tasks of `split`, in the index's order (empty when none).
   std::vector<const TaskSetEntry*> of(TaskSetSplit split) const;
@@ -47,11 +49,13 @@ std::string task_set_index(const std::string& directory);
 /// relative to the directory, or absolute). Throws intent::Error naming the
 /// index and the entry's field (e.g. "tasks[3].query_demos"), or the file
 /// named, when: the index is not an intent.tasks document of version 1, it
-/// lists no task, a world or demonstrations file is missing or invalid,
-/// worlds differ in family or size, demonstrations do not fit their world,
-/// a world without a task (no true reward) has no demonstrations recorded,
-/// or a validation or test task's query world has no task (those are scored
-/// under B's true reward).
+/// lists no task, a world, MDP or demonstrations file is missing or invalid,
+/// worlds and MDPs are mixed, worlds differ in family or size, MDPs in their
+/// feature names (or from the index's "feature_names") or have none,
+/// demonstrations do not fit their environment, one without a true reward
+/// (a world without a task, an MDP without "reward") has no demonstrations
+/// recorded, or a validation or test task's query has none (those are
+/// scored under B's true reward).
 TaskSet read_task_set(const std::string& directory);
 
 }  // namespace intent::worlds

@@ -78,7 +78,7 @@ class ImplicitLearner final : public MetaLearner {
     Rng rng = Rng(config_.seed).split(t).split(i).split(7);
     const TaskDraw d = draw(config_, config_.seed, t, i);
     const TaskData task = task_data(tasks_.train(t, i, d.slip), d.k, query_count(config_), rng, d.demonstrator);
-    const worlds::TabularMdp a = worlds::grid_mdp(task.support_scene), b = worlds::grid_mdp(task.query_scene);
+    const worlds::TabularMdp &a = task.support_mdp, &b = task.query_mdp;
     const bool by_return = config_.query == QueryLoss::Return;
     DemoStatistics query_demos = task.query_demos;
     if (by_return) query_demos.visitation.setZero();
@@ -114,7 +114,7 @@ class ImplicitLearner final : public MetaLearner {
     double success = 0.0;
     const Eigen::VectorXd mean = block_values(model_), precision = precisions();
     for (const TaskData& task : validation_) {
-      const worlds::TabularMdp a = worlds::grid_mdp(task.support_scene), b = worlds::grid_mdp(task.query_scene);
+      const worlds::TabularMdp &a = task.support_mdp, &b = task.query_mdp;
       MaxEntObjective support(a, {task.support_demos});
       const LinearMapResult map = linear_map(support, head_jacobian(model_, task.support_obs), mean, precision);
       const Eigen::VectorXd r = head_jacobian(model_, task.query_obs) * map.weights;

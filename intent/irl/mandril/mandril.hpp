@@ -19,12 +19,16 @@
 
 namespace intent::irl::mandril {
 
+struct Observation;  // reward_model.hpp: what a model sees of an environment
+struct ModelSpec;    // model_spec.hpp
+
 /// The task families of meta-training and evaluation.
 enum class TaskFamily {
   Sprite,  ///< SpriteWorld: rewards read from the rendered pixels
   Grid,    ///< gridworlds: rewards read from per-cell features
+  Mdp,     ///< a task set's MDPs (MetaTrainConfig::task_set): rewards read from per-state features
 };
-/// "sprite" | "grid".
+/// "sprite" | "grid" | "mdp".
 std::string to_string(TaskFamily family);
 /// Throws intent::Error naming `field` for another name.
 TaskFamily parse_task_family(const std::string& name, const std::string& field = "family");
@@ -32,7 +36,8 @@ TaskFamily parse_task_family(const std::string& name, const std::string& field =
 /// The task stream of `family` and `split`: SpriteTaskStream or
 /// GridTaskStream over the family's default scenes with N = `size`, object
 /// counts `counts` and `slip` (the probability that a move goes to a random
-/// neighbour instead, in [0, 1)).
+/// neighbour instead, in [0, 1)). Throws intent::Error for the mdp family,
+/// which only task sets hold.
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
                                                     int size, worlds::ObjectCounts counts = worlds::ObjectCounts::Fixed,
                                                     double slip = 0.0);
@@ -118,8 +123,9 @@ struct MetaTrainConfig : MetaLearningConfig {
   /// instead of the family's streams: training task (t · meta_batch + i) mod
   /// its count at task i of iteration t, validation on (at most
   /// validation_tasks of) its validation tasks, none when it has none. The
-  /// set decides the family (sprite for sprite worlds, else grid) and the
-  /// grid size; its worlds their slip (`slips` must stay {0}). Empty: none.
+  /// set decides the family (sprite for sprite worlds, mdp for MDPs, else
+  /// grid) and the grid size (0 for MDPs); its worlds their slip (`slips`
+  /// must stay {0}). Empty: none.
   std::string task_set;
 
   /// Throws intent::Error naming the field for values out of range.
@@ -173,15 +179,27 @@ class RewardPrior {
   /// A randomly initialised model for scenes like `scene`, adapting with step `inner_lr`.
   static RewardPrior random(const std::string& architecture, const worlds::GridScene& scene, std::uint64_t seed,
                             double inner_lr, int hidden = 32);
+  /// A randomly initialised mlp or linear model of `mdp`'s features. Throws
+  /// intent::Error naming "architecture" for another.
+  static RewardPrior random(const std::string& architecture, const worlds::TabularMdp& mdp, std::uint64_t seed,
+                            double inner_lr, int hidden = 32);
 
   /// [N²] reward of `scene`. Throws intent::Error if the scene does not fit the model.
   Eigen::VectorXd reward(const worlds::GridScene& scene) const;
+  /// [S] reward of an MDP's states, read from its per-state features (mlp and
+  /// linear priors). Throws intent::Error naming the model's file for a
+  /// prior that reads pictures or object types, or another feature count.
+  Eigen::VectorXd reward(const worlds::TabularMdp& mdp) const;
   /// This model after `adaptation` on the MaxEnt loss of `demos` in `scene`
   /// (see Adaptation). A step that makes the rewards non-finite ends the
   /// adaptation: the diverged model is returned, its rewards non-finite.
   /// Throws intent::Error when the scene does not fit the model or the demos
   /// do not fit the scene, and for negative steps or Adam without a step size.
   RewardPrior adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                      const Adaptation& adaptation = {}) const;
+  /// The same in an MDP (its per-state features; mlp and linear priors).
+  /// Throws as reward(mdp) and adapted(scene) do.
+  RewardPrior adapted(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos,
                       const Adaptation& adaptation = {}) const;
   /// typed and typed-pixels priors: this model adapted by MAP instead of
   /// gradient steps: Newton to convergence (irl::linear_map: ||∇||∞ ≤ 1e-9,
@@ -207,6 +225,9 @@ class RewardPrior {
   /// The models after each of `at_steps` steps (ascending, each ≤ adaptation.steps
   /// when that is given) of one adaptation run: what a sweep over step counts needs.
   std::vector<RewardPrior> adaptation_path(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
+                                           const Adaptation& adaptation, const std::vector<int>& at_steps) const;
+  /// The same in an MDP (as adapted(mdp)).
+  std::vector<RewardPrior> adaptation_path(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos,
                                            const Adaptation& adaptation, const std::vector<int>& at_steps) const;
   /// This model with the Laplace posterior over its head (the last weight
   /// and bias, in which every architecture's reward is linear; typed: w, b
@@ -241,6 +262,12 @@ class RewardPrior {
 
  private:
   explicit RewardPrior(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+  // A fresh model of `spec` for tasks of `family`, adapting with step `inner_lr`.
+  static RewardPrior random_of(const ModelSpec& spec, const std::string& family, std::uint64_t seed, double inner_lr);
+  // adaptation_path in an environment already checked to fit: its MDP and what the model sees of it.
+  std::vector<RewardPrior> path_in(const worlds::TabularMdp& mdp, const Observation& obs,
+                                   const worlds::Demonstrations& demos, const Adaptation& adaptation,
+                                   const std::vector<int>& at_steps) const;
   // [P] per parameter of the posterior's block, the precision of the
   // implicit prior of `steps` gradient steps on the inner loss of K
   // demonstrations, per demonstration (the loss MaxEnt IRL minimises; K times

@@ -66,8 +66,8 @@ std::vector<Tensor> adapt(const RewardModel& model, const std::vector<Tensor>& t
 // ---------------------------------------------------------------------------
 namespace {
 
-constexpr std::array<EnumName<TaskFamily>, 2> kTaskFamilyNames{
-    {{TaskFamily::Sprite, "sprite"}, {TaskFamily::Grid, "grid"}}};
+constexpr std::array<EnumName<TaskFamily>, 3> kTaskFamilyNames{
+    {{TaskFamily::Sprite, "sprite"}, {TaskFamily::Grid, "grid"}, {TaskFamily::Mdp, "mdp"}}};
 constexpr std::array<EnumName<QueryLoss>, 3> kQueryLossNames{
     {{QueryLoss::Demos, "demos"}, {QueryLoss::Expected, "expected"}, {QueryLoss::Return, "return"}}};
 constexpr std::array<EnumName<AdaptedTensors>, 2> kAdaptedTensorsNames{
@@ -86,6 +86,7 @@ TaskFamily parse_task_family(const std::string& name, const std::string& field) 
 
 std::unique_ptr<worlds::MetaTaskStream> task_stream(TaskFamily family, std::uint64_t seed, worlds::TaskSplit split,
                                                     int size, worlds::ObjectCounts counts, double slip) {
+  if (family == TaskFamily::Mdp) throw Error("", "family", "MDP tasks come from a task set (task_set), not a stream");
   if (family == TaskFamily::Sprite) {
     worlds::SpriteWorldConfig config;
     config.size = size;
@@ -134,6 +135,10 @@ void MetaTrainConfig::validate() const {
   require_known(worlds::to_string(counts), "counts");
   if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
     throw Error("", "architecture", "grid worlds have no pixels; use mlp, typed or linear");
+  if (family == TaskFamily::Mdp && !architecture.empty() && architecture != "mlp" && architecture != "linear")
+    throw Error("", "architecture", "an MDP's states have features, not pictures or object types: use mlp or linear");
+  if (family == TaskFamily::Mdp && task_set.empty())
+    throw Error("", "family", "MDP tasks come from a task set (task_set)");
   if (support_demos.empty()) throw Error("", "support_demos", "expected at least one demonstration count");
   for (int k : support_demos) require_in_range(k, 1, 64, "support_demos");
   if (alpha_per_element && !learn_alpha) throw Error("", "alpha_per_element", "needs learn_alpha (learned step sizes)");
@@ -172,7 +177,7 @@ void MetaTrainConfig::validate() const {
     require_at_least(value, 1, field);
   require_finite(inner_lr, "inner_lr");
   require_positive(inner_lr, "inner_lr");
-  require_in_range(grid, 3, 64, "grid");
+  if (family != TaskFamily::Mdp) require_in_range(grid, 3, 64, "grid");
 }
 
 nlohmann::json MetaTrainConfig::to_json() const {
@@ -332,7 +337,7 @@ class MandrilLearner final : public MetaLearner {
     for (const TaskData& task : validation_) {
       validation_slots_[0].set_demos({task.support_demos});
       std::vector<Tensor> phi = model_.parameters();
-      const worlds::TabularMdp b = worlds::grid_mdp(task.query_scene);
+      const worlds::TabularMdp& b = task.query_mdp;
       bool diverged = false;
       for (std::size_t n = 0, done = 0; n < steps.size(); ++n) {
         // Without a graph to keep, one slot serves every step. A step that made the rewards non-finite
@@ -345,13 +350,16 @@ class MandrilLearner final : public MetaLearner {
         Eigen::VectorXd r = to_eigen(model_.forward(phi, task.query_obs));
         if (diverged || !r.allFinite()) r.setZero();
         evd[n].push_back(expected_value_difference(b, b.reward, r));
-        success[n] +=
-            success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+        if (task.has_worlds)
+          success[n] +=
+              success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
       }
     }
     std::vector<ValidationScore> out;
+    // MDPs have no goal cells: success is -1, "none", as without validation.
+    const bool worlds = validation_.front().has_worlds;
     for (std::size_t n = 0; n < steps.size(); ++n)
-      out.push_back({quantile(evd[n], 0.5), success[n] / static_cast<double>(validation_.size())});
+      out.push_back({quantile(evd[n], 0.5), worlds ? success[n] / static_cast<double>(validation_.size()) : -1.0});
     return out;
   }
 
@@ -462,13 +470,13 @@ void start_from(const std::string& path, RewardModel& model, std::vector<Tensor>
   }
 }
 
-// The architecture meta-training builds for scenes like `scene` (whose MDP is `mdp`).
-ModelSpec trained_spec(const MetaTrainConfig& config, const std::string& architecture, const worlds::GridScene& scene,
+// The architecture meta-training builds for tasks like `task` (whose A's MDP is `mdp`).
+ModelSpec trained_spec(const MetaTrainConfig& config, const std::string& architecture, const worlds::MetaTask& task,
                        const worlds::TabularMdp& mdp) {
   ModelSpec spec;
   spec.architecture = parse_architecture(architecture);
   spec.n_features = static_cast<int>(mdp.features.cols());
-  spec.n_terrain = scene.n_terrain_types();
+  spec.n_terrain = task.support_mdp ? 0 : task.support.n_terrain_types();
   spec.grid = config.grid;
   spec.hidden = config.hidden;
   return spec;
@@ -525,8 +533,8 @@ MetaTrainSummary meta_train(const MetaTrainConfig& requested, const std::string&
       config.architecture.empty() ? (config.family == TaskFamily::Sprite ? "cnn" : "mlp") : config.architecture;
 
   const worlds::MetaTask first = tasks.train(0, 0);
-  const worlds::TabularMdp mdp = worlds::grid_mdp(first.support);  // shared by every task of the family
-  RewardModel model(trained_spec(config, arch_name, first.support, mdp), config.seed);
+  const worlds::TabularMdp mdp = worlds::support_mdp(first);  // its dynamics shared by every task (MAML)
+  RewardModel model(trained_spec(config, arch_name, first, mdp), config.seed);
   std::vector<Tensor> log_alphas = initial_log_step_sizes(model, config);
   const std::size_t readout = model.spec().architecture == Architecture::TypedPixels ? RewardModel::kReadoutTensors : 0;
   if (!config.init.empty())

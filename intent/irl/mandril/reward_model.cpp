@@ -70,13 +70,24 @@ std::vector<ParamShape> shapes_of(const ModelSpec& s) {
 
 }  // namespace
 
-Observation observe(const worlds::GridScene& scene) {
-  Observation obs;
-  const Eigen::MatrixXd f = worlds::cell_features(scene);  // column-major [S × F]
-  obs.features = torch::empty({f.rows(), f.cols()}, kDouble);
-  auto acc = obs.features.accessor<double, 2>();
+namespace {
+
+// [S × F] double, row-major, of the column-major `f`.
+torch::Tensor feature_tensor(const Eigen::MatrixXd& f) {
+  torch::Tensor t = torch::empty({f.rows(), f.cols()}, kDouble);
+  auto acc = t.accessor<double, 2>();
   for (Eigen::Index s = 0; s < f.rows(); ++s)
     for (Eigen::Index j = 0; j < f.cols(); ++j) acc[s][j] = f(s, j);
+  return t;
+}
+
+}  // namespace
+
+Observation observe(const worlds::TabularMdp& mdp) { return {feature_tensor(mdp.features), {}}; }
+
+Observation observe(const worlds::GridScene& scene) {
+  Observation obs;
+  obs.features = feature_tensor(worlds::cell_features(scene));
   if (scene.family == "sprite") {
     static const worlds::SpriteRenderer renderer(10);
     const cv::Mat img = renderer.render(scene);

@@ -27,6 +27,8 @@ struct Observation {
 };
 /// The observation of `scene`: features always, the 10-px rendering for sprite scenes.
 Observation observe(const worlds::GridScene& scene);
+/// The observation of an MDP: its per-state features (no image).
+Observation observe(const worlds::TabularMdp& mdp);
 
 /// A reward model's architecture and parameters θ (double, requiring grad).
 ///

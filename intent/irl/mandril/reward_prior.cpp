@@ -50,6 +50,21 @@ struct RewardPrior::Impl {
 
 namespace {
 
+// Throws intent::Error naming the model's file when `mdp` is not what the
+// model reads: it reads pictures or object types (not an MDP's features), or
+// another number of features per state.
+void check_mdp_observable(const ModelSpec& spec, const worlds::TabularMdp& mdp, const std::string& source) {
+  if (reads_pixels(spec.architecture) || is_typed(spec.architecture))
+    throw Error(source, "metadata.model.architecture",
+                "a " + to_string(spec.architecture) +
+                    " prior reads worlds (pictures or object types), not an MDP's features: meta-train an mlp or "
+                    "linear prior on MDPs");
+  if (mdp.features.cols() != spec.n_features)
+    throw Error(source, "metadata.model.n_features",
+                "the prior reads " + std::to_string(spec.n_features) + " features per state; this MDP has " +
+                    std::to_string(mdp.features.cols()));
+}
+
 // Throws intent::Error naming the model's file when `scene` is not what the
 // model reads: per-cell features of another width, or no sprite picture of
 // the size a pixel model was trained on.
@@ -237,11 +252,33 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::G
   spec.n_terrain = scene.n_terrain_types();
   spec.grid = scene.size;
   spec.hidden = hidden;
+  return random_of(spec, scene.family, seed, inner_lr);
+}
+
+RewardPrior RewardPrior::random(const std::string& architecture, const worlds::TabularMdp& mdp, std::uint64_t seed,
+                                double inner_lr, int hidden) {
+  ModelSpec spec;
+  spec.architecture = parse_architecture(architecture);
+  spec.n_features = static_cast<int>(mdp.features.cols());
+  spec.hidden = hidden;
+  if (reads_pixels(spec.architecture) || is_typed(spec.architecture))
+    throw Error("", "architecture", "an MDP's states have features, not pictures or object types: use mlp or linear");
+  return random_of(spec, "mdp", seed, inner_lr);
+}
+
+RewardPrior RewardPrior::random_of(const ModelSpec& spec, const std::string& family, std::uint64_t seed,
+                                   double inner_lr) {
   RewardModel model(spec, seed);
   std::vector<Tensor> alphas(model.parameters().size(), torch::full({}, inner_lr, torch::kFloat64));
-  nlohmann::json meta{{"kind", "random"}, {"family", scene.family}, {"model", model.describe()}};
-  return RewardPrior(std::make_shared<const Impl>(
-      Impl{model, alphas, meta, 1, InnerLoss::Mean, "a randomly initialised " + architecture + " model", {}}));
+  nlohmann::json meta{{"kind", "random"}, {"family", family}, {"model", model.describe()}};
+  return RewardPrior(
+      std::make_shared<const Impl>(Impl{model,
+                                        alphas,
+                                        meta,
+                                        1,
+                                        InnerLoss::Mean,
+                                        "a randomly initialised " + to_string(spec.architecture) + " model",
+                                        {}}));
 }
 
 RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const worlds::Demonstrations& demos,
@@ -282,6 +319,12 @@ RewardPrior RewardPrior::map_adapted(const worlds::GridScene& scene, const world
   return RewardPrior(std::make_shared<const Impl>(std::move(impl)));
 }
 
+Eigen::VectorXd RewardPrior::reward(const worlds::TabularMdp& mdp) const {
+  check_mdp_observable(impl_->model.spec(), mdp, impl_->source);
+  torch::NoGradGuard no_grad;  // as reward(scene)
+  return to_eigen(impl_->model.forward(observe(mdp)));
+}
+
 Eigen::VectorXd RewardPrior::reward(const worlds::GridScene& scene) const {
   check_observable(impl_->model.spec(), scene, impl_->source);
   torch::NoGradGuard no_grad;  // non-finite values (a diverged adaptation) are returned as they are
@@ -299,18 +342,35 @@ RewardPrior RewardPrior::adapted(const worlds::GridScene& scene, const worlds::D
   return adaptation_path(scene, demos, adaptation, {steps}).front();
 }
 
+RewardPrior RewardPrior::adapted(const worlds::TabularMdp& mdp, const worlds::Demonstrations& demos,
+                                 const Adaptation& adaptation) const {
+  const int steps = adaptation.steps >= 0 ? adaptation.steps : impl_->inner_steps;
+  return adaptation_path(mdp, demos, adaptation, {steps}).front();
+}
+
 std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::GridScene& scene,
                                                       const worlds::Demonstrations& demos, const Adaptation& adaptation,
                                                       const std::vector<int>& at_steps) const {
+  check_observable(impl_->model.spec(), scene, impl_->source);
+  return path_in(worlds::grid_mdp(scene), observe(scene), demos, adaptation, at_steps);
+}
+
+std::vector<RewardPrior> RewardPrior::adaptation_path(const worlds::TabularMdp& mdp,
+                                                      const worlds::Demonstrations& demos, const Adaptation& adaptation,
+                                                      const std::vector<int>& at_steps) const {
+  check_mdp_observable(impl_->model.spec(), mdp, impl_->source);
+  return path_in(mdp, observe(mdp), demos, adaptation, at_steps);
+}
+
+std::vector<RewardPrior> RewardPrior::path_in(const worlds::TabularMdp& mdp, const Observation& obs,
+                                              const worlds::Demonstrations& demos, const Adaptation& adaptation,
+                                              const std::vector<int>& at_steps) const {
   if (at_steps.empty()) throw Error("", "at_steps", "expected at least one step count");
   for (std::size_t n = 0; n < at_steps.size(); ++n)
     if (at_steps[n] < 0 || (n > 0 && at_steps[n] < at_steps[n - 1]) ||
         (adaptation.steps >= 0 && at_steps[n] > adaptation.steps))
       throw Error("", "at_steps", "expected ascending step counts >= 0 (and within the adaptation's steps)");
   adaptation.validate();
-  check_observable(impl_->model.spec(), scene, impl_->source);
-  const worlds::TabularMdp mdp = worlds::grid_mdp(scene);
-  const Observation obs = observe(scene);
   std::vector<MaxEntSlot> slots;
   slots.emplace_back(mdp, 1);
   const DemoStatistics stats = demo_statistics(mdp, demos, RewardKind::State, "demos");

@@ -20,8 +20,16 @@ worlds::MetaTask family_task(const MetaTrainConfig& c, std::uint64_t stream_seed
   return task_stream(c.family, stream_seed, worlds::TaskSplit::Train, c.grid, c.counts, slip)->task(t, i);
 }
 
-bool same_dynamics(const worlds::GridScene& a, const worlds::GridScene& b) {
-  return a.slip == b.slip && a.horizon == b.horizon && a.discount == b.discount;
+// Whether two environments move alike: the solver slots MAML shares need one set of dynamics.
+bool same_dynamics(const worlds::TabularMdp& a, const worlds::TabularMdp& b) {
+  return a.n_states == b.n_states && a.n_actions == b.n_actions && a.horizon == b.horizon && a.discount == b.discount &&
+         a.transitions.row_ptr == b.transitions.row_ptr && a.transitions.col == b.transitions.col &&
+         a.transitions.value == b.transitions.value;
+}
+
+// Where demonstrations in B start: the query world's start cells; for an MDP its start distribution (empty).
+std::vector<int> query_starts(const worlds::MetaTask& task) {
+  return task.query_mdp ? std::vector<int>{} : worlds::start_cells(task.query);
 }
 
 // `recorded`'s demonstrations, or `count` of them drawn from `rng` when it holds more.
@@ -38,17 +46,21 @@ worlds::Demonstrations subset(const worlds::Demonstrations& recorded, int count,
 std::shared_ptr<const worlds::TaskSet> adopt_task_set(MetaTrainConfig& config) {
   if (config.task_set.empty()) return nullptr;
   auto set = std::make_shared<const worlds::TaskSet>(worlds::read_task_set(config.task_set));
-  config.family = set->family == "sprite" ? TaskFamily::Sprite : TaskFamily::Grid;
+  config.family = set->family == "sprite" ? TaskFamily::Sprite
+                  : set->family == "mdp"  ? TaskFamily::Mdp
+                                          : TaskFamily::Grid;
   config.grid = set->size;
   if (config.outer == OuterGradient::Maml) {
-    const worlds::GridScene& first = set->tasks.front().task.support;
-    for (std::size_t j = 0; j < set->tasks.size(); ++j)
-      for (const auto& [world, key] :
-           {std::pair{&set->tasks[j].task.support, "support"}, {&set->tasks[j].task.query, "query"}})
-        if (!same_dynamics(*world, first))
+    const worlds::TabularMdp first = worlds::support_mdp(set->tasks.front().task);
+    for (std::size_t j = 0; j < set->tasks.size(); ++j) {
+      const worlds::MetaTask& task = set->tasks[j].task;
+      for (const auto& [mdp, key] :
+           {std::pair{worlds::support_mdp(task), "support"}, {worlds::query_mdp(task), "query"}})
+        if (!same_dynamics(mdp, first))
           throw Error(set->index, "tasks[" + std::to_string(j) + "]." + key,
-                      "expected the first world's slip, horizon and discount: MAML's solver slots share one "
-                      "world's dynamics (--outer implicit solves each task's own)");
+                      "expected the first task's dynamics (states, actions, transitions, horizon, discount): "
+                      "MAML's solver slots share one (--outer implicit, for typed priors, solves each task's own)");
+    }
   }
   return set;
 }
@@ -88,7 +100,7 @@ worlds::GridScene TrainingTasks::readout_scene(int it, int i, int per_iteration)
 
 DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vector<int>& starts) {
   DemoStatistics stats;
-  stats.start = Eigen::VectorXd::Zero(mdp.n_states);
+  stats.start = starts.empty() ? mdp.start : Eigen::VectorXd::Zero(mdp.n_states);
   for (int s : starts) stats.start[s] += 1.0 / static_cast<double>(starts.size());
   stats.visitation = expected_visitation(mdp, optimal_policy(mdp, mdp.reward), stats.start);
   stats.count = 0;
@@ -98,20 +110,22 @@ DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vec
 TaskData task_data(const worlds::MetaTask& task, int support_k, int query_k, Rng& rng,
                    const Demonstrator& demonstrator) {
   TaskData d;
-  const worlds::TabularMdp a = worlds::grid_mdp(task.support), b = worlds::grid_mdp(task.query);
+  d.support_mdp = worlds::support_mdp(task), d.query_mdp = worlds::query_mdp(task);
+  const worlds::TabularMdp &a = d.support_mdp, &b = d.query_mdp;
   d.support_demos = demo_statistics(
       a, task.support_demos ? subset(*task.support_demos, support_k, rng)
                             : sample_demonstrations(a, a.reward, demonstrator.kind, support_k,
-                                                    worlds::start_cells(task.support), rng, demonstrator.rationality));
+                                                    worlds::support_starts(task), rng, demonstrator.rationality));
   if (query_k != 0 && task.query_demos)
     d.query_demos = demo_statistics(b, *task.query_demos);
   else if (query_k > 0)
-    d.query_demos = demo_statistics(
-        b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, worlds::start_cells(task.query), rng));
+    d.query_demos =
+        demo_statistics(b, sample_demonstrations(b, b.reward, ExpertKind::Optimal, query_k, query_starts(task), rng));
   else if (query_k < 0)
-    d.query_demos = expected_statistics(b, worlds::start_cells(task.query));
-  d.support_obs = observe(task.support);
-  d.query_obs = observe(task.query);
+    d.query_demos = expected_statistics(b, query_starts(task));
+  d.has_worlds = !task.support_mdp;
+  d.support_obs = d.has_worlds ? observe(task.support) : observe(a);
+  d.query_obs = d.has_worlds ? observe(task.query) : observe(b);
   d.support_scene = task.support;
   d.query_scene = task.query;
   return d;

@@ -45,22 +45,26 @@ class TrainingTasks {
 };
 
 /// meta_train's configuration with a task set's family (sprite for sprite
-/// worlds, else grid) and grid size, when config.task_set names one; the set
-/// read, or null. Throws intent::Error as worlds::read_task_set does, and
-/// naming the entry when MAML (outer maml) meets worlds whose dynamics
-/// (slip, horizon, discount) differ from the first's: its solver slots share one.
+/// worlds, mdp for MDPs, else grid) and grid size (0 for MDPs), when
+/// config.task_set names one; the set read, or null. Throws intent::Error as
+/// worlds::read_task_set does, and naming the entry when MAML (outer maml)
+/// meets an environment whose dynamics (states, actions, transitions,
+/// horizon, discount) differ from the first's: its solver slots share one.
 std::shared_ptr<const worlds::TaskSet> adopt_task_set(MetaTrainConfig& config);
 
-/// One task as the learner sees it: observations and demonstration statistics
-/// in A (support) and B (query), and B's scene for scoring.
+/// One task as the learner sees it: observations, MDPs and demonstration
+/// statistics in A (support) and B (query), and the worlds for scoring.
 struct TaskData {
   Observation support_obs, query_obs;
   DemoStatistics support_demos, query_demos;
-  worlds::GridScene support_scene, query_scene;
+  worlds::TabularMdp support_mdp, query_mdp;
+  worlds::GridScene support_scene, query_scene;  ///< default scenes for an MDP task (has_worlds false)
+  bool has_worlds = true;
 };
 
 /// The optimal expert's exact expected statistics in `mdp`, from a start drawn
-/// uniformly from `starts`: the limit of demo_statistics over many demonstrations.
+/// uniformly from `starts` (empty: from the MDP's start distribution): the
+/// limit of demo_statistics over many demonstrations.
 DemoStatistics expected_statistics(const worlds::TabularMdp& mdp, const std::vector<int>& starts);
 
 /// `support_k` demonstrations of `demonstrator` in A; in B, query_k optimal
