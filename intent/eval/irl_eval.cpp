@@ -49,18 +49,23 @@ using irl::mandril::TaskFamily;
 
 namespace {
 
-constexpr int kMaxShots = 16;
+constexpr int kMaxShots = 64;
+// Every task samples this many demonstrations in A, or the largest K when more: its first K are the same for
+// every K (and for runs before K could pass 16).
+constexpr int kSampledShots = 16;
 constexpr int kMaxTasks = 10000;  // of the evaluated and of the tuning tasks
 const std::vector<std::string> kMethods{"mandril",      "mandril-risk", "mandril-map", "scratch",
                                         "pretrain-all", "linear",       "tied-linear", "oracle-roles"};
 
-// A test task: environments A and B, and 16 demonstrations in A of which the first K are used.
+// A test task: environments A and B, and max(kSampledShots, largest K) demonstrations in A of which the first K
+// are used.
 struct TestTask {
   worlds::MetaTask envs;
   worlds::Demonstrations demos;
 };
 
-// `envs` with kMaxShots demonstrations in A: those it recorded, else sampled from the stream `seed`'s task j's rng.
+// `envs` with its demonstrations in A: those it recorded, else max(kSampledShots, the largest K) sampled from the
+// stream `seed`'s task j's rng.
 TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint64_t seed, int j) {
   TestTask t{std::move(envs), {}};
   if (t.envs.support_demos) {
@@ -69,7 +74,8 @@ TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint
   }
   const worlds::TabularMdp a = worlds::support_mdp(t.envs);
   Rng rng = Rng(seed).split(0xde305).split(j);
-  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, kMaxShots, worlds::support_starts(t.envs), rng,
+  const int count = std::max(kSampledShots, *std::max_element(config.shots.begin(), config.shots.end()));
+  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, count, worlds::support_starts(t.envs), rng,
                                   config.rationality);
   return t;
 }
@@ -435,7 +441,7 @@ void IrlEvalConfig::validate() const {
   }
   if (shots.empty()) throw Error("", "shots", "expected at least one demonstration count");
   for (int k : shots)
-    if (k < 1 || k > kMaxShots) throw Error("", "shots", "expected shots in 1..16, got " + std::to_string(k));
+    if (k < 1 || k > kMaxShots) throw Error("", "shots", "expected shots in 1..64, got " + std::to_string(k));
   if (tasks < 2) throw Error("", "tasks", "expected at least 2 tasks (for a confidence interval)");
   require_in_range(tasks, 2, kMaxTasks, "tasks");
   if (!(risk >= 0 && std::isfinite(risk))) throw Error("", "risk", "expected a finite number >= 0");

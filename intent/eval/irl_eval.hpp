@@ -69,7 +69,7 @@ struct IrlEvalConfig {
   /// one of its enum's values, grid outside [3, 64], a setting other than test-seen or test-unseen,
   /// tuning_tasks outside [1, 10000], prior_steps < -1, demonstrator not an ExpertKind, rationality
   /// not positive and finite, slip outside [0, 1), an unknown method or one without its model
-  /// file, shots outside 1..16, tasks outside [2, 10000], risk or prior_precision negative or not finite.
+  /// file, shots outside 1..64, tasks outside [2, 10000], risk or prior_precision negative or not finite.
   void validate() const;
 };
 

@@ -135,14 +135,17 @@ class World:
 class Task:
     name: str
     split: str
-    support: World
-    query: World
+    support: Optional[World]
+    query: Optional[World]
+    support_mdp: MDP
+    query_mdp: MDP
     support_demos: Optional[Demos]
     query_demos: Optional[Demos]
 
 class Tasks:
     family: str
     size: int
+    feature_names: List[str]
     @staticmethod
     def load(directory: str) -> Tasks: ...
     def __len__(self) -> int: ...

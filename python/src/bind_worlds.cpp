@@ -74,8 +74,9 @@ py::array_t<std::uint8_t> rgb_picture(const GridScene& w) {
 void bind_task_sets(py::module_& m) {
   using worlds::TaskSet;
   using worlds::TaskSetEntry;
-  py::class_<TaskSetEntry>(m, "Task", R"doc(One task of a task set: the support world A, the query world B, the
-demonstrations recorded in each (None where the set gives none) and its split.
+  py::class_<TaskSetEntry>(m, "Task", R"doc(One task of a task set: the support environment A and the query
+environment B (worlds, or MDPs in a set of intent.mdp files), the demonstrations recorded in each (None
+where the set gives none) and its split.
 
 Examples
 --------
@@ -86,9 +87,20 @@ Examples
       .def_property_readonly(
           "split", [](const TaskSetEntry& t) { return worlds::to_string(t.split); }, "train, validation or test")
       .def_property_readonly(
-          "support", [](const TaskSetEntry& t) { return t.task.support; }, "World A")
+          "support",
+          [](const TaskSetEntry& t) { return t.task.support_mdp ? std::nullopt : std::optional(t.task.support); },
+          "World A, or None in a set of MDPs")
       .def_property_readonly(
-          "query", [](const TaskSetEntry& t) { return t.task.query; }, "World B")
+          "query", [](const TaskSetEntry& t) { return t.task.query_mdp ? std::nullopt : std::optional(t.task.query); },
+          "World B, or None in a set of MDPs")
+      .def_property_readonly(
+          "support_mdp",
+          [](const TaskSetEntry& t) { return MdpPtr(std::make_shared<TabularMdp>(worlds::support_mdp(t.task))); },
+          "A's MDP: the set's, or the world's")
+      .def_property_readonly(
+          "query_mdp",
+          [](const TaskSetEntry& t) { return MdpPtr(std::make_shared<TabularMdp>(worlds::query_mdp(t.task))); },
+          "B's MDP: the set's, or the world's")
       .def_property_readonly(
           "support_demos", [](const TaskSetEntry& t) { return t.task.support_demos; }, "Demos recorded in A, or None")
       .def_property_readonly(
@@ -108,8 +120,9 @@ Examples
       .def_static("load", &worlds::read_task_set, py::arg("directory"),
                   "Reads the set in `directory` and every file its index names. Raises IntentError naming the "
                   "index and the entry's field, or the file, for anything the readers refuse.")
-      .def_readonly("family", &TaskSet::family, "grid, sprite or nav2d: of every world")
-      .def_readonly("size", &TaskSet::size, "N of every world")
+      .def_readonly("family", &TaskSet::family, "grid, sprite or nav2d: of every world; mdp for a set of MDPs")
+      .def_readonly("size", &TaskSet::size, "N of every world; 0 for MDPs")
+      .def_readonly("feature_names", &TaskSet::feature_names, "Of every MDP (empty for worlds)")
       .def("__len__", [](const TaskSet& s) { return s.tasks.size(); })
       .def(
           "__getitem__",

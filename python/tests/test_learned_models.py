@@ -118,6 +118,17 @@ def test_a_hand_made_task_set_meta_trains_from_python_and_its_prior_beats_linear
     assert paired["hi"] < 0, paired  # MandRIL's EVD below linear IRL's, the 95% CI of the difference too
 
 
+def test_a_task_set_of_mdps_holds_them_in_place_of_worlds(tmp_path):
+    subprocess.run([sys.executable, str(SOURCE / "scripts" / "objectworld-tasks.py"), str(tmp_path / "ow"), "--size",
+                    "6", "--objects", "4", "--train", "2", "--validation", "1", "--test", "1"], check=True)
+    tasks = intent.Tasks.load(str(tmp_path / "ow"))
+    assert (tasks.family, tasks.size, len(tasks)) == ("mdp", 0, 4)
+    assert tasks.feature_names[:2] == ["distance to outer colour 0", "distance to outer colour 1"]
+    test = tasks.split("test")[0]
+    assert test.support is None and test.query is None
+    assert test.support_mdp.n_states == 36 and test.query_mdp.n_actions == 5
+
+
 def test_a_progress_callback_that_raises_stops_meta_training_with_its_own_error(tmp_path):
     def stop(done, total):
         if done == 3:

@@ -144,11 +144,46 @@ TEST(CliTaskSet, TheExampleSetTrainsAPriorThatBeatsLinearIrlFromScratchOnItsTest
   EXPECT_LT(means.at("mandril"), 0.5 * means.at("linear"));
 }
 
-// DIR/tasks.json listing `tasks` (entries as the index holds them); returns DIR.
-std::string set_of(const TempDir& dir, const std::string& name, const nlohmann::json& tasks) {
+TEST(CliTaskSet, AnObjectworldSetOfMdpsTrainsAPriorThatBeatsLinearAndDeepIrlFromScratchAtOneDemonstration) {
+  // A slice of scripts/objectworld-benchmark.sh: Objectworld as intent.mdp files that no generator of intent
+  // wrote, rewards nonlinear in the features, 10x10 layouts.
+  TempDir dir;
+  const std::string set = dir.file("objectworld");
+  const std::string script = std::string(INTENT_SOURCE_DIR) + "/scripts/objectworld-tasks.py";
+  ASSERT_EQ(run_binary("/usr/bin/python3",
+                       script + " " + set + " --size 10 --objects 10 --train 64 --validation 8 --test 24 --seed 2")
+                .code,
+            0);
+  const Outcome trained =
+      intent("meta-train --task-set " + set + " --model mlp --iterations 400 --validate-every 100 " + "--out " +
+             dir.file("prior.pt"));
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  const Outcome evaluated = intent("eval irl --task-set " + set + " --prior " + dir.file("prior.pt") +
+                                   " --methods mandril,scratch,linear --shots 1 --out " + dir.file("eval"));
+  ASSERT_EQ(evaluated.code, 0) << evaluated.output;
+  const auto means = mean_evd_at_k1(dir.file("eval/results.csv"));
+  EXPECT_LT(means.at("mandril"), 0.6 * means.at("linear"));  // measured 1.00 against 3.24 and 3.36
+  EXPECT_LT(means.at("mandril"), 0.6 * means.at("scratch"));
+  // A prior of MDPs adapts from --mdp as well; methods that read worlds are refused on MDPs.
+  const std::string a = set + "/test-000-a.json";
+  ASSERT_EQ(intent("demos --mdp " + a + " --count 2 --out " + dir.file("d.json")).code, 0);
+  const Outcome inferred = intent("infer --mdp " + a + " --demos " + dir.file("d.json") + " --prior " +
+                                  dir.file("prior.pt") + " --out " + dir.file("r.json"));
+  EXPECT_EQ(inferred.code, 0) << inferred.output;
+  const Outcome tied = intent("eval irl --task-set " + set + " --prior " + dir.file("prior.pt") +
+                              " --methods tied-linear --shots 1 --out " + dir.file("eval2"));
+  EXPECT_EQ(tied.code, 2);
+  EXPECT_NE(tied.output.find("on MDP tasks use"), std::string::npos) << tied.output;
+}
+
+// DIR/tasks.json listing `tasks` (entries as the index holds them) and, when not null, `feature_names`; returns DIR.
+std::string set_of(const TempDir& dir, const std::string& name, const nlohmann::json& tasks,
+                   const nlohmann::json& feature_names) {
   const std::string set = dir.file(name);
   std::filesystem::create_directories(set);
-  std::ofstream(set + "/tasks.json") << nlohmann::json{{"format", "intent.tasks"}, {"version", 1}, {"tasks", tasks}};
+  nlohmann::json index{{"format", "intent.tasks"}, {"version", 1}, {"tasks", tasks}};
+  if (!feature_names.is_null()) index["feature_names"] = feature_names;
+  std::ofstream(set + "/tasks.json") << index;
   return set;
 }
 
@@ -176,6 +211,8 @@ TEST(CliTaskSet, AMalformedSetIsRefusedNamingTheFileAndTheFieldAndNothingIsWritt
             "trajectories": [{"states": [0, 24], "actions": [0, 0]}]})";
   using json = nlohmann::json;
   const json task = {{"support", a}, {"query", b}};
+  const std::string corridor = std::string(INTENT_SOURCE_DIR) + "/data/examples/corridor.mdp.json";
+  const json corridor_task = json::array({{{"support", corridor}, {"query", corridor}}});
   auto with = [&](const std::string& key, const std::string& value) {
     json t = task;
     t[key] = value;
@@ -185,6 +222,7 @@ TEST(CliTaskSet, AMalformedSetIsRefusedNamingTheFileAndTheFieldAndNothingIsWritt
     std::string name;
     json tasks;
     std::string expected;
+    json feature_names = nullptr;  // the index's, when not null
   };
   const std::vector<Case> cases{
       {"no-tasks", json::array(), "field 'tasks': expected at least one task"},
@@ -197,9 +235,11 @@ TEST(CliTaskSet, AMalformedSetIsRefusedNamingTheFileAndTheFieldAndNothingIsWritt
       {"demos", with("support_demos", dir.file("demos.json")), "demos.json"},
       {"no-train", with("split", "test"), "split train"},
       {"maml-slip", json::array({task, {{"support", slippery}, {"query", b}}}), "tasks[1].support"},
+      {"mixed", with("query", corridor), "field 'tasks[0].query': expected an intent.world file"},
+      {"features", corridor_task, "field 'tasks[0].support': expected an MDP with the features [\"speed\"]", {"speed"}},
   };
   for (const Case& c : cases) {
-    const std::string set = set_of(dir, c.name, c.tasks);
+    const std::string set = set_of(dir, c.name, c.tasks, c.feature_names);
     const Outcome refused =
         intent("meta-train --task-set " + set + " --iterations 2 --meta-batch 2 --out " + dir.file("prior.pt"));
     EXPECT_EQ(refused.code, 2) << c.name << ": " << refused.output;
