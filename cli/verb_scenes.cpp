@@ -41,21 +41,11 @@ cv::Mat contact_sheet(const std::vector<cv::Mat>& positives, const std::vector<c
   return sheet;
 }
 
-// The concept of --concept: a spec, or the N-th random concept of --concept-family.
-worlds::Concept chosen_concept(const ScenesArgs& args, worlds::ConceptSplit split) {
-  if (!args.concept_arg.empty() && args.concept_arg.find_first_not_of("0123456789") == std::string::npos) {
-    Rng rng = Rng(args.seed).split(std::stoull(args.concept_arg));
-    return worlds::sample_concept(worlds::parse_family(args.concept_family, "--concept-family"), split, rng);
-  }
-  return worlds::parse_concept(args.concept_arg);
-}
-
 void write_scenes(const ScenesArgs& args) {
   const worlds::ConceptSplit split = worlds::parse_concept_split(args.split);
-  const worlds::Concept concept = chosen_concept(args, split);
+  const worlds::Concept concept = worlds::named_concept(args.concept_arg, args.concept_family, split, args.seed);
   for (const char* sub : {"", "/positives", "/negatives"}) create_output_directory(args.out_dir + sub, "--out");
 
-  Rng rng = Rng(args.seed).split(0x5ce4e5);
   nlohmann::json index = new_document("intent.concept", 1);
   index["spec"] = concept.spec();
   index["description"] = concept.describe();
@@ -63,33 +53,23 @@ void write_scenes(const ScenesArgs& args) {
   index["seed"] = args.seed;
   index["scenes"] = nlohmann::json::array();
   std::vector<cv::Mat> row[2];
-  for (int label = 1; label >= 0; --label) {
-    const int count = label ? args.positives : args.negatives;
-    for (int i = 0; i < count; ++i) {
-      const bool hard = !label && i % 2 == 0;
-      worlds::TabletopScene scene;
-      if (label) {
-        scene = worlds::sample_positive(concept, split, rng);
-      } else if (hard) {
-        scene = worlds::sample_hard_negative(concept, split, rng);
-      } else {
-        do scene = worlds::sample_random_scene(split, rng);
-        while (worlds::concept_holds(concept, scene));
-      }
-      char stem[32];
-      std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
-      const std::string rel = std::string(label ? "positives/" : "negatives/") + stem;
-      const std::string base = args.out_dir + "/" + rel;
-      nlohmann::json doc = worlds::scene_to_json(scene);
-      doc["label"] = label;
-      doc["kind"] = label ? "positive" : (hard ? "hard negative" : "random negative");
-      doc["concept"] = concept.spec();
-      write_json_file(base + ".json", doc);
-      const cv::Mat image = worlds::render_tabletop(scene);
-      worlds::write_png(base + ".png", image);
-      index["scenes"].push_back({{"image", rel + ".png"}, {"label", label}, {"kind", doc["kind"]}});
-      if (i < 10) row[label].push_back(image);
-    }
+  int counts[2] = {0, 0};  // negatives, positives written
+  for (const worlds::LabelledScene& s :
+       worlds::concept_scenes(concept, split, args.positives, args.negatives, args.seed)) {
+    const int label = s.positive ? 1 : 0, i = counts[label]++;
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "%s-%03d", label ? "positive" : "negative", i);
+    const std::string rel = std::string(label ? "positives/" : "negatives/") + stem;
+    const std::string base = args.out_dir + "/" + rel;
+    nlohmann::json doc = worlds::scene_to_json(s.scene);
+    doc["label"] = label;
+    doc["kind"] = s.kind;
+    doc["concept"] = concept.spec();
+    write_json_file(base + ".json", doc);
+    const cv::Mat image = worlds::render_tabletop(s.scene);
+    worlds::write_png(base + ".png", image);
+    index["scenes"].push_back({{"image", rel + ".png"}, {"label", label}, {"kind", s.kind}});
+    if (i < 10) row[label].push_back(image);
   }
   write_json_file(args.out_dir + "/concept.json", index);
   worlds::write_png(args.out_dir + "/sheet.png", contact_sheet(row[1], row[0]));

@@ -20,7 +20,7 @@ set(INTENT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpret
 
 set(INTENT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/intent)
 pybind11_add_module(_intent src/core_module.cpp src/bind_mdp.cpp src/bind_solver.cpp src/bind_irl.cpp src/bind_worlds.cpp
-                    src/bind_planning.cpp)
+                    src/bind_planning.cpp src/bind_scenes.cpp)
 target_link_libraries(_intent PRIVATE intent_planning intent_irl intent_worlds)
 # intent.__march__: the instruction set the package was built for (INTENT_MARCH), which decides the last
 # bits of floating-point results and so whether a shipped table made by a native build reproduces exactly.

@@ -168,6 +168,26 @@ TabletopScene sample_random_negative(const Concept& concept, ConceptSplit split,
 /// A negative: a hard negative or, with probability 1/2, a random negative.
 TabletopScene sample_negative(const Concept& concept, ConceptSplit split, Rng& rng);
 
+/// A scene of a concept with what it is for the concept.
+struct LabelledScene {
+  TabletopScene scene;
+  bool positive = false;
+  std::string kind;  ///< "positive", "hard negative" or "random negative"
+};
+/// What `intent scenes` draws for `concept` in `split`: `positives`
+/// positives, then `negatives` negatives, alternately hard (the even ones)
+/// and random scenes where the concept does not hold; from `seed` alone.
+/// Throws intent::Error naming "positives" or "negatives" for a count
+/// outside [0, 10000].
+std::vector<LabelledScene> concept_scenes(const Concept& concept, ConceptSplit split, int positives, int negatives,
+                                          std::uint64_t seed);
+/// The concept `intent scenes --concept` names: a spec (parse_concept), or an
+/// index N, the N-th random concept of `family` in `split` for `seed`.
+/// Throws intent::Error naming "concept" for a bad spec, "concept_family"
+/// for a family that is not a ConceptFamily's name.
+Concept named_concept(const std::string& spec_or_index, const std::string& family, ConceptSplit split,
+                      std::uint64_t seed);
+
 /// Whether an object centred at (x, y) lies where the scene generator puts
 /// objects: kPlacementMargin from the border, kObjectSeparation from every
 /// object of `scene` but the one at index `except` (-1: none).

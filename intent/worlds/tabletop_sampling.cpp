@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "intent/common/error.hpp"
+#include "intent/common/option_checks.hpp"
 #include "intent/worlds/tabletop.hpp"
 #include "intent/worlds/tabletop_scene_building.hpp"
 
@@ -253,6 +254,29 @@ TabletopScene sample_random_negative(const Concept& c, ConceptSplit split, Rng& 
     TabletopScene s = sample_random_scene(split, rng);
     if (!concept_holds(c, s)) return s;
   }
+}
+
+std::vector<LabelledScene> concept_scenes(const Concept& concept, ConceptSplit split, int positives, int negatives,
+                                          std::uint64_t seed) {
+  require_in_range(positives, 0, 10000, "positives");
+  require_in_range(negatives, 0, 10000, "negatives");
+  Rng rng = Rng(seed).split(0x5ce4e5);
+  std::vector<LabelledScene> out;
+  for (int i = 0; i < positives; ++i) out.push_back({sample_positive(concept, split, rng), true, "positive"});
+  for (int i = 0; i < negatives; ++i)
+    out.push_back(i % 2 == 0 ? LabelledScene{sample_hard_negative(concept, split, rng), false, "hard negative"}
+                             : LabelledScene{sample_random_negative(concept, split, rng), false, "random negative"});
+  return out;
+}
+
+Concept named_concept(const std::string& spec_or_index, const std::string& family, ConceptSplit split,
+                      std::uint64_t seed) {
+  if (!spec_or_index.empty() && spec_or_index.size() < 19 &&
+      spec_or_index.find_first_not_of("0123456789") == std::string::npos) {
+    Rng rng = Rng(seed).split(std::stoull(spec_or_index));
+    return sample_concept(parse_family(family, "concept_family"), split, rng);
+  }
+  return parse_concept(spec_or_index, "concept");
 }
 
 bool placeable(const TabletopScene& scene, double x, double y, int except) {

@@ -15,6 +15,7 @@ from ._intent import (
     IntentError,
     IrlResult,
     Plan,
+    Scene,
     Solver,
     Task,
     Tasks,
@@ -29,6 +30,7 @@ from ._intent import (
     plan,
     reward_sd,
     risk_averse_reward,
+    scenes,
 )
 
 __all__ = [
@@ -37,6 +39,7 @@ __all__ = [
     "IntentError",
     "IrlResult",
     "Plan",
+    "Scene",
     "Solver",
     "Task",
     "Tasks",
@@ -48,6 +51,7 @@ __all__ = [
     "plan",
     "reward_sd",
     "risk_averse_reward",
+    "scenes",
     "RewardPrior",
     "GoalClassifier",
     "eval_irl",

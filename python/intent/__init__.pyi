@@ -152,6 +152,26 @@ class Tasks:
     def __getitem__(self, i: int) -> Task: ...
     def split(self, name: str) -> List[Task]: ...
 
+class Scene:
+    positive: bool
+    kind: str
+    objects: List[Dict[str, Any]]
+    zones: List[Tuple[int, float, float, float, float]]
+    @staticmethod
+    def load(path: str) -> Scene: ...
+    def render(self) -> npt.NDArray[np.uint8]: ...
+    def save_png(self, path: str) -> None: ...
+    def save(self, path: str) -> None: ...
+
+def scenes(
+    concept: str = "0",
+    concept_family: str = "present",
+    split: str = "test",
+    positives: int = 5,
+    negatives: int = 5,
+    seed: int = 0,
+) -> List[Scene]: ...
+
 class Plan:
     waypoints: FloatArray
     cost: float

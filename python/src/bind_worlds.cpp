@@ -57,9 +57,9 @@ Examples
 >>> world.render().shape  # 40-px sprite cells, and a caption strip below
 (402, 320, 3))doc";
 
-// [H, W, 3] uint8 RGB of render_scene's BGR picture.
-py::array_t<std::uint8_t> rgb_picture(const GridScene& w) {
-  const cv::Mat bgr = worlds::render_scene(w);
+}  // namespace
+
+py::array_t<std::uint8_t> rgb_array(const cv::Mat& bgr) {
   py::array_t<std::uint8_t> rgb({bgr.rows, bgr.cols, 3});
   auto out = rgb.mutable_unchecked<3>();
   for (int y = 0; y < bgr.rows; ++y)
@@ -69,6 +69,8 @@ py::array_t<std::uint8_t> rgb_picture(const GridScene& w) {
     }
   return rgb;
 }
+
+namespace {
 
 // intent.Task and intent.Tasks: a task set (worlds/task_set.hpp) as read.
 void bind_task_sets(py::module_& m) {
@@ -169,8 +171,9 @@ Examples
           py::arg("walls") = 4, py::arg("seed") = 0,
           "This world with `walls` walls added for the continuous planner, as `intent world --family nav2d "
           "--from world.json --walls W --seed K` adds them (every start cell that reached the goal still does)")
-      .def("render", &rgb_picture,
-           "[H, W, 3] uint8 RGB: the picture `intent world --png` writes (the cells, then a caption strip)")
+      .def(
+          "render", [](const GridScene& w) { return rgb_array(worlds::render_scene(w)); },
+          "[H, W, 3] uint8 RGB: the picture `intent world --png` writes (the cells, then a caption strip)")
       .def(
           "save_png",
           [](const GridScene& w, const std::string& path) { worlds::write_png(path, worlds::render_scene(w)); },

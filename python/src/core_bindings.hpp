@@ -5,7 +5,9 @@
 #include <memory>
 #include <string>
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <opencv2/core.hpp>
 
 #include "intent/worlds/demonstrations.hpp"
 #include "intent/worlds/mdp.hpp"
@@ -30,5 +32,9 @@ void bind_solver(py::module_& m);    ///< Solver, maxent_loss, maxent_hvp (bind_
 void bind_irl(py::module_& m);       ///< IrlResult, maxent_irl, reward_sd, rewards from files (bind_irl.cpp)
 void bind_worlds(py::module_& m);    ///< World (bind_worlds.cpp)
 void bind_planning(py::module_& m);  ///< Plan, plan (bind_planning.cpp)
+void bind_scenes(py::module_& m);    ///< Scene, scenes (bind_scenes.cpp)
+
+/// [H, W, 3] uint8 RGB of an 8-bit BGR picture (OpenCV's order), as the render() methods return it.
+py::array_t<std::uint8_t> rgb_array(const cv::Mat& bgr);
 
 }  // namespace intent::python

@@ -66,4 +66,5 @@ PYBIND11_MODULE(_intent, m) {
   bind_irl(m);
   bind_worlds(m);
   bind_planning(m);
+  bind_scenes(m);
 }

@@ -97,6 +97,28 @@ def test_reward_sd_is_the_clis_posterior_and_risk_aversion_keeps_the_goal(tmp_pa
         intent.reward_sd(mdp, demos, fit.reward, model="mlp")
 
 
+@pytest.mark.parametrize("concept,family,split", [("zone(yellow,3)", "present", "test"), ("2", "offset", "train")])
+def test_the_scenes_of_a_concept_are_the_ones_the_cli_draws_pixel_for_pixel(tmp_path, concept, family, split):
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "scenes", "--concept", concept, "--concept-family", family,
+                    "--split", split, "--positives", "3", "--negatives", "4", "--seed", "9", "--out",
+                    str(tmp_path / "cli")], check=True)
+    scenes = intent.scenes(concept, concept_family=family, split=split, positives=3, negatives=4, seed=9)
+    assert [s.positive for s in scenes] == [True] * 3 + [False] * 4
+    for i, scene in enumerate(scenes):
+        stem = f"positives/positive-{i:03d}" if scene.positive else f"negatives/negative-{i - 3:03d}"
+        scene.save_png(str(tmp_path / "py.png"))
+        assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli" / f"{stem}.png").read_bytes(), stem
+        scene.save(str(tmp_path / "py.json"))
+        cli_document = json.loads((tmp_path / "cli" / f"{stem}.json").read_text())
+        del cli_document["concept"]
+        assert json.loads((tmp_path / "py.json").read_text()) == cli_document
+        again = intent.Scene.load(str(tmp_path / "cli" / f"{stem}.json"))
+        assert np.array_equal(again.render(), scene.render()) and again.kind == scene.kind
+    with pytest.raises(intent.IntentError) as raised:
+        intent.scenes("3", concept_family="between")
+    assert raised.value.field == "concept_family"
+
+
 @pytest.mark.parametrize("family,split,counts", [("grid", None, "fixed"), ("grid", "test-unseen", "random"),
                                                  ("sprite", "test-unseen", "random")])
 def test_a_generated_world_is_the_one_the_cli_makes_pixel_for_pixel(tmp_path, family, split, counts):

@@ -177,6 +177,22 @@ def test_a_file_of_any_bytes_is_refused_as_bad_input(tmp_path_factory, content):
             assert str(e).isprintable() and e.file == str(path)
 
 
+@SETTINGS
+@given(concept=st.sampled_from(["0", "7", "near(3,17,14)", "zone(yellow,3)", "offset(1,2,3,4,5)", "99999999999999999999",
+                                "", "near(3", "zone(purple,1)"]) | st.text(max_size=8),
+       family=st.sampled_from(["present", "zone", "near", "offset", "between", ""]),
+       split=st.sampled_from(["train", "test", "validation"]), positives=st.integers(-2, 3) | st.just(10**6),
+       negatives=st.integers(-2, 3), seed=st.integers(0, 2**64 - 1))
+def test_scenes_of_any_concept_are_drawn_or_refused(concept, family, split, positives, negatives, seed):
+    try:
+        scenes = intent.scenes(concept, concept_family=family, split=split, positives=positives, negatives=negatives,
+                               seed=seed)
+    except intent.IntentError as e:
+        assert e.field in {"concept", "concept_family", "split", "positives", "negatives"}, str(e)
+    else:
+        assert [s.positive for s in scenes] == [True] * positives + [False] * negatives
+
+
 TASK_SET = EXAMPLES.parent.parent / "examples" / "task-set"
 # What an index entry may name: worlds of the example set (5x5), a world of another size, demonstrations of
 # another world, a file that is not there, and values of other types.
