@@ -135,6 +135,7 @@ void write_method_table(std::ostream& md, const eval::IrlEvalConfig& config, con
   const std::string setting = " (" + config.setting + ")";
   worlds::write_png(dir + "/evd.png", worlds::line_chart(charts[0], "EVD in B vs demonstrations" + setting,
                                                          "demonstrations K", "EVD (lower is better)", true));
+  if (mdps) return;  // no success or obstacle ranking to draw
   worlds::write_png(dir + "/success.png", worlds::line_chart(charts[1], "success in B vs demonstrations" + setting,
                                                              "demonstrations K", "success rate", true));
   worlds::write_png(dir + "/obstacle_auc.png",
@@ -243,7 +244,7 @@ void add_eval_verb(CLI::App& app) {
       "obstacle ranking in the rearranged B. The baselines' Adam step size, proximal weight and step count,\n"
       "and MandRIL's step count, are chosen per K on training-split tuning tasks. Writes results.csv,\n"
       "summary.md (means, medians, paired differences with bootstrap CIs, the catastrophic tasks), evd.png,\n"
-      "success.png and obstacle_auc.png into --out.");
+      "success.png and obstacle_auc.png (worlds only: an MDP has no goal cells) into --out.");
   irl->add_option("--family", args->family,
                   "Task family, sprite or grid (default: the one --prior or --pretrained was meta-trained on)");
   irl->add_option("--size", args->size, "Grid size N of the tasks (default: the models'; 8 without one)");

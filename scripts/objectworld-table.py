@@ -14,7 +14,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from paired_evd import bootstrap  # noqa: E402  (the same resampling as every paired table here)
+from paired_evd import paired_cells  # noqa: E402  (the same resampling as every paired table here)
 
 
 def main():
@@ -40,11 +40,7 @@ def main():
         first, second = evd.get((m, int(k))), evd.get((b, int(kb)))
         if not first or not second:
             continue
-        d = [first[t] - second[t] for t in sorted(first) if t in second]
-        lo, hi = bootstrap(d)
-        better = sum(x < 0 for x in d)
-        print(f"| {m} K={k} | {b} K={kb} | {statistics.fmean(d):.3f} | [{lo:.3f}, {hi:.3f}] | "
-              f"{statistics.median(d):.3f} | {better} / {len(d)} |")
+        print(f"| {m} K={k} | {b} K={kb} | {paired_cells([first[t] - second[t] for t in sorted(first) if t in second])} |")
 
 
 if __name__ == "__main__":

@@ -32,6 +32,13 @@ def bootstrap(d, resamples=10000, seed=0):
     return means[int(0.025 * resamples)], means[int(0.975 * resamples) - 1]
 
 
+def paired_cells(d):
+    """The cells of a paired row of differences `d` (negative: the first better): mean, CI, median, count."""
+    lo, hi = bootstrap(d)
+    better = sum(x < 0 for x in d)
+    return f"{statistics.fmean(d):.3f} | [{lo:.3f}, {hi:.3f}] | {statistics.median(d):.3f} | {better} / {len(d)}"
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("a")
@@ -43,11 +50,7 @@ def main():
     print("| K | mean A - B | 95% bootstrap CI | median | tasks A better |\n|---:|---:|---|---:|---:|")
     for k in sorted({k for k, _ in a} & {k for k, _ in b}):
         tasks = sorted(j for kk, j in a if kk == k and (k, j) in b)
-        d = [a[(k, j)] - b[(k, j)] for j in tasks]
-        lo, hi = bootstrap(d)
-        better = sum(x < 0 for x in d)
-        print(f"| {k} | {statistics.fmean(d):.3f} | [{lo:.3f}, {hi:.3f}] | {statistics.median(d):.3f} | "
-              f"{better} / {len(d)} |")
+        print(f"| {k} | {paired_cells([a[(k, j)] - b[(k, j)] for j in tasks])} |")
 
 
 if __name__ == "__main__":
