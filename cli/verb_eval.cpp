@@ -227,6 +227,25 @@ void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int si
   config.grid = size > 0 ? size : tasks.grid;
 }
 
+void add_task_set_option(CLI::App& verb, std::string& directory) {
+  CLI::Option* task_set =
+      verb.add_option("--task-set", directory,
+                      "Evaluate on this task set's test tasks and tune on its validation tasks (a directory with\n"
+                      "tasks.json: docs/formats.md) instead of the family's streams; --tasks and --tuning-tasks\n"
+                      "default to all of them, and demonstrations recorded in A are used")
+          ->check(CLI::ExistingDirectory);
+  for (const char* decided : {"--family", "--size", "--setting", "--counts", "--slip"})
+    task_set->excludes(verb.get_option(decided));
+}
+
+void choose_tasks(eval::IrlEvalConfig& config, const std::string& task_set, const std::string& family, int size,
+                  const CLI::App& verb) {
+  if (task_set.empty())
+    select_tasks(config, family, size);
+  else
+    eval::adopt_task_set(config, task_set, verb.count("--tasks") == 0, verb.count("--tuning-tasks") == 0);
+}
+
 void add_eval_verb(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluation protocols that write tables and plots");
   eval->require_subcommand(1);
@@ -278,20 +297,10 @@ void add_eval_verb(CLI::App& app) {
       ->capture_default_str();
   irl->add_option("--out", args->out, "Output directory (created if missing)")->required();
   irl->add_flag("--resume", c.resume, "Continue a killed run from OUT/eval.ckpt.json (same options)");
-  auto task_set_dir = std::make_shared<std::string>();
-  CLI::Option* task_set =
-      irl->add_option("--task-set", *task_set_dir,
-                      "Evaluate on this task set's test tasks and tune on its validation tasks (a directory with\n"
-                      "tasks.json: docs/formats.md) instead of the family's streams; --tasks and --tuning-tasks\n"
-                      "default to all of them, and demonstrations recorded in A are used")
-          ->check(CLI::ExistingDirectory);
-  for (const char* decided : {"--family", "--size", "--setting", "--counts", "--slip"})
-    task_set->excludes(irl->get_option(decided));
-  irl->callback([args, irl, task_set_dir] {
-    if (task_set_dir->empty())
-      select_tasks(args->config, args->family, args->size);
-    else
-      eval::adopt_task_set(args->config, *task_set_dir, irl->count("--tasks") == 0, irl->count("--tuning-tasks") == 0);
+  auto task_set = std::make_shared<std::string>();
+  add_task_set_option(*irl, *task_set);
+  irl->callback([args, irl, task_set] {
+    choose_tasks(args->config, *task_set, args->family, args->size, *irl);
     args->config.validate();
     create_output_directory(args->out, "--out");
     // Every run keeps its rows in the checkpoint until the results are written.

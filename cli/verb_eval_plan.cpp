@@ -41,8 +41,9 @@ std::string percent(int k, int n) {
 
 struct PlanEvalArgs {
   eval::PlanEvalConfig config;
-  std::string family;  ///< "": the prior's
-  int size = 0;        ///< 0: the prior's grid
+  std::string family;    ///< "": the prior's
+  int size = 0;          ///< 0: the prior's grid
+  std::string task_set;  ///< "": the streams; else a task set whose test worlds are planned in
   PlannerArgs planner_args;
   std::string out;
 };
@@ -85,11 +86,13 @@ std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& r
   const bool several = report.settings.size() > 2;  // "true" and more than one κ
   std::ostringstream md;
   md << "# Planning with MandRIL-inferred rewards\n\n"
-     << "Held-out " << irl::mandril::to_string(c.family) << " " << c.grid << "×" << c.grid << " " << c.setting
-     << " tasks (" << worlds::to_string(c.counts) << " object counts): " << args.config.shots
-     << " demonstrations in A, the prior `" << c.prior << "` adapted, applied to the rearranged B with "
-     << args.config.walls << " walls; " << planning::to_string(args.config.plan.planner) << " for "
-     << args.config.plan.time_s << " s, refine " << args.planner_args.refine << ", robot " << args.planner_args.robot
+     << "Held-out " << irl::mandril::to_string(c.family) << " " << c.grid << "×" << c.grid << " "
+     << (c.task_set.empty() ? c.setting + " tasks (" + worlds::to_string(c.counts) + " object counts)"
+                            : "test tasks of task set " + c.task_set)
+     << ": " << args.config.shots << " demonstrations in A, the prior `" << c.prior
+     << "` adapted, applied to the rearranged B with " << args.config.walls << " walls; "
+     << planning::to_string(args.config.plan.planner) << " for " << args.config.plan.time_s << " s, refine "
+     << args.planner_args.refine << ", robot " << args.planner_args.robot
      << ", from the start cell farthest from the true goal "
      << "to the argmax of the reward. Success: the path ends in the true goal cell, passes through no obstacle cell, "
         "and touches no "
@@ -126,8 +129,8 @@ std::string plan_summary(const PlanEvalArgs& args, const eval::PlanEvalReport& r
   return md.str();
 }
 
-void run_plan_eval(PlanEvalArgs& args) {
-  select_tasks(args.config.tasks, args.family, args.size);
+void run_plan_eval(PlanEvalArgs& args, const CLI::App& verb) {
+  choose_tasks(args.config.tasks, args.task_set, args.family, args.size, verb);
   args.config.plan = args.planner_args.applied_to(args.config.plan);
   args.config.validate();  // before anything is written
   create_output_directory(args.out, "--out");
@@ -276,7 +279,8 @@ void add_plan_evals(CLI::App& eval) {
   plan->add_option("--tuning-tasks", c.tuning_tasks, "Training-split tasks that choose the adaptation and the risk")
       ->capture_default_str();
   plan->add_option("--out", args->out, "Output directory")->required();
-  plan->callback([args] { run_plan_eval(*args); });
+  add_task_set_option(*plan, args->task_set);
+  plan->callback([args, plan] { run_plan_eval(*args, *plan); });
 
   auto goal = std::make_shared<GoalPlanEvalArgs>();
   CLI::App* goal_plan = eval.add_subcommand(

@@ -41,6 +41,13 @@ void add_deep_irl_eval(CLI::App& eval);
 /// `size` (0 for the model's grid; 8 without one). Throws intent::Error when
 /// `family` is not the model's.
 void select_tasks(eval::IrlEvalConfig& config, const std::string& family, int size);
+/// --task-set DIR of `eval irl` and `eval plan` into `directory`, refused beside the options the set decides
+/// (--family, --size, --setting, --counts, --slip).
+void add_task_set_option(CLI::App& verb, std::string& directory);
+/// select_tasks without a task set; with one, eval::adopt_task_set, every test and validation task of it
+/// unless `verb` was given --tasks or --tuning-tasks.
+void choose_tasks(eval::IrlEvalConfig& config, const std::string& task_set, const std::string& family, int size,
+                  const CLI::App& verb);
 /// --demo-policy, --rationality and --slip of the evaluated tasks (`eval irl`, `eval plan`).
 void add_demonstrator_options(CLI::App& verb, eval::IrlEvalConfig& config);
 /// --population, --elites and --iterations of the cross-entropy goal search

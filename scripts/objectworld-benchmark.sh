@@ -17,7 +17,7 @@ ITERATIONS=${ITERATIONS:-2000}
 INNER_LR=${INNER_LR:-0.1}
 HIDDEN=${HIDDEN:-32}
 SEED=${SEED:-0}
-WORK=${WORK:-$(mktemp -d)}
+WORK=${WORK:-build/objectworld}  # the task set and the prior (not shipped: 20 MB; the script remakes them)
 mkdir -p "$OUT"
 python3 scripts/objectworld-tasks.py "$WORK/tasks" --seed "$SEED"
 "$INTENT" meta-train --task-set "$WORK/tasks" --model mlp --iterations "$ITERATIONS" --inner-lr "$INNER_LR" \

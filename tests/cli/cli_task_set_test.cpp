@@ -142,6 +142,13 @@ TEST(CliTaskSet, TheExampleSetTrainsAPriorThatBeatsLinearIrlFromScratchOnItsTest
   const auto means = mean_evd_at_k1(dir.file("eval/results.csv"));
   ASSERT_EQ(means.count("mandril") + means.count("linear"), 2u);
   EXPECT_LT(means.at("mandril"), 0.5 * means.at("linear"));
+  // The set's test worlds, with walls added, are planned in too: a plan per task and reward (true, inferred).
+  const Outcome planned = intent("eval plan --task-set " + set + " --prior " + dir.file("prior.pt") +
+                                 " --tasks 3 --walls 2 --time 0.3 --out " + dir.file("plan"));
+  ASSERT_EQ(planned.code, 0) << planned.output;
+  EXPECT_NE(planned.output.find("test tasks of task set"), std::string::npos) << planned.output;
+  const std::string rows = slurp(dir.file("plan/results.csv"));
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 3 * 2) << rows;
 }
 
 TEST(CliTaskSet, AnObjectworldSetOfMdpsTrainsAPriorThatBeatsLinearAndDeepIrlFromScratchAtOneDemonstration) {
