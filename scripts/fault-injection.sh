@@ -84,9 +84,12 @@ timed() {
   echo $((SECONDS - start > 0 ? SECONDS - start : 1))
 }
 
-mkdir -p "$work/m" "$work/g" "$work/a" "$work/e"
+mkdir -p "$work/m" "$work/s" "$work/g" "$work/a" "$work/e"
 meta=("$bin" -q meta-train --family grid --model mlp --hidden 16 --iterations 400 --meta-batch 4 --inner-lr 0.5
   --validate-every 0 --seed 2 --checkpoint-every 0.05 --out "$work/m/prior.pt")
+# A task set (the hand-made example): the set's tasks in place of a stream, validation on its own.
+from_set=("$bin" -q meta-train --task-set examples/task-set --iterations 2000 --meta-batch 4 --validate-every 200
+  --seed 2 --checkpoint-every 0.05 --out "$work/s/prior.pt")
 goal=("$bin" -q goal meta-train --family tabletop --iterations 40 --pretrain-trunk 60 --meta-batch 2 --shots 1 --query 1 --channels 4
   --hidden 4 --validate-every 0 --seed 3 --checkpoint-every 0.05 --out "$work/g/goal.pt")
 # The anchored head from a given trunk: its background means are set before the first checkpoint.
@@ -97,6 +100,8 @@ evaluate=("$bin" -q eval irl --prior data/priors/sprite.pt --methods mandril,lin
 
 t=$(timed "${meta[@]}")
 kill_and_resume "meta-train" model "$work/m/prior.pt" "$t" "${meta[@]}"
+t=$(timed "${from_set[@]}")
+kill_and_resume "meta-train --task-set" model "$work/s/prior.pt" "$t" "${from_set[@]}"
 t=$(timed "${goal[@]}")
 kill_and_resume "goal meta-train" model "$work/g/goal.pt" "$t" "${goal[@]}"
 t=$(timed "${anchored[@]}")

@@ -31,7 +31,11 @@ TEST(IrlEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
   expect_field_refused(
       linear_only(), [](IrlEvalConfig& c) { c.grid = 2; }, "grid");
   expect_field_refused(
-      linear_only(), [](IrlEvalConfig& c) { c.shots = {17}; }, "shots");
+      linear_only(), [](IrlEvalConfig& c) { c.shots = {65}; }, "shots");
+  expect_field_refused(
+      linear_only(), [](IrlEvalConfig& c) { c.shots = {}; }, "shots");
+  expect_field_refused(  // MDP tasks exist only in task sets
+      linear_only(), [](IrlEvalConfig& c) { c.family = irl::mandril::TaskFamily::Mdp; }, "family");
   expect_field_refused(
       linear_only(), [](IrlEvalConfig& c) { c.tuning_tasks = 0; }, "tuning_tasks");
   expect_field_refused(

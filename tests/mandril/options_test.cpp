@@ -49,6 +49,18 @@ TEST(MetaTrainConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       MetaTrainConfig{}, [](MetaTrainConfig& c) { c.clip = kNan; }, "clip");
   expect_field_refused(
       MetaTrainConfig{}, [](MetaTrainConfig& c) { c.family = static_cast<TaskFamily>(7); }, "family");
+  expect_field_refused(  // MDP tasks exist only in task sets
+      MetaTrainConfig{}, [](MetaTrainConfig& c) { c.family = TaskFamily::Mdp; }, "family");
+  expect_field_refused(
+      MetaTrainConfig{},
+      [](MetaTrainConfig& c) { c.family = TaskFamily::Mdp, c.task_set = "set", c.architecture = "typed"; },
+      "architecture");
+  expect_field_refused(
+      MetaTrainConfig{},
+      [](MetaTrainConfig& c) {
+        c.task_set = "set", c.slips = {0.0, 0.1};
+      },
+      "slips");
   expect_field_refused(
       MetaTrainConfig{}, [](MetaTrainConfig& c) { c.query = static_cast<QueryLoss>(7); }, "query");
   expect_field_refused(
