@@ -41,3 +41,10 @@ def test_goal_eval_separates_relational_concepts_and_reports_the_gap_to_its_ceil
     assert len(aucs) == 3 and min(aucs) > 0.8, out  # near, offset, all: relational goals well above chance at K = 5
     gaps = [l for l in out.splitlines() if "ceiling - posterior" in l]
     assert len(gaps) == 6, out  # (near, offset, all) x K
+
+
+def test_a_prior_meta_trained_on_the_hand_written_task_set_beats_linear_irl_from_one_demonstration():
+    out = run("task_set.py")
+    assert "48 tasks of 5x5 grid worlds" in out and "meta-training 300/300" in out, out
+    line = next(l for l in out.splitlines() if l.startswith("K=1 mandril - linear"))
+    assert float(line.split("[")[1].split(",")[1].rstrip("]")) < 0, out
