@@ -528,7 +528,9 @@ void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool al
                       tasks_of(config.family, set.size));
   }
   if (all_test_tasks) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
-  if (all_tuning_tasks) config.tuning_tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Validation).size());
+  // A set without validation tasks keeps the count: the methods that tune then say the set has none.
+  const std::size_t validation = set.of(worlds::TaskSetSplit::Validation).size();
+  if (all_tuning_tasks && validation > 0) config.tuning_tasks = static_cast<int>(validation);
 }
 
 std::vector<worlds::MetaTask> evaluated_environments(const IrlEvalConfig& config) {
@@ -698,13 +700,20 @@ IrlEvalRow score_row(const IrlEvalConfig& config, const std::string& method, int
   return row;
 }
 
-// Refuses the methods that read worlds (object types, goal cells, a posterior over a typed head) on MDP tasks.
-void check_mdp_methods(const IrlEvalConfig& config) {
+// Refuses the methods that read what `tasks` lack: on MDP tasks, those that read worlds (object types, goal
+// cells, a posterior over a typed head); oracle-roles on a world without the task it reads the roles from.
+void check_methods_fit(const IrlEvalConfig& config, const std::vector<TestTask>& tasks) {
+  const bool oracle = std::find(config.methods.begin(), config.methods.end(), "oracle-roles") != config.methods.end();
   for (const std::string& m : config.methods)
-    if (m != "mandril" && m != "scratch" && m != "pretrain-all" && m != "linear")
+    if (config.family == TaskFamily::Mdp && m != "mandril" && m != "scratch" && m != "pretrain-all" && m != "linear")
       throw Error("", "methods",
                   m + " reads worlds (object types, roles or a typed head); on MDP tasks use mandril, scratch, "
                       "pretrain-all or linear");
+  for (std::size_t j = 0; oracle && j < tasks.size(); ++j)
+    if (!tasks[j].envs.support.task)
+      throw Error("", "methods",
+                  "oracle-roles reads the roles from A's task, and test task " + std::to_string(j) +
+                      "'s support world has none (only recorded demonstrations)");
 }
 
 }  // namespace
@@ -716,7 +725,7 @@ IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
   const std::size_t resumed = report.rows.size();
   const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
   const std::vector<TestTask> tasks = evaluated_tasks(config);
-  if (config.family == TaskFamily::Mdp) check_mdp_methods(config);
+  check_methods_fit(config, tasks);
   const Methods methods(config, tuning, report);
 
   const std::int64_t total = static_cast<std::int64_t>(config.tasks) * config.shots.size() * config.methods.size();

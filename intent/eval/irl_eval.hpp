@@ -107,7 +107,8 @@ ModelTasks model_tasks(const std::string& path);
 /// `config` set to evaluate on the task set in `directory`: its family
 /// (sprite for sprite worlds, else grid) and grid size, which must be those of
 /// the prior or pretrained model named (when one is); with `all_test_tasks`
-/// every test task of the set, with `all_tuning_tasks` every validation task.
+/// every test task of the set, with `all_tuning_tasks` every validation task
+/// (when it has any: the methods that tune then refuse a set without).
 /// Throws intent::Error as worlds::read_task_set does, and naming the model
 /// file when it was meta-trained on another family or grid size.
 void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool all_test_tasks, bool all_tuning_tasks);

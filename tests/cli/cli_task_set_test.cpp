@@ -110,6 +110,20 @@ TEST(CliTaskSet, AHandWrittenTwoTaskSetTeachesAPriorWhereAHeldOutRoomsGoalIs) {
   const std::vector<double> reward = nlohmann::json::parse(slurp(dir.file("reward.json"))).at("values");
   EXPECT_EQ(std::max_element(reward.begin(), reward.end()) - reward.begin(), 21);  // the charger's cell
   EXPECT_LT(std::max(reward[6], reward[17]), reward[3]);                           // stairs and puddle below the lamp
+
+  // Evaluated where A has only recorded demonstrations: linear IRL reads them; oracle-roles, which reads the
+  // roles from A's task, is refused.
+  std::filesystem::create_directories(dir.file("test-set"));
+  std::ofstream(dir.file("test-set/tasks.json")) << R"({"format": "intent.tasks", "version": 1, "tasks": [
+      {"split": "test", "support": "../two-a.json", "query": "../held-out.json", "support_demos": "../two-a-demos.json"},
+      {"split": "test", "support": "../one-a.json", "query": "../held-out.json"}]})";
+  const std::string eval =
+      "eval irl --task-set " + dir.file("test-set") + " --shots 1 --out " + dir.file("eval") + " --methods ";
+  const Outcome linear = intent(eval + "linear");
+  EXPECT_EQ(linear.code, 0) << linear.output;
+  const Outcome oracle = intent(eval + "oracle-roles");
+  EXPECT_EQ(oracle.code, 2);
+  EXPECT_NE(oracle.output.find("oracle-roles reads the roles from A's task"), std::string::npos) << oracle.output;
 }
 
 std::map<std::string, double> mean_evd_at_k1(const std::string& csv_path) {
