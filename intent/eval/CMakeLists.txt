@@ -2,6 +2,7 @@
 # the learners and the planners they measure. None of these sources includes LibTorch.
 add_library(intent_eval
   irl_eval.cpp
+  irl_eval_tasks.cpp
   irl_eval_summary.cpp
   deep_irl_eval.cpp
   plan_episodes.cpp

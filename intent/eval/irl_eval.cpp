@@ -15,14 +15,13 @@
 #include "intent/common/option_checks.hpp"
 #include "intent/common/progress.hpp"
 #include "intent/common/statistics.hpp"
+#include "intent/eval/irl_eval_tasks.hpp"
 #include "intent/irl/experts.hpp"
 #include "intent/irl/laplace.hpp"
 #include "intent/irl/mandril/mandril.hpp"
 #include "intent/irl/maxent.hpp"
 #include "intent/irl/maxent_irl.hpp"
 #include "intent/irl/metrics.hpp"
-#include "intent/worlds/sprite_tasks.hpp"
-#include "intent/worlds/task_set.hpp"
 
 namespace intent::eval {
 
@@ -37,79 +36,18 @@ using irl::obstacle_ranking_auc;
 using irl::RewardKind;
 using irl::RewardModelKind;
 using irl::risk_averse_reward;
-using irl::sample_demonstrations;
 using irl::sd_calibration;
 using irl::SdCalibration;
 using irl::success_rate;
 using irl::mandril::Adaptation;
-using irl::mandril::parse_task_family;
 using irl::mandril::RewardPrior;
-using irl::mandril::task_stream;
 using irl::mandril::TaskFamily;
 
 namespace {
 
-constexpr int kMaxShots = 64;
-// Every task samples this many demonstrations in A, or the largest K when more: its first K are the same for
-// every K (and for runs before K could pass 16).
-constexpr int kSampledShots = 16;
 constexpr int kMaxTasks = 10000;  // of the evaluated and of the tuning tasks
 const std::vector<std::string> kMethods{"mandril",      "mandril-risk", "mandril-map", "scratch",
                                         "pretrain-all", "linear",       "tied-linear", "oracle-roles"};
-
-// A test task: environments A and B, and max(kSampledShots, largest K) demonstrations in A of which the first K
-// are used.
-struct TestTask {
-  worlds::MetaTask envs;
-  worlds::Demonstrations demos;
-};
-
-// `envs` with its demonstrations in A: those it recorded, else max(kSampledShots, the largest K) sampled from the
-// stream `seed`'s task j's rng.
-TestTask test_task(const IrlEvalConfig& config, worlds::MetaTask envs, std::uint64_t seed, int j) {
-  TestTask t{std::move(envs), {}};
-  if (t.envs.support_demos) {
-    t.demos = *t.envs.support_demos;
-    return t;
-  }
-  const worlds::TabularMdp a = worlds::support_mdp(t.envs);
-  Rng rng = Rng(seed).split(0xde305).split(j);
-  const int count = std::max(kSampledShots, *std::max_element(config.shots.begin(), config.shots.end()));
-  t.demos = sample_demonstrations(a, a.reward, config.demonstrator, count, worlds::support_starts(t.envs), rng,
-                                  config.rationality);
-  return t;
-}
-
-// The first `count` tasks of `split` in config.task_set (`option` the count's name, for messages), their demos
-// sampled (where none are recorded) with seed `seed`. Throws intent::Error naming the set's index when it holds
-// fewer, or a task whose recorded demonstrations are fewer than the largest K.
-std::vector<TestTask> set_tasks(const IrlEvalConfig& config, worlds::TaskSetSplit split, int count, std::uint64_t seed,
-                                const std::string& option) {
-  const worlds::TaskSet set = worlds::read_task_set(config.task_set);
-  const std::vector<const worlds::TaskSetEntry*> entries = set.of(split);
-  if (static_cast<int>(entries.size()) < count)
-    throw Error(set.index, "tasks",
-                "holds " + std::to_string(entries.size()) + " " + worlds::to_string(split) + " tasks; " + option +
-                    " asks for " + std::to_string(count));
-  const int most = *std::max_element(config.shots.begin(), config.shots.end());
-  std::vector<TestTask> out;
-  for (int j = 0; j < count; ++j) {
-    const worlds::TaskSetEntry& entry = *entries[static_cast<std::size_t>(j)];
-    const auto& recorded = entry.task.support_demos;
-    if (recorded && static_cast<int>(recorded->trajectories.size()) < most)
-      throw Error(set.index, "tasks[" + std::to_string(entry.position) + "].support_demos",
-                  "holds " + std::to_string(recorded->trajectories.size()) +
-                      " demonstrations; K = " + std::to_string(most) + " needs as many");
-    out.push_back(test_task(config, entry.task, seed, j));
-  }
-  return out;
-}
-
-worlds::Demonstrations first(const worlds::Demonstrations& demos, int k) {
-  worlds::Demonstrations out = demos;
-  out.trajectories.resize(k);
-  return out;
-}
 
 struct Score {
   double evd, success, obstacle_auc;
@@ -449,102 +387,6 @@ void IrlEvalConfig::validate() const {
     throw Error("", "prior_precision", "expected a number >= 0 (0: the implicit prior of the gradient steps)");
 }
 
-namespace {
-
-// "validation": training-split tasks of a stream of their own, apart from the tuning tasks' and from
-// meta-training's (whose streams are keyed by the training seed alone).
-constexpr std::uint64_t kValidationStream = 0x7a1d0e7a1ULL;
-
-std::unique_ptr<worlds::MetaTaskStream> evaluated_stream(const IrlEvalConfig& config) {
-  if (config.setting == "validation")
-    return task_stream(config.family, config.seed ^ kValidationStream, worlds::TaskSplit::Train, config.grid,
-                       config.counts, config.slip);
-  return task_stream(config.family, config.seed, worlds::parse_split(config.setting), config.grid, config.counts,
-                     config.slip);
-}
-
-std::unique_ptr<worlds::MetaTaskStream> tuning_stream(const IrlEvalConfig& config) {
-  return task_stream(config.family, config.seed ^ 0x70e1ULL, worlds::TaskSplit::Train, config.grid, config.counts,
-                     config.slip);
-}
-
-std::vector<TestTask> tuning_tasks(const IrlEvalConfig& config) {
-  const std::uint64_t seed = config.seed ^ 0x70e1ULL;
-  if (!config.task_set.empty())
-    return set_tasks(config, worlds::TaskSetSplit::Validation, config.tuning_tasks, seed, "tuning_tasks");
-  const auto stream = tuning_stream(config);
-  std::vector<TestTask> out;
-  for (int j = 0; j < config.tuning_tasks; ++j)
-    out.push_back(test_task(config, stream->task(0, static_cast<std::uint64_t>(j)), seed, j));
-  return out;
-}
-
-std::vector<TestTask> evaluated_tasks(const IrlEvalConfig& config) {
-  if (!config.task_set.empty())
-    return set_tasks(config, worlds::TaskSetSplit::Test, config.tasks, config.seed, "tasks");
-  const auto stream = evaluated_stream(config);
-  std::vector<TestTask> out;
-  for (int j = 0; j < config.tasks; ++j)
-    out.push_back(test_task(config, stream->task(0, static_cast<std::uint64_t>(j)), config.seed, j));
-  return out;
-}
-
-}  // namespace
-
-ModelTasks model_tasks(const std::string& path) {
-  const nlohmann::json metadata = RewardPrior::load(path).metadata();  // a copy: the prior is a temporary
-  const JsonField root(metadata, path, "metadata");
-  ModelTasks tasks;
-  if (root.has("family")) {
-    try {
-      tasks.family = parse_task_family(root.at("family").string(), "metadata.family");
-    } catch (const Error& e) {
-      throw Error(path, "metadata.family", e.message());
-    }
-  }
-  // MDP priors read features only: no grid (0).
-  tasks.grid = static_cast<int>(root.at("model").at("grid").integer(tasks.family == TaskFamily::Mdp ? 0 : 3, 64));
-  return tasks;
-}
-
-void adopt_task_set(IrlEvalConfig& config, const std::string& directory, bool all_test_tasks, bool all_tuning_tasks) {
-  const worlds::TaskSet set = worlds::read_task_set(directory);
-  config.task_set = directory;
-  config.family = set.family == "sprite" ? TaskFamily::Sprite
-                  : set.family == "mdp"  ? TaskFamily::Mdp
-                                         : TaskFamily::Grid;
-  config.grid = set.size;
-  const std::string& model = !config.prior.empty() ? config.prior : config.pretrained;
-  const auto tasks_of = [](TaskFamily family, int grid) {
-    return family == TaskFamily::Mdp
-               ? std::string("MDPs")
-               : std::to_string(grid) + "x" + std::to_string(grid) + " " + to_string(family) + " worlds";
-  };
-  if (!model.empty()) {
-    const ModelTasks of = model_tasks(model);
-    if (of.family != config.family || of.grid != set.size)
-      throw Error(model, "task_set",
-                  "was meta-trained on " + tasks_of(of.family, of.grid) + "; the set holds " +
-                      tasks_of(config.family, set.size));
-  }
-  if (all_test_tasks) config.tasks = static_cast<int>(set.of(worlds::TaskSetSplit::Test).size());
-  // A set without validation tasks keeps the count: the methods that tune then say the set has none.
-  const std::size_t validation = set.of(worlds::TaskSetSplit::Validation).size();
-  if (all_tuning_tasks && validation > 0) config.tuning_tasks = static_cast<int>(validation);
-}
-
-std::vector<worlds::MetaTask> evaluated_environments(const IrlEvalConfig& config) {
-  std::vector<worlds::MetaTask> out;
-  for (const TestTask& t : evaluated_tasks(config)) out.push_back(t.envs);
-  return out;
-}
-
-std::vector<worlds::MetaTask> tuning_environments(const IrlEvalConfig& config) {
-  std::vector<worlds::MetaTask> out;
-  for (const TestTask& t : tuning_tasks(config)) out.push_back(t.envs);
-  return out;
-}
-
 void AdaptedRewardsOptions::validate() const { require_finite_at_least(prior_precision, 0.0, "prior_precision"); }
 
 std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots, const AdaptedRewardsOptions& options) {
@@ -555,7 +397,8 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
   if (config.family == TaskFamily::Mdp)
     throw Error("", "task_set", "adapted rewards in worlds (for planning) need world tasks, not MDPs");
   const RewardPrior prior = RewardPrior::load(config.prior);
-  const std::vector<TestTask> tuning = tuning_tasks(config);
+  const ProtocolTasks tasks = protocol_tasks(config, true, !options.tuning);
+  const std::vector<TestTask>& tuning = tasks.tuning;
   // A prior with a learned precision adapts by its rule, MAP: nothing to tune.
   const bool by_map = prior.has_learned_precision();
   const Adaptation adaptation = by_map ? Adaptation{}
@@ -563,7 +406,7 @@ std::vector<AdaptedTask> adapted_rewards(const IrlEvalConfig& config, int shots,
                                               prior_candidates(config.prior_steps), tuning, shots)
                                              .first;
   std::vector<AdaptedTask> out;
-  for (const TestTask& t : options.tuning ? tuning : evaluated_tasks(config)) {
+  for (const TestTask& t : options.tuning ? tuning : tasks.evaluated) {
     const worlds::Demonstrations demos = first(t.demos, shots);
     const RewardPrior model =
         by_map ? prior.map_adapted(t.envs.support, demos) : prior.adapted(t.envs.support, demos, adaptation);
@@ -723,8 +566,8 @@ IrlEvalReport evaluate_irl(const IrlEvalConfig& config) {
   EvalCheckpoint checkpoint(config);
   IrlEvalReport report = checkpoint.restore(config.resume);
   const std::size_t resumed = report.rows.size();
-  const std::vector<TestTask> tuning = Methods::needs_tuning(config) ? tuning_tasks(config) : std::vector<TestTask>{};
-  const std::vector<TestTask> tasks = evaluated_tasks(config);
+  const ProtocolTasks protocol = protocol_tasks(config, Methods::needs_tuning(config), true);
+  const std::vector<TestTask>&tuning = protocol.tuning, &tasks = protocol.evaluated;
   check_methods_fit(config, tasks);
   const Methods methods(config, tuning, report);
 
