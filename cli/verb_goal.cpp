@@ -119,9 +119,22 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   add_cells_options(*verb, c, args->head);
   verb->add_option("--channels", c.channels, "Filters per convolution")->capture_default_str();
   verb->add_option("--hidden", c.hidden, "Width of the fully connected layers")->capture_default_str();
-  verb->add_option("--validation-concepts", c.validation_concepts, "Validation concepts")->capture_default_str();
-  verb->callback([args, command_line] {
+  verb->add_option("--validation-concepts", c.validation_concepts,
+                   "Validation tasks (tabletop concepts, or tasks of the image set's validation concepts in turn)")
+      ->capture_default_str();
+  CLI::Option* image_set = verb->add_option(
+      "--image-set", c.image_set,
+      "An image set (DIR/images.json: per concept a folder of positives/ and negatives/): meta-train on its\n"
+      "train concepts, validate on its validation concepts (the convnet by default; no scenes, so no shifts,\n"
+      "trunk pretraining or curriculum)");
+  for (const char* tabletop : {"--family", "--families", "--curriculum"})
+    image_set->excludes(verb->get_option(tabletop));
+  verb->add_option("--image-px", c.image_px, "With --image-set: the side images are converted to (16..512)")
+      ->capture_default_str()
+      ->needs(image_set);
+  verb->callback([args, command_line, verb] {
     check_output_path(args->out, "--out");
+    if (!args->config.image_set.empty() && verb->count("--architecture") == 0) args->architecture = "convnet";
     args->config.families.clear();
     std::stringstream list(args->families);
     for (std::string f; std::getline(list, f, ',');) args->config.families.push_back(worlds::parse_family(f));

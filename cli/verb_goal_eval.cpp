@@ -39,11 +39,20 @@ void write_rows(const std::vector<eval::GoalEvalRow>& rows, const std::string& d
 
 void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummary& summary, const std::string& dir) {
   std::ostringstream md;
-  md << "# Goal classifier evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
-     << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
-     << " positives, " << config.query / 2 << " hard and " << config.query - config.query / 2
-     << " random negatives), mean [95% CI] over concepts; the CIs resample held-out object types (concepts about one "
-        "type are not independent). Scores are log-odds where a method has them (posterior, flo, trunk-head). "
+  if (!config.image_set.empty())
+    md << "# Goal classifier evaluation: the " << config.split << " concepts of the image set " << config.image_set
+       << ", " << config.episodes << " episodes each\n\n"
+       << "Accuracy and ROC-AUC on query sets of " << config.query
+       << " positives and as many of the concept's negatives per episode, mean [95% CI] over episodes; the CIs "
+          "resample concepts (the family column), and ROC-AUC hard equals ROC-AUC (an image set's negatives are "
+          "not split into hard and random). ";
+  else
+    md << "# Goal classifier evaluation: " << config.split << " concepts, " << config.concepts << " per family\n\n"
+       << "Accuracy, ROC-AUC and ROC-AUC against the hard negatives alone on balanced query sets (" << config.query
+       << " positives, " << config.query / 2 << " hard and " << config.query - config.query / 2
+       << " random negatives), mean [95% CI] over concepts; the CIs resample held-out object types (concepts about "
+          "one type are not independent). ";
+  md << "Scores are log-odds where a method has them (posterior, flo, trunk-head). "
         "posterior-exact is the posterior on the generator's own objects: a ceiling, not a method. Thresholds: "
         "posterior, flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
         "embedding at the median query score (told the set is balanced); `all` pools the families. flagged: the "
@@ -167,8 +176,22 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--conjunction-prior", c.conjunction_log_prior,
                    "The posterior methods' log prior of a conjunction's second atom, in [-30, 0], instead of the\n"
                    "prior's (to choose it on training-split goals)");
+  CLI::Option* image_set = verb->add_option(
+      "--image-set", c.image_set,
+      "Evaluate the concepts of --split in this image set (DIR/images.json) instead of generated goals:\n"
+      "flo, trunk-distance, trunk-head, pixel and scratch; --split train, validation or test");
+  for (const char* generated : {"--families", "--concepts", "--posterior", "--autoencoder", "--conjunction-prior"})
+    image_set->excludes(verb->get_option(generated));
+  verb->add_option("--episodes", c.episodes, "With --image-set: draws of K positives and a query per concept")
+      ->capture_default_str()
+      ->needs(image_set);
   verb->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  verb->callback([args] {
+  verb->callback([args, verb] {
+    if (!args->config.image_set.empty()) {
+      // The generated goals' methods are not an image set's: its own default, unless --methods says otherwise.
+      if (verb->count("--methods") == 0) args->config.methods = {"flo", "trunk-distance", "trunk-head", "pixel", "scratch"};
+      eval::adopt_image_set(args->config);
+    }
     args->config.validate();
     create_output_directory(args->out, "--out");
     write_results(args->config, eval::evaluate_goals(args->config), args->out);

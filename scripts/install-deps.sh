@@ -24,6 +24,8 @@ packages=(
   # the Python package (pybind11 modules; numpy, scipy.sparse input; pytest; schema checks;
   # property-based tests of every binding's arguments)
   python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-jsonschema python3-hypothesis python3-sphinx
+  # the digits benchmark's source (scripts/digits-image-set.py: the UCI digits scikit-learn ships)
+  python3-sklearn
   # tests and benchmarks; the API reference (make docs)
   libgtest-dev libgmock-dev libbenchmark-dev doxygen
   # fuzzing the readers (make fuzz): clang with libFuzzer and the sanitizer runtimes; the format check

@@ -10,6 +10,7 @@
 #include "intent/goals/baselines.hpp"
 #include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/flo.hpp"
+#include "intent/goals/image_set.hpp"
 #include "intent/goals/metrics.hpp"
 #include "intent/worlds/tabletop.hpp"
 
@@ -27,6 +28,14 @@ using goals::pixel_distance_scores;
 using goals::SceneDetections;
 using goals::scratch_scores;
 using goals::ScratchConfig;
+
+namespace {
+
+bool image_set_method(const std::string& m) {
+  return m == "flo" || m == "trunk-distance" || m == "trunk-head" || m == "pixel" || m == "scratch";
+}
+
+}  // namespace
 
 void GoalEvalConfig::validate() const {
   for (const std::string& m : methods)
@@ -47,9 +56,20 @@ void GoalEvalConfig::validate() const {
   if (uses("embedding") && autoencoder.empty())
     throw Error("", "autoencoder", "the embedding method needs an autoencoder");
   if (methods.empty()) throw Error("", "methods", "expected at least one method");
-  if (families.empty()) throw Error("", "families", "expected at least one family");
-  for (const std::string& f : families) check_goal_family(f);
-  worlds::parse_concept_split(split);
+  if (!image_set.empty()) {
+    for (const std::string& m : methods)
+      if (!image_set_method(m))
+        throw Error("", "methods",
+                    "with an image set: flo, trunk-distance, trunk-head, pixel or scratch (the others need the "
+                    "generator's scenes or a tabletop model), got '" +
+                        m + "'");
+    worlds::parse_task_set_split(split, "", "split");
+    if (episodes < 1) throw Error("", "episodes", "expected an integer >= 1");
+  } else {
+    if (families.empty()) throw Error("", "families", "expected at least one family");
+    for (const std::string& f : families) check_goal_family(f);
+    worlds::parse_concept_split(split);
+  }
   if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
   for (int k : shots)
     if (k < 1 || k > 50) throw Error("", "shots", "expected shot counts in 1..50");
@@ -126,6 +146,28 @@ EvalConcept draw_concept(const GoalEvalConfig& config, const std::string& family
     for (const worlds::TabletopScene& s : t.support_scenes) t.exact_support.push_back(exact_detections(s));
     for (const worlds::TabletopScene& s : t.query_scenes) t.exact_query.push_back(exact_detections(s));
   }
+  return t;
+}
+
+// The side the models take: the FLO prior's, else the pretrained net's; 64 for pixel and scratch alone.
+int image_px_of(const Models& m) {
+  if (m.prior) return m.prior->image_px();
+  if (m.pretrained) return m.pretrained->image_px();
+  return worlds::kTabletopPx;
+}
+
+// Episode e of the image set's concept c: its support, query and the pictures scratch and trunk-head train
+// against (drawn from `pool`, the train concepts' pictures); they depend only on (seed, c, e).
+EvalConcept draw_image_concept(const GoalEvalConfig& config, const goals::ImageSet& set, std::size_t c, int e,
+                               int max_shots, const std::vector<const cv::Mat*>& pool) {
+  Rng rng = Rng(config.seed).split(c).split(static_cast<std::uint64_t>(e));
+  goals::ConceptTask task = goals::image_task(set, c, max_shots, config.query, rng);
+  EvalConcept t;
+  t.goal.spec = set.concepts[c].name;
+  t.goal.cluster = static_cast<int>(c);
+  t.support = std::move(task.support), t.query = std::move(task.query);
+  t.labels = task.labels, t.hard_labels = task.labels;
+  for (int k = 0; k < config.scratch_negatives; ++k) t.random_scenes.push_back(*pool[rng.below(pool.size())]);
   return t;
 }
 
@@ -215,10 +257,71 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
 
 }  // namespace
 
+namespace {
+
+// `method`'s row of concept t, from its first `shots` positives.
+GoalEvalRow scored_row(const std::string& method, const std::string& family, int shots, int c,
+                       const GoalEvalConfig& config, const Models& models, const EvalConcept& t) {
+  const Scored s = score_method(method, shots, c, config, models, t);
+  std::vector<double> hard_scores;
+  std::vector<int> hard_only;
+  for (std::size_t q = 0; q < s.scores.size(); ++q)
+    if (t.hard_labels[q] >= 0) hard_scores.push_back(s.scores[q]), hard_only.push_back(t.hard_labels[q]);
+  return {method,
+          family,
+          t.goal.spec,
+          shots,
+          c,
+          t.goal.cluster,
+          accuracy(s.scores, t.labels, s.threshold),
+          roc_auc(s.scores, t.labels),
+          roc_auc(hard_scores, hard_only),
+          s.flagged,
+          s.named};
+}
+
+// The protocol on an image set's concepts of config.split, `episodes` draws each.
+std::vector<GoalEvalRow> evaluate_image_set(const GoalEvalConfig& config, const Models& models, int max_shots) {
+  const goals::ImageSet set = goals::read_image_set(config.image_set, image_px_of(models), nullptr);
+  const worlds::TaskSetSplit split = worlds::parse_task_set_split(config.split, "", "split");
+  const std::vector<std::size_t> concepts = set.of(split);
+  goals::require_positives(set, concepts, max_shots);
+  std::vector<const cv::Mat*> pool;
+  for (std::size_t c : set.of(worlds::TaskSetSplit::Train))
+    for (const auto* folder : {&set.concepts[c].positives, &set.concepts[c].negatives})
+      for (const cv::Mat& m : *folder) pool.push_back(&m);
+  if (pool.empty()) throw Error(set.index, "concepts", "expected a train concept (scratch and trunk-head's negatives)");
+  std::vector<GoalEvalRow> rows;
+  Progress progress("goal eval", static_cast<std::int64_t>(concepts.size()) * config.episodes, "episode");
+  std::int64_t done = 0;
+  for (std::size_t c : concepts)
+    for (int e = 0; e < config.episodes; ++e) {
+      const EvalConcept t = draw_image_concept(config, set, c, e, max_shots, pool);
+      for (int shots : config.shots)
+        for (const std::string& method : config.methods)
+          rows.push_back(scored_row(method, set.concepts[c].name, shots, e, config, models, t));
+      progress.update(++done, set.concepts[c].name);
+    }
+  progress.finish();
+  return rows;
+}
+
+}  // namespace
+
+void adopt_image_set(GoalEvalConfig& config) {
+  const goals::ImageSet set = goals::read_image_set(config.image_set, 16, nullptr);
+  const worlds::TaskSetSplit split = worlds::parse_task_set_split(config.split, "", "split");
+  config.families.clear();
+  for (std::size_t c : set.of(split)) config.families.push_back(set.concepts[c].name);
+  if (config.families.empty())
+    throw Error(set.index, "concepts", "expected at least one concept of split " + config.split);
+}
+
 std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
   config.validate();
   const Models models = load_models(config);
   const int max_shots = *std::max_element(config.shots.begin(), config.shots.end());
+  if (!config.image_set.empty()) return evaluate_image_set(config, models, max_shots);
   std::vector<GoalEvalRow> rows;
   Progress progress("goal eval", static_cast<std::int64_t>(config.families.size()) * config.concepts, "concept");
   std::int64_t done = 0;
@@ -226,16 +329,8 @@ std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
     for (int c = 0; c < config.concepts; ++c) {
       const EvalConcept t = draw_concept(config, family_name, c, max_shots, models);
       for (int shots : config.shots)
-        for (const std::string& method : config.methods) {
-          const Scored s = score_method(method, shots, c, config, models, t);
-          std::vector<double> hard_scores;
-          std::vector<int> hard_only;
-          for (std::size_t q = 0; q < s.scores.size(); ++q)
-            if (t.hard_labels[q] >= 0) hard_scores.push_back(s.scores[q]), hard_only.push_back(t.hard_labels[q]);
-          rows.push_back({method, family_name, t.goal.spec, shots, c, t.goal.cluster,
-                          accuracy(s.scores, t.labels, s.threshold), roc_auc(s.scores, t.labels),
-                          roc_auc(hard_scores, hard_only), s.flagged, s.named});
-        }
+        for (const std::string& method : config.methods)
+          rows.push_back(scored_row(method, family_name, shots, c, config, models, t));
       progress.update(++done, family_name);
     }
   }

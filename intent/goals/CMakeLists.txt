@@ -6,6 +6,8 @@ add_library(intent_goals
   cell_head.cpp
   anchored_head.cpp
   images.cpp
+  image_set.cpp
+  familiarity.cpp
   metrics.cpp
   goal_net_spec.cpp
   goal_net.cpp
@@ -13,6 +15,7 @@ add_library(intent_goals
   concept_posterior.cpp
   concept_posterior_io.cpp
   concept_posterior_fit.cpp
+  flo_config.cpp
   flo_meta_train.cpp
   goal_classifier.cpp
   posterior_prior.cpp

@@ -195,7 +195,9 @@ std::vector<double> scratch_scores(const std::vector<cv::Mat>& positives, const 
   config.validate();
   check_positives(positives);
   if (negatives.empty()) throw Error("", "negatives", "expected at least one negative image");
-  GoalNet net(GoalNetSpec{}, config.seed);
+  GoalNetSpec spec;
+  spec.image_px = positives.front().rows;  // the images' own side (an image set's may be other than 64)
+  GoalNet net(spec, config.seed);
   std::vector<cv::Mat> train = positives;
   train.insert(train.end(), negatives.begin(), negatives.end());
   const Tensor x = image_batch(train);

@@ -15,6 +15,7 @@
 
 #include "intent/common/meta_learning.hpp"
 #include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/familiarity.hpp"
 #include "intent/goals/goal_net_spec.hpp"
 #include "intent/worlds/tabletop.hpp"
 
@@ -76,7 +77,16 @@ struct FloConfig : MetaLearningConfig {
   /// cells: the pretraining's extra zone cross-entropy over the cells objects own (cells::dense_loss; 0: none).
   double object_zone_weight = 0.0;
   int channels = 32;
+  /// Validation tasks: concepts of the tabletop's training split, or tasks
+  /// of the image set's validation concepts in turn.
   int validation_concepts = 32;
+  /// An image set (intent/goals/image_set.hpp) whose train concepts
+  /// meta-training draws in turn instead of tabletop concepts ("": none).
+  /// convnet only; no scene shifts, trunk pretraining or curriculum (those
+  /// need the generator's scenes).
+  std::string image_set;
+  /// The side images are converted to: 64 for tabletop scenes; 16..512 for an image set.
+  int image_px = 64;
   /// cells: the head (GoalNetSpec::head). anchored: the trunk is not
   /// meta-trained (the head's background means are its features'; no dense
   /// loss), the step sizes are per inner step, and the prior adapts with
@@ -187,6 +197,11 @@ class GoalClassifier {
   /// nothing) is added to the metadata, replacing keys it names.
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
+  /// Whether `images` look like those this prior was trained on
+  /// (intent/goals/familiarity.hpp), by its trunk's embeddings; none for a
+  /// model without the record (priors written before it, adapted models).
+  /// Throws intent::Error for no images or images of the wrong size.
+  std::optional<FamiliarityCheck> familiarity(const std::vector<cv::Mat>& images) const;
 
   struct Impl;
 

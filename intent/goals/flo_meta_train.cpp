@@ -1,5 +1,6 @@
-// FLO meta-training (DESIGN §5): the curriculum and configuration, the learner that
-// flo_meta_train runs, and the goal prior it writes (read by goal_classifier.cpp).
+// FLO meta-training (DESIGN §5): the learner that flo_meta_train runs, on
+// tabletop concepts or an image set, and the goal prior it writes (read by
+// goal_classifier.cpp).
 #include "intent/goals/flo.hpp"
 
 #include <array>
@@ -17,7 +18,6 @@
 
 #include "intent/common/atomic_file.hpp"
 #include "intent/common/distributed.hpp"
-#include "intent/common/enum_names.hpp"
 #include "intent/common/error.hpp"
 #include "intent/common/json_reader.hpp"
 #include "intent/common/logistic.hpp"
@@ -30,6 +30,7 @@
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_tasks.hpp"
 #include "intent/goals/goal_net.hpp"
+#include "intent/goals/image_set.hpp"
 #include "intent/goals/metrics.hpp"
 #include "intent/worlds/plot.hpp"
 #include "intent/worlds/png.hpp"
@@ -83,81 +84,7 @@ Tensor probabilities_of(const GoalNet& net, const std::vector<Tensor>& params, c
 
 std::vector<double> to_vector(const Tensor& t) { return tensor_vector(t.detach()); }
 
-std::vector<std::string> family_names(const std::vector<worlds::ConceptFamily>& families) {
-  std::vector<std::string> names;
-  for (worlds::ConceptFamily f : families) names.push_back(worlds::to_string(f));
-  return names;
-}
-
 }  // namespace
-
-// ---------------------------------------------------------------------------
-// Configuration
-// ---------------------------------------------------------------------------
-namespace {
-
-constexpr std::array<EnumName<Curriculum>, 2> kCurriculumNames{
-    {{Curriculum::None, "none"}, {Curriculum::Ladder, "ladder"}}};
-
-}  // namespace
-
-std::string to_string(Curriculum curriculum) { return name_of(kCurriculumNames, curriculum); }
-
-Curriculum parse_curriculum(const std::string& name, const std::string& field) {
-  return value_of(kCurriculumNames, name, field);
-}
-
-void FloConfig::validate() const {
-  if (families.empty()) throw Error("", "families", "expected at least one of present, zone, near, offset");
-  for (worlds::ConceptFamily f : families) require_known(worlds::to_string(f), "families");
-  require_known(to_string(architecture), "architecture");
-  require_known(to_string(curriculum), "curriculum");
-  validate_shared(10);
-  if (shots.empty()) throw Error("", "shots", "expected at least one shot count");
-  for (int k : shots) require_in_range(k, 1, 50, "shots");
-  for (const auto& [value, field] :
-       {std::pair{query, "query"}, {channels, "channels"}, {validation_concepts, "validation_concepts"}})
-    require_at_least(value, 1, field);
-  if (!(inner_lr >= 0 && std::isfinite(inner_lr)))
-    throw Error("", "inner_lr", "expected a finite number >= 0 (0: the architecture's default)");
-  require_finite_at_least(dense_weight, 0.0, "dense_weight");
-  require_finite_at_least(recolour_weight, 0.0, "recolour_weight");
-  require_finite_at_least(object_zone_weight, 0.0, "object_zone_weight");
-  if (recoloured_shapes_only && !(recolour_weight > 0))
-    throw Error("", "recoloured_shapes_only", "needs recolour_weight > 0 (shapes would be learned from nothing)");
-  if (architecture != GoalArchitecture::Cells && (recolour_weight > 0 || object_zone_weight > 0))
-    throw Error("", recolour_weight > 0 ? "recolour_weight" : "object_zone_weight",
-                "is a weight of the cells read-out's pretraining loss; the convnet has no read-out");
-  require_at_least(pretrain_trunk, 0, "pretrain_trunk");
-  if (architecture != GoalArchitecture::Cells && (head != CellHead::Pooled || !trunk.empty()))
-    throw Error("", head != CellHead::Pooled ? "head" : "trunk", "is a cells net's; this is a convnet");
-  if (!trunk.empty() && pretrain_trunk > 0)
-    throw Error("", "pretrain_trunk", "a prior starts from a given trunk or pretrains one, not both");
-  if (head == CellHead::Anchored && trunk.empty() && pretrain_trunk == 0)
-    throw Error("", "head", "the anchored head keeps its trunk as it is: give a trunk or pretrain_trunk");
-}
-
-nlohmann::json FloConfig::to_json() const {
-  nlohmann::json j = shared_json();
-  j.update({{"architecture", goals::to_string(architecture)},
-            {"dense_weight", dense_weight},
-            {"families", family_names(families)},
-            {"curriculum", to_string(curriculum)},
-            {"shots", shots},
-            {"query", query},
-            {"head_only", head_only},
-            {"augment", augment},
-            {"coords", coords},
-            {"channels", channels},
-            {"validation_concepts", validation_concepts},
-            {"pretrain_trunk", pretrain_trunk},
-            {"recolour_weight", recolour_weight},
-            {"recoloured_shapes_only", recoloured_shapes_only},
-            {"object_zone_weight", object_zone_weight},
-            {"head", goals::to_string(head)},
-            {"trunk", trunk}});
-  return j;
-}
 
 // ---------------------------------------------------------------------------
 // Meta-training
@@ -312,11 +239,12 @@ void pretrain_trunk(GoalNet& net, const FloConfig& config, const std::string& ch
 // after adapting to its positives, on one autograd graph of its own.
 class FloLearner final : public MetaLearner {
  public:
-  FloLearner(const FloConfig& config, const std::vector<worlds::ConceptFamily>& families, const GoalNet& net,
-             std::vector<Tensor> alphas, std::vector<Tensor> trained, std::size_t first_adapted, Curves& curves,
-             std::string out)
+  FloLearner(const FloConfig& config, const std::vector<worlds::ConceptFamily>& families, const ImageSet* images,
+             const GoalNet& net, std::vector<Tensor> alphas, std::vector<Tensor> trained, std::size_t first_adapted,
+             Curves& curves, std::string out)
       : config_(config),
         families_(families),
+        images_(images),
         net_(net),
         alphas_(std::move(alphas)),
         trained_(std::move(trained)),
@@ -329,11 +257,19 @@ class FloLearner final : public MetaLearner {
         last_warning_(curves.collapse_warnings.empty() ? -1000000
                                                        : static_cast<int>(curves.collapse_warnings.back()) - 1) {}
 
-  // Validation: fixed concepts of the training split, from a stream of their own.
+  // Validation: fixed concepts of the training split (an image set: tasks of its validation concepts in
+  // turn), from a stream of their own.
   void set_validation_concepts() {
     const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
     for (int i = 0; i < config_.validation_concepts; ++i) {
-      const ConceptTask t = concept_task(seed, worlds::ConceptSplit::Train, families_, shots_of(i), 10, 0, i);
+      ConceptTask t;
+      if (images_) {
+        const std::vector<std::size_t> concepts = images_->of(worlds::TaskSetSplit::Validation);
+        Rng rng = Rng(seed).split(static_cast<std::uint64_t>(i));
+        t = image_task(*images_, concepts[static_cast<std::size_t>(i) % concepts.size()], shots_of(i), 10, rng);
+      } else {
+        t = concept_task(seed, worlds::ConceptSplit::Train, families_, shots_of(i), 10, 0, i);
+      }
       validation_.push_back({image_batch(t.support), image_batch(t.query), t.labels});
     }
   }
@@ -348,14 +284,8 @@ class FloLearner final : public MetaLearner {
   }
 
   TaskGradient task_gradient(int t, int i, int) override {
-    // Scenes first: the shifts move them before anything is rendered.
-    ConceptTask task = concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_,
-                                           shots_of(t * config_.meta_batch + i), config_.query, t, i);
     Rng rng = Rng(config_.seed).split(t).split(i).split(0xa06);
-    if (config_.augment)
-      for (auto* scenes : {&task.support_scenes, &task.query_scenes})
-        for (worlds::TabletopScene& scene : *scenes) scene = worlds::shifted_on_table(scene, 8, rng);
-    render_task(task);
+    const ConceptTask task = draw_task(t, i, rng);
     Tensor support = image_batch(task.support), query = image_batch(task.query);
     if (config_.augment) {
       support = brighten(support, rng);
@@ -441,6 +371,24 @@ class FloLearner final : public MetaLearner {
  private:
   // The shot count of the n-th concept: the counts in turn.
   int shots_of(int n) const { return config_.shots[static_cast<std::size_t>(n) % config_.shots.size()]; }
+  // Task i of iteration t: an image set's train concept (t·B + i) mod n, or a tabletop concept whose scenes
+  // are shifted (augment) before anything is rendered.
+  ConceptTask draw_task(int t, int i, Rng& rng) const {
+    const int shots = shots_of(t * config_.meta_batch + i);
+    if (images_) {
+      const std::vector<std::size_t> train = images_->of(worlds::TaskSetSplit::Train);
+      const std::size_t n = static_cast<std::size_t>(t) * static_cast<std::size_t>(config_.meta_batch) +
+                            static_cast<std::size_t>(i);
+      return image_task(*images_, train[n % train.size()], shots, config_.query, rng);
+    }
+    ConceptTask task = concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_, shots, config_.query,
+                                           static_cast<std::uint64_t>(t), static_cast<std::uint64_t>(i));
+    if (config_.augment)
+      for (auto* scenes : {&task.support_scenes, &task.query_scenes})
+        for (worlds::TabletopScene& scene : *scenes) scene = worlds::shifted_on_table(scene, 8, rng);
+    render_task(task);
+    return task;
+  }
   // The trunk's output at θ; a frozen trunk's without a graph (nothing is trained through it).
   Tensor trunk_output(const Tensor& images) const {
     if (!config_.keeps_trunk()) return net_.trunk(net_.parameters(), images);
@@ -451,6 +399,7 @@ class FloLearner final : public MetaLearner {
   static constexpr int kCollapseWindow = 100;
   const FloConfig& config_;
   const std::vector<worlds::ConceptFamily>& families_;
+  const ImageSet* images_;  // null: tabletop concepts
   std::vector<worlds::ConceptFamily> active_;
   const GoalNet& net_;
   std::vector<Tensor> alphas_, trained_;
@@ -540,8 +489,35 @@ nlohmann::json prior_metadata(const FloConfig& config, const GoalNet& net, int t
   nlohmann::json meta = config.provenance;
   meta.update(model_metadata(net, config.inner_steps, test_steps, config.head_only));
   meta["kind"] = "goal-prior";
-  meta["family"] = "tabletop";
+  meta["family"] = config.image_set.empty() ? "tabletop" : "image-set";
   return meta;
+}
+
+// The trunk's embedding statistics of 512 training images of their own stream (an image set's train
+// concepts' pictures, or random training scenes): the first half fits them, the second is ranked.
+Familiarity training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images) {
+  constexpr std::size_t kImages = 512;
+  Rng rng = Rng(config.seed).split(0xfa41);
+  std::vector<cv::Mat> pictures;
+  if (images) {
+    for (std::size_t c : images->of(worlds::TaskSetSplit::Train))
+      for (const auto* folder : {&images->concepts[c].positives, &images->concepts[c].negatives})
+        pictures.insert(pictures.end(), folder->begin(), folder->end());
+    rng.draw_front(pictures, std::min(kImages, pictures.size()));
+    pictures.resize(std::min(kImages, pictures.size()));
+  } else {
+    std::vector<worlds::TabletopScene> scenes;
+    for (std::size_t k = 0; k < kImages; ++k)
+      scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
+    pictures = render_all(scenes);
+  }
+  torch::NoGradGuard no_grad;
+  const Tensor z = net.features(net.parameters(), image_batch(pictures)).contiguous();
+  std::vector<std::vector<float>> rows;
+  for (std::int64_t i = 0; i < z.size(0); ++i)
+    rows.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
+  const auto half = rows.begin() + static_cast<std::ptrdiff_t>((rows.size() + 1) / 2);
+  return Familiarity::fit({rows.begin(), half}, {half, rows.end()});
 }
 
 // What the outer loop trains: the meta-trained tensors (the head's alone
@@ -579,6 +555,38 @@ void prepare_trunk(GoalNet& net, const std::vector<Tensor>& alphas, const FloCon
     save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
 }
 
+// The image set of config.image_set, checked against the run (none without one). With no validation
+// concepts, validation is off and the last prior is written, as a note says.
+std::optional<ImageSet> read_training_images(FloConfig& config) {
+  if (config.image_set.empty()) return std::nullopt;
+  std::string notice;
+  ImageSet set = read_image_set(config.image_set, config.image_px, &notice);
+  if (!notice.empty() && distributed::is_root()) std::fprintf(stderr, "goal meta-train: note: %s\n", notice.c_str());
+  const std::vector<std::size_t> train = set.of(worlds::TaskSetSplit::Train),
+                                 validation = set.of(worlds::TaskSetSplit::Validation);
+  if (train.empty()) throw Error(set.index, "concepts", "expected at least one concept of split train");
+  const int most_shots = *std::max_element(config.shots.begin(), config.shots.end());
+  require_positives(set, train, most_shots);
+  require_positives(set, validation, most_shots);
+  if (validation.empty() && config.validation_every > 0) {
+    config.validation_every = 0;
+    if (distributed::is_root())
+      std::fprintf(stderr,
+                   "goal meta-train: note: %s has no validation concepts: the prior of the last iteration is "
+                   "written\n",
+                   set.index.c_str());
+  }
+  return set;
+}
+
+// What a prior trained on an image set records of it: the index and each concept's name and split.
+nlohmann::json image_set_record(const ImageSet& set) {
+  nlohmann::json concepts = nlohmann::json::array();
+  for (const ImageConcept& c : set.concepts)
+    concepts.push_back({{"name", c.name}, {"split", worlds::to_string(c.split)}, {"positives", c.positives.size()}});
+  return {{"index", set.index}, {"concepts", concepts}};
+}
+
 }  // namespace
 
 FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bool resume) {
@@ -587,10 +595,12 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   if (config.threads == 0) config.threads = distributed::cores_per_rank();
   const std::vector<worlds::ConceptFamily>& families = config.families;
 
+  const std::optional<ImageSet> images = read_training_images(config);
   const bool cells = config.architecture == GoalArchitecture::Cells;
   if (config.inner_lr == 0) config.inner_lr = cells ? 10.0 : 0.1;
   if (cells) config.head_only = true;
   GoalNetSpec spec;
+  spec.image_px = config.image_px;
   spec.architecture = config.architecture;
   spec.channels = config.channels;
   spec.hidden = config.hidden;
@@ -615,7 +625,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
   if (!loop.restore(resume)) prepare_trunk(net, alphas, config, out, resume);
-  FloLearner learner(config, families, net, alphas, trained, first_adapted, curves, out);
+  FloLearner learner(config, families, images ? &*images : nullptr, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
   // steps) only it writes.
   if (config.validation_every > 0 && distributed::is_root()) learner.set_validation_concepts();
@@ -647,6 +657,8 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["learned"] = learned_scalars(net, alphas);
+  meta["familiarity"] = training_familiarity(net, config, images ? &*images : nullptr).to_json();
+  if (!config.image_set.empty()) meta["image_set"] = image_set_record(*images);
   if (distributed::is_root())
     save_model_file(out, meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
   return summary;

@@ -65,6 +65,9 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
     auto impl = std::make_shared<Impl>(Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata,
                                             record.adaptation, "flo", std::nullopt, nullptr});
     read_posterior(*impl, path);
+    // A damaged record is refused here, naming the file, rather than at the first check.
+    if (impl->metadata.contains("familiarity"))
+      Familiarity::from_json(JsonField(impl->metadata, path, "metadata").at("familiarity"));
     return GoalClassifier(impl);
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
@@ -122,6 +125,7 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
+  meta.erase("familiarity");  // the prior's trunk's statistics: adaptation may have moved the trunk
   return GoalClassifier(std::make_shared<const Impl>(
       Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
 }
@@ -280,6 +284,7 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
   for (Tensor& p : params) p = p.detach().set_requires_grad(true);
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
+  meta.erase("familiarity");
   meta["head_fitted"] = {
       {"steps", steps}, {"lr", lr}, {"positives", positives.size()}, {"negatives", negatives.size()}};
   return GoalClassifier(std::make_shared<const Impl>(
@@ -294,5 +299,13 @@ void GoalClassifier::save(const std::string& path, const nlohmann::json& info) c
 }
 
 const nlohmann::json& GoalClassifier::metadata() const { return impl_->metadata; }
+
+std::optional<FamiliarityCheck> GoalClassifier::familiarity(const std::vector<cv::Mat>& images) const {
+  if (images.empty()) throw Error("", "images", "expected at least one image");
+  check_image_batch(impl_->net, images);
+  if (!impl_->metadata.contains("familiarity")) return std::nullopt;
+  const JsonField root(impl_->metadata, "", "metadata");
+  return Familiarity::from_json(root.at("familiarity")).check(embeddings(images));
+}
 
 }  // namespace intent::goals
