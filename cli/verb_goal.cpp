@@ -222,8 +222,12 @@ void add_learn(CLI::App& goal) {
     std::vector<std::string> names;
     const std::vector<cv::Mat> images =
         read_images(args->positives, args->dir, prior.image_px(), "--positives", &names);
+    // Whether the positives look like the prior's training images, judged by the prior's own trunk.
+    const std::optional<goals::FamiliarityCheck> familiar = prior.familiarity(images);
     const goals::GoalClassifier model = prior.adapted(images, args->steps);
-    model.save(args->out, {{"prior", args->prior}, {"positive_files", names}});
+    nlohmann::json record{{"prior", args->prior}, {"positive_files", names}};
+    if (familiar) record["support_familiarity"] = familiar->to_json();
+    model.save(args->out, record);
     const std::vector<double> p = model.probabilities(images);
     double mean = 0;
     for (double v : p) mean += v / static_cast<double>(p.size());
@@ -231,6 +235,17 @@ void add_learn(CLI::App& goal) {
                        {"positives", images.size()},
                        {"steps", model.metadata().at("adapted").at("steps").get<int>()},
                        {"mean_p_on_positives", mean}};
+    if (familiar) {
+      out["familiarity"] = familiar->to_json();
+      if (familiar->warns()) {
+        std::string files;
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (!familiar->familiar[k]) files += (files.empty() ? "" : ", ") + names[k];
+        std::fprintf(stderr, "warning: %s%s; its goal is a guess%s\n", familiar->text().c_str(),
+                     files.empty() ? "" : (" (" + files + ")").c_str(),
+                     familiar->confidence < goals::kUnfamiliarConfidence ? "" : " for those");
+      }
+    }
     if (const goals::ConceptPosterior* posterior = model.posterior()) {
       // The hypotheses in words, most probable first: what the model believes the goal is.
       out["hypotheses"] = nlohmann::json::array();
@@ -270,6 +285,9 @@ void add_score(CLI::App& goal) {
     // The model's own confidence that its positives show a goal it can state, and what it left unexplained.
     if (const goals::ConceptPosterior* posterior = model.posterior())
       out["explanation"] = posterior->explanation().to_json();
+    // Whether goal learn found its positives like the prior's training images.
+    if (model.metadata().contains("support_familiarity"))
+      out["support_familiarity"] = model.metadata().at("support_familiarity");
     out["scores"] = nlohmann::json::array();
     // The log-odds beside p: p rounds to 1 long before the log-odds stop ranking.
     for (std::size_t i = 0; i < z.size(); ++i)

@@ -36,9 +36,10 @@ std::string FamiliarityCheck::text() const {
                                                          "trained on"
                                                        : "the positives look like the images the prior was trained on";
   out += " (confidence " + fixed2(confidence) + ")";
+  const bool one = unfamiliar.find(',') == std::string::npos;
   if (!unfamiliar.empty())
-    out += "; positive" + std::string(unfamiliar.find(',') == std::string::npos ? " " : "s ") + unfamiliar +
-           " lie beyond 99% of the training images";
+    out += (one ? "; positive " : "; positives ") + unfamiliar + (one ? " lies" : " lie") +
+           " farther than every held-out training image";
   return out;
 }
 
@@ -81,8 +82,9 @@ FamiliarityCheck Familiarity::check(const std::vector<std::vector<float>>& rows)
   std::vector<double> distances;
   for (const std::vector<float>& row : rows) distances.push_back(distance(row));
   FamiliarityCheck c;
-  const double beyond = reference[static_cast<std::size_t>(0.99 * static_cast<double>(reference.size() - 1))];
-  for (double x : distances) c.familiar.push_back(x <= beyond);
+  // Per image, only what lies beyond every held-out training image: a percentile of a few hundred is noisy,
+  // and a warning a user learns to ignore is worth nothing.
+  for (double x : distances) c.familiar.push_back(x <= reference.back());
   std::vector<double> sorted = distances;
   std::sort(sorted.begin(), sorted.end());
   const std::size_t n = sorted.size();
@@ -96,9 +98,9 @@ nlohmann::json Familiarity::to_json() const { return {{"mean", mean}, {"scale", 
 Familiarity Familiarity::from_json(const JsonField& field) {
   Familiarity f;
   f.mean = field.at("mean").numbers();
+  if (f.mean.empty()) field.at("mean").fail("a non-empty array");
   f.scale = field.at("scale").numbers(static_cast<long>(f.mean.size()));
   f.reference = field.at("reference").numbers();
-  if (f.mean.empty()) field.at("mean").fail("a non-empty array");
   if (f.reference.empty()) field.at("reference").fail("a non-empty array");
   for (double s : f.scale)
     if (!(s > 0)) field.at("scale").fail("positive numbers");

@@ -20,8 +20,8 @@ struct FamiliarityCheck {
   /// positives' median distance: near 1 for typical positives, near 0 for
   /// positives farther than nearly every training image.
   double confidence = 1.0;
-  /// Per image: whether it lies within the training images' 99th distance
-  /// percentile.
+  /// Per image: whether it lies no farther than the farthest held-out
+  /// training image.
   std::vector<bool> familiar;
   /// Whether a person should be told: confidence below kUnfamiliarConfidence or an image unfamiliar.
   bool warns() const;

@@ -1,6 +1,7 @@
 #include "intent/goals/image_set.hpp"
 
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "intent/common/error.hpp"
@@ -11,8 +12,10 @@ namespace intent::goals {
 
 namespace {
 
-// The images of `dir`, converted; the first conversion's notice and the count of converted files are kept.
+// Every image read so far by its path (a folder may serve as several concepts' negatives: each file is
+// decoded once, and the pixels are shared), the first conversion's notice and the count of converted files.
 struct Conversions {
+  std::map<std::string, cv::Mat> read;
   std::string first;
   std::size_t count = 0;
 };
@@ -22,8 +25,13 @@ std::vector<cv::Mat> read_folder(const std::string& dir, int px, std::vector<std
   files = image_files(dir);
   std::vector<cv::Mat> images;
   for (const std::string& file : files) {
+    const std::string key = std::filesystem::weakly_canonical(file).string();
+    if (const auto seen = conversions.read.find(key); seen != conversions.read.end()) {
+      images.push_back(seen->second);
+      continue;
+    }
     std::string notice;
-    images.push_back(read_model_image(file, px, &notice));
+    images.push_back(conversions.read[key] = read_model_image(file, px, &notice));
     if (notice.empty()) continue;
     if (conversions.count++ == 0) conversions.first = notice;
   }
@@ -128,7 +136,7 @@ ImageSet read_image_set(const std::string& directory, int px, std::string* notic
                       " concept whose positives serve as its negatives");
   if (notice && conversions.count > 0)
     *notice = conversions.first +
-              (conversions.count > 1 ? " (and " + std::to_string(conversions.count - 1) + " more images alike)" : "");
+              (conversions.count > 1 ? " (and " + std::to_string(conversions.count - 1) + " more images converted)" : "");
   return set;
 }
 
