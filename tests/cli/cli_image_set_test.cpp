@@ -1,0 +1,104 @@
+// The `intent` executable on a user's folders of pictures: goal meta-train,
+// learn, score and eval on an image set, the familiarity warning, and what
+// is refused (a broken picture, options of generated goals).
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_run.hpp"
+#include "tests/support/image_sets.hpp"
+
+namespace intent {
+namespace {
+
+const std::string kTiny =
+    " --image-px 16 --iterations 150 --meta-batch 4 --shots 1,3 --query 6 --channels 8 --hidden 16 --threads 1 "
+    "--seed 3";
+
+nlohmann::json last_json(const std::string& output) {
+  return nlohmann::json::parse(output.substr(output.rfind("\n{") + 1));
+}
+
+TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
+  testing::TempDir dir;
+  testing::write_brightness_set(dir.file("set"), testing::bright_dark_concepts(), 16, 12, 6);
+  const std::string prior = dir.file("prior.pt");
+  const Outcome train = intent("goal meta-train --image-set " + dir.file("set") + kTiny + " --out " + prior);
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("has no validation concepts"), std::string::npos) << train.output;
+
+  // The held-out concept from its positives: its other pictures score above its negatives.
+  const std::string held_out = dir.file("set/bright-blue");
+  const Outcome learn =
+      intent("goal learn --prior " + prior + " --positives-dir " + held_out + "/positives --out " + dir.file("m.pt"));
+  ASSERT_EQ(learn.code, 0) << learn.output;
+  EXPECT_TRUE(last_json(learn.output).contains("familiarity")) << learn.output;
+  const Outcome positives = intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/positives");
+  const Outcome negatives = intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/negatives");
+  ASSERT_EQ(positives.code, 0) << positives.output;
+  ASSERT_EQ(negatives.code, 0) << negatives.output;
+  double lowest_positive = 1e9, highest_negative = -1e9;
+  for (const auto& s : nlohmann::json::parse(positives.output).at("scores"))
+    lowest_positive = std::min(lowest_positive, s.at("log_odds").get<double>());
+  for (const auto& s : nlohmann::json::parse(negatives.output).at("scores"))
+    highest_negative = std::max(highest_negative, s.at("log_odds").get<double>());
+  EXPECT_GT(lowest_positive, highest_negative);
+  EXPECT_TRUE(nlohmann::json::parse(positives.output).contains("support_familiarity"));
+
+  // Uniform noise as positives: a goal is still learned, with a warning that says it is a guess.
+  std::filesystem::create_directories(dir.file("noise"));
+  Rng rng(4);
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat m(16, 16, CV_8UC3);
+    cv::randu(m, 0, 256);
+    cv::imwrite(dir.file("noise/" + std::to_string(k) + ".png"), m);
+  }
+  const Outcome noise =
+      intent("goal learn --prior " + prior + " --positives-dir " + dir.file("noise") + " --out " + dir.file("n.pt"));
+  ASSERT_EQ(noise.code, 0) << noise.output;
+  EXPECT_NE(noise.output.find("warning: the positives do not look like the images the prior was trained on"),
+            std::string::npos)
+      << noise.output;
+  EXPECT_TRUE(last_json(noise.output).at("familiarity").at("warns").get<bool>());
+
+  const Outcome eval = intent("goal eval --image-set " + dir.file("set") + " --prior " + prior + " --pretrained " +
+                              prior + " --shots 1,3 --episodes 3 --query 6 --out " + dir.file("eval"));
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  const std::string summary = testing::slurp(dir.file("eval/summary.md"));
+  EXPECT_NE(summary.find("| bright-blue | flo | 3 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| bright-blue | pixel | 3 |"), std::string::npos) << summary;
+  EXPECT_TRUE(is_png(dir.file("eval/accuracy.png")));
+}
+
+TEST(CliImageSet, ABrokenPictureOrAnOptionOfGeneratedGoalsIsRefusedWithNothingWritten) {
+  testing::TempDir dir;
+  testing::write_brightness_set(dir.file("set"), testing::bright_dark_concepts(), 16, 6, 1);
+  const std::string set = dir.file("set"), prior = dir.file("prior.pt");
+  std::ofstream(set + "/dark-red/positives/999.png") << "\x89PNG\r\n\x1a\n cut short";
+  const Outcome broken = intent("goal meta-train --image-set " + set + kTiny + " --out " + prior);
+  EXPECT_EQ(broken.code, 2) << broken.output;
+  EXPECT_NE(broken.output.find(set + "/dark-red/positives/999.png"), std::string::npos) << broken.output;
+  EXPECT_FALSE(testing::exists(prior));
+  std::filesystem::remove(set + "/dark-red/positives/999.png");
+  for (const std::string& args :
+       {"goal meta-train --image-set " + set + " --families present --out " + prior,
+        "goal meta-train --image-set " + set + " --pretrain-trunk 10 --out " + prior,
+        "goal meta-train --image-set " + set + " --architecture cells --out " + prior,
+        "goal meta-train --image-px 32 --out " + prior,
+        "goal eval --image-set " + set + " --methods posterior --out " + dir.file("e"),
+        "goal eval --image-set " + set + " --methods pixel --split validation --out " + dir.file("e"),
+        "goal eval --image-set " + set + " --methods pixel --concepts 3 --out " + dir.file("e"),
+        "goal eval --image-set " + dir.file("missing") + " --methods pixel --out " + dir.file("e")}) {
+    const Outcome o = intent(args);
+    EXPECT_EQ(o.code, 2) << args << "\n" << o.output;
+    EXPECT_EQ(o.output.find("Segmentation"), std::string::npos) << o.output;
+  }
+  EXPECT_FALSE(testing::exists(prior));
+  EXPECT_FALSE(testing::exists(dir.file("e/summary.md")));
+}
+
+}  // namespace
+}  // namespace intent
