@@ -125,8 +125,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   CLI::Option* image_set = verb->add_option(
       "--image-set", c.image_set,
       "An image set (DIR/images.json: per concept a folder of positives/ and negatives/): meta-train on its\n"
-      "train concepts, validate on its validation concepts (the convnet by default; no scenes, so no shifts,\n"
-      "trunk pretraining or curriculum)");
+      "train concepts, validate on its validation concepts (the convnet by default; no scenes, so no shifts\n"
+      "or curriculum; --pretrain-trunk classifies the train concepts' positives)");
   for (const char* tabletop : {"--family", "--families", "--curriculum"})
     image_set->excludes(verb->get_option(tabletop));
   verb->add_option("--image-px", c.image_px, "With --image-set: the side images are converted to (16..512)")

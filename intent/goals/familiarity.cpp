@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 
 #include "intent/common/error.hpp"
 
@@ -25,22 +26,33 @@ std::string fixed2(double v) {
 }  // namespace
 
 bool FamiliarityCheck::warns() const {
-  return confidence < kUnfamiliarConfidence || std::find(familiar.begin(), familiar.end(), false) != familiar.end();
+  const auto far = static_cast<double>(std::count(familiar.begin(), familiar.end(), false));
+  return confidence < kUnfamiliarConfidence || far > kUnfamiliarShare * static_cast<double>(familiar.size());
 }
 
 std::string FamiliarityCheck::text() const {
-  std::string unfamiliar;
-  for (std::size_t k = 0; k < familiar.size(); ++k)
-    if (!familiar[k]) unfamiliar += (unfamiliar.empty() ? "" : ", ") + std::to_string(k + 1);
   std::string out = confidence < kUnfamiliarConfidence ? "the positives do not look like the images the prior was "
                                                          "trained on"
                                                        : "the positives look like the images the prior was trained on";
   out += " (confidence " + fixed2(confidence) + ")";
-  const bool one = unfamiliar.find(',') == std::string::npos;
-  if (!unfamiliar.empty())
-    out += (one ? "; positive " : "; positives ") + unfamiliar + (one ? " lies" : " lie") +
-           " farther than every held-out training image";
-  return out;
+  std::vector<std::size_t> far;
+  for (std::size_t k = 0; k < familiar.size(); ++k)
+    if (!familiar[k]) far.push_back(k + 1);
+  if (far.empty()) return out;
+  std::string which;
+  for (std::size_t k : far) which += (which.empty() ? "" : ", ") + std::to_string(k);
+  // Past a few, the places would drown the message: the count says it.
+  if (far.size() > 8) which = std::to_string(far.size()) + " of the " + std::to_string(familiar.size());
+  return out + (far.size() == 1 ? "; positive " + which + " lies" : "; positives " + which + " lie") +
+         " farther than every held-out training image";
+}
+
+FamiliarityCheck both(const FamiliarityCheck& a, const FamiliarityCheck& b) {
+  if (a.familiar.size() != b.familiar.size()) throw Error("", "familiarity", "expected checks of the same images");
+  FamiliarityCheck c;
+  c.confidence = std::min(a.confidence, b.confidence);
+  for (std::size_t k = 0; k < a.familiar.size(); ++k) c.familiar.push_back(a.familiar[k] && b.familiar[k]);
+  return c;
 }
 
 nlohmann::json FamiliarityCheck::to_json() const {
@@ -48,7 +60,9 @@ nlohmann::json FamiliarityCheck::to_json() const {
 }
 
 Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit, const std::vector<std::vector<float>>& held_out) {
-  if (fit.empty() || held_out.empty()) throw Error("", "familiarity", "expected training images to fit and rank");
+  if (fit.size() < kFamiliarityNeighbours || held_out.empty())
+    throw Error("", "familiarity",
+                "expected " + std::to_string(kFamiliarityNeighbours) + " or more training images to fit and one to rank");
   const std::size_t d = fit.front().size();
   Familiarity f;
   f.mean.assign(d, 0.0);
@@ -63,18 +77,33 @@ Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit, const s
   double typical = 0;
   for (double& s : f.scale) s = std::sqrt(s), typical += s / static_cast<double>(d);
   for (double& s : f.scale) s = std::max(s, 0.01 * typical + 1e-6);
+  for (const std::vector<float>& row : fit) f.bank.push_back(f.standardised(row));
   for (const std::vector<float>& row : held_out) f.reference.push_back(f.distance(row));
   std::sort(f.reference.begin(), f.reference.end());
   return f;
 }
 
-double Familiarity::distance(const std::vector<float>& row) const {
+std::vector<double> Familiarity::standardised(const std::vector<float>& row) const {
   if (row.size() != mean.size())
     throw Error("", "familiarity",
                 "expected an embedding of " + std::to_string(mean.size()) + " numbers, got " + std::to_string(row.size()));
-  double sum = 0;
-  for (std::size_t j = 0; j < row.size(); ++j) sum += std::pow((row[j] - mean[j]) / scale[j], 2);
-  return std::sqrt(sum / static_cast<double>(row.size()));
+  std::vector<double> z(row.size());
+  for (std::size_t j = 0; j < row.size(); ++j) z[j] = (row[j] - mean[j]) / scale[j];
+  return z;
+}
+
+double Familiarity::distance(const std::vector<float>& row) const {
+  const std::vector<double> z = standardised(row);
+  std::vector<double> distances;
+  for (const std::vector<double>& b : bank) {
+    double sum = 0;
+    for (std::size_t j = 0; j < z.size(); ++j) sum += (z[j] - b[j]) * (z[j] - b[j]);
+    distances.push_back(std::sqrt(sum / static_cast<double>(z.size())));
+  }
+  const std::size_t k = std::min(kFamiliarityNeighbours, distances.size());
+  std::partial_sort(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(k), distances.end());
+  return std::accumulate(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(k), 0.0) /
+         static_cast<double>(k);
 }
 
 FamiliarityCheck Familiarity::check(const std::vector<std::vector<float>>& rows) const {
@@ -93,13 +122,20 @@ FamiliarityCheck Familiarity::check(const std::vector<std::vector<float>>& rows)
   return c;
 }
 
-nlohmann::json Familiarity::to_json() const { return {{"mean", mean}, {"scale", scale}, {"reference", reference}}; }
+nlohmann::json Familiarity::to_json() const {
+  return {{"mean", mean}, {"scale", scale}, {"bank", bank}, {"reference", reference}};
+}
 
 Familiarity Familiarity::from_json(const JsonField& field) {
   Familiarity f;
   f.mean = field.at("mean").numbers();
   if (f.mean.empty()) field.at("mean").fail("a non-empty array");
   f.scale = field.at("scale").numbers(static_cast<long>(f.mean.size()));
+  const JsonField bank = field.at("bank");
+  for (std::size_t i = 0; i < bank.array_size(); ++i)
+    f.bank.push_back(bank.at(i).numbers(static_cast<long>(f.mean.size())));
+  if (f.bank.size() < kFamiliarityNeighbours)
+    bank.fail("at least " + std::to_string(kFamiliarityNeighbours) + " embeddings");
   f.reference = field.at("reference").numbers();
   if (f.reference.empty()) field.at("reference").fail("a non-empty array");
   for (double s : f.scale)

@@ -1,7 +1,8 @@
 #pragma once
 // Whether pictures look like those a goal prior was trained on: the prior's
 // trunk embeds them, and their distance from the training images' embeddings
-// is ranked among held-out training images' own. A few positives from
+// to its nearest training images is ranked among held-out training images'
+// own (a nearest-neighbour test: Sun et al. 2022). A few positives from
 // elsewhere (noise, another camera, another domain) would otherwise get a
 // confident goal. Torch-free.
 
@@ -14,6 +15,11 @@
 
 namespace intent::goals {
 
+/// Below this confidence the positives as a whole are called unlike the training images.
+inline constexpr double kUnfamiliarConfidence = 0.05;
+/// Above this share of unfamiliar images a check warns whatever its confidence.
+inline constexpr double kUnfamiliarShare = 0.25;
+
 /// What an image's embedding distance means next to the training images'.
 struct FamiliarityCheck {
   /// The share of held-out training images whose distance is at least the
@@ -23,7 +29,9 @@ struct FamiliarityCheck {
   /// Per image: whether it lies no farther than the farthest held-out
   /// training image.
   std::vector<bool> familiar;
-  /// Whether a person should be told: confidence below kUnfamiliarConfidence or an image unfamiliar.
+  /// Whether a person should be told: confidence below kUnfamiliarConfidence, or more than
+  /// kUnfamiliarShare of the images unfamiliar (one in a few hundred training-like images lies past
+  /// the farthest held-out one by chance; text() still names it).
   bool warns() const;
   /// "the positives look like the training images (confidence 0.62)", or
   /// what does not, naming positives by their 1-based place.
@@ -31,20 +39,32 @@ struct FamiliarityCheck {
   nlohmann::json to_json() const;
 };
 
-/// Below this confidence the positives as a whole are called unlike the training images.
-inline constexpr double kUnfamiliarConfidence = 0.05;
+/// Both checks at once: the lower confidence, and an image familiar only where both call it so.
+/// Throws intent::Error when they are of different image counts.
+FamiliarityCheck both(const FamiliarityCheck& a, const FamiliarityCheck& b);
 
-/// The training images' embedding statistics a goal prior stores.
+/// Neighbours an image's distance averages over.
+inline constexpr std::size_t kFamiliarityNeighbours = 3;
+
+/// The training images' embeddings a goal prior stores, and how far
+/// held-out training images lie from them.
 struct Familiarity {
-  std::vector<double> mean, scale;  ///< per embedding dimension (scale > 0)
-  std::vector<double> reference;    ///< the held-out training images' distances, ascending
+  std::vector<double> mean, scale;         ///< per embedding dimension (scale > 0)
+  std::vector<std::vector<double>> bank;   ///< training images' embeddings, standardised
+  std::vector<double> reference;           ///< the held-out training images' distances, ascending
 
-  /// Fits mean and scale on `fit` and ranks `held_out` (rows of one length;
-  /// both non-empty). Throws intent::Error for empty or ragged rows.
+  /// Standardises by `fit`'s mean and scale, keeps `fit` as the bank and
+  /// ranks `held_out` (rows of one length; `fit` at least
+  /// kFamiliarityNeighbours rows, `held_out` one). Throws intent::Error for
+  /// too few or ragged rows.
   static Familiarity fit(const std::vector<std::vector<float>>& fit, const std::vector<std::vector<float>>& held_out);
-  /// The root-mean-square standardised distance of `row` from the mean.
-  /// Throws intent::Error for a row of another length.
+  /// The mean root-mean-square standardised distance of `row` to its
+  /// kFamiliarityNeighbours nearest bank rows: a picture unlike every
+  /// training image is far from all of them, wherever the mean lies. Throws
+  /// intent::Error for a row of another length.
   double distance(const std::vector<float>& row) const;
+  /// (row − mean) / scale. Throws intent::Error for a row of another length.
+  std::vector<double> standardised(const std::vector<float>& row) const;
   /// The check of `rows` (one or more embeddings). Throws as distance does, and for no rows.
   FamiliarityCheck check(const std::vector<std::vector<float>>& rows) const;
 

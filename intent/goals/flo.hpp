@@ -60,7 +60,8 @@ struct FloConfig : MetaLearningConfig {
   /// Iterations of supervised trunk pretraining before meta-training on
   /// random training scenes (0: none). convnet: from the soft-argmax
   /// keypoints, a linear read-out of which shapes, colours and zone colours
-  /// a scene holds and where; cells: the per-cell read-out's targets
+  /// a scene holds and where (an image set: which train concept a picture is
+  /// a positive of); cells: the per-cell read-out's targets
   /// (cells::dense_loss).
   int pretrain_trunk = 0;
   /// cells: the weight of the read-out's supervised loss on every meta-training
@@ -82,8 +83,8 @@ struct FloConfig : MetaLearningConfig {
   int validation_concepts = 32;
   /// An image set (intent/goals/image_set.hpp) whose train concepts
   /// meta-training draws in turn instead of tabletop concepts ("": none).
-  /// convnet only; no scene shifts, trunk pretraining or curriculum (those
-  /// need the generator's scenes).
+  /// convnet only; no scene shifts or curriculum (those need the generator's
+  /// scenes); trunk pretraining classifies the train concepts' positives.
   std::string image_set;
   /// The side images are converted to: 64 for tabletop scenes; 16..512 for an image set.
   int image_px = 64;

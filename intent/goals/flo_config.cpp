@@ -66,9 +66,8 @@ void FloConfig::validate() const {
   // What needs the generator's scenes: the cells read-out's targets, the pretraining's, shifts on the table.
   if (architecture != GoalArchitecture::Convnet)
     throw Error("", "architecture", "an image set trains the convnet (the cells net learns from scene targets)");
-  if (pretrain_trunk > 0 || curriculum != Curriculum::None)
-    throw Error("", pretrain_trunk > 0 ? "pretrain_trunk" : "curriculum",
-                "needs the tabletop generator's scenes; an image set has none");
+  if (curriculum != Curriculum::None)
+    throw Error("", "curriculum", "orders the tabletop generator's families; an image set has none");
 }
 
 nlohmann::json FloConfig::to_json() const {

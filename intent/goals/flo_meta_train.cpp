@@ -174,55 +174,83 @@ void scene_attributes(const worlds::TabletopScene& s, float* present, float* pos
     if (present[a] > 0) position[2 * a] /= present[a], position[2 * a + 1] /= present[a], present[a] = 1.0f;
 }
 
-// Supervised pretraining of the trunk on random training scenes: convnet, a
-// linear read-out of the keypoints predicts each attribute's presence
-// (logistic) and position (squared error, where present); cells, the
-// per-cell read-out learns its dense targets. Gives the inner loop features
-// that already say what is where. Checkpoints to `checkpoint` every
-// checkpoint_every_s and at the end; with `resume`, continues from it (each
-// iteration's scenes depend only on its index, so a resumed run is the same).
-void pretrain_trunk(GoalNet& net, const FloConfig& config, const std::string& checkpoint, bool resume) {
+constexpr int kPretrainBatch = 32;
+
+// The pretraining loss of one batch of random training scenes: convnet, a linear read-out of the keypoints
+// predicts each attribute's presence (logistic) and position (squared error, where present); cells, the
+// per-cell read-out learns its dense targets.
+Tensor scene_pretraining_loss(const GoalNet& net, const FloConfig& config, const Tensor& readout, const Tensor& bias,
+                              Rng& rng) {
+  std::vector<worlds::TabletopScene> scenes;
+  for (int i = 0; i < kPretrainBatch; ++i)
+    scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
+  const Tensor images = image_batch(render_all(scenes));
+  if (net.spec().architecture == GoalArchitecture::Cells) {
+    const cells::DenseTargets targets = cells::dense_targets(scenes);
+    Tensor loss = cells::dense_loss(net.readout(net.parameters(), images), targets,
+                                    config.recoloured_shapes_only ? cells::DenseTerms::ShapeFree : cells::DenseTerms::All,
+                                    config.object_zone_weight);
+    if (config.recolour_weight > 0)
+      loss = loss + config.recolour_weight * cells::dense_loss(net.readout(net.parameters(), recolour(images, rng)),
+                                                               targets, cells::DenseTerms::ColourFree);
+    return loss;
+  }
+  Tensor present = torch::empty({kPretrainBatch, kAttributes}, torch::kFloat32),
+         position = torch::empty({kPretrainBatch, 2 * kAttributes}, torch::kFloat32);
+  for (int i = 0; i < kPretrainBatch; ++i)
+    scene_attributes(scenes[static_cast<std::size_t>(i)], present[i].data_ptr<float>(), position[i].data_ptr<float>());
+  const Tensor out = torch::addmm(bias, net.features(net.parameters(), images), readout);
+  const Tensor logits = out.narrow(1, 0, kAttributes), where = out.narrow(1, kAttributes, 2 * kAttributes);
+  const Tensor mask = present.repeat_interleave(2, 1);
+  return F::binary_cross_entropy_with_logits(logits, present) +
+         4.0 * ((where - position).pow(2) * mask).sum() / mask.sum().clamp_min(1.0);
+}
+
+// The pretraining loss of one batch of an image set's train pictures: a linear read-out of the keypoints
+// says which train concept's positive each is (cross-entropy over the concepts).
+Tensor image_set_pretraining_loss(const GoalNet& net, const FloConfig& config, const ImageSet& set,
+                                  const Tensor& readout, const Tensor& bias, Rng& rng) {
+  const std::vector<std::size_t> train = set.of(worlds::TaskSetSplit::Train);
+  std::vector<cv::Mat> pictures;
+  std::vector<std::int64_t> labels;
+  for (int i = 0; i < kPretrainBatch; ++i) {
+    const std::size_t k = rng.below(train.size());
+    const std::vector<cv::Mat>& positives = set.concepts[train[k]].positives;
+    pictures.push_back(positives[rng.below(positives.size())]);
+    labels.push_back(static_cast<std::int64_t>(k));
+  }
+  Tensor images = image_batch(pictures);
+  if (config.augment) images = brighten(images, rng);
+  return F::cross_entropy(torch::addmm(bias, net.features(net.parameters(), images), readout),
+                          torch::tensor(labels, torch::kInt64));
+}
+
+// Supervised pretraining of the trunk (scene_pretraining_loss; an image set's: image_set_pretraining_loss),
+// which gives the inner loop features that already say what is where. Checkpoints to `checkpoint` every
+// checkpoint_every_s and at the end; with `resume`, continues from it (each iteration's batch depends only
+// on its index, so a resumed run is the same).
+void pretrain_trunk(GoalNet& net, const FloConfig& config, const ImageSet* images, const std::string& checkpoint,
+                    bool resume) {
   const bool cells = net.spec().architecture == GoalArchitecture::Cells;
-  const std::int64_t features = 2 * config.channels;
+  const std::int64_t features = 2 * config.channels,
+                     outputs = images ? static_cast<std::int64_t>(images->of(worlds::TaskSetSplit::Train).size())
+                                      : 3 * kAttributes;
   auto generator = at::detail::createCPUGenerator(config.seed ^ 0x97e7ULL);
-  Tensor readout = torch::empty({features, 3 * kAttributes}, torch::kFloat32)
+  Tensor readout = torch::empty({features, outputs}, torch::kFloat32)
                        .uniform_(-1.0 / std::sqrt(double(features)), 1.0 / std::sqrt(double(features)), generator)
                        .requires_grad_(true);
-  Tensor bias = torch::zeros({3 * kAttributes}, torch::kFloat32).requires_grad_(true);
+  Tensor bias = torch::zeros({outputs}, torch::kFloat32).requires_grad_(true);
   std::vector<Tensor> trained(net.parameters().begin(),
                               net.parameters().begin() + static_cast<std::ptrdiff_t>(net.head_begin()));
   if (!cells) trained.insert(trained.end(), {readout, bias});
   torch::optim::Adam adam(trained, torch::optim::AdamOptions(config.outer_lr));
   TrainingRun run(checkpoint, config.to_json(), {trained, trained, &adam, {}});
   run.restore(resume, "goal meta-train (trunk pretraining)");
-  constexpr int kBatch = 32;
   Progress progress("trunk pretrain", config.pretrain_trunk, "it", 10.0, run.start());
   for (int t = run.start(); t < config.pretrain_trunk; ++t) {
     Rng rng = Rng(config.seed).split(0x97e7).split(t);
-    std::vector<worlds::TabletopScene> scenes;
-    for (int i = 0; i < kBatch; ++i) scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
-    const Tensor images = image_batch(render_all(scenes));
-    Tensor loss;
-    if (cells) {
-      const cells::DenseTargets targets = cells::dense_targets(scenes);
-      loss = cells::dense_loss(net.readout(net.parameters(), images), targets,
-                               config.recoloured_shapes_only ? cells::DenseTerms::ShapeFree : cells::DenseTerms::All,
-                               config.object_zone_weight);
-      if (config.recolour_weight > 0)
-        loss = loss + config.recolour_weight * cells::dense_loss(net.readout(net.parameters(), recolour(images, rng)),
-                                                                 targets, cells::DenseTerms::ColourFree);
-    } else {
-      Tensor present = torch::empty({kBatch, kAttributes}, torch::kFloat32),
-             position = torch::empty({kBatch, 2 * kAttributes}, torch::kFloat32);
-      for (int i = 0; i < kBatch; ++i)
-        scene_attributes(scenes[static_cast<std::size_t>(i)], present[i].data_ptr<float>(),
-                         position[i].data_ptr<float>());
-      const Tensor out = torch::addmm(bias, net.features(net.parameters(), images), readout);
-      const Tensor logits = out.narrow(1, 0, kAttributes), where = out.narrow(1, kAttributes, 2 * kAttributes);
-      const Tensor mask = present.repeat_interleave(2, 1);
-      loss = F::binary_cross_entropy_with_logits(logits, present) +
-             4.0 * ((where - position).pow(2) * mask).sum() / mask.sum().clamp_min(1.0);
-    }
+    const Tensor loss = images ? image_set_pretraining_loss(net, config, *images, readout, bias, rng)
+                               : scene_pretraining_loss(net, config, readout, bias, rng);
     adam.zero_grad();
     loss.backward();
     adam.step();
@@ -493,9 +521,10 @@ nlohmann::json prior_metadata(const FloConfig& config, const GoalNet& net, int t
   return meta;
 }
 
-// The trunk's embedding statistics of 512 training images of their own stream (an image set's train
-// concepts' pictures, or random training scenes): the first half fits them, the second is ranked.
-Familiarity training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images) {
+// The familiarity record of 512 training images of their own stream (an image set's train concepts'
+// pictures, or random training scenes): for the trunk's descriptors (GoalNet::descriptor) and the pictures'
+// statistics (picture_statistics), the first half is the bank and the second is ranked.
+nlohmann::json training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images) {
   constexpr std::size_t kImages = 512;
   Rng rng = Rng(config.seed).split(0xfa41);
   std::vector<cv::Mat> pictures;
@@ -512,12 +541,15 @@ Familiarity training_familiarity(const GoalNet& net, const FloConfig& config, co
     pictures = render_all(scenes);
   }
   torch::NoGradGuard no_grad;
-  const Tensor z = net.features(net.parameters(), image_batch(pictures)).contiguous();
-  std::vector<std::vector<float>> rows;
-  for (std::int64_t i = 0; i < z.size(0); ++i)
-    rows.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
-  const auto half = rows.begin() + static_cast<std::ptrdiff_t>((rows.size() + 1) / 2);
-  return Familiarity::fit({rows.begin(), half}, {half, rows.end()});
+  const Tensor batch = image_batch(pictures);
+  nlohmann::json record;
+  for (const auto& [name, z] : {std::pair{"trunk", net.descriptor(net.parameters(), batch)},
+                                std::pair{"pictures", picture_statistics(batch)}}) {
+    const std::vector<std::vector<float>> rows = tensor_rows(z);
+    const auto half = rows.begin() + static_cast<std::ptrdiff_t>((rows.size() + 1) / 2);
+    record[name] = Familiarity::fit({rows.begin(), half}, {half, rows.end()}).to_json();
+  }
+  return record;
 }
 
 // What the outer loop trains: the meta-trained tensors (the head's alone
@@ -543,10 +575,10 @@ OuterTensors outer_tensors(const GoalNet& net, const std::vector<Tensor>& alphas
 // Before meta-training: the given trunk or a pretrained one, the anchored
 // head's background means on it, and `out`.pretrained.pt, the net as it
 // then is, for the baselines.
-void prepare_trunk(GoalNet& net, const std::vector<Tensor>& alphas, const FloConfig& config, const std::string& out,
-                   bool resume) {
+void prepare_trunk(GoalNet& net, const std::vector<Tensor>& alphas, const FloConfig& config, const ImageSet* images,
+                   const std::string& out, bool resume) {
   if (!config.trunk.empty()) load_trunk(net, config.trunk);
-  if (config.pretrain_trunk > 0) pretrain_trunk(net, config, out + ".pretrain.ckpt", resume);
+  if (config.pretrain_trunk > 0) pretrain_trunk(net, config, images, out + ".pretrain.ckpt", resume);
   if (config.head == CellHead::Anchored) set_background_means(net, config);
   if (config.pretrain_trunk == 0 && config.trunk.empty()) return;
   nlohmann::json meta = prior_metadata(config, net, config.inner_steps);
@@ -624,7 +656,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   snapshot.insert(snapshot.end(), alphas.begin(), alphas.end());
   Curves curves;
   MetaLoop loop(options, snapshot, trained, adam, curves.all());
-  if (!loop.restore(resume)) prepare_trunk(net, alphas, config, out, resume);
+  if (!loop.restore(resume)) prepare_trunk(net, alphas, config, images ? &*images : nullptr, out, resume);
   FloLearner learner(config, families, images ? &*images : nullptr, net, alphas, trained, first_adapted, curves, out);
   // Rank 0 alone validates: what it decides (the best prior, the test-time
   // steps) only it writes.
@@ -657,7 +689,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["learned"] = learned_scalars(net, alphas);
-  meta["familiarity"] = training_familiarity(net, config, images ? &*images : nullptr).to_json();
+  meta["familiarity"] = training_familiarity(net, config, images ? &*images : nullptr);
   if (!config.image_set.empty()) meta["image_set"] = image_set_record(*images);
   if (distributed::is_root())
     save_model_file(out, meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));

@@ -67,7 +67,8 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
     read_posterior(*impl, path);
     // A damaged record is refused here, naming the file, rather than at the first check.
     if (impl->metadata.contains("familiarity"))
-      Familiarity::from_json(JsonField(impl->metadata, path, "metadata").at("familiarity"));
+      for (const char* part : {"trunk", "pictures"})
+        Familiarity::from_json(JsonField(impl->metadata, path, "metadata").at("familiarity").at(part));
     return GoalClassifier(impl);
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
@@ -244,11 +245,8 @@ std::vector<int> GoalClassifier::subject_objects(const worlds::TabletopScene& sc
 
 std::vector<std::vector<float>> GoalClassifier::embeddings(const std::vector<cv::Mat>& images) const {
   if (images.empty()) return {};
-  const Tensor z = in_batches(images, [&](const Tensor& x) { return impl_->net.features(impl_->net.parameters(), x); });
-  std::vector<std::vector<float>> out;
-  for (std::int64_t i = 0; i < z.size(0); ++i)
-    out.emplace_back(z[i].data_ptr<float>(), z[i].data_ptr<float>() + z.size(1));
-  return out;
+  return tensor_rows(
+      in_batches(images, [&](const Tensor& x) { return impl_->net.features(impl_->net.parameters(), x); }));
 }
 
 GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives,
@@ -305,7 +303,12 @@ std::optional<FamiliarityCheck> GoalClassifier::familiarity(const std::vector<cv
   check_image_batch(impl_->net, images);
   if (!impl_->metadata.contains("familiarity")) return std::nullopt;
   const JsonField root(impl_->metadata, "", "metadata");
-  return Familiarity::from_json(root.at("familiarity")).check(embeddings(images));
+  const JsonField record = root.at("familiarity");
+  const FamiliarityCheck trunk = Familiarity::from_json(record.at("trunk")).check(tensor_rows(
+      in_batches(images, [&](const Tensor& x) { return impl_->net.descriptor(impl_->net.parameters(), x); })));
+  const FamiliarityCheck pictures = Familiarity::from_json(record.at("pictures"))
+                                        .check(tensor_rows(in_batches(images, picture_statistics)));
+  return both(trunk, pictures);
 }
 
 }  // namespace intent::goals

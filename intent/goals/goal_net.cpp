@@ -152,16 +152,35 @@ torch::Tensor input_of(const GoalNetSpec& spec, const torch::Tensor& images) {
 
 }  // namespace
 
-torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
-  if (spec_.architecture == GoalArchitecture::Cells) return cells::pooled_embedding(cells::detect(readout(p, images)));
-  torch::Tensor x = input_of(spec_, images);
+namespace {
+
+// The convnet's last convolution's maps, [N × C × H × W].
+torch::Tensor convnet_maps(const GoalNetSpec& spec, const std::vector<torch::Tensor>& p, const torch::Tensor& images) {
+  torch::Tensor x = input_of(spec, images);
   for (int layer = 0; layer < 3; ++layer) x = conv_block(x, p, 4 * static_cast<std::size_t>(layer), 2, 1);
-  // Spatial soft-argmax: each channel's expected position under a softmax over its map.
+  return x;
+}
+
+// Spatial soft-argmax of `x`: each channel's expected position under a softmax over its map, [N × 2C].
+torch::Tensor keypoints(const torch::Tensor& x) {
   const std::int64_t n = x.size(0), c = x.size(1), h = x.size(2), w = x.size(3);
   const torch::Tensor attention = torch::softmax(x.reshape({n, c, h * w}), 2).reshape({n, c, h, w});
   const torch::Tensor xs = torch::linspace(-1, 1, w, x.options()), ys = torch::linspace(-1, 1, h, x.options());
   const torch::Tensor ex = (attention.sum(2) * xs).sum(2), ey = (attention.sum(3) * ys).sum(2);
-  return torch::cat({ex, ey}, 1);  // [N × 2C]
+  return torch::cat({ex, ey}, 1);
+}
+
+}  // namespace
+
+torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  if (spec_.architecture == GoalArchitecture::Cells) return cells::pooled_embedding(cells::detect(readout(p, images)));
+  return keypoints(convnet_maps(spec_, p, images));
+}
+
+torch::Tensor GoalNet::descriptor(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
+  if (spec_.architecture == GoalArchitecture::Cells) return features(p, images);
+  const torch::Tensor maps = convnet_maps(spec_, p, images);
+  return torch::cat({keypoints(maps), maps.mean({2, 3}), maps.amax({2, 3})}, 1);
 }
 
 torch::Tensor GoalNet::readout(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
@@ -243,6 +262,20 @@ std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vec
     }
   }
   return phi;
+}
+
+torch::Tensor picture_statistics(const torch::Tensor& images) {
+  const torch::Tensor across = (images.narrow(3, 1, images.size(3) - 1) - images.narrow(3, 0, images.size(3) - 1)).abs(),
+                      down = (images.narrow(2, 1, images.size(2) - 1) - images.narrow(2, 0, images.size(2) - 1)).abs();
+  return torch::cat({images.mean({2, 3}), images.std({2, 3}), 0.5 * (across.mean({2, 3}) + down.mean({2, 3}))}, 1);
+}
+
+std::vector<std::vector<float>> tensor_rows(const torch::Tensor& z) {
+  const torch::Tensor c = z.detach().to(torch::kFloat32).contiguous();
+  std::vector<std::vector<float>> rows;
+  for (std::int64_t i = 0; i < c.size(0); ++i)
+    rows.emplace_back(c[i].data_ptr<float>(), c[i].data_ptr<float>() + c.size(1));
+  return rows;
 }
 
 torch::Tensor image_batch(const std::vector<cv::Mat>& images) {

@@ -68,6 +68,12 @@ class GoalNet {
   /// The trunk's features: convnet, [N × 2·channels] soft-argmax keypoints;
   /// cells, cells::pooled_embedding of the detections.
   torch::Tensor features(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
+  /// What the familiarity check (intent/goals/familiarity.hpp) compares:
+  /// convnet, the keypoints and each channel's mean and largest activation
+  /// of the last convolution, [N × 4·channels] (keypoints alone say where,
+  /// not what: a picture from elsewhere can put them where training images
+  /// do); cells, `features`.
+  torch::Tensor descriptor(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
   /// What the head reads: convnet, the keypoints [N × 2·channels]; cells, the read-out.
   torch::Tensor trunk(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
   /// Logits [N × 2] from `trunk_output` (of trunk()) with the head tensors of `params`.
@@ -105,6 +111,16 @@ std::vector<std::pair<std::string, torch::Tensor>> named_tensors(const GoalNet& 
 /// The step sizes `alphas` (one per parameter) named "alpha.<parameter name>", likewise.
 std::vector<std::pair<std::string, torch::Tensor>> alpha_entries(const GoalNet& net,
                                                                  const std::vector<torch::Tensor>& alphas);
+
+/// What a picture looks like before any network reads it, per image of a
+/// [N × 3 × H × W] batch in [0, 1]: each channel's mean, standard deviation
+/// and mean absolute difference between neighbouring pixels (grain), [N × 9].
+/// The trunk's layer norms make it blind to much of this (uniform noise can
+/// read like a textured table); the familiarity check looks at both.
+torch::Tensor picture_statistics(const torch::Tensor& images);
+
+/// The rows of a float [N × D] tensor (any layout), as N vectors of D.
+std::vector<std::vector<float>> tensor_rows(const torch::Tensor& z);
 
 /// `images` (8-bit BGR, image_px × image_px) as a float [N × 3 × px × px] RGB batch in [0, 1].
 torch::Tensor image_batch(const std::vector<cv::Mat>& images);

@@ -29,8 +29,8 @@ def validate(path):
 
 def test_every_schema_is_a_valid_json_schema():
     kinds = sorted(p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json"))
-    assert kinds == ["intent.concept", "intent.demos", "intent.goal-scores", "intent.mdp", "intent.path",
-                     "intent.reward", "intent.scene", "intent.tasks", "intent.world"]
+    assert kinds == ["intent.concept", "intent.demos", "intent.goal-scores", "intent.image-set", "intent.mdp",
+                     "intent.path", "intent.reward", "intent.scene", "intent.tasks", "intent.world"]
     for kind in kinds:
         jsonschema.Draft202012Validator.check_schema(schema(kind))
 
@@ -40,8 +40,8 @@ def test_the_shipped_examples_validate():
     files = [p for folder in ("data", "examples") for p in (SOURCE / folder).rglob("*.json")
              if json.loads(p.read_text()).get("format") in known]
     kinds = {validate(p) for p in files}
-    assert {"intent.mdp", "intent.demos", "intent.world", "intent.scene", "intent.concept", "intent.tasks"} <= kinds, \
-        kinds
+    assert {"intent.mdp", "intent.demos", "intent.world", "intent.scene", "intent.concept", "intent.tasks",
+            "intent.image-set"} <= kinds, kinds
 
 
 def cli(*args):

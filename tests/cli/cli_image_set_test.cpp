@@ -85,7 +85,7 @@ TEST(CliImageSet, ABrokenPictureOrAnOptionOfGeneratedGoalsIsRefusedWithNothingWr
   std::filesystem::remove(set + "/dark-red/positives/999.png");
   for (const std::string& args :
        {"goal meta-train --image-set " + set + " --families present --out " + prior,
-        "goal meta-train --image-set " + set + " --pretrain-trunk 10 --out " + prior,
+        "goal meta-train --image-set " + set + " --curriculum ladder --out " + prior,
         "goal meta-train --image-set " + set + " --architecture cells --out " + prior,
         "goal meta-train --image-px 32 --out " + prior,
         "goal eval --image-set " + set + " --methods posterior --out " + dir.file("e"),

@@ -23,6 +23,7 @@ TEST(Familiarity, TypicalRowsPassAndRowsFarFromTheTrainingImagesAreFlagged) {
   Rng rng(1);
   const Familiarity f = Familiarity::fit(gaussian_rows(400, 16, 0.0, rng), gaussian_rows(400, 16, 0.0, rng));
   ASSERT_EQ(f.reference.size(), 400u);
+  ASSERT_EQ(f.bank.size(), 400u);
   EXPECT_TRUE(std::is_sorted(f.reference.begin(), f.reference.end()));
   // Fresh rows of the training distribution: the median's rank is near one half, and nothing warns.
   const FamiliarityCheck typical = f.check(gaussian_rows(5, 16, 0.0, rng));
@@ -34,13 +35,17 @@ TEST(Familiarity, TypicalRowsPassAndRowsFarFromTheTrainingImagesAreFlagged) {
   EXPECT_TRUE(far.warns());
   EXPECT_EQ(std::count(far.familiar.begin(), far.familiar.end(), false), 5);
   EXPECT_NE(far.text().find("do not look like"), std::string::npos) << far.text();
-  // One far positive among typical ones: the set is typical, that positive is named.
+  // One far positive among typical ones: the set is typical, that positive is named but no warning given;
+  // two of five are too many.
   std::vector<std::vector<float>> mixed = gaussian_rows(4, 16, 0.0, rng);
   mixed.push_back(gaussian_rows(1, 16, 3.0, rng).front());
   const FamiliarityCheck one = f.check(mixed);
   EXPECT_GE(one.confidence, kUnfamiliarConfidence);
-  EXPECT_TRUE(one.warns());
+  EXPECT_FALSE(one.warns());
   EXPECT_NE(one.text().find("positive 5 lies"), std::string::npos) << one.text();
+  mixed[0] = gaussian_rows(1, 16, 3.0, rng).front();
+  EXPECT_TRUE(f.check(mixed).warns());
+  EXPECT_NE(f.check(mixed).text().find("positives 1, 5 lie"), std::string::npos) << f.check(mixed).text();
 }
 
 TEST(Familiarity, ARoundTripKeepsTheCheckAndDamagedRecordsAreRefused) {
@@ -50,8 +55,9 @@ TEST(Familiarity, ARoundTripKeepsTheCheckAndDamagedRecordsAreRefused) {
   const Familiarity back = Familiarity::from_json(JsonField(j, "prior.pt", "familiarity"));
   const auto rows = gaussian_rows(3, 4, 1.0, rng);
   EXPECT_EQ(back.check(rows).confidence, f.check(rows).confidence);
-  for (const char* damage : {"scale", "reference", "mean"}) {
+  for (const char* damage : {"scale", "reference", "mean", "bank"}) {
     nlohmann::json bad = j;
+    if (std::string(damage) == "bank") bad["bank"][1] = nlohmann::json::array({1.0});
     if (std::string(damage) == "scale") bad["scale"][0] = 0.0;
     if (std::string(damage) == "reference") std::swap(bad["reference"][0], bad["reference"][1]);
     if (std::string(damage) == "mean") bad["mean"] = nlohmann::json::array();

@@ -187,7 +187,7 @@ TEST(FloImageSet, RefusesWhatNeedsTheGeneratorsScenes) {
   c.architecture = GoalArchitecture::Cells;
   EXPECT_THROW(c.validate(), Error);
   c = brightness_config("set");
-  c.pretrain_trunk = 10;
+  c.curriculum = Curriculum::Ladder;
   EXPECT_THROW(c.validate(), Error);
   c = brightness_config("set");
   c.image_px = 8;
