@@ -113,6 +113,8 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
           "Brightness x[0.8, 1.2] and scene shifts of up to +-8 px that keep the objects on the table: true|false")
       ->capture_default_str();
   verb->add_flag("--coords", c.coords, "Append coordinate channels to the input");
+  verb->add_flag("--pooled", c.pooled,
+                 "convnet: the head reads each channel's mean activation beside the keypoints (what, not only where)");
   verb->add_option("--pretrain-trunk", c.pretrain_trunk,
                    "Iterations of supervised trunk pretraining first (what shapes, colours, zones are where)")
       ->capture_default_str();
@@ -131,6 +133,10 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
     image_set->excludes(verb->get_option(tabletop));
   verb->add_option("--image-px", c.image_px, "With --image-set: the side images are converted to (16..512)")
       ->capture_default_str()
+      ->needs(image_set);
+  verb->add_flag("--dihedral-concepts", c.dihedral_concepts,
+                 "With --image-set: each train concept's quarter turns and mirror images are train concepts too\n"
+                 "(more concepts for a set of few; only where no transform of one is a held-out concept)")
       ->needs(image_set);
   verb->callback([args, command_line, verb] {
     check_output_path(args->out, "--out");

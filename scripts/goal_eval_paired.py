@@ -6,9 +6,9 @@ Usage: goal_eval_paired.py BEFORE/results.csv AFTER/results.csv [--method poster
 
 The runs must share seed, families and --concepts (the concepts and query sets
 are then identical); one file twice compares two methods of one run. Prints,
-per family and K, both means and medians, the mean paired difference AFTER -
-BEFORE and its 95% bootstrap CI over concepts (paired_evd.bootstrap: 10,000
-resamples, seed 0).
+per family and K (and "all", the families pooled, when there are several),
+both means and medians, the mean paired difference AFTER - BEFORE and its 95%
+bootstrap CI over concepts (paired_evd.bootstrap: 10,000 resamples, seed 0).
 """
 import argparse
 import csv
@@ -38,8 +38,11 @@ def main():
     before = read(args.before, args.method, args.metric)
     after = read(args.after, args.method_after or args.method, args.metric)
     cells = defaultdict(list)
+    families = {key[0] for key in before}
     for key in sorted(set(before) & set(after)):
         cells[key[:2]].append((before[key], after[key]))
+        if len(families) > 1:  # "all": every family's concepts pooled
+            cells[("all", key[1])].append((before[key], after[key]))
     if not cells:
         raise SystemExit("no concepts in common for these methods")
     print(f"| family | K | n | before mean | after mean | before median | after median | after - before [95% CI] |")

@@ -57,6 +57,7 @@ struct FloConfig : MetaLearningConfig {
   /// up to ±8 px where the objects stay on the table (worlds::shifted_on_table).
   bool augment = true;
   bool coords = false;  ///< coordinate channels on the input
+  bool pooled = false;  ///< convnet: the head reads each channel's mean beside the keypoints (GoalNetSpec::pooled)
   /// Iterations of supervised trunk pretraining before meta-training on
   /// random training scenes (0: none). convnet: from the soft-argmax
   /// keypoints, a linear read-out of which shapes, colours and zone colours
@@ -88,6 +89,9 @@ struct FloConfig : MetaLearningConfig {
   std::string image_set;
   /// The side images are converted to: 64 for tabletop scenes; 16..512 for an image set.
   int image_px = 64;
+  /// With an image set: meta-train on each train concept's quarter turns and
+  /// mirror images too, as concepts of their own (with_dihedral_concepts).
+  bool dihedral_concepts = false;
   /// cells: the head (GoalNetSpec::head). anchored: the trunk is not
   /// meta-trained (the head's background means are its features'; no dense
   /// loss), the step sizes are per inner step, and the prior adapts with

@@ -51,6 +51,8 @@ void FloConfig::validate() const {
     throw Error("", recolour_weight > 0 ? "recolour_weight" : "object_zone_weight",
                 "is a weight of the cells read-out's pretraining loss; the convnet has no read-out");
   require_at_least(pretrain_trunk, 0, "pretrain_trunk");
+  if (architecture == GoalArchitecture::Cells && pooled)
+    throw Error("", "pooled", "is the convnet's: a cells net's head reads detections");
   if (architecture != GoalArchitecture::Cells && (head != CellHead::Pooled || !trunk.empty()))
     throw Error("", head != CellHead::Pooled ? "head" : "trunk", "is a cells net's; this is a convnet");
   if (!trunk.empty() && pretrain_trunk > 0)
@@ -58,6 +60,7 @@ void FloConfig::validate() const {
   if (head == CellHead::Anchored && trunk.empty() && pretrain_trunk == 0)
     throw Error("", "head", "the anchored head keeps its trunk as it is: give a trunk or pretrain_trunk");
   if (image_set.empty()) {
+    if (dihedral_concepts) throw Error("", "dihedral_concepts", "transforms an image set's concepts: give one");
     if (image_px != worlds::kTabletopPx)
       throw Error("", "image_px", "tabletop scenes are " + std::to_string(worlds::kTabletopPx) + " px");
     return;
@@ -90,7 +93,9 @@ nlohmann::json FloConfig::to_json() const {
             {"head", goals::to_string(head)},
             {"trunk", trunk}});
   // Only with an image set, so that tabletop runs keep the configuration (and checkpoints) they had.
-  if (!image_set.empty()) j.update({{"image_set", image_set}, {"image_px", image_px}});
+  if (pooled) j["pooled"] = true;  // only when set, as the image set's keys
+  if (!image_set.empty())
+    j.update({{"image_set", image_set}, {"image_px", image_px}, {"dihedral_concepts", dihedral_concepts}});
   return j;
 }
 

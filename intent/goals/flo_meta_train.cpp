@@ -232,7 +232,7 @@ Tensor image_set_pretraining_loss(const GoalNet& net, const FloConfig& config, c
 void pretrain_trunk(GoalNet& net, const FloConfig& config, const ImageSet* images, const std::string& checkpoint,
                     bool resume) {
   const bool cells = net.spec().architecture == GoalArchitecture::Cells;
-  const std::int64_t features = 2 * config.channels,
+  const std::int64_t features = (net.spec().pooled ? 3 : 2) * config.channels,
                      outputs = images ? static_cast<std::int64_t>(images->of(worlds::TaskSetSplit::Train).size())
                                       : 3 * kAttributes;
   auto generator = at::detail::createCPUGenerator(config.seed ^ 0x97e7ULL);
@@ -594,6 +594,7 @@ std::optional<ImageSet> read_training_images(FloConfig& config) {
   std::string notice;
   ImageSet set = read_image_set(config.image_set, config.image_px, &notice);
   if (!notice.empty() && distributed::is_root()) std::fprintf(stderr, "goal meta-train: note: %s\n", notice.c_str());
+  if (config.dihedral_concepts) set = with_dihedral_concepts(set);
   const std::vector<std::size_t> train = set.of(worlds::TaskSetSplit::Train),
                                  validation = set.of(worlds::TaskSetSplit::Validation);
   if (train.empty()) throw Error(set.index, "concepts", "expected at least one concept of split train");
@@ -637,6 +638,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   spec.channels = config.channels;
   spec.hidden = config.hidden;
   spec.coords = config.coords;
+  spec.pooled = config.pooled;
   spec.head = config.head;
   GoalNet net(spec, config.seed);
   const std::size_t first_adapted = config.head_only ? net.head_begin() : 0;

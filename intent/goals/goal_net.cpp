@@ -44,8 +44,9 @@ std::vector<ParamShape> shapes_of(const GoalNetSpec& s) {
     return p;
   }
   for (int layer = 0; layer < 3; ++layer) add_conv(p, layer, layer == 0 ? in : C, C);
-  p.push_back({"fc1.w", {H, 2 * C}, 2 * C});
-  p.push_back({"fc1.b", {H}, 2 * C});
+  const std::int64_t read = (s.pooled ? 3 : 2) * C;  // keypoints, and each channel's mean when pooled
+  p.push_back({"fc1.w", {H, read}, read});
+  p.push_back({"fc1.b", {H}, read});
   p.push_back({"fc2.w", {H, H}, H});
   p.push_back({"fc2.b", {H}, H});
   p.push_back({"out.w", {2, H}, H});
@@ -129,6 +130,7 @@ nlohmann::json GoalNet::describe() const {
                    {"coords", spec_.coords},
                    {"parameters", parameter_count()}};
   if (spec_.head != CellHead::Pooled) j["head"] = to_string(spec_.head);  // absent: pooled (older files)
+  if (spec_.pooled) j["pooled"] = true;                                    // absent: keypoints alone
   nlohmann::json tensors = nlohmann::json::array();
   for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
   j["tensors"] = tensors;
@@ -174,7 +176,8 @@ torch::Tensor keypoints(const torch::Tensor& x) {
 
 torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
   if (spec_.architecture == GoalArchitecture::Cells) return cells::pooled_embedding(cells::detect(readout(p, images)));
-  return keypoints(convnet_maps(spec_, p, images));
+  const torch::Tensor maps = convnet_maps(spec_, p, images);
+  return spec_.pooled ? torch::cat({keypoints(maps), maps.mean({2, 3})}, 1) : keypoints(maps);
 }
 
 torch::Tensor GoalNet::descriptor(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {

@@ -65,8 +65,9 @@ class GoalNet {
     return head(params, trunk(params, images));
   }
   torch::Tensor forward(const torch::Tensor& images) const { return forward(params_, images); }
-  /// The trunk's features: convnet, [N × 2·channels] soft-argmax keypoints;
-  /// cells, cells::pooled_embedding of the detections.
+  /// The trunk's features: convnet, [N × 2·channels] soft-argmax keypoints
+  /// (pooled: then each channel's mean, [N × 3·channels]); cells,
+  /// cells::pooled_embedding of the detections.
   torch::Tensor features(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
   /// What the familiarity check (intent/goals/familiarity.hpp) compares:
   /// convnet, the keypoints and each channel's mean and largest activation

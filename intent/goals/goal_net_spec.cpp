@@ -39,6 +39,8 @@ void check_goal_net_spec(const GoalNetSpec& s) {
   if (s.hidden < 1 || s.hidden > 4096) throw Error("", "hidden", "expected a width in [1, 4096]");
   if (s.architecture != GoalArchitecture::Cells && s.head != CellHead::Pooled)
     throw Error("", "head", "the anchored head reads detections: it needs the cells architecture");
+  if (s.architecture == GoalArchitecture::Cells && s.pooled)
+    throw Error("", "pooled", "is the convnet's: a cells net's head reads detections");
 }
 
 GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::string& path) {
@@ -55,6 +57,7 @@ GoalModelRecord goal_model_record(const nlohmann::json& metadata, const std::str
   record.spec.channels = static_cast<int>(m.at("channels").integer(1, 1024));
   record.spec.hidden = static_cast<int>(m.at("hidden").integer(1, 4096));
   record.spec.coords = m.at("coords").boolean();
+  if (m.has("pooled")) record.spec.pooled = m.at("pooled").boolean();  // absent: keypoints alone (older files)
   if (m.has("head")) {
     try {
       record.spec.head = parse_cell_head(m.at("head").string(), "model.head");

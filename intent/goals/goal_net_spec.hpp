@@ -37,6 +37,10 @@ struct GoalNetSpec {
   int hidden = 40;                   ///< convnet: width of the 2 fully connected layers
   bool coords = false;               ///< append x, y coordinate channels to the input (CoordConv)
   CellHead head = CellHead::Pooled;  ///< cells nets' head
+  /// convnet: the head reads each channel's mean activation beside the
+  /// keypoints ([N × 3·channels]): what is in the picture as well as where
+  /// (keypoints alone over a small map say little about a stroke's shape).
+  bool pooled = false;
 };
 
 /// Throws intent::Error (no file) naming the field unless image_px is in

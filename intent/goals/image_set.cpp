@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include <opencv2/core.hpp>
+
 #include "intent/common/error.hpp"
 #include "intent/common/json_reader.hpp"
 #include "intent/goals/images.hpp"
@@ -138,6 +140,46 @@ ImageSet read_image_set(const std::string& directory, int px, std::string* notic
     *notice = conversions.first +
               (conversions.count > 1 ? " (and " + std::to_string(conversions.count - 1) + " more images converted)" : "");
   return set;
+}
+
+namespace {
+
+// Transform t of the dihedral group of the square: t mod 4 quarter turns clockwise, mirrored first when t >= 4.
+cv::Mat dihedral(const cv::Mat& image, int t) {
+  cv::Mat out = image.clone();
+  if (t >= 4) cv::flip(out, out, 1);
+  constexpr cv::RotateFlags kTurns[3] = {cv::ROTATE_90_CLOCKWISE, cv::ROTATE_180, cv::ROTATE_90_COUNTERCLOCKWISE};
+  if (t % 4 != 0) cv::rotate(out, out, kTurns[t % 4 - 1]);
+  return out;
+}
+
+std::string dihedral_name(int t) {
+  const std::string turn = t % 4 == 0 ? "" : "turned " + std::to_string(90 * (t % 4));
+  return t >= 4 ? (turn.empty() ? "mirrored" : "mirrored, " + turn) : turn;
+}
+
+}  // namespace
+
+ImageSet with_dihedral_concepts(const ImageSet& set) {
+  ImageSet out = set;
+  for (std::size_t c : set.of(worlds::TaskSetSplit::Train)) {
+    const ImageConcept& concept = set.concepts[c];
+    const std::vector<const cv::Mat*> negatives = set.negatives_of(c);
+    // Its negatives as they were: the other concepts of its split are about to include the transformed ones.
+    if (concept.negatives.empty())
+      for (const cv::Mat* m : negatives) out.concepts[c].negatives.push_back(*m);
+    for (int t = 1; t < 8; ++t) {
+      ImageConcept turned;
+      turned.position = out.concepts.size();
+      turned.name = concept.name + " (" + dihedral_name(t) + ")";
+      turned.dir = concept.dir;
+      turned.split = worlds::TaskSetSplit::Train;
+      for (const cv::Mat& m : concept.positives) turned.positives.push_back(dihedral(m, t));
+      for (const cv::Mat* m : negatives) turned.negatives.push_back(dihedral(*m, t));
+      out.concepts.push_back(std::move(turned));
+    }
+  }
+  return out;
 }
 
 void require_positives(const ImageSet& set, const std::vector<std::size_t>& concepts, int shots) {

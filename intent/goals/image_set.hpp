@@ -68,6 +68,17 @@ ImageSet read_image_set(const std::string& directory, int px, std::string* notic
 /// intent::Error naming the concept when it has no more than `shots` positives.
 ConceptTask image_task(const ImageSet& set, std::size_t c, int shots, int query, Rng& rng);
 
+/// `set` with seven more train concepts for each of its train concepts: its
+/// pictures turned by a quarter, a half and three quarters, and the mirror
+/// images of those four (the dihedral group of the square), named "NAME
+/// (turned 90)", "NAME (mirrored, turned 180)" and so on. A transformed
+/// concept's negatives are its concept's (negatives_of) transformed alike,
+/// so that a task never tells concepts apart by orientation. New concepts
+/// for a set of few (Santoro et al. 2016 turn Omniglot's characters so);
+/// the caller makes sure no transform of a train concept is a held-out
+/// one (a 6 turned by a half is a 9).
+ImageSet with_dihedral_concepts(const ImageSet& set);
+
 /// Throws intent::Error naming the index and the entry's "dir" unless each
 /// of `concepts` has more than `shots` positives (a support of `shots` and at
 /// least one query positive).

@@ -100,5 +100,40 @@ TEST(CliImageSet, ABrokenPictureOrAnOptionOfGeneratedGoalsIsRefusedWithNothingWr
   EXPECT_FALSE(testing::exists(dir.file("e/summary.md")));
 }
 
+TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPicturesFromElsewhere) {
+  // A slice of scripts/digits-benchmark.sh: 40 UCI digits of each kind (from Debian's python3-sklearn; no
+  // generator of intent wrote them), digits 0-5 turned and mirrored to train on, 7-9 held out.
+  testing::TempDir dir;
+  const std::string set = dir.file("digits"), prior = dir.file("prior.pt");
+  const Outcome built = run_binary("/usr/bin/python3", std::string(INTENT_SOURCE_DIR) +
+                                                           "/scripts/digits-image-set.py " + set + " --per-digit 40");
+  ASSERT_EQ(built.code, 0) << built.output;
+  const Outcome train = intent("goal meta-train --image-set " + set +
+                               " --image-px 32 --dihedral-concepts --shots 1,5 --iterations 600 --validate-every 200 "
+                               "--validation-concepts 8 --seed 0 --out " +
+                               prior);
+  ASSERT_EQ(train.code, 0) << train.output;
+  const Outcome eval = intent("goal eval --image-set " + set + " --prior " + prior +
+                              " --methods flo,pixel --shots 5 --episodes 4 --query 10 --out " + dir.file("eval"));
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  const std::string summary = testing::slurp(dir.file("eval/summary.md"));
+  const std::string row = "| all | flo | 5 | ";
+  const std::size_t at = summary.find(row);
+  ASSERT_NE(at, std::string::npos) << summary;
+  // accuracy, then ROC-AUC: the second cell.
+  const std::size_t auc_at = summary.find("| ", summary.find("] ", at + row.size())) + 2;
+  EXPECT_GT(std::stod(summary.substr(auc_at)), 0.9) << summary;  // measured 0.97
+  // An unseen digit looks like the training pictures; tabletop scenes do not.
+  const Outcome seven = intent("goal learn --prior " + prior + " --positives-dir " + set + "/digit-7/positives --out " +
+                               dir.file("seven.pt"));
+  ASSERT_EQ(seven.code, 0) << seven.output;
+  EXPECT_FALSE(last_json(seven.output).at("familiarity").at("warns").get<bool>()) << seven.output;
+  ASSERT_EQ(intent("scenes --concept-family zone --positives 3 --negatives 0 --out " + dir.file("scenes")).code, 0);
+  const Outcome scenes = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("scenes/positives") +
+                                " --out " + dir.file("scenes.pt"));
+  ASSERT_EQ(scenes.code, 0) << scenes.output;
+  EXPECT_TRUE(last_json(scenes.output).at("familiarity").at("warns").get<bool>()) << scenes.output;
+}
+
 }  // namespace
 }  // namespace intent

@@ -30,6 +30,7 @@ struct Variant {
   GoalArchitecture architecture;
   bool coords;
   CellHead head = CellHead::Pooled;
+  bool pooled = false;  // convnet: channel means beside the keypoints
 };
 
 bool anchored(const GoalNet& net) { return net.spec().head == CellHead::Anchored; }
@@ -42,6 +43,7 @@ GoalNet double_net(const Variant& v) {
   spec.hidden = 6;
   spec.coords = v.coords;
   spec.head = v.head;
+  spec.pooled = v.pooled;
   const GoalNet f(spec, 3);
   std::vector<Tensor> p;
   for (const Tensor& t : f.parameters()) p.push_back(t.detach().to(torch::kFloat64).requires_grad_(true));
@@ -116,7 +118,9 @@ TEST_P(GoalNetDerivatives, MetaGradientMatchesCentralDifferences) {
     }
     return meta_loss(net, theta, a, support, query, labels, false).item<double>();
   };
-  const double h = 1e-6, numeric = (at(h) - at(-h)) / (2 * h);
+  // h = 1e-7: at 1e-6 the pooled convnet's difference straddles a ReLU kink (the analytic value holds as h
+  // shrinks: 0.26304 at 1e-5, 0.263029 from 1e-7 on), and double precision still has digits to spare.
+  const double h = 1e-7, numeric = (at(h) - at(-h)) / (2 * h);
   EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
       << "analytic " << analytic << " numeric " << numeric;
   // First-order MAML differs: it drops the inner step's curvature.
@@ -144,12 +148,13 @@ TEST_P(GoalNetDerivatives, InnerStepLowersThePositivesLossAndHeadOnlyLeavesTheTr
 INSTANTIATE_TEST_SUITE_P(Architectures, GoalNetDerivatives,
                          ::testing::Values(Variant{GoalArchitecture::Convnet, false},
                                            Variant{GoalArchitecture::Convnet, true},
+                                           Variant{GoalArchitecture::Convnet, false, CellHead::Pooled, true},
                                            Variant{GoalArchitecture::Cells, false},
                                            Variant{GoalArchitecture::Cells, false, CellHead::Anchored}),
                          [](const auto& info) {
                            return std::string(info.param.architecture == GoalArchitecture::Cells ? "Cells"
                                                                                                  : "Convnet") +
-                                  (info.param.coords ? "Coords" : "") +
+                                  (info.param.coords ? "Coords" : "") + (info.param.pooled ? "PooledMeans" : "") +
                                   (info.param.head == CellHead::Anchored ? "Anchored" : "");
                          });
 

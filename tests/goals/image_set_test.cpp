@@ -123,6 +123,38 @@ TEST(ImageTask, DrawsDisjointPositivesAndTheConceptsNegativesDeterministically) 
   }
 }
 
+TEST(ImageSet, DihedralConceptsAreTurnedAndMirroredWithTheirNegativesAlike) {
+  testing::TempDir dir;
+  // A picture with a bright top-left corner, so that every transform moves it somewhere else.
+  for (const char* concept : {"a", "b", "held-out"}) std::filesystem::create_directories(dir.file(concept) + "/positives");
+  cv::Mat corner(16, 16, CV_8UC3, cv::Scalar(0, 0, 0));
+  corner(cv::Rect(0, 0, 4, 2)) = cv::Scalar(255, 255, 255);
+  cv::imwrite(dir.file("a/positives/1.png"), corner);
+  cv::imwrite(dir.file("b/positives/1.png"), cv::Mat(16, 16, CV_8UC3, cv::Scalar(9, 9, 9)));
+  cv::imwrite(dir.file("held-out/positives/1.png"), corner);
+  dir.write("images.json", R"({"format": "intent.image-set", "version": 1, "concepts": [
+    {"dir": "a"}, {"dir": "b"}, {"dir": "held-out", "split": "test", "negatives": "b/positives"}]})");
+  const ImageSet set = with_dihedral_concepts(read_image_set(dir.path(), 16, nullptr));
+  ASSERT_EQ(set.concepts.size(), 3u + 2u * 7u);
+  EXPECT_EQ(set.of(TaskSetSplit::Train).size(), 16u);
+  EXPECT_EQ(set.of(TaskSetSplit::Test), (std::vector<std::size_t>{2}));
+  EXPECT_EQ(set.concepts[3].name, "a (turned 90)");
+  EXPECT_EQ(set.concepts[9].name, "a (mirrored, turned 270)");
+  cv::Mat turned;
+  cv::rotate(corner, turned, cv::ROTATE_90_CLOCKWISE);
+  EXPECT_EQ(cv::norm(set.concepts[3].positives[0], turned), 0.0);
+  // Eight distinct pictures of a's corner, one per transform.
+  std::vector<cv::Mat> seen{set.concepts[0].positives[0]};
+  for (std::size_t c = 3; c < 10; ++c) {
+    for (const cv::Mat& m : seen) EXPECT_GT(cv::norm(m, set.concepts[c].positives[0]), 0.0) << set.concepts[c].name;
+    seen.push_back(set.concepts[c].positives[0]);
+  }
+  // a's negatives stay b's pictures alone, not the transformed concepts'; a turned's are b's turned.
+  ASSERT_EQ(set.negatives_of(0).size(), 1u);
+  EXPECT_EQ(cv::norm(*set.negatives_of(0)[0], set.concepts[1].positives[0]), 0.0);
+  ASSERT_EQ(set.negatives_of(3).size(), 1u);
+}
+
 FloConfig brightness_config(const std::string& set) {
   FloConfig c;
   c.architecture = GoalArchitecture::Convnet;
