@@ -189,7 +189,8 @@ void add_goal_eval(CLI::App& goal) {
   verb->callback([args, verb] {
     if (!args->config.image_set.empty()) {
       // The generated goals' methods are not an image set's: its own default, unless --methods says otherwise.
-      if (verb->count("--methods") == 0) args->config.methods = {"flo", "trunk-distance", "trunk-head", "pixel", "scratch"};
+      if (verb->count("--methods") == 0)
+        args->config.methods = {"flo", "trunk-distance", "trunk-head", "pixel", "scratch"};
       eval::adopt_image_set(args->config);
     }
     args->config.validate();

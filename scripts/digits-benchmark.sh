@@ -19,7 +19,7 @@ EPISODES=${EPISODES:-40}
 WORK=${WORK:-build/digits-benchmark}  # the image set and the prior (not shipped; the script remakes them)
 mkdir -p "$OUT" "$WORK"
 /usr/bin/python3 scripts/digits-image-set.py "$WORK/set"
-"$INTENT" goal meta-train --image-set "$WORK/set" --image-px 32 --dihedral-concepts --shots 1,5 \
+"$INTENT" goal meta-train --image-set "$WORK/set" --image-px 32 --dihedral-concepts --pooled --shots 1,5 \
   --iterations "$ITERATIONS" --validate-every 250 --seed "$SEED" --out "$WORK/prior.pt" | tee "$OUT/meta-train.json"
 cp "$WORK/prior.pt.curves.png" "$OUT/meta-train-curves.png"
 "$INTENT" goal eval --image-set "$WORK/set" --prior "$WORK/prior.pt" --pretrained "$WORK/prior.pt" \

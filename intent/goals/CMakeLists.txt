@@ -17,6 +17,7 @@ add_library(intent_goals
   concept_posterior_fit.cpp
   flo_config.cpp
   flo_meta_train.cpp
+  flo_training_data.cpp
   goal_classifier.cpp
   posterior_prior.cpp
   baselines.cpp)

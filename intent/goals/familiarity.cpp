@@ -59,10 +59,12 @@ nlohmann::json FamiliarityCheck::to_json() const {
   return {{"confidence", confidence}, {"familiar", familiar}, {"warns", warns()}, {"text", text()}};
 }
 
-Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit, const std::vector<std::vector<float>>& held_out) {
+Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit,
+                             const std::vector<std::vector<float>>& held_out) {
   if (fit.size() < kFamiliarityNeighbours || held_out.empty())
-    throw Error("", "familiarity",
-                "expected " + std::to_string(kFamiliarityNeighbours) + " or more training images to fit and one to rank");
+    throw Error(
+        "", "familiarity",
+        "expected " + std::to_string(kFamiliarityNeighbours) + " or more training images to fit and one to rank");
   const std::size_t d = fit.front().size();
   Familiarity f;
   f.mean.assign(d, 0.0);
@@ -85,8 +87,9 @@ Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit, const s
 
 std::vector<double> Familiarity::standardised(const std::vector<float>& row) const {
   if (row.size() != mean.size())
-    throw Error("", "familiarity",
-                "expected an embedding of " + std::to_string(mean.size()) + " numbers, got " + std::to_string(row.size()));
+    throw Error(
+        "", "familiarity",
+        "expected an embedding of " + std::to_string(mean.size()) + " numbers, got " + std::to_string(row.size()));
   std::vector<double> z(row.size());
   for (std::size_t j = 0; j < row.size(); ++j) z[j] = (row[j] - mean[j]) / scale[j];
   return z;

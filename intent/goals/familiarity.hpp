@@ -49,9 +49,9 @@ inline constexpr std::size_t kFamiliarityNeighbours = 3;
 /// The training images' embeddings a goal prior stores, and how far
 /// held-out training images lie from them.
 struct Familiarity {
-  std::vector<double> mean, scale;         ///< per embedding dimension (scale > 0)
-  std::vector<std::vector<double>> bank;   ///< training images' embeddings, standardised
-  std::vector<double> reference;           ///< the held-out training images' distances, ascending
+  std::vector<double> mean, scale;        ///< per embedding dimension (scale > 0)
+  std::vector<std::vector<double>> bank;  ///< training images' embeddings, standardised
+  std::vector<double> reference;          ///< the held-out training images' distances, ascending
 
   /// Standardises by `fit`'s mean and scale, keeps `fit` as the bank and
   /// ranks `held_out` (rows of one length; `fit` at least

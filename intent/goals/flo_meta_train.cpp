@@ -29,6 +29,7 @@
 #include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_tasks.hpp"
+#include "intent/goals/flo_training_data.hpp"
 #include "intent/goals/goal_net.hpp"
 #include "intent/goals/image_set.hpp"
 #include "intent/goals/metrics.hpp"
@@ -187,9 +188,10 @@ Tensor scene_pretraining_loss(const GoalNet& net, const FloConfig& config, const
   const Tensor images = image_batch(render_all(scenes));
   if (net.spec().architecture == GoalArchitecture::Cells) {
     const cells::DenseTargets targets = cells::dense_targets(scenes);
-    Tensor loss = cells::dense_loss(net.readout(net.parameters(), images), targets,
-                                    config.recoloured_shapes_only ? cells::DenseTerms::ShapeFree : cells::DenseTerms::All,
-                                    config.object_zone_weight);
+    Tensor loss =
+        cells::dense_loss(net.readout(net.parameters(), images), targets,
+                          config.recoloured_shapes_only ? cells::DenseTerms::ShapeFree : cells::DenseTerms::All,
+                          config.object_zone_weight);
     if (config.recolour_weight > 0)
       loss = loss + config.recolour_weight * cells::dense_loss(net.readout(net.parameters(), recolour(images, rng)),
                                                                targets, cells::DenseTerms::ColourFree);
@@ -405,8 +407,8 @@ class FloLearner final : public MetaLearner {
     const int shots = shots_of(t * config_.meta_batch + i);
     if (images_) {
       const std::vector<std::size_t> train = images_->of(worlds::TaskSetSplit::Train);
-      const std::size_t n = static_cast<std::size_t>(t) * static_cast<std::size_t>(config_.meta_batch) +
-                            static_cast<std::size_t>(i);
+      const std::size_t n =
+          static_cast<std::size_t>(t) * static_cast<std::size_t>(config_.meta_batch) + static_cast<std::size_t>(i);
       return image_task(*images_, train[n % train.size()], shots, config_.query, rng);
     }
     ConceptTask task = concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_, shots, config_.query,
@@ -521,37 +523,6 @@ nlohmann::json prior_metadata(const FloConfig& config, const GoalNet& net, int t
   return meta;
 }
 
-// The familiarity record of 512 training images of their own stream (an image set's train concepts'
-// pictures, or random training scenes): for the trunk's descriptors (GoalNet::descriptor) and the pictures'
-// statistics (picture_statistics), the first half is the bank and the second is ranked.
-nlohmann::json training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images) {
-  constexpr std::size_t kImages = 512;
-  Rng rng = Rng(config.seed).split(0xfa41);
-  std::vector<cv::Mat> pictures;
-  if (images) {
-    for (std::size_t c : images->of(worlds::TaskSetSplit::Train))
-      for (const auto* folder : {&images->concepts[c].positives, &images->concepts[c].negatives})
-        pictures.insert(pictures.end(), folder->begin(), folder->end());
-    rng.draw_front(pictures, std::min(kImages, pictures.size()));
-    pictures.resize(std::min(kImages, pictures.size()));
-  } else {
-    std::vector<worlds::TabletopScene> scenes;
-    for (std::size_t k = 0; k < kImages; ++k)
-      scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
-    pictures = render_all(scenes);
-  }
-  torch::NoGradGuard no_grad;
-  const Tensor batch = image_batch(pictures);
-  nlohmann::json record;
-  for (const auto& [name, z] : {std::pair{"trunk", net.descriptor(net.parameters(), batch)},
-                                std::pair{"pictures", picture_statistics(batch)}}) {
-    const std::vector<std::vector<float>> rows = tensor_rows(z);
-    const auto half = rows.begin() + static_cast<std::ptrdiff_t>((rows.size() + 1) / 2);
-    record[name] = Familiarity::fit({rows.begin(), half}, {half, rows.end()}).to_json();
-  }
-  return record;
-}
-
 // What the outer loop trains: the meta-trained tensors (the head's alone
 // when the trunk is kept: the anchored head) and the learned step sizes.
 // Cells: the step sizes and the head's scalars set the adapted classifier's
@@ -585,39 +556,6 @@ void prepare_trunk(GoalNet& net, const std::vector<Tensor>& alphas, const FloCon
   meta["training"] = {{"pretrain_trunk", config.pretrain_trunk}, {"trunk", config.trunk}, {"meta_iterations", 0}};
   if (distributed::is_root())
     save_model_file(out + ".pretrained.pt", meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));
-}
-
-// The image set of config.image_set, checked against the run (none without one). With no validation
-// concepts, validation is off and the last prior is written, as a note says.
-std::optional<ImageSet> read_training_images(FloConfig& config) {
-  if (config.image_set.empty()) return std::nullopt;
-  std::string notice;
-  ImageSet set = read_image_set(config.image_set, config.image_px, &notice);
-  if (!notice.empty() && distributed::is_root()) std::fprintf(stderr, "goal meta-train: note: %s\n", notice.c_str());
-  if (config.dihedral_concepts) set = with_dihedral_concepts(set);
-  const std::vector<std::size_t> train = set.of(worlds::TaskSetSplit::Train),
-                                 validation = set.of(worlds::TaskSetSplit::Validation);
-  if (train.empty()) throw Error(set.index, "concepts", "expected at least one concept of split train");
-  const int most_shots = *std::max_element(config.shots.begin(), config.shots.end());
-  require_positives(set, train, most_shots);
-  require_positives(set, validation, most_shots);
-  if (validation.empty() && config.validation_every > 0) {
-    config.validation_every = 0;
-    if (distributed::is_root())
-      std::fprintf(stderr,
-                   "goal meta-train: note: %s has no validation concepts: the prior of the last iteration is "
-                   "written\n",
-                   set.index.c_str());
-  }
-  return set;
-}
-
-// What a prior trained on an image set records of it: the index and each concept's name and split.
-nlohmann::json image_set_record(const ImageSet& set) {
-  nlohmann::json concepts = nlohmann::json::array();
-  for (const ImageConcept& c : set.concepts)
-    concepts.push_back({{"name", c.name}, {"split", worlds::to_string(c.split)}, {"positives", c.positives.size()}});
-  return {{"index", set.index}, {"concepts", concepts}};
 }
 
 }  // namespace

@@ -304,10 +304,12 @@ std::optional<FamiliarityCheck> GoalClassifier::familiarity(const std::vector<cv
   if (!impl_->metadata.contains("familiarity")) return std::nullopt;
   const JsonField root(impl_->metadata, "", "metadata");
   const JsonField record = root.at("familiarity");
-  const FamiliarityCheck trunk = Familiarity::from_json(record.at("trunk")).check(tensor_rows(
-      in_batches(images, [&](const Tensor& x) { return impl_->net.descriptor(impl_->net.parameters(), x); })));
-  const FamiliarityCheck pictures = Familiarity::from_json(record.at("pictures"))
-                                        .check(tensor_rows(in_batches(images, picture_statistics)));
+  const FamiliarityCheck trunk =
+      Familiarity::from_json(record.at("trunk")).check(tensor_rows(in_batches(images, [&](const Tensor& x) {
+        return impl_->net.descriptor(impl_->net.parameters(), x);
+      })));
+  const FamiliarityCheck pictures =
+      Familiarity::from_json(record.at("pictures")).check(tensor_rows(in_batches(images, picture_statistics)));
   return both(trunk, pictures);
 }
 

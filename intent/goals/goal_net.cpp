@@ -130,7 +130,7 @@ nlohmann::json GoalNet::describe() const {
                    {"coords", spec_.coords},
                    {"parameters", parameter_count()}};
   if (spec_.head != CellHead::Pooled) j["head"] = to_string(spec_.head);  // absent: pooled (older files)
-  if (spec_.pooled) j["pooled"] = true;                                    // absent: keypoints alone
+  if (spec_.pooled) j["pooled"] = true;                                   // absent: keypoints alone
   nlohmann::json tensors = nlohmann::json::array();
   for (const ParamShape& p : shapes_of(spec_)) tensors.push_back({{"name", p.name}, {"shape", p.shape}});
   j["tensors"] = tensors;
@@ -268,7 +268,8 @@ std::vector<torch::Tensor> adapt_to_positives(const GoalNet& net, const std::vec
 }
 
 torch::Tensor picture_statistics(const torch::Tensor& images) {
-  const torch::Tensor across = (images.narrow(3, 1, images.size(3) - 1) - images.narrow(3, 0, images.size(3) - 1)).abs(),
+  const torch::Tensor across =
+                          (images.narrow(3, 1, images.size(3) - 1) - images.narrow(3, 0, images.size(3) - 1)).abs(),
                       down = (images.narrow(2, 1, images.size(2) - 1) - images.narrow(2, 0, images.size(2) - 1)).abs();
   return torch::cat({images.mean({2, 3}), images.std({2, 3}), 0.5 * (across.mean({2, 3}) + down.mean({2, 3}))}, 1);
 }

@@ -137,8 +137,9 @@ ImageSet read_image_set(const std::string& directory, int px, std::string* notic
                   "expected a negatives/ folder in " + c.dir + ", or another " + worlds::to_string(c.split) +
                       " concept whose positives serve as its negatives");
   if (notice && conversions.count > 0)
-    *notice = conversions.first +
-              (conversions.count > 1 ? " (and " + std::to_string(conversions.count - 1) + " more images converted)" : "");
+    *notice =
+        conversions.first +
+        (conversions.count > 1 ? " (and " + std::to_string(conversions.count - 1) + " more images converted)" : "");
   return set;
 }
 
@@ -208,8 +209,8 @@ ConceptTask image_task(const ImageSet& set, std::size_t c, int shots, int query,
   const std::size_t drawn = std::min(negatives.size(), static_cast<std::size_t>(query));
   rng.draw_front(negatives, drawn);
   for (int k = 0; k < query; ++k) {
-    const std::size_t pick = static_cast<std::size_t>(k) < drawn ? static_cast<std::size_t>(k)
-                                                                  : static_cast<std::size_t>(rng.below(drawn));
+    const std::size_t pick =
+        static_cast<std::size_t>(k) < drawn ? static_cast<std::size_t>(k) : static_cast<std::size_t>(rng.below(drawn));
     task.query.push_back(*negatives[pick]);
     task.labels.push_back(0);
   }

@@ -30,8 +30,8 @@ struct ImageConcept {
 };
 
 struct ImageSet {
-  std::string index;  ///< the index file read, for messages
-  int image_px = 0;   ///< the side every image was converted to
+  std::string index;                   ///< the index file read, for messages
+  int image_px = 0;                    ///< the side every image was converted to
   std::vector<ImageConcept> concepts;  ///< in the index's order
 
   /// The positions of the concepts of `split`, in the index's order (empty when none).

@@ -36,8 +36,10 @@ TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
       intent("goal learn --prior " + prior + " --positives-dir " + held_out + "/positives --out " + dir.file("m.pt"));
   ASSERT_EQ(learn.code, 0) << learn.output;
   EXPECT_TRUE(last_json(learn.output).contains("familiarity")) << learn.output;
-  const Outcome positives = intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/positives");
-  const Outcome negatives = intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/negatives");
+  const Outcome positives =
+      intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/positives");
+  const Outcome negatives =
+      intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/negatives");
   ASSERT_EQ(positives.code, 0) << positives.output;
   ASSERT_EQ(negatives.code, 0) << negatives.output;
   double lowest_positive = 1e9, highest_negative = -1e9;
@@ -50,10 +52,10 @@ TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
 
   // Uniform noise as positives: a goal is still learned, with a warning that says it is a guess.
   std::filesystem::create_directories(dir.file("noise"));
-  Rng rng(4);
+  cv::RNG rng(4);
   for (int k = 0; k < 3; ++k) {
     cv::Mat m(16, 16, CV_8UC3);
-    cv::randu(m, 0, 256);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
     cv::imwrite(dir.file("noise/" + std::to_string(k) + ".png"), m);
   }
   const Outcome noise =
@@ -105,13 +107,14 @@ TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPictures
   // generator of intent wrote them), digits 0-5 turned and mirrored to train on, 7-9 held out.
   testing::TempDir dir;
   const std::string set = dir.file("digits"), prior = dir.file("prior.pt");
-  const Outcome built = run_binary("/usr/bin/python3", std::string(INTENT_SOURCE_DIR) +
-                                                           "/scripts/digits-image-set.py " + set + " --per-digit 40");
+  const Outcome built = run_binary(
+      "/usr/bin/python3", std::string(INTENT_SOURCE_DIR) + "/scripts/digits-image-set.py " + set + " --per-digit 40");
   ASSERT_EQ(built.code, 0) << built.output;
-  const Outcome train = intent("goal meta-train --image-set " + set +
-                               " --image-px 32 --dihedral-concepts --shots 1,5 --iterations 600 --validate-every 200 "
-                               "--validation-concepts 8 --seed 0 --out " +
-                               prior);
+  const Outcome train =
+      intent("goal meta-train --image-set " + set +
+             " --image-px 32 --dihedral-concepts --pooled --shots 1,5 --iterations 600 --validate-every 200 "
+             "--validation-concepts 8 --seed 0 --out " +
+             prior);
   ASSERT_EQ(train.code, 0) << train.output;
   const Outcome eval = intent("goal eval --image-set " + set + " --prior " + prior +
                               " --methods flo,pixel --shots 5 --episodes 4 --query 10 --out " + dir.file("eval"));

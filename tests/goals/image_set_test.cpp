@@ -126,7 +126,8 @@ TEST(ImageTask, DrawsDisjointPositivesAndTheConceptsNegativesDeterministically) 
 TEST(ImageSet, DihedralConceptsAreTurnedAndMirroredWithTheirNegativesAlike) {
   testing::TempDir dir;
   // A picture with a bright top-left corner, so that every transform moves it somewhere else.
-  for (const char* concept : {"a", "b", "held-out"}) std::filesystem::create_directories(dir.file(concept) + "/positives");
+  for (const char* concept : {"a", "b", "held-out"})
+    std::filesystem::create_directories(dir.file(concept) + "/positives");
   cv::Mat corner(16, 16, CV_8UC3, cv::Scalar(0, 0, 0));
   corner(cv::Rect(0, 0, 4, 2)) = cv::Scalar(255, 255, 255);
   cv::imwrite(dir.file("a/positives/1.png"), corner);

@@ -32,7 +32,8 @@ inline cv::Mat texture(bool bright, int hue, int px, Rng& rng) {
 /// Writes `count` textures into `folder` (created) as PNGs of side `px`.
 inline void write_textures(const std::string& folder, bool bright, int hue, int px, int count, Rng& rng) {
   std::filesystem::create_directories(folder);
-  for (int k = 0; k < count; ++k) cv::imwrite(folder + "/" + std::to_string(100 + k) + ".png", texture(bright, hue, px, rng));
+  for (int k = 0; k < count; ++k)
+    cv::imwrite(folder + "/" + std::to_string(100 + k) + ".png", texture(bright, hue, px, rng));
 }
 
 /// One concept of a brightness set: `bright` positives of `hue` and the opposite brightness as its negatives.
