@@ -14,7 +14,7 @@ std::string learned_reward(InferArgs& args, const worlds::Demonstrations& demos,
   auto applied = loaded;
   int steps = 0;
   bool map = false;
-  // An MDP (--mdp): mlp and linear priors read its features and adapt by their gradient steps.
+  // An MDP (--mdp): mlp, linear and typed priors read its features and adapt by their gradient steps.
   const bool on_mdp = !task.scene;
   if (on_mdp && (args.adaptation == "map" || args.uncertainty))
     throw Error("", args.uncertainty ? "--uncertainty" : "--adaptation",

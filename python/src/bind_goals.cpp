@@ -166,6 +166,23 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
           "one the grammar can state, against the positives being random scenes), warns (whether goal learn "
           "warns), text (e.g. 'explains 4/5: positive 2 is not explained by the top hypothesis'); None for FLO")
       .def(
+          "familiarity",
+          [](const GoalClassifier& c, const py::object& images) -> py::object {
+            const std::vector<cv::Mat> pictures = model_images(images, c.image_px());
+            std::optional<goals::FamiliarityCheck> check;
+            {
+              py::gil_scoped_release release;
+              check = c.familiarity(pictures);
+            }
+            return check ? json_to_python(check->to_json()) : py::none();
+          },
+          py::arg("images"), R"doc(
+Whether `images` (uint8 [N, H, W, 3] RGB, or paths) look like the pictures this
+prior was trained on, as goal learn reports it: a dict of confidence (the share
+of held-out training pictures at least as far as the images' median), familiar
+(a bool per image), warns and text; None for a model without the record
+(priors written before it; learned classifiers). Releases the GIL.)doc")
+      .def(
           "save", [](const GoalClassifier& c, const std::string& path) { c.save(path, nlohmann::json::object()); },
           py::arg("path"), "Writes the classifier (.pt), atomically.")
       .def_property_readonly("image_px", &GoalClassifier::image_px, "The side of the square input images, in px")

@@ -103,6 +103,23 @@ def test_the_concept_posterior_names_a_category_and_flags_noise_it_cannot_explai
         assert flagged["warns"] and "no object was confidently detected" in flagged["text"], flagged
 
 
+def test_a_prior_of_the_example_image_set_knows_its_own_pictures_from_noise(tmp_path):
+    prior = str(tmp_path / "blue.prior.pt")
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "goal", "meta-train", "--image-set",
+                    str(SOURCE / "examples" / "image-set"), "--image-px", "32", "--iterations", "100",
+                    "--shots", "1,5", "--query", "6", "--seed", "0", "--out", prior], check=True)
+    flo = intent.GoalClassifier.load(prior)
+    pictures = sorted(str(p) for p in (SOURCE / "examples" / "image-set" / "red-disc" / "positives").glob("*.png"))
+    own = flo.familiarity(pictures[:5])
+    assert not own["warns"] and len(own["familiar"]) == 5, own
+    noise = np.random.default_rng(2).integers(0, 256, size=(5, 32, 32, 3), dtype=np.uint8)
+    strange = flo.familiarity(noise)
+    assert strange["warns"] and strange["confidence"] < 0.05 and "do not look like" in strange["text"], strange
+    # A classifier learned from it no longer holds the record (adaptation moves the trunk); older priors never did.
+    assert intent.GoalClassifier.learn(flo, pictures[:5]).familiarity(pictures[:5]) is None
+    assert intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt")).familiarity(noise[:1]) is None
+
+
 def test_a_hand_made_task_set_meta_trains_from_python_and_its_prior_beats_linear_irl_from_scratch(tmp_path):
     task_set = str(SOURCE / "examples" / "task-set")
     assert [len(intent.Tasks.load(task_set).split(s)) for s in ("train", "validation", "test")] == [24, 8, 16]

@@ -14,6 +14,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "intent/worlds/grid_world.hpp"
+#include "intent/worlds/mdp_io.hpp"
+#include "intent/worlds/world_io.hpp"
 #include "tests/cli/cli_run.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -53,6 +56,60 @@ TEST(CliTaskSet, AnExportInTrainingOrderMetaTrainsTheFamilysPriorBitForBit) {
     ASSERT_EQ(intent("meta-train --task-set " + set + "-one " + c.model + run + "--out " + dir.file("one.pt")).code, 0);
     EXPECT_NE(digest(dir.file("one.pt")), digest(dir.file("family.pt"))) << c.family << " " << c.model;
   }
+}
+
+TEST(CliTaskSet, ATypedPriorReadsTheObjectColumnsOfMdpsAsItReadsTheWorldsTheyCameFrom) {
+  // The grid family exported, and the same tasks as intent.mdp files (each world's MDP, its object-type
+  // columns named "object:K"): the typed head meta-trains the same prior on both, up to the order in which an
+  // MDP read from a file sums its transitions (an mlp prior differs by as much).
+  TempDir dir;
+  const std::string worlds = dir.file("worlds"), mdps = dir.file("mdps");
+  ASSERT_EQ(
+      intent("tasks --family grid --size 5 --count 6 --meta-batch 2 --validation 2 --seed 5 --out-dir " + worlds).code,
+      0);
+  nlohmann::json index = nlohmann::json::parse(slurp(worlds + "/tasks.json"));
+  std::filesystem::create_directories(mdps);
+  for (auto& task : index.at("tasks"))
+    for (const char* side : {"support", "query"}) {
+      const std::string world = task.at(side).get<std::string>(), file = world + ".mdp.json";
+      worlds::write_mdp(mdps + "/" + file, worlds::grid_mdp(worlds::read_world(worlds + "/" + world)));
+      task[side] = file;
+    }
+  std::ofstream(mdps + "/tasks.json") << index.dump(1);
+  const std::string run =
+      " --model typed --outer implicit --iterations 3 --meta-batch 2 --validation-tasks 2 --validate-every 3 --seed 5 ";
+  const Outcome from_worlds = intent("meta-train --task-set " + worlds + run + "--out " + dir.file("worlds.pt"));
+  ASSERT_EQ(from_worlds.code, 0) << from_worlds.output;
+  const Outcome from_mdps = intent("meta-train --task-set " + mdps + run + "--out " + dir.file("mdps.pt"));
+  ASSERT_EQ(from_mdps.code, 0) << from_mdps.output;
+  const auto evd = [](const Outcome& o) {  // the summary line after the progress
+    return nlohmann::json::parse(o.output.substr(o.output.rfind("{\"iterations\""))).at("validation_evd").get<double>();
+  };
+  EXPECT_NEAR(evd(from_mdps), evd(from_worlds), 1e-6 * evd(from_worlds));
+  // The world set's prior adapted to the same demonstrations in the world and in its MDP: the same reward.
+  const std::string world = index.at("tasks").at(0).at("support").get<std::string>();
+  const std::string a = mdps + "/" + world;
+  ASSERT_EQ(intent("demos --mdp " + a + " --count 2 --out " + dir.file("d.json")).code, 0);
+  const Outcome on_mdp = intent("infer --mdp " + a + " --demos " + dir.file("d.json") + " --prior " +
+                                dir.file("worlds.pt") + " --out " + dir.file("r-mdp.json"));
+  ASSERT_EQ(on_mdp.code, 0) << on_mdp.output;
+  const Outcome on_world =
+      intent("infer --world " + worlds + "/" + world.substr(0, world.size() - 9) + " --demos " + dir.file("d.json") +
+             " --prior " + dir.file("worlds.pt") + " --adaptation steps --out " + dir.file("r-world.json"));
+  ASSERT_EQ(on_world.code, 0) << on_world.output;
+  const auto r_mdp = nlohmann::json::parse(slurp(dir.file("r-mdp.json"))).at("values").get<std::vector<double>>();
+  const auto r_world = nlohmann::json::parse(slurp(dir.file("r-world.json"))).at("values").get<std::vector<double>>();
+  ASSERT_EQ(r_mdp.size(), r_world.size());
+  for (std::size_t s = 0; s < r_mdp.size(); ++s) EXPECT_NEAR(r_mdp[s], r_world[s], 1e-6) << "state " << s;
+  // An MDP whose object columns are not last is refused, naming the column.
+  nlohmann::json shuffled = nlohmann::json::parse(slurp(a));
+  std::swap(shuffled["feature_names"][2], shuffled["feature_names"][3]);  // object:0 before terrain:sand
+  std::ofstream(dir.file("shuffled.json")) << shuffled.dump();
+  const Outcome refused = intent("infer --mdp " + dir.file("shuffled.json") + " --demos " + dir.file("d.json") +
+                                 " --prior " + dir.file("mdps.pt") + " --out " + dir.file("r2.json"));
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("feature_names[3]"), std::string::npos) << refused.output;
+  EXPECT_FALSE(exists(dir.file("r2.json")));
 }
 
 // A 5×5 room as a user writes it: floor (terrain reward -0.1) everywhere, a

@@ -119,11 +119,14 @@ class ImplicitLearner final : public MetaLearner {
       const LinearMapResult map = linear_map(support, head_jacobian(model_, task.support_obs), mean, precision);
       const Eigen::VectorXd r = head_jacobian(model_, task.query_obs) * map.weights;
       evd.push_back(expected_value_difference(b, b.reward, r));
-      success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
+      if (task.has_worlds)
+        success += success_rate(b, r, worlds::goal_cells(task.query_scene), worlds::obstacle_cells(task.query_scene));
     }
     curves_.val_iteration.push_back(done);
     curves_.val_evd.push_back(quantile(evd, 0.5));
-    curves_.val_success.push_back(success / static_cast<double>(validation_.size()));
+    // MDPs have no goal cells: success is -1, "none", as MAML's validation says.
+    curves_.val_success.push_back(validation_.front().has_worlds ? success / static_cast<double>(validation_.size())
+                                                                 : -1.0);
     validation_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return -curves_.val_evd.back();
   }

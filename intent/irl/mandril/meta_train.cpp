@@ -135,8 +135,11 @@ void MetaTrainConfig::validate() const {
   require_known(worlds::to_string(counts), "counts");
   if (!architecture.empty() && reads_pixels(parse_architecture(architecture)) && family == TaskFamily::Grid)
     throw Error("", "architecture", "grid worlds have no pixels; use mlp, typed or linear");
-  if (family == TaskFamily::Mdp && !architecture.empty() && architecture != "mlp" && architecture != "linear")
-    throw Error("", "architecture", "an MDP's states have features, not pictures or object types: use mlp or linear");
+  if (family == TaskFamily::Mdp && !architecture.empty() && architecture != "mlp" && architecture != "linear" &&
+      architecture != "typed")
+    throw Error("", "architecture",
+                "an MDP's states have features, not pictures: use mlp, linear, or typed (object-type columns named "
+                "\"object:...\")");
   if (family == TaskFamily::Mdp && task_set.empty())
     throw Error("", "family", "MDP tasks come from a task set (task_set)");
   if (support_demos.empty()) throw Error("", "support_demos", "expected at least one demonstration count");
@@ -477,6 +480,12 @@ ModelSpec trained_spec(const MetaTrainConfig& config, const std::string& archite
   spec.architecture = parse_architecture(architecture);
   spec.n_features = static_cast<int>(mdp.features.cols());
   spec.n_terrain = task.support_mdp ? 0 : task.support.n_terrain_types();
+  if (task.support_mdp && spec.architecture == Architecture::Typed) {
+    spec.n_terrain = typed_terrain_columns(mdp.feature_names, "task set");
+    if (spec.n_terrain < 0)
+      throw Error("", "architecture",
+                  "a typed prior reads an MDP's object-type columns, named \"object:...\"; these MDPs have none");
+  }
   spec.grid = config.grid;
   spec.hidden = config.hidden;
   return spec;

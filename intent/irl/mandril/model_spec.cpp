@@ -1,5 +1,7 @@
 #include "intent/irl/mandril/model_spec.hpp"
 
+#include <algorithm>
+
 #include "intent/common/enum_names.hpp"
 #include "intent/common/error.hpp"
 #include "intent/common/json_reader.hpp"
@@ -29,6 +31,18 @@ bool reads_any_grid_size(Architecture a) { return a == Architecture::Cell || a =
 
 Architecture parse_architecture(const std::string& name, const std::string& field) {
   return value_of(kArchitectureNames, name, field);
+}
+
+int typed_terrain_columns(const std::vector<std::string>& feature_names, const std::string& file) {
+  const auto is_object = [](const std::string& name) { return name.rfind(kObjectColumnPrefix, 0) == 0; };
+  const auto first = std::find_if(feature_names.begin(), feature_names.end(), is_object);
+  if (first == feature_names.end()) return -1;
+  for (auto it = first; it != feature_names.end(); ++it)
+    if (!is_object(*it))
+      throw Error(file, "feature_names[" + std::to_string(it - feature_names.begin()) + "]",
+                  "expected the object-type columns (\"" + std::string(kObjectColumnPrefix) +
+                      "...\") after every other column, got \"" + *it + "\" after \"" + *first + "\"");
+  return static_cast<int>(first - feature_names.begin());
 }
 
 void check_model_spec(const ModelSpec& s) {

@@ -4,6 +4,7 @@
 // tensor. Torch-free, so that the check can be fuzzed.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -44,6 +45,18 @@ struct ModelSpec {
   int hidden = 32;     ///< MLP width; CNN channels
   int n_terrain = 0;   ///< typed: the leading n_terrain feature columns are terrain, the rest object types
 };
+
+/// The feature-name prefix of an MDP's object-type columns ("object:3", as a
+/// grid world's MDP names them; "object:chair" in a user's): a typed prior
+/// reads the columns before the first such as terrain and the rest as
+/// indicators of the object type a state holds.
+inline constexpr const char* kObjectColumnPrefix = "object:";
+
+/// How many terrain columns lead `feature_names` when the columns named
+/// kObjectColumnPrefix... are all after them; -1 when there is no such
+/// column. Throws intent::Error naming `file` and "feature_names[i]" when a
+/// column without the prefix follows one with it.
+int typed_terrain_columns(const std::vector<std::string>& feature_names, const std::string& file);
 
 /// Throws intent::Error (no file) naming the field when `spec` cannot be
 /// built: linear/MLP/typed without features, typed without terrain and

@@ -54,11 +54,16 @@ namespace {
 // model reads: it reads pictures or object types (not an MDP's features), or
 // another number of features per state.
 void check_mdp_observable(const ModelSpec& spec, const worlds::TabularMdp& mdp, const std::string& source) {
-  if (reads_pixels(spec.architecture) || is_typed(spec.architecture))
+  if (reads_pixels(spec.architecture))
     throw Error(source, "metadata.model.architecture",
                 "a " + to_string(spec.architecture) +
-                    " prior reads worlds (pictures or object types), not an MDP's features: meta-train an mlp or "
-                    "linear prior on MDPs");
+                    " prior reads worlds' pictures, not an MDP's features: meta-train an mlp, linear or typed prior "
+                    "on MDPs");
+  if (spec.architecture == Architecture::Typed && typed_terrain_columns(mdp.feature_names, "mdp") != spec.n_terrain)
+    throw Error(source, "metadata.model.n_terrain",
+                "the typed prior reads " + std::to_string(spec.n_terrain) +
+                    " terrain columns and then object-type columns (\"object:...\"); this MDP's features do not "
+                    "have that layout");
   if (mdp.features.cols() != spec.n_features)
     throw Error(source, "metadata.model.n_features",
                 "the prior reads " + std::to_string(spec.n_features) + " features per state; this MDP has " +
@@ -261,8 +266,14 @@ RewardPrior RewardPrior::random(const std::string& architecture, const worlds::T
   spec.architecture = parse_architecture(architecture);
   spec.n_features = static_cast<int>(mdp.features.cols());
   spec.hidden = hidden;
-  if (reads_pixels(spec.architecture) || is_typed(spec.architecture))
-    throw Error("", "architecture", "an MDP's states have features, not pictures or object types: use mlp or linear");
+  if (reads_pixels(spec.architecture))
+    throw Error("", "architecture", "an MDP's states have features, not pictures: use mlp, linear or typed");
+  if (spec.architecture == Architecture::Typed) {
+    spec.n_terrain = typed_terrain_columns(mdp.feature_names, "mdp");
+    if (spec.n_terrain < 0)
+      throw Error("", "architecture",
+                  "a typed reward reads object-type columns, named \"object:...\"; this MDP has none");
+  }
   return random_of(spec, "mdp", seed, inner_lr);
 }
 
