@@ -302,6 +302,33 @@ void add_score(CLI::App& goal) {
   });
 }
 
+void add_familiarity(CLI::App& goal) {
+  struct Args {
+    std::string prior, image_set, out;
+    std::uint64_t seed = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* verb = goal.add_subcommand(
+      "familiarity",
+      "Record in a goal prior how its training pictures look, the record goal learn checks positives against\n"
+      "(goal meta-train writes it; this adds it to priors written before, such as a posterior prior). The\n"
+      "parameters stay: the model digest is unchanged.");
+  verb->add_option("--prior", args->prior, "Goal prior (goal meta-train or posterior-prior)")->required();
+  verb->add_option("--image-set", args->image_set,
+                   "The image set it was trained on (its train concepts' pictures); default: tabletop training scenes");
+  verb->add_option("--seed", args->seed, "Seed of the pictures drawn")->capture_default_str();
+  verb->add_option("--out", args->out, "Output prior (may be --prior itself)")->required();
+  verb->callback([args] {
+    check_output_path(args->out, "--out");
+    const goals::GoalClassifier prior =
+        goals::GoalClassifier::load(args->prior).with_familiarity(args->image_set, args->seed);
+    prior.save(args->out,
+               nlohmann::json{{"familiarity_source", args->image_set.empty() ? "tabletop" : args->image_set}});
+    std::printf("{\"out\": \"%s\", \"reference_pictures\": %zu}\n", args->out.c_str(),
+                prior.metadata().at("familiarity").at("trunk").at("reference").size());
+  });
+}
+
 void add_autoencoder(CLI::App& goal) {
   struct Args {
     goals::AutoencoderConfig config;
@@ -344,12 +371,14 @@ void add_autoencoder(CLI::App& goal) {
 void add_goal_verb(CLI::App& app, const std::string& command_line) {
   CLI::App* goal = app.add_subcommand(
       "goal",
-      "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, eval, detect-eval");
+      "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, familiarity, eval,\n"
+      "detect-eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
   add_posterior_prior(*goal, command_line);
   add_learn(*goal);
   add_score(*goal);
+  add_familiarity(*goal);
   add_autoencoder(*goal);
   add_goal_eval(*goal);
   add_goal_detect_eval(*goal);

@@ -84,7 +84,7 @@ timed() {
   echo $((SECONDS - start > 0 ? SECONDS - start : 1))
 }
 
-mkdir -p "$work/m" "$work/s" "$work/g" "$work/a" "$work/e"
+mkdir -p "$work/m" "$work/s" "$work/g" "$work/a" "$work/i" "$work/e"
 meta=("$bin" -q meta-train --family grid --model mlp --hidden 16 --iterations 400 --meta-batch 4 --inner-lr 0.5
   --validate-every 0 --seed 2 --checkpoint-every 0.05 --out "$work/m/prior.pt")
 # A task set (the hand-made example): the set's tasks in place of a stream, validation on its own.
@@ -95,6 +95,10 @@ goal=("$bin" -q goal meta-train --family tabletop --iterations 40 --pretrain-tru
 # The anchored head from a given trunk: its background means are set before the first checkpoint.
 anchored=("$bin" -q goal meta-train --head anchored --trunk data/goals/posterior.pt --iterations 60 --meta-batch 2
   --shots 2 --query 2 --validate-every 0 --seed 5 --checkpoint-every 0.05 --out "$work/a/goal.pt")
+# An image set (the hand-made example): its pictures in place of tabletop scenes, with trunk pretraining.
+images=("$bin" -q goal meta-train --image-set examples/image-set --image-px 32 --iterations 300 --pretrain-trunk 100
+  --meta-batch 4 --shots 1,5 --query 6 --dihedral-concepts --pooled --seed 4 --checkpoint-every 0.05
+  --out "$work/i/goal.pt")
 evaluate=("$bin" -q eval irl --prior data/priors/sprite.pt --methods mandril,linear --shots 1,2 --tasks 6 --seed 4
   --out "$work/e/eval")
 
@@ -106,6 +110,8 @@ t=$(timed "${goal[@]}")
 kill_and_resume "goal meta-train" model "$work/g/goal.pt" "$t" "${goal[@]}"
 t=$(timed "${anchored[@]}")
 kill_and_resume "goal meta-train --head anchored" model "$work/a/goal.pt" "$t" "${anchored[@]}"
+t=$(timed "${images[@]}")
+kill_and_resume "goal meta-train --image-set" model "$work/i/goal.pt" "$t" "${images[@]}"
 t=$(timed "${evaluate[@]}")
 kill_and_resume "eval irl" eval "$work/e/eval" "$t" "${evaluate[@]}"
 

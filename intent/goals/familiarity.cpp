@@ -79,7 +79,13 @@ Familiarity Familiarity::fit(const std::vector<std::vector<float>>& fit,
   double typical = 0;
   for (double& s : f.scale) s = std::sqrt(s), typical += s / static_cast<double>(d);
   for (double& s : f.scale) s = std::max(s, 0.01 * typical + 1e-6);
-  for (const std::vector<float>& row : fit) f.bank.push_back(f.standardised(row));
+  // The bank is kept to 0.001 standard deviations: a prior's file holds it as text, and the distances it
+  // serves rank pictures, which three decimals of a z-score do not change.
+  for (const std::vector<float>& row : fit) {
+    std::vector<double> z = f.standardised(row);
+    for (double& v : z) v = std::round(v * 1000.0) / 1000.0;
+    f.bank.push_back(std::move(z));
+  }
   for (const std::vector<float>& row : held_out) f.reference.push_back(f.distance(row));
   std::sort(f.reference.begin(), f.reference.end());
   return f;

@@ -50,7 +50,7 @@ inline constexpr std::size_t kFamiliarityNeighbours = 3;
 /// held-out training images lie from them.
 struct Familiarity {
   std::vector<double> mean, scale;        ///< per embedding dimension (scale > 0)
-  std::vector<std::vector<double>> bank;  ///< training images' embeddings, standardised
+  std::vector<std::vector<double>> bank;  ///< training images' embeddings, standardised (to 0.001)
   std::vector<double> reference;          ///< the held-out training images' distances, ascending
 
   /// Standardises by `fit`'s mean and scale, keeps `fit` as the bank and

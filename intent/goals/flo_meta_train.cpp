@@ -629,7 +629,7 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["learned"] = learned_scalars(net, alphas);
-  meta["familiarity"] = training_familiarity(net, config, images ? &*images : nullptr);
+  meta["familiarity"] = training_familiarity(net, config.seed, images ? &*images : nullptr);
   if (!config.image_set.empty()) meta["image_set"] = image_set_record(*images);
   if (distributed::is_root())
     save_model_file(out, meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));

@@ -43,9 +43,9 @@ nlohmann::json image_set_record(const ImageSet& set) {
   return {{"index", set.index}, {"concepts", concepts}};
 }
 
-nlohmann::json training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images) {
+nlohmann::json training_familiarity(const GoalNet& net, std::uint64_t seed, const ImageSet* images) {
   constexpr std::size_t kImages = 512;
-  Rng rng = Rng(config.seed).split(0xfa41);
+  Rng rng = Rng(seed).split(0xfa41);
   std::vector<cv::Mat> pictures;
   if (images) {
     for (std::size_t c : images->of(worlds::TaskSetSplit::Train))

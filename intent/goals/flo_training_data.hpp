@@ -3,6 +3,7 @@
 // run trains on, and the familiarity record (intent/goals/familiarity.hpp)
 // every prior keeps of its training pictures. Internal to intent_goals.
 
+#include <cstdint>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -24,11 +25,11 @@ std::optional<ImageSet> read_training_images(FloConfig& config);
 /// What a prior trained on `set` records of it: the index and each concept's name, split and positive count.
 nlohmann::json image_set_record(const ImageSet& set);
 
-/// The familiarity record of 512 training pictures of their own stream
-/// (`images`' train concepts' pictures, or random training scenes when
+/// The familiarity record of 512 training pictures of their own stream of
+/// `seed` (`images`' train concepts' pictures, or random training scenes when
 /// null): for the trunk's descriptors (GoalNet::descriptor) and the
 /// pictures' statistics (picture_statistics), the first half is the bank
 /// and the second is ranked.
-nlohmann::json training_familiarity(const GoalNet& net, const FloConfig& config, const ImageSet* images);
+nlohmann::json training_familiarity(const GoalNet& net, std::uint64_t seed, const ImageSet* images);
 
 }  // namespace intent::goals

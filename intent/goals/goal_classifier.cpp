@@ -17,7 +17,9 @@
 #include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_grammar.hpp"
+#include "intent/goals/flo_training_data.hpp"
 #include "intent/goals/goal_net.hpp"
+#include "intent/goals/image_set.hpp"
 
 namespace intent::goals {
 
@@ -297,6 +299,16 @@ void GoalClassifier::save(const std::string& path, const nlohmann::json& info) c
 }
 
 const nlohmann::json& GoalClassifier::metadata() const { return impl_->metadata; }
+
+GoalClassifier GoalClassifier::with_familiarity(const std::string& image_set, std::uint64_t seed) const {
+  if (impl_->metadata.contains("adapted") || impl_->metadata.contains("head_fitted"))
+    throw Error("", "prior", "expected a goal prior: a learned classifier's trunk may have moved from its prior's");
+  std::optional<ImageSet> images;
+  if (!image_set.empty()) images = read_image_set(image_set, image_px(), nullptr);
+  auto impl = std::make_shared<Impl>(*impl_);
+  impl->metadata["familiarity"] = training_familiarity(impl->net, seed, images ? &*images : nullptr);
+  return GoalClassifier(impl);
+}
 
 std::optional<FamiliarityCheck> GoalClassifier::familiarity(const std::vector<cv::Mat>& images) const {
   if (images.empty()) throw Error("", "images", "expected at least one image");

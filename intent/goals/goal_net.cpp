@@ -181,7 +181,10 @@ torch::Tensor GoalNet::features(const std::vector<torch::Tensor>& p, const torch
 }
 
 torch::Tensor GoalNet::descriptor(const std::vector<torch::Tensor>& p, const torch::Tensor& images) const {
-  if (spec_.architecture == GoalArchitecture::Cells) return features(p, images);
+  if (spec_.architecture == GoalArchitecture::Cells) {
+    const torch::Tensor cells = readout(p, images);  // what every cell is read as: objectness, types, zones
+    return torch::cat({cells.mean({2, 3}), cells.amax({2, 3})}, 1);
+  }
   const torch::Tensor maps = convnet_maps(spec_, p, images);
   return torch::cat({keypoints(maps), maps.mean({2, 3}), maps.amax({2, 3})}, 1);
 }

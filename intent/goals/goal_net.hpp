@@ -73,7 +73,9 @@ class GoalNet {
   /// convnet, the keypoints and each channel's mean and largest activation
   /// of the last convolution, [N × 4·channels] (keypoints alone say where,
   /// not what: a picture from elsewhere can put them where training images
-  /// do); cells, `features`.
+  /// do); cells, each read-out channel's mean and largest value over the
+  /// cells, [N × 2·kReadout] (the detections' pooled embedding runs to
+  /// thousands of numbers).
   torch::Tensor descriptor(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;
   /// What the head reads: convnet, the keypoints [N × 2·channels]; cells, the read-out.
   torch::Tensor trunk(const std::vector<torch::Tensor>& params, const torch::Tensor& images) const;

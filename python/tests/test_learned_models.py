@@ -115,9 +115,11 @@ def test_a_prior_of_the_example_image_set_knows_its_own_pictures_from_noise(tmp_
     noise = np.random.default_rng(2).integers(0, 256, size=(5, 32, 32, 3), dtype=np.uint8)
     strange = flo.familiarity(noise)
     assert strange["warns"] and strange["confidence"] < 0.05 and "do not look like" in strange["text"], strange
-    # A classifier learned from it no longer holds the record (adaptation moves the trunk); older priors never did.
+    # A classifier learned from it no longer holds the record (adaptation moves the trunk); a net written
+    # without it never did.
     assert intent.GoalClassifier.learn(flo, pictures[:5]).familiarity(pictures[:5]) is None
-    assert intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt")).familiarity(noise[:1]) is None
+    pretrained = intent.GoalClassifier.load(str(SOURCE / "data" / "goals" / "flo.pt.pretrained.pt"))
+    assert pretrained.familiarity(noise[:1]) is None
 
 
 def test_a_hand_made_task_set_meta_trains_from_python_and_its_prior_beats_linear_irl_from_scratch(tmp_path):

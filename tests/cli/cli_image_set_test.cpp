@@ -102,6 +102,40 @@ TEST(CliImageSet, ABrokenPictureOrAnOptionOfGeneratedGoalsIsRefusedWithNothingWr
   EXPECT_FALSE(testing::exists(dir.file("e/summary.md")));
 }
 
+TEST(CliImageSet, APriorWithoutTheRecordGetsItAndThenWarnsOnNoiseButNotOnAHeldOutConcept) {
+  testing::TempDir dir;
+  const std::string shipped = std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt", prior = dir.file("p.pt");
+  // The shipped prior holds the record already; the record made anew is the same, and the parameters stay.
+  const Outcome made = intent("goal familiarity --prior " + shipped + " --out " + prior);
+  ASSERT_EQ(made.code, 0) << made.output;
+  const auto info = [](const std::string& model) {
+    return nlohmann::json::parse(intent("model info " + model).output);
+  };
+  EXPECT_EQ(info(prior).at("digest"), info(shipped).at("digest"));
+  EXPECT_EQ(info(prior).at("metadata").at("familiarity"), info(shipped).at("metadata").at("familiarity"));
+  ASSERT_EQ(
+      intent("scenes --concept-family near --split test --positives 5 --negatives 0 --seed 7 --out " + dir.file("s"))
+          .code,
+      0);
+  const Outcome held_out =
+      intent("goal learn --prior " + prior + " --positives-dir " + dir.file("s/positives") + " --out " + dir.file("m"));
+  ASSERT_EQ(held_out.code, 0) << held_out.output;
+  EXPECT_FALSE(last_json(held_out.output).at("familiarity").at("warns").get<bool>()) << held_out.output;
+  std::filesystem::create_directories(dir.file("noise"));
+  cv::RNG rng(5);
+  for (int k = 0; k < 5; ++k) {
+    cv::Mat m(64, 64, CV_8UC3);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    cv::imwrite(dir.file("noise/" + std::to_string(k) + ".png"), m);
+  }
+  const Outcome noise =
+      intent("goal learn --prior " + prior + " --positives-dir " + dir.file("noise") + " --out " + dir.file("n"));
+  // The posterior may refuse noise outright (nothing detected); when it learns a goal, it says it is a guess.
+  if (noise.code == 0) EXPECT_TRUE(last_json(noise.output).at("familiarity").at("warns").get<bool>()) << noise.output;
+  // A learned classifier is not a prior: its trunk may have moved.
+  EXPECT_EQ(intent("goal familiarity --prior " + dir.file("m") + " --out " + dir.file("x.pt")).code, 2);
+}
+
 TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPicturesFromElsewhere) {
   // A slice of scripts/digits-benchmark.sh: 40 UCI digits of each kind (from Debian's python3-sklearn; no
   // generator of intent wrote them), digits 0-5 turned and mirrored to train on, 7-9 held out.
