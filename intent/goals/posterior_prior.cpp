@@ -54,7 +54,10 @@ PosteriorPriorResult make_posterior_prior(const GoalClassifier& trunk, const Pos
   training["converged"] = fit.converged;
   training["moves"] = fit.log;
   training["seconds"] = seconds;
-  GoalClassifier prior = trunk.with_posterior(fit.scalars, {{"posterior_training", training}});
+  // The familiarity record goal learn checks positives against, made as goal meta-train makes it (the trunk's
+  // own may be absent: a pretrained net's file has none).
+  GoalClassifier prior =
+      trunk.with_posterior(fit.scalars, {{"posterior_training", training}}).with_familiarity("", config.seed);
   return {prior, fit};
 }
 

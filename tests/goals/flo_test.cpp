@@ -14,6 +14,7 @@
 #include "intent/goals/flo.hpp"
 #include "intent/goals/goal_net.hpp"
 #include "intent/goals/metrics.hpp"
+#include "intent/goals/posterior_prior.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace intent::goals {
@@ -236,6 +237,28 @@ TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHy
   // The target for these families is a mean ROC-AUC of 0.95 (FLO's learned head: 0.74-0.76). Per-concept AUCs
   // spread with an sd near 0.05, so an 8-concept mean has a standard error near 0.018: 0.95 - 2 × 0.018 ≈ 0.91.
   EXPECT_GT(auc, 0.91);
+}
+
+TEST(PosteriorPrior, RecordsHowItsTrainingScenesLookSoThatGoalLearnCanWarnOnPicturesFromElsewhere) {
+  const GoalClassifier trunk = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt");
+  PosteriorPriorConfig config;
+  config.concepts = 1;
+  config.query = 2;
+  config.fit.rounds = 0;
+  config.start = trunk.posterior_scalars();
+  const GoalClassifier prior = make_posterior_prior(trunk, config).prior;
+  const ConceptTask task = concept_task(5, worlds::ConceptSplit::Test, {worlds::ConceptFamily::Zone}, 5, 1, 0, 0);
+  const std::optional<FamiliarityCheck> held_out = prior.familiarity(task.support);
+  ASSERT_TRUE(held_out.has_value());
+  EXPECT_FALSE(held_out->warns()) << held_out->text();
+  std::vector<cv::Mat> noise;
+  cv::RNG rng(3);
+  for (int k = 0; k < 5; ++k) {
+    cv::Mat m(64, 64, CV_8UC3);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    noise.push_back(m);
+  }
+  EXPECT_TRUE(prior.familiarity(noise)->warns());
 }
 
 }  // namespace
