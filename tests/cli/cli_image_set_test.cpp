@@ -51,13 +51,7 @@ TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
   EXPECT_TRUE(nlohmann::json::parse(positives.output).contains("support_familiarity"));
 
   // Uniform noise as positives: a goal is still learned, with a warning that says it is a guess.
-  std::filesystem::create_directories(dir.file("noise"));
-  cv::RNG rng(4);
-  for (int k = 0; k < 3; ++k) {
-    cv::Mat m(16, 16, CV_8UC3);
-    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
-    cv::imwrite(dir.file("noise/" + std::to_string(k) + ".png"), m);
-  }
+  testing::write_pictures(dir.file("noise"), testing::noise_pictures(3, 16, 4));
   const Outcome noise =
       intent("goal learn --prior " + prior + " --positives-dir " + dir.file("noise") + " --out " + dir.file("n.pt"));
   ASSERT_EQ(noise.code, 0) << noise.output;
@@ -121,13 +115,7 @@ TEST(CliImageSet, APriorWithoutTheRecordGetsItAndThenWarnsOnNoiseButNotOnAHeldOu
       intent("goal learn --prior " + prior + " --positives-dir " + dir.file("s/positives") + " --out " + dir.file("m"));
   ASSERT_EQ(held_out.code, 0) << held_out.output;
   EXPECT_FALSE(last_json(held_out.output).at("familiarity").at("warns").get<bool>()) << held_out.output;
-  std::filesystem::create_directories(dir.file("noise"));
-  cv::RNG rng(5);
-  for (int k = 0; k < 5; ++k) {
-    cv::Mat m(64, 64, CV_8UC3);
-    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
-    cv::imwrite(dir.file("noise/" + std::to_string(k) + ".png"), m);
-  }
+  testing::write_pictures(dir.file("noise"), testing::noise_pictures(5, 64, 5));
   const Outcome noise =
       intent("goal learn --prior " + prior + " --positives-dir " + dir.file("noise") + " --out " + dir.file("n"));
   // The posterior may refuse noise outright (nothing detected); when it learns a goal, it says it is a guess.

@@ -15,6 +15,7 @@
 #include "intent/goals/goal_net.hpp"
 #include "intent/goals/metrics.hpp"
 #include "intent/goals/posterior_prior.hpp"
+#include "tests/support/image_sets.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace intent::goals {
@@ -251,14 +252,7 @@ TEST(PosteriorPrior, RecordsHowItsTrainingScenesLookSoThatGoalLearnCanWarnOnPict
   const std::optional<FamiliarityCheck> held_out = prior.familiarity(task.support);
   ASSERT_TRUE(held_out.has_value());
   EXPECT_FALSE(held_out->warns()) << held_out->text();
-  std::vector<cv::Mat> noise;
-  cv::RNG rng(3);
-  for (int k = 0; k < 5; ++k) {
-    cv::Mat m(64, 64, CV_8UC3);
-    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
-    noise.push_back(m);
-  }
-  EXPECT_TRUE(prior.familiarity(noise)->warns());
+  EXPECT_TRUE(prior.familiarity(testing::noise_pictures(5, 64, 3))->warns());
 }
 
 }  // namespace

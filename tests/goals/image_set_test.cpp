@@ -202,14 +202,7 @@ TEST(FloImageSet, MetaTrainsOnBrightAndDarkConceptsToAucOneOnAHeldOutOne) {
   const std::optional<FamiliarityCheck> familiar = prior.familiarity(fresh);
   ASSERT_TRUE(familiar);
   EXPECT_FALSE(familiar->warns()) << familiar->text();
-  std::vector<cv::Mat> noise;
-  for (int k = 0; k < 3; ++k) {
-    cv::Mat m(16, 16, CV_8UC3);
-    for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 16; ++x)
-        for (int c = 0; c < 3; ++c) m.at<cv::Vec3b>(y, x)[c] = static_cast<uchar>(rng.below(256));
-    noise.push_back(m);
-  }
+  const std::vector<cv::Mat> noise = testing::noise_pictures(3, 16, 9);
   const FamiliarityCheck unfamiliar = *prior.familiarity(noise);
   EXPECT_TRUE(unfamiliar.warns()) << unfamiliar.text();
   EXPECT_LT(unfamiliar.confidence, kUnfamiliarConfidence) << unfamiliar.text();

@@ -29,6 +29,25 @@ inline cv::Mat texture(bool bright, int hue, int px, Rng& rng) {
   return m;
 }
 
+/// `count` px × px pictures of uniform noise (8-bit BGR), from `seed`.
+inline std::vector<cv::Mat> noise_pictures(int count, int px, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  std::vector<cv::Mat> out;
+  for (int k = 0; k < count; ++k) {
+    cv::Mat m(px, px, CV_8UC3);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    out.push_back(m);
+  }
+  return out;
+}
+
+/// Writes `pictures` into `folder` (created) as 0.png, 1.png, ...; returns `folder`.
+inline std::string write_pictures(const std::string& folder, const std::vector<cv::Mat>& pictures) {
+  std::filesystem::create_directories(folder);
+  for (std::size_t k = 0; k < pictures.size(); ++k) cv::imwrite(folder + "/" + std::to_string(k) + ".png", pictures[k]);
+  return folder;
+}
+
 /// Writes `count` textures into `folder` (created) as PNGs of side `px`.
 inline void write_textures(const std::string& folder, bool bright, int hue, int px, int count, Rng& rng) {
   std::filesystem::create_directories(folder);
