@@ -53,7 +53,8 @@ TEST(MetaTrainConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       MetaTrainConfig{}, [](MetaTrainConfig& c) { c.family = TaskFamily::Mdp; }, "family");
   expect_field_refused(
       MetaTrainConfig{},
-      [](MetaTrainConfig& c) { c.family = TaskFamily::Mdp, c.task_set = "set", c.architecture = "typed"; },
+      // An MDP's features are read by mlp, linear and typed (its object columns); not by a pixel model.
+      [](MetaTrainConfig& c) { c.family = TaskFamily::Mdp, c.task_set = "set", c.architecture = "typed-pixels"; },
       "architecture");
   expect_field_refused(
       MetaTrainConfig{},
