@@ -68,6 +68,24 @@ void add_cells_options(CLI::App& verb, goals::FloConfig& c, std::string& head) {
                   "posterior-prior) instead of pretraining one");
 }
 
+// goal meta-train's options of an image set: the set, the side its pictures become, its dihedral concepts.
+void add_image_set_options(CLI::App& verb, goals::FloConfig& c) {
+  CLI::Option* image_set = verb.add_option(
+      "--image-set", c.image_set,
+      "An image set (DIR/images.json: per concept a folder of positives/ and negatives/): meta-train on its\n"
+      "train concepts, validate on its validation concepts (the convnet by default; no scenes, so no shifts\n"
+      "or curriculum; --pretrain-trunk classifies the train concepts' positives)");
+  for (const char* tabletop : {"--family", "--families", "--curriculum"})
+    image_set->excludes(verb.get_option(tabletop));
+  verb.add_option("--image-px", c.image_px, "With --image-set: the side images are converted to (16..512)")
+      ->capture_default_str()
+      ->needs(image_set);
+  verb.add_flag("--dihedral-concepts", c.dihedral_concepts,
+                "With --image-set: each train concept's quarter turns and mirror images are train concepts too\n"
+                "(more concepts for a set of few; only where no transform of one is a held-out concept)")
+      ->needs(image_set);
+}
+
 void add_meta_train(CLI::App& goal, const std::string& command_line) {
   struct Args {
     goals::FloConfig config;
@@ -124,20 +142,7 @@ void add_meta_train(CLI::App& goal, const std::string& command_line) {
   verb->add_option("--validation-concepts", c.validation_concepts,
                    "Validation tasks (tabletop concepts, or tasks of the image set's validation concepts in turn)")
       ->capture_default_str();
-  CLI::Option* image_set = verb->add_option(
-      "--image-set", c.image_set,
-      "An image set (DIR/images.json: per concept a folder of positives/ and negatives/): meta-train on its\n"
-      "train concepts, validate on its validation concepts (the convnet by default; no scenes, so no shifts\n"
-      "or curriculum; --pretrain-trunk classifies the train concepts' positives)");
-  for (const char* tabletop : {"--family", "--families", "--curriculum"})
-    image_set->excludes(verb->get_option(tabletop));
-  verb->add_option("--image-px", c.image_px, "With --image-set: the side images are converted to (16..512)")
-      ->capture_default_str()
-      ->needs(image_set);
-  verb->add_flag("--dihedral-concepts", c.dihedral_concepts,
-                 "With --image-set: each train concept's quarter turns and mirror images are train concepts too\n"
-                 "(more concepts for a set of few; only where no transform of one is a held-out concept)")
-      ->needs(image_set);
+  add_image_set_options(*verb, c);
   verb->callback([args, command_line, verb] {
     check_output_path(args->out, "--out");
     if (!args->config.image_set.empty() && verb->count("--architecture") == 0) args->architecture = "convnet";

@@ -103,6 +103,17 @@ py::object explanation_of(const goals::GoalClassifier& c) {
   return d;
 }
 
+// GoalClassifier::familiarity of `images` as a dict, or None.
+py::object familiarity_of(const GoalClassifier& c, const py::object& images) {
+  const std::vector<cv::Mat> pictures = model_images(images, c.image_px());
+  std::optional<goals::FamiliarityCheck> check;
+  {
+    py::gil_scoped_release release;
+    check = c.familiarity(pictures);
+  }
+  return check ? json_to_python(check->to_json()) : py::none();
+}
+
 }  // namespace
 
 // FLO goal classifiers.
@@ -165,18 +176,7 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
           "the top hypothesis holds there; some object was confidently detected), confidence (that the goal is "
           "one the grammar can state, against the positives being random scenes), warns (whether goal learn "
           "warns), text (e.g. 'explains 4/5: positive 2 is not explained by the top hypothesis'); None for FLO")
-      .def(
-          "familiarity",
-          [](const GoalClassifier& c, const py::object& images) -> py::object {
-            const std::vector<cv::Mat> pictures = model_images(images, c.image_px());
-            std::optional<goals::FamiliarityCheck> check;
-            {
-              py::gil_scoped_release release;
-              check = c.familiarity(pictures);
-            }
-            return check ? json_to_python(check->to_json()) : py::none();
-          },
-          py::arg("images"), R"doc(
+      .def("familiarity", &familiarity_of, py::arg("images"), R"doc(
 Whether `images` (uint8 [N, H, W, 3] RGB, or paths) look like the pictures this
 prior was trained on, as goal learn reports it: a dict of confidence (the share
 of held-out training pictures at least as far as the images' median), familiar
