@@ -629,7 +629,9 @@ FloSummary flo_meta_train(const FloConfig& requested, const std::string& out, bo
   meta["training"]["validation_accuracy"] = summary.validation_accuracy;
   meta["training"]["collapse_warnings"] = curves.collapse_warnings;
   meta["training"]["learned"] = learned_scalars(net, alphas);
-  meta["familiarity"] = training_familiarity(net, config.seed, images ? &*images : nullptr);
+  // A set of a handful of pictures has no record (goal learn then checks nothing) rather than a failed run.
+  if (nlohmann::json record = training_familiarity(net, config.seed, images ? &*images : nullptr); !record.is_null())
+    meta["familiarity"] = std::move(record);
   if (!config.image_set.empty()) meta["image_set"] = image_set_record(*images);
   if (distributed::is_root())
     save_model_file(out, meta, named_tensors(net, net.parameters()), alpha_entries(net, alphas));

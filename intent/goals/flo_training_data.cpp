@@ -59,6 +59,7 @@ nlohmann::json training_familiarity(const GoalNet& net, std::uint64_t seed, cons
       scenes.push_back(worlds::sample_random_scene(worlds::ConceptSplit::Train, rng));
     for (const worlds::TabletopScene& s : scenes) pictures.push_back(worlds::render_tabletop(s));
   }
+  if (pictures.size() < 2 * kFamiliarityNeighbours) return nullptr;  // too few to rank anything against
   torch::NoGradGuard no_grad;
   const Tensor batch = image_batch(pictures);
   nlohmann::json record;

@@ -29,7 +29,8 @@ nlohmann::json image_set_record(const ImageSet& set);
 /// `seed` (`images`' train concepts' pictures, or random training scenes when
 /// null): for the trunk's descriptors (GoalNet::descriptor) and the
 /// pictures' statistics (picture_statistics), the first half is the bank
-/// and the second is ranked.
+/// and the second is ranked. Null when there are fewer than
+/// 2·kFamiliarityNeighbours pictures.
 nlohmann::json training_familiarity(const GoalNet& net, std::uint64_t seed, const ImageSet* images);
 
 }  // namespace intent::goals

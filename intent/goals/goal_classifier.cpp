@@ -306,7 +306,12 @@ GoalClassifier GoalClassifier::with_familiarity(const std::string& image_set, st
   std::optional<ImageSet> images;
   if (!image_set.empty()) images = read_image_set(image_set, image_px(), nullptr);
   auto impl = std::make_shared<Impl>(*impl_);
-  impl->metadata["familiarity"] = training_familiarity(impl->net, seed, images ? &*images : nullptr);
+  nlohmann::json record = training_familiarity(impl->net, seed, images ? &*images : nullptr);
+  if (record.is_null())
+    throw Error(image_set, "concepts",
+                "expected " + std::to_string(2 * kFamiliarityNeighbours) +
+                    " or more pictures in the train concepts, to rank pictures against");
+  impl->metadata["familiarity"] = std::move(record);
   return GoalClassifier(impl);
 }
 

@@ -22,12 +22,19 @@ struct Conversions {
   std::size_t count = 0;
 };
 
+// `path` made absolute and normal, for telling whether two names are one file; `path` itself when that fails.
+std::string same_file_key(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path key = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : key.string();
+}
+
 std::vector<cv::Mat> read_folder(const std::string& dir, int px, std::vector<std::string>& files,
                                  Conversions& conversions) {
   files = image_files(dir);
   std::vector<cv::Mat> images;
   for (const std::string& file : files) {
-    const std::string key = std::filesystem::weakly_canonical(file).string();
+    const std::string key = same_file_key(file);
     if (const auto seen = conversions.read.find(key); seen != conversions.read.end()) {
       images.push_back(seen->second);
       continue;
@@ -127,7 +134,7 @@ ImageSet read_image_set(const std::string& directory, int px, std::string* notic
   std::set<std::string> folders;
   for (std::size_t i = 0; i < concepts.array_size(); ++i) {
     set.concepts.push_back(read_concept(concepts.at(i), i, directory, px, set.index, conversions));
-    const std::string folder = std::filesystem::weakly_canonical(set.concepts.back().dir).string();
+    const std::string folder = same_file_key(set.concepts.back().dir);
     if (!folders.insert(folder).second)
       throw Error(set.index, concepts.at(i).path() + ".dir", "expected a folder no other concept names");
   }

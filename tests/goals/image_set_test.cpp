@@ -208,6 +208,21 @@ TEST(FloImageSet, MetaTrainsOnBrightAndDarkConceptsToAucOneOnAHeldOutOne) {
   EXPECT_LT(unfamiliar.confidence, kUnfamiliarConfidence) << unfamiliar.text();
 }
 
+TEST(FloImageSet, ASetOfAHandfulOfPicturesTrainsAPriorWithoutAFamiliarityRecord) {
+  testing::TempDir dir;
+  Rng rng(8);
+  testing::write_textures(dir.file("a/positives"), true, 0, 16, 2, rng);
+  testing::write_textures(dir.file("b/positives"), false, 0, 16, 2, rng);
+  dir.write("images.json", R"({"format": "intent.image-set", "version": 1, "concepts": [{"dir": "a"}, {"dir": "b"}]})");
+  FloConfig config = brightness_config(dir.path());
+  config.iterations = 3;
+  config.shots = {1};
+  flo_meta_train(config, dir.file("prior.pt"), false);
+  const GoalClassifier prior = GoalClassifier::load(dir.file("prior.pt"));
+  EXPECT_FALSE(prior.familiarity({testing::texture(true, 0, 16, rng)}).has_value());
+  EXPECT_THROW(prior.with_familiarity(dir.path(), 0), Error) << "4 pictures are too few to rank against";
+}
+
 TEST(FloImageSet, RefusesWhatNeedsTheGeneratorsScenes) {
   FloConfig c = brightness_config("set");
   c.architecture = GoalArchitecture::Cells;
