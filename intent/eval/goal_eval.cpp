@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 #include "intent/common/error.hpp"
@@ -88,6 +89,15 @@ struct Models {
   std::optional<Autoencoder> encoder;
 };
 
+// The net the trunk methods read: --pretrained, else the one goal meta-train wrote beside the prior; on an
+// image set whose prior had no trunk pretraining (so none was written), the prior's own meta-trained trunk.
+std::string pretrained_path(const GoalEvalConfig& config) {
+  if (!config.pretrained.empty()) return config.pretrained;
+  const std::string beside = config.prior + ".pretrained.pt";
+  std::error_code ec;
+  return !config.image_set.empty() && !std::filesystem::exists(beside, ec) ? config.prior : beside;
+}
+
 Models load_models(const GoalEvalConfig& config) {
   Models m;
   for (const std::string& method : config.methods) {
@@ -98,8 +108,7 @@ Models load_models(const GoalEvalConfig& config) {
         throw Error(config.posterior, "metadata.posterior", "expected a posterior prior (goal posterior-prior)");
     }
     if ((method == "trunk-distance" || method == "trunk-head") && !m.pretrained)
-      m.pretrained =
-          GoalClassifier::load(config.pretrained.empty() ? config.prior + ".pretrained.pt" : config.pretrained);
+      m.pretrained = GoalClassifier::load(pretrained_path(config));
     if (method == "embedding" && !m.encoder) m.encoder = Autoencoder::load(config.autoencoder);
   }
   return m;

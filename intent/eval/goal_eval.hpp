@@ -16,7 +16,8 @@ struct GoalEvalConfig {
   std::string prior;      ///< FLO prior, for flo
   std::string posterior;  ///< posterior prior (goal posterior-prior), for posterior and posterior-exact
   /// The prior's net before meta-training, for trunk-distance and trunk-head
-  /// (empty: prior + ".pretrained.pt", as goal meta-train writes it).
+  /// (empty: prior + ".pretrained.pt", as goal meta-train writes it; on an
+  /// image set, the prior itself where that file does not exist).
   std::string pretrained;
   std::string autoencoder;  ///< for embedding
   int concepts = 32;        ///< per family

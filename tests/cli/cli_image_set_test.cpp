@@ -60,12 +60,14 @@ TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
       << noise.output;
   EXPECT_TRUE(last_json(noise.output).at("familiarity").at("warns").get<bool>());
 
-  const Outcome eval = intent("goal eval --image-set " + dir.file("set") + " --prior " + prior + " --pretrained " +
-                              prior + " --shots 1,3 --episodes 3 --query 6 --out " + dir.file("eval"));
+  // No --pretrained: without trunk pretraining, the trunk methods read the prior's own trunk.
+  const Outcome eval = intent("goal eval --image-set " + dir.file("set") + " --prior " + prior +
+                              " --shots 1,3 --episodes 3 --query 6 --out " + dir.file("eval"));
   ASSERT_EQ(eval.code, 0) << eval.output;
   const std::string summary = testing::slurp(dir.file("eval/summary.md"));
   EXPECT_NE(summary.find("| bright-blue | flo | 3 |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| bright-blue | pixel | 3 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| bright-blue | trunk-distance | 3 |"), std::string::npos) << summary;
   EXPECT_TRUE(is_png(dir.file("eval/accuracy.png")));
 }
 
