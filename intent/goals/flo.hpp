@@ -203,16 +203,20 @@ class GoalClassifier {
   void save(const std::string& path, const nlohmann::json& info) const;
   const nlohmann::json& metadata() const;
   /// Whether `images` look like those this prior was trained on
-  /// (intent/goals/familiarity.hpp), by its trunk's embeddings; none for a
-  /// model without the record (priors written before it, adapted models).
-  /// Throws intent::Error for no images or images of the wrong size.
+  /// (intent/goals/familiarity.hpp), by its trunk's descriptor
+  /// (GoalNet::descriptor) and the pictures' own statistics, the lower
+  /// confidence of the two; none for a model without the record (priors
+  /// written before it or trained on a handful of pictures, FLO models
+  /// adapted from a prior). Throws intent::Error for no images or images of
+  /// the wrong size.
   std::optional<FamiliarityCheck> familiarity(const std::vector<cv::Mat>& images) const;
   /// This prior with a familiarity record of its training pictures, made as
   /// goal meta-train makes it from the stream of `seed`: the train concepts'
   /// pictures of the image set `image_set`, or ("") random tabletop training
   /// scenes; for priors written before the record existed. The parameters
   /// stay. Throws intent::Error for an adapted model (its trunk may have
-  /// moved) or as read_image_set does.
+  /// moved), for fewer than 2·kFamiliarityNeighbours training pictures, or
+  /// as read_image_set does.
   GoalClassifier with_familiarity(const std::string& image_set, std::uint64_t seed) const;
 
   struct Impl;
