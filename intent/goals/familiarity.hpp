@@ -1,10 +1,11 @@
 #pragma once
-// Whether pictures look like those a goal prior was trained on: the prior's
-// trunk embeds them, and their distance from the training images' embeddings
-// to its nearest training images is ranked among held-out training images'
-// own (a nearest-neighbour test: Sun et al. 2022). A few positives from
-// elsewhere (noise, another camera, another domain) would otherwise get a
-// confident goal. Torch-free.
+// Whether pictures look like those a goal prior was trained on: a picture is
+// described (by the prior's trunk, or by its own colour statistics: the
+// caller's choice of view), and its distance to its nearest training
+// pictures is ranked among held-out training pictures' own (a
+// nearest-neighbour test: Sun et al. 2022). A few positives from elsewhere
+// (noise, another camera, another domain) would otherwise get a confident
+// goal. Torch-free.
 
 #include <string>
 #include <vector>
