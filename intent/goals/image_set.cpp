@@ -1,5 +1,6 @@
 #include "intent/goals/image_set.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
