@@ -220,7 +220,8 @@ void add_learn(CLI::App& goal) {
       "steps, a posterior prior (goal posterior-prior) by fitting the concept posterior, whose most probable\n"
       "hypotheses it prints in words, with how many positives the top one explains. It warns (on stderr, exit 0)\n"
       "when a positive is not explained, when no object is confidently detected in one (noise, photographs,\n"
-      "another renderer), or when the positives look more like random scenes than any goal it can state.");
+      "another renderer), when the positives look more like random scenes than any goal it can state, or\n"
+      "when they do not look like the pictures the prior was trained on (its familiarity record).");
   verb->add_option("--prior", args->prior, "Goal prior (goal posterior-prior, or goal meta-train for FLO)")->required();
   verb->add_option("--positives", args->positives,
                    "Images of the goal reached (any size; converted to the model's input)");

@@ -187,12 +187,9 @@ void add_goal_eval(CLI::App& goal) {
       ->needs(image_set);
   verb->add_option("--out", args->out, "Output directory (created if missing)")->required();
   verb->callback([args, verb] {
-    if (!args->config.image_set.empty()) {
-      // The generated goals' methods are not an image set's: its own default, unless --methods says otherwise.
-      if (verb->count("--methods") == 0)
-        args->config.methods = {"flo", "trunk-distance", "trunk-head", "pixel", "scratch"};
-      eval::adopt_image_set(args->config);
-    }
+    // The generated goals' methods are not an image set's: its own default, unless --methods says otherwise.
+    if (!args->config.image_set.empty() && verb->count("--methods") == 0)
+      args->config.methods = {"flo", "trunk-distance", "trunk-head", "pixel", "scratch"};
     args->config.validate();
     create_output_directory(args->out, "--out");
     write_results(args->config, eval::evaluate_goals(args->config), args->out);

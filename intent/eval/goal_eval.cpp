@@ -294,6 +294,7 @@ std::vector<GoalEvalRow> evaluate_image_set(const GoalEvalConfig& config, const 
   const goals::ImageSet set = goals::read_image_set(config.image_set, image_px_of(models), nullptr);
   const worlds::TaskSetSplit split = worlds::parse_task_set_split(config.split, "", "split");
   const std::vector<std::size_t> concepts = set.of(split);
+  if (concepts.empty()) throw Error(set.index, "concepts", "expected at least one concept of split " + config.split);
   goals::require_positives(set, concepts, max_shots);
   std::vector<const cv::Mat*> pool;
   for (std::size_t c : set.of(worlds::TaskSetSplit::Train))
@@ -316,15 +317,6 @@ std::vector<GoalEvalRow> evaluate_image_set(const GoalEvalConfig& config, const 
 }
 
 }  // namespace
-
-void adopt_image_set(GoalEvalConfig& config) {
-  const goals::ImageSet set = goals::read_image_set(config.image_set, 16, nullptr);
-  const worlds::TaskSetSplit split = worlds::parse_task_set_split(config.split, "", "split");
-  config.families.clear();
-  for (std::size_t c : set.of(split)) config.families.push_back(set.concepts[c].name);
-  if (config.families.empty())
-    throw Error(set.index, "concepts", "expected at least one concept of split " + config.split);
-}
 
 std::vector<GoalEvalRow> evaluate_goals(const GoalEvalConfig& config) {
   config.validate();

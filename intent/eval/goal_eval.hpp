@@ -46,7 +46,7 @@ struct GoalEvalConfig {
   double conjunction_log_prior = std::numeric_limits<double>::quiet_NaN();
   /// An image set (intent/goals/image_set.hpp) whose concepts of `split`
   /// (train, validation or test) are evaluated instead of generated goals
-  /// ("": none); `families` are then their names (adopt_image_set). Each
+  /// ("": none); `families` are not used (a row's family is its concept's name). Each
   /// concept runs `episodes` draws of K support positives and a query of
   /// `query` other positives and as many of its negatives; scratch and
   /// trunk-head train against scratch_negatives pictures of the train
@@ -73,11 +73,6 @@ struct GoalEvalRow {
   /// the rest and for goals outside the grammar.
   double named = -1;
 };
-
-/// `config` with an image set: its families the names of the set's concepts
-/// of config.split, in the index's order. Throws intent::Error naming the
-/// index for an unreadable set or a split without concepts.
-void adopt_image_set(GoalEvalConfig& config);
 
 /// Runs the protocol; shows progress on stderr. The query negatives are
 /// query/2 hard ones (worlds::sample_hard_negative) and the rest random

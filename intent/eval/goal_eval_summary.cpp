@@ -1,5 +1,6 @@
 #include "intent/eval/goal_eval_summary.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <tuple>
@@ -48,6 +49,12 @@ GoalEvalSummary summarize_goal_eval(const GoalEvalConfig& config, const std::vec
     for (const std::string& f : {r.family, std::string("all")}) groups[{r.method, f, r.shots}].push_back(&r);
   GoalEvalSummary summary;
   summary.families = config.families;
+  if (!config.image_set.empty()) {  // the image set's concepts, in the order they were evaluated
+    summary.families.clear();
+    for (const GoalEvalRow& r : rows)
+      if (std::find(summary.families.begin(), summary.families.end(), r.family) == summary.families.end())
+        summary.families.push_back(r.family);
+  }
   if (summary.families.size() > 1) summary.families.push_back("all");
   for (const std::string& f : summary.families)
     for (const std::string& m : config.methods)

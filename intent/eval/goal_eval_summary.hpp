@@ -35,7 +35,8 @@ struct GoalPairedAuc {
 };
 
 struct GoalEvalSummary {
-  std::vector<std::string> families;  ///< config.families, then "all" when there are several
+  /// config.families (an image set: its concepts, in the rows' order), then "all" when there are several
+  std::vector<std::string> families;
   std::vector<GoalEvalCell> cells;    ///< families × config.methods × config.shots, in that order
   std::vector<GoalPairedAuc> paired;  ///< families × shots × the other methods, with two methods or more
 };

@@ -275,6 +275,7 @@ class FloLearner final : public MetaLearner {
       : config_(config),
         families_(families),
         images_(images),
+        train_concepts_(images ? images->of(worlds::TaskSetSplit::Train) : std::vector<std::size_t>{}),
         net_(net),
         alphas_(std::move(alphas)),
         trained_(std::move(trained)),
@@ -291,10 +292,11 @@ class FloLearner final : public MetaLearner {
   // turn), from a stream of their own.
   void set_validation_concepts() {
     const std::uint64_t seed = config_.seed ^ 0x7a11da7e5eedULL;
+    const std::vector<std::size_t> concepts =
+        images_ ? images_->of(worlds::TaskSetSplit::Validation) : std::vector<std::size_t>{};
     for (int i = 0; i < config_.validation_concepts; ++i) {
       ConceptTask t;
       if (images_) {
-        const std::vector<std::size_t> concepts = images_->of(worlds::TaskSetSplit::Validation);
         Rng rng = Rng(seed).split(static_cast<std::uint64_t>(i));
         t = image_task(*images_, concepts[static_cast<std::size_t>(i) % concepts.size()], shots_of(i), 10, rng);
       } else {
@@ -406,10 +408,9 @@ class FloLearner final : public MetaLearner {
   ConceptTask draw_task(int t, int i, Rng& rng) const {
     const int shots = shots_of(t * config_.meta_batch + i);
     if (images_) {
-      const std::vector<std::size_t> train = images_->of(worlds::TaskSetSplit::Train);
       const std::size_t n =
           static_cast<std::size_t>(t) * static_cast<std::size_t>(config_.meta_batch) + static_cast<std::size_t>(i);
-      return image_task(*images_, train[n % train.size()], shots, config_.query, rng);
+      return image_task(*images_, train_concepts_[n % train_concepts_.size()], shots, config_.query, rng);
     }
     ConceptTask task = concept_task_scenes(config_.seed, worlds::ConceptSplit::Train, active_, shots, config_.query,
                                            static_cast<std::uint64_t>(t), static_cast<std::uint64_t>(i));
@@ -429,7 +430,8 @@ class FloLearner final : public MetaLearner {
   static constexpr int kCollapseWindow = 100;
   const FloConfig& config_;
   const std::vector<worlds::ConceptFamily>& families_;
-  const ImageSet* images_;  // null: tabletop concepts
+  const ImageSet* images_;                   // null: tabletop concepts
+  std::vector<std::size_t> train_concepts_;  // the image set's, drawn in turn
   std::vector<worlds::ConceptFamily> active_;
   const GoalNet& net_;
   std::vector<Tensor> alphas_, trained_;

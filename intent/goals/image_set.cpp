@@ -48,11 +48,6 @@ std::vector<cv::Mat> read_folder(const std::string& dir, int px, std::vector<std
   return images;
 }
 
-std::string resolve(const std::string& directory, const std::string& name) {
-  const std::filesystem::path path(name);
-  return path.is_absolute() ? name : (std::filesystem::path(directory) / path).string();
-}
-
 // The folders of a concept's negatives: the entry's "negatives" (a folder or a list of folders, relative to
 // the set's directory), else the concept's negatives/ when it exists, else none.
 std::vector<std::string> negative_folders(const JsonField& entry, const std::string& directory,
@@ -60,10 +55,10 @@ std::vector<std::string> negative_folders(const JsonField& entry, const std::str
   std::vector<std::string> folders;
   if (entry.has("negatives")) {
     const JsonField negatives = entry.at("negatives");
-    if (negatives.json().is_string()) return {resolve(directory, negatives.string())};
+    if (negatives.json().is_string()) return {worlds::path_in_set(directory, negatives.string())};
     if (negatives.array_size() == 0) negatives.fail("a folder or a non-empty list of folders");
     for (std::size_t k = 0; k < negatives.array_size(); ++k)
-      folders.push_back(resolve(directory, negatives.at(k).string()));
+      folders.push_back(worlds::path_in_set(directory, negatives.at(k).string()));
     return folders;
   }
   const std::filesystem::path own = std::filesystem::path(concept_dir) / "negatives";
@@ -77,7 +72,7 @@ ImageConcept read_concept(const JsonField& entry, std::size_t i, const std::stri
   ImageConcept c;
   c.position = i;
   const std::string dir = entry.at("dir").string();
-  c.dir = resolve(directory, dir);
+  c.dir = worlds::path_in_set(directory, dir);
   c.name = entry.has("name") ? entry.at("name").string() : dir;
   if (entry.has("split"))
     c.split = worlds::parse_task_set_split(entry.at("split").string(), index, entry.path() + ".split");

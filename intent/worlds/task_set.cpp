@@ -16,12 +16,6 @@ namespace {
 constexpr std::array<EnumName<TaskSetSplit>, 3> kSplitNames{
     {{TaskSetSplit::Train, "train"}, {TaskSetSplit::Validation, "validation"}, {TaskSetSplit::Test, "test"}}};
 
-// `name` as the index writes it: relative to the set's directory, or absolute.
-std::string resolve(const std::string& directory, const std::string& name) {
-  const std::filesystem::path path(name);
-  return path.is_absolute() ? name : (std::filesystem::path(directory) / path).string();
-}
-
 // One environment of an entry, a world or an MDP by its file's "format".
 struct Environment {
   GridScene world;
@@ -43,7 +37,7 @@ Environment read_environment(const std::string& file) {
 std::optional<Demonstrations> recorded_demos(const JsonField& entry, const std::string& key,
                                              const std::string& directory, const Environment& environment) {
   if (!entry.has(key)) return std::nullopt;
-  const std::string file = resolve(directory, entry.at(key).string());
+  const std::string file = path_in_set(directory, entry.at(key).string());
   Demonstrations demos = read_demos(file);
   check_demos_fit(demos, environment.tabular(), file);
   return demos;
@@ -104,8 +98,8 @@ TaskSetEntry read_entry(const JsonField& root, const JsonField& entry, std::size
   out.name = entry.has("name") ? entry.at("name").string() : "task " + std::to_string(i);
   if (entry.has("split"))
     out.split = parse_task_set_split(entry.at("split").string(), set.index, entry.path() + ".split");
-  const Environment a = read_environment(resolve(directory, entry.at("support").string()));
-  const Environment b = read_environment(resolve(directory, entry.at("query").string()));
+  const Environment a = read_environment(path_in_set(directory, entry.at("support").string()));
+  const Environment b = read_environment(path_in_set(directory, entry.at("query").string()));
   if (i == 0) adopt_kind(set, a, root, entry.at("support"));
   check_like_first(set, a, entry.at("support"));
   check_like_first(set, b, entry.at("query"));
@@ -142,6 +136,11 @@ std::vector<const TaskSetEntry*> TaskSet::of(TaskSetSplit split) const {
   for (const TaskSetEntry& entry : tasks)
     if (entry.split == split) out.push_back(&entry);
   return out;
+}
+
+std::string path_in_set(const std::string& directory, const std::string& name) {
+  const std::filesystem::path path(name);
+  return path.is_absolute() ? name : (std::filesystem::path(directory) / path).string();
 }
 
 std::string task_set_index(const std::string& directory) {

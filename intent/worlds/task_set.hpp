@@ -42,6 +42,10 @@ struct TaskSet {
   std::vector<const TaskSetEntry*> of(TaskSetSplit split) const;
 };
 
+/// A file or folder as a set's index names it (a task set's, an image set's):
+/// `name` itself when absolute, else relative to the set's `directory`.
+std::string path_in_set(const std::string& directory, const std::string& name);
+
 /// The index of the task set in `directory`: directory/tasks.json.
 std::string task_set_index(const std::string& directory);
 

@@ -131,7 +131,9 @@ TEST(ImageSet, DihedralConceptsAreTurnedAndMirroredWithTheirNegativesAlike) {
   cv::Mat corner(16, 16, CV_8UC3, cv::Scalar(0, 0, 0));
   corner(cv::Rect(0, 0, 4, 2)) = cv::Scalar(255, 255, 255);
   cv::imwrite(dir.file("a/positives/1.png"), corner);
-  cv::imwrite(dir.file("b/positives/1.png"), cv::Mat(16, 16, CV_8UC3, cv::Scalar(9, 9, 9)));
+  cv::Mat bottom(16, 16, CV_8UC3, cv::Scalar(9, 9, 9));  // b's: a bright bottom-right corner
+  bottom(cv::Rect(12, 14, 4, 2)) = cv::Scalar(200, 200, 200);
+  cv::imwrite(dir.file("b/positives/1.png"), bottom);
   cv::imwrite(dir.file("held-out/positives/1.png"), corner);
   dir.write("images.json", R"({"format": "intent.image-set", "version": 1, "concepts": [
     {"dir": "a"}, {"dir": "b"}, {"dir": "held-out", "split": "test", "negatives": "b/positives"}]})");
@@ -154,6 +156,9 @@ TEST(ImageSet, DihedralConceptsAreTurnedAndMirroredWithTheirNegativesAlike) {
   ASSERT_EQ(set.negatives_of(0).size(), 1u);
   EXPECT_EQ(cv::norm(*set.negatives_of(0)[0], set.concepts[1].positives[0]), 0.0);
   ASSERT_EQ(set.negatives_of(3).size(), 1u);
+  cv::Mat b_turned;
+  cv::rotate(bottom, b_turned, cv::ROTATE_90_CLOCKWISE);
+  EXPECT_EQ(cv::norm(*set.negatives_of(3)[0], b_turned), 0.0) << "a task never tells concepts apart by orientation";
 }
 
 FloConfig brightness_config(const std::string& set) {
