@@ -2,6 +2,7 @@
 // learn, score and eval on an image set, the familiarity warning, and what
 // is refused (a broken picture, options of generated goals).
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +21,20 @@ const std::string kTiny =
 
 nlohmann::json last_json(const std::string& output) {
   return nlohmann::json::parse(output.substr(output.rfind("\n{") + 1));
+}
+
+// The largest difference between the numbers of two JSON documents of the same shape (infinity when the
+// shapes differ): builds of other flags (the sanitized one) compute a record to rounding, not to the bit.
+double largest_difference(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) return std::abs(a.get<double>() - b.get<double>());
+  if (a.type() != b.type() || a.size() != b.size()) return HUGE_VAL;
+  if (!a.is_structured()) return a == b ? 0.0 : HUGE_VAL;
+  double largest = 0.0;
+  for (auto ia = a.begin(), ib = b.begin(); ia != a.end(); ++ia, ++ib) {
+    if (a.is_object() && ia.key() != ib.key()) return HUGE_VAL;
+    largest = std::max(largest, largest_difference(*ia, *ib));
+  }
+  return largest;
 }
 
 TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
@@ -42,13 +57,16 @@ TEST(CliImageSet, MetaTrainLearnScoreAndEvalOnFoldersOfPictures) {
       intent("goal score --model " + dir.file("m.pt") + " --images-dir " + held_out + "/negatives");
   ASSERT_EQ(positives.code, 0) << positives.output;
   ASSERT_EQ(negatives.code, 0) << negatives.output;
+  // Parsed into locals: a range-for over a member of a temporary reads freed memory.
+  const nlohmann::json positive_scores = nlohmann::json::parse(positives.output);
+  const nlohmann::json negative_scores = nlohmann::json::parse(negatives.output);
   double lowest_positive = 1e9, highest_negative = -1e9;
-  for (const auto& s : nlohmann::json::parse(positives.output).at("scores"))
+  for (const auto& s : positive_scores.at("scores"))
     lowest_positive = std::min(lowest_positive, s.at("log_odds").get<double>());
-  for (const auto& s : nlohmann::json::parse(negatives.output).at("scores"))
+  for (const auto& s : negative_scores.at("scores"))
     highest_negative = std::max(highest_negative, s.at("log_odds").get<double>());
   EXPECT_GT(lowest_positive, highest_negative);
-  EXPECT_TRUE(nlohmann::json::parse(positives.output).contains("support_familiarity"));
+  EXPECT_TRUE(positive_scores.contains("support_familiarity"));
 
   // Uniform noise as positives: a goal is still learned, with a warning that says it is a guess.
   testing::write_pictures(dir.file("noise"), testing::noise_pictures(3, 16, 4));
@@ -108,7 +126,10 @@ TEST(CliImageSet, APriorWithoutTheRecordGetsItAndThenWarnsOnNoiseButNotOnAHeldOu
     return nlohmann::json::parse(intent("model info " + model).output);
   };
   EXPECT_EQ(info(prior).at("digest"), info(shipped).at("digest"));
-  EXPECT_EQ(info(prior).at("metadata").at("familiarity"), info(shipped).at("metadata").at("familiarity"));
+  // The bank's entries are rounded to 0.001: an entry at a rounding boundary may move by one step.
+  EXPECT_LE(
+      largest_difference(info(prior).at("metadata").at("familiarity"), info(shipped).at("metadata").at("familiarity")),
+      1.5e-3);
   ASSERT_EQ(
       intent("scenes --concept-family near --split test --positives 5 --negatives 0 --seed 7 --out " + dir.file("s"))
           .code,
@@ -121,10 +142,22 @@ TEST(CliImageSet, APriorWithoutTheRecordGetsItAndThenWarnsOnNoiseButNotOnAHeldOu
   const Outcome noise =
       intent("goal learn --prior " + prior + " --positives-dir " + dir.file("noise") + " --out " + dir.file("n"));
   // The posterior may refuse noise outright (nothing detected); when it learns a goal, it says it is a guess.
-  if (noise.code == 0) EXPECT_TRUE(last_json(noise.output).at("familiarity").at("warns").get<bool>()) << noise.output;
+  if (noise.code == 0) {
+    EXPECT_TRUE(last_json(noise.output).at("familiarity").at("warns").get<bool>()) << noise.output;
+  }
   // A learned classifier is not a prior: its trunk may have moved.
   EXPECT_EQ(intent("goal familiarity --prior " + dir.file("m") + " --out " + dir.file("x.pt")).code, 2);
 }
+
+#ifdef INTENT_SANITIZED_BUILD
+// Instrumented, 600 iterations took 439 s (the longest test of the sanitized suite): the sanitizers
+// look at the code paths, which a short run covers; the accuracy is the uninstrumented build's check.
+constexpr const char* kDigitTraining = "60 --validate-every 20";  // iterations, then validations
+constexpr bool kChecksAccuracy = false;
+#else
+constexpr const char* kDigitTraining = "600 --validate-every 200";
+constexpr bool kChecksAccuracy = true;
+#endif
 
 TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPicturesFromElsewhere) {
   // A slice of scripts/digits-benchmark.sh: 40 UCI digits of each kind (from Debian's python3-sklearn; no
@@ -134,11 +167,9 @@ TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPictures
   const Outcome built = run_binary(
       "/usr/bin/python3", std::string(INTENT_SOURCE_DIR) + "/scripts/digits-image-set.py " + set + " --per-digit 40");
   ASSERT_EQ(built.code, 0) << built.output;
-  const Outcome train =
-      intent("goal meta-train --image-set " + set +
-             " --image-px 32 --dihedral-concepts --pooled --shots 1,5 --iterations 600 --validate-every 200 "
-             "--validation-concepts 8 --seed 0 --out " +
-             prior);
+  const Outcome train = intent("goal meta-train --image-set " + set +
+                               " --image-px 32 --dihedral-concepts --pooled --shots 1,5 --iterations " +
+                               kDigitTraining + " --validation-concepts 8 --seed 0 --out " + prior);
   ASSERT_EQ(train.code, 0) << train.output;
   const Outcome eval = intent("goal eval --image-set " + set + " --prior " + prior +
                               " --methods flo,pixel --shots 5 --episodes 4 --query 10 --out " + dir.file("eval"));
@@ -149,17 +180,23 @@ TEST(CliImageSet, ADigitsSliceTrainsAPriorThatLearnsUnseenDigitsAndFlagsPictures
   ASSERT_NE(at, std::string::npos) << summary;
   // accuracy, then ROC-AUC: the second cell.
   const std::size_t auc_at = summary.find("| ", summary.find("] ", at + row.size())) + 2;
-  EXPECT_GT(std::stod(summary.substr(auc_at)), 0.9) << summary;  // measured 0.97
+  if (kChecksAccuracy) {
+    EXPECT_GT(std::stod(summary.substr(auc_at)), 0.9) << summary;  // measured 0.97
+  }
   // An unseen digit looks like the training pictures; tabletop scenes do not.
   const Outcome seven = intent("goal learn --prior " + prior + " --positives-dir " + set + "/digit-7/positives --out " +
                                dir.file("seven.pt"));
   ASSERT_EQ(seven.code, 0) << seven.output;
-  EXPECT_FALSE(last_json(seven.output).at("familiarity").at("warns").get<bool>()) << seven.output;
+  if (kChecksAccuracy) {
+    EXPECT_FALSE(last_json(seven.output).at("familiarity").at("warns").get<bool>()) << seven.output;
+  }
   ASSERT_EQ(intent("scenes --concept-family zone --positives 3 --negatives 0 --out " + dir.file("scenes")).code, 0);
   const Outcome scenes = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("scenes/positives") +
                                 " --out " + dir.file("scenes.pt"));
   ASSERT_EQ(scenes.code, 0) << scenes.output;
-  EXPECT_TRUE(last_json(scenes.output).at("familiarity").at("warns").get<bool>()) << scenes.output;
+  if (kChecksAccuracy) {
+    EXPECT_TRUE(last_json(scenes.output).at("familiarity").at("warns").get<bool>()) << scenes.output;
+  }
 }
 
 }  // namespace
