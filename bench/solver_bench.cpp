@@ -1,10 +1,13 @@
-// Google Benchmark version of `intent bench solver`, for profiling and for
-// comparing builds: one MaxEnt gradient and one HVP on the reference gridworld.
+// Google Benchmark version of `intent bench solver` and of `intent bench meta`'s
+// IRL part, for profiling and for comparing builds (native, portable) without
+// the CLI: one MaxEnt gradient and one HVP on the reference gridworld (slip),
+// and a meta-iteration's batched solves on a deterministic grid-family MDP.
 
 #include <benchmark/benchmark.h>
 
 #include "intent/common/rng.hpp"
 #include "intent/irl/maxent.hpp"
+#include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/reference_grid.hpp"
 
 namespace {
@@ -39,8 +42,38 @@ void BM_Hvp(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(f.objective->hvp(f.tangent));
 }
 
+// `intent bench meta`'s IRL part: a batched support solve, a batched query solve and a batched HVP
+// for `batch` tasks on a grid-family MDP (deterministic moves: the solver's fused kernel).
+void BM_IrlPart(benchmark::State& state) {
+  intent::worlds::GridWorldConfig config;
+  config.size = static_cast<int>(state.range(0));
+  config.horizon = 2 * config.size;
+  const intent::worlds::TabularMdp mdp = intent::worlds::grid_mdp(intent::worlds::generate_grid_world(config));
+  const int batch = static_cast<int>(state.range(1));
+  std::vector<intent::irl::DemoStatistics> demos(batch);
+  for (auto& d : demos) d.start = mdp.start, d.visitation = Eigen::VectorXd::Zero(mdp.n_states);
+  intent::Rng rng(3);
+  intent::irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
+  for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
+  Eigen::VectorXd loss;
+  intent::irl::SolverOptions options;
+  options.threads = 1;
+  intent::irl::MaxEntObjective support(mdp, demos, options), query(mdp, demos, options);
+  for (auto _ : state) {
+    support.evaluate(r, &loss, &gap);
+    query.evaluate(r, &loss, &gap);
+    support.hvp(v, &out);
+  }
+}
+
 }  // namespace
 
-BENCHMARK(BM_Gradient)->ArgsProduct({{16, 32, 64, 128}, {1, 2}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Hvp)->ArgsProduct({{16, 32, 64, 128}, {1, 2}})->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+BENCHMARK(BM_IrlPart)->ArgsProduct({{8, 32}, {1, 8}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Gradient)->ArgsProduct({{16, 32, 64, 128}, {1, 2}})->Args({512, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hvp)->ArgsProduct({{16, 32, 64, 128}, {1, 2}})->Args({512, 1})->Unit(benchmark::kMillisecond);
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext("sweeps", intent::irl::sweep_instruction_set());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}

@@ -26,6 +26,7 @@
 #include "intent/irl/experts.hpp"
 #include "intent/irl/mandril/mandril.hpp"
 #include "intent/irl/maxent.hpp"
+#include "intent/irl/soft_bellman.hpp"
 #include "intent/worlds/grid_tasks.hpp"
 #include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/reference_grid.hpp"
@@ -146,8 +147,9 @@ void run_solver_bench(const std::vector<int>& sizes, const SolverBenchSettings& 
   std::printf("Soft value iteration + visitation (one MaxEnt gradient) and its exact HVP\n");
   std::printf(
       "reference gridworld: N x N, 5 actions, slip 0.1, horizon %d, start = left column, r ~ N(0,1) seed 0, "
-      "%d thread%s, policy cache %zu MiB\n\n",
-      settings.horizon, settings.threads, settings.threads == 1 ? "" : "s", settings.policy_cache_bytes >> 20);
+      "%d thread%s, policy cache %zu MiB, sweeps in %s\n\n",
+      settings.horizon, settings.threads, settings.threads == 1 ? "" : "s", settings.policy_cache_bytes >> 20,
+      irl::sweep_instruction_set());
   std::printf("| %5s | %8s | %10s | %10s | %8s | %10s | %10s | %12s | %10s | %14s | %8s |\n", "N", "states", "grad ms",
               "HVP ms", "HVP/grad", "limit ms", "grad/limit", "dense ms", "dense/grad", "SA-updates/s", "peak MB");
   std::printf(
@@ -217,7 +219,8 @@ void run_meta_bench(int iterations) {
   std::printf(
       "IRL part of one second-order meta-iteration, batch of 8 (2 batched solves + 1 batched HVP), the sweeps on\n"
       "1 and 2 threads, the deterministic kernel against the general sparse path (targets at 1 thread: grid 8\n"
-      "<= 0.4 ms, grid 32 <= 20 ms)\n\n");
+      "<= 0.4 ms, grid 32 <= 20 ms); sweeps in %s\n\n",
+      irl::sweep_instruction_set());
   std::printf(
       "| grid | horizon | states | 1 thread ms | 2 threads ms | 1 / 2 | general path, 1 thread ms | general / kernel "
       "|\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");

@@ -11,13 +11,15 @@
 // V(s') to the store of π (the batch, when it is a multiple of 8, is the SIMD
 // lane; at width 1 the states are). Arrays are batch-innermost as in
 // sweep_kernels.hpp: element (row, j) of a [rows × width] block is at
-// row · width + j.
+// row · width + j. The loops run in the instruction set chosen at load time
+// (sweep_loops.hpp).
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
+#include "intent/irl/sweep_loops.hpp"
 #include "intent/worlds/mdp.hpp"
 
 namespace intent::irl::detail {
@@ -25,7 +27,7 @@ namespace intent::irl::detail {
 class DeterministicSweeps {
  public:
   /// The fused backups keep A values per output in registers; more actions take the general path.
-  static constexpr int kMaxActions = 16;
+  static constexpr int kMaxActions = SuccessorsView::kMaxActions;
 
   /// The successors of `transitions` (rows a·S + s, S = n_states, A = n_actions), or nothing when
   /// A > kMaxActions or some row does not hold exactly one entry of probability exactly 1.
@@ -46,7 +48,7 @@ class DeterministicSweeps {
 
   /// The widest spread γ·(max − min) over states of a column of v_next for which successor_weights
   /// succeeds: the weights are then >= e^-256, far from underflow, and exact to ~256 ulp at worst.
-  static constexpr double kMaxWeightSpread = 256.0;
+  static constexpr double kMaxWeightSpread = SuccessorsView::kMaxWeightSpread;
 
   /// With state rewards, π_t(a|s) ∝ exp(γ V_{t+1}(succ(s, a))): one exp per successor state serves
   /// every (state, action) that reaches it, A times fewer than soft_backup takes. For the S states and
@@ -102,8 +104,7 @@ class DeterministicSweeps {
  private:
   DeterministicSweeps() = default;
 
-  // succ(·, a) for the states: [S].
-  const std::int32_t* successors(int a) const { return successor_.data() + static_cast<std::size_t>(a) * S_; }
+  SuccessorsView view() const { return {S_, A_, successor_.data(), predecessor_ptr_.data(), predecessor_.data()}; }
 
   int S_ = 0, A_ = 0;
   std::vector<std::int32_t> successor_;  ///< [A × S]: the state that (s, a) leads to, at a·S + s

@@ -169,6 +169,8 @@ SolverPaths SoftBellmanSolver::paths() const {
   return p;
 }
 
+const char* sweep_instruction_set() { return detail::sweep_loops().name; }
+
 template <class F>
 void SoftBellmanSolver::parallel_for(int n, F&& f) const {
   // One thread runs the loop itself: an OpenMP region, even of one thread, costs about a microsecond,

@@ -76,6 +76,12 @@ struct SolverPaths {
   bool policy_cached = false;
 };
 
+/// The instruction set the sweeps' loops run in: "native" in a build for its own machine (INTENT_MARCH
+/// native), else the -march of the variant chosen for this CPU ("x86-64-v2", "x86-64-v3", "x86-64-v4"),
+/// or the one the environment's INTENT_SWEEP_ISA names. Throws intent::Error when INTENT_SWEEP_ISA names
+/// a variant this build lacks or this CPU cannot run.
+const char* sweep_instruction_set();
+
 /// One row per batch item: [B × n], row-major.
 using BatchMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -129,7 +135,7 @@ class SoftBellmanSolver {
   void hvp(const BatchMatrix& tangents, BatchMatrix* out);
 
  private:
-  using Buffer = std::vector<double, Eigen::aligned_allocator<double>>;
+  using Buffer = std::vector<double, detail::CacheLineAllocator<double>>;
   // Per-thread tile scratch, [A × tile] each.
   struct TileScratch {
     Buffer q, pi, dq, dpi;

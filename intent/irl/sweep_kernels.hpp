@@ -2,6 +2,7 @@
 // The kernels every sweep of the soft-Bellman solver is made of: a batched
 // sparse gather over a range of rows, and a numerically stable softmax over
 // actions. Internal to irl/; single-threaded (the solver threads over tiles).
+// Their loops run in the instruction set chosen at load time (sweep_loops.hpp).
 //
 // Arrays are "batch-innermost": element (row, j) of a [rows × width] block is at
 // row * width + j, so a gather loads `width` contiguous values per nonzero and
@@ -12,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "intent/irl/sweep_loops.hpp"
 #include "intent/worlds/mdp.hpp"
 
 namespace intent::irl::detail {
@@ -31,7 +33,7 @@ namespace intent::irl::detail {
 /// unchanged, so results are bit-identical either way.
 class SweepMatrix {
  public:
-  static constexpr int kSlice = 8;
+  static constexpr int kSlice = SlicedRowsView::kSlice;
 
   explicit SweepMatrix(const worlds::SparseRows& m);
 
@@ -67,7 +69,7 @@ class SweepMatrix {
 /// far larger than the caches and at most 256 distinct probabilities.
 class ActionBlockMatrix {
  public:
-  static constexpr int kSlice = 8;
+  static constexpr int kSlice = SlicedRowsView::kSlice;
 
   /// The blocks of `transitions` (rows a·S + s, S = n_states, A = n_actions), or nothing when they
   /// would hold more than 1.5× its entries (actions that reach different states, e.g. a deterministic
@@ -82,10 +84,6 @@ class ActionBlockMatrix {
 
  private:
   ActionBlockMatrix() = default;
-  // W > 0: the width fixed at compile time; W == 0: `width`.
-  template <int W, class Value>
-  void gather_with(Value value, const double* x, int width, double scale, const double* base, int base_rows, int begin,
-                   int end, double* y) const;
 
   int S_ = 0, A_ = 0;
   std::vector<std::int64_t> slice_ptr_;  ///< first slot of each slice; slot k of lane l at (ptr + k)·8 + l
