@@ -26,53 +26,53 @@ std::optional<DeterministicSweeps> DeterministicSweeps::build(const worlds::Spar
   return d;
 }
 
-// The loops (sweep_loops.cpp), in the variant chosen at load time.
+// The loops (deterministic_loops.cpp), in the variant chosen at load time.
 
 void DeterministicSweeps::weighted_tangent_backup(const double* u, const double* x, const double* inv_z, int width,
                                                   double gamma, int begin, int end, double* dv) const {
-  sweep_loops().weighted_tangent_backup(view(), u, x, inv_z, width, gamma, begin, end, dv);
+  sweep_loops().deterministic->weighted_tangent_backup(view(), u, x, inv_z, width, gamma, begin, end, dv);
 }
 
 void DeterministicSweeps::weighted_tangent_forward(const double* y, const double* w, const double* dv_next, int width,
                                                    double gamma, int begin, int end, double* dd2_next) const {
-  sweep_loops().weighted_tangent_forward(view(), y, w, dv_next, width, gamma, begin, end, dd2_next);
+  sweep_loops().deterministic->weighted_tangent_forward(view(), y, w, dv_next, width, gamma, begin, end, dd2_next);
 }
 
 void DeterministicSweeps::weighted_forward(const double* u, const double* w, int width, int begin, int end,
                                            double* d_next) const {
-  sweep_loops().weighted_forward(view(), u, w, width, begin, end, d_next);
+  sweep_loops().deterministic->weighted_forward(view(), u, w, width, begin, end, d_next);
 }
 
 void DeterministicSweeps::gather(const double* x, int width, double scale, const double* base, int base_rows, int begin,
                                  int end, double* y) const {
-  sweep_loops().gather(view(), x, width, scale, base, base_rows, begin, end, y);
+  sweep_loops().deterministic->gather(view(), x, width, scale, base, base_rows, begin, end, y);
 }
 
 void DeterministicSweeps::soft_backup(const double* r, int reward_rows, const double* v_next, int width, double gamma,
                                       int begin, int end, double* v, double* pi, std::size_t pi_stride) const {
-  sweep_loops().soft_backup(view(), r, reward_rows, v_next, width, gamma, begin, end, v, pi, pi_stride);
+  sweep_loops().deterministic->soft_backup(view(), r, reward_rows, v_next, width, gamma, begin, end, v, pi, pi_stride);
 }
 
 bool DeterministicSweeps::successor_weights(const double* v_next, int width, double gamma, double* shift,
                                             double* w) const {
-  return sweep_loops().successor_weights(view(), v_next, width, gamma, shift, w);
+  return sweep_loops().deterministic->successor_weights(view(), v_next, width, gamma, shift, w);
 }
 
 void DeterministicSweeps::weighted_backup(const double* r, const double* w, const double* shift, int width, int begin,
                                           int end, double* v, double* inv_z, double* pi, std::size_t pi_stride) const {
-  sweep_loops().weighted_backup(view(), r, w, shift, width, begin, end, v, inv_z, pi, pi_stride);
+  sweep_loops().deterministic->weighted_backup(view(), r, w, shift, width, begin, end, v, inv_z, pi, pi_stride);
 }
 
 void DeterministicSweeps::weighted_policy(const double* w, const double* inv_z, int width, int begin, int end,
                                           double* pi, std::size_t pi_stride) const {
-  sweep_loops().weighted_policy(view(), w, inv_z, width, begin, end, pi, pi_stride);
+  sweep_loops().deterministic->weighted_policy(view(), w, inv_z, width, begin, end, pi, pi_stride);
 }
 
 void DeterministicSweeps::tangent_backup(const double* u, int reward_rows, const double* dv_next, int width,
                                          double gamma, int begin, int end, const double* pi, std::size_t pi_stride,
                                          double* dv, double* dpi, std::size_t dpi_stride) const {
-  sweep_loops().tangent_backup(view(), u, reward_rows, dv_next, width, gamma, begin, end, pi, pi_stride, dv, dpi,
-                               dpi_stride);
+  sweep_loops().deterministic->tangent_backup(view(), u, reward_rows, dv_next, width, gamma, begin, end, pi, pi_stride,
+                                              dv, dpi, dpi_stride);
 }
 
 }  // namespace intent::irl::detail

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "intent/common/error.hpp"
+#include "intent/irl/sweep_loops.hpp"
 
 namespace intent::irl {
 namespace {
@@ -28,21 +29,12 @@ GreedyPolicy optimal_policy(const worlds::TabularMdp& mdp, const Eigen::VectorXd
   const int S = mdp.n_states, A = mdp.n_actions, T = mdp.horizon;
   GreedyPolicy policy{T, S, std::vector<int>(static_cast<std::size_t>(T) * S)};
   Eigen::VectorXd next = Eigen::VectorXd::Zero(S), current(S);
-  Eigen::ArrayXd best(S), q(S);
-  // Action by action over all states (rows a·S .. a·S + S − 1 are contiguous in P): the rows stream and
-  // the comparison vectorises. A later action replaces the best only when strictly better, so ties go
-  // to the lowest index, as the contract says.
+  Eigen::ArrayXd best(S);
+  const detail::CsrRowsView P{mdp.transitions.row_ptr.data(), mdp.transitions.col.data(), mdp.transitions.value.data()};
   for (int t = T - 1; t >= 0; --t) {
-    int* action = policy.actions.data() + static_cast<std::size_t>(t) * S;
-    best.setConstant(-std::numeric_limits<double>::infinity());
-    for (int a = 0; a < A; ++a) {
-      for (int s = 0; s < S; ++s) q[s] = expected_next(mdp.transitions, mdp.row(s, a), next.data());
-      for (int s = 0; s < S; ++s) {
-        const bool better = q[s] > best[s];
-        best[s] = better ? q[s] : best[s];
-        action[s] = better ? a : action[s];
-      }
-    }
+    // Ties go to the lowest action index, as the contract says.
+    detail::sweep_loops().greedy_backup(P, S, A, next.data(), best.data(),
+                                        policy.actions.data() + static_cast<std::size_t>(t) * S);
     for (int s = 0; s < S; ++s) current[s] = reward[s] + mdp.discount * best[s];
     std::swap(next, current);
   }

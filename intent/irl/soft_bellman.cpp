@@ -40,33 +40,6 @@ void check_shape(const BatchMatrix& m, int rows, int cols, const char* what) {
                     std::to_string(m.rows()) + " x " + std::to_string(m.cols()));
 }
 
-// The HVP's forward weights on states [s0, s1) for every action: W = D π and dW = dD π + D dπ, with
-// (D, dD) read from dd2 [S × 2B] and (W, dW) written to w2 [A × S × 2B], each interleaved per state;
-// for state-action rewards (dmu_sa not null, [A·S × B]) dmu_sa += discount · dW. BATCH > 0 fixes B at
-// compile time (the width-1 solves of meta-training then vectorise over states), 0: `batch`.
-template <int BATCH>
-void tangent_weights(int batch, int A, int S, int s0, int s1, const double* dd2, const double* pi, std::size_t stride,
-                     const double* dpi, std::size_t dstride, double* w2, double* dmu_sa, double discount) {
-  const int B = BATCH > 0 ? BATCH : batch;
-  const std::size_t B2 = 2 * static_cast<std::size_t>(B);
-  for (int a = 0; a < A; ++a) {
-    const double* p = pi + a * stride;
-    const double* dp = dpi + a * dstride;
-    double* wa = w2 + static_cast<std::size_t>(a) * S * B2;
-    for (int s = s0; s < s1; ++s) {
-      const std::size_t local = static_cast<std::size_t>(s - s0) * B;
-      const double* dd = dd2 + s * B2;
-      double* w = wa + s * B2;
-      for (int b = 0; b < B; ++b) {
-        w[b] = dd[b] * p[local + b];
-        w[B + b] = dd[B + b] * p[local + b] + dd[b] * dp[local + b];
-      }
-      if (dmu_sa)
-        for (int b = 0; b < B; ++b) dmu_sa[(static_cast<std::size_t>(a) * S + s) * B + b] += discount * w[B + b];
-    }
-  }
-}
-
 int thread_id() {
 #ifdef _OPENMP
   return omp_get_thread_num();
@@ -370,15 +343,9 @@ void SoftBellmanSolver::forward_pass() {
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
       const std::size_t len = static_cast<std::size_t>(s1 - s0) * B_;
       const std::size_t offset = static_cast<std::size_t>(s0) * B_;
-      const double* d = d_.data() + offset;
-      for (int a = 0; a < A_; ++a) {
-        double* w = w_.data() + a * SB + offset;
-        for (std::size_t i = 0; i < len; ++i) w[i] = d[i] * pi[a * stride + i];
-        if (!state_reward)
-          for (std::size_t i = 0; i < len; ++i) mu_[a * SB + offset + i] += discount * w[i];
-      }
-      if (state_reward)
-        for (std::size_t i = 0; i < len; ++i) mu_[offset + i] += discount * d[i];
+      double* mu = mu_.data() + offset;
+      detail::sweep_loops().forward_weights(d_.data() + offset, pi, stride, A_, len, SB, discount, w_.data() + offset,
+                                            state_reward ? mu : nullptr, state_reward ? nullptr : mu);
     });
     if (t + 1 < T_) {
       propagate(w_.data(), B_, d_next_.data());
@@ -487,14 +454,8 @@ void SoftBellmanSolver::tangent_forward_pass() {
       std::size_t stride, dstride;
       const double* pi = tile_policy(t, s0, s1, scratch, &stride);
       const double* dpi = tile_tangent_policy(t, s0, s1, pi, stride, scratch, &dstride);
-      const auto weights = [&](auto batch) {
-        tangent_weights<decltype(batch)::value>(B_, A_, S_, s0, s1, dd2_.data(), pi, stride, dpi, dstride, w2_.data(),
-                                                state_reward ? nullptr : dmu_.data(), discount);
-      };
-      if (B_ == 1)
-        weights(std::integral_constant<int, 1>{});
-      else
-        weights(std::integral_constant<int, 0>{});
+      detail::sweep_loops().tangent_weights(B_, A_, S_, s0, s1, dd2_.data(), pi, stride, dpi, dstride, w2_.data(),
+                                            state_reward ? nullptr : dmu_.data(), discount);
       if (state_reward)
         for (int s = s0; s < s1; ++s)
           for (int b = 0; b < B_; ++b) dmu_[s * B_ + b] += discount * dd2_[s * B2 + B_ + b];

@@ -10,10 +10,10 @@
 //
 // The loops read the kernels' structures through the plain views below; their
 // contracts are those of the member functions that call them (same names).
-// sweep_loops.cpp must define nothing outside its variant's namespace (a copy of
-// a shared inline function compiled for AVX-512 could otherwise be linked into
-// code that runs on any CPU); the build checks its objects for that
-// (cmake/check_isa_objects.cmake).
+// sweep_loops.cpp and deterministic_loops.cpp must define nothing outside their
+// variant's namespace (a copy of a shared inline function compiled for AVX-512
+// could otherwise be linked into code that runs on any CPU); the build checks
+// their objects for that (cmake/check_isa_objects.cmake).
 
 #include <cstddef>
 #include <cstdint>
@@ -53,18 +53,15 @@ struct SuccessorsView {
   const std::int32_t* predecessor;
 };
 
-/// One compiled variant of the loops.
-struct SweepLoops {
-  const char* name;  ///< "native", or the -march it was compiled for ("x86-64-v2", "x86-64-v3", ...)
+/// Rows of a CSR matrix (worlds::SparseRows' arrays).
+struct CsrRowsView {
+  const std::int64_t* row_ptr;
+  const std::int32_t* col;
+  const double* value;
+};
 
-  void (*sliced_gather)(const SlicedRowsView&, const double* x, int width, double scale, const double* base,
-                        int base_rows, int begin, int end, double* y);
-  void (*block_gather)(const ActionBlocksView&, const double* x, int width, double scale, const double* base,
-                       int base_rows, int begin, int end, double* y);
-  void (*softmax_over_actions)(const double* q, std::size_t q_stride, int A, std::size_t n, double* v, double* pi,
-                               std::size_t pi_stride);
-  void (*policy_from_values)(const double* q, const double* v, int A, std::size_t n, double* pi);
-
+/// One compiled variant of the deterministic kernel's loops (deterministic_loops.cpp).
+struct DeterministicLoops {
   void (*gather)(const SuccessorsView&, const double* x, int width, double scale, const double* base, int base_rows,
                  int begin, int end, double* y);
   void (*soft_backup)(const SuccessorsView&, const double* r, int reward_rows, const double* v_next, int width,
@@ -84,6 +81,36 @@ struct SweepLoops {
   void (*tangent_backup)(const SuccessorsView&, const double* u, int reward_rows, const double* dv_next, int width,
                          double gamma, int begin, int end, const double* pi, std::size_t pi_stride, double* dv,
                          double* dpi, std::size_t dpi_stride);
+};
+
+/// One compiled variant of the loops (sweep_loops.cpp, with its deterministic_loops.cpp).
+struct SweepLoops {
+  const char* name;  ///< "native", or the -march it was compiled for ("x86-64-v2", "x86-64-v3", ...)
+
+  void (*sliced_gather)(const SlicedRowsView&, const double* x, int width, double scale, const double* base,
+                        int base_rows, int begin, int end, double* y);
+  void (*block_gather)(const ActionBlocksView&, const double* x, int width, double scale, const double* base,
+                       int base_rows, int begin, int end, double* y);
+  void (*softmax_over_actions)(const double* q, std::size_t q_stride, int A, std::size_t n, double* v, double* pi,
+                               std::size_t pi_stride);
+  void (*policy_from_values)(const double* q, const double* v, int A, std::size_t n, double* pi);
+  /// The forward pass's weights of a tile of len outputs (SoftBellmanSolver::forward_pass): for a < A,
+  /// w[a·w_stride + i] = d[i] · pi[a·pi_stride + i], and mu_sa[a·w_stride + i] += discount · w[...] when
+  /// mu_sa is not null (state-action rewards), else mu_s[i] += discount · d[i].
+  void (*forward_weights)(const double* d, const double* pi, std::size_t pi_stride, int A, std::size_t len,
+                          std::size_t w_stride, double discount, double* w, double* mu_s, double* mu_sa);
+  /// The HVP's forward weights of states [s0, s1) at batch B, (D, dD) interleaved per state in dd2 [S × 2B]
+  /// (SoftBellmanSolver::tangent_forward_pass): W = D π and dW = dD π + D dπ into w2 [A × S × 2B], and
+  /// dmu_sa [A·S × B] += discount · dW when not null (state-action rewards). pi and dpi are the tile's
+  /// ([A × (s1 − s0)·B], strides pi_stride and dpi_stride).
+  void (*tangent_weights)(int B, int A, int S, int s0, int s1, const double* dd2, const double* pi,
+                          std::size_t pi_stride, const double* dpi, std::size_t dpi_stride, double* w2, double* dmu_sa,
+                          double discount);
+  /// One step of hard value iteration (irl::optimal_policy) over P's rows a·S + s: for every state s,
+  /// best[s] = max_a Σ_k P(s'|s,a) next[s'] and action[s] = the lowest a that attains it.
+  void (*greedy_backup)(const CsrRowsView& P, int S, int A, const double* next, double* best, int* action);
+
+  const DeterministicLoops* deterministic;
 };
 
 /// An allocator of T on 64-byte boundaries (a cache line, one AVX-512 register) in every build: the

@@ -289,6 +289,7 @@ RewardPrior RewardPrior::random_of(const ModelSpec& spec, const std::string& fam
                                         1,
                                         InnerLoss::Mean,
                                         "a randomly initialised " + to_string(spec.architecture) + " model",
+                                        {},
                                         {}}));
 }
 
