@@ -1,6 +1,5 @@
 #include "intent/irl/hard_bellman.hpp"
 
-#include <limits>
 #include <string>
 
 #include "intent/common/error.hpp"

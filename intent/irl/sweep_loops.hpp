@@ -4,9 +4,12 @@
 //
 // A native build (INTENT_MARCH=native, the default) compiles them once, for the
 // build machine. A build for other CPUs (`--preset portable`, -march=x86-64-v2)
-// compiles them three times: for its own -march, for x86-64-v3 (AVX2, FMA) and for
+// compiles them for its own -march and for each wider level, x86-64-v3 (AVX2) and
 // x86-64-v4 (AVX-512), and runs the widest the CPU supports, so that the solver's
-// hot path is as fast as a native build's wherever the library is installed.
+// hot path is as fast as a native build's wherever the library is installed. The
+// wider variants are compiled without floating-point contraction: they then round
+// as the baseline code that recomputes some of their results does
+// (SoftBellmanSolver::log_policy's Q).
 //
 // The loops read the kernels' structures through the plain views below; their
 // contracts are those of the member functions that call them (same names).
@@ -18,7 +21,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
-#include <string>
 #include <vector>
 
 namespace intent::irl::detail {
@@ -110,12 +112,12 @@ struct SweepLoops {
   /// best[s] = max_a Σ_k P(s'|s,a) next[s'] and action[s] = the lowest a that attains it.
   void (*greedy_backup)(const CsrRowsView& P, int S, int A, const double* next, double* best, int* action);
 
-  const DeterministicLoops* deterministic;
+  const DeterministicLoops* deterministic;  ///< the deterministic kernel's loops, of the same variant
 };
 
 /// An allocator of T on 64-byte boundaries (a cache line, one AVX-512 register) in every build: the
 /// loops may run AVX-512 in a build whose Eigen aligns only to 16 bytes, where vectors that straddle
-/// cache lines made the deterministic sweeps ~10% slower.
+/// cache lines made a batch-8 IRL step on 32 × 32 grids ~15% slower.
 template <class T>
 struct CacheLineAllocator {
   using value_type = T;
