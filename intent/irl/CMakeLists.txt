@@ -11,7 +11,8 @@ function(intent_sweep_variant namespace name march)
   if(march)
     # After the directory's -march, so this one is the one that counts. Without contraction, a product
     # and a sum round apart as they do in the code compiled for the baseline, which recomputes some of
-    # what the loops compute (SoftBellmanSolver::log_policy's Q): the two then agree to the last bits.
+    # what the loops compute (SoftBellmanSolver::log_policy's Q); with it, the policy of ±1e3 rewards
+    # summed to 1 only within 2e-12, against 1e-12 in every build whose code all rounds alike.
     target_compile_options(${target} PRIVATE -march=${march} -ffp-contract=off)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-array-bounds)
