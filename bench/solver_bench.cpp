@@ -5,9 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/irl_part.hpp"
 #include "intent/common/rng.hpp"
 #include "intent/irl/maxent.hpp"
-#include "intent/worlds/grid_world.hpp"
 #include "intent/worlds/reference_grid.hpp"
 
 namespace {
@@ -42,28 +42,13 @@ void BM_Hvp(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(f.objective->hvp(f.tangent));
 }
 
-// `intent bench meta`'s IRL part: a batched support solve, a batched query solve and a batched HVP
-// for `batch` tasks on a grid-family MDP (deterministic moves: the solver's fused kernel).
+// `intent bench meta`'s IRL part (bench/irl_part.hpp) on 1 thread: state.range(0) the grid, (1) the batch.
 void BM_IrlPart(benchmark::State& state) {
-  intent::worlds::GridWorldConfig config;
-  config.size = static_cast<int>(state.range(0));
-  config.horizon = 2 * config.size;
-  const intent::worlds::TabularMdp mdp = intent::worlds::grid_mdp(intent::worlds::generate_grid_world(config));
-  const int batch = static_cast<int>(state.range(1));
-  std::vector<intent::irl::DemoStatistics> demos(batch);
-  for (auto& d : demos) d.start = mdp.start, d.visitation = Eigen::VectorXd::Zero(mdp.n_states);
-  intent::Rng rng(3);
-  intent::irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
-  for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
-  Eigen::VectorXd loss;
+  const int grid = static_cast<int>(state.range(0));
   intent::irl::SolverOptions options;
   options.threads = 1;
-  intent::irl::MaxEntObjective support(mdp, demos, options), query(mdp, demos, options);
-  for (auto _ : state) {
-    support.evaluate(r, &loss, &gap);
-    query.evaluate(r, &loss, &gap);
-    support.hvp(v, &out);
-  }
+  intent::bench::IrlPart part(grid, 2 * grid, static_cast<int>(state.range(1)), options);
+  for (auto _ : state) part.run();
 }
 
 }  // namespace

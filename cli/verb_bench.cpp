@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bench/dense_soft_bellman.hpp"
+#include "bench/irl_part.hpp"
 #include "bench/limit_soft_bellman.hpp"
 #include "cli/verbs.hpp"
 #include "intent/common/error.hpp"
@@ -176,37 +177,18 @@ void run_solver_bench(const std::vector<int>& sizes, const SolverBenchSettings& 
       "SA-updates/s: states x actions x horizon per gradient evaluation, per second.\n");
 }
 
-// The IRL part of one second-order meta-iteration for a batch of B tasks on a
-// grid-family MDP (deterministic: the solver's fused kernel): a batched support
-// solve, a batched query solve and a batched HVP, the sweeps on 1 and on 2
-// threads, and on 1 thread with the general sparse path for comparison.
+// bench::IrlPart on 1 and on 2 threads, and on 1 thread with the general sparse path for comparison.
 struct IrlPartTimes {
   double one_thread_ms, two_threads_ms, general_ms;
 };
 
 IrlPartTimes irl_part_ms(int grid, int horizon, int batch) {
-  worlds::GridWorldConfig config;
-  config.size = grid;
-  config.horizon = horizon;
-  const worlds::TabularMdp mdp = worlds::grid_mdp(worlds::generate_grid_world(config));
-  std::vector<irl::DemoStatistics> demos(batch);
-  for (auto& d : demos) d.start = mdp.start, d.visitation = Eigen::VectorXd::Zero(mdp.n_states);
-  Rng rng(3);
-  irl::BatchMatrix r(batch, mdp.n_states), v(batch, mdp.n_states), out, gap;
-  for (Eigen::Index i = 0; i < r.size(); ++i) r.data()[i] = rng.normal(), v.data()[i] = rng.normal();
-  Eigen::VectorXd loss;
   const auto time_on = [&](int threads, bool deterministic_kernel) {
     irl::SolverOptions options;
     options.threads = threads;
     options.deterministic_kernel = deterministic_kernel;
-    irl::MaxEntObjective support(mdp, demos, options), query(mdp, demos, options);
-    return median_ms(
-        [&] {
-          support.evaluate(r, &loss, &gap);
-          query.evaluate(r, &loss, &gap);
-          support.hvp(v, &out);
-        },
-        0);
+    bench::IrlPart part(grid, horizon, batch, options);
+    return median_ms([&] { part.run(); }, 0);
   };
   IrlPartTimes times{};
   times.one_thread_ms = time_on(1, true);

@@ -289,9 +289,8 @@ void tangent_weights(int B, int A, int S, int s0, int s1, const double* dd2, con
 }
 
 void greedy_backup(const CsrRowsView& P, int S, int A, const double* next, double* best, int* action) {
-  // Action by action over all states (rows a·S .. a·S + S − 1 are contiguous in P): the rows stream and
-  // the comparison vectorises. A later action replaces the best only when strictly better, so ties go
-  // to the lowest index.
+  // Action by action over all states (rows a·S .. a·S + S − 1 are contiguous in P), so that the rows
+  // stream. A later action replaces the best only when strictly better, so ties go to the lowest index.
   for (int s = 0; s < S; ++s) best[s] = -HUGE_VAL;
   for (int a = 0; a < A; ++a) {
     const std::int64_t* row_ptr = P.row_ptr + static_cast<std::size_t>(a) * S;

@@ -2,14 +2,14 @@ intent_test(irl_tests soft_bellman_test.cpp sweep_loops_test.cpp maxent_irl_test
 target_link_libraries(irl_tests PRIVATE intent_irl intent_limit_kernel)
 
 # A build with several variants of the sweep loops (intent/irl/sweep_loops.hpp) runs the widest this CPU
-# runs; the solver's tests run again on each variant, skipped where the CPU lacks its instructions.
+# runs; the module's tests (the solver's, and the experts' whose hard backup is a variant loop too) run
+# again on each variant, skipped where the CPU lacks its instructions.
 get_property(sweep_variants GLOBAL PROPERTY INTENT_SWEEP_VARIANT_NAMES)
 list(LENGTH sweep_variants sweep_variant_count)
 if(sweep_variant_count GREATER 1)
   foreach(variant ${sweep_variants})
-    add_test(NAME SweepLoops.SolverTestsPassOn.${variant}
-             COMMAND irl_tests --gtest_filter=*SoftBellman*:SweepMatrix*:ActionBlockMatrix*)
-    set_tests_properties(SweepLoops.SolverTestsPassOn.${variant} PROPERTIES ENVIRONMENT INTENT_SWEEP_ISA=${variant}
+    add_test(NAME SweepLoops.IrlTestsPassOn.${variant} COMMAND irl_tests)
+    set_tests_properties(SweepLoops.IrlTestsPassOn.${variant} PROPERTIES ENVIRONMENT INTENT_SWEEP_ISA=${variant}
       SKIP_REGULAR_EXPRESSION "is not a variant of the sweep loops that this build holds and this CPU runs")
   endforeach()
 endif()
