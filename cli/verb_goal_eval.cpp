@@ -56,7 +56,8 @@ void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummar
         "posterior-exact is the posterior on the generator's own objects: a ceiling, not a method. Thresholds: "
         "posterior, flo, trunk-head and scratch at p = 0.5; trunk-distance, pixel and "
         "embedding at the median query score (told the set is balanced); `all` pools the families. flagged: the "
-        "share of goals whose posterior warns that it cannot explain its positives (goal learn's warning); named: "
+        "share of goals goal learn warns about (the posterior cannot explain its positives, or, from pictures, "
+        "the positives do not look like the prior's training pictures: its familiarity record); named: "
         "the share whose top hypothesis names the goal's objects, family and zone (parameters aside).\n\n"
      << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC | flagged | named "
         "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";

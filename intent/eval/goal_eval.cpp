@@ -10,6 +10,7 @@
 #include "intent/eval/goal_families.hpp"
 #include "intent/goals/baselines.hpp"
 #include "intent/goals/concept_posterior.hpp"
+#include "intent/goals/familiarity.hpp"
 #include "intent/goals/flo.hpp"
 #include "intent/goals/image_set.hpp"
 #include "intent/goals/metrics.hpp"
@@ -182,9 +183,18 @@ EvalConcept draw_image_concept(const GoalEvalConfig& config, const goals::ImageS
 
 struct Scored {
   std::vector<double> scores;
-  double threshold = 0.5;           // of accuracy
-  double flagged = -1, named = -1;  // the posterior methods' explanation check and readable top hypothesis
+  double threshold = 0.5;  // of accuracy
+  // flagged: whether goal learn would warn (the posterior's explanation check, and the prior's familiarity
+  // record where it has one); named: whether the posterior's readable top hypothesis names the goal.
+  double flagged = -1, named = -1;
 };
+
+// Whether goal learn would warn that `positives` do not look like the pictures `model`'s prior was trained
+// on; false where the prior keeps no familiarity record.
+bool unfamiliar(const GoalClassifier& model, const std::vector<cv::Mat>& positives) {
+  const std::optional<goals::FamiliarityCheck> check = model.familiarity(positives);
+  return check && check->warns();
+}
 
 // Whether two atoms name the same goal up to their continuous parameters (near and offset: in either order).
 bool same_atom(const worlds::Concept& x, const worlds::Concept& y) {
@@ -235,12 +245,16 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
         method == "posterior-types" ? goals::GrammarOptions{false, false} : goals::GrammarOptions{};
     goals::PosteriorScalars scalars = m.posterior->posterior_scalars();
     if (!std::isnan(config.conjunction_log_prior)) scalars.conjunction_log_prior = config.conjunction_log_prior;
-    return posterior_scores(exact ? t.exact_support : t.detected_support, exact ? t.exact_query : t.detected_query,
-                            shots, scalars, grammar, t);
+    s = posterior_scores(exact ? t.exact_support : t.detected_support, exact ? t.exact_query : t.detected_query, shots,
+                         scalars, grammar, t);
+    // Exact objects skip the pictures, so only the pictures' methods hear the familiarity check.
+    if (!exact && unfamiliar(*m.posterior, positives)) s.flagged = 1;
+    return s;
   }
   if (method == "flo") {
     s.scores = m.prior->adapted(positives, config.steps).log_odds(t.query);
     s.threshold = 0.0;
+    if (m.prior->metadata().contains("familiarity")) s.flagged = unfamiliar(*m.prior, positives) ? 1 : 0;
   } else if (method == "trunk-distance") {
     s.scores = nearest_positive_scores(m.pretrained->embeddings(positives), m.pretrained->embeddings(t.query));
     s.threshold = median(s.scores);

@@ -67,7 +67,10 @@ struct GoalEvalRow {
   double accuracy = 0.0;
   double auc = 0.0;
   double auc_hard = 0.0;  ///< positives against the hard negatives alone
-  /// posterior methods: 1 when the explanation check warns (goals::Explanation::warns), else 0; -1 for the rest.
+  /// 1 when goal learn would warn about the positives, else 0: for posterior and posterior-types, the
+  /// explanation check (goals::Explanation::warns) or the prior's familiarity check
+  /// (goals::FamiliarityCheck::warns); for posterior-exact, the explanation check alone; for flo, the
+  /// familiarity check. -1 for the other methods and for a flo prior without a familiarity record.
   double flagged = -1;
   /// posterior methods: 1 when the top hypothesis names the goal's atoms (parameters aside), else 0; -1 for
   /// the rest and for goals outside the grammar.
