@@ -29,11 +29,12 @@ std::string text(const eval::TypeInterval& v) {
 
 void write_rows(const std::vector<eval::GoalEvalRow>& rows, const std::string& dir) {
   std::ostringstream csv;
-  csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard,flagged,named\n";
+  csv << "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard,flagged,named,"
+         "calibration_error\n";
   for (const auto& r : rows)
     csv << r.method << "," << r.family << "," << r.shots << "," << r.concept_index << ",\"" << r.concept_spec << "\","
         << r.held_out_type << "," << r.accuracy << "," << r.auc << "," << r.auc_hard << "," << r.flagged << ","
-        << r.named << "\n";
+        << r.named << "," << r.calibration_error << "\n";
   write_file_atomic(dir + "/results.csv", csv.str());
 }
 
@@ -58,9 +59,11 @@ void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummar
         "embedding at the median query score (told the set is balanced); `all` pools the families. flagged: the "
         "share of goals goal learn warns about (the posterior cannot explain its positives, or, from pictures, "
         "the positives do not look like the prior's training pictures: its familiarity record); named: "
-        "the share whose top hypothesis names the goal's objects, family and zone (parameters aside).\n\n"
-     << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC | flagged | named "
-        "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+        "the share whose top hypothesis names the goal's objects, family and zone (parameters aside); ECE: the "
+        "expected calibration error of p(success) over the cell's query sets pooled (10 equal bins; – for "
+        "the methods that only rank).\n\n"
+     << "| family | method | K | accuracy | ROC-AUC | ROC-AUC hard | median ROC-AUC | flagged | named | ECE "
+        "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto share = [](double v) {
     char out[16];
     std::snprintf(out, sizeof out, "%.3f", v);
@@ -69,7 +72,7 @@ void write_tables(const eval::GoalEvalConfig& config, const eval::GoalEvalSummar
   for (const eval::GoalEvalCell& c : summary.cells)
     md << "| " << c.family << " | " << c.method << " | " << c.shots << " | " << text(c.accuracy) << " | " << text(c.auc)
        << " | " << text(c.auc_hard) << " | " << share(c.median_auc) << " | " << share(c.flagged) << " | "
-       << share(c.named) << " |\n";
+       << share(c.named) << " | " << share(c.calibration_error) << " |\n";
   // Paired by concept: the same concepts and query sets for every method; the first method is the reference.
   if (!summary.paired.empty()) {
     const std::string& reference = config.methods.front();
@@ -119,13 +122,40 @@ void write_accuracy_chart(const eval::GoalEvalConfig& config, const eval::GoalEv
   worlds::write_png(dir + "/accuracy.png", sheet);
 }
 
-// results.csv, summary.md and accuracy.png; the numbers are eval::summarize_goal_eval()'s.
+// calibration.png: a reliability diagram per K, pooled over the families ("all", or the one family):
+// per method that predicts probabilities, each bin's success rate against its mean probability, beside
+// the diagonal a calibrated classifier follows. Nothing is written when no method predicts probabilities.
+void write_calibration_chart(const eval::GoalEvalConfig& config, const eval::GoalEvalSummary& summary,
+                             const std::string& dir) {
+  const std::string& pooled = summary.families.back();
+  std::vector<cv::Mat> panels;
+  for (int k : config.shots) {
+    std::vector<worlds::Series> series{{"calibrated", {0.0, 1.0}, {0.0, 1.0}, {}, {}}};
+    for (const eval::GoalEvalCell& c : summary.cells) {
+      if (c.family != pooled || c.shots != k || c.calibration.total() == 0) continue;
+      worlds::Series s{c.method, {}, {}, {}, {}};
+      for (int b = 0; b < goals::CalibrationBins::kCalibrationBins; ++b)
+        if (const int n = c.calibration.count[b]; n > 0)
+          s.x.push_back(c.calibration.probability[b] / n), s.y.push_back(c.calibration.successes[b] / n);
+      series.push_back(s);
+    }
+    if (series.size() == 1) return;
+    panels.push_back(worlds::line_chart(series, "calibration: " + pooled + ", K = " + std::to_string(k),
+                                        "predicted p(success)", "share of successes", false, 480, 400));
+  }
+  cv::Mat sheet;
+  cv::hconcat(panels, sheet);
+  worlds::write_png(dir + "/calibration.png", sheet);
+}
+
+// results.csv, summary.md, accuracy.png and calibration.png; the numbers are eval::summarize_goal_eval()'s.
 void write_results(const eval::GoalEvalConfig& config, const std::vector<eval::GoalEvalRow>& rows,
                    const std::string& dir) {
   write_rows(rows, dir);
   const eval::GoalEvalSummary summary = eval::summarize_goal_eval(config, rows);
   write_tables(config, summary, dir);
   write_accuracy_chart(config, summary, dir);
+  write_calibration_chart(config, summary, dir);
 }
 
 }  // namespace
@@ -140,7 +170,8 @@ void add_goal_eval(CLI::App& goal) {
   CLI::App* verb = goal.add_subcommand(
       "eval",
       "FLO meta-test: for each held-out concept, K positives; each method scores a balanced query set.\n"
-      "Writes results.csv, summary.md (accuracy and ROC-AUC per method, family and K, with 95% CIs) and accuracy.png.");
+      "Writes results.csv, summary.md (accuracy, ROC-AUC and calibration per method, family and K, with 95% CIs),\n"
+      "accuracy.png and calibration.png (reliability diagrams of the methods that predict probabilities).");
   verb->add_option("--prior", c.prior, "The FLO prior (goal meta-train), for flo");
   verb->add_option("--posterior", c.posterior,
                    "The posterior prior (goal posterior-prior), for posterior and posterior-exact");
@@ -154,7 +185,8 @@ void add_goal_eval(CLI::App& goal) {
           "--families", c.families,
           "present, zone, near, offset (A a type); FAMILY-colour, FAMILY-shape (A any object of a colour\n"
           "or shape, e.g. zone-colour); near-and-zone (near(A,B) and A in a zone); between (A between B and\n"
-          "C: outside the posterior's grammar); noise (uniform-noise positives); blurred, recoloured (a goal's\n"
+          "C), left-of (A left of B at any distance), pair (two objects of type A near each other): outside\n"
+          "the posterior's grammar; noise (uniform-noise positives); blurred, recoloured (a goal's\n"
           "positives Gaussian-blurred or with their colour channels permuted: pictures from elsewhere)")
       ->delimiter(',')
       ->capture_default_str();

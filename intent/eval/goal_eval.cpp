@@ -183,6 +183,9 @@ EvalConcept draw_image_concept(const GoalEvalConfig& config, const goals::ImageS
 
 struct Scored {
   std::vector<double> scores;
+  // What the scores are: log-odds, probabilities, or only a ranking (the distance baselines), which has
+  // no calibration to measure.
+  enum class Scale { LogOdds, Probability, Ranking } scale = Scale::Ranking;
   double threshold = 0.5;  // of accuracy
   // flagged: whether goal learn would warn (the posterior's explanation check, and the prior's familiarity
   // record where it has one); named: whether the posterior's readable top hypothesis names the goal.
@@ -217,6 +220,7 @@ Scored posterior_scores(const std::vector<SceneDetections>& support, const std::
                         const EvalConcept& t) {
   Scored s;
   s.threshold = 0.0;
+  s.scale = Scored::Scale::LogOdds;
   const std::vector<SceneDetections> positives(support.begin(), support.begin() + shots);
   std::optional<ConceptPosterior> fitted;
   try {
@@ -254,6 +258,7 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
   if (method == "flo") {
     s.scores = m.prior->adapted(positives, config.steps).log_odds(t.query);
     s.threshold = 0.0;
+    s.scale = Scored::Scale::LogOdds;
     if (m.prior->metadata().contains("familiarity")) s.flagged = unfamiliar(*m.prior, positives) ? 1 : 0;
   } else if (method == "trunk-distance") {
     s.scores = nearest_positive_scores(m.pretrained->embeddings(positives), m.pretrained->embeddings(t.query));
@@ -262,6 +267,7 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
     s.scores =
         m.pretrained->head_fitted(positives, t.random_scenes, config.head_steps, config.head_lr).log_odds(t.query);
     s.threshold = 0.0;
+    s.scale = Scored::Scale::LogOdds;
   } else if (method == "pixel") {
     s.scores = pixel_distance_scores(positives, t.query);
     s.threshold = median(s.scores);
@@ -272,8 +278,10 @@ Scored score_method(const std::string& method, int shots, int c, const GoalEvalC
     ScratchConfig sc;
     sc.seed = config.seed + static_cast<std::uint64_t>(c);
     s.scores = scratch_scores(positives, t.random_scenes, t.query, sc);
+    s.scale = Scored::Scale::Probability;
   } else {  // oracle
     for (const worlds::TabletopScene& q : t.query_scenes) s.scores.push_back(t.goal.holds(q) ? 1.0 : 0.0);
+    s.scale = Scored::Scale::Probability;
   }
   return s;
 }
@@ -290,17 +298,27 @@ GoalEvalRow scored_row(const std::string& method, const std::string& family, int
   std::vector<int> hard_only;
   for (std::size_t q = 0; q < s.scores.size(); ++q)
     if (t.hard_labels[q] >= 0) hard_scores.push_back(s.scores[q]), hard_only.push_back(t.hard_labels[q]);
-  return {method,
-          family,
-          t.goal.spec,
-          shots,
-          c,
-          t.goal.cluster,
-          accuracy(s.scores, t.labels, s.threshold),
-          roc_auc(s.scores, t.labels),
-          roc_auc(hard_scores, hard_only),
-          s.flagged,
-          s.named};
+  GoalEvalRow row{method,
+                  family,
+                  t.goal.spec,
+                  shots,
+                  c,
+                  t.goal.cluster,
+                  accuracy(s.scores, t.labels, s.threshold),
+                  roc_auc(s.scores, t.labels),
+                  roc_auc(hard_scores, hard_only),
+                  s.flagged,
+                  s.named,
+                  {},
+                  -1};
+  if (s.scale != Scored::Scale::Ranking) {
+    std::vector<double> p = s.scores;
+    if (s.scale == Scored::Scale::LogOdds)
+      for (double& v : p) v = 1.0 / (1.0 + std::exp(-v));
+    row.calibration.add(p, t.labels);
+    row.calibration_error = row.calibration.expected_calibration_error();
+  }
+  return row;
 }
 
 // The protocol on an image set's concepts of config.split, `episodes` draws each.

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "intent/goals/metrics.hpp"
+
 namespace intent::eval {
 
 struct GoalEvalConfig {
@@ -22,8 +24,8 @@ struct GoalEvalConfig {
   std::string autoencoder;  ///< for embedding
   int concepts = 32;        ///< per family
   std::vector<int> shots{1, 5, 10};
-  /// present, zone, near, offset; FAMILY-colour, FAMILY-shape; near-and-zone; between; noise, blurred,
-  /// recoloured (eval/goal_families.hpp).
+  /// present, zone, near, offset; FAMILY-colour, FAMILY-shape; near-and-zone; between, left-of, pair;
+  /// noise, blurred, recoloured (eval/goal_families.hpp).
   std::vector<std::string> families{"present", "zone", "near", "offset"};
   /// posterior (the concept posterior over the posterior prior's
   /// detections); posterior-exact (the same posterior on the generator's own
@@ -75,6 +77,12 @@ struct GoalEvalRow {
   /// posterior methods: 1 when the top hypothesis names the goal's atoms (parameters aside), else 0; -1 for
   /// the rest and for goals outside the grammar.
   double named = -1;
+  /// The query's predicted probabilities against its labels (posterior, flo and trunk-head: the sigmoid of
+  /// their log-odds; scratch and oracle: their probabilities); empty for the distance baselines, which
+  /// only rank.
+  goals::CalibrationBins calibration;
+  /// calibration's expected calibration error over this concept's query; -1 where it is empty.
+  double calibration_error = -1;
 };
 
 /// Runs the protocol; shows progress on stderr. The query negatives are

@@ -33,6 +33,13 @@ double rate(const Group& g, double GoalEvalRow::*field) {
   return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+// The group's query sets pooled: empty where the method only ranks.
+goals::CalibrationBins pooled_calibration(const Group& g) {
+  goals::CalibrationBins pooled;
+  for (const GoalEvalRow* r : g) pooled += r->calibration;
+  return pooled;
+}
+
 TypeInterval interval(const std::vector<double>& values, const std::vector<int>& types) {
   double mean = 0;
   for (double v : values) mean += v / static_cast<double>(values.size());
@@ -64,7 +71,8 @@ GoalEvalSummary summarize_goal_eval(const GoalEvalConfig& config, const std::vec
                                  interval(column(g, &GoalEvalRow::auc), clusters(g)),
                                  interval(column(g, &GoalEvalRow::auc_hard), clusters(g)),
                                  quantile(column(g, &GoalEvalRow::auc), 0.5), rate(g, &GoalEvalRow::flagged),
-                                 rate(g, &GoalEvalRow::named)});
+                                 rate(g, &GoalEvalRow::named), pooled_calibration(g)});
+        summary.cells.back().calibration_error = summary.cells.back().calibration.expected_calibration_error();
       }
   if (config.methods.size() < 2) return summary;
   const std::string& reference = config.methods.front();

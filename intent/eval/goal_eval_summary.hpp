@@ -25,6 +25,10 @@ struct GoalEvalCell {
   /// The share of goals the explanation check flags and whose top hypothesis names the goal, over the rows
   /// that have them (GoalEvalRow::flagged, named); NaN where none has.
   double flagged = 0.0, named = 0.0;
+  /// The rows' query sets pooled (GoalEvalRow::calibration summed; empty for a method that only ranks)
+  /// and their expected calibration error (NaN where empty).
+  goals::CalibrationBins calibration;
+  double calibration_error = 0.0;
 };
 
 /// ROC-AUC of `reference` (config.methods' first) minus that of `method`, paired by concept.

@@ -12,8 +12,15 @@ namespace intent::eval {
 namespace {
 
 const char* const kFamilyList =
-    "present, zone, near, offset, each with -colour or -shape (e.g. zone-colour), near-and-zone, between, noise, "
-    "blurred or recoloured";
+    "present, zone, near, offset, each with -colour or -shape (e.g. zone-colour), near-and-zone, between, left-of, "
+    "pair, noise, blurred or recoloured";
+
+// The compound families and their kinds.
+const std::array<std::pair<const char*, worlds::CompoundKind>, 4> kCompoundFamilies{
+    {{"near-and-zone", worlds::CompoundKind::NearAndZone},
+     {"between", worlds::CompoundKind::Between},
+     {"left-of", worlds::CompoundKind::LeftOf},
+     {"pair", worlds::CompoundKind::SameTypePair}}};
 
 // "zone-colour" -> (zone, Colour); "near" -> (near, Type). False when `family` is no concept family.
 bool parse_concept_family(const std::string& family, worlds::ConceptFamily& f, worlds::DescriptorLevel& level) {
@@ -102,7 +109,9 @@ void check_goal_family(const std::string& family) {
   worlds::ConceptFamily f;
   worlds::DescriptorLevel level;
   if (parse_concept_family(family, f, level)) return;
-  for (const char* other : {"near-and-zone", "between", "noise", "blurred", "recoloured"})
+  for (const auto& [name, kind] : kCompoundFamilies)
+    if (family == name) return;
+  for (const char* other : {"noise", "blurred", "recoloured"})
     if (family == other) return;
   throw Error("", "families", std::string("expected ") + kFamilyList + ", got '" + family + "'");
 }
@@ -117,7 +126,9 @@ std::uint64_t goal_family_stream(const std::string& family) {
          : family == "between"     ? 31
          : family == "noise"       ? 32
          : family == "blurred"     ? 33
-                                   : 34;
+         : family == "recoloured"  ? 34
+         : family == "left-of"     ? 35
+                                   : 36;
 }
 
 DrawnGoal draw_goal(const std::string& family, worlds::ConceptSplit split, int index, Rng& rng) {
@@ -130,11 +141,8 @@ DrawnGoal draw_goal(const std::string& family, worlds::ConceptSplit split, int i
     return concept_goal(c, split, c.a);
   }
   if (family == "blurred" || family == "recoloured") return foreign_goal(family, split, rng);
-  if (family != "noise")
-    return compound_goal(
-        worlds::sample_compound_goal(
-            family == "between" ? worlds::CompoundKind::Between : worlds::CompoundKind::NearAndZone, split, rng),
-        split);
+  for (const auto& [name, kind] : kCompoundFamilies)
+    if (family == name) return compound_goal(worlds::sample_compound_goal(kind, split, rng), split);
   DrawnGoal g;  // noise: scenes only as the negatives
   g.spec = "noise";
   g.cluster = index;

@@ -2,8 +2,10 @@
 // The goal families of the goal protocol (eval goal --families): the
 // generator's four concept families with a type as A (present, zone, near,
 // offset); the same with a colour or a shape as A (FAMILY-colour,
-// FAMILY-shape: category goals); the conjunction near-and-zone; a goal the
-// concept posterior's grammar cannot state, between (A between B and C); and
+// FAMILY-shape: category goals); the conjunction near-and-zone; goals the
+// concept posterior's grammar cannot state: between (A between B and C),
+// left-of (A left of B at any distance) and pair (two objects of type A
+// within ρ of each other); and
 // positives from elsewhere, which a goal model should flag: noise (uniform
 // noise, no scene at all), blurred and recoloured (a type-level goal's
 // scenes, Gaussian-blurred or with their colour channels permuted, as from

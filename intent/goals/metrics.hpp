@@ -13,4 +13,23 @@ double accuracy(const std::vector<double>& scores, const std::vector<int>& label
 /// The median of `scores`: the threshold that calls half of a balanced set positive.
 double median(std::vector<double> scores);
 
+/// Predicted probabilities of success against what happened, in kCalibrationBins equal-width bins of
+/// [0, 1] (the last closed): per bin the count, the sum of the probabilities and the number of
+/// successes. Bins of several sets add.
+struct CalibrationBins {
+  static constexpr int kCalibrationBins = 10;
+  int count[kCalibrationBins] = {};
+  double probability[kCalibrationBins] = {};
+  double successes[kCalibrationBins] = {};
+
+  /// Adds items (probabilities in [0, 1], labels 0 or 1, of one length). Throws intent::Error
+  /// naming `probabilities` for a value outside [0, 1] or NaN, or for lengths that differ.
+  void add(const std::vector<double>& probabilities, const std::vector<int>& labels);
+  CalibrationBins& operator+=(const CalibrationBins& other);
+  int total() const;
+  /// Σ_bins (n_b / n) · |mean probability_b − success rate_b|: 0 for a calibrated classifier, up to 1;
+  /// NaN for no items.
+  double expected_calibration_error() const;
+};
+
 }  // namespace intent::goals

@@ -1,4 +1,4 @@
-// Compound goals: near-and-zone conjunctions and between, their oracle and samplers.
+// Compound goals: near-and-zone conjunctions, between, left-of and same-type pairs, their oracle and samplers.
 
 #include "intent/worlds/tabletop_compound.hpp"
 
@@ -17,6 +17,8 @@ namespace {
 constexpr double kBetweenTolerance = 3.0;  // px from the segment
 constexpr double kBetweenFrom = 0.25;      // ... a quarter ...
 constexpr double kBetweenTo = 0.75;        // ... to three quarters of the way from B to C
+constexpr double kLeftOfMargin = 4.0;      // px between A's centre and B's, left-of
+constexpr double kPairApart = 6.0;         // px beyond ρ between a same-type pair's hard negative's As
 constexpr int kAttempts = 1000;
 
 Concept near_atom(const CompoundGoal& g) {
@@ -82,6 +84,40 @@ bool try_between(const CompoundGoal& g, ConceptSplit split, double t, double off
   return true;
 }
 
+// One attempt at a left-of scene: A and B anywhere, then A on the left of B (or, `a_left` false, on its right).
+bool try_left_of(const CompoundGoal& g, ConceptSplit split, bool a_left, Rng& rng, TabletopScene& s) {
+  s = empty_scene(rng);
+  add_zones(s, static_cast<int>(rng.below(3)), rng);
+  const int total = total_objects(rng);
+  if (!place(s, g.a, rng) || !place(s, g.b, rng)) return false;
+  TableObject &a = s.objects[0], &b = s.objects[1];
+  if ((a.x < b.x) != a_left) std::swap(a.x, b.x), std::swap(a.y, b.y);
+  add_distractors(s, total, split, rng, {g.a, g.b});
+  shuffle_objects(s, rng);
+  return true;
+}
+
+// One attempt at a same-type pair scene: A twice, within ρ of each other (`near`) or beyond ρ + 6 px.
+bool try_pair(const CompoundGoal& g, ConceptSplit split, bool near, Rng& rng, TabletopScene& s) {
+  s = empty_scene(rng);
+  add_zones(s, static_cast<int>(rng.below(3)), rng);
+  const int total = std::max(3, total_objects(rng));
+  if (!place(s, g.a, rng)) return false;
+  const TableObject first = s.objects.back();
+  if (near) {
+    const double d = kObjectSeparation + (g.distance - kObjectSeparation) * rng.uniform(),
+                 angle = 2 * M_PI * rng.uniform();
+    if (!place_at(s, g.a, first.x + d * std::cos(angle), first.y + d * std::sin(angle))) return false;
+  } else if (!place(s, g.a, rng, [&](double x, double y) {
+               return std::hypot(x - first.x, y - first.y) > g.distance + kPairApart;
+             })) {
+    return false;
+  }
+  add_distractors(s, total, split, rng, {g.a});
+  shuffle_objects(s, rng);
+  return true;
+}
+
 template <class Draw>
 TabletopScene first_fitting(const CompoundGoal& g, bool positive, Draw draw) {
   TabletopScene s;
@@ -97,6 +133,10 @@ std::string CompoundGoal::spec() const {
   std::ostringstream s;
   if (kind == CompoundKind::Between) {
     s << "between(" << a << "," << b << "," << c << ")";
+  } else if (kind == CompoundKind::LeftOf) {
+    s << "left_of(" << a << "," << b << ")";
+  } else if (kind == CompoundKind::SameTypePair) {
+    s << "pair(" << a << "," << distance << ")";
   } else {
     const std::vector<Concept> both = atoms();
     s << "and(" << both[0].spec() << "," << both[1].spec() << ")";
@@ -105,7 +145,7 @@ std::string CompoundGoal::spec() const {
 }
 
 std::vector<Concept> CompoundGoal::atoms() const {
-  if (kind == CompoundKind::Between) return {};
+  if (kind != CompoundKind::NearAndZone) return {};
   Concept in_zone;
   in_zone.family = ConceptFamily::Zone;
   in_zone.a = a, in_zone.zone = zone;
@@ -118,6 +158,18 @@ bool CompoundGoal::holds(const TabletopScene& scene) const {
       if (!concept_holds(atom, scene)) return false;
     return true;
   }
+  if (kind == CompoundKind::SameTypePair) {
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+      for (std::size_t j = i + 1; j < scene.objects.size(); ++j)
+        if (scene.objects[i].type == a && scene.objects[j].type == a &&
+            std::hypot(scene.objects[i].x - scene.objects[j].x, scene.objects[i].y - scene.objects[j].y) <= distance)
+          return true;
+    return false;
+  }
+  if (kind == CompoundKind::LeftOf) {
+    const TableObject *oa = scene.find(a), *ob = scene.find(b);
+    return oa && ob && oa->x <= ob->x - kLeftOfMargin;
+  }
   const TableObject *oa = scene.find(a), *ob = scene.find(b), *oc = scene.find(c);
   if (!oa || !ob || !oc) return false;
   const auto [t, off] = along_and_off(*oa, *ob, *oc);
@@ -129,12 +181,9 @@ CompoundGoal sample_compound_goal(CompoundKind kind, ConceptSplit split, Rng& rn
   g.kind = kind;
   const Concept near = sample_concept(ConceptFamily::Near, split, rng);
   g.a = near.a, g.b = near.b;
-  if (kind == CompoundKind::NearAndZone) {
-    g.distance = near.distance;
-    g.zone = static_cast<int>(rng.below(kZoneColours));
-  } else {
-    g.c = random_type(split, rng, {g.a, g.b});
-  }
+  if (kind == CompoundKind::NearAndZone || kind == CompoundKind::SameTypePair) g.distance = near.distance;
+  if (kind == CompoundKind::NearAndZone) g.zone = static_cast<int>(rng.below(kZoneColours));
+  if (kind == CompoundKind::Between) g.c = random_type(split, rng, {g.a, g.b});
   return g;
 }
 
@@ -142,6 +191,8 @@ TabletopScene sample_compound_positive(const CompoundGoal& g, ConceptSplit split
   return first_fitting(g, true, [&](TabletopScene& s) {
     if (g.kind == CompoundKind::Between)
       return try_between(g, split, 0.3 + 0.4 * rng.uniform(), 2.5 * (2 * rng.uniform() - 1), rng, s);
+    if (g.kind == CompoundKind::LeftOf) return try_left_of(g, split, true, rng, s);
+    if (g.kind == CompoundKind::SameTypePair) return try_pair(g, split, true, rng, s);
     s = sample_positive(near_atom(g), split, rng);
     const TableObject* a = s.find(g.a);
     put_zone_around(s, g.zone, a->x, a->y, rng);
@@ -159,6 +210,8 @@ TabletopScene sample_compound_hard_negative(const CompoundGoal& g, ConceptSplit 
       const double beyond = 1.35 + 0.3 * rng.uniform();
       return try_between(g, split, rng.below(2) ? beyond : 1 - beyond, 2.5 * (2 * rng.uniform() - 1), rng, s);
     }
+    if (g.kind == CompoundKind::LeftOf) return try_left_of(g, split, false, rng, s);
+    if (g.kind == CompoundKind::SameTypePair) return try_pair(g, split, false, rng, s);
     s = sample_positive(near_atom(g), split, rng);
     const TableObject a = *s.find(g.a);
     if (first_way) {  // only the near atom holds

@@ -160,7 +160,7 @@ py::dict goal_summary_dict(const eval::GoalEvalSummary& summary) {
     py::dict d;
     d["family"] = c.family, d["method"] = c.method, d["shots"] = c.shots, d["accuracy"] = interval(c.accuracy);
     d["roc_auc"] = interval(c.auc), d["roc_auc_hard"] = interval(c.auc_hard), d["median_roc_auc"] = c.median_auc;
-    d["flagged"] = c.flagged, d["named"] = c.named;
+    d["flagged"] = c.flagged, d["named"] = c.named, d["calibration_error"] = c.calibration_error;
     cells.append(d);
   }
   for (const auto& p : summary.paired) {
@@ -204,6 +204,7 @@ py::dict goal_eval(const std::string& prior, const std::string& posterior, const
   rows["roc_auc_hard"] = column([](const Row& r) { return r.auc_hard; });
   rows["flagged"] = column([](const Row& r) { return r.flagged; });
   rows["named"] = column([](const Row& r) { return r.named; });
+  rows["calibration_error"] = column([](const Row& r) { return r.calibration_error; });
   py::dict out;
   out["rows"] = rows;
   out["summary"] = goal_summary_dict(eval::summarize_goal_eval(config, report));

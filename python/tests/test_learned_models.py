@@ -205,22 +205,23 @@ def test_goal_eval_reproduces_the_shipped_results_csv_and_summary():
                            methods=["posterior", "posterior-exact"], shots=[5])
     r = out["rows"]
     lines = shipped.joinpath("results.csv").read_text().splitlines()
-    assert lines[0] == "method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard,flagged,named"
+    assert lines[0] == ("method,family,shots,concept,spec,held_out_type,accuracy,roc_auc,roc_auc_hard,flagged,named,"
+                        "calibration_error")
     assert len(lines) - 1 == len(r["method"])
     for i, line in enumerate(lines[1:]):
         head, spec, tail = line.split('"')
         method, family, shots, concept, _ = head.split(",")
-        _, held_out, accuracy, auc, auc_hard, flagged, named = tail.split(",")
+        _, held_out, accuracy, auc, auc_hard, flagged, named, calibration = tail.split(",")
         assert (method, family, spec, int(shots), int(concept), int(held_out)) == (
             r["method"][i], r["family"][i], r["spec"][i], int(r["shots"][i]), int(r["concept"][i]),
             int(r["held_out_type"][i])), line
         for key, value in (("accuracy", accuracy), ("roc_auc", auc), ("roc_auc_hard", auc_hard),
-                           ("flagged", flagged), ("named", named)):
+                           ("flagged", flagged), ("named", named), ("calibration_error", calibration)):
             assert abs(r[key][i] - float(value)) <= 1e-4 * max(1.0, abs(float(value))), (line, key, r[key][i])
     table = {}
     for line in shipped.joinpath("summary.md").read_text().splitlines():
         cells = [c.strip() for c in line.strip("|").split("|")]
-        if len(cells) == 9 and cells[2].isdigit():
+        if len(cells) == 10 and cells[2].isdigit():
             table[(cells[0], cells[1])] = float(cells[4].split(" ")[0])  # the ROC-AUC mean
     assert out["summary"]["families"] == ["present", "zone", "near", "offset", "all"]
     for cell in out["summary"]["cells"]:

@@ -14,8 +14,9 @@
 namespace intent::eval {
 namespace {
 
-const std::vector<std::string> kFamilies = {"present", "zone",  "near",    "offset",     "zone-colour",  "near-shape",
-                                            "between", "noise", "blurred", "recoloured", "near-and-zone"};
+const std::vector<std::string> kFamilies = {"present",    "zone",       "near",         "offset", "zone-colour",
+                                            "near-shape", "between",    "left-of",      "pair",   "noise",
+                                            "blurred",    "recoloured", "near-and-zone"};
 
 TEST(GoalFamilies, EveryFamilyDrawsGoalsItsPositivesSatisfyOnAStreamOfItsOwn) {
   std::set<std::uint64_t> streams;

@@ -92,7 +92,9 @@ TEST(ImageSet, MalformedSetsAreRefusedNamingTheFileAndField) {
     const std::string message = refusal(dir.path());
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.json << "\n -> " << message;
     // A field is named with the index it is in; a folder or image by its own path.
-    if (c.expected.find('/') == std::string::npos) EXPECT_EQ(message.rfind(index, 0), 0u) << message;
+    if (c.expected.find('/') == std::string::npos) {
+      EXPECT_EQ(message.rfind(index, 0), 0u) << message;
+    }
   }
   std::filesystem::remove(index);
   EXPECT_NE(refusal(dir.path()).find(index), std::string::npos);

@@ -2,6 +2,7 @@
 // says, the splits keep held-out object types out of training, and the
 // formats round-trip and reject bad input.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -284,7 +285,8 @@ TEST(Tabletop, CategoryConceptsHoldForAnyObjectOfTheirColourOrShapeAndTheirSampl
 }
 
 TEST(Tabletop, CompoundGoalsSamplersAgreeWithTheirOracleAndHardNegativesBreakExactlyOneAtom) {
-  for (CompoundKind kind : {CompoundKind::NearAndZone, CompoundKind::Between}) {
+  for (CompoundKind kind :
+       {CompoundKind::NearAndZone, CompoundKind::Between, CompoundKind::LeftOf, CompoundKind::SameTypePair}) {
     Rng rng(17);
     const CompoundGoal g = sample_compound_goal(kind, ConceptSplit::Test, rng);
     EXPECT_EQ(g.atoms().size(), kind == CompoundKind::NearAndZone ? 2u : 0u) << g.spec();
@@ -298,11 +300,21 @@ TEST(Tabletop, CompoundGoalsSamplersAgreeWithTheirOracleAndHardNegativesBreakExa
         const bool near = concept_holds(g.atoms()[0], hard), zone = concept_holds(g.atoms()[1], hard);
         EXPECT_NE(near, zone) << g.spec() << ": a hard negative keeps one atom";
         only_near += near, only_zone += zone;
-      } else {
+      } else if (kind == CompoundKind::Between) {
         ASSERT_TRUE(hard.find(g.a) && hard.find(g.b) && hard.find(g.c)) << g.spec();
+      } else if (kind == CompoundKind::LeftOf) {
+        ASSERT_TRUE(hard.find(g.a) && hard.find(g.b)) << g.spec();
+        EXPECT_GT(hard.find(g.a)->x, hard.find(g.b)->x) << g.spec() << ": A right of B";
+      } else {  // the pair's two As are in the scene, apart
+        EXPECT_EQ(std::count_if(hard.objects.begin(), hard.objects.end(),
+                                [&](const TableObject& o) { return o.type == g.a; }),
+                  2)
+            << g.spec();
       }
     }
-    if (kind == CompoundKind::NearAndZone) EXPECT_TRUE(only_near > 3 && only_zone > 3) << only_near << " " << only_zone;
+    if (kind == CompoundKind::NearAndZone) {
+      EXPECT_TRUE(only_near > 3 && only_zone > 3) << only_near << " " << only_zone;
+    }
   }
   // between: A on the segment's middle holds, A beside it or beyond its end does not.
   CompoundGoal between;
@@ -314,6 +326,22 @@ TEST(Tabletop, CompoundGoalsSamplersAgreeWithTheirOracleAndHardNegativesBreakExa
   EXPECT_FALSE(between.holds(s));
   s.objects[2] = {0, 58, 30};
   EXPECT_FALSE(between.holds(s));
+  // left-of at any distance, by at least 4 px; a same-type pair within ρ, whatever lies between.
+  CompoundGoal left;
+  left.kind = CompoundKind::LeftOf, left.a = 0, left.b = 9;
+  s.objects = {{9, 50, 10}, {0, 12, 55}};
+  EXPECT_TRUE(left.holds(s));
+  s.objects[1].x = 47;
+  EXPECT_FALSE(left.holds(s));
+  CompoundGoal pair;
+  pair.kind = CompoundKind::SameTypePair, pair.a = 0, pair.distance = 20;
+  s.objects = {{0, 10, 10}, {9, 20, 10}, {0, 29, 10}};
+  EXPECT_TRUE(pair.holds(s));
+  EXPECT_EQ(pair.spec(), "pair(0,20)");
+  s.objects[2].x = 31;
+  EXPECT_FALSE(pair.holds(s));
+  s.objects.pop_back();
+  EXPECT_FALSE(pair.holds(s)) << "one A is no pair";
 }
 
 TEST(Tabletop, SceneJsonRoundTripsAndRejectsBadFields) {
