@@ -31,6 +31,7 @@ add_executable(intent-torch
   verb_goal.cpp
   verb_goal_eval.cpp
   verb_goal_detect_eval.cpp
+  verb_goal_calibrate.cpp
   verb_eval_plan.cpp
   verb_eval_deep_irl.cpp
   verb_model.cpp

@@ -377,14 +377,15 @@ void add_autoencoder(CLI::App& goal) {
 void add_goal_verb(CLI::App& app, const std::string& command_line) {
   CLI::App* goal = app.add_subcommand(
       "goal",
-      "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, familiarity, eval,\n"
-      "detect-eval");
+      "Goal classifiers (the concept posterior, FLO): meta-train, posterior-prior, learn, score, familiarity,\n"
+      "calibrate, eval, detect-eval");
   goal->require_subcommand(1);
   add_meta_train(*goal, command_line);
   add_posterior_prior(*goal, command_line);
   add_learn(*goal);
   add_score(*goal);
   add_familiarity(*goal);
+  add_goal_calibrate(*goal);
   add_autoencoder(*goal);
   add_goal_eval(*goal);
   add_goal_detect_eval(*goal);

@@ -65,5 +65,7 @@ void add_goal_verb(CLI::App& app, const std::string& command_line);
 void add_goal_eval(CLI::App& goal);
 /// `goal detect-eval`, registered by add_goal_verb.
 void add_goal_detect_eval(CLI::App& goal);
+/// `goal calibrate`, registered by add_goal_verb.
+void add_goal_calibrate(CLI::App& goal);
 
 }  // namespace intent::cli

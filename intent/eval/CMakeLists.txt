@@ -10,6 +10,7 @@ add_library(intent_eval
   goal_eval.cpp
   goal_families.cpp
   goal_eval_summary.cpp
+  goal_calibration.cpp
   detection_eval.cpp
   goal_plan_eval.cpp)
 target_link_libraries(intent_eval PUBLIC intent_mandril intent_goals intent_planning)

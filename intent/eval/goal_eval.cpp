@@ -294,6 +294,7 @@ namespace {
 GoalEvalRow scored_row(const std::string& method, const std::string& family, int shots, int c,
                        const GoalEvalConfig& config, const Models& models, const EvalConcept& t) {
   const Scored s = score_method(method, shots, c, config, models, t);
+  if (config.on_scores) config.on_scores(method, shots, s.scores, t.labels);
   std::vector<double> hard_scores;
   std::vector<int> hard_only;
   for (std::size_t q = 0; q < s.scores.size(); ++q)

@@ -6,6 +6,7 @@
 // This header does not include LibTorch.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -55,6 +56,11 @@ struct GoalEvalConfig {
   /// concepts. Methods: flo, trunk-distance, trunk-head, pixel, scratch.
   std::string image_set;
   int episodes = 20;
+  /// When set, called for every row with its method, K, its query's scores (as the row's metrics read
+  /// them: log-odds, probabilities or distances) and labels: what goal calibrate fits to.
+  std::function<void(const std::string& method, int shots, const std::vector<double>& scores,
+                     const std::vector<int>& labels)>
+      on_scores;
 
   /// Throws intent::Error naming the option for an unknown method or family,
   /// a method without its model file, or shots outside 1..50.

@@ -9,6 +9,7 @@ add_library(intent_goals
   image_set.cpp
   familiarity.cpp
   metrics.cpp
+  flo_calibration.cpp
   goal_net_spec.cpp
   goal_net.cpp
   concept_grammar.cpp

@@ -16,6 +16,7 @@
 #include "intent/common/meta_learning.hpp"
 #include "intent/goals/concept_posterior.hpp"
 #include "intent/goals/familiarity.hpp"
+#include "intent/goals/flo_calibration.hpp"
 #include "intent/goals/goal_net_spec.hpp"
 #include "intent/worlds/tabletop.hpp"
 
@@ -164,7 +165,7 @@ class GoalClassifier {
   GoalClassifier adapted(const std::vector<cv::Mat>& positives, int steps = -1) const;
   /// p(success) of each image, batched: σ(log_odds). Throws intent::Error for images of the wrong size.
   std::vector<double> probabilities(const std::vector<cv::Mat>& images) const;
-  /// The log-odds of success of each image (flo: the head's logit;
+  /// The log-odds of success of each image (flo: the head's logit, through calibration();
   /// posterior: ConceptPosterior::log_odds; an unadapted posterior prior:
   /// its bias), finite where p saturates in float32. Throws as probabilities.
   std::vector<double> log_odds(const std::vector<cv::Mat>& images) const;
@@ -218,6 +219,14 @@ class GoalClassifier {
   /// moved), for fewer than 2·kFamiliarityNeighbours training pictures, or
   /// as read_image_set does.
   GoalClassifier with_familiarity(const std::string& image_set, std::uint64_t seed) const;
+  /// This flo prior with a calibration table (intent/goals/flo_calibration.hpp): a model adapted from it
+  /// to K positives maps its log-odds through the table's map for the K nearest in log K, and records
+  /// which (metadata adapted.calibration). `info` (an object or null) joins the record. The parameters
+  /// stay, so rankings within a concept do too. Throws intent::Error for a posterior prior, an adapted
+  /// model, or an invalid table (CalibrationTable::validate).
+  GoalClassifier with_calibration(const CalibrationTable& table, const nlohmann::json& info) const;
+  /// The map this adapted flo model applies to its log-odds; the identity for every other model.
+  LogisticCalibration calibration() const;
 
   struct Impl;
 

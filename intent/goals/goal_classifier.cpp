@@ -17,6 +17,7 @@
 #include "intent/goals/anchored_head.hpp"
 #include "intent/goals/cell_head.hpp"
 #include "intent/goals/concept_grammar.hpp"
+#include "intent/goals/flo_calibration.hpp"
 #include "intent/goals/flo_training_data.hpp"
 #include "intent/goals/goal_net.hpp"
 #include "intent/goals/image_set.hpp"
@@ -37,6 +38,9 @@ struct GoalClassifier::Impl {
   /// posterior: the prior's scalars; the adapted posterior when adapted.
   std::optional<PosteriorScalars> posterior_scalars;
   std::shared_ptr<const ConceptPosterior> posterior;
+  /// flo: the map an adapted model applies to its log-odds (metadata adapted.calibration; the identity
+  /// for a prior, and for a model adapted from a prior without a calibration table).
+  LogisticCalibration calibration;
 };
 
 namespace {
@@ -64,9 +68,16 @@ GoalClassifier GoalClassifier::load(const std::string& path) {
       params.push_back(read_tensor(file.archive, "param." + name, path).to(torch::kFloat32).set_requires_grad(true));
       alphas.push_back(read_tensor(file.archive, "extra.alpha." + name, path).to(torch::kFloat32));
     }
-    auto impl = std::make_shared<Impl>(Impl{GoalNet(record.spec, std::move(params)), alphas, file.metadata,
-                                            record.adaptation, "flo", std::nullopt, nullptr});
+    auto impl = std::make_shared<Impl>(Impl{GoalNet(record.spec, std::move(params)),
+                                            alphas,
+                                            file.metadata,
+                                            record.adaptation,
+                                            "flo",
+                                            std::nullopt,
+                                            nullptr,
+                                            {}});
     read_posterior(*impl, path);
+    impl->calibration = read_calibration(JsonField(impl->metadata, path, "metadata")).second;
     // A damaged record is refused here, naming the file, rather than at the first check.
     if (impl->metadata.contains("familiarity"))
       for (const char* part : {"trunk", "pictures"})
@@ -129,8 +140,15 @@ GoalClassifier GoalClassifier::adapted(const std::vector<cv::Mat>& positives, in
   meta["kind"] = "goal";
   meta["adapted"] = {{"steps", steps}, {"positives", positives.size()}};
   meta.erase("familiarity");  // the prior's trunk's statistics: adaptation may have moved the trunk
-  return GoalClassifier(std::make_shared<const Impl>(
-      Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
+  LogisticCalibration calibration;
+  if (const CalibrationTable table = read_calibration(JsonField(meta, "", "metadata")).first; !table.shots.empty()) {
+    const auto [fitted_for, map] = table.for_shots(static_cast<int>(positives.size()));
+    calibration = map;
+    meta["adapted"]["calibration"] = {{"shots", fitted_for}, {"scale", map.scale}, {"offset", map.offset}};
+  }
+  return GoalClassifier(
+      std::make_shared<const Impl>(Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation,
+                                        "flo", std::nullopt, nullptr, calibration}));
 }
 
 namespace {
@@ -185,7 +203,9 @@ std::vector<double> GoalClassifier::log_odds(const std::vector<cv::Mat>& images)
   }
   const Tensor logits =
       in_batches(images, [&](const Tensor& x) { return impl_->net.forward(impl_->net.parameters(), x); });
-  return tensor_vector((logits.select(1, 1) - logits.select(1, 0)).detach().to(torch::kFloat64));
+  std::vector<double> out = tensor_vector((logits.select(1, 1) - logits.select(1, 0)).detach().to(torch::kFloat64));
+  for (double& z : out) z = impl_->calibration(z);
+  return out;
 }
 
 std::vector<SceneDetections> GoalClassifier::detections(const std::vector<cv::Mat>& images) const {
@@ -285,10 +305,12 @@ GoalClassifier GoalClassifier::head_fitted(const std::vector<cv::Mat>& positives
   nlohmann::json meta = impl_->metadata;
   meta["kind"] = "goal";
   meta.erase("familiarity");
+  meta.erase("calibration");  // fitted for the prior's adaptation, not for a head trained against negatives
+  if (meta.contains("adapted")) meta["adapted"].erase("calibration");
   meta["head_fitted"] = {
       {"steps", steps}, {"lr", lr}, {"positives", positives.size()}, {"negatives", negatives.size()}};
-  return GoalClassifier(std::make_shared<const Impl>(
-      Impl{GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr}));
+  return GoalClassifier(std::make_shared<const Impl>(Impl{
+      GoalNet(impl_->net.spec(), params), impl_->alphas, meta, impl_->adaptation, "flo", std::nullopt, nullptr, {}}));
 }
 
 void GoalClassifier::save(const std::string& path, const nlohmann::json& info) const {
@@ -299,6 +321,21 @@ void GoalClassifier::save(const std::string& path, const nlohmann::json& info) c
 }
 
 const nlohmann::json& GoalClassifier::metadata() const { return impl_->metadata; }
+
+GoalClassifier GoalClassifier::with_calibration(const CalibrationTable& table, const nlohmann::json& info) const {
+  if (impl_->posterior_scalars)
+    throw Error("", "prior", "expected a flo prior: the posterior's log-odds are its own fitted scalars'");
+  if (impl_->metadata.contains("adapted") || impl_->metadata.contains("head_fitted"))
+    throw Error("", "prior", "expected a goal prior: the table serves the models adapted from it");
+  table.validate();
+  auto impl = std::make_shared<Impl>(*impl_);
+  nlohmann::json record = table.to_json();
+  if (!info.is_null()) record.update(info);
+  impl->metadata["calibration"] = std::move(record);
+  return GoalClassifier(impl);
+}
+
+LogisticCalibration GoalClassifier::calibration() const { return impl_->calibration; }
 
 GoalClassifier GoalClassifier::with_familiarity(const std::string& image_set, std::uint64_t seed) const {
   if (impl_->metadata.contains("adapted") || impl_->metadata.contains("head_fitted"))

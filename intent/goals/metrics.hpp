@@ -32,4 +32,18 @@ struct CalibrationBins {
   double expected_calibration_error() const;
 };
 
+/// A monotone map of log-odds z to calibrated log-odds: scale · z + offset (scale > 0).
+struct LogisticCalibration {
+  double scale = 1.0, offset = 0.0;
+  double operator()(double z) const { return scale * z + offset; }
+};
+
+/// Platt scaling: the scale and offset that maximise the likelihood of `labels` (0 or 1) under
+/// σ(scale · z + offset), against Platt's smoothed targets ((n₊ + 1)/(n₊ + 2) for a positive,
+/// 1/(n₋ + 2) for a negative), which keep the fit finite where the scores separate the labels. Newton's
+/// method with a backtracking line search, from (1, 0). Throws intent::Error naming `log_odds` for no
+/// items, lengths that differ, a non-finite score, or a fit whose scale is not positive (scores that
+/// rank the labels backwards: no monotone calibration of them exists).
+LogisticCalibration fit_logistic_calibration(const std::vector<double>& log_odds, const std::vector<int>& labels);
+
 }  // namespace intent::goals

@@ -202,6 +202,37 @@ TEST(ShippedFloPrior, LearnsHeldOutRelationsFromFivePositivesAndNamesTheirObject
   EXPECT_GT(auc, 0.90) << auc;
 }
 
+TEST(GoalClassifier, ACalibratedPriorsModelsMapTheirLogOddsByTheNearestKAndKeepTheMapInTheirFile) {
+  testing::TempDir dir;
+  const GoalClassifier prior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/flo.pt");
+  // The shipped prior's own table replaced by the identity: the raw logit is what the table below maps.
+  const GoalClassifier raw = prior.with_calibration({{1}, {{1.0, 0.0}}}, nullptr);
+  const CalibrationTable table{{1, 5}, {{0.5, 1.0}, {2.0, -1.0}}};
+  const GoalClassifier calibrated = raw.with_calibration(table, {{"note", "test"}});
+  EXPECT_EQ(calibrated.metadata().at("calibration").at("note"), "test");
+  Rng rng(2);
+  const ConceptTask task = concept_task(worlds::parse_concept("present(3)"), worlds::ConceptSplit::Train, 4, 6, rng);
+  for (const auto& [positives, map] : {std::pair{2, table.maps[0]}, std::pair{4, table.maps[1]}}) {
+    const std::vector<cv::Mat> support(task.support.begin(), task.support.begin() + positives);
+    const std::vector<double> z = raw.adapted(support).log_odds(task.query);
+    const GoalClassifier model = calibrated.adapted(support);
+    const std::vector<double> mapped = model.log_odds(task.query);
+    for (std::size_t i = 0; i < z.size(); ++i) EXPECT_NEAR(mapped[i], map(z[i]), 1e-9 * (1 + std::abs(z[i])));
+    model.save(dir.file("m.pt"), nullptr);
+    const GoalClassifier again = GoalClassifier::load(dir.file("m.pt"));
+    EXPECT_EQ(again.log_odds(task.query), mapped);
+    EXPECT_EQ(again.metadata().at("adapted").at("calibration").at("shots"), positives == 2 ? 1 : 5);
+    EXPECT_THROW(model.with_calibration(table, nullptr), Error) << "an adapted model";
+  }
+  // A head trained against negatives is no adaptation of the prior: no map.
+  const GoalClassifier fitted = calibrated.head_fitted(task.support, {task.query.back()}, 1, 0.01);
+  EXPECT_EQ(fitted.calibration().scale, 1.0);
+  EXPECT_FALSE(fitted.metadata().contains("calibration"));
+  EXPECT_THROW(raw.with_calibration({{1}, {{-1.0, 0.0}}}, nullptr), Error);
+  const GoalClassifier posterior = GoalClassifier::load(std::string(INTENT_SOURCE_DIR) + "/data/goals/posterior.pt");
+  EXPECT_THROW(posterior.with_calibration(table, nullptr), Error);
+}
+
 TEST(ShippedPosteriorPrior, LearnsHeldOutRelationsFromFivePositivesAndSavesItsHypotheses) {
   // Held-out near and offset concepts through the shipped trunk's detections, against query sets half of whose
   // negatives are hard (near misses, mirrored offsets, look-alikes).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "intent/common/error.hpp"
+#include "intent/common/logistic.hpp"
 #include "intent/common/rng.hpp"
 #include "intent/goals/metrics.hpp"
 
@@ -49,6 +50,34 @@ TEST(Metrics, ACalibratedClassifierScoresNearZeroAndAnOverconfidentOneItsExcess)
   EXPECT_LT(calibrated.expected_calibration_error(), 0.02);
   // Saying 0 or 1 where the truth is p: the mean of min(p, 1 − p) over uniform p, 1/4.
   EXPECT_NEAR(sure.expected_calibration_error(), 0.25, 0.02);
+}
+
+TEST(Metrics, PlattScalingRecoversAKnownMiscalibrationAndRemovesItsError) {
+  // Scores whose truth is σ(0.5 z + 1): too confident and too low a threshold.
+  Rng rng(8);
+  std::vector<double> z, calibrated, raw;
+  std::vector<int> y;
+  for (int i = 0; i < 20000; ++i) {
+    z.push_back(4 * rng.normal());
+    y.push_back(rng.uniform() < logistic(0.5 * z.back() + 1.0));
+  }
+  const LogisticCalibration fit = fit_logistic_calibration(z, y);
+  EXPECT_NEAR(fit.scale, 0.5, 0.03);
+  EXPECT_NEAR(fit.offset, 1.0, 0.06);
+  for (double v : z) raw.push_back(logistic(v)), calibrated.push_back(logistic(fit(v)));
+  CalibrationBins before, after;
+  before.add(raw, y);
+  after.add(calibrated, y);
+  EXPECT_GT(before.expected_calibration_error(), 0.1);
+  EXPECT_LT(after.expected_calibration_error(), 0.02);
+}
+
+TEST(Metrics, PlattScalingStaysFiniteOnSeparatedScoresAndRefusesBackwardOnes) {
+  const LogisticCalibration separated = fit_logistic_calibration({-3, -2, 2, 3}, {0, 0, 1, 1});
+  EXPECT_TRUE(std::isfinite(separated.scale) && separated.scale > 0) << separated.scale;
+  EXPECT_THROW(fit_logistic_calibration({3, 2, -2, -3}, {0, 0, 1, 1}), Error);
+  EXPECT_THROW(fit_logistic_calibration({}, {}), Error);
+  EXPECT_THROW(fit_logistic_calibration({0.0, std::nan("")}, {0, 1}), Error);
 }
 
 }  // namespace
