@@ -191,6 +191,9 @@ TEST(Cli, DamagedOrForeignModelFilesExitTwoNamingTheFileAndTheMismatch) {
       // A goal classifier where a reward prior belongs, and the reverse.
       {"infer --world " + w + " --demos " + d + " --prior " + goal, goal, "expected a reward model"},
       {"goal learn --prior " + prior + " --positives-dir " + positives, prior, "expected a goal model"},
+      // Calibration is a flo prior's: the posterior's log-odds are its own fitted scalars'.
+      {"goal calibrate --prior " + data + "goals/posterior.pt", data + "goals/posterior.pt", "expected a flo prior"},
+      {"goal calibrate --prior " + prior, prior, "expected a goal model"},
       // A sprite (pixel CNN) prior on a grid world, which has no pixels.
       {"infer --world " + grid_w + " --demos " + d + " --prior " + prior, prior, "reads the pictures of sprite worlds"},
       {"model info " + truncated, truncated, "truncated or corrupted"},

@@ -8,6 +8,7 @@
 
 #include "intent/common/error.hpp"
 #include "intent/eval/deep_irl_eval.hpp"
+#include "intent/eval/goal_calibration.hpp"
 #include "intent/eval/goal_eval.hpp"
 #include "intent/eval/goal_plan_eval.hpp"
 #include "intent/eval/irl_eval.hpp"
@@ -145,6 +146,27 @@ TEST(GoalEvalConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
       pixel_only(), [](GoalEvalConfig& c) { c.conjunction_log_prior = 0.5; }, "conjunction_log_prior");
   expect_field_refused(
       pixel_only(), [](GoalEvalConfig& c) { c.methods = {"flo"}; }, "prior");
+}
+
+TEST(GoalCalibrationConfig, ValidateNamesTheFieldOfEachClassOfBadValue) {
+  GoalCalibrationConfig ok;
+  ok.prior = "flo.pt";
+  expect_field_refused(
+      ok, [](GoalCalibrationConfig& c) { c.prior.clear(); }, "prior");
+  expect_field_refused(
+      ok, [](GoalCalibrationConfig& c) { c.split = "validation"; }, "split");
+  expect_field_refused(
+      ok,
+      [](GoalCalibrationConfig& c) {
+        c.shots = {5, 5};
+      },
+      "shots");
+  expect_field_refused(
+      ok, [](GoalCalibrationConfig& c) { c.shots = {0}; }, "shots");
+  expect_field_refused(
+      ok, [](GoalCalibrationConfig& c) { c.concepts = 0; }, "concepts");
+  expect_field_refused(
+      ok, [](GoalCalibrationConfig& c) { c.query = 0; }, "query");
 }
 
 }  // namespace
