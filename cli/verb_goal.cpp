@@ -247,6 +247,9 @@ void add_learn(CLI::App& goal) {
                        {"positives", images.size()},
                        {"steps", model.metadata().at("adapted").at("steps").get<int>()},
                        {"mean_p_on_positives", mean}};
+    // A calibrated FLO prior's map for this many positives (goal calibrate): what p above means.
+    if (const nlohmann::json& adapted = model.metadata().at("adapted"); adapted.contains("calibration"))
+      out["calibration"] = adapted.at("calibration");
     if (familiar) {
       out["familiarity"] = familiar->to_json();
       if (familiar->warns()) {

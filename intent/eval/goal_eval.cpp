@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "intent/common/error.hpp"
+#include "intent/common/logistic.hpp"
 #include "intent/common/progress.hpp"
 #include "intent/eval/goal_families.hpp"
 #include "intent/goals/baselines.hpp"
@@ -315,7 +316,7 @@ GoalEvalRow scored_row(const std::string& method, const std::string& family, int
   if (s.scale != Scored::Scale::Ranking) {
     std::vector<double> p = s.scores;
     if (s.scale == Scored::Scale::LogOdds)
-      for (double& v : p) v = 1.0 / (1.0 + std::exp(-v));
+      for (double& v : p) v = logistic(v);
     row.calibration.add(p, t.labels);
     row.calibration_error = row.calibration.expected_calibration_error();
   }

@@ -300,11 +300,13 @@ prior's pretrained net: `pretrained`, default prior + ".pretrained.pt"),
 pixel, embedding (needs `autoencoder`), scratch, oracle; the first is the
 reference of the paired differences. Returns {"rows": {"method", "family",
 "spec": lists; "shots", "concept", "held_out_type", "accuracy", "roc_auc",
-"roc_auc_hard": numpy arrays, in results.csv's order}, "summary":
+"roc_auc_hard", "flagged", "named", "calibration_error": numpy arrays, in
+results.csv's order (-1 where a method has no such number)}, "summary":
 {"families", "cells": [per family (and "all"), method and K: accuracy,
 roc_auc, roc_auc_hard as {mean, lo, hi} (95% over held-out types),
-median_roc_auc], "paired": [reference minus method, ROC-AUC, per family and
-K]}} (summary.md's tables). Releases the GIL.
+median_roc_auc, flagged, named, calibration_error (the query sets pooled;
+NaN where a method has none)], "paired": [reference minus method, ROC-AUC,
+per family and K]}} (summary.md's tables). Releases the GIL.
 
 Examples
 --------

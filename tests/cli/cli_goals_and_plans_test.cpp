@@ -54,6 +54,10 @@ TEST(Cli, ScenesThenLearnAGoalFromPositivesAndScoreFreshScenes) {
   const Outcome learn = intent("goal learn --prior " + prior + " --positives-dir " + dir.file("support/positives") +
                                " --out " + dir.file("g.pt"));
   ASSERT_EQ(learn.code, 0) << learn.output;
+  // The shipped prior is calibrated (goal calibrate): five positives take the map fitted for five.
+  const std::size_t calibration = learn.output.find("\"calibration\"");
+  ASSERT_NE(calibration, std::string::npos) << learn.output;
+  EXPECT_NE(learn.output.find("\"shots\": 5", calibration), std::string::npos) << learn.output;
   double mean_p[2] = {0, 0};  // negatives, positives
   for (int label : {0, 1}) {
     const Outcome score = intent("goal score --model " + dir.file("g.pt") + " --images-dir " +
