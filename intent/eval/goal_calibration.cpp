@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
+#include <utility>
 
 #include "intent/common/error.hpp"
 #include "intent/common/logistic.hpp"
