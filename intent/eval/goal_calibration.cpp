@@ -9,6 +9,7 @@
 #include "intent/common/logistic.hpp"
 #include "intent/eval/goal_eval.hpp"
 #include "intent/goals/flo.hpp"
+#include "intent/goals/metrics.hpp"
 #include "intent/worlds/tabletop.hpp"
 
 namespace intent::eval {
@@ -35,15 +36,11 @@ struct Scores {
 
 // Accuracy at p = 0.5 and the expected calibration error of `log_odds` mapped by `map`.
 std::pair<double, double> accuracy_and_error(const Scores& s, const goals::LogisticCalibration& map) {
+  std::vector<double> z, p;
+  for (double v : s.log_odds) z.push_back(map(v)), p.push_back(logistic(z.back()));
   goals::CalibrationBins bins;
-  std::vector<double> p;
-  std::size_t right = 0;
-  for (std::size_t i = 0; i < s.log_odds.size(); ++i) {
-    p.push_back(logistic(map(s.log_odds[i])));
-    right += (p.back() >= 0.5) == (s.labels[i] == 1);
-  }
   bins.add(p, s.labels);
-  return {static_cast<double>(right) / static_cast<double>(p.size()), bins.expected_calibration_error()};
+  return {goals::accuracy(z, s.labels, 0.0), bins.expected_calibration_error()};  // p >= 0.5 where z >= 0
 }
 
 }  // namespace
