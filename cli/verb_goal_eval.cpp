@@ -181,13 +181,12 @@ void add_goal_eval(CLI::App& goal) {
   verb->add_option("--autoencoder", c.autoencoder, "The autoencoder (goal autoencoder), for embedding");
   verb->add_option("--concepts", c.concepts, "Held-out concepts per family")->capture_default_str();
   verb->add_option("--shots", c.shots, "Positive counts K")->delimiter(',')->capture_default_str();
-  verb->add_option(
-          "--families", c.families,
-          "present, zone, near, offset (A a type); FAMILY-colour, FAMILY-shape (A any object of a colour\n"
-          "or shape, e.g. zone-colour); near-and-zone (near(A,B) and A in a zone); between (A between B and\n"
-          "C), left-of (A left of B at any distance), pair (two objects of type A near each other): outside\n"
-          "the posterior's grammar; noise (uniform-noise positives); blurred, recoloured (a goal's\n"
-          "positives Gaussian-blurred or with their colour channels permuted: pictures from elsewhere)")
+  verb->add_option("--families", c.families,
+                   "present, zone, near, offset (A a type); FAMILY-colour, FAMILY-shape (A any object of a colour\n"
+                   "or shape, e.g. zone-colour); near-and-zone (near(A,B) and A in a zone); between (A between B and\n"
+                   "C), left-of (A left of B at any distance), pair (two objects of type A near each other): outside\n"
+                   "the posterior's grammar; noise (uniform-noise positives); blurred, recoloured (a goal's\n"
+                   "positives Gaussian-blurred or with their colour channels permuted: pictures from elsewhere)")
       ->delimiter(',')
       ->capture_default_str();
   verb->add_option(
