@@ -9,7 +9,7 @@ JOBS    ?= $(shell nproc)
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps build test test-sanitize fuzz demo bench docs clean
+.PHONY: all deps build test test-sanitize fuzz demo bench docs format-check clean
 
 all: build
 
@@ -49,6 +49,10 @@ docs: build
 	doxygen docs/Doxyfile
 	INTENT_PYTHONPATH=$(CURDIR)/$(BUILD)/python /usr/bin/python3 -m sphinx -W --keep-going -q -b html docs/python build/docs/python
 	@echo "build/docs/html/index.html build/docs/python/index.html"
+
+# Every tracked C++ file as .clang-format says, the check CI runs first (clang-format 14 from install-deps).
+format-check:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
 
 clean:
 	rm -rf build out
