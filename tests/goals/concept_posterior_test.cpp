@@ -296,7 +296,9 @@ TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
     EXPECT_LT(r.rounds, options.rounds);
     ce[side] = r.query_cross_entropy;
   }
-  if (kSides == 2) EXPECT_NEAR(ce[0], ce[1], 0.01);
+  if (kSides == 2) {
+    EXPECT_NEAR(ce[0], ce[1], 0.01);
+  }
 }
 
 }  // namespace

@@ -35,8 +35,9 @@ TEST(FuzzRegression, SceneWithAZoneCornerBeyondIntIsRefusedNamingTheCorner) {
       ADD_FAILURE() << file << " was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
-      if (file.find("zone-box") != std::string::npos)
+      if (file.find("zone-box") != std::string::npos) {
         EXPECT_NE(std::string(e.what()).find("zones[0].box[2]"), std::string::npos) << e.what();
+      }
     }
   }
 }
