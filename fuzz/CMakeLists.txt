@@ -9,7 +9,8 @@ foreach(name IN LISTS INTENT_FUZZ_TARGETS)
 endforeach()
 target_sources(fuzz_model_metadata PRIVATE ${INTENT_ROOT}/intent/irl/mandril/model_spec.cpp ${INTENT_ROOT}/intent/goals/goal_net_spec.cpp
   ${INTENT_ROOT}/intent/goals/concept_posterior.cpp ${INTENT_ROOT}/intent/goals/concept_posterior_io.cpp
-  ${INTENT_ROOT}/intent/goals/concept_grammar.cpp ${INTENT_ROOT}/intent/goals/flo_calibration.cpp
+  ${INTENT_ROOT}/intent/goals/concept_grammar.cpp ${INTENT_ROOT}/intent/goals/concept_unmet.cpp
+  ${INTENT_ROOT}/intent/goals/flo_calibration.cpp
   ${INTENT_ROOT}/intent/goals/metrics.cpp)
 target_sources(fuzz_image PRIVATE ${INTENT_ROOT}/intent/goals/images.cpp)
 target_link_libraries(fuzz_image PRIVATE opencv_imgcodecs)

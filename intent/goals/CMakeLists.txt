@@ -13,6 +13,7 @@ add_library(intent_goals
   goal_net_spec.cpp
   goal_net.cpp
   concept_grammar.cpp
+  concept_unmet.cpp
   concept_posterior.cpp
   concept_posterior_io.cpp
   concept_posterior_fit.cpp

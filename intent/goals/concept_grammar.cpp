@@ -120,6 +120,8 @@ std::vector<Candidate> candidates_for(const SceneDetections& scene, const Concep
         out.push_back({w, scene[i].x - scene[j].x, scene[i].y - scene[j].y, static_cast<int>(i), static_cast<int>(j)});
     }
   }
+  // Heaviest first, which membership's early exit relies on; stable, so ties keep the detections' order.
+  std::stable_sort(out.begin(), out.end(), [](const Candidate& u, const Candidate& v) { return u.weight > v.weight; });
   return out;
 }
 

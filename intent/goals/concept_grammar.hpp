@@ -72,6 +72,16 @@ double membership(const worlds::Concept& atom, const std::vector<Candidate>& can
 double conjunction_membership(const worlds::Concept& x, const std::vector<Candidate>& cx, const worlds::Concept& y,
                               const std::vector<Candidate>& cy, double softness);
 
+/// Why `scene` does not meet `h`, in words, for a positive the explanation
+/// check leaves unexplained: the first of h's objects that no detection
+/// reads as with probability >= `threshold`, with what the likeliest one
+/// reads as instead ("no orange hexagon is read, the likeliest object reads
+/// as the orange circle with p(orange hexagon) 0.04"); with every object read,
+/// the first atom whose best candidate misses (the zone, the distance, the
+/// displacement, as read); else that one object would have to meet both
+/// atoms. Distances have soft boundaries of width `softness` px.
+std::string unmet_reason(const Hypothesis& h, const SceneDetections& scene, double threshold, double softness);
+
 /// log p(scene | h) / p(scene) for membership m: the size principle with a noise floor.
 double log_likelihood_ratio(double m, double log_size, double noise);
 

@@ -394,6 +394,10 @@ void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
                        : grammar::membership(h.concept, first, scalars_.softness_px));
     }
     explanation_.explained.push_back(m >= kExplained * mass);
+    explanation_.reasons.push_back(explanation_.explained.back()
+                                       ? ""
+                                       : grammar::unmet_reason(Hypothesis{top.mean, top.also_mean, 0, 0}, scene,
+                                                               kExplained, scalars_.softness_px));
     explanation_.detected.push_back(confidently_detected(scene));
   }
 }

@@ -108,6 +108,10 @@ struct Explanation {
   /// posterior is >= 0.1, a tenth of a scene that meets it fully (an object detected at a boundary counts, a
   /// missing one does not).
   std::vector<bool> explained;
+  /// Per positive: why the top group's most probable member does not hold there, in words (an object not
+  /// read, with what the likeliest detection reads as instead; or the zone, distance or displacement read);
+  /// empty where the positive is explained. Empty altogether in a record written before there were reasons.
+  std::vector<std::string> reasons;
   /// Per positive: whether some detection is confident (weight and top type probability >= 0.5).
   std::vector<bool> detected;
   /// p(the goal is a hypothesis of the grammar | positives), against the background. [0, 1].
@@ -116,7 +120,8 @@ struct Explanation {
   int explained_count() const;
   /// Whether a person should be told: a positive unexplained or undetected, or confidence < 0.5.
   bool warns() const;
-  /// E.g. "explains 5/5 positives", "explains 3/5: positives 2 and 4 are not explained by any hypothesis",
+  /// E.g. "explains 5/5 positives", "explains 4/5: positive 4 is not explained by the top hypothesis (4: no
+  /// orange hexagon is read, the likeliest object reads as the orange circle with p(orange hexagon) 0.04)",
   /// with "; no object was confidently detected in positives 1 and 3" and "; confidence 0.02" as they apply.
   std::string text() const;
   nlohmann::json to_json() const;

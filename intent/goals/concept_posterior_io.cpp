@@ -98,8 +98,13 @@ bool Explanation::warns() const {
 std::string Explanation::text() const {
   const int n = static_cast<int>(explained.size()), k = explained_count();
   std::string out = "explains " + std::to_string(k) + "/" + std::to_string(n) + (k == n ? " positives" : "");
-  if (k < n)
+  if (k < n) {
     out += ": " + positives_without(explained) + (n - k == 1 ? " is" : " are") + " not explained by the top hypothesis";
+    std::string why;
+    for (std::size_t i = 0; i < reasons.size(); ++i)
+      if (!reasons[i].empty()) why += (why.empty() ? " (" : "; ") + std::to_string(i + 1) + ": " + reasons[i];
+    if (!why.empty()) out += why + ")";
+  }
   if (std::count(detected.begin(), detected.end(), false) > 0)
     out += "; no object was confidently detected in " + positives_without(detected);
   if (confidence < 0.5) out += "; confidence " + fixed(confidence) + " that the goal is one the grammar can state";
@@ -107,7 +112,9 @@ std::string Explanation::text() const {
 }
 
 nlohmann::json Explanation::to_json() const {
-  return {{"explained", explained}, {"detected", detected}, {"confidence", confidence}, {"text", text()}};
+  nlohmann::json j = {{"explained", explained}, {"detected", detected}, {"confidence", confidence}, {"text", text()}};
+  if (!reasons.empty()) j["reasons"] = reasons;  // a record read from a file written before reasons has none
+  return j;
 }
 
 Explanation Explanation::from_json(const JsonField& f) {
@@ -121,6 +128,15 @@ Explanation Explanation::from_json(const JsonField& f) {
   e.explained = flags("explained");
   e.detected = flags("detected");
   if (e.detected.size() != e.explained.size()) f.at("detected").fail("one flag per positive, as explained has");
+  if (f.has("reasons")) {
+    const JsonField list = f.at("reasons");
+    list.expect_array_size(e.explained.size());
+    for (std::size_t k = 0; k < list.array_size(); ++k) {
+      e.reasons.push_back(list.at(k).string());
+      if (e.reasons.back().empty() != e.explained[k])
+        list.at(k).fail(e.explained[k] ? "no reason for an explained positive" : "why the positive is not explained");
+    }
+  }
   e.confidence = f.at("confidence").number_in(0.0, 1.0);
   return e;
 }

@@ -98,7 +98,7 @@ py::object explanation_of(const goals::GoalClassifier& c) {
   if (!p) return py::none();
   const goals::Explanation& e = p->explanation();
   py::dict d;
-  d["explained"] = e.explained, d["detected"] = e.detected, d["confidence"] = e.confidence;
+  d["explained"] = e.explained, d["reasons"] = e.reasons, d["detected"] = e.detected, d["confidence"] = e.confidence;
   d["warns"] = e.warns(), d["text"] = e.text();
   return d;
 }
@@ -173,9 +173,11 @@ steps: adaptation steps (default: the prior's). Releases the GIL.)doc")
       .def_property_readonly(
           "explanation", &explanation_of,
           "A posterior model's account of its positives as a dict: explained and detected (a bool per positive: "
-          "the top hypothesis holds there; some object was confidently detected), confidence (that the goal is "
-          "one the grammar can state, against the positives being random scenes), warns (whether goal learn "
-          "warns), text (e.g. 'explains 4/5: positive 2 is not explained by the top hypothesis'); None for FLO")
+          "the top hypothesis holds there; some object was confidently detected), reasons (a str per positive: "
+          "why the top hypothesis does not hold there, '' where it does; [] for a model written before reasons), "
+          "confidence (that the goal is one the grammar can state, against the positives being random scenes), "
+          "warns (whether goal learn warns), text (e.g. 'explains 4/5: positive 2 is not explained by the top "
+          "hypothesis (2: ...)'); None for FLO")
       .def("familiarity", &familiarity_of, py::arg("images"), R"doc(
 Whether `images` (uint8 [N, H, W, 3] RGB, or paths) look like the pictures this
 prior was trained on, as goal learn reports it: a dict of confidence (the share

@@ -93,6 +93,16 @@ def test_the_concept_posterior_names_a_category_and_flags_noise_it_cannot_explai
     assert top["concept"] == "zone(yellow,3)" and top["also"] is None, top
     e = classifier.explanation
     assert len(e["explained"]) == 5 and e["confidence"] > 0.9, e
+    # The third replaced by a scene with no yellow object (the guide's example): it is the one not explained,
+    # and the model says what it read there instead.
+    other = tmp_path / "other"
+    subprocess.run([os.environ["INTENT_BINARY"], "-q", "scenes", "--concept", "present(17)", "--positives", "1",
+                    "--negatives", "0", "--seed", "6", "--out", str(other)], check=True)
+    mixed = intent.GoalClassifier.learn(prior, positives[:2] + [str(other / "positives" / "positive-000.png")]
+                                        + positives[3:]).explanation
+    assert mixed["explained"] == [True, True, False, True, True], mixed
+    assert mixed["reasons"][2].startswith("no yellow object is read"), mixed
+    assert [r for k, r in enumerate(mixed["reasons"]) if k != 2] == [""] * 4, mixed
     # Uniform noise: no object is confidently detected, and the model says so.
     noise = np.random.default_rng(1).integers(0, 256, size=(5, 64, 64, 3), dtype=np.uint8)
     try:

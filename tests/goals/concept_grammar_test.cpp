@@ -162,6 +162,90 @@ TEST(ConceptGrammar, ScenesNoHypothesisExplainsAreFlaggedAndTheGrammarsOwnAreNot
     }
 }
 
+TEST(ConceptGrammar, MembershipIsTheBestCandidatesWhateverOrderTheDetectionsComeIn) {
+  // Three detections that may be the red square, the likeliest last: membership is the likeliest's.
+  const int square = type_of(worlds::TableShape::Square, kRed);
+  SceneDetections scene(3);
+  const double p_square[] = {0.5, 0.3, 0.9};
+  for (std::size_t i = 0; i < scene.size(); ++i) {
+    scene[i].x = 10 + 20 * static_cast<double>(i), scene[i].y = 30;
+    scene[i].type[static_cast<std::size_t>(square)] = p_square[i];
+    scene[i].type[static_cast<std::size_t>(type_of(worlds::TableShape::Star, kBlue))] = 1 - p_square[i];
+    scene[i].zone[0] = 1.0;
+  }
+  worlds::Concept present;
+  present.a = square;
+  EXPECT_DOUBLE_EQ(grammar::membership(present, grammar::candidates_for(scene, present), 0.5), 0.9);
+  // The same for a relation's pairs: the square nearest the blue star first, the likeliest pair last.
+  worlds::Concept near;
+  near.family = ConceptFamily::Near, near.a = square, near.b = type_of(worlds::TableShape::Star, kBlue);
+  near.distance = 40;
+  const std::vector<grammar::Candidate> pairs = grammar::candidates_for(scene, near);
+  double best = 0;
+  for (const grammar::Candidate& k : pairs) best = std::max(best, k.weight);
+  EXPECT_DOUBLE_EQ(grammar::membership(near, pairs, 1e-3), best);
+}
+
+// Ten positives of a red square in the yellow zone, one (index `odd`) spoilt by `spoil`. Ten, because the
+// zone must stay the top hypothesis: with five, "a red square is present", which the spoilt one meets too,
+// is as likely as a zone that four meet.
+template <typename Spoil>
+Explanation red_square_in_zone_except(int odd, Spoil spoil) {
+  std::vector<SceneDetections> positives;
+  const worlds::TableShape distractors[] = {worlds::TableShape::Ring, worlds::TableShape::Cross,
+                                            worlds::TableShape::Star, worlds::TableShape::Hexagon,
+                                            worlds::TableShape::Diamond};
+  for (int k = 0; k < 10; ++k) {
+    SceneDetections d = detected(zone_scene(type_of(worlds::TableShape::Square, kRed),
+                                            type_of(distractors[k % 5], k < 5 ? kGreen : kBlue), 12 + 4.5 * k));
+    if (k == odd) spoil(d);
+    positives.push_back(d);
+  }
+  return ConceptPosterior::fit(positives, PosteriorScalars{}).explanation();
+}
+
+TEST(ConceptGrammar, AnUnexplainedPositiveSaysWhatTheDetectorReadThere) {
+  const int square = type_of(worlds::TableShape::Square, kRed), triangle = type_of(worlds::TableShape::Triangle, kBlue);
+  // The red square read as a blue triangle (p 0.96): the reason names the object missing and the misreading.
+  const Explanation misread = red_square_in_zone_except(3, [&](SceneDetections& d) {
+    d[0].type.fill(0.0);
+    d[0].type[static_cast<std::size_t>(square)] = 0.04, d[0].type[static_cast<std::size_t>(triangle)] = 0.96;
+  });
+  ASSERT_EQ(misread.explained_count(), 9) << misread.text();
+  EXPECT_FALSE(misread.explained[3]);
+  ASSERT_EQ(misread.reasons.size(), 10u);
+  EXPECT_EQ(misread.reasons[3],
+            "no red square is read, the likeliest object reads as the blue triangle with p(red square) 0.04");
+  EXPECT_NE(misread.text().find("(4: no red square is read"), std::string::npos) << misread.text();
+  for (int k : {0, 1, 2, 4, 9}) EXPECT_EQ(misread.reasons[static_cast<std::size_t>(k)], "") << k;
+  // The red square read where it is, outside the zone: the reason is the zone.
+  const Explanation outside = red_square_in_zone_except(1, [](SceneDetections& d) {
+    d[0].x = 48;
+    d[0].zone.fill(0.0);
+    d[0].zone[0] = 1.0;
+  });
+  ASSERT_FALSE(outside.explained[1]) << outside.text();
+  EXPECT_EQ(outside.reasons[1], "the red square is read outside the pale yellow zone");
+  // The reasons survive the file; a record whose reasons do not match its flags is refused, naming the field.
+  nlohmann::json j = misread.to_json();
+  EXPECT_EQ(Explanation::from_json(JsonField(j, "goal.json", "explanation")).text(), misread.text());
+  j["reasons"][3] = "";
+  try {
+    Explanation::from_json(JsonField(j, "goal.json", "explanation"));
+    ADD_FAILURE() << "an unexplained positive without a reason was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reasons[3]"), std::string::npos) << e.what();
+  }
+  j["reasons"] = {"", "", ""};
+  EXPECT_THROW(Explanation::from_json(JsonField(j, "goal.json", "explanation")), Error);
+  // A record written before there were reasons reads without them, and writes and reads again so.
+  j.erase("reasons");
+  const Explanation old = Explanation::from_json(JsonField(j, "goal.json", "explanation"));
+  EXPECT_TRUE(old.reasons.empty());
+  EXPECT_NE(old.text().find("not explained by the top hypothesis"), std::string::npos) << old.text();
+  EXPECT_NO_THROW(Explanation::from_json(JsonField(old.to_json(), "goal.json", "explanation")));
+}
+
 TEST(ConceptGrammar, ConjunctionsAndCategoriesRoundTripThroughTheFileAndABrokenOneIsRefused) {
   Rng rng(8);
   std::vector<SceneDetections> positives;
