@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <thread>
 
 #include <Eigen/Dense>
@@ -23,13 +23,22 @@ void for_each_index(std::size_t n, int threads, F f) {
   const std::size_t t = std::max<std::size_t>(
       1,
       std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads) : std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < t; ++w)
-    pool.emplace_back([&, w] {
+  // A worker's exception is kept and rethrown after every thread has joined (the first worker's first), so
+  // that a bad task is an intent::Error to the caller, not std::terminate.
+  std::vector<std::exception_ptr> failures(t);
+  auto work = [&](std::size_t w) {
+    try {
       for (std::size_t i = w; i < n; i += t) f(i);
-    });
-  for (std::size_t i = 0; i < n; i += t) f(i);
+    } catch (...) {
+      failures[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < t; ++w) pool.emplace_back(work, w);
+  work(0);
   for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& failure : failures)
+    if (failure) std::rethrow_exception(failure);
 }
 
 // The log-odds model's inputs for one query scene: log R and the posterior's log R_max.

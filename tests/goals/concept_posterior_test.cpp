@@ -275,6 +275,24 @@ TEST(PosteriorFit, MetaLearningTheScalarsLowersTheQueryCrossEntropyOfTrainingCon
   EXPECT_NEAR(ce / n, r.query_cross_entropy, 1e-9);
 }
 
+TEST(PosteriorFit, ATaskWhosePositivesShowNothingIsAnErrorOnEveryThread) {
+  // The last task's positives have no detection: the posterior of that task throws on whichever thread
+  // fits it, and the caller gets the error (not std::terminate), with one thread or two.
+  std::vector<PosteriorTask> tasks = noisy_training_tasks(3, 5);
+  tasks.back().support.assign(5, SceneDetections{});
+  for (int threads : {1, 2}) {
+    PosteriorFitOptions options;
+    options.rounds = 1, options.threads = threads;
+    try {
+      fit_posterior_scalars(tasks, PosteriorScalars{}, options);
+      ADD_FAILURE() << "a task with nothing detected was fitted, threads " << threads;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("no object was detected"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(query_log_odds(tasks, PosteriorScalars{}, threads), Error);
+  }
+}
+
 TEST(PosteriorFit, TheSearchRunsToConvergenceFromEitherSideOfTheNoise) {
   // A search stopped by its round limit still moves (the shipped noise once fell one step a round until the
   // rounds ran out); run to convergence, starts on either side of the best noise meet at one cross-entropy.
