@@ -46,13 +46,19 @@ std::string missed_atom(const Concept& atom, const SceneDetections& scene, doubl
   const std::string A = "the " + worlds::describe_descriptor(atom.a);
   if (atom.family == ConceptFamily::Zone)
     return A + " is read outside the " + worlds::zone_colour_name(atom.zone) + " zone";
-  // Present cannot get here: its object is read (checked first), and that is its membership.
+  // present(A) is met wherever A is read, which unmet_reason checks first.
+  if (atom.family == ConceptFamily::Present) return "";
   const std::string B = "the " + worlds::describe_descriptor(atom.b);
   if (candidates.empty()) return A + " and " + B + " are read only as one object";
   const Candidate& k = candidates.front();
+  const double apart = std::sqrt(k.dx * k.dx + k.dy * k.dy),
+               off = std::sqrt((k.dx - atom.dx) * (k.dx - atom.dx) + (k.dy - atom.dy) * (k.dy - atom.dy));
+  if (atom.family == ConceptFamily::Near ? apart <= atom.distance : off <= atom.tolerance)
+    return A + " and " + B + " are read where they should be, but too uncertainly to count (p " +
+           format("%.2f", k.weight) + " for the pair)";
   if (atom.family == ConceptFamily::Near)
-    return A + " and " + B + " are read " + format("%.1f", std::sqrt(k.dx * k.dx + k.dy * k.dy)) +
-           " px apart, more than " + format("%.1f", atom.distance);
+    return A + " and " + B + " are read " + format("%.1f", apart) + " px apart, more than " +
+           format("%.1f", atom.distance);
   return A + " is read at " + format("(%+.1f, %+.1f)", k.dx, k.dy) + " px from " + B + ", not within " +
          format("%.1f", atom.tolerance) + " px of " + format("(%+.1f, %+.1f)", atom.dx, atom.dy);
 }

@@ -186,6 +186,30 @@ TEST(ConceptGrammar, MembershipIsTheBestCandidatesWhateverOrderTheDetectionsCome
   EXPECT_DOUBLE_EQ(grammar::membership(near, pairs, 1e-3), best);
 }
 
+TEST(ConceptGrammar, AnUnmetRelationIsToldByTheDistanceOrDisplacementRead) {
+  const int square = type_of(worlds::TableShape::Square, kRed), star = type_of(worlds::TableShape::Star, kBlue);
+  // A red square 25 px right of a blue star, each read with probability `p`.
+  auto scene = [&](double p, double dx) {
+    SceneDetections d(2);
+    d[0].x = 20 + dx, d[1].x = 20, d[0].y = d[1].y = 30;
+    d[0].type[static_cast<std::size_t>(square)] = p, d[1].type[static_cast<std::size_t>(star)] = p;
+    d[0].zone[0] = d[1].zone[0] = 1.0;
+    return d;
+  };
+  Hypothesis near;
+  near.concept.family = ConceptFamily::Near, near.concept.a = square, near.concept.b = star;
+  near.concept.distance = 17;
+  EXPECT_EQ(grammar::unmet_reason(near, scene(1.0, 25), 0.1, 0.2),
+            "the red square and the blue star are read 25.0 px apart, more than 17.0");
+  EXPECT_EQ(grammar::unmet_reason(near, scene(0.3, 10), 0.1, 0.2),
+            "the red square and the blue star are read where they should be, but too uncertainly to count (p 0.09 "
+            "for the pair)");
+  Hypothesis offset = near;
+  offset.concept.family = ConceptFamily::Offset, offset.concept.dx = -12, offset.concept.tolerance = 4;
+  EXPECT_EQ(grammar::unmet_reason(offset, scene(1.0, 25), 0.1, 0.2),
+            "the red square is read at (+25.0, +0.0) px from the blue star, not within 4.0 px of (-12.0, +0.0)");
+}
+
 // Ten positives of a red square in the yellow zone, one (index `odd`) spoilt by `spoil`. Ten, because the
 // zone must stay the top hypothesis: with five, "a red square is present", which the spoilt one meets too,
 // is as likely as a zone that four meet.
