@@ -82,7 +82,7 @@ std::string unmet_reason(const Hypothesis& h, const SceneDetections& scene, doub
                                        candidates_for(scene, *h.also), softness) < threshold) {
     const std::vector<int> shared = shared_objects(h.concept, *h.also);
     return shared.empty() ? "only one object meets both atoms, which name two"
-                          : "no one " + worlds::describe_descriptor(shared.front()) + " meets both atoms";
+                          : "no single " + worlds::describe_descriptor(shared.front()) + " meets both atoms";
   }
   return "it meets the top hypothesis only at the edge of its parameters";
 }
