@@ -378,7 +378,8 @@ void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
   // Each positive's membership averaged over the top group's hypotheses by their posterior: a positive the
   // group's most probable parameters leave just outside, its others include, is explained.
   const HypothesisSummary top = summary(1).front();
-  const HypothesisKey top_key = key_of(Hypothesis{top.mean, top.also_mean, 0, 0});
+  const Hypothesis top_mean{top.mean, top.also_mean, 0, 0};  // the top group at its parameters' posterior mean
+  const HypothesisKey top_key = key_of(top_mean);
   for (const SceneDetections& scene : positives) {
     std::vector<Candidate> first, second;
     double mass = 0, m = 0;
@@ -394,10 +395,8 @@ void ConceptPosterior::explain(const std::vector<SceneDetections>& positives) {
                        : grammar::membership(h.concept, first, scalars_.softness_px));
     }
     explanation_.explained.push_back(m >= kExplained * mass);
-    explanation_.reasons.push_back(explanation_.explained.back()
-                                       ? ""
-                                       : grammar::unmet_reason(Hypothesis{top.mean, top.also_mean, 0, 0}, scene,
-                                                               kExplained, scalars_.softness_px));
+    explanation_.reasons.push_back(
+        explanation_.explained.back() ? "" : grammar::unmet_reason(top_mean, scene, kExplained, scalars_.softness_px));
     explanation_.detected.push_back(confidently_detected(scene));
   }
 }

@@ -108,7 +108,7 @@ struct Explanation {
   /// posterior is >= 0.1, a tenth of a scene that meets it fully (an object detected at a boundary counts, a
   /// missing one does not).
   std::vector<bool> explained;
-  /// Per positive: why the top group's most probable member does not hold there, in words (an object not
+  /// Per positive: why the top group, at its parameters' posterior mean, does not hold there, in words (an object not
   /// read, with what the likeliest detection reads as instead; or the zone, distance or displacement read);
   /// empty where the positive is explained. Empty altogether in a record written before there were reasons.
   std::vector<std::string> reasons;
